@@ -1,0 +1,362 @@
+"""`make bench-accuracy`: time against CIEDE2000 error for every way Morpho can treat the
+spectral part, on each Table 1 scene (never a CI pass/fail).
+
+    /usr/bin/python3 bench/accuracy.py [--runs 3] [--scenes fig1 fig2a fig2b] [--update-docs]
+
+Reference: full spectral mode, 401 sampled bins (1 nm over 380-780 nm), the scene's samples,
+seed 0. Every test render uses the same samples and seed, so pixel positions and light samples
+are the same as the reference's and their noise cancels in the difference: what remains is the
+spectral error (and, for hero, its wavelength noise). Convergence is shown twice: the reference
+at 2x the samples (its own noise level), and the errors of a few configurations at 2x the
+samples against that reference (they must not move). Hero (stochastic wavelengths) is also run
+at k x the samples; there, the reference is spectral 81 bins at k x the samples (its own error
+against the 401-bin reference is printed beside it).
+
+Errors: `metrics.image_delta_e` (mean, p95, max) over all pixels and over the spectral pixels
+(the hybrid render's spectral_mask > 0.5). Time: harness.time_core_render (core Scene build +
+BVH + spectral setup + tracing), median of --runs interleaved runs.
+Writes docs/accuracy.csv and docs/accuracy.png (bench/accuracy_chart.py), the Pareto front
+marked, and with --update-docs the generated block of docs/PERFORMANCE.md.
+"""
+import argparse
+import csv
+import datetime
+import pathlib
+import sys
+from dataclasses import dataclass, field
+
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
+
+import harness  # noqa: E402
+import scene_io  # noqa: E402
+import table1  # noqa: E402
+from docs_block import replace_block  # noqa: E402
+from metrics import image_delta_e  # noqa: E402
+from pareto import fastest_at_least_as_accurate, pareto_front  # noqa: E402
+
+ROOT = harness.ROOT
+REFERENCE_SPECTRAL = {"representation": "sampled", "samples": 401}
+PROXY_SPECTRAL = {"representation": "sampled", "samples": 81}
+CSV_COLUMNS = ("scene", "label", "family", "mode", "spectral", "spp", "seconds", "de_mean", "de_p95", "de_max",
+               "de_spectral_mean", "de_spectral_p95", "de_spectral_max", "spectral_share", "pareto",
+               "pareto_spectral", "reference")
+
+
+# The core's defaults (core/render/spectral_basis.h SpectralSettings) and the fields each
+# representation reads: two settings dicts that render the same compare equal.
+CORE_SPECTRAL_DEFAULTS = {"representation": "sampled", "samples": 16, "fourier_terms": 8, "max_spikes": 16,
+                          "lambda_min_nm": 380.0, "lambda_max_nm": 780.0, "film_samples_per_bin": 1,
+                          "tolerance": 0.5}
+_FIELDS = {"sampled": ("samples", "film_samples_per_bin"), "hero": ("samples",),
+           "composite": ("fourier_terms", "max_spikes"), "auto": ("tolerance",)}
+
+
+def canonical_spectral(spectral):
+    """The spectral settings as the core will read them, only the fields that matter."""
+    full = dict(CORE_SPECTRAL_DEFAULTS, **(spectral or {}))
+    fields = ("representation", "lambda_min_nm", "lambda_max_nm") + _FIELDS.get(full["representation"], ())
+    return tuple((k, float(full[k]) if isinstance(full[k], (int, float)) else full[k]) for k in fields)
+
+
+@dataclass
+class Config:
+    mode: str
+    spectral: dict = None       # None: the core's default (RGB modes ignore it)
+    label: str = ""
+    family: str = ""
+    samples_factor: int = 1     # x the scene's samples per pixel
+    role: str = "chart"         # chart | reference | check (convergence, not plotted)
+
+    def key(self):
+        spectral = () if self.mode.startswith("rgb") else canonical_spectral(self.spectral)
+        return (self.mode, spectral, self.samples_factor)
+
+
+@dataclass
+class Measured:
+    config: Config
+    seconds: float = float("nan")
+    spp: int = 0
+    de: dict = field(default_factory=dict)
+    de_spectral: dict = field(default_factory=dict)
+    share: float = 0.0
+    description: str = ""
+    reference: str = ""
+    pareto: bool = False
+    pareto_spectral: bool = False
+
+
+def representation_configs(mode):
+    hero = {"representation": "hero", "samples": 4}
+    configs = [Config(mode, hero, f"{mode} hero 4", f"{mode} hero")]
+    configs += [Config(mode, {"representation": "sampled", "samples": n}, f"{mode} sampled {n}", f"{mode} sampled")
+                for n in (4, 8, 16, 32, 81)]
+    configs += [Config(mode, {"representation": "composite", "fourier_terms": m, "max_spikes": 16},
+                       f"{mode} composite M={m}", f"{mode} composite") for m in (4, 8, 16)]
+    configs.append(Config(mode, {"representation": "auto"}, f"{mode} auto", "auto"))
+    return configs
+
+
+def chart_configs(hero_factors=(2, 4, 8), default_spectral=None):
+    """Every configuration of the chart, the reference first. `default_spectral`: the scene's
+    own spectral settings (Table 1's), added when they are not already in the list."""
+    configs = [Config("spectral", REFERENCE_SPECTRAL, "spectral sampled 401 (reference)", "spectral sampled",
+                      role="reference"),
+               Config("rgb", None, "rgb (3 wavelengths)", "rgb"),
+               Config("rgb_integrated", None, "rgb_integrated", "rgb")]
+    configs += representation_configs("hybrid") + representation_configs("spectral")
+    configs.append(Config("hybrid", REFERENCE_SPECTRAL, "hybrid sampled 401", "hybrid sampled"))
+    for factor in hero_factors:
+        for mode in ("hybrid", "spectral"):
+            configs.append(Config(mode, {"representation": "hero", "samples": 4}, f"{mode} hero 4, {factor}x spp",
+                                  f"{mode} hero", samples_factor=factor))
+    if default_spectral:
+        for mode in ("hybrid", "spectral"):
+            scene_default = Config(mode, dict(default_spectral), f"{mode} (scene settings)", f"{mode} sampled")
+            if all(c.key() != scene_default.key() for c in configs):
+                configs.append(scene_default)
+    return configs
+
+
+def check_configs(default_spectral):
+    """Configurations rendered again at 2x the samples against the 2x reference."""
+    spectral = dict(default_spectral or {"representation": "sampled", "samples": 16})
+    return [Config("rgb", None, "rgb (3 wavelengths)", role="check", samples_factor=2),
+            Config("hybrid", spectral, "hybrid (scene settings)", role="check", samples_factor=2),
+            Config("hybrid", {"representation": "auto"}, "hybrid auto", role="check", samples_factor=2),
+            Config("spectral", spectral, "spectral (scene settings)", role="check", samples_factor=2)]
+
+
+def find(measured, mode, spectral, factor=1):
+    key = Config(mode, spectral, samples_factor=factor).key()
+    return next((m for m in measured if m.config.key() == key), None)
+
+
+class SceneAccuracy:
+    """All measurements of one scene: reference, chart points, convergence checks."""
+
+    def __init__(self, core, name, data, runs, hero_factors):
+        self.core, self.name, self.data, self.runs = core, name, data, runs
+        self.samples = int(data.settings.get("samples", 16))
+        self.default_spectral = dict(data.settings.get("spectral") or {"representation": "sampled", "samples": 16})
+        self.configs = chart_configs(hero_factors, self.default_spectral)
+        self.references = {}   # samples factor -> (combined image, label)
+        self.mask = None
+        self.measured = []
+        self.checks = []
+
+    def settings(self, config):
+        return harness.core_settings(self.data, config.mode, config.spectral, seed=0,
+                                     samples=self.samples * config.samples_factor)
+
+    def render(self, config):
+        return harness.time_core_render(self.core, self.data, self.settings(config))
+
+    def reference_for(self, factor):
+        """The combined image every render at `factor` x samples is compared with."""
+        if factor not in self.references:
+            spectral = REFERENCE_SPECTRAL if factor <= 2 else PROXY_SPECTRAL
+            label = f"spectral sampled {spectral['samples']} at {factor}x spp"
+            _, result = self.render(Config("spectral", spectral, samples_factor=factor))
+            self.references[factor] = (result["combined"], label)
+        return self.references[factor]
+
+    def errors(self, result, factor):
+        reference, label = self.reference_for(factor)
+        combined = result["combined"]
+        return image_delta_e(combined, reference), image_delta_e(combined, reference, mask=self.mask), label
+
+    def run(self):
+        reference_config = self.configs[0]
+        seconds, result = self.render(reference_config)  # timed once: the slowest point
+        self.references[1] = (result["combined"], "spectral sampled 401")
+        mask_config = Config("hybrid", self.default_spectral)
+        _, hybrid = self.render(mask_config)
+        self.mask = hybrid["spectral_mask"] > 0.5 if hybrid["spectral_mask"] is not None else None
+        self.measured = [Measured(c, spp=self.samples * c.samples_factor) for c in self.configs]
+        first = self.measured[0]
+        first.seconds, first.reference = seconds, "itself"
+        self._fill(first, result)
+        timed = self.measured[1:]
+
+        def keep(index, run, result):
+            if run == 0:
+                self._fill(timed[index], result)
+
+        times = harness.interleaved([m.config for m in timed], self.runs, self.render, keep)
+        for index, m in enumerate(timed):
+            m.seconds = harness.median(times[index])
+        for config in check_configs(self.default_spectral):
+            _, result = self.render(config)
+            m = Measured(config, spp=self.samples * config.samples_factor)
+            self._fill(m, result)
+            self.checks.append(m)
+        self._mark_pareto()
+
+    def _fill(self, m, result):
+        m.de, m.de_spectral, m.reference = self.errors(result, m.config.samples_factor)
+        m.share = result["stats"]["spectral_share"]
+        m.description = result["stats"]["spectral"]
+
+    def _mark_pareto(self):
+        chart = [m for m in self.measured if m.config.role in ("chart", "reference")]
+        for attribute, flag in (("de", "pareto"), ("de_spectral", "pareto_spectral")):
+            points = [(m.seconds, getattr(m, attribute).get("mean", 0.0)) for m in chart]
+            for i in pareto_front(points):
+                setattr(chart[i], flag, True)
+
+    def reference_convergence(self):
+        """Change of the reference from S to 2S samples: (all pixels, spectral pixels)."""
+        twice, _ = self.reference_for(2)
+        once, _ = self.references[1]
+        return image_delta_e(twice, once), image_delta_e(twice, once, mask=self.mask)
+
+
+def csv_rows(scene_results):
+    rows = []
+    for scene in scene_results:
+        for m in scene.measured + scene.checks:
+            rows.append({"scene": scene.name, "label": m.config.label, "family": m.config.family or m.config.role,
+                         "mode": m.config.mode, "spectral": m.description, "spp": m.spp,
+                         "seconds": f"{m.seconds:.4f}" if m.seconds == m.seconds else "",
+                         **{f"de_{k}": f"{m.de.get(k, 0.0):.4f}" for k in ("mean", "p95", "max")},
+                         **{f"de_spectral_{k}": f"{m.de_spectral.get(k, 0.0):.4f}" for k in ("mean", "p95", "max")},
+                         "spectral_share": f"{m.share:.4f}", "pareto": int(m.pareto),
+                         "pareto_spectral": int(m.pareto_spectral), "reference": m.reference})
+    return rows
+
+
+def write_csv(path, rows):
+    with open(path, "w", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=CSV_COLUMNS, lineterminator="\n")
+        writer.writeheader()
+        writer.writerows(rows)
+
+
+def floors(scene):
+    """Floors 2 and 3 of the issue for the scene's own hybrid settings, plus where auto lies."""
+    chart = [m for m in scene.measured if m.config.role in ("chart", "reference")]
+    hybrid = find(chart, "hybrid", scene.default_spectral)
+    auto = find(chart, "hybrid", {"representation": "auto"})
+    lines = []
+    for name, m in (("hybrid (scene settings)", hybrid), ("hybrid auto", auto)):
+        if m is None:
+            continue
+        lines.append(f"- {scene.name}, {name} ({m.description}): mean dE2000 {m.de['mean']:.3f} all pixels, "
+                     f"{m.de_spectral.get('mean', 0):.3f} spectral pixels (floor <= 0.5: "
+                     f"{'met' if max(m.de['mean'], m.de_spectral.get('mean', 0)) <= 0.5 else 'NOT met'}), "
+                     f"{m.seconds:.3f} s.")
+        for attribute, where in (("de", "all pixels"), ("de_spectral", "spectral pixels")):
+            spectral_points = [(s.seconds, getattr(s, attribute).get("mean", 0.0)) for s in chart if s.config.mode == "spectral"]
+            spectral_configs = [s for s in chart if s.config.mode == "spectral"]
+            best = fastest_at_least_as_accurate(spectral_points, getattr(m, attribute).get("mean", 0.0))
+            if best is None:
+                lines.append(f"  - {where}: no full-spectral configuration reaches its error")
+            else:
+                s = spectral_configs[best]
+                lines.append(f"  - {where}: fastest full-spectral configuration at least as accurate: {s.config.label} "
+                             f"(dE {getattr(s, attribute)['mean']:.3f}, {s.seconds:.3f} s): {s.seconds / m.seconds:.2f}x "
+                             f"the hybrid time ({'met' if s.seconds > m.seconds else 'NOT met'}; paper 14.7x)")
+    if auto is not None:
+        points = [(m.seconds, m.de["mean"]) for m in chart]
+        best = chart[fastest_at_least_as_accurate(points, auto.de["mean"])]
+        verdict = "on the Pareto front" if auto.pareto else (
+            f"off the front: {best.config.label} is as accurate in {best.seconds / auto.seconds:.2f}x its time")
+        lines.append(f"- {scene.name}, auto: {verdict} (all pixels); "
+                     f"{'on' if auto.pareto_spectral else 'off'} the front on the spectral pixels.")
+    return lines
+
+
+def scene_markdown(scene):
+    lines = [f"{scene.name}, {scene_io.resolution(scene.data)[0]}x{scene_io.resolution(scene.data)[1]}, "
+             f"{scene.samples} spp (x factor where shown), seed 0:", "",
+             "| configuration | core reports | spp | seconds | dE mean | p95 | max | spectral px: mean | p95 | max "
+             "| share | front |", "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for m in sorted(scene.measured, key=lambda m: m.seconds):
+        front = ("all" if m.pareto else "") + (" spectral" if m.pareto_spectral else "")
+        lines.append(f"| {m.config.label} | {m.description[:60]} | {m.spp} | {m.seconds:.3f} | "
+                     + " | ".join(f"{m.de.get(k, 0):.3f}" for k in ("mean", "p95", "max")) + " | "
+                     + " | ".join(f"{m.de_spectral.get(k, 0):.3f}" for k in ("mean", "p95", "max"))
+                     + f" | {m.share:.3f} | {front.strip()} |")
+    (all_px, spectral_px) = scene.reference_convergence()
+    lines += ["", f"Convergence: reference at {scene.samples} vs {2 * scene.samples} spp differs by mean dE "
+              f"{all_px['mean']:.3f} (p95 {all_px['p95']:.3f}) over all pixels, {spectral_px['mean']:.3f} on "
+              "the spectral pixels (noise, which the same seed cancels); errors at 2x spp against the 2x "
+              "reference (all / spectral pixels):"]
+    for check in scene.checks:
+        once = find(scene.measured, check.config.mode, check.config.spectral)
+        before = f"{once.de['mean']:.3f} / {once.de_spectral.get('mean', 0):.3f}" if once else "-"
+        lines.append(f"- {check.config.label}: {check.de['mean']:.3f} / {check.de_spectral.get('mean', 0):.3f} "
+                     f"(at 1x: {before})")
+    if 4 in scene.references or any(f > 2 for f in scene.references):
+        proxy = find(scene.measured, "spectral", PROXY_SPECTRAL)
+        if proxy:
+            lines.append(f"- hero at > 2x spp is compared with spectral 81 bins at the same spp; at 1x that "
+                         f"proxy is {proxy.de['mean']:.3f} / {proxy.de_spectral.get('mean', 0):.3f} from the reference")
+    lines += [""] + floors(scene)
+    return "\n".join(lines)
+
+
+def scene_datas(args):
+    """(name, SceneData) of each scene to measure."""
+    if args.core_test_scene:
+        sys.path.insert(0, str(ROOT / "tests" / "python"))
+        import render_scenes
+        from recorded_scene import recorded_scene_data
+        yield "gold_bug_test", recorded_scene_data(render_scenes, render_scenes.gold_bug_scene,
+                                                   args.core_test_scene, args.core_test_scene)
+        return
+    table1.ensure_scenes(args.scenes_dir, args.scenes)
+    for name in args.scenes:
+        blend = table1.blend_path(args.scenes_dir, name, True)
+        npz = pathlib.Path(args.work_dir) / "dumps" / f"{blend.stem}.npz"
+        harness.dump_scene(blend, npz)
+        yield name, scene_io.load_scene_data(npz)[0]
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--scenes", nargs="+", default=list(table1.PAPER))
+    parser.add_argument("--scenes-dir", default=str(harness.BUILD_DIR / "scenes"))
+    parser.add_argument("--work-dir", default=str(harness.BUILD_DIR / "bench"))
+    parser.add_argument("--runs", type=int, default=3)
+    parser.add_argument("--samples", type=int, help="override the scenes' samples per pixel")
+    parser.add_argument("--scale", type=float, default=1.0, help="resolution scale (1 = Table 1's)")
+    parser.add_argument("--hero-factors", type=int, nargs="*", default=[2, 4, 8])
+    parser.add_argument("--csv", default=str(ROOT / "docs" / "accuracy.csv"))
+    parser.add_argument("--png", default=str(ROOT / "docs" / "accuracy.png"))
+    parser.add_argument("--update-docs", action="store_true")
+    parser.add_argument("--core-test-scene", type=int, metavar="SIZE",
+                        help="instead of the .blend scenes, tests/python/render_scenes.py:gold_bug_scene at SIZE^2")
+    args = parser.parse_args()
+    sys.path.insert(0, str(harness.BUILD_DIR / "python"))
+    import morpho_core
+
+    load_before = harness.load_average()
+    results = []
+    for name, data in scene_datas(args):
+        if args.samples:
+            data.settings = dict(data.settings, samples=args.samples)
+        if args.scale != 1.0:
+            w, h = scene_io.resolution(data)
+            data = scene_io.with_resolution(data, max(1, round(w * args.scale)), max(1, round(h * args.scale)))
+        scene = SceneAccuracy(morpho_core, name, data, args.runs, args.hero_factors)
+        scene.run()
+        results.append(scene)
+        print(scene_markdown(scene), flush=True)
+    load_after = harness.load_average()
+    write_csv(args.csv, csv_rows(results))
+    import accuracy_chart
+    accuracy_chart.plot(results, args.png)
+    notes = (f"Run {datetime.date.today()}, {harness.machine_description()}; load average {load_before[0]:.2f} "
+             f"before, {load_after[0]:.2f} after (1-minute); median of {args.runs} interleaved runs; "
+             f"resolution scale {args.scale:g}.")
+    text = "\n\n".join(scene_markdown(s) for s in results) + "\n\n" + notes
+    print(notes)
+    print(f"wrote {args.csv} and {args.png}")
+    if args.update_docs:
+        replace_block(ROOT / "docs" / "PERFORMANCE.md", "accuracy", text, heading="## Speed vs accuracy")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,262 @@
+"""`make bench-table1`: Dong et al. 2006, Table 1, on Morpho (never a CI pass/fail).
+
+    /usr/bin/python3 bench/table1.py [--runs 3] [--scenes fig1 fig2a fig2b] [--update-docs]
+
+In one run:
+1. the blend_scenes figures (build/scenes/<fig>.blend and <fig>_no_insect.blend; built with
+   blend_scenes/build_all.py when missing) are exported through the add-on (bench/scene_dump.py);
+2. the core renders each dump in hybrid, spectral and rgb mode at the scene's resolution,
+   samples and spectral representation, all configurations interleaved, median of --runs;
+   "seconds" = core Scene build + BVH + spectral setup + tracing (harness.py), export apart;
+3. `blender -b <fig>.blend -E MORPHO -f 1` per file: the whole command, and its Done line's
+   render time beside the Python-driven hybrid time (they run the same data, same settings);
+4. Cycles (the renderer a user would pick instead) at the samples that match Morpho's noise on
+   the scene without the insect (measured from two seeds each, bench/noise.py), and at equal
+   samples; Cycles and Morpho both timed around bpy.ops.render.render() in Blender.
+Writes docs/table1.csv (scene,mode,insect,seconds,triangles,width,height) and with
+--update-docs the generated block of docs/PERFORMANCE.md.
+"""
+import argparse
+import csv
+import datetime
+import pathlib
+import sys
+
+import numpy as np
+
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
+
+import harness  # noqa: E402
+import noise  # noqa: E402
+import scene_io  # noqa: E402
+from docs_block import replace_block  # noqa: E402
+
+ROOT = harness.ROOT
+MODES = ("hybrid", "spectral", "rgb")
+CSV_COLUMNS = ("scene", "mode", "insect", "seconds", "triangles", "width", "height")
+# Dong et al. 2006, Table 1 (P4 3.2 GHz): seconds (with insect, without), triangles (plant, insect).
+PAPER = {
+    "fig1": {"label": "Fig. 1", "size": (680, 680), "triangles": (18086, 49832),
+             "hybrid": (7.63, 3.12), "spectral": (80.23, 45.66)},
+    "fig2a": {"label": "Fig. 2a", "size": (600, 600), "triangles": (32848, 0),
+              "hybrid": (12.84, 11.02), "spectral": (188.49, 173.38)},
+    "fig2b": {"label": "Fig. 2b", "size": (600, 600), "triangles": (60894, 0),
+              "hybrid": (15.97, 13.08), "spectral": (234.13, 198.52)},
+}
+
+
+def blend_path(scenes_dir, scene, insect):
+    return pathlib.Path(scenes_dir) / f"{scene}{'' if insect else '_no_insect'}.blend"
+
+
+def ensure_scenes(scenes_dir, scenes):
+    missing = [p for s in scenes for p in (blend_path(scenes_dir, s, True), blend_path(scenes_dir, s, False))
+               if not p.exists()]
+    if missing:
+        print(f"building the scenes ({', '.join(p.name for p in missing)} missing)", flush=True)
+        harness.run_blender(["--python-exit-code", "1", "--python", ROOT / "blend_scenes" / "build_all.py",
+                             "--", "--output-dir", scenes_dir])
+
+
+class Table1Run:
+    def __init__(self, core, args):
+        self.core, self.args = core, args
+        self.work = pathlib.Path(args.work_dir)
+        self.data = {}      # (scene, insect) -> SceneData
+        self.export = {}    # (scene, insect) -> export seconds (inside Blender)
+        self.core_times = {}   # (scene, insect, mode) -> [seconds]
+        self.core_stats = {}   # (scene, insect, mode) -> stats of the last run
+        self.command = {}   # (scene, insect) -> {"wall": s, "render": s, ...}
+        self.cycles = {}    # scene -> calibration and timings
+
+    def dump(self):
+        for scene in self.args.scenes:
+            for insect in (True, False):
+                blend = blend_path(self.args.scenes_dir, scene, insect)
+                npz = self.work / "dumps" / f"{blend.stem}.npz"
+                record = harness.dump_scene(blend, npz)
+                data, _ = scene_io.load_scene_data(npz)
+                if self.args.samples:
+                    data.settings = dict(data.settings, samples=self.args.samples)
+                self.data[scene, insect] = data
+                self.export[scene, insect] = record["export_seconds"]
+
+    def time_core(self):
+        jobs = [(s, i, m) for s in self.args.scenes for i in (True, False) for m in MODES]
+
+        def measure(job):
+            scene, insect, mode = job
+            data = self.data[scene, insect]
+            return harness.time_core_render(self.core, data, harness.core_settings(data, mode))
+
+        def keep(index, run, result):
+            self.core_stats[jobs[index]] = result["stats"]
+
+        times = harness.interleaved(jobs, self.args.runs, measure, keep)
+        self.core_times = {jobs[i]: t for i, t in times.items()}
+
+    def time_blender_command(self):
+        for scene in self.args.scenes:
+            for insect in (True, False):
+                blend = blend_path(self.args.scenes_dir, scene, insect)
+                runs = [harness.morpho_command_render(blend, self.work / "frames" / blend.stem,
+                                                      samples=self.args.samples)
+                        for _ in range(self.args.blender_runs)]
+                self.command[scene, insect] = {
+                    "wall": harness.median([r[0] for r in runs]),
+                    **{k: harness.median([r[1][k] for r in runs]) for k in runs[0][1]}}
+
+    def time_cycles(self):
+        for scene in self.args.scenes:
+            data = self.data[scene, False]
+            samples = int(data.settings.get("samples", 16))
+            images = [harness.time_core_render(self.core, data, harness.core_settings(
+                data, "hybrid", seed=seed))[1]["combined"] for seed in (0, 1)]
+            morpho_noise = noise.relative_noise(*images)
+            blend = blend_path(self.args.scenes_dir, scene, False)
+            calibration = harness.blender_renders(blend, "CYCLES", seeds=(0, 1), save_dir=self.work / "cycles" / scene,
+                                                  extra=("--samples", samples))
+            cycles_noise = noise.relative_noise(*[np.load(r["image"]) for r in calibration])
+            matched = noise.samples_for_noise(samples, cycles_noise, morpho_noise)
+            entry = {"morpho_samples": samples, "morpho_noise": morpho_noise, "cycles_noise": cycles_noise,
+                     "matched_samples": matched}
+            for insect in (True, False):
+                blend = blend_path(self.args.scenes_dir, scene, insect)
+                for key, engine, spp in (("cycles", "CYCLES", matched), ("cycles_equal_samples", "CYCLES", samples),
+                                         ("morpho_f12", "MORPHO", samples)):
+                    records = harness.blender_renders(blend, engine, runs=self.args.blender_runs,
+                                                      extra=("--samples", spp))
+                    entry[key, insect] = harness.median([r["seconds"] for r in records])
+            self.cycles[scene] = entry
+
+    def seconds(self, scene, insect, mode):
+        return harness.median(self.core_times[scene, insect, mode])
+
+    def csv_rows(self):
+        rows = []
+        for scene in self.args.scenes:
+            for insect in (True, False):
+                data = self.data[scene, insect]
+                width, height = scene_io.resolution(data)
+                modes = [(m, self.seconds(scene, insect, m)) for m in MODES]
+                if scene in self.cycles:
+                    modes += [("cycles", self.cycles[scene]["cycles", insect]),
+                              ("morpho_f12", self.cycles[scene]["morpho_f12", insect])]
+                for mode, seconds in modes:
+                    rows.append({"scene": scene, "mode": mode, "insect": "yes" if insect else "no",
+                                 "seconds": f"{seconds:.4f}", "triangles": data.num_triangles,
+                                 "width": width, "height": height})
+        return rows
+
+
+def write_csv(path, rows):
+    path = pathlib.Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with open(path, "w", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=CSV_COLUMNS, lineterminator="\n")
+        writer.writeheader()
+        writer.writerows(rows)
+
+
+def table_markdown(run):
+    """Table 1's shape (one row per figure; with / without insect) plus the ratios."""
+    lines = ["| scene | size | triangles (with insect) | hybrid | spectral | rgb | w/o insect: hybrid | spectral | rgb "
+             "| spectral / hybrid | hybrid / rgb w/o insect | paper: spectral / hybrid | paper: hybrid / w/o insect |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for scene in run.args.scenes:
+        data = run.data[scene, True]
+        w, h = scene_io.resolution(data)
+        with_i = [run.seconds(scene, True, m) for m in MODES]
+        without = [run.seconds(scene, False, m) for m in MODES]
+        paper = PAPER.get(scene)
+        paper_ratio = f"{paper['spectral'][0] / paper['hybrid'][0]:.1f}" if paper else "-"
+        paper_insect = f"{paper['hybrid'][0] / paper['hybrid'][1]:.2f}" if paper else "-"
+        label = paper["label"] if paper else scene
+        lines.append(f"| {label} | {w}x{h} | {data.num_triangles:,} | " + " | ".join(f"{t:.3f}" for t in with_i)
+                     + " | " + " | ".join(f"{t:.3f}" for t in without)
+                     + f" | {with_i[1] / with_i[0]:.2f} | {with_i[0] / without[2]:.3f} | {paper_ratio} | {paper_insect} |")
+    return "\n".join(lines)
+
+
+def breakdown_markdown(run):
+    """Where each render's time goes (the core's stats of the last run)."""
+    lines = ["| scene | insect | mode | seconds | BVH | spectral setup | tracing | spectral share | "
+             "rays (M) | Mrays/s | spectral |", "|---|---|---|---|---|---|---|---|---|---|---|"]
+    for (scene, insect, mode), stats in run.core_stats.items():
+        rays = sum(stats[k] for k in ("primary_rays", "shadow_rays", "secondary_rays"))
+        lines.append(f"| {scene} | {'yes' if insect else 'no'} | {mode} | {run.seconds(scene, insect, mode):.3f} | "
+                     f"{stats['bvh_seconds']:.3f} | {stats['spectral_setup_seconds']:.3f} | "
+                     f"{stats['render_seconds']:.3f} | {stats['spectral_share']:.3f} | {rays / 1e6:.2f} | "
+                     f"{rays / max(stats['render_seconds'], 1e-9) / 1e6:.1f} | {stats['spectral']} |")
+    return "\n".join(lines)
+
+
+def command_markdown(run):
+    lines = ["| file | `blender -b -E MORPHO -f 1` wall | export | BVH | Done-line render | "
+             "core, Python-driven (hybrid) | (Build + Render) / Python |", "|---|---|---|---|---|---|---|"]
+    for (scene, insect), c in run.command.items():
+        python = run.seconds(scene, insect, "hybrid")
+        lines.append(f"| {blend_path('', scene, insect).name} | {c['wall']:.2f} | {c.get('export', 0):.3f} | "
+                     f"{c.get('bvh', 0):.3f} | {c['render']:.3f} | {python:.3f} | "
+                     f"{(c.get('build', 0) + c['render']) / python:.2f} |")
+    return "\n".join(lines)
+
+
+def cycles_markdown(run):
+    lines = ["| scene | Morpho spp / noise | Cycles noise at equal spp | Cycles spp for Morpho's noise | "
+             "insect | Morpho F12 (hybrid) | Cycles, noise-matched | Cycles, equal spp | Cycles matched / Morpho |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    for scene, c in run.cycles.items():
+        for insect in (True, False):
+            lines.append(f"| {scene} | {c['morpho_samples']} / {c['morpho_noise']:.4f} | {c['cycles_noise']:.4f} | "
+                         f"{c['matched_samples']} | {'yes' if insect else 'no'} | {c['morpho_f12', insect]:.2f} | "
+                         f"{c['cycles', insect]:.2f} | {c['cycles_equal_samples', insect]:.2f} | "
+                         f"{c['cycles', insect] / c['morpho_f12', insect]:.2f} |")
+    return "\n".join(lines)
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--scenes", nargs="+", default=list(PAPER))
+    parser.add_argument("--scenes-dir", default=str(harness.BUILD_DIR / "scenes"))
+    parser.add_argument("--work-dir", default=str(harness.BUILD_DIR / "bench"))
+    parser.add_argument("--runs", type=int, default=3, help="core renders per configuration (median)")
+    parser.add_argument("--blender-runs", type=int, default=1, help="Blender renders per file (median)")
+    parser.add_argument("--samples", type=int, help="override the scenes' samples per pixel")
+    parser.add_argument("--no-cycles", action="store_true")
+    parser.add_argument("--no-blender-command", action="store_true")
+    parser.add_argument("--csv", default=str(ROOT / "docs" / "table1.csv"))
+    parser.add_argument("--update-docs", action="store_true")
+    args = parser.parse_args()
+    sys.path.insert(0, str(harness.BUILD_DIR / "python"))
+    import morpho_core
+
+    load_before = harness.load_average()
+    ensure_scenes(args.scenes_dir, args.scenes)
+    run = Table1Run(morpho_core, args)
+    run.dump()
+    run.time_core()
+    if not args.no_blender_command:
+        run.time_blender_command()
+    if not args.no_cycles:
+        run.time_cycles()
+    load_after = harness.load_average()
+
+    write_csv(args.csv, run.csv_rows())
+    notes = (f"Run {datetime.date.today()}, {harness.machine_description()}; load average "
+             f"{load_before[0]:.2f} before, {load_after[0]:.2f} after (1-minute). Core renders: median of "
+             f"{args.runs} interleaved runs; Blender renders: median of {args.blender_runs}.")
+    sections = [("Table 1 (seconds)", table_markdown(run)), ("Where the time goes", breakdown_markdown(run))]
+    if run.command:
+        sections.append(("Whole command", command_markdown(run)))
+    if run.cycles:
+        sections.append(("Cycles", cycles_markdown(run)))
+    text = "\n\n".join(f"{title}:\n\n{body}" for title, body in sections) + "\n\n" + notes
+    print(text)
+    print(f"wrote {args.csv}")
+    if args.update_docs:
+        replace_block(ROOT / "docs" / "PERFORMANCE.md", "table1", text, heading="## Table 1 (Dong et al. 2006)")
+
+
+if __name__ == "__main__":
+    main()
