@@ -37,5 +37,15 @@ demo: build
 bench: build
 	$(PYTHON) bench/run_bench.py
 
+# Dong et al. 2006 Table 1 on the blend_scenes figures: writes docs/table1.csv and the Table 1
+# block of docs/PERFORMANCE.md. BENCH_ARGS passes options (e.g. BENCH_ARGS="--runs 5").
+bench-table1: build
+	$(PYTHON) bench/table1.py --update-docs $(BENCH_ARGS)
+
+# Time vs CIEDE2000 against full spectral at 1 nm: docs/accuracy.csv, docs/accuracy.png and the
+# accuracy block of docs/PERFORMANCE.md.
+bench-accuracy: build
+	$(PYTHON) bench/accuracy.py --update-docs $(BENCH_ARGS)
+
 clean:
 	rm -rf $(BUILD_DIR) out

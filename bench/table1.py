@@ -50,10 +50,15 @@ def blend_path(scenes_dir, scene, insect):
 
 
 def ensure_scenes(scenes_dir, scenes):
-    missing = [p for s in scenes for p in (blend_path(scenes_dir, s, True), blend_path(scenes_dir, s, False))
-               if not p.exists()]
-    if missing:
-        print(f"building the scenes ({', '.join(p.name for p in missing)} missing)", flush=True)
+    """Builds the scene files (blend_scenes/build_all.py) when one is missing or older than a
+    blend_scenes script."""
+    files = [p for s in scenes for p in (blend_path(scenes_dir, s, True), blend_path(scenes_dir, s, False))]
+    scripts = list((ROOT / "blend_scenes").glob("*.py"))
+    newest_script = max((p.stat().st_mtime for p in scripts), default=0.0)
+    stale = [p for p in files if not p.exists() or (p.stem.split("_")[0] in PAPER and p.stat().st_mtime < newest_script)]
+    if stale:
+        print(f"building the scenes ({', '.join(p.name for p in stale)} missing or older than blend_scenes/)",
+              flush=True)
         harness.run_blender(["--python-exit-code", "1", "--python", ROOT / "blend_scenes" / "build_all.py",
                              "--", "--output-dir", scenes_dir])
 

@@ -1,0 +1,231 @@
+"""The Table 1 and accuracy tooling (bench/) on tiny inputs, so it cannot rot. These check the
+tools (dumps round-trip exactly, the Python-driven render is the Blender render, noise and
+Pareto maths, the CSV shape), never a timing."""
+import csv
+import pathlib
+import shutil
+import sys
+
+import numpy as np
+import pytest
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(ROOT / "bench"))
+sys.path.insert(0, str(ROOT / "tests" / "python"))
+
+import accuracy  # noqa: E402
+import docs_block  # noqa: E402
+import harness  # noqa: E402
+import noise  # noqa: E402
+import pareto  # noqa: E402
+import scene_io  # noqa: E402
+import table1  # noqa: E402
+from morpho.export.scene_data import InstanceData, MeshData, SceneData  # noqa: E402
+from recorded_scene import recorded_scene_data  # noqa: E402
+
+try:
+    import morpho_core
+    import render_scenes
+    HAS_CORE = hasattr(morpho_core, "Scene")
+except ImportError:
+    HAS_CORE = False
+needs_core = pytest.mark.skipif(not HAS_CORE, reason="morpho_core is not built (make build)")
+
+
+def small_scene_data():
+    vertices = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [1, 1, 0]], np.float32)
+    data = SceneData()
+    data.meshes["quad#0"] = MeshData("quad", vertices, np.array([[0, 1, 2], [1, 3, 2]], np.uint32),
+                                     corner_uvs=np.zeros((6, 2), np.float32))
+    data.meshes["tri#1"] = MeshData("tri", vertices[:3].copy(), np.array([[0, 1, 2]], np.uint32),
+                                    material_indices=np.array([1], np.uint32))
+    data.instances = [InstanceData("quad#0", np.eye(4), ["Film"], 3, "Quad"),
+                      InstanceData("tri#1", np.diag([2.0, 2.0, 2.0, 1.0]), [None, "Film"], 0, "Tri")]
+    data.materials = {"Film": {"name": "Film", "elements": [
+        {"type": "thin_film", "layers": [{"n": "Au", "thickness_nm": 500.0}], "substrate": "Cu", "roughness": 0.2},
+        {"type": "diffuse", "spectrum": {"kind": "tabulated", "wavelengths_nm": [400, 700], "values": [0.1, 0.9]}}]}}
+    data.lights = [{"type": "SUN", "matrix": np.eye(4), "strength": 3.0, "spectrum": {"kind": "illuminant", "name": "D65"}}]
+    data.world = {"color": [0.1, 0.2, 0.3], "strength": 1.0}
+    data.camera = {"type": "PERSP", "matrix": np.eye(4), "lens": 50.0, "resolution_x": 40, "resolution_y": 30,
+                   "resolution_percentage": 50}
+    data.settings = {"samples": 4, "max_depth": 2, "spectral": {"representation": "sampled", "samples": 8}}
+    data.warnings = ["a warning"]
+    return data
+
+
+def test_scene_dump_round_trips_arrays_dicts_and_dtypes(tmp_path):
+    data = small_scene_data()
+    scene_io.save_scene_data(tmp_path / "scene.npz", data, {"export_seconds": 0.25})
+    loaded, meta = scene_io.load_scene_data(tmp_path / "scene.npz")
+    assert meta == {"export_seconds": 0.25}
+    assert list(loaded.meshes) == list(data.meshes)
+    for key, mesh in data.meshes.items():
+        for name in ("vertices", "triangles", "corner_normals", "corner_uvs", "material_indices"):
+            a, b = getattr(mesh, name), getattr(loaded.meshes[key], name)
+            assert (a is None) == (b is None), name
+            if a is not None:
+                assert a.dtype == b.dtype and np.array_equal(a, b), name
+    assert [(i.mesh_key, i.material_keys, i.object_id, i.name) for i in loaded.instances] == \
+        [(i.mesh_key, i.material_keys, i.object_id, i.name) for i in data.instances]
+    assert np.array_equal(loaded.instances[1].matrix, data.instances[1].matrix)
+    assert isinstance(loaded.lights[0]["matrix"], np.ndarray) and loaded.lights[0]["matrix"].dtype == np.float64
+    assert loaded.materials == data.materials and loaded.settings == data.settings
+    assert loaded.warnings == data.warnings and loaded.num_triangles == 3
+    assert scene_io.resolution(loaded) == (20, 15)
+    assert scene_io.resolution(scene_io.with_resolution(loaded, 8, 6)) == (8, 6)
+
+
+def test_scene_dump_of_another_format_version_is_refused(tmp_path):
+    path = tmp_path / "old.npz"
+    np.savez(path, document=np.array('{"version": 0}'))
+    with pytest.raises(ValueError, match="dump the scene again"):
+        scene_io.load_scene_data(path)
+
+
+@needs_core
+def test_recorded_scene_renders_exactly_as_the_hand_built_scene():
+    settings = {"samples": 2, "max_depth": 4, "seed": 3, "spectral": {"representation": "sampled", "samples": 8}}
+    direct = render_scenes.gold_bug_scene(16, 12).render(settings)
+    data = recorded_scene_data(render_scenes, render_scenes.gold_bug_scene, 16, 12)
+    _, replayed = harness.time_core_render(morpho_core, data, harness.core_settings(data, "hybrid", **settings))
+    assert np.array_equal(direct["combined"], replayed["combined"])
+    assert replayed["stats"]["spectral_share"] > 0.0
+
+
+def test_core_settings_set_the_mode_and_drop_the_spectral_exr():
+    data = small_scene_data()
+    data.settings = dict(data.settings, spectral_exr="/tmp/x.exr")
+    settings = harness.core_settings(data, "spectral", {"representation": "hero", "samples": 4}, seed=5)
+    assert settings["mode"] == "spectral" and settings["seed"] == 5 and "spectral_exr" not in settings
+    assert settings["spectral"] == {"representation": "hero", "samples": 4}
+    assert harness.core_settings(data, "rgb")["spectral"] == data.settings["spectral"]
+
+
+def test_relative_noise_recovers_a_known_noise_level_and_sample_scaling():
+    rng = np.random.default_rng(1)
+    mean, sigma = 0.5, 0.05
+    a = mean + sigma * rng.standard_normal((200, 200, 4))
+    b = mean + sigma * rng.standard_normal((200, 200, 4))
+    assert noise.relative_noise(a, b) == pytest.approx(sigma / mean, rel=0.02)
+    assert noise.samples_for_noise(16, 0.2, 0.1) == 64
+    assert noise.samples_for_noise(16, 0.05, 0.1) == 4
+    with pytest.raises(ValueError):
+        noise.relative_noise(np.zeros((4, 4, 3)), np.zeros((4, 4, 3)))
+
+
+def test_pareto_front_and_fastest_as_accurate():
+    points = [(1.0, 5.0), (2.0, 1.0), (1.5, 6.0), (3.0, 1.0), (4.0, 0.1), (2.0, 0.9)]
+    assert pareto.pareto_front(points) == [0, 5, 4]
+    assert pareto.fastest_at_least_as_accurate(points, 1.0) == 5
+    assert pareto.fastest_at_least_as_accurate(points, 0.05) is None
+
+
+def test_done_line_phases_in_seconds():
+    output = ("Fra:1 | Rendering 50%\nFra:1 Mem:15M | Time:00:01.04 | Done | Export 5 ms | Build 0 ms | "
+              "BVH 10 ms | Render 1.31 s | 6.9 Mrays/s\n")
+    assert harness.parse_done_line(output) == {"export": 0.005, "build": 0.0, "bvh": 0.010, "render": 1.31}
+    with pytest.raises(ValueError):
+        harness.parse_done_line("Blender quit")
+
+
+def test_docs_block_is_created_then_replaced_leaving_the_rest(tmp_path):
+    path = tmp_path / "doc.md"
+    path.write_text("# Title\n\nHand-written.\n")
+    docs_block.replace_block(path, "t1", "first", heading="## Table")
+    docs_block.replace_block(path, "t1", "second\n")
+    text = path.read_text()
+    assert text.startswith("# Title\n\nHand-written.\n\n## Table\n\n") and "first" not in text
+    assert docs_block.read_block(path, "t1") == "second"
+    path.write_text("<!-- t1:begin -->\nno end")
+    with pytest.raises(ValueError):
+        docs_block.replace_block(path, "t1", "x")
+
+
+def test_chart_configurations_cover_the_issue_and_equal_settings_compare_equal():
+    configs = accuracy.chart_configs(hero_factors=(2,), default_spectral={"representation": "sampled", "samples": 16,
+                                                                          "fourier_terms": 3})
+    assert configs[0].role == "reference" and configs[0].spectral == accuracy.REFERENCE_SPECTRAL
+    labels = {c.label for c in configs}
+    for mode in ("hybrid", "spectral"):
+        for name in ("hero 4", "sampled 8", "sampled 16", "sampled 32", "sampled 81", "composite M=4",
+                     "composite M=8", "composite M=16", "auto", "hero 4, 2x spp"):
+            assert f"{mode} {name}" in labels
+    assert {"rgb (3 wavelengths)", "rgb_integrated"} <= labels
+    assert "hybrid (scene settings)" not in labels  # sampled 16 is already there (fourier terms unused)
+    assert len({c.key() for c in configs}) == len(configs)
+
+
+def tiny_run_settings(data):
+    data.settings = dict(data.settings, samples=2)
+    return data
+
+
+@needs_core
+def test_accuracy_measures_against_the_reference_and_writes_csv_and_chart(tmp_path):
+    data = tiny_run_settings(recorded_scene_data(render_scenes, render_scenes.gold_bug_scene, 20, 20))
+    scene = accuracy.SceneAccuracy(morpho_core, "tiny", data, runs=1, hero_factors=(4,))
+    scene.run()
+    reference = scene.measured[0]
+    assert reference.de["mean"] == 0.0 and reference.pareto
+    assert scene.mask is not None and 0 < scene.mask.sum() < scene.mask.size
+    coarse = accuracy.find(scene.measured, "spectral", {"representation": "sampled", "samples": 4})
+    fine = accuracy.find(scene.measured, "spectral", {"representation": "sampled", "samples": 81})
+    assert fine.de_spectral["mean"] < coarse.de_spectral["mean"]
+    assert scene.references[4][1].startswith("spectral sampled 81")
+    rows = accuracy.csv_rows([scene])
+    accuracy.write_csv(tmp_path / "a.csv", rows)
+    with open(tmp_path / "a.csv") as f:
+        assert tuple(next(csv.reader(f))) == accuracy.CSV_COLUMNS
+    assert "floor <= 0.5" in accuracy.scene_markdown(scene)
+    import accuracy_chart
+    accuracy_chart.plot([scene], tmp_path / "a.png")
+    assert (tmp_path / "a.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_table1_csv_has_exactly_the_issue_columns(tmp_path):
+    run = table1.Table1Run(None, type("A", (), {"work_dir": str(tmp_path), "scenes": ["fig2a"]})())
+    data = small_scene_data()
+    for insect in (True, False):
+        run.data["fig2a", insect] = data
+        for i, mode in enumerate(table1.MODES):
+            run.core_times["fig2a", insect, mode] = [1.0 + i, 2.0 + i, 3.0 + i]
+    rows = run.csv_rows()
+    table1.write_csv(tmp_path / "t.csv", rows)
+    with open(tmp_path / "t.csv") as f:
+        reader = csv.DictReader(f)
+        assert tuple(reader.fieldnames) == ("scene", "mode", "insect", "seconds", "triangles", "width", "height")
+        first = next(reader)
+    assert first == {"scene": "fig2a", "mode": "hybrid", "insect": "yes", "seconds": "2.0000", "triangles": "3",
+                     "width": "20", "height": "15"}
+    assert "| Fig. 2a | 20x15 |" in table1.table_markdown(run)
+
+
+blender_ready = pytest.mark.skipif(
+    shutil.which(harness.BLENDER) is None or not (harness.BUILD_DIR / "addon" / "addons" / "morpho").exists()
+    or not HAS_CORE, reason="needs blender and the built add-on (make build)")
+
+
+@blender_ready
+def test_dump_then_core_render_equals_the_blender_render(tmp_path):
+    blend = tmp_path / "cube.blend"
+    harness.run_blender(["--python-exit-code", "1", "--python-expr",
+                         "import bpy; s = bpy.context.scene; s.render.engine = 'MORPHO'; "
+                         "s.render.resolution_x, s.render.resolution_y = 32, 24; s.morpho.samples = 2; "
+                         f"bpy.ops.wm.save_as_mainfile(filepath={str(blend)!r})"])
+    record = harness.dump_scene(blend, tmp_path / "cube.npz")
+    assert record["triangles"] == 12
+    data, meta = scene_io.load_scene_data(tmp_path / "cube.npz")
+    assert meta["blend"] == str(blend) and meta["export_seconds"] > 0.0
+    renders = harness.blender_renders(blend, "MORPHO", save_dir=tmp_path / "img")
+    blender_image = np.load(renders[0]["image"])
+    settings = harness.core_settings(data, data.settings.get("mode", "hybrid"), rows_bottom_up=False)
+    _, result = harness.time_core_render(morpho_core, data, settings)
+    assert blender_image.shape == result["combined"].shape == (24, 32, 4)
+    np.testing.assert_allclose(blender_image, result["combined"], atol=1e-5)
+    seconds, phases = harness.morpho_command_render(blend, tmp_path / "frames")
+    assert seconds > phases["render"] > 0.0 and {"export", "build", "bvh"} <= set(phases)
+
+
+def test_tagged_records_read_only_their_tag():
+    output = 'noise\n@@render {"seconds": 1.5}\n@@dump {"x": 1}\n@@render {"seconds": 2}\n'
+    assert harness.tagged_records(output, "render") == [{"seconds": 1.5}, {"seconds": 2}]
