@@ -135,8 +135,9 @@ def find(measured, mode, spectral, factor=1):
 class SceneAccuracy:
     """All measurements of one scene: reference, chart points, convergence checks."""
 
-    def __init__(self, core, name, data, runs, hero_factors):
+    def __init__(self, core, name, data, runs, hero_factors, ladder_runs=None):
         self.core, self.name, self.data, self.runs = core, name, data, runs
+        self.ladder_runs = ladder_runs or runs
         self.samples = int(data.settings.get("samples", 16))
         self.default_spectral = dict(data.settings.get("spectral") or {"representation": "sampled", "samples": 16})
         self.configs = chart_configs(hero_factors, self.default_spectral)
@@ -183,9 +184,15 @@ class SceneAccuracy:
             if run == 0:
                 self._fill(timed[index], result)
 
-        times = harness.interleaved([m.config for m in timed], self.runs, self.render, keep)
-        for index, m in enumerate(timed):
-            m.seconds = harness.median(times[index])
+        # The hero ladder (k x the samples) is far from the front and k times as slow: timed
+        # ladder_runs times, the rest runs times.
+        main = [i for i, m in enumerate(timed) if m.config.samples_factor == 1]
+        ladder = [i for i, m in enumerate(timed) if m.config.samples_factor != 1]
+        for indices, runs in ((main, self.runs), (ladder, self.ladder_runs)):
+            times = harness.interleaved([timed[i].config for i in indices], runs, self.render,
+                                        lambda index, run, result: keep(indices[index], run, result))
+            for index, i in enumerate(indices):
+                timed[i].seconds = harness.median(times[index])
         for config in check_configs(self.default_spectral):
             _, result = self.render(config)
             m = Measured(config, spp=self.samples * config.samples_factor)
@@ -323,6 +330,7 @@ def main():
     parser.add_argument("--samples", type=int, help="override the scenes' samples per pixel")
     parser.add_argument("--scale", type=float, default=1.0, help="resolution scale (1 = Table 1's)")
     parser.add_argument("--hero-factors", type=int, nargs="*", default=[2, 4, 8])
+    parser.add_argument("--ladder-runs", type=int, default=1, help="timed runs of the hero k x spp configurations")
     parser.add_argument("--csv", default=str(ROOT / "docs" / "accuracy.csv"))
     parser.add_argument("--png", default=str(ROOT / "docs" / "accuracy.png"))
     parser.add_argument("--update-docs", action="store_true")
@@ -340,7 +348,7 @@ def main():
         if args.scale != 1.0:
             w, h = scene_io.resolution(data)
             data = scene_io.with_resolution(data, max(1, round(w * args.scale)), max(1, round(h * args.scale)))
-        scene = SceneAccuracy(morpho_core, name, data, args.runs, args.hero_factors)
+        scene = SceneAccuracy(morpho_core, name, data, args.runs, args.hero_factors, args.ladder_runs)
         scene.run()
         results.append(scene)
         print(scene_markdown(scene), flush=True)
@@ -349,7 +357,8 @@ def main():
     import accuracy_chart
     accuracy_chart.plot(results, args.png)
     notes = (f"Run {datetime.date.today()}, {harness.machine_description()}; load average {load_before[0]:.2f} "
-             f"before, {load_after[0]:.2f} after (1-minute); median of {args.runs} interleaved runs; "
+             f"before, {load_after[0]:.2f} after (1-minute); median of {args.runs} interleaved runs "
+             f"({args.ladder_runs} for hero at k x spp); "
              f"resolution scale {args.scale:g}.")
     text = "\n\n".join(scene_markdown(s) for s in results) + "\n\n" + notes
     print(notes)

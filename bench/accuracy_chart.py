@@ -57,8 +57,8 @@ def plot(scenes, path):
             handles, labels = ax.get_legend_handles_labels()
             unique = dict(zip(labels, handles))
             ax.legend(unique.values(), unique.keys(), fontsize=7, loc="upper right")
-    figure.suptitle("Morpho: time vs error against full spectral at 1 nm (same samples and seed); "
-                    "dashed: dE 0.5; reference drawn at 1e-3", fontsize=10)
+    figure.suptitle("Morpho: time vs mean CIEDE2000 against full spectral at 1 nm (same samples and seed)\n"
+                    "dashed: dE 0.5; the reference (error 0) drawn at 1e-3; black edge: hybrid mode", fontsize=10)
     figure.tight_layout()
     figure.savefig(path, dpi=110)
     plt.close(figure)

@@ -36,14 +36,22 @@ def core_settings(data, mode, spectral=None, **overrides):
 
 
 def time_core_render(core, data, settings):
-    """One render of `data` with `settings` on a fresh core Scene: (seconds, result)."""
+    """One render of `data` with `settings` on a fresh core Scene: (seconds, result).
+    result["phases"] splits the seconds: "build" (core Scene from the plain data), "bvh",
+    "setup" (spectral tables, "auto"), "tracing" (the tiles), and "film" (the rest of the render
+    call: film buffers, resolving the passes, handing them to numpy)."""
     start = time.perf_counter()
     scene = scene_io.build_core_scene(core, data)
+    built = time.perf_counter()
     result = scene.render(settings)
-    seconds = time.perf_counter() - start
+    end = time.perf_counter()
     if result.get("cancelled"):
         raise RuntimeError("the core render was cancelled")
-    return seconds, result
+    stats = result["stats"]
+    result["phases"] = {"build": built - start, "bvh": stats["bvh_seconds"], "setup": stats["spectral_setup_seconds"],
+                        "tracing": stats["render_seconds"]}
+    result["phases"]["film"] = (end - built) - stats["bvh_seconds"] - stats["spectral_setup_seconds"] - stats["render_seconds"]
+    return end - start, result
 
 
 def interleaved(jobs, runs, measure, on_result=None):

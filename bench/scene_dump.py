@@ -33,9 +33,9 @@ def main():
     real_export = session.export_scene
     captured = {}
 
-    def export_and_stop(depsgraph, camera, should_stop=None):
+    def export_and_stop(*args, **kwargs):
         start = time.perf_counter()
-        data = real_export(depsgraph, camera, should_stop=should_stop)
+        data = real_export(*args, **kwargs)
         captured["seconds"] = time.perf_counter() - start
         captured["data"] = data
         raise ExportCancelled()  # the session reports "cancelled while exporting" and returns

@@ -33,6 +33,7 @@ from docs_block import replace_block  # noqa: E402
 
 ROOT = harness.ROOT
 MODES = ("hybrid", "spectral", "rgb")
+RATIO_FLOOR = 1.10  # the issue: Fig. 2a hybrid with insect / rgb without insect
 CSV_COLUMNS = ("scene", "mode", "insect", "seconds", "triangles", "width", "height")
 # Dong et al. 2006, Table 1 (P4 3.2 GHz): seconds (with insect, without), triangles (plant, insect).
 PAPER = {
@@ -71,6 +72,7 @@ class Table1Run:
         self.export = {}    # (scene, insect) -> export seconds (inside Blender)
         self.core_times = {}   # (scene, insect, mode) -> [seconds]
         self.core_stats = {}   # (scene, insect, mode) -> stats of the last run
+        self.core_phases = {}  # (scene, insect, mode) -> [phases of each run] (harness.time_core_render)
         self.command = {}   # (scene, insect) -> {"wall": s, "render": s, ...}
         self.cycles = {}    # scene -> calibration and timings
 
@@ -96,6 +98,7 @@ class Table1Run:
 
         def keep(index, run, result):
             self.core_stats[jobs[index]] = result["stats"]
+            self.core_phases.setdefault(jobs[index], []).append(result["phases"])
 
         times = harness.interleaved(jobs, self.args.runs, measure, keep)
         self.core_times = {jobs[i]: t for i, t in times.items()}
@@ -184,15 +187,19 @@ def table_markdown(run):
 
 
 def breakdown_markdown(run):
-    """Where each render's time goes (the core's stats of the last run)."""
-    lines = ["| scene | insect | mode | seconds | BVH | spectral setup | tracing | spectral share | "
-             "rays (M) | Mrays/s | spectral |", "|---|---|---|---|---|---|---|---|---|---|---|"]
-    for (scene, insect, mode), stats in run.core_stats.items():
+    """Where each render's time goes: median of each phase over the runs (harness.time_core_render),
+    and the core's counters of the last run."""
+    phases = ("build", "bvh", "setup", "tracing", "film")
+    lines = ["| scene | insect | mode | seconds | build | BVH | spectral setup | tracing | film + passes | "
+             "spectral share | rays (M) | Mrays/s (tracing) | spectral |", "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for job, stats in run.core_stats.items():
+        scene, insect, mode = job
+        medians = {p: harness.median([r[p] for r in run.core_phases[job]]) for p in phases}
         rays = sum(stats[k] for k in ("primary_rays", "shadow_rays", "secondary_rays"))
         lines.append(f"| {scene} | {'yes' if insect else 'no'} | {mode} | {run.seconds(scene, insect, mode):.3f} | "
-                     f"{stats['bvh_seconds']:.3f} | {stats['spectral_setup_seconds']:.3f} | "
-                     f"{stats['render_seconds']:.3f} | {stats['spectral_share']:.3f} | {rays / 1e6:.2f} | "
-                     f"{rays / max(stats['render_seconds'], 1e-9) / 1e6:.1f} | {stats['spectral']} |")
+                     + " | ".join(f"{medians[p]:.3f}" for p in phases)
+                     + f" | {stats['spectral_share']:.3f} | {rays / 1e6:.2f} | {rays / max(medians['tracing'], 1e-9) / 1e6:.1f} "
+                     f"| {stats['spectral']} |")
     return "\n".join(lines)
 
 
@@ -217,6 +224,20 @@ def cycles_markdown(run):
                          f"{c['matched_samples']} | {'yes' if insect else 'no'} | {c['morpho_f12', insect]:.2f} | "
                          f"{c['cycles', insect]:.2f} | {c['cycles_equal_samples', insect]:.2f} | "
                          f"{c['cycles', insect] / c['morpho_f12', insect]:.2f} |")
+    return "\n".join(lines)
+
+
+def floor_lines(run):
+    """The issue's floor on Table 1: Fig. 2a hybrid with the insect / rgb without it <= 1.10."""
+    lines = []
+    for scene in run.args.scenes:
+        ratio = run.seconds(scene, True, "hybrid") / run.seconds(scene, False, "rgb")
+        verdict = f" (floor <= {RATIO_FLOOR:.2f}: {'met' if ratio <= RATIO_FLOOR else 'NOT met'})" if scene == "fig2a" else ""
+        phases = {m: {p: harness.median([r[p] for r in run.core_phases[scene, i, m]]) for p in ("tracing", "film")}
+                  for m, i in (("hybrid", True), ("rgb", False))}
+        tracing = phases["hybrid"]["tracing"] / phases["rgb"]["tracing"]
+        lines.append(f"- {scene}: hybrid with insect / rgb without = {ratio:.3f}{verdict}; tracing only: {tracing:.3f}; "
+                     f"film + passes {phases['hybrid']['film']:.3f} s vs {phases['rgb']['film']:.3f} s")
     return "\n".join(lines)
 
 
@@ -256,7 +277,7 @@ def main():
         sections.append(("Whole command", command_markdown(run)))
     if run.cycles:
         sections.append(("Cycles", cycles_markdown(run)))
-    text = "\n\n".join(f"{title}:\n\n{body}" for title, body in sections) + "\n\n" + notes
+    text = "\n\n".join(f"{title}:\n\n{body}" for title, body in sections) + "\n\n" + floor_lines(run) + "\n\n" + notes
     print(text)
     print(f"wrote {args.csv}")
     if args.update_docs:

@@ -189,6 +189,10 @@ def test_table1_csv_has_exactly_the_issue_columns(tmp_path):
         run.data["fig2a", insect] = data
         for i, mode in enumerate(table1.MODES):
             run.core_times["fig2a", insect, mode] = [1.0 + i, 2.0 + i, 3.0 + i]
+            run.core_phases["fig2a", insect, mode] = [{"build": 0.0, "bvh": 0.1, "setup": 0.0, "tracing": 1.5 + i,
+                                                       "film": 0.4}] * 3
+            run.core_stats["fig2a", insect, mode] = {"primary_rays": 10, "shadow_rays": 5, "secondary_rays": 0,
+                                                     "spectral_share": 0.5, "spectral": "sampled 16 bins"}
     rows = run.csv_rows()
     table1.write_csv(tmp_path / "t.csv", rows)
     with open(tmp_path / "t.csv") as f:
@@ -198,6 +202,10 @@ def test_table1_csv_has_exactly_the_issue_columns(tmp_path):
     assert first == {"scene": "fig2a", "mode": "hybrid", "insect": "yes", "seconds": "2.0000", "triangles": "3",
                      "width": "20", "height": "15"}
     assert "| Fig. 2a | 20x15 |" in table1.table_markdown(run)
+    assert "| fig2a | yes | hybrid | 2.000 | 0.000 | 0.100 | 0.000 | 1.500 | 0.400 |" in table1.breakdown_markdown(run)
+    # hybrid with insect 2.0 s / rgb without 4.0 s; tracing 1.5 / 3.5
+    assert "fig2a: hybrid with insect / rgb without = 0.500 (floor <= 1.10: met); tracing only: 0.429" \
+        in table1.floor_lines(run)
 
 
 blender_ready = pytest.mark.skipif(
