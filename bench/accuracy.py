@@ -21,6 +21,7 @@ marked, and with --update-docs the generated block of docs/PERFORMANCE.md.
 import argparse
 import csv
 import datetime
+import math
 import pathlib
 import sys
 from dataclasses import dataclass, field
@@ -240,37 +241,64 @@ def write_csv(path, rows):
         writer.writerows(rows)
 
 
+def hero_to_match(ladder, target):
+    """Where a hero configuration reaches `target` error: ladder = [(spp, seconds, error)] of its
+    runs at 1x, 2x, ... samples. The first measured point at or below the target, else an
+    extrapolation from the last doubling (error ~ spp^slope, seconds ~ spp): (spp, seconds,
+    measured?) or None when the error did not fall."""
+    ladder = sorted(ladder)
+    for spp, seconds, error in ladder:
+        if error <= target:
+            return spp, seconds, True
+    if len(ladder) < 2:
+        return None
+    (s1, _, e1), (s2, t2, e2) = ladder[-2], ladder[-1]
+    if not (e2 < e1 and e2 > 0.0 and target > 0.0):
+        return None
+    slope = math.log(e2 / e1) / math.log(s2 / s1)
+    spp = s2 * (target / e2) ** (1.0 / slope)
+    return spp, t2 * spp / s2, False
+
+
 def floors(scene):
-    """Floors 2 and 3 of the issue for the scene's own hybrid settings, plus where auto lies."""
+    """Floors 2 and 3 of the issue for the scene's own hybrid settings and for auto, hero's
+    samples to match them, and where auto lies against the Pareto front."""
     chart = [m for m in scene.measured if m.config.role in ("chart", "reference")]
     hybrid = find(chart, "hybrid", scene.default_spectral)
     auto = find(chart, "hybrid", {"representation": "auto"})
+    spectral = [s for s in chart if s.config.mode == "spectral"]
+    hero = [s for s in spectral if (s.config.spectral or {}).get("representation") == "hero"]
     lines = []
     for name, m in (("hybrid (scene settings)", hybrid), ("hybrid auto", auto)):
         if m is None:
             continue
-        lines.append(f"- {scene.name}, {name} ({m.description}): mean dE2000 {m.de['mean']:.3f} all pixels, "
-                     f"{m.de_spectral.get('mean', 0):.3f} spectral pixels (floor <= 0.5: "
-                     f"{'met' if max(m.de['mean'], m.de_spectral.get('mean', 0)) <= 0.5 else 'NOT met'}), "
-                     f"{m.seconds:.3f} s.")
+        lines.append(f"- {scene.name}, {name} ({m.description}), {m.seconds:.3f} s:")
         for attribute, where in (("de", "all pixels"), ("de_spectral", "spectral pixels")):
-            spectral_points = [(s.seconds, getattr(s, attribute).get("mean", 0.0)) for s in chart if s.config.mode == "spectral"]
-            spectral_configs = [s for s in chart if s.config.mode == "spectral"]
-            best = fastest_at_least_as_accurate(spectral_points, getattr(m, attribute).get("mean", 0.0))
+            error = getattr(m, attribute).get("mean", 0.0)
+            best = fastest_at_least_as_accurate([(s.seconds, getattr(s, attribute).get("mean", 0.0)) for s in spectral],
+                                                error)
+            text = f"  - {where}: mean dE2000 {error:.3f} (floor <= 0.5: {'met' if error <= 0.5 else 'NOT met'}); "
             if best is None:
-                lines.append(f"  - {where}: no full-spectral configuration reaches its error")
+                text += "no full-spectral configuration is as accurate"
             else:
-                s = spectral_configs[best]
-                lines.append(f"  - {where}: fastest full-spectral configuration at least as accurate: {s.config.label} "
-                             f"(dE {getattr(s, attribute)['mean']:.3f}, {s.seconds:.3f} s): {s.seconds / m.seconds:.2f}x "
-                             f"the hybrid time ({'met' if s.seconds > m.seconds else 'NOT met'}; paper 14.7x)")
+                s = spectral[best]
+                text += (f"fastest full-spectral configuration as accurate: {s.config.label} (dE "
+                         f"{getattr(s, attribute)['mean']:.3f}, {s.seconds:.3f} s) = {s.seconds / m.seconds:.2f}x the "
+                         f"hybrid time (hybrid faster: {'met' if s.seconds > m.seconds else 'NOT met'}; paper 14.7x)")
+            match = hero_to_match([(h.spp, h.seconds, getattr(h, attribute).get("mean", 0.0)) for h in hero], error)
+            if match is not None:
+                spp, seconds, measured = match
+                text += (f"; spectral hero 4 {'reaches' if measured else 'would reach'} it at "
+                         f"{'' if measured else '~'}{spp:.0f} spp, {seconds:.1f} s = {seconds / m.seconds:.0f}x"
+                         f"{'' if measured else ' (extrapolated from its last doubling)'}")
+            lines.append(text)
     if auto is not None:
-        points = [(m.seconds, m.de["mean"]) for m in chart]
-        best = chart[fastest_at_least_as_accurate(points, auto.de["mean"])]
-        verdict = "on the Pareto front" if auto.pareto else (
-            f"off the front: {best.config.label} is as accurate in {best.seconds / auto.seconds:.2f}x its time")
-        lines.append(f"- {scene.name}, auto: {verdict} (all pixels); "
-                     f"{'on' if auto.pareto_spectral else 'off'} the front on the spectral pixels.")
+        for attribute, flag, where in (("de", "pareto", "all pixels"), ("de_spectral", "pareto_spectral", "spectral pixels")):
+            points = [(c.seconds, getattr(c, attribute).get("mean", 0.0)) for c in chart]
+            best = chart[fastest_at_least_as_accurate(points, getattr(auto, attribute).get("mean", 0.0))]
+            verdict = "on the Pareto front" if getattr(auto, flag) else (
+                f"off the front: {best.config.label} is as accurate in {best.seconds / auto.seconds:.2f}x its time")
+            lines.append(f"- {scene.name}, hybrid auto, {where}: {verdict}")
     return lines
 
 
@@ -355,7 +383,7 @@ def main():
     load_after = harness.load_average()
     write_csv(args.csv, csv_rows(results))
     import accuracy_chart
-    accuracy_chart.plot(results, args.png)
+    accuracy_chart.plot(csv_rows(results), args.png)
     notes = (f"Run {datetime.date.today()}, {harness.machine_description()}; load average {load_before[0]:.2f} "
              f"before, {load_after[0]:.2f} after (1-minute); median of {args.runs} interleaved runs "
              f"({args.ladder_runs} for hero at k x spp); "

@@ -5,6 +5,10 @@ duration of the render(s), the samples grouped by what the code does (never a CI
 
 Needs `perf` (linux-perf) with perf_event_paranoid <= 2 (cpu-clock sampling of one's own
 process). Prints one table per mode: share of CPU samples per category, and the top symbols.
+The module `make build` installs is stripped (pybind11 strips Release modules), which leaves
+static functions unnamed; for names, profile a copy built with
+`cmake -S . -B /tmp/morpho-prof -DCMAKE_BUILD_TYPE=Release -DCMAKE_STRIP=/bin/true` and
+`cmake --build /tmp/morpho-prof --target morpho_core`, run with MORPHO_BUILD_DIR=/tmp/morpho-prof.
 """
 import argparse
 import os
@@ -27,12 +31,14 @@ CATEGORIES = (
     ("kernel (page faults, scheduling)", r"\[kernel"),
     ("spectral: XYZ, products, coefficients", r"SpectralBasis|CompositeBasis|SpectralSample|SampledSpectrum|xyz_from"),
     ("spectral: thin film", r"ThinFilm|thin_film"),
-    ("film: accumulate + resolve", r"Film::|spectral_exr"),
+    ("film: accumulate + resolve", r"Film::|spectral_exr|blocked_range<int>"),  # resolve's parallel_for over rows
+    ("render loop (render_tile, with what it inlines)", r"render_tile"),
     ("shading: integrator, lights, BSDFs", r"Integrator|Light::|surface_point|ggx|fresnel|Material|reflectance"),
     ("camera rays, sample streams", r"Camera|SampleStream|PrimaryPacket|mix_bits|sample_"),
     ("Embree calls (wrapper)", r"EmbreeScene"),
     ("memory (malloc, memset, memcpy)", r"malloc|memset|memmove|memcpy|free|_int_"),
     ("TBB scheduling", r"libtbb"),
+    ("libm calls (fmaf, sincosf, expf)", r"libm\."),
     ("morpho_core (unnamed)", r"morpho_core"),
 )
 

@@ -113,6 +113,14 @@ def test_relative_noise_recovers_a_known_noise_level_and_sample_scaling():
         noise.relative_noise(np.zeros((4, 4, 3)), np.zeros((4, 4, 3)))
 
 
+def test_hero_samples_to_match_measured_or_extrapolated():
+    ladder = [(16, 1.0, 8.0), (32, 2.0, 4.0), (64, 4.0, 2.0)]  # error ~ 1 / spp
+    assert accuracy.hero_to_match(ladder, 4.0) == (32, 2.0, True)
+    spp, seconds, measured = accuracy.hero_to_match(ladder, 0.5)
+    assert not measured and spp == pytest.approx(256) and seconds == pytest.approx(16.0)
+    assert accuracy.hero_to_match([(16, 1.0, 2.0), (32, 2.0, 2.5)], 0.5) is None
+
+
 def test_pareto_front_and_fastest_as_accurate():
     points = [(1.0, 5.0), (2.0, 1.0), (1.5, 6.0), (3.0, 1.0), (4.0, 0.1), (2.0, 0.9)]
     assert pareto.pareto_front(points) == [0, 5, 4]
@@ -178,7 +186,7 @@ def test_accuracy_measures_against_the_reference_and_writes_csv_and_chart(tmp_pa
         assert tuple(next(csv.reader(f))) == accuracy.CSV_COLUMNS
     assert "floor <= 0.5" in accuracy.scene_markdown(scene)
     import accuracy_chart
-    accuracy_chart.plot([scene], tmp_path / "a.png")
+    accuracy_chart.plot(rows, tmp_path / "a.png")
     assert (tmp_path / "a.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
@@ -237,3 +245,18 @@ def test_dump_then_core_render_equals_the_blender_render(tmp_path):
 def test_tagged_records_read_only_their_tag():
     output = 'noise\n@@render {"seconds": 1.5}\n@@dump {"x": 1}\n@@render {"seconds": 2}\n'
     assert harness.tagged_records(output, "render") == [{"seconds": 1.5}, {"seconds": 2}]
+
+
+def test_profile_report_lines_fall_into_categories():
+    import profile_render
+    report = ("# comment\n"
+              "    39.20%  libembree3.so.3.13.5   [.] 0x00000000021ecf4e\n"
+              "    13.70%  morpho_core.cpython-311-x86_64-linux-gnu.so  [.] morpho::SpectralBasis::xyz   -      -\n"
+              "     6.20%  [kernel.kallsyms]       [k] pvm_irq_enable\n"
+              "     4.20%  libm.so.6               [.] __fmaf_fma3\n")
+    shares, symbols = profile_render.parse_report(report)
+    assert shares["Embree traversal"] == pytest.approx(39.2)
+    assert shares["spectral: XYZ, products, coefficients"] == pytest.approx(13.7)
+    assert shares["kernel (page faults, scheduling)"] == pytest.approx(6.2)
+    assert shares["libm calls (fmaf, sincosf, expf)"] == pytest.approx(4.2)
+    assert symbols[1] == (13.7, "morpho_core.cpython-311-x86_64-linux-gnu.so", "morpho::SpectralBasis::xyz")
