@@ -8,7 +8,7 @@ JOBS      ?= $(shell nproc)
 export MORPHO_BUILD_DIR := $(abspath $(BUILD_DIR))
 export MORPHO_BLENDER := $(BLENDER)
 
-.PHONY: all deps configure build test test-cpp test-python demo bench bench-table1 bench-accuracy clean
+.PHONY: all deps configure build test test-cpp test-python demo scenes bench bench-table1 bench-accuracy bench-stability clean
 
 all: build
 
@@ -31,6 +31,10 @@ test-python: build
 
 test: test-cpp test-python
 
+# Every scene of blend_scenes/ as a .blend (and scenes.json with triangle counts) in build/scenes.
+scenes: build
+	BLENDER_USER_SCRIPTS=$(MORPHO_BUILD_DIR)/addon $(BLENDER) -b --factory-startup --python blend_scenes/build_all.py -- --output-dir $(MORPHO_BUILD_DIR)/scenes
+
 demo: build
 	$(PYTHON) scripts/render_demo.py --blender $(BLENDER) --output out/demo.png
 
@@ -46,6 +50,10 @@ bench-table1: build
 # accuracy block of docs/PERFORMANCE.md.
 bench-accuracy: build
 	$(PYTHON) bench/accuracy.py --update-docs $(BENCH_ARGS)
+
+# Error vs configuration where spectral methods fail (docs/STABILITY.md): docs/stability.png + .csv.
+bench-stability: build
+	$(PYTHON) bench/stability_chart.py --out-dir docs
 
 clean:
 	rm -rf $(BUILD_DIR) out

@@ -9,6 +9,7 @@
 #include "render/render_mode.h"
 #include "render/renderer.h"
 #include "scene_desc.h"
+#include "spectrum_desc.h"
 
 namespace morpho::bindings {
 namespace {
@@ -95,13 +96,13 @@ class PyScene {
     const int w = result.width, h = result.height;
     FilmPasses& p = result.passes;
     out["combined"] = array_from_vector(std::move(p.combined), {h, w, 4});
-    // Without spectral work the RGB part is the whole image: these passes are None.
-    const bool spectral = !result.film_wavelengths_nm.empty();
+    // Passes not produced (no spectral work, or not asked for) are None.
     const py::ssize_t channels = py::ssize_t(result.film_wavelengths_nm.size());
-    out["rgb_part"] = spectral ? py::object(array_from_vector(std::move(p.rgb_part), {h, w, 3})) : py::none();
-    out["spectral_part"] = spectral ? py::object(array_from_vector(std::move(p.spectral_part), {h, w, 3})) : py::none();
-    out["spectral_mask"] = spectral ? py::object(array_from_vector(std::move(p.spectral_mask), {h, w})) : py::none();
-    out["spectrum"] = spectral ? py::object(array_from_vector(std::move(p.spectrum), {h, w, channels})) : py::none();
+    const bool passes = !p.rgb_part.empty();
+    out["rgb_part"] = passes ? py::object(array_from_vector(std::move(p.rgb_part), {h, w, 3})) : py::none();
+    out["spectral_part"] = passes ? py::object(array_from_vector(std::move(p.spectral_part), {h, w, 3})) : py::none();
+    out["spectral_mask"] = passes ? py::object(array_from_vector(std::move(p.spectral_mask), {h, w})) : py::none();
+    out["spectrum"] = !p.spectrum.empty() ? py::object(array_from_vector(std::move(p.spectrum), {h, w, channels})) : py::none();
     out["wavelengths_nm"] = array_from_vector(std::move(result.film_wavelengths_nm), {channels});
     py::dict stats;
     stats["bvh_seconds"] = result.stats.bvh_seconds;
@@ -153,6 +154,21 @@ class PyScene {
 }  // namespace
 
 void bind_render(py::module_& m) {
+
+  m.def(
+      "spectrum_values",
+      [](const py::object& desc, const py::array_t<double, py::array::c_style | py::array::forcecast>& wavelengths) {
+        const DenseSpectrum s = spectrum_from_desc(desc, "spectrum");
+        py::array_t<double> out(wavelengths.request().shape);
+        const double* in = wavelengths.data();
+        double* o = out.mutable_data();
+        for (py::ssize_t i = 0; i < wavelengths.size(); ++i) o[i] = s(float(in[i]));
+        return out;
+      },
+      py::arg("desc"), py::arg("wavelengths_nm"),
+      "Values of a spectrum description (the dicts of docs/ARCHITECTURE.md: illuminant, blackbody, "
+      "tabulated, csv, rgb, ...) at the wavelengths, exactly as the renderer builds it (1 nm "
+      "resolution, linear interpolation, 0 outside 360-830 nm). Bad data raises ValueError.");
 
   py::class_<PyScene>(m, "Scene", "A scene built from plain data (numpy arrays and dicts); see docs/ARCHITECTURE.md.")
       .def(py::init<>())

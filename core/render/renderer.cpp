@@ -57,7 +57,7 @@ void render_tile(const Tile& tile, const Scene& scene, const Integrator& integra
         scene.embree().intersect8(packet.rays, packet.active, packet.hits);
         counters.primary += uint64_t(x1 - x0);
         for (int k = 0; k < x1 - x0; ++k) {
-          spectral.begin(streams[k].get(kWavelengthDimension).x);
+          spectral.begin(streams[k].get_1d(kWavelengthDimension));
           float coverage = 0.0f;
           const Radiance L = integrator.shade_primary(packet.rays[k], packet.hits[k], streams[k], spectral, counters, coverage);
           if (L.is_finite()) {
@@ -117,7 +117,8 @@ RenderResult render(Scene& scene, const RenderSettings& requested, const RenderC
   RenderResult result;
   result.width = camera.width();
   result.height = camera.height();
-  Film film(result.width, result.height, basis);
+  Film film(result.width, result.height, basis, settings.hybrid_passes,
+            settings.spectrum_output || !settings.spectral_exr_path.empty());
   Integrator integrator(scene, settings, spectral_scene.get());
   const std::vector<Tile> tiles = make_tiles(result.width, result.height, settings);
 
@@ -192,14 +193,14 @@ RenderResult render(Scene& scene, const RenderSettings& requested, const RenderC
   result.cancelled = cancel.load();
   result.passes = film.resolve(settings.transparent, settings.rows_bottom_up);
   if (basis) {
-    result.film_wavelengths_nm = basis->film_wavelengths_nm();
+    if (!result.passes.spectrum.empty()) result.film_wavelengths_nm = basis->film_wavelengths_nm();
     result.spectral_description = auto_reason.empty() ? describe(*basis) : auto_reason;
   } else {
     result.spectral_description = settings.mode == RenderMode::Hybrid ? "off (no spectral elements)" : "off";
   }
   if (!settings.spectral_exr_path.empty()) {
     write_spectral_exr(settings.spectral_exr_path, result.width, result.height, result.passes.combined,
-                       result.passes.spectrum, result.film_wavelengths_nm);
+                       result.passes.spectrum, result.film_wavelengths_nm, settings.rows_bottom_up);
   }
   return result;
 }

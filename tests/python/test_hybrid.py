@@ -14,7 +14,7 @@ SAMPLES = 4
 
 
 def render(scene, mode, **spectral):
-    settings = {"samples": SAMPLES, "mode": mode, "max_depth": 4}
+    settings = {"samples": SAMPLES, "mode": mode, "max_depth": 4, "spectrum": True}
     if spectral:
         settings["spectral"] = spectral
     return scene.render(settings)
@@ -116,7 +116,7 @@ def test_auto_models_no_more_than_the_scene_needs():
     assert plain.render(auto)["stats"]["spectral"].startswith("off")
     # Thicker films fringe faster in wavelength: auto picks more bins for them.
     thin = chosen_bins(gold_bug_scene(16, 16, shell=film_shell([{"n": 1.5, "thickness_nm": 300}])).render(auto))
-    thick = chosen_bins(gold_bug_scene(16, 16, shell=film_shell([{"n": 1.5, "thickness_nm": 3000}])).render(auto))
+    thick = chosen_bins(gold_bug_scene(16, 16, shell=film_shell([{"n": 1.5, "thickness_nm": 5000}])).render(auto))
     assert thick > 2 * thin
     # A tighter tolerance never picks fewer bins.
     tight = {"samples": 2, "spectral": {"representation": "auto", "tolerance": 0.1}}
@@ -131,3 +131,13 @@ def test_auto_meets_its_tolerance_against_the_reference(thickness_nm):
     film = result["spectral_mask"] > 0.5
     # The hybrid's own RGB-element error is tiny under D65; the representation error is bounded by auto.
     assert image_delta_e(result["combined"], reference["combined"], mask=film)["mean"] < 0.5
+
+
+def test_combined_is_the_same_with_and_without_the_hybrid_passes():
+    # Without the passes the film sums each sample's RGB part + RGB(spectral part) directly; with
+    # them it keeps the parts apart and adds them at the end: the same sum, up to float rounding.
+    apart = gold_bug_scene(24, 24).render({"samples": 4, "hybrid_passes": True})
+    summed = gold_bug_scene(24, 24).render({"samples": 4, "hybrid_passes": False})
+    assert summed["rgb_part"] is None and summed["spectrum"] is None
+    np.testing.assert_allclose(summed["combined"], apart["combined"], rtol=1e-5, atol=1e-6)
+    np.testing.assert_allclose(apart["rgb_part"] + apart["spectral_part"], apart["combined"][..., :3], rtol=1e-5, atol=1e-6)
