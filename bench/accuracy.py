@@ -151,8 +151,8 @@ class SceneAccuracy:
         return harness.core_settings(self.data, config.mode, config.spectral, seed=0,
                                      samples=self.samples * config.samples_factor)
 
-    def render(self, config):
-        return harness.time_core_render(self.core, self.data, self.settings(config))
+    def render(self, config, **overrides):
+        return harness.time_core_render(self.core, self.data, dict(self.settings(config), **overrides))
 
     def reference_for(self, factor):
         """The combined image every render at `factor` x samples is compared with."""
@@ -173,7 +173,7 @@ class SceneAccuracy:
         seconds, result = self.render(reference_config)  # timed once: the slowest point
         self.references[1] = (result["combined"], "spectral sampled 401")
         mask_config = Config("hybrid", self.default_spectral)
-        _, hybrid = self.render(mask_config)
+        _, hybrid = self.render(mask_config, hybrid_passes=True)  # the mask is one of the hybrid passes
         self.mask = hybrid["spectral_mask"] > 0.5 if hybrid["spectral_mask"] is not None else None
         self.measured = [Measured(c, spp=self.samples * c.samples_factor) for c in self.configs]
         first = self.measured[0]

@@ -52,7 +52,8 @@ def with_black_world(data):
 def gap(core, data, samples, mask=None):
     """(dE all pixels, dE on `mask` or the hybrid render's spectral pixels, the mask used)."""
     def render(mode):
-        return harness.time_core_render(core, data, harness.core_settings(data, mode, FULL, samples=samples, seed=0))[1]
+        settings = harness.core_settings(data, mode, FULL, samples=samples, seed=0, hybrid_passes=True)
+        return harness.time_core_render(core, data, settings)[1]
     reference, hybrid = render("spectral"), render("hybrid")
     if mask is None:
         mask = hybrid["spectral_mask"] > 0.5

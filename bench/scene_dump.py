@@ -50,6 +50,9 @@ def main():
     if "data" not in captured:
         raise SystemExit("scene_dump: the Morpho render did not reach the export (see the messages above)")
     data = captured["data"]
+    # What the session adds to the export's settings (engine/session.py): the hybrid passes only
+    # when the view layer shows them, so a replay costs what `blender -f 1` costs.
+    data.settings = dict(data.settings, hybrid_passes=bool(bpy.context.view_layer.morpho.use_pass_hybrid))
     meta = {"blend": bpy.data.filepath, "scene": scene.name, "export_seconds": captured["seconds"],
             "triangles": data.num_triangles, "blender": bpy.app.version_string,
             "custom": {k: _plain(scene[k]) for k in scene.keys() if k.startswith("morpho_")}}
