@@ -62,17 +62,21 @@ Radiance Integrator::shade_primary(const Ray& ray, const Hit& hit, const SampleS
   return shade(ray, hit, 0, ctx);
 }
 
-Radiance Integrator::trace(const Ray& ray, int depth, Context& ctx) const {
+Radiance Integrator::trace(const Ray& ray, int depth, Context& ctx, bool spectral_caller) const {
   Hit hit;
   ++ctx.counters.secondary;
-  if (!scene_.embree().intersect(ray, hit)) return miss(depth, ctx);
+  if (!scene_.embree().intersect(ray, hit)) return miss(depth, ctx, spectral_caller);
   return shade(ray, hit, depth, ctx);
 }
 
-Radiance Integrator::miss(int depth, Context& ctx) const {
+Radiance Integrator::miss(int depth, Context& ctx, bool spectral_caller) const {
   Radiance r;
   if (depth == 0 && settings_.transparent) return r;  // Film > Transparent hides the world
-  if (world_spectral_) r.spectral = ctx.spectral.world();
+  // The world is a light and carries both forms (Dong et al. 2006, Sec. 3): a spectral element
+  // reflecting it takes its spectrum. Converting the RGB form at the element instead would give
+  // the linear primaries' metamer r B_r + g B_g + b B_b, not the spectrum the world's direct
+  // light (and spectral mode) uses: on a strongly varying film that is a visible colour shift.
+  if (world_spectral_ || (spectral_caller && ctx.spectral.active())) r.spectral = ctx.spectral.world();
   else r.rgb = world_rgb_;
   return r;
 }
@@ -327,7 +331,8 @@ void Integrator::specular(const SurfacePoint& sp, int depth, Context& ctx, Radia
   if (reflect_rgb.is_black() && reflect_grey == 0.0f && !reflect_spectral.has_spectral) return;
   Vec3 wr = reflect(sp.wo, sp.ns);
   if (dot(wr, sp.ng) <= 0.0f) wr = reflect(sp.wo, sp.ng);
-  const Radiance Lr = trace({sp.offset_origin(wr), wr, 0.0f, 1e30f}, depth + 1, ctx);
+  const bool spectral_caller = reflect_rgb.is_black() && reflect_grey == 0.0f;
+  const Radiance Lr = trace({sp.offset_origin(wr), wr, 0.0f, 1e30f}, depth + 1, ctx, spectral_caller);
   if (reflect_grey != 0.0f) L.add_scaled(Lr, reflect_grey);
   if (!reflect_rgb.is_black()) L.rgb += reflect_rgb * ctx.spectral_rgb_total(Lr);
   if (reflect_spectral.has_spectral) {

@@ -123,9 +123,12 @@ class Integrator {
   struct Context;  // per call: samples, spectral sample, counters
   struct LobeSum;  // sum of the non-delta lobes towards one direction, RGB and spectral
 
-  Radiance trace(const Ray& ray, int depth, Context& ctx) const;
+  // `spectral_caller`: every factor the caller puts on this ray's radiance is spectral (a
+  // mirror-like film or spectral mirror), so the world it sees arrives in its precomputed
+  // spectral form, as direct light does at spectral elements, instead of as RGB converted there.
+  Radiance trace(const Ray& ray, int depth, Context& ctx, bool spectral_caller = false) const;
   Radiance shade(const Ray& ray, const Hit& hit, int depth, Context& ctx) const;
-  Radiance miss(int depth, Context& ctx) const;
+  Radiance miss(int depth, Context& ctx, bool spectral_caller = false) const;
   void direct_light(const SurfacePoint& sp, int depth, Context& ctx, Radiance& L) const;
   void specular(const SurfacePoint& sp, int depth, Context& ctx, Radiance& L) const;
   void eval_lobes(const SurfacePoint& sp, const Frame& frame, Vec3 wi, Context& ctx, LobeSum& sum) const;

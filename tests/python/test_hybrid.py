@@ -33,6 +33,24 @@ def test_hybrid_equals_spectral_when_every_element_and_light_is_spectral():
     assert np.all(hybrid["rgb_part"] == 0.0)
 
 
+def test_a_mirror_film_sees_an_rgb_world_in_the_worlds_spectral_form():
+    # The world is RGB, everything else spectral: the film's reflected rays that escape must
+    # take the world's precomputed spectrum (what its direct light and spectral mode use), not
+    # the RGB converted at the film through the primaries (a different metamer).
+    scene = dict(
+        ground={"name": "Ground", "elements": [{"type": "spectral_diffuse", "reflectance": {"kind": "reference", "name": "CC14"}}]},
+        shell={"name": "Shell", "elements": [{"type": "thin_film", "preset": "gold_500nm_on_copper", "roughness": 0.0}]},
+        world={"color": [0.05, 0.2, 0.9], "strength": 1.0},
+    )
+    hybrid = render(gold_bug_scene(**scene), "hybrid", samples=16)
+    spectral = render(gold_bug_scene(**scene), "spectral", samples=16)
+    shell = hybrid["spectral_mask"] == 1.0  # every sample on the shell (edge pixels also see sky)
+    assert shell.sum() > 100
+    # On the shell; where the camera sees the sky itself hybrid keeps its exact RGB, spectral
+    # mode its 16-bin spectrum's RGB.
+    np.testing.assert_allclose(hybrid["combined"][shell], spectral["combined"][shell], rtol=2e-3, atol=1e-5)
+
+
 def test_hybrid_equals_rgb_when_no_element_is_spectral():
     rgb_only = dict(shell={"name": "Plastic", "elements": [
         {"type": "diffuse", "color": [0.6, 0.1, 0.1]},
