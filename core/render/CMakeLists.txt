@@ -23,5 +23,6 @@ if(MORPHO_BUILD_TESTS)
     material_test.cpp
     renderer_test.cpp
     spectral_exr_test.cpp
+    spectral_sample_test.cpp
   )
 endif()

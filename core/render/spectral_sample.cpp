@@ -1,6 +1,10 @@
 #include "render/spectral_sample.h"
 
+#include <algorithm>
+
 #include "color/colorimetry.h"
+#include "color/illuminant.h"
+#include "color/upsampling_jakob_hanika.h"
 
 namespace morpho {
 
@@ -80,6 +84,27 @@ void SpectralSample::film_values(int film, float cos_theta, float* out) {
 }
 
 SampledSpectrum SpectralSample::spectral_from_rgb(Rgb rgb) {
+  if (rgb.is_black()) return SampledSpectrum(basis_->size(), 0.0f);
+  if (scene_->converts_rgb_by_sigmoid() && std::min({rgb.r, rgb.g, rgb.b}) >= 0.0f && rgb.is_finite()) {
+    // scale * sigmoid(c0 l^2 + c1 l + c2) * D65(l) / Y_D65 (upsampling_jakob_hanika.h), from the
+    // coefficient table alone (~80 ns; its round-trip error, < 1e-3, is far below a bin's).
+    const RgbIlluminantSpectrum s = jakob_hanika_illuminant(rgb, /*refined=*/false);
+    const std::span<const float> lambda = evaluation_wavelengths();
+    const float* white = scene_->white_values();
+    if (stochastic_) {
+      if (white_stamp_ != generation_) {
+        const DenseSpectrum& dense = srgb_white_emission();
+        for (size_t k = 0; k < lambda.size(); ++k) white_[k] = dense(lambda[k]);
+        white_stamp_ = generation_;
+      }
+      white = white_;
+    }
+    float values[kMaxSpectralSamples];
+    for (size_t k = 0; k < lambda.size(); ++k) values[k] = s.scale * s.shape(lambda[k]) * white[k];
+    SampledSpectrum out;
+    basis_->reflectance_from_values(values, out);  // identity except Composite (projection)
+    return out;
+  }
   const SampledSpectrum* primaries[3];
   if (stochastic_) {
     if (primaries_stamp_ != generation_) {

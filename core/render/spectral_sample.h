@@ -34,7 +34,9 @@ class SpectralSample {
   // Film reflectance at evaluation_wavelengths() for incidence cosine cos_theta.
   void film_values(int film, float cos_theta, float* out);
 
-  // The conversions at each interaction (Dong et al. 2006, section 3).
+  // The conversions at each interaction (Dong et al. 2006, section 3). spectral_from_rgb: the
+  // Jakob–Hanika illuminant of rgb (SpectralScene::converts_rgb_by_sigmoid), else or for a
+  // negative component r Br + g Bg + b Bb.
   SampledSpectrum spectral_from_rgb(Rgb rgb);
   Rgb rgb_from_spectral(const SampledSpectrum& spectral) const;
   // All of a radiance as RGB (what an RGB element reflects) or as a spectrum (what a spectral
@@ -64,7 +66,8 @@ class SpectralSample {
   std::vector<SampledSpectrum> lights_, reflectances_;
   std::vector<uint32_t> light_stamp_, reflectance_stamp_;
   SampledSpectrum world_, primaries_[3];
-  uint32_t world_stamp_ = 0, primaries_stamp_ = 0;
+  float white_[kMaxSpectralSamples];
+  uint32_t world_stamp_ = 0, primaries_stamp_ = 0, white_stamp_ = 0;
 };
 
 }  // namespace morpho

@@ -79,8 +79,13 @@ SpectralScene::SpectralScene(const Scene& scene, const RenderSettings& settings)
   }
   basis_ = std::make_unique<SpectralBasis>(ss, std::move(spikes));
   const bool deterministic = !basis_->stochastic();
-  // The RGB part reaching a spectral element is converted linearly, r Br + g Bg + b Bb, with the
-  // primaries upsampled once: exact sums, and XYZ(Bc) reproduces each primary.
+  // The RGB part reaching a spectral element becomes a spectrum (Dong et al. 2006, Sec. 3). With
+  // Jakob–Hanika upsampling it is upsampled per conversion, as an illuminant, the way spectral
+  // mode upsamples an RGB light at build time: the same metamer for the same colour, and a
+  // smooth one (the linear r Br + g Bg + b Bb below has the primaries' steep edges, which a few
+  // bins resolve badly under an oscillating film). Negative RGB and Sun's method (too slow per
+  // conversion) use the primaries, upsampled once: exact sums, XYZ(Bc) reproduces each primary.
+  converts_rgb_by_sigmoid_ = settings.upsampling == UpsamplingMethod::JakobHanika;
   for (int c = 0; c < 3; ++c) {
     Rgb unit(0.0f);
     unit[c] = 1.0f;
@@ -91,6 +96,13 @@ SpectralScene::SpectralScene(const Scene& scene, const RenderSettings& settings)
     world_coeffs_ = basis_->emission_from_dense(world_dense_);
     for (int c = 0; c < 3; ++c) primary_coeffs_[c] = basis_->emission_from_dense(primary_dense_[c]);
     const std::span<const float> eval = basis_->evaluation_wavelengths();
+    const DenseSpectrum& white = srgb_white_emission();
+    if (ss.representation == SpectralRepresentation::Sampled) {
+      const SampledSpectrum bins = basis_->emission_from_dense(white);  // bin averages
+      white_values_.assign(bins.data(), bins.data() + bins.size());
+    } else {
+      for (float nm : eval) white_values_.push_back(white(nm));
+    }
     for (const DenseSpectrum& s : scene.spectra()) {
       reflectance_coeffs_.push_back(basis_->reflectance_from_dense(s));
       emission_coeffs_.push_back(basis_->emission_from_dense(s));

@@ -39,6 +39,12 @@ class SpectralScene {
   const SampledSpectrum& light(size_t l) const { return light_coeffs_[l]; }
   const SampledSpectrum& world() const { return world_coeffs_; }
   const SampledSpectrum& primary(int channel) const { return primary_coeffs_[channel]; }
+  // True when an RGB part reaching a spectral element is upsampled per conversion by
+  // Jakob–Hanika, as spectral mode upsamples RGB lights (else linearly through the primaries).
+  bool converts_rgb_by_sigmoid() const { return converts_rgb_by_sigmoid_; }
+  // Deterministic bases: the sRGB white (D65 / Y_D65) at the evaluation wavelengths, per bin its
+  // bin average (Sampled) or its value at the node (Composite).
+  const float* white_values() const { return white_values_.data(); }
   const SampledSpectrum& reflectance(int spectrum) const { return reflectance_coeffs_[size_t(spectrum)]; }
   const SampledSpectrum& emission(int spectrum) const { return emission_coeffs_[size_t(spectrum)]; }
   // A material spectrum's values at the basis's evaluation wavelengths.
@@ -64,6 +70,8 @@ class SpectralScene {
   std::vector<SampledSpectrum> light_coeffs_;
   SampledSpectrum world_coeffs_;
   SampledSpectrum primary_coeffs_[3];
+  bool converts_rgb_by_sigmoid_ = false;
+  std::vector<float> white_values_;
   std::vector<SampledSpectrum> reflectance_coeffs_, emission_coeffs_;
   std::vector<std::vector<float>> reflectance_values_;
   std::vector<std::unique_ptr<PreparedThinFilm>> films_at_evaluation_, films_rgb3_, films_integrated_;
