@@ -44,7 +44,8 @@ struct Integrator::LobeSum {
       std::fill_n(values, n, 0.0f);
       has_spectral = true;
     }
-    for (int i = 0; i < n; ++i) values[i] = std::fma(v[i], scale, values[i]);
+    // a * b + c, not std::fma: without -mfma that is a libm call per element (color/kernels.h).
+    for (int i = 0; i < n; ++i) values[i] += v[i] * scale;
   }
 };
 

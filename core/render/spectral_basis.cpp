@@ -117,7 +117,7 @@ void SpectralBasis::add_product(SampledSpectrum& acc, const SampledSpectrum& rad
   float* __restrict a = acc.data();
   const float* __restrict r = radiance.data();
   const float* __restrict f = reflectance.data();
-  for (int i = 0; i < size_; ++i) a[i] = std::fma(r[i] * f[i], scale, a[i]);
+  for (int i = 0; i < size_; ++i) a[i] += r[i] * f[i] * scale;  // no std::fma: a libm call without -mfma
 }
 
 Vec3 SpectralBasis::xyz(const SampledSpectrum& radiance, const PathWavelengths* wavelengths) const {
