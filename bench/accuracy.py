@@ -28,7 +28,7 @@ from dataclasses import dataclass, field
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
 
-import harness  # noqa: E402
+import bench_harness as harness  # noqa: E402
 import scene_io  # noqa: E402
 import table1  # noqa: E402
 from docs_block import replace_block  # noqa: E402

@@ -23,7 +23,7 @@ import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
-import harness  # noqa: E402
+import bench_harness as harness  # noqa: E402
 import scene_io  # noqa: E402
 from metrics import image_delta_e  # noqa: E402
 

@@ -22,7 +22,7 @@ from collections import Counter
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
-import harness  # noqa: E402
+import bench_harness as harness  # noqa: E402
 import scene_io  # noqa: E402
 
 # (category, regular expression on "dso symbol"); the first match wins.

@@ -7,7 +7,7 @@ In one run:
    blend_scenes/build_all.py when missing) are exported through the add-on (bench/scene_dump.py);
 2. the core renders each dump in hybrid, spectral and rgb mode at the scene's resolution,
    samples and spectral representation, all configurations interleaved, median of --runs;
-   "seconds" = core Scene build + BVH + spectral setup + tracing (harness.py), export apart;
+   "seconds" = core Scene build + BVH + spectral setup + tracing (bench_harness.py), export apart;
 3. `blender -b <fig>.blend -E MORPHO -f 1` per file: the whole command, and its Done line's
    render time beside the Python-driven hybrid time (they run the same data, same settings);
 4. Cycles (the renderer a user would pick instead) at the samples that match Morpho's noise on
@@ -26,7 +26,7 @@ import numpy as np
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
 
-import harness  # noqa: E402
+import bench_harness as harness  # noqa: E402
 import noise  # noqa: E402
 import scene_io  # noqa: E402
 from docs_block import replace_block  # noqa: E402

@@ -15,7 +15,7 @@ sys.path.insert(0, str(ROOT / "tests" / "python"))
 
 import accuracy  # noqa: E402
 import docs_block  # noqa: E402
-import harness  # noqa: E402
+import bench_harness as harness  # noqa: E402
 import noise  # noqa: E402
 import pareto  # noqa: E402
 import scene_io  # noqa: E402
