@@ -97,7 +97,7 @@ TEST(SpectralSample, NegativeComponentsAndSunsMethodUseTheLinearPrimaries) {
   ConversionScene jh(Rgb(0.5f), SpectralRepresentation::Sampled);
   SpectralScene jh_scene(jh.scene, jh.settings);
   SpectralSample sample(&jh_scene);
-  // Linear: the conversion of a - b equals that of a minus that of b, through the primaries.
+  // A negative component (a colour outside the gamut): exactly r Br + g Bg + b Bb.
   const Rgb negative(0.4f, -0.05f, 0.2f);
   SampledSpectrum expected(jh_scene.basis().size(), 0.0f);
   for (int ch = 0; ch < 3; ++ch) expected.add_scaled(jh_scene.primary(ch), negative[ch]);
