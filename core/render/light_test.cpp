@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "render/sampling.h"
@@ -89,19 +90,61 @@ double rectangle_irradiance_on_axis(double L, double a, double b, double c) {
   return 4.0 * L * 0.5 * f;
 }
 
-TEST(Light, AreaRectangleMatchesTheFormFactor) {
+// An area light of power 40 W at height z, shining down.
+LightDesc area_light(AreaShape shape, float size, float size_y, float z) {
   LightDesc d;
   d.type = LightType::Area;
-  d.shape = AreaShape::Rectangle;
-  d.size = 2.0f;
-  d.size_y = 1.0f;
+  d.shape = shape;
+  d.size = size;
+  d.size_y = size_y;
   d.energy = 40.0f;
-  d.world_from_light = at({0, 0, 1.5f});
-  Light light(d);
+  d.world_from_light = at({0, 0, z});
+  return d;
+}
+
+TEST(Light, AreaRectangleMatchesTheFormFactor) {
+  Light light(area_light(AreaShape::Rectangle, 2.0f, 1.0f, 1.5f));
   const double radiance = 40.0 / (4.0 * 2.0);  // Cycles: P / (4 A)
   const double expected = rectangle_irradiance_on_axis(radiance, 2.0, 1.0, 1.5);
   EXPECT_NEAR(irradiance(light, {0, 0, 0}, {0, 0, 1}, 1 << 18), expected, 0.005 * expected);
   EXPECT_EQ(irradiance(light, {0, 0, 3}, {0, 0, -1}, 64), 0.0f);  // nothing from the back
+}
+
+// On the axis of a uniform ellipse (semi-axes p, q, radiance L) at distance c:
+// E = L/2 * integral over phi of rho^2 / (c^2 + rho^2) = pi L p q / sqrt((c^2 + p^2)(c^2 + q^2)).
+TEST(Light, AreaEllipseMatchesItsOnAxisClosedForm) {
+  LightDesc d = area_light(AreaShape::Ellipse, 2.0f, 0.8f, 0.3f);
+  const double p = 1.0, q = 0.4, c = 0.3;
+  const double radiance = 40.0 / (4.0 * kPi * p * q);  // Cycles: P / (4 A), A = pi p q
+  const double expected = kPi * radiance * p * q / std::sqrt((c * c + p * p) * (c * c + q * q));
+  // Measured 0.06 % off with 2^18 samples (tolerance 0.5 %); a rectangle of that size is 19 % darker.
+  EXPECT_NEAR(irradiance(Light(d), {0, 0, 0}, {0, 0, 1}, 1 << 18), expected, 0.005 * expected);
+  d.shape = AreaShape::Rectangle;
+  EXPECT_LT(irradiance(Light(d), {0, 0, 0}, {0, 0, 1}, 1 << 18), 0.9 * expected);
+}
+
+// The sun's directions fill a disk of radius tan(angle / 2) in the plane across its axis
+// uniformly: the mean squared offset is tan^2(angle / 2) / 2 and the largest reaches the rim.
+TEST(Light, SunAngleFillsItsDiskUniformly) {
+  LightDesc d;
+  d.type = LightType::Sun;
+  d.angle = 0.4f;
+  const Light light(d);
+  const double tan_half = std::tan(0.2);
+  Pcg32 rng(3, 1);
+  double sum_sq = 0.0, largest = 0.0;
+  const int count = 1 << 16;
+  for (int i = 0; i < count; ++i) {
+    LightSample s;
+    ASSERT_TRUE(light.sample({}, rng.next_2d(), s));
+    const double offset = std::hypot(s.wi.x, s.wi.y) / s.wi.z;  // tangent of the angle to the axis
+    sum_sq += offset * offset;
+    largest = std::max(largest, offset);
+  }
+  // Measured 0.26 % off (tolerance 1 %); with angle 0 every offset is 0.
+  EXPECT_NEAR(sum_sq / count, 0.5 * tan_half * tan_half, 0.01 * 0.5 * tan_half * tan_half);
+  EXPECT_GT(largest, 0.99 * tan_half);
+  EXPECT_LE(largest, tan_half * (1.0 + 1e-4));
 }
 
 TEST(Light, DiskHasThePiOverFourArea) {
