@@ -85,6 +85,63 @@ def test_coloured_world_with_a_spectrum_warns_that_only_brightness_is_kept():
     assert desc["spectrum"]["name"] == "D65" and len(warnings) == 1 and "brightness" in warnings[0]
 
 
+REC709_LUMINANCE = (0.2126, 0.7152, 0.0722)   # ITU-R BT.709 Y of linear R, G, B
+SKY = (0.2, 0.4, 0.8)                          # luminance 0.386, max 0.8: the two rules differ 2x
+
+
+def rec709_luminance(rgb):
+    return sum(w * c for w, c in zip(REC709_LUMINANCE, rgb))
+
+
+def plane_luminance(light=None, world_desc=None, albedo=0.5):
+    """Mean Y of a grey Lambert plane lit by `light` and/or a uniform world (each cosine sample
+    of a uniform world gives albedo x L exactly, a sun albedo / pi x E: no noise)."""
+    import render_scenes
+    scene = render_scenes.lambert_plane_scene(albedo)
+    if light is not None:
+        scene.add_light(light)
+    if world_desc is not None:
+        scene.set_world(world_desc)
+    image = scene.render({"samples": 4})["combined"][..., :3].astype(float)
+    return float((image @ np.array(REC709_LUMINANCE)).mean())
+
+
+def test_coloured_world_switched_to_a_spectrum_keeps_its_luminance():
+    """docs/BLENDER.md, "Lights and world": a coloured world replaced by a spectrum keeps its
+    brightness, the luminance of colour x strength (not its largest component)."""
+    rgb_world, _ = world.world_from_color(SKY)
+    spd_world, warnings = world.world_from_color(SKY, SPECTRUM)
+    assert spd_world["strength"] == pytest.approx(rec709_luminance(SKY), rel=1e-6) and len(warnings) == 1
+    rgb, spd = plane_luminance(world_desc=rgb_world), plane_luminance(world_desc=spd_world)
+    # Measured 4e-8 apart, tolerance 1e-4 (max(rgb) would make the spectral world 2.07x brighter).
+    assert spd == pytest.approx(rgb, rel=1e-4), (spd, rgb)
+
+
+def test_coloured_background_node_switched_to_a_spectrum_keeps_its_luminance():
+    graph = {"output": "Out", "nodes": {"Out": output_to("Bg"), "Bg": shader_node("BACKGROUND", (*SKY, 1.0), 2.0)}}
+    rgb_world, _ = world.world_from_graph("W", graph)
+    spd_world, _ = world.world_from_graph("W", graph, SPECTRUM)
+    assert spd_world["strength"] == pytest.approx(2.0 * rec709_luminance(SKY), rel=1e-6)
+    assert plane_luminance(world_desc=spd_world) == pytest.approx(plane_luminance(world_desc=rgb_world), rel=1e-4)
+
+
+def test_coloured_emission_of_a_spectral_light_keeps_its_luminance():
+    """A light whose Emission colour is coloured and whose Color Source is Spectrum: the spectrum
+    gives the colour, the Emission colour x strength only its luminance."""
+    graph = {"output": "Out", "nodes": {
+        "Out": output_to("Emission", "OUTPUT_LIGHT"),
+        "Emission": shader_node("EMISSION", (1.0, 0.5, 0.25, 1.0), 2.0)}}
+    rgb_tint, rgb_spectrum, _ = lights.light_tint("Lamp", graph, {"color_source": "RGB", "spectrum": D65})
+    spd_tint, spd_spectrum, _ = lights.light_tint("Lamp", graph, SPECTRUM)
+    assert rgb_spectrum is None and spd_spectrum == {"kind": "illuminant", "name": "D65"}
+    lamp = sun(energy=3.0, color=(1.0, 1.0, 1.0))
+    rgb = lights.light_desc(lamp, np.eye(4), rgb_tint, rgb_spectrum)
+    spd = lights.light_desc(lamp, np.eye(4), spd_tint, spd_spectrum)
+    assert spd["strength"] == pytest.approx(3.0 * rec709_luminance((2.0, 1.0, 0.5)), rel=1e-6)
+    # Measured 1e-7 apart, tolerance 1e-4 (max(rgb) would make the spectral light 1.7x brighter).
+    assert plane_luminance(light=spd) == pytest.approx(plane_luminance(light=rgb), rel=1e-4)
+
+
 def test_spectrum_node_on_the_background_makes_the_world_spectral():
     graph = {"output": "Out", "nodes": {"Out": output_to("Bg"),
                                         "Bg": shader_node("BACKGROUND", strength=0.5, color_link=("S", "Spectrum")),
@@ -158,17 +215,52 @@ def test_enum_orders_are_stable():
     assert [u for u, _, _ in settings.UPSAMPLING] == ["jakob_hanika", "sun"]
 
 
+def auto_settings():
+    return settings.render_settings(morpho_settings(representation="auto"), SimpleNamespace(threads=1, film_transparent=False))
+
+
 def test_auto_falls_back_to_sampled_where_the_core_lacks_it():
-    desc = settings.render_settings(morpho_settings(representation="auto"), SimpleNamespace(threads=1, film_transparent=False))
-    accepted = core_accepts_auto(morpho_core)
-    changed, warning = settings.with_supported_representation(desc, accepted)
-    if accepted:
-        assert warning is None and changed["spectral"]["representation"] == "auto"
-    else:
-        assert changed["spectral"]["representation"] == "sampled" and "Sampled" in warning
+    """A core that rejects "auto" gets Sampled (same bins) and the user a warning; the input
+    settings are not changed."""
+    desc = auto_settings()
+    changed, warning = settings.with_supported_representation(desc, False)
+    assert changed["spectral"]["representation"] == "sampled" == settings.FALLBACK_REPRESENTATION
+    assert warning is not None and "Sampled" in warning and "auto" in warning
+    assert {k: v for k, v in changed["spectral"].items() if k != "representation"} == \
+        {k: v for k, v in desc["spectral"].items() if k != "representation"}
     assert desc["spectral"]["representation"] == "auto"          # the input is not changed
+    # The fallback's settings render where the core would reject "auto" (here it is accepted).
+    scene = scene_data(material={"name": "M", "elements": [{"type": "thin_film", "preset": "soap_film_400nm"}]})
+    stats = build_scene(morpho_core, scene).render(changed)["stats"]
+    assert stats["spectral"] == "sampled 16 bins"
+    # Already supported settings pass unchanged and silently.
     same, warning = settings.with_supported_representation(changed, False)
-    assert warning is None or changed["spectral"]["representation"] == "auto"
+    assert warning is None and same == changed
+    kept, warning = settings.with_supported_representation(desc, True)
+    assert warning is None and kept["spectral"]["representation"] == "auto"
+
+
+def test_auto_is_kept_for_this_core_which_chooses_itself():
+    assert core_accepts_auto(morpho_core)
+    desc = auto_settings()
+    kept, warning = settings.with_supported_representation(desc, core_accepts_auto(morpho_core))
+    assert warning is None and kept == desc
+    scene = scene_data(material={"name": "M", "elements": [{"type": "thin_film", "preset": "soap_film_400nm"}]})
+    assert build_scene(morpho_core, scene).render(kept)["stats"]["spectral"].startswith("auto: ")
+
+
+class CoreWithoutAuto:
+    """An older morpho_core: its Scene rejects the representation "auto" as unknown."""
+    class Scene(morpho_core.Scene):
+        def render(self, render_settings, *args, **kwargs):
+            if render_settings.get("spectral", {}).get("representation") == "auto":
+                raise ValueError("spectral.representation: unknown 'auto'")
+            return super().render(render_settings, *args, **kwargs)
+
+
+def test_the_probe_finds_a_core_that_rejects_auto():
+    assert core_accepts_auto(CoreWithoutAuto) is False
+    assert core_accepts_auto(morpho_core) is True
 
 
 def test_empty_wavelength_range_is_a_clear_problem():
