@@ -22,46 +22,10 @@ from render_scenes import gold_bug_scene
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[2] / "bench"))
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[2] / "tests" / "blender"))
 import stability_chart as sc  # noqa: E402
-from metrics import XYZ_FROM_LINEAR_SRGB  # noqa: E402
+from spectral_reference import BINS, bin_centres, d65_bin_averages, xyz_of_bands, xyz_of_rgb  # noqa: E402
 
-LAMBDA_MIN, LAMBDA_MAX, BINS = 380.0, 780.0, 16
 FILM = [(2.0, 300.0)]   # a 300 nm n = 2 film (TiO2-like) on glass: its reflectance varies 0.01-0.3
 GLASS = 1.5
-
-
-def bin_cmf_weights(lambda_min=LAMBDA_MIN, lambda_max=LAMBDA_MAX, bins=BINS, step_nm=0.25):
-    """(3, bins): the CIE 1931 CMFs integrated over each bin (trapezoids), from the CIE table
-    (the sampled representation's XYZ, docs/SPECTRAL.md, computed here independently)."""
-    edges = np.linspace(lambda_min, lambda_max, bins + 1)
-    weights = []
-    for a, b in zip(edges[:-1], edges[1:]):
-        grid = np.linspace(a, b, int(round((b - a) / step_nm)) + 1)
-        weights.append(np.trapz(morpho_core.cmf(grid), grid, axis=0))
-    return np.array(weights).T
-
-
-def xyz_of_bands(spectrum):
-    return np.asarray(spectrum, float) @ bin_cmf_weights().T
-
-
-def xyz_of_rgb(rgb):
-    return np.asarray(rgb, float)[..., :3] @ XYZ_FROM_LINEAR_SRGB.T
-
-
-def bin_centres():
-    width = (LAMBDA_MAX - LAMBDA_MIN) / BINS
-    return LAMBDA_MIN + (np.arange(BINS) + 0.5) * width
-
-
-def d65_bin_averages():
-    """D65 normalised to luminance 1 (over the CIE range 360-830 nm), averaged over each bin:
-    the sampled form of the world's light (a light is box-filtered, a reflectance point-sampled)."""
-    wl = np.arange(360.0, 830.5, 0.5)
-    d65 = morpho_core.illuminant("D65", wl)
-    luminance = np.trapz(d65 * morpho_core.cmf(wl)[:, 1], wl)
-    edges = np.linspace(LAMBDA_MIN, LAMBDA_MAX, BINS + 1)
-    averages = [np.trapz(d65[(wl >= a) & (wl <= b)], wl[(wl >= a) & (wl <= b)]) / (b - a) for a, b in zip(edges[:-1], edges[1:])]
-    return np.array(averages) / luminance
 
 
 def film_render(**settings):
