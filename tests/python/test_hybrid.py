@@ -8,7 +8,7 @@ import pytest
 from render_scenes import gold_bug_scene
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[2] / "bench"))
-from metrics import image_delta_e  # noqa: E402
+from metrics import XYZ_FROM_LINEAR_SRGB, image_delta_e  # noqa: E402
 
 SAMPLES = 4
 
@@ -69,8 +69,14 @@ def test_hybrid_matches_the_one_nanometre_reference_on_the_gold_bug():
     assert shell.sum() > 100  # the bug covers part of the frame
     de_all = image_delta_e(hybrid["combined"], reference["combined"])
     de_shell = image_delta_e(hybrid["combined"], reference["combined"], mask=shell)
-    assert de_all["mean"] < 0.5, de_all
-    assert de_shell["mean"] < 0.5, de_shell
+    # Measured mean dE2000 0.117 over the image (the RGB ground against its upsampled spectrum)
+    # and 0.058 on the shell; a 3 % brighter shell is 0.46 on the shell, 0.18 over the image.
+    assert de_all["mean"] < 0.3, f"{de_all} (measured mean 0.117, tolerance 0.3)"
+    assert de_shell["mean"] < 0.2, f"{de_shell} (measured mean 0.058, tolerance 0.2)"
+    # The shell's brightness on its own: luminance ratio measured 0.9983.
+    y = XYZ_FROM_LINEAR_SRGB[1]
+    ratio = float((hybrid["combined"][..., :3] @ y)[shell].sum() / (reference["combined"][..., :3] @ y)[shell].sum())
+    assert abs(ratio - 1.0) < 0.01, f"shell luminance hybrid / 1 nm reference = {ratio:.4f} (tolerance 1 %)"
     # Only the shell did spectral work: the share of shading points is well below one.
     assert 0.0 < hybrid["stats"]["spectral_share"] < 0.6
 

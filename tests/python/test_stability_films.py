@@ -16,6 +16,7 @@ import morpho_core
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[2] / "bench"))
 import stability_chart as sc  # noqa: E402
 from metrics import lab_from_linear_srgb  # noqa: E402
+from todays_bounds import assert_no_worse_than  # noqa: E402
 
 THICK = [(1.5, 5000.0)]
 
@@ -38,25 +39,41 @@ def test_one_nanometre_bins_reproduce_the_fine_reference(thickness_nm, angle_deg
     assert sc.pixel_delta_e(result, sc.film_reference_rgb(layers, angle_deg)) < 0.1
 
 
-@pytest.mark.parametrize("thickness_nm", [300.0, 1000.0, 3000.0, 5000.0, 10000.0])
-def test_three_wavelength_rgb_misses_film_colours(thickness_nm):
+# Today's CIEDE2000 misses of the three-wavelength shortcut (deterministic renders).
+RGB_SHORTCUT_TODAY = {300.0: 10.22, 1000.0: 21.62, 3000.0: 20.36, 5000.0: 10.31, 10000.0: 24.67}
+
+
+@pytest.mark.parametrize("thickness_nm", list(RGB_SHORTCUT_TODAY))
+def test_three_wavelength_rgb_misses_film_colours_by_no_more_than_today(thickness_nm):
     error, _ = film_error([(1.5, thickness_nm)], "rgb (3 wavelengths)")
-    assert error > 5.0  # 10-28 dE measured
+    assert_no_worse_than(error, RGB_SHORTCUT_TODAY[thickness_nm], f"rgb mode, {thickness_nm:g} nm film")
 
 
-def test_coarse_bins_alias_a_5_um_film_into_false_colour():
-    # The fringes are ~20 nm apart: their average is nearly grey; 16 bin centres pick a colour.
+@pytest.mark.xfail(strict=False, reason="three wavelengths cannot resolve a film's fringes: 10-25 dE "
+                                        "today (docs/STABILITY.md); hybrid and auto exist for this")
+@pytest.mark.parametrize("thickness_nm", [300.0, 5000.0])
+def test_three_wavelength_rgb_reproduces_film_colours(thickness_nm):
+    assert film_error([(1.5, thickness_nm)], "rgb (3 wavelengths)")[0] <= sc.AUTO_TOLERANCE
+
+
+def test_coarse_bins_alias_a_5_um_film_no_worse_than_today():
+    # The fringes are ~20 nm apart: their average is nearly grey; 16 bin centres pick a colour
+    # (chroma 32 today, error 19.2 dE).
     reference = sc.film_reference_rgb(THICK)
-    error, result = film_error(THICK, "sampled 16")
+    error, _ = film_error(THICK, "sampled 16")
     assert chroma(reference) < 2.0
-    assert error > 10.0 and chroma(result["combined"][0, 0, :3]) > 10.0
+    assert_no_worse_than(error, 19.19, "sampled 16 on a 5 um film")
 
 
-def test_bin_averaged_films_reduce_aliasing_but_do_not_remove_it():
-    aliased, _ = film_error(THICK, "sampled 16")
-    averaged, _ = film_error(THICK, "sampled 16, films x4")
-    assert averaged < aliased / 4  # 2.3 vs 19.2 dE
-    assert film_error([(1.5, 10000.0)], "sampled 16, films x4")[0] > 2.0  # 8.9 dE at 10 um
+def test_bin_averaged_films_alias_no_worse_than_today():
+    assert_no_worse_than(film_error(THICK, "sampled 16, films x4")[0], 2.35, "films x4 at 5 um")
+    assert_no_worse_than(film_error([(1.5, 10000.0)], "sampled 16, films x4")[0], 8.85, "films x4 at 10 um")
+
+
+@pytest.mark.xfail(strict=False, reason="four film samples per 25 nm bin still alias a 10 um film's "
+                                        "~8 nm fringes: 8.9 dE today")
+def test_bin_averaged_films_remove_aliasing_at_10_um():
+    assert film_error([(1.5, 10000.0)], "sampled 16, films x4")[0] <= sc.AUTO_TOLERANCE
 
 
 @pytest.mark.parametrize("thickness_nm", [300.0, 5000.0])
@@ -84,6 +101,10 @@ def test_auto_picks_more_bins_for_thicker_films_and_meets_its_tolerance():
     assert max(bins) >= 4 * bins[0] and bins[-1] > bins[0], bins
 
 
+def test_auto_misses_a_5_um_film_at_89_degrees_by_no_more_than_today():
+    assert_no_worse_than(film_error([(1.5, 5000.0)], "auto", 89.0)[0], 0.71, "auto, 5 um at 89 deg")
+
+
 @pytest.mark.parametrize("thickness_nm, angle_deg", [(1000.0, 45.0), (1000.0, 60.0), (3000.0, 60.0), (5000.0, 60.0)])
 def test_auto_meets_its_tolerance_at_the_angles_it_checks(thickness_nm, angle_deg):
     error, result = film_error([(1.5, thickness_nm)], "auto", angle_deg)
@@ -94,9 +115,9 @@ def test_auto_meets_its_tolerance_at_the_angles_it_checks(thickness_nm, angle_de
     ([(1.5, 1000.0)], 75.0, 1.0, 1.0),
     ([(1.5, 1000.0)], 85.0, 1.0, 1.0),
     ([(1.5, 5000.0)], 85.0, 1.0, 1.0),
-    pytest.param([(1.5, 5000.0)], 89.0, 1.0, 1.0, marks=pytest.mark.xfail(strict=True, reason=(
+    pytest.param([(1.5, 5000.0)], 89.0, 1.0, 1.0, marks=pytest.mark.xfail(strict=False, reason=(
         "auto checks films at cos(theta) down to 0.02 (88.9 deg); a 5 um film at 89 deg still "
-        "exceeds the tolerance (docs/STABILITY.md, open problems)"))),
+        "exceeds the tolerance: 0.71 dE today (docs/STABILITY.md, open problems; bounded below)"))),
     ([(1.5, 5000.0)], 89.9, 1.0, 1.0),
     ([("Au", 40.0)], 45.0, 1.0, 1.5),
 ])
@@ -161,7 +182,9 @@ def test_grazing_renders_stay_in_bounds_and_near_a_mirror(config, thickness_nm):
 
 def test_absorption_removes_the_fringes_that_alias():
     errors = [film_error([(complex(1.5, k), 5000.0)], "sampled 16")[0] for k in (0.0, 0.01, 0.05)]
-    assert errors[0] > 10.0 and errors[1] < errors[0] and errors[2] < 0.5, errors  # 19.2, 9.3, 0.18
+    assert errors[2] < 0.5, errors  # a strong absorber has no fringes left to alias: 0.18 measured
+    assert_no_worse_than(errors[0], 19.19, "k = 0")
+    assert_no_worse_than(errors[1], 9.25, "k = 0.01")
 
 
 def test_a_thick_metal_layer_renders_as_the_bulk_metal():

@@ -13,6 +13,7 @@ import pytest
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[2] / "bench"))
 import stability_chart as sc  # noqa: E402
+from todays_bounds import assert_no_worse_than  # noqa: E402
 
 LIGHTS = sc.spiky_lights()
 COLOURS = sc.reflectances()
@@ -106,11 +107,15 @@ def test_fourier_only_is_ten_times_worse_than_spikes_under_f11():
     assert mean_delta_e("F11", "fourier", 16) > 10 * mean_delta_e("F11", "composite", 16)
 
 
-def test_composite_mistakes_led_bands_for_spikes():
+def test_composite_mistakes_led_bands_for_spikes_no_worse_than_today():
     # 19 nm FWHM bands pass the spike test (<= 40 nm wide); their two-point Gauss rule misses the
-    # reflectances' slope across the band: M = 16 stays above 1 while 32 sampled bins reach 0.4.
-    assert mean_delta_e("LED", "composite", 16) > 1.0
-    assert mean_delta_e("LED", "sampled", 32) < mean_delta_e("LED", "composite", 16)
+    # reflectances' slope across the band: M = 16 stays at 1.93 while 32 sampled bins reach 0.41.
+    assert_no_worse_than(mean_delta_e("LED", "composite", 16), 1.93, "composite 16 under the LED")
+
+
+@pytest.mark.xfail(strict=False, reason="composite treats 19 nm LED bands as spikes: 1.93 dE today")
+def test_composite_16_is_as_accurate_as_sampled_32_under_led_bands():
+    assert mean_delta_e("LED", "composite", 16) <= mean_delta_e("LED", "sampled", 32)
 
 
 @pytest.mark.parametrize("light", list(LIGHTS))

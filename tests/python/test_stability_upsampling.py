@@ -14,6 +14,7 @@ from render_scenes import quad_arrays, top_down_camera
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[2] / "bench"))
 import stability_chart as sc  # noqa: E402
+from todays_bounds import assert_no_worse_than  # noqa: E402
 
 METHODS = ["jakob_hanika", "sun"]
 KINDS = ["reflectance", "illuminant"]
@@ -30,14 +31,28 @@ def test_jakob_hanika_reproduces_saturated_colours_exactly(rgb, kind):
     np.testing.assert_allclose(back, target, atol=1e-5)
 
 
+# Sun's method today: three Gaussians under the bound cannot make the primaries (largest
+# component error, CIEDE2000), the same for reflectances and illuminants.
+SUN_MISSES_TODAY = {(1, 0, 0): (0.073, 5.64), (0, 0, 1): (0.058, 9.21), (0, 1, 0): (0.058, 2.12)}
+
+
 @pytest.mark.parametrize("kind", KINDS)
-def test_sun_misses_bright_saturated_colours(kind):
-    # Three Gaussians under the bound cannot make (1, 0, 0) or (0, 0, 1): 7 % / 6 % off, 5.6 / 9.2 dE.
-    for rgb, least_delta_e in (((1, 0, 0), 4.0), ((0, 0, 1), 7.0), ((0, 1, 0), 1.5)):
+@pytest.mark.parametrize("rgb", list(SUN_MISSES_TODAY))
+def test_sun_misses_bright_saturated_colours_by_no_more_than_today(rgb, kind):
+    _, back, target = sc.upsampling_round_trip(rgb, "sun", kind)
+    largest, delta_e = float(np.abs(back - target).max()), sc.rgb_delta_e(back, target)
+    assert_no_worse_than(largest, SUN_MISSES_TODAY[rgb][0], f"Sun's method, largest error for {rgb}")
+    assert_no_worse_than(delta_e, SUN_MISSES_TODAY[rgb][1], f"Sun's method, dE for {rgb}")
+    if delta_e > 0.5:   # a miss is reported as the energy the bound clamped away
+        assert morpho_core.sun_clamped_energy(np.array(rgb, float), kind) > 0.0
+
+
+@pytest.mark.xfail(strict=False, reason="Sun's three bounded Gaussians miss the primaries by 2-9 dE today")
+@pytest.mark.parametrize("kind", KINDS)
+def test_sun_reproduces_bright_saturated_colours(kind):
+    for rgb in SUN_MISSES_TODAY:
         _, back, target = sc.upsampling_round_trip(rgb, "sun", kind)
-        assert np.abs(back - target).max() > 0.05
-        assert sc.rgb_delta_e(back, target) > least_delta_e, rgb
-        assert morpho_core.sun_clamped_energy(np.array(rgb, float), kind) > 0.0  # and says so
+        assert sc.rgb_delta_e(back, target) < 1.0, rgb
 
 
 @pytest.mark.parametrize("kind", KINDS)
@@ -111,16 +126,29 @@ def test_a_bright_saturated_rgb_light_on_a_spectral_element_stays_in_bounds(upsa
     assert abs(red[0] - 10.0) < 10.0 * tolerance, red
 
 
+OVER_UNIT = [{"type": "diffuse", "color": [1.5, 0.2, 0.2]}]
+
+
+def over_unit_red(mode, upsampling):
+    return float(plane(OVER_UNIT).render({"samples": 1, "mode": mode, "upsampling": upsampling})["combined"][0, 0, 0])
+
+
 @pytest.mark.parametrize("upsampling", METHODS)
-def test_an_over_unit_albedo_is_kept_by_rgb_modes_and_clamped_by_spectral_mode(upsampling):
+def test_an_over_unit_albedo_is_kept_by_rgb_modes_and_spectral_mode_strays_no_further_than_today(upsampling):
     # Documented current behaviour (an open question, docs/STABILITY.md): RGB and hybrid keep an
     # albedo of 1.5 as Cycles does (it reflects more than it receives); spectral mode upsamples it
-    # as a reflectance, clamped to 1, so switching modes changes the pixel by a third.
-    elements = [{"type": "diffuse", "color": [1.5, 0.2, 0.2]}]
-    kept = {m: plane(elements).render({"samples": 1, "mode": m, "upsampling": upsampling})["combined"][0, 0, 0] for m in ("rgb", "hybrid")}
-    spectral = plane(elements).render({"samples": 1, "mode": "spectral", "upsampling": upsampling})["combined"][0, 0, 0]
-    assert kept["rgb"] == pytest.approx(1.5, rel=1e-5) and kept["hybrid"] == pytest.approx(1.5, rel=1e-5)
-    assert spectral <= 1.0
+    # as a reflectance, clamped to 1 (0.995 / 0.992 today), so switching modes changes the pixel by
+    # a third. Bounded: spectral mode may come closer to the other modes, not stray further.
+    assert over_unit_red("rgb", upsampling) == pytest.approx(1.5, rel=1e-5)
+    assert over_unit_red("hybrid", upsampling) == pytest.approx(1.5, rel=1e-5)
+    gap = abs(over_unit_red("spectral", upsampling) - 1.5)
+    assert_no_worse_than(gap, {"jakob_hanika": 0.505, "sun": 0.508}[upsampling], "spectral mode's gap to 1.5")
+
+
+@pytest.mark.xfail(strict=False, reason="spectral mode clamps an upsampled reflectance to 1 (docs/STABILITY.md)")
+@pytest.mark.parametrize("upsampling", METHODS)
+def test_an_over_unit_albedo_renders_alike_in_every_mode(upsampling):
+    assert over_unit_red("spectral", upsampling) == pytest.approx(over_unit_red("hybrid", upsampling), rel=0.01)
 
 
 def test_negative_colours_are_rejected_by_the_scene():
