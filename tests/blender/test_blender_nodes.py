@@ -1,6 +1,8 @@
 """Morpho's nodes in the real Blender (scripts/nodes_cases.py, one Blender process): save and
 reload with and without the add-on, the layer operators, Cycles ignoring Morpho nodes, a thin
-film under a D65 sun against the core driven directly, and bad inputs reported, not crashing."""
+film under a D65 sun against the core driven directly, a dielectric film on glass through the
+Thin Film node against the double-precision reference (its colour and its spectral EXR, at two
+thicknesses), and bad inputs reported, not crashing."""
 import pathlib
 import re
 import sys
@@ -12,6 +14,7 @@ import harness
 
 sys.path.insert(0, str(harness.ROOT / "tests" / "python"))
 sys.path.insert(0, str(harness.BUILD_DIR / "python"))
+sys.path.insert(0, str(harness.ROOT / "bench"))
 
 
 @pytest.fixture(scope="module")
@@ -117,6 +120,55 @@ def test_thin_film_under_d65_renders_as_the_core_says(cases):
     assert r > g > b and b < 0.7 * r
     assert direct["stats"]["spectral_share"] > 0.9
     assert "Spectral" in cases["renders"]["film_d65"]["log"]   # the stats line shows the share
+
+
+FILM_N, GLASS_N = 2.0, 1.5
+FILM_ON_GLASS_NM = {"film_glass_120": 120.0, "film_glass_1200": 1200.0}   # as nodes_cases.py
+FILM_DELTA_E_TOLERANCE = 0.25   # CIEDE2000; measured 0.031 (120 nm) and 0.050 (1200 nm) at 32 bins
+
+
+def film_on_glass_delta_e(rgb, thickness_nm):
+    import stability_chart as sc
+    from metrics import delta_e2000, lab_from_linear_srgb
+    reference = sc.film_reference_rgb([(FILM_N, thickness_nm)], 0.0, GLASS_N)
+    return float(delta_e2000(lab_from_linear_srgb(rgb), lab_from_linear_srgb(reference)))
+
+
+def test_thin_film_node_colour_follows_its_thickness(cases):
+    """A 120 nm n = 2 film on glass is magenta-red; ten times thicker its fringes crowd together
+    and it is nearly grey (17.8 dE apart). Each render is within a fraction of a dE of its
+    double-precision reference (R x D65 on a 0.02 nm grid)."""
+    colours = {}
+    for name, thickness_nm in FILM_ON_GLASS_NM.items():
+        image = rendered(cases, name)["image"][..., :3]
+        assert np.ptp(image, axis=(0, 1)).max() < 1e-5          # one colour: normal incidence everywhere
+        colours[name] = image.mean(axis=(0, 1))
+        error = film_on_glass_delta_e(colours[name], thickness_nm)
+        assert error < FILM_DELTA_E_TOLERANCE, f"{thickness_nm:g} nm film: {error:.3f} dE from the reference " \
+                                               f"(tolerance {FILM_DELTA_E_TOLERANCE})"
+    from metrics import delta_e2000, lab_from_linear_srgb
+    apart = float(delta_e2000(lab_from_linear_srgb(colours["film_glass_120"]), lab_from_linear_srgb(colours["film_glass_1200"])))
+    assert apart > 10.0, f"the two thicknesses render only {apart:.2f} dE apart"
+
+
+def test_thin_film_node_spectral_exr_holds_the_films_spectrum_band_by_band(cases):
+    """The core's spectral EXR of the Blender render, read with oiiotool: band l (from its
+    channel name) is R(0 deg, l) x D65's average over the bin, R from Airy's formula."""
+    import thin_film_reference as reference
+    from exr_channels import read_spectral_exr
+    from spectral_reference import d65_bin_averages, xyz_of_bands, xyz_of_rgb
+    wavelengths, bands, rgb = read_spectral_exr(cases["_dir"] / "film_glass_120_spectral_1.exr")
+    assert len(wavelengths) == 32
+    reflectance = 0.5 * sum(reference.airy(pol, 1.0, FILM_N, 120.0, GLASS_N, 0.0, wavelengths) for pol in "sp")
+    expected = reflectance * d65_bin_averages(32)
+    worst = float(np.max(np.abs(bands / expected - 1.0)))
+    # Measured 2.2e-6; a 5 % scale or the order reversed is >= 5e-2 off.
+    assert worst < 2e-5, f"EXR bands off by up to {worst:.2e} of R x D65 (tolerance 2e-5)"
+    frame = rendered(cases, "film_glass_120")["image"][..., :3]
+    np.testing.assert_allclose(rgb, frame, rtol=1e-5, atol=1e-7)        # the same picture, same rows
+    xyz_bands, xyz_frame = xyz_of_bands(bands, 32), xyz_of_rgb(frame)
+    worst = float(np.max(np.abs(xyz_bands - xyz_frame)) / xyz_frame.max())
+    assert worst < 1e-5, f"XYZ of the EXR bands vs Combined: {worst:.2e} of the peak (measured 2.7e-7, tolerance 1e-5)"
 
 
 def test_rgb_material_without_morpho_nodes_stays_rgb(cases):

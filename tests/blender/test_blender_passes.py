@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 import harness
-from exr_channels import read_exr_channels
+from exr_channels import read_exr_channels, read_spectral_exr
 from test_blender_command_line import make_blend, render_args
 
 LAYER = "ViewLayer"
@@ -45,7 +45,25 @@ def test_spectral_exr_is_written_upright_next_to_the_blend(film_frame):
     bands = [name for name in spectral if name.startswith("S0.")]
     assert len(bands) == 16                               # the default 16 sampled bins
     # Same picture, same orientation as Blender's frame (both files have row 0 at the top).
-    assert np.allclose(spectral["R"], frame[f"{LAYER}.Combined.R"], atol=1e-5)
+    for channel in "RGB":
+        assert np.allclose(spectral[channel], frame[f"{LAYER}.Combined.{channel}"], atol=1e-5)
+
+
+def test_spectral_exr_bands_integrate_to_the_spectral_part(film_frame):
+    """The bands, ordered by the wavelengths their names give and integrated against the CMFs
+    bin by bin, are the XYZ of Blender's Morpho Spectral Part pass: measured 4.7e-8 of the peak;
+    a 5 % scale of the bands is 5e-2 off, their order reversed 0.32."""
+    import sys
+    sys.path.insert(0, str(harness.ROOT / "tests" / "python"))
+    sys.path.insert(0, str(harness.BUILD_DIR / "python"))
+    from spectral_reference import bin_centres, xyz_of_bands, xyz_of_rgb
+    directory, _ = film_frame
+    wavelengths, bands, _ = read_spectral_exr(directory / "spectral_0001.exr")
+    np.testing.assert_allclose(wavelengths, bin_centres(16), atol=1e-4)
+    spectral_part = xyz_of_rgb(passes(read_exr_channels(directory / "frame_1.exr"), "Morpho Spectral Part"))
+    assert spectral_part.max() > 0.01
+    worst = float(np.max(np.abs(xyz_of_bands(bands) - spectral_part)) / spectral_part.max())
+    assert worst < 1e-5, f"XYZ of the bands vs the spectral part: {worst:.2e} of the peak (tolerance 1e-5)"
 
 
 def test_rgb_only_render_has_an_empty_spectral_part(tmp_path):

@@ -8,7 +8,6 @@ A scale (the spectrum 5 % too bright) or a reversed wavelength order breaks the 
 bands' XYZ moves) and the band-by-band check against the film's own spectrum.
 """
 import pathlib
-import re
 import shutil
 import sys
 
@@ -71,37 +70,19 @@ def test_bands_integrate_to_the_spectral_part_in_a_hybrid_render():
     assert np.max(np.abs(bands - combined)) / combined.max() < 1e-5
 
 
-def read_spectral_exr(path):
-    """{wavelength_nm: (H, W) band} and the RGB of a spectral EXR (Fichet et al. 2021 names:
-    S0.<wavelength with a decimal comma>nm), read with oiiotool, not with the core."""
+def test_spectral_exr_bands_are_the_spectrum_pass_at_the_wavelengths_their_names_give(tmp_path):
     if shutil.which("oiiotool") is None:
         pytest.skip("oiiotool (Debian openimageio-tools) is not installed")
-    from exr_channels import read_exr_channels
-    channels = read_exr_channels(path)
-    bands = {}
-    for name, values in channels.items():
-        match = re.fullmatch(r"S0\.(\d+),(\d+)nm", name)
-        if match:
-            bands[float(f"{match.group(1)}.{match.group(2)}")] = values
-    rgb = np.stack([channels[c] for c in "RGB"], axis=-1)
-    return bands, rgb
-
-
-def test_spectral_exr_bands_are_the_spectrum_pass_at_the_wavelengths_their_names_give(tmp_path):
+    from exr_channels import read_spectral_exr
     path = tmp_path / "film.exr"
     result = gold_bug_scene(16, 12).render({"samples": 2, "spectrum": True, "spectral_exr": str(path)})
-    bands, rgb = read_spectral_exr(path)
-    assert sorted(bands) == pytest.approx(list(result["wavelengths_nm"]), abs=1e-4)
-    film = result["spectral_mask"] > 0.5
-    assert film.sum() > 10
-    for i, wavelength in enumerate(result["wavelengths_nm"]):
-        band = bands[min(bands, key=lambda w: abs(w - wavelength))]
-        np.testing.assert_allclose(band, result["spectrum"][..., i], rtol=1e-6, atol=1e-7,
-                                   err_msg=f"EXR band {wavelength} nm")
+    wavelengths, bands, rgb = read_spectral_exr(path)
+    np.testing.assert_allclose(wavelengths, result["wavelengths_nm"], atol=1e-4)
+    assert (result["spectral_mask"] > 0.5).sum() > 10                     # the film is in the frame
+    np.testing.assert_allclose(bands, result["spectrum"], rtol=1e-6, atol=1e-7)
     np.testing.assert_allclose(rgb, result["combined"][..., :3], rtol=1e-6, atol=1e-7)
     # The file on its own: its bands' XYZ is its spectral part's (here Combined minus the RGB
     # elements' share, taken from the render).
-    ordered = np.stack([bands[w] for w in sorted(bands)], axis=-1)
     spectral = xyz_of_rgb(rgb) - xyz_of_rgb(result["rgb_part"])
-    worst = float(np.max(np.abs(xyz_of_bands(ordered) - spectral)) / spectral.max())
+    worst = float(np.max(np.abs(xyz_of_bands(bands) - spectral)) / spectral.max())
     assert worst < 1e-5, f"XYZ of the EXR bands vs the spectral part: {worst:.2e} of the peak (tolerance 1e-5)"

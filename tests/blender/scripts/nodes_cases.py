@@ -6,7 +6,9 @@
 - edits a film's layers through the operators; checks the nodes' poll;
 - renders Morpho materials through Cycles;
 - renders with Morpho: a thin film under a D65 sun (for comparison with the core driven
-  directly), and bad inputs (each case's output between "@@case" and "@@end" lines).
+  directly), a smooth dielectric film on glass under a D65 world at two thicknesses (120 nm and
+  ten times that, with a spectral EXR), and bad inputs (each case's output between "@@case" and
+  "@@end" lines).
 
 Writes <out>/results.json and <out>/<case>.npy (images read back from EXR, row 0 = top).
 Usage: blender -b --factory-startup --python nodes_cases.py -- <out_dir>
@@ -167,6 +169,22 @@ def film_scene(name, material, engine="MORPHO"):
     return scene
 
 
+FILM_ON_GLASS_NM = {"film_glass_120": 120.0, "film_glass_1200": 1200.0}
+
+
+def film_on_glass_scene(name, thickness_nm, out_dir):
+    """A smooth n = 2 film on glass (n = 1.5) seen at normal incidence under a uniform D65 world:
+    every pixel is R(0 deg, l) x D65(l); 32 bins, and the per-pixel spectrum as a spectral EXR."""
+    scene = kit.new_scene(name, 8, 8)
+    morpho_kit.top_down_scene(scene, morpho_kit.single_film_material(f"Film{name}", thickness_nm), size=8)
+    morpho_kit.spectrum_world(scene, "D65")
+    scene.morpho.samples = 1
+    scene.morpho.spectral_samples = 32
+    scene.morpho.spectral_exr = os.path.join(out_dir, f"{name}_spectral_#")
+    scene.frame_current = 1
+    return scene
+
+
 def bad_inputs(scene_name, material_edit):
     material = morpho_kit.film_material(f"Bad{scene_name}")
     material_edit(material.node_tree)
@@ -213,6 +231,8 @@ def unconnected(tree):
 def morpho_renders(out_dir):
     results = {}
     render_case("film_d65", film_scene("film_d65", morpho_kit.film_material("FilmD65")), out_dir, results)
+    for name, thickness_nm in FILM_ON_GLASS_NM.items():
+        render_case(name, film_on_glass_scene(name, thickness_nm, out_dir), out_dir, results)
     rgb_plane = kit.diffuse_material("PlainGrey", (0.5, 0.5, 0.5))
     render_case("plain_rgb", film_scene("plain_rgb", rgb_plane), out_dir, results)
     for name, edit in (("missing_csv", missing_csv), ("malformed_csv", malformed_csv(out_dir)),
