@@ -8,7 +8,7 @@ JOBS      ?= $(shell nproc)
 export MORPHO_BUILD_DIR := $(abspath $(BUILD_DIR))
 export MORPHO_BLENDER := $(BLENDER)
 
-.PHONY: all deps configure build test test-cpp test-python demo scenes bench bench-table1 bench-accuracy bench-stability clean
+.PHONY: all deps configure build test test-cpp test-python test-mutations demo scenes bench bench-table1 bench-accuracy bench-stability clean
 
 all: build
 
@@ -30,6 +30,11 @@ test-python: build
 	$(PYTHON) -m pytest -q tests
 
 test: test-cpp test-python
+
+# Deliberate bugs against the suite (a bench, not CI): which tests catch each (docs/TESTING.md).
+# MUTATION_ARGS passes options, e.g. MUTATION_ARGS="--cpp --update-docs" or "--only spectrum_scaled".
+test-mutations: build
+	$(PYTHON) tests/mutations/run.py $(MUTATION_ARGS)
 
 # Every scene of blend_scenes/ as a .blend (and scenes.json with triangle counts) in build/scenes.
 scenes: build

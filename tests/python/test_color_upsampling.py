@@ -3,6 +3,7 @@ import numpy as np
 import pytest
 
 import morpho_core as mc
+from todays_bounds import assert_no_worse_than
 
 NM = np.arange(360.0, 831.0)
 
@@ -32,7 +33,8 @@ def test_sun_round_trip_is_measured():
     error = np.abs(rgb_of_reflectances(spectra) - rgb).max(axis=1)
     clamped = np.array([mc.sun_clamped_energy(c) for c in rgb])
     assert error[clamped == 0.0].max() < 1e-5  # three Gaussians solve the colour exactly ...
-    assert 0.01 < error.max() < 0.1  # ... until the [0, 1] bound bites (docs/SPECTRAL.md: 0.073)
+    # ... until the [0, 1] bound bites (docs/SPECTRAL.md: 0.073 today; a bound, not an expected value)
+    assert_no_worse_than(float(error.max()), 0.073, "Sun's largest round-trip error on the cube", absolute=0.002)
     np.testing.assert_allclose(spectra[-1], 1.0)  # white is the perfect reflector
 
 

@@ -9,6 +9,7 @@ from render_scenes import gold_bug_scene
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[2] / "bench"))
 from metrics import XYZ_FROM_LINEAR_SRGB, image_delta_e  # noqa: E402
+from todays_bounds import assert_no_worse_than  # noqa: E402
 
 SAMPLES = 4
 
@@ -102,10 +103,12 @@ def test_modes_differ_where_the_film_is_and_agree_elsewhere():
     untouched = results["hybrid"]["spectral_mask"] == 0.0  # no sample of these pixels met the film
     for m in ("rgb", "rgb_integrated"):
         np.testing.assert_array_equal(results[m]["combined"][untouched], results["hybrid"]["combined"][untouched])
-    # The classic three-wavelength shortcut is visibly off on the film; integration is close.
+    # The classic three-wavelength shortcut is visibly off on the film (mean 2.81 dE today),
+    # integration closer (0.78): bounds that allow either to improve, not expected values.
     shortcut = image_delta_e(results["rgb"]["combined"], results["hybrid"]["combined"], mask=mask)["mean"]
     integrated = image_delta_e(results["rgb_integrated"]["combined"], results["hybrid"]["combined"], mask=mask)["mean"]
-    assert integrated < shortcut
+    assert_no_worse_than(shortcut, 2.81, "rgb mode vs hybrid on the film")
+    assert_no_worse_than(integrated, 0.78, "rgb_integrated vs hybrid on the film")
 
 
 def test_spectral_exr_is_readable_by_oiiotool(tmp_path):

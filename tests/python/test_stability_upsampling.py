@@ -41,7 +41,7 @@ SUN_MISSES_TODAY = {(1, 0, 0): (0.073, 5.64), (0, 0, 1): (0.058, 9.21), (0, 1, 0
 def test_sun_misses_bright_saturated_colours_by_no_more_than_today(rgb, kind):
     _, back, target = sc.upsampling_round_trip(rgb, "sun", kind)
     largest, delta_e = float(np.abs(back - target).max()), sc.rgb_delta_e(back, target)
-    assert_no_worse_than(largest, SUN_MISSES_TODAY[rgb][0], f"Sun's method, largest error for {rgb}")
+    assert_no_worse_than(largest, SUN_MISSES_TODAY[rgb][0], f"Sun's method, largest error for {rgb}", absolute=0.002)
     assert_no_worse_than(delta_e, SUN_MISSES_TODAY[rgb][1], f"Sun's method, dE for {rgb}")
     if delta_e > 0.5:   # a miss is reported as the energy the bound clamped away
         assert morpho_core.sun_clamped_energy(np.array(rgb, float), kind) > 0.0
@@ -142,7 +142,7 @@ def test_an_over_unit_albedo_is_kept_by_rgb_modes_and_spectral_mode_strays_no_fu
     assert over_unit_red("rgb", upsampling) == pytest.approx(1.5, rel=1e-5)
     assert over_unit_red("hybrid", upsampling) == pytest.approx(1.5, rel=1e-5)
     gap = abs(over_unit_red("spectral", upsampling) - 1.5)
-    assert_no_worse_than(gap, {"jakob_hanika": 0.505, "sun": 0.508}[upsampling], "spectral mode's gap to 1.5")
+    assert_no_worse_than(gap, {"jakob_hanika": 0.505, "sun": 0.508}[upsampling], "spectral mode's gap to 1.5", absolute=0.002)
 
 
 @pytest.mark.xfail(strict=False, reason="spectral mode clamps an upsampled reflectance to 1 (docs/STABILITY.md)")
