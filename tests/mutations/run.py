@@ -150,12 +150,11 @@ def edit(path, old, new):
     path.write_text(text.replace(old, new))
 
 
-def restore_mutant(tree):
-    """The mutant copy back to the unpatched sources, with every file a C++ mutation patches
-    touched: copies keep their old times, and make must rebuild what a patch changed."""
-    if not tree.exists():
-        return
-    copy_tree(tree)
+def prepare_mutant(tree, patch=()):
+    """The mutant copy with the unpatched sources plus `patch`, and every file a C++ mutation
+    patches touched: copies keep the original times, and make must rebuild both the file a
+    previous mutation patched (restored) and the one patched now."""
+    copy_tree(tree, patch)
     for mutation in MUTATIONS:
         if mutation.kind == "cpp":
             (tree / mutation.patch[0]).touch()
@@ -189,7 +188,10 @@ def run_pytest(tree, build, tests, mutation_name, report_path, timeout):
 def run_gtest(build, pattern):
     binary = build / "morpho_tests"
     completed = subprocess.run([str(binary), f"--gtest_filter={pattern}", "--gtest_brief=1"], capture_output=True, text=True)
-    return [line.split()[-1] for line in completed.stdout.splitlines() if line.startswith("[  FAILED  ]") and "." in line]
+    # "[  FAILED  ] Light.AreaEllipseMatchesItsOnAxisClosedForm (14 ms)"; the summary lines
+    # ("[  FAILED  ] 1 test, listed below:") name no test.
+    names = [line.split("]", 1)[1].split()[0] for line in completed.stdout.splitlines() if line.startswith("[  FAILED  ]")]
+    return sorted({name for name in names if "." in name})
 
 
 def cpp_build(tree, jobs):
@@ -279,8 +281,7 @@ def main():
                 copy_tree(tree, mutation.patch)
                 build, runtime_name = build_dir_for(tree, BUILD), ""
             else:
-                restore_mutant(mutant_tree)
-                copy_tree(mutant_tree, mutation.patch)
+                prepare_mutant(mutant_tree, mutation.patch)
                 build, tree, runtime_name = cpp_build(mutant_tree, args.jobs), mutant_tree, ""
                 gtest_failed = [f"morpho_tests::{name}" for name in run_gtest(build, mutation.gtest)] if mutation.gtest else []
             outcomes = run_pytest(tree, build, tests, runtime_name, work / f"{mutation.name}.json", args.timeout)
@@ -290,7 +291,8 @@ def main():
                          "xpassed": xpassed, "tests": len(outcomes), "seconds": round(time.monotonic() - tick, 1)})
             print(f"[{number}/{len(selected)}] {mutation.name}: {len(failed)} failing of {len(outcomes)} "
                   f"({rows[-1]['seconds']} s)", flush=True)
-        restore_mutant(mutant_tree)
+        if mutant_tree.exists():
+            prepare_mutant(mutant_tree)    # the sources unpatched again (rebuilt at the next run)
     finally:
         shutil.rmtree(work, ignore_errors=True)
 
