@@ -121,6 +121,7 @@ class PyScene {
     stats["spectral_share"] = result.stats.rays.shading ? double(result.stats.rays.spectral_shading) / double(result.stats.rays.shading) : 0.0;
     stats["spectral"] = result.spectral_description;
     stats["mode"] = render_mode_name(settings.mode);
+    stats["integrator"] = integrator_kind_name(settings.integrator);
     out["stats"] = stats;
     out["cancelled"] = result.cancelled;
     return out;

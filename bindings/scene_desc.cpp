@@ -154,7 +154,10 @@ Element element_from_dict(const py::handle& obj, Scene& scene, const std::string
   if (type == "mirror") {
     return MirrorElement{tint_from_dict(d, scene, Rgb(1.0f), weight, false), fresnel_from_string(d), positive_ior(d, 1.5f)};
   }
-  if (type == "glass") return GlassElement{tint_from_dict(d, scene, Rgb(1.0f), weight, false), positive_ior(d, 1.45f)};
+  if (type == "glass") {
+    // Blender's Glass BSDF: roughness 0 (the default) is smooth; rough glass is GGX (alpha = r^2).
+    return GlassElement{tint_from_dict(d, scene, Rgb(1.0f), weight, false), positive_ior(d, 1.45f), -1, roughness_alpha(d, 0.0f)};
+  }
   if (type == "spectral_dielectric") {
     // A dispersive dielectric: n(lambda) per wavelength; RGB modes use n at 550 nm.
     RefractiveIndex n = refractive_index_from_desc(d.get("n"), d.what() + " n");
@@ -222,6 +225,7 @@ LightDesc light_from_dict(const py::handle& desc) {
   l.size = d.get_float("size", 1.0f);
   l.size_y = d.get_float("size_y", l.size);
   if (d.has("spectrum")) l.spectrum = spectrum_from_desc(d.get("spectrum"), "light spectrum");
+  l.name = d.get_string("name", "");
   return l;
 }
 
@@ -272,6 +276,29 @@ RenderSettings settings_from_dict(const py::handle& desc) {
   const DictReader d(desc, "render settings");
   s.samples = d.get_int("samples", s.samples);
   s.max_depth = d.get_int("max_depth", s.max_depth);
+  // Cycles' Light Paths (render_settings.h, LightPathSettings).
+  LightPathSettings& lp = s.light_paths;
+  lp.max_bounces = d.get_int("max_bounces", lp.max_bounces);
+  lp.diffuse_bounces = d.get_int("diffuse_bounces", lp.diffuse_bounces);
+  lp.glossy_bounces = d.get_int("glossy_bounces", lp.glossy_bounces);
+  lp.transmission_bounces = d.get_int("transmission_bounces", lp.transmission_bounces);
+  lp.transparent_max_bounces = d.get_int("transparent_max_bounces", lp.transparent_max_bounces);
+  lp.min_light_bounces = d.get_int("min_light_bounces", lp.min_light_bounces);
+  lp.sample_clamp_direct = d.get_float("sample_clamp_direct", lp.sample_clamp_direct);
+  lp.sample_clamp_indirect = d.get_float("sample_clamp_indirect", lp.sample_clamp_indirect);
+  for (const char* key : {"max_bounces", "diffuse_bounces", "glossy_bounces", "transmission_bounces", "transparent_max_bounces",
+                          "min_light_bounces"}) {
+    if (d.get_int(key, 0) < 0) d.fail(key, "must not be negative");
+    if (d.get_int(key, 0) > kMaxPathBounces) d.fail(key, "must be at most " + std::to_string(kMaxPathBounces));
+  }
+  for (const char* key : {"sample_clamp_direct", "sample_clamp_indirect"}) {
+    if (d.get_float(key, 0.0f) < 0.0f) d.fail(key, "must not be negative (0 turns the clamp off)");
+  }
+  const std::string rgb_to_spectrum = d.get_string("rgb_to_spectrum", "smooth");
+  if (rgb_to_spectrum == "smooth") s.rgb_to_spectrum = RgbToSpectrumMethod::Smooth;
+  else if (rgb_to_spectrum == "primaries") s.rgb_to_spectrum = RgbToSpectrumMethod::Primaries;
+  else if (rgb_to_spectrum == "jakob_hanika") s.rgb_to_spectrum = RgbToSpectrumMethod::JakobHanika;
+  else d.fail("rgb_to_spectrum", "must be 'smooth', 'primaries' or 'jakob_hanika' (got '" + rgb_to_spectrum + "')");
   s.threads = d.get_int("threads", s.threads);
   s.transparent = d.get_bool("transparent", s.transparent);
   s.tile_size = d.get_int("tile_size", s.tile_size);
@@ -293,6 +320,7 @@ RenderSettings settings_from_dict(const py::handle& desc) {
   s.world_lighting = d.get_bool("world_lighting", s.world_lighting);
   try {
     s.mode = render_mode_from_name(d.get_string("mode", "hybrid"));
+    s.integrator = integrator_kind_from_name(d.get_string("integrator", "path"));
     s.upsampling = upsampling_method_from_name(d.get_string("upsampling", "jakob_hanika"));
   } catch (const InputError& e) {
     throw py::value_error(std::string("render settings: ") + e.what());

@@ -10,7 +10,7 @@ set(MORPHO_DATA_FILES
   water_hale_querry1973.csv sio2_malitson1965_fused_silica.csv
   mgf2_dodge1984_ordinary.csv mgf2_dodge1984_extraordinary.csv
   tio2_devore1951_rutile_ordinary.csv tio2_devore1951_rutile_extraordinary.csv tio2_siefke2016_ald_film.csv
-  chitin_leertouwer2011_cauchy.csv)
+  chitin_leertouwer2011_cauchy.csv smooth_rgb_basis.csv)
 set(MORPHO_GENERATED_DIR ${PROJECT_BINARY_DIR}/generated/color)
 list(TRANSFORM MORPHO_DATA_FILES PREPEND ${MORPHO_DATA_DIR}/ OUTPUT_VARIABLE morpho_data_paths)
 add_custom_command(
@@ -71,7 +71,8 @@ target_sources(morpho_core_lib PRIVATE
   blackbody.cpp
   daylight.cpp
   optical_constants.cpp
-  reference_reflectances.cpp)
+  reference_reflectances.cpp
+  smooth_rgb_basis.cpp)
 
 if(MORPHO_BUILD_TESTS)
   target_sources(morpho_tests PRIVATE
@@ -91,7 +92,8 @@ if(MORPHO_BUILD_TESTS)
     blackbody_test.cpp
     daylight_test.cpp
     optical_constants_test.cpp
-    reference_reflectances_test.cpp)
+    reference_reflectances_test.cpp
+    smooth_rgb_basis_test.cpp)
 endif()
 
 # CIEDE2000, for choosing the spectral resolution a scene needs (render/spectral_auto.h).

@@ -1,9 +1,24 @@
 # render: camera, lights, materials, radiance, film, integrator, tiled renderer.
 target_sources(morpho_core_lib PRIVATE
+  bsdf/bsdf.cpp
+  bsdf/bsdf_at.cpp
+  bsdf/dielectric.cpp
+  bsdf/dispersive_dielectric.cpp
+  bsdf/glossy.cpp
+  bsdf/lambert.cpp
+  bsdf/mirror.cpp
+  bsdf/shading_context.cpp
+  bsdf/thin_film.cpp
   camera.cpp
   film.cpp
   integrator.cpp
+  integrators/hybrid_path.cpp
+  integrators/path.cpp
+  integrators/whitted.cpp
   light.cpp
+  lights/alias_table.cpp
+  lights/lamp.cpp
+  lights/scene_lights.cpp
   material.cpp
   ray_benchmark.cpp
   render_mode.cpp
@@ -14,6 +29,7 @@ target_sources(morpho_core_lib PRIVATE
   spectral_exr.cpp
   spectral_sample.cpp
   spectral_scene.cpp
+  surface_point.cpp
 )
 if(MORPHO_BUILD_TESTS)
   target_sources(morpho_tests PRIVATE

@@ -5,11 +5,11 @@
 
 #include "base/error.h"
 #include "color/colorimetry.h"
-#include "render/sampling.h"
+#include "render/lights/lamp.h"
 
 namespace morpho {
 
-Light::Light(const LightDesc& desc) : type_(desc.type) {
+Light::Light(const LightDesc& desc) : type_(desc.type), name_(desc.name) {
   if (!desc.color.is_finite() || !std::isfinite(desc.energy)) throw InputError("light: colour and strength must be finite");
   if (desc.energy < 0.0f || desc.color.r < 0.0f || desc.color.g < 0.0f || desc.color.b < 0.0f) {
     throw InputError("light: negative colour or strength");
@@ -53,69 +53,26 @@ Light::Light(const LightDesc& desc) : type_(desc.type) {
   }
 }
 
+float Light::spot_attenuation(Vec3 direction_from_light) const {
+  // Cycles 3.4 spot_light_attenuation: cos to the axis, smoothed over the blend region.
+  float attenuation = dot(axis_, direction_from_light);
+  if (attenuation <= cos_half_spot_) return 0.0f;
+  const float s = attenuation - cos_half_spot_;
+  if (s < spot_smooth_ && spot_smooth_ != 0.0f) attenuation *= smoothstep(0.0f, 1.0f, s / spot_smooth_);
+  return attenuation;
+}
+
+float Light::area() const {
+  if (type_ != LightType::Area) return 0.0f;
+  const float a = length(cross(axis_u_, axis_v_));
+  return round_ ? a * (kPi / 4.0f) : a;
+}
+
 bool Light::sample(Vec3 p, Vec2 u, LightSample& out) const {
-  switch (type_) {
-    case LightType::Point:
-    case LightType::Spot: {
-      const Vec3 to_p = p - position_;
-      const float d = length(to_p);
-      if (!(d > 0.0f)) return false;
-      const Vec3 light_n = to_p / d;
-      Vec3 q = position_;
-      if (radius_ > 0.0f) {  // disk facing the shading point
-        const Frame f = Frame::from_normal(light_n);
-        const Vec2 disk = sample_uniform_disk(u);
-        q = q + (f.s * disk.x + f.t * disk.y) * radius_;
-      }
-      Vec3 wi = q - p;
-      const float t = length(wi);
-      if (!(t > 0.0f)) return false;
-      wi = wi / t;
-      const float cos_light = dot(light_n, -wi);
-      float weight = cos_light / (t * t);
-      if (type_ == LightType::Spot) {
-        // Cycles 3.4 spot_light_attenuation: cos to the axis, smoothed over the blend region.
-        float attenuation = dot(axis_, -wi);
-        if (attenuation <= cos_half_spot_) return false;
-        const float s = attenuation - cos_half_spot_;
-        if (s < spot_smooth_ && spot_smooth_ != 0.0f) attenuation *= smoothstep(0.0f, 1.0f, s / spot_smooth_);
-        weight *= attenuation;
-      }
-      out = {wi, t, weight};
-      return weight > 0.0f;
-    }
-    case LightType::Sun: {
-      Vec3 wi = -axis_;
-      if (tan_half_angle_ > 0.0f) {
-        const Frame f = Frame::from_normal(wi);
-        const Vec2 disk = sample_uniform_disk(u);
-        wi = normalize(wi + (f.s * disk.x + f.t * disk.y) * tan_half_angle_);
-      }
-      out = {wi, std::numeric_limits<float>::infinity(), 1.0f};
-      return true;
-    }
-    case LightType::Area: {
-      Vec2 c;
-      if (round_) {
-        const Vec2 disk = sample_uniform_disk(u);
-        c = {0.5f * disk.x, 0.5f * disk.y};
-      } else {
-        c = {u.x - 0.5f, u.y - 0.5f};
-      }
-      const Vec3 q = position_ + axis_u_ * c.x + axis_v_ * c.y;
-      Vec3 wi = q - p;
-      const float t = length(wi);
-      if (!(t > 0.0f)) return false;
-      wi = wi / t;
-      const float cos_light = dot(axis_, -wi);  // emits from the front side only
-      if (cos_light <= 0.0f) return false;
-      // Uniform area sampling: radiance * A * cos_light / t^2 with the radiance's 1/A folded
-      // into the premultiplied colour.
-      out = {wi, t, cos_light / (t * t)};
-      return true;
-    }
-  }
-  return false;
+  LampSample s;
+  if (!sample_lamp(*this, p, u, s)) return false;
+  out = {s.wi, s.distance, s.delta ? s.emission : s.emission / s.pdf};
+  return out.weight > 0.0f;
 }
 
 }  // namespace morpho

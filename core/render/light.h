@@ -37,6 +37,7 @@ struct LightDesc {
   // normalised to luminance 1 and replaces `color`, so a white light switched to "D65" keeps
   // its brightness.
   std::optional<DenseSpectrum> spectrum;
+  std::string name;  // for messages
 };
 
 struct LightSample {
@@ -58,13 +59,29 @@ class Light {
   const DenseSpectrum* spectrum() const { return spectrum_ ? &*spectrum_ : nullptr; }
   bool is_delta_position() const { return (type_ == LightType::Point || type_ == LightType::Spot) && radius_ == 0.0f; }
   // Samples the light as seen from p; false when it cannot contribute (behind an area light,
-  // outside a spot cone).
+  // outside a spot cone). The Whitted integrator's form (lights/lamp.h has the path tracer's,
+  // with densities for MIS).
   bool sample(Vec3 p, Vec2 u, LightSample& out) const;
+
+  // Geometry, for lights/lamp.h.
+  const std::string& name() const { return name_; }
+  Vec3 position() const { return position_; }
+  Vec3 axis() const { return axis_; }  // the direction it shines along
+  Vec3 axis_u() const { return axis_u_; }
+  Vec3 axis_v() const { return axis_v_; }
+  bool round() const { return round_; }
+  float radius() const { return radius_; }
+  float tan_half_angle() const { return tan_half_angle_; }
+  // Cycles 3.4 spot_light_attenuation for a direction leaving the light: 0 outside the cone.
+  float spot_attenuation(Vec3 direction_from_light) const;
+  // Emitting area of an area light (0 when it has none): |u x v|, times pi/4 for disks/ellipses.
+  float area() const;
 
  private:
   LightType type_;
   Rgb rgb_;
   std::optional<DenseSpectrum> spectrum_;
+  std::string name_;
   Vec3 position_;
   Vec3 axis_;            // unit direction the light shines along (-Z of the light)
   Vec3 axis_u_, axis_v_; // area light edges (full length, world space)

@@ -54,9 +54,15 @@ bool is_achromatic(const Element& element) {
 }
 
 bool is_delta(const Element& element) {
-  if (std::holds_alternative<MirrorElement>(element) || std::holds_alternative<GlassElement>(element)) return true;
-  if (const auto* film = std::get_if<FilmElement>(&element)) return film->alpha < kMinGlossyAlpha;
-  return false;
+  return std::visit(
+      [](const auto& e) {
+        using T = std::decay_t<decltype(e)>;
+        if constexpr (std::is_same_v<T, MirrorElement>) return true;
+        else if constexpr (std::is_same_v<T, GlassElement>) return e.alpha < kMinGlossyAlpha;
+        else if constexpr (std::is_same_v<T, FilmElement>) return e.alpha < kMinGlossyAlpha;
+        else return false;
+      },
+      element);
 }
 
 void Material::finalize() {
@@ -65,24 +71,32 @@ void Material::finalize() {
   has_delta = has_lobes = has_spectral = false;
   glossy_alpha = 0.0f;
   for (Element& element : elements) {
+    // A glossy lobe smoother than GGX can represent is a mirror.
     if (auto* glossy = std::get_if<GlossyElement>(&element); glossy && glossy->alpha < kMinGlossyAlpha) {
       element = MirrorElement{glossy->tint, glossy->fresnel, glossy->ior};
     }
-    if (auto* e = std::get_if<EmissionElement>(&element)) {
-      if (e->radiance.spectral()) {
-        emission_spectral = e->radiance;  // one spectral emission per material
-      } else {
-        emission_rgb += e->radiance.rgb * e->radiance.scale;
-      }
-      continue;
-    }
+    if (auto* g = std::get_if<GlassElement>(&element); g && g->alpha < kMinGlossyAlpha) g->alpha = 0.0f;
+    const bool emission = std::visit(
+        [&](const auto& e) {
+          using T = std::decay_t<decltype(e)>;
+          if constexpr (std::is_same_v<T, EmissionElement>) {
+            if (e.radiance.spectral()) emission_spectral = e.radiance;  // one spectral emission per material
+            else emission_rgb += e.radiance.rgb * e.radiance.scale;
+            return true;
+          } else {
+            // The sharpest rough reflection lobe, for the Whitted integrator's world sampling.
+            float alpha = 0.0f;
+            if constexpr (std::is_same_v<T, GlossyElement>) alpha = e.alpha;
+            if constexpr (std::is_same_v<T, FilmElement>) alpha = e.alpha >= kMinGlossyAlpha ? e.alpha : 0.0f;
+            if (alpha > 0.0f) glossy_alpha = glossy_alpha > 0.0f ? std::min(glossy_alpha, alpha) : alpha;
+            return false;
+          }
+        },
+        element);
+    if (emission) continue;
     has_spectral |= is_spectral(element);
     if (is_delta(element)) has_delta = true;
     else has_lobes = true;
-    float alpha = 0.0f;
-    if (const auto* g = std::get_if<GlossyElement>(&element)) alpha = g->alpha;
-    if (const auto* f = std::get_if<FilmElement>(&element); f && f->alpha >= kMinGlossyAlpha) alpha = f->alpha;
-    if (alpha > 0.0f) glossy_alpha = glossy_alpha > 0.0f ? std::min(glossy_alpha, alpha) : alpha;
   }
 }
 

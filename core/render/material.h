@@ -53,10 +53,11 @@ struct MirrorElement {
   FresnelModel fresnel = FresnelModel::None;
   float ior = 1.5f;
 };
-struct GlassElement {  // smooth dielectric: Fresnel-weighted reflection plus tinted refraction
+struct GlassElement {  // dielectric: Fresnel-weighted reflection plus tinted refraction
   Tint tint;
   float ior = 1.45f;
-  int dispersion = -1;  // >= 0: index of a refractive-index table n(lambda) (spectral dielectric)
+  int dispersion = -1;  // >= 0: index of a refractive-index table n(lambda) (spectral dielectric, smooth)
+  float alpha = 0.0f;   // GGX alpha of a rough glass (Blender's Glass BSDF roughness^2); 0 = smooth
 };
 struct EmissionElement {
   Tint radiance;  // colour * strength; a strength-1 white surface has radiance 1 (Cycles)
@@ -102,6 +103,8 @@ struct Material {
   bool has_lobes = false;         // diffuse or glossy lobes that gather direct light
   bool has_spectral = false;
   float glossy_alpha = 0.0f;      // the sharpest rough-glossy lobe's alpha (0: none), for sampling
+  int id = -1;                    // index among the scene's shading materials (Scene::prepare_shading)
+  bool emissive() const { return !emission_rgb.is_black() || emission_spectral.spectral(); }
   void finalize();
 };
 

@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "optics/fresnel.h"
-#include "render/microfacet.h"
+#include "render/bsdf/microfacet.h"
 #include "render/sampling.h"
 
 namespace morpho {

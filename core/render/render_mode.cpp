@@ -24,6 +24,14 @@ const char* render_mode_name(RenderMode mode) {
   return "hybrid";
 }
 
+IntegratorKind integrator_kind_from_name(const std::string& name) {
+  if (name == "path") return IntegratorKind::Path;
+  if (name == "whitted") return IntegratorKind::Whitted;
+  throw InputError("integrator must be 'path' or 'whitted' (got '" + name + "')");
+}
+
+const char* integrator_kind_name(IntegratorKind kind) { return kind == IntegratorKind::Whitted ? "whitted" : "path"; }
+
 Rgb rgb_from_emission(const DenseSpectrum& emission) { return linear_srgb_from_xyz(xyz_from_emission(emission)); }
 
 Rgb rgb_from_reflectance_for_mode(const DenseSpectrum& reflectance, RenderMode mode) {
@@ -68,10 +76,16 @@ Material material_for_mode(const Material& material, const RenderSettings& setti
         const DenseSpectrum& s = spectra.at(size_t(tint.spectrum));
         tint = Tint{emission ? rgb_from_emission(s) : rgb_from_reflectance_for_mode(s, mode), -1, tint.scale};
       });
-      if (auto* film = std::get_if<FilmElement>(&element)) {
-        film->reduction = mode == RenderMode::Rgb ? SpectralReduction::ThreeWavelengths : SpectralReduction::CmfIntegrated;
-      }
-      if (auto* glass = std::get_if<GlassElement>(&element)) glass->dispersion = -1;  // RGB: no dispersion
+      std::visit(
+          [&](auto& e) {
+            using T = std::decay_t<decltype(e)>;
+            if constexpr (std::is_same_v<T, FilmElement>) {
+              e.reduction = mode == RenderMode::Rgb ? SpectralReduction::ThreeWavelengths : SpectralReduction::CmfIntegrated;
+            } else if constexpr (std::is_same_v<T, GlassElement>) {
+              e.dispersion = -1;  // RGB: no dispersion
+            }
+          },
+          element);
     }
   }
   out.finalize();

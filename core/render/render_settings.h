@@ -19,9 +19,43 @@ enum class RenderMode {
 RenderMode render_mode_from_name(const std::string& name);  // "hybrid", "spectral", "rgb", "rgb_integrated"
 const char* render_mode_name(RenderMode mode);
 
+enum class IntegratorKind {
+  Path,     // unidirectional path tracing with next-event estimation and MIS (the default)
+  Whitted,  // the paper's tracer: direct light + specular recursion to max_depth (Table 1)
+};
+IntegratorKind integrator_kind_from_name(const std::string& name);  // "path", "whitted"
+const char* integrator_kind_name(IntegratorKind kind);
+
+// How the path integrator turns gathered RGB light into a spectrum at a spectral element
+// (integrators/hybrid_path.h): the smooth linear basis (default), the upsampled primaries, or
+// Jakob-Hanika per conversion (not additive, hence biased on stochastic sums: for measuring).
+enum class RgbToSpectrumMethod { Smooth, Primaries, JakobHanika };
+
+// Cycles 3.4's Light Paths (scene.cycles): the same names and meanings. A bounce is a scattering
+// event; max_bounces caps all of them, the others each kind (diffuse reflection, glossy and
+// specular reflection, transmission). When a cap is passed the path still takes the emission of
+// the next surface or light it reaches (so max_bounces 0 is direct light with MIS), then ends.
+// Clamps: the most one sample's contribution may add, as the sum of its RGB channels over 3 (0 =
+// off); direct = light reaching the camera after at most one scattering, indirect = the rest.
+inline constexpr int kMaxPathBounces = 1024;  // the most any bounce setting may ask for
+
+struct LightPathSettings {
+  int max_bounces = 12;
+  int diffuse_bounces = 4;
+  int glossy_bounces = 4;
+  int transmission_bounces = 12;
+  int transparent_max_bounces = 8;  // no element is transparent yet: validated and kept
+  float sample_clamp_direct = 0.0f;
+  float sample_clamp_indirect = 10.0f;
+  int min_light_bounces = 0;  // Russian roulette starts after bounce min_light_bounces + 1
+};
+
 struct RenderSettings {
   int samples = 16;         // camera samples per pixel, stratified over the pixel
-  int max_depth = 8;        // specular reflection/refraction bounces
+  IntegratorKind integrator = IntegratorKind::Path;
+  LightPathSettings light_paths;  // the path integrator's bounces and clamps
+  RgbToSpectrumMethod rgb_to_spectrum = RgbToSpectrumMethod::Smooth;
+  int max_depth = 8;        // Whitted: specular reflection/refraction bounces
   int threads = 0;          // 0 = all cores
   bool transparent = false; // Film > Transparent: background not shown, alpha = coverage
   int tile_size = 32;

@@ -89,6 +89,14 @@ RenderResult render(Scene& scene, const RenderSettings& requested, const RenderC
   if (requested.samples < 1) throw InputError("render: samples must be at least 1");
   if (requested.max_depth < 0) throw InputError("render: max depth must not be negative");
   if (requested.tile_size < 1) throw InputError("render: tile size must be at least 1");
+  const LightPathSettings& lp = requested.light_paths;
+  for (int bounces : {lp.max_bounces, lp.diffuse_bounces, lp.glossy_bounces, lp.transmission_bounces, lp.transparent_max_bounces,
+                      lp.min_light_bounces}) {
+    if (bounces < 0 || bounces > kMaxPathBounces) throw InputError("render: bounce limits must be within 0-1024");
+  }
+  if (!(lp.sample_clamp_direct >= 0.0f) || !(lp.sample_clamp_indirect >= 0.0f)) {
+    throw InputError("render: sample clamps must not be negative (0 turns them off)");
+  }
   if (!scene.prepared()) scene.prepare();
   const auto setup_start = std::chrono::steady_clock::now();
   scene.prepare_shading(requested);

@@ -115,6 +115,13 @@ TEST(Renderer, MirrorReflectsTheWorld) {
   RenderSettings settings;
   settings.samples = 1;
   EXPECT_FLOAT_EQ(centre_pixel(render(scene, settings)), 0.4f);
+  // Cycles' max bounces 0 is direct light: the light a surface scatters straight to the camera,
+  // which for a mirror includes the world it reflects.
+  settings.light_paths.max_bounces = 0;
+  EXPECT_FLOAT_EQ(centre_pixel(render(scene, settings)), 0.4f);
+  // The Whitted tracer follows no reflection at depth 0.
+  settings.integrator = IntegratorKind::Whitted;
+  EXPECT_FLOAT_EQ(centre_pixel(render(scene, settings)), 0.4f);
   settings.max_depth = 0;
   EXPECT_FLOAT_EQ(centre_pixel(render(scene, settings)), 0.0f);
 }

@@ -133,6 +133,8 @@ void Scene::prepare_shading(const RenderSettings& settings) {
   effective_materials_.reserve(materials_.size());
   for (const auto& m : materials_) effective_materials_.push_back(material_for_mode(*m, settings, effective_spectra_));
   effective_default_ = material_for_mode(default_material_, settings, effective_spectra_);
+  for (size_t i = 0; i < effective_materials_.size(); ++i) effective_materials_[i].id = int(i);
+  effective_default_.id = int(effective_materials_.size());
   for (size_t i = 0; i < instance_descs_.size(); ++i) {
     PreparedInstance& inst = prepared_instances_[i];
     inst.slot_materials.clear();
@@ -142,6 +144,13 @@ void Scene::prepare_shading(const RenderSettings& settings) {
     if (inst.slot_materials.empty()) inst.slot_materials.push_back(&effective_default_);
   }
   shading_mode_ = settings.mode;
+}
+
+std::vector<const Material*> Scene::shading_materials() const {
+  std::vector<const Material*> out;
+  for (const Material& m : effective_materials_) out.push_back(&m);
+  out.push_back(&effective_default_);
+  return out;
 }
 
 void Scene::set_camera(const CameraDesc& desc) {
@@ -180,6 +189,26 @@ void Scene::prepare() {
   effective_spectra_ = spectra_;
   std::vector<const TriangleMesh*> meshes;
   for (const auto& m : meshes_) meshes.push_back(m.get());
+
+  // World bounds from each usable instance's transformed vertices (the sun's and the world's
+  // power estimates for light selection need the scene's size).
+  bool any = false;
+  Vec3 lo(1e30f), hi(-1e30f);
+  for (const PreparedInstance& inst : prepared_instances_) {
+    if (!inst.mesh) continue;
+    const MeshArrays& a = inst.mesh->arrays();
+    for (uint32_t i = 0; i < a.num_vertices; ++i) {
+      const Vec3 p = inst.world_from_object.point(inst.mesh->vertex(i));
+      if (!is_finite(p)) continue;
+      lo = min(lo, p);
+      hi = max(hi, p);
+      any = true;
+    }
+  }
+  if (any) {
+    bounds_min_ = lo;
+    bounds_max_ = hi;
+  }
 
   const auto start = std::chrono::steady_clock::now();
   embree_ = std::make_unique<EmbreeScene>(meshes, geometry);

@@ -95,6 +95,11 @@ class Scene {
   const std::vector<DenseSpectrum>& spectra() const { return effective_spectra_; }
   const std::vector<ThinFilm>& films() const { return films_; }
   const std::vector<RefractiveIndex>& dispersions() const { return dispersions_; }
+  // The materials instances shade with after prepare_shading(), indexed by Material::id.
+  std::vector<const Material*> shading_materials() const;
+  // World-space bounds of every instance (after prepare()); empty scene: a unit box.
+  Vec3 bounds_min() const { return bounds_min_; }
+  Vec3 bounds_max() const { return bounds_max_; }
   // True when some material of a visible instance has a spectral element (as authored).
   bool has_spectral_elements() const;
   RenderMode shading_mode() const { return shading_mode_; }
@@ -121,6 +126,7 @@ class Scene {
   std::unique_ptr<Camera> camera_;
   std::vector<PreparedInstance> prepared_instances_;
   double bvh_build_seconds_ = 0.0;
+  Vec3 bounds_min_{-1.0f, -1.0f, -1.0f}, bounds_max_{1.0f, 1.0f, 1.0f};
 };
 
 }  // namespace morpho

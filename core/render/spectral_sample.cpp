@@ -18,6 +18,9 @@ SpectralSample::SpectralSample(const SpectralScene* scene) : scene_(scene) {
     light_stamp_.assign(s.lights().size(), 0);
     reflectances_.resize(s.spectra().size());
     reflectance_stamp_.assign(s.spectra().size(), 0);
+    const size_t materials = s.shading_materials().size();
+    material_emission_.resize(materials);
+    material_emission_stamp_.assign(materials, 0);
   }
 }
 
@@ -105,23 +108,71 @@ SampledSpectrum SpectralSample::spectral_from_rgb(Rgb rgb) {
     basis_->reflectance_from_values(values, out);  // identity except Composite (projection)
     return out;
   }
-  const SampledSpectrum* primaries[3];
-  if (stochastic_) {
-    if (primaries_stamp_ != generation_) {
-      for (int c = 0; c < 3; ++c) {
-        primaries_[c] = SampledSpectrum::uninitialized(wavelengths_.n);
-        for (int k = 0; k < wavelengths_.n; ++k) primaries_[c][k] = scene_->primary_dense(c)(wavelengths_.lambda_nm[k]);
-      }
-      primaries_stamp_ = generation_;
-    }
-    for (int c = 0; c < 3; ++c) primaries[c] = &primaries_[c];
-  } else {
-    for (int c = 0; c < 3; ++c) primaries[c] = &scene_->primary(c);
-  }
+  const SampledSpectrum* primary[3];
+  primaries(primary);
   SampledSpectrum out(basis_->size(), 0.0f);
   for (int c = 0; c < 3; ++c)
-    if (rgb[c] != 0.0f) out.add_scaled(*primaries[c], rgb[c]);
+    if (rgb[c] != 0.0f) out.add_scaled(*primary[c], rgb[c]);
   return out;
+}
+
+void SpectralSample::primaries(const SampledSpectrum* out[3]) {
+  if (!stochastic_) {
+    for (int c = 0; c < 3; ++c) out[c] = &scene_->primary(c);
+    return;
+  }
+  if (primaries_stamp_ != generation_) {
+    for (int c = 0; c < 3; ++c) {
+      primaries_[c] = SampledSpectrum::uninitialized(wavelengths_.n);
+      for (int k = 0; k < wavelengths_.n; ++k) primaries_[c][k] = scene_->primary_dense(c)(wavelengths_.lambda_nm[k]);
+    }
+    primaries_stamp_ = generation_;
+  }
+  for (int c = 0; c < 3; ++c) out[c] = &primaries_[c];
+}
+
+void SpectralSample::add_spectral_from_rgb_linear(Rgb rgb, SampledSpectrum& out) {
+  if (out.size() == 0) out = SampledSpectrum(basis_->size(), 0.0f);
+  if (rgb.is_black()) return;
+  if (!stochastic_) {
+    for (int c = 0; c < 3; ++c)
+      if (rgb[c] != 0.0f) out.add_scaled(scene_->smooth_primary(c), rgb[c]);
+    return;
+  }
+  if (smooth_stamp_ != generation_) {
+    for (int c = 0; c < 3; ++c) {
+      smooth_[c] = SampledSpectrum::uninitialized(wavelengths_.n);
+      for (int k = 0; k < wavelengths_.n; ++k) smooth_[c][k] = scene_->smooth_primary_dense(c)(wavelengths_.lambda_nm[k]);
+    }
+    smooth_stamp_ = generation_;
+  }
+  for (int c = 0; c < 3; ++c)
+    if (rgb[c] != 0.0f) out.add_scaled(smooth_[c], rgb[c]);
+}
+
+void SpectralSample::add_spectral_from_rgb(Rgb rgb, SampledSpectrum& out, bool use_primaries) {
+  if (out.size() == 0) out = SampledSpectrum(basis_->size(), 0.0f);
+  if (rgb.is_black()) return;
+  if (!use_primaries) {
+    out += spectral_from_rgb(rgb);  // Jakob-Hanika per conversion (or primaries where it cannot)
+    return;
+  }
+  const SampledSpectrum* primary[3];
+  primaries(primary);
+  for (int c = 0; c < 3; ++c)
+    if (rgb[c] != 0.0f) out.add_scaled(*primary[c], rgb[c]);
+}
+
+const SampledSpectrum& SpectralSample::material_emission(int id) {
+  if (!stochastic_) return scene_->material_emission(id);
+  if (material_emission_stamp_[size_t(id)] != generation_) {
+    SampledSpectrum& s = material_emission_[size_t(id)];
+    s = SampledSpectrum::uninitialized(wavelengths_.n);
+    const DenseSpectrum& dense = scene_->material_emission_dense(id);
+    for (int k = 0; k < wavelengths_.n; ++k) s[k] = dense(wavelengths_.lambda_nm[k]);
+    material_emission_stamp_[size_t(id)] = generation_;
+  }
+  return material_emission_[size_t(id)];
 }
 
 Rgb SpectralSample::rgb_from_spectral(const SampledSpectrum& spectral) const {

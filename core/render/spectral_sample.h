@@ -39,6 +39,15 @@ class SpectralSample {
   // negative component r Br + g Bg + b Bb.
   SampledSpectrum spectral_from_rgb(Rgb rgb);
   Rgb rgb_from_spectral(const SampledSpectrum& spectral) const;
+  // The path integrator's linear conversion of gathered RGB light (color/smooth_rgb_basis.h):
+  // out += r S_r + g S_g + b S_b (out empty: starts at zero). Additive, so converting a
+  // stochastic sum stays unbiased.
+  void add_spectral_from_rgb_linear(Rgb rgb, SampledSpectrum& out);
+  // The same through another basis, for measuring the choice: the upsampled primaries
+  // (primaries = true) or Jakob-Hanika per conversion (not additive).
+  void add_spectral_from_rgb(Rgb rgb, SampledSpectrum& out, bool use_primaries);
+  // The spectral form of a material's RGB emission (Material::id), and of the RGB white.
+  const SampledSpectrum& material_emission(int id);
   // All of a radiance as RGB (what an RGB element reflects) or as a spectrum (what a spectral
   // element reflects).
   Rgb rgb_total(const Radiance& radiance) const {
@@ -54,6 +63,8 @@ class SpectralSample {
   }
 
  private:
+  // The upsampled primaries at this sample's evaluation wavelengths (coefficients).
+  void primaries(const SampledSpectrum* out[3]);
   const SampledSpectrum& cached(std::vector<SampledSpectrum>& cache, std::vector<uint32_t>& stamp, size_t i,
                                 const DenseSpectrum& dense);
 
@@ -65,7 +76,10 @@ class SpectralSample {
   // Hero caches, valid when their stamp equals generation_.
   std::vector<SampledSpectrum> lights_, reflectances_;
   std::vector<uint32_t> light_stamp_, reflectance_stamp_;
-  SampledSpectrum world_, primaries_[3];
+  SampledSpectrum world_, primaries_[3], smooth_[3];
+  std::vector<SampledSpectrum> material_emission_;
+  std::vector<uint32_t> material_emission_stamp_;
+  uint32_t smooth_stamp_ = 0;
   float white_[kMaxSpectralSamples];
   uint32_t world_stamp_ = 0, primaries_stamp_ = 0, white_stamp_ = 0;
 };

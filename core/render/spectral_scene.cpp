@@ -5,6 +5,7 @@
 #include "base/error.h"
 #include "color/colorimetry.h"
 #include "color/illuminant.h"
+#include "color/smooth_rgb_basis.h"
 #include "color/spike_detection.h"
 #include "color/upsampling.h"
 #include "render/render_mode.h"
@@ -34,6 +35,16 @@ bool render_needs_spectral_basis(const Scene& scene, const RenderSettings& setti
 SpectralScene::SpectralScene(const Scene& scene, const RenderSettings& settings) : scene_(scene) {
   const SpectralSettings& ss = settings.spectral;
   if (scene_has_films(scene)) {
+    std::vector<double> visible;
+    for (double nm = 400.0; nm <= 700.0; nm += 20.0) visible.push_back(nm);
+    for (const ThinFilm& film : scene.films()) {
+      const PreparedThinFilm prepared(film, visible);
+      std::vector<float> r(prepared.value_count());
+      prepared.reflectance(1.0f, r);
+      double mean = 0.0;
+      for (float v : r) mean += v;
+      film_albedo_.push_back(std::max(0.02f, float(mean / double(r.size()))));
+    }
     // The RGB modes' film reductions: three fixed wavelengths, and the CMF integration grid.
     const std::vector<double> rgb3(std::begin(kRgbShortcutWavelengthsNm), std::end(kRgbShortcutWavelengthsNm));
     SpectralGrid grid{ss.lambda_min_nm, ss.lambda_max_nm, std::clamp(ss.samples, 1, kMaxSpectralSamples)};
@@ -90,8 +101,15 @@ SpectralScene::SpectralScene(const Scene& scene, const RenderSettings& settings)
     Rgb unit(0.0f);
     unit[c] = 1.0f;
     primary_dense_[c] = upsample_emission(unit);
+    smooth_dense_[c] = smooth_rgb_basis(c);
+  }
+  // Emissive materials: the RGB emission's spectral form, as spectral mode would upsample it.
+  for (const Material* m : scene.shading_materials()) {
+    material_emission_dense_.push_back(m->emission_rgb.is_black() ? DenseSpectrum() : upsample_emission(m->emission_rgb));
   }
   if (deterministic) {
+    for (int c = 0; c < 3; ++c) smooth_coeffs_[c] = basis_->emission_from_dense(smooth_dense_[c]);
+    for (const DenseSpectrum& d : material_emission_dense_) material_emission_coeffs_.push_back(basis_->emission_from_dense(d));
     for (const DenseSpectrum& d : light_dense_) light_coeffs_.push_back(basis_->emission_from_dense(d));
     world_coeffs_ = basis_->emission_from_dense(world_dense_);
     for (int c = 0; c < 3; ++c) primary_coeffs_[c] = basis_->emission_from_dense(primary_dense_[c]);

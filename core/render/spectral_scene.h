@@ -34,11 +34,18 @@ class SpectralScene {
   const DenseSpectrum& light_dense(size_t light) const { return light_dense_[light]; }
   const DenseSpectrum& world_dense() const { return world_dense_; }
   const DenseSpectrum& primary_dense(int channel) const { return primary_dense_[channel]; }
+  // The path integrator's linear RGB -> spectrum basis S_c (color/smooth_rgb_basis.h), and the
+  // spectral form of each material's RGB emission (its RGB upsampled as an illuminant, as spectral
+  // mode upsamples it; empty spectrum for materials without RGB emission), by Material::id.
+  const DenseSpectrum& smooth_primary_dense(int channel) const { return smooth_dense_[channel]; }
+  const DenseSpectrum& material_emission_dense(int id) const { return material_emission_dense_[size_t(id)]; }
 
   // Deterministic bases: the same in coefficients.
   const SampledSpectrum& light(size_t l) const { return light_coeffs_[l]; }
   const SampledSpectrum& world() const { return world_coeffs_; }
   const SampledSpectrum& primary(int channel) const { return primary_coeffs_[channel]; }
+  const SampledSpectrum& smooth_primary(int channel) const { return smooth_coeffs_[channel]; }
+  const SampledSpectrum& material_emission(int id) const { return material_emission_coeffs_[size_t(id)]; }
   // True when an RGB part reaching a spectral element is upsampled per conversion by
   // Jakob–Hanika, as spectral mode upsamples RGB lights (else linearly through the primaries).
   bool converts_rgb_by_sigmoid() const { return converts_rgb_by_sigmoid_; }
@@ -60,6 +67,10 @@ class SpectralScene {
   // rgb = sum_i R(lambda_i) w_i over the integration grid: the linear sRGB of a reflectance
   // under D65 (white -> (1, 1, 1)).
   std::span<const Rgb> integration_weights() const { return integration_weights_; }
+  // A film's mean reflectance at normal incidence over 400-700 nm: how the path integrator
+  // weighs a film lobe against the material's other lobes (an estimate; any positive value is
+  // unbiased).
+  float film_albedo(int id) const { return film_albedo_[size_t(id)]; }
 
  private:
   const Scene& scene_;
@@ -70,6 +81,11 @@ class SpectralScene {
   std::vector<SampledSpectrum> light_coeffs_;
   SampledSpectrum world_coeffs_;
   SampledSpectrum primary_coeffs_[3];
+  DenseSpectrum smooth_dense_[3];
+  SampledSpectrum smooth_coeffs_[3];
+  std::vector<DenseSpectrum> material_emission_dense_;
+  std::vector<SampledSpectrum> material_emission_coeffs_;
+  std::vector<float> film_albedo_;
   bool converts_rgb_by_sigmoid_ = false;
   std::vector<float> white_values_;
   std::vector<SampledSpectrum> reflectance_coeffs_, emission_coeffs_;

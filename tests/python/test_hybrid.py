@@ -13,8 +13,8 @@ from metrics import image_delta_e  # noqa: E402
 SAMPLES = 4
 
 
-def render(scene, mode, **spectral):
-    settings = {"samples": SAMPLES, "mode": mode, "max_depth": 4, "spectrum": True}
+def render(scene, mode, integrator="path", **spectral):
+    settings = {"samples": SAMPLES, "mode": mode, "max_depth": 4, "spectrum": True, "integrator": integrator}
     if spectral:
         settings["spectral"] = spectral
     return scene.render(settings)
@@ -90,12 +90,16 @@ def test_no_nan_and_no_negative_radiance_in_any_pass(mode, representation):
     assert result["stats"]["dropped_samples"] == 0
 
 
-def test_modes_differ_where_the_film_is_and_agree_elsewhere():
-    results = {m: render(gold_bug_scene(), m) for m in ("hybrid", "rgb", "rgb_integrated")}
+@pytest.mark.parametrize("integrator", ["whitted", "path"])
+def test_modes_differ_where_the_film_is_and_agree_elsewhere(integrator):
+    results = {m: render(gold_bug_scene(), m, integrator) for m in ("hybrid", "rgb", "rgb_integrated")}
     mask = results["hybrid"]["spectral_mask"] > 0.5
-    untouched = results["hybrid"]["spectral_mask"] == 0.0  # no sample of these pixels met the film
-    for m in ("rgb", "rgb_integrated"):
-        np.testing.assert_array_equal(results[m]["combined"][untouched], results["hybrid"]["combined"][untouched])
+    if integrator == "whitted":
+        # Without indirect light a pixel no sample of which met the film is the same in every
+        # mode. (Path-traced light reaches every pixel from the film too.)
+        untouched = results["hybrid"]["spectral_mask"] == 0.0
+        for m in ("rgb", "rgb_integrated"):
+            np.testing.assert_array_equal(results[m]["combined"][untouched], results["hybrid"]["combined"][untouched])
     # The classic three-wavelength shortcut is visibly off on the film; integration is close.
     shortcut = image_delta_e(results["rgb"]["combined"], results["hybrid"]["combined"], mask=mask)["mean"]
     integrated = image_delta_e(results["rgb_integrated"]["combined"], results["hybrid"]["combined"], mask=mask)["mean"]

@@ -1,0 +1,99 @@
+#include "render/bsdf/bsdf.h"
+
+namespace morpho {
+
+uint8_t lobe_flags(const Lobe& lobe) {
+  return std::visit([](const auto& l) { return l.flags(); }, lobe);
+}
+
+LobeDomain lobe_domain(const Lobe& lobe) {
+  return std::visit([](const auto& l) { return l.domain(); }, lobe);
+}
+
+void Bsdf::add(const Lobe& lobe) {
+  if (count_ >= kMaxLobes) return;
+  lobes_[count_++] = lobe;
+  const uint8_t flags = lobe_flags(lobe);
+  if (flags & kLobeSpecular) delta_ = true;
+  else non_delta_ = true;
+  if (lobe_domain(lobe) == LobeDomain::Spectral) spectral_ = true;
+}
+
+void Bsdf::prepare(Vec3 wo_world, ShadingContext& ctx) {
+  const Vec3 wo = frame_.to_local(wo_world);
+  float total = 0.0f;
+  for (int i = 0; i < count_; ++i) {
+    const float w = std::visit([&](const auto& l) { return l.sample_weight(wo, ctx); }, lobes_[i]);
+    probability_[i] = std::isfinite(w) && w > 0.0f ? w : 0.0f;
+    total += probability_[i];
+  }
+  for (int i = 0; i < count_; ++i) probability_[i] = total > 0.0f ? probability_[i] / total : 1.0f / float(count_);
+}
+
+void Bsdf::eval(Vec3 wo_world, Vec3 wi_world, ShadingContext& ctx, BsdfValue& f_cos, float& pdf) const {
+  pdf = 0.0f;
+  const Vec3 wo = frame_.to_local(wo_world), wi = frame_.to_local(wi_world);
+  const bool reflect = dot(wi_world, ng_) > 0.0f;  // ng faces wo
+  if (wo.z <= 0.0f) return;
+  for (int i = 0; i < count_; ++i) {
+    std::visit(
+        [&](const auto& l) {
+          const uint8_t flags = l.flags();
+          if (flags & kLobeSpecular) return;
+          if (reflect ? !(flags & kLobeReflection) || wi.z <= 0.0f : !(flags & kLobeTransmission) || wi.z >= 0.0f) return;
+          l.eval(wo, wi, ctx, f_cos);
+          pdf += probability_[i] * l.pdf(wo, wi);
+        },
+        lobes_[i]);
+  }
+}
+
+bool Bsdf::sample(Vec3 wo_world, float u_lobe, float u_component, Vec2 u, ShadingContext& ctx, BsdfSample& s,
+                  BsdfValue& f_cos) const {
+  if (count_ == 0) return false;
+  const Vec3 wo = frame_.to_local(wo_world);
+  if (wo.z <= 0.0f) return false;
+  // The lobe whose probability interval holds u_lobe.
+  int chosen = count_ - 1;
+  float cdf = 0.0f;
+  for (int i = 0; i < count_; ++i) {
+    cdf += probability_[i];
+    if (u_lobe < cdf) {
+      chosen = i;
+      break;
+    }
+  }
+  if (!(probability_[chosen] > 0.0f)) return false;
+  LobeSample ls;
+  const bool ok = std::visit([&](const auto& l) { return l.sample(wo, u_component, u, ctx, ls, f_cos); }, lobes_[chosen]);
+  if (!ok || !(ls.pdf > 0.0f)) return false;
+  s.wi = frame_.to_world(ls.wi);
+  s.flags = ls.flags;
+  const bool above = dot(s.wi, ng_) > 0.0f;
+  if (s.delta()) {
+    // A specular reflection below the geometric surface (bumpy shading normals): reflect about
+    // the geometric normal instead, as the Whitted integrator does.
+    if ((ls.flags & kLobeReflection) && !above) s.wi = reflect(wo_world, ng_);
+    if ((ls.flags & kLobeTransmission) && above) return false;
+    s.pdf = ls.pdf * probability_[chosen];
+    return true;
+  }
+  if (above != ((ls.flags & kLobeReflection) != 0)) return false;  // shading and geometric sides disagree
+  // The other non-delta lobes towards the same direction, and the mixture density.
+  s.pdf = probability_[chosen] * ls.pdf;
+  for (int i = 0; i < count_; ++i) {
+    if (i == chosen) continue;
+    std::visit(
+        [&](const auto& l) {
+          const uint8_t flags = l.flags();
+          if (flags & kLobeSpecular) return;
+          if (above ? !(flags & kLobeReflection) || ls.wi.z <= 0.0f : !(flags & kLobeTransmission) || ls.wi.z >= 0.0f) return;
+          l.eval(wo, ls.wi, ctx, f_cos);
+          s.pdf += probability_[i] * l.pdf(wo, ls.wi);
+        },
+        lobes_[i]);
+  }
+  return s.pdf > 0.0f;
+}
+
+}  // namespace morpho

@@ -1,0 +1,73 @@
+// The BSDF at one shading point (pbrt-v4's BSDF): a small fixed-capacity list of lobes with
+// concrete parameters and the shading frame. The integrators see only this; bsdf_at.h builds it
+// from a material (today from the elements' constants, later from a node program per point).
+//
+// Sampling picks a lobe with probability proportional to its estimated albedo at wo, samples a
+// direction from it and, for a non-delta lobe, evaluates every non-delta lobe there: the weight
+// is sum_i f_i cos / sum_i p_i pdf_i (the one-sample mixture of Cycles' multi-closure sampling).
+#pragma once
+
+#include <variant>
+
+#include "render/bsdf/dielectric.h"
+#include "render/bsdf/dispersive_dielectric.h"
+#include "render/bsdf/glossy.h"
+#include "render/bsdf/lambert.h"
+#include "render/bsdf/mirror.h"
+#include "render/bsdf/thin_film.h"
+
+namespace morpho {
+
+using Lobe = std::variant<LambertLobe, GlossyLobe, MirrorLobe, DielectricLobe, DispersiveDielectricLobe, ThinFilmLobe>;
+
+// A sampled direction of the whole BSDF, in world space.
+struct BsdfSample {
+  Vec3 wi;
+  float pdf = 0.0f;      // mixture density (solid angle), or the discrete probability of a delta event
+  uint8_t flags = 0;     // the sampled event (LobeFlags)
+  bool delta() const { return (flags & kLobeSpecular) != 0; }
+};
+
+class Bsdf {
+ public:
+  static constexpr int kMaxLobes = 8;
+
+  Bsdf() = default;
+  Bsdf(Vec3 ns, Vec3 ng) : frame_(Frame::from_normal(ns)), ng_(ng) {}
+
+  // Lobes beyond kMaxLobes are dropped (a material has a handful of elements).
+  void add(const Lobe& lobe);
+  // Computes the lobe selection probabilities for this wo; call after the last add().
+  void prepare(Vec3 wo, ShadingContext& ctx);
+
+  int lobe_count() const { return count_; }
+  const Lobe& lobe(int i) const { return lobes_[i]; }
+  bool empty() const { return count_ == 0; }
+  bool has_non_delta() const { return non_delta_; }
+  bool has_delta() const { return delta_; }
+  bool has_spectral() const { return spectral_; }
+  const Frame& frame() const { return frame_; }
+  Vec3 ng() const { return ng_; }
+
+  // f_cos summed over the non-delta lobes that scatter wo into wi (reflection lobes when both lie
+  // on the geometric normal's side, transmission lobes when they do not), and the mixture pdf.
+  void eval(Vec3 wo, Vec3 wi, ShadingContext& ctx, BsdfValue& f_cos, float& pdf) const;
+  // u_lobe picks the lobe, u_component an event inside it (reflect or refract), u the direction.
+  // On success f_cos / s.pdf is the sample's weight. False: no valid direction (the path ends).
+  bool sample(Vec3 wo, float u_lobe, float u_component, Vec2 u, ShadingContext& ctx, BsdfSample& s,
+              BsdfValue& f_cos) const;
+
+ private:
+  Lobe lobes_[kMaxLobes];
+  float probability_[kMaxLobes] = {};
+  int count_ = 0;
+  bool non_delta_ = false, delta_ = false, spectral_ = false;
+  Frame frame_{};
+  Vec3 ng_;
+};
+
+// Flags and domain of a lobe without knowing its type.
+uint8_t lobe_flags(const Lobe& lobe);
+LobeDomain lobe_domain(const Lobe& lobe);
+
+}  // namespace morpho

@@ -1,0 +1,64 @@
+#include "render/bsdf/bsdf_at.h"
+
+#include "render/scene.h"
+
+namespace morpho {
+namespace {
+
+template <class... F>
+struct Overloaded : F... {
+  using F::operator()...;
+};
+template <class... F>
+Overloaded(F...) -> Overloaded<F...>;
+
+}  // namespace
+
+LobeTint lobe_tint(const Tint& tint, ShadingContext& ctx) {
+  LobeTint out;
+  out.scale = tint.scale;
+  if (tint.spectral() && ctx.spectral_active()) {
+    out.domain = LobeDomain::Spectral;
+    out.values = ctx.spectrum_values(tint.spectrum);
+    out.n = ctx.n();
+    return out;
+  }
+  out.rgb = tint.rgb;
+  out.domain = tint.rgb.r == tint.rgb.g && tint.rgb.g == tint.rgb.b ? LobeDomain::Grey : LobeDomain::Rgb;
+  return out;
+}
+
+Bsdf bsdf_at(const Material& material, const SurfacePoint& sp, ShadingContext& ctx) {
+  Bsdf bsdf(sp.ns, sp.ng);
+  for (const Element& element : material.elements) {
+    std::visit(Overloaded{
+                   [&](const DiffuseElement& e) { bsdf.add(LambertLobe{lobe_tint(e.albedo, ctx)}); },
+                   [&](const GlossyElement& e) {
+                     bsdf.add(GlossyLobe{FresnelTint{lobe_tint(e.tint, ctx), e.fresnel, e.ior}, e.alpha});
+                   },
+                   [&](const MirrorElement& e) { bsdf.add(MirrorLobe{FresnelTint{lobe_tint(e.tint, ctx), e.fresnel, e.ior}}); },
+                   [&](const GlassElement& e) {
+                     const SpectralScene* spectral = ctx.spectral_scene();
+                     const bool dispersive = e.dispersion >= 0 && ctx.spectral_active() && spectral &&
+                                             spectral->basis().representation() != SpectralRepresentation::Composite;
+                     if (dispersive) {
+                       const RefractiveIndex& index = spectral->scene().dispersions()[size_t(e.dispersion)];
+                       bsdf.add(DispersiveDielectricLobe{lobe_tint(e.tint, ctx), &index, sp.front});
+                     } else {
+                       bsdf.add(DielectricLobe{lobe_tint(e.tint, ctx), sp.front ? e.ior : 1.0f / e.ior, e.alpha});
+                     }
+                   },
+                   [&](const EmissionElement&) {},
+                   [&](const FilmElement& e) {
+                     LobeTint tint = lobe_tint(e.tint, ctx);
+                     if (e.reduction == SpectralReduction::None && tint.domain == LobeDomain::Rgb) tint.domain = LobeDomain::Grey;
+                     bsdf.add(ThinFilmLobe{e.film, e.reduction, tint, e.alpha});
+                   },
+               },
+               element);
+  }
+  bsdf.prepare(sp.wo, ctx);
+  return bsdf;
+}
+
+}  // namespace morpho

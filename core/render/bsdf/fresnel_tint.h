@@ -1,0 +1,46 @@
+// A lobe colour with its Fresnel term (Blender's Glossy BSDF: none; Principled metallic: Schlick
+// with the tint as F0; Principled specular: the exact dielectric Fresnel times the tint), in the
+// tint's domain: RGB per channel, grey, or per evaluation wavelength.
+#pragma once
+
+#include "render/bsdf/lobe.h"
+#include "render/material.h"
+#include "optics/fresnel.h"
+
+namespace morpho {
+
+struct FresnelTint {
+  LobeTint tint;
+  FresnelModel fresnel = FresnelModel::None;
+  float ior = 1.5f;
+
+  // out += shape * scale * Fresnel(tint, cos_theta) in the tint's domain.
+  void add_to(BsdfValue& out, float cos_theta, float shape) const {
+    switch (tint.domain) {
+      case LobeDomain::Rgb:
+        out.add_rgb(rgb_reflectance(Tint{tint.rgb, -1, tint.scale}, fresnel, ior, cos_theta) * shape);
+        break;
+      case LobeDomain::Grey:
+        out.add_grey(rgb_reflectance(Tint{tint.rgb, -1, tint.scale}, fresnel, ior, cos_theta).g * shape);
+        break;
+      case LobeDomain::Spectral: {
+        float values[kMaxSpectralSamples];
+        for (int i = 0; i < tint.n; ++i) values[i] = scalar_reflectance(tint.values ? tint.values[i] : 1.0f, fresnel, ior, cos_theta);
+        out.add_spectral(values, shape * tint.scale, tint.n);
+        break;
+      }
+    }
+  }
+  // The mean reflectance at cos_theta, for choosing between lobes.
+  float average(float cos_theta) const {
+    const float t = tint.average();
+    switch (fresnel) {
+      case FresnelModel::None: return t;
+      case FresnelModel::Schlick: return tint.scale > 0.0f ? tint.scale * fresnel_schlick(cos_theta, t / tint.scale) : 0.0f;
+      case FresnelModel::Dielectric: return t * fresnel_dielectric(cos_theta, ior);
+    }
+    return t;
+  }
+};
+
+}  // namespace morpho

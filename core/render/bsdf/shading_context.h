@@ -1,0 +1,42 @@
+// What lobes need from the render to produce their values: the sample's spectral side
+// (wavelengths, material spectra, films) and the render-wide tables (films reduced to RGB in the
+// RGB modes, dispersion tables). One per camera sample and thread; cheap to build.
+#pragma once
+
+#include <span>
+
+#include "base/rgb.h"
+#include "render/material.h"
+#include "render/spectral_sample.h"
+#include "render/spectral_scene.h"
+
+namespace morpho {
+
+class ShadingContext {
+ public:
+  // spectral may be inactive (no spectral work); scene may be null (no films in the scene).
+  ShadingContext(SpectralSample& spectral, const SpectralScene* scene)
+      : spectral_(spectral), scene_(scene), n_(spectral.active() ? int(spectral.evaluation_wavelengths().size()) : 0) {}
+
+  bool spectral_active() const { return spectral_.active(); }
+  SpectralSample& spectral() { return spectral_; }
+  const SpectralScene* spectral_scene() const { return scene_; }
+  int n() const { return n_; }  // evaluation wavelengths of this sample (0 without spectral work)
+  std::span<const float> wavelengths() const { return spectral_.evaluation_wavelengths(); }
+
+  // A material spectrum's values at the evaluation wavelengths.
+  const float* spectrum_values(int spectrum) { return spectral_.reflectance_values(spectrum); }
+  // Film reflectance at the evaluation wavelengths for incidence cosine c (n values).
+  void film_values(int film, float c, float* out) { spectral_.film_values(film, c, out); }
+  // A film reduced to RGB (the RGB modes) at incidence cosine c.
+  Rgb reduced_film(int film, SpectralReduction reduction, float c) const;
+  // A cheap estimate of a film's mean reflectance, for choosing between lobes.
+  float film_albedo(int film) const { return scene_ ? scene_->film_albedo(film) : 0.5f; }
+
+ private:
+  SpectralSample& spectral_;
+  const SpectralScene* scene_;
+  int n_;
+};
+
+}  // namespace morpho

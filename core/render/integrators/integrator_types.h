@@ -1,0 +1,49 @@
+// What every integrator shares: ray counters for the stats, the primary-ray packet the renderer
+// traces, and the includes of a shading step (radiance, samples, shading points).
+#pragma once
+
+#include <cstdint>
+
+#include "geometry/embree_scene.h"
+#include "render/camera.h"
+#include "render/radiance.h"
+#include "render/sample_stream.h"
+#include "render/spectral_sample.h"
+#include "render/surface_point.h"
+
+namespace morpho {
+
+struct RayCounters {
+  uint64_t primary = 0, shadow = 0, secondary = 0;
+  uint64_t spectral_shading = 0;  // shading points that did spectral work
+  uint64_t shading = 0;           // all shading points
+  double clamped_energy = 0.0;    // energy added making spectral radiance non-negative (value * nm)
+  RayCounters& operator+=(const RayCounters& o) {
+    clamped_energy += o.clamped_energy;
+    primary += o.primary;
+    shadow += o.shadow;
+    secondary += o.secondary;
+    spectral_shading += o.spectral_shading;
+    shading += o.shading;
+    return *this;
+  }
+};
+
+// Up to eight camera rays along one row (pixels x0 .. x1-1 of row y), traced as one packet:
+// primary rays are coherent, so Embree's packet traversal is faster than single rays.
+struct PrimaryPacket {
+  Ray rays[8];
+  bool active[8];
+  Hit hits[8];
+  // streams: one per ray, for the jitter inside the pixel; null means pixel centres.
+  void generate(const Camera& camera, int x0, int x1, int y, const SampleStream* streams) {
+    for (int k = 0; k < 8; ++k) {
+      active[k] = x0 + k < x1;
+      if (!active[k]) continue;
+      const Vec2 jitter = streams ? streams[k].get(kFilmDimension) : Vec2{0.5f, 0.5f};
+      rays[k] = camera.generate_ray(float(x0 + k) + jitter.x, float(y) + jitter.y);
+    }
+  }
+};
+
+}  // namespace morpho

@@ -1,0 +1,313 @@
+#include "render/integrators/path.h"
+
+#include <cmath>
+#include <limits>
+
+#include "render/bsdf/bsdf_at.h"
+#include "render/integrators/bounce_limits.h"
+#include "render/render_mode.h"
+
+namespace morpho {
+namespace {
+
+constexpr float kShadowEpsilon = 1e-4f;  // shadow rays stop this fraction short of the light
+constexpr float kInfinity = std::numeric_limits<float>::infinity();
+
+// Veach 1997, eq. 9.13 (beta = 2), for one sample of each strategy.
+float power_heuristic(float pdf_a, float pdf_b) {
+  const float a = pdf_a * pdf_a, b = pdf_b * pdf_b;
+  return a > 0.0f ? a / (a + b) : 0.0f;
+}
+
+// Per-thread storage of recorded vertices, grown on first use and reused (no allocation per sample).
+std::vector<PathVertexRecord>& thread_records() {
+  thread_local std::vector<PathVertexRecord> records;
+  return records;
+}
+
+}  // namespace
+
+struct PathIntegrator::Path {
+  const SampleStream& samples;
+  SpectralSample& spectral;
+  RayCounters& counters;
+  ShadingContext ctx;
+  HybridFold fold;
+  std::vector<PathVertexRecord>& records;
+  bool spectral_active;
+
+  Radiance pixel;
+  int vertex = 0;           // scattering events before the current vertex (Cycles' bounce)
+  Rgb beta{1.0f, 1.0f, 1.0f};
+  float grey = 1.0f;        // the all-grey part of beta (passes the spectral part to the camera)
+  Rgb proxy{1.0f, 1.0f, 1.0f};  // RGB estimate of the throughput, for Russian roulette and clamps
+  float rr_scale = 1.0f;    // 1 / survival probability at the current vertex while recording
+  bool recording = false;   // from the first spectral vertex on, vertices are recorded
+  int n_records = 0;
+  Rgb record_beta;          // the forward prefix when recording started
+  float record_grey = 1.0f;
+  bool prev_delta = true;   // camera ray or delta lobe: the next light hit is not MIS-weighted
+  bool specular_chain = true;  // only delta lobes since the camera
+  float prev_pdf = 0.0f;
+  Vec3 prev_p;
+  PathBounces bounces;
+
+  Path(const SampleStream& s, SpectralSample& sp, RayCounters& c, const SpectralScene* scene, RgbToSpectrumMethod method)
+      : samples(s), spectral(sp), counters(c), ctx(sp, scene), fold(sp, method), records(thread_records()),
+        spectral_active(sp.active()) {}
+
+  // Whether light sources must give their spectral form too.
+  bool need_spectral_forms() const { return spectral_active && (recording || grey != 0.0f); }
+  void push_record() {
+    if (n_records == int(records.size())) records.emplace_back();
+    PathVertexRecord& r = records[size_t(n_records++)];
+    r.contribution.clear();
+    r.factor.rgb = Rgb();
+    r.factor.grey = 0.0f;
+    r.factor.spectral = SampledSpectrum();
+  }
+  PathVertexRecord& record() { return records[size_t(n_records - 1)]; }
+};
+
+PathIntegrator::PathIntegrator(const Scene& scene, const RenderSettings& settings, const SpectralScene* spectral)
+    : scene_(scene),
+      settings_(settings),
+      spectral_scene_(spectral),
+      lights_(scene, settings.world_lighting),
+      world_rgb_(scene.world_radiance()) {
+  spectral_mode_ = settings.mode == RenderMode::Spectral;
+  world_spectral_source_ = spectral_mode_ || scene.world_spectrum() != nullptr;
+  for (const Light& light : scene.lights()) lamp_spectral_source_.push_back(spectral_mode_ || light.spectrum() != nullptr);
+  for (const Material* m : scene.shading_materials()) {
+    const bool spectral_emission = m->emission_spectral.spectral() && size_t(m->emission_spectral.spectrum) < scene.spectra().size();
+    spectral_emission_rgb_.push_back(spectral_emission ? rgb_from_emission(scene.spectra()[size_t(m->emission_spectral.spectrum)]) : Rgb());
+  }
+}
+
+void PathIntegrator::add_source_light(Path& path, PathRadiance& C, LightKind kind, uint32_t index,
+                                      const Material* material, float scale) const {
+  const bool spectral = path.need_spectral_forms();
+  switch (kind) {
+    case LightKind::Lamp:
+      C.add_light(scene_.lights()[index].rgb(), spectral ? &path.spectral.light(index) : nullptr, lamp_spectral_source_[index] != 0, scale);
+      return;
+    case LightKind::World:
+      C.add_light(world_rgb_, spectral ? &path.spectral.world() : nullptr, world_spectral_source_, scale);
+      return;
+    case LightKind::Triangle: {
+      if (!material->emission_rgb.is_black()) {
+        C.add_light(material->emission_rgb, spectral && material->id >= 0 ? &path.spectral.material_emission(material->id) : nullptr,
+                    spectral_mode_, scale);
+      }
+      const Tint& t = material->emission_spectral;
+      if (t.spectral() && path.spectral_active && material->id >= 0) {
+        C.add_light(spectral_emission_rgb_[size_t(material->id)], &path.spectral.emission(t.spectrum), true, scale * t.scale);
+      }
+      return;
+    }
+  }
+}
+
+void PathIntegrator::add_contribution(Path& path, PathRadiance& C, int clamp_bounce) const {
+  // Cycles' film_clamp_light: the sum of the contribution's RGB channels at most 3 * clamp. The
+  // pixel's RGB is estimated with the RGB proxy of the throughput (exact on RGB paths).
+  const float clamp = clamp_bounce > 0 ? settings_.light_paths.sample_clamp_indirect : settings_.light_paths.sample_clamp_direct;
+  if (clamp > 0.0f) {
+    const Rgb estimate = path.proxy * path.fold.rgb_total(C);
+    const float sum = std::abs(estimate.r) + std::abs(estimate.g) + std::abs(estimate.b);
+    const float limit = 3.0f * clamp;
+    if (sum > limit) C.scale(limit / sum);
+  }
+  if (path.recording) path.record().contribution.add(C);
+  else path.fold.add_through_prefix(C, path.beta, path.grey, path.pixel);
+}
+
+void PathIntegrator::add_lamp_hits(Path& path, const Ray& ray, float t_max) const {
+  // Lamps in front of the surface; suns only where the ray escapes (t_max infinite).
+  const std::vector<Light>& lamps = scene_.lights();
+  for (uint32_t l = 0; l < lamps.size(); ++l) {
+    LampSample hit;
+    if (!intersect_lamp(lamps[l], ray.origin, ray.direction, t_max, hit)) continue;
+    const float mis = path.prev_delta ? 1.0f : power_heuristic(path.prev_pdf, lights_.lamp_pmf(l) * hit.pdf);
+    PathRadiance C;
+    add_source_light(path, C, LightKind::Lamp, l, nullptr, hit.emission * mis);
+    add_contribution(path, C, path.vertex - 1);
+  }
+}
+
+void PathIntegrator::add_miss(Path& path) const {
+  const bool camera = path.vertex == 0;
+  if (camera && settings_.transparent) return;  // Film > Transparent hides the world
+  // The world shows to the camera and through specular chains; after other bounces only when it
+  // lights the scene (world_lighting).
+  const bool world_visible = settings_.world_lighting || path.specular_chain;
+  if (world_visible && !world_rgb_.is_black()) {
+    const float mis = path.prev_delta ? 1.0f : power_heuristic(path.prev_pdf, lights_.world_pmf() * SceneLights::world_pdf());
+    PathRadiance C;
+    add_source_light(path, C, LightKind::World, 0, nullptr, mis);
+    add_contribution(path, C, path.vertex - 1);
+  }
+}
+
+void PathIntegrator::add_surface_emission(Path& path, const SurfacePoint& sp) const {
+  const Material& m = *sp.material;
+  if (!m.emissive()) return;
+  float mis = 1.0f;
+  if (!path.prev_delta) {
+    const uint32_t light = lights_.triangle_light(sp.instance, sp.triangle);
+    const float pdf = light == SceneLights::kNone
+                          ? 0.0f
+                          : lights_.triangle_pmf(light) * SceneLights::triangle_pdf(lights_.triangle(light), path.prev_p, sp.p);
+    mis = power_heuristic(path.prev_pdf, pdf);
+  }
+  PathRadiance C;
+  add_source_light(path, C, LightKind::Triangle, 0, &m, mis);
+  add_contribution(path, C, path.vertex - 1);
+}
+
+void PathIntegrator::next_event(Path& path, const SurfacePoint& sp, const Bsdf& bsdf, ShadingContext& ctx) const {
+  LightChoice light;
+  const int k = path.vertex;
+  if (!lights_.sample(sp.p, path.samples.get_1d(k, PathDimension::LightSelect), path.samples.get(k, PathDimension::LightPoint), light)) {
+    return;
+  }
+  const LampSample& ls = light.sample;
+  BsdfValue f;
+  float bsdf_pdf;
+  bsdf.eval(sp.wo, ls.wi, ctx, f, bsdf_pdf);
+  if (f.is_black()) return;
+  const float light_pdf = light.pmf * ls.pdf;
+  const float mis = ls.delta ? 1.0f : power_heuristic(light_pdf, bsdf_pdf);
+  const float scale = ls.emission * mis * path.rr_scale / (ls.delta ? light.pmf : light_pdf);
+  if (!(scale > 0.0f)) return;
+
+  PathRadiance C;
+  // RGB lobes take the source's RGB form, spectral lobes its spectral form, grey lobes both.
+  if (!f.rgb.is_black() || f.has_spectral) {
+    Rgb rgb;
+    SampledSpectrum spectral;
+    PathRadiance forms;
+    add_source_light(path, forms, light.kind, light.index, light.material, 1.0f);
+    rgb = forms.light_rgb;
+    C.rgb = f.rgb * rgb * scale;
+    if (f.has_spectral && forms.light_spectral.size() > 0) {
+      SampledSpectrum lobe;
+      path.spectral.coefficients_from_values(f.spectral, lobe);
+      path.spectral.basis().add_product(C.spectral, forms.light_spectral, lobe, scale);
+    }
+  }
+  if (f.grey != 0.0f) add_source_light(path, C, light.kind, light.index, light.material, f.grey * scale);
+  if (C.is_black()) return;
+
+  ++path.counters.shadow;
+  const float t_max = std::isinf(ls.distance) ? kInfinity : ls.distance * (1.0f - kShadowEpsilon);
+  if (scene_.embree().occluded({sp.shadow_origin(ls.wi), ls.wi, 0.0f, t_max})) return;
+  add_contribution(path, C, k);
+}
+
+Radiance PathIntegrator::shade_primary(const Ray& camera_ray, const Hit& camera_hit, const SampleStream& samples,
+                                       SpectralSample& spectral, RayCounters& counters, float& coverage) const {
+  coverage = camera_hit.valid() ? 1.0f : 0.0f;
+  Path path(samples, spectral, counters, spectral_scene_, settings_.rgb_to_spectrum);
+  const LightPathSettings& limits = settings_.light_paths;
+
+  Ray ray = camera_ray;
+  ray.direction = normalize(camera_ray.direction);
+  Hit hit = camera_hit;
+  const float camera_scale = length(camera_ray.direction);  // hit.t is in units of the camera ray's direction
+  float hit_distance = hit.valid() ? hit.t * camera_scale : kInfinity;
+
+  for (;;) {
+    if (path.recording) path.push_record();
+    add_lamp_hits(path, ray, hit_distance);
+    if (!hit.valid()) {
+      add_miss(path);
+      break;
+    }
+    SurfacePoint sp;
+    if (!surface_point_from_hit(scene_, ray, hit, sp)) break;
+    const Material& material = *sp.material;
+    ++counters.shading;
+    if (path.spectral_active && (material.has_spectral || material.emission_spectral.spectral())) ++counters.spectral_shading;
+    add_surface_emission(path, sp);
+    if (path.bounces.terminate_after_next_hit) break;
+
+    // Russian roulette (Cycles 3.4: after the emission, before direct light).
+    path.rr_scale = 1.0f;
+    const float survive = continuation_probability(path.vertex, path.proxy, limits);
+    if (survive < 1.0f) {
+      if (!(survive > 0.0f) || samples.get_1d(path.vertex, PathDimension::RussianRoulette) >= survive) break;
+      path.proxy = path.proxy / survive;
+      if (path.recording) {
+        path.rr_scale = 1.0f / survive;
+      } else {
+        path.beta = path.beta / survive;
+        path.grey /= survive;
+      }
+    }
+
+    Bsdf bsdf = bsdf_at(material, sp, path.ctx);
+    if (bsdf.empty()) break;
+    if (!path.recording && bsdf.has_spectral() && path.spectral_active) {
+      // The first spectral vertex: from here on the path is recorded and folded back.
+      path.recording = true;
+      path.record_beta = path.beta;
+      path.record_grey = path.grey;
+      path.push_record();
+    }
+
+    if (bsdf.has_non_delta() && !lights_.empty()) next_event(path, sp, bsdf, path.ctx);
+
+    // Continue the path by sampling the BSDF.
+    BsdfValue f;
+    BsdfSample bs;
+    const int k = path.vertex;
+    if (!bsdf.sample(sp.wo, samples.get_1d(k, PathDimension::BsdfLobe), samples.get_1d(k, PathDimension::Wavelength),
+                     samples.get(k, PathDimension::BsdfDirection), path.ctx, bs, f)) {
+      break;
+    }
+    const float inv_pdf = path.rr_scale / bs.pdf;
+    const Rgb factor_rgb = f.rgb * inv_pdf;
+    const float factor_grey = f.grey * inv_pdf;
+    if (path.recording) {
+      PathFactor& T = path.record().factor;
+      T.rgb = factor_rgb;
+      T.grey = factor_grey;
+      Rgb spectral_proxy;
+      if (f.has_spectral) {
+        f.scale(inv_pdf);
+        path.spectral.coefficients_from_values(f.spectral, T.spectral);
+        // The factor's RGB response to white light, for the throughput estimate.
+        SampledSpectrum white, response;
+        path.spectral.add_spectral_from_rgb_linear(Rgb(1.0f), white);
+        path.spectral.basis().add_product(response, white, T.spectral, 1.0f);
+        spectral_proxy = path.spectral.rgb_from_spectral(response);
+      }
+      path.proxy = path.proxy * (factor_rgb + Rgb(factor_grey) + spectral_proxy);
+    } else {
+      path.beta = path.beta * (factor_rgb + Rgb(factor_grey));
+      path.grey *= factor_grey;
+      path.proxy = path.beta;
+    }
+    path.bounces.next(bs.flags, limits);
+    path.prev_delta = bs.delta();
+    path.specular_chain = path.specular_chain && path.prev_delta;
+    path.prev_pdf = bs.pdf;
+    path.prev_p = sp.p;
+    ++path.vertex;
+
+    ray = {sp.offset_origin(bs.wi), bs.wi, 0.0f, 1e30f};
+    ++counters.secondary;
+    hit = Hit();
+    hit_distance = scene_.embree().intersect(ray, hit) ? hit.t : kInfinity;
+  }
+
+  if (path.recording) {
+    PathRadiance L;
+    path.fold.fold_back(path.records.data(), path.n_records, L);
+    path.fold.add_through_prefix(L, path.record_beta, path.record_grey, path.pixel);
+  }
+  return path.pixel;
+}
+
+}  // namespace morpho

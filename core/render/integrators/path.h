@@ -1,0 +1,60 @@
+// Unidirectional path tracing with next-event estimation at every non-delta vertex and multiple
+// importance sampling against BSDF sampling (Veach 1997, power heuristic), for every lamp kind,
+// the world and emissive meshes (lights/scene_lights.h); Russian roulette and bounce caps as
+// Cycles 3.4 (integrators/bounce_limits.h); per-contribution clamps as Cycles' film_clamp_light.
+// The path loop reads like pbrt-v4's PathIntegrator::Li. The hybrid colour along the path:
+// integrators/hybrid_path.h.
+#pragma once
+
+#include <vector>
+
+#include "render/bsdf/bsdf.h"
+#include "render/integrators/hybrid_path.h"
+#include "render/integrators/integrator_types.h"
+#include "render/lights/scene_lights.h"
+#include "render/render_settings.h"
+#include "render/scene.h"
+#include "render/spectral_scene.h"
+
+namespace morpho {
+
+class PathIntegrator {
+ public:
+  // spectral may be null when the render does no spectral work and reduces no films.
+  PathIntegrator(const Scene& scene, const RenderSettings& settings, const SpectralScene* spectral);
+
+  // The radiance of one camera sample whose first hit (or miss) is `hit`; coverage is 1 for a hit.
+  Radiance shade_primary(const Ray& ray, const Hit& hit, const SampleStream& samples, SpectralSample& spectral,
+                         RayCounters& counters, float& coverage) const;
+
+  const SceneLights& lights() const { return lights_; }
+
+ private:
+  struct Path;  // the state of one camera sample's path
+
+  // Light reaching the path's current vertex along its ray: lamps in front of the surface, the
+  // world and suns where it escapes, the surface's own emission; MIS-weighted against the light
+  // sampler unless the previous vertex was the camera or a delta lobe.
+  void add_lamp_hits(Path& path, const Ray& ray, float t_max) const;
+  void add_miss(Path& path) const;
+  void add_surface_emission(Path& path, const SurfacePoint& sp) const;
+  // Next-event estimation from a non-delta vertex: one light from the sampler, MIS-weighted.
+  void next_event(Path& path, const SurfacePoint& sp, const Bsdf& bsdf, ShadingContext& ctx) const;
+  // The light of a source with both forms, times scale, into C (the grey-factor route).
+  void add_source_light(Path& path, PathRadiance& C, LightKind kind, uint32_t index, const Material* material,
+                        float scale) const;
+  // Contribution C of the current vertex: clamped, then into the pixel or the vertex record.
+  void add_contribution(Path& path, PathRadiance& C, int clamp_bounce) const;
+
+  const Scene& scene_;
+  RenderSettings settings_;
+  const SpectralScene* spectral_scene_;
+  SceneLights lights_;
+  Rgb world_rgb_;
+  bool world_spectral_source_ = false;        // the world shows in the spectral part
+  std::vector<uint8_t> lamp_spectral_source_;  // per lamp
+  std::vector<Rgb> spectral_emission_rgb_;    // per material id: RGB form of its spectral emission
+  bool spectral_mode_ = false;
+};
+
+}  // namespace morpho

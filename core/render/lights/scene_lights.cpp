@@ -1,0 +1,135 @@
+#include "render/lights/scene_lights.h"
+
+#include <cmath>
+#include <limits>
+
+#include "render/sampling.h"
+
+namespace morpho {
+namespace {
+
+float mean(Rgb c) { return (c.r + c.g + c.b) / 3.0f; }
+
+// The RGB form's mean emitted radiance of a material (its spectral emission by its luminance).
+float emission_mean(const Material& m) {
+  float e = mean(m.emission_rgb);
+  if (m.emission_spectral.spectral()) e += m.emission_spectral.scale;  // spectra are normalised to Y = 1
+  return e;
+}
+
+Vec3 uniform_sphere(Vec2 u) {
+  const float z = 1.0f - 2.0f * u.x;
+  const float r = std::sqrt(std::max(0.0f, 1.0f - z * z));
+  const float phi = kTwoPi * u.y;
+  return {r * std::cos(phi), r * std::sin(phi), z};
+}
+
+}  // namespace
+
+SceneLights::SceneLights(const Scene& scene, bool world_lighting) : scene_(scene) {
+  std::vector<float> power;
+  const Vec3 extent = scene.bounds_max() - scene.bounds_min();
+  const float radius = std::max(0.5f * length(extent), 1e-3f);
+
+  const std::vector<Light>& lamps = scene.lights();
+  lamp_source_.assign(lamps.size(), kNone);
+  for (size_t l = 0; l < lamps.size(); ++l) {
+    const float p = lamp_power(lamps[l], radius);
+    if (!(p > 0.0f) || !std::isfinite(p)) continue;  // zero area or power: Scene::warnings() says so
+    lamp_source_[l] = uint32_t(power.size());
+    source_kind_.push_back(LightKind::Lamp);
+    source_index_.push_back(uint32_t(l));
+    power.push_back(p);
+  }
+
+  const Rgb world = scene.world_radiance();
+  if (world_lighting && mean(world) > 0.0f) {
+    world_source_ = uint32_t(power.size());
+    source_kind_.push_back(LightKind::World);
+    source_index_.push_back(0);
+    power.push_back(4.0f * kPi * kPi * radius * radius * mean(world));  // pbrt-v4 UniformInfiniteLight::Phi
+  }
+
+  const std::vector<PreparedInstance>& instances = scene.instances();
+  instance_triangles_.resize(instances.size());
+  for (size_t i = 0; i < instances.size(); ++i) {
+    const PreparedInstance& inst = instances[i];
+    if (!inst.mesh) continue;
+    bool emissive = false;
+    for (const Material* m : inst.slot_materials) emissive |= m->emissive();
+    if (!emissive) continue;
+    std::vector<uint32_t>& map = instance_triangles_[i];
+    map.assign(inst.mesh->num_triangles(), kNone);
+    for (uint32_t t = 0; t < inst.mesh->num_triangles(); ++t) {
+      const Material* m = inst.material(inst.mesh->material_slot(t));
+      const float e = emission_mean(*m);
+      if (!(e > 0.0f)) continue;
+      Vec3 p0, p1, p2;
+      inst.mesh->triangle_vertices(t, p0, p1, p2);
+      p0 = inst.world_from_object.point(p0);
+      p1 = inst.world_from_object.point(p1);
+      p2 = inst.world_from_object.point(p2);
+      const Vec3 c = cross(p1 - p0, p2 - p0);
+      const float area = 0.5f * length(c);
+      if (!(area > 0.0f) || !std::isfinite(area)) continue;  // degenerate: not hit, not a light
+      map[t] = uint32_t(triangles_.size());
+      triangles_.push_back({p0, p1 - p0, p2 - p0, normalize(c), area, m});
+      triangle_source_.push_back(uint32_t(power.size()));
+      source_kind_.push_back(LightKind::Triangle);
+      source_index_.push_back(map[t]);
+      power.push_back(2.0f * kPi * area * e);  // both sides
+    }
+  }
+  table_ = AliasTable(power);
+}
+
+uint32_t SceneLights::triangle_light(uint32_t instance, uint32_t triangle) const {
+  if (instance >= instance_triangles_.size()) return kNone;
+  const std::vector<uint32_t>& map = instance_triangles_[instance];
+  return triangle < map.size() ? map[triangle] : kNone;
+}
+
+float SceneLights::triangle_pdf(const EmissiveTriangle& t, Vec3 p, Vec3 q) {
+  const Vec3 d = q - p;
+  const float dist2 = dot(d, d);
+  const float cos_light = std::abs(dot(t.n, d)) / std::sqrt(dist2);
+  return cos_light > 0.0f ? dist2 / (t.area * cos_light) : 0.0f;
+}
+
+bool SceneLights::sample(Vec3 p, float u_select, Vec2 u, LightChoice& out) const {
+  if (table_.empty()) return false;
+  const uint32_t source = table_.sample(u_select, out.pmf);
+  out.kind = source_kind_[source];
+  out.index = source_index_[source];
+  out.material = nullptr;
+  switch (out.kind) {
+    case LightKind::Lamp:
+      return sample_lamp(scene_.lights()[out.index], p, u, out.sample);
+    case LightKind::World:
+      out.sample.wi = uniform_sphere(u);
+      out.sample.distance = std::numeric_limits<float>::infinity();
+      out.sample.pdf = world_pdf();
+      out.sample.emission = 1.0f;
+      out.sample.delta = false;
+      return true;
+    case LightKind::Triangle: {
+      const EmissiveTriangle& t = triangles_[out.index];
+      const float su = std::sqrt(u.x);
+      const Vec3 q = t.p0 + t.e1 * (su * (1.0f - u.y)) + t.e2 * (su * u.y);
+      Vec3 wi = q - p;
+      const float dist = length(wi);
+      if (!(dist > 0.0f)) return false;
+      wi = wi / dist;
+      out.sample.wi = wi;
+      out.sample.distance = dist;
+      out.sample.pdf = triangle_pdf(t, p, q);
+      out.sample.emission = 1.0f;
+      out.sample.delta = false;
+      out.material = t.material;
+      return out.sample.pdf > 0.0f;
+    }
+  }
+  return false;
+}
+
+}  // namespace morpho

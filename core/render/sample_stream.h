@@ -1,0 +1,79 @@
+// The random numbers of one camera sample, by name (Cycles' PRNG_* dimensions,
+// kernel/types.h): every decision a path makes reads its own named dimension, per bounce, so
+// no two decisions share a sequence and no code does index arithmetic on dimensions.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+#include <numeric>
+
+#include "base/math.h"
+#include "render/sampling.h"
+
+namespace morpho {
+
+// Dimensions shared by every integrator.
+inline constexpr uint32_t kFilmDimension = 0;           // 2D jitter inside the pixel (unpermuted)
+inline constexpr uint32_t kWavelengthDimension = 0xffffu;  // 1D: the sample's Hero wavelengths
+
+// The path integrator's dimensions at each bounce (bounce 0 = the camera ray's hit).
+enum class PathDimension : uint32_t {
+  LightSelect,      // 1D: which light next-event estimation samples
+  LightPoint,       // 2D: the point on that light
+  BsdfLobe,         // 1D: which lobe of the BSDF continues the path
+  BsdfDirection,    // 2D: the direction from that lobe
+  RussianRoulette,  // 1D: survival of the path at this vertex
+  Wavelength,       // 1D: the wavelength a dispersive refraction follows
+  Count
+};
+inline constexpr uint32_t path_dimension(int bounce, PathDimension d) {
+  return 1u + uint32_t(bounce) * uint32_t(PathDimension::Count) + uint32_t(d);
+}
+
+// The Whitted integrator's dimensions at each depth: one per light, then the world's cosine and
+// glossy directions and the dispersion wavelength (the layout its images were pinned with).
+enum class WhittedDimension : uint32_t { WorldCosine, WorldGlossy, Dispersion, Count };
+inline constexpr uint32_t whitted_light_dimension(int depth, uint32_t light, uint32_t num_lights) {
+  return 1u + uint32_t(depth) * (num_lights + uint32_t(WhittedDimension::Count)) + light;
+}
+inline constexpr uint32_t whitted_dimension(int depth, WhittedDimension d, uint32_t num_lights) {
+  return whitted_light_dimension(depth, num_lights, num_lights) + uint32_t(d);
+}
+
+// Each dimension takes the pixel's R2 low-discrepancy points (well stratified in 2D for any
+// count) in its own order: the sample index is permuted per (pixel, dimension) by an affine map
+// modulo the sample count, and the points are shifted by a per-(pixel, dimension) rotation. The
+// permutation keeps every dimension stratified over the pixel's samples while decorrelating
+// dimensions (with one shared order, the wavelength of a sample would be tied to its position in
+// the pixel and its point on a light).
+class SampleStream {
+ public:
+  uint64_t pixel_seed = 0;
+  uint32_t sample_index = 0;
+  uint32_t sample_count = 1;
+  Vec2 get(uint32_t dimension) const {
+    const uint64_t h = mix_bits(pixel_seed ^ (uint64_t(dimension + 1) * 0x9e3779b97f4a7c15ull));
+    const Vec2 rotation{float(h >> 40) * 0x1p-24f, float((h >> 8) & 0xffffffu) * 0x1p-24f};
+    return r2_sample(dimension == kFilmDimension ? sample_index : permuted_index(h), rotation);
+  }
+  // A 1D dimension: the golden-ratio Kronecker sequence, permuted and rotated like get(). (R2's
+  // x coordinate steps by 0.7549, almost 3/4: with hero wavelengths spaced 1/4 apart nearly the
+  // same wavelengths would come back for tens of samples.)
+  float get_1d(uint32_t dimension) const {
+    const uint64_t h = mix_bits(pixel_seed ^ (uint64_t(dimension + 1) * 0xd1b54a32d192ed03ull));
+    const double v = double(h >> 40) * 0x1p-24 + (permuted_index(h) + 1) * 0.6180339887498949;
+    return float(v - std::floor(v));
+  }
+  Vec2 get(int bounce, PathDimension d) const { return get(path_dimension(bounce, d)); }
+  float get_1d(int bounce, PathDimension d) const { return get_1d(path_dimension(bounce, d)); }
+
+ private:
+  uint32_t permuted_index(uint64_t h) const {
+    if (sample_count <= 1) return sample_index;
+    uint64_t a = (mix_bits(h) % sample_count) | 1u;
+    while (std::gcd(a, uint64_t(sample_count)) != 1) a += 2;  // a coprime multiplier: a permutation
+    return uint32_t((uint64_t(sample_index) * a + (h >> 20)) % sample_count);
+  }
+};
+
+}  // namespace morpho

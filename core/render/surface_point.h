@@ -1,0 +1,32 @@
+// A ray's hit turned into what shading needs: position, normals facing the incoming ray's side,
+// the material and the ray offsets. The camera/motion-blur work changes how it is built (time,
+// differentials); shading only reads the result.
+#pragma once
+
+#include "base/math.h"
+#include "geometry/embree_scene.h"
+#include "render/material.h"
+
+namespace morpho {
+
+class Scene;
+
+struct SurfacePoint {
+  Vec3 p;
+  Vec3 ng;        // geometric normal, on the side of wo
+  Vec3 ns;        // shading normal, on the side of wo
+  Vec3 wo;        // unit direction towards the ray origin
+  bool front = true;  // the ray hit the side the geometric normal points to (entering glass)
+  const Material* material = nullptr;
+  uint32_t instance = 0, triangle = 0;  // which triangle (emissive meshes are lights)
+  float offset = 0.0f;  // ray origin offset along ng against self-intersection
+  Vec3 p_shadow;        // shadow-ray origin: p moved towards the smooth surface (terminator fix)
+  Vec3 offset_origin(Vec3 direction) const { return p + ng * (dot(direction, ng) >= 0.0f ? offset : -offset); }
+  Vec3 shadow_origin(Vec3 direction) const { return p_shadow + ng * (dot(direction, ng) >= 0.0f ? offset : -offset); }
+};
+
+// Builds the shading point of a hit: world-space position and normals (facing the ray's side),
+// material, ray offset. False for hits that cannot be shaded (degenerate triangle).
+bool surface_point_from_hit(const Scene& scene, const Ray& ray, const Hit& hit, SurfacePoint& sp);
+
+}  // namespace morpho
