@@ -33,9 +33,12 @@ target_sources(morpho_core_lib PRIVATE
 )
 if(MORPHO_BUILD_TESTS)
   target_sources(morpho_tests PRIVATE
+    bsdf/lobes_test.cpp
     camera_test.cpp
     integrator_alloc_test.cpp
     light_test.cpp
+    lights/lamp_test.cpp
+    lights/scene_lights_test.cpp
     material_test.cpp
     renderer_test.cpp
     spectral_exr_test.cpp

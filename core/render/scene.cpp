@@ -5,6 +5,7 @@
 
 #include "base/error.h"
 #include "color/colorimetry.h"
+#include "render/lights/lamp.h"
 #include "render/render_mode.h"
 
 namespace morpho {
@@ -236,6 +237,12 @@ std::vector<std::string> Scene::warnings() const {
       out.push_back((name.empty() ? "instance " + std::to_string(i) : "object '" + name + "'") + " (mesh '" +
                     meshes_[instance_descs_[i].mesh]->name() + "') has a non-finite or zero-scale matrix and is skipped");
     }
+  }
+  for (size_t l = 0; l < lights_.size(); ++l) {
+    if (lamp_power(lights_[l], 1.0f) > 0.0f) continue;
+    const std::string& name = lights_[l].name();
+    out.push_back("light " + std::to_string(l) + (name.empty() ? "" : " ('" + name + "')") +
+                  " has zero area or power and is skipped");
   }
   bool emissive = false;
   for (const auto& m : materials_) emissive |= !m->emission_rgb.is_black() || m->emission_spectral.spectral();

@@ -1,0 +1,114 @@
+// The light sampler: the alias table picks entries in proportion to their weights, zero-power
+// lights are left out, emissive mesh triangles become lights whose sampled densities integrate to
+// one, and the sampler's pick probabilities follow the lights' powers.
+#include "render/lights/scene_lights.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "render/bsdf/chi2_test_util.h"
+#include "render/sampling.h"
+
+namespace morpho {
+namespace {
+
+TEST(AliasTable, PicksInProportionToTheWeights) {
+  const std::vector<float> weights{1.0f, 0.0f, 3.0f, 0.5f, 5.5f};
+  const AliasTable table(weights);
+  ASSERT_FALSE(table.empty());
+  std::vector<int> counts(weights.size(), 0);
+  Pcg32 rng(1, 1);
+  const int n = 200000;
+  for (int i = 0; i < n; ++i) {
+    float pmf;
+    const uint32_t k = table.sample(rng.next_float(), pmf);
+    ++counts[k];
+    EXPECT_FLOAT_EQ(pmf, weights[k] / 10.0f);
+  }
+  EXPECT_EQ(counts[1], 0);
+  for (size_t k = 0; k < weights.size(); ++k) {
+    const double p = weights[k] / 10.0;
+    EXPECT_NEAR(double(counts[k]) / n, p, 4.0 * std::sqrt(p * (1 - p) / n) + 1e-9) << k;
+  }
+  EXPECT_TRUE(AliasTable(std::vector<float>{0.0f, 0.0f}).empty());
+}
+
+struct QuadScene {
+  std::vector<float> vertices{-0.5f, -0.5f, 1.0f, 0.5f, -0.5f, 1.0f, 0.5f, 0.5f, 1.0f, -0.5f, 0.5f, 1.0f};
+  std::vector<uint32_t> triangles{0, 1, 2, 0, 2, 3};
+  Scene scene;
+  QuadScene(Rgb emission, bool with_lamp) {
+    MeshArrays a;
+    a.vertices = vertices.data();
+    a.num_vertices = 4;
+    a.triangles = triangles.data();
+    a.num_triangles = 2;
+    Material m;
+    m.elements.push_back(EmissionElement{Tint{emission}});
+    InstanceDesc inst;
+    inst.mesh = scene.add_mesh("panel", a);
+    inst.materials = {int32_t(scene.add_material(m))};
+    scene.add_instance(inst);
+    if (with_lamp) {
+      LightDesc point;
+      point.energy = 100.0f;
+      scene.add_light(point);
+      LightDesc dark;
+      dark.energy = 0.0f;
+      scene.add_light(dark);
+    }
+    scene.set_world({Rgb(0.0f), 1.0f});
+    CameraDesc camera;
+    camera.resolution_x = camera.resolution_y = 4;
+    scene.set_camera(camera);
+    scene.prepare();
+    scene.prepare_shading(RenderSettings{});
+  }
+};
+
+TEST(SceneLights, EmissiveTrianglesAreLightsWithConsistentDensities) {
+  QuadScene q(Rgb(2.0f), false);
+  const SceneLights lights(q.scene, true);
+  ASSERT_EQ(lights.triangle_count(), 2u);
+  EXPECT_NEAR(lights.triangle_pmf(0) + lights.triangle_pmf(1), 1.0f, 1e-6f);
+  const Vec3 p(0.2f, -0.1f, 0.0f);
+  auto sample = [&](Vec2 u, Vec3& wi) {
+    LightChoice c;
+    // One uniform number picks the light and the point: use u.x for both halves.
+    const float select = u.x < 0.5f ? 0.25f : 0.75f;
+    if (!lights.sample(p, select, {u.x < 0.5f ? 2.0f * u.x : 2.0f * u.x - 1.0f, u.y}, c)) return false;
+    wi = c.sample.wi;
+    return true;
+  };
+  auto pdf = [&](Vec3 wi) {
+    // Where the ray from p meets the panel's plane z = 1.
+    if (wi.z <= 0.0f) return 0.0;
+    const Vec3 q = p + wi * ((1.0f - p.z) / wi.z);
+    if (std::abs(q.x) > 0.5f || std::abs(q.y) > 0.5f) return 0.0;
+    const uint32_t t = q.y < q.x ? 0u : 1u;  // the diagonal from (-0.5, -0.5) to (0.5, 0.5)
+    const uint32_t light = lights.triangle_light(0, t);
+    return double(lights.triangle_pmf(light) * SceneLights::triangle_pdf(lights.triangle(light), p, q));
+  };
+  const test::Chi2Result r = test::chi2_direction_test(sample, pdf, 40000, 32, 64, 1, 32);
+  EXPECT_NEAR(r.integrated_pdf, 1.0, 0.01);
+  EXPECT_GT(r.p_value, 1e-3) << r.statistic;
+}
+
+TEST(SceneLights, ZeroPowerLampsAreLeftOutAndPowerSetsThePicks) {
+  QuadScene q(Rgb(2.0f), true);
+  const SceneLights lights(q.scene, true);
+  EXPECT_GT(lights.lamp_pmf(0), 0.0f);
+  EXPECT_EQ(lights.lamp_pmf(1), 0.0f);  // energy 0
+  // Point: 4 pi I = P (RGB mean); each triangle: both sides, pi A L.
+  const float point = 100.0f, triangles = 2.0f * kPi * 1.0f * 2.0f;
+  EXPECT_NEAR(lights.lamp_pmf(0), point / (point + triangles), 1e-4f);
+  EXPECT_EQ(lights.world_pmf(), 0.0f);  // black world
+  const std::vector<std::string> warnings = q.scene.warnings();
+  bool warned = false;
+  for (const std::string& w : warnings) warned |= w.find("light 1") != std::string::npos && w.find("skipped") != std::string::npos;
+  EXPECT_TRUE(warned);
+}
+
+}  // namespace
+}  // namespace morpho
