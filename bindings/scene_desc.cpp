@@ -294,6 +294,11 @@ RenderSettings settings_from_dict(const py::handle& desc) {
   for (const char* key : {"sample_clamp_direct", "sample_clamp_indirect"}) {
     if (d.get_float(key, 0.0f) < 0.0f) d.fail(key, "must not be negative (0 turns the clamp off)");
   }
+  const std::string direct = d.get_string("direct_light_sampling", "multiple_importance");
+  if (direct == "multiple_importance") lp.direct_light = LightPathSettings::DirectLight::MultipleImportance;
+  else if (direct == "next_event_estimation") lp.direct_light = LightPathSettings::DirectLight::NextEventOnly;
+  else if (direct == "forward_path_tracing") lp.direct_light = LightPathSettings::DirectLight::ForwardOnly;
+  else d.fail("direct_light_sampling", "must be 'multiple_importance', 'next_event_estimation' or 'forward_path_tracing'");
   const std::string rgb_to_spectrum = d.get_string("rgb_to_spectrum", "smooth");
   if (rgb_to_spectrum == "smooth") s.rgb_to_spectrum = RgbToSpectrumMethod::Smooth;
   else if (rgb_to_spectrum == "primaries") s.rgb_to_spectrum = RgbToSpectrumMethod::Primaries;

@@ -48,6 +48,9 @@ struct LightPathSettings {
   float sample_clamp_direct = 0.0f;
   float sample_clamp_indirect = 10.0f;
   int min_light_bounces = 0;  // Russian roulette starts after bounce min_light_bounces + 1
+  // Cycles' debug direct_light_sampling_type: both strategies weighted by MIS (the default), or
+  // only one of them (for checking that each alone converges to the same image).
+  enum class DirectLight { MultipleImportance, NextEventOnly, ForwardOnly } direct_light = DirectLight::MultipleImportance;
 };
 
 struct RenderSettings {

@@ -38,13 +38,15 @@ std::vector<Tile> make_tiles(int width, int height, const RenderSettings& settin
 }
 
 void render_tile(const Tile& tile, const Scene& scene, const Integrator& integrator, const RenderSettings& settings,
-                 const SpectralScene* spectral_scene, Film& film, RayCounters& counters, uint64_t& dropped) {
+                 const SpectralScene* spectral_scene, Film& film, RayCounters& counters, uint64_t& dropped,
+                 const std::atomic<bool>& cancel) {
   const Camera& camera = scene.camera();
   SampleStream streams[8];
   PrimaryPacket packet;
   SpectralSample spectral(spectral_scene);
   for (int s = 0; s < settings.samples; ++s) {
     for (int y = tile.y0; y < tile.y1; ++y) {
+      if (cancel.load(std::memory_order_relaxed)) return;  // deep paths: a row at a time
       for (int x0 = tile.x0; x0 < tile.x1; x0 += 8) {
         const int x1 = std::min(x0 + 8, tile.x1);
         for (int k = 0; k < x1 - x0; ++k) {
@@ -156,7 +158,7 @@ RenderResult render(Scene& scene, const RenderSettings& requested, const RenderC
           if (cancel.load(std::memory_order_relaxed)) return;  // checked once per tile
           RayCounters counters;
           uint64_t dropped = 0;
-          render_tile(tiles[i], scene, integrator, settings, spectral_scene.get(), film, counters, dropped);
+          render_tile(tiles[i], scene, integrator, settings, spectral_scene.get(), film, counters, dropped, cancel);
           {
             std::lock_guard<std::mutex> lock(mutex);
             stats.rays += counters;

@@ -25,6 +25,28 @@ std::vector<PathVertexRecord>& thread_records() {
   return records;
 }
 
+// The MIS weight of a light reached by a BSDF ray (prev_pdf) that the light sampler would have
+// picked with density light_pdf, and of a next-event sample, per the direct light strategy.
+float forward_weight(const LightPathSettings& lp, bool prev_delta, float prev_pdf, float light_pdf) {
+  if (prev_delta) return 1.0f;  // camera ray or delta lobe: next-event estimation cannot reach it
+  switch (lp.direct_light) {
+    case LightPathSettings::DirectLight::MultipleImportance: return light_pdf > 0.0f ? power_heuristic(prev_pdf, light_pdf) : 1.0f;
+    case LightPathSettings::DirectLight::NextEventOnly: return light_pdf > 0.0f ? 0.0f : 1.0f;
+    case LightPathSettings::DirectLight::ForwardOnly: return 1.0f;
+  }
+  return 1.0f;
+}
+
+float next_event_weight(const LightPathSettings& lp, bool delta_light, float light_pdf, float bsdf_pdf) {
+  if (delta_light) return 1.0f;  // BSDF sampling cannot reach it
+  switch (lp.direct_light) {
+    case LightPathSettings::DirectLight::MultipleImportance: return power_heuristic(light_pdf, bsdf_pdf);
+    case LightPathSettings::DirectLight::NextEventOnly: return 1.0f;
+    case LightPathSettings::DirectLight::ForwardOnly: return 0.0f;
+  }
+  return 1.0f;
+}
+
 }  // namespace
 
 struct PathIntegrator::Path {
@@ -128,7 +150,7 @@ void PathIntegrator::add_lamp_hits(Path& path, const Ray& ray, float t_max) cons
   for (uint32_t l = 0; l < lamps.size(); ++l) {
     LampSample hit;
     if (!intersect_lamp(lamps[l], ray.origin, ray.direction, t_max, hit)) continue;
-    const float mis = path.prev_delta ? 1.0f : power_heuristic(path.prev_pdf, lights_.lamp_pmf(l) * hit.pdf);
+    const float mis = forward_weight(settings_.light_paths, path.prev_delta, path.prev_pdf, lights_.lamp_pmf(l) * hit.pdf);
     PathRadiance C;
     add_source_light(path, C, LightKind::Lamp, l, nullptr, hit.emission * mis);
     add_contribution(path, C, path.vertex - 1);
@@ -142,7 +164,8 @@ void PathIntegrator::add_miss(Path& path) const {
   // lights the scene (world_lighting).
   const bool world_visible = settings_.world_lighting || path.specular_chain;
   if (world_visible && !world_rgb_.is_black()) {
-    const float mis = path.prev_delta ? 1.0f : power_heuristic(path.prev_pdf, lights_.world_pmf() * SceneLights::world_pdf());
+    const float mis =
+        forward_weight(settings_.light_paths, path.prev_delta, path.prev_pdf, lights_.world_pmf() * SceneLights::world_pdf());
     PathRadiance C;
     add_source_light(path, C, LightKind::World, 0, nullptr, mis);
     add_contribution(path, C, path.vertex - 1);
@@ -152,14 +175,14 @@ void PathIntegrator::add_miss(Path& path) const {
 void PathIntegrator::add_surface_emission(Path& path, const SurfacePoint& sp) const {
   const Material& m = *sp.material;
   if (!m.emissive()) return;
-  float mis = 1.0f;
+  float pdf = 0.0f;
   if (!path.prev_delta) {
     const uint32_t light = lights_.triangle_light(sp.instance, sp.triangle);
-    const float pdf = light == SceneLights::kNone
-                          ? 0.0f
-                          : lights_.triangle_pmf(light) * SceneLights::triangle_pdf(lights_.triangle(light), path.prev_p, sp.p);
-    mis = power_heuristic(path.prev_pdf, pdf);
+    if (light != SceneLights::kNone) {
+      pdf = lights_.triangle_pmf(light) * SceneLights::triangle_pdf(lights_.triangle(light), path.prev_p, sp.p);
+    }
   }
+  const float mis = forward_weight(settings_.light_paths, path.prev_delta, path.prev_pdf, pdf);
   PathRadiance C;
   add_source_light(path, C, LightKind::Triangle, 0, &m, mis);
   add_contribution(path, C, path.vertex - 1);
@@ -177,7 +200,7 @@ void PathIntegrator::next_event(Path& path, const SurfacePoint& sp, const Bsdf& 
   bsdf.eval(sp.wo, ls.wi, ctx, f, bsdf_pdf);
   if (f.is_black()) return;
   const float light_pdf = light.pmf * ls.pdf;
-  const float mis = ls.delta ? 1.0f : power_heuristic(light_pdf, bsdf_pdf);
+  const float mis = next_event_weight(settings_.light_paths, ls.delta, light_pdf, bsdf_pdf);
   const float scale = ls.emission * mis * path.rr_scale / (ls.delta ? light.pmf : light_pdf);
   if (!(scale > 0.0f)) return;
 
