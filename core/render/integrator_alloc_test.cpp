@@ -1,4 +1,4 @@
-// The per-sample path allocates nothing: count heap allocations while shading camera samples
+// The per-sample path allocates nothing (path and Whitted integrators): count heap allocations while shading camera samples
 // of a hybrid scene (RGB diffuse ground, a spectral film, a D65 sun) in every representation.
 #include <gtest/gtest.h>
 
@@ -28,7 +28,7 @@ struct Geometry {
   }
 };
 
-long allocations_while_shading(SpectralRepresentation representation) {
+long allocations_while_shading(SpectralRepresentation representation, IntegratorKind integrator) {
   Geometry g;
   Scene scene;
   Material ground;
@@ -50,6 +50,7 @@ long allocations_while_shading(SpectralRepresentation representation) {
   scene.set_camera(camera);
 
   RenderSettings settings;
+  settings.integrator = integrator;
   settings.spectral.representation = representation;
   settings.spectral.samples = representation == SpectralRepresentation::Hero ? 4 : 16;
   scene.prepare();
@@ -84,9 +85,11 @@ long allocations_while_shading(SpectralRepresentation representation) {
 }
 
 TEST(Integrator, ShadingSamplesAllocatesNothing) {
-  EXPECT_EQ(allocations_while_shading(SpectralRepresentation::Sampled), 0);
-  EXPECT_EQ(allocations_while_shading(SpectralRepresentation::Hero), 0);
-  EXPECT_EQ(allocations_while_shading(SpectralRepresentation::Composite), 0);
+  for (IntegratorKind integrator : {IntegratorKind::Path, IntegratorKind::Whitted}) {
+    EXPECT_EQ(allocations_while_shading(SpectralRepresentation::Sampled, integrator), 0);
+    EXPECT_EQ(allocations_while_shading(SpectralRepresentation::Hero, integrator), 0);
+    EXPECT_EQ(allocations_while_shading(SpectralRepresentation::Composite, integrator), 0);
+  }
 }
 
 }  // namespace
