@@ -28,7 +28,7 @@ struct Geometry {
   }
 };
 
-long allocations_while_shading(SpectralRepresentation representation, IntegratorKind integrator) {
+long allocations_while_shading(SpectralRepresentation representation, IntegratorKind kind) {
   Geometry g;
   Scene scene;
   Material ground;
@@ -50,7 +50,7 @@ long allocations_while_shading(SpectralRepresentation representation, Integrator
   scene.set_camera(camera);
 
   RenderSettings settings;
-  settings.integrator = integrator;
+  settings.integrator = kind;
   settings.spectral.representation = representation;
   settings.spectral.samples = representation == SpectralRepresentation::Hero ? 4 : 16;
   scene.prepare();
