@@ -145,6 +145,24 @@ class PyScene {
     return out;
   }
 
+  py::dict benchmark_path(const py::object& settings_obj, int repeats) {
+    const RenderSettings settings = settings_from_dict(settings_obj);
+    PathRayBenchmark b;
+    {
+      py::gil_scoped_release release;
+      b = benchmark_path_rays(scene_, settings, repeats);
+    }
+    py::dict out;
+    out["rays"] = b.rays;
+    out["bounce_rays"] = b.bounce_rays;
+    out["shadow_rays"] = b.shadow_rays;
+    out["render_seconds"] = b.render_seconds;
+    out["bare_seconds"] = b.bare_seconds;
+    out["path_mrays_per_s"] = b.path_mrays_per_s;
+    out["bare_embree_mrays_per_s"] = b.bare_embree_mrays_per_s;
+    return out;
+  }
+
   Scene& scene() { return scene_; }
 
  private:
@@ -195,7 +213,10 @@ void bind_render(py::module_& m) {
            "'wavelengths_nm' (C,), plus 'stats' (dict) and 'cancelled' (bool). progress(done_tiles, total_tiles) and cancel() -> bool are "
            "called on this thread.")
       .def("benchmark_rays", &PyScene::benchmark, py::arg("threads") = 0, py::arg("repeats") = 5,
-           "Primary and shadow ray rates of Morpho's own stages and of a bare Embree loop on the same rays.");
+           "Primary and shadow ray rates of Morpho's own stages and of a bare Embree loop on the same rays.")
+      .def("benchmark_path_rays", &PyScene::benchmark_path, py::arg("settings") = py::none(), py::arg("repeats") = 3,
+           "The render's rays per second (path integrator, shading included) and bare Embree's on the same "
+           "recorded rays (rtcIntersect1 / rtcOccluded1, same threads).");
 }
 
 }  // namespace morpho::bindings

@@ -33,6 +33,7 @@ target_sources(morpho_core_lib PRIVATE
 )
 if(MORPHO_BUILD_TESTS)
   target_sources(morpho_tests PRIVATE
+    bsdf/bsdf_test.cpp
     bsdf/lobes_test.cpp
     camera_test.cpp
     integrator_alloc_test.cpp

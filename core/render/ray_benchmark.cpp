@@ -9,6 +9,8 @@
 #include <vector>
 
 #include "render/integrator.h"
+#include "render/renderer.h"
+#include "render/spectral_scene.h"
 
 namespace morpho {
 namespace {
@@ -104,6 +106,64 @@ RayBenchmark benchmark_rays(Scene& scene, int threads, int repeats) {
   out.bare_embree_primary_mrays_per_s = mrays(n, t_bare_primary);
   out.bare_embree_primary8_mrays_per_s = mrays(n / 8 * 8, t_bare_primary8);
   out.bare_embree_shadow_mrays_per_s = mrays(shadow_rays.size(), t_bare_shadow);
+  return out;
+}
+
+PathRayBenchmark benchmark_path_rays(Scene& scene, const RenderSettings& settings, int repeats) {
+  PathRayBenchmark out;
+  // The render as users run it (its median time over the repeats).
+  RenderResult result;
+  out.render_seconds = median_seconds(repeats, [&] { result = render(scene, settings); });
+  out.rays = (long long)(result.stats.rays.primary + result.stats.rays.secondary + result.stats.rays.shadow);
+
+  // The same samples again, one thread, logging every ray (as render_tile does, pixel by pixel).
+  RenderSettings s = settings;
+  if (s.spectral.representation == SpectralRepresentation::Auto) s.spectral.representation = SpectralRepresentation::Sampled;
+  std::unique_ptr<SpectralScene> spectral_scene;
+  if (render_needs_spectral_basis(scene, s) || !scene.films().empty()) spectral_scene = std::make_unique<SpectralScene>(scene, s);
+  const Integrator integrator(scene, s, spectral_scene.get());
+  SpectralSample spectral(spectral_scene.get());
+  RayLog log;
+  RayCounters counters;
+  counters.log = &log;
+  const Camera& camera = scene.camera();
+  std::vector<Ray> primary;
+  for (int sample = 0; sample < s.samples; ++sample) {
+    for (int y = 0; y < camera.height(); ++y) {
+      for (int x = 0; x < camera.width(); ++x) {
+        SampleStream stream;
+        stream.pixel_seed = mix_bits((uint64_t(y) * uint64_t(camera.width()) + uint64_t(x)) ^ (uint64_t(s.seed) << 40));
+        stream.sample_index = uint32_t(sample);
+        stream.sample_count = uint32_t(s.samples);
+        const Vec2 jitter = stream.get(kFilmDimension);
+        const Ray ray = camera.generate_ray(float(x) + jitter.x, float(y) + jitter.y);
+        primary.push_back(ray);
+        Hit hit;
+        scene.embree().intersect(ray, hit);
+        spectral.begin(stream.get_1d(kWavelengthDimension));
+        float coverage;
+        (void)integrator.shade_primary(ray, hit, stream, spectral, counters, coverage);
+      }
+    }
+  }
+  log.intersect.insert(log.intersect.end(), primary.begin(), primary.end());
+  out.bounce_rays = (long long)(log.intersect.size() - primary.size());
+  out.shadow_rays = (long long)log.occluded.size();
+
+  const EmbreeScene& embree = scene.embree();
+  const int threads = settings.threads > 0 ? settings.threads : tbb::this_task_arena::max_concurrency();
+  tbb::task_arena arena(threads);
+  out.bare_seconds = median_seconds(repeats, [&] {
+    arena.execute([&] {
+      tbb::parallel_for(tbb::blocked_range<size_t>(0, log.intersect.size(), 4096),
+                        [&](const tbb::blocked_range<size_t>& r) { embree.bare_intersect1(&log.intersect[r.begin()], r.size()); });
+      tbb::parallel_for(tbb::blocked_range<size_t>(0, log.occluded.size(), 4096),
+                        [&](const tbb::blocked_range<size_t>& r) { embree.bare_occluded1(&log.occluded[r.begin()], r.size()); });
+    });
+  });
+  const size_t logged = log.intersect.size() + log.occluded.size();
+  out.path_mrays_per_s = out.render_seconds > 0.0 ? out.rays / out.render_seconds * 1e-6 : 0.0;
+  out.bare_embree_mrays_per_s = out.bare_seconds > 0.0 ? logged / out.bare_seconds * 1e-6 : 0.0;
   return out;
 }
 

@@ -22,4 +22,15 @@ struct RayBenchmark {
 // Runs each stage `repeats` times over one ray per pixel and keeps the median rate.
 RayBenchmark benchmark_rays(Scene& scene, int threads = 0, int repeats = 5);
 
+// The path integrator's whole render against bare Embree on the same rays (issue 10: path rays
+// >= 60 % of the bare rate): the render's rays per second (camera, bounce and shadow rays, all
+// shading and sampling included), and rtcIntersect1 / rtcOccluded1 over exactly those rays,
+// recorded from the same samples, in the same thread arena.
+struct PathRayBenchmark {
+  long long rays = 0, bounce_rays = 0, shadow_rays = 0;
+  double render_seconds = 0.0, bare_seconds = 0.0;
+  double path_mrays_per_s = 0.0, bare_embree_mrays_per_s = 0.0;
+};
+PathRayBenchmark benchmark_path_rays(Scene& scene, const struct RenderSettings& settings, int repeats = 3);
+
 }  // namespace morpho

@@ -86,3 +86,39 @@ def gold_bug_scene(width=48, height=48, shell=None, ground=None, sun_spectrum=No
     camera[:3, 3] = (0.0, -4.2, 2.4)
     scene.set_camera({"type": "PERSP", "matrix": camera, "lens": 40.0, "resolution_x": width, "resolution_y": height})
     return scene
+
+
+def box_room(size=64, glossy_sphere=True, emissive_panel=True):
+    """A Cornell-style room (Diffuse walls: red left, green right, white others), a sphere (GGX
+    glossy or diffuse), a square area light under the ceiling and optionally an emissive panel on
+    the back wall; the camera looks in through the open front."""
+    scene = morpho_core.Scene()
+
+    def quad(name, corners, material):
+        v = np.zeros((5, 3), np.float32)
+        v[:4] = corners
+        scene.add_instance(scene.add_mesh(name, v[:4], np.array([[0, 1, 2], [0, 2, 3]], np.uint32)), np.eye(4), [material])
+
+    def diffuse(rgb):
+        return scene.add_material({"elements": [{"type": "diffuse", "color": list(rgb)}]})
+
+    white, red, green = diffuse((0.73, 0.73, 0.73)), diffuse((0.65, 0.05, 0.05)), diffuse((0.12, 0.45, 0.15))
+    quad("floor", [(-1, -1, 0), (1, -1, 0), (1, 1, 0), (-1, 1, 0)], white)
+    quad("ceiling", [(-1, -1, 2), (-1, 1, 2), (1, 1, 2), (1, -1, 2)], white)
+    quad("back", [(-1, 1, 0), (1, 1, 0), (1, 1, 2), (-1, 1, 2)], white)
+    quad("left", [(-1, -1, 0), (-1, 1, 0), (-1, 1, 2), (-1, -1, 2)], red)
+    quad("right", [(1, -1, 0), (1, -1, 2), (1, 1, 2), (1, 1, 0)], green)
+    sv, st, sn = uv_sphere(0.4, 24, 48, centre=(0.35, 0.2, 0.4))
+    sphere = scene.add_material({"elements": [{"type": "glossy", "color": [0.9, 0.9, 0.9], "roughness": 0.3,
+                                               "fresnel": "none"}]} if glossy_sphere else
+                                {"elements": [{"type": "diffuse", "color": [0.7, 0.7, 0.7]}]})
+    scene.add_instance(scene.add_mesh("sphere", sv, st, corner_normals=sn), np.eye(4), [sphere])
+    scene.add_light({"type": "AREA", "matrix": translation(0, 0, 1.98), "energy": 60.0, "size": 0.5})
+    if emissive_panel:
+        panel = scene.add_material({"elements": [{"type": "emission", "color": [1.0, 0.85, 0.6], "strength": 2.0}]})
+        quad("panel", [(-0.8, 0.99, 0.6), (-0.4, 0.99, 0.6), (-0.4, 0.99, 1.2), (-0.8, 0.99, 1.2)], panel)
+    scene.set_world({"color": [0, 0, 0]})
+    camera = rotation_x(np.pi / 2)
+    camera[:3, 3] = (0.0, -3.4, 1.0)
+    scene.set_camera({"type": "PERSP", "matrix": camera, "lens": 35.0, "resolution_x": size, "resolution_y": size})
+    return scene

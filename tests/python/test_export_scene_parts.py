@@ -177,6 +177,16 @@ def test_render_settings_follow_blenders_threads_and_film():
     assert settings.render_settings(morpho, RENDER)["threads"] == 1
 
 
+def test_light_paths_are_exported_with_cycles_names_and_defaults():
+    desc = settings.render_settings(morpho_settings(), RENDER)
+    assert {k: desc[k] for k in settings.LIGHT_PATH_DEFAULTS} == {
+        "integrator": "path", "max_bounces": 12, "diffuse_bounces": 4, "glossy_bounces": 4,
+        "transmission_bounces": 12, "transparent_max_bounces": 8, "sample_clamp_direct": 0.0,
+        "sample_clamp_indirect": 10.0}
+    whitted = settings.render_settings(morpho_settings(integrator="WHITTED", max_bounces=0), RENDER)
+    assert whitted["integrator"] == "whitted" and whitted["max_bounces"] == 0
+
+
 def test_warnings_are_kept_once_in_order():
     warnings = Warnings()
     warnings.extend(["b", "a", "b"])

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <vector>
 
 #include "geometry/embree_scene.h"
 #include "render/camera.h"
@@ -13,11 +14,18 @@
 
 namespace morpho {
 
+// Every ray a path traces, for replaying them through bare Embree (ray_benchmark.h); off unless a
+// benchmark sets RayCounters::log.
+struct RayLog {
+  std::vector<Ray> intersect, occluded;
+};
+
 struct RayCounters {
   uint64_t primary = 0, shadow = 0, secondary = 0;
   uint64_t spectral_shading = 0;  // shading points that did spectral work
   uint64_t shading = 0;           // all shading points
   double clamped_energy = 0.0;    // energy added making spectral radiance non-negative (value * nm)
+  RayLog* log = nullptr;          // not summed
   RayCounters& operator+=(const RayCounters& o) {
     clamped_energy += o.clamped_energy;
     primary += o.primary;

@@ -204,27 +204,24 @@ void PathIntegrator::next_event(Path& path, const SurfacePoint& sp, const Bsdf& 
   const float scale = ls.emission * mis * path.rr_scale / (ls.delta ? light.pmf : light_pdf);
   if (!(scale > 0.0f)) return;
 
+  // RGB lobes take the source's RGB form, spectral lobes its spectral form; next-event lobes are
+  // never delta, so grey lobes gather as RGB lobes do (see the continuation below).
+  PathRadiance forms;
+  add_source_light(path, forms, light.kind, light.index, light.material, 1.0f);
   PathRadiance C;
-  // RGB lobes take the source's RGB form, spectral lobes its spectral form, grey lobes both.
-  if (!f.rgb.is_black() || f.has_spectral) {
-    Rgb rgb;
-    SampledSpectrum spectral;
-    PathRadiance forms;
-    add_source_light(path, forms, light.kind, light.index, light.material, 1.0f);
-    rgb = forms.light_rgb;
-    C.rgb = f.rgb * rgb * scale;
-    if (f.has_spectral && forms.light_spectral.size() > 0) {
-      SampledSpectrum lobe;
-      path.spectral.coefficients_from_values(f.spectral, lobe);
-      path.spectral.basis().add_product(C.spectral, forms.light_spectral, lobe, scale);
-    }
+  C.rgb = (f.rgb + Rgb(f.grey)) * forms.light_rgb * scale;
+  if (f.has_spectral && forms.light_spectral.size() > 0) {
+    SampledSpectrum lobe;
+    path.spectral.coefficients_from_values(f.spectral, lobe);
+    path.spectral.basis().add_product(C.spectral, forms.light_spectral, lobe, scale);
   }
-  if (f.grey != 0.0f) add_source_light(path, C, light.kind, light.index, light.material, f.grey * scale);
   if (C.is_black()) return;
 
   ++path.counters.shadow;
   const float t_max = std::isinf(ls.distance) ? kInfinity : ls.distance * (1.0f - kShadowEpsilon);
-  if (scene_.embree().occluded({sp.shadow_origin(ls.wi), ls.wi, 0.0f, t_max})) return;
+  const Ray shadow{sp.shadow_origin(ls.wi), ls.wi, 0.0f, t_max};
+  if (path.counters.log) path.counters.log->occluded.push_back(shadow);
+  if (scene_.embree().occluded(shadow)) return;
   add_contribution(path, C, k);
 }
 
@@ -289,9 +286,15 @@ Radiance PathIntegrator::shade_primary(const Ray& camera_ray, const Hit& camera_
                      samples.get(k, PathDimension::BsdfDirection), path.ctx, bs, f)) {
       break;
     }
+    // A grey lobe passes both parts of the light it gathers unchanged along a delta event (a
+    // mirror or clear glass: an iridescent reflection stays spectral). Along a non-delta event (a
+    // grey diffuse or neutral highlight) it gathers as an RGB lobe does: exact for the pixel
+    // (RGB is linear), and spectral work stays where spectral light is seen directly or through
+    // specular chains.
     const float inv_pdf = path.rr_scale / bs.pdf;
-    const Rgb factor_rgb = f.rgb * inv_pdf;
-    const float factor_grey = f.grey * inv_pdf;
+    const bool pass_grey = bs.delta();
+    const Rgb factor_rgb = (pass_grey ? f.rgb : f.rgb + Rgb(f.grey)) * inv_pdf;
+    const float factor_grey = pass_grey ? f.grey * inv_pdf : 0.0f;
     if (path.recording) {
       PathFactor& T = path.record().factor;
       T.rgb = factor_rgb;
@@ -321,6 +324,7 @@ Radiance PathIntegrator::shade_primary(const Ray& camera_ray, const Hit& camera_
 
     ray = {sp.offset_origin(bs.wi), bs.wi, 0.0f, 1e30f};
     ++counters.secondary;
+    if (counters.log) counters.log->intersect.push_back(ray);
     hit = Hit();
     hit_distance = scene_.embree().intersect(ray, hit) ? hit.t : kInfinity;
   }

@@ -30,6 +30,33 @@ REPRESENTATIONS = (
 )
 FALLBACK_REPRESENTATION = "sampled"
 
+INTEGRATORS = (
+    ("PATH", "Path Tracing", "Unidirectional path tracing with next-event estimation and multiple "
+     "importance sampling: global illumination, as Cycles"),
+    ("WHITTED", "Whitted", "The paper's tracer: direct light and perfect specular reflection and "
+     "refraction only (Dong et al. 2006, Table 1)"),
+)
+# Cycles 3.4's Light Paths defaults (scene.cycles), used while scene.morpho lacks a property.
+LIGHT_PATH_DEFAULTS = {
+    "integrator": "PATH", "max_bounces": 12, "diffuse_bounces": 4, "glossy_bounces": 4,
+    "transmission_bounces": 12, "transparent_max_bounces": 8, "sample_clamp_direct": 0.0,
+    "sample_clamp_indirect": 10.0,
+}
+
+
+def light_paths(morpho):
+    """The core's light path keys (lowercase, as Cycles names them) from scene.morpho."""
+    def get(name):
+        return getattr(morpho, name, LIGHT_PATH_DEFAULTS[name])
+
+    out = {"integrator": str(get("integrator")).lower()}
+    for name in ("max_bounces", "diffuse_bounces", "glossy_bounces", "transmission_bounces",
+                 "transparent_max_bounces"):
+        out[name] = int(get(name))
+    for name in ("sample_clamp_direct", "sample_clamp_indirect"):
+        out[name] = float(get(name))
+    return out
+
 
 def spectral_exr_path(template, base_dir, frame, layer=""):
     """The spectral EXR file of one frame, or None when no path is set.
@@ -82,6 +109,7 @@ def render_settings(morpho, render, frame=1, base_dir=None, layer=""):
             "lambda_max_nm": float(morpho.lambda_max_nm),
         },
     }
+    settings.update(light_paths(morpho))
     path = spectral_exr_path(morpho.spectral_exr, base_dir, frame, layer)
     if path:
         settings["spectral_exr"] = path

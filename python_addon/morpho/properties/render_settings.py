@@ -15,8 +15,43 @@ class MorphoRenderSettings(bpy.types.PropertyGroup):
     )
     max_depth: bpy.props.IntProperty(
         name="Max Depth",
-        description="Maximum number of specular bounces (mirror, glass) a camera ray follows",
+        description="Whitted integrator: maximum number of specular bounces (mirror, glass) a camera ray follows",
         default=8, min=0, max=1024, soft_max=64,
+    )
+    # Cycles' Light Paths, with its names, meanings and defaults (the path integrator).
+    integrator: bpy.props.EnumProperty(
+        name="Integrator", description="How light is transported", items=numbered(settings.INTEGRATORS),
+        default="PATH",
+    )
+    max_bounces: bpy.props.IntProperty(
+        name="Total", description="Total maximum number of bounces",
+        default=settings.LIGHT_PATH_DEFAULTS["max_bounces"], min=0, max=1024,
+    )
+    diffuse_bounces: bpy.props.IntProperty(
+        name="Diffuse", description="Maximum number of diffuse reflection bounces, bounded by total maximum",
+        default=settings.LIGHT_PATH_DEFAULTS["diffuse_bounces"], min=0, max=1024,
+    )
+    glossy_bounces: bpy.props.IntProperty(
+        name="Glossy", description="Maximum number of glossy reflection bounces, bounded by total maximum",
+        default=settings.LIGHT_PATH_DEFAULTS["glossy_bounces"], min=0, max=1024,
+    )
+    transmission_bounces: bpy.props.IntProperty(
+        name="Transmission", description="Maximum number of transmission bounces, bounded by total maximum",
+        default=settings.LIGHT_PATH_DEFAULTS["transmission_bounces"], min=0, max=1024,
+    )
+    transparent_max_bounces: bpy.props.IntProperty(
+        name="Transparent", description="Maximum number of transparent bounces",
+        default=settings.LIGHT_PATH_DEFAULTS["transparent_max_bounces"], min=0, max=1024,
+    )
+    sample_clamp_direct: bpy.props.FloatProperty(
+        name="Direct Light", description="If non-zero, the maximum value for a direct sample, higher values "
+        "will be scaled down to avoid too much noise and slow convergence at the cost of accuracy",
+        default=settings.LIGHT_PATH_DEFAULTS["sample_clamp_direct"], min=0.0, max=1e8,
+    )
+    sample_clamp_indirect: bpy.props.FloatProperty(
+        name="Indirect Light", description="If non-zero, the maximum value for an indirect sample, higher "
+        "values will be scaled down to avoid too much noise and slow convergence at the cost of accuracy",
+        default=settings.LIGHT_PATH_DEFAULTS["sample_clamp_indirect"], min=0.0, max=1e8,
     )
     threads: bpy.props.IntProperty(
         name="Threads",

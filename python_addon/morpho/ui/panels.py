@@ -35,7 +35,12 @@ class RENDER_PT_morpho_sampling(MorphoRenderPanel, bpy.types.Panel):
 
 class RENDER_PT_morpho_light_paths(MorphoRenderPanel, bpy.types.Panel):
     bl_label = "Light Paths"
-    properties = (("scene.morpho", "max_depth", None),)
+    # The Blender-side Light Paths panel (Cycles' layout) is issue 10's add-on part; until then a list.
+    properties = (("scene.morpho", "integrator", None), ("scene.morpho", "max_bounces", None),
+                  ("scene.morpho", "diffuse_bounces", None), ("scene.morpho", "glossy_bounces", None),
+                  ("scene.morpho", "transmission_bounces", None), ("scene.morpho", "transparent_max_bounces", None),
+                  ("scene.morpho", "sample_clamp_direct", None), ("scene.morpho", "sample_clamp_indirect", None),
+                  ("scene.morpho", "max_depth", None))
 
 
 class RENDER_PT_morpho_film(MorphoRenderPanel, bpy.types.Panel):

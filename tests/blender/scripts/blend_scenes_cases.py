@@ -124,6 +124,15 @@ def check_scene(path, out, card_percentage):
         result["percentage"] = card_percentage
         result["patch_pixels"] = patch_pixels(scene)
         result["film_presets"] = list(scene.get("morpho_film_presets", []))
+    if name.startswith("test_card"):
+        # The patches are compared with colorimetry under the lamp: direct light only, which for
+        # the path integrator is Cycles' max bounces 0.
+        scene.morpho.max_bounces = 0
+    else:
+        # The paper's figures as the paper renders them (Table 1): with the Whitted tracer the
+        # renders with and without the insect differ only where the insect and its shadow are;
+        # path-traced light reaches the whole frame from it (and at 2 samples, noise).
+        scene.morpho.integrator = "WHITTED"
     insect = bpy.data.objects.get("Gold bug")
     if insect is not None:
         result["insect_box"], result["insect_in_front"] = projected_box(scene, insect)

@@ -96,6 +96,7 @@ def render_both(name, scene, out_dir, cycles_samples, morpho_samples):
             scene.render.engine = "MORPHO"
             scene.morpho.samples = morpho_samples
             scene.morpho.max_depth = 0
+            scene.morpho.max_bounces = 0  # the path integrator at Cycles' bounces 0: direct light
         path = os.path.join(out_dir, f"{name}_{engine}.exr")
         print(f"@@case {name} {engine}", flush=True)
         error = kit.render_exr(scene, path)

@@ -1,0 +1,102 @@
+// The per-hit BSDF: bsdf_at() turns every element into its lobe with its domain, and the lobe
+// mixture samples its own mixture density (chi-square), for reflection and transmission.
+#include "render/bsdf/bsdf.h"
+
+#include <gtest/gtest.h>
+
+#include "render/bsdf/bsdf_at.h"
+#include "render/bsdf/chi2_test_util.h"
+
+namespace morpho {
+namespace {
+
+struct Inactive {
+  SpectralSample sample{nullptr};
+  ShadingContext ctx{sample, nullptr};
+};
+
+SurfacePoint point_facing(Vec3 wo) {
+  SurfacePoint sp;
+  sp.ng = sp.ns = Vec3(0.0f, 0.0f, 1.0f);
+  sp.wo = normalize(wo);
+  return sp;
+}
+
+TEST(Bsdf, BsdfAtMakesOneLobePerElementWithItsDomain) {
+  Inactive none;
+  Material m;
+  m.elements.push_back(DiffuseElement{Tint{Rgb(0.8f, 0.2f, 0.1f)}});
+  m.elements.push_back(GlossyElement{Tint{Rgb(1.0f)}, FresnelModel::Dielectric, 1.5f, 0.2f});
+  m.elements.push_back(MirrorElement{Tint{Rgb(0.5f)}});
+  m.elements.push_back(GlassElement{Tint{Rgb(0.9f, 1.0f, 0.9f)}, 1.5f, -1, 0.3f});
+  m.elements.push_back(EmissionElement{Tint{Rgb(2.0f)}});
+  m.finalize();
+  const Bsdf bsdf = bsdf_at(m, point_facing({0.2f, 0.1f, 1.0f}), none.ctx);
+  ASSERT_EQ(bsdf.lobe_count(), 4);  // emission is not a lobe
+  EXPECT_TRUE(std::holds_alternative<LambertLobe>(bsdf.lobe(0)));
+  EXPECT_EQ(lobe_domain(bsdf.lobe(0)), LobeDomain::Rgb);
+  EXPECT_TRUE(std::holds_alternative<GlossyLobe>(bsdf.lobe(1)));
+  EXPECT_EQ(lobe_domain(bsdf.lobe(1)), LobeDomain::Grey);
+  EXPECT_EQ(lobe_flags(bsdf.lobe(2)), kLobeReflection | kLobeSpecular);
+  EXPECT_EQ(lobe_flags(bsdf.lobe(3)), kLobeReflection | kLobeTransmission | kLobeGlossy);  // rough glass
+  EXPECT_TRUE(bsdf.has_delta() && bsdf.has_non_delta() && !bsdf.has_spectral());
+  // Seen from inside, the glass lobe's relative index inverts.
+  SurfacePoint inside = point_facing({0.0f, 0.0f, 1.0f});
+  inside.front = false;
+  EXPECT_FLOAT_EQ(std::get<DielectricLobe>(bsdf_at(m, inside, none.ctx).lobe(3)).eta, 1.0f / 1.5f);
+}
+
+TEST(Bsdf, MixtureSamplingMatchesTheMixturePdf) {
+  Inactive none;
+  Material m;
+  m.elements.push_back(DiffuseElement{Tint{Rgb(0.5f)}});
+  m.elements.push_back(GlossyElement{Tint{Rgb(1.0f)}, FresnelModel::Schlick, 1.5f, 0.15f});
+  m.elements.push_back(GlassElement{Tint{Rgb(1.0f)}, 1.5f, -1, 0.4f});
+  m.finalize();
+  for (Vec3 wo : {Vec3(0.3f, 0.0f, 1.0f), Vec3(1.0f, 0.4f, 0.3f)}) {
+    const SurfacePoint sp = point_facing(wo);
+    const Bsdf bsdf = bsdf_at(m, sp, none.ctx);
+    Pcg32 rng(7, 7);
+    auto sample = [&](Vec2 u, Vec3& wi) {
+      BsdfSample s;
+      BsdfValue f;
+      if (!bsdf.sample(sp.wo, rng.next_float(), rng.next_float(), u, none.ctx, s, f)) return false;
+      // The reported density is the mixture's, and f is the sum over the lobes there.
+      BsdfValue g;
+      float pdf;
+      bsdf.eval(sp.wo, s.wi, none.ctx, g, pdf);
+      EXPECT_NEAR(s.pdf, pdf, 2e-3f * std::max(1.0f, pdf));
+      EXPECT_NEAR(f.average(), g.average(), 1e-4f * std::max(1.0f, g.average()));
+      wi = s.wi;
+      return true;
+    };
+    auto pdf = [&](Vec3 wi) {
+      BsdfValue g;
+      float p;
+      bsdf.eval(sp.wo, wi, none.ctx, g, p);
+      return double(p);
+    };
+    const test::Chi2Result r = test::chi2_direction_test(sample, pdf, 200000, 16, 32, 3);
+    EXPECT_GT(r.p_value, 1e-3) << r.statistic;
+    EXPECT_NEAR(r.integrated_pdf, r.sampled_fraction, 0.01);
+    std::printf("[ chi2 ] diffuse + glossy + rough glass mixture   p = %.3f\n", r.p_value);
+  }
+}
+
+TEST(Bsdf, LightBelowTheGeometricSurfaceDoesNotLeakThroughReflectionLobes) {
+  Inactive none;
+  Material m;
+  m.elements.push_back(DiffuseElement{Tint{Rgb(0.8f)}});
+  m.finalize();
+  SurfacePoint sp = point_facing({0.0f, 0.3f, 1.0f});
+  sp.ng = normalize(Vec3(0.0f, 0.5f, 1.0f));  // a bumpy shading normal
+  const Bsdf bsdf = bsdf_at(m, sp, none.ctx);
+  BsdfValue f;
+  float pdf;
+  bsdf.eval(sp.wo, normalize(Vec3(0.0f, -1.0f, 0.3f)), none.ctx, f, pdf);  // above ns, below ng
+  EXPECT_TRUE(f.is_black());
+  EXPECT_EQ(pdf, 0.0f);
+}
+
+}  // namespace
+}  // namespace morpho
