@@ -31,6 +31,7 @@ Light::Light(const LightDesc& desc) : type_(desc.type), name_(desc.name) {
       axis_u_ = desc.world_from_light.column(0) * desc.size;
       axis_v_ = desc.world_from_light.column(1) * (square ? desc.size : desc.size_y);
       round_ = desc.shape == AreaShape::Disk || desc.shape == AreaShape::Ellipse;
+      area_ = length(cross(axis_u_, axis_v_)) * (round_ ? kPi / 4.0f : 1.0f);
       unit_factor = 0.25f;  // Cycles: eval_fac = 0.25 / area, with uniform sampling pdf 1 / area
       if (!(length(axis_u_) * length(axis_v_) > 0.0f)) unit_factor = 0.0f;  // zero-size: emits nothing
       break;
@@ -60,12 +61,6 @@ float Light::spot_attenuation(Vec3 direction_from_light) const {
   const float s = attenuation - cos_half_spot_;
   if (s < spot_smooth_ && spot_smooth_ != 0.0f) attenuation *= smoothstep(0.0f, 1.0f, s / spot_smooth_);
   return attenuation;
-}
-
-float Light::area() const {
-  if (type_ != LightType::Area) return 0.0f;
-  const float a = length(cross(axis_u_, axis_v_));
-  return round_ ? a * (kPi / 4.0f) : a;
 }
 
 bool Light::sample(Vec3 p, Vec2 u, LightSample& out) const {

@@ -75,7 +75,7 @@ class Light {
   // Cycles 3.4 spot_light_attenuation for a direction leaving the light: 0 outside the cone.
   float spot_attenuation(Vec3 direction_from_light) const;
   // Emitting area of an area light (0 when it has none): |u x v|, times pi/4 for disks/ellipses.
-  float area() const;
+  float area() const { return area_; }
 
  private:
   LightType type_;
@@ -89,6 +89,7 @@ class Light {
   float tan_half_angle_ = 0.0f;
   float cos_half_spot_ = 0.0f, spot_smooth_ = 0.0f;
   bool round_ = false;
+  float area_ = 0.0f;
 };
 
 }  // namespace morpho

@@ -21,9 +21,9 @@ enum class PathDimension : uint32_t {
   LightSelect,      // 1D: which light next-event estimation samples
   LightPoint,       // 2D: the point on that light
   BsdfLobe,         // 1D: which lobe of the BSDF continues the path
-  BsdfDirection,    // 2D: the direction from that lobe
+  BsdfDirection,    // 2D: the direction from that lobe (x also picks a dispersive wavelength)
   RussianRoulette,  // 1D: survival of the path at this vertex
-  Wavelength,       // 1D: the wavelength a dispersive refraction follows
+  BsdfComponent,    // 1D: the event inside the lobe (reflect or refract)
   Count
 };
 inline constexpr uint32_t path_dimension(int bounce, PathDimension d) {
@@ -71,7 +71,9 @@ class SampleStream {
   uint32_t permuted_index(uint64_t h) const {
     if (sample_count <= 1) return sample_index;
     uint64_t a = (mix_bits(h) % sample_count) | 1u;
-    while (std::gcd(a, uint64_t(sample_count)) != 1) a += 2;  // a coprime multiplier: a permutation
+    // A coprime multiplier makes the map a permutation (any odd one for a power of two).
+    if (sample_count & (sample_count - 1))
+      while (std::gcd(a, uint64_t(sample_count)) != 1) a += 2;
     return uint32_t((uint64_t(sample_index) * a + (h >> 20)) % sample_count);
   }
 };

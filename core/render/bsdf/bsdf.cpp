@@ -20,6 +20,10 @@ void Bsdf::add(const Lobe& lobe) {
 }
 
 void Bsdf::prepare(Vec3 wo_world, ShadingContext& ctx) {
+  if (count_ == 1) {
+    probability_[0] = 1.0f;
+    return;
+  }
   const Vec3 wo = frame_.to_local(wo_world);
   float total = 0.0f;
   for (int i = 0; i < count_; ++i) {

@@ -78,8 +78,11 @@ struct PathIntegrator::Path {
       : samples(s), spectral(sp), counters(c), ctx(sp, scene), fold(sp, method), records(thread_records()),
         spectral_active(sp.active()) {}
 
-  // Whether light sources must give their spectral form too.
-  bool need_spectral_forms() const { return spectral_active && (recording || grey != 0.0f); }
+  // Whether a light source must give its spectral form too: while recording (a spectral factor
+  // may take it), or for a spectral source that may show in its own form at the camera.
+  bool need_spectral_form(bool spectral_source) const {
+    return spectral_active && (recording || (spectral_source && grey != 0.0f));
+  }
   void push_record() {
     if (n_records == int(records.size())) records.emplace_back();
     PathVertexRecord& r = records[size_t(n_records++)];
@@ -99,7 +102,15 @@ PathIntegrator::PathIntegrator(const Scene& scene, const RenderSettings& setting
       world_rgb_(scene.world_radiance()) {
   spectral_mode_ = settings.mode == RenderMode::Spectral;
   world_spectral_source_ = spectral_mode_ || scene.world_spectrum() != nullptr;
-  for (const Light& light : scene.lights()) lamp_spectral_source_.push_back(spectral_mode_ || light.spectrum() != nullptr);
+  for (uint32_t l = 0; l < scene.lights().size(); ++l) {
+    const Light& light = scene.lights()[l];
+    lamp_spectral_source_.push_back(spectral_mode_ || light.spectrum() != nullptr);
+    // Only lamps with a size can be hit (delta lamps only by next-event estimation).
+    const bool sized = light.type() == LightType::Area ? light.area() > 0.0f
+                       : light.type() == LightType::Sun ? light.tan_half_angle() > 0.0f
+                                                        : light.radius() > 0.0f;
+    if (sized && !light.rgb().is_black()) hittable_lamps_.push_back(l);
+  }
   for (const Material* m : scene.shading_materials()) {
     const bool spectral_emission = m->emission_spectral.spectral() && size_t(m->emission_spectral.spectrum) < scene.spectra().size();
     spectral_emission_rgb_.push_back(spectral_emission ? rgb_from_emission(scene.spectra()[size_t(m->emission_spectral.spectrum)]) : Rgb());
@@ -108,23 +119,53 @@ PathIntegrator::PathIntegrator(const Scene& scene, const RenderSettings& setting
 
 void PathIntegrator::add_source_light(Path& path, PathRadiance& C, LightKind kind, uint32_t index,
                                       const Material* material, float scale) const {
-  const bool spectral = path.need_spectral_forms();
   switch (kind) {
-    case LightKind::Lamp:
-      C.add_light(scene_.lights()[index].rgb(), spectral ? &path.spectral.light(index) : nullptr, lamp_spectral_source_[index] != 0, scale);
+    case LightKind::Lamp: {
+      const bool source = lamp_spectral_source_[index] != 0;
+      C.add_light(scene_.lights()[index].rgb(), path.need_spectral_form(source) ? &path.spectral.light(index) : nullptr, source, scale);
       return;
+    }
     case LightKind::World:
-      C.add_light(world_rgb_, spectral ? &path.spectral.world() : nullptr, world_spectral_source_, scale);
+      C.add_light(world_rgb_, path.need_spectral_form(world_spectral_source_) ? &path.spectral.world() : nullptr,
+                  world_spectral_source_, scale);
       return;
     case LightKind::Triangle: {
       if (!material->emission_rgb.is_black()) {
-        C.add_light(material->emission_rgb, spectral && material->id >= 0 ? &path.spectral.material_emission(material->id) : nullptr,
-                    spectral_mode_, scale);
+        const bool spectral = path.need_spectral_form(spectral_mode_) && material->id >= 0;
+        C.add_light(material->emission_rgb, spectral ? &path.spectral.material_emission(material->id) : nullptr, spectral_mode_, scale);
       }
       const Tint& t = material->emission_spectral;
       if (t.spectral() && path.spectral_active && material->id >= 0) {
         C.add_light(spectral_emission_rgb_[size_t(material->id)], &path.spectral.emission(t.spectrum), true, scale * t.scale);
       }
+      return;
+    }
+  }
+}
+
+Rgb PathIntegrator::source_rgb(const LightChoice& light) const {
+  switch (light.kind) {
+    case LightKind::Lamp: return scene_.lights()[light.index].rgb();
+    case LightKind::World: return world_rgb_;
+    case LightKind::Triangle: {
+      const Material& m = *light.material;
+      return m.emission_spectral.spectral() && m.id >= 0 ? m.emission_rgb + spectral_emission_rgb_[size_t(m.id)] * m.emission_spectral.scale
+                                                         : m.emission_rgb;
+    }
+  }
+  return {};
+}
+
+void PathIntegrator::add_source_spectrum(Path& path, const LightChoice& light, SampledSpectrum& out) const {
+  switch (light.kind) {
+    case LightKind::Lamp: out = path.spectral.light(light.index); return;
+    case LightKind::World: out = path.spectral.world(); return;
+    case LightKind::Triangle: {
+      const Material& m = *light.material;
+      out = SampledSpectrum(path.spectral.basis().size(), 0.0f);
+      if (m.id < 0) return;
+      if (!m.emission_rgb.is_black()) out += path.spectral.material_emission(m.id);
+      if (m.emission_spectral.spectral()) out.add_scaled(path.spectral.emission(m.emission_spectral.spectrum), m.emission_spectral.scale);
       return;
     }
   }
@@ -147,7 +188,7 @@ void PathIntegrator::add_contribution(Path& path, PathRadiance& C, int clamp_bou
 void PathIntegrator::add_lamp_hits(Path& path, const Ray& ray, float t_max) const {
   // Lamps in front of the surface; suns only where the ray escapes (t_max infinite).
   const std::vector<Light>& lamps = scene_.lights();
-  for (uint32_t l = 0; l < lamps.size(); ++l) {
+  for (uint32_t l : hittable_lamps_) {
     LampSample hit;
     if (!intersect_lamp(lamps[l], ray.origin, ray.direction, t_max, hit)) continue;
     const float mis = forward_weight(settings_.light_paths, path.prev_delta, path.prev_pdf, lights_.lamp_pmf(l) * hit.pdf);
@@ -206,14 +247,13 @@ void PathIntegrator::next_event(Path& path, const SurfacePoint& sp, const Bsdf& 
 
   // RGB lobes take the source's RGB form, spectral lobes its spectral form; next-event lobes are
   // never delta, so grey lobes gather as RGB lobes do (see the continuation below).
-  PathRadiance forms;
-  add_source_light(path, forms, light.kind, light.index, light.material, 1.0f);
   PathRadiance C;
-  C.rgb = (f.rgb + Rgb(f.grey)) * forms.light_rgb * scale;
-  if (f.has_spectral && forms.light_spectral.size() > 0) {
-    SampledSpectrum lobe;
+  C.rgb = (f.rgb + Rgb(f.grey)) * source_rgb(light) * scale;
+  if (f.has_spectral) {
+    SampledSpectrum lobe, form;
     path.spectral.coefficients_from_values(f.spectral, lobe);
-    path.spectral.basis().add_product(C.spectral, forms.light_spectral, lobe, scale);
+    add_source_spectrum(path, light, form);
+    path.spectral.basis().add_product(C.spectral, form, lobe, scale);
   }
   if (C.is_black()) return;
 
@@ -282,7 +322,7 @@ Radiance PathIntegrator::shade_primary(const Ray& camera_ray, const Hit& camera_
     BsdfValue f;
     BsdfSample bs;
     const int k = path.vertex;
-    if (!bsdf.sample(sp.wo, samples.get_1d(k, PathDimension::BsdfLobe), samples.get_1d(k, PathDimension::Wavelength),
+    if (!bsdf.sample(sp.wo, samples.get_1d(k, PathDimension::BsdfLobe), samples.get_1d(k, PathDimension::BsdfComponent),
                      samples.get(k, PathDimension::BsdfDirection), path.ctx, bs, f)) {
       break;
     }

@@ -43,6 +43,9 @@ class PathIntegrator {
   // The light of a source with both forms, times scale, into C (the grey-factor route).
   void add_source_light(Path& path, PathRadiance& C, LightKind kind, uint32_t index, const Material* material,
                         float scale) const;
+  // A sampled light's RGB form, and its spectral form (what an RGB / a spectral lobe takes).
+  Rgb source_rgb(const LightChoice& light) const;
+  void add_source_spectrum(Path& path, const LightChoice& light, SampledSpectrum& out) const;
   // Contribution C of the current vertex: clamped, then into the pixel or the vertex record.
   void add_contribution(Path& path, PathRadiance& C, int clamp_bounce) const;
 
@@ -53,6 +56,7 @@ class PathIntegrator {
   Rgb world_rgb_;
   bool world_spectral_source_ = false;        // the world shows in the spectral part
   std::vector<uint8_t> lamp_spectral_source_;  // per lamp
+  std::vector<uint32_t> hittable_lamps_;       // lamps with a size and power
   std::vector<Rgb> spectral_emission_rgb_;    // per material id: RGB form of its spectral emission
   bool spectral_mode_ = false;
 };
