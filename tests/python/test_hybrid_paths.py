@@ -6,8 +6,8 @@
    emission keeps both forms), and the render converges to that solution.
 2. A film sphere next to a red wall (the film reflects the wall, the wall receives the film's
    coloured light): hybrid's error against full spectral shrinks with the sample count to a floor,
-   the metamer bias of computing the RGB elements in RGB (measured: 1.4 % of the image's RMS on
-   4x4 blocks at 16 bins), well below the RGB mode's.
+   the metamer bias of computing the RGB elements in RGB (bench/hybrid_conversion_bias.py at
+   1024 spp: 0.6 % of the image's RMS on 4x4 blocks at 16 bins; RGB mode 4.9 %).
 """
 import pathlib
 
