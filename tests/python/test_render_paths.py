@@ -139,3 +139,30 @@ def test_extreme_materials_and_lights_never_put_nan_in_the_image():
     result = scene.render({"samples": 8, "sample_clamp_indirect": 0})
     assert np.all(np.isfinite(result["combined"]))
     assert result["stats"]["dropped_samples"] == 0
+
+
+@pytest.mark.parametrize("lamp, radiance", [
+    ({"type": "AREA", "energy": 100.0, "size": 1.0}, 100.0 / 4.0),                          # P / (4 A)
+    ({"type": "POINT", "energy": 100.0, "radius": 0.5}, 100.0 / (4 * math.pi) / (math.pi * 0.25)),  # I / (pi r^2)
+    ({"type": "SUN", "strength": 3.0, "angle": math.radians(20)},
+     3.0 / (math.pi * math.tan(math.radians(10)) ** 2)),                                      # E / (pi tan^2), on axis
+])
+def test_lamps_show_in_mirrors_not_to_the_camera_as_in_cycles(lamp, radiance):
+    """Measured in Blender 3.4.1's Cycles: these lamps are black to the camera and show in a
+    mirror (Glossy, roughness 0, colour 0.8) with exactly these radiances."""
+    def render(mirror):
+        scene = morpho_core.Scene()
+        scene.set_world({"color": [0, 0, 0]})
+        scene.add_light(dict(lamp, matrix=translation(0, 0, 3)))  # shines down -Z
+        if mirror:
+            v, t = quad_arrays(half=20.0)
+            m = scene.add_material({"elements": [{"type": "glossy", "color": [0.8, 0.8, 0.8], "roughness": 0.0}]})
+            scene.add_instance(scene.add_mesh("mirror", v, t), np.eye(4), [m])
+            camera = translation(0, 0, 1.5)  # looks down -Z at the mirror
+        else:
+            camera = np.diag([1.0, -1.0, -1.0, 1.0])  # looks up +Z at the lamp
+        scene.set_camera({"type": "PERSP", "matrix": camera, "lens": 200.0, "resolution_x": 3, "resolution_y": 3})
+        return scene.render({"samples": 4})["combined"][1, 1, :3]
+
+    np.testing.assert_array_equal(render(False), 0.0)
+    np.testing.assert_allclose(render(True), 0.8 * radiance, rtol=2e-3)

@@ -186,7 +186,10 @@ void PathIntegrator::add_contribution(Path& path, PathRadiance& C, int clamp_bou
 }
 
 void PathIntegrator::add_lamp_hits(Path& path, const Ray& ray, float t_max) const {
-  // Lamps in front of the surface; suns only where the ray escapes (t_max infinite).
+  // Lamps in front of the surface; suns only where the ray escapes (t_max infinite). As in
+  // Cycles 3.4 (measured in Blender 3.4.1: area, point and sun lamps show in mirrors, not to the
+  // camera), camera rays do not see lamps.
+  if (path.vertex == 0) return;
   const std::vector<Light>& lamps = scene_.lights();
   for (uint32_t l : hittable_lamps_) {
     LampSample hit;
