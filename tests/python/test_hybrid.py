@@ -12,6 +12,7 @@ from metrics import XYZ_FROM_LINEAR_SRGB, image_delta_e  # noqa: E402
 from todays_bounds import assert_no_worse_than  # noqa: E402
 
 SAMPLES = 4
+SHORTCUT_PATH, INTEGRATED_PATH = 3.69, 1.37  # measured 3.687 and 1.372
 
 
 def render(scene, mode, integrator="path", **spectral):
@@ -64,8 +65,11 @@ def test_hybrid_equals_rgb_when_no_element_is_spectral():
 
 
 def test_hybrid_matches_the_one_nanometre_reference_on_the_gold_bug():
-    reference = render(gold_bug_scene(), "spectral", samples=401)  # 1 nm bins over 380-780 nm
-    hybrid = render(gold_bug_scene(), "hybrid", samples=16)
+    # The Whitted tracer makes the same decisions at 16 and 401 bins, so the difference is the
+    # representation's alone; path-traced noise (lobe choices follow the spectral albedo) would
+    # swamp it at 4 samples. The path tracer's convergence to spectral is test_hybrid_paths.py's.
+    reference = render(gold_bug_scene(), "spectral", "whitted", samples=401)  # 1 nm bins over 380-780 nm
+    hybrid = render(gold_bug_scene(), "hybrid", "whitted", samples=16)
     shell = hybrid["spectral_mask"] > 0.5
     assert shell.sum() > 100  # the bug covers part of the frame
     de_all = image_delta_e(hybrid["combined"], reference["combined"])
@@ -107,12 +111,15 @@ def test_modes_differ_where_the_film_is_and_agree_elsewhere(integrator):
         untouched = results["hybrid"]["spectral_mask"] == 0.0
         for m in ("rgb", "rgb_integrated"):
             np.testing.assert_array_equal(results[m]["combined"][untouched], results["hybrid"]["combined"][untouched])
-    # The classic three-wavelength shortcut is visibly off on the film (mean 2.81 dE with the
-    # Whitted tracer), integration closer (0.78): bounds that allow either to improve, not expected values.
+    # The classic three-wavelength shortcut is visibly off on the film, integration closer: bounds
+    # that allow either to improve, not expected values. Measured mean dE2000 on the film: Whitted
+    # 2.81 / 0.78; path at 4 samples 3.69 / 1.37 (the renders are deterministic;
+    # the path figures include the noise of paths that diverge between modes).
+    today = {"whitted": (2.81, 0.78), "path": (SHORTCUT_PATH, INTEGRATED_PATH)}[integrator]
     shortcut = image_delta_e(results["rgb"]["combined"], results["hybrid"]["combined"], mask=mask)["mean"]
     integrated = image_delta_e(results["rgb_integrated"]["combined"], results["hybrid"]["combined"], mask=mask)["mean"]
-    assert_no_worse_than(shortcut, 2.81, "rgb mode vs hybrid on the film")
-    assert_no_worse_than(integrated, 0.78, "rgb_integrated vs hybrid on the film")
+    assert_no_worse_than(shortcut, today[0], "rgb mode vs hybrid on the film")
+    assert_no_worse_than(integrated, today[1], "rgb_integrated vs hybrid on the film")
 
 
 def test_spectral_exr_is_readable_by_oiiotool(tmp_path):

@@ -5,8 +5,10 @@ a rough film's and a rough conductor's directional albedo in a uniform world (a 
 integral over the GGX lobe with the reference transfer-matrix solver as its Fresnel term).
 
 Every scene is one camera ray onto one surface (or one slab) with a black world or an emitter
-on one side, so no light comes back by another path: a direct-light (Whitted) integrator and a
-path tracer give the same answers.
+on one side, so no light comes back by another path: the Whitted integrator, which splits a
+delta lobe deterministically, gives the closed forms to float precision at one sample, and the path
+tracer, which picks reflection or refraction at random, converges to the same answers (checked
+below against the binomial noise of its estimator).
 """
 import math
 
@@ -55,10 +57,28 @@ def test_glass_slab_transmits_one_minus_f_squared_over_one_minus_f_squared(ior):
     f = ((ior - 1) / (ior + 1)) ** 2
     expected = (1 - f) ** 2 / (1 - f * f)   # = (1 - F) / (1 + F): every internal reflection summed
     glass = {"type": "glass", "color": [1, 1, 1], "ior": ior}
-    image = slab_scene(glass).render({"samples": 1, "max_depth": 16})["combined"][..., :3]
+    image = slab_scene(glass).render({"samples": 1, "max_depth": 16, "integrator": "whitted"})["combined"][..., :3]
     worst = float(np.max(np.abs(image / expected - 1.0)))
     # Measured 2.7e-6 (n = 1.5) and 2.3e-7 (n = 3, F = 0.25: a single pass would be 6 % darker).
     assert worst < 3e-5, f"slab transmission {image.mean():.6f} vs {expected:.6f} (error {worst:.1e}, tolerance 3e-5)"
+
+
+@pytest.mark.parametrize("ior", [1.5, 3.0])
+def test_path_traced_glass_slab_converges_to_the_same_transmission(ior):
+    """The path tracer chooses reflect / refract with the Fresnel probability at every face, so a
+    sample of a white slab over a radiance-1 emitter is 1 (it got out below and hit the emitter) or 0:
+    a Bernoulli variable of mean (1 - F) / (1 + F). Its mean over N samples has standard deviation
+    sqrt(p (1 - p) / N); the test allows 5 of them."""
+    f = ((ior - 1) / (ior + 1)) ** 2
+    expected = (1 - f) / (1 + f)
+    glass = {"type": "glass", "color": [1, 1, 1], "ior": ior}
+    samples = 64
+    image = slab_scene(glass).render({"samples": samples, "max_depth": 16, "integrator": "path",
+                                      "sample_clamp_indirect": 0.0})["combined"][..., :3]
+    n = image.shape[0] * image.shape[1] * samples
+    sigma = math.sqrt(expected * (1 - expected) / n)
+    mean = float(image[..., 1].mean())
+    assert abs(mean - expected) < 5 * sigma, f"path-traced slab {mean:.5f} vs {expected:.5f} (5 sigma = {5 * sigma:.5f})"
 
 
 # A dispersive flint-like glass of high index (Cauchy 2.3 + 0.03 um^2 / l^2: 2.49 at 400 nm,
@@ -79,7 +99,7 @@ def test_dispersive_dielectric_reflects_its_fresnel_per_wavelength():
     add_quad(scene, 0.0, {"name": "Flint", "elements": [DISPERSIVE]})
     scene.set_world(D65_WORLD)
     looking_down(scene, size=2)
-    result = scene.render({"samples": 1, "max_depth": 4, "spectrum": True})
+    result = scene.render({"samples": 1, "max_depth": 4, "spectrum": True, "integrator": "whitted"})
     expected = dispersive_fresnel(result["wavelengths_nm"]) * d65_bin_averages()
     worst = float(np.max(np.abs(result["spectrum"][0, 0] / expected - 1.0)))
     # Measured 1.4e-6; n(l) read in reverse order is 13 % off.
