@@ -2,6 +2,11 @@
 Embree rate). Never a CI test.
 
     PYTHONPATH=build/python /usr/bin/python3 bench/bench_path_rays.py [--size 160] [--samples 8] [--repeats 3]
+        [--scenes box gold fig2a]
+
+Fig. 2a (the issue's scene) is read from the dump bench/table1.py writes
+(build/bench/dumps/fig2a.npz; `bench/table1.py --scenes fig2a --no-cycles --no-blender-command`),
+rendered at --size pixels square with its own settings, --samples samples.
 
 For each scene the path integrator renders (all shading, sampling and spectral work included),
 then every ray it traced (camera, bounce and shadow rays, recorded from the same samples) is
@@ -15,12 +20,27 @@ import sys
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "tests" / "python"))
+sys.path.insert(0, str(ROOT / "bench"))
 
+import morpho_core  # noqa: E402
+import scene_io  # noqa: E402
 from render_scenes import box_room, gold_bug_scene  # noqa: E402
 
+FIG2A_DUMP = ROOT / "build" / "bench" / "dumps" / "fig2a.npz"
+
+
+def fig2a(size):
+    """Fig. 2a from its dump at size x size pixels, and its own render settings."""
+    data = scene_io.with_resolution(scene_io.load_scene_data(FIG2A_DUMP)[0], size, size)
+    settings = dict(data.settings)
+    settings.pop("spectral_exr", None)
+    return scene_io.build_core_scene(morpho_core, data), settings
+
+
 SCENES = {
-    "box room (rgb)": lambda size: box_room(size),
-    "gold bug (hybrid film)": lambda size: gold_bug_scene(size, size),
+    "box": ("box room (rgb)", lambda size: (box_room(size), {})),
+    "gold": ("gold bug (hybrid film)", lambda size: (gold_bug_scene(size, size), {})),
+    "fig2a": ("Fig. 2a (hybrid film)", fig2a),
 }
 
 
@@ -31,13 +51,16 @@ def main():
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--runs", type=int, default=3, help="benchmark runs per scene (median ratio)")
     parser.add_argument("--threads", type=int, default=0)
+    parser.add_argument("--scenes", nargs="+", choices=list(SCENES), default=list(SCENES))
     args = parser.parse_args()
     print(f"{'scene':<24} {'rays':>10} {'bounce':>9} {'shadow':>9} {'path Mrays/s':>13} {'bare Mrays/s':>13} {'ratio':>6}")
-    for name, build in SCENES.items():
+    for key in args.scenes:
+        name, build = SCENES[key]
         rows = []
         for _ in range(args.runs):
-            b = build(args.size).benchmark_path_rays({"samples": args.samples, "threads": args.threads}, args.repeats)
-            rows.append(b)
+            scene, settings = build(args.size)
+            settings.update(samples=args.samples, threads=args.threads)
+            rows.append(scene.benchmark_path_rays(settings, args.repeats))
         ratio = statistics.median(r["path_mrays_per_s"] / r["bare_embree_mrays_per_s"] for r in rows)
         b = rows[-1]
         print(f"{name:<24} {b['rays']:>10} {b['bounce_rays']:>9} {b['shadow_rays']:>9} "
