@@ -59,7 +59,8 @@ void render_tile(const Tile& tile, const Scene& scene, const Integrator& integra
         scene.embree().intersect8(packet.rays, packet.active, packet.hits);
         counters.primary += uint64_t(x1 - x0);
         for (int k = 0; k < x1 - x0; ++k) {
-          spectral.begin(streams[k].get_1d(kWavelengthDimension));
+          // Only Hero reads the wavelength dimension: the other bases skip hashing it.
+          if (spectral.draws_wavelengths()) spectral.begin(streams[k].get_1d(kWavelengthDimension));
           float coverage = 0.0f;
           const Radiance L = integrator.shade_primary(packet.rays[k], packet.hits[k], streams[k], spectral, counters, coverage);
           if (L.is_finite()) {

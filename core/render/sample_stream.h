@@ -70,11 +70,16 @@ class SampleStream {
  private:
   uint32_t permuted_index(uint64_t h) const {
     if (sample_count <= 1) return sample_index;
-    uint64_t a = (mix_bits(h) % sample_count) | 1u;
+    // x mod sample_count. For a power of two (the usual counts) a mask gives the same value
+    // without a 64-bit division, which costs ~40 cycles and runs twice per dimension read, i.e.
+    // a dozen times per path vertex.
+    const bool power_of_two = (sample_count & (sample_count - 1)) == 0;
+    const auto modulo = [&](uint64_t x) { return power_of_two ? x & (sample_count - 1) : x % sample_count; };
+    uint64_t a = modulo(mix_bits(h)) | 1u;
     // A coprime multiplier makes the map a permutation (any odd one for a power of two).
-    if (sample_count & (sample_count - 1))
+    if (!power_of_two)
       while (std::gcd(a, uint64_t(sample_count)) != 1) a += 2;
-    return uint32_t((uint64_t(sample_index) * a + (h >> 20)) % sample_count);
+    return uint32_t(modulo(uint64_t(sample_index) * a + (h >> 20)));
   }
 };
 

@@ -19,6 +19,8 @@ class SpectralSample {
   explicit SpectralSample(const SpectralScene* scene);  // null or no basis: spectral work is off
 
   bool active() const { return basis_ != nullptr; }
+  // Whether begin() draws wavelengths (Hero); the other bases ignore its u.
+  bool draws_wavelengths() const { return stochastic_; }
   const SpectralBasis& basis() const { return *basis_; }
   // Starts a camera sample; u draws the wavelengths (Hero).
   void begin(float u);

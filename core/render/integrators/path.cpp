@@ -55,7 +55,9 @@ struct PathIntegrator::Path {
   RayCounters& counters;
   ShadingContext ctx;
   HybridFold fold;
-  std::vector<PathVertexRecord>& records;
+  // The thread's record storage, looked up on the first record: most paths never record, and a
+  // thread_local in a shared library costs a __tls_get_addr call per lookup.
+  std::vector<PathVertexRecord>* records = nullptr;
   bool spectral_active;
 
   Radiance pixel;
@@ -75,8 +77,7 @@ struct PathIntegrator::Path {
   PathBounces bounces;
 
   Path(const SampleStream& s, SpectralSample& sp, RayCounters& c, const SpectralScene* scene, RgbToSpectrumMethod method)
-      : samples(s), spectral(sp), counters(c), ctx(sp, scene), fold(sp, method), records(thread_records()),
-        spectral_active(sp.active()) {}
+      : samples(s), spectral(sp), counters(c), ctx(sp, scene), fold(sp, method), spectral_active(sp.active()) {}
 
   // Whether a light source must give its spectral form too: while recording (a spectral factor
   // may take it), or for a spectral source that may show in its own form at the camera.
@@ -84,14 +85,15 @@ struct PathIntegrator::Path {
     return spectral_active && (recording || (spectral_source && grey != 0.0f));
   }
   void push_record() {
-    if (n_records == int(records.size())) records.emplace_back();
-    PathVertexRecord& r = records[size_t(n_records++)];
+    if (!records) records = &thread_records();
+    if (n_records == int(records->size())) records->emplace_back();
+    PathVertexRecord& r = (*records)[size_t(n_records++)];
     r.contribution.clear();
     r.factor.rgb = Rgb();
     r.factor.grey = 0.0f;
     r.factor.spectral = SampledSpectrum();
   }
-  PathVertexRecord& record() { return records[size_t(n_records - 1)]; }
+  PathVertexRecord& record() { return (*records)[size_t(n_records - 1)]; }
 };
 
 PathIntegrator::PathIntegrator(const Scene& scene, const RenderSettings& settings, const SpectralScene* spectral)
@@ -374,7 +376,7 @@ Radiance PathIntegrator::shade_primary(const Ray& camera_ray, const Hit& camera_
 
   if (path.recording) {
     PathRadiance L;
-    path.fold.fold_back(path.records.data(), path.n_records, L);
+    path.fold.fold_back(path.records->data(), path.n_records, L);
     path.fold.add_through_prefix(L, path.record_beta, path.record_grey, path.pixel);
   }
   return path.pixel;
