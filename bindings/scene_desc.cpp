@@ -226,6 +226,7 @@ LightDesc light_from_dict(const py::handle& desc) {
   l.size_y = d.get_float("size_y", l.size);
   if (d.has("spectrum")) l.spectrum = spectrum_from_desc(d.get("spectrum"), "light spectrum");
   l.name = d.get_string("name", "");
+  l.visible_camera = d.get_bool("visible_camera", l.visible_camera);
   return l;
 }
 

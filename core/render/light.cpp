@@ -9,7 +9,7 @@
 
 namespace morpho {
 
-Light::Light(const LightDesc& desc) : type_(desc.type), name_(desc.name) {
+Light::Light(const LightDesc& desc) : type_(desc.type), name_(desc.name), visible_camera_(desc.visible_camera) {
   if (!desc.color.is_finite() || !std::isfinite(desc.energy)) throw InputError("light: colour and strength must be finite");
   if (desc.energy < 0.0f || desc.color.r < 0.0f || desc.color.g < 0.0f || desc.color.b < 0.0f) {
     throw InputError("light: negative colour or strength");

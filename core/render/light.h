@@ -38,6 +38,10 @@ struct LightDesc {
   // its brightness.
   std::optional<DenseSpectrum> spectrum;
   std::string name;  // for messages
+  // Ray visibility to camera rays (Blender's Object > Visibility > Camera, SHADER_EXCLUDE_CAMERA
+  // in Cycles): a light object in Blender 3.4 is invisible to the camera by default; the path
+  // integrator still shows it in reflections and weights it by MIS there.
+  bool visible_camera = true;
 };
 
 struct LightSample {
@@ -65,6 +69,7 @@ class Light {
 
   // Geometry, for lights/lamp.h.
   const std::string& name() const { return name_; }
+  bool visible_camera() const { return visible_camera_; }
   Vec3 position() const { return position_; }
   Vec3 axis() const { return axis_; }  // the direction it shines along
   Vec3 axis_u() const { return axis_u_; }
@@ -82,6 +87,7 @@ class Light {
   Rgb rgb_;
   std::optional<DenseSpectrum> spectrum_;
   std::string name_;
+  bool visible_camera_ = true;
   Vec3 position_;
   Vec3 axis_;            // unit direction the light shines along (-Z of the light)
   Vec3 axis_u_, axis_v_; // area light edges (full length, world space)

@@ -139,3 +139,28 @@ def test_extreme_materials_and_lights_never_put_nan_in_the_image():
     result = scene.render({"samples": 8, "sample_clamp_indirect": 0})
     assert np.all(np.isfinite(result["combined"]))
     assert result["stats"]["dropped_samples"] == 0
+
+
+def test_a_lamp_hidden_from_the_camera_still_shows_in_a_mirror():
+    """Blender 3.4 light objects are invisible to camera rays by default (Object > Visibility >
+    Camera off; Cycles' SHADER_EXCLUDE_CAMERA): the camera looking straight at an area light sees
+    the black world, unless "visible_camera" is on; through a mirror it sees the light either way."""
+    def render(visible, mirror):
+        scene = morpho_core.Scene()
+        scene.add_light({"type": "AREA", "matrix": translation(0, 0, 2), "energy": 40.0, "size": 4.0,
+                         "visible_camera": visible})           # shines down (-Z), radiance 40 / (4 * 16)
+        if mirror:   # a mirror below the camera, which looks down at it: the light is behind the camera
+            v, t = quad_arrays(half=20.0)
+            mat = scene.add_material({"elements": [{"type": "mirror", "color": [1, 1, 1]}]})
+            scene.add_instance(scene.add_mesh("mirror", v, t), np.eye(4), [mat])
+            matrix = translation(0, 0, 1)
+        else:        # the camera under the light looks up at it
+            matrix = np.diag([1.0, -1.0, -1.0, 1.0])
+        scene.set_world({"color": [0, 0, 0]})
+        scene.set_camera({"type": "ORTHO", "matrix": matrix, "ortho_scale": 0.5, "resolution_x": 4, "resolution_y": 4})
+        return float(scene.render({"samples": 4})["combined"][..., 1].mean())
+
+    radiance = 40.0 / (4 * 16.0)
+    assert render(visible=True, mirror=False) == pytest.approx(radiance, rel=1e-4)
+    assert render(visible=False, mirror=False) == 0.0
+    assert render(visible=False, mirror=True) == pytest.approx(radiance, rel=1e-4)

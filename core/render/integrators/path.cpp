@@ -147,7 +147,9 @@ void PathIntegrator::add_contribution(Path& path, PathRadiance& C, int clamp_bou
 void PathIntegrator::add_lamp_hits(Path& path, const Ray& ray, float t_max) const {
   // Lamps in front of the surface; suns only where the ray escapes (t_max infinite).
   const std::vector<Light>& lamps = scene_.lights();
+  const bool camera_ray = path.vertex == 0;
   for (uint32_t l = 0; l < lamps.size(); ++l) {
+    if (camera_ray && !lamps[l].visible_camera()) continue;
     LampSample hit;
     if (!intersect_lamp(lamps[l], ray.origin, ray.direction, t_max, hit)) continue;
     const float mis = forward_weight(settings_.light_paths, path.prev_delta, path.prev_pdf, lights_.lamp_pmf(l) * hit.pdf);
