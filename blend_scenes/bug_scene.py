@@ -81,6 +81,9 @@ def build(figure, args):
     kit.sun(scene, figure.sun_direction, figure.sun_strength, "D65")
     kit.sky(scene)
     kit.render_settings(scene, args, *figure.resolution)
+    # Path traced with 8 bounces (issue 10: the figures with GI); the paper's own tracer is
+    # integrator WHITTED with max depth 6 (bench/table1.py renders both).
+    kit.light_paths(scene)
     scene["morpho_figure"] = figure.name
     scene["morpho_insect"] = not args.no_insect
     counts = kit.report_triangles(scene, figure.name)

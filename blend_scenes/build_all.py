@@ -1,6 +1,6 @@
 """Builds every scene into one folder, in one Blender process: fig1, fig2a, fig2b (each with and
-without the insect), test_card_d65 and test_card_f11, plus scenes.json with each file's
-triangle counts.
+without the insect), test_card_d65 and test_card_f11, the global illumination scenes cornell and
+interior, plus scenes.json with each file's triangle counts.
 
     BLENDER_USER_SCRIPTS=build/addon blender -b --factory-startup --python blend_scenes/build_all.py \
         -- [--output-dir build/scenes] [--resolution-percentage P] [--samples N]
@@ -14,13 +14,16 @@ import sys
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
 import bug_scene  # noqa: E402
+import cornell  # noqa: E402
 import fig1  # noqa: E402
 import fig2a  # noqa: E402
 import fig2b  # noqa: E402
+import interior  # noqa: E402
 import scene_kit as kit  # noqa: E402
 import test_card  # noqa: E402
 
 FIGURES = {"fig1": fig1.FIGURE, "fig2a": fig2a.FIGURE, "fig2b": fig2b.FIGURE}
+GI_SCENES = {"cornell": cornell, "interior": interior}
 
 
 def scene_arguments(output, options, extra=()):
@@ -55,6 +58,11 @@ def main():
         args = kit.parse_args(scene_arguments(path, options, ("--illuminant", illuminant)),
                               test_card.__doc__, 16, test_card._add_illuminant_option)
         manifest[path.name] = test_card.build(args)
+        kit.save(path)
+    for name, module in GI_SCENES.items():
+        path = options.output_dir / f"{name}.blend"
+        args = kit.parse_args(scene_arguments(path, options), module.DESCRIPTION, module.SAMPLES)
+        manifest[path.name] = module.build(args)
         kit.save(path)
     (options.output_dir / "scenes.json").write_text(json.dumps(manifest, indent=1))
     print(f"Morpho scenes: {len(manifest)} files in {options.output_dir.resolve()}", flush=True)

@@ -92,3 +92,22 @@ def beetle_eyes(name="Beetle eyes"):
 
 def ground(name="Ground", colour=(0.18, 0.18, 0.18)):
     return diffuse(name, colour)
+
+
+def glossy(name, colour, roughness):
+    """One Glossy BSDF with GGX (Cycles' tinted microfacet reflection, no Fresnel)."""
+    material, nodes, output = new_material(name)
+    shader = node(nodes, "ShaderNodeBsdfGlossy", (0, 0), Color=colour, Roughness=roughness)
+    shader.distribution = "GGX"
+    add_up(nodes, [shader], output.inputs["Surface"])
+    viewport(material, colour)
+    return material
+
+
+def emission(name, colour, strength):
+    """An Emission shader: a mesh light (radiance colour x strength, from both sides)."""
+    material, nodes, output = new_material(name)
+    add_up(nodes, [node(nodes, "ShaderNodeEmission", (0, 0), Color=colour, Strength=strength)],
+           output.inputs["Surface"])
+    viewport(material, colour)
+    return material

@@ -212,3 +212,41 @@ def catmull_rom(points, samples):
     p0, p1, p2, p3 = p[k], p[k + 1], p[k + 2], p[k + 3]
     return 0.5 * ((2 * p1) + (-p0 + p2) * u + (2 * p0 - 5 * p1 + 4 * p2 - p3) * u ** 2
                   + (-p0 + 3 * p1 - 3 * p2 + p3) * u ** 3)
+
+
+def quad(polygons, corners, slot=0):
+    """One planar quad (4, 3), counter-clockwise seen from the side its normal points to."""
+    polygons.add(np.asarray(corners, dtype=np.float64), [[0, 1, 2, 3]], (), slot)
+
+
+# The six faces of a unit cube [0, 1]^3 as corner indices (bit 0: x, bit 1: y, bit 2: z), each
+# counter-clockwise seen from outside: -x, +x, -y, +y, -z, +z.
+_CUBE_FACES = {"-x": (0, 4, 6, 2), "+x": (1, 3, 7, 5), "-y": (0, 1, 5, 4),
+               "+y": (2, 6, 7, 3), "-z": (0, 2, 3, 1), "+z": (4, 5, 7, 6)}
+
+
+def cuboid(polygons, lo, hi, matrix=np.eye(4), faces=tuple(_CUBE_FACES), inward=False, slot=0):
+    """An axis-aligned box [lo, hi] moved by `matrix`, with only the named faces ("-x", ...,
+    "+z"); `inward` turns the faces' normals to the inside (a room seen from within)."""
+    lo, hi = np.asarray(lo, dtype=np.float64), np.asarray(hi, dtype=np.float64)
+    corners = np.array([[(hi if (k >> axis) & 1 else lo)[axis] for axis in range(3)] for k in range(8)])
+    corners = apply(matrix, corners)
+    for face in faces:
+        ids = _CUBE_FACES[face]
+        quad(polygons, corners[list(ids[::-1] if inward else ids)], slot)
+
+
+def wall_with_opening(polygons, origin, u, v, size, opening, slot=0):
+    """A rectangular wall origin + s*u + t*v (s, t in [0, size]) with a rectangular hole
+    opening = (s0, t0, s1, t1), as four quads around it; normal u x v."""
+    origin, u, v = (np.asarray(a, dtype=np.float64) for a in (origin, u, v))
+    (w, h), (s0, t0, s1, t1) = size, opening
+
+    def rect(a0, b0, a1, b1):
+        quad(polygons, [origin + a0 * u + b0 * v, origin + a1 * u + b0 * v,
+                        origin + a1 * u + b1 * v, origin + a0 * u + b1 * v], slot)
+
+    rect(0.0, 0.0, w, t0)          # below the opening
+    rect(0.0, t1, w, h)            # above
+    rect(0.0, t0, s0, t1)          # left of it
+    rect(s1, t0, w, t1)            # right of it

@@ -134,15 +134,33 @@ def camera(scene, location, target, lens=50.0, name="Camera"):
     return obj
 
 
-def sun(scene, direction_to_sun, strength, spectrum, name="Sun", angle_deg=0.53):
-    """A parallel light: the sun, shining from `direction_to_sun`, with an SPD (e.g. "D65")."""
+def sun(scene, direction_to_sun, strength, spectrum, name="Sun", angle_deg=0.53, colour=None):
+    """A parallel light: the sun, shining from `direction_to_sun`, with an SPD (e.g. "D65"), or
+    with an RGB `colour` when `spectrum` is None (as Cycles sees every light)."""
     import spectral_materials      # imports this module
     obj = bpy.data.objects.new(name, bpy.data.lights.new(name, "SUN"))
     obj.data.energy = strength
     obj.data.angle = math.radians(angle_deg)
     obj.location = Vector(direction_to_sun).normalized() * 20.0
     aim(obj, (0.0, 0.0, 0.0))
-    spectral_materials.light_spectrum(obj.data, spectrum)
+    if spectrum is not None:
+        spectral_materials.light_spectrum(obj.data, spectrum)
+    if colour is not None:
+        obj.data.color = colour
+    scene.collection.objects.link(obj)
+    return obj
+
+
+def area_light(scene, location, target, energy, size, name="Area", shape="SQUARE", size_y=None,
+               colour=(1.0, 1.0, 1.0)):
+    """An area light at `location` facing `target` (Blender's lights shine down their -Z)."""
+    data = bpy.data.lights.new(name, "AREA")
+    data.energy, data.shape, data.size, data.color = energy, shape, size, colour
+    if size_y is not None:
+        data.size_y = size_y
+    obj = bpy.data.objects.new(name, data)
+    obj.location = location
+    aim(obj, target)
     scene.collection.objects.link(obj)
     return obj
 
@@ -172,6 +190,21 @@ def render_settings(scene, args, width, height, max_depth=6):
     render.image_settings.file_format = "PNG"
 
 
+# Global illumination as the GI scenes render it and as Cycles is set to compare (Light Paths:
+# 8 bounces of every kind, no clamping; shared/TOOLCHAIN.md "Comparing with Cycles").
+GI_BOUNCES = 8
+
+
+def light_paths(scene, bounces=GI_BOUNCES, integrator="PATH"):
+    """Morpho's Light Paths (scene.morpho, Cycles' names): `bounces` of every kind, no clamps."""
+    morpho = scene.morpho
+    morpho.integrator = integrator
+    for name in ("max_bounces", "diffuse_bounces", "glossy_bounces", "transmission_bounces",
+                 "transparent_max_bounces"):
+        setattr(morpho, name, bounces)
+    morpho.sample_clamp_direct = morpho.sample_clamp_indirect = 0.0
+
+
 def evaluated_triangles(scene, objects):
     """Triangles of the objects as the render sees them (modifiers applied)."""
     depsgraph = bpy.context.evaluated_depsgraph_get()
@@ -198,6 +231,15 @@ def report_triangles(scene, figure):
           flush=True)
     scene["morpho_triangles"] = counts
     return counts
+
+
+def run_script(build, description, samples, extra=None, argv=None):
+    """A scene script's main: parse its command line, enable Morpho, build(args), save."""
+    args = parse_args(script_argv() if argv is None else argv, description, samples, extra)
+    enable_morpho()
+    build(args)
+    save(args.output)
+    return args
 
 
 def save(path):

@@ -132,12 +132,7 @@ def build(args):
 
 
 def main(argv=None):
-    args = kit.parse_args(kit.script_argv() if argv is None else argv, __doc__, 16,
-                          _add_illuminant_option)
-    kit.enable_morpho()
-    build(args)
-    kit.save(args.output)
-    return args
+    return kit.run_script(build, __doc__, 16, _add_illuminant_option, argv)
 
 
 if __name__ == "__main__":

@@ -20,16 +20,21 @@ def load_pair(out, results, case):
     return np.load(out / f"{case}_cycles.npy"), np.load(out / f"{case}_morpho.npy")
 
 
-def block_means(image, blocks):
-    """(rows, cols, 3) mean RGB of each block of the image."""
+def image_blocks(image, blocks):
+    """(row, col, pixels (n, 3)) of each block of a rows x cols grid over the image's RGB."""
     rows, cols = blocks
     height, width = image.shape[:2]
-    means = np.empty((rows, cols, 3))
     for i in range(rows):
         for j in range(cols):
-            block = image[i * height // rows:(i + 1) * height // rows,
-                          j * width // cols:(j + 1) * width // cols, :3]
-            means[i, j] = block.reshape(-1, 3).mean(axis=0)
+            yield i, j, image[i * height // rows:(i + 1) * height // rows,
+                              j * width // cols:(j + 1) * width // cols, :3].reshape(-1, 3)
+
+
+def block_means(image, blocks):
+    """(rows, cols, 3) mean RGB of each block of the image."""
+    means = np.empty((*blocks, 3))
+    for i, j, block in image_blocks(image, blocks):
+        means[i, j] = block.mean(axis=0)
     return means
 
 

@@ -21,9 +21,11 @@ PAPER = {"fig1": {"plant": 18086, "insect": 49832},
 FILM = {"fig1": "gold_500nm_on_copper", "fig2a": "gold_500nm_on_copper",
         "fig2b": "gold_300nm_on_copper"}
 RESOLUTION = {"fig1": [680, 680], "fig2a": [600, 600], "fig2b": [600, 600],
-              "test_card_d65": [960, 640], "test_card_f11": [960, 640]}
+              "test_card_d65": [960, 640], "test_card_f11": [960, 640], "cornell": [256, 256],
+              "interior": [320, 240]}
 FIGURES = sorted(PAPER)
-SCENES = FIGURES + [f"{f}_no_insect" for f in FIGURES] + ["test_card_d65", "test_card_f11"]
+GI_SCENES = ["cornell", "interior"]
+SCENES = FIGURES + [f"{f}_no_insect" for f in FIGURES] + ["test_card_d65", "test_card_f11"] + GI_SCENES
 PERCENTAGE, CARD_PERCENTAGE = 10, 25
 
 
@@ -242,3 +244,19 @@ def test_a_scene_script_runs_on_its_own_command_line(tmp_path):
                                tmp_path / "x.blend", "--samples", "0"])
     assert bad.returncode != 0 and "--samples must be at least 1" in bad.output
     assert not (tmp_path / "x.blend").exists()
+
+
+@pytest.mark.parametrize("name", GI_SCENES)
+def test_gi_scenes_are_path_traced_with_cycles_light_paths(scenes, name):
+    """The global illumination scenes (issue 10) save Morpho's path integrator at 8 bounces of
+    every kind; the Cornell box has Diffuse walls, a Glossy GGX sphere, an area light and an
+    Emission mesh; the interior a sun and a sky."""
+    result = scenes[name]
+    assert result["light_paths"] == {"integrator": "PATH", "max_bounces": 8}
+    nodes = {n for m in result["materials"].values() for n in m["node_types"]}
+    lights = sorted(light["type"] for light in result["lights"])
+    if name == "cornell":
+        assert {"ShaderNodeBsdfDiffuse", "ShaderNodeBsdfGlossy", "ShaderNodeEmission"} <= nodes
+        assert lights == ["AREA"]
+    else:
+        assert lights == ["SUN"] and {"ShaderNodeBsdfDiffuse", "ShaderNodeBsdfGlossy"} <= nodes

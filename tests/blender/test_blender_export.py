@@ -146,6 +146,9 @@ def test_lights_in_blender_units(cases):
     assert np.allclose(direction, -matrix[:3, 3] / np.linalg.norm(matrix[:3, 3]), atol=1e-6)
     noded = by_type["POINT"][1]
     assert noded["color"] == pytest.approx([2.0, 2.0, 2.0])   # Emission strength 2 in its tree
+    # Blender 3.4's light objects are invisible to camera rays unless Visibility > Camera is on,
+    # as Cycles renders them (the lamps still show in reflections).
+    assert {light["visible_camera"] for light in lights} == {False}
 
 
 def test_world_from_nodes_and_from_colour(cases):

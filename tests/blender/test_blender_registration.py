@@ -62,3 +62,28 @@ def test_missing_core_still_registers_and_fails_the_render_clearly(tmp_path, bas
     assert "compiled core (morpho_core) could not be loaded" in error and "make build" in error
     assert run.returncode == 1                  # Blender fails the frame on an ERROR report
     assert not list(tmp_path.glob("frame_*"))   # and writes no image
+
+
+def test_light_paths_panels_draw_what_cycles_draws(registration):
+    """Render > Light Paths: Cycles' sub-panels with Cycles' property names, labels and order
+    (its panels drawn by the same recorder; Volume left out: Morpho has no volumes), shown only
+    for Morpho; the integrator in the parent panel, Max Depth only for the Whitted tracer, whose
+    bounce and clamp settings are greyed out."""
+    panels = registration["light_paths"]
+    path, whitted, cycles = panels["PATH"], panels["WHITTED"], panels["CYCLES"]
+    for morpho_name, cycles_name in (("max_bounces", "max_bounces"), ("clamping", "clamping")):
+        mine = path[f"RENDER_PT_morpho_light_paths_{morpho_name}"]
+        theirs = cycles[f"CYCLES_RENDER_PT_light_paths_{cycles_name}"]
+        assert mine["props"] == [p for p in theirs["props"] if p[0] != "volume_bounces"]
+        assert mine["parent"] == "RENDER_PT_morpho_light_paths" and mine["active"]
+        assert not whitted[f"RENDER_PT_morpho_light_paths_{morpho_name}"]["active"]
+    labels = [label for _, label in path["RENDER_PT_morpho_light_paths_max_bounces"]["props"]]
+    assert labels == ["Total", "Diffuse", "Glossy", "Transmission", "Transparent"]
+    assert path["RENDER_PT_morpho_light_paths"]["props"] == [["integrator", "Integrator"]]
+    assert whitted["RENDER_PT_morpho_light_paths"]["props"] == [["integrator", "Integrator"],
+                                                                ["max_depth", "Max Depth"]]
+    assert path["RENDER_PT_morpho_light_paths"]["options"] == cycles["CYCLES_RENDER_PT_light_paths"]["options"]
+    assert not any(panels["shown_for_cycles"].values())
+    defaults = panels["defaults"]
+    assert defaults.pop("integrator") == "PATH"
+    assert defaults == pytest.approx(panels["cycles_defaults"])   # Cycles 3.4's defaults

@@ -112,3 +112,38 @@ def test_status_shows_the_phases(renders):
     log = renders["all_elements"]["log"]
     for phase in ("Exporting scene", "Building scene", "Building BVH", "Rendering 100%", "Done | Export"):
         assert phase in log, phase
+
+
+def test_zero_size_and_zero_power_lights_are_skipped_with_a_warning(renders):
+    """Issue 10, bad input: each degenerate light is named in Blender's report; the sun still
+    lights the ground."""
+    result = rendered(renders, "degenerate_lights")
+    skipped = [w for w in result["warnings"] if "zero area or power and is skipped" in w]
+    assert len(skipped) == 2, result["warnings"]
+    assert any("'Flat area'" in w for w in skipped) and any("'Dark point'" in w for w in skipped)
+    assert result["image"][..., :3].max() > 0.0
+
+
+def _wall_patch(image):
+    """The middle of the wall's camera-facing side (the sun lights only its back)."""
+    height, width = image.shape[:2]
+    return image[height // 2 - 4: height // 2, width // 2 - 4: width // 2 + 4, :3]
+
+
+def test_bounces_zero_everywhere_is_direct_light_only(renders):
+    """Every bounce cap at 0 (Cycles' meaning: direct light only): the wall's side in the sun's
+    shadow gets nothing; at 8 bounces the sunlit ground lights it."""
+    zero = rendered(renders, "bounces_zero")["image"]
+    eight = rendered(renders, "bounces_eight")["image"]
+    assert np.all(_wall_patch(zero) == 0.0)
+    assert _wall_patch(eight).mean() > 0.005     # measured 0.014 at 16 samples
+    assert zero[..., :3].max() > 0.1          # the sunlit ground, lit directly
+
+
+def test_closed_mirror_box_terminates(renders):
+    """Perfect mirrors all round and caps of 1024 bounces: every path runs to the cap (Russian
+    roulette keeps a throughput of 1) and ends; the image is finite and shows the lamp."""
+    result = rendered(renders, "mirror_box")
+    assert "Done |" in result["log"]
+    assert result["image"][..., :3].max() > 0.0
+    assert result["seconds"] < 120         # a hang guard: a few seconds on the test machine

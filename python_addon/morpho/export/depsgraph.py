@@ -104,6 +104,9 @@ class _SceneExporter:
         self.warnings.extend(warnings)
         desc = lights.light_desc(light, _matrix(instance.matrix_world), tint, spectrum)
         desc["name"] = obj.name
+        # Object > Visibility > Ray Visibility > Camera: off by default for a light in Blender 3.4,
+        # so Cycles does not show the lamp itself to the camera (only in reflections).
+        desc["visible_camera"] = bool(getattr(obj, "visible_camera", False))
         self.data.lights.append(desc)
 
     def add_world(self, scene_world):

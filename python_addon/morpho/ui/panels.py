@@ -34,13 +34,52 @@ class RENDER_PT_morpho_sampling(MorphoRenderPanel, bpy.types.Panel):
 
 
 class RENDER_PT_morpho_light_paths(MorphoRenderPanel, bpy.types.Panel):
+    """Cycles' Light Paths panel (cycles/ui.py, CYCLES_RENDER_PT_light_paths and its sub-panels
+    Max Bounces and Clamping), plus the integrator: Path Tracing (Cycles' meaning of every
+    setting) or the paper's Whitted tracer, whose only setting is Max Depth."""
     bl_label = "Light Paths"
-    # The Blender-side Light Paths panel (Cycles' layout) is issue 10's add-on part; until then a list.
-    properties = (("scene.morpho", "integrator", None), ("scene.morpho", "max_bounces", None),
-                  ("scene.morpho", "diffuse_bounces", None), ("scene.morpho", "glossy_bounces", None),
-                  ("scene.morpho", "transmission_bounces", None), ("scene.morpho", "transparent_max_bounces", None),
-                  ("scene.morpho", "sample_clamp_direct", None), ("scene.morpho", "sample_clamp_indirect", None),
-                  ("scene.morpho", "max_depth", None))
+    bl_options = {"DEFAULT_CLOSED"}
+
+    def draw(self, context):
+        layout = self.layout
+        layout.use_property_split = True
+        layout.use_property_decorate = False
+        morpho = context.scene.morpho
+        col = layout.column()
+        col.prop(morpho, "integrator")
+        if morpho.integrator == "WHITTED":
+            col.prop(morpho, "max_depth")
+
+
+class MorphoLightPathsChild(MorphoRenderPanel):
+    """A sub-panel of Light Paths; greyed out under the Whitted tracer, which ignores it."""
+    bl_parent_id = "RENDER_PT_morpho_light_paths"
+    # Columns of (property, label), as Cycles groups them (align=True within a group).
+    groups = ()
+
+    def draw(self, context):
+        layout = self.layout
+        layout.use_property_split = True
+        layout.use_property_decorate = False
+        morpho = context.scene.morpho
+        layout.active = morpho.integrator == "PATH"
+        for group in self.groups:
+            col = layout.column(align=True)
+            for name, label in group:
+                col.prop(morpho, name, text=label)
+
+
+class RENDER_PT_morpho_light_paths_max_bounces(MorphoLightPathsChild, bpy.types.Panel):
+    bl_label = "Max Bounces"
+    groups = ((("max_bounces", "Total"),),
+              (("diffuse_bounces", "Diffuse"), ("glossy_bounces", "Glossy"),
+               ("transmission_bounces", "Transmission")),
+              (("transparent_max_bounces", "Transparent"),))
+
+
+class RENDER_PT_morpho_light_paths_clamping(MorphoLightPathsChild, bpy.types.Panel):
+    bl_label = "Clamping"
+    groups = ((("sample_clamp_direct", "Direct Light"), ("sample_clamp_indirect", "Indirect Light")),)
 
 
 class RENDER_PT_morpho_film(MorphoRenderPanel, bpy.types.Panel):
@@ -58,8 +97,9 @@ class RENDER_PT_morpho_performance(MorphoRenderPanel, bpy.types.Panel):
 def _classes():
     from .spectral_panels import classes as spectral
 
-    return (RENDER_PT_morpho_sampling, RENDER_PT_morpho_light_paths, RENDER_PT_morpho_film,
-            RENDER_PT_morpho_performance) + spectral
+    return (RENDER_PT_morpho_sampling, RENDER_PT_morpho_light_paths,
+            RENDER_PT_morpho_light_paths_max_bounces, RENDER_PT_morpho_light_paths_clamping,
+            RENDER_PT_morpho_film, RENDER_PT_morpho_performance) + spectral
 
 
 def register():

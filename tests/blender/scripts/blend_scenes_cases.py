@@ -128,7 +128,7 @@ def check_scene(path, out, card_percentage):
         # The patches are compared with colorimetry under the lamp: direct light only, which for
         # the path integrator is Cycles' max bounces 0.
         scene.morpho.max_bounces = 0
-    else:
+    elif name.startswith("fig"):
         # The paper's figures as the paper renders them (Table 1): with the Whitted tracer the
         # renders with and without the insect differ only where the insect and its shadow are;
         # path-traced light reaches the whole frame from it (and at 2 samples, noise).
@@ -140,7 +140,8 @@ def check_scene(path, out, card_percentage):
     result["error"] = kit.render_exr(scene, exr)
     if result["error"] is None:
         np.save(out / f"{name}.npy", kit.load_pixels(exr))
-    if not name.startswith("test_card"):
+    result["light_paths"] = {"integrator": scene.morpho.integrator, "max_bounces": scene.morpho.max_bounces}
+    if name.startswith("fig"):
         mask, share = spectral_mask(scene)
         result["spectral_share"] = share
         if mask is not None:

@@ -22,7 +22,8 @@ REQUIRED_PANELS = {
     "RENDER_PT_format": "scene", "RENDER_PT_output": "scene", "RENDER_PT_frame_range": "scene",
     "RENDER_PT_color_management": "scene", "RENDER_PT_post_processing": "scene",
     "RENDER_PT_morpho_sampling": "scene", "RENDER_PT_morpho_film": "scene",
-    "RENDER_PT_morpho_light_paths": "scene", "RENDER_PT_morpho_performance": "scene",
+    "RENDER_PT_morpho_light_paths": "scene", "RENDER_PT_morpho_light_paths_max_bounces": "scene",
+    "RENDER_PT_morpho_light_paths_clamping": "scene", "RENDER_PT_morpho_performance": "scene",
     "RENDER_PT_morpho_spectral": "scene", "DATA_PT_morpho_light_spectrum": "light",
     "WORLD_PT_morpho_spectrum": "world", "VIEWLAYER_PT_morpho_passes": "scene",
 }
@@ -60,6 +61,64 @@ def panel_visibility(panels):
     return shown
 
 
+class RecordingLayout:
+    """Stands in for a panel's UILayout: records every prop() as (property, label) and whether the
+    layout was greyed out (active = False), so a panel's draw() can be compared without a UI."""
+
+    def __init__(self, log=None):
+        self.log = [] if log is None else log
+        self.active = True
+        self.use_property_split = self.use_property_decorate = False
+
+    def column(self, **_):
+        return RecordingLayout(self.log)
+
+    row = column
+
+    def prop(self, data, name, text=None, **_):
+        getattr(data, name)                       # the property must exist
+        label = text if text is not None else data.bl_rna.properties[name].name
+        self.log.append([name, label])
+
+    def label(self, **_):
+        pass
+
+
+def drawn(panel_name, context):
+    """(props drawn as [property, label], active) of a registered panel's draw()."""
+    panel = getattr(bpy.types, panel_name)
+    fake = SimpleNamespace(layout=RecordingLayout(), groups=getattr(panel, "groups", ()))
+    panel.draw(fake, context)
+    return {"props": fake.layout.log, "active": fake.layout.active,
+            "parent": getattr(panel, "bl_parent_id", ""), "options": sorted(getattr(panel, "bl_options", ()))}
+
+
+def light_paths_panels():
+    """Morpho's Light Paths panels under each integrator, and Cycles' own, drawn the same way."""
+    scene = bpy.context.scene
+    context = SimpleNamespace(engine="MORPHO", scene=scene)
+    panels = ("RENDER_PT_morpho_light_paths", "RENDER_PT_morpho_light_paths_max_bounces",
+              "RENDER_PT_morpho_light_paths_clamping")
+    out = {}
+    for integrator in ("PATH", "WHITTED"):
+        scene.morpho.integrator = integrator
+        out[integrator] = {name: drawn(name, context) for name in panels}
+    scene.morpho.integrator = "PATH"
+    cycles = {}
+    for name in ("CYCLES_RENDER_PT_light_paths", "CYCLES_RENDER_PT_light_paths_max_bounces",
+                 "CYCLES_RENDER_PT_light_paths_clamping"):
+        if hasattr(bpy.types, name):
+            cycles[name] = drawn(name, SimpleNamespace(engine="CYCLES", scene=scene))
+    out["CYCLES"] = cycles
+    out["shown_for_cycles"] = {name: bool(getattr(bpy.types, name).poll(fake_context("scene", "CYCLES")))
+                               for name in panels}
+    out["defaults"] = {name: getattr(scene.morpho, name) for name in (
+        "integrator", "max_bounces", "diffuse_bounces", "glossy_bounces", "transmission_bounces",
+        "transparent_max_bounces", "sample_clamp_direct", "sample_clamp_indirect")}
+    out["cycles_defaults"] = {name: getattr(scene.cycles, name) for name in out["defaults"] if name != "integrator"}
+    return out
+
+
 def registered_node_types():
     nodes = [name for name in ("MorphoNodeSpectrum", "MorphoNodeThinFilm", "MorphoNodeConductor",
                                "MorphoNodeMaterial") if bpy.types.Node.bl_rna_get_subclass_py(name)]
@@ -83,6 +142,7 @@ def main():
         "required": panel_visibility(REQUIRED_PANELS),
         "hidden": panel_visibility(HIDDEN_PANELS),
         "compat_count": compat_count(),
+        "light_paths": light_paths_panels(),
     }
     addon_utils.disable("morpho", default_set=True)
     results["after_disable"] = {

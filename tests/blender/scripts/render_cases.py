@@ -145,6 +145,60 @@ def case_all_elements(scene):
     scene.morpho.max_depth = 6
 
 
+def case_degenerate_lights(scene):
+    """A sun lights the ground; an area light of size 0 and a point light of power 0 are skipped
+    with a warning each (issue 10, bad input)."""
+    sunlit_ground(scene, kit.diffuse_material("LightsGrey"))
+    kit.add_light(scene, "AREA", (0.0, 0.0, 3.0), name="Flat area", energy=100.0, size=0.0)
+    kit.add_light(scene, "POINT", (1.0, 0.0, 2.0), name="Dark point", energy=0.0, shadow_soft_size=0.1)
+
+
+def wall_beside_ground(scene, bounces):
+    """The sunlit ground and a wall whose camera-facing side the sun does not reach: with GI
+    that side is lit by the ground, with every bounce cap at 0 it is black."""
+    kit.add_camera(scene, (0.0, -6.0, 3.0), (0.0, 0.0, 0.0))
+    kit.add_object(scene, "Ground", kit.plane_mesh("Ground", 40.0), material=kit.diffuse_material(f"BounceGround{bounces}"))
+    kit.add_object(scene, "Wall", quad(f"Wall{bounces}", -1.5, 1.5, 0.0, 2.0, y=0.0),
+                   material=kit.diffuse_material(f"BounceWall{bounces}"))
+    # Shining towards -y and down from behind the wall (+y): its front (-y) side is in shadow.
+    kit.add_light(scene, "SUN", (0.0, 8.4, 7.0), name="BounceSun", energy=2.0)
+    for name in ("max_bounces", "diffuse_bounces", "glossy_bounces", "transmission_bounces",
+                 "transparent_max_bounces"):
+        setattr(scene.morpho, name, bounces)
+    scene.morpho.samples = 16
+
+
+def case_bounces_zero(scene):
+    wall_beside_ground(scene, 0)
+
+
+def case_bounces_eight(scene):
+    wall_beside_ground(scene, 8)
+
+
+def case_mirror_box(scene):
+    """The camera and a small point light inside a closed box of perfect white mirrors, at the
+    largest bounce caps: every path bounces until the cap (Russian roulette keeps a throughput
+    of 1) and must still end, finite."""
+    mirror = bpy.data.materials.new("PerfectMirror")
+    mirror.use_nodes = True
+    tree = mirror.node_tree
+    tree.nodes.clear()
+    glossy = tree.nodes.new("ShaderNodeBsdfGlossy")
+    glossy.distribution = "SHARP"
+    glossy.inputs["Color"].default_value = (1.0, 1.0, 1.0, 1.0)
+    tree.links.new(glossy.outputs[0], tree.nodes.new("ShaderNodeOutputMaterial").inputs["Surface"])
+    box = kit.add_object(scene, "MirrorBox", kit.cube_mesh("MirrorBox", 4.0), material=mirror)
+    box.location = (0.0, 0.0, 0.0)
+    kit.add_camera(scene, (0.0, -1.5, 0.0), (0.0, 0.0, 0.0))
+    kit.add_light(scene, "POINT", (0.5, 0.5, 0.5), name="BoxLight", energy=50.0, shadow_soft_size=0.1)
+    for name in ("max_bounces", "diffuse_bounces", "glossy_bounces", "transmission_bounces",
+                 "transparent_max_bounces"):
+        setattr(scene.morpho, name, 1024)
+    scene.morpho.samples = 2
+    scene.render.resolution_percentage = 50     # 24 x 16: a million rays
+
+
 CASES = {name[len("case_"):]: function for name, function in globals().items()
          if name.startswith("case_")}
 SAVE_IMAGE = {"8k": False}

@@ -1,0 +1,136 @@
+"""Inside Blender: the global illumination scenes of blend_scenes/ (Cornell box, interior, Fig. 2a
+without the insect) built small, rendered with Morpho's path integrator and with Cycles set up as
+a plain NEE + MIS path tracer (shared/TOOLCHAIN.md, "Comparing with Cycles when light bounces"),
+both at the scene's 8 bounces of every kind.
+
+Each engine renders every case twice, with seeds 0 and 1 at half the samples each: the mean of
+the two is the image, their difference measures its noise (the scene's structure cancels in it).
+Saved as <out>/<case>_<engine>_<seed>.npy (float32 H x W x 4, row 0 = top). Cycles' renders are
+kept in <cache> under a key of everything they depend on (the scene scripts, this script, the
+case, Blender's version): a second run renders only Morpho. results.json lists the cases, their
+settings, render seconds and errors.
+
+Usage: blender -b --factory-startup --python gi_parity_cases.py -- <out_dir> <cache_dir> [case ...]
+"""
+
+import hashlib
+import json
+import os
+import pathlib
+import shutil
+import sys
+import time
+
+import bpy
+import numpy as np
+
+HERE = pathlib.Path(__file__).resolve().parent
+BLEND_SCENES = HERE.parents[2] / "blend_scenes"
+sys.path.insert(0, str(HERE))
+sys.path.insert(0, str(BLEND_SCENES))
+import kit  # noqa: E402
+
+SEEDS = (0, 1)
+# case -> (scene script, extra arguments, width, height, Morpho samples, Cycles samples), each
+# engine's samples split over the two seeds.
+CASES = {
+    "cornell": ("cornell", (), 64, 64, 256, 256),
+    "interior": ("interior", (), 80, 60, 256, 256),
+    "fig2a_no_insect": ("fig2a", ("--no-insect",), 96, 96, 128, 128),
+}
+# Fig. 2a is mostly sky: with a transparent film the blocks hold the plant's light only.
+TRANSPARENT = {"fig2a_no_insect"}
+
+
+def build(case):
+    script, extra, width, height, samples, _ = CASES[case]
+    module = __import__(script)
+    import scene_kit
+    argv = ["--output", "unused.blend", "--width", str(width), "--height", str(height),
+            "--samples", str(samples // len(SEEDS)), *extra]
+    if script == "fig2a":
+        import bug_scene
+        args = scene_kit.parse_args(argv, module.FIGURE.description, module.FIGURE.samples)
+        bug_scene.build(module.FIGURE, args)
+        scene_kit.light_paths(bpy.context.scene)       # Fig. 2a with GI
+    else:
+        module.build(scene_kit.parse_args(argv, module.DESCRIPTION, module.SAMPLES))
+    bpy.context.scene.render.film_transparent = case in TRANSPARENT
+    return bpy.context.scene
+
+
+def configure_cycles(scene, samples, seed):
+    """Cycles as the unbiased counterpart of Morpho's path integrator, at Morpho's bounces."""
+    kit.configure_cycles(scene, samples=samples, max_bounces=scene.morpho.max_bounces, seed=seed)
+    cycles, morpho = scene.cycles, scene.morpho
+    cycles.diffuse_bounces = morpho.diffuse_bounces
+    cycles.glossy_bounces = morpho.glossy_bounces
+    cycles.transmission_bounces = morpho.transmission_bounces
+    cycles.transparent_max_bounces = morpho.transparent_max_bounces
+    cycles.volume_bounces = 0
+    cycles.light_sampling_threshold = 0.0
+    cycles.blur_glossy = 0.0
+    cycles.caustics_reflective = cycles.caustics_refractive = True
+    cycles.use_animated_seed = False
+
+
+def cache_key(case):
+    digest = hashlib.sha256()
+    for path in sorted(BLEND_SCENES.glob("*.py")) + [pathlib.Path(__file__), HERE / "kit.py"]:
+        digest.update(path.read_bytes())
+    digest.update(json.dumps([case, CASES[case], bpy.app.version_string]).encode())
+    return f"{case}_{digest.hexdigest()[:16]}"
+
+
+def render(scene, path):
+    start = time.perf_counter()
+    error = kit.render_exr(scene, str(path.with_suffix(".exr")))
+    seconds = time.perf_counter() - start
+    if error is None:
+        np.save(path.with_suffix(".npy"), kit.load_pixels(str(path.with_suffix(".exr"))))
+        path.with_suffix(".exr").unlink()
+    return error, seconds
+
+
+def run_case(case, out, cache):
+    scene = build(case)
+    _, _, width, height, morpho_samples, cycles_samples = CASES[case]
+    result = {"width": width, "height": height, "errors": {}, "seconds": {}, "transparent": case in TRANSPARENT,
+              "samples": {"morpho": morpho_samples, "cycles": cycles_samples},
+              "bounces": scene.morpho.max_bounces, "integrator": scene.morpho.integrator}
+    for seed in SEEDS:
+        scene.render.engine = "MORPHO"
+        scene.morpho.seed = seed
+        scene.morpho.samples = morpho_samples // len(SEEDS)
+        print(f"@@case {case} morpho {seed}", flush=True)
+        error, result["seconds"][f"morpho_{seed}"] = render(scene, out / f"{case}_morpho_{seed}")
+        if error:
+            result["errors"][f"morpho_{seed}"] = error
+    key = cache_key(case)
+    cached = [cache / f"{key}_cycles_{seed}.npy" for seed in SEEDS]
+    result["cycles_cached"] = all(p.exists() for p in cached)
+    for seed, path in zip(SEEDS, cached):
+        if not path.exists():
+            configure_cycles(scene, cycles_samples // len(SEEDS), seed)
+            print(f"@@case {case} cycles {seed}", flush=True)
+            error, result["seconds"][f"cycles_{seed}"] = render(scene, out / f"{case}_cycles_{seed}")
+            if error:
+                result["errors"][f"cycles_{seed}"] = error
+                continue
+            shutil.copyfile(out / f"{case}_cycles_{seed}.npy", path)
+        else:
+            shutil.copyfile(path, out / f"{case}_cycles_{seed}.npy")
+    return result
+
+
+def main():
+    args = kit.script_args()
+    out, cache = pathlib.Path(args[0]), pathlib.Path(args[1])
+    cache.mkdir(parents=True, exist_ok=True)
+    names = args[2:] or list(CASES)
+    kit.enable_morpho()
+    results = {case: run_case(case, out, cache) for case in names}
+    kit.write_json(out / "results.json", results)
+
+
+main()
