@@ -41,7 +41,7 @@ struct LightDesc {
   // Ray visibility to camera rays (Blender's Object > Visibility > Camera, SHADER_EXCLUDE_CAMERA
   // in Cycles): a light object in Blender 3.4 is invisible to the camera by default; the path
   // integrator still shows it in reflections and weights it by MIS there.
-  bool visible_camera = true;
+  bool visible_camera = false;
 };
 
 struct LightSample {
@@ -80,14 +80,14 @@ class Light {
   // Cycles 3.4 spot_light_attenuation for a direction leaving the light: 0 outside the cone.
   float spot_attenuation(Vec3 direction_from_light) const;
   // Emitting area of an area light (0 when it has none): |u x v|, times pi/4 for disks/ellipses.
-  float area() const;
+  float area() const { return area_; }
 
  private:
   LightType type_;
   Rgb rgb_;
   std::optional<DenseSpectrum> spectrum_;
   std::string name_;
-  bool visible_camera_ = true;
+  bool visible_camera_ = false;
   Vec3 position_;
   Vec3 axis_;            // unit direction the light shines along (-Z of the light)
   Vec3 axis_u_, axis_v_; // area light edges (full length, world space)
@@ -95,6 +95,7 @@ class Light {
   float tan_half_angle_ = 0.0f;
   float cos_half_spot_ = 0.0f, spot_smooth_ = 0.0f;
   bool round_ = false;
+  float area_ = 0.0f;
 };
 
 }  // namespace morpho
