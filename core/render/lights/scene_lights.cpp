@@ -42,12 +42,25 @@ SceneLights::SceneLights(const Scene& scene, bool world_lighting) : scene_(scene
     power.push_back(p);
   }
 
+  // A uniform world is reached by BSDF sampling alone, as in Cycles (scene/light.cpp: background
+  // MIS is disabled when the world shader does not vary and there are no portals): for a constant
+  // radiance the BSDF's own density is the better one, and every light sample goes to the lamps
+  // and emitters. In an interior lit through a window the world's light samples mostly hit walls
+  // (bench/gi.py: with them Morpho needed 1.1-1.3x Cycles' time to its error). The World kind
+  // stays for worlds that vary (HDR), which will be sampled by their luminance.
+  constexpr bool kUniformWorld = true;  // the core's world is one colour or spectrum
   const Rgb world = scene.world_radiance();
-  if (world_lighting && mean(world) > 0.0f) {
+  if (world_lighting && mean(world) > 0.0f && !kUniformWorld) {
     world_source_ = uint32_t(power.size());
     source_kind_.push_back(LightKind::World);
     source_index_.push_back(0);
-    power.push_back(4.0f * kPi * kPi * radius * radius * mean(world));  // pbrt-v4 UniformInfiniteLight::Phi
+    // Selected as the sun is, by the flux it brings onto the scene's cross-section pi R^2: a
+    // surface facing a uniform world receives pi L, one facing the sun E (the sun's power is
+    // pi R^2 E). pbrt-v4's UniformInfiniteLight::Phi (4 pi^2 R^2 L, the flux into the whole
+    // bounding sphere) picked the world 4x as often: in an interior lit through a window, 72 % of
+    // the light samples went to a sky that is mostly behind walls, 28 % to the sun whose patch
+    // lights the room (bench/gi.py: Morpho needed 1.28x Cycles' time to its error there).
+    power.push_back(kPi * kPi * radius * radius * mean(world));
   }
 
   const std::vector<PreparedInstance>& instances = scene.instances();
