@@ -1,7 +1,12 @@
 """`make bench-accuracy`: time against CIEDE2000 error for every way Morpho can treat the
 spectral part, on each Table 1 scene (never a CI pass/fail).
 
-    /usr/bin/python3 bench/accuracy.py [--runs 3] [--scenes fig1 fig2a fig2b] [--update-docs]
+    /usr/bin/python3 bench/accuracy.py [--runs 3] [--scenes fig1 fig2a fig2b] [--integrators whitted path]
+        [--path-scale 0.5] [--path-runs 1] [--update-docs]
+
+Both integrators: the paper's Whitted tracer (max depth 6) and the path integrator (global
+illumination with the scenes' 8 bounces; a shorter list of configurations, at --path-scale of
+the resolution: every render traces 8 bounces). Each has its own reference, rendered by itself.
 
 Reference: full spectral mode, 401 sampled bins (1 nm over 380-780 nm), the scene's samples,
 seed 0. Every test render uses the same samples and seed, so pixel positions and light samples
@@ -38,7 +43,7 @@ from pareto import fastest_at_least_as_accurate, pareto_front  # noqa: E402
 ROOT = harness.ROOT
 REFERENCE_SPECTRAL = {"representation": "sampled", "samples": 401}
 PROXY_SPECTRAL = {"representation": "sampled", "samples": 81}
-CSV_COLUMNS = ("scene", "label", "family", "mode", "spectral", "spp", "seconds", "de_mean", "de_p95", "de_max",
+CSV_COLUMNS = ("scene", "integrator", "label", "family", "mode", "spectral", "spp", "seconds", "de_mean", "de_p95", "de_max",
                "de_spectral_mean", "de_spectral_p95", "de_spectral_max", "spectral_share", "pareto",
                "pareto_spectral", "reference")
 
@@ -57,6 +62,9 @@ def canonical_spectral(spectral):
     full = dict(CORE_SPECTRAL_DEFAULTS, **(spectral or {}))
     fields = ("representation", "lambda_min_nm", "lambda_max_nm") + _FIELDS.get(full["representation"], ())
     return tuple((k, float(full[k]) if isinstance(full[k], (int, float)) else full[k]) for k in fields)
+
+
+INTEGRATORS = ("whitted", "path")
 
 
 @dataclass
@@ -98,19 +106,16 @@ def representation_configs(mode):
     return configs
 
 
-def chart_configs(hero_factors=(2, 4, 8), default_spectral=None):
-    """Every configuration of the chart, the reference first. `default_spectral`: the scene's
-    own spectral settings (Table 1's), added when they are not already in the list."""
-    configs = [Config("spectral", REFERENCE_SPECTRAL, "spectral sampled 401 (reference)", "spectral sampled",
-                      role="reference"),
-               Config("rgb", None, "rgb (3 wavelengths)", "rgb"),
-               Config("rgb_integrated", None, "rgb_integrated", "rgb")]
-    configs += representation_configs("hybrid") + representation_configs("spectral")
-    configs.append(Config("hybrid", REFERENCE_SPECTRAL, "hybrid sampled 401", "hybrid sampled"))
-    for factor in hero_factors:
-        for mode in ("hybrid", "spectral"):
-            configs.append(Config(mode, {"representation": "hero", "samples": 4}, f"{mode} hero 4, {factor}x spp",
-                                  f"{mode} hero", samples_factor=factor))
+def reference_and_rgb():
+    """The head of every chart: the 1 nm reference, then plain rgb."""
+    return [Config("spectral", REFERENCE_SPECTRAL, "spectral sampled 401 (reference)", "spectral sampled",
+                   role="reference"),
+            Config("rgb", None, "rgb (3 wavelengths)", "rgb")]
+
+
+def with_scene_defaults(configs, default_spectral):
+    """`configs` plus the scene's own spectral settings (Table 1's) in hybrid and spectral mode,
+    where they are not already in the list."""
     if default_spectral:
         for mode in ("hybrid", "spectral"):
             scene_default = Config(mode, dict(default_spectral), f"{mode} (scene settings)", f"{mode} sampled")
@@ -119,13 +124,41 @@ def chart_configs(hero_factors=(2, 4, 8), default_spectral=None):
     return configs
 
 
-def check_configs(default_spectral):
+def path_configs(default_spectral=None):
+    """The path integrator's chart: fewer points than the Whitted tracer's (each render traces
+    8 bounces), the reference first, then rgb and the cheap-to-accurate range of each family."""
+    configs = reference_and_rgb()
+    for mode in ("hybrid", "spectral"):
+        configs += [Config(mode, {"representation": "sampled", "samples": n}, f"{mode} sampled {n}", f"{mode} sampled")
+                    for n in (8, 16, 32)]
+        configs.append(Config(mode, {"representation": "hero", "samples": 4}, f"{mode} hero 4", f"{mode} hero"))
+        configs.append(Config(mode, {"representation": "composite", "fourier_terms": 8, "max_spikes": 16},
+                              f"{mode} composite M=8", f"{mode} composite"))
+    configs.append(Config("hybrid", {"representation": "auto"}, "hybrid auto", "auto"))
+    return with_scene_defaults(configs, default_spectral)
+
+
+def chart_configs(hero_factors=(2, 4, 8), default_spectral=None):
+    """Every configuration of the Whitted tracer's chart, the reference first. `default_spectral`:
+    the scene's own spectral settings (Table 1's), added when they are not already in the list."""
+    configs = reference_and_rgb() + [Config("rgb_integrated", None, "rgb_integrated", "rgb")]
+    configs += representation_configs("hybrid") + representation_configs("spectral")
+    configs.append(Config("hybrid", REFERENCE_SPECTRAL, "hybrid sampled 401", "hybrid sampled"))
+    for factor in hero_factors:
+        for mode in ("hybrid", "spectral"):
+            configs.append(Config(mode, {"representation": "hero", "samples": 4}, f"{mode} hero 4, {factor}x spp",
+                                  f"{mode} hero", samples_factor=factor))
+    return with_scene_defaults(configs, default_spectral)
+
+
+def check_configs(default_spectral, integrator="whitted"):
     """Configurations rendered again at 2x the samples against the 2x reference."""
     spectral = dict(default_spectral or {"representation": "sampled", "samples": 16})
-    return [Config("rgb", None, "rgb (3 wavelengths)", role="check", samples_factor=2),
-            Config("hybrid", spectral, "hybrid (scene settings)", role="check", samples_factor=2),
-            Config("hybrid", {"representation": "auto"}, "hybrid auto", role="check", samples_factor=2),
-            Config("spectral", spectral, "spectral (scene settings)", role="check", samples_factor=2)]
+    checks = [Config("rgb", None, "rgb (3 wavelengths)", role="check", samples_factor=2),
+              Config("hybrid", spectral, "hybrid (scene settings)", role="check", samples_factor=2),
+              Config("hybrid", {"representation": "auto"}, "hybrid auto", role="check", samples_factor=2),
+              Config("spectral", spectral, "spectral (scene settings)", role="check", samples_factor=2)]
+    return checks if integrator == "whitted" else checks[1:2]
 
 
 def find(measured, mode, spectral, factor=1):
@@ -134,14 +167,18 @@ def find(measured, mode, spectral, factor=1):
 
 
 class SceneAccuracy:
-    """All measurements of one scene: reference, chart points, convergence checks."""
+    """All measurements of one scene with one integrator: reference, chart points, convergence
+    checks. The path integrator renders with the scene's Light Paths (8 bounces), the Whitted
+    tracer with its max depth."""
 
-    def __init__(self, core, name, data, runs, hero_factors, ladder_runs=None):
+    def __init__(self, core, name, data, runs, hero_factors, ladder_runs=None, integrator="whitted"):
         self.core, self.name, self.data, self.runs = core, name, data, runs
+        self.integrator = integrator
         self.ladder_runs = ladder_runs or runs
         self.samples = int(data.settings.get("samples", 16))
         self.default_spectral = dict(data.settings.get("spectral") or {"representation": "sampled", "samples": 16})
-        self.configs = chart_configs(hero_factors, self.default_spectral)
+        self.configs = (chart_configs(hero_factors, self.default_spectral) if integrator == "whitted"
+                        else path_configs(self.default_spectral))
         self.references = {}   # samples factor -> (combined image, label)
         self.mask = None
         self.measured = []
@@ -149,7 +186,7 @@ class SceneAccuracy:
 
     def settings(self, config):
         return harness.core_settings(self.data, config.mode, config.spectral, seed=0,
-                                     samples=self.samples * config.samples_factor)
+                                     samples=self.samples * config.samples_factor, integrator=self.integrator)
 
     def render(self, config, **overrides):
         return harness.time_core_render(self.core, self.data, dict(self.settings(config), **overrides))
@@ -194,7 +231,7 @@ class SceneAccuracy:
                                         lambda index, run, result: keep(indices[index], run, result))
             for index, i in enumerate(indices):
                 timed[i].seconds = harness.median(times[index])
-        for config in check_configs(self.default_spectral):
+        for config in check_configs(self.default_spectral, self.integrator):
             _, result = self.render(config)
             m = Measured(config, spp=self.samples * config.samples_factor)
             self._fill(m, result)
@@ -224,7 +261,7 @@ def csv_rows(scene_results):
     rows = []
     for scene in scene_results:
         for m in scene.measured + scene.checks:
-            rows.append({"scene": scene.name, "label": m.config.label, "family": m.config.family or m.config.role,
+            rows.append({"scene": scene.name, "integrator": scene.integrator, "label": m.config.label, "family": m.config.family or m.config.role,
                          "mode": m.config.mode, "spectral": m.description, "spp": m.spp,
                          "seconds": f"{m.seconds:.4f}" if m.seconds == m.seconds else "",
                          **{f"de_{k}": f"{m.de.get(k, 0.0):.4f}" for k in ("mean", "p95", "max")},
@@ -272,7 +309,7 @@ def floors(scene):
     for name, m in (("hybrid (scene settings)", hybrid), ("hybrid auto", auto)):
         if m is None:
             continue
-        lines.append(f"- {scene.name}, {name} ({m.description}), {m.seconds:.3f} s:")
+        lines.append(f"- {scene.name}, {scene.integrator}, {name} ({m.description}), {m.seconds:.3f} s:")
         for attribute, where in (("de", "all pixels"), ("de_spectral", "spectral pixels")):
             error = getattr(m, attribute).get("mean", 0.0)
             best = fastest_at_least_as_accurate([(s.seconds, getattr(s, attribute).get("mean", 0.0)) for s in spectral],
@@ -298,12 +335,16 @@ def floors(scene):
             best = chart[fastest_at_least_as_accurate(points, getattr(auto, attribute).get("mean", 0.0))]
             verdict = "on the Pareto front" if getattr(auto, flag) else (
                 f"off the front: {best.config.label} is as accurate in {best.seconds / auto.seconds:.2f}x its time")
-            lines.append(f"- {scene.name}, hybrid auto, {where}: {verdict}")
+            lines.append(f"- {scene.name}, {scene.integrator}, hybrid auto, {where}: {verdict}")
     return lines
 
 
 def scene_markdown(scene):
-    lines = [f"{scene.name}, {scene_io.resolution(scene.data)[0]}x{scene_io.resolution(scene.data)[1]}, "
+    paths = scene.data.settings
+    tracer = (f"path integrator, {paths.get('max_bounces')} bounces (diffuse {paths.get('diffuse_bounces')}, glossy "
+              f"{paths.get('glossy_bounces')})" if scene.integrator == "path" else
+              f"Whitted tracer, max depth {paths.get('max_depth')}")
+    lines = [f"**{scene.name}, {tracer}**, {scene_io.resolution(scene.data)[0]}x{scene_io.resolution(scene.data)[1]}, "
              f"{scene.samples} spp (x factor where shown), seed 0:", "",
              "| configuration | core reports | spp | seconds | dE mean | p95 | max | spectral px: mean | p95 | max "
              "| share | front |", "|---|---|---|---|---|---|---|---|---|---|---|---|"]
@@ -357,6 +398,10 @@ def main():
     parser.add_argument("--runs", type=int, default=3)
     parser.add_argument("--samples", type=int, help="override the scenes' samples per pixel")
     parser.add_argument("--scale", type=float, default=1.0, help="resolution scale (1 = Table 1's)")
+    parser.add_argument("--integrators", nargs="+", default=list(INTEGRATORS), choices=INTEGRATORS)
+    parser.add_argument("--path-scale", type=float, default=0.5,
+                        help="resolution scale of the path integrator's renders (8 bounces each)")
+    parser.add_argument("--path-runs", type=int, default=1, help="timed runs of each path-traced configuration")
     parser.add_argument("--hero-factors", type=int, nargs="*", default=[2, 4, 8])
     parser.add_argument("--ladder-runs", type=int, default=1, help="timed runs of the hero k x spp configurations")
     parser.add_argument("--csv", default=str(ROOT / "docs" / "accuracy.csv"))
@@ -373,13 +418,17 @@ def main():
     for name, data in scene_datas(args):
         if args.samples:
             data.settings = dict(data.settings, samples=args.samples)
-        if args.scale != 1.0:
-            w, h = scene_io.resolution(data)
-            data = scene_io.with_resolution(data, max(1, round(w * args.scale)), max(1, round(h * args.scale)))
-        scene = SceneAccuracy(morpho_core, name, data, args.runs, args.hero_factors, args.ladder_runs)
-        scene.run()
-        results.append(scene)
-        print(scene_markdown(scene), flush=True)
+        for integrator in args.integrators:
+            scale = args.scale if integrator == "whitted" else args.path_scale
+            scaled = data
+            if scale != 1.0:
+                w, h = scene_io.resolution(data)
+                scaled = scene_io.with_resolution(data, max(1, round(w * scale)), max(1, round(h * scale)))
+            runs = args.runs if integrator == "whitted" else args.path_runs
+            scene = SceneAccuracy(morpho_core, name, scaled, runs, args.hero_factors, args.ladder_runs, integrator)
+            scene.run()
+            results.append(scene)
+            print(scene_markdown(scene), flush=True)
     load_after = harness.load_average()
     write_csv(args.csv, csv_rows(results))
     import accuracy_chart
@@ -387,7 +436,8 @@ def main():
     notes = (f"Run {datetime.date.today()}, {harness.machine_description()}; load average {load_before[0]:.2f} "
              f"before, {load_after[0]:.2f} after (1-minute); median of {args.runs} interleaved runs "
              f"({args.ladder_runs} for hero at k x spp); "
-             f"resolution scale {args.scale:g}.")
+             f"resolution scale {args.scale:g}; path integrator: median of {args.path_runs}, resolution scale "
+             f"{args.path_scale:g}; the machine was shared with other engineers' builds and tests.")
     text = "\n\n".join(scene_markdown(s) for s in results) + "\n\n" + notes
     print(notes)
     print(f"wrote {args.csv} and {args.png}")

@@ -17,12 +17,13 @@ import argparse
 import json
 import os
 import sys
-import tempfile
 import time
 
 import addon_utils
 import bpy
-import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from render_result import save_combined  # noqa: E402
 
 
 def parse_args():
@@ -80,21 +81,6 @@ def set_seed(scene, engine, seed):
         scene.cycles.seed = seed
     else:
         scene.morpho.seed = seed
-
-
-def save_combined(path):
-    """The last render's combined pass as linear float32, row 0 at the top."""
-    with tempfile.TemporaryDirectory() as tmp:
-        exr = os.path.join(tmp, "render.exr")
-        settings = bpy.context.scene.render.image_settings
-        settings.file_format, settings.color_depth, settings.color_mode = "OPEN_EXR", "32", "RGBA"
-        bpy.data.images["Render Result"].save_render(exr)
-        image = bpy.data.images.load(exr)
-        pixels = np.empty(image.size[0] * image.size[1] * 4, np.float32)
-        image.pixels.foreach_get(pixels)
-        array = pixels.reshape(image.size[1], image.size[0], 4)[::-1]
-        bpy.data.images.remove(image)
-    np.save(path, np.ascontiguousarray(array))
 
 
 def main():

@@ -33,8 +33,11 @@ from docs_block import replace_block  # noqa: E402
 
 ROOT = harness.ROOT
 MODES = ("hybrid", "spectral", "rgb")
+# The paper's Whitted tracer (max depth 6) and the path integrator (the scenes' Light Paths: 8
+# bounces of every kind): Table 1 without and with global illumination.
+INTEGRATORS = ("whitted", "path")
 RATIO_FLOOR = 1.10  # the issue: Fig. 2a hybrid with insect / rgb without insect
-CSV_COLUMNS = ("scene", "mode", "insect", "seconds", "triangles", "width", "height")
+CSV_COLUMNS = ("scene", "integrator", "mode", "insect", "seconds", "triangles", "width", "height")
 # Dong et al. 2006, Table 1 (P4 3.2 GHz): seconds (with insect, without), triangles (plant, insect).
 PAPER = {
     "fig1": {"label": "Fig. 1", "size": (680, 680), "triangles": (18086, 49832),
@@ -70,9 +73,9 @@ class Table1Run:
         self.work = pathlib.Path(args.work_dir)
         self.data = {}      # (scene, insect) -> SceneData
         self.export = {}    # (scene, insect) -> export seconds (inside Blender)
-        self.core_times = {}   # (scene, insect, mode) -> [seconds]
-        self.core_stats = {}   # (scene, insect, mode) -> stats of the last run
-        self.core_phases = {}  # (scene, insect, mode) -> [phases of each run] (harness.time_core_render)
+        self.core_times = {}   # (scene, insect, mode, integrator) -> [seconds]
+        self.core_stats = {}   # (scene, insect, mode, integrator) -> stats of the last run
+        self.core_phases = {}  # (scene, insect, mode, integrator) -> [phases of each run] (harness.time_core_render)
         self.command = {}   # (scene, insect) -> {"wall": s, "render": s, ...}
         self.cycles = {}    # scene -> calibration and timings
 
@@ -89,12 +92,13 @@ class Table1Run:
                 self.export[scene, insect] = record["export_seconds"]
 
     def time_core(self):
-        jobs = [(s, i, m) for s in self.args.scenes for i in (True, False) for m in MODES]
+        jobs = [(s, i, m, g) for g in self.args.integrators for s in self.args.scenes for i in (True, False)
+                for m in MODES]
 
         def measure(job):
-            scene, insect, mode = job
+            scene, insect, mode, integrator = job
             data = self.data[scene, insect]
-            return harness.time_core_render(self.core, data, harness.core_settings(data, mode))
+            return harness.time_core_render(self.core, data, harness.core_settings(data, mode, integrator=integrator))
 
         def keep(index, run, result):
             self.core_stats[jobs[index]] = result["stats"]
@@ -119,7 +123,7 @@ class Table1Run:
             data = self.data[scene, False]
             samples = int(data.settings.get("samples", 16))
             images = [harness.time_core_render(self.core, data, harness.core_settings(
-                data, "hybrid", seed=seed))[1]["combined"] for seed in (0, 1)]
+                data, "hybrid", seed=seed, integrator="whitted"))[1]["combined"] for seed in (0, 1)]
             morpho_noise = noise.relative_noise(*images)
             blend = blend_path(self.args.scenes_dir, scene, False)
             calibration = harness.blender_renders(blend, "CYCLES", seeds=(0, 1), save_dir=self.work / "cycles" / scene,
@@ -133,12 +137,12 @@ class Table1Run:
                 for key, engine, spp in (("cycles", "CYCLES", matched), ("cycles_equal_samples", "CYCLES", samples),
                                          ("morpho_f12", "MORPHO", samples)):
                     records = harness.blender_renders(blend, engine, runs=self.args.blender_runs,
-                                                      extra=("--samples", spp))
+                                                      extra=("--samples", spp, "--integrator", "WHITTED"))
                     entry[key, insect] = harness.median([r["seconds"] for r in records])
             self.cycles[scene] = entry
 
-    def seconds(self, scene, insect, mode):
-        return harness.median(self.core_times[scene, insect, mode])
+    def seconds(self, scene, insect, mode, integrator="whitted"):
+        return harness.median(self.core_times[scene, insect, mode, integrator])
 
     def csv_rows(self):
         rows = []
@@ -146,14 +150,14 @@ class Table1Run:
             for insect in (True, False):
                 data = self.data[scene, insect]
                 width, height = scene_io.resolution(data)
-                modes = [(m, self.seconds(scene, insect, m)) for m in MODES]
+                modes = [(g, m, self.seconds(scene, insect, m, g)) for g in self.args.integrators for m in MODES]
                 if scene in self.cycles:
-                    modes += [("cycles", self.cycles[scene]["cycles", insect]),
-                              ("morpho_f12", self.cycles[scene]["morpho_f12", insect])]
-                for mode, seconds in modes:
-                    rows.append({"scene": scene, "mode": mode, "insect": "yes" if insect else "no",
-                                 "seconds": f"{seconds:.4f}", "triangles": data.num_triangles,
-                                 "width": width, "height": height})
+                    modes += [("whitted", "cycles", self.cycles[scene]["cycles", insect]),
+                              ("whitted", "morpho_f12", self.cycles[scene]["morpho_f12", insect])]
+                for integrator, mode, seconds in modes:
+                    rows.append({"scene": scene, "integrator": integrator, "mode": mode,
+                                 "insect": "yes" if insect else "no", "seconds": f"{seconds:.4f}",
+                                 "triangles": data.num_triangles, "width": width, "height": height})
         return rows
 
 
@@ -166,7 +170,7 @@ def write_csv(path, rows):
         writer.writerows(rows)
 
 
-def table_markdown(run):
+def table_markdown(run, integrator):
     """Table 1's shape (one row per figure; with / without insect) plus the ratios."""
     lines = ["| scene | size | triangles (with insect) | hybrid | spectral | rgb | w/o insect: hybrid | spectral | rgb "
              "| spectral / hybrid | hybrid / rgb w/o insect | paper: spectral / hybrid | paper: hybrid / w/o insect |",
@@ -174,8 +178,8 @@ def table_markdown(run):
     for scene in run.args.scenes:
         data = run.data[scene, True]
         w, h = scene_io.resolution(data)
-        with_i = [run.seconds(scene, True, m) for m in MODES]
-        without = [run.seconds(scene, False, m) for m in MODES]
+        with_i = [run.seconds(scene, True, m, integrator) for m in MODES]
+        without = [run.seconds(scene, False, m, integrator) for m in MODES]
         paper = PAPER.get(scene)
         paper_ratio = f"{paper['spectral'][0] / paper['hybrid'][0]:.1f}" if paper else "-"
         paper_insect = f"{paper['hybrid'][0] / paper['hybrid'][1]:.2f}" if paper else "-"
@@ -190,13 +194,15 @@ def breakdown_markdown(run):
     """Where each render's time goes: median of each phase over the runs (harness.time_core_render),
     and the core's counters of the last run."""
     phases = ("build", "bvh", "setup", "tracing", "film")
-    lines = ["| scene | insect | mode | seconds | build | BVH | spectral setup | tracing | film + passes | "
-             "spectral share | rays (M) | Mrays/s (tracing) | spectral |", "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    lines = ["| integrator | scene | insect | mode | seconds | build | BVH | spectral setup | tracing | film + passes | "
+             "spectral share | rays (M) | Mrays/s (tracing) | spectral |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for job, stats in run.core_stats.items():
-        scene, insect, mode = job
+        scene, insect, mode, integrator = job
         medians = {p: harness.median([r[p] for r in run.core_phases[job]]) for p in phases}
         rays = sum(stats[k] for k in ("primary_rays", "shadow_rays", "secondary_rays"))
-        lines.append(f"| {scene} | {'yes' if insect else 'no'} | {mode} | {run.seconds(scene, insect, mode):.3f} | "
+        lines.append(f"| {integrator} | {scene} | {'yes' if insect else 'no'} | {mode} | "
+                     f"{run.seconds(scene, insect, mode, integrator):.3f} | "
                      + " | ".join(f"{medians[p]:.3f}" for p in phases)
                      + f" | {stats['spectral_share']:.3f} | {rays / 1e6:.2f} | {rays / max(medians['tracing'], 1e-9) / 1e6:.1f} "
                      f"| {stats['spectral']} |")
@@ -205,9 +211,12 @@ def breakdown_markdown(run):
 
 def command_markdown(run):
     lines = ["| file | `blender -b -E MORPHO -f 1` wall | export | BVH | Done-line render | "
-             "core, Python-driven (hybrid) | (Build + Render) / Python |", "|---|---|---|---|---|---|---|"]
+             "core, Python-driven (hybrid, the file's integrator) | (Build + Render) / Python |", "|---|---|---|---|---|---|---|"]
     for (scene, insect), c in run.command.items():
-        python = run.seconds(scene, insect, "hybrid")
+        integrator = str(run.data[scene, insect].settings.get("integrator", "path"))
+        if integrator not in run.args.integrators:
+            continue
+        python = run.seconds(scene, insect, "hybrid", integrator)
         lines.append(f"| {blend_path('', scene, insect).name} | {c['wall']:.2f} | {c.get('export', 0):.3f} | "
                      f"{c.get('bvh', 0):.3f} | {c['render']:.3f} | {python:.3f} | "
                      f"{(c.get('build', 0) + c['render']) / python:.2f} |")
@@ -228,16 +237,20 @@ def cycles_markdown(run):
 
 
 def floor_lines(run):
-    """The issue's floor on Table 1: Fig. 2a hybrid with the insect / rgb without it <= 1.10."""
+    """The issue's floor on Table 1: Fig. 2a hybrid with the insect / rgb without it <= 1.10, with
+    each integrator (issue 10: now with global illumination too)."""
     lines = []
-    for scene in run.args.scenes:
-        ratio = run.seconds(scene, True, "hybrid") / run.seconds(scene, False, "rgb")
-        verdict = f" (floor <= {RATIO_FLOOR:.2f}: {'met' if ratio <= RATIO_FLOOR else 'NOT met'})" if scene == "fig2a" else ""
-        phases = {m: {p: harness.median([r[p] for r in run.core_phases[scene, i, m]]) for p in ("tracing", "film")}
-                  for m, i in (("hybrid", True), ("rgb", False))}
-        tracing = phases["hybrid"]["tracing"] / phases["rgb"]["tracing"]
-        lines.append(f"- {scene}: hybrid with insect / rgb without = {ratio:.3f}{verdict}; tracing only: {tracing:.3f}; "
-                     f"film + passes {phases['hybrid']['film']:.3f} s vs {phases['rgb']['film']:.3f} s")
+    for integrator in run.args.integrators:
+        for scene in run.args.scenes:
+            ratio = run.seconds(scene, True, "hybrid", integrator) / run.seconds(scene, False, "rgb", integrator)
+            verdict = (f" (floor <= {RATIO_FLOOR:.2f}: {'met' if ratio <= RATIO_FLOOR else 'NOT met'})"
+                       if scene == "fig2a" else "")
+            phases = {m: {p: harness.median([r[p] for r in run.core_phases[scene, i, m, integrator]])
+                          for p in ("tracing", "film")} for m, i in (("hybrid", True), ("rgb", False))}
+            tracing = phases["hybrid"]["tracing"] / phases["rgb"]["tracing"]
+            lines.append(f"- {integrator}, {scene}: hybrid with insect / rgb without = {ratio:.3f}{verdict}; tracing "
+                         f"only: {tracing:.3f}; film + passes {phases['hybrid']['film']:.3f} s vs "
+                         f"{phases['rgb']['film']:.3f} s")
     return "\n".join(lines)
 
 
@@ -247,6 +260,7 @@ def main():
     parser.add_argument("--scenes-dir", default=str(harness.BUILD_DIR / "scenes"))
     parser.add_argument("--work-dir", default=str(harness.BUILD_DIR / "bench"))
     parser.add_argument("--runs", type=int, default=3, help="core renders per configuration (median)")
+    parser.add_argument("--integrators", nargs="+", default=list(INTEGRATORS), choices=INTEGRATORS)
     parser.add_argument("--blender-runs", type=int, default=1, help="Blender renders per file (median)")
     parser.add_argument("--samples", type=int, help="override the scenes' samples per pixel")
     parser.add_argument("--no-cycles", action="store_true")
@@ -272,7 +286,10 @@ def main():
     notes = (f"Run {datetime.date.today()}, {harness.machine_description()}; load average "
              f"{load_before[0]:.2f} before, {load_after[0]:.2f} after (1-minute). Core renders: median of "
              f"{args.runs} interleaved runs; Blender renders: median of {args.blender_runs}.")
-    sections = [("Table 1 (seconds)", table_markdown(run)), ("Where the time goes", breakdown_markdown(run))]
+    titles = {"whitted": "Table 1, the paper's Whitted tracer (max depth 6), seconds",
+              "path": "Table 1 with global illumination: the path integrator (8 bounces of every kind), seconds"}
+    sections = [(titles[g], table_markdown(run, g)) for g in args.integrators]
+    sections.append(("Where the time goes", breakdown_markdown(run)))
     if run.command:
         sections.append(("Whole command", command_markdown(run)))
     if run.cycles:

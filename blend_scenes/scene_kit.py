@@ -205,6 +205,31 @@ def light_paths(scene, bounces=GI_BOUNCES, integrator="PATH"):
     morpho.sample_clamp_direct = morpho.sample_clamp_indirect = 0.0
 
 
+def cycles_as_path_tracer(scene, samples, seed=0):
+    """Cycles set up as the unbiased NEE + MIS path tracer that Morpho's path integrator is, at
+    the scene's Morpho Light Paths (shared/TOOLCHAIN.md, "Comparing with Cycles when light
+    bounces"): CPU, light threshold 0, no clamps, Filter Glossy 0, caustics on, no denoising, no
+    adaptive sampling, a one-pixel box filter (Morpho's pixel footprint), fixed seed."""
+    scene.render.engine = "CYCLES"
+    cycles, morpho = scene.cycles, scene.morpho
+    cycles.device = "CPU"
+    cycles.samples = samples
+    cycles.seed = seed
+    cycles.use_animated_seed = False
+    cycles.use_adaptive_sampling = False
+    cycles.use_denoising = False
+    cycles.pixel_filter_type = "BOX"
+    cycles.filter_width = 1.0
+    for name in ("max_bounces", "diffuse_bounces", "glossy_bounces", "transmission_bounces",
+                 "transparent_max_bounces", "sample_clamp_direct", "sample_clamp_indirect"):
+        setattr(cycles, name, getattr(morpho, name))
+    cycles.volume_bounces = 0
+    cycles.min_light_bounces = 0          # Russian roulette from bounce 2, as Morpho's
+    cycles.light_sampling_threshold = 0.0
+    cycles.blur_glossy = 0.0
+    cycles.caustics_reflective = cycles.caustics_refractive = True
+
+
 def evaluated_triangles(scene, objects):
     """Triangles of the objects as the render sees them (modifiers applied)."""
     depsgraph = bpy.context.evaluated_depsgraph_get()

@@ -15,7 +15,6 @@ Usage: blender -b --factory-startup --python gi_parity_cases.py -- <out_dir> <ca
 
 import hashlib
 import json
-import os
 import pathlib
 import shutil
 import sys
@@ -29,6 +28,7 @@ BLEND_SCENES = HERE.parents[2] / "blend_scenes"
 sys.path.insert(0, str(HERE))
 sys.path.insert(0, str(BLEND_SCENES))
 import kit  # noqa: E402
+import scene_kit  # noqa: E402
 
 SEEDS = (0, 1)
 # case -> (scene script, extra arguments, width, height, Morpho samples, Cycles samples), each
@@ -45,7 +45,6 @@ TRANSPARENT = {"fig2a_no_insect"}
 def build(case):
     script, extra, width, height, samples, _ = CASES[case]
     module = __import__(script)
-    import scene_kit
     argv = ["--output", "unused.blend", "--width", str(width), "--height", str(height),
             "--samples", str(samples // len(SEEDS)), *extra]
     if script == "fig2a":
@@ -57,21 +56,6 @@ def build(case):
         module.build(scene_kit.parse_args(argv, module.DESCRIPTION, module.SAMPLES))
     bpy.context.scene.render.film_transparent = case in TRANSPARENT
     return bpy.context.scene
-
-
-def configure_cycles(scene, samples, seed):
-    """Cycles as the unbiased counterpart of Morpho's path integrator, at Morpho's bounces."""
-    kit.configure_cycles(scene, samples=samples, max_bounces=scene.morpho.max_bounces, seed=seed)
-    cycles, morpho = scene.cycles, scene.morpho
-    cycles.diffuse_bounces = morpho.diffuse_bounces
-    cycles.glossy_bounces = morpho.glossy_bounces
-    cycles.transmission_bounces = morpho.transmission_bounces
-    cycles.transparent_max_bounces = morpho.transparent_max_bounces
-    cycles.volume_bounces = 0
-    cycles.light_sampling_threshold = 0.0
-    cycles.blur_glossy = 0.0
-    cycles.caustics_reflective = cycles.caustics_refractive = True
-    cycles.use_animated_seed = False
 
 
 def cache_key(case):
@@ -111,7 +95,7 @@ def run_case(case, out, cache):
     result["cycles_cached"] = all(p.exists() for p in cached)
     for seed, path in zip(SEEDS, cached):
         if not path.exists():
-            configure_cycles(scene, cycles_samples // len(SEEDS), seed)
+            scene_kit.cycles_as_path_tracer(scene, cycles_samples // len(SEEDS), seed)
             print(f"@@case {case} cycles {seed}", flush=True)
             error, result["seconds"][f"cycles_{seed}"] = render(scene, out / f"{case}_cycles_{seed}")
             if error:
