@@ -8,7 +8,7 @@ JOBS      ?= $(shell nproc)
 export MORPHO_BUILD_DIR := $(abspath $(BUILD_DIR))
 export MORPHO_BLENDER := $(BLENDER)
 
-.PHONY: all deps configure build test test-cpp test-python test-mutations demo scenes bench bench-table1 bench-accuracy bench-stability clean
+.PHONY: all deps configure build test test-cpp test-python test-mutations demo scenes bench bench-table1 bench-accuracy bench-gi bench-stability clean
 
 all: build
 
@@ -55,6 +55,12 @@ bench-table1: build
 # accuracy block of docs/PERFORMANCE.md.
 bench-accuracy: build
 	$(PYTHON) bench/accuracy.py --update-docs $(BENCH_ARGS)
+
+# Global illumination against Cycles (issue 10): relative RMSE against converged references vs
+# render time for both engines on the Cornell box, Fig. 2a and the interior, interleaved;
+# docs/gi.csv, docs/gi.png and the gi block of docs/PERFORMANCE.md (with the path-ray rate).
+bench-gi: build
+	$(PYTHON) bench/gi.py --update-docs $(BENCH_ARGS)
 
 # Error vs configuration where spectral methods fail (docs/STABILITY.md): docs/stability.png + .csv.
 bench-stability: build

@@ -271,6 +271,23 @@ def csv_rows(scene_results):
     return rows
 
 
+# integrator -> (block of docs/PERFORMANCE.md, its heading when the block is new)
+DOCS_BLOCKS = {"whitted": ("accuracy", "## Speed vs accuracy"),
+               "path": ("accuracy_path", "## Speed vs accuracy with global illumination (the path integrator)")}
+
+
+def kept_rows(path, integrators):
+    """The rows of an existing CSV for the integrators not measured now (a run of one integrator
+    keeps the other's in the CSV and the chart); rows without an integrator are the Whitted
+    tracer's (older CSVs)."""
+    path = pathlib.Path(path)
+    if not path.exists():
+        return []
+    with open(path, newline="") as f:
+        rows = [dict(r, integrator=r.get("integrator") or "whitted") for r in csv.DictReader(f)]
+    return [{k: r.get(k, "") for k in CSV_COLUMNS} for r in rows if r["integrator"] not in integrators]
+
+
 def write_csv(path, rows):
     with open(path, "w", newline="") as f:
         writer = csv.DictWriter(f, fieldnames=CSV_COLUMNS, lineterminator="\n")
@@ -341,8 +358,9 @@ def floors(scene):
 
 def scene_markdown(scene):
     paths = scene.data.settings
-    tracer = (f"path integrator, {paths.get('max_bounces')} bounces (diffuse {paths.get('diffuse_bounces')}, glossy "
-              f"{paths.get('glossy_bounces')})" if scene.integrator == "path" else
+    bounces = ", ".join(f"{k} {paths[k]}" for k in ("max_bounces", "diffuse_bounces", "glossy_bounces",
+                                                    "transmission_bounces") if k in paths) or "the core's defaults"
+    tracer = (f"path integrator ({bounces})" if scene.integrator == "path" else
               f"Whitted tracer, max depth {paths.get('max_depth')}")
     lines = [f"**{scene.name}, {tracer}**, {scene_io.resolution(scene.data)[0]}x{scene_io.resolution(scene.data)[1]}, "
              f"{scene.samples} spp (x factor where shown), seed 0:", "",
@@ -430,20 +448,26 @@ def main():
             results.append(scene)
             print(scene_markdown(scene), flush=True)
     load_after = harness.load_average()
-    write_csv(args.csv, csv_rows(results))
+    rows = kept_rows(args.csv, args.integrators) + csv_rows(results)
+    write_csv(args.csv, rows)
     import accuracy_chart
-    accuracy_chart.plot(csv_rows(results), args.png)
+    accuracy_chart.plot(rows, args.png)
     notes = (f"Run {datetime.date.today()}, {harness.machine_description()}; load average {load_before[0]:.2f} "
-             f"before, {load_after[0]:.2f} after (1-minute); median of {args.runs} interleaved runs "
-             f"({args.ladder_runs} for hero at k x spp); "
-             f"resolution scale {args.scale:g}; path integrator: median of {args.path_runs}, resolution scale "
-             f"{args.path_scale:g}; the machine was shared with other engineers' builds and tests.")
-    text = "\n\n".join(scene_markdown(s) for s in results) + "\n\n" + notes
+             f"before, {load_after[0]:.2f} after (1-minute); the machine was shared with other engineers' builds "
+             f"and tests. ")
     print(notes)
     print(f"wrote {args.csv} and {args.png}")
-    if args.update_docs:
-        replace_block(ROOT / "docs" / "PERFORMANCE.md", "accuracy", text, heading="## Speed vs accuracy")
-
+    for integrator in args.integrators:
+        if integrator == "whitted":
+            how = (f"median of {args.runs} interleaved runs ({args.ladder_runs} for hero at k x spp); resolution "
+                   f"scale {args.scale:g}.")
+        else:
+            how = f"median of {args.path_runs} interleaved runs; resolution scale {args.path_scale:g}."
+        text = "\n\n".join(scene_markdown(s) for s in results if s.integrator == integrator) + "\n\n" + notes + how
+        print(text)
+        if args.update_docs:
+            replace_block(ROOT / "docs" / "PERFORMANCE.md", DOCS_BLOCKS[integrator][0], text,
+                          heading=DOCS_BLOCKS[integrator][1])
 
 if __name__ == "__main__":
     main()

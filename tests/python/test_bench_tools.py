@@ -191,29 +191,39 @@ def test_accuracy_measures_against_the_reference_and_writes_csv_and_chart(tmp_pa
 
 
 def test_table1_csv_has_exactly_the_issue_columns(tmp_path):
-    run = table1.Table1Run(None, type("A", (), {"work_dir": str(tmp_path), "scenes": ["fig2a"]})())
+    args = type("A", (), {"work_dir": str(tmp_path), "scenes": ["fig2a"], "integrators": ["whitted", "path"]})()
+    run = table1.Table1Run(None, args)
     data = small_scene_data()
-    for insect in (True, False):
-        run.data["fig2a", insect] = data
-        for i, mode in enumerate(table1.MODES):
-            run.core_times["fig2a", insect, mode] = [1.0 + i, 2.0 + i, 3.0 + i]
-            run.core_phases["fig2a", insect, mode] = [{"build": 0.0, "bvh": 0.1, "setup": 0.0, "tracing": 1.5 + i,
-                                                       "film": 0.4}] * 3
-            run.core_stats["fig2a", insect, mode] = {"primary_rays": 10, "shadow_rays": 5, "secondary_rays": 0,
-                                                     "spectral_share": 0.5, "spectral": "sampled 16 bins"}
+    for g, integrator in enumerate(args.integrators):   # the path integrator's runs 10 s slower
+        for insect in (True, False):
+            run.data["fig2a", insect] = data
+            for i, mode in enumerate(table1.MODES):
+                job = ("fig2a", insect, mode, integrator)
+                run.core_times[job] = [1.0 + i + 10 * g, 2.0 + i + 10 * g, 3.0 + i + 10 * g]
+                run.core_phases[job] = [{"build": 0.0, "bvh": 0.1, "setup": 0.0, "tracing": 1.5 + i + 10 * g,
+                                         "film": 0.4}] * 3
+                run.core_stats[job] = {"primary_rays": 10, "shadow_rays": 5, "secondary_rays": 0,
+                                       "spectral_share": 0.5, "spectral": "sampled 16 bins"}
     rows = run.csv_rows()
     table1.write_csv(tmp_path / "t.csv", rows)
     with open(tmp_path / "t.csv") as f:
         reader = csv.DictReader(f)
-        assert tuple(reader.fieldnames) == ("scene", "mode", "insect", "seconds", "triangles", "width", "height")
-        first = next(reader)
-    assert first == {"scene": "fig2a", "mode": "hybrid", "insect": "yes", "seconds": "2.0000", "triangles": "3",
-                     "width": "20", "height": "15"}
-    assert "| Fig. 2a | 20x15 |" in table1.table_markdown(run)
-    assert "| fig2a | yes | hybrid | 2.000 | 0.000 | 0.100 | 0.000 | 1.500 | 0.400 |" in table1.breakdown_markdown(run)
-    # hybrid with insect 2.0 s / rgb without 4.0 s; tracing 1.5 / 3.5
-    assert "fig2a: hybrid with insect / rgb without = 0.500 (floor <= 1.10: met); tracing only: 0.429" \
-        in table1.floor_lines(run)
+        assert tuple(reader.fieldnames) == ("scene", "integrator", "mode", "insect", "seconds", "triangles", "width",
+                                            "height")
+        rows = list(reader)
+    assert rows[0] == {"scene": "fig2a", "integrator": "whitted", "mode": "hybrid", "insect": "yes",
+                       "seconds": "2.0000", "triangles": "3", "width": "20", "height": "15"}
+    assert {"scene": "fig2a", "integrator": "path", "mode": "hybrid", "insect": "yes", "seconds": "12.0000",
+            "triangles": "3", "width": "20", "height": "15"} in rows
+    assert "| Fig. 2a | 20x15 |" in table1.table_markdown(run, "whitted")
+    assert "| 12.000 |" in table1.table_markdown(run, "path") and "| 12.000 |" not in table1.table_markdown(run, "whitted")
+    breakdown = table1.breakdown_markdown(run)
+    assert "| whitted | fig2a | yes | hybrid | 2.000 | 0.000 | 0.100 | 0.000 | 1.500 | 0.400 |" in breakdown
+    assert "| path | fig2a | yes | hybrid | 12.000 | 0.000 | 0.100 | 0.000 | 11.500 | 0.400 |" in breakdown
+    floors = table1.floor_lines(run)
+    # Whitted: hybrid with insect 2.0 s / rgb without 4.0 s; tracing 1.5 / 3.5. Path: 12 / 14, 11.5 / 13.5.
+    assert "whitted, fig2a: hybrid with insect / rgb without = 0.500 (floor <= 1.10: met); tracing only: 0.429" in floors
+    assert "path, fig2a: hybrid with insect / rgb without = 0.857 (floor <= 1.10: met); tracing only: 0.852" in floors
 
 
 blender_ready = pytest.mark.skipif(
