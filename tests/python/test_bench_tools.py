@@ -190,6 +190,29 @@ def test_accuracy_measures_against_the_reference_and_writes_csv_and_chart(tmp_pa
     assert (tmp_path / "a.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
+@needs_core
+def test_accuracy_with_the_path_integrator_has_its_own_reference_and_keeps_the_other_rows(tmp_path):
+    """The path integrator's chart is measured against a reference it rendered itself (the
+    Whitted tracer's differs by the bounced light), and a run of one integrator keeps the other's
+    rows of an existing CSV."""
+    data = tiny_run_settings(recorded_scene_data(render_scenes, render_scenes.gold_bug_scene, 20, 20))
+    scenes = {g: accuracy.SceneAccuracy(morpho_core, "tiny", data, runs=1, hero_factors=(4,), integrator=g)
+              for g in ("whitted", "path")}
+    scenes["path"].run()
+    path_reference = scenes["path"].references[1][0]
+    whitted_reference = scenes["whitted"].render(scenes["whitted"].configs[0])[1]["combined"]
+    assert scenes["path"].measured[0].de["mean"] == 0.0
+    assert float(np.mean(path_reference[..., :3])) > 1.02 * float(np.mean(whitted_reference[..., :3]))
+    assert {m.config.mode for m in scenes["path"].measured} == {"rgb", "hybrid", "spectral"}
+    rows = accuracy.csv_rows([scenes["path"]])
+    assert {r["integrator"] for r in rows} == {"path"}
+    old = [dict(r, integrator="whitted", scene="old") for r in rows]
+    accuracy.write_csv(tmp_path / "a.csv", old + rows)
+    kept = accuracy.kept_rows(tmp_path / "a.csv", ["path"])
+    assert len(kept) == len(old) and {r["integrator"] for r in kept} == {"whitted"}
+    assert "path integrator" in accuracy.scene_markdown(scenes["path"])
+
+
 def test_table1_csv_has_exactly_the_issue_columns(tmp_path):
     args = type("A", (), {"work_dir": str(tmp_path), "scenes": ["fig2a"], "integrators": ["whitted", "path"]})()
     run = table1.Table1Run(None, args)
