@@ -30,6 +30,14 @@ add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 add_library(morpho_core_lib STATIC)
 target_include_directories(morpho_core_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/core ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(morpho_core_lib PUBLIC embree TBB::tbb PkgConfig::OIIO)
+# The core is linked into one Python module and nothing outside it calls the core, so its
+# functions need no export. With default visibility and -fPIC every call between them goes
+# through the PLT and GCC may not inline them even inside one file (an exported function could be
+# interposed); in the path integrator's per-sample loop that was several indirect calls per
+# vertex. -fno-math-errno makes sqrt one instruction without an errno branch. Neither changes a
+# computed value (nothing reads errno), so images stay bit for bit the same.
+set_target_properties(morpho_core_lib PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+target_compile_options(morpho_core_lib PRIVATE -fno-math-errno)
 
 if(MORPHO_BUILD_TESTS)
   enable_testing()
