@@ -11,7 +11,9 @@ rendered at --size pixels square with its own settings, --samples samples.
 For each scene the path integrator renders (all shading, sampling and spectral work included),
 then every ray it traced (camera, bounce and shadow rays, recorded from the same samples) is
 replayed through bare rtcIntersect1 / rtcOccluded1 in the same thread arena. Prints both rates
-and their ratio; the machine is shared, so read ratios, not absolute rates.
+and their ratio (the issue's floor: >= 0.60); the machine is shared, so read ratios, not absolute
+rates. "cpu ratio" is the same ratio per process CPU second instead of per wall second: on an
+oversubscribed machine the wall times mostly measure the other processes.
 """
 import argparse
 import pathlib
@@ -53,7 +55,8 @@ def main():
     parser.add_argument("--threads", type=int, default=0)
     parser.add_argument("--scenes", nargs="+", choices=list(SCENES), default=list(SCENES))
     args = parser.parse_args()
-    print(f"{'scene':<24} {'rays':>10} {'bounce':>9} {'shadow':>9} {'path Mrays/s':>13} {'bare Mrays/s':>13} {'ratio':>6}")
+    print(f"{'scene':<24} {'rays':>10} {'bounce':>9} {'shadow':>9} {'path Mrays/s':>13} {'bare Mrays/s':>13} {'ratio':>6}"
+          f" {'cpu ratio':>9}")
     for key in args.scenes:
         name, build = SCENES[key]
         rows = []
@@ -62,10 +65,11 @@ def main():
             settings.update(samples=args.samples, threads=args.threads)
             rows.append(scene.benchmark_path_rays(settings, args.repeats))
         ratio = statistics.median(r["path_mrays_per_s"] / r["bare_embree_mrays_per_s"] for r in rows)
+        cpu_ratio = statistics.median(r["path_cpu_mrays_per_s"] / r["bare_embree_cpu_mrays_per_s"] for r in rows)
         b = rows[-1]
         print(f"{name:<24} {b['rays']:>10} {b['bounce_rays']:>9} {b['shadow_rays']:>9} "
               f"{statistics.median(r['path_mrays_per_s'] for r in rows):>13.2f} "
-              f"{statistics.median(r['bare_embree_mrays_per_s'] for r in rows):>13.2f} {ratio:>6.2f}")
+              f"{statistics.median(r['bare_embree_mrays_per_s'] for r in rows):>13.2f} {ratio:>6.2f} {cpu_ratio:>9.2f}")
 
 
 if __name__ == "__main__":

@@ -158,8 +158,12 @@ class PyScene {
     out["shadow_rays"] = b.shadow_rays;
     out["render_seconds"] = b.render_seconds;
     out["bare_seconds"] = b.bare_seconds;
+    out["render_cpu_seconds"] = b.render_cpu_seconds;
+    out["bare_cpu_seconds"] = b.bare_cpu_seconds;
     out["path_mrays_per_s"] = b.path_mrays_per_s;
     out["bare_embree_mrays_per_s"] = b.bare_embree_mrays_per_s;
+    out["path_cpu_mrays_per_s"] = b.path_cpu_mrays_per_s;
+    out["bare_embree_cpu_mrays_per_s"] = b.bare_embree_cpu_mrays_per_s;
     return out;
   }
 

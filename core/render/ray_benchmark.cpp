@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <limits>
 #include <vector>
 
@@ -15,16 +16,30 @@
 namespace morpho {
 namespace {
 
+// Median wall-clock and median process CPU seconds (all threads) of `repeats` runs of f. On a
+// shared, oversubscribed machine the wall time mostly measures the other processes; the CPU time
+// is the work this process did.
+struct Timing {
+  double wall = 0.0, cpu = 0.0;
+};
 template <class F>
-double median_seconds(int repeats, F&& f) {
-  std::vector<double> times;
+Timing median_timing(int repeats, F&& f) {
+  std::vector<double> walls, cpus;
   for (int r = 0; r < repeats; ++r) {
     const auto start = std::chrono::steady_clock::now();
+    const std::clock_t cpu_start = std::clock();
     f();
-    times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    cpus.push_back(double(std::clock() - cpu_start) / CLOCKS_PER_SEC);
+    walls.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   }
-  std::sort(times.begin(), times.end());
-  return times[times.size() / 2];
+  std::sort(walls.begin(), walls.end());
+  std::sort(cpus.begin(), cpus.end());
+  return {walls[walls.size() / 2], cpus[cpus.size() / 2]};
+}
+
+template <class F>
+double median_seconds(int repeats, F&& f) {
+  return median_timing(repeats, f).wall;
 }
 
 }  // namespace
@@ -113,7 +128,9 @@ PathRayBenchmark benchmark_path_rays(Scene& scene, const RenderSettings& setting
   PathRayBenchmark out;
   // The render as users run it (its median time over the repeats).
   RenderResult result;
-  out.render_seconds = median_seconds(repeats, [&] { result = render(scene, settings); });
+  const Timing render_timing = median_timing(repeats, [&] { result = render(scene, settings); });
+  out.render_seconds = render_timing.wall;
+  out.render_cpu_seconds = render_timing.cpu;
   out.rays = (long long)(result.stats.rays.primary + result.stats.rays.secondary + result.stats.rays.shadow);
 
   // The same samples again, one thread, logging every ray (as render_tile does, pixel by pixel).
@@ -153,7 +170,7 @@ PathRayBenchmark benchmark_path_rays(Scene& scene, const RenderSettings& setting
   const EmbreeScene& embree = scene.embree();
   const int threads = settings.threads > 0 ? settings.threads : tbb::this_task_arena::max_concurrency();
   tbb::task_arena arena(threads);
-  out.bare_seconds = median_seconds(repeats, [&] {
+  const Timing bare_timing = median_timing(repeats, [&] {
     arena.execute([&] {
       tbb::parallel_for(tbb::blocked_range<size_t>(0, log.intersect.size(), 4096),
                         [&](const tbb::blocked_range<size_t>& r) { embree.bare_intersect1(&log.intersect[r.begin()], r.size()); });
@@ -161,9 +178,13 @@ PathRayBenchmark benchmark_path_rays(Scene& scene, const RenderSettings& setting
                         [&](const tbb::blocked_range<size_t>& r) { embree.bare_occluded1(&log.occluded[r.begin()], r.size()); });
     });
   });
+  out.bare_seconds = bare_timing.wall;
+  out.bare_cpu_seconds = bare_timing.cpu;
   const size_t logged = log.intersect.size() + log.occluded.size();
   out.path_mrays_per_s = out.render_seconds > 0.0 ? out.rays / out.render_seconds * 1e-6 : 0.0;
   out.bare_embree_mrays_per_s = out.bare_seconds > 0.0 ? logged / out.bare_seconds * 1e-6 : 0.0;
+  out.path_cpu_mrays_per_s = out.render_cpu_seconds > 0.0 ? out.rays / out.render_cpu_seconds * 1e-6 : 0.0;
+  out.bare_embree_cpu_mrays_per_s = out.bare_cpu_seconds > 0.0 ? logged / out.bare_cpu_seconds * 1e-6 : 0.0;
   return out;
 }
 

@@ -28,8 +28,10 @@ RayBenchmark benchmark_rays(Scene& scene, int threads = 0, int repeats = 5);
 // recorded from the same samples, in the same thread arena.
 struct PathRayBenchmark {
   long long rays = 0, bounce_rays = 0, shadow_rays = 0;
-  double render_seconds = 0.0, bare_seconds = 0.0;
+  double render_seconds = 0.0, bare_seconds = 0.0;  // medians of wall-clock time
+  double render_cpu_seconds = 0.0, bare_cpu_seconds = 0.0;  // medians of process CPU time (all threads)
   double path_mrays_per_s = 0.0, bare_embree_mrays_per_s = 0.0;
+  double path_cpu_mrays_per_s = 0.0, bare_embree_cpu_mrays_per_s = 0.0;  // per CPU second
 };
 PathRayBenchmark benchmark_path_rays(Scene& scene, const struct RenderSettings& settings, int repeats = 3);
 
