@@ -18,6 +18,15 @@ TriangleMesh::TriangleMesh(std::string name, const MeshArrays& arrays) : name_(s
                        std::to_string(arrays_.num_vertices) + " vertices");
     }
   }
+  // The render UV map doubles as the default "$uv" attribute (Texture Coordinate > UV).
+  bool has_default_uv = false;
+  for (const MeshAttribute& a : arrays_.attributes) {
+    if (a.components < 1 || a.components > 4 || a.data == nullptr) {
+      throw InputError("mesh '" + name_ + "': attribute '" + a.name + "' must have 1 to 4 components");
+    }
+    has_default_uv |= a.name == "$uv";
+  }
+  if (arrays_.corner_uvs && !has_default_uv) arrays_.attributes.push_back({"$uv", 2, arrays_.corner_uvs});
   if (!arrays_.vertices_padded && arrays_.num_vertices > 0) {
     padded_vertices_.resize(3 * size_t(arrays_.num_vertices) + 1);
     std::memcpy(padded_vertices_.data(), arrays_.vertices, 3 * sizeof(float) * arrays_.num_vertices);
@@ -41,6 +50,24 @@ TriangleMesh::TriangleMesh(std::string name, const MeshArrays& arrays) : name_(s
       }
     }
   }
+}
+
+void TriangleMesh::bind_attribute_ids(const std::vector<std::string>& names) {
+  attribute_by_id_.assign(names.size(), -1);
+  for (size_t id = 0; id < names.size(); ++id) {
+    for (size_t a = 0; a < arrays_.attributes.size(); ++a) {
+      if (arrays_.attributes[a].name == names[id]) attribute_by_id_[id] = int32_t(a);
+    }
+  }
+}
+
+void TriangleMesh::interpolate(const MeshAttribute& attribute, uint32_t triangle, float u, float v, float out[4]) const {
+  const int n = attribute.components;
+  const float* c = attribute.data + size_t(triangle) * 3 * size_t(n);
+  const float w = 1.0f - u - v;
+  out[0] = out[1] = out[2] = 0.0f;
+  out[3] = 1.0f;
+  for (int i = 0; i < n; ++i) out[i] = w * c[i] + u * c[n + i] + v * c[2 * n + i];
 }
 
 Vec3 TriangleMesh::shading_normal(uint32_t triangle, float u, float v, Vec3 geometric) const {

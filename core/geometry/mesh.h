@@ -13,6 +13,16 @@
 
 namespace morpho {
 
+// A named per-corner attribute: UV maps, colour attributes, tangents (x, y, z, sign) and other
+// mesh attributes, (num_triangles * 3, components) floats, components 1..4. Names follow the
+// add-on's export (docs/ARCHITECTURE.md): Blender's own, plus "$uv" and "$color" for the render
+// UV map and colour attribute and "$tangent:<uv map>" for tangents.
+struct MeshAttribute {
+  std::string name;
+  int components = 0;
+  const float* data = nullptr;
+};
+
 struct MeshArrays {
   const float* vertices = nullptr;          // (num_vertices, 3)
   uint32_t num_vertices = 0;
@@ -22,6 +32,11 @@ struct MeshArrays {
   const float* corner_uvs = nullptr;        // (num_triangles * 3, 2) or null
   const uint32_t* material_indices = nullptr;  // (num_triangles,) slot per triangle, or null (slot 0)
   bool vertices_padded = false;  // the caller guarantees 4 readable bytes after the last vertex
+  std::vector<MeshAttribute> attributes;
+  // Blender's texture space for Generated coordinates: generated = object position * scale - offset
+  // (Cycles' mesh_texture_space: scale = 0.5 / size, offset = location * scale - 0.5).
+  bool has_texture_space = false;
+  Vec3 texture_space_scale, texture_space_offset;
 };
 
 struct MeshValidation {
@@ -62,6 +77,14 @@ class TriangleMesh {
     const float* n = arrays_.corner_normals + 9 * size_t(triangle) + 3 * c;
     return {n[0], n[1], n[2]};
   }
+  // Attributes by the scene's attribute ids (bind_attribute_ids); null when the mesh lacks one.
+  void bind_attribute_ids(const std::vector<std::string>& names);
+  const MeshAttribute* attribute_by_id(int32_t id) const {
+    if (id < 0 || size_t(id) >= attribute_by_id_.size() || attribute_by_id_[size_t(id)] < 0) return nullptr;
+    return &arrays_.attributes[size_t(attribute_by_id_[size_t(id)])];
+  }
+  // Barycentric interpolation of an attribute's corners (missing components are 0, alpha 1).
+  void interpolate(const MeshAttribute& attribute, uint32_t triangle, float u, float v, float out[4]) const;
   uint32_t material_slot(uint32_t triangle) const {
     return arrays_.material_indices ? arrays_.material_indices[triangle] : 0u;
   }
@@ -70,6 +93,7 @@ class TriangleMesh {
   std::string name_;
   MeshArrays arrays_;
   std::vector<float> padded_vertices_;
+  std::vector<int32_t> attribute_by_id_;
   MeshValidation validation_;
 };
 

@@ -81,4 +81,26 @@ Ray Camera::generate_ray(float x, float y) const {
   return ray;
 }
 
+Vec3 Camera::cycles_camera_from_world(Vec3 p) const {
+  const Vec3 d = p - position();
+  return {dot(d, right_), dot(d, up_), dot(d, forward_)};
+}
+
+Vec3 Camera::ndc_from_world(Vec3 p) const {
+  const Vec3 c = cycles_camera_from_world(p);
+  float vx = c.x, vy = c.y;
+  if (!orthographic()) {
+    if (!(c.z != 0.0f)) return {};
+    vx /= c.z;
+    vy /= c.z;
+  }
+  return {(vx - xmin_) / (xmax_ - xmin_), (vy - ymin_) / (ymax_ - ymin_), 0.0f};
+}
+
+float Camera::pixel_footprint(Vec3 p) const {
+  const float pixel = (xmax_ - xmin_) / float(width_);
+  if (orthographic()) return pixel;
+  return pixel * std::max(dot(p - position(), forward_), desc_.clip_start);
+}
+
 }  // namespace morpho

@@ -46,6 +46,15 @@ class Camera {
   float view_ymin() const { return ymin_; }
   float view_ymax() const { return ymax_; }
   Vec3 position() const { return desc_.world_from_camera.translation(); }
+  bool orthographic() const { return desc_.projection == Projection::Orthographic; }
+
+  // For shader nodes (Texture Coordinate): camera space as Cycles defines it (+Z forward, +Y up),
+  // and normalised device coordinates of the frame (x, y in [0, 1] from the bottom left; Window).
+  Vec3 cycles_camera_from_world(Vec3 p) const;
+  Vec3 ndc_from_world(Vec3 p) const;
+  // Width of one pixel's footprint at p, on a plane facing the camera (pbrt-v4's
+  // Approximate_dp_dxy in its compact form): texture filtering and bump use it.
+  float pixel_footprint(Vec3 p) const;
 
  private:
   CameraDesc desc_;

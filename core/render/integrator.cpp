@@ -5,6 +5,8 @@
 
 #include "optics/fresnel.h"
 #include "render/microfacet.h"
+#include "shading/hit_context.h"
+#include "shading/material_inputs.h"
 
 namespace morpho {
 namespace {
@@ -59,18 +61,25 @@ Radiance Integrator::shade_primary(const Ray& ray, const Hit& hit, const SampleS
                                    SpectralSample& spectral, RayCounters& counters, float& coverage) const {
   Context ctx{samples, spectral, counters};
   coverage = hit.valid() ? 1.0f : 0.0f;
-  if (!hit.valid()) return miss(0, ctx);
+  if (!hit.valid()) return miss(ray, 0, ctx);
   return shade(ray, hit, 0, ctx);
 }
 
 Radiance Integrator::trace(const Ray& ray, int depth, Context& ctx, bool spectral_caller) const {
   Hit hit;
   ++ctx.counters.secondary;
-  if (!scene_.embree().intersect(ray, hit)) return miss(depth, ctx, spectral_caller);
+  if (!scene_.embree().intersect(ray, hit)) return miss(ray, depth, ctx, spectral_caller);
   return shade(ray, hit, depth, ctx);
 }
 
-Radiance Integrator::miss(int depth, Context& ctx, bool spectral_caller) const {
+Rgb Integrator::world_rgb(const Ray& ray, bool camera_ray) const {
+  const ShaderProgram* program = scene_.world_program();
+  if (program == nullptr) return world_rgb_;
+  return evaluate_world_program(*program, scene_.world_radiance_slot(), shading_context_for_world(scene_, ray, camera_ray),
+                                shading_scratch(0));
+}
+
+Radiance Integrator::miss(const Ray& ray, int depth, Context& ctx, bool spectral_caller) const {
   Radiance r;
   if (depth == 0 && settings_.transparent) return r;  // Film > Transparent hides the world
   // The world is a light and carries both forms (Dong et al. 2006, Sec. 3): a spectral element
@@ -78,7 +87,7 @@ Radiance Integrator::miss(int depth, Context& ctx, bool spectral_caller) const {
   // the linear primaries' metamer r B_r + g B_g + b B_b, not the spectrum the world's direct
   // light (and spectral mode) uses: on a strongly varying film that is a visible colour shift.
   if (world_spectral_ || (spectral_caller && ctx.spectral.active())) r.spectral = ctx.spectral.world();
-  else r.rgb = world_rgb_;
+  else r.rgb = world_rgb(ray, depth == 0);
   return r;
 }
 
@@ -131,6 +140,13 @@ bool surface_point_from_hit(const Scene& scene, const Ray& ray, const Hit& hit, 
 Radiance Integrator::shade(const Ray& ray, const Hit& hit, int depth, Context& ctx) const {
   SurfacePoint sp;
   if (!surface_point_from_hit(scene_, ray, hit, sp)) return {};
+  if (sp.material->program) {
+    // Per-hit material inputs (textures, node programs): the material as seen at this point.
+    const ShadingInputs in = evaluate_material_inputs(*sp.material, shading_context_from_hit(scene_, ray, hit, sp, depth == 0),
+                                                      shading_scratch(depth));
+    sp.material = in.material;
+    if (in.has_normal && dot(in.normal, sp.wo) > 0.0f) sp.ns = in.normal;
+  }
   const Material& m = *sp.material;
   ++ctx.counters.shading;
   const bool spectral_work = ctx.spectral.active() && (m.has_spectral || m.emission_spectral.spectral());
@@ -237,7 +253,7 @@ void Integrator::direct_light(const SurfacePoint& sp, int depth, Context& ctx, R
       const Vec3 wi = frame.to_world(wi_l);
       if (!(wi_l.z > 0.0f) || dot(wi, sp.ng) <= 0.0f) return;
       const float pdf = wi_l.z * kInvPi + (alpha > 0.0f ? ggx_reflection_pdf(wo_l, wi_l, alpha) : 0.0f);
-      if (pdf > 0.0f) gather(wi, kInfinity, world_rgb_, world, 1.0f / pdf);
+      if (pdf > 0.0f) gather(wi, kInfinity, world_rgb({sp.p, wi, 0.0f, kInfinity}, false), world, 1.0f / pdf);
     };
     const uint32_t base = 1 + depth * dims_per_depth + uint32_t(lights.size());
     sample_world(sample_cosine_hemisphere(ctx.samples.get(base)));

@@ -128,7 +128,9 @@ class Integrator {
   // spectral form, as direct light does at spectral elements, instead of as RGB converted there.
   Radiance trace(const Ray& ray, int depth, Context& ctx, bool spectral_caller = false) const;
   Radiance shade(const Ray& ray, const Hit& hit, int depth, Context& ctx) const;
-  Radiance miss(int depth, Context& ctx, bool spectral_caller = false) const;
+  Radiance miss(const Ray& ray, int depth, Context& ctx, bool spectral_caller = false) const;
+  // The world's RGB radiance along a ray: its node program per direction, or its constant colour.
+  Rgb world_rgb(const Ray& ray, bool camera_ray) const;
   void direct_light(const SurfacePoint& sp, int depth, Context& ctx, Radiance& L) const;
   void specular(const SurfacePoint& sp, int depth, Context& ctx, Radiance& L) const;
   void eval_lobes(const SurfacePoint& sp, const Frame& frame, Vec3 wi, Context& ctx, LobeSum& sum) const;

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "optics/fresnel.h"
+#include "shading/material_inputs.h"
 
 namespace morpho {
 
@@ -84,6 +85,14 @@ void Material::finalize() {
     if (const auto* f = std::get_if<FilmElement>(&element); f && f->alpha >= kMinGlossyAlpha) alpha = f->alpha;
     if (alpha > 0.0f) glossy_alpha = glossy_alpha > 0.0f ? std::min(glossy_alpha, alpha) : alpha;
   }
+}
+
+bool Material::has_bound_color(size_t index) const {
+  if (!program) return false;
+  for (const InputBinding& b : program->bindings) {
+    if (b.element == index && b.field == BoundField::Color) return true;
+  }
+  return false;
 }
 
 Material default_material() {

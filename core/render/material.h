@@ -8,6 +8,7 @@
 // asks each element which domain it is in.
 #pragma once
 
+#include <memory>
 #include <string>
 #include <variant>
 #include <vector>
@@ -16,6 +17,8 @@
 #include "base/rgb.h"
 
 namespace morpho {
+
+struct MaterialProgram;  // shading/material_inputs.h
 
 // How a lobe's colour depends on the angle of incidence.
 enum class FresnelModel {
@@ -103,6 +106,12 @@ struct Material {
   bool has_spectral = false;
   float glossy_alpha = 0.0f;      // the sharpest rough-glossy lobe's alpha (0: none), for sampling
   void finalize();
+
+  // Inputs that vary per hit (textures, node programs): evaluated by evaluate_material_inputs
+  // (shading/material_inputs.h). Null when every input is constant.
+  std::shared_ptr<const MaterialProgram> program;
+  // True when element `index`'s colour comes from the program (it stays RGB in spectral mode).
+  bool has_bound_color(size_t index) const;
 };
 
 // The grey Lambertian used for objects without a material (Blender's default surface).

@@ -54,8 +54,11 @@ void for_each_tint(Element& element, F&& f) {
 Material material_for_mode(const Material& material, const RenderSettings& settings, std::vector<DenseSpectrum>& spectra) {
   Material out = material;
   const RenderMode mode = settings.mode;
-  for (Element& element : out.elements) {
+  for (size_t index = 0; index < out.elements.size(); ++index) {
+    Element& element = out.elements[index];
     if (mode == RenderMode::Spectral) {
+      // A colour from a texture is per hit: it stays RGB here (its per-hit upsampling is later work).
+      if (out.has_bound_color(index)) continue;
       for_each_tint(element, [&](Tint& tint, bool emission) {
         if (tint.spectral()) return;
         const SpectrumKind kind = emission ? SpectrumKind::Illuminant : SpectrumKind::Reflectance;

@@ -45,6 +45,8 @@ struct RenderSettings {
   // spectral EXR is written: on this machine page faults make a 600x600x16 buffer cost ~0.1 s.
   bool spectrum_output = false;
   bool hybrid_passes = true;  // rgb_part, spectral_part, spectral_mask
+  // Bound of the texture cache (OpenImageIO's max_memory_MB) for image textures.
+  float texture_memory_mb = 1024.0f;
 };
 
 }  // namespace morpho

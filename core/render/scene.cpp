@@ -6,6 +6,9 @@
 #include "base/error.h"
 #include "color/colorimetry.h"
 #include "render/render_mode.h"
+#include "shading/hit_context.h"
+#include "shading/image_table.h"
+#include "shading/material_inputs.h"
 
 namespace morpho {
 namespace {
@@ -37,6 +40,19 @@ bool normal_matrix_of(const Transform& t, float out[3][3]) {
   out[2][1] = (m[0][2] * m[1][0] - m[0][0] * m[1][2]) * inv;
   out[2][2] = (m[0][0] * m[1][1] - m[0][1] * m[1][0]) * inv;
   return true;
+}
+
+// The inverse of an affine transform whose normal matrix (inverse transpose) is known.
+Transform inverse_from_normal_matrix(const Transform& t, const float n[3][3]) {
+  Transform inv;
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) inv.m[r][c] = n[c][r];
+  }
+  const Vec3 shift = inv.vector(t.translation());
+  inv.m[0][3] = -shift.x;
+  inv.m[1][3] = -shift.y;
+  inv.m[2][3] = -shift.z;
+  return inv;
 }
 
 }  // namespace
@@ -104,6 +120,7 @@ void Scene::set_world(const WorldDesc& desc) {
   invalidate();
   world_ = desc;
   world_spectrum_.reset();
+  world_mean_.reset();
   if (desc.spectrum) {
     const float luminance = xyz_from_emission(*desc.spectrum).y;
     if (!(luminance > 0.0f) || desc.spectrum->min_value() < 0.0f) {
@@ -114,7 +131,22 @@ void Scene::set_world(const WorldDesc& desc) {
 }
 
 Rgb Scene::world_radiance() const {
+  if (world_mean_) return *world_mean_;
   return world_spectrum_ ? rgb_from_emission(*world_spectrum_) : world_.color * world_.strength;
+}
+
+ImageTable& Scene::images() {
+  if (!images_) images_ = std::make_unique<ImageTable>();
+  return *images_;
+}
+
+int32_t Scene::attribute_id(const std::string& name) {
+  for (size_t i = 0; i < attribute_names_.size(); ++i) {
+    if (attribute_names_[i] == name) return int32_t(i);
+  }
+  invalidate();
+  attribute_names_.push_back(name);
+  return int32_t(attribute_names_.size() - 1);
 }
 
 const DenseSpectrum* Scene::world_spectrum() const { return world_spectrum_ ? &*world_spectrum_ : nullptr; }
@@ -142,6 +174,7 @@ void Scene::prepare_shading(const RenderSettings& settings) {
     if (inst.slot_materials.empty()) inst.slot_materials.push_back(&effective_default_);
   }
   shading_mode_ = settings.mode;
+  if (images_) images_->set_max_memory_mb(settings.texture_memory_mb);
 }
 
 void Scene::set_camera(const CameraDesc& desc) {
@@ -172,6 +205,7 @@ void Scene::prepare() {
     // reported by warnings().
     const bool usable = transform_is_finite(desc.world_from_object) && normal_matrix_of(desc.world_from_object, inst.normal_matrix);
     if (!usable) inst.mesh = nullptr;
+    else inst.object_from_world = inverse_from_normal_matrix(desc.world_from_object, inst.normal_matrix);
     for (int32_t id : desc.materials) inst.slot_materials.push_back(id >= 0 ? materials_[id].get() : &default_material_);
     if (inst.slot_materials.empty()) inst.slot_materials.push_back(&default_material_);
     geometry.push_back({usable ? desc.mesh : uint32_t(0xffffffffu), desc.world_from_object});
@@ -184,6 +218,32 @@ void Scene::prepare() {
   const auto start = std::chrono::steady_clock::now();
   embree_ = std::make_unique<EmbreeScene>(meshes, geometry);
   bvh_build_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  for (const auto& m : meshes_) m->bind_attribute_ids(attribute_names_);
+  world_mean_.reset();
+  if (world_.program) world_mean_ = world_program_mean();
+}
+
+// The mean radiance of a world program over the sphere (area-weighted latitude-longitude grid):
+// its RGB form where one value stands for the world (lighting switch, spectral form, warnings).
+Rgb Scene::world_program_mean() const {
+  constexpr int kRows = 32, kColumns = 64;
+  Rgb sum;
+  float weight = 0.0f;
+  ShadingScratch& scratch = shading_scratch(0);
+  for (int r = 0; r < kRows; ++r) {
+    const float theta = kPi * (float(r) + 0.5f) / float(kRows);
+    const float w = std::sin(theta);
+    for (int c = 0; c < kColumns; ++c) {
+      const float phi = kTwoPi * (float(c) + 0.5f) / float(kColumns);
+      Ray ray;
+      ray.origin = camera_->position();
+      ray.direction = Vec3(std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta));
+      const ShadingContext ctx = shading_context_for_world(*this, ray, false);
+      sum += evaluate_world_program(*world_.program, world_.radiance_slot, ctx, scratch) * w;
+      weight += w;
+    }
+  }
+  return sum / weight;
 }
 
 std::vector<std::string> Scene::warnings() const {
@@ -214,6 +274,9 @@ std::vector<std::string> Scene::warnings() const {
     out.push_back("the scene has no lights, no emissive materials and a black world: the image will be black");
   }
   if (!camera_desc_) out.push_back("the scene has no camera");
+  if (images_) {
+    for (std::string& w : images_->warnings()) out.push_back(std::move(w));
+  }
   return out;
 }
 

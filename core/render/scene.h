@@ -21,6 +21,9 @@
 
 namespace morpho {
 
+class ImageTable;
+class ShaderProgram;
+
 struct InstanceDesc {
   uint32_t mesh = 0;
   Transform world_from_object;
@@ -36,18 +39,30 @@ struct WorldDesc {
   Rgb color{0.05f, 0.05f, 0.05f};
   float strength = 1.0f;
   std::optional<DenseSpectrum> spectrum;  // an SPD world: shape normalised to luminance 1, times strength
+  // A world node tree (Environment Texture, gradients): radiance per direction from this
+  // program's vector slot, instead of color * strength (shading/material_inputs.h).
+  std::shared_ptr<const ShaderProgram> program;
+  int32_t radiance_slot = -1;
 };
 
 // An instance as the integrator needs it at a hit.
 struct PreparedInstance {
   const TriangleMesh* mesh = nullptr;
   Transform world_from_object;
+  Transform object_from_world;  // its inverse (Object texture coordinates)
   float normal_matrix[3][3];  // inverse transpose of the 3x3 part, for normals
   std::vector<const Material*> slot_materials;
   int32_t object_id = 0;
   float terminator_offset = 0.1f;
   const Material* material(uint32_t slot) const {
     return slot < slot_materials.size() ? slot_materials[slot] : slot_materials.front();
+  }
+  // World -> object for normals (Cycles' object_inverse_normal_transform, before normalising).
+  Vec3 normal_to_object(Vec3 n) const { return world_from_object_transposed(n); }
+  Vec3 world_from_object_transposed(Vec3 n) const {
+    const auto& m = world_from_object.m;
+    return {m[0][0] * n.x + m[1][0] * n.y + m[2][0] * n.z, m[0][1] * n.x + m[1][1] * n.y + m[2][1] * n.z,
+            m[0][2] * n.x + m[1][2] * n.y + m[2][2] * n.z};
   }
   Vec3 normal_to_world(Vec3 n) const {
     return {normal_matrix[0][0] * n.x + normal_matrix[0][1] * n.y + normal_matrix[0][2] * n.z,
@@ -73,6 +88,12 @@ class Scene {
   void set_world(const WorldDesc& desc);
   void set_camera(const CameraDesc& desc);
 
+  // Images of shader programs (one OpenImageIO TextureSystem per scene, made on first use).
+  ImageTable& images();
+  const ImageTable* image_table() const { return images_.get(); }
+  // Scene-wide ids of mesh attribute names that shader programs read.
+  int32_t attribute_id(const std::string& name);
+
   // Builds the BVH and resolves materials as authored; called by the renderer when needed.
   void prepare();
   bool prepared() const { return embree_ != nullptr; }
@@ -89,7 +110,9 @@ class Scene {
   bool has_camera() const { return camera_desc_.has_value(); }
   const std::vector<PreparedInstance>& instances() const { return prepared_instances_; }
   const std::vector<Light>& lights() const { return lights_; }
-  Rgb world_radiance() const;                     // premultiplied RGB form
+  Rgb world_radiance() const;                     // premultiplied RGB form (a program's mean over directions)
+  const ShaderProgram* world_program() const { return world_.program.get(); }
+  int32_t world_radiance_slot() const { return world_.radiance_slot; }
   const DenseSpectrum* world_spectrum() const;    // premultiplied SPD form, or null for an RGB world
   // The spectra table of the current shading preparation (authored + upsampled by the mode).
   const std::vector<DenseSpectrum>& spectra() const { return effective_spectra_; }
@@ -102,6 +125,7 @@ class Scene {
 
  private:
   void invalidate() { embree_.reset(); }
+  Rgb world_program_mean() const;
 
   std::vector<std::unique_ptr<TriangleMesh>> meshes_;
   std::vector<InstanceDesc> instance_descs_;
@@ -116,6 +140,9 @@ class Scene {
   std::vector<Light> lights_;
   WorldDesc world_;
   std::optional<CameraDesc> camera_desc_;
+  std::unique_ptr<ImageTable> images_;
+  std::vector<std::string> attribute_names_;
+  std::optional<Rgb> world_mean_;  // of a world program, once prepared
 
   std::unique_ptr<EmbreeScene> embree_;
   std::unique_ptr<Camera> camera_;

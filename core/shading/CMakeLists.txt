@@ -1,0 +1,25 @@
+# shading: the shader-node VM (programs compiled by the add-on from Blender node trees), its
+# operations (one family per file), textures through OpenImageIO, per-hit material inputs.
+target_sources(morpho_core_lib PRIVATE
+  color_util.cpp
+  hit_context.cpp
+  image_table.cpp
+  material_inputs.cpp
+  noise.cpp
+  op_bsdf_inputs.cpp
+  op_color.cpp
+  op_geometry.cpp
+  op_image.cpp
+  op_math.cpp
+  op_normal.cpp
+  op_ramp.cpp
+  op_table.cpp
+  op_texture.cpp
+  program.cpp
+  voronoi.cpp
+)
+if(MORPHO_BUILD_TESTS)
+  target_sources(morpho_tests PRIVATE
+    program_test.cpp
+  )
+endif()

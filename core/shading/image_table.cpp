@@ -1,0 +1,334 @@
+#include "shading/image_table.h"
+
+#include <OpenImageIO/imagecache.h>
+#include <OpenImageIO/imageio.h>
+#include <OpenImageIO/texture.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <map>
+
+#include "shading/color_util.h"
+
+namespace morpho {
+namespace {
+
+namespace oiio = OIIO;
+
+constexpr float kMissing[4] = {1.0f, 0.0f, 1.0f, 1.0f};  // Cycles' TEX_IMAGE_MISSING_R/G/B/A
+
+bool is_data(ImageColorSpace cs) { return cs == ImageColorSpace::NonColor; }
+// Cycles associates alpha on load unless the image is data or its alpha is Channel Packed / None.
+bool associates(const ImageDesc& d) {
+  return !(is_data(d.colorspace) || d.alpha == ImageAlpha::ChannelPacked || d.alpha == ImageAlpha::None);
+}
+
+// Pixel arrays (packed and generated images) served to the ImageCache by name. The creator of a
+// custom ImageInput is a plain function, so the arrays are found through this registry.
+struct MemoryPixels {
+  ImageDesc desc;
+  bool associate = false;
+};
+
+class MemoryRegistry {
+ public:
+  static MemoryRegistry& get() {
+    static MemoryRegistry registry;
+    return registry;
+  }
+  void add(const std::string& name, std::shared_ptr<const MemoryPixels> pixels) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    entries_[name] = std::move(pixels);
+  }
+  void remove(const std::string& name) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    entries_.erase(name);
+  }
+  std::shared_ptr<const MemoryPixels> find(const std::string& name) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const auto it = entries_.find(name);
+    return it == entries_.end() ? nullptr : it->second;
+  }
+
+ private:
+  std::mutex mutex_;
+  std::map<std::string, std::shared_ptr<const MemoryPixels>> entries_;
+};
+
+class MemoryImageInput final : public oiio::ImageInput {
+ public:
+  const char* format_name() const override { return "morpho_memory"; }
+  bool open(const std::string& name, oiio::ImageSpec& newspec) override {
+    pixels_ = MemoryRegistry::get().find(name);
+    if (!pixels_) {
+      errorfmt("no pixels registered as {}", name);
+      return false;
+    }
+    const ImageDesc& d = pixels_->desc;
+    m_spec = oiio::ImageSpec(d.width, d.height, d.channels, d.pixels_u8 ? oiio::TypeDesc::UINT8 : oiio::TypeDesc::FLOAT);
+    newspec = m_spec;
+    return true;
+  }
+  bool close() override {
+    pixels_.reset();
+    return true;
+  }
+  // OIIO's row 0 is the top; Blender's is the bottom.
+  bool read_native_scanline(int subimage, int miplevel, int y, int z, void* data) override {
+    if (!pixels_ || subimage != 0 || miplevel != 0 || y < 0 || y >= m_spec.height) return false;
+    const ImageDesc& d = pixels_->desc;
+    const size_t row = size_t(d.height - 1 - y), n = size_t(d.width) * size_t(d.channels);
+    const bool alpha = d.channels == 2 || d.channels >= 4;
+    const int alpha_channel = d.channels == 2 ? 1 : 3;
+    if (d.pixels_u8) {
+      auto* out = static_cast<uint8_t*>(data);
+      std::memcpy(out, d.pixels_u8 + row * n, n);
+      // Byte buffers are straight; Cycles premultiplies them in 8 bits (util_image_multiply_native).
+      if (alpha && pixels_->associate) {
+        for (int x = 0; x < d.width; ++x) {
+          uint8_t* p = out + size_t(x) * size_t(d.channels);
+          for (int c = 0; c < d.channels; ++c) {
+            if (c != alpha_channel) p[c] = uint8_t((uint32_t(p[c]) * uint32_t(p[alpha_channel])) / 255u);
+          }
+        }
+      }
+      return true;
+    }
+    auto* out = static_cast<float*>(data);
+    std::memcpy(out, d.pixels_f32 + row * n, n * sizeof(float));
+    for (int x = 0; x < d.width; ++x) {
+      float* p = out + size_t(x) * size_t(d.channels);
+      bool finite = true;
+      for (int c = 0; c < d.channels; ++c) finite &= std::isfinite(p[c]);
+      if (!finite) {
+        std::fill_n(p, d.channels, 0.0f);  // as Cycles: a pixel with any NaN/Inf becomes 0
+        continue;
+      }
+      if (!alpha) continue;
+      const float a = p[alpha_channel];
+      for (int c = 0; c < d.channels; ++c) {
+        if (c == alpha_channel) continue;
+        if (pixels_->associate && !d.pixels_premultiplied) p[c] *= a;
+        else if (!pixels_->associate && d.pixels_premultiplied && a != 0.0f && a != 1.0f) p[c] /= a;
+      }
+    }
+    return true;
+  }
+
+ private:
+  std::shared_ptr<const MemoryPixels> pixels_;
+};
+
+oiio::ImageInput* create_memory_input() { return new MemoryImageInput; }
+
+std::string udim_path(const std::string& pattern, int tile) {
+  std::string path = pattern;
+  const size_t at = path.find("<UDIM>");
+  if (at != std::string::npos) path.replace(at, 6, std::to_string(tile));
+  return path;
+}
+
+oiio::TextureOpt::Wrap wrap_of(TextureExtension e) {
+  switch (e) {
+    case TextureExtension::Extend: return oiio::TextureOpt::WrapClamp;
+    case TextureExtension::Clip: return oiio::TextureOpt::WrapBlack;
+    default: return oiio::TextureOpt::WrapPeriodic;
+  }
+}
+
+oiio::TextureOpt::InterpMode interp_of(TextureInterpolation i) {
+  switch (i) {
+    case TextureInterpolation::Closest: return oiio::TextureOpt::InterpClosest;
+    case TextureInterpolation::Cubic: return oiio::TextureOpt::InterpBicubic;
+    default: return oiio::TextureOpt::InterpBilinear;
+  }
+}
+
+}  // namespace
+
+struct ImageTable::System {
+  oiio::TextureSystem* ts = nullptr;
+  std::vector<std::string> memory_names;
+  System() : ts(oiio::TextureSystem::create(false)) {}
+  ~System() {
+    oiio::TextureSystem::destroy(ts, true);
+    for (const std::string& name : memory_names) MemoryRegistry::get().remove(name);
+  }
+};
+
+struct ImageTable::Image {
+  std::string key;
+  ImageColorSpace colorspace = ImageColorSpace::Srgb;
+  ImageAlpha alpha = ImageAlpha::Straight;
+  bool associated = true;  // premultiplied when read: the Alpha output may unassociate it
+  std::vector<int> tiles;  // UDIM tile numbers, parallel to handles; empty: one image
+  std::vector<oiio::TextureSystem::TextureHandle*> handles;  // null: that tile is missing
+  std::vector<int> channels;
+  bool missing() const {
+    return std::all_of(handles.begin(), handles.end(), [](auto* h) { return h == nullptr; });
+  }
+};
+
+ImageTable::ImageTable(float max_memory_mb) : system_(std::make_unique<System>()), max_memory_mb_(max_memory_mb) {
+  oiio::TextureSystem* ts = system_->ts;
+  ts->attribute("automip", 1);
+  ts->attribute("autotile", 64);
+  ts->attribute("gray_to_rgb", 0);  // the channel expansion below is Cycles'
+  ts->attribute("max_memory_MB", max_memory_mb);
+  ts->attribute("accept_untiled", 1);
+  ts->attribute("accept_unmipped", 1);
+}
+
+ImageTable::~ImageTable() = default;
+
+void ImageTable::set_max_memory_mb(float mb) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  max_memory_mb_ = mb;
+  system_->ts->attribute("max_memory_MB", mb);
+}
+
+int64_t ImageTable::cache_memory_bytes() const {
+  long long bytes = 0;
+  system_->ts->getattribute("stat:cache_memory_used", oiio::TypeDesc::INT64, &bytes);
+  return int64_t(bytes);
+}
+
+std::vector<std::string> ImageTable::warnings() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return warnings_;
+}
+
+int32_t ImageTable::add(const ImageDesc& desc) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const bool associate = associates(desc);
+  const bool from_pixels = desc.pixels_f32 != nullptr || desc.pixels_u8 != nullptr;
+  const std::string key = (from_pixels ? "pixels:" + desc.name + ":" + std::to_string(images_.size()) : "file:" + desc.path) +
+                          (associate ? "" : ":straight") + ":" + std::to_string(int(desc.colorspace)) + ":" +
+                          std::to_string(int(desc.alpha));
+  for (size_t i = 0; i < images_.size(); ++i) {
+    if (images_[i]->key == key) return int32_t(i);
+  }
+  auto image = std::make_unique<Image>();
+  image->key = key;
+  image->colorspace = desc.colorspace;
+  image->alpha = desc.alpha;
+  image->associated = associate;
+  oiio::TextureSystem* ts = system_->ts;
+  const std::string what = "image '" + desc.name + "'";
+
+  std::vector<std::string> names;
+  if (from_pixels) {
+    const int c = desc.channels;
+    if (desc.width < 1 || desc.height < 1 || c < 1 || c > 4) {
+      warnings_.push_back(what + " has no usable pixels (" + std::to_string(desc.width) + " x " +
+                          std::to_string(desc.height) + " x " + std::to_string(c) + "); it renders magenta");
+    } else {
+      const std::string name = "morpho-memory://" + std::to_string(reinterpret_cast<uintptr_t>(this)) + "/" +
+                               std::to_string(images_.size()) + "/" + desc.name;
+      auto pixels = std::make_shared<MemoryPixels>();
+      pixels->desc = desc;
+      pixels->associate = associate;
+      MemoryRegistry::get().add(name, pixels);
+      system_->memory_names.push_back(name);
+      ts->imagecache()->add_file(oiio::ustring(name), create_memory_input);
+      names.push_back(name);
+    }
+  } else if (!desc.tiles.empty()) {
+    for (int tile : desc.tiles) names.push_back(udim_path(desc.path, tile));
+    image->tiles = desc.tiles;
+  } else {
+    names.push_back(desc.path);
+  }
+
+  oiio::ImageSpec config;
+  if (!associate) config.attribute("oiio:UnassociatedAlpha", 1);  // keep straight alpha as stored
+  for (const std::string& name : names) {
+    const oiio::ustring uname(name);
+    if (!from_pixels) ts->imagecache()->add_file(uname, nullptr, &config);
+    oiio::ImageSpec spec;
+    oiio::TextureSystem::TextureHandle* handle = nullptr;
+    if (name.empty()) {
+      warnings_.push_back(what + " has no file path; it renders magenta");
+    } else if (!ts->get_imagespec(uname, 0, spec) || spec.width < 1 || spec.height < 1 || spec.nchannels < 1) {
+      std::string error = ts->geterror();
+      if (error.empty()) error = "it has no pixels";
+      warnings_.push_back(what + ": cannot read '" + name + "' (" + error + "); it renders magenta");
+    } else {
+      handle = ts->get_texture_handle(uname);
+    }
+    image->handles.push_back(handle);
+    image->channels.push_back(handle ? std::min(spec.nchannels, 4) : 0);
+  }
+  if (image->handles.empty()) image->handles.push_back(nullptr), image->channels.push_back(0);
+  images_.push_back(std::move(image));
+  return int32_t(images_.size() - 1);
+}
+
+void ImageTable::lookup(int32_t id, const TextureLookup& at, float rgba[4]) const {
+  if (id < 0 || size_t(id) >= images_.size()) {
+    std::copy_n(kMissing, 4, rgba);
+    return;
+  }
+  const Image& image = *images_[size_t(id)];
+  float u = at.u, v = at.v;
+  size_t tile = 0;
+  if (!image.tiles.empty()) {
+    // UDIM: tile 1001 + 10 * row + column, coordinates relative to it (Cycles' svm_node_tex_image).
+    const int tx = int(u), ty = int(v);
+    const auto it = (u >= 0.0f && v >= 0.0f && tx < 10) ? std::find(image.tiles.begin(), image.tiles.end(), 1001 + 10 * ty + tx)
+                                                         : image.tiles.end();
+    if (it == image.tiles.end()) {
+      std::copy_n(kMissing, 4, rgba);
+      return;
+    }
+    tile = size_t(it - image.tiles.begin());
+    u -= float(tx);
+    v -= float(ty);
+  }
+  lookup_tile(image, tile, u, 1.0f - v, at, rgba);  // OIIO's t = 0 is the top row
+}
+
+void ImageTable::lookup_tile(const Image& image, size_t tile, float s, float t, const TextureLookup& at, float rgba[4]) const {
+  oiio::TextureSystem::TextureHandle* handle = image.handles[tile];
+  if (handle == nullptr) {
+    std::copy_n(kMissing, 4, rgba);
+    return;
+  }
+  oiio::TextureSystem* ts = system_->ts;
+  oiio::TextureOpt opt;
+  opt.swrap = opt.twrap = wrap_of(at.extension);
+  opt.interpmode = interp_of(at.interpolation);
+  opt.fill = 0.0f;
+  const int channels = image.channels[tile];
+  float texel[4] = {0, 0, 0, 0};
+  if (!ts->texture(handle, ts->get_perthread_info(), opt, s, t, at.dudx, -at.dvdx, at.dudy, -at.dvdy, channels, texel)) {
+    std::copy_n(kMissing, 4, rgba);
+    (void)ts->geterror();
+    return;
+  }
+  // Cycles' channel layouts: grey, grey + alpha, RGB, RGBA.
+  switch (channels) {
+    case 1: rgba[0] = rgba[1] = rgba[2] = texel[0], rgba[3] = 1.0f; break;
+    case 2: rgba[0] = rgba[1] = rgba[2] = texel[0], rgba[3] = texel[1]; break;
+    case 3: rgba[0] = texel[0], rgba[1] = texel[1], rgba[2] = texel[2], rgba[3] = 1.0f; break;
+    default: std::copy_n(texel, 4, rgba); break;
+  }
+  if (at.extension == TextureExtension::Clip && (s < 0.0f || s > 1.0f || t < 0.0f || t > 1.0f)) rgba[3] = 0.0f;
+  if (!(std::isfinite(rgba[0]) && std::isfinite(rgba[1]) && std::isfinite(rgba[2]) && std::isfinite(rgba[3]))) {
+    std::fill_n(rgba, 4, 0.0f);  // NaN texels (Cycles zeroes them when loading)
+    return;
+  }
+  if (image.alpha == ImageAlpha::None) rgba[3] = 1.0f;
+  const float a = rgba[3];
+  if (at.unassociate_alpha && image.associated && a != 1.0f && a != 0.0f) {
+    for (int c = 0; c < 3; ++c) rgba[c] /= a;
+  }
+  if (image.colorspace == ImageColorSpace::Srgb) {
+    for (int c = 0; c < 3; ++c) rgba[c] = svm::srgb_to_linear(rgba[c]);
+  } else if (image.colorspace == ImageColorSpace::FilmicLog) {
+    for (int c = 0; c < 3; ++c) rgba[c] = svm::filmic_log_to_linear(rgba[c]);
+  }
+}
+
+}  // namespace morpho

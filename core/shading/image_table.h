@@ -1,0 +1,85 @@
+// The images of a scene's shader programs, read through one OpenImageIO TextureSystem per scene
+// (shared by every material and thread; per-thread state from get_perthread_info): mip-mapped,
+// filtered lookups with derivatives, a cache bounded by max_memory_MB, automip for untiled
+// files. Files are read by OIIO from their paths (UDIM tiles included); packed and generated
+// images arrive as pixel arrays and are served from memory by a custom ImageInput.
+//
+// Colour and alpha follow Cycles 3.4 (scene/image.cpp, kernel/svm/image.h): sRGB images are
+// decoded after the lookup (Cycles' compress_as_srgb), Filmic Log likewise through its inverse
+// allocation; colour images are premultiplied when read (OIIO associates straight alpha, as Cycles
+// does) unless they are data (Non-Color) or their alpha is Channel Packed or None; 1-channel images
+// are grey, 2-channel grey + alpha, 3-channel opaque. A missing, unreadable or empty image is
+// Cycles' magenta (1, 0, 1, 1) with a warning naming it; never an exception at render time.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+namespace morpho {
+
+enum class ImageColorSpace { Linear, Srgb, FilmicLog, NonColor };
+enum class ImageAlpha { Straight, Premultiplied, ChannelPacked, None };
+enum class TextureInterpolation { Linear, Closest, Cubic };
+enum class TextureExtension { Repeat, Extend, Clip };
+
+struct ImageDesc {
+  std::string name;  // Blender's image name, for messages
+  // A file: its path, "<UDIM>" standing for the tile number when `tiles` lists UDIM tiles.
+  std::string path;
+  std::vector<int> tiles;
+  // Or pixels (packed, generated): rows bottom-up as Blender stores them, float or 8-bit.
+  std::shared_ptr<const void> pixels;  // keeps the caller's buffer alive
+  const float* pixels_f32 = nullptr;
+  const uint8_t* pixels_u8 = nullptr;
+  int width = 0, height = 0, channels = 0;
+  bool pixels_premultiplied = false;  // Blender's float buffers are; its byte buffers are straight
+  ImageColorSpace colorspace = ImageColorSpace::Srgb;
+  ImageAlpha alpha = ImageAlpha::Straight;
+};
+
+// Where and how to look up: (u, v) with v = 0 at the image's bottom (Blender's UV convention)
+// and the derivatives of (u, v) across one pixel's footprint.
+struct TextureLookup {
+  float u = 0, v = 0;
+  float dudx = 0, dvdx = 0, dudy = 0, dvdy = 0;
+  TextureInterpolation interpolation = TextureInterpolation::Linear;
+  TextureExtension extension = TextureExtension::Repeat;
+  bool unassociate_alpha = false;  // the node's Alpha output is used: Color is straight
+};
+
+class ImageTable {
+ public:
+  explicit ImageTable(float max_memory_mb = 1024.0f);
+  ~ImageTable();
+  ImageTable(const ImageTable&) = delete;
+  ImageTable& operator=(const ImageTable&) = delete;
+
+  // Adds an image (the same file with the same settings is shared). A problem becomes a warning
+  // and the magenta image.
+  int32_t add(const ImageDesc& desc);
+  size_t size() const { return images_.size(); }
+  // RGBA in scene-linear colour, finite.
+  void lookup(int32_t id, const TextureLookup& at, float rgba[4]) const;
+  // Texture cache limit; applies to the lookups that follow.
+  void set_max_memory_mb(float mb);
+  float max_memory_mb() const { return max_memory_mb_; }
+  // Bytes the texture cache holds now (OIIO's stat:cache_memory_used).
+  int64_t cache_memory_bytes() const;
+  std::vector<std::string> warnings() const;
+
+ private:
+  struct Image;
+  void lookup_tile(const Image& image, size_t tile, float s, float t, const TextureLookup& at, float rgba[4]) const;
+
+  struct System;
+  std::unique_ptr<System> system_;
+  std::vector<std::unique_ptr<Image>> images_;
+  std::vector<std::string> warnings_;
+  float max_memory_mb_;
+  mutable std::mutex mutex_;
+};
+
+}  // namespace morpho

@@ -1,0 +1,142 @@
+#include "shading/material_inputs.h"
+
+#include <cmath>
+
+#include "base/error.h"
+#include "shading/op_normal.h"
+
+namespace morpho {
+namespace {
+
+Tint* tint_of(Element& element) {
+  return std::visit(
+      [](auto& e) -> Tint* {
+        using T = std::decay_t<decltype(e)>;
+        if constexpr (std::is_same_v<T, DiffuseElement>) return &e.albedo;
+        else if constexpr (std::is_same_v<T, EmissionElement>) return &e.radiance;
+        else return &e.tint;
+      },
+      element);
+}
+
+float* alpha_of(Element& element) {
+  if (auto* g = std::get_if<GlossyElement>(&element)) return &g->alpha;
+  if (auto* f = std::get_if<FilmElement>(&element)) return &f->alpha;
+  return nullptr;
+}
+
+float finite_non_negative(float v) { return std::isfinite(v) && v > 0.0f ? v : 0.0f; }
+
+void apply(Element& element, const InputBinding& b, const float* stack, float authored_scale) {
+  switch (b.field) {
+    case BoundField::Color: {
+      Tint& t = *tint_of(element);
+      t.rgb = Rgb(finite_non_negative(stack[b.slot]), finite_non_negative(stack[b.slot + 1]),
+                  finite_non_negative(stack[b.slot + 2]));
+      break;
+    }
+    case BoundField::Weight:
+      tint_of(element)->scale = authored_scale * finite_non_negative(stack[b.slot]);
+      break;
+    case BoundField::Roughness: {
+      const float r = clamp(finite_non_negative(stack[b.slot]), 0.0f, 1.0f);
+      // Stays a lobe (the element's kind is fixed per material): near-mirrors are very sharp GGX.
+      *alpha_of(element) = std::max(r * r, kMinGlossyAlpha);
+      break;
+    }
+  }
+}
+
+// Authored scales of weight-bound elements, before the per-hit factor (stored in the element's
+// tint scale, so per-hit multiplication must start from it, not from the last hit's value).
+float authored_scale(const Material& material, const InputBinding& b) {
+  Element copy = material.elements[b.element];
+  return tint_of(copy)->scale;
+}
+
+}  // namespace
+
+void attach_material_program(Material& material, MaterialProgram inputs) {
+  const ShaderProgram& program = *inputs.program;
+  const std::string what = "material '" + material.name + "'";
+  auto varies = [&](int32_t slot, int width) {
+    for (int w = 0; w < width; ++w) {
+      if (!program.is_constant(slot + w)) return true;
+    }
+    return false;
+  };
+  std::vector<InputBinding> varying;
+  for (const InputBinding& b : inputs.bindings) {
+    if (b.element >= material.elements.size()) throw InputError(what + ": an input binds element " + std::to_string(b.element) + " of " + std::to_string(material.elements.size()));
+    const int width = b.field == BoundField::Color ? 3 : 1;
+    if (b.slot < 0 || size_t(b.slot) + size_t(width) > program.slot_count()) throw InputError(what + ": an input binds slot " + std::to_string(b.slot) + " out of range");
+    Element& element = material.elements[b.element];
+    if (b.field == BoundField::Roughness && alpha_of(element) == nullptr) {
+      throw InputError(what + ": roughness is bound on an element without roughness");
+    }
+    if (b.field == BoundField::Roughness) *alpha_of(element) = std::max(*alpha_of(element), kMinGlossyAlpha);  // keep it a lobe
+    if (varies(b.slot, width)) {
+      varying.push_back(b);
+      continue;
+    }
+    std::vector<float> values(program.slot_count() + 4);
+    for (size_t s = 0; s < program.slot_count(); ++s) values[s] = program.initial_value(int32_t(s));
+    apply(element, b, values.data(), tint_of(element)->scale);
+  }
+  if (inputs.normal_slot >= 0 && (size_t(inputs.normal_slot) + 3 > program.slot_count())) {
+    throw InputError(what + ": the normal input's slot is out of range");
+  }
+  const bool normal_varies = inputs.normal_slot >= 0 && varies(inputs.normal_slot, 3);
+  inputs.bindings = std::move(varying);
+  if (!normal_varies) inputs.normal_slot = -1;
+  material.program.reset();
+  if (!inputs.bindings.empty() || normal_varies) material.program = std::make_shared<const MaterialProgram>(std::move(inputs));
+}
+
+ShadingScratch& shading_scratch(int depth) {
+  thread_local std::vector<std::unique_ptr<ShadingScratch>> per_depth;
+  const size_t d = size_t(std::max(depth, 0));
+  while (per_depth.size() <= d) per_depth.push_back(std::make_unique<ShadingScratch>());
+  return *per_depth[d];
+}
+
+ShadingInputs evaluate_material_inputs(const Material& material, const ShadingContext& ctx, ShadingScratch& scratch) {
+  ShadingInputs out;
+  out.material = &material;
+  if (!material.program) return out;
+  const MaterialProgram& inputs = *material.program;
+  const ShaderProgram& program = *inputs.program;
+  if (scratch.stack.size() < program.stack_size()) scratch.stack.resize(program.stack_size());
+  program.evaluate(ctx, scratch.stack.data());
+
+  Material& m = scratch.material;
+  m.elements = material.elements;  // reuses the scratch's capacity
+  for (const InputBinding& b : inputs.bindings) {
+    Element& element = m.elements[b.element];
+    apply(element, b, scratch.stack.data(), b.field == BoundField::Weight ? authored_scale(material, b) : 0.0f);
+  }
+  m.finalize();
+  out.material = &m;
+
+  if (inputs.normal_slot >= 0) {
+    const float* n = scratch.stack.data() + inputs.normal_slot;
+    const Vec3 normal(n[0], n[1], n[2]);
+    const float len = length(normal);
+    if (std::isfinite(len) && len > 0.0f) {
+      // As Cycles' closures do: a normal that would reflect below the surface is tilted back.
+      out.normal = ensure_valid_reflection(ctx.ng, ctx.incoming, normal / len);
+      out.has_normal = true;
+    }
+  }
+  return out;
+}
+
+Rgb evaluate_world_program(const ShaderProgram& program, int32_t radiance_slot, const ShadingContext& ctx,
+                           ShadingScratch& scratch) {
+  if (scratch.stack.size() < program.stack_size()) scratch.stack.resize(program.stack_size());
+  program.evaluate(ctx, scratch.stack.data());
+  const float* c = scratch.stack.data() + radiance_slot;
+  return {finite_non_negative(c[0]), finite_non_negative(c[1]), finite_non_negative(c[2])};
+}
+
+}  // namespace morpho

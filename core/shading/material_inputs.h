@@ -1,0 +1,65 @@
+// Per-hit material inputs: a material's elements whose colour, weight or roughness (and the
+// material's shading normal) come from its shader program, evaluated at each shading point.
+//
+// This is the seam to the integrator: evaluate_material_inputs() turns a material and a shading
+// point into the material as seen at that point (pbrt-v4's GetBSDF evaluates its textures the
+// same way before building a BSDF). A material without varying inputs costs nothing: the
+// function returns it as it is.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "render/material.h"
+#include "shading/program.h"
+#include "shading/shading_context.h"
+
+namespace morpho {
+
+// Which element field a program slot drives.
+enum class BoundField : uint8_t {
+  Color,      // the tint's RGB (vector slot), clamped to >= 0
+  Weight,     // multiplies the tint's scale (float slot), clamped to >= 0
+  Roughness,  // glossy or film roughness (float slot): alpha = clamp(r, 0, 1)^2
+};
+
+struct InputBinding {
+  uint32_t element = 0;
+  BoundField field = BoundField::Color;
+  int32_t slot = 0;
+};
+
+struct MaterialProgram {
+  std::shared_ptr<const ShaderProgram> program;
+  std::vector<InputBinding> bindings;
+  int32_t normal_slot = -1;  // a linked Normal input (Normal Map, Bump): world-space shading normal
+};
+
+// Attaches per-hit inputs to `material`: bindings whose slots folded to constants are applied to
+// the elements now; the program is kept only if something still varies per hit. Throws
+// InputError for a binding that does not fit its element (index, field, slot range).
+void attach_material_program(Material& material, MaterialProgram inputs);
+
+// Per-thread working memory for one shading depth (reused: no allocation per hit).
+struct ShadingScratch {
+  std::vector<float> stack;
+  Material material;
+};
+// This thread's scratch for a path depth (each depth keeps its own per-hit material alive while
+// deeper hits are shaded).
+ShadingScratch& shading_scratch(int depth);
+
+struct ShadingInputs {
+  const Material* material = nullptr;  // the material, or its per-hit copy in the scratch
+  bool has_normal = false;
+  Vec3 normal;  // world space, unit length (Normal Map / Bump into the BSDF's Normal)
+};
+
+ShadingInputs evaluate_material_inputs(const Material& material, const ShadingContext& ctx, ShadingScratch& scratch);
+
+// The world's radiance towards a direction from its program (RGB, finite, >= 0).
+Rgb evaluate_world_program(const ShaderProgram& program, int32_t radiance_slot, const ShadingContext& ctx,
+                           ShadingScratch& scratch);
+
+}  // namespace morpho

@@ -1,0 +1,55 @@
+// Principled BSDF inputs -> the per-hit colours and weights of Morpho's current Principled v1
+// approximation (its element list). The same formulas as export/materials.py
+// principled_elements, which handles constant inputs; this operation runs when an input is
+// linked (tests/python/test_shader_programs.py checks the two agree).
+#include <algorithm>
+
+#include "shading/op_families.h"
+#include "shading/svm_math.h"
+
+namespace morpho {
+namespace {
+
+using namespace svm;
+
+// The add-on's LUMINANCE_REC709 (export/shader_graph.py), for Principled's tint hue.
+float luminance(Vec3 c) { return 0.2126f * c.x + 0.7152f * c.y + 0.0722f * c.z; }
+
+// (base, subsurface, subsurface colour, metallic, specular, specular tint, roughness,
+//  transmission, clearcoat) -> (diffuse colour, diffuse weight, specular F0, specular weight,
+//  glass weight, glass colour, roughness, clearcoat weight)
+void op_principled_v1(const int32_t* a, EvalState& s) {
+  const Vec3 base = max(s.v(a[0]), Vec3(0.0f));
+  const float subsurface = saturatef(s.f(a[1]));
+  const Vec3 subsurface_color = max(s.v(a[2]), Vec3(0.0f));
+  const float metallic = saturatef(s.f(a[3]));
+  const float specular = std::max(s.f(a[4]), 0.0f);
+  const float specular_tint = saturatef(s.f(a[5]));
+  const float transmission = saturatef(s.f(a[7]));
+  const float glass_weight = transmission * (1.0f - metallic);
+
+  // Cycles' cspec0: lerp(0.08 specular tint_colour, base, metallic), tint_colour =
+  // lerp(1, base / luminance(base), specular_tint).
+  const float lum = luminance(base);
+  const Vec3 hue = lum > 0.0f ? base / lum : Vec3(1.0f);
+  const Vec3 tint = mix(Vec3(1.0f), hue, specular_tint);
+  const Vec3 f0 = mix(tint * (0.08f * specular), base, metallic);
+
+  s.set(a[9], mix(base, subsurface_color, subsurface));
+  s.set(a[10], (1.0f - metallic) * (1.0f - transmission));
+  s.set(a[11], f0);
+  s.set(a[12], 1.0f - glass_weight);
+  s.set(a[13], glass_weight);
+  s.set(a[14], base);
+  s.set(a[15], saturatef(s.f(a[6])));
+  s.set(a[16], 0.25f * std::max(s.f(a[8]), 0.0f));
+}
+
+constexpr OpDef kPrincipled{"principled_v1", "vfvffffffVFVFFVFF", op_principled_v1};
+constexpr const OpDef* kOps[] = {&kPrincipled};
+
+}  // namespace
+
+std::span<const OpDef* const> bsdf_input_ops() { return kOps; }
+
+}  // namespace morpho

@@ -1,0 +1,151 @@
+// Inputs from the shading point: Texture Coordinate, UV Map, Attribute, Color Attribute, Geometry,
+// with Cycles' meanings (svm/tex_coord.h, attribute.h, vertex_color.h, geometry.h). Positions
+// are read at the evaluation's offset, so Bump and texture footprints see displaced values.
+#include <cmath>
+
+#include "render/camera.h"
+#include "shading/op_families.h"
+#include "shading/surface_access.h"
+
+namespace morpho {
+namespace {
+
+using namespace svm;
+
+constexpr const char* kTexCoordModes[] = {"GENERATED", "NORMAL", "OBJECT", "CAMERA", "WINDOW", "REFLECTION"};
+
+Vec3 generated(const EvalState& s) {
+  const ShadingContext& ctx = s.ctx;
+  const Vec3 p = object_point(ctx, s.position());
+  if (ctx.mesh == nullptr || !ctx.mesh->arrays().has_texture_space) return p;  // Cycles: object coordinates
+  const MeshArrays& m = ctx.mesh->arrays();
+  return p * m.texture_space_scale - m.texture_space_offset;
+}
+
+Vec3 camera_point(const EvalState& s) {
+  const ShadingContext& ctx = s.ctx;
+  Vec3 p = s.position();
+  if (ctx.background && ctx.camera) p = p + ctx.camera->position();  // a direction, seen from the camera
+  return ctx.camera ? ctx.camera->cycles_camera_from_world(p) : p;
+}
+
+Vec3 window(const EvalState& s) {
+  const ShadingContext& ctx = s.ctx;
+  if (!ctx.camera) return {};
+  Vec3 p = s.position();
+  if (ctx.background) p = (ctx.camera_ray && ctx.camera->orthographic()) ? ctx.ray_origin : p + ctx.camera->position();
+  Vec3 ndc = ctx.camera->ndc_from_world(p);
+  ndc.z = 0.0f;
+  return ndc;
+}
+
+Vec3 reflection(const ShadingContext& ctx) {
+  if (ctx.background) return ctx.incoming;
+  return ctx.n * (2.0f * dot(ctx.n, ctx.incoming)) - ctx.incoming;
+}
+
+void op_texture_coordinate(const int32_t* a, EvalState& s) {
+  Vec3 out;
+  switch (a[0]) {
+    case 0: out = generated(s); break;
+    case 1: out = object_normal(s.ctx, s.ctx.n); break;
+    case 2: out = object_point(s.ctx, s.position()); break;
+    case 3: out = camera_point(s); break;
+    case 4: out = window(s); break;
+    case 5: out = reflection(s.ctx); break;
+    default: break;
+  }
+  s.set(a[1], out);
+}
+
+// Texture Coordinate > Object with an Object chosen: its world -> object transform, 3 x 4 rows.
+void op_object_coordinate(const int32_t* a, EvalState& s) {
+  const float* m = s.program.constants().data() + a[0];
+  const Vec3 p = s.position();
+  s.set(a[2], Vec3(m[0] * p.x + m[1] * p.y + m[2] * p.z + m[3], m[4] * p.x + m[5] * p.y + m[6] * p.z + m[7],
+                   m[8] * p.x + m[9] * p.y + m[10] * p.z + m[11]));
+}
+
+// UV Map (and Texture Coordinate > UV): (u, v, 0); zero without the map (Cycles).
+void op_uv_map(const int32_t* a, EvalState& s) {
+  float v[4];
+  if (!read_attribute(s, a[0], v)) v[0] = v[1] = 0.0f;
+  s.set(a[1], Vec3(v[0], v[1], 0.0f));
+}
+
+// Attribute node: Color/Vector, Fac, Alpha (svm_node_attr).
+void op_attribute(const int32_t* a, EvalState& s) {
+  float v[4];
+  int n = 0;
+  if (!read_attribute(s, a[0], v, &n)) {
+    s.set(a[1], Vec3());
+    s.set(a[2], 0.0f);
+    s.set(a[3], 1.0f);
+    return;
+  }
+  const Vec3 c = n == 2 ? Vec3(v[0], v[1], 0.0f) : n == 1 ? Vec3(v[0]) : Vec3(v[0], v[1], v[2]);
+  s.set(a[1], c);
+  s.set(a[2], n <= 2 ? v[0] : average(c));
+  s.set(a[3], n == 4 ? v[3] : 1.0f);
+}
+
+// Color Attribute node: Color, Alpha; black and transparent without the attribute.
+void op_color_attribute(const int32_t* a, EvalState& s) {
+  float v[4];
+  int n = 0;
+  if (!read_attribute(s, a[0], v, &n)) {
+    s.set(a[1], Vec3());
+    s.set(a[2], 0.0f);
+    return;
+  }
+  s.set(a[1], Vec3(v[0], v[1], v[2]));
+  s.set(a[2], n == 4 ? v[3] : 1.0f);
+}
+
+constexpr const char* kGeometryModes[] = {"POSITION", "NORMAL", "TANGENT", "TRUE_NORMAL", "INCOMING", "PARAMETRIC"};
+
+// Cycles' primitive_tangent: around the Generated coordinates' Z axis.
+Vec3 tangent(const EvalState& s) {
+  const Vec3 g = generated(s);
+  const Vec3 t = world_normal(s.ctx, Vec3(-(g.y - 0.5f), g.x - 0.5f, 0.0f));
+  const Vec3 n = s.ctx.n;
+  return cross(n, safe_normalize(cross(t, n)));
+}
+
+void op_geometry(const int32_t* a, EvalState& s) {
+  const ShadingContext& ctx = s.ctx;
+  Vec3 out;
+  switch (a[0]) {
+    case 0: out = s.position(); break;
+    case 1: out = ctx.n; break;
+    case 2: out = ctx.mesh ? tangent(s) : Vec3(); break;
+    case 3: out = ctx.ng; break;
+    case 4: out = ctx.incoming; break;
+    case 5: out = Vec3(1.0f - s.bary_u() - s.bary_v(), s.bary_u(), 0.0f); break;
+    default: break;
+  }
+  s.set(a[1], out);
+}
+
+void op_backfacing(const int32_t* a, EvalState& s) { s.set(a[0], s.ctx.backfacing ? 1.0f : 0.0f); }
+
+// Selects which displacement position-reading operations see (0: none, 1: dP.dx, 2: dP.dy):
+// the add-on compiles a Bump's Height, and an image's Vector, three times around it.
+void op_set_offset(const int32_t* a, EvalState& s) { s.offset = clamp(a[0], 0, 2); }
+
+constexpr OpDef kTexCoord{"texture_coordinate", "pV", op_texture_coordinate, true, kTexCoordModes};
+constexpr OpDef kObjectCoord{"object_coordinate", "cnV", op_object_coordinate, true};
+constexpr OpDef kUvMap{"uv_map", "aV", op_uv_map, true};
+constexpr OpDef kAttribute{"attribute", "aVFF", op_attribute, true};
+constexpr OpDef kColorAttribute{"color_attribute", "aVF", op_color_attribute, true};
+constexpr OpDef kGeometry{"geometry", "pV", op_geometry, true, kGeometryModes};
+constexpr OpDef kBackfacing{"backfacing", "F", op_backfacing, true};
+constexpr OpDef kSetOffset{"set_offset", "p", op_set_offset, true};
+constexpr const OpDef* kOps[] = {&kTexCoord, &kObjectCoord, &kUvMap, &kAttribute, &kColorAttribute,
+                                 &kGeometry, &kBackfacing, &kSetOffset};
+
+}  // namespace
+
+std::span<const OpDef* const> geometry_ops() { return kOps; }
+
+}  // namespace morpho

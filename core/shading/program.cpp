@@ -1,0 +1,151 @@
+#include "shading/program.h"
+
+#include <cmath>
+#include <cstring>
+
+#include "base/error.h"
+
+namespace morpho {
+namespace {
+
+constexpr size_t kScratchSlots = 4;  // where unused outputs go
+constexpr size_t kMaxSlots = 1u << 20;
+
+int width_of(char kind) { return (kind == 'v' || kind == 'V') ? 3 : 1; }
+
+}  // namespace
+
+void make_orthonormals(Vec3 n, Vec3& a, Vec3& b) {
+  if (n.x != n.y || n.x != n.z) a = Vec3(n.z - n.y, n.x - n.z, n.y - n.x);  // (1, 1, 1) x N
+  else a = Vec3(n.z - n.y, n.x + n.z, -n.y - n.x);                          // (-1, 1, 1) x N
+  a = normalize(a);
+  b = cross(n, a);
+}
+
+void ShadingContext::set_offsets() {
+  Vec3 a, b;
+  make_orthonormals(ng, a, b);
+  offsets[0] = Vec3();
+  offsets[1] = a * footprint;
+  offsets[2] = b * footprint;
+}
+
+ShaderProgram::ShaderProgram(const ProgramDesc& desc, std::string owner) : owner_(std::move(owner)) {
+  validate_and_fold(desc);
+}
+
+Vec3 ShaderProgram::initial_vector(int32_t slot) const {
+  return {initial_stack_[size_t(slot)], initial_stack_[size_t(slot) + 1], initial_stack_[size_t(slot) + 2]};
+}
+
+void ShaderProgram::validate_and_fold(const ProgramDesc& desc) {
+  auto fail = [&](const std::string& message) { throw InputError(owner_ + ": shader program: " + message); };
+  if (desc.stack.size() > kMaxSlots) fail("too many stack slots (" + std::to_string(desc.stack.size()) + ")");
+  for (float v : desc.stack) {
+    if (!std::isfinite(v)) fail("the initial stack holds a non-finite value");
+  }
+  for (float v : desc.constants) {
+    if (!std::isfinite(v)) fail("the constants hold a non-finite value");
+  }
+  std::vector<const OpDef*> ops;
+  for (const std::string& name : desc.op_names) {
+    const OpDef* op = find_shader_op(name);
+    if (op == nullptr) fail("unknown operation '" + name + "'");
+    ops.push_back(op);
+  }
+
+  slot_count_ = desc.stack.size();
+  image_count_ = desc.image_count;
+  constants_ = desc.constants;
+  attribute_names_ = desc.attribute_names;
+  initial_stack_ = desc.stack;
+  initial_stack_.resize(slot_count_ + kScratchSlots, 0.0f);
+  varying_.assign(initial_stack_.size(), false);
+  for (size_t s = slot_count_; s < varying_.size(); ++s) varying_[s] = true;
+  const int32_t scratch = int32_t(slot_count_);
+
+  // A context for folding: pure operations never read it.
+  ShadingContext no_context;
+  EvalState fold_state{initial_stack_.data(), *this, no_context};
+
+  size_t pc = 0;
+  size_t index = 0;
+  while (pc < desc.code.size()) {
+    const std::string where = "instruction " + std::to_string(index);
+    if (pc + 2 > desc.code.size()) fail(where + " is truncated");
+    const int32_t op_index = desc.code[pc], argc = desc.code[pc + 1];
+    if (op_index < 0 || size_t(op_index) >= ops.size()) fail(where + " uses operation " + std::to_string(op_index) + " of " + std::to_string(ops.size()));
+    const OpDef& op = *ops[size_t(op_index)];
+    const std::string sig = op.signature;
+    if (argc != int32_t(sig.size())) {
+      fail(where + " (" + op.name + ") has " + std::to_string(argc) + " arguments; it takes " + std::to_string(sig.size()));
+    }
+    if (pc + 2 + size_t(argc) > desc.code.size()) fail(where + " (" + op.name + ") is truncated");
+    const uint32_t first = uint32_t(args_.size());
+    bool inputs_constant = !op.reads_context;
+    for (size_t k = 0; k < sig.size(); ++k) {
+      int32_t a = desc.code[pc + 2 + k];
+      const char kind = sig[k];
+      const std::string what = where + " (" + op.name + ") argument " + std::to_string(k);
+      switch (kind) {
+        case 'f':
+        case 'v':
+          if (a < 0 || size_t(a) + size_t(width_of(kind)) > slot_count_) fail(what + ": input slot " + std::to_string(a) + " is out of range");
+          for (int w = 0; w < width_of(kind); ++w) inputs_constant &= !varying_[size_t(a) + size_t(w)];
+          break;
+        case 'F':
+        case 'V':
+          if (a == -1) a = scratch;
+          else if (a < 0 || size_t(a) + size_t(width_of(kind)) > slot_count_) fail(what + ": output slot " + std::to_string(a) + " is out of range");
+          break;
+        case 'c': {
+          if (k + 1 >= sig.size() || sig[k + 1] != 'n') fail(what + ": constants without a count");
+          const int32_t count = desc.code[pc + 2 + k + 1];
+          if (a < 0 || count < 1 || size_t(a) + size_t(count) > constants_.size()) fail(what + ": constants out of range");
+          break;
+        }
+        case 'n':
+          break;
+        case 'i':
+          if (a < 0 || size_t(a) >= image_count_) fail(what + ": image " + std::to_string(a) + " does not exist");
+          inputs_constant = false;
+          break;
+        case 'a':
+          if (a < 0 || size_t(a) >= attribute_names_.size()) fail(what + ": attribute " + std::to_string(a) + " does not exist");
+          inputs_constant = false;
+          break;
+        case 'p':
+          break;
+        default:
+          fail(std::string("operation '") + op.name + "' has a bad signature");
+      }
+      args_.push_back(a);
+    }
+    if (inputs_constant) {
+      // Folded: run it now on the initial stack; its outputs stay constant.
+      op.fn(args_.data() + first, fold_state);
+      args_.resize(first);
+      ++folded_count_;
+    } else {
+      instructions_.push_back({&op, first});
+      for (size_t k = 0; k < sig.size(); ++k) {
+        if (sig[k] != 'F' && sig[k] != 'V') continue;
+        const int32_t a = args_[first + k];
+        for (int w = 0; w < width_of(sig[k]); ++w) varying_[size_t(a) + size_t(w)] = true;
+      }
+    }
+    pc += 2 + size_t(argc);
+    ++index;
+  }
+  for (float& v : initial_stack_) {
+    if (!std::isfinite(v)) v = 0.0f;  // a folded operation may overflow; NaN must not reach a pixel
+  }
+}
+
+void ShaderProgram::evaluate(const ShadingContext& ctx, float* stack) const {
+  std::memcpy(stack, initial_stack_.data(), initial_stack_.size() * sizeof(float));
+  EvalState state{stack, *this, ctx};
+  for (const Instruction& ins : instructions_) ins.op->fn(args_.data() + ins.first_arg, state);
+}
+
+}  // namespace morpho
