@@ -25,7 +25,7 @@ from morpho.engine.builder import build_scene  # noqa: E402
 from morpho.export.scene_data import InstanceData, MeshData, SceneData  # noqa: E402
 
 FORMAT_VERSION = 1
-_MESH_ARRAYS = ("vertices", "triangles", "corner_normals", "corner_uvs", "material_indices")
+_MESH_ARRAYS = ("vertices", "triangles", "corner_normals", "corner_uvs", "material_indices", "texture_space")
 _ARRAY_TAG = "__ndarray__"
 
 
@@ -63,7 +63,10 @@ def save_scene_data(path, data, meta=None):
             if array is not None:
                 arrays[f"mesh{index}.{name}"] = np.ascontiguousarray(array)
                 present.append(name)
-        meshes.append({"key": key, "name": mesh.name, "arrays": present})
+        names = sorted(mesh.attributes)
+        for number, name in enumerate(names):
+            arrays[f"mesh{index}.attribute{number}"] = np.ascontiguousarray(mesh.attributes[name])
+        meshes.append({"key": key, "name": mesh.name, "arrays": present, "attributes": names})
     instances = [{"mesh_key": i.mesh_key, "material_keys": list(i.material_keys),
                   "object_id": int(i.object_id), "name": i.name} for i in data.instances]
     arrays["instance_matrices"] = np.array([i.matrix for i in data.instances], np.float64).reshape(-1, 4, 4)
@@ -88,6 +91,8 @@ def load_scene_data(path):
         data = SceneData()
         for index, mesh in enumerate(document["meshes"]):
             fields = {name: archive[f"mesh{index}.{name}"] for name in mesh["arrays"]}
+            fields["attributes"] = {name: archive[f"mesh{index}.attribute{number}"]
+                                    for number, name in enumerate(mesh.get("attributes", []))}
             data.meshes[mesh["key"]] = MeshData(name=mesh["name"], **fields)
         matrices = archive["instance_matrices"]
         for matrix, instance in zip(matrices, document["instances"]):

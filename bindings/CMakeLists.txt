@@ -4,6 +4,7 @@ pybind11_add_module(morpho_core
   bind_color.cpp
   bind_optics.cpp
   bind_render.cpp
+  program_desc.cpp
   scene_desc.cpp
   spectrum_desc.cpp
 )

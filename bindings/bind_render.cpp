@@ -9,6 +9,7 @@
 #include "render/render_mode.h"
 #include "render/renderer.h"
 #include "scene_desc.h"
+#include "shading/image_table.h"
 #include "spectrum_desc.h"
 
 namespace morpho::bindings {
@@ -19,7 +20,8 @@ class PyScene {
  public:
   uint32_t add_mesh(const std::string& name, const py::object& vertices, const py::object& triangles,
                     const py::object& corner_normals, const py::object& corner_uvs,
-                    const py::object& material_indices) {
+                    const py::object& material_indices, const py::object& attributes,
+                    const py::object& texture_space) {
     const py::array v = require_array<float>(vertices, "vertices", "float32", -1, 3);
     const py::array t = require_array<uint32_t>(triangles, "triangles", "uint32", -1, 3);
     MeshArrays a;
@@ -44,6 +46,29 @@ class PyScene {
       const py::array m = require_array<uint32_t>(material_indices, "material_indices", "uint32", t.shape(0), -1);
       a.material_indices = static_cast<const uint32_t*>(m.data());
       keep.push_back(m);
+    }
+    if (!attributes.is_none()) {
+      if (!py::isinstance<py::dict>(attributes)) throw py::value_error("attributes: expected a dict of name -> float32 (T*3, C)");
+      for (const auto& [key, value] : py::reinterpret_borrow<py::dict>(attributes)) {
+        const std::string attribute = py::str(key).cast<std::string>();
+        const std::string what = "attribute '" + attribute + "'";
+        const py::array arr = require_array<float>(py::reinterpret_borrow<py::object>(value), what.c_str(), "float32", corners, -2);
+        a.attributes.push_back({attribute, int(arr.shape(1)), static_cast<const float*>(arr.data())});
+        keep.push_back(arr);
+      }
+    }
+    if (!texture_space.is_none()) {
+      // [location, size] of Blender's texture space -> Cycles' generated = co * scale - offset.
+      const py::array_t<float, py::array::c_style | py::array::forcecast> ts =
+          py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(texture_space);
+      if (!ts || ts.size() != 6) throw py::value_error("texture_space: expected [location (3), size (3)]");
+      const float* t = ts.data();
+      for (int i = 0; i < 3; ++i) {
+        const float scale = t[3 + i] != 0.0f ? 0.5f / t[3 + i] : 0.0f;
+        a.texture_space_scale[i] = scale;
+        a.texture_space_offset[i] = t[i] * scale - 0.5f;
+      }
+      a.has_texture_space = true;
     }
     const uint32_t id = scene_.add_mesh(name, a);  // validates the index range (InputError)
     keep_alive_.insert(keep_alive_.end(), keep.begin(), keep.end());
@@ -121,6 +146,7 @@ class PyScene {
     stats["spectral_share"] = result.stats.rays.shading ? double(result.stats.rays.spectral_shading) / double(result.stats.rays.shading) : 0.0;
     stats["spectral"] = result.spectral_description;
     stats["mode"] = render_mode_name(settings.mode);
+    stats["texture_cache_bytes"] = scene_.image_table() ? scene_.image_table()->cache_memory_bytes() : int64_t(0);
     out["stats"] = stats;
     out["cancelled"] = result.cancelled;
     return out;
@@ -174,8 +200,11 @@ void bind_render(py::module_& m) {
       .def(py::init<>())
       .def("add_mesh", &PyScene::add_mesh, py::arg("name"), py::arg("vertices"), py::arg("triangles"),
            py::arg("corner_normals") = py::none(), py::arg("corner_uvs") = py::none(),
-           py::arg("material_indices") = py::none(),
-           "Adds a triangle mesh; the arrays are used in place and kept alive. Returns the mesh id.")
+           py::arg("material_indices") = py::none(), py::arg("attributes") = py::none(),
+           py::arg("texture_space") = py::none(),
+           "Adds a triangle mesh; the arrays are used in place and kept alive. Returns the mesh id. "
+           "attributes: {name: float32 (T*3, C)} per-corner UV maps, colours, tangents and other attributes "
+           "shader programs read; texture_space: [location, size] for Generated coordinates.")
       .def("add_instance", &PyScene::add_instance, py::arg("mesh"), py::arg("matrix"),
            py::arg("materials") = std::vector<int32_t>{}, py::arg("object_id") = 0, py::arg("name") = "",
            py::arg("terminator_offset") = 0.1f,
@@ -183,7 +212,7 @@ void bind_render(py::module_& m) {
       .def("add_material", [](PyScene& s, const py::object& d) { return s.scene().add_material(material_from_dict(d, s.scene())); },
            py::arg("desc"), "Adds a material (a dict with a list of elements); returns its id.")
       .def("add_light", [](PyScene& s, const py::object& d) { s.scene().add_light(light_from_dict(d)); }, py::arg("desc"))
-      .def("set_world", [](PyScene& s, const py::object& d) { s.scene().set_world(world_from_dict(d)); }, py::arg("desc"))
+      .def("set_world", [](PyScene& s, const py::object& d) { s.scene().set_world(world_from_dict(d, s.scene())); }, py::arg("desc"))
       .def("set_camera", [](PyScene& s, const py::object& d) { s.scene().set_camera(camera_from_dict(d)); }, py::arg("desc"))
       .def("warnings", [](PyScene& s) { return s.scene().warnings(); },
            "Problems that do not stop a render: skipped degenerate or non-finite triangles, no lights, ...")

@@ -8,5 +8,6 @@ namespace morpho::bindings {
 void bind_color(pybind11::module_& m);   // spectra, colorimetry, RGB <-> spectrum, n,k
 void bind_optics(pybind11::module_& m);  // Fresnel, multilayer thin film
 void bind_render(pybind11::module_& m);  // scene building and rendering
+void bind_shading(pybind11::module_& m); // shader programs: operation table, evaluation for tests
 
 }  // namespace morpho::bindings

@@ -20,7 +20,7 @@ inline std::string shape_string(const py::array& a) {
 
 inline std::string dtype_string(const py::array& a) { return py::str(a.dtype()).cast<std::string>(); }
 
-// `columns` of -1 means any; rows of -1 means any. Returns the array itself (no copy).
+// `columns` of -1 means a 1-D array; rows of -1 means any. Returns the array itself (no copy).
 template <class T>
 py::array require_array(const py::object& obj, const char* name, const char* expected_dtype, py::ssize_t rows,
                         py::ssize_t columns) {
@@ -33,10 +33,13 @@ py::array require_array(const py::object& obj, const char* name, const char* exp
     throw py::value_error(std::string(name) + ": expected dtype " + expected_dtype + ", got " + dtype_string(a) +
                           " (convert with .astype(np." + expected_dtype + "))");
   }
-  const py::ssize_t want_ndim = columns < 0 ? 1 : 2;
-  if (a.ndim() != want_ndim || (rows >= 0 && a.shape(0) != rows) || (columns >= 0 && a.shape(1) != columns)) {
+  // columns == -2: any number of columns from 1 to 4 (attributes).
+  const py::ssize_t want_ndim = columns == -1 ? 1 : 2;
+  const bool columns_ok = columns >= 0 ? a.ndim() == 2 && a.shape(1) == columns
+                                       : columns != -2 || (a.ndim() == 2 && a.shape(1) >= 1 && a.shape(1) <= 4);
+  if (a.ndim() != want_ndim || (rows >= 0 && a.shape(0) != rows) || !columns_ok) {
     std::string want = "(" + (rows >= 0 ? std::to_string(rows) : std::string("N")) +
-                       (columns >= 0 ? ", " + std::to_string(columns) + ")" : ",)");
+                       (columns >= 0 ? ", " + std::to_string(columns) + ")" : columns == -2 ? ", 1..4)" : ",)");
     throw py::value_error(std::string(name) + ": expected shape " + want + ", got " + shape_string(a));
   }
   if (!(a.flags() & py::array::c_style)) {

@@ -8,6 +8,7 @@
 #include "base/error.h"
 #include "color/colorimetry.h"
 #include "color/upsampling.h"
+#include "program_desc.h"
 #include "spectrum_desc.h"
 
 namespace morpho::bindings {
@@ -189,9 +190,23 @@ Material material_from_dict(const py::handle& desc, Scene& scene) {
   Material m;
   m.name = d.get_string("name", "Material");
   const py::object elements = d.get("elements");
+  MaterialProgram inputs;
   if (!elements.is_none()) {
     size_t i = 0;
-    for (const py::handle e : py::iter(elements)) m.elements.push_back(element_from_dict(e, scene, m.name, i++));
+    for (const py::handle e : py::iter(elements)) {
+      m.elements.push_back(element_from_dict(e, scene, m.name, i));
+      const DictReader element(e, "material '" + m.name + "' element " + std::to_string(i));
+      if (element.has("inputs")) bindings_from_dict(element.get("inputs"), uint32_t(i), element.what(), inputs.bindings);
+      ++i;
+    }
+  }
+  // Per-hit inputs: a shader program whose slots drive element fields (docs/ARCHITECTURE.md).
+  if (d.has("program")) {
+    inputs.program = program_from_dict(d.get("program"), &scene, "material '" + m.name + "'");
+    inputs.normal_slot = d.get_int("normal", -1);
+    attach_material_program(m, std::move(inputs));
+  } else if (!inputs.bindings.empty() || d.has("normal")) {
+    d.fail("program", "is required when elements have 'inputs' (or the material a 'normal')");
   }
   return m;
 }
@@ -225,12 +240,18 @@ LightDesc light_from_dict(const py::handle& desc) {
   return l;
 }
 
-WorldDesc world_from_dict(const py::handle& desc) {
+WorldDesc world_from_dict(const py::handle& desc, Scene& scene) {
   const DictReader d(desc, "world");
   WorldDesc w;
   w.color = d.get_rgb("color", w.color);
   w.strength = d.get_float("strength", 1.0f);
   if (d.has("spectrum")) w.spectrum = spectrum_from_desc(d.get("spectrum"), "world spectrum");
+  if (d.has("program")) {
+    auto program = program_from_dict(d.get("program"), &scene, "world");
+    w.radiance_slot = d.get_int("radiance", -1);
+    if (w.radiance_slot < 0 || size_t(w.radiance_slot) + 3 > program->slot_count()) d.fail("radiance", "must be the program's vector slot of the world's radiance");
+    w.program = std::move(program);
+  }
   if (w.strength < 0.0f || w.color.r < 0.0f || w.color.g < 0.0f || w.color.b < 0.0f) {
     throw py::value_error("world: colour and strength must not be negative");
   }
@@ -290,6 +311,8 @@ RenderSettings settings_from_dict(const py::handle& desc) {
     s.region_y1 = r[3];
   }
   s.seed = uint32_t(d.get_int("seed", int(s.seed)));
+  s.filter_width = d.get_float("filter_width", s.filter_width);
+  if (!(s.filter_width >= 0.0f && s.filter_width <= 1.0f)) d.fail("filter_width", "must be within [0, 1] pixels");
   s.world_lighting = d.get_bool("world_lighting", s.world_lighting);
   try {
     s.mode = render_mode_from_name(d.get_string("mode", "hybrid"));
@@ -300,6 +323,8 @@ RenderSettings settings_from_dict(const py::handle& desc) {
   s.spectral_exr_path = d.get_string("spectral_exr", "");
   s.spectrum_output = d.get_bool("spectrum", s.spectrum_output);
   s.hybrid_passes = d.get_bool("hybrid_passes", s.hybrid_passes);
+  s.texture_memory_mb = d.get_float("texture_memory_mb", s.texture_memory_mb);
+  if (!(s.texture_memory_mb > 0.0f)) d.fail("texture_memory_mb", "must be positive");
   if (d.has("spectral")) {
     const DictReader sp(d.get("spectral"), "render settings 'spectral'");
     const std::string rep = sp.get_string("representation", "sampled");

@@ -40,7 +40,7 @@ Transform transform_from_object(const py::handle& obj, const std::string& what);
 // Adds the spectra and films the material refers to to `scene`.
 Material material_from_dict(const py::handle& desc, Scene& scene);
 LightDesc light_from_dict(const py::handle& desc);
-WorldDesc world_from_dict(const py::handle& desc);
+WorldDesc world_from_dict(const py::handle& desc, Scene& scene);
 CameraDesc camera_from_dict(const py::handle& desc);
 RenderSettings settings_from_dict(const py::handle& desc);
 

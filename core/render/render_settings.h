@@ -30,6 +30,9 @@ struct RenderSettings {
   // the rest of the frame stays black with alpha 0. Empty (x1 <= x0) means the whole frame.
   int region_x0 = 0, region_y0 = 0, region_x1 = 0, region_y1 = 0;
   uint32_t seed = 0;
+  // Box filter width in pixels (<= 1): camera samples spread over this much of the pixel around
+  // its centre; 0 samples pixel centres (exact node values, as comparisons with Cycles need).
+  float filter_width = 1.0f;
   bool world_lighting = true;  // the world colour lights surfaces (one shadow ray per hit)
 
   RenderMode mode = RenderMode::Hybrid;

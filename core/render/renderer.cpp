@@ -53,7 +53,7 @@ void render_tile(const Tile& tile, const Scene& scene, const Integrator& integra
           streams[k].sample_index = uint32_t(s);
           streams[k].sample_count = uint32_t(settings.samples);
         }
-        packet.generate(camera, x0, x1, y, streams);
+        packet.generate(camera, x0, x1, y, streams, settings.filter_width);
         scene.embree().intersect8(packet.rays, packet.active, packet.hits);
         counters.primary += uint64_t(x1 - x0);
         for (int k = 0; k < x1 - x0; ++k) {

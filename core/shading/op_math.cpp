@@ -126,6 +126,37 @@ void op_map_range_vector(const int32_t* a, EvalState& s) {
   s.set(a[8], result);
 }
 
+constexpr const char* kMappingTypes[] = {"POINT", "TEXTURE", "VECTOR", "NORMAL"};
+
+// Cycles' euler_to_transform rows (XYZ Euler, as Blender's Mapping node rotates).
+struct Rotation {
+  Vec3 rows[3];
+  explicit Rotation(Vec3 e) {
+    const float cx = std::cos(e.x), cy = std::cos(e.y), cz = std::cos(e.z);
+    const float sx = std::sin(e.x), sy = std::sin(e.y), sz = std::sin(e.z);
+    rows[0] = Vec3(cy * cz, sy * sx * cz - cx * sz, sy * cx * cz + sx * sz);
+    rows[1] = Vec3(cy * sz, sy * sx * sz + cx * cz, sy * cx * sz - sx * cz);
+    rows[2] = Vec3(-sy, cy * sx, cy * cx);
+  }
+  Vec3 apply(Vec3 v) const { return {dot(rows[0], v), dot(rows[1], v), dot(rows[2], v)}; }
+  Vec3 apply_transposed(Vec3 v) const { return rows[0] * v.x + rows[1] * v.y + rows[2] * v.z; }
+};
+
+// Cycles' svm_mapping: (type, vector, location, rotation, scale) -> vector.
+void op_mapping(const int32_t* a, EvalState& s) {
+  const Vec3 v = s.v(a[1]), location = s.v(a[2]), scale = s.v(a[4]);
+  const Rotation r(s.v(a[3]));
+  Vec3 out;
+  switch (a[0]) {
+    case 0: out = r.apply(v * scale) + location; break;
+    case 1: out = safe_divide(r.apply_transposed(v - location), scale); break;
+    case 2: out = r.apply(v * scale); break;
+    case 3: out = safe_normalize(r.apply(safe_divide(v, scale))); break;
+    default: break;
+  }
+  s.set(a[5], out);
+}
+
 // Implicit conversions between linked sockets of different types (Cycles' svm_node_convert).
 void op_float_from_color(const int32_t* a, EvalState& s) { s.set(a[1], linear_rgb_to_gray(s.v(a[0]))); }
 void op_float_from_vector(const int32_t* a, EvalState& s) { s.set(a[1], average(s.v(a[0]))); }
@@ -138,11 +169,12 @@ constexpr OpDef kVectorMath{"vector_math", "pvvvfFV", op_vector_math, false, kVe
 constexpr OpDef kClamp{"clamp", "pfffF", op_clamp, false, kClampModes};
 constexpr OpDef kMapRange{"map_range", "ppffffffF", op_map_range, false, kMapRangeModes};
 constexpr OpDef kMapRangeVector{"map_range_vector", "ppvvvvvvV", op_map_range_vector, false, kMapRangeModes};
+constexpr OpDef kMapping{"mapping", "pvvvvV", op_mapping, false, kMappingTypes};
 constexpr OpDef kFloatFromColor{"float_from_color", "vF", op_float_from_color};
 constexpr OpDef kFloatFromVector{"float_from_vector", "vF", op_float_from_vector};
 constexpr OpDef kVectorFromFloat{"vector_from_float", "fV", op_vector_from_float};
 constexpr OpDef kCopyVector{"copy_vector", "vV", op_copy_vector};
-constexpr const OpDef* kOps[] = {&kMath, &kVectorMath, &kClamp, &kMapRange, &kMapRangeVector,
+constexpr const OpDef* kOps[] = {&kMath, &kVectorMath, &kClamp, &kMapRange, &kMapRangeVector, &kMapping,
                                  &kFloatFromColor, &kFloatFromVector, &kVectorFromFloat, &kCopyVector};
 
 }  // namespace

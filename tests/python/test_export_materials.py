@@ -27,9 +27,10 @@ DEFAULTS = {
     "ADD_SHADER": {"Shader": None, "Shader_001": None},
     "OUTPUT_MATERIAL": {"Surface": None},
     "RGB": {}, "VALUE": {}, "TEX_IMAGE": {"Vector": (0, 0, 0)}, "BSDF_VELVET": {"Color": (1, 1, 1, 1)},
+    "TEX_MAGIC": {"Vector": (0, 0, 0)},
 }
 OUTPUTS = {"RGB": {"Color": (0.2, 0.4, 0.6, 1.0)}, "VALUE": {"Value": 0.25},
-           "TEX_IMAGE": {"Color": None, "Alpha": None}}
+           "TEX_IMAGE": {"Color": None, "Alpha": None}, "TEX_MAGIC": {"Color": None}}
 
 
 def make_node(node_type, inputs=None, properties=None):
@@ -191,13 +192,13 @@ def test_constant_nodes_linked_to_inputs_are_read():
     assert elements_of(graph)[0][0]["roughness"] == pytest.approx(0.25)
 
 
-def test_texture_input_falls_back_to_own_value_with_one_warning():
+def test_unsupported_texture_input_falls_back_to_own_value_with_one_warning():
     graph = graph_with(
         "Mix",
         Mix=make_node("MIX_SHADER", {"Shader": ("link", "P", "BSDF"),
                                      "Shader_001": ("link", "P", "BSDF")}),
         P=make_node("BSDF_PRINCIPLED", {"Base Color": ("link", "Tex", "Color")}),
-        Tex=make_node("TEX_IMAGE"),
+        Tex=make_node("TEX_MAGIC"),
     )
     elements, warnings = elements_of(graph)
     assert len(warnings) == 1  # P is reached twice, its linked input warns once

@@ -53,6 +53,8 @@ def build_scene(core, data, warn=None):
             corner_normals=mesh.corner_normals,
             corner_uvs=mesh.corner_uvs,
             material_indices=mesh.material_indices,
+            attributes=mesh.attributes or None,
+            texture_space=mesh.texture_space,
         )
     for instance in data.instances:
         slots = [-1 if key is None else material_ids[key] for key in instance.material_keys]

@@ -67,15 +67,15 @@ class _SceneExporter:
             self.data.materials[key] = desc
         return key
 
-    def _mesh_key(self, obj, num_slots):
+    def _mesh_key(self, obj, num_slots, attributes):
         # The evaluated mesh is shared by linked duplicates and instances, and is the object's
         # own when it has modifiers. The slot count is part of the identity because material
-        # indices are clamped to it.
-        identity = (obj.data.as_pointer(), num_slots)
+        # indices are clamped to it; the attributes its materials read too.
+        identity = (obj.data.as_pointer(), num_slots, attributes)
         if identity in self._mesh_keys:
             return self._mesh_keys[identity]
         key = f"{obj.data.name}#{len(self._mesh_keys)}"
-        mesh = meshes.mesh_data(obj.data.name, obj.data, num_slots)
+        mesh = meshes.mesh_data(obj.data.name, obj.data, num_slots, attributes, self.warnings.add)
         if mesh is None:
             key = None
         else:
@@ -85,13 +85,17 @@ class _SceneExporter:
 
     def add_geometry(self, instance, obj):
         slots = [slot.material for slot in obj.material_slots]
-        mesh_key = self._mesh_key(obj, len(slots))
+        material_keys = [self.material_key(m) for m in slots]
+        # Mesh attributes the materials' shader programs read (UV maps, colours, tangents).
+        attributes = frozenset(name for key in material_keys if key is not None
+                               for name in self.data.materials[key].get("program", {}).get("attributes", ()))
+        mesh_key = self._mesh_key(obj, len(slots), attributes)
         if mesh_key is None:
             return
         self.data.instances.append(InstanceData(
             mesh_key=mesh_key,
             matrix=_matrix(instance.matrix_world),
-            material_keys=[self.material_key(m) for m in slots],
+            material_keys=material_keys,
             object_id=int(obj.pass_index),
             name=obj.name,
             terminator_offset=_terminator_offset(obj),

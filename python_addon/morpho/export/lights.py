@@ -11,8 +11,8 @@ paper's parallel light with a CIE illuminant's SPD (Dong et al. 2006).
 
 import numpy as np
 
-from .shader_graph import ShaderGraph
-from .world import WORLD_CONVERTERS, emitter_spectrum, luminance, radiance_of
+from .shader_graph import Factor, ShaderGraph
+from .world import EMITTER_CONVERTERS, emitter_spectrum, luminance, radiance_of
 
 AREA_SHAPES = ("SQUARE", "RECTANGLE", "DISK", "ELLIPSE")
 
@@ -27,9 +27,9 @@ def light_tint(name, graph, settings=None, base_dir=None):
     graph.setdefault("base_dir", base_dir)
     reader = ShaderGraph(graph, f"Light '{name}'")
     if graph.get("output") is None and not graph["nodes"]:
-        terms = [([1.0, 1.0, 1.0], 1.0, None)]
+        terms = [([1.0, 1.0, 1.0], Factor(1.0), None)]
     else:
-        terms = reader.shader_elements(reader.surface_link(), 1.0, WORLD_CONVERTERS)
+        terms = reader.shader_elements(reader.surface_link(), 1.0, EMITTER_CONVERTERS)
     tint = radiance_of(terms)
     spectrum = emitter_spectrum(terms, settings, reader)
     return tint, spectrum, reader.warnings.messages

@@ -2,19 +2,25 @@
 
 A Morpho material is the sum of its elements (Dong et al. 2006, section 3). Supported nodes:
 Principled BSDF, Diffuse, Glossy, Anisotropic (as Glossy), Glass, Emission, Mix Shader and Add
-Shader, with constant inputs (or RGB / Value nodes linked to them), plus Morpho's own nodes
-(export/morpho_nodes.py: Thin Film, Spectral Conductor, Morpho Material, and a Spectrum on a
-BSDF's Color, which makes that element spectral). The Principled mapping
-follows Cycles' Principled v1 (intern/cycles/kernel/svm/closure.h) and is documented with its
-derivation in docs/BLENDER.md.
+Shader, plus Morpho's own nodes (export/morpho_nodes.py: Thin Film, Spectral Conductor, Morpho
+Material, and a Spectrum on a BSDF's Color, which makes that element spectral). The Principled
+mapping follows Cycles' Principled v1 (intern/cycles/kernel/svm/closure.h) and is documented
+with its derivation in docs/BLENDER.md.
+
+Inputs linked to texture, colour, vector and input nodes (Image Texture, Noise, Color Ramp,
+Math, ...) are compiled into the material's shader program (export/shader_compiler.py): the
+element keeps a neutral constant and names the program slot in its "inputs" ({"color": slot,
+"roughness": slot, "weight": slot}); the material's "program" and "normal" (a linked Normal
+input) go with it. The core evaluates them per hit (core/shading/material_inputs.h).
 
 Each element carries a `weight` (the Mix Shader factors and Principled's lobe weights); for
 diffuse it is the contract's `weight`, for the others an optional multiplier applied after the
-Fresnel term, omitted when it is 1.
+Fresnel term, omitted when it is 1. A linked Mix factor adds a per-hit "weight" input.
 """
 
 from .morpho_nodes import linked_spectrum, with_morpho_nodes
-from .shader_graph import LUMINANCE_REC709, ShaderGraph, with_mix_and_add
+from .shader_compiler import FLOAT, VECTOR, Linked
+from .shader_graph import LUMINANCE_REC709, Factor, ShaderGraph, apply_factor, bind, with_mix_and_add
 
 # Cycles ignores closures weaker than this (CLOSURE_WEIGHT_CUTOFF).
 WEIGHT_CUTOFF = 1e-5
@@ -34,34 +40,55 @@ def _lerp(a, b, t):
     return [x + (y - x) * t for x, y in zip(a, b)]
 
 
+def _as_factor(weight):
+    return weight if isinstance(weight, Factor) else Factor(weight)
+
+
 def _weighted(element, weight):
-    if weight != 1.0:
-        element["weight"] = weight
-    return element
+    return apply_factor(element, _as_factor(weight))
+
+
+def _color(element, color):
+    value = bind(element, "color", color)
+    return value if isinstance(color, Linked) else _non_negative(value)
 
 
 def diffuse_element(color, weight):
-    return {"type": "diffuse", "color": _non_negative(color), "weight": weight}
+    element = {"type": "diffuse"}
+    element["color"] = _color(element, color)
+    return apply_factor(element, _as_factor(weight), always=True)
 
 
 def glossy_element(color, roughness, fresnel, weight, ior=1.5):
-    element = {"type": "glossy", "color": _non_negative(color), "roughness": _clamp01(roughness),
-               "fresnel": fresnel}
+    element = {"type": "glossy"}
+    element["color"] = _color(element, color)
+    element["roughness"] = _clamp01(bind(element, "roughness", roughness))
+    element["fresnel"] = fresnel
     if fresnel == "dielectric":
         element["ior"] = ior
     return _weighted(element, weight)
 
 
 def mirror_element(color, weight):
-    return _weighted({"type": "mirror", "color": _non_negative(color)}, weight)
+    element = {"type": "mirror"}
+    element["color"] = _color(element, color)
+    return _weighted(element, weight)
 
 
 def glass_element(color, ior, weight):
-    return _weighted({"type": "glass", "color": _non_negative(color), "ior": max(ior, 1e-5)}, weight)
+    element = {"type": "glass"}
+    element["color"] = _color(element, color)
+    element["ior"] = max(ior, 1e-5)
+    return _weighted(element, weight)
 
 
 def emission_element(color, strength):
-    return {"type": "emission", "color": _non_negative(color), "strength": strength}
+    """strength: a number or a Factor (a linked Strength or Mix factor makes it per hit)."""
+    element = {"type": "emission"}
+    element["color"] = _color(element, color)
+    factor = _as_factor(strength)
+    element["strength"] = factor.scale
+    return apply_factor(element, Factor(1.0, factor.slot))
 
 
 def _spectral(element, spectrum):
@@ -73,45 +100,53 @@ def _spectral(element, spectrum):
 
 
 def _tint(graph, node):
-    """(colour, spectrum or None) of a BSDF's Color input."""
+    """(colour or Linked, spectrum or None) of a BSDF's Color input."""
     spectrum = linked_spectrum(graph, node, "Color")
-    return ([1.0, 1.0, 1.0] if spectrum else graph.color(node, "Color")), spectrum
+    return ([1.0, 1.0, 1.0] if spectrum else graph.color_input(node, "Color")), spectrum
 
 
-def _warn_normal(graph, node, input_id="Normal"):
-    graph.warn_if_linked(node, input_id, "bump and normal maps are not supported yet and are ignored")
+def _constant_value(graph, node, input_id, consequence):
+    """A float input Morpho takes as a constant: a linked one warns and uses its own value."""
+    if graph.link(node, input_id) is not None and graph.is_program_input(node, input_id):
+        name = graph.nodes[node]["inputs"][input_id]["name"]
+        graph.warn(f"input '{name}' of node {graph.describe(node)} is linked; {consequence}")
+        return graph.own_value(node, input_id)
+    return graph.value(node, input_id)
 
 
 def _diffuse(graph, node, factor, depth):
-    if graph.value(node, "Roughness") > 0.0:
+    if not graph.is_program_input(node, "Roughness") and graph.value(node, "Roughness") > 0.0:
         graph.warn(f"node {graph.describe(node)}: Oren-Nayar roughness is not supported yet; "
                    "rendered as Lambertian")
-    _warn_normal(graph, node)
+    graph.normal_input(node)
     color, spectrum = _tint(graph, node)
     return [_spectral(diffuse_element(color, factor), spectrum)]
 
 
 def _glossy(graph, node, factor, depth):
-    _warn_normal(graph, node)
+    graph.normal_input(node)
     color, spectrum = _tint(graph, node)
     if graph.prop(node, "distribution") == "SHARP":
         return [_spectral(mirror_element(color, factor), spectrum)]
     if graph.node_type(node) == "BSDF_ANISOTROPIC" and graph.value(node, "Anisotropy") != 0.0:
         graph.warn(f"node {graph.describe(node)}: anisotropy is not supported yet; rendered isotropic")
-    return [_spectral(glossy_element(color, graph.value(node, "Roughness"), "none", factor), spectrum)]
+    roughness = graph.value_input(node, "Roughness")
+    return [_spectral(glossy_element(color, roughness, "none", factor), spectrum)]
 
 
 def _glass(graph, node, factor, depth):
-    _warn_normal(graph, node)
-    if graph.prop(node, "distribution") != "SHARP" and graph.value(node, "Roughness") > 0.0:
+    graph.normal_input(node)
+    roughness = _constant_value(graph, node, "Roughness", "rough glass is not supported yet; rendered smooth")
+    if graph.prop(node, "distribution") != "SHARP" and roughness > 0.0:
         graph.warn(f"node {graph.describe(node)}: rough glass is not supported yet; rendered smooth")
     color, spectrum = _tint(graph, node)
-    return [_spectral(glass_element(color, graph.value(node, "IOR"), factor), spectrum)]
+    ior = _constant_value(graph, node, "IOR", "a per-hit IOR is not supported yet; using its own value")
+    return [_spectral(glass_element(color, ior, factor), spectrum)]
 
 
 def _emission(graph, node, factor, depth):
-    strength = graph.value(node, "Strength") * factor
-    if strength == 0.0:
+    strength = graph.times(_as_factor(factor), graph.value_input(node, "Strength"))
+    if strength.scale == 0.0:
         return []
     color, spectrum = _tint(graph, node)
     return [_spectral(emission_element(color, strength), spectrum)]
@@ -141,7 +176,10 @@ def principled_elements(params, factor=1.0):
     1 - transmission·(1 - metallic); glass with the base colour, weight
     transmission·(1 - metallic); clearcoat as a Schlick lobe with F0 = 0.04 (IOR 1.5), weight
     0.25·clearcoat, roughness "Clearcoat Roughness"; emission colour × strength.
+    The core's principled_v1 operation (core/shading/op_bsdf_inputs.cpp) computes the same
+    per hit when inputs are linked.
     """
+    factor = _as_factor(factor)
     base = _non_negative(params["Base Color"])
     metallic = _clamp01(params["Metallic"])
     transmission = _clamp01(params["Transmission"])
@@ -164,9 +202,9 @@ def principled_elements(params, factor=1.0):
     clearcoat = max(params["Clearcoat"], 0.0)
     if clearcoat > WEIGHT_CUTOFF:
         elements.append(glossy_element([0.04] * 3, params["Clearcoat Roughness"], "schlick",
-                                       factor * 0.25 * clearcoat))
-    strength = params["Emission Strength"] * factor
-    if strength != 0.0 and max(params["Emission"]) > 0.0:
+                                       factor * (0.25 * clearcoat)))
+    strength = factor * params["Emission Strength"]
+    if strength.scale != 0.0 and max(params["Emission"]) > 0.0:
         elements.append(emission_element(params["Emission"], strength))
     return elements
 
@@ -175,16 +213,74 @@ _PRINCIPLED_COLORS = ("Base Color", "Subsurface Color", "Emission")
 _PRINCIPLED_VALUES = ("Subsurface", "Metallic", "Specular", "Specular Tint", "Roughness",
                       "Anisotropic", "Sheen", "Clearcoat", "Clearcoat Roughness", "IOR",
                       "Transmission", "Transmission Roughness", "Emission Strength", "Alpha")
+# Inputs of the core's principled_v1 operation, in its argument order, with their kinds.
+_PRINCIPLED_OP_INPUTS = (("Base Color", VECTOR), ("Subsurface", FLOAT), ("Subsurface Color", VECTOR),
+                         ("Metallic", FLOAT), ("Specular", FLOAT), ("Specular Tint", FLOAT),
+                         ("Roughness", FLOAT), ("Transmission", FLOAT), ("Clearcoat", FLOAT))
+_PRINCIPLED_LINKABLE = tuple(key for key, _ in _PRINCIPLED_OP_INPUTS) + (
+    "Emission", "Emission Strength", "Clearcoat Roughness")
+
+
+def _principled_params(graph, node):
+    """The Principled inputs as constants (a linked one as its own value, for the checks)."""
+    params = {}
+    for key in _PRINCIPLED_COLORS + _PRINCIPLED_VALUES:
+        if graph.is_program_input(node, key):
+            params[key] = graph.own_value(node, key)
+            if key in _PRINCIPLED_COLORS:
+                params[key] = graph.own_color(node, key)
+        elif key in _PRINCIPLED_COLORS:
+            params[key] = graph.color(node, key)
+        else:
+            params[key] = graph.value(node, key)
+    return params
+
+
+def _linked_principled(graph, node, factor, params):
+    """Principled with linked inputs: the core's principled_v1 operation computes the lobes'
+    colours and weights per hit; lobes that constant inputs rule out are left out."""
+    compiler, builder = graph.compiler, graph.compiler.builder
+    linked = {key for key, _ in _PRINCIPLED_OP_INPUTS if graph.is_program_input(node, key)}
+    inputs = [compiler.input(node, key, kind).slot for key, kind in _PRINCIPLED_OP_INPUTS]
+    widths = (3, 1, 3, 1, 1, 3, 1, 1)
+    outputs = [builder.allocate([0.0] * w) for w in widths]
+    compiler.emit("principled_v1", *inputs, *outputs)
+    diffuse_color, diffuse_weight, f0, specular_weight, glass_weight, glass_color, roughness, clearcoat = outputs
+
+    def may_be(key, predicate):
+        return key in linked or predicate(params[key])
+
+    metallic_below_one = may_be("Metallic", lambda v: v < 1.0)
+    transmission_on = may_be("Transmission", lambda v: v > WEIGHT_CUTOFF)
+    elements = []
+    if metallic_below_one and may_be("Transmission", lambda v: v < 1.0):
+        elements.append(diffuse_element(Linked(diffuse_color, VECTOR),
+                                        graph.times(factor, Linked(diffuse_weight, FLOAT))))
+    if may_be("Specular", lambda v: v > 0.0) or may_be("Metallic", lambda v: v > 0.0):
+        elements.append(glossy_element(Linked(f0, VECTOR), Linked(roughness, FLOAT), "schlick",
+                                       graph.times(factor, Linked(specular_weight, FLOAT))))
+    if transmission_on and metallic_below_one:
+        elements.append(glass_element(Linked(glass_color, VECTOR), params["IOR"],
+                                      graph.times(factor, Linked(glass_weight, FLOAT))))
+    if may_be("Clearcoat", lambda v: v > WEIGHT_CUTOFF):
+        elements.append(glossy_element([0.04] * 3, graph.value_input(node, "Clearcoat Roughness"), "schlick",
+                                       graph.times(factor, Linked(clearcoat, FLOAT))))
+    emission = graph.color_input(node, "Emission")
+    strength = graph.times(factor, graph.value_input(node, "Emission Strength"))
+    if strength.scale != 0.0 and (isinstance(emission, Linked) or max(emission) > 0.0):
+        elements.append(emission_element(emission, strength))
+    return elements
 
 
 def _principled(graph, node, factor, depth):
-    params = {key: graph.color(node, key) for key in _PRINCIPLED_COLORS}
-    params.update({key: graph.value(node, key) for key in _PRINCIPLED_VALUES})
+    params = _principled_params(graph, node)
     unsupported = [
-        (params["Subsurface"] > WEIGHT_CUTOFF, "subsurface scattering is rendered as diffuse"),
+        (graph.is_program_input(node, "Subsurface") or params["Subsurface"] > WEIGHT_CUTOFF,
+         "subsurface scattering is rendered as diffuse"),
         (params["Sheen"] > WEIGHT_CUTOFF, "sheen is not supported yet and is ignored"),
         (params["Anisotropic"] != 0.0, "anisotropy is not supported yet; rendered isotropic"),
-        (params["Alpha"] < 1.0, "alpha (transparency) is not supported yet; rendered opaque"),
+        (graph.is_program_input(node, "Alpha") or params["Alpha"] < 1.0,
+         "alpha (transparency) is not supported yet; rendered opaque"),
         (params["Transmission"] > WEIGHT_CUTOFF and params["Metallic"] < 1.0
          and (params["Roughness"] > 0.0 or params["Transmission Roughness"] > 0.0),
          "rough transmission is not supported yet; rendered as smooth glass"),
@@ -192,8 +288,12 @@ def _principled(graph, node, factor, depth):
     for condition, text in unsupported:
         if condition:
             graph.warn(f"node {graph.describe(node)}: {text}")
-    for input_id in ("Normal", "Clearcoat Normal", "Tangent"):
-        _warn_normal(graph, node, input_id)
+    graph.normal_input(node, "Normal")
+    for input_id in ("Clearcoat Normal", "Tangent"):
+        graph.warn_if_linked(node, input_id, "a separate clearcoat normal and tangents are not supported "
+                                             "yet and are ignored")
+    if any(graph.is_program_input(node, key) for key in _PRINCIPLED_LINKABLE):
+        return _linked_principled(graph, node, _as_factor(factor), params)
     return principled_elements(params, factor)
 
 
@@ -211,7 +311,13 @@ def material_from_graph(name, graph):
     """A material's node graph -> (material dict, warnings)."""
     reader = ShaderGraph(graph, f"Material '{name}'")
     elements = reader.shader_elements(reader.surface_link(), 1.0, MATERIAL_CONVERTERS)
-    return {"name": name, "elements": elements}, reader.warnings.messages
+    desc = {"name": name, "elements": elements}
+    bound = any("inputs" in e for e in elements) or reader.normal_slot is not None
+    if bound:
+        desc["program"] = reader.program()
+        if reader.normal_slot is not None:
+            desc["normal"] = reader.normal_slot
+    return desc, reader.warnings.messages
 
 
 def material_from_viewport_color(name, diffuse_color):

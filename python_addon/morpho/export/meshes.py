@@ -5,11 +5,22 @@ property's own type, which is several times faster than converting (shared/TOOLC
 Normals follow what Cycles renders: none for flat-shaded meshes (the core uses the geometric
 normal), vertex normals for smooth faces, Blender's split (corner) normals when the mesh has
 custom normals or Auto Smooth.
+
+Shader programs name the mesh attributes they read (export/node_ops.py); only those are
+exported, per triangle corner, float32 (T*3, C): UV maps and colour attributes by name, "$uv"
+and "$color" for the render ones, "$tangent:<UV map>" for MikkTSpace tangents with their
+bitangent sign (Blender's calc_tangents, as Cycles uses), and other mesh attributes by name.
 """
 
 import numpy as np
 
 from .scene_data import MeshData
+
+DEFAULT_UV = "$uv"
+DEFAULT_COLOR = "$color"
+TANGENT_PREFIX = "$tangent:"
+_COMPONENTS = {"FLOAT": 1, "INT": 1, "BOOLEAN": 1, "INT8": 1, "FLOAT2": 2, "FLOAT_VECTOR": 3,
+               "FLOAT_COLOR": 4, "BYTE_COLOR": 4}
 
 
 def _get(collection, attribute, dtype, count, width=1):
@@ -58,7 +69,85 @@ def _corner_uvs(mesh, loops):
     return np.take(loop_uvs, loops, axis=0)
 
 
-def mesh_data(name, mesh, num_slots):
+def _per_corner(values, domain, mesh, triangles, loops):
+    """Per-domain values (N, C) -> per corner (T*3, C)."""
+    if domain == "CORNER":
+        return np.take(values, loops, axis=0)
+    if domain == "POINT":
+        return np.take(values, triangles.reshape(-1), axis=0)
+    polygons = _get(mesh.loop_triangles, "polygon_index", np.uint32, len(mesh.loop_triangles))
+    return np.repeat(np.take(values, polygons, axis=0), 3, axis=0)
+
+
+def _color_attribute(mesh, attribute, triangles, loops):
+    values = _get(attribute.data, "color", np.float32, len(attribute.data), 4)  # scene linear
+    return _per_corner(values, attribute.domain, mesh, triangles, loops)
+
+
+def _tangents(mesh, uv_name, loops, warn):
+    layer = mesh.uv_layers.get(uv_name) if uv_name else next((uv for uv in mesh.uv_layers if uv.active_render), None)
+    if layer is None:
+        warn(f"has no UV map '{uv_name}' for tangents; normal maps render flat")
+        return None
+    try:
+        mesh.calc_tangents(uvmap=layer.name)
+    except RuntimeError as error:
+        warn(f"cannot compute tangents ({error}); normal maps render flat")
+        return None
+    count = len(mesh.loops)
+    tangent = _get(mesh.loops, "tangent", np.float32, count, 3)
+    sign = _get(mesh.loops, "bitangent_sign", np.float32, count)
+    return np.ascontiguousarray(np.take(np.column_stack([tangent, sign]), loops, axis=0))
+
+
+def _attribute(mesh, name, triangles, loops, warn):
+    """One named attribute per corner, or None (with a warning) when the mesh lacks it."""
+    if name == DEFAULT_UV:
+        return None  # corner_uvs
+    if name.startswith(TANGENT_PREFIX):
+        return _tangents(mesh, name[len(TANGENT_PREFIX):], loops, warn)
+    if name == DEFAULT_COLOR:
+        index = mesh.color_attributes.render_color_index
+        if index < 0 or index >= len(mesh.color_attributes):
+            return None
+        return _color_attribute(mesh, mesh.color_attributes[index], triangles, loops)
+    layer = mesh.uv_layers.get(name)
+    if layer is not None:
+        return np.take(_get(layer.data, "uv", np.float32, len(mesh.loops), 2), loops, axis=0)
+    attribute = mesh.attributes.get(name)
+    if attribute is None or attribute.data_type not in _COMPONENTS or attribute.domain == "EDGE":
+        if attribute is not None:
+            warn(f"attribute '{name}' ({attribute.data_type}, {attribute.domain}) is not supported")
+        return None
+    if attribute.data_type in ("FLOAT_COLOR", "BYTE_COLOR"):
+        return _color_attribute(mesh, attribute, triangles, loops)
+    components = _COMPONENTS[attribute.data_type]
+    key = "vector" if components == 3 else "value"
+    raw_type = np.float32 if attribute.data_type.startswith("FLOAT") else (
+        bool if attribute.data_type == "BOOLEAN" else np.int32)
+    values = _get(attribute.data, key, raw_type, len(attribute.data), components).astype(np.float32)
+    return _per_corner(values.reshape(len(attribute.data), components), attribute.domain, mesh, triangles, loops)
+
+
+def _attributes(mesh, names, triangles, loops, warn):
+    out = {}
+    for name in sorted(names):
+        values = _attribute(mesh, name, triangles, loops, warn)
+        if values is not None:
+            out[name] = np.ascontiguousarray(values, dtype=np.float32).reshape(len(triangles) * 3, -1)
+    return out
+
+
+def _texture_space(mesh):
+    """Blender's texture space [location, size] for Generated coordinates."""
+    location = getattr(mesh, "texspace_location", None)
+    size = getattr(mesh, "texspace_size", None)
+    if location is None or size is None:
+        return None
+    return np.array([list(location), list(size)], dtype=np.float32)
+
+
+def mesh_data(name, mesh, num_slots, attributes=(), warn=None):
     """MeshData for a bpy Mesh, or None when it has no faces.
 
     Material indices are clamped to the object's slots, as Blender and Cycles do; they are
@@ -70,8 +159,8 @@ def mesh_data(name, mesh, num_slots):
         return None
     vertices = _get_padded_vertices(mesh)
     triangles = _get(mesh.loop_triangles, "vertices", np.uint32, num_triangles, 3)
-    # Corner -> loop indices, needed only to read per-loop data (UVs, split normals).
-    needs_loops = bool(mesh.uv_layers) or mesh.has_custom_normals or mesh.use_auto_smooth
+    # Corner -> loop indices, needed only to read per-loop data (UVs, split normals, attributes).
+    needs_loops = bool(mesh.uv_layers) or mesh.has_custom_normals or mesh.use_auto_smooth or bool(attributes)
     loops = _get(mesh.loop_triangles, "loops", np.uint32, num_triangles * 3) if needs_loops else None
 
     material_indices = None
@@ -88,4 +177,7 @@ def mesh_data(name, mesh, num_slots):
         corner_normals=_corner_normals(mesh, triangles, loops),
         corner_uvs=_corner_uvs(mesh, loops),
         material_indices=material_indices,
+        attributes=_attributes(mesh, attributes, triangles, loops,
+                               lambda text: (warn or (lambda _: None))(f"Mesh '{name}': {text}")),
+        texture_space=_texture_space(mesh),
     )

@@ -14,7 +14,7 @@ Plain properties:
 
 import math
 
-from .shader_graph import SPECTRUM_NODE
+from .shader_graph import SPECTRUM_NODE, Factor, apply_factor
 from .spectra import spectrum_from_params
 
 THIN_FILM_NODE = "MorphoNodeThinFilm"
@@ -158,17 +158,28 @@ def _node_warn(graph, node):
     return lambda text: graph.warn(f"node {graph.describe(node)} {text}")
 
 
+def _per_hit_weight(element, factor):
+    """A linked Mix factor on the way to a Morpho element: its per-hit weight input."""
+    if element is not None and isinstance(factor, Factor) and factor.slot is not None:
+        apply_factor(element, Factor(1.0, factor.slot))
+    return [] if element is None else [element]
+
+
+def _scale(factor):
+    return factor.scale if isinstance(factor, Factor) else factor
+
+
 def _thin_film(graph, node, factor, depth):
     element = thin_film_element(graph.nodes[node].get("properties", {}),
                                 graph.value(node, "Thickness Scale"), graph.value(node, "Roughness"),
-                                _node_warn(graph, node), factor)
-    return [] if element is None else [element]
+                                _node_warn(graph, node), _scale(factor))
+    return _per_hit_weight(element, factor)
 
 
 def _conductor(graph, node, factor, depth):
     element = conductor_element(graph.nodes[node].get("properties", {}), graph.value(node, "Roughness"),
-                                _node_warn(graph, node), factor)
-    return [] if element is None else [element]
+                                _node_warn(graph, node), _scale(factor))
+    return _per_hit_weight(element, factor)
 
 
 def _morpho_material(graph, node, factor, depth, converters):
@@ -180,7 +191,7 @@ def _morpho_material(graph, node, factor, depth, converters):
         elements += graph.shader_elements(graph.link(node, input_id), factor, converters, depth)
     reflectance = linked_spectrum(graph, node, "Reflectance")
     if reflectance is not None:
-        elements.append(spectral_diffuse_element(reflectance, factor))
+        elements += _per_hit_weight(spectral_diffuse_element(reflectance, _scale(factor)), factor)
     if not any(graph.link(node, i) for i in ("Shader", "Spectral", "Reflectance")):
         graph.warn(f"node {graph.describe(node)} has nothing connected to its inputs; it renders black")
     return elements

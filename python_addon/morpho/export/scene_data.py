@@ -20,6 +20,8 @@ class MeshData:
     corner_normals: Optional[np.ndarray] = None    # float32 (T*3, 3); None: flat shading
     corner_uvs: Optional[np.ndarray] = None        # float32 (T*3, 2)
     material_indices: Optional[np.ndarray] = None  # uint32 (T,); None: slot 0 everywhere
+    attributes: dict = field(default_factory=dict)  # name -> float32 (T*3, C) for shader programs
+    texture_space: Optional[np.ndarray] = None       # float32 (2, 3): location, size (Generated)
 
     @property
     def num_triangles(self):

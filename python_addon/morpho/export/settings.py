@@ -70,6 +70,8 @@ def render_settings(morpho, render, frame=1, base_dir=None, layer=""):
         "transparent": bool(render.film_transparent),
         "tile_size": DEFAULT_TILE_SIZE,
         "seed": int(morpho.seed),
+        "filter_width": float(getattr(morpho, "filter_width", 1.0)),
+        "texture_memory_mb": float(getattr(morpho, "texture_memory_mb", 1024.0)),
         "rows_bottom_up": True,
         "mode": morpho.mode,
         "upsampling": morpho.upsampling,

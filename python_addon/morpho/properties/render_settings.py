@@ -29,6 +29,18 @@ class MorphoRenderSettings(bpy.types.PropertyGroup):
         description="Seed of the sample pattern",
         default=0, min=0,
     )
+    filter_width: bpy.props.FloatProperty(
+        name="Filter Width",
+        description="Width of the pixel's box filter in pixels: camera samples spread over this much of "
+                    "each pixel around its centre (0 samples pixel centres only)",
+        default=1.0, min=0.0, max=1.0, subtype="PIXEL",
+    )
+    texture_memory_mb: bpy.props.FloatProperty(
+        name="Texture Cache",
+        description="Memory for image textures (OpenImageIO's texture cache, MB): tiles beyond it are "
+                    "read again from their files when needed",
+        default=1024.0, min=16.0, soft_max=16384.0,
+    )
     mode: bpy.props.EnumProperty(
         name="Mode", description="Where Morpho does spectral work", items=numbered(settings.MODES),
         default="hybrid",

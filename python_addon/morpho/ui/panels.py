@@ -30,7 +30,8 @@ class MorphoRenderPanel:
 
 class RENDER_PT_morpho_sampling(MorphoRenderPanel, bpy.types.Panel):
     bl_label = "Sampling"
-    properties = (("scene.morpho", "samples", None), ("scene.morpho", "seed", None))
+    properties = (("scene.morpho", "samples", None), ("scene.morpho", "seed", None),
+                  ("scene.morpho", "filter_width", None))
 
 
 class RENDER_PT_morpho_light_paths(MorphoRenderPanel, bpy.types.Panel):
@@ -47,7 +48,7 @@ class RENDER_PT_morpho_film(MorphoRenderPanel, bpy.types.Panel):
 class RENDER_PT_morpho_performance(MorphoRenderPanel, bpy.types.Panel):
     bl_label = "Performance"
     bl_options = {"DEFAULT_CLOSED"}
-    properties = (("scene.morpho", "threads", None),)
+    properties = (("scene.morpho", "threads", None), ("scene.morpho", "texture_memory_mb", None))
 
 
 def _classes():

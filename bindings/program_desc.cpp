@@ -1,0 +1,206 @@
+#include "program_desc.h"
+
+#include <pybind11/numpy.h>
+#include <pybind11/stl.h>
+
+#include <cmath>
+
+#include "base/error.h"
+#include "bindings.h"
+#include "numpy_arrays.h"
+#include "scene_desc.h"
+
+namespace morpho::bindings {
+namespace {
+
+template <class T>
+std::vector<T> numbers(const DictReader& d, const char* key) {
+  if (!d.has(key)) return {};
+  py::array_t<T, py::array::c_style | py::array::forcecast> a;
+  try {
+    a = py::array_t<T, py::array::c_style | py::array::forcecast>::ensure(d.get(key));
+  } catch (const py::error_already_set&) {
+  }
+  if (!a || a.ndim() != 1) d.fail(key, "must be a flat sequence of numbers");
+  return std::vector<T>(a.data(), a.data() + a.size());
+}
+
+std::vector<std::string> strings(const DictReader& d, const char* key) {
+  if (!d.has(key)) return {};
+  try {
+    return py::cast<std::vector<std::string>>(d.get(key));
+  } catch (const py::cast_error&) {
+    d.fail(key, "must be a list of strings");
+  }
+}
+
+ImageColorSpace colorspace_from_name(const DictReader& d) {
+  // Blender's colour space names (colorspace_settings.name) as Cycles groups them.
+  const std::string name = d.get_string("colorspace", "sRGB");
+  if (name == "sRGB") return ImageColorSpace::Srgb;
+  if (name == "Non-Color" || name == "Raw") return ImageColorSpace::NonColor;
+  if (name == "Linear" || name == "Linear ACES" || name == "XYZ" || name == "Linear ACEScg") return ImageColorSpace::Linear;
+  if (name == "Filmic Log") return ImageColorSpace::FilmicLog;
+  d.fail("colorspace", "is not one Morpho reads ('" + name + "'; expected sRGB, Non-Color, Raw, Linear or Filmic Log)");
+}
+
+ImageAlpha alpha_from_name(const DictReader& d) {
+  const std::string name = d.get_string("alpha", "STRAIGHT");
+  if (name == "STRAIGHT") return ImageAlpha::Straight;
+  if (name == "PREMUL") return ImageAlpha::Premultiplied;
+  if (name == "CHANNEL_PACKED") return ImageAlpha::ChannelPacked;
+  if (name == "NONE") return ImageAlpha::None;
+  d.fail("alpha", "must be STRAIGHT, PREMUL, CHANNEL_PACKED or NONE (Blender's alpha_mode)");
+}
+
+}  // namespace
+
+ImageDesc image_from_dict(const py::handle& obj) {
+  const DictReader d(obj, "image");
+  ImageDesc desc;
+  desc.name = d.get_string("name", "Image");
+  const DictReader named(obj, "image '" + desc.name + "'");
+  desc.path = named.get_string("path", "");
+  desc.tiles = numbers<int>(named, "tiles");
+  desc.colorspace = colorspace_from_name(named);
+  desc.alpha = alpha_from_name(named);
+  desc.pixels_premultiplied = named.get_bool("premultiplied", false);
+  if (named.has("pixels")) {
+    const py::object pixels = named.get("pixels");
+    if (!py::isinstance<py::array>(pixels)) named.fail("pixels", "must be a numpy array (height, width, channels)");
+    py::array a = py::reinterpret_borrow<py::array>(pixels);
+    const bool u8 = a.dtype().is(py::dtype::of<uint8_t>());
+    if (!u8 && !a.dtype().is(py::dtype::of<float>())) named.fail("pixels", "must be float32 or uint8");
+    if (a.ndim() != 3 || !(a.flags() & py::array::c_style)) named.fail("pixels", "must be a C-contiguous (height, width, channels) array");
+    desc.height = int(a.shape(0));
+    desc.width = int(a.shape(1));
+    desc.channels = int(a.shape(2));
+    // Keeps the array alive as long as the image table reads it; released under the GIL.
+    auto* held = new py::object(a);
+    desc.pixels = std::shared_ptr<const void>(held, [](const void* p) {
+      py::gil_scoped_acquire gil;
+      delete static_cast<const py::object*>(p);
+    });
+    if (u8) desc.pixels_u8 = static_cast<const uint8_t*>(a.data());
+    else desc.pixels_f32 = static_cast<const float*>(a.data());
+  }
+  return desc;
+}
+
+std::shared_ptr<ShaderProgram> program_from_dict(const py::handle& obj, Scene* scene, const std::string& owner) {
+  const DictReader d(obj, owner + " program");
+  ProgramDesc desc;
+  desc.op_names = strings(d, "ops");
+  desc.code = numbers<int32_t>(d, "code");
+  desc.stack = numbers<float>(d, "stack");
+  desc.constants = numbers<float>(d, "constants");
+  desc.attribute_names = strings(d, "attributes");
+  std::vector<ImageDesc> images;
+  if (d.has("images")) {
+    for (const py::handle image : py::iter(d.get("images"))) images.push_back(image_from_dict(image));
+  }
+  desc.image_count = images.size();
+  auto program = std::make_shared<ShaderProgram>(desc, owner);
+  if (scene != nullptr) {
+    std::vector<int32_t> ids;
+    for (const std::string& name : desc.attribute_names) ids.push_back(scene->attribute_id(name));
+    program->bind_attributes(std::move(ids));
+    if (!images.empty()) {
+      ImageTable& table = scene->images();
+      std::vector<int32_t> image_ids;
+      for (const ImageDesc& image : images) image_ids.push_back(table.add(image));
+      program->bind_images(&table, std::move(image_ids));
+    }
+  }
+  return program;
+}
+
+void bindings_from_dict(const py::handle& obj, uint32_t element, const std::string& what, std::vector<InputBinding>& out) {
+  const DictReader d(obj, what + " inputs");
+  const std::pair<const char*, BoundField> fields[] = {
+      {"color", BoundField::Color}, {"weight", BoundField::Weight}, {"roughness", BoundField::Roughness}};
+  for (const auto& [key, field] : fields) {
+    if (d.has(key)) out.push_back({element, field, d.get_int(key, 0)});
+  }
+}
+
+namespace {
+
+// Evaluates a program at points without a mesh (tests of the add-on's compiler against the core).
+py::array_t<float> run_shader_program(const py::object& program_desc, const std::vector<std::pair<int, int>>& outputs,
+                                      const py::object& position, const py::object& normal, const py::object& incoming,
+                                      bool backfacing) {
+  const std::shared_ptr<ShaderProgram> program = program_from_dict(program_desc, nullptr, "run_shader_program");
+  const py::array p = require_array<float>(position, "position", "float32", -1, 3);
+  const py::ssize_t n = p.shape(0);
+  const py::array nn = require_array<float>(normal, "normal", "float32", n, 3);
+  const py::array in = require_array<float>(incoming, "incoming", "float32", n, 3);
+  int width = 0;
+  for (const auto& [slot, w] : outputs) {
+    if (slot < 0 || w < 1 || size_t(slot) + size_t(w) > program->slot_count()) throw py::value_error("outputs: slot out of range");
+    width += w;
+  }
+  py::array_t<float> result({n, py::ssize_t(width)});
+  float* r = result.mutable_data();
+  const float* pp = static_cast<const float*>(p.data());
+  const float* np_ = static_cast<const float*>(nn.data());
+  const float* ip = static_cast<const float*>(in.data());
+  std::vector<float> stack(program->stack_size());
+  for (py::ssize_t i = 0; i < n; ++i) {
+    ShadingContext ctx;
+    ctx.p = Vec3(pp[3 * i], pp[3 * i + 1], pp[3 * i + 2]);
+    ctx.n = ctx.ng = Vec3(np_[3 * i], np_[3 * i + 1], np_[3 * i + 2]);
+    ctx.incoming = Vec3(ip[3 * i], ip[3 * i + 1], ip[3 * i + 2]);
+    ctx.backfacing = backfacing;
+    ctx.set_offsets();
+    program->evaluate(ctx, stack.data());
+    for (const auto& [slot, w] : outputs) {
+      for (int k = 0; k < w; ++k) *r++ = stack[size_t(slot + k)];
+    }
+  }
+  return result;
+}
+
+}  // namespace
+
+void bind_shading(py::module_& m) {
+  m.def(
+      "shader_ops",
+      []() {
+        py::list out;
+        for (const OpDef* op : shader_ops()) {
+          py::dict d;
+          d["name"] = op->name;
+          d["signature"] = op->signature;
+          d["reads_context"] = op->reads_context;
+          py::list modes;
+          for (const char* mode : op->modes) modes.append(mode);
+          d["modes"] = modes;
+          out.append(d);
+        }
+        return out;
+      },
+      "The shader VM's operations: name, signature (one character per argument: p parameter, f/v "
+      "float/vector input slot, F/V output slot, c/n constants offset and count, i image, a "
+      "attribute) and the names of their first parameter's modes.");
+  m.def(
+      "shader_program_info",
+      [](const py::object& desc) {
+        const std::shared_ptr<ShaderProgram> program = program_from_dict(desc, nullptr, "shader_program_info");
+        py::dict d;
+        d["instructions"] = program->instruction_count();
+        d["folded"] = program->folded_count();
+        d["slots"] = program->slot_count();
+        py::list constant;
+        for (size_t s = 0; s < program->slot_count(); ++s) constant.append(program->is_constant(int32_t(s)));
+        d["constant_slots"] = constant;
+        return d;
+      },
+      py::arg("program"), "Loads a program dict (validated, constant-folded): instruction counts and which slots are constant.");
+  m.def("run_shader_program", &run_shader_program, py::arg("program"), py::arg("outputs"), py::arg("position"),
+        py::arg("normal"), py::arg("incoming"), py::arg("backfacing") = false,
+        "Evaluates a program dict at points off any mesh (no attributes, no images); outputs is a list of "
+        "(slot, width). Returns float32 (N, sum of widths).");
+}
+
+}  // namespace morpho::bindings
