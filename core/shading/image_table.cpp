@@ -252,6 +252,7 @@ int32_t ImageTable::add(const ImageDesc& desc) {
       warnings_.push_back(what + " has no file path; it renders magenta");
     } else if (!ts->get_imagespec(uname, 0, spec) || spec.width < 1 || spec.height < 1 || spec.nchannels < 1) {
       std::string error = ts->geterror();
+      error = error.substr(0, error.find('\n'));  // OIIO repeats itself on further lines
       if (error.empty()) error = "it has no pixels";
       warnings_.push_back(what + ": cannot read '" + name + "' (" + error + "); it renders magenta");
     } else {

@@ -26,13 +26,20 @@ float* alpha_of(Element& element) {
 }
 
 float finite_non_negative(float v) { return std::isfinite(v) && v > 0.0f ? v : 0.0f; }
+float finite(float v) { return std::isfinite(v) ? v : 0.0f; }
 
 void apply(Element& element, const InputBinding& b, const float* stack, float authored_scale) {
   switch (b.field) {
     case BoundField::Color: {
       Tint& t = *tint_of(element);
-      t.rgb = Rgb(finite_non_negative(stack[b.slot]), finite_non_negative(stack[b.slot + 1]),
-                  finite_non_negative(stack[b.slot + 2]));
+      if (std::holds_alternative<EmissionElement>(element)) {
+        // As in Cycles, a node-computed emission colour may be negative (node values shown as
+        // Emission, EXR output); reflectances stay physical.
+        t.rgb = Rgb(finite(stack[b.slot]), finite(stack[b.slot + 1]), finite(stack[b.slot + 2]));
+      } else {
+        t.rgb = Rgb(finite_non_negative(stack[b.slot]), finite_non_negative(stack[b.slot + 1]),
+                    finite_non_negative(stack[b.slot + 2]));
+      }
       break;
     }
     case BoundField::Weight:

@@ -19,7 +19,7 @@ namespace morpho {
 
 // Which element field a program slot drives.
 enum class BoundField : uint8_t {
-  Color,      // the tint's RGB (vector slot), clamped to >= 0
+  Color,      // the tint's RGB (vector slot), clamped to >= 0 (emission: any finite value, as Cycles)
   Weight,     // multiplies the tint's scale (float slot), clamped to >= 0
   Roughness,  // glossy or film roughness (float slot): alpha = clamp(r, 0, 1)^2
 };

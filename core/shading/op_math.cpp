@@ -60,7 +60,9 @@ void op_vector_math(const int32_t* a, EvalState& s) {
 // Cycles' svm_node_clamp; RANGE swaps min and max when min > max.
 void op_clamp(const int32_t* a, EvalState& s) {
   const float value = s.f(a[1]), lo = s.f(a[2]), hi = s.f(a[3]);
-  s.set(a[4], (a[0] == 1 && lo > hi) ? clamp(value, hi, lo) : clamp(value, lo, hi));
+  // Cycles' clamp(a, mn, mx) = min(max(a, mn), mx): with min > max, MINMAX gives max.
+  auto cycles_clamp = [](float v, float mn, float mx) { return std::fmin(std::fmax(v, mn), mx); };
+  s.set(a[4], (a[0] == 1 && lo > hi) ? cycles_clamp(value, hi, lo) : cycles_clamp(value, lo, hi));
 }
 
 float smootherstep(float edge0, float edge1, float x) {

@@ -123,7 +123,7 @@ void op_bump(const int32_t* a, EvalState& s) {
 constexpr OpDef kLayerWeight{"layer_weight", "pfvF", op_layer_weight, true, kLayerWeightModes};
 constexpr OpDef kFresnel{"fresnel", "fvF", op_fresnel, true};
 constexpr OpDef kNormalMap{"normal_map", "pavfV", op_normal_map, true, kNormalMapSpaces};
-constexpr OpDef kBump{"bump", "ppffffvV", op_bump, true};
+constexpr OpDef kBump{"bump", "ppfffffvV", op_bump, true};
 constexpr const OpDef* kOps[] = {&kLayerWeight, &kFresnel, &kNormalMap, &kBump};
 
 }  // namespace

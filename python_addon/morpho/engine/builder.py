@@ -8,12 +8,25 @@ renders, as Cycles renders a material whose texture is missing.
 """
 
 
+def _without_program(desc):
+    """The material with constant inputs only (its per-hit inputs and program left out)."""
+    elements = [{k: v for k, v in e.items() if k != "inputs"} for e in desc.get("elements", [])]
+    return {k: v for k, v in dict(desc, elements=elements).items() if k not in ("program", "normal")}
+
+
 def _add_material(core, scene, desc, warn):
     try:
         return scene.add_material(desc)
-    except ValueError:
+    except ValueError as error:
         if warn is None:
             raise
+        if "program" in desc:
+            warn(f"{error}; the material's textures and node inputs are left out")
+            desc = _without_program(desc)
+            try:
+                return scene.add_material(desc)
+            except ValueError:
+                pass
     # Find the elements the core rejects, on a scratch scene, and keep the others.
     kept = []
     for element in desc.get("elements", []):

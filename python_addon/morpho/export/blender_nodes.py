@@ -2,7 +2,8 @@
 
 Only nodes reachable from the active output are read. Node groups are expanded in place (inner
 nodes are named "<group node>/<inner node>"), reroutes are followed, muted nodes pass through
-their internal links (as Blender evaluates them), muted or invalid links are dropped. An
+their internal links (as Blender evaluates them), muted or invalid links, and links from or to
+sockets the node hides for its mode, are dropped. An
 unlinked Group Output or Group Input socket becomes a constant node holding its value, as Cycles
 inlines it. Cyclic or empty node groups are left out with a warning naming the group node.
 
@@ -108,7 +109,8 @@ class _Level:
         self.parent = parent
         self.links = {}
         for link in tree.links:
-            if link.is_muted or not link.is_valid:
+            # Links from or to sockets a node hides for its mode are ignored, as Cycles does.
+            if link.is_muted or not link.is_valid or not link.from_socket.enabled or not link.to_socket.enabled:
                 continue
             self.links[(link.to_node.name, link.to_socket.identifier)] = (link.from_node, link.from_socket)
 

@@ -499,6 +499,7 @@ def _gradient_texture(c):
 
 
 NODE_COMPILERS = {
+    "CONSTANT": _constant_node("Value"),  # an unlinked node group socket (export/blender_nodes.py)
     "VALUE": _constant_node("Value"),
     "RGB": _constant_node("Color"),
     "MATH": _math,
