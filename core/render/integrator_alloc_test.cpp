@@ -1,5 +1,6 @@
 // The per-sample path allocates nothing: count heap allocations while shading camera samples
-// of a hybrid scene (RGB diffuse ground, a spectral film, a D65 sun) in every representation.
+// of a hybrid scene (a diffuse ground textured by a shader program, a spectral film, a D65 sun,
+// a world whose program varies per direction) in every representation.
 #include <gtest/gtest.h>
 
 #include "color/illuminant.h"
@@ -7,6 +8,8 @@
 #include "render/integrator.h"
 #include "render/spectral_sample.h"
 #include "render/spectral_scene.h"
+#include "shading/material_inputs.h"
+#include "shading/program_builder_test_util.h"
 
 // The test binary counts every heap allocation (core/color/spectrum_sampled_test.cpp).
 long morpho_test_heap_allocations();
@@ -33,6 +36,16 @@ long allocations_while_shading(SpectralRepresentation representation) {
   Scene scene;
   Material ground;
   ground.elements.push_back(DiffuseElement{Tint{Rgb(0.5f)}});
+  // Its colour: Noise of the position (a per-hit program).
+  TestProgram texture;
+  const int32_t position = texture.slot(3), w = texture.constant({0.0f}), scale = texture.constant({3.0f});
+  const int32_t detail = texture.constant({2.0f}), roughness = texture.constant({0.5f}), color = texture.slot(3);
+  texture.emit("geometry", {0, position});
+  texture.emit("noise_texture", {3, position, w, scale, detail, roughness, w, -1, color});
+  MaterialProgram inputs;
+  inputs.program = std::make_shared<ShaderProgram>(texture.build());
+  inputs.bindings = {{0, BoundField::Color, color}};
+  attach_material_program(ground, inputs);
   Material shell;
   shell.elements.push_back(FilmElement{scene.add_film(thin_film_preset("soap_film_400nm")), 0.2f});
   shell.elements.push_back(MirrorElement{Tint{Rgb(0.3f)}});
@@ -43,7 +56,14 @@ long allocations_while_shading(SpectralRepresentation representation) {
   sun.energy = 3.0f;
   sun.spectrum = illuminant_spectrum("D65");
   scene.add_light(sun);
-  scene.set_world({Rgb(0.2f), 1.0f});
+  TestProgram sky;
+  const int32_t direction = sky.slot(3), fac = sky.slot(1), radiance = sky.slot(3);
+  sky.emit("geometry", {0, direction});
+  sky.emit("gradient_texture", {0, direction, fac, radiance});
+  WorldDesc world{Rgb(0.2f), 1.0f};
+  world.program = std::make_shared<ShaderProgram>(sky.build());
+  world.radiance_slot = radiance;
+  scene.set_world(world);
   CameraDesc camera;
   camera.world_from_camera.m[2][3] = 4.0f;
   camera.resolution_x = camera.resolution_y = 16;

@@ -20,6 +20,11 @@ target_sources(morpho_core_lib PRIVATE
 )
 if(MORPHO_BUILD_TESTS)
   target_sources(morpho_tests PRIVATE
+    image_table_test.cpp
+    material_inputs_test.cpp
+    noise_test.cpp
+    op_color_test.cpp
+    op_math_test.cpp
     program_test.cpp
   )
 endif()

@@ -240,6 +240,18 @@ int32_t ImageTable::add(const ImageDesc& desc) {
   } else {
     names.push_back(desc.path);
   }
+  if (!from_pixels) {
+    // The ImageCache keeps one entry per file name: its alpha is associated or not for every use.
+    for (const std::string& name : names) {
+      const auto it = std::find_if(file_association_.begin(), file_association_.end(), [&](auto& f) { return f.first == name; });
+      if (it == file_association_.end()) {
+        file_association_.push_back({name, associate});
+      } else if (it->second != associate) {
+        warnings_.push_back(what + ": '" + name + "' is also used with other alpha or colour space settings; "
+                            "its alpha is read as for the first use");
+      }
+    }
+  }
 
   oiio::ImageSpec config;
   if (!associate) config.attribute("oiio:UnassociatedAlpha", 1);  // keep straight alpha as stored

@@ -78,6 +78,7 @@ class ImageTable {
   std::unique_ptr<System> system_;
   std::vector<std::unique_ptr<Image>> images_;
   std::vector<std::string> warnings_;
+  std::vector<std::pair<std::string, bool>> file_association_;  // OIIO reads a file one way
   float max_memory_mb_;
   mutable std::mutex mutex_;
 };

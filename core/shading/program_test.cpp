@@ -1,11 +1,140 @@
+// The shader VM: validation of every argument, constant folding with the per-hit code, shared
+// slots, evaluation offsets.
+#include "shading/program.h"
+
 #include <gtest/gtest.h>
 
-#include "shading/program.h"
+#include "base/error.h"
+#include "shading/program_builder_test_util.h"
+
+#include <set>
 
 namespace morpho {
 namespace {
 
-TEST(ShaderProgram, Placeholder) { EXPECT_NE(find_shader_op("math"), nullptr); }
+TEST(ShaderProgram, EveryOperationHasAValidSignatureAndAUniqueName) {
+  std::set<std::string> names;
+  for (const OpDef* op : shader_ops()) {
+    EXPECT_TRUE(names.insert(op->name).second) << op->name;
+    EXPECT_EQ(find_shader_op(op->name), op);
+    for (const char* c = op->signature; *c; ++c) EXPECT_NE(std::string("pfvFVcnia").find(*c), std::string::npos) << op->name;
+  }
+  EXPECT_GE(names.size(), 40u);
+}
+
+TEST(ShaderProgram, FoldsConstantOperationsWithTheirOwnCode) {
+  TestProgram p;
+  const int32_t a = p.constant({2.0f}), b = p.constant({3.0f}), zero = p.constant({0.0f});
+  const int32_t sum = p.slot(1), product = p.slot(1);
+  p.emit("math", {0, 0, a, b, zero, sum});         // ADD
+  p.emit("math", {2, 0, sum, b, zero, product});   // MULTIPLY of a folded result
+  const ShaderProgram program = p.build();
+  EXPECT_EQ(program.instruction_count(), 0u);
+  EXPECT_EQ(program.folded_count(), 2u);
+  EXPECT_TRUE(program.is_constant(product));
+  EXPECT_FLOAT_EQ(program.initial_value(product), 15.0f);
+}
+
+TEST(ShaderProgram, KeepsOperationsThatReadTheShadingPointOrTheirResults) {
+  TestProgram p;
+  const int32_t position = p.slot(3), length = p.slot(1), zero3 = p.constant({0, 0, 0}), zero = p.constant({0.0f});
+  p.emit("geometry", {0, position});  // POSITION: per hit
+  p.emit("vector_math", {12, position, zero3, zero3, zero, length, -1});  // LENGTH of it
+  const ShaderProgram program = p.build();
+  EXPECT_EQ(program.instruction_count(), 2u);
+  EXPECT_FALSE(program.is_constant(length));
+  ShadingContext ctx;
+  ctx.p = Vec3(3.0f, 4.0f, 12.0f);
+  std::vector<float> stack(program.stack_size());
+  program.evaluate(ctx, stack.data());
+  EXPECT_FLOAT_EQ(stack[size_t(length)], 13.0f);
+}
+
+TEST(ShaderProgram, SharedSlotsFeedEveryConsumer) {
+  TestProgram p;
+  const int32_t position = p.slot(3), x = p.slot(1), y = p.slot(1), z = p.slot(1), sum = p.slot(1);
+  const int32_t zero = p.constant({0.0f});
+  p.emit("geometry", {0, position});
+  p.emit("separate_xyz", {position, x, y, z});
+  p.emit("math", {0, 0, x, x, zero, sum});  // x + x reads one slot twice
+  const ShaderProgram program = p.build();
+  ShadingContext ctx;
+  ctx.p = Vec3(0.25f, 1.0f, 2.0f);
+  std::vector<float> stack(program.stack_size());
+  program.evaluate(ctx, stack.data());
+  EXPECT_FLOAT_EQ(stack[size_t(sum)], 0.5f);
+  EXPECT_FLOAT_EQ(stack[size_t(z)], 2.0f);
+}
+
+TEST(ShaderProgram, OffsetsDisplacePositionReadsUntilReset) {
+  TestProgram p;
+  const int32_t here = p.slot(3), displaced = p.slot(3), again = p.slot(3);
+  p.emit("geometry", {0, here});
+  p.emit("set_offset", {1});
+  p.emit("geometry", {0, displaced});
+  p.emit("set_offset", {0});
+  p.emit("geometry", {0, again});
+  const ShaderProgram program = p.build();
+  ShadingContext ctx;
+  ctx.p = Vec3(1.0f, 2.0f, 3.0f);
+  ctx.ng = Vec3(0.0f, 0.0f, 1.0f);
+  ctx.footprint = 0.5f;
+  ctx.set_offsets();
+  std::vector<float> stack(program.stack_size());
+  program.evaluate(ctx, stack.data());
+  const Vec3 d = Vec3(stack[size_t(displaced)], stack[size_t(displaced) + 1], stack[size_t(displaced) + 2]) - ctx.p;
+  EXPECT_NEAR(length(d), 0.5f, 1e-6f);
+  EXPECT_NEAR(dot(d, ctx.ng), 0.0f, 1e-6f);  // in the tangent plane, as Cycles' dP.dx
+  EXPECT_FLOAT_EQ(stack[size_t(again)], 1.0f);
+}
+
+TEST(ShaderProgram, RejectsMalformedProgramsNamingTheProblem) {
+  auto fails = [](TestProgram p, const std::string& expected) {
+    try {
+      (void)p.build();
+      ADD_FAILURE() << "no error, expected " << expected;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
+    }
+  };
+  TestProgram unknown;
+  unknown.emit("no_such_op", {});
+  fails(unknown, "unknown operation 'no_such_op'");
+  TestProgram argc;
+  argc.emit("math", {0, 0, 0});
+  fails(argc, "has 3 arguments; it takes 6");
+  TestProgram range;
+  const int32_t out = range.slot(1);
+  range.emit("math", {0, 0, 99, 0, 0, out});
+  fails(range, "input slot 99 is out of range");
+  TestProgram vector_tail;
+  const int32_t one = vector_tail.slot(1);
+  vector_tail.emit("geometry", {0, one});  // a vector output in a one-slot stack
+  fails(vector_tail, "output slot 0 is out of range");
+  TestProgram image;
+  const int32_t v = image.slot(3), f = image.slot(1);
+  image.emit("image_texture", {0, 0, 0, 0, 0, f, v, v, v, v, f});
+  fails(image, "image 0 does not exist");
+  TestProgram table;
+  const int32_t t = table.slot(4);
+  table.emit("color_ramp", {1, t, 0, 8, t, t});
+  fails(table, "constants out of range");
+  TestProgram nan;
+  nan.desc.stack = {std::nanf("")};
+  fails(nan, "non-finite");
+  TestProgram truncated;
+  truncated.desc.op_names = {"math"};
+  truncated.desc.code = {0, 6, 1};
+  fails(truncated, "truncated");
+}
+
+TEST(ShaderProgram, UnusedOutputsGoToScratch) {
+  TestProgram p;
+  const int32_t v = p.constant({0.2f, 0.4f, 0.6f}), fac = p.slot(1);
+  p.emit("separate_color", {0, v, -1, fac, -1});
+  const ShaderProgram program = p.build();
+  EXPECT_FLOAT_EQ(program.initial_value(fac), 0.4f);
+}
 
 }  // namespace
 }  // namespace morpho

@@ -1,0 +1,216 @@
+// The image table against small synthetic images written by OpenImageIO: texel values at texel
+// centres, bilinear midpoints, wrap modes, sRGB decoding, alpha association, channel layouts,
+// NaN texels, missing files and the texture cache's memory bound.
+#include "shading/image_table.h"
+
+#include <gtest/gtest.h>
+
+#include <OpenImageIO/imageio.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include <unistd.h>
+
+#include "shading/color_util.h"
+
+namespace morpho {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path temp_dir() {
+  const fs::path dir = fs::temp_directory_path() / ("morpho_image_table_test_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  return dir;
+}
+
+// Writes an image; `pixels` rows from the top (OIIO's order), `channels` per pixel.
+template <class T>
+std::string write(const std::string& name, int width, int height, int channels, const std::vector<T>& pixels) {
+  const std::string path = (temp_dir() / name).string();
+  auto out = OIIO::ImageOutput::create(path);
+  OIIO::ImageSpec spec(width, height, channels, std::is_same_v<T, float> ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8);
+  if (channels == 4 || channels == 2) spec.alpha_channel = channels - 1;
+  spec.attribute("oiio:UnassociatedAlpha", 1);  // the values are stored as given (PNG: straight)
+  EXPECT_TRUE(out && out->open(path, spec));
+  EXPECT_TRUE(out->write_image(spec.format, pixels.data()));
+  out->close();
+  return path;
+}
+
+// Texel centre (i, j) from the top in Blender's (u, v), v up.
+TextureLookup at_texel(int i, int j, int width, int height) {
+  TextureLookup at;
+  at.u = (float(i) + 0.5f) / float(width);
+  at.v = 1.0f - (float(j) + 0.5f) / float(height);
+  return at;
+}
+
+ImageDesc file(const std::string& path, ImageColorSpace cs = ImageColorSpace::Linear, ImageAlpha alpha = ImageAlpha::Straight) {
+  ImageDesc d;
+  d.name = fs::path(path).filename().string();
+  d.path = path;
+  d.colorspace = cs;
+  d.alpha = alpha;
+  return d;
+}
+
+TEST(ImageTable, TexelCentresBilinearMidpointsAndWrapModes) {
+  // 4 x 2 RGB float: red ramps along x, green is the row.
+  std::vector<float> pixels;
+  for (int j = 0; j < 2; ++j)
+    for (int i = 0; i < 4; ++i) pixels.insert(pixels.end(), {float(i), float(j), 0.5f});
+  ImageTable table;
+  const int32_t id = table.add(file(write("ramp.exr", 4, 2, 3, pixels)));
+  float rgba[4];
+  for (int j = 0; j < 2; ++j) {
+    for (int i = 0; i < 4; ++i) {
+      table.lookup(id, at_texel(i, j, 4, 2), rgba);
+      EXPECT_NEAR(rgba[0], float(i), 1e-5f);
+      EXPECT_NEAR(rgba[1], float(j), 1e-5f);
+      EXPECT_FLOAT_EQ(rgba[3], 1.0f);  // RGB: opaque
+    }
+  }
+  TextureLookup mid = at_texel(1, 0, 4, 2);
+  mid.u += 0.125f;  // half a texel to the right: the bilinear midpoint
+  table.lookup(id, mid, rgba);
+  EXPECT_NEAR(rgba[0], 1.5f, 1e-5f);
+  TextureLookup beyond = at_texel(1, 0, 4, 2);
+  beyond.u += 1.0f;  // Repeat
+  table.lookup(id, beyond, rgba);
+  EXPECT_NEAR(rgba[0], 1.0f, 1e-5f);
+  beyond.extension = TextureExtension::Extend;
+  beyond.u = 3.0f;
+  table.lookup(id, beyond, rgba);
+  EXPECT_NEAR(rgba[0], 3.0f, 1e-5f);  // the last column
+  beyond.extension = TextureExtension::Clip;
+  table.lookup(id, beyond, rgba);
+  EXPECT_EQ(rgba[0] + rgba[1] + rgba[2] + rgba[3], 0.0f);
+  TextureLookup closest = mid;
+  closest.interpolation = TextureInterpolation::Closest;
+  closest.u -= 0.01f;
+  table.lookup(id, closest, rgba);
+  EXPECT_NEAR(rgba[0], 1.0f, 1e-5f);
+}
+
+TEST(ImageTable, SrgbIsDecodedAfterTheLookupAndAlphaIsAssociated) {
+  // 2 x 1 RGBA 8-bit: straight alpha as PNG stores it.
+  const std::vector<uint8_t> pixels = {200, 100, 50, 128, 10, 20, 30, 255};
+  const std::string path = write("straight.png", 2, 1, 4, pixels);
+  ImageTable table;
+  const int32_t srgb = table.add(file(path, ImageColorSpace::Srgb));
+  // OIIO caches a file once: a second use with other alpha handling needs its own file.
+  const int32_t data = table.add(file(write("straight_data.png", 2, 1, 4, pixels), ImageColorSpace::NonColor));
+  float rgba[4];
+  table.lookup(srgb, at_texel(0, 0, 2, 1), rgba);
+  const float a = 128.0f / 255.0f;
+  // Premultiplied in 8 bits when read (as Cycles associates byte images), then decoded.
+  EXPECT_NEAR(rgba[3], a, 1e-6f);
+  EXPECT_NEAR(rgba[0], svm::srgb_to_linear(std::round(200.0f * a) / 255.0f), 2.5e-3f);
+  TextureLookup straight = at_texel(0, 0, 2, 1);
+  straight.unassociate_alpha = true;  // the Alpha output is used: Color is straight again
+  table.lookup(srgb, straight, rgba);
+  EXPECT_NEAR(rgba[0], svm::srgb_to_linear(200.0f / 255.0f), 6e-3f);  // 8-bit premultiplied, as in Cycles
+  table.lookup(data, at_texel(0, 0, 2, 1), rgba);  // Non-Color: neither decoded nor associated
+  EXPECT_NEAR(rgba[0], 200.0f / 255.0f, 1e-6f);
+  EXPECT_NEAR(rgba[3], a, 1e-6f);
+  EXPECT_TRUE(table.warnings().empty());
+  (void)table.add(file(path, ImageColorSpace::NonColor));
+  ASSERT_EQ(table.warnings().size(), 1u);
+  EXPECT_NE(table.warnings()[0].find("other alpha"), std::string::npos) << table.warnings()[0];
+}
+
+TEST(ImageTable, ChannelLayoutsNaNTexelsAndPixelArrays) {
+  ImageTable table;
+  float rgba[4];
+  const int32_t grey = table.add(file(write("grey.exr", 1, 1, 1, std::vector<float>{0.25f})));
+  table.lookup(grey, at_texel(0, 0, 1, 1), rgba);
+  EXPECT_FLOAT_EQ(rgba[0], 0.25f);
+  EXPECT_FLOAT_EQ(rgba[2], 0.25f);
+  EXPECT_FLOAT_EQ(rgba[3], 1.0f);
+  const int32_t grey_alpha = table.add(file(write("ga.exr", 1, 1, 2, std::vector<float>{0.3f, 0.6f})));
+  table.lookup(grey_alpha, at_texel(0, 0, 1, 1), rgba);
+  EXPECT_FLOAT_EQ(rgba[1], 0.3f);
+  EXPECT_FLOAT_EQ(rgba[3], 0.6f);
+  const int32_t nan = table.add(file(write("nan.exr", 1, 1, 3, std::vector<float>{std::nanf(""), 1.0f, 1.0f})));
+  table.lookup(nan, at_texel(0, 0, 1, 1), rgba);
+  EXPECT_EQ(rgba[0] + rgba[1] + rgba[2], 0.0f);
+
+  // Pixel arrays (packed / generated images): rows bottom-up, as Blender stores them.
+  auto pixels = std::make_shared<std::vector<float>>(std::vector<float>{0.1f, 0.2f, 0.3f, 1.0f, 0.7f, 0.8f, 0.9f, 1.0f});
+  ImageDesc memory;
+  memory.name = "generated";
+  memory.pixels = pixels;
+  memory.pixels_f32 = pixels->data();
+  memory.width = 1, memory.height = 2, memory.channels = 4;
+  memory.colorspace = ImageColorSpace::Linear;
+  const int32_t id = table.add(memory);
+  TextureLookup bottom;
+  bottom.u = 0.5f, bottom.v = 0.25f;
+  table.lookup(id, bottom, rgba);
+  EXPECT_NEAR(rgba[0], 0.1f, 1e-6f);
+  bottom.v = 0.75f;
+  table.lookup(id, bottom, rgba);
+  EXPECT_NEAR(rgba[2], 0.9f, 1e-6f);
+  EXPECT_TRUE(table.warnings().empty());
+}
+
+TEST(ImageTable, MissingCorruptAndEmptyImagesAreMagentaWithAWarning) {
+  ImageTable table;
+  const std::string corrupt = (temp_dir() / "corrupt.png").string();
+  { std::ofstream(corrupt) << "not a png"; }
+  const std::string empty = (temp_dir() / "empty.exr").string();
+  { std::ofstream(empty); }
+  float rgba[4];
+  for (const std::string& path : {(temp_dir() / "absent.png").string(), corrupt, empty}) {
+    const int32_t id = table.add(file(path));
+    table.lookup(id, TextureLookup{}, rgba);
+    EXPECT_FLOAT_EQ(rgba[0], 1.0f);
+    EXPECT_FLOAT_EQ(rgba[1], 0.0f);
+    EXPECT_FLOAT_EQ(rgba[2], 1.0f);
+  }
+  const auto warnings = table.warnings();
+  ASSERT_EQ(warnings.size(), 3u);
+  EXPECT_NE(warnings[0].find("absent.png"), std::string::npos) << warnings[0];
+  EXPECT_NE(warnings[1].find("corrupt.png"), std::string::npos);
+}
+
+TEST(ImageTable, UdimTilesAndCoordinatesOutsideThem) {
+  const std::string dir = temp_dir().string();
+  write("tex.1001.exr", 1, 1, 3, std::vector<float>{1.0f, 0.0f, 0.0f});
+  write("tex.1002.exr", 1, 1, 3, std::vector<float>{0.0f, 1.0f, 0.0f});
+  ImageDesc d = file(dir + "/tex.<UDIM>.exr");
+  d.tiles = {1001, 1002};
+  ImageTable table;
+  const int32_t id = table.add(d);
+  float rgba[4];
+  TextureLookup at;
+  at.u = 1.5f, at.v = 0.5f;
+  table.lookup(id, at, rgba);
+  EXPECT_FLOAT_EQ(rgba[1], 1.0f);
+  at.u = 2.5f;  // tile 1003 does not exist: Cycles' magenta
+  table.lookup(id, at, rgba);
+  EXPECT_FLOAT_EQ(rgba[0], 1.0f);
+  EXPECT_FLOAT_EQ(rgba[2], 1.0f);
+}
+
+TEST(ImageTable, TheCacheStaysWithinItsMemoryLimit) {
+  // 1024 x 1024 RGBA float (16 MiB) read through a 4 MB cache.
+  const int size = 1024;
+  std::vector<float> pixels(size_t(size) * size * 4);
+  for (size_t i = 0; i < pixels.size(); ++i) pixels[i] = float(i % 97) / 97.0f;
+  const std::string path = write("large.exr", size, size, 4, pixels);
+  ImageTable table(4.0f);
+  const int32_t id = table.add(file(path));
+  float rgba[4];
+  for (int j = 0; j < size; j += 8) {
+    for (int i = 0; i < size; i += 8) table.lookup(id, at_texel(i, j, size, size), rgba);
+  }
+  EXPECT_GT(table.cache_memory_bytes(), 0);
+  EXPECT_LE(table.cache_memory_bytes(), int64_t(4.4 * 1024 * 1024));
+}
+
+}  // namespace
+}  // namespace morpho

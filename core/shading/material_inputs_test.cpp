@@ -1,0 +1,114 @@
+// Per-hit material inputs: bindings that fold to constants are applied once; varying ones are
+// evaluated per hit from the authored element (never from the last hit's values), clamped as the
+// element needs; a bound normal is turned back above the surface as Cycles' closures do.
+#include "shading/material_inputs.h"
+
+#include <gtest/gtest.h>
+
+#include "base/error.h"
+#include "shading/program_builder_test_util.h"
+
+namespace morpho {
+namespace {
+
+// A program whose slot `position` holds the shading point and `half` a constant 0.5.
+struct PositionProgram {
+  TestProgram p;
+  int32_t position = p.slot(3), half = p.constant({0.5f}), x = p.slot(1), y = p.slot(1), z = p.slot(1);
+  PositionProgram() {
+    p.emit("geometry", {0, position});
+    p.emit("separate_xyz", {position, x, y, z});
+  }
+  std::shared_ptr<const ShaderProgram> build() const { return std::make_shared<ShaderProgram>(p.build()); }
+};
+
+ShadingContext at(Vec3 p) {
+  ShadingContext ctx;
+  ctx.p = p;
+  ctx.n = ctx.ng = ctx.incoming = Vec3(0, 0, 1);
+  return ctx;
+}
+
+TEST(MaterialInputs, VaryingBindingsAreEvaluatedPerHit) {
+  PositionProgram prog;
+  Material m;
+  m.elements.push_back(DiffuseElement{Tint{Rgb(0.8f), -1, 0.7f}});
+  m.elements.push_back(GlossyElement{Tint{Rgb(1.0f)}, FresnelModel::None, 1.5f, 0.25f});
+  m.elements.push_back(EmissionElement{Tint{Rgb(1.0f), -1, 2.0f}});
+  MaterialProgram inputs;
+  inputs.program = prog.build();
+  inputs.bindings = {{0, BoundField::Color, prog.position}, {0, BoundField::Weight, prog.x},
+                     {1, BoundField::Roughness, prog.y}, {2, BoundField::Color, prog.position}};
+  attach_material_program(m, inputs);
+  ASSERT_TRUE(m.program);
+  ShadingScratch scratch;
+  for (int hit = 0; hit < 2; ++hit) {  // the second hit starts from the authored values again
+    const ShadingInputs in = evaluate_material_inputs(m, at(Vec3(0.5f, 0.3f, -0.2f)), scratch);
+    const auto& d = std::get<DiffuseElement>(in.material->elements[0]);
+    EXPECT_FLOAT_EQ(d.albedo.rgb.r, 0.5f);
+    EXPECT_FLOAT_EQ(d.albedo.rgb.b, 0.0f);       // a reflectance stays >= 0
+    EXPECT_FLOAT_EQ(d.albedo.scale, 0.7f * 0.5f);  // authored weight times the per-hit one
+    EXPECT_FLOAT_EQ(std::get<GlossyElement>(in.material->elements[1]).alpha, 0.3f * 0.3f);
+    EXPECT_FLOAT_EQ(in.material->emission_rgb.b, -0.2f * 2.0f);  // emission may go negative, as in Cycles
+  }
+  const ShadingInputs smooth = evaluate_material_inputs(m, at(Vec3(0.5f, 0.0f, 0.0f)), scratch);
+  EXPECT_FLOAT_EQ(std::get<GlossyElement>(smooth.material->elements[1]).alpha, kMinGlossyAlpha);  // stays a lobe
+}
+
+TEST(MaterialInputs, ConstantBindingsFoldIntoTheMaterial) {
+  PositionProgram prog;
+  Material m;
+  m.elements.push_back(DiffuseElement{Tint{Rgb(0.8f)}});
+  MaterialProgram inputs;
+  inputs.program = prog.build();
+  inputs.bindings = {{0, BoundField::Weight, prog.half}};
+  attach_material_program(m, inputs);
+  EXPECT_FALSE(m.program);  // nothing varies: no per-hit cost
+  EXPECT_FLOAT_EQ(std::get<DiffuseElement>(m.elements[0]).albedo.scale, 0.5f);
+  ShadingScratch scratch;
+  EXPECT_EQ(evaluate_material_inputs(m, at(Vec3()), scratch).material, &m);
+}
+
+TEST(MaterialInputs, BoundNormalsAreKeptAboveTheSurface) {
+  TestProgram p;
+  const int32_t normal = p.slot(3);
+  p.emit("geometry", {0, normal});  // the position as a "normal", to steer it from the test
+  Material m;
+  m.elements.push_back(DiffuseElement{});
+  MaterialProgram inputs;
+  inputs.program = std::make_shared<ShaderProgram>(p.build());
+  inputs.normal_slot = normal;
+  attach_material_program(m, inputs);
+  ShadingScratch scratch;
+  ShadingContext ctx = at(Vec3(0.0f, 0.5f, 1.0f));
+  ShadingInputs in = evaluate_material_inputs(m, ctx, scratch);
+  ASSERT_TRUE(in.has_normal);
+  EXPECT_NEAR(length(in.normal), 1.0f, 1e-5f);
+  EXPECT_NEAR(in.normal.y, 0.5f / std::sqrt(1.25f), 1e-5f);  // reflects above the surface: as given
+  ctx.p = Vec3(0.0f, 1.0f, -0.2f);  // below the surface: tilted back towards Ng
+  in = evaluate_material_inputs(m, ctx, scratch);
+  const Vec3 r = in.normal * (2.0f * dot(in.normal, ctx.incoming)) - ctx.incoming;
+  EXPECT_GE(dot(r, ctx.ng), 0.0f);
+}
+
+TEST(MaterialInputs, BindingsThatDoNotFitAreRejected) {
+  PositionProgram prog;
+  Material m;
+  m.name = "Leaf";
+  m.elements.push_back(DiffuseElement{});
+  MaterialProgram outside;
+  outside.program = prog.build();
+  outside.bindings = {{3, BoundField::Color, prog.position}};
+  EXPECT_THROW(attach_material_program(m, outside), InputError);
+  MaterialProgram roughness;
+  roughness.program = prog.build();
+  roughness.bindings = {{0, BoundField::Roughness, prog.x}};  // a diffuse element has none
+  EXPECT_THROW(attach_material_program(m, roughness), InputError);
+  MaterialProgram slot;
+  slot.program = prog.build();
+  slot.bindings = {{0, BoundField::Color, 1000}};
+  EXPECT_THROW(attach_material_program(m, slot), InputError);
+}
+
+}  // namespace
+}  // namespace morpho
