@@ -233,6 +233,10 @@ class ShaderGraph:
                       f"Spectrum node {what}; Morpho takes spectra on {SPECTRUM_INPUTS} only; "
                       "using the input's own value")
             return socket.get("value")
+        if source is not None and source.get("output_types", {}).get(link["socket"]) == "SHADER":
+            self.warn(f"input '{socket['name']}' of node {self.describe(node)} is linked to the shader output "
+                      f"of {what}; a shader is not a value: using the input's own value")
+            return socket.get("value")
         self.warn(
             f"input '{socket['name']}' of node {self.describe(node)} is linked to {what}, "
             "which Morpho does not evaluate yet; using the input's own value"

@@ -1,0 +1,276 @@
+"""The shader-node compiler (export/shader_compiler.py, node_ops.py) on plain graphs, without
+Blender, checked against the core that loads and runs its programs (morpho_core): shared slots,
+dead nodes, constant folding, cycles, shader-to-colour links, bump and texture offsets, the
+Principled operation against the add-on's own formulas, worlds."""
+import pathlib
+import sys
+
+import numpy as np
+import pytest
+
+import morpho_core
+
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[2] / "python_addon"))
+from morpho.export import materials, node_ops, world  # noqa: E402
+from morpho.export.shader_compiler import NodeCompiler  # noqa: E402
+
+VALUE, VECTOR, RGBA, SHADER = "VALUE", "VECTOR", "RGBA", "SHADER"
+
+
+def node(node_type, inputs=None, outputs=None, properties=None, values=None):
+    """A plain graph node. inputs: identifier -> (type, value or ("link", node, socket))."""
+    sockets = {}
+    for identifier, (kind, value) in (inputs or {}).items():
+        entry = {"name": identifier, "type": kind}
+        if isinstance(value, tuple) and value and value[0] == "link":
+            entry["link"] = {"node": value[1], "socket": value[2]}
+            entry["value"] = None if kind == SHADER else (0.0 if kind == VALUE else (0.0, 0.0, 0.0))
+        else:
+            entry["value"] = value
+        sockets[identifier] = entry
+    outputs = outputs or {}
+    return {"type": node_type, "kind": node_type.title(), "inputs": sockets,
+            "outputs": dict(values or {}), "output_types": dict(outputs), "properties": properties or {}}
+
+
+def link(name, socket):
+    return ("link", name, socket)
+
+
+def emission_graph(color_link, **nodes):
+    nodes["Emission"] = node("EMISSION", {"Color": (RGBA, color_link), "Strength": (VALUE, 1.0)},
+                             {"Emission": SHADER})
+    nodes["Material Output"] = node("OUTPUT_MATERIAL", {"Surface": (SHADER, link("Emission", "Emission"))})
+    return {"output": "Material Output", "nodes": nodes}
+
+
+def noise(vector=(0.0, 0.0, 0.0)):
+    return node("TEX_NOISE", {"Vector": (VECTOR, vector), "W": (VALUE, 0.0), "Scale": (VALUE, 5.0),
+                              "Detail": (VALUE, 2.0), "Roughness": (VALUE, 0.5), "Distortion": (VALUE, 0.0)},
+                {"Fac": VALUE, "Color": RGBA}, {"noise_dimensions": "3D"})
+
+
+def math(operation, a, b=0.0):
+    return node("MATH", {"Value": (VALUE, a), "Value_001": (VALUE, b), "Value_002": (VALUE, 0.0)},
+                {"Value": VALUE}, {"operation": operation, "use_clamp": False})
+
+
+def material(graph):
+    desc, warnings = materials.material_from_graph("Test", graph)
+    return desc, warnings
+
+
+def ops_of(program):
+    """Operation names of a program's instructions, in order."""
+    names, code, out, pc = program["ops"], list(program["code"]), [], 0
+    while pc < len(code):
+        out.append(names[code[pc]])
+        pc += 2 + code[pc + 1]
+    return out
+
+
+def run(program, slot, width=3, points=((0.1, 0.2, 0.3),)):
+    p = np.asarray(points, np.float32)
+    n = np.tile(np.float32([[0, 0, 1]]), (len(p), 1))
+    return morpho_core.run_shader_program(program, [(slot, width)], p, n, n)
+
+
+def test_modes_and_signatures_agree_with_the_core():
+    core = {op["name"]: op for op in morpho_core.shader_ops()}
+    for name, modes in node_ops.OP_MODES.items():
+        assert name in core, name
+        assert tuple(core[name]["modes"]) == modes, name
+
+
+def test_every_node_compiles_into_a_program_the_core_accepts():
+    """One graph with every node type the compiler knows, each feeding an emission colour."""
+    for node_type, compile_node in node_ops.NODE_COMPILERS.items():
+        if node_type in ("VALUE", "RGB", "CONSTANT"):
+            continue
+        probe = node(node_type, outputs={"Color": RGBA, "Value": VALUE, "Vector": VECTOR, "Fac": VALUE,
+                                         "Result": VALUE, "Normal": VECTOR, "UV": VECTOR, "Image": RGBA,
+                                         "Val": VALUE, "Generated": VECTOR, "Position": VECTOR,
+                                         "Distance": VALUE, "Result_Float": VALUE, "Fresnel": VALUE,
+                                         "Red": VALUE, "X": VALUE, "R": VALUE, "H": VALUE})
+        output = next(o for o in ("Color", "Image", "Vector", "Normal", "UV", "Generated", "Position", "Result",
+                                  "Result_Float", "Value", "Val", "Fac", "Distance", "Fresnel", "Red", "X", "R", "H")
+                      if o in probe["output_types"])
+        graph = emission_graph(link("Probe", output), Probe=probe)
+        desc, _ = material(graph)
+        if "program" in desc:
+            morpho_core.shader_program_info(desc["program"])  # raises on a bad program
+
+
+def test_outputs_are_shared_by_every_consumer_and_dead_nodes_are_dropped():
+    graph = emission_graph(link("Add", "Value"),
+                           Noise=noise(),
+                           Add=math("ADD", link("Noise", "Fac"), link("Noise", "Fac")),
+                           Unused=math("SINE", link("Noise", "Fac")))
+    desc, warnings = material(graph)
+    assert warnings == []
+    names = ops_of(desc["program"])
+    assert names.count("noise_texture") == 1      # one instruction, its slot read twice
+    assert names.count("math") == 1               # 'Unused' reaches nothing: never compiled
+    code = list(desc["program"]["code"])
+    add_at = names.index("math")
+    pc = 0
+    for _ in range(add_at):
+        pc += 2 + code[pc + 1]
+    args = code[pc + 2:pc + 2 + code[pc + 1]]
+    assert args[2] == args[3]                      # both inputs: the same slot
+
+
+def test_constant_nodes_fold_in_the_core_with_the_per_hit_code():
+    graph = emission_graph(link("Mul", "Value"),
+                           Value=node("VALUE", outputs={"Value": VALUE}, values={"Value": 0.3}),
+                           Sqrt=math("SQRT", link("Value", "Value")),
+                           Mul=math("MULTIPLY", link("Sqrt", "Value"), 2.0))
+    desc, _ = material(graph)
+    info = morpho_core.shader_program_info(desc["program"])
+    assert info["instructions"] == 0 and info["folded"] >= 2
+    slot = desc["elements"][0]["inputs"]["color"]
+    assert all(info["constant_slots"][slot:slot + 3])
+    assert run(desc["program"], slot)[0] == pytest.approx([2.0 * 0.3 ** 0.5] * 3, rel=1e-6)
+    # The core applies the folded value to the element and keeps no program.
+    scene = morpho_core.Scene()
+    scene.add_material(desc)
+
+
+def test_a_cycle_of_links_warns_naming_its_nodes_and_compiles():
+    graph = emission_graph(link("A", "Value"), A=math("ADD", link("B", "Value"), 0.5),
+                           B=math("MULTIPLY", link("A", "Value"), 2.0))
+    desc, warnings = material(graph)
+    assert any("cycle" in w and "'A'" in w and "'B'" in w for w in warnings), warnings
+    morpho_core.shader_program_info(desc["program"])
+
+
+def test_a_shader_linked_into_a_colour_warns_and_uses_the_own_value():
+    graph = emission_graph(link("Diffuse", "BSDF"),
+                           Diffuse=node("BSDF_DIFFUSE", {"Color": (RGBA, (0.5, 0.5, 0.5, 1.0))}, {"BSDF": SHADER}))
+    graph["nodes"]["Emission"]["inputs"]["Color"]["value"] = (0.2, 0.3, 0.4, 1.0)
+    desc, warnings = material(graph)
+    assert any("shader" in w and "'Diffuse'" in w for w in warnings), warnings
+    assert desc["elements"][0]["color"] == pytest.approx([0.2, 0.3, 0.4])
+
+
+def test_bump_and_image_vectors_are_compiled_at_three_offsets():
+    graph = emission_graph(link("Bump", "Normal"),
+                           Noise=noise(),
+                           Bump=node("BUMP", {"Strength": (VALUE, 1.0), "Distance": (VALUE, 0.1),
+                                              "Height": (VALUE, link("Noise", "Fac")), "Normal": (VECTOR, (0, 0, 0))},
+                                     {"Normal": VECTOR}, {"invert": False}))
+    desc, _ = material(graph)
+    names = ops_of(desc["program"])
+    assert names.count("noise_texture") == 3 and names.count("set_offset") == 3
+    assert names[-1] == "bump"
+    image = node("TEX_IMAGE", {"Vector": (VECTOR, (0, 0, 0))}, {"Color": RGBA, "Alpha": VALUE},
+                 {"image": {"name": "Leaf", "path": "/nonexistent/leaf.png", "colorspace": "sRGB",
+                            "alpha": "STRAIGHT"}, "interpolation": "Linear", "extension": "REPEAT",
+                  "projection": "FLAT"})
+    desc, _ = material(emission_graph(link("Image", "Color"), Image=image))
+    assert ops_of(desc["program"]).count("uv_map") == 3  # the implicit UV, at three offsets
+    assert desc["program"]["images"][0]["name"] == "Leaf"
+    assert "$uv" in desc["program"]["attributes"]
+
+
+def test_linked_mix_factor_gives_both_shaders_per_hit_weights():
+    graph = {"output": "Material Output", "nodes": {
+        "Noise": noise(),
+        "A": node("BSDF_DIFFUSE", {"Color": (RGBA, (0.8, 0.1, 0.1, 1.0)), "Roughness": (VALUE, 0.0)}, {"BSDF": SHADER}),
+        "B": node("BSDF_DIFFUSE", {"Color": (RGBA, (0.1, 0.1, 0.8, 1.0)), "Roughness": (VALUE, 0.0)}, {"BSDF": SHADER}),
+        "Mix": node("MIX_SHADER", {"Fac": (VALUE, link("Noise", "Fac")), "Shader": (SHADER, link("A", "BSDF")),
+                                   "Shader_001": (SHADER, link("B", "BSDF"))}, {"Shader": SHADER}),
+        "Material Output": node("OUTPUT_MATERIAL", {"Surface": (SHADER, link("Mix", "Shader"))}),
+    }}
+    desc, warnings = material(graph)
+    assert warnings == []
+    first, second = desc["elements"]
+    points = [(0.1, 0.2, 0.3), (1.7, -0.4, 0.9)]
+    w1 = run(desc["program"], first["inputs"]["weight"], 1, points)[:, 0]
+    w2 = run(desc["program"], second["inputs"]["weight"], 1, points)[:, 0]
+    assert w1 + w2 == pytest.approx([1.0, 1.0])
+    assert 0.0 < w1[0] < 1.0 and w1[0] != pytest.approx(w1[1])
+
+
+def test_principled_operation_matches_the_constant_formulas():
+    """principled_v1 (core) and principled_elements (add-on) are one mapping in two places."""
+    rng = np.random.default_rng(4)
+    for _ in range(20):
+        params = dict(materials_defaults())
+        params.update({"Base Color": tuple(rng.uniform(0, 1, 3)) + (1.0,), "Metallic": rng.uniform(0, 1),
+                       "Specular": rng.uniform(0, 1), "Specular Tint": rng.uniform(0, 1),
+                       "Roughness": rng.uniform(0, 1), "Transmission": rng.uniform(0, 1),
+                       "Subsurface": rng.uniform(0, 1), "Clearcoat": rng.uniform(0, 1)})
+        constant = materials.principled_elements({k: (list(v[:3]) if isinstance(v, tuple) else v)
+                                                  for k, v in params.items()})
+        inputs = {k: (RGBA if isinstance(v, tuple) else VALUE, v) for k, v in params.items()}
+        inputs["Metallic"] = (VALUE, link("Metallic", "Value"))  # linked: the core's operation
+        graph = {"output": "Material Output", "nodes": {
+            "Metallic": node("MATH", {"Value": (VALUE, params["Metallic"]), "Value_001": (VALUE, 0.0),
+                                      "Value_002": (VALUE, 0.0)}, {"Value": VALUE},
+                             {"operation": "ADD", "use_clamp": False}),
+            "P": node("BSDF_PRINCIPLED", inputs, {"BSDF": SHADER}),
+            "Material Output": node("OUTPUT_MATERIAL", {"Surface": (SHADER, link("P", "BSDF"))}),
+        }}
+        desc, _ = material(graph)
+        by_type = {}
+        for element in desc["elements"]:
+            by_type.setdefault(element["type"], []).append(element)
+        for expected in constant:
+            got = by_type[expected["type"]].pop(0)
+            if "color" in got.get("inputs", {}):
+                color = run(desc["program"], got["inputs"]["color"])[0]
+                assert color == pytest.approx(expected["color"], abs=1e-5), expected["type"]
+            weight = got.get("weight", 1.0) * (run(desc["program"], got["inputs"]["weight"], 1)[0, 0]
+                                               if "weight" in got.get("inputs", {}) else 1.0)
+            assert weight == pytest.approx(expected.get("weight", 1.0), abs=1e-5), expected["type"]
+
+
+def materials_defaults():
+    return {"Base Color": (0.8, 0.8, 0.8, 1.0), "Subsurface": 0.0, "Subsurface Color": (0.8, 0.8, 0.8, 1.0),
+            "Metallic": 0.0, "Specular": 0.5, "Specular Tint": 0.0, "Roughness": 0.5, "Anisotropic": 0.0,
+            "Sheen": 0.0, "Clearcoat": 0.0, "Clearcoat Roughness": 0.03, "IOR": 1.45, "Transmission": 0.0,
+            "Transmission Roughness": 0.0, "Emission": (0.0, 0.0, 0.0, 1.0), "Emission Strength": 1.0,
+            "Alpha": 1.0}
+
+
+def test_environment_world_becomes_a_program_and_a_constant_world_does_not():
+    env = node("TEX_ENVIRONMENT", {"Vector": (VECTOR, (0, 0, 0))}, {"Color": RGBA},
+               {"image": {"name": "Sky", "path": "/nonexistent/sky.exr", "colorspace": "Linear", "alpha": "STRAIGHT"},
+                "interpolation": "Linear", "projection": "EQUIRECTANGULAR"})
+    background = node("BACKGROUND", {"Color": (RGBA, link("Env", "Color")), "Strength": (VALUE, 2.0)},
+                      {"Background": SHADER})
+    graph = {"output": "World Output", "nodes": {
+        "Env": env, "Background": background,
+        "World Output": node("OUTPUT_WORLD", {"Surface": (SHADER, link("Background", "Background"))})}}
+    desc, warnings = world.world_from_graph("Sky", graph)
+    assert warnings == [] and "program" in desc and desc["radiance"] >= 0
+    assert "geometry" in ops_of(desc["program"])  # the implicit direction
+    scene = morpho_core.Scene()
+    scene.set_world(desc)  # the missing image is a warning of the scene, not an error
+    constant = {"output": "World Output", "nodes": {
+        "Background": node("BACKGROUND", {"Color": (RGBA, (0.1, 0.2, 0.3, 1.0)), "Strength": (VALUE, 2.0)},
+                           {"Background": SHADER}),
+        "World Output": node("OUTPUT_WORLD", {"Surface": (SHADER, link("Background", "Background"))})}}
+    desc, _ = world.world_from_graph("Flat", constant)
+    assert "program" not in desc and desc["color"] == pytest.approx([0.1, 0.2, 0.3]) and desc["strength"] == 2.0
+
+
+def test_unsupported_node_in_a_chain_warns_once_and_keeps_the_rest():
+    graph = emission_graph(link("Mul", "Value"),
+                           Magic=node("TEX_MAGIC", outputs={"Fac": VALUE}),
+                           Mul=math("MULTIPLY", link("Magic", "Fac"), 3.0))
+    graph["nodes"]["Mul"]["inputs"]["Value"]["value"] = 0.25
+    desc, warnings = material(graph)
+    assert len(warnings) == 1 and "'Magic'" in warnings[0]
+    assert run(desc["program"], desc["elements"][0]["inputs"]["color"])[0] == pytest.approx([0.75] * 3)
+
+
+def test_compiler_alone_reads_group_constants():
+    graph = {"nodes": {"G:Input_1": {"type": "CONSTANT", "kind": "Group socket", "inputs": {},
+                                     "outputs": {"Value": (0.2, 0.4, 0.6, 1.0)}, "output_types": {"Value": RGBA},
+                                     "properties": {}}}}
+    compiler = NodeCompiler(graph)
+    value = compiler.node_outputs("G:Input_1")["Value"]
+    program = compiler.builder.program()
+    assert run(program, value.slot)[0] == pytest.approx([0.2, 0.4, 0.6])
