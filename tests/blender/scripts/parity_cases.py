@@ -38,6 +38,49 @@ def diffuse_set(scene, ground=True):
     kit.add_camera(scene, (0.0, -6.5, 4.0), (0.0, 0.0, 0.4))
 
 
+def textured_diffuse(name, build_color):
+    """A Diffuse BSDF whose Color comes from a node tree (per-hit base colour)."""
+    material = kit.diffuse_material(name)
+    tree = material.node_tree
+    diffuse = tree.nodes["Diffuse BSDF"]
+    tree.links.new(build_color(tree), diffuse.inputs["Color"])
+    return material
+
+
+def _checker(tree):
+    checker = tree.nodes.new("ShaderNodeTexChecker")
+    checker.inputs["Scale"].default_value = 6.0
+    checker.inputs["Color1"].default_value = (0.85, 0.8, 0.7, 1.0)
+    checker.inputs["Color2"].default_value = (0.15, 0.3, 0.2, 1.0)
+    return checker.outputs["Color"]
+
+
+def _noise_ramp(tree):
+    noise = tree.nodes.new("ShaderNodeTexNoise")
+    noise.inputs["Scale"].default_value = 4.0
+    ramp = tree.nodes.new("ShaderNodeValToRGB")
+    ramp.color_ramp.elements[0].color = (0.9, 0.3, 0.05, 1.0)
+    ramp.color_ramp.elements[1].color = (0.1, 0.2, 0.9, 1.0)
+    tree.links.new(noise.outputs["Fac"], ramp.inputs["Fac"])
+    return ramp.outputs["Color"]
+
+
+def _voronoi(tree):
+    voronoi = tree.nodes.new("ShaderNodeTexVoronoi")
+    voronoi.inputs["Scale"].default_value = 3.0
+    return voronoi.outputs["Color"]
+
+
+def textured_set(scene):
+    """diffuse_set with textured colours: a checker ground, a Voronoi cube, a Noise -> Color
+    Ramp sphere, under a sun."""
+    diffuse_set(scene)
+    for obj, build in (("Ground", _checker), ("Cube", _voronoi), ("Sphere", _noise_ramp)):
+        target = next(o for o in scene.objects if o.name.split(".")[0] == obj)  # names repeat across scenes
+        target.data.materials[0] = textured_diffuse(f"Parity{obj}Textured", build)
+    kit.add_light(scene, "SUN", (3.0, -2.0, 5.0), energy=3.0, angle=math.radians(3.0))
+
+
 def light_case(light_type, location, target=(0.0, 0.0, 0.0), **params):
     def build(scene):
         diffuse_set(scene)
@@ -57,6 +100,7 @@ LIGHT_CASES = {
     "area_ellipse": light_case("AREA", (0.0, -2.5, 3.5), (0.5, 0.0, 0.0), energy=500.0,
                                shape="ELLIPSE", size=2.0, size_y=0.8),
     "world": lambda scene: (diffuse_set(scene), kit.world_color(scene, (0.6, 0.5, 0.4), 1.5)),
+    "sun_textured": textured_set,
 }
 
 
