@@ -34,23 +34,24 @@ std::vector<std::string> strings(const DictReader& d, const char* key) {
   }
 }
 
-ImageColorSpace colorspace_from_name(const DictReader& d) {
+ImageColorSpace colorspace_from_name(const DictReader& d, const std::string& what) {
   // Blender's colour space names (colorspace_settings.name) as Cycles groups them.
   const std::string name = d.get_string("colorspace", "sRGB");
   if (name == "sRGB") return ImageColorSpace::Srgb;
   if (name == "Non-Color" || name == "Raw") return ImageColorSpace::NonColor;
   if (name == "Linear" || name == "Linear ACES" || name == "XYZ" || name == "Linear ACEScg") return ImageColorSpace::Linear;
   if (name == "Filmic Log") return ImageColorSpace::FilmicLog;
-  d.fail("colorspace", "is not one Morpho reads ('" + name + "'; expected sRGB, Non-Color, Raw, Linear or Filmic Log)");
+  throw py::value_error(what + ": 'colorspace' is not one Morpho reads ('" + name +
+                        "'; expected sRGB, Non-Color, Raw, Linear or Filmic Log)");
 }
 
-ImageAlpha alpha_from_name(const DictReader& d) {
+ImageAlpha alpha_from_name(const DictReader& d, const std::string& what) {
   const std::string name = d.get_string("alpha", "STRAIGHT");
   if (name == "STRAIGHT") return ImageAlpha::Straight;
   if (name == "PREMUL") return ImageAlpha::Premultiplied;
   if (name == "CHANNEL_PACKED") return ImageAlpha::ChannelPacked;
   if (name == "NONE") return ImageAlpha::None;
-  d.fail("alpha", "must be STRAIGHT, PREMUL, CHANNEL_PACKED or NONE (Blender's alpha_mode)");
+  throw py::value_error(what + ": 'alpha' must be STRAIGHT, PREMUL, CHANNEL_PACKED or NONE (Blender's alpha_mode)");
 }
 
 }  // namespace
@@ -59,19 +60,20 @@ ImageDesc image_from_dict(const py::handle& obj) {
   const DictReader d(obj, "image");
   ImageDesc desc;
   desc.name = d.get_string("name", "Image");
-  const DictReader named(obj, "image '" + desc.name + "'");
-  desc.path = named.get_string("path", "");
-  desc.tiles = numbers<int>(named, "tiles");
-  desc.colorspace = colorspace_from_name(named);
-  desc.alpha = alpha_from_name(named);
-  desc.pixels_premultiplied = named.get_bool("premultiplied", false);
-  if (named.has("pixels")) {
-    const py::object pixels = named.get("pixels");
-    if (!py::isinstance<py::array>(pixels)) named.fail("pixels", "must be a numpy array (height, width, channels)");
+  const std::string what = "image '" + desc.name + "'";
+  auto fail = [&](const char* key, const std::string& message) { throw py::value_error(what + ": '" + key + "' " + message); };
+  desc.path = d.get_string("path", "");
+  desc.tiles = numbers<int>(d, "tiles");
+  desc.colorspace = colorspace_from_name(d, what);
+  desc.alpha = alpha_from_name(d, what);
+  desc.pixels_premultiplied = d.get_bool("premultiplied", false);
+  if (d.has("pixels")) {
+    const py::object pixels = d.get("pixels");
+    if (!py::isinstance<py::array>(pixels)) fail("pixels", "must be a numpy array (height, width, channels)");
     py::array a = py::reinterpret_borrow<py::array>(pixels);
     const bool u8 = a.dtype().is(py::dtype::of<uint8_t>());
-    if (!u8 && !a.dtype().is(py::dtype::of<float>())) named.fail("pixels", "must be float32 or uint8");
-    if (a.ndim() != 3 || !(a.flags() & py::array::c_style)) named.fail("pixels", "must be a C-contiguous (height, width, channels) array");
+    if (!u8 && !a.dtype().is(py::dtype::of<float>())) fail("pixels", "must be float32 or uint8");
+    if (a.ndim() != 3 || !(a.flags() & py::array::c_style)) fail("pixels", "must be a C-contiguous (height, width, channels) array");
     desc.height = int(a.shape(0));
     desc.width = int(a.shape(1));
     desc.channels = int(a.shape(2));

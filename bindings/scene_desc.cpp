@@ -136,8 +136,11 @@ Tint tint_from_dict(const DictReader& d, Scene& scene, Rgb fallback, float weigh
   return Tint{nonnegative_rgb(d, "color", fallback), -1, weight};
 }
 
-Element element_from_dict(const py::handle& obj, Scene& scene, const std::string& material_name, size_t index) {
+// Reads one element; its per-hit "inputs" (if any) are appended to `bindings`.
+Element element_from_dict(const py::handle& obj, Scene& scene, const std::string& material_name, size_t index,
+                          std::vector<InputBinding>& bindings) {
   const DictReader d(obj, "material '" + material_name + "' element " + std::to_string(index));
+  if (d.has("inputs")) bindings_from_dict(d.get("inputs"), uint32_t(index), d.what(), bindings);
   const std::string type = d.get_string("type", "");
   const float weight = d.get_float("weight", 1.0f);
   if (weight < 0.0f) d.fail("weight", "must not be negative");
@@ -193,12 +196,7 @@ Material material_from_dict(const py::handle& desc, Scene& scene) {
   MaterialProgram inputs;
   if (!elements.is_none()) {
     size_t i = 0;
-    for (const py::handle e : py::iter(elements)) {
-      m.elements.push_back(element_from_dict(e, scene, m.name, i));
-      const DictReader element(e, "material '" + m.name + "' element " + std::to_string(i));
-      if (element.has("inputs")) bindings_from_dict(element.get("inputs"), uint32_t(i), element.what(), inputs.bindings);
-      ++i;
-    }
+    for (const py::handle e : py::iter(elements)) m.elements.push_back(element_from_dict(e, scene, m.name, i++, inputs.bindings));
   }
   // Per-hit inputs: a shader program whose slots drive element fields (docs/ARCHITECTURE.md).
   if (d.has("program")) {
