@@ -120,8 +120,13 @@ def test_materials_from_nodes_viewport_colour_and_missing(cases):
         {"type": "diffuse", "color": pytest.approx([0.1, 0.2, 0.3]), "weight": 1.0}]
     by_name = {i["name"]: i for i in result["instances"]}
     assert by_name["Bare"]["materials"] == []       # the core gives it the default grey
-    (warning,) = result["warnings"]
-    assert "Textured" in warning and "Base Color" in warning and "Image Texture" in warning
+    # An Image Texture without an image is compiled like any texture: its image has no path, and
+    # the core renders it magenta (as Cycles does) with a warning naming the node.
+    assert result["warnings"] == []
+    textured = materials["Textured"]
+    assert any("color" in e.get("inputs", {}) for e in textured["elements"])
+    (image,) = textured["program"]["images"]
+    assert image["path"] == "" and "Image Texture" in image["name"]
 
 
 def test_lights_in_blender_units(cases):
