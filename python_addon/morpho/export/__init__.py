@@ -2,8 +2,9 @@
 (docs/ARCHITECTURE.md).
 
 Modules that read bpy objects: depsgraph.py (the walk over visible instances), meshes.py,
-blender_nodes.py (node tree -> plain graph), blender_props.py (property groups -> plain data).
+blender_nodes.py (node tree -> plain graph, node groups expanded), images.py (images -> plain
+dicts), blender_props.py (property groups -> plain data).
 Pure modules, tested without Blender: scene_data.py, shader_graph.py, materials.py,
-morpho_nodes.py (Morpho's nodes), spectra.py (spectrum settings), world.py, lights.py,
-camera.py, settings.py.
+shader_compiler.py and node_ops.py (node graphs -> shader programs), morpho_nodes.py (Morpho's
+nodes), spectra.py (spectrum settings), world.py, lights.py, camera.py, settings.py.
 """
