@@ -29,6 +29,45 @@ constexpr void final_mix(uint32_t& a, uint32_t& b, uint32_t& c) {
   c ^= b; c -= rot(b, 24);
 }
 
+inline uint32_t lookup3_1(uint32_t kx) {
+  uint32_t a, b, c;
+  a = b = c = 0xdeadbeefu + (1u << 2) + 13u;
+  a += kx;
+  final_mix(a, b, c);
+  return c;
+}
+
+inline uint32_t lookup3_2(uint32_t kx, uint32_t ky) {
+  uint32_t a, b, c;
+  a = b = c = 0xdeadbeefu + (2u << 2) + 13u;
+  b += ky;
+  a += kx;
+  final_mix(a, b, c);
+  return c;
+}
+
+inline uint32_t lookup3_3(uint32_t kx, uint32_t ky, uint32_t kz) {
+  uint32_t a, b, c;
+  a = b = c = 0xdeadbeefu + (3u << 2) + 13u;
+  c += kz;
+  b += ky;
+  a += kx;
+  final_mix(a, b, c);
+  return c;
+}
+
+inline uint32_t lookup3_4(uint32_t kx, uint32_t ky, uint32_t kz, uint32_t kw) {
+  uint32_t a, b, c;
+  a = b = c = 0xdeadbeefu + (4u << 2) + 13u;
+  a += kx;
+  b += ky;
+  c += kz;
+  mix(a, b, c);
+  a += kw;
+  final_mix(a, b, c);
+  return c;
+}
+
 float uint_to_float_incl(uint32_t n) { return float(n) * (1.0f / float(0xFFFFFFFFu)); }
 
 float fade(float t) { return t * t * t * (t * (t * 6.0f - 15.0f) + 10.0f); }
@@ -77,10 +116,10 @@ float tri_mix(const float v[8], float x, float y, float z) {
          z * (y1 * (v[4] * x1 + v[5] * x) + y * (v[6] * x1 + v[7] * x));
 }
 
-int h1(int x) { return int(hash_uint(uint32_t(x))); }
-int h2(int x, int y) { return int(hash_uint2(uint32_t(x), uint32_t(y))); }
-int h3(int x, int y, int z) { return int(hash_uint3(uint32_t(x), uint32_t(y), uint32_t(z))); }
-int h4(int x, int y, int z, int w) { return int(hash_uint4(uint32_t(x), uint32_t(y), uint32_t(z), uint32_t(w))); }
+int h1(int x) { return int(lookup3_1(uint32_t(x))); }
+int h2(int x, int y) { return int(lookup3_2(uint32_t(x), uint32_t(y))); }
+int h3(int x, int y, int z) { return int(lookup3_3(uint32_t(x), uint32_t(y), uint32_t(z))); }
+int h4(int x, int y, int z, int w) { return int(lookup3_4(uint32_t(x), uint32_t(y), uint32_t(z), uint32_t(w))); }
 
 float perlin_1d(float x) {
   int X;
@@ -130,55 +169,21 @@ void shifted(int dimensions, const float* p, float seed, float* out) {
 
 }  // namespace
 
-uint32_t hash_uint(uint32_t kx) {
-  uint32_t a, b, c;
-  a = b = c = 0xdeadbeefu + (1u << 2) + 13u;
-  a += kx;
-  final_mix(a, b, c);
-  return c;
-}
+uint32_t hash_uint(uint32_t kx) { return lookup3_1(kx); }
+uint32_t hash_uint2(uint32_t kx, uint32_t ky) { return lookup3_2(kx, ky); }
+uint32_t hash_uint3(uint32_t kx, uint32_t ky, uint32_t kz) { return lookup3_3(kx, ky, kz); }
+uint32_t hash_uint4(uint32_t kx, uint32_t ky, uint32_t kz, uint32_t kw) { return lookup3_4(kx, ky, kz, kw); }
 
-uint32_t hash_uint2(uint32_t kx, uint32_t ky) {
-  uint32_t a, b, c;
-  a = b = c = 0xdeadbeefu + (2u << 2) + 13u;
-  b += ky;
-  a += kx;
-  final_mix(a, b, c);
-  return c;
-}
-
-uint32_t hash_uint3(uint32_t kx, uint32_t ky, uint32_t kz) {
-  uint32_t a, b, c;
-  a = b = c = 0xdeadbeefu + (3u << 2) + 13u;
-  c += kz;
-  b += ky;
-  a += kx;
-  final_mix(a, b, c);
-  return c;
-}
-
-uint32_t hash_uint4(uint32_t kx, uint32_t ky, uint32_t kz, uint32_t kw) {
-  uint32_t a, b, c;
-  a = b = c = 0xdeadbeefu + (4u << 2) + 13u;
-  a += kx;
-  b += ky;
-  c += kz;
-  mix(a, b, c);
-  a += kw;
-  final_mix(a, b, c);
-  return c;
-}
-
-float hash_float_to_float(float k) { return uint_to_float_incl(hash_uint(std::bit_cast<uint32_t>(k))); }
+float hash_float_to_float(float k) { return uint_to_float_incl(lookup3_1(std::bit_cast<uint32_t>(k))); }
 float hash_float2_to_float(float x, float y) {
-  return uint_to_float_incl(hash_uint2(std::bit_cast<uint32_t>(x), std::bit_cast<uint32_t>(y)));
+  return uint_to_float_incl(lookup3_2(std::bit_cast<uint32_t>(x), std::bit_cast<uint32_t>(y)));
 }
 float hash_float3_to_float(float x, float y, float z) {
-  return uint_to_float_incl(hash_uint3(std::bit_cast<uint32_t>(x), std::bit_cast<uint32_t>(y), std::bit_cast<uint32_t>(z)));
+  return uint_to_float_incl(lookup3_3(std::bit_cast<uint32_t>(x), std::bit_cast<uint32_t>(y), std::bit_cast<uint32_t>(z)));
 }
 float hash_float4_to_float(float x, float y, float z, float w) {
-  return uint_to_float_incl(hash_uint4(std::bit_cast<uint32_t>(x), std::bit_cast<uint32_t>(y), std::bit_cast<uint32_t>(z),
-                                       std::bit_cast<uint32_t>(w)));
+  return uint_to_float_incl(lookup3_4(std::bit_cast<uint32_t>(x), std::bit_cast<uint32_t>(y), std::bit_cast<uint32_t>(z),
+                                      std::bit_cast<uint32_t>(w)));
 }
 
 float snoise(int dimensions, const float* p) {
