@@ -149,7 +149,7 @@ py::array_t<float> run_shader_program(const py::object& program_desc, const std:
   const float* ip = static_cast<const float*>(in.data());
   std::vector<float> stack(program->stack_size());
   for (py::ssize_t i = 0; i < n; ++i) {
-    ShadingContext ctx;
+    ShaderGlobals ctx;
     ctx.p = Vec3(pp[3 * i], pp[3 * i + 1], pp[3 * i + 2]);
     ctx.n = ctx.ng = Vec3(np_[3 * i], np_[3 * i + 1], np_[3 * i + 2]);
     ctx.incoming = Vec3(ip[3 * i], ip[3 * i + 1], ip[3 * i + 2]);

@@ -38,13 +38,15 @@ std::vector<Tile> make_tiles(int width, int height, const RenderSettings& settin
 }
 
 void render_tile(const Tile& tile, const Scene& scene, const Integrator& integrator, const RenderSettings& settings,
-                 const SpectralScene* spectral_scene, Film& film, RayCounters& counters, uint64_t& dropped) {
+                 const SpectralScene* spectral_scene, Film& film, RayCounters& counters, uint64_t& dropped,
+                 const std::atomic<bool>& cancel) {
   const Camera& camera = scene.camera();
   SampleStream streams[8];
   PrimaryPacket packet;
   SpectralSample spectral(spectral_scene);
   for (int s = 0; s < settings.samples; ++s) {
     for (int y = tile.y0; y < tile.y1; ++y) {
+      if (cancel.load(std::memory_order_relaxed)) return;  // deep paths: a row at a time
       for (int x0 = tile.x0; x0 < tile.x1; x0 += 8) {
         const int x1 = std::min(x0 + 8, tile.x1);
         for (int k = 0; k < x1 - x0; ++k) {
@@ -89,6 +91,14 @@ RenderResult render(Scene& scene, const RenderSettings& requested, const RenderC
   if (requested.samples < 1) throw InputError("render: samples must be at least 1");
   if (requested.max_depth < 0) throw InputError("render: max depth must not be negative");
   if (requested.tile_size < 1) throw InputError("render: tile size must be at least 1");
+  const LightPathSettings& lp = requested.light_paths;
+  for (int bounces : {lp.max_bounces, lp.diffuse_bounces, lp.glossy_bounces, lp.transmission_bounces, lp.transparent_max_bounces,
+                      lp.min_light_bounces}) {
+    if (bounces < 0 || bounces > kMaxPathBounces) throw InputError("render: bounce limits must be within 0-1024");
+  }
+  if (!(lp.sample_clamp_direct >= 0.0f) || !(lp.sample_clamp_indirect >= 0.0f)) {
+    throw InputError("render: sample clamps must not be negative (0 turns them off)");
+  }
   if (!scene.prepared()) scene.prepare();
   const auto setup_start = std::chrono::steady_clock::now();
   scene.prepare_shading(requested);
@@ -148,7 +158,7 @@ RenderResult render(Scene& scene, const RenderSettings& requested, const RenderC
           if (cancel.load(std::memory_order_relaxed)) return;  // checked once per tile
           RayCounters counters;
           uint64_t dropped = 0;
-          render_tile(tiles[i], scene, integrator, settings, spectral_scene.get(), film, counters, dropped);
+          render_tile(tiles[i], scene, integrator, settings, spectral_scene.get(), film, counters, dropped, cancel);
           {
             std::lock_guard<std::mutex> lock(mutex);
             stats.rays += counters;

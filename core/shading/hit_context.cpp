@@ -4,9 +4,9 @@
 
 namespace morpho {
 
-ShadingContext shading_context_from_hit(const Scene& scene, const Ray& ray, const Hit& hit, const SurfacePoint& sp,
+ShaderGlobals shader_globals_from_hit(const Scene& scene, const Ray& ray, const Hit& hit, const SurfacePoint& sp,
                                         bool camera_ray) {
-  ShadingContext c;
+  ShaderGlobals c;
   const PreparedInstance& inst = scene.instances()[hit.instance];
   const TriangleMesh& mesh = *inst.mesh;
   c.instance = &inst;
@@ -47,8 +47,8 @@ ShadingContext shading_context_from_hit(const Scene& scene, const Ray& ray, cons
   return c;
 }
 
-ShadingContext shading_context_for_world(const Scene& scene, const Ray& ray, bool camera_ray) {
-  ShadingContext c;
+ShaderGlobals shader_globals_for_world(const Scene& scene, const Ray& ray, bool camera_ray) {
+  ShaderGlobals c;
   c.background = true;
   c.camera_ray = camera_ray;
   c.ray_origin = ray.origin;
@@ -62,6 +62,26 @@ ShadingContext shading_context_for_world(const Scene& scene, const Ray& ray, boo
   }
   c.set_offsets();
   return c;
+}
+
+}  // namespace morpho
+
+namespace morpho {
+
+void apply_material_inputs(const Scene& scene, const Ray& ray, const Hit& hit, bool camera_ray, SurfacePoint& sp,
+                           ShadingScratch& scratch) {
+  if (!sp.material->program) return;
+  const ShadingInputs in = evaluate_material_inputs(*sp.material, shader_globals_from_hit(scene, ray, hit, sp, camera_ray), scratch);
+  sp.material = in.material;
+  if (in.has_normal && dot(in.normal, sp.wo) > 0.0f) sp.ns = in.normal;
+}
+
+Rgb world_rgb_towards(const Scene& scene, Vec3 origin, Vec3 direction, bool camera_ray) {
+  const ShaderProgram* program = scene.world_program();
+  if (program == nullptr) return scene.world_radiance();
+  thread_local ShadingScratch scratch;
+  return evaluate_world_program(*program, scene.world_radiance_slot(),
+                                shader_globals_for_world(scene, {origin, direction, 0.0f, 1e30f}, camera_ray), scratch);
 }
 
 }  // namespace morpho

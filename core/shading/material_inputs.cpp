@@ -107,7 +107,7 @@ ShadingScratch& shading_scratch(int depth) {
   return *per_depth[d];
 }
 
-ShadingInputs evaluate_material_inputs(const Material& material, const ShadingContext& ctx, ShadingScratch& scratch) {
+ShadingInputs evaluate_material_inputs(const Material& material, const ShaderGlobals& ctx, ShadingScratch& scratch) {
   ShadingInputs out;
   out.material = &material;
   if (!material.program) return out;
@@ -123,6 +123,8 @@ ShadingInputs evaluate_material_inputs(const Material& material, const ShadingCo
     apply(element, b, scratch.stack.data(), b.field == BoundField::Weight ? authored_scale(material, b) : 0.0f);
   }
   m.finalize();
+  m.id = material.id;  // its spectral emission and scene tables stay the material's
+  m.emission_per_hit = true;
   out.material = &m;
 
   if (inputs.normal_slot >= 0) {
@@ -138,7 +140,7 @@ ShadingInputs evaluate_material_inputs(const Material& material, const ShadingCo
   return out;
 }
 
-Rgb evaluate_world_program(const ShaderProgram& program, int32_t radiance_slot, const ShadingContext& ctx,
+Rgb evaluate_world_program(const ShaderProgram& program, int32_t radiance_slot, const ShaderGlobals& ctx,
                            ShadingScratch& scratch) {
   if (scratch.stack.size() < program.stack_size()) scratch.stack.resize(program.stack_size());
   program.evaluate(ctx, scratch.stack.data());

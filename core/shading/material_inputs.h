@@ -13,7 +13,7 @@
 
 #include "render/material.h"
 #include "shading/program.h"
-#include "shading/shading_context.h"
+#include "shading/shader_globals.h"
 
 namespace morpho {
 
@@ -56,10 +56,10 @@ struct ShadingInputs {
   Vec3 normal;  // world space, unit length (Normal Map / Bump into the BSDF's Normal)
 };
 
-ShadingInputs evaluate_material_inputs(const Material& material, const ShadingContext& ctx, ShadingScratch& scratch);
+ShadingInputs evaluate_material_inputs(const Material& material, const ShaderGlobals& ctx, ShadingScratch& scratch);
 
 // The world's radiance towards a direction from its program (RGB, finite, >= 0).
-Rgb evaluate_world_program(const ShaderProgram& program, int32_t radiance_slot, const ShadingContext& ctx,
+Rgb evaluate_world_program(const ShaderProgram& program, int32_t radiance_slot, const ShaderGlobals& ctx,
                            ShadingScratch& scratch);
 
 }  // namespace morpho

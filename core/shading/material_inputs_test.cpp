@@ -22,8 +22,8 @@ struct PositionProgram {
   std::shared_ptr<const ShaderProgram> build() const { return std::make_shared<ShaderProgram>(p.build()); }
 };
 
-ShadingContext at(Vec3 p) {
-  ShadingContext ctx;
+ShaderGlobals at(Vec3 p) {
+  ShaderGlobals ctx;
   ctx.p = p;
   ctx.n = ctx.ng = ctx.incoming = Vec3(0, 0, 1);
   return ctx;
@@ -80,7 +80,7 @@ TEST(MaterialInputs, BoundNormalsAreKeptAboveTheSurface) {
   inputs.normal_slot = normal;
   attach_material_program(m, inputs);
   ShadingScratch scratch;
-  ShadingContext ctx = at(Vec3(0.0f, 0.5f, 1.0f));
+  ShaderGlobals ctx = at(Vec3(0.0f, 0.5f, 1.0f));
   ShadingInputs in = evaluate_material_inputs(m, ctx, scratch);
   ASSERT_TRUE(in.has_normal);
   EXPECT_NEAR(length(in.normal), 1.0f, 1e-5f);

@@ -15,7 +15,7 @@ using namespace svm;
 constexpr const char* kTexCoordModes[] = {"GENERATED", "NORMAL", "OBJECT", "CAMERA", "WINDOW", "REFLECTION"};
 
 Vec3 generated(const EvalState& s) {
-  const ShadingContext& ctx = s.ctx;
+  const ShaderGlobals& ctx = s.ctx;
   const Vec3 p = object_point(ctx, s.position());
   if (ctx.mesh == nullptr || !ctx.mesh->arrays().has_texture_space) return p;  // Cycles: object coordinates
   const MeshArrays& m = ctx.mesh->arrays();
@@ -23,14 +23,14 @@ Vec3 generated(const EvalState& s) {
 }
 
 Vec3 camera_point(const EvalState& s) {
-  const ShadingContext& ctx = s.ctx;
+  const ShaderGlobals& ctx = s.ctx;
   Vec3 p = s.position();
   if (ctx.background && ctx.camera) p = p + ctx.camera->position();  // a direction, seen from the camera
   return ctx.camera ? ctx.camera->cycles_camera_from_world(p) : p;
 }
 
 Vec3 window(const EvalState& s) {
-  const ShadingContext& ctx = s.ctx;
+  const ShaderGlobals& ctx = s.ctx;
   if (!ctx.camera) return {};
   Vec3 p = s.position();
   if (ctx.background) p = (ctx.camera_ray && ctx.camera->orthographic()) ? ctx.ray_origin : p + ctx.camera->position();
@@ -39,7 +39,7 @@ Vec3 window(const EvalState& s) {
   return ndc;
 }
 
-Vec3 reflection(const ShadingContext& ctx) {
+Vec3 reflection(const ShaderGlobals& ctx) {
   if (ctx.background) return ctx.incoming;
   return ctx.n * (2.0f * dot(ctx.n, ctx.incoming)) - ctx.incoming;
 }
@@ -113,7 +113,7 @@ Vec3 tangent(const EvalState& s) {
 }
 
 void op_geometry(const int32_t* a, EvalState& s) {
-  const ShadingContext& ctx = s.ctx;
+  const ShaderGlobals& ctx = s.ctx;
   Vec3 out;
   switch (a[0]) {
     case 0: out = s.position(); break;

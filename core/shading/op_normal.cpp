@@ -57,7 +57,7 @@ constexpr const char* kNormalMapSpaces[] = {"TANGENT", "OBJECT", "WORLD", "BLEND
 
 // The unnormalised object-space normal the tangent frame is built on (Cycles: the smooth normal,
 // or the true face normal, not flipped towards the viewer).
-Vec3 object_frame_normal(const ShadingContext& ctx) {
+Vec3 object_frame_normal(const ShaderGlobals& ctx) {
   const TriangleMesh& mesh = *ctx.mesh;
   Vec3 p0, p1, p2;
   mesh.triangle_vertices(ctx.triangle, p0, p1, p2);
@@ -67,7 +67,7 @@ Vec3 object_frame_normal(const ShadingContext& ctx) {
 
 // (space, tangent attribute, colour, strength) -> normal
 void op_normal_map(const int32_t* a, EvalState& s) {
-  const ShadingContext& ctx = s.ctx;
+  const ShaderGlobals& ctx = s.ctx;
   Vec3 color = s.v(a[2]);
   color = (color - Vec3(0.5f)) * 2.0f;
   Vec3 n;
@@ -97,7 +97,7 @@ void op_normal_map(const int32_t* a, EvalState& s) {
 
 // (invert, object space, height at p, p + dP.dx, p + dP.dy, strength, distance, normal) -> normal
 void op_bump(const int32_t* a, EvalState& s) {
-  const ShadingContext& ctx = s.ctx;
+  const ShaderGlobals& ctx = s.ctx;
   Vec3 normal_in = s.v(a[7]);
   Vec3 dx = ctx.offsets[1], dy = ctx.offsets[2];
   const bool object_space = a[1] != 0 && ctx.instance != nullptr;

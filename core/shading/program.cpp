@@ -22,7 +22,7 @@ void make_orthonormals(Vec3 n, Vec3& a, Vec3& b) {
   b = cross(n, a);
 }
 
-void ShadingContext::set_offsets() {
+void ShaderGlobals::set_offsets() {
   Vec3 a, b;
   make_orthonormals(ng, a, b);
   offsets[0] = Vec3();
@@ -65,7 +65,7 @@ void ShaderProgram::validate_and_fold(const ProgramDesc& desc) {
   const int32_t scratch = int32_t(slot_count_);
 
   // A context for folding: pure operations never read it.
-  ShadingContext no_context;
+  ShaderGlobals no_context;
   EvalState fold_state{initial_stack_.data(), *this, no_context};
 
   size_t pc = 0;
@@ -142,7 +142,7 @@ void ShaderProgram::validate_and_fold(const ProgramDesc& desc) {
   }
 }
 
-void ShaderProgram::evaluate(const ShadingContext& ctx, float* stack) const {
+void ShaderProgram::evaluate(const ShaderGlobals& ctx, float* stack) const {
   std::memcpy(stack, initial_stack_.data(), initial_stack_.size() * sizeof(float));
   EvalState state{stack, *this, ctx};
   for (const Instruction& ins : instructions_) ins.op->fn(args_.data() + ins.first_arg, state);

@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "base/math.h"
-#include "shading/shading_context.h"
+#include "shading/shader_globals.h"
 
 namespace morpho {
 
@@ -26,7 +26,7 @@ class ShaderProgram;
 struct EvalState {
   float* stack;
   const ShaderProgram& program;
-  const ShadingContext& ctx;
+  const ShaderGlobals& ctx;
   int offset = 0;  // which of ctx.offsets position-reading operations add (bump, texture footprints)
 
   float f(int32_t slot) const { return stack[slot]; }
@@ -81,7 +81,7 @@ class ShaderProgram {
   ShaderProgram(const ProgramDesc& desc, std::string owner);
 
   // Runs the program at a shading point. `stack` holds stack_size() floats.
-  void evaluate(const ShadingContext& ctx, float* stack) const;
+  void evaluate(const ShaderGlobals& ctx, float* stack) const;
   size_t stack_size() const { return initial_stack_.size(); }
   size_t slot_count() const { return slot_count_; }
   size_t instruction_count() const { return instructions_.size(); }

@@ -43,7 +43,7 @@ struct TestProgram {
 };
 
 // Runs a program once at a context and returns its stack.
-inline std::vector<float> run(const ShaderProgram& program, const ShadingContext& ctx = {}) {
+inline std::vector<float> run(const ShaderProgram& program, const ShaderGlobals& ctx = {}) {
   std::vector<float> stack(program.stack_size());
   program.evaluate(ctx, stack.data());
   return stack;

@@ -43,7 +43,7 @@ TEST(ShaderProgram, KeepsOperationsThatReadTheShadingPointOrTheirResults) {
   const ShaderProgram program = p.build();
   EXPECT_EQ(program.instruction_count(), 2u);
   EXPECT_FALSE(program.is_constant(length));
-  ShadingContext ctx;
+  ShaderGlobals ctx;
   ctx.p = Vec3(3.0f, 4.0f, 12.0f);
   std::vector<float> stack(program.stack_size());
   program.evaluate(ctx, stack.data());
@@ -58,7 +58,7 @@ TEST(ShaderProgram, SharedSlotsFeedEveryConsumer) {
   p.emit("separate_xyz", {position, x, y, z});
   p.emit("math", {0, 0, x, x, zero, sum});  // x + x reads one slot twice
   const ShaderProgram program = p.build();
-  ShadingContext ctx;
+  ShaderGlobals ctx;
   ctx.p = Vec3(0.25f, 1.0f, 2.0f);
   std::vector<float> stack(program.stack_size());
   program.evaluate(ctx, stack.data());
@@ -75,7 +75,7 @@ TEST(ShaderProgram, OffsetsDisplacePositionReadsUntilReset) {
   p.emit("set_offset", {0});
   p.emit("geometry", {0, again});
   const ShaderProgram program = p.build();
-  ShadingContext ctx;
+  ShaderGlobals ctx;
   ctx.p = Vec3(1.0f, 2.0f, 3.0f);
   ctx.ng = Vec3(0.0f, 0.0f, 1.0f);
   ctx.footprint = 0.5f;

@@ -15,7 +15,7 @@ class Camera;
 class TriangleMesh;
 struct PreparedInstance;
 
-struct ShadingContext {
+struct ShaderGlobals {
   Vec3 p;              // world position; the unit ray direction for the world (background)
   Vec3 ng;             // geometric normal on the incoming side (sd->Ng)
   Vec3 n;              // interpolated shading normal on the incoming side (sd->N)
