@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "optics/fresnel.h"
+#include "shading/material_inputs.h"
 
 namespace morpho {
 
@@ -98,6 +99,14 @@ void Material::finalize() {
     if (is_delta(element)) has_delta = true;
     else has_lobes = true;
   }
+}
+
+bool Material::has_bound_color(size_t index) const {
+  if (!program) return false;
+  for (const InputBinding& b : program->bindings) {
+    if (b.element == index && b.field == BoundField::Color) return true;
+  }
+  return false;
 }
 
 Material default_material() {

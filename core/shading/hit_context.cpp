@@ -1,0 +1,87 @@
+#include "shading/hit_context.h"
+
+#include <cmath>
+
+namespace morpho {
+
+ShaderGlobals shader_globals_from_hit(const Scene& scene, const Ray& ray, const Hit& hit, const SurfacePoint& sp,
+                                        bool camera_ray) {
+  ShaderGlobals c;
+  const PreparedInstance& inst = scene.instances()[hit.instance];
+  const TriangleMesh& mesh = *inst.mesh;
+  c.instance = &inst;
+  c.mesh = &mesh;
+  c.triangle = hit.triangle;
+  c.u = hit.u;
+  c.v = hit.v;
+  c.p = sp.p;
+  c.ng = sp.ng;
+  c.incoming = sp.wo;
+  c.backfacing = !sp.front;
+  c.camera_ray = camera_ray;
+  c.ray_origin = ray.origin;
+
+  Vec3 p0, p1, p2;
+  mesh.triangle_vertices(hit.triangle, p0, p1, p2);
+  const Vec3 ng_object = cross(p1 - p0, p2 - p0);
+  // Cycles' sd->N: the interpolated normal, flipped with the face for backfacing hits (without
+  // the integrator's turn towards the viewer).
+  Vec3 n = normalize(inst.normal_to_world(mesh.shading_normal(hit.triangle, hit.u, hit.v, ng_object)));
+  if (!is_finite(n)) n = sp.ng;
+  else if (!sp.front) n = -n;
+  c.n = n;
+
+  // Gradients of the barycentrics over the world-space triangle, for attributes at offsets.
+  const Vec3 e1 = inst.world_from_object.vector(p1 - p0), e2 = inst.world_from_object.vector(p2 - p0);
+  const Vec3 normal = cross(e1, e2);
+  const float area2 = dot(normal, normal);
+  if (area2 > 0.0f) {
+    c.du_dp = cross(e2, normal) / area2;
+    c.dv_dp = cross(normal, e1) / area2;
+  }
+  if (scene.has_camera()) {
+    c.camera = &scene.camera();
+    c.footprint = scene.camera().pixel_footprint(sp.p);
+  }
+  c.set_offsets();
+  return c;
+}
+
+ShaderGlobals shader_globals_for_world(const Scene& scene, const Ray& ray, bool camera_ray) {
+  ShaderGlobals c;
+  c.background = true;
+  c.camera_ray = camera_ray;
+  c.ray_origin = ray.origin;
+  const Vec3 d = normalize(ray.direction);
+  c.p = d;
+  c.n = c.ng = c.incoming = -d;
+  if (scene.has_camera()) {
+    c.camera = &scene.camera();
+    // A pixel's angular size: the footprint of a direction on the unit sphere.
+    c.footprint = scene.camera().orthographic() ? 0.0f : scene.camera().pixel_footprint(scene.camera().position() + d);
+  }
+  c.set_offsets();
+  return c;
+}
+
+}  // namespace morpho
+
+namespace morpho {
+
+void apply_material_inputs(const Scene& scene, const Ray& ray, const Hit& hit, bool camera_ray, SurfacePoint& sp,
+                           ShadingScratch& scratch) {
+  if (!sp.material->program) return;
+  const ShadingInputs in = evaluate_material_inputs(*sp.material, shader_globals_from_hit(scene, ray, hit, sp, camera_ray), scratch);
+  sp.material = in.material;
+  if (in.has_normal && dot(in.normal, sp.wo) > 0.0f) sp.ns = in.normal;
+}
+
+Rgb world_rgb_towards(const Scene& scene, Vec3 origin, Vec3 direction, bool camera_ray) {
+  const ShaderProgram* program = scene.world_program();
+  if (program == nullptr) return scene.world_radiance();
+  thread_local ShadingScratch scratch;
+  return evaluate_world_program(*program, scene.world_radiance_slot(),
+                                shader_globals_for_world(scene, {origin, direction, 0.0f, 1e30f}, camera_ray), scratch);
+}
+
+}  // namespace morpho
