@@ -5,6 +5,7 @@
 #include "base/error.h"
 #include "bindings.h"
 #include "numpy_arrays.h"
+#include "render/cryptomatte.h"
 #include "render/ray_benchmark.h"
 #include "render/render_mode.h"
 #include "render/renderer.h"
@@ -51,9 +52,10 @@ class PyScene {
   }
 
   uint32_t add_instance(uint32_t mesh, const py::object& matrix, const std::vector<int32_t>& materials, int32_t object_id,
-                        const std::string& name, float terminator_offset) {
+                        const std::string& name, float terminator_offset, const std::string& asset_name) {
     InstanceDesc d;
     d.name = name;
+    d.asset_name = asset_name;
     d.terminator_offset = terminator_offset;
     d.mesh = mesh;
     d.world_from_object = transform_from_object(matrix, "instance matrix");
@@ -104,6 +106,15 @@ class PyScene {
     out["spectral_mask"] = passes ? py::object(array_from_vector(std::move(p.spectral_mask), {h, w})) : py::none();
     out["spectrum"] = !p.spectrum.empty() ? py::object(array_from_vector(std::move(p.spectrum), {h, w, channels})) : py::none();
     out["wavelengths_nm"] = array_from_vector(std::move(result.film_wavelengths_nm), {channels});
+    py::dict named;
+    for (NamedPass& pass : result.named_passes) {
+      named[py::str(pass.name)] = array_from_vector(std::move(pass.pixels), {h, w, pass.channels()});
+    }
+    out["passes"] = named;
+    py::dict manifests;
+    for (const CryptomatteManifest& m : result.cryptomatte) manifests[py::str(pass_info(m.kind).name)] = m.manifest;
+    out["cryptomatte"] = manifests;
+    out["warnings"] = result.warnings;
     py::dict stats;
     stats["bvh_seconds"] = result.stats.bvh_seconds;
     stats["render_seconds"] = result.stats.render_seconds;
@@ -121,6 +132,10 @@ class PyScene {
     stats["spectral_share"] = result.stats.rays.shading ? double(result.stats.rays.spectral_shading) / double(result.stats.rays.shading) : 0.0;
     stats["spectral"] = result.spectral_description;
     stats["mode"] = render_mode_name(settings.mode);
+    if (!settings.spectral_exr_path.empty()) {
+      stats["spectral_exr_error_before_correction"] = result.spectral_exr.max_relative_error_before;
+      stats["spectral_exr_max_correction"] = result.spectral_exr.max_correction;
+    }
     out["stats"] = stats;
     out["cancelled"] = result.cancelled;
     return out;
@@ -170,6 +185,24 @@ void bind_render(py::module_& m) {
       "tabulated, csv, rgb, ...) at the wavelengths, exactly as the renderer builds it (1 nm "
       "resolution, linear interpolation, 0 outside 360-830 nm). Bad data raises ValueError.");
 
+  m.def("cryptomatte_hash", [](const std::string& name) { return murmur_hash3_32(name); }, py::arg("name"),
+        "MurmurHash3_x86_32 (seed 0) of a name: its Cryptomatte hash (the manifest's hex value).");
+  m.def("cryptomatte_id", [](const std::string& name) { return cryptomatte_id(name); }, py::arg("name"),
+        "The float a Cryptomatte channel stores for a name (the hash's bits, exponent kept finite).");
+  m.def("cryptomatte_metadata_prefix", [](const std::string& layer) { return cryptomatte_metadata_prefix(layer); },
+        py::arg("layer_name"), "'cryptomatte/<7 hex digits>/' for a layer such as 'ViewLayer.CryptoObject'.");
+  m.def(
+      "pass_catalogue",
+      [] {
+        py::list out;
+        const char* rules[] = {"centre_sample", "average", "mist", "cryptomatte"};
+        for (const PassInfo& info : pass_catalogue()) {
+          out.append(py::make_tuple(info.name, info.channel_ids, rules[int(info.rule)], info.light));
+        }
+        return out;
+      },
+      "The passes the core can write: (Blender name, channel ids, accumulation rule, is a light pass).");
+
   py::class_<PyScene>(m, "Scene", "A scene built from plain data (numpy arrays and dicts); see docs/ARCHITECTURE.md.")
       .def(py::init<>())
       .def("add_mesh", &PyScene::add_mesh, py::arg("name"), py::arg("vertices"), py::arg("triangles"),
@@ -178,8 +211,9 @@ void bind_render(py::module_& m) {
            "Adds a triangle mesh; the arrays are used in place and kept alive. Returns the mesh id.")
       .def("add_instance", &PyScene::add_instance, py::arg("mesh"), py::arg("matrix"),
            py::arg("materials") = std::vector<int32_t>{}, py::arg("object_id") = 0, py::arg("name") = "",
-           py::arg("terminator_offset") = 0.1f,
-           "Places a mesh with a 4x4 world-from-object matrix; materials maps slots to material ids.")
+           py::arg("terminator_offset") = 0.1f, py::arg("asset_name") = "",
+           "Places a mesh with a 4x4 world-from-object matrix; materials maps slots to material ids. name and "
+           "asset_name (the top-most parent's name; empty: name) give the Cryptomatte IDs.")
       .def("add_material", [](PyScene& s, const py::object& d) { return s.scene().add_material(material_from_dict(d, s.scene())); },
            py::arg("desc"), "Adds a material (a dict with a list of elements); returns its id.")
       .def("add_light", [](PyScene& s, const py::object& d) { s.scene().add_light(light_from_dict(d)); }, py::arg("desc"))

@@ -188,6 +188,7 @@ Material material_from_dict(const py::handle& desc, Scene& scene) {
   const DictReader d(desc, "material");
   Material m;
   m.name = d.get_string("name", "Material");
+  m.pass_index = d.get_int("pass_index", 0);
   const py::object elements = d.get("elements");
   if (!elements.is_none()) {
     size_t i = 0;
@@ -266,6 +267,42 @@ CameraDesc camera_from_dict(const py::handle& desc) {
   return c;
 }
 
+namespace {
+
+// "passes": [Blender pass names], "mist": {"start", "depth", "falloff"}, "cryptomatte_levels".
+PassSettings pass_settings_from_dict(const DictReader& d) {
+  PassSettings p;
+  if (d.has("passes")) {
+    std::vector<std::string> names;
+    try {
+      names = py::cast<std::vector<std::string>>(d.get("passes"));
+    } catch (const py::cast_error&) {
+      d.fail("passes", "must be a list of pass names");
+    }
+    for (const std::string& name : names) {
+      PassKind kind;
+      try {
+        kind = pass_kind_from_name(name);
+      } catch (const InputError& e) {
+        d.fail("passes", e.what());
+      }
+      if (!p.has(kind)) p.passes.push_back(kind);
+    }
+  }
+  if (d.has("mist")) {
+    const DictReader m(d.get("mist"), d.what() + " 'mist'");
+    p.mist.start = m.get_float("start", p.mist.start);
+    p.mist.depth = m.get_float("depth", p.mist.depth);
+    p.mist.falloff = m.get_float("falloff", p.mist.falloff);
+    if (p.mist.depth < 0.0f) m.fail("depth", "must not be negative");
+    if (!(p.mist.falloff > 0.0f)) m.fail("falloff", "must be positive (2 quadratic, 1 linear, 0.5 inverse quadratic)");
+  }
+  p.cryptomatte_levels = d.get_int("cryptomatte_levels", p.cryptomatte_levels);
+  return p;
+}
+
+}  // namespace
+
 RenderSettings settings_from_dict(const py::handle& desc) {
   RenderSettings s;
   if (desc.is_none()) return s;
@@ -298,6 +335,14 @@ RenderSettings settings_from_dict(const py::handle& desc) {
     throw py::value_error(std::string("render settings: ") + e.what());
   }
   s.spectral_exr_path = d.get_string("spectral_exr", "");
+  s.filter_width = d.get_float("filter_width", s.filter_width);
+  if (s.filter_width < 0.0f) d.fail("filter_width", "must not be negative (pixels)");
+  try {
+    s.spectral_exr_content = spectral_exr_content_from_name(d.get_string("spectral_exr_content", "complete"));
+  } catch (const InputError& e) {
+    d.fail("spectral_exr_content", e.what());
+  }
+  s.passes = pass_settings_from_dict(d);
   s.spectrum_output = d.get_bool("spectrum", s.spectrum_output);
   s.hybrid_passes = d.get_bool("hybrid_passes", s.hybrid_passes);
   if (d.has("spectral")) {

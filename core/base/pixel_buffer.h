@@ -3,6 +3,9 @@
 // a serial zero-fill (an 8K frame is gigabytes of page faults).
 #pragma once
 
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
 #include <memory>
 #include <vector>
 
@@ -28,5 +31,13 @@ struct UninitializedAllocator : std::allocator<T> {
 };
 
 using PixelBuffer = std::vector<float, UninitializedAllocator<float>>;
+
+// Sizes and zero-fills in parallel, so the pages are first touched by many threads.
+inline void parallel_zero(PixelBuffer& buffer, size_t size) {
+  buffer.resize(size);
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, size, 1 << 16), [&](const tbb::blocked_range<size_t>& r) {
+    std::fill(buffer.begin() + std::ptrdiff_t(r.begin()), buffer.begin() + std::ptrdiff_t(r.end()), 0.0f);
+  });
+}
 
 }  // namespace morpho

@@ -1,10 +1,14 @@
 # render: camera, lights, materials, radiance, film, integrator, tiled renderer.
 target_sources(morpho_core_lib PRIVATE
   camera.cpp
+  cryptomatte.cpp
+  data_passes.cpp
   film.cpp
   integrator.cpp
   light.cpp
   material.cpp
+  pass_film.cpp
+  passes.cpp
   ray_benchmark.cpp
   render_mode.cpp
   renderer.cpp
@@ -12,17 +16,21 @@ target_sources(morpho_core_lib PRIVATE
   spectral_auto.cpp
   spectral_basis.cpp
   spectral_exr.cpp
+  spectral_image.cpp
   spectral_sample.cpp
   spectral_scene.cpp
 )
 if(MORPHO_BUILD_TESTS)
   target_sources(morpho_tests PRIVATE
     camera_test.cpp
+    cryptomatte_test.cpp
     integrator_alloc_test.cpp
     light_test.cpp
     material_test.cpp
+    pass_film_test.cpp
     renderer_test.cpp
     spectral_exr_test.cpp
+    spectral_image_test.cpp
     spectral_sample_test.cpp
   )
 endif()

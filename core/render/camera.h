@@ -46,6 +46,8 @@ class Camera {
   float view_ymin() const { return ymin_; }
   float view_ymax() const { return ymax_; }
   Vec3 position() const { return desc_.world_from_camera.translation(); }
+  Vec3 forward() const { return forward_; }  // unit view axis in world space
+  bool orthographic() const { return desc_.projection == Projection::Orthographic; }
 
  private:
   CameraDesc desc_;

@@ -7,16 +7,6 @@
 #include "color/colorimetry.h"
 
 namespace morpho {
-namespace {
-
-// Sizes and zero-fills in parallel, so the pages are first touched by many threads.
-void parallel_zero(PixelBuffer& buffer, size_t size) {
-  buffer.resize(size);
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, size, 1 << 16),
-                    [&](const tbb::blocked_range<size_t>& r) { std::fill(buffer.begin() + r.begin(), buffer.begin() + r.end(), 0.0f); });
-}
-
-}  // namespace
 
 Film::Film(int width, int height, const SpectralBasis* basis, bool keep_parts, bool keep_spectrum)
     : width_(width),

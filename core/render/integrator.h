@@ -77,12 +77,14 @@ struct PrimaryPacket {
   Ray rays[8];
   bool active[8];
   Hit hits[8];
-  // streams: one per ray, for the jitter inside the pixel; null means pixel centres.
-  void generate(const Camera& camera, int x0, int x1, int y, const SampleStream* streams) {
+  // streams: one per ray, for the jitter inside the pixel; null means pixel centres. The jitter
+  // covers a box of filter_width pixels around the centre.
+  void generate(const Camera& camera, int x0, int x1, int y, const SampleStream* streams, float filter_width = 1.0f) {
     for (int k = 0; k < 8; ++k) {
       active[k] = x0 + k < x1;
       if (!active[k]) continue;
-      const Vec2 jitter = streams ? streams[k].get(0) : Vec2{0.5f, 0.5f};
+      const Vec2 u = streams ? streams[k].get(0) : Vec2{0.5f, 0.5f};
+      const Vec2 jitter{0.5f + (u.x - 0.5f) * filter_width, 0.5f + (u.y - 0.5f) * filter_width};
       rays[k] = camera.generate_ray(float(x0 + k) + jitter.x, float(y) + jitter.y);
     }
   }

@@ -93,6 +93,7 @@ bool is_delta(const Element& element);  // followed by reflected/refracted rays,
 
 struct Material {
   std::string name;
+  int pass_index = 0;  // Material > Settings > Pass Index (the Material Index pass)
   std::vector<Element> elements;
 
   // Derived by finalize(), so the per-hit path need not scan the elements.

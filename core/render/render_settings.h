@@ -5,7 +5,9 @@
 #include <string>
 
 #include "color/upsampling.h"
+#include "render/passes.h"
 #include "render/spectral_basis.h"
+#include "render/spectral_image.h"
 
 namespace morpho {
 
@@ -29,6 +31,9 @@ struct RenderSettings {
   // Render Region: only pixels x in [x0, x1), y in [y0, y1) (y down from the top) are traced;
   // the rest of the frame stays black with alpha 0. Empty (x1 <= x0) means the whole frame.
   int region_x0 = 0, region_y0 = 0, region_x1 = 0, region_y1 = 0;
+  // Width in pixels of the box the camera samples jitter over, centred on the pixel (Cycles'
+  // Film > Pixel Filter width for a box); 0 puts every sample at the pixel centre.
+  float filter_width = 1.0f;
   uint32_t seed = 0;
   bool world_lighting = true;  // the world colour lights surfaces (one shadow ray per hit)
 
@@ -37,8 +42,12 @@ struct RenderSettings {
   // RGB -> spectrum for RGB inputs that meet spectral work (upsampled lights, world, materials
   // in spectral mode, and the RGB part arriving at a spectral element).
   UpsamplingMethod upsampling = UpsamplingMethod::JakobHanika;
-  // When set, the intermediate image is also written as a spectral EXR (spectral_exr.h).
+  // When set, the intermediate image is also written as a spectral EXR (spectral_exr.h): the
+  // whole pixel's spectrum or its spectral part only (spectral_image.h), plus `passes`.
   std::string spectral_exr_path;
+  SpectralExrContent spectral_exr_content = SpectralExrContent::Complete;
+  // Data, light and Cryptomatte passes (render/passes.h).
+  PassSettings passes;
   // Outputs beyond Combined. The intermediate image always keeps each pixel's RGB part and its
   // spectral part as XYZ (exact for every representation); the per-pixel spectrum itself (the
   // basis's film channels, tens of floats per pixel) is kept only when asked for or when a

@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "base/error.h"
+#include "render/cryptomatte.h"
 #include "render/film.h"
 #include "render/spectral_auto.h"
 #include "render/spectral_exr.h"
@@ -37,12 +38,35 @@ std::vector<Tile> make_tiles(int width, int height, const RenderSettings& settin
   return tiles;
 }
 
+// The passes beyond Combined (render/pass_film.h); film is null when none is asked for.
+struct PassTargets {
+  const DataPasses* data = nullptr;
+  PassFilm* film = nullptr;
+};
+
+// The CentreSample passes' own ray per pixel, through its centre, as Cycles' first sample.
+void trace_pixel_centres(const Tile& tile, const Scene& scene, const PassTargets& passes, RayCounters& counters) {
+  PrimaryPacket packet;
+  for (int y = tile.y0; y < tile.y1; ++y) {
+    for (int x0 = tile.x0; x0 < tile.x1; x0 += 8) {
+      const int x1 = std::min(x0 + 8, tile.x1);
+      packet.generate(scene.camera(), x0, x1, y, nullptr);
+      scene.embree().intersect8(packet.rays, packet.active, packet.hits);
+      counters.primary += uint64_t(x1 - x0);
+      for (int k = 0; k < x1 - x0; ++k) passes.film->add_centre(x0 + k, y, passes.data->evaluate(packet.rays[k], packet.hits[k]));
+    }
+  }
+}
+
 void render_tile(const Tile& tile, const Scene& scene, const Integrator& integrator, const RenderSettings& settings,
-                 const SpectralScene* spectral_scene, Film& film, RayCounters& counters, uint64_t& dropped) {
+                 const SpectralScene* spectral_scene, Film& film, const PassTargets& passes, RayCounters& counters,
+                 uint64_t& dropped) {
   const Camera& camera = scene.camera();
   SampleStream streams[8];
   PrimaryPacket packet;
   SpectralSample spectral(spectral_scene);
+  if (passes.film && passes.film->needs_centre()) trace_pixel_centres(tile, scene, passes, counters);
+  const bool sample_passes = passes.film && passes.film->needs_samples();
   for (int s = 0; s < settings.samples; ++s) {
     for (int y = tile.y0; y < tile.y1; ++y) {
       for (int x0 = tile.x0; x0 < tile.x1; x0 += 8) {
@@ -53,7 +77,7 @@ void render_tile(const Tile& tile, const Scene& scene, const Integrator& integra
           streams[k].sample_index = uint32_t(s);
           streams[k].sample_count = uint32_t(settings.samples);
         }
-        packet.generate(camera, x0, x1, y, streams);
+        packet.generate(camera, x0, x1, y, streams, settings.filter_width);
         scene.embree().intersect8(packet.rays, packet.active, packet.hits);
         counters.primary += uint64_t(x1 - x0);
         for (int k = 0; k < x1 - x0; ++k) {
@@ -65,6 +89,11 @@ void render_tile(const Tile& tile, const Scene& scene, const Integrator& integra
           } else {
             ++dropped;  // never let a NaN reach the image
             film.add_sample(x0 + k, y, Radiance{}, coverage, nullptr);
+          }
+          // Light passes (PassContributions) arrive with the path tracer; data passes read the hit.
+          if (sample_passes) {
+            passes.film->add_sample(x0 + k, y, passes.data->evaluate(packet.rays[k], packet.hits[k]), nullptr,
+                                    spectral.wavelengths());
           }
         }
       }
@@ -81,6 +110,58 @@ std::string describe(const SpectralBasis& basis) {
       return "composite M=" + std::to_string(s.fourier_terms) + " + " + std::to_string(basis.size() - s.fourier_terms) + " spikes";
   }
   return "";
+}
+
+// Passes that cannot be made in this render are dropped with a message; the others render.
+void drop_unavailable_passes(PassSettings& passes, std::vector<std::string>& warnings) {
+  std::string light;
+  for (PassKind k : passes.passes)
+    if (pass_info(k).light) light += std::string(light.empty() ? "" : ", ") + pass_info(k).name;
+  if (!light.empty()) {
+    warnings.push_back("the light passes (" + light + ") need the path-tracing integrator and are not written yet");
+  }
+  const bool crypto = passes.has(PassKind::CryptoObject) || passes.has(PassKind::CryptoMaterial) || passes.has(PassKind::CryptoAsset);
+  if (crypto && passes.cryptomatte_levels < 1) {
+    warnings.push_back("Cryptomatte with " + std::to_string(passes.cryptomatte_levels) +
+                       " levels writes nothing: set Levels to at least 1 (View Layer > Passes > Cryptomatte)");
+  } else if (crypto && passes.cryptomatte_levels > kMaxCryptomatteLevels) {
+    warnings.push_back("Cryptomatte levels are capped at " + std::to_string(kMaxCryptomatteLevels) + " (as in Cycles)");
+  }
+  std::erase_if(passes.passes, [&](PassKind k) {
+    return pass_info(k).light || (pass_info(k).rule == PassRule::Cryptomatte && passes.cryptomatte_levels < 1);
+  });
+}
+
+// The spectral EXR of a finished render: the spectrum of spectral_image.h, Combined, the passes
+// asked for and, for Cryptomatte, the manifest metadata under the layer names Crypto*.
+void write_spectral_output(const RenderSettings& settings, RenderResult& result) {
+  std::vector<float> wavelengths = result.film_wavelengths_nm;
+  if (wavelengths.empty()) {
+    wavelengths = uniform_bin_centres_nm(settings.spectral.lambda_min_nm, settings.spectral.lambda_max_nm, settings.spectral.samples);
+  }
+  const FilmPasses& p = result.passes;
+  const SpectralImage image = spectral_image(settings.spectral_exr_content, p.combined, p.rgb_part, p.spectrum, wavelengths);
+  result.spectral_exr = image.stats;
+  std::vector<ExrLayer> layers;
+  for (const NamedPass& pass : result.named_passes) layers.push_back({pass.name, pass.channel_ids, pass.pixels});
+  std::vector<std::pair<std::string, std::string>> attributes = {
+      {"morphoSpectrumContent", spectral_exr_content_name(settings.spectral_exr_content)},
+      {"morphoSpectrumBins", "each channel is the mean radiance over a " + std::to_string(image.bin_width_nm) +
+                                 " nm bin centred at its wavelength; XYZ = sum of channel * CIE 1931 CMF integrated over the bin"}};
+  if (settings.spectral_exr_content == SpectralExrContent::Complete) {
+    attributes.push_back({"morphoSpectrumRgbPart", "upsampled as an illuminant by Jakob-Hanika 2019 (sigmoid * D65), "
+                                                   "scaled within the CMFs' span so the XYZ equals Combined's"});
+  }
+  for (const CryptomatteManifest& m : result.cryptomatte) {
+    const std::string name = pass_info(m.kind).name;
+    const std::string prefix = cryptomatte_metadata_prefix(name);
+    attributes.push_back({prefix + "name", name});
+    attributes.push_back({prefix + "hash", "MurmurHash3_32"});
+    attributes.push_back({prefix + "conversion", "uint32_to_float32"});
+    attributes.push_back({prefix + "manifest", m.manifest});
+  }
+  write_spectral_exr(settings.spectral_exr_path, result.width, result.height, p.combined, image.values, wavelengths,
+                     settings.rows_bottom_up, layers, attributes);
 }
 
 }  // namespace
@@ -117,9 +198,21 @@ RenderResult render(Scene& scene, const RenderSettings& requested, const RenderC
   RenderResult result;
   result.width = camera.width();
   result.height = camera.height();
-  Film film(result.width, result.height, basis, settings.hybrid_passes,
-            settings.spectrum_output || !settings.spectral_exr_path.empty());
+  // The complete spectral EXR upsamples the RGB part alone, so it keeps the parts apart.
+  const bool spectral_exr = !settings.spectral_exr_path.empty();
+  const bool complete_exr = spectral_exr && settings.spectral_exr_content == SpectralExrContent::Complete;
+  Film film(result.width, result.height, basis, settings.hybrid_passes || complete_exr, settings.spectrum_output || spectral_exr);
   Integrator integrator(scene, settings, spectral_scene.get());
+  PassSettings pass_settings = settings.passes;
+  drop_unavailable_passes(pass_settings, result.warnings);
+  std::unique_ptr<DataPasses> data_passes;
+  std::unique_ptr<PassFilm> pass_film;
+  if (!pass_settings.passes.empty()) {
+    data_passes = std::make_unique<DataPasses>(scene, pass_settings);
+    pass_film = std::make_unique<PassFilm>(result.width, result.height, pass_settings, basis, settings.hybrid_passes);
+    result.warnings.insert(result.warnings.end(), data_passes->warnings().begin(), data_passes->warnings().end());
+  }
+  const PassTargets pass_targets{data_passes.get(), pass_film.get()};
   const std::vector<Tile> tiles = make_tiles(result.width, result.height, settings);
 
   std::atomic<bool> cancel{false};
@@ -148,7 +241,7 @@ RenderResult render(Scene& scene, const RenderSettings& requested, const RenderC
           if (cancel.load(std::memory_order_relaxed)) return;  // checked once per tile
           RayCounters counters;
           uint64_t dropped = 0;
-          render_tile(tiles[i], scene, integrator, settings, spectral_scene.get(), film, counters, dropped);
+          render_tile(tiles[i], scene, integrator, settings, spectral_scene.get(), film, pass_targets, counters, dropped);
           {
             std::lock_guard<std::mutex> lock(mutex);
             stats.rays += counters;
@@ -198,9 +291,18 @@ RenderResult render(Scene& scene, const RenderSettings& requested, const RenderC
   } else {
     result.spectral_description = settings.mode == RenderMode::Hybrid ? "off (no spectral elements)" : "off";
   }
-  if (!settings.spectral_exr_path.empty()) {
-    write_spectral_exr(settings.spectral_exr_path, result.width, result.height, result.passes.combined,
-                       result.passes.spectrum, result.film_wavelengths_nm, settings.rows_bottom_up);
+  if (pass_film) {
+    result.named_passes = pass_film->resolve(settings.rows_bottom_up);
+    for (const CryptomatteManifest& m : data_passes->manifests())
+      if (pass_settings.has(m.kind)) result.cryptomatte.push_back(m);
+  }
+  if (spectral_exr) {
+    // An unwritable file is reported; the render and its other outputs stay intact.
+    try {
+      write_spectral_output(settings, result);
+    } catch (const InputError& e) {
+      result.warnings.push_back(e.what());
+    }
   }
   return result;
 }

@@ -7,8 +7,10 @@
 #include <string>
 #include <vector>
 
+#include "render/data_passes.h"
 #include "render/film.h"
 #include "render/integrator.h"
+#include "render/pass_film.h"
 #include "render/render_settings.h"
 #include "render/scene.h"
 
@@ -33,6 +35,10 @@ struct RenderResult {
   int width = 0, height = 0;
   FilmPasses passes;                     // row 0 at the top
   std::vector<float> film_wavelengths_nm;  // wavelengths of passes.spectrum (empty: no spectral work)
+  std::vector<NamedPass> named_passes;     // Depth, Normal, CryptoObject00, ... (settings.passes)
+  std::vector<CryptomatteManifest> cryptomatte;  // one per Cryptomatte type asked for
+  std::vector<std::string> warnings;     // what was asked for but could not be done; the rest is intact
+  SpectralImageStats spectral_exr;       // the complete spectral EXR's correction (spectral_image.h)
   std::string spectral_description;      // what the spectral part was, for the stats line
   RenderStats stats;
   bool cancelled = false;

@@ -26,7 +26,8 @@ struct InstanceDesc {
   Transform world_from_object;
   std::vector<int32_t> materials;  // material id per slot; -1 (or a missing slot) = default material
   int32_t object_id = 0;
-  std::string name;  // the object's name, for messages
+  std::string name;        // the object's name, for messages and its Cryptomatte ID
+  std::string asset_name;  // Cryptomatte Asset: the top-most parent's name (empty: the object's own)
   // Blender's Shadow Terminator > Geometry Offset (Cycles' default 0.1): how far shadow rays of
   // smooth-shaded triangles start towards the surface the normals describe (Hanika 2021).
   float terminator_offset = 0.1f;
@@ -88,6 +89,7 @@ class Scene {
   const Camera& camera() const { return *camera_; }
   bool has_camera() const { return camera_desc_.has_value(); }
   const std::vector<PreparedInstance>& instances() const { return prepared_instances_; }
+  const std::vector<InstanceDesc>& instance_descs() const { return instance_descs_; }  // same order
   const std::vector<Light>& lights() const { return lights_; }
   Rgb world_radiance() const;                     // premultiplied RGB form
   const DenseSpectrum* world_spectrum() const;    // premultiplied SPD form, or null for an RGB world

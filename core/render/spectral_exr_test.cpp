@@ -44,6 +44,33 @@ TEST(SpectralExr, RoundTripsBitExactThroughOiio) {
   std::remove(path.c_str());
 }
 
+TEST(SpectralExr, PassesAreBlenderStyleChannelsAndAttributesAreKept) {
+  const int w = 2, h = 1;
+  const std::vector<float> wl{500.0f, 600.0f};
+  const std::vector<float> rgba(w * h * 4, 0.5f), spectrum(w * h * 2, 0.25f);
+  const std::vector<float> depth{1.0f, 2.0f}, normal{0, 0, 1, 0, 1, 0};
+  const ExrLayer layers[] = {{"Depth", "Z", depth}, {"Normal", "XYZ", normal}};
+  const std::string path = (std::filesystem::temp_directory_path() / "morpho_spectral_exr_layers.exr").string();
+  write_spectral_exr(path, w, h, rgba, spectrum, wl, /*rows_bottom_up=*/false, layers, {{"cryptomatte/0123456/name", "CryptoObject"}});
+  auto in = OIIO::ImageInput::open(path);
+  ASSERT_TRUE(in);
+  const OIIO::ImageSpec& spec = in->spec();
+  ASSERT_EQ(spec.nchannels, 4 + 2 + 1 + 3);
+  EXPECT_EQ(spec.get_string_attribute("cryptomatte/0123456/name"), "CryptoObject");
+  std::vector<float> pixels(size_t(w) * h * spec.nchannels);
+  ASSERT_TRUE(in->read_image(OIIO::TypeDesc::FLOAT, pixels.data()));
+  const int z = spec.channelindex("Depth.Z"), ny = spec.channelindex("Normal.Y");
+  ASSERT_GE(z, 0);
+  ASSERT_GE(ny, 0);
+  EXPECT_EQ(pixels[size_t(spec.nchannels) + z], 2.0f);
+  EXPECT_EQ(pixels[size_t(spec.nchannels) + ny], 1.0f);
+  in->close();
+  std::remove(path.c_str());
+  const std::vector<float> short_depth{1.0f};
+  const ExrLayer bad[] = {{"Depth", "Z", short_depth}};
+  EXPECT_THROW(write_spectral_exr(path, w, h, rgba, spectrum, wl, false, bad), InputError);
+}
+
 TEST(SpectralExr, UnwritablePathIsAnInputError) {
   EXPECT_THROW(write_spectral_exr("/nonexistent-dir/x.exr", 1, 1, std::vector<float>(4), {}, {}), InputError);
 }

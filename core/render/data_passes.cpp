@@ -1,0 +1,140 @@
+#include "render/data_passes.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "render/cryptomatte.h"
+#include "render/integrator.h"  // surface_point_from_hit (render/surface_point.h after the path tracer)
+
+namespace morpho {
+namespace {
+
+float safe_sqrt(float x) { return std::sqrt(std::max(x, 0.0f)); }
+
+// Cycles' ensure_valid_reflection (kernel/closure/bsdf_util.h, 3.x), applied to every BSDF's
+// normal: when the mirror direction of I about the shading normal N dips below the threshold
+// t = min(0.9 (Ng . I), 0.01) above the true surface, N is rotated towards Ng in the plane of N
+// and Ng until (R . Ng) = t. With N' = x X + z Ng (X: N's part orthogonal to Ng), solving
+// 2 (N' . I) (N' . Ng) - (I . Ng) = t for z^2 gives z^2 = (c +- b) / (2a), a = Ix^2 + Iz^2,
+// b = sqrt(Ix^2 (a - t^2)), c = Iz t + a; the solution whose reflection stays above the surface
+// (the shallower of two) is taken, Ng when neither is valid.
+Vec3 normal_with_valid_reflection(Vec3 ng, Vec3 i, Vec3 n) {
+  const Vec3 r = n * (2.0f * dot(n, i)) - i;
+  const float t = std::min(0.9f * dot(ng, i), 0.01f);
+  if (dot(ng, r) >= t) return n;
+  const Vec3 x = normalize(n - ng * dot(n, ng));
+  const float ix = dot(i, x), iz = dot(i, ng);
+  const float ix2 = ix * ix, iz2 = iz * iz;
+  const float a = ix2 + iz2;
+  const float b = safe_sqrt(ix2 * (a - t * t));
+  const float c = iz * t + a;
+  const float fac = 0.5f / a;
+  const float z1 = fac * (b + c), z2 = fac * (c - b);
+  bool valid1 = z1 > 1e-5f && z1 <= 1.0f + 1e-5f;
+  bool valid2 = z2 > 1e-5f && z2 <= 1.0f + 1e-5f;
+  Vec2 chosen;  // (x, z) in the (X, Ng) plane
+  if (valid1 && valid2) {
+    const Vec2 n1{safe_sqrt(1.0f - z1), safe_sqrt(z1)}, n2{safe_sqrt(1.0f - z2), safe_sqrt(z2)};
+    const float r1 = 2.0f * (n1.x * ix + n1.y * iz) * n1.y - iz;
+    const float r2 = 2.0f * (n2.x * ix + n2.y * iz) * n2.y - iz;
+    valid1 = r1 >= 1e-5f;
+    valid2 = r2 >= 1e-5f;
+    if (valid1 && valid2) chosen = r1 < r2 ? n1 : n2;
+    else chosen = r1 > r2 ? n1 : n2;
+  } else if (valid1 || valid2) {
+    const float z = valid1 ? z1 : z2;
+    chosen = {safe_sqrt(1.0f - z), safe_sqrt(z)};
+  } else {
+    return ng;
+  }
+  return x * chosen.x + ng * chosen.y;
+}
+
+}  // namespace
+
+DataPasses::DataPasses(const Scene& scene, const PassSettings& settings) : scene_(scene), mist_(settings.mist) {
+  const Camera& camera = scene.camera();
+  camera_position_ = camera.position();
+  camera_forward_ = camera.forward();
+  orthographic_ = camera.orthographic();
+
+  const std::vector<InstanceDesc>& descs = scene.instance_descs();
+  const std::vector<PreparedInstance>& prepared = scene.instances();
+  instances_.resize(prepared.size());
+  bool any_object_index = false, any_material_index = false;
+  for (size_t i = 0; i < prepared.size(); ++i) {
+    const InstanceDesc& desc = descs[i];
+    const std::string& asset = desc.asset_name.empty() ? desc.name : desc.asset_name;
+    InstanceData& data = instances_[i];
+    data.crypto_object = cryptomatte_id(desc.name);
+    data.crypto_asset = cryptomatte_id(asset);
+    object_names_.push_back(desc.name);
+    asset_names_.push_back(asset);
+    any_object_index |= desc.object_id != 0;
+    for (const Material* m : prepared[i].slot_materials) {
+      data.slots.push_back({cryptomatte_id(m->name), float(m->pass_index), m->has_lobes || m->has_delta});
+      material_names_.push_back(m->name);
+      any_material_index |= m->pass_index != 0;
+    }
+  }
+  if (settings.has(PassKind::ObjectIndex) && !any_object_index) {
+    warnings_.push_back("the Object Index pass is 0 everywhere: every object has Pass Index 0 (Object Properties > "
+                        "Relations > Pass Index)");
+  }
+  if (settings.has(PassKind::MaterialIndex) && !any_material_index) {
+    warnings_.push_back("the Material Index pass is 0 everywhere: every material has Pass Index 0 (Material "
+                        "Properties > Settings > Pass Index)");
+  }
+}
+
+PrimaryData DataPasses::evaluate(const Ray& ray, const Hit& hit) const {
+  PrimaryData d;
+  SurfacePoint sp;
+  // A degenerate triangle is shaded as a miss by the integrator too.
+  if (!hit.valid() || !surface_point_from_hit(scene_, ray, hit, sp)) return d;
+  const PreparedInstance& inst = scene_.instances()[hit.instance];
+  const InstanceData& data = instances_[hit.instance];
+  // Cycles' N: the interpolated normal on the side of the geometric normal, both turned towards
+  // the viewer on a back face (sp.ng already faces the ray). Not the integrator's sp.ns, which
+  // also replaces normals that face away from the viewer.
+  Vec3 n = sp.ng;
+  if (inst.mesh->has_normals()) {
+    const Vec3 s = normalize(inst.normal_to_world(inst.mesh->shading_normal(hit.triangle, hit.u, hit.v, Vec3{})));
+    if (is_finite(s)) n = dot(s, sp.ng) < 0.0f ? -s : s;
+  }
+  const uint32_t slot = inst.mesh->material_slot(hit.triangle);
+  const SlotData& material = data.slots[slot < data.slots.size() ? slot : 0];
+
+  d.hit = true;
+  d.position = sp.p;
+  d.normal = material.has_bsdf ? normal_with_valid_reflection(sp.ng, sp.wo, n) : n;
+  const Vec3 offset = sp.p - camera_position_;
+  d.depth = dot(offset, camera_forward_);
+  const float distance = orthographic_ ? std::abs(d.depth) : length(offset);
+  const float inv_depth = mist_.depth > 0.0f ? 1.0f / mist_.depth : 0.0f;
+  const float m = std::clamp((distance - mist_.start) * inv_depth, 0.0f, 1.0f);
+  d.mist = mist_.falloff == 1.0f ? m : (mist_.falloff == 2.0f ? m * m : std::pow(m, mist_.falloff));
+  if (inst.mesh->arrays().corner_uvs) {
+    const Vec2 uv = inst.mesh->uv(hit.triangle, hit.u, hit.v);
+    d.uv = {uv.x, uv.y, 1.0f};
+  }
+  d.object_index = float(inst.object_id);
+  d.material_index = material.pass_index;
+  d.crypto[0] = data.crypto_object;
+  d.crypto[1] = material.crypto_id;
+  d.crypto[2] = data.crypto_asset;
+  return d;
+}
+
+std::vector<CryptomatteManifest> DataPasses::manifests() const {
+  // Unnamed instances (the Python API) still get an ID, but no manifest entry.
+  auto named = [](std::vector<std::string> names) {
+    std::erase(names, std::string());
+    return names;
+  };
+  return {{PassKind::CryptoObject, cryptomatte_manifest(named(object_names_))},
+          {PassKind::CryptoMaterial, cryptomatte_manifest(named(material_names_))},
+          {PassKind::CryptoAsset, cryptomatte_manifest(named(asset_names_))}};
+}
+
+}  // namespace morpho

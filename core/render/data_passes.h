@@ -1,0 +1,74 @@
+// The data passes of one camera ray's primary hit, as Cycles 3.4 computes them
+// (kernel/film/data_passes.h, kernel/camera/camera.h): geometry only, no shading, so they live
+// beside the integrator rather than inside it.
+//
+//   Depth     - camera_z_depth: distance along the view axis (both projections).
+//   Mist      - camera_distance (Euclidean from the camera; along the view axis for orthographic),
+//               mapped by the world's mist start, depth and falloff exponent, clamped to [0, 1].
+//   Position  - the world-space hit point.
+//   Normal    - the shading normal facing the ray (flipped on back faces), bent as Cycles bends
+//               every BSDF's normal so its mirror reflection stays above the surface
+//               (ensure_valid_reflection); the plain shading normal for emission-only materials.
+//   UV        - the render UV map (u, v, 1), or 0 without one.
+//   IndexOB / IndexMA - Object > Relations > Pass Index / Material > Settings > Pass Index.
+//   Crypto*   - the Cryptomatte IDs of the object's name, its material's name and its asset's
+//               (top-most parent's) name.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "geometry/embree_scene.h"
+#include "render/passes.h"
+#include "render/scene.h"
+
+namespace morpho {
+
+struct PrimaryData {
+  bool hit = false;
+  float depth = 0.0f;
+  float mist = 1.0f;  // a miss is all mist
+  Vec3 position;
+  Vec3 normal;
+  Vec3 uv;  // (u, v, 1) with a UV map
+  float object_index = 0.0f, material_index = 0.0f;
+  float crypto[3] = {0.0f, 0.0f, 0.0f};  // object, material, asset IDs (0: none)
+};
+
+struct CryptomatteManifest {
+  PassKind kind;         // CryptoObject, CryptoMaterial or CryptoAsset
+  std::string manifest;  // the JSON of render/cryptomatte.h
+};
+
+class DataPasses {
+ public:
+  // Reads the prepared scene (instances, their materials for this render's mode).
+  DataPasses(const Scene& scene, const PassSettings& settings);
+
+  PrimaryData evaluate(const Ray& ray, const Hit& hit) const;
+  // The manifest of each Cryptomatte type asked for: every object, material or asset in the scene.
+  std::vector<CryptomatteManifest> manifests() const;
+  // Problems that do not stop the render (index passes that are 0 everywhere).
+  const std::vector<std::string>& warnings() const { return warnings_; }
+
+ private:
+  struct SlotData {
+    float crypto_id = 0.0f;
+    float pass_index = 0.0f;
+    bool has_bsdf = true;
+  };
+  struct InstanceData {
+    float crypto_object = 0.0f, crypto_asset = 0.0f;
+    std::vector<SlotData> slots;
+  };
+
+  const Scene& scene_;
+  MistSettings mist_;
+  Vec3 camera_position_, camera_forward_;
+  bool orthographic_ = false;
+  std::vector<InstanceData> instances_;
+  std::vector<std::string> object_names_, material_names_, asset_names_;
+  std::vector<std::string> warnings_;
+};
+
+}  // namespace morpho

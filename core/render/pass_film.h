@@ -1,0 +1,71 @@
+// The film of the passes beyond Combined (render/passes.h): one buffer per pass asked for,
+// accumulated by that pass's rule, resolved into Blender's passes. Like the Film, each pixel
+// belongs to one tile, so tiles write without locks.
+//
+// Per pixel the renderer calls add_centre() once (the pixel-centre ray, for the CentreSample
+// passes) and, for every camera sample, add_sample() with the primary hit's data and the
+// integrator's PassContributions (the light passes).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "base/pixel_buffer.h"
+#include "render/data_passes.h"
+#include "render/pass_contributions.h"
+#include "render/passes.h"
+#include "render/spectral_basis.h"
+
+namespace morpho {
+
+struct NamedPass {
+  std::string name;         // Blender's pass name ("Depth", "CryptoObject00", ...)
+  std::string channel_ids;  // Blender's channel ids, one letter per channel ("Z", "XYZ", "rgba")
+  PixelBuffer pixels;       // width * height * channels
+  int channels() const { return int(channel_ids.size()); }
+};
+
+class PassFilm {
+ public:
+  // basis may be null (no spectral work); keep_parts keeps each light pass's RGB and spectral
+  // parts apart (the hybrid passes). settings.cryptomatte_levels must be >= 1 when a
+  // Cryptomatte pass is asked for (the renderer drops them with a warning otherwise).
+  PassFilm(int width, int height, const PassSettings& settings, const SpectralBasis* basis, bool keep_parts);
+
+  bool empty() const { return buffers_.empty(); }
+  bool needs_centre() const { return needs_centre_; }
+  bool needs_samples() const { return needs_samples_; }
+  // The light passes the integrator fills (light_pass_bit), colours the film divides by included.
+  uint32_t light_mask() const { return light_mask_; }
+
+  void add_centre(int x, int y, const PrimaryData& d);
+  // One camera sample; `light` may be null (no light pass asked for). wavelengths: Hero's.
+  void add_sample(int x, int y, const PrimaryData& d, const PassContributions* light, const PathWavelengths* wavelengths);
+
+  // The passes as Blender names them, in catalogue order; rows as Film::resolve orders them.
+  std::vector<NamedPass> resolve(bool rows_bottom_up = false) const;
+
+ private:
+  struct Buffer {
+    PassKind kind;
+    int stride = 0;  // floats per pixel
+    PixelBuffer data;
+  };
+  Buffer* find(PassKind kind);
+  const Buffer* find(PassKind kind) const;
+  void resolve_light(PassKind kind, std::vector<NamedPass>& out, bool rows_bottom_up) const;
+
+  int width_, height_;
+  const SpectralBasis* basis_;
+  bool keep_parts_;
+  int crypto_slots_ = 0;  // (id, weight) pairs per pixel and Cryptomatte type
+  bool needs_centre_ = false, needs_samples_ = false;
+  uint32_t light_mask_ = 0;
+  std::vector<PassKind> requested_;
+  std::vector<Buffer> buffers_;
+  Buffer* by_kind_[kPassKindCount] = {};
+  std::vector<uint32_t> count_;  // camera samples per pixel
+};
+
+}  // namespace morpho
