@@ -190,8 +190,8 @@ def test_hybrid_passes_of_an_rgb_only_render_are_the_image_and_zeros():
     assert not passes["Morpho Spectral Part"].any() and passes["Morpho Spectral Mask"].shape == (4, 5, 1)
     written = {}
     engine = _recording_engine(written)
-    result_writer.add_passes(engine, "L", True)
-    assert [a[:3] for a in written["added"]] == [(n, c, i) for n, c, i, _ in result_writer.HYBRID_PASSES]
+    result_writer.add_passes(engine, "L", (("Combined", "RGBA", "COLOR"),) + result_writer.HYBRID_PASSES)
+    assert [a[:3] for a in written["added"]] == [(n, len(i), i) for n, i, _ in result_writer.HYBRID_PASSES]
     # Written top-first: every pass is flipped once, also the RGB part taken from Combined.
     result_writer.write_passes(engine, dict(passes, Combined=combined), "L", top_first=True)
     assert np.array_equal(written["Morpho RGB Part"], written["Combined"][:, :3])

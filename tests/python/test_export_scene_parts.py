@@ -161,7 +161,8 @@ def test_unsupported_camera_and_render_settings_warn():
 def morpho_settings(**changes):
     values = dict(samples=4, max_depth=3, threads=0, seed=7, mode="hybrid", upsampling="jakob_hanika",
                   representation="sampled", spectral_samples=16, fourier_terms=8, max_spikes=16,
-                  lambda_min_nm=380, lambda_max_nm=780, spectral_exr="")
+                  lambda_min_nm=380, lambda_max_nm=780, spectral_exr="", filter_width=1.0,
+                  spectral_exr_content="complete")
     values.update(changes)
     return SimpleNamespace(**values)
 

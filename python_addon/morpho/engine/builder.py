@@ -58,7 +58,7 @@ def build_scene(core, data, warn=None):
         slots = [-1 if key is None else material_ids[key] for key in instance.material_keys]
         scene.add_instance(mesh_handles[instance.mesh_key], instance.matrix,
                            materials=slots, object_id=instance.object_id, name=instance.name,
-                           terminator_offset=instance.terminator_offset)
+                           terminator_offset=instance.terminator_offset, asset_name=instance.asset_name)
     for index, light in enumerate(data.lights):
         what = f"Light '{light['name']}'" if "name" in light else f"light {index + 1}"
         _without_spectrum(scene.add_light, light, what, warn)

@@ -2,7 +2,7 @@
 
 import bpy
 
-from .result import COMBINED, HYBRID_PASSES
+from ..export.passes import render_passes
 from .session import RenderSession
 
 
@@ -18,11 +18,10 @@ class MorphoRenderEngine(bpy.types.RenderEngine):
         RenderSession(self, depsgraph, echo=not bpy.app.background, blend_path=bpy.data.filepath).run()
 
     def update_render_passes(self, scene=None, renderlayer=None):
-        """The passes the compositor and multilayer EXR see (engine/result.py)."""
-        self.register_pass(scene, renderlayer, *COMBINED)
-        if renderlayer.morpho.use_pass_hybrid:
-            for name, channels, chan_id, kind in HYBRID_PASSES:
-                self.register_pass(scene, renderlayer, name, channels, chan_id, kind)
+        """The passes the compositor and multilayer EXR see, as Cycles registers them
+        (export/passes.py)."""
+        for name, channel_ids, kind in render_passes(renderlayer):
+            self.register_pass(scene, renderlayer, name, len(channel_ids), channel_ids, kind)
 
 
 def register():

@@ -7,19 +7,14 @@ bottom-up rows the file would be upside down (reported to the core). Rows are sw
 a fresh frame-sized buffer costs page faults inside Blender, about 1.5 s for an 8K frame on the
 test machine (shared/TOOLCHAIN.md).
 
-Passes: Combined (RGBA) and, with the view layer's Hybrid Passes, the hybrid colour's parts
-(Dong et al. 2006): Combined = RGB part + spectral part (as RGB), and the spectral mask.
+Passes: Combined (RGBA), the view layer's data and Cryptomatte passes as Cycles names them
+(export/passes.py) and, with the view layer's Hybrid Passes, the hybrid colour's parts (Dong et
+al. 2006): Combined = RGB part + spectral part (as RGB), and the spectral mask.
 """
 
 import numpy as np
 
-# (name, channels, channel ids, Blender pass type), as update_render_passes registers them.
-COMBINED = ("Combined", 4, "RGBA", "COLOR")
-HYBRID_PASSES = (
-    ("Morpho RGB Part", 3, "RGB", "COLOR"),
-    ("Morpho Spectral Part", 3, "RGB", "COLOR"),
-    ("Morpho Spectral Mask", 1, "X", "VALUE"),
-)
+from ..export.passes import HYBRID_PASSES  # noqa: F401 (re-exported for the writer's callers)
 
 # Rows swapped per step; the temporary block is small next to any frame.
 _BLOCK_ROWS = 64
@@ -97,11 +92,23 @@ def crop_to_region(image, region, top_first=False):
     return image[height - y1:height - y0, x0:x1] if top_first else image[y0:y1, x0:x1]
 
 
-def add_passes(engine, layer, hybrid):
-    """Declares the passes before begin_result (the Combined pass always exists)."""
-    if hybrid:
-        for name, channels, chan_id, _ in HYBRID_PASSES:
-            engine.add_pass(name, channels, chan_id, layer=layer)
+def add_passes(engine, layer, passes):
+    """Declares the passes, (name, channel ids, type) as export.passes.render_passes lists them,
+    before begin_result (the Combined pass always exists)."""
+    for name, channel_ids, _ in passes:
+        if name != "Combined":
+            engine.add_pass(name, len(channel_ids), channel_ids, layer=layer)
+
+
+def add_metadata(engine, fields):
+    """Adds {field: value} to the render result's metadata (Blender writes it into the EXR
+    header and the Cryptomatte node reads its manifests from it), as Cycles does through the
+    engine's full result."""
+    if not fields:
+        return
+    result = engine.get_result()
+    for field, value in fields.items():
+        result.stamp_data_add_field(field, value)
 
 
 def write_passes(engine, passes, layer="", top_first=False):

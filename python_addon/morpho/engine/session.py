@@ -11,6 +11,7 @@ import traceback
 from ..core_loader import CoreUnavailable, load_core
 from ..export import settings as render_settings
 from ..export.depsgraph import ExportCancelled, export_scene
+from ..export.passes import cryptomatte_metadata, render_passes
 from ..export.scene_data import ExportError
 from . import result as result_writer
 from .builder import build_scene
@@ -115,15 +116,27 @@ class RenderSession:
             raise ExportError(problem)
         path = settings.get("spectral_exr")
         if path:
-            os.makedirs(os.path.dirname(path) or ".", exist_ok=True)
+            try:
+                os.makedirs(os.path.dirname(path) or ".", exist_ok=True)
+            except OSError as error:
+                # The frame and its passes still render; only the spectral file is lost.
+                self.report.warning(f"the spectral EXR is not written: cannot create the folder of "
+                                    f"'{path}' ({error.strerror or error})")
+                settings = {key: value for key, value in settings.items() if key != "spectral_exr"}
         # The hybrid passes cost memory traffic: the core makes them only when the layer shows them.
         return dict(settings, hybrid_passes=bool(self.depsgraph.view_layer.morpho.use_pass_hybrid))
 
-    def _passes(self, output, region, top_first):
+    def _passes(self, output, registered, region, top_first):
+        """{name: image} of every registered pass, cropped to the Render Region."""
         passes = {"Combined": output["combined"]}
         if self.depsgraph.view_layer.morpho.use_pass_hybrid:
             passes.update(result_writer.hybrid_passes(output))
-        return {name: result_writer.crop_to_region(image, region, top_first) for name, image in passes.items()}
+        passes.update(output.get("passes", {}))
+        missing = [name for name, _, _ in registered if name not in passes]
+        if missing:  # a core that does not write them: say so rather than leave black passes
+            self.report.warning(f"this morpho_core did not write the passes {', '.join(missing)}")
+        return {name: result_writer.crop_to_region(passes[name], region, top_first)
+                for name, _, _ in registered if name in passes}
 
     def _render(self):
         core = load_core()
@@ -157,6 +170,8 @@ class RenderSession:
         output = self._timed("render", scene.render, settings,
                              progress=self.on_progress, cancel=self.cancelled)
         self._report_core_warnings(scene)
+        for text in output.get("warnings", []):
+            self.report.warning(text)
 
         image = output["combined"]
         expected = (engine.resolution_y, engine.resolution_x)
@@ -165,10 +180,13 @@ class RenderSession:
                               f"expects {expected[1]}x{expected[0]}")
         # Blender's result is the Render Region's size: keep that part of the frame.
         top_first = not settings["rows_bottom_up"]
-        passes = self._passes(output, region, top_first)
         layer = self.depsgraph.view_layer
-        result_writer.add_passes(engine, layer.name, layer.morpho.use_pass_hybrid)
+        registered = list(render_passes(layer))
+        passes = self._passes(output, registered, region, top_first)
+        result_writer.add_passes(engine, layer.name, registered)
         bad = result_writer.write_passes(engine, passes, layer.name, top_first)
+        result_writer.add_metadata(engine, cryptomatte_metadata(layer.name, output.get("cryptomatte", {}),
+                                                                core.cryptomatte_metadata_prefix))
         if bad:
             self.report.warning(f"{bad} non-finite pixel values were written as 0 (a core bug: "
                                 "please report it with the scene)")

@@ -10,7 +10,7 @@ import os
 
 import numpy as np
 
-from . import blender_nodes, camera, lights, materials, meshes, settings, world
+from . import blender_nodes, camera, lights, materials, meshes, passes, settings, world
 from .blender_props import plain_from_rna
 from .scene_data import ExportError, InstanceData, SceneData, Warnings
 
@@ -35,6 +35,14 @@ def _terminator_offset(obj):
     (obj.cycles); 0.1, its default, where Cycles is disabled."""
     cycles = getattr(obj, "cycles", None)
     return float(getattr(cycles, "shadow_terminator_geometry_offset", 0.1))
+
+
+def _asset_name(obj):
+    """Cryptomatte Asset: the top-most parent's name (the object's own without a parent), as
+    Cycles sets it (blender/object.cpp)."""
+    while obj.parent is not None:
+        obj = obj.parent
+    return obj.name
 
 
 def _morpho_settings(datablock):
@@ -64,7 +72,8 @@ class _SceneExporter:
                 self.warnings.extend(warnings)
             else:
                 desc = materials.material_from_viewport_color(key, material.diffuse_color)
-            self.data.materials[key] = desc
+            # The Cryptomatte ID hashes the name Blender shows (name_full adds a library's name).
+            self.data.materials[key] = dict(desc, name=material.name, pass_index=int(material.pass_index))
         return key
 
     def _mesh_key(self, obj, num_slots):
@@ -94,6 +103,7 @@ class _SceneExporter:
             material_keys=[self.material_key(m) for m in slots],
             object_id=int(obj.pass_index),
             name=obj.name,
+            asset_name=_asset_name(obj),
             terminator_offset=_terminator_offset(obj),
         ))
 
@@ -156,5 +166,8 @@ def export_scene(depsgraph, camera_object, should_stop=None, blend_path="", laye
     exporter.add_world(scene.world)
     exporter.data.settings = settings.render_settings(scene.morpho, scene.render, frame=scene.frame_current,
                                                       base_dir=exporter.base_dir, layer=layer)
+    pass_keys, pass_warnings = passes.pass_settings(depsgraph.view_layer, scene.world)
+    exporter.data.settings.update(pass_keys)
+    exporter.warnings.extend(pass_warnings)
     exporter.data.warnings = exporter.warnings.messages
     return exporter.data

@@ -34,7 +34,8 @@ class InstanceData:
     matrix: np.ndarray                       # float64 (4, 4), row-major world-from-object
     material_keys: list                      # per slot: a key of SceneData.materials, or None
     object_id: int = 0                       # Blender's pass_index (object-index pass)
-    name: str = ""                           # the object's name, for the core's warnings
+    name: str = ""                           # the object's name: warnings, Cryptomatte Object
+    asset_name: str = ""                     # top-most parent's name: Cryptomatte Asset ("" = name)
     terminator_offset: float = 0.1           # Blender's Shadow Terminator Geometry Offset
 
 

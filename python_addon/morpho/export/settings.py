@@ -29,6 +29,12 @@ REPRESENTATIONS = (
     ("auto", "Auto", "The core chooses (falls back to Sampled where the core cannot choose yet)"),
 )
 FALLBACK_REPRESENTATION = "sampled"
+SPECTRAL_EXR_CONTENTS = (
+    ("complete", "Whole Pixel", "Every pixel's whole spectrum: the spectral part plus the RGB part upsampled "
+     "(Jakob-Hanika, as an illuminant); its XYZ equals Combined's"),
+    ("spectral_part", "Spectral Part Only", "Only the spectral part of the hybrid colour: zero where the scene "
+     "is RGB"),
+)
 
 
 def spectral_exr_path(template, base_dir, frame, layer=""):
@@ -69,6 +75,7 @@ def render_settings(morpho, render, frame=1, base_dir=None, layer=""):
         "threads": threads,
         "transparent": bool(render.film_transparent),
         "tile_size": DEFAULT_TILE_SIZE,
+        "filter_width": float(morpho.filter_width),
         "seed": int(morpho.seed),
         "rows_bottom_up": True,
         "mode": morpho.mode,
@@ -85,6 +92,7 @@ def render_settings(morpho, render, frame=1, base_dir=None, layer=""):
     path = spectral_exr_path(morpho.spectral_exr, base_dir, frame, layer)
     if path:
         settings["spectral_exr"] = path
+        settings["spectral_exr_content"] = morpho.spectral_exr_content
     return settings
 
 

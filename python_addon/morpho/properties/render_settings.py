@@ -62,6 +62,16 @@ class MorphoRenderSettings(bpy.types.PropertyGroup):
         name="Upsampling", description="How RGB colours become spectra where spectral work needs them",
         items=numbered(settings.UPSAMPLING), default="jakob_hanika",
     )
+    filter_width: bpy.props.FloatProperty(
+        name="Pixel Filter Width",
+        description="Width in pixels of the box over which camera samples are spread (Cycles' Pixel "
+                    "Filter with a Box); 0 samples every pixel at its centre",
+        default=1.0, min=0.0, max=10.0, soft_max=3.0, subtype="PIXEL",
+    )
+    spectral_exr_content: bpy.props.EnumProperty(
+        name="Spectral EXR Content", description="What the spectral EXR's wavelength channels hold",
+        items=numbered(settings.SPECTRAL_EXR_CONTENTS), default="complete",
+    )
     spectral_exr: bpy.props.StringProperty(
         name="Spectral EXR",
         description="Also write the per-pixel spectrum as a spectral EXR (Fichet et al. 2021) to this "

@@ -41,7 +41,8 @@ class RENDER_PT_morpho_light_paths(MorphoRenderPanel, bpy.types.Panel):
 class RENDER_PT_morpho_film(MorphoRenderPanel, bpy.types.Panel):
     bl_label = "Film"
     # Blender's own setting: alpha = coverage, the world is not drawn behind objects.
-    properties = (("scene.render", "film_transparent", "Transparent"),)
+    properties = (("scene.render", "film_transparent", "Transparent"),
+                  ("scene.morpho", "filter_width", None))
 
 
 class RENDER_PT_morpho_performance(MorphoRenderPanel, bpy.types.Panel):
@@ -51,10 +52,11 @@ class RENDER_PT_morpho_performance(MorphoRenderPanel, bpy.types.Panel):
 
 
 def _classes():
+    from .passes_panels import classes as passes
     from .spectral_panels import classes as spectral
 
     return (RENDER_PT_morpho_sampling, RENDER_PT_morpho_light_paths, RENDER_PT_morpho_film,
-            RENDER_PT_morpho_performance) + spectral
+            RENDER_PT_morpho_performance) + spectral + passes
 
 
 def register():

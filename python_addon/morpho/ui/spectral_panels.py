@@ -1,5 +1,5 @@
 """Morpho's panels for its spectral settings: Render > Spectral, Light > Morpho Spectrum,
-World > Morpho Spectrum, View Layer > Morpho Passes."""
+World > Morpho Spectrum (View Layer > Passes: ui/passes_panels.py)."""
 
 import bpy
 
@@ -38,6 +38,9 @@ class RENDER_PT_morpho_spectral(_MorphoPanel, bpy.types.Panel):
         sub.prop(morpho, "lambda_max_nm", text="Max")
         col.prop(morpho, "upsampling")
         col.prop(morpho, "spectral_exr")
+        sub = col.column()
+        sub.active = bool(morpho.spectral_exr.strip())
+        sub.prop(morpho, "spectral_exr_content", text="Content")
 
 
 class _EmitterPanel(_MorphoPanel):
@@ -72,13 +75,4 @@ class WORLD_PT_morpho_spectrum(_EmitterPanel, bpy.types.Panel):
         self.draw_emitter(context.world.morpho)
 
 
-class VIEWLAYER_PT_morpho_passes(_MorphoPanel, bpy.types.Panel):
-    bl_label = "Morpho Passes"
-    bl_context = "view_layer"
-
-    def draw(self, context):
-        self.layout.prop(context.view_layer.morpho, "use_pass_hybrid")
-
-
-classes = (RENDER_PT_morpho_spectral, DATA_PT_morpho_light_spectrum, WORLD_PT_morpho_spectrum,
-           VIEWLAYER_PT_morpho_passes)
+classes = (RENDER_PT_morpho_spectral, DATA_PT_morpho_light_spectrum, WORLD_PT_morpho_spectrum)
