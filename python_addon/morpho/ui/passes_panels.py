@@ -4,17 +4,11 @@ EEVEE), laid out as Cycles lays them out, plus Morpho's hybrid passes. Declarati
 import bpy
 
 from ..export.passes import LIGHT_PASSES_WRITTEN
+from .spectral_panels import MorphoPanel
 
 
-class _PassesPanel:
-    bl_space_type = "PROPERTIES"
-    bl_region_type = "WINDOW"
+class _PassesPanel(MorphoPanel):
     bl_context = "view_layer"
-    COMPAT_ENGINES = {"MORPHO"}
-
-    @classmethod
-    def poll(cls, context):
-        return context.engine in cls.COMPAT_ENGINES
 
     def column(self):
         layout = self.layout

@@ -6,7 +6,7 @@ import bpy
 from ..nodes.spectrum_ui import draw_spectrum
 
 
-class _MorphoPanel:
+class MorphoPanel:
     bl_space_type = "PROPERTIES"
     bl_region_type = "WINDOW"
     COMPAT_ENGINES = {"MORPHO"}
@@ -16,7 +16,7 @@ class _MorphoPanel:
         return context.engine in cls.COMPAT_ENGINES
 
 
-class RENDER_PT_morpho_spectral(_MorphoPanel, bpy.types.Panel):
+class RENDER_PT_morpho_spectral(MorphoPanel, bpy.types.Panel):
     bl_label = "Spectral"
     bl_context = "render"
 
@@ -43,7 +43,7 @@ class RENDER_PT_morpho_spectral(_MorphoPanel, bpy.types.Panel):
         sub.prop(morpho, "spectral_exr_content", text="Content")
 
 
-class _EmitterPanel(_MorphoPanel):
+class _EmitterPanel(MorphoPanel):
     bl_label = "Morpho Spectrum"
 
     def draw_emitter(self, settings):

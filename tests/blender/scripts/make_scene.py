@@ -36,8 +36,19 @@ def slow(scene):
     scene.morpho.samples = 64
 
 
+DATA_PASSES = ("z", "mist", "position", "normal", "vector", "uv", "object_index", "material_index",
+               "cryptomatte_object", "cryptomatte_material", "cryptomatte_asset")
+
+
+def all_passes(scene):
+    """Every data and Cryptomatte pass of the view layer on; pass indices left at 0."""
+    for name in DATA_PASSES:
+        setattr(scene.view_layers[0], f"use_pass_{name}", True)
+
+
 def film(scene):
-    """The basic scene with a thin-film ball under a D65 sun and a spectral EXR output path."""
+    """The basic scene with a thin-film ball under a D65 sun and a spectral EXR output path;
+    the view layer's data and Cryptomatte passes on (the spectral EXR carries them too)."""
     import morpho_kit
 
     basic(scene)
@@ -48,6 +59,23 @@ def film(scene):
     scene.morpho.samples = 4
     scene.morpho.spectral_exr = "//spectral_####"
     scene.view_layers[0].morpho.use_pass_hybrid = True
+    all_passes(scene)
+
+
+def basic_all_passes(scene):
+    basic(scene)
+    all_passes(scene)
+
+
+def no_camera_passes(scene):
+    no_camera(scene)
+    all_passes(scene)
+
+
+def unwritable_spectral(scene):
+    """Every pass on and a spectral EXR in a folder no one can write to (/proc)."""
+    basic_all_passes(scene)
+    scene.morpho.spectral_exr = "/proc/morpho_spectral_####"
 
 
 def passes(scene):
@@ -56,7 +84,9 @@ def passes(scene):
     scene.view_layers[0].morpho.use_pass_hybrid = True
 
 
-VARIANTS = {"basic": basic, "no_camera": no_camera, "slow": slow, "film": film, "passes": passes}
+VARIANTS = {"basic": basic, "no_camera": no_camera, "slow": slow, "film": film, "passes": passes,
+            "all_passes": basic_all_passes, "no_camera_passes": no_camera_passes,
+            "unwritable_spectral": unwritable_spectral}
 
 
 def main():
