@@ -134,7 +134,8 @@ class PyScene {
     stats["mode"] = render_mode_name(settings.mode);
     if (!settings.spectral_exr_path.empty()) {
       stats["spectral_exr_error_before_correction"] = result.spectral_exr.max_relative_error_before;
-      stats["spectral_exr_max_correction"] = result.spectral_exr.max_correction;
+      stats["spectral_exr_rgb_correction"] = result.spectral_exr.max_rgb_correction;
+      stats["spectral_exr_spectral_correction"] = result.spectral_exr.max_spectral_correction;
     }
     out["stats"] = stats;
     out["cancelled"] = result.cancelled;

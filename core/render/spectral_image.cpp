@@ -66,12 +66,12 @@ Vec3 xyz_of(const float* s, const Bins& b) {
   return xyz;
 }
 
-// Scales `part` (added into `total`) by 1 + sum_k c_k shape_k so that XYZ(total) = target.
-// Returns the largest |factor - 1|, or -1 when the system is singular (part is zero).
-double correct(float* total, const float* part, Vec3 target, const Bins& b) {
+// Scales `part` by 1 + sum_k c_k shape_k so that its XYZ is `target`. Returns the largest
+// |factor - 1|, or -1 when the system is singular (the part is zero).
+double correct(float* part, Vec3 target, const Bins& b) {
   const int n = b.grid.n;
   const SampledSpectrum* w[3] = {&b.weights.x, &b.weights.y, &b.weights.z};
-  const Vec3 now = xyz_of(total, b);
+  const Vec3 now = xyz_of(part, b);
   const double r[3] = {double(target.x) - now.x, double(target.y) - now.y, double(target.z) - now.z};
   double m[3][3] = {};
   for (int c = 0; c < n; ++c)
@@ -82,8 +82,8 @@ double correct(float* total, const float* part, Vec3 target, const Bins& b) {
   double largest = 0.0;
   for (int c = 0; c < n; ++c) {
     const double change = coefficients[0] * b.shape[0][c] + coefficients[1] * b.shape[1][c] + coefficients[2] * b.shape[2][c];
-    total[c] += float(change * part[c]);
     if (part[c] != 0.0f) largest = std::max(largest, std::abs(change));
+    part[c] = float(part[c] * (1.0 + change));
   }
   return largest;
 }
@@ -131,31 +131,37 @@ SpectralImage spectral_image(SpectralExrContent content, std::span<const float> 
   }
   image.values.resize(pixels * bands);
   struct Worst {
-    double before = 0.0, correction = 0.0;
+    double before = 0.0, rgb = 0.0, spectral = 0.0;
   };
   tbb::enumerable_thread_specific<Worst> worst;
   tbb::parallel_for(tbb::blocked_range<size_t>(0, pixels, 1024), [&](const tbb::blocked_range<size_t>& range) {
     Worst& w = worst.local();
     SampledSpectrum upsampled;
+    float spectral_part[kMaxSpectralSamples];
     for (size_t i = range.begin(); i < range.end(); ++i) {
-      float* total = &image.values[i * bands];
-      const Rgb rgb = rgb_part.empty() ? Rgb(combined[4 * i], combined[4 * i + 1], combined[4 * i + 2])
-                                       : Rgb(rgb_part[3 * i], rgb_part[3 * i + 1], rgb_part[3 * i + 2]);
-      // The RGB part as an illuminant (pbrt-v4's RGBIlluminantSpectrum): negative components,
+      const Rgb combined_rgb(combined[4 * i], combined[4 * i + 1], combined[4 * i + 2]);
+      const Rgb rgb = rgb_part.empty() ? combined_rgb : Rgb(rgb_part[3 * i], rgb_part[3 * i + 1], rgb_part[3 * i + 2]);
+      // Each part meets its own share of Combined's XYZ: the RGB part exactly its RGB's, the
+      // spectral part the rest (what the basis already gives it, for deterministic bases).
+      const Vec3 target = xyz_from_linear_srgb(combined_rgb), rgb_target = xyz_from_linear_srgb(rgb);
+      // The RGB part as an illuminant (pbrt-v4's RGBIlluminantSpectrum); negative components,
       // which the sigmoid cannot hold, are left to the correction.
       jakob_hanika_illuminant(rgb, /*refined=*/false).evaluate(bins.grid, bins.white, upsampled);
-      for (size_t c = 0; c < bands; ++c) total[c] = upsampled[int(c)] + (spectral.empty() ? 0.0f : spectral[i * bands + c]);
-      const Vec3 target = xyz_from_linear_srgb(Rgb(combined[4 * i], combined[4 * i + 1], combined[4 * i + 2]));
+      float* total = &image.values[i * bands];
+      for (size_t c = 0; c < bands; ++c) {
+        spectral_part[c] = spectral.empty() ? 0.0f : spectral[i * bands + c];
+        total[c] = upsampled[int(c)] + spectral_part[c];
+      }
       w.before = std::max(w.before, relative_error(xyz_of(total, bins), target));
-      // The correction goes into the RGB part; a pixel without one corrects its spectral part.
-      double change = correct(total, upsampled.data(), target, bins);
-      if (change < 0.0 && !spectral.empty()) change = correct(total, &spectral[i * bands], target, bins);
-      w.correction = std::max(w.correction, change);
+      w.rgb = std::max(w.rgb, correct(upsampled.data(), rgb_target, bins));
+      if (!spectral.empty()) w.spectral = std::max(w.spectral, correct(spectral_part, target - rgb_target, bins));
+      for (size_t c = 0; c < bands; ++c) total[c] = upsampled[int(c)] + spectral_part[c];
     }
   });
   for (const Worst& w : worst) {
     image.stats.max_relative_error_before = std::max(image.stats.max_relative_error_before, w.before);
-    image.stats.max_correction = std::max(image.stats.max_correction, w.correction);
+    image.stats.max_rgb_correction = std::max(image.stats.max_rgb_correction, w.rgb);
+    image.stats.max_spectral_correction = std::max(image.stats.max_spectral_correction, w.spectral);
   }
   return image;
 }

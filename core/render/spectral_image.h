@@ -7,12 +7,14 @@
 //   SpectralPart - the spectral part alone (the RGB part is absent: 0 where the scene is RGB).
 //
 // The file's colour is exact: XYZ = sum_c S_c * integral over bin c of the CIE 1931 CMFs equals
-// Combined's XYZ per pixel. The spectral part already meets this (its XYZ is the basis's own);
-// the RGB part's upsampling (the table's sigmoid, sampled at the bin centres) misses its XYZ by
-// the fit and binning error, which is removed by scaling the RGB part's spectrum by
-// 1 + sum_k c_k w_k(l) / max w_k, the smallest smooth change in the CMFs' span that solves the
-// three equations (c from a 3x3 system per pixel). Where a pixel has no RGB part the spectral
-// part takes the (tiny) correction; stats report the largest change.
+// Combined's XYZ per pixel. The RGB part's upsampling (the table's sigmoid, sampled at the bin
+// centres) misses its RGB's XYZ by the fit and binning error (< 1 %); it is removed by scaling
+// the RGB part's spectrum by 1 + sum_k c_k w_k(l) / max w_k, a smooth change in the CMFs' span
+// that solves the three equations (c from a 3x3 system per pixel). The spectral part gets the
+// same treatment against the rest of Combined's XYZ: a no-op for the Sampled basis (its film
+// values are the bins the XYZ came from), a small one for Composite's 5 nm channels, and for
+// Hero the gap between its bucketed film and its per-sample XYZ, which is Monte Carlo noise
+// that shrinks with the samples. Stats report the largest change of each part.
 #pragma once
 
 #include <span>
@@ -29,7 +31,8 @@ const char* spectral_exr_content_name(SpectralExrContent content);
 
 struct SpectralImageStats {
   double max_relative_error_before = 0.0;  // largest |XYZ(file) - XYZ(Combined)| / |XYZ(Combined)| before correction
-  double max_correction = 0.0;             // largest |factor - 1| applied to a channel
+  double max_rgb_correction = 0.0;         // largest |factor - 1| applied to a channel of the RGB part
+  double max_spectral_correction = 0.0;    // ... of the spectral part
 };
 
 struct SpectralImage {

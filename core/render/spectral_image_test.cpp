@@ -47,7 +47,8 @@ TEST(SpectralImage, CompleteSpectrumHasCombinedsXyzForAnyRgb) {
   // The upsampling alone is already close (the correction is small, not a rewrite).
   EXPECT_GT(image.stats.max_relative_error_before, 0.0);
   EXPECT_LT(image.stats.max_relative_error_before, 0.05);
-  EXPECT_LT(image.stats.max_correction, 0.1);
+  EXPECT_LT(image.stats.max_rgb_correction, 0.1);
+  EXPECT_EQ(image.stats.max_spectral_correction, 0.0);  // no spectral part
 }
 
 TEST(SpectralImage, SpectralPartIsAddedAndThePartOnlyLayoutKeepsItAlone) {

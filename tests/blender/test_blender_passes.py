@@ -65,3 +65,106 @@ def test_hybrid_passes_are_off_by_default(tmp_path):
     channels = read_exr_channels(tmp_path / "frame_1.exr")
     assert f"{LAYER}.Combined.R" in channels
     assert not any("Morpho" in name for name in channels)
+
+
+# --- Blender's passes beside the hybrid ones, the complete spectral EXR, bad input -----------
+
+CIE_CSV = harness.ROOT / "core" / "data" / "cie1931_2deg_cmf.csv"
+
+
+def bin_cmf_weights(wavelengths):
+    """Per channel: the CIE 1931 CMFs integrated over its bin (trapezoid on the 1 nm table), from
+    the CSV itself, not through the core."""
+    rows = [line.split(",") for line in CIE_CSV.read_text().splitlines() if line and line[0].isdigit()]
+    table = np.array([[float(v) for v in row[:4]] for row in rows])
+    width = wavelengths[1] - wavelengths[0]
+    weights = []
+    for centre in wavelengths:
+        grid = np.linspace(centre - width / 2, centre + width / 2, int(round(width)) * 8 + 1)
+        values = np.stack([np.interp(grid, table[:, 0], table[:, k]) for k in (1, 2, 3)], -1)
+        weights.append(np.trapz(values, grid, axis=0))
+    return np.array(weights)  # (bands, 3)
+
+
+def xyz_from_linear_srgb(rgb):
+    m = np.array([[0.4124564, 0.3575761, 0.1804375], [0.2126729, 0.7151522, 0.0721750],
+                  [0.0193339, 0.1191920, 0.9503041]])
+    return rgb @ m.T
+
+
+def spectral_bands(channels):
+    names = sorted((n for n in channels if n.startswith("S0.")), key=lambda n: float(n[3:-2].replace(",", ".")))
+    wavelengths = np.array([float(n[3:-2].replace(",", ".")) for n in names])
+    return wavelengths, np.stack([channels[n] for n in names], -1)
+
+
+def test_complete_spectral_exr_has_combineds_xyz(film_frame):
+    directory, _ = film_frame
+    frame = read_exr_channels(directory / "frame_1.exr")
+    spectral = read_exr_channels(directory / "spectral_0001.exr")
+    wavelengths, bands = spectral_bands(spectral)
+    xyz_file = bands @ bin_cmf_weights(wavelengths)
+    xyz_combined = xyz_from_linear_srgb(passes(frame, "Combined"))
+    scale = np.abs(xyz_combined).max(-1)
+    lit = scale > 0.0
+    relative = np.abs(xyz_file - xyz_combined)[lit].max(-1) / scale[lit]
+    assert lit.mean() > 0.9 and relative.max() < 1e-3, f"worst pixel {relative.max():.2e}"
+    assert not bands[~lit].any()
+    # Whole pixels: the RGB ground has a spectrum too, not only the film.
+    mask = frame[f"{LAYER}.Morpho Spectral Mask.X"]
+    assert bands[mask == 0.0].max() > 1e-3
+
+
+def test_spectral_exr_carries_the_passes_and_blender_reads_them(film_frame, tmp_path):
+    directory, _ = film_frame
+    path = directory / "spectral_0001.exr"
+    frame = read_exr_channels(directory / "frame_1.exr")
+    spectral = read_exr_channels(path)
+    for name, ids in (("Depth", "Z"), ("Normal", "XYZ"), ("IndexOB", "X"), ("CryptoObject00", "rgba")):
+        for c in ids:
+            assert np.array_equal(spectral[f"{name}.{c}"], frame[f"{LAYER}.{name}.{c}"]), f"{name}.{c}"
+    assert "morphoSpectrumContent" in harness_info(path)
+    results, _ = harness.run_script("read_exr_in_blender.py", tmp_path, path, 48, 32, "Combined", "Depth", "Normal")
+    assert {"Combined", "Depth", "Normal", "CryptoObject00", "Mist"} <= set(results["outputs"])
+    read = read_exr_channels(tmp_path / "read_0001.exr")
+    assert np.allclose(read["Depth.V"], spectral["Depth.Z"], rtol=1e-6)
+    assert np.allclose(read["Combined.G"], spectral["G"], atol=1e-6)
+
+
+def harness_info(path):
+    import subprocess
+    return subprocess.run(["oiiotool", "--info", "-v", str(path)], capture_output=True, text=True, check=True).stdout
+
+
+def test_every_pass_in_the_multilayer_exr_and_png_gets_combined(tmp_path):
+    blend = make_blend(tmp_path, "all_passes", 32, 24)
+    run = harness.run_blender(render_args(blend, tmp_path / "frame_#", "OPEN_EXR_MULTILAYER"))
+    run.assert_clean()
+    assert run.returncode == 0
+    channels = read_exr_channels(tmp_path / "frame_1.exr")
+    layers = {name.split(".")[1] for name in channels}
+    assert layers == {"Combined", "Depth", "Mist", "Position", "Normal", "Vector", "UV", "IndexOB", "IndexMA",
+                      "CryptoObject00", "CryptoObject01", "CryptoObject02", "CryptoMaterial00",
+                      "CryptoMaterial01", "CryptoMaterial02", "CryptoAsset00", "CryptoAsset01", "CryptoAsset02"}
+    # Index passes of objects left at index 0: the artist is told why they are black.
+    assert "Object Index pass is 0 everywhere" in run.output and "Material Index pass is 0" in run.output
+    png = harness.run_blender(render_args(blend, tmp_path / "still_#", "PNG"))
+    png.assert_clean()
+    assert png.returncode == 0 and (tmp_path / "still_1.png").stat().st_size > 0
+
+
+def test_passes_on_a_scene_without_camera_fail_clearly(tmp_path):
+    blend = make_blend(tmp_path, "no_camera_passes", 32, 24)
+    run = harness.run_blender(render_args(blend, tmp_path / "frame_#", "OPEN_EXR_MULTILAYER"))
+    run.assert_clean()
+    assert run.returncode == 1 and "no camera" in run.output.lower()
+
+
+def test_unwritable_spectral_exr_keeps_the_frame_and_its_passes(tmp_path):
+    blend = make_blend(tmp_path, "unwritable_spectral", 32, 24)
+    run = harness.run_blender(render_args(blend, tmp_path / "frame_#", "OPEN_EXR_MULTILAYER"))
+    run.assert_clean()
+    assert run.returncode == 0
+    assert "spectral EXR: cannot write '/proc/morpho_spectral_0001.exr'" in run.output
+    channels = read_exr_channels(tmp_path / "frame_1.exr")
+    assert channels[f"{LAYER}.Depth.Z"].min() < 100 and channels[f"{LAYER}.CryptoObject00.g"].max() == 1.0
