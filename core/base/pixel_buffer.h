@@ -6,10 +6,23 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <memory>
+#include <new>
 #include <vector>
 
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
+
 namespace morpho {
+
+// Frame-sized buffers are asked for transparent huge pages (Linux, where THP is "madvise"): on
+// this kind of (virtual) machine a 4 KiB page fault costs microseconds, and a 2 MiB page covers
+// 512 of them. Measured: the Cryptomatte passes' buffers of a 256x256 frame cost 57 ms of page
+// faults with 4 KiB pages.
+inline constexpr size_t kHugePageBytes = size_t(1) << 21;
+inline constexpr size_t kHugePageThresholdBytes = size_t(1) << 19;  // smaller buffers: the usual heap
 
 template <class T>
 struct UninitializedAllocator : std::allocator<T> {
@@ -20,6 +33,21 @@ struct UninitializedAllocator : std::allocator<T> {
   UninitializedAllocator() = default;
   template <class U>
   UninitializedAllocator(const UninitializedAllocator<U>&) noexcept {}
+  T* allocate(size_t n) {
+    const size_t bytes = n * sizeof(T);
+    if (bytes < kHugePageThresholdBytes) return std::allocator<T>::allocate(n);
+    const size_t rounded = (bytes + kHugePageBytes - 1) / kHugePageBytes * kHugePageBytes;
+    void* p = std::aligned_alloc(kHugePageBytes, rounded);
+    if (!p) throw std::bad_alloc();
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+    madvise(p, rounded, MADV_HUGEPAGE);  // a hint: without THP the pages stay 4 KiB
+#endif
+    return static_cast<T*>(p);
+  }
+  void deallocate(T* p, size_t n) {
+    if (n * sizeof(T) < kHugePageThresholdBytes) std::allocator<T>::deallocate(p, n);
+    else std::free(p);
+  }
   template <class U>
   void construct(U* p) noexcept {
     ::new (static_cast<void*>(p)) U;  // default-initialise: no zeroing for float

@@ -98,12 +98,12 @@ std::string cryptomatte_metadata_prefix(std::string_view layer_name) {
   return "cryptomatte/" + hex8(murmur_hash3_32(layer_name)).substr(0, 7) + "/";
 }
 
-void cryptomatte_sort(float* slots, int count) {
-  // Insertion sort: a handful of pairs per pixel.
-  for (int i = 1; i < count && slots[2 * i] != 0.0f; ++i) {
-    for (int j = i; j > 0 && slots[2 * j + 1] > slots[2 * j - 1]; --j) {
-      std::swap(slots[2 * j], slots[2 * j - 2]);
-      std::swap(slots[2 * j + 1], slots[2 * j - 1]);
+void cryptomatte_sort(const CryptomattePixel& pixel) {
+  // Insertion sort: a handful of ranks per pixel.
+  for (int i = 1; i < pixel.ranks && pixel.rank(i)[0] != 0.0f; ++i) {
+    for (int j = i; j > 0 && pixel.rank(j)[1] > pixel.rank(j - 1)[1]; --j) {
+      std::swap(pixel.rank(j)[0], pixel.rank(j - 1)[0]);
+      std::swap(pixel.rank(j)[1], pixel.rank(j - 1)[1]);
     }
   }
 }

@@ -31,13 +31,21 @@ std::string cryptomatte_metadata_prefix(std::string_view layer_name);
 
 inline constexpr int kMaxCryptomatteLevels = 16;  // Blender's limit (pass_cryptomatte_depth)
 
-// Ranked coverage of one pixel, in place in `slots` pairs (id, weight) of floats; an empty slot
-// has id 0 (no hash maps to float 0: its exponent is at least 1). The pixel keeps the first
-// `count` different IDs it meets; the weight of later ones is dropped (Cycles adds it to the
-// last rank instead, under the wrong ID).
-inline void cryptomatte_add(float* slots, int count, float id, float weight) {
-  for (int s = 0; s < count; ++s) {
-    float* slot = slots + 2 * s;
+// Ranked coverage of one pixel, in place in the passes that hold it: rank r is the pair
+// (id, coverage) at level[r / 2] + 2 * (r % 2), so the accumulation buffers are the output
+// passes (no second frame-sized buffer to fault in). An empty rank has id 0 (no hash maps to
+// float 0: its exponent is at least 1).
+struct CryptomattePixel {
+  float* level[kMaxCryptomatteLevels / 2] = {};  // this pixel's 4 floats in each pass
+  int ranks = 0;
+  float* rank(int r) const { return level[r >> 1] + 2 * (r & 1); }
+};
+
+// Adds weight to id's rank. The pixel keeps the first `ranks` different IDs it meets; the
+// weight of later ones is dropped (Cycles adds it to the last rank instead, under the wrong ID).
+inline void cryptomatte_add(const CryptomattePixel& pixel, float id, float weight) {
+  for (int r = 0; r < pixel.ranks; ++r) {
+    float* slot = pixel.rank(r);
     if (slot[0] == id) {
       slot[1] += weight;
       return;
@@ -50,7 +58,7 @@ inline void cryptomatte_add(float* slots, int count, float id, float weight) {
   }
 }
 
-// Sorts the pairs by weight, highest first (stable: equal weights keep their order of arrival).
-void cryptomatte_sort(float* slots, int count);
+// Sorts the ranks by coverage, highest first (stable: equal weights keep their order of arrival).
+void cryptomatte_sort(const CryptomattePixel& pixel);
 
 }  // namespace morpho

@@ -60,22 +60,27 @@ TEST(Cryptomatte, ManifestIsSortedEscapedJsonOfHexHashes) {
 }
 
 TEST(Cryptomatte, RanksByCoverageAndDropsIdsBeyondTheSlots) {
-  float slots[6] = {};
+  float pass0[4] = {}, pass1[4] = {};  // three ranks over two passes
+  CryptomattePixel pixel;
+  pixel.level[0] = pass0;
+  pixel.level[1] = pass1;
+  pixel.ranks = 3;
   const float a = cryptomatte_id("A"), b = cryptomatte_id("B"), c = cryptomatte_id("C"), d = cryptomatte_id("D");
-  cryptomatte_add(slots, 3, a, 1.0f);
-  cryptomatte_add(slots, 3, b, 1.0f);
-  cryptomatte_add(slots, 3, b, 1.0f);
-  cryptomatte_add(slots, 3, c, 1.0f);
-  cryptomatte_add(slots, 3, c, 1.0f);
-  cryptomatte_add(slots, 3, c, 1.0f);
-  cryptomatte_add(slots, 3, d, 5.0f);  // no slot left: dropped, the others keep their weights
-  cryptomatte_sort(slots, 3);
-  EXPECT_EQ(slots[0], c);
-  EXPECT_EQ(slots[1], 3.0f);
-  EXPECT_EQ(slots[2], b);
-  EXPECT_EQ(slots[3], 2.0f);
-  EXPECT_EQ(slots[4], a);
-  EXPECT_EQ(slots[5], 1.0f);
+  cryptomatte_add(pixel, a, 1.0f);
+  cryptomatte_add(pixel, b, 1.0f);
+  cryptomatte_add(pixel, b, 1.0f);
+  cryptomatte_add(pixel, c, 1.0f);
+  cryptomatte_add(pixel, c, 1.0f);
+  cryptomatte_add(pixel, c, 1.0f);
+  cryptomatte_add(pixel, d, 5.0f);  // no rank left: dropped, the others keep their weights
+  cryptomatte_sort(pixel);
+  EXPECT_EQ(pass0[0], c);
+  EXPECT_EQ(pass0[1], 3.0f);
+  EXPECT_EQ(pass0[2], b);
+  EXPECT_EQ(pass0[3], 2.0f);
+  EXPECT_EQ(pass1[0], a);
+  EXPECT_EQ(pass1[1], 1.0f);
+  EXPECT_EQ(pass1[2], 0.0f);  // the fourth rank of the pass pair stays empty
 }
 
 }  // namespace

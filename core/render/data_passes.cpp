@@ -4,7 +4,6 @@
 #include <cmath>
 
 #include "render/cryptomatte.h"
-#include "render/integrator.h"  // surface_point_from_hit (render/surface_point.h after the path tracer)
 
 namespace morpho {
 namespace {
@@ -53,6 +52,11 @@ Vec3 normal_with_valid_reflection(Vec3 ng, Vec3 i, Vec3 n) {
 }  // namespace
 
 DataPasses::DataPasses(const Scene& scene, const PassSettings& settings) : scene_(scene), mist_(settings.mist) {
+  const auto has = [&](PassKind k) { return settings.has(k); };
+  centre_needs_ = {has(PassKind::Depth) || has(PassKind::Position), false, false,
+                   has(PassKind::ObjectIndex) || has(PassKind::MaterialIndex)};
+  sample_needs_ = {has(PassKind::Mist), has(PassKind::Normal), has(PassKind::UV),
+                   has(PassKind::CryptoObject) || has(PassKind::CryptoMaterial) || has(PassKind::CryptoAsset)};
   const Camera& camera = scene.camera();
   camera_position_ = camera.position();
   camera_forward_ = camera.forward();
@@ -87,42 +91,61 @@ DataPasses::DataPasses(const Scene& scene, const PassSettings& settings) : scene
   }
 }
 
-PrimaryData DataPasses::evaluate(const Ray& ray, const Hit& hit) const {
+PrimaryData DataPasses::evaluate(const Ray& ray, const Hit& hit, bool centre) const {
   PrimaryData d;
-  SurfacePoint sp;
-  // A degenerate triangle is shaded as a miss by the integrator too.
-  if (!hit.valid() || !surface_point_from_hit(scene_, ray, hit, sp)) return d;
+  if (!hit.valid()) return d;
   const PreparedInstance& inst = scene_.instances()[hit.instance];
   const InstanceData& data = instances_[hit.instance];
-  // Cycles' N: the interpolated normal on the side of the geometric normal, both turned towards
-  // the viewer on a back face (sp.ng already faces the ray). Not the integrator's sp.ns, which
-  // also replaces normals that face away from the viewer.
-  Vec3 n = sp.ng;
-  if (inst.mesh->has_normals()) {
-    const Vec3 s = normalize(inst.normal_to_world(inst.mesh->shading_normal(hit.triangle, hit.u, hit.v, Vec3{})));
-    if (is_finite(s)) n = dot(s, sp.ng) < 0.0f ? -s : s;
+  // Only what the passes of this kind of ray need: the per-sample rays run at every sample.
+  const Needs& needs = centre ? centre_needs_ : sample_needs_;
+  Vec3 p0, p1, p2, ng_object;
+  if (needs.position || needs.normal) {
+    inst.mesh->triangle_vertices(hit.triangle, p0, p1, p2);
+    ng_object = cross(p1 - p0, p2 - p0);
+    if (!(dot(ng_object, ng_object) > 0.0f)) return d;  // degenerate: the integrator shades it as a miss too
   }
   const uint32_t slot = inst.mesh->material_slot(hit.triangle);
   const SlotData& material = data.slots[slot < data.slots.size() ? slot : 0];
-
   d.hit = true;
-  d.position = sp.p;
-  d.normal = material.has_bsdf ? normal_with_valid_reflection(sp.ng, sp.wo, n) : n;
-  const Vec3 offset = sp.p - camera_position_;
-  d.depth = dot(offset, camera_forward_);
-  const float distance = orthographic_ ? std::abs(d.depth) : length(offset);
-  const float inv_depth = mist_.depth > 0.0f ? 1.0f / mist_.depth : 0.0f;
-  const float m = std::clamp((distance - mist_.start) * inv_depth, 0.0f, 1.0f);
-  d.mist = mist_.falloff == 1.0f ? m : (mist_.falloff == 2.0f ? m * m : std::pow(m, mist_.falloff));
-  if (inst.mesh->arrays().corner_uvs) {
+  if (needs.ids) {
+    d.object_index = float(inst.object_id);
+    d.material_index = material.pass_index;
+    d.crypto[0] = data.crypto_object;
+    d.crypto[1] = material.crypto_id;
+    d.crypto[2] = data.crypto_asset;
+  }
+  if (needs.position) {
+    // Position interpolates the world-space corners, as Cycles' triangle_point_from_uv; depth
+    // and mist take the ray's point (equal to float precision).
+    const float w = 1.0f - hit.u - hit.v;
+    d.position = centre ? inst.world_from_object.point(p0 * w + p1 * hit.u + p2 * hit.v) : ray.origin + ray.direction * hit.t;
+    const Vec3 offset = d.position - camera_position_;
+    d.depth = dot(offset, camera_forward_);
+    const float distance = orthographic_ ? std::abs(d.depth) : length(offset);
+    const float inv_depth = mist_.depth > 0.0f ? 1.0f / mist_.depth : 0.0f;
+    const float m = std::clamp((distance - mist_.start) * inv_depth, 0.0f, 1.0f);
+    d.mist = mist_.falloff == 1.0f ? m : (mist_.falloff == 2.0f ? m * m : std::pow(m, mist_.falloff));
+  }
+  if (needs.normal) {
+    // Cycles' N: the interpolated normal, both it and Ng turned towards the viewer on a back
+    // face. Through the normal matrix both keep their orientation under mirroring transforms.
+    const Vec3 i = -normalize(ray.direction);
+    Vec3 ng = normalize(inst.normal_to_world(ng_object));
+    Vec3 n = ng;
+    if (inst.mesh->has_normals()) {
+      const Vec3 s = normalize(inst.normal_to_world(inst.mesh->shading_normal(hit.triangle, hit.u, hit.v, ng_object)));
+      if (is_finite(s)) n = s;
+    }
+    if (dot(ng, i) < 0.0f) {
+      ng = -ng;
+      n = -n;
+    }
+    d.normal = material.has_bsdf ? normal_with_valid_reflection(ng, i, n) : n;
+  }
+  if (needs.uv && inst.mesh->arrays().corner_uvs) {
     const Vec2 uv = inst.mesh->uv(hit.triangle, hit.u, hit.v);
     d.uv = {uv.x, uv.y, 1.0f};
   }
-  d.object_index = float(inst.object_id);
-  d.material_index = material.pass_index;
-  d.crypto[0] = data.crypto_object;
-  d.crypto[1] = material.crypto_id;
-  d.crypto[2] = data.crypto_asset;
   return d;
 }
 

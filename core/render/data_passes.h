@@ -45,7 +45,9 @@ class DataPasses {
   // Reads the prepared scene (instances, their materials for this render's mode).
   DataPasses(const Scene& scene, const PassSettings& settings);
 
-  PrimaryData evaluate(const Ray& ray, const Hit& hit) const;
+  // centre: the pixel-centre ray (Depth, Position, indices); else a camera sample's ray (Mist,
+  // Normal, UV, Cryptomatte). Fields no pass of that kind needs are left at their defaults.
+  PrimaryData evaluate(const Ray& ray, const Hit& hit, bool centre) const;
   // The manifest of each Cryptomatte type asked for: every object, material or asset in the scene.
   std::vector<CryptomatteManifest> manifests() const;
   // Problems that do not stop the render (index passes that are 0 everywhere).
@@ -57,6 +59,11 @@ class DataPasses {
     float pass_index = 0.0f;
     bool has_bsdf = true;
   };
+  struct Needs {
+    bool position = false;  // position, depth and mist
+    bool normal = false, uv = false;
+    bool ids = false;       // indices and Cryptomatte IDs
+  };
   struct InstanceData {
     float crypto_object = 0.0f, crypto_asset = 0.0f;
     std::vector<SlotData> slots;
@@ -64,6 +71,7 @@ class DataPasses {
 
   const Scene& scene_;
   MistSettings mist_;
+  Needs centre_needs_, sample_needs_;
   Vec3 camera_position_, camera_forward_;
   bool orthographic_ = false;
   std::vector<InstanceData> instances_;

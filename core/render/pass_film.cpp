@@ -63,36 +63,43 @@ PassFilm::PassFilm(int width, int height, const PassSettings& settings, const Sp
   for (PassKind k : kinds) {
     const PassInfo& info = pass_info(k);
     Buffer b{k};
-    if (info.rule == PassRule::Cryptomatte) b.stride = 2 * crypto_slots_;
-    else if (info.light) b.stride = (keep_parts_ && !is_color_pass(k)) ? 6 : 3;
+    int levels = 1;
+    if (info.rule == PassRule::Cryptomatte) levels = crypto_slots_ / 2;
+    if (info.light) b.stride = (keep_parts_ && !is_color_pass(k)) ? 6 : 3;
     else b.stride = info.channels();
-    parallel_zero(b.data, n * size_t(b.stride));
+    b.levels.resize(size_t(levels));
+    for (PixelBuffer& level : b.levels) parallel_zero(level, n * size_t(b.stride));
     needs_centre_ |= info.rule == PassRule::CentreSample;
     needs_samples_ |= info.rule != PassRule::CentreSample;
     if (info.light) light_mask_ |= light_pass_bit(k);
     buffers_.push_back(std::move(b));
   }
-  for (Buffer& b : buffers_) by_kind_[int(b.kind)] = &b;
+  for (Buffer& b : buffers_) {
+    by_kind_[int(b.kind)] = &b;
+    base_[int(b.kind)] = b.levels[0].data();  // stable until resolve() hands the buffers over
+  }
   requested_ = settings.passes;
   if (needs_samples_) count_.assign(n, 0u);
 }
 
-PassFilm::Buffer* PassFilm::find(PassKind kind) { return by_kind_[int(kind)]; }
-const PassFilm::Buffer* PassFilm::find(PassKind kind) const { return by_kind_[int(kind)]; }
+CryptomattePixel PassFilm::crypto_pixel(Buffer& b, size_t i) const {
+  CryptomattePixel pixel;
+  pixel.ranks = crypto_slots_;
+  for (size_t l = 0; l < b.levels.size(); ++l) pixel.level[l] = &b.levels[l][4 * i];
+  return pixel;
+}
 
 void PassFilm::add_centre(int x, int y, const PrimaryData& d) {
   const size_t i = size_t(y) * width_ + x;
   // Misses keep the zeros the buffers start with (Cycles' background values; Depth's 0 reads as
   // 1e10 at resolve).
   if (!d.hit) return;
-  if (Buffer* b = find(PassKind::Depth)) b->data[i] = d.depth;
+  if (Buffer* b = find(PassKind::Depth)) b->levels[0][i] = d.depth;
   if (Buffer* b = find(PassKind::Position)) {
-    b->data[3 * i] = d.position.x;
-    b->data[3 * i + 1] = d.position.y;
-    b->data[3 * i + 2] = d.position.z;
+    for (int c = 0; c < 3; ++c) b->levels[0][3 * i + size_t(c)] = d.position[c];
   }
-  if (Buffer* b = find(PassKind::ObjectIndex)) b->data[i] = d.object_index;
-  if (Buffer* b = find(PassKind::MaterialIndex)) b->data[i] = d.material_index;
+  if (Buffer* b = find(PassKind::ObjectIndex)) b->levels[0][i] = d.object_index;
+  if (Buffer* b = find(PassKind::MaterialIndex)) b->levels[0][i] = d.material_index;
 }
 
 void PassFilm::add_sample(int x, int y, const PrimaryData& d, const PassContributions* light,
@@ -101,16 +108,19 @@ void PassFilm::add_sample(int x, int y, const PrimaryData& d, const PassContribu
   const size_t i = size_t(y) * width_ + x;
   ++count_[i];
   if (d.hit) {
-    if (Buffer* b = find(PassKind::Mist)) b->data[i] += 1.0f - d.mist;  // Cycles accumulates 1 - mist
-    if (Buffer* b = find(PassKind::Normal)) {
-      for (int c = 0; c < 3; ++c) b->data[3 * i + c] += d.normal[c];
+    if (float* mist = base_[int(PassKind::Mist)]) mist[i] += 1.0f - d.mist;  // Cycles accumulates 1 - mist
+    if (float* normal = base_[int(PassKind::Normal)]) {
+      for (int c = 0; c < 3; ++c) normal[3 * i + size_t(c)] += d.normal[c];
     }
-    if (Buffer* b = find(PassKind::UV)) {
-      for (int c = 0; c < 3; ++c) b->data[3 * i + c] += d.uv[c];
+    if (float* uv = base_[int(PassKind::UV)]) {
+      for (int c = 0; c < 3; ++c) uv[3 * i + size_t(c)] += d.uv[c];
     }
     // Vector: a static scene moves by 0 (the motion itself comes with the camera's motion work).
     for (int t = 0; t < 3; ++t) {
-      if (Buffer* b = find(kCryptoKinds[t])) cryptomatte_add(&b->data[i * size_t(b->stride)], crypto_slots_, d.crypto[t], 1.0f);
+      float* first = base_[int(kCryptoKinds[t])];
+      if (!first) continue;
+      if (first[4 * i] == d.crypto[t]) first[4 * i + 1] += 1.0f;  // most samples: the pixel's first ID
+      else cryptomatte_add(crypto_pixel(*find(kCryptoKinds[t]), i), d.crypto[t], 1.0f);
     }
   }
   if (!light) return;
@@ -121,7 +131,7 @@ void PassFilm::add_sample(int x, int y, const PrimaryData& d, const PassContribu
     Buffer* b = find(kind);
     if (!b) continue;
     const Radiance& r = light->value(kind);
-    float* dst = &b->data[i * size_t(b->stride)];
+    float* dst = &b->levels[0][i * size_t(b->stride)];
     Rgb rgb = r.rgb;
     if (basis_ && r.has_spectral()) {
       SampledSpectrum spectral = r.spectral;
@@ -141,60 +151,62 @@ void PassFilm::add_sample(int x, int y, const PrimaryData& d, const PassContribu
   }
 }
 
-std::vector<NamedPass> PassFilm::resolve(bool rows_bottom_up) const {
+namespace {
+
+// Reverses the row order of a width*height*stride buffer in place.
+void flip_rows(PixelBuffer& buffer, int width, int height, int stride) {
+  const size_t row = size_t(width) * size_t(stride);
+  tbb::parallel_for(0, height / 2, [&](int y) {
+    std::swap_ranges(buffer.begin() + std::ptrdiff_t(size_t(y) * row), buffer.begin() + std::ptrdiff_t(size_t(y + 1) * row),
+                     buffer.begin() + std::ptrdiff_t(size_t(height - 1 - y) * row));
+  });
+}
+
+}  // namespace
+
+std::vector<NamedPass> PassFilm::resolve(bool rows_bottom_up) {
   std::vector<NamedPass> out;
-  auto for_each_pixel = [&](auto&& body) {
-    tbb::parallel_for(0, height_, [&](int y) {
-      const int out_y = rows_bottom_up ? height_ - 1 - y : y;
-      for (int x = 0; x < width_; ++x) body(size_t(y) * width_ + x, size_t(out_y) * width_ + x);
-    });
-  };
+  const size_t n = size_t(width_) * height_;
   auto inverse_count = [&](size_t i) { return count_[i] ? 1.0f / float(count_[i]) : 0.0f; };
   std::vector<PassKind> kinds = requested_;
   std::sort(kinds.begin(), kinds.end());
   for (PassKind kind : kinds) {
     const PassInfo& info = pass_info(kind);
-    const Buffer& b = *find(kind);
     if (info.light) {
       resolve_light(kind, out, rows_bottom_up);
       continue;
     }
-    if (info.rule == PassRule::Cryptomatte) {
-      // Ranks sorted by coverage, weights as fractions of the pixel's samples; two ranks per pass.
-      const int passes = crypto_slots_ / 2;
-      const size_t first = out.size();
-      for (int p = 0; p < passes; ++p) out.push_back({info.name + two_digits(p), info.channel_ids, PixelBuffer(size_t(width_) * height_ * 4)});
-      for_each_pixel([&](size_t i, size_t o) {
-        float slots[2 * kMaxCryptomatteLevels + 2];
-        std::copy_n(&b.data[i * size_t(b.stride)], b.stride, slots);
-        cryptomatte_sort(slots, crypto_slots_);
-        const float inv = inverse_count(i);
-        for (int s = 0; s < crypto_slots_; ++s) {
-          float* dst = &out[first + size_t(s / 2)].pixels[4 * o + 2 * size_t(s % 2)];
-          dst[0] = slots[2 * s];
-          dst[1] = slots[2 * s + 1] * inv;
-        }
-      });
-      continue;
-    }
+    Buffer& b = *find(kind);
     const int channels = info.channels();
-    NamedPass pass{info.name, info.channel_ids, PixelBuffer(size_t(width_) * height_ * size_t(channels))};
-    for_each_pixel([&](size_t i, size_t o) {
-      const float* src = &b.data[i * size_t(b.stride)];
-      float* dst = &pass.pixels[o * size_t(channels)];
-      switch (info.rule) {
-        case PassRule::CentreSample:
-          std::copy_n(src, channels, dst);
-          if (kind == PassKind::Depth && src[0] == 0.0f) dst[0] = 1e10f;  // Cycles: no hit reads as 1e10
-          break;
-        case PassRule::Mist: dst[0] = std::clamp(1.0f - src[0] * inverse_count(i), 0.0f, 1.0f); break;
-        default: {
-          const float inv = inverse_count(i);
-          for (int c = 0; c < channels; ++c) dst[c] = src[c] * inv;
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 4096), [&](const tbb::blocked_range<size_t>& r) {
+      for (size_t i = r.begin(); i < r.end(); ++i) {
+        float* v = &b.levels[0][i * size_t(channels)];
+        switch (info.rule) {
+          case PassRule::CentreSample:
+            if (kind == PassKind::Depth && v[0] == 0.0f) v[0] = 1e10f;  // Cycles: no hit reads as 1e10
+            break;
+          case PassRule::Mist: v[0] = std::clamp(1.0f - v[0] * inverse_count(i), 0.0f, 1.0f); break;
+          case PassRule::Average: {
+            const float inv = inverse_count(i);
+            for (int c = 0; c < channels; ++c) v[c] *= inv;
+            break;
+          }
+          case PassRule::Cryptomatte: {
+            // Ranks sorted by coverage, weights as fractions of the pixel's samples.
+            const CryptomattePixel pixel = crypto_pixel(b, i);
+            cryptomatte_sort(pixel);
+            const float inv = inverse_count(i);
+            for (int k = 0; k < pixel.ranks; ++k) pixel.rank(k)[1] *= inv;
+            break;
+          }
         }
       }
     });
-    out.push_back(std::move(pass));
+    for (size_t l = 0; l < b.levels.size(); ++l) {
+      if (rows_bottom_up) flip_rows(b.levels[l], width_, height_, b.stride);
+      const std::string name = info.rule == PassRule::Cryptomatte ? info.name + two_digits(int(l)) : std::string(info.name);
+      out.push_back({name, info.channel_ids, std::move(b.levels[l])});
+    }
   }
   return out;
 }
@@ -202,6 +214,7 @@ std::vector<NamedPass> PassFilm::resolve(bool rows_bottom_up) const {
 void PassFilm::resolve_light(PassKind kind, std::vector<NamedPass>& out, bool rows_bottom_up) const {
   const PassInfo& info = pass_info(kind);
   const Buffer& b = *find(kind);
+  const PixelBuffer& sums = b.levels[0];
   PassKind color_kind;
   const Buffer* color = color_pass_of(kind, color_kind) ? find(color_kind) : nullptr;
   const bool parts = b.stride == 6;
@@ -214,11 +227,11 @@ void PassFilm::resolve_light(PassKind kind, std::vector<NamedPass>& out, bool ro
     for (int x = 0; x < width_; ++x) {
       const size_t i = size_t(y) * width_ + x, o = size_t(out_y) * width_ + x;
       const float inv = count_[i] ? 1.0f / float(count_[i]) : 0.0f;
-      const float* src = &b.data[i * size_t(b.stride)];
+      const float* src = &sums[i * size_t(b.stride)];
       Rgb rgb(src[0] * inv, src[1] * inv, src[2] * inv);
       Rgb spectral = parts ? linear_srgb_from_xyz(Vec3(src[3], src[4], src[5]) * inv) : Rgb(0.0f);
       if (color) {
-        const float* c = &color->data[3 * i];
+        const float* c = &color->levels[0][3 * i];
         const Rgb weight(c[0] * inv, c[1] * inv, c[2] * inv);
         rgb = divide_even(rgb, weight);
         spectral = divide_even(spectral, weight);

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "base/pixel_buffer.h"
+#include "render/cryptomatte.h"
 #include "render/data_passes.h"
 #include "render/pass_contributions.h"
 #include "render/passes.h"
@@ -44,16 +45,19 @@ class PassFilm {
   void add_sample(int x, int y, const PrimaryData& d, const PassContributions* light, const PathWavelengths* wavelengths);
 
   // The passes as Blender names them, in catalogue order; rows as Film::resolve orders them.
-  std::vector<NamedPass> resolve(bool rows_bottom_up = false) const;
+  // Data and Cryptomatte passes are resolved in place and handed over (a frame-sized buffer
+  // costs page faults): call it once.
+  std::vector<NamedPass> resolve(bool rows_bottom_up = false);
 
  private:
   struct Buffer {
     PassKind kind;
-    int stride = 0;  // floats per pixel
-    PixelBuffer data;
+    int stride = 0;                  // floats per pixel (of each level)
+    std::vector<PixelBuffer> levels;  // one, or one per pair of Cryptomatte ranks
   };
-  Buffer* find(PassKind kind);
-  const Buffer* find(PassKind kind) const;
+  Buffer* find(PassKind kind) { return by_kind_[int(kind)]; }
+  const Buffer* find(PassKind kind) const { return by_kind_[int(kind)]; }
+  CryptomattePixel crypto_pixel(Buffer& b, size_t i) const;
   void resolve_light(PassKind kind, std::vector<NamedPass>& out, bool rows_bottom_up) const;
 
   int width_, height_;
@@ -65,6 +69,7 @@ class PassFilm {
   std::vector<PassKind> requested_;
   std::vector<Buffer> buffers_;
   Buffer* by_kind_[kPassKindCount] = {};
+  float* base_[kPassKindCount] = {};  // each buffer's first level, for the per-sample writes
   std::vector<uint32_t> count_;  // camera samples per pixel
 };
 

@@ -53,7 +53,7 @@ void trace_pixel_centres(const Tile& tile, const Scene& scene, const PassTargets
       packet.generate(scene.camera(), x0, x1, y, nullptr);
       scene.embree().intersect8(packet.rays, packet.active, packet.hits);
       counters.primary += uint64_t(x1 - x0);
-      for (int k = 0; k < x1 - x0; ++k) passes.film->add_centre(x0 + k, y, passes.data->evaluate(packet.rays[k], packet.hits[k]));
+      for (int k = 0; k < x1 - x0; ++k) passes.film->add_centre(x0 + k, y, passes.data->evaluate(packet.rays[k], packet.hits[k], true));
     }
   }
 }
@@ -92,7 +92,7 @@ void render_tile(const Tile& tile, const Scene& scene, const Integrator& integra
           }
           // Light passes (PassContributions) arrive with the path tracer; data passes read the hit.
           if (sample_passes) {
-            passes.film->add_sample(x0 + k, y, passes.data->evaluate(packet.rays[k], packet.hits[k]), nullptr,
+            passes.film->add_sample(x0 + k, y, passes.data->evaluate(packet.rays[k], packet.hits[k], false), nullptr,
                                     spectral.wavelengths());
           }
         }
