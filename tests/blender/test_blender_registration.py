@@ -62,3 +62,7 @@ def test_missing_core_still_registers_and_fails_the_render_clearly(tmp_path, bas
     assert "compiled core (morpho_core) could not be loaded" in error and "make build" in error
     assert run.returncode == 1                  # Blender fails the frame on an ERROR report
     assert not list(tmp_path.glob("frame_*"))   # and writes no image
+
+
+def test_panels_draw_only_properties_that_exist(registration):
+    assert registration["drawn_panel_problems"] == []

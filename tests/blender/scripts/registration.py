@@ -25,7 +25,45 @@ REQUIRED_PANELS = {
     "RENDER_PT_morpho_light_paths": "scene", "RENDER_PT_morpho_performance": "scene",
     "RENDER_PT_morpho_spectral": "scene", "DATA_PT_morpho_light_spectrum": "light",
     "WORLD_PT_morpho_spectrum": "world", "VIEWLAYER_PT_morpho_passes": "scene",
+    "VIEWLAYER_PT_morpho_passes_data": "scene", "VIEWLAYER_PT_morpho_passes_light": "scene",
+    "VIEWLAYER_PT_morpho_passes_cryptomatte": "scene", "VIEWLAYER_PT_morpho_passes_hybrid": "scene",
 }
+# Morpho's own panels whose draw() is run against a recording layout: every property they show
+# must exist on the data they show it from (a typo would only surface in the UI).
+DRAWN_PANELS = ("RENDER_PT_morpho_sampling", "RENDER_PT_morpho_film", "RENDER_PT_morpho_spectral",
+                "VIEWLAYER_PT_morpho_passes_data", "VIEWLAYER_PT_morpho_passes_light",
+                "VIEWLAYER_PT_morpho_passes_cryptomatte", "VIEWLAYER_PT_morpho_passes_hybrid")
+
+
+class RecordingLayout:
+    """Stands in for a UILayout: records prop() calls and checks the property exists."""
+
+    def __init__(self, missing):
+        self.missing = missing
+        self.use_property_split = self.use_property_decorate = self.active = False
+
+    def column(self, **_):
+        return self
+
+    row = box = column
+
+    def label(self, **_):
+        pass
+
+    def prop(self, data, name, **_):
+        if name not in data.bl_rna.properties:
+            self.missing.append(f"{type(data).__name__}.{name}")
+
+
+def drawn_panel_problems():
+    missing = []
+    context = SimpleNamespace(engine="MORPHO", scene=bpy.context.scene, view_layer=bpy.context.view_layer,
+                              path_resolve=bpy.context.path_resolve)
+    for name in DRAWN_PANELS:
+        panel = getattr(bpy.types, name)
+        panel.draw(SimpleNamespace(layout=RecordingLayout(missing), properties=getattr(panel, "properties", ()),
+                                   column=lambda: RecordingLayout(missing)), context)
+    return missing
 # Panels for features Morpho does not have: they must stay hidden.
 HIDDEN_PANELS = {"DATA_PT_camera_dof": "camera", "RENDER_PT_eevee_sampling": "scene",
                  "RENDER_PT_freestyle": "scene", "DATA_PT_light": "light"}
@@ -83,6 +121,7 @@ def main():
         "required": panel_visibility(REQUIRED_PANELS),
         "hidden": panel_visibility(HIDDEN_PANELS),
         "compat_count": compat_count(),
+        "drawn_panel_problems": drawn_panel_problems(),
     }
     addon_utils.disable("morpho", default_set=True)
     results["after_disable"] = {
