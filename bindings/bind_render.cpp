@@ -226,8 +226,9 @@ void bind_render(py::module_& m) {
            py::arg("cancel") = py::none(),
            "Renders with the GIL released. Returns float32 passes, row 0 at the top: 'combined' (H, W, 4), "
            "'rgb_part' and 'spectral_part' (H, W, 3), 'spectral_mask' (H, W), 'spectrum' (H, W, C) at "
-           "'wavelengths_nm' (C,), plus 'stats' (dict) and 'cancelled' (bool). progress(done_tiles, total_tiles) and cancel() -> bool are "
-           "called on this thread.")
+           "'wavelengths_nm' (C,), 'passes' ({Blender pass name: (H, W, C)} for settings 'passes'), "
+           "'cryptomatte' ({type: manifest JSON}), 'warnings' (list), plus 'stats' (dict) and 'cancelled' (bool). "
+           "progress(done_tiles, total_tiles) and cancel() -> bool are called on this thread.")
       .def("benchmark_rays", &PyScene::benchmark, py::arg("threads") = 0, py::arg("repeats") = 5,
            "Primary and shadow ray rates of Morpho's own stages and of a bare Embree loop on the same rays.");
 }
