@@ -11,6 +11,7 @@ target_sources(morpho_core_lib PRIVATE
   passes.cpp
   ray_benchmark.cpp
   render_mode.cpp
+  render_outputs.cpp
   renderer.cpp
   scene.cpp
   spectral_auto.cpp
