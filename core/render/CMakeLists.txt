@@ -1,11 +1,26 @@
 # render: camera, lights, materials, radiance, film, integrator, tiled renderer.
 target_sources(morpho_core_lib PRIVATE
+  bsdf/bsdf.cpp
+  bsdf/bsdf_at.cpp
+  bsdf/dielectric.cpp
+  bsdf/dispersive_dielectric.cpp
+  bsdf/glossy.cpp
+  bsdf/lambert.cpp
+  bsdf/mirror.cpp
+  bsdf/shading_context.cpp
+  bsdf/thin_film.cpp
   camera.cpp
   cryptomatte.cpp
   data_passes.cpp
   film.cpp
   integrator.cpp
+  integrators/hybrid_path.cpp
+  integrators/path.cpp
+  integrators/whitted.cpp
   light.cpp
+  lights/alias_table.cpp
+  lights/lamp.cpp
+  lights/scene_lights.cpp
   material.cpp
   pass_film.cpp
   passes.cpp
@@ -20,13 +35,18 @@ target_sources(morpho_core_lib PRIVATE
   spectral_image.cpp
   spectral_sample.cpp
   spectral_scene.cpp
+  surface_point.cpp
 )
 if(MORPHO_BUILD_TESTS)
   target_sources(morpho_tests PRIVATE
+    bsdf/bsdf_test.cpp
+    bsdf/lobes_test.cpp
     camera_test.cpp
     cryptomatte_test.cpp
     integrator_alloc_test.cpp
     light_test.cpp
+    lights/lamp_test.cpp
+    lights/scene_lights_test.cpp
     material_test.cpp
     pass_film_test.cpp
     renderer_test.cpp

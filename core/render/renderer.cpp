@@ -60,7 +60,7 @@ void trace_pixel_centres(const Tile& tile, const Scene& scene, const PassTargets
 
 void render_tile(const Tile& tile, const Scene& scene, const Integrator& integrator, const RenderSettings& settings,
                  const SpectralScene* spectral_scene, Film& film, const PassTargets& passes, RayCounters& counters,
-                 uint64_t& dropped) {
+                 uint64_t& dropped, const std::atomic<bool>& cancel) {
   const Camera& camera = scene.camera();
   SampleStream streams[8];
   PrimaryPacket packet;
@@ -69,6 +69,7 @@ void render_tile(const Tile& tile, const Scene& scene, const Integrator& integra
   const bool sample_passes = passes.film && passes.film->needs_samples();
   for (int s = 0; s < settings.samples; ++s) {
     for (int y = tile.y0; y < tile.y1; ++y) {
+      if (cancel.load(std::memory_order_relaxed)) return;  // deep paths: a row at a time
       for (int x0 = tile.x0; x0 < tile.x1; x0 += 8) {
         const int x1 = std::min(x0 + 8, tile.x1);
         for (int k = 0; k < x1 - x0; ++k) {
@@ -118,6 +119,14 @@ RenderResult render(Scene& scene, const RenderSettings& requested, const RenderC
   if (requested.samples < 1) throw InputError("render: samples must be at least 1");
   if (requested.max_depth < 0) throw InputError("render: max depth must not be negative");
   if (requested.tile_size < 1) throw InputError("render: tile size must be at least 1");
+  const LightPathSettings& lp = requested.light_paths;
+  for (int bounces : {lp.max_bounces, lp.diffuse_bounces, lp.glossy_bounces, lp.transmission_bounces, lp.transparent_max_bounces,
+                      lp.min_light_bounces}) {
+    if (bounces < 0 || bounces > kMaxPathBounces) throw InputError("render: bounce limits must be within 0-1024");
+  }
+  if (!(lp.sample_clamp_direct >= 0.0f) || !(lp.sample_clamp_indirect >= 0.0f)) {
+    throw InputError("render: sample clamps must not be negative (0 turns them off)");
+  }
   if (!scene.prepared()) scene.prepare();
   const auto setup_start = std::chrono::steady_clock::now();
   scene.prepare_shading(requested);
@@ -189,7 +198,8 @@ RenderResult render(Scene& scene, const RenderSettings& requested, const RenderC
           if (cancel.load(std::memory_order_relaxed)) return;  // checked once per tile
           RayCounters counters;
           uint64_t dropped = 0;
-          render_tile(tiles[i], scene, integrator, settings, spectral_scene.get(), film, pass_targets, counters, dropped);
+          render_tile(tiles[i], scene, integrator, settings, spectral_scene.get(), film, pass_targets, counters, dropped,
+                      cancel);
           {
             std::lock_guard<std::mutex> lock(mutex);
             stats.rays += counters;

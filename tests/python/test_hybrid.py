@@ -8,13 +8,15 @@ import pytest
 from render_scenes import gold_bug_scene
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[2] / "bench"))
-from metrics import image_delta_e  # noqa: E402
+from metrics import XYZ_FROM_LINEAR_SRGB, image_delta_e  # noqa: E402
+from todays_bounds import assert_no_worse_than  # noqa: E402
 
 SAMPLES = 4
+SHORTCUT_PATH, INTEGRATED_PATH = 3.69, 1.37  # measured 3.687 and 1.372
 
 
-def render(scene, mode, **spectral):
-    settings = {"samples": SAMPLES, "mode": mode, "max_depth": 4, "spectrum": True}
+def render(scene, mode, integrator="path", **spectral):
+    settings = {"samples": SAMPLES, "mode": mode, "max_depth": 4, "spectrum": True, "integrator": integrator}
     if spectral:
         settings["spectral"] = spectral
     return scene.render(settings)
@@ -63,14 +65,23 @@ def test_hybrid_equals_rgb_when_no_element_is_spectral():
 
 
 def test_hybrid_matches_the_one_nanometre_reference_on_the_gold_bug():
-    reference = render(gold_bug_scene(), "spectral", samples=401)  # 1 nm bins over 380-780 nm
-    hybrid = render(gold_bug_scene(), "hybrid", samples=16)
+    # The Whitted tracer makes the same decisions at 16 and 401 bins, so the difference is the
+    # representation's alone; path-traced noise (lobe choices follow the spectral albedo) would
+    # swamp it at 4 samples. The path tracer's convergence to spectral is test_hybrid_paths.py's.
+    reference = render(gold_bug_scene(), "spectral", "whitted", samples=401)  # 1 nm bins over 380-780 nm
+    hybrid = render(gold_bug_scene(), "hybrid", "whitted", samples=16)
     shell = hybrid["spectral_mask"] > 0.5
     assert shell.sum() > 100  # the bug covers part of the frame
     de_all = image_delta_e(hybrid["combined"], reference["combined"])
     de_shell = image_delta_e(hybrid["combined"], reference["combined"], mask=shell)
-    assert de_all["mean"] < 0.5, de_all
-    assert de_shell["mean"] < 0.5, de_shell
+    # Measured mean dE2000 0.117 over the image (the RGB ground against its upsampled spectrum)
+    # and 0.058 on the shell; a 3 % brighter shell is 0.46 on the shell, 0.18 over the image.
+    assert de_all["mean"] < 0.3, f"{de_all} (measured mean 0.117, tolerance 0.3)"
+    assert de_shell["mean"] < 0.2, f"{de_shell} (measured mean 0.058, tolerance 0.2)"
+    # The shell's brightness on its own: luminance ratio measured 0.9983.
+    y = XYZ_FROM_LINEAR_SRGB[1]
+    ratio = float((hybrid["combined"][..., :3] @ y)[shell].sum() / (reference["combined"][..., :3] @ y)[shell].sum())
+    assert abs(ratio - 1.0) < 0.01, f"shell luminance hybrid / 1 nm reference = {ratio:.4f} (tolerance 1 %)"
     # Only the shell did spectral work: the share of shading points is well below one.
     assert 0.0 < hybrid["stats"]["spectral_share"] < 0.6
 
@@ -90,16 +101,25 @@ def test_no_nan_and_no_negative_radiance_in_any_pass(mode, representation):
     assert result["stats"]["dropped_samples"] == 0
 
 
-def test_modes_differ_where_the_film_is_and_agree_elsewhere():
-    results = {m: render(gold_bug_scene(), m) for m in ("hybrid", "rgb", "rgb_integrated")}
+@pytest.mark.parametrize("integrator", ["whitted", "path"])
+def test_modes_differ_where_the_film_is_and_agree_elsewhere(integrator):
+    results = {m: render(gold_bug_scene(), m, integrator) for m in ("hybrid", "rgb", "rgb_integrated")}
     mask = results["hybrid"]["spectral_mask"] > 0.5
-    untouched = results["hybrid"]["spectral_mask"] == 0.0  # no sample of these pixels met the film
-    for m in ("rgb", "rgb_integrated"):
-        np.testing.assert_array_equal(results[m]["combined"][untouched], results["hybrid"]["combined"][untouched])
-    # The classic three-wavelength shortcut is visibly off on the film; integration is close.
+    if integrator == "whitted":
+        # Without indirect light a pixel no sample of which met the film is the same in every
+        # mode. (Path-traced light reaches every pixel from the film too.)
+        untouched = results["hybrid"]["spectral_mask"] == 0.0
+        for m in ("rgb", "rgb_integrated"):
+            np.testing.assert_array_equal(results[m]["combined"][untouched], results["hybrid"]["combined"][untouched])
+    # The classic three-wavelength shortcut is visibly off on the film, integration closer: bounds
+    # that allow either to improve, not expected values. Measured mean dE2000 on the film: Whitted
+    # 2.81 / 0.78; path at 4 samples 3.69 / 1.37 (the renders are deterministic;
+    # the path figures include the noise of paths that diverge between modes).
+    today = {"whitted": (2.81, 0.78), "path": (SHORTCUT_PATH, INTEGRATED_PATH)}[integrator]
     shortcut = image_delta_e(results["rgb"]["combined"], results["hybrid"]["combined"], mask=mask)["mean"]
     integrated = image_delta_e(results["rgb_integrated"]["combined"], results["hybrid"]["combined"], mask=mask)["mean"]
-    assert integrated < shortcut
+    assert_no_worse_than(shortcut, today[0], "rgb mode vs hybrid on the film")
+    assert_no_worse_than(integrated, today[1], "rgb_integrated vs hybrid on the film")
 
 
 def test_spectral_exr_is_readable_by_oiiotool(tmp_path):

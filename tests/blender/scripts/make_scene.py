@@ -62,6 +62,12 @@ def film(scene):
     all_passes(scene)
 
 
+def film_part_only(scene):
+    """The film scene with the spectral EXR's part-only layout (the spectral part alone)."""
+    film(scene)
+    scene.morpho.spectral_exr_content = "spectral_part"
+
+
 def basic_all_passes(scene):
     basic(scene)
     all_passes(scene)
@@ -84,7 +90,8 @@ def passes(scene):
     scene.view_layers[0].morpho.use_pass_hybrid = True
 
 
-VARIANTS = {"basic": basic, "no_camera": no_camera, "slow": slow, "film": film, "passes": passes,
+VARIANTS = {"basic": basic, "no_camera": no_camera, "slow": slow, "film": film, "film_part_only": film_part_only,
+            "passes": passes,
             "all_passes": basic_all_passes, "no_camera_passes": no_camera_passes,
             "unwritable_spectral": unwritable_spectral}
 

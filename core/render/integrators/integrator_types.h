@@ -1,0 +1,66 @@
+// What every integrator shares: ray counters for the stats, the primary-ray packet the renderer
+// traces, and the includes of a shading step (radiance, samples, shading points).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "geometry/embree_scene.h"
+#include "render/camera.h"
+#include "render/radiance.h"
+#include "render/sample_stream.h"
+#include "render/spectral_sample.h"
+#include "render/surface_point.h"
+
+namespace morpho {
+
+// Every ray a path traces, for replaying them through bare Embree (ray_benchmark.h); off unless a
+// benchmark sets RayCounters::log.
+struct RayLog {
+  std::vector<Ray> intersect, occluded;
+};
+
+struct RayCounters {
+  uint64_t primary = 0, shadow = 0, secondary = 0;
+  uint64_t spectral_shading = 0;  // shading points that did spectral work
+  uint64_t shading = 0;           // all shading points
+  double clamped_energy = 0.0;    // energy added making spectral radiance non-negative (value * nm)
+  RayLog* log = nullptr;          // not summed
+  RayCounters& operator+=(const RayCounters& o) {
+    clamped_energy += o.clamped_energy;
+    primary += o.primary;
+    shadow += o.shadow;
+    secondary += o.secondary;
+    spectral_shading += o.spectral_shading;
+    shading += o.shading;
+    return *this;
+  }
+};
+
+// Where in a pixel (x right, y down) Cycles' first camera sample lands, which its Depth,
+// Position and index passes show: "the centre" (init_from_camera.h uses filter u = v = 0.5),
+// read from its 1024-entry filter table, half an entry (1/2048 px) right of and above the
+// centre (measured on an orthographic plane: 0.00049 px in both axes). Morpho's centre ray and
+// its jitter box are centred on the same point, so the passes match Cycles' pixel for pixel.
+inline constexpr Vec2 kPixelCentre{0.5f + 1.0f / 2048.0f, 0.5f - 1.0f / 2048.0f};
+
+// Up to eight camera rays along one row (pixels x0 .. x1-1 of row y), traced as one packet:
+// primary rays are coherent, so Embree's packet traversal is faster than single rays.
+struct PrimaryPacket {
+  Ray rays[8];
+  bool active[8];
+  Hit hits[8];
+  // streams: one per ray, for the jitter inside the pixel; null means pixel centres. The jitter
+  // covers a box of filter_width pixels around the centre (kPixelCentre).
+  void generate(const Camera& camera, int x0, int x1, int y, const SampleStream* streams, float filter_width = 1.0f) {
+    for (int k = 0; k < 8; ++k) {
+      active[k] = x0 + k < x1;
+      if (!active[k]) continue;
+      const Vec2 u = streams ? streams[k].get(kFilmDimension) : Vec2{0.5f, 0.5f};
+      const Vec2 jitter = kPixelCentre + Vec2{(u.x - 0.5f) * filter_width, (u.y - 0.5f) * filter_width};
+      rays[k] = camera.generate_ray(float(x0 + k) + jitter.x, float(y) + jitter.y);
+    }
+  }
+};
+
+}  // namespace morpho
