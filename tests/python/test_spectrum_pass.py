@@ -75,7 +75,8 @@ def test_spectral_exr_bands_are_the_spectrum_pass_at_the_wavelengths_their_names
         pytest.skip("oiiotool (Debian openimageio-tools) is not installed")
     from exr_channels import read_spectral_exr
     path = tmp_path / "film.exr"
-    result = gold_bug_scene(16, 12).render({"samples": 2, "spectrum": True, "spectral_exr": str(path)})
+    result = gold_bug_scene(16, 12).render({"samples": 2, "spectrum": True, "spectral_exr": str(path),
+                                           "spectral_exr_content": "spectral_part"})  # the part-only layout
     wavelengths, bands, rgb = read_spectral_exr(path)
     np.testing.assert_allclose(wavelengths, result["wavelengths_nm"], atol=1e-4)
     assert (result["spectral_mask"] > 0.5).sum() > 10                     # the film is in the frame
