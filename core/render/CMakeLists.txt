@@ -10,6 +10,8 @@ target_sources(morpho_core_lib PRIVATE
   bsdf/shading_context.cpp
   bsdf/thin_film.cpp
   camera.cpp
+  cryptomatte.cpp
+  data_passes.cpp
   film.cpp
   integrator.cpp
   integrators/hybrid_path.cpp
@@ -20,13 +22,17 @@ target_sources(morpho_core_lib PRIVATE
   lights/lamp.cpp
   lights/scene_lights.cpp
   material.cpp
+  pass_film.cpp
+  passes.cpp
   ray_benchmark.cpp
   render_mode.cpp
+  render_outputs.cpp
   renderer.cpp
   scene.cpp
   spectral_auto.cpp
   spectral_basis.cpp
   spectral_exr.cpp
+  spectral_image.cpp
   spectral_sample.cpp
   spectral_scene.cpp
   surface_point.cpp
@@ -36,13 +42,16 @@ if(MORPHO_BUILD_TESTS)
     bsdf/bsdf_test.cpp
     bsdf/lobes_test.cpp
     camera_test.cpp
+    cryptomatte_test.cpp
     integrator_alloc_test.cpp
     light_test.cpp
     lights/lamp_test.cpp
     lights/scene_lights_test.cpp
     material_test.cpp
+    pass_film_test.cpp
     renderer_test.cpp
     spectral_exr_test.cpp
+    spectral_image_test.cpp
     spectral_sample_test.cpp
   )
 endif()

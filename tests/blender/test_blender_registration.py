@@ -64,6 +64,10 @@ def test_missing_core_still_registers_and_fails_the_render_clearly(tmp_path, bas
     assert not list(tmp_path.glob("frame_*"))   # and writes no image
 
 
+def test_panels_draw_only_properties_that_exist(registration):
+    assert registration["drawn_panel_problems"] == []
+
+
 def test_light_paths_panels_draw_what_cycles_draws(registration):
     """Render > Light Paths: Cycles' sub-panels with Cycles' property names, labels and order
     (its panels drawn by the same recorder; Volume left out: Morpho has no volumes), shown only

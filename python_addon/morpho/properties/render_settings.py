@@ -64,12 +64,6 @@ class MorphoRenderSettings(bpy.types.PropertyGroup):
         description="Seed of the sample pattern",
         default=0, min=0,
     )
-    filter_width: bpy.props.FloatProperty(
-        name="Filter Width",
-        description="Width of the pixel's box filter in pixels: camera samples spread over this much of "
-                    "each pixel around its centre (0 samples pixel centres only)",
-        default=1.0, min=0.0, max=1.0, subtype="PIXEL",
-    )
     texture_memory_mb: bpy.props.FloatProperty(
         name="Texture Cache",
         description="Memory for image textures (OpenImageIO's texture cache, MB): tiles beyond it are "
@@ -108,6 +102,16 @@ class MorphoRenderSettings(bpy.types.PropertyGroup):
     upsampling: bpy.props.EnumProperty(
         name="Upsampling", description="How RGB colours become spectra where spectral work needs them",
         items=numbered(settings.UPSAMPLING), default="jakob_hanika",
+    )
+    filter_width: bpy.props.FloatProperty(
+        name="Pixel Filter Width",
+        description="Width in pixels of the box over which camera samples are spread (Cycles' Pixel "
+                    "Filter with a Box); 0 samples every pixel at its centre",
+        default=1.0, min=0.0, max=10.0, soft_max=3.0, subtype="PIXEL",
+    )
+    spectral_exr_content: bpy.props.EnumProperty(
+        name="Spectral EXR Content", description="What the spectral EXR's wavelength channels hold",
+        items=numbered(settings.SPECTRAL_EXR_CONTENTS), default="complete",
     )
     spectral_exr: bpy.props.StringProperty(
         name="Spectral EXR",
