@@ -5,10 +5,12 @@
 #include "base/error.h"
 #include "bindings.h"
 #include "numpy_arrays.h"
+#include "render/cryptomatte.h"
 #include "render/ray_benchmark.h"
 #include "render/render_mode.h"
 #include "render/renderer.h"
 #include "scene_desc.h"
+#include "shading/image_table.h"
 #include "spectrum_desc.h"
 
 namespace morpho::bindings {
@@ -19,7 +21,8 @@ class PyScene {
  public:
   uint32_t add_mesh(const std::string& name, const py::object& vertices, const py::object& triangles,
                     const py::object& corner_normals, const py::object& corner_uvs,
-                    const py::object& material_indices) {
+                    const py::object& material_indices, const py::object& attributes,
+                    const py::object& texture_space) {
     const py::array v = require_array<float>(vertices, "vertices", "float32", -1, 3);
     const py::array t = require_array<uint32_t>(triangles, "triangles", "uint32", -1, 3);
     MeshArrays a;
@@ -45,15 +48,39 @@ class PyScene {
       a.material_indices = static_cast<const uint32_t*>(m.data());
       keep.push_back(m);
     }
+    if (!attributes.is_none()) {
+      if (!py::isinstance<py::dict>(attributes)) throw py::value_error("attributes: expected a dict of name -> float32 (T*3, C)");
+      for (const auto& [key, value] : py::reinterpret_borrow<py::dict>(attributes)) {
+        const std::string attribute = py::str(key).cast<std::string>();
+        const std::string what = "attribute '" + attribute + "'";
+        const py::array arr = require_array<float>(py::reinterpret_borrow<py::object>(value), what.c_str(), "float32", corners, -2);
+        a.attributes.push_back({attribute, int(arr.shape(1)), static_cast<const float*>(arr.data())});
+        keep.push_back(arr);
+      }
+    }
+    if (!texture_space.is_none()) {
+      // [location, size] of Blender's texture space -> Cycles' generated = co * scale - offset.
+      const py::array_t<float, py::array::c_style | py::array::forcecast> ts =
+          py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(texture_space);
+      if (!ts || ts.size() != 6) throw py::value_error("texture_space: expected [location (3), size (3)]");
+      const float* t = ts.data();
+      for (int i = 0; i < 3; ++i) {
+        const float scale = t[3 + i] != 0.0f ? 0.5f / t[3 + i] : 0.0f;
+        a.texture_space_scale[i] = scale;
+        a.texture_space_offset[i] = t[i] * scale - 0.5f;
+      }
+      a.has_texture_space = true;
+    }
     const uint32_t id = scene_.add_mesh(name, a);  // validates the index range (InputError)
     keep_alive_.insert(keep_alive_.end(), keep.begin(), keep.end());
     return id;
   }
 
   uint32_t add_instance(uint32_t mesh, const py::object& matrix, const std::vector<int32_t>& materials, int32_t object_id,
-                        const std::string& name, float terminator_offset) {
+                        const std::string& name, float terminator_offset, const std::string& asset_name) {
     InstanceDesc d;
     d.name = name;
+    d.asset_name = asset_name;
     d.terminator_offset = terminator_offset;
     d.mesh = mesh;
     d.world_from_object = transform_from_object(matrix, "instance matrix");
@@ -104,6 +131,15 @@ class PyScene {
     out["spectral_mask"] = passes ? py::object(array_from_vector(std::move(p.spectral_mask), {h, w})) : py::none();
     out["spectrum"] = !p.spectrum.empty() ? py::object(array_from_vector(std::move(p.spectrum), {h, w, channels})) : py::none();
     out["wavelengths_nm"] = array_from_vector(std::move(result.film_wavelengths_nm), {channels});
+    py::dict named;
+    for (NamedPass& pass : result.named_passes) {
+      named[py::str(pass.name)] = array_from_vector(std::move(pass.pixels), {h, w, pass.channels()});
+    }
+    out["passes"] = named;
+    py::dict manifests;
+    for (const CryptomatteManifest& m : result.cryptomatte) manifests[py::str(pass_info(m.kind).name)] = m.manifest;
+    out["cryptomatte"] = manifests;
+    out["warnings"] = result.warnings;
     py::dict stats;
     stats["bvh_seconds"] = result.stats.bvh_seconds;
     stats["render_seconds"] = result.stats.render_seconds;
@@ -121,7 +157,13 @@ class PyScene {
     stats["spectral_share"] = result.stats.rays.shading ? double(result.stats.rays.spectral_shading) / double(result.stats.rays.shading) : 0.0;
     stats["spectral"] = result.spectral_description;
     stats["mode"] = render_mode_name(settings.mode);
+    stats["texture_cache_bytes"] = scene_.image_table() ? scene_.image_table()->cache_memory_bytes() : int64_t(0);
     stats["integrator"] = integrator_kind_name(settings.integrator);
+    if (!settings.spectral_exr_path.empty()) {
+      stats["spectral_exr_error_before_correction"] = result.spectral_exr.max_relative_error_before;
+      stats["spectral_exr_rgb_correction"] = result.spectral_exr.max_rgb_correction;
+      stats["spectral_exr_spectral_correction"] = result.spectral_exr.max_spectral_correction;
+    }
     out["stats"] = stats;
     out["cancelled"] = result.cancelled;
     return out;
@@ -193,20 +235,42 @@ void bind_render(py::module_& m) {
       "tabulated, csv, rgb, ...) at the wavelengths, exactly as the renderer builds it (1 nm "
       "resolution, linear interpolation, 0 outside 360-830 nm). Bad data raises ValueError.");
 
+  m.def("cryptomatte_hash", [](const std::string& name) { return murmur_hash3_32(name); }, py::arg("name"),
+        "MurmurHash3_x86_32 (seed 0) of a name: its Cryptomatte hash (the manifest's hex value).");
+  m.def("cryptomatte_id", [](const std::string& name) { return cryptomatte_id(name); }, py::arg("name"),
+        "The float a Cryptomatte channel stores for a name (the hash's bits, exponent kept finite).");
+  m.def("cryptomatte_metadata_prefix", [](const std::string& layer) { return cryptomatte_metadata_prefix(layer); },
+        py::arg("layer_name"), "'cryptomatte/<7 hex digits>/' for a layer such as 'ViewLayer.CryptoObject'.");
+  m.def(
+      "pass_catalogue",
+      [] {
+        py::list out;
+        const char* rules[] = {"centre_sample", "average", "mist", "cryptomatte"};
+        for (const PassInfo& info : pass_catalogue()) {
+          out.append(py::make_tuple(info.name, info.channel_ids, rules[int(info.rule)], info.light));
+        }
+        return out;
+      },
+      "The passes the core can write: (Blender name, channel ids, accumulation rule, is a light pass).");
+
   py::class_<PyScene>(m, "Scene", "A scene built from plain data (numpy arrays and dicts); see docs/ARCHITECTURE.md.")
       .def(py::init<>())
       .def("add_mesh", &PyScene::add_mesh, py::arg("name"), py::arg("vertices"), py::arg("triangles"),
            py::arg("corner_normals") = py::none(), py::arg("corner_uvs") = py::none(),
-           py::arg("material_indices") = py::none(),
-           "Adds a triangle mesh; the arrays are used in place and kept alive. Returns the mesh id.")
+           py::arg("material_indices") = py::none(), py::arg("attributes") = py::none(),
+           py::arg("texture_space") = py::none(),
+           "Adds a triangle mesh; the arrays are used in place and kept alive. Returns the mesh id. "
+           "attributes: {name: float32 (T*3, C)} per-corner UV maps, colours, tangents and other attributes "
+           "shader programs read; texture_space: [location, size] for Generated coordinates.")
       .def("add_instance", &PyScene::add_instance, py::arg("mesh"), py::arg("matrix"),
            py::arg("materials") = std::vector<int32_t>{}, py::arg("object_id") = 0, py::arg("name") = "",
-           py::arg("terminator_offset") = 0.1f,
-           "Places a mesh with a 4x4 world-from-object matrix; materials maps slots to material ids.")
+           py::arg("terminator_offset") = 0.1f, py::arg("asset_name") = "",
+           "Places a mesh with a 4x4 world-from-object matrix; materials maps slots to material ids. name and "
+           "asset_name (the top-most parent's name; empty: name) give the Cryptomatte IDs.")
       .def("add_material", [](PyScene& s, const py::object& d) { return s.scene().add_material(material_from_dict(d, s.scene())); },
            py::arg("desc"), "Adds a material (a dict with a list of elements); returns its id.")
       .def("add_light", [](PyScene& s, const py::object& d) { s.scene().add_light(light_from_dict(d)); }, py::arg("desc"))
-      .def("set_world", [](PyScene& s, const py::object& d) { s.scene().set_world(world_from_dict(d)); }, py::arg("desc"))
+      .def("set_world", [](PyScene& s, const py::object& d) { s.scene().set_world(world_from_dict(d, s.scene())); }, py::arg("desc"))
       .def("set_camera", [](PyScene& s, const py::object& d) { s.scene().set_camera(camera_from_dict(d)); }, py::arg("desc"))
       .def("warnings", [](PyScene& s) { return s.scene().warnings(); },
            "Problems that do not stop a render: skipped degenerate or non-finite triangles, no lights, ...")
@@ -214,8 +278,9 @@ void bind_render(py::module_& m) {
            py::arg("cancel") = py::none(),
            "Renders with the GIL released. Returns float32 passes, row 0 at the top: 'combined' (H, W, 4), "
            "'rgb_part' and 'spectral_part' (H, W, 3), 'spectral_mask' (H, W), 'spectrum' (H, W, C) at "
-           "'wavelengths_nm' (C,), plus 'stats' (dict) and 'cancelled' (bool). progress(done_tiles, total_tiles) and cancel() -> bool are "
-           "called on this thread.")
+           "'wavelengths_nm' (C,), 'passes' ({Blender pass name: (H, W, C)} for settings 'passes'), "
+           "'cryptomatte' ({type: manifest JSON}), 'warnings' (list), plus 'stats' (dict) and 'cancelled' (bool). "
+           "progress(done_tiles, total_tiles) and cancel() -> bool are called on this thread.")
       .def("benchmark_rays", &PyScene::benchmark, py::arg("threads") = 0, py::arg("repeats") = 5,
            "Primary and shadow ray rates of Morpho's own stages and of a bare Embree loop on the same rays.")
       .def("benchmark_path_rays", &PyScene::benchmark_path, py::arg("settings") = py::none(), py::arg("repeats") = 3,

@@ -23,6 +23,7 @@ struct EmissiveTriangle {
   Vec3 n;           // unit geometric normal
   float area = 0.0f;
   const Material* material = nullptr;
+  uint32_t instance = 0, triangle = 0;  // where it lies (a node-driven emission is evaluated there)
 };
 
 struct LightChoice {
@@ -31,6 +32,7 @@ struct LightChoice {
   float pmf = 0.0f;    // probability of picking this light
   LampSample sample;   // wi, distance, pdf (solid angle, without pmf), emission, delta
   const Material* material = nullptr;  // triangles: whose emission it is
+  float b1 = 0.0f, b2 = 0.0f;          // triangles: the point's barycentrics (Embree's u, v)
 };
 
 class SceneLights {

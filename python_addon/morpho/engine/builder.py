@@ -8,12 +8,25 @@ renders, as Cycles renders a material whose texture is missing.
 """
 
 
+def _without_program(desc):
+    """The material with constant inputs only (its per-hit inputs and program left out)."""
+    elements = [{k: v for k, v in e.items() if k != "inputs"} for e in desc.get("elements", [])]
+    return {k: v for k, v in dict(desc, elements=elements).items() if k not in ("program", "normal")}
+
+
 def _add_material(core, scene, desc, warn):
     try:
         return scene.add_material(desc)
-    except ValueError:
+    except ValueError as error:
         if warn is None:
             raise
+        if "program" in desc:
+            warn(f"{error}; the material's textures and node inputs are left out")
+            desc = _without_program(desc)
+            try:
+                return scene.add_material(desc)
+            except ValueError:
+                pass
     # Find the elements the core rejects, on a scratch scene, and keep the others.
     kept = []
     for element in desc.get("elements", []):
@@ -53,12 +66,14 @@ def build_scene(core, data, warn=None):
             corner_normals=mesh.corner_normals,
             corner_uvs=mesh.corner_uvs,
             material_indices=mesh.material_indices,
+            attributes=mesh.attributes or None,
+            texture_space=mesh.texture_space,
         )
     for instance in data.instances:
         slots = [-1 if key is None else material_ids[key] for key in instance.material_keys]
         scene.add_instance(mesh_handles[instance.mesh_key], instance.matrix,
                            materials=slots, object_id=instance.object_id, name=instance.name,
-                           terminator_offset=instance.terminator_offset)
+                           terminator_offset=instance.terminator_offset, asset_name=instance.asset_name)
     for index, light in enumerate(data.lights):
         what = f"Light '{light['name']}'" if "name" in light else f"light {index + 1}"
         _without_spectrum(scene.add_light, light, what, warn)
