@@ -9,7 +9,7 @@ within float rounding, and the image's mean within 1 %. A bias (a lost light pat
 double-counted light, a wrong MIS weight) or a different draw of the samples moves nearly every
 pixel and fails it.
 
-The references were rendered by main at 1c49e0f (tests/python/pinned/path_images.npz); a change
+The references were rendered by main at 02d4eb6 (tests/python/pinned/path_images.npz); a change
 that is meant to alter the picture re-records them and says so in its commit:
 
     PYTHONPATH=build/python /usr/bin/python3 tests/python/test_render_path_pinned.py --record
