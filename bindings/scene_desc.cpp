@@ -290,6 +290,7 @@ RenderSettings settings_from_dict(const py::handle& desc) {
     s.region_y1 = r[3];
   }
   s.seed = uint32_t(d.get_int("seed", int(s.seed)));
+  s.frame = int32_t(d.get_int("frame", s.frame));
   s.world_lighting = d.get_bool("world_lighting", s.world_lighting);
   try {
     s.mode = render_mode_from_name(d.get_string("mode", "hybrid"));

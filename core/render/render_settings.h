@@ -30,6 +30,9 @@ struct RenderSettings {
   // the rest of the frame stays black with alpha 0. Empty (x1 <= x0) means the whole frame.
   int region_x0 = 0, region_y0 = 0, region_x1 = 0, region_y1 = 0;
   uint32_t seed = 0;
+  // The frame whose sample pattern this render draws (with the seed, sampling.h pixel_seed):
+  // the add-on passes Blender's frame when Animated Seed is on, else 0 (one pattern for all).
+  int32_t frame = 0;
   bool world_lighting = true;  // the world colour lights surfaces (one shadow ray per hit)
 
   RenderMode mode = RenderMode::Hybrid;

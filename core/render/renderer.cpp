@@ -49,7 +49,7 @@ void render_tile(const Tile& tile, const Scene& scene, const Integrator& integra
         const int x1 = std::min(x0 + 8, tile.x1);
         for (int k = 0; k < x1 - x0; ++k) {
           const uint64_t pixel = uint64_t(y) * uint64_t(camera.width()) + uint64_t(x0 + k);
-          streams[k].pixel_seed = mix_bits(pixel ^ (uint64_t(settings.seed) << 40));
+          streams[k].pixel_seed = pixel_seed(settings.seed, settings.frame, pixel);
           streams[k].sample_index = uint32_t(s);
           streams[k].sample_count = uint32_t(settings.samples);
         }

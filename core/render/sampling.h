@@ -45,6 +45,16 @@ inline uint64_t mix_bits(uint64_t v) {  // splitmix64 finaliser, for decorrelate
   return v;
 }
 
+// The seed of one pixel's sample stream, from the user's seed, the frame and the pixel's index
+// in the whole frame (y * width + x) only: never from the tile, thread or render region that
+// traces the pixel, so a frame split into tiles (or rendered as Render Regions on several
+// machines) draws exactly the samples of the whole-frame render, and a re-run the same ones.
+// mix_bits(0) = 0: frame 0 keeps the pattern renders had before the frame was part of the seed.
+inline uint64_t pixel_seed(uint32_t seed, int32_t frame, uint64_t pixel) {
+  const uint64_t frame_key = mix_bits(uint64_t(uint32_t(frame)) * 0x9e3779b97f4a7c15ull);
+  return mix_bits(pixel ^ (uint64_t(seed) << 40) ^ frame_key);
+}
+
 // Roberts' R2 low-discrepancy sequence with a per-pixel Cranley-Patterson rotation: well
 // stratified in 2D for any number of samples (light and world sampling dimensions).
 inline Vec2 r2_sample(uint32_t index, Vec2 rotation) {

@@ -159,9 +159,9 @@ def test_unsupported_camera_and_render_settings_warn():
 
 
 def morpho_settings(**changes):
-    values = dict(samples=4, max_depth=3, threads=0, seed=7, mode="hybrid", upsampling="jakob_hanika",
-                  representation="sampled", spectral_samples=16, fourier_terms=8, max_spikes=16,
-                  lambda_min_nm=380, lambda_max_nm=780, spectral_exr="")
+    values = dict(samples=4, max_depth=3, threads=0, seed=7, use_animated_seed=True, mode="hybrid",
+                  upsampling="jakob_hanika", representation="sampled", spectral_samples=16,
+                  fourier_terms=8, max_spikes=16, lambda_min_nm=380, lambda_max_nm=780, spectral_exr="")
     values.update(changes)
     return SimpleNamespace(**values)
 
@@ -175,6 +175,13 @@ def test_render_settings_follow_blenders_threads_and_film():
     assert desc["rows_bottom_up"] is True and "spectral_exr" not in desc
     morpho.threads = 1
     assert settings.render_settings(morpho, RENDER)["threads"] == 1
+
+
+def test_animated_seed_puts_the_frame_into_the_seed():
+    morpho = morpho_settings()
+    assert settings.render_settings(morpho, RENDER, frame=12)["frame"] == 12
+    morpho.use_animated_seed = False   # one pattern for every frame (Cycles' default)
+    assert settings.render_settings(morpho, RENDER, frame=12)["frame"] == 0
 
 
 def test_warnings_are_kept_once_in_order():

@@ -61,7 +61,8 @@ def render_settings(morpho, render, frame=1, base_dir=None, layer=""):
     """`morpho`: the scene's MorphoRenderSettings; `render`: its RenderSettings.
 
     threads 0 follows Blender's Performance > Threads, which also honours `blender -t N`. Rows
-    come back in Blender's order (row 0 at the bottom)."""
+    come back in Blender's order (row 0 at the bottom). With Animated Seed the frame is part of
+    every pixel's seed (as Cycles' "animated seed" offsets its seed by the frame), else frame 0."""
     threads = int(morpho.threads) if morpho.threads > 0 else int(render.threads)
     settings = {
         "samples": int(morpho.samples),
@@ -70,6 +71,7 @@ def render_settings(morpho, render, frame=1, base_dir=None, layer=""):
         "transparent": bool(render.film_transparent),
         "tile_size": DEFAULT_TILE_SIZE,
         "seed": int(morpho.seed),
+        "frame": int(frame) if morpho.use_animated_seed else 0,
         "rows_bottom_up": True,
         "mode": morpho.mode,
         "upsampling": morpho.upsampling,

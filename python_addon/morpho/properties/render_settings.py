@@ -29,6 +29,13 @@ class MorphoRenderSettings(bpy.types.PropertyGroup):
         description="Seed of the sample pattern",
         default=0, min=0,
     )
+    use_animated_seed: bpy.props.BoolProperty(
+        name="Animated Seed",
+        description="A different sample pattern on every frame, so that the noise does not stay "
+                    "fixed on the screen while the picture moves (off: every frame draws the same "
+                    "pattern, Cycles' default)",
+        default=True,
+    )
     mode: bpy.props.EnumProperty(
         name="Mode", description="Where Morpho does spectral work", items=numbered(settings.MODES),
         default="hybrid",

@@ -30,7 +30,8 @@ class MorphoRenderPanel:
 
 class RENDER_PT_morpho_sampling(MorphoRenderPanel, bpy.types.Panel):
     bl_label = "Sampling"
-    properties = (("scene.morpho", "samples", None), ("scene.morpho", "seed", None))
+    properties = (("scene.morpho", "samples", None), ("scene.morpho", "seed", None),
+                  ("scene.morpho", "use_animated_seed", None))
 
 
 class RENDER_PT_morpho_light_paths(MorphoRenderPanel, bpy.types.Panel):
