@@ -8,7 +8,8 @@ JOBS      ?= $(shell nproc)
 export MORPHO_BUILD_DIR := $(abspath $(BUILD_DIR))
 export MORPHO_BLENDER := $(BLENDER)
 
-.PHONY: all deps configure build test test-cpp test-python demo scenes bench bench-table1 bench-accuracy bench-stability clean
+.PHONY: all deps configure build test test-cpp test-python demo scenes bench bench-table1 bench-accuracy bench-stability \
+	farm-up farm-down bench-farm clean
 
 all: build
 
@@ -54,6 +55,20 @@ bench-accuracy: build
 # Error vs configuration where spectral methods fail (docs/STABILITY.md): docs/stability.png + .csv.
 bench-stability: build
 	$(PYTHON) bench/stability_chart.py --out-dir docs
+
+# A single-node Slurm cluster on this machine (munged, slurmctld, slurmd; everything under
+# $(BUILD_DIR)/farm), for farm/morpho-farm (docs/FARM.md). Idempotent; farm-down cancels its jobs.
+FARM_DIR ?= $(BUILD_DIR)/farm
+farm-up: deps
+	$(PYTHON) farm/local_cluster.py up --dir $(FARM_DIR)
+
+farm-down:
+	$(PYTHON) farm/local_cluster.py down --dir $(FARM_DIR)
+
+# The farm's costs (docs/FARM.md): per-task overhead, two 1-CPU tasks in parallel vs one after the
+# other, a 4K frame in 16 tiles vs whole, on a cluster of its own in $(BUILD_DIR)/farm-bench.
+bench-farm: build
+	$(PYTHON) bench/farm_bench.py --update-docs $(BENCH_ARGS)
 
 clean:
 	rm -rf $(BUILD_DIR) out

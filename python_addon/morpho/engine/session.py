@@ -73,10 +73,7 @@ class RenderSession:
     def layer_suffix(self):
         """The view layer's name where a scene renders several (spectral EXR files per layer)."""
         scene = self.depsgraph.scene
-        rendered = [layer for layer in scene.view_layers if layer.use]
-        if scene.render.use_single_layer or len(rendered) < 2:
-            return ""
-        return self.depsgraph.view_layer.name
+        return render_settings.spectral_exr_layer(scene.render, scene.view_layers, self.depsgraph.view_layer.name)
 
     def status(self, text):
         self.engine.update_stats("", text)

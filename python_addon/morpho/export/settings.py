@@ -57,6 +57,15 @@ def spectral_exr_path(template, base_dir, frame, layer=""):
     return stem + extension
 
 
+def spectral_exr_layer(render, view_layers, layer_name):
+    """The name the spectral EXR files of view layer `layer_name` carry: '' unless the scene
+    renders several layers (then each layer writes its own file). `render`: scene.render."""
+    rendered = [layer for layer in view_layers if layer.use]
+    if render.use_single_layer or len(rendered) < 2:
+        return ""
+    return layer_name
+
+
 def render_settings(morpho, render, frame=1, base_dir=None, layer=""):
     """`morpho`: the scene's MorphoRenderSettings; `render`: its RenderSettings.
 

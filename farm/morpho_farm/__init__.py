@@ -1,0 +1,1 @@
+"""Morpho on render farms: submit, follow and assemble Slurm jobs (docs/FARM.md)."""

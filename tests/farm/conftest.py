@@ -1,0 +1,110 @@
+"""Farm suites: farm/morpho-farm against a real single-node Slurm (munged, slurmctld, slurmd)
+started for the session by farm/local_cluster.py in build/farm-test (apart from a `make farm-up`
+cluster in build/farm, which they leave alone), and stopped at the end. The renders are
+compared with the same frames rendered here by one plain `blender -b` run."""
+import os
+import pathlib
+import subprocess
+import sys
+
+import pytest
+
+HERE = pathlib.Path(__file__).resolve().parent
+ROOT = HERE.parents[1]
+sys.path.insert(0, str(ROOT / "tests" / "blender"))
+sys.path.insert(0, str(ROOT / "farm"))
+import harness  # noqa: E402
+
+FARM = ROOT / "farm" / "morpho-farm"
+CLUSTER = ROOT / "farm" / "local_cluster.py"
+CLUSTER_DIR = harness.BUILD_DIR / "farm-test"
+ADDON_ZIP = harness.BUILD_DIR / "morpho_addon.zip"
+WIDTH, HEIGHT, SAMPLES = 61, 45, 4    # odd sizes: tile edges fall inside 8-pixel packets
+
+
+def cluster_command(action):
+    return subprocess.run([sys.executable, str(CLUSTER), action, "--dir", str(CLUSTER_DIR)],
+                          capture_output=True, text=True, timeout=180)
+
+
+@pytest.fixture(scope="session")
+def cluster():
+    """SLURM_CONF of a running test cluster with an empty queue."""
+    started = cluster_command("up")
+    assert started.returncode == 0, f"the test cluster did not start:\n{started.stdout}{started.stderr}"
+    conf = str(CLUSTER_DIR / "slurm.conf")
+    env = dict(os.environ, SLURM_CONF=conf)
+    stale = subprocess.run(["squeue", "-h", "-o", "%A"], capture_output=True, text=True, env=env).stdout.split()
+    if stale:   # left by an interrupted run
+        subprocess.run(["scancel", *stale], env=env)
+    yield conf
+    stopped = cluster_command("down")
+    assert stopped.returncode == 0, stopped.stdout + stopped.stderr
+
+
+def farm(conf, *args, env=None, timeout=600):
+    """Runs farm/morpho-farm as a user would, against the test cluster."""
+    environment = dict(os.environ, SLURM_CONF=conf, **(env or {}))
+    return subprocess.run([sys.executable, str(FARM), *map(str, args)], capture_output=True, text=True,
+                          timeout=timeout, env=environment)
+
+
+@pytest.fixture(scope="session")
+def scene_blend(tmp_path_factory, built_farm_addon):
+    directory = tmp_path_factory.mktemp("farm_scene")
+    path = directory / "beetle.blend"
+    run = harness.run_blender(["--python-exit-code", "1", "--python", HERE / "scripts" / "farm_scene.py", "--",
+                               path, WIDTH, HEIGHT, SAMPLES])
+    run.assert_clean()
+    assert path.exists(), run.output
+    return path
+
+
+@pytest.fixture(scope="session")
+def local_frames(scene_blend, tmp_path_factory):
+    """Frames 1-3 rendered here by one `blender -b ... -a` (2 threads, one process for all
+    frames): {frame: (image, spectral EXR)}, 32-bit float multilayer EXR like the farm's."""
+    directory = tmp_path_factory.mktemp("local")
+    setup = directory / "setup.py"
+    setup.write_text("import bpy\n"
+                     "scene = bpy.context.scene\n"
+                     "scene.render.image_settings.file_format = 'OPEN_EXR_MULTILAYER'\n"
+                     "scene.render.image_settings.color_depth = '32'\n"
+                     "scene.render.image_settings.exr_codec = 'ZIP'\n"
+                     f"scene.morpho.spectral_exr = {str(directory / 'spectral_####')!r}\n")
+    run = harness.run_blender(["--addons", "morpho", scene_blend, "--python", setup, "-E", "MORPHO",
+                               "-o", directory / "shot_####", "-F", "OPEN_EXR_MULTILAYER", "-t", "2",
+                               "-s", "1", "-e", "3", "-a"])
+    run.assert_clean()
+    frames = {frame: (directory / f"shot_{frame:04d}.exr", directory / f"spectral_{frame:04d}.exr")
+              for frame in (1, 2, 3)}
+    for image, spectral in frames.values():
+        assert image.exists() and spectral.exists(), run.output
+    return frames
+
+
+@pytest.fixture(scope="session")
+def built_farm_addon():
+    if not ADDON_ZIP.exists():
+        pytest.fail(f"no {ADDON_ZIP}: run 'make build'")
+    stale = harness.stale_addon_files()
+    if stale:
+        pytest.fail("the packaged add-on is older than the source (run 'make build'): " + ", ".join(stale[:5]))
+    return ADDON_ZIP
+
+
+def exr_difference(a, b, tolerance=0.0):
+    """(whether every channel of every pixel agrees within `tolerance`, the largest difference
+    oiiotool reports): OpenImageIO's own comparison, independent of the farm's code."""
+    result = subprocess.run(["oiiotool", str(a), str(b), "--diff", "--fail", repr(tolerance), "--warn", "0"],
+                            capture_output=True, text=True)
+    worst = 0.0
+    for line in result.stdout.splitlines():
+        if "Max error" in line:
+            worst = float(line.split("=", 1)[1].split()[0])
+    return result.returncode == 0, worst, result.stdout
+
+
+def channel_names(path):
+    info = subprocess.run(["oiiotool", "--info", "-v", str(path)], capture_output=True, text=True, check=True).stdout
+    return [line.split(":", 1)[1].strip() for line in info.splitlines() if "channel list" in line][0].split(", ")

@@ -1,0 +1,103 @@
+"""The farm's plain parts, without Slurm or Blender: frame lists, how a frame is cut into tiles,
+the Render Region that makes Blender render exactly one tile, how tiles are pasted, and how a
+task tells why Blender failed."""
+import numpy as np
+import pytest
+
+from morpho_farm import merge, spec, task
+
+
+def test_frames_are_read_as_blender_users_write_them():
+    assert spec.parse_frames("7") == [7]
+    assert spec.parse_frames("1-3,10, 20-21") == [1, 2, 3, 10, 20, 21]
+    assert spec.parse_frames("2-4,3-5") == [2, 3, 4, 5]       # each frame once
+    assert spec.parse_frames("-2-1") == [-2, -1, 0, 1]         # Blender allows negative frames
+    assert spec.frame_ranges([5, 1, 2, 3, 7, 8]) == "1-3,5,7-8"
+    for bad in ("", "1-", "a-b", "1..3"):
+        with pytest.raises(spec.SpecError):
+            spec.parse_frames(bad)
+    with pytest.raises(spec.SpecError, match="empty"):
+        spec.parse_frames("5-2")
+
+
+@pytest.mark.parametrize("width,height,columns,rows", [(61, 45, 2, 2), (3840, 2160, 4, 4), (7, 5, 7, 5), (1000, 3, 3, 1)])
+def test_tiles_cover_the_frame_exactly_once(width, height, columns, rows):
+    tiles = spec.tile_rects(width, height, columns, rows)
+    assert len(tiles) == columns * rows
+    cover = np.zeros((height, width), int)
+    for t in tiles:
+        cover[t["y0"]:t["y1"], t["x0"]:t["x1"]] += 1
+    assert (cover == 1).all()
+    widths = {t["x1"] - t["x0"] for t in tiles}
+    assert max(widths) - min(widths) <= 1
+    merge.check_cover([(t, "", False) for t in tiles], width, height)
+
+
+def test_more_tiles_than_pixels_is_refused():
+    with pytest.raises(spec.SpecError, match="only 3x2 pixels"):
+        spec.tile_rects(3, 2, 4, 1)
+    assert spec.parse_tiles("4x4") == (4, 4) and spec.parse_tiles("3X2") == (3, 2)
+    with pytest.raises(spec.SpecError):
+        spec.parse_tiles("4")
+
+
+def blender_disprect(border_min, border_max, size):
+    """What Blender 3.4 does with a border (RE_InitState: float border times int size,
+    truncated), the border stored as a 32-bit float RNA property."""
+    return (int(np.float32(np.float32(border_min) * np.float32(size))),
+            int(np.float32(np.float32(border_max) * np.float32(size))))
+
+
+def test_the_render_region_lands_on_the_tile_edges_for_every_size():
+    """Half a pixel inside each edge: exact at every resolution up to 16K, in Blender's float
+    arithmetic and in the add-on's (a float32 border times the size, in double)."""
+    for size in list(range(1, 600)) + [1080, 1920, 2160, 3840, 4096, 7680, 8192, 15360, 16384]:
+        for parts in (1, 2, 3, 4, 7, 16):
+            if parts > size:
+                continue
+            edges = [i * size // parts for i in range(parts + 1)]
+            for start, stop in zip(edges, edges[1:]):
+                rect = {"x0": start, "x1": stop, "y0": size - stop, "y1": size - start}
+                min_x, max_x, min_y, max_y = spec.blender_border(rect, size, size)
+                assert blender_disprect(min_x, max_x, size) == (start, stop), (size, parts, start)
+                assert (int(float(np.float32(min_x)) * size), int(float(np.float32(max_x)) * size)) == (start, stop)
+                assert blender_disprect(min_y, max_y, size) == (start, stop)
+
+
+def test_a_border_exactly_on_the_edges_would_lose_pixels():
+    """Why the half pixel: x0 / width as a float32, times width, truncates below x0 for some
+    sizes (this test fails if that stops being true, and the guard could go)."""
+    lost = [(size, x) for size in range(2, 2000) for x in range(1, size)
+            if blender_disprect(x / size, 1.0, size)[0] != x]
+    assert lost
+
+
+def test_pasting_commands_place_each_kind_of_tile_file():
+    tiles = spec.tile_rects(10, 6, 2, 1)
+    command = merge.assemble_command("out.exr", [(tiles[0], "a.exr", False), (tiles[1], "b.exr", True)], 10, 6)
+    assert command == ["oiiotool", "a.exr", "--origin", "+0+0", "--fullsize", "10x6+0+0",
+                       "b.exr", "--crop", "5x6+5+0", "--add", "-d", "float", "--compression", "zip", "-o", "out.exr"]
+    overlapping = [({"x0": 0, "y0": 0, "x1": 6, "y1": 6}, "a", True), (tiles[1], "b", True)]
+    with pytest.raises(merge.MergeError, match="overlap"):
+        merge.check_cover(overlapping, 10, 6)
+    with pytest.raises(merge.MergeError, match="cover"):
+        merge.check_cover([(tiles[0], "a", True)], 10, 6)
+
+
+def test_a_task_tells_why_blender_failed():
+    assert "Engine 'MORPHO' not available" in task.blender_problem(
+        1, "Error: Engine 'MORPHO' not available for scene 'Scene' (an add-on may need ...)\n")
+    assert "SIGKILL" in task.blender_problem(-9, "Fra:1 | Rendering 10%\n")
+    assert task.blender_problem(1, "Read blend\nError: Morpho: cannot render this scene: no camera\n") == \
+        "Morpho: cannot render this scene: no camera"
+    # Blender exits 0 after a Python exception in a script: the traceback decides.
+    traceback = ("Error: Python: Traceback (most recent call last):\n  File \"x.py\", line 1\n"
+                 "AttributeError: 'Scene' object has no attribute 'morpho'\n")
+    assert "AttributeError: 'Scene' object has no attribute 'morpho'" in task.blender_problem(0, traceback)
+    assert task.blender_problem(0, "Fra:1 ... | Done | Export 3 ms | Render 9 ms\nSaved: 'x.exr'\n") is None
+
+
+def test_the_phase_times_come_from_the_addons_status_line():
+    line = "Fra:1 Mem:9M | Time:00:00.12 | Done | Export 146 ms | Build 12 ms | BVH 174 ms | Render 8.06 s | 0.7 Mrays/s"
+    assert task.phase_seconds(line) == {"export": 0.146, "build": 0.012, "bvh": 0.174, "render": 8.06}
+    assert task.phase_seconds("no status") == {}
