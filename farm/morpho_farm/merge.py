@@ -25,10 +25,10 @@ def crop_box(rect):
     return f"{rect['x1'] - rect['x0']}x{rect['y1'] - rect['y0']}+{rect['x0']}+{rect['y0']}"
 
 
-def assemble_command(destination, pieces, width, height):
+def assemble_command(destination, pieces, width, height, threads=1):
     """`pieces`: [(tile rectangle, tile file, whether the file is the whole frame)], covering
-    the frame exactly once."""
-    command = ["oiiotool"]
+    the frame exactly once. `threads`: the CPUs the task was given (oiiotool takes all by default)."""
+    command = ["oiiotool", "--threads", str(threads)]
     for number, (rect, path, whole_frame) in enumerate(pieces):
         command.append(path)
         if whole_frame:
@@ -63,7 +63,7 @@ def assemble(destination, pieces, width, height, log=None):
     directory = os.path.dirname(destination)
     os.makedirs(directory, exist_ok=True)
     partial = os.path.join(directory, f".{os.path.basename(destination)}.partial.exr")
-    command = assemble_command(partial, pieces, width, height)
+    command = assemble_command(partial, pieces, width, height, int(os.environ.get("SLURM_CPUS_PER_TASK", "1")))
     result = subprocess.run(command, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     if log is not None:
         log.write(" ".join(command) + "\n" + result.stdout)

@@ -232,6 +232,7 @@ def run_merge(job_root, frame):
     job.set_state(name, "running", started=time.time(), log=log_path, message="",
                   attempt=int(os.environ.get("SLURM_RESTART_COUNT", "0")) + 1)
     start = time.perf_counter()
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
     tiles = [manifest["tasks"][index] for index in merge["tasks"]]
     try:
         states = [job.state(tile["name"]) for tile in tiles]
@@ -256,7 +257,9 @@ def run_merge(job_root, frame):
                 for path in [state["outputs"]["image"]] + [item["written"] for item in state["outputs"]["spectral"]]:
                     if os.path.exists(path):
                         os.remove(path)
+        after = resource.getrusage(resource.RUSAGE_CHILDREN)
         job.set_state(name, "done", finished=time.time(), seconds=time.perf_counter() - start,
+                      cpu_seconds=(after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime),
                       outputs={"image": merge["image"], "spectral": sorted(finals)}, message="")
         return 0
     except (TaskFailed, merging.MergeError, OSError) as failure:

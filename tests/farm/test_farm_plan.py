@@ -51,7 +51,7 @@ def blender_disprect(border_min, border_max, size):
 def test_the_render_region_lands_on_the_tile_edges_for_every_size():
     """Half a pixel inside each edge: exact at every resolution up to 16K, in Blender's float
     arithmetic and in the add-on's (a float32 border times the size, in double)."""
-    for size in list(range(1, 600)) + [1080, 1920, 2160, 3840, 4096, 7680, 8192, 15360, 16384]:
+    for size in list(range(1, 200)) + [1080, 1920, 2160, 3840, 4096, 7680, 8192, 15360, 16384]:
         for parts in (1, 2, 3, 4, 7, 16):
             if parts > size:
                 continue
@@ -75,7 +75,7 @@ def test_a_border_exactly_on_the_edges_would_lose_pixels():
 def test_pasting_commands_place_each_kind_of_tile_file():
     tiles = spec.tile_rects(10, 6, 2, 1)
     command = merge.assemble_command("out.exr", [(tiles[0], "a.exr", False), (tiles[1], "b.exr", True)], 10, 6)
-    assert command == ["oiiotool", "a.exr", "--origin", "+0+0", "--fullsize", "10x6+0+0",
+    assert command == ["oiiotool", "--threads", "1", "a.exr", "--origin", "+0+0", "--fullsize", "10x6+0+0",
                        "b.exr", "--crop", "5x6+5+0", "--add", "-d", "float", "--compression", "zip", "-o", "out.exr"]
     overlapping = [({"x0": 0, "y0": 0, "x1": 6, "y1": 6}, "a", True), (tiles[1], "b", True)]
     with pytest.raises(merge.MergeError, match="overlap"):

@@ -1,0 +1,261 @@
+"""The farm's costs (issue 17, docs/FARM.md "Measured costs"), on a single-node Slurm of its own
+(build/farm-bench, started and stopped here) through farm/morpho-farm, as a user runs it:
+
+1. Per-task overhead: what a task costs besides tracing. Blender's start and the file's load
+   are timed alone; export, build and BVH come from the add-on's status line; the whole
+   overhead is the 0-sample intercept of a task's wall time at two sample counts (the same
+   frame at S and S/4 samples: wall = overhead + samples x time per sample).
+2. Two 1-CPU tasks at once against one after the other (--max-parallel 1): the job's makespan,
+   runs interleaved, median ratio. Floor: <= 0.6.
+3. A 4K frame whole (one task) against 16 tiles (4x4 + the merge): core time, the CPU seconds
+   of every task (Blender and oiiotool), so the ratio does not depend on how many cores the
+   other users of the machine left us. Floor: <= 1.10. With the estimate for N nodes.
+
+    /usr/bin/python3 bench/farm_bench.py [--samples-4k 96] [--runs 3] [--update-docs]
+"""
+import argparse
+import csv
+import datetime
+import json
+import os
+import pathlib
+import resource
+import statistics
+import subprocess
+import sys
+import time
+
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
+import bench_harness as harness  # noqa: E402
+from docs_block import replace_block  # noqa: E402
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+BUILD = pathlib.Path(os.environ.get("MORPHO_BUILD_DIR", ROOT / "build"))
+BLENDER = os.environ.get("MORPHO_BLENDER", "blender")
+CLUSTER = ROOT / "farm" / "local_cluster.py"
+FARM = ROOT / "farm" / "morpho-farm"
+WORK = BUILD / "farm-bench"
+ADDON = BUILD / "morpho_addon.zip"
+
+
+def blender(*args, timeout=1800):
+    """Runs Blender here; returns (wall seconds, CPU seconds)."""
+    env = dict(os.environ, BLENDER_USER_SCRIPTS=str(BUILD / "addon"))
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    start = time.perf_counter()
+    result = subprocess.run([BLENDER, "-b", "--factory-startup", *map(str, args)], capture_output=True, text=True,
+                            env=env, timeout=timeout)
+    wall = time.perf_counter() - start
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    if result.returncode != 0 or "Traceback" in result.stdout:
+        raise RuntimeError(f"blender {' '.join(map(str, args))} failed:\n{result.stdout[-3000:]}{result.stderr[-2000:]}")
+    return wall, (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+
+
+def make_scenes():
+    """fig1 (the paper's Gold Bug, ~68k triangles) at 680x680 with frames 1-2, and at 3840x2160."""
+    scenes = WORK / "scenes"
+    scenes.mkdir(parents=True, exist_ok=True)
+    base = scenes / "fig1.blend"
+    if not base.exists():
+        blender("--python", ROOT / "blend_scenes" / "fig1.py", "--", "--output", base)
+    variants = {}
+    for name, (width, height) in {"fig1_small": (680, 680), "fig1_4k": (3840, 2160)}.items():
+        path = scenes / f"{name}.blend"
+        script = (f"import bpy\ns = bpy.context.scene\ns.render.resolution_x, s.render.resolution_y = {width}, {height}\n"
+                  "s.render.resolution_percentage = 100\ns.frame_start, s.frame_end = 1, 2\n"
+                  "s.morpho.spectral_exr = ''\n"
+                  f"bpy.ops.wm.save_as_mainfile(filepath={str(path)!r})\n")
+        blender("--addons", "morpho", base, "--python-expr", script)
+        variants[name] = path
+    return variants
+
+
+def farm(*args, env=None):
+    result = subprocess.run([sys.executable, str(FARM), *map(str, args)], capture_output=True, text=True,
+                            env=dict(os.environ, SLURM_CONF=str(WORK / "cluster" / "slurm.conf"), **(env or {})))
+    return result
+
+
+def run_job(blend, name, *options):
+    """Submits and waits; returns the job's task records (state/*.json)."""
+    output = WORK / "out" / name
+    job = WORK / "jobs" / f"{name}-{time.time_ns()}"
+    result = farm("submit", "--blend", blend, "--output", output / "f_####", "--addon", ADDON, "--job-dir", job,
+                  "--wait", "--poll", "0.5", *options)
+    if result.returncode != 0:
+        raise RuntimeError(f"farm job {name} failed:\n{result.stdout}\n{result.stderr}")
+    records = {path.stem: json.loads(path.read_text()) for path in (job / "state").glob("*.json")
+               if not path.stem.endswith((".request", ".outputs"))}
+    return records
+
+
+def makespan(records):
+    return max(r["finished"] for r in records.values()) - min(r["started"] for r in records.values())
+
+
+def core_seconds(records):
+    return sum(r.get("cpu_seconds", 0.0) for r in records.values())
+
+
+def median(values):
+    return statistics.median(values)
+
+
+def measure_overhead(scenes, runs, samples):
+    """Blender start, file load, the add-on's phases, and the whole per-task overhead (wall and
+    CPU seconds)."""
+    bare = [blender("--python-expr", "pass") for _ in range(runs)]
+    loaded = [blender("--addons", "morpho", scenes["fig1_small"], "--python-expr", "pass") for _ in range(runs)]
+    low, high = max(1, samples // 4), samples
+    tasks = {low: [], high: []}
+    phases = []
+    for _ in range(runs):
+        for count in (low, high):
+            records = run_job(scenes["fig1_small"], f"overhead{count}", "--frames", "1", "--samples", count)
+            (record,) = records.values()
+            tasks[count].append(record)
+            phases.append(record["phases"])
+    result = {"samples_low": low, "samples_high": high,
+              "export_s": median(p["export"] for p in phases), "build_s": median(p["build"] for p in phases),
+              "bvh_s": median(p["bvh"] for p in phases)}
+    for kind, column, index in (("wall", "seconds", 0), ("cpu", "cpu_seconds", 1)):
+        start, load = median(b[index] for b in bare), median(b[index] for b in loaded)
+        at_low = median(r[column] for r in tasks[low])
+        at_high = median(r[column] for r in tasks[high])
+        per_sample = (at_high - at_low) / (high - low)
+        result.update({f"blender_start_{kind}_s": start, f"file_load_{kind}_s": load - start,
+                       f"task_low_{kind}_s": at_low, f"task_high_{kind}_s": at_high,
+                       f"overhead_{kind}_s": at_low - low * per_sample, f"per_sample_{kind}_s": per_sample})
+    return result
+
+
+def measure_parallel(scenes, runs, samples):
+    ratios, parallel, serial = [], [], []
+    for _ in range(runs):
+        one_by_one = makespan(run_job(scenes["fig1_small"], "serial", "--frames", "1-2", "--samples", samples,
+                                      "--max-parallel", "1"))
+        together = makespan(run_job(scenes["fig1_small"], "parallel", "--frames", "1-2", "--samples", samples))
+        serial.append(one_by_one)
+        parallel.append(together)
+        ratios.append(together / one_by_one)
+    return {"serial_s": median(serial), "parallel_s": median(parallel), "ratio": median(ratios),
+            "ratios": ratios}
+
+
+def measure_tiles(scenes, samples):
+    whole = run_job(scenes["fig1_4k"], "whole4k", "--frames", "1", "--samples", samples, "--cpus-per-task", "2")
+    tiles = run_job(scenes["fig1_4k"], "tiles4k", "--frames", "1", "--samples", samples, "--tiles", "4x4")
+    (whole_record,) = whole.values()
+    tile_records = [r for name, r in tiles.items() if "_tile_" in name]
+    merge_record = next(r for name, r in tiles.items() if name.endswith("_merge"))
+    return {
+        "whole_core_s": core_seconds(whole), "whole_wall_s": whole_record["seconds"],
+        "tiles_core_s": sum(r["cpu_seconds"] for r in tile_records), "merge_core_s": merge_record.get("cpu_seconds", 0.0),
+        "merge_wall_s": merge_record["seconds"], "tiles_makespan_s": makespan(tiles),
+        "tile_wall_s": median(r["seconds"] for r in tile_records),
+        "tile_core_s": median(r["cpu_seconds"] for r in tile_records), "samples": samples,
+    }
+
+
+def node_estimates(tiles, nodes=(1, 2, 4, 8, 16), cores=2):
+    """Wall time of the 4K frame on N nodes of `cores` cores: the whole frame on one node against
+    16 tiles spread over N nodes (ceil(16 / N) after each other on a node, all its cores per
+    tile), then the merge. From the measured core seconds: a tile's overhead runs on one core,
+    its tracing on all."""
+    overhead = tiles["tiles_core_s"] + tiles["merge_core_s"] - tiles["whole_core_s"]
+    per_tile_overhead = overhead / 15.0                       # 16 tiles pay it 16 times, the whole once
+    tracing = tiles["whole_core_s"] - per_tile_overhead
+    whole = per_tile_overhead + tracing / cores
+    rows = []
+    for n in nodes:
+        rounds = -(-16 // n)
+        wall = rounds * (per_tile_overhead + tracing / 16.0 / cores) + tiles["merge_wall_s"]
+        rows.append((n, wall, whole / wall))
+    return whole, rows
+
+
+def report(overhead, parallel, tiles, args, load_before, load_after):
+    extra = (tiles["tiles_core_s"] + tiles["merge_core_s"]) / tiles["whole_core_s"] - 1.0
+    whole, rows = node_estimates(tiles)
+    per_task = (tiles["tiles_core_s"] + tiles["merge_core_s"] - tiles["whole_core_s"]) / 15.0
+    lines = [
+        f"Per-task overhead (fig1, 680x680, one task on the farm; median of {args.runs}; export, build "
+        "and BVH from the add-on's status line, wall):",
+        "",
+        "| seconds | Blender start | file load + add-on | export | build | BVH | whole overhead | per sample |",
+        "|---|---:|---:|---:|---:|---:|---:|---:|",
+        *[f"| {kind} | {overhead[f'blender_start_{kind}_s']:.2f} | {overhead[f'file_load_{kind}_s']:.2f} | "
+          + (f"{overhead['export_s']:.3f} | {overhead['build_s']:.3f} | {overhead['bvh_s']:.3f}" if kind == "wall"
+             else " | | ")
+          + f" | {overhead[f'overhead_{kind}_s']:.2f} | {overhead[f'per_sample_{kind}_s']:.3f} |"
+          for kind in ("wall", "cpu")],
+        "",
+        f"The whole overhead is the 0-sample intercept of the task's time at {overhead['samples_low']} and "
+        f"{overhead['samples_high']} spp (wall {overhead['task_low_wall_s']:.2f} and {overhead['task_high_wall_s']:.2f} s): "
+        "everything a task does besides tracing, writing the image included.",
+        "",
+        f"Two 1-CPU tasks (fig1 680x680, {args.samples_small} spp): one after the other {parallel['serial_s']:.1f} s, "
+        f"at once {parallel['parallel_s']:.1f} s: ratio **{parallel['ratio']:.2f}** (runs: "
+        + ", ".join(f"{r:.2f}" for r in parallel["ratios"]) + f"); floor <= 0.6: "
+        + ("met" if parallel["ratio"] <= 0.6 else "NOT met") + ".",
+        "",
+        f"4K frame (fig1 at 3840x2160, {tiles['samples']} spp) whole vs 4x4 tiles, core seconds (CPU of every task):",
+        "",
+        "| whole frame | 16 tiles | merge | extra | one tile (median) | tile overhead |",
+        "|---:|---:|---:|---:|---:|---:|",
+        f"| {tiles['whole_core_s']:.1f} | {tiles['tiles_core_s']:.1f} | {tiles['merge_core_s']:.1f} | "
+        f"**{100 * extra:+.1f} %** | {tiles['tile_core_s']:.1f} | {per_task:.2f} |",
+        "",
+        "Floor <= +10 %: " + ("met" if extra <= 0.10 else "NOT met") + f" at {tiles['samples']} spp. The extra is "
+        "15 x the per-task overhead (a tile traces only its own pixels), so it shrinks as 1/samples: "
+        f"+10 % from about {max(1, round(tiles['samples'] * extra / 0.10))} spp for this frame.",
+        "",
+        f"Estimate for N nodes of 2 cores (whole frame on one node: {whole:.0f} s; from the core seconds above):",
+        "",
+        "| nodes | 16 tiles + merge, wall | speed-up over the whole frame on one node |",
+        "|---:|---:|---:|",
+        *[f"| {n} | {wall:.0f} s | {speedup:.1f}x |" for n, wall, speedup in rows],
+        "",
+        f"Run {datetime.date.today()}, {harness.machine_description()}, shared with other engineers: load average "
+        f"{load_before:.1f} before, {load_after:.1f} after. Wall times are noisy; ratios are of runs in one session.",
+    ]
+    return "\n".join(lines)
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--runs", type=int, default=3)
+    parser.add_argument("--samples-small", type=int, default=16, help="spp of the 680x680 tasks")
+    parser.add_argument("--samples-4k", type=int, default=96, help="spp of the 4K frame")
+    parser.add_argument("--update-docs", action="store_true", help="write the block in docs/FARM.md")
+    args = parser.parse_args()
+    WORK.mkdir(parents=True, exist_ok=True)
+    load_before = os.getloadavg()[0]
+    up = subprocess.run([sys.executable, str(CLUSTER), "up", "--dir", str(WORK / "cluster")])
+    if up.returncode != 0:
+        sys.exit("the bench cluster did not start")
+    try:
+        scenes = make_scenes()
+        overhead = measure_overhead(scenes, args.runs, args.samples_small)
+        print("overhead", json.dumps(overhead), flush=True)
+        parallel = measure_parallel(scenes, args.runs, args.samples_small)
+        print("parallel", json.dumps(parallel), flush=True)
+        tiles = measure_tiles(scenes, args.samples_4k)
+        print("tiles", json.dumps(tiles), flush=True)
+    finally:
+        subprocess.run([sys.executable, str(CLUSTER), "down", "--dir", str(WORK / "cluster")])
+    text = report(overhead, parallel, tiles, args, load_before, os.getloadavg()[0])
+    print(text)
+    rows = [{"metric": key, "value": value} for group in (overhead, parallel, tiles)
+            for key, value in group.items() if not isinstance(value, list)]
+    with open(ROOT / "docs" / "farm_bench.csv", "w", newline="") as handle:
+        writer = csv.DictWriter(handle, fieldnames=["metric", "value"])
+        writer.writeheader()
+        writer.writerows(rows)
+    if args.update_docs:
+        replace_block(ROOT / "docs" / "FARM.md", "farm-bench", text, heading="## Measured costs")
+
+
+if __name__ == "__main__":
+    main()
