@@ -227,7 +227,7 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--runs", type=int, default=3)
     parser.add_argument("--samples-small", type=int, default=16, help="spp of the 680x680 tasks")
-    parser.add_argument("--samples-4k", type=int, default=96, help="spp of the 4K frame")
+    parser.add_argument("--samples-4k", type=int, default=96, help="spp of the 4K frame (the tiles' extra shrinks as 1/spp)")
     parser.add_argument("--update-docs", action="store_true", help="write the block in docs/FARM.md")
     args = parser.parse_args()
     WORK.mkdir(parents=True, exist_ok=True)

@@ -26,6 +26,7 @@ import zipfile
 from . import slurm, spec
 from . import status as job_status
 from .jobdir import JobDir, read_json
+from .task import writable_directory
 
 FARM_DIR = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))   # farm/: copied into each job
 EXR_FORMATS = ("OPEN_EXR_MULTILAYER", "OPEN_EXR")
@@ -171,26 +172,40 @@ def write_merge_script(manifest, job):
     return path
 
 
+def array_chunks(count, limit):
+    """(script number, first task, tasks) of each job array: at most `limit` tasks per array,
+    the cluster's MaxArraySize (array indices run 0 .. MaxArraySize - 1)."""
+    return [(number, offset, min(limit, count - offset)) for number, offset in enumerate(range(0, count, limit))]
+
+
+def write_scripts(manifest, job, limit):
+    chunks = [(write_array_script(manifest, job, number, offset, count), offset, count)
+              for number, offset, count in array_chunks(len(manifest["tasks"]), limit)]
+    return chunks, (write_merge_script(manifest, job) if manifest["merges"] else None)
+
+
 def submit_to_slurm(manifest, job, hold):
+    """Submits the arrays, then each frame's merge after its tiles. If Slurm refuses one part,
+    what was submitted is cancelled: no half job runs."""
     tasks = manifest["tasks"]
-    limit = max(1, slurm.max_array_size())
-    arrays = []
-    for number, offset in enumerate(range(0, len(tasks), limit)):
-        count = min(limit, len(tasks) - offset)
-        script = write_array_script(manifest, job, number, offset, count)
-        job_id = slurm.sbatch(script, ["--hold"] if hold else [])
-        arrays.append({"job_id": job_id, "offset": offset, "count": count})
-        for k in range(count):
-            tasks[offset + k]["slurm_id"] = f"{job_id}_{k}"
-    merges = {}
-    if manifest["merges"]:
-        script = write_merge_script(manifest, job)
+    chunks, merge_script = write_scripts(manifest, job, max(1, slurm.max_array_size()))
+    arrays, merges = [], {}
+    manifest["slurm"] = {"arrays": arrays, "merges": merges, "submitted": time.time()}
+    try:
+        for script, offset, count in chunks:
+            job_id = slurm.sbatch(script, ["--hold"] if hold else [])
+            arrays.append({"job_id": job_id, "offset": offset, "count": count})
+            for k in range(count):
+                tasks[offset + k]["slurm_id"] = f"{job_id}_{k}"
         for frame, merge in manifest["merges"].items():
             dependency = "afterok:" + ":".join(tasks[index]["slurm_id"] for index in merge["tasks"])
-            merge["slurm_id"] = slurm.sbatch(script, [f"--dependency={dependency}", "--kill-on-invalid-dep=yes"],
+            merge["slurm_id"] = slurm.sbatch(merge_script, [f"--dependency={dependency}", "--kill-on-invalid-dep=yes"],
                                              [frame])
             merges[frame] = merge["slurm_id"]
-    manifest["slurm"] = {"arrays": arrays, "merges": merges, "submitted": time.time()}
+    except slurm.SlurmError:
+        slurm.cancel(job_status.slurm_ids(manifest))
+        manifest["cancelled"] = time.time()
+        raise
 
 
 def submit(args):
@@ -204,7 +219,6 @@ def submit(args):
                         f"as linear float pixels, which {args.format} cannot hold")
     pattern = absolute_pattern(args.output)
     directory = output_directory(pattern, blend)
-    from .task import writable_directory
     problem = writable_directory(directory)
     if problem:
         raise FarmError(f"cannot write to the output directory: {problem}")
@@ -254,10 +268,7 @@ def submit(args):
     }
     job.save(manifest)
     if args.dry_run:
-        for number, offset in enumerate(range(0, len(tasks), slurm.max_array_size() if slurm.available() else 1001)):
-            write_array_script(manifest, job, number, offset, min(len(tasks) - offset, 1001))
-        if merges:
-            write_merge_script(manifest, job)
+        write_scripts(manifest, job, slurm.max_array_size() if slurm.available() else 1001)
         print(f"morpho-farm: job written to {root} (not submitted: --dry-run)")
         return 0
     try:

@@ -123,6 +123,8 @@ def run_blender(command, env, log_path, header, terminate, started):
         log.write(header + "\n")
         log.flush()
         offset = log.tell()
+        if terminate.received:   # stopped before Blender started
+            return None, "", 0.0, 0.0
         before = resource.getrusage(resource.RUSAGE_CHILDREN)
         start = time.perf_counter()
         terminate.process = subprocess.Popen(command, stdout=log, stderr=subprocess.STDOUT, env=env,
@@ -170,10 +172,11 @@ def run_render(job_root, index):
                              "(is the shared filesystem mounted on it?)")
         if shutil.which(manifest["blender"]) is None:
             raise TaskFailed(f"Blender ('{manifest['blender']}') not found on node {node}")
-        target = task["image"] if task.get("tile") is None else job.path("render")
-        problem = writable_directory(os.path.dirname(target) if task.get("tile") is None else target)
-        if problem:
-            raise TaskFailed(f"cannot write the output on node {node}: {problem}")
+        directories = [job.path("render")] + ([os.path.dirname(task["image"])] if task.get("tile") is None else [])
+        for directory in directories:
+            problem = writable_directory(directory)
+            if problem:
+                raise TaskFailed(f"cannot write the output on node {node}: {problem}")
         remove_stale_outputs(job, name)
         request_path = job.path("state", f"{name}.request.json")
         outputs_path = job.path("state", f"{name}.outputs.json")
@@ -211,10 +214,12 @@ def run_render(job_root, index):
             move_into_place(outputs["image"], task["image"])
             for item in outputs["spectral"]:
                 move_into_place(item["written"], item["final"])
+        warnings = [line.split("Warning:", 1)[1].strip() for line in text.splitlines()
+                    if line.startswith("Warning: Morpho:")]
         job.set_state(name, "done", finished=time.time(), seconds=wall, cpu_seconds=cpu,
-                      phases=phase_seconds(text), outputs=outputs, message="")
+                      phases=phase_seconds(text), outputs=outputs, warnings=warnings, message="")
         return 0
-    except TaskFailed as failure:
+    except (TaskFailed, OSError) as failure:
         message = f"{describe(task)}: {failure} (node {node}, log {log_path})"
         job.set_state(name, "failed", finished=time.time(), message=message)
         print(f"morpho-farm: FAILED {message}", file=sys.stderr)

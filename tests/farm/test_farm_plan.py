@@ -101,3 +101,42 @@ def test_the_phase_times_come_from_the_addons_status_line():
     line = "Fra:1 Mem:9M | Time:00:00.12 | Done | Export 146 ms | Build 12 ms | BVH 174 ms | Render 8.06 s | 0.7 Mrays/s"
     assert task.phase_seconds(line) == {"export": 0.146, "build": 0.012, "bvh": 0.174, "render": 8.06}
     assert task.phase_seconds("no status") == {}
+
+
+def test_jobs_larger_than_a_slurm_array_are_split():
+    from morpho_farm import cli
+
+    assert cli.array_chunks(2500, 1001) == [(0, 0, 1001), (1, 1001, 1001), (2, 2002, 498)]
+    assert cli.array_chunks(3, 1001) == [(0, 0, 3)]
+
+
+def test_status_joins_the_tasks_records_with_slurms_states(tmp_path):
+    """A record decides when there is one; Slurm's state fills in what no record says (pending,
+    running, or killed before the task could write its result)."""
+    from morpho_farm import status
+    from morpho_farm.jobdir import JobDir
+
+    job = JobDir(tmp_path)
+    job.create()
+    job.set_state("frame_0001", "done", seconds=2.0)
+    job.set_state("frame_0002", "failed", message="frame 2: Blender wrote no image")
+    job.set_state("frame_0003", "running", log="/x/frame_0003.log")
+    tasks = [{"name": f"frame_{f:04d}", "frame": f, "tile": None, "image": f"/o/{f}.exr", "slurm_id": f"9_{f - 1}"}
+             for f in (1, 2, 3, 4, 5)]
+    manifest = {"frames": [1, 2, 3, 4, 5], "tasks": tasks, "merges": {}}
+    slurm_states = {"9_0": ("COMPLETED", "vm", "None"), "9_1": ("FAILED", "vm", "NonZeroExitCode"),
+                    "9_2": ("OUT_OF_MEMORY", "vm", "None"), "9_3": ("PENDING", "", "Resources"),
+                    "9_4": ("RUNNING", "vm", "None")}
+    rows = {row["frame"]: row for row in status.frame_statuses(job, manifest, slurm_states)}
+    assert [rows[f]["state"] for f in (1, 2, 3, 4, 5)] == ["done", "failed", "failed", "pending", "running"]
+    assert rows[2]["message"] == "frame 2: Blender wrote no image"
+    assert "OUT_OF_MEMORY" in rows[3]["message"] and "/x/frame_0003.log" in rows[3]["message"]
+    assert "Resources" in rows[4]["message"]
+    # A split frame: one failed tile fails the frame, and names the tile.
+    job.set_state("frame_0006_tile_0x0", "done")
+    job.set_state("frame_0006_tile_1x0", "failed", message="frame 6, tile 1x0 (x 5-10, y 0-6): killed")
+    manifest = {"frames": [6], "merges": {"6": {"name": "frame_0006_merge", "image": "/o/6.exr", "slurm_id": "12"}},
+                "tasks": [{"name": f"frame_0006_tile_{c}x0", "frame": 6, "tile": {}, "image": "/o/6.exr",
+                           "slurm_id": f"11_{c}"} for c in (0, 1)]}
+    (row,) = status.frame_statuses(job, manifest, {"11_0": ("COMPLETED", "vm", ""), "11_1": ("FAILED", "vm", "")})
+    assert row["state"] == "failed" and "tile 1x0" in row["message"] and "not assembled" in row["message"]
