@@ -12,7 +12,7 @@ import time
 
 import pytest
 
-from conftest import ADDON_ZIP, FARM, channel_names, exr_difference, farm
+from farm_harness import ADDON_ZIP, FARM, channel_names, exr_difference, farm
 
 
 def job_dir_of(result):
