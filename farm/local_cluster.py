@@ -8,8 +8,10 @@ directory (default build/farm), so it touches nothing of the system's own Slurm 
     local_cluster.py env  [--dir D]   print the SLURM_CONF line for the client commands
 
 The node is this machine as `slurmd -C` sees it (CPUs, cores, memory). Without usable cgroups
-(containers) processes are tracked by /proc (proctrack/linuxproc, task/none), as
-shared/TOOLCHAIN.md "Slurm on one machine" verified. Ports are chosen free when the cluster
+(containers, CI) processes are tracked by /proc (proctrack/linuxproc, task/none), as
+shared/TOOLCHAIN.md "Slurm on one machine" verified; where cgroups look usable (systemd, a
+writable cgroup v2 with cpuset and memory) the cgroup plugins are tried first, and /proc
+tracking is used if slurmd does not come up with them. Ports are chosen free when the cluster
 starts, so two checkouts can each run their own. Standard library only.
 """
 
@@ -135,11 +137,10 @@ def cgroups_usable():
             and os.access("/sys/fs/cgroup", os.W_OK))
 
 
-def write_conf(paths, slurm_user):
+def write_conf(paths, slurm_user, use_cgroups):
     node = node_line()
     name = node["NodeName"]
     cluster = "morpho" + hashlib.sha1(paths.root.encode()).hexdigest()[:6]
-    use_cgroups = cgroups_usable()
     resources = " ".join(f"{key}={node[key]}" for key in
                          ("CPUs", "Boards", "SocketsPerBoard", "CoresPerSocket", "ThreadsPerCore", "RealMemory")
                          if key in node)
@@ -178,9 +179,12 @@ def write_conf(paths, slurm_user):
         f"NodeName={name} NodeAddr=127.0.0.1 {resources} State=UNKNOWN",
         f"PartitionName={PARTITION} Nodes={name} Default=YES MaxTime=INFINITE State=UP",
     ]
+    cgroup_conf = os.path.join(paths.root, "cgroup.conf")
     if use_cgroups:
-        with open(os.path.join(paths.root, "cgroup.conf"), "w") as handle:
+        with open(cgroup_conf, "w") as handle:
             handle.write("ConstrainCores=yes\n")
+    elif os.path.exists(cgroup_conf):
+        os.remove(cgroup_conf)
     with open(paths.conf, "w") as handle:
         handle.write("\n".join(lines) + "\n")
     return name
@@ -260,18 +264,11 @@ def start_daemon(paths, name, pid_file, log):
     wait_for(lambda: alive(read_pid(pid_file)), 15, name, log)
 
 
-def up(paths, quiet=False):
-    require_tools()
-    os.makedirs(paths.root, exist_ok=True)
-    states = running(paths)
-    if all(states) and node_state(paths) in ("idle", "mixed", "allocated", "completing"):
-        if not quiet:
-            print(f"farm: the cluster in {paths.root} is already up (node {node_state(paths)})")
-        return
-    if any(states):  # half up (a daemon died): start again from nothing
-        down(paths, quiet=True)
+def start(paths, use_cgroups):
+    """Writes slurm.conf and starts munged, slurmctld and slurmd; returns the node's name once
+    it is idle."""
     slurm_user, munge_user = daemon_user()
-    node = write_conf(paths, slurm_user)
+    node = write_conf(paths, slurm_user, use_cgroups)
     start_munged(paths, munge_user)
     start_daemon(paths, "slurmctld", paths.ctld_pid, paths.ctld_log)
     wait_for(lambda: scontrol(paths, "ping").returncode == 0 and "UP" in scontrol(paths, "ping").stdout,
@@ -283,13 +280,36 @@ def up(paths, quiet=False):
     while time.monotonic() < deadline:
         state = node_state(paths)
         if state in ("idle", "mixed", "allocated"):
-            break
+            return node
         if "drain" in state or state.startswith("down"):
             scontrol(paths, "update", f"NodeName={node}", "State=RESUME")
         time.sleep(0.5)
-    else:
-        raise ClusterError(f"node {node} is '{node_state(paths)}', not idle, after {START_TIMEOUT_S} s:\n"
-                           f"{scontrol(paths, 'show', 'node', node).stdout}\n{tail(paths.slurmd_log)}")
+    raise ClusterError(f"node {node} is '{node_state(paths)}', not idle, after {START_TIMEOUT_S} s:\n"
+                       f"{scontrol(paths, 'show', 'node', node).stdout}\n{tail(paths.slurmd_log)}")
+
+
+def up(paths, quiet=False):
+    require_tools()
+    os.makedirs(paths.root, exist_ok=True)
+    states = running(paths)
+    if all(states) and node_state(paths) in ("idle", "mixed", "allocated", "completing"):
+        if not quiet:
+            print(f"farm: the cluster in {paths.root} is already up (node {node_state(paths)})")
+        return
+    if any(states):  # half up (a daemon died): start again from nothing
+        down(paths, quiet=True)
+    use_cgroups = cgroups_usable()
+    try:
+        node = start(paths, use_cgroups)
+    except ClusterError as error:
+        if not use_cgroups:
+            raise
+        # Slurm's cgroup plugins want more than a writable hierarchy (systemd scopes, dbus):
+        # where they fail, /proc tracking does what a one-node test cluster needs.
+        print(f"farm: Slurm's cgroup plugins did not start ({str(error).splitlines()[0]}); "
+              "using proctrack/linuxproc and task/none", file=sys.stderr)
+        down(paths, quiet=True)
+        node = start(paths, False)
     if not quiet:
         print(f"farm: single-node Slurm up in {paths.root} (node {node}, partition {PARTITION})")
         print(f"export SLURM_CONF={paths.conf}")
