@@ -62,12 +62,14 @@ def make_scenes():
     variants = {}
     for name, (width, height) in {"fig1_small": (680, 680), "fig1_4k": (3840, 2160)}.items():
         path = scenes / f"{name}.blend"
+        variants[name] = path
+        if path.exists() and path.stat().st_mtime >= base.stat().st_mtime:
+            continue
         script = (f"import bpy\ns = bpy.context.scene\ns.render.resolution_x, s.render.resolution_y = {width}, {height}\n"
                   "s.render.resolution_percentage = 100\ns.frame_start, s.frame_end = 1, 2\n"
                   "s.morpho.spectral_exr = ''\n"
                   f"bpy.ops.wm.save_as_mainfile(filepath={str(path)!r})\n")
         blender("--addons", "morpho", base, "--python-expr", script)
-        variants[name] = path
     return variants
 
 
@@ -140,7 +142,7 @@ def measure_parallel(scenes, runs, samples):
         parallel.append(together)
         ratios.append(together / one_by_one)
     return {"serial_s": median(serial), "parallel_s": median(parallel), "ratio": median(ratios),
-            "ratios": ratios}
+            "ratios": ratios, "samples": samples}
 
 
 def measure_tiles(scenes, samples):
@@ -175,12 +177,13 @@ def node_estimates(tiles, nodes=(1, 2, 4, 8, 16), cores=2):
     return whole, rows
 
 
-def report(overhead, parallel, tiles, args, load_before, load_after):
+def report(results):
+    overhead, parallel, tiles = (results[part]["values"] for part in PARTS)
     extra = (tiles["tiles_core_s"] + tiles["merge_core_s"]) / tiles["whole_core_s"] - 1.0
     whole, rows = node_estimates(tiles)
     per_task = (tiles["tiles_core_s"] + tiles["merge_core_s"] - tiles["whole_core_s"]) / 15.0
     lines = [
-        f"Per-task overhead (fig1, 680x680, one task on the farm; median of {args.runs}; export, build "
+        f"Per-task overhead (fig1, 680x680, one task on the farm; median of {results['overhead']['runs']}; export, build "
         "and BVH from the add-on's status line, wall):",
         "",
         "| seconds | Blender start | file load + add-on | export | build | BVH | whole overhead | per sample |",
@@ -195,7 +198,7 @@ def report(overhead, parallel, tiles, args, load_before, load_after):
         f"{overhead['samples_high']} spp (wall {overhead['task_low_wall_s']:.2f} and {overhead['task_high_wall_s']:.2f} s): "
         "everything a task does besides tracing, writing the image included.",
         "",
-        f"Two 1-CPU tasks (fig1 680x680, {args.samples_small} spp): one after the other {parallel['serial_s']:.1f} s, "
+        f"Two 1-CPU tasks (fig1 680x680, {parallel['samples']} spp): one after the other {parallel['serial_s']:.1f} s, "
         f"at once {parallel['parallel_s']:.1f} s: ratio **{parallel['ratio']:.2f}** (runs: "
         + ", ".join(f"{r:.2f}" for r in parallel["ratios"]) + f"); floor <= 0.6: "
         + ("met" if parallel["ratio"] <= 0.6 else "NOT met") + ".",
@@ -217,10 +220,15 @@ def report(overhead, parallel, tiles, args, load_before, load_after):
         "|---:|---:|---:|",
         *[f"| {n} | {wall:.0f} s | {speedup:.1f}x |" for n, wall, speedup in rows],
         "",
-        f"Run {datetime.date.today()}, {harness.machine_description()}, shared with other engineers: load average "
-        f"{load_before:.1f} before, {load_after:.1f} after. Wall times are noisy; ratios are of runs in one session.",
+        f"{harness.machine_description()}, shared with other engineers; 1-minute load average before and after "
+        "each part: " + "; ".join(f"{part} {results[part]['date']} {results[part]['load'][0]:.1f} / "
+                                  f"{results[part]['load'][1]:.1f}" for part in PARTS)
+        + ". Wall times are noisy; each ratio is of runs interleaved in one part.",
     ]
     return "\n".join(lines)
+
+
+PARTS = ("overhead", "parallel", "tiles")
 
 
 def main():
@@ -228,29 +236,44 @@ def main():
     parser.add_argument("--runs", type=int, default=3)
     parser.add_argument("--samples-small", type=int, default=16, help="spp of the 680x680 tasks")
     parser.add_argument("--samples-4k", type=int, default=96, help="spp of the 4K frame (the tiles' extra shrinks as 1/spp)")
+    parser.add_argument("--parts", default=",".join(PARTS),
+                        help="which parts to measure (the others' last results, kept in build/farm-bench, are reported)")
     parser.add_argument("--update-docs", action="store_true", help="write the block in docs/FARM.md")
     args = parser.parse_args()
+    parts = [part for part in args.parts.split(",") if part]
+    unknown = set(parts) - set(PARTS)
+    if unknown:
+        sys.exit(f"unknown parts {sorted(unknown)}: choose from {PARTS}")
     WORK.mkdir(parents=True, exist_ok=True)
-    load_before = os.getloadavg()[0]
+    results_path = WORK / "results.json"
+    results = json.loads(results_path.read_text()) if results_path.exists() else {}
     up = subprocess.run([sys.executable, str(CLUSTER), "up", "--dir", str(WORK / "cluster")])
     if up.returncode != 0:
         sys.exit("the bench cluster did not start")
     try:
         scenes = make_scenes()
-        overhead = measure_overhead(scenes, args.runs, args.samples_small)
-        print("overhead", json.dumps(overhead), flush=True)
-        parallel = measure_parallel(scenes, args.runs, args.samples_small)
-        print("parallel", json.dumps(parallel), flush=True)
-        tiles = measure_tiles(scenes, args.samples_4k)
-        print("tiles", json.dumps(tiles), flush=True)
+        measure = {"overhead": lambda: measure_overhead(scenes, args.runs, args.samples_small),
+                   "parallel": lambda: measure_parallel(scenes, args.runs, args.samples_small),
+                   "tiles": lambda: measure_tiles(scenes, args.samples_4k)}
+        for part in parts:
+            before = os.getloadavg()[0]
+            values = measure[part]()
+            results[part] = {"values": values, "load": [before, os.getloadavg()[0]], "runs": args.runs,
+                             "date": str(datetime.date.today())}
+            results_path.write_text(json.dumps(results, indent=1))
+            print(part, json.dumps(values), flush=True)
     finally:
         subprocess.run([sys.executable, str(CLUSTER), "down", "--dir", str(WORK / "cluster")])
-    text = report(overhead, parallel, tiles, args, load_before, os.getloadavg()[0])
+    missing = [part for part in PARTS if part not in results]
+    if missing:
+        print(f"no results yet for {missing}: run them to get the report")
+        return
+    text = report(results)
     print(text)
-    rows = [{"metric": key, "value": value} for group in (overhead, parallel, tiles)
-            for key, value in group.items() if not isinstance(value, list)]
+    rows = [{"part": part, "metric": key, "value": value} for part in PARTS
+            for key, value in results[part]["values"].items() if not isinstance(value, list)]
     with open(ROOT / "docs" / "farm_bench.csv", "w", newline="") as handle:
-        writer = csv.DictWriter(handle, fieldnames=["metric", "value"])
+        writer = csv.DictWriter(handle, fieldnames=["part", "metric", "value"])
         writer.writeheader()
         writer.writerows(rows)
     if args.update_docs:
