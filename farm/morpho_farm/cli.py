@@ -226,6 +226,8 @@ def submit(args):
         raise FarmError("Slurm's sbatch is not on PATH: submit from a machine of the cluster (or make farm-up)")
 
     info = probe_scene(args, blend, pattern, frames)
+    if not info["has_camera"]:
+        raise FarmError(f"scene '{info['scene']}' of {blend} has no camera: every frame would fail")
     outside = [frame for frame in frames if not info["frame_start"] <= frame <= info["frame_end"]]
     if outside and not args.outside_range:
         raise FarmError(f"frames {spec.frame_ranges(outside)} are outside the scene's frame range "

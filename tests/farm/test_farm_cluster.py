@@ -12,7 +12,7 @@ import time
 
 import pytest
 
-from farm_harness import ADDON_ZIP, FARM, channel_names, exr_difference, farm
+from farm_harness import ADDON_ZIP, FARM, channel_names, exr_difference, farm, harness
 
 
 def job_dir_of(result):
@@ -104,7 +104,12 @@ def test_a_requeued_task_renders_its_frame_again_bit_for_bit(cluster, animation,
 
 
 def test_bad_input_is_refused_before_anything_is_submitted(cluster, scene_blend, tmp_path):
+    no_camera = tmp_path / "no_camera.blend"
+    made = harness.run_blender(["--python-exit-code", "1", "--python", harness.SCRIPTS / "make_scene.py", "--",
+                                no_camera, "no_camera"])
+    assert no_camera.exists(), made.output
     cases = [
+        (["--blend", no_camera, "--frames", "1", "--output", tmp_path / "x_#"], "has no camera"),
         (["--blend", tmp_path / "missing.blend", "--frames", "1", "--output", tmp_path / "x_#"], "no .blend file"),
         (["--blend", scene_blend, "--frames", "2-5", "--output", tmp_path / "x_#"],
          "frames 4-5 are outside the scene's frame range 1-3"),
