@@ -11,7 +11,7 @@
    of every task (Blender and oiiotool), so the ratio does not depend on how many cores the
    other users of the machine left us. Floor: <= 1.10. With the estimate for N nodes.
 
-    /usr/bin/python3 bench/farm_bench.py [--samples-4k 96] [--runs 3] [--update-docs]
+    /usr/bin/python3 bench/farm_bench.py [--samples-4k 128] [--runs 3] [--update-docs]
 """
 import argparse
 import csv
@@ -235,7 +235,7 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--runs", type=int, default=3)
     parser.add_argument("--samples-small", type=int, default=16, help="spp of the 680x680 tasks")
-    parser.add_argument("--samples-4k", type=int, default=96, help="spp of the 4K frame (the tiles' extra shrinks as 1/spp)")
+    parser.add_argument("--samples-4k", type=int, default=128, help="spp of the 4K frame (the tiles' extra shrinks as 1/spp)")
     parser.add_argument("--parts", default=",".join(PARTS),
                         help="which parts to measure (the others' last results, kept in build/farm-bench, are reported)")
     parser.add_argument("--update-docs", action="store_true", help="write the block in docs/FARM.md")
