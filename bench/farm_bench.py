@@ -161,18 +161,17 @@ def measure_tiles(scenes, samples):
 
 
 def node_estimates(tiles, nodes=(1, 2, 4, 8, 16), cores=2):
-    """Wall time of the 4K frame on N nodes of `cores` cores: the whole frame on one node against
-    16 tiles spread over N nodes (ceil(16 / N) after each other on a node, all its cores per
-    tile), then the merge. From the measured core seconds: a tile's overhead runs on one core,
-    its tracing on all."""
-    overhead = tiles["tiles_core_s"] + tiles["merge_core_s"] - tiles["whole_core_s"]
-    per_tile_overhead = overhead / 15.0                       # 16 tiles pay it 16 times, the whole once
+    """Wall time of the 4K frame on N idle nodes of `cores` cores each (this machine's), from
+    the measured core seconds: the whole frame on one node (its overhead on one core, tracing
+    on all) against 16 one-core tiles, `cores` at a time per node, then the merge (one core).
+    A tile's overhead is what 16 tiles cost beyond the whole frame, over 15."""
+    per_tile_overhead = (tiles["tiles_core_s"] + tiles["merge_core_s"] - tiles["whole_core_s"]) / 15.0
     tracing = tiles["whole_core_s"] - per_tile_overhead
     whole = per_tile_overhead + tracing / cores
     rows = []
     for n in nodes:
-        rounds = -(-16 // n)
-        wall = rounds * (per_tile_overhead + tracing / 16.0 / cores) + tiles["merge_wall_s"]
+        rounds = -(-16 // (n * cores))
+        wall = rounds * (per_tile_overhead + tracing / 16.0) + tiles["merge_core_s"]
         rows.append((n, wall, whole / wall))
     return whole, rows
 
@@ -214,7 +213,8 @@ def report(results):
         "15 x the per-task overhead (a tile traces only its own pixels), so it shrinks as 1/samples: "
         f"+10 % from about {max(1, round(tiles['samples'] * extra / 0.10))} spp for this frame.",
         "",
-        f"Estimate for N nodes of 2 cores (whole frame on one node: {whole:.0f} s; from the core seconds above):",
+        f"Estimate for N idle nodes of 2 cores, 1-CPU tiles two at a time per node (the whole frame on one "
+        f"node, 2 threads: {whole:.0f} s; from the core seconds above):",
         "",
         "| nodes | 16 tiles + merge, wall | speed-up over the whole frame on one node |",
         "|---:|---:|---:|",
@@ -231,22 +231,8 @@ def report(results):
 PARTS = ("overhead", "parallel", "tiles")
 
 
-def main():
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--runs", type=int, default=3)
-    parser.add_argument("--samples-small", type=int, default=16, help="spp of the 680x680 tasks")
-    parser.add_argument("--samples-4k", type=int, default=128, help="spp of the 4K frame (the tiles' extra shrinks as 1/spp)")
-    parser.add_argument("--parts", default=",".join(PARTS),
-                        help="which parts to measure (the others' last results, kept in build/farm-bench, are reported)")
-    parser.add_argument("--update-docs", action="store_true", help="write the block in docs/FARM.md")
-    args = parser.parse_args()
-    parts = [part for part in args.parts.split(",") if part]
-    unknown = set(parts) - set(PARTS)
-    if unknown:
-        sys.exit(f"unknown parts {sorted(unknown)}: choose from {PARTS}")
-    WORK.mkdir(parents=True, exist_ok=True)
-    results_path = WORK / "results.json"
-    results = json.loads(results_path.read_text()) if results_path.exists() else {}
+def measure_parts(parts, results, results_path, args):
+    """Measures `parts` on the bench's own cluster, saving each result as it comes."""
     up = subprocess.run([sys.executable, str(CLUSTER), "up", "--dir", str(WORK / "cluster")])
     if up.returncode != 0:
         sys.exit("the bench cluster did not start")
@@ -264,6 +250,27 @@ def main():
             print(part, json.dumps(values), flush=True)
     finally:
         subprocess.run([sys.executable, str(CLUSTER), "down", "--dir", str(WORK / "cluster")])
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--runs", type=int, default=3)
+    parser.add_argument("--samples-small", type=int, default=16, help="spp of the 680x680 tasks")
+    parser.add_argument("--samples-4k", type=int, default=128, help="spp of the 4K frame (the tiles' extra shrinks as 1/spp)")
+    parser.add_argument("--parts", default=",".join(PARTS),
+                        help="which parts to measure (the others' last results, kept in build/farm-bench, are "
+                             "reported); '' reports the kept results")
+    parser.add_argument("--update-docs", action="store_true", help="write the block in docs/FARM.md")
+    args = parser.parse_args()
+    parts = [part for part in args.parts.split(",") if part]
+    unknown = set(parts) - set(PARTS)
+    if unknown:
+        sys.exit(f"unknown parts {sorted(unknown)}: choose from {PARTS}")
+    WORK.mkdir(parents=True, exist_ok=True)
+    results_path = WORK / "results.json"
+    results = json.loads(results_path.read_text()) if results_path.exists() else {}
+    if parts:
+        measure_parts(parts, results, results_path, args)
     missing = [part for part in PARTS if part not in results]
     if missing:
         print(f"no results yet for {missing}: run them to get the report")
