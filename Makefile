@@ -8,8 +8,8 @@ JOBS      ?= $(shell nproc)
 export MORPHO_BUILD_DIR := $(abspath $(BUILD_DIR))
 export MORPHO_BLENDER := $(BLENDER)
 
-.PHONY: all deps configure build test test-cpp test-python demo scenes bench bench-table1 bench-accuracy bench-stability \
-	farm-up farm-down bench-farm clean
+.PHONY: all deps configure build test test-cpp test-python test-mutations demo scenes bench bench-table1 bench-accuracy \
+	bench-stability farm-up farm-down bench-farm clean
 
 all: build
 
@@ -27,10 +27,16 @@ test-cpp: build
 	ctest --test-dir $(BUILD_DIR) --output-on-failure --no-tests=error -j$(JOBS)
 
 # pytest exits 5 when it collects nothing, which fails make as any non-zero exit does.
+# MORPHO_REQUIRE_FARM: the farm tests fail, not skip, where Slurm is missing (install_deps.sh installs it).
 test-python: build
-	$(PYTHON) -m pytest -q tests
+	MORPHO_REQUIRE_FARM=1 $(PYTHON) -m pytest -q tests
 
 test: test-cpp test-python
+
+# Deliberate bugs against the suite (a bench, not CI): which tests catch each (docs/TESTING.md).
+# MUTATION_ARGS passes options, e.g. MUTATION_ARGS="--cpp --update-docs" or "--only spectrum_scaled".
+test-mutations: build
+	$(PYTHON) tests/mutations/run.py $(MUTATION_ARGS)
 
 # Every scene of blend_scenes/ as a .blend (and scenes.json with triangle counts) in build/scenes.
 scenes: build

@@ -31,6 +31,7 @@ DEFAULT_DIR = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__fil
 PARTITION = "morpho"
 START_TIMEOUT_S = 60
 STOP_TIMEOUT_S = 60
+ROOT_PATH_MAX = 48   # leaves a step socket "<node>_<job>.<step>" in state/slurmd within 108 bytes
 
 
 class ClusterError(RuntimeError):
@@ -43,14 +44,22 @@ class Paths:
         self.conf = os.path.join(self.root, "slurm.conf")
         self.munge_dir = os.path.join(self.root, "munge")
         self.munge_key = os.path.join(self.munge_dir, "munge.key")
-        self.munge_socket = os.path.join(self.munge_dir, "munge.socket")
+        # munged's socket and slurmd's spool (where each job step gets a socket named
+        # "<node>_<job>.<step>") need short paths: a Unix socket's name holds 108 bytes. In a deep
+        # checkout (CI) they go to a directory of their own in /tmp, named after this one.
+        sockets = self.root
+        if len(self.root) > ROOT_PATH_MAX:
+            sockets = os.path.join("/tmp", "morpho-farm-" + hashlib.sha1(self.root.encode()).hexdigest()[:10])
+        self.socket_root = sockets
+        self.munge_socket_dir = os.path.join(sockets, "munge") if sockets != self.root else self.munge_dir
+        self.munge_socket = os.path.join(self.munge_socket_dir, "munge.socket")
         self.munge_pid = os.path.join(self.munge_dir, "munged.pid")
         self.munge_log = os.path.join(self.munge_dir, "munged.log")
         self.munge_seed = os.path.join(self.munge_dir, "munged.seed")
         self.run = os.path.join(self.root, "run")
         self.log = os.path.join(self.root, "log")
         self.ctld_state = os.path.join(self.root, "state", "slurmctld")
-        self.slurmd_spool = os.path.join(self.root, "state", "slurmd")
+        self.slurmd_spool = os.path.join(sockets, "state", "slurmd")
         self.ctld_pid = os.path.join(self.run, "slurmctld.pid")
         self.slurmd_pid = os.path.join(self.run, "slurmd.pid")
         self.ctld_log = os.path.join(self.log, "slurmctld.log")
@@ -223,6 +232,11 @@ def start_munged(paths, munge_user):
     entry = pwd.getpwnam(munge_user)
     os.chmod(paths.munge_dir, 0o755)  # munged: the socket directory must be searchable by all
     os.chown(paths.munge_dir, entry.pw_uid, entry.pw_gid)
+    if paths.munge_socket_dir != paths.munge_dir:
+        os.makedirs(paths.munge_socket_dir, exist_ok=True)
+        os.chmod(paths.socket_root, 0o755)
+        os.chmod(paths.munge_socket_dir, 0o755)
+        os.chown(paths.munge_socket_dir, entry.pw_uid, entry.pw_gid)
     if not os.path.exists(paths.munge_key):
         descriptor = os.open(paths.munge_key, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o400)
         with os.fdopen(descriptor, "wb") as handle:

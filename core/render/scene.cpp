@@ -5,6 +5,7 @@
 
 #include "base/error.h"
 #include "color/colorimetry.h"
+#include "render/lights/lamp.h"
 #include "render/render_mode.h"
 
 namespace morpho {
@@ -133,6 +134,8 @@ void Scene::prepare_shading(const RenderSettings& settings) {
   effective_materials_.reserve(materials_.size());
   for (const auto& m : materials_) effective_materials_.push_back(material_for_mode(*m, settings, effective_spectra_));
   effective_default_ = material_for_mode(default_material_, settings, effective_spectra_);
+  for (size_t i = 0; i < effective_materials_.size(); ++i) effective_materials_[i].id = int(i);
+  effective_default_.id = int(effective_materials_.size());
   for (size_t i = 0; i < instance_descs_.size(); ++i) {
     PreparedInstance& inst = prepared_instances_[i];
     inst.slot_materials.clear();
@@ -142,6 +145,13 @@ void Scene::prepare_shading(const RenderSettings& settings) {
     if (inst.slot_materials.empty()) inst.slot_materials.push_back(&effective_default_);
   }
   shading_mode_ = settings.mode;
+}
+
+std::vector<const Material*> Scene::shading_materials() const {
+  std::vector<const Material*> out;
+  for (const Material& m : effective_materials_) out.push_back(&m);
+  out.push_back(&effective_default_);
+  return out;
 }
 
 void Scene::set_camera(const CameraDesc& desc) {
@@ -181,6 +191,26 @@ void Scene::prepare() {
   std::vector<const TriangleMesh*> meshes;
   for (const auto& m : meshes_) meshes.push_back(m.get());
 
+  // World bounds from each usable instance's transformed vertices (the sun's and the world's
+  // power estimates for light selection need the scene's size).
+  bool any = false;
+  Vec3 lo(1e30f), hi(-1e30f);
+  for (const PreparedInstance& inst : prepared_instances_) {
+    if (!inst.mesh) continue;
+    const MeshArrays& a = inst.mesh->arrays();
+    for (uint32_t i = 0; i < a.num_vertices; ++i) {
+      const Vec3 p = inst.world_from_object.point(inst.mesh->vertex(i));
+      if (!is_finite(p)) continue;
+      lo = min(lo, p);
+      hi = max(hi, p);
+      any = true;
+    }
+  }
+  if (any) {
+    bounds_min_ = lo;
+    bounds_max_ = hi;
+  }
+
   const auto start = std::chrono::steady_clock::now();
   embree_ = std::make_unique<EmbreeScene>(meshes, geometry);
   bvh_build_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -207,6 +237,12 @@ std::vector<std::string> Scene::warnings() const {
       out.push_back((name.empty() ? "instance " + std::to_string(i) : "object '" + name + "'") + " (mesh '" +
                     meshes_[instance_descs_[i].mesh]->name() + "') has a non-finite or zero-scale matrix and is skipped");
     }
+  }
+  for (size_t l = 0; l < lights_.size(); ++l) {
+    if (lamp_power(lights_[l], 1.0f) > 0.0f) continue;
+    const std::string& name = lights_[l].name();
+    out.push_back("light " + std::to_string(l) + (name.empty() ? "" : " ('" + name + "')") +
+                  " has zero area or power and is skipped");
   }
   bool emissive = false;
   for (const auto& m : materials_) emissive |= !m->emission_rgb.is_black() || m->emission_spectral.spectral();

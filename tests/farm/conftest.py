@@ -4,6 +4,7 @@ cluster in build/farm, which they leave alone), and stopped at the end. The rend
 compared with the same frames rendered here by one plain `blender -b` run."""
 import os
 import pathlib
+import shutil
 import subprocess
 import sys
 
@@ -13,9 +14,23 @@ sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
 from farm_harness import ADDON_ZIP, CLUSTER_DIR, HEIGHT, HERE, SAMPLES, WIDTH, cluster_command, harness  # noqa: E402
 
 
+SLURM_TOOLS = ("munged", "slurmctld", "slurmd", "sbatch", "squeue", "scancel", "sacct")
+
+
 @pytest.fixture(scope="session")
 def cluster():
-    """SLURM_CONF of a running test cluster with an empty queue."""
+    """SLURM_CONF of a running test cluster with an empty queue. Where Slurm is not installed
+    (pytest run by hand on a machine without scripts/install_deps.sh) the cluster tests are
+    skipped and say so; under `make test` (MORPHO_REQUIRE_FARM=1, as in CI, which installs
+    slurm-wlm and munge) a missing scheduler fails them. A cluster that does not start fails."""
+    missing = [name for name in SLURM_TOOLS
+               if shutil.which(name) is None and not os.path.exists(os.path.join("/usr/sbin", name))]
+    if missing:
+        message = (f"Slurm is not installed here (no {', '.join(missing)}): the farm tests run a real "
+                   "scheduler; scripts/install_deps.sh installs slurm-wlm and munge")
+        if os.environ.get("MORPHO_REQUIRE_FARM") == "1":
+            pytest.fail(message)
+        pytest.skip(message)
     started = cluster_command("up")
     assert started.returncode == 0, f"the test cluster did not start:\n{started.stdout}{started.stderr}"
     conf = str(CLUSTER_DIR / "slurm.conf")
