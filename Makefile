@@ -8,7 +8,8 @@ JOBS      ?= $(shell nproc)
 export MORPHO_BUILD_DIR := $(abspath $(BUILD_DIR))
 export MORPHO_BLENDER := $(BLENDER)
 
-.PHONY: all deps configure build test test-cpp test-python test-mutations demo scenes bench bench-table1 bench-accuracy bench-gi bench-stability clean
+.PHONY: all deps configure build test test-cpp test-python test-mutations demo scenes bench bench-table1 bench-accuracy \
+	bench-gi bench-stability farm-up farm-down bench-farm clean
 
 all: build
 
@@ -26,8 +27,9 @@ test-cpp: build
 	ctest --test-dir $(BUILD_DIR) --output-on-failure --no-tests=error -j$(JOBS)
 
 # pytest exits 5 when it collects nothing, which fails make as any non-zero exit does.
+# MORPHO_REQUIRE_FARM: the farm tests fail, not skip, where Slurm is missing (install_deps.sh installs it).
 test-python: build
-	$(PYTHON) -m pytest -q tests
+	MORPHO_REQUIRE_FARM=1 $(PYTHON) -m pytest -q tests
 
 test: test-cpp test-python
 
@@ -65,6 +67,20 @@ bench-gi: build
 # Error vs configuration where spectral methods fail (docs/STABILITY.md): docs/stability.png + .csv.
 bench-stability: build
 	$(PYTHON) bench/stability_chart.py --out-dir docs
+
+# A single-node Slurm cluster on this machine (munged, slurmctld, slurmd; everything under
+# $(BUILD_DIR)/farm), for farm/morpho-farm (docs/FARM.md). Idempotent; farm-down cancels its jobs.
+FARM_DIR ?= $(BUILD_DIR)/farm
+farm-up: deps
+	$(PYTHON) farm/local_cluster.py up --dir $(FARM_DIR)
+
+farm-down:
+	$(PYTHON) farm/local_cluster.py down --dir $(FARM_DIR)
+
+# The farm's costs (docs/FARM.md): per-task overhead, two 1-CPU tasks in parallel vs one after the
+# other, a 4K frame in 16 tiles vs whole, on a cluster of its own in $(BUILD_DIR)/farm-bench.
+bench-farm: build
+	$(PYTHON) bench/farm_bench.py --update-docs $(BENCH_ARGS)
 
 clean:
 	rm -rf $(BUILD_DIR) out

@@ -72,6 +72,9 @@ struct RenderSettings {
   // Film > Pixel Filter width for a box); 0 puts every sample at the pixel centre.
   float filter_width = 1.0f;
   uint32_t seed = 0;
+  // The frame whose sample pattern this render draws (with the seed, sampling.h pixel_seed):
+  // the add-on passes Blender's frame when Animated Seed is on, else 0 (one pattern for all).
+  int32_t frame = 0;
   bool world_lighting = true;  // the world colour lights surfaces (one shadow ray per hit)
 
   RenderMode mode = RenderMode::Hybrid;
