@@ -24,6 +24,8 @@ import bpy
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from render_result import save_combined  # noqa: E402
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "blend_scenes"))
+import scene_kit  # noqa: E402
 
 
 def parse_args():
@@ -36,6 +38,10 @@ def parse_args():
     parser.add_argument("--save-dir")
     parser.add_argument("--max-depth", type=int, help="Morpho max depth / Cycles glossy bounces "
                         "(default: the scene's Morpho max depth)")
+    parser.add_argument("--integrator", choices=("PATH", "WHITTED"),
+                        help="Morpho's integrator (default: the scene's); Cycles is set up as its counterpart: "
+                        "PATH as the same path tracer at the scene's Light Paths (scene_kit.cycles_as_path_tracer), "
+                        "WHITTED (the default for Cycles) with no diffuse bounces")
     parser.add_argument("--mode", help="Morpho render mode (default: the scene's)")
     parser.add_argument("--representation", help="Morpho spectral representation (default: the scene's)")
     parser.add_argument("--spectral-samples", type=int)
@@ -70,6 +76,8 @@ def setup_morpho(scene, args):
         scene.morpho.samples = args.samples
     if args.max_depth is not None:
         scene.morpho.max_depth = args.max_depth
+    if args.integrator:
+        scene.morpho.integrator = args.integrator
     for name, value in (("mode", args.mode), ("representation", args.representation),
                         ("spectral_samples", args.spectral_samples)):
         if value is not None:
@@ -90,6 +98,10 @@ def main():
         if addon_utils.enable("morpho", default_set=True) is None:
             raise SystemExit("the Morpho add-on could not be enabled: set BLENDER_USER_SCRIPTS to build/addon")
         setup_morpho(scene, args)
+    elif args.integrator == "PATH":
+        if addon_utils.enable("morpho", default_set=True) is None:   # the Light Paths are scene.morpho's
+            raise SystemExit("the Morpho add-on could not be enabled: set BLENDER_USER_SCRIPTS to build/addon")
+        scene_kit.cycles_as_path_tracer(scene, args.samples or scene.morpho.samples)
     else:
         depth = args.max_depth if args.max_depth is not None else getattr(getattr(scene, "morpho", None), "max_depth", 8)
         setup_cycles(scene, args.samples or 16, depth)
