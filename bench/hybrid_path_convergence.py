@@ -1,7 +1,7 @@
 """Hybrid with GI against full spectral at 1 nm as the samples grow (issue 10's accuracy floor;
 never a CI test). At the figures' own 16 spp the path integrator's hybrid error on the spectral
 pixels is mostly noise: hybrid and spectral paths share the seed but not every random decision
-(Russian roulette and lobe choice follow each mode's throughput), so their noise does not cancel
+(Russian roulette follows each mode's own estimate of the throughput), so their noise does not cancel
 as the Whitted tracer's does. This measures the same pair at more samples.
 
     /usr/bin/python3 bench/accuracy.py --integrators path     # writes the dumps in build/bench/dumps
