@@ -67,6 +67,9 @@ struct RenderSettings {
   // the rest of the frame stays black with alpha 0. Empty (x1 <= x0) means the whole frame.
   int region_x0 = 0, region_y0 = 0, region_x1 = 0, region_y1 = 0;
   uint32_t seed = 0;
+  // Box filter width in pixels (<= 1): camera samples spread over this much of the pixel around
+  // its centre; 0 samples pixel centres (exact node values, as comparisons with Cycles need).
+  float filter_width = 1.0f;
   bool world_lighting = true;  // the world colour lights surfaces (one shadow ray per hit)
 
   RenderMode mode = RenderMode::Hybrid;
@@ -82,6 +85,8 @@ struct RenderSettings {
   // spectral EXR is written: on this machine page faults make a 600x600x16 buffer cost ~0.1 s.
   bool spectrum_output = false;
   bool hybrid_passes = true;  // rgb_part, spectral_part, spectral_mask
+  // Bound of the texture cache (OpenImageIO's max_memory_MB) for image textures.
+  float texture_memory_mb = 1024.0f;
 };
 
 }  // namespace morpho

@@ -86,7 +86,7 @@ SceneLights::SceneLights(const Scene& scene, bool world_lighting) : scene_(scene
       const float area = 0.5f * length(c);
       if (!(area > 0.0f) || !std::isfinite(area)) continue;  // degenerate: not hit, not a light
       map[t] = uint32_t(triangles_.size());
-      triangles_.push_back({p0, p1 - p0, p2 - p0, normalize(c), area, m});
+      triangles_.push_back({p0, p1 - p0, p2 - p0, normalize(c), area, m, uint32_t(i), t});
       triangle_source_.push_back(uint32_t(power.size()));
       source_kind_.push_back(LightKind::Triangle);
       source_index_.push_back(map[t]);
@@ -128,7 +128,9 @@ bool SceneLights::sample(Vec3 p, float u_select, Vec2 u, LightChoice& out) const
     case LightKind::Triangle: {
       const EmissiveTriangle& t = triangles_[out.index];
       const float su = std::sqrt(u.x);
-      const Vec3 q = t.p0 + t.e1 * (su * (1.0f - u.y)) + t.e2 * (su * u.y);
+      out.b1 = su * (1.0f - u.y);
+      out.b2 = su * u.y;
+      const Vec3 q = t.p0 + t.e1 * out.b1 + t.e2 * out.b2;
       Vec3 wi = q - p;
       const float dist = length(wi);
       if (!(dist > 0.0f)) return false;
