@@ -46,11 +46,12 @@ SceneLights::SceneLights(const Scene& scene, bool world_lighting) : scene_(scene
   // MIS is disabled when the world shader does not vary and there are no portals): for a constant
   // radiance the BSDF's own density is the better one, and every light sample goes to the lamps
   // and emitters. In an interior lit through a window the world's light samples mostly hit walls
-  // (bench/gi.py: with them Morpho needed 1.1-1.3x Cycles' time to its error). The World kind
-  // stays for worlds that vary (HDR), which will be sampled by their luminance.
-  constexpr bool kUniformWorld = true;  // the core's world is one colour or spectrum
+  // (bench/gi.py: with them Morpho needed 1.1-1.3x Cycles' time to its error). A world that
+  // varies (a world program: HDR, sky gradient) is a light source, as Cycles' background light
+  // with MIS is (sampled uniformly over the sphere until it is sampled by its luminance).
+  const bool uniform_world = scene.world_program() == nullptr;
   const Rgb world = scene.world_radiance();
-  if (world_lighting && mean(world) > 0.0f && !kUniformWorld) {
+  if (world_lighting && mean(world) > 0.0f && !uniform_world) {
     world_source_ = uint32_t(power.size());
     source_kind_.push_back(LightKind::World);
     source_index_.push_back(0);

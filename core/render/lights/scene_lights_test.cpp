@@ -9,6 +9,7 @@
 
 #include "render/bsdf/chi2_test_util.h"
 #include "render/sampling.h"
+#include "shading/program_builder_test_util.h"
 
 namespace morpho {
 namespace {
@@ -38,7 +39,7 @@ struct QuadScene {
   std::vector<float> vertices{-0.5f, -0.5f, 1.0f, 0.5f, -0.5f, 1.0f, 0.5f, 0.5f, 1.0f, -0.5f, 0.5f, 1.0f};
   std::vector<uint32_t> triangles{0, 1, 2, 0, 2, 3};
   Scene scene;
-  QuadScene(Rgb emission, bool with_lamp) {
+  QuadScene(Rgb emission, bool with_lamp, const WorldDesc& world = {Rgb(0.0f), 1.0f}) {
     MeshArrays a;
     a.vertices = vertices.data();
     a.num_vertices = 4;
@@ -58,7 +59,7 @@ struct QuadScene {
       dark.energy = 0.0f;
       scene.add_light(dark);
     }
-    scene.set_world({Rgb(0.0f), 1.0f});
+    scene.set_world(world);
     CameraDesc camera;
     camera.resolution_x = camera.resolution_y = 4;
     scene.set_camera(camera);
@@ -108,6 +109,25 @@ TEST(SceneLights, ZeroPowerLampsAreLeftOutAndPowerSetsThePicks) {
   bool warned = false;
   for (const std::string& w : warnings) warned |= w.find("light 1") != std::string::npos && w.find("skipped") != std::string::npos;
   EXPECT_TRUE(warned);
+}
+
+// As Cycles (scene/light.cpp, background MIS off for a world shader that does not vary): a
+// uniform world is left to BSDF sampling, a world program (HDR, sky gradient) is a light source.
+TEST(SceneLights, OnlyAWorldThatVariesIsALightSource) {
+  const QuadScene uniform(Rgb(0.0f), true, WorldDesc{Rgb(0.5f), 1.0f});
+  EXPECT_EQ(SceneLights(uniform.scene, true).world_pmf(), 0.0f);
+  TestProgram sky;
+  const int32_t direction = sky.slot(3), fac = sky.slot(1), radiance = sky.slot(3);
+  sky.emit("geometry", {0, direction});
+  sky.emit("gradient_texture", {0, direction, fac, radiance});
+  WorldDesc varying{Rgb(0.5f), 1.0f};
+  varying.program = std::make_shared<ShaderProgram>(sky.build());
+  varying.radiance_slot = radiance;
+  const QuadScene gradient(Rgb(0.0f), true, varying);
+  const SceneLights lights(gradient.scene, true);
+  EXPECT_GT(lights.world_pmf(), 0.0f);
+  EXPECT_NEAR(lights.world_pmf() + lights.lamp_pmf(0), 1.0f, 1e-5f);
+  EXPECT_EQ(SceneLights(gradient.scene, false).world_pmf(), 0.0f);  // world_lighting off
 }
 
 }  // namespace
