@@ -1,0 +1,256 @@
+#include "render/pass_film.h"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+
+#include "color/colorimetry.h"
+#include "render/cryptomatte.h"
+
+namespace morpho {
+namespace {
+
+constexpr PassKind kCryptoKinds[3] = {PassKind::CryptoObject, PassKind::CryptoMaterial, PassKind::CryptoAsset};
+
+// The colour pass a Direct or Indirect light pass is divided by (Cycles' divide_type).
+bool color_pass_of(PassKind kind, PassKind& color) {
+  switch (kind) {
+    case PassKind::DiffuseDirect:
+    case PassKind::DiffuseIndirect: color = PassKind::DiffuseColor; return true;
+    case PassKind::GlossyDirect:
+    case PassKind::GlossyIndirect: color = PassKind::GlossyColor; return true;
+    case PassKind::TransmissionDirect:
+    case PassKind::TransmissionIndirect: color = PassKind::TransmissionColor; return true;
+    default: return false;
+  }
+}
+
+// Cycles' safe_divide_even_color (util/math_float3.h): component-wise a / b, and where b has a
+// zero component the quotient borrows the others' so a grey light stays grey.
+Rgb divide_even(Rgb a, Rgb b) {
+  Rgb q((b.r != 0.0f) ? a.r / b.r : 0.0f, (b.g != 0.0f) ? a.g / b.g : 0.0f, (b.b != 0.0f) ? a.b / b.b : 0.0f);
+  if (b.r == 0.0f) {
+    if (b.g == 0.0f) q.r = q.g = q.b;
+    else if (b.b == 0.0f) q.r = q.b = q.g;
+    else q.r = 0.5f * (q.g + q.b);
+  } else if (b.g == 0.0f) {
+    if (b.b == 0.0f) q.g = q.b = q.r;
+    else q.g = 0.5f * (q.r + q.b);
+  } else if (b.b == 0.0f) {
+    q.b = 0.5f * (q.r + q.g);
+  }
+  return q;
+}
+
+std::string two_digits(int i) { return std::string(1, char('0' + i / 10)) + char('0' + i % 10); }
+
+}  // namespace
+
+PassFilm::PassFilm(int width, int height, const PassSettings& settings, const SpectralBasis* basis, bool keep_parts)
+    : width_(width), height_(height), basis_(basis), keep_parts_(basis != nullptr && keep_parts) {
+  const size_t n = size_t(width) * height;
+  crypto_slots_ = 2 * ((std::clamp(settings.cryptomatte_levels, 1, kMaxCryptomatteLevels) + 1) / 2);
+  std::vector<PassKind> kinds = settings.passes;
+  // Direct and Indirect light are stored with their lobe colour and divided by it at resolve,
+  // so the colour is accumulated even when it is not asked for.
+  for (PassKind k : settings.passes) {
+    PassKind color;
+    if (color_pass_of(k, color) && std::find(kinds.begin(), kinds.end(), color) == kinds.end()) kinds.push_back(color);
+  }
+  std::sort(kinds.begin(), kinds.end());
+  kinds.erase(std::unique(kinds.begin(), kinds.end()), kinds.end());
+  buffers_.reserve(kinds.size());
+  for (PassKind k : kinds) {
+    const PassInfo& info = pass_info(k);
+    Buffer b{k};
+    int levels = 1;
+    if (info.rule == PassRule::Cryptomatte) levels = crypto_slots_ / 2;
+    if (info.light) b.stride = (keep_parts_ && !is_color_pass(k)) ? 6 : 3;
+    else b.stride = info.channels();
+    b.levels.resize(size_t(levels));
+    for (PixelBuffer& level : b.levels) parallel_zero(level, n * size_t(b.stride));
+    needs_centre_ |= info.rule == PassRule::CentreSample;
+    needs_samples_ |= info.rule != PassRule::CentreSample;
+    if (info.light) light_mask_ |= light_pass_bit(k);
+    buffers_.push_back(std::move(b));
+  }
+  for (Buffer& b : buffers_) {
+    by_kind_[int(b.kind)] = &b;
+    base_[int(b.kind)] = b.levels[0].data();  // stable until resolve() hands the buffers over
+  }
+  requested_ = settings.passes;
+  if (needs_samples_) count_.assign(n, 0u);
+}
+
+CryptomattePixel PassFilm::crypto_pixel(Buffer& b, size_t i) const {
+  CryptomattePixel pixel;
+  pixel.ranks = crypto_slots_;
+  for (size_t l = 0; l < b.levels.size(); ++l) pixel.level[l] = &b.levels[l][4 * i];
+  return pixel;
+}
+
+void PassFilm::add_centre(int x, int y, const PrimaryData& d) {
+  const size_t i = size_t(y) * width_ + x;
+  // Misses keep the zeros the buffers start with (Cycles' background values; Depth's 0 reads as
+  // 1e10 at resolve).
+  if (!d.hit) return;
+  if (Buffer* b = find(PassKind::Depth)) b->levels[0][i] = d.depth;
+  if (Buffer* b = find(PassKind::Position)) {
+    for (int c = 0; c < 3; ++c) b->levels[0][3 * i + size_t(c)] = d.position[c];
+  }
+  if (Buffer* b = find(PassKind::ObjectIndex)) b->levels[0][i] = d.object_index;
+  if (Buffer* b = find(PassKind::MaterialIndex)) b->levels[0][i] = d.material_index;
+}
+
+void PassFilm::add_sample(int x, int y, const PrimaryData& d, const PassContributions* light,
+                          const PathWavelengths* wavelengths) {
+  if (!needs_samples_) return;
+  const size_t i = size_t(y) * width_ + x;
+  ++count_[i];
+  if (d.hit) {
+    if (float* mist = base_[int(PassKind::Mist)]) mist[i] += 1.0f - d.mist;  // Cycles accumulates 1 - mist
+    if (float* normal = base_[int(PassKind::Normal)]) {
+      for (int c = 0; c < 3; ++c) normal[3 * i + size_t(c)] += d.normal[c];
+    }
+    if (float* uv = base_[int(PassKind::UV)]) {
+      for (int c = 0; c < 3; ++c) uv[3 * i + size_t(c)] += d.uv[c];
+    }
+    // Vector: a static scene moves by 0 (the motion itself comes with the camera's motion work).
+    for (int t = 0; t < 3; ++t) {
+      float* first = base_[int(kCryptoKinds[t])];
+      if (!first) continue;
+      if (first[4 * i] == d.crypto[t]) first[4 * i + 1] += 1.0f;  // most samples: the pixel's first ID
+      else cryptomatte_add(crypto_pixel(*find(kCryptoKinds[t]), i), d.crypto[t], 1.0f);
+    }
+  }
+  if (!light) return;
+  uint32_t written = light->written();
+  while (written) {
+    const PassKind kind = PassKind(kFirstLightPass + __builtin_ctz(written));
+    written &= written - 1;
+    Buffer* b = find(kind);
+    if (!b) continue;
+    const Radiance& r = light->value(kind);
+    float* dst = &b->levels[0][i * size_t(b->stride)];
+    Rgb rgb = r.rgb;
+    if (basis_ && r.has_spectral()) {
+      SampledSpectrum spectral = r.spectral;
+      basis_->clamp_nonnegative(spectral);
+      const Vec3 xyz = basis_->xyz(spectral, wavelengths);
+      if (b->stride == 6) {
+        dst[3] += xyz.x;
+        dst[4] += xyz.y;
+        dst[5] += xyz.z;
+      } else {
+        rgb += linear_srgb_from_xyz(xyz);
+      }
+    }
+    dst[0] += rgb.r;
+    dst[1] += rgb.g;
+    dst[2] += rgb.b;
+  }
+}
+
+namespace {
+
+// Reverses the row order of a width*height*stride buffer in place.
+void flip_rows(PixelBuffer& buffer, int width, int height, int stride) {
+  const size_t row = size_t(width) * size_t(stride);
+  tbb::parallel_for(0, height / 2, [&](int y) {
+    std::swap_ranges(buffer.begin() + std::ptrdiff_t(size_t(y) * row), buffer.begin() + std::ptrdiff_t(size_t(y + 1) * row),
+                     buffer.begin() + std::ptrdiff_t(size_t(height - 1 - y) * row));
+  });
+}
+
+}  // namespace
+
+std::vector<NamedPass> PassFilm::resolve(bool rows_bottom_up) {
+  std::vector<NamedPass> out;
+  const size_t n = size_t(width_) * height_;
+  auto inverse_count = [&](size_t i) { return count_[i] ? 1.0f / float(count_[i]) : 0.0f; };
+  std::vector<PassKind> kinds = requested_;
+  std::sort(kinds.begin(), kinds.end());
+  for (PassKind kind : kinds) {
+    const PassInfo& info = pass_info(kind);
+    if (info.light) {
+      resolve_light(kind, out, rows_bottom_up);
+      continue;
+    }
+    Buffer& b = *find(kind);
+    const int channels = info.channels();
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 4096), [&](const tbb::blocked_range<size_t>& r) {
+      for (size_t i = r.begin(); i < r.end(); ++i) {
+        float* v = &b.levels[0][i * size_t(channels)];
+        switch (info.rule) {
+          case PassRule::CentreSample:
+            if (kind == PassKind::Depth && v[0] == 0.0f) v[0] = 1e10f;  // Cycles: no hit reads as 1e10
+            break;
+          case PassRule::Mist: v[0] = std::clamp(1.0f - v[0] * inverse_count(i), 0.0f, 1.0f); break;
+          case PassRule::Average: {
+            const float inv = inverse_count(i);
+            for (int c = 0; c < channels; ++c) v[c] *= inv;
+            break;
+          }
+          case PassRule::Cryptomatte: {
+            // Ranks sorted by coverage, weights as fractions of the pixel's samples.
+            const CryptomattePixel pixel = crypto_pixel(b, i);
+            cryptomatte_sort(pixel);
+            const float inv = inverse_count(i);
+            for (int k = 0; k < pixel.ranks; ++k) pixel.rank(k)[1] *= inv;
+            break;
+          }
+        }
+      }
+    });
+    for (size_t l = 0; l < b.levels.size(); ++l) {
+      if (rows_bottom_up) flip_rows(b.levels[l], width_, height_, b.stride);
+      const std::string name = info.rule == PassRule::Cryptomatte ? info.name + two_digits(int(l)) : std::string(info.name);
+      out.push_back({name, info.channel_ids, std::move(b.levels[l])});
+    }
+  }
+  return out;
+}
+
+void PassFilm::resolve_light(PassKind kind, std::vector<NamedPass>& out, bool rows_bottom_up) const {
+  const PassInfo& info = pass_info(kind);
+  const Buffer& b = *find(kind);
+  const PixelBuffer& sums = b.levels[0];
+  PassKind color_kind;
+  const Buffer* color = color_pass_of(kind, color_kind) ? find(color_kind) : nullptr;
+  const bool parts = b.stride == 6;
+  const size_t n = size_t(width_) * height_;
+  NamedPass total{info.name, "RGB", PixelBuffer(n * 3)};
+  NamedPass rgb_part{std::string("Morpho ") + info.name + " RGB Part", "RGB", PixelBuffer(parts ? n * 3 : 0)};
+  NamedPass spectral_part{std::string("Morpho ") + info.name + " Spectral Part", "RGB", PixelBuffer(parts ? n * 3 : 0)};
+  tbb::parallel_for(0, height_, [&](int y) {
+    const int out_y = rows_bottom_up ? height_ - 1 - y : y;
+    for (int x = 0; x < width_; ++x) {
+      const size_t i = size_t(y) * width_ + x, o = size_t(out_y) * width_ + x;
+      const float inv = count_[i] ? 1.0f / float(count_[i]) : 0.0f;
+      const float* src = &sums[i * size_t(b.stride)];
+      Rgb rgb(src[0] * inv, src[1] * inv, src[2] * inv);
+      Rgb spectral = parts ? linear_srgb_from_xyz(Vec3(src[3], src[4], src[5]) * inv) : Rgb(0.0f);
+      if (color) {
+        const float* c = &color->levels[0][3 * i];
+        const Rgb weight(c[0] * inv, c[1] * inv, c[2] * inv);
+        rgb = divide_even(rgb, weight);
+        spectral = divide_even(spectral, weight);
+      }
+      const Rgb sum = rgb + spectral;
+      for (int k = 0; k < 3; ++k) {
+        total.pixels[3 * o + k] = sum[k];
+        if (parts) {
+          rgb_part.pixels[3 * o + k] = rgb[k];
+          spectral_part.pixels[3 * o + k] = spectral[k];
+        }
+      }
+    }
+  });
+  out.push_back(std::move(total));
+  if (parts) {
+    out.push_back(std::move(rgb_part));
+    out.push_back(std::move(spectral_part));
+  }
+}
+
+}  // namespace morpho
