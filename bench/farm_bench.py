@@ -236,6 +236,17 @@ def measure_parts(parts, results, results_path, args):
     up = subprocess.run([sys.executable, str(CLUSTER), "up", "--dir", str(WORK / "cluster")])
     if up.returncode != 0:
         sys.exit("the bench cluster did not start")
+    # slurmctld restores the jobs of its saved state: an interrupted bench's tasks would hold the
+    # node's CPUs (and be timed with ours).
+    env = dict(os.environ, SLURM_CONF=str(WORK / "cluster" / "slurm.conf"))
+    stale = subprocess.run(["squeue", "-h", "-o", "%A"], capture_output=True, text=True, env=env).stdout.split()
+    if stale:
+        print(f"cancelling {len(stale)} jobs left by an earlier run", flush=True)
+        subprocess.run(["scancel", *stale], env=env)
+        deadline = time.monotonic() + 60
+        while time.monotonic() < deadline and subprocess.run(["squeue", "-h"], capture_output=True, text=True,
+                                                             env=env).stdout.strip():
+            time.sleep(1)
     try:
         scenes = make_scenes()
         measure = {"overhead": lambda: measure_overhead(scenes, args.runs, args.samples_small),
