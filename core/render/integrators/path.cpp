@@ -6,6 +6,7 @@
 #include "render/bsdf/bsdf_at.h"
 #include "render/integrators/bounce_limits.h"
 #include "render/render_mode.h"
+#include "shading/hit_context.h"
 
 namespace morpho {
 namespace {
@@ -99,7 +100,8 @@ PathIntegrator::PathIntegrator(const Scene& scene, const RenderSettings& setting
       settings_(settings),
       spectral_scene_(spectral),
       lights_(scene, settings.world_lighting),
-      world_rgb_(scene.world_radiance()) {
+      world_rgb_(scene.world_radiance()),
+      world_program_(scene.world_program()) {
   spectral_mode_ = settings.mode == RenderMode::Spectral;
   world_spectral_source_ = spectral_mode_ || scene.world_spectrum() != nullptr;
   for (uint32_t l = 0; l < scene.lights().size(); ++l) {
@@ -117,22 +119,46 @@ PathIntegrator::PathIntegrator(const Scene& scene, const RenderSettings& setting
   }
 }
 
+Rgb PathIntegrator::world_rgb(Vec3 origin, Vec3 direction, bool camera_ray) const {
+  return world_program_ ? world_rgb_towards(scene_, origin, direction, camera_ray) : world_rgb_;
+}
+
 void PathIntegrator::add_source_light(Path& path, PathRadiance& C, LightKind kind, uint32_t index,
-                                      const Material* material, float scale) const {
+                                      const Material* material, const Ray& ray, float scale) const {
   switch (kind) {
     case LightKind::Lamp: {
       const bool source = lamp_spectral_source_[index] != 0;
       C.add_light(scene_.lights()[index].rgb(), path.need_spectral_form(source) ? &path.spectral.light(index) : nullptr, source, scale);
       return;
     }
-    case LightKind::World:
-      C.add_light(world_rgb_, path.need_spectral_form(world_spectral_source_) ? &path.spectral.world() : nullptr,
-                  world_spectral_source_, scale);
+    case LightKind::World: {
+      if (!world_program_) {
+        C.add_light(world_rgb_, path.need_spectral_form(world_spectral_source_) ? &path.spectral.world() : nullptr,
+                    world_spectral_source_, scale);
+        return;
+      }
+      // A world program (HDR, sky gradient): its radiance towards this direction, and its spectral
+      // form upsampled per direction (Jakob-Hanika) where one is needed.
+      const Rgb rgb = world_rgb(ray.origin, ray.direction, path.vertex == 0);
+      if (path.need_spectral_form(world_spectral_source_)) {
+        const SampledSpectrum form = path.spectral.spectral_from_rgb(rgb);
+        C.add_light(rgb, &form, world_spectral_source_, scale);
+      } else {
+        C.add_light(rgb, nullptr, world_spectral_source_, scale);
+      }
       return;
+    }
     case LightKind::Triangle: {
       if (!material->emission_rgb.is_black()) {
         const bool spectral = path.need_spectral_form(spectral_mode_) && material->id >= 0;
-        C.add_light(material->emission_rgb, spectral ? &path.spectral.material_emission(material->id) : nullptr, spectral_mode_, scale);
+        if (spectral && material->emission_per_hit) {
+          // Node-driven emission: this hit's colour, upsampled here (Jakob-Hanika).
+          const SampledSpectrum form = path.spectral.spectral_from_rgb(material->emission_rgb);
+          C.add_light(material->emission_rgb, &form, spectral_mode_, scale);
+        } else {
+          C.add_light(material->emission_rgb, spectral ? &path.spectral.material_emission(material->id) : nullptr, spectral_mode_,
+                      scale);
+        }
       }
       const Tint& t = material->emission_spectral;
       if (t.spectral() && path.spectral_active && material->id >= 0) {
@@ -143,10 +169,10 @@ void PathIntegrator::add_source_light(Path& path, PathRadiance& C, LightKind kin
   }
 }
 
-Rgb PathIntegrator::source_rgb(const LightChoice& light) const {
+Rgb PathIntegrator::source_rgb(Vec3 p, const LightChoice& light) const {
   switch (light.kind) {
     case LightKind::Lamp: return scene_.lights()[light.index].rgb();
-    case LightKind::World: return world_rgb_;
+    case LightKind::World: return world_rgb(p, light.sample.wi, false);
     case LightKind::Triangle: {
       const Material& m = *light.material;
       return m.emission_spectral.spectral() && m.id >= 0 ? m.emission_rgb + spectral_emission_rgb_[size_t(m.id)] * m.emission_spectral.scale
@@ -156,15 +182,19 @@ Rgb PathIntegrator::source_rgb(const LightChoice& light) const {
   return {};
 }
 
-void PathIntegrator::add_source_spectrum(Path& path, const LightChoice& light, SampledSpectrum& out) const {
+void PathIntegrator::add_source_spectrum(Path& path, Vec3 p, const LightChoice& light, SampledSpectrum& out) const {
   switch (light.kind) {
     case LightKind::Lamp: out = path.spectral.light(light.index); return;
-    case LightKind::World: out = path.spectral.world(); return;
+    case LightKind::World:
+      out = world_program_ ? path.spectral.spectral_from_rgb(world_rgb(p, light.sample.wi, false)) : path.spectral.world();
+      return;
     case LightKind::Triangle: {
       const Material& m = *light.material;
       out = SampledSpectrum(path.spectral.basis().size(), 0.0f);
       if (m.id < 0) return;
-      if (!m.emission_rgb.is_black()) out += path.spectral.material_emission(m.id);
+      if (!m.emission_rgb.is_black()) {
+        out += m.emission_per_hit ? path.spectral.spectral_from_rgb(m.emission_rgb) : path.spectral.material_emission(m.id);
+      }
       if (m.emission_spectral.spectral()) out.add_scaled(path.spectral.emission(m.emission_spectral.spectrum), m.emission_spectral.scale);
       return;
     }
@@ -198,12 +228,12 @@ void PathIntegrator::add_lamp_hits(Path& path, const Ray& ray, float t_max) cons
     if (!intersect_lamp(lamps[l], ray.origin, ray.direction, t_max, hit)) continue;
     const float mis = forward_weight(settings_.light_paths, path.prev_delta, path.prev_pdf, lights_.lamp_pmf(l) * hit.pdf);
     PathRadiance C;
-    add_source_light(path, C, LightKind::Lamp, l, nullptr, hit.emission * mis);
+    add_source_light(path, C, LightKind::Lamp, l, nullptr, ray, hit.emission * mis);
     add_contribution(path, C, path.vertex - 1);
   }
 }
 
-void PathIntegrator::add_miss(Path& path) const {
+void PathIntegrator::add_miss(Path& path, const Ray& ray) const {
   const bool camera = path.vertex == 0;
   if (camera && settings_.transparent) return;  // Film > Transparent hides the world
   // The world shows to the camera and through specular chains; after other bounces only when it
@@ -213,7 +243,7 @@ void PathIntegrator::add_miss(Path& path) const {
     const float mis =
         forward_weight(settings_.light_paths, path.prev_delta, path.prev_pdf, lights_.world_pmf() * SceneLights::world_pdf());
     PathRadiance C;
-    add_source_light(path, C, LightKind::World, 0, nullptr, mis);
+    add_source_light(path, C, LightKind::World, 0, nullptr, ray, mis);
     add_contribution(path, C, path.vertex - 1);
   }
 }
@@ -230,7 +260,7 @@ void PathIntegrator::add_surface_emission(Path& path, const SurfacePoint& sp) co
   }
   const float mis = forward_weight(settings_.light_paths, path.prev_delta, path.prev_pdf, pdf);
   PathRadiance C;
-  add_source_light(path, C, LightKind::Triangle, 0, &m, mis);
+  add_source_light(path, C, LightKind::Triangle, 0, &m, Ray{sp.p, -sp.wo}, mis);
   add_contribution(path, C, path.vertex - 1);
 }
 
@@ -241,6 +271,22 @@ void PathIntegrator::next_event(Path& path, const SurfacePoint& sp, const Bsdf& 
     return;
   }
   const LampSample& ls = light.sample;
+  if (light.kind == LightKind::Triangle && light.material->program) {
+    // Node-driven emission: the material as seen at the sampled point (the vertex's own per-hit
+    // material lives in scratch 0, the light point's in scratch 1).
+    const EmissiveTriangle& t = lights_.triangle(light.index);
+    const Ray to_light{sp.p, ls.wi, 0.0f, 1e30f};
+    Hit at;
+    at.instance = t.instance;
+    at.triangle = t.triangle;
+    at.u = light.b1;
+    at.v = light.b2;
+    at.t = ls.distance;
+    SurfacePoint lp;
+    if (!surface_point_from_hit(scene_, to_light, at, lp)) return;
+    apply_material_inputs(scene_, to_light, at, false, lp, shading_scratch(1));
+    light.material = lp.material;
+  }
   BsdfValue f;
   float bsdf_pdf;
   bsdf.eval(sp.wo, ls.wi, ctx, f, bsdf_pdf);
@@ -253,11 +299,11 @@ void PathIntegrator::next_event(Path& path, const SurfacePoint& sp, const Bsdf& 
   // RGB lobes take the source's RGB form, spectral lobes its spectral form; next-event lobes are
   // never delta, so grey lobes gather as RGB lobes do (see the continuation below).
   PathRadiance C;
-  C.rgb = (f.rgb + Rgb(f.grey)) * source_rgb(light) * scale;
+  C.rgb = (f.rgb + Rgb(f.grey)) * source_rgb(sp.p, light) * scale;
   if (f.has_spectral) {
     SampledSpectrum lobe, form;
     path.spectral.coefficients_from_values(f.spectral, lobe);
-    add_source_spectrum(path, light, form);
+    add_source_spectrum(path, sp.p, light, form);
     path.spectral.basis().add_product(C.spectral, form, lobe, scale);
   }
   if (C.is_black()) return;
@@ -286,11 +332,14 @@ Radiance PathIntegrator::shade_primary(const Ray& camera_ray, const Hit& camera_
     if (path.recording) path.push_record();
     add_lamp_hits(path, ray, hit_distance);
     if (!hit.valid()) {
-      add_miss(path);
+      add_miss(path, ray);
       break;
     }
     SurfacePoint sp;
     if (!surface_point_from_hit(scene_, ray, hit, sp)) break;
+    // Node inputs (textures, normal maps): evaluated once per vertex; the emission, bsdf_at and so
+    // every lobe of this vertex (next-event, continuation, MIS pdfs) use this point's values.
+    apply_material_inputs(scene_, ray, hit, path.vertex == 0, sp, shading_scratch(0));
     const Material& material = *sp.material;
     ++counters.shading;
     if (path.spectral_active && (material.has_spectral || material.emission_spectral.spectral())) ++counters.spectral_shading;

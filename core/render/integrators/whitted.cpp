@@ -5,6 +5,7 @@
 
 #include "render/bsdf/bsdf_at.h"
 #include "render/bsdf/microfacet.h"
+#include "shading/hit_context.h"
 
 namespace morpho {
 namespace {
@@ -24,7 +25,11 @@ struct WhittedIntegrator::Context {
 };
 
 WhittedIntegrator::WhittedIntegrator(const Scene& scene, const RenderSettings& settings, const SpectralScene* spectral)
-    : scene_(scene), settings_(settings), spectral_scene_(spectral), world_rgb_(scene.world_radiance()) {
+    : scene_(scene),
+      settings_(settings),
+      spectral_scene_(spectral),
+      world_rgb_(scene.world_radiance()),
+      world_program_(scene.world_program()) {
   const bool basis = spectral && spectral->has_basis();
   world_spectral_ = basis && (settings.mode == RenderMode::Spectral || scene.world_spectrum() != nullptr);
 }
@@ -33,18 +38,22 @@ Radiance WhittedIntegrator::shade_primary(const Ray& ray, const Hit& hit, const 
                                           SpectralSample& spectral, RayCounters& counters, float& coverage) const {
   Context ctx{samples, spectral, counters, ShadingContext(spectral, spectral_scene_)};
   coverage = hit.valid() ? 1.0f : 0.0f;
-  if (!hit.valid()) return miss(0, ctx);
+  if (!hit.valid()) return miss(ray, 0, ctx);
   return shade(ray, hit, 0, ctx);
 }
 
 Radiance WhittedIntegrator::trace(const Ray& ray, int depth, Context& ctx, bool spectral_caller) const {
   Hit hit;
   ++ctx.counters.secondary;
-  if (!scene_.embree().intersect(ray, hit)) return miss(depth, ctx, spectral_caller);
+  if (!scene_.embree().intersect(ray, hit)) return miss(ray, depth, ctx, spectral_caller);
   return shade(ray, hit, depth, ctx);
 }
 
-Radiance WhittedIntegrator::miss(int depth, Context& ctx, bool spectral_caller) const {
+Rgb WhittedIntegrator::world_rgb(const Ray& ray, bool camera_ray) const {
+  return world_program_ ? world_rgb_towards(scene_, ray.origin, ray.direction, camera_ray) : world_rgb_;
+}
+
+Radiance WhittedIntegrator::miss(const Ray& ray, int depth, Context& ctx, bool spectral_caller) const {
   Radiance r;
   if (depth == 0 && settings_.transparent) return r;  // Film > Transparent hides the world
   // The world is a light and carries both forms (Dong et al. 2006, Sec. 3): a spectral element
@@ -52,13 +61,15 @@ Radiance WhittedIntegrator::miss(int depth, Context& ctx, bool spectral_caller) 
   // the linear primaries' metamer r B_r + g B_g + b B_b, not the spectrum the world's direct
   // light (and spectral mode) uses: on a strongly varying film that is a visible colour shift.
   if (world_spectral_ || (spectral_caller && ctx.spectral.active())) r.spectral = ctx.spectral.world();
-  else r.rgb = world_rgb_;
+  else r.rgb = world_rgb(ray, depth == 0);
   return r;
 }
 
 Radiance WhittedIntegrator::shade(const Ray& ray, const Hit& hit, int depth, Context& ctx) const {
   SurfacePoint sp;
   if (!surface_point_from_hit(scene_, ray, hit, sp)) return {};
+  // Node inputs at this hit (each depth keeps its per-hit material while deeper hits are shaded).
+  apply_material_inputs(scene_, ray, hit, depth == 0, sp, shading_scratch(depth));
   const Material& m = *sp.material;
   ++ctx.counters.shading;
   const bool spectral_work = ctx.spectral.active() && (m.has_spectral || m.emission_spectral.spectral());
@@ -113,7 +124,7 @@ void WhittedIntegrator::direct_light(const SurfacePoint& sp, const Bsdf& bsdf, i
       const Vec3 wi = frame.to_world(wi_l);
       if (!(wi_l.z > 0.0f) || dot(wi, sp.ng) <= 0.0f) return;
       const float pdf = wi_l.z * kInvPi + (alpha > 0.0f ? ggx_reflection_pdf(wo_l, wi_l, alpha) : 0.0f);
-      if (pdf > 0.0f) gather(wi, kInfinity, world_rgb_, world, 1.0f / pdf);
+      if (pdf > 0.0f) gather(wi, kInfinity, world_rgb({sp.p, wi}, false), world, 1.0f / pdf);
     };
     sample_world(sample_cosine_hemisphere(ctx.samples.get(whitted_dimension(depth, WhittedDimension::WorldCosine, num_lights))));
     if (alpha > 0.0f) {

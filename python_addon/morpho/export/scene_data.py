@@ -20,6 +20,8 @@ class MeshData:
     corner_normals: Optional[np.ndarray] = None    # float32 (T*3, 3); None: flat shading
     corner_uvs: Optional[np.ndarray] = None        # float32 (T*3, 2)
     material_indices: Optional[np.ndarray] = None  # uint32 (T,); None: slot 0 everywhere
+    attributes: dict = field(default_factory=dict)  # name -> float32 (T*3, C) for shader programs
+    texture_space: Optional[np.ndarray] = None       # float32 (2, 3): location, size (Generated)
 
     @property
     def num_triangles(self):
@@ -34,7 +36,8 @@ class InstanceData:
     matrix: np.ndarray                       # float64 (4, 4), row-major world-from-object
     material_keys: list                      # per slot: a key of SceneData.materials, or None
     object_id: int = 0                       # Blender's pass_index (object-index pass)
-    name: str = ""                           # the object's name, for the core's warnings
+    name: str = ""                           # the object's name: warnings, Cryptomatte Object
+    asset_name: str = ""                     # top-most parent's name: Cryptomatte Asset ("" = name)
     terminator_offset: float = 0.1           # Blender's Shadow Terminator Geometry Offset
 
 

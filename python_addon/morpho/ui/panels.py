@@ -86,21 +86,23 @@ class RENDER_PT_morpho_light_paths_clamping(MorphoLightPathsChild, bpy.types.Pan
 class RENDER_PT_morpho_film(MorphoRenderPanel, bpy.types.Panel):
     bl_label = "Film"
     # Blender's own setting: alpha = coverage, the world is not drawn behind objects.
-    properties = (("scene.render", "film_transparent", "Transparent"),)
+    properties = (("scene.render", "film_transparent", "Transparent"),
+                  ("scene.morpho", "filter_width", None))
 
 
 class RENDER_PT_morpho_performance(MorphoRenderPanel, bpy.types.Panel):
     bl_label = "Performance"
     bl_options = {"DEFAULT_CLOSED"}
-    properties = (("scene.morpho", "threads", None),)
+    properties = (("scene.morpho", "threads", None), ("scene.morpho", "texture_memory_mb", None))
 
 
 def _classes():
+    from .passes_panels import classes as passes
     from .spectral_panels import classes as spectral
 
     return (RENDER_PT_morpho_sampling, RENDER_PT_morpho_light_paths,
             RENDER_PT_morpho_light_paths_max_bounces, RENDER_PT_morpho_light_paths_clamping,
-            RENDER_PT_morpho_film, RENDER_PT_morpho_performance) + spectral
+            RENDER_PT_morpho_film, RENDER_PT_morpho_performance) + spectral + passes
 
 
 def register():
