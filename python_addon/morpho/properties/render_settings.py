@@ -64,18 +64,18 @@ class MorphoRenderSettings(bpy.types.PropertyGroup):
         description="Seed of the sample pattern",
         default=0, min=0,
     )
+    texture_memory_mb: bpy.props.FloatProperty(
+        name="Texture Cache",
+        description="Memory for image textures (OpenImageIO's texture cache, MB): tiles beyond it are "
+                    "read again from their files when needed",
+        default=1024.0, min=16.0, soft_max=16384.0,
+    )
     use_animated_seed: bpy.props.BoolProperty(
         name="Animated Seed",
         description="A different sample pattern on every frame, so that the noise does not stay "
                     "fixed on the screen while the picture moves (off: every frame draws the same "
                     "pattern, Cycles' default)",
         default=True,
-    )
-    texture_memory_mb: bpy.props.FloatProperty(
-        name="Texture Cache",
-        description="Memory for image textures (OpenImageIO's texture cache, MB): tiles beyond it are "
-                    "read again from their files when needed",
-        default=1024.0, min=16.0, soft_max=16384.0,
     )
     mode: bpy.props.EnumProperty(
         name="Mode", description="Where Morpho does spectral work", items=numbered(settings.MODES),
