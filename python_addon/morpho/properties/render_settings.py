@@ -73,9 +73,9 @@ class MorphoRenderSettings(bpy.types.PropertyGroup):
     use_animated_seed: bpy.props.BoolProperty(
         name="Animated Seed",
         description="A different sample pattern on every frame, so that the noise does not stay "
-                    "fixed on the screen while the picture moves (off: every frame draws the same "
-                    "pattern, Cycles' default)",
-        default=True,
+                    "fixed on the screen while the picture moves (off, as Cycles' default: every "
+                    "frame draws the same pattern)",
+        default=False,
     )
     mode: bpy.props.EnumProperty(
         name="Mode", description="Where Morpho does spectral work", items=numbered(settings.MODES),
