@@ -173,6 +173,7 @@ Element element_from_dict(const py::handle& obj, Scene& scene, const std::string
     if (strength < 0.0f) d.fail("strength", "must not be negative");
     return EmissionElement{tint_from_dict(d, scene, Rgb(1.0f), strength * weight, true)};
   }
+  if (type == "transparent") return TransparentElement{tint_from_dict(d, scene, Rgb(1.0f), weight, false)};
   if (type == "thin_film" || type == "conductor") {
     ThinFilm film = type == "thin_film"
                         ? film_from_desc(obj, d.what())
@@ -185,7 +186,7 @@ Element element_from_dict(const py::handle& obj, Scene& scene, const std::string
     return FilmElement{scene.add_film(std::move(film)), roughness_alpha(d, 0.0f), tint};
   }
   d.fail("type", "is unknown: '" + type +
-                     "' (expected diffuse, glossy, mirror, glass, emission, thin_film, conductor, spectral_diffuse or "
+                     "' (expected diffuse, glossy, mirror, glass, emission, transparent, thin_film, conductor, spectral_diffuse or "
                      "spectral_dielectric)");
 }
 

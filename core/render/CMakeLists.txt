@@ -14,6 +14,7 @@ target_sources(morpho_core_lib PRIVATE
   integrator.cpp
   integrators/hybrid_path.cpp
   integrators/path.cpp
+  integrators/transparency.cpp
   integrators/whitted.cpp
   light.cpp
   lights/alias_table.cpp

@@ -35,6 +35,7 @@ bool is_spectral(const Element& element) {
         else if constexpr (std::is_same_v<T, EmissionElement>) return e.radiance.spectral();
         else if constexpr (std::is_same_v<T, GlassElement>) return e.tint.spectral() || e.dispersion >= 0;
         else if constexpr (std::is_same_v<T, FilmElement>) return e.reduction == SpectralReduction::None;
+        else if constexpr (std::is_same_v<T, TransparentElement>) return false;  // RGB in every mode
         else return e.tint.spectral();
       },
       element);
@@ -69,6 +70,7 @@ bool is_delta(const Element& element) {
 void Material::finalize() {
   emission_rgb = Rgb();
   emission_spectral = Tint{Rgb(0.0f)};
+  transparency = Rgb();
   has_delta = has_lobes = has_spectral = false;
   glossy_alpha = 0.0f;
   for (Element& element : elements) {
@@ -83,6 +85,9 @@ void Material::finalize() {
           if constexpr (std::is_same_v<T, EmissionElement>) {
             if (e.radiance.spectral()) emission_spectral = e.radiance;  // one spectral emission per material
             else emission_rgb += e.radiance.rgb * e.radiance.scale;
+            return true;
+          } else if constexpr (std::is_same_v<T, TransparentElement>) {
+            transparency += e.tint.rgb * e.tint.scale;
             return true;
           } else {
             // The sharpest rough reflection lobe, for the Whitted integrator's world sampling.

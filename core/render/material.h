@@ -65,6 +65,13 @@ struct GlassElement {  // dielectric: Fresnel-weighted reflection plus tinted re
 struct EmissionElement {
   Tint radiance;  // colour * strength; a strength-1 white surface has radiance 1 (Cycles)
 };
+// Blender's Transparent BSDF (and Principled's 1 - Alpha): light passes straight through,
+// times the colour. Not a lobe: the integrators continue the ray through the surface (a
+// transparent bounce, capped by transparent_max_bounces) and shadow rays pass it (Cycles'
+// transparent shadows). RGB in every mode.
+struct TransparentElement {
+  Tint tint;
+};
 
 // How a spectral reflectance becomes RGB in the RGB-only modes (render_mode.h).
 enum class SpectralReduction {
@@ -83,7 +90,8 @@ struct FilmElement {
   SpectralReduction reduction = SpectralReduction::None;
 };
 
-using Element = std::variant<DiffuseElement, GlossyElement, MirrorElement, GlassElement, EmissionElement, FilmElement>;
+using Element =
+    std::variant<DiffuseElement, GlossyElement, MirrorElement, GlassElement, EmissionElement, FilmElement, TransparentElement>;
 
 // Roughness below this becomes a perfect mirror: GGX with alpha -> 0 is a delta lobe, which a
 // Whitted integrator follows with one reflected ray.
@@ -102,6 +110,7 @@ struct Material {
   // Derived by finalize(), so the per-hit path need not scan the elements.
   Rgb emission_rgb;
   Tint emission_spectral;         // the (one) spectral emission element, if any
+  Rgb transparency;               // the transparent elements' sum: what passes straight through
   bool has_delta = false;
   bool has_lobes = false;         // diffuse or glossy lobes that gather direct light
   bool has_spectral = false;

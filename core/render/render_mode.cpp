@@ -52,6 +52,7 @@ void for_each_tint(Element& element, F&& f) {
         using T = std::decay_t<decltype(e)>;
         if constexpr (std::is_same_v<T, DiffuseElement>) f(e.albedo, false);
         else if constexpr (std::is_same_v<T, EmissionElement>) f(e.radiance, true);
+        else if constexpr (std::is_same_v<T, TransparentElement>) return;  // stays RGB: a pass-through factor
         else f(e.tint, false);
       },
       element);

@@ -44,7 +44,7 @@ struct LightPathSettings {
   int diffuse_bounces = 4;
   int glossy_bounces = 4;
   int transmission_bounces = 12;
-  int transparent_max_bounces = 8;  // no element is transparent yet: validated and kept
+  int transparent_max_bounces = 8;  // passes through transparent surfaces (and shadow-ray crossings)
   float sample_clamp_direct = 0.0f;
   float sample_clamp_indirect = 10.0f;
   int min_light_bounces = 0;  // Russian roulette starts after bounce min_light_bounces + 1

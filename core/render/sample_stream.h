@@ -30,6 +30,10 @@ inline constexpr uint32_t path_dimension(int bounce, PathDimension d) {
   return 1u + uint32_t(bounce) * uint32_t(PathDimension::Count) + uint32_t(d);
 }
 
+// The choice between passing through a transparent surface and scattering there, for a path's
+// n-th transparent crossing (a range of its own: the bounce dimensions above keep their layout).
+inline constexpr uint32_t transparent_dimension(int crossing) { return 0x80000000u + uint32_t(crossing); }
+
 // The Whitted integrator's dimensions at each depth: one per light, then the world's cosine and
 // glossy directions and the dispersion wavelength (the layout its images were pinned with).
 enum class WhittedDimension : uint32_t { WorldCosine, WorldGlossy, Dispersion, Count };

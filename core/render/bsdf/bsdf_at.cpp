@@ -49,6 +49,7 @@ Bsdf bsdf_at(const Material& material, const SurfacePoint& sp, ShadingContext& c
                      }
                    },
                    [&](const EmissionElement&) {},
+                   [&](const TransparentElement&) {},  // passed through by the integrators, not a lobe
                    [&](const FilmElement& e) {
                      LobeTint tint = lobe_tint(e.tint, ctx);
                      if (e.reduction == SpectralReduction::None && tint.domain == LobeDomain::Rgb) tint.domain = LobeDomain::Grey;

@@ -17,8 +17,15 @@
 namespace morpho {
 
 struct PathBounces {
-  int bounce = 0, diffuse = 0, glossy = 0, transmission = 0;
-  bool terminate_after_next_hit = false;
+  int bounce = 0, diffuse = 0, glossy = 0, transmission = 0, transparent = 0;
+  bool terminate_after_next_hit = false;  // a bounce cap: transparent surfaces are still passed
+  bool terminate_on_next_surface = false;  // the transparent cap (Cycles' PATH_RAY_TERMINATE_ON_NEXT_SURFACE)
+
+  // A pass straight through a transparent surface: not a scattering event (Cycles'
+  // LABEL_TRANSPARENT), counted against transparent_max_bounces alone.
+  void next_transparent(const LightPathSettings& limits) {
+    if (++transparent > limits.transparent_max_bounces) terminate_on_next_surface = true;
+  }
 
   // Counts the event sampled at a vertex (LobeFlags of the BSDF sample).
   void next(uint8_t event, const LightPathSettings& limits) {

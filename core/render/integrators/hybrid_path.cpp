@@ -39,6 +39,16 @@ void PathRadiance::add(const PathRadiance& o) {
   add_scaled(shown_spectral, o.shown_spectral, 1.0f);
 }
 
+void PathRadiance::filter(Rgb f) {
+  rgb = rgb * f;
+  light_rgb = light_rgb * f;
+  shown_rgb = shown_rgb * f;
+  const float y = f.luminance();
+  scale_spectrum(spectral, y);
+  scale_spectrum(light_spectral, y);
+  scale_spectrum(shown_spectral, y);
+}
+
 void PathRadiance::scale(float s) {
   rgb *= s;
   light_rgb *= s;

@@ -50,6 +50,10 @@ struct PathRadiance {
   void add_light(Rgb rgb, const SampledSpectrum* spectral, bool spectral_source, float scale);
   void add(const PathRadiance& o);
   void scale(float s);
+  // Times an RGB filter (a coloured shadow through transparent surfaces): the RGB forms channel
+  // by channel, the spectral forms by the filter's luminance (an RGB filter has no spectrum; grey
+  // filters, the alpha cut-outs, go through scale() exactly).
+  void filter(Rgb f);
   bool is_black() const;
 };
 

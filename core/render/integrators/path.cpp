@@ -5,6 +5,7 @@
 
 #include "render/bsdf/bsdf_at.h"
 #include "render/integrators/bounce_limits.h"
+#include "render/integrators/transparency.h"
 #include "render/render_mode.h"
 #include "shading/hit_context.h"
 
@@ -70,6 +71,7 @@ struct PathIntegrator::Path {
   Rgb record_beta;          // the forward prefix when recording started
   float record_grey = 1.0f;
   bool prev_delta = true;   // camera ray or delta lobe: the next light hit is not MIS-weighted
+  float pass_distance = 0.0f;  // how far the ray has come through transparent surfaces since prev_p
   bool specular_chain = true;  // only delta lobes since the camera
   float prev_pdf = 0.0f;
   Vec3 prev_p;
@@ -103,6 +105,7 @@ PathIntegrator::PathIntegrator(const Scene& scene, const RenderSettings& setting
       world_rgb_(scene.world_radiance()),
       world_program_(scene.world_program()) {
   spectral_mode_ = settings.mode == RenderMode::Spectral;
+  transparent_scene_ = scene_has_transparency(scene);
   world_spectral_source_ = spectral_mode_ || scene.world_spectrum() != nullptr;
   for (uint32_t l = 0; l < scene.lights().size(); ++l) {
     const Light& light = scene.lights()[l];
@@ -225,7 +228,15 @@ void PathIntegrator::add_lamp_hits(Path& path, const Ray& ray, float t_max) cons
   for (uint32_t l : hittable_lamps_) {
     if (camera_ray && !lamps[l].visible_camera()) continue;
     LampSample hit;
-    if (!intersect_lamp(lamps[l], ray.origin, ray.direction, t_max, hit)) continue;
+    if (path.pass_distance > 0.0f) {
+      // Through transparent surfaces: the lamp's density is the one next-event estimation had at
+      // the scattering vertex, so intersect from there and keep the part of this segment.
+      const Vec3 origin = ray.origin - ray.direction * path.pass_distance;
+      if (!intersect_lamp(lamps[l], origin, ray.direction, t_max + path.pass_distance, hit)) continue;
+      if (hit.distance < path.pass_distance) continue;  // before the surface just passed: counted then
+    } else if (!intersect_lamp(lamps[l], ray.origin, ray.direction, t_max, hit)) {
+      continue;
+    }
     const float mis = forward_weight(settings_.light_paths, path.prev_delta, path.prev_pdf, lights_.lamp_pmf(l) * hit.pdf);
     PathRadiance C;
     add_source_light(path, C, LightKind::Lamp, l, nullptr, ray, hit.emission * mis);
@@ -312,8 +323,58 @@ void PathIntegrator::next_event(Path& path, const SurfacePoint& sp, const Bsdf& 
   const float t_max = std::isinf(ls.distance) ? kInfinity : ls.distance * (1.0f - kShadowEpsilon);
   const Ray shadow{sp.shadow_origin(ls.wi), ls.wi, 0.0f, t_max};
   if (path.counters.log) path.counters.log->occluded.push_back(shadow);
-  if (scene_.embree().occluded(shadow)) return;
+  const Rgb through = shadow_transmittance(path, shadow);
+  if (through.is_black()) return;
+  if (through.r != 1.0f || through.g != 1.0f || through.b != 1.0f) C.filter(through);
   add_contribution(path, C, k);
+}
+
+Rgb PathIntegrator::shadow_transmittance(Path& path, const Ray& shadow) const {
+  if (!transparent_scene_) return scene_.embree().occluded(shadow) ? Rgb() : Rgb(1.0f);
+  return morpho::shadow_transmittance(scene_, shadow, settings_.light_paths.transparent_max_bounces, path.counters);
+}
+
+bool PathIntegrator::pass_through(Path& path, const SurfacePoint& sp, bool must_pass, Ray& ray) const {
+  const Rgb& transparency = sp.material->transparency;
+  if (transparency.is_black()) return false;
+  // Pass with probability min(1, mean transparency) (Cycles picks the transparent closure by its
+  // sample weight; for Principled Alpha that is 1 - alpha), always where the rest cannot continue.
+  const float mean = (transparency.r + transparency.g + transparency.b) / 3.0f;
+  float p = must_pass ? 1.0f : std::min(1.0f, mean);
+  if (p < 1.0f) {
+    const float u = path.samples.get_1d(transparent_dimension(path.bounces.transparent));
+    if (u >= p) {
+      // Scatter here: the rest of the surface, weighted 1 / (1 - p), as Russian roulette does.
+      const float scale = 1.0f / (1.0f - p);
+      path.proxy = path.proxy * scale;
+      if (path.recording) {
+        path.rr_scale *= scale;
+      } else {
+        path.beta = path.beta * scale;
+        path.grey *= scale;
+      }
+      return false;
+    }
+  }
+  // Straight through: a delta event, so a grey transparency passes both parts of the light (an
+  // iridescent beetle behind a leaf's cut-out stays spectral), a coloured one filters as RGB.
+  const Rgb factor = transparency * (path.rr_scale / p);
+  const bool grey = transparency.r == transparency.g && transparency.g == transparency.b;
+  if (path.recording) {
+    PathFactor& T = path.record().factor;
+    T.rgb = grey ? Rgb() : factor;
+    T.grey = grey ? factor.g : 0.0f;
+    path.proxy = path.proxy * factor;
+  } else {
+    path.beta = path.beta * factor;
+    path.grey = grey ? path.grey * factor.g : 0.0f;
+    path.proxy = path.beta;
+  }
+  path.bounces.next_transparent(settings_.light_paths);
+  const Vec3 origin = sp.offset_origin(ray.direction);
+  path.pass_distance += length(origin - ray.origin);
+  ray.origin = origin;
+  return true;
 }
 
 Radiance PathIntegrator::shade_primary(const Ray& camera_ray, const Hit& camera_hit, const SampleStream& samples,
@@ -327,11 +388,22 @@ Radiance PathIntegrator::shade_primary(const Ray& camera_ray, const Hit& camera_
   Hit hit = camera_hit;
   const float camera_scale = length(camera_ray.direction);  // hit.t is in units of the camera ray's direction
   float hit_distance = hit.valid() ? hit.t * camera_scale : kInfinity;
+  auto trace_on = [&](const Ray& next, Hit& next_hit, float& distance) {
+    ++counters.secondary;
+    if (counters.log) counters.log->intersect.push_back(next);
+    next_hit = Hit();
+    distance = scene_.embree().intersect(next, next_hit) ? next_hit.t : kInfinity;
+  };
 
   for (;;) {
     if (path.recording) path.push_record();
     add_lamp_hits(path, ray, hit_distance);
     if (!hit.valid()) {
+      // Seen by the camera through transparent surfaces only: that much of the pixel is not
+      // covered (Film > Transparent's alpha), as Cycles' transparent pass counts it.
+      if (path.vertex == 0 && coverage > 0.0f) {
+        coverage = std::max(0.0f, 1.0f - (path.proxy.r + path.proxy.g + path.proxy.b) / 3.0f);
+      }
       add_miss(path, ray);
       break;
     }
@@ -344,7 +416,14 @@ Radiance PathIntegrator::shade_primary(const Ray& camera_ray, const Hit& camera_
     ++counters.shading;
     if (path.spectral_active && (material.has_spectral || material.emission_spectral.spectral())) ++counters.spectral_shading;
     add_surface_emission(path, sp);
-    if (path.bounces.terminate_after_next_hit) break;
+    if (path.bounces.terminate_on_next_surface) break;
+    if (path.bounces.terminate_after_next_hit) {
+      // Past a bounce cap the path still goes on through transparent surfaces (Cycles'
+      // PATH_RAY_TERMINATE_AFTER_TRANSPARENT) for the emission behind them.
+      if (!pass_through(path, sp, true, ray)) break;
+      trace_on(ray, hit, hit_distance);
+      continue;
+    }
 
     // Russian roulette (Cycles 3.4: after the emission, before direct light).
     path.rr_scale = 1.0f;
@@ -358,6 +437,11 @@ Radiance PathIntegrator::shade_primary(const Ray& camera_ray, const Hit& camera_
         path.beta = path.beta / survive;
         path.grey /= survive;
       }
+    }
+
+    if (pass_through(path, sp, false, ray)) {
+      trace_on(ray, hit, hit_distance);
+      continue;
     }
 
     Bsdf bsdf = bsdf_at(material, sp, path.ctx);
@@ -414,13 +498,11 @@ Radiance PathIntegrator::shade_primary(const Ray& camera_ray, const Hit& camera_
     path.specular_chain = path.specular_chain && path.prev_delta;
     path.prev_pdf = bs.pdf;
     path.prev_p = sp.p;
+    path.pass_distance = 0.0f;
     ++path.vertex;
 
     ray = {sp.offset_origin(bs.wi), bs.wi, 0.0f, 1e30f};
-    ++counters.secondary;
-    if (counters.log) counters.log->intersect.push_back(ray);
-    hit = Hit();
-    hit_distance = scene_.embree().intersect(ray, hit) ? hit.t : kInfinity;
+    trace_on(ray, hit, hit_distance);
   }
 
   if (path.recording) {

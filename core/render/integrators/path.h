@@ -50,6 +50,11 @@ class PathIntegrator {
   void add_source_spectrum(Path& path, Vec3 p, const LightChoice& light, SampledSpectrum& out) const;
   // The world's RGB radiance towards a direction (its program, or its constant colour).
   Rgb world_rgb(Vec3 origin, Vec3 direction, bool camera_ray) const;
+  // What a shadow ray keeps: 1 or 0 (occluded), or a transparency product (transparent scenes).
+  Rgb shadow_transmittance(Path& path, const Ray& shadow) const;
+  // Transparency at a hit: pass straight through (true: `ray` continues beyond sp, the throughput
+  // takes the transparency) or scatter there (false; the throughput takes 1 / (1 - p_pass)).
+  bool pass_through(Path& path, const SurfacePoint& sp, bool must_pass, Ray& ray) const;
   // Contribution C of the current vertex: clamped, then into the pixel or the vertex record.
   void add_contribution(Path& path, PathRadiance& C, int clamp_bounce) const;
 
@@ -64,6 +69,7 @@ class PathIntegrator {
   std::vector<uint32_t> hittable_lamps_;       // lamps with a size and power
   std::vector<Rgb> spectral_emission_rgb_;    // per material id: RGB form of its spectral emission
   bool spectral_mode_ = false;
+  bool transparent_scene_ = false;  // some material lets light through (shadow rays cross surfaces)
 };
 
 }  // namespace morpho

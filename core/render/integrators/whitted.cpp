@@ -5,6 +5,7 @@
 
 #include "render/bsdf/bsdf_at.h"
 #include "render/bsdf/microfacet.h"
+#include "render/integrators/transparency.h"
 #include "shading/hit_context.h"
 
 namespace morpho {
@@ -20,6 +21,7 @@ struct WhittedIntegrator::Context {
   SpectralSample& spectral;
   RayCounters& counters;
   ShadingContext shading;
+  int transparent_crossings = 0;  // passes through transparent surfaces on the current ray tree branch
   // RGB of a radiance; safe without spectral work (then there is no spectral part).
   Rgb spectral_rgb_total(const Radiance& r) const { return r.has_spectral() ? spectral.rgb_total(r) : r.rgb; }
 };
@@ -29,7 +31,8 @@ WhittedIntegrator::WhittedIntegrator(const Scene& scene, const RenderSettings& s
       settings_(settings),
       spectral_scene_(spectral),
       world_rgb_(scene.world_radiance()),
-      world_program_(scene.world_program()) {
+      world_program_(scene.world_program()),
+      transparent_scene_(scene_has_transparency(scene)) {
   const bool basis = spectral && spectral->has_basis();
   world_spectral_ = basis && (settings.mode == RenderMode::Spectral || scene.world_spectrum() != nullptr);
 }
@@ -80,10 +83,28 @@ Radiance WhittedIntegrator::shade(const Ray& ray, const Hit& hit, int depth, Con
   if (m.emission_spectral.spectral() && ctx.spectral.active()) {
     L.add_spectral(ctx.spectral.emission(m.emission_spectral.spectrum), m.emission_spectral.scale);
   }
-  if (!m.has_lobes && !m.has_delta) return L;
-  const Bsdf bsdf = bsdf_at(m, sp, ctx.shading);
-  if (bsdf.has_non_delta()) direct_light(sp, bsdf, depth, ctx, L);
-  if (bsdf.has_delta() && depth < settings_.max_depth) specular(sp, bsdf, depth, ctx, L);
+  const Rgb transparency = m.transparency;  // read now: the pass below reuses this depth's scratch
+  if (m.has_lobes || m.has_delta) {
+    const Bsdf bsdf = bsdf_at(m, sp, ctx.shading);
+    if (bsdf.has_non_delta()) direct_light(sp, bsdf, depth, ctx, L);
+    if (bsdf.has_delta() && depth < settings_.max_depth) specular(sp, bsdf, depth, ctx, L);
+  }
+  if (!transparency.is_black() && ctx.transparent_crossings <= settings_.light_paths.transparent_max_bounces) {
+    // Straight through (Transparent BSDF, Principled Alpha): the light behind times the
+    // transparency, at the same depth (a transparent pass is not a bounce); cap N allows N + 1
+    // passes, as the path tracer reaches the surface behind the (N+1)-th (for its emission). Grey transparency
+    // scales both parts; a coloured one filters the RGB part (and the spectral part by luminance).
+    const Vec3 d = normalize(ray.direction);
+    ++ctx.transparent_crossings;
+    const Radiance behind = trace({sp.offset_origin(d), d, 0.0f, 1e30f}, depth, ctx, false);
+    --ctx.transparent_crossings;
+    if (transparency.r == transparency.g && transparency.g == transparency.b) {
+      L.add_scaled(behind, transparency.g);
+    } else {
+      L.rgb += behind.rgb * transparency;
+      if (behind.has_spectral()) L.add_spectral(behind.spectral, transparency.luminance());
+    }
+  }
   return L;
 }
 
@@ -98,11 +119,18 @@ void WhittedIntegrator::direct_light(const SurfacePoint& sp, const Bsdf& bsdf, i
     const Rgb f_rgb = f.rgb + Rgb(f.grey);  // grey lobes take the light's RGB form here
     if (f_rgb.is_black() && !f.has_spectral) return;
     ++ctx.counters.shadow;
-    if (scene_.embree().occluded({sp.shadow_origin(wi), wi, 0.0f, t_max})) return;
-    L.rgb += f_rgb * light_rgb * weight;
+    const Ray shadow{sp.shadow_origin(wi), wi, 0.0f, t_max};
+    Rgb through(1.0f);
+    if (!transparent_scene_) {
+      if (scene_.embree().occluded(shadow)) return;
+    } else {
+      through = shadow_transmittance(scene_, shadow, settings_.light_paths.transparent_max_bounces, ctx.counters);
+      if (through.is_black()) return;
+    }
+    L.rgb += f_rgb * light_rgb * through * weight;
     if (f.has_spectral) {
       ctx.spectral.coefficients_from_values(f.spectral, f_coeffs);
-      ctx.spectral.basis().add_product(L.spectral, light_spectral(), f_coeffs, weight);
+      ctx.spectral.basis().add_product(L.spectral, light_spectral(), f_coeffs, weight * through.luminance());
     }
   };
   for (uint32_t l = 0; l < num_lights; ++l) {

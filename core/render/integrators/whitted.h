@@ -44,6 +44,7 @@ class WhittedIntegrator {
   const SpectralScene* spectral_scene_;
   Rgb world_rgb_;
   const ShaderProgram* world_program_ = nullptr;
+  bool transparent_scene_ = false;  // some material lets light through (shadow rays cross surfaces)
   bool world_spectral_ = false;  // the world's radiance goes into the spectral part
 };
 

@@ -91,6 +91,17 @@ def emission_element(color, strength):
     return apply_factor(element, Factor(1.0, factor.slot))
 
 
+def transparent_element(color, weight):
+    """Blender's Transparent BSDF: light passes straight through times the colour."""
+    element = {"type": "transparent"}
+    element["color"] = _color(element, color)
+    return _weighted(element, weight)
+
+
+def _transparent(graph, node, factor, depth):
+    return [transparent_element(graph.color_input(node, "Color"), factor)]
+
+
 def _spectral(element, spectrum):
     """An element whose colour is a spectrum (a Spectrum node on its Color input)."""
     if spectrum is not None:
@@ -279,8 +290,6 @@ def _principled(graph, node, factor, depth):
          "subsurface scattering is rendered as diffuse"),
         (params["Sheen"] > WEIGHT_CUTOFF, "sheen is not supported yet and is ignored"),
         (params["Anisotropic"] != 0.0, "anisotropy is not supported yet; rendered isotropic"),
-        (graph.is_program_input(node, "Alpha") or params["Alpha"] < 1.0,
-         "alpha (transparency) is not supported yet; rendered opaque"),
         (params["Transmission"] > WEIGHT_CUTOFF and params["Metallic"] < 1.0
          and (params["Roughness"] > 0.0 or params["Transmission Roughness"] > 0.0),
          "rough transmission is not supported yet; rendered as smooth glass"),
@@ -292,9 +301,17 @@ def _principled(graph, node, factor, depth):
     for input_id in ("Clearcoat Normal", "Tangent"):
         graph.warn_if_linked(node, input_id, "a separate clearcoat normal and tangents are not supported "
                                              "yet and are ignored")
+    # Alpha as Cycles' Principled v1 (svm_node_closure_bsdf): a Transparent BSDF of weight
+    # 1 - alpha, every other closure (emission too) times alpha, alpha clamped to [0, 1].
+    factor = _as_factor(factor)
+    transparent = []
+    if graph.is_program_input(node, "Alpha") or params["Alpha"] < 1.0:
+        clear, opaque = graph.complement_factors(node, "Alpha")
+        transparent = [transparent_element([1.0, 1.0, 1.0], graph.scaled(factor, clear))]
+        factor = graph.scaled(factor, opaque)
     if any(graph.is_program_input(node, key) for key in _PRINCIPLED_LINKABLE):
-        return _linked_principled(graph, node, _as_factor(factor), params)
-    return principled_elements(params, factor)
+        return _linked_principled(graph, node, factor, params) + transparent
+    return principled_elements(params, factor) + transparent
 
 
 MATERIAL_CONVERTERS = with_morpho_nodes(with_mix_and_add({
@@ -304,6 +321,7 @@ MATERIAL_CONVERTERS = with_morpho_nodes(with_mix_and_add({
     "BSDF_ANISOTROPIC": _glossy,
     "BSDF_GLASS": _glass,
     "EMISSION": _emission,
+    "BSDF_TRANSPARENT": _transparent,
 }))
 
 

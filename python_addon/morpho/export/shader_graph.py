@@ -188,9 +188,20 @@ class ShaderGraph:
 
     def mix_factors(self, node):
         """(1 - Fac, Fac) of a Mix Shader as Factors, Fac clamped to [0, 1] as Cycles does."""
-        handled, fac = self._program_input(node, "Fac", FLOAT)
+        return self.complement_factors(node, "Fac")
+
+    def scaled(self, factor, other):
+        """A Factor times a Factor (either may have a per-hit slot)."""
+        if other.slot is None:
+            return factor * other.scale
+        return self.times(factor, Linked(other.slot, FLOAT)) * other.scale
+
+    def complement_factors(self, node, input_id):
+        """(1 - v, v) of a float input as Factors, v clamped to [0, 1] (Mix Shader's Fac,
+        Principled's Alpha)."""
+        handled, fac = self._program_input(node, input_id, FLOAT)
         if not handled:
-            fac = self.value(node, "Fac")
+            fac = self.value(node, input_id)
         if not isinstance(fac, Linked):
             fac = min(max(fac, 0.0), 1.0)
             return Factor(1.0 - fac), Factor(fac)
