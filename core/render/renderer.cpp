@@ -12,6 +12,7 @@
 
 #include "base/error.h"
 #include "render/film.h"
+#include "render/render_outputs.h"
 #include "render/spectral_auto.h"
 #include "render/spectral_exr.h"
 #include "render/spectral_sample.h"
@@ -37,13 +38,35 @@ std::vector<Tile> make_tiles(int width, int height, const RenderSettings& settin
   return tiles;
 }
 
+// The passes beyond Combined (render/pass_film.h); film is null when none is asked for.
+struct PassTargets {
+  const DataPasses* data = nullptr;
+  PassFilm* film = nullptr;
+};
+
+// The CentreSample passes' own ray per pixel, through its centre, as Cycles' first sample.
+void trace_pixel_centres(const Tile& tile, const Scene& scene, const PassTargets& passes, RayCounters& counters) {
+  PrimaryPacket packet;
+  for (int y = tile.y0; y < tile.y1; ++y) {
+    for (int x0 = tile.x0; x0 < tile.x1; x0 += 8) {
+      const int x1 = std::min(x0 + 8, tile.x1);
+      packet.generate(scene.camera(), x0, x1, y, nullptr);
+      scene.embree().intersect8(packet.rays, packet.active, packet.hits);
+      counters.primary += uint64_t(x1 - x0);
+      for (int k = 0; k < x1 - x0; ++k) passes.film->add_centre(x0 + k, y, passes.data->evaluate(packet.rays[k], packet.hits[k], true));
+    }
+  }
+}
+
 void render_tile(const Tile& tile, const Scene& scene, const Integrator& integrator, const RenderSettings& settings,
-                 const SpectralScene* spectral_scene, Film& film, RayCounters& counters, uint64_t& dropped,
-                 const std::atomic<bool>& cancel) {
+                 const SpectralScene* spectral_scene, Film& film, const PassTargets& passes, RayCounters& counters,
+                 uint64_t& dropped, const std::atomic<bool>& cancel) {
   const Camera& camera = scene.camera();
   SampleStream streams[8];
   PrimaryPacket packet;
   SpectralSample spectral(spectral_scene);
+  if (passes.film && passes.film->needs_centre()) trace_pixel_centres(tile, scene, passes, counters);
+  const bool sample_passes = passes.film && passes.film->needs_samples();
   for (int s = 0; s < settings.samples; ++s) {
     for (int y = tile.y0; y < tile.y1; ++y) {
       if (cancel.load(std::memory_order_relaxed)) return;  // deep paths: a row at a time
@@ -67,6 +90,11 @@ void render_tile(const Tile& tile, const Scene& scene, const Integrator& integra
           } else {
             ++dropped;  // never let a NaN reach the image
             film.add_sample(x0 + k, y, Radiance{}, coverage, nullptr);
+          }
+          // Light passes (PassContributions) arrive with the path tracer; data passes read the hit.
+          if (sample_passes) {
+            passes.film->add_sample(x0 + k, y, passes.data->evaluate(packet.rays[k], packet.hits[k], false), nullptr,
+                                    spectral.wavelengths());
           }
         }
       }
@@ -127,9 +155,21 @@ RenderResult render(Scene& scene, const RenderSettings& requested, const RenderC
   RenderResult result;
   result.width = camera.width();
   result.height = camera.height();
-  Film film(result.width, result.height, basis, settings.hybrid_passes,
-            settings.spectrum_output || !settings.spectral_exr_path.empty());
+  // The complete spectral EXR upsamples the RGB part alone, so it keeps the parts apart.
+  const bool spectral_exr = !settings.spectral_exr_path.empty();
+  const bool complete_exr = spectral_exr && settings.spectral_exr_content == SpectralExrContent::Complete;
+  Film film(result.width, result.height, basis, settings.hybrid_passes || complete_exr, settings.spectrum_output || spectral_exr);
   Integrator integrator(scene, settings, spectral_scene.get());
+  PassSettings pass_settings = settings.passes;
+  drop_unavailable_passes(pass_settings, result.warnings);
+  std::unique_ptr<DataPasses> data_passes;
+  std::unique_ptr<PassFilm> pass_film;
+  if (!pass_settings.passes.empty()) {
+    data_passes = std::make_unique<DataPasses>(scene, pass_settings);
+    pass_film = std::make_unique<PassFilm>(result.width, result.height, pass_settings, basis, settings.hybrid_passes);
+    result.warnings.insert(result.warnings.end(), data_passes->warnings().begin(), data_passes->warnings().end());
+  }
+  const PassTargets pass_targets{data_passes.get(), pass_film.get()};
   const std::vector<Tile> tiles = make_tiles(result.width, result.height, settings);
 
   std::atomic<bool> cancel{false};
@@ -158,7 +198,8 @@ RenderResult render(Scene& scene, const RenderSettings& requested, const RenderC
           if (cancel.load(std::memory_order_relaxed)) return;  // checked once per tile
           RayCounters counters;
           uint64_t dropped = 0;
-          render_tile(tiles[i], scene, integrator, settings, spectral_scene.get(), film, counters, dropped, cancel);
+          render_tile(tiles[i], scene, integrator, settings, spectral_scene.get(), film, pass_targets, counters, dropped,
+                      cancel);
           {
             std::lock_guard<std::mutex> lock(mutex);
             stats.rays += counters;
@@ -208,9 +249,18 @@ RenderResult render(Scene& scene, const RenderSettings& requested, const RenderC
   } else {
     result.spectral_description = settings.mode == RenderMode::Hybrid ? "off (no spectral elements)" : "off";
   }
-  if (!settings.spectral_exr_path.empty()) {
-    write_spectral_exr(settings.spectral_exr_path, result.width, result.height, result.passes.combined,
-                       result.passes.spectrum, result.film_wavelengths_nm, settings.rows_bottom_up);
+  if (pass_film) {
+    result.named_passes = pass_film->resolve(settings.rows_bottom_up);
+    for (const CryptomatteManifest& m : data_passes->manifests())
+      if (pass_settings.has(m.kind)) result.cryptomatte.push_back(m);
+  }
+  if (spectral_exr) {
+    // An unwritable file is reported; the render and its other outputs stay intact.
+    try {
+      write_spectral_output(settings, result);
+    } catch (const InputError& e) {
+      result.warnings.push_back(e.what());
+    }
   }
   return result;
 }
