@@ -274,3 +274,14 @@ def test_compiler_alone_reads_group_constants():
     value = compiler.node_outputs("G:Input_1")["Value"]
     program = compiler.builder.program()
     assert run(program, value.slot)[0] == pytest.approx([0.2, 0.4, 0.6])
+
+
+def test_unsupported_shader_node_warns_with_the_documented_message():
+    """docs/BLENDER.md, "Nodes Morpho does not evaluate yet": the shader-node message."""
+    graph = {"output": "Material Output", "nodes": {
+        "Translucent BSDF": {"type": "BSDF_TRANSLUCENT", "kind": "Translucent BSDF", "inputs": {},
+                             "outputs": {}, "output_types": {"BSDF": SHADER}, "properties": {}},
+        "Material Output": node("OUTPUT_MATERIAL", {"Surface": (SHADER, link("Translucent BSDF", "BSDF"))})}}
+    desc, warnings = materials.material_from_graph("Leaf", graph)
+    assert desc["elements"] == []
+    assert warnings == ["Material 'Leaf': shader node 'Translucent BSDF' is not supported yet; it contributes nothing"]
