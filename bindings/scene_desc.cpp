@@ -401,6 +401,8 @@ RenderSettings settings_from_dict(const py::handle& desc) {
   s.hybrid_passes = d.get_bool("hybrid_passes", s.hybrid_passes);
   s.texture_memory_mb = d.get_float("texture_memory_mb", s.texture_memory_mb);
   if (!(s.texture_memory_mb > 0.0f)) d.fail("texture_memory_mb", "must be positive");
+  s.world_map_resolution = d.get_int("world_map_resolution", s.world_map_resolution);
+  if (s.world_map_resolution < 0 || s.world_map_resolution > 16384) d.fail("world_map_resolution", "must be within [0, 16384]");
   if (d.has("spectral")) {
     const DictReader sp(d.get("spectral"), "render settings 'spectral'");
     const std::string rep = sp.get_string("representation", "sampled");

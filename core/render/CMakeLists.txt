@@ -22,6 +22,7 @@ target_sources(morpho_core_lib PRIVATE
   lights/alias_table.cpp
   lights/lamp.cpp
   lights/scene_lights.cpp
+  lights/world_map.cpp
   material.cpp
   pass_film.cpp
   passes.cpp
@@ -48,6 +49,7 @@ if(MORPHO_BUILD_TESTS)
     light_test.cpp
     lights/lamp_test.cpp
     lights/scene_lights_test.cpp
+    lights/world_map_test.cpp
     material_test.cpp
     pass_film_test.cpp
     renderer_test.cpp

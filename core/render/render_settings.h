@@ -93,6 +93,9 @@ struct RenderSettings {
   bool hybrid_passes = true;  // rgb_part, spectral_part, spectral_mask
   // Bound of the texture cache (OpenImageIO's max_memory_MB) for image textures.
   float texture_memory_mb = 1024.0f;
+  // Width of the importance map of a world that varies (Cycles' World > Settings > Map
+  // Resolution, 1024); 0: BSDF sampling only (Sampling > None).
+  int world_map_resolution = 1024;
 };
 
 }  // namespace morpho

@@ -101,7 +101,7 @@ PathIntegrator::PathIntegrator(const Scene& scene, const RenderSettings& setting
     : scene_(scene),
       settings_(settings),
       spectral_scene_(spectral),
-      lights_(scene, settings.world_lighting),
+      lights_(scene, settings.world_lighting, settings.world_map_resolution),
       world_rgb_(scene.world_radiance()),
       world_program_(scene.world_program()) {
   spectral_mode_ = settings.mode == RenderMode::Spectral;
@@ -252,7 +252,7 @@ void PathIntegrator::add_miss(Path& path, const Ray& ray) const {
   const bool world_visible = settings_.world_lighting || path.specular_chain;
   if (world_visible && !world_rgb_.is_black()) {
     const float mis =
-        forward_weight(settings_.light_paths, path.prev_delta, path.prev_pdf, lights_.world_pmf() * SceneLights::world_pdf());
+        forward_weight(settings_.light_paths, path.prev_delta, path.prev_pdf, lights_.world_pmf() * lights_.world_pdf(ray.direction));
     PathRadiance C;
     add_source_light(path, C, LightKind::World, 0, nullptr, ray, mis);
     add_contribution(path, C, path.vertex - 1);

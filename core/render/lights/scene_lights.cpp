@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "render/sampling.h"
+#include "shading/hit_context.h"
 
 namespace morpho {
 namespace {
@@ -26,7 +27,7 @@ Vec3 uniform_sphere(Vec2 u) {
 
 }  // namespace
 
-SceneLights::SceneLights(const Scene& scene, bool world_lighting) : scene_(scene) {
+SceneLights::SceneLights(const Scene& scene, bool world_lighting, int world_map_resolution) : scene_(scene) {
   std::vector<float> power;
   const Vec3 extent = scene.bounds_max() - scene.bounds_min();
   const float radius = std::max(0.5f * length(extent), 1e-3f);
@@ -49,8 +50,16 @@ SceneLights::SceneLights(const Scene& scene, bool world_lighting) : scene_(scene
   // (bench/gi.py: with them Morpho needed 1.1-1.3x Cycles' time to its error). The World kind
   // stays for worlds that vary (a node program: HDR, sky gradients).
   const bool uniform_world = scene.world_program() == nullptr;
-  const Rgb world = scene.world_radiance();
-  if (world_lighting && mean(world) > 0.0f && !uniform_world) {
+  float world_mean = mean(scene.world_radiance());
+  if (world_lighting && !uniform_world && world_map_resolution > 0) {
+    // A varying world: sampled by its own radiance (world_map.h). Its mean for the selection
+    // comes from the map, whose grid resolves a sun the coarse mean of Scene::world_radiance()
+    // may miss.
+    const Vec3 origin = scene.has_camera() ? scene.camera().position() : Vec3();
+    world_map_ = WorldMap(world_map_resolution, [&](Vec3 d) { return world_rgb_towards(scene, origin, d, false); });
+    world_mean = world_map_.mean_luminance();
+  }
+  if (world_lighting && world_mean > 0.0f && !uniform_world && world_map_resolution > 0) {
     world_source_ = uint32_t(power.size());
     source_kind_.push_back(LightKind::World);
     source_index_.push_back(0);
@@ -60,7 +69,7 @@ SceneLights::SceneLights(const Scene& scene, bool world_lighting) : scene_(scene
     // bounding sphere) picked the world 4x as often: in an interior lit through a window, 72 % of
     // the light samples went to a sky that is mostly behind walls, 28 % to the sun whose patch
     // lights the room (bench/gi.py: Morpho needed 1.28x Cycles' time to its error there).
-    power.push_back(kPi * kPi * radius * radius * mean(world));
+    power.push_back(kPi * kPi * radius * radius * world_mean);
   }
 
   const std::vector<PreparedInstance>& instances = scene.instances();
@@ -119,9 +128,13 @@ bool SceneLights::sample(Vec3 p, float u_select, Vec2 u, LightChoice& out) const
     case LightKind::Lamp:
       return sample_lamp(scene_.lights()[out.index], p, u, out.sample);
     case LightKind::World:
-      out.sample.wi = uniform_sphere(u);
+      if (!world_map_.empty()) {
+        if (!world_map_.sample(u, out.sample.wi, out.sample.pdf)) return false;
+      } else {
+        out.sample.wi = uniform_sphere(u);
+        out.sample.pdf = 1.0f / (4.0f * kPi);
+      }
       out.sample.distance = std::numeric_limits<float>::infinity();
-      out.sample.pdf = world_pdf();
       out.sample.emission = 1.0f;
       out.sample.delta = false;
       return true;

@@ -11,6 +11,7 @@
 
 #include "render/lights/alias_table.h"
 #include "render/lights/lamp.h"
+#include "render/lights/world_map.h"
 #include "render/scene.h"
 
 namespace morpho {
@@ -37,8 +38,10 @@ struct LightChoice {
 
 class SceneLights {
  public:
-  // world_lighting false leaves the world out (it still shows where rays escape).
-  SceneLights(const Scene& scene, bool world_lighting);
+  // world_lighting false leaves the world out (it still shows where rays escape). A world that
+  // varies (a node program) is importance-sampled through a world_map_resolution-wide map (0:
+  // not light-sampled, reached by BSDF sampling only, as Cycles' world Sampling > None).
+  SceneLights(const Scene& scene, bool world_lighting, int world_map_resolution = 1024);
 
   bool empty() const { return table_.empty(); }
   size_t triangle_count() const { return triangles_.size(); }
@@ -55,8 +58,12 @@ class SceneLights {
   float triangle_pmf(uint32_t light) const { return table_.pmf(triangle_source_[light]); }
   // Solid angle density of sampling point q (normal n) of a triangle light from p (without pmf).
   static float triangle_pdf(const EmissiveTriangle& t, Vec3 p, Vec3 q);
-  // Uniform directions over the sphere for the (uniform) world.
-  static float world_pdf() { return 1.0f / (4.0f * kPi); }
+  // Solid-angle density of world light samples towards `direction` (without pmf): the world
+  // map's, or uniform directions over the sphere.
+  float world_pdf(Vec3 direction) const {
+    return world_map_.empty() ? 1.0f / (4.0f * kPi) : world_map_.pdf(direction);
+  }
+  const WorldMap& world_map() const { return world_map_; }
 
   static constexpr uint32_t kNone = 0xffffffffu;
 
@@ -71,6 +78,7 @@ class SceneLights {
   std::vector<LightKind> source_kind_;
   std::vector<uint32_t> source_index_;
   AliasTable table_;
+  WorldMap world_map_;
 };
 
 }  // namespace morpho

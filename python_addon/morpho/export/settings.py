@@ -64,6 +64,19 @@ def light_paths(morpho):
     return out
 
 
+def world_map_resolution(world, default=1024):
+    """The importance map width of a world that varies, from Cycles' World > Settings > Surface >
+    Sampling: None -> 0 (the world is reached by BSDF sampling only), Manual -> its Map
+    Resolution, Automatic (the default) -> 1024, Cycles' default resolution."""
+    cycles = getattr(world, "cycles", None) if world is not None else None
+    method = getattr(cycles, "sampling_method", "AUTOMATIC")
+    if method == "NONE":
+        return 0
+    if method == "MANUAL":
+        return max(int(getattr(cycles, "sample_map_resolution", default)), 4)
+    return default
+
+
 def spectral_exr_path(template, base_dir, frame, layer=""):
     """The spectral EXR file of one frame, or None when no path is set.
 

@@ -1,0 +1,49 @@
+// Importance sampling of a world that varies per direction (a node program: an HDR environment,
+// a sky with a sun): a 2D piecewise-constant distribution over an equal-angle latitude-longitude
+// grid, as pbrt-v4's ImageInfiniteLight and Cycles' background map (Map Resolution) do. Each
+// cell's value is the largest luminance of the world at its centre and corners times
+// sin(theta), so directions are drawn in proportion to the light they bring (and a cell a sun
+// touches is drawn as a sun cell); a bright sun in an HDR is found by next-event estimation
+// instead of by chance.
+//
+// Directions: theta = pi v from +z, phi = 2 pi u from +x (any bijection works: the map is built
+// from the world's own radiance per direction). Density: pdf(w) = pdf(u, v) / (2 pi^2 sin theta),
+// the same for sampling and for MIS evaluation of a BSDF ray that escapes.
+#pragma once
+
+#include <functional>
+#include <vector>
+
+#include "base/math.h"
+#include "base/rgb.h"
+
+namespace morpho {
+
+class WorldMap {
+ public:
+  WorldMap() = default;  // empty: no map
+  // Evaluates `radiance` at the centres of a width x (width / 2) grid (rows in parallel).
+  WorldMap(int width, const std::function<Rgb(Vec3)>& radiance);
+
+  bool empty() const { return integral_ <= 0.0f; }
+  int width() const { return width_; }
+  int height() const { return height_; }
+  // The world's mean luminance over the sphere from the map (what the light sampler weighs it
+  // by): an upper estimate, by the cells a bright feature only partly covers.
+  float mean_luminance() const;
+
+  // A direction for u and its solid-angle density; false where the map is black.
+  bool sample(Vec2 u, Vec3& direction, float& pdf) const;
+  float pdf(Vec3 direction) const;
+
+ private:
+  int width_ = 0, height_ = 0;
+  std::vector<float> func_;            // height x width cell values (luminance x sin theta)
+  std::vector<float> conditional_cdf_;  // height x (width + 1): per row, normalised
+  std::vector<float> marginal_cdf_;     // height + 1, normalised
+  std::vector<float> row_sum_;          // height
+  float total_ = 0.0f;                  // sum of func_
+  float integral_ = 0.0f;               // integral of func over [0, 1]^2: total / (width height)
+};
+
+}  // namespace morpho
