@@ -3,7 +3,9 @@
 - direct light only (Cycles: max bounces 0, no denoiser, CPU, box filter): Morpho's mean linear
   radiance in every image block is within 2 % of Cycles' for Lambertian objects under a sun, a
   point, a spot, each area light shape and a uniform world, and with textured colours (Checker,
-  Voronoi, Noise -> Color Ramp: per-hit base colours) under a sun;
+  Voronoi, Noise -> Color Ramp: per-hit base colours) under a sun, with a Checker-cut alpha card
+  between the sun and the objects (transparent bounces and shadows), and under a procedural HDR
+  (an EXR written by the script: sky gradient and a bright sun, importance-sampled);
 - silhouettes (transparent film, alpha > 0.5) agree with IoU >= 0.995 for perspective and
   orthographic cameras, every sensor fit, shift and clipping.
 

@@ -81,6 +81,56 @@ def textured_set(scene):
     kit.add_light(scene, "SUN", (3.0, -2.0, 5.0), energy=3.0, angle=math.radians(3.0))
 
 
+def alpha_card_material(name):
+    """Principled BSDF whose Alpha is a Checker's Fac (per-hit cut-outs, as a leaf texture)."""
+    material = bpy.data.materials.new(name)
+    material.use_nodes = True
+    tree = material.node_tree
+    principled = tree.nodes["Principled BSDF"]
+    principled.inputs["Base Color"].default_value = (0.2, 0.7, 0.2, 1.0)
+    principled.inputs["Specular"].default_value = 0.0
+    checker = tree.nodes.new("ShaderNodeTexChecker")
+    checker.inputs["Scale"].default_value = 4.0
+    tree.links.new(checker.outputs["Fac"], principled.inputs["Alpha"])
+    material.use_fake_user = True
+    return material
+
+
+def alpha_set(scene):
+    """diffuse_set with a checker-cut card between the sun and the objects: its shadow and the
+    view through it pass the cut-outs (transparent bounces, transparent shadows)."""
+    diffuse_set(scene)
+    card = kit.add_object(scene, "Card", kit.plane_mesh("ParityCard", 3.0), (0.0, -0.6, 2.2),
+                          material=alpha_card_material("ParityAlphaCard"))
+    card.rotation_euler = (math.radians(20), 0.0, 0.0)
+    kit.add_light(scene, "SUN", (3.0, -2.0, 5.0), energy=3.0, angle=math.radians(3.0))
+
+
+def hdr_world(scene, out_dir):
+    """An equirectangular HDR made here (no downloaded asset): a sky gradient and a 4-degree sun
+    of radiance 2000 towards (0.4, -0.5, 0.77), saved as EXR and read by an Environment Texture."""
+    width, height = 256, 128
+    v, u = np.meshgrid((np.arange(height) + 0.5) / height, (np.arange(width) + 0.5) / width, indexing="ij")
+    # Blender's equirectangular directions (Cycles' direction_to_equirectangular): u = (atan2(y, -x)
+    # + pi) / (2 pi), v = (asin(z) + pi / 2) / pi, rows from the bottom.
+    phi, theta = u * 2 * np.pi - np.pi, v * np.pi - np.pi / 2
+    d = np.stack([-np.cos(theta) * np.cos(phi), np.cos(theta) * np.sin(phi), np.sin(theta)], axis=-1)
+    sun = np.array([0.4, -0.5, 0.77]) / np.linalg.norm([0.4, -0.5, 0.77])
+    sky = 0.2 + 0.6 * np.clip(d[..., 2], 0, 1)[..., None] * np.array([0.5, 0.7, 1.0])
+    rgb = np.where((d @ sun > np.cos(np.radians(4.0)))[..., None], 2000.0, sky)
+    image = bpy.data.images.new("ParityHDR", width, height, alpha=True, float_buffer=True)
+    image.pixels.foreach_set(np.concatenate([rgb, np.ones((height, width, 1))], axis=-1).astype(np.float32).ravel())
+    path = os.path.join(out_dir, "parity_hdr.exr")
+    image.filepath_raw = path
+    image.file_format = "OPEN_EXR"
+    image.save()
+    image = bpy.data.images.load(path)
+    world = kit.world_color(scene, (1.0, 1.0, 1.0), 1.0)
+    env = world.node_tree.nodes.new("ShaderNodeTexEnvironment")
+    env.image = image
+    world.node_tree.links.new(env.outputs["Color"], world.node_tree.nodes["Background"].inputs["Color"])
+
+
 def light_case(light_type, location, target=(0.0, 0.0, 0.0), **params):
     def build(scene):
         diffuse_set(scene)
@@ -101,7 +151,10 @@ LIGHT_CASES = {
                                shape="ELLIPSE", size=2.0, size_y=0.8),
     "world": lambda scene: (diffuse_set(scene), kit.world_color(scene, (0.6, 0.5, 0.4), 1.5)),
     "sun_textured": textured_set,
+    "sun_alpha": alpha_set,
+    "hdr_world": lambda scene: (diffuse_set(scene), hdr_world(scene, OUT_DIR)),
 }
+OUT_DIR = None  # main() sets it: scenes that write files (the HDR) put them beside the renders
 
 
 def silhouette_case(size, **camera):
@@ -154,6 +207,8 @@ def render_both(name, scene, out_dir, cycles_samples, morpho_samples):
 def main():
     args = kit.script_args()
     out_dir, names = args[0], set(args[1:])
+    global OUT_DIR
+    OUT_DIR = out_dir
     kit.enable_morpho()
     results = {}
     for cases, size, cycles_samples, morpho_samples in (
