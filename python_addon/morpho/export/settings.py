@@ -103,11 +103,21 @@ def spectral_exr_path(template, base_dir, frame, layer=""):
     return stem + extension
 
 
+def spectral_exr_layer(render, view_layers, layer_name):
+    """The name the spectral EXR files of view layer `layer_name` carry: '' unless the scene
+    renders several layers (then each layer writes its own file). `render`: scene.render."""
+    rendered = [layer for layer in view_layers if layer.use]
+    if render.use_single_layer or len(rendered) < 2:
+        return ""
+    return layer_name
+
+
 def render_settings(morpho, render, frame=1, base_dir=None, layer=""):
     """`morpho`: the scene's MorphoRenderSettings; `render`: its RenderSettings.
 
     threads 0 follows Blender's Performance > Threads, which also honours `blender -t N`. Rows
-    come back in Blender's order (row 0 at the bottom)."""
+    come back in Blender's order (row 0 at the bottom). With Animated Seed the frame is part of
+    every pixel's seed (as Cycles' "animated seed" offsets its seed by the frame), else frame 0."""
     threads = int(morpho.threads) if morpho.threads > 0 else int(render.threads)
     settings = {
         "samples": int(morpho.samples),
@@ -118,6 +128,7 @@ def render_settings(morpho, render, frame=1, base_dir=None, layer=""):
         "filter_width": float(morpho.filter_width),
         "seed": int(morpho.seed),
         "texture_memory_mb": float(getattr(morpho, "texture_memory_mb", 1024.0)),
+        "frame": int(frame) if morpho.use_animated_seed else 0,
         "rows_bottom_up": True,
         "mode": morpho.mode,
         "upsampling": morpho.upsampling,
