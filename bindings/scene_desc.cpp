@@ -173,6 +173,7 @@ Element element_from_dict(const py::handle& obj, Scene& scene, const std::string
     if (strength < 0.0f) d.fail("strength", "must not be negative");
     return EmissionElement{tint_from_dict(d, scene, Rgb(1.0f), strength * weight, true)};
   }
+  if (type == "transparent") return TransparentElement{tint_from_dict(d, scene, Rgb(1.0f), weight, false)};
   if (type == "thin_film" || type == "conductor") {
     ThinFilm film = type == "thin_film"
                         ? film_from_desc(obj, d.what())
@@ -185,7 +186,7 @@ Element element_from_dict(const py::handle& obj, Scene& scene, const std::string
     return FilmElement{scene.add_film(std::move(film)), roughness_alpha(d, 0.0f), tint};
   }
   d.fail("type", "is unknown: '" + type +
-                     "' (expected diffuse, glossy, mirror, glass, emission, thin_film, conductor, spectral_diffuse or "
+                     "' (expected diffuse, glossy, mirror, glass, emission, transparent, thin_film, conductor, spectral_diffuse or "
                      "spectral_dielectric)");
 }
 
@@ -401,6 +402,8 @@ RenderSettings settings_from_dict(const py::handle& desc) {
   s.hybrid_passes = d.get_bool("hybrid_passes", s.hybrid_passes);
   s.texture_memory_mb = d.get_float("texture_memory_mb", s.texture_memory_mb);
   if (!(s.texture_memory_mb > 0.0f)) d.fail("texture_memory_mb", "must be positive");
+  s.world_map_resolution = d.get_int("world_map_resolution", s.world_map_resolution);
+  if (s.world_map_resolution < 0 || s.world_map_resolution > 16384) d.fail("world_map_resolution", "must be within [0, 16384]");
   if (d.has("spectral")) {
     const DictReader sp(d.get("spectral"), "render settings 'spectral'");
     const std::string rep = sp.get_string("representation", "sampled");
