@@ -19,7 +19,7 @@ void fill_ray(const Ray& r, RTCRay& e) {
   e.dir_z = r.direction.z;
   e.tnear = r.t_min;
   e.tfar = r.t_max;
-  e.time = 0.0f;
+  e.time = r.time;
   e.mask = 0xffffffffu;
   e.id = 0;
   e.flags = 0;
@@ -42,7 +42,7 @@ void fill_packet(const Ray* rays, const bool* active, RTCRayHit8& rh, int* valid
     rh.ray.dir_z[i] = rays[i].direction.z;
     rh.ray.tnear[i] = rays[i].t_min;
     rh.ray.tfar[i] = rays[i].t_max;
-    rh.ray.time[i] = 0.0f;
+    rh.ray.time[i] = rays[i].time;
     rh.ray.mask[i] = 0xffffffffu;
     rh.ray.id[i] = unsigned(i);
     rh.ray.flags[i] = 0;
@@ -64,8 +64,17 @@ EmbreeScene::EmbreeScene(const std::vector<const TriangleMesh*>& meshes, const s
     const TriangleMesh& mesh = *meshes[m];
     if (mesh.num_triangles() == 0) continue;
     RTCGeometry geometry = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
-    rtcSetSharedGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, mesh.embree_vertices(), 0,
-                               3 * sizeof(float), mesh.arrays().num_vertices);
+    if (mesh.has_motion()) {
+      // Deformation blur: one vertex buffer per time step; Embree interpolates linearly.
+      rtcSetGeometryTimeStepCount(geometry, mesh.motion_steps());
+      for (uint32_t step = 0; step < mesh.motion_steps(); ++step) {
+        rtcSetSharedGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, step, RTC_FORMAT_FLOAT3,
+                                   mesh.embree_motion_vertices(step), 0, 3 * sizeof(float), mesh.arrays().num_vertices);
+      }
+    } else {
+      rtcSetSharedGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, mesh.embree_vertices(), 0,
+                                 3 * sizeof(float), mesh.arrays().num_vertices);
+    }
     rtcSetSharedGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, mesh.arrays().triangles, 0,
                                3 * sizeof(uint32_t), mesh.num_triangles());
     rtcCommitGeometry(geometry);
@@ -83,10 +92,27 @@ EmbreeScene::EmbreeScene(const std::vector<const TriangleMesh*>& meshes, const s
     if (inst.mesh >= prototypes_.size() || prototypes_[inst.mesh] == nullptr) continue;
     RTCGeometry geometry = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_INSTANCE);
     rtcSetGeometryInstancedScene(geometry, prototypes_[inst.mesh]);
-    float xfm[12];  // 3x4 row-major: the first three rows of the Blender matrix
-    for (int r = 0; r < 3; ++r)
-      for (int c = 0; c < 4; ++c) xfm[4 * r + c] = inst.world_from_object.m[r][c];
-    rtcSetGeometryTransform(geometry, 0, RTC_FORMAT_FLOAT3X4_ROW_MAJOR, xfm);
+    if (inst.motion != nullptr) {
+      // Object motion: M = T R S per key, R slerped and T, S interpolated linearly between keys
+      // (geometry/motion.h computes the same transform for shading).
+      const auto& keys = inst.motion->keys();
+      rtcSetGeometryTimeStepCount(geometry, unsigned(keys.size()));
+      for (size_t k = 0; k < keys.size(); ++k) {
+        const DecomposedTransform& d = keys[k];
+        RTCQuaternionDecomposition q;
+        rtcInitQuaternionDecomposition(&q);
+        rtcQuaternionDecompositionSetQuaternion(&q, d.rotation.w, d.rotation.x, d.rotation.y, d.rotation.z);
+        rtcQuaternionDecompositionSetScale(&q, d.sxx, d.syy, d.szz);
+        rtcQuaternionDecompositionSetSkew(&q, d.sxy, d.sxz, d.syz);
+        rtcQuaternionDecompositionSetTranslation(&q, d.translation.x, d.translation.y, d.translation.z);
+        rtcSetGeometryTransformQuaternion(geometry, unsigned(k), &q);
+      }
+    } else {
+      float xfm[12];  // 3x4 row-major: the first three rows of the Blender matrix
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 4; ++c) xfm[4 * r + c] = inst.world_from_object.m[r][c];
+      rtcSetGeometryTransform(geometry, 0, RTC_FORMAT_FLOAT3X4_ROW_MAJOR, xfm);
+    }
     rtcCommitGeometry(geometry);
     rtcAttachGeometryByID(top_, geometry, unsigned(i));  // geometry ID == instance index
     rtcReleaseGeometry(geometry);

@@ -1,6 +1,8 @@
 // The one place that talks to Embree 3 (shared/TOOLCHAIN.md: Embree 4 changes the intersect
 // signatures, so every call lives here). RAII over the device, one prototype scene per mesh and
-// a top-level scene of instances (Embree 3 has one instance level).
+// a top-level scene of instances (Embree 3 has one instance level). Motion blur uses Embree's
+// own: time steps on deforming triangle geometry and quaternion-decomposed transforms on moving
+// instances, traversed at each ray's time.
 #pragma once
 
 #include <embree3/rtcore.h>
@@ -11,6 +13,7 @@
 
 #include "base/math.h"
 #include "geometry/mesh.h"
+#include "geometry/motion.h"
 
 namespace morpho {
 
@@ -19,6 +22,10 @@ struct Ray {
   Vec3 direction;  // need not be normalised; t is in units of |direction|
   float t_min = 0.0f;
   float t_max = 1e30f;
+  // Time within the shutter, [0, 1] (motion blur): where moving instances and deforming meshes
+  // are. Every ray of a camera sample carries the camera ray's time. 0.5 (the middle of the
+  // shutter) is where Cycles puts rays when motion blur is off.
+  float time = 0.5f;
 };
 
 struct Hit {
@@ -33,6 +40,7 @@ struct Hit {
 struct InstanceGeometry {
   uint32_t mesh = 0;
   Transform world_from_object;
+  const MotionTransform* motion = nullptr;  // keys over the shutter, or null for a static instance
 };
 
 class EmbreeScene {

@@ -23,10 +23,29 @@ TriangleMesh::TriangleMesh(std::string name, const MeshArrays& arrays) : name_(s
     std::memcpy(padded_vertices_.data(), arrays_.vertices, 3 * sizeof(float) * arrays_.num_vertices);
   }
 
+  if (arrays_.motion_vertices != nullptr || arrays_.motion_steps != 0) {
+    if (arrays_.motion_vertices == nullptr || arrays_.motion_steps < 2) {
+      throw InputError("mesh '" + name_ + "': motion vertices need at least two steps (got " +
+                       std::to_string(arrays_.motion_steps) + ")");
+    }
+    if (!arrays_.motion_vertices_padded && arrays_.num_vertices > 0) {
+      const size_t count = 3 * size_t(arrays_.num_vertices) * arrays_.motion_steps;
+      padded_motion_vertices_.resize(count + 1);
+      std::memcpy(padded_motion_vertices_.data(), arrays_.motion_vertices, sizeof(float) * count);
+    }
+  }
+
   for (uint32_t t = 0; t < arrays_.num_triangles; ++t) {
     Vec3 p0, p1, p2;
     triangle_vertices(t, p0, p1, p2);
-    if (!is_finite(p0) || !is_finite(p1) || !is_finite(p2)) {
+    bool finite = is_finite(p0) && is_finite(p1) && is_finite(p2);
+    for (uint32_t step = 0; finite && step < arrays_.motion_steps; ++step) {
+      const float time = float(step) / float(arrays_.motion_steps - 1);
+      Vec3 q0, q1, q2;
+      triangle_vertices_at(t, time, q0, q1, q2);
+      finite = is_finite(q0) && is_finite(q1) && is_finite(q2);
+    }
+    if (!finite) {
       ++validation_.nonfinite_triangles;
     } else if (!(length(cross(p1 - p0, p2 - p0)) > 0.0f)) {
       ++validation_.degenerate_triangles;

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "base/math.h"
+#include "geometry/motion.h"
 
 namespace morpho {
 
@@ -22,6 +23,12 @@ struct MeshArrays {
   const float* corner_uvs = nullptr;        // (num_triangles * 3, 2) or null
   const uint32_t* material_indices = nullptr;  // (num_triangles,) slot per triangle, or null (slot 0)
   bool vertices_padded = false;  // the caller guarantees 4 readable bytes after the last vertex
+  // Deformation motion blur: the vertex positions at motion_steps (>= 2) times evenly spaced
+  // over the shutter, (motion_steps, num_vertices, 3), step k at time k / (motion_steps - 1).
+  // `vertices` stays the pose shown without motion blur. Null: the mesh does not deform.
+  const float* motion_vertices = nullptr;
+  uint32_t motion_steps = 0;
+  bool motion_vertices_padded = false;  // 4 readable bytes after the last step's last vertex
 };
 
 struct MeshValidation {
@@ -41,6 +48,14 @@ class TriangleMesh {
   const MeshValidation& validation() const { return validation_; }
   // Vertex buffer for Embree: the borrowed one when padded, else an owned padded copy.
   const float* embree_vertices() const { return padded_vertices_.empty() ? arrays_.vertices : padded_vertices_.data(); }
+  bool has_motion() const { return arrays_.motion_steps >= 2; }
+  uint32_t motion_steps() const { return arrays_.motion_steps; }
+  // Step `step` of the motion vertices for Embree (each step's buffer is followed by readable
+  // bytes: the next step, or the padding).
+  const float* embree_motion_vertices(uint32_t step) const {
+    const float* base = padded_motion_vertices_.empty() ? arrays_.motion_vertices : padded_motion_vertices_.data();
+    return base + 3 * size_t(step) * arrays_.num_vertices;
+  }
 
   Vec3 vertex(uint32_t index) const {
     const float* p = arrays_.vertices + 3 * size_t(index);
@@ -51,6 +66,22 @@ class TriangleMesh {
     p0 = vertex(t[0]);
     p1 = vertex(t[1]);
     p2 = vertex(t[2]);
+  }
+  // The corners at a time of the shutter (time in [0, 1]): the motion steps interpolated linearly
+  // between the two nearest steps, as Embree interpolates them; the rest pose without motion.
+  void triangle_vertices_at(uint32_t triangle, float time, Vec3& p0, Vec3& p1, Vec3& p2) const {
+    if (!has_motion()) return triangle_vertices(triangle, p0, p1, p2);
+    uint32_t step;
+    float t;
+    motion_segment(time, arrays_.motion_steps, step, t);
+    const uint32_t* c = arrays_.triangles + 3 * size_t(triangle);
+    const float* a = arrays_.motion_vertices + 3 * size_t(step) * arrays_.num_vertices;
+    const float* b = a + 3 * size_t(arrays_.num_vertices);
+    Vec3* out[3] = {&p0, &p1, &p2};
+    for (int k = 0; k < 3; ++k) {
+      const size_t i = 3 * size_t(c[k]);
+      *out[k] = {lerp(t, a[i], b[i]), lerp(t, a[i + 1], b[i + 1]), lerp(t, a[i + 2], b[i + 2])};
+    }
   }
   // Interpolated shading normal in object space (not normalised); falls back to `geometric`
   // when the mesh has no normals or they are degenerate.
@@ -70,6 +101,7 @@ class TriangleMesh {
   std::string name_;
   MeshArrays arrays_;
   std::vector<float> padded_vertices_;
+  std::vector<float> padded_motion_vertices_;
   MeshValidation validation_;
 };
 

@@ -5,10 +5,12 @@ target_sources(morpho_core_lib PRIVATE
   integrator.cpp
   light.cpp
   material.cpp
+  panorama.cpp
   ray_benchmark.cpp
   render_mode.cpp
   renderer.cpp
   scene.cpp
+  shutter.cpp
   spectral_auto.cpp
   spectral_basis.cpp
   spectral_exr.cpp
@@ -21,7 +23,10 @@ if(MORPHO_BUILD_TESTS)
     integrator_alloc_test.cpp
     light_test.cpp
     material_test.cpp
+    motion_blur_test.cpp
+    panorama_test.cpp
     renderer_test.cpp
+    shutter_test.cpp
     spectral_exr_test.cpp
     spectral_sample_test.cpp
   )

@@ -1,18 +1,34 @@
-// Blender's perspective and orthographic cameras, exactly as Blender computes the view plane
-// (BKE_camera_params_compute_viewplane): sensor fit, lens, shift, clipping planes, pixel aspect
-// and resolution percentage.
+// Blender's cameras as Cycles 3.4 renders them: perspective and orthographic view planes exactly
+// as Blender computes them (BKE_camera_params_compute_viewplane: sensor fit, lens, shift,
+// clipping planes, pixel aspect, resolution percentage), Cycles' panoramic projections
+// (render/panorama.h), a thin lens for depth of field, and the camera's motion over the shutter
+// (kernel/camera/camera.h: camera_sample_perspective / _orthographic / _panorama).
 #pragma once
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "base/math.h"
 #include "geometry/embree_scene.h"
+#include "geometry/motion.h"
+#include "render/panorama.h"
+#include "render/shutter.h"
 
 namespace morpho {
 
-enum class Projection { Perspective, Orthographic };
+enum class Projection { Perspective, Orthographic, Panoramic };
 enum class SensorFit { Auto, Horizontal, Vertical };
+
+// Blender's camera.data.dof.
+struct DepthOfField {
+  bool enabled = false;
+  float focus_distance = 10.0f;  // along the view axis (Cycles focuses a focus object there too)
+  float fstop = 2.8f;            // aperture radius = focal length / (2 f-stop), ortho 1 / (2 f-stop)
+  int blades = 0;                // fewer than 3: a round aperture
+  float rotation = 0.0f;         // rad, of the polygonal aperture
+  float ratio = 1.0f;            // anamorphic: the bokeh's height over its width
+};
 
 struct CameraDesc {
   Projection projection = Projection::Perspective;
@@ -27,6 +43,20 @@ struct CameraDesc {
   int resolution_x = 1920, resolution_y = 1080;
   int resolution_percentage = 100;
   float pixel_aspect_x = 1.0f, pixel_aspect_y = 1.0f;
+  PanoramaDesc panorama;  // Projection::Panoramic
+  DepthOfField dof;
+  // Camera motion blur: world_from_camera at 2..129 times evenly spaced over the shutter (the
+  // camera's motion steps); empty for a camera that does not move.
+  std::vector<Transform> motion;
+  // Blender's shutter curve at i / (n - 1) (render.motion_blur_shutter_curve); empty: flat.
+  std::vector<float> shutter_curve;
+};
+
+// The camera's uniform sample dimensions for one camera ray (render/camera_sample.h draws them).
+struct CameraSample {
+  Vec2 film{0.5f, 0.5f};  // position inside the pixel
+  Vec2 lens{0.5f, 0.5f};  // point on the aperture (used when the camera has one)
+  float time = 0.5f;      // through the shutter curve to a time within the shutter
 };
 
 class Camera {
@@ -35,12 +65,34 @@ class Camera {
 
   int width() const { return width_; }
   int height() const { return height_; }
-  // A ray through film position (x, y) in pixels, x to the right, y DOWN from the top edge
-  // (row 0 is the top row). Clipping is applied as Blender/Cycles do: along the view axis, so
-  // t_min/t_max are the distances to the near and far planes along this ray.
+  // The ray through film position (x, y) in pixels, x to the right, y DOWN from the top edge (row
+  // 0 is the top row), from aperture point `lens` at shutter sample `time`. Clipping is applied
+  // as Cycles does: along the view axis for perspective cameras (t_min/t_max are the distances to
+  // the near and far planes along this ray), along the ray for panoramic ones. False where the
+  // camera sees nothing (outside a fisheye's circle): Cycles adds no light there.
+  bool generate_ray(float x, float y, Vec2 lens, float time, Ray& ray) const;
+  // A pinhole ray (through the centre of the aperture) in the middle of the shutter; an invalid
+  // film position gives a ray with t_max = 0.
   Ray generate_ray(float x, float y) const;
-  // View plane extent at unit distance (perspective) or in world units (orthographic):
-  // x in [xmin, xmax] left to right, y in [ymin, ymax] bottom to top.
+
+  bool has_aperture() const { return aperture_radius_ > 0.0f; }
+  float aperture_radius() const { return aperture_radius_; }  // scene units
+  float focus_distance() const { return focus_distance_; }
+  // A point of the unit aperture for a uniform sample u (a disk, or the regular polygon of the
+  // blades with circumradius 1, squeezed horizontally by the anamorphic ratio), as Cycles
+  // samples it (camera_sample_aperture); times aperture_radius() it is the lens offset.
+  Vec2 aperture_point(Vec2 u) const;
+  // Whether camera samples draw a time (set by the scene when something moves); otherwise every
+  // ray is in the middle of the shutter.
+  void set_time_sampled(bool sampled) { time_sampled_ = sampled; }
+  bool time_sampled() const { return time_sampled_; }
+  float time_from_sample(float u) const { return time_sampled_ ? shutter_.time(u) : 0.5f; }
+  bool moves() const { return !motion_.empty(); }
+  const Panorama* panorama() const { return panorama_valid_ ? &panorama_ : nullptr; }
+
+  // View plane extent at unit distance (perspective) or in world units (orthographic), or the
+  // panorama's film range [0, 1] shifted: x in [xmin, xmax] left to right, y in [ymin, ymax]
+  // bottom to top.
   float view_xmin() const { return xmin_; }
   float view_xmax() const { return xmax_; }
   float view_ymin() const { return ymin_; }
@@ -52,6 +104,12 @@ class Camera {
   int width_ = 0, height_ = 0;
   float xmin_ = 0, xmax_ = 0, ymin_ = 0, ymax_ = 0;
   Vec3 right_, up_, forward_;  // unit camera axes in world space (forward = -Z)
+  float aperture_radius_ = 0.0f, focus_distance_ = 10.0f;
+  MotionTransform motion_;
+  Shutter shutter_;
+  bool time_sampled_ = false;
+  Panorama panorama_{PanoramaDesc{}, 36.0f, 24.0f};
+  bool panorama_valid_ = false;
 };
 
 // Resolution Blender renders at: resolution * percentage / 100, integer division as in

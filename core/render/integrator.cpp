@@ -29,6 +29,7 @@ struct Integrator::Context {
   const SampleStream& samples;
   SpectralSample& spectral;
   RayCounters& counters;
+  float time;  // the camera ray's time within the shutter: every ray of the path is traced at it
   // RGB of a radiance; safe without spectral work (then there is no spectral part).
   Rgb spectral_rgb_total(const Radiance& r) const { return r.has_spectral() ? spectral.rgb_total(r) : r.rgb; }
 };
@@ -57,13 +58,15 @@ Integrator::Integrator(const Scene& scene, const RenderSettings& settings, const
 
 Radiance Integrator::shade_primary(const Ray& ray, const Hit& hit, const SampleStream& samples,
                                    SpectralSample& spectral, RayCounters& counters, float& coverage) const {
-  Context ctx{samples, spectral, counters};
+  Context ctx{samples, spectral, counters, ray.time};
   coverage = hit.valid() ? 1.0f : 0.0f;
   if (!hit.valid()) return miss(0, ctx);
   return shade(ray, hit, 0, ctx);
 }
 
-Radiance Integrator::trace(const Ray& ray, int depth, Context& ctx, bool spectral_caller) const {
+Radiance Integrator::trace(const Ray& untimed, int depth, Context& ctx, bool spectral_caller) const {
+  Ray ray = untimed;
+  ray.time = ctx.time;
   Hit hit;
   ++ctx.counters.secondary;
   if (!scene_.embree().intersect(ray, hit)) return miss(depth, ctx, spectral_caller);
@@ -84,19 +87,17 @@ Radiance Integrator::miss(int depth, Context& ctx, bool spectral_caller) const {
 
 bool surface_point_from_hit(const Scene& scene, const Ray& ray, const Hit& hit, SurfacePoint& sp) {
   const PreparedInstance& inst = scene.instances()[hit.instance];
-  Vec3 p0, p1, p2;
-  inst.mesh->triangle_vertices(hit.triangle, p0, p1, p2);
-  const Vec3 ng_object = cross(p1 - p0, p2 - p0);
-  p0 = inst.world_from_object.point(p0);
-  p1 = inst.world_from_object.point(p1);
-  p2 = inst.world_from_object.point(p2);
+  // Where the triangle was at the ray's time (motion blur; the static placement otherwise).
+  const TriangleAtTime tri = inst.triangle_at(hit.triangle, ray.time);
+  const Vec3 p0 = tri.p0, p1 = tri.p1, p2 = tri.p2;
+  const Vec3 ng_object = tri.ng_object;
   const float w = 1.0f - hit.u - hit.v;
   sp.p = p0 * w + p1 * hit.u + p2 * hit.v;
   const Vec3 ng_raw = cross(p1 - p0, p2 - p0);
   if (!(dot(ng_raw, ng_raw) > 0.0f) || !is_finite(sp.p)) return false;
   const Vec3 ng = normalize(ng_raw);
   // The shading normal goes through the normal matrix, as the corner normals are object space.
-  Vec3 ns = normalize(inst.normal_to_world(inst.mesh->shading_normal(hit.triangle, hit.u, hit.v, ng_object)));
+  Vec3 ns = normalize(tri.normal_to_world(inst.mesh->shading_normal(hit.triangle, hit.u, hit.v, ng_object)));
   if (!is_finite(ns)) ns = ng;
 
   sp.wo = -normalize(ray.direction);
@@ -118,7 +119,7 @@ bool surface_point_from_hit(const Scene& scene, const Ray& ray, const Hit& hit, 
     const float bary[3] = {w, hit.u, hit.v};
     Vec3 shift;
     for (int c = 0; c < 3; ++c) {
-      Vec3 n = normalize(inst.normal_to_world(inst.mesh->corner_normal(hit.triangle, c)));
+      Vec3 n = normalize(tri.normal_to_world(inst.mesh->corner_normal(hit.triangle, c)));
       if (!is_finite(n)) continue;
       if (dot(n, sp.ng) < 0.0f) n = -n;
       shift -= n * (std::min(0.0f, dot(sp.p - corners[c], n)) * bary[c]);
@@ -212,7 +213,7 @@ void Integrator::direct_light(const SurfacePoint& sp, int depth, Context& ctx, R
     eval_lobes(sp, frame, wi, ctx, f);
     if (f.rgb.is_black() && !f.has_spectral) return;
     ++ctx.counters.shadow;
-    if (scene_.embree().occluded({sp.shadow_origin(wi), wi, 0.0f, t_max})) return;
+    if (scene_.embree().occluded({sp.shadow_origin(wi), wi, 0.0f, t_max, ctx.time})) return;
     L.rgb += f.rgb * light_rgb * weight;
     if (f.has_spectral) {
       ctx.spectral.coefficients_from_values(f.values, f_coeffs);

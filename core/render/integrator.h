@@ -12,6 +12,7 @@
 #include <numeric>
 
 #include "geometry/embree_scene.h"
+#include "render/camera_sample.h"
 #include "render/radiance.h"
 #include "render/render_settings.h"
 #include "render/sampling.h"
@@ -77,13 +78,15 @@ struct PrimaryPacket {
   Ray rays[8];
   bool active[8];
   Hit hits[8];
-  // streams: one per ray, for the jitter inside the pixel; null means pixel centres.
+  // streams: one per ray, for the camera's dimensions (pixel jitter, lens, time:
+  // render/camera_sample.h); null means pixel centres through the lens centre. A ray the camera
+  // cannot make (outside a fisheye's circle) is inactive.
   void generate(const Camera& camera, int x0, int x1, int y, const SampleStream* streams) {
     for (int k = 0; k < 8; ++k) {
       active[k] = x0 + k < x1;
       if (!active[k]) continue;
-      const Vec2 jitter = streams ? streams[k].get(0) : Vec2{0.5f, 0.5f};
-      rays[k] = camera.generate_ray(float(x0 + k) + jitter.x, float(y) + jitter.y);
+      const CameraSample cs = streams ? draw_camera_sample(streams[k], camera) : CameraSample{};
+      active[k] = camera.generate_ray(float(x0 + k) + cs.film.x, float(y) + cs.film.y, cs.lens, cs.time, rays[k]);
     }
   }
 };

@@ -57,6 +57,12 @@ void render_tile(const Tile& tile, const Scene& scene, const Integrator& integra
         scene.embree().intersect8(packet.rays, packet.active, packet.hits);
         counters.primary += uint64_t(x1 - x0);
         for (int k = 0; k < x1 - x0; ++k) {
+          if (!packet.active[k]) {
+            // No camera ray (outside a fisheye's circle): no light, and nothing made transparent,
+            // as in Cycles (the sample adds black with full coverage).
+            film.add_sample(x0 + k, y, Radiance{}, 1.0f, nullptr);
+            continue;
+          }
           spectral.begin(streams[k].get_1d(kWavelengthDimension));
           float coverage = 0.0f;
           const Radiance L = integrator.shade_primary(packet.rays[k], packet.hits[k], streams[k], spectral, counters, coverage);

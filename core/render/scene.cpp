@@ -39,7 +39,78 @@ bool normal_matrix_of(const Transform& t, float out[3][3]) {
   return true;
 }
 
+// The rotation taking unit vector a to unit vector b about their common normal (Rodrigues).
+void rotation_between(Vec3 a, Vec3 b, float r[3][3]) {
+  const Vec3 v = cross(a, b);
+  const float c = dot(a, b);
+  if (c < -0.999999f) {  // opposite: half a turn about any axis perpendicular to a
+    const Frame f = Frame::from_normal(a);
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) r[i][j] = 2.0f * f.s[i] * f.s[j] - (i == j ? 1.0f : 0.0f);
+    return;
+  }
+  const float k = 1.0f / (1.0f + c);
+  const float vx[3][3] = {{0.0f, -v.z, v.y}, {v.z, 0.0f, -v.x}, {-v.y, v.x, 0.0f}};
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) {
+      float vx2 = 0.0f;
+      for (int l = 0; l < 3; ++l) vx2 += vx[i][l] * vx[l][j];
+      r[i][j] = (i == j ? 1.0f : 0.0f) + vx[i][j] + vx2 * k;
+    }
+}
+
+// Motion keys the BVH can use, or an empty motion (with `problem` set) when a key is singular.
+MotionTransform usable_motion(const InstanceDesc& desc, std::string* problem) {
+  if (desc.motion.empty()) return {};
+  try {
+    return MotionTransform(desc.motion, desc.name.empty() ? "instance" : "object '" + desc.name + "'");
+  } catch (const InputError& e) {
+    if (problem) *problem = e.what();
+    return {};
+  }
+}
+
+constexpr size_t kMaxMotionKeys = 129;  // RTC_MAX_TIME_STEP_COUNT, and Cycles' 7 motion steps
+
 }  // namespace
+
+TriangleAtTime PreparedInstance::triangle_at(uint32_t triangle, float time) const {
+  TriangleAtTime tri;
+  Vec3 r0, r1, r2;
+  mesh->triangle_vertices(triangle, r0, r1, r2);
+  tri.ng_object = cross(r1 - r0, r2 - r0);
+  std::copy(&normal_matrix[0][0], &normal_matrix[0][0] + 9, &tri.normal_matrix[0][0]);
+  if (!moves()) {
+    tri.p0 = world_from_object.point(r0);
+    tri.p1 = world_from_object.point(r1);
+    tri.p2 = world_from_object.point(r2);
+    return tri;
+  }
+  Transform xf = world_from_object;
+  if (!motion.empty()) {
+    xf = motion.at(time);
+    float nm[3][3];
+    if (normal_matrix_of(xf, nm)) std::copy(&nm[0][0], &nm[0][0] + 9, &tri.normal_matrix[0][0]);
+  }
+  Vec3 q0 = r0, q1 = r1, q2 = r2;
+  if (mesh->has_motion()) {
+    mesh->triangle_vertices_at(triangle, time, q0, q1, q2);
+    const Vec3 n_rest = cross(r1 - r0, r2 - r0), n_now = cross(q1 - q0, q2 - q0);
+    if (dot(n_rest, n_rest) > 0.0f && dot(n_now, n_now) > 0.0f) {
+      float turn[3][3], combined[3][3];
+      rotation_between(normalize(n_rest), normalize(n_now), turn);
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j)
+          combined[i][j] = tri.normal_matrix[i][0] * turn[0][j] + tri.normal_matrix[i][1] * turn[1][j] +
+                           tri.normal_matrix[i][2] * turn[2][j];
+      std::copy(&combined[0][0], &combined[0][0] + 9, &tri.normal_matrix[0][0]);
+    }
+  }
+  tri.p0 = xf.point(q0);
+  tri.p1 = xf.point(q1);
+  tri.p2 = xf.point(q2);
+  return tri;
+}
 
 Scene::Scene() : default_material_(default_material()) {}
 Scene::~Scene() = default;
@@ -54,6 +125,10 @@ uint32_t Scene::add_instance(const InstanceDesc& desc) {
   if (desc.mesh >= meshes_.size()) {
     throw InputError("instance: mesh id " + std::to_string(desc.mesh) + " does not exist (" +
                      std::to_string(meshes_.size()) + " meshes)");
+  }
+  if (desc.motion.size() == 1 || desc.motion.size() > kMaxMotionKeys) {
+    throw InputError("instance '" + desc.name + "': motion needs 2 to " + std::to_string(kMaxMotionKeys) +
+                     " keys (got " + std::to_string(desc.motion.size()) + ")");
   }
   for (int32_t id : desc.materials) {
     if (id >= int32_t(materials_.size())) {
@@ -162,10 +237,12 @@ void Scene::prepare() {
 
   prepared_instances_.clear();
   std::vector<InstanceGeometry> geometry;
+  has_motion_ = camera_desc_->motion.size() >= 2;
   for (const InstanceDesc& desc : instance_descs_) {
     PreparedInstance inst;
     inst.mesh = meshes_[desc.mesh].get();
     inst.world_from_object = desc.world_from_object;
+    inst.motion = usable_motion(desc, nullptr);  // a singular key: static (warnings() says so)
     inst.object_id = desc.object_id;
     inst.terminator_offset = clamp(desc.terminator_offset, 0.0f, 1.0f);
     // Instances with a non-finite or singular matrix cannot be shaded; they are left out and
@@ -174,9 +251,14 @@ void Scene::prepare() {
     if (!usable) inst.mesh = nullptr;
     for (int32_t id : desc.materials) inst.slot_materials.push_back(id >= 0 ? materials_[id].get() : &default_material_);
     if (inst.slot_materials.empty()) inst.slot_materials.push_back(&default_material_);
-    geometry.push_back({usable ? desc.mesh : uint32_t(0xffffffffu), desc.world_from_object});
+    geometry.push_back({usable ? desc.mesh : uint32_t(0xffffffffu), desc.world_from_object, nullptr});
+    if (usable) has_motion_ |= inst.moves();
     prepared_instances_.push_back(std::move(inst));
   }
+  for (size_t i = 0; i < geometry.size(); ++i) {
+    if (!prepared_instances_[i].motion.empty()) geometry[i].motion = &prepared_instances_[i].motion;
+  }
+  camera_->set_time_sampled(has_motion_);
   effective_spectra_ = spectra_;
   std::vector<const TriangleMesh*> meshes;
   for (const auto& m : meshes_) meshes.push_back(m.get());
@@ -207,6 +289,9 @@ std::vector<std::string> Scene::warnings() const {
       out.push_back((name.empty() ? "instance " + std::to_string(i) : "object '" + name + "'") + " (mesh '" +
                     meshes_[instance_descs_[i].mesh]->name() + "') has a non-finite or zero-scale matrix and is skipped");
     }
+    std::string problem;
+    usable_motion(instance_descs_[i], &problem);
+    if (!problem.empty()) out.push_back(problem + "; it is rendered without motion blur");
   }
   bool emissive = false;
   for (const auto& m : materials_) emissive |= !m->emission_rgb.is_black() || m->emission_spectral.spectral();

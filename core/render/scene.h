@@ -30,6 +30,9 @@ struct InstanceDesc {
   // Blender's Shadow Terminator > Geometry Offset (Cycles' default 0.1): how far shadow rays of
   // smooth-shaded triangles start towards the surface the normals describe (Hanika 2021).
   float terminator_offset = 0.1f;
+  // Object motion blur: world_from_object at 2..129 times evenly spaced over the shutter (Cycles'
+  // motion steps), or empty for an object that does not move.
+  std::vector<Transform> motion;
 };
 
 struct WorldDesc {
@@ -38,11 +41,25 @@ struct WorldDesc {
   std::optional<DenseSpectrum> spectrum;  // an SPD world: shape normalised to luminance 1, times strength
 };
 
+// A hit's triangle where it was at the ray's time (motion blur): world-space corners, and the map
+// from the mesh's object-space normals (rest pose) to world space at that time.
+struct TriangleAtTime {
+  Vec3 p0, p1, p2;            // world space
+  Vec3 ng_object;             // rest-pose object-space geometric normal, unnormalised
+  float normal_matrix[3][3];  // rest-pose object-space normals -> world
+  Vec3 normal_to_world(Vec3 n) const {
+    return {normal_matrix[0][0] * n.x + normal_matrix[0][1] * n.y + normal_matrix[0][2] * n.z,
+            normal_matrix[1][0] * n.x + normal_matrix[1][1] * n.y + normal_matrix[1][2] * n.z,
+            normal_matrix[2][0] * n.x + normal_matrix[2][1] * n.y + normal_matrix[2][2] * n.z};
+  }
+};
+
 // An instance as the integrator needs it at a hit.
 struct PreparedInstance {
   const TriangleMesh* mesh = nullptr;
   Transform world_from_object;
   float normal_matrix[3][3];  // inverse transpose of the 3x3 part, for normals
+  MotionTransform motion;     // empty for a static instance
   std::vector<const Material*> slot_materials;
   int32_t object_id = 0;
   float terminator_offset = 0.1f;
@@ -54,6 +71,12 @@ struct PreparedInstance {
             normal_matrix[1][0] * n.x + normal_matrix[1][1] * n.y + normal_matrix[1][2] * n.z,
             normal_matrix[2][0] * n.x + normal_matrix[2][1] * n.y + normal_matrix[2][2] * n.z};
   }
+  bool moves() const { return !motion.empty() || mesh->has_motion(); }
+  // The triangle at `time` (a ray's time): the instance's motion-interpolated transform applied
+  // to the mesh's motion-interpolated corners, as Embree traversed them. For a deforming mesh the
+  // rest-pose normals are turned by the rotation taking the rest triangle's normal to the deformed
+  // one's (the shading normals' twist about the face normal is not followed).
+  TriangleAtTime triangle_at(uint32_t triangle, float time) const;
 };
 
 class Scene {
@@ -99,6 +122,9 @@ class Scene {
   bool has_spectral_elements() const;
   RenderMode shading_mode() const { return shading_mode_; }
   size_t num_triangles() const;
+  // Something moves over the shutter (an instance, a deforming mesh or the camera): camera
+  // samples then carry a time. Valid after prepare().
+  bool has_motion() const { return has_motion_; }
 
  private:
   void invalidate() { embree_.reset(); }
@@ -121,6 +147,7 @@ class Scene {
   std::unique_ptr<Camera> camera_;
   std::vector<PreparedInstance> prepared_instances_;
   double bvh_build_seconds_ = 0.0;
+  bool has_motion_ = false;
 };
 
 }  // namespace morpho

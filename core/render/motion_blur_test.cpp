@@ -1,0 +1,161 @@
+// Motion blur through the whole renderer: Embree's traversal at a ray's time and the shading
+// point built for it agree, and a moving or deforming emitter renders as the time average of its
+// positions (the box-filtered edge of a strip).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "render/integrator.h"
+#include "render/renderer.h"
+
+namespace morpho {
+namespace {
+
+Transform turn_z(float angle, Vec3 t) {
+  Transform m;
+  m.m[0][0] = std::cos(angle);
+  m.m[0][1] = -std::sin(angle);
+  m.m[1][0] = std::sin(angle);
+  m.m[1][1] = std::cos(angle);
+  m.m[0][3] = t.x;
+  m.m[1][3] = t.y;
+  m.m[2][3] = t.z;
+  return m;
+}
+
+struct Strip {  // x in [0, width], y in [-1, 1] at z = 0, facing +Z
+  std::vector<float> vertices;
+  std::vector<float> motion;  // steps of the deformed strip, when asked for
+  std::vector<uint32_t> triangles{0, 1, 2, 0, 2, 3};
+  explicit Strip(float width) : vertices{0, -1, 0, width, -1, 0, width, 1, 0, 0, 1, 0} {}
+  MeshArrays arrays() const {
+    MeshArrays a;
+    a.vertices = vertices.data();
+    a.num_vertices = 4;
+    a.triangles = triangles.data();
+    a.num_triangles = 2;
+    if (!motion.empty()) {
+      a.motion_vertices = motion.data();
+      a.motion_steps = uint32_t(motion.size() / 12);
+    }
+    return a;
+  }
+  // The strip translated along x by offset(step) at each step.
+  void deform(const std::vector<float>& offsets) {
+    for (float dx : offsets)
+      for (int v = 0; v < 4; ++v) {
+        motion.push_back(vertices[3 * v] + dx);
+        motion.push_back(vertices[3 * v + 1]);
+        motion.push_back(vertices[3 * v + 2]);
+      }
+  }
+};
+
+Material emitter() {
+  Material m;
+  m.elements.push_back(EmissionElement{Tint{Rgb(1.0f)}});
+  return m;
+}
+
+CameraDesc looking_down(int width) {
+  CameraDesc c;
+  c.projection = Projection::Orthographic;
+  c.ortho_scale = 4.0f;  // x in [-2, 2]
+  c.world_from_camera.m[2][3] = 5.0f;
+  c.resolution_x = width;
+  c.resolution_y = 4;
+  c.clip_end = 100.0f;
+  return c;
+}
+
+// Expected brightness of pixel column `i` of `width` over x in [-2, 2]: the fraction of
+// (position in the pixel, time) for which the strip [x0(t), x0(t) + w] covers the point.
+float covered_fraction(int i, int width, float w, float (*x0)(float)) {
+  const int n = 400;
+  double sum = 0.0;
+  for (int a = 0; a < n; ++a)
+    for (int b = 0; b < n; ++b) {
+      const float x = -2.0f + 4.0f * (i + (a + 0.5f) / n) / width, t = (b + 0.5f) / n;
+      sum += x >= x0(t) && x <= x0(t) + w;
+    }
+  return float(sum / (double(n) * n));
+}
+
+float linear_start(float t) { return -1.0f + 2.0f * t; }  // from x = -1 to x = 1 over the shutter
+
+void expect_row_matches(const RenderResult& r, float w, float (*x0)(float), float tolerance) {
+  for (int i = 0; i < r.width; ++i) {
+    const float got = r.passes.combined[(size_t(1) * r.width + i) * 4];
+    EXPECT_NEAR(got, covered_fraction(i, r.width, w, x0), tolerance) << "column " << i;
+  }
+}
+
+// The strip as an emitter seen from above, rendered at 256 samples without bounces.
+RenderResult render_strip(const Strip& strip, const std::vector<Transform>& motion) {
+  Scene scene;
+  InstanceDesc inst;
+  inst.mesh = scene.add_mesh("strip", strip.arrays());
+  inst.materials = {int32_t(scene.add_material(emitter()))};
+  inst.motion = motion;
+  scene.add_instance(inst);
+  scene.set_world({Rgb(0.0f), 1.0f});
+  scene.set_camera(looking_down(32));
+  RenderSettings settings;
+  settings.samples = 256;
+  settings.max_depth = 0;
+  RenderResult r = render(scene, settings);
+  EXPECT_EQ(scene.has_motion(), !motion.empty() || strip.arrays().motion_steps > 0);
+  return r;
+}
+
+TEST(MotionBlur, MovingInstanceRendersAsTheTimeAverageOfItsPositions) {
+  const Strip strip(0.5f);
+  const RenderResult r = render_strip(strip, {turn_z(0.0f, {-1, 0, 0}), turn_z(0.0f, {0, 0, 0}), turn_z(0.0f, {1, 0, 0})});
+  // 256 stratified time samples per pixel: the error of a 0/1 integrand stays below ~1/64.
+  expect_row_matches(r, 0.5f, linear_start, 0.02f);
+  // Without the motion keys the strip stays where its matrix puts it: the test can fail.
+  const RenderResult still = render_strip(strip, {});
+  EXPECT_GT(std::abs(still.passes.combined[(32 + 17) * 4] - r.passes.combined[(32 + 17) * 4]), 0.1f);
+}
+
+TEST(MotionBlur, DeformingMeshRendersAsTheTimeAverageOfItsSteps) {
+  Strip strip(0.5f);
+  strip.deform({-1.0f, 0.0f, 1.0f});
+  expect_row_matches(render_strip(strip, {}), 0.5f, linear_start, 0.02f);
+}
+
+TEST(MotionBlur, ShadingPointIsWhereEmbreeFoundTheHit) {
+  // A quad turning a quarter turn about Z while it moves and deforms: at every time the shading
+  // point (triangle_at) lies on the ray at the hit distance, and its normal is the plane's.
+  Strip strip(1.0f);
+  strip.deform({0.0f, 0.3f});
+  Scene scene;
+  const uint32_t mesh = scene.add_mesh("strip", strip.arrays());
+  InstanceDesc inst;
+  inst.mesh = mesh;
+  inst.motion = {turn_z(0.0f, {0, 0, 1}), turn_z(kPi / 4, {0.2f, 0, 1}), turn_z(kPi / 2, {0.4f, 0, 1})};
+  scene.add_instance(inst);
+  scene.set_camera(looking_down(8));
+  scene.prepare();
+  int hits = 0;
+  for (float time : {0.0f, 0.2f, 0.5f, 0.77f, 1.0f}) {
+    for (float x : {0.1f, 0.35f, 0.6f}) {
+      Ray ray;
+      ray.origin = {x, 0.2f, 4.0f};
+      ray.direction = {0.05f, 0.0f, -1.0f};
+      ray.time = time;
+      Hit hit;
+      if (!scene.embree().intersect(ray, hit)) continue;
+      ++hits;
+      SurfacePoint sp;
+      ASSERT_TRUE(surface_point_from_hit(scene, ray, hit, sp));
+      const Vec3 on_ray = ray.origin + ray.direction * hit.t;
+      EXPECT_NEAR(length(sp.p - on_ray), 0.0f, 2e-5f) << "time " << time << " x " << x;
+      EXPECT_NEAR(std::abs(sp.ng.z), 1.0f, 1e-5f);
+    }
+  }
+  EXPECT_GE(hits, 10);
+}
+
+}  // namespace
+}  // namespace morpho
