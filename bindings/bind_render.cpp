@@ -19,7 +19,7 @@ class PyScene {
  public:
   uint32_t add_mesh(const std::string& name, const py::object& vertices, const py::object& triangles,
                     const py::object& corner_normals, const py::object& corner_uvs,
-                    const py::object& material_indices) {
+                    const py::object& material_indices, const py::object& motion_vertices) {
     const py::array v = require_array<float>(vertices, "vertices", "float32", -1, 3);
     const py::array t = require_array<uint32_t>(triangles, "triangles", "uint32", -1, 3);
     MeshArrays a;
@@ -45,14 +45,32 @@ class PyScene {
       a.material_indices = static_cast<const uint32_t*>(m.data());
       keep.push_back(m);
     }
+    if (!motion_vertices.is_none()) {
+      // (steps, V, 3) float32: the deformed positions at the motion steps.
+      if (!py::isinstance<py::array_t<float>>(motion_vertices) ||
+          !py::reinterpret_borrow<py::array>(motion_vertices).dtype().is(py::dtype::of<float>())) {
+        throw py::value_error("motion_vertices: expected a float32 numpy array of shape (steps, V, 3)");
+      }
+      const py::array m = py::reinterpret_borrow<py::array>(motion_vertices);
+      if (m.ndim() != 3 || m.shape(0) < 2 || m.shape(1) != v.shape(0) || m.shape(2) != 3) {
+        throw py::value_error("motion_vertices: expected shape (steps >= 2, " + std::to_string(v.shape(0)) + ", 3), got " +
+                              shape_string(m));
+      }
+      if (!(m.flags() & py::array::c_style)) throw py::value_error("motion_vertices: must be C-contiguous");
+      a.motion_vertices = static_cast<const float*>(m.data());
+      a.motion_steps = uint32_t(m.shape(0));
+      a.motion_vertices_padded = has_readable_tail(m, 4);
+      keep.push_back(m);
+    }
     const uint32_t id = scene_.add_mesh(name, a);  // validates the index range (InputError)
     keep_alive_.insert(keep_alive_.end(), keep.begin(), keep.end());
     return id;
   }
 
   uint32_t add_instance(uint32_t mesh, const py::object& matrix, const std::vector<int32_t>& materials, int32_t object_id,
-                        const std::string& name, float terminator_offset) {
+                        const std::string& name, float terminator_offset, const py::object& motion) {
     InstanceDesc d;
+    d.motion = transforms_from_object(motion, "instance motion");
     d.name = name;
     d.terminator_offset = terminator_offset;
     d.mesh = mesh;
@@ -174,12 +192,15 @@ void bind_render(py::module_& m) {
       .def(py::init<>())
       .def("add_mesh", &PyScene::add_mesh, py::arg("name"), py::arg("vertices"), py::arg("triangles"),
            py::arg("corner_normals") = py::none(), py::arg("corner_uvs") = py::none(),
-           py::arg("material_indices") = py::none(),
-           "Adds a triangle mesh; the arrays are used in place and kept alive. Returns the mesh id.")
+           py::arg("material_indices") = py::none(), py::arg("motion_vertices") = py::none(),
+           "Adds a triangle mesh; the arrays are used in place and kept alive. motion_vertices (steps, V, 3) "
+           "float32: the deformed vertex positions at steps evenly spaced over the shutter (motion blur). "
+           "Returns the mesh id.")
       .def("add_instance", &PyScene::add_instance, py::arg("mesh"), py::arg("matrix"),
            py::arg("materials") = std::vector<int32_t>{}, py::arg("object_id") = 0, py::arg("name") = "",
-           py::arg("terminator_offset") = 0.1f,
-           "Places a mesh with a 4x4 world-from-object matrix; materials maps slots to material ids.")
+           py::arg("terminator_offset") = 0.1f, py::arg("motion") = py::none(),
+           "Places a mesh with a 4x4 world-from-object matrix; materials maps slots to material ids; motion: "
+           "world-from-object matrices at 2..129 times evenly spaced over the shutter (motion blur), or None.")
       .def("add_material", [](PyScene& s, const py::object& d) { return s.scene().add_material(material_from_dict(d, s.scene())); },
            py::arg("desc"), "Adds a material (a dict with a list of elements); returns its id.")
       .def("add_light", [](PyScene& s, const py::object& d) { s.scene().add_light(light_from_dict(d)); }, py::arg("desc"))

@@ -237,13 +237,43 @@ WorldDesc world_from_dict(const py::handle& desc) {
   return w;
 }
 
+std::vector<Transform> transforms_from_object(const py::handle& obj, const std::string& what) {
+  std::vector<Transform> out;
+  if (obj.is_none()) return out;
+  if (!py::isinstance<py::sequence>(obj) && !py::isinstance<py::array>(obj)) {
+    throw py::value_error(what + ": expected a sequence of 4x4 matrices");
+  }
+  const py::sequence seq = py::reinterpret_borrow<py::sequence>(obj);
+  for (size_t i = 0; i < size_t(py::len(seq)); ++i) {
+    out.push_back(transform_from_object(seq[i], what + " key " + std::to_string(i)));
+  }
+  return out;
+}
+
+namespace {
+
+PanoramaType panorama_type_from_string(const DictReader& d) {
+  const std::string t = d.get_string("panorama_type", "FISHEYE_EQUISOLID");  // Cycles' default
+  if (t == "EQUIRECTANGULAR") return PanoramaType::Equirectangular;
+  if (t == "FISHEYE_EQUIDISTANT") return PanoramaType::FisheyeEquidistant;
+  if (t == "FISHEYE_EQUISOLID") return PanoramaType::FisheyeEquisolid;
+  if (t == "FISHEYE_LENS_POLYNOMIAL") return PanoramaType::FisheyeLensPolynomial;
+  if (t == "MIRRORBALL") return PanoramaType::MirrorBall;
+  if (t == "EQUIANGULAR_CUBEMAP_FACE") return PanoramaType::EquiangularCubemapFace;
+  d.fail("panorama_type", "must be EQUIRECTANGULAR, FISHEYE_EQUIDISTANT, FISHEYE_EQUISOLID, FISHEYE_LENS_POLYNOMIAL, "
+                          "MIRRORBALL or EQUIANGULAR_CUBEMAP_FACE (got '" + t + "')");
+}
+
+}  // namespace
+
 CameraDesc camera_from_dict(const py::handle& desc) {
   const DictReader d(desc, "camera");
   CameraDesc c;
   const std::string type = d.get_string("type", "PERSP");
   if (type == "PERSP") c.projection = Projection::Perspective;
   else if (type == "ORTHO") c.projection = Projection::Orthographic;
-  else d.fail("type", "must be PERSP or ORTHO (got '" + type + "'; panoramic cameras are not supported)");
+  else if (type == "PANO") c.projection = Projection::Panoramic;
+  else d.fail("type", "must be PERSP, ORTHO or PANO (got '" + type + "')");
   c.world_from_camera = d.get_transform("matrix");
   c.lens_mm = d.get_float("lens", c.lens_mm);
   c.sensor_width_mm = d.get_float("sensor_width", c.sensor_width_mm);
@@ -263,6 +293,39 @@ CameraDesc camera_from_dict(const py::handle& desc) {
   c.resolution_percentage = d.get_int("resolution_percentage", 100);
   c.pixel_aspect_x = d.get_float("pixel_aspect_x", 1.0f);
   c.pixel_aspect_y = d.get_float("pixel_aspect_y", 1.0f);
+
+  // Panoramic cameras: Cycles 3.4's camera.data.cycles settings, Blender's names.
+  PanoramaDesc& p = c.panorama;
+  p.type = panorama_type_from_string(d);
+  p.fisheye_fov = d.get_float("fisheye_fov", p.fisheye_fov);
+  p.fisheye_lens_mm = d.get_float("fisheye_lens", p.fisheye_lens_mm);
+  p.latitude_min = d.get_float("latitude_min", p.latitude_min);
+  p.latitude_max = d.get_float("latitude_max", p.latitude_max);
+  p.longitude_min = d.get_float("longitude_min", p.longitude_min);
+  p.longitude_max = d.get_float("longitude_max", p.longitude_max);
+  static const char* const kPolynomial[5] = {"fisheye_polynomial_k0", "fisheye_polynomial_k1", "fisheye_polynomial_k2",
+                                             "fisheye_polynomial_k3", "fisheye_polynomial_k4"};
+  for (int i = 0; i < 5; ++i) p.polynomial[i] = d.get_float(kPolynomial[i], p.polynomial[i]);
+
+  // Depth of field: Blender's camera.data.dof; focus_distance along the view axis (the export
+  // measures a focus object there).
+  DepthOfField& dof = c.dof;
+  dof.enabled = d.get_bool("use_dof", false);
+  dof.focus_distance = d.get_float("focus_distance", dof.focus_distance);
+  dof.fstop = d.get_float("aperture_fstop", dof.fstop);
+  dof.blades = d.get_int("aperture_blades", dof.blades);
+  dof.rotation = d.get_float("aperture_rotation", dof.rotation);
+  dof.ratio = d.get_float("aperture_ratio", dof.ratio);
+
+  // Motion blur: camera keys over the shutter, and the shutter curve.
+  c.motion = transforms_from_object(d.get("motion"), "camera: 'motion'");
+  if (d.has("shutter_curve")) {
+    try {
+      c.shutter_curve = py::cast<std::vector<float>>(d.get("shutter_curve"));
+    } catch (const py::cast_error&) {
+      d.fail("shutter_curve", "must be a sequence of numbers");
+    }
+  }
   return c;
 }
 

@@ -5,6 +5,7 @@
 #include <pybind11/pybind11.h>
 
 #include <string>
+#include <vector>
 
 #include "render/camera.h"
 #include "render/light.h"
@@ -37,6 +38,8 @@ class DictReader {
 };
 
 Transform transform_from_object(const py::handle& obj, const std::string& what);
+// A sequence of 4x4 matrices (motion keys); empty for None.
+std::vector<Transform> transforms_from_object(const py::handle& obj, const std::string& what);
 // Adds the spectra and films the material refers to to `scene`.
 Material material_from_dict(const py::handle& desc, Scene& scene);
 LightDesc light_from_dict(const py::handle& desc);

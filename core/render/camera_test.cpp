@@ -284,7 +284,7 @@ CameraDesc panoramic(PanoramaType type, int w, int h) {
 TEST(CameraPanorama, ImageCentreLooksAlongTheViewAxisForEveryType) {
   for (PanoramaType type : {PanoramaType::Equirectangular, PanoramaType::FisheyeEquidistant,
                             PanoramaType::FisheyeEquisolid, PanoramaType::FisheyeLensPolynomial,
-                            PanoramaType::MirrorBall}) {
+                            PanoramaType::MirrorBall, PanoramaType::EquiangularCubemapFace}) {
     const Camera cam(panoramic(type, 64, 64));
     const Ray centre = cam.generate_ray(32.0f, 32.0f);
     EXPECT_NEAR(centre.direction.z, -1.0f, 1e-5f) << int(type);
@@ -316,7 +316,7 @@ TEST(CameraPanorama, EquirectangularCameraRendersAnEnvironmentMapAsItIs) {
 TEST(CameraPanorama, PixelsRoundTripThroughWorldDirections) {
   for (PanoramaType type : {PanoramaType::Equirectangular, PanoramaType::FisheyeEquidistant,
                             PanoramaType::FisheyeEquisolid, PanoramaType::FisheyeLensPolynomial,
-                            PanoramaType::MirrorBall}) {
+                            PanoramaType::MirrorBall, PanoramaType::EquiangularCubemapFace}) {
     CameraDesc desc = panoramic(type, 96, 64);
     desc.shift_x = 0.05f;
     desc.world_from_camera.m[0][0] = std::cos(0.4f);  // turned about Y, moved

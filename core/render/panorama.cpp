@@ -81,6 +81,13 @@ bool Panorama::direction_from_uv(Vec2 uv, Vec3& d) const {
       d = n * (2.0f * dot(n, incoming)) - incoming;
       return true;
     }
+    case PanoramaType::EquiangularCubemapFace: {
+      // Angles, not tangents, are uniform over the face: 90 degrees across each axis.
+      const float a = std::tan((1.0f - uv.x) * 0.5f * kPi - 0.25f * kPi);
+      const float b = std::tan(uv.y * 0.5f * kPi - 0.25f * kPi);
+      d = normalize(Vec3(1.0f, a, b));
+      return true;
+    }
   }
   return false;
 }
@@ -140,6 +147,13 @@ bool Panorama::uv_from_direction(Vec3 d, Vec2& uv) const {
       const float hl = length(h);
       if (!(hl > 1e-6f)) return false;  // straight behind the ball
       uv = {0.5f * (h.x / hl + 1.0f), 0.5f * (h.z / hl + 1.0f)};
+      return true;
+    }
+    case PanoramaType::EquiangularCubemapFace: {
+      if (!(d.x > 0.0f)) return false;
+      const float u = 1.0f - (std::atan2(d.y, d.x) * 2.0f / kPi + 0.5f), v = std::atan2(d.z, d.x) * 2.0f / kPi + 0.5f;
+      if (u < 0.0f || u > 1.0f || v < 0.0f || v > 1.0f) return false;
+      uv = {u, v};
       return true;
     }
   }

@@ -12,7 +12,14 @@
 
 namespace morpho {
 
-enum class PanoramaType { Equirectangular, FisheyeEquidistant, FisheyeEquisolid, FisheyeLensPolynomial, MirrorBall };
+enum class PanoramaType {
+  Equirectangular,
+  FisheyeEquidistant,
+  FisheyeEquisolid,
+  FisheyeLensPolynomial,
+  MirrorBall,
+  EquiangularCubemapFace,  // one face of an equi-angular cube map (90 degrees each way)
+};
 
 struct PanoramaDesc {
   PanoramaType type = PanoramaType::Equirectangular;

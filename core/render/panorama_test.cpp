@@ -33,7 +33,8 @@ TEST(Panorama, EveryTypeRoundTripsFilmPositionsInsideTheLens) {
   wide_fisheye.fisheye_fov = 1.5f * kPi;  // beyond a hemisphere
   const PanoramaDesc descs[] = {of_type(PanoramaType::Equirectangular), narrow, wide_fisheye,
                                 of_type(PanoramaType::FisheyeEquidistant), of_type(PanoramaType::FisheyeEquisolid),
-                                of_type(PanoramaType::FisheyeLensPolynomial), of_type(PanoramaType::MirrorBall)};
+                                of_type(PanoramaType::FisheyeLensPolynomial), of_type(PanoramaType::MirrorBall),
+                                of_type(PanoramaType::EquiangularCubemapFace)};
   for (const PanoramaDesc& desc : descs) {
     const Panorama pano(desc, 36.0f, 24.0f);
     int inside = 0;

@@ -140,22 +140,74 @@ def test_camera_scale_is_removed_and_translation_kept():
 
 
 def test_camera_errors_and_defaults():
-    with pytest.raises(ExportError, match="panoramic"):
-        camera.camera_desc("Cam", np.eye(4), blender_camera(type="PANO"), RENDER)
     with pytest.raises(ExportError, match="zero scale"):
         camera.camera_desc("Cam", np.diag([0.0, 1.0, 1.0, 1.0]), blender_camera(), RENDER)
     desc = camera.camera_desc("Empty", np.eye(4), None, RENDER)  # an Empty as the scene camera
     assert desc["lens"] == 50.0 and desc["sensor_fit"] == "AUTO" and desc["type"] == "PERSP"
+    assert camera.depth_of_field("Empty", None, np.eye(4)) == ({"use_dof": False}, [])
 
 
-def test_unsupported_camera_and_render_settings_warn():
-    cam = blender_camera(dof=SimpleNamespace(use_dof=True))
-    blurred = SimpleNamespace(use_motion_blur=True)
-    warnings = camera.camera_warnings("Cam", cam, blurred)
-    assert len(warnings) == 2 and "Depth of Field" in warnings[0] and "Motion Blur" in warnings[1]
-    plain = SimpleNamespace(use_motion_blur=False)
-    assert camera.camera_warnings("Cam", blender_camera(dof=SimpleNamespace(use_dof=False)), plain) == []
-    assert camera.camera_warnings("Empty", None, plain) == []
+def cycles_camera(**fields):
+    values = dict(camera.PANORAMA_DEFAULTS, panorama_type="EQUIRECTANGULAR")
+    values.update(fields)
+    return SimpleNamespace(**values)
+
+
+def test_panoramic_camera_reads_cycles_settings():
+    cam = blender_camera(type="PANO", cycles=cycles_camera(latitude_min=-0.5, longitude_max=2.0))
+    params, warnings = camera.panorama_params("Cam", cam)
+    assert params["panorama_type"] == "EQUIRECTANGULAR" and warnings == []
+    assert params["latitude_min"] == -0.5 and params["longitude_max"] == 2.0
+    assert set(params) == set(camera.PANORAMA_DEFAULTS)
+    # An empty latitude range renders (one latitude over the whole image) and says so.
+    params, warnings = camera.panorama_params("Cam", blender_camera(
+        type="PANO", cycles=cycles_camera(latitude_min=0.3, latitude_max=0.3)))
+    assert len(warnings) == 1 and "latitude range is empty" in warnings[0] and "17.1887" in warnings[0]
+    # Without Cycles' properties: Cycles' defaults, with a warning.
+    params, warnings = camera.panorama_params("Cam", blender_camera(type="PANO"))
+    assert params["panorama_type"] == "FISHEYE_EQUISOLID" and "Cycles add-on" in warnings[0]
+    with pytest.raises(ExportError, match="panorama type"):
+        camera.panorama_params("Cam", blender_camera(type="PANO", cycles=cycles_camera(panorama_type="CUBE")))
+
+
+def dof(**fields):
+    values = dict(use_dof=True, focus_distance=3.0, aperture_fstop=2.8, aperture_blades=5,
+                  aperture_rotation=0.2, aperture_ratio=1.5)
+    values.update(fields)
+    return SimpleNamespace(**values)
+
+
+def test_depth_of_field_passes_blenders_settings():
+    keys, warnings = camera.depth_of_field("Cam", blender_camera(dof=dof()), np.eye(4))
+    assert warnings == []
+    assert keys == {"use_dof": True, "focus_distance": 3.0, "aperture_fstop": 2.8, "aperture_blades": 5,
+                    "aperture_rotation": pytest.approx(0.2), "aperture_ratio": 1.5}
+    off = camera.depth_of_field("Cam", blender_camera(dof=dof(use_dof=False)), np.eye(4))
+    assert off == ({"use_dof": False}, [])
+
+
+def test_focus_object_distance_is_along_the_view_axis():
+    cam = np.eye(4)
+    cam[:3, 3] = (1.0, 2.0, 5.0)  # looking down -Z
+    target = np.eye(4)
+    target[:3, 3] = (4.0, -3.0, 1.0)  # 4 in front, off to the side
+    keys, warnings = camera.depth_of_field("Cam", blender_camera(dof=dof()), cam, target, "Bug")
+    assert keys["focus_distance"] == pytest.approx(4.0) and warnings == []
+    target[2, 3] = 7.0  # 2 behind: Cycles focuses at the absolute distance
+    keys, warnings = camera.depth_of_field("Cam", blender_camera(dof=dof()), cam, target, "Bug")
+    assert keys["focus_distance"] == pytest.approx(2.0)
+    assert len(warnings) == 1 and "'Bug' is behind the camera" in warnings[0]
+
+
+def test_bad_apertures_render_as_cycles_with_a_message():
+    keys, warnings = camera.depth_of_field("Cam", blender_camera(dof=dof(aperture_fstop=0.0)), np.eye(4))
+    assert keys["aperture_fstop"] == camera.CYCLES_MIN_FSTOP and "F-Stop 0" in warnings[0]
+    keys, warnings = camera.depth_of_field("Cam", blender_camera(dof=dof(focus_distance=0.0)), np.eye(4))
+    assert keys["focus_distance"] == camera.CYCLES_MIN_FOCUS and "Focus Distance is 0" in warnings[0]
+    target = np.eye(4)  # the focus object in the camera's plane
+    target[0, 3] = 3.0
+    keys, warnings = camera.depth_of_field("Cam", blender_camera(dof=dof()), np.eye(4), target, "Flat")
+    assert keys["focus_distance"] == camera.CYCLES_MIN_FOCUS and "'Flat' lies in the camera's plane" in warnings[0]
 
 
 def morpho_settings(**changes):

@@ -53,12 +53,13 @@ def build_scene(core, data, warn=None):
             corner_normals=mesh.corner_normals,
             corner_uvs=mesh.corner_uvs,
             material_indices=mesh.material_indices,
+            motion_vertices=mesh.motion_vertices,
         )
     for instance in data.instances:
         slots = [-1 if key is None else material_ids[key] for key in instance.material_keys]
         scene.add_instance(mesh_handles[instance.mesh_key], instance.matrix,
                            materials=slots, object_id=instance.object_id, name=instance.name,
-                           terminator_offset=instance.terminator_offset)
+                           terminator_offset=instance.terminator_offset, motion=instance.motion)
     for index, light in enumerate(data.lights):
         what = f"Light '{light['name']}'" if "name" in light else f"light {index + 1}"
         _without_spectrum(scene.add_light, light, what, warn)

@@ -136,7 +136,7 @@ class RenderSession:
         self.status("Exporting scene")
         camera = engine.camera_override or self.depsgraph.scene.camera
         data = self._timed("export", export_scene, self.depsgraph, camera, should_stop=self.cancelled,
-                           blend_path=self.blend_path, layer=self.layer_suffix())
+                           blend_path=self.blend_path, layer=self.layer_suffix(), frame_set=engine.frame_set)
         for text in data.warnings:
             self.report.warning(text)
         if not data.instances:

@@ -10,7 +10,7 @@ import os
 
 import numpy as np
 
-from . import blender_nodes, camera, lights, materials, meshes, settings, world
+from . import blender_nodes, camera, lights, materials, meshes, motion, settings, world
 from .blender_props import plain_from_rna
 from .scene_data import ExportError, InstanceData, SceneData, Warnings
 
@@ -43,12 +43,69 @@ def _morpho_settings(datablock):
     return None if settings_group is None else plain_from_rna(settings_group)
 
 
+def _instance_key(instance):
+    """Identity of an object instance across frames: the object, and for instances (Geometry
+    Nodes, collections, particles) the instancer and the persistent id, as Cycles' ObjectKey."""
+    obj = instance.object.original
+    if instance.is_instance and instance.parent is not None:
+        return (instance.parent.original.name_full, obj.name_full, tuple(instance.persistent_id))
+    return (obj.name_full,)
+
+
+def _cycles_object(obj):
+    cycles = getattr(obj, "cycles", None)
+    return (bool(getattr(cycles, "use_motion_blur", True)), int(getattr(cycles, "motion_steps", 1)),
+            bool(getattr(cycles, "use_deform_motion", True)))
+
+
+def _motion_keys(instance):
+    """(keys, deform) of an instance: Cycles' object_motion_steps and object_use_deform_motion
+    (both the object's and its instancer's Motion Blur settings)."""
+    use, steps, deform = _cycles_object(instance.object)
+    parent = None
+    if instance.is_instance and instance.parent is not None:
+        parent_use, parent_steps, parent_deform = _cycles_object(instance.parent)
+        parent = (parent_use, parent_steps)
+        deform = deform and parent_deform
+    return motion.motion_keys(use, steps, parent), deform
+
+
+class _MotionPlan:
+    """What the shutter times must record: object matrices per instance key, deformed vertices
+    per mesh key, the camera's matrix."""
+
+    def __init__(self, frame, subframe, shutter, position):
+        self.frame, self.subframe = frame, subframe
+        self.shutter, self.position = shutter, position
+        self.instances = {}   # instance key -> (index in data.instances, relative times)
+        self.meshes = {}      # mesh key -> (relative times, object name)
+        self.camera_times = [0.0]
+        self.matrices = {}    # (instance key, time) -> matrix
+        self.vertices = {}    # (mesh key, time) -> (V, 3) float32
+        self.topology = {}    # mesh key -> message, when the vertex count changes
+        self.camera_matrices = {}
+
+    def times(self):
+        every = set(self.camera_times)
+        for _, times in self.instances.values():
+            every.update(times)
+        for times, _ in self.meshes.values():
+            every.update(times)
+        every.discard(0.0)
+        return sorted(every)
+
+    def frame_of(self, relative_time):
+        return motion.frame_at(self.frame, self.subframe, self.shutter, self.position, relative_time)
+
+
 class _SceneExporter:
     def __init__(self, base_dir=None):
         self.data = SceneData()
         self.warnings = Warnings()
         self.base_dir = base_dir   # folder of the .blend file, for '//' paths
         self._mesh_keys = {}       # geometry identity -> key in data.meshes, or None when empty
+        self.plan = None           # _MotionPlan when motion blur is on
+        self.scene = None          # the original scene, for is_deform_modified
 
     def graph(self, tree):
         return blender_nodes.graph_from_node_tree(tree, self.base_dir)
@@ -88,6 +145,14 @@ class _SceneExporter:
         mesh_key = self._mesh_key(obj, len(slots))
         if mesh_key is None:
             return
+        if self.plan is not None:
+            keys, deform = _motion_keys(instance)
+            if keys:
+                times = motion.relative_times(keys)
+                self.plan.instances[_instance_key(instance)] = (len(self.data.instances), times)
+                if deform and mesh_key not in self.plan.meshes and \
+                        obj.original.is_deform_modified(self.scene, "RENDER"):
+                    self.plan.meshes[mesh_key] = (times, obj.name)
         self.data.instances.append(InstanceData(
             mesh_key=mesh_key,
             matrix=_matrix(instance.matrix_world),
@@ -125,21 +190,97 @@ class _SceneExporter:
                               "(Properties > Scene > Camera)")
         cam = camera_object.evaluated_get(depsgraph)
         data = cam.data if cam.type == "CAMERA" else None
-        self.data.camera = camera.camera_desc(cam.name, _matrix(cam.matrix_world), data, render)
+        matrix = _matrix(cam.matrix_world)
+        desc = camera.camera_desc(cam.name, matrix, data, render)
+        if data is not None and data.type == "PANO":
+            desc["type"] = "PANO"
+            params, warnings = camera.panorama_params(cam.name, data)
+            desc.update(params)
+            self.warnings.extend(warnings)
+        focus = _focus_target(data, depsgraph)
+        dof, warnings = camera.depth_of_field(cam.name, data, matrix, *focus)
+        desc.update(dof)
+        self.warnings.extend(warnings)
+        self.data.camera = desc
         self.warnings.extend(camera.camera_warnings(cam.name, data, render))
+        if self.plan is not None:
+            use, steps, _ = _cycles_object(cam)
+            self.plan.camera_times = motion.relative_times(motion.motion_keys(use, steps))
+
+    def record_motion_time(self, depsgraph, camera_object, relative_time, should_stop):
+        """At one shutter time (Blender already moved there): the matrices and deformed vertices
+        the plan asks for."""
+        plan = self.plan
+        if relative_time in plan.camera_times:
+            cam = camera_object.evaluated_get(depsgraph)
+            plan.camera_matrices[relative_time] = camera.matrix_without_scale(_matrix(cam.matrix_world))
+        wanted_meshes = {key for key, (times, _) in plan.meshes.items()
+                         if relative_time in times and key not in plan.topology}
+        for count, instance in enumerate(depsgraph.object_instances):
+            if should_stop is not None and count % _CANCEL_CHECK_INTERVAL == 0 and should_stop():
+                raise ExportCancelled()
+            if instance.object.type != "MESH" or (not instance.is_instance and not instance.show_self):
+                continue
+            key = _instance_key(instance)
+            entry = plan.instances.get(key)
+            if entry is None:
+                continue
+            index, times = entry
+            if relative_time in times:
+                plan.matrices[(key, relative_time)] = _matrix(instance.matrix_world)
+            mesh_key = self.data.instances[index].mesh_key
+            if mesh_key in wanted_meshes:
+                wanted_meshes.discard(mesh_key)
+                self._record_vertices(mesh_key, instance.object.data, relative_time)
+
+    def _record_vertices(self, mesh_key, mesh, relative_time):
+        plan = self.plan
+        center = self.data.meshes[mesh_key].vertices
+        count = len(mesh.vertices)
+        if count != len(center):
+            plan.topology[mesh_key] = motion.topology_warning(plan.meshes[mesh_key][1], len(center), count)
+            return
+        co = np.empty(count * 3, dtype=np.float32)
+        mesh.vertices.foreach_get("co", co)
+        plan.vertices[(mesh_key, relative_time)] = co.reshape(count, 3)
+
+    def finish_motion(self):
+        """Motion keys and deformation steps from what the shutter times recorded."""
+        plan = self.plan
+        for key, (index, times) in plan.instances.items():
+            instance = self.data.instances[index]
+            if all((key, t) in plan.matrices for t in times if t != 0.0):
+                instance.motion = motion.stacked_keys(instance.matrix, {t: plan.matrices[(key, t)] for t in times
+                                                                        if t != 0.0}, times)
+        for mesh_key, (times, _) in plan.meshes.items():
+            if mesh_key in plan.topology:
+                self.warnings.add(plan.topology[mesh_key])
+                continue
+            if all((mesh_key, t) in plan.vertices for t in times if t != 0.0):
+                mesh = self.data.meshes[mesh_key]
+                mesh.motion_vertices = motion.stacked_vertices(
+                    mesh.vertices, {t: plan.vertices[(mesh_key, t)] for t in times if t != 0.0}, times)
+        if len(plan.camera_times) > 1 and all(t in plan.camera_matrices for t in plan.camera_times if t != 0.0):
+            keys = motion.stacked_keys(self.data.camera["matrix"], plan.camera_matrices, plan.camera_times)
+            if keys is not None:
+                self.data.camera["motion"] = keys
 
 
-def export_scene(depsgraph, camera_object, should_stop=None, blend_path="", layer=""):
-    """SceneData for an evaluated (render) depsgraph.
+def _focus_target(camera_data, depsgraph):
+    """(world matrix, name) of the camera's focus object (or its focus bone), or (None, None)."""
+    dof = getattr(camera_data, "dof", None)
+    target = getattr(dof, "focus_object", None) if dof is not None and dof.use_dof else None
+    if target is None:
+        return None, None
+    target = target.evaluated_get(depsgraph)
+    matrix = _matrix(target.matrix_world)
+    bone = getattr(dof, "focus_subtarget", "")
+    if bone and target.pose is not None and bone in target.pose.bones:
+        matrix = matrix @ _matrix(target.pose.bones[bone].matrix)
+    return matrix, target.name
 
-    camera_object: the camera to render from (RenderEngine.camera_override or scene.camera).
-    should_stop: optional callable; when it returns True the export raises ExportCancelled.
-    blend_path: bpy.data.filepath ('' for an unsaved file), for '//' paths.
-    layer: the view layer's name for per-layer output files ('' when one layer renders).
-    """
-    exporter = _SceneExporter(os.path.dirname(blend_path) if blend_path else None)
-    scene = depsgraph.scene
-    exporter.add_camera(depsgraph, camera_object, scene.render)
+
+def _walk(exporter, depsgraph, should_stop):
     for count, instance in enumerate(depsgraph.object_instances):
         if should_stop is not None and count % _CANCEL_CHECK_INTERVAL == 0 and should_stop():
             raise ExportCancelled()
@@ -153,8 +294,69 @@ def export_scene(depsgraph, camera_object, should_stop=None, blend_path="", laye
         elif obj.type in _NOT_RENDERED:
             exporter.warnings.add(f"Morpho does not render {_NOT_RENDERED[obj.type]} yet: "
                                   f"'{obj.name}' is skipped")
-    exporter.add_world(scene.world)
-    exporter.data.settings = settings.render_settings(scene.morpho, scene.render, frame=scene.frame_current,
+
+
+def motion_blur_settings(scene):
+    """(on, shutter frames, position, shutter curve samples or None, messages) of a scene."""
+    render = scene.render
+    cycles = getattr(scene, "cycles", None)
+    position = str(getattr(cycles, "motion_blur_position", "CENTER"))
+    rolling = str(getattr(cycles, "rolling_shutter_type", "NONE"))
+    shutter = float(render.motion_blur_shutter)
+    on, messages = motion.shutter_problems(bool(render.use_motion_blur), shutter, position, rolling)
+    curve = None
+    if on:
+        mapping = render.motion_blur_shutter_curve
+        mapping.initialize()
+        curve = motion.shutter_curve_samples(lambda x: mapping.evaluate(mapping.curves[0], x))
+        if curve is None:
+            messages.append("the Motion Blur shutter curve is zero everywhere: using a flat curve")
+    if position not in motion.POSITIONS:
+        position = "CENTER"
+    return on, shutter, position, curve, messages
+
+
+def export_scene(depsgraph, camera_object, should_stop=None, blend_path="", layer="", frame_set=None):
+    """SceneData for an evaluated (render) depsgraph.
+
+    camera_object: the camera to render from (RenderEngine.camera_override or scene.camera).
+    should_stop: optional callable; when it returns True the export raises ExportCancelled.
+    blend_path: bpy.data.filepath ('' for an unsaved file), for '//' paths.
+    layer: the view layer's name for per-layer output files ('' when one layer renders).
+    frame_set: RenderEngine.frame_set (frame, subframe), to evaluate the scene at the shutter's
+    times for motion blur as Cycles does; without it motion blur is off (with a warning). The
+    frame is always restored.
+    """
+    exporter = _SceneExporter(os.path.dirname(blend_path) if blend_path else None)
+    scene = depsgraph.scene
+    frame, subframe = int(scene.frame_current), float(scene.frame_subframe)
+    blur, shutter, position, curve, messages = motion_blur_settings(scene)
+    exporter.warnings.extend(messages)
+    if blur and frame_set is None:
+        exporter.warnings.add("Motion Blur needs the render engine to move through the shutter; "
+                              "rendering without it")
+        blur = False
+    exporter.scene = scene
+    if blur:
+        exporter.plan = _MotionPlan(frame, subframe, shutter, position)
+    try:
+        if blur and position != "CENTER":
+            frame_set(*exporter.plan.frame_of(0.0))  # the shutter's middle, as Cycles syncs it
+        exporter.add_camera(depsgraph, camera_object, scene.render)
+        _walk(exporter, depsgraph, should_stop)
+        exporter.add_world(scene.world)
+        if blur:
+            for relative_time in exporter.plan.times():
+                frame_set(*exporter.plan.frame_of(relative_time))
+                exporter.record_motion_time(depsgraph, camera_object, relative_time, should_stop)
+    finally:
+        if blur:
+            frame_set(frame, subframe)
+    if blur:
+        exporter.finish_motion()
+        if curve is not None:
+            exporter.data.camera["shutter_curve"] = curve
+    exporter.data.settings = settings.render_settings(scene.morpho, scene.render, frame=frame,
                                                       base_dir=exporter.base_dir, layer=layer)
     exporter.data.warnings = exporter.warnings.messages
     return exporter.data

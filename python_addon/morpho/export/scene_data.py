@@ -20,6 +20,7 @@ class MeshData:
     corner_normals: Optional[np.ndarray] = None    # float32 (T*3, 3); None: flat shading
     corner_uvs: Optional[np.ndarray] = None        # float32 (T*3, 2)
     material_indices: Optional[np.ndarray] = None  # uint32 (T,); None: slot 0 everywhere
+    motion_vertices: Optional[np.ndarray] = None   # float32 (steps, V, 3) over the shutter; None: no deformation
 
     @property
     def num_triangles(self):
@@ -36,6 +37,7 @@ class InstanceData:
     object_id: int = 0                       # Blender's pass_index (object-index pass)
     name: str = ""                           # the object's name, for the core's warnings
     terminator_offset: float = 0.1           # Blender's Shadow Terminator Geometry Offset
+    motion: Optional[np.ndarray] = None      # float64 (keys, 4, 4) over the shutter; None: static
 
 
 @dataclass

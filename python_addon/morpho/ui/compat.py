@@ -11,10 +11,12 @@ ENGINE = "MORPHO"
 
 # Built-in panels that draw the settings Morpho exports: light (colour, power, radius, angle,
 # shape; spot shape below it), material slots and surface (node inputs or viewport colour),
-# world surface.
+# world surface, the camera's depth of field (Blender's own dof settings, as Cycles reads them).
 EXTRA_PANELS = (
     "DATA_PT_EEVEE_light",
     "DATA_PT_spot",
+    "DATA_PT_camera_dof",
+    "DATA_PT_camera_dof_aperture",
     "EEVEE_MATERIAL_PT_context_material",
     "EEVEE_MATERIAL_PT_surface",
     "EEVEE_WORLD_PT_surface",

@@ -1,4 +1,5 @@
-"""Morpho's own panels in Properties > Render."""
+"""Morpho's own panels in Properties > Render, and the motion blur and panoramic camera settings
+Morpho reads from Cycles' properties (object.cycles, camera.data.cycles, scene.cycles)."""
 
 import bpy
 
@@ -50,11 +51,117 @@ class RENDER_PT_morpho_performance(MorphoRenderPanel, bpy.types.Panel):
     properties = (("scene.morpho", "threads", None),)
 
 
+class RENDER_PT_morpho_motion_blur(MorphoRenderPanel, bpy.types.Panel):
+    """Blender's motion blur settings with Cycles' shutter position, as Cycles draws them."""
+    bl_label = "Motion Blur"
+    bl_options = {"DEFAULT_CLOSED"}
+
+    def draw_header(self, context):
+        self.layout.prop(context.scene.render, "use_motion_blur", text="")
+
+    def draw(self, context):
+        layout = self.layout
+        layout.use_property_split = True
+        layout.use_property_decorate = False
+        scene = context.scene
+        layout.active = scene.render.use_motion_blur
+        col = layout.column()
+        cycles = getattr(scene, "cycles", None)
+        if cycles is not None:  # Cycles' property; Cycles is bundled with Blender
+            col.prop(cycles, "motion_blur_position", text="Position")
+        col.prop(scene.render, "motion_blur_shutter")
+
+
+class RENDER_PT_morpho_motion_blur_curve(MorphoRenderPanel, bpy.types.Panel):
+    bl_label = "Shutter Curve"
+    bl_parent_id = "RENDER_PT_morpho_motion_blur"
+    bl_options = {"DEFAULT_CLOSED"}
+
+    def draw(self, context):
+        layout = self.layout
+        layout.active = context.scene.render.use_motion_blur
+        layout.template_curve_mapping(context.scene.render, "motion_blur_shutter_curve")
+
+
+class OBJECT_PT_morpho_motion_blur(bpy.types.Panel):
+    """An object's motion steps and deformation blur (Cycles' object settings, which Morpho reads)."""
+    bl_label = "Motion Blur"
+    bl_space_type = "PROPERTIES"
+    bl_region_type = "WINDOW"
+    bl_context = "object"
+    bl_options = {"DEFAULT_CLOSED"}
+    COMPAT_ENGINES = {"MORPHO"}
+
+    @classmethod
+    def poll(cls, context):
+        obj = context.object
+        return (context.engine in cls.COMPAT_ENGINES and obj is not None and hasattr(obj, "cycles")
+                and (obj.type in {"MESH", "CURVE", "SURFACE", "FONT", "META", "CAMERA"}
+                     or (obj.instance_type == "COLLECTION" and obj.instance_collection is not None)))
+
+    def draw_header(self, context):
+        self.layout.active = context.scene.render.use_motion_blur
+        self.layout.prop(context.object.cycles, "use_motion_blur", text="")
+
+    def draw(self, context):
+        layout = self.layout
+        layout.use_property_split = True
+        obj = context.object
+        layout.active = context.scene.render.use_motion_blur and obj.cycles.use_motion_blur
+        col = layout.column()
+        col.prop(obj.cycles, "motion_steps", text="Steps")
+        if obj.type != "CAMERA":
+            col.prop(obj.cycles, "use_deform_motion", text="Deformation")
+
+
+class DATA_PT_morpho_panorama(bpy.types.Panel):
+    """Cycles' panoramic camera settings (camera.data.cycles) in the Lens panel, for Morpho."""
+    bl_label = "Panoramic"
+    bl_space_type = "PROPERTIES"
+    bl_region_type = "WINDOW"
+    bl_context = "data"
+    bl_parent_id = "DATA_PT_lens"
+    COMPAT_ENGINES = {"MORPHO"}
+
+    @classmethod
+    def poll(cls, context):
+        cam = context.camera
+        return context.engine in cls.COMPAT_ENGINES and cam is not None and cam.type == "PANO"
+
+    def draw(self, context):
+        layout = self.layout
+        layout.use_property_split = True
+        ccam = getattr(context.camera, "cycles", None)
+        if ccam is None:
+            layout.label(text="Panoramic settings need the Cycles add-on enabled", icon="ERROR")
+            return
+        col = layout.column()
+        col.prop(ccam, "panorama_type")
+        kind = ccam.panorama_type
+        if kind == "FISHEYE_EQUIDISTANT":
+            col.prop(ccam, "fisheye_fov")
+        elif kind == "FISHEYE_EQUISOLID":
+            col.prop(ccam, "fisheye_lens", text="Lens")
+            col.prop(ccam, "fisheye_fov")
+        elif kind == "EQUIRECTANGULAR":
+            sub = col.column(align=True)
+            sub.prop(ccam, "latitude_min", text="Latitude Min")
+            sub.prop(ccam, "latitude_max", text="Max")
+            sub = col.column(align=True)
+            sub.prop(ccam, "longitude_min", text="Longitude Min")
+            sub.prop(ccam, "longitude_max", text="Max")
+        elif kind == "FISHEYE_LENS_POLYNOMIAL":
+            col.prop(ccam, "fisheye_fov")
+            for k in range(5):
+                col.prop(ccam, f"fisheye_polynomial_k{k}", text=f"K{k}")
+
+
 def _classes():
     from .spectral_panels import classes as spectral
 
     return (RENDER_PT_morpho_sampling, RENDER_PT_morpho_light_paths, RENDER_PT_morpho_film,
-            RENDER_PT_morpho_performance) + spectral
+            RENDER_PT_morpho_motion_blur, RENDER_PT_morpho_motion_blur_curve,
+            RENDER_PT_morpho_performance, OBJECT_PT_morpho_motion_blur, DATA_PT_morpho_panorama) + spectral
 
 
 def register():

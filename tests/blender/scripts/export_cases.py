@@ -28,7 +28,8 @@ class ExportProbe(bpy.types.RenderEngine):
     def render(self, depsgraph):
         scene = depsgraph.scene
         try:
-            CAPTURED[scene.name] = export_scene(depsgraph, self.camera_override or scene.camera)
+            CAPTURED[scene.name] = export_scene(depsgraph, self.camera_override or scene.camera,
+                                                frame_set=self.frame_set)
         except Exception as error:  # recorded for the test to inspect
             CAPTURED[scene.name] = error
         result = self.begin_result(0, 0, self.resolution_x, self.resolution_y)

@@ -25,9 +25,12 @@ REQUIRED_PANELS = {
     "RENDER_PT_morpho_light_paths": "scene", "RENDER_PT_morpho_performance": "scene",
     "RENDER_PT_morpho_spectral": "scene", "DATA_PT_morpho_light_spectrum": "light",
     "WORLD_PT_morpho_spectrum": "world", "VIEWLAYER_PT_morpho_passes": "scene",
+    "DATA_PT_camera_dof": "camera", "DATA_PT_camera_dof_aperture": "camera",
+    "RENDER_PT_morpho_motion_blur": "scene", "RENDER_PT_morpho_motion_blur_curve": "scene",
+    "OBJECT_PT_morpho_motion_blur": "object", "DATA_PT_morpho_panorama": "panorama",
 }
 # Panels for features Morpho does not have: they must stay hidden.
-HIDDEN_PANELS = {"DATA_PT_camera_dof": "camera", "RENDER_PT_eevee_sampling": "scene",
+HIDDEN_PANELS = {"RENDER_PT_eevee_motion_blur": "scene", "RENDER_PT_eevee_sampling": "scene",
                  "RENDER_PT_freestyle": "scene", "DATA_PT_light": "light"}
 
 
@@ -35,7 +38,10 @@ def fake_context(kind, engine):
     scene = bpy.context.scene
     cube = scene.objects["Cube"]
     spot = bpy.data.lights.new("Spot", "SPOT")
+    panorama = bpy.data.cameras.get("Panorama") or bpy.data.cameras.new("Panorama")
+    panorama.type = "PANO"
     data = {"light": bpy.data.lights["Light"], "spot": spot, "camera": bpy.data.cameras["Camera"],
+            "panorama": panorama,
             "material": bpy.data.materials["Material"], "world": scene.world, "mesh": cube.data,
             "object": cube, "scene": scene}[kind]
     context = SimpleNamespace(engine=engine, scene=scene, object=cube, mesh=cube.data,
@@ -43,7 +49,7 @@ def fake_context(kind, engine):
                               cube.active_material, world=scene.world, space_data=None)
     if kind in ("light", "spot"):
         context.light = data
-    if kind == "camera":
+    if kind in ("camera", "panorama"):
         context.camera = data
     return context
 
