@@ -54,6 +54,19 @@ def compare_blocks(reference, test, blocks, tolerance):
     return report
 
 
+def block_errors(reference, test, blocks):
+    """Relative error of every block's mean, per channel (as compare_blocks measures it: against
+    the reference block when lit, against DARK_FRACTION of the brightest block when dark)."""
+    ref, got = block_means(reference, blocks), block_means(test, blocks)
+    floor = DARK_FRACTION * ref.max()
+    return np.abs(got - ref) / np.maximum(ref, floor)
+
+
+def block_p90(reference, test, blocks):
+    """90th percentile of block_errors: most of the image agrees to this."""
+    return float(np.percentile(block_errors(reference, test, blocks), 90))
+
+
 def mask_iou(alpha_a, alpha_b, threshold=0.5):
     a, b = alpha_a > threshold, alpha_b > threshold
     union = np.count_nonzero(a | b)

@@ -127,6 +127,20 @@ def diffuse_material(name, color=(0.8, 0.8, 0.8)):
     return material
 
 
+def emission_material(name, strength=1.0, color=(1.0, 1.0, 1.0)):
+    """A material whose surface is one Emission shader."""
+    material = bpy.data.materials.new(name)
+    material.use_nodes = True
+    tree = material.node_tree
+    tree.nodes.clear()
+    emission = tree.nodes.new("ShaderNodeEmission")
+    emission.inputs["Color"].default_value = (*color, 1.0)
+    emission.inputs["Strength"].default_value = strength
+    tree.links.new(emission.outputs["Emission"], tree.nodes.new("ShaderNodeOutputMaterial").inputs["Surface"])
+    material.use_fake_user = True
+    return material
+
+
 def add_light(scene, light_type, location, target=(0.0, 0.0, 0.0), name=None, **params):
     data = bpy.data.lights.new(name or light_type.title(), light_type)
     for key, value in params.items():

@@ -18,18 +18,6 @@ sys.path.insert(0, os.path.dirname(__file__))
 import kit  # noqa: E402
 
 
-def emission_material(name, strength=1.0, color=(1.0, 1.0, 1.0)):
-    material = bpy.data.materials.new(name)
-    material.use_nodes = True
-    tree = material.node_tree
-    tree.nodes.clear()
-    emission = tree.nodes.new("ShaderNodeEmission")
-    emission.inputs["Color"].default_value = (*color, 1.0)
-    emission.inputs["Strength"].default_value = strength
-    tree.links.new(emission.outputs[0], tree.nodes.new("ShaderNodeOutputMaterial").inputs["Surface"])
-    return material
-
-
 def front_ortho_camera(scene):
     """Looks along +Y at the XZ plane; the frame is x in [-2, 2], z in [-h, h] with h = 2 H/W."""
     camera = kit.add_camera(scene, (0.0, -5.0, 0.0), (0.0, 0.0, 0.0), type="ORTHO", ortho_scale=4.0)
@@ -44,7 +32,7 @@ def quad(name, x0, x1, z0, z1, y=0.0):
 
 def top_left_emitter(scene):
     front_ortho_camera(scene)
-    kit.add_object(scene, "Emitter", quad("TopLeft", -2.5, 0.0, 0.0, 2.0), material=emission_material("Glow"))
+    kit.add_object(scene, "Emitter", quad("TopLeft", -2.5, 0.0, 0.0, 2.0), material=kit.emission_material("Glow"))
 
 
 def case_orientation(scene):
