@@ -1,6 +1,6 @@
 """Inside Blender: the camera and motion blur export and bad input.
 
-1. Export (a probe engine that only runs export_scene with its frame_set): the motion keys each
+1. Export (scripts/export_probe.py, export_scene with the engine's frame_set): the motion keys each
    object, deforming mesh and the camera get, at which frames, and that the frame comes back.
 2. Bad input rendered with Morpho (bpy.ops.render.render): f-stop 0, focus distance 0, a focus
    object behind the camera, shutter 0 and 2 frames, a mesh whose topology changes within the
@@ -20,26 +20,8 @@ import bpy
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(__file__))
+import export_probe  # noqa: E402
 import kit  # noqa: E402
-
-kit.enable_morpho()
-from morpho.export.depsgraph import export_scene  # noqa: E402
-
-CAPTURED = {}
-
-
-class CameraProbe(bpy.types.RenderEngine):
-    bl_idname = "MORPHO_CAMERA_PROBE"
-    bl_label = "Morpho camera probe"
-
-    def render(self, depsgraph):
-        scene = depsgraph.scene
-        try:
-            CAPTURED[scene.name] = export_scene(depsgraph, scene.camera, frame_set=self.frame_set)
-        except Exception as error:  # recorded for the test to inspect
-            CAPTURED[scene.name] = error
-        result = self.begin_result(0, 0, self.resolution_x, self.resolution_y)
-        self.end_result(result)
 
 
 def keyed(obj, path, frames_values):
@@ -170,18 +152,13 @@ def bad_empty_latitude(scene):
 
 def main():
     out_dir = kit.script_args()[0]
-    bpy.utils.register_class(CameraProbe)
     results = {}
     for name, build in (("export_center", export_center), ("export_start", export_start)):
         bpy.context.scene.frame_current = 1
-        scene = kit.new_scene(name, 8, 6, engine="MORPHO_CAMERA_PROBE")
+        scene = kit.new_scene(name, 8, 6, engine=export_probe.ENGINE)
         build(scene)
-        error = kit.render_exr(scene, os.path.join(out_dir, f"{name}.exr"))
-        captured = CAPTURED.get(scene.name)
-        if isinstance(captured, Exception) or captured is None:
-            results[name] = {"error": repr(captured) if captured is not None else error}
-        else:
-            results[name] = export_summary(captured)
+        captured, error = export_probe.export(scene, os.path.join(out_dir, f"{name}.exr"))
+        results[name] = {"error": error} if captured is None else export_summary(captured)
         results[name]["frame_after"] = [scene.frame_current, scene.frame_subframe]
     bad = {name: function for name, function in globals().items() if name.startswith("bad_")}
     for name, build in bad.items():

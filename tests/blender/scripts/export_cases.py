@@ -13,34 +13,12 @@ import bpy
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(__file__))
+import export_probe  # noqa: E402
 import kit  # noqa: E402
-
-kit.enable_morpho()
-from morpho.export.depsgraph import export_scene  # noqa: E402
-
-CAPTURED = {}
-
-
-class ExportProbe(bpy.types.RenderEngine):
-    bl_idname = "MORPHO_EXPORT_PROBE"
-    bl_label = "Morpho export probe"
-
-    def render(self, depsgraph):
-        scene = depsgraph.scene
-        try:
-            CAPTURED[scene.name] = export_scene(depsgraph, self.camera_override or scene.camera,
-                                                frame_set=self.frame_set)
-        except Exception as error:  # recorded for the test to inspect
-            CAPTURED[scene.name] = error
-        result = self.begin_result(0, 0, self.resolution_x, self.resolution_y)
-        self.end_result(result)
-
-
-bpy.utils.register_class(ExportProbe)
 
 
 def scene_for(name):
-    scene = kit.new_scene(name, 8, 6, engine="MORPHO_EXPORT_PROBE")
+    scene = kit.new_scene(name, 8, 6, engine=export_probe.ENGINE)
     kit.add_camera(scene, name=f"{name}Camera")
     return scene
 
@@ -225,10 +203,9 @@ def main():
     for name, build in CASES.items():
         scene = scene_for(name)
         build(scene)
-        error = kit.render_exr(scene, os.path.join(out_dir, f"{name}.exr"))
-        captured = CAPTURED.get(scene.name)
-        if isinstance(captured, Exception) or captured is None:
-            results[name] = {"error": repr(captured) if captured is not None else error}
+        captured, error = export_probe.export(scene, os.path.join(out_dir, f"{name}.exr"))
+        if captured is None:
+            results[name] = {"error": error}
         else:
             results[name] = summary(captured, os.path.join(out_dir, f"{name}.npz"))
     kit.write_json(os.path.join(out_dir, "results.json"), results)
