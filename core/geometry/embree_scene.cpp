@@ -53,6 +53,76 @@ void fill_packet(const Ray* rays, const bool* active, RTCRayHit8& rh, int* valid
 
 }  // namespace
 
+void EmbreeScene::pair_triangles(const TriangleMesh& mesh, std::vector<uint32_t>& quads, std::vector<QuadPair>& pairs) {
+  const uint32_t* tri = mesh.arrays().triangles;
+  const uint32_t count = mesh.num_triangles();
+  quads.clear();
+  pairs.clear();
+  quads.reserve(4 * size_t(count / 2 + 1));
+  pairs.reserve(count / 2 + 1);
+  uint32_t t = 0;
+  while (t < count) {
+    const uint32_t* a = tri + 3 * size_t(t);
+    QuadPair pair;
+    bool paired = false;
+    if (t + 1 < count) {
+      // Consecutive triangles sharing an edge, oppositely directed (consistent orientation):
+      // a = (p, x, y) up to rotation r, b = (q, y, x) up to rotation s.
+      const uint32_t* b = a + 3;
+      for (int r = 0; r < 3 && !paired; ++r) {
+        const uint32_t p = a[r], x = a[(r + 1) % 3], y = a[(r + 2) % 3];
+        for (int s = 0; s < 3 && !paired; ++s) {
+          const uint32_t q = b[s];
+          if (b[(s + 1) % 3] != y || b[(s + 2) % 3] != x || q == p || q == x || q == y || p == x || p == y) continue;
+          quads.insert(quads.end(), {p, x, q, y});
+          pair.first.triangle = t;
+          pair.first.corner[r] = 0;
+          pair.first.corner[(r + 1) % 3] = 1;
+          pair.first.corner[(r + 2) % 3] = 3;
+          pair.second.triangle = t + 1;
+          pair.second.corner[s] = 2;
+          pair.second.corner[(s + 1) % 3] = 3;
+          pair.second.corner[(s + 2) % 3] = 1;
+          paired = true;
+        }
+      }
+    }
+    if (paired) {
+      t += 2;
+    } else {  // alone: the quad (a0, a1, a2, a2), whose second half has no area
+      quads.insert(quads.end(), {a[0], a[1], a[2], a[2]});
+      pair.first.triangle = t;
+      pair.first.corner[0] = 0;
+      pair.first.corner[1] = 1;
+      pair.first.corner[2] = 3;
+      t += 1;
+    }
+    pairs.push_back(pair);
+  }
+}
+
+void EmbreeScene::to_triangle_hit(Hit& hit) const {
+  const std::vector<QuadPair>* pairs = instance_quads_[hit.instance];
+  if (pairs == nullptr) return;
+  const QuadPair& pair = (*pairs)[hit.triangle];
+  // Weights of the quad's vertices: Embree reports the second half with u = 1 - u', v = 1 - v'.
+  float w[4] = {0.0f, 0.0f, 0.0f, 0.0f};
+  const bool first = hit.u + hit.v <= 1.0f;
+  if (first) {
+    w[0] = 1.0f - hit.u - hit.v;
+    w[1] = hit.u;
+    w[3] = hit.v;
+  } else {
+    w[2] = hit.u + hit.v - 1.0f;
+    w[3] = 1.0f - hit.u;
+    w[1] = 1.0f - hit.v;
+  }
+  const QuadHalf& half = first || pair.second.triangle == Hit::kInvalid ? pair.first : pair.second;
+  hit.triangle = half.triangle;
+  hit.u = w[half.corner[1]];
+  hit.v = w[half.corner[2]];
+}
+
 EmbreeScene::EmbreeScene(const std::vector<const TriangleMesh*>& meshes, const std::vector<InstanceGeometry>& instances) {
   // No "threads=N" config: it would cap TBB for the whole process, Blender included.
   device_ = rtcNewDevice(nullptr);
@@ -60,23 +130,30 @@ EmbreeScene::EmbreeScene(const std::vector<const TriangleMesh*>& meshes, const s
   rtcSetDeviceErrorFunction(device_, embree_error_callback, &last_error_);
 
   prototypes_.assign(meshes.size(), nullptr);
+  quad_indices_.resize(meshes.size());
+  quad_pairs_.resize(meshes.size());
   for (size_t m = 0; m < meshes.size(); ++m) {
     const TriangleMesh& mesh = *meshes[m];
     if (mesh.num_triangles() == 0) continue;
-    RTCGeometry geometry = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
+    RTCGeometry geometry;
     if (mesh.has_motion()) {
-      // Deformation blur: one vertex buffer per time step; Embree interpolates linearly.
+      // Deformation blur: quads, one vertex buffer per time step; Embree interpolates linearly.
+      pair_triangles(mesh, quad_indices_[m], quad_pairs_[m]);
+      geometry = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_QUAD);
       rtcSetGeometryTimeStepCount(geometry, mesh.motion_steps());
       for (uint32_t step = 0; step < mesh.motion_steps(); ++step) {
         rtcSetSharedGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, step, RTC_FORMAT_FLOAT3,
                                    mesh.embree_motion_vertices(step), 0, 3 * sizeof(float), mesh.arrays().num_vertices);
       }
+      rtcSetSharedGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT4, quad_indices_[m].data(), 0,
+                                 4 * sizeof(uint32_t), quad_pairs_[m].size());
     } else {
+      geometry = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
       rtcSetSharedGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, mesh.embree_vertices(), 0,
                                  3 * sizeof(float), mesh.arrays().num_vertices);
+      rtcSetSharedGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, mesh.arrays().triangles, 0,
+                                 3 * sizeof(uint32_t), mesh.num_triangles());
     }
-    rtcSetSharedGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, mesh.arrays().triangles, 0,
-                               3 * sizeof(uint32_t), mesh.num_triangles());
     rtcCommitGeometry(geometry);
     RTCScene prototype = rtcNewScene(device_);
     rtcAttachGeometryByID(prototype, geometry, 0);
@@ -87,9 +164,11 @@ EmbreeScene::EmbreeScene(const std::vector<const TriangleMesh*>& meshes, const s
   }
 
   top_ = rtcNewScene(device_);
+  instance_quads_.assign(instances.size(), nullptr);
   for (size_t i = 0; i < instances.size(); ++i) {
     const InstanceGeometry& inst = instances[i];
     if (inst.mesh >= prototypes_.size() || prototypes_[inst.mesh] == nullptr) continue;
+    if (!quad_pairs_[inst.mesh].empty()) instance_quads_[i] = &quad_pairs_[inst.mesh];
     RTCGeometry geometry = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_INSTANCE);
     rtcSetGeometryInstancedScene(geometry, prototypes_[inst.mesh]);
     if (inst.motion != nullptr) {
@@ -149,6 +228,7 @@ bool EmbreeScene::intersect(const Ray& ray, Hit& hit) const {
   hit.triangle = rh.hit.primID;
   hit.u = rh.hit.u;
   hit.v = rh.hit.v;
+  to_triangle_hit(hit);
   return true;
 }
 
@@ -179,6 +259,7 @@ void EmbreeScene::intersect8(const Ray* rays, const bool* active, Hit* hits) con
     hits[i].triangle = rh.hit.primID[i];
     hits[i].u = rh.hit.u[i];
     hits[i].v = rh.hit.v[i];
+    to_triangle_hit(hits[i]);
   }
 }
 

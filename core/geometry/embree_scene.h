@@ -64,10 +64,27 @@ class EmbreeScene {
 
  private:
   void check(const char* what) const;
+  // A deforming mesh goes to Embree as quads: its triangles paired across shared edges (as
+  // Blender's quads split into loop triangles), so the motion blur builder, which costs several
+  // times a static build per primitive, sees half the primitives. Embree splits quad
+  // (v0, v1, v2, v3) into the triangles (v0, v1, v3) and (v2, v3, v1); each half remembers the
+  // mesh triangle it is and which quad vertex each of that triangle's corners is.
+  struct QuadHalf {
+    uint32_t triangle = Hit::kInvalid;
+    uint8_t corner[3] = {0, 0, 0};
+  };
+  struct QuadPair {
+    QuadHalf first, second;
+  };
+  static void pair_triangles(const TriangleMesh& mesh, std::vector<uint32_t>& quads, std::vector<QuadPair>& pairs);
+  void to_triangle_hit(Hit& hit) const;  // a quad hit (primID, quad u/v) -> the triangle's
 
   RTCDevice device_ = nullptr;
   RTCScene top_ = nullptr;
   std::vector<RTCScene> prototypes_;
+  std::vector<std::vector<uint32_t>> quad_indices_;       // per mesh: (Q, 4), empty: triangles
+  std::vector<std::vector<QuadPair>> quad_pairs_;          // per mesh
+  std::vector<const std::vector<QuadPair>*> instance_quads_;  // per instance, null: triangles
   mutable std::string last_error_;
 };
 

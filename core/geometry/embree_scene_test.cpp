@@ -105,5 +105,64 @@ TEST(TriangleMesh, RejectsOutOfRangeIndicesAndCountsBadTriangles) {
   EXPECT_EQ(hit.triangle, 0u);
 }
 
+TEST(EmbreeScene, DeformingMeshesReportTheSameTriangleHitsAsStaticOnes) {
+  // A 3 x 2 grid of quads split into triangles in every order Embree's quad pairing must handle:
+  // Blender's (two halves in a row, both diagonals, rotated corners), a lone triangle, and an
+  // unpaired pair. With identical motion steps the deforming mesh (sent as quads) must report
+  // the triangle and barycentrics the static mesh (sent as triangles) does.
+  std::vector<float> v;
+  for (int j = 0; j < 3; ++j)
+    for (int i = 0; i < 4; ++i) v.insert(v.end(), {float(i), float(j), 0.0f});
+  auto id = [](int i, int j) { return uint32_t(j * 4 + i); };
+  std::vector<uint32_t> tris{
+      id(0, 0), id(1, 0), id(1, 1), id(0, 0), id(1, 1), id(0, 1),  // quad, diagonal 00-11
+      id(2, 0), id(2, 1), id(1, 1), id(1, 0), id(2, 0), id(1, 1),  // rotated corners
+      id(2, 0), id(3, 0), id(2, 1), id(3, 0), id(3, 1), id(2, 1),  // the other diagonal
+      id(0, 1), id(1, 1), id(1, 2),                                // a lone triangle
+      id(1, 1), id(2, 1), id(2, 2), id(0, 1), id(1, 2), id(0, 2),  // not sharing an edge
+      id(1, 1), id(2, 2), id(1, 2), id(2, 1), id(3, 1), id(3, 2), id(2, 1), id(3, 2), id(2, 2)};
+  std::vector<float> steps(v);
+  steps.insert(steps.end(), v.begin(), v.end());
+  MeshArrays a;
+  a.vertices = v.data();
+  a.num_vertices = 12;
+  a.triangles = tris.data();
+  a.num_triangles = uint32_t(tris.size() / 3);
+  TriangleMesh still("still", a);
+  a.motion_vertices = steps.data();
+  a.motion_steps = 2;
+  TriangleMesh moving("moving", a);
+  EmbreeScene flat({&still}, {{0, Transform{}}}), deforming({&moving}, {{0, Transform{}}});
+  int hits = 0;
+  for (float x = 0.07f; x < 3.0f; x += 0.173f)
+    for (float y = 0.05f; y < 2.0f; y += 0.157f) {
+      const Ray ray{{x, y, 1.0f}, {0, 0, -1}, 0.0f, 1e30f, 0.3f};
+      Hit expected, got;
+      ASSERT_EQ(flat.intersect(ray, expected), deforming.intersect(ray, got)) << x << ", " << y;
+      if (!expected.valid()) continue;
+      ++hits;
+      EXPECT_EQ(got.triangle, expected.triangle) << x << ", " << y;
+      EXPECT_NEAR(got.u, expected.u, 1e-5f);
+      EXPECT_NEAR(got.v, expected.v, 1e-5f);
+      EXPECT_NEAR(got.t, expected.t, 1e-6f);
+    }
+  EXPECT_GT(hits, 150);
+  // The packet path converts the same way.
+  Ray rays[8];
+  bool active[8];
+  Hit packet[8];
+  for (int i = 0; i < 8; ++i) {
+    rays[i] = {{0.3f + 0.33f * i, 1.4f, 1.0f}, {0, 0, -1}};
+    active[i] = true;
+  }
+  deforming.intersect8(rays, active, packet);
+  for (int i = 0; i < 8; ++i) {
+    Hit single;
+    ASSERT_TRUE(flat.intersect(rays[i], single));
+    EXPECT_EQ(packet[i].triangle, single.triangle);
+    EXPECT_NEAR(packet[i].u, single.u, 1e-5f);
+  }
+}
+
 }  // namespace
 }  // namespace morpho
