@@ -8,7 +8,7 @@ JOBS      ?= $(shell nproc)
 export MORPHO_BUILD_DIR := $(abspath $(BUILD_DIR))
 export MORPHO_BLENDER := $(BLENDER)
 
-.PHONY: all deps configure build test test-cpp test-python demo scenes bench bench-table1 bench-accuracy bench-stability clean
+.PHONY: all deps configure build test test-cpp test-python demo scenes bench bench-table1 bench-accuracy bench-stability bench-motion clean
 
 all: build
 
@@ -50,6 +50,11 @@ bench-table1: build
 # accuracy block of docs/PERFORMANCE.md.
 bench-accuracy: build
 	$(PYTHON) bench/accuracy.py --update-docs $(BENCH_ARGS)
+
+# Motion blur on a deforming 1M-triangle mesh against the static one (BVH build, frame time):
+# the motion-blur block of docs/PERFORMANCE.md.
+bench-motion: build
+	$(PYTHON) bench/bench_motion.py --update-docs $(BENCH_ARGS)
 
 # Error vs configuration where spectral methods fail (docs/STABILITY.md): docs/stability.png + .csv.
 bench-stability: build

@@ -151,9 +151,7 @@ bool Panorama::uv_from_direction(Vec3 d, Vec2& uv) const {
     }
     case PanoramaType::EquiangularCubemapFace: {
       if (!(d.x > 0.0f)) return false;
-      const float u = 1.0f - (std::atan2(d.y, d.x) * 2.0f / kPi + 0.5f), v = std::atan2(d.z, d.x) * 2.0f / kPi + 0.5f;
-      if (u < 0.0f || u > 1.0f || v < 0.0f || v > 1.0f) return false;
-      uv = {u, v};
+      uv = {1.0f - (std::atan2(d.y, d.x) * 2.0f / kPi + 0.5f), std::atan2(d.z, d.x) * 2.0f / kPi + 0.5f};
       return true;
     }
   }
