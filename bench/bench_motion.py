@@ -100,11 +100,14 @@ def run(runs):
             times[name][0].append(bvh)
             times[name][1].append(frame)
     medians = {name: (statistics.median(b), statistics.median(f)) for name, (b, f) in times.items()}
-    return len(triangles), medians, times
+    # Each run's motion time over the same run's static time: robust to the load drifting.
+    static_bvh, static_frame = times["static"]
+    ratios = {name: (statistics.median(m / s for m, s in zip(b, static_bvh)),
+                     statistics.median(m / s for m, s in zip(f, static_frame))) for name, (b, f) in times.items()}
+    return len(triangles), medians, ratios, times
 
 
-def table(triangles, medians, runs):
-    static_bvh, static_frame = medians["static"]
+def table(triangles, medians, ratios, runs):
     lines = [
         f"Command: `make bench-motion` (bench/bench_motion.py): a {triangles:,}-triangle smooth heightfield, "
         f"static and deforming (wave {WAVE}, drift {DRIFT}, triangles 0.014 wide), {RESOLUTION[0]}x{RESOLUTION[1]} "
@@ -114,28 +117,28 @@ def table(triangles, medians, runs):
         "|------|-----------|----------|-------|----------|",
     ]
     for name, (bvh, frame) in medians.items():
-        lines.append(f"| {name} | {bvh:.3f} s | {bvh / static_bvh:.2f} | {frame:.3f} s | {frame / static_frame:.2f} |")
-    build3, frame3 = medians["3 steps"]
-    met_build = build3 / static_bvh <= BUILD_FLOOR
-    met_frame = frame3 / static_frame <= FRAME_FLOOR
+        rb, rf = ratios[name]
+        lines.append(f"| {name} | {bvh:.3f} s | {rb:.2f} | {frame:.3f} s | {rf:.2f} |")
+    build3, frame3 = ratios["3 steps"]
     lines += [
         "",
-        f"Medians of {runs} runs, static and motion alternating in one process. Floors (3 steps): BVH build "
-        f"<= {BUILD_FLOOR:g}x static: {'met' if met_build else 'NOT met'} ({build3 / static_bvh:.2f}x); frame <= "
-        f"{FRAME_FLOOR:g}x static: {'met' if met_frame else 'NOT met'} ({frame3 / static_frame:.2f}x).",
+        f"Times: medians of {runs} runs; ratios: medians of each run's motion / static time (static and "
+        f"motion alternate in one process). Floors (3 steps): BVH build <= {BUILD_FLOOR:g}x static: "
+        f"{'met' if build3 <= BUILD_FLOOR else 'NOT met'} ({build3:.2f}x); frame <= {FRAME_FLOOR:g}x static: "
+        f"{'met' if frame3 <= FRAME_FLOOR else 'NOT met'} ({frame3:.2f}x).",
         f"Machine: {platform.processor() or platform.machine()}, {os.cpu_count()} cores, shared with other "
-        "engineers: compare the ratios of one run.",
+        "engineers (load above 10 during the run): compare the ratios of one run.",
     ]
     return "\n".join(lines)
 
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--runs", type=int, default=5)
+    parser.add_argument("--runs", type=int, default=7)
     parser.add_argument("--update-docs", action="store_true")
     args = parser.parse_args()
-    triangles, medians, times = run(args.runs)
-    text = table(triangles, medians, args.runs)
+    triangles, medians, ratios, times = run(args.runs)
+    text = table(triangles, medians, ratios, args.runs)
     print(text)
     print({name: [[round(v, 3) for v in series] for series in pair] for name, pair in times.items()})
     if args.update_docs:
