@@ -13,11 +13,14 @@
 Floors (issue 14): the 90th percentile of the per-block relative errors (8 x 8 blocks, per
 channel) is at most 3 %, and the silhouettes (alpha > 0.5) agree with IoU >= 0.99.
 
-The tolerance is statistical: both renders are noisy. Measured on this machine (2026-12-17) with
-two seeds per engine: the noise alone (same engine, other seed) gives p90 <= 1.4 % and IoU >=
-0.993 in every case; Morpho against Cycles gives p90 0.09-1.35 % (worst dof_ortho) and IoU
-0.991-1.000 (worst dof_ortho 0.993). So the 3 % and 0.99 floors sit above the noise with room, and
-the blur checks below make sure each case has something to get wrong.
+The tolerance is statistical: both renders are noisy. Measured on this machine (2026-12-17)
+with two seeds per engine (MORPHO_PARITY_SEED=0/1 scripts/camera_parity_cases.py): the noise
+alone (same engine, other seed) gives p90 <= 1.0 % and IoU >= 0.993 in every case; Morpho against
+Cycles gives p90 0.09-1.48 % (worst dof_ortho) and IoU 0.992-1.000 (worst dof_focus_object,
+whose defocused subject has a long soft rim: its seed-to-seed IoU is 0.993-0.995). So the 3 %
+floor sits 2x above the measured error, the 0.99 IoU floor just below the noise of the blurred
+silhouettes, and the checks below make sure each case has something to get wrong (a missing
+object motion measured p90 4.6-5.4 %, IoU 0.967-0.988; a pinhole for a lens 3.9-28 %).
 
 A failing case writes <case>_compare.png (Cycles | Morpho | 4 x |difference|) next to the
 renders, whose folder the assertion names.

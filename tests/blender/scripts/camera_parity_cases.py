@@ -70,7 +70,7 @@ def bokeh_scene(scene, **dof):
 
 
 def dof_focus_object(scene):
-    camera = bokeh_scene(scene, aperture_fstop=0.15)
+    camera = bokeh_scene(scene, aperture_fstop=0.3)
     # The speck 14 m away (object names are unique across scenes: "Speck4", "Speck4.001", ...).
     camera.data.dof.focus_object = next(o for o in scene.objects if o.name.startswith("Speck4"))
 
