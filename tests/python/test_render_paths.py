@@ -49,6 +49,27 @@ def mean_and_error(result):
     return float(pixels.mean()), float(pixels.std(ddof=1) / math.sqrt(pixels.size))
 
 
+@pytest.mark.parametrize("strategy", ["next_event_estimation", "forward_path_tracing"])
+def test_an_emissive_square_a_few_centimetres_away_lights_by_next_event_as_by_bsdf_rays(strategy):
+    """Shadow rays leave from an origin offset towards the light; they must still stop short of
+    the sampled point on the emitting triangle. Measured before the fix: next-event estimation
+    gave 0 here (and 73 % of the light of a small sphere 0.22 m away)."""
+    side, height, radiance = 0.1, 0.05, 10.0
+    scene = morpho_core.Scene()
+    v, t = quad_arrays(half=20.0)
+    scene.add_instance(scene.add_mesh("plane", v, t), np.eye(4),
+                       [scene.add_material({"elements": [{"type": "diffuse", "color": [0.5, 0.5, 0.5]}]})])
+    qv, qt = quad_arrays(half=side / 2, z=0.0)
+    panel = scene.add_material({"elements": [{"type": "emission", "color": [1, 1, 1], "strength": radiance}]})
+    scene.add_instance(scene.add_mesh("panel", qv, qt), translation(0, 0, height), [panel])
+    scene.set_world({"color": [0, 0, 0]})
+    scene.set_camera({"type": "ORTHO", "matrix": translation(0, 0, 0.5 * height), "ortho_scale": 0.002,
+                      "resolution_x": 8, "resolution_y": 8, "clip_start": 0.001, "clip_end": 10.0})
+    expected = 0.5 * radiance * form_factor_below_centre(side, height)  # rho / pi * (pi L F)
+    mean, error = mean_and_error(scene.render({"samples": 256, "max_bounces": 0, "direct_light_sampling": strategy}))
+    assert mean == pytest.approx(expected, rel=0.01), (mean, error, expected)
+
+
 @pytest.mark.parametrize("light", ["area", "emissive_mesh"])
 def test_a_square_light_gives_the_form_factor_irradiance(light):
     scene, radiance = lit_plane(light)

@@ -267,8 +267,18 @@ void PathIntegrator::next_event(Path& path, const SurfacePoint& sp, const Bsdf& 
   if (C.is_black()) return;
 
   ++path.counters.shadow;
-  const float t_max = std::isinf(ls.distance) ? kInfinity : ls.distance * (1.0f - kShadowEpsilon);
-  const Ray shadow{sp.shadow_origin(ls.wi), ls.wi, 0.0f, t_max, path.time};
+  // The shadow ray leaves from the offset origin (against self-intersection, and moved towards
+  // the smooth surface: up to ~1e-4 of a sphere's radius). Towards a point on a light it is aimed
+  // at that point and stops a fraction short of it: with the light's distance measured from sp.p
+  // instead, an origin moved towards the light puts the ray's end past the point, onto the
+  // emitting triangle itself (an emissive mesh within ~0.2 m lit nothing by next-event
+  // estimation). Lamps are not geometry; suns are directions.
+  const Vec3 origin = sp.shadow_origin(ls.wi);
+  Ray shadow{origin, ls.wi, 0.0f, kInfinity, path.time};
+  if (!std::isinf(ls.distance)) {
+    shadow.direction = sp.p + ls.wi * ls.distance - origin;  // t = 1 at the light point
+    shadow.t_max = 1.0f - kShadowEpsilon;
+  }
   if (path.counters.log) path.counters.log->occluded.push_back(shadow);
   if (scene_.embree().occluded(shadow)) return;
   add_contribution(path, C, k);
