@@ -1,6 +1,7 @@
 // Motion blur through the whole renderer: Embree's traversal at a ray's time and the shading
 // point built for it agree, and a moving or deforming emitter renders as the time average of its
-// positions (the box-filtered edge of a strip).
+// positions (the box-filtered edge of a strip), seen directly, in a mirror and in the shadow it
+// casts, under the path integrator: every ray of a path is traced at the camera ray's time.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -57,11 +58,11 @@ Material emitter() {
   return m;
 }
 
-CameraDesc looking_down(int width) {
+CameraDesc looking_down(int width, float height = 5.0f) {
   CameraDesc c;
   c.projection = Projection::Orthographic;
   c.ortho_scale = 4.0f;  // x in [-2, 2]
-  c.world_from_camera.m[2][3] = 5.0f;
+  c.world_from_camera.m[2][3] = height;
   c.resolution_x = width;
   c.resolution_y = 4;
   c.clip_end = 100.0f;
@@ -83,11 +84,11 @@ float covered_fraction(int i, int width, float w, float (*x0)(float)) {
 
 float linear_start(float t) { return -1.0f + 2.0f * t; }  // from x = -1 to x = 1 over the shutter
 
+// Pixel column i's red channel in row 1, over `scale` (the unoccluded radiance).
+float red(const RenderResult& r, int i, float scale = 1.0f) { return r.passes.combined[(size_t(1) * r.width + i) * 4] / scale; }
+
 void expect_row_matches(const RenderResult& r, float w, float (*x0)(float), float tolerance) {
-  for (int i = 0; i < r.width; ++i) {
-    const float got = r.passes.combined[(size_t(1) * r.width + i) * 4];
-    EXPECT_NEAR(got, covered_fraction(i, r.width, w, x0), tolerance) << "column " << i;
-  }
+  for (int i = 0; i < r.width; ++i) EXPECT_NEAR(red(r, i), covered_fraction(i, r.width, w, x0), tolerance) << "column " << i;
 }
 
 // The strip as an emitter seen from above, rendered at 256 samples without bounces.
@@ -98,11 +99,11 @@ RenderResult render_strip(const Strip& strip, const std::vector<Transform>& moti
   inst.materials = {int32_t(scene.add_material(emitter()))};
   inst.motion = motion;
   scene.add_instance(inst);
-  scene.set_world({Rgb(0.0f), 1.0f});
+  scene.set_world({Rgb(0.0f), 1.0f, std::nullopt});
   scene.set_camera(looking_down(32));
   RenderSettings settings;
   settings.samples = 256;
-  settings.max_depth = 0;
+  settings.light_paths.max_bounces = 0;
   RenderResult r = render(scene, settings);
   EXPECT_EQ(scene.has_motion(), !motion.empty() || strip.arrays().motion_steps > 0);
   return r;
@@ -155,6 +156,122 @@ TEST(MotionBlur, ShadingPointIsWhereEmbreeFoundTheHit) {
     }
   }
   EXPECT_GE(hits, 10);
+}
+
+// A strip of width 0.5 at height 1 moving from x = -1 to x = 1 over the shutter (three keys,
+// translated by the keys; the frame's placement is the middle key, as the exporter sends it).
+// The scene keeps pointers to the strip's arrays: it must outlive the render.
+InstanceDesc moving_strip(Scene& scene, const Strip& strip, const Material& material) {
+  InstanceDesc inst;
+  inst.mesh = scene.add_mesh("moving", strip.arrays());
+  inst.materials = {int32_t(scene.add_material(material))};
+  inst.world_from_object = turn_z(0.0f, {0, 0, 1});
+  inst.motion = {turn_z(0.0f, {-1, 0, 1}), turn_z(0.0f, {0, 0, 1}), turn_z(0.0f, {1, 0, 1})};
+  return inst;
+}
+
+// A wide strip at z = 0 under a camera at height 0.5 looking down (so the camera does not see
+// what moves at height 1, only its reflection or shadow).
+void add_floor(Scene& scene, const Material& material) {
+  static const Strip floor(8.0f);
+  InstanceDesc inst;
+  inst.mesh = scene.add_mesh("floor", floor.arrays());
+  inst.world_from_object = turn_z(0.0f, {-4, 0, 0});
+  inst.materials = {int32_t(scene.add_material(material))};
+  scene.add_instance(inst);
+  scene.set_world({Rgb(0.0f), 1.0f, std::nullopt});
+  scene.set_camera(looking_down(32, 0.5f));
+}
+
+TEST(MotionBlur, ReflectionOfAMovingEmitterIsBlurredUnderThePathIntegrator) {
+  // A white mirror floor shows the emitter above the camera: the bounce ray must be traced at the
+  // camera ray's time for the reflection to be the time average (at the middle of the shutter
+  // the reflection is a sharp strip over x in [0, 0.5]).
+  Scene scene;
+  Material mirror;
+  mirror.elements.push_back(MirrorElement{Tint{Rgb(1.0f)}});
+  add_floor(scene, mirror);
+  const Strip mover(0.5f);
+  scene.add_instance(moving_strip(scene, mover, emitter()));
+  RenderSettings settings;
+  settings.samples = 256;
+  ASSERT_EQ(settings.integrator, IntegratorKind::Path);
+  const RenderResult r = render(scene, settings);
+  expect_row_matches(r, 0.5f, linear_start, 0.02f);
+  EXPECT_GT(r.stats.rays.secondary, 0u);
+}
+
+TEST(MotionBlur, ShadowOfAMovingOccluderIsBlurredUnderThePathIntegrator) {
+  // A sun straight down on a diffuse floor, a grey strip moving at height 1: the floor's
+  // radiance is rho E / pi times the fraction of the shutter its shadow ray is unoccluded, so the
+  // shadow is the strip's time-averaged coverage (Bounces 0: no light off the strip's underside).
+  Scene scene;
+  Material floor, grey;
+  const float rho = 0.5f, sun_irradiance = 3.0f;
+  floor.elements.push_back(DiffuseElement{Tint{Rgb(rho)}});
+  grey.elements.push_back(DiffuseElement{Tint{Rgb(0.5f)}});
+  add_floor(scene, floor);
+  const Strip mover(0.5f);
+  scene.add_instance(moving_strip(scene, mover, grey));
+  LightDesc sun;
+  sun.type = LightType::Sun;
+  sun.energy = sun_irradiance;
+  scene.add_light(sun);
+  RenderSettings settings;
+  settings.samples = 256;
+  settings.light_paths.max_bounces = 0;
+  const RenderResult r = render(scene, settings);
+  const float lit = rho * sun_irradiance / kPi;
+  for (int i = 0; i < r.width; ++i) {
+    EXPECT_NEAR(red(r, i, lit), 1.0f - covered_fraction(i, r.width, 0.5f, linear_start), 0.02f) << "column " << i;
+  }
+}
+
+TEST(MotionBlur, MovingEmitterLightsTheSameByNextEventAndByBsdfRays) {
+  // A moving emissive strip over a diffuse floor: next-event estimation must sample the strip
+  // where it is at the path's time (as BSDF rays meet it), or the two strategies light the floor
+  // with different pictures (NEE with the strip frozen at its frame placement). Compared over
+  // column groups, within 5 standard errors of the two estimates.
+  std::vector<std::vector<double>> profiles;
+  std::vector<std::vector<double>> variances;
+  for (auto strategy : {LightPathSettings::DirectLight::NextEventOnly, LightPathSettings::DirectLight::ForwardOnly,
+                        LightPathSettings::DirectLight::MultipleImportance}) {
+    Scene scene;
+    Material floor;
+    floor.elements.push_back(DiffuseElement{Tint{Rgb(0.8f)}});
+    add_floor(scene, floor);
+    const Strip mover(0.5f);
+    scene.add_instance(moving_strip(scene, mover, emitter()));
+    std::vector<double> profile(8, 0.0), variance(8, 0.0);
+    const int seeds = 4;
+    for (int seed = 0; seed < seeds; ++seed) {  // independent renders: the spread gives the error
+      RenderSettings settings;
+      settings.samples = 256;
+      settings.seed = uint32_t(seed);
+      settings.light_paths.max_bounces = 0;
+      settings.light_paths.direct_light = strategy;
+      const RenderResult r = render(scene, settings);
+      for (int g = 0; g < 8; ++g) {
+        double sum = 0.0;
+        for (int y = 0; y < r.height; ++y)
+          for (int i = 4 * g; i < 4 * g + 4; ++i) sum += r.passes.combined[(size_t(y) * r.width + i) * 4];
+        const double mean = sum / (4.0 * r.height);
+        profile[g] += mean / seeds;
+        variance[g] += mean * mean / seeds;
+      }
+    }
+    for (int g = 0; g < 8; ++g) variance[g] = std::max(0.0, variance[g] - profile[g] * profile[g]) / (seeds - 1);
+    profiles.push_back(profile);
+    variances.push_back(variance);
+  }
+  for (int s = 1; s < 3; ++s) {
+    for (int g = 0; g < 8; ++g) {
+      const double error = 5.0 * std::sqrt(variances[0][g] + variances[s][g]) + 2e-3 * profiles[0][g];
+      EXPECT_NEAR(profiles[s][g], profiles[0][g], error) << "strategy " << s << " column group " << g;
+    }
+  }
+  // The strip lights the floor under its swept path [-1, 1.5] most; not a flat picture.
+  EXPECT_GT(profiles[0][4], 2.0 * profiles[0][0]);
 }
 
 }  // namespace
