@@ -1,10 +1,10 @@
 """Camera and time against Cycles, rendered by the same Blender from the same scenes
-(scripts/camera_parity_cases.py; Cycles CPU, bounces 0, no denoiser, box filter; both engines at
-256 samples, transparent film):
+(scripts/camera_parity_cases.py; Cycles CPU, bounces 0, no denoiser, box filter; Morpho's path
+integrator at max bounces 0; both engines at 256 samples, transparent film):
 
-- depth of field: a bokeh of small bright spheres in front of and behind a lit sphere, with a
-  round aperture, a 5-blade rotated anamorphic one, a focus object, an orthographic lens (and
-  the same scene through a pinhole, as a control);
+- depth of field: a bokeh of small bright emissive spheres in front of and behind a lit sphere
+  (they also light it, in both engines), with a round aperture, a 5-blade rotated anamorphic
+  one, a focus object, an orthographic lens (and the same scene through a pinhole, as a control);
 - motion blur: a rotating bar (5 motion keys), a translating sphere (shutter starting on the
   frame, ramped shutter curve), a deforming sphere (animated Simple Deform), a camera pan;
 - panoramic cameras: equirectangular (full and a latitude/longitude range), fisheye
@@ -14,13 +14,18 @@ Floors (issue 14): the 90th percentile of the per-block relative errors (8 x 8 b
 channel) is at most 3 %, and the silhouettes (alpha > 0.5) agree with IoU >= 0.99.
 
 The tolerance is statistical: both renders are noisy. Measured on this machine (2026-12-17)
-with two seeds per engine (MORPHO_PARITY_SEED=0/1 scripts/camera_parity_cases.py): the noise
-alone (same engine, other seed) gives p90 <= 1.0 % and IoU >= 0.993 in every case; Morpho against
-Cycles gives p90 0.09-1.48 % (worst dof_ortho) and IoU 0.992-1.000 (worst dof_focus_object,
-whose defocused subject has a long soft rim: its seed-to-seed IoU is 0.993-0.995). So the 3 %
-floor sits 2x above the measured error, the 0.99 IoU floor just below the noise of the blurred
-silhouettes, and the checks below make sure each case has something to get wrong (a missing
-object motion measured p90 4.6-5.4 %, IoU 0.967-0.988; a pinhole for a lens 3.9-28 %).
+with two seeds per engine (MORPHO_PARITY_SEED=0/1 scripts/camera_parity_cases.py), with the path
+integrator: the noise alone (same engine, other seed) gives p90 <= 1.11 % and IoU >= 0.993 in
+every case; Morpho against Cycles gives p90 0.09-1.60 % (worst dof_ortho) and IoU 0.992-1.000
+(worst dof_focus_object, whose defocused subject has a long soft rim: its seed-to-seed IoU is
+0.993-0.995). With the Whitted tracer (before the path integrator, specks not lighting the
+subject in Cycles) it was p90 0.09-1.48 %, IoU 0.992-1.000, noise p90 <= 1.0 %. Before the path
+integrator's shadow rays stopped short of a sampled point on an emitter (commit aeb0601) the
+specks lit the subject with 2/3 of Cycles' light, and the depth of field cases measured p90
+1.6-2.3 %. So the 3 % floor sits 2x above the measured error, the 0.99 IoU floor just below
+the noise of the blurred silhouettes, and the checks below make sure each case has something to
+get wrong (a missing object motion measured p90 4.6-5.4 %, IoU 0.967-0.988; a pinhole for a lens
+3.9-28 %).
 
 A failing case writes <case>_compare.png (Cycles | Morpho | 4 x |difference|) next to the
 renders, whose folder the assertion names.

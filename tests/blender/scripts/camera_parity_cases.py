@@ -1,7 +1,7 @@
 """Inside Blender: camera and time cases rendered with Cycles (CPU, bounces 0, no denoiser, box
-filter) and with Morpho at the same sample count, saved as <out>/<case>_cycles.npy and
-<out>/<case>_morpho.npy (row 0 = top); results.json lists the cases, their render errors and
-the wall time of each render.
+filter) and with Morpho's path integrator (max bounces 0) at the same sample count, saved as
+<out>/<case>_cycles.npy and <out>/<case>_morpho.npy (row 0 = top); results.json lists the
+cases, their render errors and the wall time of each render.
 
 Depth of field: small bright emissive spheres strewn in depth in front of and behind a lit
 sphere (their bokeh), round and 5-blade anamorphic apertures, a focus object, an orthographic
@@ -54,12 +54,8 @@ def bokeh_scene(scene, **dof):
     colors = [(1.0, 0.9, 0.6), (0.5, 0.8, 1.0), (1.0, 0.5, 0.7)]
     for i, (x, y, z) in enumerate([(-0.9, -3.5, 1.5), (0.8, -2.0, 0.6), (-0.4, 2.5, 1.9), (1.2, 5.0, 1.3),
                                    (-1.6, 8.0, 0.4), (0.3, -1.0, 0.2), (1.9, 1.0, 2.3), (-2.3, 4.0, 2.1)]):
-        glow = kit.add_object(scene, f"Speck{i}", speck, (x, y, z),
-                              material=kit.emission_material(f"Glow{i}", 10.0, colors[i % 3]))
-        # Cycles also lights the subject with them through its BSDF rays (bounces 0 still adds
-        # the emission the next surface has); Morpho lights only with lamps and the world.
-        glow.visible_diffuse = glow.visible_glossy = glow.visible_transmission = False
-        glow.active_material.cycles.sample_as_light = False
+        # Both engines also light the subject with them (emissive meshes are lights to sample).
+        kit.add_object(scene, f"Speck{i}", speck, (x, y, z), material=kit.emission_material(f"Glow{i}", 10.0, colors[i % 3]))
     camera = kit.add_camera(scene, (0.0, -6.0, 1.2), (0.0, 0.0, 1.1), lens=85.0)
     camera.data.dof.use_dof = True
     camera.data.dof.focus_distance = 6.0
@@ -209,7 +205,8 @@ def render_both(name, scene, out_dir):
             scene.render.engine = "MORPHO"
             scene.morpho.samples = samples
             scene.morpho.seed = SEED
-            scene.morpho.max_depth = 0
+            scene.morpho.integrator = "PATH"
+            scene.morpho.max_bounces = 0  # Cycles' bounces 0: direct light and what the camera sees
         path = os.path.join(out_dir, f"{name}_{engine}.exr")
         print(f"@@case {name} {engine}", flush=True)
         start = time.perf_counter()
