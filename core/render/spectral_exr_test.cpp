@@ -5,6 +5,9 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <string>
+
+#include <unistd.h>
 
 #include "base/error.h"
 
@@ -22,7 +25,9 @@ TEST(SpectralExr, RoundTripsBitExactThroughOiio) {
   std::vector<float> rgba(w * h * 4), spectrum(w * h * wl.size());
   for (size_t i = 0; i < rgba.size(); ++i) rgba[i] = 0.1f * float(i) + 1e-3f;
   for (size_t i = 0; i < spectrum.size(); ++i) spectrum[i] = 1.0f / (1.0f + float(i));
-  const std::string path = (std::filesystem::temp_directory_path() / "morpho_spectral_exr_test.exr").string();
+  // One file per process: several worktrees' test runs share /tmp.
+  const std::string path =
+      (std::filesystem::temp_directory_path() / ("morpho_spectral_exr_test_" + std::to_string(getpid()) + ".exr")).string();
   write_spectral_exr(path, w, h, rgba, spectrum, wl);
 
   auto in = OIIO::ImageInput::open(path);
