@@ -6,7 +6,9 @@ integrator at max bounces 0; both engines at 256 samples, transparent film):
   (they also light it, in both engines), with a round aperture, a 5-blade rotated anamorphic
   one, a focus object, an orthographic lens (and the same scene through a pinhole, as a control);
 - motion blur: a rotating bar (5 motion keys), a translating sphere (shutter starting on the
-  frame, ramped shutter curve), a deforming sphere (animated Simple Deform), a camera pan;
+  frame, ramped shutter curve), a deforming sphere (animated Simple Deform), a camera pan, and
+  the shadow of a sphere flying by out of view (its blur comes from the shadow rays' time: with
+  them traced at the middle of the shutter Morpho's p90 error measured 38 %);
 - panoramic cameras: equirectangular (full and a latitude/longitude range), fisheye
   equidistant, equisolid and lens polynomial, mirror ball.
 
@@ -25,7 +27,8 @@ specks lit the subject with 2/3 of Cycles' light, and the depth of field cases m
 1.6-2.3 %. So the 3 % floor sits 2x above the measured error, the 0.99 IoU floor just below
 the noise of the blurred silhouettes, and the checks below make sure each case has something to
 get wrong (a missing object motion measured p90 4.6-5.4 %, IoU 0.967-0.988; a pinhole for a lens
-3.9-28 %).
+3.9-28 %; a shadow ray at the middle of the shutter 38 %). motion_shadow: p90 0.60-0.61 %
+against Cycles, 0.55-0.68 % seed to seed.
 
 A failing case writes <case>_compare.png (Cycles | Morpho | 4 x |difference|) next to the
 renders, whose folder the assertion names.
@@ -37,10 +40,11 @@ import harness
 import parity_checks
 
 CASES = ["dof_round", "dof_blades5", "dof_focus_object", "dof_pinhole", "dof_ortho",
-         "motion_rotate", "motion_translate", "motion_deform", "motion_camera_pan",
+         "motion_rotate", "motion_translate", "motion_deform", "motion_camera_pan", "motion_shadow",
          "pano_equirectangular", "pano_equirectangular_range", "pano_fisheye_equidistant",
          "pano_fisheye_equisolid", "pano_fisheye_polynomial", "pano_mirrorball"]
-BLURRED = [c for c in CASES if c.startswith(("dof_", "motion_")) and c != "dof_pinhole"]
+# Cases whose silhouettes are blurred (motion_shadow's floor fills the frame).
+BLURRED = [c for c in CASES if c.startswith(("dof_", "motion_")) and c not in ("dof_pinhole", "motion_shadow")]
 BLOCKS = (8, 8)
 P90_FLOOR = 0.03
 IOU_FLOOR = 0.99
@@ -87,6 +91,16 @@ def test_the_comparison_sees_a_missing_blur(parity):
     moving, _ = parity_checks.load_pair(out, results, "motion_translate")
     shifted = np.roll(moving, 2, axis=1)  # a blur two pixels off
     assert parity_checks.mask_iou(moving[..., 3], shifted[..., 3]) < IOU_FLOOR
+
+
+def test_the_flying_sphere_casts_a_partial_shadow(parity):
+    """Under a sun and a black world a frozen sphere's shadow is black; moving 1.7 diameters over
+    the shutter, no block of the floor is in shadow for the whole shutter (Cycles' picture: the
+    darkest block measured 0.66 of the brightest)."""
+    out, results = parity
+    cycles, _ = parity_checks.load_pair(out, results, "motion_shadow")
+    means = parity_checks.block_means(cycles, BLOCKS).mean(axis=2)
+    assert 0.3 < means.min() / means.max() < 0.9, means.round(3)
 
 
 def test_fisheye_outside_the_lens_is_black_and_opaque_in_both(parity):

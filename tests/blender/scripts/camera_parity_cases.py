@@ -6,7 +6,8 @@ cases, their render errors and the wall time of each render.
 Depth of field: small bright emissive spheres strewn in depth in front of and behind a lit
 sphere (their bokeh), round and 5-blade anamorphic apertures, a focus object, an orthographic
 lens. Motion blur: a rotating bar, a translating sphere (shutter starting on the frame, with a
-ramped shutter curve), a deforming sphere (an animated Simple Deform) and a camera pan.
+ramped shutter curve), a deforming sphere (an animated Simple Deform), a camera pan, and the
+shadow of a sphere flying by out of view.
 Panoramic cameras: every Cycles 3.4 type, from the middle of a ring of objects. The film is
 transparent, so alpha gives the silhouettes.
 
@@ -143,6 +144,24 @@ def motion_camera_pan(scene):
     linear_keys(camera)
 
 
+def motion_shadow(scene):
+    """A sphere flying across above a grey floor under a sun straight down, out of the camera's
+    view: only its shadow shows, blurred by the shadow rays' time (1.2 m of travel over the
+    shutter against a 0.7 m shadow, so no floor point is in shadow for the whole shutter)."""
+    motion_stage(scene)
+    kit.add_light(scene, "SUN", (0.0, 0.0, 5.0), (0.0, 0.0, 0.0), energy=3.0, angle=math.radians(1.0))
+    kit.add_object(scene, "ShadowFloor", kit.plane_mesh("ShadowFloor", 8.0), (0.0, 0.0, 0.0),
+                   material=kit.diffuse_material("ShadowGrey", (0.7, 0.7, 0.7)))
+    flyer = kit.add_object(scene, "Flyer", kit.sphere_mesh("Flyer", 0.35, 32, 16), (0.0, 0.0, 1.2),
+                           material=kit.diffuse_material("FlyerRed", (0.8, 0.2, 0.15)))
+    for frame, x in ((0, -2.4), (2, 2.4)):
+        flyer.location = (x, 0.0, 1.2)
+        flyer.keyframe_insert("location", frame=frame)
+    linear_keys(flyer)
+    # Looking down 29 degrees at the shadow; the sphere is 45 degrees above the view axis.
+    kit.add_camera(scene, (0.0, -1.0, 0.55), (0.0, 0.0, 0.0))
+
+
 # ---- panoramic cameras ------------------------------------------------------------------------
 
 def ring_scene(scene, panorama_type, **params):
@@ -181,6 +200,7 @@ CASES = {
     "motion_translate": motion_translate,
     "motion_deform": motion_deform,
     "motion_camera_pan": motion_camera_pan,
+    "motion_shadow": motion_shadow,
     "pano_equirectangular": pano("EQUIRECTANGULAR"),
     "pano_equirectangular_range": pano("EQUIRECTANGULAR", latitude_min=math.radians(-40),
                                        latitude_max=math.radians(70), longitude_min=math.radians(-150),
