@@ -39,6 +39,14 @@ def linear_keys(obj):
             key.interpolation = "LINEAR"
 
 
+def move_along_x(obj, keys):
+    """Linear location keys: (frame, x) pairs, y and z kept."""
+    for frame, x in keys:
+        obj.location.x = x
+        obj.keyframe_insert("location", frame=frame)
+    linear_keys(obj)
+
+
 def sun(scene):
     kit.add_light(scene, "SUN", (2.0, -3.0, 5.0), (0.0, 0.0, 0.0), energy=3.0, angle=math.radians(1.0))
 
@@ -110,10 +118,7 @@ def motion_translate(scene):
     curve.update()
     ball = kit.add_object(scene, "Ball", kit.sphere_mesh("Ball", 0.9, 48, 24), (0.0, 0.0, 0.8),
                           material=kit.diffuse_material("BallRed", (0.8, 0.2, 0.15)))
-    for frame, x in ((1, -0.2), (2, 0.2)):
-        ball.location = (x, 0.0, 0.8)
-        ball.keyframe_insert("location", frame=frame)
-    linear_keys(ball)
+    move_along_x(ball, ((1, -0.2), (2, 0.2)))
     kit.add_camera(scene, (0.0, -6.0, 1.5), (0.0, 0.0, 0.8))
 
 
@@ -154,10 +159,7 @@ def motion_shadow(scene):
                    material=kit.diffuse_material("ShadowGrey", (0.7, 0.7, 0.7)))
     flyer = kit.add_object(scene, "Flyer", kit.sphere_mesh("Flyer", 0.35, 32, 16), (0.0, 0.0, 1.2),
                            material=kit.diffuse_material("FlyerRed", (0.8, 0.2, 0.15)))
-    for frame, x in ((0, -2.4), (2, 2.4)):
-        flyer.location = (x, 0.0, 1.2)
-        flyer.keyframe_insert("location", frame=frame)
-    linear_keys(flyer)
+    move_along_x(flyer, ((0, -2.4), (2, 2.4)))
     # Looking down 29 degrees at the shadow; the sphere is 45 degrees above the view axis.
     kit.add_camera(scene, (0.0, -1.0, 0.55), (0.0, 0.0, 0.0))
 
