@@ -6,7 +6,9 @@ angle. Its motion: a travelling wave (amplitude 0.05 on a 10-unit field, triangl
 and a drift of 0.02, sampled at 3 time steps (Cycles' default 1 motion step: 3 keys) and, for
 reference, at 9 (motion steps 3). Measured per run, static and motion scenes alternating: the
 BVH build (Scene.prepare inside the first render; `bvh_seconds`) and the frame (`render_seconds`:
-tracing and shading, 640 x 360 at 4 samples, direct light with shadow rays, bounces 0).
+tracing and shading, 640 x 360 at 4 samples, the path integrator at bounces 0: direct light with
+shadow rays and MIS rays), then the same scene's frame path traced with 4 bounces (every bounce
+and shadow ray of a path at its camera ray's time, through the motion-blurred BVH).
 Floors (issue 14): BVH build <= 3x the static build, frame <= 1.5x the static frame.
 
     /usr/bin/python3 bench/bench_motion.py [--runs 5] [--update-docs]
@@ -30,7 +32,8 @@ import docs_block  # noqa: E402
 GRID = 708            # vertices per side: 707^2 * 2 = 999,698 triangles
 SIZE = 5.0            # half extent
 WAVE, DRIFT = 0.05, 0.02
-SETTINGS = {"samples": 4, "max_depth": 0, "threads": 0}
+SETTINGS = {"samples": 4, "integrator": "path", "max_bounces": 0, "threads": 0}
+BOUNCE_SETTINGS = dict(SETTINGS, max_bounces=4)
 RESOLUTION = (640, 360)
 BUILD_FLOOR, FRAME_FLOOR = 3.0, 1.5
 
@@ -85,25 +88,27 @@ def build_scene(vertices, triangles, motion_vertices=None):
 
 
 def measure(vertices, triangles, motion):
-    stats = build_scene(vertices, triangles, motion).render(SETTINGS)["stats"]
-    return stats["bvh_seconds"], stats["render_seconds"]
+    """(BVH build, frame at bounces 0, frame at 4 bounces) in seconds."""
+    scene = build_scene(vertices, triangles, motion)
+    stats = scene.render(SETTINGS)["stats"]
+    bounced = scene.render(BOUNCE_SETTINGS)["stats"]
+    return stats["bvh_seconds"], stats["render_seconds"], bounced["render_seconds"]
 
 
 def run(runs):
     vertices, triangles = heightfield()
     variants = {"static": None, "3 steps": deformed(vertices, 3), "9 steps": deformed(vertices, 9)}
-    times = {name: ([], []) for name in variants}
+    times = {name: ([], [], []) for name in variants}
     measure(vertices, triangles, None)  # warm-up: page in the arrays, start the TBB workers
     for _ in range(runs):
         for name, motion in variants.items():
-            bvh, frame = measure(vertices, triangles, motion)
-            times[name][0].append(bvh)
-            times[name][1].append(frame)
-    medians = {name: (statistics.median(b), statistics.median(f)) for name, (b, f) in times.items()}
+            for series, value in zip(times[name], measure(vertices, triangles, motion)):
+                series.append(value)
+    medians = {name: tuple(statistics.median(s) for s in series) for name, series in times.items()}
     # Each run's motion time over the same run's static time: robust to the load drifting.
-    static_bvh, static_frame = times["static"]
-    ratios = {name: (statistics.median(m / s for m, s in zip(b, static_bvh)),
-                     statistics.median(m / s for m, s in zip(f, static_frame))) for name, (b, f) in times.items()}
+    static = times["static"]
+    ratios = {name: tuple(statistics.median(m / s for m, s in zip(mine, base)) for mine, base in zip(series, static))
+              for name, series in times.items()}
     return len(triangles), medians, ratios, times
 
 
@@ -111,21 +116,22 @@ def table(triangles, medians, ratios, runs):
     lines = [
         f"Command: `make bench-motion` (bench/bench_motion.py): a {triangles:,}-triangle smooth heightfield, "
         f"static and deforming (wave {WAVE}, drift {DRIFT}, triangles 0.014 wide), {RESOLUTION[0]}x{RESOLUTION[1]} "
-        f"at {SETTINGS['samples']} samples with a sun (shadow rays), bounces 0, through morpho_core.",
+        f"at {SETTINGS['samples']} samples with a sun, path integrator at bounces 0 (shadow and MIS rays) and "
+        f"at {BOUNCE_SETTINGS['max_bounces']} bounces, through morpho_core.",
         "",
-        "| mesh | BVH build | / static | frame | / static |",
-        "|------|-----------|----------|-------|----------|",
+        "| mesh | BVH build | / static | frame, bounces 0 | / static | frame, 4 bounces | / static |",
+        "|------|-----------|----------|------------------|----------|------------------|----------|",
     ]
-    for name, (bvh, frame) in medians.items():
-        rb, rf = ratios[name]
-        lines.append(f"| {name} | {bvh:.3f} s | {rb:.2f} | {frame:.3f} s | {rf:.2f} |")
-    build3, frame3 = ratios["3 steps"]
+    for name, (bvh, frame, bounced) in medians.items():
+        rb, rf, rg = ratios[name]
+        lines.append(f"| {name} | {bvh:.3f} s | {rb:.2f} | {frame:.3f} s | {rf:.2f} | {bounced:.3f} s | {rg:.2f} |")
+    build3, frame3, bounced3 = ratios["3 steps"]
     lines += [
         "",
         f"Times: medians of {runs} runs; ratios: medians of each run's motion / static time (static and "
         f"motion alternate in one process). Floors (3 steps): BVH build <= {BUILD_FLOOR:g}x static: "
         f"{'met' if build3 <= BUILD_FLOOR else 'NOT met'} ({build3:.2f}x); frame <= {FRAME_FLOOR:g}x static: "
-        f"{'met' if frame3 <= FRAME_FLOOR else 'NOT met'} ({frame3:.2f}x).",
+        f"{'met' if frame3 <= FRAME_FLOOR else 'NOT met'} ({frame3:.2f}x; with 4 bounces {bounced3:.2f}x).",
         f"Machine: {platform.processor() or platform.machine()}, {os.cpu_count()} cores, shared with other "
         "engineers (load above 10 during the run): compare the ratios of one run.",
     ]
