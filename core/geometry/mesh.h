@@ -14,6 +14,16 @@
 
 namespace morpho {
 
+// A named per-corner attribute: UV maps, colour attributes, tangents (x, y, z, sign) and other
+// mesh attributes, (num_triangles * 3, components) floats, components 1..4. Names follow the
+// add-on's export (docs/ARCHITECTURE.md): Blender's own, plus "$uv" and "$color" for the render
+// UV map and colour attribute and "$tangent:<uv map>" for tangents.
+struct MeshAttribute {
+  std::string name;
+  int components = 0;
+  const float* data = nullptr;
+};
+
 struct MeshArrays {
   const float* vertices = nullptr;          // (num_vertices, 3)
   uint32_t num_vertices = 0;
@@ -29,6 +39,11 @@ struct MeshArrays {
   const float* motion_vertices = nullptr;
   uint32_t motion_steps = 0;
   bool motion_vertices_padded = false;  // 4 readable bytes after the last step's last vertex
+  std::vector<MeshAttribute> attributes;
+  // Blender's texture space for Generated coordinates: generated = object position * scale - offset
+  // (Cycles' mesh_texture_space: scale = 0.5 / size, offset = location * scale - 0.5).
+  bool has_texture_space = false;
+  Vec3 texture_space_scale, texture_space_offset;
 };
 
 struct MeshValidation {
@@ -93,6 +108,14 @@ class TriangleMesh {
     const float* n = arrays_.corner_normals + 9 * size_t(triangle) + 3 * c;
     return {n[0], n[1], n[2]};
   }
+  // Attributes by the scene's attribute ids (bind_attribute_ids); null when the mesh lacks one.
+  void bind_attribute_ids(const std::vector<std::string>& names);
+  const MeshAttribute* attribute_by_id(int32_t id) const {
+    if (id < 0 || size_t(id) >= attribute_by_id_.size() || attribute_by_id_[size_t(id)] < 0) return nullptr;
+    return &arrays_.attributes[size_t(attribute_by_id_[size_t(id)])];
+  }
+  // Barycentric interpolation of an attribute's corners (missing components are 0, alpha 1).
+  void interpolate(const MeshAttribute& attribute, uint32_t triangle, float u, float v, float out[4]) const;
   uint32_t material_slot(uint32_t triangle) const {
     return arrays_.material_indices ? arrays_.material_indices[triangle] : 0u;
   }
@@ -102,6 +125,7 @@ class TriangleMesh {
   MeshArrays arrays_;
   std::vector<float> padded_vertices_;
   std::vector<float> padded_motion_vertices_;
+  std::vector<int32_t> attribute_by_id_;
   MeshValidation validation_;
 };
 

@@ -38,6 +38,13 @@ struct RayCounters {
   }
 };
 
+// Where in a pixel (x right, y down) Cycles' first camera sample lands, which its Depth,
+// Position and index passes show: "the centre" (init_from_camera.h uses filter u = v = 0.5),
+// read from its 1024-entry filter table, half an entry (1/2048 px) right of and above the
+// centre (measured on an orthographic plane: 0.00049 px in both axes). Morpho's centre ray and
+// its jitter box are centred on the same point, so the passes match Cycles' pixel for pixel.
+inline constexpr Vec2 kPixelCentre{0.5f + 1.0f / 2048.0f, 0.5f - 1.0f / 2048.0f};
+
 // Up to eight camera rays along one row (pixels x0 .. x1-1 of row y), traced as one packet:
 // primary rays are coherent, so Embree's packet traversal is faster than single rays.
 struct PrimaryPacket {
@@ -46,13 +53,15 @@ struct PrimaryPacket {
   Hit hits[8];
   // streams: one per ray, for the camera's dimensions (pixel jitter, lens, time:
   // render/camera_sample.h); null means pixel centres through the lens centre at the shutter's
-  // centre. A ray the camera cannot make (outside a fisheye's circle) is inactive.
-  void generate(const Camera& camera, int x0, int x1, int y, const SampleStream* streams) {
+  // centre. The jitter covers a box of filter_width pixels around the centre (kPixelCentre). A
+  // ray the camera cannot make (outside a fisheye's circle) is inactive.
+  void generate(const Camera& camera, int x0, int x1, int y, const SampleStream* streams, float filter_width = 1.0f) {
     for (int k = 0; k < 8; ++k) {
       active[k] = x0 + k < x1;
       if (!active[k]) continue;
       const CameraSample cs = streams ? draw_camera_sample(streams[k], camera) : CameraSample{};
-      active[k] = camera.generate_ray(float(x0 + k) + cs.film.x, float(y) + cs.film.y, cs.lens, cs.time, rays[k]);
+      const Vec2 jitter = kPixelCentre + Vec2{(cs.film.x - 0.5f) * filter_width, (cs.film.y - 0.5f) * filter_width};
+      active[k] = camera.generate_ray(float(x0 + k) + jitter.x, float(y) + jitter.y, cs.lens, cs.time, rays[k]);
     }
   }
 };

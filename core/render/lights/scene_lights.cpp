@@ -144,7 +144,9 @@ bool SceneLights::sample(Vec3 p, float time, float u_select, Vec2 u, LightChoice
     case LightKind::Triangle: {
       const EmissiveTriangle t = triangle_at(out.index, time);
       const float su = std::sqrt(u.x);
-      const Vec3 q = t.p0 + t.e1 * (su * (1.0f - u.y)) + t.e2 * (su * u.y);
+      out.b1 = su * (1.0f - u.y);
+      out.b2 = su * u.y;
+      const Vec3 q = t.p0 + t.e1 * out.b1 + t.e2 * out.b2;
       Vec3 wi = q - p;
       const float dist = length(wi);
       if (!(dist > 0.0f)) return false;

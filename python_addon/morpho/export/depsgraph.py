@@ -10,7 +10,7 @@ import os
 
 import numpy as np
 
-from . import blender_nodes, camera, lights, materials, meshes, motion, settings, world
+from . import blender_nodes, camera, lights, materials, meshes, motion, passes, settings, world
 from .blender_props import plain_from_rna
 from .scene_data import ExportError, InstanceData, SceneData, Warnings
 
@@ -35,6 +35,14 @@ def _terminator_offset(obj):
     (obj.cycles); 0.1, its default, where Cycles is disabled."""
     cycles = getattr(obj, "cycles", None)
     return float(getattr(cycles, "shadow_terminator_geometry_offset", 0.1))
+
+
+def _asset_name(obj):
+    """Cryptomatte Asset: the top-most parent's name (the object's own without a parent), as
+    Cycles sets it (blender/object.cpp)."""
+    while obj.parent is not None:
+        obj = obj.parent
+    return obj.name
 
 
 def _morpho_settings(datablock):
@@ -121,18 +129,19 @@ class _SceneExporter:
                 self.warnings.extend(warnings)
             else:
                 desc = materials.material_from_viewport_color(key, material.diffuse_color)
-            self.data.materials[key] = desc
+            # The Cryptomatte ID hashes the name Blender shows (name_full adds a library's name).
+            self.data.materials[key] = dict(desc, name=material.name, pass_index=int(material.pass_index))
         return key
 
-    def _mesh_key(self, obj, num_slots):
+    def _mesh_key(self, obj, num_slots, attributes):
         # The evaluated mesh is shared by linked duplicates and instances, and is the object's
         # own when it has modifiers. The slot count is part of the identity because material
-        # indices are clamped to it.
-        identity = (obj.data.as_pointer(), num_slots)
+        # indices are clamped to it; the attributes its materials read too.
+        identity = (obj.data.as_pointer(), num_slots, attributes)
         if identity in self._mesh_keys:
             return self._mesh_keys[identity]
         key = f"{obj.data.name}#{len(self._mesh_keys)}"
-        mesh = meshes.mesh_data(obj.data.name, obj.data, num_slots)
+        mesh = meshes.mesh_data(obj.data.name, obj.data, num_slots, attributes, self.warnings.add)
         if mesh is None:
             key = None
         else:
@@ -142,7 +151,11 @@ class _SceneExporter:
 
     def add_geometry(self, instance, obj):
         slots = [slot.material for slot in obj.material_slots]
-        mesh_key = self._mesh_key(obj, len(slots))
+        material_keys = [self.material_key(m) for m in slots]
+        # Mesh attributes the materials' shader programs read (UV maps, colours, tangents).
+        attributes = frozenset(name for key in material_keys if key is not None
+                               for name in self.data.materials[key].get("program", {}).get("attributes", ()))
+        mesh_key = self._mesh_key(obj, len(slots), attributes)
         if mesh_key is None:
             return
         if self.plan is not None:
@@ -156,9 +169,10 @@ class _SceneExporter:
         self.data.instances.append(InstanceData(
             mesh_key=mesh_key,
             matrix=_matrix(instance.matrix_world),
-            material_keys=[self.material_key(m) for m in slots],
+            material_keys=material_keys,
             object_id=int(obj.pass_index),
             name=obj.name,
+            asset_name=_asset_name(obj),
             terminator_offset=_terminator_offset(obj),
         ))
 
@@ -361,5 +375,8 @@ def export_scene(depsgraph, camera_object, should_stop=None, blend_path="", laye
             exporter.data.camera["shutter_curve"] = curve
     exporter.data.settings = settings.render_settings(scene.morpho, scene.render, frame=frame,
                                                       base_dir=exporter.base_dir, layer=layer)
+    pass_keys, pass_warnings = passes.pass_settings(depsgraph.view_layer, scene.world)
+    exporter.data.settings.update(pass_keys)
+    exporter.warnings.extend(pass_warnings)
     exporter.data.warnings = exporter.warnings.messages
     return exporter.data

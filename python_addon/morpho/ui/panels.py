@@ -86,13 +86,14 @@ class RENDER_PT_morpho_light_paths_clamping(MorphoLightPathsChild, bpy.types.Pan
 class RENDER_PT_morpho_film(MorphoRenderPanel, bpy.types.Panel):
     bl_label = "Film"
     # Blender's own setting: alpha = coverage, the world is not drawn behind objects.
-    properties = (("scene.render", "film_transparent", "Transparent"),)
+    properties = (("scene.render", "film_transparent", "Transparent"),
+                  ("scene.morpho", "filter_width", None))
 
 
 class RENDER_PT_morpho_performance(MorphoRenderPanel, bpy.types.Panel):
     bl_label = "Performance"
     bl_options = {"DEFAULT_CLOSED"}
-    properties = (("scene.morpho", "threads", None),)
+    properties = (("scene.morpho", "threads", None), ("scene.morpho", "texture_memory_mb", None))
 
 
 class RENDER_PT_morpho_motion_blur(MorphoRenderPanel, bpy.types.Panel):
@@ -201,12 +202,13 @@ class DATA_PT_morpho_panorama(bpy.types.Panel):
 
 
 def _classes():
+    from .passes_panels import classes as passes
     from .spectral_panels import classes as spectral
 
     return (RENDER_PT_morpho_sampling, RENDER_PT_morpho_light_paths,
             RENDER_PT_morpho_light_paths_max_bounces, RENDER_PT_morpho_light_paths_clamping,
             RENDER_PT_morpho_film, RENDER_PT_morpho_motion_blur, RENDER_PT_morpho_motion_blur_curve,
-            RENDER_PT_morpho_performance, OBJECT_PT_morpho_motion_blur, DATA_PT_morpho_panorama) + spectral
+            RENDER_PT_morpho_performance, OBJECT_PT_morpho_motion_blur, DATA_PT_morpho_panorama) + spectral + passes
 
 
 def register():
