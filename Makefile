@@ -9,7 +9,7 @@ export MORPHO_BUILD_DIR := $(abspath $(BUILD_DIR))
 export MORPHO_BLENDER := $(BLENDER)
 
 .PHONY: all deps configure build test test-cpp test-python test-mutations demo scenes bench bench-table1 bench-accuracy \
-	bench-gi bench-stability farm-up farm-down bench-farm clean
+	bench-gi bench-stability bench-motion farm-up farm-down bench-farm clean
 
 all: build
 
@@ -57,6 +57,11 @@ bench-table1: build
 # accuracy block of docs/PERFORMANCE.md.
 bench-accuracy: build
 	$(PYTHON) bench/accuracy.py --update-docs $(BENCH_ARGS)
+
+# Motion blur on a deforming 1M-triangle mesh against the static one (BVH build, frame time):
+# the motion-blur block of docs/PERFORMANCE.md.
+bench-motion: build
+	$(PYTHON) bench/bench_motion.py --update-docs $(BENCH_ARGS)
 
 # Global illumination against Cycles (issue 10): relative RMSE against converged references vs
 # render time for both engines on the Cornell box, Fig. 2a and the interior, interleaved;

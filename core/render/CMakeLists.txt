@@ -24,6 +24,7 @@ target_sources(morpho_core_lib PRIVATE
   lights/scene_lights.cpp
   lights/world_map.cpp
   material.cpp
+  panorama.cpp
   pass_film.cpp
   passes.cpp
   ray_benchmark.cpp
@@ -31,6 +32,7 @@ target_sources(morpho_core_lib PRIVATE
   render_outputs.cpp
   renderer.cpp
   scene.cpp
+  shutter.cpp
   spectral_auto.cpp
   spectral_basis.cpp
   spectral_exr.cpp
@@ -51,8 +53,11 @@ if(MORPHO_BUILD_TESTS)
     lights/scene_lights_test.cpp
     lights/world_map_test.cpp
     material_test.cpp
+    motion_blur_test.cpp
+    panorama_test.cpp
     pass_film_test.cpp
     renderer_test.cpp
+    shutter_test.cpp
     spectral_exr_test.cpp
     spectral_image_test.cpp
     spectral_sample_test.cpp

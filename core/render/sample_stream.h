@@ -12,9 +12,16 @@
 
 namespace morpho {
 
-// Dimensions shared by every integrator.
-inline constexpr uint32_t kFilmDimension = 0;           // 2D jitter inside the pixel (unpermuted)
+// Dimensions shared by every integrator: the camera sample's (Cycles' PRNG_FILTER_U/V,
+// PRNG_LENS_U/V, PRNG_TIME; drawn by render/camera_sample.h) and its wavelengths. Lens and time
+// are drawn only when the camera has an aperture / something moves, so a static pinhole render
+// draws exactly what it drew before depth of field and motion blur existed. They sit at the top
+// of the 16-bit range, far above the per-bounce dimensions below (path_dimension reaches them
+// only past 10000 bounces; bounce caps stop far earlier).
+inline constexpr uint32_t kFilmDimension = 0;              // 2D: position inside the pixel (unpermuted)
 inline constexpr uint32_t kWavelengthDimension = 0xffffu;  // 1D: the sample's Hero wavelengths
+inline constexpr uint32_t kLensDimension = 0xfffeu;        // 2D: point on the aperture
+inline constexpr uint32_t kTimeDimension = 0xfffdu;        // 1D: time within the shutter
 
 // The path integrator's dimensions at each bounce (bounce 0 = the camera ray's hit).
 enum class PathDimension : uint32_t {

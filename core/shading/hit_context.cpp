@@ -21,18 +21,18 @@ ShaderGlobals shader_globals_from_hit(const Scene& scene, const Ray& ray, const 
   c.camera_ray = camera_ray;
   c.ray_origin = ray.origin;
 
-  Vec3 p0, p1, p2;
-  mesh.triangle_vertices(hit.triangle, p0, p1, p2);
-  const Vec3 ng_object = cross(p1 - p0, p2 - p0);
+  // The triangle where it was at the ray's time (motion blur), as surface_point_from_hit has it.
+  // (Object-space coordinates and transforms of the operations still use the frame's placement.)
+  const TriangleAtTime tri = inst.triangle_at(hit.triangle, ray.time);
   // Cycles' sd->N: the interpolated normal, flipped with the face for backfacing hits (without
   // the integrator's turn towards the viewer).
-  Vec3 n = normalize(inst.normal_to_world(mesh.shading_normal(hit.triangle, hit.u, hit.v, ng_object)));
+  Vec3 n = normalize(tri.normal_to_world(mesh.shading_normal(hit.triangle, hit.u, hit.v, tri.ng_object)));
   if (!is_finite(n)) n = sp.ng;
   else if (!sp.front) n = -n;
   c.n = n;
 
   // Gradients of the barycentrics over the world-space triangle, for attributes at offsets.
-  const Vec3 e1 = inst.world_from_object.vector(p1 - p0), e2 = inst.world_from_object.vector(p2 - p0);
+  const Vec3 e1 = tri.p1 - tri.p0, e2 = tri.p2 - tri.p0;
   const Vec3 normal = cross(e1, e2);
   const float area2 = dot(normal, normal);
   if (area2 > 0.0f) {

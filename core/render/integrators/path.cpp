@@ -59,6 +59,10 @@ struct PathIntegrator::Path {
   HybridFold fold;
   std::vector<PathVertexRecord>& records;
   bool spectral_active;
+  // The camera ray's time within the shutter (motion blur): every bounce, shadow ray and light
+  // sample of the path sees the scene at this time, so moving objects blur in reflections,
+  // indirect light and shadows as they do to the camera (Cycles' state->ray.time).
+  float time;
 
   Radiance pixel;
   int vertex = 0;           // scattering events before the current vertex (Cycles' bounce)
@@ -77,9 +81,10 @@ struct PathIntegrator::Path {
   Vec3 prev_p;
   PathBounces bounces;
 
-  Path(const SampleStream& s, SpectralSample& sp, RayCounters& c, const SpectralScene* scene, RgbToSpectrumMethod method)
+  Path(const SampleStream& s, SpectralSample& sp, RayCounters& c, const SpectralScene* scene, RgbToSpectrumMethod method,
+       float shutter_time)
       : samples(s), spectral(sp), counters(c), ctx(sp, scene), fold(sp, method), records(thread_records()),
-        spectral_active(sp.active()) {}
+        spectral_active(sp.active()), time(shutter_time) {}
 
   // Whether a light source must give its spectral form too: while recording (a spectral factor
   // may take it), or for a spectral source that may show in its own form at the camera.
@@ -266,19 +271,20 @@ void PathIntegrator::add_surface_emission(Path& path, const SurfacePoint& sp) co
   if (!path.prev_delta) {
     const uint32_t light = lights_.triangle_light(sp.instance, sp.triangle);
     if (light != SceneLights::kNone) {
-      pdf = lights_.triangle_pmf(light) * SceneLights::triangle_pdf(lights_.triangle(light), path.prev_p, sp.p);
+      pdf = lights_.triangle_pmf(light) * SceneLights::triangle_pdf(lights_.triangle_at(light, path.time), path.prev_p, sp.p);
     }
   }
   const float mis = forward_weight(settings_.light_paths, path.prev_delta, path.prev_pdf, pdf);
   PathRadiance C;
-  add_source_light(path, C, LightKind::Triangle, 0, &m, Ray{sp.p, -sp.wo}, mis);
+  add_source_light(path, C, LightKind::Triangle, 0, &m, Ray{sp.p, -sp.wo, 0.0f, 1e30f, path.time}, mis);
   add_contribution(path, C, path.vertex - 1);
 }
 
 void PathIntegrator::next_event(Path& path, const SurfacePoint& sp, const Bsdf& bsdf, ShadingContext& ctx) const {
   LightChoice light;
   const int k = path.vertex;
-  if (!lights_.sample(sp.p, path.samples.get_1d(k, PathDimension::LightSelect), path.samples.get(k, PathDimension::LightPoint), light)) {
+  if (!lights_.sample(sp.p, path.time, path.samples.get_1d(k, PathDimension::LightSelect), path.samples.get(k, PathDimension::LightPoint),
+                      light)) {
     return;
   }
   const LampSample& ls = light.sample;
@@ -286,7 +292,7 @@ void PathIntegrator::next_event(Path& path, const SurfacePoint& sp, const Bsdf& 
     // Node-driven emission: the material as seen at the sampled point (the vertex's own per-hit
     // material lives in scratch 0, the light point's in scratch 1).
     const EmissiveTriangle& t = lights_.triangle(light.index);
-    const Ray to_light{sp.p, ls.wi, 0.0f, 1e30f};
+    const Ray to_light{sp.p, ls.wi, 0.0f, 1e30f, path.time};
     Hit at;
     at.instance = t.instance;
     at.triangle = t.triangle;
@@ -320,8 +326,18 @@ void PathIntegrator::next_event(Path& path, const SurfacePoint& sp, const Bsdf& 
   if (C.is_black()) return;
 
   ++path.counters.shadow;
-  const float t_max = std::isinf(ls.distance) ? kInfinity : ls.distance * (1.0f - kShadowEpsilon);
-  const Ray shadow{sp.shadow_origin(ls.wi), ls.wi, 0.0f, t_max};
+  // The shadow ray leaves from the offset origin (against self-intersection, and moved towards
+  // the smooth surface: up to ~1e-4 of a sphere's radius). Towards a point on a light it is aimed
+  // at that point and stops a fraction short of it: with the light's distance measured from sp.p
+  // instead, an origin moved towards the light puts the ray's end past the point, onto the
+  // emitting triangle itself (an emissive mesh within ~0.2 m lit nothing by next-event
+  // estimation). Lamps are not geometry; suns are directions.
+  const Vec3 origin = sp.shadow_origin(ls.wi);
+  Ray shadow{origin, ls.wi, 0.0f, kInfinity, path.time};
+  if (!std::isinf(ls.distance)) {
+    shadow.direction = sp.p + ls.wi * ls.distance - origin;  // t = 1 at the light point
+    shadow.t_max = 1.0f - kShadowEpsilon;
+  }
   if (path.counters.log) path.counters.log->occluded.push_back(shadow);
   const Rgb through = shadow_transmittance(path, shadow);
   if (through.is_black()) return;
@@ -380,7 +396,7 @@ bool PathIntegrator::pass_through(Path& path, const SurfacePoint& sp, bool must_
 Radiance PathIntegrator::shade_primary(const Ray& camera_ray, const Hit& camera_hit, const SampleStream& samples,
                                        SpectralSample& spectral, RayCounters& counters, float& coverage) const {
   coverage = camera_hit.valid() ? 1.0f : 0.0f;
-  Path path(samples, spectral, counters, spectral_scene_, settings_.rgb_to_spectrum);
+  Path path(samples, spectral, counters, spectral_scene_, settings_.rgb_to_spectrum, camera_ray.time);
   const LightPathSettings& limits = settings_.light_paths;
 
   Ray ray = camera_ray;
@@ -501,7 +517,7 @@ Radiance PathIntegrator::shade_primary(const Ray& camera_ray, const Hit& camera_
     path.pass_distance = 0.0f;
     ++path.vertex;
 
-    ray = {sp.offset_origin(bs.wi), bs.wi, 0.0f, 1e30f};
+    ray = {sp.offset_origin(bs.wi), bs.wi, 0.0f, 1e30f, path.time};
     trace_on(ray, hit, hit_distance);
   }
 

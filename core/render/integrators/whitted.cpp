@@ -22,6 +22,7 @@ struct WhittedIntegrator::Context {
   RayCounters& counters;
   ShadingContext shading;
   int transparent_crossings = 0;  // passes through transparent surfaces on the current ray tree branch
+  float time;  // the camera ray's time within the shutter: every ray of the sample is traced at it
   // RGB of a radiance; safe without spectral work (then there is no spectral part).
   Rgb spectral_rgb_total(const Radiance& r) const { return r.has_spectral() ? spectral.rgb_total(r) : r.rgb; }
 };
@@ -39,7 +40,7 @@ WhittedIntegrator::WhittedIntegrator(const Scene& scene, const RenderSettings& s
 
 Radiance WhittedIntegrator::shade_primary(const Ray& ray, const Hit& hit, const SampleStream& samples,
                                           SpectralSample& spectral, RayCounters& counters, float& coverage) const {
-  Context ctx{samples, spectral, counters, ShadingContext(spectral, spectral_scene_)};
+  Context ctx{samples, spectral, counters, ShadingContext(spectral, spectral_scene_), ray.time};
   coverage = hit.valid() ? 1.0f : 0.0f;
   if (!hit.valid()) return miss(ray, 0, ctx);
   return shade(ray, hit, 0, ctx);
@@ -96,7 +97,7 @@ Radiance WhittedIntegrator::shade(const Ray& ray, const Hit& hit, int depth, Con
     // scales both parts; a coloured one filters the RGB part (and the spectral part by luminance).
     const Vec3 d = normalize(ray.direction);
     ++ctx.transparent_crossings;
-    const Radiance behind = trace({sp.offset_origin(d), d, 0.0f, 1e30f}, depth, ctx, false);
+    const Radiance behind = trace({sp.offset_origin(d), d, 0.0f, 1e30f, ctx.time}, depth, ctx, false);
     --ctx.transparent_crossings;
     if (transparency.r == transparency.g && transparency.g == transparency.b) {
       L.add_scaled(behind, transparency.g);
@@ -119,7 +120,7 @@ void WhittedIntegrator::direct_light(const SurfacePoint& sp, const Bsdf& bsdf, i
     const Rgb f_rgb = f.rgb + Rgb(f.grey);  // grey lobes take the light's RGB form here
     if (f_rgb.is_black() && !f.has_spectral) return;
     ++ctx.counters.shadow;
-    const Ray shadow{sp.shadow_origin(wi), wi, 0.0f, t_max};
+    const Ray shadow{sp.shadow_origin(wi), wi, 0.0f, t_max, ctx.time};
     Rgb through(1.0f);
     if (!transparent_scene_) {
       if (scene_.embree().occluded(shadow)) return;
@@ -171,7 +172,7 @@ void WhittedIntegrator::specular(const SurfacePoint& sp, const Bsdf& bsdf, int d
   // RGB), grey (both parts scale), spectral (the RGB part becomes a spectrum).
   BsdfValue reflected;
   auto trace_refracted = [&](Vec3 wt) {
-    return trace({sp.offset_origin(wt), wt, 0.0f, 1e30f}, depth + 1, ctx);
+    return trace({sp.offset_origin(wt), wt, 0.0f, 1e30f, ctx.time}, depth + 1, ctx);
   };
 
   for (int i = 0; i < bsdf.lobe_count(); ++i) {
@@ -220,7 +221,7 @@ void WhittedIntegrator::specular(const SurfacePoint& sp, const Bsdf& bsdf, int d
   Vec3 wr = reflect(sp.wo, sp.ns);
   if (dot(wr, sp.ng) <= 0.0f) wr = reflect(sp.wo, sp.ng);
   const bool spectral_caller = reflected.rgb.is_black() && reflected.grey == 0.0f;
-  const Radiance Lr = trace({sp.offset_origin(wr), wr, 0.0f, 1e30f}, depth + 1, ctx, spectral_caller);
+  const Radiance Lr = trace({sp.offset_origin(wr), wr, 0.0f, 1e30f, ctx.time}, depth + 1, ctx, spectral_caller);
   if (reflected.grey != 0.0f) L.add_scaled(Lr, reflected.grey);
   if (!reflected.rgb.is_black()) L.rgb += reflected.rgb * ctx.spectral_rgb_total(Lr);
   if (reflected.has_spectral) {

@@ -96,7 +96,7 @@ SceneLights::SceneLights(const Scene& scene, bool world_lighting, int world_map_
       const float area = 0.5f * length(c);
       if (!(area > 0.0f) || !std::isfinite(area)) continue;  // degenerate: not hit, not a light
       map[t] = uint32_t(triangles_.size());
-      triangles_.push_back({p0, p1 - p0, p2 - p0, normalize(c), area, m, uint32_t(i), t});
+      triangles_.push_back({p0, p1 - p0, p2 - p0, normalize(c), area, m, uint32_t(i), t, inst.moves()});
       triangle_source_.push_back(uint32_t(power.size()));
       source_kind_.push_back(LightKind::Triangle);
       source_index_.push_back(map[t]);
@@ -106,6 +106,21 @@ SceneLights::SceneLights(const Scene& scene, bool world_lighting, int world_map_
   table_ = AliasTable(power);
 }
 
+EmissiveTriangle SceneLights::triangle_at(uint32_t i, float time) const {
+  EmissiveTriangle t = triangles_[i];
+  if (!t.moves) return t;
+  const TriangleAtTime moved = scene_.instances()[t.instance].triangle_at(t.triangle, time);
+  const Vec3 c = cross(moved.p1 - moved.p0, moved.p2 - moved.p0);
+  const float area = 0.5f * length(c);
+  // Degenerate at this time (collapsing deformation): no light from it now.
+  t.area = area > 0.0f && std::isfinite(area) ? area : 0.0f;
+  t.p0 = moved.p0;
+  t.e1 = moved.p1 - moved.p0;
+  t.e2 = moved.p2 - moved.p0;
+  t.n = t.area > 0.0f ? normalize(c) : t.n;
+  return t;
+}
+
 uint32_t SceneLights::triangle_light(uint32_t instance, uint32_t triangle) const {
   if (instance >= instance_triangles_.size()) return kNone;
   const std::vector<uint32_t>& map = instance_triangles_[instance];
@@ -113,13 +128,14 @@ uint32_t SceneLights::triangle_light(uint32_t instance, uint32_t triangle) const
 }
 
 float SceneLights::triangle_pdf(const EmissiveTriangle& t, Vec3 p, Vec3 q) {
+  if (!(t.area > 0.0f)) return 0.0f;
   const Vec3 d = q - p;
   const float dist2 = dot(d, d);
   const float cos_light = std::abs(dot(t.n, d)) / std::sqrt(dist2);
   return cos_light > 0.0f ? dist2 / (t.area * cos_light) : 0.0f;
 }
 
-bool SceneLights::sample(Vec3 p, float u_select, Vec2 u, LightChoice& out) const {
+bool SceneLights::sample(Vec3 p, float time, float u_select, Vec2 u, LightChoice& out) const {
   if (table_.empty()) return false;
   const uint32_t source = table_.sample(u_select, out.pmf);
   out.kind = source_kind_[source];
@@ -140,7 +156,7 @@ bool SceneLights::sample(Vec3 p, float u_select, Vec2 u, LightChoice& out) const
       out.sample.delta = false;
       return true;
     case LightKind::Triangle: {
-      const EmissiveTriangle& t = triangles_[out.index];
+      const EmissiveTriangle t = triangle_at(out.index, time);
       const float su = std::sqrt(u.x);
       out.b1 = su * (1.0f - u.y);
       out.b2 = su * u.y;

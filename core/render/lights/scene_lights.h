@@ -25,6 +25,7 @@ struct EmissiveTriangle {
   float area = 0.0f;
   const Material* material = nullptr;
   uint32_t instance = 0, triangle = 0;  // where it lies (a node-driven emission is evaluated there)
+  bool moves = false;                   // its instance or mesh moves over the shutter
 };
 
 struct LightChoice {
@@ -45,10 +46,15 @@ class SceneLights {
 
   bool empty() const { return table_.empty(); }
   size_t triangle_count() const { return triangles_.size(); }
+  // A triangle light where it is at the frame's placement (its power, for picking, uses this).
   const EmissiveTriangle& triangle(uint32_t i) const { return triangles_[i]; }
+  // A triangle light where it is at `time` within the shutter (motion blur): a moving emitter is
+  // sampled, and its density evaluated, where the path's rays meet it.
+  EmissiveTriangle triangle_at(uint32_t i, float time) const;
 
-  // One light for the point p (u_select) and a point on it (u); false if nothing was sampled.
-  bool sample(Vec3 p, float u_select, Vec2 u, LightChoice& out) const;
+  // One light for the point p (u_select) and a point on it (u), lights at shutter time `time`;
+  // false if nothing was sampled.
+  bool sample(Vec3 p, float time, float u_select, Vec2 u, LightChoice& out) const;
 
   // Probability of picking each light, for MIS weights of BSDF rays that hit one.
   float lamp_pmf(uint32_t lamp) const { return lamp < lamp_source_.size() ? table_.pmf(lamp_source_[lamp]) : 0.0f; }

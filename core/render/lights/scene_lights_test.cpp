@@ -78,7 +78,7 @@ TEST(SceneLights, EmissiveTrianglesAreLightsWithConsistentDensities) {
     LightChoice c;
     // One uniform number picks the light and the point: use u.x for both halves.
     const float select = u.x < 0.5f ? 0.25f : 0.75f;
-    if (!lights.sample(p, select, {u.x < 0.5f ? 2.0f * u.x : 2.0f * u.x - 1.0f, u.y}, c)) return false;
+    if (!lights.sample(p, 0.5f, select, {u.x < 0.5f ? 2.0f * u.x : 2.0f * u.x - 1.0f, u.y}, c)) return false;
     wi = c.sample.wi;
     return true;
   };
