@@ -274,7 +274,7 @@ CameraDesc camera_from_dict(const py::handle& desc) {
 
 namespace {
 
-// "passes": [Blender pass names], "mist": {"start", "depth", "falloff"}, "cryptomatte_levels".
+// "passes": [Blender pass names], "mist": {"start", "depth", "falloff"}, "cryptomatte_levels", "ao_distance".
 PassSettings pass_settings_from_dict(const DictReader& d) {
   PassSettings p;
   if (d.has("passes")) {
@@ -303,6 +303,8 @@ PassSettings pass_settings_from_dict(const DictReader& d) {
     if (!(p.mist.falloff > 0.0f)) m.fail("falloff", "must be positive (2 quadratic, 1 linear, 0.5 inverse quadratic)");
   }
   p.cryptomatte_levels = d.get_int("cryptomatte_levels", p.cryptomatte_levels);
+  p.ao_distance = d.get_float("ao_distance", p.ao_distance);
+  if (!(p.ao_distance >= 0.0f)) d.fail("ao_distance", "must not be negative");
   return p;
 }
 

@@ -6,6 +6,7 @@ target_sources(morpho_core_lib PRIVATE
   bsdf/dispersive_dielectric.cpp
   bsdf/glossy.cpp
   bsdf/lambert.cpp
+  bsdf/lobe_kind.cpp
   bsdf/mirror.cpp
   bsdf/shading_context.cpp
   bsdf/thin_film.cpp
@@ -40,6 +41,7 @@ target_sources(morpho_core_lib PRIVATE
 if(MORPHO_BUILD_TESTS)
   target_sources(morpho_tests PRIVATE
     bsdf/bsdf_test.cpp
+    bsdf/lobe_kind_test.cpp
     bsdf/lobes_test.cpp
     camera_test.cpp
     cryptomatte_test.cpp

@@ -19,9 +19,11 @@ class Integrator {
 
   // Shades a primary hit found by the packet tracer; `hit` may be invalid (a miss). coverage is
   // 1 for a hit, 0 for a miss.
+  // passes: the sample's light passes (render/pass_contributions.h), or null; only the path
+  // integrator fills them (the renderer drops light passes under the Whitted one).
   Radiance shade_primary(const Ray& ray, const Hit& hit, const SampleStream& samples, SpectralSample& spectral,
-                         RayCounters& counters, float& coverage) const {
-    return path_ ? path_->shade_primary(ray, hit, samples, spectral, counters, coverage)
+                         RayCounters& counters, float& coverage, PassContributions* passes = nullptr) const {
+    return path_ ? path_->shade_primary(ray, hit, samples, spectral, counters, coverage, passes)
                  : whitted_->shade_primary(ray, hit, samples, spectral, counters, coverage);
   }
   // Null for the Whitted integrator.

@@ -1,23 +1,28 @@
-// What one camera sample adds to the light passes (Cycles 3.4's DiffDir ... Shadow): the seam
-// between the integrator and the pass film. The renderer gives the integrator one
-// PassContributions per camera sample, cleared, with the passes the render asked for; the
-// integrator adds into them while it shades that sample; the film averages them per pixel over
-// the samples, as it does Combined, and keeps each pass's RGB and spectral parts apart when the
-// hybrid passes are on (Dong et al. 2006: a compositor can grade a film's reflection alone).
+// What one camera sample adds to the light passes (Cycles 3.4's DiffDir ... AO): the seam between
+// the path integrator and the pass film. The renderer gives the integrator one PassContributions
+// per camera sample, cleared, with the passes the render asked for; the integrator adds into
+// them while it shades that sample; the film averages them per pixel over the samples, as it
+// does Combined, and keeps each pass's RGB and spectral parts apart when the hybrid passes are
+// on (Dong et al. 2006: a compositor can grade a film's reflection alone).
 //
-// The integrator's contract, Cycles' definitions (kernel/film/light_passes.h, film/read.h):
-// - add(XDirect / XIndirect, c): c is what the sample's lobe of kind X (diffuse, glossy,
-//   transmission) at the PRIMARY hit adds to Combined, lobe colour included: light that
-//   scattered once (direct: lights, emissive surfaces, world) or more (indirect) before it.
-// - add_color(XColor, rgb): the lobe's colour (weight) at the primary hit, once per sample.
-//   At resolve, Direct and Indirect are divided by Color (where Color > 0), so
-//   (Direct + Indirect) * Color is the lobe's share of Combined, as in Cycles' compositor setup.
-// - add(Emission, c): emission of the primary hit; add(Environment, c): the world seen by the
-//   camera ray (nothing with Film > Transparent, as Combined).
-// - AmbientOcclusion and Shadow: as Cycles (AO with the world's AO distance; the shadow ratio).
+// The integrator's contract, Cycles' definitions (kernel/film/light_passes.h,
+// integrator/shade_surface.h, film/read.h). A path is classified by its FIRST scattering event
+// at the camera ray's hit, specular events included (Cycles counts a mirror as glossy), and by
+// the kind of the lobe that scattered there (render/bsdf/lobe_kind.h):
+// - slot(XDirect): light that scattered exactly once, at the primary hit, by a lobe of kind X
+//   (next-event estimation there; lamps, emission and the world reached by its BSDF ray);
+//   slot(XIndirect): light that scattered more than once, the first time by kind X. Both
+//   include the lobe's colour (Cycles' pass_diffuse_weight / pass_glossy_weight split).
+// - add_rgb(XColor, rgb): the colour (closure weight) of the primary hit's lobes of kind X, once
+//   per sample. At resolve Direct and Indirect are divided by Color (where Color > 0), so
+//   (Direct + Indirect) * Color is the kind's share of Combined, as in Cycles' compositor setup.
+// - slot(Emission): emission of the primary hit; slot(Environment): the world seen by the camera
+//   ray (nothing with Film > Transparent, as Combined).
+// - add_rgb(AmbientOcclusion, 1): the primary hit's cosine-sampled ray along the shading normal
+//   is unoccluded within the world's AO distance (Cycles' integrate_surface_ao_pass).
 // Then Combined = sum over kinds of (Direct + Indirect) * Color + Emission + Environment.
-// Passes not asked for cost nothing: add() returns at once; wants() lets the integrator skip
-// work (e.g. separate direct from indirect) that only a pass needs.
+// Passes not asked for cost nothing: slot() returns null; wants() lets the integrator skip work
+// that only a pass needs.
 #pragma once
 
 #include <array>
@@ -35,6 +40,8 @@ inline constexpr bool is_light_pass(PassKind k) { return int(k) >= kFirstLightPa
 inline constexpr bool is_color_pass(PassKind k) {
   return k == PassKind::DiffuseColor || k == PassKind::GlossyColor || k == PassKind::TransmissionColor;
 }
+// Radiance passes keep the hybrid colour's parts apart; colours and AO are plain RGB.
+inline constexpr bool has_parts(PassKind k) { return is_light_pass(k) && !is_color_pass(k) && k != PassKind::AmbientOcclusion; }
 inline constexpr uint32_t light_pass_bit(PassKind k) { return 1u << (int(k) - kFirstLightPass); }
 
 class PassContributions {
@@ -45,16 +52,15 @@ class PassContributions {
   bool wants(PassKind p) const { return is_light_pass(p) && (requested_ & light_pass_bit(p)); }
   bool any() const { return requested_ != 0; }
 
-  // The hybrid colour a light pass receives from this sample (see the contract above).
+  // The hybrid colour a light pass receives from this sample (see the contract above), or null
+  // when the pass is not asked for.
+  Radiance* slot(PassKind p) { return wants(p) ? &at(p) : nullptr; }
   void add(PassKind p, const Radiance& contribution, float scale = 1.0f) {
-    if (!wants(p)) return;
-    Radiance& r = at(p);
-    r.add_scaled(contribution, scale);
+    if (Radiance* r = slot(p)) r->add_scaled(contribution, scale);
   }
-  // A colour pass (RGB: a reflectance's colour, not a radiance).
-  void add_color(PassKind p, Rgb color) {
-    if (!wants(p)) return;
-    at(p).rgb += color;
+  // An RGB-only pass: a colour pass (a reflectance's colour, not a radiance) or AO.
+  void add_rgb(PassKind p, Rgb value) {
+    if (Radiance* r = slot(p)) r->rgb += value;
   }
 
   // For the film and the renderer.

@@ -65,7 +65,7 @@ PassFilm::PassFilm(int width, int height, const PassSettings& settings, const Sp
     Buffer b{k};
     int levels = 1;
     if (info.rule == PassRule::Cryptomatte) levels = crypto_slots_ / 2;
-    if (info.light) b.stride = (keep_parts_ && !is_color_pass(k)) ? 6 : 3;
+    if (info.light) b.stride = (keep_parts_ && has_parts(k)) ? 6 : 3;
     else b.stride = info.channels();
     b.levels.resize(size_t(levels));
     for (PixelBuffer& level : b.levels) parallel_zero(level, n * size_t(b.stride));
@@ -131,6 +131,7 @@ void PassFilm::add_sample(int x, int y, const PrimaryData& d, const PassContribu
     Buffer* b = find(kind);
     if (!b) continue;
     const Radiance& r = light->value(kind);
+    if (!r.is_finite()) continue;  // never a NaN in a pass (Combined drops such samples too)
     float* dst = &b->levels[0][i * size_t(b->stride)];
     Rgb rgb = r.rgb;
     if (basis_ && r.has_spectral()) {

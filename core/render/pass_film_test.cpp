@@ -92,7 +92,7 @@ TEST(PassFilm, LightPassesAreDividedByTheirColourSoTheySumToTheLobe) {
   const Rgb albedo(0.5f, 0.25f, 0.0f);  // blue 0: divide_even borrows the other channels
   c.add(PassKind::DiffuseDirect, direct);
   c.add(PassKind::DiffuseIndirect, indirect);
-  c.add_color(PassKind::DiffuseColor, albedo);
+  c.add_rgb(PassKind::DiffuseColor, albedo);
   c.add(PassKind::Emission, emitted);
   c.add(PassKind::GlossyDirect, direct);  // not asked for: ignored
   EXPECT_FALSE(c.written() & light_pass_bit(PassKind::GlossyDirect));

@@ -11,7 +11,8 @@ namespace {
 using R = PassRule;
 using K = PassKind;
 
-// Names, channels and the order of Cycles 3.4's list_render_passes. Cryptomatte types are one
+// Names, channels and the order of Cycles 3.4's list_render_passes (which has no Shadow pass:
+// Cycles X dropped it; its Shadow Catcher is a different feature). Cryptomatte types are one
 // entry each here; the film writes <name>00, <name>01, ... of four channels ("rgba": id,
 // coverage, id, coverage) per pair of levels.
 constexpr std::array<PassInfo, kPassKindCount> kCatalogue{{
@@ -35,7 +36,6 @@ constexpr std::array<PassInfo, kPassKindCount> kCatalogue{{
     {K::Emission, "Emit", "RGB", R::Average, true},
     {K::Environment, "Env", "RGB", R::Average, true},
     {K::AmbientOcclusion, "AO", "RGB", R::Average, true},
-    {K::Shadow, "Shadow", "RGB", R::Average, true},
     {K::CryptoObject, "CryptoObject", "rgba", R::Cryptomatte},
     {K::CryptoMaterial, "CryptoMaterial", "rgba", R::Cryptomatte},
     {K::CryptoAsset, "CryptoAsset", "rgba", R::Cryptomatte},

@@ -47,7 +47,6 @@ enum class PassKind : uint8_t {
   Emission,
   Environment,
   AmbientOcclusion,
-  Shadow,
   CryptoObject,
   CryptoMaterial,
   CryptoAsset,
@@ -55,7 +54,7 @@ enum class PassKind : uint8_t {
 };
 inline constexpr int kPassKindCount = int(PassKind::Count);
 inline constexpr int kFirstLightPass = int(PassKind::DiffuseDirect);
-inline constexpr int kLightPassCount = int(PassKind::Shadow) - kFirstLightPass + 1;
+inline constexpr int kLightPassCount = int(PassKind::AmbientOcclusion) - kFirstLightPass + 1;
 
 enum class PassRule : uint8_t { CentreSample, Average, Mist, Cryptomatte };
 
@@ -85,6 +84,7 @@ struct PassSettings {
   std::vector<PassKind> passes;  // as asked, each once
   MistSettings mist;
   int cryptomatte_levels = 6;    // View Layer > Passes > Cryptomatte > Levels (ranks per type)
+  float ao_distance = 10.0f;     // World > Ambient Occlusion > Distance, the AO pass's ray length
   bool has(PassKind kind) const;
   bool any_light() const;
 };

@@ -6,12 +6,17 @@
 
 namespace morpho {
 
-void drop_unavailable_passes(PassSettings& passes, std::vector<std::string>& warnings) {
+void drop_unavailable_passes(PassSettings& passes, IntegratorKind integrator, std::vector<std::string>& warnings) {
+  const bool light_written = integrator == IntegratorKind::Path;
   std::string light;
   for (PassKind k : passes.passes)
     if (pass_info(k).light) light += std::string(light.empty() ? "" : ", ") + pass_info(k).name;
-  if (!light.empty()) {
-    warnings.push_back("the light passes (" + light + ") need the path-tracing integrator and are not written yet");
+  if (!light.empty() && !light_written) {
+    warnings.push_back("the light passes (" + light + ") are written by the Path Tracing integrator only, not by " +
+                       integrator_kind_name(integrator) + " (Render > Light Paths > Integrator)");
+  }
+  if (passes.has(PassKind::AmbientOcclusion) && light_written && !(passes.ao_distance > 0.0f)) {
+    warnings.push_back("the AO pass is black: the world's AO distance is 0 (World > Ambient Occlusion > Distance)");
   }
   const bool crypto = passes.has(PassKind::CryptoObject) || passes.has(PassKind::CryptoMaterial) || passes.has(PassKind::CryptoAsset);
   if (crypto && passes.cryptomatte_levels < 1) {
@@ -21,7 +26,7 @@ void drop_unavailable_passes(PassSettings& passes, std::vector<std::string>& war
     warnings.push_back("Cryptomatte levels are capped at " + std::to_string(kMaxCryptomatteLevels) + " (as in Cycles)");
   }
   std::erase_if(passes.passes, [&](PassKind k) {
-    return pass_info(k).light || (pass_info(k).rule == PassRule::Cryptomatte && passes.cryptomatte_levels < 1);
+    return (pass_info(k).light && !light_written) || (pass_info(k).rule == PassRule::Cryptomatte && passes.cryptomatte_levels < 1);
   });
 }
 

@@ -10,9 +10,9 @@
 
 namespace morpho {
 
-// Drops the passes this render cannot make (light passes until an integrator fills
-// PassContributions, Cryptomatte with no levels), each reason once in `warnings`.
-void drop_unavailable_passes(PassSettings& passes, std::vector<std::string>& warnings);
+// Drops the passes this render cannot make (light passes under the Whitted integrator, which
+// does not fill PassContributions; Cryptomatte with no levels), each reason once in `warnings`.
+void drop_unavailable_passes(PassSettings& passes, IntegratorKind integrator, std::vector<std::string>& warnings);
 
 // The spectral EXR of a finished render (settings.spectral_exr_path): the spectrum of
 // spectral_image.h, Combined, result.named_passes and, for Cryptomatte, the manifest metadata

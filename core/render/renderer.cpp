@@ -67,6 +67,7 @@ void render_tile(const Tile& tile, const Scene& scene, const Integrator& integra
   SpectralSample spectral(spectral_scene);
   if (passes.film && passes.film->needs_centre()) trace_pixel_centres(tile, scene, passes, counters);
   const bool sample_passes = passes.film && passes.film->needs_samples();
+  PassContributions light_passes(sample_passes ? passes.film->light_mask() : 0u);
   for (int s = 0; s < settings.samples; ++s) {
     for (int y = tile.y0; y < tile.y1; ++y) {
       if (cancel.load(std::memory_order_relaxed)) return;  // deep paths: a row at a time
@@ -84,17 +85,21 @@ void render_tile(const Tile& tile, const Scene& scene, const Integrator& integra
         for (int k = 0; k < x1 - x0; ++k) {
           spectral.begin(streams[k].get_1d(kWavelengthDimension));
           float coverage = 0.0f;
-          const Radiance L = integrator.shade_primary(packet.rays[k], packet.hits[k], streams[k], spectral, counters, coverage);
-          if (L.is_finite()) {
+          light_passes.clear();
+          const Radiance L = integrator.shade_primary(packet.rays[k], packet.hits[k], streams[k], spectral, counters, coverage,
+                                                      light_passes.any() ? &light_passes : nullptr);
+          const bool finite = L.is_finite();
+          if (finite) {
             counters.clamped_energy += film.add_sample(x0 + k, y, L, coverage, spectral.wavelengths());
           } else {
             ++dropped;  // never let a NaN reach the image
             film.add_sample(x0 + k, y, Radiance{}, coverage, nullptr);
           }
-          // Light passes (PassContributions) arrive with the path tracer; data passes read the hit.
+          // Data passes read the hit; the light passes are what the path integrator filed (none
+          // for a dropped sample, as Combined).
           if (sample_passes) {
-            passes.film->add_sample(x0 + k, y, passes.data->evaluate(packet.rays[k], packet.hits[k], false), nullptr,
-                                    spectral.wavelengths());
+            passes.film->add_sample(x0 + k, y, passes.data->evaluate(packet.rays[k], packet.hits[k], false),
+                                    light_passes.any() && finite ? &light_passes : nullptr, spectral.wavelengths());
           }
         }
       }
@@ -161,7 +166,7 @@ RenderResult render(Scene& scene, const RenderSettings& requested, const RenderC
   Film film(result.width, result.height, basis, settings.hybrid_passes || complete_exr, settings.spectrum_output || spectral_exr);
   Integrator integrator(scene, settings, spectral_scene.get());
   PassSettings pass_settings = settings.passes;
-  drop_unavailable_passes(pass_settings, result.warnings);
+  drop_unavailable_passes(pass_settings, settings.integrator, result.warnings);
   std::unique_ptr<DataPasses> data_passes;
   std::unique_ptr<PassFilm> pass_film;
   if (!pass_settings.passes.empty()) {

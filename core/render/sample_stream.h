@@ -15,6 +15,7 @@ namespace morpho {
 // Dimensions shared by every integrator.
 inline constexpr uint32_t kFilmDimension = 0;           // 2D jitter inside the pixel (unpermuted)
 inline constexpr uint32_t kWavelengthDimension = 0xffffu;  // 1D: the sample's Hero wavelengths
+inline constexpr uint32_t kAmbientOcclusionDimension = 0xfffeu;  // 2D: the AO pass's ray at the camera's hit
 
 // The path integrator's dimensions at each bounce (bounce 0 = the camera ray's hit).
 enum class PathDimension : uint32_t {

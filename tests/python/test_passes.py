@@ -205,6 +205,7 @@ def test_bad_pass_input_is_reported_and_the_rest_renders(tmp_path):
     with pytest.raises(ValueError, match="filter_width"):
         scene.render({"filter_width": -1.0})
     result = scene.render({"samples": 2, "passes": ["Depth", "CryptoObject", "DiffDir"], "cryptomatte_levels": 0,
+                           "integrator": "whitted",  # which writes no light passes
                            "spectral_exr": "/proc/morpho_unwritable.exr"})
     text = " | ".join(result["warnings"])
     assert "Cryptomatte with 0 levels" in text and "light passes (DiffDir)" in text

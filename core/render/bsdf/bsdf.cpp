@@ -1,5 +1,7 @@
 #include "render/bsdf/bsdf.h"
 
+#include "render/bsdf/lobe_kind.h"
+
 namespace morpho {
 
 uint8_t lobe_flags(const Lobe& lobe) {
@@ -34,7 +36,7 @@ void Bsdf::prepare(Vec3 wo_world, ShadingContext& ctx) {
   for (int i = 0; i < count_; ++i) probability_[i] = total > 0.0f ? probability_[i] / total : 1.0f / float(count_);
 }
 
-void Bsdf::eval(Vec3 wo_world, Vec3 wi_world, ShadingContext& ctx, BsdfValue& f_cos, float& pdf) const {
+void Bsdf::eval(Vec3 wo_world, Vec3 wi_world, ShadingContext& ctx, BsdfValue& f_cos, float& pdf, BsdfValue* by_kind) const {
   pdf = 0.0f;
   const Vec3 wo = frame_.to_local(wo_world), wi = frame_.to_local(wi_world);
   const bool reflect = dot(wi_world, ng_) > 0.0f;  // ng faces wo
@@ -46,6 +48,7 @@ void Bsdf::eval(Vec3 wo_world, Vec3 wi_world, ShadingContext& ctx, BsdfValue& f_
           if (flags & kLobeSpecular) return;
           if (reflect ? !(flags & kLobeReflection) || wi.z <= 0.0f : !(flags & kLobeTransmission) || wi.z >= 0.0f) return;
           l.eval(wo, wi, ctx, f_cos);
+          if (by_kind) l.eval(wo, wi, ctx, by_kind[int(lobe_kind(flags, !reflect))]);
           pdf += probability_[i] * l.pdf(wo, wi);
         },
         lobes_[i]);
@@ -53,7 +56,7 @@ void Bsdf::eval(Vec3 wo_world, Vec3 wi_world, ShadingContext& ctx, BsdfValue& f_
 }
 
 bool Bsdf::sample(Vec3 wo_world, float u_lobe, float u_component, Vec2 u, ShadingContext& ctx, BsdfSample& s,
-                  BsdfValue& f_cos) const {
+                  BsdfValue& f_cos, BsdfValue* by_kind) const {
   if (count_ == 0) return false;
   const Vec3 wo = frame_.to_local(wo_world);
   if (wo.z <= 0.0f) return false;
@@ -73,6 +76,7 @@ bool Bsdf::sample(Vec3 wo_world, float u_lobe, float u_component, Vec2 u, Shadin
   if (!ok || !(ls.pdf > 0.0f)) return false;
   s.wi = frame_.to_world(ls.wi);
   s.flags = ls.flags;
+  if (by_kind) by_kind[int(lobe_kind(ls.flags))].add(f_cos);  // the chosen lobe's value alone
   const bool above = dot(s.wi, ng_) > 0.0f;
   if (s.delta()) {
     // A specular reflection below the geometric surface (bumpy shading normals): reflect about
@@ -93,6 +97,7 @@ bool Bsdf::sample(Vec3 wo_world, float u_lobe, float u_component, Vec2 u, Shadin
           if (flags & kLobeSpecular) return;
           if (above ? !(flags & kLobeReflection) || ls.wi.z <= 0.0f : !(flags & kLobeTransmission) || ls.wi.z >= 0.0f) return;
           l.eval(wo, ls.wi, ctx, f_cos);
+          if (by_kind) l.eval(wo, ls.wi, ctx, by_kind[int(lobe_kind(flags, !above))]);
           s.pdf += probability_[i] * l.pdf(wo, ls.wi);
         },
         lobes_[i]);

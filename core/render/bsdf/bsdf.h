@@ -51,11 +51,15 @@ class Bsdf {
 
   // f_cos summed over the non-delta lobes that scatter wo into wi (reflection lobes when both lie
   // on the geometric normal's side, transmission lobes when they do not), and the mixture pdf.
-  void eval(Vec3 wo, Vec3 wi, ShadingContext& ctx, BsdfValue& f_cos, float& pdf) const;
+  // by_kind (the light passes; null otherwise): f_cos split by the kind of each lobe's event,
+  // indexed by LobeKind (render/bsdf/lobe_kind.h), added to what the caller cleared; each lobe
+  // is evaluated once more for it, so f_cos is the same with or without.
+  void eval(Vec3 wo, Vec3 wi, ShadingContext& ctx, BsdfValue& f_cos, float& pdf, BsdfValue* by_kind = nullptr) const;
   // u_lobe picks the lobe, u_component an event inside it (reflect or refract), u the direction.
   // On success f_cos / s.pdf is the sample's weight. False: no valid direction (the path ends).
+  // f_cos and by_kind (as for eval) must come in cleared.
   bool sample(Vec3 wo, float u_lobe, float u_component, Vec2 u, ShadingContext& ctx, BsdfSample& s,
-              BsdfValue& f_cos) const;
+              BsdfValue& f_cos, BsdfValue* by_kind = nullptr) const;
 
  private:
   Lobe lobes_[kMaxLobes];

@@ -5,22 +5,14 @@
 #include <gtest/gtest.h>
 
 #include "render/bsdf/bsdf_at.h"
+#include "render/bsdf/bsdf_test_util.h"
 #include "render/bsdf/chi2_test_util.h"
 
 namespace morpho {
 namespace {
 
-struct Inactive {
-  SpectralSample sample{nullptr};
-  ShadingContext ctx{sample, nullptr};
-};
-
-SurfacePoint point_facing(Vec3 wo) {
-  SurfacePoint sp;
-  sp.ng = sp.ns = Vec3(0.0f, 0.0f, 1.0f);
-  sp.wo = normalize(wo);
-  return sp;
-}
+using test::Inactive;
+using test::point_facing;
 
 TEST(Bsdf, BsdfAtMakesOneLobePerElementWithItsDomain) {
   Inactive none;

@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "render/bsdf/bsdf_at.h"
+#include "render/bsdf/lobe_kind.h"
 #include "render/integrators/bounce_limits.h"
 #include "render/render_mode.h"
 
@@ -47,6 +48,15 @@ float next_event_weight(const LightPathSettings& lp, bool delta_light, float lig
   return 1.0f;
 }
 
+// The light pass of a first event's kind (Cycles' pass_{diffuse,glossy,transmission}_{direct,indirect}).
+PassKind light_pass(int kind, bool direct) {
+  constexpr PassKind kDirect[kLobeKindCount] = {PassKind::DiffuseDirect, PassKind::GlossyDirect, PassKind::TransmissionDirect};
+  constexpr PassKind kIndirect[kLobeKindCount] = {PassKind::DiffuseIndirect, PassKind::GlossyIndirect,
+                                                  PassKind::TransmissionIndirect};
+  return direct ? kDirect[kind] : kIndirect[kind];
+}
+constexpr PassKind kColorPass[kLobeKindCount] = {PassKind::DiffuseColor, PassKind::GlossyColor, PassKind::TransmissionColor};
+
 }  // namespace
 
 struct PathIntegrator::Path {
@@ -73,6 +83,20 @@ struct PathIntegrator::Path {
   float prev_pdf = 0.0f;
   Vec3 prev_p;
   PathBounces bounces;
+
+  // The light passes (null: none asked for). A path is split by the kind of its first event
+  // (lobe_kind.h): kind_beta / kind_grey are beta / grey with the first factor's share of that
+  // kind only (they sum to beta, grey); record_kind_* the same for the recorded prefix. A path
+  // recorded from the camera's hit keeps that first factor split instead (first_factor), and
+  // the light vertex 1 adds apart, direct (scattered once) from indirect.
+  PassContributions* passes = nullptr;
+  Rgb kind_beta[kLobeKindCount];
+  float kind_grey[kLobeKindCount] = {};
+  Rgb record_kind_beta[kLobeKindCount];
+  float record_kind_grey[kLobeKindCount] = {};
+  bool recorded_from_camera = false;
+  PathFactor first_factor[kLobeKindCount];
+  PathRadiance direct1, indirect1;
 
   Path(const SampleStream& s, SpectralSample& sp, RayCounters& c, const SpectralScene* scene, RgbToSpectrumMethod method)
       : samples(s), spectral(sp), counters(c), ctx(sp, scene), fold(sp, method), records(thread_records()),
@@ -171,18 +195,119 @@ void PathIntegrator::add_source_spectrum(Path& path, const LightChoice& light, S
   }
 }
 
-void PathIntegrator::add_contribution(Path& path, PathRadiance& C, int clamp_bounce) const {
+void PathIntegrator::add_contribution(Path& path, PathRadiance& C, int clamp_bounce, CameraSeen seen,
+                                      PathRadiance* by_kind) const {
   // Cycles' film_clamp_light: the sum of the contribution's RGB channels at most 3 * clamp. The
   // pixel's RGB is estimated with the RGB proxy of the throughput (exact on RGB paths).
   const float clamp = clamp_bounce > 0 ? settings_.light_paths.sample_clamp_indirect : settings_.light_paths.sample_clamp_direct;
+  float clamp_scale = 1.0f;
   if (clamp > 0.0f) {
     const Rgb estimate = path.proxy * path.fold.rgb_total(C);
     const float sum = std::abs(estimate.r) + std::abs(estimate.g) + std::abs(estimate.b);
     const float limit = 3.0f * clamp;
-    if (sum > limit) C.scale(limit / sum);
+    if (sum > limit) {
+      clamp_scale = limit / sum;
+      C.scale(clamp_scale);
+    }
   }
+  if (path.passes) add_to_passes(path, C, clamp_bounce, seen, by_kind, clamp_scale);
   if (path.recording) path.record().contribution.add(C);
   else path.fold.add_through_prefix(C, path.beta, path.grey, path.pixel);
+}
+
+void PathIntegrator::add_to_passes(Path& path, const PathRadiance& C, int clamp_bounce, CameraSeen seen,
+                                   PathRadiance* by_kind, float clamp_scale) const {
+  PassContributions& passes = *path.passes;
+  if (clamp_bounce < 0) {  // seen by the camera ray itself: nothing scattered it
+    if (Radiance* r = passes.slot(seen == CameraSeen::Environment ? PassKind::Environment : PassKind::Emission)) {
+      path.fold.add_through_prefix(C, Rgb(1.0f), 1.0f, *r);
+    }
+    return;
+  }
+  const bool direct = clamp_bounce == 0;  // scattered once
+  if (path.vertex == 0) {
+    // Next-event estimation at the camera's hit, split by lobe kind; its prefix is the camera's
+    // (no roulette before bounce 2), recorded or not.
+    if (!by_kind) return;
+    for (int k = 0; k < kLobeKindCount; ++k) {
+      Radiance* r = passes.slot(light_pass(k, true));
+      if (!r || by_kind[k].is_black()) continue;
+      if (clamp_scale != 1.0f) by_kind[k].scale(clamp_scale);
+      path.fold.add_through_prefix(by_kind[k], Rgb(1.0f), 1.0f, *r);
+    }
+    return;
+  }
+  if (!path.recording) {
+    for (int k = 0; k < kLobeKindCount; ++k) {
+      if (Radiance* r = passes.slot(light_pass(k, direct))) path.fold.add_through_prefix(C, path.kind_beta[k], path.kind_grey[k], *r);
+    }
+    return;
+  }
+  // Recorded light reaches the passes when the path is folded back (add_recorded_to_passes);
+  // only a path recorded from the camera's hit keeps vertex 1's light apart, direct or not.
+  if (path.recorded_from_camera && path.vertex == 1) (direct ? path.direct1 : path.indirect1).add(C);
+}
+
+void PathIntegrator::add_primary_passes(Path& path, const SurfacePoint& sp, const Bsdf& bsdf) const {
+  PassContributions& passes = *path.passes;
+  if (passes.wants(PassKind::DiffuseColor) || passes.wants(PassKind::GlossyColor) || passes.wants(PassKind::TransmissionColor)) {
+    BsdfValue colors[kLobeKindCount];
+    const Vec3 wo = bsdf.frame().to_local(sp.wo);
+    for (int i = 0; i < bsdf.lobe_count(); ++i) add_lobe_colors(bsdf.lobe(i), wo, path.ctx, colors);
+    for (int k = 0; k < kLobeKindCount; ++k) {
+      if (!passes.wants(kColorPass[k])) continue;
+      const BsdfValue& c = colors[k];
+      Rgb rgb = c.rgb + Rgb(c.grey);
+      if (c.has_spectral) {
+        // A spectral lobe's colour: the RGB of its response to white light (as the path's
+        // throughput estimate takes it).
+        SampledSpectrum lobe, white, response;
+        path.spectral.coefficients_from_values(c.spectral, lobe);
+        path.spectral.add_spectral_from_rgb_linear(Rgb(1.0f), white);
+        path.spectral.basis().add_product(response, white, lobe, 1.0f);
+        rgb += path.spectral.rgb_from_spectral(response);
+      }
+      passes.add_rgb(kColorPass[k], rgb);
+    }
+  }
+  if (passes.wants(PassKind::AmbientOcclusion)) {
+    // Cycles' integrate_surface_ao_pass: one cosine-distributed ray about the shading normal,
+    // above the geometric surface, unoccluded within the world's AO distance.
+    const Vec3 d = Frame::from_normal(sp.ns).to_world(sample_cosine_hemisphere(path.samples.get(kAmbientOcclusionDimension)));
+    if (dot(d, sp.ng) > 0.0f) {
+      ++path.counters.shadow;
+      const Ray ray{sp.shadow_origin(d), d, 0.0f, settings_.passes.ao_distance};
+      if (!scene_.embree().occluded(ray)) passes.add_rgb(PassKind::AmbientOcclusion, Rgb(1.0f));
+    }
+  }
+}
+
+void PathIntegrator::add_recorded_to_passes(Path& path, const PathRadiance& folded) const {
+  PassContributions& passes = *path.passes;
+  if (!path.recorded_from_camera) {  // all of it scattered more than once
+    for (int k = 0; k < kLobeKindCount; ++k) {
+      if (Radiance* r = passes.slot(light_pass(k, false))) {
+        path.fold.add_through_prefix(folded, path.record_kind_beta[k], path.record_kind_grey[k], *r);
+      }
+    }
+    return;
+  }
+  if (path.n_records < 2) return;  // nothing reached the camera's hit along its BSDF ray
+  // The light arriving at vertex 1: its direct part as kept, the rest folded back from the
+  // records with vertex 1's own contribution reduced to its indirect part.
+  PathRadiance indirect;
+  std::swap(path.records[1].contribution, path.indirect1);
+  path.fold.fold_back(path.records.data() + 1, path.n_records - 1, indirect);
+  std::swap(path.records[1].contribution, path.indirect1);
+  for (int k = 0; k < kLobeKindCount; ++k) {
+    for (const bool direct : {true, false}) {
+      Radiance* r = passes.slot(light_pass(k, direct));
+      if (!r) continue;
+      PathRadiance L = direct ? path.direct1 : indirect;
+      path.fold.apply(path.first_factor[k], L);
+      path.fold.add_through_prefix(L, path.record_beta, path.record_grey, *r);
+    }
+  }
 }
 
 void PathIntegrator::add_lamp_hits(Path& path, const Ray& ray, float t_max) const {
@@ -214,7 +339,7 @@ void PathIntegrator::add_miss(Path& path) const {
         forward_weight(settings_.light_paths, path.prev_delta, path.prev_pdf, lights_.world_pmf() * SceneLights::world_pdf());
     PathRadiance C;
     add_source_light(path, C, LightKind::World, 0, nullptr, mis);
-    add_contribution(path, C, path.vertex - 1);
+    add_contribution(path, C, path.vertex - 1, CameraSeen::Environment);
   }
 }
 
@@ -243,7 +368,10 @@ void PathIntegrator::next_event(Path& path, const SurfacePoint& sp, const Bsdf& 
   const LampSample& ls = light.sample;
   BsdfValue f;
   float bsdf_pdf;
-  bsdf.eval(sp.wo, ls.wi, ctx, f, bsdf_pdf);
+  // At the camera's hit the light passes need f split by lobe kind.
+  const bool split = path.passes && k == 0;
+  BsdfValue f_kind[kLobeKindCount];
+  bsdf.eval(sp.wo, ls.wi, ctx, f, bsdf_pdf, split ? f_kind : nullptr);
   if (f.is_black()) return;
   const float light_pdf = light.pmf * ls.pdf;
   const float mis = next_event_weight(settings_.light_paths, ls.delta, light_pdf, bsdf_pdf);
@@ -252,14 +380,19 @@ void PathIntegrator::next_event(Path& path, const SurfacePoint& sp, const Bsdf& 
 
   // RGB lobes take the source's RGB form, spectral lobes its spectral form; next-event lobes are
   // never delta, so grey lobes gather as RGB lobes do (see the continuation below).
+  const Rgb source = source_rgb(light);
+  SampledSpectrum form;
+  auto gathered = [&](const BsdfValue& fv, PathRadiance& C) {
+    C.rgb = (fv.rgb + Rgb(fv.grey)) * source * scale;
+    if (fv.has_spectral) {
+      SampledSpectrum lobe;
+      path.spectral.coefficients_from_values(fv.spectral, lobe);
+      if (form.size() == 0) add_source_spectrum(path, light, form);
+      path.spectral.basis().add_product(C.spectral, form, lobe, scale);
+    }
+  };
   PathRadiance C;
-  C.rgb = (f.rgb + Rgb(f.grey)) * source_rgb(light) * scale;
-  if (f.has_spectral) {
-    SampledSpectrum lobe, form;
-    path.spectral.coefficients_from_values(f.spectral, lobe);
-    add_source_spectrum(path, light, form);
-    path.spectral.basis().add_product(C.spectral, form, lobe, scale);
-  }
+  gathered(f, C);
   if (C.is_black()) return;
 
   ++path.counters.shadow;
@@ -267,13 +400,21 @@ void PathIntegrator::next_event(Path& path, const SurfacePoint& sp, const Bsdf& 
   const Ray shadow{sp.shadow_origin(ls.wi), ls.wi, 0.0f, t_max};
   if (path.counters.log) path.counters.log->occluded.push_back(shadow);
   if (scene_.embree().occluded(shadow)) return;
-  add_contribution(path, C, k);
+  if (!split) {
+    add_contribution(path, C, k);
+    return;
+  }
+  PathRadiance C_kind[kLobeKindCount];
+  for (int i = 0; i < kLobeKindCount; ++i) gathered(f_kind[i], C_kind[i]);
+  add_contribution(path, C, k, CameraSeen::Emission, C_kind);
 }
 
 Radiance PathIntegrator::shade_primary(const Ray& camera_ray, const Hit& camera_hit, const SampleStream& samples,
-                                       SpectralSample& spectral, RayCounters& counters, float& coverage) const {
+                                       SpectralSample& spectral, RayCounters& counters, float& coverage,
+                                       PassContributions* passes) const {
   coverage = camera_hit.valid() ? 1.0f : 0.0f;
   Path path(samples, spectral, counters, spectral_scene_, settings_.rgb_to_spectrum);
+  if (passes && passes->any()) path.passes = passes;
   const LightPathSettings& limits = settings_.light_paths;
 
   Ray ray = camera_ray;
@@ -308,16 +449,28 @@ Radiance PathIntegrator::shade_primary(const Ray& camera_ray, const Hit& camera_
       } else {
         path.beta = path.beta / survive;
         path.grey /= survive;
+        if (path.passes) {
+          for (int i = 0; i < kLobeKindCount; ++i) {
+            path.kind_beta[i] = path.kind_beta[i] / survive;
+            path.kind_grey[i] /= survive;
+          }
+        }
       }
     }
 
     Bsdf bsdf = bsdf_at(material, sp, path.ctx);
     if (bsdf.empty()) break;
+    if (path.passes && path.vertex == 0) add_primary_passes(path, sp, bsdf);
     if (!path.recording && bsdf.has_spectral() && path.spectral_active) {
       // The first spectral vertex: from here on the path is recorded and folded back.
       path.recording = true;
       path.record_beta = path.beta;
       path.record_grey = path.grey;
+      path.recorded_from_camera = path.vertex == 0;
+      for (int i = 0; i < kLobeKindCount; ++i) {
+        path.record_kind_beta[i] = path.kind_beta[i];
+        path.record_kind_grey[i] = path.kind_grey[i];
+      }
       path.push_record();
     }
 
@@ -327,8 +480,10 @@ Radiance PathIntegrator::shade_primary(const Ray& camera_ray, const Hit& camera_
     BsdfValue f;
     BsdfSample bs;
     const int k = path.vertex;
+    const bool split = path.passes && k == 0;  // the light passes split the first event by kind
+    BsdfValue f_kind[kLobeKindCount];
     if (!bsdf.sample(sp.wo, samples.get_1d(k, PathDimension::BsdfLobe), samples.get_1d(k, PathDimension::BsdfComponent),
-                     samples.get(k, PathDimension::BsdfDirection), path.ctx, bs, f)) {
+                     samples.get(k, PathDimension::BsdfDirection), path.ctx, bs, f, split ? f_kind : nullptr)) {
       break;
     }
     // A grey lobe passes both parts of the light it gathers unchanged along a delta event (a
@@ -340,6 +495,31 @@ Radiance PathIntegrator::shade_primary(const Ray& camera_ray, const Hit& camera_
     const bool pass_grey = bs.delta();
     const Rgb factor_rgb = (pass_grey ? f.rgb : f.rgb + Rgb(f.grey)) * inv_pdf;
     const float factor_grey = pass_grey ? f.grey * inv_pdf : 0.0f;
+    if (split) {
+      for (int i = 0; i < kLobeKindCount; ++i) {
+        BsdfValue& fk = f_kind[i];
+        const Rgb rgb = (pass_grey ? fk.rgb : fk.rgb + Rgb(fk.grey)) * inv_pdf;
+        const float grey = pass_grey ? fk.grey * inv_pdf : 0.0f;
+        if (path.recording) {  // recorded from the camera's hit: T_0 split by kind
+          PathFactor& T = path.first_factor[i];
+          T.rgb = rgb;
+          T.grey = grey;
+          T.spectral = SampledSpectrum();
+          if (fk.has_spectral) {
+            fk.scale(inv_pdf);
+            path.spectral.coefficients_from_values(fk.spectral, T.spectral);
+          }
+        } else {  // the camera's prefix is 1
+          path.kind_beta[i] = rgb + Rgb(grey);
+          path.kind_grey[i] = grey;
+        }
+      }
+    } else if (path.passes && !path.recording) {
+      for (int i = 0; i < kLobeKindCount; ++i) {
+        path.kind_beta[i] = path.kind_beta[i] * (factor_rgb + Rgb(factor_grey));
+        path.kind_grey[i] *= factor_grey;
+      }
+    }
     if (path.recording) {
       PathFactor& T = path.record().factor;
       T.rgb = factor_rgb;
@@ -378,6 +558,7 @@ Radiance PathIntegrator::shade_primary(const Ray& camera_ray, const Hit& camera_
     PathRadiance L;
     path.fold.fold_back(path.records.data(), path.n_records, L);
     path.fold.add_through_prefix(L, path.record_beta, path.record_grey, path.pixel);
+    if (path.passes) add_recorded_to_passes(path, L);
   }
   return path.pixel;
 }

@@ -12,6 +12,7 @@
 #include "render/integrators/hybrid_path.h"
 #include "render/integrators/integrator_types.h"
 #include "render/lights/scene_lights.h"
+#include "render/pass_contributions.h"
 #include "render/render_settings.h"
 #include "render/scene.h"
 #include "render/spectral_scene.h"
@@ -24,8 +25,9 @@ class PathIntegrator {
   PathIntegrator(const Scene& scene, const RenderSettings& settings, const SpectralScene* spectral);
 
   // The radiance of one camera sample whose first hit (or miss) is `hit`; coverage is 1 for a hit.
+  // passes (may be null): the sample's light passes, filled as pass_contributions.h defines them.
   Radiance shade_primary(const Ray& ray, const Hit& hit, const SampleStream& samples, SpectralSample& spectral,
-                         RayCounters& counters, float& coverage) const;
+                         RayCounters& counters, float& coverage, PassContributions* passes = nullptr) const;
 
   const SceneLights& lights() const { return lights_; }
 
@@ -46,8 +48,18 @@ class PathIntegrator {
   // A sampled light's RGB form, and its spectral form (what an RGB / a spectral lobe takes).
   Rgb source_rgb(const LightChoice& light) const;
   void add_source_spectrum(Path& path, const LightChoice& light, SampledSpectrum& out) const;
-  // Contribution C of the current vertex: clamped, then into the pixel or the vertex record.
-  void add_contribution(Path& path, PathRadiance& C, int clamp_bounce) const;
+  // Where the light passes file a contribution seen by the camera ray itself.
+  enum class CameraSeen : uint8_t { Emission, Environment };
+  // Contribution C of the current vertex: clamped, then into the pixel or the vertex record, and
+  // into the light passes (by_kind: next-event estimation at the camera's hit split by lobe kind).
+  void add_contribution(Path& path, PathRadiance& C, int clamp_bounce, CameraSeen seen = CameraSeen::Emission,
+                        PathRadiance* by_kind = nullptr) const;
+  // The light passes: a contribution (as add_contribution), the primary hit's colours and AO,
+  // and at the end of a recorded path its folded light, split by the first event's kind.
+  void add_to_passes(Path& path, const PathRadiance& C, int clamp_bounce, CameraSeen seen, PathRadiance* by_kind,
+                     float clamp_scale) const;
+  void add_primary_passes(Path& path, const SurfacePoint& sp, const Bsdf& bsdf) const;
+  void add_recorded_to_passes(Path& path, const PathRadiance& folded) const;
 
   const Scene& scene_;
   RenderSettings settings_;

@@ -20,7 +20,7 @@ class MorphoRenderEngine(bpy.types.RenderEngine):
     def update_render_passes(self, scene=None, renderlayer=None):
         """The passes the compositor and multilayer EXR see, as Cycles registers them
         (export/passes.py)."""
-        for name, channel_ids, kind in render_passes(renderlayer):
+        for name, channel_ids, kind in render_passes(renderlayer, scene):
             self.register_pass(scene, renderlayer, name, len(channel_ids), channel_ids, kind)
 
 

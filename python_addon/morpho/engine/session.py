@@ -181,7 +181,7 @@ class RenderSession:
         # Blender's result is the Render Region's size: keep that part of the frame.
         top_first = not settings["rows_bottom_up"]
         layer = self.depsgraph.view_layer
-        registered = list(render_passes(layer))
+        registered = list(render_passes(layer, self.depsgraph.scene))
         passes = self._passes(output, registered, region, top_first)
         result_writer.add_passes(engine, layer.name, registered)
         bad = result_writer.write_passes(engine, passes, layer.name, top_first)

@@ -169,7 +169,7 @@ def export_scene(depsgraph, camera_object, should_stop=None, blend_path="", laye
     exporter.add_world(scene.world)
     exporter.data.settings = settings.render_settings(scene.morpho, scene.render, frame=scene.frame_current,
                                                       base_dir=exporter.base_dir, layer=layer)
-    pass_keys, pass_warnings = passes.pass_settings(depsgraph.view_layer, scene.world)
+    pass_keys, pass_warnings = passes.pass_settings(depsgraph.view_layer, scene.world, scene)
     exporter.data.settings.update(pass_keys)
     exporter.warnings.extend(pass_warnings)
     exporter.data.warnings = exporter.warnings.messages

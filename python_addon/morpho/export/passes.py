@@ -30,13 +30,14 @@ LIGHT_PASSES = (
     ("use_pass_transmission_color", "TransCol", "RGB", "COLOR"),
     ("use_pass_emit", "Emit", "RGB", "COLOR"),
     ("use_pass_environment", "Env", "RGB", "COLOR"),
-    ("use_pass_shadow", "Shadow", "RGB", "COLOR"),
     ("use_pass_ambient_occlusion", "AO", "RGB", "COLOR"),
 )
-# The core fills the light passes once the path-tracing integrator writes PassContributions
-# (core/render/pass_contributions.h); until then they are not registered, and a layer that asks
-# for them is told so.
-LIGHT_PASSES_WRITTEN = False
+# Cycles 3.4 has no Shadow pass (Cycles X dropped it; EEVEE's use_pass_shadow stays unregistered).
+# Light passes whose hybrid colour splits into an RGB and a spectral part (radiances: not the
+# Color passes, which are reflectances, nor AO).
+LIGHT_PASSES_WITH_PARTS = ("DiffDir", "DiffInd", "GlossDir", "GlossInd", "TransDir", "TransInd", "Emit", "Env")
+# Only the path-tracing integrator fills the light passes (core/render/pass_contributions.h).
+LIGHT_PASS_INTEGRATORS = ("PATH",)
 CRYPTOMATTE_PASSES = (
     ("use_pass_cryptomatte_object", "CryptoObject"),
     ("use_pass_cryptomatte_material", "CryptoMaterial"),
@@ -65,24 +66,35 @@ def _on(view_layer, prop):
     return bool(getattr(view_layer, prop, False))
 
 
-def render_passes(view_layer):
+def light_passes_written(scene):
+    """Whether the scene's integrator writes the light passes (scene None: the default, Path)."""
+    morpho = getattr(scene, "morpho", None)
+    return morpho is None or getattr(morpho, "integrator", "PATH") in LIGHT_PASS_INTEGRATORS
+
+
+def render_passes(view_layer, scene=None):
     """(name, channel ids, type) of every pass of the layer's render result, Combined first, in
-    the order Cycles registers them. update_render_passes and the result writer both use it."""
+    the order Cycles registers them. update_render_passes and the result writer both use it.
+    With the hybrid passes on, each radiance light pass is followed by its two parts."""
     yield COMBINED
     for prop, name, ids, kind in DATA_PASSES:
         if _on(view_layer, prop):
             yield name, ids, kind
-    if LIGHT_PASSES_WRITTEN:
+    morpho = getattr(view_layer, "morpho", None)
+    hybrid = morpho is not None and morpho.use_pass_hybrid
+    if light_passes_written(scene):
         for prop, name, ids, kind in LIGHT_PASSES:
             if _on(view_layer, prop):
                 yield name, ids, kind
+                if hybrid and name in LIGHT_PASSES_WITH_PARTS:
+                    yield f"Morpho {name} RGB Part", ids, kind
+                    yield f"Morpho {name} Spectral Part", ids, kind
     count = cryptomatte_pass_count(getattr(view_layer, "pass_cryptomatte_depth", 0))
     for prop, name in CRYPTOMATTE_PASSES:
         if _on(view_layer, prop):
             for level in range(count):
                 yield f"{name}{level:02d}", "rgba", "COLOR"
-    morpho = getattr(view_layer, "morpho", None)
-    if morpho is not None and morpho.use_pass_hybrid:
+    if hybrid:
         yield from HYBRID_PASSES
 
 
@@ -94,18 +106,24 @@ def mist_settings(world):
     return {"start": float(mist.start), "depth": float(mist.depth), "falloff": MIST_FALLOFF.get(mist.falloff, 1.0)}
 
 
-def pass_settings(view_layer, world):
-    """The render settings' pass keys for this layer ({"passes", "mist", "cryptomatte_levels"})
-    and the warnings for what the layer asks for that Morpho does not write."""
+def ao_distance(world):
+    """World > Ambient Occlusion > Distance, the AO pass's ray length (Cycles' ao_distance);
+    Blender's default 10 without a world."""
+    return float(world.light_settings.distance) if world is not None else 10.0
+
+
+def pass_settings(view_layer, world, scene=None):
+    """The render settings' pass keys for this layer ({"passes", "mist", "cryptomatte_levels",
+    "ao_distance"}) and the warnings for what the layer asks for that Morpho does not write."""
     names = [name for prop, name, _, _ in DATA_PASSES if _on(view_layer, prop)]
     names += [name for prop, name in CRYPTOMATTE_PASSES if _on(view_layer, prop)]
     warnings = []
     light = [name for prop, name, _, _ in LIGHT_PASSES if _on(view_layer, prop)]
-    if light and LIGHT_PASSES_WRITTEN:
+    if light and light_passes_written(scene):
         names += light
     elif light:
-        warnings.append(f"view layer '{view_layer.name}': Morpho does not write the light passes yet "
-                        f"({', '.join(light)}); they come with the path-tracing integrator")
+        warnings.append(f"view layer '{view_layer.name}': the light passes ({', '.join(light)}) are written "
+                        "by the Path Tracing integrator only (Render > Light Paths > Integrator)")
     if _on(view_layer, "use_pass_vector"):
         warnings.append(f"view layer '{view_layer.name}': the Vector pass holds zero motion (Morpho does "
                         "not export motion yet): exact only for a still scene and camera")
@@ -113,7 +131,8 @@ def pass_settings(view_layer, world):
     if cycles is not None and getattr(cycles, "denoising_store_passes", False):
         warnings.append(f"view layer '{view_layer.name}': Morpho does not write the Denoising Data passes")
     settings = {"passes": names, "mist": mist_settings(world),
-                "cryptomatte_levels": int(getattr(view_layer, "pass_cryptomatte_depth", 6))}
+                "cryptomatte_levels": int(getattr(view_layer, "pass_cryptomatte_depth", 6)),
+                "ao_distance": ao_distance(world)}
     return settings, warnings
 
 

@@ -3,7 +3,7 @@ EEVEE), laid out as Cycles lays them out, plus Morpho's hybrid passes. Declarati
 
 import bpy
 
-from ..export.passes import LIGHT_PASSES_WRITTEN
+from ..export.passes import light_passes_written
 from .spectral_panels import MorphoPanel
 
 
@@ -49,18 +49,19 @@ class VIEWLAYER_PT_morpho_passes_light(_PassesPanel, bpy.types.Panel):
         layout = self.layout
         layout.use_property_split = True
         layout.use_property_decorate = False
-        if not LIGHT_PASSES_WRITTEN:
-            layout.label(text="Written once Morpho path traces", icon="INFO")
+        written = light_passes_written(context.scene)
+        if not written:
+            layout.label(text="Written by the Path Tracing integrator", icon="INFO")
         for heading, kind in (("Diffuse", "diffuse"), ("Glossy", "glossy"), ("Transmission", "transmission")):
             col = layout.column(heading=heading, align=True)
-            col.active = LIGHT_PASSES_WRITTEN
+            col.active = written
             for part, label in (("direct", "Direct"), ("indirect", "Indirect"), ("color", "Color")):
                 col.prop(view_layer, f"use_pass_{kind}_{part}", text=label)
+        # Cycles 3.4's Other column, without Shadow Catcher (Morpho has no shadow catchers).
         col = layout.column(heading="Other", align=True)
-        col.active = LIGHT_PASSES_WRITTEN
+        col.active = written
         col.prop(view_layer, "use_pass_emit", text="Emission")
         col.prop(view_layer, "use_pass_environment")
-        col.prop(view_layer, "use_pass_shadow")
         col.prop(view_layer, "use_pass_ambient_occlusion", text="Ambient Occlusion")
 
 

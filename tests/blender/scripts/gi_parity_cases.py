@@ -13,8 +13,6 @@ settings, render seconds and errors.
 Usage: blender -b --factory-startup --python gi_parity_cases.py -- <out_dir> <cache_dir> [case ...]
 """
 
-import hashlib
-import json
 import pathlib
 import shutil
 import sys
@@ -59,11 +57,7 @@ def build(case):
 
 
 def cache_key(case):
-    digest = hashlib.sha256()
-    for path in sorted(BLEND_SCENES.glob("*.py")) + [pathlib.Path(__file__), HERE / "kit.py"]:
-        digest.update(path.read_bytes())
-    digest.update(json.dumps([case, CASES[case], bpy.app.version_string]).encode())
-    return f"{case}_{digest.hexdigest()[:16]}"
+    return kit.cache_key(case, CASES[case], __file__, BLEND_SCENES)
 
 
 def render(scene, path):
@@ -107,14 +101,4 @@ def run_case(case, out, cache):
     return result
 
 
-def main():
-    args = kit.script_args()
-    out, cache = pathlib.Path(args[0]), pathlib.Path(args[1])
-    cache.mkdir(parents=True, exist_ok=True)
-    names = args[2:] or list(CASES)
-    kit.enable_morpho()
-    results = {case: run_case(case, out, cache) for case in names}
-    kit.write_json(out / "results.json", results)
-
-
-main()
+kit.run_cached_cases(run_case, CASES)

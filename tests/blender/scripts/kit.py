@@ -1,8 +1,10 @@
 """Helpers for scripts that run INSIDE Blender (blender -b --python ...): build scenes without
 bpy.ops (no context needed), enable the add-on, render, read images back, write results."""
 
+import hashlib
 import json
 import math
+import pathlib
 import sys
 
 import addon_utils
@@ -213,3 +215,24 @@ def _plain(value):
 def write_json(path, data):
     with open(path, "w") as stream:
         json.dump(data, stream, default=_plain, indent=1)
+
+
+def cache_key(case, spec, script, scene_dir):
+    """The key of a Cycles render kept across test runs: the case, its settings and Blender's
+    version, and every script the render depends on (the scene scripts in scene_dir, the case
+    script, this kit)."""
+    digest = hashlib.sha256()
+    for path in sorted(pathlib.Path(scene_dir).glob("*.py")) + [pathlib.Path(script), pathlib.Path(__file__)]:
+        digest.update(path.read_bytes())
+    digest.update(json.dumps([case, spec, bpy.app.version_string]).encode())
+    return f"{case}_{digest.hexdigest()[:16]}"
+
+
+def run_cached_cases(run_case, names):
+    """The main() of a case script run as `-- <out_dir> <cache_dir> [case ...]`: runs
+    run_case(case, out, cache) for the cases named (all by default) into <out_dir>/results.json."""
+    args = script_args()
+    out, cache = pathlib.Path(args[0]), pathlib.Path(args[1])
+    cache.mkdir(parents=True, exist_ok=True)
+    enable_morpho()
+    write_json(out / "results.json", {case: run_case(case, out, cache) for case in (args[2:] or list(names))})

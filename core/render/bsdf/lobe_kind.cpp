@@ -1,0 +1,47 @@
+#include "render/bsdf/lobe_kind.h"
+
+#include <type_traits>
+
+#include "optics/fresnel.h"
+
+namespace morpho {
+namespace {
+
+BsdfValue& of(BsdfValue (&colors)[kLobeKindCount], LobeKind kind) { return colors[int(kind)]; }
+
+}  // namespace
+
+void add_lobe_colors(const Lobe& lobe, Vec3 wo, ShadingContext& ctx, BsdfValue (&colors)[kLobeKindCount]) {
+  const float cos_o = std::max(wo.z, 0.0f);
+  std::visit(
+      [&](const auto& l) {
+        using L = std::decay_t<decltype(l)>;
+        if constexpr (std::is_same_v<L, LambertLobe>) {
+          l.albedo.add_to(of(colors, LobeKind::Diffuse), 1.0f);
+        } else if constexpr (std::is_same_v<L, GlossyLobe> || std::is_same_v<L, MirrorLobe>) {
+          l.color.add_to(of(colors, LobeKind::Glossy), cos_o, 1.0f);
+        } else if constexpr (std::is_same_v<L, DielectricLobe>) {
+          const float fr = fresnel_dielectric(cos_o, l.eta);
+          of(colors, LobeKind::Glossy).add_grey(fr * l.transmission.scale);
+          l.transmission.add_to(of(colors, LobeKind::Transmission), 1.0f - fr);
+        } else if constexpr (std::is_same_v<L, DispersiveDielectricLobe>) {
+          const int n = ctx.n();
+          if (n == 0) return;
+          float eta[kMaxSpectralSamples], reflectance[kMaxSpectralSamples], transmitted[kMaxSpectralSamples];
+          l.fresnel(wo, ctx, eta, reflectance);
+          const LobeTint& t = l.transmission;
+          for (int i = 0; i < n; ++i) {
+            const float tint = t.domain == LobeDomain::Spectral && t.values ? t.values[i] : t.rgb.g;
+            transmitted[i] = (1.0f - reflectance[i]) * tint;
+          }
+          of(colors, LobeKind::Glossy).add_spectral(reflectance, t.scale, n);
+          of(colors, LobeKind::Transmission).add_spectral(transmitted, t.scale, n);
+        } else {
+          static_assert(std::is_same_v<L, ThinFilmLobe>, "every lobe has its pass colour");
+          l.add_reflectance(cos_o, 1.0f, ctx, of(colors, LobeKind::Glossy));
+        }
+      },
+      lobe);
+}
+
+}  // namespace morpho

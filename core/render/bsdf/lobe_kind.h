@@ -1,0 +1,36 @@
+// The three kinds Cycles' light passes split a BSDF into (DiffDir/GlossDir/TransDir ...), and
+// each lobe's colour for the Color passes. Cycles classifies closures (CLOSURE_IS_BSDF_DIFFUSE,
+// _GLOSSY, _TRANSMISSION; kernel/film/light_passes.h bsdf_eval_accum): diffuse lobes are
+// Diffuse; reflection by any other lobe, perfectly specular included, is Glossy; refraction is
+// Transmission. A dielectric lobe scatters into both Glossy (its reflection) and Transmission
+// (its refraction), as Cycles' Glass BSDF allocates a reflection and a refraction closure.
+#pragma once
+
+#include <cstdint>
+
+#include "render/bsdf/bsdf.h"
+
+namespace morpho {
+
+enum class LobeKind : uint8_t { Diffuse, Glossy, Transmission };
+inline constexpr int kLobeKindCount = 3;
+
+// The kind of a sampled event, from its LobeFlags (reflection or transmission, not both).
+inline LobeKind lobe_kind(uint8_t event_flags) {
+  if (event_flags & kLobeDiffuse) return LobeKind::Diffuse;
+  if (event_flags & kLobeTransmission) return LobeKind::Transmission;
+  return LobeKind::Glossy;
+}
+// The kind of an evaluated event: a lobe's flags and whether wi lies across the surface.
+inline LobeKind lobe_kind(uint8_t lobe_flags, bool transmitted) {
+  if (lobe_flags & kLobeDiffuse) return LobeKind::Diffuse;
+  return transmitted ? LobeKind::Transmission : LobeKind::Glossy;
+}
+
+// The colour (Cycles' closure weight, shader_bsdf_diffuse/glossy/transmission) of a lobe seen
+// from wo (local frame), added to colors[kind] in the lobe's domain: a diffuse lobe's albedo, a
+// glossy or mirror lobe's tint with its Fresnel term at cos_o, a dielectric's F(cos_o) (Glossy)
+// and its tint times 1 - F(cos_o) (Transmission), a thin film's reflectance R(lambda, cos_o).
+void add_lobe_colors(const Lobe& lobe, Vec3 wo, ShadingContext& ctx, BsdfValue (&colors)[kLobeKindCount]);
+
+}  // namespace morpho

@@ -1,0 +1,91 @@
+// The light passes' split of a BSDF by lobe kind (lobe_kind.h): sampled and evaluated values
+// split into Diffuse / Glossy / Transmission sum to the whole, each event lands in its kind, and
+// the colours are the lobes' weights.
+#include "render/bsdf/lobe_kind.h"
+
+#include <gtest/gtest.h>
+
+#include "optics/fresnel.h"
+#include "render/sampling.h"
+#include "render/bsdf/bsdf_at.h"
+#include "render/bsdf/bsdf_test_util.h"
+
+namespace morpho {
+namespace {
+
+using test::Inactive;
+using test::point_facing;
+
+Material mixture() {
+  Material m;
+  m.elements.push_back(DiffuseElement{Tint{Rgb(0.6f, 0.3f, 0.2f)}});
+  m.elements.push_back(GlossyElement{Tint{Rgb(0.8f, 0.8f, 0.9f)}, FresnelModel::None, 1.5f, 0.2f});
+  m.elements.push_back(GlassElement{Tint{Rgb(0.9f, 1.0f, 0.8f)}, 1.5f, -1, 0.3f});
+  m.finalize();
+  return m;
+}
+
+Rgb total(const BsdfValue& v) { return v.rgb + Rgb(v.grey); }
+
+TEST(LobeKind, EventsAreClassifiedAsCycles) {
+  EXPECT_EQ(lobe_kind(kLobeReflection | kLobeDiffuse), LobeKind::Diffuse);
+  EXPECT_EQ(lobe_kind(kLobeReflection | kLobeGlossy), LobeKind::Glossy);
+  EXPECT_EQ(lobe_kind(kLobeReflection | kLobeSpecular), LobeKind::Glossy);  // a mirror is glossy
+  EXPECT_EQ(lobe_kind(kLobeTransmission | kLobeSpecular), LobeKind::Transmission);
+  EXPECT_EQ(lobe_kind(kLobeReflection | kLobeTransmission | kLobeGlossy, false), LobeKind::Glossy);
+  EXPECT_EQ(lobe_kind(kLobeReflection | kLobeTransmission | kLobeGlossy, true), LobeKind::Transmission);
+}
+
+TEST(LobeKind, SplitValuesSumToTheBsdfAndLieInTheirKind) {
+  Inactive none;
+  const Material m = mixture();
+  const SurfacePoint sp = point_facing({0.3f, 0.1f, 1.0f});
+  const Bsdf bsdf = bsdf_at(m, sp, none.ctx);
+  Pcg32 rng(3, 5);
+  int reflected = 0, transmitted = 0;
+  for (int i = 0; i < 2000; ++i) {
+    BsdfSample s;
+    BsdfValue f, by_kind[kLobeKindCount];
+    if (!bsdf.sample(sp.wo, rng.next_float(), rng.next_float(), {rng.next_float(), rng.next_float()}, none.ctx, s, f, by_kind)) {
+      continue;
+    }
+    const Rgb sum = total(by_kind[0]) + total(by_kind[1]) + total(by_kind[2]);
+    for (int c = 0; c < 3; ++c) ASSERT_NEAR(sum[c], total(f)[c], 1e-5f * std::max(1.0f, total(f)[c]));
+    if (dot(s.wi, sp.ng) > 0.0f) {
+      ++reflected;
+      EXPECT_TRUE(total(by_kind[int(LobeKind::Transmission)]).is_black());
+    } else {
+      ++transmitted;
+      EXPECT_TRUE(total(by_kind[int(LobeKind::Diffuse)]).is_black() && total(by_kind[int(LobeKind::Glossy)]).is_black());
+    }
+    // eval's split agrees with sample's.
+    BsdfValue g, g_kind[kLobeKindCount];
+    float pdf;
+    bsdf.eval(sp.wo, s.wi, none.ctx, g, pdf, g_kind);
+    for (int k = 0; k < kLobeKindCount; ++k) {
+      for (int c = 0; c < 3; ++c) ASSERT_NEAR(total(g_kind[k])[c], total(by_kind[k])[c], 2e-4f * std::max(1.0f, total(g)[c]));
+    }
+  }
+  EXPECT_GT(reflected, 500);
+  EXPECT_GT(transmitted, 100);
+}
+
+TEST(LobeKind, ColorsAreTheLobesWeights) {
+  Inactive none;
+  const Material m = mixture();
+  const Vec3 wo = normalize(Vec3(0.0f, 0.6f, 0.8f));
+  const Bsdf bsdf = bsdf_at(m, point_facing(wo), none.ctx);
+  BsdfValue colors[kLobeKindCount];
+  const Vec3 local = bsdf.frame().to_local(wo);
+  for (int i = 0; i < bsdf.lobe_count(); ++i) add_lobe_colors(bsdf.lobe(i), local, none.ctx, colors);
+  const float fr = fresnel_dielectric(0.8f, 1.5f);
+  const Rgb diffuse = total(colors[0]), glossy = total(colors[1]), transmission = total(colors[2]);
+  EXPECT_NEAR(diffuse.r, 0.6f, 1e-6f);
+  EXPECT_NEAR(diffuse.b, 0.2f, 1e-6f);
+  EXPECT_NEAR(glossy.b, 0.9f + fr, 1e-5f);              // the glossy tint + the glass's reflection
+  EXPECT_NEAR(transmission.g, 1.0f - fr, 1e-5f);        // the glass's tint times 1 - F
+  EXPECT_NEAR(transmission.b, 0.8f * (1.0f - fr), 1e-5f);
+}
+
+}  // namespace
+}  // namespace morpho
