@@ -459,8 +459,9 @@ Radiance PathIntegrator::shade_primary(const Ray& camera_ray, const Hit& camera_
     }
 
     Bsdf bsdf = bsdf_at(material, sp, path.ctx);
-    if (bsdf.empty()) break;
+    // Before an emission-only surface ends the path: Cycles writes its AO too.
     if (path.passes && path.vertex == 0) add_primary_passes(path, sp, bsdf);
+    if (bsdf.empty()) break;
     if (!path.recording && bsdf.has_spectral() && path.spectral_active) {
       // The first spectral vertex: from here on the path is recorded and folded back.
       path.recording = true;
