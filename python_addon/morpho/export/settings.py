@@ -104,6 +104,7 @@ def render_settings(morpho, render, frame=1, base_dir=None, layer=""):
         "tile_size": DEFAULT_TILE_SIZE,
         "filter_width": float(morpho.filter_width),
         "seed": int(morpho.seed),
+        "texture_memory_mb": float(getattr(morpho, "texture_memory_mb", 1024.0)),
         "rows_bottom_up": True,
         "mode": morpho.mode,
         "upsampling": morpho.upsampling,

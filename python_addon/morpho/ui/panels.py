@@ -92,7 +92,7 @@ class RENDER_PT_morpho_film(MorphoRenderPanel, bpy.types.Panel):
 class RENDER_PT_morpho_performance(MorphoRenderPanel, bpy.types.Panel):
     bl_label = "Performance"
     bl_options = {"DEFAULT_CLOSED"}
-    properties = (("scene.morpho", "threads", None),)
+    properties = (("scene.morpho", "threads", None), ("scene.morpho", "texture_memory_mb", None))
 
 
 def _classes():
