@@ -1,7 +1,7 @@
 """What Blender's passes cost (never a CI test): the same render with no pass, with every data and
 Cryptomatte pass (Depth, Mist, Position, Normal, Vector, UV, IndexOB, IndexMA, CryptoObject,
-CryptoMaterial, CryptoAsset at 6 levels) plus the hybrid passes, and with the complete spectral
-EXR on top, interleaved run by run on one scene object (the BVH is built once, before timing).
+CryptoMaterial, CryptoAsset at 6 levels) plus the hybrid passes, with every light pass (DiffDir ...
+Env, AO) on top, and with the complete spectral EXR on top of all, interleaved run by run on one scene object (the BVH is built once, before timing).
 
     PYTHONPATH=build/python /usr/bin/python3 bench/passes_overhead.py [--size 384] [--samples 16] [--runs 5] [--threads 1]
 
@@ -23,6 +23,8 @@ from render_scenes import gold_bug_scene  # noqa: E402
 
 ALL_PASSES = ["Depth", "Mist", "Position", "Normal", "Vector", "UV", "IndexOB", "IndexMA",
               "CryptoObject", "CryptoMaterial", "CryptoAsset"]
+LIGHT_PASSES = ["DiffDir", "DiffInd", "DiffCol", "GlossDir", "GlossInd", "GlossCol", "TransDir", "TransInd",
+                "TransCol", "Emit", "Env", "AO"]
 
 
 def main():
@@ -39,8 +41,9 @@ def main():
     configs = {
         "no passes": base,
         "all passes": dict(base, passes=ALL_PASSES, cryptomatte_levels=6, hybrid_passes=True),
-        "all passes + spectral EXR": dict(base, passes=ALL_PASSES, cryptomatte_levels=6, hybrid_passes=True,
-                                          spectral_exr=spectral_exr),
+        "+ light passes": dict(base, passes=ALL_PASSES + LIGHT_PASSES, cryptomatte_levels=6, hybrid_passes=True),
+        "+ light + spectral EXR": dict(base, passes=ALL_PASSES + LIGHT_PASSES, cryptomatte_levels=6, hybrid_passes=True,
+                                       spectral_exr=spectral_exr),
     }
     scene.render(dict(base, samples=1))  # BVH and first-touch costs out of the timings
     times = {name: [] for name in configs}
