@@ -22,6 +22,7 @@ inline constexpr uint32_t kFilmDimension = 0;              // 2D: position insid
 inline constexpr uint32_t kWavelengthDimension = 0xffffu;  // 1D: the sample's Hero wavelengths
 inline constexpr uint32_t kLensDimension = 0xfffeu;        // 2D: point on the aperture
 inline constexpr uint32_t kTimeDimension = 0xfffdu;        // 1D: time within the shutter
+inline constexpr uint32_t kAmbientOcclusionDimension = 0xfffcu;  // 2D: the AO pass's ray at the camera's hit
 
 // The path integrator's dimensions at each bounce (bounce 0 = the camera ray's hit).
 enum class PathDimension : uint32_t {

@@ -376,7 +376,7 @@ def export_scene(depsgraph, camera_object, should_stop=None, blend_path="", laye
     exporter.data.settings = settings.render_settings(scene.morpho, scene.render, frame=frame,
                                                       base_dir=exporter.base_dir, layer=layer)
     exporter.data.settings["world_map_resolution"] = settings.world_map_resolution(scene.world)
-    pass_keys, pass_warnings = passes.pass_settings(depsgraph.view_layer, scene.world)
+    pass_keys, pass_warnings = passes.pass_settings(depsgraph.view_layer, scene.world, scene)
     exporter.data.settings.update(pass_keys)
     exporter.warnings.extend(pass_warnings)
     exporter.data.warnings = exporter.warnings.messages
