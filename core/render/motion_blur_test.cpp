@@ -201,6 +201,22 @@ TEST(MotionBlur, ReflectionOfAMovingEmitterIsBlurredUnderThePathIntegrator) {
   EXPECT_GT(r.stats.rays.secondary, 0u);
 }
 
+TEST(MotionBlur, ReflectionOfAMovingEmitterIsBlurredUnderTheWhittedTracerToo) {
+  // The paper's tracer keeps the camera sample's time in its context for every ray of the tree
+  // (a context built with the time in the wrong field traced every reflection at time 0).
+  Scene scene;
+  Material mirror;
+  mirror.elements.push_back(MirrorElement{Tint{Rgb(1.0f)}});
+  add_floor(scene, mirror);
+  const Strip mover(0.5f);
+  scene.add_instance(moving_strip(scene, mover, emitter()));
+  RenderSettings settings;
+  settings.samples = 256;
+  settings.integrator = IntegratorKind::Whitted;
+  const RenderResult r = render(scene, settings);
+  expect_row_matches(r, 0.5f, linear_start, 0.02f);
+}
+
 TEST(MotionBlur, ShadowOfAMovingOccluderIsBlurredUnderThePathIntegrator) {
   // A sun straight down on a diffuse floor, a grey strip moving at height 1: the floor's
   // radiance is rho E / pi times the fraction of the shutter its shadow ray is unoccluded, so the

@@ -12,6 +12,11 @@ from render_scenes import box_room, gold_bug_scene, lambert_plane_scene, quad_ar
 KINDS = ("Diff", "Gloss", "Trans")
 LIGHT = [f"{k}{p}" for k in ("Diff", "Gloss", "Trans") for p in ("Dir", "Ind", "Col")] + ["Emit", "Env"]
 GLASS_BALL = {"name": "Glass", "elements": [{"type": "glass", "color": [0.9, 0.95, 1.0], "ior": 1.45}]}
+ALPHA_SHELL = {"name": "Card", "elements": [{"type": "diffuse", "color": [0.6, 0.5, 0.4], "weight": 0.5},
+                                            {"type": "transparent", "color": [1, 1, 1], "weight": 0.5}]}
+ALPHA_FILM_SHELL = {"name": "Film card", "elements": [
+    {"type": "thin_film", "preset": "gold_500nm_on_copper", "roughness": 0.25, "weight": 0.6},
+    {"type": "transparent", "color": [1, 1, 1], "weight": 0.4}]}
 
 
 def passes_sum(p, part=""):
@@ -37,11 +42,25 @@ SCENES = {
     "film bug": lambda: gold_bug_scene(24, 20),
     # Glass (reflection Glossy, refraction Transmission) in front of the room's back wall.
     "glass bug": lambda: gold_bug_scene(24, 20, shell=GLASS_BALL),
+    # Alpha (Transparent BSDF): the camera crosses a half-transparent shell before its first
+    # scattering event, RGB (a grey card) and spectral (a film), so the per-kind throughputs must
+    # start from what the crossings let through.
+    "alpha bug": lambda: gold_bug_scene(24, 20, shell=ALPHA_SHELL),
+    "alpha film bug": lambda: gold_bug_scene(24, 20, shell=ALPHA_FILM_SHELL),
 }
 
 
-@pytest.mark.parametrize("mode", ["rgb", "hybrid", "spectral"])
-@pytest.mark.parametrize("scene_name", list(SCENES))
+# Known gap (issue 15): a path recorded for the hybrid fold-back (spectral work at the camera's
+# hit, or spectral mode) that crosses a transparent surface files its light into the passes with
+# the wrong prefix (measured 3.4e-3 to 7.3e-2 of the peak); unrecorded paths through alpha sum
+# exactly. strict: the cases fail the suite once they pass, so the marks go with the fix.
+RECORDED_THROUGH_ALPHA = {("alpha bug", "spectral"), ("alpha film bug", "hybrid"), ("alpha film bug", "spectral")}
+SUM_CASES = [pytest.param(name, mode, marks=pytest.mark.xfail(strict=True, reason="recorded paths through alpha"))
+             if (name, mode) in RECORDED_THROUGH_ALPHA else pytest.param(name, mode)
+             for name in SCENES for mode in ("rgb", "hybrid", "spectral")]
+
+
+@pytest.mark.parametrize("scene_name,mode", SUM_CASES)
 def test_light_passes_sum_to_combined_per_pixel(scene_name, mode):
     """Measured: at most 3.4e-7 of the image's peak (float rounding) in every scene and mode.
     Vertex 1's direct light dropped from paths recorded at the camera's hit is off by 3.7e-2 to
@@ -57,6 +76,8 @@ def test_light_passes_sum_to_combined_per_pixel(scene_name, mode):
     for name in LIGHT:
         assert p[name].min() >= -1e-6, name
     assert p["DiffDir"].max() > 0.01 and p["DiffInd"].max() > 0.001 and p["Env" if scene_name != "room" else "Emit"].max() > 0.01
+    if scene_name.startswith("alpha"):
+        assert p["Env"].max() > 0.01  # the world seen through the shell
     if scene_name == "glass bug":
         assert p["TransInd"].max() > 0.01 and p["GlossDir"].max() > 0.01 and p["TransCol"].max() > 0.5
 

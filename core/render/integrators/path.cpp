@@ -256,9 +256,11 @@ void PathIntegrator::add_contribution(Path& path, PathRadiance& C, int clamp_bou
 void PathIntegrator::add_to_passes(Path& path, const PathRadiance& C, int clamp_bounce, CameraSeen seen,
                                    PathRadiance* by_kind, float clamp_scale) const {
   PassContributions& passes = *path.passes;
+  // Before the first scattering event the prefix is what transparent surfaces in front of the
+  // camera let through (beta, grey; 1 without them).
   if (clamp_bounce < 0) {  // seen by the camera ray itself: nothing scattered it
     if (Radiance* r = passes.slot(seen == CameraSeen::Environment ? PassKind::Environment : PassKind::Emission)) {
-      path.fold.add_through_prefix(C, Rgb(1.0f), 1.0f, *r);
+      path.fold.add_through_prefix(C, path.beta, path.grey, *r);
     }
     return;
   }
@@ -271,7 +273,7 @@ void PathIntegrator::add_to_passes(Path& path, const PathRadiance& C, int clamp_
       Radiance* r = passes.slot(light_pass(k, true));
       if (!r || by_kind[k].is_black()) continue;
       if (clamp_scale != 1.0f) by_kind[k].scale(clamp_scale);
-      path.fold.add_through_prefix(by_kind[k], Rgb(1.0f), 1.0f, *r);
+      path.fold.add_through_prefix(by_kind[k], path.beta, path.grey, *r);
     }
     return;
   }

@@ -21,8 +21,8 @@ struct WhittedIntegrator::Context {
   SpectralSample& spectral;
   RayCounters& counters;
   ShadingContext shading;
-  int transparent_crossings = 0;  // passes through transparent surfaces on the current ray tree branch
   float time;  // the camera ray's time within the shutter: every ray of the sample is traced at it
+  int transparent_crossings = 0;  // passes through transparent surfaces on the current ray tree branch
   // RGB of a radiance; safe without spectral work (then there is no spectral part).
   Rgb spectral_rgb_total(const Radiance& r) const { return r.has_spectral() ? spectral.rgb_total(r) : r.rgb; }
 };
