@@ -183,10 +183,10 @@ void add_floor(Scene& scene, const Material& material) {
   scene.set_camera(looking_down(32, 0.5f));
 }
 
-TEST(MotionBlur, ReflectionOfAMovingEmitterIsBlurredUnderThePathIntegrator) {
-  // A white mirror floor shows the emitter above the camera: the bounce ray must be traced at the
-  // camera ray's time for the reflection to be the time average (at the middle of the shutter
-  // the reflection is a sharp strip over x in [0, 0.5]).
+// A white mirror floor shows the emitter above the camera: the bounce ray must be traced at the
+// camera ray's time for the reflection to be the time average (at the middle of the shutter the
+// reflection is a sharp strip over x in [0, 0.5]).
+RenderResult render_moving_emitter_in_a_mirror(IntegratorKind integrator) {
   Scene scene;
   Material mirror;
   mirror.elements.push_back(MirrorElement{Tint{Rgb(1.0f)}});
@@ -195,8 +195,13 @@ TEST(MotionBlur, ReflectionOfAMovingEmitterIsBlurredUnderThePathIntegrator) {
   scene.add_instance(moving_strip(scene, mover, emitter()));
   RenderSettings settings;
   settings.samples = 256;
-  ASSERT_EQ(settings.integrator, IntegratorKind::Path);
-  const RenderResult r = render(scene, settings);
+  settings.integrator = integrator;
+  return render(scene, settings);
+}
+
+TEST(MotionBlur, ReflectionOfAMovingEmitterIsBlurredUnderThePathIntegrator) {
+  ASSERT_EQ(RenderSettings().integrator, IntegratorKind::Path);
+  const RenderResult r = render_moving_emitter_in_a_mirror(IntegratorKind::Path);
   expect_row_matches(r, 0.5f, linear_start, 0.02f);
   EXPECT_GT(r.stats.rays.secondary, 0u);
 }
@@ -204,17 +209,7 @@ TEST(MotionBlur, ReflectionOfAMovingEmitterIsBlurredUnderThePathIntegrator) {
 TEST(MotionBlur, ReflectionOfAMovingEmitterIsBlurredUnderTheWhittedTracerToo) {
   // The paper's tracer keeps the camera sample's time in its context for every ray of the tree
   // (a context built with the time in the wrong field traced every reflection at time 0).
-  Scene scene;
-  Material mirror;
-  mirror.elements.push_back(MirrorElement{Tint{Rgb(1.0f)}});
-  add_floor(scene, mirror);
-  const Strip mover(0.5f);
-  scene.add_instance(moving_strip(scene, mover, emitter()));
-  RenderSettings settings;
-  settings.samples = 256;
-  settings.integrator = IntegratorKind::Whitted;
-  const RenderResult r = render(scene, settings);
-  expect_row_matches(r, 0.5f, linear_start, 0.02f);
+  expect_row_matches(render_moving_emitter_in_a_mirror(IntegratorKind::Whitted), 0.5f, linear_start, 0.02f);
 }
 
 TEST(MotionBlur, ShadowOfAMovingOccluderIsBlurredUnderThePathIntegrator) {
