@@ -173,6 +173,7 @@ Element element_from_dict(const py::handle& obj, Scene& scene, const std::string
     if (strength < 0.0f) d.fail("strength", "must not be negative");
     return EmissionElement{tint_from_dict(d, scene, Rgb(1.0f), strength * weight, true)};
   }
+  if (type == "transparent") return TransparentElement{tint_from_dict(d, scene, Rgb(1.0f), weight, false)};
   if (type == "thin_film" || type == "conductor") {
     ThinFilm film = type == "thin_film"
                         ? film_from_desc(obj, d.what())
@@ -185,7 +186,7 @@ Element element_from_dict(const py::handle& obj, Scene& scene, const std::string
     return FilmElement{scene.add_film(std::move(film)), roughness_alpha(d, 0.0f), tint};
   }
   d.fail("type", "is unknown: '" + type +
-                     "' (expected diffuse, glossy, mirror, glass, emission, thin_film, conductor, spectral_diffuse or "
+                     "' (expected diffuse, glossy, mirror, glass, emission, transparent, thin_film, conductor, spectral_diffuse or "
                      "spectral_dielectric)");
 }
 
@@ -262,13 +263,43 @@ WorldDesc world_from_dict(const py::handle& desc, Scene& scene) {
   return w;
 }
 
+std::vector<Transform> transforms_from_object(const py::handle& obj, const std::string& what) {
+  std::vector<Transform> out;
+  if (obj.is_none()) return out;
+  if (!py::isinstance<py::sequence>(obj) && !py::isinstance<py::array>(obj)) {
+    throw py::value_error(what + ": expected a sequence of 4x4 matrices");
+  }
+  const py::sequence seq = py::reinterpret_borrow<py::sequence>(obj);
+  for (size_t i = 0; i < size_t(py::len(seq)); ++i) {
+    out.push_back(transform_from_object(seq[i], what + " key " + std::to_string(i)));
+  }
+  return out;
+}
+
+namespace {
+
+PanoramaType panorama_type_from_string(const DictReader& d) {
+  const std::string t = d.get_string("panorama_type", "FISHEYE_EQUISOLID");  // Cycles' default
+  if (t == "EQUIRECTANGULAR") return PanoramaType::Equirectangular;
+  if (t == "FISHEYE_EQUIDISTANT") return PanoramaType::FisheyeEquidistant;
+  if (t == "FISHEYE_EQUISOLID") return PanoramaType::FisheyeEquisolid;
+  if (t == "FISHEYE_LENS_POLYNOMIAL") return PanoramaType::FisheyeLensPolynomial;
+  if (t == "MIRRORBALL") return PanoramaType::MirrorBall;
+  if (t == "EQUIANGULAR_CUBEMAP_FACE") return PanoramaType::EquiangularCubemapFace;
+  d.fail("panorama_type", "must be EQUIRECTANGULAR, FISHEYE_EQUIDISTANT, FISHEYE_EQUISOLID, FISHEYE_LENS_POLYNOMIAL, "
+                          "MIRRORBALL or EQUIANGULAR_CUBEMAP_FACE (got '" + t + "')");
+}
+
+}  // namespace
+
 CameraDesc camera_from_dict(const py::handle& desc) {
   const DictReader d(desc, "camera");
   CameraDesc c;
   const std::string type = d.get_string("type", "PERSP");
   if (type == "PERSP") c.projection = Projection::Perspective;
   else if (type == "ORTHO") c.projection = Projection::Orthographic;
-  else d.fail("type", "must be PERSP or ORTHO (got '" + type + "'; panoramic cameras are not supported)");
+  else if (type == "PANO") c.projection = Projection::Panoramic;
+  else d.fail("type", "must be PERSP, ORTHO or PANO (got '" + type + "')");
   c.world_from_camera = d.get_transform("matrix");
   c.lens_mm = d.get_float("lens", c.lens_mm);
   c.sensor_width_mm = d.get_float("sensor_width", c.sensor_width_mm);
@@ -288,12 +319,45 @@ CameraDesc camera_from_dict(const py::handle& desc) {
   c.resolution_percentage = d.get_int("resolution_percentage", 100);
   c.pixel_aspect_x = d.get_float("pixel_aspect_x", 1.0f);
   c.pixel_aspect_y = d.get_float("pixel_aspect_y", 1.0f);
+
+  // Panoramic cameras: Cycles 3.4's camera.data.cycles settings, Blender's names.
+  PanoramaDesc& p = c.panorama;
+  p.type = panorama_type_from_string(d);
+  p.fisheye_fov = d.get_float("fisheye_fov", p.fisheye_fov);
+  p.fisheye_lens_mm = d.get_float("fisheye_lens", p.fisheye_lens_mm);
+  p.latitude_min = d.get_float("latitude_min", p.latitude_min);
+  p.latitude_max = d.get_float("latitude_max", p.latitude_max);
+  p.longitude_min = d.get_float("longitude_min", p.longitude_min);
+  p.longitude_max = d.get_float("longitude_max", p.longitude_max);
+  static const char* const kPolynomial[5] = {"fisheye_polynomial_k0", "fisheye_polynomial_k1", "fisheye_polynomial_k2",
+                                             "fisheye_polynomial_k3", "fisheye_polynomial_k4"};
+  for (int i = 0; i < 5; ++i) p.polynomial[i] = d.get_float(kPolynomial[i], p.polynomial[i]);
+
+  // Depth of field: Blender's camera.data.dof; focus_distance along the view axis (the export
+  // measures a focus object there).
+  DepthOfField& dof = c.dof;
+  dof.enabled = d.get_bool("use_dof", false);
+  dof.focus_distance = d.get_float("focus_distance", dof.focus_distance);
+  dof.fstop = d.get_float("aperture_fstop", dof.fstop);
+  dof.blades = d.get_int("aperture_blades", dof.blades);
+  dof.rotation = d.get_float("aperture_rotation", dof.rotation);
+  dof.ratio = d.get_float("aperture_ratio", dof.ratio);
+
+  // Motion blur: camera keys over the shutter, and the shutter curve.
+  c.motion = transforms_from_object(d.get("motion"), "camera: 'motion'");
+  if (d.has("shutter_curve")) {
+    try {
+      c.shutter_curve = py::cast<std::vector<float>>(d.get("shutter_curve"));
+    } catch (const py::cast_error&) {
+      d.fail("shutter_curve", "must be a sequence of numbers");
+    }
+  }
   return c;
 }
 
 namespace {
 
-// "passes": [Blender pass names], "mist": {"start", "depth", "falloff"}, "cryptomatte_levels".
+// "passes": [Blender pass names], "mist": {"start", "depth", "falloff"}, "cryptomatte_levels", "ao_distance".
 PassSettings pass_settings_from_dict(const DictReader& d) {
   PassSettings p;
   if (d.has("passes")) {
@@ -322,6 +386,8 @@ PassSettings pass_settings_from_dict(const DictReader& d) {
     if (!(p.mist.falloff > 0.0f)) m.fail("falloff", "must be positive (2 quadratic, 1 linear, 0.5 inverse quadratic)");
   }
   p.cryptomatte_levels = d.get_int("cryptomatte_levels", p.cryptomatte_levels);
+  p.ao_distance = d.get_float("ao_distance", p.ao_distance);
+  if (!(p.ao_distance >= 0.0f)) d.fail("ao_distance", "must not be negative");
   return p;
 }
 
@@ -379,6 +445,7 @@ RenderSettings settings_from_dict(const py::handle& desc) {
     s.region_y1 = r[3];
   }
   s.seed = uint32_t(d.get_int("seed", int(s.seed)));
+  s.frame = int32_t(d.get_int("frame", s.frame));
   s.world_lighting = d.get_bool("world_lighting", s.world_lighting);
   try {
     s.mode = render_mode_from_name(d.get_string("mode", "hybrid"));
@@ -400,6 +467,8 @@ RenderSettings settings_from_dict(const py::handle& desc) {
   s.hybrid_passes = d.get_bool("hybrid_passes", s.hybrid_passes);
   s.texture_memory_mb = d.get_float("texture_memory_mb", s.texture_memory_mb);
   if (!(s.texture_memory_mb > 0.0f)) d.fail("texture_memory_mb", "must be positive");
+  s.world_map_resolution = d.get_int("world_map_resolution", s.world_map_resolution);
+  if (s.world_map_resolution < 0 || s.world_map_resolution > 16384) d.fail("world_map_resolution", "must be within [0, 16384]");
   if (d.has("spectral")) {
     const DictReader sp(d.get("spectral"), "render settings 'spectral'");
     const std::string rep = sp.get_string("representation", "sampled");

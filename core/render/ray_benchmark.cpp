@@ -149,11 +149,12 @@ PathRayBenchmark benchmark_path_rays(Scene& scene, const RenderSettings& setting
     for (int y = 0; y < camera.height(); ++y) {
       for (int x = 0; x < camera.width(); ++x) {
         SampleStream stream;
-        stream.pixel_seed = mix_bits((uint64_t(y) * uint64_t(camera.width()) + uint64_t(x)) ^ (uint64_t(s.seed) << 40));
+        stream.pixel_seed = pixel_seed(s.seed, s.frame, uint64_t(y) * uint64_t(camera.width()) + uint64_t(x));  // the render's own streams
         stream.sample_index = uint32_t(sample);
         stream.sample_count = uint32_t(s.samples);
-        const Vec2 jitter = stream.get(kFilmDimension);
-        const Ray ray = camera.generate_ray(float(x) + jitter.x, float(y) + jitter.y);
+        const CameraSample cs = draw_camera_sample(stream, camera);
+        Ray ray;
+        if (!camera.generate_ray(float(x) + cs.film.x, float(y) + cs.film.y, cs.lens, cs.time, ray)) continue;
         primary.push_back(ray);
         Hit hit;
         scene.embree().intersect(ray, hit);

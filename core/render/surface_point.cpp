@@ -8,19 +8,17 @@ namespace morpho {
 
 bool surface_point_from_hit(const Scene& scene, const Ray& ray, const Hit& hit, SurfacePoint& sp) {
   const PreparedInstance& inst = scene.instances()[hit.instance];
-  Vec3 p0, p1, p2;
-  inst.mesh->triangle_vertices(hit.triangle, p0, p1, p2);
-  const Vec3 ng_object = cross(p1 - p0, p2 - p0);
-  p0 = inst.world_from_object.point(p0);
-  p1 = inst.world_from_object.point(p1);
-  p2 = inst.world_from_object.point(p2);
+  // Where the triangle was at the ray's time (motion blur; the static placement otherwise).
+  const TriangleAtTime tri = inst.triangle_at(hit.triangle, ray.time);
+  const Vec3 p0 = tri.p0, p1 = tri.p1, p2 = tri.p2;
+  const Vec3 ng_object = tri.ng_object;
   const float w = 1.0f - hit.u - hit.v;
   sp.p = p0 * w + p1 * hit.u + p2 * hit.v;
   const Vec3 ng_raw = cross(p1 - p0, p2 - p0);
   if (!(dot(ng_raw, ng_raw) > 0.0f) || !is_finite(sp.p)) return false;
   const Vec3 ng = normalize(ng_raw);
   // The shading normal goes through the normal matrix, as the corner normals are object space.
-  Vec3 ns = normalize(inst.normal_to_world(inst.mesh->shading_normal(hit.triangle, hit.u, hit.v, ng_object)));
+  Vec3 ns = normalize(tri.normal_to_world(inst.mesh->shading_normal(hit.triangle, hit.u, hit.v, ng_object)));
   if (!is_finite(ns)) ns = ng;
 
   sp.wo = -normalize(ray.direction);
@@ -44,7 +42,7 @@ bool surface_point_from_hit(const Scene& scene, const Ray& ray, const Hit& hit, 
     const float bary[3] = {w, hit.u, hit.v};
     Vec3 shift;
     for (int c = 0; c < 3; ++c) {
-      Vec3 n = normalize(inst.normal_to_world(inst.mesh->corner_normal(hit.triangle, c)));
+      Vec3 n = normalize(tri.normal_to_world(inst.mesh->corner_normal(hit.triangle, c)));
       if (!is_finite(n)) continue;
       if (dot(n, sp.ng) < 0.0f) n = -n;
       shift -= n * (std::min(0.0f, dot(sp.p - corners[c], n)) * bary[c]);

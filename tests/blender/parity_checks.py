@@ -4,7 +4,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 LIGHT_CASES = ["sun", "point", "spot", "area_square", "area_rectangle", "area_disk", "area_ellipse",
-               "world", "sun_textured"]
+               "world", "sun_textured", "sun_alpha", "hdr_world"]
 SILHOUETTE_CASES = ["persp_auto_wide", "persp_auto_tall", "persp_horizontal_tall",
                     "persp_vertical_wide", "persp_shift", "persp_clipped", "ortho_auto_wide",
                     "ortho_vertical_tall", "ortho_horizontal_shift"]
@@ -57,6 +57,19 @@ def compare_blocks(reference, test, blocks, tolerance):
         if abs(got[i, j, c] - value) > allowed:
             report.failures.append((i, j, c, round(float(value), 5), round(float(got[i, j, c]), 5)))
     return report
+
+
+def block_errors(reference, test, blocks):
+    """Relative error of every block's mean, per channel (as compare_blocks measures it: against
+    the reference block when lit, against DARK_FRACTION of the brightest block when dark)."""
+    ref, got = block_means(reference, blocks), block_means(test, blocks)
+    floor = DARK_FRACTION * ref.max()
+    return np.abs(got - ref) / np.maximum(ref, floor)
+
+
+def block_p90(reference, test, blocks):
+    """90th percentile of block_errors: most of the image agrees to this."""
+    return float(np.percentile(block_errors(reference, test, blocks), 90))
 
 
 def mask_iou(alpha_a, alpha_b, threshold=0.5):

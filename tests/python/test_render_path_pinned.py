@@ -9,7 +9,7 @@ within float rounding, and the image's mean within 1 %. A bias (a lost light pat
 double-counted light, a wrong MIS weight) or a different draw of the samples moves nearly every
 pixel and fails it.
 
-The references were rendered by main at 02d4eb6 (tests/python/pinned/path_images.npz); a change
+The references were rendered by main at db65180 (tests/python/pinned/path_images.npz); a change
 that is meant to alter the picture re-records them and says so in its commit:
 
     PYTHONPATH=build/python /usr/bin/python3 tests/python/test_render_path_pinned.py --record
@@ -23,26 +23,45 @@ import pytest
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
 
-from render_scenes import box_room, gold_bug_scene  # noqa: E402
+from render_scenes import box_room, gold_bug_scene, rotation_x  # noqa: E402
+from test_light_passes import ALPHA_FILM_SHELL  # noqa: E402
 
 REFERENCE = pathlib.Path(__file__).resolve().parent / "pinned" / "path_images.npz"
 
 # name: (scene builder, settings). Together they reach every lobe kind of the two scenes, lamps,
 # emissive triangles, the world, the hybrid fold-back, Hero wavelengths, spectral mode, and a
-# sample count that is not a power of two (the streams' general permutation).
+# sample count that is not a power of two (the streams' general permutation); the camera case
+# adds depth of field, camera motion blur (the lens and time dimensions), a half-transparent
+# film shell (the transparent dimensions) and the light passes the path integrator files.
+LIGHT_PASSES = ["DiffDir", "DiffInd", "GlossDir", "GlossInd", "TransDir", "Emit", "Env"]
+
+
+def camera_effects_bug():
+    scene = gold_bug_scene(24, 24, shell=ALPHA_FILM_SHELL)
+    start, end = rotation_x(1.1), rotation_x(1.12)
+    start[:3, 3], end[:3, 3] = (0.0, -4.2, 2.4), (0.15, -4.2, 2.4)
+    scene.set_camera({"type": "PERSP", "matrix": start, "lens": 40.0, "resolution_x": 24, "resolution_y": 24,
+                      "use_dof": True, "aperture_fstop": 1.4, "focus_distance": 4.0, "aperture_blades": 6,
+                      "motion": np.stack([start, end])})
+    return scene
+
+
 CASES = {
     "box_rgb": (lambda: box_room(24), {"mode": "rgb", "samples": 16}),
     "box_spectral": (lambda: box_room(16), {"mode": "spectral", "samples": 6}),
     "bug_hybrid_sampled": (lambda: gold_bug_scene(24, 24), {"mode": "hybrid", "samples": 12}),
     "bug_hybrid_hero": (lambda: gold_bug_scene(24, 24),
                         {"mode": "hybrid", "samples": 8, "spectral": {"representation": "hero", "samples": 4}}),
+    "bug_camera_passes": (camera_effects_bug, {"mode": "hybrid", "samples": 8, "passes": LIGHT_PASSES}),
 }
 
 
 def render(name, seed=0):  # seed: for checking that the test fails on a different draw
     build, settings = CASES[name]
     result = build().render(dict(settings, threads=2, integrator="path", seed=seed))
-    return np.asarray(result["combined"], np.float32)
+    # Combined, then each light pass asked for, side by side (the first 4 channels are Combined).
+    images = [result["combined"]] + [result["passes"][name] for name in settings.get("passes", [])]
+    return np.concatenate([np.asarray(i, np.float32).reshape(*np.shape(i)[:2], -1) for i in images], axis=-1)
 
 
 @pytest.mark.parametrize("name", sorted(CASES))

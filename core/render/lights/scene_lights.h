@@ -11,6 +11,7 @@
 
 #include "render/lights/alias_table.h"
 #include "render/lights/lamp.h"
+#include "render/lights/world_map.h"
 #include "render/scene.h"
 
 namespace morpho {
@@ -24,6 +25,7 @@ struct EmissiveTriangle {
   float area = 0.0f;
   const Material* material = nullptr;
   uint32_t instance = 0, triangle = 0;  // where it lies (a node-driven emission is evaluated there)
+  bool moves = false;                   // its instance or mesh moves over the shutter
 };
 
 struct LightChoice {
@@ -37,15 +39,22 @@ struct LightChoice {
 
 class SceneLights {
  public:
-  // world_lighting false leaves the world out (it still shows where rays escape).
-  SceneLights(const Scene& scene, bool world_lighting);
+  // world_lighting false leaves the world out (it still shows where rays escape). A world that
+  // varies (a node program) is importance-sampled through a world_map_resolution-wide map (0:
+  // not light-sampled, reached by BSDF sampling only, as Cycles' world Sampling > None).
+  SceneLights(const Scene& scene, bool world_lighting, int world_map_resolution = 1024);
 
   bool empty() const { return table_.empty(); }
   size_t triangle_count() const { return triangles_.size(); }
+  // A triangle light where it is at the frame's placement (its power, for picking, uses this).
   const EmissiveTriangle& triangle(uint32_t i) const { return triangles_[i]; }
+  // A triangle light where it is at `time` within the shutter (motion blur): a moving emitter is
+  // sampled, and its density evaluated, where the path's rays meet it.
+  EmissiveTriangle triangle_at(uint32_t i, float time) const;
 
-  // One light for the point p (u_select) and a point on it (u); false if nothing was sampled.
-  bool sample(Vec3 p, float u_select, Vec2 u, LightChoice& out) const;
+  // One light for the point p (u_select) and a point on it (u), lights at shutter time `time`;
+  // false if nothing was sampled.
+  bool sample(Vec3 p, float time, float u_select, Vec2 u, LightChoice& out) const;
 
   // Probability of picking each light, for MIS weights of BSDF rays that hit one.
   float lamp_pmf(uint32_t lamp) const { return lamp < lamp_source_.size() ? table_.pmf(lamp_source_[lamp]) : 0.0f; }
@@ -55,8 +64,12 @@ class SceneLights {
   float triangle_pmf(uint32_t light) const { return table_.pmf(triangle_source_[light]); }
   // Solid angle density of sampling point q (normal n) of a triangle light from p (without pmf).
   static float triangle_pdf(const EmissiveTriangle& t, Vec3 p, Vec3 q);
-  // Uniform directions over the sphere for the (uniform) world.
-  static float world_pdf() { return 1.0f / (4.0f * kPi); }
+  // Solid-angle density of world light samples towards `direction` (without pmf): the world
+  // map's, or uniform directions over the sphere.
+  float world_pdf(Vec3 direction) const {
+    return world_map_.empty() ? 1.0f / (4.0f * kPi) : world_map_.pdf(direction);
+  }
+  const WorldMap& world_map() const { return world_map_; }
 
   static constexpr uint32_t kNone = 0xffffffffu;
 
@@ -71,6 +84,7 @@ class SceneLights {
   std::vector<LightKind> source_kind_;
   std::vector<uint32_t> source_index_;
   AliasTable table_;
+  WorldMap world_map_;
 };
 
 }  // namespace morpho

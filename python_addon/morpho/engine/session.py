@@ -74,10 +74,7 @@ class RenderSession:
     def layer_suffix(self):
         """The view layer's name where a scene renders several (spectral EXR files per layer)."""
         scene = self.depsgraph.scene
-        rendered = [layer for layer in scene.view_layers if layer.use]
-        if scene.render.use_single_layer or len(rendered) < 2:
-            return ""
-        return self.depsgraph.view_layer.name
+        return render_settings.spectral_exr_layer(scene.render, scene.view_layers, self.depsgraph.view_layer.name)
 
     def status(self, text):
         self.engine.update_stats("", text)
@@ -149,7 +146,7 @@ class RenderSession:
         self.status("Exporting scene")
         camera = engine.camera_override or self.depsgraph.scene.camera
         data = self._timed("export", export_scene, self.depsgraph, camera, should_stop=self.cancelled,
-                           blend_path=self.blend_path, layer=self.layer_suffix())
+                           blend_path=self.blend_path, layer=self.layer_suffix(), frame_set=engine.frame_set)
         for text in data.warnings:
             self.report.warning(text)
         if not data.instances:
@@ -181,7 +178,7 @@ class RenderSession:
         # Blender's result is the Render Region's size: keep that part of the frame.
         top_first = not settings["rows_bottom_up"]
         layer = self.depsgraph.view_layer
-        registered = list(render_passes(layer))
+        registered = list(render_passes(layer, self.depsgraph.scene))
         passes = self._passes(output, registered, region, top_first)
         result_writer.add_passes(engine, layer.name, registered)
         bad = result_writer.write_passes(engine, passes, layer.name, top_first)
