@@ -41,9 +41,20 @@ using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
 
 std::vector<double> to_vector(const Array& a) { return std::vector<double>(a.data(), a.data() + a.size()); }
 
-// A new float64 array shaped like `shape_of`, filled by f(i) for each flat index.
+Observer observer_arg(const std::string& name) { return about("observer", [&] { return observer_from_name(name); }); }
+
+// Every value of an array argument finite, or a ValueError naming the argument.
+const Array& finite(const Array& a, const char* name) {
+  for (py::ssize_t i = 0; i < a.size(); ++i) {
+    if (!std::isfinite(a.data()[i])) value_error(std::string(name) + " must be finite (non-finite entry " + std::to_string(i) + ": " + std::to_string(a.data()[i]) + ")");
+  }
+  return a;
+}
+
+// A new float64 array shaped like `shape_of` (wavelengths, in nm), filled by f(i) for each flat index.
 template <class F>
 py::array_t<double> map_array(const Array& shape_of, F&& f) {
+  finite(shape_of, "wavelengths_nm");
   py::array_t<double> out(std::vector<py::ssize_t>(shape_of.shape(), shape_of.shape() + shape_of.ndim()));
   double* o = out.mutable_data();
   for (py::ssize_t i = 0; i < shape_of.size(); ++i) o[i] = f(shape_of.data()[i]);
@@ -65,13 +76,19 @@ py::array_t<float> float_array(const float* values, size_t count) {
 }
 
 // (wavelengths, values) -> 1 nm DenseSpectrum by linear interpolation, 0 outside the given range.
-DenseSpectrum dense_from_arrays(const Array& wavelengths_nm, const Array& values, const char* what) {
+DenseSpectrum dense_from_arrays(const Array& wavelengths_nm, const Array& values, const char* what, const char* values_name = "values") {
   if (wavelengths_nm.ndim() != 1 || values.ndim() != 1)
-    value_error(std::string(what) + ": wavelengths_nm and values must be 1-D arrays");
+    value_error(std::string(what) + ": wavelengths_nm and " + values_name + " must be 1-D arrays");
   if (wavelengths_nm.size() != values.size())
     value_error(std::string(what) + ": wavelengths_nm has " + std::to_string(wavelengths_nm.size()) + " entries but " +
-                "values has " + std::to_string(values.size()));
-  return DenseSpectrum(TabulatedSpectrum(to_vector(wavelengths_nm), to_vector(values)));
+                values_name + " has " + std::to_string(values.size()));
+  finite(wavelengths_nm, (std::string(what) + ": wavelengths_nm").c_str());
+  finite(values, (std::string(what) + ": " + values_name).c_str());
+  try {
+    return DenseSpectrum(TabulatedSpectrum(to_vector(wavelengths_nm), to_vector(values)));
+  } catch (const InputError& e) {
+    value_error(std::string(what) + ": wavelengths_nm and " + values_name + ": " + e.what());
+  }
 }
 
 // float32 vector of the expected size for a CompositeBasis.
@@ -136,9 +153,14 @@ py::array_t<double> spikes_array(std::span<const Spike> spikes) {
   return out;
 }
 
-SpectralGrid grid_of(float lambda_min, float lambda_max, int n) {
+// `n_name`: the argument that gives the bin count ("n", or "values" through its length).
+SpectralGrid grid_of(float lambda_min, float lambda_max, int n, const char* n_name = "n") {
+  if (n < 1 || n > kMaxSpectralSamples) {
+    value_error(std::string(n_name) + ": the bin count must be within 1 to " + std::to_string(kMaxSpectralSamples) + " (got " +
+                std::to_string(n) + ")");
+  }
   SpectralGrid g{lambda_min, lambda_max, n};
-  g.validate();
+  about("lambda_min, lambda_max", [&] { g.validate(); return 0; });
   return g;
 }
 
@@ -168,7 +190,7 @@ void bind_spectra_and_colorimetry(py::module_& m) {
   m.def(
       "illuminant",
       [](const std::string& name, const Array& wavelengths_nm) {
-        illuminant_value(name, 560.0);  // validates the name once
+        about("name", [&] { return illuminant_value(name, 560.0); });  // validates the name once
         return map_array(wavelengths_nm, [&](double nm) { return illuminant_value(name, nm); });
       },
       py::arg("name"), py::arg("wavelengths_nm"),
@@ -177,13 +199,16 @@ void bind_spectra_and_colorimetry(py::module_& m) {
   m.def(
       "blackbody",
       [](double temperature_K, const Array& wavelengths_nm) {
-        return map_array(wavelengths_nm, [&](double nm) { return blackbody_radiance(temperature_K, nm); });
+        about("temperature_K", [&] { return blackbody_radiance(temperature_K, 560.0); });
+        return about("wavelengths_nm", [&] {
+          return map_array(wavelengths_nm, [&](double nm) { return blackbody_radiance(temperature_K, nm); });
+        });
       },
       py::arg("temperature_K"), py::arg("wavelengths_nm"), "Planck spectral radiance in W sr^-1 m^-2 nm^-1.");
   m.def(
       "daylight",
       [](double cct_K, const Array& wavelengths_nm) {
-        const DenseSpectrum d = daylight_spectrum(cct_K);
+        const DenseSpectrum d = about("cct_K", [&] { return daylight_spectrum(cct_K); });
         return map_array(wavelengths_nm, [&](double nm) { return d(static_cast<float>(nm)); });
       },
       py::arg("cct_K"), py::arg("wavelengths_nm"),
@@ -191,7 +216,7 @@ void bind_spectra_and_colorimetry(py::module_& m) {
   m.def(
       "cmf",
       [](const Array& wavelengths_nm, const std::string& observer) {
-        const ColorMatchingFunctions& c = color_matching_functions(observer_from_name(observer));
+        const ColorMatchingFunctions& c = color_matching_functions(observer_arg(observer));
         py::array_t<double> out({wavelengths_nm.size(), py::ssize_t{3}});
         for (py::ssize_t i = 0; i < wavelengths_nm.size(); ++i)
           for (int k = 0; k < 3; ++k) out.mutable_at(i, k) = c[k](static_cast<float>(wavelengths_nm.data()[i]));
@@ -203,8 +228,9 @@ void bind_spectra_and_colorimetry(py::module_& m) {
       "xyz_from_reflectance",
       [](const Array& wavelengths_nm, const Array& reflectance, const std::string& illuminant,
          const std::string& observer) {
-        const DenseSpectrum r = dense_from_arrays(wavelengths_nm, reflectance, "xyz_from_reflectance");
-        return vec3_array(xyz_from_reflectance(r, illuminant_spectrum(illuminant), observer_from_name(observer)));
+        const DenseSpectrum r = dense_from_arrays(wavelengths_nm, reflectance, "xyz_from_reflectance", "reflectance");
+        const DenseSpectrum light = about("illuminant", [&] { return illuminant_spectrum(illuminant); });
+        return vec3_array(xyz_from_reflectance(r, light, observer_arg(observer)));
       },
       py::arg("wavelengths_nm"), py::arg("reflectance"), py::arg("illuminant") = "D65", py::arg("observer") = "1931_2",
       "XYZ of a reflectance under an illuminant, perfect reflector Y = 1; inputs interpolated onto the "
@@ -212,8 +238,8 @@ void bind_spectra_and_colorimetry(py::module_& m) {
   m.def(
       "xyz_from_emission",
       [](const Array& wavelengths_nm, const Array& spd, const std::string& observer) {
-        return vec3_array(xyz_from_emission(dense_from_arrays(wavelengths_nm, spd, "xyz_from_emission"),
-                                            observer_from_name(observer)));
+        return vec3_array(xyz_from_emission(dense_from_arrays(wavelengths_nm, spd, "xyz_from_emission", "spd"),
+                                            observer_arg(observer)));
       },
       py::arg("wavelengths_nm"), py::arg("spd"), py::arg("observer") = "1931_2",
       "XYZ = sum spd(l) cmf(l) * 1 nm over 360-830 nm (no normalisation).");
@@ -229,7 +255,7 @@ void bind_spectra_and_colorimetry(py::module_& m) {
   m.def(
       "reflectance",
       [](const std::string& name, const Array& wavelengths_nm) {
-        const DenseSpectrum r = reference_reflectance(name);
+        const DenseSpectrum r = about("name", [&] { return reference_reflectance(name); });
         return map_array(wavelengths_nm, [&](double nm) { return r(static_cast<float>(nm)); });
       },
       py::arg("name"), py::arg("wavelengths_nm"),
@@ -238,9 +264,13 @@ void bind_spectra_and_colorimetry(py::module_& m) {
   m.def(
       "nk",
       [](const std::string& name, const Array& wavelengths_nm) {
-        const OpticalConstantTable& t = optical_constant_table(name);
+        const OpticalConstantTable& t = about("name", [&]() -> const OpticalConstantTable& { return optical_constant_table(name); });
+        finite(wavelengths_nm, "wavelengths_nm");
         py::array_t<std::complex<double>> out(std::vector<py::ssize_t>(wavelengths_nm.shape(), wavelengths_nm.shape() + wavelengths_nm.ndim()));
-        for (py::ssize_t i = 0; i < wavelengths_nm.size(); ++i) out.mutable_data()[i] = t.at(wavelengths_nm.data()[i]);
+        about("wavelengths_nm", [&] {
+          for (py::ssize_t i = 0; i < wavelengths_nm.size(); ++i) out.mutable_data()[i] = t.at(wavelengths_nm.data()[i]);
+          return 0;
+        });
         return out;
       },
       py::arg("name"), py::arg("wavelengths_nm"),
@@ -284,7 +314,7 @@ void bind_sampled(py::module_& m) {
   m.def(
       "xyz_weights",
       [](float lambda_min, float lambda_max, int n, const std::string& observer) {
-        const SpectralXyzWeights w = xyz_weights(grid_of(lambda_min, lambda_max, n), observer_from_name(observer));
+        const SpectralXyzWeights w = xyz_weights(grid_of(lambda_min, lambda_max, n), observer_arg(observer));
         py::array_t<double> out({py::ssize_t{3}, static_cast<py::ssize_t>(n)});
         for (int i = 0; i < n; ++i) {
           out.mutable_at(0, i) = w.x[i];
@@ -298,14 +328,14 @@ void bind_sampled(py::module_& m) {
   m.def(
       "xyz_from_sampled",
       [](const Array& values, float lambda_min, float lambda_max, const std::string& observer) {
-        const SpectralGrid g = grid_of(lambda_min, lambda_max, static_cast<int>(values.size()));
-        return vec3_array(xyz_from_sampled(sampled_from_array(values, g), xyz_weights(g, observer_from_name(observer))));
+        const SpectralGrid g = grid_of(lambda_min, lambda_max, static_cast<int>(std::min<py::ssize_t>(values.size(), 1 << 20)), "values");
+        return vec3_array(xyz_from_sampled(sampled_from_array(values, g), xyz_weights(g, observer_arg(observer))));
       },
       py::arg("values"), py::arg("lambda_min") = 380.0f, py::arg("lambda_max") = 780.0f, py::arg("observer") = "1931_2");
   m.def(
       "clamp_nonnegative_sampled",
       [](const Array& values) {
-        const SpectralGrid g = grid_of(380.0f, 780.0f, static_cast<int>(values.size()));
+        const SpectralGrid g = grid_of(380.0f, 780.0f, static_cast<int>(std::min<py::ssize_t>(values.size(), 1 << 20)), "values");
         SampledSpectrum s = sampled_from_array(values, g);
         const float removed = s.clamp_nonnegative();
         return py::make_tuple(sampled_array(s), removed);
@@ -317,8 +347,8 @@ void bind_upsampling(py::module_& m) {
   m.def(
       "spectrum_from_linear_srgb",
       [](const Array& rgb, const Array& wavelengths_nm, const std::string& method, const std::string& kind) {
-        const UpsamplingMethod um = upsampling_method_from_name(method);
-        const SpectrumKind sk = spectrum_kind_from_name(kind);
+        const UpsamplingMethod um = about("method", [&] { return upsampling_method_from_name(method); });
+        const SpectrumKind sk = about("kind", [&] { return spectrum_kind_from_name(kind); });
         if (rgb.ndim() < 1 || rgb.shape(rgb.ndim() - 1) != 3) value_error("rgb must have shape (3,) or (..., 3)");
         if (wavelengths_nm.ndim() != 1) value_error("wavelengths_nm must be a 1-D array");
         for (py::ssize_t i = 0; i < rgb.size(); ++i)
@@ -341,6 +371,7 @@ void bind_upsampling(py::module_& m) {
       "jakob_hanika_coefficients",
       [](const Array& rgb, bool refined) {
         if (rgb.size() != 3) value_error("rgb must have 3 components");
+        finite(rgb, "rgb");
         const Rgb c = rgb_from(rgb.data());
         const SigmoidPolynomial p = refined ? jakob_hanika_coefficients_refined(c) : jakob_hanika_coefficients(c);
         return py::make_tuple(p.c0, p.c1, p.c2);
@@ -351,8 +382,9 @@ void bind_upsampling(py::module_& m) {
       "sun_clamped_energy",
       [](const Array& rgb, const std::string& kind) {
         if (rgb.size() != 3) value_error("rgb must have 3 components");
+        finite(rgb, "rgb");
         const Rgb c = rgb_from(rgb.data());
-        return spectrum_kind_from_name(kind) == SpectrumKind::Reflectance ? sun_reflectance_from_linear_srgb(c).clamped
+        return about("kind", [&] { return spectrum_kind_from_name(kind); }) == SpectrumKind::Reflectance ? sun_reflectance_from_linear_srgb(c).clamped
                                                                           : sun_illuminant_from_linear_srgb(c).clamped;
       },
       py::arg("rgb"), py::arg("kind") = "reflectance",
@@ -367,8 +399,10 @@ void bind_composite(py::module_& m) {
       "detect_spikes",
       [](const Array& wavelengths_nm, const Array& spd, int lambda_min, int lambda_max, float window, float width,
          float peak, float contrast, int nodes) {
-        const std::vector<float> w = detect_spikes(dense_from_arrays(wavelengths_nm, spd, "detect_spikes"),
-                                                   spike_options(window, width, peak, contrast, nodes), lambda_min, lambda_max);
+        const DenseSpectrum d = dense_from_arrays(wavelengths_nm, spd, "detect_spikes", "spd");
+        const std::vector<float> w = about("lambda_min, lambda_max, baseline_window_nm, max_spike_width_nm, min_peak_fraction, min_contrast, nodes_per_spike", [&] {
+          return detect_spikes(d, spike_options(window, width, peak, contrast, nodes), lambda_min, lambda_max);
+        });
         return float_array(w.data(), w.size());
       },
       py::arg("wavelengths_nm"), py::arg("spd"), py::arg("lambda_min") = 380, py::arg("lambda_max") = 780,
@@ -382,11 +416,15 @@ void bind_composite(py::module_& m) {
              if (background.ndim() != 1) value_error("background must be a 1-D array of coefficients");
              if (spikes.size() > 0 && (spikes.ndim() != 2 || spikes.shape(1) != 2))
                value_error("spikes must have shape (K, 2): wavelength_nm, height");
+             finite(background, "background");
+             finite(spikes, "spikes");
              std::vector<Spike> s;
              for (py::ssize_t k = 0; k < (spikes.size() > 0 ? spikes.shape(0) : 0); ++k)
                s.push_back({static_cast<float>(spikes.at(k, 0)), static_cast<float>(spikes.at(k, 1))});
-             return CompositeSpectrum(std::vector<float>(background.data(), background.data() + background.size()),
-                                      std::move(s), lambda_min, lambda_max);
+             return about("background, spikes, lambda_min, lambda_max", [&] {
+               return CompositeSpectrum(std::vector<float>(background.data(), background.data() + background.size()),
+                                        std::move(s), lambda_min, lambda_max);
+             });
            }),
            py::arg("background"), py::arg("spikes") = Array(), py::arg("lambda_min") = 380.0f,
            py::arg("lambda_max") = 780.0f)
@@ -401,9 +439,10 @@ void bind_composite(py::module_& m) {
             o.lambda_max_nm = lambda_max;
             o.detect_spikes = spikes;
             o.preserve_xyz = preserve_xyz;
-            o.observer = observer_from_name(observer);
+            o.observer = observer_arg(observer);
             o.spikes = spike_options(window, width, peak, contrast, nodes);
-            return CompositeSpectrum::fit(dense_from_arrays(wavelengths_nm, values, "CompositeSpectrum.fit"), o);
+            const DenseSpectrum d = dense_from_arrays(wavelengths_nm, values, "CompositeSpectrum.fit");
+            return about("num_background, lambda_min, lambda_max, baseline_window_nm, max_spike_width_nm, min_peak_fraction, min_contrast, nodes_per_spike", [&] { return CompositeSpectrum::fit(d, o); });
           },
           py::arg("wavelengths_nm"), py::arg("values"), py::arg("num_background") = 16, py::arg("lambda_min") = 380.0f,
           py::arg("lambda_max") = 780.0f, py::arg("detect_spikes") = true, py::arg("preserve_xyz") = true,
@@ -437,7 +476,7 @@ void bind_composite(py::module_& m) {
           [](const CompositeSpectrum& c, float lo, float hi, int n) { return sampled_array(c.to_sampled(grid_of(lo, hi, n))); },
           py::arg("lambda_min") = 380.0f, py::arg("lambda_max") = 780.0f, py::arg("n") = 32)
       .def(
-          "xyz", [](const CompositeSpectrum& c, const std::string& o) { return vec3_array(c.xyz(observer_from_name(o))); },
+          "xyz", [](const CompositeSpectrum& c, const std::string& o) { return vec3_array(c.xyz(observer_arg(o))); },
           py::arg("observer") = "1931_2", "XYZ by precomputed weights (background) plus spikes x cmf.")
       .def(py::self + py::self)
       .def(py::self * float())
@@ -454,7 +493,7 @@ void bind_composite(py::module_& m) {
       .def(
           "multiply_sampled",
           [](const CompositeSpectrum& c, const Array& values, float lo, float hi) {
-            const SpectralGrid g = grid_of(lo, hi, static_cast<int>(values.size()));
+            const SpectralGrid g = grid_of(lo, hi, static_cast<int>(std::min<py::ssize_t>(values.size(), 1 << 20)), "values");
             return c.multiply(sampled_from_array(values, g), g);
           },
           py::arg("values"), py::arg("lambda_min") = 380.0f, py::arg("lambda_max") = 780.0f,
@@ -465,7 +504,10 @@ void bind_composite(py::module_& m) {
   py::class_<CompositeBasis>(m, "CompositeBasis",
                              "Fixed composite basis for rendering: spectra are float vectors [background M | spikes K].")
       .def(py::init([](int m_count, const Array& spikes, float lo, float hi, int q) {
-             return CompositeBasis(m_count, std::vector<float>(spikes.data(), spikes.data() + spikes.size()), lo, hi, q);
+             finite(spikes, "spike_wavelengths_nm");
+             return about("num_background, spike_wavelengths_nm, lambda_min, lambda_max, num_projection_nodes", [&] {
+               return CompositeBasis(m_count, std::vector<float>(spikes.data(), spikes.data() + spikes.size()), lo, hi, q);
+             });
            }),
            py::arg("num_background"), py::arg("spike_wavelengths_nm") = Array(), py::arg("lambda_min") = 380.0f,
            py::arg("lambda_max") = 780.0f, py::arg("num_projection_nodes") = 0)
@@ -496,7 +538,7 @@ void bind_composite(py::module_& m) {
           "coefficients_from_emission",
           [](const CompositeBasis& b, const Array& w, const Array& v) {
             std::vector<float> c(b.size());
-            b.coefficients_from_emission(dense_from_arrays(w, v, "coefficients_from_emission"), c.data());
+            b.coefficients_from_emission(dense_from_arrays(w, v, "coefficients_from_emission", "spd"), c.data());
             return float_array(c.data(), c.size());
           },
           py::arg("wavelengths_nm"), py::arg("spd"), "Light: spikes as integrated heights, XYZ kept exact.")

@@ -29,7 +29,13 @@ using DoubleArray = py::array_t<double, py::array::c_style | py::array::forcecas
 using ComplexArray = py::array_t<std::complex<double>, py::array::c_style | py::array::forcecast>;
 
 std::vector<double> wavelengths_from(const py::handle& object) {
-  const auto array = py::cast<DoubleArray>(object);
+  DoubleArray array;
+  try {
+    array = py::cast<DoubleArray>(object);
+  } catch (const std::exception&) {
+    PyErr_Clear();
+    throw InputError("wavelengths_nm must be an array of numbers");
+  }
   if (array.ndim() != 1) throw InputError("wavelengths_nm must be a 1-D array");
   if (array.size() == 0) throw InputError("wavelengths_nm is empty");
   std::vector<double> w(array.data(), array.data() + array.size());
@@ -68,7 +74,13 @@ std::pair<py::object, double> layer_parts(const py::handle& layer, const std::st
 
 // A RefractiveIndex from a name, an nk table or a number; nullopt for a per-wavelength array.
 std::optional<RefractiveIndex> index_from(const py::handle& object, const std::string& what) {
-  if (py::isinstance<py::str>(object)) return RefractiveIndex::material(py::cast<std::string>(object));
+  if (py::isinstance<py::str>(object)) {
+    try {
+      return RefractiveIndex::material(py::cast<std::string>(object));
+    } catch (const InputError& e) {
+      throw InputError(what + ": " + e.what());
+    }
+  }
   if (py::isinstance<py::dict>(object)) {
     const auto table = py::cast<py::dict>(object);
     for (const char* key : {"wavelengths_nm", "n", "k"}) {
@@ -98,7 +110,11 @@ std::vector<ComplexIndex> index_values(const py::handle& object, const std::vect
                                        const std::string& what) {
   if (const auto index = index_from(object, what)) {
     std::vector<ComplexIndex> values(wavelengths.size());
-    for (std::size_t i = 0; i < wavelengths.size(); ++i) values[i] = index->at(wavelengths[i]);
+    try {
+      for (std::size_t i = 0; i < wavelengths.size(); ++i) values[i] = index->at(wavelengths[i]);
+    } catch (const InputError& e) {
+      throw InputError(what + " at these wavelengths_nm: " + e.what());
+    }
     return values;
   }
   const auto array = py::cast<ComplexArray>(object);
@@ -227,11 +243,19 @@ std::string film_doc(const std::string& what, const std::string& extra) {
 void bind_optics(py::module_& m) {
 
   m.def("fresnel_dielectric", py::vectorize([](double cos_theta, double eta) {
+          if (!(cos_theta >= -1.0 && cos_theta <= 1.0)) {
+            throw InputError("fresnel_dielectric: cos_theta must be within -1 to 1 (got " + std::to_string(cos_theta) + ")");
+          }
+          if (!(eta > 0.0 && eta < 1e30)) throw InputError("fresnel_dielectric: eta must be positive and finite (got " + std::to_string(eta) + ")");
           return static_cast<double>(fresnel_dielectric(static_cast<float>(cos_theta), static_cast<float>(eta)));
         }),
         py::arg("cos_theta"), py::arg("eta"),
         "Unpolarised Fresnel reflectance of a dielectric interface, eta = n_t / n_i (float precision).");
   m.def("fresnel_conductor", py::vectorize([](double cos_theta, std::complex<double> eta) {
+          if (!(cos_theta >= -1.0 && cos_theta <= 1.0)) {
+            throw InputError("fresnel_conductor: cos_theta must be within -1 to 1 (got " + std::to_string(cos_theta) + ")");
+          }
+          validate_refractive_index(eta, "fresnel_conductor: eta");
           return fresnel_complex(cos_theta, eta);
         }),
         py::arg("cos_theta"), py::arg("eta"),
@@ -257,8 +281,8 @@ void bind_optics(py::module_& m) {
   m.def(
       "thin_film_preset",
       [](const std::string& name, double design_wavelength_nm, int pairs) {
-        const ThinFilmPresetInfo& info = thin_film_preset_info(name);
-        const ThinFilm film = thin_film_preset(name, {design_wavelength_nm, pairs});
+        const ThinFilmPresetInfo& info = about("name", [&]() -> const ThinFilmPresetInfo& { return thin_film_preset_info(name); });
+        const ThinFilm film = about("design_wavelength_nm, pairs", [&] { return thin_film_preset(name, {design_wavelength_nm, pairs}); });
         py::list layers;
         for (const FilmLayer& layer : film.layers()) layers.append(py::make_tuple(index_to_python(layer.n), layer.thickness_nm));
         py::dict out;
@@ -279,8 +303,9 @@ void bind_optics(py::module_& m) {
                                "The render-time film: indices evaluated once at fixed wavelengths, float kernel.")
       .def(py::init([](const py::object& wavelengths_nm, const py::sequence& layers, const py::object& substrate,
                        const py::object& ambient, int samples_per_value) {
-             return PreparedThinFilm(film_from(layers, substrate, ambient), wavelengths_from(wavelengths_nm),
-                                     samples_per_value);
+             const ThinFilm film = film_from(layers, substrate, ambient);
+             const std::vector<double> wavelengths = wavelengths_from(wavelengths_nm);
+             return about("wavelengths_nm, samples_per_value", [&] { return PreparedThinFilm(film, wavelengths, samples_per_value); });
            }),
            py::arg("wavelengths_nm"), py::arg("layers"), py::arg("substrate"), py::arg("ambient") = 1.0,
            py::arg("samples_per_value") = 1,
@@ -288,6 +313,7 @@ void bind_optics(py::module_& m) {
       .def_property_readonly("wavelengths_nm", &PreparedThinFilm::wavelengths_nm)
       .def("reflectance",
            [](const PreparedThinFilm& film, float cos_theta) {
+             if (!(cos_theta >= 0.0f && cos_theta <= 1.0f)) throw InputError("cos_theta must be within 0 to 1 (got " + std::to_string(cos_theta) + ")");
              py::array_t<float> out(static_cast<py::ssize_t>(film.value_count()));
              film.reflectance(cos_theta, std::span<float>(out.mutable_data(), film.value_count()));
              return out;
@@ -299,7 +325,8 @@ void bind_optics(py::module_& m) {
                             "dense grid, float kernel.")
       .def(py::init([](const py::sequence& layers, const py::object& substrate, const py::object& ambient,
                        double lambda_min_nm, double lambda_max_nm, double step_nm) {
-             return DenseThinFilm(film_from(layers, substrate, ambient), lambda_min_nm, lambda_max_nm, step_nm);
+             const ThinFilm film = film_from(layers, substrate, ambient);
+             return about("lambda_min_nm, lambda_max_nm, step_nm", [&] { return DenseThinFilm(film, lambda_min_nm, lambda_max_nm, step_nm); });
            }),
            py::arg("layers"), py::arg("substrate"), py::arg("ambient") = 1.0, py::arg("lambda_min_nm") = 360.0,
            py::arg("lambda_max_nm") = 830.0, py::arg("step_nm") = 1.0)
@@ -307,6 +334,10 @@ void bind_optics(py::module_& m) {
            [](const DenseThinFilm& film, const py::array_t<float, py::array::c_style | py::array::forcecast>& w,
               float cos_theta) {
              if (w.ndim() != 1) throw InputError("wavelengths_nm must be a 1-D array");
+             for (py::ssize_t i = 0; i < w.size(); ++i) {
+               if (!std::isfinite(w.data()[i])) throw InputError("wavelengths_nm must be finite (entry " + std::to_string(i) + ")");
+             }
+             if (!(cos_theta >= 0.0f && cos_theta <= 1.0f)) throw InputError("cos_theta must be within 0 to 1 (got " + std::to_string(cos_theta) + ")");
              py::array_t<float> out(w.size());
              film.reflectance({w.data(), static_cast<std::size_t>(w.size())}, cos_theta,
                               {out.mutable_data(), static_cast<std::size_t>(w.size())});

@@ -2,6 +2,9 @@
 #include <pybind11/functional.h>
 #include <pybind11/stl.h>
 
+#include <cmath>
+#include <limits>
+
 #include "base/error.h"
 #include "bindings.h"
 #include "numpy_arrays.h"
@@ -46,17 +49,26 @@ class PyScene {
       keep.push_back(m);
     }
     const uint32_t id = scene_.add_mesh(name, a);  // validates the index range (InputError)
+    // The core reads these buffers in place at every render: make them read-only, so that
+    // changing them afterwards is an error in Python rather than a silent change of the render
+    // (or, for indices, a read out of bounds; those are checked again before each render).
+    for (py::object& array : keep) array.attr("setflags")(py::arg("write") = false);
     keep_alive_.insert(keep_alive_.end(), keep.begin(), keep.end());
     return id;
   }
 
   uint32_t add_instance(uint32_t mesh, const py::object& matrix, const std::vector<int32_t>& materials, int32_t object_id,
                         const std::string& name, float terminator_offset) {
+    if (!(terminator_offset >= 0.0f && terminator_offset <= 1.0f)) {
+      throw py::value_error("add_instance: 'terminator_offset' must be within 0 to 1 (got " + number_text(terminator_offset) + ")");
+    }
     InstanceDesc d;
     d.name = name;
     d.terminator_offset = terminator_offset;
     d.mesh = mesh;
-    d.world_from_object = transform_from_object(matrix, "instance matrix");
+    // Any 4x4 numbers: a non-finite or zero-scale matrix is kept, and the scene skips that
+    // instance with a warning (Blender's scale 0, NaN-driven objects).
+    d.world_from_object = matrix_from_object(matrix, "add_instance" + (name.empty() ? std::string() : " '" + name + "'") + ": 'matrix'", false);
     d.materials = materials;
     d.object_id = object_id;
     return scene_.add_instance(d);
@@ -64,27 +76,23 @@ class PyScene {
 
   py::dict render(const py::object& settings_obj, const py::object& progress, const py::object& cancel) {
     const RenderSettings settings = settings_from_dict(settings_obj);
+    if (!progress.is_none() && !PyCallable_Check(progress.ptr())) throw py::type_error("render: 'progress' must be callable or None");
+    if (!cancel.is_none() && !PyCallable_Check(cancel.ptr())) throw py::type_error("render: 'cancel' must be callable or None");
     RenderCallbacks callbacks;
     // The callbacks run on this (the calling) thread while the tiles render elsewhere; they take
-    // the GIL back only for the call, and turn a Python exception into a C++ one.
+    // the GIL back only for the call. An exception they raise stops the render and reaches the
+    // caller as it was raised (a KeyboardInterrupt stays a KeyboardInterrupt; an edit of this
+    // scene from a callback raises RuntimeError: the scene is locked while it renders).
     if (!progress.is_none()) {
       callbacks.progress = [progress](int done, int total) {
         py::gil_scoped_acquire gil;
-        try {
-          progress(done, total);
-        } catch (py::error_already_set& e) {
-          throw std::runtime_error(std::string("progress callback raised: ") + e.what());
-        }
+        progress(done, total);
       };
     }
     if (!cancel.is_none()) {
       callbacks.cancel = [cancel]() {
         py::gil_scoped_acquire gil;
-        try {
-          return py::bool_(cancel()).cast<bool>();
-        } catch (py::error_already_set& e) {
-          throw std::runtime_error(std::string("cancel callback raised: ") + e.what());
-        }
+        return py::bool_(cancel()).cast<bool>();
       };
     }
     RenderResult result;
@@ -111,6 +119,8 @@ class PyScene {
     stats["shadow_rays"] = result.stats.rays.shadow;
     stats["secondary_rays"] = result.stats.rays.secondary;
     stats["dropped_samples"] = result.stats.dropped_samples;
+    stats["clamped_samples"] = result.stats.clamped_samples;
+    stats["truncated_rays"] = result.stats.rays.truncated;
     stats["clamped_spectral_energy"] = result.stats.rays.clamped_energy;
     stats["threads"] = result.stats.threads;
     stats["tiles"] = result.stats.tiles;
@@ -123,6 +133,7 @@ class PyScene {
     stats["mode"] = render_mode_name(settings.mode);
     out["stats"] = stats;
     out["cancelled"] = result.cancelled;
+    out["warnings"] = result.warnings;
     return out;
   }
 
@@ -158,9 +169,12 @@ void bind_render(py::module_& m) {
   m.def(
       "spectrum_values",
       [](const py::object& desc, const py::array_t<double, py::array::c_style | py::array::forcecast>& wavelengths) {
+        const double* in = wavelengths.data();
+        for (py::ssize_t i = 0; i < wavelengths.size(); ++i) {
+          if (!std::isfinite(in[i])) throw py::value_error("spectrum_values: 'wavelengths_nm' must be finite (entry " + std::to_string(i) + ")");
+        }
         const DenseSpectrum s = spectrum_from_desc(desc, "spectrum");
         py::array_t<double> out(wavelengths.request().shape);
-        const double* in = wavelengths.data();
         double* o = out.mutable_data();
         for (py::ssize_t i = 0; i < wavelengths.size(); ++i) o[i] = s(float(in[i]));
         return out;
@@ -187,12 +201,16 @@ void bind_render(py::module_& m) {
       .def("set_camera", [](PyScene& s, const py::object& d) { s.scene().set_camera(camera_from_dict(d)); }, py::arg("desc"))
       .def("warnings", [](PyScene& s) { return s.scene().warnings(); },
            "Problems that do not stop a render: skipped degenerate or non-finite triangles, no lights, ...")
+      .def_property_readonly("rendering", [](PyScene& s) { return s.scene().rendering(); },
+                             "True while render() or benchmark_rays() runs; edits then raise RuntimeError.")
       .def("render", &PyScene::render, py::arg("settings") = py::none(), py::arg("progress") = py::none(),
            py::arg("cancel") = py::none(),
            "Renders with the GIL released. Returns float32 passes, row 0 at the top: 'combined' (H, W, 4), "
            "'rgb_part' and 'spectral_part' (H, W, 3), 'spectral_mask' (H, W), 'spectrum' (H, W, C) at "
-           "'wavelengths_nm' (C,), plus 'stats' (dict) and 'cancelled' (bool). progress(done_tiles, total_tiles) and cancel() -> bool are "
-           "called on this thread.")
+           "'wavelengths_nm' (C,), plus 'stats' (dict), 'warnings' (list of str: clamped settings, dropped or clamped samples) "
+           "and 'cancelled' (bool). progress(done_tiles, total_tiles) and cancel() -> bool are called on this thread; what "
+           "they raise stops the render and propagates. The scene is locked while it renders: edits and a second render "
+           "raise RuntimeError.")
       .def("benchmark_rays", &PyScene::benchmark, py::arg("threads") = 0, py::arg("repeats") = 5,
            "Primary and shadow ray rates of Morpho's own stages and of a bare Embree loop on the same rays.");
 }

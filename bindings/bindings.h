@@ -3,7 +3,22 @@
 
 #include <pybind11/pybind11.h>
 
+#include <string>
+
+#include "base/error.h"
+
 namespace morpho::bindings {
+
+// Runs f; an InputError it throws (a core check) becomes a ValueError that names the argument(s)
+// it is about, so every rejected input's message says what to fix.
+template <class F>
+auto about(const char* argument, F&& f) -> decltype(f()) {
+  try {
+    return f();
+  } catch (const InputError& e) {
+    throw pybind11::value_error(std::string(argument) + ": " + e.what());
+  }
+}
 
 void bind_color(pybind11::module_& m);   // spectra, colorimetry, RGB <-> spectrum, n,k
 void bind_optics(pybind11::module_& m);  // Fresnel, multilayer thin film

@@ -3,91 +3,279 @@
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 
-#include "base/error.h"
+#include "base/limits.h"
 #include "color/colorimetry.h"
+#include "color/spectrum_sampled.h"
 #include "color/upsampling.h"
+#include "render/spectral_basis.h"
 #include "spectrum_desc.h"
 
 namespace morpho::bindings {
 
+std::string number_text(double v) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof(buffer), "%g", v);
+  return buffer;
+}
+
+std::string range_text(double lo, double hi) { return number_text(lo) + " to " + number_text(hi); }
+
+std::string value_text(const py::handle& v) {
+  std::string s;
+  try {
+    s = py::repr(v).cast<std::string>();
+  } catch (const std::exception&) {
+    s = "<unprintable>";
+  }
+  if (s.size() > 60) s = s.substr(0, 57) + "...";
+  return s;
+}
+
+namespace {
+
+size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<size_t> row(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    size_t diagonal = row[0];
+    row[0] = i;
+    for (size_t j = 1; j <= b.size(); ++j) {
+      const size_t above = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = above;
+    }
+  }
+  return row[b.size()];
+}
+
+}  // namespace
+
+std::string closest_name(const std::string& word, const std::vector<std::string>& candidates) {
+  std::string best;
+  size_t best_distance = std::max<size_t>(2, word.size() / 3) + 1;
+  for (const std::string& c : candidates) {
+    const size_t d = edit_distance(word, c);
+    if (d < best_distance) best_distance = d, best = c;
+  }
+  return best;
+}
+
 DictReader::DictReader(const py::handle& obj, std::string what) : what_(std::move(what)) {
-  if (!py::isinstance<py::dict>(obj)) throw py::value_error(what_ + ": expected a dict");
+  if (!py::isinstance<py::dict>(obj)) throw py::value_error(what_ + ": expected a dict, got " + value_text(obj));
   dict_ = py::reinterpret_borrow<py::dict>(obj);
 }
 
-bool DictReader::has(const char* key) const { return dict_.contains(key) && !dict_[key].is_none(); }
+void DictReader::mark(const char* key) const {
+  if (std::find(known_.begin(), known_.end(), key) == known_.end()) known_.emplace_back(key);
+}
+
+void DictReader::allow(std::initializer_list<const char*> keys) const {
+  for (const char* k : keys) mark(k);
+}
+
+py::handle DictReader::value(const char* key) const {
+  mark(key);
+  PyObject* v = PyDict_GetItemString(dict_.ptr(), key);  // borrowed; no exception on a miss
+  return v == nullptr || v == Py_None ? py::handle() : py::handle(v);
+}
+
+bool DictReader::has(const char* key) const { return bool(value(key)); }
 
 py::object DictReader::get(const char* key) const {
-  return has(key) ? py::reinterpret_borrow<py::object>(dict_[key]) : py::none();
+  const py::handle v = value(key);
+  return v ? py::reinterpret_borrow<py::object>(v) : py::none();
 }
 
 void DictReader::fail(const char* key, const std::string& message) const {
   throw py::value_error(what_ + ": '" + key + "' " + message);
 }
 
-float DictReader::get_float(const char* key, float fallback) const {
-  if (!has(key)) return fallback;
-  float v;
-  try {
-    v = py::cast<float>(dict_[key]);
-  } catch (const py::cast_error&) {
-    fail(key, "must be a number");
+void DictReader::reject_unknown() const {
+  for (const auto& item : dict_) {
+    if (!py::isinstance<py::str>(item.first)) {
+      throw py::value_error(what_ + ": key " + value_text(item.first) + " is not a string");
+    }
+    const std::string key = py::reinterpret_borrow<py::str>(item.first).cast<std::string>();
+    if (std::find(known_.begin(), known_.end(), key) != known_.end()) continue;
+    std::vector<std::string> sorted = known_;
+    std::sort(sorted.begin(), sorted.end());
+    const std::string suggestion = closest_name(key, sorted);
+    std::string list;
+    for (const std::string& k : sorted) list += (list.empty() ? "" : ", ") + k;
+    throw py::value_error(what_ + ": unknown key '" + key + "'" +
+                          (suggestion.empty() ? std::string() : " (did you mean '" + suggestion + "'?)") +
+                          "; known keys: " + list);
   }
-  if (!std::isfinite(v)) fail(key, "must be finite (got " + py::str(dict_[key]).cast<std::string>() + ")");
+}
+
+bool is_real_number(const py::handle& v) {
+  return !py::isinstance<py::str>(v) && !py::isinstance<py::bytes>(v) && PyNumber_Check(v.ptr()) &&
+         !PyComplex_Check(v.ptr()) && !py::isinstance<py::array>(v);
+}
+
+float DictReader::get_float(const char* key, float fallback) const {
+  return get_float(key, fallback, -std::numeric_limits<float>::max(), std::numeric_limits<float>::max());
+}
+
+float DictReader::get_float(const char* key, float fallback, float lo, float hi) const {
+  const py::handle h = value(key);
+  if (!h) return fallback;
+  double v = 0.0;
+  try {
+    if (!is_real_number(h)) throw py::cast_error();
+    v = py::cast<double>(h);
+  } catch (const py::cast_error&) {
+    fail(key, "must be a number (got " + value_text(h) + ")");
+  } catch (const py::error_already_set&) {
+    fail(key, "must be a number (got " + value_text(h) + ")");
+  }
+  if (!std::isfinite(v) || std::abs(v) > double(std::numeric_limits<float>::max())) {
+    fail(key, "must be a finite number (got " + value_text(h) + ")");
+  }
+  if (v < 0.0 && lo == 0.0f) fail(key, "must not be negative (got " + value_text(h) + ")");
+  const float f = float(v);  // compared as float: 0.001 is within [0.001f, ...]
+  if (!(f >= lo && f <= hi)) fail(key, "must be within " + range_text(lo, hi) + " (got " + value_text(h) + ")");
+  return f;
+}
+
+int64_t DictReader::get_int64(const char* key, int64_t fallback, int64_t lo, int64_t hi) const {
+  const py::handle h = value(key);
+  if (!h) return fallback;
+  long long v = 0;
+  if (PyFloat_Check(h.ptr()) || !is_real_number(h)) fail(key, "must be an integer (got " + value_text(h) + ")");
+  try {
+    v = py::cast<long long>(h);
+  } catch (const py::cast_error&) {
+    fail(key, "must be an integer within " + std::to_string(lo) + " to " + std::to_string(hi) + " (got " + value_text(h) + ")");
+  }
+  if (v < lo || v > hi) {
+    fail(key, "must be within " + std::to_string(lo) + " to " + std::to_string(hi) + " (got " + std::to_string(v) + ")");
+  }
   return v;
 }
 
-int DictReader::get_int(const char* key, int fallback) const {
-  if (!has(key)) return fallback;
-  try {
-    return py::cast<int>(dict_[key]);
-  } catch (const py::cast_error&) {
-    fail(key, "must be an integer");
-  }
+int DictReader::get_int(const char* key, int fallback, int lo, int hi) const {
+  return int(get_int64(key, fallback, lo, hi));
 }
 
 bool DictReader::get_bool(const char* key, bool fallback) const {
-  if (!has(key)) return fallback;
-  return py::bool_(dict_[key]);
+  const py::handle h = value(key);
+  if (!h) return fallback;
+  if (PyBool_Check(h.ptr())) return h.ptr() == Py_True;
+  // numpy.bool_, and the integers 0 and 1 (C-style flags)
+  const std::string type = py::str(py::type::of(h).attr("__name__")).cast<std::string>();
+  if (type == "bool_" || type == "bool") return PyObject_IsTrue(h.ptr()) == 1;
+  if (PyLong_Check(h.ptr())) {
+    const long long v = py::cast<long long>(h);
+    if (v == 0 || v == 1) return v == 1;
+  }
+  fail(key, "must be True or False (got " + value_text(h) + ")");
 }
 
 std::string DictReader::get_string(const char* key, const std::string& fallback) const {
-  if (!has(key)) return fallback;
-  if (!py::isinstance<py::str>(dict_[key])) fail(key, "must be a string");
-  return py::cast<std::string>(dict_[key]);
-}
-
-Rgb DictReader::get_rgb(const char* key, Rgb fallback) const {
-  if (!has(key)) return fallback;
-  py::sequence seq;
+  const py::handle h = value(key);
+  if (!h) return fallback;
+  if (!py::isinstance<py::str>(h)) fail(key, "must be a string (got " + value_text(h) + ")");
+  std::string s;
   try {
-    seq = py::reinterpret_borrow<py::sequence>(dict_[key]);
-    if (py::len(seq) < 3) fail(key, "must have 3 components");
-    const Rgb c{py::cast<float>(seq[0]), py::cast<float>(seq[1]), py::cast<float>(seq[2])};
-    if (!c.is_finite()) fail(key, "must be finite");
-    return c;
+    s = py::cast<std::string>(h);
   } catch (const py::cast_error&) {
-    fail(key, "must be a sequence of 3 numbers");
+    fail(key, "is not valid text (it cannot be encoded as UTF-8)");
   }
+  if (s.find('\0') != std::string::npos) fail(key, "contains a NUL character");
+  return s;
 }
 
-Transform transform_from_object(const py::handle& obj, const std::string& what) {
+Rgb DictReader::get_rgb(const char* key, Rgb fallback, float lo, float hi) const {
+  const py::handle h = value(key);
+  if (!h) return fallback;
+  if (py::isinstance<py::str>(h) || !py::isinstance<py::sequence>(h)) {
+    fail(key, "must be a sequence of 3 numbers (r, g, b), got " + value_text(h));
+  }
+  const auto seq = py::reinterpret_borrow<py::sequence>(h);
+  const size_t n = py::len(seq);
+  if (n != 3) fail(key, "must have exactly 3 components (r, g, b), got " + std::to_string(n));
+  Rgb c;
+  for (int i = 0; i < 3; ++i) {
+    const py::object item = seq[size_t(i)];
+    double v = 0.0;
+    try {
+      if (!is_real_number(item)) throw py::cast_error();
+      v = py::cast<double>(item);
+    } catch (const py::cast_error&) {
+      fail(key, "must be a sequence of 3 numbers (r, g, b), got " + value_text(h));
+    }
+    if (!std::isfinite(v) || std::abs(v) > double(std::numeric_limits<float>::max())) {
+      fail(key, "must be finite (got " + value_text(h) + ")");
+    }
+    if (v < 0.0 && lo >= 0.0f) fail(key, "must not be negative (got " + value_text(h) + ")");
+    if (!(v >= lo && v <= hi)) {
+      fail(key, "components must be within " + range_text(lo, hi) + (hi == 1.0f ? " (a reflectance)" : "") + " (got " + value_text(h) + ")");
+    }
+    c[i] = float(v);
+  }
+  return c;
+}
+
+std::vector<py::object> DictReader::get_list(const char* key, size_t max_items) const {
+  const py::handle h = value(key);
+  std::vector<py::object> out;
+  if (!h) return out;
+  if (py::isinstance<py::str>(h) || py::isinstance<py::dict>(h) || !py::isinstance<py::sequence>(h)) {
+    fail(key, "must be a list (got " + value_text(h) + ")");
+  }
+  const auto seq = py::reinterpret_borrow<py::sequence>(h);
+  const size_t n = py::len(seq);
+  if (n > max_items) fail(key, "has " + std::to_string(n) + " entries; at most " + std::to_string(max_items) + " are supported");
+  for (size_t i = 0; i < n; ++i) out.push_back(seq[i]);
+  return out;
+}
+
+Transform matrix_from_object(const py::handle& obj, const std::string& what, bool require_finite) {
   py::array_t<double, py::array::c_style | py::array::forcecast> m;
   try {
     m = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(obj);
   } catch (const py::error_already_set&) {
   }
-  if (!m || m.ndim() != 2 || m.shape(0) != 4 || m.shape(1) != 4) throw py::value_error(what + ": expected a 4x4 matrix");
+  if (!m || m.ndim() != 2 || m.shape(0) != 4 || m.shape(1) != 4) {
+    PyErr_Clear();
+    throw py::value_error(what + ": expected a 4x4 matrix of numbers, got " + value_text(obj));
+  }
   Transform t;
-  for (int r = 0; r < 4; ++r)
-    for (int c = 0; c < 4; ++c) t.m[r][c] = float(m.at(r, c));
+  for (int r = 0; r < 4; ++r) {
+    for (int c = 0; c < 4; ++c) {
+      const double v = m.at(r, c);
+      if (require_finite && !(std::abs(v) <= double(limits::kMaxCoordinate))) {
+        throw py::value_error(what + ": entries must be finite numbers within " +
+                              range_text(-limits::kMaxCoordinate, limits::kMaxCoordinate) + " (row " + std::to_string(r) +
+                              ", column " + std::to_string(c) + " is " + number_text(v) + ")");
+      }
+      // An instance's non-finite matrix is kept (beyond float range: Inf): the scene skips it
+      // with a warning.
+      t.m[r][c] = std::abs(v) <= double(std::numeric_limits<float>::max()) || std::isnan(v)
+                      ? float(v)
+                      : (v > 0 ? std::numeric_limits<float>::infinity() : -std::numeric_limits<float>::infinity());
+    }
+  }
   return t;
 }
 
+Transform transform_from_object(const py::handle& obj, const std::string& what) { return matrix_from_object(obj, what, true); }
+
 Transform DictReader::get_transform(const char* key) const {
-  return has(key) ? transform_from_object(dict_[key], what_ + ": '" + key + "'") : Transform{};
+  const py::handle h = value(key);
+  if (!h) return Transform{};
+  const Transform t = matrix_from_object(h, what_ + ": '" + key + "'", true);
+  // Blender's matrix_world is affine; an all-zero matrix (or a projective one) is not a placement.
+  if (std::abs(t.m[3][0]) > 1e-6f || std::abs(t.m[3][1]) > 1e-6f || std::abs(t.m[3][2]) > 1e-6f || std::abs(t.m[3][3] - 1.0f) > 1e-6f) {
+    fail(key, "must be an affine transform: its bottom row must be 0, 0, 0, 1 (got " + number_text(t.m[3][0]) + ", " +
+                  number_text(t.m[3][1]) + ", " + number_text(t.m[3][2]) + ", " + number_text(t.m[3][3]) + ")");
+  }
+  return t;
 }
 
 namespace {
@@ -100,52 +288,42 @@ FresnelModel fresnel_from_string(const DictReader& d) {
   d.fail("fresnel", "must be 'none', 'schlick' or 'dielectric' (got '" + f + "')");
 }
 
-float positive_ior(const DictReader& d, float fallback) {
-  const float ior = d.get_float("ior", fallback);
-  if (!(ior > 0.0f)) d.fail("ior", "must be positive");
-  return ior;
-}
-
-Rgb nonnegative_rgb(const DictReader& d, const char* key, Rgb fallback) {
-  const Rgb c = d.get_rgb(key, fallback);
-  if (c.r < 0.0f || c.g < 0.0f || c.b < 0.0f) d.fail(key, "must not be negative");
-  return c;
-}
+float positive_ior(const DictReader& d, float fallback) { return d.get_float("ior", fallback, 1e-5f, 1e3f); }
 
 float roughness_alpha(const DictReader& d, float fallback_roughness) {
-  const float roughness = clamp(d.get_float("roughness", fallback_roughness), 0.0f, 1.0f);
+  const float roughness = d.get_float("roughness", fallback_roughness, 0.0f, 1.0f);
   return roughness * roughness;  // Blender's roughness -> GGX alpha
 }
 
 // The element's colour: RGB "color" (times weight), or a "spectrum" description added to the
-// scene's spectra table (the element is then spectral).
-Tint tint_from_dict(const DictReader& d, Scene& scene, Rgb fallback, float weight, bool emission) {
-  if (d.has("spectrum")) {
-    const DenseSpectrum s = spectrum_from_desc(d.get("spectrum"), d.what() + " spectrum");
-    if (s.min_value() < 0.0f) d.fail("spectrum", "has negative values");
-    if (!emission && s.max_value() > 1.0f) d.fail("spectrum", "is a reflectance above 1 (max " + std::to_string(s.max_value()) + ")");
+// scene's spectra table (the element is then spectral). Reflectances (every element but
+// emission) must lie within [0, 1], as RGB and as a spectrum.
+Tint tint_from_dict(const DictReader& d, Scene& scene, Rgb fallback, float weight, bool emission,
+                    const char* spectrum_key = "spectrum") {
+  if (d.has(spectrum_key)) {
+    d.allow({"color"});  // the add-on may keep the colour beside the spectrum
+    const DenseSpectrum s = spectrum_from_desc(d.get(spectrum_key), d.what() + " '" + spectrum_key + "'");
+    if (s.min_value() < 0.0f) d.fail(spectrum_key, "has negative values");
+    if (!emission && s.max_value() > 1.0f) {
+      d.fail(spectrum_key, "is a reflectance above 1 (max " + number_text(s.max_value()) + "); reflectances lie within 0 to 1");
+    }
     if (emission) {
       // Emission spectra are normalised to luminance 1, like SPD lights: strength sets brightness.
       const float y = xyz_from_emission(s).y;
-      if (!(y > 0.0f)) d.fail("spectrum", "has no visible luminance");
-      return Tint{Rgb(1.0f), scene.add_spectrum(s * (1.0f / y)), weight};
+      if (!(y > 0.0f) || !std::isfinite(y)) d.fail(spectrum_key, "has no visible (finite, non-zero) luminance");
+      return Tint{Rgb(1.0f), d.with_key(spectrum_key, [&] { return scene.add_spectrum(s * (1.0f / y)); }), weight};
     }
-    return Tint{Rgb(1.0f), scene.add_spectrum(s), weight};
+    return Tint{Rgb(1.0f), d.with_key(spectrum_key, [&] { return scene.add_spectrum(s); }), weight};
   }
-  return Tint{nonnegative_rgb(d, "color", fallback), -1, weight};
+  const Rgb c = emission ? d.get_rgb("color", fallback, 0.0f, limits::kMaxEmission) : d.get_rgb("color", fallback, 0.0f, 1.0f);
+  return Tint{c, -1, weight};
 }
 
-Element element_from_dict(const py::handle& obj, Scene& scene, const std::string& material_name, size_t index) {
-  const DictReader d(obj, "material '" + material_name + "' element " + std::to_string(index));
-  const std::string type = d.get_string("type", "");
-  const float weight = d.get_float("weight", 1.0f);
-  if (weight < 0.0f) d.fail("weight", "must not be negative");
+Element element_of_type(const DictReader& d, const std::string& type, Scene& scene, float weight) {
   if (type == "diffuse") return DiffuseElement{tint_from_dict(d, scene, Rgb(0.8f), weight, false)};
   if (type == "spectral_diffuse") {
     if (!d.has("reflectance")) d.fail("reflectance", "is required (a spectrum)");
-    py::dict with_spectrum;
-    with_spectrum["spectrum"] = d.get("reflectance");
-    return DiffuseElement{tint_from_dict(DictReader(with_spectrum, d.what()), scene, Rgb(0.8f), weight, false)};
+    return DiffuseElement{tint_from_dict(d, scene, Rgb(0.8f), weight, false, "reflectance")};
   }
   if (type == "glossy") {
     return GlossyElement{tint_from_dict(d, scene, Rgb(1.0f), weight, false), fresnel_from_string(d), positive_ior(d, 1.5f),
@@ -157,19 +335,25 @@ Element element_from_dict(const py::handle& obj, Scene& scene, const std::string
   if (type == "glass") return GlassElement{tint_from_dict(d, scene, Rgb(1.0f), weight, false), positive_ior(d, 1.45f)};
   if (type == "spectral_dielectric") {
     // A dispersive dielectric: n(lambda) per wavelength; RGB modes use n at 550 nm.
-    RefractiveIndex n = refractive_index_from_desc(d.get("n"), d.what() + " n");
-    const float ior = float(n.at(550.0).real());
+    if (!d.has("n")) d.fail("n", "is required (a refractive index)");
+    RefractiveIndex n = refractive_index_from_desc(d.get("n"), d.what() + " 'n'");
+    const float ior = d.with_key("n", [&] { return float(n.at(550.0).real()); });
+    if (!(ior >= 1e-5f)) d.fail("n", "must have a positive real part at 550 nm (got " + number_text(ior) + ")");
     return GlassElement{tint_from_dict(d, scene, Rgb(1.0f), weight, false), ior, scene.add_dispersion(std::move(n))};
   }
   if (type == "emission") {
-    const float strength = d.get_float("strength", 1.0f);
-    if (strength < 0.0f) d.fail("strength", "must not be negative");
-    return EmissionElement{tint_from_dict(d, scene, Rgb(1.0f), strength * weight, true)};
+    const float strength = d.get_float("strength", 1.0f, 0.0f, limits::kMaxEmission);
+    const Tint tint = tint_from_dict(d, scene, Rgb(1.0f), strength * weight, true);
+    const double radiance = double(strength) * weight * (tint.spectral() ? 1.0 : tint.rgb.max_component());
+    if (!(radiance <= limits::kMaxEmission)) {
+      d.fail("strength", "x 'weight' x 'color' = " + number_text(radiance) + " exceeds " + number_text(limits::kMaxEmission));
+    }
+    return EmissionElement{tint};
   }
   if (type == "thin_film" || type == "conductor") {
-    ThinFilm film = type == "thin_film"
-                        ? film_from_desc(obj, d.what())
-                        : ThinFilm({}, refractive_index_from_desc(d.get("n"), d.what() + " n"));
+    if (type == "conductor" && !d.has("n")) d.fail("n", "is required (a refractive index)");
+    ThinFilm film = type == "thin_film" ? film_from_desc(d)
+                                        : ThinFilm({}, refractive_index_from_desc(d.get("n"), d.what() + " 'n'"));
     Tint tint = tint_from_dict(d, scene, Rgb(1.0f), weight, false);
     if (!tint.spectral() && !(tint.rgb.r == tint.rgb.g && tint.rgb.g == tint.rgb.b)) {
       // A coloured factor on a spectral film must itself be spectral: upsample it once here.
@@ -182,22 +366,37 @@ Element element_from_dict(const py::handle& obj, Scene& scene, const std::string
                      "spectral_dielectric)");
 }
 
+Element element_from_dict(const py::handle& obj, Scene& scene, const std::string& material_name, size_t index) {
+  const DictReader d(obj, "material '" + material_name + "' element " + std::to_string(index));
+  if (!d.has("type")) d.fail("type", "is required (diffuse, glossy, mirror, glass, emission, thin_film, ...)");
+  const std::string type = d.get_string("type", "");
+  const float weight = d.get_float("weight", 1.0f, 0.0f, 1e6f);
+  Element e = element_of_type(d, type, scene, weight);
+  d.reject_unknown();
+  return e;
+}
+
 }  // namespace
 
 Material material_from_dict(const py::handle& desc, Scene& scene) {
   const DictReader d(desc, "material");
   Material m;
   m.name = d.get_string("name", "Material");
-  const py::object elements = d.get("elements");
-  if (!elements.is_none()) {
-    size_t i = 0;
-    for (const py::handle e : py::iter(elements)) m.elements.push_back(element_from_dict(e, scene, m.name, i++));
+  const DictReader named(desc, "material '" + m.name + "'");
+  size_t i = 0;
+  for (const py::object& e : named.get_list("elements", limits::kMaxMaterialElements)) {
+    m.elements.push_back(element_from_dict(e, scene, m.name, i++));
   }
+  named.allow({"name"});
+  named.reject_unknown();
   return m;
 }
 
 LightDesc light_from_dict(const py::handle& desc) {
-  const DictReader d(desc, "light");
+  const DictReader unnamed(desc, "light");
+  const std::string name = unnamed.get_string("name", "");
+  const DictReader d(desc, name.empty() ? std::string("light") : "light '" + name + "'");
+  d.allow({"name"});
   LightDesc l;
   const std::string type = d.get_string("type", "POINT");
   if (type == "POINT") l.type = LightType::Point;
@@ -206,34 +405,46 @@ LightDesc light_from_dict(const py::handle& desc) {
   else if (type == "AREA") l.type = LightType::Area;
   else d.fail("type", "must be POINT, SPOT, SUN or AREA (got '" + type + "')");
   l.world_from_light = d.get_transform("matrix");
-  l.color = d.get_rgb("color", Rgb(1.0f));
+  l.color = d.get_rgb("color", Rgb(1.0f), 0.0f, limits::kMaxEmission);
   // Blender stores the sun's irradiance in the same `energy` property; accept either name.
-  l.energy = d.has("strength") ? d.get_float("strength", 1.0f) : d.get_float("energy", 10.0f);
-  l.radius = d.get_float("radius", 0.0f);
-  l.angle = d.get_float("angle", 0.0f);
-  l.spot_size = d.get_float("spot_size", l.spot_size);
-  l.spot_blend = d.get_float("spot_blend", l.spot_blend);
+  const char* energy_key = d.has("strength") ? "strength" : "energy";
+  d.allow({"energy"});
+  l.energy = d.get_float(energy_key, d.has("strength") ? 1.0f : 10.0f, 0.0f, limits::kMaxEmission);
+  const double radiance = double(l.energy) * l.color.max_component();
+  if (!(radiance <= limits::kMaxEmission)) {
+    d.fail(energy_key, "x 'color' = " + number_text(radiance) + " exceeds " + number_text(limits::kMaxEmission));
+  }
+  l.radius = d.get_float("radius", 0.0f, 0.0f, limits::kMaxCoordinate);
+  l.angle = d.get_float("angle", 0.0f, 0.0f, float(kPi));
+  l.spot_size = d.get_float("spot_size", l.spot_size, 0.0f, float(kPi));
+  l.spot_blend = d.get_float("spot_blend", l.spot_blend, 0.0f, 1.0f);
   const std::string shape = d.get_string("shape", "SQUARE");
   if (shape == "SQUARE") l.shape = AreaShape::Square;
   else if (shape == "RECTANGLE") l.shape = AreaShape::Rectangle;
   else if (shape == "DISK") l.shape = AreaShape::Disk;
   else if (shape == "ELLIPSE") l.shape = AreaShape::Ellipse;
   else d.fail("shape", "must be SQUARE, RECTANGLE, DISK or ELLIPSE (got '" + shape + "')");
-  l.size = d.get_float("size", 1.0f);
-  l.size_y = d.get_float("size_y", l.size);
-  if (d.has("spectrum")) l.spectrum = spectrum_from_desc(d.get("spectrum"), "light spectrum");
+  l.size = d.get_float("size", 1.0f, 0.0f, limits::kMaxCoordinate);
+  l.size_y = d.get_float("size_y", l.size, 0.0f, limits::kMaxCoordinate);
+  if (d.has("spectrum")) l.spectrum = spectrum_from_desc(d.get("spectrum"), d.what() + " 'spectrum'");
+  d.reject_unknown();
+  if (l.type != LightType::Point && !(length(l.world_from_light.column(2)) > 0.0f)) {
+    d.fail("matrix", "has a zero-length Z axis (scale 0): a " + type + " light needs the direction it points in");
+  }
   return l;
 }
 
 WorldDesc world_from_dict(const py::handle& desc) {
   const DictReader d(desc, "world");
   WorldDesc w;
-  w.color = d.get_rgb("color", w.color);
-  w.strength = d.get_float("strength", 1.0f);
-  if (d.has("spectrum")) w.spectrum = spectrum_from_desc(d.get("spectrum"), "world spectrum");
-  if (w.strength < 0.0f || w.color.r < 0.0f || w.color.g < 0.0f || w.color.b < 0.0f) {
-    throw py::value_error("world: colour and strength must not be negative");
+  w.color = d.get_rgb("color", w.color, 0.0f, limits::kMaxEmission);
+  w.strength = d.get_float("strength", 1.0f, 0.0f, limits::kMaxEmission);
+  const double radiance = double(w.strength) * w.color.max_component();
+  if (!(radiance <= limits::kMaxEmission)) {
+    d.fail("strength", "x 'color' = " + number_text(radiance) + " exceeds " + number_text(limits::kMaxEmission));
   }
+  if (d.has("spectrum")) w.spectrum = spectrum_from_desc(d.get("spectrum"), "world 'spectrum'");
+  d.reject_unknown();
   return w;
 }
 
@@ -245,24 +456,28 @@ CameraDesc camera_from_dict(const py::handle& desc) {
   else if (type == "ORTHO") c.projection = Projection::Orthographic;
   else d.fail("type", "must be PERSP or ORTHO (got '" + type + "'; panoramic cameras are not supported)");
   c.world_from_camera = d.get_transform("matrix");
-  c.lens_mm = d.get_float("lens", c.lens_mm);
-  c.sensor_width_mm = d.get_float("sensor_width", c.sensor_width_mm);
-  c.sensor_height_mm = d.get_float("sensor_height", c.sensor_height_mm);
+  c.lens_mm = d.get_float("lens", c.lens_mm, 1e-3f, 1e6f);
+  c.sensor_width_mm = d.get_float("sensor_width", c.sensor_width_mm, 1e-3f, 1e6f);
+  c.sensor_height_mm = d.get_float("sensor_height", c.sensor_height_mm, 1e-3f, 1e6f);
   const std::string fit = d.get_string("sensor_fit", "AUTO");
   if (fit == "AUTO") c.sensor_fit = SensorFit::Auto;
   else if (fit == "HORIZONTAL") c.sensor_fit = SensorFit::Horizontal;
   else if (fit == "VERTICAL") c.sensor_fit = SensorFit::Vertical;
-  else d.fail("sensor_fit", "must be AUTO, HORIZONTAL or VERTICAL");
-  c.ortho_scale = d.get_float("ortho_scale", c.ortho_scale);
-  c.shift_x = d.get_float("shift_x", 0.0f);
-  c.shift_y = d.get_float("shift_y", 0.0f);
-  c.clip_start = d.get_float("clip_start", c.clip_start);
-  c.clip_end = d.get_float("clip_end", c.clip_end);
-  c.resolution_x = d.get_int("resolution_x", c.resolution_x);
-  c.resolution_y = d.get_int("resolution_y", c.resolution_y);
-  c.resolution_percentage = d.get_int("resolution_percentage", 100);
-  c.pixel_aspect_x = d.get_float("pixel_aspect_x", 1.0f);
-  c.pixel_aspect_y = d.get_float("pixel_aspect_y", 1.0f);
+  else d.fail("sensor_fit", "must be AUTO, HORIZONTAL or VERTICAL (got '" + fit + "')");
+  c.ortho_scale = d.get_float("ortho_scale", c.ortho_scale, 1e-6f, limits::kMaxCoordinate);
+  c.shift_x = d.get_float("shift_x", 0.0f, -1e3f, 1e3f);
+  c.shift_y = d.get_float("shift_y", 0.0f, -1e3f, 1e3f);
+  c.clip_start = d.get_float("clip_start", c.clip_start, 0.0f, limits::kMaxCoordinate);
+  c.clip_end = d.get_float("clip_end", c.clip_end, 0.0f, 1e30f);
+  if (!(c.clip_end > c.clip_start)) {
+    d.fail("clip_end", "must be greater than 'clip_start' (" + number_text(c.clip_start) + "; got " + number_text(c.clip_end) + ")");
+  }
+  c.resolution_x = d.get_int("resolution_x", c.resolution_x, 1, limits::kMaxResolution);
+  c.resolution_y = d.get_int("resolution_y", c.resolution_y, 1, limits::kMaxResolution);
+  c.resolution_percentage = d.get_int("resolution_percentage", 100, 1, limits::kMaxResolutionPercentage);
+  c.pixel_aspect_x = d.get_float("pixel_aspect_x", 1.0f, 1e-3f, 1e3f);
+  c.pixel_aspect_y = d.get_float("pixel_aspect_y", 1.0f, 1e-3f, 1e3f);
+  d.reject_unknown();
   return c;
 }
 
@@ -270,18 +485,28 @@ RenderSettings settings_from_dict(const py::handle& desc) {
   RenderSettings s;
   if (desc.is_none()) return s;
   const DictReader d(desc, "render settings");
-  s.samples = d.get_int("samples", s.samples);
-  s.max_depth = d.get_int("max_depth", s.max_depth);
-  s.threads = d.get_int("threads", s.threads);
+  s.samples = d.get_int("samples", s.samples, 1, limits::kMaxSamples);
+  s.max_depth = d.get_int("max_depth", s.max_depth, 0, limits::kMaxDepth);
+  s.threads = d.get_int("threads", s.threads, 0, limits::kMaxThreads);
   s.transparent = d.get_bool("transparent", s.transparent);
-  s.tile_size = d.get_int("tile_size", s.tile_size);
+  s.tile_size = d.get_int("tile_size", s.tile_size, 1, limits::kMaxTileSize);
   s.rows_bottom_up = d.get_bool("rows_bottom_up", s.rows_bottom_up);
   if (d.has("region")) {
+    const std::vector<py::object> items = d.get_list("region", 4);
     std::vector<int> r;
-    try {
-      r = py::cast<std::vector<int>>(d.get("region"));
-    } catch (const py::cast_error&) {
-      d.fail("region", "must be [x0, y0, x1, y1] in pixels");
+    for (const py::object& item : items) {
+      // Python and numpy integers (PyIndex_Check), not floats or booleans.
+      if (PyFloat_Check(item.ptr()) || PyBool_Check(item.ptr()) || !PyIndex_Check(item.ptr())) {
+        d.fail("region", "must be 4 integers [x0, y0, x1, y1] in pixels (got " + value_text(d.get("region")) + ")");
+      }
+      long long v = 0;
+      try {
+        v = py::cast<long long>(item);
+      } catch (const py::cast_error&) {
+        d.fail("region", "must be 4 integers [x0, y0, x1, y1] in pixels");
+      }
+      if (v < 0 || v > limits::kMaxResolution) d.fail("region", "coordinates must be within 0 to " + std::to_string(limits::kMaxResolution));
+      r.push_back(int(v));
     }
     if (r.size() != 4 || r[2] <= r[0] || r[3] <= r[1]) d.fail("region", "must be [x0, y0, x1, y1] with x1 > x0 and y1 > y0");
     s.region_x0 = r[0];
@@ -289,17 +514,14 @@ RenderSettings settings_from_dict(const py::handle& desc) {
     s.region_x1 = r[2];
     s.region_y1 = r[3];
   }
-  s.seed = uint32_t(d.get_int("seed", int(s.seed)));
+  s.seed = uint32_t(d.get_int64("seed", int64_t(s.seed), 0, 4294967295LL));
   s.world_lighting = d.get_bool("world_lighting", s.world_lighting);
-  try {
-    s.mode = render_mode_from_name(d.get_string("mode", "hybrid"));
-    s.upsampling = upsampling_method_from_name(d.get_string("upsampling", "jakob_hanika"));
-  } catch (const InputError& e) {
-    throw py::value_error(std::string("render settings: ") + e.what());
-  }
+  s.mode = d.with_key("mode", [&] { return render_mode_from_name(d.get_string("mode", "hybrid")); });
+  s.upsampling = d.with_key("upsampling", [&] { return upsampling_method_from_name(d.get_string("upsampling", "jakob_hanika")); });
   s.spectral_exr_path = d.get_string("spectral_exr", "");
   s.spectrum_output = d.get_bool("spectrum", s.spectrum_output);
   s.hybrid_passes = d.get_bool("hybrid_passes", s.hybrid_passes);
+  // The spectral settings are checked whether or not this scene does spectral work.
   if (d.has("spectral")) {
     const DictReader sp(d.get("spectral"), "render settings 'spectral'");
     const std::string rep = sp.get_string("representation", "sampled");
@@ -308,19 +530,21 @@ RenderSettings settings_from_dict(const py::handle& desc) {
     else if (rep == "composite") s.spectral.representation = SpectralRepresentation::Composite;
     else if (rep == "auto") s.spectral.representation = SpectralRepresentation::Auto;
     else sp.fail("representation", "must be 'sampled', 'hero', 'composite' or 'auto' (got '" + rep + "')");
-    s.spectral.samples = sp.get_int("samples", s.spectral.samples);
-    s.spectral.fourier_terms = sp.get_int("fourier_terms", s.spectral.fourier_terms);
-    s.spectral.max_spikes = sp.get_int("max_spikes", s.spectral.max_spikes);
-    s.spectral.lambda_min_nm = sp.get_float("lambda_min_nm", s.spectral.lambda_min_nm);
-    s.spectral.lambda_max_nm = sp.get_float("lambda_max_nm", s.spectral.lambda_max_nm);
-    s.spectral.film_samples_per_bin = sp.get_int("film_samples_per_bin", s.spectral.film_samples_per_bin);
-    s.spectral.auto_tolerance = sp.get_float("tolerance", s.spectral.auto_tolerance);
-    if (s.spectral.film_samples_per_bin < 1) sp.fail("film_samples_per_bin", "must be at least 1");
-    if (!(s.spectral.auto_tolerance > 0.0f)) sp.fail("tolerance", "must be positive (a CIEDE2000 difference)");
+    const int max_samples = rep == "hero" ? kMaxHeroWavelengths : kMaxSpectralSamples;
+    s.spectral.samples = sp.get_int("samples", s.spectral.samples, 1, max_samples);
+    s.spectral.fourier_terms = sp.get_int("fourier_terms", s.spectral.fourier_terms, 1, 64);
+    s.spectral.max_spikes = sp.get_int("max_spikes", s.spectral.max_spikes, 0, 256);
+    s.spectral.lambda_min_nm = sp.get_float("lambda_min_nm", s.spectral.lambda_min_nm, 360.0f, 829.0f);
+    s.spectral.lambda_max_nm = sp.get_float("lambda_max_nm", s.spectral.lambda_max_nm, 361.0f, 830.0f);
+    if (!(s.spectral.lambda_max_nm - s.spectral.lambda_min_nm >= 1.0f)) {
+      sp.fail("lambda_max_nm", "must be at least 1 nm above 'lambda_min_nm' (got " + number_text(s.spectral.lambda_min_nm) + "-" +
+                                   number_text(s.spectral.lambda_max_nm) + " nm)");
+    }
+    s.spectral.film_samples_per_bin = sp.get_int("film_samples_per_bin", s.spectral.film_samples_per_bin, 1, 64);
+    s.spectral.auto_tolerance = sp.get_float("tolerance", s.spectral.auto_tolerance, 1e-3f, 100.0f);
+    sp.reject_unknown();
   }
-  if (s.samples < 1) d.fail("samples", "must be at least 1");
-  if (s.max_depth < 0) d.fail("max_depth", "must not be negative");
-  if (s.tile_size < 1) d.fail("tile_size", "must be at least 1");
+  d.reject_unknown();
   return s;
 }
 

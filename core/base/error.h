@@ -13,6 +13,13 @@ class InputError : public std::runtime_error {
   explicit InputError(const std::string& message) : std::runtime_error(message) {}
 };
 
+// A Scene used against its concurrency contract (render/scene.h): an edit or a second render
+// while it renders. Not bad data: the bindings map it to RuntimeError.
+class BusyError : public std::runtime_error {
+ public:
+  explicit BusyError(const std::string& message) : std::runtime_error(message) {}
+};
+
 const char* version_string();
 
 }  // namespace morpho

@@ -3,10 +3,13 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
 #include "base/error.h"
+#include "base/limits.h"
 
 namespace morpho {
 
@@ -52,6 +55,22 @@ double parse_number(std::string_view field, std::string_view source, int line, i
   return value;
 }
 
+// The line and byte of the first byte sequence that is not UTF-8, or line 0 when all of it is.
+std::pair<int, size_t> first_invalid_utf8(std::string_view text) {
+  int line = 1;
+  for (size_t i = 0; i < text.size();) {
+    const unsigned char c = static_cast<unsigned char>(text[i]);
+    if (c == '\n') ++line;
+    size_t length = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xE ? 3 : (c >> 3) == 0x1E ? 4 : 0;
+    if (length == 0 || i + length > text.size() || (length == 2 && c < 0xC2)) return {line, i};
+    for (size_t k = 1; k < length; ++k) {
+      if ((static_cast<unsigned char>(text[i + k]) >> 6) != 0x2) return {line, i};
+    }
+    i += length;
+  }
+  return {0, 0};
+}
+
 }  // namespace
 
 int CsvTable::column_index(std::string_view name) const {
@@ -78,6 +97,11 @@ CsvTable parse_csv(std::string_view text, std::string_view source_name, const Cs
   table.source = std::string(source_name);
   if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);  // UTF-8 byte-order mark
   if (text.find('\0') != std::string_view::npos) fail(source_name, 1, "binary data (NUL byte), not a CSV text");
+  if (const auto [line, byte] = first_invalid_utf8(text); line > 0) {
+    char hex[8];
+    std::snprintf(hex, sizeof(hex), "0x%02x", static_cast<unsigned char>(text[byte]));
+    fail(source_name, line, std::string("not UTF-8 text (byte ") + hex + "); save the file as UTF-8");
+  }
 
   int line_number = 0;
   size_t position = 0;
@@ -121,12 +145,37 @@ CsvTable parse_csv(std::string_view text, std::string_view source_name, const Cs
 }
 
 CsvTable read_csv_file(const std::string& path, const CsvOptions& options) {
+  if (path.empty()) throw InputError("CSV file: the path is empty");
+  if (path.find('\0') != std::string::npos) throw InputError("CSV file: the path contains a NUL character");
+  std::error_code error;
+  const std::filesystem::file_status status = std::filesystem::status(path, error);
+  if (status.type() == std::filesystem::file_type::not_found) throw InputError(path + ": cannot open file: no such file");
+  if (status.type() == std::filesystem::file_type::directory) throw InputError(path + ": cannot open file: it is a directory");
+  if (status.type() != std::filesystem::file_type::regular && status.type() != std::filesystem::file_type::unknown &&
+      status.type() != std::filesystem::file_type::none) {
+    // A device (/dev/zero), FIFO or socket: no size to check, and a FIFO would block.
+    throw InputError(path + ": cannot open file: not a regular file");
+  }
+  if (status.type() == std::filesystem::file_type::regular) {
+    const auto size = std::filesystem::file_size(path, error);
+    if (!error && int64_t(size) > limits::kMaxCsvBytes) {
+      throw InputError(path + ": " + std::to_string(size >> 20) + " MiB, larger than " +
+                       std::to_string(limits::kMaxCsvBytes >> 20) + " MiB; not a spectral CSV file");
+    }
+  }
   std::ifstream file(path, std::ios::binary);
-  if (!file) throw InputError(path + ": cannot open file");
-  std::ostringstream contents;
-  contents << file.rdbuf();
+  if (!file) throw InputError(path + ": cannot open file (" + (error ? error.message() : std::string("permission denied?")) + ")");
+  // Read at most the limit (a FIFO or /dev/zero has no size to check first).
+  std::string contents;
+  char buffer[1 << 16];
+  while (file.read(buffer, sizeof(buffer)) || file.gcount() > 0) {
+    contents.append(buffer, size_t(file.gcount()));
+    if (int64_t(contents.size()) > limits::kMaxCsvBytes) {
+      throw InputError(path + ": larger than " + std::to_string(limits::kMaxCsvBytes >> 20) + " MiB; not a spectral CSV file");
+    }
+  }
   if (file.bad()) throw InputError(path + ": read error");
-  return parse_csv(contents.str(), path, options);
+  return parse_csv(contents, path, options);
 }
 
 }  // namespace morpho

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "base/error.h"
@@ -17,7 +18,15 @@ DenseSpectrum::DenseSpectrum(std::span<const float> values) {
 }
 
 DenseSpectrum::DenseSpectrum(const TabulatedSpectrum& tabulated) {
-  for (int i = 0; i < kSize; ++i) values_[i] = static_cast<float>(tabulated(wavelength_nm(i)));
+  for (int i = 0; i < kSize; ++i) {
+    const double v = tabulated(wavelength_nm(i));
+    // Beyond float range the value would become Inf, and every product with it NaN.
+    if (!(std::abs(v) <= double(std::numeric_limits<float>::max()))) {
+      throw InputError("tabulated spectrum: values must stay within float range (|v| <= 3.4e38; " + std::to_string(v) + " at " +
+                       std::to_string(int(wavelength_nm(i))) + " nm)");
+    }
+    values_[i] = static_cast<float>(v);
+  }
 }
 
 double DenseSpectrum::integral(double a_nm, double b_nm) const {

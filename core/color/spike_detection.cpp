@@ -92,7 +92,7 @@ SpikeDecomposition decompose_spikes(const DenseSpectrum& spd, int lambda_min_nm,
   for (int k = 0; k < n; ++k) result.background[offset + k] = static_cast<float>(s[k]);
   const double threshold = 1e-3 * peak;
   for (int k = 0; k < n;) {
-    if (!(peak > 0.0) || excess[k] <= threshold) {
+    if (!(peak > 0.0) || !(excess[k] > threshold)) {  // NaN excess too: it would never advance
       ++k;
       continue;
     }

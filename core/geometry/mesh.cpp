@@ -1,26 +1,58 @@
 #include "geometry/mesh.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 
 #include "base/error.h"
+#include "base/limits.h"
 
 namespace morpho {
 
-TriangleMesh::TriangleMesh(std::string name, const MeshArrays& arrays) : name_(std::move(name)), arrays_(arrays) {
+namespace {
+
+bool within_limits(Vec3 p) {
+  return std::abs(p.x) <= limits::kMaxCoordinate && std::abs(p.y) <= limits::kMaxCoordinate &&
+         std::abs(p.z) <= limits::kMaxCoordinate;
+}
+
+}  // namespace
+
+void TriangleMesh::check_indices() const {
   if (arrays_.num_triangles > 0 && (arrays_.vertices == nullptr || arrays_.triangles == nullptr)) {
     throw InputError("mesh '" + name_ + "': missing vertex or triangle array");
   }
-  for (uint64_t i = 0; i < 3ull * arrays_.num_triangles; ++i) {
+  uint32_t largest = 0;
+  const uint64_t n = 3ull * arrays_.num_triangles;
+  for (uint64_t i = 0; i < n; ++i) largest = std::max(largest, arrays_.triangles[i]);  // vectorises; one pass
+  if (n == 0 || largest < arrays_.num_vertices) return;
+  for (uint64_t i = 0; i < n; ++i) {
     if (arrays_.triangles[i] >= arrays_.num_vertices) {
       throw InputError("mesh '" + name_ + "': triangle " + std::to_string(i / 3) + " uses vertex index " +
                        std::to_string(arrays_.triangles[i]) + " but the mesh has " +
-                       std::to_string(arrays_.num_vertices) + " vertices");
+                       std::to_string(arrays_.num_vertices) + " vertices (were its arrays changed after add_mesh?)");
     }
   }
-  if (!arrays_.vertices_padded && arrays_.num_vertices > 0) {
+}
+
+TriangleMesh::TriangleMesh(std::string name, const MeshArrays& arrays) : name_(std::move(name)), arrays_(arrays) {
+  check_indices();
+  // Vertices beyond +-kMaxCoordinate become NaN in Embree's copy, so Embree drops their
+  // triangles as it drops NaN ones (a ray from 1e30 fails Embree's validity checks).
+  bool huge = false;
+  for (uint64_t i = 0; i < 3ull * arrays_.num_vertices && !huge; ++i) {
+    huge = std::isfinite(arrays_.vertices[i]) && std::abs(arrays_.vertices[i]) > limits::kMaxCoordinate;
+  }
+  if ((!arrays_.vertices_padded || huge) && arrays_.num_vertices > 0) {
     padded_vertices_.resize(3 * size_t(arrays_.num_vertices) + 1);
     std::memcpy(padded_vertices_.data(), arrays_.vertices, 3 * sizeof(float) * arrays_.num_vertices);
+    if (huge) {
+      for (size_t v = 0; v < arrays_.num_vertices; ++v) {
+        float* p = &padded_vertices_[3 * v];
+        if (!within_limits({p[0], p[1], p[2]})) p[0] = p[1] = p[2] = std::numeric_limits<float>::quiet_NaN();
+      }
+    }
   }
 
   for (uint32_t t = 0; t < arrays_.num_triangles; ++t) {
@@ -28,9 +60,20 @@ TriangleMesh::TriangleMesh(std::string name, const MeshArrays& arrays) : name_(s
     triangle_vertices(t, p0, p1, p2);
     if (!is_finite(p0) || !is_finite(p1) || !is_finite(p2)) {
       ++validation_.nonfinite_triangles;
-    } else if (!(length(cross(p1 - p0, p2 - p0)) > 0.0f)) {
-      ++validation_.degenerate_triangles;
+    } else if (!within_limits(p0) || !within_limits(p1) || !within_limits(p2)) {
+      ++validation_.huge_triangles;
+    } else {
+      if (!(length(cross(p1 - p0, p2 - p0)) > 0.0f)) ++validation_.degenerate_triangles;
+      if (!validation_.has_bounds) validation_.bounds_min = validation_.bounds_max = p0;
+      validation_.has_bounds = true;
+      for (const Vec3& p : {p0, p1, p2}) {
+        validation_.bounds_min = {std::min(validation_.bounds_min.x, p.x), std::min(validation_.bounds_min.y, p.y),
+                                  std::min(validation_.bounds_min.z, p.z)};
+        validation_.bounds_max = {std::max(validation_.bounds_max.x, p.x), std::max(validation_.bounds_max.y, p.y),
+                                  std::max(validation_.bounds_max.z, p.z)};
+      }
     }
+    if (arrays_.material_indices) validation_.max_material_index = std::max(validation_.max_material_index, arrays_.material_indices[t]);
     if (arrays_.corner_normals) {
       for (int c = 0; c < 3; ++c) {
         const float* n = arrays_.corner_normals + 9 * size_t(t) + 3 * c;

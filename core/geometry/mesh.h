@@ -27,13 +27,21 @@ struct MeshArrays {
 struct MeshValidation {
   uint32_t degenerate_triangles = 0;  // zero area (repeated or collinear vertices)
   uint32_t nonfinite_triangles = 0;   // a NaN/Inf vertex; Embree skips them, we count them
+  uint32_t huge_triangles = 0;        // a vertex beyond +-limits::kMaxCoordinate; skipped as well
   uint32_t nonfinite_normals = 0;     // corner normals replaced by the geometric normal
+  uint32_t max_material_index = 0;    // the largest slot a triangle uses (0 without indices)
+  bool has_bounds = false;            // bounds of the vertices of the triangles Embree keeps
+  Vec3 bounds_min, bounds_max;
 };
 
 class TriangleMesh {
  public:
   // Throws InputError when an index is out of range (Embree does not check indices).
   TriangleMesh(std::string name, const MeshArrays& arrays);
+  // The arrays are borrowed (numpy buffers): before each render the indices are checked again,
+  // so an index buffer changed after add_mesh gives an InputError instead of a read out of
+  // bounds inside Embree.
+  void check_indices() const;
 
   const std::string& name() const { return name_; }
   const MeshArrays& arrays() const { return arrays_; }

@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "base/error.h"
+#include "base/limits.h"
 #include "optics/thin_film_kernel.h"
 
 namespace morpho {
@@ -90,9 +91,15 @@ void dense_reflectance(const Table& t, Lanes* lanes, const float* wavelengths, s
 DenseThinFilm::DenseThinFilm(const ThinFilm& film, double lambda_min_nm, double lambda_max_nm, double step_nm)
     : lambda_min_nm_(lambda_min_nm), lambda_max_nm_(lambda_max_nm), step_nm_(step_nm) {
   if (!(lambda_min_nm > 0.0 && lambda_max_nm > lambda_min_nm && step_nm > 0.0 && std::isfinite(lambda_max_nm))) {
-    throw InputError("thin film: dense table needs 0 < lambda_min < lambda_max and step > 0");
+    throw InputError("thin film: a dense table needs 0 < lambda_min_nm < lambda_max_nm and step_nm > 0");
   }
-  points_ = static_cast<std::size_t>(std::ceil((lambda_max_nm - lambda_min_nm) / step_nm - 1e-9)) + 1;
+  const double points = std::ceil((lambda_max_nm - lambda_min_nm) / step_nm - 1e-9) + 1.0;
+  if (!(points <= double(limits::kMaxTableEntries))) {
+    throw InputError("thin film: a dense table from lambda_min_nm = " + std::to_string(lambda_min_nm) + " to lambda_max_nm = " +
+                     std::to_string(lambda_max_nm) + " in steps of step_nm = " + std::to_string(step_nm) + " has more than " +
+                     std::to_string(limits::kMaxTableEntries) + " points");
+  }
+  points_ = static_cast<std::size_t>(points);
   points_ = std::max<std::size_t>(points_, 2);
   const std::size_t layers = film.layers().size(), stride = layers + 1;  // + substrate
   for (const FilmLayer& layer : film.layers()) thickness_nm_.push_back(layer.thickness_nm);

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "base/error.h"
+#include "base/limits.h"
 
 namespace morpho {
 namespace {
@@ -93,9 +94,11 @@ const ThinFilmPresetInfo& thin_film_preset_info(std::string_view name) { return 
 
 ThinFilm thin_film_preset(std::string_view name, const ThinFilmPresetOptions& options) {
   const Preset& preset = find_preset(name);
-  if (!std::isfinite(options.design_wavelength_nm) || options.design_wavelength_nm < 0.0 || options.pairs < 0) {
+  if (!std::isfinite(options.design_wavelength_nm) || options.design_wavelength_nm < 0.0 || options.design_wavelength_nm > 1e5 ||
+      options.pairs < 0 || options.pairs > limits::kMaxFilmLayers / 2) {
     throw InputError("thin-film preset '" + std::string(name) +
-                     "': design wavelength and pairs must be positive (0 selects the default)");
+                     "': design wavelength (at most 1e5 nm) and pairs (at most " + std::to_string(limits::kMaxFilmLayers / 2) +
+                         ") must be positive (0 selects the default)");
   }
   const double design = options.design_wavelength_nm > 0.0 ? options.design_wavelength_nm
                                                            : preset.info.default_design_wavelength_nm;

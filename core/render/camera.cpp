@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "base/error.h"
+#include "base/limits.h"
 
 namespace morpho {
 
@@ -14,20 +15,46 @@ Camera::Camera(const CameraDesc& desc) : desc_(desc) {
   width_ = scaled_resolution(desc.resolution_x, desc.resolution_percentage);
   height_ = scaled_resolution(desc.resolution_y, desc.resolution_percentage);
   if (width_ < 1 || height_ < 1) {
-    throw InputError("camera: the render resolution is " + std::to_string(width_) + " x " + std::to_string(height_) +
-                     " pixels; it must be at least 1 x 1");
+    throw InputError("camera: the render resolution ('resolution_x', 'resolution_y' at 'resolution_percentage') is " +
+                     std::to_string(width_) + " x " + std::to_string(height_) + " pixels; it must be at least 1 x 1");
   }
-  if (!(desc.pixel_aspect_x > 0.0f) || !(desc.pixel_aspect_y > 0.0f)) {
-    throw InputError("camera: pixel aspect must be positive");
+  if (width_ > limits::kMaxResolution || height_ > limits::kMaxResolution ||
+      int64_t(width_) * height_ > limits::kMaxPixels) {
+    throw InputError("camera: the render resolution ('resolution_x', 'resolution_y' at 'resolution_percentage') is " +
+                     std::to_string(width_) + " x " + std::to_string(height_) + " pixels; at most " +
+                     std::to_string(limits::kMaxResolution) + " per side and " + std::to_string(limits::kMaxPixels) +
+                     " pixels in all are supported: lower the resolution");
   }
-  if (desc.projection == Projection::Perspective && !(desc.lens_mm > 0.0f)) {
-    throw InputError("camera: focal length must be positive");
+  if (!(desc.pixel_aspect_x > 0.0f) || !(desc.pixel_aspect_y > 0.0f) || !std::isfinite(desc.pixel_aspect_x) ||
+      !std::isfinite(desc.pixel_aspect_y)) {
+    throw InputError("camera: pixel aspect ('pixel_aspect_x', 'pixel_aspect_y') must be positive");
   }
-  if (desc.projection == Projection::Orthographic && !(desc.ortho_scale > 0.0f)) {
-    throw InputError("camera: orthographic scale must be positive");
+  if (desc.projection == Projection::Perspective && !(desc.lens_mm > 0.0f && std::isfinite(desc.lens_mm))) {
+    throw InputError("camera: focal length ('lens') must be positive");
   }
-  if (!(desc.clip_end > desc.clip_start) || desc.clip_start < 0.0f) {
-    throw InputError("camera: clip end must be greater than clip start (and clip start not negative)");
+  if (desc.projection == Projection::Perspective &&
+      !(desc.sensor_width_mm > 0.0f && desc.sensor_height_mm > 0.0f && std::isfinite(desc.sensor_width_mm) &&
+        std::isfinite(desc.sensor_height_mm))) {
+    throw InputError("camera: the sensor size ('sensor_width', 'sensor_height') must be positive");
+  }
+  if (desc.projection == Projection::Orthographic && !(desc.ortho_scale > 0.0f && desc.ortho_scale <= limits::kMaxCoordinate)) {
+    throw InputError("camera: orthographic scale ('ortho_scale') must be positive and at most 1e12");
+  }
+  if (!(desc.clip_end > desc.clip_start) || !(desc.clip_start >= 0.0f) || !std::isfinite(desc.clip_end)) {
+    throw InputError("camera: clip end ('clip_end') must be finite and greater than clip start ('clip_start', not negative)");
+  }
+  // Every ray starts at the camera (or on its ortho view plane): a position Embree accepts.
+  for (const auto& row : desc.world_from_camera.m) {
+    for (float v : row) {
+      if (!(std::abs(v) <= limits::kMaxCoordinate)) {
+        throw InputError("camera: 'matrix' must be finite with entries within -1e12 to 1e12");
+      }
+    }
+  }
+  const Vec3 x = desc.world_from_camera.column(0), y = desc.world_from_camera.column(1), z = desc.world_from_camera.column(2);
+  if (!(length(x) > 0.0f && length(y) > 0.0f && length(z) > 0.0f) ||
+      !(std::abs(dot(normalize(x), cross(normalize(y), normalize(z)))) > 1e-6f)) {
+    throw InputError("camera: 'matrix' has a zero-length or degenerate axis (scale 0): the camera has no view direction");
   }
 
   // BKE_camera_params_compute_viewplane, with winx/winy the pixel counts and ycor the
@@ -53,6 +80,15 @@ Camera::Camera(const CameraDesc& desc) : desc_(desc) {
   xmax_ = (xmax + dx) * pixsize;
   ymin_ = (ymin + dy) * pixsize;
   ymax_ = (ymax + dy) * pixsize;
+
+  if (!(std::abs(xmin_) <= limits::kMaxCoordinate && std::abs(xmax_) <= limits::kMaxCoordinate &&
+        std::abs(ymin_) <= limits::kMaxCoordinate && std::abs(ymax_) <= limits::kMaxCoordinate && xmax_ > xmin_ &&
+        ymax_ > ymin_)) {
+    throw InputError("camera: the view plane of this 'lens', 'sensor_width'/'sensor_height', 'ortho_scale' and "
+                     "'shift_x'/'shift_y' is degenerate or beyond +-1e12 (" +
+                     std::to_string(xmin_) + " to " + std::to_string(xmax_) + " by " + std::to_string(ymin_) + " to " +
+                     std::to_string(ymax_) + ")");
+  }
 
   // Camera axes; the matrix may carry scale, which Blender ignores for the view.
   right_ = normalize(desc.world_from_camera.column(0));

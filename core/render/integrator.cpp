@@ -1,8 +1,10 @@
 #include "render/integrator.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
+#include "base/limits.h"
 #include "optics/fresnel.h"
 #include "render/microfacet.h"
 
@@ -29,6 +31,7 @@ struct Integrator::Context {
   const SampleStream& samples;
   SpectralSample& spectral;
   RayCounters& counters;
+  uint32_t rays = 0;  // secondary rays of this camera sample (limits::kMaxRaysPerCameraSample)
   // RGB of a radiance; safe without spectral work (then there is no spectral part).
   Rgb spectral_rgb_total(const Radiance& r) const { return r.has_spectral() ? spectral.rgb_total(r) : r.rgb; }
 };
@@ -64,6 +67,11 @@ Radiance Integrator::shade_primary(const Ray& ray, const Hit& hit, const SampleS
 }
 
 Radiance Integrator::trace(const Ray& ray, int depth, Context& ctx, bool spectral_caller) const {
+  // A ray budget per camera sample: glass inside glass doubles the rays at every bounce.
+  if (++ctx.rays > limits::kMaxRaysPerCameraSample) {
+    ++ctx.counters.truncated;
+    return {};
+  }
   Hit hit;
   ++ctx.counters.secondary;
   if (!scene_.embree().intersect(ray, hit)) return miss(depth, ctx, spectral_caller);
@@ -93,7 +101,10 @@ bool surface_point_from_hit(const Scene& scene, const Ray& ray, const Hit& hit, 
   const float w = 1.0f - hit.u - hit.v;
   sp.p = p0 * w + p1 * hit.u + p2 * hit.v;
   const Vec3 ng_raw = cross(p1 - p0, p2 - p0);
-  if (!(dot(ng_raw, ng_raw) > 0.0f) || !is_finite(sp.p)) return false;
+  // Non-finite or beyond the coordinate limit (a vertex array changed after add_mesh): no
+  // ray may start there (Embree rejects origins beyond ~1.8e18).
+  const float extent = std::max({std::abs(sp.p.x), std::abs(sp.p.y), std::abs(sp.p.z)});
+  if (!(dot(ng_raw, ng_raw) > 0.0f) || !(extent <= limits::kMaxCoordinate)) return false;
   const Vec3 ng = normalize(ng_raw);
   // The shading normal goes through the normal matrix, as the corner normals are object space.
   Vec3 ns = normalize(inst.normal_to_world(inst.mesh->shading_normal(hit.triangle, hit.u, hit.v, ng_object)));

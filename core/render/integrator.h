@@ -26,7 +26,9 @@ struct RayCounters {
   uint64_t spectral_shading = 0;  // shading points that did spectral work
   uint64_t shading = 0;           // all shading points
   double clamped_energy = 0.0;    // energy added making spectral radiance non-negative (value * nm)
+  uint64_t truncated = 0;         // rays not traced: the camera sample's ray budget was spent
   RayCounters& operator+=(const RayCounters& o) {
+    truncated += o.truncated;
     clamped_energy += o.clamped_energy;
     primary += o.primary;
     shadow += o.shadow;

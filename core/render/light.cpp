@@ -4,18 +4,32 @@
 #include <limits>
 
 #include "base/error.h"
+#include "base/limits.h"
 #include "color/colorimetry.h"
 #include "render/sampling.h"
 
 namespace morpho {
 
 Light::Light(const LightDesc& desc) : type_(desc.type) {
-  if (!desc.color.is_finite() || !std::isfinite(desc.energy)) throw InputError("light: colour and strength must be finite");
+  if (!desc.color.is_finite() || !std::isfinite(desc.energy)) throw InputError("light: 'color' and 'energy' must be finite");
   if (desc.energy < 0.0f || desc.color.r < 0.0f || desc.color.g < 0.0f || desc.color.b < 0.0f) {
-    throw InputError("light: negative colour or strength");
+    throw InputError("light: negative 'color' or 'energy'");
+  }
+  for (const auto& row : desc.world_from_light.m) {
+    for (float v : row) {
+      if (!(std::abs(v) <= limits::kMaxCoordinate)) throw InputError("light: 'matrix' must be finite with entries within -1e12 to 1e12");
+    }
+  }
+  // Suns, spots and area lights shine along -Z: a matrix that scales it to 0 leaves no direction.
+  if (desc.type != LightType::Point && !(length(desc.world_from_light.column(2)) > 0.0f)) {
+    throw InputError("light: 'matrix' has a zero-length Z axis (scale 0): the light has no direction");
+  }
+  if (!(std::isfinite(desc.radius) && std::isfinite(desc.angle) && std::isfinite(desc.size) && std::isfinite(desc.size_y) &&
+        std::isfinite(desc.spot_size) && std::isfinite(desc.spot_blend))) {
+    throw InputError("light: 'radius', 'angle', 'size', 'size_y', 'spot_size' and 'spot_blend' must be finite");
   }
   position_ = desc.world_from_light.translation();
-  axis_ = -normalize(desc.world_from_light.column(2));
+  axis_ = desc.type == LightType::Point ? Vec3(0.0f, 0.0f, -1.0f) : -normalize(desc.world_from_light.column(2));
   radius_ = std::max(0.0f, desc.radius);
   float unit_factor = 1.0f;
   switch (desc.type) {
@@ -44,12 +58,16 @@ Light::Light(const LightDesc& desc) : type_(desc.type) {
   if (desc.spectrum) {
     const float luminance = xyz_from_emission(*desc.spectrum).y;
     if (!(luminance > 0.0f) || !std::isfinite(luminance) || desc.spectrum->min_value() < 0.0f) {
-      throw InputError("light: its spectrum must be non-negative with a visible (non-zero) luminance");
+      throw InputError("light: its 'spectrum' must be non-negative with a visible (non-zero) luminance");
     }
     spectrum_ = *desc.spectrum * (scale / luminance);
     rgb_ = linear_srgb_from_xyz(xyz_from_emission(*spectrum_));
   } else {
     rgb_ = desc.color * scale;
+  }
+  // Premultiplied radiance: overflow-safe products downstream (base/limits.h).
+  if (!(rgb_.is_finite() && rgb_.max_component() <= limits::kMaxEmission && (!spectrum_ || spectrum_->max_value() <= limits::kMaxEmission))) {
+    throw InputError("light: 'energy' x 'color' exceeds " + std::to_string(limits::kMaxEmission) + " (it would overflow the image)");
   }
 }
 

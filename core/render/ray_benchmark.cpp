@@ -6,8 +6,12 @@
 #include <algorithm>
 #include <chrono>
 #include <limits>
+#include <new>
+#include <string>
 #include <vector>
 
+#include "base/error.h"
+#include "base/limits.h"
 #include "render/integrator.h"
 
 namespace morpho {
@@ -28,17 +32,35 @@ double median_seconds(int repeats, F&& f) {
 }  // namespace
 
 RayBenchmark benchmark_rays(Scene& scene, int threads, int repeats) {
+  const Scene::RenderScope scope(scene, "benchmark_rays");
+  if (repeats < 1 || repeats > limits::kMaxBenchmarkRepeats) {
+    throw InputError("benchmark_rays: 'repeats' must be within 1 to " + std::to_string(limits::kMaxBenchmarkRepeats) +
+                     " (got " + std::to_string(repeats) + ")");
+  }
+  if (threads < 0 || threads > limits::kMaxThreads) {
+    throw InputError("benchmark_rays: 'threads' must be within 0 to " + std::to_string(limits::kMaxThreads) + " (0 = all cores)");
+  }
+  scene.check_meshes();
   if (!scene.prepared()) scene.prepare();
   RayBenchmark out;
   out.bvh_build_seconds = scene.bvh_build_seconds();
   const Camera& camera = scene.camera();
   const int w = camera.width(), h = camera.height();
   const size_t n = size_t(w) * h;
-  tbb::task_arena arena(threads > 0 ? threads : tbb::task_arena::automatic);
+  tbb::task_arena arena(threads > 0 ? std::min(threads, std::max(1, tbb::this_task_arena::max_concurrency()))
+                                    : tbb::task_arena::automatic);
 
   // Untimed: the rays every stage below traces, one per pixel centre.
-  std::vector<Ray> primary(n), shadow(n);
-  std::vector<char> has_shadow(n, 0);
+  std::vector<Ray> primary, shadow;
+  std::vector<char> has_shadow;
+  try {
+    primary.resize(n);
+    shadow.resize(n);
+    has_shadow.assign(n, 0);
+  } catch (const std::bad_alloc&) {
+    throw InputError("benchmark_rays: the " + std::to_string(w) + " x " + std::to_string(h) +
+                     " camera needs more memory for its rays than there is: lower the resolution");
+  }
   const Light* light = scene.lights().empty() ? nullptr : &scene.lights().front();
   arena.execute([&] {
     tbb::parallel_for(0, h, [&](int y) {

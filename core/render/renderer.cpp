@@ -1,16 +1,25 @@
 #include "render/renderer.h"
 
+#include <sys/resource.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
+#include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <condition_variable>
+#include <cstdio>
 #include <exception>
+#include <limits>
 #include <mutex>
+#include <new>
+#include <stdexcept>
 #include <thread>
 
 #include "base/error.h"
+#include "base/limits.h"
 #include "render/film.h"
 #include "render/spectral_auto.h"
 #include "render/spectral_exr.h"
@@ -24,27 +33,60 @@ struct Tile {
   int x0, y0, x1, y1;
 };
 
-std::vector<Tile> make_tiles(int width, int height, const RenderSettings& settings) {
+// The tiles of the frame (or of its render region), row by row, computed from their index: a
+// 1-pixel tile size on a large frame is hundreds of millions of tiles, too many to store.
+struct TileGrid {
+  Tile area;
+  int size = 1;
+  int columns = 0, rows = 0;
+  int64_t count() const { return int64_t(columns) * rows; }
+  Tile at(int64_t i) const {
+    const int x = area.x0 + int(i % columns) * size, y = area.y0 + int(i / columns) * size;
+    return {x, y, std::min(x + size, area.x1), std::min(y + size, area.y1)};
+  }
+};
+
+TileGrid make_tiles(int width, int height, const RenderSettings& settings) {
   Tile area{0, 0, width, height};
   if (settings.region_x1 > settings.region_x0 && settings.region_y1 > settings.region_y0) {
     area = {std::clamp(settings.region_x0, 0, width), std::clamp(settings.region_y0, 0, height),
             std::clamp(settings.region_x1, 0, width), std::clamp(settings.region_y1, 0, height)};
+    if (area.x1 <= area.x0 || area.y1 <= area.y0) {
+      throw InputError("render settings: 'region' [" + std::to_string(settings.region_x0) + ", " +
+                       std::to_string(settings.region_y0) + ", " + std::to_string(settings.region_x1) + ", " +
+                       std::to_string(settings.region_y1) + "] lies outside the " + std::to_string(width) + " x " +
+                       std::to_string(height) + " image");
+    }
   }
   const int size = settings.tile_size;
-  std::vector<Tile> tiles;
-  for (int y = area.y0; y < area.y1; y += size)
-    for (int x = area.x0; x < area.x1; x += size) tiles.push_back({x, y, std::min(x + size, area.x1), std::min(y + size, area.y1)});
-  return tiles;
+  TileGrid grid{area, size, int((int64_t(area.x1 - area.x0) + size - 1) / size), int((int64_t(area.y1 - area.y0) + size - 1) / size)};
+  return grid;
 }
 
+// Per-tile tallies of what the film did not take as it came.
+struct SampleTally {
+  uint64_t dropped = 0;  // non-finite samples, replaced by black
+  uint64_t clamped = 0;  // samples above limits::kMaxSampleValue, scaled down to it
+};
+
+float largest_magnitude(const Radiance& L) {
+  float m = std::max({std::abs(L.rgb.r), std::abs(L.rgb.g), std::abs(L.rgb.b)});
+  for (int i = 0; i < L.spectral.size(); ++i) m = std::max(m, std::abs(L.spectral[i]));
+  return m;
+}
+
+// Cancellation is checked before every row of every sample pass, so a tile with a huge sample
+// count stops within one row's work.
 void render_tile(const Tile& tile, const Scene& scene, const Integrator& integrator, const RenderSettings& settings,
-                 const SpectralScene* spectral_scene, Film& film, RayCounters& counters, uint64_t& dropped) {
+                 const SpectralScene* spectral_scene, Film& film, RayCounters& counters, SampleTally& tally,
+                 const std::atomic<bool>& cancel) {
   const Camera& camera = scene.camera();
   SampleStream streams[8];
   PrimaryPacket packet;
   SpectralSample spectral(spectral_scene);
   for (int s = 0; s < settings.samples; ++s) {
     for (int y = tile.y0; y < tile.y1; ++y) {
+      if (cancel.load(std::memory_order_relaxed)) return;
       for (int x0 = tile.x0; x0 < tile.x1; x0 += 8) {
         const int x1 = std::min(x0 + 8, tile.x1);
         for (int k = 0; k < x1 - x0; ++k) {
@@ -60,12 +102,21 @@ void render_tile(const Tile& tile, const Scene& scene, const Integrator& integra
           spectral.begin(streams[k].get_1d(kWavelengthDimension));
           float coverage = 0.0f;
           const Radiance L = integrator.shade_primary(packet.rays[k], packet.hits[k], streams[k], spectral, counters, coverage);
-          if (L.is_finite()) {
-            counters.clamped_energy += film.add_sample(x0 + k, y, L, coverage, spectral.wavelengths());
-          } else {
-            ++dropped;  // never let a NaN reach the image
+          if (!L.is_finite()) {
+            ++tally.dropped;  // never let a NaN reach the image
             film.add_sample(x0 + k, y, Radiance{}, coverage, nullptr);
+            continue;
           }
+          // The film sums floats: a sample above the limit is scaled down so that no sum overflows.
+          const float magnitude = largest_magnitude(L);
+          if (magnitude > limits::kMaxSampleValue) {
+            ++tally.clamped;
+            Radiance scaled;
+            scaled.add_scaled(L, limits::kMaxSampleValue / magnitude);
+            counters.clamped_energy += film.add_sample(x0 + k, y, scaled, coverage, spectral.wavelengths());
+            continue;
+          }
+          counters.clamped_energy += film.add_sample(x0 + k, y, L, coverage, spectral.wavelengths());
         }
       }
     }
@@ -83,18 +134,77 @@ std::string describe(const SpectralBasis& basis) {
   return "";
 }
 
+// What a frame's buffers need, for the out-of-memory message.
+double film_gigabytes(int width, int height, const SpectralBasis* basis, const RenderSettings& settings) {
+  double per_pixel = 20.0 + 16.0;  // sums (RGB, coverage, count) and the RGBA result
+  if (basis && settings.hybrid_passes) per_pixel += 16.0 + 28.0;
+  if (basis && (settings.spectrum_output || !settings.spectral_exr_path.empty())) {
+    per_pixel += 4.0 * double(basis->film_size() + basis->film_wavelengths_nm().size());
+  }
+  return per_pixel * double(width) * double(height) / double(1 << 30);
+}
+
+// Memory this process may still take: Linux's MemAvailable, and what an address-space limit
+// (ulimit -v) leaves. Infinity where neither can be read.
+double available_bytes() {
+  double available = std::numeric_limits<double>::infinity();
+  if (std::FILE* meminfo = std::fopen("/proc/meminfo", "r")) {
+    char line[256];
+    while (std::fgets(line, sizeof(line), meminfo)) {
+      unsigned long long kib = 0;
+      if (std::sscanf(line, "MemAvailable: %llu kB", &kib) == 1) available = double(kib) * 1024.0;
+    }
+    std::fclose(meminfo);
+  }
+  rlimit limit{};
+  if (getrlimit(RLIMIT_AS, &limit) == 0 && limit.rlim_cur != RLIM_INFINITY) {
+    double used = 0.0;
+    if (std::FILE* statm = std::fopen("/proc/self/statm", "r")) {
+      unsigned long long pages = 0;
+      if (std::fscanf(statm, "%llu", &pages) == 1) used = double(pages) * double(sysconf(_SC_PAGESIZE));
+      std::fclose(statm);
+    }
+    available = std::min(available, double(limit.rlim_cur) - used);
+  }
+  return available;
+}
+
+// std::bad_alloc with a message that names the cause (pybind11 maps it to MemoryError).
+class FrameTooLarge : public std::bad_alloc {
+ public:
+  explicit FrameTooLarge(std::string message) : message_(std::move(message)) {}
+  const char* what() const noexcept override { return message_.c_str(); }
+
+ private:
+  std::string message_;
+};
+
 }  // namespace
 
 RenderResult render(Scene& scene, const RenderSettings& requested, const RenderCallbacks& callbacks) {
-  if (requested.samples < 1) throw InputError("render: samples must be at least 1");
-  if (requested.max_depth < 0) throw InputError("render: max depth must not be negative");
-  if (requested.tile_size < 1) throw InputError("render: tile size must be at least 1");
+  // The concurrency contract (render/scene.h): no edit and no second render until this returns.
+  const Scene::RenderScope scope(scene, "render");
+  if (requested.samples < 1 || requested.samples > limits::kMaxSamples) {
+    throw InputError("render settings: 'samples' must be within 1 to " + std::to_string(limits::kMaxSamples));
+  }
+  if (requested.max_depth < 0 || requested.max_depth > limits::kMaxDepth) {
+    throw InputError("render settings: 'max_depth' must be within 0 to " + std::to_string(limits::kMaxDepth));
+  }
+  if (requested.tile_size < 1) throw InputError("render settings: 'tile_size' must be at least 1");
+  if (requested.threads < 0) throw InputError("render settings: 'threads' must not be negative (0 = all cores)");
+  scene.check_meshes();  // the borrowed index arrays may have changed since add_mesh
   if (!scene.prepared()) scene.prepare();
   const auto setup_start = std::chrono::steady_clock::now();
   scene.prepare_shading(requested);
 
-  // "auto" becomes the cheapest representation that meets its tolerance on this scene.
   RenderSettings settings = requested;
+  std::vector<std::string> warnings;
+  if (settings.max_depth > limits::kMaxRecursionDepth) {
+    warnings.push_back("max_depth " + std::to_string(settings.max_depth) + " is more than this integrator follows; " +
+                       "specular paths stop after " + std::to_string(limits::kMaxRecursionDepth) + " bounces");
+    settings.max_depth = limits::kMaxRecursionDepth;
+  }
+  // "auto" becomes the cheapest representation that meets its tolerance on this scene.
   std::string auto_reason;
   if (settings.spectral.representation == SpectralRepresentation::Auto) {
     if (render_needs_spectral_basis(scene, settings)) {
@@ -111,16 +221,39 @@ RenderResult render(Scene& scene, const RenderSettings& requested, const RenderC
     spectral_scene = std::make_unique<SpectralScene>(scene, settings);
   }
   const SpectralBasis* basis = spectral_scene && spectral_scene->has_basis() ? &spectral_scene->basis() : nullptr;
+  if (spectral_scene && spectral_scene->dropped_spikes() > 0) {
+    warnings.push_back("composite: the " + std::to_string(spectral_scene->dropped_spikes()) +
+                       " weakest emission lines of the lights are left out (at most 'max_spikes' = " +
+                       std::to_string(settings.spectral.max_spikes) + " and " +
+                       std::to_string(kMaxSpectralSamples - 2 * settings.spectral.fourier_terms) + " fit the basis)");
+  }
   const double setup_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - setup_start).count();
 
   const Camera& camera = scene.camera();
   RenderResult result;
   result.width = camera.width();
   result.height = camera.height();
-  Film film(result.width, result.height, basis, settings.hybrid_passes,
-            settings.spectrum_output || !settings.spectral_exr_path.empty());
+  const TileGrid tiles = make_tiles(result.width, result.height, settings);
+  auto out_of_memory = [&] {
+    char gigabytes[32];
+    std::snprintf(gigabytes, sizeof(gigabytes), "%.1f", film_gigabytes(result.width, result.height, basis, settings));
+    return FrameTooLarge("render: not enough memory for the " + std::to_string(result.width) + " x " +
+                         std::to_string(result.height) + " frame ('resolution_x', 'resolution_y'; its buffers need about " +
+                         gigabytes + " GiB): lower the resolution, or turn off the spectrum output and hybrid passes");
+  };
+  // A frame that cannot fit fails now, with its size, instead of after paging in gigabytes.
+  if (film_gigabytes(result.width, result.height, basis, settings) * double(1 << 30) > available_bytes()) throw out_of_memory();
+  std::unique_ptr<Film> film_storage;
+  try {
+    film_storage = std::make_unique<Film>(result.width, result.height, basis, settings.hybrid_passes,
+                                          settings.spectrum_output || !settings.spectral_exr_path.empty());
+  } catch (const std::bad_alloc&) {
+    throw out_of_memory();
+  } catch (const std::length_error&) {
+    throw out_of_memory();
+  }
+  Film& film = *film_storage;
   Integrator integrator(scene, settings, spectral_scene.get());
-  const std::vector<Tile> tiles = make_tiles(result.width, result.height, settings);
 
   std::atomic<bool> cancel{false};
   std::atomic<int> done{0};
@@ -128,15 +261,19 @@ RenderResult render(Scene& scene, const RenderSettings& requested, const RenderC
   std::condition_variable finished_cv;
   bool finished = false;
   RenderStats stats;
+  SampleTally tally;
   std::exception_ptr failure;
-  const int total = int(tiles.size());
+  const int total = int(tiles.count());  // at most limits::kMaxPixels
 
   // Preparation (BVH, spectral tables) cannot be interrupted; ask once after it, before any
-  // tile, so a Ctrl-C during a long BVH build stops right there.
+  // tile, so a Ctrl-C during a long BVH build stops right there. A callback that throws (a
+  // Python KeyboardInterrupt included) ends the render with its own exception.
   if (callbacks.cancel && callbacks.cancel()) cancel.store(true);
   if (callbacks.progress) callbacks.progress(0, total);
 
-  const int threads = settings.threads > 0 ? settings.threads : tbb::this_task_arena::max_concurrency();
+  // More threads than the process may run only cost memory (and 10^5 of them exhaust it).
+  const int available = std::max(1, tbb::this_task_arena::max_concurrency());
+  const int threads = settings.threads > 0 ? std::min(settings.threads, available) : available;
   const auto start = std::chrono::steady_clock::now();
   // The tiles run on a separate thread inside an arena sized by the thread setting; this
   // thread only reports progress and polls for cancellation.
@@ -144,21 +281,23 @@ RenderResult render(Scene& scene, const RenderSettings& requested, const RenderC
     try {
       tbb::task_arena arena(threads);
       arena.execute([&] {
-        tbb::parallel_for(size_t(0), tiles.size(), [&](size_t i) {
-          if (cancel.load(std::memory_order_relaxed)) return;  // checked once per tile
+        tbb::parallel_for(int64_t(0), tiles.count(), [&](int64_t i) {
+          if (cancel.load(std::memory_order_relaxed)) return;  // and inside the tile, per row
           RayCounters counters;
-          uint64_t dropped = 0;
-          render_tile(tiles[i], scene, integrator, settings, spectral_scene.get(), film, counters, dropped);
+          SampleTally tile_tally;
+          render_tile(tiles.at(i), scene, integrator, settings, spectral_scene.get(), film, counters, tile_tally, cancel);
           {
             std::lock_guard<std::mutex> lock(mutex);
             stats.rays += counters;
-            stats.dropped_samples += dropped;
+            tally.dropped += tile_tally.dropped;
+            tally.clamped += tile_tally.clamped;
           }
           done.fetch_add(1, std::memory_order_relaxed);
         });
       });
     } catch (...) {
       failure = std::current_exception();
+      cancel.store(true);
     }
     std::lock_guard<std::mutex> lock(mutex);
     finished = true;
@@ -189,9 +328,28 @@ RenderResult render(Scene& scene, const RenderSettings& requested, const RenderC
   stats.spectral_setup_seconds = setup_seconds;
   stats.threads = threads;
   stats.tiles = total;
+  stats.dropped_samples = tally.dropped;
+  stats.clamped_samples = tally.clamped;
+  if (tally.dropped > 0) {
+    warnings.push_back(std::to_string(tally.dropped) + " samples were not finite (NaN or Inf) and were dropped (rendered black)");
+  }
+  if (tally.clamped > 0) {
+    warnings.push_back(std::to_string(tally.clamped) + " samples were brighter than " +
+                       std::to_string(limits::kMaxSampleValue) + " and were clamped to it");
+  }
+  if (stats.rays.truncated > 0) {
+    warnings.push_back(std::to_string(stats.rays.truncated) + " ray branches were cut: a camera sample may trace at most " +
+                       std::to_string(limits::kMaxRaysPerCameraSample) + " rays (glass inside glass splits every bounce)");
+  }
   result.stats = stats;
   result.cancelled = cancel.load();
-  result.passes = film.resolve(settings.transparent, settings.rows_bottom_up);
+  try {
+    result.passes = film.resolve(settings.transparent, settings.rows_bottom_up);
+  } catch (const std::bad_alloc&) {
+    throw out_of_memory();
+  } catch (const std::length_error&) {
+    throw out_of_memory();
+  }
   if (basis) {
     if (!result.passes.spectrum.empty()) result.film_wavelengths_nm = basis->film_wavelengths_nm();
     result.spectral_description = auto_reason.empty() ? describe(*basis) : auto_reason;
@@ -202,6 +360,7 @@ RenderResult render(Scene& scene, const RenderSettings& requested, const RenderC
     write_spectral_exr(settings.spectral_exr_path, result.width, result.height, result.passes.combined,
                        result.passes.spectrum, result.film_wavelengths_nm, settings.rows_bottom_up);
   }
+  result.warnings = std::move(warnings);
   return result;
 }
 

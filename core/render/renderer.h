@@ -25,6 +25,7 @@ struct RenderStats {
   double render_seconds = 0.0;
   RayCounters rays;
   uint64_t dropped_samples = 0;  // non-finite radiance samples discarded
+  uint64_t clamped_samples = 0;  // samples above limits::kMaxSampleValue, scaled down to it
   int threads = 0;
   int tiles = 0;
 };
@@ -36,10 +37,15 @@ struct RenderResult {
   std::string spectral_description;      // what the spectral part was, for the stats line
   RenderStats stats;
   bool cancelled = false;
+  // What the render changed or left out, for the user: clamped settings, dropped or clamped
+  // samples, cut paths, spikes beyond the composite basis.
+  std::vector<std::string> warnings;
 };
 
 // Prepares the scene (BVH) if needed and renders it. Throws InputError for scenes that cannot
-// be rendered (no camera, invalid settings).
+// be rendered (no camera, invalid settings), BusyError while the scene renders already (the
+// scene is locked for the whole call: render/scene.h), std::bad_alloc naming the frame size when
+// its buffers do not fit, and whatever a callback throws (after the tiles have stopped).
 RenderResult render(Scene& scene, const RenderSettings& settings, const RenderCallbacks& callbacks = {});
 
 }  // namespace morpho

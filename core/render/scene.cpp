@@ -1,9 +1,11 @@
 #include "render/scene.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
 #include "base/error.h"
+#include "base/limits.h"
 #include "color/colorimetry.h"
 #include "render/render_mode.h"
 
@@ -13,7 +15,7 @@ namespace {
 bool transform_is_finite(const Transform& t) {
   for (auto& row : t.m)
     for (float v : row)
-      if (!std::isfinite(v)) return false;
+      if (!(std::abs(v) <= limits::kMaxCoordinate)) return false;
   return true;
 }
 
@@ -24,7 +26,7 @@ bool normal_matrix_of(const Transform& t, float out[3][3]) {
   const float c01 = m[1][2] * m[2][0] - m[1][0] * m[2][2];
   const float c02 = m[1][0] * m[2][1] - m[1][1] * m[2][0];
   const float det = m[0][0] * c00 + m[0][1] * c01 + m[0][2] * c02;
-  if (!(std::abs(det) > 1e-30f)) return false;
+  if (!(std::abs(det) > limits::kMinInstanceDeterminant)) return false;
   const float inv = 1.0f / det;
   // (M^-1)^T = cofactor(M) / det
   out[0][0] = c00 * inv;
@@ -36,6 +38,9 @@ bool normal_matrix_of(const Transform& t, float out[3][3]) {
   out[2][0] = (m[0][1] * m[1][2] - m[0][2] * m[1][1]) * inv;
   out[2][1] = (m[0][2] * m[1][0] - m[0][0] * m[1][2]) * inv;
   out[2][2] = (m[0][0] * m[1][1] - m[0][1] * m[1][0]) * inv;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c)
+      if (!std::isfinite(out[r][c])) return false;
   return true;
 }
 
@@ -44,13 +49,43 @@ bool normal_matrix_of(const Transform& t, float out[3][3]) {
 Scene::Scene() : default_material_(default_material()) {}
 Scene::~Scene() = default;
 
+Scene::RenderScope::RenderScope(Scene& scene, const char* what) : scene_(scene) {
+  const std::lock_guard<std::mutex> lock(scene.mutex_);
+  if (scene.rendering_) {
+    throw BusyError(std::string(what) + ": the scene is already rendering (render() or benchmark_rays() on another "
+                    "thread, or called from a progress callback); one render at a time per Scene");
+  }
+  scene.rendering_ = true;
+}
+
+Scene::RenderScope::~RenderScope() {
+  const std::lock_guard<std::mutex> lock(scene_.mutex_);
+  scene_.rendering_ = false;
+}
+
+bool Scene::rendering() const {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  return rendering_;
+}
+
+std::unique_lock<std::mutex> Scene::edit(const char* what) {
+  std::unique_lock<std::mutex> lock(mutex_);
+  if (rendering_) {
+    throw BusyError(std::string(what) + ": the scene is rendering (on another thread, or this is its progress or cancel "
+                    "callback); edit it after render() returns");
+  }
+  return lock;
+}
+
 uint32_t Scene::add_mesh(std::string name, const MeshArrays& arrays) {
+  const auto lock = edit("add_mesh");
   invalidate();
   meshes_.push_back(std::make_unique<TriangleMesh>(std::move(name), arrays));
   return uint32_t(meshes_.size() - 1);
 }
 
 uint32_t Scene::add_instance(const InstanceDesc& desc) {
+  const auto lock = edit("add_instance");
   if (desc.mesh >= meshes_.size()) {
     throw InputError("instance: mesh id " + std::to_string(desc.mesh) + " does not exist (" +
                      std::to_string(meshes_.size()) + " meshes)");
@@ -67,6 +102,7 @@ uint32_t Scene::add_instance(const InstanceDesc& desc) {
 }
 
 uint32_t Scene::add_material(Material material) {
+  const auto lock = edit("add_material");
   invalidate();
   material.finalize();
   materials_.push_back(std::make_unique<Material>(std::move(material)));
@@ -74,6 +110,7 @@ uint32_t Scene::add_material(Material material) {
 }
 
 int Scene::add_spectrum(const DenseSpectrum& spectrum) {
+  const auto lock = edit("add_spectrum");
   for (int i = 0; i < DenseSpectrum::size(); ++i) {
     if (!std::isfinite(spectrum[i]) || spectrum[i] < 0.0f) throw InputError("spectra must be finite and non-negative");
   }
@@ -83,31 +120,40 @@ int Scene::add_spectrum(const DenseSpectrum& spectrum) {
 }
 
 int Scene::add_film(ThinFilm film) {
+  const auto lock = edit("add_film");
   invalidate();
   films_.push_back(std::move(film));
   return int(films_.size() - 1);
 }
 
 int Scene::add_dispersion(RefractiveIndex index) {
+  const auto lock = edit("add_dispersion");
   invalidate();
   dispersions_.push_back(std::move(index));
   return int(dispersions_.size() - 1);
 }
 
 void Scene::add_light(const LightDesc& desc) {
+  Light light(desc);  // validates before taking the lock
+  const auto lock = edit("add_light");
   invalidate();
-  lights_.emplace_back(desc);
+  lights_.push_back(std::move(light));
 }
 
 void Scene::set_world(const WorldDesc& desc) {
-  if (!desc.color.is_finite() || !std::isfinite(desc.strength)) throw InputError("world: colour and strength must be finite");
+  const auto lock = edit("set_world");
+  if (!desc.color.is_finite() || !std::isfinite(desc.strength)) throw InputError("world: 'color' and 'strength' must be finite");
+  if (!(desc.color.max_component() * double(desc.strength) <= limits::kMaxEmission) || desc.strength < 0.0f ||
+      desc.color.r < 0.0f || desc.color.g < 0.0f || desc.color.b < 0.0f) {
+    throw InputError("world: 'color' x 'strength' must be non-negative and at most 1e20");
+  }
   invalidate();
   world_ = desc;
   world_spectrum_.reset();
   if (desc.spectrum) {
     const float luminance = xyz_from_emission(*desc.spectrum).y;
-    if (!(luminance > 0.0f) || desc.spectrum->min_value() < 0.0f) {
-      throw InputError("world: its spectrum must be non-negative with a visible (non-zero) luminance");
+    if (!(luminance > 0.0f) || !std::isfinite(luminance) || desc.spectrum->min_value() < 0.0f) {
+      throw InputError("world: its 'spectrum' must be non-negative with a visible (non-zero) luminance");
     }
     world_spectrum_ = *desc.spectrum * (desc.strength / luminance);
   }
@@ -146,14 +192,38 @@ void Scene::prepare_shading(const RenderSettings& settings) {
 
 void Scene::set_camera(const CameraDesc& desc) {
   Camera validated(desc);  // throws on invalid parameters now, not at render time
+  const auto lock = edit("set_camera");
   invalidate();
   camera_desc_ = desc;
 }
 
 size_t Scene::num_triangles() const {
   size_t n = 0;
-  for (const PreparedInstance& inst : prepared_instances_) n += inst.mesh->num_triangles();
+  for (const PreparedInstance& inst : prepared_instances_)
+    if (inst.mesh) n += inst.mesh->num_triangles();  // skipped instances have no mesh
   return n;
+}
+
+void Scene::check_meshes() const {
+  for (const auto& mesh : meshes_) mesh->check_indices();
+}
+
+std::string Scene::instance_problem(const InstanceDesc& desc, float normal_matrix[3][3]) const {
+  if (!transform_is_finite(desc.world_from_object)) return "has a non-finite matrix (NaN, Inf or beyond +-1e12)";
+  if (!normal_matrix_of(desc.world_from_object, normal_matrix)) return "has a zero-scale (singular) matrix";
+  // Embree transforms every ray into the instance: its world bounds must stay within range.
+  const MeshValidation& v = meshes_[desc.mesh]->validation();
+  if (!v.has_bounds) return "";
+  for (int corner = 0; corner < 8; ++corner) {
+    const Vec3 p((corner & 1) ? v.bounds_max.x : v.bounds_min.x, (corner & 2) ? v.bounds_max.y : v.bounds_min.y,
+                 (corner & 4) ? v.bounds_max.z : v.bounds_min.z);
+    const Vec3 w = desc.world_from_object.point(p);
+    if (!(std::abs(w.x) <= limits::kMaxCoordinate && std::abs(w.y) <= limits::kMaxCoordinate &&
+          std::abs(w.z) <= limits::kMaxCoordinate)) {
+      return "is placed or scaled beyond +-1e12";
+    }
+  }
+  return "";
 }
 
 void Scene::prepare() {
@@ -168,9 +238,9 @@ void Scene::prepare() {
     inst.world_from_object = desc.world_from_object;
     inst.object_id = desc.object_id;
     inst.terminator_offset = clamp(desc.terminator_offset, 0.0f, 1.0f);
-    // Instances with a non-finite or singular matrix cannot be shaded; they are left out and
-    // reported by warnings().
-    const bool usable = transform_is_finite(desc.world_from_object) && normal_matrix_of(desc.world_from_object, inst.normal_matrix);
+    // Instances with a non-finite or singular matrix (Blender's scale 0), or placed beyond the
+    // coordinate limit, cannot be traced or shaded; they are left out and reported by warnings().
+    const bool usable = instance_problem(desc, inst.normal_matrix).empty();
     if (!usable) inst.mesh = nullptr;
     for (int32_t id : desc.materials) inst.slot_materials.push_back(id >= 0 ? materials_[id].get() : &default_material_);
     if (inst.slot_materials.empty()) inst.slot_materials.push_back(&default_material_);
@@ -187,6 +257,7 @@ void Scene::prepare() {
 }
 
 std::vector<std::string> Scene::warnings() const {
+  const std::lock_guard<std::mutex> lock(mutex_);
   std::vector<std::string> out;
   for (const auto& mesh : meshes_) {
     const MeshValidation& v = mesh->validation();
@@ -196,16 +267,28 @@ std::vector<std::string> Scene::warnings() const {
     if (v.nonfinite_triangles)
       out.push_back("mesh '" + mesh->name() + "': " + std::to_string(v.nonfinite_triangles) +
                     " triangles with NaN/Inf vertices are skipped");
+    if (v.huge_triangles)
+      out.push_back("mesh '" + mesh->name() + "': " + std::to_string(v.huge_triangles) +
+                    " triangles with vertices beyond +-1e12 are skipped");
     if (v.nonfinite_normals)
       out.push_back("mesh '" + mesh->name() + "': " + std::to_string(v.nonfinite_normals) +
                     " triangles have NaN/Inf normals; their geometric normal is used");
   }
   for (size_t i = 0; i < instance_descs_.size(); ++i) {
+    const InstanceDesc& desc = instance_descs_[i];
+    const std::string who = (desc.name.empty() ? "instance " + std::to_string(i) : "object '" + desc.name + "'") +
+                            " (mesh '" + meshes_[desc.mesh]->name() + "')";
     float nm[3][3];
-    if (!transform_is_finite(instance_descs_[i].world_from_object) || !normal_matrix_of(instance_descs_[i].world_from_object, nm)) {
-      const std::string& name = instance_descs_[i].name;
-      out.push_back((name.empty() ? "instance " + std::to_string(i) : "object '" + name + "'") + " (mesh '" +
-                    meshes_[instance_descs_[i].mesh]->name() + "') has a non-finite or zero-scale matrix and is skipped");
+    const std::string problem = instance_problem(desc, nm);
+    if (!problem.empty()) {
+      out.push_back(who + " " + problem + " and is skipped");
+      continue;
+    }
+    const uint32_t slots = uint32_t(std::max<size_t>(desc.materials.size(), 1));
+    const uint32_t used = meshes_[desc.mesh]->validation().max_material_index;
+    if (used >= slots) {
+      out.push_back(who + ": triangles use material slot " + std::to_string(used) + " but the object has " +
+                    std::to_string(slots) + " slot(s); they use the last slot, as in Blender");
     }
   }
   bool emissive = false;

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
@@ -46,8 +47,9 @@ struct PreparedInstance {
   std::vector<const Material*> slot_materials;
   int32_t object_id = 0;
   float terminator_offset = 0.1f;
+  // A triangle's slot beyond the object's slots uses the last one, as Blender clamps it.
   const Material* material(uint32_t slot) const {
-    return slot < slot_materials.size() ? slot_materials[slot] : slot_materials.front();
+    return slot < slot_materials.size() ? slot_materials[slot] : slot_materials.back();
   }
   Vec3 normal_to_world(Vec3 n) const {
     return {normal_matrix[0][0] * n.x + normal_matrix[0][1] * n.y + normal_matrix[0][2] * n.z,
@@ -56,10 +58,28 @@ struct PreparedInstance {
   }
 };
 
+// Concurrency contract: a Scene is locked while it renders. Between Scene::RenderScope's
+// construction and destruction (render(), benchmark_rays) every add_* / set_* and a second
+// RenderScope throw BusyError at once, from any thread (a progress callback included); edits from
+// several threads while nothing renders are serialised. Nothing waits, so nothing deadlocks.
 class Scene {
  public:
   Scene();
   ~Scene();
+  Scene(const Scene&) = delete;
+  Scene& operator=(const Scene&) = delete;
+
+  class RenderScope {
+   public:
+    RenderScope(Scene& scene, const char* what);  // throws BusyError when the scene is rendering
+    ~RenderScope();
+    RenderScope(const RenderScope&) = delete;
+    RenderScope& operator=(const RenderScope&) = delete;
+
+   private:
+    Scene& scene_;
+  };
+  bool rendering() const;
 
   uint32_t add_mesh(std::string name, const MeshArrays& arrays);  // throws InputError
   uint32_t add_instance(const InstanceDesc& desc);                 // throws InputError
@@ -83,6 +103,8 @@ class Scene {
 
   // Problems that did not stop the render (degenerate triangles, missing camera, ...).
   std::vector<std::string> warnings() const;
+  // Checks what borrowed arrays may have changed since add_mesh (indices); throws InputError.
+  void check_meshes() const;
 
   const EmbreeScene& embree() const { return *embree_; }
   const Camera& camera() const { return *camera_; }
@@ -102,6 +124,13 @@ class Scene {
 
  private:
   void invalidate() { embree_.reset(); }
+  // Locks the scene for one edit; throws BusyError while it renders.
+  std::unique_lock<std::mutex> edit(const char* what);
+  // Why an instance cannot be rendered ("" when it can); fills its normal matrix.
+  std::string instance_problem(const InstanceDesc& desc, float normal_matrix[3][3]) const;
+
+  mutable std::mutex mutex_;
+  bool rendering_ = false;
 
   std::vector<std::unique_ptr<TriangleMesh>> meshes_;
   std::vector<InstanceDesc> instance_descs_;

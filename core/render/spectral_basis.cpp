@@ -54,7 +54,10 @@ SpectralBasis::SpectralBasis(const SpectralSettings& settings, std::vector<float
       if (settings.fourier_terms < 1 || settings.fourier_terms > 64) {
         throw InputError("the composite representation takes 1 to 64 background coefficients");
       }
-      if (int(spike_wavelengths_nm.size()) > settings.max_spikes) spike_wavelengths_nm.resize(size_t(std::max(0, settings.max_spikes)));
+      // At most max_spikes, and what the fixed capacity holds (2M + K evaluation wavelengths);
+      // SpectralScene keeps the strongest lines and says how many it dropped.
+      const int capacity = std::max(0, std::min(settings.max_spikes, kMaxSpectralSamples - 2 * settings.fourier_terms));
+      if (int(spike_wavelengths_nm.size()) > capacity) spike_wavelengths_nm.resize(size_t(capacity));
       // Q = 2M projection nodes: a least-squares fit of each reflectance's background rather
       // than an interpolation of M samples, which aliases fast oscillations (thick films).
       composite_ = std::make_unique<CompositeBasis>(settings.fourier_terms, spike_wavelengths_nm, settings.lambda_min_nm,

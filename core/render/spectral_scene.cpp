@@ -1,5 +1,6 @@
 #include "render/spectral_scene.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "base/error.h"
@@ -76,6 +77,20 @@ SpectralScene::SpectralScene(const Scene& scene, const RenderSettings& settings)
     const std::vector<float> w = detect_spikes(world_dense_, {}, lo, hi);
     spikes.insert(spikes.end(), w.begin(), w.end());
     spikes = merge_spike_wavelengths(std::move(spikes));
+    // More lines than the basis takes (max_spikes, and the fixed spectral capacity: the basis
+    // evaluates 2M + K wavelengths): keep the strongest lines of the lights and the world.
+    const int capacity = std::max(0, std::min(ss.max_spikes, kMaxSpectralSamples - 2 * ss.fourier_terms));
+    if (int(spikes.size()) > capacity) {
+      auto strength = [&](float w) {
+        float sum = world_dense_(w);
+        for (const DenseSpectrum& d : light_dense_) sum += d(w);
+        return sum;
+      };
+      std::stable_sort(spikes.begin(), spikes.end(), [&](float a, float b) { return strength(a) > strength(b); });
+      dropped_spikes_ = int(spikes.size()) - capacity;
+      spikes.resize(size_t(capacity));
+      std::sort(spikes.begin(), spikes.end());
+    }
   }
   basis_ = std::make_unique<SpectralBasis>(ss, std::move(spikes));
   const bool deterministic = !basis_->stochastic();

@@ -27,6 +27,9 @@ class SpectralScene {
 
   // False when the render does no spectral work (RGB modes, or hybrid without spectral elements).
   bool has_basis() const { return basis_ != nullptr; }
+  // Composite: emission lines of the lights beyond max_spikes (or the basis's capacity) that
+  // were left out, the weakest first; 0 otherwise. The renderer warns about them.
+  int dropped_spikes() const { return dropped_spikes_; }
   const SpectralBasis& basis() const { return *basis_; }
   const Scene& scene() const { return scene_; }
 
@@ -62,6 +65,7 @@ class SpectralScene {
   std::span<const Rgb> integration_weights() const { return integration_weights_; }
 
  private:
+  int dropped_spikes_ = 0;
   const Scene& scene_;
   std::unique_ptr<SpectralBasis> basis_;
   std::vector<DenseSpectrum> light_dense_;

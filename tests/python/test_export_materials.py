@@ -223,10 +223,12 @@ def test_non_finite_inputs_become_zero_with_a_warning():
     assert "not a finite number" in warnings[0]
 
 
-def test_negative_colours_are_clamped():
+def test_reflectances_are_clamped_to_0_1_with_a_warning_above_1():
+    # The core rejects a reflectance above 1 (RGB or spectral): Blender's colours are clamped.
     node = make_node("BSDF_DIFFUSE", {"Color": (-1.0, 0.5, 2.0, 1.0)})
-    elements, _ = elements_of(graph_with("D", D=node))
-    assert elements[0]["color"] == [0.0, 0.5, 2.0]
+    elements, warnings = elements_of(graph_with("D", D=node))
+    assert elements[0]["color"] == [0.0, 0.5, 1.0]
+    assert any("above 1" in w and "Color" in w for w in warnings), warnings
 
 
 def test_cyclic_graph_terminates_with_a_warning():

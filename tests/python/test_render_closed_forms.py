@@ -70,7 +70,11 @@ def test_padded_vertices_are_shared_not_copied():
         scene = morpho_core.Scene()
         v, t = quad_arrays(half=10.0, padded=True)
         scene.add_instance(scene.add_mesh("plane", v, t), np.eye(4), [])
-        v[:, 0] += move_after_adding  # the BVH is built at render time from this same memory
+        # The BVH is built at render time from this same memory. The view handed to add_mesh is
+        # read-only now (changing it is an error); its base array still writes the shared memory.
+        with pytest.raises(ValueError, match="read-only"):
+            v[0, 0] = 1.0
+        v.base[:4, 0] += move_after_adding
         scene.set_camera(top_down_camera(size=4))
         return scene.render({"samples": 1, "transparent": True})["combined"][2, 2, 3]
 
@@ -113,7 +117,8 @@ def test_a_raising_callback_stops_the_render_with_its_message():
     def boom(done, total):
         raise KeyError("from the callback")
 
-    with pytest.raises(RuntimeError, match="from the callback"):
+    # The callback's own exception, as raised (a KeyboardInterrupt stays one too).
+    with pytest.raises(KeyError, match="from the callback"):
         scene.render({"samples": 64}, progress=boom)
 
 

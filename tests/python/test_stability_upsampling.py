@@ -111,16 +111,14 @@ def test_a_bright_saturated_rgb_light_on_a_spectral_element_stays_in_bounds(upsa
     assert abs(red[0] - 10.0) < 10.0 * tolerance, red
 
 
-@pytest.mark.parametrize("upsampling", METHODS)
-def test_an_over_unit_albedo_is_kept_by_rgb_modes_and_clamped_by_spectral_mode(upsampling):
-    # Documented current behaviour (an open question, docs/STABILITY.md): RGB and hybrid keep an
-    # albedo of 1.5 as Cycles does (it reflects more than it receives); spectral mode upsamples it
-    # as a reflectance, clamped to 1, so switching modes changes the pixel by a third.
-    elements = [{"type": "diffuse", "color": [1.5, 0.2, 0.2]}]
-    kept = {m: plane(elements).render({"samples": 1, "mode": m, "upsampling": upsampling})["combined"][0, 0, 0] for m in ("rgb", "hybrid")}
-    spectral = plane(elements).render({"samples": 1, "mode": "spectral", "upsampling": upsampling})["combined"][0, 0, 0]
-    assert kept["rgb"] == pytest.approx(1.5, rel=1e-5) and kept["hybrid"] == pytest.approx(1.5, rel=1e-5)
-    assert spectral <= 1.0
+@pytest.mark.parametrize("color", [[1.5, 0.2, 0.2], [0.2, 0.2, 1.0001]])
+def test_an_over_unit_albedo_is_rejected_like_an_over_unit_spectral_reflectance(color):
+    # An RGB reflectance above 1 is rejected as a spectral one is (docs/STABILITY.md, open
+    # problem 4): every mode then renders the same material. The add-on clamps Blender's colours.
+    with pytest.raises(ValueError, match="'color' components must be within 0 to 1"):
+        plane([{"type": "diffuse", "color": color}])
+    with pytest.raises(ValueError, match="reflectance above 1"):
+        plane([{"type": "diffuse", "spectrum": {"kind": "constant", "value": max(color)}}])
 
 
 def test_negative_colours_are_rejected_by_the_scene():

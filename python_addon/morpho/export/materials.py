@@ -30,6 +30,12 @@ def _non_negative(rgb):
     return [max(c, 0.0) for c in rgb]
 
 
+def _reflectance(rgb):
+    """A reflectance colour within [0, 1]: the core rejects one above 1 (as it rejects a
+    spectral reflectance above 1); the converters warn where they clamp (_clamped_tint)."""
+    return [_clamp01(c) for c in rgb]
+
+
 def _lerp(a, b, t):
     return [x + (y - x) * t for x, y in zip(a, b)]
 
@@ -41,11 +47,11 @@ def _weighted(element, weight):
 
 
 def diffuse_element(color, weight):
-    return {"type": "diffuse", "color": _non_negative(color), "weight": weight}
+    return {"type": "diffuse", "color": _reflectance(color), "weight": weight}
 
 
 def glossy_element(color, roughness, fresnel, weight, ior=1.5):
-    element = {"type": "glossy", "color": _non_negative(color), "roughness": _clamp01(roughness),
+    element = {"type": "glossy", "color": _reflectance(color), "roughness": _clamp01(roughness),
                "fresnel": fresnel}
     if fresnel == "dielectric":
         element["ior"] = ior
@@ -53,11 +59,11 @@ def glossy_element(color, roughness, fresnel, weight, ior=1.5):
 
 
 def mirror_element(color, weight):
-    return _weighted({"type": "mirror", "color": _non_negative(color)}, weight)
+    return _weighted({"type": "mirror", "color": _reflectance(color)}, weight)
 
 
 def glass_element(color, ior, weight):
-    return _weighted({"type": "glass", "color": _non_negative(color), "ior": max(ior, 1e-5)}, weight)
+    return _weighted({"type": "glass", "color": _reflectance(color), "ior": max(ior, 1e-5)}, weight)
 
 
 def emission_element(color, strength):
@@ -72,10 +78,20 @@ def _spectral(element, spectrum):
     return element
 
 
+def _warn_above_one(graph, node, input_id, rgb):
+    if max(rgb) > 1.0:
+        graph.warn(f"node {graph.describe(node)}: {input_id} {max(rgb):g} is above 1 and is clamped to 1 "
+                   "(a surface cannot reflect more light than reaches it)")
+
+
 def _tint(graph, node):
     """(colour, spectrum or None) of a BSDF's Color input."""
     spectrum = linked_spectrum(graph, node, "Color")
-    return ([1.0, 1.0, 1.0] if spectrum else graph.color(node, "Color")), spectrum
+    if spectrum:
+        return [1.0, 1.0, 1.0], spectrum
+    color = graph.color(node, "Color")
+    _warn_above_one(graph, node, "Color", color)
+    return color, None
 
 
 def _warn_normal(graph, node, input_id="Normal"):
@@ -180,6 +196,8 @@ _PRINCIPLED_VALUES = ("Subsurface", "Metallic", "Specular", "Specular Tint", "Ro
 def _principled(graph, node, factor, depth):
     params = {key: graph.color(node, key) for key in _PRINCIPLED_COLORS}
     params.update({key: graph.value(node, key) for key in _PRINCIPLED_VALUES})
+    for key in ("Base Color", "Subsurface Color"):
+        _warn_above_one(graph, node, key, params[key])
     unsupported = [
         (params["Subsurface"] > WEIGHT_CUTOFF, "subsurface scattering is rendered as diffuse"),
         (params["Sheen"] > WEIGHT_CUTOFF, "sheen is not supported yet and is ignored"),
