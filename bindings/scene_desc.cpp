@@ -4,8 +4,10 @@
 #include <pybind11/stl.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 
 #include "base/limits.h"
 #include "color/colorimetry.h"
@@ -519,6 +521,18 @@ RenderSettings settings_from_dict(const py::handle& desc) {
   s.mode = d.with_key("mode", [&] { return render_mode_from_name(d.get_string("mode", "hybrid")); });
   s.upsampling = d.with_key("upsampling", [&] { return upsampling_method_from_name(d.get_string("upsampling", "jakob_hanika")); });
   s.spectral_exr_path = d.get_string("spectral_exr", "");
+  if (!s.spectral_exr_path.empty()) {
+    // Checked now, not after the render: an EXR file in a folder that exists.
+    const std::filesystem::path path(s.spectral_exr_path);
+    std::string extension = path.extension().string();
+    std::transform(extension.begin(), extension.end(), extension.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+    if (extension != ".exr") d.fail("spectral_exr", "must be a path ending in .exr (got '" + s.spectral_exr_path + "')");
+    std::error_code error;
+    const std::filesystem::path folder = path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
+    if (!std::filesystem::is_directory(folder, error)) {
+      d.fail("spectral_exr", "is in a folder that does not exist ('" + folder.string() + "')");
+    }
+  }
   s.spectrum_output = d.get_bool("spectrum", s.spectrum_output);
   s.hybrid_passes = d.get_bool("hybrid_passes", s.hybrid_passes);
   // The spectral settings are checked whether or not this scene does spectral work.

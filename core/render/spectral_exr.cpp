@@ -42,7 +42,7 @@ void write_spectral_exr(const std::string& path, int width, int height, std::spa
   auto out = OIIO::ImageOutput::create(path);
   if (!out || !out->open(path, spec) || !out->write_image(OIIO::TypeDesc::FLOAT, interleaved.data())) {
     const std::string error = out ? out->geterror() : OIIO::geterror();
-    throw InputError("spectral EXR: cannot write '" + path + "': " + error);
+    throw InputError("spectral EXR ('spectral_exr'): cannot write '" + path + "': " + error);
   }
   out->close();
 }

@@ -67,6 +67,11 @@ def odd_value(rng, kind="number"):
         return rng.choice(choices)
     if kind == "matrix":
         return odd_matrix(rng)
+    if kind == "index":  # a refractive index: number, complex, material name or n,k table
+        return rng.choice([(NAN, True), (INF, True), (-1.0, True), (complex(1, -1), True), (1e30, True), (0.0, True),
+                           ("unobtainium", True), ({}, True), ([1.5], True), (complex(2, 0.5), False), (1e-30, False),
+                           (999.0, False), ("water", False), ({"wavelengths_nm": [300.0, 900.0], "n": [1.4, 1.6]}, False),
+                           ({"wavelengths_nm": [500.0, 400.0], "n": [1, 1], "k": [0, 0]}, True)])
     if kind == "list":
         return rng.choice([(5, True), ("abc", True), ({}, True), ([], False), ([None], True), ([5], True)])
     if kind == "dict":
@@ -220,8 +225,18 @@ def base_parts(rng, flavour=None):
         rep = {"composite": "composite", "hero": "hero", "auto": "auto"}.get(flavour, "sampled")
         settings["spectral"] = {"representation": rep, "samples": rng.choice([4, 8, 16]), "fourier_terms": 8,
                                 "max_spikes": 8, "lambda_min_nm": 380.0, "lambda_max_nm": 780.0}
+    elif rng.random() < 0.3:
+        # Spectral settings are validated whether or not the scene does spectral work.
+        settings["spectral"] = {"representation": rng.choice(["sampled", "hero", "composite", "auto"]), "samples": 8,
+                                "lambda_min_nm": 400.0, "lambda_max_nm": 700.0, "tolerance": 0.5, "film_samples_per_bin": 1}
     if rng.random() < 0.2:
         settings["mode"] = rng.choice(["rgb", "rgb_integrated", "hybrid", "spectral"])
+    if rng.random() < 0.15:
+        settings["region"] = [1, 1, 4, 4]
+    if rng.random() < 0.05:
+        settings["spectral_exr"] = os.path.join(tempfile.gettempdir(), f"morpho_fuzz_{os.getpid()}.exr")
+    if rng.random() < 0.1:
+        settings.update(rows_bottom_up=True, world_lighting=rng.random() < 0.5, hybrid_passes=True, spectrum=True)
     camera = {"type": rng.choice(["PERSP", "ORTHO"]), "matrix": look_down(6.0), "lens": 35.0, "sensor_width": 36.0,
               "sensor_height": 24.0, "sensor_fit": "AUTO", "ortho_scale": 8.0, "shift_x": 0.0, "shift_y": 0.0,
               "clip_start": 0.1, "clip_end": 100.0, "resolution_x": rng.choice([6, 9, 12]), "resolution_y": rng.choice([5, 8, 10]),
@@ -260,8 +275,15 @@ def build(core, parts):
     return scene
 
 
+def deadline(seconds):
+    """A cancel callback: valid but slow inputs (10^5 samples) stop after `seconds`."""
+    start = time.monotonic()
+    return lambda: time.monotonic() - start > seconds
+
+
 def render(core, parts, **callbacks):
     scene = build(core, parts)
+    callbacks.setdefault("cancel", deadline(3.0))
     result = scene.render(parts["settings"], **callbacks)
     result["scene_warnings"] = scene.warnings()
     return result
@@ -279,6 +301,7 @@ KEY_KINDS = {
     "color": "color", "rgb": "color", "matrix": "matrix",
     "elements": "list", "parts": "list", "layers": "list", "wavelengths_nm": "list", "values": "list", "region": "list",
     "spectral": "dict", "spectrum": "dict", "reflectance": "dict",
+    "n": "index", "substrate": "index", "ambient": "index",
 }
 
 
@@ -370,7 +393,7 @@ def _mutate_parts(rng, parts, section):
     if op < 0.25:
         del node[key]
         return "either", (key,), (), path
-    kind = KEY_KINDS.get(key, "number")
+    kind = "bool" if (section, key) == ("settings", "spectrum") else KEY_KINDS.get(key, "number")
     value, certain = odd_value(rng, kind)
     node[key] = value
     if kind == "number":
@@ -977,6 +1000,9 @@ def extreme_case(rng):
         parts = base_parts(rng, "spectral")
         parts["settings"]["spectral"].update(samples=rng.choice([1, 416]), lambda_min_nm=rng.choice([360.0, 500.0]),
                                              lambda_max_nm=rng.choice([501.0, 830.0]))
+        if rng.random() < 0.3:
+            parts["settings"]["spectral"].update(lambda_min_nm=500.0, lambda_max_nm=500.0001)
+            return Case("extreme", "a 0.0001 nm spectral range", lambda core: render(core, parts), "reject", ("lambda_max_nm",))
     elif roll == 7:
         parts = base_parts(rng, "hero")
         parts["settings"]["spectral"]["samples"] = rng.choice([1, 64])
