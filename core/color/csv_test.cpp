@@ -7,6 +7,7 @@
 #include <string>
 
 #include "base/error.h"
+#include "base/limits.h"
 #include "color/embedded_data.h"
 
 namespace morpho {
@@ -116,6 +117,36 @@ TEST(Csv, EveryEmbeddedDataFileParses) {
     EXPECT_GE(t.rows.size(), 29u) << file.name;
   }
   EXPECT_THROW(embedded_data_text("no_such_file.csv"), InputError);
+}
+
+// Issue 13: unclear messages ("empty file" for a directory, '' for non-UTF-8) and no size limit.
+TEST(Csv, NamesDirectoriesDevicesNulPathsNonUtf8AndOversizedFiles) {
+  auto message = [](const std::string& path) {
+    try {
+      read_csv_file(path);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(message(::testing::TempDir()).find("it is a directory"), std::string::npos);
+  EXPECT_NE(message("/dev/zero").find("not a regular file"), std::string::npos);
+  EXPECT_NE(message(std::string("/tmp/a\0b.csv", 12)).find("NUL character"), std::string::npos);
+  const std::string latin1 = ::testing::TempDir() + "morpho_latin1.csv";
+  {
+    std::ofstream f(latin1, std::ios::binary);
+    f << "wavelength_nm,valeur\n400,1\n# \xe9t\xe9\n500,2\n";
+  }
+  EXPECT_NE(message(latin1).find(":3: not UTF-8 text (byte 0xe9)"), std::string::npos) << message(latin1);
+  const std::string huge = ::testing::TempDir() + "morpho_huge.csv";
+  {
+    std::ofstream f(huge, std::ios::binary);
+    f.seekp(limits::kMaxCsvBytes + 1);
+    f.put('\n');
+  }
+  EXPECT_NE(message(huge).find("larger than 64 MiB"), std::string::npos) << message(huge);
+  std::remove(latin1.c_str());
+  std::remove(huge.c_str());
 }
 
 }  // namespace

@@ -3,9 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
+#include <vector>
 
 #include "base/error.h"
 #include "color/illuminant.h"
+#include "color/spectrum_dense.h"
 
 namespace morpho {
 namespace {
@@ -70,6 +73,15 @@ TEST(SpikeDetection, RejectsBadOptions) {
   bad.nodes_per_spike = 3;
   EXPECT_THROW(decompose_spikes(DenseSpectrum(1.0f), 380, 780, bad), InputError);
   EXPECT_THROW(decompose_spikes(DenseSpectrum(1.0f), 700, 400), InputError);
+}
+
+// Issue 13: a spectrum with NaN (an overflowed tabulated light) looped forever here.
+TEST(SpikeDetection, ANonFiniteSpectrumTerminates) {
+  std::vector<float> values(DenseSpectrum::size(), 1.0f);
+  values[200] = std::numeric_limits<float>::infinity();
+  values[201] = std::nanf("");
+  const DenseSpectrum spd(values);
+  EXPECT_NO_THROW(detect_spikes(spd, {}, 380, 780));
 }
 
 }  // namespace

@@ -22,6 +22,7 @@ if(MORPHO_BUILD_TESTS)
     light_test.cpp
     material_test.cpp
     renderer_test.cpp
+    scene_test.cpp
     spectral_exr_test.cpp
     spectral_sample_test.cpp
   )

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "base/error.h"
+#include "base/limits.h"
 
 namespace morpho {
 namespace {
@@ -112,6 +113,37 @@ TEST(Camera, RejectsZeroResolutionAndBadClipping) {
   d = perspective(10, 10);
   d.clip_end = d.clip_start;
   EXPECT_THROW(Camera{d}, InputError);
+}
+
+// Issue 13: a matrix or a lens/sensor pair that makes rays Embree rejects aborted inside it.
+TEST(Camera, RejectsMatricesAndViewPlanesThatGiveInvalidRays) {
+  CameraDesc d = perspective(8, 8);
+  d.world_from_camera.m[0][3] = std::nanf("");
+  EXPECT_THROW(Camera{d}, InputError);
+  d = perspective(8, 8);
+  d.world_from_camera.m[0][3] = 1e30f;  // a ray origin beyond Embree's range
+  EXPECT_THROW(Camera{d}, InputError);
+  d = perspective(8, 8);
+  for (auto& row : d.world_from_camera.m) row[0] = row[1] = row[2] = 0.0f;  // scale 0: no view direction
+  EXPECT_THROW(Camera{d}, InputError);
+  d = perspective(8, 8);
+  d.sensor_width_mm = 0.0f;
+  EXPECT_THROW(Camera{d}, InputError);
+  d = perspective(8, 8);
+  d.lens_mm = 1e-30f;
+  d.sensor_width_mm = 1e30f;  // the view plane overflows
+  EXPECT_THROW(Camera{d}, InputError);
+}
+
+TEST(Camera, RejectsFramesBeyondThePixelLimit) {
+  CameraDesc d = perspective(limits::kMaxResolution, limits::kMaxResolution / 2);  // 2^31 pixels
+  try {
+    Camera{d};
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("lower the resolution"), std::string::npos) << e.what();
+  }
+  EXPECT_NO_THROW(Camera{perspective(16384, 16384)});  // 2^28: the largest frame
 }
 
 }  // namespace

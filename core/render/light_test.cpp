@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "base/error.h"
 #include "render/sampling.h"
 
 namespace morpho {
@@ -113,6 +114,24 @@ TEST(Light, DiskHasThePiOverFourArea) {
   d.world_from_light = at({0, 0, 20});
   // Far away the disk is a point source of intensity L * A = P / 4 on its axis.
   EXPECT_NEAR(irradiance(Light(d), {0, 0, 0}, {0, 0, 1}), 10.0f / 4.0f / 400.0f, 1e-3f * 10.0f / 1600.0f);
+}
+
+// Issue 13: a light without a direction, or one whose premultiplied radiance overflows.
+TEST(Light, RejectsAZeroAxisNonFiniteMatricesAndOverflowingRadiance) {
+  LightDesc sun;
+  sun.type = LightType::Sun;
+  sun.world_from_light.m[2][2] = 0.0f;  // -Z scaled to 0: no direction
+  EXPECT_THROW(Light{sun}, InputError);
+  LightDesc point;
+  point.world_from_light.m[2][2] = 0.0f;
+  EXPECT_NO_THROW(Light{point});  // a point light needs no direction
+  point.world_from_light.m[0][3] = std::nanf("");
+  EXPECT_THROW(Light{point}, InputError);
+  LightDesc bright;
+  bright.type = LightType::Sun;
+  bright.energy = 1e19f;
+  bright.color = Rgb(100.0f);  // 1e21 > limits::kMaxEmission
+  EXPECT_THROW(Light{bright}, InputError);
 }
 
 }  // namespace

@@ -1,10 +1,13 @@
 #include "render/renderer.h"
 
 #include <gtest/gtest.h>
+#include <tbb/task_arena.h>
 
+#include <chrono>
 #include <cmath>
 
 #include "base/error.h"
+#include "base/limits.h"
 
 namespace morpho {
 namespace {
@@ -140,6 +143,92 @@ TEST(Renderer, CancelStopsEarlyAndReportsIt) {
 TEST(Renderer, RejectsASceneWithoutCamera) {
   Scene scene;
   EXPECT_THROW(render(scene, RenderSettings{}), InputError);
+}
+
+// A grey plane under an orthographic camera of size x size pixels (the plane's arrays are
+// static: a scene borrows them).
+void plane_under_camera(Scene& scene, int size) {
+  static const Quad plane(10.0f);
+  scene.add_instance({scene.add_mesh("plane", plane.arrays()), Transform{}, {}, 1});
+  scene.set_camera(camera_looking_down(3.0f, size));
+}
+
+// Issue 13: cancel was checked only between tiles; one tile with a huge sample count never
+// returned. It is checked before every row of every sample pass now.
+TEST(Renderer, CancelStopsInsideOneHugeTile) {
+  Scene scene;
+  plane_under_camera(scene, 64);
+  RenderSettings settings;
+  settings.samples = limits::kMaxSamples;  // hours of work in one tile
+  settings.tile_size = 4096;
+  const auto start = std::chrono::steady_clock::now();
+  RenderCallbacks callbacks;
+  callbacks.cancel = [&] { return std::chrono::steady_clock::now() - start > std::chrono::milliseconds(200); };
+  const RenderResult r = render(scene, settings, callbacks);
+  EXPECT_TRUE(r.cancelled);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 10.0);
+}
+
+// Issue 13: a progress callback editing the scene, or a second render, was undefined behaviour.
+TEST(Renderer, TheSceneIsLockedWhileItRenders) {
+  Scene scene;
+  plane_under_camera(scene, 8);
+  RenderSettings settings;
+  settings.samples = 1;
+  RenderCallbacks callbacks;
+  bool second_render_refused = false;
+  callbacks.progress = [&](int, int) {
+    EXPECT_TRUE(scene.rendering());
+    try {
+      render(scene, settings);
+    } catch (const BusyError&) {
+      second_render_refused = true;
+    }
+    scene.add_light(LightDesc{});  // throws BusyError out of render()
+  };
+  EXPECT_THROW(render(scene, settings, callbacks), BusyError);
+  EXPECT_TRUE(second_render_refused);
+  EXPECT_FALSE(scene.rendering());
+  EXPECT_NO_THROW(scene.add_light(LightDesc{}));
+}
+
+TEST(Renderer, ClampsDepthAndThreadsWithAWarningAndRejectsARegionOutsideTheFrame) {
+  Scene scene;
+  plane_under_camera(scene, 8);
+  RenderSettings settings;
+  settings.samples = 1;
+  settings.max_depth = limits::kMaxDepth;
+  settings.threads = limits::kMaxThreads;
+  const RenderResult r = render(scene, settings);
+  ASSERT_EQ(r.warnings.size(), 1u);
+  EXPECT_NE(r.warnings[0].find("stop after 128 bounces"), std::string::npos) << r.warnings[0];
+  EXPECT_LE(r.stats.threads, tbb::this_task_arena::max_concurrency());
+  settings.region_x0 = settings.region_y0 = 100;
+  settings.region_x1 = settings.region_y1 = 200;
+  EXPECT_THROW(render(scene, settings), InputError);
+}
+
+// Issue 13: finite inputs whose product overflowed silently dropped every sample.
+TEST(Renderer, ClampsSamplesThatWouldOverflowTheFilmAndSaysSo) {
+  Quad quad(10.0f);
+  Scene scene;
+  const uint32_t mat = scene.add_material(lambert(1.0f));
+  scene.add_instance({scene.add_mesh("plane", quad.arrays()), Transform{}, {int32_t(mat)}, 1});
+  LightDesc point;
+  point.energy = limits::kMaxEmission;
+  point.world_from_light.m[2][3] = 1e-5f;  // 1 / d^2 ~ 1e9 on the pixel below
+  scene.add_light(point);
+  CameraDesc camera = camera_looking_down(3.0f, 1);
+  camera.ortho_scale = 1e-4f;  // the one pixel lies right under the light
+  scene.set_camera(camera);
+  RenderSettings settings;
+  settings.samples = 16;
+  const RenderResult r = render(scene, settings);
+  EXPECT_GT(r.stats.clamped_samples, 0u);
+  ASSERT_FALSE(r.warnings.empty());
+  EXPECT_NE(r.warnings.back().find("clamped"), std::string::npos);
+  for (float v : r.passes.combined) ASSERT_TRUE(std::isfinite(v));
+  EXPECT_LE(centre_pixel(r), limits::kMaxSampleValue * 1.001f);  // the mean of clamped samples (float rounding)
 }
 
 }  // namespace
