@@ -156,7 +156,7 @@ py::array_t<double> spikes_array(std::span<const Spike> spikes) {
 // `n_name`: the argument that gives the bin count ("n", or "values" through its length).
 SpectralGrid grid_of(float lambda_min, float lambda_max, int n, const char* n_name = "n") {
   if (n < 1 || n > kMaxSpectralSamples) {
-    value_error(std::string(n_name) + ": the bin count must be within 1 to " + std::to_string(kMaxSpectralSamples) + " (got " +
+    value_error(std::string(n_name) + ": must be within 1 to " + std::to_string(kMaxSpectralSamples) + " bins (got " +
                 std::to_string(n) + ")");
   }
   SpectralGrid g{lambda_min, lambda_max, n};

@@ -9,7 +9,9 @@ import json
 import os
 import pathlib
 import shutil
+import signal
 import subprocess
+import time
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 BUILD_DIR = pathlib.Path(os.environ.get("MORPHO_BUILD_DIR", ROOT / "build"))
@@ -78,3 +80,32 @@ def run_script(script, out_dir, *args, user_scripts=ADDON_SCRIPTS, timeout=600):
         f"{script} failed (exit {run.returncode}):\n{run.output[-6000:]}")
     run.assert_clean()
     return json.loads(results_path.read_text()), run
+
+
+def interrupt_blender(args, when, env=None, user_scripts=ADDON_SCRIPTS, timeout=60):
+    """Starts `blender -b --factory-startup <args>`, sends SIGINT (what Ctrl-C in a terminal
+    sends) once a line containing `when` is printed, and waits for Blender to exit.
+
+    Returns (output, seconds from the signal to the exit), or (output, None) when the line never
+    came."""
+    command = [find_blender(), "-b", "--factory-startup", *map(str, args)]
+    environment = dict(os.environ, BLENDER_USER_SCRIPTS=str(user_scripts), **(env or {}))
+    process = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                               env=environment, cwd=str(ROOT))
+    lines = []
+    try:
+        for line in process.stdout:
+            lines.append(line)
+            if when in line:
+                break
+        else:
+            return "".join(lines), None
+        sent = time.monotonic()
+        process.send_signal(signal.SIGINT)
+        lines.extend(process.stdout)
+        process.wait(timeout=timeout)
+        return "".join(lines), time.monotonic() - sent
+    finally:
+        if process.poll() is None:
+            process.kill()
+            process.wait()

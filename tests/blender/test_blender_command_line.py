@@ -2,12 +2,6 @@
 
 Blender's exit status, the files it writes and the lines it prints are what a pipeline sees:
 success writes the frame and exits 0, an error exits 1 without a frame, Ctrl-C cancels."""
-import os
-import signal
-import subprocess
-import time
-
-import pytest
 
 import harness
 
@@ -55,28 +49,8 @@ def test_missing_camera_fails_the_frame(tmp_path):
 
 def test_ctrl_c_cancels_the_render_cleanly(tmp_path):
     blend = make_blend(tmp_path, "slow", 1920, 1080)
-    command = [harness.find_blender(), "-b", "--factory-startup",
-               *map(str, render_args(blend, tmp_path / "frame_#"))]
-    env = dict(os.environ, BLENDER_USER_SCRIPTS=str(harness.ADDON_SCRIPTS))
-    process = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
-                               env=env)
-    lines = []
-    try:
-        for line in process.stdout:
-            lines.append(line)
-            if "Rendering" in line:
-                break
-        else:
-            pytest.fail("the render never started:\n" + "".join(lines))
-        sent = time.monotonic()
-        process.send_signal(signal.SIGINT)     # what Ctrl-C in the terminal sends
-        lines.extend(process.stdout)
-        process.wait(timeout=60)
-        stopped_after = time.monotonic() - sent
-    finally:
-        if process.poll() is None:
-            process.kill()
-    output = "".join(lines)
+    output, stopped_after = harness.interrupt_blender(render_args(blend, tmp_path / "frame_#"), "Rendering")
+    assert stopped_after is not None, "the render never started:\n" + output
     assert not any(marker in output for marker in harness.FAILURE_MARKERS), output
     assert "Morpho: render cancelled" in output
     assert "Done | Export" not in output

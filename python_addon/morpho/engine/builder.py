@@ -26,15 +26,26 @@ def _add_material(core, scene, desc, warn):
     return scene.add_material(dict(desc, elements=kept))
 
 
-def _without_spectrum(add, desc, what, warn):
-    """Adds a light or world; one whose spectrum the core rejects is added with its RGB colour."""
+def _add_emitter(add, desc, what, warn):
+    """Adds a light or the world. With `warn`, one whose spectrum the core rejects is added with
+    its RGB colour, and a light whose matrix it rejects (NaN-driven, scale 0 for a sun, spot or
+    area light) is left out, as Cycles skips it."""
     try:
         add(desc)
+        return
     except ValueError as error:
-        if warn is None or "spectrum" not in desc:
+        if warn is None:
             raise
-        warn(f"{what}: {error}; its RGB colour is used instead")
-        add({key: value for key, value in desc.items() if key != "spectrum"})
+        message = str(error)
+        # The core's message names the light already when the light has a name.
+        named = message if message.lower().startswith(what.lower()) else f"{what}: {message}"
+        if "spectrum" in desc and "'matrix'" not in message:
+            warn(f"{named}; its RGB colour is used instead")
+            _add_emitter(add, {key: value for key, value in desc.items() if key != "spectrum"}, what, warn)
+        elif "'matrix'" in message and what != "the world":
+            warn(f"{named}; the light is left out")
+        else:
+            raise
 
 
 def build_scene(core, data, warn=None):
@@ -61,7 +72,7 @@ def build_scene(core, data, warn=None):
                            terminator_offset=instance.terminator_offset)
     for index, light in enumerate(data.lights):
         what = f"Light '{light['name']}'" if "name" in light else f"light {index + 1}"
-        _without_spectrum(scene.add_light, light, what, warn)
-    _without_spectrum(scene.set_world, data.world, "the world", warn)
+        _add_emitter(scene.add_light, light, what, warn)
+    _add_emitter(scene.set_world, data.world, "the world", warn)
     scene.set_camera(data.camera)
     return scene

@@ -20,6 +20,15 @@ from .report import Reporter
 # Minimum time between two progress updates: in `blender -b` each one prints a line.
 _PROGRESS_INTERVAL_S = 0.5
 
+# For tests of Ctrl-C at every phase (tests/blender/test_blender_robustness.py):
+# MORPHO_DEBUG_PAUSE="build:5" holds the render for up to 5 s at the start of that phase
+# ("export", "build", "bvh" or "render"), until Blender's break flag (Ctrl-C, Esc) is set.
+_PAUSE_ENV = "MORPHO_DEBUG_PAUSE"
+
+
+class RenderCancelled(Exception):
+    """The user cancelled the render between two phases."""
+
 
 def format_seconds(seconds):
     return f"{seconds * 1000:.0f} ms" if seconds < 1.0 else f"{seconds:.2f} s"
@@ -69,6 +78,7 @@ class RenderSession:
         self.timings = {}
         self._last_progress = (-1, 0.0)
         self._reported_core_warnings = set()
+        self._render_held = False
 
     def layer_suffix(self):
         """The view layer's name where a scene renders several (spectral EXR files per layer)."""
@@ -93,11 +103,34 @@ class RenderSession:
     def cancelled(self):
         return bool(self.engine.test_break())
 
+    def _hold(self, phase):
+        """The test pause of MORPHO_DEBUG_PAUSE at `phase`: until its time is up or Ctrl-C."""
+        name, _, seconds = os.environ.get(_PAUSE_ENV, "").partition(":")
+        if name != phase:
+            return
+        end = time.monotonic() + float(seconds or 5.0)
+        while time.monotonic() < end and not self.cancelled():
+            time.sleep(0.02)
+
+    def _progress_with_pause(self, done, total):
+        if done == 0 and not self._render_held:  # the tiles are about to start
+            self._render_held = True
+            self.status("Rendering 0%")
+            self._hold("render")
+        self.on_progress(done, total)
+
     def _report_core_warnings(self, scene):
         for text in scene.warnings():
             if text not in self._reported_core_warnings:
                 self._reported_core_warnings.add(text)
                 self.report.warning(text)
+
+    def _phase(self, phase, status):
+        """Starts a phase: its status line, the test pause, and a cancel check before it."""
+        self.status(status)
+        self._hold(phase)
+        if phase != "export" and self.cancelled():  # the export checks as it walks the scene
+            raise RenderCancelled(phase)
 
     def _timed(self, phase, function, *args, **kwargs):
         start = time.perf_counter()
@@ -133,7 +166,7 @@ class RenderSession:
         problem = memory_problem(engine.resolution_x, engine.resolution_y)
         if problem:
             raise ExportError(problem)
-        self.status("Exporting scene")
+        self._phase("export", "Exporting scene")
         camera = engine.camera_override or self.depsgraph.scene.camera
         data = self._timed("export", export_scene, self.depsgraph, camera, should_stop=self.cancelled,
                            blend_path=self.blend_path, layer=self.layer_suffix())
@@ -149,14 +182,17 @@ class RenderSession:
             x0, y0, x1, y1 = region
             settings = dict(settings, region=[x0, engine.resolution_y - y1, x1, engine.resolution_y - y0])
 
-        self.status("Building scene")
+        self._phase("build", "Building scene")
         scene = self._timed("build", build_scene, core, data, warn=self.report.warning)
         self._report_core_warnings(scene)
 
-        self.status("Building BVH")
+        self._phase("bvh", "Building BVH")
         output = self._timed("render", scene.render, settings,
-                             progress=self.on_progress, cancel=self.cancelled)
+                             progress=self._progress_with_pause, cancel=self.cancelled)
         self._report_core_warnings(scene)
+        # What the render itself changed or dropped (clamped depth, clamped or dropped samples).
+        for text in output.get("warnings", []):
+            self.report.warning(text)
 
         image = output["combined"]
         expected = (engine.resolution_y, engine.resolution_x)
@@ -184,6 +220,12 @@ class RenderSession:
         except ExportCancelled:
             self.report.warning("render cancelled while exporting the scene")
             self.status("Cancelled")
+        except (RenderCancelled, KeyboardInterrupt) as cancelled:
+            where = {"build": "before building the scene", "bvh": "before building the BVH"}.get(str(cancelled), "")
+            self.report.warning(f"render cancelled {where}".strip())
+            self.status("Cancelled")
+        except MemoryError as error:  # the core names the frame size and what it needs
+            self.report.error(f"cannot render this scene: {error}")
         except CoreUnavailable as error:
             self.report.error(str(error))
         except ValueError as error:  # ExportError, and the core's InputError

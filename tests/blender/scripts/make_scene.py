@@ -56,7 +56,70 @@ def passes(scene):
     scene.view_layers[0].morpho.use_pass_hybrid = True
 
 
-VARIANTS = {"basic": basic, "no_camera": no_camera, "slow": slow, "film": film, "passes": passes}
+def _image_texture_material(name, image):
+    material = kit.diffuse_material(name)
+    tree = material.node_tree
+    texture = tree.nodes.new("ShaderNodeTexImage")
+    texture.image = image
+    tree.links.new(texture.outputs["Color"], tree.nodes["Diffuse BSDF"].inputs["Color"])
+    return material, texture
+
+
+def broken(scene):
+    """The basic scene plus what a new user's file may hold (issue 13): an object animated to
+    scale 0 (to hide it), one whose location is NaN (a broken driver), a light at NaN, a deleted
+    and a missing image texture, a group node whose group was deleted and an empty group."""
+    basic(scene)
+    red = kit.diffuse_material("HiddenRed", (0.8, 0.1, 0.1))
+    hidden = kit.add_object(scene, "Hidden", kit.cube_mesh("HiddenCube", 1.0), (1.5, 0.0, 0.5), material=red)
+    hidden.scale = (1.0, 1.0, 1.0)
+    hidden.keyframe_insert("scale", frame=0)
+    hidden.scale = (0.0, 0.0, 0.0)
+    hidden.keyframe_insert("scale", frame=1)
+    driven = kit.add_object(scene, "Driven", kit.cube_mesh("DrivenCube", 0.5), (0.0, 1.5, 0.5), material=red)
+    driver = driven.driver_add("scale", 2).driver
+    driver.type = "SCRIPTED"
+    driver.expression = "frame * 0"  # a simple expression: evaluated without auto-run scripts
+    nan_ball = kit.add_object(scene, "NaNBall", kit.sphere_mesh("NaNSphere", 0.3), (-1.5, 0.0, 0.5))
+    nan_ball.location.x = float("nan")
+    spot = kit.add_light(scene, "SPOT", (0.0, 0.0, 4.0), name="NaNSpot", energy=100.0)
+    spot.location.y = float("nan")
+
+    deleted = bpy.data.images.new("Deleted", 4, 4)
+    material, _ = _image_texture_material("DeletedImage", deleted)
+    bpy.data.images.remove(deleted)
+    kit.add_object(scene, "DeletedImagePlane", kit.plane_mesh("P1", 0.5), (-1.0, -1.0, 0.05), material=material)
+    missing = bpy.data.images.new("Missing", 4, 4)
+    missing.source = "FILE"
+    missing.filepath = "//no_such_texture.png"
+    material, _ = _image_texture_material("MissingImage", missing)
+    kit.add_object(scene, "MissingImagePlane", kit.plane_mesh("P2", 0.5), (1.0, -1.0, 0.05), material=material)
+
+    material = kit.diffuse_material("BrokenGroups")
+    tree = material.node_tree
+    mix = tree.nodes.new("ShaderNodeMixShader")
+    tree.links.new(mix.outputs["Shader"], tree.nodes["Material Output"].inputs["Surface"])
+    gone, empty = tree.nodes.new("ShaderNodeGroup"), tree.nodes.new("ShaderNodeGroup")
+    for node, name in ((gone, "DeletedGroup"), (empty, "EmptyGroup")):
+        group = bpy.data.node_groups.new(name, "ShaderNodeTree")
+        group.outputs.new("NodeSocketShader", "Shader")
+        group.nodes.new("NodeGroupOutput")  # nothing linked into it
+        group.use_fake_user = True
+        node.node_tree = group
+    tree.links.new(gone.outputs["Shader"], mix.inputs[1])
+    tree.links.new(empty.outputs["Shader"], mix.inputs[2])
+    bpy.data.node_groups.remove(gone.node_tree)  # the node keeps pointing at nothing
+    kit.add_object(scene, "GroupPlane", kit.plane_mesh("P3", 0.5), (0.0, -1.5, 0.05), material=material)
+
+
+def enormous(scene):
+    """Blender's largest resolution: 65536 x 65536 pixels (4.3 billion)."""
+    basic(scene)
+    scene.render.resolution_x = scene.render.resolution_y = 65536
+
+
+VARIANTS = {"basic": basic, "no_camera": no_camera, "slow": slow, "film": film, "passes": passes,
+            "broken": broken, "enormous": enormous}
 
 
 def main():
