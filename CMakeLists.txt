@@ -26,6 +26,14 @@ pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
+# make test-sanitize: AddressSanitizer + UndefinedBehaviorSanitizer, every finding fatal (its own
+# build directory, build-sanitize; the module then needs libasan preloaded into Python).
+option(MORPHO_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+if(MORPHO_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 # The core library: C++ only, no Python, no Blender. Each area adds its sources.
 add_library(morpho_core_lib STATIC)
 target_include_directories(morpho_core_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/core ${CMAKE_CURRENT_BINARY_DIR}/generated)

@@ -8,7 +8,14 @@ JOBS      ?= $(shell nproc)
 export MORPHO_BUILD_DIR := $(abspath $(BUILD_DIR))
 export MORPHO_BLENDER := $(BLENDER)
 
-.PHONY: all deps configure build test test-cpp test-python demo scenes bench bench-table1 bench-accuracy bench-stability clean
+SANITIZE_DIR ?= build-sanitize
+FUZZ_CASES ?= 10000
+FUZZ_SEED  ?= 1
+# The sanitizer runtimes for an uninstrumented Python loading the instrumented module.
+ASAN_PRELOAD = $(shell gcc -print-file-name=libasan.so) $(shell gcc -print-file-name=libubsan.so)
+SANITIZE_ENV = ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+
+.PHONY: all deps configure build test test-cpp test-python test-sanitize fuzz demo scenes bench bench-table1 bench-accuracy bench-stability clean
 
 all: build
 
@@ -30,6 +37,21 @@ test-python: build
 	$(PYTHON) -m pytest -q tests
 
 test: test-cpp test-python
+
+# Fuzz the core (tests/fuzz/fuzz.py): FUZZ_CASES malformed inputs, each in a worker subprocess;
+# fails on a crash, a hang (> 20 s) or a broken rule. The first 2500 also run in `make test`.
+fuzz: build
+	$(PYTHON) tests/fuzz/fuzz.py --cases $(FUZZ_CASES) --seed $(FUZZ_SEED) --jobs $(JOBS)
+
+# The C++ tests built once with AddressSanitizer + UndefinedBehaviorSanitizer (separate build
+# directory), then the fuzz subset against the instrumented module (libasan preloaded).
+test-sanitize: deps
+	cmake -S . -B $(SANITIZE_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMORPHO_SANITIZE=ON -DMORPHO_BUILD_BENCH=OFF \
+	  -DPython_EXECUTABLE=/usr/bin/python3.11
+	cmake --build $(SANITIZE_DIR) -j$(JOBS) --target morpho_tests morpho_core
+	$(SANITIZE_ENV) ctest --test-dir $(SANITIZE_DIR) --output-on-failure --no-tests=error
+	$(SANITIZE_ENV) LD_PRELOAD="$(ASAN_PRELOAD)" MORPHO_BUILD_DIR=$(abspath $(SANITIZE_DIR)) \
+	  $(PYTHON) tests/fuzz/fuzz.py --cases $(or $(SANITIZE_FUZZ_CASES),1000) --seed $(FUZZ_SEED) --jobs $(JOBS) --hang-seconds 60
 
 # Every scene of blend_scenes/ as a .blend (and scenes.json with triangle counts) in build/scenes.
 scenes: build
@@ -56,4 +78,4 @@ bench-stability: build
 	$(PYTHON) bench/stability_chart.py --out-dir docs
 
 clean:
-	rm -rf $(BUILD_DIR) out
+	rm -rf $(BUILD_DIR) $(SANITIZE_DIR) out

@@ -13,7 +13,7 @@ namespace morpho::limits {
 // 16384), beyond which the film alone needs > 5 GiB: a clear error instead of std::bad_alloc.
 inline constexpr int kMaxResolution = 65536;
 inline constexpr int64_t kMaxPixels = int64_t(1) << 28;
-inline constexpr int kMaxResolutionPercentage = 10000;
+inline constexpr int kMaxResolutionPercentage = 32767;  // Blender's
 
 // Render settings. Samples: Cycles' limit. Threads: more than the machine has only wastes
 // memory; above the hardware concurrency the renderer uses the hardware concurrency.

@@ -881,7 +881,7 @@ def callback_case(rng):
                 outcome["result"] = scene.render(parts["settings"], cancel=stop.is_set)
             thread = threading.Thread(target=target)
             thread.start()
-            deadline = time.monotonic() + 5.0
+            deadline = time.monotonic() + 15.0  # a loaded machine may start the thread late
             while not scene.rendering and thread.is_alive() and time.monotonic() < deadline:
                 time.sleep(0.001)
             refused = 0
@@ -993,7 +993,10 @@ def extreme_case(rng):
         parts["settings"]["tile_size"] = rng.choice([1, 65536])
     elif roll == 5:
         parts = base_parts(rng)
-        parts["camera"].update(resolution_x=rng.choice([65536, 60000]), resolution_y=rng.choice([65536, 40000, 4097]))
+        # 60000 x 4097 is within the pixel limit: it fails on memory, under the worker's address-space
+        # limit, which a sanitizer run cannot set; there only frames beyond the pixel limit.
+        sizes = [65536, 40000] if "libasan" in os.environ.get("LD_PRELOAD", "") else [65536, 40000, 4097]
+        parts["camera"].update(resolution_x=rng.choice([65536, 60000]), resolution_y=rng.choice(sizes))
         return Case("extreme", "enormous resolution", lambda core: render(core, parts), "either", ("resolution",),
                     errors=(ValueError, MemoryError))
     elif roll == 6:

@@ -111,8 +111,15 @@ def run_case(core, cases, seed, index, directory):
             "problems": problems}
 
 
+def under_sanitizer():
+    return "libasan" in os.environ.get("LD_PRELOAD", "")
+
+
 def worker(seed):
-    resource.setrlimit(resource.RLIMIT_AS, (MEMORY_LIMIT_BYTES, MEMORY_LIMIT_BYTES))
+    # AddressSanitizer reserves terabytes of address space for its shadow: no limit then (the
+    # cases leave out the valid-but-huge frames under a sanitizer, see cases.extreme_case).
+    if not under_sanitizer():
+        resource.setrlimit(resource.RLIMIT_AS, (MEMORY_LIMIT_BYTES, MEMORY_LIMIT_BYTES))
     sys.path.insert(0, str(BUILD_DIR / "python"))
     sys.path.insert(0, str(HERE))
     import cases
