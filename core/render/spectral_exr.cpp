@@ -35,8 +35,9 @@ void write_spectral_exr(const std::string& path, int width, int height, std::spa
     const size_t source_row = size_t(rows_bottom_up ? height - 1 - y : y) * size_t(width);
     for (int x = 0; x < width; ++x) {
       const size_t i = source_row + size_t(x), o = size_t(y) * size_t(width) + size_t(x);
-      std::copy_n(&rgba[4 * i], 4, &interleaved[o * channels]);
-      std::copy_n(&spectrum[i * bands], bands, &interleaved[o * channels + 4]);
+      // Pointers, not &span[i]: without bands the spectrum is empty (UBSan: a reference to null).
+      std::copy_n(rgba.data() + 4 * i, 4, interleaved.data() + o * channels);
+      std::copy_n(spectrum.data() + i * bands, bands, interleaved.data() + o * channels + 4);
     }
   }
   auto out = OIIO::ImageOutput::create(path);
