@@ -15,7 +15,7 @@ FUZZ_SEED  ?= 1
 ASAN_PRELOAD = $(shell gcc -print-file-name=libasan.so) $(shell gcc -print-file-name=libubsan.so)
 SANITIZE_ENV = ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 
-.PHONY: all deps configure build test test-cpp test-python test-sanitize fuzz demo scenes bench bench-table1 bench-accuracy bench-stability clean
+.PHONY: all deps configure build test test-cpp test-python test-sanitize test-mutations fuzz demo scenes bench bench-table1 bench-accuracy bench-stability clean
 
 all: build
 
@@ -52,6 +52,11 @@ test-sanitize: deps
 	$(SANITIZE_ENV) ctest --test-dir $(SANITIZE_DIR) --output-on-failure --no-tests=error
 	$(SANITIZE_ENV) LD_PRELOAD="$(ASAN_PRELOAD)" MORPHO_BUILD_DIR=$(abspath $(SANITIZE_DIR)) \
 	  $(PYTHON) tests/fuzz/fuzz.py --cases $(or $(SANITIZE_FUZZ_CASES),1000) --seed $(FUZZ_SEED) --jobs $(JOBS) --hang-seconds 60
+
+# Deliberate bugs against the suite (a bench, not CI): which tests catch each (docs/TESTING.md).
+# MUTATION_ARGS passes options, e.g. MUTATION_ARGS="--cpp --update-docs" or "--only spectrum_scaled".
+test-mutations: build
+	$(PYTHON) tests/mutations/run.py $(MUTATION_ARGS)
 
 # Every scene of blend_scenes/ as a .blend (and scenes.json with triangle counts) in build/scenes.
 scenes: build

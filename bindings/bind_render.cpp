@@ -131,6 +131,7 @@ class PyScene {
     stats["spectral_share"] = result.stats.rays.shading ? double(result.stats.rays.spectral_shading) / double(result.stats.rays.shading) : 0.0;
     stats["spectral"] = result.spectral_description;
     stats["mode"] = render_mode_name(settings.mode);
+    stats["integrator"] = integrator_kind_name(settings.integrator);
     out["stats"] = stats;
     out["cancelled"] = result.cancelled;
     out["warnings"] = result.warnings;
@@ -155,6 +156,24 @@ class PyScene {
     return out;
   }
 
+  py::dict benchmark_path(const py::object& settings_obj, int repeats) {
+    const RenderSettings settings = settings_from_dict(settings_obj);
+    PathRayBenchmark b;
+    {
+      py::gil_scoped_release release;
+      b = benchmark_path_rays(scene_, settings, repeats);
+    }
+    py::dict out;
+    out["rays"] = b.rays;
+    out["bounce_rays"] = b.bounce_rays;
+    out["shadow_rays"] = b.shadow_rays;
+    out["render_seconds"] = b.render_seconds;
+    out["bare_seconds"] = b.bare_seconds;
+    out["path_mrays_per_s"] = b.path_mrays_per_s;
+    out["bare_embree_mrays_per_s"] = b.bare_embree_mrays_per_s;
+    return out;
+  }
+
   Scene& scene() { return scene_; }
 
  private:
@@ -166,6 +185,10 @@ class PyScene {
 
 void bind_render(py::module_& m) {
 
+  m.def(
+      "check_render_settings", [](const py::object& settings) { (void)settings_from_dict(settings); }, py::arg("settings"),
+      "Raises ValueError, naming the key, for render settings that Scene.render would reject (an unknown or misspelt "
+      "key, a value out of range); checks nothing that needs a scene. The add-on calls it before it builds the scene.");
   m.def(
       "spectrum_values",
       [](const py::object& desc, const py::array_t<double, py::array::c_style | py::array::forcecast>& wavelengths) {
@@ -212,7 +235,10 @@ void bind_render(py::module_& m) {
            "they raise stops the render and propagates. The scene is locked while it renders: edits and a second render "
            "raise RuntimeError.")
       .def("benchmark_rays", &PyScene::benchmark, py::arg("threads") = 0, py::arg("repeats") = 5,
-           "Primary and shadow ray rates of Morpho's own stages and of a bare Embree loop on the same rays.");
+           "Primary and shadow ray rates of Morpho's own stages and of a bare Embree loop on the same rays.")
+      .def("benchmark_path_rays", &PyScene::benchmark_path, py::arg("settings") = py::none(), py::arg("repeats") = 3,
+           "The render's rays per second (path integrator, shading included) and bare Embree's on the same "
+           "recorded rays (rtcIntersect1 / rtcOccluded1, same threads).");
 }
 
 }  // namespace morpho::bindings

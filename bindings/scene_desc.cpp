@@ -334,7 +334,10 @@ Element element_of_type(const DictReader& d, const std::string& type, Scene& sce
   if (type == "mirror") {
     return MirrorElement{tint_from_dict(d, scene, Rgb(1.0f), weight, false), fresnel_from_string(d), positive_ior(d, 1.5f)};
   }
-  if (type == "glass") return GlassElement{tint_from_dict(d, scene, Rgb(1.0f), weight, false), positive_ior(d, 1.45f)};
+  if (type == "glass") {
+    // Blender's Glass BSDF: roughness 0 (the default) is smooth; rough glass is GGX (alpha = r^2).
+    return GlassElement{tint_from_dict(d, scene, Rgb(1.0f), weight, false), positive_ior(d, 1.45f), -1, roughness_alpha(d, 0.0f)};
+  }
   if (type == "spectral_dielectric") {
     // A dispersive dielectric: n(lambda) per wavelength; RGB modes use n at 550 nm.
     if (!d.has("n")) d.fail("n", "is required (a refractive index)");
@@ -429,6 +432,7 @@ LightDesc light_from_dict(const py::handle& desc) {
   l.size = d.get_float("size", 1.0f, 0.0f, limits::kMaxCoordinate);
   l.size_y = d.get_float("size_y", l.size, 0.0f, limits::kMaxCoordinate);
   if (d.has("spectrum")) l.spectrum = spectrum_from_desc(d.get("spectrum"), d.what() + " 'spectrum'");
+  l.name = d.get_string("name", "");
   d.reject_unknown();
   if (l.type != LightType::Point && !(length(l.world_from_light.column(2)) > 0.0f)) {
     d.fail("matrix", "has a zero-length Z axis (scale 0): a " + type + " light needs the direction it points in");
@@ -490,6 +494,28 @@ RenderSettings settings_from_dict(const py::handle& desc) {
   s.samples = d.get_int("samples", s.samples, 1, limits::kMaxSamples);
   s.max_depth = d.get_int("max_depth", s.max_depth, 0, limits::kMaxDepth);
   s.threads = d.get_int("threads", s.threads, 0, limits::kMaxThreads);
+  s.integrator = d.with_key("integrator", [&] { return integrator_kind_from_name(d.get_string("integrator", "path")); });
+  // Cycles' Light Paths (render_settings.h, LightPathSettings).
+  LightPathSettings& lp = s.light_paths;
+  lp.max_bounces = d.get_int("max_bounces", lp.max_bounces, 0, kMaxPathBounces);
+  lp.diffuse_bounces = d.get_int("diffuse_bounces", lp.diffuse_bounces, 0, kMaxPathBounces);
+  lp.glossy_bounces = d.get_int("glossy_bounces", lp.glossy_bounces, 0, kMaxPathBounces);
+  lp.transmission_bounces = d.get_int("transmission_bounces", lp.transmission_bounces, 0, kMaxPathBounces);
+  lp.transparent_max_bounces = d.get_int("transparent_max_bounces", lp.transparent_max_bounces, 0, kMaxPathBounces);
+  lp.min_light_bounces = d.get_int("min_light_bounces", lp.min_light_bounces, 0, kMaxPathBounces);
+  // 0 turns a clamp off.
+  lp.sample_clamp_direct = d.get_float("sample_clamp_direct", lp.sample_clamp_direct, 0.0f, limits::kMaxSampleValue);
+  lp.sample_clamp_indirect = d.get_float("sample_clamp_indirect", lp.sample_clamp_indirect, 0.0f, limits::kMaxSampleValue);
+  const std::string direct = d.get_string("direct_light_sampling", "multiple_importance");
+  if (direct == "multiple_importance") lp.direct_light = LightPathSettings::DirectLight::MultipleImportance;
+  else if (direct == "next_event_estimation") lp.direct_light = LightPathSettings::DirectLight::NextEventOnly;
+  else if (direct == "forward_path_tracing") lp.direct_light = LightPathSettings::DirectLight::ForwardOnly;
+  else d.fail("direct_light_sampling", "must be 'multiple_importance', 'next_event_estimation' or 'forward_path_tracing' (got '" + direct + "')");
+  const std::string rgb_to_spectrum = d.get_string("rgb_to_spectrum", "smooth");
+  if (rgb_to_spectrum == "smooth") s.rgb_to_spectrum = RgbToSpectrumMethod::Smooth;
+  else if (rgb_to_spectrum == "primaries") s.rgb_to_spectrum = RgbToSpectrumMethod::Primaries;
+  else if (rgb_to_spectrum == "jakob_hanika") s.rgb_to_spectrum = RgbToSpectrumMethod::JakobHanika;
+  else d.fail("rgb_to_spectrum", "must be 'smooth', 'primaries' or 'jakob_hanika' (got '" + rgb_to_spectrum + "')");
   s.transparent = d.get_bool("transparent", s.transparent);
   s.tile_size = d.get_int("tile_size", s.tile_size, 1, limits::kMaxTileSize);
   s.rows_bottom_up = d.get_bool("rows_bottom_up", s.rows_bottom_up);

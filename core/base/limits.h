@@ -29,6 +29,8 @@ inline constexpr int kMaxRecursionDepth = 128;
 // 2^depth rays; past this budget a path's remaining branches are cut (counted, and warned of).
 inline constexpr uint32_t kMaxRaysPerCameraSample = 1u << 12;
 inline constexpr int kMaxBenchmarkRepeats = 1000;
+// benchmark_path_rays logs every ray of its camera samples (~100 bytes per bounce).
+inline constexpr int64_t kMaxBenchmarkCameraSamples = int64_t(1) << 22;
 
 // Geometry: every coordinate a ray can start from stays far inside Embree's valid range
 // (|x| <= 1.8e18, its FLT_LARGE), scaled by up to 1e6 for offsets and instance inverses.

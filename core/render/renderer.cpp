@@ -86,7 +86,7 @@ void render_tile(const Tile& tile, const Scene& scene, const Integrator& integra
   SpectralSample spectral(spectral_scene);
   for (int s = 0; s < settings.samples; ++s) {
     for (int y = tile.y0; y < tile.y1; ++y) {
-      if (cancel.load(std::memory_order_relaxed)) return;
+      if (cancel.load(std::memory_order_relaxed)) return;  // deep paths: a row at a time
       for (int x0 = tile.x0; x0 < tile.x1; x0 += 8) {
         const int x1 = std::min(x0 + 8, tile.x1);
         for (int k = 0; k < x1 - x0; ++k) {
@@ -199,8 +199,8 @@ RenderResult render(Scene& scene, const RenderSettings& requested, const RenderC
 
   RenderSettings settings = requested;
   std::vector<std::string> warnings;
-  if (settings.max_depth > limits::kMaxRecursionDepth) {
-    warnings.push_back("max_depth " + std::to_string(settings.max_depth) + " is more than this integrator follows; " +
+  if (settings.integrator == IntegratorKind::Whitted && settings.max_depth > limits::kMaxRecursionDepth) {
+    warnings.push_back("max_depth " + std::to_string(settings.max_depth) + " is more than the Whitted integrator follows; " +
                        "specular paths stop after " + std::to_string(limits::kMaxRecursionDepth) + " bounces");
     settings.max_depth = limits::kMaxRecursionDepth;
   }

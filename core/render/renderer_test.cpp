@@ -118,6 +118,13 @@ TEST(Renderer, MirrorReflectsTheWorld) {
   RenderSettings settings;
   settings.samples = 1;
   EXPECT_FLOAT_EQ(centre_pixel(render(scene, settings)), 0.4f);
+  // Cycles' max bounces 0 is direct light: the light a surface scatters straight to the camera,
+  // which for a mirror includes the world it reflects.
+  settings.light_paths.max_bounces = 0;
+  EXPECT_FLOAT_EQ(centre_pixel(render(scene, settings)), 0.4f);
+  // The Whitted tracer follows no reflection at depth 0.
+  settings.integrator = IntegratorKind::Whitted;
+  EXPECT_FLOAT_EQ(centre_pixel(render(scene, settings)), 0.4f);
   settings.max_depth = 0;
   EXPECT_FLOAT_EQ(centre_pixel(render(scene, settings)), 0.0f);
 }
@@ -199,6 +206,9 @@ TEST(Renderer, ClampsDepthAndThreadsWithAWarningAndRejectsARegionOutsideTheFrame
   settings.samples = 1;
   settings.max_depth = limits::kMaxDepth;
   settings.threads = limits::kMaxThreads;
+  // max_depth is the Whitted integrator's recursion; the path integrator loops and ignores it.
+  EXPECT_TRUE(render(scene, settings).warnings.empty());
+  settings.integrator = IntegratorKind::Whitted;
   const RenderResult r = render(scene, settings);
   ASSERT_EQ(r.warnings.size(), 1u);
   EXPECT_NE(r.warnings[0].find("stop after 128 bounces"), std::string::npos) << r.warnings[0];

@@ -186,3 +186,18 @@ def test_render_settings_come_from_the_scene(cases):
     settings = case(cases, "modifiers")["settings"]
     assert settings["samples"] == 16 and settings["max_depth"] == 8
     assert settings["threads"] >= 1 and settings["transparent"] is False
+
+
+def test_every_render_setting_the_add_on_sends_is_accepted_by_the_core(cases):
+    # Every scene.morpho / view_layer.morpho property at each enum item, both booleans and its
+    # hard limits, one at a time, through the add-on's own settings path: the core rejects
+    # unknown keys, so a property whose key the core does not read (yet) fails here.
+    sweep = cases["settings_sweep"]
+    swept = {o["property"] for o in sweep}
+    assert {"scene.morpho.integrator", "scene.morpho.max_bounces", "scene.morpho.sample_clamp_indirect",
+            "scene.morpho.representation", "scene.morpho.spectral_exr", "view_layer.morpho.use_pass_hybrid"} <= swept
+    assert not [o for o in sweep if o["outcome"].startswith("ValueError")]
+    # The add-on's own checks answer only what the UI allows but cannot work: an empty range.
+    refused = [o for o in sweep if o["outcome"] != "ok"]
+    assert all("wavelength range" in o["outcome"] for o in refused), refused
+    assert len(refused) <= 2 and len(sweep) - len(refused) > 40

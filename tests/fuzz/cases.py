@@ -231,6 +231,20 @@ def base_parts(rng, flavour=None):
                                 "lambda_min_nm": 400.0, "lambda_max_nm": 700.0, "tolerance": 0.5, "film_samples_per_bin": 1}
     if rng.random() < 0.2:
         settings["mode"] = rng.choice(["rgb", "rgb_integrated", "hybrid", "spectral"])
+    # The path integrator (the default) and its light path settings; the Whitted tracer.
+    if rng.random() < 0.3:
+        settings["integrator"] = rng.choice(["path", "whitted"])
+    if rng.random() < 0.4:
+        for key in LIGHT_PATH_INTS:
+            if rng.random() < 0.5:
+                settings[key] = rng.choice([0, 1, 2, 4, 12])
+        for key in ("sample_clamp_direct", "sample_clamp_indirect"):
+            if rng.random() < 0.3:
+                settings[key] = rng.choice([0.0, 0.5, 10.0])
+        if rng.random() < 0.3:
+            settings["direct_light_sampling"] = rng.choice(["multiple_importance", "next_event_estimation", "forward_path_tracing"])
+        if rng.random() < 0.3:
+            settings["rgb_to_spectrum"] = rng.choice(["smooth", "primaries", "jakob_hanika"])
     if rng.random() < 0.15:
         settings["region"] = [1, 1, 4, 4]
     if rng.random() < 0.05:
@@ -292,7 +306,11 @@ def render(core, parts, **callbacks):
 # ---------------------------------------------------------------------------------------------
 # Dict mutations: every key of a description, replaced, deleted, misspelt or joined by a stranger
 
+LIGHT_PATH_INTS = ("max_bounces", "diffuse_bounces", "glossy_bounces", "transmission_bounces", "transparent_max_bounces",
+                   "min_light_bounces")
+
 KEY_KINDS = {
+    "integrator": "string", "direct_light_sampling": "string", "rgb_to_spectrum": "string",
     "type": "string", "mode": "string", "upsampling": "string", "representation": "string", "sensor_fit": "string",
     "shape": "string", "fresnel": "string", "name": "string", "kind": "string", "method": "string", "preset": "string",
     "spectral_exr": "string", "path": "string", "column": "string",
@@ -344,6 +362,8 @@ def number_certainly_bad(key, value):
     if key in ("samples", "tile_size", "resolution_x", "resolution_y", "resolution_percentage") and v < 1:
         return True
     if key in ("lens", "sensor_width", "sensor_height", "width_nm", "pixel_aspect_x", "pixel_aspect_y") and v <= 0:
+        return True
+    if key in LIGHT_PATH_INTS + ("sample_clamp_direct", "sample_clamp_indirect") and v < 0:
         return True
     if key in ("max_depth", "threads", "energy", "strength", "radius", "size", "size_y", "thickness_nm", "weight") and v < 0:
         return True
@@ -965,7 +985,11 @@ def mirror_box(rng, glass):
                                {"mesh": 1, "matrix": translation(0, 0, 0) @ np.diag([0.6, 0.6, 0.6, 1]), "materials": [1]}]
     parts["camera"]["matrix"] = translation(0, 0, 2.0)
     parts["lights"] = [{"type": "POINT", "matrix": translation(1, 1, 1), "energy": 100.0}]
-    parts["settings"].update(max_depth=rng.choice([8, 128, 129, 600, 1024]), samples=1)
+    if rng.random() < 0.5:
+        parts["settings"].update(integrator="whitted", max_depth=rng.choice([8, 128, 129, 600, 1024]), samples=1)
+    else:  # the path integrator loops: every cap up to 1024 ends
+        caps = rng.choice([8, 128, 1024])
+        parts["settings"].update({key: caps for key in LIGHT_PATH_INTS}, integrator="path", samples=1)
     return parts
 
 
@@ -974,7 +998,7 @@ def extreme_case(rng):
     warn = ()
     if roll in (0, 1):
         parts = mirror_box(rng, roll == 1)
-        if parts["settings"]["max_depth"] > 128:
+        if parts["settings"]["integrator"] == "whitted" and parts["settings"]["max_depth"] > 128:
             warn = ("max_depth",)
     elif roll == 2:
         parts = base_parts(rng, "composite")

@@ -126,9 +126,25 @@ def test_threads_and_benchmark_repeats_are_bounded():
     for repeats in (0, -1):
         with pytest.raises(ValueError, match="'repeats' must be within 1 to 1000"):
             scene.benchmark_rays(repeats=repeats)
+        with pytest.raises(ValueError, match="benchmark_path_rays: 'repeats' must be within 1 to 1000"):
+            scene.benchmark_path_rays({"samples": 1}, repeats=repeats)
+    with pytest.raises(ValueError, match="'resolution_x' x 'resolution_y' x 'samples' must be at most"):
+        scene.benchmark_path_rays({"samples": 1 << 22}, repeats=1)
+    assert scene.benchmark_path_rays({"samples": 1}, repeats=1)["rays"] > 0
+    assert not scene.rendering  # the lock of the logging pass is released
 
 
-def mirror_box(max_depth, glass=False):
+def test_check_render_settings_names_the_key_without_a_scene():
+    mc.check_render_settings({"samples": 4, "integrator": "whitted", "max_bounces": 0})
+    with pytest.raises(ValueError, match="unknown key 'max_bounce' \\(did you mean 'max_bounces'\\?\\)"):
+        mc.check_render_settings({"max_bounce": 4})
+    with pytest.raises(ValueError, match="'glossy_bounces' must be within 0 to 1024"):
+        mc.check_render_settings({"glossy_bounces": -1})
+    with pytest.raises(ValueError, match="'integrator'.*'path' or 'whitted'"):
+        mc.check_render_settings({"integrator": "bdpt"})
+
+
+def mirror_box(settings, glass=False):
     scene = mc.Scene()
     half = 3.0
     v = np.array([[x, y, z] for z in (-half, half) for y in (-half, half) for x in (-half, half)], np.float32)
@@ -143,21 +159,38 @@ def mirror_box(max_depth, glass=False):
             scene.add_instance(small, np.diag([s, s, s, 1.0]), [g])
     scene.add_light({"type": "POINT", "matrix": translation(1, 1, 1), "energy": 100.0})
     scene.set_camera({"type": "PERSP", "matrix": translation(0, 0, 2), "resolution_x": 8, "resolution_y": 8})
-    return scene.render({"samples": 1, "max_depth": max_depth})
+    return scene.render(dict({"samples": 1}, **settings))
 
 
 @pytest.mark.parametrize("glass", [False, True])
 def test_a_huge_max_depth_in_a_closed_mirror_box_terminates_with_a_warning(glass):
+    # The Whitted integrator recurses once per specular bounce: its depth is capped and warned of.
     start = time.monotonic()
-    result = mirror_box(1024, glass)
+    result = mirror_box({"integrator": "whitted", "max_depth": 1024}, glass)
     assert time.monotonic() - start < 60
     assert any("max_depth 1024" in w for w in result["warnings"]), result["warnings"]
     assert_finite(result)
     with pytest.raises(ValueError, match="'max_depth' must be within 0 to 1024"):
-        mirror_box(1025)
+        mirror_box({"integrator": "whitted", "max_depth": 1025})
     if glass:  # glass inside glass doubles the rays per bounce: the per-sample budget cuts them
         assert result["stats"]["truncated_rays"] > 0
         assert any("cut" in w for w in result["warnings"])
+
+
+@pytest.mark.parametrize("glass", [False, True])
+def test_the_path_integrator_ends_every_bounce_cap_at_1024_in_a_closed_mirror_box(glass):
+    # A loop, not a recursion: every cap at its largest value ends (a white mirror never loses
+    # energy, so only the caps end the path) in bounded time, with a finite image.
+    caps = {k: 1024 for k in ("max_bounces", "glossy_bounces", "transmission_bounces", "diffuse_bounces",
+                              "transparent_max_bounces", "min_light_bounces")}
+    start = time.monotonic()
+    result = mirror_box(dict(caps, samples=2), glass)
+    assert time.monotonic() - start < 60
+    assert_finite(result)
+    assert result["stats"]["secondary_rays"] >= 64 * 2 * 1000  # the caps were reached, not skipped
+    for key in caps:
+        with pytest.raises(ValueError, match=f"'{key}' must be within 0 to 1024"):
+            mirror_box(dict(caps, **{key: 1025}))
 
 
 def test_composite_with_more_emission_lines_than_it_holds_keeps_the_strongest_with_a_warning():

@@ -14,6 +14,7 @@ from render_scenes import quad_arrays, top_down_camera
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[2] / "bench"))
 import stability_chart as sc  # noqa: E402
+from todays_bounds import assert_no_worse_than  # noqa: E402
 
 METHODS = ["jakob_hanika", "sun"]
 KINDS = ["reflectance", "illuminant"]
@@ -30,14 +31,28 @@ def test_jakob_hanika_reproduces_saturated_colours_exactly(rgb, kind):
     np.testing.assert_allclose(back, target, atol=1e-5)
 
 
+# Sun's method today: three Gaussians under the bound cannot make the primaries (largest
+# component error, CIEDE2000), the same for reflectances and illuminants.
+SUN_MISSES_TODAY = {(1, 0, 0): (0.073, 5.64), (0, 0, 1): (0.058, 9.21), (0, 1, 0): (0.058, 2.12)}
+
+
 @pytest.mark.parametrize("kind", KINDS)
-def test_sun_misses_bright_saturated_colours(kind):
-    # Three Gaussians under the bound cannot make (1, 0, 0) or (0, 0, 1): 7 % / 6 % off, 5.6 / 9.2 dE.
-    for rgb, least_delta_e in (((1, 0, 0), 4.0), ((0, 0, 1), 7.0), ((0, 1, 0), 1.5)):
+@pytest.mark.parametrize("rgb", list(SUN_MISSES_TODAY))
+def test_sun_misses_bright_saturated_colours_by_no_more_than_today(rgb, kind):
+    _, back, target = sc.upsampling_round_trip(rgb, "sun", kind)
+    largest, delta_e = float(np.abs(back - target).max()), sc.rgb_delta_e(back, target)
+    assert_no_worse_than(largest, SUN_MISSES_TODAY[rgb][0], f"Sun's method, largest error for {rgb}", absolute=0.002)
+    assert_no_worse_than(delta_e, SUN_MISSES_TODAY[rgb][1], f"Sun's method, dE for {rgb}")
+    if delta_e > 0.5:   # a miss is reported as the energy the bound clamped away
+        assert morpho_core.sun_clamped_energy(np.array(rgb, float), kind) > 0.0
+
+
+@pytest.mark.xfail(strict=False, reason="Sun's three bounded Gaussians miss the primaries by 2-9 dE today")
+@pytest.mark.parametrize("kind", KINDS)
+def test_sun_reproduces_bright_saturated_colours(kind):
+    for rgb in SUN_MISSES_TODAY:
         _, back, target = sc.upsampling_round_trip(rgb, "sun", kind)
-        assert np.abs(back - target).max() > 0.05
-        assert sc.rgb_delta_e(back, target) > least_delta_e, rgb
-        assert morpho_core.sun_clamped_energy(np.array(rgb, float), kind) > 0.0  # and says so
+        assert sc.rgb_delta_e(back, target) < 1.0, rgb
 
 
 @pytest.mark.parametrize("kind", KINDS)

@@ -26,6 +26,23 @@ _PROGRESS_INTERVAL_S = 0.5
 _PAUSE_ENV = "MORPHO_DEBUG_PAUSE"
 
 
+def settings_for_core(core, exported, use_pass_hybrid, warn):
+    """The export's render settings adjusted to what this core and this frame need, checked by the
+    core before the scene is built: ExportError or the core's ValueError (naming the key)."""
+    settings, warning = render_settings.with_supported_representation(exported, core_accepts_auto(core))
+    if warning:
+        warn(warning)
+    for problem in render_settings.settings_problems(settings):
+        raise ExportError(problem)
+    path = settings.get("spectral_exr")
+    if path:
+        os.makedirs(os.path.dirname(path) or ".", exist_ok=True)
+    # The hybrid passes cost memory traffic: the core makes them only when the layer shows them.
+    settings = dict(settings, hybrid_passes=bool(use_pass_hybrid))
+    core.check_render_settings(settings)
+    return settings
+
+
 class RenderCancelled(Exception):
     """The user cancelled the render between two phases."""
 
@@ -140,17 +157,8 @@ class RenderSession:
             self.timings[phase] = time.perf_counter() - start
 
     def _settings(self, core, data):
-        """The export's render settings, adjusted to what this core and this frame need."""
-        settings, warning = render_settings.with_supported_representation(data.settings, core_accepts_auto(core))
-        if warning:
-            self.report.warning(warning)
-        for problem in render_settings.settings_problems(settings):
-            raise ExportError(problem)
-        path = settings.get("spectral_exr")
-        if path:
-            os.makedirs(os.path.dirname(path) or ".", exist_ok=True)
-        # The hybrid passes cost memory traffic: the core makes them only when the layer shows them.
-        return dict(settings, hybrid_passes=bool(self.depsgraph.view_layer.morpho.use_pass_hybrid))
+        return settings_for_core(core, data.settings, self.depsgraph.view_layer.morpho.use_pass_hybrid,
+                                 self.report.warning)
 
     def _passes(self, output, region, top_first):
         passes = {"Combined": output["combined"]}

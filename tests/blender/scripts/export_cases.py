@@ -218,9 +218,60 @@ def summary(data, arrays_path):
     }
 
 
+def sweep_value(props, identifier):
+    """The values to try for one RNA property: every enum item, both booleans, a number's hard
+    limits and default, a file path for strings."""
+    prop = props.bl_rna.properties[identifier]
+    if prop.type == "ENUM":
+        return [item.identifier for item in prop.enum_items]
+    if prop.type == "BOOLEAN":
+        return [False, True]
+    if prop.type in ("INT", "FLOAT") and not prop.is_array:
+        return sorted({prop.hard_min, prop.default, prop.hard_max})
+    if prop.type == "STRING":
+        return ["", "//spectral_sweep_#"]
+    return []
+
+
+def settings_sweep(out_dir):
+    """Every value of every scene.morpho (and view layer) property the UI allows, one at a time
+    from the defaults, through the add-on's own settings path (export.settings, then the session's
+    settings_for_core, which asks the core). Outcomes: "ok", or the message of an ExportError (the
+    add-on's own check) or of the core's ValueError, with its class."""
+    from morpho.core_loader import load_core
+    from morpho.engine.session import settings_for_core
+    from morpho.export import settings as export_settings
+    from morpho.export.scene_data import ExportError
+
+    core = load_core()
+    scene = scene_for("settings_sweep")
+    layer = scene.view_layers[0]
+    targets = [("scene.morpho", scene.morpho), ("view_layer.morpho", layer.morpho)]
+    outcomes = []
+    for owner, props in targets:
+        for prop in props.bl_rna.properties:
+            if prop.identifier in ("rna_type", "name") or prop.is_readonly:
+                continue
+            for value in sweep_value(props, prop.identifier):
+                before = getattr(props, prop.identifier)
+                setattr(props, prop.identifier, value)
+                try:
+                    exported = export_settings.render_settings(scene.morpho, scene.render, frame=1, base_dir=out_dir)
+                    settings_for_core(core, exported, layer.morpho.use_pass_hybrid, lambda text: None)
+                    outcome = "ok"
+                except ExportError as error:
+                    outcome = f"ExportError: {error}"
+                except ValueError as error:
+                    outcome = f"ValueError: {error}"
+                finally:
+                    setattr(props, prop.identifier, before)
+                outcomes.append({"property": f"{owner}.{prop.identifier}", "value": value, "outcome": outcome})
+    return outcomes
+
+
 def main():
     out_dir = kit.script_args()[0]
-    results = {}
+    results = {"settings_sweep": settings_sweep(out_dir)}
     for name, build in CASES.items():
         scene = scene_for(name)
         build(scene)
