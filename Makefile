@@ -15,7 +15,7 @@ FUZZ_SEED  ?= 1
 ASAN_PRELOAD = $(shell gcc -print-file-name=libasan.so) $(shell gcc -print-file-name=libubsan.so)
 SANITIZE_ENV = ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 
-.PHONY: all deps configure build test test-cpp test-python test-sanitize test-mutations fuzz demo scenes bench bench-table1 bench-accuracy bench-stability clean
+.PHONY: all deps configure build test test-cpp test-python test-sanitize test-mutations fuzz demo scenes bench bench-table1 bench-accuracy bench-gi bench-stability clean
 
 all: build
 
@@ -77,6 +77,12 @@ bench-table1: build
 # accuracy block of docs/PERFORMANCE.md.
 bench-accuracy: build
 	$(PYTHON) bench/accuracy.py --update-docs $(BENCH_ARGS)
+
+# Global illumination against Cycles (issue 10): relative RMSE against converged references vs
+# render time for both engines on the Cornell box, Fig. 2a and the interior, interleaved;
+# docs/gi.csv, docs/gi.png and the gi block of docs/PERFORMANCE.md (with the path-ray rate).
+bench-gi: build
+	$(PYTHON) bench/gi.py --update-docs $(BENCH_ARGS)
 
 # Error vs configuration where spectral methods fail (docs/STABILITY.md): docs/stability.png + .csv.
 bench-stability: build

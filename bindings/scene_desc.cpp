@@ -433,6 +433,7 @@ LightDesc light_from_dict(const py::handle& desc) {
   l.size_y = d.get_float("size_y", l.size, 0.0f, limits::kMaxCoordinate);
   if (d.has("spectrum")) l.spectrum = spectrum_from_desc(d.get("spectrum"), d.what() + " 'spectrum'");
   l.name = d.get_string("name", "");
+  l.visible_camera = d.get_bool("visible_camera", l.visible_camera);
   d.reject_unknown();
   if (l.type != LightType::Point && !(length(l.world_from_light.column(2)) > 0.0f)) {
     d.fail("matrix", "has a zero-length Z axis (scale 0): a " + type + " light needs the direction it points in");

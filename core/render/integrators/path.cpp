@@ -188,10 +188,12 @@ void PathIntegrator::add_contribution(Path& path, PathRadiance& C, int clamp_bou
 void PathIntegrator::add_lamp_hits(Path& path, const Ray& ray, float t_max) const {
   // Lamps in front of the surface; suns only where the ray escapes (t_max infinite). As in
   // Cycles 3.4 (measured in Blender 3.4.1: area, point and sun lamps show in mirrors, not to the
-  // camera), camera rays do not see lamps.
-  if (path.vertex == 0) return;
+  // camera), camera rays see only lamps whose object is visible to the camera (Blender's
+  // Visibility > Camera, off by default for lights).
+  const bool camera_ray = path.vertex == 0;
   const std::vector<Light>& lamps = scene_.lights();
   for (uint32_t l : hittable_lamps_) {
+    if (camera_ray && !lamps[l].visible_camera()) continue;
     LampSample hit;
     if (!intersect_lamp(lamps[l], ray.origin, ray.direction, t_max, hit)) continue;
     const float mis = forward_weight(settings_.light_paths, path.prev_delta, path.prev_pdf, lights_.lamp_pmf(l) * hit.pdf);
