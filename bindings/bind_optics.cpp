@@ -28,14 +28,19 @@ namespace {
 using DoubleArray = py::array_t<double, py::array::c_style | py::array::forcecast>;
 using ComplexArray = py::array_t<std::complex<double>, py::array::c_style | py::array::forcecast>;
 
-std::vector<double> wavelengths_from(const py::handle& object) {
-  DoubleArray array;
+// numpy's conversion, with a message naming the argument instead of numpy's own ("could not
+// convert string to float: ''").
+DoubleArray double_array(const py::handle& object, const char* name, const char* what) {
   try {
-    array = py::cast<DoubleArray>(object);
+    return py::cast<DoubleArray>(object);
   } catch (const std::exception&) {
     PyErr_Clear();
-    throw InputError("wavelengths_nm must be an array of numbers");
+    throw InputError(std::string(name) + " must be " + what);
   }
+}
+
+std::vector<double> wavelengths_from(const py::handle& object) {
+  const DoubleArray array = double_array(object, "wavelengths_nm", "an array of numbers");
   if (array.ndim() != 1) throw InputError("wavelengths_nm must be a 1-D array");
   if (array.size() == 0) throw InputError("wavelengths_nm is empty");
   std::vector<double> w(array.data(), array.data() + array.size());
@@ -140,7 +145,7 @@ EvaluatedFilm evaluate(const py::object& wavelengths_nm, const py::object& angle
   EvaluatedFilm f;
   f.wavelengths = wavelengths_from(wavelengths_nm);
   const std::size_t n = f.wavelengths.size();
-  const auto angles = py::cast<DoubleArray>(angle_rad);
+  const DoubleArray angles = double_array(angle_rad, "angle_rad", "a number or an array of numbers (radians)");
   if (angles.ndim() > 1 || (angles.ndim() == 1 && static_cast<std::size_t>(angles.size()) != n)) {
     throw InputError("angle_rad: expected a scalar or one angle per wavelength (" + std::to_string(n) + ")");
   }

@@ -1015,6 +1015,7 @@ def extreme_case(rng):
         parts = base_parts(rng)
         parts["camera"].update(resolution_x=rng.choice([1, 2, 700]), resolution_y=rng.choice([1, 3]), resolution_percentage=rng.choice([100, 300]))
         parts["settings"]["tile_size"] = rng.choice([1, 65536])
+        parts["settings"].pop("region", None)  # a region beyond a 1-pixel frame is rightly rejected
     elif roll == 5:
         parts = base_parts(rng)
         # 60000 x 4097 is within the pixel limit: it fails on memory, under the worker's address-space

@@ -298,6 +298,9 @@ def test_the_math_functions_reject_nan_and_nonsense():
         mc.jakob_hanika_coefficients([np.nan, 0.5, 0.5])
     with pytest.raises(ValueError, match="'wavelengths_nm' must be finite"):
         mc.spectrum_values({"kind": "constant", "value": 1.0}, [np.nan])
+    # numpy's own text ("could not convert string to float: ''") named no argument.
+    with pytest.raises(ValueError, match="^angle_rad must be a number or an array of numbers"):
+        mc.thin_film_transmittance([500.0], "", [{"n": 1.5, "thickness_nm": 100.0}], 1.5)
 
 
 # --- accepted nonsense ------------------------------------------------------------------------
