@@ -35,6 +35,7 @@ if(MORPHO_BUILD_TESTS)
   target_sources(morpho_tests PRIVATE
     bsdf/bsdf_test.cpp
     bsdf/lobes_test.cpp
+    bsdf/lobes_limits_test.cpp
     camera_test.cpp
     integrator_alloc_test.cpp
     light_test.cpp

@@ -19,7 +19,10 @@ struct DielectricLobe {
   float eta = 1.45f;      // n_transmitted / n_incident on wo's side
   float alpha = 0.0f;     // 0: smooth
 
-  bool smooth() const { return alpha < kMinGlossyAlpha; }
+  // An index-matched interface (eta = 1) is no interface: every microfacet refracts wo straight
+  // on, where the rough lobe's half vector wo + eta wi vanishes; it is passed as the smooth one.
+  bool smooth() const { return alpha < kMinGlossyAlpha || std::abs(eta - 1.0f) < kIndexMatched; }
+  static constexpr float kIndexMatched = 1e-4f;
   uint8_t flags() const {
     return kLobeReflection | kLobeTransmission | (smooth() ? kLobeSpecular : kLobeGlossy);
   }

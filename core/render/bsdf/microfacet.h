@@ -14,7 +14,9 @@ namespace morpho {
 inline float ggx_d(float cos_h, float alpha) {
   const float a2 = alpha * alpha;
   const float c2 = cos_h * cos_h;
-  const float denom = c2 * (a2 - 1.0f) + 1.0f;
+  // sin^2 + cos^2 a^2, not c2 (a2 - 1) + 1: for alpha <= ~2e-4 (roughness 0.014), a2 - 1 rounds to
+  // -1 in float and the peak's denominator to 0, an infinite D (issue 13, lobes_limits_test.cpp).
+  const float denom = (1.0f - c2) + c2 * a2;
   return a2 / (kPi * denom * denom);
 }
 
