@@ -1,9 +1,11 @@
 """Issue 13 in the real Blender: a new user's broken file renders (with warnings) instead of
 crashing Blender, an impossible resolution fails with a message, and Ctrl-C at every phase of a
 render (export, build, BVH, tiles) cancels it cleanly. Each case runs `blender -b` as a farm does."""
+import numpy as np
 import pytest
 
 import harness
+from exr_channels import read_exr_channels
 from test_blender_command_line import make_blend, render_args
 
 
@@ -18,6 +20,13 @@ def test_a_broken_file_renders_with_warnings_not_a_crash(tmp_path):
     for name in ("'Hidden'", "'Driven'", "'NaNBall'"):
         assert name in warnings and "skipped" in warnings, (name, warnings)
     assert "NaNSpot" in warnings and "left out" in warnings, warnings
+    # NaN colours and strengths and a lamp beyond what the image holds: named, never a NaN pixel.
+    for name in ("NaNLamp", "BlindingLamp", "NaNColour"):
+        assert name in warnings, (name, warnings)
+    channels = read_exr_channels(tmp_path / "frame_1.exr")
+    for channel, values in channels.items():
+        assert np.isfinite(values).all(), channel
+    assert channels["R"].std() > 0.01  # a picture, not a blank frame
 
 
 def test_an_impossible_resolution_fails_the_frame_with_a_message(tmp_path):

@@ -196,6 +196,23 @@ def test_builder_renders_a_light_with_a_rejected_spectrum_in_rgb(tmp_path):
     assert messages[1].startswith("the world:") and "luminance" in messages[1]
 
 
+@pytest.mark.parametrize("light, world_desc, message", [
+    ({"type": "POINT", "matrix": np.eye(4), "energy": float("nan"), "name": "NaNLamp"}, None,
+     "'energy' must be a finite number (got nan); the light is left out"),
+    ({"type": "POINT", "matrix": np.eye(4), "energy": 1e30, "name": "Blinding"}, None, "the light is left out"),
+    (None, {"color": [0.1, 0.1, 0.1], "strength": float("nan")}, "'strength' must be a finite number (got nan); the world is black"),
+])
+def test_builder_leaves_out_a_light_or_world_the_core_rejects_and_says_why(light, world_desc, message):
+    # Issue 13: a NaN strength (a broken driver) or one beyond what an image holds failed the
+    # whole frame; a NaN-driven light matrix was already left out.
+    with pytest.raises(ValueError):
+        build_scene(morpho_core, scene_data(light=light, world_desc=world_desc))
+    messages = []
+    scene = build_scene(morpho_core, scene_data(light=light, world_desc=world_desc), warn=messages.append)
+    assert len(messages) == 1 and message in messages[0], messages
+    assert np.isfinite(scene.render({"samples": 1})["combined"]).all()
+
+
 def test_spectral_settings_reach_the_core():
     desc = settings.render_settings(morpho_settings(mode="spectral", representation="hero", spectral_samples=8,
                                                     lambda_min_nm=400, lambda_max_nm=700, upsampling="sun"),

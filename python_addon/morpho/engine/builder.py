@@ -28,8 +28,9 @@ def _add_material(core, scene, desc, warn):
 
 def _add_emitter(add, desc, what, warn):
     """Adds a light or the world. With `warn`, one whose spectrum the core rejects is added with
-    its RGB colour, and a light whose matrix it rejects (NaN-driven, scale 0 for a sun, spot or
-    area light) is left out, as Cycles skips it."""
+    its RGB colour; a light the core rejects otherwise (a NaN-driven matrix or strength, scale 0
+    for a sun, spot or area light, a strength beyond what an image holds) is left out, as Cycles
+    skips it, and a rejected world is black."""
     try:
         add(desc)
         return
@@ -42,10 +43,11 @@ def _add_emitter(add, desc, what, warn):
         if "spectrum" in desc and "'matrix'" not in message:
             warn(f"{named}; its RGB colour is used instead")
             _add_emitter(add, {key: value for key, value in desc.items() if key != "spectrum"}, what, warn)
-        elif "'matrix'" in message and what != "the world":
+        elif what != "the world":
             warn(f"{named}; the light is left out")
         else:
-            raise
+            warn(f"{named}; the world is black instead")
+            add({"color": [0.0, 0.0, 0.0]})
 
 
 def build_scene(core, data, warn=None):

@@ -111,6 +111,19 @@ def broken(scene):
     bpy.data.node_groups.remove(gone.node_tree)  # the node keeps pointing at nothing
     kit.add_object(scene, "GroupPlane", kit.plane_mesh("P3", 0.5), (0.0, -1.5, 0.05), material=material)
 
+    # A mesh collapsed to one point (every face degenerate), NaN colours and strengths (a broken
+    # driver or script), a lamp far brighter than a float image holds.
+    collapsed = kit.cube_mesh("CollapsedCube", 1.0)
+    for vertex in collapsed.vertices:
+        vertex.co = (0.25, 0.25, 0.25)
+    kit.add_object(scene, "Collapsed", collapsed, (0.5, 0.5, 0.5))
+    nan_colour = kit.diffuse_material("NaNColour", (0.5, 0.5, 0.5))
+    nan_colour.node_tree.nodes["Diffuse BSDF"].inputs["Color"].default_value = (float("nan"), 0.5, 0.5, 1.0)
+    kit.add_object(scene, "NaNColourPlane", kit.plane_mesh("P4", 0.5), (1.5, 1.5, 0.05), material=nan_colour)
+    nan_lamp = kit.add_light(scene, "POINT", (1.0, 1.0, 3.0), name="NaNLamp", energy=100.0)
+    nan_lamp.data.energy = float("nan")
+    kit.add_light(scene, "POINT", (-1.0, 1.0, 3.0), name="BlindingLamp", energy=1e30)
+
 
 def enormous(scene):
     """Blender's largest resolution: 65536 x 65536 pixels (4.3 billion)."""
