@@ -14,6 +14,7 @@
 #include "color/spectrum_sampled.h"
 #include "color/upsampling.h"
 #include "render/spectral_basis.h"
+#include "program_desc.h"
 #include "spectrum_desc.h"
 
 namespace morpho::bindings {
@@ -371,8 +372,11 @@ Element element_of_type(const DictReader& d, const std::string& type, Scene& sce
                      "spectral_dielectric)");
 }
 
-Element element_from_dict(const py::handle& obj, Scene& scene, const std::string& material_name, size_t index) {
+// Reads one element; its per-hit "inputs" (if any) are appended to `bindings`.
+Element element_from_dict(const py::handle& obj, Scene& scene, const std::string& material_name, size_t index,
+                          std::vector<InputBinding>& bindings) {
   const DictReader d(obj, "material '" + material_name + "' element " + std::to_string(index));
+  if (d.has("inputs")) d.with_key("inputs", [&] { bindings_from_dict(d.get("inputs"), uint32_t(index), d.what(), bindings); });
   if (!d.has("type")) d.fail("type", "is required (diffuse, glossy, mirror, glass, emission, thin_film, ...)");
   const std::string type = d.get_string("type", "");
   const float weight = d.get_float("weight", 1.0f, 0.0f, 1e6f);
@@ -387,10 +391,20 @@ Material material_from_dict(const py::handle& desc, Scene& scene) {
   const DictReader d(desc, "material");
   Material m;
   m.name = d.get_string("name", "Material");
+  m.pass_index = d.get_int("pass_index", 0, 0, 32767);  // Blender's Pass Index range
   const DictReader named(desc, "material '" + m.name + "'");
+  MaterialProgram inputs;
   size_t i = 0;
   for (const py::object& e : named.get_list("elements", limits::kMaxMaterialElements)) {
-    m.elements.push_back(element_from_dict(e, scene, m.name, i++));
+    m.elements.push_back(element_from_dict(e, scene, m.name, i++, inputs.bindings));
+  }
+  // Per-hit inputs: a shader program whose slots drive element fields (docs/ARCHITECTURE.md).
+  if (named.has("program")) {
+    inputs.program = named.with_key("program", [&] { return program_from_dict(named.get("program"), &scene, "material '" + m.name + "'"); });
+    inputs.normal_slot = named.get_int("normal", -1, -1, std::numeric_limits<int>::max());
+    attach_material_program(m, std::move(inputs));
+  } else if (!inputs.bindings.empty() || named.has("normal")) {
+    named.fail("program", "is required when elements have 'inputs' (or the material a 'normal')");
   }
   named.allow({"name"});
   named.reject_unknown();
@@ -441,7 +455,7 @@ LightDesc light_from_dict(const py::handle& desc) {
   return l;
 }
 
-WorldDesc world_from_dict(const py::handle& desc) {
+WorldDesc world_from_dict(const py::handle& desc, Scene& scene) {
   const DictReader d(desc, "world");
   WorldDesc w;
   w.color = d.get_rgb("color", w.color, 0.0f, limits::kMaxEmission);
@@ -449,6 +463,12 @@ WorldDesc world_from_dict(const py::handle& desc) {
   const double radiance = double(w.strength) * w.color.max_component();
   if (!(radiance <= limits::kMaxEmission)) {
     d.fail("strength", "x 'color' = " + number_text(radiance) + " exceeds " + number_text(limits::kMaxEmission));
+  }
+  if (d.has("program")) {
+    auto program = d.with_key("program", [&] { return program_from_dict(d.get("program"), &scene, "world"); });
+    w.radiance_slot = d.get_int("radiance", -1);
+    if (w.radiance_slot < 0 || size_t(w.radiance_slot) + 3 > program->slot_count()) d.fail("radiance", "must be the program's vector slot of the world's radiance");
+    w.program = std::move(program);
   }
   if (d.has("spectrum")) w.spectrum = spectrum_from_desc(d.get("spectrum"), "world 'spectrum'");
   d.reject_unknown();
@@ -487,6 +507,43 @@ CameraDesc camera_from_dict(const py::handle& desc) {
   d.reject_unknown();
   return c;
 }
+
+namespace {
+
+// "passes": [Blender pass names], "mist": {"start", "depth", "falloff"}, "cryptomatte_levels".
+PassSettings pass_settings_from_dict(const DictReader& d) {
+  PassSettings p;
+  if (d.has("passes")) {
+    std::vector<std::string> names;
+    try {
+      names = py::cast<std::vector<std::string>>(d.get("passes"));
+    } catch (const py::cast_error&) {
+      d.fail("passes", "must be a list of pass names");
+    }
+    for (const std::string& name : names) {
+      PassKind kind;
+      try {
+        kind = pass_kind_from_name(name);
+      } catch (const InputError& e) {
+        d.fail("passes", e.what());
+      }
+      if (!p.has(kind)) p.passes.push_back(kind);
+    }
+  }
+  if (d.has("mist")) {
+    const DictReader m(d.get("mist"), d.what() + " 'mist'");
+    p.mist.start = m.get_float("start", p.mist.start);
+    p.mist.depth = m.get_float("depth", p.mist.depth);
+    p.mist.falloff = m.get_float("falloff", p.mist.falloff);
+    if (p.mist.depth < 0.0f) m.fail("depth", "must not be negative");
+    if (!(p.mist.falloff > 0.0f)) m.fail("falloff", "must be positive (2 quadratic, 1 linear, 0.5 inverse quadratic)");
+    m.reject_unknown();
+  }
+  p.cryptomatte_levels = d.get_int("cryptomatte_levels", p.cryptomatte_levels, 1, 16);  // Blender's Levels: 2 to 16
+  return p;
+}
+
+}  // namespace
 
 RenderSettings settings_from_dict(const py::handle& desc) {
   RenderSettings s;
@@ -549,19 +606,20 @@ RenderSettings settings_from_dict(const py::handle& desc) {
   s.upsampling = d.with_key("upsampling", [&] { return upsampling_method_from_name(d.get_string("upsampling", "jakob_hanika")); });
   s.spectral_exr_path = d.get_string("spectral_exr", "");
   if (!s.spectral_exr_path.empty()) {
-    // Checked now, not after the render: an EXR file in a folder that exists.
+    // Checked now, not after the render: an EXR file.
     const std::filesystem::path path(s.spectral_exr_path);
     std::string extension = path.extension().string();
     std::transform(extension.begin(), extension.end(), extension.begin(), [](unsigned char c) { return char(std::tolower(c)); });
     if (extension != ".exr") d.fail("spectral_exr", "must be a path ending in .exr (got '" + s.spectral_exr_path + "')");
-    std::error_code error;
-    const std::filesystem::path folder = path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
-    if (!std::filesystem::is_directory(folder, error)) {
-      d.fail("spectral_exr", "is in a folder that does not exist ('" + folder.string() + "')");
-    }
+    // A folder that cannot be written is reported after the render (a warning; the render stays).
   }
+  s.spectral_exr_content = d.with_key("spectral_exr_content",
+                                       [&] { return spectral_exr_content_from_name(d.get_string("spectral_exr_content", "complete")); });
+  s.filter_width = d.get_float("filter_width", s.filter_width, 0.0f, 1e3f);  // pixels
+  s.passes = pass_settings_from_dict(d);
   s.spectrum_output = d.get_bool("spectrum", s.spectrum_output);
   s.hybrid_passes = d.get_bool("hybrid_passes", s.hybrid_passes);
+  s.texture_memory_mb = d.get_float("texture_memory_mb", s.texture_memory_mb, 1e-3f, 1e9f);
   // The spectral settings are checked whether or not this scene does spectral work.
   if (d.has("spectral")) {
     const DictReader sp(d.get("spectral"), "render settings 'spectral'");

@@ -21,6 +21,7 @@
 #include "base/error.h"
 #include "base/limits.h"
 #include "render/film.h"
+#include "render/render_outputs.h"
 #include "render/spectral_auto.h"
 #include "render/spectral_exr.h"
 #include "render/spectral_sample.h"
@@ -75,15 +76,37 @@ float largest_magnitude(const Radiance& L) {
   return m;
 }
 
+// The passes beyond Combined (render/pass_film.h); film is null when none is asked for.
+struct PassTargets {
+  const DataPasses* data = nullptr;
+  PassFilm* film = nullptr;
+};
+
+// The CentreSample passes' own ray per pixel, through its centre, as Cycles' first sample.
+void trace_pixel_centres(const Tile& tile, const Scene& scene, const PassTargets& passes, RayCounters& counters) {
+  PrimaryPacket packet;
+  for (int y = tile.y0; y < tile.y1; ++y) {
+    for (int x0 = tile.x0; x0 < tile.x1; x0 += 8) {
+      const int x1 = std::min(x0 + 8, tile.x1);
+      packet.generate(scene.camera(), x0, x1, y, nullptr);
+      scene.embree().intersect8(packet.rays, packet.active, packet.hits);
+      counters.primary += uint64_t(x1 - x0);
+      for (int k = 0; k < x1 - x0; ++k) passes.film->add_centre(x0 + k, y, passes.data->evaluate(packet.rays[k], packet.hits[k], true));
+    }
+  }
+}
+
 // Cancellation is checked before every row of every sample pass, so a tile with a huge sample
 // count stops within one row's work.
 void render_tile(const Tile& tile, const Scene& scene, const Integrator& integrator, const RenderSettings& settings,
-                 const SpectralScene* spectral_scene, Film& film, RayCounters& counters, SampleTally& tally,
-                 const std::atomic<bool>& cancel) {
+                 const SpectralScene* spectral_scene, Film& film, const PassTargets& passes, RayCounters& counters,
+                 SampleTally& tally, const std::atomic<bool>& cancel) {
   const Camera& camera = scene.camera();
   SampleStream streams[8];
   PrimaryPacket packet;
   SpectralSample spectral(spectral_scene);
+  if (passes.film && passes.film->needs_centre()) trace_pixel_centres(tile, scene, passes, counters);
+  const bool sample_passes = passes.film && passes.film->needs_samples();
   for (int s = 0; s < settings.samples; ++s) {
     for (int y = tile.y0; y < tile.y1; ++y) {
       if (cancel.load(std::memory_order_relaxed)) return;  // deep paths: a row at a time
@@ -95,7 +118,7 @@ void render_tile(const Tile& tile, const Scene& scene, const Integrator& integra
           streams[k].sample_index = uint32_t(s);
           streams[k].sample_count = uint32_t(settings.samples);
         }
-        packet.generate(camera, x0, x1, y, streams);
+        packet.generate(camera, x0, x1, y, streams, settings.filter_width);
         scene.embree().intersect8(packet.rays, packet.active, packet.hits);
         counters.primary += uint64_t(x1 - x0);
         for (int k = 0; k < x1 - x0; ++k) {
@@ -105,18 +128,20 @@ void render_tile(const Tile& tile, const Scene& scene, const Integrator& integra
           if (!L.is_finite()) {
             ++tally.dropped;  // never let a NaN reach the image
             film.add_sample(x0 + k, y, Radiance{}, coverage, nullptr);
-            continue;
-          }
-          // The film sums floats: a sample above the limit is scaled down so that no sum overflows.
-          const float magnitude = largest_magnitude(L);
-          if (magnitude > limits::kMaxSampleValue) {
+          } else if (const float magnitude = largest_magnitude(L); magnitude > limits::kMaxSampleValue) {
+            // The film sums floats: a sample above the limit is scaled down so that no sum overflows.
             ++tally.clamped;
             Radiance scaled;
             scaled.add_scaled(L, limits::kMaxSampleValue / magnitude);
             counters.clamped_energy += film.add_sample(x0 + k, y, scaled, coverage, spectral.wavelengths());
-            continue;
+          } else {
+            counters.clamped_energy += film.add_sample(x0 + k, y, L, coverage, spectral.wavelengths());
           }
-          counters.clamped_energy += film.add_sample(x0 + k, y, L, coverage, spectral.wavelengths());
+          // Light passes (PassContributions) arrive with the path tracer; data passes read the hit.
+          if (sample_passes) {
+            passes.film->add_sample(x0 + k, y, passes.data->evaluate(packet.rays[k], packet.hits[k], false), nullptr,
+                                    spectral.wavelengths());
+          }
         }
       }
     }
@@ -137,7 +162,7 @@ std::string describe(const SpectralBasis& basis) {
 // What a frame's buffers need, for the out-of-memory message.
 double film_gigabytes(int width, int height, const SpectralBasis* basis, const RenderSettings& settings) {
   double per_pixel = 20.0 + 16.0;  // sums (RGB, coverage, count) and the RGBA result
-  if (basis && settings.hybrid_passes) per_pixel += 16.0 + 28.0;
+  if (basis && (settings.hybrid_passes || settings.spectral_exr_content == SpectralExrContent::Complete)) per_pixel += 16.0 + 28.0;
   if (basis && (settings.spectrum_output || !settings.spectral_exr_path.empty())) {
     per_pixel += 4.0 * double(basis->film_size() + basis->film_wavelengths_nm().size());
   }
@@ -233,6 +258,9 @@ RenderResult render(Scene& scene, const RenderSettings& requested, const RenderC
   RenderResult result;
   result.width = camera.width();
   result.height = camera.height();
+  // The complete spectral EXR upsamples the RGB part alone, so it keeps the parts apart.
+  const bool spectral_exr = !settings.spectral_exr_path.empty();
+  const bool complete_exr = spectral_exr && settings.spectral_exr_content == SpectralExrContent::Complete;
   const TileGrid tiles = make_tiles(result.width, result.height, settings);
   auto out_of_memory = [&] {
     char gigabytes[32];
@@ -245,8 +273,8 @@ RenderResult render(Scene& scene, const RenderSettings& requested, const RenderC
   if (film_gigabytes(result.width, result.height, basis, settings) * double(1 << 30) > available_bytes()) throw out_of_memory();
   std::unique_ptr<Film> film_storage;
   try {
-    film_storage = std::make_unique<Film>(result.width, result.height, basis, settings.hybrid_passes,
-                                          settings.spectrum_output || !settings.spectral_exr_path.empty());
+    film_storage = std::make_unique<Film>(result.width, result.height, basis, settings.hybrid_passes || complete_exr,
+                                          settings.spectrum_output || spectral_exr);
   } catch (const std::bad_alloc&) {
     throw out_of_memory();
   } catch (const std::length_error&) {
@@ -254,6 +282,16 @@ RenderResult render(Scene& scene, const RenderSettings& requested, const RenderC
   }
   Film& film = *film_storage;
   Integrator integrator(scene, settings, spectral_scene.get());
+  PassSettings pass_settings = settings.passes;
+  drop_unavailable_passes(pass_settings, result.warnings);
+  std::unique_ptr<DataPasses> data_passes;
+  std::unique_ptr<PassFilm> pass_film;
+  if (!pass_settings.passes.empty()) {
+    data_passes = std::make_unique<DataPasses>(scene, pass_settings);
+    pass_film = std::make_unique<PassFilm>(result.width, result.height, pass_settings, basis, settings.hybrid_passes);
+    result.warnings.insert(result.warnings.end(), data_passes->warnings().begin(), data_passes->warnings().end());
+  }
+  const PassTargets pass_targets{data_passes.get(), pass_film.get()};
 
   std::atomic<bool> cancel{false};
   std::atomic<int> done{0};
@@ -285,7 +323,8 @@ RenderResult render(Scene& scene, const RenderSettings& requested, const RenderC
           if (cancel.load(std::memory_order_relaxed)) return;  // and inside the tile, per row
           RayCounters counters;
           SampleTally tile_tally;
-          render_tile(tiles.at(i), scene, integrator, settings, spectral_scene.get(), film, counters, tile_tally, cancel);
+          render_tile(tiles.at(i), scene, integrator, settings, spectral_scene.get(), film, pass_targets, counters, tile_tally,
+                      cancel);
           {
             std::lock_guard<std::mutex> lock(mutex);
             stats.rays += counters;
@@ -356,11 +395,20 @@ RenderResult render(Scene& scene, const RenderSettings& requested, const RenderC
   } else {
     result.spectral_description = settings.mode == RenderMode::Hybrid ? "off (no spectral elements)" : "off";
   }
-  if (!settings.spectral_exr_path.empty()) {
-    write_spectral_exr(settings.spectral_exr_path, result.width, result.height, result.passes.combined,
-                       result.passes.spectrum, result.film_wavelengths_nm, settings.rows_bottom_up);
+  if (pass_film) {
+    result.named_passes = pass_film->resolve(settings.rows_bottom_up);
+    for (const CryptomatteManifest& m : data_passes->manifests())
+      if (pass_settings.has(m.kind)) result.cryptomatte.push_back(m);
   }
-  result.warnings = std::move(warnings);
+  if (spectral_exr) {
+    // An unwritable file is reported; the render and its other outputs stay intact.
+    try {
+      write_spectral_output(settings, result);
+    } catch (const InputError& e) {
+      result.warnings.push_back(e.what());
+    }
+  }
+  result.warnings.insert(result.warnings.begin(), warnings.begin(), warnings.end());
   return result;
 }
 

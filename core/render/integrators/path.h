@@ -36,16 +36,20 @@ class PathIntegrator {
   // world and suns where it escapes, the surface's own emission; MIS-weighted against the light
   // sampler unless the previous vertex was the camera or a delta lobe.
   void add_lamp_hits(Path& path, const Ray& ray, float t_max) const;
-  void add_miss(Path& path) const;
+  void add_miss(Path& path, const Ray& ray) const;
   void add_surface_emission(Path& path, const SurfacePoint& sp) const;
   // Next-event estimation from a non-delta vertex: one light from the sampler, MIS-weighted.
   void next_event(Path& path, const SurfacePoint& sp, const Bsdf& bsdf, ShadingContext& ctx) const;
   // The light of a source with both forms, times scale, into C (the grey-factor route).
+  // ray: the ray that reached the light (the world's program reads its direction).
   void add_source_light(Path& path, PathRadiance& C, LightKind kind, uint32_t index, const Material* material,
-                        float scale) const;
+                        const Ray& ray, float scale) const;
   // A sampled light's RGB form, and its spectral form (what an RGB / a spectral lobe takes).
-  Rgb source_rgb(const LightChoice& light) const;
-  void add_source_spectrum(Path& path, const LightChoice& light, SampledSpectrum& out) const;
+  // p: the shading point the light was sampled from.
+  Rgb source_rgb(Vec3 p, const LightChoice& light) const;
+  void add_source_spectrum(Path& path, Vec3 p, const LightChoice& light, SampledSpectrum& out) const;
+  // The world's RGB radiance towards a direction (its program, or its constant colour).
+  Rgb world_rgb(Vec3 origin, Vec3 direction, bool camera_ray) const;
   // Contribution C of the current vertex: clamped, then into the pixel or the vertex record.
   void add_contribution(Path& path, PathRadiance& C, int clamp_bounce) const;
 
@@ -54,6 +58,7 @@ class PathIntegrator {
   const SpectralScene* spectral_scene_;
   SceneLights lights_;
   Rgb world_rgb_;
+  const ShaderProgram* world_program_ = nullptr;  // a world node tree, evaluated per direction
   bool world_spectral_source_ = false;        // the world shows in the spectral part
   std::vector<uint8_t> lamp_spectral_source_;  // per lamp
   std::vector<uint32_t> hittable_lamps_;       // lamps with a size and power

@@ -33,7 +33,9 @@ class WhittedIntegrator {
   // spectral form, as direct light does at spectral elements, instead of as RGB converted there.
   Radiance trace(const Ray& ray, int depth, Context& ctx, bool spectral_caller = false) const;
   Radiance shade(const Ray& ray, const Hit& hit, int depth, Context& ctx) const;
-  Radiance miss(int depth, Context& ctx, bool spectral_caller = false) const;
+  Radiance miss(const Ray& ray, int depth, Context& ctx, bool spectral_caller = false) const;
+  // The world's RGB radiance along a ray: its node program per direction, or its constant colour.
+  Rgb world_rgb(const Ray& ray, bool camera_ray) const;
   void direct_light(const SurfacePoint& sp, const Bsdf& bsdf, int depth, Context& ctx, Radiance& L) const;
   void specular(const SurfacePoint& sp, const Bsdf& bsdf, int depth, Context& ctx, Radiance& L) const;
 
@@ -41,6 +43,7 @@ class WhittedIntegrator {
   RenderSettings settings_;
   const SpectralScene* spectral_scene_;
   Rgb world_rgb_;
+  const ShaderProgram* world_program_ = nullptr;
   bool world_spectral_ = false;  // the world's radiance goes into the spectral part
 };
 
