@@ -391,8 +391,8 @@ Material material_from_dict(const py::handle& desc, Scene& scene) {
   const DictReader d(desc, "material");
   Material m;
   m.name = d.get_string("name", "Material");
-  m.pass_index = d.get_int("pass_index", 0, 0, 32767);  // Blender's Pass Index range
   const DictReader named(desc, "material '" + m.name + "'");
+  m.pass_index = named.get_int("pass_index", 0, 0, 32767);  // Blender's Pass Index range
   MaterialProgram inputs;
   size_t i = 0;
   for (const py::object& e : named.get_list("elements", limits::kMaxMaterialElements)) {

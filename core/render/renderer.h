@@ -38,14 +38,13 @@ struct RenderResult {
   std::vector<float> film_wavelengths_nm;  // wavelengths of passes.spectrum (empty: no spectral work)
   std::vector<NamedPass> named_passes;     // Depth, Normal, CryptoObject00, ... (settings.passes)
   std::vector<CryptomatteManifest> cryptomatte;  // one per Cryptomatte type asked for
-  std::vector<std::string> warnings;     // what was asked for but could not be done; the rest is intact
+  // What was asked for but could not be done (the rest is intact) and what the render changed or
+  // left out: clamped settings, dropped or clamped samples, cut paths, spikes beyond the basis.
+  std::vector<std::string> warnings;
   SpectralImageStats spectral_exr;       // the complete spectral EXR's correction (spectral_image.h)
   std::string spectral_description;      // what the spectral part was, for the stats line
   RenderStats stats;
   bool cancelled = false;
-  // What the render changed or left out, for the user: clamped settings, dropped or clamped
-  // samples, cut paths, spikes beyond the composite basis.
-  std::vector<std::string> warnings;
 };
 
 // Prepares the scene (BVH) if needed and renders it. Throws InputError for scenes that cannot
