@@ -539,7 +539,7 @@ PassSettings pass_settings_from_dict(const DictReader& d) {
     if (!(p.mist.falloff > 0.0f)) m.fail("falloff", "must be positive (2 quadratic, 1 linear, 0.5 inverse quadratic)");
     m.reject_unknown();
   }
-  p.cryptomatte_levels = d.get_int("cryptomatte_levels", p.cryptomatte_levels, 1, 16);  // Blender's Levels: 2 to 16
+  p.cryptomatte_levels = d.get_int("cryptomatte_levels", p.cryptomatte_levels, 0, 16);  // 0: the pass is dropped with a warning
   return p;
 }
 
