@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "base/error.h"
+#include "base/limits.h"
 #include "bindings.h"
 #include "numpy_arrays.h"
 #include "render/cryptomatte.h"
@@ -25,7 +26,7 @@ class PyScene {
   uint32_t add_mesh(const std::string& name, const py::object& vertices, const py::object& triangles,
                     const py::object& corner_normals, const py::object& corner_uvs,
                     const py::object& material_indices, const py::object& attributes,
-                    const py::object& texture_space) {
+                    const py::object& texture_space, const py::object& motion_vertices) {
     const py::array v = require_array<float>(vertices, "vertices", "float32", -1, 3);
     const py::array t = require_array<uint32_t>(triangles, "triangles", "uint32", -1, 3);
     MeshArrays a;
@@ -49,6 +50,24 @@ class PyScene {
     if (!material_indices.is_none()) {
       const py::array m = require_array<uint32_t>(material_indices, "material_indices", "uint32", t.shape(0), -1);
       a.material_indices = static_cast<const uint32_t*>(m.data());
+      keep.push_back(m);
+    }
+    if (!motion_vertices.is_none()) {
+      // (steps, V, 3) float32: the deformed positions at the motion steps.
+      if (!py::isinstance<py::array_t<float>>(motion_vertices) ||
+          !py::reinterpret_borrow<py::array>(motion_vertices).dtype().is(py::dtype::of<float>())) {
+        throw py::value_error("motion_vertices: expected a float32 numpy array of shape (steps, V, 3)");
+      }
+      const py::array m = py::reinterpret_borrow<py::array>(motion_vertices);
+      if (m.ndim() != 3 || m.shape(0) < 2 || py::ssize_t(m.shape(0)) > py::ssize_t(limits::kMaxMotionKeys) ||
+          m.shape(1) != v.shape(0) || m.shape(2) != 3) {
+        throw py::value_error("motion_vertices: expected shape (steps, " + std::to_string(v.shape(0)) + ", 3) with 2 to " +
+                              std::to_string(limits::kMaxMotionKeys) + " steps, got " + shape_string(m));
+      }
+      if (!(m.flags() & py::array::c_style)) throw py::value_error("motion_vertices: must be C-contiguous");
+      a.motion_vertices = static_cast<const float*>(m.data());
+      a.motion_steps = uint32_t(m.shape(0));
+      a.motion_vertices_padded = has_readable_tail(m, 4);
       keep.push_back(m);
     }
     if (!attributes.is_none()) {
@@ -84,11 +103,13 @@ class PyScene {
   }
 
   uint32_t add_instance(uint32_t mesh, const py::object& matrix, const std::vector<int32_t>& materials, int32_t object_id,
-                        const std::string& name, float terminator_offset, const std::string& asset_name) {
+                        const std::string& name, float terminator_offset, const std::string& asset_name,
+                        const py::object& motion) {
     if (!(terminator_offset >= 0.0f && terminator_offset <= 1.0f)) {
       throw py::value_error("add_instance: 'terminator_offset' must be within 0 to 1 (got " + number_text(terminator_offset) + ")");
     }
     InstanceDesc d;
+    d.motion = transforms_from_object(motion, "instance motion");
     d.name = name;
     d.asset_name = asset_name;
     d.terminator_offset = terminator_offset;
@@ -272,15 +293,18 @@ void bind_render(py::module_& m) {
       .def("add_mesh", &PyScene::add_mesh, py::arg("name"), py::arg("vertices"), py::arg("triangles"),
            py::arg("corner_normals") = py::none(), py::arg("corner_uvs") = py::none(),
            py::arg("material_indices") = py::none(), py::arg("attributes") = py::none(),
-           py::arg("texture_space") = py::none(),
+           py::arg("texture_space") = py::none(), py::arg("motion_vertices") = py::none(),
            "Adds a triangle mesh; the arrays are used in place and kept alive. Returns the mesh id. "
            "attributes: {name: float32 (T*3, C)} per-corner UV maps, colours, tangents and other attributes "
-           "shader programs read; texture_space: [location, size] for Generated coordinates.")
+           "shader programs read; texture_space: [location, size] for Generated coordinates; motion_vertices "
+           "(steps, V, 3) float32: the deformed vertex positions at steps evenly spaced over the shutter (motion "
+           "blur).")
       .def("add_instance", &PyScene::add_instance, py::arg("mesh"), py::arg("matrix"),
            py::arg("materials") = std::vector<int32_t>{}, py::arg("object_id") = 0, py::arg("name") = "",
-           py::arg("terminator_offset") = 0.1f, py::arg("asset_name") = "",
+           py::arg("terminator_offset") = 0.1f, py::arg("asset_name") = "", py::arg("motion") = py::none(),
            "Places a mesh with a 4x4 world-from-object matrix; materials maps slots to material ids. name and "
-           "asset_name (the top-most parent's name; empty: name) give the Cryptomatte IDs.")
+           "asset_name (the top-most parent's name; empty: name) give the Cryptomatte IDs. motion: "
+           "world-from-object matrices at 2..129 times evenly spaced over the shutter (motion blur), or None.")
       .def("add_material", [](PyScene& s, const py::object& d) { return s.scene().add_material(material_from_dict(d, s.scene())); },
            py::arg("desc"), "Adds a material (a dict with a list of elements); returns its id.")
       .def("add_light", [](PyScene& s, const py::object& d) { s.scene().add_light(light_from_dict(d)); }, py::arg("desc"))

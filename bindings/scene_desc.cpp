@@ -238,6 +238,26 @@ std::vector<py::object> DictReader::get_list(const char* key, size_t max_items) 
   return out;
 }
 
+std::vector<float> DictReader::get_floats(const char* key, size_t max_items, float lo, float hi) const {
+  std::vector<float> out;
+  const std::vector<py::object> items = get_list(key, max_items);
+  for (size_t i = 0; i < items.size(); ++i) {
+    double v = 0.0;
+    try {
+      if (!is_real_number(items[i])) throw py::cast_error();
+      v = py::cast<double>(items[i]);
+    } catch (const py::cast_error&) {
+      fail(key, "must be a list of numbers (entry " + std::to_string(i) + " is " + value_text(items[i]) + ")");
+    }
+    if (!(v >= double(lo) && v <= double(hi))) {
+      fail(key, "entries must be finite numbers within " + range_text(lo, hi) + " (entry " + std::to_string(i) + " is " +
+                    value_text(items[i]) + ")");
+    }
+    out.push_back(float(v));
+  }
+  return out;
+}
+
 Transform matrix_from_object(const py::handle& obj, const std::string& what, bool require_finite) {
   py::array_t<double, py::array::c_style | py::array::forcecast> m;
   try {
@@ -356,6 +376,7 @@ Element element_of_type(const DictReader& d, const std::string& type, Scene& sce
     }
     return EmissionElement{tint};
   }
+  if (type == "transparent") return TransparentElement{tint_from_dict(d, scene, Rgb(1.0f), weight, false)};
   if (type == "thin_film" || type == "conductor") {
     if (type == "conductor" && !d.has("n")) d.fail("n", "is required (a refractive index)");
     ThinFilm film = type == "thin_film" ? film_from_desc(d)
@@ -368,7 +389,7 @@ Element element_of_type(const DictReader& d, const std::string& type, Scene& sce
     return FilmElement{scene.add_film(std::move(film)), roughness_alpha(d, 0.0f), tint};
   }
   d.fail("type", "is unknown: '" + type +
-                     "' (expected diffuse, glossy, mirror, glass, emission, thin_film, conductor, spectral_diffuse or "
+                     "' (expected diffuse, glossy, mirror, glass, emission, transparent, thin_film, conductor, spectral_diffuse or "
                      "spectral_dielectric)");
 }
 
@@ -475,13 +496,49 @@ WorldDesc world_from_dict(const py::handle& desc, Scene& scene) {
   return w;
 }
 
+std::vector<Transform> transforms_from_object(const py::handle& obj, const std::string& what) {
+  std::vector<Transform> out;
+  if (obj.is_none()) return out;
+  if (py::isinstance<py::str>(obj) || py::isinstance<py::bytes>(obj) || py::isinstance<py::dict>(obj) ||
+      !py::isinstance<py::sequence>(obj)) {
+    throw py::value_error(what + ": expected a sequence of 4x4 matrices (motion keys), got " + value_text(obj));
+  }
+  const py::sequence seq = py::reinterpret_borrow<py::sequence>(obj);
+  const size_t n = size_t(py::len(seq));
+  if (n == 1 || n > limits::kMaxMotionKeys) {
+    throw py::value_error(what + ": needs 2 to " + std::to_string(limits::kMaxMotionKeys) + " motion keys (got " +
+                          std::to_string(n) + ")");
+  }
+  for (size_t i = 0; i < n; ++i) {
+    out.push_back(transform_from_object(seq[i], what + " key " + std::to_string(i)));
+  }
+  return out;
+}
+
+namespace {
+
+PanoramaType panorama_type_from_string(const DictReader& d) {
+  const std::string t = d.get_string("panorama_type", "FISHEYE_EQUISOLID");  // Cycles' default
+  if (t == "EQUIRECTANGULAR") return PanoramaType::Equirectangular;
+  if (t == "FISHEYE_EQUIDISTANT") return PanoramaType::FisheyeEquidistant;
+  if (t == "FISHEYE_EQUISOLID") return PanoramaType::FisheyeEquisolid;
+  if (t == "FISHEYE_LENS_POLYNOMIAL") return PanoramaType::FisheyeLensPolynomial;
+  if (t == "MIRRORBALL") return PanoramaType::MirrorBall;
+  if (t == "EQUIANGULAR_CUBEMAP_FACE") return PanoramaType::EquiangularCubemapFace;
+  d.fail("panorama_type", "must be EQUIRECTANGULAR, FISHEYE_EQUIDISTANT, FISHEYE_EQUISOLID, FISHEYE_LENS_POLYNOMIAL, "
+                          "MIRRORBALL or EQUIANGULAR_CUBEMAP_FACE (got '" + t + "')");
+}
+
+}  // namespace
+
 CameraDesc camera_from_dict(const py::handle& desc) {
   const DictReader d(desc, "camera");
   CameraDesc c;
   const std::string type = d.get_string("type", "PERSP");
   if (type == "PERSP") c.projection = Projection::Perspective;
   else if (type == "ORTHO") c.projection = Projection::Orthographic;
-  else d.fail("type", "must be PERSP or ORTHO (got '" + type + "'; panoramic cameras are not supported)");
+  else if (type == "PANO") c.projection = Projection::Panoramic;
+  else d.fail("type", "must be PERSP, ORTHO or PANO (got '" + type + "')");
   c.world_from_camera = d.get_transform("matrix");
   c.lens_mm = d.get_float("lens", c.lens_mm, 1e-3f, 1e6f);
   c.sensor_width_mm = d.get_float("sensor_width", c.sensor_width_mm, 1e-3f, 1e6f);
@@ -504,13 +561,42 @@ CameraDesc camera_from_dict(const py::handle& desc) {
   c.resolution_percentage = d.get_int("resolution_percentage", 100, 1, limits::kMaxResolutionPercentage);
   c.pixel_aspect_x = d.get_float("pixel_aspect_x", 1.0f, 1e-3f, 1e3f);
   c.pixel_aspect_y = d.get_float("pixel_aspect_y", 1.0f, 1e-3f, 1e3f);
+
+  // Panoramic cameras: Cycles 3.4's camera.data.cycles settings, Blender's names and ranges
+  // (angles in radians).
+  PanoramaDesc& p = c.panorama;
+  p.type = panorama_type_from_string(d);
+  p.fisheye_fov = d.get_float("fisheye_fov", p.fisheye_fov, 1e-3f, float(10.0 * kPi));
+  p.fisheye_lens_mm = d.get_float("fisheye_lens", p.fisheye_lens_mm, 1e-3f, 1e6f);
+  p.latitude_min = d.get_float("latitude_min", p.latitude_min, float(-0.5 * kPi), float(0.5 * kPi));
+  p.latitude_max = d.get_float("latitude_max", p.latitude_max, float(-0.5 * kPi), float(0.5 * kPi));
+  p.longitude_min = d.get_float("longitude_min", p.longitude_min, float(-2.0 * kPi), float(2.0 * kPi));
+  p.longitude_max = d.get_float("longitude_max", p.longitude_max, float(-2.0 * kPi), float(2.0 * kPi));
+  static const char* const kPolynomial[5] = {"fisheye_polynomial_k0", "fisheye_polynomial_k1", "fisheye_polynomial_k2",
+                                             "fisheye_polynomial_k3", "fisheye_polynomial_k4"};
+  // Bounded so that the polynomial stays finite over any sensor within the limits above.
+  for (int i = 0; i < 5; ++i) p.polynomial[i] = d.get_float(kPolynomial[i], p.polynomial[i], -1e6f, 1e6f);
+
+  // Depth of field: Blender's camera.data.dof; focus_distance along the view axis (the export
+  // measures a focus object there).
+  DepthOfField& dof = c.dof;
+  dof.enabled = d.get_bool("use_dof", false);
+  dof.focus_distance = d.get_float("focus_distance", dof.focus_distance, 1e-6f, limits::kMaxCoordinate);
+  dof.fstop = d.get_float("aperture_fstop", dof.fstop, 1e-5f, 1e6f);
+  dof.blades = d.get_int("aperture_blades", dof.blades, 0, 16);  // Blender's range; below 3: round
+  dof.rotation = d.get_float("aperture_rotation", dof.rotation, float(-2.0 * kPi), float(2.0 * kPi));
+  dof.ratio = d.get_float("aperture_ratio", dof.ratio, 1e-3f, 1e3f);
+
+  // Motion blur: camera keys over the shutter (finite matrices, as 'matrix'), and the shutter curve.
+  c.motion = transforms_from_object(d.get("motion"), "camera: 'motion'");
+  c.shutter_curve = d.get_floats("shutter_curve", limits::kMaxShutterCurvePoints, 0.0f, 1e6f);
   d.reject_unknown();
   return c;
 }
 
 namespace {
 
-// "passes": [Blender pass names], "mist": {"start", "depth", "falloff"}, "cryptomatte_levels".
+// "passes": [Blender pass names], "mist": {"start", "depth", "falloff"}, "cryptomatte_levels", "ao_distance".
 PassSettings pass_settings_from_dict(const DictReader& d) {
   PassSettings p;
   if (d.has("passes")) {
@@ -540,6 +626,7 @@ PassSettings pass_settings_from_dict(const DictReader& d) {
     m.reject_unknown();
   }
   p.cryptomatte_levels = d.get_int("cryptomatte_levels", p.cryptomatte_levels, 0, 16);  // 0: the pass is dropped with a warning
+  p.ao_distance = d.get_float("ao_distance", p.ao_distance, 0.0f, limits::kMaxCoordinate);  // scene units
   return p;
 }
 
@@ -601,6 +688,7 @@ RenderSettings settings_from_dict(const py::handle& desc) {
     s.region_y1 = r[3];
   }
   s.seed = uint32_t(d.get_int64("seed", int64_t(s.seed), 0, 4294967295LL));
+  s.frame = int32_t(d.get_int("frame", s.frame));  // any int32: it only seeds the frame's samples
   s.world_lighting = d.get_bool("world_lighting", s.world_lighting);
   s.mode = d.with_key("mode", [&] { return render_mode_from_name(d.get_string("mode", "hybrid")); });
   s.upsampling = d.with_key("upsampling", [&] { return upsampling_method_from_name(d.get_string("upsampling", "jakob_hanika")); });
@@ -620,6 +708,8 @@ RenderSettings settings_from_dict(const py::handle& desc) {
   s.spectrum_output = d.get_bool("spectrum", s.spectrum_output);
   s.hybrid_passes = d.get_bool("hybrid_passes", s.hybrid_passes);
   s.texture_memory_mb = d.get_float("texture_memory_mb", s.texture_memory_mb, 1e-3f, 1e9f);
+  // The world's importance map: 0 picks a size from the world's texture, else the long side.
+  s.world_map_resolution = d.get_int("world_map_resolution", s.world_map_resolution, 0, 16384);
   // The spectral settings are checked whether or not this scene does spectral work.
   if (d.has("spectral")) {
     const DictReader sp(d.get("spectral"), "render settings 'spectral'");

@@ -45,6 +45,8 @@ class DictReader {
   Transform get_transform(const char* key) const;  // identity when missing; finite, or an error
   // A list of up to max_items entries (None when missing); anything else is an error.
   std::vector<py::object> get_list(const char* key, size_t max_items) const;
+  // A list of up to max_items finite numbers, each within [lo, hi] (empty when missing).
+  std::vector<float> get_floats(const char* key, size_t max_items, float lo, float hi) const;
   // Keys read by another reader of the same dict (or ignored on purpose).
   void allow(std::initializer_list<const char*> keys) const;
   // ValueError naming the first key that nothing asked for.
@@ -85,6 +87,9 @@ std::string closest_name(const std::string& word, const std::vector<std::string>
 // limits::kMaxCoordinate in size (else ValueError naming `what`).
 Transform matrix_from_object(const py::handle& obj, const std::string& what, bool require_finite);
 Transform transform_from_object(const py::handle& obj, const std::string& what);  // require_finite
+// A sequence of up to limits::kMaxMotionKeys 4x4 matrices (motion keys), each finite as
+// transform_from_object's; empty for None.
+std::vector<Transform> transforms_from_object(const py::handle& obj, const std::string& what);
 // Adds the spectra and films the material refers to to `scene`.
 Material material_from_dict(const py::handle& desc, Scene& scene);
 LightDesc light_from_dict(const py::handle& desc);

@@ -5,6 +5,7 @@
 // issue's users expect a render, see each comment).
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 
 namespace morpho::limits {
@@ -38,6 +39,11 @@ inline constexpr float kMaxCoordinate = 1e12f;
 // An instance whose 3x3 part has a determinant below this (scale ~1e-10 per axis) is skipped:
 // its inverse, which Embree applies to every ray, would overflow.
 inline constexpr float kMinInstanceDeterminant = 1e-30f;
+// Motion blur: keys of a camera or object motion and steps of a deforming mesh
+// (RTC_MAX_TIME_STEP_COUNT; Cycles' motion steps give at most 2^7 + 1), and the points of the
+// shutter curve (Blender samples its curve at 256).
+inline constexpr size_t kMaxMotionKeys = 129;
+inline constexpr size_t kMaxShutterCurvePoints = 4096;
 
 // Radiometry: the premultiplied radiance of a light, the world or an emission element
 // (colour x strength x unit factor). Samples are clamped to kMaxSampleValue before the film sums

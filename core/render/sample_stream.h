@@ -12,9 +12,17 @@
 
 namespace morpho {
 
-// Dimensions shared by every integrator.
-inline constexpr uint32_t kFilmDimension = 0;           // 2D jitter inside the pixel (unpermuted)
+// Dimensions shared by every integrator: the camera sample's (Cycles' PRNG_FILTER_U/V,
+// PRNG_LENS_U/V, PRNG_TIME; drawn by render/camera_sample.h) and its wavelengths. Lens and time
+// are drawn only when the camera has an aperture / something moves, so a static pinhole render
+// draws exactly what it drew before depth of field and motion blur existed. They sit at the top
+// of the 16-bit range, far above the per-bounce dimensions below (path_dimension reaches them
+// only past 10000 bounces; bounce caps stop far earlier).
+inline constexpr uint32_t kFilmDimension = 0;              // 2D: position inside the pixel (unpermuted)
 inline constexpr uint32_t kWavelengthDimension = 0xffffu;  // 1D: the sample's Hero wavelengths
+inline constexpr uint32_t kLensDimension = 0xfffeu;        // 2D: point on the aperture
+inline constexpr uint32_t kTimeDimension = 0xfffdu;        // 1D: time within the shutter
+inline constexpr uint32_t kAmbientOcclusionDimension = 0xfffcu;  // 2D: the AO pass's ray at the camera's hit
 
 // The path integrator's dimensions at each bounce (bounce 0 = the camera ray's hit).
 enum class PathDimension : uint32_t {
@@ -29,6 +37,10 @@ enum class PathDimension : uint32_t {
 inline constexpr uint32_t path_dimension(int bounce, PathDimension d) {
   return 1u + uint32_t(bounce) * uint32_t(PathDimension::Count) + uint32_t(d);
 }
+
+// The choice between passing through a transparent surface and scattering there, for a path's
+// n-th transparent crossing (a range of its own: the bounce dimensions above keep their layout).
+inline constexpr uint32_t transparent_dimension(int crossing) { return 0x80000000u + uint32_t(crossing); }
 
 // The Whitted integrator's dimensions at each depth: one per light, then the world's cosine and
 // glossy directions and the dispersion wavelength (the layout its images were pinned with).

@@ -48,6 +48,27 @@ bool normal_matrix_of(const Transform& t, float out[3][3]) {
   return true;
 }
 
+// The rotation taking unit vector a to unit vector b about their common normal (Rodrigues).
+void rotation_between(Vec3 a, Vec3 b, float r[3][3]) {
+  const Vec3 v = cross(a, b);
+  const float c = dot(a, b);
+  if (c < -0.999999f) {  // opposite: half a turn about any axis perpendicular to a
+    const Frame f = Frame::from_normal(a);
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) r[i][j] = 2.0f * f.s[i] * f.s[j] - (i == j ? 1.0f : 0.0f);
+    return;
+  }
+  const float k = 1.0f / (1.0f + c);
+  const float vx[3][3] = {{0.0f, -v.z, v.y}, {v.z, 0.0f, -v.x}, {-v.y, v.x, 0.0f}};
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) {
+      float vx2 = 0.0f;
+      for (int l = 0; l < 3; ++l) vx2 += vx[i][l] * vx[l][j];
+      r[i][j] = (i == j ? 1.0f : 0.0f) + vx[i][j] + vx2 * k;
+    }
+}
+
+
 // The inverse of an affine transform whose normal matrix (inverse transpose) is known.
 Transform inverse_from_normal_matrix(const Transform& t, const float n[3][3]) {
   Transform inv;
@@ -62,6 +83,44 @@ Transform inverse_from_normal_matrix(const Transform& t, const float n[3][3]) {
 }
 
 }  // namespace
+
+TriangleAtTime PreparedInstance::triangle_at(uint32_t triangle, float time) const {
+  TriangleAtTime tri;
+  Vec3 r0, r1, r2;
+  mesh->triangle_vertices(triangle, r0, r1, r2);
+  tri.ng_object = cross(r1 - r0, r2 - r0);
+  std::copy(&normal_matrix[0][0], &normal_matrix[0][0] + 9, &tri.normal_matrix[0][0]);
+  if (!moves()) {
+    tri.p0 = world_from_object.point(r0);
+    tri.p1 = world_from_object.point(r1);
+    tri.p2 = world_from_object.point(r2);
+    return tri;
+  }
+  Transform xf = world_from_object;
+  if (!motion.empty()) {
+    xf = motion.at(time);
+    float nm[3][3];
+    if (normal_matrix_of(xf, nm)) std::copy(&nm[0][0], &nm[0][0] + 9, &tri.normal_matrix[0][0]);
+  }
+  Vec3 q0 = r0, q1 = r1, q2 = r2;
+  if (mesh->has_motion()) {
+    mesh->triangle_vertices_at(triangle, time, q0, q1, q2);
+    const Vec3 n_rest = cross(r1 - r0, r2 - r0), n_now = cross(q1 - q0, q2 - q0);
+    if (dot(n_rest, n_rest) > 0.0f && dot(n_now, n_now) > 0.0f) {
+      float turn[3][3], combined[3][3];
+      rotation_between(normalize(n_rest), normalize(n_now), turn);
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j)
+          combined[i][j] = tri.normal_matrix[i][0] * turn[0][j] + tri.normal_matrix[i][1] * turn[1][j] +
+                           tri.normal_matrix[i][2] * turn[2][j];
+      std::copy(&combined[0][0], &combined[0][0] + 9, &tri.normal_matrix[0][0]);
+    }
+  }
+  tri.p0 = xf.point(q0);
+  tri.p1 = xf.point(q1);
+  tri.p2 = xf.point(q2);
+  return tri;
+}
 
 Scene::Scene() : default_material_(default_material()) {}
 Scene::~Scene() = default;
@@ -106,6 +165,10 @@ uint32_t Scene::add_instance(const InstanceDesc& desc) {
   if (desc.mesh >= meshes_.size()) {
     throw InputError("instance: mesh id " + std::to_string(desc.mesh) + " does not exist (" +
                      std::to_string(meshes_.size()) + " meshes)");
+  }
+  if (desc.motion.size() == 1 || desc.motion.size() > limits::kMaxMotionKeys) {
+    throw InputError("instance '" + desc.name + "': motion needs 2 to " + std::to_string(limits::kMaxMotionKeys) +
+                     " keys (got " + std::to_string(desc.motion.size()) + ")");
   }
   for (int32_t id : desc.materials) {
     if (id >= int32_t(materials_.size())) {
@@ -252,15 +315,19 @@ void Scene::check_meshes() const {
 }
 
 std::string Scene::instance_problem(const InstanceDesc& desc, float normal_matrix[3][3]) const {
-  if (!transform_is_finite(desc.world_from_object)) return "has a non-finite matrix (NaN, Inf or beyond +-1e12)";
-  if (!normal_matrix_of(desc.world_from_object, normal_matrix)) return "has a zero-scale (singular) matrix";
+  return placement_problem(desc.mesh, desc.world_from_object, normal_matrix);
+}
+
+std::string Scene::placement_problem(uint32_t mesh, const Transform& world_from_object, float normal_matrix[3][3]) const {
+  if (!transform_is_finite(world_from_object)) return "has a non-finite matrix (NaN, Inf or beyond +-1e12)";
+  if (!normal_matrix_of(world_from_object, normal_matrix)) return "has a zero-scale (singular) matrix";
   // Embree transforms every ray into the instance: its world bounds must stay within range.
-  const MeshValidation& v = meshes_[desc.mesh]->validation();
+  const MeshValidation& v = meshes_[mesh]->validation();
   if (!v.has_bounds) return "";
   for (int corner = 0; corner < 8; ++corner) {
     const Vec3 p((corner & 1) ? v.bounds_max.x : v.bounds_min.x, (corner & 2) ? v.bounds_max.y : v.bounds_min.y,
                  (corner & 4) ? v.bounds_max.z : v.bounds_min.z);
-    const Vec3 w = desc.world_from_object.point(p);
+    const Vec3 w = world_from_object.point(p);
     if (!(std::abs(w.x) <= limits::kMaxCoordinate && std::abs(w.y) <= limits::kMaxCoordinate &&
           std::abs(w.z) <= limits::kMaxCoordinate)) {
       return "is placed or scaled beyond +-1e12";
@@ -269,16 +336,37 @@ std::string Scene::instance_problem(const InstanceDesc& desc, float normal_matri
   return "";
 }
 
+MotionTransform Scene::usable_motion(const InstanceDesc& desc, std::string* problem) const {
+  if (desc.motion.empty()) return {};
+  const std::string who = desc.name.empty() ? "instance" : "object '" + desc.name + "'";
+  for (size_t k = 0; k < desc.motion.size(); ++k) {
+    float nm[3][3];
+    const std::string p = placement_problem(desc.mesh, desc.motion[k], nm);
+    if (!p.empty()) {
+      if (problem) *problem = who + ": motion key " + std::to_string(k) + " " + p;
+      return {};
+    }
+  }
+  try {
+    return MotionTransform(desc.motion, who);
+  } catch (const InputError& e) {
+    if (problem) *problem = e.what();
+    return {};
+  }
+}
+
 void Scene::prepare() {
   if (!camera_desc_) throw InputError("the scene has no camera");
   camera_ = std::make_unique<Camera>(*camera_desc_);
 
   prepared_instances_.clear();
   std::vector<InstanceGeometry> geometry;
+  has_motion_ = camera_desc_->motion.size() >= 2;
   for (const InstanceDesc& desc : instance_descs_) {
     PreparedInstance inst;
     inst.mesh = meshes_[desc.mesh].get();
     inst.world_from_object = desc.world_from_object;
+    inst.motion = usable_motion(desc, nullptr);  // a singular key: static (warnings() says so)
     inst.object_id = desc.object_id;
     inst.terminator_offset = clamp(desc.terminator_offset, 0.0f, 1.0f);
     // Instances with a non-finite or singular matrix (Blender's scale 0), or placed beyond the
@@ -288,9 +376,14 @@ void Scene::prepare() {
     else inst.object_from_world = inverse_from_normal_matrix(desc.world_from_object, inst.normal_matrix);
     for (int32_t id : desc.materials) inst.slot_materials.push_back(id >= 0 ? materials_[id].get() : &default_material_);
     if (inst.slot_materials.empty()) inst.slot_materials.push_back(&default_material_);
-    geometry.push_back({usable ? desc.mesh : uint32_t(0xffffffffu), desc.world_from_object});
+    geometry.push_back({usable ? desc.mesh : uint32_t(0xffffffffu), desc.world_from_object, nullptr});
+    if (usable) has_motion_ |= inst.moves();
     prepared_instances_.push_back(std::move(inst));
   }
+  for (size_t i = 0; i < geometry.size(); ++i) {
+    if (!prepared_instances_[i].motion.empty()) geometry[i].motion = &prepared_instances_[i].motion;
+  }
+  camera_->set_time_sampled(has_motion_);
   effective_spectra_ = spectra_;
   std::vector<const TriangleMesh*> meshes;
   for (const auto& m : meshes_) meshes.push_back(m.get());
@@ -380,6 +473,9 @@ std::vector<std::string> Scene::warnings() const {
       out.push_back(who + ": triangles use material slot " + std::to_string(used) + " but the object has " +
                     std::to_string(slots) + " slot(s); they use the last slot, as in Blender");
     }
+    std::string motion_problem;
+    usable_motion(desc, &motion_problem);
+    if (!motion_problem.empty()) out.push_back(motion_problem + "; it is rendered without motion blur");
   }
   for (size_t l = 0; l < lights_.size(); ++l) {
     if (lamp_power(lights_[l], 1.0f) > 0.0f) continue;

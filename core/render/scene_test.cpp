@@ -61,6 +61,32 @@ TEST(Scene, UnusableInstancesAreSkippedWithAWarningAndRender) {
   }
 }
 
+// A motion key as unusable as those (scale 0 or 1e-11 mid-shutter, a placement beyond 1e12)
+// leaves the object still, with a warning, and the frame renders it finite.
+TEST(Scene, UnusableMotionKeysRenderTheObjectWithoutMotionBlur) {
+  std::vector<uint32_t> triangles{0, 1, 2, 0, 2, 3};
+  const float scales[] = {0.0f, 1e-11f, 1e13f};
+  for (float s : scales) {
+    Scene scene;
+    InstanceDesc desc;
+    desc.mesh = scene.add_mesh("quad", quad(triangles));
+    desc.name = "Moving";
+    desc.motion = {Transform{}, Transform{}};
+    for (int i = 0; i < 3; ++i) desc.motion[1].m[i][i] = s;
+    scene.add_instance(desc);
+    scene.set_camera(looking_down());
+    EXPECT_TRUE(any_contains(scene.warnings(), "object 'Moving': motion key 1")) << s;
+    RenderSettings settings;
+    settings.samples = 2;
+    settings.transparent = true;
+    const RenderResult r = render(scene, settings);
+    EXPECT_EQ(scene.num_triangles(), 2u) << s;
+    EXPECT_FALSE(scene.has_motion()) << s;
+    for (float v : r.passes.combined) ASSERT_TRUE(std::isfinite(v)) << s;
+    for (size_t i = 3; i < r.passes.combined.size(); i += 4) EXPECT_EQ(r.passes.combined[i], 1.0f) << s;
+  }
+}
+
 TEST(Scene, EditsAndASecondRenderThrowWhileItRenders) {
   Scene scene;
   {

@@ -74,6 +74,15 @@ def odd_value(rng, kind="number"):
                            ({"wavelengths_nm": [500.0, 400.0], "n": [1, 1], "k": [0, 0]}, True)])
     if kind == "list":
         return rng.choice([(5, True), ("abc", True), ({}, True), ([], False), ([None], True), ([5], True)])
+    if kind == "numbers":  # a list of non-negative numbers (the shutter curve)
+        return rng.choice([([NAN, 1.0], True), ([-1.0, 1.0], True), ([0.0, 0.0], True), ([1e39], True), ("curve", True),
+                           ([1.0] * 5000, True), ([1.0, "a"], True), ([], False), ([0.0, 1e6], False), ([1e300], True),
+                           (np.linspace(0, 1, 256), False), ([INF], True), (5.0, True)])
+    if kind == "int":
+        return rng.choice([(1.5, True), ("3", True), (NAN, True), (None, False), (-1, False), (2 ** 40, True),
+                           (np.int64(2), False), (16384, False), (16385, False), (0, False), ([1], True), (True, False)])
+    if kind == "motion":  # motion keys: a list of 2..129 finite 4x4 matrices
+        return odd_motion(rng)
     if kind == "dict":
         return rng.choice([(5, True), ("abc", True), ([], True), ({}, False), ({"kind": None}, False)])
     return None, False
@@ -111,6 +120,43 @@ def odd_matrix(rng):
     if roll == 10:
         return np.eye(4, dtype=np.float32)[:, ::-1], False
     return [[None] * 4] * 4, True
+
+
+def odd_motion(rng, still=None):
+    """(motion keys, certainly invalid for any camera or object), around the placement `still`."""
+    roll = rng.randrange(12)
+    still = look_down(6.0) if still is None else still
+    if roll == 0:
+        return [still, np.full((4, 4), NAN)], True
+    if roll == 1:
+        return [still], True  # one key
+    if roll == 2:
+        return [still] * 130, True  # beyond Embree's 129 time steps
+    if roll == 3:
+        return [still] * 129, False
+    if roll == 4:
+        m = still.copy()
+        m[0, 3] = 1e30
+        return [still, m], True
+    if roll == 5:
+        m = still.copy()
+        m[:3, :3] = 0.0  # scale 0 mid-shutter: a camera rejects it, an object renders still
+        return [still, m], False
+    if roll == 6:
+        return "keys", True
+    if roll == 7:
+        return [still, np.eye(3)], True
+    if roll == 8:
+        return np.stack([still, still, still]), False  # a (3, 4, 4) array
+    if roll == 9:
+        m = still.copy()
+        m[2, 2] = INF
+        return [m, still], True
+    if roll == 10:
+        return {"keys": [still, still]}, True
+    m = still.copy()
+    m[:3, :3] *= 1e-11
+    return [still, m], False
 
 
 def translation(x=0.0, y=0.0, z=0.0):
@@ -161,7 +207,7 @@ REFLECTANCES = [
 
 
 def random_element(rng, spectral):
-    kinds = ["diffuse", "glossy", "mirror", "glass", "emission"]
+    kinds = ["diffuse", "glossy", "mirror", "glass", "emission", "transparent"]
     if spectral:
         kinds += ["thin_film", "thin_film_preset", "conductor", "spectral_diffuse", "spectral_dielectric"]
     kind = rng.choice(kinds)
@@ -181,6 +227,8 @@ def random_element(rng, spectral):
         return {"type": "glass", "color": color, "ior": rng.uniform(1.1, 2.0)}
     if kind == "emission":
         return {"type": "emission", "color": color, "strength": rng.uniform(0.0, 5.0)}
+    if kind == "transparent":
+        return {"type": "transparent", "color": color, "weight": rng.uniform(0.2, 1.0)}
     if kind == "thin_film":
         return {"type": "thin_film", "layers": [{"n": rng.choice([1.5, "SiO2", complex(2.0, 0.1)]), "thickness_nm": rng.uniform(0, 800)}],
                 "substrate": rng.choice(["Au", "Cu", 1.5, complex(0.2, 3.0)]), "ambient": 1.0, "roughness": rng.choice([0.0, 0.3])}
@@ -212,6 +260,38 @@ def random_light(rng, spectral):
     if spectral and rng.random() < 0.4:
         light["spectrum"] = rng.choice(SPECTRA)(rng)
     return light
+
+
+PASS_NAMES = ["Depth", "Mist", "Position", "Normal", "Vector", "UV", "IndexOB", "IndexMA", "DiffDir", "DiffInd", "DiffCol",
+              "GlossDir", "GlossInd", "GlossCol", "TransDir", "TransInd", "TransCol", "Emit", "Env", "AO"]
+PANORAMA_TYPES = ["EQUIRECTANGULAR", "FISHEYE_EQUIDISTANT", "FISHEYE_EQUISOLID", "FISHEYE_LENS_POLYNOMIAL", "MIRRORBALL",
+                  "EQUIANGULAR_CUBEMAP_FACE"]
+
+
+def rotation_z(angle):
+    m = np.eye(4)
+    m[:2, :2] = [[math.cos(angle), -math.sin(angle)], [math.sin(angle), math.cos(angle)]]
+    return m
+
+
+def random_panorama(rng):
+    """Cycles' panoramic camera keys, valid."""
+    p = {"type": "PANO", "panorama_type": rng.choice(PANORAMA_TYPES)}
+    if rng.random() < 0.5:
+        p.update(fisheye_fov=rng.uniform(0.2, 2 * math.pi), fisheye_lens=rng.uniform(1.0, 20.0))
+    if rng.random() < 0.5:
+        p.update(latitude_min=-rng.uniform(0, math.pi / 2), latitude_max=rng.uniform(0, math.pi / 2),
+                 longitude_min=-rng.uniform(0, math.pi), longitude_max=rng.uniform(0, math.pi))
+    if rng.random() < 0.3:
+        p.update({f"fisheye_polynomial_k{i}": rng.uniform(-0.1, 0.1) for i in range(5)})
+    return p
+
+
+def random_dof(rng):
+    """Blender's camera.data.dof, valid."""
+    return {"use_dof": rng.random() < 0.8, "focus_distance": rng.uniform(0.5, 20.0), "aperture_fstop": rng.choice([0.5, 2.8, 16.0]),
+            "aperture_blades": rng.choice([0, 3, 5, 16]), "aperture_rotation": rng.uniform(-math.pi, math.pi),
+            "aperture_ratio": rng.choice([0.5, 1.0, 2.0])}
 
 
 def base_parts(rng, flavour=None):
@@ -251,10 +331,28 @@ def base_parts(rng, flavour=None):
         settings["spectral_exr"] = os.path.join(tempfile.gettempdir(), f"morpho_fuzz_{os.getpid()}.exr")
     if rng.random() < 0.1:
         settings.update(rows_bottom_up=True, world_lighting=rng.random() < 0.5, hybrid_passes=True, spectrum=True)
+    # farm's frame seeds, the HDR world's importance map, the light and data passes with AO.
+    if rng.random() < 0.3:
+        settings["frame"] = rng.choice([0, 1, 250, -7, 2 ** 31 - 1])
+    if rng.random() < 0.2:
+        settings["world_map_resolution"] = rng.choice([0, 2, 16, 64])
+    if rng.random() < 0.2:
+        settings["passes"] = rng.sample(PASS_NAMES, rng.randint(1, 4))
+        settings["ao_distance"] = rng.choice([0.0, 0.5, 10.0, 1e6])
+    if rng.random() < 0.1:
+        settings["filter_width"] = rng.choice([0.0, 1.5, 10.0])
     camera = {"type": rng.choice(["PERSP", "ORTHO"]), "matrix": look_down(6.0), "lens": 35.0, "sensor_width": 36.0,
               "sensor_height": 24.0, "sensor_fit": "AUTO", "ortho_scale": 8.0, "shift_x": 0.0, "shift_y": 0.0,
               "clip_start": 0.1, "clip_end": 100.0, "resolution_x": rng.choice([6, 9, 12]), "resolution_y": rng.choice([5, 8, 10]),
               "resolution_percentage": 100, "pixel_aspect_x": 1.0, "pixel_aspect_y": 1.0}
+    if rng.random() < 0.15:
+        camera.update(random_panorama(rng))
+    if rng.random() < 0.2:
+        camera.update(random_dof(rng))
+    if rng.random() < 0.15:
+        camera["motion"] = [look_down(6.0), translation(rng.uniform(-0.5, 0.5), 0.0, 6.0)]
+        if rng.random() < 0.5:
+            camera["shutter_curve"] = [rng.random() for _ in range(rng.choice([2, 16]))] + [1.0]
     materials = [{"name": f"M{i}", "elements": [random_element(rng, spectral) for _ in range(rng.randint(1, 3))]}
                  for i in range(2)]
     world = {"color": [0.05, 0.06, 0.08], "strength": 1.0}
@@ -267,6 +365,11 @@ def base_parts(rng, flavour=None):
                "material_indices": np.array([i % 2 for i in range(len(box_t))], np.uint32)}]
     instances = [{"mesh": 0, "matrix": np.eye(4), "materials": [0], "name": "Ground"},
                  {"mesh": 1, "matrix": translation(0, 0, 0.5), "materials": [1, 0], "name": "Box"}]
+    if rng.random() < 0.15:  # object motion blur: the box slides and turns over the shutter
+        instances[1]["motion"] = [translation(0, 0, 0.5), translation(rng.uniform(0, 1), 0, 0.5) @ rotation_z(rng.uniform(0, 1))]
+    if rng.random() < 0.1:  # deformation motion blur: the box's vertices at 2..3 steps
+        steps = rng.choice([2, 3])
+        meshes[1]["motion_vertices"] = np.stack([box_v * (1.0 + 0.2 * k) for k in range(steps)]).astype(np.float32)
     return {"settings": settings, "camera": camera, "lights": [random_light(rng, spectral) for _ in range(rng.randint(1, 2))],
             "world": world, "materials": materials, "meshes": meshes, "instances": instances}
 
@@ -275,13 +378,15 @@ def build(core, parts):
     scene = core.Scene()
     ids = [scene.add_material(m) for m in parts["materials"]]
     meshes = [scene.add_mesh(m["name"], m["vertices"], m["triangles"], corner_normals=m.get("corner_normals"),
-                             corner_uvs=m.get("corner_uvs"), material_indices=m.get("material_indices"))
+                             corner_uvs=m.get("corner_uvs"), material_indices=m.get("material_indices"),
+                             motion_vertices=m.get("motion_vertices"))
               for m in parts["meshes"]]
     for inst in parts["instances"]:
         mesh = meshes[inst["mesh"]] if isinstance(inst["mesh"], int) and 0 <= inst["mesh"] < len(meshes) else inst["mesh"]
         scene.add_instance(mesh, inst["matrix"],
                            materials=[ids[i] if isinstance(i, int) and 0 <= i < len(ids) else i for i in inst["materials"]],
-                           name=inst.get("name", ""), terminator_offset=inst.get("terminator_offset", 0.1))
+                           name=inst.get("name", ""), terminator_offset=inst.get("terminator_offset", 0.1),
+                           motion=inst.get("motion"))
     for light in parts["lights"]:
         scene.add_light(light)
     scene.set_world(parts["world"])
@@ -320,6 +425,8 @@ KEY_KINDS = {
     "elements": "list", "parts": "list", "layers": "list", "wavelengths_nm": "list", "values": "list", "region": "list",
     "spectral": "dict", "spectrum": "dict", "reflectance": "dict",
     "n": "index", "substrate": "index", "ambient": "index",
+    "panorama_type": "string", "use_dof": "bool", "motion": "motion", "shutter_curve": "numbers", "passes": "list",
+    "aperture_blades": "int", "world_map_resolution": "int", "frame": "int", "seed": "int",
 }
 
 
@@ -366,6 +473,19 @@ def number_certainly_bad(key, value):
     if key in LIGHT_PATH_INTS + ("sample_clamp_direct", "sample_clamp_indirect") and v < 0:
         return True
     if key in ("max_depth", "threads", "energy", "strength", "radius", "size", "size_y", "thickness_nm", "weight") and v < 0:
+        return True
+    # Camera issue 14, HDR worlds, AO (bindings/scene_desc.cpp: camera_from_dict, settings_from_dict).
+    if key in ("focus_distance", "aperture_fstop", "aperture_ratio", "fisheye_fov", "fisheye_lens") and v <= 0:
+        return True
+    if key in ("ao_distance", "filter_width", "world_map_resolution", "aperture_blades") and v < 0:
+        return True
+    if key == "world_map_resolution" and v > 16384 or key == "aperture_blades" and v > 16:
+        return True
+    if key in ("latitude_min", "latitude_max") and abs(v) > math.pi / 2 + 1e-6:
+        return True
+    if key in ("longitude_min", "longitude_max", "aperture_rotation") and abs(v) > 2 * math.pi + 1e-6:
+        return True
+    if key.startswith("fisheye_polynomial_k") and abs(v) > 1e6:
         return True
     if abs(v) > 3.5e38:
         return True
@@ -416,7 +536,7 @@ def _mutate_parts(rng, parts, section):
     kind = "bool" if (section, key) == ("settings", "spectrum") else KEY_KINDS.get(key, "number")
     value, certain = odd_value(rng, kind)
     node[key] = value
-    if kind == "number":
+    if kind in ("number", "int") and not isinstance(value, (list, str)):
         certain = certain or number_certainly_bad(key, value)
     if value is None:
         certain = False
@@ -1055,6 +1175,102 @@ def extreme_case(rng):
     return Case("extreme", f"extreme {roll}", lambda core: render(core, parts), "accept", (), warn=warn)
 
 
+# ---------------------------------------------------------------------------------------------
+# Motion blur (camera issue 14): camera and object keys, deforming meshes
+
+def motion_case(rng):
+    parts = base_parts(rng, rng.choice(["rgb", "hybrid"]))
+    target = rng.choice(["camera", "object", "object", "vertices"])
+    if target == "camera":
+        keys, certain = odd_motion(rng, parts["camera"]["matrix"])
+        parts["camera"]["motion"] = keys
+        return Case("motion", "camera motion", lambda core: render(core, parts), "reject" if certain else "either", ("motion",))
+    if target == "object":
+        inst = parts["instances"][1]
+        roll = rng.randrange(12)
+        keys, certain = odd_motion(random.Random(roll), inst["matrix"])
+        inst["motion"] = keys
+        warn = ("without motion blur",) if roll in (5, 11) else ()  # scale 0 or 1e-11 mid-shutter: still
+        expect = "reject" if certain else ("accept" if roll in (3, 5, 8, 11) else "either")
+
+        def run(core):
+            result = render(core, parts)
+            if warn and not any(w in text for text in result["scene_warnings"] for w in warn):
+                raise AssertionError(f"no warning {warn} in {result['scene_warnings']}")
+            return result
+
+        return Case("motion", f"object motion variant {roll}", run, expect, ("motion",))
+    box = parts["meshes"][1]
+    v = box["vertices"]
+    roll = rng.randrange(10)
+    steps = np.stack([v, v * 1.1]).astype(np.float32)
+    expect, warn = "reject", ()
+    if roll == 0:
+        steps[1, rng.randrange(len(v))] = rng.choice([NAN, INF])
+        expect, warn = "accept", ("NaN/Inf",)
+    elif roll == 1:
+        steps = steps[:1]
+    elif roll == 2:
+        steps = np.stack([v] * 130).astype(np.float32)
+    elif roll == 3:
+        steps = steps.astype(np.float64)
+    elif roll == 4:
+        steps = np.zeros((2, len(v) + 1, 3), np.float32)
+    elif roll == 5:
+        steps[1, 0] = 1e30
+        expect = "either"
+    elif roll == 6:
+        steps = steps.tolist()
+    elif roll == 7:
+        steps = np.stack([v * (1.0 + k / 128.0) for k in range(129)]).astype(np.float32)
+        expect = "accept"
+    elif roll == 8:
+        steps = np.zeros((2, len(v), 6), np.float32)[:, :, ::2]
+    else:
+        steps = np.zeros((2, len(v), 3), np.float32)  # collapsed at every step: nothing to hit
+        expect = "accept"
+    box["motion_vertices"] = steps
+    return Case("motion", f"motion_vertices variant {roll}", lambda core: render(core, parts), expect,
+                ("motion_vertices", "motion"), warn=warn)
+
+
+# Depth of field and panoramic cameras: every parameter at the ends of its range (accepted, and
+# finite), and beyond them (rejected, naming the key).
+LENS_LIMITS = {
+    "focus_distance": ([1e-6, 1e12], [0.0, -1.0, 1e13]),
+    "aperture_fstop": ([1e-5, 1e6], [0.0, -2.8, 1e7]),
+    "aperture_blades": ([0, 3, 16], [-1, 17, 2.5]),
+    "aperture_rotation": ([-2 * math.pi, 2 * math.pi], [7.0, -100.0]),
+    "aperture_ratio": ([1e-3, 1e3], [0.0, -1.0, 1e4]),
+    "fisheye_fov": ([1e-3, 10 * math.pi], [0.0, -1.0, 40.0]),
+    "fisheye_lens": ([1e-3, 1e6], [0.0, -10.5, 1e7]),
+    "latitude_min": ([-math.pi / 2, math.pi / 2], [-2.0, 2.0]),
+    "latitude_max": ([-math.pi / 2, math.pi / 2], [2.0, -1.6]),
+    "longitude_min": ([-2 * math.pi, 2 * math.pi], [-7.0, 7.0]),
+    "longitude_max": ([-2 * math.pi, 2 * math.pi], [7.0, -7.0]),
+    **{f"fisheye_polynomial_k{i}": ([-1e6, 1e6, 0.0], [1e7, -1e7]) for i in range(5)},
+}
+
+
+def lens_case(rng):
+    parts = base_parts(rng, "rgb")
+    camera = parts["camera"]
+    camera.update(random_dof(rng), use_dof=True)
+    if rng.random() < 0.6:
+        camera.update(random_panorama(rng))
+    key = rng.choice(sorted(LENS_LIMITS))
+    good, bad = LENS_LIMITS[key]
+    if rng.random() < 0.5:
+        camera[key] = rng.choice(good)
+        expect = "accept"
+    else:
+        camera[key] = rng.choice(bad + BAD_NUMBERS + ["2", None])
+        expect = "either" if camera[key] is None else "reject"
+    if rng.random() < 0.3:
+        camera["motion"] = [camera["matrix"], camera["matrix"] @ rotation_z(rng.uniform(-3, 3))]
+    return Case("lens", f"camera '{key}' = {camera[key]!r}", lambda core: render(core, parts), expect, (key,))
+
+
 def valid_case(rng):
     parts = base_parts(rng)
     return Case("valid", "random valid scene", lambda core: render(core, parts), "accept")
@@ -1072,6 +1288,8 @@ CATEGORIES = [
     ("array", 8, lambda rng, d: array_case(rng)),
     ("array_after", 2, lambda rng, d: mutation_after_add_case(rng)),
     ("instance", 6, lambda rng, d: instance_case(rng)),
+    ("motion", 6, lambda rng, d: motion_case(rng)),
+    ("lens", 5, lambda rng, d: lens_case(rng)),
     ("csv", 6, csv_case),
     ("api", 14, lambda rng, d: api_case(rng)),
     ("callback", 3, lambda rng, d: callback_case(rng)),

@@ -57,6 +57,10 @@ def check_render(result, case):
             image = r.get(key)
             if image is not None and not np.all(np.isfinite(image)):
                 problems.append(f"non-finite values in '{key}'")
+        # Data and light passes (Depth may hold a far value for the background, never NaN).
+        for name, image in (r.get("passes") or {}).items():
+            if isinstance(image, np.ndarray) and image.dtype.kind == "f" and np.isnan(image).any():
+                problems.append(f"NaN in pass '{name}'")
         stats, warnings = r.get("stats", {}), " | ".join(r.get("warnings", []))
         for counter, word in (("dropped_samples", "dropped"), ("clamped_samples", "clamped"), ("truncated_rays", "cut")):
             if stats.get(counter, 0) and word not in warnings:

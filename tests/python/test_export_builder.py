@@ -232,3 +232,20 @@ def test_memory_check_names_the_resolution_and_the_shortfall(tmp_path):
     assert memory_problem(64, 64, available=2**30) is None
     message = memory_problem(65536, 65536, available=24 * 2**30)
     assert "65536x65536" in message and "320.0 GiB" in message and "24.0 GiB" in message
+
+
+@needs_scene
+def test_motion_keys_the_core_rejects_leave_the_object_and_camera_still_with_a_warning():
+    # A NaN-driven animation with motion blur on: the frame renders, without blur, and says so.
+    data = simple_scene_data()
+    nan_key = np.full((4, 4), np.nan)
+    data.instances[0].name = "Driven"
+    data.instances[0].motion = np.stack([np.eye(4), nan_key])
+    data.camera["motion"] = np.stack([data.camera["matrix"], nan_key])
+    warnings = []
+    scene = build_scene(morpho_core, data, warn=warnings.append)
+    assert any("Object 'Driven'" in w and "without motion blur" in w and "motion key 1" in w for w in warnings), warnings
+    assert any("camera's motion blur is left out" in w for w in warnings), warnings
+    assert np.isfinite(scene.render(data.settings)["combined"]).all()
+    with pytest.raises(ValueError, match="motion key 1"):
+        build_scene(morpho_core, data)  # without `warn`: the core's error, as before

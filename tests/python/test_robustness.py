@@ -375,3 +375,80 @@ def test_csv_messages_say_what_is_wrong(tmp_path):
 def test_an_impossible_frame_is_named_not_std_bad_alloc():
     with pytest.raises(ValueError, match="at most 65536 per side and 268435456 pixels"):
         plane_scene().set_camera({"resolution_x": 65536, "resolution_y": 32768})
+
+
+# --- camera issue 14, HDR worlds, AO, farm keys: read with ranges, named when wrong -----------
+
+def camera_with(**keys):
+    return lambda s: s.set_camera(dict(top_down_camera(size=8), **keys))
+
+
+def zero_scale(height=3.0):
+    m = translation(0, 0, height)
+    m[:3, :3] = 0.0
+    return m
+
+
+@pytest.mark.parametrize("call, message", [
+    (camera_with(use_dof=True, aperture_fstop=0.0), "'aperture_fstop' must be within 1e-05 to 1e\\+06"),
+    (camera_with(aperture_blades=17), "'aperture_blades' must be within 0 to 16"),
+    (camera_with(use_dof=True, focus_distance=-1.0), "'focus_distance' must be within 1e-06 to 1e\\+12"),
+    (camera_with(aperture_ratio=float("inf")), "'aperture_ratio' must be a finite number"),
+    (camera_with(type="PANO", fisheye_fov=float("nan")), "'fisheye_fov' must be a finite number"),
+    (camera_with(type="PANO", latitude_min=2.0), "'latitude_min' must be within -1.5708 to 1.5708"),
+    (camera_with(type="PANO", fisheye_polynomial_k4=1e7), "'fisheye_polynomial_k4' must be within -1e\\+06 to 1e\\+06"),
+    (camera_with(type="PANO", panorama_type="CUBE"), "'panorama_type' must be EQUIRECTANGULAR"),
+    (camera_with(aperture_fstp=2.0), "unknown key 'aperture_fstp' \\(did you mean 'aperture_fstop'\\?\\)"),
+    (camera_with(shutter_curve=[0.5, float("nan")]), "'shutter_curve' entries must be finite numbers within 0 to 1e\\+06 \\(entry 1"),
+    (camera_with(shutter_curve=[0.0, 0.0]), "'shutter_curve'.*zero everywhere"),
+    (camera_with(shutter_curve="flat"), "'shutter_curve' must be a list"),
+    (camera_with(motion=[translation(0, 0, 3)]), "'motion': needs 2 to 129 motion keys \\(got 1\\)"),
+    (camera_with(motion=[translation(0, 0, 3)] * 130), "'motion': needs 2 to 129 motion keys \\(got 130\\)"),
+    (camera_with(motion=[translation(0, 0, 3), np.full((4, 4), np.nan)]), "'motion' key 1: entries must be finite"),
+    (camera_with(motion=[translation(0, 0, 3), translation(1e30, 0, 3)]), "'motion' key 1: entries must be finite"),
+    (camera_with(motion=[translation(0, 0, 3), zero_scale()]), "'motion' key 1 has a zero-length or degenerate axis"),
+    (lambda s: s.render({"world_map_resolution": 16385}), "'world_map_resolution' must be within 0 to 16384"),
+    (lambda s: s.render({"world_map_resolution": 64.0}), "'world_map_resolution' must be an integer"),
+    (lambda s: s.render({"ao_distance": -1.0}), "'ao_distance' must not be negative"),
+    (lambda s: s.render({"frame": 2 ** 31}), "'frame' must be within -2147483648 to 2147483647"),
+    (lambda s: s.render({"frame": 1.5}), "'frame' must be an integer"),
+    (lambda s: s.add_material({"elements": [{"type": "transparent", "color": [1.5, 1, 1]}]}), "'color' components must be within 0 to 1"),
+    (lambda s: s.add_material({"elements": [{"type": "transparent", "roughness": 0.5}]}), "unknown key 'roughness'"),
+])
+def test_new_keys_are_range_checked_naming_the_key(call, message):
+    with pytest.raises(ValueError, match=message):
+        call(plane_scene())
+
+
+def test_every_camera_effect_at_the_ends_of_its_range_renders_finite():
+    ends = [dict(use_dof=True, aperture_fstop=1e-5, focus_distance=1e-6, aperture_blades=16, aperture_ratio=1e3),
+            dict(use_dof=True, aperture_fstop=1e6, focus_distance=1e12, aperture_rotation=-2 * np.pi, aperture_ratio=1e-3),
+            dict(type="PANO", panorama_type="EQUIRECTANGULAR", latitude_min=-np.pi / 2, latitude_max=np.pi / 2,
+                 longitude_min=-2 * np.pi, longitude_max=2 * np.pi, matrix=translation(0, 0, 3)),
+            dict(type="PANO", panorama_type="FISHEYE_LENS_POLYNOMIAL", fisheye_fov=10 * np.pi,
+                 **{f"fisheye_polynomial_k{i}": (-1) ** i * 1e6 for i in range(5)}, matrix=translation(0, 0, 3)),
+            dict(type="PANO", panorama_type="FISHEYE_EQUISOLID", fisheye_lens=1e-3, fisheye_fov=1e-3, matrix=translation(0, 0, 3)),
+            dict(motion=[translation(0, 0, 3), translation(0.5, 0, 3)], shutter_curve=[0.0, 1e6, 0.0])]
+    for keys in ends:
+        scene = plane_scene(**keys)
+        assert_finite(scene.render({"samples": 2, "passes": ["AO", "Depth"], "ao_distance": 1e12}))
+
+
+def test_object_motion_keys_are_finite_or_rejected_and_a_scale_0_key_renders_still():
+    scene = mc.Scene()
+    v, t = quad_arrays(4.0)
+    mesh = scene.add_mesh("plane", v, t)
+    with pytest.raises(ValueError, match="instance motion key 1: entries must be finite"):
+        scene.add_instance(mesh, np.eye(4), [], name="P", motion=[np.eye(4), np.full((4, 4), np.inf)])
+    with pytest.raises(ValueError, match="instance motion: needs 2 to 129 motion keys \\(got 1\\)"):
+        scene.add_instance(mesh, np.eye(4), [], name="P", motion=[np.eye(4)])
+    with pytest.raises(ValueError, match="motion_vertices: expected shape \\(steps, 4, 3\\) with 2 to 129 steps"):
+        scene.add_mesh("plane", v, t, motion_vertices=np.stack([v] * 130))
+    # Blender's "animate the scale to 0 to hide it", inside the shutter: rendered without blur.
+    scene.add_instance(mesh, np.eye(4), [], name="Hiding", motion=[np.eye(4), np.diag([0.0, 0.0, 0.0, 1.0])])
+    scene.add_light(SUN)
+    scene.set_camera(top_down_camera(size=8, scale=8.0))
+    assert any("object 'Hiding': motion key 1 has a zero-scale" in w for w in scene.warnings())
+    result = scene.render({"samples": 2, "transparent": True})
+    assert_finite(result)
+    assert np.all(result["combined"][..., 3] == 1.0)  # the plane, still, covers the frame

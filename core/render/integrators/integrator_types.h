@@ -7,6 +7,7 @@
 
 #include "geometry/embree_scene.h"
 #include "render/camera.h"
+#include "render/camera_sample.h"
 #include "render/radiance.h"
 #include "render/sample_stream.h"
 #include "render/spectral_sample.h"
@@ -52,15 +53,17 @@ struct PrimaryPacket {
   Ray rays[8];
   bool active[8];
   Hit hits[8];
-  // streams: one per ray, for the jitter inside the pixel; null means pixel centres. The jitter
-  // covers a box of filter_width pixels around the centre (kPixelCentre).
+  // streams: one per ray, for the camera's dimensions (pixel jitter, lens, time:
+  // render/camera_sample.h); null means pixel centres through the lens centre at the shutter's
+  // centre. The jitter covers a box of filter_width pixels around the centre (kPixelCentre). A
+  // ray the camera cannot make (outside a fisheye's circle) is inactive.
   void generate(const Camera& camera, int x0, int x1, int y, const SampleStream* streams, float filter_width = 1.0f) {
     for (int k = 0; k < 8; ++k) {
       active[k] = x0 + k < x1;
       if (!active[k]) continue;
-      const Vec2 u = streams ? streams[k].get(kFilmDimension) : Vec2{0.5f, 0.5f};
-      const Vec2 jitter = kPixelCentre + Vec2{(u.x - 0.5f) * filter_width, (u.y - 0.5f) * filter_width};
-      rays[k] = camera.generate_ray(float(x0 + k) + jitter.x, float(y) + jitter.y);
+      const CameraSample cs = streams ? draw_camera_sample(streams[k], camera) : CameraSample{};
+      const Vec2 jitter = kPixelCentre + Vec2{(cs.film.x - 0.5f) * filter_width, (cs.film.y - 0.5f) * filter_width};
+      active[k] = camera.generate_ray(float(x0 + k) + jitter.x, float(y) + jitter.y, cs.lens, cs.time, rays[k]);
     }
   }
 };

@@ -12,6 +12,7 @@
 #include "render/integrators/hybrid_path.h"
 #include "render/integrators/integrator_types.h"
 #include "render/lights/scene_lights.h"
+#include "render/pass_contributions.h"
 #include "render/render_settings.h"
 #include "render/scene.h"
 #include "render/spectral_scene.h"
@@ -24,8 +25,9 @@ class PathIntegrator {
   PathIntegrator(const Scene& scene, const RenderSettings& settings, const SpectralScene* spectral);
 
   // The radiance of one camera sample whose first hit (or miss) is `hit`; coverage is 1 for a hit.
+  // passes (may be null): the sample's light passes, filled as pass_contributions.h defines them.
   Radiance shade_primary(const Ray& ray, const Hit& hit, const SampleStream& samples, SpectralSample& spectral,
-                         RayCounters& counters, float& coverage) const;
+                         RayCounters& counters, float& coverage, PassContributions* passes = nullptr) const;
 
   const SceneLights& lights() const { return lights_; }
 
@@ -50,8 +52,23 @@ class PathIntegrator {
   void add_source_spectrum(Path& path, Vec3 p, const LightChoice& light, SampledSpectrum& out) const;
   // The world's RGB radiance towards a direction (its program, or its constant colour).
   Rgb world_rgb(Vec3 origin, Vec3 direction, bool camera_ray) const;
-  // Contribution C of the current vertex: clamped, then into the pixel or the vertex record.
-  void add_contribution(Path& path, PathRadiance& C, int clamp_bounce) const;
+  // What a shadow ray keeps: 1 or 0 (occluded), or a transparency product (transparent scenes).
+  Rgb shadow_transmittance(Path& path, const Ray& shadow) const;
+  // Transparency at a hit: pass straight through (true: `ray` continues beyond sp, the throughput
+  // takes the transparency) or scatter there (false; the throughput takes 1 / (1 - p_pass)).
+  bool pass_through(Path& path, const SurfacePoint& sp, bool must_pass, Ray& ray) const;
+  // Where the light passes file a contribution seen by the camera ray itself.
+  enum class CameraSeen : uint8_t { Emission, Environment };
+  // Contribution C of the current vertex: clamped, then into the pixel or the vertex record, and
+  // into the light passes (by_kind: next-event estimation at the camera's hit split by lobe kind).
+  void add_contribution(Path& path, PathRadiance& C, int clamp_bounce, CameraSeen seen = CameraSeen::Emission,
+                        PathRadiance* by_kind = nullptr) const;
+  // The light passes: a contribution (as add_contribution), the primary hit's colours and AO,
+  // and at the end of a recorded path its folded light, split by the first event's kind.
+  void add_to_passes(Path& path, const PathRadiance& C, int clamp_bounce, CameraSeen seen, PathRadiance* by_kind,
+                     float clamp_scale) const;
+  void add_primary_passes(Path& path, const SurfacePoint& sp, const Bsdf& bsdf) const;
+  void add_recorded_to_passes(Path& path, const PathRadiance& folded) const;
 
   const Scene& scene_;
   RenderSettings settings_;
@@ -64,6 +81,7 @@ class PathIntegrator {
   std::vector<uint32_t> hittable_lamps_;       // lamps with a size and power
   std::vector<Rgb> spectral_emission_rgb_;    // per material id: RGB form of its spectral emission
   bool spectral_mode_ = false;
+  bool transparent_scene_ = false;  // some material lets light through (shadow rays cross surfaces)
 };
 
 }  // namespace morpho

@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "render/sampling.h"
+#include "shading/hit_context.h"
 
 namespace morpho {
 namespace {
@@ -26,7 +27,7 @@ Vec3 uniform_sphere(Vec2 u) {
 
 }  // namespace
 
-SceneLights::SceneLights(const Scene& scene, bool world_lighting) : scene_(scene) {
+SceneLights::SceneLights(const Scene& scene, bool world_lighting, int world_map_resolution) : scene_(scene) {
   std::vector<float> power;
   const Vec3 extent = scene.bounds_max() - scene.bounds_min();
   const float radius = std::max(0.5f * length(extent), 1e-3f);
@@ -46,11 +47,20 @@ SceneLights::SceneLights(const Scene& scene, bool world_lighting) : scene_(scene
   // MIS is disabled when the world shader does not vary and there are no portals): for a constant
   // radiance the BSDF's own density is the better one, and every light sample goes to the lamps
   // and emitters. In an interior lit through a window the world's light samples mostly hit walls
-  // (bench/gi.py: with them Morpho needed 1.1-1.3x Cycles' time to its error). The World kind
-  // stays for worlds that vary (HDR), which will be sampled by their luminance.
-  constexpr bool kUniformWorld = true;  // the core's world is one colour or spectrum
-  const Rgb world = scene.world_radiance();
-  if (world_lighting && mean(world) > 0.0f && !kUniformWorld) {
+  // (bench/gi.py: with them Morpho needed 1.1-1.3x Cycles' time to its error). A world that
+  // varies (a world program: HDR, sky gradient) is a light source, as Cycles' background light
+  // with MIS is, sampled by its luminance (world_map.h).
+  const bool uniform_world = scene.world_program() == nullptr;
+  float world_mean = mean(scene.world_radiance());
+  if (world_lighting && !uniform_world && world_map_resolution > 0) {
+    // A varying world: sampled by its own radiance (world_map.h). Its mean for the selection
+    // comes from the map, whose grid resolves a sun the coarse mean of Scene::world_radiance()
+    // may miss.
+    const Vec3 origin = scene.has_camera() ? scene.camera().position() : Vec3();
+    world_map_ = WorldMap(world_map_resolution, [&](Vec3 d) { return world_rgb_towards(scene, origin, d, false); });
+    world_mean = world_map_.mean_luminance();
+  }
+  if (world_lighting && world_mean > 0.0f && !uniform_world && world_map_resolution > 0) {
     world_source_ = uint32_t(power.size());
     source_kind_.push_back(LightKind::World);
     source_index_.push_back(0);
@@ -60,7 +70,7 @@ SceneLights::SceneLights(const Scene& scene, bool world_lighting) : scene_(scene
     // bounding sphere) picked the world 4x as often: in an interior lit through a window, 72 % of
     // the light samples went to a sky that is mostly behind walls, 28 % to the sun whose patch
     // lights the room (bench/gi.py: Morpho needed 1.28x Cycles' time to its error there).
-    power.push_back(kPi * kPi * radius * radius * mean(world));
+    power.push_back(kPi * kPi * radius * radius * world_mean);
   }
 
   const std::vector<PreparedInstance>& instances = scene.instances();
@@ -86,7 +96,7 @@ SceneLights::SceneLights(const Scene& scene, bool world_lighting) : scene_(scene
       const float area = 0.5f * length(c);
       if (!(area > 0.0f) || !std::isfinite(area)) continue;  // degenerate: not hit, not a light
       map[t] = uint32_t(triangles_.size());
-      triangles_.push_back({p0, p1 - p0, p2 - p0, normalize(c), area, m, uint32_t(i), t});
+      triangles_.push_back({p0, p1 - p0, p2 - p0, normalize(c), area, m, uint32_t(i), t, inst.moves()});
       triangle_source_.push_back(uint32_t(power.size()));
       source_kind_.push_back(LightKind::Triangle);
       source_index_.push_back(map[t]);
@@ -96,6 +106,21 @@ SceneLights::SceneLights(const Scene& scene, bool world_lighting) : scene_(scene
   table_ = AliasTable(power);
 }
 
+EmissiveTriangle SceneLights::triangle_at(uint32_t i, float time) const {
+  EmissiveTriangle t = triangles_[i];
+  if (!t.moves) return t;
+  const TriangleAtTime moved = scene_.instances()[t.instance].triangle_at(t.triangle, time);
+  const Vec3 c = cross(moved.p1 - moved.p0, moved.p2 - moved.p0);
+  const float area = 0.5f * length(c);
+  // Degenerate at this time (collapsing deformation): no light from it now.
+  t.area = area > 0.0f && std::isfinite(area) ? area : 0.0f;
+  t.p0 = moved.p0;
+  t.e1 = moved.p1 - moved.p0;
+  t.e2 = moved.p2 - moved.p0;
+  t.n = t.area > 0.0f ? normalize(c) : t.n;
+  return t;
+}
+
 uint32_t SceneLights::triangle_light(uint32_t instance, uint32_t triangle) const {
   if (instance >= instance_triangles_.size()) return kNone;
   const std::vector<uint32_t>& map = instance_triangles_[instance];
@@ -103,13 +128,14 @@ uint32_t SceneLights::triangle_light(uint32_t instance, uint32_t triangle) const
 }
 
 float SceneLights::triangle_pdf(const EmissiveTriangle& t, Vec3 p, Vec3 q) {
+  if (!(t.area > 0.0f)) return 0.0f;
   const Vec3 d = q - p;
   const float dist2 = dot(d, d);
   const float cos_light = std::abs(dot(t.n, d)) / std::sqrt(dist2);
   return cos_light > 0.0f ? dist2 / (t.area * cos_light) : 0.0f;
 }
 
-bool SceneLights::sample(Vec3 p, float u_select, Vec2 u, LightChoice& out) const {
+bool SceneLights::sample(Vec3 p, float time, float u_select, Vec2 u, LightChoice& out) const {
   if (table_.empty()) return false;
   const uint32_t source = table_.sample(u_select, out.pmf);
   out.kind = source_kind_[source];
@@ -119,14 +145,18 @@ bool SceneLights::sample(Vec3 p, float u_select, Vec2 u, LightChoice& out) const
     case LightKind::Lamp:
       return sample_lamp(scene_.lights()[out.index], p, u, out.sample);
     case LightKind::World:
-      out.sample.wi = uniform_sphere(u);
+      if (!world_map_.empty()) {
+        if (!world_map_.sample(u, out.sample.wi, out.sample.pdf)) return false;
+      } else {
+        out.sample.wi = uniform_sphere(u);
+        out.sample.pdf = 1.0f / (4.0f * kPi);
+      }
       out.sample.distance = std::numeric_limits<float>::infinity();
-      out.sample.pdf = world_pdf();
       out.sample.emission = 1.0f;
       out.sample.delta = false;
       return true;
     case LightKind::Triangle: {
-      const EmissiveTriangle& t = triangles_[out.index];
+      const EmissiveTriangle t = triangle_at(out.index, time);
       const float su = std::sqrt(u.x);
       out.b1 = su * (1.0f - u.y);
       out.b2 = su * u.y;

@@ -81,15 +81,34 @@ def build_scene(core, data, warn=None):
             material_indices=mesh.material_indices,
             attributes=mesh.attributes or None,
             texture_space=mesh.texture_space,
+            motion_vertices=mesh.motion_vertices,
         )
     for instance in data.instances:
         slots = [-1 if key is None else material_ids[key] for key in instance.material_keys]
-        scene.add_instance(mesh_handles[instance.mesh_key], instance.matrix,
-                           materials=slots, object_id=instance.object_id, name=instance.name,
-                           terminator_offset=instance.terminator_offset, asset_name=instance.asset_name)
+        def add(motion, instance=instance, slots=slots):
+            scene.add_instance(mesh_handles[instance.mesh_key], instance.matrix,
+                               materials=slots, object_id=instance.object_id, name=instance.name,
+                               terminator_offset=instance.terminator_offset, asset_name=instance.asset_name,
+                               motion=motion)
+        try:
+            add(instance.motion)
+        except ValueError as error:
+            # Motion keys the core rejects (NaN or 1e30 from a driver): the object stays, still.
+            if instance.motion is None or warn is None:
+                raise
+            warn(f"Object '{instance.name}': {error}; it is rendered without motion blur")
+            add(None)
     for index, light in enumerate(data.lights):
         what = f"Light '{light['name']}'" if "name" in light else f"light {index + 1}"
         _add_emitter(scene.add_light, light, what, warn)
     _add_emitter(scene.set_world, data.world, "the world", warn)
-    scene.set_camera(data.camera)
+    try:
+        scene.set_camera(data.camera)
+    except ValueError as error:
+        if warn is None or data.camera.get("motion") is None:
+            raise
+        # Rejected camera motion keys: the camera keeps its frame's matrix, without motion blur.
+        still = {k: v for k, v in data.camera.items() if k != "motion"}
+        scene.set_camera(still)
+        warn(f"The camera's motion blur is left out: {error}")
     return scene

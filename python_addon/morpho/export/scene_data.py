@@ -22,6 +22,7 @@ class MeshData:
     material_indices: Optional[np.ndarray] = None  # uint32 (T,); None: slot 0 everywhere
     attributes: dict = field(default_factory=dict)  # name -> float32 (T*3, C) for shader programs
     texture_space: Optional[np.ndarray] = None       # float32 (2, 3): location, size (Generated)
+    motion_vertices: Optional[np.ndarray] = None   # float32 (steps, V, 3) over the shutter; None: no deformation
 
     @property
     def num_triangles(self):
@@ -39,6 +40,7 @@ class InstanceData:
     name: str = ""                           # the object's name: warnings, Cryptomatte Object
     asset_name: str = ""                     # top-most parent's name: Cryptomatte Asset ("" = name)
     terminator_offset: float = 0.1           # Blender's Shadow Terminator Geometry Offset
+    motion: Optional[np.ndarray] = None      # float64 (keys, 4, 4) over the shutter; None: static
 
 
 @dataclass

@@ -64,6 +64,19 @@ def light_paths(morpho):
     return out
 
 
+def world_map_resolution(world, default=1024):
+    """The importance map width of a world that varies, from Cycles' World > Settings > Surface >
+    Sampling: None -> 0 (the world is reached by BSDF sampling only), Manual -> its Map
+    Resolution, Automatic (the default) -> 1024, Cycles' default resolution."""
+    cycles = getattr(world, "cycles", None) if world is not None else None
+    method = getattr(cycles, "sampling_method", "AUTOMATIC")
+    if method == "NONE":
+        return 0
+    if method == "MANUAL":
+        return max(int(getattr(cycles, "sample_map_resolution", default)), 4)
+    return default
+
+
 def spectral_exr_path(template, base_dir, frame, layer=""):
     """The spectral EXR file of one frame, or None when no path is set.
 
@@ -90,11 +103,21 @@ def spectral_exr_path(template, base_dir, frame, layer=""):
     return stem + extension
 
 
+def spectral_exr_layer(render, view_layers, layer_name):
+    """The name the spectral EXR files of view layer `layer_name` carry: '' unless the scene
+    renders several layers (then each layer writes its own file). `render`: scene.render."""
+    rendered = [layer for layer in view_layers if layer.use]
+    if render.use_single_layer or len(rendered) < 2:
+        return ""
+    return layer_name
+
+
 def render_settings(morpho, render, frame=1, base_dir=None, layer=""):
     """`morpho`: the scene's MorphoRenderSettings; `render`: its RenderSettings.
 
     threads 0 follows Blender's Performance > Threads, which also honours `blender -t N`. Rows
-    come back in Blender's order (row 0 at the bottom)."""
+    come back in Blender's order (row 0 at the bottom). With Animated Seed the frame is part of
+    every pixel's seed (as Cycles' "animated seed" offsets its seed by the frame), else frame 0."""
     threads = int(morpho.threads) if morpho.threads > 0 else int(render.threads)
     settings = {
         "samples": int(morpho.samples),
@@ -105,6 +128,7 @@ def render_settings(morpho, render, frame=1, base_dir=None, layer=""):
         "filter_width": float(morpho.filter_width),
         "seed": int(morpho.seed),
         "texture_memory_mb": float(getattr(morpho, "texture_memory_mb", 1024.0)),
+        "frame": int(frame) if morpho.use_animated_seed else 0,
         "rows_bottom_up": True,
         "mode": morpho.mode,
         "upsampling": morpho.upsampling,
