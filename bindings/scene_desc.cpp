@@ -581,7 +581,8 @@ CameraDesc camera_from_dict(const py::handle& desc) {
   // measures a focus object there).
   DepthOfField& dof = c.dof;
   dof.enabled = d.get_bool("use_dof", false);
-  dof.focus_distance = d.get_float("focus_distance", dof.focus_distance, 1e-6f, limits::kMaxCoordinate);
+  // Up to 1e30: a focus object may lie beyond the coordinate limit; the focus point is only a direction.
+  dof.focus_distance = d.get_float("focus_distance", dof.focus_distance, 1e-6f, 1e30f);
   dof.fstop = d.get_float("aperture_fstop", dof.fstop, 1e-5f, 1e6f);
   dof.blades = d.get_int("aperture_blades", dof.blades, 0, 16);  // Blender's range; below 3: round
   dof.rotation = d.get_float("aperture_rotation", dof.rotation, float(-2.0 * kPi), float(2.0 * kPi));
@@ -707,7 +708,9 @@ RenderSettings settings_from_dict(const py::handle& desc) {
   s.passes = pass_settings_from_dict(d);
   s.spectrum_output = d.get_bool("spectrum", s.spectrum_output);
   s.hybrid_passes = d.get_bool("hybrid_passes", s.hybrid_passes);
-  s.texture_memory_mb = d.get_float("texture_memory_mb", s.texture_memory_mb, 1e-3f, 1e9f);
+  // Any positive size (Blender's property has no maximum); beyond 1e9 MB (a petabyte) it bounds
+  // nothing, and OIIO converts it to bytes: kept at 1e9 so that the conversion stays in range.
+  s.texture_memory_mb = std::min(d.get_float("texture_memory_mb", s.texture_memory_mb, 1e-3f, std::numeric_limits<float>::max()), 1e9f);
   // The world's importance map: 0 picks a size from the world's texture, else the long side.
   s.world_map_resolution = d.get_int("world_map_resolution", s.world_map_resolution, 0, 16384);
   // The spectral settings are checked whether or not this scene does spectral work.

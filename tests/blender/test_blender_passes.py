@@ -188,6 +188,6 @@ def test_unwritable_spectral_exr_keeps_the_frame_and_its_passes(tmp_path):
     run = harness.run_blender(render_args(blend, tmp_path / "frame_#", "OPEN_EXR_MULTILAYER"))
     run.assert_clean()
     assert run.returncode == 0
-    assert "spectral EXR: cannot write '/proc/morpho_spectral_0001.exr'" in run.output
+    assert "spectral EXR ('spectral_exr'): cannot write '/proc/morpho_spectral_0001.exr'" in run.output
     channels = read_exr_channels(tmp_path / "frame_1.exr")
     assert channels[f"{LAYER}.Depth.Z"].min() < 100 and channels[f"{LAYER}.CryptoObject00.g"].max() == 1.0

@@ -1237,7 +1237,7 @@ def motion_case(rng):
 # Depth of field and panoramic cameras: every parameter at the ends of its range (accepted, and
 # finite), and beyond them (rejected, naming the key).
 LENS_LIMITS = {
-    "focus_distance": ([1e-6, 1e12], [0.0, -1.0, 1e13]),
+    "focus_distance": ([1e-6, 1e12, 1e30], [0.0, -1.0, 1e31]),
     "aperture_fstop": ([1e-5, 1e6], [0.0, -2.8, 1e7]),
     "aperture_blades": ([0, 3, 16], [-1, 17, 2.5]),
     "aperture_rotation": ([-2 * math.pi, 2 * math.pi], [7.0, -100.0]),

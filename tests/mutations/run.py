@@ -116,8 +116,8 @@ MUTATIONS = [
              MATERIAL_TESTS, ("core/render/bsdf/thin_film.cpp", "add_reflectance(cos_h, shape, ctx, f_cos);",
                               "add_reflectance(wo.z, shape, ctx, f_cos);"), "Integrator*:Material*:Lobes*:Bsdf*"),
     Mutation("cpp_exr_bands_reversed", "cpp", "spectral_exr.cpp: bands written in reverse order", SPECTRAL_TESTS,
-             ("core/render/spectral_exr.cpp", "dst = std::copy_n(&spectrum[i * bands], bands, dst);",
-              "dst = std::reverse_copy(&spectrum[i * bands], &spectrum[i * bands] + bands, dst);"),
+             ("core/render/spectral_exr.cpp", "dst = std::copy_n(spectrum.data() + i * bands, bands, dst);",
+              "dst = std::reverse_copy(spectrum.data() + i * bands, spectrum.data() + (i + 1) * bands, dst);"),
              "SpectralExr*"),
     # Improvements: no test may fail.
     Mutation("rgb_mode_exact", "improve", "mode rgb rendered exactly (hybrid, 400 bins)", STABILITY_TESTS),

@@ -125,7 +125,7 @@ def test_bad_motion_arrays_are_named():
     with pytest.raises(ValueError, match="motion_vertices"):
         scene.add_mesh("q", vertices, triangles, motion_vertices=np.zeros((3, 4, 3), np.float64))
     mesh = scene.add_mesh("q", vertices, triangles)
-    with pytest.raises(ValueError, match="motion needs 2 to 129 keys"):
+    with pytest.raises(ValueError, match="motion: needs 2 to 129 motion keys"):
         scene.add_instance(mesh, np.eye(4), motion=[np.eye(4)])
     with pytest.raises(ValueError, match="4x4"):
         scene.add_instance(mesh, np.eye(4), motion=[np.eye(4), np.eye(3)])
@@ -145,13 +145,13 @@ def test_camera_keys_and_their_errors():
         scene.set_camera(dict(base, type="FISH"))
     with pytest.raises(ValueError, match="panorama_type"):
         scene.set_camera(dict(base, type="PANO", panorama_type="CUBE"))
-    with pytest.raises(ValueError, match="f-stop must be positive"):
+    with pytest.raises(ValueError, match="'aperture_fstop' must be within 1e-05 to 1e\\+06"):
         scene.set_camera(dict(base, use_dof=True, aperture_fstop=0.0))
-    with pytest.raises(ValueError, match="focus distance must be positive"):
+    with pytest.raises(ValueError, match="'focus_distance' must be within 1e-06"):
         scene.set_camera(dict(base, use_dof=True, focus_distance=-1.0))
     with pytest.raises(ValueError, match="shutter curve"):
         scene.set_camera(dict(base, shutter_curve=[0.0, 0.0]))
-    with pytest.raises(ValueError, match="camera: motion needs 2 to 129 keys"):
+    with pytest.raises(ValueError, match="camera: 'motion': needs 2 to 129 motion keys"):
         scene.set_camera(dict(base, motion=[np.eye(4)]))
 
 

@@ -392,7 +392,7 @@ def zero_scale(height=3.0):
 @pytest.mark.parametrize("call, message", [
     (camera_with(use_dof=True, aperture_fstop=0.0), "'aperture_fstop' must be within 1e-05 to 1e\\+06"),
     (camera_with(aperture_blades=17), "'aperture_blades' must be within 0 to 16"),
-    (camera_with(use_dof=True, focus_distance=-1.0), "'focus_distance' must be within 1e-06 to 1e\\+12"),
+    (camera_with(use_dof=True, focus_distance=-1.0), "'focus_distance' must be within 1e-06 to 1e\\+30"),
     (camera_with(aperture_ratio=float("inf")), "'aperture_ratio' must be a finite number"),
     (camera_with(type="PANO", fisheye_fov=float("nan")), "'fisheye_fov' must be a finite number"),
     (camera_with(type="PANO", latitude_min=2.0), "'latitude_min' must be within -1.5708 to 1.5708"),
@@ -422,7 +422,7 @@ def test_new_keys_are_range_checked_naming_the_key(call, message):
 
 def test_every_camera_effect_at_the_ends_of_its_range_renders_finite():
     ends = [dict(use_dof=True, aperture_fstop=1e-5, focus_distance=1e-6, aperture_blades=16, aperture_ratio=1e3),
-            dict(use_dof=True, aperture_fstop=1e6, focus_distance=1e12, aperture_rotation=-2 * np.pi, aperture_ratio=1e-3),
+            dict(use_dof=True, aperture_fstop=1e6, focus_distance=1e30, aperture_rotation=-2 * np.pi, aperture_ratio=1e-3),
             dict(type="PANO", panorama_type="EQUIRECTANGULAR", latitude_min=-np.pi / 2, latitude_max=np.pi / 2,
                  longitude_min=-2 * np.pi, longitude_max=2 * np.pi, matrix=translation(0, 0, 3)),
             dict(type="PANO", panorama_type="FISHEYE_LENS_POLYNOMIAL", fisheye_fov=10 * np.pi,
