@@ -47,6 +47,7 @@ if(MORPHO_BUILD_TESTS)
     bsdf/bsdf_test.cpp
     bsdf/lobe_kind_test.cpp
     bsdf/lobes_test.cpp
+    bsdf/lobes_limits_test.cpp
     camera_test.cpp
     cryptomatte_test.cpp
     integrator_alloc_test.cpp
@@ -59,6 +60,7 @@ if(MORPHO_BUILD_TESTS)
     panorama_test.cpp
     pass_film_test.cpp
     renderer_test.cpp
+    scene_test.cpp
     shutter_test.cpp
     spectral_exr_test.cpp
     spectral_image_test.cpp

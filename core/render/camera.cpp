@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "base/error.h"
+#include "base/limits.h"
 #include "render/sampling.h"
 
 namespace morpho {
@@ -26,6 +27,23 @@ Vec2 regular_polygon_point(int corners, float rotation, Vec2 u) {
 
 Vec3 axis(const Transform& t, int column) { return normalize(t.column(column)); }
 
+// Every ray starts at the camera (or on its ortho view plane): a position Embree accepts, and
+// axes that give a view direction.
+void check_camera_matrix(const Transform& m, const std::string& what) {
+  for (const auto& row : m.m) {
+    for (float v : row) {
+      if (!(std::abs(v) <= limits::kMaxCoordinate)) {
+        throw InputError("camera: " + what + " must be finite with entries within -1e12 to 1e12");
+      }
+    }
+  }
+  const Vec3 x = m.column(0), y = m.column(1), z = m.column(2);
+  if (!(length(x) > 0.0f && length(y) > 0.0f && length(z) > 0.0f) ||
+      !(std::abs(dot(normalize(x), cross(normalize(y), normalize(z)))) > 1e-6f)) {
+    throw InputError("camera: " + what + " has a zero-length or degenerate axis (scale 0): the camera has no view direction");
+  }
+}
+
 }  // namespace
 
 int scaled_resolution(int resolution, int percentage) {
@@ -36,32 +54,48 @@ Camera::Camera(const CameraDesc& desc) : desc_(desc) {
   width_ = scaled_resolution(desc.resolution_x, desc.resolution_percentage);
   height_ = scaled_resolution(desc.resolution_y, desc.resolution_percentage);
   if (width_ < 1 || height_ < 1) {
-    throw InputError("camera: the render resolution is " + std::to_string(width_) + " x " + std::to_string(height_) +
-                     " pixels; it must be at least 1 x 1");
+    throw InputError("camera: the render resolution ('resolution_x', 'resolution_y' at 'resolution_percentage') is " +
+                     std::to_string(width_) + " x " + std::to_string(height_) + " pixels; it must be at least 1 x 1");
   }
-  if (!(desc.pixel_aspect_x > 0.0f) || !(desc.pixel_aspect_y > 0.0f)) {
-    throw InputError("camera: pixel aspect must be positive");
+  if (width_ > limits::kMaxResolution || height_ > limits::kMaxResolution ||
+      int64_t(width_) * height_ > limits::kMaxPixels) {
+    throw InputError("camera: the render resolution ('resolution_x', 'resolution_y' at 'resolution_percentage') is " +
+                     std::to_string(width_) + " x " + std::to_string(height_) + " pixels; at most " +
+                     std::to_string(limits::kMaxResolution) + " per side and " + std::to_string(limits::kMaxPixels) +
+                     " pixels in all are supported: lower the resolution");
   }
-  if (desc.projection != Projection::Orthographic && !(desc.lens_mm > 0.0f)) {
-    throw InputError("camera: focal length must be positive");
+  if (!(desc.pixel_aspect_x > 0.0f) || !(desc.pixel_aspect_y > 0.0f) || !std::isfinite(desc.pixel_aspect_x) ||
+      !std::isfinite(desc.pixel_aspect_y)) {
+    throw InputError("camera: pixel aspect ('pixel_aspect_x', 'pixel_aspect_y') must be positive");
   }
-  if (desc.projection == Projection::Orthographic && !(desc.ortho_scale > 0.0f)) {
-    throw InputError("camera: orthographic scale must be positive");
+  // Panoramic cameras read the lens and the sensor too (the fisheyes' sensor, the view plane).
+  if (desc.projection != Projection::Orthographic && !(desc.lens_mm > 0.0f && std::isfinite(desc.lens_mm))) {
+    throw InputError("camera: focal length ('lens') must be positive");
   }
-  if (!(desc.clip_end > desc.clip_start) || desc.clip_start < 0.0f) {
-    throw InputError("camera: clip end must be greater than clip start (and clip start not negative)");
+  if (desc.projection != Projection::Orthographic &&
+      !(desc.sensor_width_mm > 0.0f && desc.sensor_height_mm > 0.0f && std::isfinite(desc.sensor_width_mm) &&
+        std::isfinite(desc.sensor_height_mm))) {
+    throw InputError("camera: the sensor size ('sensor_width', 'sensor_height') must be positive");
   }
+  if (desc.projection == Projection::Orthographic && !(desc.ortho_scale > 0.0f && desc.ortho_scale <= limits::kMaxCoordinate)) {
+    throw InputError("camera: orthographic scale ('ortho_scale') must be positive and at most 1e12");
+  }
+  if (!(desc.clip_end > desc.clip_start) || !(desc.clip_start >= 0.0f) || !std::isfinite(desc.clip_end)) {
+    throw InputError("camera: clip end ('clip_end') must be finite and greater than clip start ('clip_start', not negative)");
+  }
+  check_camera_matrix(desc.world_from_camera, "'matrix'");
+  for (size_t k = 0; k < desc.motion.size(); ++k) check_camera_matrix(desc.motion[k], "'motion' key " + std::to_string(k));
   const DepthOfField& dof = desc.dof;
   if (dof.enabled) {
     if (!(dof.fstop > 0.0f) || !std::isfinite(dof.fstop)) {
-      throw InputError("camera: the depth of field's f-stop must be positive (got " + std::to_string(dof.fstop) + ")");
+      throw InputError("camera: the depth of field's f-stop ('aperture_fstop') must be positive (got " + std::to_string(dof.fstop) + ")");
     }
     if (!(dof.focus_distance > 0.0f) || !std::isfinite(dof.focus_distance)) {
-      throw InputError("camera: the depth of field's focus distance must be positive (got " +
+      throw InputError("camera: the depth of field's focus distance ('focus_distance') must be positive (got " +
                        std::to_string(dof.focus_distance) + ")");
     }
     if (!(dof.ratio > 0.0f) || !std::isfinite(dof.ratio)) {
-      throw InputError("camera: the aperture ratio must be positive (got " + std::to_string(dof.ratio) + ")");
+      throw InputError("camera: the aperture ratio ('aperture_ratio') must be positive (got " + std::to_string(dof.ratio) + ")");
     }
     // Cycles (blender/camera.cpp): the radius in scene units with the focal length taken in
     // metres, whatever the scene's unit scale; an orthographic camera has no focal length.
@@ -69,8 +103,9 @@ Camera::Camera(const CameraDesc& desc) : desc_(desc) {
                                                                    : desc.lens_mm * 1e-3f / (2.0f * dof.fstop);
     focus_distance_ = dof.focus_distance;
   }
-  if (desc.motion.size() == 1 || desc.motion.size() > 129) {
-    throw InputError("camera: motion needs 2 to 129 keys (got " + std::to_string(desc.motion.size()) + ")");
+  if (desc.motion.size() == 1 || desc.motion.size() > limits::kMaxMotionKeys) {
+    throw InputError("camera: 'motion' needs 2 to " + std::to_string(limits::kMaxMotionKeys) + " keys (got " +
+                     std::to_string(desc.motion.size()) + ")");
   }
   if (!desc.motion.empty()) motion_ = MotionTransform(desc.motion, "camera");
   shutter_ = Shutter(desc.shutter_curve);
@@ -100,7 +135,7 @@ Camera::Camera(const CameraDesc& desc) : desc_(desc) {
     const float sensor_h = horizontal ? sensor_size * yratio / xratio : sensor_size;
     const PanoramaDesc& p = desc.panorama;
     if (!(p.fisheye_fov > 0.0f) || !(p.fisheye_lens_mm > 0.0f)) {
-      throw InputError("camera: the fisheye field of view and lens must be positive");
+      throw InputError("camera: the fisheye field of view and lens ('fisheye_fov', 'fisheye_lens') must be positive");
     }
     panorama_ = Panorama(p, sensor_w, sensor_h);
     panorama_valid_ = true;
@@ -117,6 +152,15 @@ Camera::Camera(const CameraDesc& desc) : desc_(desc) {
     xmax_ = (xmax + dx) * pixsize;
     ymin_ = (ymin + dy) * pixsize;
     ymax_ = (ymax + dy) * pixsize;
+  }
+
+  if (!(std::abs(xmin_) <= limits::kMaxCoordinate && std::abs(xmax_) <= limits::kMaxCoordinate &&
+        std::abs(ymin_) <= limits::kMaxCoordinate && std::abs(ymax_) <= limits::kMaxCoordinate && xmax_ > xmin_ &&
+        ymax_ > ymin_)) {
+    throw InputError("camera: the view plane of this 'lens', 'sensor_width'/'sensor_height', 'ortho_scale' and "
+                     "'shift_x'/'shift_y' is degenerate or beyond +-1e12 (" +
+                     std::to_string(xmin_) + " to " + std::to_string(xmax_) + " by " + std::to_string(ymin_) + " to " +
+                     std::to_string(ymax_) + ")");
   }
 
   // Camera axes; the matrix may carry scale, which Blender ignores for the view.

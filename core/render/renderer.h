@@ -27,6 +27,7 @@ struct RenderStats {
   double render_seconds = 0.0;
   RayCounters rays;
   uint64_t dropped_samples = 0;  // non-finite radiance samples discarded
+  uint64_t clamped_samples = 0;  // samples above limits::kMaxSampleValue, scaled down to it
   int threads = 0;
   int tiles = 0;
 };
@@ -37,7 +38,9 @@ struct RenderResult {
   std::vector<float> film_wavelengths_nm;  // wavelengths of passes.spectrum (empty: no spectral work)
   std::vector<NamedPass> named_passes;     // Depth, Normal, CryptoObject00, ... (settings.passes)
   std::vector<CryptomatteManifest> cryptomatte;  // one per Cryptomatte type asked for
-  std::vector<std::string> warnings;     // what was asked for but could not be done; the rest is intact
+  // What was asked for but could not be done (the rest is intact) and what the render changed or
+  // left out: clamped settings, dropped or clamped samples, cut paths, spikes beyond the basis.
+  std::vector<std::string> warnings;
   SpectralImageStats spectral_exr;       // the complete spectral EXR's correction (spectral_image.h)
   std::string spectral_description;      // what the spectral part was, for the stats line
   RenderStats stats;
@@ -45,7 +48,9 @@ struct RenderResult {
 };
 
 // Prepares the scene (BVH) if needed and renders it. Throws InputError for scenes that cannot
-// be rendered (no camera, invalid settings).
+// be rendered (no camera, invalid settings), BusyError while the scene renders already (the
+// scene is locked for the whole call: render/scene.h), std::bad_alloc naming the frame size when
+// its buffers do not fit, and whatever a callback throws (after the tiles have stopped).
 RenderResult render(Scene& scene, const RenderSettings& settings, const RenderCallbacks& callbacks = {});
 
 }  // namespace morpho

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
@@ -72,8 +73,9 @@ struct PreparedInstance {
   std::vector<const Material*> slot_materials;
   int32_t object_id = 0;
   float terminator_offset = 0.1f;
+  // A triangle's slot beyond the object's slots uses the last one, as Blender clamps it.
   const Material* material(uint32_t slot) const {
-    return slot < slot_materials.size() ? slot_materials[slot] : slot_materials.front();
+    return slot < slot_materials.size() ? slot_materials[slot] : slot_materials.back();
   }
   // World -> object for normals (Cycles' object_inverse_normal_transform, before normalising).
   Vec3 normal_to_object(Vec3 n) const { return world_from_object_transposed(n); }
@@ -95,10 +97,28 @@ struct PreparedInstance {
   TriangleAtTime triangle_at(uint32_t triangle, float time) const;
 };
 
+// Concurrency contract: a Scene is locked while it renders. Between Scene::RenderScope's
+// construction and destruction (render(), benchmark_rays) every add_* / set_* and a second
+// RenderScope throw BusyError at once, from any thread (a progress callback included); edits from
+// several threads while nothing renders are serialised. Nothing waits, so nothing deadlocks.
 class Scene {
  public:
   Scene();
   ~Scene();
+  Scene(const Scene&) = delete;
+  Scene& operator=(const Scene&) = delete;
+
+  class RenderScope {
+   public:
+    RenderScope(Scene& scene, const char* what);  // throws BusyError when the scene is rendering
+    ~RenderScope();
+    RenderScope(const RenderScope&) = delete;
+    RenderScope& operator=(const RenderScope&) = delete;
+
+   private:
+    Scene& scene_;
+  };
+  bool rendering() const;
 
   uint32_t add_mesh(std::string name, const MeshArrays& arrays);  // throws InputError
   uint32_t add_instance(const InstanceDesc& desc);                 // throws InputError
@@ -128,6 +148,8 @@ class Scene {
 
   // Problems that did not stop the render (degenerate triangles, missing camera, ...).
   std::vector<std::string> warnings() const;
+  // Checks what borrowed arrays may have changed since add_mesh (indices); throws InputError.
+  void check_meshes() const;
 
   const EmbreeScene& embree() const { return *embree_; }
   const Camera& camera() const { return *camera_; }
@@ -159,6 +181,19 @@ class Scene {
  private:
   void invalidate() { embree_.reset(); }
   Rgb world_program_mean() const;
+  // Locks the scene for one edit; throws BusyError while it renders.
+  std::unique_lock<std::mutex> edit(const char* what);
+  // Why an instance cannot be rendered ("" when it can); fills its normal matrix.
+  std::string instance_problem(const InstanceDesc& desc, float normal_matrix[3][3]) const;
+  // The same check for a placement of `mesh` by `world_from_object` (a motion key too).
+  std::string placement_problem(uint32_t mesh, const Transform& world_from_object, float normal_matrix[3][3]) const;
+  // The instance's motion keys as the BVH uses them, or an empty motion (with `problem` set)
+  // when a key is singular, non-finite or places the mesh beyond the coordinate limit: the
+  // instance is then rendered without motion blur.
+  MotionTransform usable_motion(const InstanceDesc& desc, std::string* problem) const;
+
+  mutable std::mutex mutex_;
+  bool rendering_ = false;
 
   std::vector<std::unique_ptr<TriangleMesh>> meshes_;
   std::vector<InstanceDesc> instance_descs_;

@@ -27,7 +27,7 @@ float curve_at(const std::vector<float>& curve, float x) {
 Shutter::Shutter(const std::vector<float>& curve) {
   for (size_t i = 0; i < curve.size(); ++i) {
     if (!std::isfinite(curve[i]) || curve[i] < 0.0f) {
-      throw InputError("shutter curve: value " + std::to_string(i) + " is negative or not finite");
+      throw InputError("shutter curve ('shutter_curve'): value " + std::to_string(i) + " is negative or not finite");
     }
   }
   // CDF of |curve| at kTableSize - 1 points x_i = i / (kTableSize - 2) (util_cdf_evaluate with
@@ -39,7 +39,7 @@ Shutter::Shutter(const std::vector<float>& curve) {
     cdf[size_t(i) + 1] = cdf[size_t(i)] + std::abs(curve_at(curve, x));
   }
   const float total = cdf.back();
-  if (!(total > 0.0f)) throw InputError("shutter curve: it is zero everywhere, so the shutter never opens");
+  if (!(total > 0.0f)) throw InputError("shutter curve ('shutter_curve'): it is zero everywhere, so the shutter never opens");
   for (float& c : cdf) c /= total;
   cdf.back() = 1.0f;
 

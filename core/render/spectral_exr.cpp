@@ -43,19 +43,20 @@ void write_spectral_exr(const std::string& path, int width, int height, std::spa
     const size_t source_row = size_t(rows_bottom_up ? height - 1 - y : y) * size_t(width);
     for (int x = 0; x < width; ++x) {
       const size_t i = source_row + size_t(x), o = size_t(y) * size_t(width) + size_t(x);
-      float* dst = &interleaved[o * channels];
-      dst = std::copy_n(&rgba[4 * i], 4, dst);
-      dst = std::copy_n(&spectrum[i * bands], bands, dst);
+      // Pointers, not &span[i]: without bands the spectrum is empty (UBSan: a reference to null).
+      float* dst = interleaved.data() + o * channels;
+      dst = std::copy_n(rgba.data() + 4 * i, 4, dst);
+      dst = std::copy_n(spectrum.data() + i * bands, bands, dst);
       for (const ExrLayer& layer : layers) {
         const size_t c = layer.channel_ids.size();
-        dst = std::copy_n(&layer.pixels[i * c], c, dst);
+        dst = std::copy_n(layer.pixels.data() + i * c, c, dst);
       }
     }
   }
   auto out = OIIO::ImageOutput::create(path);
   if (!out || !out->open(path, spec) || !out->write_image(OIIO::TypeDesc::FLOAT, interleaved.data())) {
     const std::string error = out ? out->geterror() : OIIO::geterror();
-    throw InputError("spectral EXR: cannot write '" + path + "': " + error);
+    throw InputError("spectral EXR ('spectral_exr'): cannot write '" + path + "': " + error);
   }
   out->close();
 }

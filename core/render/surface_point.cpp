@@ -1,7 +1,9 @@
 #include "render/surface_point.h"
 
 #include <algorithm>
+#include <cmath>
 
+#include "base/limits.h"
 #include "render/scene.h"
 
 namespace morpho {
@@ -15,7 +17,10 @@ bool surface_point_from_hit(const Scene& scene, const Ray& ray, const Hit& hit, 
   const float w = 1.0f - hit.u - hit.v;
   sp.p = p0 * w + p1 * hit.u + p2 * hit.v;
   const Vec3 ng_raw = cross(p1 - p0, p2 - p0);
-  if (!(dot(ng_raw, ng_raw) > 0.0f) || !is_finite(sp.p)) return false;
+  // Non-finite or beyond the coordinate limit (a vertex array changed after add_mesh): no
+  // ray may start there (Embree rejects origins beyond ~1.8e18).
+  const float extent = std::max({std::abs(sp.p.x), std::abs(sp.p.y), std::abs(sp.p.z)});
+  if (!(dot(ng_raw, ng_raw) > 0.0f) || !(extent <= limits::kMaxCoordinate)) return false;
   const Vec3 ng = normalize(ng_raw);
   // The shading normal goes through the normal matrix, as the corner normals are object space.
   Vec3 ns = normalize(tri.normal_to_world(inst.mesh->shading_normal(hit.triangle, hit.u, hit.v, ng_object)));

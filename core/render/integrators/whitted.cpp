@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 
+#include "base/limits.h"
 #include "render/bsdf/bsdf_at.h"
 #include "render/bsdf/microfacet.h"
 #include "render/integrators/transparency.h"
@@ -23,6 +24,7 @@ struct WhittedIntegrator::Context {
   ShadingContext shading;
   float time;  // the camera ray's time within the shutter: every ray of the sample is traced at it
   int transparent_crossings = 0;  // passes through transparent surfaces on the current ray tree branch
+  uint32_t rays = 0;  // secondary rays of this camera sample (limits::kMaxRaysPerCameraSample)
   // RGB of a radiance; safe without spectral work (then there is no spectral part).
   Rgb spectral_rgb_total(const Radiance& r) const { return r.has_spectral() ? spectral.rgb_total(r) : r.rgb; }
 };
@@ -47,6 +49,11 @@ Radiance WhittedIntegrator::shade_primary(const Ray& ray, const Hit& hit, const 
 }
 
 Radiance WhittedIntegrator::trace(const Ray& ray, int depth, Context& ctx, bool spectral_caller) const {
+  // A ray budget per camera sample: glass inside glass doubles the rays at every bounce.
+  if (++ctx.rays > limits::kMaxRaysPerCameraSample) {
+    ++ctx.counters.truncated;
+    return {};
+  }
   Hit hit;
   ++ctx.counters.secondary;
   if (!scene_.embree().intersect(ray, hit)) return miss(ray, depth, ctx, spectral_caller);

@@ -39,15 +39,28 @@ def _add_material(core, scene, desc, warn):
     return scene.add_material(dict(desc, elements=kept))
 
 
-def _without_spectrum(add, desc, what, warn):
-    """Adds a light or world; one whose spectrum the core rejects is added with its RGB colour."""
+def _add_emitter(add, desc, what, warn):
+    """Adds a light or the world. With `warn`, one whose spectrum the core rejects is added with
+    its RGB colour; a light the core rejects otherwise (a NaN-driven matrix or strength, scale 0
+    for a sun, spot or area light, a strength beyond what an image holds) is left out, as Cycles
+    skips it, and a rejected world is black."""
     try:
         add(desc)
+        return
     except ValueError as error:
-        if warn is None or "spectrum" not in desc:
+        if warn is None:
             raise
-        warn(f"{what}: {error}; its RGB colour is used instead")
-        add({key: value for key, value in desc.items() if key != "spectrum"})
+        message = str(error)
+        # The core's message names the light already when the light has a name.
+        named = message if message.lower().startswith(what.lower()) else f"{what}: {message}"
+        if "spectrum" in desc and "'matrix'" not in message:
+            warn(f"{named}; its RGB colour is used instead")
+            _add_emitter(add, {key: value for key, value in desc.items() if key != "spectrum"}, what, warn)
+        elif what != "the world":
+            warn(f"{named}; the light is left out")
+        else:
+            warn(f"{named}; the world is black instead")
+            add({"color": [0.0, 0.0, 0.0]})
 
 
 def build_scene(core, data, warn=None):
@@ -72,13 +85,30 @@ def build_scene(core, data, warn=None):
         )
     for instance in data.instances:
         slots = [-1 if key is None else material_ids[key] for key in instance.material_keys]
-        scene.add_instance(mesh_handles[instance.mesh_key], instance.matrix,
-                           materials=slots, object_id=instance.object_id, name=instance.name,
-                           terminator_offset=instance.terminator_offset, asset_name=instance.asset_name,
-                           motion=instance.motion)
+        def add(motion, instance=instance, slots=slots):
+            scene.add_instance(mesh_handles[instance.mesh_key], instance.matrix,
+                               materials=slots, object_id=instance.object_id, name=instance.name,
+                               terminator_offset=instance.terminator_offset, asset_name=instance.asset_name,
+                               motion=motion)
+        try:
+            add(instance.motion)
+        except ValueError as error:
+            # Motion keys the core rejects (NaN or 1e30 from a driver): the object stays, still.
+            if instance.motion is None or warn is None:
+                raise
+            warn(f"Object '{instance.name}': {error}; it is rendered without motion blur")
+            add(None)
     for index, light in enumerate(data.lights):
         what = f"Light '{light['name']}'" if "name" in light else f"light {index + 1}"
-        _without_spectrum(scene.add_light, light, what, warn)
-    _without_spectrum(scene.set_world, data.world, "the world", warn)
-    scene.set_camera(data.camera)
+        _add_emitter(scene.add_light, light, what, warn)
+    _add_emitter(scene.set_world, data.world, "the world", warn)
+    try:
+        scene.set_camera(data.camera)
+    except ValueError as error:
+        if warn is None or data.camera.get("motion") is None:
+            raise
+        # Rejected camera motion keys: the camera keeps its frame's matrix, without motion blur.
+        still = {k: v for k, v in data.camera.items() if k != "motion"}
+        scene.set_camera(still)
+        warn(f"The camera's motion blur is left out: {error}")
     return scene

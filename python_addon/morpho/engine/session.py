@@ -21,6 +21,37 @@ from .report import Reporter
 # Minimum time between two progress updates: in `blender -b` each one prints a line.
 _PROGRESS_INTERVAL_S = 0.5
 
+# For tests of Ctrl-C at every phase (tests/blender/test_blender_robustness.py):
+# MORPHO_DEBUG_PAUSE="build:5" holds the render for up to 5 s at the start of that phase
+# ("export", "build", "bvh" or "render"), until Blender's break flag (Ctrl-C, Esc) is set.
+_PAUSE_ENV = "MORPHO_DEBUG_PAUSE"
+
+
+def settings_for_core(core, exported, use_pass_hybrid, warn):
+    """The export's render settings adjusted to what this core and this frame need, checked by the
+    core before the scene is built: ExportError or the core's ValueError (naming the key)."""
+    settings, warning = render_settings.with_supported_representation(exported, core_accepts_auto(core))
+    if warning:
+        warn(warning)
+    for problem in render_settings.settings_problems(settings):
+        raise ExportError(problem)
+    path = settings.get("spectral_exr")
+    if path:
+        try:
+            os.makedirs(os.path.dirname(path) or ".", exist_ok=True)
+        except OSError as error:
+            # The frame and its passes still render; only the spectral file is lost.
+            warn(f"the spectral EXR is not written: cannot create the folder of '{path}' ({error.strerror or error})")
+            settings = {key: value for key, value in settings.items() if key != "spectral_exr"}
+    # The hybrid passes cost memory traffic: the core makes them only when the layer shows them.
+    settings = dict(settings, hybrid_passes=bool(use_pass_hybrid))
+    core.check_render_settings(settings)
+    return settings
+
+
+class RenderCancelled(Exception):
+    """The user cancelled the render between two phases."""
+
 
 def format_seconds(seconds):
     return f"{seconds * 1000:.0f} ms" if seconds < 1.0 else f"{seconds:.2f} s"
@@ -70,6 +101,7 @@ class RenderSession:
         self.timings = {}
         self._last_progress = (-1, 0.0)
         self._reported_core_warnings = set()
+        self._render_held = False
 
     def layer_suffix(self):
         """The view layer's name where a scene renders several (spectral EXR files per layer)."""
@@ -91,11 +123,34 @@ class RenderSession:
     def cancelled(self):
         return bool(self.engine.test_break())
 
+    def _hold(self, phase):
+        """The test pause of MORPHO_DEBUG_PAUSE at `phase`: until its time is up or Ctrl-C."""
+        name, _, seconds = os.environ.get(_PAUSE_ENV, "").partition(":")
+        if name != phase:
+            return
+        end = time.monotonic() + float(seconds or 5.0)
+        while time.monotonic() < end and not self.cancelled():
+            time.sleep(0.02)
+
+    def _progress_with_pause(self, done, total):
+        if done == 0 and not self._render_held:  # the tiles are about to start
+            self._render_held = True
+            self.status("Rendering 0%")
+            self._hold("render")
+        self.on_progress(done, total)
+
     def _report_core_warnings(self, scene):
         for text in scene.warnings():
             if text not in self._reported_core_warnings:
                 self._reported_core_warnings.add(text)
                 self.report.warning(text)
+
+    def _phase(self, phase, status):
+        """Starts a phase: its status line, the test pause, and a cancel check before it."""
+        self.status(status)
+        self._hold(phase)
+        if phase != "export" and self.cancelled():  # the export checks as it walks the scene
+            raise RenderCancelled(phase)
 
     def _timed(self, phase, function, *args, **kwargs):
         start = time.perf_counter()
@@ -105,23 +160,8 @@ class RenderSession:
             self.timings[phase] = time.perf_counter() - start
 
     def _settings(self, core, data):
-        """The export's render settings, adjusted to what this core and this frame need."""
-        settings, warning = render_settings.with_supported_representation(data.settings, core_accepts_auto(core))
-        if warning:
-            self.report.warning(warning)
-        for problem in render_settings.settings_problems(settings):
-            raise ExportError(problem)
-        path = settings.get("spectral_exr")
-        if path:
-            try:
-                os.makedirs(os.path.dirname(path) or ".", exist_ok=True)
-            except OSError as error:
-                # The frame and its passes still render; only the spectral file is lost.
-                self.report.warning(f"the spectral EXR is not written: cannot create the folder of "
-                                    f"'{path}' ({error.strerror or error})")
-                settings = {key: value for key, value in settings.items() if key != "spectral_exr"}
-        # The hybrid passes cost memory traffic: the core makes them only when the layer shows them.
-        return dict(settings, hybrid_passes=bool(self.depsgraph.view_layer.morpho.use_pass_hybrid))
+        return settings_for_core(core, data.settings, self.depsgraph.view_layer.morpho.use_pass_hybrid,
+                                 self.report.warning)
 
     def _passes(self, output, registered, region, top_first):
         """{name: image} of every registered pass, cropped to the Render Region."""
@@ -143,7 +183,7 @@ class RenderSession:
         problem = memory_problem(engine.resolution_x, engine.resolution_y)
         if problem:
             raise ExportError(problem)
-        self.status("Exporting scene")
+        self._phase("export", "Exporting scene")
         camera = engine.camera_override or self.depsgraph.scene.camera
         data = self._timed("export", export_scene, self.depsgraph, camera, should_stop=self.cancelled,
                            blend_path=self.blend_path, layer=self.layer_suffix(), frame_set=engine.frame_set)
@@ -159,14 +199,15 @@ class RenderSession:
             x0, y0, x1, y1 = region
             settings = dict(settings, region=[x0, engine.resolution_y - y1, x1, engine.resolution_y - y0])
 
-        self.status("Building scene")
+        self._phase("build", "Building scene")
         scene = self._timed("build", build_scene, core, data, warn=self.report.warning)
         self._report_core_warnings(scene)
 
-        self.status("Building BVH")
+        self._phase("bvh", "Building BVH")
         output = self._timed("render", scene.render, settings,
-                             progress=self.on_progress, cancel=self.cancelled)
+                             progress=self._progress_with_pause, cancel=self.cancelled)
         self._report_core_warnings(scene)
+        # What the render itself changed or dropped (clamped depth, clamped or dropped samples).
         for text in output.get("warnings", []):
             self.report.warning(text)
 
@@ -199,6 +240,12 @@ class RenderSession:
         except ExportCancelled:
             self.report.warning("render cancelled while exporting the scene")
             self.status("Cancelled")
+        except (RenderCancelled, KeyboardInterrupt) as cancelled:
+            where = {"build": "before building the scene", "bvh": "before building the BVH"}.get(str(cancelled), "")
+            self.report.warning(f"render cancelled {where}".strip())
+            self.status("Cancelled")
+        except MemoryError as error:  # the core names the frame size and what it needs
+            self.report.error(f"cannot render this scene: {error}")
         except CoreUnavailable as error:
             self.report.error(str(error))
         except ValueError as error:  # ExportError, and the core's InputError

@@ -36,6 +36,12 @@ def _non_negative(rgb):
     return [max(c, 0.0) for c in rgb]
 
 
+def _reflectance(rgb):
+    """A reflectance colour within [0, 1]: the core rejects one above 1 (as it rejects a
+    spectral reflectance above 1); the converters warn where they clamp (_clamped_tint)."""
+    return [_clamp01(c) for c in rgb]
+
+
 def _lerp(a, b, t):
     return [x + (y - x) * t for x, y in zip(a, b)]
 
@@ -53,15 +59,22 @@ def _color(element, color):
     return value if isinstance(color, Linked) else _non_negative(value)
 
 
+def _reflectance_color(element, color):
+    """A reflectance: a constant colour is clamped to [0, 1] (the callers warn), a linked one is
+    evaluated per hit."""
+    value = bind(element, "color", color)
+    return value if isinstance(color, Linked) else _reflectance(value)
+
+
 def diffuse_element(color, weight):
     element = {"type": "diffuse"}
-    element["color"] = _color(element, color)
+    element["color"] = _reflectance_color(element, color)
     return apply_factor(element, _as_factor(weight), always=True)
 
 
 def glossy_element(color, roughness, fresnel, weight, ior=1.5):
     element = {"type": "glossy"}
-    element["color"] = _color(element, color)
+    element["color"] = _reflectance_color(element, color)
     element["roughness"] = _clamp01(bind(element, "roughness", roughness))
     element["fresnel"] = fresnel
     if fresnel == "dielectric":
@@ -71,13 +84,13 @@ def glossy_element(color, roughness, fresnel, weight, ior=1.5):
 
 def mirror_element(color, weight):
     element = {"type": "mirror"}
-    element["color"] = _color(element, color)
+    element["color"] = _reflectance_color(element, color)
     return _weighted(element, weight)
 
 
 def glass_element(color, ior, weight):
     element = {"type": "glass"}
-    element["color"] = _color(element, color)
+    element["color"] = _reflectance_color(element, color)
     element["ior"] = max(ior, 1e-5)
     return _weighted(element, weight)
 
@@ -110,10 +123,21 @@ def _spectral(element, spectrum):
     return element
 
 
+def _warn_above_one(graph, node, input_id, rgb):
+    if max(rgb) > 1.0:
+        graph.warn(f"node {graph.describe(node)}: {input_id} {max(rgb):g} is above 1 and is clamped to 1 "
+                   "(a surface cannot reflect more light than reaches it)")
+
+
 def _tint(graph, node):
     """(colour or Linked, spectrum or None) of a BSDF's Color input."""
     spectrum = linked_spectrum(graph, node, "Color")
-    return ([1.0, 1.0, 1.0] if spectrum else graph.color_input(node, "Color")), spectrum
+    if spectrum:
+        return [1.0, 1.0, 1.0], spectrum
+    color = graph.color_input(node, "Color")
+    if not isinstance(color, Linked):
+        _warn_above_one(graph, node, "Color", color)
+    return color, None
 
 
 def _constant_value(graph, node, input_id, consequence):
@@ -285,6 +309,9 @@ def _linked_principled(graph, node, factor, params):
 
 def _principled(graph, node, factor, depth):
     params = _principled_params(graph, node)
+    for key in ("Base Color", "Subsurface Color"):
+        if not isinstance(params[key], Linked):
+            _warn_above_one(graph, node, key, params[key])
     unsupported = [
         (graph.is_program_input(node, "Subsurface") or params["Subsurface"] > WEIGHT_CUTOFF,
          "subsurface scattering is rendered as diffuse"),
