@@ -28,6 +28,8 @@ import csv
 import datetime
 import math
 import pathlib
+
+import numpy as np
 import sys
 from dataclasses import dataclass, field
 
@@ -37,7 +39,7 @@ import bench_harness as harness  # noqa: E402
 import scene_io  # noqa: E402
 import table1  # noqa: E402
 from docs_block import replace_block  # noqa: E402
-from metrics import image_delta_e  # noqa: E402
+from metrics import image_delta_e, reference_white  # noqa: E402
 from pareto import fastest_at_least_as_accurate, pareto_front  # noqa: E402
 
 ROOT = harness.ROOT
@@ -171,8 +173,10 @@ class SceneAccuracy:
     checks. The path integrator renders with the scene's Light Paths (8 bounces), the Whitted
     tracer with its max depth."""
 
-    def __init__(self, core, name, data, runs, hero_factors, ladder_runs=None, integrator="whitted"):
+    def __init__(self, core, name, data, runs, hero_factors, ladder_runs=None, integrator="whitted", bias_factors=()):
         self.core, self.name, self.data, self.runs = core, name, data, runs
+        self.bias_factors = sorted(bias_factors) if integrator == "path" else []
+        self.bias = []         # (factor, spp, {label: dE over the spectral pixels}, reference noise, seconds)
         self.integrator = integrator
         self.ladder_runs = ladder_runs or runs
         self.samples = int(data.settings.get("samples", 16))
@@ -237,6 +241,49 @@ class SceneAccuracy:
             self._fill(m, result)
             self.checks.append(m)
         self._mark_pareto()
+        if self.bias_factors and self.mask is not None and self.mask.any():
+            self.run_bias()
+
+    def run_bias(self):
+        """The hybrid error on the spectral pixels where the noise has gone (the path integrator).
+
+        At the chart's samples the hybrid and the spectral render share the seed but not every
+        random decision (Russian roulette and lobe choices follow each mode's own throughput), so
+        their difference is mostly noise of two stochastic renders. Noise only adds to the mean
+        dE in expectation (E|b + n| >= |b| for zero-mean n, Jensen), so the error at more samples
+        is an upper bound of the bias that falls to it: measured here at each --bias-factors x
+        the samples, on the bounding box of the spectral pixels only (region render: same pixels,
+        same per-pixel seeds as the whole frame), Lab relative to the whole frame's white. The
+        reference's own noise is shown at the first factor: the 401-bin reference rendered with
+        seed 1 against seed 0 (what two independent renders differ by; the shared seed takes part
+        of it out of the hybrid's difference)."""
+        ys, xs = np.nonzero(self.mask)
+        region = [int(xs.min()), int(ys.min()), int(xs.max()) + 1, int(ys.max()) + 1]
+        white = reference_white(self.references[1][0])
+        chart = [m for m in self.measured if m.config.role in ("chart", "reference")]
+        configs = [Config("hybrid", self.default_spectral, "hybrid (scene settings)")]
+        auto, scene_default = find(chart, "hybrid", {"representation": "auto"}), find(chart, "hybrid", self.default_spectral)
+        auto_chose = auto.description.split(",")[0].removeprefix("auto: ") if auto else None
+        if auto is not None and (scene_default is None or auto_chose != scene_default.description):  # else: same image
+            configs.append(Config("hybrid", {"representation": "auto"}, "hybrid auto"))
+        for factor in self.bias_factors:
+            spp = self.samples * factor
+            overrides = {"samples": spp, "region": region}
+            reference_config = Config("spectral", REFERENCE_SPECTRAL)
+            seconds, reference = self.render(reference_config, **overrides)
+            noise = float("nan")
+            if factor == self.bias_factors[0]:  # once: the most expensive render of the bench
+                _, other_seed = self.render(reference_config, seed=1, **overrides)
+                noise = image_delta_e(other_seed["combined"], reference["combined"], mask=self.mask, white=white)["mean"]
+            errors = {}
+            for config in configs:
+                _, result = self.render(config, **overrides)
+                errors[config.label] = image_delta_e(result["combined"], reference["combined"], mask=self.mask,
+                                                     white=white)
+            self.bias.append((factor, spp, errors, noise, seconds, region))
+            print(f"{self.name}: bias check at {spp} spp over {region}: "
+                  + ", ".join(f"{k} {v['mean']:.3f}" for k, v in errors.items()) + f"; reference noise {noise:.3f}",
+                  flush=True)
 
     def _fill(self, m, result):
         m.de, m.de_spectral, m.reference = self.errors(result, m.config.samples_factor)
@@ -268,6 +315,15 @@ def csv_rows(scene_results):
                          **{f"de_spectral_{k}": f"{m.de_spectral.get(k, 0.0):.4f}" for k in ("mean", "p95", "max")},
                          "spectral_share": f"{m.share:.4f}", "pareto": int(m.pareto),
                          "pareto_spectral": int(m.pareto_spectral), "reference": m.reference})
+        for factor, spp, errors, noise, seconds, region in scene.bias:
+            for label, de in errors.items():
+                rows.append({"scene": scene.name, "integrator": scene.integrator, "label": f"{label}, bias check",
+                             "family": "bias", "mode": "hybrid", "spectral": "", "spp": spp, "seconds": "",
+                             **{f"de_{k}": "" for k in ("mean", "p95", "max")},
+                             **{f"de_spectral_{k}": f"{de[k]:.4f}" for k in ("mean", "p95", "max")},
+                             "spectral_share": "", "pareto": 0, "pareto_spectral": 0,
+                             "reference": f"spectral sampled 401 at {spp} spp, region {region}"
+                                          + (f"; its seed-1 noise {noise:.4f}" if noise == noise else "")})
     return rows
 
 
@@ -346,6 +402,13 @@ def floors(scene):
                          f"{'' if measured else '~'}{spp:.0f} spp, {seconds:.1f} s = {seconds / m.seconds:.0f}x"
                          f"{'' if measured else ' (extrapolated from its last doubling)'}")
             lines.append(text)
+    for factor, spp, errors, noise, seconds, region in scene.bias:
+        for label, de in errors.items():
+            lines.append(f"- {scene.name}, {scene.integrator}, {label}, spectral pixels at {spp} spp (bias check, "
+                         f"{factor}x the samples): mean dE2000 {de['mean']:.3f} (p95 {de['p95']:.3f}; floor <= 0.5: "
+                         f"{'met' if de['mean'] <= 0.5 else 'NOT met'})"
+                         + (f"; two independent references there (seed 1 vs 0) differ by {noise:.3f}" if noise == noise
+                            else ""))
     if auto is not None:
         for attribute, flag, where in (("de", "pareto", "all pixels"), ("de_spectral", "pareto_spectral", "spectral pixels")):
             points = [(c.seconds, getattr(c, attribute).get("mean", 0.0)) for c in chart]
@@ -420,6 +483,8 @@ def main():
     parser.add_argument("--path-scale", type=float, default=0.5,
                         help="resolution scale of the path integrator's renders (8 bounces each)")
     parser.add_argument("--path-runs", type=int, default=1, help="timed runs of each path-traced configuration")
+    parser.add_argument("--bias-factors", type=int, nargs="*", default=[4, 16],
+                        help="path integrator: x the samples of the bias check on the spectral pixels (none: skip)")
     parser.add_argument("--hero-factors", type=int, nargs="*", default=[2, 4, 8])
     parser.add_argument("--ladder-runs", type=int, default=1, help="timed runs of the hero k x spp configurations")
     parser.add_argument("--csv", default=str(ROOT / "docs" / "accuracy.csv"))
@@ -443,7 +508,8 @@ def main():
                 w, h = scene_io.resolution(data)
                 scaled = scene_io.with_resolution(data, max(1, round(w * scale)), max(1, round(h * scale)))
             runs = args.runs if integrator == "whitted" else args.path_runs
-            scene = SceneAccuracy(morpho_core, name, scaled, runs, args.hero_factors, args.ladder_runs, integrator)
+            scene = SceneAccuracy(morpho_core, name, scaled, runs, args.hero_factors, args.ladder_runs, integrator,
+                                  args.bias_factors)
             scene.run()
             results.append(scene)
             print(scene_markdown(scene), flush=True)
@@ -462,7 +528,8 @@ def main():
             how = (f"median of {args.runs} interleaved runs ({args.ladder_runs} for hero at k x spp); resolution "
                    f"scale {args.scale:g}.")
         else:
-            how = f"median of {args.path_runs} interleaved runs; resolution scale {args.path_scale:g}."
+            how = (f"median of {args.path_runs} interleaved runs; resolution scale {args.path_scale:g}; bias checks at "
+                   f"{', '.join(f'{f}x' for f in args.bias_factors) or 'none'} the samples on the spectral pixels.")
         text = "\n\n".join(scene_markdown(s) for s in results if s.integrator == integrator) + "\n\n" + notes + how
         print(text)
         if args.update_docs:

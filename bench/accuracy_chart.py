@@ -34,7 +34,7 @@ def chart_points(rows):
     """{scene: [row]} of the plotted rows (not the 2x-samples convergence checks)."""
     scenes = {}
     for row in rows:
-        if row["family"] != "check" and row["seconds"] not in ("", None):
+        if row["family"] not in ("check", "bias") and row["seconds"] not in ("", None):
             scenes.setdefault(row["scene"], []).append(row)
     return scenes
 

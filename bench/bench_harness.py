@@ -39,12 +39,15 @@ def time_core_render(core, data, settings):
     """One render of `data` with `settings` on a fresh core Scene: (seconds, result).
     result["phases"] splits the seconds: "build" (core Scene from the plain data), "bvh",
     "setup" (spectral tables, "auto"), "tracing" (the tiles), and "film" (the rest of the render
-    call: film buffers, resolving the passes, handing them to numpy)."""
-    start = time.perf_counter()
+    call: film buffers, resolving the passes, handing them to numpy); result["cpu_seconds"] is the
+    process's CPU time (user + system, every thread) over the same span: on a shared machine what
+    the render cost, where the wall seconds also count what other jobs took."""
+    start, cpu = time.perf_counter(), time.process_time()
     scene = scene_io.build_core_scene(core, data)
     built = time.perf_counter()
     result = scene.render(settings)
     end = time.perf_counter()
+    result["cpu_seconds"] = time.process_time() - cpu
     if result.get("cancelled"):
         raise RuntimeError("the core render was cancelled")
     stats = result["stats"]

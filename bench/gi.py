@@ -19,7 +19,9 @@ Measured:
   RGB of every pixel and the runs' seeds, against Cycles' converged reference (the yardstick) and, for Morpho, also
   against its own (noise alone); var(ref) is the reference's own noise (from its two halves),
   subtracted so that a finite reference does not floor the curve. Seconds: median over the
-  runs of the time around bpy.ops.render.render() (scene sync/export, BVH, render, result).
+  runs of the Blender process's user + system CPU seconds around bpy.ops.render.render() (scene
+  sync/export, BVH, render, result; both engines render in that process, one at a time), so that
+  the other jobs of a shared machine do not time the engines; the wall seconds are shown beside.
 - **time to Cycles' error**: for every ladder point of Cycles, the time Morpho needs for the same
   error (log-log interpolation along Morpho's curve) / Cycles' time; the goal is <= 1.0.
 - **overheads apart**: Blender start-up + file load (until the script runs), and each engine's
@@ -52,12 +54,15 @@ sys.path.insert(0, str(ROOT / "tests" / "blender"))
 import gi_parity_checks  # noqa: E402
 
 # scene -> (file in build/scenes, resolution scale of the bench)
+# What a render's time is: the Blender process's user + system CPU seconds around it ("seconds":
+# wall). On the shared machine the wall time mostly says what other jobs did.
+CLOCK = "cpu_seconds"
 SCENES = {"cornell": ("cornell.blend", 0.5), "fig2a": ("fig2a_no_insect.blend", 0.25),
           "interior": ("interior.blend", 0.5)}
 TIME_RATIO_GOAL = 1.0
 PARITY_FLOOR = 0.02
 PATH_RAY_FLOOR = 0.60
-CSV_COLUMNS = ("scene", "engine", "samples", "seconds", "seconds_min", "rmse_vs_cycles", "rmse_vs_own",
+CSV_COLUMNS = ("scene", "engine", "samples", "seconds", "seconds_min", "wall_seconds", "rmse_vs_cycles", "rmse_vs_own",
                "width", "height", "bounces")
 
 
@@ -191,15 +196,21 @@ class SceneResult:
         self.rows = []
         for engine in ("morpho", "cycles"):
             for spp in sorted({r["samples"] for r in ladder}):
-                times = [r["seconds"] for r in ladder if r["engine"].lower() == engine and r["samples"] == spp]
+                mine = [r for r in ladder if r["engine"].lower() == engine and r["samples"] == spp]
+                times = [r[CLOCK] for r in mine]
                 runs = sorted({r["run"] for r in ladder})
                 image = [np.load(ladder_dir / f"{engine}_{spp}_{run}.npy") for run in runs]
                 self.rows.append({"scene": name, "engine": engine, "samples": spp, "seconds": harness.median(times),
-                                  "seconds_min": min(times), "rmse_vs_cycles": relative_rmse(image, self.refs["cycles"]),
+                                  "seconds_min": min(times),
+                                  "wall_seconds": harness.median([r["seconds"] for r in mine]),
+                                  "rmse_vs_cycles": relative_rmse(image, self.refs["cycles"]),
                                   "rmse_vs_own": relative_rmse(image, self.refs[engine]), "width": self.width,
                                   "height": self.height, "bounces": self.bounces})
         self.morpho_phases = [r["phases"] for r in ladder if r.get("phases")]
         self.reference_seconds = {r["engine"].lower(): r["seconds"] for r in records if r["role"] == "reference"}
+        self.cpu_share = {e: harness.median([r["cpu_seconds"] / r["seconds"] for r in ladder
+                                             if r["engine"].lower() == e and r["seconds"] > 0])
+                          for e in ("morpho", "cycles")}
 
     def curve(self, engine, key="rmse_vs_cycles", overhead=0.0):
         return [(r["seconds"] - overhead, r[key]) for r in self.rows if r["engine"] == engine]
@@ -235,11 +246,14 @@ def scene_markdown(s):
     fits = s.overheads()
     lines = [f"**{s.name}** ({s.width}x{s.height}, {s.bounces} bounces; Blender start-up + file load "
              f"{s.startup:.2f} s, not in any time below):", "",
-             "| engine | spp | seconds (median) | rel. RMSE vs Cycles ref | vs own ref |", "|---|---|---|---|---|"]
+             "| engine | spp | CPU seconds (median) | wall seconds (median) | rel. RMSE vs Cycles ref | vs own ref |",
+             "|---|---|---|---|---|---|"]
     for r in s.rows:
-        lines.append(f"| {r['engine']} | {r['samples']} | {r['seconds']:.3f} | {r['rmse_vs_cycles']:.4f} | "
+        lines.append(f"| {r['engine']} | {r['samples']} | {r['seconds']:.3f} | {r['wall_seconds']:.3f} | "
+                     f"{r['rmse_vs_cycles']:.4f} | "
                      f"{r['rmse_vs_own']:.4f} |")
-    lines += ["", "| Cycles spp | Cycles s | error | Morpho s at that error | Morpho / Cycles time |", "|---|---|---|---|---|"]
+    lines += ["", "| Cycles spp | Cycles CPU s | error | Morpho CPU s at that error | Morpho / Cycles time |",
+              "|---|---|---|---|---|"]
     for spp, cycles, error, morpho, ratio, measured in s.time_ratios():
         mark = "" if measured else " (extrapolated)"
         lines.append(f"| {spp} | {cycles:.3f} | {error:.4f} | {morpho:.3f}{mark} | {ratio:.2f} |" if ratio else
@@ -251,7 +265,9 @@ def scene_markdown(s):
     lines += ["",
               f"- time to Cycles' error, median over the ladder: **{with_o:.2f}x** Cycles' time (goal <= "
               f"{TIME_RATIO_GOAL:.1f}: {verdict}); without each engine's fixed cost per render: {without_o:.2f}x",
-              f"- fixed cost per render (intercept of seconds vs spp): Morpho {fits['morpho'][0]:.3f} s (Done line of "
+              f"- CPU seconds per wall second (median; 2 = both cores busy): Morpho {s.cpu_share['morpho']:.2f}, "
+              f"Cycles {s.cpu_share['cycles']:.2f}",
+              f"- fixed cost per render (intercept of CPU seconds vs spp): Morpho {fits['morpho'][0]:.3f} s (Done line of "
               f"its last render: export {phases.get('export', 0):.3f} s, BVH {phases.get('bvh', 0):.3f} s), Cycles "
               f"{fits['cycles'][0]:.3f} s; per sample: Morpho {1e3 * fits['morpho'][1]:.2f} ms, Cycles "
               f"{1e3 * fits['cycles'][1]:.2f} ms",
@@ -293,7 +309,7 @@ def plot(results, path):
             ax.loglog([p[0] for p in points], [p[1] for p in points], style, label=label,
                       color="tab:orange" if engine == "cycles" else "tab:blue", alpha=1.0 if key == "rmse_vs_cycles" else 0.5)
         ax.set_title(f"{s.name} ({s.width}x{s.height}, {s.bounces} bounces)")
-        ax.set_xlabel("seconds (bpy.ops.render.render, median)")
+        ax.set_xlabel("CPU seconds (bpy.ops.render.render, user + system, median)")
         ax.grid(True, which="both", alpha=0.3)
     axes[0][0].set_ylabel("relative RMSE against the converged reference")
     axes[0][0].legend(fontsize=8)

@@ -14,14 +14,15 @@ as the same path tracer (scene_kit.cycles_as_path_tracer), at the scene's Light 
    H x W x 4, linear, row 0 at the top): the error of a sample count is averaged over the runs'
    seeds (path-traced error is heavy-tailed: one image's is erratic).
 
-Every render is timed around bpy.ops.render.render(): the engine's scene sync/export, BVH, the
-render and the result write-back; Blender's start-up and the file load are not in it (the script
+Every render is timed around bpy.ops.render.render() (wall seconds and the process's user + system
+CPU seconds): the engine's scene sync/export, BVH, the render and the result write-back; Blender's start-up and the file load are not in it (the script
 prints "@@ready" when it starts, so the caller can time them). One line "@@render {json}" per
 render (bench/gi.py reads Morpho's phases from the Done line printed before each of its records).
 """
 import argparse
 import json
 import os
+import resource
 import sys
 import time
 
@@ -59,12 +60,19 @@ def render(scene, engine, samples, seed, save=None):
         scene.morpho.samples, scene.morpho.seed = samples, seed
     else:
         scene_kit.cycles_as_path_tracer(scene, samples, seed)
-    start = time.perf_counter()
+    start, cpu = time.perf_counter(), cpu_seconds()
     bpy.ops.render.render()
-    seconds = time.perf_counter() - start
+    seconds, cpu = time.perf_counter() - start, cpu_seconds() - cpu
     if save:
         save_combined(save)
-    return seconds
+    return seconds, cpu
+
+
+def cpu_seconds():
+    """User + system CPU seconds of this Blender process, all its threads (both engines render in
+    it): on a machine shared with other jobs, what a render cost rather than what it waited."""
+    usage = resource.getrusage(resource.RUSAGE_SELF)
+    return usage.ru_utime + usage.ru_stime
 
 
 def main():
@@ -83,9 +91,10 @@ def main():
             path = os.path.join(args.out_dir, f"{engine.lower()}_reference_{half}.npy")
             if os.path.exists(path):
                 continue
-            seconds = render(scene, engine, args.reference_samples // 2, seed, save=path)
+            seconds, cpu = render(scene, engine, args.reference_samples // 2, seed, save=path)
             print("@@render " + json.dumps(dict(common, engine=engine, role="reference", seed=seed,
-                                                samples=args.reference_samples // 2, seconds=seconds)), flush=True)
+                                                samples=args.reference_samples // 2, seconds=seconds,
+                                                cpu_seconds=cpu)), flush=True)
     if args.runs:
         for engine in args.engines:   # the first render of each engine in a Blender loads its kernels
             render(scene, engine, 1, 0)
@@ -93,9 +102,9 @@ def main():
         for samples in args.ladder:
             for engine in args.engines:
                 save = os.path.join(args.out_dir, f"{engine.lower()}_{samples}_{run}.npy")
-                seconds = render(scene, engine, samples, run, save=save)
+                seconds, cpu = render(scene, engine, samples, run, save=save)
                 print("@@render " + json.dumps(dict(common, engine=engine, role="ladder", seed=run, run=run,
-                                                    samples=samples, seconds=seconds)), flush=True)
+                                                    samples=samples, seconds=seconds, cpu_seconds=cpu)), flush=True)
 
 
 main()

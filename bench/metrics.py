@@ -65,11 +65,17 @@ def delta_e2000(lab1, lab2, kl=1.0, kc=1.0, kh=1.0):
                    + rt * (dCp / (kc * sc)) * (dHp / (kh * sh)))
 
 
-def image_delta_e(test_rgb, reference_rgb, mask=None):
-    """Mean, 95th percentile and max CIEDE2000 between two linear-sRGB images, Lab relative to
-    the reference's brightest luminance (so the comparison does not depend on exposure)."""
+def reference_white(reference_rgb):
+    """The luminance Lab is taken relative to: the reference's brightest (99.5th percentile)."""
     xyz_ref = np.asarray(reference_rgb, float)[..., :3] @ XYZ_FROM_LINEAR_SRGB.T
-    white = max(float(np.percentile(xyz_ref[..., 1], 99.5)), 1e-6)
+    return max(float(np.percentile(xyz_ref[..., 1], 99.5)), 1e-6)
+
+
+def image_delta_e(test_rgb, reference_rgb, mask=None, white=None):
+    """Mean, 95th percentile and max CIEDE2000 between two linear-sRGB images, Lab relative to
+    the reference's brightest luminance (so the comparison does not depend on exposure), or to
+    `white` (images of a region only: the whole frame's white)."""
+    white = reference_white(reference_rgb) if white is None else white
     de = delta_e2000(lab_from_linear_srgb(test_rgb, white), lab_from_linear_srgb(reference_rgb, white))
     if mask is not None:
         de = de[mask]

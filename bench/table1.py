@@ -76,6 +76,7 @@ class Table1Run:
         self.core_times = {}   # (scene, insect, mode, integrator) -> [seconds]
         self.core_stats = {}   # (scene, insect, mode, integrator) -> stats of the last run
         self.core_phases = {}  # (scene, insect, mode, integrator) -> [phases of each run] (harness.time_core_render)
+        self.core_cpu = {}     # (scene, insect, mode, integrator) -> [CPU seconds of each run]
         self.command = {}   # (scene, insect) -> {"wall": s, "render": s, ...}
         self.cycles = {}    # scene -> calibration and timings
 
@@ -103,6 +104,7 @@ class Table1Run:
         def keep(index, run, result):
             self.core_stats[jobs[index]] = result["stats"]
             self.core_phases.setdefault(jobs[index], []).append(result["phases"])
+            self.core_cpu.setdefault(jobs[index], []).append(result["cpu_seconds"])
 
         times = harness.interleaved(jobs, self.args.runs, measure, keep)
         self.core_times = {jobs[i]: t for i, t in times.items()}
@@ -143,6 +145,9 @@ class Table1Run:
 
     def seconds(self, scene, insect, mode, integrator="whitted"):
         return harness.median(self.core_times[scene, insect, mode, integrator])
+
+    def cpu_seconds(self, scene, insect, mode, integrator="whitted"):
+        return harness.median(self.core_cpu[scene, insect, mode, integrator])
 
     def csv_rows(self):
         rows = []
@@ -242,13 +247,17 @@ def floor_lines(run):
     lines = []
     for integrator in run.args.integrators:
         for scene in run.args.scenes:
-            ratio = run.seconds(scene, True, "hybrid", integrator) / run.seconds(scene, False, "rgb", integrator)
+            # The floor on CPU seconds (user + system of this process, both render threads): on
+            # the shared machine wall seconds also time the other jobs; the wall ratio beside it.
+            wall = run.seconds(scene, True, "hybrid", integrator) / run.seconds(scene, False, "rgb", integrator)
+            ratio = run.cpu_seconds(scene, True, "hybrid", integrator) / run.cpu_seconds(scene, False, "rgb", integrator)
             verdict = (f" (floor <= {RATIO_FLOOR:.2f}: {'met' if ratio <= RATIO_FLOOR else 'NOT met'})"
                        if scene == "fig2a" else "")
             phases = {m: {p: harness.median([r[p] for r in run.core_phases[scene, i, m, integrator]])
                           for p in ("tracing", "film")} for m, i in (("hybrid", True), ("rgb", False))}
             tracing = phases["hybrid"]["tracing"] / phases["rgb"]["tracing"]
-            lines.append(f"- {integrator}, {scene}: hybrid with insect / rgb without = {ratio:.3f}{verdict}; tracing "
+            lines.append(f"- {integrator}, {scene}: hybrid with insect / rgb without = {ratio:.3f} CPU{verdict}, "
+                         f"{wall:.3f} wall; tracing "
                          f"only: {tracing:.3f}; film + passes {phases['hybrid']['film']:.3f} s vs "
                          f"{phases['rgb']['film']:.3f} s")
     return "\n".join(lines)
