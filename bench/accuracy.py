@@ -258,7 +258,10 @@ class SceneAccuracy:
         seed 1 against seed 0 (what two independent renders differ by; the shared seed takes part
         of it out of the hybrid's difference)."""
         ys, xs = np.nonzero(self.mask)
-        region = [int(xs.min()), int(ys.min()), int(xs.max()) + 1, int(ys.max()) + 1]
+        y0, y1 = int(ys.min()), int(ys.max()) + 1
+        if self.data.settings.get("rows_bottom_up", False):
+            y0, y1 = self.mask.shape[0] - y1, self.mask.shape[0] - y0  # the region is in render rows, top first
+        region = [int(xs.min()), y0, int(xs.max()) + 1, y1]
         white = reference_white(self.references[1][0])
         chart = [m for m in self.measured if m.config.role in ("chart", "reference")]
         configs = [Config("hybrid", self.default_spectral, "hybrid (scene settings)")]
@@ -271,6 +274,9 @@ class SceneAccuracy:
             overrides = {"samples": spp, "region": region}
             reference_config = Config("spectral", REFERENCE_SPECTRAL)
             seconds, reference = self.render(reference_config, **overrides)
+            rendered = np.abs(np.asarray(reference["combined"])[..., :3]).sum(axis=-1) > 0.0
+            if rendered[self.mask].mean() < 0.99:
+                raise RuntimeError(f"{self.name}: the region {region} misses the spectral pixels")
             noise = float("nan")
             if factor == self.bias_factors[0]:  # once: the most expensive render of the bench
                 _, other_seed = self.render(reference_config, seed=1, **overrides)
