@@ -51,7 +51,26 @@ void fill_packet(const Ray* rays, const bool* active, RTCRayHit8& rh, int* valid
   }
 }
 
+bool is_identity(const Transform& t) {
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 4; ++c)
+      if (t.m[r][c] != (r == c ? 1.0f : 0.0f)) return false;
+  return true;
+}
+
+// A flattened instance's hit has no instance ID: its geometry ID is the instance index.
+uint32_t instance_of(unsigned inst_id, unsigned geom_id) { return inst_id != RTC_INVALID_GEOMETRY_ID ? inst_id : geom_id; }
+
 }  // namespace
+
+RTCGeometry EmbreeScene::new_triangle_geometry(const TriangleMesh& mesh, const float* vertices) const {
+  RTCGeometry geometry = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
+  rtcSetSharedGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, vertices, 0, 3 * sizeof(float),
+                             mesh.arrays().num_vertices);
+  rtcSetSharedGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, mesh.arrays().triangles, 0,
+                             3 * sizeof(uint32_t), mesh.num_triangles());
+  return geometry;
+}
 
 void EmbreeScene::pair_triangles(const TriangleMesh& mesh, std::vector<uint32_t>& quads, std::vector<QuadPair>& pairs) {
   const uint32_t* tri = mesh.arrays().triangles;
@@ -129,12 +148,30 @@ EmbreeScene::EmbreeScene(const std::vector<const TriangleMesh*>& meshes, const s
   if (!device_) throw InputError("Embree: could not create a device");
   rtcSetDeviceErrorFunction(device_, embree_error_callback, &last_error_);
 
+  // An instance that is the only user of a static mesh and does not move goes into the top scene
+  // as the triangles themselves, in world space, as Cycles builds non-instanced objects: a ray
+  // then walks one BVH over all such geometry instead of the top-level BVH and every bottom-level
+  // BVH whose box it enters (overlapping objects, e.g. a plant's stems, leaves and petals, each
+  // cost a descent). The same triangles, the same vertex order: hits report the same triangle and
+  // barycentrics; with the identity transform (the usual export of a modelled-in-place object)
+  // the vertex buffer is shared and the hits are bit for bit those of the instanced BVH.
+  std::vector<uint32_t> users(meshes.size(), 0);
+  for (const InstanceGeometry& inst : instances)
+    if (inst.mesh < meshes.size()) ++users[inst.mesh];
+  const auto flattened = [&](const InstanceGeometry& inst) {
+    return inst.mesh < meshes.size() && users[inst.mesh] == 1 && inst.motion == nullptr &&
+           !meshes[inst.mesh]->has_motion() && meshes[inst.mesh]->num_triangles() > 0;
+  };
+  std::vector<bool> needs_prototype(meshes.size(), false);
+  for (const InstanceGeometry& inst : instances)
+    if (inst.mesh < meshes.size() && !flattened(inst)) needs_prototype[inst.mesh] = true;
+
   prototypes_.assign(meshes.size(), nullptr);
   quad_indices_.resize(meshes.size());
   quad_pairs_.resize(meshes.size());
   for (size_t m = 0; m < meshes.size(); ++m) {
     const TriangleMesh& mesh = *meshes[m];
-    if (mesh.num_triangles() == 0) continue;
+    if (mesh.num_triangles() == 0 || !needs_prototype[m]) continue;
     RTCGeometry geometry;
     if (mesh.has_motion()) {
       // Deformation blur: quads, one vertex buffer per time step; Embree interpolates linearly.
@@ -148,11 +185,7 @@ EmbreeScene::EmbreeScene(const std::vector<const TriangleMesh*>& meshes, const s
       rtcSetSharedGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT4, quad_indices_[m].data(), 0,
                                  4 * sizeof(uint32_t), quad_pairs_[m].size());
     } else {
-      geometry = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
-      rtcSetSharedGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, mesh.embree_vertices(), 0,
-                                 3 * sizeof(float), mesh.arrays().num_vertices);
-      rtcSetSharedGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, mesh.arrays().triangles, 0,
-                                 3 * sizeof(uint32_t), mesh.num_triangles());
+      geometry = new_triangle_geometry(mesh, mesh.embree_vertices());
     }
     rtcCommitGeometry(geometry);
     RTCScene prototype = rtcNewScene(device_);
@@ -165,8 +198,31 @@ EmbreeScene::EmbreeScene(const std::vector<const TriangleMesh*>& meshes, const s
 
   top_ = rtcNewScene(device_);
   instance_quads_.assign(instances.size(), nullptr);
+  world_vertices_.resize(instances.size());
   for (size_t i = 0; i < instances.size(); ++i) {
     const InstanceGeometry& inst = instances[i];
+    if (flattened(inst)) {
+      const TriangleMesh& mesh = *meshes[inst.mesh];
+      const float* vertices = mesh.embree_vertices();
+      if (!is_identity(inst.world_from_object)) {
+        // World-space copy (padded by one vertex: Embree reads 16 bytes at the last one).
+        std::vector<float>& world = world_vertices_[i];
+        const size_t n = mesh.arrays().num_vertices;
+        world.assign(3 * n + 3, 0.0f);
+        for (size_t v = 0; v < n; ++v) {
+          const Vec3 p = inst.world_from_object.point(Vec3(vertices[3 * v], vertices[3 * v + 1], vertices[3 * v + 2]));
+          world[3 * v] = p.x;
+          world[3 * v + 1] = p.y;
+          world[3 * v + 2] = p.z;
+        }
+        vertices = world.data();
+      }
+      RTCGeometry geometry = new_triangle_geometry(mesh, vertices);
+      rtcCommitGeometry(geometry);
+      rtcAttachGeometryByID(top_, geometry, unsigned(i));  // geometry ID == instance index
+      rtcReleaseGeometry(geometry);
+      continue;
+    }
     if (inst.mesh >= prototypes_.size() || prototypes_[inst.mesh] == nullptr) continue;
     if (!quad_pairs_[inst.mesh].empty()) instance_quads_[i] = &quad_pairs_[inst.mesh];
     RTCGeometry geometry = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_INSTANCE);
@@ -224,7 +280,7 @@ bool EmbreeScene::intersect(const Ray& ray, Hit& hit) const {
     return false;
   }
   hit.t = rh.ray.tfar;
-  hit.instance = rh.hit.instID[0];
+  hit.instance = instance_of(rh.hit.instID[0], rh.hit.geomID);
   hit.triangle = rh.hit.primID;
   hit.u = rh.hit.u;
   hit.v = rh.hit.v;
@@ -255,7 +311,7 @@ void EmbreeScene::intersect8(const Ray* rays, const bool* active, Hit* hits) con
       continue;
     }
     hits[i].t = rh.ray.tfar[i];
-    hits[i].instance = rh.hit.instID[0][i];
+    hits[i].instance = instance_of(rh.hit.instID[0][i], rh.hit.geomID[i]);
     hits[i].triangle = rh.hit.primID[i];
     hits[i].u = rh.hit.u[i];
     hits[i].v = rh.hit.v[i];

@@ -1,6 +1,7 @@
 // The one place that talks to Embree 3 (shared/TOOLCHAIN.md: Embree 4 changes the intersect
 // signatures, so every call lives here). RAII over the device, one prototype scene per mesh and
-// a top-level scene of instances (Embree 3 has one instance level). Motion blur uses Embree's
+// a top-level scene of instances (Embree 3 has one instance level); an object that is the only
+// user of its static mesh goes into the top-level scene as world-space triangles instead. Motion blur uses Embree's
 // own: time steps on deforming triangle geometry and quaternion-decomposed transforms on moving
 // instances, traversed at each ray's time.
 #pragma once
@@ -78,6 +79,7 @@ class EmbreeScene {
   };
   static void pair_triangles(const TriangleMesh& mesh, std::vector<uint32_t>& quads, std::vector<QuadPair>& pairs);
   void to_triangle_hit(Hit& hit) const;  // a quad hit (primID, quad u/v) -> the triangle's
+  RTCGeometry new_triangle_geometry(const TriangleMesh& mesh, const float* vertices) const;
 
   RTCDevice device_ = nullptr;
   RTCScene top_ = nullptr;
@@ -85,6 +87,7 @@ class EmbreeScene {
   std::vector<std::vector<uint32_t>> quad_indices_;       // per mesh: (Q, 4), empty: triangles
   std::vector<std::vector<QuadPair>> quad_pairs_;          // per mesh
   std::vector<const std::vector<QuadPair>*> instance_quads_;  // per instance, null: triangles
+  std::vector<std::vector<float>> world_vertices_;  // per flattened instance with a transform: its vertices in world space
   mutable std::string last_error_;
 };
 

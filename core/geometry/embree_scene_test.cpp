@@ -51,6 +51,45 @@ TEST(EmbreeScene, InstancesUseTheirTransformAndIndex) {
   EXPECT_NEAR(hit.u, 0.5f, 1e-5f);  // x = 11 is halfway along the scaled edge
 }
 
+// A mesh used once by a static instance goes into the top-level BVH as world-space triangles
+// (flattened); shared meshes stay instanced. Hits must name the same instance, triangle and
+// barycentrics either way, single rays and packets alike.
+TEST(EmbreeScene, FlattenedAndInstancedObjectsReportTheirOwnInstance) {
+  TriangleFixture f;
+  TriangleMesh shared = f.mesh(), single = f.mesh();
+  Transform moved;  // translate by (10, 0, -3), scale x by 2
+  moved.m[0][0] = 2.0f;
+  moved.m[0][3] = 10.0f;
+  moved.m[2][3] = -3.0f;
+  Transform beside;
+  beside.m[0][3] = -10.0f;
+  EmbreeScene scene({&shared, &single}, {{0, Transform{}}, {1, moved}, {0, beside}});
+  Ray rays[8];
+  bool active[8];
+  for (int i = 0; i < 8; ++i) {
+    rays[i] = i % 2 ? Ray{{11.0f, 0.25f, 5.0f}, {0, 0, -1}} : Ray{{-9.75f, 0.5f, 2.0f}, {0, 0, -1}};
+    active[i] = true;
+  }
+  Hit hit;
+  ASSERT_TRUE(scene.intersect(rays[1], hit));
+  EXPECT_EQ(hit.instance, 1u);  // the flattened one, through its world-space copy
+  EXPECT_NEAR(hit.t, 8.0f, 1e-5f);
+  EXPECT_NEAR(hit.u, 0.5f, 1e-5f);
+  EXPECT_NEAR(hit.v, 0.25f, 1e-5f);
+  ASSERT_TRUE(scene.intersect(rays[0], hit));
+  EXPECT_EQ(hit.instance, 2u);  // the second user of the shared mesh
+  EXPECT_NEAR(hit.u, 0.25f, 1e-5f);
+  EXPECT_NEAR(hit.v, 0.5f, 1e-5f);
+  Hit packet[8];
+  scene.intersect8(rays, active, packet);
+  for (int i = 0; i < 8; ++i) {
+    ASSERT_TRUE(packet[i].valid()) << i;
+    EXPECT_EQ(packet[i].instance, i % 2 ? 1u : 2u) << i;
+  }
+  EXPECT_TRUE(scene.occluded({{11.0f, 0.25f, 5.0f}, {0, 0, -1}}));
+  EXPECT_FALSE(scene.occluded({{12.5f, 0.75f, 5.0f}, {0, 0, -1}}));  // outside the scaled hypotenuse
+}
+
 TEST(EmbreeScene, OccludedRespectsTMax) {
   TriangleFixture f;
   TriangleMesh mesh = f.mesh();
