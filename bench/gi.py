@@ -47,7 +47,7 @@ import numpy as np
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
 import bench_harness as harness  # noqa: E402
-from docs_block import replace_block  # noqa: E402
+from docs_block import read_block, replace_block  # noqa: E402
 
 ROOT = harness.ROOT
 sys.path.insert(0, str(ROOT / "tests" / "blender"))
@@ -296,25 +296,55 @@ def write_csv(path, rows):
             writer.writerow({k: (f"{r[k]:.5f}" if isinstance(r[k], float) else r[k]) for k in CSV_COLUMNS})
 
 
-def plot(results, path):
+def plot(rows, path):
+    """One panel per scene from the CSV rows (error against CPU seconds, log-log)."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    fig, axes = plt.subplots(1, len(results), figsize=(4.6 * len(results), 4.0), squeeze=False)
-    for ax, s in zip(axes[0], results):
+    scenes = [name for name in SCENES if any(r["scene"] == name for r in rows)]
+    fig, axes = plt.subplots(1, len(scenes), figsize=(4.6 * len(scenes), 4.0), squeeze=False)
+    for ax, name in zip(axes[0], scenes):
+        mine = [r for r in rows if r["scene"] == name]
         for engine, key, style, label in (("cycles", "rmse_vs_cycles", "s-", "Cycles"),
                                           ("morpho", "rmse_vs_cycles", "o-", "Morpho (vs Cycles' reference)"),
                                           ("morpho", "rmse_vs_own", "o--", "Morpho (vs its own reference)")):
-            points = sorted(s.curve(engine, key))
+            points = sorted((float(r["seconds"]), float(r[key])) for r in mine if r["engine"] == engine)
             ax.loglog([p[0] for p in points], [p[1] for p in points], style, label=label,
                       color="tab:orange" if engine == "cycles" else "tab:blue", alpha=1.0 if key == "rmse_vs_cycles" else 0.5)
-        ax.set_title(f"{s.name} ({s.width}x{s.height}, {s.bounces} bounces)")
-        ax.set_xlabel("CPU seconds (bpy.ops.render.render, user + system, median)")
+        ax.set_title(f"{name} ({mine[0]['width']}x{mine[0]['height']}, {mine[0]['bounces']} bounces)")
+        ax.set_xlabel("CPU seconds (bpy.ops.render.render, user + system, median)"
+                      if all(r.get("wall_seconds") not in (None, "") for r in mine) else "seconds (median)")
         ax.grid(True, which="both", alpha=0.3)
     axes[0][0].set_ylabel("relative RMSE against the converged reference")
     axes[0][0].legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
+
+
+def kept_sections(text, scenes):
+    """{scene: its markdown section} of a previous gi block for the scenes not measured now."""
+    kept, current = {}, None
+    for line in (text or "").splitlines():
+        header = next((name for name in SCENES if line.startswith(f"**{name}**")), None)
+        if header is not None:
+            current = header if header not in scenes else None
+            if current:
+                kept[current] = []
+        elif line.startswith(("Path rays against bare Embree", "Run ")):
+            current = None
+        if current and not line.startswith("(kept from"):
+            kept[current].append(line)
+    return {name: "\n".join(lines).strip() for name, lines in kept.items()}
+
+
+def kept_rows(path, scenes):
+    """The rows of an existing CSV for the scenes not measured now (a run of one scene keeps the
+    others in the CSV and the chart); older CSVs have no wall_seconds (their seconds are wall)."""
+    path = pathlib.Path(path)
+    if not path.exists():
+        return []
+    with open(path, newline="") as f:
+        return [{k: r.get(k, "") for k in CSV_COLUMNS} for r in csv.DictReader(f) if r["scene"] not in scenes]
 
 
 def main():
@@ -340,13 +370,19 @@ def main():
         print(scene_markdown(results[-1]), flush=True)
     rays = "" if args.no_path_rays else path_ray_rate()
     load_after = harness.load_average()
-    write_csv(args.csv, [r for s in results for r in s.rows])
-    plot(results, args.png)
+    rows = kept_rows(args.csv, args.scenes) + [r for s in results for r in s.rows]
+    write_csv(args.csv, rows)
+    plot(rows, args.png)
     notes = (f"Run {datetime.date.today()}, {harness.machine_description()}, shared with other engineers' "
              f"builds and tests: load average {load_before[0]:.2f} before, {load_after[0]:.2f} after (1-minute). "
              f"Both engines in the same Blender, render by render interleaved, median of {args.runs} runs; "
              f"references at {args.reference_samples} spp (two halves).")
-    text = "\n\n".join(scene_markdown(s) for s in results)
+    docs = ROOT / "docs" / "PERFORMANCE.md"
+    kept = kept_sections(read_block(docs, "gi") if docs.exists() else None, args.scenes)
+    sections = {s.name: scene_markdown(s) for s in results}
+    sections.update({name: f"{body}\n\n(kept from an earlier run: a run of some scenes keeps the others; seconds of "
+                          "runs before CPU timing are wall seconds)" for name, body in kept.items()})
+    text = "\n\n".join(sections[name] for name in SCENES if name in sections)
     if rays:
         text += (f"\n\nPath rays against bare Embree on the same rays (`bench/bench_path_rays.py`, floor "
                  f"{PATH_RAY_FLOOR:.0%} = ratio {PATH_RAY_FLOOR:.2f}):\n\n```\n{rays}\n```")

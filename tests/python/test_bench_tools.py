@@ -213,6 +213,33 @@ def test_accuracy_with_the_path_integrator_has_its_own_reference_and_keeps_the_o
     assert "path integrator" in accuracy.scene_markdown(scenes["path"])
 
 
+@needs_core
+def test_accuracy_bias_check_renders_the_spectral_pixels_region_as_the_whole_frame():
+    """The path integrator's bias check renders only the spectral pixels' bounding box at more
+    samples: its errors must be those of whole-frame renders at that count (same pixels, same
+    seeds, the whole frame's white), also with rows bottom-up (the region is in render rows)."""
+    from metrics import image_delta_e, reference_white
+    data = tiny_run_settings(recorded_scene_data(render_scenes, render_scenes.gold_bug_scene, 20, 20))
+    data.settings = dict(data.settings, rows_bottom_up=True)
+    scene = accuracy.SceneAccuracy(morpho_core, "tiny", data, runs=1, hero_factors=(), integrator="path",
+                                   bias_factors=(2,))
+    scene.run()
+    (factor, spp, errors, noise, _, region), = scene.bias
+    assert (factor, spp) == (2, 4) and noise > 0.0
+    x0, y0, x1, y1 = region
+    assert 0 < (x1 - x0) * (y1 - y0) < scene.mask.size
+    white = reference_white(scene.references[1][0])
+    whole = {label: scene.render(accuracy.Config("hybrid", spectral, samples_factor=2))[1]["combined"]
+             for label, spectral in (("hybrid (scene settings)", scene.default_spectral),)}
+    reference = scene.render(accuracy.Config("spectral", accuracy.REFERENCE_SPECTRAL, samples_factor=2))[1]["combined"]
+    for label, image in whole.items():
+        expected = image_delta_e(image, reference, mask=scene.mask, white=white)
+        assert errors[label]["mean"] == pytest.approx(expected["mean"], rel=1e-6)
+    rows = [r for r in accuracy.csv_rows([scene]) if r["family"] == "bias"]
+    assert len(rows) == len(errors) and rows[0]["spp"] == 4
+    assert "bias check, 2x the samples" in accuracy.scene_markdown(scene)
+
+
 def test_table1_csv_has_exactly_the_issue_columns(tmp_path):
     args = type("A", (), {"work_dir": str(tmp_path), "scenes": ["fig2a"], "integrators": ["whitted", "path"]})()
     run = table1.Table1Run(None, args)
@@ -223,6 +250,10 @@ def test_table1_csv_has_exactly_the_issue_columns(tmp_path):
             for i, mode in enumerate(table1.MODES):
                 job = ("fig2a", insect, mode, integrator)
                 run.core_times[job] = [1.0 + i + 10 * g, 2.0 + i + 10 * g, 3.0 + i + 10 * g]
+                # CPU seconds: half the wall, but the path integrator's hybrid with the insect
+                # costs 9 s of CPU (the floor is on CPU seconds: met on wall, not on CPU).
+                run.core_cpu[job] = [9.0] * 3 if (integrator, mode, insect) == ("path", "hybrid", True) else [
+                    t / 2 for t in run.core_times[job]]
                 run.core_phases[job] = [{"build": 0.0, "bvh": 0.1, "setup": 0.0, "tracing": 1.5 + i + 10 * g,
                                          "film": 0.4}] * 3
                 run.core_stats[job] = {"primary_rays": 10, "shadow_rays": 5, "secondary_rays": 0,
@@ -244,9 +275,12 @@ def test_table1_csv_has_exactly_the_issue_columns(tmp_path):
     assert "| whitted | fig2a | yes | hybrid | 2.000 | 0.000 | 0.100 | 0.000 | 1.500 | 0.400 |" in breakdown
     assert "| path | fig2a | yes | hybrid | 12.000 | 0.000 | 0.100 | 0.000 | 11.500 | 0.400 |" in breakdown
     floors = table1.floor_lines(run)
-    # Whitted: hybrid with insect 2.0 s / rgb without 4.0 s; tracing 1.5 / 3.5. Path: 12 / 14, 11.5 / 13.5.
-    assert "whitted, fig2a: hybrid with insect / rgb without = 0.500 (floor <= 1.10: met); tracing only: 0.429" in floors
-    assert "path, fig2a: hybrid with insect / rgb without = 0.857 (floor <= 1.10: met); tracing only: 0.852" in floors
+    # Whitted: hybrid with insect 2.0 s / rgb without 4.0 s (CPU 1.0 / 2.0); tracing 1.5 / 3.5. Path: 12 / 14
+    # (CPU 9 / 7), 11.5 / 13.5.
+    assert ("whitted, fig2a: hybrid with insect / rgb without = 0.500 CPU (floor <= 1.10: met), 0.500 wall; "
+            "tracing only: 0.429") in floors
+    assert ("path, fig2a: hybrid with insect / rgb without = 1.286 CPU (floor <= 1.10: NOT met), 0.857 wall; "
+            "tracing only: 0.852") in floors
 
 
 blender_ready = pytest.mark.skipif(
