@@ -1,6 +1,7 @@
 #include "render/light.h"
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include "base/error.h"
@@ -56,8 +57,9 @@ Light::Light(const LightDesc& desc) : type_(desc.type), name_(desc.name), visibl
     spot_smooth_ = (1.0f - cos_half_spot_) * clamp(desc.spot_blend, 0.0f, 1.0f);
   }
   const float scale = desc.energy * unit_factor;
+  float luminance = 0.0f;
   if (desc.spectrum) {
-    const float luminance = xyz_from_emission(*desc.spectrum).y;
+    luminance = xyz_from_emission(*desc.spectrum).y;
     if (!(luminance > 0.0f) || !std::isfinite(luminance) || desc.spectrum->min_value() < 0.0f) {
       throw InputError("light: its 'spectrum' must be non-negative with a visible (non-zero) luminance");
     }
@@ -68,7 +70,16 @@ Light::Light(const LightDesc& desc) : type_(desc.type), name_(desc.name), visibl
   }
   // Premultiplied radiance: overflow-safe products downstream (base/limits.h).
   if (!(rgb_.is_finite() && rgb_.max_component() <= limits::kMaxEmission && (!spectrum_ || spectrum_->max_value() <= limits::kMaxEmission))) {
-    throw InputError("light: 'energy' x 'color' exceeds " + std::to_string(limits::kMaxEmission) + " (it would overflow the image)");
+    char text[160];
+    if (desc.spectrum) {
+      // A spectrum is normalised to luminance 1: a nearly black one (1e-40) is scaled up past the limit.
+      std::snprintf(text, sizeof(text), "light: 'energy' x 'spectrum' exceeds %g (it would overflow the image): the "
+                    "spectrum's luminance %g is too small to be normalised", double(limits::kMaxEmission), double(luminance));
+    } else {
+      std::snprintf(text, sizeof(text), "light: 'energy' x 'color' exceeds %g (it would overflow the image)",
+                    double(limits::kMaxEmission));
+    }
+    throw InputError(text);
   }
 }
 

@@ -423,6 +423,7 @@ KEY_KINDS = {
     "hybrid_passes": "bool",
     "color": "color", "rgb": "color", "matrix": "matrix",
     "elements": "list", "parts": "list", "layers": "list", "wavelengths_nm": "list", "values": "list", "region": "list",
+    "k": "list",  # an n,k table's extinction per wavelength
     "spectral": "dict", "spectrum": "dict", "reflectance": "dict",
     "n": "index", "substrate": "index", "ambient": "index",
     "panorama_type": "string", "use_dof": "bool", "motion": "motion", "shutter_curve": "numbers", "passes": "list",

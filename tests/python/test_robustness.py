@@ -452,3 +452,11 @@ def test_object_motion_keys_are_finite_or_rejected_and_a_scale_0_key_renders_sti
     result = scene.render({"samples": 2, "transparent": True})
     assert_finite(result)
     assert np.all(result["combined"][..., 3] == 1.0)  # the plane, still, covers the frame
+
+
+def test_a_nearly_black_light_spectrum_is_named_when_its_normalisation_overflows():
+    # Found by `make fuzz` seed 2 (#21240): a spectrum of luminance ~1e-40 is scaled to luminance
+    # 1 past the emission limit; the message named 'color', which that light does not have.
+    black = {"kind": "rgb", "rgb": [1e-40] * 3, "method": "jakob_hanika", "type": "illuminant"}
+    with pytest.raises(ValueError, match="'energy' x 'spectrum' exceeds 1e\\+20 .*luminance"):
+        plane_scene().add_light({"type": "POINT", "matrix": np.eye(4), "energy": 100.0, "spectrum": black})
