@@ -9,6 +9,11 @@ adds images over the union of their data windows, each zero outside its own, and
 not overlap, so every output value is one tile's value plus zeros: exact, bit for bit. The first
 tile's header (Blender's channel names and multilayer tags, the spectral layout attributes) is
 kept; the output is 32-bit float with ZIP compression (lossless).
+
+The additions form a balanced tree over the tiles in row order (halves are bands of the frame):
+each level adds about one frame's worth of pixels, log2(tiles) levels in all. Adding each tile
+to a growing whole frame instead costs one whole frame per tile (16 tiles of a 4K frame: 15
+frames of additions, most of the merge's CPU time; docs/FARM.md "Measured costs").
 """
 
 import os
@@ -28,16 +33,20 @@ def crop_box(rect):
 def assemble_command(destination, pieces, width, height, threads=1):
     """`pieces`: [(tile rectangle, tile file, whether the file is the whole frame)], covering
     the frame exactly once. `threads`: the CPUs the task was given (oiiotool takes all by default)."""
-    command = ["oiiotool", "--threads", str(threads)]
-    for number, (rect, path, whole_frame) in enumerate(pieces):
-        command.append(path)
+    def placed(rect, path, whole_frame):
         if whole_frame:
-            command += ["--crop", crop_box(rect)]
-        else:
-            command += ["--origin", f"+{rect['x0']}+{rect['y0']}", "--fullsize", f"{width}x{height}+0+0"]
-        if number:
-            command.append("--add")
-    return command + ["-d", "float", "--compression", "zip", "-o", destination]
+            return [path, "--crop", crop_box(rect)]
+        return [path, "--origin", f"+{rect['x0']}+{rect['y0']}"]
+
+    def added(part):
+        if len(part) == 1:
+            return placed(*part[0])
+        half = len(part) // 2
+        return added(part[:half]) + added(part[half:]) + ["--add"]
+
+    ordered = sorted(pieces, key=lambda piece: (piece[0]["y0"], piece[0]["x0"]))
+    return (["oiiotool", "--threads", str(threads)] + added(ordered)
+            + ["--fullsize", f"{width}x{height}+0+0", "-d", "float", "--compression", "zip", "-o", destination])
 
 
 def check_cover(pieces, width, height):

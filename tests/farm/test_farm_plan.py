@@ -75,8 +75,18 @@ def test_a_border_exactly_on_the_edges_would_lose_pixels():
 def test_pasting_commands_place_each_kind_of_tile_file():
     tiles = spec.tile_rects(10, 6, 2, 1)
     command = merge.assemble_command("out.exr", [(tiles[0], "a.exr", False), (tiles[1], "b.exr", True)], 10, 6)
-    assert command == ["oiiotool", "--threads", "1", "a.exr", "--origin", "+0+0", "--fullsize", "10x6+0+0",
-                       "b.exr", "--crop", "5x6+5+0", "--add", "-d", "float", "--compression", "zip", "-o", "out.exr"]
+    assert command == ["oiiotool", "--threads", "1", "a.exr", "--origin", "+0+0", "b.exr", "--crop", "5x6+5+0",
+                       "--add", "--fullsize", "10x6+0+0", "-d", "float", "--compression", "zip", "-o", "out.exr"]
+    # More tiles: a balanced tree of additions over the tiles in row order (halves are bands),
+    # each tile read once; the order the tiles come in does not matter.
+    grid = spec.tile_rects(8, 8, 2, 4)
+    command = merge.assemble_command("out.exr", [(rect, f"{rect['x0']}_{rect['y0']}.exr", False)
+                                                 for rect in reversed(grid)], 8, 8)
+    operations = [word for word in command[3:-8] if not word.startswith("+")]
+    assert operations == ["0_0.exr", "--origin", "4_0.exr", "--origin", "--add",
+                          "0_2.exr", "--origin", "4_2.exr", "--origin", "--add", "--add",
+                          "0_4.exr", "--origin", "4_4.exr", "--origin", "--add",
+                          "0_6.exr", "--origin", "4_6.exr", "--origin", "--add", "--add", "--add"], command
     overlapping = [({"x0": 0, "y0": 0, "x1": 6, "y1": 6}, "a", True), (tiles[1], "b", True)]
     with pytest.raises(merge.MergeError, match="overlap"):
         merge.check_cover(overlapping, 10, 6)
