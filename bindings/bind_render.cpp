@@ -159,6 +159,8 @@ class PyScene {
     for (const CryptomatteManifest& m : result.cryptomatte) manifests[py::str(pass_info(m.kind).name)] = m.manifest;
     out["cryptomatte"] = manifests;
     out["warnings"] = result.warnings;
+    // The images are this part of the frame: [x0, y0, x1, y1], rows from the top.
+    out["region"] = std::vector<int>{result.x0, result.y0, result.x0 + w, result.y0 + h};
     py::dict stats;
     stats["bvh_seconds"] = result.stats.bvh_seconds;
     stats["render_seconds"] = result.stats.render_seconds;

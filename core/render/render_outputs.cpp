@@ -57,7 +57,8 @@ void write_spectral_output(const RenderSettings& settings, RenderResult& result)
     attributes.push_back({prefix + "manifest", m.manifest});
   }
   write_spectral_exr(settings.spectral_exr_path, result.width, result.height, p.combined, image.values, wavelengths,
-                     settings.rows_bottom_up, layers, attributes);
+                     settings.rows_bottom_up, layers, attributes,
+                     ExrWindow{result.x0, result.y0, result.frame_width, result.frame_height});
 }
 
 }  // namespace morpho

@@ -65,8 +65,8 @@ struct RenderSettings {
   bool transparent = false; // Film > Transparent: background not shown, alpha = coverage
   int tile_size = 32;
   bool rows_bottom_up = false;  // output rows in Blender's order (row 0 at the bottom)
-  // Render Region: only pixels x in [x0, x1), y in [y0, y1) (y down from the top) are traced;
-  // the rest of the frame stays black with alpha 0. Empty (x1 <= x0) means the whole frame.
+  // Render Region: only pixels x in [x0, x1), y in [y0, y1) (y down from the top) are traced,
+  // and the result is that region's size (RenderResult). Empty (x1 <= x0): the whole frame.
   int region_x0 = 0, region_y0 = 0, region_x1 = 0, region_y1 = 0;
   // Width in pixels of the box the camera samples jitter over, centred on the pixel (Cycles'
   // Film > Pixel Filter width for a box); 0 puts every sample at the pixel centre.

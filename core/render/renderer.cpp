@@ -25,13 +25,22 @@ struct Tile {
   int x0, y0, x1, y1;
 };
 
-std::vector<Tile> make_tiles(int width, int height, const RenderSettings& settings) {
-  Tile area{0, 0, width, height};
+// The pixels this render traces: the render region clamped to the frame, or the whole frame.
+Tile render_area(int width, int height, const RenderSettings& settings) {
   if (settings.region_x1 > settings.region_x0 && settings.region_y1 > settings.region_y0) {
-    area = {std::clamp(settings.region_x0, 0, width), std::clamp(settings.region_y0, 0, height),
-            std::clamp(settings.region_x1, 0, width), std::clamp(settings.region_y1, 0, height)};
+    const Tile area{std::clamp(settings.region_x0, 0, width), std::clamp(settings.region_y0, 0, height),
+                    std::clamp(settings.region_x1, 0, width), std::clamp(settings.region_y1, 0, height)};
+    if (area.x1 <= area.x0 || area.y1 <= area.y0) {
+      throw InputError("render: the region [" + std::to_string(settings.region_x0) + ", " + std::to_string(settings.region_y0) +
+                       ", " + std::to_string(settings.region_x1) + ", " + std::to_string(settings.region_y1) + "] lies outside the " +
+                       std::to_string(width) + "x" + std::to_string(height) + " frame");
+    }
+    return area;
   }
-  const int size = settings.tile_size;
+  return {0, 0, width, height};
+}
+
+std::vector<Tile> make_tiles(const Tile& area, int size) {
   std::vector<Tile> tiles;
   for (int y = area.y0; y < area.y1; y += size)
     for (int x = area.x0; x < area.x1; x += size) tiles.push_back({x, y, std::min(x + size, area.x1), std::min(y + size, area.y1)});
@@ -45,7 +54,10 @@ struct PassTargets {
 };
 
 // The CentreSample passes' own ray per pixel, through its centre, as Cycles' first sample.
-void trace_pixel_centres(const Tile& tile, const Scene& scene, const PassTargets& passes, RayCounters& counters) {
+// The films hold the render area only (a tile of a farm frame does not pay for the whole frame's
+// buffers): pixel (x, y) of the frame is (x - area.x0, y - area.y0) of the films. Seeds and
+// camera rays use the frame's pixel.
+void trace_pixel_centres(const Tile& tile, const Tile& area, const Scene& scene, const PassTargets& passes, RayCounters& counters) {
   PrimaryPacket packet;
   for (int y = tile.y0; y < tile.y1; ++y) {
     for (int x0 = tile.x0; x0 < tile.x1; x0 += 8) {
@@ -53,19 +65,19 @@ void trace_pixel_centres(const Tile& tile, const Scene& scene, const PassTargets
       packet.generate(scene.camera(), x0, x1, y, nullptr);
       scene.embree().intersect8(packet.rays, packet.active, packet.hits);
       counters.primary += uint64_t(x1 - x0);
-      for (int k = 0; k < x1 - x0; ++k) passes.film->add_centre(x0 + k, y, passes.data->evaluate(packet.rays[k], packet.hits[k], true));
+      for (int k = 0; k < x1 - x0; ++k) passes.film->add_centre(x0 + k - area.x0, y - area.y0, passes.data->evaluate(packet.rays[k], packet.hits[k], true));
     }
   }
 }
 
-void render_tile(const Tile& tile, const Scene& scene, const Integrator& integrator, const RenderSettings& settings,
+void render_tile(const Tile& tile, const Tile& area, const Scene& scene, const Integrator& integrator, const RenderSettings& settings,
                  const SpectralScene* spectral_scene, Film& film, const PassTargets& passes, RayCounters& counters,
                  uint64_t& dropped, const std::atomic<bool>& cancel) {
   const Camera& camera = scene.camera();
   SampleStream streams[8];
   PrimaryPacket packet;
   SpectralSample spectral(spectral_scene);
-  if (passes.film && passes.film->needs_centre()) trace_pixel_centres(tile, scene, passes, counters);
+  if (passes.film && passes.film->needs_centre()) trace_pixel_centres(tile, area, scene, passes, counters);
   const bool sample_passes = passes.film && passes.film->needs_samples();
   PassContributions light_passes(sample_passes ? passes.film->light_mask() : 0u);
   for (int s = 0; s < settings.samples; ++s) {
@@ -82,11 +94,12 @@ void render_tile(const Tile& tile, const Scene& scene, const Integrator& integra
         packet.generate(camera, x0, x1, y, streams, settings.filter_width);
         scene.embree().intersect8(packet.rays, packet.active, packet.hits);
         counters.primary += uint64_t(x1 - x0);
+        const int film_x = x0 - area.x0, film_y = y - area.y0;
         for (int k = 0; k < x1 - x0; ++k) {
           if (!packet.active[k]) {
             // No camera ray (outside a fisheye's circle): no light, and nothing made transparent,
             // as in Cycles (the sample adds black with full coverage).
-            film.add_sample(x0 + k, y, Radiance{}, 1.0f, nullptr);
+            film.add_sample(film_x + k, film_y, Radiance{}, 1.0f, nullptr);
             continue;
           }
           spectral.begin(streams[k].get_1d(kWavelengthDimension));
@@ -96,15 +109,15 @@ void render_tile(const Tile& tile, const Scene& scene, const Integrator& integra
                                                       light_passes.any() ? &light_passes : nullptr);
           const bool finite = L.is_finite();
           if (finite) {
-            counters.clamped_energy += film.add_sample(x0 + k, y, L, coverage, spectral.wavelengths());
+            counters.clamped_energy += film.add_sample(film_x + k, film_y, L, coverage, spectral.wavelengths());
           } else {
             ++dropped;  // never let a NaN reach the image
-            film.add_sample(x0 + k, y, Radiance{}, coverage, nullptr);
+            film.add_sample(film_x + k, film_y, Radiance{}, coverage, nullptr);
           }
           // Data passes read the hit; the light passes are what the path integrator filed (none
           // for a dropped sample, as Combined).
           if (sample_passes) {
-            passes.film->add_sample(x0 + k, y, passes.data->evaluate(packet.rays[k], packet.hits[k], false),
+            passes.film->add_sample(film_x + k, film_y, passes.data->evaluate(packet.rays[k], packet.hits[k], false),
                                     light_passes.any() && finite ? &light_passes : nullptr, spectral.wavelengths());
           }
         }
@@ -164,8 +177,13 @@ RenderResult render(Scene& scene, const RenderSettings& requested, const RenderC
 
   const Camera& camera = scene.camera();
   RenderResult result;
-  result.width = camera.width();
-  result.height = camera.height();
+  const Tile area = render_area(camera.width(), camera.height(), settings);
+  result.frame_width = camera.width();
+  result.frame_height = camera.height();
+  result.x0 = area.x0;
+  result.y0 = area.y0;
+  result.width = area.x1 - area.x0;
+  result.height = area.y1 - area.y0;
   // The complete spectral EXR upsamples the RGB part alone, so it keeps the parts apart.
   const bool spectral_exr = !settings.spectral_exr_path.empty();
   const bool complete_exr = spectral_exr && settings.spectral_exr_content == SpectralExrContent::Complete;
@@ -181,7 +199,7 @@ RenderResult render(Scene& scene, const RenderSettings& requested, const RenderC
     result.warnings.insert(result.warnings.end(), data_passes->warnings().begin(), data_passes->warnings().end());
   }
   const PassTargets pass_targets{data_passes.get(), pass_film.get()};
-  const std::vector<Tile> tiles = make_tiles(result.width, result.height, settings);
+  const std::vector<Tile> tiles = make_tiles(area, settings.tile_size);
 
   std::atomic<bool> cancel{false};
   std::atomic<int> done{0};
@@ -209,7 +227,7 @@ RenderResult render(Scene& scene, const RenderSettings& requested, const RenderC
           if (cancel.load(std::memory_order_relaxed)) return;  // checked once per tile
           RayCounters counters;
           uint64_t dropped = 0;
-          render_tile(tiles[i], scene, integrator, settings, spectral_scene.get(), film, pass_targets, counters, dropped,
+          render_tile(tiles[i], area, scene, integrator, settings, spectral_scene.get(), film, pass_targets, counters, dropped,
                       cancel);
           {
             std::lock_guard<std::mutex> lock(mutex);

@@ -32,7 +32,11 @@ struct RenderStats {
 };
 
 struct RenderResult {
+  // Every image below is the rendered area: the render region (settings.region_*) or the whole
+  // frame, width x height pixels at (x0, y0) of the frame_width x frame_height frame (rows from
+  // the top).
   int width = 0, height = 0;
+  int x0 = 0, y0 = 0, frame_width = 0, frame_height = 0;
   FilmPasses passes;                     // row 0 at the top
   std::vector<float> film_wavelengths_nm;  // wavelengths of passes.spectrum (empty: no spectral work)
   std::vector<NamedPass> named_passes;     // Depth, Normal, CryptoObject00, ... (settings.passes)

@@ -17,7 +17,7 @@ std::string spectral_channel_name(float wavelength_nm) {
 void write_spectral_exr(const std::string& path, int width, int height, std::span<const float> rgba,
                         std::span<const float> spectrum, const std::vector<float>& wavelengths_nm,
                         bool rows_bottom_up, std::span<const ExrLayer> layers,
-                        const std::vector<std::pair<std::string, std::string>>& attributes) {
+                        const std::vector<std::pair<std::string, std::string>>& attributes, const ExrWindow& window) {
   const size_t pixels = size_t(width) * height, bands = wavelengths_nm.size();
   bool sizes_match = width >= 1 && height >= 1 && rgba.size() == pixels * 4 && spectrum.size() == pixels * bands;
   size_t channels = 4 + bands;
@@ -28,6 +28,16 @@ void write_spectral_exr(const std::string& path, int width, int height, std::spa
   if (!sizes_match) throw InputError("spectral EXR: image, spectrum and pass sizes do not match");
 
   OIIO::ImageSpec spec(width, height, int(channels), OIIO::TypeDesc::FLOAT);
+  if (window.frame_width > 0 && window.frame_height > 0) {
+    if (window.x0 < 0 || window.y0 < 0 || window.x0 + width > window.frame_width || window.y0 + height > window.frame_height) {
+      throw InputError("spectral EXR: the image does not lie inside its frame");
+    }
+    spec.x = window.x0;
+    spec.y = window.y0;
+    spec.full_x = spec.full_y = 0;
+    spec.full_width = window.frame_width;
+    spec.full_height = window.frame_height;
+  }
   spec.channelnames = {"R", "G", "B", "A"};
   for (float l : wavelengths_nm) spec.channelnames.push_back(spectral_channel_name(l));
   for (const ExrLayer& layer : layers)

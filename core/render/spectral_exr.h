@@ -23,6 +23,14 @@ struct ExrLayer {
   std::span<const float> pixels;  // width * height * channel_ids.size(), rows as rgba's
 };
 
+// Where the image lies in its frame: a render region is written as its own pixels (the EXR's
+// data window) inside the whole frame (its display window), as OpenEXR places crops. The
+// default, an empty frame, is the whole image.
+struct ExrWindow {
+  int x0 = 0, y0 = 0;                      // the image's top-left pixel in the frame
+  int frame_width = 0, frame_height = 0;  // 0: the image is the frame
+};
+
 // rgba: width*height*4 floats; spectrum: width*height*wavelengths.size() floats; both row 0 at
 // the top, or at the bottom with rows_bottom_up (the file is always written top-first, as EXR
 // viewers expect). attributes: extra string metadata (e.g. Cryptomatte manifests). Throws
@@ -30,7 +38,8 @@ struct ExrLayer {
 void write_spectral_exr(const std::string& path, int width, int height, std::span<const float> rgba,
                         std::span<const float> spectrum, const std::vector<float>& wavelengths_nm,
                         bool rows_bottom_up = false, std::span<const ExrLayer> layers = {},
-                        const std::vector<std::pair<std::string, std::string>>& attributes = {});
+                        const std::vector<std::pair<std::string, std::string>>& attributes = {},
+                        const ExrWindow& window = {});
 
 std::string spectral_channel_name(float wavelength_nm);
 

@@ -76,6 +76,35 @@ TEST(SpectralExr, PassesAreBlenderStyleChannelsAndAttributesAreKept) {
   EXPECT_THROW(write_spectral_exr(path, w, h, rgba, spectrum, wl, false, bad), InputError);
 }
 
+TEST(SpectralExr, ARegionIsItsOwnPixelsInsideTheWholeFrame) {
+  // A farm tile: 2x1 pixels at (3, 1) of a 6x4 frame; the data window holds them, the display
+  // window is the frame (what the farm's merge pastes by).
+  const int w = 2, h = 1;
+  const std::vector<float> wl{500.0f};
+  const std::vector<float> rgba{0.1f, 0.2f, 0.3f, 1.0f, 0.4f, 0.5f, 0.6f, 1.0f}, spectrum{0.7f, 0.8f};
+  const std::string path =
+      (std::filesystem::temp_directory_path() / ("morpho_spectral_exr_window_" + std::to_string(getpid()) + ".exr")).string();
+  write_spectral_exr(path, w, h, rgba, spectrum, wl, false, {}, {}, ExrWindow{3, 1, 6, 4});
+  auto in = OIIO::ImageInput::open(path);
+  ASSERT_TRUE(in);
+  const OIIO::ImageSpec spec = in->spec();
+  EXPECT_EQ(spec.x, 3);
+  EXPECT_EQ(spec.y, 1);
+  EXPECT_EQ(spec.width, 2);
+  EXPECT_EQ(spec.height, 1);
+  EXPECT_EQ(spec.full_x, 0);
+  EXPECT_EQ(spec.full_y, 0);
+  EXPECT_EQ(spec.full_width, 6);
+  EXPECT_EQ(spec.full_height, 4);
+  std::vector<float> pixels(size_t(w) * h * spec.nchannels);
+  ASSERT_TRUE(in->read_image(OIIO::TypeDesc::FLOAT, pixels.data()));
+  EXPECT_EQ(pixels[size_t(spec.nchannels) + spec.channelindex("R")], 0.4f);
+  EXPECT_EQ(pixels[size_t(spec.nchannels) + spec.channelindex(spectral_channel_name(500.0f))], 0.8f);
+  in->close();
+  std::remove(path.c_str());
+  EXPECT_THROW(write_spectral_exr(path, w, h, rgba, spectrum, wl, false, {}, {}, ExrWindow{5, 1, 6, 4}), InputError);
+}
+
 TEST(SpectralExr, UnwritablePathIsAnInputError) {
   EXPECT_THROW(write_spectral_exr("/nonexistent-dir/x.exr", 1, 1, std::vector<float>(4), {}, {}), InputError);
 }

@@ -9,8 +9,8 @@ to write what they will be called (OUTPUTS). It checks that Morpho is there (els
 "Engine 'MORPHO' not available"), that the scene is the one the job was planned on, fixes the
 threads to the task's CPUs, writes 32-bit float EXR and, for a tile, sets Blender's Render Region
 to the tile with Crop on: the image holds the tile's pixels only, and Morpho traces only them,
-with the same per-pixel samples as the whole frame (the core's spectral EXR stays the whole
-frame, black outside the tile)."""
+with the same per-pixel samples as the whole frame (the core's spectral EXR holds the tile's
+pixels as its data window inside the whole frame's display window)."""
 
 import json
 import os

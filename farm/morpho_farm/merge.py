@@ -3,8 +3,9 @@ openimageio-tools), every channel at once: Combined, every pass of a multilayer 
 band of a spectral EXR.
 
 A tile comes as one of two files: Blender's image of the tile alone (Render Region with Crop on:
-its pixels only, placed here with --origin), or the core's spectral EXR, which is always the
-whole frame, black outside the tile (cut with --crop). `--add` then joins the rectangles: OIIO
+its pixels only, at 0,0: placed here with --origin), or the core's spectral EXR, which holds the
+tile's pixels in its data window and the frame as its display window (already in place).
+`--add` then joins the rectangles: OIIO
 adds images over the union of their data windows, each zero outside its own, and the tiles do
 not overlap, so every output value is one tile's value plus zeros: exact, bit for bit. The first
 tile's header (Blender's channel names and multilayer tags, the spectral layout attributes) is
@@ -25,18 +26,12 @@ class MergeError(RuntimeError):
     pass
 
 
-def crop_box(rect):
-    """oiiotool's geometry WxH+X+Y for a tile rectangle (y counted from the top, as in files)."""
-    return f"{rect['x1'] - rect['x0']}x{rect['y1'] - rect['y0']}+{rect['x0']}+{rect['y0']}"
-
-
 def assemble_command(destination, pieces, width, height, threads=1):
-    """`pieces`: [(tile rectangle, tile file, whether the file is the whole frame)], covering
-    the frame exactly once. `threads`: the CPUs the task was given (oiiotool takes all by default)."""
-    def placed(rect, path, whole_frame):
-        if whole_frame:
-            return [path, "--crop", crop_box(rect)]
-        return [path, "--origin", f"+{rect['x0']}+{rect['y0']}"]
+    """`pieces`: [(tile rectangle, tile file, whether the file's data window already places it
+    in the frame)], covering the frame exactly once. `threads`: the CPUs the task was given
+    (oiiotool takes all by default)."""
+    def placed(rect, path, in_place):
+        return [path] if in_place else [path, "--origin", f"+{rect['x0']}+{rect['y0']}"]
 
     def added(part):
         if len(part) == 1:

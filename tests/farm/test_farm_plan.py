@@ -75,7 +75,7 @@ def test_a_border_exactly_on_the_edges_would_lose_pixels():
 def test_pasting_commands_place_each_kind_of_tile_file():
     tiles = spec.tile_rects(10, 6, 2, 1)
     command = merge.assemble_command("out.exr", [(tiles[0], "a.exr", False), (tiles[1], "b.exr", True)], 10, 6)
-    assert command == ["oiiotool", "--threads", "1", "a.exr", "--origin", "+0+0", "b.exr", "--crop", "5x6+5+0",
+    assert command == ["oiiotool", "--threads", "1", "a.exr", "--origin", "+0+0", "b.exr",
                        "--add", "--fullsize", "10x6+0+0", "-d", "float", "--compression", "zip", "-o", "out.exr"]
     # More tiles: a balanced tree of additions over the tiles in row order (halves are bands),
     # each tile read once; the order the tiles come in does not matter.

@@ -197,14 +197,6 @@ def test_hybrid_passes_of_an_rgb_only_render_are_the_image_and_zeros():
     assert np.array_equal(written["Morpho RGB Part"], written["Combined"][:, :3])
 
 
-def test_crop_to_region_for_both_row_orders():
-    image = np.arange(6 * 4, dtype=np.float32).reshape(6, 4, 1)   # bottom-up rows
-    region = (1, 2, 3, 5)                                          # x 1-3, y 2-5 from the bottom
-    assert np.array_equal(result_writer.crop_to_region(image, region), image[2:5, 1:3])
-    top_first = image[::-1]
-    assert np.array_equal(result_writer.crop_to_region(top_first, region, top_first=True)[::-1], image[2:5, 1:3])
-
-
 def test_reporter_prefixes_and_reports_each_message_once():
     reports = []
     engine = type("Engine", (), {"report": lambda self, kind, text: reports.append((kind, text))})()

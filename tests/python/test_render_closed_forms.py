@@ -201,10 +201,19 @@ def test_render_region_traces_only_its_pixels():
     scene.set_camera(top_down_camera(size=64))
     full = scene.render({"samples": 2})
     part = scene.render({"samples": 2, "region": [8, 16, 40, 24]})
-    np.testing.assert_array_equal(part["combined"][16:24, 8:40], full["combined"][16:24, 8:40])
-    outside = np.ones((64, 64), bool)
-    outside[16:24, 8:40] = False
-    assert np.all(part["combined"][outside] == 0.0)
+    # The images are the region's own pixels (a farm tile does not pay for the whole frame).
+    assert part["combined"].shape == (8, 32, 4) and part["region"] == [8, 16, 40, 24]
+    assert full["region"] == [0, 0, 64, 64]
+    np.testing.assert_array_equal(part["combined"], full["combined"][16:24, 8:40])
     assert part["stats"]["primary_rays"] == 32 * 8 * 2
+    # Blender's row order flips the rows inside the region.
+    bottom_up = scene.render({"samples": 2, "region": [8, 16, 40, 24], "rows_bottom_up": True})
+    np.testing.assert_array_equal(bottom_up["combined"], part["combined"][::-1])
+    # A region reaching past the frame is clamped to it; one wholly outside is refused.
+    edge = scene.render({"samples": 2, "region": [60, 60, 80, 70]})
+    assert edge["combined"].shape == (4, 4, 4) and edge["region"] == [60, 60, 64, 64]
+    np.testing.assert_array_equal(edge["combined"], full["combined"][60:, 60:])
+    with pytest.raises(ValueError, match="outside"):
+        scene.render({"samples": 1, "region": [64, 0, 70, 5]})
     with pytest.raises(ValueError, match="region"):
         scene.render({"region": [5, 5, 5, 9]})

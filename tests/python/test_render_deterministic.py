@@ -67,11 +67,8 @@ def test_regions_pasted_together_equal_the_whole_frame(scene, integrator, repres
     for x0, y0, x1, y1 in split(WIDTH, HEIGHT, 3, 2):
         tile = passes(render(scene, integrator, spectral=spectral, region=[x0, y0, x1, y1], threads=1, tile_size=5))
         for name, image in tile.items():
-            inside = image[y0:y1, x0:x1]
-            outside = image.copy()
-            outside[y0:y1, x0:x1] = 0.0
-            assert not outside.any(), f"{name}: a region render wrote pixels outside its region"
-            pasted[name][y0:y1, x0:x1] = inside
+            assert image.shape[:2] == (y1 - y0, x1 - x0), f"{name}: a region render is its region's size"
+            pasted[name][y0:y1, x0:x1] = image
     for name in PASSES:
         assert np.abs(pasted[name] - whole[name]).max() <= 1e-5, name
 

@@ -83,15 +83,6 @@ def render_region(render, width, height):
             int(render.border_max_x * width), int(render.border_max_y * height))
 
 
-def crop_to_region(image, region, top_first=False):
-    """The part of a pass inside a bottom-up region (rows bottom-up, or top-first)."""
-    if region is None:
-        return image
-    height = image.shape[0]
-    x0, y0, x1, y1 = region
-    return image[height - y1:height - y0, x0:x1] if top_first else image[y0:y1, x0:x1]
-
-
 def add_passes(engine, layer, passes):
     """Declares the passes, (name, channel ids, type) as export.passes.render_passes lists them,
     before begin_result (the Combined pass always exists)."""
@@ -115,7 +106,7 @@ def write_passes(engine, passes, layer="", top_first=False):
     """Writes {pass name: (H, W, C) image} into view layer `layer`'s result (Blender calls
     render() once per view layer); returns the number of non-finite values replaced by 0. The
     images are reordered in place when top_first. With a Render Region, Blender's result is the
-    region's size and the passes must be cropped to it (crop_to_region)."""
+    region's size, as the core's images are."""
     height, width = passes["Combined"].shape[:2]
     result = engine.begin_result(0, 0, width, height, layer=layer)
     bad = 0

@@ -123,8 +123,8 @@ class RenderSession:
         # The hybrid passes cost memory traffic: the core makes them only when the layer shows them.
         return dict(settings, hybrid_passes=bool(self.depsgraph.view_layer.morpho.use_pass_hybrid))
 
-    def _passes(self, output, registered, region, top_first):
-        """{name: image} of every registered pass, cropped to the Render Region."""
+    def _passes(self, output, registered):
+        """{name: image} of every registered pass (the Render Region's size, as the core made them)."""
         passes = {"Combined": output["combined"]}
         if self.depsgraph.view_layer.morpho.use_pass_hybrid:
             passes.update(result_writer.hybrid_passes(output))
@@ -132,8 +132,7 @@ class RenderSession:
         missing = [name for name, _, _ in registered if name not in passes]
         if missing:  # a core that does not write them: say so rather than leave black passes
             self.report.warning(f"this morpho_core did not write the passes {', '.join(missing)}")
-        return {name: result_writer.crop_to_region(passes[name], region, top_first)
-                for name, _, _ in registered if name in passes}
+        return {name: passes[name] for name, _, _ in registered if name in passes}
 
     def _render(self):
         core = load_core()
@@ -153,11 +152,14 @@ class RenderSession:
             self.report.warning("the scene has no visible mesh objects: the image shows only the world")
 
         settings = self._settings(core, data)
-        # A Render Region: the core traces only its pixels (its rows count from the top).
+        # A Render Region: the core traces only its pixels (its rows count from the top) and
+        # returns images of the region's size, which is Blender's result's size.
         region = result_writer.render_region(self.depsgraph.scene.render, engine.resolution_x, engine.resolution_y)
+        expected = (engine.resolution_y, engine.resolution_x)
         if region is not None:
             x0, y0, x1, y1 = region
             settings = dict(settings, region=[x0, engine.resolution_y - y1, x1, engine.resolution_y - y0])
+            expected = (y1 - y0, x1 - x0)
 
         self.status("Building scene")
         scene = self._timed("build", build_scene, core, data, warn=self.report.warning)
@@ -171,15 +173,13 @@ class RenderSession:
             self.report.warning(text)
 
         image = output["combined"]
-        expected = (engine.resolution_y, engine.resolution_x)
         if image.shape[:2] != expected:
             raise ExportError(f"the core rendered {image.shape[1]}x{image.shape[0]} pixels but Blender "
                               f"expects {expected[1]}x{expected[0]}")
-        # Blender's result is the Render Region's size: keep that part of the frame.
         top_first = not settings["rows_bottom_up"]
         layer = self.depsgraph.view_layer
         registered = list(render_passes(layer, self.depsgraph.scene))
-        passes = self._passes(output, registered, region, top_first)
+        passes = self._passes(output, registered)
         result_writer.add_passes(engine, layer.name, registered)
         bad = result_writer.write_passes(engine, passes, layer.name, top_first)
         result_writer.add_metadata(engine, cryptomatte_metadata(layer.name, output.get("cryptomatte", {}),
