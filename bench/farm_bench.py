@@ -9,9 +9,13 @@
    runs interleaved, median ratio. Floor: <= 0.6.
 3. A 4K frame whole (one task) against 16 tiles (4x4 + the merge): core time, the CPU seconds
    of every task (Blender and oiiotool), so the ratio does not depend on how many cores the
-   other users of the machine left us. Floor: <= 1.10. With the estimate for N nodes.
+   other users of the machine left us. Floor: <= 1.10. At each of --samples-4k (the first one
+   --runs times, whole and tiled interleaved; with --baseline-addon/--baseline-farm the same
+   for another build, e.g. main's, interleaved with this one), the crossover sample count and
+   the estimate for N nodes.
 
-    /usr/bin/python3 bench/farm_bench.py [--samples-4k 128] [--runs 3] [--update-docs]
+    /usr/bin/python3 bench/farm_bench.py [--samples-4k 4,64] [--runs 3] [--update-docs]
+        [--baseline-addon main_addon.zip --baseline-farm main_checkout/farm/morpho-farm]
 """
 import argparse
 import csv
@@ -73,18 +77,20 @@ def make_scenes():
     return variants
 
 
-def farm(*args, env=None):
-    result = subprocess.run([sys.executable, str(FARM), *map(str, args)], capture_output=True, text=True,
+def farm(*args, env=None, tool=FARM):
+    result = subprocess.run([sys.executable, str(tool), *map(str, args)], capture_output=True, text=True,
                             env=dict(os.environ, SLURM_CONF=str(WORK / "cluster" / "slurm.conf"), **(env or {})))
     return result
 
 
-def run_job(blend, name, *options):
-    """Submits and waits; returns the job's task records (state/*.json)."""
+def run_job(blend, name, *options, code=None):
+    """Submits and waits; returns the job's task records (state/*.json). `code`: (farm tool,
+    add-on zip) to run instead of this checkout's."""
+    tool, addon = code or (FARM, ADDON)
     output = WORK / "out" / name
     job = WORK / "jobs" / f"{name}-{time.time_ns()}"
-    result = farm("submit", "--blend", blend, "--output", output / "f_####", "--addon", ADDON, "--job-dir", job,
-                  "--wait", "--poll", "0.5", *options)
+    result = farm("submit", "--blend", blend, "--output", output / "f_####", "--addon", addon, "--job-dir", job,
+                  "--wait", "--poll", "0.5", *options, tool=tool)
     if result.returncode != 0:
         raise RuntimeError(f"farm job {name} failed:\n{result.stdout}\n{result.stderr}")
     records = {path.stem: json.loads(path.read_text()) for path in (job / "state").glob("*.json")
@@ -145,19 +151,58 @@ def measure_parallel(scenes, runs, samples):
             "ratios": ratios, "samples": samples}
 
 
-def measure_tiles(scenes, samples):
-    whole = run_job(scenes["fig1_4k"], "whole4k", "--frames", "1", "--samples", samples, "--cpus-per-task", "2")
-    tiles = run_job(scenes["fig1_4k"], "tiles4k", "--frames", "1", "--samples", samples, "--tiles", "4x4")
+def measure_split(scenes, samples, code=None):
+    """One whole 4K frame (one 2-CPU task) and the same frame in 4x4 one-CPU tiles + merge."""
+    whole = run_job(scenes["fig1_4k"], "whole4k", "--frames", "1", "--samples", samples, "--cpus-per-task", "2", code=code)
+    tiles = run_job(scenes["fig1_4k"], "tiles4k", "--frames", "1", "--samples", samples, "--tiles", "4x4", code=code)
     (whole_record,) = whole.values()
     tile_records = [r for name, r in tiles.items() if "_tile_" in name]
     merge_record = next(r for name, r in tiles.items() if name.endswith("_merge"))
-    return {
+    values = {
         "whole_core_s": core_seconds(whole), "whole_wall_s": whole_record["seconds"],
         "tiles_core_s": sum(r["cpu_seconds"] for r in tile_records), "merge_core_s": merge_record.get("cpu_seconds", 0.0),
         "merge_wall_s": merge_record["seconds"], "tiles_makespan_s": makespan(tiles),
         "tile_wall_s": median(r["seconds"] for r in tile_records),
         "tile_core_s": median(r["cpu_seconds"] for r in tile_records), "samples": samples,
     }
+    values["extra"] = (values["tiles_core_s"] + values["merge_core_s"]) / values["whole_core_s"] - 1.0
+    return values
+
+
+def median_split(runs):
+    """The median of each value over interleaved runs (the extra: the median of the runs' extras)."""
+    out = {key: median(run[key] for run in runs) for key in runs[0] if key != "samples"}
+    out.update(samples=runs[0]["samples"], runs=len(runs), extras=[run["extra"] for run in runs])
+    return out
+
+
+def measure_tiles(scenes, samples_list, runs, baseline=None):
+    """At the first sample count `runs` interleaved runs (of this build and the baseline's),
+    at the others one run of this build: the issue's poster case costs minutes per run here."""
+    rows = []
+    for index, samples in enumerate(samples_list):
+        builds = [("this", None)] + ([("baseline", baseline)] if baseline and index == 0 else [])
+        measured = {label: [] for label, _ in builds}
+        for _ in range(runs if index == 0 else 1):
+            for label, code in builds:
+                measured[label].append(measure_split(scenes, samples, code))
+                print("tiles", label, json.dumps(measured[label][-1]), flush=True)
+        rows += [dict(median_split(measured[label]), build=label) for label, _ in builds]
+    return {"rows": rows}
+
+
+def crossover(rows):
+    """The sample count from which 16 tiles cost <= 10 % more, from this build's rows: the whole
+    frame's core time is a + b * spp (the lowest and highest sample counts), the tiles' extra a
+    constant c (the median over the rows): c / (a + b * spp) <= 0.1."""
+    mine = sorted((row for row in rows if row["build"] == "this"), key=lambda row: row["samples"])
+    if len(mine) < 2:
+        return None
+    low, high = mine[0], mine[-1]
+    b = (high["whole_core_s"] - low["whole_core_s"]) / (high["samples"] - low["samples"])
+    a = low["whole_core_s"] - b * low["samples"]
+    c = median([row["tiles_core_s"] + row["merge_core_s"] - row["whole_core_s"] for row in mine])
+    return {"a": a, "b": b, "extra_core_s": c, "samples": max(0.0, (c / 0.10 - a) / b)}
 
 
 def node_estimates(tiles, nodes=(1, 2, 4, 8, 16), cores=2):
@@ -165,7 +210,7 @@ def node_estimates(tiles, nodes=(1, 2, 4, 8, 16), cores=2):
     the measured core seconds: the whole frame on one node (its overhead on one core, tracing
     on all) against 16 one-core tiles, `cores` at a time per node, then the merge (one core).
     A tile's overhead is what 16 tiles cost beyond the whole frame, over 15."""
-    per_tile_overhead = (tiles["tiles_core_s"] + tiles["merge_core_s"] - tiles["whole_core_s"]) / 15.0
+    per_tile_overhead = (tiles["tiles_core_s"] - tiles["whole_core_s"]) / 15.0
     tracing = tiles["whole_core_s"] - per_tile_overhead
     whole = per_tile_overhead + tracing / cores
     rows = []
@@ -178,9 +223,9 @@ def node_estimates(tiles, nodes=(1, 2, 4, 8, 16), cores=2):
 
 def report(results):
     overhead, parallel, tiles = (results[part]["values"] for part in PARTS)
-    extra = (tiles["tiles_core_s"] + tiles["merge_core_s"]) / tiles["whole_core_s"] - 1.0
-    whole, rows = node_estimates(tiles)
-    per_task = (tiles["tiles_core_s"] + tiles["merge_core_s"] - tiles["whole_core_s"]) / 15.0
+    poster = max((row for row in tiles["rows"] if row["build"] == "this"), key=lambda row: row["samples"])
+    whole, rows = node_estimates(poster)
+    cross = crossover(tiles["rows"])
     lines = [
         f"Per-task overhead (fig1, 680x680, one task on the farm; median of {results['overhead']['runs']}; export, build "
         "and BVH from the add-on's status line, wall):",
@@ -199,22 +244,27 @@ def report(results):
         "",
         f"Two 1-CPU tasks (fig1 680x680, {parallel['samples']} spp): one after the other {parallel['serial_s']:.1f} s, "
         f"at once {parallel['parallel_s']:.1f} s: ratio **{parallel['ratio']:.2f}** (runs: "
-        + ", ".join(f"{r:.2f}" for r in parallel["ratios"]) + f"); floor <= 0.6: "
+        + ", ".join(f"{r:.2f}" for r in parallel["ratios"]) + "); floor <= 0.6: "
         + ("met" if parallel["ratio"] <= 0.6 else "NOT met") + ".",
         "",
-        f"4K frame (fig1 at 3840x2160, {tiles['samples']} spp) whole vs 4x4 tiles, core seconds (CPU of every task):",
+        "4K frame (fig1 at 3840x2160) whole (one 2-CPU task) vs 4x4 one-CPU tiles + the merge, core seconds "
+        "(CPU of every task), medians of the runs interleaved at that sample count:",
         "",
-        "| whole frame | 16 tiles | merge | extra | one tile (median) | tile overhead |",
-        "|---:|---:|---:|---:|---:|---:|",
-        f"| {tiles['whole_core_s']:.1f} | {tiles['tiles_core_s']:.1f} | {tiles['merge_core_s']:.1f} | "
-        f"**{100 * extra:+.1f} %** | {tiles['tile_core_s']:.1f} | {per_task:.2f} |",
+        "| build | spp | runs | whole frame | 16 tiles | merge | extra (runs) | one tile (median) | per tile beyond its pixels |",
+        "|---|---:|---:|---:|---:|---:|---:|---:|---:|",
+        *[f"| {row['build']} | {row['samples']} | {row['runs']} | {row['whole_core_s']:.1f} | {row['tiles_core_s']:.1f} | "
+          f"{row['merge_core_s']:.1f} | **{100 * row['extra']:+.1f} %** ("
+          + ", ".join(f"{100 * e:+.0f}" for e in row["extras"]) + f") | {row['tile_core_s']:.2f} | "
+          f"{(row['tiles_core_s'] - row['whole_core_s']) / 15.0:.2f} |" for row in tiles["rows"]],
         "",
-        "Floor <= +10 %: " + ("met" if extra <= 0.10 else "NOT met") + f" at {tiles['samples']} spp. The extra is "
-        "15 x the per-task overhead (a tile traces only its own pixels), so it shrinks as 1/samples: "
-        f"+10 % from about {max(1, round(tiles['samples'] * extra / 0.10))} spp for this frame.",
+        *(["Floor <= +10 %: " + ", ".join(f"{'met' if row['extra'] <= 0.10 else 'NOT met'} at {row['samples']} spp"
+                                           for row in tiles["rows"] if row["build"] == "this") + "."]),
+        *([f"The tiles' extra is a constant {cross['extra_core_s']:.1f} core s (per tile the task's own start, "
+           f"load, export, BVH and exit, plus the merge), the whole frame {cross['a']:.1f} + {cross['b']:.2f} x spp "
+           f"core s: +10 % from about **{cross['samples']:.0f} spp** for this frame."] if cross else []),
         "",
-        f"Estimate for N idle nodes of 2 cores, 1-CPU tiles two at a time per node (the whole frame on one "
-        f"node, 2 threads: {whole:.0f} s; from the core seconds above):",
+        f"Estimate for N idle nodes of 2 cores, 1-CPU tiles two at a time per node, at {poster['samples']} spp (the "
+        f"whole frame on one node, 2 threads: {whole:.0f} s; from the core seconds above):",
         "",
         "| nodes | 16 tiles + merge, wall | speed-up over the whole frame on one node |",
         "|---:|---:|---:|",
@@ -247,11 +297,12 @@ def measure_parts(parts, results, results_path, args):
         while time.monotonic() < deadline and subprocess.run(["squeue", "-h"], capture_output=True, text=True,
                                                              env=env).stdout.strip():
             time.sleep(1)
+    baseline = (args.baseline_farm, args.baseline_addon) if args.baseline_farm else None
     try:
         scenes = make_scenes()
         measure = {"overhead": lambda: measure_overhead(scenes, args.runs, args.samples_small),
                    "parallel": lambda: measure_parallel(scenes, args.runs, args.samples_small),
-                   "tiles": lambda: measure_tiles(scenes, args.samples_4k)}
+                   "tiles": lambda: measure_tiles(scenes, args.samples_4k, args.runs, baseline)}
         for part in parts:
             before = os.getloadavg()[0]
             values = measure[part]()
@@ -267,13 +318,20 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--runs", type=int, default=3)
     parser.add_argument("--samples-small", type=int, default=16, help="spp of the 680x680 tasks")
-    parser.add_argument("--samples-4k", type=int, default=128, help="spp of the 4K frame (the tiles' extra shrinks as 1/spp)")
+    parser.add_argument("--samples-4k", type=lambda text: [int(n) for n in text.split(",")], default=[4, 64],
+                        help="spp of the 4K frame, comma-separated (the first is run --runs times; the tiles' extra "
+                             "shrinks as 1/spp)")
+    parser.add_argument("--baseline-farm", help="another build's farm/morpho-farm, run interleaved with this one "
+                                                "at the first --samples-4k (with --baseline-addon)")
+    parser.add_argument("--baseline-addon", help="that build's morpho_addon.zip")
     parser.add_argument("--parts", default=",".join(PARTS),
                         help="which parts to measure (the others' last results, kept in build/farm-bench, are "
                              "reported); '' reports the kept results")
     parser.add_argument("--update-docs", action="store_true", help="write the block in docs/FARM.md")
     args = parser.parse_args()
     parts = [part for part in args.parts.split(",") if part]
+    if bool(args.baseline_farm) != bool(args.baseline_addon):
+        sys.exit("--baseline-farm and --baseline-addon go together")
     unknown = set(parts) - set(PARTS)
     if unknown:
         sys.exit(f"unknown parts {sorted(unknown)}: choose from {PARTS}")
@@ -282,7 +340,7 @@ def main():
     results = json.loads(results_path.read_text()) if results_path.exists() else {}
     if parts:
         measure_parts(parts, results, results_path, args)
-    missing = [part for part in PARTS if part not in results]
+    missing = [part for part in PARTS if part not in results or (part == "tiles" and "rows" not in results[part]["values"])]
     if missing:
         print(f"no results yet for {missing}: run them to get the report")
         return
@@ -290,6 +348,9 @@ def main():
     print(text)
     rows = [{"part": part, "metric": key, "value": value} for part in PARTS
             for key, value in results[part]["values"].items() if not isinstance(value, list)]
+    rows += [{"part": "tiles", "metric": f"{row['build']}_{row['samples']}spp_{key}", "value": value}
+             for row in results["tiles"]["values"]["rows"] for key, value in row.items()
+             if key not in ("build", "samples", "extras")]
     with open(ROOT / "docs" / "farm_bench.csv", "w", newline="") as handle:
         writer = csv.DictWriter(handle, fieldnames=["part", "metric", "value"])
         writer.writeheader()
