@@ -62,15 +62,23 @@ def whole(scene, integrator):
 @pytest.mark.parametrize("representation", ["sampled", "hero"])
 def test_regions_pasted_together_equal_the_whole_frame(scene, integrator, representation):
     spectral = {"representation": representation, "samples": 12 if representation == "sampled" else 4}
-    whole = passes(render(scene, integrator, spectral=spectral))
+    whole_output = render(scene, integrator, spectral=spectral)
+    whole = passes(whole_output)
     pasted = {name: np.zeros_like(image) for name, image in whole.items()}
+    # Tiles do not trace what they do not show: their rays add up to the whole frame's.
+    rays = ("primary_rays", "shadow_rays", "secondary_rays", "shading_points")
+    traced = dict.fromkeys(rays, 0)
     for x0, y0, x1, y1 in split(WIDTH, HEIGHT, 3, 2):
-        tile = passes(render(scene, integrator, spectral=spectral, region=[x0, y0, x1, y1], threads=1, tile_size=5))
+        output = render(scene, integrator, spectral=spectral, region=[x0, y0, x1, y1], threads=1, tile_size=5)
+        for key in rays:
+            traced[key] += output["stats"][key]
+        tile = passes(output)
         for name, image in tile.items():
             assert image.shape[:2] == (y1 - y0, x1 - x0), f"{name}: a region render is its region's size"
             pasted[name][y0:y1, x0:x1] = image
     for name in PASSES:
         assert np.abs(pasted[name] - whole[name]).max() <= 1e-5, name
+    assert traced == {key: whole_output["stats"][key] for key in rays}
 
 
 def test_threads_and_tile_size_do_not_change_a_pixel(scene, integrator, whole):
