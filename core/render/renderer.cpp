@@ -102,7 +102,8 @@ void render_tile(const Tile& tile, const Tile& area, const Scene& scene, const I
             film.add_sample(film_x + k, film_y, Radiance{}, 1.0f, nullptr);
             continue;
           }
-          spectral.begin(streams[k].get_1d(kWavelengthDimension));
+          // Only Hero reads the wavelength dimension: the other bases skip hashing it.
+          if (spectral.draws_wavelengths()) spectral.begin(streams[k].get_1d(kWavelengthDimension));
           float coverage = 0.0f;
           light_passes.clear();
           const Radiance L = integrator.shade_primary(packet.rays[k], packet.hits[k], streams[k], spectral, counters, coverage,
