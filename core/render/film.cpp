@@ -87,7 +87,7 @@ FilmPasses Film::resolve(bool transparent, bool rows_bottom_up) const {
         for (size_t k = 0; k < channels; ++k) dst[k] *= inv;
       }
       for (int c = 0; c < 3; ++c) out.combined[4 * o + c] = total[c];
-      // Pixels no sample reached (outside a render region) stay transparent black.
+      // Pixels no sample reached (a cancelled render) stay transparent black.
       out.combined[4 * o + 3] = count_[i] == 0 ? 0.0f : (transparent ? coverage_sum_[i] * inv : 1.0f);
     }
   });
