@@ -194,23 +194,26 @@ def measure_tiles(scenes, samples_list, runs, baseline=None):
 def crossover(rows):
     """The sample count from which 16 tiles cost <= 10 % more, from this build's rows: the whole
     frame's core time is a + b * spp (the lowest and highest sample counts), the tiles' extra a
-    constant c (the median over the rows): c / (a + b * spp) <= 0.1."""
+    constant c, measured at the lowest sample count (its runs' medians: there the run-to-run
+    noise of CPU time on a shared machine, a few per cent of the frame, is smallest in core
+    seconds): c / (a + b * spp) <= 0.1."""
     mine = sorted((row for row in rows if row["build"] == "this"), key=lambda row: row["samples"])
     if len(mine) < 2:
         return None
     low, high = mine[0], mine[-1]
     b = (high["whole_core_s"] - low["whole_core_s"]) / (high["samples"] - low["samples"])
     a = low["whole_core_s"] - b * low["samples"]
-    c = median([row["tiles_core_s"] + row["merge_core_s"] - row["whole_core_s"] for row in mine])
-    return {"a": a, "b": b, "extra_core_s": c, "samples": max(0.0, (c / 0.10 - a) / b)}
+    c = low["tiles_core_s"] + low["merge_core_s"] - low["whole_core_s"]
+    return {"a": a, "b": b, "extra_core_s": c, "samples": max(0.0, (c / 0.10 - a) / b), "at": low["samples"]}
 
 
-def node_estimates(tiles, nodes=(1, 2, 4, 8, 16), cores=2):
+def node_estimates(tiles, overhead_row, nodes=(1, 2, 4, 8, 16), cores=2):
     """Wall time of the 4K frame on N idle nodes of `cores` cores each (this machine's), from
-    the measured core seconds: the whole frame on one node (its overhead on one core, tracing
-    on all) against 16 one-core tiles, `cores` at a time per node, then the merge (one core).
-    A tile's overhead is what 16 tiles cost beyond the whole frame, over 15."""
-    per_tile_overhead = (tiles["tiles_core_s"] - tiles["whole_core_s"]) / 15.0
+    the measured core seconds of `tiles`: the whole frame on one node (its overhead on one core,
+    tracing on all) against 16 one-core tiles, `cores` at a time per node, then the merge (one
+    core). A tile's overhead is what 16 tiles cost beyond the whole frame, over 15, measured in
+    `overhead_row` (the lowest sample count, see crossover)."""
+    per_tile_overhead = (overhead_row["tiles_core_s"] - overhead_row["whole_core_s"]) / 15.0
     tracing = tiles["whole_core_s"] - per_tile_overhead
     whole = per_tile_overhead + tracing / cores
     rows = []
@@ -223,8 +226,9 @@ def node_estimates(tiles, nodes=(1, 2, 4, 8, 16), cores=2):
 
 def report(results):
     overhead, parallel, tiles = (results[part]["values"] for part in PARTS)
-    poster = max((row for row in tiles["rows"] if row["build"] == "this"), key=lambda row: row["samples"])
-    whole, rows = node_estimates(poster)
+    mine = sorted((row for row in tiles["rows"] if row["build"] == "this"), key=lambda row: row["samples"])
+    poster = mine[-1]
+    whole, rows = node_estimates(poster, mine[0])
     cross = crossover(tiles["rows"])
     lines = [
         f"Per-task overhead (fig1, 680x680, one task on the farm; median of {results['overhead']['runs']}; export, build "
@@ -259,12 +263,16 @@ def report(results):
         "",
         *(["Floor <= +10 %: " + ", ".join(f"{'met' if row['extra'] <= 0.10 else 'NOT met'} at {row['samples']} spp"
                                            for row in tiles["rows"] if row["build"] == "this") + "."]),
-        *([f"The tiles' extra is a constant {cross['extra_core_s']:.1f} core s (per tile the task's own start, "
-           f"load, export, BVH and exit, plus the merge), the whole frame {cross['a']:.1f} + {cross['b']:.2f} x spp "
-           f"core s: +10 % from about **{cross['samples']:.0f} spp** for this frame."] if cross else []),
+        *([f"The tiles' extra does not depend on the samples (per tile the task's own start, load, export, BVH "
+           f"and exit, plus the merge): {cross['extra_core_s']:.1f} core s measured at {cross['at']} spp; with the "
+           f"whole frame at {cross['a']:.1f} + {cross['b']:.2f} x spp core s that is +10 % from about "
+           f"**{cross['samples']:.0f} spp** for this frame, and {100 * cross['extra_core_s'] / (cross['a'] + 64 * cross['b']):+.1f} % "
+           "at 64 spp. A single run's CPU seconds vary by several per cent on the shared machine (other users' "
+           "work on the same cores), which at many samples is more than the extra itself."] if cross else []),
         "",
         f"Estimate for N idle nodes of 2 cores, 1-CPU tiles two at a time per node, at {poster['samples']} spp (the "
-        f"whole frame on one node, 2 threads: {whole:.0f} s; from the core seconds above):",
+        f"whole frame on one node, 2 threads: {whole:.0f} s; from the core seconds above, a tile's overhead from "
+        f"{mine[0]['samples']} spp):",
         "",
         "| nodes | 16 tiles + merge, wall | speed-up over the whole frame on one node |",
         "|---:|---:|---:|",
