@@ -83,7 +83,10 @@ struct PassTargets {
 };
 
 // The CentreSample passes' own ray per pixel, through its centre, as Cycles' first sample.
-void trace_pixel_centres(const Tile& tile, const Scene& scene, const PassTargets& passes, RayCounters& counters) {
+// The films hold the render area only (a tile of a farm frame does not pay for the whole frame's
+// buffers): pixel (x, y) of the frame is (x - area.x0, y - area.y0) of the films. Seeds and
+// camera rays use the frame's pixel.
+void trace_pixel_centres(const Tile& tile, const Tile& area, const Scene& scene, const PassTargets& passes, RayCounters& counters) {
   PrimaryPacket packet;
   for (int y = tile.y0; y < tile.y1; ++y) {
     for (int x0 = tile.x0; x0 < tile.x1; x0 += 8) {
@@ -91,21 +94,21 @@ void trace_pixel_centres(const Tile& tile, const Scene& scene, const PassTargets
       packet.generate(scene.camera(), x0, x1, y, nullptr);
       scene.embree().intersect8(packet.rays, packet.active, packet.hits);
       counters.primary += uint64_t(x1 - x0);
-      for (int k = 0; k < x1 - x0; ++k) passes.film->add_centre(x0 + k, y, passes.data->evaluate(packet.rays[k], packet.hits[k], true));
+      for (int k = 0; k < x1 - x0; ++k) passes.film->add_centre(x0 + k - area.x0, y - area.y0, passes.data->evaluate(packet.rays[k], packet.hits[k], true));
     }
   }
 }
 
 // Cancellation is checked before every row of every sample pass, so a tile with a huge sample
 // count stops within one row's work.
-void render_tile(const Tile& tile, const Scene& scene, const Integrator& integrator, const RenderSettings& settings,
+void render_tile(const Tile& tile, const Tile& area, const Scene& scene, const Integrator& integrator, const RenderSettings& settings,
                  const SpectralScene* spectral_scene, Film& film, const PassTargets& passes, RayCounters& counters,
                  SampleTally& tally, const std::atomic<bool>& cancel) {
   const Camera& camera = scene.camera();
   SampleStream streams[8];
   PrimaryPacket packet;
   SpectralSample spectral(spectral_scene);
-  if (passes.film && passes.film->needs_centre()) trace_pixel_centres(tile, scene, passes, counters);
+  if (passes.film && passes.film->needs_centre()) trace_pixel_centres(tile, area, scene, passes, counters);
   const bool sample_passes = passes.film && passes.film->needs_samples();
   PassContributions light_passes(sample_passes ? passes.film->light_mask() : 0u);
   for (int s = 0; s < settings.samples; ++s) {
@@ -122,11 +125,12 @@ void render_tile(const Tile& tile, const Scene& scene, const Integrator& integra
         packet.generate(camera, x0, x1, y, streams, settings.filter_width);
         scene.embree().intersect8(packet.rays, packet.active, packet.hits);
         counters.primary += uint64_t(x1 - x0);
+        const int film_x = x0 - area.x0, film_y = y - area.y0;
         for (int k = 0; k < x1 - x0; ++k) {
           if (!packet.active[k]) {
             // No camera ray (outside a fisheye's circle): no light, and nothing made transparent,
             // as in Cycles (the sample adds black with full coverage).
-            film.add_sample(x0 + k, y, Radiance{}, 1.0f, nullptr);
+            film.add_sample(film_x + k, film_y, Radiance{}, 1.0f, nullptr);
             continue;
           }
           // Only Hero reads the wavelength dimension: the other bases skip hashing it.
@@ -138,21 +142,21 @@ void render_tile(const Tile& tile, const Scene& scene, const Integrator& integra
           bool passes_usable = false;  // light passes of a dropped or scaled sample are left out
           if (!L.is_finite()) {
             ++tally.dropped;  // never let a NaN reach the image
-            film.add_sample(x0 + k, y, Radiance{}, coverage, nullptr);
+            film.add_sample(film_x + k, film_y, Radiance{}, coverage, nullptr);
           } else if (const float magnitude = largest_magnitude(L); magnitude > limits::kMaxSampleValue) {
             // The film sums floats: a sample above the limit is scaled down so that no sum overflows.
             ++tally.clamped;
             Radiance scaled;
             scaled.add_scaled(L, limits::kMaxSampleValue / magnitude);
-            counters.clamped_energy += film.add_sample(x0 + k, y, scaled, coverage, spectral.wavelengths());
+            counters.clamped_energy += film.add_sample(film_x + k, film_y, scaled, coverage, spectral.wavelengths());
           } else {
-            counters.clamped_energy += film.add_sample(x0 + k, y, L, coverage, spectral.wavelengths());
+            counters.clamped_energy += film.add_sample(film_x + k, film_y, L, coverage, spectral.wavelengths());
             passes_usable = true;
           }
           // Data passes read the hit; the light passes are what the path integrator filed (none
           // for a dropped sample, as Combined).
           if (sample_passes) {
-            passes.film->add_sample(x0 + k, y, passes.data->evaluate(packet.rays[k], packet.hits[k], false),
+            passes.film->add_sample(film_x + k, film_y, passes.data->evaluate(packet.rays[k], packet.hits[k], false),
                                     light_passes.any() && passes_usable ? &light_passes : nullptr, spectral.wavelengths());
           }
         }
@@ -269,12 +273,18 @@ RenderResult render(Scene& scene, const RenderSettings& requested, const RenderC
 
   const Camera& camera = scene.camera();
   RenderResult result;
-  result.width = camera.width();
-  result.height = camera.height();
+  // The films hold the render area only (a farm tile does not pay for the whole frame's buffers).
+  const TileGrid tiles = make_tiles(camera.width(), camera.height(), settings);
+  const Tile area = tiles.area;
+  result.frame_width = camera.width();
+  result.frame_height = camera.height();
+  result.x0 = area.x0;
+  result.y0 = area.y0;
+  result.width = area.x1 - area.x0;
+  result.height = area.y1 - area.y0;
   // The complete spectral EXR upsamples the RGB part alone, so it keeps the parts apart.
   const bool spectral_exr = !settings.spectral_exr_path.empty();
   const bool complete_exr = spectral_exr && settings.spectral_exr_content == SpectralExrContent::Complete;
-  const TileGrid tiles = make_tiles(result.width, result.height, settings);
   auto out_of_memory = [&] {
     char gigabytes[32];
     std::snprintf(gigabytes, sizeof(gigabytes), "%.1f", film_gigabytes(result.width, result.height, basis, settings));
@@ -336,7 +346,7 @@ RenderResult render(Scene& scene, const RenderSettings& requested, const RenderC
           if (cancel.load(std::memory_order_relaxed)) return;  // and inside the tile, per row
           RayCounters counters;
           SampleTally tile_tally;
-          render_tile(tiles.at(i), scene, integrator, settings, spectral_scene.get(), film, pass_targets, counters, tile_tally,
+          render_tile(tiles.at(i), area, scene, integrator, settings, spectral_scene.get(), film, pass_targets, counters, tile_tally,
                       cancel);
           {
             std::lock_guard<std::mutex> lock(mutex);
