@@ -16,6 +16,7 @@ target_sources(morpho_core_lib PRIVATE
   film.cpp
   integrator.cpp
   integrators/hybrid_path.cpp
+  integrators/light_pass_accounting.cpp
   integrators/path.cpp
   integrators/transparency.cpp
   integrators/whitted.cpp

@@ -8,6 +8,7 @@ import pytest
 
 import morpho_core
 from render_scenes import box_room, gold_bug_scene, lambert_plane_scene, quad_arrays, top_down_camera
+from spectral_reference import xyz_of_rgb
 
 KINDS = ("Diff", "Gloss", "Trans")
 LIGHT = [f"{k}{p}" for k in ("Diff", "Gloss", "Trans") for p in ("Dir", "Ind", "Col")] + ["Emit", "Env"]
@@ -50,31 +51,35 @@ SCENES = {
 }
 
 
-# Known gap (issue 15): a path recorded for the hybrid fold-back (spectral work at the camera's
-# hit, or spectral mode) that crosses a transparent surface files its light into the passes with
-# the wrong prefix (measured 3.4e-3 to 7.3e-2 of the peak); unrecorded paths through alpha sum
-# exactly. strict: the cases fail the suite once they pass, so the marks go with the fix.
-RECORDED_THROUGH_ALPHA = {("alpha bug", "spectral"), ("alpha film bug", "hybrid"), ("alpha film bug", "spectral")}
-SUM_CASES = [pytest.param(name, mode, marks=pytest.mark.xfail(strict=True, reason="recorded paths through alpha"))
-             if (name, mode) in RECORDED_THROUGH_ALPHA else pytest.param(name, mode)
-             for name in SCENES for mode in ("rgb", "hybrid", "spectral")]
+SUM_CASES = [(name, mode) for name in SCENES for mode in ("rgb", "hybrid", "spectral")]
 
 
 @pytest.mark.parametrize("scene_name,mode", SUM_CASES)
 def test_light_passes_sum_to_combined_per_pixel(scene_name, mode):
-    """Measured: at most 3.4e-7 of the image's peak (float rounding) in every scene and mode.
+    """Measured: at most 3.9e-7 of the image's peak (float rounding) in every scene and mode.
     Vertex 1's direct light dropped from paths recorded at the camera's hit is off by 3.7e-2 to
     2.8e-1 here (the Direct/Indirect split itself leaves the sum unchanged: the plane and mirror
-    tests below catch a split moved by a bounce)."""
+    tests below catch a split moved by a bounce). Paths recorded at the camera's hit that cross
+    the alpha shell before vertex 1, their light filed with one prefix for all of vertex 1's
+    records (before the light-pass accounting kept each record's light apart): 3.4e-3 to 7.3e-2."""
     result = SCENES[scene_name]().render({"samples": 8, "mode": mode, "passes": LIGHT, "max_bounces": 6})
     p = result["passes"]
     assert set(LIGHT) <= set(p)
     combined = result["combined"][..., :3]
     worst = worst_relative(passes_sum(p), combined)
     assert worst < 1e-4, f"{scene_name}, {mode}: passes vs Combined {worst:.2e} of the peak"
-    # Every pass the scene lights is there, none is negative.
+    # Every pass the scene lights is there, none is negative light: RGB passes per channel; where
+    # spectral light reaches a pass (the gold film's reflection is outside the sRGB gamut, its
+    # blue below 0) the light (Direct and Indirect times their Color) in XYZ, which a sum of
+    # non-negative spectra keeps non-negative.
     for name in LIGHT:
-        assert p[name].min() >= -1e-6, name
+        if mode == "rgb":
+            value = p[name]
+        elif name.endswith("Col"):
+            continue  # a spectral lobe's colour may be outside the gamut too
+        else:
+            value = xyz_of_rgb(p[name] * p[name[:-3] + "Col"] if name[-3:] in ("Dir", "Ind") else p[name])
+        assert value.min() >= -1e-6 * max(1.0, np.abs(value).max()), name
     assert p["DiffDir"].max() > 0.01 and p["DiffInd"].max() > 0.001 and p["Env" if scene_name != "room" else "Emit"].max() > 0.01
     if scene_name.startswith("alpha"):
         assert p["Env"].max() > 0.01  # the world seen through the shell

@@ -3,6 +3,24 @@
 #include "render/bsdf/lobe_kind.h"
 
 namespace morpho {
+namespace {
+
+// f_cos += the lobe's value, and by_kind (may be null) += the same value: one evaluation for
+// both (a thin film's is the costly one). Every lobe's eval adds its value once per component,
+// so f_cos + (0 + v) is f_cos + v bit for bit: the light passes leave Combined unchanged.
+template <class L>
+void add_lobe_value(const L& lobe, Vec3 wo, Vec3 wi, ShadingContext& ctx, BsdfValue& f_cos, BsdfValue* by_kind) {
+  if (!by_kind) {
+    lobe.eval(wo, wi, ctx, f_cos);
+    return;
+  }
+  BsdfValue value;
+  lobe.eval(wo, wi, ctx, value);
+  f_cos.add(value);
+  by_kind->add(value);
+}
+
+}  // namespace
 
 uint8_t lobe_flags(const Lobe& lobe) {
   return std::visit([](const auto& l) { return l.flags(); }, lobe);
@@ -47,8 +65,7 @@ void Bsdf::eval(Vec3 wo_world, Vec3 wi_world, ShadingContext& ctx, BsdfValue& f_
           const uint8_t flags = l.flags();
           if (flags & kLobeSpecular) return;
           if (reflect ? !(flags & kLobeReflection) || wi.z <= 0.0f : !(flags & kLobeTransmission) || wi.z >= 0.0f) return;
-          l.eval(wo, wi, ctx, f_cos);
-          if (by_kind) l.eval(wo, wi, ctx, by_kind[int(lobe_kind(flags, !reflect))]);
+          add_lobe_value(l, wo, wi, ctx, f_cos, by_kind ? &by_kind[int(lobe_kind(flags, !reflect))] : nullptr);
           pdf += probability_[i] * l.pdf(wo, wi);
         },
         lobes_[i]);
@@ -96,8 +113,7 @@ bool Bsdf::sample(Vec3 wo_world, float u_lobe, float u_component, Vec2 u, Shadin
           const uint8_t flags = l.flags();
           if (flags & kLobeSpecular) return;
           if (above ? !(flags & kLobeReflection) || ls.wi.z <= 0.0f : !(flags & kLobeTransmission) || ls.wi.z >= 0.0f) return;
-          l.eval(wo, ls.wi, ctx, f_cos);
-          if (by_kind) l.eval(wo, ls.wi, ctx, by_kind[int(lobe_kind(flags, !above))]);
+          add_lobe_value(l, wo, ls.wi, ctx, f_cos, by_kind ? &by_kind[int(lobe_kind(flags, !above))] : nullptr);
           s.pdf += probability_[i] * l.pdf(wo, ls.wi);
         },
         lobes_[i]);

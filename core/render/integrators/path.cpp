@@ -6,6 +6,7 @@
 #include "render/bsdf/bsdf_at.h"
 #include "render/bsdf/lobe_kind.h"
 #include "render/integrators/bounce_limits.h"
+#include "render/integrators/path_state.h"
 #include "render/integrators/transparency.h"
 #include "render/render_mode.h"
 #include "shading/hit_context.h"
@@ -50,81 +51,7 @@ float next_event_weight(const LightPathSettings& lp, bool delta_light, float lig
   return 1.0f;
 }
 
-// The light pass of a first event's kind (Cycles' pass_{diffuse,glossy,transmission}_{direct,indirect}).
-PassKind light_pass(int kind, bool direct) {
-  constexpr PassKind kDirect[kLobeKindCount] = {PassKind::DiffuseDirect, PassKind::GlossyDirect, PassKind::TransmissionDirect};
-  constexpr PassKind kIndirect[kLobeKindCount] = {PassKind::DiffuseIndirect, PassKind::GlossyIndirect,
-                                                  PassKind::TransmissionIndirect};
-  return direct ? kDirect[kind] : kIndirect[kind];
-}
-constexpr PassKind kColorPass[kLobeKindCount] = {PassKind::DiffuseColor, PassKind::GlossyColor, PassKind::TransmissionColor};
-
 }  // namespace
-
-struct PathIntegrator::Path {
-  const SampleStream& samples;
-  SpectralSample& spectral;
-  RayCounters& counters;
-  ShadingContext ctx;
-  HybridFold fold;
-  std::vector<PathVertexRecord>& records;
-  bool spectral_active;
-  // The camera ray's time within the shutter (motion blur): every bounce, shadow ray and light
-  // sample of the path sees the scene at this time, so moving objects blur in reflections,
-  // indirect light and shadows as they do to the camera (Cycles' state->ray.time).
-  float time;
-
-  Radiance pixel;
-  int vertex = 0;           // scattering events before the current vertex (Cycles' bounce)
-  Rgb beta{1.0f, 1.0f, 1.0f};
-  float grey = 1.0f;        // the all-grey part of beta (passes the spectral part to the camera)
-  Rgb proxy{1.0f, 1.0f, 1.0f};  // RGB estimate of the throughput, for Russian roulette and clamps
-  float rr_scale = 1.0f;    // 1 / survival probability at the current vertex while recording
-  bool recording = false;   // from the first spectral vertex on, vertices are recorded
-  int n_records = 0;
-  Rgb record_beta;          // the forward prefix when recording started
-  float record_grey = 1.0f;
-  bool prev_delta = true;   // camera ray or delta lobe: the next light hit is not MIS-weighted
-  float pass_distance = 0.0f;  // how far the ray has come through transparent surfaces since prev_p
-  bool specular_chain = true;  // only delta lobes since the camera
-  float prev_pdf = 0.0f;
-  Vec3 prev_p;
-  PathBounces bounces;
-
-  // The light passes (null: none asked for). A path is split by the kind of its first event
-  // (lobe_kind.h): kind_beta / kind_grey are beta / grey with the first factor's share of that
-  // kind only (they sum to beta, grey); record_kind_* the same for the recorded prefix. A path
-  // recorded from the camera's hit keeps that first factor split instead (first_factor), and
-  // the light vertex 1 adds apart, direct (scattered once) from indirect.
-  PassContributions* passes = nullptr;
-  Rgb kind_beta[kLobeKindCount];
-  float kind_grey[kLobeKindCount] = {};
-  Rgb record_kind_beta[kLobeKindCount];
-  float record_kind_grey[kLobeKindCount] = {};
-  bool recorded_from_camera = false;
-  PathFactor first_factor[kLobeKindCount];
-  PathRadiance direct1, indirect1;
-
-  Path(const SampleStream& s, SpectralSample& sp, RayCounters& c, const SpectralScene* scene, RgbToSpectrumMethod method,
-       float shutter_time)
-      : samples(s), spectral(sp), counters(c), ctx(sp, scene), fold(sp, method), records(thread_records()),
-        spectral_active(sp.active()), time(shutter_time) {}
-
-  // Whether a light source must give its spectral form too: while recording (a spectral factor
-  // may take it), or for a spectral source that may show in its own form at the camera.
-  bool need_spectral_form(bool spectral_source) const {
-    return spectral_active && (recording || (spectral_source && grey != 0.0f));
-  }
-  void push_record() {
-    if (n_records == int(records.size())) records.emplace_back();
-    PathVertexRecord& r = records[size_t(n_records++)];
-    r.contribution.clear();
-    r.factor.rgb = Rgb();
-    r.factor.grey = 0.0f;
-    r.factor.spectral = SampledSpectrum();
-  }
-  PathVertexRecord& record() { return records[size_t(n_records - 1)]; }
-};
 
 PathIntegrator::PathIntegrator(const Scene& scene, const RenderSettings& settings, const SpectralScene* spectral)
     : scene_(scene),
@@ -248,106 +175,9 @@ void PathIntegrator::add_contribution(Path& path, PathRadiance& C, int clamp_bou
       C.scale(clamp_scale);
     }
   }
-  if (path.passes) add_to_passes(path, C, clamp_bounce, seen, by_kind, clamp_scale);
+  if (path.light_passes.active()) path.light_passes.add(path, C, clamp_bounce, seen, by_kind, clamp_scale);
   if (path.recording) path.record().contribution.add(C);
   else path.fold.add_through_prefix(C, path.beta, path.grey, path.pixel);
-}
-
-void PathIntegrator::add_to_passes(Path& path, const PathRadiance& C, int clamp_bounce, CameraSeen seen,
-                                   PathRadiance* by_kind, float clamp_scale) const {
-  PassContributions& passes = *path.passes;
-  // Before the first scattering event the prefix is what transparent surfaces in front of the
-  // camera let through (beta, grey; 1 without them).
-  if (clamp_bounce < 0) {  // seen by the camera ray itself: nothing scattered it
-    if (Radiance* r = passes.slot(seen == CameraSeen::Environment ? PassKind::Environment : PassKind::Emission)) {
-      path.fold.add_through_prefix(C, path.beta, path.grey, *r);
-    }
-    return;
-  }
-  const bool direct = clamp_bounce == 0;  // scattered once
-  if (path.vertex == 0) {
-    // Next-event estimation at the camera's hit, split by lobe kind; its prefix is the camera's
-    // (no roulette before bounce 2), recorded or not.
-    if (!by_kind) return;
-    for (int k = 0; k < kLobeKindCount; ++k) {
-      Radiance* r = passes.slot(light_pass(k, true));
-      if (!r || by_kind[k].is_black()) continue;
-      if (clamp_scale != 1.0f) by_kind[k].scale(clamp_scale);
-      path.fold.add_through_prefix(by_kind[k], path.beta, path.grey, *r);
-    }
-    return;
-  }
-  if (!path.recording) {
-    for (int k = 0; k < kLobeKindCount; ++k) {
-      if (Radiance* r = passes.slot(light_pass(k, direct))) path.fold.add_through_prefix(C, path.kind_beta[k], path.kind_grey[k], *r);
-    }
-    return;
-  }
-  // Recorded light reaches the passes when the path is folded back (add_recorded_to_passes);
-  // only a path recorded from the camera's hit keeps vertex 1's light apart, direct or not.
-  if (path.recorded_from_camera && path.vertex == 1) (direct ? path.direct1 : path.indirect1).add(C);
-}
-
-void PathIntegrator::add_primary_passes(Path& path, const SurfacePoint& sp, const Bsdf& bsdf) const {
-  PassContributions& passes = *path.passes;
-  if (passes.wants(PassKind::DiffuseColor) || passes.wants(PassKind::GlossyColor) || passes.wants(PassKind::TransmissionColor)) {
-    BsdfValue colors[kLobeKindCount];
-    const Vec3 wo = bsdf.frame().to_local(sp.wo);
-    for (int i = 0; i < bsdf.lobe_count(); ++i) add_lobe_colors(bsdf.lobe(i), wo, path.ctx, colors);
-    for (int k = 0; k < kLobeKindCount; ++k) {
-      if (!passes.wants(kColorPass[k])) continue;
-      const BsdfValue& c = colors[k];
-      Rgb rgb = c.rgb + Rgb(c.grey);
-      if (c.has_spectral) {
-        // A spectral lobe's colour: the RGB of its response to white light (as the path's
-        // throughput estimate takes it).
-        SampledSpectrum lobe, white, response;
-        path.spectral.coefficients_from_values(c.spectral, lobe);
-        path.spectral.add_spectral_from_rgb_linear(Rgb(1.0f), white);
-        path.spectral.basis().add_product(response, white, lobe, 1.0f);
-        rgb += path.spectral.rgb_from_spectral(response);
-      }
-      passes.add_rgb(kColorPass[k], rgb);
-    }
-  }
-  if (passes.wants(PassKind::AmbientOcclusion)) {
-    // Cycles' integrate_surface_ao_pass: one cosine-distributed ray about the shading normal,
-    // above the geometric surface, unoccluded within the world's AO distance.
-    const Vec3 d = Frame::from_normal(sp.ns).to_world(sample_cosine_hemisphere(path.samples.get(kAmbientOcclusionDimension)));
-    if (dot(d, sp.ng) > 0.0f) {
-      ++path.counters.shadow;
-      const Ray ray{sp.shadow_origin(d), d, 0.0f, settings_.passes.ao_distance, path.time};
-      if (!scene_.embree().occluded(ray)) passes.add_rgb(PassKind::AmbientOcclusion, Rgb(1.0f));
-    }
-  }
-}
-
-void PathIntegrator::add_recorded_to_passes(Path& path, const PathRadiance& folded) const {
-  PassContributions& passes = *path.passes;
-  if (!path.recorded_from_camera) {  // all of it scattered more than once
-    for (int k = 0; k < kLobeKindCount; ++k) {
-      if (Radiance* r = passes.slot(light_pass(k, false))) {
-        path.fold.add_through_prefix(folded, path.record_kind_beta[k], path.record_kind_grey[k], *r);
-      }
-    }
-    return;
-  }
-  if (path.n_records < 2) return;  // nothing reached the camera's hit along its BSDF ray
-  // The light arriving at vertex 1: its direct part as kept, the rest folded back from the
-  // records with vertex 1's own contribution reduced to its indirect part.
-  PathRadiance indirect;
-  std::swap(path.records[1].contribution, path.indirect1);
-  path.fold.fold_back(path.records.data() + 1, path.n_records - 1, indirect);
-  std::swap(path.records[1].contribution, path.indirect1);
-  for (int k = 0; k < kLobeKindCount; ++k) {
-    for (const bool direct : {true, false}) {
-      Radiance* r = passes.slot(light_pass(k, direct));
-      if (!r) continue;
-      PathRadiance L = direct ? path.direct1 : indirect;
-      path.fold.apply(path.first_factor[k], L);
-      path.fold.add_through_prefix(L, path.record_beta, path.record_grey, *r);
-    }
-  }
 }
 
 void PathIntegrator::add_lamp_hits(Path& path, const Ray& ray, float t_max) const {
@@ -434,7 +264,7 @@ void PathIntegrator::next_event(Path& path, const SurfacePoint& sp, const Bsdf& 
   BsdfValue f;
   float bsdf_pdf;
   // At the camera's hit the light passes need f split by lobe kind.
-  const bool split = path.passes && k == 0;
+  const bool split = path.light_passes.split() && k == 0;
   BsdfValue f_kind[kLobeKindCount];
   bsdf.eval(sp.wo, ls.wi, ctx, f, bsdf_pdf, split ? f_kind : nullptr);
   if (f.is_black()) return;
@@ -496,15 +326,6 @@ Rgb PathIntegrator::shadow_transmittance(Path& path, const Ray& shadow) const {
 }
 
 bool PathIntegrator::pass_through(Path& path, const SurfacePoint& sp, bool must_pass, Ray& ray) const {
-  // The light passes' per-kind throughputs follow beta through a crossing or its complement
-  // (after the camera's hit; before it they are set from beta at that event).
-  auto scale_kind_throughputs = [&path](Rgb rgb, float grey) {
-    if (!path.passes) return;
-    for (int i = 0; i < kLobeKindCount; ++i) {
-      path.kind_beta[i] = path.kind_beta[i] * rgb;
-      path.kind_grey[i] *= grey;
-    }
-  };
   const Rgb& transparency = sp.material->transparency;
   if (transparency.is_black()) return false;
   // Pass with probability min(1, mean transparency) (Cycles picks the transparent closure by its
@@ -522,7 +343,7 @@ bool PathIntegrator::pass_through(Path& path, const SurfacePoint& sp, bool must_
       } else {
         path.beta = path.beta * scale;
         path.grey *= scale;
-        scale_kind_throughputs(Rgb(scale), scale);
+        path.light_passes.scale_throughputs(Rgb(scale), scale);
       }
       return false;
     }
@@ -540,7 +361,9 @@ bool PathIntegrator::pass_through(Path& path, const SurfacePoint& sp, bool must_
     path.beta = path.beta * factor;
     path.grey = grey ? path.grey * factor.g : 0.0f;
     path.proxy = path.beta;
-    scale_kind_throughputs(factor, grey ? factor.g : 0.0f);
+    // The light passes' per-kind throughputs follow beta through the crossing (after the
+    // camera's hit; before it they are set from beta at that event).
+    path.light_passes.scale_throughputs(factor, grey ? factor.g : 0.0f);
   }
   path.bounces.next_transparent(settings_.light_paths);
   const Vec3 origin = sp.offset_origin(ray.direction);
@@ -553,8 +376,8 @@ Radiance PathIntegrator::shade_primary(const Ray& camera_ray, const Hit& camera_
                                        SpectralSample& spectral, RayCounters& counters, float& coverage,
                                        PassContributions* passes) const {
   coverage = camera_hit.valid() ? 1.0f : 0.0f;
-  Path path(samples, spectral, counters, spectral_scene_, settings_.rgb_to_spectrum, camera_ray.time);
-  if (passes && passes->any()) path.passes = passes;
+  Path path(samples, spectral, counters, spectral_scene_, settings_.rgb_to_spectrum, camera_ray.time, thread_records());
+  path.light_passes.begin(passes);
   const LightPathSettings& limits = settings_.light_paths;
 
   Ray ray = camera_ray;
@@ -610,12 +433,7 @@ Radiance PathIntegrator::shade_primary(const Ray& camera_ray, const Hit& camera_
       } else {
         path.beta = path.beta / survive;
         path.grey /= survive;
-        if (path.passes) {
-          for (int i = 0; i < kLobeKindCount; ++i) {
-            path.kind_beta[i] = path.kind_beta[i] / survive;
-            path.kind_grey[i] /= survive;
-          }
-        }
+        path.light_passes.divide_throughputs(survive);
       }
     }
 
@@ -626,18 +444,16 @@ Radiance PathIntegrator::shade_primary(const Ray& camera_ray, const Hit& camera_
 
     Bsdf bsdf = bsdf_at(material, sp, path.ctx);
     // Before an emission-only surface ends the path: Cycles writes its AO too.
-    if (path.passes && path.vertex == 0) add_primary_passes(path, sp, bsdf);
+    if (path.light_passes.active() && path.vertex == 0) {
+      path.light_passes.add_primary(path, scene_, settings_.passes.ao_distance, sp, bsdf);
+    }
     if (bsdf.empty()) break;
     if (!path.recording && bsdf.has_spectral() && path.spectral_active) {
       // The first spectral vertex: from here on the path is recorded and folded back.
       path.recording = true;
       path.record_beta = path.beta;
       path.record_grey = path.grey;
-      path.recorded_from_camera = path.vertex == 0;
-      for (int i = 0; i < kLobeKindCount; ++i) {
-        path.record_kind_beta[i] = path.kind_beta[i];
-        path.record_kind_grey[i] = path.kind_grey[i];
-      }
+      if (path.light_passes.active()) path.light_passes.start_recording(path);
       path.push_record();
     }
 
@@ -647,7 +463,7 @@ Radiance PathIntegrator::shade_primary(const Ray& camera_ray, const Hit& camera_
     BsdfValue f;
     BsdfSample bs;
     const int k = path.vertex;
-    const bool split = path.passes && k == 0;  // the light passes split the first event by kind
+    const bool split = path.light_passes.split() && k == 0;  // the light passes split the first event by kind
     BsdfValue f_kind[kLobeKindCount];
     if (!bsdf.sample(sp.wo, samples.get_1d(k, PathDimension::BsdfLobe), samples.get_1d(k, PathDimension::BsdfComponent),
                      samples.get(k, PathDimension::BsdfDirection), path.ctx, bs, f, split ? f_kind : nullptr)) {
@@ -664,28 +480,13 @@ Radiance PathIntegrator::shade_primary(const Ray& camera_ray, const Hit& camera_
     const float factor_grey = pass_grey ? f.grey * inv_pdf : 0.0f;
     if (split) {
       for (int i = 0; i < kLobeKindCount; ++i) {
-        BsdfValue& fk = f_kind[i];
+        const BsdfValue& fk = f_kind[i];
         const Rgb rgb = (pass_grey ? fk.rgb : fk.rgb + Rgb(fk.grey)) * inv_pdf;
         const float grey = pass_grey ? fk.grey * inv_pdf : 0.0f;
-        if (path.recording) {  // recorded from the camera's hit: T_0 split by kind
-          PathFactor& T = path.first_factor[i];
-          T.rgb = rgb;
-          T.grey = grey;
-          T.spectral = SampledSpectrum();
-          if (fk.has_spectral) {
-            fk.scale(inv_pdf);
-            path.spectral.coefficients_from_values(fk.spectral, T.spectral);
-          }
-        } else {  // the camera's prefix: 1, or what transparent surfaces in front let through
-          path.kind_beta[i] = path.beta * (rgb + Rgb(grey));
-          path.kind_grey[i] = path.grey * grey;
-        }
+        path.light_passes.set_first_factor(path, i, rgb, grey, f_kind[i], inv_pdf);
       }
-    } else if (path.passes && !path.recording) {
-      for (int i = 0; i < kLobeKindCount; ++i) {
-        path.kind_beta[i] = path.kind_beta[i] * (factor_rgb + Rgb(factor_grey));
-        path.kind_grey[i] *= factor_grey;
-      }
+    } else if (!path.recording) {
+      path.light_passes.scale_throughputs(factor_rgb + Rgb(factor_grey), factor_grey);
     }
     if (path.recording) {
       PathFactor& T = path.record().factor;
@@ -723,7 +524,7 @@ Radiance PathIntegrator::shade_primary(const Ray& camera_ray, const Hit& camera_
     PathRadiance L;
     path.fold.fold_back(path.records.data(), path.n_records, L);
     path.fold.add_through_prefix(L, path.record_beta, path.record_grey, path.pixel);
-    if (path.passes) add_recorded_to_passes(path, L);
+    if (path.light_passes.active()) path.light_passes.add_recorded(path, L);
   }
   return path.pixel;
 }

@@ -11,6 +11,7 @@
 #include "render/bsdf/bsdf.h"
 #include "render/integrators/hybrid_path.h"
 #include "render/integrators/integrator_types.h"
+#include "render/integrators/light_pass_accounting.h"
 #include "render/lights/scene_lights.h"
 #include "render/pass_contributions.h"
 #include "render/render_settings.h"
@@ -18,6 +19,8 @@
 #include "render/spectral_scene.h"
 
 namespace morpho {
+
+struct PathState;  // integrators/path_state.h
 
 class PathIntegrator {
  public:
@@ -32,7 +35,8 @@ class PathIntegrator {
   const SceneLights& lights() const { return lights_; }
 
  private:
-  struct Path;  // the state of one camera sample's path
+  using Path = PathState;  // the state of one camera sample's path
+  using CameraSeen = LightPassAccounting::CameraSeen;
 
   // Light reaching the path's current vertex along its ray: lamps in front of the surface, the
   // world and suns where it escapes, the surface's own emission; MIS-weighted against the light
@@ -57,18 +61,11 @@ class PathIntegrator {
   // Transparency at a hit: pass straight through (true: `ray` continues beyond sp, the throughput
   // takes the transparency) or scatter there (false; the throughput takes 1 / (1 - p_pass)).
   bool pass_through(Path& path, const SurfacePoint& sp, bool must_pass, Ray& ray) const;
-  // Where the light passes file a contribution seen by the camera ray itself.
-  enum class CameraSeen : uint8_t { Emission, Environment };
   // Contribution C of the current vertex: clamped, then into the pixel or the vertex record, and
-  // into the light passes (by_kind: next-event estimation at the camera's hit split by lobe kind).
+  // into the light passes (integrators/light_pass_accounting.h; by_kind: next-event estimation
+  // at the camera's hit split by lobe kind).
   void add_contribution(Path& path, PathRadiance& C, int clamp_bounce, CameraSeen seen = CameraSeen::Emission,
                         PathRadiance* by_kind = nullptr) const;
-  // The light passes: a contribution (as add_contribution), the primary hit's colours and AO,
-  // and at the end of a recorded path its folded light, split by the first event's kind.
-  void add_to_passes(Path& path, const PathRadiance& C, int clamp_bounce, CameraSeen seen, PathRadiance* by_kind,
-                     float clamp_scale) const;
-  void add_primary_passes(Path& path, const SurfacePoint& sp, const Bsdf& bsdf) const;
-  void add_recorded_to_passes(Path& path, const PathRadiance& folded) const;
 
   const Scene& scene_;
   RenderSettings settings_;

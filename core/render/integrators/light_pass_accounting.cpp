@@ -1,0 +1,211 @@
+#include "render/integrators/light_pass_accounting.h"
+
+#include <utility>
+
+#include "render/integrators/path_state.h"
+#include "render/sampling.h"
+#include "render/scene.h"
+
+namespace morpho {
+namespace {
+
+// The light pass of a first event's kind (Cycles' pass_{diffuse,glossy,transmission}_{direct,indirect}).
+PassKind light_pass(int kind, bool direct) {
+  constexpr PassKind kDirect[kLobeKindCount] = {PassKind::DiffuseDirect, PassKind::GlossyDirect, PassKind::TransmissionDirect};
+  constexpr PassKind kIndirect[kLobeKindCount] = {PassKind::DiffuseIndirect, PassKind::GlossyIndirect,
+                                                  PassKind::TransmissionIndirect};
+  return direct ? kDirect[kind] : kIndirect[kind];
+}
+constexpr PassKind kColorPass[kLobeKindCount] = {PassKind::DiffuseColor, PassKind::GlossyColor, PassKind::TransmissionColor};
+
+// A throughput or factor that carries nothing: its light would add zeros, so it is skipped (the
+// pass then gets nothing from this sample rather than a zero).
+bool carries_nothing(Rgb beta, float grey) { return beta.is_black() && grey == 0.0f; }
+bool carries_nothing(const PathFactor& T) { return T.rgb.is_black() && T.grey == 0.0f && T.spectral.size() == 0; }
+
+// Per thread: the light of vertex 1's records, kept for paths recorded from the camera's hit.
+std::vector<PathRadiance>& thread_direct_records() {
+  thread_local std::vector<PathRadiance> records;
+  return records;
+}
+std::vector<PathRadiance>& thread_indirect_records() {
+  thread_local std::vector<PathRadiance> records;
+  return records;
+}
+
+}  // namespace
+
+void LightPassAccounting::begin(PassContributions* passes) {
+  passes_ = passes && passes->any() ? passes : nullptr;
+  split_kinds_ = 0;
+  if (!passes_) return;
+  for (int k = 0; k < kLobeKindCount; ++k) {
+    if (passes_->wants(light_pass(k, true)) || passes_->wants(light_pass(k, false))) split_kinds_ |= uint8_t(1u << k);
+  }
+  direct_ = &thread_direct_records();
+  indirect_ = &thread_indirect_records();
+}
+
+void LightPassAccounting::scale_throughputs(Rgb rgb, float grey) {
+  if (!split_kinds_) return;
+  for (int i = 0; i < kLobeKindCount; ++i) {
+    kind_beta_[i] = kind_beta_[i] * rgb;
+    kind_grey_[i] *= grey;
+  }
+}
+
+void LightPassAccounting::divide_throughputs(float d) {
+  if (!split_kinds_) return;
+  for (int i = 0; i < kLobeKindCount; ++i) {
+    kind_beta_[i] = kind_beta_[i] / d;
+    kind_grey_[i] /= d;
+  }
+}
+
+void LightPassAccounting::set_first_factor(PathState& path, int kind, Rgb rgb, float grey, BsdfValue& f_kind, float inv_pdf) {
+  if (!(split_kinds_ & (1u << kind))) return;
+  if (path.recording) {  // recorded from the camera's hit: T_0 split by kind
+    PathFactor& T = first_factor_[kind];
+    T.rgb = rgb;
+    T.grey = grey;
+    T.spectral = SampledSpectrum();
+    if (f_kind.has_spectral) {
+      f_kind.scale(inv_pdf);
+      path.spectral.coefficients_from_values(f_kind.spectral, T.spectral);
+    }
+  } else {  // the camera's prefix: 1, or what transparent surfaces in front let through
+    kind_beta_[kind] = path.beta * (rgb + Rgb(grey));
+    kind_grey_[kind] = path.grey * grey;
+  }
+}
+
+void LightPassAccounting::start_recording(const PathState& path) {
+  recorded_from_camera_ = path.vertex == 0;
+  vertex1_records_ = 0;
+  for (int i = 0; i < kLobeKindCount; ++i) {
+    record_kind_beta_[i] = kind_beta_[i];
+    record_kind_grey_[i] = kind_grey_[i];
+  }
+}
+
+void LightPassAccounting::add(PathState& path, const PathRadiance& C, int clamp_bounce, CameraSeen seen, PathRadiance* by_kind,
+                              float clamp_scale) {
+  PassContributions& passes = *passes_;
+  // Before the first scattering event the prefix is what transparent surfaces in front of the
+  // camera let through (beta, grey; 1 without them).
+  if (clamp_bounce < 0) {  // seen by the camera ray itself: nothing scattered it
+    if (Radiance* r = passes.slot(seen == CameraSeen::Environment ? PassKind::Environment : PassKind::Emission)) {
+      path.fold.add_through_prefix(C, path.beta, path.grey, *r);
+    }
+    return;
+  }
+  if (!split_kinds_) return;
+  const bool direct = clamp_bounce == 0;  // scattered once
+  if (path.vertex == 0) {
+    // Next-event estimation at the camera's hit, split by lobe kind; its prefix is the camera's
+    // (no roulette before bounce 2), recorded or not.
+    if (!by_kind) return;
+    for (int k = 0; k < kLobeKindCount; ++k) {
+      Radiance* r = passes.slot(light_pass(k, true));
+      if (!r || by_kind[k].is_black()) continue;
+      if (clamp_scale != 1.0f) by_kind[k].scale(clamp_scale);
+      path.fold.add_through_prefix(by_kind[k], path.beta, path.grey, *r);
+    }
+    return;
+  }
+  if (!path.recording) {
+    for (int k = 0; k < kLobeKindCount; ++k) {
+      if (carries_nothing(kind_beta_[k], kind_grey_[k])) continue;
+      if (Radiance* r = passes.slot(light_pass(k, direct))) path.fold.add_through_prefix(C, kind_beta_[k], kind_grey_[k], *r);
+    }
+    return;
+  }
+  // Recorded light reaches the passes when the path is folded back (add_recorded); only a path
+  // recorded from the camera's hit keeps the light of vertex 1's records apart, direct or not.
+  if (!recorded_from_camera_ || path.vertex != 1) return;
+  const int j = path.n_records - 1;  // >= 1: record 0 is the camera's hit
+  while (vertex1_records_ < j) {
+    if (int(direct_->size()) == vertex1_records_) {
+      direct_->emplace_back();
+      indirect_->emplace_back();
+    }
+    (*direct_)[size_t(vertex1_records_)].clear();
+    (*indirect_)[size_t(vertex1_records_)].clear();
+    ++vertex1_records_;
+  }
+  (direct ? *direct_ : *indirect_)[size_t(j - 1)].add(C);
+}
+
+void LightPassAccounting::add_primary(PathState& path, const Scene& scene, float ao_distance, const SurfacePoint& sp,
+                                      const Bsdf& bsdf) {
+  PassContributions& passes = *passes_;
+  if (passes.wants(PassKind::DiffuseColor) || passes.wants(PassKind::GlossyColor) || passes.wants(PassKind::TransmissionColor)) {
+    BsdfValue colors[kLobeKindCount];
+    const Vec3 wo = bsdf.frame().to_local(sp.wo);
+    for (int i = 0; i < bsdf.lobe_count(); ++i) add_lobe_colors(bsdf.lobe(i), wo, path.ctx, colors);
+    for (int k = 0; k < kLobeKindCount; ++k) {
+      if (!passes.wants(kColorPass[k])) continue;
+      const BsdfValue& c = colors[k];
+      Rgb rgb = c.rgb + Rgb(c.grey);
+      if (c.has_spectral) {
+        // A spectral lobe's colour: the RGB of its response to white light (as the path's
+        // throughput estimate takes it).
+        SampledSpectrum lobe, white, response;
+        path.spectral.coefficients_from_values(c.spectral, lobe);
+        path.spectral.add_spectral_from_rgb_linear(Rgb(1.0f), white);
+        path.spectral.basis().add_product(response, white, lobe, 1.0f);
+        rgb += path.spectral.rgb_from_spectral(response);
+      }
+      passes.add_rgb(kColorPass[k], rgb);
+    }
+  }
+  if (passes.wants(PassKind::AmbientOcclusion)) {
+    // Cycles' integrate_surface_ao_pass: one cosine-distributed ray about the shading normal,
+    // above the geometric surface, unoccluded within the world's AO distance.
+    const Vec3 d = Frame::from_normal(sp.ns).to_world(sample_cosine_hemisphere(path.samples.get(kAmbientOcclusionDimension)));
+    if (dot(d, sp.ng) > 0.0f) {
+      ++path.counters.shadow;
+      const Ray ray{sp.shadow_origin(d), d, 0.0f, ao_distance, path.time};
+      if (!scene.embree().occluded(ray)) passes.add_rgb(PassKind::AmbientOcclusion, Rgb(1.0f));
+    }
+  }
+}
+
+void LightPassAccounting::add_recorded(PathState& path, const PathRadiance& folded) {
+  if (!split_kinds_) return;
+  PassContributions& passes = *passes_;
+  if (!recorded_from_camera_) {  // all of it scattered more than once
+    for (int k = 0; k < kLobeKindCount; ++k) {
+      if (carries_nothing(record_kind_beta_[k], record_kind_grey_[k])) continue;
+      if (Radiance* r = passes.slot(light_pass(k, false))) {
+        path.fold.add_through_prefix(folded, record_kind_beta_[k], record_kind_grey_[k], *r);
+      }
+    }
+    return;
+  }
+  if (path.n_records < 2) return;  // nothing reached the camera's hit along its BSDF ray
+  // The light arriving at the camera's hit along its BSDF ray: the direct light of vertex 1's
+  // records folded back through those records (the transparent surfaces crossed before vertex
+  // 1), and everything else folded back from all records with their direct light left out.
+  PathVertexRecord* after_camera = path.records.data() + 1;
+  auto fold_with = [&](std::vector<PathRadiance>& vertex1_light, int count, PathRadiance& L) {
+    for (int j = 0; j < vertex1_records_; ++j) std::swap(after_camera[j].contribution, vertex1_light[size_t(j)]);
+    path.fold.fold_back(after_camera, count, L);
+    for (int j = 0; j < vertex1_records_; ++j) std::swap(after_camera[j].contribution, vertex1_light[size_t(j)]);
+  };
+  PathRadiance direct, indirect;
+  fold_with(*direct_, vertex1_records_, direct);
+  fold_with(*indirect_, path.n_records - 1, indirect);
+  for (int k = 0; k < kLobeKindCount; ++k) {
+    if (!(split_kinds_ & (1u << k)) || carries_nothing(first_factor_[k])) continue;
+    for (const bool is_direct : {true, false}) {
+      Radiance* r = passes.slot(light_pass(k, is_direct));
+      if (!r) continue;
+      PathRadiance L = is_direct ? direct : indirect;
+      path.fold.apply(first_factor_[k], L);
+      path.fold.add_through_prefix(L, path.record_beta, path.record_grey, *r);
+    }
+  }
+}
+
+}  // namespace morpho

@@ -1,0 +1,78 @@
+// The light passes along one camera sample's path (Cycles 3.4's DiffDir ... Env, Color, AO; the
+// contract is render/pass_contributions.h): to which kind of first scattering event a
+// contribution belongs, direct (scattered once) or indirect, and through which throughput it
+// reaches the passes. The path integrator (integrators/path.cpp) calls it at each event of the
+// path; nothing here changes Combined.
+//
+// A path is split by the kind of its first event (render/bsdf/lobe_kind.h). Unrecorded paths
+// carry one throughput per kind (beta, grey with the first factor's share of that kind only;
+// they sum to the path's). A path recorded for the hybrid fold-back (integrators/hybrid_path.h)
+// from a later vertex keeps the per-kind throughputs of its forward prefix; one recorded from
+// the camera's hit keeps that first factor split by kind instead, and the light of the records
+// at vertex 1 (the first surface after the camera's hit and the transparent surfaces crossed
+// before it) apart, direct from indirect, so each folds back through what those crossings let
+// through.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "render/bsdf/bsdf.h"
+#include "render/bsdf/lobe_kind.h"
+#include "render/integrators/hybrid_path.h"
+#include "render/pass_contributions.h"
+#include "render/surface_point.h"
+
+namespace morpho {
+
+struct PathState;
+class Scene;
+
+class LightPassAccounting {
+ public:
+  // Where a contribution seen by the camera ray itself goes.
+  enum class CameraSeen : uint8_t { Emission, Environment };
+
+  // The sample's passes (null, or none asked for: every call below is a no-op or is not made).
+  void begin(PassContributions* passes);
+  bool active() const { return passes_ != nullptr; }
+  // Whether the first event is split by lobe kind: some Direct or Indirect pass is asked for.
+  bool split() const { return split_kinds_ != 0; }
+
+  // The path's forward throughput (not recording) was multiplied by (rgb, grey): a transparent
+  // crossing, its complement, Russian roulette or a continuation factor after the first event.
+  void scale_throughputs(Rgb rgb, float grey);
+  void divide_throughputs(float d);  // Russian roulette's survival probability
+  // The first event's continuation factor of lobe kind `kind` (f_kind, already / pdf in rgb and
+  // grey; its spectral values are scaled by inv_pdf here when the path is recorded).
+  void set_first_factor(PathState& path, int kind, Rgb rgb, float grey, BsdfValue& f_kind, float inv_pdf);
+  // The path starts recording at its current vertex (path.vertex).
+  void start_recording(const PathState& path);
+
+  // Contribution C of the path's current vertex, after the clamp (clamp_scale: the factor the
+  // clamp applied, which by_kind still lacks). clamp_bounce < 0: seen by the camera ray;
+  // by_kind: next-event estimation at the camera's hit split by lobe kind.
+  void add(PathState& path, const PathRadiance& C, int clamp_bounce, CameraSeen seen, PathRadiance* by_kind,
+           float clamp_scale);
+  // The camera's hit: the lobes' colours (XColor) and the AO ray (within ao_distance).
+  void add_primary(PathState& path, const Scene& scene, float ao_distance, const SurfacePoint& sp, const Bsdf& bsdf);
+  // A recorded path's end: its folded light (what reaches the recording vertex) into the passes.
+  void add_recorded(PathState& path, const PathRadiance& folded);
+
+ private:
+  PassContributions* passes_ = nullptr;
+  uint8_t split_kinds_ = 0;  // bit k: kind k's Direct or Indirect pass is asked for
+  Rgb kind_beta_[kLobeKindCount];
+  float kind_grey_[kLobeKindCount] = {};
+  Rgb record_kind_beta_[kLobeKindCount];
+  float record_kind_grey_[kLobeKindCount] = {};
+  bool recorded_from_camera_ = false;
+  PathFactor first_factor_[kLobeKindCount];
+  // Recorded from the camera's hit: the direct and indirect light of records 1 .. vertex1_records_
+  // (slot j - 1 for record j), the records of vertex 1.
+  int vertex1_records_ = 0;
+  std::vector<PathRadiance>* direct_ = nullptr;
+  std::vector<PathRadiance>* indirect_ = nullptr;
+};
+
+}  // namespace morpho
