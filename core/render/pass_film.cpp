@@ -65,8 +65,14 @@ PassFilm::PassFilm(int width, int height, const PassSettings& settings, const Sp
     Buffer b{k};
     int levels = 1;
     if (info.rule == PassRule::Cryptomatte) levels = crypto_slots_ / 2;
-    if (info.light) b.stride = (keep_parts_ && has_parts(k)) ? 6 : 3;
-    else b.stride = info.channels();
+    if (info.light) {
+      b.stride = (keep_parts_ && has_parts(k)) ? 6 : 3;
+      b.offset = light_stride_;
+      light_stride_ += b.stride;
+      levels = 0;
+    } else {
+      b.stride = info.channels();
+    }
     b.levels.resize(size_t(levels));
     for (PixelBuffer& level : b.levels) parallel_zero(level, n * size_t(b.stride));
     needs_centre_ |= info.rule == PassRule::CentreSample;
@@ -74,9 +80,10 @@ PassFilm::PassFilm(int width, int height, const PassSettings& settings, const Sp
     if (info.light) light_mask_ |= light_pass_bit(k);
     buffers_.push_back(std::move(b));
   }
+  if (light_stride_ > 0) parallel_zero(light_block_, n * size_t(light_stride_));
   for (Buffer& b : buffers_) {
     by_kind_[int(b.kind)] = &b;
-    base_[int(b.kind)] = b.levels[0].data();  // stable until resolve() hands the buffers over
+    if (!b.levels.empty()) base_[int(b.kind)] = b.levels[0].data();  // stable until resolve() hands the buffers over
   }
   requested_ = settings.passes;
   if (needs_samples_) count_.assign(n, 0u);
@@ -132,7 +139,7 @@ void PassFilm::add_sample(int x, int y, const PrimaryData& d, const PassContribu
     if (!b) continue;
     const Radiance& r = light->value(kind);
     if (!r.is_finite()) continue;  // never a NaN in a pass (Combined drops such samples too)
-    float* dst = &b->levels[0][i * size_t(b->stride)];
+    float* dst = &light_block_[i * size_t(light_stride_) + size_t(b->offset)];
     Rgb rgb = r.rgb;
     if (basis_ && r.has_spectral()) {
       SampledSpectrum spectral = r.spectral;
@@ -215,7 +222,6 @@ std::vector<NamedPass> PassFilm::resolve(bool rows_bottom_up) {
 void PassFilm::resolve_light(PassKind kind, std::vector<NamedPass>& out, bool rows_bottom_up) const {
   const PassInfo& info = pass_info(kind);
   const Buffer& b = *find(kind);
-  const PixelBuffer& sums = b.levels[0];
   PassKind color_kind;
   const Buffer* color = color_pass_of(kind, color_kind) ? find(color_kind) : nullptr;
   const bool parts = b.stride == 6;
@@ -228,11 +234,12 @@ void PassFilm::resolve_light(PassKind kind, std::vector<NamedPass>& out, bool ro
     for (int x = 0; x < width_; ++x) {
       const size_t i = size_t(y) * width_ + x, o = size_t(out_y) * width_ + x;
       const float inv = count_[i] ? 1.0f / float(count_[i]) : 0.0f;
-      const float* src = &sums[i * size_t(b.stride)];
+      const float* block = &light_block_[i * size_t(light_stride_)];
+      const float* src = block + b.offset;
       Rgb rgb(src[0] * inv, src[1] * inv, src[2] * inv);
       Rgb spectral = parts ? linear_srgb_from_xyz(Vec3(src[3], src[4], src[5]) * inv) : Rgb(0.0f);
       if (color) {
-        const float* c = &color->levels[0][3 * i];
+        const float* c = block + color->offset;
         const Rgb weight(c[0] * inv, c[1] * inv, c[2] * inv);
         rgb = divide_even(rgb, weight);
         spectral = divide_even(spectral, weight);

@@ -53,7 +53,8 @@ class PassFilm {
   struct Buffer {
     PassKind kind;
     int stride = 0;                  // floats per pixel (of each level)
-    std::vector<PixelBuffer> levels;  // one, or one per pair of Cryptomatte ranks
+    std::vector<PixelBuffer> levels;  // one, or one per pair of Cryptomatte ranks; none for a light pass
+    int offset = 0;                  // a light pass: its floats within the pixel's light block
   };
   Buffer* find(PassKind kind) { return by_kind_[int(kind)]; }
   const Buffer* find(PassKind kind) const { return by_kind_[int(kind)]; }
@@ -71,6 +72,11 @@ class PassFilm {
   Buffer* by_kind_[kPassKindCount] = {};
   float* base_[kPassKindCount] = {};  // each buffer's first level, for the per-sample writes
   std::vector<uint32_t> count_;  // camera samples per pixel
+  // The light passes' sums, all of a pixel's in one block of light_stride_ floats: a camera
+  // sample adds to several of them, and one block is a few adjacent cache lines where one
+  // buffer per pass was a line in each.
+  int light_stride_ = 0;
+  PixelBuffer light_block_;
 };
 
 }  // namespace morpho

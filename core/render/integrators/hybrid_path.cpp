@@ -78,17 +78,26 @@ void HybridFold::add_spectrum_from_rgb(Rgb rgb, SampledSpectrum& out) {
 }
 
 void HybridFold::apply(const PathFactor& T, PathRadiance& L) {
+  gather(L, !T.rgb.is_black(), T.spectral.size() > 0, scratch_);
+  apply(T, scratch_, L);
+}
+
+void HybridFold::gather(const PathRadiance& L, bool rgb, bool spectrum, GatheredLight& out) {
   // RGB factor: gathers everything as RGB, the light part in its RGB form.
-  const Rgb gathered = T.rgb.is_black() ? Rgb() : rgb_total(L);
+  out.rgb = rgb ? rgb_total(L) : Rgb();
   // Spectral factor: gathers everything as a spectrum, the light part in its spectral form.
-  SampledSpectrum converted;
-  if (T.spectral.size() > 0) {
-    scratch_ = SampledSpectrum();
-    if (!L.rgb.is_black()) add_spectrum_from_rgb(L.rgb, scratch_);
-    add_scaled(scratch_, L.spectral, 1.0f);
-    add_scaled(scratch_, L.light_spectral, 1.0f);
-    if (scratch_.size() > 0) spectral_.basis().add_product(converted, scratch_, T.spectral, 1.0f);
+  out.spectrum = SampledSpectrum();
+  if (spectrum) {
+    if (!L.rgb.is_black()) add_spectrum_from_rgb(L.rgb, out.spectrum);
+    add_scaled(out.spectrum, L.spectral, 1.0f);
+    add_scaled(out.spectrum, L.light_spectral, 1.0f);
   }
+}
+
+void HybridFold::apply(const PathFactor& T, const GatheredLight& g, PathRadiance& L) {
+  const Rgb gathered = T.rgb.is_black() ? Rgb() : g.rgb;
+  SampledSpectrum converted;
+  if (T.spectral.size() > 0 && g.spectrum.size() > 0) spectral_.basis().add_product(converted, g.spectrum, T.spectral, 1.0f);
   // Grey factor: scales every part as it is.
   L.rgb = T.rgb * gathered + L.rgb * T.grey;
   scale_spectrum(L.spectral, T.grey);
@@ -108,10 +117,15 @@ void HybridFold::fold_back(const PathVertexRecord* records, int count, PathRadia
 }
 
 void HybridFold::add_through_prefix(const PathRadiance& L, Rgb beta, float grey, Radiance& pixel) {
+  const Rgb rgb_factor = beta - Rgb(grey);
+  add_through_prefix(L, rgb_factor.is_black() ? Rgb() : rgb_total(L), beta, grey, pixel);
+}
+
+void HybridFold::add_through_prefix(const PathRadiance& L, Rgb rgb_total_of_L, Rgb beta, float grey, Radiance& pixel) {
   // The prefix is c (.) RGB(.) + grey * (.): its RGB factors take everything as RGB, the grey
   // product passes each part through to the camera as it is.
   const Rgb rgb_factor = beta - Rgb(grey);
-  if (!rgb_factor.is_black()) pixel.rgb += rgb_factor * rgb_total(L);
+  if (!rgb_factor.is_black()) pixel.rgb += rgb_factor * rgb_total_of_L;
   if (grey != 0.0f) {
     pixel.rgb += (L.rgb + L.shown_rgb) * grey;
     if (L.spectral.size() > 0) pixel.add_spectral(L.spectral, grey);

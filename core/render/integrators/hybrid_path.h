@@ -69,6 +69,13 @@ struct PathVertexRecord {
   PathFactor factor;          // T_k
 };
 
+// What an RGB and a spectral factor gather from a radiance L: the same for every factor applied
+// to one L (the light passes apply each lobe kind's share of one factor to the same light).
+struct GatheredLight {
+  Rgb rgb;                   // RGB(L): every part as RGB, the light part in its RGB form
+  SampledSpectrum spectrum;  // Spec(L): every part as a spectrum, the light part in its spectral form (empty: zero)
+};
+
 // The conversions for one camera sample. The method picks U: the smooth linear basis (the
 // default), the upsampled primaries (linear) or Jakob-Hanika per conversion (not additive: kept
 // only to measure the bias it brings).
@@ -80,9 +87,16 @@ class HybridFold {
   void fold_back(const PathVertexRecord* records, int count, PathRadiance& L);
   // L <- T(L).
   void apply(const PathFactor& factor, PathRadiance& L);
+  // What T(L) gathers of L (rgb / spectrum: only where some factor to apply has an RGB / a
+  // spectral part; else left zero), and L <- T(L) from it: apply(T, L) is gather() then this,
+  // bit for bit.
+  void gather(const PathRadiance& L, bool rgb, bool spectrum, GatheredLight& out);
+  void apply(const PathFactor& factor, const GatheredLight& gathered, PathRadiance& L);
   // The camera side of a recorded path: a forward prefix of RGB and grey factors with total
   // throughput beta (RGB) of which `grey` is the all-grey product. Adds the pixel's parts.
   void add_through_prefix(const PathRadiance& L, Rgb beta, float grey, Radiance& pixel);
+  // The same with RGB(L) = rgb_total(L) given (one L through several prefixes).
+  void add_through_prefix(const PathRadiance& L, Rgb rgb_total_of_L, Rgb beta, float grey, Radiance& pixel);
   // RGB of every part (what an RGB factor gathers).
   Rgb rgb_total(const PathRadiance& L) const;
   // U(rgb) added to out (empty: starts at zero).
@@ -91,7 +105,7 @@ class HybridFold {
  private:
   SpectralSample& spectral_;
   RgbToSpectrumMethod method_;
-  SampledSpectrum scratch_;
+  GatheredLight scratch_;
 };
 
 }  // namespace morpho

@@ -114,10 +114,7 @@ void LightPassAccounting::add(PathState& path, const PathRadiance& C, int clamp_
     return;
   }
   if (!path.recording) {
-    for (int k = 0; k < kLobeKindCount; ++k) {
-      if (carries_nothing(kind_beta_[k], kind_grey_[k])) continue;
-      if (Radiance* r = passes.slot(light_pass(k, direct))) path.fold.add_through_prefix(C, kind_beta_[k], kind_grey_[k], *r);
-    }
+    add_through_kinds(path, C, direct, kind_beta_, kind_grey_);
     return;
   }
   // Recorded light reaches the passes when the path is folded back (add_recorded); only a path
@@ -175,12 +172,7 @@ void LightPassAccounting::add_recorded(PathState& path, const PathRadiance& fold
   if (!split_kinds_) return;
   PassContributions& passes = *passes_;
   if (!recorded_from_camera_) {  // all of it scattered more than once
-    for (int k = 0; k < kLobeKindCount; ++k) {
-      if (carries_nothing(record_kind_beta_[k], record_kind_grey_[k])) continue;
-      if (Radiance* r = passes.slot(light_pass(k, false))) {
-        path.fold.add_through_prefix(folded, record_kind_beta_[k], record_kind_grey_[k], *r);
-      }
-    }
+    add_through_kinds(path, folded, false, record_kind_beta_, record_kind_grey_);
     return;
   }
   if (path.n_records < 2) return;  // nothing reached the camera's hit along its BSDF ray
@@ -193,18 +185,43 @@ void LightPassAccounting::add_recorded(PathState& path, const PathRadiance& fold
     path.fold.fold_back(after_camera, count, L);
     for (int j = 0; j < vertex1_records_; ++j) std::swap(after_camera[j].contribution, vertex1_light[size_t(j)]);
   };
-  PathRadiance direct, indirect;
-  fold_with(*direct_, vertex1_records_, direct);
-  fold_with(*indirect_, path.n_records - 1, indirect);
+  PathRadiance light;
+  // Each kind's share of the camera hit's factor T_0 gathers the same light: converted once.
+  bool any_rgb = false, any_spectral = false;
   for (int k = 0; k < kLobeKindCount; ++k) {
-    if (!(split_kinds_ & (1u << k)) || carries_nothing(first_factor_[k])) continue;
-    for (const bool is_direct : {true, false}) {
+    if (!(split_kinds_ & (1u << k))) continue;
+    any_rgb |= !first_factor_[k].rgb.is_black();
+    any_spectral |= first_factor_[k].spectral.size() > 0;
+  }
+  for (const bool is_direct : {true, false}) {
+    if (is_direct) fold_with(*direct_, vertex1_records_, light);
+    else fold_with(*indirect_, path.n_records - 1, light);
+    path.fold.gather(light, any_rgb, any_spectral, gathered_);
+    for (int k = 0; k < kLobeKindCount; ++k) {
+      if (!(split_kinds_ & (1u << k)) || carries_nothing(first_factor_[k])) continue;
       Radiance* r = passes.slot(light_pass(k, is_direct));
       if (!r) continue;
-      PathRadiance L = is_direct ? direct : indirect;
-      path.fold.apply(first_factor_[k], L);
+      PathRadiance L = light;
+      path.fold.apply(first_factor_[k], gathered_, L);
       path.fold.add_through_prefix(L, path.record_beta, path.record_grey, *r);
     }
+  }
+}
+
+void LightPassAccounting::add_through_kinds(PathState& path, const PathRadiance& L, bool direct, const Rgb (&beta)[kLobeKindCount],
+                                            const float (&grey)[kLobeKindCount]) {
+  // RGB(L), which every kind's RGB prefix takes: converted once.
+  Rgb total;
+  bool have_total = false;
+  for (int k = 0; k < kLobeKindCount; ++k) {
+    if (carries_nothing(beta[k], grey[k])) continue;
+    Radiance* r = passes_->slot(light_pass(k, direct));
+    if (!r) continue;
+    if (!have_total && !(beta[k] - Rgb(grey[k])).is_black()) {
+      total = path.fold.rgb_total(L);
+      have_total = true;
+    }
+    path.fold.add_through_prefix(L, total, beta[k], grey[k], *r);
   }
 }
 

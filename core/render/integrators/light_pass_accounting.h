@@ -60,6 +60,10 @@ class LightPassAccounting {
   void add_recorded(PathState& path, const PathRadiance& folded);
 
  private:
+  // L through each kind's prefix (beta, grey) into that kind's Direct or Indirect pass.
+  void add_through_kinds(PathState& path, const PathRadiance& L, bool direct, const Rgb (&beta)[kLobeKindCount],
+                         const float (&grey)[kLobeKindCount]);
+
   PassContributions* passes_ = nullptr;
   uint8_t split_kinds_ = 0;  // bit k: kind k's Direct or Indirect pass is asked for
   Rgb kind_beta_[kLobeKindCount];
@@ -73,6 +77,7 @@ class LightPassAccounting {
   int vertex1_records_ = 0;
   std::vector<PathRadiance>* direct_ = nullptr;
   std::vector<PathRadiance>* indirect_ = nullptr;
+  GatheredLight gathered_;  // scratch of add_recorded
 };
 
 }  // namespace morpho
