@@ -95,9 +95,14 @@ class PyScene {
 
   uint32_t add_instance(uint32_t mesh, const py::object& matrix, const std::vector<int32_t>& materials, int32_t object_id,
                         const std::string& name, float terminator_offset, const std::string& asset_name,
-                        const py::object& motion) {
+                        const py::object& motion, const py::object& motion_pass) {
     InstanceDesc d;
     d.motion = transforms_from_object(motion, "instance motion");
+    d.motion_pass = transforms_from_object(motion_pass, "instance motion_pass");
+    if (!d.motion_pass.empty() && d.motion_pass.size() != 2) {
+      throw py::value_error("instance motion_pass: expected 2 matrices (the previous and the next frame), got " +
+                            std::to_string(d.motion_pass.size()));
+    }
     d.name = name;
     d.asset_name = asset_name;
     d.terminator_offset = terminator_offset;
@@ -282,9 +287,11 @@ void bind_render(py::module_& m) {
       .def("add_instance", &PyScene::add_instance, py::arg("mesh"), py::arg("matrix"),
            py::arg("materials") = std::vector<int32_t>{}, py::arg("object_id") = 0, py::arg("name") = "",
            py::arg("terminator_offset") = 0.1f, py::arg("asset_name") = "", py::arg("motion") = py::none(),
+           py::arg("motion_pass") = py::none(),
            "Places a mesh with a 4x4 world-from-object matrix; materials maps slots to material ids. name and "
            "asset_name (the top-most parent's name; empty: name) give the Cryptomatte IDs. motion: "
-           "world-from-object matrices at 2..129 times evenly spaced over the shutter (motion blur), or None.")
+           "world-from-object matrices at 2..129 times evenly spaced over the shutter (motion blur), or None. "
+           "motion_pass: world-from-object at the previous and the next frame (the Vector pass), or None.")
       .def("add_material", [](PyScene& s, const py::object& d) { return s.scene().add_material(material_from_dict(d, s.scene())); },
            py::arg("desc"), "Adds a material (a dict with a list of elements); returns its id.")
       .def("add_light", [](PyScene& s, const py::object& d) { s.scene().add_light(light_from_dict(d)); }, py::arg("desc"))

@@ -345,6 +345,10 @@ CameraDesc camera_from_dict(const py::handle& desc) {
 
   // Motion blur: camera keys over the shutter, and the shutter curve.
   c.motion = transforms_from_object(d.get("motion"), "camera: 'motion'");
+  c.motion_pass = transforms_from_object(d.get("motion_pass"), "camera: 'motion_pass'");
+  if (!c.motion_pass.empty() && c.motion_pass.size() != 2) {
+    d.fail("motion_pass", "expected 2 matrices (the previous and the next frame), got " + std::to_string(c.motion_pass.size()));
+  }
   if (d.has("shutter_curve")) {
     try {
       c.shutter_curve = py::cast<std::vector<float>>(d.get("shutter_curve"));

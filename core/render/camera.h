@@ -50,6 +50,8 @@ struct CameraDesc {
   std::vector<Transform> motion;
   // Blender's shutter curve at i / (n - 1) (render.motion_blur_shutter_curve); empty: flat.
   std::vector<float> shutter_curve;
+  // The Vector pass: world_from_camera at the previous and the next frame (2), or empty.
+  std::vector<Transform> motion_pass;
 };
 
 // The camera's uniform sample dimensions for one camera ray (render/camera_sample.h draws them).
@@ -100,6 +102,7 @@ class Camera {
   Vec3 position() const { return desc_.world_from_camera.translation(); }
   Vec3 forward() const { return forward_; }  // unit view axis in world space
   bool orthographic() const { return desc_.projection == Projection::Orthographic; }
+  const CameraDesc& desc() const { return desc_; }
 
   // For shader nodes (Texture Coordinate): camera space as Cycles defines it (+Z forward, +Y up),
   // and normalised device coordinates of the frame (x, y in [0, 1] from the bottom left; Window).

@@ -8,6 +8,17 @@
 namespace morpho {
 namespace {
 
+// a * b for affine row-major transforms (b applied first).
+Transform affine_product(const Transform& a, const Transform& b) {
+  Transform out;
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 4; ++c) {
+      out.m[r][c] = a.m[r][0] * b.m[0][c] + a.m[r][1] * b.m[1][c] + a.m[r][2] * b.m[2][c] + (c == 3 ? a.m[r][3] : 0.0f);
+    }
+  }
+  return out;
+}
+
 float safe_sqrt(float x) { return std::sqrt(std::max(x, 0.0f)); }
 
 // Cycles' ensure_valid_reflection (kernel/closure/bsdf_util.h, 3.x), applied to every BSDF's
@@ -56,11 +67,24 @@ DataPasses::DataPasses(const Scene& scene, const PassSettings& settings) : scene
   centre_needs_ = {has(PassKind::Depth) || has(PassKind::Position), false, false,
                    has(PassKind::ObjectIndex) || has(PassKind::MaterialIndex)};
   sample_needs_ = {has(PassKind::Mist), has(PassKind::Normal), has(PassKind::UV),
-                   has(PassKind::CryptoObject) || has(PassKind::CryptoMaterial) || has(PassKind::CryptoAsset)};
+                   has(PassKind::CryptoObject) || has(PassKind::CryptoMaterial) || has(PassKind::CryptoAsset),
+                   has(PassKind::Vector)};
   const Camera& camera = scene.camera();
   camera_position_ = camera.position();
   camera_forward_ = camera.forward();
   orthographic_ = camera.orthographic();
+  if (sample_needs_.motion) {
+    // Cycles' perspective_pre / _post: the frame's world-to-camera with this frame's projection.
+    CameraDesc frame = camera.desc();
+    frame.motion.clear();
+    frame.shutter_curve.clear();
+    const std::vector<Transform>& keys = camera.desc().motion_pass;
+    camera_moves_ = keys.size() == 2 && camera.desc().projection != Projection::Panoramic;
+    frame.world_from_camera = keys.size() == 2 ? keys[0] : camera.desc().world_from_camera;
+    camera_pre_ = std::make_unique<Camera>(frame);
+    frame.world_from_camera = keys.size() == 2 ? keys[1] : camera.desc().world_from_camera;
+    camera_post_ = std::make_unique<Camera>(frame);
+  }
 
   const std::vector<InstanceDesc>& descs = scene.instance_descs();
   const std::vector<PreparedInstance>& prepared = scene.instances();
@@ -74,6 +98,11 @@ DataPasses::DataPasses(const Scene& scene, const PassSettings& settings) : scene
     data.crypto_asset = cryptomatte_id(asset);
     object_names_.push_back(desc.name);
     asset_names_.push_back(asset);
+    if (desc.motion_pass.size() == 2) {
+      data.pre_from_now = affine_product(desc.motion_pass[0], prepared[i].object_from_world);
+      data.post_from_now = affine_product(desc.motion_pass[1], prepared[i].object_from_world);
+      data.moves = true;
+    }
     any_object_index |= desc.object_id != 0;
     for (const Material* m : prepared[i].slot_materials) {
       data.slots.push_back({cryptomatte_id(m->name), float(m->pass_index), m->has_lobes || m->has_delta});
@@ -89,6 +118,11 @@ DataPasses::DataPasses(const Scene& scene, const PassSettings& settings) : scene
     warnings_.push_back("the Material Index pass is 0 everywhere: every material has Pass Index 0 (Material "
                         "Properties > Settings > Pass Index)");
   }
+}
+
+Vec2 DataPasses::raster(const Camera& camera, Vec3 p) const {
+  const Vec3 ndc = camera.ndc_from_world(p);
+  return {ndc.x * float(camera.width()), ndc.y * float(camera.height())};
 }
 
 PrimaryData DataPasses::evaluate(const Ray& ray, const Hit& hit, bool centre) const {
@@ -141,6 +175,19 @@ PrimaryData DataPasses::evaluate(const Ray& ray, const Hit& hit, bool centre) co
       n = -n;
     }
     d.normal = material.has_bsdf ? normal_with_valid_reflection(ng, i, n) : n;
+  }
+  if (needs.motion && (camera_moves_ || data.moves) && scene_.camera().desc().projection != Projection::Panoramic) {
+    // Perspective and orthographic cameras (Cycles' panoramic branch projects directions: not
+    // written here, the pass stays 0); nothing moving between frames reads 0 without the
+    // projections. The hit point at the ray's time, as Cycles' sd->P.
+    const Vec3 p = ray.origin + ray.direction * hit.t;
+    const Vec2 now = raster(scene_.camera(), p);
+    const Vec2 pre = raster(*camera_pre_, data.pre_from_now.point(p));
+    const Vec2 post = raster(*camera_post_, data.post_from_now.point(p));
+    d.motion[0] = pre.x - now.x;
+    d.motion[1] = pre.y - now.y;
+    d.motion[2] = now.x - post.x;
+    d.motion[3] = now.y - post.y;
   }
   if (needs.uv && inst.mesh->arrays().corner_uvs) {
     const Vec2 uv = inst.mesh->uv(hit.triangle, hit.u, hit.v);

@@ -11,6 +11,9 @@
 //               (ensure_valid_reflection); the plain shading normal for emission-only materials.
 //   UV        - the render UV map (u, v, 1), or 0 without one.
 //   IndexOB / IndexMA - Object > Relations > Pass Index / Material > Settings > Pass Index.
+//   Vector    - primitive_motion_vector (kernel/geom/primitive.h): the hit point carried to the
+//               previous and the next frame by its object's motion and projected by the camera
+//               of that frame, in raster pixels (x right, y up): (pre - now, now - post).
 //   Crypto*   - the Cryptomatte IDs of the object's name, its material's name and its asset's
 //               (top-most parent's) name.
 #pragma once
@@ -18,7 +21,10 @@
 #include <string>
 #include <vector>
 
+#include <memory>
+
 #include "geometry/embree_scene.h"
+#include "render/camera.h"
 #include "render/passes.h"
 #include "render/scene.h"
 
@@ -33,6 +39,7 @@ struct PrimaryData {
   Vec3 uv;  // (u, v, 1) with a UV map
   float object_index = 0.0f, material_index = 0.0f;
   float crypto[3] = {0.0f, 0.0f, 0.0f};  // object, material, asset IDs (0: none)
+  float motion[4] = {0.0f, 0.0f, 0.0f, 0.0f};  // Vector: towards the previous (x, y) and from the next frame
 };
 
 struct CryptomatteManifest {
@@ -63,17 +70,27 @@ class DataPasses {
     bool position = false;  // position, depth and mist
     bool normal = false, uv = false;
     bool ids = false;       // indices and Cryptomatte IDs
+    bool motion = false;    // Vector
   };
   struct InstanceData {
     float crypto_object = 0.0f, crypto_asset = 0.0f;
     std::vector<SlotData> slots;
+    // World space now -> world space at the previous / next frame (Cycles'
+    // OBJECT_PASS_MOTION_PRE / _POST: the frame's world_from_object times object_from_world).
+    Transform pre_from_now, post_from_now;
+    bool moves = false;  // between frames (else its points move only with the camera)
   };
+  // The raster position (pixels, x right, y up from the bottom left) of a world point.
+  Vec2 raster(const Camera& camera, Vec3 p) const;
 
   const Scene& scene_;
   MistSettings mist_;
   Needs centre_needs_, sample_needs_;
   Vec3 camera_position_, camera_forward_;
   bool orthographic_ = false;
+  // The camera at the previous and the next frame (the current one's lens), for Vector.
+  std::unique_ptr<Camera> camera_pre_, camera_post_;
+  bool camera_moves_ = false;
   std::vector<InstanceData> instances_;
   std::vector<std::string> object_names_, material_names_, asset_names_;
   std::vector<std::string> warnings_;

@@ -87,6 +87,7 @@ PassFilm::PassFilm(int width, int height, const PassSettings& settings, const Sp
   }
   requested_ = settings.passes;
   if (needs_samples_) count_.assign(n, 0u);
+  if (by_kind_[int(PassKind::Vector)]) vector_weight_.assign(n, 0u);
 }
 
 CryptomattePixel PassFilm::crypto_pixel(Buffer& b, size_t i) const {
@@ -122,7 +123,10 @@ void PassFilm::add_sample(int x, int y, const PrimaryData& d, const PassContribu
     if (float* uv = base_[int(PassKind::UV)]) {
       for (int c = 0; c < 3; ++c) uv[3 * i + size_t(c)] += d.uv[c];
     }
-    // Vector: a static scene moves by 0 (the motion itself comes with the camera's motion work).
+    if (float* motion = base_[int(PassKind::Vector)]) {
+      for (int c = 0; c < 4; ++c) motion[4 * i + size_t(c)] += d.motion[c];
+      ++vector_weight_[i];  // Cycles' pass_motion_weight: the samples that hit
+    }
     for (int t = 0; t < 3; ++t) {
       float* first = base_[int(kCryptoKinds[t])];
       if (!first) continue;
@@ -195,7 +199,9 @@ std::vector<NamedPass> PassFilm::resolve(bool rows_bottom_up) {
             break;
           case PassRule::Mist: v[0] = std::clamp(1.0f - v[0] * inverse_count(i), 0.0f, 1.0f); break;
           case PassRule::Average: {
-            const float inv = inverse_count(i);
+            // Vector is divided by the samples that hit (Cycles' motion weight), the others by all.
+            const float inv = kind == PassKind::Vector ? (vector_weight_[i] ? 1.0f / float(vector_weight_[i]) : 0.0f)
+                                                       : inverse_count(i);
             for (int c = 0; c < channels; ++c) v[c] *= inv;
             break;
           }

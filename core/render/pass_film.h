@@ -72,6 +72,7 @@ class PassFilm {
   Buffer* by_kind_[kPassKindCount] = {};
   float* base_[kPassKindCount] = {};  // each buffer's first level, for the per-sample writes
   std::vector<uint32_t> count_;  // camera samples per pixel
+  std::vector<uint32_t> vector_weight_;  // camera samples per pixel that hit (Vector)
   // The light passes' sums, all of a pixel's in one block of light_stride_ floats: a camera
   // sample adds to several of them, and one block is a few adjacent cache lines where one
   // buffer per pass was a line in each.

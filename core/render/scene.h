@@ -37,6 +37,9 @@ struct InstanceDesc {
   // Object motion blur: world_from_object at 2..129 times evenly spaced over the shutter (Cycles'
   // motion steps), or empty for an object that does not move.
   std::vector<Transform> motion;
+  // The Vector pass (Cycles' motion pass, with motion blur off): world_from_object at the
+  // previous and the next frame, or empty for an object that does not move between frames.
+  std::vector<Transform> motion_pass;
 };
 
 struct WorldDesc {

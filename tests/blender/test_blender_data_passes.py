@@ -5,6 +5,8 @@ the same Blender (scripts/passes_cases.py) and read back with oiiotool:
   per pixel within 1e-4 (Depth: relative), one sample through the same point of each pixel;
 - the mattes Blender's own Cryptomatte node decodes from Morpho's Crypto passes (objects,
   materials, assets selected by name) overlap Cycles' with IoU >= 0.99;
+- Vector (motion pass) equals Cycles' per pixel within 1e-3 pixels with objects and the camera
+  moving between frames 0, 1 and 2, and with motion blur on as Cycles writes it;
 - the multilayer EXR has Cycles' channels and Cryptomatte metadata, and the manifests' hashes are
   Cycles' own.
 """
@@ -69,6 +71,22 @@ def test_data_pass_equals_cycles_per_pixel(data, name, ids):
         assert np.abs(cycles).max() < TOLERANCE  # a still scene: no motion in either
     else:
         assert np.ptp(cycles.reshape(-1, len(ids)), axis=0).max() > 0.5, f"{name} is flat: the case tests nothing"
+
+
+VECTOR_TOLERANCE = 1e-3  # pixels
+
+
+@pytest.mark.parametrize("case", ["vector", "vector_blur"])
+def test_vector_pass_equals_cycles_with_objects_and_the_camera_moving(cases, case):
+    cycles, morpho = (layer_pass(read_exr_channels(cases / f"{case}_{engine}.exr"), "Vector", "XYZW")
+                      for engine in ("cycles", "morpho"))
+    if case == "vector":
+        # The case moves things by pixels, differently towards the previous and the next frame.
+        assert np.abs(cycles).max() > 1.0 and np.abs(cycles[..., :2] - cycles[..., 2:]).max() > 0.5
+    errors = np.abs(morpho - cycles).max(axis=-1)
+    bad = np.argwhere(errors > VECTOR_TOLERANCE)
+    assert not len(bad), (f"{case}: {len(bad)} pixels beyond {VECTOR_TOLERANCE} px of Cycles, first (row, col): "
+                          f"{bad[:5].tolist()}, Cycles {cycles[tuple(bad[0])]}, Morpho {morpho[tuple(bad[0])]}")
 
 
 def test_the_check_sees_a_one_pixel_shift_and_a_swapped_index(data):

@@ -75,7 +75,7 @@ def build_scene(core, data, warn=None):
         scene.add_instance(mesh_handles[instance.mesh_key], instance.matrix,
                            materials=slots, object_id=instance.object_id, name=instance.name,
                            terminator_offset=instance.terminator_offset, asset_name=instance.asset_name,
-                           motion=instance.motion)
+                           motion=instance.motion, motion_pass=instance.motion_pass)
     for index, light in enumerate(data.lights):
         what = f"Light '{light['name']}'" if "name" in light else f"light {index + 1}"
         _without_spectrum(scene.add_light, light, what, warn)

@@ -82,9 +82,13 @@ class _MotionPlan:
     """What the shutter times must record: object matrices per instance key, deformed vertices
     per mesh key, the camera's matrix."""
 
-    def __init__(self, frame, subframe, shutter, position):
+    def __init__(self, frame, subframe, shutter, position, for_vector_pass=False):
         self.frame, self.subframe = frame, subframe
         self.shutter, self.position = shutter, position
+        # Cycles' MOTION_PASS (the Vector pass with motion blur off): a 2-frame "shutter" around
+        # the current frame, 3 keys for every object and the camera (frames -1, 0, +1), no
+        # deformation; the keys go to the Vector pass only, nothing blurs.
+        self.for_vector_pass = for_vector_pass
         self.instances = {}   # instance key -> (index in data.instances, relative times)
         self.meshes = {}      # mesh key -> (relative times, object name)
         self.camera_times = [0.0]
@@ -159,7 +163,7 @@ class _SceneExporter:
         if mesh_key is None:
             return
         if self.plan is not None:
-            keys, deform = _motion_keys(instance)
+            keys, deform = (3, False) if self.plan.for_vector_pass else _motion_keys(instance)
             if keys:
                 times = motion.relative_times(keys)
                 self.plan.instances[_instance_key(instance)] = (len(self.data.instances), times)
@@ -222,7 +226,7 @@ class _SceneExporter:
         self.warnings.extend(camera.camera_warnings(cam.name, data, render))
         if self.plan is not None:
             use, steps, _ = _cycles_object(cam)
-            self.plan.camera_times = motion.relative_times(motion.motion_keys(use, steps))
+            self.plan.camera_times = motion.relative_times(3 if self.plan.for_vector_pass else motion.motion_keys(use, steps))
 
     def record_motion_time(self, depsgraph, camera_object, relative_time, should_stop):
         """At one shutter time (Blender already moved there): the matrices and deformed vertices
@@ -267,8 +271,12 @@ class _SceneExporter:
         for key, (index, times) in plan.instances.items():
             instance = self.data.instances[index]
             if all((key, t) in plan.matrices for t in times if t != 0.0):
-                instance.motion = motion.stacked_keys(instance.matrix, {t: plan.matrices[(key, t)] for t in times
-                                                                        if t != 0.0}, times)
+                keys = motion.stacked_keys(instance.matrix, {t: plan.matrices[(key, t)] for t in times if t != 0.0},
+                                           times)
+                if plan.for_vector_pass:
+                    instance.motion_pass = None if keys is None else keys[[0, -1]]
+                else:
+                    instance.motion = keys
         for mesh_key, (times, _) in plan.meshes.items():
             if mesh_key in plan.topology:
                 self.warnings.add(plan.topology[mesh_key])
@@ -280,7 +288,8 @@ class _SceneExporter:
         if len(plan.camera_times) > 1 and all(t in plan.camera_matrices for t in plan.camera_times if t != 0.0):
             keys = motion.stacked_keys(self.data.camera["matrix"], plan.camera_matrices, plan.camera_times)
             if keys is not None:
-                self.data.camera["motion"] = keys
+                self.data.camera["motion_pass" if plan.for_vector_pass else "motion"] = \
+                    keys[[0, -1]] if plan.for_vector_pass else keys
 
 
 def _focus_target(camera_data, depsgraph):
@@ -354,22 +363,28 @@ def export_scene(depsgraph, camera_object, should_stop=None, blend_path="", laye
                               "rendering without it")
         blur = False
     exporter.scene = scene
+    # The Vector pass with motion blur off: frames -1 and +1 as Cycles' motion pass reads them
+    # (with motion blur on Cycles 3.4.1 writes a Vector pass of zeros, and so does Morpho).
+    vector_pass = not blur and frame_set is not None and bool(getattr(depsgraph.view_layer, "use_pass_vector", False))
     if blur:
         exporter.plan = _MotionPlan(frame, subframe, shutter, position)
+    elif vector_pass:
+        exporter.plan = _MotionPlan(frame, subframe, 2.0, "CENTER", for_vector_pass=True)
+    moving = blur or vector_pass
     try:
         if blur and position != "CENTER":
             frame_set(*exporter.plan.frame_of(0.0))  # the shutter's middle, as Cycles syncs it
         exporter.add_camera(depsgraph, camera_object, scene.render)
         _walk(exporter, depsgraph, should_stop)
         exporter.add_world(scene.world)
-        if blur:
+        if moving:
             for relative_time in exporter.plan.times():
                 frame_set(*exporter.plan.frame_of(relative_time))
                 exporter.record_motion_time(depsgraph, camera_object, relative_time, should_stop)
     finally:
-        if blur:
+        if moving:
             frame_set(frame, subframe)
-    if blur:
+    if moving:
         exporter.finish_motion()
         if curve is not None:
             exporter.data.camera["shutter_curve"] = curve

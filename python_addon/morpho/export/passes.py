@@ -124,9 +124,11 @@ def pass_settings(view_layer, world, scene=None):
     elif light:
         warnings.append(f"view layer '{view_layer.name}': the light passes ({', '.join(light)}) are written "
                         "by the Path Tracing integrator only (Render > Light Paths > Integrator)")
-    if _on(view_layer, "use_pass_vector"):
-        warnings.append(f"view layer '{view_layer.name}': the Vector pass holds zero motion (Morpho does "
-                        "not export motion yet): exact only for a still scene and camera")
+    render = getattr(scene, "render", None)
+    if _on(view_layer, "use_pass_vector") and bool(getattr(render, "use_motion_blur", False)):
+        # Measured in Blender 3.4.1: Cycles writes a Vector pass of zeros with motion blur on.
+        warnings.append(f"view layer '{view_layer.name}': the Vector pass is empty with Motion Blur on, as in "
+                        "Cycles (turn Motion Blur off for motion vectors)")
     cycles = getattr(view_layer, "cycles", None)
     if cycles is not None and getattr(cycles, "denoising_store_passes", False):
         warnings.append(f"view layer '{view_layer.name}': Morpho does not write the Denoising Data passes")

@@ -41,6 +41,7 @@ class InstanceData:
     asset_name: str = ""                     # top-most parent's name: Cryptomatte Asset ("" = name)
     terminator_offset: float = 0.1           # Blender's Shadow Terminator Geometry Offset
     motion: Optional[np.ndarray] = None      # float64 (keys, 4, 4) over the shutter; None: static
+    motion_pass: Optional[np.ndarray] = None  # float64 (2, 4, 4) at the previous and next frame (Vector)
 
 
 @dataclass

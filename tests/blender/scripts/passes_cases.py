@@ -3,6 +3,10 @@ Cryptomatte passes, written as multilayer EXRs into <out>:
 
 - data_<engine>.exr: one sample (Cycles' first sample and Morpho's centre ray land on the same
   point), every data pass and Cryptomatte on;
+- vector_<engine>.exr: one sample, the same scene animated (the Sphere and its Moon move
+  unevenly, the Cube turns, the camera dollies; keys at frames 0, 1, 2, rendered at frame 1),
+  the Vector pass with motion blur off (Cycles' motion pass: frames 0 and 2); and
+  vector_blur_<engine>.exr with motion blur on;
 - mattes_<engine>.exr: 16 samples, the mattes that Blender's own Cryptomatte node decodes from
   the render's Crypto passes (one node per object, material and asset name), through a File
   Output node.
@@ -86,6 +90,20 @@ def build(scene):
             "Blue": blue.name, "Orange": orange.name}
 
 
+def animate(scene, names):
+    """Keys at frames 0, 1, 2 (frame 1 renders): uneven motion, so previous and next differ."""
+    sphere, cube, camera = bpy.data.objects[names["Sphere"]], bpy.data.objects[names["Cube"]], scene.camera
+    keys = {sphere: ("location", [(0.6, -0.3, 0.8), (0.9, -0.1, 0.8), (1.5, 0.1, 1.0)]),
+            cube: ("rotation_euler", [(0.0, 0.0, math.radians(20)), (0.0, 0.0, math.radians(30)),
+                                      (math.radians(8), 0.0, math.radians(45))]),
+            camera: ("location", [(0.3, -6.3, 3.1), tuple(camera.location), (0.9, -5.6, 3.4)])}
+    for obj, (path, values) in keys.items():
+        for frame, value in enumerate(values):
+            setattr(obj, path, value)
+            obj.keyframe_insert(path, frame=frame)
+    scene.frame_set(1)
+
+
 def configure(scene, engine, samples):
     if engine == "cycles":
         kit.configure_cycles(scene, samples=samples, max_bounces=0)
@@ -148,6 +166,14 @@ def main():
         configure(scene, engine, 1)
         print(f"@@case data {engine}", flush=True)
         results[f"data_{engine}"] = render_multilayer(scene, os.path.join(out_dir, f"data_{engine}.exr"))
+        moving = kit.new_scene(f"vector_{engine}", *SIZE)
+        animate(moving, build(moving))
+        configure(moving, engine, 1)
+        for blur in (False, True):
+            moving.render.use_motion_blur = blur
+            name = "vector_blur" if blur else "vector"
+            print(f"@@case {name} {engine}", flush=True)
+            results[f"{name}_{engine}"] = render_multilayer(moving, os.path.join(out_dir, f"{name}_{engine}.exr"))
         configure(scene, engine, MATTE_SAMPLES)
         add_matte_nodes(scene, out_dir, engine, names)
         print(f"@@case mattes {engine}", flush=True)
