@@ -89,7 +89,7 @@ def build_scene(core, data, warn=None):
             scene.add_instance(mesh_handles[instance.mesh_key], instance.matrix,
                                materials=slots, object_id=instance.object_id, name=instance.name,
                                terminator_offset=instance.terminator_offset, asset_name=instance.asset_name,
-                               motion=motion)
+                               motion=motion, motion_pass=instance.motion_pass)
         try:
             add(instance.motion)
         except ValueError as error:
