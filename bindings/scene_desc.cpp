@@ -145,6 +145,18 @@ Element element_from_dict(const py::handle& obj, Scene& scene, const std::string
   const float weight = d.get_float("weight", 1.0f);
   if (weight < 0.0f) d.fail("weight", "must not be negative");
   if (type == "diffuse") return DiffuseElement{tint_from_dict(d, scene, Rgb(0.8f), weight, false)};
+  if (type == "principled_diffuse") {
+    // The Principled BSDF's Burley diffuse; "roughness" is Blender's (not squared).
+    DiffuseElement e{tint_from_dict(d, scene, Rgb(0.8f), weight, false), DiffuseModel::PrincipledBurley};
+    e.roughness = clamp(d.get_float("roughness", 0.5f), 0.0f, 1.0f);
+    return e;
+  }
+  if (type == "sheen") return SheenElement{tint_from_dict(d, scene, Rgb(1.0f), weight, false)};
+  if (type == "clearcoat") {
+    // The Principled BSDF's clearcoat: weight = 0.25 * Clearcoat, "roughness" = Clearcoat Roughness.
+    return ClearcoatElement{tint_from_dict(d, scene, Rgb(1.0f), weight, false), roughness_alpha(d, 0.03f)};
+  }
+  if (type == "translucent") return TranslucentElement{tint_from_dict(d, scene, Rgb(0.8f), weight, false)};
   if (type == "spectral_diffuse") {
     if (!d.has("reflectance")) d.fail("reflectance", "is required (a spectrum)");
     py::dict with_spectrum;
@@ -160,7 +172,13 @@ Element element_from_dict(const py::handle& obj, Scene& scene, const std::string
   }
   if (type == "glass") {
     // Blender's Glass BSDF: roughness 0 (the default) is smooth; rough glass is GGX (alpha = r^2).
-    return GlassElement{tint_from_dict(d, scene, Rgb(1.0f), weight, false), positive_ior(d, 1.45f), -1, roughness_alpha(d, 0.0f)};
+    GlassElement glass{tint_from_dict(d, scene, Rgb(1.0f), weight, false), positive_ior(d, 1.45f), -1, roughness_alpha(d, 0.0f)};
+    // The Principled BSDF's transmission: its refraction has a roughness of its own (Cycles 3.4).
+    if (d.has("refraction_roughness")) {
+      const float r = clamp(d.get_float("refraction_roughness", 0.0f), 0.0f, 1.0f);
+      glass.refraction_alpha = r * r;
+    }
+    return glass;
   }
   if (type == "spectral_dielectric") {
     // A dispersive dielectric: n(lambda) per wavelength; RGB modes use n at 550 nm.
@@ -186,8 +204,8 @@ Element element_from_dict(const py::handle& obj, Scene& scene, const std::string
     return FilmElement{scene.add_film(std::move(film)), roughness_alpha(d, 0.0f), tint};
   }
   d.fail("type", "is unknown: '" + type +
-                     "' (expected diffuse, glossy, mirror, glass, emission, transparent, thin_film, conductor, spectral_diffuse or "
-                     "spectral_dielectric)");
+                     "' (expected diffuse, principled_diffuse, sheen, clearcoat, translucent, glossy, mirror, glass, emission, transparent, "
+                     "thin_film, conductor, spectral_diffuse or spectral_dielectric)");
 }
 
 }  // namespace

@@ -2,14 +2,19 @@
 target_sources(morpho_core_lib PRIVATE
   bsdf/bsdf.cpp
   bsdf/bsdf_at.cpp
+  bsdf/clearcoat.cpp
   bsdf/dielectric.cpp
   bsdf/dispersive_dielectric.cpp
   bsdf/glossy.cpp
   bsdf/lambert.cpp
   bsdf/lobe_kind.cpp
   bsdf/mirror.cpp
+  bsdf/principled_diffuse.cpp
+  bsdf/principled_glass.cpp
+  bsdf/sheen.cpp
   bsdf/shading_context.cpp
   bsdf/thin_film.cpp
+  bsdf/translucent.cpp
   camera.cpp
   cryptomatte.cpp
   data_passes.cpp
@@ -47,6 +52,7 @@ if(MORPHO_BUILD_TESTS)
     bsdf/bsdf_test.cpp
     bsdf/lobe_kind_test.cpp
     bsdf/lobes_test.cpp
+    bsdf/principled_lobes_test.cpp
     camera_test.cpp
     cryptomatte_test.cpp
     integrator_alloc_test.cpp

@@ -60,7 +60,7 @@ bool is_delta(const Element& element) {
       [](const auto& e) {
         using T = std::decay_t<decltype(e)>;
         if constexpr (std::is_same_v<T, MirrorElement>) return true;
-        else if constexpr (std::is_same_v<T, GlassElement>) return e.alpha < kMinGlossyAlpha;
+        else if constexpr (std::is_same_v<T, GlassElement>) return e.alpha < kMinGlossyAlpha && e.refraction_alpha < kMinGlossyAlpha;
         else if constexpr (std::is_same_v<T, FilmElement>) return e.alpha < kMinGlossyAlpha;
         else return false;
       },

@@ -42,8 +42,27 @@ Rgb rgb_reflectance(const Tint& tint, FresnelModel fresnel, float ior, float cos
 // Fresnel(tint) for one tint value (one wavelength); the caller applies the scale.
 float scalar_reflectance(float tint, FresnelModel fresnel, float ior, float cos_theta);
 
+// Blender's Diffuse BSDF (Lambert) or the Principled BSDF's diffuse (Burley's, with the
+// retro-reflection its roughness brings: render/bsdf/principled_diffuse.h).
+enum class DiffuseModel { Lambert, PrincipledBurley };
 struct DiffuseElement {
   Tint albedo{Rgb(0.8f)};  // Lambert: f = albedo / pi
+  DiffuseModel model = DiffuseModel::Lambert;
+  float roughness = 0.0f;  // PrincipledBurley: Blender's Roughness (not squared)
+};
+// The Principled BSDF's sheen (render/bsdf/sheen.h): tint = sheen x sheen colour x diffuse weight.
+struct SheenElement {
+  Tint tint{Rgb(0.0f)};
+};
+// The Principled BSDF's clearcoat (render/bsdf/clearcoat.h): GTR1, dielectric Fresnel at IOR 1.5;
+// tint.scale = 0.25 * clearcoat, alpha = clearcoat roughness^2.
+struct ClearcoatElement {
+  Tint tint;
+  float alpha = 0.0009f;
+};
+// Blender's Translucent BSDF (render/bsdf/translucent.h): Lambertian transmission.
+struct TranslucentElement {
+  Tint tint{Rgb(0.8f)};
 };
 struct GlossyElement {
   Tint tint;
@@ -61,6 +80,9 @@ struct GlassElement {  // dielectric: Fresnel-weighted reflection plus tinted re
   float ior = 1.45f;
   int dispersion = -1;  // >= 0: index of a refractive-index table n(lambda) (spectral dielectric, smooth)
   float alpha = 0.0f;   // GGX alpha of a rough glass (Blender's Glass BSDF roughness^2); 0 = smooth
+  // >= 0: the Principled BSDF's transmission (render/bsdf/principled_glass.h): `alpha` for the
+  // reflection, this for the refraction ((1 - (1 - Roughness)(1 - Transmission Roughness))^2).
+  float refraction_alpha = -1.0f;
 };
 struct EmissionElement {
   Tint radiance;  // colour * strength; a strength-1 white surface has radiance 1 (Cycles)
@@ -91,7 +113,8 @@ struct FilmElement {
 };
 
 using Element =
-    std::variant<DiffuseElement, GlossyElement, MirrorElement, GlassElement, EmissionElement, FilmElement, TransparentElement>;
+    std::variant<DiffuseElement, GlossyElement, MirrorElement, GlassElement, EmissionElement, FilmElement, TransparentElement,
+                 SheenElement, TranslucentElement, ClearcoatElement>;
 
 // Roughness below this becomes a perfect mirror: GGX with alpha -> 0 is a delta lobe, which a
 // Whitted integrator follows with one reflected ray.

@@ -22,6 +22,7 @@ Tint* tint_of(Element& element) {
 float* alpha_of(Element& element) {
   if (auto* g = std::get_if<GlossyElement>(&element)) return &g->alpha;
   if (auto* f = std::get_if<FilmElement>(&element)) return &f->alpha;
+  if (auto* c = std::get_if<ClearcoatElement>(&element)) return &c->alpha;
   return nullptr;
 }
 
@@ -47,6 +48,10 @@ void apply(Element& element, const InputBinding& b, const float* stack, float au
       break;
     case BoundField::Roughness: {
       const float r = clamp(finite_non_negative(stack[b.slot]), 0.0f, 1.0f);
+      if (auto* d = std::get_if<DiffuseElement>(&element)) {
+        d->roughness = r;  // Burley's roughness is Blender's, not squared
+        break;
+      }
       // Stays a lobe (the element's kind is fixed per material): near-mirrors are very sharp GGX.
       *alpha_of(element) = std::max(r * r, kMinGlossyAlpha);
       break;
@@ -78,10 +83,12 @@ void attach_material_program(Material& material, MaterialProgram inputs) {
     const int width = b.field == BoundField::Color ? 3 : 1;
     if (b.slot < 0 || size_t(b.slot) + size_t(width) > program.slot_count()) throw InputError(what + ": an input binds slot " + std::to_string(b.slot) + " out of range");
     Element& element = material.elements[b.element];
-    if (b.field == BoundField::Roughness && alpha_of(element) == nullptr) {
+    const auto* diffuse = std::get_if<DiffuseElement>(&element);
+    const bool burley = diffuse && diffuse->model == DiffuseModel::PrincipledBurley;
+    if (b.field == BoundField::Roughness && alpha_of(element) == nullptr && !burley) {
       throw InputError(what + ": roughness is bound on an element without roughness");
     }
-    if (b.field == BoundField::Roughness) *alpha_of(element) = std::max(*alpha_of(element), kMinGlossyAlpha);  // keep it a lobe
+    if (b.field == BoundField::Roughness && !burley) *alpha_of(element) = std::max(*alpha_of(element), kMinGlossyAlpha);  // keep it a lobe
     if (varies(b.slot, width)) {
       varying.push_back(b);
       continue;

@@ -45,8 +45,21 @@ void op_principled_v1(const int32_t* a, EvalState& s) {
   s.set(a[16], 0.25f * std::max(s.f(a[8]), 0.0f));
 }
 
+// (base, sheen, sheen tint, metallic, transmission) -> the sheen lobe's colour, Cycles 3.4's
+// sheen closure weight (svm_closure.h): sheen * diffuse weight * lerp(1, base / luminance(base),
+// sheen tint); export/materials.py principled_sheen_color for constant inputs.
+void op_principled_sheen(const int32_t* a, EvalState& s) {
+  const Vec3 base = max(s.v(a[0]), Vec3(0.0f));
+  const float sheen = std::max(s.f(a[1]), 0.0f);
+  const float diffuse_weight = (1.0f - saturatef(s.f(a[3]))) * (1.0f - saturatef(s.f(a[4])));
+  const float lum = luminance(base);
+  const Vec3 hue = lum > 0.0f ? base / lum : Vec3(1.0f);
+  s.set(a[5], mix(Vec3(1.0f), hue, saturatef(s.f(a[2]))) * (sheen * diffuse_weight));
+}
+
 constexpr OpDef kPrincipled{"principled_v1", "vfvffffffVFVFFVFF", op_principled_v1};
-constexpr const OpDef* kOps[] = {&kPrincipled};
+constexpr OpDef kPrincipledSheen{"principled_sheen", "vffffV", op_principled_sheen};
+constexpr const OpDef* kOps[] = {&kPrincipled, &kPrincipledSheen};
 
 }  // namespace
 

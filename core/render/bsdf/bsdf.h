@@ -9,16 +9,23 @@
 
 #include <variant>
 
+#include "render/bsdf/clearcoat.h"
 #include "render/bsdf/dielectric.h"
 #include "render/bsdf/dispersive_dielectric.h"
 #include "render/bsdf/glossy.h"
 #include "render/bsdf/lambert.h"
 #include "render/bsdf/mirror.h"
+#include "render/bsdf/principled_diffuse.h"
+#include "render/bsdf/principled_glass.h"
+#include "render/bsdf/sheen.h"
 #include "render/bsdf/thin_film.h"
+#include "render/bsdf/translucent.h"
 
 namespace morpho {
 
-using Lobe = std::variant<LambertLobe, GlossyLobe, MirrorLobe, DielectricLobe, DispersiveDielectricLobe, ThinFilmLobe>;
+using Lobe = std::variant<LambertLobe, GlossyLobe, MirrorLobe, DielectricLobe, DispersiveDielectricLobe, ThinFilmLobe,
+                         PrincipledDiffuseLobe, SheenLobe, TranslucentLobe, ClearcoatLobe,
+                         PrincipledGlassLobe>;
 
 // A sampled direction of the whole BSDF, in world space.
 struct BsdfSample {

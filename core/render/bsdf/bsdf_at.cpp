@@ -32,7 +32,18 @@ Bsdf bsdf_at(const Material& material, const SurfacePoint& sp, ShadingContext& c
   Bsdf bsdf(sp.ns, sp.ng);
   for (const Element& element : material.elements) {
     std::visit(Overloaded{
-                   [&](const DiffuseElement& e) { bsdf.add(LambertLobe{lobe_tint(e.albedo, ctx)}); },
+                   [&](const DiffuseElement& e) {
+                     if (e.model == DiffuseModel::PrincipledBurley) {
+                       bsdf.add(PrincipledDiffuseLobe{lobe_tint(e.albedo, ctx), e.roughness});
+                     } else {
+                       bsdf.add(LambertLobe{lobe_tint(e.albedo, ctx)});
+                     }
+                   },
+                   [&](const SheenElement& e) { bsdf.add(SheenLobe{lobe_tint(e.tint, ctx)}); },
+                   [&](const TranslucentElement& e) { bsdf.add(TranslucentLobe{lobe_tint(e.tint, ctx)}); },
+                   [&](const ClearcoatElement& e) {
+                     bsdf.add(ClearcoatLobe{lobe_tint(e.tint, ctx), std::clamp(e.alpha, 1e-4f, 0.999f)});
+                   },
                    [&](const GlossyElement& e) {
                      bsdf.add(GlossyLobe{FresnelTint{lobe_tint(e.tint, ctx), e.fresnel, e.ior}, e.alpha});
                    },
@@ -44,6 +55,10 @@ Bsdf bsdf_at(const Material& material, const SurfacePoint& sp, ShadingContext& c
                      if (dispersive) {
                        const RefractiveIndex& index = spectral->scene().dispersions()[size_t(e.dispersion)];
                        bsdf.add(DispersiveDielectricLobe{lobe_tint(e.tint, ctx), &index, sp.front});
+                     } else if (e.refraction_alpha >= kMinGlossyAlpha || (e.refraction_alpha >= 0.0f && e.alpha >= kMinGlossyAlpha)) {
+                       // Principled transmission with its own refraction roughness (Cycles 3.4).
+                       bsdf.add(PrincipledGlassLobe{lobe_tint(e.tint, ctx), sp.front ? e.ior : 1.0f / e.ior,
+                                                    std::max(e.alpha, kMinGlossyAlpha), std::max(e.refraction_alpha, kMinGlossyAlpha)});
                      } else {
                        bsdf.add(DielectricLobe{lobe_tint(e.tint, ctx), sp.front ? e.ior : 1.0f / e.ior, e.alpha});
                      }

@@ -16,10 +16,19 @@ void add_lobe_colors(const Lobe& lobe, Vec3 wo, ShadingContext& ctx, BsdfValue (
   std::visit(
       [&](const auto& l) {
         using L = std::decay_t<decltype(l)>;
-        if constexpr (std::is_same_v<L, LambertLobe>) {
+        if constexpr (std::is_same_v<L, LambertLobe> || std::is_same_v<L, PrincipledDiffuseLobe>) {
           l.albedo.add_to(of(colors, LobeKind::Diffuse), 1.0f);
+        } else if constexpr (std::is_same_v<L, SheenLobe> || std::is_same_v<L, TranslucentLobe>) {
+          l.tint.add_to(of(colors, LobeKind::Diffuse), 1.0f);  // Cycles: the closure weight
         } else if constexpr (std::is_same_v<L, GlossyLobe> || std::is_same_v<L, MirrorLobe>) {
           l.color.add_to(of(colors, LobeKind::Glossy), cos_o, 1.0f);
+        } else if constexpr (std::is_same_v<L, ClearcoatLobe>) {
+          // Cycles' closure colour: its weight times the Fresnel at cos_o (reflection_color).
+          l.weight.add_to(of(colors, LobeKind::Glossy), fresnel_dielectric(cos_o, kClearcoatIor));
+        } else if constexpr (std::is_same_v<L, PrincipledGlassLobe>) {
+          const float fr = fresnel_dielectric(cos_o, l.eta);
+          of(colors, LobeKind::Glossy).add_grey(fr * l.transmission.scale);
+          l.transmission.add_to(of(colors, LobeKind::Transmission), 1.0f - fr);
         } else if constexpr (std::is_same_v<L, DielectricLobe>) {
           const float fr = fresnel_dielectric(cos_o, l.eta);
           of(colors, LobeKind::Glossy).add_grey(fr * l.transmission.scale);

@@ -1,0 +1,50 @@
+#include "render/bsdf/clearcoat.h"
+
+#include "optics/fresnel.h"
+#include "render/bsdf/microfacet.h"
+
+namespace morpho {
+
+float ClearcoatLobe::shape(Vec3 wo, Vec3 wi) const {
+  if (wo.z <= 0.0f || wi.z <= 0.0f) return 0.0f;
+  const Vec3 h = normalize(wo + wi);
+  const float g = ggx_g1(wo.z, kClearcoatMaskingAlpha) * ggx_g1(wi.z, kClearcoatMaskingAlpha);
+  return fresnel_dielectric(dot(wi, h), kClearcoatIor) * gtr1_d(h.z, alpha) * g / (4.0f * wo.z);
+}
+
+void ClearcoatLobe::eval(Vec3 wo, Vec3 wi, ShadingContext& ctx, BsdfValue& f_cos) const {
+  const float s = shape(wo, wi);
+  if (s > 0.0f) weight.add_to(f_cos, s);
+}
+
+float ClearcoatLobe::pdf(Vec3 wo, Vec3 wi) const {
+  if (wo.z <= 0.0f || wi.z <= 0.0f) return 0.0f;
+  const Vec3 h = normalize(wo + wi);
+  const float wo_h = dot(wo, h);
+  return wo_h > 0.0f ? gtr1_d(h.z, alpha) * h.z / (4.0f * wo_h) : 0.0f;
+}
+
+bool ClearcoatLobe::sample(Vec3 wo, float uc, Vec2 u, ShadingContext& ctx, LobeSample& s, BsdfValue& f_cos) const {
+  if (wo.z <= 0.0f) return false;
+  const float a2 = alpha * alpha;
+  const float cos2 = std::clamp((1.0f - std::pow(a2, 1.0f - u.x)) / (1.0f - a2), 0.0f, 1.0f);
+  const float cos_t = std::sqrt(cos2), sin_t = std::sqrt(std::max(0.0f, 1.0f - cos2));
+  const float phi = kTwoPi * u.y;
+  const Vec3 h(sin_t * std::cos(phi), sin_t * std::sin(phi), cos_t);
+  if (dot(wo, h) <= 0.0f) return false;
+  s.wi = reflect(wo, h);
+  if (s.wi.z <= 0.0f) return false;
+  s.pdf = pdf(wo, s.wi);
+  s.flags = kFlags;
+  if (!(s.pdf > 0.0f)) return false;
+  eval(wo, s.wi, ctx, f_cos);
+  return true;
+}
+
+float ClearcoatLobe::sample_weight(Vec3 wo, ShadingContext& ctx) const {
+  // Cycles' selection weight: the closure weight, which holds clearcoat but not the 0.25 (that
+  // sits in its Fresnel term), so a sharp coat reflecting the world gets its share of samples.
+  return 4.0f * weight.average();
+}
+
+}  // namespace morpho
