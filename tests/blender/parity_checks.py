@@ -4,7 +4,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 LIGHT_CASES = ["sun", "point", "spot", "area_square", "area_rectangle", "area_disk", "area_ellipse",
-               "world", "sun_textured", "sun_alpha", "hdr_world"]
+               "world", "sun_textured", "sun_alpha", "hdr_world", "sun_principled_diffuse",
+               "sun_principled_clearcoat", "world_principled_sheen"]
 SILHOUETTE_CASES = ["persp_auto_wide", "persp_auto_tall", "persp_horizontal_tall",
                     "persp_vertical_wide", "persp_shift", "persp_clipped", "ortho_auto_wide",
                     "ortho_vertical_tall", "ortho_horizontal_shift"]

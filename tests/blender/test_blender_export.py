@@ -115,7 +115,7 @@ def test_materials_from_nodes_viewport_colour_and_missing(cases):
     result = case(cases, "materials")
     materials = result["materials"]
     principled = [e["type"] for e in materials["DefaultPrincipled"]["elements"]]
-    assert principled == ["diffuse", "glossy"]
+    assert principled == ["principled_diffuse", "glossy"]
     assert materials["NoNodes"]["elements"] == [
         {"type": "diffuse", "color": pytest.approx([0.1, 0.2, 0.3]), "weight": 1.0}]
     by_name = {i["name"]: i for i in result["instances"]}

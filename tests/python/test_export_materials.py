@@ -12,7 +12,7 @@ from morpho.export.materials import material_from_graph, principled_specular_f0 
 PRINCIPLED_DEFAULTS = {
     "Base Color": (0.8, 0.8, 0.8, 1.0), "Subsurface": 0.0, "Subsurface Color": (0.8, 0.8, 0.8, 1.0),
     "Metallic": 0.0, "Specular": 0.5, "Specular Tint": 0.0, "Roughness": 0.5, "Anisotropic": 0.0,
-    "Sheen": 0.0, "Clearcoat": 0.0, "Clearcoat Roughness": 0.03, "IOR": 1.45, "Transmission": 0.0,
+    "Sheen": 0.0, "Sheen Tint": 0.5, "Clearcoat": 0.0, "Clearcoat Roughness": 0.03, "IOR": 1.45, "Transmission": 0.0,
     "Transmission Roughness": 0.0, "Emission": (0.0, 0.0, 0.0, 1.0), "Emission Strength": 1.0,
     "Alpha": 1.0, "Normal": (0.0, 0.0, 0.0), "Clearcoat Normal": (0.0, 0.0, 0.0),
     "Tangent": (0.0, 0.0, 0.0),
@@ -23,6 +23,7 @@ DEFAULTS = {
     "BSDF_GLOSSY": {"Color": (0.8, 0.8, 0.8, 1.0), "Roughness": 0.5, "Normal": (0, 0, 0)},
     "BSDF_GLASS": {"Color": (1.0, 1.0, 1.0, 1.0), "Roughness": 0.0, "IOR": 1.45, "Normal": (0, 0, 0)},
     "EMISSION": {"Color": (1.0, 1.0, 1.0, 1.0), "Strength": 1.0},
+    "BSDF_TRANSLUCENT": {"Color": (0.8, 0.8, 0.8, 1.0), "Normal": (0, 0, 0)},
     "MIX_SHADER": {"Fac": 0.5, "Shader": None, "Shader_001": None},
     "ADD_SHADER": {"Shader": None, "Shader_001": None},
     "OUTPUT_MATERIAL": {"Surface": None},
@@ -66,7 +67,9 @@ def test_default_principled_is_diffuse_plus_dielectric_specular():
     elements, warnings = elements_of(graph_with("P", P=make_node("BSDF_PRINCIPLED")))
     assert warnings == []
     diffuse, glossy = elements
-    assert diffuse == {"type": "diffuse", "color": pytest.approx([0.8] * 3), "weight": 1.0}
+    # Burley's diffuse (Cycles 3.4's principled diffuse) with the Principled roughness.
+    assert diffuse == {"type": "principled_diffuse", "color": pytest.approx([0.8] * 3), "weight": 1.0,
+                       "roughness": pytest.approx(0.5)}
     assert glossy["type"] == "glossy" and glossy["fresnel"] == "schlick"
     assert glossy["color"] == pytest.approx([0.04] * 3)  # F0 = 0.08 * specular(0.5)
     assert glossy["roughness"] == pytest.approx(0.5)
@@ -100,7 +103,7 @@ def test_transmission_splits_into_glass_and_weighted_specular():
     elements, warnings = elements_of(graph_with("P", P=node))
     by_type = {e["type"]: e for e in elements}
     glass_weight = 0.75 * (1 - 0.2)
-    assert by_type["diffuse"]["weight"] == pytest.approx((1 - 0.2) * (1 - 0.75))
+    assert by_type["principled_diffuse"]["weight"] == pytest.approx((1 - 0.2) * (1 - 0.75))
     assert by_type["glass"]["weight"] == pytest.approx(glass_weight)
     assert by_type["glass"]["ior"] == pytest.approx(1.5)
     assert by_type["glass"]["color"] == pytest.approx([1.0, 0.9, 0.8])
@@ -108,18 +111,26 @@ def test_transmission_splits_into_glass_and_weighted_specular():
     assert warnings == []
 
 
-def test_rough_transmission_warns():
-    node = make_node("BSDF_PRINCIPLED", {"Transmission": 1.0, "Roughness": 0.3})
-    _, warnings = elements_of(graph_with("P", P=node))
-    assert any("rough transmission" in w for w in warnings)
+def test_rough_transmission_has_cycles_refraction_roughness():
+    """Cycles 3.4: reflection at Roughness, refraction at 1 - (1 - Roughness)(1 - Transmission
+    Roughness); no warning any more."""
+    node = make_node("BSDF_PRINCIPLED", {"Transmission": 1.0, "Roughness": 0.3, "Transmission Roughness": 0.5})
+    elements, warnings = elements_of(graph_with("P", P=node))
+    assert warnings == []
+    glass = next(e for e in elements if e["type"] == "glass")
+    assert glass["roughness"] == pytest.approx(0.3)
+    assert glass["refraction_roughness"] == pytest.approx(1 - 0.7 * 0.5)
+    smooth = make_node("BSDF_PRINCIPLED", {"Transmission": 1.0, "Roughness": 0.0})
+    glass = next(e for e in elements_of(graph_with("P", P=smooth))[0] if e["type"] == "glass")
+    assert "roughness" not in glass and "refraction_roughness" not in glass
 
 
 def test_clearcoat_and_emission():
     node = make_node("BSDF_PRINCIPLED", {"Clearcoat": 0.8, "Clearcoat Roughness": 0.1,
                                          "Emission": (1.0, 0.5, 0.0, 1.0), "Emission Strength": 3.0})
     elements, _ = elements_of(graph_with("P", P=node))
-    coat = [e for e in elements if e["type"] == "glossy"][1]
-    assert coat["color"] == pytest.approx([0.04] * 3) and coat["weight"] == pytest.approx(0.2)
+    coat = next(e for e in elements if e["type"] == "clearcoat")   # Cycles 3.4's GTR1 coat
+    assert coat["weight"] == pytest.approx(0.2) and "color" not in coat
     assert coat["roughness"] == pytest.approx(0.1)
     emission = [e for e in elements if e["type"] == "emission"][0]
     assert emission["color"] == pytest.approx([1.0, 0.5, 0.0]) and emission["strength"] == 3.0
@@ -145,6 +156,8 @@ def test_basic_bsdf_nodes():
               {"type": "glass", "color": [1.0] * 3, "ior": 1.33}),
         "E": (make_node("EMISSION", {"Strength": 5.0}),
               {"type": "emission", "color": [1.0] * 3, "strength": 5.0}),
+        "T": (make_node("BSDF_TRANSLUCENT", {"Color": (0.3, 0.6, 0.2, 1.0)}),
+              {"type": "translucent", "color": [0.3, 0.6, 0.2]}),
     }
     for name, (node, expected) in cases.items():
         elements, warnings = elements_of(graph_with(name, **{name: node}))
@@ -152,6 +165,24 @@ def test_basic_bsdf_nodes():
         assert len(elements) == 1
         for key, value in expected.items():
             assert elements[0][key] == pytest.approx(value), (name, key)
+
+
+def test_principled_sheen_is_cycles_sheen_closure():
+    """Cycles 3.4 (svm_closure.h): sheen weight = sheen · (1 - metallic)(1 - transmission) ·
+    lerp(1, base / luminance(base), sheen tint); no warning any more."""
+    base = (0.6, 0.3, 0.1)
+    node = make_node("BSDF_PRINCIPLED", {"Base Color": (*base, 1.0), "Sheen": 0.8, "Sheen Tint": 1.0,
+                                         "Metallic": 0.25, "Roughness": 0.7})
+    elements, warnings = elements_of(graph_with("P", P=node))
+    assert warnings == []
+    by_type = {e["type"]: e for e in elements}
+    luminance = 0.2126 * base[0] + 0.7152 * base[1] + 0.0722 * base[2]
+    assert by_type["sheen"]["color"] == pytest.approx([0.8 * 0.75 * c / luminance for c in base])
+    assert by_type["principled_diffuse"]["roughness"] == pytest.approx(0.7)
+    untinted = make_node("BSDF_PRINCIPLED", {"Sheen": 0.5, "Sheen Tint": 0.0})
+    elements, _ = elements_of(graph_with("P", P=untinted))
+    assert next(e for e in elements if e["type"] == "sheen")["color"] == pytest.approx([0.5] * 3)
+    assert "sheen" not in [e["type"] for e in elements_of(graph_with("P", P=make_node("BSDF_PRINCIPLED")))[0]]
 
 
 def test_mix_and_add_shaders_scale_the_elements():

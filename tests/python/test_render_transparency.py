@@ -131,5 +131,5 @@ def test_constant_principled_alpha_splits_into_weights():
     assert warnings == [] and "program" not in desc
     by_type = {e["type"]: e for e in desc["elements"]}
     assert by_type["transparent"]["weight"] == pytest.approx(0.75)
-    assert by_type["diffuse"]["weight"] == pytest.approx(0.25)   # (1 - metallic)(1 - transmission) * alpha
+    assert by_type["principled_diffuse"]["weight"] == pytest.approx(0.25)   # (1 - metallic)(1 - transmission) * alpha
     assert by_type["glossy"]["weight"] == pytest.approx(0.25)

@@ -193,14 +193,16 @@ def test_linked_mix_factor_gives_both_shaders_per_hit_weights():
 
 
 def test_principled_operation_matches_the_constant_formulas():
-    """principled_v1 (core) and principled_elements (add-on) are one mapping in two places."""
+    """principled_v1 and principled_sheen (core) and principled_elements (add-on) are one mapping
+    in two places."""
     rng = np.random.default_rng(4)
     for _ in range(20):
         params = dict(materials_defaults())
         params.update({"Base Color": tuple(rng.uniform(0, 1, 3)) + (1.0,), "Metallic": rng.uniform(0, 1),
                        "Specular": rng.uniform(0, 1), "Specular Tint": rng.uniform(0, 1),
                        "Roughness": rng.uniform(0, 1), "Transmission": rng.uniform(0, 1),
-                       "Subsurface": rng.uniform(0, 1), "Clearcoat": rng.uniform(0, 1)})
+                       "Subsurface": rng.uniform(0, 1), "Clearcoat": rng.uniform(0, 1),
+                       "Sheen": rng.uniform(0, 1), "Sheen Tint": rng.uniform(0, 1)})
         constant = materials.principled_elements({k: (list(v[:3]) if isinstance(v, tuple) else v)
                                                   for k, v in params.items()})
         inputs = {k: (RGBA if isinstance(v, tuple) else VALUE, v) for k, v in params.items()}
@@ -216,6 +218,7 @@ def test_principled_operation_matches_the_constant_formulas():
         by_type = {}
         for element in desc["elements"]:
             by_type.setdefault(element["type"], []).append(element)
+        assert "sheen" in by_type and "principled_sheen" in ops_of(desc["program"])
         for expected in constant:
             got = by_type[expected["type"]].pop(0)
             if "color" in got.get("inputs", {}):
@@ -229,7 +232,7 @@ def test_principled_operation_matches_the_constant_formulas():
 def materials_defaults():
     return {"Base Color": (0.8, 0.8, 0.8, 1.0), "Subsurface": 0.0, "Subsurface Color": (0.8, 0.8, 0.8, 1.0),
             "Metallic": 0.0, "Specular": 0.5, "Specular Tint": 0.0, "Roughness": 0.5, "Anisotropic": 0.0,
-            "Sheen": 0.0, "Clearcoat": 0.0, "Clearcoat Roughness": 0.03, "IOR": 1.45, "Transmission": 0.0,
+            "Sheen": 0.0, "Sheen Tint": 0.5, "Clearcoat": 0.0, "Clearcoat Roughness": 0.03, "IOR": 1.45, "Transmission": 0.0,
             "Transmission Roughness": 0.0, "Emission": (0.0, 0.0, 0.0, 1.0), "Emission Strength": 1.0,
             "Alpha": 1.0}
 
@@ -279,9 +282,9 @@ def test_compiler_alone_reads_group_constants():
 def test_unsupported_shader_node_warns_with_the_documented_message():
     """docs/BLENDER.md, "Nodes Morpho does not evaluate yet": the shader-node message."""
     graph = {"output": "Material Output", "nodes": {
-        "Translucent BSDF": {"type": "BSDF_TRANSLUCENT", "kind": "Translucent BSDF", "inputs": {},
+        "Velvet BSDF": {"type": "BSDF_VELVET", "kind": "Velvet BSDF", "inputs": {},
                              "outputs": {}, "output_types": {"BSDF": SHADER}, "properties": {}},
-        "Material Output": node("OUTPUT_MATERIAL", {"Surface": (SHADER, link("Translucent BSDF", "BSDF"))})}}
+        "Material Output": node("OUTPUT_MATERIAL", {"Surface": (SHADER, link("Velvet BSDF", "BSDF"))})}}
     desc, warnings = materials.material_from_graph("Leaf", graph)
     assert desc["elements"] == []
-    assert warnings == ["Material 'Leaf': shader node 'Translucent BSDF' is not supported yet; it contributes nothing"]
+    assert warnings == ["Material 'Leaf': shader node 'Velvet BSDF' is not supported yet; it contributes nothing"]

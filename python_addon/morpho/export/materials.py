@@ -1,8 +1,8 @@
 """Blender materials (as plain node graphs) -> Morpho material dicts (lists of elements).
 
 A Morpho material is the sum of its elements (Dong et al. 2006, section 3). Supported nodes:
-Principled BSDF, Diffuse, Glossy, Anisotropic (as Glossy), Glass, Emission, Mix Shader and Add
-Shader, plus Morpho's own nodes (export/morpho_nodes.py: Thin Film, Spectral Conductor, Morpho
+Principled BSDF, Diffuse, Glossy, Anisotropic (as Glossy), Glass, Emission, Transparent,
+Translucent, Mix Shader and Add Shader, plus Morpho's own nodes (export/morpho_nodes.py: Thin Film, Spectral Conductor, Morpho
 Material, and a Spectrum on a BSDF's Color, which makes that element spectral). The Principled
 mapping follows Cycles' Principled v1 (intern/cycles/kernel/svm/closure.h) and is documented
 with its derivation in docs/BLENDER.md.
@@ -59,6 +59,37 @@ def diffuse_element(color, weight):
     return apply_factor(element, _as_factor(weight), always=True)
 
 
+def principled_diffuse_element(color, roughness, weight):
+    """The Principled BSDF's diffuse: Burley's, with the retro-reflection of its roughness
+    (core/render/bsdf/principled_diffuse.h), as Cycles 3.4's principled diffuse closure."""
+    element = {"type": "principled_diffuse"}
+    element["color"] = _color(element, color)
+    element["roughness"] = _clamp01(bind(element, "roughness", roughness))
+    return apply_factor(element, _as_factor(weight), always=True)
+
+
+def sheen_element(color, weight):
+    """The Principled BSDF's sheen (core/render/bsdf/sheen.h); its colour is the sheen weight."""
+    element = {"type": "sheen"}
+    element["color"] = _color(element, color)
+    return _weighted(element, weight)
+
+
+def clearcoat_element(roughness, weight):
+    """The Principled BSDF's clearcoat (core/render/bsdf/clearcoat.h, Cycles 3.4's): GTR1 with
+    alpha = roughness², dielectric Fresnel at IOR 1.5; weight 0.25 · Clearcoat."""
+    element = {"type": "clearcoat"}
+    element["roughness"] = _clamp01(bind(element, "roughness", roughness))
+    return _weighted(element, weight)
+
+
+def translucent_element(color, weight):
+    """Blender's Translucent BSDF: Lambertian transmission (core/render/bsdf/translucent.h)."""
+    element = {"type": "translucent"}
+    element["color"] = _color(element, color)
+    return _weighted(element, weight)
+
+
 def glossy_element(color, roughness, fresnel, weight, ior=1.5):
     element = {"type": "glossy"}
     element["color"] = _color(element, color)
@@ -82,6 +113,19 @@ def glass_element(color, ior, weight):
     return _weighted(element, weight)
 
 
+def principled_glass_element(color, ior, roughness, transmission_roughness, weight):
+    """The Principled BSDF's transmission as Cycles 3.4 builds it: reflection with Roughness,
+    refraction with 1 - (1 - Roughness)(1 - Transmission Roughness)
+    (core/render/bsdf/principled_glass.h); both 0: smooth glass."""
+    element = glass_element(color, ior, weight)
+    roughness, transmission_roughness = _clamp01(roughness), _clamp01(transmission_roughness)
+    refraction = 1.0 - (1.0 - roughness) * (1.0 - transmission_roughness)
+    if roughness > 0.0 or refraction > 0.0:
+        element["roughness"] = roughness
+        element["refraction_roughness"] = refraction
+    return element
+
+
 def emission_element(color, strength):
     """strength: a number or a Factor (a linked Strength or Mix factor makes it per hit)."""
     element = {"type": "emission"}
@@ -100,6 +144,12 @@ def transparent_element(color, weight):
 
 def _transparent(graph, node, factor, depth):
     return [transparent_element(graph.color_input(node, "Color"), factor)]
+
+
+def _translucent(graph, node, factor, depth):
+    graph.normal_input(node)
+    color, spectrum = _tint(graph, node)
+    return [_spectral(translucent_element(color, factor), spectrum)]
 
 
 def _spectral(element, spectrum):
@@ -179,14 +229,25 @@ def principled_specular_f0(base_color, metallic, specular, specular_tint):
     return _lerp(dielectric, base_color, metallic)
 
 
+def principled_sheen_color(base_color, sheen, sheen_tint, diffuse_weight):
+    """Cycles 3.4's sheen closure weight (svm_closure.h): sheen · diffuse weight ·
+    lerp(1, base_color / luminance(base_color), sheen_tint)."""
+    luminance = sum(w * c for w, c in zip(LUMINANCE_REC709, base_color))
+    hue = [c / luminance for c in base_color] if luminance > 0.0 else [1.0, 1.0, 1.0]
+    return [sheen * diffuse_weight * t for t in _lerp([1.0, 1.0, 1.0], hue, sheen_tint)]
+
+
 def principled_elements(params, factor=1.0):
     """Principled BSDF v1 parameters (a dict keyed by Blender's input names) -> elements.
 
-    diffuse weight (1 - metallic)(1 - transmission), colour lerp(base, subsurface colour,
-    subsurface); one Schlick glossy lobe with F0 = principled_specular_f0(...), weight
+    Burley diffuse (Cycles 3.4's principled diffuse with retro-reflection, roughness
+    "Roughness"), weight (1 - metallic)(1 - transmission), colour lerp(base, subsurface colour,
+    subsurface: subsurface scattering approximated by diffuse); sheen with
+    principled_sheen_color(...) when Sheen > 0; one Schlick glossy lobe with F0 = principled_specular_f0(...), weight
     1 - transmission·(1 - metallic); glass with the base colour, weight
-    transmission·(1 - metallic); clearcoat as a Schlick lobe with F0 = 0.04 (IOR 1.5), weight
-    0.25·clearcoat, roughness "Clearcoat Roughness"; emission colour × strength.
+    transmission·(1 - metallic), its refraction rougher by Transmission Roughness (Cycles 3.4);
+    clearcoat (Cycles 3.4's GTR1 coat, dielectric Fresnel at IOR 1.5),
+    weight 0.25·clearcoat, roughness "Clearcoat Roughness"; emission colour × strength.
     The core's principled_v1 operation (core/shading/op_bsdf_inputs.cpp) computes the same
     per hit when inputs are linked.
     """
@@ -203,17 +264,21 @@ def principled_elements(params, factor=1.0):
     elements = []
     if diffuse_weight > WEIGHT_CUTOFF:
         color = _lerp(base, _non_negative(params["Subsurface Color"]), subsurface)
-        elements.append(diffuse_element(color, factor * diffuse_weight))
+        elements.append(principled_diffuse_element(color, roughness, factor * diffuse_weight))
+        sheen = max(params["Sheen"], 0.0)
+        if sheen > WEIGHT_CUTOFF:
+            sheen_color = principled_sheen_color(base, sheen, _clamp01(params["Sheen Tint"]), diffuse_weight)
+            elements.append(sheen_element(sheen_color, factor))
     specular = max(params["Specular"], 0.0)
     if specular_weight > WEIGHT_CUTOFF and specular + metallic > WEIGHT_CUTOFF:
         f0 = principled_specular_f0(base, metallic, specular, _clamp01(params["Specular Tint"]))
         elements.append(glossy_element(f0, roughness, "schlick", factor * specular_weight))
     if glass_weight > WEIGHT_CUTOFF:
-        elements.append(glass_element(base, params["IOR"], factor * glass_weight))
+        elements.append(principled_glass_element(base, params["IOR"], roughness, params["Transmission Roughness"],
+                                                 factor * glass_weight))
     clearcoat = max(params["Clearcoat"], 0.0)
     if clearcoat > WEIGHT_CUTOFF:
-        elements.append(glossy_element([0.04] * 3, params["Clearcoat Roughness"], "schlick",
-                                       factor * (0.25 * clearcoat)))
+        elements.append(clearcoat_element(params["Clearcoat Roughness"], factor * (0.25 * clearcoat)))
     strength = factor * params["Emission Strength"]
     if strength.scale != 0.0 and max(params["Emission"]) > 0.0:
         elements.append(emission_element(params["Emission"], strength))
@@ -222,20 +287,27 @@ def principled_elements(params, factor=1.0):
 
 _PRINCIPLED_COLORS = ("Base Color", "Subsurface Color", "Emission")
 _PRINCIPLED_VALUES = ("Subsurface", "Metallic", "Specular", "Specular Tint", "Roughness",
-                      "Anisotropic", "Sheen", "Clearcoat", "Clearcoat Roughness", "IOR",
+                      "Anisotropic", "Sheen", "Sheen Tint", "Clearcoat", "Clearcoat Roughness", "IOR",
                       "Transmission", "Transmission Roughness", "Emission Strength", "Alpha")
 # Inputs of the core's principled_v1 operation, in its argument order, with their kinds.
 _PRINCIPLED_OP_INPUTS = (("Base Color", VECTOR), ("Subsurface", FLOAT), ("Subsurface Color", VECTOR),
                          ("Metallic", FLOAT), ("Specular", FLOAT), ("Specular Tint", FLOAT),
                          ("Roughness", FLOAT), ("Transmission", FLOAT), ("Clearcoat", FLOAT))
+_PRINCIPLED_OPTIONAL = {"Sheen Tint": 0.5}
+# Inputs of the core's principled_sheen operation (the sheen colour per hit).
+_PRINCIPLED_SHEEN_INPUTS = (("Base Color", VECTOR), ("Sheen", FLOAT), ("Sheen Tint", FLOAT),
+                            ("Metallic", FLOAT), ("Transmission", FLOAT))
 _PRINCIPLED_LINKABLE = tuple(key for key, _ in _PRINCIPLED_OP_INPUTS) + (
-    "Emission", "Emission Strength", "Clearcoat Roughness")
+    "Emission", "Emission Strength", "Clearcoat Roughness", "Sheen", "Sheen Tint")
 
 
 def _principled_params(graph, node):
     """The Principled inputs as constants (a linked one as its own value, for the checks)."""
     params = {}
     for key in _PRINCIPLED_COLORS + _PRINCIPLED_VALUES:
+        if key not in graph.nodes[node]["inputs"] and key in _PRINCIPLED_OPTIONAL:
+            params[key] = _PRINCIPLED_OPTIONAL[key]  # a hand-made graph without it: Blender's default
+            continue
         if graph.is_program_input(node, key):
             params[key] = graph.own_value(node, key)
             if key in _PRINCIPLED_COLORS:
@@ -265,17 +337,24 @@ def _linked_principled(graph, node, factor, params):
     transmission_on = may_be("Transmission", lambda v: v > WEIGHT_CUTOFF)
     elements = []
     if metallic_below_one and may_be("Transmission", lambda v: v < 1.0):
-        elements.append(diffuse_element(Linked(diffuse_color, VECTOR),
-                                        graph.times(factor, Linked(diffuse_weight, FLOAT))))
+        elements.append(principled_diffuse_element(Linked(diffuse_color, VECTOR), Linked(roughness, FLOAT),
+                                                   graph.times(factor, Linked(diffuse_weight, FLOAT))))
+        if may_be("Sheen", lambda v: v > WEIGHT_CUTOFF):
+            sheen_inputs = [compiler.input(node, key, kind).slot for key, kind in _PRINCIPLED_SHEEN_INPUTS]
+            sheen_color = builder.allocate([0.0] * 3)
+            compiler.emit("principled_sheen", *sheen_inputs, sheen_color)
+            elements.append(sheen_element(Linked(sheen_color, VECTOR), factor))
     if may_be("Specular", lambda v: v > 0.0) or may_be("Metallic", lambda v: v > 0.0):
         elements.append(glossy_element(Linked(f0, VECTOR), Linked(roughness, FLOAT), "schlick",
                                        graph.times(factor, Linked(specular_weight, FLOAT))))
     if transmission_on and metallic_below_one:
-        elements.append(glass_element(Linked(glass_color, VECTOR), params["IOR"],
-                                      graph.times(factor, Linked(glass_weight, FLOAT))))
+        # The glass' roughnesses stay constant (a linked Roughness warns in _principled).
+        elements.append(principled_glass_element(Linked(glass_color, VECTOR), params["IOR"], params["Roughness"],
+                                                 params["Transmission Roughness"],
+                                                 graph.times(factor, Linked(glass_weight, FLOAT))))
     if may_be("Clearcoat", lambda v: v > WEIGHT_CUTOFF):
-        elements.append(glossy_element([0.04] * 3, graph.value_input(node, "Clearcoat Roughness"), "schlick",
-                                       graph.times(factor, Linked(clearcoat, FLOAT))))
+        elements.append(clearcoat_element(graph.value_input(node, "Clearcoat Roughness"),
+                                          graph.times(factor, Linked(clearcoat, FLOAT))))
     emission = graph.color_input(node, "Emission")
     strength = graph.times(factor, graph.value_input(node, "Emission Strength"))
     if strength.scale != 0.0 and (isinstance(emission, Linked) or max(emission) > 0.0):
@@ -288,11 +367,10 @@ def _principled(graph, node, factor, depth):
     unsupported = [
         (graph.is_program_input(node, "Subsurface") or params["Subsurface"] > WEIGHT_CUTOFF,
          "subsurface scattering is rendered as diffuse"),
-        (params["Sheen"] > WEIGHT_CUTOFF, "sheen is not supported yet and is ignored"),
         (params["Anisotropic"] != 0.0, "anisotropy is not supported yet; rendered isotropic"),
-        (params["Transmission"] > WEIGHT_CUTOFF and params["Metallic"] < 1.0
-         and (params["Roughness"] > 0.0 or params["Transmission Roughness"] > 0.0),
-         "rough transmission is not supported yet; rendered as smooth glass"),
+        ((graph.is_program_input(node, "Transmission") or params["Transmission"] > WEIGHT_CUTOFF)
+         and params["Metallic"] < 1.0 and graph.is_program_input(node, "Roughness"),
+         "a per-hit Roughness on the transmission is not supported yet; the glass uses the input's own value"),
     ]
     for condition, text in unsupported:
         if condition:
@@ -322,6 +400,7 @@ MATERIAL_CONVERTERS = with_morpho_nodes(with_mix_and_add({
     "BSDF_GLASS": _glass,
     "EMISSION": _emission,
     "BSDF_TRANSPARENT": _transparent,
+    "BSDF_TRANSLUCENT": _translucent,
 }))
 
 

@@ -131,6 +131,28 @@ def hdr_world(scene, out_dir):
     world.node_tree.links.new(env.outputs["Color"], world.node_tree.nodes["Background"].inputs["Color"])
 
 
+def principled_material(name, color, **inputs):
+    """A Principled BSDF with the given base colour and inputs (Blender's names, "Sheen_Tint"
+    for "Sheen Tint")."""
+    material = bpy.data.materials.new(name)
+    material.use_nodes = True
+    principled = material.node_tree.nodes["Principled BSDF"]
+    principled.inputs["Base Color"].default_value = (*color, 1.0)
+    for key, value in inputs.items():
+        principled.inputs[key.replace("_", " ")].default_value = value
+    material.use_fake_user = True
+    return material
+
+
+def principled_set(scene, label, **inputs):
+    """diffuse_set with every object's material a Principled BSDF of the same colour."""
+    diffuse_set(scene)
+    colors = {"Ground": (0.8, 0.8, 0.8), "Cube": (0.2, 0.4, 0.8), "Sphere": (0.8, 0.4, 0.1)}
+    for obj, color in colors.items():
+        target = next(o for o in scene.objects if o.name.split(".")[0] == obj)
+        target.data.materials[0] = principled_material(f"Parity{obj}{label}", color, **inputs)
+
+
 def light_case(light_type, location, target=(0.0, 0.0, 0.0), **params):
     def build(scene):
         diffuse_set(scene)
@@ -153,6 +175,18 @@ LIGHT_CASES = {
     "sun_textured": textured_set,
     "sun_alpha": alpha_set,
     "hdr_world": lambda scene: (diffuse_set(scene), hdr_world(scene, OUT_DIR)),
+    # The Principled BSDF's lobes (Cycles 3.4's): Burley diffuse at full roughness (its
+    # retro-reflection), a GTR1 clearcoat under the sun, sheen with tint under a uniform world
+    # (the rims).
+    "sun_principled_diffuse": lambda scene: (
+        principled_set(scene, "Burley", Specular=0.0, Roughness=1.0),
+        kit.add_light(scene, "SUN", (3.0, -2.0, 5.0), energy=3.0, angle=math.radians(3.0))),
+    "sun_principled_clearcoat": lambda scene: (
+        principled_set(scene, "Coat", Specular=0.0, Roughness=0.5, Clearcoat=1.0, Clearcoat_Roughness=0.3),
+        kit.add_light(scene, "SUN", (3.0, -2.0, 5.0), energy=3.0, angle=math.radians(3.0))),
+    "world_principled_sheen": lambda scene: (
+        principled_set(scene, "Sheen", Specular=0.0, Roughness=0.5, Sheen=1.0, Sheen_Tint=0.5),
+        kit.world_color(scene, (0.6, 0.5, 0.4), 1.5)),
 }
 OUT_DIR = None  # main() sets it: scenes that write files (the HDR) put them beside the renders
 
