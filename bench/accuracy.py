@@ -262,6 +262,9 @@ class SceneAccuracy:
         if self.data.settings.get("rows_bottom_up", False):
             y0, y1 = self.mask.shape[0] - y1, self.mask.shape[0] - y0  # the region is in render rows, top first
         region = [int(xs.min()), y0, int(xs.max()) + 1, y1]
+        # A region render returns the region's pixels only (result["region"] says where they sit):
+        # the spectral pixels' mask cropped to the same box, in image rows.
+        mask = self.mask[int(ys.min()):int(ys.max()) + 1, int(xs.min()):int(xs.max()) + 1]
         white = reference_white(self.references[1][0])
         chart = [m for m in self.measured if m.config.role in ("chart", "reference")]
         configs = [Config("hybrid", self.default_spectral, "hybrid (scene settings)")]
@@ -275,16 +278,18 @@ class SceneAccuracy:
             reference_config = Config("spectral", REFERENCE_SPECTRAL)
             seconds, reference = self.render(reference_config, **overrides)
             rendered = np.abs(np.asarray(reference["combined"])[..., :3]).sum(axis=-1) > 0.0
-            if rendered[self.mask].mean() < 0.99:
+            if rendered.shape != mask.shape:
+                raise RuntimeError(f"{self.name}: the region render is {rendered.shape}, its mask {mask.shape}")
+            if rendered[mask].mean() < 0.99:
                 raise RuntimeError(f"{self.name}: the region {region} misses the spectral pixels")
             noise = float("nan")
             if factor == self.bias_factors[0]:  # once: the most expensive render of the bench
                 _, other_seed = self.render(reference_config, seed=1, **overrides)
-                noise = image_delta_e(other_seed["combined"], reference["combined"], mask=self.mask, white=white)["mean"]
+                noise = image_delta_e(other_seed["combined"], reference["combined"], mask=mask, white=white)["mean"]
             errors = {}
             for config in configs:
                 _, result = self.render(config, **overrides)
-                errors[config.label] = image_delta_e(result["combined"], reference["combined"], mask=self.mask,
+                errors[config.label] = image_delta_e(result["combined"], reference["combined"], mask=mask,
                                                      white=white)
             self.bias.append((factor, spp, errors, noise, seconds, region))
             print(f"{self.name}: bias check at {spp} spp over {region}: "

@@ -174,7 +174,10 @@ def test_accuracy_measures_against_the_reference_and_writes_csv_and_chart(tmp_pa
     scene = accuracy.SceneAccuracy(morpho_core, "tiny", data, runs=1, hero_factors=(4,))
     scene.run()
     reference = scene.measured[0]
-    assert reference.de["mean"] == 0.0 and reference.pareto
+    # The reference against itself: 0 up to rounding. numpy's SIMD maths gives the same values a
+    # last-bit difference when their arrays sit at other alignments (measured: 1.6e-15 dE for one
+    # image against its copy), so "== 0" failed now and then.
+    assert reference.de["mean"] < 1e-9 and reference.pareto
     assert scene.mask is not None and 0 < scene.mask.sum() < scene.mask.size
     coarse = accuracy.find(scene.measured, "spectral", {"representation": "sampled", "samples": 4})
     fine = accuracy.find(scene.measured, "spectral", {"representation": "sampled", "samples": 81})
@@ -201,9 +204,8 @@ def test_accuracy_with_the_path_integrator_has_its_own_reference_and_keeps_the_o
     scenes["path"].run()
     path_reference = scenes["path"].references[1][0]
     whitted_reference = scenes["whitted"].render(scenes["whitted"].configs[0])[1]["combined"]
-    # Its own reference: 0 up to rounding (under load a run once measured 6e-16; the cause, a
-    # last-bit difference between two renders of one config, is not found yet). The Whitted
-    # reference would differ by the bounced light, orders of magnitude more.
+    # Its own reference: 0 up to numpy's rounding (see the test above). The Whitted reference
+    # would differ by the bounced light, orders of magnitude more.
     assert scenes["path"].measured[0].de["mean"] < 1e-9
     assert float(np.mean(path_reference[..., :3])) > 1.02 * float(np.mean(whitted_reference[..., :3]))
     assert {m.config.mode for m in scenes["path"].measured} == {"rgb", "hybrid", "spectral"}
