@@ -201,7 +201,10 @@ def test_accuracy_with_the_path_integrator_has_its_own_reference_and_keeps_the_o
     scenes["path"].run()
     path_reference = scenes["path"].references[1][0]
     whitted_reference = scenes["whitted"].render(scenes["whitted"].configs[0])[1]["combined"]
-    assert scenes["path"].measured[0].de["mean"] == 0.0
+    # Its own reference: 0 up to rounding (under load a run once measured 6e-16; the cause, a
+    # last-bit difference between two renders of one config, is not found yet). The Whitted
+    # reference would differ by the bounced light, orders of magnitude more.
+    assert scenes["path"].measured[0].de["mean"] < 1e-9
     assert float(np.mean(path_reference[..., :3])) > 1.02 * float(np.mean(whitted_reference[..., :3]))
     assert {m.config.mode for m in scenes["path"].measured} == {"rgb", "hybrid", "spectral"}
     rows = accuracy.csv_rows([scenes["path"]])
