@@ -153,6 +153,13 @@ RayBenchmark benchmark_rays(Scene& scene, int threads, int repeats) {
 
 PathRayBenchmark benchmark_path_rays(Scene& scene, const RenderSettings& settings, int repeats) {
   check_repeats("benchmark_path_rays", repeats);
+  {
+    // The camera (read for the limit below) exists once the scene is prepared; a fresh scene is
+    // not yet (render() would prepare it, after this check).
+    const Scene::RenderScope scope(scene, "benchmark_path_rays");
+    scene.check_meshes();
+    if (!scene.prepared()) scene.prepare();
+  }
   // Every ray is logged after the render: a bounded number of camera samples keeps the log in memory.
   const int64_t camera_samples = int64_t(scene.camera().width()) * scene.camera().height() * settings.samples;
   if (camera_samples > limits::kMaxBenchmarkCameraSamples) {
