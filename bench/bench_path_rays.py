@@ -9,11 +9,15 @@ Fig. 2a (the issue's scene) is read from the dump bench/table1.py writes
 rendered at --size pixels square with its own settings, --samples samples.
 
 For each scene the path integrator renders (all shading, sampling and spectral work included),
-then every ray it traced (camera, bounce and shadow rays, recorded from the same samples) is
-replayed through bare rtcIntersect1 / rtcOccluded1 in the same thread arena. Prints both rates
-and their ratio (the issue's floor: >= 0.60); the machine is shared, so read ratios, not absolute
-rates. "cpu ratio" is the same ratio per process CPU second instead of per wall second: on an
-oversubscribed machine the wall times mostly measure the other processes.
+then every ray it traced (camera, bounce and shadow rays, recorded by re-running the render's
+tile loop on the same samples: its packets, jitter and wavelength draws) is replayed through bare
+rtcIntersect1 / rtcOccluded1 in the same thread arena. Prints both rates and their ratio (the
+issue's floor: >= 0.60); the machine is shared, so read ratios, not absolute rates. "cpu ratio"
+is the same ratio per process CPU second instead of per wall second: on an oversubscribed machine
+the wall times mostly measure the other processes. "packets" is the CPU ratio against a stricter
+baseline: the camera rays through rtcIntersect8 in the render's own coherent packets, as the render
+traces them. "logged" is the replay's ray count, which equals "rays" (the render's count) when the
+replay traced the render's rays.
 """
 import argparse
 import pathlib
@@ -55,8 +59,8 @@ def main():
     parser.add_argument("--threads", type=int, default=0)
     parser.add_argument("--scenes", nargs="+", choices=list(SCENES), default=list(SCENES))
     args = parser.parse_args()
-    print(f"{'scene':<24} {'rays':>10} {'bounce':>9} {'shadow':>9} {'path Mrays/s':>13} {'bare Mrays/s':>13} {'ratio':>6}"
-          f" {'cpu ratio':>9}")
+    print(f"{'scene':<24} {'rays':>10} {'logged':>10} {'bounce':>9} {'shadow':>9} {'path Mrays/s':>13} {'bare Mrays/s':>13}"
+          f" {'ratio':>6} {'cpu ratio':>9} {'packets':>8}")
     for key in args.scenes:
         name, build = SCENES[key]
         rows = []
@@ -66,10 +70,12 @@ def main():
             rows.append(scene.benchmark_path_rays(settings, args.repeats))
         ratio = statistics.median(r["path_mrays_per_s"] / r["bare_embree_mrays_per_s"] for r in rows)
         cpu_ratio = statistics.median(r["path_cpu_mrays_per_s"] / r["bare_embree_cpu_mrays_per_s"] for r in rows)
+        packet_ratio = statistics.median(r["path_cpu_mrays_per_s"] / r["bare_embree_packet_cpu_mrays_per_s"] for r in rows)
         b = rows[-1]
-        print(f"{name:<24} {b['rays']:>10} {b['bounce_rays']:>9} {b['shadow_rays']:>9} "
+        print(f"{name:<24} {b['rays']:>10} {b['logged_rays']:>10} {b['bounce_rays']:>9} {b['shadow_rays']:>9} "
               f"{statistics.median(r['path_mrays_per_s'] for r in rows):>13.2f} "
-              f"{statistics.median(r['bare_embree_mrays_per_s'] for r in rows):>13.2f} {ratio:>6.2f} {cpu_ratio:>9.2f}")
+              f"{statistics.median(r['bare_embree_mrays_per_s'] for r in rows):>13.2f} {ratio:>6.2f} {cpu_ratio:>9.2f}"
+              f" {packet_ratio:>8.2f}")
 
 
 if __name__ == "__main__":

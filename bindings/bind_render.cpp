@@ -245,6 +245,10 @@ class PyScene {
     out["bare_embree_mrays_per_s"] = b.bare_embree_mrays_per_s;
     out["path_cpu_mrays_per_s"] = b.path_cpu_mrays_per_s;
     out["bare_embree_cpu_mrays_per_s"] = b.bare_embree_cpu_mrays_per_s;
+    out["logged_rays"] = b.logged_rays;
+    out["bare_packet_seconds"] = b.bare_packet_seconds;
+    out["bare_packet_cpu_seconds"] = b.bare_packet_cpu_seconds;
+    out["bare_embree_packet_cpu_mrays_per_s"] = b.bare_embree_packet_cpu_mrays_per_s;
     return out;
   }
 

@@ -175,7 +175,9 @@ PathRayBenchmark benchmark_path_rays(Scene& scene, const RenderSettings& setting
   out.rays = (long long)(result.stats.rays.primary + result.stats.rays.secondary + result.stats.rays.shadow);
   const Scene::RenderScope scope(scene, "benchmark_path_rays");  // render() released its own
 
-  // The same samples again, one thread, logging every ray (as render_tile does, pixel by pixel).
+  // The same samples again, one thread, logging every ray: render_tile's loop (its packets of
+  // eight camera rays with the filter's jitter, intersect8, the wavelength draw only where the
+  // basis reads it), so the log holds exactly the rays the render traced.
   RenderSettings s = settings;
   if (s.spectral.representation == SpectralRepresentation::Auto) s.spectral.representation = SpectralRepresentation::Sampled;
   std::unique_ptr<SpectralScene> spectral_scene;
@@ -186,41 +188,67 @@ PathRayBenchmark benchmark_path_rays(Scene& scene, const RenderSettings& setting
   RayCounters counters;
   counters.log = &log;
   const Camera& camera = scene.camera();
-  std::vector<Ray> primary;
+  std::vector<Ray> primary, packets;  // packets: the camera rays in the render's packets of eight
+  SampleStream streams[8];
+  PrimaryPacket packet;
   for (int sample = 0; sample < s.samples; ++sample) {
     for (int y = 0; y < camera.height(); ++y) {
-      for (int x = 0; x < camera.width(); ++x) {
-        SampleStream stream;
-        stream.pixel_seed = pixel_seed(s.seed, s.frame, uint64_t(y) * uint64_t(camera.width()) + uint64_t(x));  // the render's own streams
-        stream.sample_index = uint32_t(sample);
-        stream.sample_count = uint32_t(s.samples);
-        const CameraSample cs = draw_camera_sample(stream, camera);
-        Ray ray;
-        if (!camera.generate_ray(float(x) + cs.film.x, float(y) + cs.film.y, cs.lens, cs.time, ray)) continue;
-        primary.push_back(ray);
-        Hit hit;
-        scene.embree().intersect(ray, hit);
-        spectral.begin(stream.get_1d(kWavelengthDimension));
-        float coverage;
-        (void)integrator.shade_primary(ray, hit, stream, spectral, counters, coverage);
+      for (int x0 = 0; x0 < camera.width(); x0 += 8) {
+        const int x1 = std::min(x0 + 8, camera.width());
+        for (int k = 0; k < x1 - x0; ++k) {
+          streams[k].pixel_seed = pixel_seed(s.seed, s.frame, uint64_t(y) * uint64_t(camera.width()) + uint64_t(x0 + k));
+          streams[k].sample_index = uint32_t(sample);
+          streams[k].sample_count = uint32_t(s.samples);
+        }
+        packet.generate(camera, x0, x1, y, streams, s.filter_width);
+        scene.embree().intersect8(packet.rays, packet.active, packet.hits);
+        for (int k = 0; k < 8; ++k) {
+          Ray r = packet.rays[k];
+          if (!packet.active[k]) r.t_max = -1.0f;  // Embree skips a ray whose t_max < t_min
+          packets.push_back(r);
+          if (!packet.active[k]) continue;
+          primary.push_back(packet.rays[k]);
+          if (spectral.draws_wavelengths()) spectral.begin(streams[k].get_1d(kWavelengthDimension));
+          float coverage;
+          (void)integrator.shade_primary(packet.rays[k], packet.hits[k], streams[k], spectral, counters, coverage);
+        }
       }
     }
   }
+  const std::vector<Ray> bounce = log.intersect;
   log.intersect.insert(log.intersect.end(), primary.begin(), primary.end());
-  out.bounce_rays = (long long)(log.intersect.size() - primary.size());
+  out.bounce_rays = (long long)bounce.size();
   out.shadow_rays = (long long)log.occluded.size();
+  out.logged_rays = (long long)(log.intersect.size() + log.occluded.size());
 
   const EmbreeScene& embree = scene.embree();
   const int threads = settings.threads > 0 ? settings.threads : tbb::this_task_arena::max_concurrency();
   tbb::task_arena arena(threads);
+  auto occluded = [&] {
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, log.occluded.size(), 4096),
+                      [&](const tbb::blocked_range<size_t>& r) { embree.bare_occluded1(&log.occluded[r.begin()], r.size()); });
+  };
+  // The baseline: rtcIntersect1 / rtcOccluded1 on every ray.
   const Timing bare_timing = median_timing(repeats, [&] {
     arena.execute([&] {
       tbb::parallel_for(tbb::blocked_range<size_t>(0, log.intersect.size(), 4096),
                         [&](const tbb::blocked_range<size_t>& r) { embree.bare_intersect1(&log.intersect[r.begin()], r.size()); });
-      tbb::parallel_for(tbb::blocked_range<size_t>(0, log.occluded.size(), 4096),
-                        [&](const tbb::blocked_range<size_t>& r) { embree.bare_occluded1(&log.occluded[r.begin()], r.size()); });
+      occluded();
     });
   });
+  // A stricter one: the camera rays in the render's coherent packets (rtcIntersect8, as the
+  // render traces them), the rest as above.
+  const Timing packet_timing = median_timing(repeats, [&] {
+    arena.execute([&] {
+      tbb::parallel_for(tbb::blocked_range<size_t>(0, packets.size() / 8, 512),
+                        [&](const tbb::blocked_range<size_t>& r) { embree.bare_intersect8(&packets[8 * r.begin()], 8 * r.size()); });
+      tbb::parallel_for(tbb::blocked_range<size_t>(0, bounce.size(), 4096),
+                        [&](const tbb::blocked_range<size_t>& r) { embree.bare_intersect1(&bounce[r.begin()], r.size()); });
+      occluded();
+    });
+  });
+  out.bare_packet_seconds = packet_timing.wall;
+  out.bare_packet_cpu_seconds = packet_timing.cpu;
   out.bare_seconds = bare_timing.wall;
   out.bare_cpu_seconds = bare_timing.cpu;
   const size_t logged = log.intersect.size() + log.occluded.size();
@@ -228,6 +256,7 @@ PathRayBenchmark benchmark_path_rays(Scene& scene, const RenderSettings& setting
   out.bare_embree_mrays_per_s = out.bare_seconds > 0.0 ? logged / out.bare_seconds * 1e-6 : 0.0;
   out.path_cpu_mrays_per_s = out.render_cpu_seconds > 0.0 ? out.rays / out.render_cpu_seconds * 1e-6 : 0.0;
   out.bare_embree_cpu_mrays_per_s = out.bare_cpu_seconds > 0.0 ? logged / out.bare_cpu_seconds * 1e-6 : 0.0;
+  out.bare_embree_packet_cpu_mrays_per_s = out.bare_packet_cpu_seconds > 0.0 ? logged / out.bare_packet_cpu_seconds * 1e-6 : 0.0;
   return out;
 }
 

@@ -32,6 +32,10 @@ struct PathRayBenchmark {
   double render_cpu_seconds = 0.0, bare_cpu_seconds = 0.0;  // medians of process CPU time (all threads)
   double path_mrays_per_s = 0.0, bare_embree_mrays_per_s = 0.0;
   double path_cpu_mrays_per_s = 0.0, bare_embree_cpu_mrays_per_s = 0.0;  // per CPU second
+  long long logged_rays = 0;  // rays the replay recorded: equals `rays` when it traced the render's rays
+  // The stricter baseline: the camera rays through rtcIntersect8 in the render's own packets.
+  double bare_packet_seconds = 0.0, bare_packet_cpu_seconds = 0.0;
+  double bare_embree_packet_cpu_mrays_per_s = 0.0;
 };
 PathRayBenchmark benchmark_path_rays(Scene& scene, const struct RenderSettings& settings, int repeats = 3);
 
