@@ -61,6 +61,17 @@ def hybrid_passes(output):
             "Morpho Spectral Mask": output["spectral_mask"].reshape(height, width, 1)}
 
 
+def layer_passes(output, names, use_pass_hybrid):
+    """({name: (H, W, C) image} of the passes `names` a core result holds, [names it lacks]):
+    Combined, the hybrid passes when the view layer shows them, and the core's data and light
+    passes. The farm's tiles save these (farm/morpho_farm/tile_render.py)."""
+    passes = {"Combined": output["combined"]}
+    if use_pass_hybrid:
+        passes.update(hybrid_passes(output))
+    passes.update(output.get("passes", {}))
+    return {name: passes[name] for name in names if name in passes}, [name for name in names if name not in passes]
+
+
 def blender_rows(image, flip=False):
     """An (H, W, C) pass as Blender's (H*W, C) float32 rows with non-finite values replaced by
     0: returns (rows, number replaced). `flip` reverses top-first rows into Blender's order.

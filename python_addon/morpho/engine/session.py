@@ -165,14 +165,26 @@ class RenderSession:
 
     def _passes(self, output, registered):
         """{name: image} of every registered pass (the Render Region's size, as the core made them)."""
-        passes = {"Combined": output["combined"]}
-        if self.depsgraph.view_layer.morpho.use_pass_hybrid:
-            passes.update(result_writer.hybrid_passes(output))
-        passes.update(output.get("passes", {}))
-        missing = [name for name, _, _ in registered if name not in passes]
+        passes, missing = result_writer.layer_passes(output, [name for name, _, _ in registered],
+                                                     self.depsgraph.view_layer.morpho.use_pass_hybrid)
         if missing:  # a core that does not write them: say so rather than leave black passes
             self.report.warning(f"this morpho_core did not write the passes {', '.join(missing)}")
-        return {name: passes[name] for name, _, _ in registered if name in passes}
+        return passes
+
+    def export_frame(self, core):
+        """(SceneData, render settings) of this view layer's frame, as the core takes them (no
+        Render Region): the export's warnings reported. The farm dumps this for its tiles
+        (export/frame_file.py, farm/morpho_farm/blender_export.py)."""
+        self._phase("export", "Exporting scene")
+        engine = self.engine
+        camera = engine.camera_override or self.depsgraph.scene.camera
+        data = self._timed("export", export_scene, self.depsgraph, camera, should_stop=self.cancelled,
+                           blend_path=self.blend_path, layer=self.layer_suffix(), frame_set=engine.frame_set)
+        for text in data.warnings:
+            self.report.warning(text)
+        if not data.instances:
+            self.report.warning("the scene has no visible mesh objects: the image shows only the world")
+        return data, self._settings(core, data)
 
     def _render(self):
         core = load_core()
@@ -182,16 +194,8 @@ class RenderSession:
         problem = memory_problem(engine.resolution_x, engine.resolution_y)
         if problem:
             raise ExportError(problem)
-        self._phase("export", "Exporting scene")
-        camera = engine.camera_override or self.depsgraph.scene.camera
-        data = self._timed("export", export_scene, self.depsgraph, camera, should_stop=self.cancelled,
-                           blend_path=self.blend_path, layer=self.layer_suffix(), frame_set=engine.frame_set)
-        for text in data.warnings:
-            self.report.warning(text)
-        if not data.instances:
-            self.report.warning("the scene has no visible mesh objects: the image shows only the world")
+        data, settings = self.export_frame(core)
 
-        settings = self._settings(core, data)
         # A Render Region: the core traces only its pixels (its rows count from the top) and
         # returns images of the region's size, which is Blender's result's size.
         region = result_writer.render_region(self.depsgraph.scene.render, engine.resolution_x, engine.resolution_y)

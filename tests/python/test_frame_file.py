@@ -1,0 +1,131 @@
+"""A frame's export as a file (export/frame_file.py), what the farm's tiles render from: every
+value comes back as it was (types, dtypes, bits), a tile rendered from the file equals the same
+region rendered from the export itself, and a file of another version, kind or a damaged one
+is refused with a message."""
+import json
+import pathlib
+import sys
+
+import numpy as np
+import pytest
+
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[2] / "python_addon"))
+from morpho.engine.builder import build_scene  # noqa: E402
+from morpho.export import frame_file  # noqa: E402
+from morpho.export.scene_data import InstanceData, MeshData, SceneData  # noqa: E402
+
+from test_export_builder import needs_scene, simple_scene_data  # noqa: E402
+
+
+def same(a, b, where="value"):
+    """Deep equality that also checks types, array dtypes and shapes, and float bits."""
+    assert type(a) is type(b), (where, type(a), type(b))
+    if isinstance(a, np.ndarray):
+        assert a.dtype == b.dtype and a.shape == b.shape, where
+        assert a.tobytes() == b.tobytes(), where
+    elif isinstance(a, dict):
+        assert list(a) == list(b), where
+        for key in a:
+            same(a[key], b[key], f"{where}[{key!r}]")
+    elif isinstance(a, (list, tuple)):
+        assert len(a) == len(b), where
+        for i, (x, y) in enumerate(zip(a, b)):
+            same(x, y, f"{where}[{i}]")
+    elif hasattr(a, "__dataclass_fields__"):
+        for name in a.__dataclass_fields__:
+            same(getattr(a, name), getattr(b, name), f"{where}.{name}")
+    elif isinstance(a, float) and a != a:
+        assert b != b, where
+    else:
+        assert a == b, where
+
+
+def rich_scene():
+    data = simple_scene_data(24, 16)
+    mesh = data.meshes["quad#0"]
+    mesh.corner_uvs = np.random.default_rng(1).random((6, 2), dtype=np.float32)
+    mesh.material_indices = np.array([0, 1], np.uint32)
+    mesh.attributes = {"Col": np.linspace(0, 1, 18, dtype=np.float32).reshape(6, 3)}
+    data.instances[0].motion = np.stack([np.eye(4), np.eye(4) * 1.5])
+    data.materials["Tex"] = {"name": "Tex", "elements": [{"type": "diffuse", "color": (0.1, 0.2, 1 / 3)}],
+                             "images": [{"name": "px", "pixels": np.arange(24, dtype=np.uint8).reshape(2, 4, 3)}],
+                             "table": {1: "one", (2, 3): [np.float32(0.1), 1e-300, float("inf"), float("nan")]}}
+    data.warnings = ["a warning"]
+    return data
+
+
+def test_every_value_comes_back_as_it_was(tmp_path):
+    data = rich_scene()
+    settings = dict(data.settings, spectral={"representation": "auto", "range": (380.0, 780.0)})
+    info = {"layer": "ViewLayer", "passes": [["Combined", "RGBA", "COLOR"]], "use_pass_hybrid": True}
+    path = tmp_path / "layer_0.npz"
+    frame_file.dump_frame_export(path, data, settings, info)
+    loaded, loaded_settings, loaded_info = frame_file.load_frame_export(path)
+    assert isinstance(loaded, SceneData) and isinstance(loaded.meshes["quad#0"], MeshData)
+    assert isinstance(loaded.instances[0], InstanceData)
+    # numpy scalars come back as Python numbers of the same value (float32 -> float64 exactly)
+    table = data.materials["Tex"]["table"]
+    table[(2, 3)][0] = float(table[(2, 3)][0])
+    same(data, loaded, "scene")
+    same(settings, loaded_settings, "settings")
+    same(info, loaded_info, "info")
+    with np.load(path, allow_pickle=False) as archive:   # plain arrays only: no pickle needed
+        assert "__plain__" in archive.files
+
+
+@needs_scene
+def test_a_tile_rendered_from_the_file_equals_the_same_region_of_the_export(tmp_path):
+    import morpho_core
+
+    data = simple_scene_data(24, 16)
+    data.settings.update(samples=3, seed=7, rows_bottom_up=True)    # Blender's row order, as the farm renders
+    # The two quads of simple_scene_data are coplanar: which one a ray hits depends on the BVH's
+    # traversal order (z-fighting), not on the samples. Half the second one, beside the first.
+    data.instances[1].matrix = np.diag([0.5, 0.5, 1.0, 1.0])
+    data.instances[1].matrix[:3, 3] = [1.2, 0.3, 0.2]
+    path = tmp_path / "layer_0.npz"
+    frame_file.dump_frame_export(path, data, data.settings)
+    loaded, settings, _ = frame_file.load_frame_export(path)
+    region = [5, 3, 17, 11]
+    direct = build_scene(morpho_core, data).render(dict(data.settings, region=region))
+    tile = build_scene(morpho_core, loaded).render(dict(settings, region=region))
+    whole = build_scene(morpho_core, data).render(data.settings)["combined"]
+    assert tile["combined"].shape[:2] == (8, 12)
+    assert np.array_equal(tile["combined"], direct["combined"])
+    rows = slice(16 - 11, 16 - 3)      # the region counts rows from the top, the image from the bottom
+    assert np.max(np.abs(tile["combined"] - whole[rows, 5:17])) <= 1e-5
+    assert np.any(tile["combined"][..., :3] > 0)
+
+
+def test_other_versions_kinds_and_damaged_files_are_refused(tmp_path):
+    data = simple_scene_data()
+    path = tmp_path / "export.npz"
+    frame_file.dump_frame_export(path, data, data.settings)
+
+    def rewritten(change):
+        with np.load(path, allow_pickle=False) as archive:
+            arrays = {key: archive[key] for key in archive.files}
+        plain = json.loads(arrays["__plain__"].tobytes())
+        change(plain, arrays)
+        arrays["__plain__"] = np.frombuffer(json.dumps(plain).encode(), np.uint8)
+        target = tmp_path / "changed.npz"
+        np.savez(target, **arrays)
+        return target
+
+    with pytest.raises(frame_file.FrameFileError, match="version 99 of the frame export"):
+        frame_file.load_frame_export(rewritten(lambda plain, _: plain.update(version=99)))
+    with pytest.raises(frame_file.FrameFileError, match="not a morpho-frame-export/frame"):
+        frame_file.load_frame_export(rewritten(lambda plain, _: plain.update(kind="tile")))
+    with pytest.raises(frame_file.FrameFileError, match="array a0 it refers to is missing"):
+        frame_file.load_frame_export(rewritten(lambda _, arrays: arrays.pop("a0")))
+    with pytest.raises(frame_file.FrameFileError, match="vertices is not an"):
+        frame_file.load_frame_export(rewritten(
+            lambda _, arrays: arrays.update(a0=np.zeros(5, np.float32))))    # the quad's vertices
+    damaged = tmp_path / "damaged.npz"
+    damaged.write_bytes(path.read_bytes()[:200])
+    with pytest.raises(frame_file.FrameFileError, match="not a readable frame export"):
+        frame_file.load_frame_export(damaged)
+    with pytest.raises(frame_file.FrameFileError, match="cannot be stored"):
+        frame_file.dump_frame_export(tmp_path / "x.npz", data, {"bad": {1, 2}})
+    with pytest.raises(frame_file.FrameFileError, match="object array"):
+        frame_file.dump_frame_export(tmp_path / "x.npz", data, {"bad": np.array([None, 1])})
