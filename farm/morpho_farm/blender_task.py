@@ -1,16 +1,23 @@
-"""Inside Blender, on a farm node, before the frame renders (`--python` ahead of `-f`): sets up
-one task of a farm job.
+"""Inside Blender, on a farm node: sets up one Blender task of a farm job (`--python` ahead of
+`-f`, or alone). REQUEST (written by task.py) says which:
 
-blender -b --addons morpho SCENE.blend --python blender_task.py -E MORPHO -f N -- REQUEST.json
+- "frame": a whole frame, `blender -b --addons morpho SCENE --python blender_task.py -E MORPHO
+  -f N -- REQUEST`: Morpho renders it and Blender writes it;
+- "export" (the first task of a split frame): `blender -b --addons morpho SCENE --python
+  blender_task.py -- REQUEST`: renders the frame with a session that exports every view layer
+  (the add-on's own RenderSession.export_frame, in the render depsgraph, with motion blur's
+  frame steps) and dumps it (export/frame_file.py) for the tiles, which then render without
+  Blender (tile_render.py); nothing is traced and no image is written;
+- "merge" (the last task of a split frame): `... -E MORPHO -f N -- REQUEST` with a session that
+  fills Blender's render result with the tiles' passes instead of rendering: Blender then writes
+  the frame exactly as the frame task would (its file format, multilayer channel names and
+  header, the Cryptomatte metadata, the compositor and, for 8-bit formats, its colour
+  management).
 
-REQUEST (written by task.py): frame, cpus, samples (or null), width/height the job was planned
-for, the tile's pixel rectangle (or null), where the image and the spectral EXRs go, and where
-to write what they will be called (OUTPUTS). It checks that Morpho is there (else exit 3 with
-"Engine 'MORPHO' not available"), that the scene is the one the job was planned on, fixes the
-threads to the task's CPUs, writes 32-bit float EXR and, for a tile, sets Blender's Render Region
-to the tile with Crop on: the image holds the tile's pixels only, and Morpho traces only them,
-with the same per-pixel samples as the whole frame (the core's spectral EXR holds the tile's
-pixels as its data window inside the whole frame's display window)."""
+All of them check that Morpho is there (else exit 3 with "Engine 'MORPHO' not available"), that
+the scene is the one the job was planned on, and fix the threads to the task's CPUs; the frame
+and the merge write 32-bit float EXR (ZIP), with no Render Region (the scene's own is replaced
+by the job's tiles)."""
 
 import json
 import os
@@ -19,11 +26,11 @@ import sys
 import bpy
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-from morpho_farm import spec  # noqa: E402 (the farm's own package, next to this file)
 
 MARKER = "MORPHO-FARM"
 NO_ENGINE = 3
 WRONG_SCENE = 4
+NO_EXPORT = 5
 
 
 def fail(code, message):
@@ -36,27 +43,27 @@ def registered_engines():
 
 
 def spectral_outputs(scene, request):
-    """[(file the core writes for this task, file the job delivers)] for each rendered view
-    layer, named by the add-on's own rule (export/settings.py), or [] without a spectral EXR."""
+    """[(file the core writes for this task, file the job delivers, view layer, its suffix)] for each
+    rendered view layer, named by the add-on's own rule (export/settings.py), or [] without a
+    spectral EXR."""
     from morpho.export import settings as morpho_settings
 
     template = scene.morpho.spectral_exr.strip()
     if not template:
         return []
     frame, blend_dir = request["frame"], os.path.dirname(bpy.data.filepath)
-    pairs = []
+    outputs = []
     for layer in scene.view_layers:
         if not layer.use:
             continue
         suffix = morpho_settings.spectral_exr_layer(scene.render, scene.view_layers, layer.name)
-        pairs.append((morpho_settings.spectral_exr_path(request["spectral_template"], None, frame, suffix),
-                      morpho_settings.spectral_exr_path(template, blend_dir, frame, suffix)))
-    return pairs
+        outputs.append((morpho_settings.spectral_exr_path(request["spectral_template"], None, frame, suffix),
+                        morpho_settings.spectral_exr_path(template, blend_dir, frame, suffix), layer.name, suffix))
+    return outputs
 
 
-def main():
-    with open(sys.argv[sys.argv.index("--") + 1]) as handle:
-        request = json.load(handle)
+def set_up_scene(request):
+    """The checks and settings every Blender task shares; returns the scene."""
     if "MORPHO" not in registered_engines():
         fail(NO_ENGINE, "Engine 'MORPHO' not available: the Morpho add-on is not installed (or does not "
                         "load) for this node's Blender")
@@ -67,12 +74,13 @@ def main():
     if (width, height) != (request["width"], request["height"]):
         fail(WRONG_SCENE, f"the scene renders {width}x{height} pixels but the job was planned for "
                           f"{request['width']}x{request['height']}: the .blend changed after submitting")
-
+    render.engine = "MORPHO"
     scene.morpho.threads = 0             # follow Blender's threads, fixed to this task's CPUs
     render.threads_mode = "FIXED"
     render.threads = request["cpus"]
     if request["samples"]:
         scene.morpho.samples = request["samples"]
+    render.use_border = False            # a split frame's tiles replace the scene's own region
     render.filepath = request["image_pattern"]
     render.use_file_extension = True
     render.use_overwrite = True
@@ -80,25 +88,124 @@ def main():
     image = render.image_settings
     image.file_format = request["format"]
     if image.file_format in ("OPEN_EXR", "OPEN_EXR_MULTILAYER"):
-        image.color_depth = "32"         # tiles are pasted exactly: no half floats
+        image.color_depth = "32"         # as a local farm render: full float, lossless
         image.exr_codec = "ZIP"
-    tile = request["tile"]
-    if tile is not None:
-        render.use_border = True
-        render.use_crop_to_border = True
-        (render.border_min_x, render.border_max_x,
-         render.border_min_y, render.border_max_y) = spec.blender_border(tile, width, height)
+    return scene
 
+
+def export_session_class(request, exported):
+    """A RenderSession that exports its view layer and dumps it instead of rendering."""
+    from morpho.core_loader import load_core
+    from morpho.engine import session
+    from morpho.export import frame_file
+    from morpho.export.passes import render_passes
+    from morpho.export.scene_data import ExportError
+
+    if not hasattr(session.RenderSession, "export_frame"):
+        fail(NO_EXPORT, "this node's Morpho add-on is older than the farm (no RenderSession.export_frame): "
+                        "install the add-on built with this farm (build/morpho_addon.zip) or submit with --addon")
+
+    class ExportSession(session.RenderSession):
+        def _render(self):
+            core = load_core()
+            if self.engine.resolution_x < 1 or self.engine.resolution_y < 1:
+                raise ExportError("the render has zero size: check Resolution and its percentage")
+            data, settings = self.export_frame(core)
+            layer = self.depsgraph.view_layer
+            path = os.path.join(request["export_dir"], f"layer_{len(exported)}.npz")
+            passes = [[name, channel_ids, kind] for name, channel_ids, kind in render_passes(layer, self.depsgraph.scene)]
+            frame_file.dump_frame_export(path, data, settings, {
+                "layer": layer.name, "frame": request["frame"], "passes": passes,
+                "use_pass_hybrid": bool(layer.morpho.use_pass_hybrid)})
+            exported.append({"layer": layer.name, "file": path, "export_seconds": self.timings.get("export", 0.0)})
+            self.status(f"Exported | Export {session.format_seconds(self.timings.get('export', 0.0))}")
+
+    return ExportSession
+
+
+def merge_session_class(request):
+    """A RenderSession that writes the tiles' passes into Blender's result instead of rendering."""
+    import numpy as np
+    from morpho.core_loader import load_core
+    from morpho.engine import result as result_writer
+    from morpho.engine import session
+    from morpho.export import frame_file
+    from morpho.export.passes import cryptomatte_metadata, render_passes
+    from morpho.export.scene_data import ExportError
+
+    class MergeSession(session.RenderSession):
+        def _render(self):
+            engine, layer = self.engine, self.depsgraph.view_layer
+            width, height = request["width"], request["height"]
+            if (engine.resolution_x, engine.resolution_y) != (width, height):
+                raise ExportError(f"Blender renders {engine.resolution_x}x{engine.resolution_y} pixels, the "
+                                  f"tiles hold {width}x{height}")
+            registered = list(render_passes(layer, self.depsgraph.scene))
+            images, cryptomatte, bottom_up = {}, {}, None
+            for tile in request["tiles"]:
+                path = tile["files"].get(layer.name)
+                if path is None:
+                    raise ExportError(f"tile {tile['name']} rendered no view layer '{layer.name}'")
+                part = frame_file.read_plain(path, "tile")
+                x0, y0, x1, y1 = part["region"]          # rows from the top, as the core counts
+                bottom_up = part["rows_bottom_up"]
+                rows = slice(height - y1, height - y0) if bottom_up else slice(y0, y1)
+                for name, pixels in part["passes"].items():
+                    if name not in images:
+                        images[name] = np.zeros((height, width, pixels.shape[2]), np.float32)
+                    images[name][rows, x0:x1] = pixels
+                cryptomatte = cryptomatte or part["cryptomatte"]   # the scene's names: the same in every tile
+            passes = {name: images[name] for name, _, _ in registered if name in images}
+            missing = [name for name, _, _ in registered if name not in passes]
+            if missing:
+                self.report.warning(f"the tiles hold no passes {', '.join(missing)}")
+            result_writer.add_passes(engine, layer.name, registered)
+            bad = result_writer.write_passes(engine, passes, layer.name, not bottom_up)
+            result_writer.add_metadata(engine, cryptomatte_metadata(layer.name, cryptomatte,
+                                                                    load_core().cryptomatte_metadata_prefix))
+            if bad:
+                self.report.warning(f"{bad} non-finite pixel values were written as 0")
+            self.status(f"Merged {len(request['tiles'])} tiles")
+
+    return MergeSession
+
+
+def use_session(session_class):
+    from morpho.engine import render_engine
+
+    render_engine.RenderSession = session_class   # MorphoRenderEngine.render makes one per view layer
+
+
+def main():
+    with open(sys.argv[sys.argv.index("--") + 1]) as handle:
+        request = json.load(handle)
+    mode = request.get("mode", "frame")
+    scene = set_up_scene(request)
     spectral = spectral_outputs(scene, request)
     if spectral:
         scene.morpho.spectral_exr = request["spectral_template"]
-    outputs = {"image": bpy.path.abspath(render.frame_path(frame=request["frame"])),
-               "spectral": [{"written": written, "final": final} for written, final in spectral]}
+    outputs = {"image": bpy.path.abspath(scene.render.frame_path(frame=request["frame"])),
+               "spectral": [{"written": written, "final": final, "layer": layer, "suffix": suffix}
+                            for written, final, layer, suffix in spectral]}
+    if mode == "export":
+        import morpho
+
+        scene.render.use_compositing = False   # nothing is rendered: nothing to composite
+        scene.render.use_sequencer = False
+        os.makedirs(request["export_dir"], exist_ok=True)
+        exported = []
+        use_session(export_session_class(request, exported))
+        scene.frame_set(request["frame"])
+        bpy.ops.render.render(write_still=False)
+        if not exported:
+            fail(NO_EXPORT, "the export wrote nothing (see the errors above)")
+        outputs = dict(outputs, image=None, layers=exported,
+                       addon=os.path.dirname(os.path.abspath(morpho.__file__)))
+    elif mode == "merge":
+        use_session(merge_session_class(request))
     with open(request["outputs"], "w") as handle:
         json.dump(outputs, handle)
-    print(f"{MARKER}: task set up: frame {request['frame']}"
-          + (f", tile x {tile['x0']}-{tile['x1']} y {tile['y0']}-{tile['y1']}" if tile else "")
-          + f", {request['cpus']} threads", flush=True)
+    print(f"{MARKER}: task set up: {mode} of frame {request['frame']}, {request['cpus']} threads", flush=True)
 
 
 main()

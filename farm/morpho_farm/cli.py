@@ -106,24 +106,34 @@ def copy_tool(job):
 
 
 def plan_tasks(frames, info, tiles, args):
-    """(tasks, merges): one task per frame, or per tile of each frame with a merge per frame."""
-    tasks, merges = [], {}
-    for frame in frames:
-        image = info["images"][str(frame)]
-        if tiles is None:
-            tasks.append({"name": spec.tile_name(frame), "frame": frame, "tile": None, "image": image,
-                          "format": args.format})
-            continue
-        indices = []
-        for rect in spec.tile_rects(info["width"], info["height"], *tiles):
-            indices.append(len(tasks))
-            tasks.append({"name": spec.tile_name(frame, rect), "frame": frame, "tile": rect, "image": image,
-                          "format": "OPEN_EXR_MULTILAYER" if args.format == "OPEN_EXR_MULTILAYER" else "OPEN_EXR"})
-        merges[str(frame)] = {"name": f"{spec.tile_name(frame)}_merge", "frame": frame, "tasks": indices,
-                              "image": image}
+    """(tasks, merges, blocks): one task per frame; or, with tiles, per frame an export task (its
+    scene, once, in Blender), a task per tile (plain Python, after the export) and a merge (after
+    the tiles). blocks: runs of consecutive tasks submitted as one job array each, with the
+    tasks they wait for (the frame's export, for its tiles)."""
+    tasks, merges, blocks = [], {}, []
+    if tiles is None:
+        for frame in frames:
+            tasks.append({"kind": "frame", "name": spec.tile_name(frame), "frame": frame, "tile": None,
+                          "image": info["images"][str(frame)], "format": args.format})
+        blocks.append({"first": 0, "count": len(tasks), "after": []})
+    else:
+        for frame in frames:
+            tasks.append({"kind": "export", "name": f"{spec.tile_name(frame)}_export", "frame": frame, "tile": None,
+                          "image": info["images"][str(frame)]})
+        blocks.append({"first": 0, "count": len(frames), "after": []})
+        for export, frame in enumerate(frames):
+            image = info["images"][str(frame)]
+            first = len(tasks)
+            for rect in spec.tile_rects(info["width"], info["height"], *tiles):
+                tasks.append({"kind": "tile", "name": spec.tile_name(frame, rect), "frame": frame, "tile": rect,
+                              "image": image, "export": tasks[export]["name"]})
+            blocks.append({"first": first, "count": len(tasks) - first, "after": [export]})
+            merges[str(frame)] = {"name": f"{spec.tile_name(frame)}_merge", "frame": frame,
+                                  "tasks": list(range(first, len(tasks))), "export": tasks[export]["name"],
+                                  "image": image}
     for index, task in enumerate(tasks):
         task["index"] = index
-    return tasks, merges
+    return tasks, merges, blocks
 
 
 def sbatch_header(manifest, job, job_name, output, extra):
@@ -151,8 +161,9 @@ def write_array_script(manifest, job, number, offset, count):
     throttle = f"%{manifest['max_parallel']}" if manifest.get("max_parallel") else ""
     lines = sbatch_header(manifest, job, f"morpho-{manifest['stem']}", job.path("logs", "slurm", "render-%A_%a.out"),
                           [f"--array=0-{count - 1}{throttle}", f"--cpus-per-task={manifest['cpus_per_task']}"])
-    lines += ["# Renders one frame or one tile with Blender (morpho_farm/task.py); the task's own log is",
-              f"# {job.path('logs')}/<frame>[_tile_CxR].log and its result state/<same>.json.",
+    lines += ["# Renders one frame in Blender, exports a split frame's scene in Blender, or renders one of",
+              "# its tiles in plain Python (morpho_farm/task.py); the task's own log is",
+              f"# {job.path('logs')}/<task>.log and its result state/<task>.json.",
               "exec " + tool_command(manifest, job, "task", job.root) + f' $((SLURM_ARRAY_TASK_ID + {offset}))']
     path = job.path(f"render_{number}.sbatch")
     with open(path, "w") as handle:
@@ -163,8 +174,9 @@ def write_array_script(manifest, job, number, offset, count):
 def write_merge_script(manifest, job):
     lines = sbatch_header(manifest, job, f"morpho-{manifest['stem']}-merge",
                           job.path("logs", "slurm", "merge-%j.out"), ["--cpus-per-task=1"])
-    lines += ["# Assembles frame $1 from its tiles with oiiotool (morpho_farm/merge.py); submitted once per",
-              "# frame with --dependency=afterok on that frame's tile tasks.",
+    lines += ["# Assembles frame $1 from its tiles: Blender writes the image from their passes, oiiotool",
+              "# pastes the spectral EXRs (morpho_farm/task.py run_merge); submitted once per frame with",
+              "# --dependency=afterok on that frame's tile tasks.",
               "exec " + tool_command(manifest, job, "merge", job.root) + ' "$1"']
     path = job.path("merge.sbatch")
     with open(path, "w") as handle:
@@ -179,27 +191,38 @@ def array_chunks(count, limit):
 
 
 def write_scripts(manifest, job, limit):
-    chunks = [(write_array_script(manifest, job, number, offset, count), offset, count)
-              for number, offset, count in array_chunks(len(manifest["tasks"]), limit)]
+    """[(script, first task, tasks, tasks waited for)] of every job array (each block of tasks
+    cut at the cluster's MaxArraySize), and the merge script."""
+    chunks, number = [], 0
+    for block in manifest["blocks"]:
+        for _, offset, count in array_chunks(block["count"], limit):
+            first = block["first"] + offset
+            chunks.append((write_array_script(manifest, job, number, first, count), first, count, block["after"]))
+            number += 1
     return chunks, (write_merge_script(manifest, job) if manifest["merges"] else None)
 
 
+def afterok(tasks, indices):
+    return "--dependency=afterok:" + ":".join(tasks[index]["slurm_id"] for index in indices)
+
+
 def submit_to_slurm(manifest, job, hold):
-    """Submits the arrays, then each frame's merge after its tiles. If Slurm refuses one part,
-    what was submitted is cancelled: no half job runs."""
+    """Submits the arrays (a split frame's tiles after its export), then each frame's merge after
+    its tiles. If Slurm refuses one part, what was submitted is cancelled: no half job runs."""
     tasks = manifest["tasks"]
     chunks, merge_script = write_scripts(manifest, job, max(1, slurm.max_array_size()))
     arrays, merges = [], {}
     manifest["slurm"] = {"arrays": arrays, "merges": merges, "submitted": time.time()}
     try:
-        for script, offset, count in chunks:
-            job_id = slurm.sbatch(script, ["--hold"] if hold else [])
+        for script, offset, count, after in chunks:
+            options = (["--hold"] if hold else []) + ([afterok(tasks, after), "--kill-on-invalid-dep=yes"]
+                                                      if after else [])
+            job_id = slurm.sbatch(script, options)
             arrays.append({"job_id": job_id, "offset": offset, "count": count})
             for k in range(count):
                 tasks[offset + k]["slurm_id"] = f"{job_id}_{k}"
         for frame, merge in manifest["merges"].items():
-            dependency = "afterok:" + ":".join(tasks[index]["slurm_id"] for index in merge["tasks"])
-            merge["slurm_id"] = slurm.sbatch(merge_script, [f"--dependency={dependency}", "--kill-on-invalid-dep=yes"],
+            merge["slurm_id"] = slurm.sbatch(merge_script, [afterok(tasks, merge["tasks"]), "--kill-on-invalid-dep=yes"],
                                              [frame])
             merges[frame] = merge["slurm_id"]
     except slurm.SlurmError:
@@ -214,9 +237,6 @@ def submit(args):
         raise FarmError(f"no .blend file at {blend}")
     frames = spec.parse_frames(args.frames)
     tiles = spec.parse_tiles(args.tiles) if args.tiles else None
-    if tiles is not None and args.format not in EXR_FORMATS:
-        raise FarmError(f"--tiles needs an EXR output (--format {' or '.join(EXR_FORMATS)}): tiles are pasted "
-                        f"as linear float pixels, which {args.format} cannot hold")
     pattern = absolute_pattern(args.output)
     directory = output_directory(pattern, blend)
     problem = writable_directory(directory)
@@ -258,15 +278,15 @@ def submit(args):
         raise FarmError(f"{root} already holds a job: choose another --job-dir")
     job.create()
     copy_tool(job)
-    tasks, merges = plan_tasks(todo, info, tiles, args)
+    tasks, merges, blocks = plan_tasks(todo, info, tiles, args)
     manifest = {
-        "version": 1, "created": time.time(), "stem": stem, "blend": blend, "output": pattern,
+        "version": 2, "created": time.time(), "stem": stem, "blend": blend, "output": pattern,
         "format": args.format, "frames": todo, "skipped": skipped, "tiles": list(tiles) if tiles else None,
         "samples": args.samples, "cpus_per_task": args.cpus_per_task, "partition": args.partition,
         "mem": args.mem, "time": args.time, "max_parallel": args.max_parallel, "sbatch_args": args.sbatch_arg,
         "blender": args.blender, "python": args.python, "keep_tiles": args.keep_tiles,
         "addon_scripts": addon_scripts(args.addon, job), "scene": {k: v for k, v in info.items() if k != "images"},
-        "tasks": tasks, "merges": merges,
+        "tasks": tasks, "merges": merges, "blocks": blocks,
     }
     job.save(manifest)
     if args.dry_run:
@@ -279,7 +299,7 @@ def submit(args):
         job.save(manifest)
     ids = [array["job_id"] for array in manifest["slurm"]["arrays"]]
     merge_ids = sorted(manifest["slurm"]["merges"].values(), key=int)
-    what = f"{len(todo)} frames" + (f" x {tiles[0] * tiles[1]} tiles + {len(merges)} merges" if tiles else "")
+    what = f"{len(todo)} frames" + (f" x (an export + {tiles[0] * tiles[1]} tiles + a merge)" if tiles else "")
     print(f"morpho-farm: submitted {what} as Slurm job {','.join(ids)}"
           + (f" (merges {merge_ids[0]}-{merge_ids[-1]})" if merge_ids else ""))
     print(f"morpho-farm: job directory {root}")

@@ -1,20 +1,18 @@
-"""Pastes the tiles of a split frame into one EXR with OpenImageIO's oiiotool (Debian
-openimageio-tools), every channel at once: Combined, every pass of a multilayer EXR, or every
-band of a spectral EXR.
+"""Pastes the tiles' spectral EXRs of a split frame into the frame's spectral EXR with
+OpenImageIO's oiiotool (Debian openimageio-tools), every band at once. (The image with its
+passes is written by Blender from the tiles' passes: task.py run_merge.)
 
-A tile comes as one of two files: Blender's image of the tile alone (Render Region with Crop on:
-its pixels only, at 0,0: placed here with --origin), or the core's spectral EXR, which holds the
-tile's pixels in its data window and the frame as its display window (already in place).
-`--add` then joins the rectangles: OIIO
-adds images over the union of their data windows, each zero outside its own, and the tiles do
-not overlap, so every output value is one tile's value plus zeros: exact, bit for bit. The first
-tile's header (Blender's channel names and multilayer tags, the spectral layout attributes) is
-kept; the output is 32-bit float with ZIP compression (lossless).
+The core writes a tile's spectral EXR with the tile's pixels as its data window and the frame
+as its display window (already in place). `--add` then joins the rectangles: OIIO adds images
+over the union of their data windows, each zero outside its own, and the tiles do not overlap,
+so every output value is one tile's value plus zeros: exact, bit for bit. The first tile's
+header (the spectral layout attributes) is kept; the output is 32-bit float with ZIP
+compression (lossless).
 
 The additions form a balanced tree over the tiles in row order (halves are bands of the frame):
 each level adds about one frame's worth of pixels, log2(tiles) levels in all. Adding each tile
 to a growing whole frame instead costs one whole frame per tile (16 tiles of a 4K frame: 15
-frames of additions, most of the merge's CPU time; docs/FARM.md "Measured costs").
+frames of additions; docs/FARM.md "Measured costs").
 """
 
 import os
@@ -27,15 +25,12 @@ class MergeError(RuntimeError):
 
 
 def assemble_command(destination, pieces, width, height, threads=1):
-    """`pieces`: [(tile rectangle, tile file, whether the file's data window already places it
-    in the frame)], covering the frame exactly once. `threads`: the CPUs the task was given
-    (oiiotool takes all by default)."""
-    def placed(rect, path, in_place):
-        return [path] if in_place else [path, "--origin", f"+{rect['x0']}+{rect['y0']}"]
-
+    """`pieces`: [(tile rectangle, tile file whose data window places it in the frame)],
+    covering the frame exactly once. `threads`: the CPUs the task was given (oiiotool takes all
+    by default)."""
     def added(part):
         if len(part) == 1:
-            return placed(*part[0])
+            return [part[0][1]]
         half = len(part) // 2
         return added(part[:half]) + added(part[half:]) + ["--add"]
 
@@ -46,8 +41,8 @@ def assemble_command(destination, pieces, width, height, threads=1):
 
 def check_cover(pieces, width, height):
     """The tiles cover the frame exactly once (else adding them would double or lose pixels)."""
-    area = sum((rect["x1"] - rect["x0"]) * (rect["y1"] - rect["y0"]) for rect, _, _ in pieces)
-    rects = sorted((rect["x0"], rect["y0"], rect["x1"], rect["y1"]) for rect, _, _ in pieces)
+    area = sum((rect["x1"] - rect["x0"]) * (rect["y1"] - rect["y0"]) for rect, _ in pieces)
+    rects = sorted((rect["x0"], rect["y0"], rect["x1"], rect["y1"]) for rect, _ in pieces)
     for i, a in enumerate(rects):
         for b in rects[i + 1:]:
             if a[0] < b[2] and b[0] < a[2] and a[1] < b[3] and b[1] < a[3]:
@@ -61,7 +56,7 @@ def assemble(destination, pieces, width, height, log=None):
         raise MergeError("oiiotool not found on this node: install OpenImageIO's tools "
                          "(Debian: openimageio-tools)")
     check_cover(pieces, width, height)
-    missing = [path for _, path, _ in pieces if not os.path.isfile(path)]
+    missing = [path for _, path in pieces if not os.path.isfile(path)]
     if missing:
         raise MergeError(f"tile file {missing[0]} is missing")
     directory = os.path.dirname(destination)

@@ -1,5 +1,5 @@
-"""What a farm job renders, as plain data: frame lists, the tiles of a split frame and the
-Blender Render Region (border) that makes Blender render exactly one tile. No Slurm, no Blender."""
+"""What a farm job renders, as plain data: frame lists and the tiles of a split frame (each
+rendered as a core Render Region of exactly its pixels). No Slurm, no Blender."""
 
 import re
 
@@ -58,18 +58,6 @@ def tile_rects(width, height, columns, rows):
     ys = [j * height // rows for j in range(rows + 1)]
     return [{"column": i, "row": j, "x0": xs[i], "y0": ys[j], "x1": xs[i + 1], "y1": ys[j + 1]}
             for j in range(rows) for i in range(columns)]
-
-
-def blender_border(rect, width, height):
-    """Blender's Render Region (border_min_x, border_max_x, border_min_y, border_max_y) that
-    renders exactly `rect`. Blender truncates border * resolution to whole pixels (and counts
-    y from the bottom); a border exactly on a pixel edge, stored as a 32-bit float, can land a
-    hair below it and lose a pixel, so each edge is set half a pixel inside: the truncation then
-    gives the edge itself for any resolution up to millions of pixels."""
-    def edge(pixels, size):
-        return min((pixels + 0.5) / size, 1.0)
-    return (edge(rect["x0"], width), edge(rect["x1"], width),
-            edge(height - rect["y1"], height), edge(height - rect["y0"], height))
 
 
 def tile_name(frame, tile=None):

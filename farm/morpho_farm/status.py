@@ -63,7 +63,8 @@ def frame_statuses(job, manifest, slurm_states):
         if merge is None:
             row.update(state=statuses[0]["state"], message=statuses[0]["message"])
         else:
-            done = sum(status["state"] == "done" for status in statuses)
+            tiles = [status for status, task in zip(statuses, tasks) if task.get("kind", "tile") == "tile"]
+            done = sum(status["state"] == "done" for status in tiles)
             merge_status = task_status(job, merge["name"], merge.get("slurm_id"), slurm_states, cancelled)
             seconds += merge_status["record"].get("seconds", 0.0)
             if merge_status["state"] == "done":
@@ -73,12 +74,12 @@ def frame_statuses(job, manifest, slurm_states):
             elif merge_status["state"] == "failed":
                 row.update(state="failed", message=merge_status["message"])
             elif merge_status["state"] == "cancelled" or any(s["state"] == "cancelled" for s in statuses):
-                row.update(state="cancelled", message=f"{done}/{len(tasks)} tiles done")
+                row.update(state="cancelled", message=f"{done}/{len(tiles)} tiles done")
             elif merge_status["state"] == "running" or any(s["state"] == "running" for s in statuses):
-                row.update(state="running", message=f"{done}/{len(tasks)} tiles done"
+                row.update(state="running", message=f"{done}/{len(tiles)} tiles done"
                            + (", merging" if merge_status["state"] == "running" else ""))
             else:
-                row.update(state="pending", message=f"{done}/{len(tasks)} tiles done")
+                row.update(state="pending", message=f"{done}/{len(tiles)} tiles done")
         row["seconds"] = seconds
         rows.append(row)
     return rows

@@ -37,8 +37,10 @@ class TaskFailed(Exception):
 
 
 def describe(task):
-    """'frame 7' or 'frame 7, tile 1x0 (x 960-1920, y 0-540)'."""
+    """'frame 7', 'frame 7, exporting its scene' or 'frame 7, tile 1x0 (x 960-1920, y 0-540)'."""
     tile = task.get("tile")
+    if task.get("kind") == "export":
+        return f"frame {task['frame']}, exporting its scene for its tiles"
     if tile is None:
         return f"frame {task['frame']}"
     return (f"frame {task['frame']}, tile {tile['column']}x{tile['row']} "
@@ -66,8 +68,9 @@ def phase_seconds(text):
             for name, value, unit in _PHASE.findall(done[-1])}
 
 
-def blender_problem(returncode, text):
-    """Why a Blender run failed, from its exit status and output, or None."""
+def blender_problem(returncode, text, program="Blender"):
+    """Why a Blender run (or a tile's Python, `program`) failed, from its exit status and
+    output, or None."""
     if any(marker in text for marker in NO_ENGINE_MARKERS):
         return ("Engine 'MORPHO' not available: this node's Blender has no Morpho add-on (install "
                 "build/morpho_addon.zip for the workers, or submit with --addon; docs/FARM.md)")
@@ -75,24 +78,31 @@ def blender_problem(returncode, text):
     if farm_errors:
         return farm_errors[0]
     if returncode is not None and returncode < 0:
-        return f"Blender was killed by signal {signal.Signals(-returncode).name} (out of memory, or cancelled?)"
+        return f"{program} was killed by signal {signal.Signals(-returncode).name} (out of memory, or cancelled?)"
     morpho_errors = [line.split("Error:", 1)[1].strip() for line in text.splitlines()
                      if line.startswith("Error: Morpho:")]
     if morpho_errors:
         return morpho_errors[0]
     if "Traceback (most recent call last)" in text:
         raised = [line.strip() for line in text.splitlines() if _RAISED.match(line)]
-        return "a Python error inside Blender" + (f": {raised[-1]}" if raised else "") + " (traceback in the log)"
+        where = "inside Blender" if program == "Blender" else f"in {program}"
+        return f"a Python error {where}" + (f": {raised[-1]}" if raised else "") + " (traceback in the log)"
     if returncode:
         errors = [line.strip() for line in text.splitlines() if line.startswith("Error")]
-        return f"Blender exited with status {returncode}" + (f": {errors[-1]}" if errors else "")
+        return f"{program} exited with status {returncode}" + (f": {errors[-1]}" if errors else "")
     return None
 
 
-def blender_command(manifest, frame, request_path):
-    return [manifest["blender"], "-b", "--factory-startup", "--addons", "morpho", manifest["blend"],
-            "--python-exit-code", "1", "--python", os.path.join(TOOL_DIR, "blender_task.py"),
-            "-E", "MORPHO", "-f", str(frame), "--", request_path]
+def blender_command(manifest, frame, request_path, render=True):
+    """The Blender of a frame or a merge (render: Morpho's engine renders frame `frame`), or of
+    an export (the task script renders the frame itself, writing nothing)."""
+    command = [manifest["blender"], "-b", "--factory-startup", "--addons", "morpho", manifest["blend"],
+               "--python-exit-code", "1", "--python", os.path.join(TOOL_DIR, "blender_task.py")]
+    return command + (["-E", "MORPHO", "-f", str(frame)] if render else []) + ["--", request_path]
+
+
+def tile_command(manifest, request_path):
+    return [manifest["python"], os.path.join(TOOL_DIR, "tile_render.py"), request_path]
 
 
 def blender_env(manifest):
@@ -116,9 +126,9 @@ class _Terminate:
             self.process.terminate()
 
 
-def run_blender(command, env, log_path, header, terminate, started):
-    """Runs Blender with its output appended to the log: (exit status, this run's output,
-    wall seconds, CPU seconds of Blender). started(pid) is called once it runs."""
+def run_logged(command, env, log_path, header, terminate, started):
+    """Runs Blender (or a tile's Python) with its output appended to the log: (exit status, this
+    run's output, wall seconds, CPU seconds of the process). started(pid) is called once it runs."""
     with open(log_path, "a") as log:
         log.write(header + "\n")
         log.flush()
@@ -155,120 +165,239 @@ def remove_stale_outputs(job, name):
             os.remove(path)
 
 
-def run_render(job_root, index):
-    job = JobDir(job_root)
-    manifest = job.load()
-    task = manifest["tasks"][index]
-    name, frame = task["name"], task["frame"]
-    log_path = job.log_path(name)
-    attempt = int(os.environ.get("SLURM_RESTART_COUNT", "0")) + 1
-    node = socket.gethostname()
-    job.set_state(name, "running", attempt=attempt, started=time.time(), log=log_path,
-                  slurm_job=os.environ.get("SLURM_JOB_ID"), message="")
-    terminate = _Terminate()
-    try:
-        if not os.path.isfile(manifest["blend"]):
-            raise TaskFailed(f"the .blend {manifest['blend']} is not there on node {node} "
-                             "(is the shared filesystem mounted on it?)")
-        if shutil.which(manifest["blender"]) is None:
-            raise TaskFailed(f"Blender ('{manifest['blender']}') not found on node {node}")
-        directories = [job.path("render")] + ([os.path.dirname(task["image"])] if task.get("tile") is None else [])
-        for directory in directories:
-            problem = writable_directory(directory)
-            if problem:
-                raise TaskFailed(f"cannot write the output on node {node}: {problem}")
-        remove_stale_outputs(job, name)
-        request_path = job.path("state", f"{name}.request.json")
-        outputs_path = job.path("state", f"{name}.outputs.json")
-        if os.path.exists(outputs_path):
-            os.remove(outputs_path)
-        with open(request_path, "w") as handle:
-            json.dump({"frame": frame, "cpus": int(os.environ.get("SLURM_CPUS_PER_TASK", manifest["cpus_per_task"])),
-                       "samples": manifest.get("samples"), "format": task["format"],
-                       "width": manifest["scene"]["width"], "height": manifest["scene"]["height"],
-                       "tile": task.get("tile"), "image_pattern": job.path("render", f"{name}_#"),
-                       "spectral_template": job.path("render", f"{name}_spectral_#"),
-                       "outputs": outputs_path}, handle)
-        header = (f"===== morpho-farm: {describe(task)}, attempt {attempt}, node {node}, "
+class _Run:
+    """One task's bookkeeping: its record, log and the process it runs."""
+
+    def __init__(self, job, name, what):
+        self.job, self.name, self.what = job, name, what
+        self.log_path = job.log_path(name)
+        self.node = socket.gethostname()
+        self.attempt = int(os.environ.get("SLURM_RESTART_COUNT", "0")) + 1
+        self.cpus = int(os.environ.get("SLURM_CPUS_PER_TASK", "1"))
+        job.set_state(name, "running", attempt=self.attempt, started=time.time(), log=self.log_path,
+                      slurm_job=os.environ.get("SLURM_JOB_ID"), message="")
+        self.terminate = _Terminate()
+        self.wall = self.cpu = 0.0
+
+    def paths(self):
+        """(request, outputs) files of the task, the outputs of an earlier attempt removed."""
+        request = self.job.path("state", f"{self.name}.request.json")
+        outputs = self.job.path("state", f"{self.name}.outputs.json")
+        if os.path.exists(outputs):
+            os.remove(outputs)
+        return request, outputs
+
+    def run(self, command, env, program="Blender"):
+        """Runs the task's process; its problem (TaskFailed) or the output it printed."""
+        header = (f"===== morpho-farm: {self.what}, attempt {self.attempt}, node {self.node}, "
                   f"{time.strftime('%Y-%m-%d %H:%M:%S')} =====")
-        returncode, text, wall, cpu = run_blender(
-            blender_command(manifest, frame, request_path), blender_env(manifest), log_path, header, terminate,
-            lambda pid: job.set_state(name, "running", blender_pid=pid))
-        if terminate.received:
-            job.set_state(name, "cancelled", message="stopped by Slurm (cancelled, requeued or out of time)",
-                          finished=time.time())
-            return 128 + terminate.received
-        problem = blender_problem(returncode, text)
-        outputs = read_json(outputs_path)
-        if problem is None and outputs is None:
-            problem = "Blender did not run the farm's task script (see the log)"
-        if problem is None and not os.path.isfile(outputs["image"]):
-            problem = f"Blender wrote no image (expected {outputs['image']})"
-        if problem is None:
-            missing = [item["written"] for item in outputs["spectral"] if not os.path.isfile(item["written"])]
-            if missing:
-                problem = f"the spectral EXR {missing[0]} was not written"
+        returncode, text, wall, cpu = run_logged(
+            command, env, self.log_path, header, self.terminate,
+            lambda pid: self.job.set_state(self.name, "running", pid=pid))
+        self.wall += wall
+        self.cpu += cpu
+        if self.terminate.received:
+            raise _Stopped()
+        problem = blender_problem(returncode, text, program)
         if problem:
             raise TaskFailed(problem)
-        if task.get("tile") is None:
-            move_into_place(outputs["image"], task["image"])
-            for item in outputs["spectral"]:
-                move_into_place(item["written"], item["final"])
+        return text
+
+    def done(self, text, **fields):
         warnings = [line.split("Warning:", 1)[1].strip() for line in text.splitlines()
                     if line.startswith("Warning: Morpho:")]
-        job.set_state(name, "done", finished=time.time(), seconds=wall, cpu_seconds=cpu,
-                      phases=phase_seconds(text), outputs=outputs, warnings=warnings, message="")
+        own = resource.getrusage(resource.RUSAGE_SELF)   # this morpho-farm process: a task's cost too
+        own_cpu = own.ru_utime + own.ru_stime
+        self.job.set_state(self.name, "done", finished=time.time(), seconds=self.wall, cpu_seconds=self.cpu + own_cpu,
+                           task_cpu_seconds=own_cpu, phases=phase_seconds(text), warnings=warnings, message="", **fields)
         return 0
-    except (TaskFailed, OSError) as failure:
-        message = f"{describe(task)}: {failure} (node {node}, log {log_path})"
-        job.set_state(name, "failed", finished=time.time(), message=message)
+
+    def stopped(self):
+        self.job.set_state(self.name, "cancelled", message="stopped by Slurm (cancelled, requeued or out of time)",
+                           finished=time.time())
+        return 128 + self.terminate.received
+
+    def failed(self, failure):
+        message = f"{self.what}: {failure} (node {self.node}, log {self.log_path})"
+        self.job.set_state(self.name, "failed", finished=time.time(), message=message)
         print(f"morpho-farm: FAILED {message}", file=sys.stderr)
         return 1
 
 
+class _Stopped(Exception):
+    pass
+
+
+def blender_request(manifest, task, run, **extra):
+    """What blender_task.py needs for a frame, an export or a merge of `task`'s frame."""
+    return dict({"frame": task["frame"], "cpus": run.cpus, "samples": manifest.get("samples"),
+                 "format": manifest["format"], "width": manifest["scene"]["width"],
+                 "height": manifest["scene"]["height"], "image_pattern": run.job.path("render", f"{run.name}_#"),
+                 "spectral_template": run.job.path("render", f"{run.name}_spectral_#")}, **extra)
+
+
+def check_blender_node(manifest, node):
+    if not os.path.isfile(manifest["blend"]):
+        raise TaskFailed(f"the .blend {manifest['blend']} is not there on node {node} "
+                         "(is the shared filesystem mounted on it?)")
+    if shutil.which(manifest["blender"]) is None:
+        raise TaskFailed(f"Blender ('{manifest['blender']}') not found on node {node}")
+
+
+def check_writable(directories, node):
+    for directory in directories:
+        problem = writable_directory(directory)
+        if problem:
+            raise TaskFailed(f"cannot write the output on node {node}: {problem}")
+
+
+def write_request(path, request):
+    with open(path, "w") as handle:
+        json.dump(request, handle)
+
+
+def render_frame(job, manifest, task, run):
+    """A whole frame in Blender, renamed into place once complete."""
+    check_blender_node(manifest, run.node)
+    check_writable([job.path("render"), os.path.dirname(task["image"])], run.node)
+    remove_stale_outputs(job, run.name)
+    request_path, outputs_path = run.paths()
+    write_request(request_path, blender_request(manifest, task, run, mode="frame", outputs=outputs_path))
+    text = run.run(blender_command(manifest, task["frame"], request_path), blender_env(manifest))
+    outputs = delivered_outputs(outputs_path)
+    move_into_place(outputs["image"], task["image"])
+    for item in outputs["spectral"]:
+        move_into_place(item["written"], item["final"])
+    return run.done(text, outputs=outputs)
+
+
+def delivered_outputs(outputs_path):
+    """The files a Blender task said it would write, checked."""
+    outputs = read_json(outputs_path)
+    if outputs is None:
+        raise TaskFailed("Blender did not run the farm's task script (see the log)")
+    if outputs.get("image") and not os.path.isfile(outputs["image"]):
+        raise TaskFailed(f"Blender wrote no image (expected {outputs['image']})")
+    missing = [item["written"] for item in outputs["spectral"] if not os.path.isfile(item["written"])]
+    if missing:
+        raise TaskFailed(f"the spectral EXR {missing[0]} was not written")
+    return outputs
+
+
+def export_frame(job, manifest, task, run):
+    """A split frame's scene, exported once in Blender for its tiles (blender_task.py)."""
+    check_blender_node(manifest, run.node)
+    export_dir = job.path("export", run.name)
+    check_writable([export_dir], run.node)
+    for stale in glob.glob(os.path.join(glob.escape(export_dir), "*")):
+        os.remove(stale)
+    request_path, outputs_path = run.paths()
+    write_request(request_path, blender_request(manifest, task, run, mode="export", outputs=outputs_path,
+                                                export_dir=export_dir))
+    text = run.run(blender_command(manifest, task["frame"], request_path, render=False), blender_env(manifest))
+    outputs = read_json(outputs_path)
+    if outputs is None:
+        raise TaskFailed("Blender did not run the farm's task script (see the log)")
+    missing = [layer["file"] for layer in outputs["layers"] if not os.path.isfile(layer["file"])]
+    if missing:
+        raise TaskFailed(f"the export {missing[0]} was not written")
+    return run.done(text, outputs=outputs)
+
+
+def render_tile(job, manifest, task, run):
+    """One tile with plain Python and morpho_core, from its frame's export (tile_render.py)."""
+    export = job.state(task["export"])
+    if export.get("state") != "done":
+        raise TaskFailed(f"the frame's export ({task['export']}) has not finished: {export.get('state', 'no record')}")
+    check_writable([job.path("render")], run.node)
+    remove_stale_outputs(job, run.name)
+    exported = export["outputs"]
+    spectral = {item["layer"]: item for item in exported["spectral"]}
+    layers, files = [], {}
+    for number, layer in enumerate(exported["layers"]):
+        item = spectral.get(layer["layer"])
+        layers.append({"layer": layer["layer"], "file": layer["file"],
+                       "spectral": None if item is None else {
+                           "template": job.path("render", f"{run.name}_spectral_#"), "suffix": item["suffix"],
+                           "final": item["final"]}})
+        files[layer["layer"]] = job.path("render", f"{run.name}_{number}.tile.npz")
+    request_path, outputs_path = run.paths()
+    write_request(request_path, {"name": run.name, "frame": task["frame"], "cpus": run.cpus, "tile": task["tile"], "layers": layers,
+                                 "addon": exported["addon"], "tile_files": files, "outputs": outputs_path})
+    text = run.run(tile_command(manifest, request_path), dict(os.environ), program="the tile's Python")
+    outputs = read_json(outputs_path)
+    if outputs is None:
+        raise TaskFailed("the tile's Python wrote no result (see the log)")
+    missing = [path for path in list(outputs["tile_files"].values()) + [item["written"] for item in outputs["spectral"]]
+               if not os.path.isfile(path)]
+    if missing:
+        raise TaskFailed(f"the tile's file {missing[0]} was not written")
+    return run.done(text, outputs=outputs)
+
+
+def run_render(job_root, index):
+    """Task `index` of the job: a frame, a split frame's export or one of its tiles."""
+    job = JobDir(job_root)
+    manifest = job.load()
+    task = manifest["tasks"][index]
+    run = _Run(job, task["name"], describe(task))
+    kind = task.get("kind", "frame")
+    try:
+        return {"frame": render_frame, "export": export_frame, "tile": render_tile}[kind](job, manifest, task, run)
+    except _Stopped:
+        return run.stopped()
+    except (TaskFailed, OSError) as failure:
+        return run.failed(failure)
+
+
 def run_merge(job_root, frame):
-    """Assembles a split frame from its tiles once all of them are done (the dependency makes
-    Slurm start it only then): the image with every pass, and each spectral EXR."""
+    """Assembles a split frame once all its tiles are done (the dependency makes Slurm start it
+    only then): Blender writes the image from the tiles' passes (blender_task.py "merge"), as
+    the frame task writes a whole frame, and oiiotool pastes each spectral EXR."""
     job = JobDir(job_root)
     manifest = job.load()
     merge = manifest["merges"][str(frame)]
-    name = merge["name"]
-    log_path = job.log_path(name)
-    job.set_state(name, "running", started=time.time(), log=log_path, message="",
-                  attempt=int(os.environ.get("SLURM_RESTART_COUNT", "0")) + 1)
-    start = time.perf_counter()
-    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    run = _Run(job, merge["name"], f"frame {frame}, merging its tiles")
     tiles = [manifest["tasks"][index] for index in merge["tasks"]]
     try:
         states = [job.state(tile["name"]) for tile in tiles]
         unfinished = [describe(tile) for tile, state in zip(tiles, states) if state.get("state") != "done"]
         if unfinished:
             raise TaskFailed("tiles not rendered: " + "; ".join(unfinished))
+        check_blender_node(manifest, run.node)
+        check_writable([job.path("render"), os.path.dirname(merge["image"])], run.node)
+        remove_stale_outputs(job, run.name)
+        request_path, outputs_path = run.paths()
+        write_request(request_path, blender_request(
+            manifest, merge, run, mode="merge", outputs=outputs_path,
+            tiles=[{"name": tile["name"], "files": state["outputs"]["tile_files"]} for tile, state in zip(tiles, states)]))
+        text = run.run(blender_command(manifest, frame, request_path), blender_env(manifest))
+        outputs = read_json(outputs_path)
+        if outputs is None or not os.path.isfile(outputs["image"]):
+            raise TaskFailed("Blender wrote no merged image (see the log)")
+        before = resource.getrusage(resource.RUSAGE_CHILDREN)
+        finals = {}
+        for tile, state in zip(tiles, states):
+            for item in state["outputs"]["spectral"]:
+                finals.setdefault(item["final"], []).append((tile["tile"], item["written"]))
         width, height = manifest["scene"]["width"], manifest["scene"]["height"]
-        with open(log_path, "a") as log:
-            log.write(f"===== morpho-farm: merging frame {frame} on {socket.gethostname()} =====\n")
-            pieces = [(tile["tile"], state["outputs"]["image"], False) for tile, state in zip(tiles, states)]
-            merging.assemble(merge["image"], pieces, width, height, log)
-            finals = {}
-            for tile, state in zip(tiles, states):
-                for item in state["outputs"]["spectral"]:
-                    finals.setdefault(item["final"], []).append((tile["tile"], item["written"], True))
+        with open(run.log_path, "a") as log:
             for final, parts in finals.items():
                 if len(parts) != len(tiles):
                     raise TaskFailed(f"not every tile wrote the spectral EXR {final}")
                 merging.assemble(final, parts, width, height, log)
+        after = resource.getrusage(resource.RUSAGE_CHILDREN)
+        run.cpu += (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+        move_into_place(outputs["image"], merge["image"])
         if not manifest.get("keep_tiles"):
-            for tile, state in zip(tiles, states):
-                for path in [state["outputs"]["image"]] + [item["written"] for item in state["outputs"]["spectral"]]:
+            for state in states:
+                for path in list(state["outputs"]["tile_files"].values()) + [item["written"] for item in
+                                                                              state["outputs"]["spectral"]]:
                     if os.path.exists(path):
                         os.remove(path)
-        after = resource.getrusage(resource.RUSAGE_CHILDREN)
-        job.set_state(name, "done", finished=time.time(), seconds=time.perf_counter() - start,
-                      cpu_seconds=(after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime),
-                      outputs={"image": merge["image"], "spectral": sorted(finals)}, message="")
-        return 0
+            shutil.rmtree(job.path("export", merge["export"]), ignore_errors=True)
+        return run.done(text, outputs={"image": merge["image"], "spectral": sorted(finals)})
+    except _Stopped:
+        return run.stopped()
     except (TaskFailed, merging.MergeError, OSError) as failure:
-        message = f"frame {frame}, merging its tiles: {failure} (node {socket.gethostname()}, log {log_path})"
-        job.set_state(name, "failed", finished=time.time(), message=message)
-        print(f"morpho-farm: FAILED {message}", file=sys.stderr)
-        return 1
+        return run.failed(failure)

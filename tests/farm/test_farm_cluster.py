@@ -64,8 +64,8 @@ def test_a_split_frame_equals_the_whole_frame(cluster, scene_blend, local_frames
     assert result.returncode == 0, result.stdout + result.stderr
     job = job_dir_of(result)
     manifest = manifest_of(job)
-    assert len(manifest["tasks"]) == 4 and list(manifest["merges"]) == ["2"]
-    tiles = [task["tile"] for task in manifest["tasks"]]
+    assert len(manifest["tasks"]) == 5 and list(manifest["merges"]) == ["2"]
+    tiles = [task["tile"] for task in manifest["tasks"][1:]]
     assert {(t["x0"], t["x1"]) for t in tiles} == {(0, 30), (30, 61)}   # not on 8-pixel packet edges
     local_image, local_spectral = local_frames[2]
     image = tmp_path / "shot_0002.exr"
@@ -77,6 +77,29 @@ def test_a_split_frame_equals_the_whole_frame(cluster, scene_blend, local_frames
     close, worst, text = exr_difference(spectral, local_spectral, 1e-5)
     assert close, f"split spectral EXR vs whole: max difference {worst}\n{text}"
     assert not list((job / "render").iterdir())      # the tiles are removed once merged
+    assert not list((job / "export").iterdir())      # and the frame's export
+    # The chain: the export in Blender, the tiles in plain Python (no Blender start), the merge in Blender.
+    kinds = [task["kind"] for task in manifest["tasks"]]
+    assert kinds == ["export"] + ["tile"] * 4, kinds
+    for task in manifest["tasks"][1:]:
+        log = (job / "logs" / f"{task['name']}.log").read_text()
+        assert "Done | Export" in log and "Blender" not in log, log
+        assert state_of(job, task["name"])["phases"]["render"] > 0
+    assert "Blender" in (job / "logs" / "frame_0002_export.log").read_text()
+
+
+def test_a_split_png_frame_equals_the_whole_png_frame(cluster, scene_blend, tmp_path):
+    """An 8-bit format: the merge hands Blender the tiles' float passes and Blender applies its
+    colour management (the scene's view transform) once, to the whole frame, as the frame task
+    does: the PNG equals the one Blender writes for the whole frame."""
+    local = harness.run_blender(["--addons", "morpho", scene_blend, "-E", "MORPHO", "-o", tmp_path / "local_####",
+                                 "-F", "PNG", "-t", "2", "-f", "2"])
+    local.assert_clean()
+    result = submit(cluster, scene_blend, tmp_path / "shot_####", "--frames", "2", "--tiles", "2x1", "--format", "PNG",
+                    "--wait")
+    assert result.returncode == 0, result.stdout + result.stderr
+    same, worst, text = exr_difference(tmp_path / "shot_0002.png", tmp_path / "local_0002.png")
+    assert same, f"split PNG vs whole PNG: max difference {worst}\n{text}"
 
 
 def test_a_requeued_task_renders_its_frame_again_bit_for_bit(cluster, animation, local_frames):
@@ -115,8 +138,6 @@ def test_bad_input_is_refused_before_anything_is_submitted(cluster, scene_blend,
          "frames 4-5 are outside the scene's frame range 1-3"),
         (["--blend", scene_blend, "--frames", "1", "--output", "/proc/version/x_#"],
          "cannot write to the output directory"),
-        (["--blend", scene_blend, "--frames", "1", "--output", tmp_path / "x_#", "--tiles", "2x2", "--format", "PNG"],
-         "--tiles needs an EXR output"),
         (["--blend", scene_blend, "--frames", "3-1", "--output", tmp_path / "x_#"], "is empty"),
         (["--blend", scene_blend, "--frames", "1", "--output", tmp_path / "x_#", "--tiles", "62x1"],
          "the frame has only 61x45 pixels"),
@@ -127,16 +148,19 @@ def test_bad_input_is_refused_before_anything_is_submitted(cluster, scene_blend,
     assert not (tmp_path / ".morpho-farm").exists()
 
 
-def test_a_node_without_the_addon_is_a_clear_failed_task(cluster, scene_blend, tmp_path):
+@pytest.mark.parametrize("tiles", [None, "2x1"])
+def test_a_node_without_the_addon_is_a_clear_failed_task(cluster, scene_blend, tmp_path, tiles):
     no_addon = tmp_path / "empty_scripts"
     (no_addon / "addons").mkdir(parents=True)
     # No --addon: the workers' Blender finds what its user scripts hold, here nothing.
     result = farm(cluster, "submit", "--blend", scene_blend, "--frames", "1", "--output", tmp_path / "shot_####",
-                  "--wait", env={"BLENDER_USER_SCRIPTS": str(no_addon)})
+                  "--wait", *(["--tiles", tiles] if tiles else []), env={"BLENDER_USER_SCRIPTS": str(no_addon)})
     assert result.returncode == 1, result.stdout + result.stderr
     (line,) = [line for line in result.stdout.splitlines() if "frame     1" in line]
-    assert "FAILED" in line and "Engine 'MORPHO' not available" in line and "frame 1:" in line
-    log = pathlib.Path(line.split(" log ", 1)[1].rstrip(")"))
+    # A split frame fails in its export (Blender), and its tiles never start (Slurm cancels them).
+    task = "frame 1:" if tiles is None else "frame 1, exporting its scene for its tiles:"
+    assert "FAILED" in line and "Engine 'MORPHO' not available" in line and task in line, line
+    log = pathlib.Path(line.split(" log ", 1)[1].split(")", 1)[0])
     assert log.exists() and "MORPHO" in log.read_text()
     assert not (tmp_path / "shot_0001.exr").exists()
 
@@ -146,15 +170,17 @@ def test_a_failed_tile_leaves_the_other_frames_and_a_resubmit_renders_only_the_m
     output = tmp_path / "shot_####"
     job = tmp_path / "job"
     victim = "frame_0002_tile_1x0"
+    # The victim waits before rendering (the tiles' test hook, passed to the tasks by sbatch)...
     process = subprocess.Popen(
         [sys.executable, str(FARM), "submit", "--blend", scene_blend, "--output", output, "--addon", ADDON_ZIP,
          "--frames", "1-2", "--tiles", "2x1", "--job-dir", job, "--wait"],
-        stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=dict(os.environ, SLURM_CONF=cluster))
-    # The tile's Blender dies (as when a node runs out of memory): kill it once it runs.
+        stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+        env=dict(os.environ, SLURM_CONF=cluster, MORPHO_FARM_DEBUG_PAUSE=f"{victim}:60"))
+    # ... and dies (as when a node runs out of memory): kill it once it runs.
     deadline = time.monotonic() + 120
     killed = False
     while time.monotonic() < deadline and not killed:
-        pid = state_of(job, victim).get("blender_pid") if job.exists() else None
+        pid = state_of(job, victim).get("pid") if job.exists() else None
         if pid:
             os.kill(pid, signal.SIGKILL)
             killed = True
@@ -177,7 +203,7 @@ def test_a_failed_tile_leaves_the_other_frames_and_a_resubmit_renders_only_the_m
                  "--frames", "1-2", "--tiles", "2x1", "--skip-existing", "--wait")
     assert again.returncode == 0, again.stdout + again.stderr
     assert "skipping frames 1:" in again.stdout
-    assert [task["frame"] for task in manifest_of(job_dir_of(again))["tasks"]] == [2, 2]
+    assert [task["frame"] for task in manifest_of(job_dir_of(again))["tasks"]] == [2, 2, 2]   # export + 2 tiles
     assert frame1.stat().st_mtime_ns == first_write
     close, worst, text = exr_difference(tmp_path / "shot_0002.exr", local_frames[2][0], 1e-5)
     assert close, f"max difference {worst}\n{text}"

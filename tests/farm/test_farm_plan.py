@@ -1,6 +1,6 @@
 """The farm's plain parts, without Slurm or Blender: frame lists, how a frame is cut into tiles,
-the Render Region that makes Blender render exactly one tile, how tiles are pasted, and how a
-task tells why Blender failed."""
+the chain of tasks of a split frame, how spectral tiles are pasted, and how a task tells why
+Blender (or a tile's Python) failed."""
 import numpy as np
 import pytest
 
@@ -30,7 +30,7 @@ def test_tiles_cover_the_frame_exactly_once(width, height, columns, rows):
     assert (cover == 1).all()
     widths = {t["x1"] - t["x0"] for t in tiles}
     assert max(widths) - min(widths) <= 1
-    merge.check_cover([(t, "", False) for t in tiles], width, height)
+    merge.check_cover([(t, "") for t in tiles], width, height)
 
 
 def test_more_tiles_than_pixels_is_refused():
@@ -41,63 +41,51 @@ def test_more_tiles_than_pixels_is_refused():
         spec.parse_tiles("4")
 
 
-def blender_disprect(border_min, border_max, size):
-    """What Blender 3.4 does with a border (RE_InitState: float border times int size,
-    truncated), the border stored as a 32-bit float RNA property."""
-    return (int(np.float32(np.float32(border_min) * np.float32(size))),
-            int(np.float32(np.float32(border_max) * np.float32(size))))
+def test_a_split_frame_is_an_export_then_its_tiles_then_a_merge():
+    """The chain Slurm runs: every frame's export (Blender, once), the frame's tiles after its
+    export (plain Python), its merge after its tiles (Blender writes the frame)."""
+    from types import SimpleNamespace
+    from morpho_farm import cli
+
+    info = {"width": 61, "height": 45, "images": {"1": "/o/1.exr", "2": "/o/2.exr"}}
+    tasks, merges, blocks = cli.plan_tasks([1, 2], info, (2, 2), SimpleNamespace(format="OPEN_EXR_MULTILAYER"))
+    assert [task["kind"] for task in tasks] == ["export"] * 2 + ["tile"] * 8
+    assert [task["index"] for task in tasks] == list(range(10))
+    assert blocks == [{"first": 0, "count": 2, "after": []}, {"first": 2, "count": 4, "after": [0]},
+                      {"first": 6, "count": 4, "after": [1]}]
+    assert {task["export"] for task in tasks[6:]} == {"frame_0002_export"}
+    assert merges["2"]["tasks"] == [6, 7, 8, 9] and merges["2"]["export"] == "frame_0002_export"
+    tasks, merges, blocks = cli.plan_tasks([1, 2], info, None, SimpleNamespace(format="PNG"))
+    assert [task["kind"] for task in tasks] == ["frame", "frame"] and merges == {}
+    assert blocks == [{"first": 0, "count": 2, "after": []}]
 
 
-def test_the_render_region_lands_on_the_tile_edges_for_every_size():
-    """Half a pixel inside each edge: exact at every resolution up to 16K, in Blender's float
-    arithmetic and in the add-on's (a float32 border times the size, in double)."""
-    for size in list(range(1, 200)) + [1080, 1920, 2160, 3840, 4096, 7680, 8192, 15360, 16384]:
-        for parts in (1, 2, 3, 4, 7, 16):
-            if parts > size:
-                continue
-            edges = [i * size // parts for i in range(parts + 1)]
-            for start, stop in zip(edges, edges[1:]):
-                rect = {"x0": start, "x1": stop, "y0": size - stop, "y1": size - start}
-                min_x, max_x, min_y, max_y = spec.blender_border(rect, size, size)
-                assert blender_disprect(min_x, max_x, size) == (start, stop), (size, parts, start)
-                assert (int(float(np.float32(min_x)) * size), int(float(np.float32(max_x)) * size)) == (start, stop)
-                assert blender_disprect(min_y, max_y, size) == (start, stop)
-
-
-def test_a_border_exactly_on_the_edges_would_lose_pixels():
-    """Why the half pixel: x0 / width as a float32, times width, truncates below x0 for some
-    sizes (this test fails if that stops being true, and the guard could go)."""
-    lost = [(size, x) for size in range(2, 2000) for x in range(1, size)
-            if blender_disprect(x / size, 1.0, size)[0] != x]
-    assert lost
-
-
-def test_pasting_commands_place_each_kind_of_tile_file():
+def test_pasting_commands_add_the_tiles_in_a_balanced_tree():
     tiles = spec.tile_rects(10, 6, 2, 1)
-    command = merge.assemble_command("out.exr", [(tiles[0], "a.exr", False), (tiles[1], "b.exr", True)], 10, 6)
-    assert command == ["oiiotool", "--threads", "1", "a.exr", "--origin", "+0+0", "b.exr",
+    command = merge.assemble_command("out.exr", [(tiles[0], "a.exr"), (tiles[1], "b.exr")], 10, 6)
+    assert command == ["oiiotool", "--threads", "1", "a.exr", "b.exr",
                        "--add", "--fullsize", "10x6+0+0", "-d", "float", "--compression", "zip", "-o", "out.exr"]
     # More tiles: a balanced tree of additions over the tiles in row order (halves are bands),
     # each tile read once; the order the tiles come in does not matter.
     grid = spec.tile_rects(8, 8, 2, 4)
-    command = merge.assemble_command("out.exr", [(rect, f"{rect['x0']}_{rect['y0']}.exr", False)
-                                                 for rect in reversed(grid)], 8, 8)
-    operations = [word for word in command[3:-8] if not word.startswith("+")]
-    assert operations == ["0_0.exr", "--origin", "4_0.exr", "--origin", "--add",
-                          "0_2.exr", "--origin", "4_2.exr", "--origin", "--add", "--add",
-                          "0_4.exr", "--origin", "4_4.exr", "--origin", "--add",
-                          "0_6.exr", "--origin", "4_6.exr", "--origin", "--add", "--add", "--add"], command
-    overlapping = [({"x0": 0, "y0": 0, "x1": 6, "y1": 6}, "a", True), (tiles[1], "b", True)]
+    command = merge.assemble_command("out.exr", [(rect, f"{rect['x0']}_{rect['y0']}.exr") for rect in reversed(grid)],
+                                     8, 8)
+    assert command[3:-8] == ["0_0.exr", "4_0.exr", "--add", "0_2.exr", "4_2.exr", "--add", "--add",
+                             "0_4.exr", "4_4.exr", "--add", "0_6.exr", "4_6.exr", "--add", "--add", "--add"], command
+    overlapping = [({"x0": 0, "y0": 0, "x1": 6, "y1": 6}, "a"), (tiles[1], "b")]
     with pytest.raises(merge.MergeError, match="overlap"):
         merge.check_cover(overlapping, 10, 6)
     with pytest.raises(merge.MergeError, match="cover"):
-        merge.check_cover([(tiles[0], "a", True)], 10, 6)
+        merge.check_cover([(tiles[0], "a")], 10, 6)
 
 
 def test_a_task_tells_why_blender_failed():
     assert "Engine 'MORPHO' not available" in task.blender_problem(
         1, "Error: Engine 'MORPHO' not available for scene 'Scene' (an add-on may need ...)\n")
     assert "SIGKILL" in task.blender_problem(-9, "Fra:1 | Rendering 10%\n")
+    assert task.blender_problem(-9, "", "the tile's Python").startswith("the tile's Python was killed by signal SIGKILL")
+    assert task.blender_problem(1, "Error: Morpho: cannot read the frame's export: x\n", "the tile's Python") == \
+        "Morpho: cannot read the frame's export: x"
     assert task.blender_problem(1, "Read blend\nError: Morpho: cannot render this scene: no camera\n") == \
         "Morpho: cannot render this scene: no camera"
     # Blender exits 0 after a Python exception in a script: the traceback decides.
