@@ -7,9 +7,10 @@
    frame at S and S/4 samples: wall = overhead + samples x time per sample).
 2. Two 1-CPU tasks at once against one after the other (--max-parallel 1): the job's makespan,
    runs interleaved, median ratio. Floor: <= 0.6.
-3. A 4K frame whole (one task) against 16 tiles (4x4 + the merge): core time, the CPU seconds
-   of every task (Blender and oiiotool), so the ratio does not depend on how many cores the
-   other users of the machine left us. Floor: <= 1.10. At each of --samples-4k (the first one
+3. A 4K frame whole (one task) against the split frame (4x4: the export, 16 tiles, the merge):
+   core time, the CPU seconds of every task (Blender, the tiles' Python, oiiotool and the
+   task's own morpho-farm process), so the ratio does not depend on how many cores the other
+   users of the machine left us. Floor: <= 1.10. At each of --samples-4k (the first one
    --runs times, whole and tiled interleaved; with --baseline-addon/--baseline-farm the same
    for another build, e.g. main's, interleaved with this one), the crossover sample count and
    the estimate for N nodes.
@@ -152,26 +153,36 @@ def measure_parallel(scenes, runs, samples):
 
 
 def measure_split(scenes, samples, code=None):
-    """One whole 4K frame (one 2-CPU task) and the same frame in 4x4 one-CPU tiles + merge."""
+    """One whole 4K frame (one 2-CPU task) and the same frame split in 4x4: the frame's export
+    (Blender), 16 one-CPU tiles (plain Python) and the merge (Blender + oiiotool)."""
     whole = run_job(scenes["fig1_4k"], "whole4k", "--frames", "1", "--samples", samples, "--cpus-per-task", "2", code=code)
     tiles = run_job(scenes["fig1_4k"], "tiles4k", "--frames", "1", "--samples", samples, "--tiles", "4x4", code=code)
     (whole_record,) = whole.values()
     tile_records = [r for name, r in tiles.items() if "_tile_" in name]
     merge_record = next(r for name, r in tiles.items() if name.endswith("_merge"))
+    export_record = next((r for name, r in tiles.items() if name.endswith("_export")), {})
+    phases = [r.get("phases", {}) for r in tile_records]
     values = {
         "whole_core_s": core_seconds(whole), "whole_wall_s": whole_record["seconds"],
+        "export_core_s": export_record.get("cpu_seconds", 0.0),
         "tiles_core_s": sum(r["cpu_seconds"] for r in tile_records), "merge_core_s": merge_record.get("cpu_seconds", 0.0),
         "merge_wall_s": merge_record["seconds"], "tiles_makespan_s": makespan(tiles),
         "tile_wall_s": median(r["seconds"] for r in tile_records),
         "tile_core_s": median(r["cpu_seconds"] for r in tile_records), "samples": samples,
+        "tile_read_s": median(p.get("export", 0.0) for p in phases),
+        "tile_build_s": median(p.get("build", 0.0) for p in phases),
+        "tile_bvh_s": median(p.get("bvh", 0.0) for p in phases),
+        "tile_render_s": median(p.get("render", 0.0) for p in phases),
     }
-    values["extra"] = (values["tiles_core_s"] + values["merge_core_s"]) / values["whole_core_s"] - 1.0
+    values["split_core_s"] = values["export_core_s"] + values["tiles_core_s"] + values["merge_core_s"]
+    values["extra"] = values["split_core_s"] / values["whole_core_s"] - 1.0
     return values
 
 
 def median_split(runs):
     """The median of each value over interleaved runs (the extra: the median of the runs' extras)."""
-    out = {key: median(run[key] for run in runs) for key in runs[0] if key != "samples"}
+    keys = [key for key in runs[0] if key != "samples" and all(key in run for run in runs)]
+    out = {key: median(run[key] for run in runs) for key in keys}
     out.update(samples=runs[0]["samples"], runs=len(runs), extras=[run["extra"] for run in runs])
     return out
 
@@ -203,23 +214,28 @@ def crossover(rows):
     low, high = mine[0], mine[-1]
     b = (high["whole_core_s"] - low["whole_core_s"]) / (high["samples"] - low["samples"])
     a = low["whole_core_s"] - b * low["samples"]
-    c = low["tiles_core_s"] + low["merge_core_s"] - low["whole_core_s"]
+    c = split_core(low) - low["whole_core_s"]
     return {"a": a, "b": b, "extra_core_s": c, "samples": max(0.0, (c / 0.10 - a) / b), "at": low["samples"]}
 
 
-def node_estimates(tiles, overhead_row, nodes=(1, 2, 4, 8, 16), cores=2):
+def split_core(row):
+    """Core seconds of a split frame: export, tiles, merge (rows of older builds: no export)."""
+    return row.get("export_core_s", 0.0) + row["tiles_core_s"] + row["merge_core_s"]
+
+
+def node_estimates(tiles, nodes=(1, 2, 4, 8, 16), cores=2):
     """Wall time of the 4K frame on N idle nodes of `cores` cores each (this machine's), from
-    the measured core seconds of `tiles`: the whole frame on one node (its overhead on one core,
-    tracing on all) against 16 one-core tiles, `cores` at a time per node, then the merge (one
-    core). A tile's overhead is what 16 tiles cost beyond the whole frame, over 15, measured in
-    `overhead_row` (the lowest sample count, see crossover)."""
-    per_tile_overhead = (overhead_row["tiles_core_s"] - overhead_row["whole_core_s"]) / 15.0
-    tracing = tiles["whole_core_s"] - per_tile_overhead
-    whole = per_tile_overhead + tracing / cores
+    the measured core seconds of `tiles`: the whole frame on one node (its Blender start, load
+    and export on one core, the export task's core seconds; the rest on all) against the split
+    frame's chain: the export (one core), 16 one-core tiles `cores` at a time per node, then the
+    merge (one core)."""
+    fixed = tiles.get("export_core_s", 0.0)
+    whole = fixed + (tiles["whole_core_s"] - fixed) / cores
+    tile = tiles["tiles_core_s"] / 16.0
     rows = []
     for n in nodes:
         rounds = -(-16 // (n * cores))
-        wall = rounds * (per_tile_overhead + tracing / 16.0) + tiles["merge_core_s"]
+        wall = fixed + rounds * tile + tiles["merge_core_s"]
         rows.append((n, wall, whole / wall))
     return whole, rows
 
@@ -228,7 +244,7 @@ def report(results):
     overhead, parallel, tiles = (results[part]["values"] for part in PARTS)
     mine = sorted((row for row in tiles["rows"] if row["build"] == "this"), key=lambda row: row["samples"])
     poster = mine[-1]
-    whole, rows = node_estimates(poster, mine[0])
+    whole, rows = node_estimates(poster)
     cross = crossover(tiles["rows"])
     lines = [
         f"Per-task overhead (fig1, 680x680, one task on the farm; median of {results['overhead']['runs']}; export, build "
@@ -251,30 +267,38 @@ def report(results):
         + ", ".join(f"{r:.2f}" for r in parallel["ratios"]) + "); floor <= 0.6: "
         + ("met" if parallel["ratio"] <= 0.6 else "NOT met") + ".",
         "",
-        "4K frame (fig1 at 3840x2160) whole (one 2-CPU task) vs 4x4 one-CPU tiles + the merge, core seconds "
-        "(CPU of every task), medians of the runs interleaved at that sample count:",
+        "4K frame (fig1 at 3840x2160) whole (one 2-CPU task) vs split 4x4: the frame's export (Blender), 16 one-CPU "
+        "tiles (plain Python + morpho_core) and the merge (Blender writes the frame, oiiotool the spectral EXR); core "
+        "seconds (CPU of every task), medians of the runs interleaved at that sample count:",
         "",
-        "| build | spp | runs | whole frame | 16 tiles | merge | extra (runs) | one tile (median) | per tile beyond its pixels |",
+        "| build | spp | runs | whole frame | export | 16 tiles | merge | extra (runs) | one tile (median) |",
         "|---|---:|---:|---:|---:|---:|---:|---:|---:|",
-        *[f"| {row['build']} | {row['samples']} | {row['runs']} | {row['whole_core_s']:.1f} | {row['tiles_core_s']:.1f} | "
+        *[f"| {row['build']} | {row['samples']} | {row['runs']} | {row['whole_core_s']:.1f} | "
+          f"{row.get('export_core_s', 0.0):.1f} | {row['tiles_core_s']:.1f} | "
           f"{row['merge_core_s']:.1f} | **{100 * row['extra']:+.1f} %** ("
-          + ", ".join(f"{100 * e:+.0f}" for e in row["extras"]) + f") | {row['tile_core_s']:.2f} | "
-          f"{(row['tiles_core_s'] - row['whole_core_s']) / 15.0:.2f} |" for row in tiles["rows"]],
+          + ", ".join(f"{100 * e:+.0f}" for e in row["extras"]) + f") | {row['tile_core_s']:.2f} |"
+          for row in tiles["rows"]],
+        "",
+        "One tile's phases (wall, medians, from its status line): "
+        + "; ".join(f"{row['samples']} spp: read the export {row['tile_read_s']:.3f} s, build {row['tile_build_s']:.3f}, "
+                    f"BVH {row['tile_bvh_s']:.3f}, render {row['tile_render_s']:.2f} (BVH and tracing), "
+                    f"the rest of its {row['tile_core_s']:.2f} CPU s is Python, numpy and morpho_core's start"
+                    for row in mine if "tile_render_s" in row) + ".",
         "",
         *(["Floor <= +10 %: " + ", ".join(f"{'met' if row['extra'] <= 0.10 else 'NOT met'} at {row['samples']} spp"
                                            for row in tiles["rows"] if row["build"] == "this") + "."]),
-        *([f"The tiles' extra does not depend on the samples (per tile the task's own start, load, export, BVH "
-           f"and exit, plus the merge): {cross['extra_core_s']:.1f} core s measured at {cross['at']} spp; with the "
+        *([f"The split's extra does not depend on the samples (the export's and the merge's Blender, per tile its "
+           f"Python's start, the export's read, the BVH): {cross['extra_core_s']:.1f} core s measured at {cross['at']} spp; with the "
            f"whole frame at {cross['a']:.1f} + {cross['b']:.2f} x spp core s that is +10 % from about "
            f"**{cross['samples']:.0f} spp** for this frame, and {100 * cross['extra_core_s'] / (cross['a'] + 64 * cross['b']):+.1f} % "
            "at 64 spp. A single run's CPU seconds vary by several per cent on the shared machine (other users' "
            "work on the same cores), which at many samples is more than the extra itself."] if cross else []),
         "",
         f"Estimate for N idle nodes of 2 cores, 1-CPU tiles two at a time per node, at {poster['samples']} spp (the "
-        f"whole frame on one node, 2 threads: {whole:.0f} s; from the core seconds above, a tile's overhead from "
-        f"{mine[0]['samples']} spp):",
+        f"whole frame on one node, 2 threads: {whole:.0f} s; export, tiles and merge one after the other, from the "
+        "core seconds above):",
         "",
-        "| nodes | 16 tiles + merge, wall | speed-up over the whole frame on one node |",
+        "| nodes | export + 16 tiles + merge, wall | speed-up over the whole frame on one node |",
         "|---:|---:|---:|",
         *[f"| {n} | {wall:.0f} s | {speedup:.1f}x |" for n, wall, speedup in rows],
         "",
