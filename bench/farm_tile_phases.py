@@ -1,0 +1,118 @@
+"""Where a split frame's tile task spends its CPU (docs/FARM.md "Where a tile's time goes"):
+the frame is exported once, as the farm's export task does it (farm/morpho_farm/blender_task.py
+in Blender), then each run is a fresh plain Python that does what farm/morpho_farm/tile_render.py
+does, step by step, timing its own CPU seconds (user + sys) after each: the interpreter's start,
+numpy, morpho_core (and the libraries it links), the add-on's plain modules, reading the export,
+building the scene, the render of the tile (BVH + tracing) and writing the tile's file.
+
+    /usr/bin/python3 bench/farm_tile_phases.py build/farm-bench/scenes/fig1_4k.blend \\
+        [--tile 4x4:1,1] [--samples 4] [--runs 3]
+"""
+import argparse
+import json
+import os
+import pathlib
+import statistics
+import subprocess
+import sys
+import tempfile
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+BUILD = pathlib.Path(os.environ.get("MORPHO_BUILD_DIR", ROOT / "build"))
+sys.path.insert(0, str(ROOT / "farm"))
+from morpho_farm import spec  # noqa: E402
+
+# Runs in the fresh interpreter: argv = addon folder, export file, region, tile file.
+STEPS = r'''
+import resource, sys, time
+def cpu():
+    r = resource.getrusage(resource.RUSAGE_SELF)
+    return r.ru_utime + r.ru_stime
+marks = [("python start", cpu())]
+import numpy
+marks.append(("numpy", cpu()))
+addon, export, region, out = sys.argv[1], sys.argv[2], [int(v) for v in sys.argv[3].split(",")], sys.argv[4]
+sys.path.insert(0, addon.rsplit("/", 1)[0])
+from morpho import core_loader
+core = core_loader.load_core()
+marks.append(("morpho_core", cpu()))
+from morpho.engine import builder, result
+from morpho.export import frame_file
+marks.append(("add-on modules", cpu()))
+data, settings, info = frame_file.load_frame_export(export)
+marks.append(("read the export", cpu()))
+scene = builder.build_scene(core, data)
+marks.append(("build", cpu()))
+output = scene.render(dict(settings, region=region, threads=1))
+marks.append(("render (BVH + tracing)", cpu()))
+passes, _ = result.layer_passes(output, [n for n, _, _ in info["passes"]], info["use_pass_hybrid"])
+frame_file.write_plain(out, {"passes": passes}, "tile")
+marks.append(("write the tile", cpu()))
+print("MARKS " + repr([(name, t) for name, t in marks]))
+'''
+
+
+def export_frame(blend, samples, directory):
+    """The frame's export, made by the farm's own export script in Blender."""
+    width, height = probe_size(blend)
+    request = {"mode": "export", "frame": 1, "cpus": 1, "samples": samples, "format": "OPEN_EXR_MULTILAYER",
+               "width": width, "height": height, "image_pattern": str(directory / "img_#"),
+               "spectral_template": str(directory / "spectral_#"), "outputs": str(directory / "outputs.json"),
+               "export_dir": str(directory / "export")}
+    (directory / "request.json").write_text(json.dumps(request))
+    env = dict(os.environ, BLENDER_USER_SCRIPTS=str(BUILD / "addon"))
+    run = subprocess.run(["blender", "-b", "--factory-startup", "--addons", "morpho", str(blend), "--python-exit-code",
+                          "1", "--python", str(ROOT / "farm" / "morpho_farm" / "blender_task.py"), "--",
+                          str(directory / "request.json")], capture_output=True, text=True, env=env)
+    outputs = directory / "outputs.json"
+    if run.returncode != 0 or not outputs.exists():
+        sys.exit(f"the export failed:\n{run.stdout[-3000:]}")
+    layer = json.loads(outputs.read_text())["layers"][0]
+    return json.loads(outputs.read_text())["addon"], layer["file"], (width, height)
+
+
+def probe_size(blend):
+    run = subprocess.run(["blender", "-b", "--factory-startup", str(blend), "--python-expr",
+                          "import bpy; r = bpy.context.scene.render; "
+                          "print('SIZE', r.resolution_x * r.resolution_percentage // 100, "
+                          "r.resolution_y * r.resolution_percentage // 100)"], capture_output=True, text=True)
+    line = next(line for line in run.stdout.splitlines() if line.startswith("SIZE"))
+    return tuple(int(v) for v in line.split()[1:])
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("blend", type=pathlib.Path)
+    parser.add_argument("--tile", default="4x4:1,1", help="CxR:column,row of the tile")
+    parser.add_argument("--samples", type=int, default=4)
+    parser.add_argument("--runs", type=int, default=3)
+    args = parser.parse_args()
+    grid, _, where = args.tile.partition(":")
+    column, row = (int(v) for v in where.split(","))
+    with tempfile.TemporaryDirectory(prefix="morpho-tile-phases-") as scratch:
+        scratch = pathlib.Path(scratch)
+        addon, export, (width, height) = export_frame(args.blend.resolve(), args.samples, scratch)
+        rect = next(t for t in spec.tile_rects(width, height, *spec.parse_tiles(grid))
+                    if (t["column"], t["row"]) == (column, row))
+        region = f"{rect['x0']},{rect['y0']},{rect['x1']},{rect['y1']}"
+        runs = []
+        for _ in range(args.runs):
+            run = subprocess.run([sys.executable, "-c", STEPS, addon, export, region, str(scratch / "tile.npz")],
+                                 capture_output=True, text=True)
+            line = next((line for line in run.stdout.splitlines() if line.startswith("MARKS ")), None)
+            if line is None:
+                sys.exit(f"the tile failed:\n{run.stdout[-2000:]}{run.stderr[-2000:]}")
+            marks = eval(line[6:])   # noqa: S307 (our own repr of (str, float) pairs)
+            runs.append([(name, t - (marks[i - 1][1] if i else 0.0)) for i, (name, t) in enumerate(marks)])
+    print(f"tile {args.tile} of {width}x{height} at {args.samples} spp, CPU seconds, median of {args.runs} "
+          f"(load {os.getloadavg()[0]:.1f}):")
+    total = 0.0
+    for i, (name, _) in enumerate(runs[0]):
+        value = statistics.median(run[i][1] for run in runs)
+        total += value
+        print(f"  {name:<24} {value:6.3f}   (runs: {', '.join(f'{run[i][1]:.3f}' for run in runs)})")
+    print(f"  {'total':<24} {total:6.3f}")
+
+
+if __name__ == "__main__":
+    main()
