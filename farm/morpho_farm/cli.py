@@ -76,6 +76,20 @@ def probe_scene(args, blend, pattern, frames):
         return info
 
 
+def check_tile_python(python):
+    """The tiles run `python` with numpy and the add-on's morpho_core (built for Blender's
+    Python): refuse a Python here that cannot even import numpy (e.g. a pyenv python3 on PATH),
+    before anything is submitted."""
+    try:
+        found = subprocess.run([python, "-c", "import sys, numpy; print(sys.version_info[:2])"],
+                               capture_output=True, text=True, timeout=60, stdin=subprocess.DEVNULL)
+    except (OSError, subprocess.TimeoutExpired) as error:
+        raise FarmError(f"--python {python}: cannot run it ({error})")
+    if found.returncode != 0:
+        raise FarmError(f"--python {python} has no numpy: a split frame's tiles run that Python with numpy and "
+                        "morpho_core (Debian: --python /usr/bin/python3)")
+
+
 def addon_scripts(addon, job):
     """BLENDER_USER_SCRIPTS for the workers: a zip (build/morpho_addon.zip) is unpacked into the
     job directory, on the shared filesystem; a directory must hold addons/morpho."""
@@ -245,6 +259,8 @@ def submit(args):
     if not args.dry_run and not slurm.available():
         raise FarmError("Slurm's sbatch is not on PATH: submit from a machine of the cluster (or make farm-up)")
 
+    if tiles is not None:
+        check_tile_python(args.python)
     info = probe_scene(args, blend, pattern, frames)
     if not info["has_camera"]:
         raise FarmError(f"scene '{info['scene']}' of {blend} has no camera: every frame would fail")

@@ -131,6 +131,9 @@ def test_bad_input_is_refused_before_anything_is_submitted(cluster, scene_blend,
     made = harness.run_blender(["--python-exit-code", "1", "--python", harness.SCRIPTS / "make_scene.py", "--",
                                 no_camera, "no_camera"])
     assert no_camera.exists(), made.output
+    no_numpy = tmp_path / "python-without-numpy"     # a real Python, without site-packages (numpy)
+    no_numpy.write_text(f"#!/bin/sh\nexec {sys.executable} -S \"$@\"\n")
+    no_numpy.chmod(0o755)
     cases = [
         (["--blend", no_camera, "--frames", "1", "--output", tmp_path / "x_#"], "has no camera"),
         (["--blend", tmp_path / "missing.blend", "--frames", "1", "--output", tmp_path / "x_#"], "no .blend file"),
@@ -139,6 +142,8 @@ def test_bad_input_is_refused_before_anything_is_submitted(cluster, scene_blend,
         (["--blend", scene_blend, "--frames", "1", "--output", "/proc/version/x_#"],
          "cannot write to the output directory"),
         (["--blend", scene_blend, "--frames", "3-1", "--output", tmp_path / "x_#"], "is empty"),
+        (["--blend", scene_blend, "--frames", "1", "--output", tmp_path / "x_#", "--tiles", "2x1",
+          "--python", no_numpy], "has no numpy"),
         (["--blend", scene_blend, "--frames", "1", "--output", tmp_path / "x_#", "--tiles", "62x1"],
          "the frame has only 61x45 pixels"),
     ]
