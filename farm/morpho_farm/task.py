@@ -37,7 +37,8 @@ class TaskFailed(Exception):
 
 
 def describe(task):
-    """'frame 7', 'frame 7, exporting its scene' or 'frame 7, tile 1x0 (x 960-1920, y 0-540)'."""
+    """'frame 7', 'frame 7, exporting its scene for its tiles' or 'frame 7, tile 1x0 (x 960-1920,
+    y 0-540)'."""
     tile = task.get("tile")
     if task.get("kind") == "export":
         return f"frame {task['frame']}, exporting its scene for its tiles"
@@ -168,12 +169,12 @@ def remove_stale_outputs(job, name):
 class _Run:
     """One task's bookkeeping: its record, log and the process it runs."""
 
-    def __init__(self, job, name, what):
+    def __init__(self, job, manifest, name, what):
         self.job, self.name, self.what = job, name, what
         self.log_path = job.log_path(name)
         self.node = socket.gethostname()
         self.attempt = int(os.environ.get("SLURM_RESTART_COUNT", "0")) + 1
-        self.cpus = int(os.environ.get("SLURM_CPUS_PER_TASK", "1"))
+        self.cpus = int(os.environ.get("SLURM_CPUS_PER_TASK", manifest["cpus_per_task"]))
         job.set_state(name, "running", attempt=self.attempt, started=time.time(), log=self.log_path,
                       slurm_job=os.environ.get("SLURM_JOB_ID"), message="")
         self.terminate = _Terminate()
@@ -340,7 +341,7 @@ def run_render(job_root, index):
     job = JobDir(job_root)
     manifest = job.load()
     task = manifest["tasks"][index]
-    run = _Run(job, task["name"], describe(task))
+    run = _Run(job, manifest, task["name"], describe(task))
     kind = task.get("kind", "frame")
     try:
         return {"frame": render_frame, "export": export_frame, "tile": render_tile}[kind](job, manifest, task, run)
@@ -357,7 +358,7 @@ def run_merge(job_root, frame):
     job = JobDir(job_root)
     manifest = job.load()
     merge = manifest["merges"][str(frame)]
-    run = _Run(job, merge["name"], f"frame {frame}, merging its tiles")
+    run = _Run(job, manifest, merge["name"], f"frame {frame}, merging its tiles")
     tiles = [manifest["tasks"][index] for index in merge["tasks"]]
     try:
         states = [job.state(tile["name"]) for tile in tiles]
