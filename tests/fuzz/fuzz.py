@@ -4,7 +4,7 @@
     /usr/bin/python3 tests/fuzz/fuzz.py --cases 10000 --seed 1 [--jobs 2] [--first N]
 
 The driver starts worker processes (this file with --worker) and hands them case numbers; a
-worker rebuilds case N of the seed (tests/fuzz/cases.py), prints START N, runs it and prints one
+worker rebuilds case N of the seed (the package tests/fuzz/cases/), prints START N, runs it and prints one
 result line. A worker that dies (a signal: segfault, abort) or stays in one case longer than
 --hang-seconds is recorded as a crash or a hang for that case; the driver starts a new worker and
 goes on with the next case. Inside the worker each case is checked against its expectation:
@@ -121,7 +121,7 @@ def under_sanitizer():
 
 def worker(seed):
     # AddressSanitizer reserves terabytes of address space for its shadow: no limit then (the
-    # cases leave out the valid-but-huge frames under a sanitizer, see cases.extreme_case).
+    # cases leave out the valid-but-huge frames under a sanitizer, see cases/extreme.py).
     if not under_sanitizer():
         resource.setrlimit(resource.RLIMIT_AS, (MEMORY_LIMIT_BYTES, MEMORY_LIMIT_BYTES))
     sys.path.insert(0, str(BUILD_DIR / "python"))
