@@ -4,6 +4,8 @@ pybind11_add_module(morpho_core
   bind_color.cpp
   bind_optics.cpp
   bind_render.cpp
+  bind_session.cpp
+  py_scene.cpp
   scene_desc.cpp
   spectrum_desc.cpp
 )

@@ -1,157 +1,13 @@
-// morpho_core.Scene: build a scene from numpy arrays and dicts, render it with the GIL released.
+// morpho_core.Scene: build a scene from numpy arrays and dicts, edit it, render it with the GIL
+// released (py_scene.h).
 #include <pybind11/functional.h>
 #include <pybind11/stl.h>
 
-#include "base/error.h"
 #include "bindings.h"
-#include "numpy_arrays.h"
-#include "render/ray_benchmark.h"
-#include "render/render_mode.h"
-#include "render/renderer.h"
-#include "scene_desc.h"
+#include "py_scene.h"
 #include "spectrum_desc.h"
 
 namespace morpho::bindings {
-namespace {
-
-// The core scene plus references to every numpy array it reads in place.
-class PyScene {
- public:
-  uint32_t add_mesh(const std::string& name, const py::object& vertices, const py::object& triangles,
-                    const py::object& corner_normals, const py::object& corner_uvs,
-                    const py::object& material_indices) {
-    const py::array v = require_array<float>(vertices, "vertices", "float32", -1, 3);
-    const py::array t = require_array<uint32_t>(triangles, "triangles", "uint32", -1, 3);
-    MeshArrays a;
-    a.vertices = static_cast<const float*>(v.data());
-    a.num_vertices = uint32_t(v.shape(0));
-    a.triangles = static_cast<const uint32_t*>(t.data());
-    a.num_triangles = uint32_t(t.shape(0));
-    a.vertices_padded = has_readable_tail(v, 4);
-    std::vector<py::object> keep{v, t};
-    const py::ssize_t corners = 3 * t.shape(0);
-    if (!corner_normals.is_none()) {
-      const py::array n = require_array<float>(corner_normals, "corner_normals", "float32", corners, 3);
-      a.corner_normals = static_cast<const float*>(n.data());
-      keep.push_back(n);
-    }
-    if (!corner_uvs.is_none()) {
-      const py::array uv = require_array<float>(corner_uvs, "corner_uvs", "float32", corners, 2);
-      a.corner_uvs = static_cast<const float*>(uv.data());
-      keep.push_back(uv);
-    }
-    if (!material_indices.is_none()) {
-      const py::array m = require_array<uint32_t>(material_indices, "material_indices", "uint32", t.shape(0), -1);
-      a.material_indices = static_cast<const uint32_t*>(m.data());
-      keep.push_back(m);
-    }
-    const uint32_t id = scene_.add_mesh(name, a);  // validates the index range (InputError)
-    keep_alive_.insert(keep_alive_.end(), keep.begin(), keep.end());
-    return id;
-  }
-
-  uint32_t add_instance(uint32_t mesh, const py::object& matrix, const std::vector<int32_t>& materials, int32_t object_id,
-                        const std::string& name, float terminator_offset) {
-    InstanceDesc d;
-    d.name = name;
-    d.terminator_offset = terminator_offset;
-    d.mesh = mesh;
-    d.world_from_object = transform_from_object(matrix, "instance matrix");
-    d.materials = materials;
-    d.object_id = object_id;
-    return scene_.add_instance(d);
-  }
-
-  py::dict render(const py::object& settings_obj, const py::object& progress, const py::object& cancel) {
-    const RenderSettings settings = settings_from_dict(settings_obj);
-    RenderCallbacks callbacks;
-    // The callbacks run on this (the calling) thread while the tiles render elsewhere; they take
-    // the GIL back only for the call, and turn a Python exception into a C++ one.
-    if (!progress.is_none()) {
-      callbacks.progress = [progress](int done, int total) {
-        py::gil_scoped_acquire gil;
-        try {
-          progress(done, total);
-        } catch (py::error_already_set& e) {
-          throw std::runtime_error(std::string("progress callback raised: ") + e.what());
-        }
-      };
-    }
-    if (!cancel.is_none()) {
-      callbacks.cancel = [cancel]() {
-        py::gil_scoped_acquire gil;
-        try {
-          return py::bool_(cancel()).cast<bool>();
-        } catch (py::error_already_set& e) {
-          throw std::runtime_error(std::string("cancel callback raised: ") + e.what());
-        }
-      };
-    }
-    RenderResult result;
-    {
-      py::gil_scoped_release release;
-      result = morpho::render(scene_, settings, callbacks);
-    }
-    py::dict out;
-    const int w = result.width, h = result.height;
-    FilmPasses& p = result.passes;
-    out["combined"] = array_from_vector(std::move(p.combined), {h, w, 4});
-    // Passes not produced (no spectral work, or not asked for) are None.
-    const py::ssize_t channels = py::ssize_t(result.film_wavelengths_nm.size());
-    const bool passes = !p.rgb_part.empty();
-    out["rgb_part"] = passes ? py::object(array_from_vector(std::move(p.rgb_part), {h, w, 3})) : py::none();
-    out["spectral_part"] = passes ? py::object(array_from_vector(std::move(p.spectral_part), {h, w, 3})) : py::none();
-    out["spectral_mask"] = passes ? py::object(array_from_vector(std::move(p.spectral_mask), {h, w})) : py::none();
-    out["spectrum"] = !p.spectrum.empty() ? py::object(array_from_vector(std::move(p.spectrum), {h, w, channels})) : py::none();
-    out["wavelengths_nm"] = array_from_vector(std::move(result.film_wavelengths_nm), {channels});
-    py::dict stats;
-    stats["bvh_seconds"] = result.stats.bvh_seconds;
-    stats["render_seconds"] = result.stats.render_seconds;
-    stats["primary_rays"] = result.stats.rays.primary;
-    stats["shadow_rays"] = result.stats.rays.shadow;
-    stats["secondary_rays"] = result.stats.rays.secondary;
-    stats["dropped_samples"] = result.stats.dropped_samples;
-    stats["clamped_spectral_energy"] = result.stats.rays.clamped_energy;
-    stats["threads"] = result.stats.threads;
-    stats["tiles"] = result.stats.tiles;
-    stats["triangles"] = scene_.num_triangles();
-    stats["spectral_setup_seconds"] = result.stats.spectral_setup_seconds;
-    stats["shading_points"] = result.stats.rays.shading;
-    stats["spectral_shading_points"] = result.stats.rays.spectral_shading;
-    stats["spectral_share"] = result.stats.rays.shading ? double(result.stats.rays.spectral_shading) / double(result.stats.rays.shading) : 0.0;
-    stats["spectral"] = result.spectral_description;
-    stats["mode"] = render_mode_name(settings.mode);
-    out["stats"] = stats;
-    out["cancelled"] = result.cancelled;
-    return out;
-  }
-
-  py::dict benchmark(int threads, int repeats) {
-    RayBenchmark b;
-    {
-      py::gil_scoped_release release;
-      b = benchmark_rays(scene_, threads, repeats);
-    }
-    py::dict out;
-    out["bvh_build_seconds"] = b.bvh_build_seconds;
-    out["primary_rays"] = b.primary_rays;
-    out["shadow_rays"] = b.shadow_rays;
-    out["primary_mrays_per_s"] = b.primary_mrays_per_s;
-    out["shadow_mrays_per_s"] = b.shadow_mrays_per_s;
-    out["bare_embree_primary_mrays_per_s"] = b.bare_embree_primary_mrays_per_s;
-    out["bare_embree_primary8_mrays_per_s"] = b.bare_embree_primary8_mrays_per_s;
-    out["bare_embree_shadow_mrays_per_s"] = b.bare_embree_shadow_mrays_per_s;
-    return out;
-  }
-
-  Scene& scene() { return scene_; }
-
- private:
-  Scene scene_;
-  std::vector<py::object> keep_alive_;
-};
-
-}  // namespace
 
 void bind_render(py::module_& m) {
 
@@ -170,23 +26,56 @@ void bind_render(py::module_& m) {
       "tabulated, csv, rgb, ...) at the wavelengths, exactly as the renderer builds it (1 nm "
       "resolution, linear interpolation, 0 outside 360-830 nm). Bad data raises ValueError.");
 
-  py::class_<PyScene>(m, "Scene", "A scene built from plain data (numpy arrays and dicts); see docs/ARCHITECTURE.md.")
+  py::class_<PyScene>(m, "Scene",
+                      "A scene built from plain data (numpy arrays and dicts); see docs/ARCHITECTURE.md. While a "
+                      "RenderSession renders it, every edit pauses the session for its duration.")
       .def(py::init<>())
       .def("add_mesh", &PyScene::add_mesh, py::arg("name"), py::arg("vertices"), py::arg("triangles"),
            py::arg("corner_normals") = py::none(), py::arg("corner_uvs") = py::none(),
            py::arg("material_indices") = py::none(),
            "Adds a triangle mesh; the arrays are used in place and kept alive. Returns the mesh id.")
+      .def("replace_mesh", &PyScene::replace_mesh, py::arg("mesh"), py::arg("name"), py::arg("vertices"),
+           py::arg("triangles"), py::arg("corner_normals") = py::none(), py::arg("corner_uvs") = py::none(),
+           py::arg("material_indices") = py::none(),
+           "Replaces a mesh's arrays; its instances stay. Rebuilds that mesh's BVH only.")
+      .def("remove_mesh", &PyScene::remove_mesh, py::arg("mesh"),
+           "Frees a mesh no instance uses any more; its id is reused by add_mesh.")
       .def("add_instance", &PyScene::add_instance, py::arg("mesh"), py::arg("matrix"),
            py::arg("materials") = std::vector<int32_t>{}, py::arg("object_id") = 0, py::arg("name") = "",
            py::arg("terminator_offset") = 0.1f,
-           "Places a mesh with a 4x4 world-from-object matrix; materials maps slots to material ids.")
-      .def("add_material", [](PyScene& s, const py::object& d) { return s.scene().add_material(material_from_dict(d, s.scene())); },
-           py::arg("desc"), "Adds a material (a dict with a list of elements); returns its id.")
-      .def("add_light", [](PyScene& s, const py::object& d) { s.scene().add_light(light_from_dict(d)); }, py::arg("desc"))
-      .def("set_world", [](PyScene& s, const py::object& d) { s.scene().set_world(world_from_dict(d)); }, py::arg("desc"))
-      .def("set_camera", [](PyScene& s, const py::object& d) { s.scene().set_camera(camera_from_dict(d)); }, py::arg("desc"))
+           "Places a mesh with a 4x4 world-from-object matrix; materials maps slots to material ids. Returns the "
+           "instance id.")
+      .def("update_instance", &PyScene::update_instance, py::arg("instance"), py::arg("mesh"), py::arg("matrix"),
+           py::arg("materials") = std::vector<int32_t>{}, py::arg("object_id") = 0, py::arg("name") = "",
+           py::arg("terminator_offset") = 0.1f, "Changes everything about an instance, keeping its id.")
+      .def("set_instance_transform", &PyScene::set_instance_transform, py::arg("instance"), py::arg("matrix"),
+           "Moves an instance: no mesh BVH is rebuilt, only the top level over the instances.")
+      .def("remove_instance", &PyScene::remove_instance, py::arg("instance"),
+           "Removes an instance; its id is reused by add_instance.")
+      .def("add_material", &PyScene::add_material, py::arg("desc"),
+           "Adds a material (a dict with a list of elements); returns its id.")
+      .def("replace_material", &PyScene::replace_material, py::arg("material"), py::arg("desc"),
+           "Replaces a material in place (its instances keep it); spectra and films nothing uses are dropped.")
+      .def("add_light", &PyScene::add_light, py::arg("desc"), "Adds a light; returns its index.")
+      .def("replace_light", &PyScene::replace_light, py::arg("light"), py::arg("desc"))
+      .def("remove_light", &PyScene::remove_light, py::arg("light"), "Removes a light; later lights move down by one.")
+      .def("set_world", &PyScene::set_world, py::arg("desc"))
+      .def("set_camera", &PyScene::set_camera, py::arg("desc"))
       .def("warnings", [](PyScene& s) { return s.scene().warnings(); },
            "Problems that do not stop a render: skipped degenerate or non-finite triangles, no lights, ...")
+      .def("counts", [](PyScene& s) {
+             py::dict out;
+             out["meshes"] = s.scene().num_meshes();
+             out["instances"] = s.scene().num_instances();
+             out["lights"] = s.scene().num_lights();
+             out["spectra"] = s.scene().spectra_table_size();
+             out["films"] = s.scene().films_table_size();
+             const EmbreeScene* bvh = s.scene().embree_if_prepared();
+             out["mesh_bvh_builds"] = bvh ? bvh->mesh_builds() : 0;
+             out["top_level_commits"] = bvh ? bvh->top_commits() : 0;
+             return out;
+           },
+           "What the scene holds, and how many BVHs it built (tells what an edit rebuilt).")
       .def("render", &PyScene::render, py::arg("settings") = py::none(), py::arg("progress") = py::none(),
            py::arg("cancel") = py::none(),
            "Renders with the GIL released. Returns float32 passes, row 0 at the top: 'combined' (H, W, 4), "

@@ -7,6 +7,7 @@ namespace morpho::bindings {
 
 void bind_color(pybind11::module_& m);   // spectra, colorimetry, RGB <-> spectrum, n,k
 void bind_optics(pybind11::module_& m);  // Fresnel, multilayer thin film
-void bind_render(pybind11::module_& m);  // scene building and rendering
+void bind_render(pybind11::module_& m);   // scene building, editing and rendering
+void bind_session(pybind11::module_& m);  // the progressive render session (viewport)
 
 }  // namespace morpho::bindings

@@ -16,4 +16,5 @@ PYBIND11_MODULE(morpho_core, m) {
   morpho::bindings::bind_color(m);
   morpho::bindings::bind_optics(m);
   morpho::bindings::bind_render(m);
+  morpho::bindings::bind_session(m);
 }

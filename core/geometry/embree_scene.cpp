@@ -61,45 +61,94 @@ EmbreeScene::EmbreeScene(const std::vector<const TriangleMesh*>& meshes, const s
 
   prototypes_.assign(meshes.size(), nullptr);
   for (size_t m = 0; m < meshes.size(); ++m) {
-    const TriangleMesh& mesh = *meshes[m];
-    if (mesh.num_triangles() == 0) continue;
-    RTCGeometry geometry = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
-    rtcSetSharedGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, mesh.embree_vertices(), 0,
-                               3 * sizeof(float), mesh.arrays().num_vertices);
-    rtcSetSharedGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, mesh.arrays().triangles, 0,
-                               3 * sizeof(uint32_t), mesh.num_triangles());
-    rtcCommitGeometry(geometry);
-    RTCScene prototype = rtcNewScene(device_);
-    rtcAttachGeometryByID(prototype, geometry, 0);
-    rtcReleaseGeometry(geometry);
-    rtcCommitScene(prototype);
-    prototypes_[m] = prototype;
-    check("building mesh BVH");
+    if (meshes[m] && meshes[m]->num_triangles() > 0) prototypes_[m] = build_prototype(*meshes[m]);
   }
-
   top_ = rtcNewScene(device_);
-  for (size_t i = 0; i < instances.size(); ++i) {
-    const InstanceGeometry& inst = instances[i];
-    if (inst.mesh >= prototypes_.size() || prototypes_[inst.mesh] == nullptr) continue;
-    RTCGeometry geometry = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_INSTANCE);
-    rtcSetGeometryInstancedScene(geometry, prototypes_[inst.mesh]);
-    float xfm[12];  // 3x4 row-major: the first three rows of the Blender matrix
-    for (int r = 0; r < 3; ++r)
-      for (int c = 0; c < 4; ++c) xfm[4 * r + c] = inst.world_from_object.m[r][c];
-    rtcSetGeometryTransform(geometry, 0, RTC_FORMAT_FLOAT3X4_ROW_MAJOR, xfm);
-    rtcCommitGeometry(geometry);
-    rtcAttachGeometryByID(top_, geometry, unsigned(i));  // geometry ID == instance index
-    rtcReleaseGeometry(geometry);
-  }
-  rtcCommitScene(top_);
-  check("building the instance BVH");
+  for (size_t i = 0; i < instances.size(); ++i) attach_instance(uint32_t(i), instances[i].mesh, instances[i].world_from_object);
+  commit();
 }
 
 EmbreeScene::~EmbreeScene() {
+  for (RTCGeometry g : instance_geometry_)
+    if (g) rtcReleaseGeometry(g);
   if (top_) rtcReleaseScene(top_);
   for (RTCScene s : prototypes_)
     if (s) rtcReleaseScene(s);
   if (device_) rtcReleaseDevice(device_);
+}
+
+RTCScene EmbreeScene::build_prototype(const TriangleMesh& mesh) {
+  RTCGeometry geometry = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
+  rtcSetSharedGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, mesh.embree_vertices(), 0,
+                             3 * sizeof(float), mesh.arrays().num_vertices);
+  rtcSetSharedGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, mesh.arrays().triangles, 0,
+                             3 * sizeof(uint32_t), mesh.num_triangles());
+  rtcCommitGeometry(geometry);
+  RTCScene prototype = rtcNewScene(device_);
+  rtcAttachGeometryByID(prototype, geometry, 0);
+  rtcReleaseGeometry(geometry);
+  rtcCommitScene(prototype);
+  ++mesh_builds_;
+  check("building mesh BVH");
+  return prototype;
+}
+
+// Instances of a mesh without triangles (or with an unusable matrix: mesh kInvalid) are kept
+// out of the top-level scene; the id stays reserved.
+void EmbreeScene::attach_instance(uint32_t instance, uint32_t mesh, const Transform& world_from_object) {
+  if (instance >= instance_geometry_.size()) {
+    instance_geometry_.resize(instance + 1, nullptr);
+    instance_mesh_.resize(instance + 1, Hit::kInvalid);
+    instance_transform_.resize(instance + 1);
+  }
+  instance_mesh_[instance] = mesh;
+  instance_transform_[instance] = world_from_object;
+  RTCGeometry& geometry = instance_geometry_[instance];
+  const bool usable = mesh < prototypes_.size() && prototypes_[mesh] != nullptr;
+  if (!usable) {
+    if (geometry) {
+      rtcDetachGeometry(top_, instance);
+      rtcReleaseGeometry(geometry);
+      geometry = nullptr;
+    }
+    return;
+  }
+  const bool attached = geometry != nullptr;
+  if (!attached) geometry = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_INSTANCE);
+  rtcSetGeometryInstancedScene(geometry, prototypes_[mesh]);
+  float xfm[12];  // 3x4 row-major: the first three rows of the Blender matrix
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 4; ++c) xfm[4 * r + c] = world_from_object.m[r][c];
+  rtcSetGeometryTransform(geometry, 0, RTC_FORMAT_FLOAT3X4_ROW_MAJOR, xfm);
+  rtcCommitGeometry(geometry);
+  if (!attached) rtcAttachGeometryByID(top_, geometry, instance);  // geometry ID == instance id
+}
+
+void EmbreeScene::set_mesh(uint32_t mesh, const TriangleMesh* triangles) {
+  if (mesh >= prototypes_.size()) prototypes_.resize(mesh + 1, nullptr);
+  RTCScene old = prototypes_[mesh];
+  prototypes_[mesh] = triangles && triangles->num_triangles() > 0 ? build_prototype(*triangles) : nullptr;
+  // Point the instances of this mesh at the new BVH (or take them out), keeping their transforms.
+  for (uint32_t i = 0; i < instance_mesh_.size(); ++i) {
+    if (instance_mesh_[i] == mesh) attach_instance(i, mesh, instance_transform_[i]);
+  }
+  if (old) rtcReleaseScene(old);
+  check("replacing a mesh BVH");
+}
+
+void EmbreeScene::set_instance(uint32_t instance, uint32_t mesh, const Transform& world_from_object) {
+  attach_instance(instance, mesh, world_from_object);
+  check("updating an instance");
+}
+
+void EmbreeScene::remove_instance(uint32_t instance) {
+  if (instance < instance_geometry_.size()) attach_instance(instance, Hit::kInvalid, Transform{});
+}
+
+void EmbreeScene::commit() {
+  rtcCommitScene(top_);
+  ++top_commits_;
+  check("building the instance BVH");
 }
 
 void EmbreeScene::check(const char* what) const {

@@ -1,6 +1,10 @@
 // The one place that talks to Embree 3 (shared/TOOLCHAIN.md: Embree 4 changes the intersect
 // signatures, so every call lives here). RAII over the device, one prototype scene per mesh and
 // a top-level scene of instances (Embree 3 has one instance level).
+//
+// Edits keep what they do not touch: moving an instance changes its transform and re-commits
+// only the top-level scene (a BVH over the instances); replacing a mesh rebuilds that mesh's
+// BVH alone. Edits must not overlap with ray queries (the render session pauses for them).
 #pragma once
 
 #include <embree3/rtcore.h>
@@ -43,6 +47,16 @@ class EmbreeScene {
   EmbreeScene(const EmbreeScene&) = delete;
   EmbreeScene& operator=(const EmbreeScene&) = delete;
 
+  // Incremental edits; each takes effect at the next commit(). Instance ids are the ids the
+  // constructor was given (the index in `instances`) or that set_instance() created.
+  void set_mesh(uint32_t mesh, const TriangleMesh* triangles);  // (re)builds that mesh's BVH; null removes it
+  void set_instance(uint32_t instance, uint32_t mesh, const Transform& world_from_object);
+  void remove_instance(uint32_t instance);
+  void commit();  // rebuilds the top-level BVH over the instances
+  // Mesh BVHs built since construction (constructor included): tells a test what an edit rebuilt.
+  uint64_t mesh_builds() const { return mesh_builds_; }
+  uint64_t top_commits() const { return top_commits_; }
+
   bool intersect(const Ray& ray, Hit& hit) const;
   bool occluded(const Ray& ray) const;
   // Eight coherent rays at once (primary rays); active[i] false skips ray i.
@@ -56,10 +70,17 @@ class EmbreeScene {
 
  private:
   void check(const char* what) const;
+  RTCScene build_prototype(const TriangleMesh& mesh);
+  void attach_instance(uint32_t instance, uint32_t mesh, const Transform& world_from_object);
 
   RTCDevice device_ = nullptr;
   RTCScene top_ = nullptr;
   std::vector<RTCScene> prototypes_;
+  // Per instance id: its Embree instance geometry (retained; null when absent), mesh and transform.
+  std::vector<RTCGeometry> instance_geometry_;
+  std::vector<uint32_t> instance_mesh_;
+  std::vector<Transform> instance_transform_;
+  uint64_t mesh_builds_ = 0, top_commits_ = 0;
   mutable std::string last_error_;
 };
 

@@ -1,4 +1,4 @@
-# render: camera, lights, materials, radiance, film, integrator, tiled renderer.
+# render: camera, lights, materials, radiance, film, integrator, tiled renderer, progressive session.
 target_sources(morpho_core_lib PRIVATE
   camera.cpp
   film.cpp
@@ -7,6 +7,7 @@ target_sources(morpho_core_lib PRIVATE
   material.cpp
   ray_benchmark.cpp
   render_mode.cpp
+  render_session.cpp
   renderer.cpp
   scene.cpp
   spectral_auto.cpp
@@ -21,7 +22,9 @@ if(MORPHO_BUILD_TESTS)
     integrator_alloc_test.cpp
     light_test.cpp
     material_test.cpp
+    render_session_test.cpp
     renderer_test.cpp
+    scene_edit_test.cpp
     spectral_exr_test.cpp
     spectral_sample_test.cpp
   )

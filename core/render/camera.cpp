@@ -81,4 +81,24 @@ Ray Camera::generate_ray(float x, float y) const {
   return ray;
 }
 
+CameraDesc camera_at_resolution_divider(const CameraDesc& desc, int divider) {
+  const Camera full(desc);
+  if (divider <= 1) return desc;
+  CameraDesc out = desc;
+  out.resolution_x = (full.width() + divider - 1) / divider;
+  out.resolution_y = (full.height() + divider - 1) / divider;
+  out.resolution_percentage = 100;
+  // Horizontal fit: the view plane's width is sensor/lens (or the ortho scale) and both shifts
+  // are in units of it; the pixel aspect carries the height (BKE_camera_params_compute_viewplane).
+  const float width = full.view_xmax() - full.view_xmin(), height = full.view_ymax() - full.view_ymin();
+  out.sensor_fit = SensorFit::Horizontal;
+  if (desc.projection == Projection::Perspective) out.lens_mm = out.sensor_width_mm / width;
+  else out.ortho_scale = width;
+  out.shift_x = 0.5f * (full.view_xmin() + full.view_xmax()) / width;
+  out.shift_y = 0.5f * (full.view_ymin() + full.view_ymax()) / width;
+  out.pixel_aspect_x = 1.0f;
+  out.pixel_aspect_y = (height / width) * float(out.resolution_x) / float(out.resolution_y);
+  return out;
+}
+
 }  // namespace morpho

@@ -58,4 +58,9 @@ class Camera {
 // BKE_render_resolution.
 int scaled_resolution(int resolution, int percentage);
 
+// The same view (view plane, clipping, transform) at 1/divider of the resolution, rounded up:
+// the viewport's first, coarse pictures. The view plane is kept exactly, so the pixels may be
+// slightly non-square when the resolution is not a multiple of the divider.
+CameraDesc camera_at_resolution_divider(const CameraDesc& desc, int divider);
+
 }  // namespace morpho

@@ -18,11 +18,6 @@
 #include "render/spectral_scene.h"
 
 namespace morpho {
-namespace {
-
-struct Tile {
-  int x0, y0, x1, y1;
-};
 
 std::vector<Tile> make_tiles(int width, int height, const RenderSettings& settings) {
   Tile area{0, 0, width, height};
@@ -37,21 +32,24 @@ std::vector<Tile> make_tiles(int width, int height, const RenderSettings& settin
   return tiles;
 }
 
-void render_tile(const Tile& tile, const Scene& scene, const Integrator& integrator, const RenderSettings& settings,
-                 const SpectralScene* spectral_scene, Film& film, RayCounters& counters, uint64_t& dropped) {
-  const Camera& camera = scene.camera();
+namespace {
+
+void render_tile(const Tile& tile, const Scene& scene, const Camera& camera, const Integrator& integrator,
+                 const RenderSettings& settings, const SpectralScene* spectral_scene, SampleRange samples, Film& film,
+                 const std::atomic<bool>& cancel, RayCounters& counters, uint64_t& dropped) {
   SampleStream streams[8];
   PrimaryPacket packet;
   SpectralSample spectral(spectral_scene);
-  for (int s = 0; s < settings.samples; ++s) {
+  for (int s = samples.first; s < samples.first + samples.count; ++s) {
     for (int y = tile.y0; y < tile.y1; ++y) {
+      if (cancel.load(std::memory_order_relaxed)) return;
       for (int x0 = tile.x0; x0 < tile.x1; x0 += 8) {
         const int x1 = std::min(x0 + 8, tile.x1);
         for (int k = 0; k < x1 - x0; ++k) {
           const uint64_t pixel = uint64_t(y) * uint64_t(camera.width()) + uint64_t(x0 + k);
           streams[k].pixel_seed = mix_bits(pixel ^ (uint64_t(settings.seed) << 40));
           streams[k].sample_index = uint32_t(s);
-          streams[k].sample_count = uint32_t(settings.samples);
+          streams[k].sample_count = uint32_t(samples.total);
         }
         packet.generate(camera, x0, x1, y, streams);
         scene.embree().intersect8(packet.rays, packet.active, packet.hits);
@@ -85,33 +83,66 @@ std::string describe(const SpectralBasis& basis) {
 
 }  // namespace
 
-RenderResult render(Scene& scene, const RenderSettings& requested, const RenderCallbacks& callbacks) {
+RenderFrame::RenderFrame(Scene& scene, const RenderSettings& requested) : scene_(scene), settings_(requested) {
   if (requested.samples < 1) throw InputError("render: samples must be at least 1");
   if (requested.max_depth < 0) throw InputError("render: max depth must not be negative");
   if (requested.tile_size < 1) throw InputError("render: tile size must be at least 1");
-  if (!scene.prepared()) scene.prepare();
+  scene.ensure_prepared();
   const auto setup_start = std::chrono::steady_clock::now();
   scene.prepare_shading(requested);
 
   // "auto" becomes the cheapest representation that meets its tolerance on this scene.
-  RenderSettings settings = requested;
-  std::string auto_reason;
-  if (settings.spectral.representation == SpectralRepresentation::Auto) {
-    if (render_needs_spectral_basis(scene, settings)) {
-      const SpectralChoice choice = choose_spectral_settings(scene, settings);
-      settings.spectral = choice.settings;
-      auto_reason = choice.reason;
+  if (settings_.spectral.representation == SpectralRepresentation::Auto) {
+    if (render_needs_spectral_basis(scene, settings_)) {
+      const SpectralChoice choice = choose_spectral_settings(scene, settings_);
+      settings_.spectral = choice.settings;
+      auto_reason_ = choice.reason;
     } else {
-      settings.spectral.representation = SpectralRepresentation::Sampled;  // RGB-mode film reductions
+      settings_.spectral.representation = SpectralRepresentation::Sampled;  // RGB-mode film reductions
     }
   }
   // Spectral tables are built when the render does spectral work or reduces films to RGB.
-  std::unique_ptr<SpectralScene> spectral_scene;
-  if (render_needs_spectral_basis(scene, settings) || !scene.films().empty()) {
-    spectral_scene = std::make_unique<SpectralScene>(scene, settings);
+  if (render_needs_spectral_basis(scene, settings_) || !scene.films().empty()) {
+    spectral_scene_ = std::make_unique<SpectralScene>(scene, settings_);
   }
-  const SpectralBasis* basis = spectral_scene && spectral_scene->has_basis() ? &spectral_scene->basis() : nullptr;
-  const double setup_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - setup_start).count();
+  integrator_ = std::make_unique<Integrator>(scene, settings_, spectral_scene_.get());
+  setup_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - setup_start).count();
+}
+
+RenderFrame::~RenderFrame() = default;
+
+const SpectralBasis* RenderFrame::basis() const {
+  return spectral_scene_ && spectral_scene_->has_basis() ? &spectral_scene_->basis() : nullptr;
+}
+
+std::string RenderFrame::spectral_description() const {
+  if (const SpectralBasis* b = basis()) return auto_reason_.empty() ? describe(*b) : auto_reason_;
+  return settings_.mode == RenderMode::Hybrid ? "off (no spectral elements)" : "off";
+}
+
+void render_samples(const RenderFrame& frame, const Camera& camera, Film& film, const std::vector<Tile>& tiles,
+                    SampleRange samples, const std::atomic<bool>& cancel, RenderStats& stats,
+                    std::atomic<int>* done_tiles) {
+  std::mutex mutex;
+  tbb::parallel_for(size_t(0), tiles.size(), [&](size_t i) {
+    if (cancel.load(std::memory_order_relaxed)) return;  // checked per tile and per row inside it
+    RayCounters counters;
+    uint64_t dropped = 0;
+    render_tile(tiles[i], frame.scene(), camera, frame.integrator(), frame.settings(), frame.spectral_scene(), samples,
+                film, cancel, counters, dropped);
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      stats.rays += counters;
+      stats.dropped_samples += dropped;
+    }
+    if (done_tiles) done_tiles->fetch_add(1, std::memory_order_relaxed);
+  });
+}
+
+RenderResult render(Scene& scene, const RenderSettings& requested, const RenderCallbacks& callbacks) {
+  const RenderFrame frame(scene, requested);
+  const RenderSettings& settings = frame.settings();
+  const SpectralBasis* basis = frame.basis();
 
   const Camera& camera = scene.camera();
   RenderResult result;
@@ -119,7 +150,6 @@ RenderResult render(Scene& scene, const RenderSettings& requested, const RenderC
   result.height = camera.height();
   Film film(result.width, result.height, basis, settings.hybrid_passes,
             settings.spectrum_output || !settings.spectral_exr_path.empty());
-  Integrator integrator(scene, settings, spectral_scene.get());
   const std::vector<Tile> tiles = make_tiles(result.width, result.height, settings);
 
   std::atomic<bool> cancel{false};
@@ -144,18 +174,7 @@ RenderResult render(Scene& scene, const RenderSettings& requested, const RenderC
     try {
       tbb::task_arena arena(threads);
       arena.execute([&] {
-        tbb::parallel_for(size_t(0), tiles.size(), [&](size_t i) {
-          if (cancel.load(std::memory_order_relaxed)) return;  // checked once per tile
-          RayCounters counters;
-          uint64_t dropped = 0;
-          render_tile(tiles[i], scene, integrator, settings, spectral_scene.get(), film, counters, dropped);
-          {
-            std::lock_guard<std::mutex> lock(mutex);
-            stats.rays += counters;
-            stats.dropped_samples += dropped;
-          }
-          done.fetch_add(1, std::memory_order_relaxed);
-        });
+        render_samples(frame, camera, film, tiles, SampleRange{0, settings.samples, settings.samples}, cancel, stats, &done);
       });
     } catch (...) {
       failure = std::current_exception();
@@ -164,7 +183,6 @@ RenderResult render(Scene& scene, const RenderSettings& requested, const RenderC
     finished = true;
     finished_cv.notify_all();
   });
-
   std::exception_ptr callback_failure;  // a throwing callback stops the render, then rethrows
   for (;;) {
     std::unique_lock<std::mutex> lock(mutex);
@@ -186,18 +204,14 @@ RenderResult render(Scene& scene, const RenderSettings& requested, const RenderC
 
   stats.render_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   stats.bvh_seconds = scene.bvh_build_seconds();
-  stats.spectral_setup_seconds = setup_seconds;
+  stats.spectral_setup_seconds = frame.setup_seconds();
   stats.threads = threads;
   stats.tiles = total;
   result.stats = stats;
   result.cancelled = cancel.load();
   result.passes = film.resolve(settings.transparent, settings.rows_bottom_up);
-  if (basis) {
-    if (!result.passes.spectrum.empty()) result.film_wavelengths_nm = basis->film_wavelengths_nm();
-    result.spectral_description = auto_reason.empty() ? describe(*basis) : auto_reason;
-  } else {
-    result.spectral_description = settings.mode == RenderMode::Hybrid ? "off (no spectral elements)" : "off";
-  }
+  if (basis && !result.passes.spectrum.empty()) result.film_wavelengths_nm = basis->film_wavelengths_nm();
+  result.spectral_description = frame.spectral_description();
   if (!settings.spectral_exr_path.empty()) {
     write_spectral_exr(settings.spectral_exr_path, result.width, result.height, result.passes.combined,
                        result.passes.spectrum, result.film_wavelengths_nm, settings.rows_bottom_up);

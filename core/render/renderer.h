@@ -1,9 +1,15 @@
 // Renders a prepared scene in tiles on TBB worker threads. Progress and cancellation go
 // through callbacks that are only ever called on the thread that called render(), so a Python
 // caller re-takes its GIL only there.
+//
+// The pieces of a render are public so that the progressive viewport session
+// (render_session.h) renders exactly what render() renders: a RenderFrame (the per-scene-state
+// preparation) and render_samples() (a range of camera samples of some tiles into a film).
 #pragma once
 
+#include <atomic>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -37,6 +43,49 @@ struct RenderResult {
   RenderStats stats;
   bool cancelled = false;
 };
+
+struct Tile {
+  int x0, y0, x1, y1;  // pixels [x0, x1) x [y0, y1), rows from the top
+};
+// The tiles covering a width x height film, or only settings' region of it.
+std::vector<Tile> make_tiles(int width, int height, const RenderSettings& settings);
+
+// What a render prepares once for a state of the scene and its settings: the BVH (built or
+// brought up to date after edits), the shading of the render mode, "auto" resolved, the
+// spectral tables and the integrator. Films of any size are rendered with it.
+class RenderFrame {
+ public:
+  RenderFrame(Scene& scene, const RenderSettings& requested);  // throws InputError
+  ~RenderFrame();
+  const Scene& scene() const { return scene_; }
+  const RenderSettings& settings() const { return settings_; }  // "auto" resolved
+  const SpectralScene* spectral_scene() const { return spectral_scene_.get(); }
+  const SpectralBasis* basis() const;  // null without spectral work
+  const Integrator& integrator() const { return *integrator_; }
+  std::string spectral_description() const;
+  double setup_seconds() const { return setup_seconds_; }
+
+ private:
+  Scene& scene_;
+  RenderSettings settings_;
+  std::string auto_reason_;
+  std::unique_ptr<SpectralScene> spectral_scene_;
+  std::unique_ptr<Integrator> integrator_;
+  double setup_seconds_ = 0.0;
+};
+
+// Camera samples [first, first + count) of `total` per pixel (the stratification's count).
+struct SampleRange {
+  int first = 0, count = 1, total = 1;
+};
+
+// Renders `samples` of every tile into `film` (the camera's size) through the frame's
+// integrator, in parallel in the calling thread's TBB arena. Stops early, between pixel rows,
+// once `cancel` is set; `done_tiles` (optional) counts finished tiles. Adds to `stats.rays` and
+// `stats.dropped_samples`.
+void render_samples(const RenderFrame& frame, const Camera& camera, Film& film, const std::vector<Tile>& tiles,
+                    SampleRange samples, const std::atomic<bool>& cancel, RenderStats& stats,
+                    std::atomic<int>* done_tiles = nullptr);
 
 // Prepares the scene (BVH) if needed and renders it. Throws InputError for scenes that cannot
 // be rendered (no camera, invalid settings).

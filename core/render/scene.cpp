@@ -1,7 +1,10 @@
 #include "render/scene.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <type_traits>
+#include <variant>
 
 #include "base/error.h"
 #include "color/colorimetry.h"
@@ -39,69 +42,260 @@ bool normal_matrix_of(const Transform& t, float out[3][3]) {
   return true;
 }
 
+// Calls f(kind, index&) for every table index an element holds: its tint's spectrum, a film's
+// stack, a dispersive glass's n(lambda).
+enum class Table { Spectrum, Film, Dispersion };
+template <class F>
+void for_each_table_index(Element& element, F&& f) {
+  auto tint = [&](Tint& t) {
+    if (t.spectrum >= 0) f(Table::Spectrum, t.spectrum);
+  };
+  std::visit(
+      [&](auto& e) {
+        using T = std::decay_t<decltype(e)>;
+        if constexpr (std::is_same_v<T, DiffuseElement>) tint(e.albedo);
+        else if constexpr (std::is_same_v<T, EmissionElement>) tint(e.radiance);
+        else tint(e.tint);
+        if constexpr (std::is_same_v<T, FilmElement>) f(Table::Film, e.film);
+        if constexpr (std::is_same_v<T, GlassElement>) {
+          if (e.dispersion >= 0) f(Table::Dispersion, e.dispersion);
+        }
+      },
+      element);
+}
+
+// Keeps the entries of `table` marked in `used`, in order; `used` becomes the old -> new map.
+template <class T>
+void compact(std::vector<T>& table, std::vector<int>& used) {
+  int next = 0;
+  for (size_t i = 0; i < table.size(); ++i) {
+    if (used[i]) {
+      if (int(i) != next) table[size_t(next)] = std::move(table[i]);
+      used[i] = next++;
+    } else {
+      used[i] = -1;
+    }
+  }
+  table.erase(table.begin() + next, table.end());
+}
+
 }  // namespace
 
 Scene::Scene() : default_material_(default_material()) {}
 Scene::~Scene() = default;
 
-uint32_t Scene::add_mesh(std::string name, const MeshArrays& arrays) {
-  invalidate();
-  meshes_.push_back(std::make_unique<TriangleMesh>(std::move(name), arrays));
-  return uint32_t(meshes_.size() - 1);
+const TriangleMesh& Scene::live_mesh(uint32_t mesh, const char* what) const {
+  if (mesh >= meshes_.size() || !meshes_[mesh]) {
+    throw InputError(std::string(what) + ": mesh id " + std::to_string(mesh) + " does not exist (" +
+                     std::to_string(num_meshes()) + " meshes)");
+  }
+  return *meshes_[mesh];
 }
 
-uint32_t Scene::add_instance(const InstanceDesc& desc) {
-  if (desc.mesh >= meshes_.size()) {
-    throw InputError("instance: mesh id " + std::to_string(desc.mesh) + " does not exist (" +
-                     std::to_string(meshes_.size()) + " meshes)");
+uint32_t Scene::add_mesh(std::string name, const MeshArrays& arrays) {
+  auto mesh = std::make_unique<TriangleMesh>(std::move(name), arrays);  // validates the indices
+  uint32_t id;
+  if (!free_meshes_.empty()) {
+    id = free_meshes_.back();
+    free_meshes_.pop_back();
+    meshes_[id] = std::move(mesh);
+  } else {
+    id = uint32_t(meshes_.size());
+    meshes_.push_back(std::move(mesh));
   }
+  if (embree_) embree_->set_mesh(id, meshes_[id].get());
+  return id;
+}
+
+void Scene::replace_mesh(uint32_t mesh, std::string name, const MeshArrays& arrays) {
+  live_mesh(mesh, "replace_mesh");
+  auto replacement = std::make_unique<TriangleMesh>(std::move(name), arrays);
+  // The new BVH first: the old mesh's arrays stay valid until nothing refers to them.
+  if (embree_) embree_->set_mesh(mesh, replacement.get());
+  meshes_[mesh] = std::move(replacement);
+  if (!embree_) return;
+  for (uint32_t i = 0; i < instance_descs_.size(); ++i) {
+    if (instance_live_[i] && instance_descs_[i].mesh == mesh) refresh_instance(i);
+  }
+}
+
+void Scene::remove_mesh(uint32_t mesh) {
+  live_mesh(mesh, "remove_mesh");
+  for (uint32_t i = 0; i < instance_descs_.size(); ++i) {
+    if (instance_live_[i] && instance_descs_[i].mesh == mesh) {
+      throw InputError("remove_mesh: mesh '" + meshes_[mesh]->name() + "' is still used by instance " + std::to_string(i));
+    }
+  }
+  if (embree_) embree_->set_mesh(mesh, nullptr);
+  meshes_[mesh].reset();
+  free_meshes_.push_back(mesh);
+  top_level_dirty_ = true;
+}
+
+size_t Scene::num_meshes() const {
+  return size_t(std::count_if(meshes_.begin(), meshes_.end(), [](const auto& m) { return m != nullptr; }));
+}
+
+size_t Scene::num_instances() const { return size_t(std::count(instance_live_.begin(), instance_live_.end(), char(1))); }
+
+void Scene::check_instance(const InstanceDesc& desc) const {
+  live_mesh(desc.mesh, "instance");
   for (int32_t id : desc.materials) {
     if (id >= int32_t(materials_.size())) {
       throw InputError("instance: material id " + std::to_string(id) + " does not exist (" +
                        std::to_string(materials_.size()) + " materials)");
     }
   }
-  invalidate();
-  instance_descs_.push_back(desc);
-  return uint32_t(instance_descs_.size() - 1);
+}
+
+uint32_t Scene::add_instance(const InstanceDesc& desc) {
+  check_instance(desc);
+  uint32_t id;
+  if (!free_instances_.empty()) {
+    id = free_instances_.back();
+    free_instances_.pop_back();
+    instance_descs_[id] = desc;
+    instance_live_[id] = 1;
+  } else {
+    id = uint32_t(instance_descs_.size());
+    instance_descs_.push_back(desc);
+    instance_live_.push_back(1);
+  }
+  if (embree_) refresh_instance(id);
+  return id;
+}
+
+void Scene::update_instance(uint32_t instance, const InstanceDesc& desc) {
+  if (instance >= instance_descs_.size() || !instance_live_[instance]) {
+    throw InputError("update_instance: instance id " + std::to_string(instance) + " does not exist");
+  }
+  check_instance(desc);
+  instance_descs_[instance] = desc;
+  if (embree_) refresh_instance(instance);
+}
+
+void Scene::set_instance_transform(uint32_t instance, const Transform& world_from_object) {
+  if (instance >= instance_descs_.size() || !instance_live_[instance]) {
+    throw InputError("set_instance_transform: instance id " + std::to_string(instance) + " does not exist");
+  }
+  instance_descs_[instance].world_from_object = world_from_object;
+  if (embree_) refresh_instance(instance);
+}
+
+void Scene::remove_instance(uint32_t instance) {
+  if (instance >= instance_descs_.size() || !instance_live_[instance]) {
+    throw InputError("remove_instance: instance id " + std::to_string(instance) + " does not exist");
+  }
+  instance_live_[instance] = 0;
+  instance_descs_[instance] = InstanceDesc{};
+  free_instances_.push_back(instance);
+  if (embree_) {
+    prepared_instances_[instance] = PreparedInstance{};
+    prepared_instances_[instance].slot_materials.push_back(&default_material_);
+    embree_->remove_instance(instance);
+    top_level_dirty_ = true;
+  }
+}
+
+PreparedInstance Scene::prepared_instance(const InstanceDesc& desc) const {
+  PreparedInstance inst;
+  inst.mesh = meshes_[desc.mesh].get();
+  inst.world_from_object = desc.world_from_object;
+  inst.object_id = desc.object_id;
+  inst.terminator_offset = clamp(desc.terminator_offset, 0.0f, 1.0f);
+  // Instances with a non-finite or singular matrix cannot be shaded; they are left out and
+  // reported by warnings().
+  const bool usable = transform_is_finite(desc.world_from_object) && normal_matrix_of(desc.world_from_object, inst.normal_matrix);
+  if (!usable) inst.mesh = nullptr;
+  for (int32_t id : desc.materials) inst.slot_materials.push_back(id >= 0 ? materials_[id].get() : &default_material_);
+  if (inst.slot_materials.empty()) inst.slot_materials.push_back(&default_material_);
+  return inst;
+}
+
+void Scene::refresh_instance(uint32_t instance) {
+  if (prepared_instances_.size() <= instance) prepared_instances_.resize(instance + 1);
+  const InstanceDesc& desc = instance_descs_[instance];
+  prepared_instances_[instance] = prepared_instance(desc);
+  const bool usable = prepared_instances_[instance].mesh != nullptr;
+  embree_->set_instance(instance, usable ? desc.mesh : Hit::kInvalid, desc.world_from_object);
+  top_level_dirty_ = true;
 }
 
 uint32_t Scene::add_material(Material material) {
-  invalidate();
   material.finalize();
   materials_.push_back(std::make_unique<Material>(std::move(material)));
   return uint32_t(materials_.size() - 1);
 }
 
+void Scene::replace_material(uint32_t material, Material replacement) {
+  if (material >= materials_.size()) {
+    throw InputError("replace_material: material id " + std::to_string(material) + " does not exist");
+  }
+  replacement.finalize();
+  *materials_[material] = std::move(replacement);  // in place: prepared instances keep their pointers
+  drop_unused_tables();
+}
+
+// A replaced material leaves its spectra and films behind; without this, every colour edit in
+// the viewport would grow the tables the spectral setup prepares at each restart.
+void Scene::drop_unused_tables() {
+  std::vector<int> spectra(spectra_.size(), 0), films(films_.size(), 0), dispersions(dispersions_.size(), 0);
+  auto mark = [&](Table table, int& index) {
+    (table == Table::Spectrum ? spectra : table == Table::Film ? films : dispersions)[size_t(index)] = 1;
+  };
+  for (auto& m : materials_)
+    for (Element& e : m->elements) for_each_table_index(e, mark);
+  for (Element& e : default_material_.elements) for_each_table_index(e, mark);
+  compact(spectra_, spectra);
+  compact(films_, films);
+  compact(dispersions_, dispersions);
+  auto remap = [&](Table table, int& index) {
+    index = (table == Table::Spectrum ? spectra : table == Table::Film ? films : dispersions)[size_t(index)];
+  };
+  for (auto& m : materials_) {
+    for (Element& e : m->elements) for_each_table_index(e, remap);
+    m->finalize();  // its derived emission tint refers to the table too
+  }
+  for (Element& e : default_material_.elements) for_each_table_index(e, remap);
+}
+
+// Materials, lights and the world are read at render time (prepare_shading, the spectral
+// tables, the integrator): adding or changing them leaves the BVH as it is.
 int Scene::add_spectrum(const DenseSpectrum& spectrum) {
   for (int i = 0; i < DenseSpectrum::size(); ++i) {
     if (!std::isfinite(spectrum[i]) || spectrum[i] < 0.0f) throw InputError("spectra must be finite and non-negative");
   }
-  invalidate();
   spectra_.push_back(spectrum);
   return int(spectra_.size() - 1);
 }
 
 int Scene::add_film(ThinFilm film) {
-  invalidate();
   films_.push_back(std::move(film));
   return int(films_.size() - 1);
 }
 
 int Scene::add_dispersion(RefractiveIndex index) {
-  invalidate();
   dispersions_.push_back(std::move(index));
   return int(dispersions_.size() - 1);
 }
 
-void Scene::add_light(const LightDesc& desc) {
-  invalidate();
+uint32_t Scene::add_light(const LightDesc& desc) {
   lights_.emplace_back(desc);
+  return uint32_t(lights_.size() - 1);
+}
+
+void Scene::replace_light(uint32_t light, const LightDesc& desc) {
+  if (light >= lights_.size()) throw InputError("replace_light: light " + std::to_string(light) + " does not exist");
+  lights_[light] = Light(desc);
+}
+
+void Scene::remove_light(uint32_t light) {
+  if (light >= lights_.size()) throw InputError("remove_light: light " + std::to_string(light) + " does not exist");
+  lights_.erase(lights_.begin() + light);
 }
 
 void Scene::set_world(const WorldDesc& desc) {
   if (!desc.color.is_finite() || !std::isfinite(desc.strength)) throw InputError("world: colour and strength must be finite");
-  invalidate();
   world_ = desc;
   world_spectrum_.reset();
   if (desc.spectrum) {
@@ -145,14 +339,14 @@ void Scene::prepare_shading(const RenderSettings& settings) {
 }
 
 void Scene::set_camera(const CameraDesc& desc) {
-  Camera validated(desc);  // throws on invalid parameters now, not at render time
-  invalidate();
+  auto camera = std::make_unique<Camera>(desc);  // throws on invalid parameters now, not at render time
   camera_desc_ = desc;
+  if (embree_) camera_ = std::move(camera);  // the BVH does not depend on the camera
 }
 
 size_t Scene::num_triangles() const {
   size_t n = 0;
-  for (const PreparedInstance& inst : prepared_instances_) n += inst.mesh->num_triangles();
+  for (const PreparedInstance& inst : prepared_instances_) n += inst.mesh ? inst.mesh->num_triangles() : 0;
   return n;
 }
 
@@ -162,20 +356,16 @@ void Scene::prepare() {
 
   prepared_instances_.clear();
   std::vector<InstanceGeometry> geometry;
-  for (const InstanceDesc& desc : instance_descs_) {
-    PreparedInstance inst;
-    inst.mesh = meshes_[desc.mesh].get();
-    inst.world_from_object = desc.world_from_object;
-    inst.object_id = desc.object_id;
-    inst.terminator_offset = clamp(desc.terminator_offset, 0.0f, 1.0f);
-    // Instances with a non-finite or singular matrix cannot be shaded; they are left out and
-    // reported by warnings().
-    const bool usable = transform_is_finite(desc.world_from_object) && normal_matrix_of(desc.world_from_object, inst.normal_matrix);
-    if (!usable) inst.mesh = nullptr;
-    for (int32_t id : desc.materials) inst.slot_materials.push_back(id >= 0 ? materials_[id].get() : &default_material_);
-    if (inst.slot_materials.empty()) inst.slot_materials.push_back(&default_material_);
-    geometry.push_back({usable ? desc.mesh : uint32_t(0xffffffffu), desc.world_from_object});
-    prepared_instances_.push_back(std::move(inst));
+  for (size_t i = 0; i < instance_descs_.size(); ++i) {
+    if (!instance_live_[i]) {
+      prepared_instances_.emplace_back();
+      prepared_instances_.back().slot_materials.push_back(&default_material_);
+      geometry.push_back({Hit::kInvalid, Transform{}});
+      continue;
+    }
+    const InstanceDesc& desc = instance_descs_[i];
+    prepared_instances_.push_back(prepared_instance(desc));
+    geometry.push_back({prepared_instances_.back().mesh ? desc.mesh : Hit::kInvalid, desc.world_from_object});
   }
   effective_spectra_ = spectra_;
   std::vector<const TriangleMesh*> meshes;
@@ -183,12 +373,26 @@ void Scene::prepare() {
 
   const auto start = std::chrono::steady_clock::now();
   embree_ = std::make_unique<EmbreeScene>(meshes, geometry);
+  top_level_dirty_ = false;
   bvh_build_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+void Scene::ensure_prepared() {
+  if (!embree_) {
+    prepare();
+    return;
+  }
+  if (!camera_) camera_ = std::make_unique<Camera>(*camera_desc_);
+  if (top_level_dirty_) {
+    embree_->commit();
+    top_level_dirty_ = false;
+  }
 }
 
 std::vector<std::string> Scene::warnings() const {
   std::vector<std::string> out;
   for (const auto& mesh : meshes_) {
+    if (!mesh) continue;
     const MeshValidation& v = mesh->validation();
     if (v.degenerate_triangles)
       out.push_back("mesh '" + mesh->name() + "': " + std::to_string(v.degenerate_triangles) +
@@ -201,6 +405,7 @@ std::vector<std::string> Scene::warnings() const {
                     " triangles have NaN/Inf normals; their geometric normal is used");
   }
   for (size_t i = 0; i < instance_descs_.size(); ++i) {
+    if (!instance_live_[i]) continue;
     float nm[3][3];
     if (!transform_is_finite(instance_descs_[i].world_from_object) || !normal_matrix_of(instance_descs_[i].world_from_object, nm)) {
       const std::string& name = instance_descs_[i].name;

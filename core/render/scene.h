@@ -1,6 +1,12 @@
 // A renderable scene: meshes, their instances, materials, lights, world and camera, plus the
 // acceleration structure built from them. Filled from plain data (the bindings), then prepared
 // once before rendering.
+//
+// A prepared scene takes edits without being rebuilt (the viewport's incremental updates, as
+// Cycles syncs only what the depsgraph tagged): moving an instance re-commits only the
+// top-level BVH, replacing a mesh rebuilds that mesh's BVH, materials, lights, world and camera
+// touch only themselves. Edits must not run while a render reads the scene; the render session
+// (render_session.h) pauses between waves for them.
 #pragma once
 
 #include <cstdint>
@@ -69,13 +75,32 @@ class Scene {
   int add_spectrum(const DenseSpectrum& spectrum);
   int add_film(ThinFilm film);
   int add_dispersion(RefractiveIndex index);
-  void add_light(const LightDesc& desc);
+  uint32_t add_light(const LightDesc& desc);  // returns the light's index
   void set_world(const WorldDesc& desc);
   void set_camera(const CameraDesc& desc);
+
+  // Edits (see above). Ids stay valid; removed ids are reused by the next add.
+  void replace_mesh(uint32_t mesh, std::string name, const MeshArrays& arrays);  // throws InputError
+  void remove_mesh(uint32_t mesh);  // throws InputError while an instance uses it
+  void update_instance(uint32_t instance, const InstanceDesc& desc);  // throws InputError
+  void set_instance_transform(uint32_t instance, const Transform& world_from_object);
+  void remove_instance(uint32_t instance);
+  // The material's spectra and films must have been added (add_spectrum, add_film) just before,
+  // as for add_material; table entries no material uses any more are dropped.
+  void replace_material(uint32_t material, Material replacement);
+  void replace_light(uint32_t light, const LightDesc& desc);
+  void remove_light(uint32_t light);  // later lights move down by one index
+  size_t num_meshes() const;     // live meshes
+  size_t num_instances() const;  // live instances
+  size_t num_lights() const { return lights_.size(); }
+  size_t spectra_table_size() const { return spectra_.size(); }
+  size_t films_table_size() const { return films_.size(); }
 
   // Builds the BVH and resolves materials as authored; called by the renderer when needed.
   void prepare();
   bool prepared() const { return embree_ != nullptr; }
+  // prepare() when not prepared, else commits the edits made since (the top-level BVH).
+  void ensure_prepared();
   // Rewrites the materials for a render mode (render_mode.h); instances then see the rewritten
   // ones. Cheap: materials are small and the BVH is kept.
   void prepare_shading(const RenderSettings& settings);
@@ -85,8 +110,10 @@ class Scene {
   std::vector<std::string> warnings() const;
 
   const EmbreeScene& embree() const { return *embree_; }
+  const EmbreeScene* embree_if_prepared() const { return embree_.get(); }
   const Camera& camera() const { return *camera_; }
   bool has_camera() const { return camera_desc_.has_value(); }
+  const std::optional<CameraDesc>& camera_desc() const { return camera_desc_; }
   const std::vector<PreparedInstance>& instances() const { return prepared_instances_; }
   const std::vector<Light>& lights() const { return lights_; }
   Rgb world_radiance() const;                     // premultiplied RGB form
@@ -101,10 +128,18 @@ class Scene {
   size_t num_triangles() const;
 
  private:
-  void invalidate() { embree_.reset(); }
+  const TriangleMesh& live_mesh(uint32_t mesh, const char* what) const;  // throws InputError
+  void check_instance(const InstanceDesc& desc) const;                    // throws InputError
+  PreparedInstance prepared_instance(const InstanceDesc& desc) const;
+  void refresh_instance(uint32_t instance);  // prepared_instances_ and the BVH after a desc change
+  void drop_unused_tables();
 
-  std::vector<std::unique_ptr<TriangleMesh>> meshes_;
+  std::vector<std::unique_ptr<TriangleMesh>> meshes_;  // null: removed
+  std::vector<uint32_t> free_meshes_;
   std::vector<InstanceDesc> instance_descs_;
+  std::vector<char> instance_live_;
+  std::vector<uint32_t> free_instances_;
+  bool top_level_dirty_ = false;  // instance edits not yet committed to the BVH
   std::vector<std::unique_ptr<Material>> materials_;
   std::vector<Material> effective_materials_;  // materials_ rewritten for shading_mode_
   Material default_material_, effective_default_;

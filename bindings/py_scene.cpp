@@ -1,0 +1,251 @@
+#include "py_scene.h"
+
+#include <pybind11/functional.h>
+#include <pybind11/stl.h>
+
+#include "base/error.h"
+#include "numpy_arrays.h"
+#include "render/ray_benchmark.h"
+#include "render/render_mode.h"
+#include "render/renderer.h"
+#include "scene_desc.h"
+
+namespace morpho::bindings {
+
+PyScene::Edit::Edit(PyScene& scene, unsigned changes) : session_(scene.session_), changes_(changes) {
+  if (session_) {
+    py::gil_scoped_release release;  // the wave in flight stops at its tiles' next row
+    session_->begin_edit();
+  }
+}
+
+PyScene::Edit::~Edit() {
+  // Always a change: even an edit that threw may have added table entries (spectra, films).
+  if (session_) session_->end_edit(changes_);
+}
+
+void PyScene::attach(RenderSession* session) {
+  if (session_ && session) throw py::value_error("this scene is already rendered by a RenderSession");
+  session_ = session;
+}
+
+MeshArrays PyScene::mesh_arrays(const py::object& vertices, const py::object& triangles, const py::object& corner_normals,
+                                const py::object& corner_uvs, const py::object& material_indices,
+                                std::vector<py::object>& keep) {
+  const py::array v = require_array<float>(vertices, "vertices", "float32", -1, 3);
+  const py::array t = require_array<uint32_t>(triangles, "triangles", "uint32", -1, 3);
+  MeshArrays a;
+  a.vertices = static_cast<const float*>(v.data());
+  a.num_vertices = uint32_t(v.shape(0));
+  a.triangles = static_cast<const uint32_t*>(t.data());
+  a.num_triangles = uint32_t(t.shape(0));
+  a.vertices_padded = has_readable_tail(v, 4);
+  keep = {v, t};
+  const py::ssize_t corners = 3 * t.shape(0);
+  if (!corner_normals.is_none()) {
+    const py::array n = require_array<float>(corner_normals, "corner_normals", "float32", corners, 3);
+    a.corner_normals = static_cast<const float*>(n.data());
+    keep.push_back(n);
+  }
+  if (!corner_uvs.is_none()) {
+    const py::array uv = require_array<float>(corner_uvs, "corner_uvs", "float32", corners, 2);
+    a.corner_uvs = static_cast<const float*>(uv.data());
+    keep.push_back(uv);
+  }
+  if (!material_indices.is_none()) {
+    const py::array m = require_array<uint32_t>(material_indices, "material_indices", "uint32", t.shape(0), -1);
+    a.material_indices = static_cast<const uint32_t*>(m.data());
+    keep.push_back(m);
+  }
+  return a;
+}
+
+uint32_t PyScene::add_mesh(const std::string& name, const py::object& vertices, const py::object& triangles,
+                           const py::object& corner_normals, const py::object& corner_uvs,
+                           const py::object& material_indices) {
+  std::vector<py::object> keep;
+  const MeshArrays a = mesh_arrays(vertices, triangles, corner_normals, corner_uvs, material_indices, keep);
+  Edit edit(*this);
+  const uint32_t id = scene_.add_mesh(name, a);  // validates the index range (InputError)
+  if (mesh_arrays_.size() <= id) mesh_arrays_.resize(id + 1);
+  mesh_arrays_[id] = std::move(keep);
+  return id;
+}
+
+void PyScene::replace_mesh(uint32_t mesh, const std::string& name, const py::object& vertices, const py::object& triangles,
+                           const py::object& corner_normals, const py::object& corner_uvs,
+                           const py::object& material_indices) {
+  std::vector<py::object> keep;
+  const MeshArrays a = mesh_arrays(vertices, triangles, corner_normals, corner_uvs, material_indices, keep);
+  Edit edit(*this);
+  scene_.replace_mesh(mesh, name, a);
+  mesh_arrays_[mesh].swap(keep);  // the old arrays are released here: nothing reads them any more
+}
+
+void PyScene::remove_mesh(uint32_t mesh) {
+  Edit edit(*this);
+  scene_.remove_mesh(mesh);
+  mesh_arrays_[mesh].clear();
+}
+
+InstanceDesc PyScene::instance_desc(uint32_t mesh, const py::object& matrix, const std::vector<int32_t>& materials,
+                                    int32_t object_id, const std::string& name, float terminator_offset) {
+  InstanceDesc d;
+  d.name = name;
+  d.terminator_offset = terminator_offset;
+  d.mesh = mesh;
+  d.world_from_object = transform_from_object(matrix, "instance matrix");
+  d.materials = materials;
+  d.object_id = object_id;
+  return d;
+}
+
+uint32_t PyScene::add_instance(uint32_t mesh, const py::object& matrix, const std::vector<int32_t>& materials,
+                               int32_t object_id, const std::string& name, float terminator_offset) {
+  const InstanceDesc d = instance_desc(mesh, matrix, materials, object_id, name, terminator_offset);
+  Edit edit(*this);
+  return scene_.add_instance(d);
+}
+
+void PyScene::update_instance(uint32_t instance, uint32_t mesh, const py::object& matrix,
+                              const std::vector<int32_t>& materials, int32_t object_id, const std::string& name,
+                              float terminator_offset) {
+  const InstanceDesc d = instance_desc(mesh, matrix, materials, object_id, name, terminator_offset);
+  Edit edit(*this);
+  scene_.update_instance(instance, d);
+}
+
+void PyScene::set_instance_transform(uint32_t instance, const py::object& matrix) {
+  const Transform t = transform_from_object(matrix, "instance matrix");
+  Edit edit(*this);
+  scene_.set_instance_transform(instance, t);
+}
+
+void PyScene::remove_instance(uint32_t instance) {
+  Edit edit(*this);
+  scene_.remove_instance(instance);
+}
+
+uint32_t PyScene::add_material(const py::object& desc) {
+  Edit edit(*this);  // the material's spectra and films enter the scene's tables as it is read
+  return scene_.add_material(material_from_dict(desc, scene_));
+}
+
+void PyScene::replace_material(uint32_t material, const py::object& desc) {
+  Edit edit(*this);
+  scene_.replace_material(material, material_from_dict(desc, scene_));
+}
+
+uint32_t PyScene::add_light(const py::object& desc) {
+  const LightDesc light = light_from_dict(desc);
+  Edit edit(*this);
+  return scene_.add_light(light);
+}
+
+void PyScene::replace_light(uint32_t index, const py::object& desc) {
+  const LightDesc light = light_from_dict(desc);
+  Edit edit(*this);
+  scene_.replace_light(index, light);
+}
+
+void PyScene::remove_light(uint32_t index) {
+  Edit edit(*this);
+  scene_.remove_light(index);
+}
+
+void PyScene::set_world(const py::object& desc) {
+  const WorldDesc world = world_from_dict(desc);
+  Edit edit(*this);
+  scene_.set_world(world);
+}
+
+void PyScene::set_camera(const py::object& desc) {
+  const CameraDesc camera = camera_from_dict(desc);
+  Edit edit(*this, kSessionViewChanged);
+  scene_.set_camera(camera);
+}
+
+py::dict PyScene::render(const py::object& settings_obj, const py::object& progress, const py::object& cancel) {
+if (session_) throw py::value_error("this scene is being rendered by a RenderSession: stop() it before Scene.render()");
+  const RenderSettings settings = settings_from_dict(settings_obj);
+  RenderCallbacks callbacks;
+  // The callbacks run on this (the calling) thread while the tiles render elsewhere; they take
+  // the GIL back only for the call, and turn a Python exception into a C++ one.
+  if (!progress.is_none()) {
+    callbacks.progress = [progress](int done, int total) {
+      py::gil_scoped_acquire gil;
+      try {
+        progress(done, total);
+      } catch (py::error_already_set& e) {
+        throw std::runtime_error(std::string("progress callback raised: ") + e.what());
+      }
+    };
+  }
+  if (!cancel.is_none()) {
+    callbacks.cancel = [cancel]() {
+      py::gil_scoped_acquire gil;
+      try {
+        return py::bool_(cancel()).cast<bool>();
+      } catch (py::error_already_set& e) {
+        throw std::runtime_error(std::string("cancel callback raised: ") + e.what());
+      }
+    };
+  }
+  RenderResult result;
+  {
+    py::gil_scoped_release release;
+    result = morpho::render(scene_, settings, callbacks);
+  }
+  py::dict out;
+  const int w = result.width, h = result.height;
+  FilmPasses& p = result.passes;
+  out["combined"] = array_from_vector(std::move(p.combined), {h, w, 4});
+  // Passes not produced (no spectral work, or not asked for) are None.
+  const py::ssize_t channels = py::ssize_t(result.film_wavelengths_nm.size());
+  const bool passes = !p.rgb_part.empty();
+  out["rgb_part"] = passes ? py::object(array_from_vector(std::move(p.rgb_part), {h, w, 3})) : py::none();
+  out["spectral_part"] = passes ? py::object(array_from_vector(std::move(p.spectral_part), {h, w, 3})) : py::none();
+  out["spectral_mask"] = passes ? py::object(array_from_vector(std::move(p.spectral_mask), {h, w})) : py::none();
+  out["spectrum"] = !p.spectrum.empty() ? py::object(array_from_vector(std::move(p.spectrum), {h, w, channels})) : py::none();
+  out["wavelengths_nm"] = array_from_vector(std::move(result.film_wavelengths_nm), {channels});
+  py::dict stats;
+  stats["bvh_seconds"] = result.stats.bvh_seconds;
+  stats["render_seconds"] = result.stats.render_seconds;
+  stats["primary_rays"] = result.stats.rays.primary;
+  stats["shadow_rays"] = result.stats.rays.shadow;
+  stats["secondary_rays"] = result.stats.rays.secondary;
+  stats["dropped_samples"] = result.stats.dropped_samples;
+  stats["clamped_spectral_energy"] = result.stats.rays.clamped_energy;
+  stats["threads"] = result.stats.threads;
+  stats["tiles"] = result.stats.tiles;
+  stats["triangles"] = scene_.num_triangles();
+  stats["spectral_setup_seconds"] = result.stats.spectral_setup_seconds;
+  stats["shading_points"] = result.stats.rays.shading;
+  stats["spectral_shading_points"] = result.stats.rays.spectral_shading;
+  stats["spectral_share"] = result.stats.rays.shading ? double(result.stats.rays.spectral_shading) / double(result.stats.rays.shading) : 0.0;
+  stats["spectral"] = result.spectral_description;
+  stats["mode"] = render_mode_name(settings.mode);
+  out["stats"] = stats;
+  out["cancelled"] = result.cancelled;
+  return out;
+}
+
+py::dict PyScene::benchmark(int threads, int repeats) {
+  RayBenchmark b;
+  {
+    py::gil_scoped_release release;
+    b = benchmark_rays(scene_, threads, repeats);
+  }
+  py::dict out;
+  out["bvh_build_seconds"] = b.bvh_build_seconds;
+  out["primary_rays"] = b.primary_rays;
+  out["shadow_rays"] = b.shadow_rays;
+  out["primary_mrays_per_s"] = b.primary_mrays_per_s;
+  out["shadow_mrays_per_s"] = b.shadow_mrays_per_s;
+  out["bare_embree_primary_mrays_per_s"] = b.bare_embree_primary_mrays_per_s;
+  out["bare_embree_primary8_mrays_per_s"] = b.bare_embree_primary8_mrays_per_s;
+  out["bare_embree_shadow_mrays_per_s"] = b.bare_embree_shadow_mrays_per_s;
+  return out;
+}
+
+}  // namespace morpho::bindings

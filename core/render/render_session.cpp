@@ -1,0 +1,263 @@
+#include "render/render_session.h"
+
+#include <pthread.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "base/error.h"
+
+namespace morpho {
+namespace {
+
+// Blender draws the picture as a half-float texture: values above the half range become inf
+// (a black viewport, shared/TOOLCHAIN.md). The core never writes non-finite values; be safe.
+constexpr float kHalfMax = 65504.0f;
+
+RenderSettings settings_at_divider(const RenderSettings& settings, int divider) {
+  RenderSettings out = settings;
+  if (divider > 1 && settings.region_x1 > settings.region_x0 && settings.region_y1 > settings.region_y0) {
+    out.region_x0 = settings.region_x0 / divider;
+    out.region_y0 = settings.region_y0 / divider;
+    out.region_x1 = (settings.region_x1 + divider - 1) / divider;
+    out.region_y1 = (settings.region_y1 + divider - 1) / divider;
+  }
+  return out;
+}
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+}  // namespace
+
+const char* session_state_name(SessionState state) {
+  switch (state) {
+    case SessionState::Idle: return "idle";
+    case SessionState::Rendering: return "rendering";
+    case SessionState::Complete: return "complete";
+    case SessionState::Failed: return "failed";
+    case SessionState::Stopped: return "stopped";
+  }
+  return "";
+}
+
+int start_resolution_divider(int width, int height, int start_resolution, int pixel_size) {
+  int divider = std::max(1, pixel_size);
+  if (start_resolution <= 0) return divider;
+  const int64_t limit = int64_t(start_resolution) * start_resolution;
+  while (int64_t(std::max(1, width / divider)) * std::max(1, height / divider) > limit && divider < (1 << 20)) divider *= 2;
+  return divider;
+}
+
+RenderSession::RenderSession(Scene& scene, const SessionSettings& settings) : scene_(scene), settings_(settings) {}
+
+RenderSession::~RenderSession() { stop(); }
+
+void RenderSession::start() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (started_) return;
+  started_ = true;
+  status_.state = SessionState::Rendering;
+  thread_ = std::thread([this] { run(); });
+}
+
+void RenderSession::stop() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stop_ = true;
+    cancel_.store(true);
+    work_cv_.notify_all();
+  }
+  if (thread_.joinable()) thread_.join();
+  std::lock_guard<std::mutex> lock(mutex_);
+  status_.state = SessionState::Stopped;
+}
+
+void RenderSession::begin_edit() {
+  std::unique_lock<std::mutex> lock(mutex_);
+  ++pauses_;
+  cancel_.store(true);
+  idle_cv_.wait(lock, [&] { return !busy_; });
+}
+
+uint64_t RenderSession::end_edit(unsigned changes) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (pauses_ == 0) throw InputError("render session: end_edit() without begin_edit()");
+  --pauses_;
+  if (changes) {
+    pending_changes_ |= changes;
+    restart_pending_ = true;
+    ++scene_version_;
+  }
+  if (pauses_ == 0) work_cv_.notify_all();
+  return scene_version_;
+}
+
+uint64_t RenderSession::set_settings(const SessionSettings& settings) {
+  begin_edit();
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    settings_ = settings;
+  }
+  return end_edit(kSessionSettingsChanged);
+}
+
+bool RenderSession::picture(uint64_t newer_than, SessionPicture& out) const {
+  std::lock_guard<std::mutex> lock(picture_mutex_);
+  if (!picture_.rgba || picture_.version <= newer_than) return false;
+  out = picture_;
+  return true;
+}
+
+SessionStatus RenderSession::status() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  SessionStatus s = status_;
+  s.scene_version = scene_version_;
+  return s;
+}
+
+void RenderSession::run() {
+  pthread_setname_np(pthread_self(), "morpho-session");
+  std::unique_lock<std::mutex> lock(mutex_);
+  for (;;) {
+    // Work: a restart asked for, or more waves while rendering. A failed restart waits for an edit.
+    work_cv_.wait(lock, [&] {
+      return stop_ || (pauses_ == 0 && (restart_pending_ || status_.state == SessionState::Rendering));
+    });
+    if (stop_) break;
+    busy_ = true;
+    cancel_.store(false);
+    const bool restarting = restart_pending_;
+    Restart request{pending_changes_, settings_, scene_version_};
+    restart_pending_ = false;
+    pending_changes_ = 0;
+    lock.unlock();
+
+    std::string failure;
+    try {
+      if (restarting) restart(request);
+      render_wave();
+    } catch (const std::exception& e) {
+      failure = e.what();
+    }
+
+    lock.lock();
+    busy_ = false;
+    if (!failure.empty()) {
+      film_.reset();
+      frame_.reset();
+      status_.state = SessionState::Failed;
+      status_.error = failure;
+    } else if (cancel_.load() && !stop_) {
+      ++status_.cancelled_waves;
+      restart_pending_ = true;  // the cancelled wave left the film part-rendered
+    }
+    idle_cv_.notify_all();
+  }
+  film_.reset();
+  frame_.reset();
+  busy_ = false;
+  idle_cv_.notify_all();
+}
+
+void RenderSession::restart(const Restart& request) {
+  current_ = request;
+  const RenderSettings& settings = request.settings.render;
+  const int threads = settings.threads > 0 ? settings.threads : tbb::this_task_arena::max_concurrency();
+  if (!arena_ || arena_threads_ != threads) {
+    arena_ = std::make_unique<tbb::task_arena>(threads);
+    arena_threads_ = threads;
+  }
+  if (!scene_.camera_desc()) throw InputError("the scene has no camera");
+  film_.reset();
+  // A view change alone keeps the frame: the BVH, shading and spectral tables do not depend on it.
+  const bool rebuild = !frame_ || (request.changes & (kSessionSceneChanged | kSessionSettingsChanged));
+  if (rebuild) {
+    frame_.reset();
+    arena_->execute([&] { frame_ = std::make_unique<RenderFrame>(scene_, settings); });
+  } else {
+    scene_.ensure_prepared();
+  }
+  full_camera_ = *scene_.camera_desc();
+  const Camera full(full_camera_);
+  final_divider_ = std::max(1, request.settings.pixel_size);
+  divider_ = start_resolution_divider(full.width(), full.height(), request.settings.start_resolution, final_divider_);
+  samples_done_ = 0;
+  seconds_per_sample_ = 0.0;
+  restart_time_ = std::chrono::steady_clock::now();
+  new_level_film();
+  std::lock_guard<std::mutex> lock(mutex_);
+  ++status_.restarts;
+  if (rebuild) ++status_.frames_built;
+  status_.state = SessionState::Rendering;
+  status_.error.clear();
+}
+
+void RenderSession::new_level_film() {
+  level_camera_ = std::make_unique<Camera>(camera_at_resolution_divider(full_camera_, divider_));
+  const RenderSettings level = settings_at_divider(frame_->settings(), divider_);
+  level_tiles_ = make_tiles(level_camera_->width(), level_camera_->height(), level);
+  film_.reset();
+  // Only Combined is drawn: the parts are summed per sample (no second image, film.h).
+  arena_->execute([&] { film_ = std::make_unique<Film>(level_camera_->width(), level_camera_->height(), frame_->basis(), false, false); });
+}
+
+void RenderSession::render_wave() {
+  const int target = current_.settings.render.samples;
+  const bool final_level = divider_ == final_divider_;
+  SampleRange range{0, 1, target};
+  if (final_level) {
+    int count = 1;
+    if (seconds_per_sample_ > 0.0) count = int(current_.settings.wave_seconds / seconds_per_sample_);
+    range = {samples_done_, std::clamp(count, 1, target - samples_done_), target};
+  }
+  RenderStats stats;
+  const auto start = std::chrono::steady_clock::now();
+  arena_->execute([&] { render_samples(*frame_, *level_camera_, *film_, level_tiles_, range, cancel_, stats); });
+  if (cancel_.load()) return;
+  if (final_level) {
+    seconds_per_sample_ = seconds_since(start) / range.count;
+    samples_done_ += range.count;
+  }
+  const bool complete = final_level && samples_done_ >= target;
+  publish(complete);
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++status_.waves;
+    if (complete) status_.state = SessionState::Complete;
+  }
+  if (!final_level) {
+    divider_ = std::max(final_divider_, divider_ / 2);
+    new_level_film();
+  }
+}
+
+void RenderSession::publish(bool complete) {
+  const bool transparent = current_.settings.render.transparent;
+  std::shared_ptr<PixelBuffer> rgba;
+  arena_->execute([&] {
+    FilmPasses passes = film_->resolve(transparent, /*rows_bottom_up=*/true);
+    rgba = std::make_shared<PixelBuffer>(std::move(passes.combined));
+    PixelBuffer& v = *rgba;
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, v.size(), 1 << 16), [&](const tbb::blocked_range<size_t>& r) {
+      for (size_t i = r.begin(); i < r.end(); ++i) v[i] = std::isfinite(v[i]) ? std::clamp(v[i], -kHalfMax, kHalfMax) : 0.0f;
+    });
+  });
+  std::lock_guard<std::mutex> lock(picture_mutex_);
+  SessionPicture next;
+  next.rgba = std::move(rgba);
+  next.width = film_->width();
+  next.height = film_->height();
+  next.divider = divider_;
+  next.samples = divider_ == final_divider_ ? samples_done_ : 1;
+  next.target_samples = current_.settings.render.samples;
+  next.version = picture_.version + 1;
+  next.scene_version = current_.scene_version;
+  next.seconds = seconds_since(restart_time_);
+  next.complete = complete;
+  picture_ = std::move(next);
+}
+
+}  // namespace morpho

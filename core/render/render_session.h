@@ -1,0 +1,151 @@
+// A persistent, progressive render of one scene while it changes: the Rendered viewport.
+//
+// As Cycles' viewport session does:
+//   - a background thread renders in waves. The first pictures are coarse (the resolution is
+//     divided so that a picture has about start_resolution^2 pixels, Cycles' "Start Pixels"),
+//     each next picture halves the divider down to pixel_size, then camera samples accumulate
+//     at that resolution up to settings.samples. Every finished wave publishes a picture that
+//     the caller draws whenever it wants (picture()).
+//   - edits happen between waves: begin_edit() cancels the wave in flight (its tiles stop at
+//     their next pixel row) and parks the thread; the caller edits the Scene; end_edit() says
+//     what changed and the session restarts from the coarse level. A view change keeps the
+//     frame (shading, spectral tables, integrator); a scene change rebuilds it, while the
+//     Scene's own edits keep the BVHs they did not touch.
+//   - the pictures are render()'s: the same RenderFrame and render_samples(), and once all
+//     samples are in, the same samples (seed, stratification over settings.samples).
+//
+// Thread safety: every public member may be called from any thread; the Scene must only be
+// touched between begin_edit() and end_edit() while the session exists.
+#pragma once
+
+#include <tbb/task_arena.h>
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+
+#include "base/pixel_buffer.h"
+#include "render/film.h"
+#include "render/renderer.h"
+#include "render/scene.h"
+
+namespace morpho {
+
+struct SessionSettings {
+  RenderSettings render;      // samples: per pixel to reach; region: the render border (full-resolution pixels)
+  int pixel_size = 1;         // the final pictures have 1/pixel_size of the camera's resolution
+  int start_resolution = 64;  // first picture: about start_resolution^2 pixels; 0 starts at pixel_size
+  double wave_seconds = 0.2;  // a wave at the final resolution takes about this long (at least 1 sample)
+};
+
+struct SessionPicture {
+  std::shared_ptr<const PixelBuffer> rgba;  // width * height * 4 floats, rows bottom-up (Blender's order)
+  int width = 0, height = 0;
+  int divider = 1;       // the picture covers the camera's view at 1/divider of its resolution
+  int samples = 0;       // per pixel in this picture
+  int target_samples = 0;
+  uint64_t version = 0;        // counts the pictures this session published
+  uint64_t scene_version = 0;  // the edit generation it shows (end_edit's return value)
+  double seconds = 0.0;        // from the restart it belongs to until it was published
+  bool complete = false;       // all samples at the final resolution
+};
+
+enum class SessionState { Idle, Rendering, Complete, Failed, Stopped };
+const char* session_state_name(SessionState state);
+
+struct SessionStatus {
+  SessionState state = SessionState::Idle;
+  std::string error;     // why the last restart failed (state Failed)
+  uint64_t scene_version = 0;
+  uint64_t restarts = 0;  // frames (re)started
+  uint64_t frames_built = 0;  // RenderFrames built: a view change does not build one
+  uint64_t waves = 0;     // waves finished (published)
+  uint64_t cancelled_waves = 0;
+};
+
+// What an edit changed, for end_edit().
+enum SessionChange : unsigned {
+  kSessionViewChanged = 1u,      // camera or resolution only: new films
+  kSessionSceneChanged = 2u,     // geometry, materials, lights, world: the frame is rebuilt
+  kSessionSettingsChanged = 4u,  // render settings: the frame is rebuilt
+};
+
+class RenderSession {
+ public:
+  // The view is the scene's camera (Scene::set_camera between edits moves it).
+  RenderSession(Scene& scene, const SessionSettings& settings);
+  ~RenderSession();  // stop()
+  RenderSession(const RenderSession&) = delete;
+  RenderSession& operator=(const RenderSession&) = delete;
+
+  void start();  // starts the thread (once)
+  void stop();   // cancels the wave in flight and joins the thread; idempotent
+
+  // Nestable. Returns when no wave reads the scene; the thread stays parked until the last
+  // end_edit(). end_edit returns the scene version the next pictures will show.
+  void begin_edit();
+  uint64_t end_edit(unsigned changes);
+  uint64_t set_settings(const SessionSettings& settings);  // an edit of its own
+
+  // Copies the latest picture into `out` when its version is above `newer_than`.
+  bool picture(uint64_t newer_than, SessionPicture& out) const;
+  SessionStatus status() const;
+
+ private:
+  struct Restart {
+    unsigned changes = 0;
+    SessionSettings settings;
+    uint64_t scene_version = 0;
+  };
+  void run();
+  void restart(const Restart& request);
+  void render_wave();
+  void new_level_film();
+  void publish(bool complete);
+
+  Scene& scene_;
+  std::thread thread_;
+
+  // Guarded by mutex_.
+  mutable std::mutex mutex_;
+  std::condition_variable work_cv_, idle_cv_;
+  SessionSettings settings_;
+  unsigned pending_changes_ = 0;
+  bool restart_pending_ = true;  // the first frame
+  uint64_t scene_version_ = 0;
+  int pauses_ = 0;
+  bool busy_ = false;  // the thread is in a restart or a wave
+  bool stop_ = false;
+  bool started_ = false;
+  SessionStatus status_;
+  std::atomic<bool> cancel_{false};
+
+  // Owned by the thread (read by others only while it is parked).
+  Restart current_;
+  std::unique_ptr<tbb::task_arena> arena_;
+  int arena_threads_ = -1;
+  std::unique_ptr<RenderFrame> frame_;
+  std::unique_ptr<Film> film_;
+  CameraDesc full_camera_;
+  std::unique_ptr<Camera> level_camera_;
+  std::vector<Tile> level_tiles_;
+  int divider_ = 1, final_divider_ = 1;
+  int samples_done_ = 0;
+  double seconds_per_sample_ = 0.0;  // at the final resolution, measured by the last wave
+  std::chrono::steady_clock::time_point restart_time_;
+
+  mutable std::mutex picture_mutex_;
+  SessionPicture picture_;
+};
+
+// The resolution divider of the first picture: the smallest power-of-two multiple of
+// pixel_size for which the picture has at most start_resolution^2 pixels (Cycles'
+// calculate_resolution_divider_for_resolution).
+int start_resolution_divider(int width, int height, int start_resolution, int pixel_size);
+
+}  // namespace morpho

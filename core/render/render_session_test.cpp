@@ -1,0 +1,212 @@
+// The progressive session: it converges to exactly what render() renders, shows an edit in the
+// next picture, keeps the frame on view changes, recovers from a failed start and stops on time.
+#include "render/render_session.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <thread>
+
+#include "base/error.h"
+#include "render/scene_test_util.h"
+
+namespace morpho {
+namespace {
+
+using test::lambert;
+using test::Quad;
+using test::translated;
+
+using namespace std::chrono_literals;
+
+CameraDesc camera_looking_down(int width, int height) {
+  CameraDesc c;
+  c.projection = Projection::Perspective;
+  c.world_from_camera.m[2][3] = 4.0f;
+  c.resolution_x = width;
+  c.resolution_y = height;
+  c.clip_end = 100.0f;
+  return c;
+}
+
+// A lit plane under a straight-down sun of irradiance 2: a Lambertian pixel is albedo * 2 / pi.
+struct LitPlane {
+  Quad quad{3.0f};
+  Scene scene;
+  uint32_t material = 0, instance = 0;
+  explicit LitPlane(int width = 48, int height = 32, float albedo = 0.5f) {
+    material = scene.add_material(lambert(albedo));
+    instance = scene.add_instance({scene.add_mesh("plane", quad.arrays()), Transform{}, {int32_t(material)}, 1});
+    LightDesc sun;
+    sun.type = LightType::Sun;
+    sun.energy = 2.0f;
+    scene.add_light(sun);
+    scene.set_world({Rgb(0.0f), 1.0f});
+    scene.set_camera(camera_looking_down(width, height));
+  }
+};
+
+SessionSettings session_settings(int samples, int start_resolution = 8) {
+  SessionSettings s;
+  s.render.samples = samples;
+  s.render.rows_bottom_up = true;
+  s.start_resolution = start_resolution;
+  return s;
+}
+
+// Polls until `done` holds (or fails the test after a generous deadline: a loaded machine).
+template <class Predicate>
+bool wait_for(Predicate done, std::chrono::seconds deadline = 60s) {
+  const auto start = std::chrono::steady_clock::now();
+  while (!done()) {
+    if (std::chrono::steady_clock::now() - start > deadline) return false;
+    std::this_thread::sleep_for(1ms);
+  }
+  return true;
+}
+
+float centre_red(const SessionPicture& p) {
+  return (*p.rgba)[(size_t(p.height / 2) * p.width + p.width / 2) * 4];
+}
+
+TEST(RenderSession, StartDividerIsCyclesStartPixels) {
+  EXPECT_EQ(start_resolution_divider(1280, 720, 64, 1), 16);  // 80 x 45 pixels
+  EXPECT_EQ(start_resolution_divider(1280, 720, 64, 2), 16);
+  EXPECT_EQ(start_resolution_divider(1280, 720, 0, 2), 2);
+  EXPECT_EQ(start_resolution_divider(64, 64, 64, 1), 1);
+  EXPECT_EQ(start_resolution_divider(7680, 4320, 64, 1), 128);
+}
+
+TEST(RenderSession, ConvergesToExactlyWhatRenderRenders) {
+  LitPlane plane;
+  RenderSession session(plane.scene, session_settings(6));
+  session.start();
+  SessionPicture picture;
+  ASSERT_TRUE(wait_for([&] { return session.picture(0, picture) && picture.complete; }));
+  const SessionStatus status = session.status();
+  EXPECT_EQ(status.state, SessionState::Complete);
+  EXPECT_EQ(status.frames_built, 1u);
+  // 48 x 32 with 8^2 start pixels: dividers 8, 4, 2, then samples at full resolution.
+  EXPECT_GE(status.waves, 4u);
+  EXPECT_EQ(picture.divider, 1);
+  EXPECT_EQ(picture.samples, 6);
+  ASSERT_EQ(picture.width, 48);
+  ASSERT_EQ(picture.height, 32);
+  session.stop();
+
+  RenderSettings settings = session_settings(6).render;
+  settings.hybrid_passes = false;
+  const RenderResult reference = render(plane.scene, settings);
+  ASSERT_EQ(picture.rgba->size(), reference.passes.combined.size());
+  for (size_t i = 0; i < picture.rgba->size(); ++i) ASSERT_EQ((*picture.rgba)[i], reference.passes.combined[i]) << i;
+  EXPECT_NEAR(centre_red(picture), 0.5f * 2.0f / kPi, 1e-5f);
+}
+
+TEST(RenderSession, AMaterialEditShowsInTheNextPicture) {
+  LitPlane plane;
+  RenderSession session(plane.scene, session_settings(1 << 20));  // never completes
+  session.start();
+  SessionPicture picture;
+  ASSERT_TRUE(wait_for([&] { return session.picture(0, picture); }));
+  EXPECT_NEAR(centre_red(picture), 0.5f * 2.0f / kPi, 1e-4f);
+  session.begin_edit();
+  plane.scene.replace_material(plane.material, lambert(0.8f));
+  const uint64_t version = session.end_edit(kSessionSceneChanged);
+  ASSERT_TRUE(wait_for([&] { return session.picture(picture.version, picture) && picture.scene_version >= version; }));
+  EXPECT_NEAR(centre_red(picture), 0.8f * 2.0f / kPi, 1e-4f);
+  EXPECT_EQ(session.status().frames_built, 2u);
+
+  // Moving the plane away leaves the (black) world.
+  session.begin_edit();
+  plane.scene.set_instance_transform(plane.instance, translated(100.0f, 0.0f, 0.0f));
+  const uint64_t moved = session.end_edit(kSessionSceneChanged);
+  ASSERT_TRUE(wait_for([&] { return session.picture(picture.version, picture) && picture.scene_version >= moved; }));
+  EXPECT_EQ(centre_red(picture), 0.0f);
+  EXPECT_EQ(plane.scene.embree().mesh_builds(), 1u);  // the move rebuilt no mesh BVH
+}
+
+TEST(RenderSession, AViewChangeKeepsTheFrameAndResizesThePicture) {
+  LitPlane plane;
+  RenderSession session(plane.scene, session_settings(2));
+  session.start();
+  SessionPicture picture;
+  ASSERT_TRUE(wait_for([&] { return session.picture(0, picture) && picture.complete; }));
+  session.begin_edit();
+  plane.scene.set_camera(camera_looking_down(20, 10));
+  const uint64_t version = session.end_edit(kSessionViewChanged);
+  ASSERT_TRUE(wait_for([&] { return session.picture(picture.version, picture) && picture.scene_version >= version && picture.complete; }));
+  EXPECT_EQ(picture.width, 20);
+  EXPECT_EQ(picture.height, 10);
+  EXPECT_EQ(session.status().frames_built, 1u);
+  EXPECT_EQ(session.status().restarts, 2u);
+}
+
+TEST(RenderSession, TheRenderBorderLeavesTheRestTransparentAtEveryLevel) {
+  LitPlane plane(64, 64);
+  SessionSettings settings = session_settings(2, 16);
+  settings.render.region_x0 = 16;
+  settings.render.region_x1 = 48;
+  settings.render.region_y0 = 0;
+  settings.render.region_y1 = 32;  // the top half, rows from the top
+  RenderSession session(plane.scene, settings);
+  session.start();
+  SessionPicture picture;
+  uint64_t seen = 0;
+  ASSERT_TRUE(wait_for([&] {
+    if (!session.picture(seen, picture)) return false;
+    seen = picture.version;
+    // Bottom-up rows: the bottom-left corner is outside the border, the top centre inside.
+    EXPECT_EQ((*picture.rgba)[3], 0.0f);
+    const size_t top_centre = (size_t(picture.height - 1) * picture.width + picture.width / 2) * 4;
+    EXPECT_EQ((*picture.rgba)[top_centre + 3], 1.0f);
+    return picture.complete;
+  }));
+}
+
+TEST(RenderSession, AFailedStartRecoversAfterAnEdit) {
+  Scene scene;  // no camera yet
+  Quad quad(1.0f);
+  scene.add_instance({scene.add_mesh("q", quad.arrays()), Transform{}, {}, 0});
+  RenderSession session(scene, session_settings(1));
+  session.start();
+  ASSERT_TRUE(wait_for([&] { return session.status().state == SessionState::Failed; }));
+  EXPECT_NE(session.status().error.find("no camera"), std::string::npos);
+  session.begin_edit();
+  scene.set_camera(camera_looking_down(8, 8));
+  session.end_edit(kSessionViewChanged);
+  SessionPicture picture;
+  ASSERT_TRUE(wait_for([&] { return session.picture(0, picture) && picture.complete; }));
+  EXPECT_EQ(session.status().state, SessionState::Complete);
+}
+
+TEST(RenderSession, StopsWhileRenderingAndEditsWaitForNoWave) {
+  LitPlane plane(1024, 1024);
+  RenderSession session(plane.scene, session_settings(1 << 20, 0));  // full resolution from the start
+  session.start();
+  ASSERT_TRUE(wait_for([&] { return session.status().restarts >= 1; }));
+  for (int i = 0; i < 20; ++i) {  // edits cancel the wave in flight
+    session.begin_edit();
+    plane.scene.replace_material(plane.material, lambert(0.01f * float(i)));
+    session.end_edit(kSessionSceneChanged);
+  }
+  session.stop();
+  EXPECT_EQ(session.status().state, SessionState::Stopped);
+  EXPECT_GE(session.status().cancelled_waves, 1u);
+  session.stop();  // idempotent
+}
+
+TEST(RenderSession, SettingsChangeRestartsWithTheNewSampleCount) {
+  LitPlane plane;
+  RenderSession session(plane.scene, session_settings(2));
+  session.start();
+  SessionPicture picture;
+  ASSERT_TRUE(wait_for([&] { return session.picture(0, picture) && picture.complete; }));
+  const uint64_t version = session.set_settings(session_settings(5));
+  ASSERT_TRUE(wait_for([&] { return session.picture(picture.version, picture) && picture.scene_version >= version && picture.complete; }));
+  EXPECT_EQ(picture.samples, 5);
+  EXPECT_EQ(session.status().frames_built, 2u);
+  EXPECT_THROW(session.end_edit(0), InputError);
+}
+
+}  // namespace
+}  // namespace morpho
