@@ -3,6 +3,7 @@
 // calls that wait for it (begin_edit, stop) release the GIL while they wait.
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <memory>
 
 #include "bindings.h"
@@ -12,7 +13,8 @@
 namespace morpho::bindings {
 namespace {
 
-SessionSettings session_settings(const py::object& settings, int pixel_size, int start_resolution, double wave_seconds) {
+SessionSettings session_settings(const py::object& settings, int pixel_size, int start_resolution, double wave_seconds,
+                                 int thread_nice) {
   if (pixel_size < 1) throw py::value_error("render session: pixel_size must be at least 1");
   if (start_resolution < 0) throw py::value_error("render session: start_resolution must not be negative");
   if (!(wave_seconds > 0.0)) throw py::value_error("render session: wave_seconds must be positive");
@@ -25,15 +27,17 @@ SessionSettings session_settings(const py::object& settings, int pixel_size, int
   s.pixel_size = pixel_size;
   s.start_resolution = start_resolution;
   s.wave_seconds = wave_seconds;
+  s.thread_nice = std::clamp(thread_nice, 0, 19);
   return s;
 }
 
 class PySession {
  public:
-  PySession(const py::object& scene, const py::object& settings, int pixel_size, int start_resolution, double wave_seconds)
-      : scene_object_(scene), scene_(scene.cast<PyScene*>()) {
-    session_ = std::make_unique<RenderSession>(scene_->scene(),
-                                               session_settings(settings, pixel_size, start_resolution, wave_seconds));
+  PySession(const py::object& scene, const py::object& settings, int pixel_size, int start_resolution, double wave_seconds,
+            int thread_nice)
+      : scene_object_(scene), scene_(scene.cast<PyScene*>()), thread_nice_(thread_nice) {
+    session_ = std::make_unique<RenderSession>(
+        scene_->scene(), session_settings(settings, pixel_size, start_resolution, wave_seconds, thread_nice));
     scene_->attach(session_.get());
   }
   // The thread never takes the GIL, so joining it with the GIL held cannot deadlock (and works
@@ -55,7 +59,7 @@ class PySession {
   }
   uint64_t end_edit(unsigned changes) { return session_->end_edit(changes); }
   uint64_t set_settings(const py::object& settings, int pixel_size, int start_resolution, double wave_seconds) {
-    const SessionSettings s = session_settings(settings, pixel_size, start_resolution, wave_seconds);
+    const SessionSettings s = session_settings(settings, pixel_size, start_resolution, wave_seconds, thread_nice_);
     py::gil_scoped_release release;
     return session_->set_settings(s);
   }
@@ -78,6 +82,7 @@ class PySession {
     out["version"] = p.version;
     out["scene_version"] = p.scene_version;
     out["seconds"] = p.seconds;
+    out["published_at"] = p.published_at;
     out["complete"] = p.complete;
     return out;
   }
@@ -107,6 +112,7 @@ class PySession {
 
   py::object scene_object_;  // keeps the Scene alive while the session reads it
   PyScene* scene_;
+  int thread_nice_;
   std::unique_ptr<RenderSession> session_;
   bool stopped_ = false;
 };
@@ -123,9 +129,11 @@ void bind_session(py::module_& m) {
                         "between begin_edit() and end_edit(), or call its methods directly (each pauses the session); "
                         "the session restarts from the coarse pictures. Once complete, the picture equals "
                         "Scene.render() of the same settings.")
-      .def(py::init<const py::object&, const py::object&, int, int, double>(), py::arg("scene"),
+      .def(py::init<const py::object&, const py::object&, int, int, double, int>(), py::arg("scene"),
            py::arg("settings") = py::none(), py::arg("pixel_size") = 1, py::arg("start_resolution") = 64,
-           py::arg("wave_seconds") = 0.2)
+           py::arg("wave_seconds") = 0.2, py::arg("thread_nice") = 0,
+           "thread_nice: how much lower the priority of the session's render threads is (Linux nice), so "
+           "that an interactive render leaves the UI thread the CPU it needs.")
       .def("start", &PySession::start, "Starts rendering on the session's thread.")
       .def("stop", &PySession::stop, "Cancels the wave in flight and joins the thread (idempotent).")
       .def("begin_edit", &PySession::begin_edit,
@@ -139,7 +147,8 @@ void bind_session(py::module_& m) {
       .def("picture", &PySession::picture, py::arg("newer_than") = 0,
            "The latest picture if its version is above newer_than, else None: a dict with 'pixels' (H, W, 4) "
            "float32, read-only, rows bottom-up, finite and within the half-float range; 'width', 'height', "
-           "'divider', 'samples', 'target_samples', 'version', 'scene_version', 'seconds', 'complete'.")
+           "'divider', 'samples', 'target_samples', 'version', 'scene_version', 'seconds' (since the restart), "
+           "'published_at' (time.monotonic() clock), 'complete'.")
       .def("status", &PySession::status,
            "{'state': 'idle'|'rendering'|'complete'|'failed'|'stopped', 'error', 'scene_version', 'restarts', "
            "'frames_built', 'waves', 'cancelled_waves'}");

@@ -1,7 +1,10 @@
 #include "render/render_session.h"
 
 #include <pthread.h>
+#include <sys/resource.h>
+#include <sys/syscall.h>
 #include <tbb/parallel_for.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -28,6 +31,17 @@ RenderSettings settings_at_divider(const RenderSettings& settings, int divider) 
 
 double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// Linux's nice is per thread (setpriority on the thread id). Only the wave threads take it:
+// they call no TBB, so no thread of TBB's shared pool is created by them and inherits it (or
+// their name), and they end with the session. Best effort.
+void name_and_lower_priority(const char* name, int nice) {
+  pthread_setname_np(pthread_self(), name);
+  if (nice > 0) {
+    const id_t tid = id_t(syscall(SYS_gettid));
+    setpriority(PRIO_PROCESS, tid, std::min(19, getpriority(PRIO_PROCESS, tid) + nice));
+  }
 }
 
 }  // namespace
@@ -118,9 +132,11 @@ SessionStatus RenderSession::status() const {
   return s;
 }
 
+// The session thread keeps its priority and name (threads it makes through TBB inherit both);
+// it prepares, publishes and waits while its wave threads render.
 void RenderSession::run() {
-  pthread_setname_np(pthread_self(), "morpho-session");
   std::unique_lock<std::mutex> lock(mutex_);
+  thread_nice_ = settings_.thread_nice;
   for (;;) {
     // Work: a restart asked for, or more waves while rendering. A failed restart waits for an edit.
     work_cv_.wait(lock, [&] {
@@ -156,19 +172,88 @@ void RenderSession::run() {
     }
     idle_cv_.notify_all();
   }
+  lock.unlock();
+  stop_workers();
+  lock.lock();
   film_.reset();
   frame_.reset();
   busy_ = false;
   idle_cv_.notify_all();
 }
 
+void RenderSession::start_workers(int count, int nice) {
+  std::lock_guard<std::mutex> lock(wave_mutex_);
+  workers_stop_ = false;
+  // Each wave thread starts from the current wave generation: a wave started before it runs is
+  // still its to help with, or the session would wait for it forever.
+  const uint64_t generation = wave_generation_;
+  for (int i = 0; i < count; ++i) workers_.emplace_back([this, nice, generation] { worker_loop(nice, generation); });
+}
+
+void RenderSession::stop_workers() {
+  {
+    std::lock_guard<std::mutex> lock(wave_mutex_);
+    workers_stop_ = true;
+  }
+  wave_cv_.notify_all();
+  for (std::thread& t : workers_) t.join();
+  workers_.clear();
+}
+
+void RenderSession::worker_loop(int nice, uint64_t seen) {
+  name_and_lower_priority("morpho-wave", nice);
+  std::unique_lock<std::mutex> lock(wave_mutex_);
+  for (;;) {
+    wave_cv_.wait(lock, [&] { return workers_stop_ || wave_generation_ != seen; });
+    if (workers_stop_) return;
+    seen = wave_generation_;
+    lock.unlock();
+    work_on_tiles();
+    lock.lock();
+    if (--wave_active_ == 0) wave_done_cv_.notify_all();
+  }
+}
+
+void RenderSession::work_on_tiles() {
+  RenderStats stats;
+  try {
+    for (size_t i; (i = wave_next_.fetch_add(1)) < level_tiles_.size();) {
+      if (cancel_.load(std::memory_order_relaxed)) break;
+      render_tile(*frame_, *level_camera_, *film_, level_tiles_[i], wave_range_, cancel_, stats);
+    }
+  } catch (...) {
+    std::lock_guard<std::mutex> lock(wave_mutex_);
+    if (!wave_failure_) wave_failure_ = std::current_exception();
+    cancel_.store(true);
+  }
+  std::lock_guard<std::mutex> lock(wave_mutex_);
+  wave_stats_.rays += stats.rays;
+  wave_stats_.dropped_samples += stats.dropped_samples;
+}
+
+void RenderSession::render_wave_tiles(SampleRange range) {
+  {
+    std::lock_guard<std::mutex> lock(wave_mutex_);
+    wave_range_ = range;
+    wave_next_.store(0);
+    wave_active_ = int(workers_.size());
+    wave_failure_ = nullptr;
+    ++wave_generation_;
+  }
+  wave_cv_.notify_all();
+  std::unique_lock<std::mutex> lock(wave_mutex_);
+  wave_done_cv_.wait(lock, [&] { return wave_active_ == 0; });
+  if (wave_failure_) std::rethrow_exception(wave_failure_);
+}
+
 void RenderSession::restart(const Restart& request) {
   current_ = request;
   const RenderSettings& settings = request.settings.render;
-  const int threads = settings.threads > 0 ? settings.threads : tbb::this_task_arena::max_concurrency();
-  if (!arena_ || arena_threads_ != threads) {
-    arena_ = std::make_unique<tbb::task_arena>(threads);
-    arena_threads_ = threads;
+  const int threads = settings.threads > 0 ? settings.threads : std::max(1, int(std::thread::hardware_concurrency()));
+  if (threads != thread_count_) {
+    stop_workers();
+    start_workers(threads, thread_nice_);
+    thread_count_ = threads;
   }
   if (!scene_.camera_desc()) throw InputError("the scene has no camera");
   film_.reset();
@@ -176,7 +261,7 @@ void RenderSession::restart(const Restart& request) {
   const bool rebuild = !frame_ || (request.changes & (kSessionSceneChanged | kSessionSettingsChanged));
   if (rebuild) {
     frame_.reset();
-    arena_->execute([&] { frame_ = std::make_unique<RenderFrame>(scene_, settings); });
+    frame_ = std::make_unique<RenderFrame>(scene_, settings);
   } else {
     scene_.ensure_prepared();
   }
@@ -201,7 +286,7 @@ void RenderSession::new_level_film() {
   level_tiles_ = make_tiles(level_camera_->width(), level_camera_->height(), level);
   film_.reset();
   // Only Combined is drawn: the parts are summed per sample (no second image, film.h).
-  arena_->execute([&] { film_ = std::make_unique<Film>(level_camera_->width(), level_camera_->height(), frame_->basis(), false, false); });
+  film_ = std::make_unique<Film>(level_camera_->width(), level_camera_->height(), frame_->basis(), false, false);
 }
 
 void RenderSession::render_wave() {
@@ -213,9 +298,8 @@ void RenderSession::render_wave() {
     if (seconds_per_sample_ > 0.0) count = int(current_.settings.wave_seconds / seconds_per_sample_);
     range = {samples_done_, std::clamp(count, 1, target - samples_done_), target};
   }
-  RenderStats stats;
   const auto start = std::chrono::steady_clock::now();
-  arena_->execute([&] { render_samples(*frame_, *level_camera_, *film_, level_tiles_, range, cancel_, stats); });
+  render_wave_tiles(range);
   if (cancel_.load()) return;
   if (final_level) {
     seconds_per_sample_ = seconds_since(start) / range.count;
@@ -236,14 +320,11 @@ void RenderSession::render_wave() {
 
 void RenderSession::publish(bool complete) {
   const bool transparent = current_.settings.render.transparent;
-  std::shared_ptr<PixelBuffer> rgba;
-  arena_->execute([&] {
-    FilmPasses passes = film_->resolve(transparent, /*rows_bottom_up=*/true);
-    rgba = std::make_shared<PixelBuffer>(std::move(passes.combined));
-    PixelBuffer& v = *rgba;
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, v.size(), 1 << 16), [&](const tbb::blocked_range<size_t>& r) {
-      for (size_t i = r.begin(); i < r.end(); ++i) v[i] = std::isfinite(v[i]) ? std::clamp(v[i], -kHalfMax, kHalfMax) : 0.0f;
-    });
+  FilmPasses passes = film_->resolve(transparent, /*rows_bottom_up=*/true);
+  auto rgba = std::make_shared<PixelBuffer>(std::move(passes.combined));
+  PixelBuffer& v = *rgba;
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, v.size(), 1 << 16), [&](const tbb::blocked_range<size_t>& r) {
+    for (size_t i = r.begin(); i < r.end(); ++i) v[i] = std::isfinite(v[i]) ? std::clamp(v[i], -kHalfMax, kHalfMax) : 0.0f;
   });
   std::lock_guard<std::mutex> lock(picture_mutex_);
   SessionPicture next;
@@ -256,6 +337,7 @@ void RenderSession::publish(bool complete) {
   next.version = picture_.version + 1;
   next.scene_version = current_.scene_version;
   next.seconds = seconds_since(restart_time_);
+  next.published_at = std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
   next.complete = complete;
   picture_ = std::move(next);
 }

@@ -11,14 +11,15 @@
 //     what changed and the session restarts from the coarse level. A view change keeps the
 //     frame (shading, spectral tables, integrator); a scene change rebuilds it, while the
 //     Scene's own edits keep the BVHs they did not touch.
-//   - the pictures are render()'s: the same RenderFrame and render_samples(), and once all
+//   - the pictures are render()'s: the same RenderFrame and render_tile(), and once all
 //     samples are in, the same samples (seed, stratification over settings.samples).
+//   - the waves run on the session's own threads (not TBB's shared workers) at a lowered
+//     priority (thread_nice): an interactive render must leave Blender's UI thread, and on a
+//     machine without a GPU its software rasteriser, the CPU they need to draw it.
 //
 // Thread safety: every public member may be called from any thread; the Scene must only be
 // touched between begin_edit() and end_edit() while the session exists.
 #pragma once
-
-#include <tbb/task_arena.h>
 
 #include <atomic>
 #include <chrono>
@@ -41,6 +42,7 @@ struct SessionSettings {
   int pixel_size = 1;         // the final pictures have 1/pixel_size of the camera's resolution
   int start_resolution = 64;  // first picture: about start_resolution^2 pixels; 0 starts at pixel_size
   double wave_seconds = 0.2;  // a wave at the final resolution takes about this long (at least 1 sample)
+  int thread_nice = 0;        // raises the wave threads' nice value (Linux), e.g. 10 for the viewport
 };
 
 struct SessionPicture {
@@ -52,6 +54,7 @@ struct SessionPicture {
   uint64_t version = 0;        // counts the pictures this session published
   uint64_t scene_version = 0;  // the edit generation it shows (end_edit's return value)
   double seconds = 0.0;        // from the restart it belongs to until it was published
+  double published_at = 0.0;   // steady_clock time in seconds (on Linux: Python's time.monotonic())
   bool complete = false;       // all samples at the final resolution
 };
 
@@ -107,6 +110,12 @@ class RenderSession {
   void render_wave();
   void new_level_film();
   void publish(bool complete);
+  // The wave threads (settings.render.threads of them) render the tiles of each wave.
+  void start_workers(int count, int nice);
+  void stop_workers();
+  void worker_loop(int nice, uint64_t generation);
+  void render_wave_tiles(SampleRange range);  // waits for the wave threads; rethrows a failure
+  void work_on_tiles();
 
   Scene& scene_;
   std::thread thread_;
@@ -127,8 +136,7 @@ class RenderSession {
 
   // Owned by the thread (read by others only while it is parked).
   Restart current_;
-  std::unique_ptr<tbb::task_arena> arena_;
-  int arena_threads_ = -1;
+  int thread_count_ = 0, thread_nice_ = 0;  // of the running workers (threads in all, nice)
   std::unique_ptr<RenderFrame> frame_;
   std::unique_ptr<Film> film_;
   CameraDesc full_camera_;
@@ -138,6 +146,18 @@ class RenderSession {
   int samples_done_ = 0;
   double seconds_per_sample_ = 0.0;  // at the final resolution, measured by the last wave
   std::chrono::steady_clock::time_point restart_time_;
+
+  // The current wave, shared with the wave threads (guarded by wave_mutex_, tiles by wave_next_).
+  std::vector<std::thread> workers_;
+  std::mutex wave_mutex_;
+  std::condition_variable wave_cv_, wave_done_cv_;
+  uint64_t wave_generation_ = 0;
+  int wave_active_ = 0;
+  bool workers_stop_ = false;
+  SampleRange wave_range_;
+  std::atomic<size_t> wave_next_{0};
+  RenderStats wave_stats_;
+  std::exception_ptr wave_failure_;
 
   mutable std::mutex picture_mutex_;
   SessionPicture picture_;

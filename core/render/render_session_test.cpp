@@ -4,7 +4,12 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/resource.h>
+
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
 #include <thread>
 
 #include "base/error.h"
@@ -193,6 +198,47 @@ TEST(RenderSession, StopsWhileRenderingAndEditsWaitForNoWave) {
   EXPECT_EQ(session.status().state, SessionState::Stopped);
   EXPECT_GE(session.status().cancelled_waves, 1u);
   session.stop();  // idempotent
+}
+
+// Thread name -> nice values of this process's threads whose name starts with "morpho-".
+std::multimap<std::string, int> session_threads() {
+  std::multimap<std::string, int> out;
+  for (const auto& task : std::filesystem::directory_iterator("/proc/self/task")) {
+    std::ifstream comm(task.path() / "comm");
+    std::string name;
+    std::getline(comm, name);
+    if (name.rfind("morpho-", 0) != 0) continue;
+    const int tid = std::stoi(task.path().filename().string());
+    out.emplace(name, getpriority(PRIO_PROCESS, id_t(tid)));
+  }
+  return out;
+}
+
+size_t thread_count() {
+  return size_t(std::distance(std::filesystem::directory_iterator("/proc/self/task"), std::filesystem::directory_iterator()));
+}
+
+TEST(RenderSession, WavesRunOnItsOwnLowerPriorityThreadsThatEndWithIt) {
+  LitPlane plane;
+  render(plane.scene, RenderSettings{});  // TBB's shared workers exist before the count
+  SessionSettings settings = session_settings(1 << 20);
+  settings.render.threads = 3;
+  settings.thread_nice = 5;
+  const int base = getpriority(PRIO_PROCESS, 0);
+  const size_t before = thread_count();
+  for (int round = 0; round < 3; ++round) {
+    RenderSession session(plane.scene, settings);
+    session.start();
+    SessionPicture picture;
+    ASSERT_TRUE(wait_for([&] { return session.picture(0, picture); }));
+    const auto threads = session_threads();
+    EXPECT_EQ(threads.count("morpho-wave"), 3u);
+    EXPECT_EQ(thread_count(), before + 4);  // the session thread and its wave threads
+    for (const auto& [name, nice] : threads) EXPECT_EQ(nice, std::min(19, base + 5)) << name;
+  }
+  EXPECT_TRUE(session_threads().empty());
+  EXPECT_EQ(thread_count(), before);
+  EXPECT_EQ(getpriority(PRIO_PROCESS, 0), base);
 }
 
 TEST(RenderSession, SettingsChangeRestartsWithTheNewSampleCount) {

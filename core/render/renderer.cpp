@@ -34,9 +34,9 @@ std::vector<Tile> make_tiles(int width, int height, const RenderSettings& settin
 
 namespace {
 
-void render_tile(const Tile& tile, const Scene& scene, const Camera& camera, const Integrator& integrator,
-                 const RenderSettings& settings, const SpectralScene* spectral_scene, SampleRange samples, Film& film,
-                 const std::atomic<bool>& cancel, RayCounters& counters, uint64_t& dropped) {
+void trace_tile(const Tile& tile, const Scene& scene, const Camera& camera, const Integrator& integrator,
+                const RenderSettings& settings, const SpectralScene* spectral_scene, SampleRange samples, Film& film,
+                const std::atomic<bool>& cancel, RayCounters& counters, uint64_t& dropped) {
   SampleStream streams[8];
   PrimaryPacket packet;
   SpectralSample spectral(spectral_scene);
@@ -120,20 +120,28 @@ std::string RenderFrame::spectral_description() const {
   return settings_.mode == RenderMode::Hybrid ? "off (no spectral elements)" : "off";
 }
 
+void render_tile(const RenderFrame& frame, const Camera& camera, Film& film, const Tile& tile, SampleRange samples,
+                 const std::atomic<bool>& cancel, RenderStats& stats) {
+  RayCounters counters;
+  uint64_t dropped = 0;
+  trace_tile(tile, frame.scene(), camera, frame.integrator(), frame.settings(), frame.spectral_scene(), samples, film,
+             cancel, counters, dropped);
+  stats.rays += counters;
+  stats.dropped_samples += dropped;
+}
+
 void render_samples(const RenderFrame& frame, const Camera& camera, Film& film, const std::vector<Tile>& tiles,
                     SampleRange samples, const std::atomic<bool>& cancel, RenderStats& stats,
                     std::atomic<int>* done_tiles) {
   std::mutex mutex;
   tbb::parallel_for(size_t(0), tiles.size(), [&](size_t i) {
     if (cancel.load(std::memory_order_relaxed)) return;  // checked per tile and per row inside it
-    RayCounters counters;
-    uint64_t dropped = 0;
-    render_tile(tiles[i], frame.scene(), camera, frame.integrator(), frame.settings(), frame.spectral_scene(), samples,
-                film, cancel, counters, dropped);
+    RenderStats tile_stats;
+    render_tile(frame, camera, film, tiles[i], samples, cancel, tile_stats);
     {
       std::lock_guard<std::mutex> lock(mutex);
-      stats.rays += counters;
-      stats.dropped_samples += dropped;
+      stats.rays += tile_stats.rays;
+      stats.dropped_samples += tile_stats.dropped_samples;
     }
     if (done_tiles) done_tiles->fetch_add(1, std::memory_order_relaxed);
   });

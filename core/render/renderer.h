@@ -79,6 +79,11 @@ struct SampleRange {
   int first = 0, count = 1, total = 1;
 };
 
+// One tile of render_samples() on the calling thread, adding to `stats` (not synchronised):
+// for callers that run their own threads (the viewport session).
+void render_tile(const RenderFrame& frame, const Camera& camera, Film& film, const Tile& tile, SampleRange samples,
+                 const std::atomic<bool>& cancel, RenderStats& stats);
+
 // Renders `samples` of every tile into `film` (the camera's size) through the frame's
 // integrator, in parallel in the calling thread's TBB arena. Stops early, between pixel rows,
 // once `cancel` is set; `done_tiles` (optional) counts finished tiles. Adds to `stats.rays` and

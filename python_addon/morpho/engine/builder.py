@@ -8,9 +8,11 @@ renders, as Cycles renders a material whose texture is missing.
 """
 
 
-def _add_material(core, scene, desc, warn):
+def add_material(core, desc, warn, add):
+    """add(desc) with the whole material, or, when the core rejects it and `warn` is given,
+    with the elements the core accepts (each rejected one reported). Returns add's result."""
     try:
-        return scene.add_material(desc)
+        return add(desc)
     except ValueError:
         if warn is None:
             raise
@@ -23,18 +25,28 @@ def _add_material(core, scene, desc, warn):
             warn(f"{error}; the element ({element.get('type', '?')}) is left out")
         else:
             kept.append(element)
-    return scene.add_material(dict(desc, elements=kept))
+    return add(dict(desc, elements=kept))
 
 
-def _without_spectrum(add, desc, what, warn):
+def add_without_spectrum(add, desc, what, warn):
     """Adds a light or world; one whose spectrum the core rejects is added with its RGB colour."""
     try:
-        add(desc)
+        return add(desc)
     except ValueError as error:
         if warn is None or "spectrum" not in desc:
             raise
         warn(f"{what}: {error}; its RGB colour is used instead")
-        add({key: value for key, value in desc.items() if key != "spectrum"})
+        return add({key: value for key, value in desc.items() if key != "spectrum"})
+
+
+def edits_from_scene_data(data):
+    """A whole SceneData as the edits that build it from nothing (instances keyed by index)."""
+    from ..export.caches.edits import SceneEdits
+
+    return SceneEdits(meshes=dict(data.meshes), materials=dict(data.materials),
+                      instances={(i,): instance for i, instance in enumerate(data.instances)},
+                      lights={(i,): light for i, light in enumerate(data.lights)},
+                      world=data.world, camera=data.camera)
 
 
 def build_scene(core, data, warn=None):
@@ -44,24 +56,6 @@ def build_scene(core, data, warn=None):
     `warn` (a callable taking a message), rejected material elements and light or world spectra
     are reported through it and left out instead.
     """
-    scene = core.Scene()
-    material_ids = {key: _add_material(core, scene, desc, warn) for key, desc in data.materials.items()}
-    mesh_handles = {}
-    for key, mesh in data.meshes.items():
-        mesh_handles[key] = scene.add_mesh(
-            mesh.name, mesh.vertices, mesh.triangles,
-            corner_normals=mesh.corner_normals,
-            corner_uvs=mesh.corner_uvs,
-            material_indices=mesh.material_indices,
-        )
-    for instance in data.instances:
-        slots = [-1 if key is None else material_ids[key] for key in instance.material_keys]
-        scene.add_instance(mesh_handles[instance.mesh_key], instance.matrix,
-                           materials=slots, object_id=instance.object_id, name=instance.name,
-                           terminator_offset=instance.terminator_offset)
-    for index, light in enumerate(data.lights):
-        what = f"Light '{light['name']}'" if "name" in light else f"light {index + 1}"
-        _without_spectrum(scene.add_light, light, what, warn)
-    _without_spectrum(scene.set_world, data.world, "the world", warn)
-    scene.set_camera(data.camera)
-    return scene
+    from .scene_writer import CoreSceneWriter
+
+    return CoreSceneWriter(core, warn).apply(edits_from_scene_data(data))

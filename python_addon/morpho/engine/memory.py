@@ -27,3 +27,21 @@ def memory_problem(width, height, available=None):
         return None
     return (f"a {width}x{height} render needs about {needed / 2**30:.1f} GiB of memory but only "
             f"{available / 2**30:.1f} GiB are available: lower the resolution (Output properties)")
+
+
+def viewport_pixel_size(width, height, pixel_size, max_texture_size, available=None):
+    """The Rendered viewport's resolution divider for a width x height region: the requested
+    pixel size, doubled while the picture would not fit in memory or in a GPU texture.
+    Returns (pixel size, warning or None)."""
+    available = available_bytes() if available is None else available
+    size = max(1, pixel_size)
+    while size < 1 << 12:
+        w, h = -(-width // size), -(-height // size)
+        fits_memory = available is None or w * h * BYTES_PER_PIXEL <= available
+        if fits_memory and max(w, h) <= max_texture_size:
+            break
+        size *= 2
+    if size == pixel_size:
+        return size, None
+    return size, (f"the {width}x{height} viewport does not fit in memory or in a GPU texture at pixel size "
+                  f"{pixel_size}: rendering at pixel size {size}")

@@ -4,9 +4,10 @@ so a user who started it from a terminal sees them too."""
 
 
 class Reporter:
-    def __init__(self, engine, echo):
+    def __init__(self, engine, echo, warnings=True):
         self._engine = engine
         self._echo = echo
+        self._warnings = warnings  # False: warnings are dropped (previews)
         self._seen = set()
         self.errors = []
 
@@ -23,7 +24,8 @@ class Reporter:
         self._send("INFO", text)
 
     def warning(self, text):
-        self._send("WARNING", text)
+        if self._warnings:
+            self._send("WARNING", text)
 
     def error(self, text):
         """An ERROR report makes the render fail: Blender shows it, `blender -b -f` prints it,

@@ -61,11 +61,14 @@ def core_accepts_auto(core):
 
 
 class RenderSession:
-    def __init__(self, engine, depsgraph, echo=False, blend_path=""):
+    """preview: a material, world or light preview (Blender's preview scene, rendered in its
+    preview job): the same render, without warnings about the preview scene itself."""
+
+    def __init__(self, engine, depsgraph, echo=False, blend_path="", preview=False):
         self.engine = engine
         self.depsgraph = depsgraph
         self.blend_path = blend_path   # bpy.data.filepath, for '//' paths
-        self.report = Reporter(engine, echo)
+        self.report = Reporter(engine, echo, warnings=not preview)
         self.timings = {}
         self._last_progress = (-1, 0.0)
         self._reported_core_warnings = set()

@@ -43,6 +43,76 @@ def _morpho_settings(datablock):
     return None if settings_group is None else plain_from_rna(settings_group)
 
 
+def _graph(tree, base_dir):
+    return blender_nodes.graph_from_node_tree(tree, base_dir)
+
+
+def material_desc(material, base_dir=None):
+    """A bpy Material -> (material dict, warnings); the key is material.name_full."""
+    key = material.name_full
+    if material.use_nodes and material.node_tree is not None:
+        return materials.material_from_graph(key, _graph(material.node_tree, base_dir))
+    return materials.material_from_viewport_color(key, material.diffuse_color), []
+
+
+def light_desc(instance, obj, base_dir=None):
+    """A light object instance -> (light dict, warnings)."""
+    light = obj.data
+    graph = _graph(light.node_tree, base_dir) if light.use_nodes and light.node_tree is not None else None
+    tint, spectrum, warnings = lights.light_tint(light.name, graph, _morpho_settings(light), base_dir)
+    desc = lights.light_desc(light, _matrix(instance.matrix_world), tint, spectrum)
+    desc["name"] = obj.name
+    return desc, warnings
+
+
+def world_desc(scene_world, base_dir=None):
+    """The scene's World (or None) -> (world dict, warnings)."""
+    if scene_world is None:
+        return world.black_world(), []
+    if scene_world.use_nodes and scene_world.node_tree is not None:
+        return world.world_from_graph(scene_world.name, _graph(scene_world.node_tree, base_dir),
+                                      _morpho_settings(scene_world))
+    return world.world_from_color(scene_world.color, _morpho_settings(scene_world), scene_world.name, base_dir)
+
+
+def mesh_identity(obj, num_slots):
+    """What makes two instances share a mesh: the evaluated mesh datablock, shared by linked
+    duplicates and instances, the object's own when it has modifiers; and the slot count,
+    because material indices are clamped to it."""
+    return (obj.data.as_pointer(), num_slots)
+
+
+def instance_data(instance, obj, mesh_key, material_keys):
+    return InstanceData(mesh_key=mesh_key, matrix=_matrix(instance.matrix_world), material_keys=material_keys,
+                        object_id=int(obj.pass_index), name=obj.name, terminator_offset=_terminator_offset(obj))
+
+
+def rendered_instances(depsgraph, warnings, should_stop=None):
+    """(instance, object) for every visible mesh and light instance; other object types that
+    Morpho does not render are reported in `warnings` (a Warnings)."""
+    for count, instance in enumerate(depsgraph.object_instances):
+        if should_stop is not None and count % _CANCEL_CHECK_INTERVAL == 0 and should_stop():
+            raise ExportCancelled()
+        obj = instance.object
+        if not instance.is_instance and not instance.show_self:
+            continue
+        if obj.type in ("MESH", "LIGHT"):
+            yield instance, obj
+        elif obj.type in _NOT_RENDERED:
+            warnings.add(f"Morpho does not render {_NOT_RENDERED[obj.type]} yet: '{obj.name}' is skipped")
+
+
+def camera_data(depsgraph, camera_object, render):
+    """The scene camera -> (camera dict, warnings); ExportError without a camera."""
+    if camera_object is None:
+        raise ExportError("the scene has no camera: add one and set it as the Scene's Camera "
+                          "(Properties > Scene > Camera)")
+    cam = camera_object.evaluated_get(depsgraph)
+    data = cam.data if cam.type == "CAMERA" else None
+    return (camera.camera_desc(cam.name, _matrix(cam.matrix_world), data, render),
+            camera.camera_warnings(cam.name, data, render))
+
+
 class _SceneExporter:
     def __init__(self, base_dir=None):
         self.data = SceneData()
@@ -50,28 +120,18 @@ class _SceneExporter:
         self.base_dir = base_dir   # folder of the .blend file, for '//' paths
         self._mesh_keys = {}       # geometry identity -> key in data.meshes, or None when empty
 
-    def graph(self, tree):
-        return blender_nodes.graph_from_node_tree(tree, self.base_dir)
-
     def material_key(self, material):
         if material is None:
             return None
         key = material.name_full
         if key not in self.data.materials:
-            if material.use_nodes and material.node_tree is not None:
-                graph = self.graph(material.node_tree)
-                desc, warnings = materials.material_from_graph(key, graph)
-                self.warnings.extend(warnings)
-            else:
-                desc = materials.material_from_viewport_color(key, material.diffuse_color)
+            desc, warnings = material_desc(material, self.base_dir)
+            self.warnings.extend(warnings)
             self.data.materials[key] = desc
         return key
 
     def _mesh_key(self, obj, num_slots):
-        # The evaluated mesh is shared by linked duplicates and instances, and is the object's
-        # own when it has modifiers. The slot count is part of the identity because material
-        # indices are clamped to it.
-        identity = (obj.data.as_pointer(), num_slots)
+        identity = mesh_identity(obj, num_slots)
         if identity in self._mesh_keys:
             return self._mesh_keys[identity]
         key = f"{obj.data.name}#{len(self._mesh_keys)}"
@@ -88,45 +148,20 @@ class _SceneExporter:
         mesh_key = self._mesh_key(obj, len(slots))
         if mesh_key is None:
             return
-        self.data.instances.append(InstanceData(
-            mesh_key=mesh_key,
-            matrix=_matrix(instance.matrix_world),
-            material_keys=[self.material_key(m) for m in slots],
-            object_id=int(obj.pass_index),
-            name=obj.name,
-            terminator_offset=_terminator_offset(obj),
-        ))
+        self.data.instances.append(instance_data(instance, obj, mesh_key, [self.material_key(m) for m in slots]))
 
     def add_light(self, instance, obj):
-        light = obj.data
-        graph = self.graph(light.node_tree) if light.use_nodes and light.node_tree is not None else None
-        tint, spectrum, warnings = lights.light_tint(light.name, graph, _morpho_settings(light), self.base_dir)
+        desc, warnings = light_desc(instance, obj, self.base_dir)
         self.warnings.extend(warnings)
-        desc = lights.light_desc(light, _matrix(instance.matrix_world), tint, spectrum)
-        desc["name"] = obj.name
         self.data.lights.append(desc)
 
     def add_world(self, scene_world):
-        if scene_world is None:
-            self.data.world = world.black_world()
-        elif scene_world.use_nodes and scene_world.node_tree is not None:
-            graph = self.graph(scene_world.node_tree)
-            self.data.world, warnings = world.world_from_graph(scene_world.name, graph,
-                                                               _morpho_settings(scene_world))
-            self.warnings.extend(warnings)
-        else:
-            self.data.world, warnings = world.world_from_color(
-                scene_world.color, _morpho_settings(scene_world), scene_world.name, self.base_dir)
-            self.warnings.extend(warnings)
+        self.data.world, warnings = world_desc(scene_world, self.base_dir)
+        self.warnings.extend(warnings)
 
     def add_camera(self, depsgraph, camera_object, render):
-        if camera_object is None:
-            raise ExportError("the scene has no camera: add one and set it as the Scene's Camera "
-                              "(Properties > Scene > Camera)")
-        cam = camera_object.evaluated_get(depsgraph)
-        data = cam.data if cam.type == "CAMERA" else None
-        self.data.camera = camera.camera_desc(cam.name, _matrix(cam.matrix_world), data, render)
-        self.warnings.extend(camera.camera_warnings(cam.name, data, render))
+        self.data.camera, warnings = camera_data(depsgraph, camera_object, render)
+        self.warnings.extend(warnings)
 
 
 def export_scene(depsgraph, camera_object, should_stop=None, blend_path="", layer=""):
@@ -140,19 +175,11 @@ def export_scene(depsgraph, camera_object, should_stop=None, blend_path="", laye
     exporter = _SceneExporter(os.path.dirname(blend_path) if blend_path else None)
     scene = depsgraph.scene
     exporter.add_camera(depsgraph, camera_object, scene.render)
-    for count, instance in enumerate(depsgraph.object_instances):
-        if should_stop is not None and count % _CANCEL_CHECK_INTERVAL == 0 and should_stop():
-            raise ExportCancelled()
-        obj = instance.object
-        if not instance.is_instance and not instance.show_self:
-            continue
+    for instance, obj in rendered_instances(depsgraph, exporter.warnings, should_stop):
         if obj.type == "MESH":
             exporter.add_geometry(instance, obj)
-        elif obj.type == "LIGHT":
+        else:
             exporter.add_light(instance, obj)
-        elif obj.type in _NOT_RENDERED:
-            exporter.warnings.add(f"Morpho does not render {_NOT_RENDERED[obj.type]} yet: "
-                                  f"'{obj.name}' is skipped")
     exporter.add_world(scene.world)
     exporter.data.settings = settings.render_settings(scene.morpho, scene.render, frame=scene.frame_current,
                                                       base_dir=exporter.base_dir, layer=layer)

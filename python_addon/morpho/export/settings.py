@@ -88,6 +88,36 @@ def render_settings(morpho, render, frame=1, base_dir=None, layer=""):
     return settings
 
 
+# Viewport > Pixel Size, as Cycles' preview_pixel_size: AUTO follows the interface's pixel size
+# (2 on high-DPI screens), so the viewport renders one sample per physical pixel block.
+PIXEL_SIZES = (
+    ("AUTO", "Automatic", "Follow the interface's resolution scale (2 on high-DPI displays)"),
+    ("1", "1x", "Render at full viewport resolution"),
+    ("2", "2x", "Render at 50% viewport resolution"),
+    ("4", "4x", "Render at 25% viewport resolution"),
+    ("8", "8x", "Render at 12.5% viewport resolution"),
+)
+
+
+def viewport_pixel_size(setting, system_pixel_size=1.0):
+    """The final resolution divider of the viewport render."""
+    if setting == "AUTO":
+        return max(1, int(round(system_pixel_size)))
+    return int(setting)
+
+
+def viewport_render_settings(morpho, render, region=None):
+    """The render settings of the Rendered viewport: the final render's, with the viewport's
+    sample count, no output files, and the render border as a region (core pixels, rows from
+    the top) or None."""
+    settings = render_settings(morpho, render)
+    settings.pop("spectral_exr", None)
+    settings["samples"] = int(morpho.preview_samples)
+    if region is not None:
+        settings["region"] = list(region)
+    return settings
+
+
 def settings_problems(settings):
     """Settings the core would reject, as messages (the UI's limits prevent most)."""
     spectral = settings["spectral"]

@@ -13,6 +13,21 @@ class MorphoRenderSettings(bpy.types.PropertyGroup):
         description="Camera rays per pixel, stratified over the pixel",
         default=16, min=1, max=1 << 16, soft_max=4096,
     )
+    preview_samples: bpy.props.IntProperty(
+        name="Viewport Samples",
+        description="Camera rays per pixel the Rendered viewport accumulates before it stops",
+        default=32, min=1, max=1 << 16, soft_max=4096,
+    )
+    preview_pixel_size: bpy.props.EnumProperty(
+        name="Pixel Size", description="Pixel size of the Rendered viewport, in screen pixels",
+        items=numbered(settings.PIXEL_SIZES), default="AUTO",
+    )
+    preview_start_resolution: bpy.props.IntProperty(
+        name="Start Pixels",
+        description="The viewport's first picture has about this many pixels along each side; each next "
+                    "one doubles them up to the full resolution (as Cycles' Start Pixels)",
+        default=64, min=0, soft_min=8, max=16384, subtype="PIXEL",
+    )
     max_depth: bpy.props.IntProperty(
         name="Max Depth",
         description="Maximum number of specular bounces (mirror, glass) a camera ray follows",

@@ -11,8 +11,9 @@ ENGINE = "MORPHO"
 
 # Built-in panels that draw the settings Morpho exports: light (colour, power, radius, angle,
 # shape; spot shape below it), material slots and surface (node inputs or viewport colour),
-# world surface.
+# world surface; and the material preview, which Morpho renders (bl_use_preview).
 EXTRA_PANELS = (
+    "MATERIAL_PT_preview",
     "DATA_PT_EEVEE_light",
     "DATA_PT_spot",
     "EEVEE_MATERIAL_PT_context_material",
@@ -20,12 +21,11 @@ EXTRA_PANELS = (
     "EEVEE_WORLD_PT_surface",
 )
 
-# Generic panels Morpho leaves out: duplicates of DATA_PT_EEVEE_light's content, previews
-# (Morpho renders no previews yet), light falloff curves and light probes (not used).
+# Generic panels Morpho leaves out: duplicates of DATA_PT_EEVEE_light's content, light falloff
+# curves and light probes (not used).
 EXCLUDED_PANELS = {
     "DATA_PT_light",
     "DATA_PT_area",
-    "DATA_PT_preview",
     "DATA_PT_falloff_curve",
     "DATA_PT_context_lightprobe",
     "DATA_PT_lightprobe",

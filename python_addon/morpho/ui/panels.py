@@ -30,7 +30,9 @@ class MorphoRenderPanel:
 
 class RENDER_PT_morpho_sampling(MorphoRenderPanel, bpy.types.Panel):
     bl_label = "Sampling"
-    properties = (("scene.morpho", "samples", None), ("scene.morpho", "seed", None))
+    # As Cycles' Sampling panel: the final render's samples and the Rendered viewport's.
+    properties = (("scene.morpho", "samples", "Render"), ("scene.morpho", "preview_samples", "Viewport"),
+                  ("scene.morpho", "seed", None))
 
 
 class RENDER_PT_morpho_light_paths(MorphoRenderPanel, bpy.types.Panel):
@@ -50,11 +52,17 @@ class RENDER_PT_morpho_performance(MorphoRenderPanel, bpy.types.Panel):
     properties = (("scene.morpho", "threads", None),)
 
 
+class RENDER_PT_morpho_performance_viewport(MorphoRenderPanel, bpy.types.Panel):
+    bl_label = "Viewport"
+    bl_parent_id = "RENDER_PT_morpho_performance"
+    properties = (("scene.morpho", "preview_pixel_size", None), ("scene.morpho", "preview_start_resolution", None))
+
+
 def _classes():
     from .spectral_panels import classes as spectral
 
     return (RENDER_PT_morpho_sampling, RENDER_PT_morpho_light_paths, RENDER_PT_morpho_film,
-            RENDER_PT_morpho_performance) + spectral
+            RENDER_PT_morpho_performance, RENDER_PT_morpho_performance_viewport) + spectral
 
 
 def register():
