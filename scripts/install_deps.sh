@@ -11,6 +11,7 @@ packages=(
   python3-dev python3-numpy python3-pytest python3-matplotlib
   libgtest-dev libbenchmark-dev
   hyperfine
+  xvfb xauth libgl1-mesa-dri
 )
 
 missing=()

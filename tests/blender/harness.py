@@ -65,6 +65,24 @@ def run_blender(args, user_scripts=ADDON_SCRIPTS, timeout=600, env=None):
     return BlenderRun(completed)
 
 
+# Blender's real UI on a virtual X display (shared/TOOLCHAIN.md, "Blender under Xvfb").
+XVFB_SCREEN = "-screen 0 1600x1000x24"
+
+
+def run_blender_ui(args, window=(1000, 700), user_scripts=ADDON_SCRIPTS, timeout=900):
+    """Blender with a window (`xvfb-run blender --factory-startup -p 0 0 W H <args>`), stdout and
+    stderr together. Needs the Debian packages xvfb, xauth and libgl1-mesa-dri."""
+    xvfb = shutil.which("xvfb-run")
+    if xvfb is None:
+        raise RuntimeError("xvfb-run not found: install xvfb, xauth and libgl1-mesa-dri (scripts/install_deps.sh)")
+    environment = dict(os.environ, BLENDER_USER_SCRIPTS=str(user_scripts))
+    completed = subprocess.run(
+        [xvfb, "-a", "-s", XVFB_SCREEN, find_blender(), "--factory-startup", "-p", "0", "0", str(window[0]),
+         str(window[1]), *map(str, args)],
+        stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, timeout=timeout, env=environment, cwd=str(ROOT))
+    return BlenderRun(completed)
+
+
 def run_script(script, out_dir, *args, user_scripts=ADDON_SCRIPTS, timeout=600):
     """Runs tests/blender/scripts/<script> inside Blender; it writes <out_dir>/results.json.
 

@@ -17,8 +17,18 @@ from .light_cache import LightCache
 from .material_cache import MaterialCache
 from .object_cache import ObjectCache
 
-# Datablocks whose updates need no walk over the objects.
-_SHADING_ONLY = {"MATERIAL", "WORLD"}
+def _kind(datablock):
+    """MATERIAL, WORLD, NODETREE, IMAGE, TEXTURE, SCENE, OBJECT or OTHER (Blender 3.4's ID has
+    no id_type attribute)."""
+    import bpy
+
+    types = bpy.types
+    for kind, cls in (("MATERIAL", types.Material), ("WORLD", types.World), ("NODETREE", types.NodeTree),
+                      ("IMAGE", types.Image), ("TEXTURE", types.Texture), ("SCENE", types.Scene),
+                      ("OBJECT", types.Object)):
+        if isinstance(datablock, cls):
+            return kind
+    return "OTHER"
 
 
 class Tags:
@@ -32,7 +42,7 @@ class Tags:
         self.materials = []                   # updated Material datablocks
         for update in updates or ():
             datablock = update.id
-            kind = getattr(datablock, "id_type", "")
+            kind = _kind(datablock)
             if kind == "MATERIAL":
                 self.materials.append(datablock)
             elif kind == "WORLD":
