@@ -8,7 +8,7 @@ JOBS      ?= $(shell nproc)
 export MORPHO_BUILD_DIR := $(abspath $(BUILD_DIR))
 export MORPHO_BLENDER := $(BLENDER)
 
-.PHONY: all deps configure build test test-cpp test-python demo scenes bench bench-table1 bench-accuracy bench-stability clean
+.PHONY: all deps configure build test test-cpp test-python demo scenes bench bench-table1 bench-accuracy bench-stability bench-viewport clean
 
 all: build
 
@@ -54,6 +54,11 @@ bench-accuracy: build
 # Error vs configuration where spectral methods fail (docs/STABILITY.md): docs/stability.png + .csv.
 bench-stability: build
 	$(PYTHON) bench/stability_chart.py --out-dir docs
+
+# The Rendered viewport's floors (issue 12) on Fig. 1 in the real Blender UI under xvfb-run:
+# the viewport block of docs/PERFORMANCE.md. BENCH_ARGS passes options (e.g. "--runs 2").
+bench-viewport: scenes
+	$(PYTHON) bench/bench_viewport.py --update-docs $(BENCH_ARGS)
 
 clean:
 	rm -rf $(BUILD_DIR) out

@@ -17,6 +17,10 @@ namespace {
 // Blender draws the picture as a half-float texture: values above the half range become inf
 // (a black viewport, shared/TOOLCHAIN.md). The core never writes non-finite values; be safe.
 constexpr float kHalfMax = 65504.0f;
+// Pictures this small (the coarse first levels) render on the session thread itself: waking the
+// wave threads, which yield to everything else, would cost more than the few milliseconds of
+// work, and the first picture after an edit is the one the user waits for.
+constexpr int64_t kInlinePixels = 128 * 128;
 
 RenderSettings settings_at_divider(const RenderSettings& settings, int divider) {
   RenderSettings out = settings;
@@ -299,7 +303,15 @@ void RenderSession::render_wave() {
     range = {samples_done_, std::clamp(count, 1, target - samples_done_), target};
   }
   const auto start = std::chrono::steady_clock::now();
-  render_wave_tiles(range);
+  if (int64_t(level_camera_->width()) * level_camera_->height() <= kInlinePixels) {
+    RenderStats stats;
+    for (const Tile& tile : level_tiles_) {
+      if (cancel_.load(std::memory_order_relaxed)) break;
+      render_tile(*frame_, *level_camera_, *film_, tile, range, cancel_, stats);
+    }
+  } else {
+    render_wave_tiles(range);
+  }
   if (cancel_.load()) return;
   if (final_level) {
     seconds_per_sample_ = seconds_since(start) / range.count;

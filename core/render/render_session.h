@@ -15,7 +15,8 @@
 //     samples are in, the same samples (seed, stratification over settings.samples).
 //   - the waves run on the session's own threads (not TBB's shared workers) at a lowered
 //     priority (thread_nice): an interactive render must leave Blender's UI thread, and on a
-//     machine without a GPU its software rasteriser, the CPU they need to draw it.
+//     machine without a GPU its software rasteriser, the CPU they need to draw it. The coarse
+//     pictures (a few thousand pixels) render on the session thread without that hand-off.
 //
 // Thread safety: every public member may be called from any thread; the Scene must only be
 // touched between begin_edit() and end_edit() while the session exists.

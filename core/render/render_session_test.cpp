@@ -231,8 +231,9 @@ TEST(RenderSession, WavesRunOnItsOwnLowerPriorityThreadsThatEndWithIt) {
     session.start();
     SessionPicture picture;
     ASSERT_TRUE(wait_for([&] { return session.picture(0, picture); }));
+    // The wave threads name themselves when they first run.
+    ASSERT_TRUE(wait_for([&] { return session_threads().count("morpho-wave") == 3u; }));
     const auto threads = session_threads();
-    EXPECT_EQ(threads.count("morpho-wave"), 3u);
     EXPECT_EQ(thread_count(), before + 4);  // the session thread and its wave threads
     for (const auto& [name, nice] : threads) EXPECT_EQ(nice, std::min(19, base + 5)) << name;
   }

@@ -260,3 +260,27 @@ def test_profile_report_lines_fall_into_categories():
     assert shares["kernel (page faults, scheduling)"] == pytest.approx(6.2)
     assert shares["libm calls (fmaf, sincosf, expf)"] == pytest.approx(4.2)
     assert symbols[1] == (13.7, "morpho_core.cpython-311-x86_64-linux-gnu.so", "morpho::SpectralBasis::xyz")
+
+
+def _viewport_run(drawn, ready, pictures_per_s, rss_after):
+    status = {"wave_threads": 2, "threads": 20, "rss": 100}
+    edit = {"drawn": drawn, "ready": ready, "divider": 16, "sync": 0.01,
+            "edits": {"meshes": 0, "materials": 1, "moved_instances": 1}}
+    return {"region": [1280, 720], "pixel_size": 1, "viewport_samples": 32, "start_pixels": 64,
+            "first_picture": [{"drawn": 0.5, "ready": 0.4, "divider": 16, "export": 0.05}] * 3,
+            "move": [edit] * 3, "colour": [edit] * 3,
+            "orbit": [{"pictures_per_s": pictures_per_s, "views_per_s": pictures_per_s, "dividers": [16, 8]}],
+            "edits200": {"before": status, "after": dict(status, rss=rss_after), "stopped": dict(status, wave_threads=0)},
+            "idle_redraw_interval": 0.02, "quit_cleanly": True}
+
+
+def test_viewport_bench_summary_and_floor_verdicts():
+    import bench_viewport
+
+    good = bench_viewport.summarise([_viewport_run(0.08, 0.03, 12.0, 104)])
+    assert good["move_drawn"] == pytest.approx(0.08) and good["rss_growth"] == pytest.approx(0.04)
+    block = bench_viewport.docs_block(good, pathlib.Path("fig1.blend"), 1.0, 1.0, 1)
+    assert "not met" not in block and "1280x720" in block
+    slow = bench_viewport.summarise([_viewport_run(0.3, 0.2, 4.0, 110)])
+    block = bench_viewport.docs_block(slow, pathlib.Path("fig1.blend"), 1.0, 1.0, 1)
+    assert block.count("**not met**") == 4  # move, colour, orbit, memory

@@ -243,3 +243,32 @@ def test_same_compares_plain_descriptions():
     assert same({"a": [1.0, np.eye(2)]}, {"a": [1.0, np.eye(2)]})
     assert not same({"a": [1.0, np.eye(2)]}, {"a": [1.0, np.zeros((2, 2))]})
     assert not same({"a": 1}, {"a": 1.0}) and not same([1, 2], [1, 2, 3]) and not same({"a": 1}, {"b": 1})
+
+
+def test_viewport_pixel_size_grows_until_the_picture_fits():
+    from morpho.engine.memory import BYTES_PER_PIXEL, viewport_pixel_size
+
+    assert viewport_pixel_size(1280, 720, 1, 16384, available=2**34) == (1, None)
+    # An 8K view with memory for a quarter of its pixels: pixel size 2, and a warning.
+    size, warning = viewport_pixel_size(7680, 4320, 1, 16384, available=7680 * 4320 * BYTES_PER_PIXEL // 3)
+    assert size == 2 and "7680x4320" in warning and "pixel size 2" in warning
+    size, warning = viewport_pixel_size(20000, 100, 1, 16384, available=2**34)  # wider than a GPU texture
+    assert size == 2 and warning
+
+
+def test_viewport_settings_are_the_final_renders_with_viewport_samples_and_border():
+    from types import SimpleNamespace
+
+    from morpho.export import settings
+
+    morpho = SimpleNamespace(samples=64, preview_samples=8, max_depth=3, threads=0, seed=1, mode="hybrid",
+                             representation="sampled", spectral_samples=16, fourier_terms=8, max_spikes=16,
+                             lambda_min_nm=380, lambda_max_nm=780, upsampling="jakob_hanika", spectral_exr="//s.exr")
+    render = SimpleNamespace(threads=2, film_transparent=True)
+    viewport = settings.viewport_render_settings(morpho, render, [1, 2, 3, 4])
+    final = settings.render_settings(morpho, render)
+    assert viewport["samples"] == 8 and final["samples"] == 64
+    assert viewport["region"] == [1, 2, 3, 4] and "spectral_exr" not in viewport
+    assert {k: v for k, v in viewport.items() if k not in ("samples", "region")} == \
+        {k: v for k, v in final.items() if k not in ("samples", "spectral_exr")}
+    assert settings.viewport_pixel_size("AUTO", 2.0) == 2 and settings.viewport_pixel_size("4", 1.0) == 4

@@ -1,0 +1,232 @@
+"""Inside Blender WITH a window (bench/bench_viewport.py runs it under xvfb-run): the Rendered
+viewport's floors on a scene (Fig. 1), driven from a timer as a user would. Writes a JSON file.
+
+Measured, from ViewportSession.trace (time.monotonic() throughout):
+- first picture: from setting the view to Rendered until the first picture is drawn;
+- edit latency: from an object move or a material colour change until the first drawn picture
+  that shows it, with the part until the core had published that picture ("ready");
+- orbit: pictures drawn per second while the view turns 3 degrees every 33 ms;
+- 200 consecutive edits: resident memory and threads before and after;
+- Blender's own redraw interval in the same run (the viewport idle, redraws forced): what
+  drawing costs this machine (software OpenGL) whatever the engine.
+
+Usage: xvfb-run ... blender --factory-startup -p 0 0 W H --addons morpho fig1.blend \
+           --python bench/blender_viewport.py -- <out.json> <width> <height> <repeats> [thread nice]
+"""
+
+import json
+import math
+import os
+import statistics
+import sys
+import time
+import traceback
+
+import bpy
+from mathutils import Quaternion
+
+ARGS = sys.argv[sys.argv.index("--") + 1:]
+OUT, WIDTH, HEIGHT, REPEATS = ARGS[0], int(ARGS[1]), int(ARGS[2]), int(ARGS[3])
+if len(ARGS) > 4:  # the render threads' nice value (engine/viewport.py THREAD_NICE), to compare
+    from morpho.engine import viewport as _viewport
+    _viewport.THREAD_NICE = int(ARGS[4])
+WAIT_S = 300.0
+results = {"error": None, "first_picture": [], "move": [], "colour": [], "orbit": [], "edits200": {}}
+
+
+def view3d():
+    window = bpy.context.window_manager.windows[0]
+    area = max((a for a in window.screen.areas if a.type == "VIEW_3D"), key=lambda a: a.width * a.height)
+    region = next(r for r in area.regions if r.type == "WINDOW")
+    return window, area, region, area.spaces.active, area.spaces.active.region_3d
+
+
+def sessions():
+    from morpho.engine import viewport
+    return viewport.live_sessions()
+
+
+def trace():
+    live = sessions()
+    return list(live[0].trace) if len(live) == 1 else []
+
+
+def process_status():
+    waves = 0
+    for task in os.listdir("/proc/self/task"):
+        with open(f"/proc/self/task/{task}/comm") as comm:
+            waves += comm.read().strip() == "morpho-wave"
+    with open("/proc/self/status") as status:
+        rss = next(int(line.split()[1]) * 1024 for line in status if line.startswith("VmRSS:"))
+    return {"wave_threads": waves, "threads": len(os.listdir("/proc/self/task")), "rss": rss}
+
+
+def drawn(after=0, full=False):
+    def ready():
+        pixel = results.get("pixel_size", 1)
+        return any(e["event"] == "draw" and (not full or e["divider"] == pixel) for e in trace()[after:])
+    return ready
+
+
+def stopped():
+    return not sessions() and process_status()["wave_threads"] == 0
+
+
+def first_draw_showing(mark, t0):
+    """(drawn latency, ready latency, picture) for the first drawn picture showing the edit made
+    at t0, whose sync is the first sync event after trace index `mark`; None while not there."""
+    events = trace()[mark:]
+    syncs = [e for e in events if e["event"] == "sync"]
+    if not syncs:
+        return None
+    version = syncs[0]["scene_version"]
+    for e in events:
+        if e["event"] == "draw" and e["scene_version"] >= version:
+            return e["t"] - t0, e["published_at"] - t0, e, syncs[0]
+    return None
+
+
+def colour_input(material):
+    for node in material.node_tree.nodes:
+        for name in ("Color", "Base Color"):
+            socket = node.inputs.get(name)
+            if socket is not None and socket.type == "RGBA" and not socket.is_linked:
+                return socket
+    raise RuntimeError(f"material '{material.name}' has no colour input")
+
+
+def steps():
+    window, area, region, space, rv3d = view3d()
+    with bpy.context.temp_override(window=window, area=area, region=region):
+        bpy.ops.screen.screen_full_area(use_hide_panels=True)
+    yield 1.0
+    window, area, region, space, rv3d = view3d()
+    space.overlay.show_overlays = False
+    rv3d.view_perspective = "CAMERA"
+    results["region"] = [region.width, region.height]
+    from morpho.export import settings
+    results["pixel_size"] = settings.viewport_pixel_size(bpy.context.scene.morpho.preview_pixel_size,
+                                                         bpy.context.preferences.system.pixel_size)
+    results["viewport_samples"] = bpy.context.scene.morpho.preview_samples
+    results["start_pixels"] = bpy.context.scene.morpho.preview_start_resolution
+    results["status_before"] = process_status()
+
+    # First picture after entering Rendered, REPEATS times.
+    for _ in range(REPEATS):
+        t0 = time.monotonic()
+        space.shading.type = "RENDERED"
+        yield drawn()
+        first = next(e for e in trace() if e["event"] == "draw")
+        sync = next(e for e in trace() if e["event"] == "sync")
+        results["first_picture"].append({"drawn": first["t"] - t0, "ready": first["published_at"] - t0,
+                                         "divider": first["divider"], "export": sync["seconds"]})
+        space.shading.type = "SOLID"
+        yield stopped
+        yield 0.5
+
+    # Edits while the viewport refines at full resolution (a long wave is in flight: the worst case).
+    space.shading.type = "RENDERED"
+    bug = next(o for o in bpy.context.scene.objects if o.type == "MESH" and o.name.lower().startswith("gold"))
+    leaf = colour_input(bpy.data.materials["Leaf"])
+    original = tuple(leaf.default_value)
+    for i in range(2 * REPEATS):
+        yield drawn(len(trace()), full=True)
+        yield 0.3
+        mark, kind = len(trace()), ("move", "colour")[i % 2]
+        t0 = time.monotonic()
+        if kind == "move":
+            bug.location.x += 0.02 if i % 4 == 0 else -0.02
+        else:
+            leaf.default_value = (original[0] * (1.5 if i % 4 == 1 else 1.0), original[1], original[2], 1.0)
+        yield lambda: first_draw_showing(mark, t0) is not None
+        drawn_s, ready_s, picture, sync = first_draw_showing(mark, t0)
+        results[kind].append({"drawn": drawn_s, "ready": ready_s, "divider": picture["divider"],
+                              "sync": sync["seconds"], "edits": sync["edits"]})
+
+    # Orbit in free navigation: 3 degrees every 33 ms for 4 s, REPEATS // 2 + 1 times.
+    rv3d.view_perspective = "PERSP"
+    for _ in range(REPEATS // 2 + 1):
+        yield drawn(len(trace()), full=True)
+        mark, start = len(trace()), time.monotonic()
+        step = Quaternion((0.0, 0.0, 1.0), math.radians(3.0))
+        while time.monotonic() - start < 4.0:
+            rv3d.view_rotation = step @ rv3d.view_rotation
+            area.tag_redraw()
+            yield 0.033
+        seconds = time.monotonic() - start
+        events = [e for e in trace()[mark:] if e["t"] - start <= seconds]
+        draws = [e for e in events if e["event"] == "draw"]
+        views = [e for e in events if e["event"] == "view"]
+        results["orbit"].append({"seconds": seconds, "pictures": len(draws), "views": len(views),
+                                 "pictures_per_s": len(draws) / seconds, "views_per_s": len(views) / seconds,
+                                 "dividers": sorted({e["divider"] for e in draws})})
+
+    # 200 consecutive edits, one per event-loop pass, after 20 to warm up.
+    rv3d.view_perspective = "CAMERA"
+
+    def edit(i):
+        if i % 2:
+            bug.location.x += 0.002 * (1 if i % 4 == 1 else -1)
+        else:
+            leaf.default_value = (original[0] * (1.0 + 0.002 * (i % 50)), original[1], original[2], 1.0)
+    for i in range(20):
+        edit(i)
+        yield 0.0
+    yield drawn(len(trace()))
+    before = process_status()
+    for i in range(200):
+        edit(i)
+        yield 0.0
+    yield drawn(len(trace()))
+    after = process_status()
+    space.shading.type = "SOLID"
+    yield stopped
+    results["edits200"] = {"before": before, "after": after, "stopped": process_status()}
+
+    # Blender's own redraw interval in this run: Rendered, the picture complete, redraws forced.
+    space.shading.type = "RENDERED"
+    bpy.context.scene.morpho.preview_samples = 1
+    yield lambda: any(e["event"] == "draw" and e["complete"] for e in trace())
+    stamps = []
+    handle = bpy.types.SpaceView3D.draw_handler_add(lambda: stamps.append(time.monotonic()), (), "WINDOW", "POST_PIXEL")
+    start = time.monotonic()
+    while time.monotonic() - start < 4.0:
+        area.tag_redraw()
+        yield 0.01
+    bpy.types.SpaceView3D.draw_handler_remove(handle, "WINDOW")
+    gaps = [b - a for a, b in zip(stamps, stamps[1:])]
+    results["idle_redraw_interval"] = statistics.median(gaps) if gaps else None
+    results["status_end"] = process_status()
+
+
+class Runner:
+    def __init__(self):
+        self.steps = steps()
+        self.condition = None
+        self.deadline = 0.0
+
+    def tick(self):
+        try:
+            if self.condition is not None:
+                if not self.condition():
+                    if time.monotonic() > self.deadline:
+                        raise TimeoutError("the viewport did not get there in time")
+                    return 0.005
+                self.condition = None
+            step = next(self.steps)
+            if callable(step):
+                self.condition, self.deadline = step, time.monotonic() + WAIT_S
+                return 0.005
+            return max(float(step), 0.001)
+        except StopIteration:
+            pass
+        except Exception:
+            results["error"] = traceback.format_exc()
+            print(results["error"], flush=True)
+        with open(OUT, "w") as stream:
+            json.dump(results, stream, indent=1)
+        bpy.ops.wm.quit_blender()  # while the viewport may still render: part of the test
+        return None
+
+
+bpy.app.timers.register(Runner().tick, first_interval=1.0, persistent=True)
