@@ -20,10 +20,12 @@ import os
 import statistics
 import sys
 import time
-import traceback
 
 import bpy
 from mathutils import Quaternion
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tests", "blender", "scripts"))
+from ui_driver import Runner, process_status, stopped, trace  # noqa: E402
 
 ARGS = sys.argv[sys.argv.index("--") + 1:]
 OUT, WIDTH, HEIGHT, REPEATS = ARGS[0], int(ARGS[1]), int(ARGS[2]), int(ARGS[3])
@@ -41,35 +43,11 @@ def view3d():
     return window, area, region, area.spaces.active, area.spaces.active.region_3d
 
 
-def sessions():
-    from morpho.engine import viewport
-    return viewport.live_sessions()
-
-
-def trace():
-    live = sessions()
-    return list(live[0].trace) if len(live) == 1 else []
-
-
-def process_status():
-    waves = 0
-    for task in os.listdir("/proc/self/task"):
-        with open(f"/proc/self/task/{task}/comm") as comm:
-            waves += comm.read().strip() == "morpho-wave"
-    with open("/proc/self/status") as status:
-        rss = next(int(line.split()[1]) * 1024 for line in status if line.startswith("VmRSS:"))
-    return {"wave_threads": waves, "threads": len(os.listdir("/proc/self/task")), "rss": rss}
-
-
 def drawn(after=0, full=False):
     def ready():
         pixel = results.get("pixel_size", 1)
         return any(e["event"] == "draw" and (not full or e["divider"] == pixel) for e in trace()[after:])
     return ready
-
-
-def stopped():
-    return not sessions() and process_status()["wave_threads"] == 0
 
 
 def first_draw_showing(mark, t0):
@@ -199,34 +177,10 @@ def steps():
     results["status_end"] = process_status()
 
 
-class Runner:
-    def __init__(self):
-        self.steps = steps()
-        self.condition = None
-        self.deadline = 0.0
-
-    def tick(self):
-        try:
-            if self.condition is not None:
-                if not self.condition():
-                    if time.monotonic() > self.deadline:
-                        raise TimeoutError("the viewport did not get there in time")
-                    return 0.005
-                self.condition = None
-            step = next(self.steps)
-            if callable(step):
-                self.condition, self.deadline = step, time.monotonic() + WAIT_S
-                return 0.005
-            return max(float(step), 0.001)
-        except StopIteration:
-            pass
-        except Exception:
-            results["error"] = traceback.format_exc()
-            print(results["error"], flush=True)
-        with open(OUT, "w") as stream:
-            json.dump(results, stream, indent=1)
-        bpy.ops.wm.quit_blender()  # while the viewport may still render: part of the test
-        return None
+def finish(error):
+    results["error"] = error
+    with open(OUT, "w") as stream:
+        json.dump(results, stream, indent=1)
 
 
-bpy.app.timers.register(Runner().tick, first_interval=1.0, persistent=True)
+Runner(steps(), finish, WAIT_S).start()  # Blender quits at the end, maybe while rendering: part of the test

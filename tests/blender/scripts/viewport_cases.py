@@ -14,7 +14,6 @@ import json
 import os
 import sys
 import time
-import traceback
 
 import bpy
 import numpy as np
@@ -24,6 +23,7 @@ from mathutils import Euler, Vector
 
 sys.path.insert(0, os.path.dirname(__file__))
 import kit  # noqa: E402
+from ui_driver import Runner, process_status as status_dict, sessions, stopped, trace  # noqa: E402
 from viewport_scene import PROBES  # noqa: E402
 
 OUT, OTHER = kit.script_args()[:2]
@@ -39,29 +39,9 @@ def view3d():
     return window, area, region, space, space.region_3d
 
 
-def viewport_module():
-    from morpho.engine import viewport
-    return viewport
-
-
-def sessions():
-    return viewport_module().live_sessions()
-
-
 def process_status():
-    """(threads named morpho-wave, all threads, resident bytes) of this Blender."""
-    waves = 0
-    for task in os.listdir("/proc/self/task"):
-        with open(f"/proc/self/task/{task}/comm") as comm:
-            waves += comm.read().strip() == "morpho-wave"
-    with open("/proc/self/status") as status:
-        rss = next(int(line.split()[1]) * 1024 for line in status if line.startswith("VmRSS:"))
-    return waves, len(os.listdir("/proc/self/task")), rss
-
-
-def trace():
-    live = sessions()
-    return list(live[0].trace) if len(live) == 1 else []
+    status = status_dict()
+    return status["wave_threads"], status["threads"], status["rss"]
 
 
 def complete_after(mark, kinds=("sync", "view", "settings", "start")):
@@ -74,10 +54,6 @@ def complete_after(mark, kinds=("sync", "view", "settings", "start")):
         latest = max(versions)
         return any(e["event"] == "draw" and e["complete"] and e["scene_version"] >= latest for e in events)
     return ready
-
-
-def stopped():
-    return not sessions() and process_status()[0] == 0
 
 
 def probe_points(names=None):
@@ -326,46 +302,16 @@ def instrument_previews():
     render_engine.RenderSession = CountingSession
 
 
-def write_results():
+def finish(error):
+    results["done"] = error is None
+    if error:
+        results["error"] = error
+        results["trace"] = trace()[-40:]
+        results["session_status"] = [s.status() for s in sessions()]
     with open(os.path.join(OUT, "results.json"), "w") as stream:
         json.dump(results, stream, indent=1)
 
 
-class Runner:
-    """Steps through cases(): a yielded number waits that many seconds, a callable until it
-    returns True (failing after WAIT_S)."""
-
-    def __init__(self):
-        self.steps = cases()
-        self.condition = None
-        self.deadline = 0.0
-        self.name = "start"
-
-    def tick(self):
-        try:
-            if self.condition is not None:
-                if not self.condition():
-                    if time.monotonic() > self.deadline:
-                        raise TimeoutError(f"waited {WAIT_S:.0f} s after case '{list(results['cases'])[-1]}'")
-                    return 0.02
-                self.condition = None
-            step = next(self.steps)
-            if callable(step):
-                self.condition, self.deadline = step, time.monotonic() + WAIT_S
-                return 0.02
-            return max(float(step), 0.001)
-        except StopIteration:
-            results["done"] = True
-        except Exception:
-            results["error"] = traceback.format_exc()
-            results["trace"] = [{k: v for k, v in e.items()} for e in trace()[-40:]]
-            results["session_status"] = [s.status() for s in sessions()]
-            print(results["error"], flush=True)
-        write_results()
-        bpy.ops.wm.quit_blender()
-        return None
-
-
 kit.enable_morpho()
 instrument_previews()
-bpy.app.timers.register(Runner().tick, first_interval=1.0, persistent=True)
+Runner(cases(), finish, WAIT_S, poll_s=0.02).start()
