@@ -22,6 +22,7 @@ import tempfile
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
 
 import bench_harness as harness  # noqa: E402
+import viewport_core  # noqa: E402
 from docs_block import replace_block  # noqa: E402
 
 ROOT = harness.ROOT
@@ -87,7 +88,17 @@ def verdict(value, floor, at_most=True):
     return "met" if met else "**not met**"
 
 
-def docs_block(summary, scene, load_before, load_after, runs):
+def core_alone(scene, width, height, repeats, tmp):
+    """The session's own timings on the same scene, no Blender (bench/viewport_core.py)."""
+    sys.path.insert(0, str(harness.BUILD_DIR / "python"))
+    import morpho_core
+
+    npz = pathlib.Path(tmp) / f"{scene.stem}.npz"
+    harness.dump_scene(scene, npz)
+    return viewport_core.measure(morpho_core, npz, width, height, repeats)
+
+
+def docs_block(summary, scene, load_before, load_after, runs, core=None):
     s = summary
     edit = max(s["move_drawn"], s["colour_drawn"])
     rows = [
@@ -125,6 +136,12 @@ def docs_block(summary, scene, load_before, load_after, runs):
         f"\"drawn\" is what the user sees: until Blender has drawn the picture; \"ready\" is until the core published it "
         f"(the session's own latency). Blender's own redraw interval in the same run, the viewport idle and redraws "
         f"forced: {ms(s['idle_redraw_interval'])} (Mesa llvmpipe: software OpenGL under Xvfb, on the cores that render).",
+        *([] if core is None else [
+            "",
+            f"The session alone on the same scene and view size, no Blender (bench/viewport_core.py, medians): first "
+            f"picture {ms(core['first_median'])} after start(), a move ready after {ms(core['move_median'])}, a material "
+            f"colour after {ms(core['colour_median'])}, an orbit (next view set as soon as the last one's first "
+            f"picture is ready) {core['orbit_pictures_per_s']:.0f} pictures/s."]),
         f"Run {datetime.date.today()}, {harness.machine_description()}; load average {load_before:.2f} before, "
         f"{load_after:.2f} after (1-minute): the machine is shared by several engineers; reproduce with "
         f"`make bench-viewport`.",
@@ -152,10 +169,11 @@ def main():
         for run in range(args.runs):
             runs.append(run_once(scene, args.width, args.height, args.repeats, pathlib.Path(tmp) / f"run{run}.json",
                                  args.nice))
+        core = core_alone(scene, args.width, args.height, args.repeats, tmp)
     load_after = harness.load_average()[0]
     summary = summarise(runs)
-    print(json.dumps(summary, indent=1))
-    block = docs_block(summary, scene, load_before, load_after, args.runs)
+    print(json.dumps(dict(summary, core=core), indent=1, default=str))
+    block = docs_block(summary, scene, load_before, load_after, args.runs, core)
     print(block)
     if args.update_docs:
         replace_block(ROOT / "docs" / "PERFORMANCE.md", "viewport", block, heading="## Rendered viewport (`make bench-viewport`)")

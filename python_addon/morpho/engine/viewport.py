@@ -170,12 +170,13 @@ class ViewportSession:
         region = context.region
         if region.width < 1 or region.height < 1:
             return
-        if self.error is None:
-            try:
-                self._apply_view(context, depsgraph)
-            except (ExportError, ValueError) as error:
-                self.error = str(error)
-                print(f"Error: Morpho: {self.error}", flush=True)
+        try:
+            self._apply_view(context, depsgraph)
+            self.error = None
+        except (ExportError, ValueError) as error:  # this view cannot render; the last picture stays
+            if str(error) != self.error:
+                print(f"Error: Morpho: {error}", flush=True)
+            self.error = str(error)
         if self.session is not None:
             self._draw_picture(engine, depsgraph.scene, region)
         engine.update_stats("", self.status_text())
