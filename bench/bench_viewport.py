@@ -66,9 +66,9 @@ def summarise(runs):
         "first_drawn": med([p["drawn"] for p in first]), "first_ready": med([p["ready"] for p in first]),
         "first_export": med([p["export"] for p in first]), "first_divider": med([p["divider"] for p in first]),
         "move_drawn": med([e["drawn"] for e in moves]), "move_ready": med([e["ready"] for e in moves]),
-        "move_sync": med([e["sync"] for e in moves]),
+        "move_sync": med([e["sync"] for e in moves]), "move_update": med([e["update"] for e in moves]),
         "colour_drawn": med([e["drawn"] for e in colours]), "colour_ready": med([e["ready"] for e in colours]),
-        "colour_sync": med([e["sync"] for e in colours]),
+        "colour_sync": med([e["sync"] for e in colours]), "colour_update": med([e["update"] for e in colours]),
         "move_mesh_exports": sum(e["edits"]["meshes"] for e in moves),
         "colour_materials": max(e["edits"]["materials"] for e in colours),
         "orbit_pictures_per_s": med([o["pictures_per_s"] for o in orbits]),
@@ -78,6 +78,8 @@ def summarise(runs):
         "threads_left": max(r["edits200"]["stopped"]["wave_threads"] for r in runs),
         "threads_before_after": [(r["edits200"]["before"]["threads"], r["edits200"]["stopped"]["threads"]) for r in runs],
         "idle_redraw_interval": med([r["idle_redraw_interval"] for r in runs if r["idle_redraw_interval"]]),
+        "idle_view_draw": med([r["idle_view_draw"] for r in runs if r.get("idle_view_draw")]),
+        "orbit_view_draw": med([o["view_draw"] for o in orbits if o.get("view_draw")]),
         "quit_cleanly": all(r["quit_cleanly"] for r in runs),
         "samples": {"first": len(first), "move": len(moves), "colour": len(colours), "orbit": len(orbits)},
     }
@@ -107,11 +109,13 @@ def docs_block(summary, scene, load_before, load_after, runs, core=None):
          f"first picture at 1/{s['first_divider']:.0f} resolution)",
          verdict(s["first_drawn"], FLOORS["first_picture_s"])),
         ("Object move → next drawn picture", f"≤ {ms(FLOORS['edit_latency_s'])}",
-         f"{ms(s['move_drawn'])} drawn (ready {ms(s['move_ready'])}; view_update sync {ms(s['move_sync'])}; "
-         f"meshes re-exported: {s['move_mesh_exports']})", verdict(s["move_drawn"], FLOORS["edit_latency_s"])),
+         f"{ms(s['move_drawn'])} drawn (view_update called after {ms(s['move_update'])}, took {ms(s['move_sync'])}; "
+         f"ready {ms(s['move_ready'])}; meshes re-exported: {s['move_mesh_exports']})",
+         verdict(s["move_drawn"], FLOORS["edit_latency_s"])),
         ("Material colour → next drawn picture", f"≤ {ms(FLOORS['edit_latency_s'])}",
-         f"{ms(s['colour_drawn'])} drawn (ready {ms(s['colour_ready'])}; sync {ms(s['colour_sync'])}; "
-         f"materials recompiled: {s['colour_materials']})", verdict(edit, FLOORS["edit_latency_s"])),
+         f"{ms(s['colour_drawn'])} drawn (view_update after {ms(s['colour_update'])}, took {ms(s['colour_sync'])}; "
+         f"ready {ms(s['colour_ready'])}; materials recompiled: {s['colour_materials']})",
+         verdict(s["colour_drawn"], FLOORS["edit_latency_s"])),
         ("Camera orbit, pictures drawn per second", f"≥ {FLOORS['orbit_pictures_per_s']:.0f}/s",
          f"{s['orbit_pictures_per_s']:.1f}/s (views drawn {s['orbit_views_per_s']:.1f}/s; dividers "
          f"{', '.join(f'1/{d}' for d in s['orbit_dividers'])})",
@@ -135,7 +139,9 @@ def docs_block(summary, scene, load_before, load_after, runs, core=None):
         "",
         f"\"drawn\" is what the user sees: until Blender has drawn the picture; \"ready\" is until the core published it "
         f"(the session's own latency). Blender's own redraw interval in the same run, the viewport idle and redraws "
-        f"forced: {ms(s['idle_redraw_interval'])} (Mesa llvmpipe: software OpenGL under Xvfb, on the cores that render).",
+        f"forced: {ms(s['idle_redraw_interval'])}, of which Morpho's view_draw {ms(s['idle_view_draw'])} (during the "
+        f"orbit: {ms(s['orbit_view_draw'])} per view_draw); the rest is Blender drawing with Mesa's llvmpipe (software "
+        f"OpenGL under Xvfb) on the same two cores.",
         *([] if core is None else [
             "",
             f"The session alone on the same scene and view size, no Blender (bench/viewport_core.py, medians): first "

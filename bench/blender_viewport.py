@@ -119,7 +119,8 @@ def steps():
         yield lambda: first_draw_showing(mark, t0) is not None
         drawn_s, ready_s, picture, sync = first_draw_showing(mark, t0)
         results[kind].append({"drawn": drawn_s, "ready": ready_s, "divider": picture["divider"],
-                              "sync": sync["seconds"], "edits": sync["edits"]})
+                              "sync": sync["seconds"], "update": sync["t"] - sync["seconds"] - t0,
+                              "edits": sync["edits"]})
 
     # Orbit in free navigation: 3 degrees every 33 ms for 4 s, REPEATS // 2 + 1 times.
     rv3d.view_perspective = "PERSP"
@@ -135,7 +136,10 @@ def steps():
         events = [e for e in trace()[mark:] if e["t"] - start <= seconds]
         draws = [e for e in events if e["event"] == "draw"]
         views = [e for e in events if e["event"] == "view"]
+        from morpho.engine import viewport
+        own = [t for session in viewport.live_sessions() for t in list(session.draw_seconds)[-max(len(views), 1):]]
         results["orbit"].append({"seconds": seconds, "pictures": len(draws), "views": len(views),
+                                 "view_draw": statistics.median(own) if own else None,
                                  "pictures_per_s": len(draws) / seconds, "views_per_s": len(views) / seconds,
                                  "dividers": sorted({e["divider"] for e in draws})})
 
@@ -174,6 +178,9 @@ def steps():
     bpy.types.SpaceView3D.draw_handler_remove(handle, "WINDOW")
     gaps = [b - a for a, b in zip(stamps, stamps[1:])]
     results["idle_redraw_interval"] = statistics.median(gaps) if gaps else None
+    from morpho.engine import viewport
+    own = [seconds for session in viewport.live_sessions() for seconds in list(session.draw_seconds)[-len(stamps):]]
+    results["idle_view_draw"] = statistics.median(own) if own else None
     results["status_end"] = process_status()
 
 

@@ -64,9 +64,28 @@ class PySession {
     return session_->set_settings(s);
   }
 
+  uint64_t set_camera(const py::object& desc) {
+    const CameraDesc camera = camera_from_dict(desc);
+    return session_->set_camera(camera);
+  }
+
   py::object picture(uint64_t newer_than) const {
     SessionPicture p;
     if (!session_->picture(newer_than, p)) return py::none();
+    return picture_dict(p);
+  }
+
+  py::object wait_picture(uint64_t scene_version, double seconds) const {
+    SessionPicture p;
+    bool ready;
+    {
+      py::gil_scoped_release release;
+      ready = session_->wait_picture(scene_version, seconds, p);
+    }
+    return ready ? py::object(picture_dict(p)) : py::none();
+  }
+
+  static py::dict picture_dict(const SessionPicture& p) {
     // Zero-copy and read-only: the array keeps the session's buffer alive.
     auto* owner = new std::shared_ptr<const PixelBuffer>(p.rgba);
     py::capsule release(owner, [](void* o) { delete static_cast<std::shared_ptr<const PixelBuffer>*>(o); });
@@ -143,12 +162,18 @@ void bind_session(py::module_& m) {
            "0 for none. Returns the scene version the next pictures show.")
       .def("set_settings", &PySession::set_settings, py::arg("settings"), py::arg("pixel_size") = 1,
            py::arg("start_resolution") = 64, py::arg("wave_seconds") = 0.2,
-           "New render settings; restarts. Returns the scene version the next pictures show.")
+           "New render settings, applied like set_camera. Returns the scene version the next pictures show.")
+      .def("set_camera", &PySession::set_camera, py::arg("desc"),
+           "A new view (a camera dict), applied at the session's next restart without waiting for the wave in "
+           "flight; ValueError for an invalid camera. Returns the scene version the next pictures show.")
       .def("picture", &PySession::picture, py::arg("newer_than") = 0,
            "The latest picture if its version is above newer_than, else None: a dict with 'pixels' (H, W, 4) "
            "float32, read-only, rows bottom-up, finite and within the half-float range; 'width', 'height', "
            "'divider', 'samples', 'target_samples', 'version', 'scene_version', 'seconds' (since the restart), "
            "'published_at' (time.monotonic() clock), 'complete'.")
+      .def("wait_picture", &PySession::wait_picture, py::arg("scene_version"), py::arg("seconds"),
+           "Waits (GIL released) up to `seconds` for a picture showing scene_version or later; the picture "
+           "dict, or None on timeout.")
       .def("status", &PySession::status,
            "{'state': 'idle'|'rendering'|'complete'|'failed'|'stopped', 'error', 'scene_version', 'restarts', "
            "'frames_built', 'waves', 'cancelled_waves'}");

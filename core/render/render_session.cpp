@@ -113,13 +113,25 @@ uint64_t RenderSession::end_edit(unsigned changes) {
   return scene_version_;
 }
 
+uint64_t RenderSession::request_restart_locked(unsigned changes) {
+  pending_changes_ |= changes;
+  restart_pending_ = true;
+  cancel_.store(true);
+  work_cv_.notify_all();
+  return ++scene_version_;
+}
+
 uint64_t RenderSession::set_settings(const SessionSettings& settings) {
-  begin_edit();
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    settings_ = settings;
-  }
-  return end_edit(kSessionSettingsChanged);
+  std::lock_guard<std::mutex> lock(mutex_);
+  settings_ = settings;
+  return request_restart_locked(kSessionSettingsChanged);
+}
+
+uint64_t RenderSession::set_camera(const CameraDesc& camera) {
+  const Camera validated(camera);  // throws InputError here, not on the session thread
+  std::lock_guard<std::mutex> lock(mutex_);
+  pending_camera_ = camera;
+  return request_restart_locked(kSessionViewChanged);
 }
 
 bool RenderSession::picture(uint64_t newer_than, SessionPicture& out) const {
@@ -127,6 +139,15 @@ bool RenderSession::picture(uint64_t newer_than, SessionPicture& out) const {
   if (!picture_.rgba || picture_.version <= newer_than) return false;
   out = picture_;
   return true;
+}
+
+bool RenderSession::wait_picture(uint64_t scene_version, double seconds, SessionPicture& out) const {
+  std::unique_lock<std::mutex> lock(picture_mutex_);
+  const bool ready = picture_cv_.wait_for(lock, std::chrono::duration<double>(seconds), [&] {
+    return picture_.rgba && picture_.scene_version >= scene_version;
+  });
+  if (ready) out = picture_;
+  return ready;
 }
 
 SessionStatus RenderSession::status() const {
@@ -150,7 +171,8 @@ void RenderSession::run() {
     busy_ = true;
     cancel_.store(false);
     const bool restarting = restart_pending_;
-    Restart request{pending_changes_, settings_, scene_version_};
+    Restart request{pending_changes_, settings_, scene_version_, std::move(pending_camera_)};
+    pending_camera_.reset();
     restart_pending_ = false;
     pending_changes_ = 0;
     lock.unlock();
@@ -259,6 +281,8 @@ void RenderSession::restart(const Restart& request) {
     start_workers(threads, thread_nice_);
     thread_count_ = threads;
   }
+  // No edit runs now (pauses_ was 0 when this restart was taken): the scene is this thread's.
+  if (request.camera) scene_.set_camera(*request.camera);
   if (!scene_.camera_desc()) throw InputError("the scene has no camera");
   film_.reset();
   // A view change alone keeps the frame: the BVH, shading and spectral tables do not depend on it.

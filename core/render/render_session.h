@@ -28,6 +28,7 @@
 #include <cstdint>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 
@@ -94,10 +95,18 @@ class RenderSession {
   // end_edit(). end_edit returns the scene version the next pictures will show.
   void begin_edit();
   uint64_t end_edit(unsigned changes);
-  uint64_t set_settings(const SessionSettings& settings);  // an edit of its own
+  // Without waiting for the wave in flight (it is cancelled; the session thread applies the
+  // change at its next restart), so a view that changes every redraw never blocks the caller
+  // on render threads that run at a lower priority. Both return the scene version the next
+  // pictures show; set_camera throws InputError for an invalid camera (and changes nothing).
+  uint64_t set_settings(const SessionSettings& settings);
+  uint64_t set_camera(const CameraDesc& camera);
 
   // Copies the latest picture into `out` when its version is above `newer_than`.
   bool picture(uint64_t newer_than, SessionPicture& out) const;
+  // Waits up to `seconds` for a picture showing `scene_version` (or later); false on timeout.
+  // The viewport waits briefly after an edit so that the redraw it is in shows the edit.
+  bool wait_picture(uint64_t scene_version, double seconds, SessionPicture& out) const;
   SessionStatus status() const;
 
  private:
@@ -105,8 +114,10 @@ class RenderSession {
     unsigned changes = 0;
     SessionSettings settings;
     uint64_t scene_version = 0;
+    std::optional<CameraDesc> camera;  // a new view to apply to the scene
   };
   void run();
+  uint64_t request_restart_locked(unsigned changes);  // cancels the wave in flight
   void restart(const Restart& request);
   void render_wave();
   void new_level_film();
@@ -125,6 +136,7 @@ class RenderSession {
   mutable std::mutex mutex_;
   std::condition_variable work_cv_, idle_cv_;
   SessionSettings settings_;
+  std::optional<CameraDesc> pending_camera_;
   unsigned pending_changes_ = 0;
   bool restart_pending_ = true;  // the first frame
   uint64_t scene_version_ = 0;
@@ -161,6 +173,7 @@ class RenderSession {
   std::exception_ptr wave_failure_;
 
   mutable std::mutex picture_mutex_;
+  mutable std::condition_variable picture_cv_;
   SessionPicture picture_;
 };
 

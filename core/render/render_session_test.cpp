@@ -146,6 +146,24 @@ TEST(RenderSession, AViewChangeKeepsTheFrameAndResizesThePicture) {
   EXPECT_EQ(session.status().restarts, 2u);
 }
 
+TEST(RenderSession, SetCameraNeverWaitsForTheWaveAndRefusesABadView) {
+  LitPlane plane(256, 256);
+  RenderSession session(plane.scene, session_settings(1 << 20));
+  session.start();
+  SessionPicture picture;
+  ASSERT_TRUE(wait_for([&] { return session.picture(0, picture); }));
+  CameraDesc bad = camera_looking_down(0, 10);
+  EXPECT_THROW(session.set_camera(bad), InputError);
+  uint64_t version = 0;
+  for (int i = 1; i <= 30; ++i) version = session.set_camera(camera_looking_down(100 + i, 50));  // an orbit's pace
+  ASSERT_TRUE(session.wait_picture(version, 60.0, picture));
+  EXPECT_GE(picture.width * picture.divider, 130);  // the last view's picture, maybe coarse
+  ASSERT_TRUE(wait_for([&] { return session.picture(picture.version, picture) && picture.divider == 1; }));
+  EXPECT_EQ(picture.width, 130);
+  EXPECT_EQ(picture.height, 50);
+  EXPECT_EQ(session.status().frames_built, 1u);
+}
+
 TEST(RenderSession, TheRenderBorderLeavesTheRestTransparentAtEveryLevel) {
   LitPlane plane(64, 64);
   SessionSettings settings = session_settings(2, 16);

@@ -264,14 +264,15 @@ def test_profile_report_lines_fall_into_categories():
 
 def _viewport_run(drawn, ready, pictures_per_s, rss_after):
     status = {"wave_threads": 2, "threads": 20, "rss": 100}
-    edit = {"drawn": drawn, "ready": ready, "divider": 16, "sync": 0.01,
+    edit = {"drawn": drawn, "ready": ready, "divider": 16, "sync": 0.01, "update": 0.005,
             "edits": {"meshes": 0, "materials": 1, "moved_instances": 1}}
     return {"region": [1280, 720], "pixel_size": 1, "viewport_samples": 32, "start_pixels": 64,
             "first_picture": [{"drawn": 0.5, "ready": 0.4, "divider": 16, "export": 0.05}] * 3,
             "move": [edit] * 3, "colour": [edit] * 3,
-            "orbit": [{"pictures_per_s": pictures_per_s, "views_per_s": pictures_per_s, "dividers": [16, 8]}],
+            "orbit": [{"pictures_per_s": pictures_per_s, "views_per_s": pictures_per_s, "dividers": [16, 8],
+                       "view_draw": 0.01}],
             "edits200": {"before": status, "after": dict(status, rss=rss_after), "stopped": dict(status, wave_threads=0)},
-            "idle_redraw_interval": 0.02, "quit_cleanly": True}
+            "idle_redraw_interval": 0.02, "idle_view_draw": 0.001, "quit_cleanly": True}
 
 
 def test_viewport_bench_summary_and_floor_verdicts():

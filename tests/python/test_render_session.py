@@ -272,3 +272,31 @@ def test_viewport_settings_are_the_final_renders_with_viewport_samples_and_borde
     assert {k: v for k, v in viewport.items() if k not in ("samples", "region")} == \
         {k: v for k, v in final.items() if k not in ("samples", "spectral_exr")}
     assert settings.viewport_pixel_size("AUTO", 2.0) == 2 and settings.viewport_pixel_size("4", 1.0) == 4
+
+
+def test_wait_picture_returns_the_first_picture_of_an_edit_or_times_out():
+    scene, material, *_ = lit_plane()
+    session = morpho_core.RenderSession(scene, {"samples": 1 << 20}, start_resolution=16)
+    session.start()
+    session.begin_edit()
+    assert session.wait_picture(1, 0.05) is None  # paused: nothing shows version 1 yet
+    scene.replace_material(material, diffuse([0.1, 0.9, 0.1]))
+    version = session.end_edit()
+    picture = session.wait_picture(version, 30.0)
+    assert picture is not None and picture["scene_version"] >= version
+    assert centre(picture)[1] == pytest.approx(0.9 * 2.0 / np.pi, abs=1e-4)
+    session.stop()
+
+
+def test_set_camera_is_a_view_change_that_keeps_the_frame():
+    scene, *_ = lit_plane()
+    session = morpho_core.RenderSession(scene, {"samples": 2}, start_resolution=16)
+    session.start()
+    next_picture(session, complete=True)
+    with pytest.raises(ValueError, match="resolution"):
+        session.set_camera(camera(10, 0))
+    version = session.set_camera(camera(32, 20))
+    picture = next_picture(session, 0, version, complete=True)
+    assert (picture["width"], picture["height"]) == (32, 20)
+    assert session.status()["frames_built"] == 1
+    session.stop()

@@ -33,6 +33,10 @@ from .scene_writer import CoreSceneWriter
 
 # How often the timer looks for new pictures (s): the latency it adds to a drawn edit.
 POLL_INTERVAL_S = 0.01
+# After an edit or a view change, a redraw waits this long at most for the coarse picture that
+# shows it (a few milliseconds of rendering), so that this redraw shows the edit instead of the
+# next one: with software OpenGL on a busy machine a redraw takes hundreds of milliseconds.
+FIRST_PICTURE_WAIT_S = 0.05
 # Events kept per session for benchmarks and tests (ViewportSession.trace).
 TRACE_LENGTH = 4096
 # The viewport's render threads run this much nicer than Blender (Linux nice): the UI thread,
@@ -98,6 +102,7 @@ class ViewportSession:
         self._view = None
         self._settings = None
         self.trace = collections.deque(maxlen=TRACE_LENGTH)
+        self.draw_seconds = collections.deque(maxlen=TRACE_LENGTH)  # each view_draw's own time
         self._last_picture = None
         _live.add(self)
 
@@ -155,11 +160,8 @@ class ViewportSession:
             self._record("start", scene_version=0)
         else:
             if self._view is None or not same(view.camera, self._view.camera):
-                self.session.begin_edit()
-                try:
-                    self.writer.scene.set_camera(view.camera)
-                finally:
-                    self.scene_version = self.session.end_edit(self.core.SESSION_VIEW_CHANGED)
+                # Never waits for the render threads: this runs at every redraw of an orbit.
+                self.scene_version = self.session.set_camera(view.camera)
                 self._record("view", scene_version=self.scene_version)
             if not same(settings, self._settings):
                 self.scene_version = self.session.set_settings(*settings)
@@ -167,6 +169,7 @@ class ViewportSession:
         self._view, self._settings = view, settings
 
     def draw(self, engine, context, depsgraph):
+        start = time.monotonic()
         region = context.region
         if region.width < 1 or region.height < 1:
             return
@@ -180,13 +183,21 @@ class ViewportSession:
         if self.session is not None:
             self._draw_picture(engine, depsgraph.scene, region)
         engine.update_stats("", self.status_text())
+        self.draw_seconds.append(time.monotonic() - start)
 
     def _draw_picture(self, engine, scene, region):
         from .viewport_draw import PictureTexture
 
         if self.texture is None:
             self.texture = PictureTexture()
-        picture = self.session.picture(self.texture.version)
+        picture = None
+        behind = self._last_picture is None or self._last_picture["scene_version"] < self.scene_version
+        if behind and self.session.status()["state"] == "rendering":
+            picture = self.session.wait_picture(self.scene_version, FIRST_PICTURE_WAIT_S)
+            if picture is not None and picture["version"] <= self.texture.version:
+                picture = None
+        if picture is None:
+            picture = self.session.picture(self.texture.version)
         if picture is not None:
             self.texture.upload(picture)
             self._last_picture = {key: value for key, value in picture.items() if key != "pixels"}
