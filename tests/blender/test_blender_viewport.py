@@ -119,7 +119,10 @@ def test_leaving_rendered_switching_engine_and_loading_a_file_stop_the_render_th
     for status in stops:
         assert status["wave_threads"] == 0 and status["sessions"] == 0
     assert len({status["threads"] for status in stops}) == 1  # no thread left behind, each time
-    assert case(viewport, "engine_switch_back")["status"][-1]["sessions"] == 1
+    back = case(viewport, "engine_switch_back")
+    assert back["status"][-1]["sessions"] == 1
+    cube = back["viewport"]["cube_top"]  # the edit made as the engine started shows
+    assert cube[2] > cube[0] + 0.2
     loaded = case(viewport, "load_file_rendered")
     assert "Second" in loaded["objects"] and loaded["status"][-1]["sessions"] == 1
 

@@ -248,8 +248,9 @@ def cases():
     yield stopped
     record("engine_switch_away")
     bpy.context.scene.render.engine = "MORPHO"
+    red_colour((0.1, 0.15, 0.9))  # an edit in the same pass as the engine starts (before any picture)
     yield complete_after(0)
-    record("engine_switch_back")
+    record("engine_switch_back", viewport=viewport_colours("engine_switch_back", probe_points(["cube_top"]))[0])
 
     # Material previews render with Morpho (films visible) in Blender's preview job.
     film = bpy.data.objects["Film"]
