@@ -108,6 +108,14 @@ def test_rapid_edits_move_instances_without_mesh_exports_or_memory_growth(viewpo
     assert after <= before * 1.05
 
 
+def test_light_world_and_geometry_edits_touch_only_themselves(viewport):
+    edits = case(viewport, "touched")["edits"]
+    changed = {name: {kind for kind, count in e.items() if count} for name, e in edits.items()}
+    assert changed["light"] == {"lights"}
+    assert changed["world"] == {"world"}
+    assert changed["geometry"] == {"meshes"} and edits["geometry"]["meshes"] == 1  # the cube's mesh alone
+
+
 def test_a_deleted_object_disappears(viewport):
     result = case(viewport, "deleted")
     assert result["removed"] >= 1

@@ -224,6 +224,23 @@ def cases():
            mesh_exports=sum(e["edits"]["meshes"] for e in syncs),
            moves=sum(e["edits"]["moved_instances"] for e in syncs), rss=[rss_before, process_status()[2]])
 
+    # A light, the world and one mesh's geometry: each edit touches only itself.
+    def synced(mark):
+        return lambda: any(e["event"] == "sync" for e in trace()[mark:])
+
+    touched = {}
+    for name, change in (
+            ("light", lambda: setattr(bpy.data.lights["Sun"], "energy", 3.5)),
+            ("world", lambda: bpy.data.worlds[0].node_tree.nodes["Background"].inputs["Strength"].__setattr__(
+                "default_value", 1.2)),
+            ("geometry", lambda: (bpy.data.objects["Cube"].data.vertices[0].co.__setattr__("z", -0.6),
+                                  bpy.data.objects["Cube"].data.update()))):
+        mark = len(trace())
+        change()
+        yield synced(mark)
+        touched[name] = next(e for e in trace()[mark:] if e["event"] == "sync")["edits"]
+    record("touched", edits=touched)
+
     # A deleted object, mid-render.
     mark = len(trace())
     red_colour((0.8, 0.08, 0.05))
