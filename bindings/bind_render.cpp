@@ -83,7 +83,10 @@ void bind_render(py::module_& m) {
            "'wavelengths_nm' (C,), plus 'stats' (dict) and 'cancelled' (bool). progress(done_tiles, total_tiles) and cancel() -> bool are "
            "called on this thread.")
       .def("benchmark_rays", &PyScene::benchmark, py::arg("threads") = 0, py::arg("repeats") = 5,
-           "Primary and shadow ray rates of Morpho's own stages and of a bare Embree loop on the same rays.");
+           "Primary and shadow ray rates of Morpho's own stages and of a bare Embree loop on the same rays.")
+      .def("benchmark_path_rays", &PyScene::benchmark_path, py::arg("settings") = py::none(), py::arg("repeats") = 3,
+           "The render's rays per second (path integrator, shading included) and bare Embree's on the same "
+           "recorded rays (rtcIntersect1 / rtcOccluded1, same threads).");
 }
 
 }  // namespace morpho::bindings

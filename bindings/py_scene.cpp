@@ -225,6 +225,7 @@ if (session_) throw py::value_error("this scene is being rendered by a RenderSes
   stats["spectral_share"] = result.stats.rays.shading ? double(result.stats.rays.spectral_shading) / double(result.stats.rays.shading) : 0.0;
   stats["spectral"] = result.spectral_description;
   stats["mode"] = render_mode_name(settings.mode);
+  stats["integrator"] = integrator_kind_name(settings.integrator);
   out["stats"] = stats;
   out["cancelled"] = result.cancelled;
   return out;
@@ -245,6 +246,24 @@ py::dict PyScene::benchmark(int threads, int repeats) {
   out["bare_embree_primary_mrays_per_s"] = b.bare_embree_primary_mrays_per_s;
   out["bare_embree_primary8_mrays_per_s"] = b.bare_embree_primary8_mrays_per_s;
   out["bare_embree_shadow_mrays_per_s"] = b.bare_embree_shadow_mrays_per_s;
+  return out;
+}
+
+py::dict PyScene::benchmark_path(const py::object& settings_obj, int repeats) {
+  const RenderSettings settings = settings_from_dict(settings_obj);
+  PathRayBenchmark b;
+  {
+    py::gil_scoped_release release;
+    b = benchmark_path_rays(scene_, settings, repeats);
+  }
+  py::dict out;
+  out["rays"] = b.rays;
+  out["bounce_rays"] = b.bounce_rays;
+  out["shadow_rays"] = b.shadow_rays;
+  out["render_seconds"] = b.render_seconds;
+  out["bare_seconds"] = b.bare_seconds;
+  out["path_mrays_per_s"] = b.path_mrays_per_s;
+  out["bare_embree_mrays_per_s"] = b.bare_embree_mrays_per_s;
   return out;
 }
 

@@ -38,6 +38,7 @@ class PyScene {
 
   py::dict render(const py::object& settings, const py::object& progress, const py::object& cancel);
   py::dict benchmark(int threads, int repeats);
+  py::dict benchmark_path(const py::object& settings, int repeats);
 
   Scene& scene() { return scene_; }
   // The session rendering this scene (null: none). Every edit above pauses it for its duration.

@@ -376,6 +376,7 @@ void RenderSession::publish(bool complete) {
   next.published_at = std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
   next.complete = complete;
   picture_ = std::move(next);
+  picture_cv_.notify_all();  // wait_picture()
 }
 
 }  // namespace morpho

@@ -107,6 +107,60 @@ TEST(RenderSession, ConvergesToExactlyWhatRenderRenders) {
   EXPECT_NEAR(centre_red(picture), 0.5f * 2.0f / kPi, 1e-5f);
 }
 
+// A ground lit by an emissive quad and a sun (the path integrator samples both from one
+// power-proportional table whose sun and world entries depend on the scene's bounds).
+struct EmitterScene {
+  Quad ground{3.0f}, lamp{0.4f};
+  Scene scene;
+  uint32_t grey = 0, glow = 0, ground_instance = 0, lamp_instance = 0;
+  static Material emitter(float strength, float albedo) {
+    Material m = lambert(albedo);
+    if (strength > 0.0f) m.elements.push_back(EmissionElement{Tint{Rgb(strength)}});
+    return m;
+  }
+  EmitterScene(Transform lamp_at, float lamp_strength, Transform ground_at, float ground_emission) {
+    grey = scene.add_material(emitter(ground_emission, 0.5f));
+    glow = scene.add_material(emitter(lamp_strength, 0.0f));
+    ground_instance = scene.add_instance({scene.add_mesh("ground", ground.arrays()), ground_at, {int32_t(grey)}, 1});
+    lamp_instance = scene.add_instance({scene.add_mesh("lamp", lamp.arrays()), lamp_at, {int32_t(glow)}, 2});
+    LightDesc sun;
+    sun.type = LightType::Sun;
+    sun.energy = 1.0f;
+    scene.add_light(sun);
+    scene.set_world({Rgb(0.05f), 1.0f});
+    scene.set_camera(camera_looking_down(32, 32));
+  }
+};
+
+// Edits reach what the light sampler precomputes (emissive triangles in world space, their
+// powers, the bounds behind the sun's and the world's): after moving the emitter, changing its
+// strength, making the ground emit and moving the ground, the session's converged picture is
+// exactly a fresh scene's render.
+TEST(RenderSession, EditedEmittersLightAsAFreshScene) {
+  EmitterScene edited(translated(1.0f, 0.0f, 1.0f), 4.0f, Transform{}, 0.0f);
+  RenderSession session(edited.scene, session_settings(4));
+  session.start();
+  SessionPicture picture;
+  ASSERT_TRUE(wait_for([&] { return session.picture(0, picture) && picture.complete; }));
+  session.begin_edit();
+  edited.scene.set_instance_transform(edited.lamp_instance, translated(-1.0f, 0.5f, 2.0f));
+  edited.scene.replace_material(edited.glow, EmitterScene::emitter(9.0f, 0.0f));
+  edited.scene.replace_material(edited.grey, EmitterScene::emitter(0.2f, 0.5f));
+  edited.scene.set_instance_transform(edited.ground_instance, translated(0.0f, 0.0f, -1.5f));
+  const uint64_t version = session.end_edit(kSessionSceneChanged);
+  ASSERT_TRUE(wait_for([&] {
+    return session.picture(picture.version, picture) && picture.scene_version >= version && picture.complete;
+  }));
+  session.stop();
+
+  EmitterScene fresh(translated(-1.0f, 0.5f, 2.0f), 9.0f, translated(0.0f, 0.0f, -1.5f), 0.2f);
+  RenderSettings settings = session_settings(4).render;
+  settings.hybrid_passes = false;
+  const RenderResult reference = render(fresh.scene, settings);
+  ASSERT_EQ(picture.rgba->size(), reference.passes.combined.size());
+  for (size_t i = 0; i < picture.rgba->size(); ++i) ASSERT_EQ((*picture.rgba)[i], reference.passes.combined[i]) << i;
+}
+
 TEST(RenderSession, AMaterialEditShowsInTheNextPicture) {
   LitPlane plane;
   RenderSession session(plane.scene, session_settings(1 << 20));  // never completes
@@ -156,7 +210,11 @@ TEST(RenderSession, SetCameraNeverWaitsForTheWaveAndRefusesABadView) {
   EXPECT_THROW(session.set_camera(bad), InputError);
   uint64_t version = 0;
   for (int i = 1; i <= 30; ++i) version = session.set_camera(camera_looking_down(100 + i, 50));  // an orbit's pace
+  // wait_picture wakes at the publication (a coarse picture of this plane takes milliseconds),
+  // not at its timeout.
+  const auto waited_from = std::chrono::steady_clock::now();
   ASSERT_TRUE(session.wait_picture(version, 60.0, picture));
+  EXPECT_LT(std::chrono::steady_clock::now() - waited_from, 30s);
   EXPECT_GE(picture.width * picture.divider, 130);  // the last view's picture, maybe coarse
   ASSERT_TRUE(wait_for([&] { return session.picture(picture.version, picture) && picture.divider == 1; }));
   EXPECT_EQ(picture.width, 130);

@@ -42,7 +42,7 @@ void trace_tile(const Tile& tile, const Scene& scene, const Camera& camera, cons
   SpectralSample spectral(spectral_scene);
   for (int s = samples.first; s < samples.first + samples.count; ++s) {
     for (int y = tile.y0; y < tile.y1; ++y) {
-      if (cancel.load(std::memory_order_relaxed)) return;
+      if (cancel.load(std::memory_order_relaxed)) return;  // deep paths: a row at a time
       for (int x0 = tile.x0; x0 < tile.x1; x0 += 8) {
         const int x1 = std::min(x0 + 8, tile.x1);
         for (int k = 0; k < x1 - x0; ++k) {
@@ -87,6 +87,14 @@ RenderFrame::RenderFrame(Scene& scene, const RenderSettings& requested) : scene_
   if (requested.samples < 1) throw InputError("render: samples must be at least 1");
   if (requested.max_depth < 0) throw InputError("render: max depth must not be negative");
   if (requested.tile_size < 1) throw InputError("render: tile size must be at least 1");
+  const LightPathSettings& lp = requested.light_paths;
+  for (int bounces : {lp.max_bounces, lp.diffuse_bounces, lp.glossy_bounces, lp.transmission_bounces, lp.transparent_max_bounces,
+                      lp.min_light_bounces}) {
+    if (bounces < 0 || bounces > kMaxPathBounces) throw InputError("render: bounce limits must be within 0-1024");
+  }
+  if (!(lp.sample_clamp_direct >= 0.0f) || !(lp.sample_clamp_indirect >= 0.0f)) {
+    throw InputError("render: sample clamps must not be negative (0 turns them off)");
+  }
   scene.ensure_prepared();
   const auto setup_start = std::chrono::steady_clock::now();
   scene.prepare_shading(requested);

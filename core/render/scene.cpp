@@ -8,6 +8,7 @@
 
 #include "base/error.h"
 #include "color/colorimetry.h"
+#include "render/lights/lamp.h"
 #include "render/render_mode.h"
 
 namespace morpho {
@@ -327,6 +328,8 @@ void Scene::prepare_shading(const RenderSettings& settings) {
   effective_materials_.reserve(materials_.size());
   for (const auto& m : materials_) effective_materials_.push_back(material_for_mode(*m, settings, effective_spectra_));
   effective_default_ = material_for_mode(default_material_, settings, effective_spectra_);
+  for (size_t i = 0; i < effective_materials_.size(); ++i) effective_materials_[i].id = int(i);
+  effective_default_.id = int(effective_materials_.size());
   for (size_t i = 0; i < instance_descs_.size(); ++i) {
     PreparedInstance& inst = prepared_instances_[i];
     inst.slot_materials.clear();
@@ -336,6 +339,13 @@ void Scene::prepare_shading(const RenderSettings& settings) {
     if (inst.slot_materials.empty()) inst.slot_materials.push_back(&effective_default_);
   }
   shading_mode_ = settings.mode;
+}
+
+std::vector<const Material*> Scene::shading_materials() const {
+  std::vector<const Material*> out;
+  for (const Material& m : effective_materials_) out.push_back(&m);
+  out.push_back(&effective_default_);
+  return out;
 }
 
 void Scene::set_camera(const CameraDesc& desc) {
@@ -348,6 +358,27 @@ size_t Scene::num_triangles() const {
   size_t n = 0;
   for (const PreparedInstance& inst : prepared_instances_) n += inst.mesh ? inst.mesh->num_triangles() : 0;
   return n;
+}
+
+// World bounds from each usable instance's transformed vertices (the sun's and the world's
+// power estimates for light selection need the scene's size). Recomputed after every geometry
+// edit, so that a moved or replaced mesh changes the light sampler as a full rebuild would.
+void Scene::update_bounds() {
+  bool any = false;
+  Vec3 lo(1e30f), hi(-1e30f);
+  for (const PreparedInstance& inst : prepared_instances_) {
+    if (!inst.mesh) continue;
+    const MeshArrays& a = inst.mesh->arrays();
+    for (uint32_t i = 0; i < a.num_vertices; ++i) {
+      const Vec3 p = inst.world_from_object.point(inst.mesh->vertex(i));
+      if (!is_finite(p)) continue;
+      lo = min(lo, p);
+      hi = max(hi, p);
+      any = true;
+    }
+  }
+  bounds_min_ = any ? lo : Vec3(-1.0f);
+  bounds_max_ = any ? hi : Vec3(1.0f);
 }
 
 void Scene::prepare() {
@@ -371,6 +402,8 @@ void Scene::prepare() {
   std::vector<const TriangleMesh*> meshes;
   for (const auto& m : meshes_) meshes.push_back(m.get());
 
+  update_bounds();
+
   const auto start = std::chrono::steady_clock::now();
   embree_ = std::make_unique<EmbreeScene>(meshes, geometry);
   top_level_dirty_ = false;
@@ -385,6 +418,7 @@ void Scene::ensure_prepared() {
   if (!camera_) camera_ = std::make_unique<Camera>(*camera_desc_);
   if (top_level_dirty_) {
     embree_->commit();
+    update_bounds();
     top_level_dirty_ = false;
   }
 }
@@ -412,6 +446,12 @@ std::vector<std::string> Scene::warnings() const {
       out.push_back((name.empty() ? "instance " + std::to_string(i) : "object '" + name + "'") + " (mesh '" +
                     meshes_[instance_descs_[i].mesh]->name() + "') has a non-finite or zero-scale matrix and is skipped");
     }
+  }
+  for (size_t l = 0; l < lights_.size(); ++l) {
+    if (lamp_power(lights_[l], 1.0f) > 0.0f) continue;
+    const std::string& name = lights_[l].name();
+    out.push_back("light " + std::to_string(l) + (name.empty() ? "" : " ('" + name + "')") +
+                  " has zero area or power and is skipped");
   }
   bool emissive = false;
   for (const auto& m : materials_) emissive |= !m->emission_rgb.is_black() || m->emission_spectral.spectral();

@@ -118,7 +118,10 @@ def test_edits_pause_the_session_and_show_in_the_next_picture():
     scene.set_world({"color": [0.25, 0.25, 0.25], "strength": 1.0})
     version = session.end_edit()
     picture = next_picture(session, picture["version"], version)
-    assert centre(picture)[0] == pytest.approx(0.8 * 0.25, abs=1e-4)  # albedo x uniform world
+    # albedo x uniform world; the path tracer's few samples per pixel are noisy: the picture's
+    # mean, within 4 standard errors
+    red = picture["pixels"][..., 0]
+    assert red.mean() == pytest.approx(0.8 * 0.25, abs=4.0 * red.std() / np.sqrt(red.size) + 1e-4)
     session.stop()
     assert session.status()["state"] == "stopped"
 
@@ -263,7 +266,10 @@ def test_viewport_settings_are_the_final_renders_with_viewport_samples_and_borde
 
     morpho = SimpleNamespace(samples=64, preview_samples=8, max_depth=3, threads=0, seed=1, mode="hybrid",
                              representation="sampled", spectral_samples=16, fourier_terms=8, max_spikes=16,
-                             lambda_min_nm=380, lambda_max_nm=780, upsampling="jakob_hanika", spectral_exr="//s.exr")
+                             lambda_min_nm=380, lambda_max_nm=780, upsampling="jakob_hanika", spectral_exr="//s.exr",
+                             integrator="PATH", max_bounces=5, diffuse_bounces=2, glossy_bounces=3,
+                             transmission_bounces=7, transparent_max_bounces=4, sample_clamp_direct=2.0,
+                             sample_clamp_indirect=3.0)
     render = SimpleNamespace(threads=2, film_transparent=True)
     viewport = settings.viewport_render_settings(morpho, render, [1, 2, 3, 4])
     final = settings.render_settings(morpho, render)
@@ -271,6 +277,8 @@ def test_viewport_settings_are_the_final_renders_with_viewport_samples_and_borde
     assert viewport["region"] == [1, 2, 3, 4] and "spectral_exr" not in viewport
     assert {k: v for k, v in viewport.items() if k not in ("samples", "region")} == \
         {k: v for k, v in final.items() if k not in ("samples", "spectral_exr")}
+    # The viewport path-traces as F12 does, with the same light paths.
+    assert viewport["integrator"] == "path" and viewport["max_bounces"] == 5 and viewport["sample_clamp_indirect"] == 3.0
     assert settings.viewport_pixel_size("AUTO", 2.0) == 2 and settings.viewport_pixel_size("4", 1.0) == 4
 
 
