@@ -62,6 +62,9 @@ def light_desc(instance, obj, base_dir=None):
     tint, spectrum, warnings = lights.light_tint(light.name, graph, _morpho_settings(light), base_dir)
     desc = lights.light_desc(light, _matrix(instance.matrix_world), tint, spectrum)
     desc["name"] = obj.name
+    # Object > Visibility > Ray Visibility > Camera: off by default for a light in Blender 3.4,
+    # so Cycles does not show the lamp itself to the camera (only in reflections).
+    desc["visible_camera"] = bool(getattr(obj, "visible_camera", False))
     return desc, warnings
 
 
