@@ -23,6 +23,7 @@ sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
 
 import bench_harness as harness  # noqa: E402
 import viewport_core  # noqa: E402
+import viewport_stages  # noqa: E402
 from docs_block import replace_block  # noqa: E402
 
 ROOT = harness.ROOT
@@ -82,6 +83,8 @@ def summarise(runs):
         "orbit_view_draw": med([o["view_draw"] for o in orbits if o.get("view_draw")]),
         "quit_cleanly": all(r["quit_cleanly"] for r in runs),
         "samples": {"first": len(first), "move": len(moves), "colour": len(colours), "orbit": len(orbits)},
+        "stages": {kind: viewport_stages.medians([e["stages"] for e in entries if "stages" in e])
+                   for kind, entries in (("first", first), ("move", moves), ("colour", colours))},
     }
 
 
@@ -127,6 +130,12 @@ def docs_block(summary, scene, load_before, load_after, runs, core=None):
         ("Quit Blender while the viewport renders", "no crash, no hang", "clean exit" if s["quit_cleanly"] else "crash",
          "met" if s["quit_cleanly"] else "**not met**"),
     ]
+    stage_columns = [(heading, s["stages"][kind], total) for heading, kind, total in (
+        ("entering Rendered", "first", s["first_drawn"]), ("object move", "move", s["move_drawn"]),
+        ("colour edit", "colour", s["colour_drawn"])) if s["stages"].get(kind)]
+    if core is not None and core.get("stages"):
+        stage_columns += [(f"{heading}, core alone", core["stages"][kind], core[kind + "_median"])
+                          for heading, kind in (("start", "first"), ("move", "move"), ("colour", "colour"))]
     lines = [
         f"Fig. 1 ({scene.name}), 3D view {s['region'][0]}x{s['region'][1]} (maximised, overlays off), camera view; "
         f"viewport samples {s['viewport_samples']}, pixel size {s['pixel_size']}, start pixels {s['start_pixels']}. "
@@ -142,6 +151,13 @@ def docs_block(summary, scene, load_before, load_after, runs, core=None):
         f"forced: {ms(s['idle_redraw_interval'])}, of which Morpho's view_draw {ms(s['idle_view_draw'])} (during the "
         f"orbit: {ms(s['orbit_view_draw'])} per view_draw); the rest is Blender drawing with Mesa's llvmpipe (software "
         f"OpenGL under Xvfb) on the same two cores.",
+        *([] if not stage_columns else [
+            "",
+            "Where the time goes, from the action to the first drawn picture that shows it (bench/viewport_stages.py; "
+            "the viewport's trace and the core session's picture timings; core alone: from start() or the edit call "
+            "until the picture is ready, no Blender):",
+            "",
+            *viewport_stages.table(stage_columns)]),
         *([] if core is None else [
             "",
             f"The session alone on the same scene and view size, no Blender (bench/viewport_core.py, medians): first "

@@ -5,6 +5,8 @@ Measured, from ViewportSession.trace (time.monotonic() throughout):
 - first picture: from setting the view to Rendered until the first picture is drawn;
 - edit latency: from an object move or a material colour change until the first drawn picture
   that shows it, with the part until the core had published that picture ("ready");
+- both decomposed into stages (bench/viewport_stages.py: Blender's depsgraph, export, the core
+  scene edit, the session's frame (BVH, shading, spectral tables, light sampler), waves, drawing);
 - orbit: pictures drawn per second while the view turns 3 degrees every 33 ms;
 - 200 consecutive edits: resident memory and threads before and after;
 - Blender's own redraw interval in the same run (the viewport idle, redraws forced): what
@@ -26,6 +28,9 @@ from mathutils import Quaternion
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tests", "blender", "scripts"))
 from ui_driver import Runner, process_status, stopped, trace  # noqa: E402
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import viewport_stages  # noqa: E402
 
 ARGS = sys.argv[sys.argv.index("--") + 1:]
 OUT, WIDTH, HEIGHT, REPEATS = ARGS[0], int(ARGS[1]), int(ARGS[2]), int(ARGS[3])
@@ -97,7 +102,8 @@ def steps():
         first = next(e for e in trace() if e["event"] == "draw")
         sync = next(e for e in trace() if e["event"] == "sync")
         results["first_picture"].append({"drawn": first["t"] - t0, "ready": first["published_at"] - t0,
-                                         "divider": first["divider"], "export": sync["seconds"]})
+                                         "divider": first["divider"], "export": sync["seconds"],
+                                         "stages": viewport_stages.stages(t0, sync, first)})
         space.shading.type = "SOLID"
         yield stopped
         yield 0.5
@@ -120,7 +126,7 @@ def steps():
         drawn_s, ready_s, picture, sync = first_draw_showing(mark, t0)
         results[kind].append({"drawn": drawn_s, "ready": ready_s, "divider": picture["divider"],
                               "sync": sync["seconds"], "update": sync["t"] - sync["seconds"] - t0,
-                              "edits": sync["edits"]})
+                              "edits": sync["edits"], "stages": viewport_stages.stages(t0, sync, picture)})
 
     # Orbit in free navigation: 3 degrees every 33 ms for 4 s, REPEATS // 2 + 1 times.
     rv3d.view_perspective = "PERSP"

@@ -21,6 +21,7 @@ import numpy as np
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
 
 import scene_io  # noqa: E402
+import viewport_stages  # noqa: E402
 
 VIEWPORT_NICE = 10  # engine/viewport.py THREAD_NICE
 
@@ -49,7 +50,8 @@ def measure(core, npz, width=1280, height=720, repeats=5, samples=32, start_reso
     settings = dict(data.settings, samples=samples)
     settings.pop("spectral_exr", None)
     camera = dict(data.camera, resolution_x=width, resolution_y=height, resolution_percentage=100)
-    out = {"first": [], "move": [], "colour": [], "orbit_pictures_per_s": None}
+    out = {"first": [], "move": [], "colour": [], "orbit_pictures_per_s": None,
+           "stages": {"first": [], "move": [], "colour": []}}
 
     def new_session():
         writer = CoreSceneWriter(core)
@@ -62,8 +64,9 @@ def measure(core, npz, width=1280, height=720, repeats=5, samples=32, start_reso
         writer, session = new_session()
         start = time.monotonic()
         session.start()
-        _wait_picture(session)
+        picture = _wait_picture(session)
         out["first"].append(time.monotonic() - start)
+        out["stages"]["first"].append(viewport_stages.core_stages(start, picture))
         session.stop()
 
     writer, session = new_session()
@@ -83,8 +86,10 @@ def measure(core, npz, width=1280, height=720, repeats=5, samples=32, start_reso
             element = dict(leaf["elements"][0], color=[c * (1.5 if i % 4 == 1 else 1.0) for c in leaf["elements"][0]["color"]])
             writer.scene.replace_material(writer.material_ids["Leaf"], dict(leaf, elements=[element] + leaf["elements"][1:]))
         version = session.status()["scene_version"]
-        _wait_picture(session, picture["version"], version)
-        out["move" if i % 2 == 0 else "colour"].append(time.monotonic() - start)
+        shown = _wait_picture(session, picture["version"], version)
+        kind = "move" if i % 2 == 0 else "colour"
+        out[kind].append(time.monotonic() - start)
+        out["stages"][kind].append(viewport_stages.core_stages(start, shown))
 
     view = np.asarray(camera["matrix"], dtype=np.float64)
     start, pictures = time.monotonic(), 0
@@ -96,4 +101,5 @@ def measure(core, npz, width=1280, height=720, repeats=5, samples=32, start_reso
     out["orbit_pictures_per_s"] = pictures / (time.monotonic() - start)
     session.stop()
     out.update({key + "_median": statistics.median(out[key]) for key in ("first", "move", "colour")})
+    out["stages"] = {key: viewport_stages.medians(entries) for key, entries in out["stages"].items()}
     return out

@@ -103,6 +103,19 @@ class PySession {
     out["seconds"] = p.seconds;
     out["published_at"] = p.published_at;
     out["complete"] = p.complete;
+    const SessionTimings& t = p.timings;
+    py::dict timings;  // render_session.h, SessionTimings
+    timings["requested_at"] = t.requested_at;
+    timings["restart_at"] = t.restart_at;
+    timings["frame_built"] = t.frame_built;
+    timings["bvh_seconds"] = t.frame.bvh;
+    timings["shading_seconds"] = t.frame.shading;
+    timings["spectral_seconds"] = t.frame.spectral;
+    timings["integrator_seconds"] = t.frame.integrator;
+    timings["waves"] = t.waves;
+    timings["wave_seconds"] = t.wave_seconds;
+    timings["publish_seconds"] = t.publish_seconds;
+    out["timings"] = timings;
     return out;
   }
 
@@ -170,7 +183,10 @@ void bind_session(py::module_& m) {
            "The latest picture if its version is above newer_than, else None: a dict with 'pixels' (H, W, 4) "
            "float32, read-only, rows bottom-up, finite and within the half-float range; 'width', 'height', "
            "'divider', 'samples', 'target_samples', 'version', 'scene_version', 'seconds' (since the restart), "
-           "'published_at' (time.monotonic() clock), 'complete'.")
+           "'published_at' (time.monotonic() clock), 'complete', 'timings' (where the time since the change it "
+           "shows went: 'requested_at', 'restart_at' (time.monotonic()), 'frame_built', 'bvh_seconds', "
+           "'shading_seconds', 'spectral_seconds', 'integrator_seconds', 'waves', 'wave_seconds', "
+           "'publish_seconds').")
       .def("wait_picture", &PySession::wait_picture, py::arg("scene_version"), py::arg("seconds"),
            "Waits (GIL released) up to `seconds` for a picture showing scene_version or later; the picture "
            "dict, or None on timeout.")

@@ -37,6 +37,11 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
+// steady_clock now, in seconds (Python's time.monotonic() on Linux).
+double steady_seconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
 // Linux's nice is per thread (setpriority on the thread id). Only the wave threads take it:
 // they call no TBB, so no thread of TBB's shared pool is created by them and inherits it (or
 // their name), and they end with the session. Best effort.
@@ -77,6 +82,7 @@ void RenderSession::start() {
   std::lock_guard<std::mutex> lock(mutex_);
   if (started_) return;
   started_ = true;
+  requested_at_ = steady_seconds();
   status_.state = SessionState::Rendering;
   thread_ = std::thread([this] { run(); });
 }
@@ -107,6 +113,7 @@ uint64_t RenderSession::end_edit(unsigned changes) {
   if (changes) {
     pending_changes_ |= changes;
     restart_pending_ = true;
+    requested_at_ = steady_seconds();
     ++scene_version_;
   }
   if (pauses_ == 0) work_cv_.notify_all();
@@ -116,6 +123,7 @@ uint64_t RenderSession::end_edit(unsigned changes) {
 uint64_t RenderSession::request_restart_locked(unsigned changes) {
   pending_changes_ |= changes;
   restart_pending_ = true;
+  requested_at_ = steady_seconds();
   cancel_.store(true);
   work_cv_.notify_all();
   return ++scene_version_;
@@ -171,7 +179,7 @@ void RenderSession::run() {
     busy_ = true;
     cancel_.store(false);
     const bool restarting = restart_pending_;
-    Restart request{pending_changes_, settings_, scene_version_, std::move(pending_camera_)};
+    Restart request{pending_changes_, settings_, scene_version_, std::move(pending_camera_), requested_at_};
     pending_camera_.reset();
     restart_pending_ = false;
     pending_changes_ = 0;
@@ -274,6 +282,9 @@ void RenderSession::render_wave_tiles(SampleRange range) {
 
 void RenderSession::restart(const Restart& request) {
   current_ = request;
+  timings_ = SessionTimings{};
+  timings_.requested_at = request.requested_at;
+  timings_.restart_at = steady_seconds();
   const RenderSettings& settings = request.settings.render;
   const int threads = settings.threads > 0 ? settings.threads : std::max(1, int(std::thread::hardware_concurrency()));
   if (threads != thread_count_) {
@@ -290,8 +301,12 @@ void RenderSession::restart(const Restart& request) {
   if (rebuild) {
     frame_.reset();
     frame_ = std::make_unique<RenderFrame>(scene_, settings);
+    timings_.frame = frame_->timings();
+    timings_.frame_built = true;
   } else {
+    const auto commit_start = std::chrono::steady_clock::now();
     scene_.ensure_prepared();
+    timings_.frame.bvh = seconds_since(commit_start);
   }
   full_camera_ = *scene_.camera_desc();
   const Camera full(full_camera_);
@@ -337,12 +352,13 @@ void RenderSession::render_wave() {
     render_wave_tiles(range);
   }
   if (cancel_.load()) return;
+  const double wave_seconds = seconds_since(start);
   if (final_level) {
-    seconds_per_sample_ = seconds_since(start) / range.count;
+    seconds_per_sample_ = wave_seconds / range.count;
     samples_done_ += range.count;
   }
   const bool complete = final_level && samples_done_ >= target;
-  publish(complete);
+  publish(complete, wave_seconds);
   {
     std::lock_guard<std::mutex> lock(mutex_);
     ++status_.waves;
@@ -354,7 +370,8 @@ void RenderSession::render_wave() {
   }
 }
 
-void RenderSession::publish(bool complete) {
+void RenderSession::publish(bool complete, double wave_seconds) {
+  const auto start = std::chrono::steady_clock::now();
   const bool transparent = current_.settings.render.transparent;
   FilmPasses passes = film_->resolve(transparent, /*rows_bottom_up=*/true);
   auto rgba = std::make_shared<PixelBuffer>(std::move(passes.combined));
@@ -362,6 +379,9 @@ void RenderSession::publish(bool complete) {
   tbb::parallel_for(tbb::blocked_range<size_t>(0, v.size(), 1 << 16), [&](const tbb::blocked_range<size_t>& r) {
     for (size_t i = r.begin(); i < r.end(); ++i) v[i] = std::isfinite(v[i]) ? std::clamp(v[i], -kHalfMax, kHalfMax) : 0.0f;
   });
+  ++timings_.waves;
+  timings_.wave_seconds = wave_seconds;
+  timings_.publish_seconds = seconds_since(start);
   std::lock_guard<std::mutex> lock(picture_mutex_);
   SessionPicture next;
   next.rgba = std::move(rgba);
@@ -373,8 +393,9 @@ void RenderSession::publish(bool complete) {
   next.version = picture_.version + 1;
   next.scene_version = current_.scene_version;
   next.seconds = seconds_since(restart_time_);
-  next.published_at = std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+  next.published_at = steady_seconds();
   next.complete = complete;
+  next.timings = timings_;
   picture_ = std::move(next);
   picture_cv_.notify_all();  // wait_picture()
 }

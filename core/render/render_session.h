@@ -47,6 +47,21 @@ struct SessionSettings {
   int thread_nice = 0;        // raises the wave threads' nice value (Linux), e.g. 10 for the viewport
 };
 
+// Where the time to a picture went since the change it shows was asked for (steady_clock
+// seconds, as published_at): requested_at (start(), end_edit(), set_camera(), set_settings())
+// -> restart_at (the session thread takes the change once the wave in flight has stopped) ->
+// the frame (built for a scene or settings change; a view change only commits the BVH) -> the
+// waves of this restart, the last of which took wave_seconds -> publish_seconds (film to
+// picture) -> published_at.
+struct SessionTimings {
+  double requested_at = 0.0, restart_at = 0.0;
+  bool frame_built = false;
+  FrameTimings frame;
+  int waves = 0;               // published in this restart, this one included
+  double wave_seconds = 0.0;   // this picture's wave
+  double publish_seconds = 0.0;
+};
+
 struct SessionPicture {
   std::shared_ptr<const PixelBuffer> rgba;  // width * height * 4 floats, rows bottom-up (Blender's order)
   int width = 0, height = 0;
@@ -58,6 +73,7 @@ struct SessionPicture {
   double seconds = 0.0;        // from the restart it belongs to until it was published
   double published_at = 0.0;   // steady_clock time in seconds (on Linux: Python's time.monotonic())
   bool complete = false;       // all samples at the final resolution
+  SessionTimings timings;
 };
 
 enum class SessionState { Idle, Rendering, Complete, Failed, Stopped };
@@ -115,13 +131,14 @@ class RenderSession {
     SessionSettings settings;
     uint64_t scene_version = 0;
     std::optional<CameraDesc> camera;  // a new view to apply to the scene
+    double requested_at = 0.0;         // the latest change it takes
   };
   void run();
   uint64_t request_restart_locked(unsigned changes);  // cancels the wave in flight
   void restart(const Restart& request);
   void render_wave();
   void new_level_film();
-  void publish(bool complete);
+  void publish(bool complete, double wave_seconds);
   // The wave threads (settings.render.threads of them) render the tiles of each wave.
   void start_workers(int count, int nice);
   void stop_workers();
@@ -139,6 +156,7 @@ class RenderSession {
   std::optional<CameraDesc> pending_camera_;
   unsigned pending_changes_ = 0;
   bool restart_pending_ = true;  // the first frame
+  double requested_at_ = 0.0;    // steady seconds of the latest change asked for
   uint64_t scene_version_ = 0;
   int pauses_ = 0;
   bool busy_ = false;  // the thread is in a restart or a wave
@@ -157,6 +175,7 @@ class RenderSession {
   std::vector<Tile> level_tiles_;
   int divider_ = 1, final_divider_ = 1;
   int samples_done_ = 0;
+  SessionTimings timings_;  // of the restart in progress
   double seconds_per_sample_ = 0.0;  // at the final resolution, measured by the last wave
   std::chrono::steady_clock::time_point restart_time_;
 

@@ -161,6 +161,44 @@ TEST(RenderSession, EditedEmittersLightAsAFreshScene) {
   for (size_t i = 0; i < picture.rgba->size(); ++i) ASSERT_EQ((*picture.rgba)[i], reference.passes.combined[i]) << i;
 }
 
+double steady_now() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+// The timings decompose the time from the change asked for to the picture: they are ordered,
+// their parts fit in the whole, and a view change builds no frame.
+TEST(RenderSession, PictureTimingsDecomposeTheLatencyOfTheChangeTheyShow) {
+  LitPlane plane(64, 64);
+  const double before_start = steady_now();
+  RenderSession session(plane.scene, session_settings(1 << 20));
+  session.start();
+  SessionPicture picture;
+  ASSERT_TRUE(wait_for([&] { return session.picture(0, picture); }));
+  auto check = [&](const SessionPicture& p, double asked_after) {
+    const SessionTimings& t = p.timings;
+    EXPECT_GE(t.requested_at, asked_after);
+    EXPECT_LE(t.requested_at, t.restart_at);
+    EXPECT_LE(t.restart_at, p.published_at);
+    EXPECT_GE(t.waves, 1);
+    EXPECT_GT(t.wave_seconds, 0.0);
+    const double parts = t.frame.bvh + t.frame.shading + t.frame.spectral + t.frame.integrator + t.wave_seconds +
+                         t.publish_seconds;
+    EXPECT_LE(parts, p.published_at - t.restart_at + 1e-6);
+    EXPECT_NEAR(p.seconds, p.published_at - t.restart_at, 1e-3);
+  };
+  check(picture, before_start);
+  EXPECT_TRUE(picture.timings.frame_built);
+  EXPECT_EQ(picture.timings.waves, 1);  // the first picture is the first wave
+  EXPECT_GT(picture.timings.frame.bvh, 0.0);  // the first BVH build
+
+  const double before_view = steady_now();
+  const uint64_t version = session.set_camera(camera_looking_down(40, 30));
+  ASSERT_TRUE(session.wait_picture(version, 60.0, picture));
+  check(picture, before_view);
+  EXPECT_FALSE(picture.timings.frame_built);
+  EXPECT_EQ(picture.timings.frame.integrator, 0.0);
+}
+
 TEST(RenderSession, AMaterialEditShowsInTheNextPicture) {
   LitPlane plane;
   RenderSession session(plane.scene, session_settings(1 << 20));  // never completes

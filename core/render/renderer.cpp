@@ -95,8 +95,15 @@ RenderFrame::RenderFrame(Scene& scene, const RenderSettings& requested) : scene_
   if (!(lp.sample_clamp_direct >= 0.0f) || !(lp.sample_clamp_indirect >= 0.0f)) {
     throw InputError("render: sample clamps must not be negative (0 turns them off)");
   }
+  using Clock = std::chrono::steady_clock;
+  auto lap = [start = Clock::now()]() mutable {
+    const Clock::time_point now = Clock::now();
+    const double seconds = std::chrono::duration<double>(now - start).count();
+    start = now;
+    return seconds;
+  };
   scene.ensure_prepared();
-  const auto setup_start = std::chrono::steady_clock::now();
+  timings_.bvh = lap();
   scene.prepare_shading(requested);
 
   // "auto" becomes the cheapest representation that meets its tolerance on this scene.
@@ -109,12 +116,14 @@ RenderFrame::RenderFrame(Scene& scene, const RenderSettings& requested) : scene_
       settings_.spectral.representation = SpectralRepresentation::Sampled;  // RGB-mode film reductions
     }
   }
+  timings_.shading = lap();
   // Spectral tables are built when the render does spectral work or reduces films to RGB.
   if (render_needs_spectral_basis(scene, settings_) || !scene.films().empty()) {
     spectral_scene_ = std::make_unique<SpectralScene>(scene, settings_);
   }
+  timings_.spectral = lap();
   integrator_ = std::make_unique<Integrator>(scene, settings_, spectral_scene_.get());
-  setup_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - setup_start).count();
+  timings_.integrator = lap();
 }
 
 RenderFrame::~RenderFrame() = default;

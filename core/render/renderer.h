@@ -53,6 +53,14 @@ std::vector<Tile> make_tiles(int width, int height, const RenderSettings& settin
 // What a render prepares once for a state of the scene and its settings: the BVH (built or
 // brought up to date after edits), the shading of the render mode, "auto" resolved, the
 // spectral tables and the integrator. Films of any size are rendered with it.
+// Where a frame's preparation went (seconds), for the viewport's latency decomposition.
+struct FrameTimings {
+  double bvh = 0.0;         // Scene::ensure_prepared: a full build, or the commit of edits since
+  double shading = 0.0;     // materials rewritten for the mode, "auto" resolved
+  double spectral = 0.0;    // SpectralScene: basis, upsampled spectra, film tables
+  double integrator = 0.0;  // the integrator: the path tracer's light sampler (SceneLights)
+};
+
 class RenderFrame {
  public:
   RenderFrame(Scene& scene, const RenderSettings& requested);  // throws InputError
@@ -63,7 +71,8 @@ class RenderFrame {
   const SpectralBasis* basis() const;  // null without spectral work
   const Integrator& integrator() const { return *integrator_; }
   std::string spectral_description() const;
-  double setup_seconds() const { return setup_seconds_; }
+  double setup_seconds() const { return timings_.shading + timings_.spectral + timings_.integrator; }
+  const FrameTimings& timings() const { return timings_; }
 
  private:
   Scene& scene_;
@@ -71,7 +80,7 @@ class RenderFrame {
   std::string auto_reason_;
   std::unique_ptr<SpectralScene> spectral_scene_;
   std::unique_ptr<Integrator> integrator_;
-  double setup_seconds_ = 0.0;
+  FrameTimings timings_;
 };
 
 // Camera samples [first, first + count) of `total` per pixel (the stratification's count).

@@ -297,8 +297,11 @@ def test_profile_report_lines_fall_into_categories():
 
 def _viewport_run(drawn, ready, pictures_per_s, rss_after):
     status = {"wave_threads": 2, "threads": 20, "rss": 100}
+    import viewport_stages
+
     edit = {"drawn": drawn, "ready": ready, "divider": 16, "sync": 0.01, "update": 0.005,
-            "edits": {"meshes": 0, "materials": 1, "moved_instances": 1}}
+            "edits": {"meshes": 0, "materials": 1, "moved_instances": 1},
+            "stages": viewport_stages.stages(0.0, *_viewport_events(0.0))}
     return {"region": [1280, 720], "pixel_size": 1, "viewport_samples": 32, "start_pixels": 64,
             "first_picture": [{"drawn": 0.5, "ready": 0.4, "divider": 16, "export": 0.05}] * 3,
             "move": [edit] * 3, "colour": [edit] * 3,
@@ -308,6 +311,33 @@ def _viewport_run(drawn, ready, pictures_per_s, rss_after):
             "idle_redraw_interval": 0.02, "idle_view_draw": 0.001, "quit_cleanly": True}
 
 
+def _viewport_events(t0):
+    sync = {"event": "sync", "t": t0 + 0.050, "seconds": 0.030, "export_seconds": 0.010, "pause_seconds": 0.015,
+            "apply_seconds": 0.005}
+    timings = {"requested_at": t0 + 0.051, "restart_at": t0 + 0.055, "frame_built": True, "bvh_seconds": 0.002,
+               "shading_seconds": 0.001, "spectral_seconds": 0.003, "integrator_seconds": 0.004, "waves": 2,
+               "wave_seconds": 0.020, "publish_seconds": 0.001}
+    draw = {"event": "draw", "t": t0 + 0.200, "published_at": t0 + 0.100, "timings": timings}
+    return sync, draw
+
+
+def test_viewport_stages_add_up_to_the_drawn_latency():
+    import viewport_stages
+
+    sync, draw = _viewport_events(10.0)
+    stages = viewport_stages.stages(10.0, sync, draw)
+    assert list(stages) == list(viewport_stages.KEYS)
+    assert sum(stages.values()) == pytest.approx(0.200)
+    assert stages["until_view_update"] == pytest.approx(0.020) and stages["pause"] == pytest.approx(0.015)
+    assert stages["queue"] == pytest.approx(0.004) and stages["until_drawn"] == pytest.approx(0.100)
+    assert stages["earlier_waves"] == pytest.approx(0.045 - 0.010 - 0.021)
+    core = viewport_stages.core_stages(10.04, {"published_at": 10.1, "timings": draw["timings"]})
+    assert sum(core.values()) == pytest.approx(0.06)
+    lines = viewport_stages.table([("move", stages, 0.2), ("core", core, 0.06)])
+    assert lines[-1] == "| **total** (median of the totals) | **200** | **60** |"
+    assert not any("Blender: the action" in line and "| 0 | 0 |" in line for line in lines)
+
+
 def test_viewport_bench_summary_and_floor_verdicts():
     import bench_viewport
 
@@ -315,6 +345,7 @@ def test_viewport_bench_summary_and_floor_verdicts():
     assert good["move_drawn"] == pytest.approx(0.08) and good["rss_growth"] == pytest.approx(0.04)
     block = bench_viewport.docs_block(good, pathlib.Path("fig1.blend"), 1.0, 1.0, 1)
     assert "not met" not in block and "1280x720" in block
+    assert "| frame: integrator and light sampler (SceneLights) | 4 | 4 |" in block  # move and colour columns
     slow = bench_viewport.summarise([_viewport_run(0.3, 0.2, 4.0, 110)])
     block = bench_viewport.docs_block(slow, pathlib.Path("fig1.blend"), 1.0, 1.0, 1)
     assert block.count("**not met**") == 4  # move, colour, orbit, memory

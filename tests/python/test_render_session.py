@@ -82,6 +82,9 @@ def test_a_complete_picture_is_the_final_render():
     session.stop()
     assert picture["samples"] == 5 and picture["divider"] == 1
     assert not picture["pixels"].flags.writeable
+    timings = picture["timings"]  # the latency decomposition bench/viewport_stages.py reads
+    assert timings["requested_at"] <= timings["restart_at"] <= picture["published_at"]
+    assert timings["frame_built"] and timings["waves"] >= 4 and timings["wave_seconds"] > 0.0
     reference = scene.render(dict(settings, rows_bottom_up=True))["combined"]
     assert np.array_equal(picture["pixels"], reference)
     assert centre(picture)[0] == pytest.approx(0.5 * 2.0 / np.pi, abs=1e-5)

@@ -124,16 +124,22 @@ class ViewportSession:
             self._warn(text)
         if not edits:
             return
+        exported = paused = time.monotonic()
         if self.session is None:
             self.writer.apply(edits)
         else:
-            self.session.begin_edit()
+            self.session.begin_edit()  # waits for the wave in flight to stop
+            paused = time.monotonic()
             try:
                 self.writer.apply(edits)
             finally:
                 self.scene_version = self.session.end_edit(self.core.SESSION_SCENE_CHANGED)
-        self._record("sync", scene_version=self.scene_version, edits=edits.summary(),
-                     seconds=time.monotonic() - start, first=first)
+        end = time.monotonic()
+        # export: Blender data -> plain data; pause: the wave in flight stopping; apply: the core
+        # scene's edits (a first sync builds the whole core scene).
+        self._record("sync", scene_version=self.scene_version, edits=edits.summary(), seconds=end - start,
+                     first=first, export_seconds=exported - start, pause_seconds=paused - exported,
+                     apply_seconds=end - paused)
 
     # view_draw
     def _viewport_settings(self, scene, view):
@@ -204,7 +210,8 @@ class ViewportSession:
             self._record("draw", version=picture["version"], scene_version=picture["scene_version"],
                          divider=picture["divider"], samples=picture["samples"], complete=picture["complete"],
                          upload_seconds=self.texture.upload_seconds, width=picture["width"],
-                         height=picture["height"], published_at=picture["published_at"])
+                         height=picture["height"], published_at=picture["published_at"],
+                         seconds=picture["seconds"], timings=picture["timings"])
         self.texture.draw(engine, scene, region.width, region.height)
 
     def has_new_picture(self):
