@@ -8,7 +8,8 @@ pass/fail). Runs the real Blender UI under xvfb-run with the 3D view maximised t
 - 200 consecutive edits: resident memory grows <= 5 %, no render threads left after leaving
   Rendered; quitting Blender while the viewport renders exits cleanly.
 
-    /usr/bin/python3 bench/bench_viewport.py [--runs 1] [--repeats 5] [--scene fig1] [--nice N] [--update-docs]
+    /usr/bin/python3 bench/bench_viewport.py [--runs 1] [--repeats 5] [--scene fig1] [--nice N] [--screenshots DIR]
+        [--update-docs]
 """
 import argparse
 import datetime
@@ -30,15 +31,18 @@ ROOT = harness.ROOT
 FLOORS = {"first_picture_s": 1.0, "edit_latency_s": 0.1, "orbit_pictures_per_s": 10.0, "rss_growth": 0.05}
 
 
-def run_once(scene, width, height, repeats, out, nice=None):
+def run_once(scene, width, height, repeats, out, nice=None, screenshots=None):
     xvfb = shutil.which("xvfb-run")
     if xvfb is None:
         raise RuntimeError("xvfb-run not found: scripts/install_deps.sh installs xvfb, xauth, libgl1-mesa-dri")
     command = [xvfb, "-a", "-s", "-screen 0 1600x1000x24", harness.BLENDER, "--factory-startup", "-p", "0", "0",
                str(width), str(height), "--addons", "morpho", scene, "--python", ROOT / "bench" / "blender_viewport.py",
                "--", out, width, height, repeats, *([] if nice is None else [nice])]
-    process = subprocess.run(list(map(str, command)), env=harness.blender_environment(), capture_output=True,
-                             text=True, timeout=3600)
+    env = harness.blender_environment()
+    if screenshots:
+        pathlib.Path(screenshots).mkdir(parents=True, exist_ok=True)
+        env["MORPHO_VIEWPORT_SHOTS"] = str(pathlib.Path(screenshots).resolve())
+    process = subprocess.run(list(map(str, command)), env=env, capture_output=True, text=True, timeout=3600)
     output = process.stdout + process.stderr
     if not pathlib.Path(out).exists():
         raise RuntimeError(f"the viewport benchmark wrote nothing (exit {process.returncode}):\n{output[-3000:]}")
@@ -74,6 +78,8 @@ def summarise(runs):
         "colour_materials": max(e["edits"]["materials"] for e in colours),
         "orbit_pictures_per_s": med([o["pictures_per_s"] for o in orbits]),
         "orbit_views_per_s": med([o["views_per_s"] for o in orbits]),
+        "solid_orbit_pictures_per_s": med([r["solid_orbit_pictures_per_s"] for r in runs
+                                           if r.get("solid_orbit_pictures_per_s")]),
         "orbit_dividers": sorted({d for o in orbits for d in o["dividers"]}),
         "rss_growth": max(growth),
         "threads_left": max(r["edits200"]["stopped"]["wave_threads"] for r in runs),
@@ -121,7 +127,8 @@ def docs_block(summary, scene, load_before, load_after, runs, core=None):
          verdict(s["colour_drawn"], FLOORS["edit_latency_s"])),
         ("Camera orbit, pictures drawn per second", f"≥ {FLOORS['orbit_pictures_per_s']:.0f}/s",
          f"{s['orbit_pictures_per_s']:.1f}/s (views drawn {s['orbit_views_per_s']:.1f}/s; dividers "
-         f"{', '.join(f'1/{d}' for d in s['orbit_dividers'])})",
+         f"{', '.join(f'1/{d}' for d in s['orbit_dividers'])}; the same orbit in Solid shading, Blender's Workbench: "
+         f"{s['solid_orbit_pictures_per_s']:.1f}/s)",
          verdict(s["orbit_pictures_per_s"], FLOORS["orbit_pictures_per_s"], at_most=False)),
         ("200 consecutive edits: resident memory", "≤ +5 %", f"{100 * s['rss_growth']:+.1f} %",
          verdict(s["rss_growth"], FLOORS["rss_growth"])),
@@ -180,6 +187,8 @@ def main():
     parser.add_argument("--height", type=int, default=720)
     parser.add_argument("--nice", type=int, default=None,
                         help="the viewport render threads' nice value instead of engine/viewport.py's THREAD_NICE")
+    parser.add_argument("--screenshots", default=None,
+                        help="a folder for screenshots of the 3D view (first picture, first edits, orbit, complete)")
     parser.add_argument("--update-docs", action="store_true")
     args = parser.parse_args()
     scene = harness.BUILD_DIR / "scenes" / f"{args.scene}.blend"
@@ -190,7 +199,7 @@ def main():
     with tempfile.TemporaryDirectory() as tmp:
         for run in range(args.runs):
             runs.append(run_once(scene, args.width, args.height, args.repeats, pathlib.Path(tmp) / f"run{run}.json",
-                                 args.nice))
+                                 args.nice, args.screenshots if run == 0 else None))
         core = core_alone(scene, args.width, args.height, args.repeats, tmp)
     load_after = harness.load_average()[0]
     summary = summarise(runs)

@@ -9,8 +9,9 @@ Measured, from ViewportSession.trace (time.monotonic() throughout):
   scene edit, the session's frame (BVH, shading, spectral tables, light sampler), waves, drawing);
 - orbit: pictures drawn per second while the view turns 3 degrees every 33 ms;
 - 200 consecutive edits: resident memory and threads before and after;
-- Blender's own redraw interval in the same run (the viewport idle, redraws forced): what
-  drawing costs this machine (software OpenGL) whatever the engine.
+- Blender's own redraw interval in the same run (the viewport idle, redraws forced), and the
+  same orbit in Solid shading (Workbench): what drawing costs this machine (software OpenGL)
+  whatever the engine.
 
 Usage: xvfb-run ... blender --factory-startup -p 0 0 W H --addons morpho fig1.blend \
            --python bench/blender_viewport.py -- <out.json> <width> <height> <repeats> [thread nice]
@@ -38,6 +39,7 @@ if len(ARGS) > 4:  # the render threads' nice value (engine/viewport.py THREAD_N
     from morpho.engine import viewport as _viewport
     _viewport.THREAD_NICE = int(ARGS[4])
 WAIT_S = 300.0
+SHOTS = os.environ.get("MORPHO_VIEWPORT_SHOTS")  # a folder: screenshots of the area, outside the timings
 results = {"error": None, "first_picture": [], "move": [], "colour": [], "orbit": [], "edits200": {}}
 
 
@@ -46,6 +48,14 @@ def view3d():
     area = max((a for a in window.screen.areas if a.type == "VIEW_3D"), key=lambda a: a.width * a.height)
     region = next(r for r in area.regions if r.type == "WINDOW")
     return window, area, region, area.spaces.active, area.spaces.active.region_3d
+
+
+def shot(name):
+    if not SHOTS:
+        return
+    window, area, region, _, _ = view3d()
+    with bpy.context.temp_override(window=window, area=area, region=region):
+        bpy.ops.screen.screenshot_area(filepath=os.path.join(SHOTS, f"{name}.png"))
 
 
 def drawn(after=0, full=False):
@@ -104,6 +114,8 @@ def steps():
         results["first_picture"].append({"drawn": first["t"] - t0, "ready": first["published_at"] - t0,
                                          "divider": first["divider"], "export": sync["seconds"],
                                          "stages": viewport_stages.stages(t0, sync, first)})
+        if len(results["first_picture"]) == 1:
+            shot("first_picture")
         space.shading.type = "SOLID"
         yield stopped
         yield 0.5
@@ -127,6 +139,8 @@ def steps():
         results[kind].append({"drawn": drawn_s, "ready": ready_s, "divider": picture["divider"],
                               "sync": sync["seconds"], "update": sync["t"] - sync["seconds"] - t0,
                               "edits": sync["edits"], "stages": viewport_stages.stages(t0, sync, picture)})
+        if i < 2:
+            shot(f"{kind}_first_drawn")
 
     # Orbit in free navigation: 3 degrees every 33 ms for 4 s, REPEATS // 2 + 1 times.
     rv3d.view_perspective = "PERSP"
@@ -148,6 +162,23 @@ def steps():
                                  "view_draw": statistics.median(own) if own else None,
                                  "pictures_per_s": len(draws) / seconds, "views_per_s": len(views) / seconds,
                                  "dividers": sorted({e["divider"] for e in draws})})
+        shot("orbit_end")
+
+    # The same orbit in Solid shading (Blender's Workbench, no Morpho): what this machine's
+    # drawing allows whatever the engine, in the same run.
+    space.shading.type = "SOLID"
+    yield stopped
+    stamps = []
+    handle = bpy.types.SpaceView3D.draw_handler_add(lambda: stamps.append(time.monotonic()), (), "WINDOW", "POST_PIXEL")
+    start = time.monotonic()
+    step = Quaternion((0.0, 0.0, 1.0), math.radians(3.0))
+    while time.monotonic() - start < 4.0:
+        rv3d.view_rotation = step @ rv3d.view_rotation
+        area.tag_redraw()
+        yield 0.033
+    bpy.types.SpaceView3D.draw_handler_remove(handle, "WINDOW")
+    results["solid_orbit_pictures_per_s"] = len(stamps) / (time.monotonic() - start)
+    space.shading.type = "RENDERED"
 
     # 200 consecutive edits, one per event-loop pass, after 20 to warm up.
     rv3d.view_perspective = "CAMERA"
@@ -175,6 +206,7 @@ def steps():
     space.shading.type = "RENDERED"
     bpy.context.scene.morpho.preview_samples = 1
     yield lambda: any(e["event"] == "draw" and e["complete"] for e in trace())
+    shot("complete")
     stamps = []
     handle = bpy.types.SpaceView3D.draw_handler_add(lambda: stamps.append(time.monotonic()), (), "WINDOW", "POST_PIXEL")
     start = time.monotonic()

@@ -308,7 +308,8 @@ def _viewport_run(drawn, ready, pictures_per_s, rss_after):
             "orbit": [{"pictures_per_s": pictures_per_s, "views_per_s": pictures_per_s, "dividers": [16, 8],
                        "view_draw": 0.01}],
             "edits200": {"before": status, "after": dict(status, rss=rss_after), "stopped": dict(status, wave_threads=0)},
-            "idle_redraw_interval": 0.02, "idle_view_draw": 0.001, "quit_cleanly": True}
+            "idle_redraw_interval": 0.02, "idle_view_draw": 0.001, "quit_cleanly": True,
+            "solid_orbit_pictures_per_s": 30.0}
 
 
 def _viewport_events(t0):
@@ -346,6 +347,7 @@ def test_viewport_bench_summary_and_floor_verdicts():
     block = bench_viewport.docs_block(good, pathlib.Path("fig1.blend"), 1.0, 1.0, 1)
     assert "not met" not in block and "1280x720" in block
     assert "| frame: integrator and light sampler (SceneLights) | 4 | 4 |" in block  # move and colour columns
+    assert "Workbench: 30.0/s" in block
     slow = bench_viewport.summarise([_viewport_run(0.3, 0.2, 4.0, 110)])
     block = bench_viewport.docs_block(slow, pathlib.Path("fig1.blend"), 1.0, 1.0, 1)
     assert block.count("**not met**") == 4  # move, colour, orbit, memory
