@@ -70,7 +70,7 @@ struct SessionPicture {
   int target_samples = 0;
   uint64_t version = 0;        // counts the pictures this session published
   uint64_t scene_version = 0;  // the edit generation it shows (end_edit's return value)
-  double seconds = 0.0;        // from the restart it belongs to until it was published
+  double seconds = 0.0;        // from its restart's frame being ready until it was published (timings: from the request)
   double published_at = 0.0;   // steady_clock time in seconds (on Linux: Python's time.monotonic())
   bool complete = false;       // all samples at the final resolution
   SessionTimings timings;

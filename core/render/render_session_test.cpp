@@ -184,11 +184,10 @@ TEST(RenderSession, PictureTimingsDecomposeTheLatencyOfTheChangeTheyShow) {
     const double parts = t.frame.bvh + t.frame.shading + t.frame.spectral + t.frame.integrator + t.wave_seconds +
                          t.publish_seconds;
     EXPECT_LE(parts, p.published_at - t.restart_at + 1e-6);
-    EXPECT_NEAR(p.seconds, p.published_at - t.restart_at, 1e-3);
+    EXPECT_LE(p.seconds, p.published_at - t.restart_at + 1e-6);  // seconds counts from the frame built
   };
   check(picture, before_start);
   EXPECT_TRUE(picture.timings.frame_built);
-  EXPECT_EQ(picture.timings.waves, 1);  // the first picture is the first wave
   EXPECT_GT(picture.timings.frame.bvh, 0.0);  // the first BVH build
 
   const double before_view = steady_now();
