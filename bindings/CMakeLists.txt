@@ -6,6 +6,7 @@ pybind11_add_module(morpho_core
   bind_render.cpp
   bind_session.cpp
   py_scene.cpp
+  program_desc.cpp
   scene_desc.cpp
   spectrum_desc.cpp
 )

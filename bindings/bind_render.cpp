@@ -5,6 +5,8 @@
 
 #include "bindings.h"
 #include "py_scene.h"
+#include "render/cryptomatte.h"
+#include "render/renderer.h"
 #include "spectrum_desc.h"
 
 namespace morpho::bindings {
@@ -26,28 +28,52 @@ void bind_render(py::module_& m) {
       "tabulated, csv, rgb, ...) at the wavelengths, exactly as the renderer builds it (1 nm "
       "resolution, linear interpolation, 0 outside 360-830 nm). Bad data raises ValueError.");
 
+  m.def("cryptomatte_hash", [](const std::string& name) { return murmur_hash3_32(name); }, py::arg("name"),
+        "MurmurHash3_x86_32 (seed 0) of a name: its Cryptomatte hash (the manifest's hex value).");
+  m.def("cryptomatte_id", [](const std::string& name) { return cryptomatte_id(name); }, py::arg("name"),
+        "The float a Cryptomatte channel stores for a name (the hash's bits, exponent kept finite).");
+  m.def("cryptomatte_metadata_prefix", [](const std::string& layer) { return cryptomatte_metadata_prefix(layer); },
+        py::arg("layer_name"), "'cryptomatte/<7 hex digits>/' for a layer such as 'ViewLayer.CryptoObject'.");
+  m.def(
+      "pass_catalogue",
+      [] {
+        py::list out;
+        const char* rules[] = {"centre_sample", "average", "mist", "cryptomatte"};
+        for (const PassInfo& info : pass_catalogue()) {
+          out.append(py::make_tuple(info.name, info.channel_ids, rules[int(info.rule)], info.light));
+        }
+        return out;
+      },
+      "The passes the core can write: (Blender name, channel ids, accumulation rule, is a light pass).");
+
   py::class_<PyScene>(m, "Scene",
                       "A scene built from plain data (numpy arrays and dicts); see docs/ARCHITECTURE.md. While a "
                       "RenderSession renders it, every edit pauses the session for its duration.")
       .def(py::init<>())
       .def("add_mesh", &PyScene::add_mesh, py::arg("name"), py::arg("vertices"), py::arg("triangles"),
            py::arg("corner_normals") = py::none(), py::arg("corner_uvs") = py::none(),
-           py::arg("material_indices") = py::none(),
-           "Adds a triangle mesh; the arrays are used in place and kept alive. Returns the mesh id.")
+           py::arg("material_indices") = py::none(), py::arg("attributes") = py::none(),
+           py::arg("texture_space") = py::none(),
+           "Adds a triangle mesh; the arrays are used in place and kept alive. Returns the mesh id. "
+           "attributes: {name: float32 (T*3, C)} per-corner UV maps, colours, tangents and other attributes "
+           "shader programs read; texture_space: [location, size] for Generated coordinates.")
       .def("replace_mesh", &PyScene::replace_mesh, py::arg("mesh"), py::arg("name"), py::arg("vertices"),
            py::arg("triangles"), py::arg("corner_normals") = py::none(), py::arg("corner_uvs") = py::none(),
-           py::arg("material_indices") = py::none(),
-           "Replaces a mesh's arrays; its instances stay. Rebuilds that mesh's BVH only.")
+           py::arg("material_indices") = py::none(), py::arg("attributes") = py::none(),
+           py::arg("texture_space") = py::none(),
+           "Replaces a mesh's arrays (the arguments of add_mesh); its instances stay. Rebuilds that mesh's BVH only.")
       .def("remove_mesh", &PyScene::remove_mesh, py::arg("mesh"),
            "Frees a mesh no instance uses any more; its id is reused by add_mesh.")
       .def("add_instance", &PyScene::add_instance, py::arg("mesh"), py::arg("matrix"),
            py::arg("materials") = std::vector<int32_t>{}, py::arg("object_id") = 0, py::arg("name") = "",
-           py::arg("terminator_offset") = 0.1f,
-           "Places a mesh with a 4x4 world-from-object matrix; materials maps slots to material ids. Returns the "
+           py::arg("terminator_offset") = 0.1f, py::arg("asset_name") = "",
+           "Places a mesh with a 4x4 world-from-object matrix; materials maps slots to material ids. name and "
+           "asset_name (the top-most parent's name; empty: name) give the Cryptomatte IDs. Returns the "
            "instance id.")
       .def("update_instance", &PyScene::update_instance, py::arg("instance"), py::arg("mesh"), py::arg("matrix"),
            py::arg("materials") = std::vector<int32_t>{}, py::arg("object_id") = 0, py::arg("name") = "",
-           py::arg("terminator_offset") = 0.1f, "Changes everything about an instance, keeping its id.")
+           py::arg("terminator_offset") = 0.1f, py::arg("asset_name") = "",
+           "Changes everything about an instance (the arguments of add_instance), keeping its id.")
       .def("set_instance_transform", &PyScene::set_instance_transform, py::arg("instance"), py::arg("matrix"),
            "Moves an instance: no mesh BVH is rebuilt, only the top level over the instances.")
       .def("remove_instance", &PyScene::remove_instance, py::arg("instance"),
@@ -80,8 +106,9 @@ void bind_render(py::module_& m) {
            py::arg("cancel") = py::none(),
            "Renders with the GIL released. Returns float32 passes, row 0 at the top: 'combined' (H, W, 4), "
            "'rgb_part' and 'spectral_part' (H, W, 3), 'spectral_mask' (H, W), 'spectrum' (H, W, C) at "
-           "'wavelengths_nm' (C,), plus 'stats' (dict) and 'cancelled' (bool). progress(done_tiles, total_tiles) and cancel() -> bool are "
-           "called on this thread.")
+           "'wavelengths_nm' (C,), 'passes' ({Blender pass name: (H, W, C)} for settings 'passes'), "
+           "'cryptomatte' ({type: manifest JSON}), 'warnings' (list), plus 'stats' (dict) and 'cancelled' (bool). "
+           "progress(done_tiles, total_tiles) and cancel() -> bool are called on this thread.")
       .def("benchmark_rays", &PyScene::benchmark, py::arg("threads") = 0, py::arg("repeats") = 5,
            "Primary and shadow ray rates of Morpho's own stages and of a bare Embree loop on the same rays.")
       .def("benchmark_path_rays", &PyScene::benchmark_path, py::arg("settings") = py::none(), py::arg("repeats") = 3,

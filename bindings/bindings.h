@@ -9,5 +9,6 @@ void bind_color(pybind11::module_& m);   // spectra, colorimetry, RGB <-> spectr
 void bind_optics(pybind11::module_& m);  // Fresnel, multilayer thin film
 void bind_render(pybind11::module_& m);   // scene building, editing and rendering
 void bind_session(pybind11::module_& m);  // the progressive render session (viewport)
+void bind_shading(pybind11::module_& m);  // shader programs: operation table, evaluation for tests
 
 }  // namespace morpho::bindings

@@ -17,4 +17,5 @@ PYBIND11_MODULE(morpho_core, m) {
   morpho::bindings::bind_optics(m);
   morpho::bindings::bind_render(m);
   morpho::bindings::bind_session(m);
+  morpho::bindings::bind_shading(m);
 }

@@ -5,10 +5,12 @@
 
 #include "base/error.h"
 #include "numpy_arrays.h"
+#include "render/cryptomatte.h"
 #include "render/ray_benchmark.h"
 #include "render/render_mode.h"
 #include "render/renderer.h"
 #include "scene_desc.h"
+#include "shading/image_table.h"
 
 namespace morpho::bindings {
 
@@ -31,6 +33,7 @@ void PyScene::attach(RenderSession* session) {
 
 MeshArrays PyScene::mesh_arrays(const py::object& vertices, const py::object& triangles, const py::object& corner_normals,
                                 const py::object& corner_uvs, const py::object& material_indices,
+                                const py::object& attributes, const py::object& texture_space,
                                 std::vector<py::object>& keep) {
   const py::array v = require_array<float>(vertices, "vertices", "float32", -1, 3);
   const py::array t = require_array<uint32_t>(triangles, "triangles", "uint32", -1, 3);
@@ -57,14 +60,39 @@ MeshArrays PyScene::mesh_arrays(const py::object& vertices, const py::object& tr
     a.material_indices = static_cast<const uint32_t*>(m.data());
     keep.push_back(m);
   }
+  if (!attributes.is_none()) {
+    if (!py::isinstance<py::dict>(attributes)) throw py::value_error("attributes: expected a dict of name -> float32 (T*3, C)");
+    for (const auto& [key, value] : py::reinterpret_borrow<py::dict>(attributes)) {
+      const std::string attribute = py::str(key).cast<std::string>();
+      const std::string what = "attribute '" + attribute + "'";
+      const py::array arr = require_array<float>(py::reinterpret_borrow<py::object>(value), what.c_str(), "float32", corners, -2);
+      a.attributes.push_back({attribute, int(arr.shape(1)), static_cast<const float*>(arr.data())});
+      keep.push_back(arr);
+    }
+  }
+  if (!texture_space.is_none()) {
+    // [location, size] of Blender's texture space -> Cycles' generated = co * scale - offset.
+    const py::array_t<float, py::array::c_style | py::array::forcecast> ts =
+        py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(texture_space);
+    if (!ts || ts.size() != 6) throw py::value_error("texture_space: expected [location (3), size (3)]");
+    const float* t = ts.data();
+    for (int i = 0; i < 3; ++i) {
+      const float scale = t[3 + i] != 0.0f ? 0.5f / t[3 + i] : 0.0f;
+      a.texture_space_scale[i] = scale;
+      a.texture_space_offset[i] = t[i] * scale - 0.5f;
+    }
+    a.has_texture_space = true;
+  }
   return a;
 }
 
 uint32_t PyScene::add_mesh(const std::string& name, const py::object& vertices, const py::object& triangles,
                            const py::object& corner_normals, const py::object& corner_uvs,
-                           const py::object& material_indices) {
+                           const py::object& material_indices, const py::object& attributes,
+                           const py::object& texture_space) {
   std::vector<py::object> keep;
-  const MeshArrays a = mesh_arrays(vertices, triangles, corner_normals, corner_uvs, material_indices, keep);
+  const MeshArrays a =
+      mesh_arrays(vertices, triangles, corner_normals, corner_uvs, material_indices, attributes, texture_space, keep);
   Edit edit(*this);
   const uint32_t id = scene_.add_mesh(name, a);  // validates the index range (InputError)
   if (mesh_arrays_.size() <= id) mesh_arrays_.resize(id + 1);
@@ -74,9 +102,11 @@ uint32_t PyScene::add_mesh(const std::string& name, const py::object& vertices, 
 
 void PyScene::replace_mesh(uint32_t mesh, const std::string& name, const py::object& vertices, const py::object& triangles,
                            const py::object& corner_normals, const py::object& corner_uvs,
-                           const py::object& material_indices) {
+                           const py::object& material_indices, const py::object& attributes,
+                           const py::object& texture_space) {
   std::vector<py::object> keep;
-  const MeshArrays a = mesh_arrays(vertices, triangles, corner_normals, corner_uvs, material_indices, keep);
+  const MeshArrays a =
+      mesh_arrays(vertices, triangles, corner_normals, corner_uvs, material_indices, attributes, texture_space, keep);
   Edit edit(*this);
   scene_.replace_mesh(mesh, name, a);
   mesh_arrays_[mesh].swap(keep);  // the old arrays are released here: nothing reads them any more
@@ -89,9 +119,11 @@ void PyScene::remove_mesh(uint32_t mesh) {
 }
 
 InstanceDesc PyScene::instance_desc(uint32_t mesh, const py::object& matrix, const std::vector<int32_t>& materials,
-                                    int32_t object_id, const std::string& name, float terminator_offset) {
+                                    int32_t object_id, const std::string& name, float terminator_offset,
+                                    const std::string& asset_name) {
   InstanceDesc d;
   d.name = name;
+  d.asset_name = asset_name;
   d.terminator_offset = terminator_offset;
   d.mesh = mesh;
   d.world_from_object = transform_from_object(matrix, "instance matrix");
@@ -101,16 +133,17 @@ InstanceDesc PyScene::instance_desc(uint32_t mesh, const py::object& matrix, con
 }
 
 uint32_t PyScene::add_instance(uint32_t mesh, const py::object& matrix, const std::vector<int32_t>& materials,
-                               int32_t object_id, const std::string& name, float terminator_offset) {
-  const InstanceDesc d = instance_desc(mesh, matrix, materials, object_id, name, terminator_offset);
+                               int32_t object_id, const std::string& name, float terminator_offset,
+                               const std::string& asset_name) {
+  const InstanceDesc d = instance_desc(mesh, matrix, materials, object_id, name, terminator_offset, asset_name);
   Edit edit(*this);
   return scene_.add_instance(d);
 }
 
 void PyScene::update_instance(uint32_t instance, uint32_t mesh, const py::object& matrix,
                               const std::vector<int32_t>& materials, int32_t object_id, const std::string& name,
-                              float terminator_offset) {
-  const InstanceDesc d = instance_desc(mesh, matrix, materials, object_id, name, terminator_offset);
+                              float terminator_offset, const std::string& asset_name) {
+  const InstanceDesc d = instance_desc(mesh, matrix, materials, object_id, name, terminator_offset, asset_name);
   Edit edit(*this);
   scene_.update_instance(instance, d);
 }
@@ -154,9 +187,8 @@ void PyScene::remove_light(uint32_t index) {
 }
 
 void PyScene::set_world(const py::object& desc) {
-  const WorldDesc world = world_from_dict(desc);
-  Edit edit(*this);
-  scene_.set_world(world);
+  Edit edit(*this);  // a world program's images enter the scene's image table as it is read
+  scene_.set_world(world_from_dict(desc, scene_));
 }
 
 void PyScene::set_camera(const py::object& desc) {
@@ -208,6 +240,15 @@ if (session_) throw py::value_error("this scene is being rendered by a RenderSes
   out["spectral_mask"] = passes ? py::object(array_from_vector(std::move(p.spectral_mask), {h, w})) : py::none();
   out["spectrum"] = !p.spectrum.empty() ? py::object(array_from_vector(std::move(p.spectrum), {h, w, channels})) : py::none();
   out["wavelengths_nm"] = array_from_vector(std::move(result.film_wavelengths_nm), {channels});
+  py::dict named;
+  for (NamedPass& pass : result.named_passes) {
+    named[py::str(pass.name)] = array_from_vector(std::move(pass.pixels), {h, w, pass.channels()});
+  }
+  out["passes"] = named;
+  py::dict manifests;
+  for (const CryptomatteManifest& m : result.cryptomatte) manifests[py::str(pass_info(m.kind).name)] = m.manifest;
+  out["cryptomatte"] = manifests;
+  out["warnings"] = result.warnings;
   py::dict stats;
   stats["bvh_seconds"] = result.stats.bvh_seconds;
   stats["render_seconds"] = result.stats.render_seconds;
@@ -225,7 +266,13 @@ if (session_) throw py::value_error("this scene is being rendered by a RenderSes
   stats["spectral_share"] = result.stats.rays.shading ? double(result.stats.rays.spectral_shading) / double(result.stats.rays.shading) : 0.0;
   stats["spectral"] = result.spectral_description;
   stats["mode"] = render_mode_name(settings.mode);
+  stats["texture_cache_bytes"] = scene_.image_table() ? scene_.image_table()->cache_memory_bytes() : int64_t(0);
   stats["integrator"] = integrator_kind_name(settings.integrator);
+  if (!settings.spectral_exr_path.empty()) {
+    stats["spectral_exr_error_before_correction"] = result.spectral_exr.max_relative_error_before;
+    stats["spectral_exr_rgb_correction"] = result.spectral_exr.max_rgb_correction;
+    stats["spectral_exr_spectral_correction"] = result.spectral_exr.max_spectral_correction;
+  }
   out["stats"] = stats;
   out["cancelled"] = result.cancelled;
   return out;

@@ -12,6 +12,7 @@ packages=(
   libgtest-dev libbenchmark-dev
   hyperfine
   xvfb xauth libgl1-mesa-dri
+  slurm-wlm munge
 )
 
 missing=()

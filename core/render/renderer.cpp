@@ -12,6 +12,7 @@
 
 #include "base/error.h"
 #include "render/film.h"
+#include "render/render_outputs.h"
 #include "render/spectral_auto.h"
 #include "render/spectral_exr.h"
 #include "render/spectral_sample.h"
@@ -34,12 +35,30 @@ std::vector<Tile> make_tiles(int width, int height, const RenderSettings& settin
 
 namespace {
 
+// The CentreSample passes' own ray per pixel, through its centre, as Cycles' first sample.
+void trace_pixel_centres(const Tile& tile, const Scene& scene, const Camera& camera, const PassTargets& passes,
+                         RayCounters& counters) {
+  PrimaryPacket packet;
+  for (int y = tile.y0; y < tile.y1; ++y) {
+    for (int x0 = tile.x0; x0 < tile.x1; x0 += 8) {
+      const int x1 = std::min(x0 + 8, tile.x1);
+      packet.generate(camera, x0, x1, y, nullptr);
+      scene.embree().intersect8(packet.rays, packet.active, packet.hits);
+      counters.primary += uint64_t(x1 - x0);
+      for (int k = 0; k < x1 - x0; ++k) passes.film->add_centre(x0 + k, y, passes.data->evaluate(packet.rays[k], packet.hits[k], true));
+    }
+  }
+}
+
 void trace_tile(const Tile& tile, const Scene& scene, const Camera& camera, const Integrator& integrator,
                 const RenderSettings& settings, const SpectralScene* spectral_scene, SampleRange samples, Film& film,
-                const std::atomic<bool>& cancel, RayCounters& counters, uint64_t& dropped) {
+                const PassTargets& passes, const std::atomic<bool>& cancel, RayCounters& counters, uint64_t& dropped) {
   SampleStream streams[8];
   PrimaryPacket packet;
   SpectralSample spectral(spectral_scene);
+  // The centre ray once per pixel: with the first range of samples.
+  if (passes.film && passes.film->needs_centre() && samples.first == 0) trace_pixel_centres(tile, scene, camera, passes, counters);
+  const bool sample_passes = passes.film && passes.film->needs_samples();
   for (int s = samples.first; s < samples.first + samples.count; ++s) {
     for (int y = tile.y0; y < tile.y1; ++y) {
       if (cancel.load(std::memory_order_relaxed)) return;  // deep paths: a row at a time
@@ -47,11 +66,11 @@ void trace_tile(const Tile& tile, const Scene& scene, const Camera& camera, cons
         const int x1 = std::min(x0 + 8, tile.x1);
         for (int k = 0; k < x1 - x0; ++k) {
           const uint64_t pixel = uint64_t(y) * uint64_t(camera.width()) + uint64_t(x0 + k);
-          streams[k].pixel_seed = mix_bits(pixel ^ (uint64_t(settings.seed) << 40));
+          streams[k].pixel_seed = pixel_seed(settings.seed, settings.frame, pixel);
           streams[k].sample_index = uint32_t(s);
           streams[k].sample_count = uint32_t(samples.total);
         }
-        packet.generate(camera, x0, x1, y, streams);
+        packet.generate(camera, x0, x1, y, streams, settings.filter_width);
         scene.embree().intersect8(packet.rays, packet.active, packet.hits);
         counters.primary += uint64_t(x1 - x0);
         for (int k = 0; k < x1 - x0; ++k) {
@@ -63,6 +82,11 @@ void trace_tile(const Tile& tile, const Scene& scene, const Camera& camera, cons
           } else {
             ++dropped;  // never let a NaN reach the image
             film.add_sample(x0 + k, y, Radiance{}, coverage, nullptr);
+          }
+          // Light passes (PassContributions) arrive with the path tracer; data passes read the hit.
+          if (sample_passes) {
+            passes.film->add_sample(x0 + k, y, passes.data->evaluate(packet.rays[k], packet.hits[k], false), nullptr,
+                                    spectral.wavelengths());
           }
         }
       }
@@ -138,23 +162,23 @@ std::string RenderFrame::spectral_description() const {
 }
 
 void render_tile(const RenderFrame& frame, const Camera& camera, Film& film, const Tile& tile, SampleRange samples,
-                 const std::atomic<bool>& cancel, RenderStats& stats) {
+                 const std::atomic<bool>& cancel, RenderStats& stats, const PassTargets& passes) {
   RayCounters counters;
   uint64_t dropped = 0;
   trace_tile(tile, frame.scene(), camera, frame.integrator(), frame.settings(), frame.spectral_scene(), samples, film,
-             cancel, counters, dropped);
+             passes, cancel, counters, dropped);
   stats.rays += counters;
   stats.dropped_samples += dropped;
 }
 
 void render_samples(const RenderFrame& frame, const Camera& camera, Film& film, const std::vector<Tile>& tiles,
                     SampleRange samples, const std::atomic<bool>& cancel, RenderStats& stats,
-                    std::atomic<int>* done_tiles) {
+                    std::atomic<int>* done_tiles, const PassTargets& passes) {
   std::mutex mutex;
   tbb::parallel_for(size_t(0), tiles.size(), [&](size_t i) {
     if (cancel.load(std::memory_order_relaxed)) return;  // checked per tile and per row inside it
     RenderStats tile_stats;
-    render_tile(frame, camera, film, tiles[i], samples, cancel, tile_stats);
+    render_tile(frame, camera, film, tiles[i], samples, cancel, tile_stats, passes);
     {
       std::lock_guard<std::mutex> lock(mutex);
       stats.rays += tile_stats.rays;
@@ -173,8 +197,20 @@ RenderResult render(Scene& scene, const RenderSettings& requested, const RenderC
   RenderResult result;
   result.width = camera.width();
   result.height = camera.height();
-  Film film(result.width, result.height, basis, settings.hybrid_passes,
-            settings.spectrum_output || !settings.spectral_exr_path.empty());
+  // The complete spectral EXR upsamples the RGB part alone, so it keeps the parts apart.
+  const bool spectral_exr = !settings.spectral_exr_path.empty();
+  const bool complete_exr = spectral_exr && settings.spectral_exr_content == SpectralExrContent::Complete;
+  Film film(result.width, result.height, basis, settings.hybrid_passes || complete_exr, settings.spectrum_output || spectral_exr);
+  PassSettings pass_settings = settings.passes;
+  drop_unavailable_passes(pass_settings, result.warnings);
+  std::unique_ptr<DataPasses> data_passes;
+  std::unique_ptr<PassFilm> pass_film;
+  if (!pass_settings.passes.empty()) {
+    data_passes = std::make_unique<DataPasses>(scene, pass_settings);
+    pass_film = std::make_unique<PassFilm>(result.width, result.height, pass_settings, basis, settings.hybrid_passes);
+    result.warnings.insert(result.warnings.end(), data_passes->warnings().begin(), data_passes->warnings().end());
+  }
+  const PassTargets pass_targets{data_passes.get(), pass_film.get()};
   const std::vector<Tile> tiles = make_tiles(result.width, result.height, settings);
 
   std::atomic<bool> cancel{false};
@@ -199,7 +235,8 @@ RenderResult render(Scene& scene, const RenderSettings& requested, const RenderC
     try {
       tbb::task_arena arena(threads);
       arena.execute([&] {
-        render_samples(frame, camera, film, tiles, SampleRange{0, settings.samples, settings.samples}, cancel, stats, &done);
+        render_samples(frame, camera, film, tiles, SampleRange{0, settings.samples, settings.samples}, cancel, stats, &done,
+                       pass_targets);
       });
     } catch (...) {
       failure = std::current_exception();
@@ -237,9 +274,18 @@ RenderResult render(Scene& scene, const RenderSettings& requested, const RenderC
   result.passes = film.resolve(settings.transparent, settings.rows_bottom_up);
   if (basis && !result.passes.spectrum.empty()) result.film_wavelengths_nm = basis->film_wavelengths_nm();
   result.spectral_description = frame.spectral_description();
-  if (!settings.spectral_exr_path.empty()) {
-    write_spectral_exr(settings.spectral_exr_path, result.width, result.height, result.passes.combined,
-                       result.passes.spectrum, result.film_wavelengths_nm, settings.rows_bottom_up);
+  if (pass_film) {
+    result.named_passes = pass_film->resolve(settings.rows_bottom_up);
+    for (const CryptomatteManifest& m : data_passes->manifests())
+      if (pass_settings.has(m.kind)) result.cryptomatte.push_back(m);
+  }
+  if (spectral_exr) {
+    // An unwritable file is reported; the render and its other outputs stay intact.
+    try {
+      write_spectral_output(settings, result);
+    } catch (const InputError& e) {
+      result.warnings.push_back(e.what());
+    }
   }
   return result;
 }

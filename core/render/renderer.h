@@ -13,8 +13,10 @@
 #include <string>
 #include <vector>
 
+#include "render/data_passes.h"
 #include "render/film.h"
 #include "render/integrator.h"
+#include "render/pass_film.h"
 #include "render/render_settings.h"
 #include "render/scene.h"
 
@@ -39,6 +41,10 @@ struct RenderResult {
   int width = 0, height = 0;
   FilmPasses passes;                     // row 0 at the top
   std::vector<float> film_wavelengths_nm;  // wavelengths of passes.spectrum (empty: no spectral work)
+  std::vector<NamedPass> named_passes;     // Depth, Normal, CryptoObject00, ... (settings.passes)
+  std::vector<CryptomatteManifest> cryptomatte;  // one per Cryptomatte type asked for
+  std::vector<std::string> warnings;     // what was asked for but could not be done; the rest is intact
+  SpectralImageStats spectral_exr;       // the complete spectral EXR's correction (spectral_image.h)
   std::string spectral_description;      // what the spectral part was, for the stats line
   RenderStats stats;
   bool cancelled = false;
@@ -88,18 +94,25 @@ struct SampleRange {
   int first = 0, count = 1, total = 1;
 };
 
+// The passes beyond Combined (render/pass_film.h); film is null when none is asked for.
+struct PassTargets {
+  const DataPasses* data = nullptr;
+  PassFilm* film = nullptr;
+};
+
 // One tile of render_samples() on the calling thread, adding to `stats` (not synchronised):
 // for callers that run their own threads (the viewport session).
 void render_tile(const RenderFrame& frame, const Camera& camera, Film& film, const Tile& tile, SampleRange samples,
-                 const std::atomic<bool>& cancel, RenderStats& stats);
+                 const std::atomic<bool>& cancel, RenderStats& stats, const PassTargets& passes = {});
 
 // Renders `samples` of every tile into `film` (the camera's size) through the frame's
 // integrator, in parallel in the calling thread's TBB arena. Stops early, between pixel rows,
 // once `cancel` is set; `done_tiles` (optional) counts finished tiles. Adds to `stats.rays` and
-// `stats.dropped_samples`.
+// `stats.dropped_samples`. `passes` (render()'s passes beyond Combined) takes the same samples;
+// the centre-sample passes are traced with the range that starts at sample 0.
 void render_samples(const RenderFrame& frame, const Camera& camera, Film& film, const std::vector<Tile>& tiles,
                     SampleRange samples, const std::atomic<bool>& cancel, RenderStats& stats,
-                    std::atomic<int>* done_tiles = nullptr);
+                    std::atomic<int>* done_tiles = nullptr, const PassTargets& passes = {});
 
 // Prepares the scene (BVH) if needed and renders it. Throws InputError for scenes that cannot
 // be rendered (no camera, invalid settings).

@@ -46,11 +46,12 @@ SceneLights::SceneLights(const Scene& scene, bool world_lighting) : scene_(scene
   // MIS is disabled when the world shader does not vary and there are no portals): for a constant
   // radiance the BSDF's own density is the better one, and every light sample goes to the lamps
   // and emitters. In an interior lit through a window the world's light samples mostly hit walls
-  // (bench/gi.py: with them Morpho needed 1.1-1.3x Cycles' time to its error). The World kind
-  // stays for worlds that vary (HDR), which will be sampled by their luminance.
-  constexpr bool kUniformWorld = true;  // the core's world is one colour or spectrum
+  // (bench/gi.py: with them Morpho needed 1.1-1.3x Cycles' time to its error). A world that
+  // varies (a world program: HDR, sky gradient) is a light source, as Cycles' background light
+  // with MIS is (sampled uniformly over the sphere until it is sampled by its luminance).
+  const bool uniform_world = scene.world_program() == nullptr;
   const Rgb world = scene.world_radiance();
-  if (world_lighting && mean(world) > 0.0f && !kUniformWorld) {
+  if (world_lighting && mean(world) > 0.0f && !uniform_world) {
     world_source_ = uint32_t(power.size());
     source_kind_.push_back(LightKind::World);
     source_index_.push_back(0);
@@ -86,7 +87,7 @@ SceneLights::SceneLights(const Scene& scene, bool world_lighting) : scene_(scene
       const float area = 0.5f * length(c);
       if (!(area > 0.0f) || !std::isfinite(area)) continue;  // degenerate: not hit, not a light
       map[t] = uint32_t(triangles_.size());
-      triangles_.push_back({p0, p1 - p0, p2 - p0, normalize(c), area, m});
+      triangles_.push_back({p0, p1 - p0, p2 - p0, normalize(c), area, m, uint32_t(i), t});
       triangle_source_.push_back(uint32_t(power.size()));
       source_kind_.push_back(LightKind::Triangle);
       source_index_.push_back(map[t]);
@@ -128,7 +129,9 @@ bool SceneLights::sample(Vec3 p, float u_select, Vec2 u, LightChoice& out) const
     case LightKind::Triangle: {
       const EmissiveTriangle& t = triangles_[out.index];
       const float su = std::sqrt(u.x);
-      const Vec3 q = t.p0 + t.e1 * (su * (1.0f - u.y)) + t.e2 * (su * u.y);
+      out.b1 = su * (1.0f - u.y);
+      out.b2 = su * u.y;
+      const Vec3 q = t.p0 + t.e1 * out.b1 + t.e2 * out.b2;
       Vec3 wi = q - p;
       const float dist = length(wi);
       if (!(dist > 0.0f)) return false;

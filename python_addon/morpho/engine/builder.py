@@ -8,14 +8,28 @@ renders, as Cycles renders a material whose texture is missing.
 """
 
 
+def _without_program(desc):
+    """The material with constant inputs only (its per-hit inputs and program left out)."""
+    elements = [{k: v for k, v in e.items() if k != "inputs"} for e in desc.get("elements", [])]
+    return {k: v for k, v in dict(desc, elements=elements).items() if k not in ("program", "normal")}
+
+
 def add_material(core, desc, warn, add):
     """add(desc) with the whole material, or, when the core rejects it and `warn` is given,
-    with the elements the core accepts (each rejected one reported). Returns add's result."""
+    without its shader program (textures, node inputs), then with the elements the core accepts
+    (each rejected one reported). Returns add's result."""
     try:
         return add(desc)
-    except ValueError:
+    except ValueError as error:
         if warn is None:
             raise
+        if "program" in desc:
+            warn(f"{error}; the material's textures and node inputs are left out")
+            desc = _without_program(desc)
+            try:
+                return add(desc)
+            except ValueError:
+                pass
     # Find the elements the core rejects, on a scratch scene, and keep the others.
     kept = []
     for element in desc.get("elements", []):

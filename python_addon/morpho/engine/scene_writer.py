@@ -24,7 +24,8 @@ class CoreSceneWriter:
     def _add_mesh(self, key, mesh):
         args = (mesh.name, mesh.vertices, mesh.triangles)
         kwargs = dict(corner_normals=mesh.corner_normals, corner_uvs=mesh.corner_uvs,
-                      material_indices=mesh.material_indices)
+                      material_indices=mesh.material_indices, attributes=mesh.attributes or None,
+                      texture_space=mesh.texture_space)
         if key in self.mesh_ids:
             self.scene.replace_mesh(self.mesh_ids[key], *args, **kwargs)
         else:
@@ -40,7 +41,7 @@ class CoreSceneWriter:
         slots = [-1 if material is None else self.material_ids[material] for material in instance.material_keys]
         args = (self.mesh_ids[instance.mesh_key], instance.matrix)
         kwargs = dict(materials=slots, object_id=instance.object_id, name=instance.name,
-                      terminator_offset=instance.terminator_offset)
+                      terminator_offset=instance.terminator_offset, asset_name=instance.asset_name)
         if key in self.instance_ids:
             self.scene.update_instance(self.instance_ids[key], *args, **kwargs)
         else:

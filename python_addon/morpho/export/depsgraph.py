@@ -10,7 +10,7 @@ import os
 
 import numpy as np
 
-from . import blender_nodes, camera, lights, materials, meshes, settings, world
+from . import blender_nodes, camera, lights, materials, meshes, passes, settings, world
 from .blender_props import plain_from_rna
 from .scene_data import ExportError, InstanceData, SceneData, Warnings
 
@@ -37,6 +37,14 @@ def _terminator_offset(obj):
     return float(getattr(cycles, "shadow_terminator_geometry_offset", 0.1))
 
 
+def _asset_name(obj):
+    """Cryptomatte Asset: the top-most parent's name (the object's own without a parent), as
+    Cycles sets it (blender/object.cpp)."""
+    while obj.parent is not None:
+        obj = obj.parent
+    return obj.name
+
+
 def _morpho_settings(datablock):
     """The plain Morpho settings of a light or world (light.morpho, world.morpho), or None."""
     settings_group = getattr(datablock, "morpho", None)
@@ -51,8 +59,16 @@ def material_desc(material, base_dir=None):
     """A bpy Material -> (material dict, warnings); the key is material.name_full."""
     key = material.name_full
     if material.use_nodes and material.node_tree is not None:
-        return materials.material_from_graph(key, _graph(material.node_tree, base_dir))
-    return materials.material_from_viewport_color(key, material.diffuse_color), []
+        desc, warnings = materials.material_from_graph(key, _graph(material.node_tree, base_dir))
+    else:
+        desc, warnings = materials.material_from_viewport_color(key, material.diffuse_color), []
+    # The Cryptomatte ID hashes the name Blender shows (name_full adds a library's name).
+    return dict(desc, name=material.name, pass_index=int(material.pass_index)), warnings
+
+
+def material_attributes(desc):
+    """The mesh attributes a material dict's shader program reads (UV maps, colours, tangents)."""
+    return desc.get("program", {}).get("attributes", ())
 
 
 def light_desc(instance, obj, base_dir=None):
@@ -78,16 +94,17 @@ def world_desc(scene_world, base_dir=None):
     return world.world_from_color(scene_world.color, _morpho_settings(scene_world), scene_world.name, base_dir)
 
 
-def mesh_identity(obj, num_slots):
+def mesh_identity(obj, num_slots, attributes=frozenset()):
     """What makes two instances share a mesh: the evaluated mesh datablock, shared by linked
-    duplicates and instances, the object's own when it has modifiers; and the slot count,
-    because material indices are clamped to it."""
-    return (obj.data.as_pointer(), num_slots)
+    duplicates and instances, the object's own when it has modifiers; the slot count, because
+    material indices are clamped to it; and the attributes its materials read (a frozenset)."""
+    return (obj.data.as_pointer(), num_slots, attributes)
 
 
 def instance_data(instance, obj, mesh_key, material_keys):
     return InstanceData(mesh_key=mesh_key, matrix=_matrix(instance.matrix_world), material_keys=material_keys,
-                        object_id=int(obj.pass_index), name=obj.name, terminator_offset=_terminator_offset(obj))
+                        object_id=int(obj.pass_index), name=obj.name, asset_name=_asset_name(obj),
+                        terminator_offset=_terminator_offset(obj))
 
 
 def rendered_instances(depsgraph, warnings, should_stop=None):
@@ -133,12 +150,12 @@ class _SceneExporter:
             self.data.materials[key] = desc
         return key
 
-    def _mesh_key(self, obj, num_slots):
-        identity = mesh_identity(obj, num_slots)
+    def _mesh_key(self, obj, num_slots, attributes):
+        identity = mesh_identity(obj, num_slots, attributes)
         if identity in self._mesh_keys:
             return self._mesh_keys[identity]
         key = f"{obj.data.name}#{len(self._mesh_keys)}"
-        mesh = meshes.mesh_data(obj.data.name, obj.data, num_slots)
+        mesh = meshes.mesh_data(obj.data.name, obj.data, num_slots, attributes, self.warnings.add)
         if mesh is None:
             key = None
         else:
@@ -148,10 +165,14 @@ class _SceneExporter:
 
     def add_geometry(self, instance, obj):
         slots = [slot.material for slot in obj.material_slots]
-        mesh_key = self._mesh_key(obj, len(slots))
+        material_keys = [self.material_key(m) for m in slots]
+        # Mesh attributes the materials' shader programs read (UV maps, colours, tangents).
+        attributes = frozenset(name for key in material_keys if key is not None
+                               for name in material_attributes(self.data.materials[key]))
+        mesh_key = self._mesh_key(obj, len(slots), attributes)
         if mesh_key is None:
             return
-        self.data.instances.append(instance_data(instance, obj, mesh_key, [self.material_key(m) for m in slots]))
+        self.data.instances.append(instance_data(instance, obj, mesh_key, material_keys))
 
     def add_light(self, instance, obj):
         desc, warnings = light_desc(instance, obj, self.base_dir)
@@ -186,5 +207,8 @@ def export_scene(depsgraph, camera_object, should_stop=None, blend_path="", laye
     exporter.add_world(scene.world)
     exporter.data.settings = settings.render_settings(scene.morpho, scene.render, frame=scene.frame_current,
                                                       base_dir=exporter.base_dir, layer=layer)
+    pass_keys, pass_warnings = passes.pass_settings(depsgraph.view_layer, scene.world)
+    exporter.data.settings.update(pass_keys)
+    exporter.warnings.extend(pass_warnings)
     exporter.data.warnings = exporter.warnings.messages
     return exporter.data

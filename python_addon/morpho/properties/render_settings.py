@@ -79,6 +79,19 @@ class MorphoRenderSettings(bpy.types.PropertyGroup):
         description="Seed of the sample pattern",
         default=0, min=0,
     )
+    texture_memory_mb: bpy.props.FloatProperty(
+        name="Texture Cache",
+        description="Memory for image textures (OpenImageIO's texture cache, MB): tiles beyond it are "
+                    "read again from their files when needed",
+        default=1024.0, min=16.0, soft_max=16384.0,
+    )
+    use_animated_seed: bpy.props.BoolProperty(
+        name="Animated Seed",
+        description="A different sample pattern on every frame, so that the noise does not stay "
+                    "fixed on the screen while the picture moves (off: every frame draws the same "
+                    "pattern, Cycles' default)",
+        default=True,
+    )
     mode: bpy.props.EnumProperty(
         name="Mode", description="Where Morpho does spectral work", items=numbered(settings.MODES),
         default="hybrid",
@@ -111,6 +124,16 @@ class MorphoRenderSettings(bpy.types.PropertyGroup):
     upsampling: bpy.props.EnumProperty(
         name="Upsampling", description="How RGB colours become spectra where spectral work needs them",
         items=numbered(settings.UPSAMPLING), default="jakob_hanika",
+    )
+    filter_width: bpy.props.FloatProperty(
+        name="Pixel Filter Width",
+        description="Width in pixels of the box over which camera samples are spread (Cycles' Pixel "
+                    "Filter with a Box); 0 samples every pixel at its centre",
+        default=1.0, min=0.0, max=10.0, soft_max=3.0, subtype="PIXEL",
+    )
+    spectral_exr_content: bpy.props.EnumProperty(
+        name="Spectral EXR Content", description="What the spectral EXR's wavelength channels hold",
+        items=numbered(settings.SPECTRAL_EXR_CONTENTS), default="complete",
     )
     spectral_exr: bpy.props.StringProperty(
         name="Spectral EXR",

@@ -32,7 +32,7 @@ class RENDER_PT_morpho_sampling(MorphoRenderPanel, bpy.types.Panel):
     bl_label = "Sampling"
     # As Cycles' Sampling panel: the final render's samples and the Rendered viewport's.
     properties = (("scene.morpho", "samples", "Render"), ("scene.morpho", "preview_samples", "Viewport"),
-                  ("scene.morpho", "seed", None))
+                  ("scene.morpho", "seed", None), ("scene.morpho", "use_animated_seed", None))
 
 
 class RENDER_PT_morpho_light_paths(MorphoRenderPanel, bpy.types.Panel):
@@ -87,13 +87,14 @@ class RENDER_PT_morpho_light_paths_clamping(MorphoLightPathsChild, bpy.types.Pan
 class RENDER_PT_morpho_film(MorphoRenderPanel, bpy.types.Panel):
     bl_label = "Film"
     # Blender's own setting: alpha = coverage, the world is not drawn behind objects.
-    properties = (("scene.render", "film_transparent", "Transparent"),)
+    properties = (("scene.render", "film_transparent", "Transparent"),
+                  ("scene.morpho", "filter_width", None))
 
 
 class RENDER_PT_morpho_performance(MorphoRenderPanel, bpy.types.Panel):
     bl_label = "Performance"
     bl_options = {"DEFAULT_CLOSED"}
-    properties = (("scene.morpho", "threads", None),)
+    properties = (("scene.morpho", "threads", None), ("scene.morpho", "texture_memory_mb", None))
 
 
 class RENDER_PT_morpho_performance_viewport(MorphoRenderPanel, bpy.types.Panel):
@@ -103,11 +104,12 @@ class RENDER_PT_morpho_performance_viewport(MorphoRenderPanel, bpy.types.Panel):
 
 
 def _classes():
+    from .passes_panels import classes as passes
     from .spectral_panels import classes as spectral
 
     return (RENDER_PT_morpho_sampling, RENDER_PT_morpho_light_paths,
             RENDER_PT_morpho_light_paths_max_bounces, RENDER_PT_morpho_light_paths_clamping,
-            RENDER_PT_morpho_film, RENDER_PT_morpho_performance, RENDER_PT_morpho_performance_viewport) + spectral
+            RENDER_PT_morpho_film, RENDER_PT_morpho_performance, RENDER_PT_morpho_performance_viewport) + spectral + passes
 
 
 def register():

@@ -26,7 +26,16 @@ REQUIRED_PANELS = {
     "RENDER_PT_morpho_light_paths_clamping": "scene", "RENDER_PT_morpho_performance": "scene",
     "RENDER_PT_morpho_spectral": "scene", "DATA_PT_morpho_light_spectrum": "light",
     "WORLD_PT_morpho_spectrum": "world", "VIEWLAYER_PT_morpho_passes": "scene",
+    "VIEWLAYER_PT_morpho_passes_data": "scene", "VIEWLAYER_PT_morpho_passes_light": "scene",
+    "VIEWLAYER_PT_morpho_passes_cryptomatte": "scene", "VIEWLAYER_PT_morpho_passes_hybrid": "scene",
 }
+# Morpho's own panels whose draw() is run against a recording layout: every property they show
+# must exist on the data they show it from (a typo would only surface in the UI).
+DRAWN_PANELS = ("RENDER_PT_morpho_sampling", "RENDER_PT_morpho_film", "RENDER_PT_morpho_spectral",
+                "VIEWLAYER_PT_morpho_passes_data", "VIEWLAYER_PT_morpho_passes_light",
+                "VIEWLAYER_PT_morpho_passes_cryptomatte", "VIEWLAYER_PT_morpho_passes_hybrid")
+
+
 # Panels for features Morpho does not have: they must stay hidden.
 HIDDEN_PANELS = {"DATA_PT_camera_dof": "camera", "RENDER_PT_eevee_sampling": "scene",
                  "RENDER_PT_freestyle": "scene", "DATA_PT_light": "light"}
@@ -73,7 +82,7 @@ class RecordingLayout:
     def column(self, **_):
         return RecordingLayout(self.log)
 
-    row = column
+    row = box = column
 
     def prop(self, data, name, text=None, **_):
         getattr(data, name)                       # the property must exist
@@ -91,6 +100,23 @@ def drawn(panel_name, context):
     panel.draw(fake, context)
     return {"props": fake.layout.log, "active": fake.layout.active,
             "parent": getattr(panel, "bl_parent_id", ""), "options": sorted(getattr(panel, "bl_options", ()))}
+
+
+def drawn_panel_problems():
+    """Runs each of DRAWN_PANELS' draw() on the recorder: the properties that do not exist."""
+    problems = []
+    context = SimpleNamespace(engine="MORPHO", scene=bpy.context.scene, view_layer=bpy.context.view_layer,
+                              path_resolve=bpy.context.path_resolve)
+    for name in DRAWN_PANELS:
+        panel = getattr(bpy.types, name)
+        layout = RecordingLayout()
+        fake = SimpleNamespace(layout=layout, properties=getattr(panel, "properties", ()), groups=getattr(panel, "groups", ()),
+                               column=lambda layout=layout: layout.column())
+        try:
+            panel.draw(fake, context)
+        except (AttributeError, KeyError) as error:
+            problems.append(f"{name}: {error}")
+    return problems
 
 
 def light_paths_panels():
@@ -142,6 +168,7 @@ def main():
         "required": panel_visibility(REQUIRED_PANELS),
         "hidden": panel_visibility(HIDDEN_PANELS),
         "compat_count": compat_count(),
+        "drawn_panel_problems": drawn_panel_problems(),
         "light_paths": light_paths_panels(),
     }
     addon_utils.disable("morpho", default_set=True)

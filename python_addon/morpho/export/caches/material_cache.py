@@ -1,7 +1,7 @@
 """Materials across syncs: each compiled once, again only when the depsgraph updated it (or a
 node group or image it may use), and reported as changed only when its description changed."""
 
-from ..depsgraph import material_desc
+from ..depsgraph import material_attributes, material_desc
 from .edits import same
 
 
@@ -35,6 +35,11 @@ class MaterialCache:
         if key not in self._compiled and (key not in self._descs or key in self._dirty or self._all_dirty):
             self._compile(material, edits, warnings)
         return key
+
+    def attributes(self, key):
+        """The mesh attributes the material's shader program reads (after key() compiled it)."""
+        desc = self._descs.get(key)
+        return () if desc is None else material_attributes(desc)
 
     def refresh(self, materials, edits, warnings):
         """Recompiles updated materials this cache knows, without a walk over the objects

@@ -22,7 +22,8 @@ def instance_key(instance, obj):
 
 def _changed_besides_matrix(old, new):
     return (old.mesh_key != new.mesh_key or old.material_keys != new.material_keys or old.object_id != new.object_id
-            or old.name != new.name or old.terminator_offset != new.terminator_offset)
+            or old.name != new.name or old.asset_name != new.asset_name
+            or old.terminator_offset != new.terminator_offset)
 
 
 class ObjectCache:
@@ -46,12 +47,12 @@ class ObjectCache:
         """Starts a sync; dirty_objects: names of objects whose geometry the depsgraph updated."""
         self._begin_sync(dirty_objects)
 
-    def _mesh_key(self, obj, identity, num_slots, edits):
+    def _mesh_key(self, obj, identity, num_slots, attributes, edits, warn):
         name = obj.name
         fresh = name in self._dirty or name not in self._objects
         if identity in self._mesh_keys and (identity in self._exported or not fresh):
             return self._mesh_keys[identity]
-        mesh = mesh_data(obj.data.name, obj.data, num_slots)
+        mesh = mesh_data(obj.data.name, obj.data, num_slots, attributes, warn)
         self._exported.add(identity)
         key = self._mesh_keys.get(identity)
         if mesh is None:
@@ -64,20 +65,23 @@ class ObjectCache:
         self._mesh_keys[identity] = key
         return key
 
-    def visit(self, instance, obj, material_key, edits):
-        """One visible mesh instance; material_key(material) -> the material's key."""
+    def visit(self, instance, obj, material_key, edits, material_attributes=lambda key: (), warn=None):
+        """One visible mesh instance; material_key(material) -> the material's key,
+        material_attributes(key) -> the mesh attributes its shader program reads."""
         self._seen_objects.add(obj.name)
         slots = [slot.material for slot in obj.material_slots]
-        identity = mesh_identity(obj, len(slots))
+        material_keys = [material_key(m) for m in slots]
+        attributes = frozenset(name for key in material_keys if key is not None for name in material_attributes(key))
+        identity = mesh_identity(obj, len(slots), attributes)
         self._seen_identities.add(identity)
-        mesh_key = self._mesh_key(obj, identity, len(slots), edits)
+        mesh_key = self._mesh_key(obj, identity, len(slots), attributes, edits, warn)
         if mesh_key is None:
             return
         self._seen_users.setdefault(mesh_key, set()).add(obj.name)
         key = instance_key(instance, obj)
         while key in self._seen_instances:  # the same key twice in one walk: keep both
             key = key + ("#",)
-        data = instance_data(instance, obj, mesh_key, [material_key(m) for m in slots])
+        data = instance_data(instance, obj, mesh_key, material_keys)
         self._seen_instances[key] = data
         old = self._instances.get(key)
         if old is None or _changed_besides_matrix(old, data):

@@ -84,7 +84,7 @@ class SceneCache:
             key = lambda material: self.materials.key(material, edits, warnings)  # noqa: E731
             for instance, obj in rendered_instances(depsgraph, warnings):
                 if obj.type == "MESH":
-                    self.objects.visit(instance, obj, key, edits)
+                    self.objects.visit(instance, obj, key, edits, self.materials.attributes, warnings.add)
                 else:
                     self.lights.visit(instance, obj, edits, warnings)
             self.objects.end(edits)
