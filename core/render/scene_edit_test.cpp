@@ -70,6 +70,30 @@ TEST_F(TwoQuads, ReplacingAMeshRebuildsThatMeshAlone) {
   EXPECT_EQ(scene.instances()[left].mesh->name(), "huge");
 }
 
+// main's shader-node inputs through the edits: an edited instance's object_from_world (Object
+// texture coordinates) and a replaced mesh's attributes, as a fresh build would have them.
+TEST_F(TwoQuads, EditsKeepObjectFromWorldAndMeshAttributes) {
+  const int32_t uv = scene.attribute_id("uv");  // a new attribute name: the next prepare binds it
+  scene.ensure_prepared();
+  scene.set_instance_transform(left, translated(-2, 3, 0));
+  scene.ensure_prepared();
+  const Vec3 back = scene.instances()[left].object_from_world.point(Vec3(-2, 3, 0));
+  EXPECT_NEAR(back.x, 0.0f, 1e-6f);
+  EXPECT_NEAR(back.y, 0.0f, 1e-6f);
+  EXPECT_NEAR(back.z, 0.0f, 1e-6f);
+
+  EXPECT_EQ(scene.instances()[left].mesh->attribute_by_id(uv), nullptr);
+  Quad huge(1.5f);
+  const std::vector<float> corners(2 * 3 * 2, 0.25f);
+  MeshArrays arrays = huge.arrays();
+  arrays.attributes.push_back({"uv", 2, corners.data()});
+  scene.replace_mesh(small_mesh, "huge", arrays);
+  scene.ensure_prepared();
+  const MeshAttribute* attribute = scene.instances()[left].mesh->attribute_by_id(uv);
+  ASSERT_NE(attribute, nullptr);
+  EXPECT_EQ(attribute->components, 2);
+}
+
 TEST_F(TwoQuads, RemovedInstancesAreNotHitAndTheirIdIsReused) {
   scene.remove_instance(left);
   scene.ensure_prepared();

@@ -135,6 +135,22 @@ def test_cryptomatte_ranks_coverage_by_name_hash():
     assert set(manifests["CryptoMaterial"]) == {"Red", "Green"} and set(manifests["CryptoAsset"]) == {"Left", "Rig"}
 
 
+def test_cryptomatte_follows_instance_edits():
+    # The viewport's edits (update_instance, remove_instance) on a prepared scene: the asset name
+    # of an updated instance, and no name for a removed instance's id.
+    scene = two_quads_scene()
+    settings = {"samples": 4, "passes": ["CryptoObject", "CryptoAsset"]}
+    scene.render(settings)
+    scene.update_instance(1, 1, np.eye(4), [1], object_id=2, name="Right", asset_name="Rig2")
+    manifests = {k: json.loads(v) for k, v in scene.render(settings)["cryptomatte"].items()}
+    assert set(manifests["CryptoAsset"]) == {"Left", "Rig2"}
+    scene.remove_instance(0)
+    result = scene.render(settings)
+    manifests = {k: json.loads(v) for k, v in result["cryptomatte"].items()}
+    assert set(manifests["CryptoObject"]) == {"Right"} and set(manifests["CryptoAsset"]) == {"Rig2"}
+    assert morpho_core.cryptomatte_id("Rig2") in result["passes"]["CryptoAsset00"][..., 0]
+
+
 def test_passes_leave_combined_unchanged():
     plain = gold_bug_scene(24, 16).render({"samples": 4})
     with_passes = gold_bug_scene(24, 16).render({"samples": 4, "passes": DATA + ["CryptoObject"]})

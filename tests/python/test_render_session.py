@@ -272,10 +272,12 @@ def test_viewport_settings_are_the_final_renders_with_viewport_samples_and_borde
                              lambda_min_nm=380, lambda_max_nm=780, upsampling="jakob_hanika", spectral_exr="//s.exr",
                              integrator="PATH", max_bounces=5, diffuse_bounces=2, glossy_bounces=3,
                              transmission_bounces=7, transparent_max_bounces=4, sample_clamp_direct=2.0,
-                             sample_clamp_indirect=3.0)
+                             sample_clamp_indirect=3.0, filter_width=1.5, use_animated_seed=True,
+                             spectral_exr_content="complete")
     render = SimpleNamespace(threads=2, film_transparent=True)
-    viewport = settings.viewport_render_settings(morpho, render, [1, 2, 3, 4])
-    final = settings.render_settings(morpho, render)
+    viewport = settings.viewport_render_settings(morpho, render, [1, 2, 3, 4], frame=7)
+    final = settings.render_settings(morpho, render, frame=7)
+    assert viewport["frame"] == 7 and viewport["filter_width"] == 1.5
     assert viewport["samples"] == 8 and final["samples"] == 64
     assert viewport["region"] == [1, 2, 3, 4] and "spectral_exr" not in viewport
     assert {k: v for k, v in viewport.items() if k not in ("samples", "region")} == \

@@ -144,7 +144,8 @@ class ViewportSession:
     # view_draw
     def _viewport_settings(self, scene, view):
         morpho = scene.morpho
-        settings = render_settings.viewport_render_settings(morpho, scene.render, view.region)
+        settings = render_settings.viewport_render_settings(morpho, scene.render, view.region,
+                                                            frame=scene.frame_current)
         return (settings, view.pixel_size, int(morpho.preview_start_resolution))
 
     def _apply_view(self, context, depsgraph):

@@ -154,11 +154,11 @@ def viewport_pixel_size(setting, system_pixel_size=1.0):
     return int(setting)
 
 
-def viewport_render_settings(morpho, render, region=None):
-    """The render settings of the Rendered viewport: the final render's, with the viewport's
-    sample count, no output files, and the render border as a region (core pixels, rows from
-    the top) or None."""
-    settings = render_settings(morpho, render)
+def viewport_render_settings(morpho, render, region=None, frame=1):
+    """The render settings of the Rendered viewport: the final render's (at `frame`, for the
+    Animated Seed), with the viewport's sample count, no output files, and the render border as
+    a region (core pixels, rows from the top) or None."""
+    settings = render_settings(morpho, render, frame=frame)
     settings.pop("spectral_exr", None)
     settings["samples"] = int(morpho.preview_samples)
     if region is not None:
