@@ -53,29 +53,34 @@ void bind_render(py::module_& m) {
       .def("add_mesh", &PyScene::add_mesh, py::arg("name"), py::arg("vertices"), py::arg("triangles"),
            py::arg("corner_normals") = py::none(), py::arg("corner_uvs") = py::none(),
            py::arg("material_indices") = py::none(), py::arg("attributes") = py::none(),
-           py::arg("texture_space") = py::none(),
+           py::arg("texture_space") = py::none(), py::arg("motion_vertices") = py::none(),
            "Adds a triangle mesh; the arrays are used in place and kept alive. Returns the mesh id. "
            "attributes: {name: float32 (T*3, C)} per-corner UV maps, colours, tangents and other attributes "
-           "shader programs read; texture_space: [location, size] for Generated coordinates.")
+           "shader programs read; texture_space: [location, size] for Generated coordinates; motion_vertices "
+           "(steps, V, 3) float32: the deformed vertex positions at steps evenly spaced over the shutter (motion "
+           "blur).")
       .def("replace_mesh", &PyScene::replace_mesh, py::arg("mesh"), py::arg("name"), py::arg("vertices"),
            py::arg("triangles"), py::arg("corner_normals") = py::none(), py::arg("corner_uvs") = py::none(),
            py::arg("material_indices") = py::none(), py::arg("attributes") = py::none(),
-           py::arg("texture_space") = py::none(),
+           py::arg("texture_space") = py::none(), py::arg("motion_vertices") = py::none(),
            "Replaces a mesh's arrays (the arguments of add_mesh); its instances stay. Rebuilds that mesh's BVH only.")
       .def("remove_mesh", &PyScene::remove_mesh, py::arg("mesh"),
            "Frees a mesh no instance uses any more; its id is reused by add_mesh.")
       .def("add_instance", &PyScene::add_instance, py::arg("mesh"), py::arg("matrix"),
            py::arg("materials") = std::vector<int32_t>{}, py::arg("object_id") = 0, py::arg("name") = "",
-           py::arg("terminator_offset") = 0.1f, py::arg("asset_name") = "",
+           py::arg("terminator_offset") = 0.1f, py::arg("asset_name") = "", py::arg("motion") = py::none(),
            "Places a mesh with a 4x4 world-from-object matrix; materials maps slots to material ids. name and "
-           "asset_name (the top-most parent's name; empty: name) give the Cryptomatte IDs. Returns the "
-           "instance id.")
+           "asset_name (the top-most parent's name; empty: name) give the Cryptomatte IDs. motion: "
+           "world-from-object matrices at 2..129 times evenly spaced over the shutter (motion blur), or None. "
+           "Returns the instance id.")
       .def("update_instance", &PyScene::update_instance, py::arg("instance"), py::arg("mesh"), py::arg("matrix"),
            py::arg("materials") = std::vector<int32_t>{}, py::arg("object_id") = 0, py::arg("name") = "",
-           py::arg("terminator_offset") = 0.1f, py::arg("asset_name") = "",
+           py::arg("terminator_offset") = 0.1f, py::arg("asset_name") = "", py::arg("motion") = py::none(),
            "Changes everything about an instance (the arguments of add_instance), keeping its id.")
       .def("set_instance_transform", &PyScene::set_instance_transform, py::arg("instance"), py::arg("matrix"),
-           "Moves an instance: no mesh BVH is rebuilt, only the top level over the instances.")
+           py::arg("motion") = py::none(),
+           "Moves an instance (its matrix and motion keys; None: static): no mesh BVH is rebuilt, only the top "
+           "level over the instances.")
       .def("remove_instance", &PyScene::remove_instance, py::arg("instance"),
            "Removes an instance; its id is reused by add_instance.")
       .def("add_material", &PyScene::add_material, py::arg("desc"),

@@ -34,7 +34,7 @@ void PyScene::attach(RenderSession* session) {
 MeshArrays PyScene::mesh_arrays(const py::object& vertices, const py::object& triangles, const py::object& corner_normals,
                                 const py::object& corner_uvs, const py::object& material_indices,
                                 const py::object& attributes, const py::object& texture_space,
-                                std::vector<py::object>& keep) {
+                                const py::object& motion_vertices, std::vector<py::object>& keep) {
   const py::array v = require_array<float>(vertices, "vertices", "float32", -1, 3);
   const py::array t = require_array<uint32_t>(triangles, "triangles", "uint32", -1, 3);
   MeshArrays a;
@@ -58,6 +58,23 @@ MeshArrays PyScene::mesh_arrays(const py::object& vertices, const py::object& tr
   if (!material_indices.is_none()) {
     const py::array m = require_array<uint32_t>(material_indices, "material_indices", "uint32", t.shape(0), -1);
     a.material_indices = static_cast<const uint32_t*>(m.data());
+    keep.push_back(m);
+  }
+  if (!motion_vertices.is_none()) {
+    // (steps, V, 3) float32: the deformed positions at the motion steps.
+    if (!py::isinstance<py::array_t<float>>(motion_vertices) ||
+        !py::reinterpret_borrow<py::array>(motion_vertices).dtype().is(py::dtype::of<float>())) {
+      throw py::value_error("motion_vertices: expected a float32 numpy array of shape (steps, V, 3)");
+    }
+    const py::array m = py::reinterpret_borrow<py::array>(motion_vertices);
+    if (m.ndim() != 3 || m.shape(0) < 2 || m.shape(1) != v.shape(0) || m.shape(2) != 3) {
+      throw py::value_error("motion_vertices: expected shape (steps >= 2, " + std::to_string(v.shape(0)) + ", 3), got " +
+                            shape_string(m));
+    }
+    if (!(m.flags() & py::array::c_style)) throw py::value_error("motion_vertices: must be C-contiguous");
+    a.motion_vertices = static_cast<const float*>(m.data());
+    a.motion_steps = uint32_t(m.shape(0));
+    a.motion_vertices_padded = has_readable_tail(m, 4);
     keep.push_back(m);
   }
   if (!attributes.is_none()) {
@@ -89,10 +106,10 @@ MeshArrays PyScene::mesh_arrays(const py::object& vertices, const py::object& tr
 uint32_t PyScene::add_mesh(const std::string& name, const py::object& vertices, const py::object& triangles,
                            const py::object& corner_normals, const py::object& corner_uvs,
                            const py::object& material_indices, const py::object& attributes,
-                           const py::object& texture_space) {
+                           const py::object& texture_space, const py::object& motion_vertices) {
   std::vector<py::object> keep;
-  const MeshArrays a =
-      mesh_arrays(vertices, triangles, corner_normals, corner_uvs, material_indices, attributes, texture_space, keep);
+  const MeshArrays a = mesh_arrays(vertices, triangles, corner_normals, corner_uvs, material_indices, attributes,
+                                   texture_space, motion_vertices, keep);
   Edit edit(*this);
   const uint32_t id = scene_.add_mesh(name, a);  // validates the index range (InputError)
   if (mesh_arrays_.size() <= id) mesh_arrays_.resize(id + 1);
@@ -103,10 +120,10 @@ uint32_t PyScene::add_mesh(const std::string& name, const py::object& vertices, 
 void PyScene::replace_mesh(uint32_t mesh, const std::string& name, const py::object& vertices, const py::object& triangles,
                            const py::object& corner_normals, const py::object& corner_uvs,
                            const py::object& material_indices, const py::object& attributes,
-                           const py::object& texture_space) {
+                           const py::object& texture_space, const py::object& motion_vertices) {
   std::vector<py::object> keep;
-  const MeshArrays a =
-      mesh_arrays(vertices, triangles, corner_normals, corner_uvs, material_indices, attributes, texture_space, keep);
+  const MeshArrays a = mesh_arrays(vertices, triangles, corner_normals, corner_uvs, material_indices, attributes,
+                                   texture_space, motion_vertices, keep);
   Edit edit(*this);
   scene_.replace_mesh(mesh, name, a);
   mesh_arrays_[mesh].swap(keep);  // the old arrays are released here: nothing reads them any more
@@ -120,8 +137,9 @@ void PyScene::remove_mesh(uint32_t mesh) {
 
 InstanceDesc PyScene::instance_desc(uint32_t mesh, const py::object& matrix, const std::vector<int32_t>& materials,
                                     int32_t object_id, const std::string& name, float terminator_offset,
-                                    const std::string& asset_name) {
+                                    const std::string& asset_name, const py::object& motion) {
   InstanceDesc d;
+  d.motion = transforms_from_object(motion, "instance motion");
   d.name = name;
   d.asset_name = asset_name;
   d.terminator_offset = terminator_offset;
@@ -134,24 +152,25 @@ InstanceDesc PyScene::instance_desc(uint32_t mesh, const py::object& matrix, con
 
 uint32_t PyScene::add_instance(uint32_t mesh, const py::object& matrix, const std::vector<int32_t>& materials,
                                int32_t object_id, const std::string& name, float terminator_offset,
-                               const std::string& asset_name) {
-  const InstanceDesc d = instance_desc(mesh, matrix, materials, object_id, name, terminator_offset, asset_name);
+                               const std::string& asset_name, const py::object& motion) {
+  const InstanceDesc d = instance_desc(mesh, matrix, materials, object_id, name, terminator_offset, asset_name, motion);
   Edit edit(*this);
   return scene_.add_instance(d);
 }
 
 void PyScene::update_instance(uint32_t instance, uint32_t mesh, const py::object& matrix,
                               const std::vector<int32_t>& materials, int32_t object_id, const std::string& name,
-                              float terminator_offset, const std::string& asset_name) {
-  const InstanceDesc d = instance_desc(mesh, matrix, materials, object_id, name, terminator_offset, asset_name);
+                              float terminator_offset, const std::string& asset_name, const py::object& motion) {
+  const InstanceDesc d = instance_desc(mesh, matrix, materials, object_id, name, terminator_offset, asset_name, motion);
   Edit edit(*this);
   scene_.update_instance(instance, d);
 }
 
-void PyScene::set_instance_transform(uint32_t instance, const py::object& matrix) {
+void PyScene::set_instance_transform(uint32_t instance, const py::object& matrix, const py::object& motion) {
   const Transform t = transform_from_object(matrix, "instance matrix");
+  const std::vector<Transform> keys = transforms_from_object(motion, "instance motion");
   Edit edit(*this);
-  scene_.set_instance_transform(instance, t);
+  scene_.set_instance_transform(instance, t, keys);
 }
 
 void PyScene::remove_instance(uint32_t instance) {

@@ -19,17 +19,19 @@ class PyScene {
  public:
   uint32_t add_mesh(const std::string& name, const py::object& vertices, const py::object& triangles,
                     const py::object& corner_normals, const py::object& corner_uvs, const py::object& material_indices,
-                    const py::object& attributes, const py::object& texture_space);
+                    const py::object& attributes, const py::object& texture_space, const py::object& motion_vertices);
   void replace_mesh(uint32_t mesh, const std::string& name, const py::object& vertices, const py::object& triangles,
                     const py::object& corner_normals, const py::object& corner_uvs, const py::object& material_indices,
-                    const py::object& attributes, const py::object& texture_space);
+                    const py::object& attributes, const py::object& texture_space, const py::object& motion_vertices);
   void remove_mesh(uint32_t mesh);
   uint32_t add_instance(uint32_t mesh, const py::object& matrix, const std::vector<int32_t>& materials, int32_t object_id,
-                        const std::string& name, float terminator_offset, const std::string& asset_name);
+                        const std::string& name, float terminator_offset, const std::string& asset_name,
+                        const py::object& motion);
   void update_instance(uint32_t instance, uint32_t mesh, const py::object& matrix, const std::vector<int32_t>& materials,
-                       int32_t object_id, const std::string& name, float terminator_offset,
-                       const std::string& asset_name);
-  void set_instance_transform(uint32_t instance, const py::object& matrix);
+                       int32_t object_id, const std::string& name, float terminator_offset, const std::string& asset_name,
+                       const py::object& motion);
+  // A move: the new matrix and motion keys (None: static); no mesh BVH is rebuilt.
+  void set_instance_transform(uint32_t instance, const py::object& matrix, const py::object& motion);
   void remove_instance(uint32_t instance);
   uint32_t add_material(const py::object& desc);
   void replace_material(uint32_t material, const py::object& desc);
@@ -64,10 +66,11 @@ class PyScene {
 
   MeshArrays mesh_arrays(const py::object& vertices, const py::object& triangles, const py::object& corner_normals,
                          const py::object& corner_uvs, const py::object& material_indices, const py::object& attributes,
-                         const py::object& texture_space, std::vector<py::object>& keep);
+                         const py::object& texture_space, const py::object& motion_vertices,
+                         std::vector<py::object>& keep);
   InstanceDesc instance_desc(uint32_t mesh, const py::object& matrix, const std::vector<int32_t>& materials,
                              int32_t object_id, const std::string& name, float terminator_offset,
-                             const std::string& asset_name);
+                             const std::string& asset_name, const py::object& motion);
 
   Scene scene_;
   std::vector<std::vector<py::object>> mesh_arrays_;  // per mesh id: the arrays it reads in place

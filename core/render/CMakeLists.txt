@@ -6,6 +6,7 @@ target_sources(morpho_core_lib PRIVATE
   bsdf/dispersive_dielectric.cpp
   bsdf/glossy.cpp
   bsdf/lambert.cpp
+  bsdf/lobe_kind.cpp
   bsdf/mirror.cpp
   bsdf/shading_context.cpp
   bsdf/thin_film.cpp
@@ -16,12 +17,15 @@ target_sources(morpho_core_lib PRIVATE
   integrator.cpp
   integrators/hybrid_path.cpp
   integrators/path.cpp
+  integrators/transparency.cpp
   integrators/whitted.cpp
   light.cpp
   lights/alias_table.cpp
   lights/lamp.cpp
   lights/scene_lights.cpp
+  lights/world_map.cpp
   material.cpp
+  panorama.cpp
   pass_film.cpp
   passes.cpp
   ray_benchmark.cpp
@@ -30,6 +34,7 @@ target_sources(morpho_core_lib PRIVATE
   render_outputs.cpp
   renderer.cpp
   scene.cpp
+  shutter.cpp
   spectral_auto.cpp
   spectral_basis.cpp
   spectral_exr.cpp
@@ -41,6 +46,7 @@ target_sources(morpho_core_lib PRIVATE
 if(MORPHO_BUILD_TESTS)
   target_sources(morpho_tests PRIVATE
     bsdf/bsdf_test.cpp
+    bsdf/lobe_kind_test.cpp
     bsdf/lobes_test.cpp
     camera_test.cpp
     cryptomatte_test.cpp
@@ -48,11 +54,15 @@ if(MORPHO_BUILD_TESTS)
     light_test.cpp
     lights/lamp_test.cpp
     lights/scene_lights_test.cpp
+    lights/world_map_test.cpp
     material_test.cpp
-    render_session_test.cpp
+    motion_blur_test.cpp
+    panorama_test.cpp
     pass_film_test.cpp
+    render_session_test.cpp
     renderer_test.cpp
     scene_edit_test.cpp
+    shutter_test.cpp
     spectral_exr_test.cpp
     spectral_image_test.cpp
     spectral_sample_test.cpp

@@ -325,6 +325,8 @@ void RenderSession::restart(const Restart& request) {
 
 void RenderSession::new_level_film() {
   level_camera_ = std::make_unique<Camera>(camera_at_resolution_divider(full_camera_, divider_));
+  // Camera samples carry a time exactly when the scene's do (something moves over the shutter).
+  level_camera_->set_time_sampled(scene_.has_motion());
   const RenderSettings level = settings_at_divider(frame_->settings(), divider_);
   level_tiles_ = make_tiles(level_camera_->width(), level_camera_->height(), level);
   film_.reset();

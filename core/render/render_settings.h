@@ -46,7 +46,7 @@ struct LightPathSettings {
   int diffuse_bounces = 4;
   int glossy_bounces = 4;
   int transmission_bounces = 12;
-  int transparent_max_bounces = 8;  // no element is transparent yet: validated and kept
+  int transparent_max_bounces = 8;  // passes through transparent surfaces (and shadow-ray crossings)
   float sample_clamp_direct = 0.0f;
   float sample_clamp_indirect = 10.0f;
   int min_light_bounces = 0;  // Russian roulette starts after bounce min_light_bounces + 1
@@ -96,6 +96,9 @@ struct RenderSettings {
   bool hybrid_passes = true;  // rgb_part, spectral_part, spectral_mask
   // Bound of the texture cache (OpenImageIO's max_memory_MB) for image textures.
   float texture_memory_mb = 1024.0f;
+  // Width of the importance map of a world that varies (Cycles' World > Settings > Map
+  // Resolution, 1024); 0: BSDF sampling only (Sampling > None).
+  int world_map_resolution = 1024;
 };
 
 }  // namespace morpho

@@ -59,6 +59,7 @@ void trace_tile(const Tile& tile, const Scene& scene, const Camera& camera, cons
   // The centre ray once per pixel: with the first range of samples.
   if (passes.film && passes.film->needs_centre() && samples.first == 0) trace_pixel_centres(tile, scene, camera, passes, counters);
   const bool sample_passes = passes.film && passes.film->needs_samples();
+  PassContributions light_passes(sample_passes ? passes.film->light_mask() : 0u);
   for (int s = samples.first; s < samples.first + samples.count; ++s) {
     for (int y = tile.y0; y < tile.y1; ++y) {
       if (cancel.load(std::memory_order_relaxed)) return;  // deep paths: a row at a time
@@ -74,19 +75,29 @@ void trace_tile(const Tile& tile, const Scene& scene, const Camera& camera, cons
         scene.embree().intersect8(packet.rays, packet.active, packet.hits);
         counters.primary += uint64_t(x1 - x0);
         for (int k = 0; k < x1 - x0; ++k) {
+          if (!packet.active[k]) {
+            // No camera ray (outside a fisheye's circle): no light, and nothing made transparent,
+            // as in Cycles (the sample adds black with full coverage).
+            film.add_sample(x0 + k, y, Radiance{}, 1.0f, nullptr);
+            continue;
+          }
           spectral.begin(streams[k].get_1d(kWavelengthDimension));
           float coverage = 0.0f;
-          const Radiance L = integrator.shade_primary(packet.rays[k], packet.hits[k], streams[k], spectral, counters, coverage);
-          if (L.is_finite()) {
+          light_passes.clear();
+          const Radiance L = integrator.shade_primary(packet.rays[k], packet.hits[k], streams[k], spectral, counters, coverage,
+                                                      light_passes.any() ? &light_passes : nullptr);
+          const bool finite = L.is_finite();
+          if (finite) {
             counters.clamped_energy += film.add_sample(x0 + k, y, L, coverage, spectral.wavelengths());
           } else {
             ++dropped;  // never let a NaN reach the image
             film.add_sample(x0 + k, y, Radiance{}, coverage, nullptr);
           }
-          // Light passes (PassContributions) arrive with the path tracer; data passes read the hit.
+          // Data passes read the hit; the light passes are what the path integrator filed (none
+          // for a dropped sample, as Combined).
           if (sample_passes) {
-            passes.film->add_sample(x0 + k, y, passes.data->evaluate(packet.rays[k], packet.hits[k], false), nullptr,
-                                    spectral.wavelengths());
+            passes.film->add_sample(x0 + k, y, passes.data->evaluate(packet.rays[k], packet.hits[k], false),
+                                    light_passes.any() && finite ? &light_passes : nullptr, spectral.wavelengths());
           }
         }
       }
@@ -202,7 +213,7 @@ RenderResult render(Scene& scene, const RenderSettings& requested, const RenderC
   const bool complete_exr = spectral_exr && settings.spectral_exr_content == SpectralExrContent::Complete;
   Film film(result.width, result.height, basis, settings.hybrid_passes || complete_exr, settings.spectrum_output || spectral_exr);
   PassSettings pass_settings = settings.passes;
-  drop_unavailable_passes(pass_settings, result.warnings);
+  drop_unavailable_passes(pass_settings, settings.integrator, result.warnings);
   std::unique_ptr<DataPasses> data_passes;
   std::unique_ptr<PassFilm> pass_film;
   if (!pass_settings.passes.empty()) {

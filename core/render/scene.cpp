@@ -83,6 +83,47 @@ void compact(std::vector<T>& table, std::vector<int>& used) {
   table.erase(table.begin() + next, table.end());
 }
 
+
+// The rotation taking unit vector a to unit vector b about their common normal (Rodrigues).
+void rotation_between(Vec3 a, Vec3 b, float r[3][3]) {
+  const Vec3 v = cross(a, b);
+  const float c = dot(a, b);
+  if (c < -0.999999f) {  // opposite: half a turn about any axis perpendicular to a
+    const Frame f = Frame::from_normal(a);
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) r[i][j] = 2.0f * f.s[i] * f.s[j] - (i == j ? 1.0f : 0.0f);
+    return;
+  }
+  const float k = 1.0f / (1.0f + c);
+  const float vx[3][3] = {{0.0f, -v.z, v.y}, {v.z, 0.0f, -v.x}, {-v.y, v.x, 0.0f}};
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) {
+      float vx2 = 0.0f;
+      for (int l = 0; l < 3; ++l) vx2 += vx[i][l] * vx[l][j];
+      r[i][j] = (i == j ? 1.0f : 0.0f) + vx[i][j] + vx2 * k;
+    }
+}
+
+// Motion keys the BVH can use, or an empty motion (with `problem` set) when a key is singular.
+MotionTransform usable_motion(const InstanceDesc& desc, std::string* problem) {
+  if (desc.motion.empty()) return {};
+  try {
+    return MotionTransform(desc.motion, desc.name.empty() ? "instance" : "object '" + desc.name + "'");
+  } catch (const InputError& e) {
+    if (problem) *problem = e.what();
+    return {};
+  }
+}
+
+constexpr size_t kMaxMotionKeys = 129;  // RTC_MAX_TIME_STEP_COUNT, and Cycles' 7 motion steps
+
+void check_motion_keys(const std::string& name, const std::vector<Transform>& motion) {
+  if (motion.size() == 1 || motion.size() > kMaxMotionKeys) {
+    throw InputError("instance '" + name + "': motion needs 2 to " + std::to_string(kMaxMotionKeys) + " keys (got " +
+                     std::to_string(motion.size()) + ")");
+  }
+}
+
 // The inverse of an affine transform whose normal matrix (inverse transpose) is known.
 Transform inverse_from_normal_matrix(const Transform& t, const float n[3][3]) {
   Transform inv;
@@ -97,6 +138,44 @@ Transform inverse_from_normal_matrix(const Transform& t, const float n[3][3]) {
 }
 
 }  // namespace
+
+TriangleAtTime PreparedInstance::triangle_at(uint32_t triangle, float time) const {
+  TriangleAtTime tri;
+  Vec3 r0, r1, r2;
+  mesh->triangle_vertices(triangle, r0, r1, r2);
+  tri.ng_object = cross(r1 - r0, r2 - r0);
+  std::copy(&normal_matrix[0][0], &normal_matrix[0][0] + 9, &tri.normal_matrix[0][0]);
+  if (!moves()) {
+    tri.p0 = world_from_object.point(r0);
+    tri.p1 = world_from_object.point(r1);
+    tri.p2 = world_from_object.point(r2);
+    return tri;
+  }
+  Transform xf = world_from_object;
+  if (!motion.empty()) {
+    xf = motion.at(time);
+    float nm[3][3];
+    if (normal_matrix_of(xf, nm)) std::copy(&nm[0][0], &nm[0][0] + 9, &tri.normal_matrix[0][0]);
+  }
+  Vec3 q0 = r0, q1 = r1, q2 = r2;
+  if (mesh->has_motion()) {
+    mesh->triangle_vertices_at(triangle, time, q0, q1, q2);
+    const Vec3 n_rest = cross(r1 - r0, r2 - r0), n_now = cross(q1 - q0, q2 - q0);
+    if (dot(n_rest, n_rest) > 0.0f && dot(n_now, n_now) > 0.0f) {
+      float turn[3][3], combined[3][3];
+      rotation_between(normalize(n_rest), normalize(n_now), turn);
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j)
+          combined[i][j] = tri.normal_matrix[i][0] * turn[0][j] + tri.normal_matrix[i][1] * turn[1][j] +
+                           tri.normal_matrix[i][2] * turn[2][j];
+      std::copy(&combined[0][0], &combined[0][0] + 9, &tri.normal_matrix[0][0]);
+    }
+  }
+  tri.p0 = xf.point(q0);
+  tri.p1 = xf.point(q1);
+  tri.p2 = xf.point(q2);
+  return tri;
+}
 
 Scene::Scene() : default_material_(default_material()) {}
 Scene::~Scene() = default;
@@ -159,6 +238,7 @@ size_t Scene::num_instances() const { return size_t(std::count(instance_live_.be
 
 void Scene::check_instance(const InstanceDesc& desc) const {
   live_mesh(desc.mesh, "instance");
+  check_motion_keys(desc.name, desc.motion);
   for (int32_t id : desc.materials) {
     if (id >= int32_t(materials_.size())) {
       throw InputError("instance: material id " + std::to_string(id) + " does not exist (" +
@@ -193,11 +273,14 @@ void Scene::update_instance(uint32_t instance, const InstanceDesc& desc) {
   if (embree_) refresh_instance(instance);
 }
 
-void Scene::set_instance_transform(uint32_t instance, const Transform& world_from_object) {
+void Scene::set_instance_transform(uint32_t instance, const Transform& world_from_object,
+                                   const std::vector<Transform>& motion) {
   if (instance >= instance_descs_.size() || !instance_live_[instance]) {
     throw InputError("set_instance_transform: instance id " + std::to_string(instance) + " does not exist");
   }
+  check_motion_keys(instance_descs_[instance].name, motion);
   instance_descs_[instance].world_from_object = world_from_object;
+  instance_descs_[instance].motion = motion;
   if (embree_) refresh_instance(instance);
 }
 
@@ -220,6 +303,7 @@ PreparedInstance Scene::prepared_instance(const InstanceDesc& desc) const {
   PreparedInstance inst;
   inst.mesh = meshes_[desc.mesh].get();
   inst.world_from_object = desc.world_from_object;
+  inst.motion = usable_motion(desc, nullptr);  // a singular key: static (warnings() says so)
   inst.object_id = desc.object_id;
   inst.terminator_offset = clamp(desc.terminator_offset, 0.0f, 1.0f);
   // Instances with a non-finite or singular matrix cannot be shaded; they are left out and
@@ -236,8 +320,9 @@ void Scene::refresh_instance(uint32_t instance) {
   if (prepared_instances_.size() <= instance) prepared_instances_.resize(instance + 1);
   const InstanceDesc& desc = instance_descs_[instance];
   prepared_instances_[instance] = prepared_instance(desc);
-  const bool usable = prepared_instances_[instance].mesh != nullptr;
-  embree_->set_instance(instance, usable ? desc.mesh : Hit::kInvalid, desc.world_from_object);
+  const PreparedInstance& inst = prepared_instances_[instance];
+  embree_->set_instance(instance, inst.mesh ? desc.mesh : Hit::kInvalid, desc.world_from_object,
+                        inst.motion.empty() ? nullptr : &inst.motion);
   top_level_dirty_ = true;
 }
 
@@ -387,8 +472,22 @@ std::vector<const Material*> Scene::shading_materials() const {
 void Scene::set_camera(const CameraDesc& desc) {
   auto camera = std::make_unique<Camera>(desc);  // throws on invalid parameters now, not at render time
   camera_desc_ = desc;
-  if (embree_) camera_ = std::move(camera);  // the BVH does not depend on the camera
+  if (embree_) {  // the BVH does not depend on the camera
+    camera_ = std::move(camera);
+    update_motion();  // the camera's own motion keys may have come or gone
+  }
   if (world_.program) world_mean_.reset();  // recomputed from the new position (ensure_prepared)
+}
+
+// Whether camera samples carry a time: the camera or a usable instance moves over the shutter
+// (prepare() and every edit that can change it, so an edited scene samples as a fresh one).
+void Scene::update_motion() {
+  has_motion_ = camera_desc_ && camera_desc_->motion.size() >= 2;
+  for (size_t i = 0; i < prepared_instances_.size() && !has_motion_; ++i) {
+    const PreparedInstance& inst = prepared_instances_[i];
+    has_motion_ = instance_live(i) && inst.mesh && inst.moves();
+  }
+  if (camera_) camera_->set_time_sampled(has_motion_);
 }
 
 size_t Scene::num_triangles() const {
@@ -428,13 +527,17 @@ void Scene::prepare() {
     if (!instance_live_[i]) {
       prepared_instances_.emplace_back();
       prepared_instances_.back().slot_materials.push_back(&default_material_);
-      geometry.push_back({Hit::kInvalid, Transform{}});
+      geometry.push_back({Hit::kInvalid, Transform{}, nullptr});
       continue;
     }
     const InstanceDesc& desc = instance_descs_[i];
     prepared_instances_.push_back(prepared_instance(desc));
-    geometry.push_back({prepared_instances_.back().mesh ? desc.mesh : Hit::kInvalid, desc.world_from_object});
+    geometry.push_back({prepared_instances_.back().mesh ? desc.mesh : Hit::kInvalid, desc.world_from_object, nullptr});
   }
+  for (size_t i = 0; i < geometry.size(); ++i) {
+    if (!prepared_instances_[i].motion.empty()) geometry[i].motion = &prepared_instances_[i].motion;
+  }
+  update_motion();
   effective_spectra_ = spectra_;
   std::vector<const TriangleMesh*> meshes;
   for (const auto& m : meshes_) meshes.push_back(m.get());
@@ -484,6 +587,7 @@ void Scene::ensure_prepared() {
     update_bounds();
     top_level_dirty_ = false;
   }
+  update_motion();  // instance edits (motion keys, a deforming replacement mesh) change it
   // A world program's mean (world_radiance) after set_world or set_camera (its rays start there).
   if (world_.program && !world_mean_) world_mean_ = world_program_mean();
 }
@@ -511,6 +615,9 @@ std::vector<std::string> Scene::warnings() const {
       out.push_back((name.empty() ? "instance " + std::to_string(i) : "object '" + name + "'") + " (mesh '" +
                     meshes_[instance_descs_[i].mesh]->name() + "') has a non-finite or zero-scale matrix and is skipped");
     }
+    std::string problem;
+    usable_motion(instance_descs_[i], &problem);
+    if (!problem.empty()) out.push_back(problem + "; it is rendered without motion blur");
   }
   for (size_t l = 0; l < lights_.size(); ++l) {
     if (lamp_power(lights_[l], 1.0f) > 0.0f) continue;

@@ -229,7 +229,8 @@ def test_the_writer_keeps_an_edited_scene_equal_to_a_fresh_build():
     moved = np.eye(4)
     moved[:3, 3] = (-1.0, 0.5, 0.7)
     red = {"name": "Red", "elements": [{"type": "diffuse", "color": [0.2, 0.3, 0.9]}]}
-    writer.apply(SceneEdits(moved_instances={("tile",): moved}, materials={"Red": red},
+    tile = InstanceData("tile", moved, ["Red"], object_id=2)
+    writer.apply(SceneEdits(moved_instances={("tile",): tile}, materials={"Red": red},
                             removed_lights=[("Sun",)], world={"color": [0.1, 0.1, 0.1], "strength": 1.0}))
     edited = writer.scene.render(settings)["combined"]
 
@@ -275,8 +276,11 @@ def test_viewport_settings_are_the_final_renders_with_viewport_samples_and_borde
                              sample_clamp_indirect=3.0, filter_width=1.5, use_animated_seed=True,
                              spectral_exr_content="complete")
     render = SimpleNamespace(threads=2, film_transparent=True)
-    viewport = settings.viewport_render_settings(morpho, render, [1, 2, 3, 4], frame=7)
+    world = SimpleNamespace(cycles=SimpleNamespace(sampling_method="MANUAL", sample_map_resolution=256))
+    viewport = settings.viewport_render_settings(morpho, render, [1, 2, 3, 4], frame=7, world=world)
     final = settings.render_settings(morpho, render, frame=7)
+    final["world_map_resolution"] = settings.world_map_resolution(world)  # as export_scene adds it
+    assert viewport["world_map_resolution"] == 256  # the world's importance map, as F12's
     assert viewport["frame"] == 7 and viewport["filter_width"] == 1.5
     assert viewport["samples"] == 8 and final["samples"] == 64
     assert viewport["region"] == [1, 2, 3, 4] and "spectral_exr" not in viewport

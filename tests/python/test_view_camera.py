@@ -152,3 +152,44 @@ def test_camera_frame_projects_to_its_fractions():
     corners = [(x, 0.0, z) for x, z in ((-0.25, -0.25), (0.25, -0.25), (0.25, 0.25), (-0.25, 0.25))]
     fractions = view_camera.camera_frame_fractions(window @ view, corners, 200, 200)
     assert fractions == pytest.approx((0.25, 0.25, 0.75, 0.75))
+
+
+def test_camera_view_renders_the_cameras_depth_of_field():
+    """The camera view of a camera with depth of field (Blender's window matrix for a region that
+    shows exactly the camera frame) renders what the camera renders: same aperture radius and
+    plane of focus, though the view's dict has another lens (its sensor is 36 mm, the camera's
+    24 mm) and so another f-stop."""
+    width, height = 48, 32
+    eye, target = np.array((0.4, -2.5, 1.2)), np.array((0.0, 0.0, 0.3))
+    view = look_at(eye, target)
+    lens, sensor, near = 50.0, 24.0, 0.1
+    half_x = near * 0.5 * sensor / lens
+    window = frustum(-half_x, half_x, -half_x * height / width, half_x * height / width, near, 100.0)
+    camera = {"type": "PERSP", "matrix": np.linalg.inv(view), "lens": lens, "sensor_width": sensor,
+              "sensor_fit": "HORIZONTAL", "resolution_x": width, "resolution_y": height, "clip_start": near,
+              "clip_end": 100.0, "use_dof": True, "focus_distance": 1.5, "aperture_fstop": 0.5,
+              "aperture_blades": 5, "aperture_rotation": 0.2, "aperture_ratio": 1.0}
+    viewed = view_camera.with_camera_lens(view_camera.camera_from_view(view, window, width, height), camera)
+    assert viewed["lens"] == pytest.approx(lens * 36.0 / sensor)
+    assert viewed["aperture_fstop"] == pytest.approx(0.5 * 36.0 / sensor)
+
+    def render(desc):
+        scene = morpho_core.Scene()
+        squares = np.array([[0, 1, 2], [0, 2, 3]], dtype=np.uint32)
+        for i, (x, depth) in enumerate(((-0.4, 0.2), (0.0, 1.0), (0.5, 2.5))):  # near, in focus, far
+            centre = eye + (target - eye) / np.linalg.norm(target - eye) * (1.5 * depth) + np.array((x, 0.0, 0.0))
+            corners = [centre + 0.15 * np.array((sx, 0.0, sy)) for sx, sy in ((-1, -1), (1, -1), (1, 1), (-1, 1))]
+            material = scene.add_material({"elements": [{"type": "emission", "color": [1.0, 0.5 * i, 0.2],
+                                                         "strength": 1.0}]})
+            scene.add_instance(scene.add_mesh(f"card{i}", np.array(corners, dtype=np.float32), squares), np.eye(4),
+                               [material])
+        scene.set_world({"color": [0.0, 0.0, 0.0], "strength": 0.0})
+        scene.set_camera(desc)
+        return scene.render({"samples": 16, "threads": 2})["combined"]
+
+    expected = render(camera)
+    assert np.allclose(render(viewed), expected, atol=1e-4)
+    pinhole = render(dict(camera, use_dof=False))
+    assert not np.allclose(pinhole, expected, atol=1e-2)  # the lens blurs what is out of focus
+    # A free view has no lens; neither has a view of a camera without one.
+    assert view_camera.with_camera_lens(viewed, {"use_dof": False})["use_dof"] is False

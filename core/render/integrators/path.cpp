@@ -4,7 +4,9 @@
 #include <limits>
 
 #include "render/bsdf/bsdf_at.h"
+#include "render/bsdf/lobe_kind.h"
 #include "render/integrators/bounce_limits.h"
+#include "render/integrators/transparency.h"
 #include "render/render_mode.h"
 #include "shading/hit_context.h"
 
@@ -48,6 +50,15 @@ float next_event_weight(const LightPathSettings& lp, bool delta_light, float lig
   return 1.0f;
 }
 
+// The light pass of a first event's kind (Cycles' pass_{diffuse,glossy,transmission}_{direct,indirect}).
+PassKind light_pass(int kind, bool direct) {
+  constexpr PassKind kDirect[kLobeKindCount] = {PassKind::DiffuseDirect, PassKind::GlossyDirect, PassKind::TransmissionDirect};
+  constexpr PassKind kIndirect[kLobeKindCount] = {PassKind::DiffuseIndirect, PassKind::GlossyIndirect,
+                                                  PassKind::TransmissionIndirect};
+  return direct ? kDirect[kind] : kIndirect[kind];
+}
+constexpr PassKind kColorPass[kLobeKindCount] = {PassKind::DiffuseColor, PassKind::GlossyColor, PassKind::TransmissionColor};
+
 }  // namespace
 
 struct PathIntegrator::Path {
@@ -58,6 +69,10 @@ struct PathIntegrator::Path {
   HybridFold fold;
   std::vector<PathVertexRecord>& records;
   bool spectral_active;
+  // The camera ray's time within the shutter (motion blur): every bounce, shadow ray and light
+  // sample of the path sees the scene at this time, so moving objects blur in reflections,
+  // indirect light and shadows as they do to the camera (Cycles' state->ray.time).
+  float time;
 
   Radiance pixel;
   int vertex = 0;           // scattering events before the current vertex (Cycles' bounce)
@@ -70,14 +85,30 @@ struct PathIntegrator::Path {
   Rgb record_beta;          // the forward prefix when recording started
   float record_grey = 1.0f;
   bool prev_delta = true;   // camera ray or delta lobe: the next light hit is not MIS-weighted
+  float pass_distance = 0.0f;  // how far the ray has come through transparent surfaces since prev_p
   bool specular_chain = true;  // only delta lobes since the camera
   float prev_pdf = 0.0f;
   Vec3 prev_p;
   PathBounces bounces;
 
-  Path(const SampleStream& s, SpectralSample& sp, RayCounters& c, const SpectralScene* scene, RgbToSpectrumMethod method)
+  // The light passes (null: none asked for). A path is split by the kind of its first event
+  // (lobe_kind.h): kind_beta / kind_grey are beta / grey with the first factor's share of that
+  // kind only (they sum to beta, grey); record_kind_* the same for the recorded prefix. A path
+  // recorded from the camera's hit keeps that first factor split instead (first_factor), and
+  // the light vertex 1 adds apart, direct (scattered once) from indirect.
+  PassContributions* passes = nullptr;
+  Rgb kind_beta[kLobeKindCount];
+  float kind_grey[kLobeKindCount] = {};
+  Rgb record_kind_beta[kLobeKindCount];
+  float record_kind_grey[kLobeKindCount] = {};
+  bool recorded_from_camera = false;
+  PathFactor first_factor[kLobeKindCount];
+  PathRadiance direct1, indirect1;
+
+  Path(const SampleStream& s, SpectralSample& sp, RayCounters& c, const SpectralScene* scene, RgbToSpectrumMethod method,
+       float shutter_time)
       : samples(s), spectral(sp), counters(c), ctx(sp, scene), fold(sp, method), records(thread_records()),
-        spectral_active(sp.active()) {}
+        spectral_active(sp.active()), time(shutter_time) {}
 
   // Whether a light source must give its spectral form too: while recording (a spectral factor
   // may take it), or for a spectral source that may show in its own form at the camera.
@@ -99,10 +130,11 @@ PathIntegrator::PathIntegrator(const Scene& scene, const RenderSettings& setting
     : scene_(scene),
       settings_(settings),
       spectral_scene_(spectral),
-      lights_(scene, settings.world_lighting),
+      lights_(scene, settings.world_lighting, settings.world_map_resolution),
       world_rgb_(scene.world_radiance()),
       world_program_(scene.world_program()) {
   spectral_mode_ = settings.mode == RenderMode::Spectral;
+  transparent_scene_ = scene_has_transparency(scene);
   world_spectral_source_ = spectral_mode_ || scene.world_spectrum() != nullptr;
   for (uint32_t l = 0; l < scene.lights().size(); ++l) {
     const Light& light = scene.lights()[l];
@@ -201,18 +233,121 @@ void PathIntegrator::add_source_spectrum(Path& path, Vec3 p, const LightChoice& 
   }
 }
 
-void PathIntegrator::add_contribution(Path& path, PathRadiance& C, int clamp_bounce) const {
+void PathIntegrator::add_contribution(Path& path, PathRadiance& C, int clamp_bounce, CameraSeen seen,
+                                      PathRadiance* by_kind) const {
   // Cycles' film_clamp_light: the sum of the contribution's RGB channels at most 3 * clamp. The
   // pixel's RGB is estimated with the RGB proxy of the throughput (exact on RGB paths).
   const float clamp = clamp_bounce > 0 ? settings_.light_paths.sample_clamp_indirect : settings_.light_paths.sample_clamp_direct;
+  float clamp_scale = 1.0f;
   if (clamp > 0.0f) {
     const Rgb estimate = path.proxy * path.fold.rgb_total(C);
     const float sum = std::abs(estimate.r) + std::abs(estimate.g) + std::abs(estimate.b);
     const float limit = 3.0f * clamp;
-    if (sum > limit) C.scale(limit / sum);
+    if (sum > limit) {
+      clamp_scale = limit / sum;
+      C.scale(clamp_scale);
+    }
   }
+  if (path.passes) add_to_passes(path, C, clamp_bounce, seen, by_kind, clamp_scale);
   if (path.recording) path.record().contribution.add(C);
   else path.fold.add_through_prefix(C, path.beta, path.grey, path.pixel);
+}
+
+void PathIntegrator::add_to_passes(Path& path, const PathRadiance& C, int clamp_bounce, CameraSeen seen,
+                                   PathRadiance* by_kind, float clamp_scale) const {
+  PassContributions& passes = *path.passes;
+  // Before the first scattering event the prefix is what transparent surfaces in front of the
+  // camera let through (beta, grey; 1 without them).
+  if (clamp_bounce < 0) {  // seen by the camera ray itself: nothing scattered it
+    if (Radiance* r = passes.slot(seen == CameraSeen::Environment ? PassKind::Environment : PassKind::Emission)) {
+      path.fold.add_through_prefix(C, path.beta, path.grey, *r);
+    }
+    return;
+  }
+  const bool direct = clamp_bounce == 0;  // scattered once
+  if (path.vertex == 0) {
+    // Next-event estimation at the camera's hit, split by lobe kind; its prefix is the camera's
+    // (no roulette before bounce 2), recorded or not.
+    if (!by_kind) return;
+    for (int k = 0; k < kLobeKindCount; ++k) {
+      Radiance* r = passes.slot(light_pass(k, true));
+      if (!r || by_kind[k].is_black()) continue;
+      if (clamp_scale != 1.0f) by_kind[k].scale(clamp_scale);
+      path.fold.add_through_prefix(by_kind[k], path.beta, path.grey, *r);
+    }
+    return;
+  }
+  if (!path.recording) {
+    for (int k = 0; k < kLobeKindCount; ++k) {
+      if (Radiance* r = passes.slot(light_pass(k, direct))) path.fold.add_through_prefix(C, path.kind_beta[k], path.kind_grey[k], *r);
+    }
+    return;
+  }
+  // Recorded light reaches the passes when the path is folded back (add_recorded_to_passes);
+  // only a path recorded from the camera's hit keeps vertex 1's light apart, direct or not.
+  if (path.recorded_from_camera && path.vertex == 1) (direct ? path.direct1 : path.indirect1).add(C);
+}
+
+void PathIntegrator::add_primary_passes(Path& path, const SurfacePoint& sp, const Bsdf& bsdf) const {
+  PassContributions& passes = *path.passes;
+  if (passes.wants(PassKind::DiffuseColor) || passes.wants(PassKind::GlossyColor) || passes.wants(PassKind::TransmissionColor)) {
+    BsdfValue colors[kLobeKindCount];
+    const Vec3 wo = bsdf.frame().to_local(sp.wo);
+    for (int i = 0; i < bsdf.lobe_count(); ++i) add_lobe_colors(bsdf.lobe(i), wo, path.ctx, colors);
+    for (int k = 0; k < kLobeKindCount; ++k) {
+      if (!passes.wants(kColorPass[k])) continue;
+      const BsdfValue& c = colors[k];
+      Rgb rgb = c.rgb + Rgb(c.grey);
+      if (c.has_spectral) {
+        // A spectral lobe's colour: the RGB of its response to white light (as the path's
+        // throughput estimate takes it).
+        SampledSpectrum lobe, white, response;
+        path.spectral.coefficients_from_values(c.spectral, lobe);
+        path.spectral.add_spectral_from_rgb_linear(Rgb(1.0f), white);
+        path.spectral.basis().add_product(response, white, lobe, 1.0f);
+        rgb += path.spectral.rgb_from_spectral(response);
+      }
+      passes.add_rgb(kColorPass[k], rgb);
+    }
+  }
+  if (passes.wants(PassKind::AmbientOcclusion)) {
+    // Cycles' integrate_surface_ao_pass: one cosine-distributed ray about the shading normal,
+    // above the geometric surface, unoccluded within the world's AO distance.
+    const Vec3 d = Frame::from_normal(sp.ns).to_world(sample_cosine_hemisphere(path.samples.get(kAmbientOcclusionDimension)));
+    if (dot(d, sp.ng) > 0.0f) {
+      ++path.counters.shadow;
+      const Ray ray{sp.shadow_origin(d), d, 0.0f, settings_.passes.ao_distance, path.time};
+      if (!scene_.embree().occluded(ray)) passes.add_rgb(PassKind::AmbientOcclusion, Rgb(1.0f));
+    }
+  }
+}
+
+void PathIntegrator::add_recorded_to_passes(Path& path, const PathRadiance& folded) const {
+  PassContributions& passes = *path.passes;
+  if (!path.recorded_from_camera) {  // all of it scattered more than once
+    for (int k = 0; k < kLobeKindCount; ++k) {
+      if (Radiance* r = passes.slot(light_pass(k, false))) {
+        path.fold.add_through_prefix(folded, path.record_kind_beta[k], path.record_kind_grey[k], *r);
+      }
+    }
+    return;
+  }
+  if (path.n_records < 2) return;  // nothing reached the camera's hit along its BSDF ray
+  // The light arriving at vertex 1: its direct part as kept, the rest folded back from the
+  // records with vertex 1's own contribution reduced to its indirect part.
+  PathRadiance indirect;
+  std::swap(path.records[1].contribution, path.indirect1);
+  path.fold.fold_back(path.records.data() + 1, path.n_records - 1, indirect);
+  std::swap(path.records[1].contribution, path.indirect1);
+  for (int k = 0; k < kLobeKindCount; ++k) {
+    for (const bool direct : {true, false}) {
+      Radiance* r = passes.slot(light_pass(k, direct));
+      if (!r) continue;
+      PathRadiance L = direct ? path.direct1 : indirect;
+      path.fold.apply(path.first_factor[k], L);
+      path.fold.add_through_prefix(L, path.record_beta, path.record_grey, *r);
+    }
+  }
 }
 
 void PathIntegrator::add_lamp_hits(Path& path, const Ray& ray, float t_max) const {
@@ -225,7 +360,15 @@ void PathIntegrator::add_lamp_hits(Path& path, const Ray& ray, float t_max) cons
   for (uint32_t l : hittable_lamps_) {
     if (camera_ray && !lamps[l].visible_camera()) continue;
     LampSample hit;
-    if (!intersect_lamp(lamps[l], ray.origin, ray.direction, t_max, hit)) continue;
+    if (path.pass_distance > 0.0f) {
+      // Through transparent surfaces: the lamp's density is the one next-event estimation had at
+      // the scattering vertex, so intersect from there and keep the part of this segment.
+      const Vec3 origin = ray.origin - ray.direction * path.pass_distance;
+      if (!intersect_lamp(lamps[l], origin, ray.direction, t_max + path.pass_distance, hit)) continue;
+      if (hit.distance < path.pass_distance) continue;  // before the surface just passed: counted then
+    } else if (!intersect_lamp(lamps[l], ray.origin, ray.direction, t_max, hit)) {
+      continue;
+    }
     const float mis = forward_weight(settings_.light_paths, path.prev_delta, path.prev_pdf, lights_.lamp_pmf(l) * hit.pdf);
     PathRadiance C;
     add_source_light(path, C, LightKind::Lamp, l, nullptr, ray, hit.emission * mis);
@@ -241,10 +384,10 @@ void PathIntegrator::add_miss(Path& path, const Ray& ray) const {
   const bool world_visible = settings_.world_lighting || path.specular_chain;
   if (world_visible && !world_rgb_.is_black()) {
     const float mis =
-        forward_weight(settings_.light_paths, path.prev_delta, path.prev_pdf, lights_.world_pmf() * SceneLights::world_pdf());
+        forward_weight(settings_.light_paths, path.prev_delta, path.prev_pdf, lights_.world_pmf() * lights_.world_pdf(ray.direction));
     PathRadiance C;
     add_source_light(path, C, LightKind::World, 0, nullptr, ray, mis);
-    add_contribution(path, C, path.vertex - 1);
+    add_contribution(path, C, path.vertex - 1, CameraSeen::Environment);
   }
 }
 
@@ -255,19 +398,20 @@ void PathIntegrator::add_surface_emission(Path& path, const SurfacePoint& sp) co
   if (!path.prev_delta) {
     const uint32_t light = lights_.triangle_light(sp.instance, sp.triangle);
     if (light != SceneLights::kNone) {
-      pdf = lights_.triangle_pmf(light) * SceneLights::triangle_pdf(lights_.triangle(light), path.prev_p, sp.p);
+      pdf = lights_.triangle_pmf(light) * SceneLights::triangle_pdf(lights_.triangle_at(light, path.time), path.prev_p, sp.p);
     }
   }
   const float mis = forward_weight(settings_.light_paths, path.prev_delta, path.prev_pdf, pdf);
   PathRadiance C;
-  add_source_light(path, C, LightKind::Triangle, 0, &m, Ray{sp.p, -sp.wo}, mis);
+  add_source_light(path, C, LightKind::Triangle, 0, &m, Ray{sp.p, -sp.wo, 0.0f, 1e30f, path.time}, mis);
   add_contribution(path, C, path.vertex - 1);
 }
 
 void PathIntegrator::next_event(Path& path, const SurfacePoint& sp, const Bsdf& bsdf, ShadingContext& ctx) const {
   LightChoice light;
   const int k = path.vertex;
-  if (!lights_.sample(sp.p, path.samples.get_1d(k, PathDimension::LightSelect), path.samples.get(k, PathDimension::LightPoint), light)) {
+  if (!lights_.sample(sp.p, path.time, path.samples.get_1d(k, PathDimension::LightSelect), path.samples.get(k, PathDimension::LightPoint),
+                      light)) {
     return;
   }
   const LampSample& ls = light.sample;
@@ -275,7 +419,7 @@ void PathIntegrator::next_event(Path& path, const SurfacePoint& sp, const Bsdf& 
     // Node-driven emission: the material as seen at the sampled point (the vertex's own per-hit
     // material lives in scratch 0, the light point's in scratch 1).
     const EmissiveTriangle& t = lights_.triangle(light.index);
-    const Ray to_light{sp.p, ls.wi, 0.0f, 1e30f};
+    const Ray to_light{sp.p, ls.wi, 0.0f, 1e30f, path.time};
     Hit at;
     at.instance = t.instance;
     at.triangle = t.triangle;
@@ -289,7 +433,10 @@ void PathIntegrator::next_event(Path& path, const SurfacePoint& sp, const Bsdf& 
   }
   BsdfValue f;
   float bsdf_pdf;
-  bsdf.eval(sp.wo, ls.wi, ctx, f, bsdf_pdf);
+  // At the camera's hit the light passes need f split by lobe kind.
+  const bool split = path.passes && k == 0;
+  BsdfValue f_kind[kLobeKindCount];
+  bsdf.eval(sp.wo, ls.wi, ctx, f, bsdf_pdf, split ? f_kind : nullptr);
   if (f.is_black()) return;
   const float light_pdf = light.pmf * ls.pdf;
   const float mis = next_event_weight(settings_.light_paths, ls.delta, light_pdf, bsdf_pdf);
@@ -298,28 +445,116 @@ void PathIntegrator::next_event(Path& path, const SurfacePoint& sp, const Bsdf& 
 
   // RGB lobes take the source's RGB form, spectral lobes its spectral form; next-event lobes are
   // never delta, so grey lobes gather as RGB lobes do (see the continuation below).
+  const Rgb source = source_rgb(sp.p, light);
+  SampledSpectrum form;
+  auto gathered = [&](const BsdfValue& fv, PathRadiance& C) {
+    C.rgb = (fv.rgb + Rgb(fv.grey)) * source * scale;
+    if (fv.has_spectral) {
+      SampledSpectrum lobe;
+      path.spectral.coefficients_from_values(fv.spectral, lobe);
+      if (form.size() == 0) add_source_spectrum(path, sp.p, light, form);
+      path.spectral.basis().add_product(C.spectral, form, lobe, scale);
+    }
+  };
   PathRadiance C;
-  C.rgb = (f.rgb + Rgb(f.grey)) * source_rgb(sp.p, light) * scale;
-  if (f.has_spectral) {
-    SampledSpectrum lobe, form;
-    path.spectral.coefficients_from_values(f.spectral, lobe);
-    add_source_spectrum(path, sp.p, light, form);
-    path.spectral.basis().add_product(C.spectral, form, lobe, scale);
-  }
+  gathered(f, C);
   if (C.is_black()) return;
 
   ++path.counters.shadow;
-  const float t_max = std::isinf(ls.distance) ? kInfinity : ls.distance * (1.0f - kShadowEpsilon);
-  const Ray shadow{sp.shadow_origin(ls.wi), ls.wi, 0.0f, t_max};
+  // The shadow ray leaves from the offset origin (against self-intersection, and moved towards
+  // the smooth surface: up to ~1e-4 of a sphere's radius). Towards a point on a light it is aimed
+  // at that point and stops a fraction short of it: with the light's distance measured from sp.p
+  // instead, an origin moved towards the light puts the ray's end past the point, onto the
+  // emitting triangle itself (an emissive mesh within ~0.2 m lit nothing by next-event
+  // estimation). Lamps are not geometry; suns are directions.
+  const Vec3 origin = sp.shadow_origin(ls.wi);
+  Ray shadow{origin, ls.wi, 0.0f, kInfinity, path.time};
+  if (!std::isinf(ls.distance)) {
+    shadow.direction = sp.p + ls.wi * ls.distance - origin;  // t = 1 at the light point
+    shadow.t_max = 1.0f - kShadowEpsilon;
+  }
   if (path.counters.log) path.counters.log->occluded.push_back(shadow);
-  if (scene_.embree().occluded(shadow)) return;
-  add_contribution(path, C, k);
+  const Rgb through = shadow_transmittance(path, shadow);
+  if (through.is_black()) return;
+  const bool filtered = through.r != 1.0f || through.g != 1.0f || through.b != 1.0f;
+  if (filtered) C.filter(through);
+  if (!split) {
+    add_contribution(path, C, k);
+    return;
+  }
+  PathRadiance C_kind[kLobeKindCount];
+  for (int i = 0; i < kLobeKindCount; ++i) {
+    gathered(f_kind[i], C_kind[i]);
+    if (filtered) C_kind[i].filter(through);
+  }
+  add_contribution(path, C, k, CameraSeen::Emission, C_kind);
+}
+
+Rgb PathIntegrator::shadow_transmittance(Path& path, const Ray& shadow) const {
+  if (!transparent_scene_) return scene_.embree().occluded(shadow) ? Rgb() : Rgb(1.0f);
+  return morpho::shadow_transmittance(scene_, shadow, settings_.light_paths.transparent_max_bounces, path.counters);
+}
+
+bool PathIntegrator::pass_through(Path& path, const SurfacePoint& sp, bool must_pass, Ray& ray) const {
+  // The light passes' per-kind throughputs follow beta through a crossing or its complement
+  // (after the camera's hit; before it they are set from beta at that event).
+  auto scale_kind_throughputs = [&path](Rgb rgb, float grey) {
+    if (!path.passes) return;
+    for (int i = 0; i < kLobeKindCount; ++i) {
+      path.kind_beta[i] = path.kind_beta[i] * rgb;
+      path.kind_grey[i] *= grey;
+    }
+  };
+  const Rgb& transparency = sp.material->transparency;
+  if (transparency.is_black()) return false;
+  // Pass with probability min(1, mean transparency) (Cycles picks the transparent closure by its
+  // sample weight; for Principled Alpha that is 1 - alpha), always where the rest cannot continue.
+  const float mean = (transparency.r + transparency.g + transparency.b) / 3.0f;
+  float p = must_pass ? 1.0f : std::min(1.0f, mean);
+  if (p < 1.0f) {
+    const float u = path.samples.get_1d(transparent_dimension(path.bounces.transparent));
+    if (u >= p) {
+      // Scatter here: the rest of the surface, weighted 1 / (1 - p), as Russian roulette does.
+      const float scale = 1.0f / (1.0f - p);
+      path.proxy = path.proxy * scale;
+      if (path.recording) {
+        path.rr_scale *= scale;
+      } else {
+        path.beta = path.beta * scale;
+        path.grey *= scale;
+        scale_kind_throughputs(Rgb(scale), scale);
+      }
+      return false;
+    }
+  }
+  // Straight through: a delta event, so a grey transparency passes both parts of the light (an
+  // iridescent beetle behind a leaf's cut-out stays spectral), a coloured one filters as RGB.
+  const Rgb factor = transparency * (path.rr_scale / p);
+  const bool grey = transparency.r == transparency.g && transparency.g == transparency.b;
+  if (path.recording) {
+    PathFactor& T = path.record().factor;
+    T.rgb = grey ? Rgb() : factor;
+    T.grey = grey ? factor.g : 0.0f;
+    path.proxy = path.proxy * factor;
+  } else {
+    path.beta = path.beta * factor;
+    path.grey = grey ? path.grey * factor.g : 0.0f;
+    path.proxy = path.beta;
+    scale_kind_throughputs(factor, grey ? factor.g : 0.0f);
+  }
+  path.bounces.next_transparent(settings_.light_paths);
+  const Vec3 origin = sp.offset_origin(ray.direction);
+  path.pass_distance += length(origin - ray.origin);
+  ray.origin = origin;
+  return true;
 }
 
 Radiance PathIntegrator::shade_primary(const Ray& camera_ray, const Hit& camera_hit, const SampleStream& samples,
-                                       SpectralSample& spectral, RayCounters& counters, float& coverage) const {
+                                       SpectralSample& spectral, RayCounters& counters, float& coverage,
+                                       PassContributions* passes) const {
   coverage = camera_hit.valid() ? 1.0f : 0.0f;
-  Path path(samples, spectral, counters, spectral_scene_, settings_.rgb_to_spectrum);
+  Path path(samples, spectral, counters, spectral_scene_, settings_.rgb_to_spectrum, camera_ray.time);
+  if (passes && passes->any()) path.passes = passes;
   const LightPathSettings& limits = settings_.light_paths;
 
   Ray ray = camera_ray;
@@ -327,11 +562,22 @@ Radiance PathIntegrator::shade_primary(const Ray& camera_ray, const Hit& camera_
   Hit hit = camera_hit;
   const float camera_scale = length(camera_ray.direction);  // hit.t is in units of the camera ray's direction
   float hit_distance = hit.valid() ? hit.t * camera_scale : kInfinity;
+  auto trace_on = [&](const Ray& next, Hit& next_hit, float& distance) {
+    ++counters.secondary;
+    if (counters.log) counters.log->intersect.push_back(next);
+    next_hit = Hit();
+    distance = scene_.embree().intersect(next, next_hit) ? next_hit.t : kInfinity;
+  };
 
   for (;;) {
     if (path.recording) path.push_record();
     add_lamp_hits(path, ray, hit_distance);
     if (!hit.valid()) {
+      // Seen by the camera through transparent surfaces only: that much of the pixel is not
+      // covered (Film > Transparent's alpha), as Cycles' transparent pass counts it.
+      if (path.vertex == 0 && coverage > 0.0f) {
+        coverage = std::max(0.0f, 1.0f - (path.proxy.r + path.proxy.g + path.proxy.b) / 3.0f);
+      }
       add_miss(path, ray);
       break;
     }
@@ -344,7 +590,14 @@ Radiance PathIntegrator::shade_primary(const Ray& camera_ray, const Hit& camera_
     ++counters.shading;
     if (path.spectral_active && (material.has_spectral || material.emission_spectral.spectral())) ++counters.spectral_shading;
     add_surface_emission(path, sp);
-    if (path.bounces.terminate_after_next_hit) break;
+    if (path.bounces.terminate_on_next_surface) break;
+    if (path.bounces.terminate_after_next_hit) {
+      // Past a bounce cap the path still goes on through transparent surfaces (Cycles'
+      // PATH_RAY_TERMINATE_AFTER_TRANSPARENT) for the emission behind them.
+      if (!pass_through(path, sp, true, ray)) break;
+      trace_on(ray, hit, hit_distance);
+      continue;
+    }
 
     // Russian roulette (Cycles 3.4: after the emission, before direct light).
     path.rr_scale = 1.0f;
@@ -357,16 +610,34 @@ Radiance PathIntegrator::shade_primary(const Ray& camera_ray, const Hit& camera_
       } else {
         path.beta = path.beta / survive;
         path.grey /= survive;
+        if (path.passes) {
+          for (int i = 0; i < kLobeKindCount; ++i) {
+            path.kind_beta[i] = path.kind_beta[i] / survive;
+            path.kind_grey[i] /= survive;
+          }
+        }
       }
     }
 
+    if (pass_through(path, sp, false, ray)) {
+      trace_on(ray, hit, hit_distance);
+      continue;
+    }
+
     Bsdf bsdf = bsdf_at(material, sp, path.ctx);
+    // Before an emission-only surface ends the path: Cycles writes its AO too.
+    if (path.passes && path.vertex == 0) add_primary_passes(path, sp, bsdf);
     if (bsdf.empty()) break;
     if (!path.recording && bsdf.has_spectral() && path.spectral_active) {
       // The first spectral vertex: from here on the path is recorded and folded back.
       path.recording = true;
       path.record_beta = path.beta;
       path.record_grey = path.grey;
+      path.recorded_from_camera = path.vertex == 0;
+      for (int i = 0; i < kLobeKindCount; ++i) {
+        path.record_kind_beta[i] = path.kind_beta[i];
+        path.record_kind_grey[i] = path.kind_grey[i];
+      }
       path.push_record();
     }
 
@@ -376,8 +647,10 @@ Radiance PathIntegrator::shade_primary(const Ray& camera_ray, const Hit& camera_
     BsdfValue f;
     BsdfSample bs;
     const int k = path.vertex;
+    const bool split = path.passes && k == 0;  // the light passes split the first event by kind
+    BsdfValue f_kind[kLobeKindCount];
     if (!bsdf.sample(sp.wo, samples.get_1d(k, PathDimension::BsdfLobe), samples.get_1d(k, PathDimension::BsdfComponent),
-                     samples.get(k, PathDimension::BsdfDirection), path.ctx, bs, f)) {
+                     samples.get(k, PathDimension::BsdfDirection), path.ctx, bs, f, split ? f_kind : nullptr)) {
       break;
     }
     // A grey lobe passes both parts of the light it gathers unchanged along a delta event (a
@@ -389,6 +662,31 @@ Radiance PathIntegrator::shade_primary(const Ray& camera_ray, const Hit& camera_
     const bool pass_grey = bs.delta();
     const Rgb factor_rgb = (pass_grey ? f.rgb : f.rgb + Rgb(f.grey)) * inv_pdf;
     const float factor_grey = pass_grey ? f.grey * inv_pdf : 0.0f;
+    if (split) {
+      for (int i = 0; i < kLobeKindCount; ++i) {
+        BsdfValue& fk = f_kind[i];
+        const Rgb rgb = (pass_grey ? fk.rgb : fk.rgb + Rgb(fk.grey)) * inv_pdf;
+        const float grey = pass_grey ? fk.grey * inv_pdf : 0.0f;
+        if (path.recording) {  // recorded from the camera's hit: T_0 split by kind
+          PathFactor& T = path.first_factor[i];
+          T.rgb = rgb;
+          T.grey = grey;
+          T.spectral = SampledSpectrum();
+          if (fk.has_spectral) {
+            fk.scale(inv_pdf);
+            path.spectral.coefficients_from_values(fk.spectral, T.spectral);
+          }
+        } else {  // the camera's prefix: 1, or what transparent surfaces in front let through
+          path.kind_beta[i] = path.beta * (rgb + Rgb(grey));
+          path.kind_grey[i] = path.grey * grey;
+        }
+      }
+    } else if (path.passes && !path.recording) {
+      for (int i = 0; i < kLobeKindCount; ++i) {
+        path.kind_beta[i] = path.kind_beta[i] * (factor_rgb + Rgb(factor_grey));
+        path.kind_grey[i] *= factor_grey;
+      }
+    }
     if (path.recording) {
       PathFactor& T = path.record().factor;
       T.rgb = factor_rgb;
@@ -414,19 +712,18 @@ Radiance PathIntegrator::shade_primary(const Ray& camera_ray, const Hit& camera_
     path.specular_chain = path.specular_chain && path.prev_delta;
     path.prev_pdf = bs.pdf;
     path.prev_p = sp.p;
+    path.pass_distance = 0.0f;
     ++path.vertex;
 
-    ray = {sp.offset_origin(bs.wi), bs.wi, 0.0f, 1e30f};
-    ++counters.secondary;
-    if (counters.log) counters.log->intersect.push_back(ray);
-    hit = Hit();
-    hit_distance = scene_.embree().intersect(ray, hit) ? hit.t : kInfinity;
+    ray = {sp.offset_origin(bs.wi), bs.wi, 0.0f, 1e30f, path.time};
+    trace_on(ray, hit, hit_distance);
   }
 
   if (path.recording) {
     PathRadiance L;
     path.fold.fold_back(path.records.data(), path.n_records, L);
     path.fold.add_through_prefix(L, path.record_beta, path.record_grey, path.pixel);
+    if (path.passes) add_recorded_to_passes(path, L);
   }
   return path.pixel;
 }

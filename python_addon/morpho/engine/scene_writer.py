@@ -25,7 +25,7 @@ class CoreSceneWriter:
         args = (mesh.name, mesh.vertices, mesh.triangles)
         kwargs = dict(corner_normals=mesh.corner_normals, corner_uvs=mesh.corner_uvs,
                       material_indices=mesh.material_indices, attributes=mesh.attributes or None,
-                      texture_space=mesh.texture_space)
+                      texture_space=mesh.texture_space, motion_vertices=mesh.motion_vertices)
         if key in self.mesh_ids:
             self.scene.replace_mesh(self.mesh_ids[key], *args, **kwargs)
         else:
@@ -41,7 +41,8 @@ class CoreSceneWriter:
         slots = [-1 if material is None else self.material_ids[material] for material in instance.material_keys]
         args = (self.mesh_ids[instance.mesh_key], instance.matrix)
         kwargs = dict(materials=slots, object_id=instance.object_id, name=instance.name,
-                      terminator_offset=instance.terminator_offset, asset_name=instance.asset_name)
+                      terminator_offset=instance.terminator_offset, asset_name=instance.asset_name,
+                      motion=instance.motion)
         if key in self.instance_ids:
             self.scene.update_instance(self.instance_ids[key], *args, **kwargs)
         else:
@@ -65,8 +66,8 @@ class CoreSceneWriter:
             self.scene.remove_instance(self.instance_ids.pop(key))
         for key, instance in edits.instances.items():
             self._instance(key, instance)
-        for key, matrix in edits.moved_instances.items():
-            self.scene.set_instance_transform(self.instance_ids[key], matrix)
+        for key, instance in edits.moved_instances.items():
+            self.scene.set_instance_transform(self.instance_ids[key], instance.matrix, motion=instance.motion)
         for key in edits.removed_meshes:
             self.scene.remove_mesh(self.mesh_ids.pop(key))
         for key in edits.removed_lights:

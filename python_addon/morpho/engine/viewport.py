@@ -27,6 +27,7 @@ from ..export import settings as render_settings
 from ..export import view_camera
 from ..export.caches.edits import same
 from ..export.caches.scene_cache import SceneCache
+from ..export.depsgraph import camera_data
 from ..export.scene_data import ExportError
 from .memory import viewport_pixel_size
 from .scene_writer import CoreSceneWriter
@@ -74,6 +75,10 @@ class ViewState:
         border = None
         if rv3d.view_perspective == "CAMERA":
             cam = scene.camera.evaluated_get(depsgraph) if scene.camera is not None else None
+            if cam is not None and cam.type == "CAMERA":
+                # The camera's depth of field, as the final render exports it (its warnings are
+                # the final render's to give).
+                camera = view_camera.with_camera_lens(camera, camera_data(depsgraph, scene.camera, scene.render)[0])
             if scene.render.use_border and cam is not None and cam.type == "CAMERA":
                 corners = [cam.matrix_world @ corner for corner in cam.data.view_frame(scene=scene)]
                 frame = view_camera.camera_frame_fractions(np.array(rv3d.perspective_matrix), corners, width, height)
@@ -145,7 +150,7 @@ class ViewportSession:
     def _viewport_settings(self, scene, view):
         morpho = scene.morpho
         settings = render_settings.viewport_render_settings(morpho, scene.render, view.region,
-                                                            frame=scene.frame_current)
+                                                            frame=scene.frame_current, world=scene.world)
         return (settings, view.pixel_size, int(morpho.preview_start_resolution))
 
     def _apply_view(self, context, depsgraph):

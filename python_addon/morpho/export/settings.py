@@ -64,6 +64,19 @@ def light_paths(morpho):
     return out
 
 
+def world_map_resolution(world, default=1024):
+    """The importance map width of a world that varies, from Cycles' World > Settings > Surface >
+    Sampling: None -> 0 (the world is reached by BSDF sampling only), Manual -> its Map
+    Resolution, Automatic (the default) -> 1024, Cycles' default resolution."""
+    cycles = getattr(world, "cycles", None) if world is not None else None
+    method = getattr(cycles, "sampling_method", "AUTOMATIC")
+    if method == "NONE":
+        return 0
+    if method == "MANUAL":
+        return max(int(getattr(cycles, "sample_map_resolution", default)), 4)
+    return default
+
+
 def spectral_exr_path(template, base_dir, frame, layer=""):
     """The spectral EXR file of one frame, or None when no path is set.
 
@@ -154,11 +167,13 @@ def viewport_pixel_size(setting, system_pixel_size=1.0):
     return int(setting)
 
 
-def viewport_render_settings(morpho, render, region=None, frame=1):
+def viewport_render_settings(morpho, render, region=None, frame=1, world=None):
     """The render settings of the Rendered viewport: the final render's (at `frame`, for the
-    Animated Seed), with the viewport's sample count, no output files, and the render border as
-    a region (core pixels, rows from the top) or None."""
+    Animated Seed; the importance map of `world` at its Sampling resolution), with the viewport's
+    sample count, no output files, and the render border as a region (core pixels, rows from the
+    top) or None."""
     settings = render_settings(morpho, render, frame=frame)
+    settings["world_map_resolution"] = world_map_resolution(world)
     settings.pop("spectral_exr", None)
     settings["samples"] = int(morpho.preview_samples)
     if region is not None:

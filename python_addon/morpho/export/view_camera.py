@@ -74,6 +74,24 @@ def camera_from_view(view_matrix, window_matrix, width, height):
     return desc
 
 
+DOF_KEYS = ("use_dof", "focus_distance", "aperture_fstop", "aperture_blades", "aperture_rotation", "aperture_ratio")
+
+
+def with_camera_lens(view_desc, camera_desc):
+    """The camera view's dict (camera_from_view) with the scene camera's depth of field, as
+    Cycles' camera view renders it (blender_camera_from_object): the same aperture and plane of
+    focus. The aperture radius is lens / (2 f-stop) (orthographic: 1 / (2 f-stop)); the view
+    dict's lens carries the viewport's zoom and sensor, so the f-stop is scaled to keep the
+    camera's radius. A free view has no lens: Cycles renders it as a pinhole."""
+    desc = dict(view_desc)
+    for key in DOF_KEYS:
+        if key in camera_desc:
+            desc[key] = camera_desc[key]
+    if desc.get("use_dof") and desc["type"] == "PERSP" and camera_desc.get("type", "PERSP") == "PERSP":
+        desc["aperture_fstop"] = float(camera_desc["aperture_fstop"]) * desc["lens"] / float(camera_desc["lens"])
+    return desc
+
+
 def region_from_fractions(border, width, height):
     """A render border (xmin, ymin, xmax, ymax) as fractions of the region, bottom-up, -> the
     core's region [x0, y0, x1, y1] in pixels with rows counted from the top, truncated as

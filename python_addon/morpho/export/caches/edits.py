@@ -23,7 +23,7 @@ class SceneEdits:
     removed_meshes: list = field(default_factory=list)    # keys
     materials: dict = field(default_factory=dict)         # key -> material dict, added or replaced
     instances: dict = field(default_factory=dict)         # key -> InstanceData, added or changed
-    moved_instances: dict = field(default_factory=dict)   # key -> 4x4 matrix: only the transform changed
+    moved_instances: dict = field(default_factory=dict)   # key -> InstanceData: only matrix / motion changed
     removed_instances: list = field(default_factory=list)
     lights: dict = field(default_factory=dict)            # key -> light dict, added or replaced
     removed_lights: list = field(default_factory=list)

@@ -86,8 +86,8 @@ class ObjectCache:
         old = self._instances.get(key)
         if old is None or _changed_besides_matrix(old, data):
             edits.instances[key] = data
-        elif not same(old.matrix, data.matrix):
-            edits.moved_instances[key] = data.matrix
+        elif not same(old.matrix, data.matrix) or not same(old.motion, data.motion):
+            edits.moved_instances[key] = data
 
     def end(self, edits):
         """Ends a sync: what was not seen is removed (instances first, then unused meshes)."""
