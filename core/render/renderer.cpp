@@ -81,7 +81,8 @@ void trace_tile(const Tile& tile, const Scene& scene, const Camera& camera, cons
             film.add_sample(x0 + k, y, Radiance{}, 1.0f, nullptr);
             continue;
           }
-          spectral.begin(streams[k].get_1d(kWavelengthDimension));
+          // Only Hero reads the wavelength dimension: the other bases skip hashing it.
+          if (spectral.draws_wavelengths()) spectral.begin(streams[k].get_1d(kWavelengthDimension));
           float coverage = 0.0f;
           light_passes.clear();
           const Radiance L = integrator.shade_primary(packet.rays[k], packet.hits[k], streams[k], spectral, counters, coverage,

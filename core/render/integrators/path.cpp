@@ -67,7 +67,9 @@ struct PathIntegrator::Path {
   RayCounters& counters;
   ShadingContext ctx;
   HybridFold fold;
-  std::vector<PathVertexRecord>& records;
+  // The thread's record storage, looked up on the first record: most paths never record, and a
+  // thread_local in a shared library costs a __tls_get_addr call per lookup.
+  std::vector<PathVertexRecord>* records = nullptr;
   bool spectral_active;
   // The camera ray's time within the shutter (motion blur): every bounce, shadow ray and light
   // sample of the path sees the scene at this time, so moving objects blur in reflections,
@@ -107,7 +109,7 @@ struct PathIntegrator::Path {
 
   Path(const SampleStream& s, SpectralSample& sp, RayCounters& c, const SpectralScene* scene, RgbToSpectrumMethod method,
        float shutter_time)
-      : samples(s), spectral(sp), counters(c), ctx(sp, scene), fold(sp, method), records(thread_records()),
+      : samples(s), spectral(sp), counters(c), ctx(sp, scene), fold(sp, method),
         spectral_active(sp.active()), time(shutter_time) {}
 
   // Whether a light source must give its spectral form too: while recording (a spectral factor
@@ -116,14 +118,15 @@ struct PathIntegrator::Path {
     return spectral_active && (recording || (spectral_source && grey != 0.0f));
   }
   void push_record() {
-    if (n_records == int(records.size())) records.emplace_back();
-    PathVertexRecord& r = records[size_t(n_records++)];
+    if (!records) records = &thread_records();
+    if (n_records == int(records->size())) records->emplace_back();
+    PathVertexRecord& r = (*records)[size_t(n_records++)];
     r.contribution.clear();
     r.factor.rgb = Rgb();
     r.factor.grey = 0.0f;
     r.factor.spectral = SampledSpectrum();
   }
-  PathVertexRecord& record() { return records[size_t(n_records - 1)]; }
+  PathVertexRecord& record() { return (*records)[size_t(n_records - 1)]; }
 };
 
 PathIntegrator::PathIntegrator(const Scene& scene, const RenderSettings& settings, const SpectralScene* spectral)
@@ -336,9 +339,9 @@ void PathIntegrator::add_recorded_to_passes(Path& path, const PathRadiance& fold
   // The light arriving at vertex 1: its direct part as kept, the rest folded back from the
   // records with vertex 1's own contribution reduced to its indirect part.
   PathRadiance indirect;
-  std::swap(path.records[1].contribution, path.indirect1);
-  path.fold.fold_back(path.records.data() + 1, path.n_records - 1, indirect);
-  std::swap(path.records[1].contribution, path.indirect1);
+  std::swap((*path.records)[1].contribution, path.indirect1);
+  path.fold.fold_back(path.records->data() + 1, path.n_records - 1, indirect);
+  std::swap((*path.records)[1].contribution, path.indirect1);
   for (int k = 0; k < kLobeKindCount; ++k) {
     for (const bool direct : {true, false}) {
       Radiance* r = passes.slot(light_pass(k, direct));
@@ -721,7 +724,7 @@ Radiance PathIntegrator::shade_primary(const Ray& camera_ray, const Hit& camera_
 
   if (path.recording) {
     PathRadiance L;
-    path.fold.fold_back(path.records.data(), path.n_records, L);
+    path.fold.fold_back(path.records->data(), path.n_records, L);
     path.fold.add_through_prefix(L, path.record_beta, path.record_grey, path.pixel);
     if (path.passes) add_recorded_to_passes(path, L);
   }
