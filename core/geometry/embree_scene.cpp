@@ -51,6 +51,16 @@ void fill_packet(const Ray* rays, const bool* active, RTCRayHit8& rh, int* valid
   }
 }
 
+bool is_identity(const Transform& t) {
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 4; ++c)
+      if (t.m[r][c] != (r == c ? 1.0f : 0.0f)) return false;
+  return true;
+}
+
+// A flattened instance's hit has no instance ID: its geometry ID is the instance index.
+uint32_t instance_of(unsigned inst_id, unsigned geom_id) { return inst_id != RTC_INVALID_GEOMETRY_ID ? inst_id : geom_id; }
+
 }  // namespace
 
 void EmbreeScene::pair_triangles(const TriangleMesh& mesh, std::vector<uint32_t>& quads, std::vector<QuadPair>& pairs) {
@@ -129,16 +139,20 @@ EmbreeScene::EmbreeScene(const std::vector<const TriangleMesh*>& meshes, const s
   if (!device_) throw InputError("Embree: could not create a device");
   rtcSetDeviceErrorFunction(device_, embree_error_callback, &last_error_);
 
+  meshes_ = meshes;
+  users_.assign(meshes.size(), 0);
   prototypes_.assign(meshes.size(), nullptr);
   quad_indices_.resize(meshes.size());
   quad_pairs_.resize(meshes.size());
-  for (size_t m = 0; m < meshes.size(); ++m) {
-    if (meshes[m] && meshes[m]->num_triangles() > 0) prototypes_[m] = build_prototype(*meshes[m], quad_indices_[m], quad_pairs_[m]);
-  }
   top_ = rtcNewScene(device_);
+  // Users first, so that each instance is placed once (flattened or instanced); a mesh's BVH is
+  // built when its first instanced user is attached.
   for (size_t i = 0; i < instances.size(); ++i) {
-    attach_instance(uint32_t(i), instances[i].mesh, instances[i].world_from_object, instances[i].motion);
+    store_instance(uint32_t(i), instances[i].world_from_object, instances[i].motion);
+    instance_mesh_[i] = instances[i].mesh;
+    if (instances[i].mesh < meshes.size()) ++users_[instances[i].mesh];
   }
+  for (size_t i = 0; i < instances.size(); ++i) place(uint32_t(i));
   commit();
 }
 
@@ -149,6 +163,15 @@ EmbreeScene::~EmbreeScene() {
   for (RTCScene s : prototypes_)
     if (s) rtcReleaseScene(s);
   if (device_) rtcReleaseDevice(device_);
+}
+
+RTCGeometry EmbreeScene::new_triangle_geometry(const TriangleMesh& mesh, const float* vertices) const {
+  RTCGeometry geometry = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
+  rtcSetSharedGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, vertices, 0, 3 * sizeof(float),
+                             mesh.arrays().num_vertices);
+  rtcSetSharedGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, mesh.arrays().triangles, 0,
+                             3 * sizeof(uint32_t), mesh.num_triangles());
+  return geometry;
 }
 
 RTCScene EmbreeScene::build_prototype(const TriangleMesh& mesh, std::vector<uint32_t>& quads, std::vector<QuadPair>& pairs) {
@@ -167,11 +190,7 @@ RTCScene EmbreeScene::build_prototype(const TriangleMesh& mesh, std::vector<uint
     rtcSetSharedGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT4, quads.data(), 0, 4 * sizeof(uint32_t),
                                pairs.size());
   } else {
-    geometry = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
-    rtcSetSharedGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, mesh.embree_vertices(), 0,
-                               3 * sizeof(float), mesh.arrays().num_vertices);
-    rtcSetSharedGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, mesh.arrays().triangles, 0,
-                               3 * sizeof(uint32_t), mesh.num_triangles());
+    geometry = new_triangle_geometry(mesh, mesh.embree_vertices());
   }
   rtcCommitGeometry(geometry);
   RTCScene prototype = rtcNewScene(device_);
@@ -183,29 +202,87 @@ RTCScene EmbreeScene::build_prototype(const TriangleMesh& mesh, std::vector<uint
   return prototype;
 }
 
-// Instances of a mesh without triangles (or with an unusable matrix: mesh kInvalid) are kept
-// out of the top-level scene; the id stays reserved.
-void EmbreeScene::attach_instance(uint32_t instance, uint32_t mesh, const Transform& world_from_object,
-                                  const MotionTransform* motion) {
+void EmbreeScene::store_instance(uint32_t instance, const Transform& world_from_object, const MotionTransform* motion) {
   if (instance >= instance_geometry_.size()) {
     instance_geometry_.resize(instance + 1, nullptr);
+    instance_flat_.resize(instance + 1, 0);
     instance_mesh_.resize(instance + 1, Hit::kInvalid);
     instance_transform_.resize(instance + 1);
     instance_motion_.resize(instance + 1);
     instance_quads_.resize(instance + 1, nullptr);
+    world_vertices_.resize(instance + 1);
   }
-  instance_mesh_[instance] = mesh;
   instance_transform_[instance] = world_from_object;
   if (motion != &instance_motion_[instance]) instance_motion_[instance] = motion ? *motion : MotionTransform{};
+}
+
+// An instance that is the only user of a static mesh and does not move goes into the top scene
+// as the triangles themselves, in world space, as Cycles builds non-instanced objects: a ray then
+// walks one BVH over all such geometry instead of the top-level BVH and every bottom-level BVH
+// whose box it enters (overlapping objects, e.g. a plant's stems, leaves and petals, each cost a
+// descent). The same triangles, the same vertex order: hits report the same triangle and
+// barycentrics; with the identity transform (the usual export of a modelled-in-place object) the
+// vertex buffer is shared and the hits are bit for bit those of the instanced BVH. The rule
+// depends only on the current instances and meshes, so an edited scene is placed as a fresh
+// scene built from the edited description would be (bit-for-bit parity of viewport edits).
+bool EmbreeScene::flattened(uint32_t instance) const {
+  const uint32_t mesh = instance_mesh_[instance];
+  return mesh < meshes_.size() && meshes_[mesh] != nullptr && users_[mesh] == 1 && instance_motion_[instance].empty() &&
+         !meshes_[mesh]->has_motion() && meshes_[mesh]->num_triangles() > 0;
+}
+
+void EmbreeScene::detach(uint32_t instance) {
   RTCGeometry& geometry = instance_geometry_[instance];
+  if (!geometry) return;
+  rtcDetachGeometry(top_, instance);
+  rtcReleaseGeometry(geometry);
+  geometry = nullptr;
+}
+
+// Instances of a mesh without triangles (or with an unusable matrix: mesh kInvalid) are kept
+// out of the top-level scene; the id stays reserved. A flattened instance's world-space
+// triangles are rebuilt on every placement (a move or a new mesh re-flattens it).
+void EmbreeScene::place(uint32_t instance) {
+  const uint32_t mesh = instance_mesh_[instance];
+  RTCGeometry& geometry = instance_geometry_[instance];
+  if (flattened(instance)) {
+    detach(instance);
+    const TriangleMesh& triangles = *meshes_[mesh];
+    const Transform& t = instance_transform_[instance];
+    const float* vertices = triangles.embree_vertices();
+    std::vector<float>& world = world_vertices_[instance];
+    if (!is_identity(t)) {
+      // World-space copy (padded by one vertex: Embree reads 16 bytes at the last one).
+      const size_t n = triangles.arrays().num_vertices;
+      world.assign(3 * n + 3, 0.0f);
+      for (size_t v = 0; v < n; ++v) {
+        const Vec3 p = t.point(Vec3(vertices[3 * v], vertices[3 * v + 1], vertices[3 * v + 2]));
+        world[3 * v] = p.x;
+        world[3 * v + 1] = p.y;
+        world[3 * v + 2] = p.z;
+      }
+      vertices = world.data();
+    } else {
+      world.clear();
+    }
+    geometry = new_triangle_geometry(triangles, vertices);
+    rtcCommitGeometry(geometry);
+    rtcAttachGeometryByID(top_, geometry, instance);  // geometry ID == instance id
+    instance_flat_[instance] = 1;
+    instance_quads_[instance] = nullptr;
+    return;
+  }
+  if (instance_flat_[instance]) {
+    detach(instance);
+    instance_flat_[instance] = 0;
+  }
+  if (mesh < prototypes_.size() && prototypes_[mesh] == nullptr && meshes_[mesh] && meshes_[mesh]->num_triangles() > 0) {
+    prototypes_[mesh] = build_prototype(*meshes_[mesh], quad_indices_[mesh], quad_pairs_[mesh]);
+  }
   const bool usable = mesh < prototypes_.size() && prototypes_[mesh] != nullptr;
   instance_quads_[instance] = usable && !quad_pairs_[mesh].empty() ? &quad_pairs_[mesh] : nullptr;
   if (!usable) {
-    if (geometry) {
-      rtcDetachGeometry(top_, instance);
-      rtcReleaseGeometry(geometry);
-      geometry = nullptr;
-    }
+    detach(instance);
     return;
   }
   const bool attached = geometry != nullptr;
@@ -230,32 +307,51 @@ void EmbreeScene::attach_instance(uint32_t instance, uint32_t mesh, const Transf
   } else {
     rtcSetGeometryTimeStepCount(geometry, 1);  // an edit may have taken the motion away
     float xfm[12];  // 3x4 row-major: the first three rows of the Blender matrix
+    const Transform& t = instance_transform_[instance];
     for (int r = 0; r < 3; ++r)
-      for (int c = 0; c < 4; ++c) xfm[4 * r + c] = world_from_object.m[r][c];
+      for (int c = 0; c < 4; ++c) xfm[4 * r + c] = t.m[r][c];
     rtcSetGeometryTransform(geometry, 0, RTC_FORMAT_FLOAT3X4_ROW_MAJOR, xfm);
   }
   rtcCommitGeometry(geometry);
   if (!attached) rtcAttachGeometryByID(top_, geometry, instance);  // geometry ID == instance id
 }
 
+// Re-places the other instances of `mesh` whose placement a change of its user count or
+// triangles changes (a second user turns a flattened object into an instance, and back).
+void EmbreeScene::replace_users(uint32_t mesh, uint32_t except) {
+  if (mesh >= meshes_.size()) return;
+  for (uint32_t i = 0; i < instance_mesh_.size(); ++i) {
+    if (i == except || instance_mesh_[i] != mesh) continue;
+    const bool flat = instance_geometry_[i] != nullptr && instance_flat_[i];
+    if (flattened(i) != flat || instance_geometry_[i] == nullptr) place(i);
+  }
+}
+
 void EmbreeScene::set_mesh(uint32_t mesh, const TriangleMesh* triangles) {
   if (mesh >= prototypes_.size()) {
+    meshes_.resize(mesh + 1, nullptr);
+    users_.resize(mesh + 1, 0);
     prototypes_.resize(mesh + 1, nullptr);
     quad_indices_.resize(mesh + 1);
     quad_pairs_.resize(mesh + 1);  // may move the per-mesh vectors: re-point every instance below
   }
-  // The new BVH is built over new quad arrays; the old ones stay alive until the old BVH is gone.
-  std::vector<uint32_t> quads;
-  std::vector<QuadPair> pairs;
+  meshes_[mesh] = triangles;
+  // The old BVH and its quad arrays stay alive until every instance points elsewhere; the new
+  // one is built by the first instanced user placed (here or when an instance is added); a
+  // flattened user re-flattens.
+  std::vector<uint32_t> old_quads;
+  std::vector<QuadPair> old_pairs;
+  std::swap(quad_indices_[mesh], old_quads);  // a moved vector keeps its buffer, which Embree shares
+  std::swap(quad_pairs_[mesh], old_pairs);
   RTCScene old = prototypes_[mesh];
-  prototypes_[mesh] = triangles && triangles->num_triangles() > 0 ? build_prototype(*triangles, quads, pairs) : nullptr;
-  std::swap(quad_indices_[mesh], quads);  // a moved vector keeps its buffer, which Embree shares
-  std::swap(quad_pairs_[mesh], pairs);
-  // Point the instances of this mesh at the new BVH (or take them out), keeping their transforms.
+  prototypes_[mesh] = nullptr;
   for (uint32_t i = 0; i < instance_mesh_.size(); ++i) {
     const uint32_t m = instance_mesh_[i];
-    if (m == mesh) attach_instance(i, mesh, instance_transform_[i], &instance_motion_[i]);
-    else if (m < quad_pairs_.size()) instance_quads_[i] = quad_pairs_[m].empty() ? nullptr : &quad_pairs_[m];
+    if (m == mesh) {
+      place(i);
+    } else if (m < quad_pairs_.size() && !instance_flat_[i]) {
+      instance_quads_[i] = quad_pairs_[m].empty() ? nullptr : &quad_pairs_[m];
+    }
   }
   if (old) rtcReleaseScene(old);
   check("replacing a mesh BVH");
@@ -263,12 +359,21 @@ void EmbreeScene::set_mesh(uint32_t mesh, const TriangleMesh* triangles) {
 
 void EmbreeScene::set_instance(uint32_t instance, uint32_t mesh, const Transform& world_from_object,
                                const MotionTransform* motion) {
-  attach_instance(instance, mesh, world_from_object, motion);
+  const uint32_t old = instance < instance_mesh_.size() ? instance_mesh_[instance] : Hit::kInvalid;
+  store_instance(instance, world_from_object, motion);
+  if (old < users_.size()) --users_[old];
+  if (mesh < users_.size()) ++users_[mesh];
+  instance_mesh_[instance] = mesh;
+  place(instance);
+  if (old != mesh) {
+    replace_users(old, instance);
+    replace_users(mesh, instance);
+  }
   check("updating an instance");
 }
 
 void EmbreeScene::remove_instance(uint32_t instance) {
-  if (instance < instance_geometry_.size()) attach_instance(instance, Hit::kInvalid, Transform{}, nullptr);
+  if (instance < instance_geometry_.size()) set_instance(instance, Hit::kInvalid, Transform{}, nullptr);
 }
 
 void EmbreeScene::commit() {
@@ -294,7 +399,7 @@ bool EmbreeScene::intersect(const Ray& ray, Hit& hit) const {
     return false;
   }
   hit.t = rh.ray.tfar;
-  hit.instance = rh.hit.instID[0];
+  hit.instance = instance_of(rh.hit.instID[0], rh.hit.geomID);
   hit.triangle = rh.hit.primID;
   hit.u = rh.hit.u;
   hit.v = rh.hit.v;
@@ -325,7 +430,7 @@ void EmbreeScene::intersect8(const Ray* rays, const bool* active, Hit* hits) con
       continue;
     }
     hits[i].t = rh.ray.tfar[i];
-    hits[i].instance = rh.hit.instID[0][i];
+    hits[i].instance = instance_of(rh.hit.instID[0][i], rh.hit.geomID[i]);
     hits[i].triangle = rh.hit.primID[i];
     hits[i].u = rh.hit.u[i];
     hits[i].v = rh.hit.v[i];

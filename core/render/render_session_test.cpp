@@ -218,7 +218,7 @@ TEST(RenderSession, AMaterialEditShowsInTheNextPicture) {
   const uint64_t moved = session.end_edit(kSessionSceneChanged);
   ASSERT_TRUE(wait_for([&] { return session.picture(picture.version, picture) && picture.scene_version >= moved; }));
   EXPECT_EQ(centre_red(picture), 0.0f);
-  EXPECT_EQ(plane.scene.embree().mesh_builds(), 1u);  // the move rebuilt no mesh BVH
+  EXPECT_EQ(plane.scene.embree().mesh_builds(), 0u);  // the plane is flattened: the move re-flattened it, no mesh BVH
 }
 
 TEST(RenderSession, AViewChangeKeepsTheFrameAndResizesThePicture) {

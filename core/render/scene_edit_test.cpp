@@ -49,10 +49,10 @@ struct TwoQuads : ::testing::Test {
 
 TEST_F(TwoQuads, MovingAnInstanceRecommitsOnlyTheTopLevel) {
   const uint64_t builds = scene.embree().mesh_builds();
-  EXPECT_EQ(builds, 2u);
+  EXPECT_EQ(builds, 0u);  // each mesh has one static user: flattened into the top level, no mesh BVH
   scene.set_instance_transform(left, translated(-2, 3, 0));
   scene.ensure_prepared();
-  EXPECT_EQ(scene.embree().mesh_builds(), builds);  // no mesh BVH rebuilt
+  EXPECT_EQ(scene.embree().mesh_builds(), builds);  // re-flattened: no mesh BVH built
   EXPECT_EQ(hit_instance(scene, -2, 0), -1);
   EXPECT_EQ(hit_instance(scene, -2, 3), int(left));
   EXPECT_EQ(hit_instance(scene, 2, 0), int(right));
@@ -64,7 +64,7 @@ TEST_F(TwoQuads, ReplacingAMeshRebuildsThatMeshAlone) {
   Quad huge(1.5f);
   scene.replace_mesh(small_mesh, "huge", huge.arrays());
   scene.ensure_prepared();
-  EXPECT_EQ(scene.embree().mesh_builds(), builds + 1);
+  EXPECT_EQ(scene.embree().mesh_builds(), builds);  // its one user re-flattened with the new triangles
   EXPECT_EQ(hit_instance(scene, -3.3f, 0), int(left));  // only the new, larger quad reaches here
   EXPECT_EQ(hit_instance(scene, 2.9f, 0), int(right));
   EXPECT_EQ(scene.instances()[left].mesh->name(), "huge");

@@ -113,7 +113,7 @@ def test_edits_pause_the_session_and_show_in_the_next_picture():
     scene.set_instance_transform(instance, np.eye(4))
     picture = next_picture(session, picture["version"], session.status()["scene_version"])
     assert centre(picture)[0] > 0.0
-    assert scene.counts()["mesh_bvh_builds"] == builds + 1
+    assert scene.counts()["mesh_bvh_builds"] == builds  # one static user: re-flattened, no mesh BVH
 
     # A batch: one pause, one restart.
     session.begin_edit()
