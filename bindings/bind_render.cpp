@@ -3,10 +3,16 @@
 #include <pybind11/functional.h>
 #include <pybind11/stl.h>
 
+#include <cmath>
+#include <limits>
+
+#include "base/error.h"
+#include "base/limits.h"
 #include "bindings.h"
 #include "py_scene.h"
 #include "render/cryptomatte.h"
 #include "render/renderer.h"
+#include "scene_desc.h"
 #include "spectrum_desc.h"
 
 namespace morpho::bindings {
@@ -14,11 +20,18 @@ namespace morpho::bindings {
 void bind_render(py::module_& m) {
 
   m.def(
+      "check_render_settings", [](const py::object& settings) { (void)settings_from_dict(settings); }, py::arg("settings"),
+      "Raises ValueError, naming the key, for render settings that Scene.render would reject (an unknown or misspelt "
+      "key, a value out of range); checks nothing that needs a scene. The add-on calls it before it builds the scene.");
+  m.def(
       "spectrum_values",
       [](const py::object& desc, const py::array_t<double, py::array::c_style | py::array::forcecast>& wavelengths) {
+        const double* in = wavelengths.data();
+        for (py::ssize_t i = 0; i < wavelengths.size(); ++i) {
+          if (!std::isfinite(in[i])) throw py::value_error("spectrum_values: 'wavelengths_nm' must be finite (entry " + std::to_string(i) + ")");
+        }
         const DenseSpectrum s = spectrum_from_desc(desc, "spectrum");
         py::array_t<double> out(wavelengths.request().shape);
-        const double* in = wavelengths.data();
         double* o = out.mutable_data();
         for (py::ssize_t i = 0; i < wavelengths.size(); ++i) o[i] = s(float(in[i]));
         return out;
@@ -69,18 +82,21 @@ void bind_render(py::module_& m) {
       .def("add_instance", &PyScene::add_instance, py::arg("mesh"), py::arg("matrix"),
            py::arg("materials") = std::vector<int32_t>{}, py::arg("object_id") = 0, py::arg("name") = "",
            py::arg("terminator_offset") = 0.1f, py::arg("asset_name") = "", py::arg("motion") = py::none(),
+           py::arg("motion_pass") = py::none(),
            "Places a mesh with a 4x4 world-from-object matrix; materials maps slots to material ids. name and "
            "asset_name (the top-most parent's name; empty: name) give the Cryptomatte IDs. motion: "
            "world-from-object matrices at 2..129 times evenly spaced over the shutter (motion blur), or None. "
+           "motion_pass: world-from-object at the previous and the next frame (the Vector pass), or None. "
            "Returns the instance id.")
       .def("update_instance", &PyScene::update_instance, py::arg("instance"), py::arg("mesh"), py::arg("matrix"),
            py::arg("materials") = std::vector<int32_t>{}, py::arg("object_id") = 0, py::arg("name") = "",
            py::arg("terminator_offset") = 0.1f, py::arg("asset_name") = "", py::arg("motion") = py::none(),
-           "Changes everything about an instance (the arguments of add_instance), keeping its id.")
+           py::arg("motion_pass") = py::none(),
+           "Changes everything about an instance (the arguments of add_instance, checked as there), keeping its id.")
       .def("set_instance_transform", &PyScene::set_instance_transform, py::arg("instance"), py::arg("matrix"),
-           py::arg("motion") = py::none(),
-           "Moves an instance (its matrix and motion keys; None: static): no mesh BVH is rebuilt, only the top "
-           "level over the instances.")
+           py::arg("motion") = py::none(), py::arg("motion_pass") = py::none(),
+           "Moves an instance (its matrix, motion keys and Vector-pass keys; None: none): no mesh BVH is rebuilt, "
+           "only the top level over the instances.")
       .def("remove_instance", &PyScene::remove_instance, py::arg("instance"),
            "Removes an instance; its id is reused by add_instance.")
       .def("add_material", &PyScene::add_material, py::arg("desc"),
@@ -107,13 +123,18 @@ void bind_render(py::module_& m) {
              return out;
            },
            "What the scene holds, and how many BVHs it built (tells what an edit rebuilt).")
+      .def_property_readonly("rendering", [](PyScene& s) { return s.scene().rendering(); },
+                             "True while render() or benchmark_rays() runs (edits then raise RuntimeError) or a "
+                             "RenderSession's wave reads the scene (edits then pause the session).")
       .def("render", &PyScene::render, py::arg("settings") = py::none(), py::arg("progress") = py::none(),
            py::arg("cancel") = py::none(),
            "Renders with the GIL released. Returns float32 passes, row 0 at the top: 'combined' (H, W, 4), "
            "'rgb_part' and 'spectral_part' (H, W, 3), 'spectral_mask' (H, W), 'spectrum' (H, W, C) at "
            "'wavelengths_nm' (C,), 'passes' ({Blender pass name: (H, W, C)} for settings 'passes'), "
-           "'cryptomatte' ({type: manifest JSON}), 'warnings' (list), plus 'stats' (dict) and 'cancelled' (bool). "
-           "progress(done_tiles, total_tiles) and cancel() -> bool are called on this thread.")
+           "'cryptomatte' ({type: manifest JSON}), 'region' ([x0, y0, x1, y1]: the part of the frame the images hold), plus 'stats' (dict), 'warnings' (list of str: clamped settings, dropped "
+           "or clamped samples) and 'cancelled' (bool). progress(done_tiles, total_tiles) and cancel() -> bool are called on "
+           "this thread; what they raise stops the render and propagates. The scene is locked while it renders: edits and "
+           "a second render raise RuntimeError.")
       .def("benchmark_rays", &PyScene::benchmark, py::arg("threads") = 0, py::arg("repeats") = 5,
            "Primary and shadow ray rates of Morpho's own stages and of a bare Embree loop on the same rays.")
       .def("benchmark_path_rays", &PyScene::benchmark_path, py::arg("settings") = py::none(), py::arg("repeats") = 3,

@@ -3,7 +3,10 @@
 #include <pybind11/functional.h>
 #include <pybind11/stl.h>
 
+#include <cmath>
+
 #include "base/error.h"
+#include "base/limits.h"
 #include "numpy_arrays.h"
 #include "render/cryptomatte.h"
 #include "render/ray_benchmark.h"
@@ -27,7 +30,7 @@ PyScene::Edit::~Edit() {
 }
 
 void PyScene::attach(RenderSession* session) {
-  if (session_ && session) throw py::value_error("this scene is already rendered by a RenderSession");
+  if (session_ && session) throw BusyError("RenderSession: this scene is already rendered by a RenderSession");
   session_ = session;
 }
 
@@ -67,9 +70,10 @@ MeshArrays PyScene::mesh_arrays(const py::object& vertices, const py::object& tr
       throw py::value_error("motion_vertices: expected a float32 numpy array of shape (steps, V, 3)");
     }
     const py::array m = py::reinterpret_borrow<py::array>(motion_vertices);
-    if (m.ndim() != 3 || m.shape(0) < 2 || m.shape(1) != v.shape(0) || m.shape(2) != 3) {
-      throw py::value_error("motion_vertices: expected shape (steps >= 2, " + std::to_string(v.shape(0)) + ", 3), got " +
-                            shape_string(m));
+    if (m.ndim() != 3 || m.shape(0) < 2 || py::ssize_t(m.shape(0)) > py::ssize_t(limits::kMaxMotionKeys) ||
+        m.shape(1) != v.shape(0) || m.shape(2) != 3) {
+      throw py::value_error("motion_vertices: expected shape (steps, " + std::to_string(v.shape(0)) + ", 3) with 2 to " +
+                            std::to_string(limits::kMaxMotionKeys) + " steps, got " + shape_string(m));
     }
     if (!(m.flags() & py::array::c_style)) throw py::value_error("motion_vertices: must be C-contiguous");
     a.motion_vertices = static_cast<const float*>(m.data());
@@ -103,6 +107,33 @@ MeshArrays PyScene::mesh_arrays(const py::object& vertices, const py::object& tr
   return a;
 }
 
+namespace {
+
+// The core reads these buffers in place at every render: make them read-only, so that changing
+// them afterwards is an error in Python rather than a silent change of the render (or, for
+// indices, a read out of bounds; those are checked again before each render).
+void make_read_only(std::vector<py::object>& arrays) {
+  for (py::object& array : arrays) array.attr("setflags")(py::arg("write") = false);
+}
+
+// Vector-pass keys: None, or the previous and the next frame's world-from-object.
+std::vector<Transform> motion_pass_keys(const py::object& motion_pass, const std::string& what) {
+  std::vector<Transform> keys = transforms_from_object(motion_pass, what + " motion_pass");
+  if (!keys.empty() && keys.size() != 2) {
+    throw py::value_error(what + " motion_pass: expected 2 matrices (the previous and the next frame), got " +
+                          std::to_string(keys.size()));
+  }
+  return keys;
+}
+
+// Any 4x4 numbers: a non-finite or zero-scale matrix is kept, and the scene skips that instance
+// with a warning (Blender's scale 0, NaN-driven objects).
+Transform placement_matrix(const py::object& matrix, const char* what, const std::string& name) {
+  return matrix_from_object(matrix, std::string(what) + (name.empty() ? std::string() : " '" + name + "'") + ": 'matrix'", false);
+}
+
+}  // namespace
+
 uint32_t PyScene::add_mesh(const std::string& name, const py::object& vertices, const py::object& triangles,
                            const py::object& corner_normals, const py::object& corner_uvs,
                            const py::object& material_indices, const py::object& attributes,
@@ -112,6 +143,7 @@ uint32_t PyScene::add_mesh(const std::string& name, const py::object& vertices, 
                                    texture_space, motion_vertices, keep);
   Edit edit(*this);
   const uint32_t id = scene_.add_mesh(name, a);  // validates the index range (InputError)
+  make_read_only(keep);
   if (mesh_arrays_.size() <= id) mesh_arrays_.resize(id + 1);
   mesh_arrays_[id] = std::move(keep);
   return id;
@@ -126,6 +158,7 @@ void PyScene::replace_mesh(uint32_t mesh, const std::string& name, const py::obj
                                    texture_space, motion_vertices, keep);
   Edit edit(*this);
   scene_.replace_mesh(mesh, name, a);
+  make_read_only(keep);
   mesh_arrays_[mesh].swap(keep);  // the old arrays are released here: nothing reads them any more
 }
 
@@ -135,16 +168,22 @@ void PyScene::remove_mesh(uint32_t mesh) {
   mesh_arrays_[mesh].clear();
 }
 
-InstanceDesc PyScene::instance_desc(uint32_t mesh, const py::object& matrix, const std::vector<int32_t>& materials,
-                                    int32_t object_id, const std::string& name, float terminator_offset,
-                                    const std::string& asset_name, const py::object& motion) {
+InstanceDesc PyScene::instance_desc(const char* what, uint32_t mesh, const py::object& matrix,
+                                    const std::vector<int32_t>& materials, int32_t object_id, const std::string& name,
+                                    float terminator_offset, const std::string& asset_name, const py::object& motion,
+                                    const py::object& motion_pass) {
+  if (!(terminator_offset >= 0.0f && terminator_offset <= 1.0f)) {
+    throw py::value_error(std::string(what) + ": 'terminator_offset' must be within 0 to 1 (got " +
+                          number_text(terminator_offset) + ")");
+  }
   InstanceDesc d;
   d.motion = transforms_from_object(motion, "instance motion");
+  d.motion_pass = motion_pass_keys(motion_pass, "instance");
   d.name = name;
   d.asset_name = asset_name;
   d.terminator_offset = terminator_offset;
   d.mesh = mesh;
-  d.world_from_object = transform_from_object(matrix, "instance matrix");
+  d.world_from_object = placement_matrix(matrix, what, name);
   d.materials = materials;
   d.object_id = object_id;
   return d;
@@ -152,25 +191,30 @@ InstanceDesc PyScene::instance_desc(uint32_t mesh, const py::object& matrix, con
 
 uint32_t PyScene::add_instance(uint32_t mesh, const py::object& matrix, const std::vector<int32_t>& materials,
                                int32_t object_id, const std::string& name, float terminator_offset,
-                               const std::string& asset_name, const py::object& motion) {
-  const InstanceDesc d = instance_desc(mesh, matrix, materials, object_id, name, terminator_offset, asset_name, motion);
+                               const std::string& asset_name, const py::object& motion, const py::object& motion_pass) {
+  const InstanceDesc d = instance_desc("add_instance", mesh, matrix, materials, object_id, name, terminator_offset,
+                                       asset_name, motion, motion_pass);
   Edit edit(*this);
   return scene_.add_instance(d);
 }
 
 void PyScene::update_instance(uint32_t instance, uint32_t mesh, const py::object& matrix,
                               const std::vector<int32_t>& materials, int32_t object_id, const std::string& name,
-                              float terminator_offset, const std::string& asset_name, const py::object& motion) {
-  const InstanceDesc d = instance_desc(mesh, matrix, materials, object_id, name, terminator_offset, asset_name, motion);
+                              float terminator_offset, const std::string& asset_name, const py::object& motion,
+                              const py::object& motion_pass) {
+  const InstanceDesc d = instance_desc("update_instance", mesh, matrix, materials, object_id, name, terminator_offset,
+                                       asset_name, motion, motion_pass);
   Edit edit(*this);
   scene_.update_instance(instance, d);
 }
 
-void PyScene::set_instance_transform(uint32_t instance, const py::object& matrix, const py::object& motion) {
-  const Transform t = transform_from_object(matrix, "instance matrix");
+void PyScene::set_instance_transform(uint32_t instance, const py::object& matrix, const py::object& motion,
+                                     const py::object& motion_pass) {
+  const Transform t = placement_matrix(matrix, "set_instance_transform", "");
   const std::vector<Transform> keys = transforms_from_object(motion, "instance motion");
+  const std::vector<Transform> pass_keys = motion_pass_keys(motion_pass, "instance");
   Edit edit(*this);
-  scene_.set_instance_transform(instance, t, keys);
+  scene_.set_instance_transform(instance, t, keys, pass_keys);
 }
 
 void PyScene::remove_instance(uint32_t instance) {
@@ -217,29 +261,26 @@ void PyScene::set_camera(const py::object& desc) {
 }
 
 py::dict PyScene::render(const py::object& settings_obj, const py::object& progress, const py::object& cancel) {
-if (session_) throw py::value_error("this scene is being rendered by a RenderSession: stop() it before Scene.render()");
+  // The concurrency contract (render/scene.h): a scene a session draws is rendering.
+  if (session_) throw BusyError("render: this scene is being rendered by a RenderSession: stop() it before Scene.render()");
   const RenderSettings settings = settings_from_dict(settings_obj);
+  if (!progress.is_none() && !PyCallable_Check(progress.ptr())) throw py::type_error("render: 'progress' must be callable or None");
+  if (!cancel.is_none() && !PyCallable_Check(cancel.ptr())) throw py::type_error("render: 'cancel' must be callable or None");
   RenderCallbacks callbacks;
   // The callbacks run on this (the calling) thread while the tiles render elsewhere; they take
-  // the GIL back only for the call, and turn a Python exception into a C++ one.
+  // the GIL back only for the call. An exception they raise stops the render and reaches the
+  // caller as it was raised (a KeyboardInterrupt stays a KeyboardInterrupt; an edit of this
+  // scene from a callback raises RuntimeError: the scene is locked while it renders).
   if (!progress.is_none()) {
     callbacks.progress = [progress](int done, int total) {
       py::gil_scoped_acquire gil;
-      try {
-        progress(done, total);
-      } catch (py::error_already_set& e) {
-        throw std::runtime_error(std::string("progress callback raised: ") + e.what());
-      }
+      progress(done, total);
     };
   }
   if (!cancel.is_none()) {
     callbacks.cancel = [cancel]() {
       py::gil_scoped_acquire gil;
-      try {
-        return py::bool_(cancel()).cast<bool>();
-      } catch (py::error_already_set& e) {
-        throw std::runtime_error(std::string("cancel callback raised: ") + e.what());
-      }
+      return py::bool_(cancel()).cast<bool>();
     };
   }
   RenderResult result;
@@ -268,6 +309,8 @@ if (session_) throw py::value_error("this scene is being rendered by a RenderSes
   for (const CryptomatteManifest& m : result.cryptomatte) manifests[py::str(pass_info(m.kind).name)] = m.manifest;
   out["cryptomatte"] = manifests;
   out["warnings"] = result.warnings;
+  // The images are this part of the frame: [x0, y0, x1, y1], rows from the top.
+  out["region"] = std::vector<int>{result.x0, result.y0, result.x0 + w, result.y0 + h};
   py::dict stats;
   stats["bvh_seconds"] = result.stats.bvh_seconds;
   stats["render_seconds"] = result.stats.render_seconds;
@@ -275,6 +318,8 @@ if (session_) throw py::value_error("this scene is being rendered by a RenderSes
   stats["shadow_rays"] = result.stats.rays.shadow;
   stats["secondary_rays"] = result.stats.rays.secondary;
   stats["dropped_samples"] = result.stats.dropped_samples;
+  stats["clamped_samples"] = result.stats.clamped_samples;
+  stats["truncated_rays"] = result.stats.rays.truncated;
   stats["clamped_spectral_energy"] = result.stats.rays.clamped_energy;
   stats["threads"] = result.stats.threads;
   stats["tiles"] = result.stats.tiles;
@@ -294,10 +339,12 @@ if (session_) throw py::value_error("this scene is being rendered by a RenderSes
   }
   out["stats"] = stats;
   out["cancelled"] = result.cancelled;
+  out["warnings"] = result.warnings;
   return out;
 }
 
 py::dict PyScene::benchmark(int threads, int repeats) {
+  if (session_) throw BusyError("benchmark_rays: this scene is being rendered by a RenderSession: stop() it first");
   RayBenchmark b;
   {
     py::gil_scoped_release release;
@@ -316,6 +363,7 @@ py::dict PyScene::benchmark(int threads, int repeats) {
 }
 
 py::dict PyScene::benchmark_path(const py::object& settings_obj, int repeats) {
+  if (session_) throw BusyError("benchmark_path_rays: this scene is being rendered by a RenderSession: stop() it first");
   const RenderSettings settings = settings_from_dict(settings_obj);
   PathRayBenchmark b;
   {

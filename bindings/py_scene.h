@@ -26,12 +26,14 @@ class PyScene {
   void remove_mesh(uint32_t mesh);
   uint32_t add_instance(uint32_t mesh, const py::object& matrix, const std::vector<int32_t>& materials, int32_t object_id,
                         const std::string& name, float terminator_offset, const std::string& asset_name,
-                        const py::object& motion);
+                        const py::object& motion, const py::object& motion_pass);
   void update_instance(uint32_t instance, uint32_t mesh, const py::object& matrix, const std::vector<int32_t>& materials,
                        int32_t object_id, const std::string& name, float terminator_offset, const std::string& asset_name,
-                       const py::object& motion);
-  // A move: the new matrix and motion keys (None: static); no mesh BVH is rebuilt.
-  void set_instance_transform(uint32_t instance, const py::object& matrix, const py::object& motion);
+                       const py::object& motion, const py::object& motion_pass);
+  // A move: the new matrix, motion keys (None: static) and Vector-pass keys (None: none); no
+  // mesh BVH is rebuilt.
+  void set_instance_transform(uint32_t instance, const py::object& matrix, const py::object& motion,
+                              const py::object& motion_pass);
   void remove_instance(uint32_t instance);
   uint32_t add_material(const py::object& desc);
   void replace_material(uint32_t material, const py::object& desc);
@@ -68,9 +70,12 @@ class PyScene {
                          const py::object& corner_uvs, const py::object& material_indices, const py::object& attributes,
                          const py::object& texture_space, const py::object& motion_vertices,
                          std::vector<py::object>& keep);
-  InstanceDesc instance_desc(uint32_t mesh, const py::object& matrix, const std::vector<int32_t>& materials,
-                             int32_t object_id, const std::string& name, float terminator_offset,
-                             const std::string& asset_name, const py::object& motion);
+  // The arguments of add_instance / update_instance, checked as add_instance checks them; `what`
+  // names the method in messages.
+  InstanceDesc instance_desc(const char* what, uint32_t mesh, const py::object& matrix,
+                             const std::vector<int32_t>& materials, int32_t object_id, const std::string& name,
+                             float terminator_offset, const std::string& asset_name, const py::object& motion,
+                             const py::object& motion_pass);
 
   Scene scene_;
   std::vector<std::vector<py::object>> mesh_arrays_;  // per mesh id: the arrays it reads in place

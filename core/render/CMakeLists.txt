@@ -2,20 +2,26 @@
 target_sources(morpho_core_lib PRIVATE
   bsdf/bsdf.cpp
   bsdf/bsdf_at.cpp
+  bsdf/clearcoat.cpp
   bsdf/dielectric.cpp
   bsdf/dispersive_dielectric.cpp
   bsdf/glossy.cpp
   bsdf/lambert.cpp
   bsdf/lobe_kind.cpp
   bsdf/mirror.cpp
+  bsdf/principled_diffuse.cpp
+  bsdf/principled_glass.cpp
+  bsdf/sheen.cpp
   bsdf/shading_context.cpp
   bsdf/thin_film.cpp
+  bsdf/translucent.cpp
   camera.cpp
   cryptomatte.cpp
   data_passes.cpp
   film.cpp
   integrator.cpp
   integrators/hybrid_path.cpp
+  integrators/light_pass_accounting.cpp
   integrators/path.cpp
   integrators/transparency.cpp
   integrators/whitted.cpp
@@ -48,6 +54,8 @@ if(MORPHO_BUILD_TESTS)
     bsdf/bsdf_test.cpp
     bsdf/lobe_kind_test.cpp
     bsdf/lobes_test.cpp
+    bsdf/lobes_limits_test.cpp
+    bsdf/principled_lobes_test.cpp
     camera_test.cpp
     cryptomatte_test.cpp
     integrator_alloc_test.cpp
@@ -62,6 +70,7 @@ if(MORPHO_BUILD_TESTS)
     render_session_test.cpp
     renderer_test.cpp
     scene_edit_test.cpp
+    scene_test.cpp
     shutter_test.cpp
     spectral_exr_test.cpp
     spectral_image_test.cpp

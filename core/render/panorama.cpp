@@ -67,7 +67,7 @@ bool Panorama::direction_from_uv(Vec2 uv, Vec3& d) const {
       const float a = (uv.x - 0.5f) * sensor_width_, b = (uv.y - 0.5f) * sensor_height_;
       const float r = std::sqrt(a * a + b * b);
       const float theta = polynomial_theta(r);
-      if (std::abs(theta) > 0.5f * desc_.fisheye_fov) return false;
+      if (!(std::abs(theta) <= 0.5f * desc_.fisheye_fov)) return false;  // NaN too: no ray
       d = off_axis(theta, a, b, r);
       return true;
     }

@@ -7,8 +7,12 @@
 #include <chrono>
 #include <ctime>
 #include <limits>
+#include <new>
+#include <string>
 #include <vector>
 
+#include "base/error.h"
+#include "base/limits.h"
 #include "render/integrator.h"
 #include "render/renderer.h"
 #include "render/spectral_scene.h"
@@ -42,20 +46,43 @@ double median_seconds(int repeats, F&& f) {
   return median_timing(repeats, f).wall;
 }
 
+// A median needs at least one timing; a bounded count keeps a benchmark from running for ever.
+void check_repeats(const char* what, int repeats) {
+  if (repeats < 1 || repeats > limits::kMaxBenchmarkRepeats) {
+    throw InputError(std::string(what) + ": 'repeats' must be within 1 to " + std::to_string(limits::kMaxBenchmarkRepeats) +
+                     " (got " + std::to_string(repeats) + ")");
+  }
+}
+
 }  // namespace
 
 RayBenchmark benchmark_rays(Scene& scene, int threads, int repeats) {
+  const Scene::RenderScope scope(scene, "benchmark_rays");
+  check_repeats("benchmark_rays", repeats);
+  if (threads < 0 || threads > limits::kMaxThreads) {
+    throw InputError("benchmark_rays: 'threads' must be within 0 to " + std::to_string(limits::kMaxThreads) + " (0 = all cores)");
+  }
+  scene.check_meshes();
   if (!scene.prepared()) scene.prepare();
   RayBenchmark out;
   out.bvh_build_seconds = scene.bvh_build_seconds();
   const Camera& camera = scene.camera();
   const int w = camera.width(), h = camera.height();
   const size_t n = size_t(w) * h;
-  tbb::task_arena arena(threads > 0 ? threads : tbb::task_arena::automatic);
+  tbb::task_arena arena(threads > 0 ? std::min(threads, std::max(1, tbb::this_task_arena::max_concurrency()))
+                                    : tbb::task_arena::automatic);
 
   // Untimed: the rays every stage below traces, one per pixel centre.
-  std::vector<Ray> primary(n), shadow(n);
-  std::vector<char> has_shadow(n, 0);
+  std::vector<Ray> primary, shadow;
+  std::vector<char> has_shadow;
+  try {
+    primary.resize(n);
+    shadow.resize(n);
+    has_shadow.assign(n, 0);
+  } catch (const std::bad_alloc&) {
+    throw InputError("benchmark_rays: the " + std::to_string(w) + " x " + std::to_string(h) +
+                     " camera needs more memory for its rays than there is: lower the resolution");
+  }
   const Light* light = scene.lights().empty() ? nullptr : &scene.lights().front();
   arena.execute([&] {
     tbb::parallel_for(0, h, [&](int y) {
@@ -125,13 +152,21 @@ RayBenchmark benchmark_rays(Scene& scene, int threads, int repeats) {
 }
 
 PathRayBenchmark benchmark_path_rays(Scene& scene, const RenderSettings& settings, int repeats) {
+  check_repeats("benchmark_path_rays", repeats);
+  // Every ray is logged after the render: a bounded number of camera samples keeps the log in memory.
+  const int64_t camera_samples = int64_t(scene.camera().width()) * scene.camera().height() * settings.samples;
+  if (camera_samples > limits::kMaxBenchmarkCameraSamples) {
+    throw InputError("benchmark_path_rays: 'resolution_x' x 'resolution_y' x 'samples' must be at most " +
+                     std::to_string(limits::kMaxBenchmarkCameraSamples) + " (got " + std::to_string(camera_samples) + ")");
+  }
   PathRayBenchmark out;
-  // The render as users run it (its median time over the repeats).
+  // The render as users run it (its median time over the repeats); it validates the settings.
   RenderResult result;
   const Timing render_timing = median_timing(repeats, [&] { result = render(scene, settings); });
   out.render_seconds = render_timing.wall;
   out.render_cpu_seconds = render_timing.cpu;
   out.rays = (long long)(result.stats.rays.primary + result.stats.rays.secondary + result.stats.rays.shadow);
+  const Scene::RenderScope scope(scene, "benchmark_path_rays");  // render() released its own
 
   // The same samples again, one thread, logging every ray (as render_tile does, pixel by pixel).
   RenderSettings s = settings;

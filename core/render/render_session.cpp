@@ -187,6 +187,11 @@ void RenderSession::run() {
 
     std::string failure;
     try {
+      // No edit runs now (pauses_ was 0 when this work was taken): the scene is this thread's.
+      if (restarting && request.camera) scene_.set_camera(*request.camera);
+      // The scene's concurrency contract (render/scene.h): locked while this thread reads it, so
+      // an edit not made between begin_edit() and end_edit() fails instead of racing the wave.
+      const Scene::RenderScope scope(scene_, "render session");
       if (restarting) restart(request);
       render_wave();
     } catch (const std::exception& e) {
@@ -251,9 +256,10 @@ void RenderSession::worker_loop(int nice, uint64_t seen) {
 void RenderSession::work_on_tiles() {
   RenderStats stats;
   try {
-    for (size_t i; (i = wave_next_.fetch_add(1)) < level_tiles_.size();) {
+    const Tile film_area{0, 0, film_->width(), film_->height()};
+    for (int64_t i; (i = wave_next_.fetch_add(1)) < level_tiles_.count();) {
       if (cancel_.load(std::memory_order_relaxed)) break;
-      render_tile(*frame_, *level_camera_, *film_, level_tiles_[i], wave_range_, cancel_, stats);
+      render_tile(*frame_, *level_camera_, *film_, film_area, level_tiles_.at(i), wave_range_, cancel_, stats);
     }
   } catch (...) {
     std::lock_guard<std::mutex> lock(wave_mutex_);
@@ -263,6 +269,7 @@ void RenderSession::work_on_tiles() {
   std::lock_guard<std::mutex> lock(wave_mutex_);
   wave_stats_.rays += stats.rays;
   wave_stats_.dropped_samples += stats.dropped_samples;
+  wave_stats_.clamped_samples += stats.clamped_samples;
 }
 
 void RenderSession::render_wave_tiles(SampleRange range) {
@@ -286,14 +293,14 @@ void RenderSession::restart(const Restart& request) {
   timings_.requested_at = request.requested_at;
   timings_.restart_at = steady_seconds();
   const RenderSettings& settings = request.settings.render;
-  const int threads = settings.threads > 0 ? settings.threads : std::max(1, int(std::thread::hardware_concurrency()));
+  // More threads than the machine runs only cost memory (and 10^5 of them exhaust it).
+  const int available = std::max(1, int(std::thread::hardware_concurrency()));
+  const int threads = settings.threads > 0 ? std::min(settings.threads, available) : available;
   if (threads != thread_count_) {
     stop_workers();
     start_workers(threads, thread_nice_);
     thread_count_ = threads;
   }
-  // No edit runs now (pauses_ was 0 when this restart was taken): the scene is this thread's.
-  if (request.camera) scene_.set_camera(*request.camera);
   if (!scene_.camera_desc()) throw InputError("the scene has no camera");
   film_.reset();
   // A view change alone keeps the frame: the BVH, shading and spectral tables do not depend on it.
@@ -330,7 +337,9 @@ void RenderSession::new_level_film() {
   const RenderSettings level = settings_at_divider(frame_->settings(), divider_);
   level_tiles_ = make_tiles(level_camera_->width(), level_camera_->height(), level);
   film_.reset();
-  // Only Combined is drawn: the parts are summed per sample (no second image, film.h).
+  // The picture covers the whole view (with a render border only its tiles render, the rest
+  // stays empty); only Combined is drawn: the parts are summed per sample (no second image,
+  // film.h).
   film_ = std::make_unique<Film>(level_camera_->width(), level_camera_->height(), frame_->basis(), false, false);
 }
 
@@ -346,9 +355,10 @@ void RenderSession::render_wave() {
   const auto start = std::chrono::steady_clock::now();
   if (int64_t(level_camera_->width()) * level_camera_->height() <= kInlinePixels) {
     RenderStats stats;
-    for (const Tile& tile : level_tiles_) {
+    const Tile film_area{0, 0, film_->width(), film_->height()};
+    for (int64_t i = 0; i < level_tiles_.count(); ++i) {
       if (cancel_.load(std::memory_order_relaxed)) break;
-      render_tile(*frame_, *level_camera_, *film_, tile, range, cancel_, stats);
+      render_tile(*frame_, *level_camera_, *film_, film_area, level_tiles_.at(i), range, cancel_, stats);
     }
   } else {
     render_wave_tiles(range);

@@ -172,7 +172,7 @@ class RenderSession {
   std::unique_ptr<Film> film_;
   CameraDesc full_camera_;
   std::unique_ptr<Camera> level_camera_;
-  std::vector<Tile> level_tiles_;
+  TileGrid level_tiles_;
   int divider_ = 1, final_divider_ = 1;
   int samples_done_ = 0;
   SessionTimings timings_;  // of the restart in progress
@@ -187,7 +187,7 @@ class RenderSession {
   int wave_active_ = 0;
   bool workers_stop_ = false;
   SampleRange wave_range_;
-  std::atomic<size_t> wave_next_{0};
+  std::atomic<int64_t> wave_next_{0};
   RenderStats wave_stats_;
   std::exception_ptr wave_failure_;
 

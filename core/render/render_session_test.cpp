@@ -6,6 +6,7 @@
 
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -281,6 +282,41 @@ TEST(RenderSession, TheRenderBorderLeavesTheRestTransparentAtEveryLevel) {
   }));
 }
 
+// The scene's concurrency contract (scene.h) holds for the session: a wave holds the scene's
+// RenderScope, so an edit that does not pause the session fails instead of racing the wave; between
+// begin_edit() and end_edit() the scene is free and edits show in the next picture.
+TEST(RenderSession, TheSceneIsLockedWhileAWaveReadsItAndFreeBetweenBeginAndEndEdit) {
+  LitPlane plane(256, 256);
+  RenderSession session(plane.scene, session_settings(1 << 20, 0));  // never completes: a wave is always in flight
+  session.start();
+  SessionPicture picture;
+  ASSERT_TRUE(wait_for([&] { return session.picture(0, picture); }));
+  LightDesc sun;  // the plane's own sun: an edit that changes nothing where it gets through
+  sun.type = LightType::Sun;
+  sun.energy = 2.0f;
+  int refused = 0;
+  for (int i = 0; i < 1000 && refused == 0; ++i) {
+    try {
+      plane.scene.replace_light(0, sun);
+    } catch (const BusyError& e) {
+      ++refused;
+      EXPECT_NE(std::string(e.what()).find("begin_edit"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_GE(refused, 1);
+  session.begin_edit();
+  EXPECT_FALSE(plane.scene.rendering());
+  plane.scene.replace_material(plane.material, lambert(0.8f));
+  const uint64_t version = session.end_edit(kSessionSceneChanged);
+  ASSERT_TRUE(wait_for([&] { return session.picture(picture.version, picture) && picture.scene_version >= version; }));
+  EXPECT_NEAR(centre_red(picture), 0.8f * 2.0f / kPi, 1e-4f);
+  session.stop();
+  EXPECT_FALSE(plane.scene.rendering());
+  RenderSettings settings;
+  settings.samples = 1;
+  EXPECT_NO_THROW(render(plane.scene, settings));
+}
+
 TEST(RenderSession, AFailedStartRecoversAfterAnEdit) {
   Scene scene;  // no camera yet
   Quad quad(1.0f);
@@ -335,7 +371,8 @@ TEST(RenderSession, WavesRunOnItsOwnLowerPriorityThreadsThatEndWithIt) {
   LitPlane plane;
   render(plane.scene, RenderSettings{});  // TBB's shared workers exist before the count
   SessionSettings settings = session_settings(1 << 20);
-  settings.render.threads = 3;
+  settings.render.threads = 2;  // more than the machine runs would be clamped to its cores
+  const size_t waves = std::min<size_t>(2, std::max(1u, std::thread::hardware_concurrency()));
   settings.thread_nice = 5;
   const int base = getpriority(PRIO_PROCESS, 0);
   const size_t before = thread_count();
@@ -345,14 +382,27 @@ TEST(RenderSession, WavesRunOnItsOwnLowerPriorityThreadsThatEndWithIt) {
     SessionPicture picture;
     ASSERT_TRUE(wait_for([&] { return session.picture(0, picture); }));
     // The wave threads name themselves when they first run.
-    ASSERT_TRUE(wait_for([&] { return session_threads().count("morpho-wave") == 3u; }));
+    ASSERT_TRUE(wait_for([&] { return session_threads().count("morpho-wave") == waves; }));
     const auto threads = session_threads();
-    EXPECT_EQ(thread_count(), before + 4);  // the session thread and its wave threads
+    EXPECT_EQ(thread_count(), before + 1 + waves);  // the session thread and its wave threads
     for (const auto& [name, nice] : threads) EXPECT_EQ(nice, std::min(19, base + 5)) << name;
   }
   EXPECT_TRUE(session_threads().empty());
   EXPECT_EQ(thread_count(), before);
   EXPECT_EQ(getpriority(PRIO_PROCESS, 0), base);
+}
+
+TEST(RenderSession, AHugeThreadCountIsClampedToTheMachine) {
+  LitPlane plane;
+  SessionSettings settings = session_settings(1 << 20);
+  settings.render.threads = 100000;  // as render(): more threads than cores only cost memory
+  RenderSession session(plane.scene, settings);
+  session.start();
+  SessionPicture picture;
+  ASSERT_TRUE(wait_for([&] { return session.picture(0, picture); }));
+  const size_t cores = std::max(1u, std::thread::hardware_concurrency());
+  ASSERT_TRUE(wait_for([&] { return session_threads().count("morpho-wave") == cores; }));
+  EXPECT_EQ(session_threads().count("morpho-wave"), cores);
 }
 
 TEST(RenderSession, SettingsChangeRestartsWithTheNewSampleCount) {

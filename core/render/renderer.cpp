@@ -1,16 +1,25 @@
 #include "render/renderer.h"
 
+#include <sys/resource.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
+#include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <condition_variable>
+#include <cstdio>
 #include <exception>
+#include <limits>
 #include <mutex>
+#include <new>
+#include <stdexcept>
 #include <thread>
 
 #include "base/error.h"
+#include "base/limits.h"
 #include "render/film.h"
 #include "render/render_outputs.h"
 #include "render/spectral_auto.h"
@@ -20,23 +29,42 @@
 
 namespace morpho {
 
-std::vector<Tile> make_tiles(int width, int height, const RenderSettings& settings) {
+TileGrid make_tiles(int width, int height, const RenderSettings& settings) {
   Tile area{0, 0, width, height};
   if (settings.region_x1 > settings.region_x0 && settings.region_y1 > settings.region_y0) {
     area = {std::clamp(settings.region_x0, 0, width), std::clamp(settings.region_y0, 0, height),
             std::clamp(settings.region_x1, 0, width), std::clamp(settings.region_y1, 0, height)};
+    if (area.x1 <= area.x0 || area.y1 <= area.y0) {
+      throw InputError("render settings: 'region' [" + std::to_string(settings.region_x0) + ", " +
+                       std::to_string(settings.region_y0) + ", " + std::to_string(settings.region_x1) + ", " +
+                       std::to_string(settings.region_y1) + "] lies outside the " + std::to_string(width) + " x " +
+                       std::to_string(height) + " image");
+    }
   }
   const int size = settings.tile_size;
-  std::vector<Tile> tiles;
-  for (int y = area.y0; y < area.y1; y += size)
-    for (int x = area.x0; x < area.x1; x += size) tiles.push_back({x, y, std::min(x + size, area.x1), std::min(y + size, area.y1)});
-  return tiles;
+  TileGrid grid{area, size, int((int64_t(area.x1 - area.x0) + size - 1) / size), int((int64_t(area.y1 - area.y0) + size - 1) / size)};
+  return grid;
 }
 
 namespace {
 
+// Per-tile tallies of what the film did not take as it came.
+struct SampleTally {
+  uint64_t dropped = 0;  // non-finite samples, replaced by black
+  uint64_t clamped = 0;  // samples above limits::kMaxSampleValue, scaled down to it
+};
+
+float largest_magnitude(const Radiance& L) {
+  float m = std::max({std::abs(L.rgb.r), std::abs(L.rgb.g), std::abs(L.rgb.b)});
+  for (int i = 0; i < L.spectral.size(); ++i) m = std::max(m, std::abs(L.spectral[i]));
+  return m;
+}
+
 // The CentreSample passes' own ray per pixel, through its centre, as Cycles' first sample.
-void trace_pixel_centres(const Tile& tile, const Scene& scene, const Camera& camera, const PassTargets& passes,
+// The films hold the render area only (a tile of a farm frame does not pay for the whole frame's
+// buffers): pixel (x, y) of the frame is (x - area.x0, y - area.y0) of the films. Seeds and
+// camera rays use the frame's pixel.
+void trace_pixel_centres(const Tile& tile, const Tile& area, const Scene& scene, const Camera& camera, const PassTargets& passes,
                          RayCounters& counters) {
   PrimaryPacket packet;
   for (int y = tile.y0; y < tile.y1; ++y) {
@@ -45,19 +73,21 @@ void trace_pixel_centres(const Tile& tile, const Scene& scene, const Camera& cam
       packet.generate(camera, x0, x1, y, nullptr);
       scene.embree().intersect8(packet.rays, packet.active, packet.hits);
       counters.primary += uint64_t(x1 - x0);
-      for (int k = 0; k < x1 - x0; ++k) passes.film->add_centre(x0 + k, y, passes.data->evaluate(packet.rays[k], packet.hits[k], true));
+      for (int k = 0; k < x1 - x0; ++k) passes.film->add_centre(x0 + k - area.x0, y - area.y0, passes.data->evaluate(packet.rays[k], packet.hits[k], true));
     }
   }
 }
 
-void trace_tile(const Tile& tile, const Scene& scene, const Camera& camera, const Integrator& integrator,
+// Cancellation is checked before every row of every sample pass, so a tile with a huge sample
+// count stops within one row's work.
+void trace_tile(const Tile& tile, const Tile& area, const Scene& scene, const Camera& camera, const Integrator& integrator,
                 const RenderSettings& settings, const SpectralScene* spectral_scene, SampleRange samples, Film& film,
-                const PassTargets& passes, const std::atomic<bool>& cancel, RayCounters& counters, uint64_t& dropped) {
+                const PassTargets& passes, const std::atomic<bool>& cancel, RayCounters& counters, SampleTally& tally) {
   SampleStream streams[8];
   PrimaryPacket packet;
   SpectralSample spectral(spectral_scene);
   // The centre ray once per pixel: with the first range of samples.
-  if (passes.film && passes.film->needs_centre() && samples.first == 0) trace_pixel_centres(tile, scene, camera, passes, counters);
+  if (passes.film && passes.film->needs_centre() && samples.first == 0) trace_pixel_centres(tile, area, scene, camera, passes, counters);
   const bool sample_passes = passes.film && passes.film->needs_samples();
   PassContributions light_passes(sample_passes ? passes.film->light_mask() : 0u);
   for (int s = samples.first; s < samples.first + samples.count; ++s) {
@@ -74,11 +104,12 @@ void trace_tile(const Tile& tile, const Scene& scene, const Camera& camera, cons
         packet.generate(camera, x0, x1, y, streams, settings.filter_width);
         scene.embree().intersect8(packet.rays, packet.active, packet.hits);
         counters.primary += uint64_t(x1 - x0);
+        const int film_x = x0 - area.x0, film_y = y - area.y0;
         for (int k = 0; k < x1 - x0; ++k) {
           if (!packet.active[k]) {
             // No camera ray (outside a fisheye's circle): no light, and nothing made transparent,
             // as in Cycles (the sample adds black with full coverage).
-            film.add_sample(x0 + k, y, Radiance{}, 1.0f, nullptr);
+            film.add_sample(film_x + k, film_y, Radiance{}, 1.0f, nullptr);
             continue;
           }
           // Only Hero reads the wavelength dimension: the other bases skip hashing it.
@@ -87,18 +118,25 @@ void trace_tile(const Tile& tile, const Scene& scene, const Camera& camera, cons
           light_passes.clear();
           const Radiance L = integrator.shade_primary(packet.rays[k], packet.hits[k], streams[k], spectral, counters, coverage,
                                                       light_passes.any() ? &light_passes : nullptr);
-          const bool finite = L.is_finite();
-          if (finite) {
-            counters.clamped_energy += film.add_sample(x0 + k, y, L, coverage, spectral.wavelengths());
+          bool passes_usable = false;  // light passes of a dropped or scaled sample are left out
+          if (!L.is_finite()) {
+            ++tally.dropped;  // never let a NaN reach the image
+            film.add_sample(film_x + k, film_y, Radiance{}, coverage, nullptr);
+          } else if (const float magnitude = largest_magnitude(L); magnitude > limits::kMaxSampleValue) {
+            // The film sums floats: a sample above the limit is scaled down so that no sum overflows.
+            ++tally.clamped;
+            Radiance scaled;
+            scaled.add_scaled(L, limits::kMaxSampleValue / magnitude);
+            counters.clamped_energy += film.add_sample(film_x + k, film_y, scaled, coverage, spectral.wavelengths());
           } else {
-            ++dropped;  // never let a NaN reach the image
-            film.add_sample(x0 + k, y, Radiance{}, coverage, nullptr);
+            counters.clamped_energy += film.add_sample(film_x + k, film_y, L, coverage, spectral.wavelengths());
+            passes_usable = true;
           }
           // Data passes read the hit; the light passes are what the path integrator filed (none
           // for a dropped sample, as Combined).
           if (sample_passes) {
-            passes.film->add_sample(x0 + k, y, passes.data->evaluate(packet.rays[k], packet.hits[k], false),
-                                    light_passes.any() && finite ? &light_passes : nullptr, spectral.wavelengths());
+            passes.film->add_sample(film_x + k, film_y, passes.data->evaluate(packet.rays[k], packet.hits[k], false),
+                                    light_passes.any() && passes_usable ? &light_passes : nullptr, spectral.wavelengths());
           }
         }
       }
@@ -117,20 +155,62 @@ std::string describe(const SpectralBasis& basis) {
   return "";
 }
 
+// What a frame's buffers need, for the out-of-memory message.
+double film_gigabytes(int width, int height, const SpectralBasis* basis, const RenderSettings& settings) {
+  double per_pixel = 20.0 + 16.0;  // sums (RGB, coverage, count) and the RGBA result
+  if (basis && (settings.hybrid_passes || settings.spectral_exr_content == SpectralExrContent::Complete)) per_pixel += 16.0 + 28.0;
+  if (basis && (settings.spectrum_output || !settings.spectral_exr_path.empty())) {
+    per_pixel += 4.0 * double(basis->film_size() + basis->film_wavelengths_nm().size());
+  }
+  return per_pixel * double(width) * double(height) / double(1 << 30);
+}
+
+// Memory this process may still take: Linux's MemAvailable, and what an address-space limit
+// (ulimit -v) leaves. Infinity where neither can be read.
+double available_bytes() {
+  double available = std::numeric_limits<double>::infinity();
+  if (std::FILE* meminfo = std::fopen("/proc/meminfo", "r")) {
+    char line[256];
+    while (std::fgets(line, sizeof(line), meminfo)) {
+      unsigned long long kib = 0;
+      if (std::sscanf(line, "MemAvailable: %llu kB", &kib) == 1) available = double(kib) * 1024.0;
+    }
+    std::fclose(meminfo);
+  }
+  rlimit limit{};
+  if (getrlimit(RLIMIT_AS, &limit) == 0 && limit.rlim_cur != RLIM_INFINITY) {
+    double used = 0.0;
+    if (std::FILE* statm = std::fopen("/proc/self/statm", "r")) {
+      unsigned long long pages = 0;
+      if (std::fscanf(statm, "%llu", &pages) == 1) used = double(pages) * double(sysconf(_SC_PAGESIZE));
+      std::fclose(statm);
+    }
+    available = std::min(available, double(limit.rlim_cur) - used);
+  }
+  return available;
+}
+
+// std::bad_alloc with a message that names the cause (pybind11 maps it to MemoryError).
+class FrameTooLarge : public std::bad_alloc {
+ public:
+  explicit FrameTooLarge(std::string message) : message_(std::move(message)) {}
+  const char* what() const noexcept override { return message_.c_str(); }
+
+ private:
+  std::string message_;
+};
+
 }  // namespace
 
 RenderFrame::RenderFrame(Scene& scene, const RenderSettings& requested) : scene_(scene), settings_(requested) {
-  if (requested.samples < 1) throw InputError("render: samples must be at least 1");
-  if (requested.max_depth < 0) throw InputError("render: max depth must not be negative");
-  if (requested.tile_size < 1) throw InputError("render: tile size must be at least 1");
-  const LightPathSettings& lp = requested.light_paths;
-  for (int bounces : {lp.max_bounces, lp.diffuse_bounces, lp.glossy_bounces, lp.transmission_bounces, lp.transparent_max_bounces,
-                      lp.min_light_bounces}) {
-    if (bounces < 0 || bounces > kMaxPathBounces) throw InputError("render: bounce limits must be within 0-1024");
+  if (requested.samples < 1 || requested.samples > limits::kMaxSamples) {
+    throw InputError("render settings: 'samples' must be within 1 to " + std::to_string(limits::kMaxSamples));
   }
-  if (!(lp.sample_clamp_direct >= 0.0f) || !(lp.sample_clamp_indirect >= 0.0f)) {
-    throw InputError("render: sample clamps must not be negative (0 turns them off)");
+  if (requested.max_depth < 0 || requested.max_depth > limits::kMaxDepth) {
+    throw InputError("render settings: 'max_depth' must be within 0 to " + std::to_string(limits::kMaxDepth));
   }
+  if (requested.tile_size < 1) throw InputError("render settings: 'tile_size' must be at least 1");
+  if (requested.threads < 0) throw InputError("render settings: 'threads' must not be negative (0 = all cores)");
   using Clock = std::chrono::steady_clock;
   auto lap = [start = Clock::now()]() mutable {
     const Clock::time_point now = Clock::now();
@@ -138,10 +218,16 @@ RenderFrame::RenderFrame(Scene& scene, const RenderSettings& requested) : scene_
     start = now;
     return seconds;
   };
+  scene.check_meshes();  // the borrowed index arrays may have changed since add_mesh
   scene.ensure_prepared();
   timings_.bvh = lap();
   scene.prepare_shading(requested);
 
+  if (settings_.integrator == IntegratorKind::Whitted && settings_.max_depth > limits::kMaxRecursionDepth) {
+    warnings_.push_back("max_depth " + std::to_string(settings_.max_depth) + " is more than the Whitted integrator follows; " +
+                        "specular paths stop after " + std::to_string(limits::kMaxRecursionDepth) + " bounces");
+    settings_.max_depth = limits::kMaxRecursionDepth;
+  }
   // "auto" becomes the cheapest representation that meets its tolerance on this scene.
   if (settings_.spectral.representation == SpectralRepresentation::Auto) {
     if (render_needs_spectral_basis(scene, settings_)) {
@@ -156,6 +242,12 @@ RenderFrame::RenderFrame(Scene& scene, const RenderSettings& requested) : scene_
   // Spectral tables are built when the render does spectral work or reduces films to RGB.
   if (render_needs_spectral_basis(scene, settings_) || !scene.films().empty()) {
     spectral_scene_ = std::make_unique<SpectralScene>(scene, settings_);
+  }
+  if (spectral_scene_ && spectral_scene_->dropped_spikes() > 0) {
+    warnings_.push_back("composite: the " + std::to_string(spectral_scene_->dropped_spikes()) +
+                        " weakest emission lines of the lights are left out (at most 'max_spikes' = " +
+                        std::to_string(settings_.spectral.max_spikes) + " and " +
+                        std::to_string(kMaxSpectralSamples - 2 * settings_.spectral.fourier_terms) + " fit the basis)");
   }
   timings_.spectral = lap();
   integrator_ = std::make_unique<Integrator>(scene, settings_, spectral_scene_.get());
@@ -173,46 +265,76 @@ std::string RenderFrame::spectral_description() const {
   return settings_.mode == RenderMode::Hybrid ? "off (no spectral elements)" : "off";
 }
 
-void render_tile(const RenderFrame& frame, const Camera& camera, Film& film, const Tile& tile, SampleRange samples,
-                 const std::atomic<bool>& cancel, RenderStats& stats, const PassTargets& passes) {
+void render_tile(const RenderFrame& frame, const Camera& camera, Film& film, const Tile& film_area, const Tile& tile,
+                 SampleRange samples, const std::atomic<bool>& cancel, RenderStats& stats, const PassTargets& passes) {
   RayCounters counters;
-  uint64_t dropped = 0;
-  trace_tile(tile, frame.scene(), camera, frame.integrator(), frame.settings(), frame.spectral_scene(), samples, film,
-             passes, cancel, counters, dropped);
+  SampleTally tally;
+  trace_tile(tile, film_area, frame.scene(), camera, frame.integrator(), frame.settings(), frame.spectral_scene(), samples,
+             film, passes, cancel, counters, tally);
   stats.rays += counters;
-  stats.dropped_samples += dropped;
+  stats.dropped_samples += tally.dropped;
+  stats.clamped_samples += tally.clamped;
 }
 
-void render_samples(const RenderFrame& frame, const Camera& camera, Film& film, const std::vector<Tile>& tiles,
-                    SampleRange samples, const std::atomic<bool>& cancel, RenderStats& stats,
-                    std::atomic<int>* done_tiles, const PassTargets& passes) {
+void render_samples(const RenderFrame& frame, const Camera& camera, Film& film, const TileGrid& tiles, SampleRange samples,
+                    const std::atomic<bool>& cancel, RenderStats& stats, std::atomic<int>* done_tiles,
+                    const PassTargets& passes) {
   std::mutex mutex;
-  tbb::parallel_for(size_t(0), tiles.size(), [&](size_t i) {
-    if (cancel.load(std::memory_order_relaxed)) return;  // checked per tile and per row inside it
+  tbb::parallel_for(int64_t(0), tiles.count(), [&](int64_t i) {
+    if (cancel.load(std::memory_order_relaxed)) return;  // and inside the tile, per row
     RenderStats tile_stats;
-    render_tile(frame, camera, film, tiles[i], samples, cancel, tile_stats, passes);
+    render_tile(frame, camera, film, tiles.area, tiles.at(i), samples, cancel, tile_stats, passes);
     {
       std::lock_guard<std::mutex> lock(mutex);
       stats.rays += tile_stats.rays;
       stats.dropped_samples += tile_stats.dropped_samples;
+      stats.clamped_samples += tile_stats.clamped_samples;
     }
     if (done_tiles) done_tiles->fetch_add(1, std::memory_order_relaxed);
   });
 }
 
 RenderResult render(Scene& scene, const RenderSettings& requested, const RenderCallbacks& callbacks) {
+  // The concurrency contract (render/scene.h): no edit and no second render until this returns.
+  const Scene::RenderScope scope(scene, "render");
   const RenderFrame frame(scene, requested);
   const RenderSettings& settings = frame.settings();
   const SpectralBasis* basis = frame.basis();
+  std::vector<std::string> warnings = frame.warnings();
 
   const Camera& camera = scene.camera();
   RenderResult result;
-  result.width = camera.width();
-  result.height = camera.height();
+  // The films hold the render area only (a farm tile does not pay for the whole frame's buffers).
+  const TileGrid tiles = make_tiles(camera.width(), camera.height(), settings);
+  const Tile area = tiles.area;
+  result.frame_width = camera.width();
+  result.frame_height = camera.height();
+  result.x0 = area.x0;
+  result.y0 = area.y0;
+  result.width = area.x1 - area.x0;
+  result.height = area.y1 - area.y0;
   // The complete spectral EXR upsamples the RGB part alone, so it keeps the parts apart.
   const bool spectral_exr = !settings.spectral_exr_path.empty();
   const bool complete_exr = spectral_exr && settings.spectral_exr_content == SpectralExrContent::Complete;
-  Film film(result.width, result.height, basis, settings.hybrid_passes || complete_exr, settings.spectrum_output || spectral_exr);
+  auto out_of_memory = [&] {
+    char gigabytes[32];
+    std::snprintf(gigabytes, sizeof(gigabytes), "%.1f", film_gigabytes(result.width, result.height, basis, settings));
+    return FrameTooLarge("render: not enough memory for the " + std::to_string(result.width) + " x " +
+                         std::to_string(result.height) + " frame ('resolution_x', 'resolution_y'; its buffers need about " +
+                         gigabytes + " GiB): lower the resolution, or turn off the spectrum output and hybrid passes");
+  };
+  // A frame that cannot fit fails now, with its size, instead of after paging in gigabytes.
+  if (film_gigabytes(result.width, result.height, basis, settings) * double(1 << 30) > available_bytes()) throw out_of_memory();
+  std::unique_ptr<Film> film_storage;
+  try {
+    film_storage = std::make_unique<Film>(result.width, result.height, basis, settings.hybrid_passes || complete_exr,
+                                          settings.spectrum_output || spectral_exr);
+  } catch (const std::bad_alloc&) {
+    throw out_of_memory();
+  } catch (const std::length_error&) {
+    throw out_of_memory();
+  }
+  Film& film = *film_storage;
   PassSettings pass_settings = settings.passes;
   drop_unavailable_passes(pass_settings, settings.integrator, result.warnings);
   std::unique_ptr<DataPasses> data_passes;
@@ -223,7 +345,6 @@ RenderResult render(Scene& scene, const RenderSettings& requested, const RenderC
     result.warnings.insert(result.warnings.end(), data_passes->warnings().begin(), data_passes->warnings().end());
   }
   const PassTargets pass_targets{data_passes.get(), pass_film.get()};
-  const std::vector<Tile> tiles = make_tiles(result.width, result.height, settings);
 
   std::atomic<bool> cancel{false};
   std::atomic<int> done{0};
@@ -232,14 +353,17 @@ RenderResult render(Scene& scene, const RenderSettings& requested, const RenderC
   bool finished = false;
   RenderStats stats;
   std::exception_ptr failure;
-  const int total = int(tiles.size());
+  const int total = int(tiles.count());  // at most limits::kMaxPixels
 
   // Preparation (BVH, spectral tables) cannot be interrupted; ask once after it, before any
-  // tile, so a Ctrl-C during a long BVH build stops right there.
+  // tile, so a Ctrl-C during a long BVH build stops right there. A callback that throws (a
+  // Python KeyboardInterrupt included) ends the render with its own exception.
   if (callbacks.cancel && callbacks.cancel()) cancel.store(true);
   if (callbacks.progress) callbacks.progress(0, total);
 
-  const int threads = settings.threads > 0 ? settings.threads : tbb::this_task_arena::max_concurrency();
+  // More threads than the process may run only cost memory (and 10^5 of them exhaust it).
+  const int available = std::max(1, tbb::this_task_arena::max_concurrency());
+  const int threads = settings.threads > 0 ? std::min(settings.threads, available) : available;
   const auto start = std::chrono::steady_clock::now();
   // The tiles run on a separate thread inside an arena sized by the thread setting; this
   // thread only reports progress and polls for cancellation.
@@ -252,11 +376,13 @@ RenderResult render(Scene& scene, const RenderSettings& requested, const RenderC
       });
     } catch (...) {
       failure = std::current_exception();
+      cancel.store(true);
     }
     std::lock_guard<std::mutex> lock(mutex);
     finished = true;
     finished_cv.notify_all();
   });
+
   std::exception_ptr callback_failure;  // a throwing callback stops the render, then rethrows
   for (;;) {
     std::unique_lock<std::mutex> lock(mutex);
@@ -281,9 +407,27 @@ RenderResult render(Scene& scene, const RenderSettings& requested, const RenderC
   stats.spectral_setup_seconds = frame.setup_seconds();
   stats.threads = threads;
   stats.tiles = total;
+  if (stats.dropped_samples > 0) {
+    warnings.push_back(std::to_string(stats.dropped_samples) +
+                       " samples were not finite (NaN or Inf) and were dropped (rendered black)");
+  }
+  if (stats.clamped_samples > 0) {
+    warnings.push_back(std::to_string(stats.clamped_samples) + " samples were brighter than " +
+                       std::to_string(limits::kMaxSampleValue) + " and were clamped to it");
+  }
+  if (stats.rays.truncated > 0) {
+    warnings.push_back(std::to_string(stats.rays.truncated) + " ray branches were cut: a camera sample may trace at most " +
+                       std::to_string(limits::kMaxRaysPerCameraSample) + " rays (glass inside glass splits every bounce)");
+  }
   result.stats = stats;
   result.cancelled = cancel.load();
-  result.passes = film.resolve(settings.transparent, settings.rows_bottom_up);
+  try {
+    result.passes = film.resolve(settings.transparent, settings.rows_bottom_up);
+  } catch (const std::bad_alloc&) {
+    throw out_of_memory();
+  } catch (const std::length_error&) {
+    throw out_of_memory();
+  }
   if (basis && !result.passes.spectrum.empty()) result.film_wavelengths_nm = basis->film_wavelengths_nm();
   result.spectral_description = frame.spectral_description();
   if (pass_film) {
@@ -299,6 +443,7 @@ RenderResult render(Scene& scene, const RenderSettings& requested, const RenderC
       result.warnings.push_back(e.what());
     }
   }
+  result.warnings.insert(result.warnings.begin(), warnings.begin(), warnings.end());
   return result;
 }
 

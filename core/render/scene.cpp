@@ -7,6 +7,7 @@
 #include <variant>
 
 #include "base/error.h"
+#include "base/limits.h"
 #include "color/colorimetry.h"
 #include "render/lights/lamp.h"
 #include "render/render_mode.h"
@@ -20,7 +21,7 @@ namespace {
 bool transform_is_finite(const Transform& t) {
   for (auto& row : t.m)
     for (float v : row)
-      if (!std::isfinite(v)) return false;
+      if (!(std::abs(v) <= limits::kMaxCoordinate)) return false;
   return true;
 }
 
@@ -31,7 +32,7 @@ bool normal_matrix_of(const Transform& t, float out[3][3]) {
   const float c01 = m[1][2] * m[2][0] - m[1][0] * m[2][2];
   const float c02 = m[1][0] * m[2][1] - m[1][1] * m[2][0];
   const float det = m[0][0] * c00 + m[0][1] * c01 + m[0][2] * c02;
-  if (!(std::abs(det) > 1e-30f)) return false;
+  if (!(std::abs(det) > limits::kMinInstanceDeterminant)) return false;
   const float inv = 1.0f / det;
   // (M^-1)^T = cofactor(M) / det
   out[0][0] = c00 * inv;
@@ -43,6 +44,9 @@ bool normal_matrix_of(const Transform& t, float out[3][3]) {
   out[2][0] = (m[0][1] * m[1][2] - m[0][2] * m[1][1]) * inv;
   out[2][1] = (m[0][2] * m[1][0] - m[0][0] * m[1][2]) * inv;
   out[2][2] = (m[0][0] * m[1][1] - m[0][1] * m[1][0]) * inv;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c)
+      if (!std::isfinite(out[r][c])) return false;
   return true;
 }
 
@@ -104,23 +108,19 @@ void rotation_between(Vec3 a, Vec3 b, float r[3][3]) {
     }
 }
 
-// Motion keys the BVH can use, or an empty motion (with `problem` set) when a key is singular.
-MotionTransform usable_motion(const InstanceDesc& desc, std::string* problem) {
-  if (desc.motion.empty()) return {};
-  try {
-    return MotionTransform(desc.motion, desc.name.empty() ? "instance" : "object '" + desc.name + "'");
-  } catch (const InputError& e) {
-    if (problem) *problem = e.what();
-    return {};
+
+void check_motion_keys(const std::string& name, const std::vector<Transform>& motion) {
+  if (motion.size() == 1 || motion.size() > limits::kMaxMotionKeys) {
+    throw InputError("instance '" + name + "': motion needs 2 to " + std::to_string(limits::kMaxMotionKeys) +
+                     " keys (got " + std::to_string(motion.size()) + ")");
   }
 }
 
-constexpr size_t kMaxMotionKeys = 129;  // RTC_MAX_TIME_STEP_COUNT, and Cycles' 7 motion steps
-
-void check_motion_keys(const std::string& name, const std::vector<Transform>& motion) {
-  if (motion.size() == 1 || motion.size() > kMaxMotionKeys) {
-    throw InputError("instance '" + name + "': motion needs 2 to " + std::to_string(kMaxMotionKeys) + " keys (got " +
-                     std::to_string(motion.size()) + ")");
+// The Vector pass's keys: none, or the previous and the next frame.
+void check_motion_pass_keys(const std::string& name, const std::vector<Transform>& motion_pass) {
+  if (!motion_pass.empty() && motion_pass.size() != 2) {
+    throw InputError("instance '" + name + "': motion_pass needs 2 keys (the previous and the next frame), got " +
+                     std::to_string(motion_pass.size()));
   }
 }
 
@@ -180,6 +180,35 @@ TriangleAtTime PreparedInstance::triangle_at(uint32_t triangle, float time) cons
 Scene::Scene() : default_material_(default_material()) {}
 Scene::~Scene() = default;
 
+Scene::RenderScope::RenderScope(Scene& scene, const char* what) : scene_(scene) {
+  const std::lock_guard<std::mutex> lock(scene.mutex_);
+  if (scene.rendering_) {
+    throw BusyError(std::string(what) + ": the scene is already rendering (render() or benchmark_rays() on another "
+                    "thread, or called from a progress callback); one render at a time per Scene");
+  }
+  scene.rendering_ = true;
+}
+
+Scene::RenderScope::~RenderScope() {
+  const std::lock_guard<std::mutex> lock(scene_.mutex_);
+  scene_.rendering_ = false;
+}
+
+bool Scene::rendering() const {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  return rendering_;
+}
+
+std::unique_lock<std::mutex> Scene::edit(const char* what) {
+  std::unique_lock<std::mutex> lock(mutex_);
+  if (rendering_) {
+    throw BusyError(std::string(what) + ": the scene is rendering (on another thread, or this is its progress or cancel "
+                    "callback); edit it after render() returns, or between a render session's begin_edit() and "
+                    "end_edit()");
+  }
+  return lock;
+}
+
 const TriangleMesh& Scene::live_mesh(uint32_t mesh, const char* what) const {
   if (mesh >= meshes_.size() || !meshes_[mesh]) {
     throw InputError(std::string(what) + ": mesh id " + std::to_string(mesh) + " does not exist (" +
@@ -190,6 +219,7 @@ const TriangleMesh& Scene::live_mesh(uint32_t mesh, const char* what) const {
 
 uint32_t Scene::add_mesh(std::string name, const MeshArrays& arrays) {
   auto mesh = std::make_unique<TriangleMesh>(std::move(name), arrays);  // validates the indices
+  const auto lock = edit("add_mesh");
   uint32_t id;
   if (!free_meshes_.empty()) {
     id = free_meshes_.back();
@@ -205,8 +235,9 @@ uint32_t Scene::add_mesh(std::string name, const MeshArrays& arrays) {
 }
 
 void Scene::replace_mesh(uint32_t mesh, std::string name, const MeshArrays& arrays) {
-  live_mesh(mesh, "replace_mesh");
   auto replacement = std::make_unique<TriangleMesh>(std::move(name), arrays);
+  const auto lock = edit("replace_mesh");
+  live_mesh(mesh, "replace_mesh");
   replacement->bind_attribute_ids(attribute_names_);
   // The new BVH first: the old mesh's arrays stay valid until nothing refers to them.
   if (embree_) embree_->set_mesh(mesh, replacement.get());
@@ -218,6 +249,7 @@ void Scene::replace_mesh(uint32_t mesh, std::string name, const MeshArrays& arra
 }
 
 void Scene::remove_mesh(uint32_t mesh) {
+  const auto lock = edit("remove_mesh");
   live_mesh(mesh, "remove_mesh");
   for (uint32_t i = 0; i < instance_descs_.size(); ++i) {
     if (instance_live_[i] && instance_descs_[i].mesh == mesh) {
@@ -239,6 +271,7 @@ size_t Scene::num_instances() const { return size_t(std::count(instance_live_.be
 void Scene::check_instance(const InstanceDesc& desc) const {
   live_mesh(desc.mesh, "instance");
   check_motion_keys(desc.name, desc.motion);
+  check_motion_pass_keys(desc.name, desc.motion_pass);
   for (int32_t id : desc.materials) {
     if (id >= int32_t(materials_.size())) {
       throw InputError("instance: material id " + std::to_string(id) + " does not exist (" +
@@ -248,6 +281,7 @@ void Scene::check_instance(const InstanceDesc& desc) const {
 }
 
 uint32_t Scene::add_instance(const InstanceDesc& desc) {
+  const auto lock = edit("add_instance");
   check_instance(desc);
   uint32_t id;
   if (!free_instances_.empty()) {
@@ -265,6 +299,7 @@ uint32_t Scene::add_instance(const InstanceDesc& desc) {
 }
 
 void Scene::update_instance(uint32_t instance, const InstanceDesc& desc) {
+  const auto lock = edit("update_instance");
   if (instance >= instance_descs_.size() || !instance_live_[instance]) {
     throw InputError("update_instance: instance id " + std::to_string(instance) + " does not exist");
   }
@@ -274,17 +309,21 @@ void Scene::update_instance(uint32_t instance, const InstanceDesc& desc) {
 }
 
 void Scene::set_instance_transform(uint32_t instance, const Transform& world_from_object,
-                                   const std::vector<Transform>& motion) {
+                                   const std::vector<Transform>& motion, const std::vector<Transform>& motion_pass) {
+  const auto lock = edit("set_instance_transform");
   if (instance >= instance_descs_.size() || !instance_live_[instance]) {
     throw InputError("set_instance_transform: instance id " + std::to_string(instance) + " does not exist");
   }
   check_motion_keys(instance_descs_[instance].name, motion);
+  check_motion_pass_keys(instance_descs_[instance].name, motion_pass);
   instance_descs_[instance].world_from_object = world_from_object;
   instance_descs_[instance].motion = motion;
+  instance_descs_[instance].motion_pass = motion_pass;
   if (embree_) refresh_instance(instance);
 }
 
 void Scene::remove_instance(uint32_t instance) {
+  const auto lock = edit("remove_instance");
   if (instance >= instance_descs_.size() || !instance_live_[instance]) {
     throw InputError("remove_instance: instance id " + std::to_string(instance) + " does not exist");
   }
@@ -306,9 +345,9 @@ PreparedInstance Scene::prepared_instance(const InstanceDesc& desc) const {
   inst.motion = usable_motion(desc, nullptr);  // a singular key: static (warnings() says so)
   inst.object_id = desc.object_id;
   inst.terminator_offset = clamp(desc.terminator_offset, 0.0f, 1.0f);
-  // Instances with a non-finite or singular matrix cannot be shaded; they are left out and
-  // reported by warnings().
-  const bool usable = transform_is_finite(desc.world_from_object) && normal_matrix_of(desc.world_from_object, inst.normal_matrix);
+  // Instances with a non-finite or singular matrix (Blender's scale 0), or placed beyond the
+  // coordinate limit, cannot be traced or shaded; they are left out and reported by warnings().
+  const bool usable = instance_problem(desc, inst.normal_matrix).empty();
   if (!usable) inst.mesh = nullptr;
   else inst.object_from_world = inverse_from_normal_matrix(desc.world_from_object, inst.normal_matrix);
   for (int32_t id : desc.materials) inst.slot_materials.push_back(id >= 0 ? materials_[id].get() : &default_material_);
@@ -327,12 +366,14 @@ void Scene::refresh_instance(uint32_t instance) {
 }
 
 uint32_t Scene::add_material(Material material) {
+  const auto lock = edit("add_material");
   material.finalize();
   materials_.push_back(std::make_unique<Material>(std::move(material)));
   return uint32_t(materials_.size() - 1);
 }
 
 void Scene::replace_material(uint32_t material, Material replacement) {
+  const auto lock = edit("replace_material");
   if (material >= materials_.size()) {
     throw InputError("replace_material: material id " + std::to_string(material) + " does not exist");
   }
@@ -367,6 +408,7 @@ void Scene::drop_unused_tables() {
 // Materials, lights and the world are read at render time (prepare_shading, the spectral
 // tables, the integrator): adding or changing them leaves the BVH as it is.
 int Scene::add_spectrum(const DenseSpectrum& spectrum) {
+  const auto lock = edit("add_spectrum");
   for (int i = 0; i < DenseSpectrum::size(); ++i) {
     if (!std::isfinite(spectrum[i]) || spectrum[i] < 0.0f) throw InputError("spectra must be finite and non-negative");
   }
@@ -375,39 +417,51 @@ int Scene::add_spectrum(const DenseSpectrum& spectrum) {
 }
 
 int Scene::add_film(ThinFilm film) {
+  const auto lock = edit("add_film");
   films_.push_back(std::move(film));
   return int(films_.size() - 1);
 }
 
 int Scene::add_dispersion(RefractiveIndex index) {
+  const auto lock = edit("add_dispersion");
   dispersions_.push_back(std::move(index));
   return int(dispersions_.size() - 1);
 }
 
 uint32_t Scene::add_light(const LightDesc& desc) {
-  lights_.emplace_back(desc);
+  Light light(desc);  // validates before taking the lock
+  const auto lock = edit("add_light");
+  lights_.push_back(std::move(light));
   return uint32_t(lights_.size() - 1);
 }
 
 void Scene::replace_light(uint32_t light, const LightDesc& desc) {
+  Light replacement(desc);
+  const auto lock = edit("replace_light");
   if (light >= lights_.size()) throw InputError("replace_light: light " + std::to_string(light) + " does not exist");
-  lights_[light] = Light(desc);
+  lights_[light] = std::move(replacement);
 }
 
 void Scene::remove_light(uint32_t light) {
+  const auto lock = edit("remove_light");
   if (light >= lights_.size()) throw InputError("remove_light: light " + std::to_string(light) + " does not exist");
   lights_.erase(lights_.begin() + light);
 }
 
 void Scene::set_world(const WorldDesc& desc) {
-  if (!desc.color.is_finite() || !std::isfinite(desc.strength)) throw InputError("world: colour and strength must be finite");
+  const auto lock = edit("set_world");
+  if (!desc.color.is_finite() || !std::isfinite(desc.strength)) throw InputError("world: 'color' and 'strength' must be finite");
+  if (!(desc.color.max_component() * double(desc.strength) <= limits::kMaxEmission) || desc.strength < 0.0f ||
+      desc.color.r < 0.0f || desc.color.g < 0.0f || desc.color.b < 0.0f) {
+    throw InputError("world: 'color' x 'strength' must be non-negative and at most 1e20");
+  }
   world_ = desc;
   world_spectrum_.reset();
   world_mean_.reset();
   if (desc.spectrum) {
     const float luminance = xyz_from_emission(*desc.spectrum).y;
-    if (!(luminance > 0.0f) || desc.spectrum->min_value() < 0.0f) {
-      throw InputError("world: its spectrum must be non-negative with a visible (non-zero) luminance");
+    if (!(luminance > 0.0f) || !std::isfinite(luminance) || desc.spectrum->min_value() < 0.0f) {
+      throw InputError("world: its 'spectrum' must be non-negative with a visible (non-zero) luminance");
     }
     world_spectrum_ = *desc.spectrum * (desc.strength / luminance);
   }
@@ -471,6 +525,7 @@ std::vector<const Material*> Scene::shading_materials() const {
 
 void Scene::set_camera(const CameraDesc& desc) {
   auto camera = std::make_unique<Camera>(desc);  // throws on invalid parameters now, not at render time
+  const auto lock = edit("set_camera");
   camera_desc_ = desc;
   if (embree_) {  // the BVH does not depend on the camera
     camera_ = std::move(camera);
@@ -492,8 +547,55 @@ void Scene::update_motion() {
 
 size_t Scene::num_triangles() const {
   size_t n = 0;
-  for (const PreparedInstance& inst : prepared_instances_) n += inst.mesh ? inst.mesh->num_triangles() : 0;
+  for (const PreparedInstance& inst : prepared_instances_)
+    if (inst.mesh) n += inst.mesh->num_triangles();  // skipped instances have no mesh
   return n;
+}
+
+void Scene::check_meshes() const {
+  for (const auto& mesh : meshes_)
+    if (mesh) mesh->check_indices();  // null: removed
+}
+
+std::string Scene::instance_problem(const InstanceDesc& desc, float normal_matrix[3][3]) const {
+  return placement_problem(desc.mesh, desc.world_from_object, normal_matrix);
+}
+
+std::string Scene::placement_problem(uint32_t mesh, const Transform& world_from_object, float normal_matrix[3][3]) const {
+  if (!transform_is_finite(world_from_object)) return "has a non-finite matrix (NaN, Inf or beyond +-1e12)";
+  if (!normal_matrix_of(world_from_object, normal_matrix)) return "has a zero-scale (singular) matrix";
+  // Embree transforms every ray into the instance: its world bounds must stay within range.
+  const MeshValidation& v = meshes_[mesh]->validation();
+  if (!v.has_bounds) return "";
+  for (int corner = 0; corner < 8; ++corner) {
+    const Vec3 p((corner & 1) ? v.bounds_max.x : v.bounds_min.x, (corner & 2) ? v.bounds_max.y : v.bounds_min.y,
+                 (corner & 4) ? v.bounds_max.z : v.bounds_min.z);
+    const Vec3 w = world_from_object.point(p);
+    if (!(std::abs(w.x) <= limits::kMaxCoordinate && std::abs(w.y) <= limits::kMaxCoordinate &&
+          std::abs(w.z) <= limits::kMaxCoordinate)) {
+      return "is placed or scaled beyond +-1e12";
+    }
+  }
+  return "";
+}
+
+MotionTransform Scene::usable_motion(const InstanceDesc& desc, std::string* problem) const {
+  if (desc.motion.empty()) return {};
+  const std::string who = desc.name.empty() ? "instance" : "object '" + desc.name + "'";
+  for (size_t k = 0; k < desc.motion.size(); ++k) {
+    float nm[3][3];
+    const std::string p = placement_problem(desc.mesh, desc.motion[k], nm);
+    if (!p.empty()) {
+      if (problem) *problem = who + ": motion key " + std::to_string(k) + " " + p;
+      return {};
+    }
+  }
+  try {
+    return MotionTransform(desc.motion, who);
+  } catch (const InputError& e) {
+    if (problem) *problem = e.what();
+    return {};
+  }
 }
 
 // World bounds from each usable instance's transformed vertices (the sun's and the world's
@@ -593,6 +695,7 @@ void Scene::ensure_prepared() {
 }
 
 std::vector<std::string> Scene::warnings() const {
+  const std::lock_guard<std::mutex> lock(mutex_);
   std::vector<std::string> out;
   for (const auto& mesh : meshes_) {
     if (!mesh) continue;
@@ -603,21 +706,33 @@ std::vector<std::string> Scene::warnings() const {
     if (v.nonfinite_triangles)
       out.push_back("mesh '" + mesh->name() + "': " + std::to_string(v.nonfinite_triangles) +
                     " triangles with NaN/Inf vertices are skipped");
+    if (v.huge_triangles)
+      out.push_back("mesh '" + mesh->name() + "': " + std::to_string(v.huge_triangles) +
+                    " triangles with vertices beyond +-1e12 are skipped");
     if (v.nonfinite_normals)
       out.push_back("mesh '" + mesh->name() + "': " + std::to_string(v.nonfinite_normals) +
                     " triangles have NaN/Inf normals; their geometric normal is used");
   }
   for (size_t i = 0; i < instance_descs_.size(); ++i) {
     if (!instance_live_[i]) continue;
+    const InstanceDesc& desc = instance_descs_[i];
+    const std::string who = (desc.name.empty() ? "instance " + std::to_string(i) : "object '" + desc.name + "'") +
+                            " (mesh '" + meshes_[desc.mesh]->name() + "')";
     float nm[3][3];
-    if (!transform_is_finite(instance_descs_[i].world_from_object) || !normal_matrix_of(instance_descs_[i].world_from_object, nm)) {
-      const std::string& name = instance_descs_[i].name;
-      out.push_back((name.empty() ? "instance " + std::to_string(i) : "object '" + name + "'") + " (mesh '" +
-                    meshes_[instance_descs_[i].mesh]->name() + "') has a non-finite or zero-scale matrix and is skipped");
+    const std::string problem = instance_problem(desc, nm);
+    if (!problem.empty()) {
+      out.push_back(who + " " + problem + " and is skipped");
+      continue;
     }
-    std::string problem;
-    usable_motion(instance_descs_[i], &problem);
-    if (!problem.empty()) out.push_back(problem + "; it is rendered without motion blur");
+    const uint32_t slots = uint32_t(std::max<size_t>(desc.materials.size(), 1));
+    const uint32_t used = meshes_[desc.mesh]->validation().max_material_index;
+    if (used >= slots) {
+      out.push_back(who + ": triangles use material slot " + std::to_string(used) + " but the object has " +
+                    std::to_string(slots) + " slot(s); they use the last slot, as in Blender");
+    }
+    std::string motion_problem;
+    usable_motion(desc, &motion_problem);
+    if (!motion_problem.empty()) out.push_back(motion_problem + "; it is rendered without motion blur");
   }
   for (size_t l = 0; l < lights_.size(); ++l) {
     if (lamp_power(lights_[l], 1.0f) > 0.0f) continue;

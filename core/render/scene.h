@@ -5,12 +5,14 @@
 // A prepared scene takes edits without being rebuilt (the viewport's incremental updates, as
 // Cycles syncs only what the depsgraph tagged): moving an instance re-commits only the
 // top-level BVH, replacing a mesh rebuilds that mesh's BVH, materials, lights, world and camera
-// touch only themselves. Edits must not run while a render reads the scene; the render session
-// (render_session.h) pauses between waves for them.
+// touch only themselves. Edits must not run while a render reads the scene (they throw
+// BusyError then, see the contract below); the render session (render_session.h) pauses between
+// waves for them.
 #pragma once
 
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
@@ -43,6 +45,9 @@ struct InstanceDesc {
   // Object motion blur: world_from_object at 2..129 times evenly spaced over the shutter (Cycles'
   // motion steps), or empty for an object that does not move.
   std::vector<Transform> motion;
+  // The Vector pass (Cycles' motion pass, with motion blur off): world_from_object at the
+  // previous and the next frame, or empty for an object that does not move between frames.
+  std::vector<Transform> motion_pass;
 };
 
 struct WorldDesc {
@@ -78,8 +83,9 @@ struct PreparedInstance {
   std::vector<const Material*> slot_materials;
   int32_t object_id = 0;
   float terminator_offset = 0.1f;
+  // A triangle's slot beyond the object's slots uses the last one, as Blender clamps it.
   const Material* material(uint32_t slot) const {
-    return slot < slot_materials.size() ? slot_materials[slot] : slot_materials.front();
+    return slot < slot_materials.size() ? slot_materials[slot] : slot_materials.back();
   }
   // World -> object for normals (Cycles' object_inverse_normal_transform, before normalising).
   Vec3 normal_to_object(Vec3 n) const { return world_from_object_transposed(n); }
@@ -101,10 +107,30 @@ struct PreparedInstance {
   TriangleAtTime triangle_at(uint32_t triangle, float time) const;
 };
 
+// Concurrency contract: a Scene is locked while it renders. Between Scene::RenderScope's
+// construction and destruction (render(), benchmark_rays, each restart and wave of a
+// RenderSession) every edit (add_*, set_*, replace_*, update_*, remove_*) and a second
+// RenderScope throw BusyError at once, from any thread (a progress callback included); edits from
+// several threads while nothing renders are serialised. Nothing waits, so nothing deadlocks: a
+// RenderSession's user edits between begin_edit() and end_edit(), when no wave holds the scope.
 class Scene {
  public:
   Scene();
   ~Scene();
+  Scene(const Scene&) = delete;
+  Scene& operator=(const Scene&) = delete;
+
+  class RenderScope {
+   public:
+    RenderScope(Scene& scene, const char* what);  // throws BusyError when the scene is rendering
+    ~RenderScope();
+    RenderScope(const RenderScope&) = delete;
+    RenderScope& operator=(const RenderScope&) = delete;
+
+   private:
+    Scene& scene_;
+  };
+  bool rendering() const;
 
   uint32_t add_mesh(std::string name, const MeshArrays& arrays);  // throws InputError
   uint32_t add_instance(const InstanceDesc& desc);                 // throws InputError
@@ -122,9 +148,10 @@ class Scene {
   void replace_mesh(uint32_t mesh, std::string name, const MeshArrays& arrays);  // throws InputError
   void remove_mesh(uint32_t mesh);  // throws InputError while an instance uses it
   void update_instance(uint32_t instance, const InstanceDesc& desc);  // throws InputError
-  // A move: the new matrix and motion keys (empty: static over the shutter).
+  // A move: the new matrix, motion keys (empty: static over the shutter) and Vector-pass keys
+  // (InstanceDesc::motion_pass; empty: none).
   void set_instance_transform(uint32_t instance, const Transform& world_from_object,
-                              const std::vector<Transform>& motion = {});
+                              const std::vector<Transform>& motion = {}, const std::vector<Transform>& motion_pass = {});
   void remove_instance(uint32_t instance);
   // The material's spectra and films must have been added (add_spectrum, add_film) just before,
   // as for add_material; table entries no material uses any more are dropped.
@@ -154,6 +181,8 @@ class Scene {
 
   // Problems that did not stop the render (degenerate triangles, missing camera, ...).
   std::vector<std::string> warnings() const;
+  // Checks what borrowed arrays may have changed since add_mesh (indices); throws InputError.
+  void check_meshes() const;
 
   const EmbreeScene& embree() const { return *embree_; }
   const EmbreeScene* embree_if_prepared() const { return embree_.get(); }
@@ -196,6 +225,19 @@ class Scene {
   void update_motion();  // has_motion_ and the camera's time sampling
   void invalidate() { embree_.reset(); }
   Rgb world_program_mean() const;
+  // Locks the scene for one edit; throws BusyError while it renders.
+  std::unique_lock<std::mutex> edit(const char* what);
+  // Why an instance cannot be rendered ("" when it can); fills its normal matrix.
+  std::string instance_problem(const InstanceDesc& desc, float normal_matrix[3][3]) const;
+  // The same check for a placement of `mesh` by `world_from_object` (a motion key too).
+  std::string placement_problem(uint32_t mesh, const Transform& world_from_object, float normal_matrix[3][3]) const;
+  // The instance's motion keys as the BVH uses them, or an empty motion (with `problem` set)
+  // when a key is singular, non-finite or places the mesh beyond the coordinate limit: the
+  // instance is then rendered without motion blur.
+  MotionTransform usable_motion(const InstanceDesc& desc, std::string* problem) const;
+
+  mutable std::mutex mutex_;
+  bool rendering_ = false;
 
   std::vector<std::unique_ptr<TriangleMesh>> meshes_;  // null: removed
   std::vector<uint32_t> free_meshes_;

@@ -132,9 +132,11 @@ def test_edits_pause_the_session_and_show_in_the_next_picture():
 def test_misuse_is_a_clear_error():
     scene, *_ = lit_plane()
     session = morpho_core.RenderSession(scene)
-    with pytest.raises(ValueError, match="already rendered"):
+    # Against the scene's concurrency contract (docs/ROBUSTNESS.md): RuntimeError, as an edit
+    # during Scene.render.
+    with pytest.raises(RuntimeError, match="already rendered"):
         morpho_core.RenderSession(scene)
-    with pytest.raises(ValueError, match="RenderSession"):
+    with pytest.raises(RuntimeError, match="RenderSession"):
         scene.render({"samples": 1})
     with pytest.raises(ValueError, match="end_edit"):
         session.end_edit()

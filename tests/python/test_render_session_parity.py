@@ -64,7 +64,8 @@ def sky_world(tmp_path, name, spot):
     return desc
 
 
-def build(world_desc=UNIFORM, camera_desc=None, tile_material=RED, tile_matrix=None, tile_motion=None):
+def build(world_desc=UNIFORM, camera_desc=None, tile_material=RED, tile_matrix=None, tile_motion=None,
+          tile_motion_pass=None):
     """The test scene from its description: a ground, a tile above it, a sun, a world, a camera.
     Returns (scene, ids) with the ids the edits need."""
     scene = morpho_core.Scene()
@@ -74,7 +75,7 @@ def build(world_desc=UNIFORM, camera_desc=None, tile_material=RED, tile_matrix=N
     tile_mesh = scene.add_mesh("tile", square(0.7), TRIANGLES)
     scene.add_instance(ground, np.eye(4), [grey], name="Ground")
     tile = scene.add_instance(tile_mesh, translation(0.2, 0.1, 0.8) if tile_matrix is None else tile_matrix,
-                              [tile_material_id], name="Tile", motion=tile_motion)
+                              [tile_material_id], name="Tile", motion=tile_motion, motion_pass=tile_motion_pass)
     tilted = np.eye(4)
     tilted[1:3, 1:3] = [[np.cos(0.6), -np.sin(0.6)], [np.sin(0.6), np.cos(0.6)]]
     scene.add_light(dict(SUN, matrix=tilted))

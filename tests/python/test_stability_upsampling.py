@@ -126,29 +126,14 @@ def test_a_bright_saturated_rgb_light_on_a_spectral_element_stays_in_bounds(upsa
     assert abs(red[0] - 10.0) < 10.0 * tolerance, red
 
 
-OVER_UNIT = [{"type": "diffuse", "color": [1.5, 0.2, 0.2]}]
-
-
-def over_unit_red(mode, upsampling):
-    return float(plane(OVER_UNIT).render({"samples": 1, "mode": mode, "upsampling": upsampling})["combined"][0, 0, 0])
-
-
-@pytest.mark.parametrize("upsampling", METHODS)
-def test_an_over_unit_albedo_is_kept_by_rgb_modes_and_spectral_mode_strays_no_further_than_today(upsampling):
-    # Documented current behaviour (an open question, docs/STABILITY.md): RGB and hybrid keep an
-    # albedo of 1.5 as Cycles does (it reflects more than it receives); spectral mode upsamples it
-    # as a reflectance, clamped to 1 (0.995 / 0.992 today), so switching modes changes the pixel by
-    # a third. Bounded: spectral mode may come closer to the other modes, not stray further.
-    assert over_unit_red("rgb", upsampling) == pytest.approx(1.5, rel=1e-5)
-    assert over_unit_red("hybrid", upsampling) == pytest.approx(1.5, rel=1e-5)
-    gap = abs(over_unit_red("spectral", upsampling) - 1.5)
-    assert_no_worse_than(gap, {"jakob_hanika": 0.505, "sun": 0.508}[upsampling], "spectral mode's gap to 1.5", absolute=0.002)
-
-
-@pytest.mark.xfail(strict=False, reason="spectral mode clamps an upsampled reflectance to 1 (docs/STABILITY.md)")
-@pytest.mark.parametrize("upsampling", METHODS)
-def test_an_over_unit_albedo_renders_alike_in_every_mode(upsampling):
-    assert over_unit_red("spectral", upsampling) == pytest.approx(over_unit_red("hybrid", upsampling), rel=0.01)
+@pytest.mark.parametrize("color", [[1.5, 0.2, 0.2], [0.2, 0.2, 1.0001]])
+def test_an_over_unit_albedo_is_rejected_like_an_over_unit_spectral_reflectance(color):
+    # An RGB reflectance above 1 is rejected as a spectral one is (docs/STABILITY.md, open
+    # problem 4): every mode then renders the same material. The add-on clamps Blender's colours.
+    with pytest.raises(ValueError, match="'color' components must be within 0 to 1"):
+        plane([{"type": "diffuse", "color": color}])
+    with pytest.raises(ValueError, match="reflectance above 1"):
+        plane([{"type": "diffuse", "spectrum": {"kind": "constant", "value": max(color)}}])
 
 
 def test_negative_colours_are_rejected_by_the_scene():

@@ -42,15 +42,30 @@ def add_material(core, desc, warn, add):
     return add(dict(desc, elements=kept))
 
 
-def add_without_spectrum(add, desc, what, warn):
-    """Adds a light or world; one whose spectrum the core rejects is added with its RGB colour."""
+def add_emitter(add, desc, what, warn):
+    """Adds a light or the world through add(desc); True when something was added. With `warn`,
+    one whose spectrum the core rejects is added with its RGB colour; a light the core rejects
+    otherwise (a NaN-driven matrix or strength, scale 0 for a sun, spot or area light, a strength
+    beyond what an image holds) is left out, as Cycles skips it (False), and a rejected world is
+    black."""
     try:
-        return add(desc)
+        add(desc)
+        return True
     except ValueError as error:
-        if warn is None or "spectrum" not in desc:
+        if warn is None:
             raise
-        warn(f"{what}: {error}; its RGB colour is used instead")
-        return add({key: value for key, value in desc.items() if key != "spectrum"})
+        message = str(error)
+        # The core's message names the light already when the light has a name.
+        named = message if message.lower().startswith(what.lower()) else f"{what}: {message}"
+        if "spectrum" in desc and "'matrix'" not in message:
+            warn(f"{named}; its RGB colour is used instead")
+            return add_emitter(add, {key: value for key, value in desc.items() if key != "spectrum"}, what, warn)
+        if what != "the world":
+            warn(f"{named}; the light is left out")
+            return False
+        warn(f"{named}; the world is black instead")
+        add({"color": [0.0, 0.0, 0.0]})
+        return True
 
 
 def edits_from_scene_data(data):

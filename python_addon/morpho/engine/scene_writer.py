@@ -8,7 +8,7 @@ session draws. Order matters: meshes and materials before the instances using th
 removed before their meshes.
 """
 
-from .builder import add_material, add_without_spectrum
+from .builder import add_emitter, add_material
 
 
 class CoreSceneWriter:
@@ -20,6 +20,7 @@ class CoreSceneWriter:
         self.material_ids = {}   # material key -> core material id
         self.instance_ids = {}   # instance key -> core instance id
         self.light_keys = []     # light keys in the core's light order
+        self.left_out_lights = set()  # keys of lights the core rejected (reported, not rendered)
 
     def _add_mesh(self, key, mesh):
         args = (mesh.name, mesh.vertices, mesh.triangles)
@@ -37,25 +38,63 @@ class CoreSceneWriter:
         else:
             self.material_ids[key] = add_material(self.core, desc, self.warn, self.scene.add_material)
 
+    def _with_motion(self, instance, add):
+        """add(motion); motion keys the core rejects (NaN or 1e30 from a driver) leave the object
+        still, with a warning, as the final render does."""
+        try:
+            return add(instance.motion)
+        except ValueError as error:
+            if instance.motion is None or self.warn is None:
+                raise
+            self.warn(f"Object '{instance.name}': {error}; it is rendered without motion blur")
+            return add(None)
+
     def _instance(self, key, instance):
         slots = [-1 if material is None else self.material_ids[material] for material in instance.material_keys]
         args = (self.mesh_ids[instance.mesh_key], instance.matrix)
         kwargs = dict(materials=slots, object_id=instance.object_id, name=instance.name,
                       terminator_offset=instance.terminator_offset, asset_name=instance.asset_name,
-                      motion=instance.motion)
+                      motion_pass=instance.motion_pass)
         if key in self.instance_ids:
-            self.scene.update_instance(self.instance_ids[key], *args, **kwargs)
+            core_id = self.instance_ids[key]
+            self._with_motion(instance, lambda motion: self.scene.update_instance(core_id, *args, motion=motion, **kwargs))
         else:
-            self.instance_ids[key] = self.scene.add_instance(*args, **kwargs)
+            self.instance_ids[key] = self._with_motion(
+                instance, lambda motion: self.scene.add_instance(*args, motion=motion, **kwargs))
+
+    def _move(self, key, instance):
+        core_id = self.instance_ids[key]
+        self._with_motion(instance, lambda motion: self.scene.set_instance_transform(
+            core_id, instance.matrix, motion=motion, motion_pass=instance.motion_pass))
 
     def _light(self, key, desc):
         what = f"Light '{desc['name']}'" if "name" in desc else f"light {len(self.light_keys) + 1}"
         if key in self.light_keys:
             index = self.light_keys.index(key)
-            add_without_spectrum(lambda d: self.scene.replace_light(index, d), desc, what, self.warn)
+            if not add_emitter(lambda d: self.scene.replace_light(index, d), desc, what, self.warn):
+                self._remove_light(key)  # the edit made it one the core rejects: left out now
+                self.left_out_lights.add(key)
         else:
-            add_without_spectrum(self.scene.add_light, desc, what, self.warn)
-            self.light_keys.append(key)
+            self.left_out_lights.discard(key)
+            if add_emitter(self.scene.add_light, desc, what, self.warn):
+                self.light_keys.append(key)
+            else:
+                self.left_out_lights.add(key)
+
+    def _remove_light(self, key):
+        index = self.light_keys.index(key)
+        self.scene.remove_light(index)
+        del self.light_keys[index]
+
+    def _camera(self, camera):
+        try:
+            self.scene.set_camera(camera)
+        except ValueError as error:
+            if self.warn is None or camera.get("motion") is None:
+                raise
+            # Rejected camera motion keys: the camera keeps its frame's matrix, without motion blur.
+            self.scene.set_camera({k: v for k, v in camera.items() if k != "motion"})
+            self.warn(f"The camera's motion blur is left out: {error}")
 
     def apply(self, edits):
         for key, mesh in edits.meshes.items():
@@ -67,17 +106,18 @@ class CoreSceneWriter:
         for key, instance in edits.instances.items():
             self._instance(key, instance)
         for key, instance in edits.moved_instances.items():
-            self.scene.set_instance_transform(self.instance_ids[key], instance.matrix, motion=instance.motion)
+            self._move(key, instance)
         for key in edits.removed_meshes:
             self.scene.remove_mesh(self.mesh_ids.pop(key))
         for key in edits.removed_lights:
-            index = self.light_keys.index(key)
-            self.scene.remove_light(index)
-            del self.light_keys[index]
+            if key in self.left_out_lights:
+                self.left_out_lights.discard(key)
+            else:
+                self._remove_light(key)
         for key, desc in edits.lights.items():
             self._light(key, desc)
         if edits.world is not None:
-            add_without_spectrum(self.scene.set_world, edits.world, "the world", self.warn)
+            add_emitter(self.scene.set_world, edits.world, "the world", self.warn)
         if edits.camera is not None:
-            self.scene.set_camera(edits.camera)
+            self._camera(edits.camera)
         return self.scene

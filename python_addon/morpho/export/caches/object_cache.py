@@ -86,7 +86,8 @@ class ObjectCache:
         old = self._instances.get(key)
         if old is None or _changed_besides_matrix(old, data):
             edits.instances[key] = data
-        elif not same(old.matrix, data.matrix) or not same(old.motion, data.motion):
+        elif (not same(old.matrix, data.matrix) or not same(old.motion, data.motion)
+              or not same(old.motion_pass, data.motion_pass)):
             edits.moved_instances[key] = data
 
     def end(self, edits):
