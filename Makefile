@@ -16,7 +16,7 @@ ASAN_PRELOAD = $(shell gcc -print-file-name=libasan.so) $(shell gcc -print-file-
 SANITIZE_ENV = ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 
 .PHONY: all deps configure build test test-cpp test-python test-sanitize test-mutations fuzz demo scenes bench bench-table1 \
-	bench-accuracy bench-gi bench-stability bench-motion farm-up farm-down bench-farm clean
+	bench-accuracy bench-gi bench-stability bench-viewport bench-motion farm-up farm-down bench-farm clean
 
 all: build
 
@@ -94,6 +94,11 @@ bench-gi: build
 # Error vs configuration where spectral methods fail (docs/STABILITY.md): docs/stability.png + .csv.
 bench-stability: build
 	$(PYTHON) bench/stability_chart.py --out-dir docs
+
+# The Rendered viewport's floors (issue 12) on Fig. 1 in the real Blender UI under xvfb-run:
+# the viewport block of docs/PERFORMANCE.md. BENCH_ARGS passes options (e.g. "--runs 2").
+bench-viewport: scenes
+	$(PYTHON) bench/bench_viewport.py --update-docs $(BENCH_ARGS)
 
 # A single-node Slurm cluster on this machine (munged, slurmctld, slurmd; everything under
 # $(BUILD_DIR)/farm), for farm/morpho-farm (docs/FARM.md). Idempotent; farm-down cancels its jobs.

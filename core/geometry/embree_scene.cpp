@@ -63,15 +63,6 @@ uint32_t instance_of(unsigned inst_id, unsigned geom_id) { return inst_id != RTC
 
 }  // namespace
 
-RTCGeometry EmbreeScene::new_triangle_geometry(const TriangleMesh& mesh, const float* vertices) const {
-  RTCGeometry geometry = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
-  rtcSetSharedGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, vertices, 0, 3 * sizeof(float),
-                             mesh.arrays().num_vertices);
-  rtcSetSharedGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, mesh.arrays().triangles, 0,
-                             3 * sizeof(uint32_t), mesh.num_triangles());
-  return geometry;
-}
-
 void EmbreeScene::pair_triangles(const TriangleMesh& mesh, std::vector<uint32_t>& quads, std::vector<QuadPair>& pairs) {
   const uint32_t* tri = mesh.arrays().triangles;
   const uint32_t count = mesh.num_triangles();
@@ -148,119 +139,247 @@ EmbreeScene::EmbreeScene(const std::vector<const TriangleMesh*>& meshes, const s
   if (!device_) throw InputError("Embree: could not create a device");
   rtcSetDeviceErrorFunction(device_, embree_error_callback, &last_error_);
 
-  // An instance that is the only user of a static mesh and does not move goes into the top scene
-  // as the triangles themselves, in world space, as Cycles builds non-instanced objects: a ray
-  // then walks one BVH over all such geometry instead of the top-level BVH and every bottom-level
-  // BVH whose box it enters (overlapping objects, e.g. a plant's stems, leaves and petals, each
-  // cost a descent). The same triangles, the same vertex order: hits report the same triangle and
-  // barycentrics; with the identity transform (the usual export of a modelled-in-place object)
-  // the vertex buffer is shared and the hits are bit for bit those of the instanced BVH.
-  std::vector<uint32_t> users(meshes.size(), 0);
-  for (const InstanceGeometry& inst : instances)
-    if (inst.mesh < meshes.size()) ++users[inst.mesh];
-  const auto flattened = [&](const InstanceGeometry& inst) {
-    return inst.mesh < meshes.size() && users[inst.mesh] == 1 && inst.motion == nullptr &&
-           !meshes[inst.mesh]->has_motion() && meshes[inst.mesh]->num_triangles() > 0;
-  };
-  std::vector<bool> needs_prototype(meshes.size(), false);
-  for (const InstanceGeometry& inst : instances)
-    if (inst.mesh < meshes.size() && !flattened(inst)) needs_prototype[inst.mesh] = true;
-
+  meshes_ = meshes;
+  users_.assign(meshes.size(), 0);
   prototypes_.assign(meshes.size(), nullptr);
   quad_indices_.resize(meshes.size());
   quad_pairs_.resize(meshes.size());
-  for (size_t m = 0; m < meshes.size(); ++m) {
-    const TriangleMesh& mesh = *meshes[m];
-    if (mesh.num_triangles() == 0 || !needs_prototype[m]) continue;
-    RTCGeometry geometry;
-    if (mesh.has_motion()) {
-      // Deformation blur: quads, one vertex buffer per time step; Embree interpolates linearly.
-      pair_triangles(mesh, quad_indices_[m], quad_pairs_[m]);
-      geometry = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_QUAD);
-      rtcSetGeometryTimeStepCount(geometry, mesh.motion_steps());
-      for (uint32_t step = 0; step < mesh.motion_steps(); ++step) {
-        rtcSetSharedGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, step, RTC_FORMAT_FLOAT3,
-                                   mesh.embree_motion_vertices(step), 0, 3 * sizeof(float), mesh.arrays().num_vertices);
-      }
-      rtcSetSharedGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT4, quad_indices_[m].data(), 0,
-                                 4 * sizeof(uint32_t), quad_pairs_[m].size());
-    } else {
-      geometry = new_triangle_geometry(mesh, mesh.embree_vertices());
-    }
-    rtcCommitGeometry(geometry);
-    RTCScene prototype = rtcNewScene(device_);
-    rtcAttachGeometryByID(prototype, geometry, 0);
-    rtcReleaseGeometry(geometry);
-    rtcCommitScene(prototype);
-    prototypes_[m] = prototype;
-    check("building mesh BVH");
-  }
-
   top_ = rtcNewScene(device_);
-  instance_quads_.assign(instances.size(), nullptr);
-  world_vertices_.resize(instances.size());
+  // Users first, so that each instance is placed once (flattened or instanced); a mesh's BVH is
+  // built when its first instanced user is attached.
   for (size_t i = 0; i < instances.size(); ++i) {
-    const InstanceGeometry& inst = instances[i];
-    if (flattened(inst)) {
-      const TriangleMesh& mesh = *meshes[inst.mesh];
-      const float* vertices = mesh.embree_vertices();
-      if (!is_identity(inst.world_from_object)) {
-        // World-space copy (padded by one vertex: Embree reads 16 bytes at the last one).
-        std::vector<float>& world = world_vertices_[i];
-        const size_t n = mesh.arrays().num_vertices;
-        world.assign(3 * n + 3, 0.0f);
-        for (size_t v = 0; v < n; ++v) {
-          const Vec3 p = inst.world_from_object.point(Vec3(vertices[3 * v], vertices[3 * v + 1], vertices[3 * v + 2]));
-          world[3 * v] = p.x;
-          world[3 * v + 1] = p.y;
-          world[3 * v + 2] = p.z;
-        }
-        vertices = world.data();
-      }
-      RTCGeometry geometry = new_triangle_geometry(mesh, vertices);
-      rtcCommitGeometry(geometry);
-      rtcAttachGeometryByID(top_, geometry, unsigned(i));  // geometry ID == instance index
-      rtcReleaseGeometry(geometry);
-      continue;
-    }
-    if (inst.mesh >= prototypes_.size() || prototypes_[inst.mesh] == nullptr) continue;
-    if (!quad_pairs_[inst.mesh].empty()) instance_quads_[i] = &quad_pairs_[inst.mesh];
-    RTCGeometry geometry = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_INSTANCE);
-    rtcSetGeometryInstancedScene(geometry, prototypes_[inst.mesh]);
-    if (inst.motion != nullptr) {
-      // Object motion: M = T R S per key, R slerped and T, S interpolated linearly between keys
-      // (geometry/motion.h computes the same transform for shading).
-      const auto& keys = inst.motion->keys();
-      rtcSetGeometryTimeStepCount(geometry, unsigned(keys.size()));
-      for (size_t k = 0; k < keys.size(); ++k) {
-        const DecomposedTransform& d = keys[k];
-        RTCQuaternionDecomposition q;
-        rtcInitQuaternionDecomposition(&q);
-        rtcQuaternionDecompositionSetQuaternion(&q, d.rotation.w, d.rotation.x, d.rotation.y, d.rotation.z);
-        rtcQuaternionDecompositionSetScale(&q, d.sxx, d.syy, d.szz);
-        rtcQuaternionDecompositionSetSkew(&q, d.sxy, d.sxz, d.syz);
-        rtcQuaternionDecompositionSetTranslation(&q, d.translation.x, d.translation.y, d.translation.z);
-        rtcSetGeometryTransformQuaternion(geometry, unsigned(k), &q);
-      }
-    } else {
-      float xfm[12];  // 3x4 row-major: the first three rows of the Blender matrix
-      for (int r = 0; r < 3; ++r)
-        for (int c = 0; c < 4; ++c) xfm[4 * r + c] = inst.world_from_object.m[r][c];
-      rtcSetGeometryTransform(geometry, 0, RTC_FORMAT_FLOAT3X4_ROW_MAJOR, xfm);
-    }
-    rtcCommitGeometry(geometry);
-    rtcAttachGeometryByID(top_, geometry, unsigned(i));  // geometry ID == instance index
-    rtcReleaseGeometry(geometry);
+    store_instance(uint32_t(i), instances[i].world_from_object, instances[i].motion);
+    instance_mesh_[i] = instances[i].mesh;
+    if (instances[i].mesh < meshes.size()) ++users_[instances[i].mesh];
   }
-  rtcCommitScene(top_);
-  check("building the instance BVH");
+  for (size_t i = 0; i < instances.size(); ++i) place(uint32_t(i));
+  commit();
 }
 
 EmbreeScene::~EmbreeScene() {
+  for (RTCGeometry g : instance_geometry_)
+    if (g) rtcReleaseGeometry(g);
   if (top_) rtcReleaseScene(top_);
   for (RTCScene s : prototypes_)
     if (s) rtcReleaseScene(s);
   if (device_) rtcReleaseDevice(device_);
+}
+
+RTCGeometry EmbreeScene::new_triangle_geometry(const TriangleMesh& mesh, const float* vertices) const {
+  RTCGeometry geometry = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
+  rtcSetSharedGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, vertices, 0, 3 * sizeof(float),
+                             mesh.arrays().num_vertices);
+  rtcSetSharedGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, mesh.arrays().triangles, 0,
+                             3 * sizeof(uint32_t), mesh.num_triangles());
+  return geometry;
+}
+
+RTCScene EmbreeScene::build_prototype(const TriangleMesh& mesh, std::vector<uint32_t>& quads, std::vector<QuadPair>& pairs) {
+  RTCGeometry geometry;
+  quads.clear();
+  pairs.clear();
+  if (mesh.has_motion()) {
+    // Deformation blur: quads, one vertex buffer per time step; Embree interpolates linearly.
+    pair_triangles(mesh, quads, pairs);
+    geometry = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_QUAD);
+    rtcSetGeometryTimeStepCount(geometry, mesh.motion_steps());
+    for (uint32_t step = 0; step < mesh.motion_steps(); ++step) {
+      rtcSetSharedGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, step, RTC_FORMAT_FLOAT3, mesh.embree_motion_vertices(step), 0,
+                                 3 * sizeof(float), mesh.arrays().num_vertices);
+    }
+    rtcSetSharedGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT4, quads.data(), 0, 4 * sizeof(uint32_t),
+                               pairs.size());
+  } else {
+    geometry = new_triangle_geometry(mesh, mesh.embree_vertices());
+  }
+  rtcCommitGeometry(geometry);
+  RTCScene prototype = rtcNewScene(device_);
+  rtcAttachGeometryByID(prototype, geometry, 0);
+  rtcReleaseGeometry(geometry);
+  rtcCommitScene(prototype);
+  ++mesh_builds_;
+  check("building mesh BVH");
+  return prototype;
+}
+
+void EmbreeScene::store_instance(uint32_t instance, const Transform& world_from_object, const MotionTransform* motion) {
+  if (instance >= instance_geometry_.size()) {
+    instance_geometry_.resize(instance + 1, nullptr);
+    instance_flat_.resize(instance + 1, 0);
+    instance_mesh_.resize(instance + 1, Hit::kInvalid);
+    instance_transform_.resize(instance + 1);
+    instance_motion_.resize(instance + 1);
+    instance_quads_.resize(instance + 1, nullptr);
+    world_vertices_.resize(instance + 1);
+  }
+  instance_transform_[instance] = world_from_object;
+  if (motion != &instance_motion_[instance]) instance_motion_[instance] = motion ? *motion : MotionTransform{};
+}
+
+// An instance that is the only user of a static mesh and does not move goes into the top scene
+// as the triangles themselves, in world space, as Cycles builds non-instanced objects: a ray then
+// walks one BVH over all such geometry instead of the top-level BVH and every bottom-level BVH
+// whose box it enters (overlapping objects, e.g. a plant's stems, leaves and petals, each cost a
+// descent). The same triangles, the same vertex order: hits report the same triangle and
+// barycentrics; with the identity transform (the usual export of a modelled-in-place object) the
+// vertex buffer is shared and the hits are bit for bit those of the instanced BVH. The rule
+// depends only on the current instances and meshes, so an edited scene is placed as a fresh
+// scene built from the edited description would be (bit-for-bit parity of viewport edits).
+bool EmbreeScene::flattened(uint32_t instance) const {
+  const uint32_t mesh = instance_mesh_[instance];
+  return mesh < meshes_.size() && meshes_[mesh] != nullptr && users_[mesh] == 1 && instance_motion_[instance].empty() &&
+         !meshes_[mesh]->has_motion() && meshes_[mesh]->num_triangles() > 0;
+}
+
+void EmbreeScene::detach(uint32_t instance) {
+  RTCGeometry& geometry = instance_geometry_[instance];
+  if (!geometry) return;
+  rtcDetachGeometry(top_, instance);
+  rtcReleaseGeometry(geometry);
+  geometry = nullptr;
+}
+
+// Instances of a mesh without triangles (or with an unusable matrix: mesh kInvalid) are kept
+// out of the top-level scene; the id stays reserved. A flattened instance's world-space
+// triangles are rebuilt on every placement (a move or a new mesh re-flattens it).
+void EmbreeScene::place(uint32_t instance) {
+  const uint32_t mesh = instance_mesh_[instance];
+  RTCGeometry& geometry = instance_geometry_[instance];
+  if (flattened(instance)) {
+    detach(instance);
+    const TriangleMesh& triangles = *meshes_[mesh];
+    const Transform& t = instance_transform_[instance];
+    const float* vertices = triangles.embree_vertices();
+    std::vector<float>& world = world_vertices_[instance];
+    if (!is_identity(t)) {
+      // World-space copy (padded by one vertex: Embree reads 16 bytes at the last one).
+      const size_t n = triangles.arrays().num_vertices;
+      world.assign(3 * n + 3, 0.0f);
+      for (size_t v = 0; v < n; ++v) {
+        const Vec3 p = t.point(Vec3(vertices[3 * v], vertices[3 * v + 1], vertices[3 * v + 2]));
+        world[3 * v] = p.x;
+        world[3 * v + 1] = p.y;
+        world[3 * v + 2] = p.z;
+      }
+      vertices = world.data();
+    } else {
+      world.clear();
+    }
+    geometry = new_triangle_geometry(triangles, vertices);
+    rtcCommitGeometry(geometry);
+    rtcAttachGeometryByID(top_, geometry, instance);  // geometry ID == instance id
+    instance_flat_[instance] = 1;
+    instance_quads_[instance] = nullptr;
+    return;
+  }
+  if (instance_flat_[instance]) {
+    detach(instance);
+    instance_flat_[instance] = 0;
+  }
+  if (mesh < prototypes_.size() && prototypes_[mesh] == nullptr && meshes_[mesh] && meshes_[mesh]->num_triangles() > 0) {
+    prototypes_[mesh] = build_prototype(*meshes_[mesh], quad_indices_[mesh], quad_pairs_[mesh]);
+  }
+  const bool usable = mesh < prototypes_.size() && prototypes_[mesh] != nullptr;
+  instance_quads_[instance] = usable && !quad_pairs_[mesh].empty() ? &quad_pairs_[mesh] : nullptr;
+  if (!usable) {
+    detach(instance);
+    return;
+  }
+  const bool attached = geometry != nullptr;
+  if (!attached) geometry = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_INSTANCE);
+  rtcSetGeometryInstancedScene(geometry, prototypes_[mesh]);
+  const MotionTransform& keys_of = instance_motion_[instance];
+  if (!keys_of.empty()) {
+    // Object motion: M = T R S per key, R slerped and T, S interpolated linearly between keys
+    // (geometry/motion.h computes the same transform for shading).
+    const auto& keys = keys_of.keys();
+    rtcSetGeometryTimeStepCount(geometry, unsigned(keys.size()));
+    for (size_t k = 0; k < keys.size(); ++k) {
+      const DecomposedTransform& d = keys[k];
+      RTCQuaternionDecomposition q;
+      rtcInitQuaternionDecomposition(&q);
+      rtcQuaternionDecompositionSetQuaternion(&q, d.rotation.w, d.rotation.x, d.rotation.y, d.rotation.z);
+      rtcQuaternionDecompositionSetScale(&q, d.sxx, d.syy, d.szz);
+      rtcQuaternionDecompositionSetSkew(&q, d.sxy, d.sxz, d.syz);
+      rtcQuaternionDecompositionSetTranslation(&q, d.translation.x, d.translation.y, d.translation.z);
+      rtcSetGeometryTransformQuaternion(geometry, unsigned(k), &q);
+    }
+  } else {
+    rtcSetGeometryTimeStepCount(geometry, 1);  // an edit may have taken the motion away
+    float xfm[12];  // 3x4 row-major: the first three rows of the Blender matrix
+    const Transform& t = instance_transform_[instance];
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 4; ++c) xfm[4 * r + c] = t.m[r][c];
+    rtcSetGeometryTransform(geometry, 0, RTC_FORMAT_FLOAT3X4_ROW_MAJOR, xfm);
+  }
+  rtcCommitGeometry(geometry);
+  if (!attached) rtcAttachGeometryByID(top_, geometry, instance);  // geometry ID == instance id
+}
+
+// Re-places the other instances of `mesh` whose placement a change of its user count or
+// triangles changes (a second user turns a flattened object into an instance, and back).
+void EmbreeScene::replace_users(uint32_t mesh, uint32_t except) {
+  if (mesh >= meshes_.size()) return;
+  for (uint32_t i = 0; i < instance_mesh_.size(); ++i) {
+    if (i == except || instance_mesh_[i] != mesh) continue;
+    const bool flat = instance_geometry_[i] != nullptr && instance_flat_[i];
+    if (flattened(i) != flat || instance_geometry_[i] == nullptr) place(i);
+  }
+}
+
+void EmbreeScene::set_mesh(uint32_t mesh, const TriangleMesh* triangles) {
+  if (mesh >= prototypes_.size()) {
+    meshes_.resize(mesh + 1, nullptr);
+    users_.resize(mesh + 1, 0);
+    prototypes_.resize(mesh + 1, nullptr);
+    quad_indices_.resize(mesh + 1);
+    quad_pairs_.resize(mesh + 1);  // may move the per-mesh vectors: re-point every instance below
+  }
+  meshes_[mesh] = triangles;
+  // The old BVH and its quad arrays stay alive until every instance points elsewhere; the new
+  // one is built by the first instanced user placed (here or when an instance is added); a
+  // flattened user re-flattens.
+  std::vector<uint32_t> old_quads;
+  std::vector<QuadPair> old_pairs;
+  std::swap(quad_indices_[mesh], old_quads);  // a moved vector keeps its buffer, which Embree shares
+  std::swap(quad_pairs_[mesh], old_pairs);
+  RTCScene old = prototypes_[mesh];
+  prototypes_[mesh] = nullptr;
+  for (uint32_t i = 0; i < instance_mesh_.size(); ++i) {
+    const uint32_t m = instance_mesh_[i];
+    if (m == mesh) {
+      place(i);
+    } else if (m < quad_pairs_.size() && !instance_flat_[i]) {
+      instance_quads_[i] = quad_pairs_[m].empty() ? nullptr : &quad_pairs_[m];
+    }
+  }
+  if (old) rtcReleaseScene(old);
+  check("replacing a mesh BVH");
+}
+
+void EmbreeScene::set_instance(uint32_t instance, uint32_t mesh, const Transform& world_from_object,
+                               const MotionTransform* motion) {
+  const uint32_t old = instance < instance_mesh_.size() ? instance_mesh_[instance] : Hit::kInvalid;
+  store_instance(instance, world_from_object, motion);
+  if (old < users_.size()) --users_[old];
+  if (mesh < users_.size()) ++users_[mesh];
+  instance_mesh_[instance] = mesh;
+  place(instance);
+  if (old != mesh) {
+    replace_users(old, instance);
+    replace_users(mesh, instance);
+  }
+  check("updating an instance");
+}
+
+void EmbreeScene::remove_instance(uint32_t instance) {
+  if (instance < instance_geometry_.size()) set_instance(instance, Hit::kInvalid, Transform{}, nullptr);
+}
+
+void EmbreeScene::commit() {
+  rtcCommitScene(top_);
+  ++top_commits_;
+  check("building the instance BVH");
 }
 
 void EmbreeScene::check(const char* what) const {

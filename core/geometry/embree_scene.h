@@ -4,6 +4,13 @@
 // user of its static mesh goes into the top-level scene as world-space triangles instead. Motion blur uses Embree's
 // own: time steps on deforming triangle geometry and quaternion-decomposed transforms on moving
 // instances, traversed at each ray's time.
+//
+// Edits keep what they do not touch: moving an instance changes its transform (or motion keys)
+// and re-commits only the top-level scene (a BVH over the instances); replacing a mesh rebuilds
+// that mesh's BVH alone. A flattened object is re-flattened by an edit (its world-space triangles
+// rebuilt), and turns into an instance (or back) when an edit gives its mesh a second user or
+// motion, so that an edited scene is laid out as a fresh one built from the same description. Edits must not overlap with ray queries (the render session pauses for
+// them).
 #pragma once
 
 #include <embree3/rtcore.h>
@@ -52,6 +59,18 @@ class EmbreeScene {
   EmbreeScene(const EmbreeScene&) = delete;
   EmbreeScene& operator=(const EmbreeScene&) = delete;
 
+  // Incremental edits; each takes effect at the next commit(). Instance ids are the ids the
+  // constructor was given (the index in `instances`) or that set_instance() created.
+  void set_mesh(uint32_t mesh, const TriangleMesh* triangles);  // (re)builds that mesh's BVH; null removes it
+  // `motion`: keys over the shutter (copied), or null for a static instance.
+  void set_instance(uint32_t instance, uint32_t mesh, const Transform& world_from_object,
+                    const MotionTransform* motion = nullptr);
+  void remove_instance(uint32_t instance);
+  void commit();  // rebuilds the top-level BVH over the instances
+  // Mesh BVHs built since construction (constructor included): tells a test what an edit rebuilt.
+  uint64_t mesh_builds() const { return mesh_builds_; }
+  uint64_t top_commits() const { return top_commits_; }
+
   bool intersect(const Ray& ray, Hit& hit) const;
   bool occluded(const Ray& ray) const;
   // Eight coherent rays at once (primary rays); active[i] false skips ray i.
@@ -79,15 +98,33 @@ class EmbreeScene {
   };
   static void pair_triangles(const TriangleMesh& mesh, std::vector<uint32_t>& quads, std::vector<QuadPair>& pairs);
   void to_triangle_hit(Hit& hit) const;  // a quad hit (primID, quad u/v) -> the triangle's
+  // A mesh's BVH; a deforming mesh's quads and their halves go to `quads` / `pairs`, which the
+  // returned scene shares (they must live as long as it).
+  RTCScene build_prototype(const TriangleMesh& mesh, std::vector<uint32_t>& quads, std::vector<QuadPair>& pairs);
   RTCGeometry new_triangle_geometry(const TriangleMesh& mesh, const float* vertices) const;
+  void store_instance(uint32_t instance, const Transform& world_from_object, const MotionTransform* motion);
+  bool flattened(uint32_t instance) const;  // the only user of a static mesh, not moving
+  void place(uint32_t instance);            // (re)builds its geometry: world-space triangles or an instance
+  void detach(uint32_t instance);
+  void replace_users(uint32_t mesh, uint32_t except);  // re-places users whose placement changed
 
   RTCDevice device_ = nullptr;
   RTCScene top_ = nullptr;
-  std::vector<RTCScene> prototypes_;
-  std::vector<std::vector<uint32_t>> quad_indices_;       // per mesh: (Q, 4), empty: triangles
-  std::vector<std::vector<QuadPair>> quad_pairs_;          // per mesh
-  std::vector<const std::vector<QuadPair>*> instance_quads_;  // per instance, null: triangles
-  std::vector<std::vector<float>> world_vertices_;  // per flattened instance with a transform: its vertices in world space
+  std::vector<const TriangleMesh*> meshes_;  // per mesh (the caller's; null: removed)
+  std::vector<uint32_t> users_;              // per mesh: instances that use it
+  std::vector<RTCScene> prototypes_;         // per mesh: null until an instanced user needs it
+  std::vector<std::vector<uint32_t>> quad_indices_;  // per mesh: (Q, 4), empty: triangles
+  std::vector<std::vector<QuadPair>> quad_pairs_;     // per mesh
+  // Per instance id: its Embree instance geometry (retained; null when absent), mesh, transform
+  // and motion keys, and its mesh's quad halves (null: triangles; re-pointed by set_mesh).
+  std::vector<RTCGeometry> instance_geometry_;
+  std::vector<uint32_t> instance_mesh_;
+  std::vector<Transform> instance_transform_;
+  std::vector<MotionTransform> instance_motion_;
+  std::vector<const std::vector<QuadPair>*> instance_quads_;
+  std::vector<char> instance_flat_;                // 1: world-space triangles in the top scene
+  std::vector<std::vector<float>> world_vertices_;  // per flattened instance with a transform
+  uint64_t mesh_builds_ = 0, top_commits_ = 0;
   mutable std::string last_error_;
 };
 

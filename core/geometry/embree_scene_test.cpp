@@ -90,6 +90,54 @@ TEST(EmbreeScene, FlattenedAndInstancedObjectsReportTheirOwnInstance) {
   EXPECT_FALSE(scene.occluded({{12.5f, 0.75f, 5.0f}, {0, 0, -1}}));  // outside the scaled hypotenuse
 }
 
+// Edits keep the flattening rule of a fresh build: moving a flattened object re-flattens it
+// (its world-space triangles follow), a second user of its mesh turns both into instances of one
+// mesh BVH, and removing that user flattens it again; replacing its mesh re-flattens.
+TEST(EmbreeScene, EditsReflattenOrInstanceAFlattenedObject) {
+  TriangleFixture f;
+  TriangleMesh mesh = f.mesh();
+  Transform right;
+  right.m[0][3] = 10.0f;
+  EmbreeScene scene({&mesh}, {{0, Transform{}}});
+  EXPECT_EQ(scene.mesh_builds(), 0u);  // flattened: no mesh BVH
+  Hit hit;
+  scene.set_instance(0, 0, right);
+  scene.commit();
+  EXPECT_FALSE(scene.intersect({{0.25f, 0.5f, 2.0f}, {0, 0, -1}}, hit));  // not left where it was baked
+  ASSERT_TRUE(scene.intersect({{10.25f, 0.5f, 2.0f}, {0, 0, -1}}, hit));
+  EXPECT_EQ(hit.instance, 0u);
+  EXPECT_NEAR(hit.u, 0.25f, 1e-6f);
+  EXPECT_EQ(scene.mesh_builds(), 0u);
+
+  scene.set_instance(1, 0, Transform{});  // a second user: both instanced
+  scene.commit();
+  EXPECT_EQ(scene.mesh_builds(), 1u);
+  ASSERT_TRUE(scene.intersect({{10.25f, 0.5f, 2.0f}, {0, 0, -1}}, hit));
+  EXPECT_EQ(hit.instance, 0u);
+  ASSERT_TRUE(scene.intersect({{0.25f, 0.5f, 2.0f}, {0, 0, -1}}, hit));
+  EXPECT_EQ(hit.instance, 1u);
+  scene.set_instance(0, 0, Transform{});  // instanced now: a move is a new transform
+  scene.commit();
+  EXPECT_FALSE(scene.intersect({{10.25f, 0.5f, 2.0f}, {0, 0, -1}}, hit));
+  EXPECT_EQ(scene.mesh_builds(), 1u);
+
+  scene.remove_instance(1);  // the only user again: flattened where it now is
+  scene.set_instance(0, 0, right);
+  scene.commit();
+  ASSERT_TRUE(scene.intersect({{10.25f, 0.5f, 2.0f}, {0, 0, -1}}, hit));
+  EXPECT_EQ(hit.instance, 0u);
+  EXPECT_FALSE(scene.intersect({{0.25f, 0.5f, 2.0f}, {0, 0, -1}}, hit));
+
+  TriangleFixture g;
+  g.vertices = {0, 0, 0, 3, 0, 0, 0, 3, 0};
+  TriangleMesh bigger = g.mesh();
+  scene.set_mesh(0, &bigger);  // re-flattened with the new triangles, at the same place
+  scene.commit();
+  ASSERT_TRUE(scene.intersect({{12.0f, 0.5f, 2.0f}, {0, 0, -1}}, hit));
+  EXPECT_EQ(hit.instance, 0u);
+  EXPECT_EQ(scene.mesh_builds(), 1u);
+}
+
 TEST(EmbreeScene, OccludedRespectsTMax) {
   TriangleFixture f;
   TriangleMesh mesh = f.mesh();

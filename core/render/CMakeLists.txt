@@ -1,4 +1,4 @@
-# render: camera, lights, materials, radiance, film, integrator, tiled renderer.
+# render: camera, lights, materials, radiance, film, integrator, tiled renderer, progressive session.
 target_sources(morpho_core_lib PRIVATE
   bsdf/bsdf.cpp
   bsdf/bsdf_at.cpp
@@ -36,6 +36,7 @@ target_sources(morpho_core_lib PRIVATE
   passes.cpp
   ray_benchmark.cpp
   render_mode.cpp
+  render_session.cpp
   render_outputs.cpp
   renderer.cpp
   scene.cpp
@@ -66,7 +67,9 @@ if(MORPHO_BUILD_TESTS)
     motion_blur_test.cpp
     panorama_test.cpp
     pass_film_test.cpp
+    render_session_test.cpp
     renderer_test.cpp
+    scene_edit_test.cpp
     scene_test.cpp
     shutter_test.cpp
     spectral_exr_test.cpp

@@ -268,6 +268,38 @@ bool Camera::generate_ray(float x, float y, Vec2 lens_sample, float time_sample,
   return true;
 }
 
+CameraDesc camera_at_resolution_divider(const CameraDesc& desc, int divider) {
+  const Camera full(desc);
+  if (divider <= 1) return desc;
+  CameraDesc out = desc;
+  out.resolution_x = (full.width() + divider - 1) / divider;
+  out.resolution_y = (full.height() + divider - 1) / divider;
+  out.resolution_percentage = 100;
+  out.pixel_aspect_x = 1.0f;
+  if (desc.projection == Projection::Panoramic) {
+    // The panoramic film range does not depend on the resolution; the fisheye sensor follows the
+    // image's aspect (pixels times pixel aspect), which the pixel aspect keeps exactly.
+    const float aspect = (float(full.width()) * desc.pixel_aspect_x) / (float(full.height()) * desc.pixel_aspect_y);
+    out.pixel_aspect_y = float(out.resolution_x) / (float(out.resolution_y) * aspect);
+    return out;
+  }
+  // Horizontal fit: the view plane's width is sensor/lens (or the ortho scale) and both shifts
+  // are in units of it; the pixel aspect carries the height (BKE_camera_params_compute_viewplane).
+  const float width = full.view_xmax() - full.view_xmin(), height = full.view_ymax() - full.view_ymin();
+  out.sensor_fit = SensorFit::Horizontal;
+  if (desc.projection == Projection::Perspective) {
+    out.lens_mm = out.sensor_width_mm / width;
+    // The aperture radius is lens / (2 f-stop): keep it as the full-resolution camera has it.
+    out.dof.fstop = desc.dof.fstop * (out.lens_mm / desc.lens_mm);
+  } else {
+    out.ortho_scale = width;
+  }
+  out.shift_x = 0.5f * (full.view_xmin() + full.view_xmax()) / width;
+  out.shift_y = 0.5f * (full.view_ymin() + full.view_ymax()) / width;
+  out.pixel_aspect_y = (height / width) * float(out.resolution_x) / float(out.resolution_y);
+  return out;
+}
+
 Vec3 Camera::cycles_camera_from_world(Vec3 p) const {
   const Vec3 d = p - position();
   return {dot(d, right_), dot(d, up_), dot(d, forward_)};

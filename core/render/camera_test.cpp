@@ -457,5 +457,47 @@ TEST(CameraMotion, RaysFollowTheInterpolatedCameraTransform) {
   EXPECT_NEAR(length(r.origin - Vec3(1.0f, 0.0f, 0.0f)), 0.0f, 1e-6f);
 }
 
+// The viewport's coarse pictures (camera_at_resolution_divider) see what the full camera sees at
+// the same film position: the view plane, the lens (aperture radius and focus) and a panorama's
+// projection (whose fisheye sensor follows the image's aspect) are kept, whatever the rounding.
+void expect_same_rays(const CameraDesc& desc, int divider) {
+  const Camera full(desc);
+  const Camera coarse(camera_at_resolution_divider(desc, divider));
+  ASSERT_EQ(coarse.width(), (full.width() + divider - 1) / divider);
+  EXPECT_NEAR(coarse.aperture_radius(), full.aperture_radius(), 1e-7f);
+  EXPECT_NEAR(coarse.focus_distance(), full.focus_distance(), 1e-6f);
+  for (float fx : {0.1f, 0.5f, 0.83f}) {
+    for (float fy : {0.2f, 0.5f, 0.9f}) {
+      for (Vec2 lens : {Vec2{0.5f, 0.5f}, Vec2{0.9f, 0.3f}}) {
+        Ray a, b;
+        const bool sees_a = full.generate_ray(fx * float(full.width()), fy * float(full.height()), lens, 0.5f, a);
+        const bool sees_b = coarse.generate_ray(fx * float(coarse.width()), fy * float(coarse.height()), lens, 0.5f, b);
+        ASSERT_EQ(sees_a, sees_b) << fx << " " << fy;
+        if (!sees_a) continue;
+        EXPECT_NEAR(dot(a.direction, b.direction), 1.0f, 1e-6f) << fx << " " << fy;
+        EXPECT_NEAR(length(a.origin - b.origin), 0.0f, 1e-5f) << fx << " " << fy;
+      }
+    }
+  }
+}
+
+TEST(CameraDivider, CoarseCameraKeepsTheViewTheLensAndThePanorama) {
+  CameraDesc dof = perspective(1000, 700);
+  dof.sensor_fit = SensorFit::Vertical;  // the coarse camera fits horizontally: another lens
+  dof.shift_x = 0.1f;
+  dof.dof.enabled = true;
+  dof.dof.fstop = 2.0f;
+  dof.dof.focus_distance = 3.0f;
+  dof.dof.blades = 5;
+  expect_same_rays(dof, 16);
+  for (PanoramaType type : {PanoramaType::FisheyeEquisolid, PanoramaType::FisheyeEquidistant, PanoramaType::Equirectangular}) {
+    CameraDesc pano = panoramic(type, 1000, 700);
+    pano.panorama.fisheye_fov = 3.0f;
+    pano.dof = dof.dof;
+    expect_same_rays(pano, 16);
+    expect_same_rays(pano, 3);
+  }
+}
+
 }  // namespace
 }  // namespace morpho

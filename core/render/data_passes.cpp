@@ -91,6 +91,7 @@ DataPasses::DataPasses(const Scene& scene, const PassSettings& settings) : scene
   instances_.resize(prepared.size());
   bool any_object_index = false, any_material_index = false;
   for (size_t i = 0; i < prepared.size(); ++i) {
+    if (!scene.instance_live(i)) continue;  // a removed instance's id (never hit): no names
     const InstanceDesc& desc = descs[i];
     const std::string& asset = desc.asset_name.empty() ? desc.name : desc.asset_name;
     InstanceData& data = instances_[i];

@@ -28,24 +28,6 @@
 #include "render/spectral_scene.h"
 
 namespace morpho {
-namespace {
-
-struct Tile {
-  int x0, y0, x1, y1;
-};
-
-// The tiles of the frame (or of its render region), row by row, computed from their index: a
-// 1-pixel tile size on a large frame is hundreds of millions of tiles, too many to store.
-struct TileGrid {
-  Tile area;
-  int size = 1;
-  int columns = 0, rows = 0;
-  int64_t count() const { return int64_t(columns) * rows; }
-  Tile at(int64_t i) const {
-    const int x = area.x0 + int(i % columns) * size, y = area.y0 + int(i / columns) * size;
-    return {x, y, std::min(x + size, area.x1), std::min(y + size, area.y1)};
-  }
-};
 
 TileGrid make_tiles(int width, int height, const RenderSettings& settings) {
   Tile area{0, 0, width, height};
@@ -64,6 +46,8 @@ TileGrid make_tiles(int width, int height, const RenderSettings& settings) {
   return grid;
 }
 
+namespace {
+
 // Per-tile tallies of what the film did not take as it came.
 struct SampleTally {
   uint64_t dropped = 0;  // non-finite samples, replaced by black
@@ -76,22 +60,17 @@ float largest_magnitude(const Radiance& L) {
   return m;
 }
 
-// The passes beyond Combined (render/pass_film.h); film is null when none is asked for.
-struct PassTargets {
-  const DataPasses* data = nullptr;
-  PassFilm* film = nullptr;
-};
-
 // The CentreSample passes' own ray per pixel, through its centre, as Cycles' first sample.
 // The films hold the render area only (a tile of a farm frame does not pay for the whole frame's
 // buffers): pixel (x, y) of the frame is (x - area.x0, y - area.y0) of the films. Seeds and
 // camera rays use the frame's pixel.
-void trace_pixel_centres(const Tile& tile, const Tile& area, const Scene& scene, const PassTargets& passes, RayCounters& counters) {
+void trace_pixel_centres(const Tile& tile, const Tile& area, const Scene& scene, const Camera& camera, const PassTargets& passes,
+                         RayCounters& counters) {
   PrimaryPacket packet;
   for (int y = tile.y0; y < tile.y1; ++y) {
     for (int x0 = tile.x0; x0 < tile.x1; x0 += 8) {
       const int x1 = std::min(x0 + 8, tile.x1);
-      packet.generate(scene.camera(), x0, x1, y, nullptr);
+      packet.generate(camera, x0, x1, y, nullptr);
       scene.embree().intersect8(packet.rays, packet.active, packet.hits);
       counters.primary += uint64_t(x1 - x0);
       for (int k = 0; k < x1 - x0; ++k) passes.film->add_centre(x0 + k - area.x0, y - area.y0, passes.data->evaluate(packet.rays[k], packet.hits[k], true));
@@ -101,17 +80,17 @@ void trace_pixel_centres(const Tile& tile, const Tile& area, const Scene& scene,
 
 // Cancellation is checked before every row of every sample pass, so a tile with a huge sample
 // count stops within one row's work.
-void render_tile(const Tile& tile, const Tile& area, const Scene& scene, const Integrator& integrator, const RenderSettings& settings,
-                 const SpectralScene* spectral_scene, Film& film, const PassTargets& passes, RayCounters& counters,
-                 SampleTally& tally, const std::atomic<bool>& cancel) {
-  const Camera& camera = scene.camera();
+void trace_tile(const Tile& tile, const Tile& area, const Scene& scene, const Camera& camera, const Integrator& integrator,
+                const RenderSettings& settings, const SpectralScene* spectral_scene, SampleRange samples, Film& film,
+                const PassTargets& passes, const std::atomic<bool>& cancel, RayCounters& counters, SampleTally& tally) {
   SampleStream streams[8];
   PrimaryPacket packet;
   SpectralSample spectral(spectral_scene);
-  if (passes.film && passes.film->needs_centre()) trace_pixel_centres(tile, area, scene, passes, counters);
+  // The centre ray once per pixel: with the first range of samples.
+  if (passes.film && passes.film->needs_centre() && samples.first == 0) trace_pixel_centres(tile, area, scene, camera, passes, counters);
   const bool sample_passes = passes.film && passes.film->needs_samples();
   PassContributions light_passes(sample_passes ? passes.film->light_mask() : 0u);
-  for (int s = 0; s < settings.samples; ++s) {
+  for (int s = samples.first; s < samples.first + samples.count; ++s) {
     for (int y = tile.y0; y < tile.y1; ++y) {
       if (cancel.load(std::memory_order_relaxed)) return;  // deep paths: a row at a time
       for (int x0 = tile.x0; x0 < tile.x1; x0 += 8) {
@@ -120,7 +99,7 @@ void render_tile(const Tile& tile, const Tile& area, const Scene& scene, const I
           const uint64_t pixel = uint64_t(y) * uint64_t(camera.width()) + uint64_t(x0 + k);
           streams[k].pixel_seed = pixel_seed(settings.seed, settings.frame, pixel);
           streams[k].sample_index = uint32_t(s);
-          streams[k].sample_count = uint32_t(settings.samples);
+          streams[k].sample_count = uint32_t(samples.total);
         }
         packet.generate(camera, x0, x1, y, streams, settings.filter_width);
         scene.embree().intersect8(packet.rays, packet.active, packet.hits);
@@ -223,9 +202,7 @@ class FrameTooLarge : public std::bad_alloc {
 
 }  // namespace
 
-RenderResult render(Scene& scene, const RenderSettings& requested, const RenderCallbacks& callbacks) {
-  // The concurrency contract (render/scene.h): no edit and no second render until this returns.
-  const Scene::RenderScope scope(scene, "render");
+RenderFrame::RenderFrame(Scene& scene, const RenderSettings& requested) : scene_(scene), settings_(requested) {
   if (requested.samples < 1 || requested.samples > limits::kMaxSamples) {
     throw InputError("render settings: 'samples' must be within 1 to " + std::to_string(limits::kMaxSamples));
   }
@@ -234,42 +211,96 @@ RenderResult render(Scene& scene, const RenderSettings& requested, const RenderC
   }
   if (requested.tile_size < 1) throw InputError("render settings: 'tile_size' must be at least 1");
   if (requested.threads < 0) throw InputError("render settings: 'threads' must not be negative (0 = all cores)");
+  using Clock = std::chrono::steady_clock;
+  auto lap = [start = Clock::now()]() mutable {
+    const Clock::time_point now = Clock::now();
+    const double seconds = std::chrono::duration<double>(now - start).count();
+    start = now;
+    return seconds;
+  };
   scene.check_meshes();  // the borrowed index arrays may have changed since add_mesh
-  if (!scene.prepared()) scene.prepare();
-  const auto setup_start = std::chrono::steady_clock::now();
+  scene.ensure_prepared();
+  timings_.bvh = lap();
   scene.prepare_shading(requested);
 
-  RenderSettings settings = requested;
-  std::vector<std::string> warnings;
-  if (settings.integrator == IntegratorKind::Whitted && settings.max_depth > limits::kMaxRecursionDepth) {
-    warnings.push_back("max_depth " + std::to_string(settings.max_depth) + " is more than the Whitted integrator follows; " +
-                       "specular paths stop after " + std::to_string(limits::kMaxRecursionDepth) + " bounces");
-    settings.max_depth = limits::kMaxRecursionDepth;
+  if (settings_.integrator == IntegratorKind::Whitted && settings_.max_depth > limits::kMaxRecursionDepth) {
+    warnings_.push_back("max_depth " + std::to_string(settings_.max_depth) + " is more than the Whitted integrator follows; " +
+                        "specular paths stop after " + std::to_string(limits::kMaxRecursionDepth) + " bounces");
+    settings_.max_depth = limits::kMaxRecursionDepth;
   }
   // "auto" becomes the cheapest representation that meets its tolerance on this scene.
-  std::string auto_reason;
-  if (settings.spectral.representation == SpectralRepresentation::Auto) {
-    if (render_needs_spectral_basis(scene, settings)) {
-      const SpectralChoice choice = choose_spectral_settings(scene, settings);
-      settings.spectral = choice.settings;
-      auto_reason = choice.reason;
+  if (settings_.spectral.representation == SpectralRepresentation::Auto) {
+    if (render_needs_spectral_basis(scene, settings_)) {
+      const SpectralChoice choice = choose_spectral_settings(scene, settings_);
+      settings_.spectral = choice.settings;
+      auto_reason_ = choice.reason;
     } else {
-      settings.spectral.representation = SpectralRepresentation::Sampled;  // RGB-mode film reductions
+      settings_.spectral.representation = SpectralRepresentation::Sampled;  // RGB-mode film reductions
     }
   }
+  timings_.shading = lap();
   // Spectral tables are built when the render does spectral work or reduces films to RGB.
-  std::unique_ptr<SpectralScene> spectral_scene;
-  if (render_needs_spectral_basis(scene, settings) || !scene.films().empty()) {
-    spectral_scene = std::make_unique<SpectralScene>(scene, settings);
+  if (render_needs_spectral_basis(scene, settings_) || !scene.films().empty()) {
+    spectral_scene_ = std::make_unique<SpectralScene>(scene, settings_);
   }
-  const SpectralBasis* basis = spectral_scene && spectral_scene->has_basis() ? &spectral_scene->basis() : nullptr;
-  if (spectral_scene && spectral_scene->dropped_spikes() > 0) {
-    warnings.push_back("composite: the " + std::to_string(spectral_scene->dropped_spikes()) +
-                       " weakest emission lines of the lights are left out (at most 'max_spikes' = " +
-                       std::to_string(settings.spectral.max_spikes) + " and " +
-                       std::to_string(kMaxSpectralSamples - 2 * settings.spectral.fourier_terms) + " fit the basis)");
+  if (spectral_scene_ && spectral_scene_->dropped_spikes() > 0) {
+    warnings_.push_back("composite: the " + std::to_string(spectral_scene_->dropped_spikes()) +
+                        " weakest emission lines of the lights are left out (at most 'max_spikes' = " +
+                        std::to_string(settings_.spectral.max_spikes) + " and " +
+                        std::to_string(kMaxSpectralSamples - 2 * settings_.spectral.fourier_terms) + " fit the basis)");
   }
-  const double setup_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - setup_start).count();
+  timings_.spectral = lap();
+  integrator_ = std::make_unique<Integrator>(scene, settings_, spectral_scene_.get());
+  timings_.integrator = lap();
+}
+
+RenderFrame::~RenderFrame() = default;
+
+const SpectralBasis* RenderFrame::basis() const {
+  return spectral_scene_ && spectral_scene_->has_basis() ? &spectral_scene_->basis() : nullptr;
+}
+
+std::string RenderFrame::spectral_description() const {
+  if (const SpectralBasis* b = basis()) return auto_reason_.empty() ? describe(*b) : auto_reason_;
+  return settings_.mode == RenderMode::Hybrid ? "off (no spectral elements)" : "off";
+}
+
+void render_tile(const RenderFrame& frame, const Camera& camera, Film& film, const Tile& film_area, const Tile& tile,
+                 SampleRange samples, const std::atomic<bool>& cancel, RenderStats& stats, const PassTargets& passes) {
+  RayCounters counters;
+  SampleTally tally;
+  trace_tile(tile, film_area, frame.scene(), camera, frame.integrator(), frame.settings(), frame.spectral_scene(), samples,
+             film, passes, cancel, counters, tally);
+  stats.rays += counters;
+  stats.dropped_samples += tally.dropped;
+  stats.clamped_samples += tally.clamped;
+}
+
+void render_samples(const RenderFrame& frame, const Camera& camera, Film& film, const TileGrid& tiles, SampleRange samples,
+                    const std::atomic<bool>& cancel, RenderStats& stats, std::atomic<int>* done_tiles,
+                    const PassTargets& passes) {
+  std::mutex mutex;
+  tbb::parallel_for(int64_t(0), tiles.count(), [&](int64_t i) {
+    if (cancel.load(std::memory_order_relaxed)) return;  // and inside the tile, per row
+    RenderStats tile_stats;
+    render_tile(frame, camera, film, tiles.area, tiles.at(i), samples, cancel, tile_stats, passes);
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      stats.rays += tile_stats.rays;
+      stats.dropped_samples += tile_stats.dropped_samples;
+      stats.clamped_samples += tile_stats.clamped_samples;
+    }
+    if (done_tiles) done_tiles->fetch_add(1, std::memory_order_relaxed);
+  });
+}
+
+RenderResult render(Scene& scene, const RenderSettings& requested, const RenderCallbacks& callbacks) {
+  // The concurrency contract (render/scene.h): no edit and no second render until this returns.
+  const Scene::RenderScope scope(scene, "render");
+  const RenderFrame frame(scene, requested);
+  const RenderSettings& settings = frame.settings();
+  const SpectralBasis* basis = frame.basis();
+  std::vector<std::string> warnings = frame.warnings();
 
   const Camera& camera = scene.camera();
   RenderResult result;
@@ -304,7 +335,6 @@ RenderResult render(Scene& scene, const RenderSettings& requested, const RenderC
     throw out_of_memory();
   }
   Film& film = *film_storage;
-  Integrator integrator(scene, settings, spectral_scene.get());
   PassSettings pass_settings = settings.passes;
   drop_unavailable_passes(pass_settings, settings.integrator, result.warnings);
   std::unique_ptr<DataPasses> data_passes;
@@ -322,7 +352,6 @@ RenderResult render(Scene& scene, const RenderSettings& requested, const RenderC
   std::condition_variable finished_cv;
   bool finished = false;
   RenderStats stats;
-  SampleTally tally;
   std::exception_ptr failure;
   const int total = int(tiles.count());  // at most limits::kMaxPixels
 
@@ -342,20 +371,8 @@ RenderResult render(Scene& scene, const RenderSettings& requested, const RenderC
     try {
       tbb::task_arena arena(threads);
       arena.execute([&] {
-        tbb::parallel_for(int64_t(0), tiles.count(), [&](int64_t i) {
-          if (cancel.load(std::memory_order_relaxed)) return;  // and inside the tile, per row
-          RayCounters counters;
-          SampleTally tile_tally;
-          render_tile(tiles.at(i), area, scene, integrator, settings, spectral_scene.get(), film, pass_targets, counters, tile_tally,
-                      cancel);
-          {
-            std::lock_guard<std::mutex> lock(mutex);
-            stats.rays += counters;
-            tally.dropped += tile_tally.dropped;
-            tally.clamped += tile_tally.clamped;
-          }
-          done.fetch_add(1, std::memory_order_relaxed);
-        });
+        render_samples(frame, camera, film, tiles, SampleRange{0, settings.samples, settings.samples}, cancel, stats, &done,
+                       pass_targets);
       });
     } catch (...) {
       failure = std::current_exception();
@@ -387,16 +404,15 @@ RenderResult render(Scene& scene, const RenderSettings& requested, const RenderC
 
   stats.render_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   stats.bvh_seconds = scene.bvh_build_seconds();
-  stats.spectral_setup_seconds = setup_seconds;
+  stats.spectral_setup_seconds = frame.setup_seconds();
   stats.threads = threads;
   stats.tiles = total;
-  stats.dropped_samples = tally.dropped;
-  stats.clamped_samples = tally.clamped;
-  if (tally.dropped > 0) {
-    warnings.push_back(std::to_string(tally.dropped) + " samples were not finite (NaN or Inf) and were dropped (rendered black)");
+  if (stats.dropped_samples > 0) {
+    warnings.push_back(std::to_string(stats.dropped_samples) +
+                       " samples were not finite (NaN or Inf) and were dropped (rendered black)");
   }
-  if (tally.clamped > 0) {
-    warnings.push_back(std::to_string(tally.clamped) + " samples were brighter than " +
+  if (stats.clamped_samples > 0) {
+    warnings.push_back(std::to_string(stats.clamped_samples) + " samples were brighter than " +
                        std::to_string(limits::kMaxSampleValue) + " and were clamped to it");
   }
   if (stats.rays.truncated > 0) {
@@ -412,12 +428,8 @@ RenderResult render(Scene& scene, const RenderSettings& requested, const RenderC
   } catch (const std::length_error&) {
     throw out_of_memory();
   }
-  if (basis) {
-    if (!result.passes.spectrum.empty()) result.film_wavelengths_nm = basis->film_wavelengths_nm();
-    result.spectral_description = auto_reason.empty() ? describe(*basis) : auto_reason;
-  } else {
-    result.spectral_description = settings.mode == RenderMode::Hybrid ? "off (no spectral elements)" : "off";
-  }
+  if (basis && !result.passes.spectrum.empty()) result.film_wavelengths_nm = basis->film_wavelengths_nm();
+  result.spectral_description = frame.spectral_description();
   if (pass_film) {
     result.named_passes = pass_film->resolve(settings.rows_bottom_up);
     for (const CryptomatteManifest& m : data_passes->manifests())

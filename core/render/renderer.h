@@ -1,9 +1,17 @@
 // Renders a prepared scene in tiles on TBB worker threads. Progress and cancellation go
 // through callbacks that are only ever called on the thread that called render(), so a Python
 // caller re-takes its GIL only there.
+//
+// The pieces of a render are public so that the progressive viewport session
+// (render_session.h) renders exactly what render() renders: a RenderFrame (the per-scene-state
+// preparation) and render_samples() (a range of camera samples of some tiles into a film).
 #pragma once
 
+#include <algorithm>
+#include <atomic>
+#include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -50,6 +58,91 @@ struct RenderResult {
   RenderStats stats;
   bool cancelled = false;
 };
+
+struct Tile {
+  int x0, y0, x1, y1;  // pixels [x0, x1) x [y0, y1), rows from the top
+};
+
+// The tiles of the frame (or of its render region), row by row, computed from their index: a
+// 1-pixel tile size on a large frame is hundreds of millions of tiles, too many to store.
+struct TileGrid {
+  Tile area;  // the frame, or its region
+  int size = 1;
+  int columns = 0, rows = 0;
+  int64_t count() const { return int64_t(columns) * rows; }
+  Tile at(int64_t i) const {
+    const int x = area.x0 + int(i % columns) * size, y = area.y0 + int(i / columns) * size;
+    return {x, y, std::min(x + size, area.x1), std::min(y + size, area.y1)};
+  }
+};
+// The tiles covering a width x height frame, or only settings' region of it; throws InputError
+// for a region outside the frame.
+TileGrid make_tiles(int width, int height, const RenderSettings& settings);
+
+// Where a frame's preparation went (seconds), for the viewport's latency decomposition.
+struct FrameTimings {
+  double bvh = 0.0;         // Scene::ensure_prepared: a full build, or the commit of edits since
+  double shading = 0.0;     // materials rewritten for the mode, "auto" resolved
+  double spectral = 0.0;    // SpectralScene: basis, upsampled spectra, film tables
+  double integrator = 0.0;  // the integrator: the path tracer's light sampler (SceneLights)
+};
+
+// What a render prepares once for a state of the scene and its settings: the settings checked,
+// the BVH (built or brought up to date after edits), the shading of the render mode, "auto"
+// resolved, the spectral tables and the integrator. Films of any size are rendered with it.
+// The caller holds the scene's Scene::RenderScope (render/scene.h) while it exists.
+class RenderFrame {
+ public:
+  RenderFrame(Scene& scene, const RenderSettings& requested);  // throws InputError naming the key
+  ~RenderFrame();
+  const Scene& scene() const { return scene_; }
+  const RenderSettings& settings() const { return settings_; }  // "auto" resolved
+  const SpectralScene* spectral_scene() const { return spectral_scene_.get(); }
+  const SpectralBasis* basis() const;  // null without spectral work
+  const Integrator& integrator() const { return *integrator_; }
+  std::string spectral_description() const;
+  double setup_seconds() const { return timings_.shading + timings_.spectral + timings_.integrator; }
+  const FrameTimings& timings() const { return timings_; }
+  // What the frame changed or left out (a Whitted depth clamped, emission lines beyond the basis).
+  const std::vector<std::string>& warnings() const { return warnings_; }
+
+ private:
+  Scene& scene_;
+  RenderSettings settings_;
+  std::string auto_reason_;
+  std::unique_ptr<SpectralScene> spectral_scene_;
+  std::unique_ptr<Integrator> integrator_;
+  FrameTimings timings_;
+  std::vector<std::string> warnings_;
+};
+
+// Camera samples [first, first + count) of `total` per pixel (the stratification's count).
+struct SampleRange {
+  int first = 0, count = 1, total = 1;
+};
+
+// The passes beyond Combined (render/pass_film.h); film is null when none is asked for.
+struct PassTargets {
+  const DataPasses* data = nullptr;
+  PassFilm* film = nullptr;
+};
+
+// One tile of render_samples() on the calling thread, adding to `stats` (not synchronised):
+// for callers that run their own threads (the viewport session). `film` (and the passes' film)
+// holds the frame pixels of `film_area`: frame pixel (x, y) is film pixel (x - x0, y - y0).
+// Seeds and camera rays use the frame's pixel.
+void render_tile(const RenderFrame& frame, const Camera& camera, Film& film, const Tile& film_area, const Tile& tile,
+                 SampleRange samples, const std::atomic<bool>& cancel, RenderStats& stats, const PassTargets& passes = {});
+
+// Renders `samples` of every tile into `film` (the size of tiles.area, the frame or its region)
+// through the frame's integrator, in parallel in the calling thread's TBB arena. Stops early,
+// between pixel rows, once `cancel` is set; `done_tiles` (optional) counts finished tiles. Adds
+// to `stats.rays`, `stats.dropped_samples` and `stats.clamped_samples`. `passes` (render()'s
+// passes beyond Combined) takes the same samples; the centre-sample passes are traced with the
+// range that starts at sample 0.
+void render_samples(const RenderFrame& frame, const Camera& camera, Film& film, const TileGrid& tiles, SampleRange samples,
+                    const std::atomic<bool>& cancel, RenderStats& stats, std::atomic<int>* done_tiles = nullptr,
+                    const PassTargets& passes = {});
 
 // Prepares the scene (BVH) if needed and renders it. Throws InputError for scenes that cannot
 // be rendered (no camera, invalid settings), BusyError while the scene renders already (the

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <type_traits>
+#include <variant>
 
 #include "base/error.h"
 #include "base/limits.h"
@@ -48,6 +50,44 @@ bool normal_matrix_of(const Transform& t, float out[3][3]) {
   return true;
 }
 
+// Calls f(kind, index&) for every table index an element holds: its tint's spectrum, a film's
+// stack, a dispersive glass's n(lambda).
+enum class Table { Spectrum, Film, Dispersion };
+template <class F>
+void for_each_table_index(Element& element, F&& f) {
+  auto tint = [&](Tint& t) {
+    if (t.spectrum >= 0) f(Table::Spectrum, t.spectrum);
+  };
+  std::visit(
+      [&](auto& e) {
+        using T = std::decay_t<decltype(e)>;
+        if constexpr (std::is_same_v<T, DiffuseElement>) tint(e.albedo);
+        else if constexpr (std::is_same_v<T, EmissionElement>) tint(e.radiance);
+        else tint(e.tint);
+        if constexpr (std::is_same_v<T, FilmElement>) f(Table::Film, e.film);
+        if constexpr (std::is_same_v<T, GlassElement>) {
+          if (e.dispersion >= 0) f(Table::Dispersion, e.dispersion);
+        }
+      },
+      element);
+}
+
+// Keeps the entries of `table` marked in `used`, in order; `used` becomes the old -> new map.
+template <class T>
+void compact(std::vector<T>& table, std::vector<int>& used) {
+  int next = 0;
+  for (size_t i = 0; i < table.size(); ++i) {
+    if (used[i]) {
+      if (int(i) != next) table[size_t(next)] = std::move(table[i]);
+      used[i] = next++;
+    } else {
+      used[i] = -1;
+    }
+  }
+  table.erase(table.begin() + next, table.end());
+}
+
+
 // The rotation taking unit vector a to unit vector b about their common normal (Rodrigues).
 void rotation_between(Vec3 a, Vec3 b, float r[3][3]) {
   const Vec3 v = cross(a, b);
@@ -68,6 +108,21 @@ void rotation_between(Vec3 a, Vec3 b, float r[3][3]) {
     }
 }
 
+
+void check_motion_keys(const std::string& name, const std::vector<Transform>& motion) {
+  if (motion.size() == 1 || motion.size() > limits::kMaxMotionKeys) {
+    throw InputError("instance '" + name + "': motion needs 2 to " + std::to_string(limits::kMaxMotionKeys) +
+                     " keys (got " + std::to_string(motion.size()) + ")");
+  }
+}
+
+// The Vector pass's keys: none, or the previous and the next frame.
+void check_motion_pass_keys(const std::string& name, const std::vector<Transform>& motion_pass) {
+  if (!motion_pass.empty() && motion_pass.size() != 2) {
+    throw InputError("instance '" + name + "': motion_pass needs 2 keys (the previous and the next frame), got " +
+                     std::to_string(motion_pass.size()));
+  }
+}
 
 // The inverse of an affine transform whose normal matrix (inverse transpose) is known.
 Transform inverse_from_normal_matrix(const Transform& t, const float n[3][3]) {
@@ -148,76 +203,249 @@ std::unique_lock<std::mutex> Scene::edit(const char* what) {
   std::unique_lock<std::mutex> lock(mutex_);
   if (rendering_) {
     throw BusyError(std::string(what) + ": the scene is rendering (on another thread, or this is its progress or cancel "
-                    "callback); edit it after render() returns");
+                    "callback); edit it after render() returns, or between a render session's begin_edit() and "
+                    "end_edit()");
   }
   return lock;
 }
 
-uint32_t Scene::add_mesh(std::string name, const MeshArrays& arrays) {
-  const auto lock = edit("add_mesh");
-  invalidate();
-  meshes_.push_back(std::make_unique<TriangleMesh>(std::move(name), arrays));
-  return uint32_t(meshes_.size() - 1);
+const TriangleMesh& Scene::live_mesh(uint32_t mesh, const char* what) const {
+  if (mesh >= meshes_.size() || !meshes_[mesh]) {
+    throw InputError(std::string(what) + ": mesh id " + std::to_string(mesh) + " does not exist (" +
+                     std::to_string(num_meshes()) + " meshes)");
+  }
+  return *meshes_[mesh];
 }
 
-uint32_t Scene::add_instance(const InstanceDesc& desc) {
-  const auto lock = edit("add_instance");
-  if (desc.mesh >= meshes_.size()) {
-    throw InputError("instance: mesh id " + std::to_string(desc.mesh) + " does not exist (" +
-                     std::to_string(meshes_.size()) + " meshes)");
+uint32_t Scene::add_mesh(std::string name, const MeshArrays& arrays) {
+  auto mesh = std::make_unique<TriangleMesh>(std::move(name), arrays);  // validates the indices
+  const auto lock = edit("add_mesh");
+  uint32_t id;
+  if (!free_meshes_.empty()) {
+    id = free_meshes_.back();
+    free_meshes_.pop_back();
+    meshes_[id] = std::move(mesh);
+  } else {
+    id = uint32_t(meshes_.size());
+    meshes_.push_back(std::move(mesh));
   }
-  if (desc.motion.size() == 1 || desc.motion.size() > limits::kMaxMotionKeys) {
-    throw InputError("instance '" + desc.name + "': motion needs 2 to " + std::to_string(limits::kMaxMotionKeys) +
-                     " keys (got " + std::to_string(desc.motion.size()) + ")");
+  meshes_[id]->bind_attribute_ids(attribute_names_);
+  if (embree_) embree_->set_mesh(id, meshes_[id].get());
+  return id;
+}
+
+void Scene::replace_mesh(uint32_t mesh, std::string name, const MeshArrays& arrays) {
+  auto replacement = std::make_unique<TriangleMesh>(std::move(name), arrays);
+  const auto lock = edit("replace_mesh");
+  live_mesh(mesh, "replace_mesh");
+  replacement->bind_attribute_ids(attribute_names_);
+  // The new BVH first: the old mesh's arrays stay valid until nothing refers to them.
+  if (embree_) embree_->set_mesh(mesh, replacement.get());
+  meshes_[mesh] = std::move(replacement);
+  if (!embree_) return;
+  for (uint32_t i = 0; i < instance_descs_.size(); ++i) {
+    if (instance_live_[i] && instance_descs_[i].mesh == mesh) refresh_instance(i);
   }
+}
+
+void Scene::remove_mesh(uint32_t mesh) {
+  const auto lock = edit("remove_mesh");
+  live_mesh(mesh, "remove_mesh");
+  for (uint32_t i = 0; i < instance_descs_.size(); ++i) {
+    if (instance_live_[i] && instance_descs_[i].mesh == mesh) {
+      throw InputError("remove_mesh: mesh '" + meshes_[mesh]->name() + "' is still used by instance " + std::to_string(i));
+    }
+  }
+  if (embree_) embree_->set_mesh(mesh, nullptr);
+  meshes_[mesh].reset();
+  free_meshes_.push_back(mesh);
+  top_level_dirty_ = true;
+}
+
+size_t Scene::num_meshes() const {
+  return size_t(std::count_if(meshes_.begin(), meshes_.end(), [](const auto& m) { return m != nullptr; }));
+}
+
+size_t Scene::num_instances() const { return size_t(std::count(instance_live_.begin(), instance_live_.end(), char(1))); }
+
+void Scene::check_instance(const InstanceDesc& desc) const {
+  live_mesh(desc.mesh, "instance");
+  check_motion_keys(desc.name, desc.motion);
+  check_motion_pass_keys(desc.name, desc.motion_pass);
   for (int32_t id : desc.materials) {
     if (id >= int32_t(materials_.size())) {
       throw InputError("instance: material id " + std::to_string(id) + " does not exist (" +
                        std::to_string(materials_.size()) + " materials)");
     }
   }
-  invalidate();
-  instance_descs_.push_back(desc);
-  return uint32_t(instance_descs_.size() - 1);
+}
+
+uint32_t Scene::add_instance(const InstanceDesc& desc) {
+  const auto lock = edit("add_instance");
+  check_instance(desc);
+  uint32_t id;
+  if (!free_instances_.empty()) {
+    id = free_instances_.back();
+    free_instances_.pop_back();
+    instance_descs_[id] = desc;
+    instance_live_[id] = 1;
+  } else {
+    id = uint32_t(instance_descs_.size());
+    instance_descs_.push_back(desc);
+    instance_live_.push_back(1);
+  }
+  if (embree_) refresh_instance(id);
+  return id;
+}
+
+void Scene::update_instance(uint32_t instance, const InstanceDesc& desc) {
+  const auto lock = edit("update_instance");
+  if (instance >= instance_descs_.size() || !instance_live_[instance]) {
+    throw InputError("update_instance: instance id " + std::to_string(instance) + " does not exist");
+  }
+  check_instance(desc);
+  instance_descs_[instance] = desc;
+  if (embree_) refresh_instance(instance);
+}
+
+void Scene::set_instance_transform(uint32_t instance, const Transform& world_from_object,
+                                   const std::vector<Transform>& motion, const std::vector<Transform>& motion_pass) {
+  const auto lock = edit("set_instance_transform");
+  if (instance >= instance_descs_.size() || !instance_live_[instance]) {
+    throw InputError("set_instance_transform: instance id " + std::to_string(instance) + " does not exist");
+  }
+  check_motion_keys(instance_descs_[instance].name, motion);
+  check_motion_pass_keys(instance_descs_[instance].name, motion_pass);
+  instance_descs_[instance].world_from_object = world_from_object;
+  instance_descs_[instance].motion = motion;
+  instance_descs_[instance].motion_pass = motion_pass;
+  if (embree_) refresh_instance(instance);
+}
+
+void Scene::remove_instance(uint32_t instance) {
+  const auto lock = edit("remove_instance");
+  if (instance >= instance_descs_.size() || !instance_live_[instance]) {
+    throw InputError("remove_instance: instance id " + std::to_string(instance) + " does not exist");
+  }
+  instance_live_[instance] = 0;
+  instance_descs_[instance] = InstanceDesc{};
+  free_instances_.push_back(instance);
+  if (embree_) {
+    prepared_instances_[instance] = PreparedInstance{};
+    prepared_instances_[instance].slot_materials.push_back(&default_material_);
+    embree_->remove_instance(instance);
+    top_level_dirty_ = true;
+  }
+}
+
+PreparedInstance Scene::prepared_instance(const InstanceDesc& desc) const {
+  PreparedInstance inst;
+  inst.mesh = meshes_[desc.mesh].get();
+  inst.world_from_object = desc.world_from_object;
+  inst.motion = usable_motion(desc, nullptr);  // a singular key: static (warnings() says so)
+  inst.object_id = desc.object_id;
+  inst.terminator_offset = clamp(desc.terminator_offset, 0.0f, 1.0f);
+  // Instances with a non-finite or singular matrix (Blender's scale 0), or placed beyond the
+  // coordinate limit, cannot be traced or shaded; they are left out and reported by warnings().
+  const bool usable = instance_problem(desc, inst.normal_matrix).empty();
+  if (!usable) inst.mesh = nullptr;
+  else inst.object_from_world = inverse_from_normal_matrix(desc.world_from_object, inst.normal_matrix);
+  for (int32_t id : desc.materials) inst.slot_materials.push_back(id >= 0 ? materials_[id].get() : &default_material_);
+  if (inst.slot_materials.empty()) inst.slot_materials.push_back(&default_material_);
+  return inst;
+}
+
+void Scene::refresh_instance(uint32_t instance) {
+  if (prepared_instances_.size() <= instance) prepared_instances_.resize(instance + 1);
+  const InstanceDesc& desc = instance_descs_[instance];
+  prepared_instances_[instance] = prepared_instance(desc);
+  const PreparedInstance& inst = prepared_instances_[instance];
+  embree_->set_instance(instance, inst.mesh ? desc.mesh : Hit::kInvalid, desc.world_from_object,
+                        inst.motion.empty() ? nullptr : &inst.motion);
+  top_level_dirty_ = true;
 }
 
 uint32_t Scene::add_material(Material material) {
   const auto lock = edit("add_material");
-  invalidate();
   material.finalize();
   materials_.push_back(std::make_unique<Material>(std::move(material)));
   return uint32_t(materials_.size() - 1);
 }
 
+void Scene::replace_material(uint32_t material, Material replacement) {
+  const auto lock = edit("replace_material");
+  if (material >= materials_.size()) {
+    throw InputError("replace_material: material id " + std::to_string(material) + " does not exist");
+  }
+  replacement.finalize();
+  *materials_[material] = std::move(replacement);  // in place: prepared instances keep their pointers
+  drop_unused_tables();
+}
+
+// A replaced material leaves its spectra and films behind; without this, every colour edit in
+// the viewport would grow the tables the spectral setup prepares at each restart.
+void Scene::drop_unused_tables() {
+  std::vector<int> spectra(spectra_.size(), 0), films(films_.size(), 0), dispersions(dispersions_.size(), 0);
+  auto mark = [&](Table table, int& index) {
+    (table == Table::Spectrum ? spectra : table == Table::Film ? films : dispersions)[size_t(index)] = 1;
+  };
+  for (auto& m : materials_)
+    for (Element& e : m->elements) for_each_table_index(e, mark);
+  for (Element& e : default_material_.elements) for_each_table_index(e, mark);
+  compact(spectra_, spectra);
+  compact(films_, films);
+  compact(dispersions_, dispersions);
+  auto remap = [&](Table table, int& index) {
+    index = (table == Table::Spectrum ? spectra : table == Table::Film ? films : dispersions)[size_t(index)];
+  };
+  for (auto& m : materials_) {
+    for (Element& e : m->elements) for_each_table_index(e, remap);
+    m->finalize();  // its derived emission tint refers to the table too
+  }
+  for (Element& e : default_material_.elements) for_each_table_index(e, remap);
+}
+
+// Materials, lights and the world are read at render time (prepare_shading, the spectral
+// tables, the integrator): adding or changing them leaves the BVH as it is.
 int Scene::add_spectrum(const DenseSpectrum& spectrum) {
   const auto lock = edit("add_spectrum");
   for (int i = 0; i < DenseSpectrum::size(); ++i) {
     if (!std::isfinite(spectrum[i]) || spectrum[i] < 0.0f) throw InputError("spectra must be finite and non-negative");
   }
-  invalidate();
   spectra_.push_back(spectrum);
   return int(spectra_.size() - 1);
 }
 
 int Scene::add_film(ThinFilm film) {
   const auto lock = edit("add_film");
-  invalidate();
   films_.push_back(std::move(film));
   return int(films_.size() - 1);
 }
 
 int Scene::add_dispersion(RefractiveIndex index) {
   const auto lock = edit("add_dispersion");
-  invalidate();
   dispersions_.push_back(std::move(index));
   return int(dispersions_.size() - 1);
 }
 
-void Scene::add_light(const LightDesc& desc) {
+uint32_t Scene::add_light(const LightDesc& desc) {
   Light light(desc);  // validates before taking the lock
   const auto lock = edit("add_light");
-  invalidate();
   lights_.push_back(std::move(light));
+  return uint32_t(lights_.size() - 1);
+}
+
+void Scene::replace_light(uint32_t light, const LightDesc& desc) {
+  Light replacement(desc);
+  const auto lock = edit("replace_light");
+  if (light >= lights_.size()) throw InputError("replace_light: light " + std::to_string(light) + " does not exist");
+  lights_[light] = std::move(replacement);
+}
+
+void Scene::remove_light(uint32_t light) {
+  const auto lock = edit("remove_light");
+  if (light >= lights_.size()) throw InputError("remove_light: light " + std::to_string(light) + " does not exist");
+  lights_.erase(lights_.begin() + light);
 }
 
 void Scene::set_world(const WorldDesc& desc) {
@@ -227,7 +455,6 @@ void Scene::set_world(const WorldDesc& desc) {
       desc.color.r < 0.0f || desc.color.g < 0.0f || desc.color.b < 0.0f) {
     throw InputError("world: 'color' x 'strength' must be non-negative and at most 1e20");
   }
-  invalidate();
   world_ = desc;
   world_spectrum_.reset();
   world_mean_.reset();
@@ -297,10 +524,25 @@ std::vector<const Material*> Scene::shading_materials() const {
 }
 
 void Scene::set_camera(const CameraDesc& desc) {
-  Camera validated(desc);  // throws on invalid parameters now, not at render time
+  auto camera = std::make_unique<Camera>(desc);  // throws on invalid parameters now, not at render time
   const auto lock = edit("set_camera");
-  invalidate();
   camera_desc_ = desc;
+  if (embree_) {  // the BVH does not depend on the camera
+    camera_ = std::move(camera);
+    update_motion();  // the camera's own motion keys may have come or gone
+  }
+  if (world_.program) world_mean_.reset();  // recomputed from the new position (ensure_prepared)
+}
+
+// Whether camera samples carry a time: the camera or a usable instance moves over the shutter
+// (prepare() and every edit that can change it, so an edited scene samples as a fresh one).
+void Scene::update_motion() {
+  has_motion_ = camera_desc_ && camera_desc_->motion.size() >= 2;
+  for (size_t i = 0; i < prepared_instances_.size() && !has_motion_; ++i) {
+    const PreparedInstance& inst = prepared_instances_[i];
+    has_motion_ = instance_live(i) && inst.mesh && inst.moves();
+  }
+  if (camera_) camera_->set_time_sampled(has_motion_);
 }
 
 size_t Scene::num_triangles() const {
@@ -311,7 +553,8 @@ size_t Scene::num_triangles() const {
 }
 
 void Scene::check_meshes() const {
-  for (const auto& mesh : meshes_) mesh->check_indices();
+  for (const auto& mesh : meshes_)
+    if (mesh) mesh->check_indices();  // null: removed
 }
 
 std::string Scene::instance_problem(const InstanceDesc& desc, float normal_matrix[3][3]) const {
@@ -355,41 +598,10 @@ MotionTransform Scene::usable_motion(const InstanceDesc& desc, std::string* prob
   }
 }
 
-void Scene::prepare() {
-  if (!camera_desc_) throw InputError("the scene has no camera");
-  camera_ = std::make_unique<Camera>(*camera_desc_);
-
-  prepared_instances_.clear();
-  std::vector<InstanceGeometry> geometry;
-  has_motion_ = camera_desc_->motion.size() >= 2;
-  for (const InstanceDesc& desc : instance_descs_) {
-    PreparedInstance inst;
-    inst.mesh = meshes_[desc.mesh].get();
-    inst.world_from_object = desc.world_from_object;
-    inst.motion = usable_motion(desc, nullptr);  // a singular key: static (warnings() says so)
-    inst.object_id = desc.object_id;
-    inst.terminator_offset = clamp(desc.terminator_offset, 0.0f, 1.0f);
-    // Instances with a non-finite or singular matrix (Blender's scale 0), or placed beyond the
-    // coordinate limit, cannot be traced or shaded; they are left out and reported by warnings().
-    const bool usable = instance_problem(desc, inst.normal_matrix).empty();
-    if (!usable) inst.mesh = nullptr;
-    else inst.object_from_world = inverse_from_normal_matrix(desc.world_from_object, inst.normal_matrix);
-    for (int32_t id : desc.materials) inst.slot_materials.push_back(id >= 0 ? materials_[id].get() : &default_material_);
-    if (inst.slot_materials.empty()) inst.slot_materials.push_back(&default_material_);
-    geometry.push_back({usable ? desc.mesh : uint32_t(0xffffffffu), desc.world_from_object, nullptr});
-    if (usable) has_motion_ |= inst.moves();
-    prepared_instances_.push_back(std::move(inst));
-  }
-  for (size_t i = 0; i < geometry.size(); ++i) {
-    if (!prepared_instances_[i].motion.empty()) geometry[i].motion = &prepared_instances_[i].motion;
-  }
-  camera_->set_time_sampled(has_motion_);
-  effective_spectra_ = spectra_;
-  std::vector<const TriangleMesh*> meshes;
-  for (const auto& m : meshes_) meshes.push_back(m.get());
-
-  // World bounds from each usable instance's transformed vertices (the sun's and the world's
-  // power estimates for light selection need the scene's size).
+// World bounds from each usable instance's transformed vertices (the sun's and the world's
+// power estimates for light selection need the scene's size). Recomputed after every geometry
+// edit, so that a moved or replaced mesh changes the light sampler as a full rebuild would.
+void Scene::update_bounds() {
   bool any = false;
   Vec3 lo(1e30f), hi(-1e30f);
   for (const PreparedInstance& inst : prepared_instances_) {
@@ -403,13 +615,40 @@ void Scene::prepare() {
       any = true;
     }
   }
-  if (any) {
-    bounds_min_ = lo;
-    bounds_max_ = hi;
+  bounds_min_ = any ? lo : Vec3(-1.0f);
+  bounds_max_ = any ? hi : Vec3(1.0f);
+}
+
+void Scene::prepare() {
+  if (!camera_desc_) throw InputError("the scene has no camera");
+  camera_ = std::make_unique<Camera>(*camera_desc_);
+
+  prepared_instances_.clear();
+  std::vector<InstanceGeometry> geometry;
+  for (size_t i = 0; i < instance_descs_.size(); ++i) {
+    if (!instance_live_[i]) {
+      prepared_instances_.emplace_back();
+      prepared_instances_.back().slot_materials.push_back(&default_material_);
+      geometry.push_back({Hit::kInvalid, Transform{}, nullptr});
+      continue;
+    }
+    const InstanceDesc& desc = instance_descs_[i];
+    prepared_instances_.push_back(prepared_instance(desc));
+    geometry.push_back({prepared_instances_.back().mesh ? desc.mesh : Hit::kInvalid, desc.world_from_object, nullptr});
   }
+  for (size_t i = 0; i < geometry.size(); ++i) {
+    if (!prepared_instances_[i].motion.empty()) geometry[i].motion = &prepared_instances_[i].motion;
+  }
+  update_motion();
+  effective_spectra_ = spectra_;
+  std::vector<const TriangleMesh*> meshes;
+  for (const auto& m : meshes_) meshes.push_back(m.get());
+
+  update_bounds();
 
   const auto start = std::chrono::steady_clock::now();
   embree_ = std::make_unique<EmbreeScene>(meshes, geometry);
+  top_level_dirty_ = false;
   bvh_build_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   for (const auto& m : meshes_) m->bind_attribute_ids(attribute_names_);
   world_mean_.reset();
@@ -439,10 +678,27 @@ Rgb Scene::world_program_mean() const {
   return sum / weight;
 }
 
+void Scene::ensure_prepared() {
+  if (!embree_) {
+    prepare();
+    return;
+  }
+  if (!camera_) camera_ = std::make_unique<Camera>(*camera_desc_);
+  if (top_level_dirty_) {
+    embree_->commit();
+    update_bounds();
+    top_level_dirty_ = false;
+  }
+  update_motion();  // instance edits (motion keys, a deforming replacement mesh) change it
+  // A world program's mean (world_radiance) after set_world or set_camera (its rays start there).
+  if (world_.program && !world_mean_) world_mean_ = world_program_mean();
+}
+
 std::vector<std::string> Scene::warnings() const {
   const std::lock_guard<std::mutex> lock(mutex_);
   std::vector<std::string> out;
   for (const auto& mesh : meshes_) {
+    if (!mesh) continue;
     const MeshValidation& v = mesh->validation();
     if (v.degenerate_triangles)
       out.push_back("mesh '" + mesh->name() + "': " + std::to_string(v.degenerate_triangles) +
@@ -458,6 +714,7 @@ std::vector<std::string> Scene::warnings() const {
                     " triangles have NaN/Inf normals; their geometric normal is used");
   }
   for (size_t i = 0; i < instance_descs_.size(); ++i) {
+    if (!instance_live_[i]) continue;
     const InstanceDesc& desc = instance_descs_[i];
     const std::string who = (desc.name.empty() ? "instance " + std::to_string(i) : "object '" + desc.name + "'") +
                             " (mesh '" + meshes_[desc.mesh]->name() + "')";

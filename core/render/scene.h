@@ -1,6 +1,13 @@
 // A renderable scene: meshes, their instances, materials, lights, world and camera, plus the
 // acceleration structure built from them. Filled from plain data (the bindings), then prepared
 // once before rendering.
+//
+// A prepared scene takes edits without being rebuilt (the viewport's incremental updates, as
+// Cycles syncs only what the depsgraph tagged): moving an instance re-commits only the
+// top-level BVH, replacing a mesh rebuilds that mesh's BVH, materials, lights, world and camera
+// touch only themselves. Edits must not run while a render reads the scene (they throw
+// BusyError then, see the contract below); the render session (render_session.h) pauses between
+// waves for them.
 #pragma once
 
 #include <cstdint>
@@ -101,9 +108,11 @@ struct PreparedInstance {
 };
 
 // Concurrency contract: a Scene is locked while it renders. Between Scene::RenderScope's
-// construction and destruction (render(), benchmark_rays) every add_* / set_* and a second
+// construction and destruction (render(), benchmark_rays, each restart and wave of a
+// RenderSession) every edit (add_*, set_*, replace_*, update_*, remove_*) and a second
 // RenderScope throw BusyError at once, from any thread (a progress callback included); edits from
-// several threads while nothing renders are serialised. Nothing waits, so nothing deadlocks.
+// several threads while nothing renders are serialised. Nothing waits, so nothing deadlocks: a
+// RenderSession's user edits between begin_edit() and end_edit(), when no wave holds the scope.
 class Scene {
  public:
   Scene();
@@ -131,10 +140,29 @@ class Scene {
   int add_spectrum(const DenseSpectrum& spectrum);
   int add_film(ThinFilm film);
   int add_dispersion(RefractiveIndex index);
-  void add_light(const LightDesc& desc);
+  uint32_t add_light(const LightDesc& desc);  // returns the light's index
   void set_world(const WorldDesc& desc);
   void set_camera(const CameraDesc& desc);
 
+  // Edits (see above). Ids stay valid; removed ids are reused by the next add.
+  void replace_mesh(uint32_t mesh, std::string name, const MeshArrays& arrays);  // throws InputError
+  void remove_mesh(uint32_t mesh);  // throws InputError while an instance uses it
+  void update_instance(uint32_t instance, const InstanceDesc& desc);  // throws InputError
+  // A move: the new matrix, motion keys (empty: static over the shutter) and Vector-pass keys
+  // (InstanceDesc::motion_pass; empty: none).
+  void set_instance_transform(uint32_t instance, const Transform& world_from_object,
+                              const std::vector<Transform>& motion = {}, const std::vector<Transform>& motion_pass = {});
+  void remove_instance(uint32_t instance);
+  // The material's spectra and films must have been added (add_spectrum, add_film) just before,
+  // as for add_material; table entries no material uses any more are dropped.
+  void replace_material(uint32_t material, Material replacement);
+  void replace_light(uint32_t light, const LightDesc& desc);
+  void remove_light(uint32_t light);  // later lights move down by one index
+  size_t num_meshes() const;     // live meshes
+  size_t num_instances() const;  // live instances
+  size_t num_lights() const { return lights_.size(); }
+  size_t spectra_table_size() const { return spectra_.size(); }
+  size_t films_table_size() const { return films_.size(); }
   // Images of shader programs (one OpenImageIO TextureSystem per scene, made on first use).
   ImageTable& images();
   const ImageTable* image_table() const { return images_.get(); }
@@ -144,6 +172,8 @@ class Scene {
   // Builds the BVH and resolves materials as authored; called by the renderer when needed.
   void prepare();
   bool prepared() const { return embree_ != nullptr; }
+  // prepare() when not prepared, else commits the edits made since (the top-level BVH).
+  void ensure_prepared();
   // Rewrites the materials for a render mode (render_mode.h); instances then see the rewritten
   // ones. Cheap: materials are small and the BVH is kept.
   void prepare_shading(const RenderSettings& settings);
@@ -155,10 +185,13 @@ class Scene {
   void check_meshes() const;
 
   const EmbreeScene& embree() const { return *embree_; }
+  const EmbreeScene* embree_if_prepared() const { return embree_.get(); }
   const Camera& camera() const { return *camera_; }
   bool has_camera() const { return camera_desc_.has_value(); }
+  const std::optional<CameraDesc>& camera_desc() const { return camera_desc_; }
   const std::vector<PreparedInstance>& instances() const { return prepared_instances_; }
   const std::vector<InstanceDesc>& instance_descs() const { return instance_descs_; }  // same order
+  bool instance_live(size_t instance) const { return instance < instance_live_.size() && instance_live_[instance]; }
   const std::vector<Light>& lights() const { return lights_; }
   Rgb world_radiance() const;                     // premultiplied RGB form (a program's mean over directions)
   const ShaderProgram* world_program() const { return world_.program.get(); }
@@ -170,7 +203,8 @@ class Scene {
   const std::vector<RefractiveIndex>& dispersions() const { return dispersions_; }
   // The materials instances shade with after prepare_shading(), indexed by Material::id.
   std::vector<const Material*> shading_materials() const;
-  // World-space bounds of every instance (after prepare()); empty scene: a unit box.
+  // World-space bounds of every instance (after prepare() / ensure_prepared(), so edits move
+  // them); empty scene: a unit box.
   Vec3 bounds_min() const { return bounds_min_; }
   Vec3 bounds_max() const { return bounds_max_; }
   // True when some material of a visible instance has a spectral element (as authored).
@@ -182,6 +216,13 @@ class Scene {
   bool has_motion() const { return has_motion_; }
 
  private:
+  const TriangleMesh& live_mesh(uint32_t mesh, const char* what) const;  // throws InputError
+  void check_instance(const InstanceDesc& desc) const;                    // throws InputError
+  PreparedInstance prepared_instance(const InstanceDesc& desc) const;
+  void refresh_instance(uint32_t instance);  // prepared_instances_ and the BVH after a desc change
+  void drop_unused_tables();
+  void update_bounds();  // bounds_min_/max_ from the prepared instances
+  void update_motion();  // has_motion_ and the camera's time sampling
   void invalidate() { embree_.reset(); }
   Rgb world_program_mean() const;
   // Locks the scene for one edit; throws BusyError while it renders.
@@ -198,8 +239,12 @@ class Scene {
   mutable std::mutex mutex_;
   bool rendering_ = false;
 
-  std::vector<std::unique_ptr<TriangleMesh>> meshes_;
+  std::vector<std::unique_ptr<TriangleMesh>> meshes_;  // null: removed
+  std::vector<uint32_t> free_meshes_;
   std::vector<InstanceDesc> instance_descs_;
+  std::vector<char> instance_live_;
+  std::vector<uint32_t> free_instances_;
+  bool top_level_dirty_ = false;  // instance edits not yet committed to the BVH
   std::vector<std::unique_ptr<Material>> materials_;
   std::vector<Material> effective_materials_;  // materials_ rewritten for shading_mode_
   Material default_material_, effective_default_;

@@ -147,12 +147,45 @@ oiio::TextureOpt::InterpMode interp_of(TextureInterpolation i) {
 
 }  // namespace
 
+// Private texture systems are recycled, never destroyed. OpenImageIO keeps each thread's state
+// for a cache (its tile microcache, its file map) in a thread-specific pointer owned by that
+// cache; the threads here outlive scenes (TBB's workers, Blender's). Destroying a cache and
+// creating the next one, whose thread-specific pointer may reuse the dead one's address, left a
+// worker thread with the old cache's per-thread state: OIIO 2.4 then released tiles of the
+// destroyed cache (a crash in ImageCacheTile::~ImageCacheTile, or "decr_tiles: Assertion
+// 'm_mem_used >= 0'") after a few dozen renders of a scene with an image world in one process.
+// A recycled system keeps its own per-thread state; everything it cached is invalidated first.
+class TextureSystemPool {
+ public:
+  static TextureSystemPool& get() {
+    static TextureSystemPool* pool = new TextureSystemPool;  // never destroyed: threads may still use them at exit
+    return *pool;
+  }
+  oiio::TextureSystem* take() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (free_.empty()) return oiio::TextureSystem::create(false);
+    oiio::TextureSystem* ts = free_.back();
+    free_.pop_back();
+    return ts;
+  }
+  void give_back(oiio::TextureSystem* ts) {
+    ts->invalidate_all(true);  // files and tiles: the next scene reads its images afresh
+    std::lock_guard<std::mutex> lock(mutex_);
+    free_.push_back(ts);
+  }
+
+ private:
+  std::mutex mutex_;
+  std::vector<oiio::TextureSystem*> free_;
+};
+
 struct ImageTable::System {
   oiio::TextureSystem* ts = nullptr;
   std::vector<std::string> memory_names;
-  System() : ts(oiio::TextureSystem::create(false)) {}
+  System() : ts(TextureSystemPool::get().take()) {}
   ~System() {
-    oiio::TextureSystem::destroy(ts, true);
+    for (const std::string& name : memory_names) ts->invalidate(oiio::ustring(name), true);
+    TextureSystemPool::get().give_back(ts);
     for (const std::string& name : memory_names) MemoryRegistry::get().remove(name);
   }
 };

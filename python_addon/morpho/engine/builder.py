@@ -14,9 +14,12 @@ def _without_program(desc):
     return {k: v for k, v in dict(desc, elements=elements).items() if k not in ("program", "normal")}
 
 
-def _add_material(core, scene, desc, warn):
+def add_material(core, desc, warn, add):
+    """add(desc) with the whole material, or, when the core rejects it and `warn` is given,
+    without its shader program (textures, node inputs), then with the elements the core accepts
+    (each rejected one reported). Returns add's result."""
     try:
-        return scene.add_material(desc)
+        return add(desc)
     except ValueError as error:
         if warn is None:
             raise
@@ -24,7 +27,7 @@ def _add_material(core, scene, desc, warn):
             warn(f"{error}; the material's textures and node inputs are left out")
             desc = _without_program(desc)
             try:
-                return scene.add_material(desc)
+                return add(desc)
             except ValueError:
                 pass
     # Find the elements the core rejects, on a scratch scene, and keep the others.
@@ -36,17 +39,18 @@ def _add_material(core, scene, desc, warn):
             warn(f"{error}; the element ({element.get('type', '?')}) is left out")
         else:
             kept.append(element)
-    return scene.add_material(dict(desc, elements=kept))
+    return add(dict(desc, elements=kept))
 
 
-def _add_emitter(add, desc, what, warn):
-    """Adds a light or the world. With `warn`, one whose spectrum the core rejects is added with
-    its RGB colour; a light the core rejects otherwise (a NaN-driven matrix or strength, scale 0
-    for a sun, spot or area light, a strength beyond what an image holds) is left out, as Cycles
-    skips it, and a rejected world is black."""
+def add_emitter(add, desc, what, warn):
+    """Adds a light or the world through add(desc); True when something was added. With `warn`,
+    one whose spectrum the core rejects is added with its RGB colour; a light the core rejects
+    otherwise (a NaN-driven matrix or strength, scale 0 for a sun, spot or area light, a strength
+    beyond what an image holds) is left out, as Cycles skips it (False), and a rejected world is
+    black."""
     try:
         add(desc)
-        return
+        return True
     except ValueError as error:
         if warn is None:
             raise
@@ -55,12 +59,23 @@ def _add_emitter(add, desc, what, warn):
         named = message if message.lower().startswith(what.lower()) else f"{what}: {message}"
         if "spectrum" in desc and "'matrix'" not in message:
             warn(f"{named}; its RGB colour is used instead")
-            _add_emitter(add, {key: value for key, value in desc.items() if key != "spectrum"}, what, warn)
-        elif what != "the world":
+            return add_emitter(add, {key: value for key, value in desc.items() if key != "spectrum"}, what, warn)
+        if what != "the world":
             warn(f"{named}; the light is left out")
-        else:
-            warn(f"{named}; the world is black instead")
-            add({"color": [0.0, 0.0, 0.0]})
+            return False
+        warn(f"{named}; the world is black instead")
+        add({"color": [0.0, 0.0, 0.0]})
+        return True
+
+
+def edits_from_scene_data(data):
+    """A whole SceneData as the edits that build it from nothing (instances keyed by index)."""
+    from ..export.caches.edits import SceneEdits
+
+    return SceneEdits(meshes=dict(data.meshes), materials=dict(data.materials),
+                      instances={(i,): instance for i, instance in enumerate(data.instances)},
+                      lights={(i,): light for i, light in enumerate(data.lights)},
+                      world=data.world, camera=data.camera)
 
 
 def build_scene(core, data, warn=None):
@@ -70,45 +85,6 @@ def build_scene(core, data, warn=None):
     `warn` (a callable taking a message), rejected material elements and light or world spectra
     are reported through it and left out instead.
     """
-    scene = core.Scene()
-    material_ids = {key: _add_material(core, scene, desc, warn) for key, desc in data.materials.items()}
-    mesh_handles = {}
-    for key, mesh in data.meshes.items():
-        mesh_handles[key] = scene.add_mesh(
-            mesh.name, mesh.vertices, mesh.triangles,
-            corner_normals=mesh.corner_normals,
-            corner_uvs=mesh.corner_uvs,
-            material_indices=mesh.material_indices,
-            attributes=mesh.attributes or None,
-            texture_space=mesh.texture_space,
-            motion_vertices=mesh.motion_vertices,
-        )
-    for instance in data.instances:
-        slots = [-1 if key is None else material_ids[key] for key in instance.material_keys]
-        def add(motion, instance=instance, slots=slots):
-            scene.add_instance(mesh_handles[instance.mesh_key], instance.matrix,
-                               materials=slots, object_id=instance.object_id, name=instance.name,
-                               terminator_offset=instance.terminator_offset, asset_name=instance.asset_name,
-                               motion=motion, motion_pass=instance.motion_pass)
-        try:
-            add(instance.motion)
-        except ValueError as error:
-            # Motion keys the core rejects (NaN or 1e30 from a driver): the object stays, still.
-            if instance.motion is None or warn is None:
-                raise
-            warn(f"Object '{instance.name}': {error}; it is rendered without motion blur")
-            add(None)
-    for index, light in enumerate(data.lights):
-        what = f"Light '{light['name']}'" if "name" in light else f"light {index + 1}"
-        _add_emitter(scene.add_light, light, what, warn)
-    _add_emitter(scene.set_world, data.world, "the world", warn)
-    try:
-        scene.set_camera(data.camera)
-    except ValueError as error:
-        if warn is None or data.camera.get("motion") is None:
-            raise
-        # Rejected camera motion keys: the camera keeps its frame's matrix, without motion blur.
-        still = {k: v for k, v in data.camera.items() if k != "motion"}
-        scene.set_camera(still)
-        warn(f"The camera's motion blur is left out: {error}")
-    return scene
+    from .scene_writer import CoreSceneWriter
+
+    return CoreSceneWriter(core, warn).apply(edits_from_scene_data(data))

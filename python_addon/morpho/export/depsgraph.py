@@ -51,6 +51,101 @@ def _morpho_settings(datablock):
     return None if settings_group is None else plain_from_rna(settings_group)
 
 
+def _graph(tree, base_dir):
+    return blender_nodes.graph_from_node_tree(tree, base_dir)
+
+
+def material_desc(material, base_dir=None):
+    """A bpy Material -> (material dict, warnings); the key is material.name_full."""
+    key = material.name_full
+    if material.use_nodes and material.node_tree is not None:
+        desc, warnings = materials.material_from_graph(key, _graph(material.node_tree, base_dir))
+    else:
+        desc, warnings = materials.material_from_viewport_color(key, material.diffuse_color), []
+    # The Cryptomatte ID hashes the name Blender shows (name_full adds a library's name).
+    return dict(desc, name=material.name, pass_index=int(material.pass_index)), warnings
+
+
+def material_attributes(desc):
+    """The mesh attributes a material dict's shader program reads (UV maps, colours, tangents)."""
+    return desc.get("program", {}).get("attributes", ())
+
+
+def light_desc(instance, obj, base_dir=None):
+    """A light object instance -> (light dict, warnings)."""
+    light = obj.data
+    graph = _graph(light.node_tree, base_dir) if light.use_nodes and light.node_tree is not None else None
+    tint, spectrum, warnings = lights.light_tint(light.name, graph, _morpho_settings(light), base_dir)
+    desc = lights.light_desc(light, _matrix(instance.matrix_world), tint, spectrum)
+    desc["name"] = obj.name
+    # Object > Visibility > Ray Visibility > Camera: off by default for a light in Blender 3.4,
+    # so Cycles does not show the lamp itself to the camera (only in reflections).
+    desc["visible_camera"] = bool(getattr(obj, "visible_camera", False))
+    return desc, warnings
+
+
+def world_desc(scene_world, base_dir=None):
+    """The scene's World (or None) -> (world dict, warnings)."""
+    if scene_world is None:
+        return world.black_world(), []
+    if scene_world.use_nodes and scene_world.node_tree is not None:
+        return world.world_from_graph(scene_world.name, _graph(scene_world.node_tree, base_dir),
+                                      _morpho_settings(scene_world))
+    return world.world_from_color(scene_world.color, _morpho_settings(scene_world), scene_world.name, base_dir)
+
+
+def mesh_identity(obj, num_slots, attributes=frozenset()):
+    """What makes two instances share a mesh: the evaluated mesh datablock, shared by linked
+    duplicates and instances, the object's own when it has modifiers; the slot count, because
+    material indices are clamped to it; and the attributes its materials read (a frozenset)."""
+    return (obj.data.as_pointer(), num_slots, attributes)
+
+
+def instance_data(instance, obj, mesh_key, material_keys):
+    return InstanceData(mesh_key=mesh_key, matrix=_matrix(instance.matrix_world), material_keys=material_keys,
+                        object_id=int(obj.pass_index), name=obj.name, asset_name=_asset_name(obj),
+                        terminator_offset=_terminator_offset(obj))
+
+
+def rendered_instances(depsgraph, warnings, should_stop=None):
+    """(instance, object) for every visible mesh and light instance; other object types that
+    Morpho does not render are reported in `warnings` (a Warnings)."""
+    for count, instance in enumerate(depsgraph.object_instances):
+        if should_stop is not None and count % _CANCEL_CHECK_INTERVAL == 0 and should_stop():
+            raise ExportCancelled()
+        obj = instance.object
+        if not instance.is_instance and not instance.show_self:
+            continue
+        if obj.type in ("MESH", "LIGHT"):
+            yield instance, obj
+        elif obj.type in _NOT_RENDERED:
+            warnings.add(f"Morpho does not render {_NOT_RENDERED[obj.type]} yet: '{obj.name}' is skipped")
+
+
+def camera_data(depsgraph, camera_object, render):
+    """The scene camera -> (camera dict, warnings); ExportError without a camera. The final render
+    and the viewport's camera view both export it here: projection (panoramic included), depth of
+    field with its focus object; motion keys are the final render's (export_scene)."""
+    if camera_object is None:
+        raise ExportError("the scene has no camera: add one and set it as the Scene's Camera "
+                          "(Properties > Scene > Camera)")
+    cam = camera_object.evaluated_get(depsgraph)
+    data = cam.data if cam.type == "CAMERA" else None
+    matrix = _matrix(cam.matrix_world)
+    desc = camera.camera_desc(cam.name, matrix, data, render)
+    warnings = []
+    if data is not None and data.type == "PANO":
+        desc["type"] = "PANO"
+        params, pano_warnings = camera.panorama_params(cam.name, data)
+        desc.update(params)
+        warnings.extend(pano_warnings)
+    dof, dof_warnings = camera.depth_of_field(cam.name, data, matrix, *_focus_target(data, depsgraph))
+    desc.update(dof)
+    warnings.extend(dof_warnings)
+    warnings.extend(camera.camera_warnings(cam.name, data, render))
+    return desc, warnings
+
+
 def _instance_key(instance):
     """Identity of an object instance across frames: the object, and for instances (Geometry
     Nodes, collections, particles) the instancer and the persistent id, as Cycles' ObjectKey."""
@@ -119,29 +214,18 @@ class _SceneExporter:
         self.plan = None           # _MotionPlan when motion blur is on
         self.scene = None          # the original scene, for is_deform_modified
 
-    def graph(self, tree):
-        return blender_nodes.graph_from_node_tree(tree, self.base_dir)
-
     def material_key(self, material):
         if material is None:
             return None
         key = material.name_full
         if key not in self.data.materials:
-            if material.use_nodes and material.node_tree is not None:
-                graph = self.graph(material.node_tree)
-                desc, warnings = materials.material_from_graph(key, graph)
-                self.warnings.extend(warnings)
-            else:
-                desc = materials.material_from_viewport_color(key, material.diffuse_color)
-            # The Cryptomatte ID hashes the name Blender shows (name_full adds a library's name).
-            self.data.materials[key] = dict(desc, name=material.name, pass_index=int(material.pass_index))
+            desc, warnings = material_desc(material, self.base_dir)
+            self.warnings.extend(warnings)
+            self.data.materials[key] = desc
         return key
 
     def _mesh_key(self, obj, num_slots, attributes):
-        # The evaluated mesh is shared by linked duplicates and instances, and is the object's
-        # own when it has modifiers. The slot count is part of the identity because material
-        # indices are clamped to it; the attributes its materials read too.
-        identity = (obj.data.as_pointer(), num_slots, attributes)
+        identity = mesh_identity(obj, num_slots, attributes)
         if identity in self._mesh_keys:
             return self._mesh_keys[identity]
         key = f"{obj.data.name}#{len(self._mesh_keys)}"
@@ -158,7 +242,7 @@ class _SceneExporter:
         material_keys = [self.material_key(m) for m in slots]
         # Mesh attributes the materials' shader programs read (UV maps, colours, tangents).
         attributes = frozenset(name for key in material_keys if key is not None
-                               for name in self.data.materials[key].get("program", {}).get("attributes", ()))
+                               for name in material_attributes(self.data.materials[key]))
         mesh_key = self._mesh_key(obj, len(slots), attributes)
         if mesh_key is None:
             return
@@ -170,61 +254,22 @@ class _SceneExporter:
                 if deform and mesh_key not in self.plan.meshes and \
                         obj.original.is_deform_modified(self.scene, "RENDER"):
                     self.plan.meshes[mesh_key] = (times, obj.name)
-        self.data.instances.append(InstanceData(
-            mesh_key=mesh_key,
-            matrix=_matrix(instance.matrix_world),
-            material_keys=material_keys,
-            object_id=int(obj.pass_index),
-            name=obj.name,
-            asset_name=_asset_name(obj),
-            terminator_offset=_terminator_offset(obj),
-        ))
+        self.data.instances.append(instance_data(instance, obj, mesh_key, material_keys))
 
     def add_light(self, instance, obj):
-        light = obj.data
-        graph = self.graph(light.node_tree) if light.use_nodes and light.node_tree is not None else None
-        tint, spectrum, warnings = lights.light_tint(light.name, graph, _morpho_settings(light), self.base_dir)
+        desc, warnings = light_desc(instance, obj, self.base_dir)
         self.warnings.extend(warnings)
-        desc = lights.light_desc(light, _matrix(instance.matrix_world), tint, spectrum)
-        desc["name"] = obj.name
-        # Object > Visibility > Ray Visibility > Camera: off by default for a light in Blender 3.4,
-        # so Cycles does not show the lamp itself to the camera (only in reflections).
-        desc["visible_camera"] = bool(getattr(obj, "visible_camera", False))
         self.data.lights.append(desc)
 
     def add_world(self, scene_world):
-        if scene_world is None:
-            self.data.world = world.black_world()
-        elif scene_world.use_nodes and scene_world.node_tree is not None:
-            graph = self.graph(scene_world.node_tree)
-            self.data.world, warnings = world.world_from_graph(scene_world.name, graph,
-                                                               _morpho_settings(scene_world))
-            self.warnings.extend(warnings)
-        else:
-            self.data.world, warnings = world.world_from_color(
-                scene_world.color, _morpho_settings(scene_world), scene_world.name, self.base_dir)
-            self.warnings.extend(warnings)
+        self.data.world, warnings = world_desc(scene_world, self.base_dir)
+        self.warnings.extend(warnings)
 
     def add_camera(self, depsgraph, camera_object, render):
-        if camera_object is None:
-            raise ExportError("the scene has no camera: add one and set it as the Scene's Camera "
-                              "(Properties > Scene > Camera)")
-        cam = camera_object.evaluated_get(depsgraph)
-        data = cam.data if cam.type == "CAMERA" else None
-        matrix = _matrix(cam.matrix_world)
-        desc = camera.camera_desc(cam.name, matrix, data, render)
-        if data is not None and data.type == "PANO":
-            desc["type"] = "PANO"
-            params, warnings = camera.panorama_params(cam.name, data)
-            desc.update(params)
-            self.warnings.extend(warnings)
-        focus = _focus_target(data, depsgraph)
-        dof, warnings = camera.depth_of_field(cam.name, data, matrix, *focus)
-        desc.update(dof)
+        self.data.camera, warnings = camera_data(depsgraph, camera_object, render)
         self.warnings.extend(warnings)
-        self.data.camera = desc
-        self.warnings.extend(camera.camera_warnings(cam.name, data, render))
         if self.plan is not None:
+            cam = camera_object.evaluated_get(depsgraph)
             use, steps, _ = _cycles_object(cam)
             self.plan.camera_times = motion.relative_times(3 if self.plan.for_vector_pass else motion.motion_keys(use, steps))
 
@@ -307,19 +352,11 @@ def _focus_target(camera_data, depsgraph):
 
 
 def _walk(exporter, depsgraph, should_stop):
-    for count, instance in enumerate(depsgraph.object_instances):
-        if should_stop is not None and count % _CANCEL_CHECK_INTERVAL == 0 and should_stop():
-            raise ExportCancelled()
-        obj = instance.object
-        if not instance.is_instance and not instance.show_self:
-            continue
+    for instance, obj in rendered_instances(depsgraph, exporter.warnings, should_stop):
         if obj.type == "MESH":
             exporter.add_geometry(instance, obj)
-        elif obj.type == "LIGHT":
+        else:
             exporter.add_light(instance, obj)
-        elif obj.type in _NOT_RENDERED:
-            exporter.warnings.add(f"Morpho does not render {_NOT_RENDERED[obj.type]} yet: "
-                                  f"'{obj.name}' is skipped")
 
 
 def motion_blur_settings(scene):

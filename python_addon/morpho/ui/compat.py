@@ -11,8 +11,10 @@ ENGINE = "MORPHO"
 
 # Built-in panels that draw the settings Morpho exports: light (colour, power, radius, angle,
 # shape; spot shape below it), material slots and surface (node inputs or viewport colour),
-# world surface, the camera's depth of field (Blender's own dof settings, as Cycles reads them).
+# world surface, the camera's depth of field (Blender's own dof settings, as Cycles reads them);
+# and the material preview, which Morpho renders (bl_use_preview).
 EXTRA_PANELS = (
+    "MATERIAL_PT_preview",
     "DATA_PT_EEVEE_light",
     "DATA_PT_spot",
     "DATA_PT_camera_dof",
@@ -22,12 +24,11 @@ EXTRA_PANELS = (
     "EEVEE_WORLD_PT_surface",
 )
 
-# Generic panels Morpho leaves out: duplicates of DATA_PT_EEVEE_light's content, previews
-# (Morpho renders no previews yet), light falloff curves and light probes (not used).
+# Generic panels Morpho leaves out: duplicates of DATA_PT_EEVEE_light's content, light falloff
+# curves and light probes (not used).
 EXCLUDED_PANELS = {
     "DATA_PT_light",
     "DATA_PT_area",
-    "DATA_PT_preview",
     "DATA_PT_falloff_curve",
     "DATA_PT_context_lightprobe",
     "DATA_PT_lightprobe",

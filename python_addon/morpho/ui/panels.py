@@ -31,8 +31,9 @@ class MorphoRenderPanel:
 
 class RENDER_PT_morpho_sampling(MorphoRenderPanel, bpy.types.Panel):
     bl_label = "Sampling"
-    properties = (("scene.morpho", "samples", None), ("scene.morpho", "seed", None),
-                  ("scene.morpho", "use_animated_seed", None))
+    # As Cycles' Sampling panel: the final render's samples and the Rendered viewport's.
+    properties = (("scene.morpho", "samples", "Render"), ("scene.morpho", "preview_samples", "Viewport"),
+                  ("scene.morpho", "seed", None), ("scene.morpho", "use_animated_seed", None))
 
 
 class RENDER_PT_morpho_light_paths(MorphoRenderPanel, bpy.types.Panel):
@@ -95,6 +96,12 @@ class RENDER_PT_morpho_performance(MorphoRenderPanel, bpy.types.Panel):
     bl_label = "Performance"
     bl_options = {"DEFAULT_CLOSED"}
     properties = (("scene.morpho", "threads", None), ("scene.morpho", "texture_memory_mb", None))
+
+
+class RENDER_PT_morpho_performance_viewport(MorphoRenderPanel, bpy.types.Panel):
+    bl_label = "Viewport"
+    bl_parent_id = "RENDER_PT_morpho_performance"
+    properties = (("scene.morpho", "preview_pixel_size", None), ("scene.morpho", "preview_start_resolution", None))
 
 
 class RENDER_PT_morpho_motion_blur(MorphoRenderPanel, bpy.types.Panel):
@@ -209,7 +216,8 @@ def _classes():
     return (RENDER_PT_morpho_sampling, RENDER_PT_morpho_light_paths,
             RENDER_PT_morpho_light_paths_max_bounces, RENDER_PT_morpho_light_paths_clamping,
             RENDER_PT_morpho_film, RENDER_PT_morpho_motion_blur, RENDER_PT_morpho_motion_blur_curve,
-            RENDER_PT_morpho_performance, OBJECT_PT_morpho_motion_blur, DATA_PT_morpho_panorama) + spectral + passes
+            RENDER_PT_morpho_performance, RENDER_PT_morpho_performance_viewport, OBJECT_PT_morpho_motion_blur,
+            DATA_PT_morpho_panorama) + spectral + passes
 
 
 def register():
