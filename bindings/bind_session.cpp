@@ -14,8 +14,11 @@ namespace morpho::bindings {
 namespace {
 
 SessionSettings session_settings(const py::object& settings, int pixel_size, int start_resolution, double wave_seconds,
-                                 int thread_nice) {
+                                 int thread_nice, double view_settle_seconds) {
   if (pixel_size < 1) throw py::value_error("render session: pixel_size must be at least 1");
+  if (!(view_settle_seconds >= 0.0 && view_settle_seconds <= 60.0)) {
+    throw py::value_error("render session: view_settle_seconds must be within 0 to 60");
+  }
   if (start_resolution < 0) throw py::value_error("render session: start_resolution must not be negative");
   if (!(wave_seconds > 0.0)) throw py::value_error("render session: wave_seconds must be positive");
   SessionSettings s;
@@ -28,16 +31,18 @@ SessionSettings session_settings(const py::object& settings, int pixel_size, int
   s.start_resolution = start_resolution;
   s.wave_seconds = wave_seconds;
   s.thread_nice = std::clamp(thread_nice, 0, 19);
+  s.view_settle_seconds = view_settle_seconds;
   return s;
 }
 
 class PySession {
  public:
   PySession(const py::object& scene, const py::object& settings, int pixel_size, int start_resolution, double wave_seconds,
-            int thread_nice)
-      : scene_object_(scene), scene_(scene.cast<PyScene*>()), thread_nice_(thread_nice) {
+            int thread_nice, double view_settle_seconds)
+      : scene_object_(scene), scene_(scene.cast<PyScene*>()), thread_nice_(thread_nice), view_settle_(view_settle_seconds) {
     session_ = std::make_unique<RenderSession>(
-        scene_->scene(), session_settings(settings, pixel_size, start_resolution, wave_seconds, thread_nice));
+        scene_->scene(),
+        session_settings(settings, pixel_size, start_resolution, wave_seconds, thread_nice, view_settle_seconds));
     scene_->attach(session_.get());
   }
   // The thread never takes the GIL, so joining it with the GIL held cannot deadlock (and works
@@ -59,7 +64,8 @@ class PySession {
   }
   uint64_t end_edit(unsigned changes) { return session_->end_edit(changes); }
   uint64_t set_settings(const py::object& settings, int pixel_size, int start_resolution, double wave_seconds) {
-    const SessionSettings s = session_settings(settings, pixel_size, start_resolution, wave_seconds, thread_nice_);
+    const SessionSettings s =
+        session_settings(settings, pixel_size, start_resolution, wave_seconds, thread_nice_, view_settle_);
     py::gil_scoped_release release;
     return session_->set_settings(s);
   }
@@ -145,6 +151,7 @@ class PySession {
   py::object scene_object_;  // keeps the Scene alive while the session reads it
   PyScene* scene_;
   int thread_nice_;
+  double view_settle_;
   std::unique_ptr<RenderSession> session_;
   bool stopped_ = false;
 };
@@ -161,11 +168,13 @@ void bind_session(py::module_& m) {
                         "between begin_edit() and end_edit(), or call its methods directly (each pauses the session); "
                         "the session restarts from the coarse pictures. Once complete, the picture equals "
                         "Scene.render() of the same settings.")
-      .def(py::init<const py::object&, const py::object&, int, int, double, int>(), py::arg("scene"),
+      .def(py::init<const py::object&, const py::object&, int, int, double, int, double>(), py::arg("scene"),
            py::arg("settings") = py::none(), py::arg("pixel_size") = 1, py::arg("start_resolution") = 64,
-           py::arg("wave_seconds") = 0.2, py::arg("thread_nice") = 0,
+           py::arg("wave_seconds") = 0.2, py::arg("thread_nice") = 0, py::arg("view_settle_seconds") = 0.0,
            "thread_nice: how much lower the priority of the session's render threads is (Linux nice), so "
-           "that an interactive render leaves the UI thread the CPU it needs.")
+           "that an interactive render leaves the UI thread the CPU it needs. view_settle_seconds: after a "
+           "view change alone (set_camera), its first picture renders at once and the finer ones once no "
+           "other view came for this long (an orbit renders first pictures only); 0: at once.")
       .def("start", &PySession::start, "Starts rendering on the session's thread.")
       .def("stop", &PySession::stop, "Cancels the wave in flight and joins the thread (idempotent).")
       .def("begin_edit", &PySession::begin_edit,

@@ -17,9 +17,11 @@ namespace {
 // Blender draws the picture as a half-float texture: values above the half range become inf
 // (a black viewport, shared/TOOLCHAIN.md). The core never writes non-finite values; be safe.
 constexpr float kHalfMax = 65504.0f;
-// Pictures this small (the coarse first levels) render on the session thread itself: waking the
-// wave threads, which yield to everything else, would cost more than the few milliseconds of
-// work, and the first picture after an edit is the one the user waits for.
+// The first picture after a change, when this small (a coarse level), renders on the session
+// thread itself: it is the one the user (a redraw) waits for, and waking the wave threads, which
+// yield to everything else, would cost more than its few milliseconds of work. The levels after
+// it go to the lowered-priority wave threads however small: while the view keeps changing (an
+// orbit) refining the last view must not take the cores Blender draws with.
 constexpr int64_t kInlinePixels = 128 * 128;
 
 RenderSettings settings_at_divider(const RenderSettings& settings, int divider) {
@@ -171,10 +173,14 @@ void RenderSession::run() {
   std::unique_lock<std::mutex> lock(mutex_);
   thread_nice_ = settings_.thread_nice;
   for (;;) {
-    // Work: a restart asked for, or more waves while rendering. A failed restart waits for an edit.
-    work_cv_.wait(lock, [&] {
-      return stop_ || (pauses_ == 0 && (restart_pending_ || status_.state == SessionState::Rendering));
-    });
+    // Work: a restart asked for, or more waves while rendering (once a view change has settled).
+    // A failed restart waits for an edit.
+    for (;;) {
+      const bool settling = std::chrono::steady_clock::now() < settle_until_;
+      if (stop_ || (pauses_ == 0 && (restart_pending_ || (status_.state == SessionState::Rendering && !settling)))) break;
+      if (settling) work_cv_.wait_until(lock, settle_until_);
+      else work_cv_.wait(lock);
+    }
     if (stop_) break;
     busy_ = true;
     cancel_.store(false);
@@ -353,7 +359,8 @@ void RenderSession::render_wave() {
     range = {samples_done_, std::clamp(count, 1, target - samples_done_), target};
   }
   const auto start = std::chrono::steady_clock::now();
-  if (int64_t(level_camera_->width()) * level_camera_->height() <= kInlinePixels) {
+  const bool first_picture = timings_.waves == 0;  // of this restart (publish() counts them)
+  if (first_picture && int64_t(level_camera_->width()) * level_camera_->height() <= kInlinePixels) {
     RenderStats stats;
     const Tile film_area{0, 0, film_->width(), film_->height()};
     for (int64_t i = 0; i < level_tiles_.count(); ++i) {
@@ -375,6 +382,15 @@ void RenderSession::render_wave() {
     std::lock_guard<std::mutex> lock(mutex_);
     ++status_.waves;
     if (complete) status_.state = SessionState::Complete;
+    // The first picture of a new view is out: refine it only once the view has stayed still for
+    // view_settle_seconds (while it keeps changing, an orbit, every refinement would be thrown
+    // away by the next view after taking the CPU the UI draws with). Edits refine at once.
+    const bool view_only = current_.changes == kSessionViewChanged;
+    settle_until_ = timings_.waves == 1 && view_only && current_.settings.view_settle_seconds > 0.0
+                        ? std::chrono::steady_clock::now() +
+                              std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                  std::chrono::duration<double>(current_.settings.view_settle_seconds))
+                        : std::chrono::steady_clock::time_point{};
   }
   if (!final_level) {
     divider_ = std::max(final_divider_, divider_ / 2);

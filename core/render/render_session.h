@@ -6,6 +6,8 @@
 //     each next picture halves the divider down to pixel_size, then camera samples accumulate
 //     at that resolution up to settings.samples. Every finished wave publishes a picture that
 //     the caller draws whenever it wants (picture()).
+//   - after a view change alone, the refinement waits view_settle_seconds for the view to stay
+//     still (an orbit renders only first pictures, as fast as the UI can draw them).
 //   - edits happen between waves: begin_edit() cancels the wave in flight (its tiles stop at
 //     their next pixel row) and parks the thread; the caller edits the Scene; end_edit() says
 //     what changed and the session restarts from the coarse level. A view change keeps the
@@ -45,6 +47,10 @@ struct SessionSettings {
   int start_resolution = 64;  // first picture: about start_resolution^2 pixels; 0 starts at pixel_size
   double wave_seconds = 0.2;  // a wave at the final resolution takes about this long (at least 1 sample)
   int thread_nice = 0;        // raises the wave threads' nice value (Linux), e.g. 10 for the viewport
+  // After a view change alone (set_camera, or end_edit(kSessionViewChanged)), the levels after its
+  // first picture start once no other view came for this long: during an orbit only the first
+  // pictures render, leaving the CPU to the UI drawing them. 0: refine at once.
+  double view_settle_seconds = 0.0;
 };
 
 // Where the time to a picture went since the change it shows was asked for (steady_clock
@@ -178,6 +184,7 @@ class RenderSession {
   SessionTimings timings_;  // of the restart in progress
   double seconds_per_sample_ = 0.0;  // at the final resolution, measured by the last wave
   std::chrono::steady_clock::time_point restart_time_;
+  std::chrono::steady_clock::time_point settle_until_{};  // guarded by mutex_: no wave before it (view_settle_seconds)
 
   // The current wave, shared with the wave threads (guarded by wave_mutex_, tiles by wave_next_).
   std::vector<std::thread> workers_;

@@ -317,6 +317,36 @@ TEST(RenderSession, TheSceneIsLockedWhileAWaveReadsItAndFreeBetweenBeginAndEndEd
   EXPECT_NO_THROW(render(plane.scene, settings));
 }
 
+// view_settle_seconds: after a view change alone only its first (coarse) picture renders until
+// no other view came for that long; an edit refines at once.
+TEST(RenderSession, AViewChangeRefinesOnlyOnceTheViewSettled) {
+  LitPlane plane(256, 256);
+  SessionSettings settings = session_settings(2, 16);
+  settings.view_settle_seconds = 1.0;
+  RenderSession session(plane.scene, settings);
+  session.start();
+  SessionPicture picture;
+  ASSERT_TRUE(wait_for([&] { return session.picture(0, picture) && picture.complete; }));  // the start does not wait
+  // Two views in a row (an orbit): the second comes before the first settled.
+  ASSERT_TRUE(session.wait_picture(session.set_camera(camera_looking_down(200, 200)), 60.0, picture));
+  ASSERT_TRUE(session.wait_picture(session.set_camera(camera_looking_down(210, 200)), 60.0, picture));
+  EXPECT_GT(picture.divider, 1);
+  SessionPicture next;
+  ASSERT_TRUE(wait_for([&] { return session.picture(picture.version, next); }));
+  EXPECT_GE(next.published_at - picture.published_at, 1.0 - 0.01);  // the refinement waited for the view to settle
+  EXPECT_LT(next.divider, picture.divider);
+  EXPECT_EQ(next.scene_version, picture.scene_version);
+  ASSERT_TRUE(wait_for([&] { return session.picture(next.version, picture) && picture.complete; }));
+  EXPECT_EQ(picture.width, 210);
+
+  // An edit refines at once.
+  session.begin_edit();
+  plane.scene.replace_material(plane.material, lambert(0.7f));
+  ASSERT_TRUE(session.wait_picture(session.end_edit(kSessionSceneChanged), 60.0, picture));
+  ASSERT_TRUE(wait_for([&] { return session.picture(picture.version, next); }));
+  EXPECT_LT(next.published_at - picture.published_at, 1.0);
+}
+
 TEST(RenderSession, AFailedStartRecoversAfterAnEdit) {
   Scene scene;  // no camera yet
   Quad quad(1.0f);

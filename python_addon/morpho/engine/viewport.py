@@ -43,6 +43,10 @@ TRACE_LENGTH = 4096
 # The viewport's render threads run this much nicer than Blender (Linux nice): the UI thread,
 # and on machines without a GPU the software rasteriser drawing the viewport, come first.
 THREAD_NICE = 10
+# After a view change alone (orbit, pan, zoom), the session refines the view's first picture only
+# once no other view came for this long: while the view keeps moving only first pictures render,
+# and the CPU goes to drawing them (without a GPU, to Blender's software rasteriser).
+VIEW_SETTLE_S = 0.1
 
 _live = weakref.WeakSet()
 
@@ -167,7 +171,8 @@ class ViewportSession:
         settings = self._viewport_settings(scene, view)
         if self.session is None:
             self.writer.scene.set_camera(view.camera)
-            self.session = self.core.RenderSession(self.writer.scene, *settings, thread_nice=THREAD_NICE)
+            self.session = self.core.RenderSession(self.writer.scene, *settings, thread_nice=THREAD_NICE,
+                                                   view_settle_seconds=VIEW_SETTLE_S)
             self.session.start()
             self._record("start", scene_version=0)
         else:
@@ -280,8 +285,13 @@ def _poll():
             stop_all()
             return None
         if any(session.has_new_picture() for session in sessions):
+            # The view's own region only: its header, toolbar and sidebar show nothing new. (No
+            # reference to the RenderEngine is kept for its tag_redraw(): it would outlive the
+            # engine Blender frees.)
             for _, area in areas:
-                area.tag_redraw()
+                for region in area.regions:
+                    if region.type == "WINDOW":
+                        region.tag_redraw()
     except Exception:  # a timer must never raise into Blender's event loop
         traceback.print_exc()
     return POLL_INTERVAL_S

@@ -6,16 +6,20 @@ bind_display_space_shader() and unbind_display_space_shader(), so Blender's colo
 import time
 
 import gpu
-from gpu_extras.presets import draw_texture_2d
+from gpu_extras.batch import batch_for_shader
 
 
 class PictureTexture:
-    """The latest picture as a GPU texture; replaced when a newer picture arrives."""
+    """The latest picture as a GPU texture; replaced when a newer picture arrives. The unit quad
+    and its shader are made once (gpu_extras' draw_texture_2d builds a new vertex buffer at every
+    call) and scaled to the region when drawn."""
 
     def __init__(self):
         self.texture = None
         self.version = 0
         self.upload_seconds = 0.0
+        self._shader = None
+        self._batch = None
 
     def upload(self, picture):
         """A session picture (RenderSession.picture()) -> the texture to draw."""
@@ -30,14 +34,22 @@ class PictureTexture:
         """Covers the whole region: the picture's view is the region's (at its divider)."""
         if self.texture is None:
             return
+        if self._batch is None:
+            self._shader = gpu.shader.from_builtin("IMAGE")
+            corners = ((0, 0), (1, 0), (1, 1), (0, 1))
+            self._batch = batch_for_shader(self._shader, "TRI_FAN", {"pos": corners, "texCoord": corners})
         gpu.state.blend_set("ALPHA_PREMULT")
         engine.bind_display_space_shader(scene)
-        draw_texture_2d(self.texture, (0, 0), width, height)
+        with gpu.matrix.push_pop():
+            gpu.matrix.scale((width, height))
+            self._shader.uniform_sampler("image", self.texture)
+            self._batch.draw(self._shader)
         engine.unbind_display_space_shader()
         gpu.state.blend_set("NONE")
 
     def free(self):
         self.texture = None
+        self._batch = self._shader = None
 
 
 def max_texture_size():
