@@ -32,6 +32,7 @@ from ui_driver import Runner, process_status, stopped, trace  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import viewport_stages  # noqa: E402
+from view3d_driver import camera_view_without_overlays, maximise, view3d  # noqa: E402
 
 ARGS = sys.argv[sys.argv.index("--") + 1:]
 OUT, WIDTH, HEIGHT, REPEATS = ARGS[0], int(ARGS[1]), int(ARGS[2]), int(ARGS[3])
@@ -41,13 +42,6 @@ if len(ARGS) > 4:  # the render threads' nice value (engine/viewport.py THREAD_N
 WAIT_S = 300.0
 SHOTS = os.environ.get("MORPHO_VIEWPORT_SHOTS")  # a folder: screenshots of the area, outside the timings
 results = {"error": None, "first_picture": [], "move": [], "colour": [], "orbit": [], "edits200": {}}
-
-
-def view3d():
-    window = bpy.context.window_manager.windows[0]
-    area = max((a for a in window.screen.areas if a.type == "VIEW_3D"), key=lambda a: a.width * a.height)
-    region = next(r for r in area.regions if r.type == "WINDOW")
-    return window, area, region, area.spaces.active, area.spaces.active.region_3d
 
 
 def shot(name):
@@ -89,13 +83,9 @@ def colour_input(material):
 
 
 def steps():
-    window, area, region, space, rv3d = view3d()
-    with bpy.context.temp_override(window=window, area=area, region=region):
-        bpy.ops.screen.screen_full_area(use_hide_panels=True)
+    maximise()
     yield 1.0
-    window, area, region, space, rv3d = view3d()
-    space.overlay.show_overlays = False
-    rv3d.view_perspective = "CAMERA"
+    window, area, region, space, rv3d = camera_view_without_overlays()
     results["region"] = [region.width, region.height]
     from morpho.export import settings
     results["pixel_size"] = settings.viewport_pixel_size(bpy.context.scene.morpho.preview_pixel_size,
