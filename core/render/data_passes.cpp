@@ -128,10 +128,12 @@ Vec2 DataPasses::raster(const Camera& camera, Vec3 p) const {
 PrimaryData DataPasses::evaluate(const Ray& ray, const Hit& hit, bool centre) const {
   PrimaryData d;
   if (!hit.valid()) return d;
+  // Only what the passes of this kind of ray need: the per-sample rays run at every sample (with
+  // only light passes asked for, nothing: the film reads no data then).
+  const Needs& needs = centre ? centre_needs_ : sample_needs_;
+  if (!(needs.position || needs.normal || needs.uv || needs.ids || needs.motion)) return d;
   const PreparedInstance& inst = scene_.instances()[hit.instance];
   const InstanceData& data = instances_[hit.instance];
-  // Only what the passes of this kind of ray need: the per-sample rays run at every sample.
-  const Needs& needs = centre ? centre_needs_ : sample_needs_;
   Vec3 p0, p1, p2, ng_object;
   if (needs.position || needs.normal) {
     inst.mesh->triangle_vertices(hit.triangle, p0, p1, p2);

@@ -137,7 +137,18 @@ def test_a_mirror_at_the_camera_hit_files_its_light_as_glossy_as_cycles():
     assert p["DiffDir"].max() == 0.0 and p["Env"].max() == 0.0 and p["GlossInd"].max() == 0.0
 
 
-def test_ao_pass_between_two_planes_is_the_cosine_closed_form():
+# The floor's material decides how the AO pass gets its ray: a diffuse floor's continuation ray
+# is a cosine sample about the normal and answers the AO question itself; a glossy floor traces an
+# AO ray of its own; a mix does either, by the lobe the path picks.
+AO_FLOORS = {
+    "diffuse": [{"type": "diffuse", "color": [0.5] * 3}],
+    "glossy": [{"type": "glossy", "color": [0.8] * 3, "roughness": 0.3}],
+    "diffuse + glossy": [{"type": "diffuse", "color": [0.5] * 3}, {"type": "glossy", "color": [0.8] * 3, "roughness": 0.3}],
+}
+
+
+@pytest.mark.parametrize("floor", list(AO_FLOORS))
+def test_ao_pass_between_two_planes_is_the_cosine_closed_form(floor):
     """A floor under a ceiling at height h, the AO distance d: a cosine-distributed ray escapes
     when cos(theta) < h / d, so AO = (h / d)^2 for d > h and 1 for d < h (Cycles' AO pass)."""
     h = 1.0
@@ -145,14 +156,33 @@ def test_ao_pass_between_two_planes_is_the_cosine_closed_form():
     fv, ft = quad_arrays(40.0)
     cv, ct = quad_arrays(40.0, z=h)
     grey = scene.add_material({"elements": [{"type": "diffuse", "color": [0.5] * 3}]})
-    scene.add_instance(scene.add_mesh("floor", fv, ft), np.eye(4), [grey])
+    scene.add_instance(scene.add_mesh("floor", fv, ft), np.eye(4), [scene.add_material({"elements": AO_FLOORS[floor]})])
     scene.add_instance(scene.add_mesh("ceiling", cv, ct[:, ::-1].copy()), np.eye(4), [grey])
     scene.set_world({"color": [1, 1, 1], "strength": 1.0})
     scene.set_camera(top_down_camera(height=0.5, size=16, scale=2.0))
     for d, expected in ((0.9, 1.0), (2.0, 0.25), (4.0, 1.0 / 16.0)):
         ao = scene.render({"samples": 64, "passes": ["AO"], "ao_distance": d})["passes"]["AO"]
         assert np.allclose(ao[..., 0], ao[..., 1]) and np.allclose(ao[..., 0], ao[..., 2])   # grey
-        assert abs(ao.mean() - expected) < 0.01, (d, ao.mean())
+        assert abs(ao.mean() - expected) < 0.01, (floor, d, ao.mean())
+
+
+def test_ao_pass_shares_the_continuation_ray_of_a_diffuse_surface():
+    """Where the path continues by a diffuse lobe its ray is the AO pass's cosine sample, so the AO
+    pass traces no shadow ray there; a glossy surface traces one AO ray per camera sample."""
+    def shadow_rays(material, passes):
+        scene = morpho_core.Scene()
+        fv, ft = quad_arrays(40.0)
+        scene.add_instance(scene.add_mesh("floor", fv, ft), np.eye(4), [scene.add_material({"elements": material})])
+        scene.set_world({"color": [1, 1, 1], "strength": 1.0})
+        scene.set_camera(top_down_camera(height=0.5, size=8, scale=2.0))
+        result = scene.render({"samples": 4, "passes": passes, "max_depth": 0})
+        return result["stats"]["shadow_rays"], result
+    diffuse, glossy = AO_FLOORS["diffuse"], AO_FLOORS["glossy"]
+    assert shadow_rays(diffuse, ["AO"])[0] == shadow_rays(diffuse, [])[0]
+    rays, result = shadow_rays(glossy, ["AO"])
+    assert rays == shadow_rays(glossy, [])[0] + 8 * 8 * 4
+    np.testing.assert_array_equal(result["passes"]["AO"], 1.0)   # nothing above the floor
+    np.testing.assert_array_equal(shadow_rays(diffuse, ["AO"])[1]["passes"]["AO"], 1.0)
 
 
 def test_light_passes_leave_combined_unchanged_and_whitted_says_why_it_has_none():

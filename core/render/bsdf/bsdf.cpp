@@ -74,6 +74,7 @@ void Bsdf::eval(Vec3 wo_world, Vec3 wi_world, ShadingContext& ctx, BsdfValue& f_
 
 bool Bsdf::sample(Vec3 wo_world, float u_lobe, float u_component, Vec2 u, ShadingContext& ctx, BsdfSample& s,
                   BsdfValue& f_cos, BsdfValue* by_kind) const {
+  s.cosine_reflection = false;
   if (count_ == 0) return false;
   const Vec3 wo = frame_.to_local(wo_world);
   if (wo.z <= 0.0f) return false;
@@ -88,6 +89,9 @@ bool Bsdf::sample(Vec3 wo_world, float u_lobe, float u_component, Vec2 u, Shadin
     }
   }
   if (!(probability_[chosen] > 0.0f)) return false;
+  s.cosine_reflection = std::holds_alternative<LambertLobe>(lobes_[chosen]) ||
+                        std::holds_alternative<PrincipledDiffuseLobe>(lobes_[chosen]) ||
+                        std::holds_alternative<SheenLobe>(lobes_[chosen]);
   LobeSample ls;
   const bool ok = std::visit([&](const auto& l) { return l.sample(wo, u_component, u, ctx, ls, f_cos); }, lobes_[chosen]);
   if (!ok || !(ls.pdf > 0.0f)) return false;

@@ -32,6 +32,11 @@ struct BsdfSample {
   Vec3 wi;
   float pdf = 0.0f;      // mixture density (solid angle), or the discrete probability of a delta event
   uint8_t flags = 0;     // the sampled event (LobeFlags)
+  // The lobe chosen was a diffuse-type reflection lobe (Lambert, Burley's diffuse, sheen): wi is
+  // a cosine-weighted direction about the shading normal, set even when sample() then fails
+  // because wi lies below the geometric surface. The AO pass shares such a ray
+  // (integrators/light_pass_accounting.h).
+  bool cosine_reflection = false;
   bool delta() const { return (flags & kLobeSpecular) != 0; }
 };
 

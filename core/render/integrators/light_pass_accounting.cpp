@@ -38,12 +38,11 @@ std::vector<PathRadiance>& thread_indirect_records() {
 void LightPassAccounting::begin(PassContributions* passes) {
   passes_ = passes && passes->any() ? passes : nullptr;
   split_kinds_ = 0;
+  ao_along_ = false;
   if (!passes_) return;
   for (int k = 0; k < kLobeKindCount; ++k) {
     if (passes_->wants(light_pass(k, true)) || passes_->wants(light_pass(k, false))) split_kinds_ |= uint8_t(1u << k);
   }
-  direct_ = &thread_direct_records();
-  indirect_ = &thread_indirect_records();
 }
 
 void LightPassAccounting::scale_throughputs(Rgb rgb, float grey) {
@@ -82,6 +81,12 @@ void LightPassAccounting::set_first_factor(PathState& path, int kind, Rgb rgb, f
 void LightPassAccounting::start_recording(const PathState& path) {
   recorded_from_camera_ = path.vertex == 0;
   vertex1_records_ = 0;
+  // Looked up here, not per sample: a thread_local in a shared library costs a __tls_get_addr
+  // call, and only paths recorded from the camera's hit keep vertex 1's light apart.
+  if (recorded_from_camera_ && split_kinds_ && !direct_) {
+    direct_ = &thread_direct_records();
+    indirect_ = &thread_indirect_records();
+  }
   for (int i = 0; i < kLobeKindCount; ++i) {
     record_kind_beta_[i] = kind_beta_[i];
     record_kind_grey_[i] = kind_grey_[i];
@@ -133,8 +138,7 @@ void LightPassAccounting::add(PathState& path, const PathRadiance& C, int clamp_
   (direct ? *direct_ : *indirect_)[size_t(j - 1)].add(C);
 }
 
-void LightPassAccounting::add_primary(PathState& path, const Scene& scene, float ao_distance, const SurfacePoint& sp,
-                                      const Bsdf& bsdf) {
+void LightPassAccounting::add_primary(PathState& path, const SurfacePoint& sp, const Bsdf& bsdf) {
   PassContributions& passes = *passes_;
   if (passes.wants(PassKind::DiffuseColor) || passes.wants(PassKind::GlossyColor) || passes.wants(PassKind::TransmissionColor)) {
     BsdfValue colors[kLobeKindCount];
@@ -156,16 +160,31 @@ void LightPassAccounting::add_primary(PathState& path, const Scene& scene, float
       passes.add_rgb(kColorPass[k], rgb);
     }
   }
-  if (passes.wants(PassKind::AmbientOcclusion)) {
-    // Cycles' integrate_surface_ao_pass: one cosine-distributed ray about the shading normal,
-    // above the geometric surface, unoccluded within the world's AO distance.
-    const Vec3 d = Frame::from_normal(sp.ns).to_world(sample_cosine_hemisphere(path.samples.get(kAmbientOcclusionDimension)));
-    if (dot(d, sp.ng) > 0.0f) {
-      ++path.counters.shadow;
-      const Ray ray{sp.shadow_origin(d), d, 0.0f, ao_distance, path.time};
-      if (!scene.embree().occluded(ray)) passes.add_rgb(PassKind::AmbientOcclusion, Rgb(1.0f));
-    }
+}
+
+void LightPassAccounting::ambient_occlusion(PathState& path, const Scene& scene, float ao_distance, const SurfacePoint& sp,
+                                            const BsdfSample* bs, bool sampled) {
+  if (!passes_->wants(PassKind::AmbientOcclusion)) return;
+  // The path's ray leaves from sp.offset_origin, the AO ray from sp.shadow_origin: the same
+  // point unless the terminator offset moved the shadow origin.
+  const bool same_origin = sp.p_shadow.x == sp.p.x && sp.p_shadow.y == sp.p.y && sp.p_shadow.z == sp.p.z;
+  if (bs && bs->cosine_reflection && same_origin) {
+    ao_along_ = sampled;  // not sampled: below the geometric surface, occluded
+    return;
   }
+  const Vec3 d = Frame::from_normal(sp.ns).to_world(sample_cosine_hemisphere(path.samples.get(kAmbientOcclusionDimension)));
+  if (dot(d, sp.ng) > 0.0f) {
+    ++path.counters.shadow;
+    const Ray ray{sp.shadow_origin(d), d, 0.0f, ao_distance, path.time};
+    if (!scene.embree().occluded(ray)) passes_->add_rgb(PassKind::AmbientOcclusion, Rgb(1.0f));
+  }
+}
+
+void LightPassAccounting::ambient_occlusion_along(float distance, float ao_distance) {
+  if (!ao_along_) return;
+  ao_along_ = false;
+  // occluded() within t_max = ao_distance: unoccluded when the nearest hit lies beyond it.
+  if (distance > ao_distance) passes_->add_rgb(PassKind::AmbientOcclusion, Rgb(1.0f));
 }
 
 void LightPassAccounting::add_recorded(PathState& path, const PathRadiance& folded) {

@@ -54,8 +54,22 @@ class LightPassAccounting {
   // by_kind: next-event estimation at the camera's hit split by lobe kind.
   void add(PathState& path, const PathRadiance& C, int clamp_bounce, CameraSeen seen, PathRadiance* by_kind,
            float clamp_scale);
-  // The camera's hit: the lobes' colours (XColor) and the AO ray (within ao_distance).
-  void add_primary(PathState& path, const Scene& scene, float ao_distance, const SurfacePoint& sp, const Bsdf& bsdf);
+  // The camera's hit: the lobes' colours (XColor).
+  void add_primary(PathState& path, const SurfacePoint& sp, const Bsdf& bsdf);
+  // The camera's hit: the AO pass (Cycles' integrate_surface_ao_pass: is a cosine-distributed
+  // direction about the shading normal, above the geometric surface, unoccluded within
+  // ao_distance?). bs: the BSDF sample the path continues with (null: none, sampled: whether
+  // Bsdf::sample succeeded). When bs chose a diffuse-type reflection lobe, its direction is such
+  // a cosine sample and the path's own ray answers the question (ambient_occlusion_along), so no
+  // AO ray is traced; below the geometric surface it is occluded, as Cycles counts it. Otherwise
+  // (another lobe, or a terminator-offset shadow origin the path's ray does not leave from) one
+  // AO ray of its own. The same expectation either way, as the two directions are drawn from
+  // the same distribution independently of what decides between them.
+  void ambient_occlusion(PathState& path, const Scene& scene, float ao_distance, const SurfacePoint& sp, const BsdfSample* bs,
+                         bool sampled);
+  // The distance the camera hit's continuation ray travelled before its next hit (infinity on a
+  // miss): the AO of a shared ray.
+  void ambient_occlusion_along(float distance, float ao_distance);
   // A recorded path's end: its folded light (what reaches the recording vertex) into the passes.
   void add_recorded(PathState& path, const PathRadiance& folded);
 
@@ -65,6 +79,7 @@ class LightPassAccounting {
                          const float (&grey)[kLobeKindCount]);
 
   PassContributions* passes_ = nullptr;
+  bool ao_along_ = false;  // the AO pass waits for the continuation ray's distance
   uint8_t split_kinds_ = 0;  // bit k: kind k's Direct or Indirect pass is asked for
   Rgb kind_beta_[kLobeKindCount];
   float kind_grey_[kLobeKindCount] = {};

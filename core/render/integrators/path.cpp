@@ -443,11 +443,13 @@ Radiance PathIntegrator::shade_primary(const Ray& camera_ray, const Hit& camera_
     }
 
     Bsdf bsdf = bsdf_at(material, sp, path.ctx);
-    // Before an emission-only surface ends the path: Cycles writes its AO too.
-    if (path.light_passes.active() && path.vertex == 0) {
-      path.light_passes.add_primary(path, scene_, settings_.passes.ao_distance, sp, bsdf);
+    const bool first_passes = path.light_passes.active() && path.vertex == 0;
+    if (first_passes) path.light_passes.add_primary(path, sp, bsdf);
+    if (bsdf.empty()) {
+      // Before an emission-only surface ends the path: Cycles writes its AO too.
+      if (first_passes) path.light_passes.ambient_occlusion(path, scene_, settings_.passes.ao_distance, sp, nullptr, false);
+      break;
     }
-    if (bsdf.empty()) break;
     if (!path.recording && bsdf.has_spectral() && path.spectral_active) {
       // The first spectral vertex: from here on the path is recorded and folded back.
       path.recording = true;
@@ -465,10 +467,10 @@ Radiance PathIntegrator::shade_primary(const Ray& camera_ray, const Hit& camera_
     const int k = path.vertex;
     const bool split = path.light_passes.split() && k == 0;  // the light passes split the first event by kind
     BsdfValue f_kind[kLobeKindCount];
-    if (!bsdf.sample(sp.wo, samples.get_1d(k, PathDimension::BsdfLobe), samples.get_1d(k, PathDimension::BsdfComponent),
-                     samples.get(k, PathDimension::BsdfDirection), path.ctx, bs, f, split ? f_kind : nullptr)) {
-      break;
-    }
+    const bool sampled = bsdf.sample(sp.wo, samples.get_1d(k, PathDimension::BsdfLobe), samples.get_1d(k, PathDimension::BsdfComponent),
+                                     samples.get(k, PathDimension::BsdfDirection), path.ctx, bs, f, split ? f_kind : nullptr);
+    if (first_passes) path.light_passes.ambient_occlusion(path, scene_, settings_.passes.ao_distance, sp, &bs, sampled);
+    if (!sampled) break;
     // A grey lobe passes both parts of the light it gathers unchanged along a delta event (a
     // mirror or clear glass: an iridescent reflection stays spectral). Along a non-delta event (a
     // grey diffuse or neutral highlight) it gathers as an RGB lobe does: exact for the pixel
@@ -518,6 +520,7 @@ Radiance PathIntegrator::shade_primary(const Ray& camera_ray, const Hit& camera_
 
     ray = {sp.offset_origin(bs.wi), bs.wi, 0.0f, 1e30f, path.time};
     trace_on(ray, hit, hit_distance);
+    if (first_passes) path.light_passes.ambient_occlusion_along(hit_distance, settings_.passes.ao_distance);
   }
 
   if (path.recording) {
