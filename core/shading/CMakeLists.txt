@@ -16,6 +16,7 @@ target_sources(morpho_core_lib PRIVATE
   op_table.cpp
   op_texture.cpp
   program.cpp
+  tiled_texture.cpp
   voronoi.cpp
 )
 if(MORPHO_BUILD_TESTS)
@@ -26,5 +27,6 @@ if(MORPHO_BUILD_TESTS)
     op_color_test.cpp
     op_math_test.cpp
     program_test.cpp
+    tiled_texture_test.cpp
   )
 endif()

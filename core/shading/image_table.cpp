@@ -10,6 +10,7 @@
 #include <map>
 
 #include "shading/color_util.h"
+#include "shading/tiled_texture.h"
 
 namespace morpho {
 namespace {
@@ -255,7 +256,13 @@ int32_t ImageTable::add(const ImageDesc& desc) {
 
   oiio::ImageSpec config;
   if (!associate) config.attribute("oiio:UnassociatedAlpha", 1);  // keep straight alpha as stored
-  for (const std::string& name : names) {
+  for (std::string& name : names) {
+    if (!from_pixels) {
+      // Large scanline files are read from a tiled, MIP-mapped copy (shading/tiled_texture.h).
+      const TiledTexture tiled = tiled_texture_for(name, associate);
+      if (!tiled.problem.empty()) warnings_.push_back(what + ": " + tiled.problem);
+      name = tiled.path;
+    }
     const oiio::ustring uname(name);
     if (!from_pixels) ts->imagecache()->add_file(uname, nullptr, &config);
     oiio::ImageSpec spec;

@@ -1,0 +1,38 @@
+// Tiled, MIP-mapped copies of large scanline images (PNG, JPEG, scanline TIFF/EXR), as maketx
+// makes them. OpenImageIO's cache reads a scanline file through autotile and automip: each tile
+// row it misses is decoded from the file's start when it lies above the last one read (PNG and
+// JPEG cannot seek), and each MIP level is resampled through the cache from the level below,
+// so a 4096^2 PNG on a receding floor is decoded again and again and its levels are held while
+// they are made (measured: 16 such images under a 64 MB cache, > 200 MB of RSS growth and more
+// than 10 minutes for a 2-sample 480 x 240 frame; bench/textures_memory.py). Reading a tiled,
+// MIP-mapped copy instead, the cache loads only the 64^2 tiles a lookup touches, at the level
+// the ray footprint asks for, and its max_memory_MB bounds what is held.
+//
+// The copy is made once per file version (path, size, modification time, alpha association)
+// into a cache folder and reused by later renders; renders that make it at once each write a
+// file of their own and rename it into place.
+#pragma once
+
+#include <string>
+
+namespace morpho {
+
+// The folder of the copies: $MORPHO_TEXTURE_CACHE_DIR, else $XDG_CACHE_HOME/morpho/textures,
+// else ~/.cache/morpho/textures. MORPHO_TEXTURE_CACHE_DIR=off turns the copies off.
+std::string tiled_texture_cache_dir();
+
+// Images up to this many pixels are read as they are (a few tile rows; the copy would cost more).
+constexpr long long kTiledCopyMinPixels = 1024LL * 1024LL;
+
+struct TiledTexture {
+  std::string path;     // what to read: the copy, or `source` itself when it needs none
+  std::string problem;  // why no copy could be made (then `path` is the source), else empty
+  bool converted = false;
+};
+
+// The file to read for `source`: itself when it is already tiled and MIP-mapped, small or the
+// copies are off; else the copy, made now if missing. `associate` says whether colour is read
+// premultiplied (OIIO's default) or straight (oiio:UnassociatedAlpha), as the cache will read it.
+TiledTexture tiled_texture_for(const std::string& source, bool associate);
+
+}  // namespace morpho

@@ -1,0 +1,197 @@
+// Tiled, MIP-mapped copies of large scanline images: made once per file version, tiled and
+// MIP-mapped, and read through the image table with the same texels, colour and alpha handling
+// as the file itself.
+#include "shading/tiled_texture.h"
+
+#include <gtest/gtest.h>
+
+#include <OpenImageIO/imageio.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <thread>
+
+#include "shading/color_util.h"
+#include "shading/image_table.h"
+
+namespace morpho {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Points MORPHO_TEXTURE_CACHE_DIR at a fresh folder for one test.
+class CopiesIn {
+ public:
+  explicit CopiesIn(const std::string& name)
+      : dir_(fs::temp_directory_path() / ("morpho_tiled_texture_test_" + std::to_string(::getpid())) / name) {
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    ::setenv("MORPHO_TEXTURE_CACHE_DIR", (dir_ / "copies").c_str(), 1);
+  }
+  ~CopiesIn() {
+    ::unsetenv("MORPHO_TEXTURE_CACHE_DIR");
+    std::error_code ec;
+    fs::remove_all(dir_, ec);
+  }
+  fs::path dir() const { return dir_; }
+
+ private:
+  fs::path dir_;
+};
+
+constexpr int kWidth = 1100, kHeight = 1000;  // above kTiledCopyMinPixels, not a power of two
+
+// 8-bit RGBA, straight alpha as PNG stores it: (i, j) from the top.
+uint8_t texel(int i, int j, int c) {
+  switch (c) {
+    case 0: return uint8_t((i * 7 + j) % 256);
+    case 1: return uint8_t((j * 5) % 256);
+    case 2: return uint8_t((i ^ j) % 256);
+    default: return uint8_t(64 + (i + 3 * j) % 192);
+  }
+}
+
+std::string write_png(const fs::path& path) {
+  std::vector<uint8_t> pixels(size_t(kWidth) * kHeight * 4);
+  for (int j = 0; j < kHeight; ++j)
+    for (int i = 0; i < kWidth; ++i)
+      for (int c = 0; c < 4; ++c) pixels[(size_t(j) * kWidth + i) * 4 + c] = texel(i, j, c);
+  auto out = OIIO::ImageOutput::create(path.string());
+  OIIO::ImageSpec spec(kWidth, kHeight, 4, OIIO::TypeDesc::UINT8);
+  spec.alpha_channel = 3;
+  spec.attribute("oiio:UnassociatedAlpha", 1);
+  EXPECT_TRUE(out && out->open(path.string(), spec));
+  EXPECT_TRUE(out->write_image(OIIO::TypeDesc::UINT8, pixels.data()));
+  out->close();
+  return path.string();
+}
+
+TextureLookup at_texel(int i, int j) {
+  TextureLookup at;
+  at.u = (float(i) + 0.5f) / float(kWidth);
+  at.v = 1.0f - (float(j) + 0.5f) / float(kHeight);
+  at.interpolation = TextureInterpolation::Closest;
+  return at;
+}
+
+ImageDesc file(const std::string& path, ImageColorSpace cs) {
+  ImageDesc d;
+  d.name = fs::path(path).filename().string();
+  d.path = path;
+  d.colorspace = cs;
+  return d;
+}
+
+TEST(TiledTexture, ALargeScanlineImageGetsOneTiledMipmappedCopyPerVersion) {
+  CopiesIn copies("versions");
+  const std::string png = write_png(copies.dir() / "large.png");
+  const TiledTexture tiled = tiled_texture_for(png, true);
+  ASSERT_TRUE(tiled.problem.empty()) << tiled.problem;
+  ASSERT_TRUE(tiled.converted);
+  EXPECT_EQ(fs::path(tiled.path).parent_path(), copies.dir() / "copies");
+  auto input = OIIO::ImageInput::open(tiled.path);
+  ASSERT_TRUE(input);
+  EXPECT_EQ(input->spec().tile_width, 64);
+  EXPECT_EQ(input->spec().width, kWidth);
+  int levels = 1;
+  for (OIIO::ImageSpec spec; input->seek_subimage(0, levels, spec);) ++levels;
+  EXPECT_EQ(levels, 11);  // 1100 -> 550 -> ... -> 1
+  input.reset();
+
+  // The same version is found again, not remade; another alpha handling is another copy.
+  const auto made = fs::last_write_time(tiled.path);
+  EXPECT_EQ(tiled_texture_for(png, true).path, tiled.path);
+  EXPECT_EQ(fs::last_write_time(tiled.path), made);
+  EXPECT_NE(tiled_texture_for(png, false).path, tiled.path);
+  // A changed file is a new version.
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  write_png(png);
+  fs::last_write_time(png, fs::last_write_time(png) + std::chrono::seconds(1));
+  EXPECT_NE(tiled_texture_for(png, true).path, tiled.path);
+}
+
+TEST(TiledTexture, SmallTiledOrUnreadableImagesAndCopiesOffAreReadAsTheyAre) {
+  CopiesIn copies("as_is");
+  const std::string png = write_png(copies.dir() / "large.png");
+  const TiledTexture tiled = tiled_texture_for(png, true);
+  ASSERT_TRUE(tiled.converted);
+  EXPECT_EQ(tiled_texture_for(tiled.path, true).path, tiled.path);  // already tiled and MIP-mapped
+  const std::string missing = (copies.dir() / "missing.png").string();
+  EXPECT_EQ(tiled_texture_for(missing, true).path, missing);
+  const fs::path small = copies.dir() / "small.png";
+  {
+    auto out = OIIO::ImageOutput::create(small.string());
+    OIIO::ImageSpec spec(64, 64, 3, OIIO::TypeDesc::UINT8);
+    std::vector<uint8_t> pixels(64 * 64 * 3, 90);
+    ASSERT_TRUE(out && out->open(small.string(), spec) && out->write_image(OIIO::TypeDesc::UINT8, pixels.data()));
+  }
+  EXPECT_EQ(tiled_texture_for(small.string(), true).path, small.string());
+  ::setenv("MORPHO_TEXTURE_CACHE_DIR", "off", 1);
+  EXPECT_EQ(tiled_texture_for(png, true).path, png);
+}
+
+TEST(TiledTexture, TheCopyReadsAsTheFileWithItsColourAndAlpha) {
+  CopiesIn copies("parity");
+  const std::string srgb_png = write_png(copies.dir() / "srgb.png");
+  const std::string data_png = write_png(copies.dir() / "data.png");
+  ImageTable table;
+  const int32_t srgb = table.add(file(srgb_png, ImageColorSpace::Srgb));  // premultiplied when read
+  const int32_t data = table.add(file(data_png, ImageColorSpace::NonColor));  // straight, not decoded
+  EXPECT_TRUE(table.warnings().empty());
+  EXPECT_EQ(std::distance(fs::directory_iterator(copies.dir() / "copies"), fs::directory_iterator()), 2);
+  for (const auto [i, j] : {std::pair{0, 0}, {1099, 0}, {0, 999}, {517, 333}, {1098, 998}, {64, 63}}) {
+    float rgba[4];
+    const float a = float(texel(i, j, 3)) / 255.0f;
+    table.lookup(data, at_texel(i, j), rgba);
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(rgba[c], float(texel(i, j, c)) / 255.0f, 1e-6f) << i << " " << j << " " << c;
+    EXPECT_NEAR(rgba[3], a, 1e-6f);
+    table.lookup(srgb, at_texel(i, j), rgba);
+    EXPECT_NEAR(rgba[3], a, 1e-6f);
+    for (int c = 0; c < 3; ++c) {
+      // Premultiplied in 8 bits when read (OIIO's rounding: within one code of the exact
+      // product), decoded after the lookup (image_table.h).
+      const float exact = float(texel(i, j, c)) * a;
+      const float lo = svm::srgb_to_linear((std::ceil(exact) - 1.0f) / 255.0f);
+      const float hi = svm::srgb_to_linear((std::floor(exact) + 1.0f) / 255.0f);
+      EXPECT_TRUE(rgba[c] >= lo - 1e-6f && rgba[c] <= hi + 1e-6f) << i << " " << j << " " << c << ": " << rgba[c];
+    }
+  }
+}
+
+TEST(TiledTexture, FilteredLookupsOfTheCopyMatchTheCachesOwnMipmaps) {
+  CopiesIn copies("filtered");
+  const std::string png = write_png(copies.dir() / "filtered.png");
+  const std::string srgb_png = write_png(copies.dir() / "filtered_srgb.png");
+  ImageTable copied;
+  const int32_t a = copied.add(file(png, ImageColorSpace::NonColor));
+  const int32_t a_srgb = copied.add(file(srgb_png, ImageColorSpace::Srgb));
+  ::setenv("MORPHO_TEXTURE_CACHE_DIR", "off", 1);
+  ImageTable direct;  // the file itself, through autotile and automip
+  const int32_t b = direct.add(file(png, ImageColorSpace::NonColor));
+  const int32_t b_srgb = direct.add(file(srgb_png, ImageColorSpace::Srgb));
+  for (float footprint : {0.0f, 4.0f / kWidth, 32.0f / kWidth}) {
+    for (const auto [i, j] : {std::pair{200, 300}, {700, 900}, {0, 999}, {517, 333}}) {
+      TextureLookup at = at_texel(i, j);
+      at.interpolation = TextureInterpolation::Linear;
+      at.dudx = at.dvdy = footprint;
+      float x[4], y[4];
+      copied.lookup(a_srgb, at, x);
+      direct.lookup(b_srgb, at, y);
+      for (int c = 0; c < 4; ++c) EXPECT_NEAR(x[c], y[c], footprint == 0.0f ? 1e-6f : 2e-2f) << "srgb " << footprint << " " << c;
+    }
+    for (const auto [i, j] : {std::pair{200, 300}, {700, 900}}) {
+      TextureLookup at = at_texel(i, j);
+      at.interpolation = TextureInterpolation::Linear;
+      at.dudx = at.dvdy = footprint;
+      float x[4], y[4];
+      copied.lookup(a, at, x);
+      direct.lookup(b, at, y);
+      for (int c = 0; c < 4; ++c) EXPECT_NEAR(x[c], y[c], footprint == 0.0f ? 1e-6f : 2e-2f) << footprint << " " << c;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace morpho
