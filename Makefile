@@ -16,7 +16,7 @@ ASAN_PRELOAD = $(shell gcc -print-file-name=libasan.so) $(shell gcc -print-file-
 SANITIZE_ENV = ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 
 .PHONY: all deps configure build test test-cpp test-python test-sanitize test-mutations fuzz demo scenes bench bench-table1 \
-	bench-accuracy bench-gi bench-stability bench-motion farm-up farm-down bench-farm clean
+	bench-accuracy bench-gi bench-textures bench-stability bench-motion farm-up farm-down bench-farm clean
 
 all: build
 
@@ -90,6 +90,11 @@ bench-motion: build
 # docs/gi.csv, docs/gi.png and the gi block of docs/PERFORMANCE.md (with the path-ray rate).
 bench-gi: build
 	$(PYTHON) bench/gi.py --update-docs $(BENCH_ARGS)
+
+# Image textures (issue 11): 16 textures of 4096^2 (8-bit) under the texture cache's limit, RSS
+# growth measured from /proc (PNG, TIFF, packed pixels); the textures-memory block of docs/PERFORMANCE.md.
+bench-textures: build
+	$(PYTHON) bench/textures_memory.py --update-docs $(BENCH_ARGS)
 
 # Error vs configuration where spectral methods fail (docs/STABILITY.md): docs/stability.png + .csv.
 bench-stability: build

@@ -219,6 +219,7 @@ int32_t ImageTable::add(const ImageDesc& desc) {
   const std::string what = "image '" + desc.name + "'";
 
   std::vector<std::string> names;
+  bool pixels_copied = false;  // the pixels are read from their tiled copy, a file
   if (from_pixels) {
     const int c = desc.channels;
     if (desc.width < 1 || desc.height < 1 || c < 1 || c > 4) {
@@ -234,6 +235,20 @@ int32_t ImageTable::add(const ImageDesc& desc) {
       system_->memory_names.push_back(name);
       ts->imagecache()->add_file(oiio::ustring(name), create_memory_input);
       names.push_back(name);
+      // Large pixel arrays are read once into a tiled, MIP-mapped copy (shading/tiled_texture.h),
+      // named by their content and how they are served.
+      const size_t bytes = size_t(desc.width) * size_t(desc.height) * size_t(c) * (desc.pixels_u8 ? 1 : 4);
+      const void* data = desc.pixels_u8 ? static_cast<const void*>(desc.pixels_u8) : static_cast<const void*>(desc.pixels_f32);
+      const std::string content = std::to_string(content_hash(data, bytes)) + ":" + std::to_string(desc.width) + "x" +
+                                  std::to_string(desc.height) + "x" + std::to_string(c) + (desc.pixels_u8 ? ":u8" : ":f32") +
+                                  (associate ? ":associated" : ":straight") + (desc.pixels_premultiplied ? ":premultiplied" : "");
+      const TiledTexture tiled = tiled_texture_for_pixels(ts->imagecache(), name, desc.name, content,
+                                                          (long long)desc.width * (long long)desc.height);
+      if (!tiled.problem.empty()) warnings_.push_back(what + ": " + tiled.problem);
+      if (tiled.converted) {
+        names = {tiled.path};
+        pixels_copied = true;
+      }
     }
   } else if (!desc.tiles.empty()) {
     for (int tile : desc.tiles) names.push_back(udim_path(desc.path, tile));
@@ -264,7 +279,7 @@ int32_t ImageTable::add(const ImageDesc& desc) {
       name = tiled.path;
     }
     const oiio::ustring uname(name);
-    if (!from_pixels) ts->imagecache()->add_file(uname, nullptr, &config);
+    if (!from_pixels || pixels_copied) ts->imagecache()->add_file(uname, nullptr, &config);
     oiio::ImageSpec spec;
     oiio::TextureSystem::TextureHandle* handle = nullptr;
     if (name.empty()) {

@@ -6,6 +6,8 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cctype>
+#include <cstring>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -39,7 +41,85 @@ OIIO::ImageSpec read_config(bool associate) {
   return config;
 }
 
+// Writes `image` as a tiled, MIP-mapped TIFF at `copy` (through a file of this process's own,
+// renamed into place). Returns the error, or empty.
+std::string write_tiled_copy(const OIIO::ImageBuf& image, const fs::path& copy) {
+  std::error_code ec;
+  fs::create_directories(copy.parent_path(), ec);
+  static std::atomic<unsigned> counter{0};
+  const fs::path partial = fs::path(copy.string() + ".part-" + std::to_string(::getpid()) + "-" + std::to_string(counter++));
+  OIIO::ImageSpec tx;
+  tx.tile_width = tx.tile_height = 64;
+  tx.attribute("maketx:filtername", "box");  // the box filter of OIIO's own automip
+  tx.attribute("maketx:fixnan", "black");    // Cycles zeroes non-finite texels
+  tx.attribute("maketx:fileformatname", "tiff");
+  tx.attribute("maketx:compute_average", 0);
+  bool ok = OIIO::ImageBufAlgo::make_texture(OIIO::ImageBufAlgo::MakeTxTexture, image, partial.string(), tx);
+  std::string error;
+  if (ok) {
+    fs::rename(partial, copy, ec);
+    if (ec && !fs::exists(copy)) error = ec.message();  // another render may have put its copy there first
+  } else {
+    error = OIIO::geterror();
+    if (error.empty()) error = "unknown error";
+  }
+  if (!error.empty()) fs::remove(partial, ec);
+  return error.substr(0, error.find('\n'));
+}
+
 }  // namespace
+
+uint64_t content_hash(const void* data, size_t bytes, uint64_t seed) {
+  // FNV-1a over 8-byte words (then the tail bytes): fast enough for 64 MB images.
+  uint64_t h = seed;
+  const auto* p = static_cast<const unsigned char*>(data);
+  size_t i = 0;
+  for (; i + 8 <= bytes; i += 8) {
+    uint64_t w;
+    std::memcpy(&w, p + i, 8);
+    h = (h ^ w) * 1099511628211ull;
+  }
+  for (; i < bytes; ++i) h = (h ^ p[i]) * 1099511628211ull;
+  return h;
+}
+
+TiledTexture tiled_texture_for_pixels(OIIO::ImageCache* cache, const std::string& cache_name, const std::string& label,
+                                      const std::string& content_key, long long pixel_count) {
+  TiledTexture result;
+  const std::string dir = tiled_texture_cache_dir();
+  if (dir.empty() || pixel_count <= kTiledCopyMinPixels) return result;
+  std::string stem;
+  for (const char c : label) stem += std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
+  const fs::path copy = fs::path(dir) / ("pixels-" + stem.substr(0, 40) + "-" + hex(fnv1a(std::string(kCopyVersion) + "|" + content_key)) + ".tx");
+  std::error_code ec;
+  if (!fs::exists(copy, ec)) {
+    // The pixels as the cache serves them (through the image table's memory ImageInput).
+    const OIIO::ustring name(cache_name);
+    OIIO::ImageSpec spec;
+    std::string error;
+    if (cache->get_imagespec(name, spec, 0, 0)) {
+      spec.tile_width = spec.tile_height = spec.tile_depth = 0;  // the cache's autotile is not the image's
+      OIIO::ImageBuf image(spec);
+      if (cache->get_pixels(name, 0, 0, 0, spec.width, 0, spec.height, 0, 1, spec.format, image.localpixels())) {
+        error = write_tiled_copy(image, copy);
+      } else {
+        error = cache->geterror();
+      }
+    } else {
+      error = cache->geterror();
+    }
+    if (error.empty() && !fs::exists(copy, ec)) error = "no copy was written";
+    cache->invalidate(OIIO::ustring(cache_name));  // its tiles were only needed for the copy
+    if (!error.empty()) {
+      result.problem = "no tiled copy of its pixels could be made in '" + dir + "' (" + error.substr(0, error.find('\n')) +
+                       "); they are read from memory, slower";
+      return result;
+    }
+  }
+  result.path = copy.string();
+  result.converted = true;
+  return result;
+}
 
 std::string tiled_texture_cache_dir() {
   if (const char* dir = std::getenv("MORPHO_TEXTURE_CACHE_DIR"); dir != nullptr && *dir != '\0') {
@@ -89,30 +169,13 @@ TiledTexture tiled_texture_for(const std::string& source, bool associate) {
     return result;
   }
 
-  fs::create_directories(dir, ec);
-  static std::atomic<unsigned> counter{0};
-  const fs::path partial = fs::path(copy.string() + ".part-" + std::to_string(::getpid()) + "-" + std::to_string(counter++));
   OIIO::ImageBuf image(source, 0, 0, nullptr, &config);
-  bool ok = image.read(0, 0, true);
-  if (ok) {
-    OIIO::ImageSpec tx;
-    tx.tile_width = tx.tile_height = 64;
-    tx.attribute("maketx:filtername", "box");   // the box filter of OIIO's own automip
-    tx.attribute("maketx:fixnan", "black");     // Cycles zeroes non-finite texels
-    tx.attribute("maketx:fileformatname", "tiff");
-    tx.attribute("maketx:compute_average", 0);
-    ok = OIIO::ImageBufAlgo::make_texture(OIIO::ImageBufAlgo::MakeTxTexture, image, partial.string(), tx);
-  }
-  if (ok) {
-    fs::rename(partial, copy, ec);
-    ok = !ec || fs::exists(copy);  // another render may have put its copy there first
-  }
-  if (!ok) {
-    std::string error = image.has_error() ? image.geterror() : OIIO::geterror();
-    if (error.empty()) error = ec ? ec.message() : "unknown error";
+  std::string error;
+  if (!image.read(0, 0, true)) error = image.geterror();
+  if (error.empty()) error = write_tiled_copy(image, copy);
+  if (!error.empty()) {
     result.problem = "no tiled copy of '" + source + "' could be made in '" + dir + "' (" + error.substr(0, error.find('\n')) +
                      "); it is read as it is, slower and with more memory";
-    fs::remove(partial, ec);
     return result;
   }
   result.path = copy.string();

@@ -13,6 +13,10 @@
 // file of their own and rename it into place.
 #pragma once
 
+#include <OpenImageIO/imagecache.h>
+
+#include <cstddef>
+#include <cstdint>
 #include <string>
 
 namespace morpho {
@@ -34,5 +38,16 @@ struct TiledTexture {
 // copies are off; else the copy, made now if missing. `associate` says whether colour is read
 // premultiplied (OIIO's default) or straight (oiio:UnassociatedAlpha), as the cache will read it.
 TiledTexture tiled_texture_for(const std::string& source, bool associate);
+
+// The same for an image held in memory (packed and generated images): `cache_name` is read
+// through `cache` (its values as the image table serves them: associated or not, NaN zeroed) and
+// written as a tiled, MIP-mapped copy named by `content_key` (the pixels' own hash and layout).
+// OIIO's automip of an untiled memory image resamples each level through the cache at every
+// miss, as for files. Images up to kTiledCopyMinPixels stay in memory (path empty).
+TiledTexture tiled_texture_for_pixels(OIIO::ImageCache* cache, const std::string& cache_name, const std::string& label,
+                                      const std::string& content_key, long long pixel_count);
+
+// A 64-bit FNV-1a hash of bytes (names the copies; the same in every process and build).
+uint64_t content_hash(const void* data, size_t bytes, uint64_t seed = 1469598103934665603ull);
 
 }  // namespace morpho

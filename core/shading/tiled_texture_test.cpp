@@ -195,3 +195,59 @@ TEST(TiledTexture, FilteredLookupsOfTheCopyMatchTheCachesOwnMipmaps) {
 
 }  // namespace
 }  // namespace morpho
+
+namespace morpho {
+namespace {
+
+TEST(TiledTexture, LargePixelArraysAreReadFromACopyThatMatchesTheMemoryImage) {
+  CopiesIn copies("pixels");
+  // Blender's rows bottom-up, straight 8-bit RGBA (a packed PNG), and float RGBA premultiplied.
+  std::vector<uint8_t> bytes(size_t(kWidth) * kHeight * 4);
+  std::vector<float> floats(bytes.size());
+  for (int j = 0; j < kHeight; ++j)
+    for (int i = 0; i < kWidth; ++i)
+      for (int c = 0; c < 4; ++c) {
+        const size_t at = (size_t(kHeight - 1 - j) * kWidth + i) * 4 + c;
+        bytes[at] = texel(i, j, c);
+        floats[at] = float(texel(i, j, c)) / 255.0f * (c == 3 ? 1.0f : float(texel(i, j, 3)) / 255.0f);
+      }
+  auto desc = [&](bool u8, ImageColorSpace cs) {
+    ImageDesc d;
+    d.name = u8 ? "Packed.png" : "Generated";
+    d.width = kWidth, d.height = kHeight, d.channels = 4;
+    if (u8) d.pixels_u8 = bytes.data();
+    else d.pixels_f32 = floats.data(), d.pixels_premultiplied = true;
+    d.colorspace = cs;
+    return d;
+  };
+  ImageTable copied;
+  const int32_t a[3] = {copied.add(desc(true, ImageColorSpace::Srgb)), copied.add(desc(true, ImageColorSpace::NonColor)),
+                        copied.add(desc(false, ImageColorSpace::Linear))};
+  for (const std::string& w : copied.warnings()) ADD_FAILURE() << w;
+  ASSERT_TRUE(fs::is_directory(copies.dir() / "copies"));
+  EXPECT_EQ(std::distance(fs::directory_iterator(copies.dir() / "copies"), fs::directory_iterator()), 3);
+  ::setenv("MORPHO_TEXTURE_CACHE_DIR", "off", 1);
+  ImageTable memory;
+  const int32_t b[3] = {memory.add(desc(true, ImageColorSpace::Srgb)), memory.add(desc(true, ImageColorSpace::NonColor)),
+                        memory.add(desc(false, ImageColorSpace::Linear))};
+  for (int k = 0; k < 3; ++k) {
+    for (const auto [i, j] : {std::pair{0, 0}, {1099, 0}, {0, 999}, {517, 333}, {1098, 998}}) {
+      for (const bool unassociate : {false, true}) {
+        TextureLookup at = at_texel(i, j);
+        at.unassociate_alpha = unassociate;
+        float x[4], y[4];
+        copied.lookup(a[k], at, x);
+        memory.lookup(b[k], at, y);
+        for (int c = 0; c < 4; ++c) EXPECT_NEAR(x[c], y[c], 1e-6f) << k << " " << i << " " << j << " " << c;
+      }
+    }
+  }
+  // The straight Non-Color bytes come back as stored (not premultiplied, rows not flipped).
+  float rgba[4];
+  copied.lookup(a[1], at_texel(517, 333), rgba);
+  EXPECT_NEAR(rgba[0], float(texel(517, 333, 0)) / 255.0f, 1e-6f);
+  EXPECT_NEAR(rgba[3], float(texel(517, 333, 3)) / 255.0f, 1e-6f);
+}
+
+}  // namespace
+}  // namespace morpho
