@@ -404,7 +404,7 @@ Element element_of_type(const DictReader& d, const std::string& type, Scene& sce
       // A coloured factor on a spectral film must itself be spectral: upsample it once here.
       tint = Tint{Rgb(1.0f), scene.add_spectrum(spectrum_from_linear_srgb(tint.rgb)), tint.scale};
     }
-    return FilmElement{scene.add_film(std::move(film)), roughness_alpha(d, 0.0f), tint};
+    return FilmElement{.film = scene.add_film(std::move(film)), .alpha = roughness_alpha(d, 0.0f), .tint = tint};
   }
   d.fail("type", "is unknown: '" + type +
                      "' (expected diffuse, principled_diffuse, sheen, clearcoat, translucent, glossy, mirror, glass, emission, transparent, "

@@ -64,7 +64,7 @@ inline void fill_block(const Table& t, Lanes* lanes, const float (&lambda)[kLane
 __attribute__((target_clones("arch=x86-64-v3", "default")))
 #endif
 void dense_reflectance(const Table& t, Lanes* lanes, const float* wavelengths, std::size_t count, float cos_theta,
-                       float* out) {
+                       float* out, float thickness_scale) {
   for (std::size_t first = 0; first < count; first += kLanes) {
     const std::size_t n = std::min<std::size_t>(kLanes, count - first);
     float lambda[kLanes], n0[kLanes];
@@ -79,7 +79,7 @@ void dense_reflectance(const Table& t, Lanes* lanes, const float* wavelengths, s
     }
     FilmBlockResult<float, kLanes> result;
     solve_film_block<float, lane::FastMath, kLanes, false>(std::span<const Lanes>(lanes, t.layers), lanes[t.layers],
-                                                           incidence, result);
+                                                           incidence, result, thickness_scale);
     for (std::size_t i = 0; i < n; ++i) {
       out[first + i] = std::clamp(0.5f * (result.reflectance_s[i] + result.reflectance_p[i]), 0.0f, 1.0f);
     }
@@ -124,7 +124,8 @@ DenseThinFilm::DenseThinFilm(const ThinFilm& film, double lambda_min_nm, double 
   }
 }
 
-void DenseThinFilm::reflectance(std::span<const float> wavelengths_nm, float cos_theta, std::span<float> out) const {
+void DenseThinFilm::reflectance(std::span<const float> wavelengths_nm, float cos_theta, std::span<float> out,
+                                float thickness_scale) const {
   if (out.size() != wavelengths_nm.size()) {
     throw InputError("thin film: output has " + std::to_string(out.size()) + " values for " +
                      std::to_string(wavelengths_nm.size()) + " wavelengths");
@@ -143,7 +144,8 @@ void DenseThinFilm::reflectance(std::span<const float> wavelengths_nm, float cos
   }
   // NaN compares false: it becomes 0 (grazing), where R = 1 exactly.
   const float c = cos_theta > 0.0f ? std::min(cos_theta, 1.0f) : 0.0f;
-  dense_reflectance(t, lanes, wavelengths_nm.data(), wavelengths_nm.size(), c, out.data());
+  dense_reflectance(t, lanes, wavelengths_nm.data(), wavelengths_nm.size(), c, out.data(),
+                    std::isfinite(thickness_scale) && thickness_scale > 0.0f ? thickness_scale : 0.0f);
 }
 
 }  // namespace morpho

@@ -36,7 +36,9 @@ class DenseThinFilm {
   // Unpolarised reflectance at each wavelength (clamped into [lambda_min, lambda_max]) for
   // light arriving from the ambient at cos(theta) = cos_theta (clamped to [0, 1]; NaN counts as
   // grazing, R = 1); each value clamped to [0, 1]. out.size() must equal wavelengths_nm.size().
-  void reflectance(std::span<const float> wavelengths_nm, float cos_theta, std::span<float> out) const;
+  // `thickness_scale` multiplies every layer's thickness (>= 0; NaN counts as 0).
+  void reflectance(std::span<const float> wavelengths_nm, float cos_theta, std::span<float> out,
+                   float thickness_scale = 1.0f) const;
 
  private:
   double lambda_min_nm_, lambda_max_nm_, step_nm_;

@@ -98,11 +98,13 @@ MORPHO_FILM_INLINE Real reflectance_of(Real y0, const LaneStates<Real, B>& st, i
 
 // Evaluates a stack: layers[0] touches the ambient, substrate below layers.back().
 // Every lane is independent and every branch is a select, so the lane loops vectorise.
+// `thickness_scale` multiplies every layer's thickness (a per-hit Thickness Scale, as glTF's
+// iridescence thickness texture): the phases 4 pi d / lambda scale with it, nothing else does.
 template <class Real, class Math, int B, bool kWithTransmittance>
 MORPHO_FILM_INLINE void solve_film_block(std::span<const FilmLayerLanes<Real, B>> layers,
                              const FilmLayerLanes<Real, B>& substrate,
                              const FilmIncidenceLanes<Real, B>& incidence,
-                             FilmBlockResult<Real, B>& out) {
+                             FilmBlockResult<Real, B>& out, Real thickness_scale = Real(1)) {
   using C = lane::Complex<Real>;
   film_detail::LaneStates<Real, B> s, p;
   Real log_attenuation[B];  // sum of Re z = -2 Im delta over the layers (for T)
@@ -128,7 +130,7 @@ MORPHO_FILM_INLINE void solve_film_block(std::span<const FilmLayerLanes<Real, B>
     for (int i = 0; i < B; ++i) {
       const C eps{layer.eps_re[i], layer.eps_im[i]};
       const C inv_eps{layer.inv_eps_re[i], layer.inv_eps_im[i]};
-      const Real kd = layer.phase_per_q[i];
+      const Real kd = layer.phase_per_q[i] * thickness_scale;
       const C q = lane::sqrt_decaying(C{layer.eps_offset_re[i] + incidence.q0_squared[i], eps.im});
       // z = i kd q; Re z <= 0 because Im q >= 0.
       const Real x = -kd * q.im;

@@ -30,7 +30,7 @@ __attribute__((target_clones("arch=x86-64-v3", "default")))
 #endif
 void reflectance_blocks(const Lanes* lanes, std::size_t layer_count, std::size_t block_count,
                         const float* ambient_n, float cos_theta, int samples_per_value, float* out,
-                        std::size_t count) {
+                        std::size_t count, float thickness_scale) {
   // count = evaluated wavelengths; out gets count / samples_per_value means.
   const float weight = 1.0f / static_cast<float>(samples_per_value);
   if (samples_per_value > 1) std::fill_n(out, count / samples_per_value, 0.0f);
@@ -45,7 +45,7 @@ void reflectance_blocks(const Lanes* lanes, std::size_t layer_count, std::size_t
     }
     FilmBlockResult<float, kLanes> result;
     solve_film_block<float, lane::FastMath, kLanes, false>(std::span<const Lanes>(block, layer_count),
-                                                           block[layer_count], incidence, result);
+                                                           block[layer_count], incidence, result, thickness_scale);
     const std::size_t first = b * kLanes;
     const std::size_t n = std::min<std::size_t>(kLanes, count - first);
     for (std::size_t i = 0; i < n; ++i) {
@@ -110,7 +110,7 @@ PreparedThinFilm::PreparedThinFilm(const ThinFilm& film, std::span<const double>
   }
 }
 
-void PreparedThinFilm::reflectance(float cos_theta, std::span<float> out) const {
+void PreparedThinFilm::reflectance(float cos_theta, std::span<float> out, float thickness_scale) const {
   if (out.size() != value_count()) {
     throw InputError("thin film: output has " + std::to_string(out.size()) + " values for " +
                      std::to_string(value_count()) + " prepared values");
@@ -118,7 +118,8 @@ void PreparedThinFilm::reflectance(float cos_theta, std::span<float> out) const 
   // NaN compares false: it becomes 0 (grazing), where R = 1 exactly.
   const float c = cos_theta > 0.0f ? std::min(cos_theta, 1.0f) : 0.0f;
   reflectance_blocks(lanes_.data(), layer_count_, lanes_.size() / (layer_count_ + 1), ambient_n_.data(), c,
-                     samples_per_value_, out.data(), wavelengths_nm_.size());
+                     samples_per_value_, out.data(), wavelengths_nm_.size(),
+                     std::isfinite(thickness_scale) && thickness_scale > 0.0f ? thickness_scale : 0.0f);
 }
 
 }  // namespace morpho

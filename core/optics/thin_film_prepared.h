@@ -46,8 +46,9 @@ class PreparedThinFilm {
 
   // Unpolarised reflectance for light arriving from the ambient at cos(theta) = cos_theta
   // (clamped to [0, 1]; NaN counts as grazing, R = 1), one value per output (each clamped to
-  // [0, 1]). out.size() must equal value_count() (else InputError).
-  void reflectance(float cos_theta, std::span<float> out) const;
+  // [0, 1]). out.size() must equal value_count() (else InputError). `thickness_scale` multiplies
+  // every layer's thickness (>= 0; NaN counts as 0, the bare substrate).
+  void reflectance(float cos_theta, std::span<float> out, float thickness_scale = 1.0f) const;
   void reflectance(float cos_theta, SampledSpectrum& out) const {
     reflectance(cos_theta, std::span<float>(out.data(), static_cast<std::size_t>(out.size())));
   }

@@ -47,7 +47,7 @@ long allocations_while_shading(SpectralRepresentation representation, Integrator
   inputs.bindings = {{0, BoundField::Color, color}};
   attach_material_program(ground, inputs);
   Material shell;
-  shell.elements.push_back(FilmElement{scene.add_film(thin_film_preset("soap_film_400nm")), 0.2f});
+  shell.elements.push_back(FilmElement{.film = scene.add_film(thin_film_preset("soap_film_400nm")), .alpha = 0.2f});
   shell.elements.push_back(MirrorElement{Tint{Rgb(0.3f)}});
   scene.add_instance({scene.add_mesh("ground", g.arrays(g.ground)), Transform{}, {int32_t(scene.add_material(ground))}, 1});
   scene.add_instance({scene.add_mesh("film", g.arrays(g.film)), Transform{}, {int32_t(scene.add_material(shell))}, 2});

@@ -108,6 +108,9 @@ enum class SpectralReduction {
 struct FilmElement {
   int film = 0;         // index into the scene's film table
   float alpha = 0.0f;
+  // Multiplies the film's layer thicknesses (its table holds the authored stack): a per-hit
+  // Thickness Scale from the material's program (spatially varying iridescence); 1 otherwise.
+  float thickness_scale = 1.0f;
   Tint tint;            // an RGB or spectral factor on top of the film (usually white)
   SpectralReduction reduction = SpectralReduction::None;
 };

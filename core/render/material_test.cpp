@@ -28,7 +28,7 @@ TEST(Material, SmoothGlossyBecomesAMirrorAndFinalizeSummarises) {
   smooth.alpha = 0.0f;
   m.elements.push_back(smooth);
   m.elements.push_back(EmissionElement{Tint{{1, 2, 3}}});
-  m.elements.push_back(FilmElement{0, 0.1f});
+  m.elements.push_back(FilmElement{.film = 0, .alpha = 0.1f});
   m.finalize();
   EXPECT_TRUE(std::holds_alternative<MirrorElement>(m.elements[0]));
   EXPECT_TRUE(m.has_delta);

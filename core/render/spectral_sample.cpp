@@ -76,14 +76,14 @@ const float* SpectralSample::reflectance_values(int spectrum) {
   return reflectance(spectrum).data();
 }
 
-void SpectralSample::film_values(int film, float cos_theta, float* out) {
+void SpectralSample::film_values(int film, float cos_theta, float* out, float thickness_scale) {
   if (!stochastic_) {
     const PreparedThinFilm& prepared = scene_->film_at_evaluation(film);
-    prepared.reflectance(cos_theta, {out, prepared.value_count()});
+    prepared.reflectance(cos_theta, {out, prepared.value_count()}, thickness_scale);
     return;
   }
   const size_t n = size_t(wavelengths_.n);
-  scene_->film_dense(film).reflectance({wavelengths_.lambda_nm, n}, cos_theta, {out, n});
+  scene_->film_dense(film).reflectance({wavelengths_.lambda_nm, n}, cos_theta, {out, n}, thickness_scale);
 }
 
 SampledSpectrum SpectralSample::spectral_from_rgb(Rgb rgb) {

@@ -33,8 +33,9 @@ class SpectralSample {
   const SampledSpectrum& reflectance(int spectrum);  // a material spectrum as a reflectance
   const SampledSpectrum& emission(int spectrum);     // ... and as an emission
   const float* reflectance_values(int spectrum);     // its values at evaluation_wavelengths()
-  // Film reflectance at evaluation_wavelengths() for incidence cosine cos_theta.
-  void film_values(int film, float cos_theta, float* out);
+  // Film reflectance at evaluation_wavelengths() for incidence cosine cos_theta, every layer's
+  // thickness times thickness_scale (a per-hit Thickness Scale).
+  void film_values(int film, float cos_theta, float* out, float thickness_scale = 1.0f);
 
   // The conversions at each interaction (Dong et al. 2006, section 3). spectral_from_rgb: the
   // Jakob–Hanika illuminant of rgb (SpectralScene::converts_rgb_by_sigmoid), else or for a

@@ -24,7 +24,7 @@ struct ConversionScene {
   RenderSettings settings;
   ConversionScene(Rgb world, SpectralRepresentation representation, UpsamplingMethod upsampling = UpsamplingMethod::JakobHanika) {
     Material shell;
-    shell.elements.push_back(FilmElement{scene.add_film(thin_film_preset("soap_film_400nm")), 0.0f});
+    shell.elements.push_back(FilmElement{.film = scene.add_film(thin_film_preset("soap_film_400nm")), .alpha = 0.0f});
     MeshArrays quad;
     quad.vertices = vertices;
     quad.num_vertices = 4;

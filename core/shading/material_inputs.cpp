@@ -56,6 +56,10 @@ void apply(Element& element, const InputBinding& b, const float* stack, float au
       *alpha_of(element) = std::max(r * r, kMinGlossyAlpha);
       break;
     }
+    case BoundField::ThicknessScale:
+      // As the description's "thickness_scale" (bindings/spectrum_desc.cpp): 0 .. 1000.
+      std::get<FilmElement>(element).thickness_scale = std::min(finite_non_negative(stack[b.slot]), 1e3f);
+      break;
   }
 }
 
@@ -87,6 +91,9 @@ void attach_material_program(Material& material, MaterialProgram inputs) {
     const bool burley = diffuse && diffuse->model == DiffuseModel::PrincipledBurley;
     if (b.field == BoundField::Roughness && alpha_of(element) == nullptr && !burley) {
       throw InputError(what + ": roughness is bound on an element without roughness");
+    }
+    if (b.field == BoundField::ThicknessScale && !std::holds_alternative<FilmElement>(element)) {
+      throw InputError(what + ": thickness_scale is bound on an element that is not a thin film");
     }
     if (b.field == BoundField::Roughness && !burley) *alpha_of(element) = std::max(*alpha_of(element), kMinGlossyAlpha);  // keep it a lobe
     if (varies(b.slot, width)) {

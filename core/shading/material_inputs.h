@@ -22,6 +22,7 @@ enum class BoundField : uint8_t {
   Color,      // the tint's RGB (vector slot), clamped to >= 0 (emission: any finite value, as Cycles)
   Weight,     // multiplies the tint's scale (float slot), clamped to >= 0
   Roughness,  // glossy or film roughness (float slot): alpha = clamp(r, 0, 1)^2
+  ThicknessScale,  // a film's layer thicknesses times this (float slot), clamped to [0, 1e3]
 };
 
 struct InputBinding {

@@ -68,7 +68,7 @@ Bsdf bsdf_at(const Material& material, const SurfacePoint& sp, ShadingContext& c
                    [&](const FilmElement& e) {
                      LobeTint tint = lobe_tint(e.tint, ctx);
                      if (e.reduction == SpectralReduction::None && tint.domain == LobeDomain::Rgb) tint.domain = LobeDomain::Grey;
-                     bsdf.add(ThinFilmLobe{e.film, e.reduction, tint, e.alpha});
+                     bsdf.add(ThinFilmLobe{e.film, e.reduction, tint, e.alpha, e.thickness_scale});
                    },
                },
                element);

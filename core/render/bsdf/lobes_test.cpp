@@ -34,7 +34,7 @@ struct FilmFixture {
   explicit FilmFixture(const char* preset = "gold_500nm_on_copper") {
     film = scene.add_film(thin_film_preset(preset));
     Material m;
-    m.elements.push_back(FilmElement{film, 0.3f, Tint{}, SpectralReduction::None});
+    m.elements.push_back(FilmElement{.film = film, .alpha = 0.3f, .tint = Tint{}, .reduction = SpectralReduction::None});
     scene.add_material(m);
     CameraDesc camera;
     camera.resolution_x = camera.resolution_y = 4;

@@ -26,10 +26,13 @@ class ShadingContext {
 
   // A material spectrum's values at the evaluation wavelengths.
   const float* spectrum_values(int spectrum) { return spectral_.reflectance_values(spectrum); }
-  // Film reflectance at the evaluation wavelengths for incidence cosine c (n values).
-  void film_values(int film, float c, float* out) { spectral_.film_values(film, c, out); }
+  // Film reflectance at the evaluation wavelengths for incidence cosine c (n values), its layers'
+  // thicknesses times thickness_scale.
+  void film_values(int film, float c, float* out, float thickness_scale = 1.0f) {
+    spectral_.film_values(film, c, out, thickness_scale);
+  }
   // A film reduced to RGB (the RGB modes) at incidence cosine c.
-  Rgb reduced_film(int film, SpectralReduction reduction, float c) const;
+  Rgb reduced_film(int film, SpectralReduction reduction, float c, float thickness_scale = 1.0f) const;
   // A cheap estimate of a film's mean reflectance, for choosing between lobes.
   float film_albedo(int film) const { return scene_ ? scene_->film_albedo(film) : 0.5f; }
 

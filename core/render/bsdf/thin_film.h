@@ -16,6 +16,7 @@ struct ThinFilmLobe {
   SpectralReduction reduction = SpectralReduction::None;
   LobeTint tint;        // grey or spectral (None); RGB (reduced)
   float alpha = 0.0f;   // 0: mirror
+  float thickness_scale = 1.0f;  // multiplies the film table's layer thicknesses (per hit)
 
   bool mirror() const { return alpha < kMinGlossyAlpha; }
   uint8_t flags() const { return kLobeReflection | (mirror() ? kLobeSpecular : kLobeGlossy); }

@@ -14,7 +14,7 @@ Plain properties:
 
 import math
 
-from .shader_graph import SPECTRUM_NODE, Factor, apply_factor
+from .shader_graph import SPECTRUM_NODE, Factor, Linked, apply_factor, bind
 from .spectra import spectrum_from_params
 
 THIN_FILM_NODE = "MorphoNodeThinFilm"
@@ -169,17 +169,38 @@ def _scale(factor):
     return factor.scale if isinstance(factor, Factor) else factor
 
 
+def _linked_inputs(graph, node, names):
+    """{element key: Linked} for the node's inputs a texture (or any compiled node) drives, and
+    the constants of the others (element key: value)."""
+    constants, linked = {}, {}
+    for key, name in names.items():
+        value = graph.value_input(node, name)
+        (linked if isinstance(value, Linked) else constants)[key] = value
+    return constants, linked
+
+
+def _bind_all(element, linked):
+    """A Thin Film's or Conductor's linked inputs as per-hit inputs (Thickness Scale: the layers'
+    thicknesses times the value at each hit, spatially varying iridescence as glTF's
+    KHR_materials_iridescence thickness texture; Roughness: the lobe's roughness)."""
+    if element is not None:
+        for key, value in linked.items():
+            bind(element, key, value)
+    return element
+
+
 def _thin_film(graph, node, factor, depth):
-    element = thin_film_element(graph.nodes[node].get("properties", {}),
-                                graph.value(node, "Thickness Scale"), graph.value(node, "Roughness"),
-                                _node_warn(graph, node), _scale(factor))
-    return _per_hit_weight(element, factor)
+    constants, linked = _linked_inputs(graph, node, {"thickness_scale": "Thickness Scale", "roughness": "Roughness"})
+    element = thin_film_element(graph.nodes[node].get("properties", {}), constants.get("thickness_scale", 1.0),
+                                constants.get("roughness", 0.5), _node_warn(graph, node), _scale(factor))
+    return _per_hit_weight(_bind_all(element, linked), factor)
 
 
 def _conductor(graph, node, factor, depth):
-    element = conductor_element(graph.nodes[node].get("properties", {}), graph.value(node, "Roughness"),
+    constants, linked = _linked_inputs(graph, node, {"roughness": "Roughness"})
+    element = conductor_element(graph.nodes[node].get("properties", {}), constants.get("roughness", 0.5),
                                 _node_warn(graph, node), _scale(factor))
-    return _per_hit_weight(element, factor)
+    return _per_hit_weight(_bind_all(element, linked), factor)
 
 
 def _morpho_material(graph, node, factor, depth, converters):
