@@ -15,7 +15,8 @@ Formats: `png` and `tif` (scanline files, as artists have them: the core reads e
 MIP-mapped copy it makes once, shading/tiled_texture.h; the first render of a format here makes
 them, so its scene-build time is that cost), `tx` (tiled, MIP-mapped TIFF made by maketx
 beforehand) and `packed` (the pixels as Blender hands over packed and generated images: uint8
-arrays served to the cache by the core's memory ImageInput, automip).
+arrays, read once through the core's memory ImageInput into a tiled, MIP-mapped copy named by
+their content; with --keep-copies a later run reuses the copies).
 
 Measured per (format, limit), each render in a fresh process (bench/textures_memory.py --child):
 RSS from /proc/self/status before the render (scene built, images registered, pixel arrays of
