@@ -120,7 +120,9 @@ std::shared_ptr<ShaderProgram> program_from_dict(const py::handle& obj, Scene* s
 void bindings_from_dict(const py::handle& obj, uint32_t element, const std::string& what, std::vector<InputBinding>& out) {
   const DictReader d(obj, what + " inputs");
   const std::pair<const char*, BoundField> fields[] = {
-      {"color", BoundField::Color}, {"weight", BoundField::Weight}, {"roughness", BoundField::Roughness}};
+      {"color", BoundField::Color},          {"weight", BoundField::Weight},     {"roughness", BoundField::Roughness},
+      {"anisotropy", BoundField::Anisotropy}, {"rotation", BoundField::Rotation}, {"tangent", BoundField::Tangent},
+      {"normal", BoundField::Normal},         {"ior", BoundField::Ior}};
   for (const auto& [key, field] : fields) {
     if (d.has(key)) out.push_back({element, field, d.get_int(key, 0)});
   }

@@ -308,7 +308,8 @@ FresnelModel fresnel_from_string(const DictReader& d) {
   if (f == "none") return FresnelModel::None;
   if (f == "schlick") return FresnelModel::Schlick;
   if (f == "dielectric") return FresnelModel::Dielectric;
-  d.fail("fresnel", "must be 'none', 'schlick' or 'dielectric' (got '" + f + "')");
+  if (f == "principled_v1") return FresnelModel::PrincipledV1;
+  d.fail("fresnel", "must be 'none', 'schlick', 'dielectric' or 'principled_v1' (got '" + f + "')");
 }
 
 float positive_ior(const DictReader& d, float fallback) { return d.get_float("ior", fallback, 1e-5f, 1e3f); }
@@ -361,8 +362,12 @@ Element element_of_type(const DictReader& d, const std::string& type, Scene& sce
     return DiffuseElement{tint_from_dict(d, scene, Rgb(0.8f), weight, false, "reflectance")};
   }
   if (type == "glossy") {
-    return GlossyElement{tint_from_dict(d, scene, Rgb(1.0f), weight, false), fresnel_from_string(d), positive_ior(d, 1.5f),
+    GlossyElement glossy{tint_from_dict(d, scene, Rgb(1.0f), weight, false), fresnel_from_string(d), positive_ior(d, 1.5f),
                          roughness_alpha(d, 0.5f)};
+    // The Principled BSDF's anisotropy (its tangent comes per hit: inputs "tangent").
+    glossy.anisotropy = d.get_float("anisotropy", 0.0f, 0.0f, 1.0f);
+    glossy.rotation = d.get_float("rotation", 0.0f, -1e6f, 1e6f);
+    return glossy;
   }
   if (type == "mirror") {
     return MirrorElement{tint_from_dict(d, scene, Rgb(1.0f), weight, false), fresnel_from_string(d), positive_ior(d, 1.5f)};

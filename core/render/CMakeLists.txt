@@ -1,5 +1,6 @@
 # render: camera, lights, materials, radiance, film, integrator, tiled renderer.
 target_sources(morpho_core_lib PRIVATE
+  bsdf/anisotropic_glossy.cpp
   bsdf/bsdf.cpp
   bsdf/bsdf_at.cpp
   bsdf/clearcoat.cpp
@@ -55,6 +56,7 @@ if(MORPHO_BUILD_TESTS)
     bsdf/lobes_test.cpp
     bsdf/lobes_limits_test.cpp
     bsdf/principled_lobes_test.cpp
+    bsdf/principled_specular_test.cpp
     camera_test.cpp
     cryptomatte_test.cpp
     integrator_alloc_test.cpp

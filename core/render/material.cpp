@@ -15,13 +15,27 @@ float scalar_reflectance(float tint, FresnelModel fresnel, float ior, float cos_
       return fresnel_schlick(cos_theta, tint);
     case FresnelModel::Dielectric:
       return tint * fresnel_dielectric(cos_theta, ior);
+    case FresnelModel::PrincipledV1: {
+      const float fh = principled_fresnel_blend(ior, cos_theta);
+      return tint * (1.0f - fh) + fh;
+    }
   }
   return tint;
+}
+
+float principled_fresnel_blend(float ior, float cos_theta) {
+  // ior = 2 / (1 - sqrt(0.08 specular)) - 1 >= 1, so F0 < 1.
+  const float f0 = fresnel_dielectric(1.0f, ior);
+  return (fresnel_dielectric(cos_theta, ior) - f0) / (1.0f - f0);
 }
 
 Rgb rgb_reflectance(const Tint& tint, FresnelModel fresnel, float ior, float cos_theta) {
   const Rgb& t = tint.rgb;
   if (fresnel == FresnelModel::Dielectric) return t * (tint.scale * fresnel_dielectric(cos_theta, ior));
+  if (fresnel == FresnelModel::PrincipledV1) {
+    const float fh = principled_fresnel_blend(ior, cos_theta);
+    return (t * (1.0f - fh) + Rgb(fh)) * tint.scale;
+  }
   return Rgb(scalar_reflectance(t.r, fresnel, ior, cos_theta), scalar_reflectance(t.g, fresnel, ior, cos_theta),
              scalar_reflectance(t.b, fresnel, ior, cos_theta)) *
          tint.scale;

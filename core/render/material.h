@@ -25,7 +25,14 @@ enum class FresnelModel {
   None,        // the tint as it is (Blender's Glossy BSDF)
   Schlick,     // tint is F0 (Principled metallic, and the dielectric specular with F0 = 0.08 * specular)
   Dielectric,  // exact dielectric Fresnel with `ior`, multiplied by the tint
+  // Cycles 3.4's Principled v1 specular (interpolate_fresnel_color, bsdf_util.h): tint is cspec0,
+  // F = cspec0 (1 - FH) + FH with FH = (F_dielectric(cos, ior) - F0) / (1 - F0), F0 =
+  // F_dielectric(1, ior): the dielectric curve renormalised to run from cspec0 to white.
+  PrincipledV1,
 };
+
+// FH of FresnelModel::PrincipledV1: the dielectric Fresnel at cos_theta rescaled to [0, 1].
+float principled_fresnel_blend(float ior, float cos_theta);
 
 // An RGB colour, or (spectrum >= 0) a spectrum of the scene's spectral table; `scale` (the
 // element's weight, or an emission's strength) multiplies the element's response after its
@@ -59,6 +66,10 @@ struct SheenElement {
 struct ClearcoatElement {
   Tint tint;
   float alpha = 0.0009f;
+  // The Principled BSDF's Clearcoat Normal (world space, facing wo), set per hit from the
+  // material's program; without it the coat uses the shading normal.
+  Vec3 normal;
+  bool has_normal = false;
 };
 // Blender's Translucent BSDF (render/bsdf/translucent.h): Lambertian transmission.
 struct TranslucentElement {
@@ -69,6 +80,13 @@ struct GlossyElement {
   FresnelModel fresnel = FresnelModel::None;
   float ior = 1.5f;
   float alpha = 0.25f;  // GGX alpha = roughness^2 (> 0; smoother lobes become mirrors)
+  // The Principled BSDF's Anisotropic (0..1) and Anisotropic Rotation (turns about the normal),
+  // with its Tangent (world space, set per hit from the material's program). Anisotropic > 0
+  // without a tangent renders isotropic (render/bsdf/anisotropic_glossy.h).
+  float anisotropy = 0.0f;
+  float rotation = 0.0f;
+  Vec3 tangent;
+  bool has_tangent = false;
 };
 struct MirrorElement {
   Tint tint;

@@ -29,7 +29,11 @@ float* alpha_of(Element& element) {
 float finite_non_negative(float v) { return std::isfinite(v) && v > 0.0f ? v : 0.0f; }
 float finite(float v) { return std::isfinite(v) ? v : 0.0f; }
 
-void apply(Element& element, const InputBinding& b, const float* stack, float authored_scale) {
+// Directions (tangent, clearcoat normal) are read per hit: a constant one still needs the hit's
+// incoming direction (the normal) and is cheap to carry.
+bool per_hit_only(BoundField field) { return field == BoundField::Tangent || field == BoundField::Normal; }
+
+void apply(Element& element, const InputBinding& b, const float* stack, float authored_scale, const ShaderGlobals* ctx) {
   switch (b.field) {
     case BoundField::Color: {
       Tint& t = *tint_of(element);
@@ -56,6 +60,33 @@ void apply(Element& element, const InputBinding& b, const float* stack, float au
       *alpha_of(element) = std::max(r * r, kMinGlossyAlpha);
       break;
     }
+    case BoundField::Anisotropy:
+      std::get<GlossyElement>(element).anisotropy = clamp(finite_non_negative(stack[b.slot]), 0.0f, 1.0f);
+      break;
+    case BoundField::Ior:
+      std::get<GlossyElement>(element).ior = clamp(finite(stack[b.slot]), 1e-5f, 1e3f);
+      break;
+    case BoundField::Rotation:
+      std::get<GlossyElement>(element).rotation = finite(stack[b.slot]);
+      break;
+    case BoundField::Tangent: {
+      auto& glossy = std::get<GlossyElement>(element);
+      const Vec3 t(stack[b.slot], stack[b.slot + 1], stack[b.slot + 2]);
+      const float len = length(t);
+      glossy.has_tangent = std::isfinite(len) && len > 0.0f;
+      if (glossy.has_tangent) glossy.tangent = t / len;
+      break;
+    }
+    case BoundField::Normal: {
+      auto& coat = std::get<ClearcoatElement>(element);
+      const Vec3 n(stack[b.slot], stack[b.slot + 1], stack[b.slot + 2]);
+      const float len = length(n);
+      coat.has_normal = ctx != nullptr && std::isfinite(len) && len > 0.0f;
+      // As Cycles' principled closure: a coat normal that would reflect below the surface is
+      // tilted back (ensure_valid_reflection).
+      if (coat.has_normal) coat.normal = ensure_valid_reflection(ctx->ng, ctx->incoming, n / len);
+      break;
+    }
   }
 }
 
@@ -80,7 +111,7 @@ void attach_material_program(Material& material, MaterialProgram inputs) {
   std::vector<InputBinding> varying;
   for (const InputBinding& b : inputs.bindings) {
     if (b.element >= material.elements.size()) throw InputError(what + ": an input binds element " + std::to_string(b.element) + " of " + std::to_string(material.elements.size()));
-    const int width = b.field == BoundField::Color ? 3 : 1;
+    const int width = bound_width(b.field);
     if (b.slot < 0 || size_t(b.slot) + size_t(width) > program.slot_count()) throw InputError(what + ": an input binds slot " + std::to_string(b.slot) + " out of range");
     Element& element = material.elements[b.element];
     const auto* diffuse = std::get_if<DiffuseElement>(&element);
@@ -89,13 +120,21 @@ void attach_material_program(Material& material, MaterialProgram inputs) {
       throw InputError(what + ": roughness is bound on an element without roughness");
     }
     if (b.field == BoundField::Roughness && !burley) *alpha_of(element) = std::max(*alpha_of(element), kMinGlossyAlpha);  // keep it a lobe
-    if (varies(b.slot, width)) {
+    const bool glossy_field = b.field == BoundField::Anisotropy || b.field == BoundField::Rotation ||
+                              b.field == BoundField::Tangent || b.field == BoundField::Ior;
+    if (glossy_field && !std::holds_alternative<GlossyElement>(element)) {
+      throw InputError(what + ": an anisotropy, rotation, tangent or ior input is bound on an element that is not glossy");
+    }
+    if (b.field == BoundField::Normal && !std::holds_alternative<ClearcoatElement>(element)) {
+      throw InputError(what + ": a normal input is bound on an element that is not a clearcoat");
+    }
+    if (per_hit_only(b.field) || varies(b.slot, width)) {
       varying.push_back(b);
       continue;
     }
     std::vector<float> values(program.slot_count() + 4);
     for (size_t s = 0; s < program.slot_count(); ++s) values[s] = program.initial_value(int32_t(s));
-    apply(element, b, values.data(), tint_of(element)->scale);
+    apply(element, b, values.data(), tint_of(element)->scale, nullptr);
   }
   if (inputs.normal_slot >= 0 && (size_t(inputs.normal_slot) + 3 > program.slot_count())) {
     throw InputError(what + ": the normal input's slot is out of range");
@@ -127,7 +166,7 @@ ShadingInputs evaluate_material_inputs(const Material& material, const ShaderGlo
   m.elements = material.elements;  // reuses the scratch's capacity
   for (const InputBinding& b : inputs.bindings) {
     Element& element = m.elements[b.element];
-    apply(element, b, scratch.stack.data(), b.field == BoundField::Weight ? authored_scale(material, b) : 0.0f);
+    apply(element, b, scratch.stack.data(), b.field == BoundField::Weight ? authored_scale(material, b) : 0.0f, &ctx);
   }
   m.finalize();
   m.id = material.id;  // its spectral emission and scene tables stay the material's

@@ -22,7 +22,17 @@ enum class BoundField : uint8_t {
   Color,      // the tint's RGB (vector slot), clamped to >= 0 (emission: any finite value, as Cycles)
   Weight,     // multiplies the tint's scale (float slot), clamped to >= 0
   Roughness,  // glossy or film roughness (float slot): alpha = clamp(r, 0, 1)^2
+  Anisotropy, // a glossy element's Anisotropic (float slot), clamped to [0, 1]
+  Rotation,   // a glossy element's Anisotropic Rotation (float slot, turns)
+  Tangent,    // a glossy element's tangent (vector slot, world space)
+  Normal,     // a clearcoat's own normal (vector slot, world space; Clearcoat Normal)
+  Ior,        // a glossy element's Fresnel IOR (float slot; a linked Principled Specular)
 };
+
+// Slots a field reads: 3 for colours and directions, 1 for numbers.
+inline int bound_width(BoundField field) {
+  return field == BoundField::Color || field == BoundField::Tangent || field == BoundField::Normal ? 3 : 1;
+}
 
 struct InputBinding {
   uint32_t element = 0;

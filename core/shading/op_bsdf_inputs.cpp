@@ -12,12 +12,15 @@ namespace {
 
 using namespace svm;
 
-// The add-on's LUMINANCE_REC709 (export/shader_graph.py), for Principled's tint hue.
+// The add-on's LUMINANCE_REC709 (export/shader_graph.py): Cycles' linear_rgb_to_gray, the sheen
+// tint's hue.
 float luminance(Vec3 c) { return 0.2126f * c.x + 0.7152f * c.y + 0.0722f * c.z; }
+// Cycles 3.4's "luminance approx." for the specular tint's hue (svm_closure.h, m_cdlum).
+float specular_luminance(Vec3 c) { return 0.3f * c.x + 0.6f * c.y + 0.1f * c.z; }
 
 // (base, subsurface, subsurface colour, metallic, specular, specular tint, roughness,
 //  transmission, clearcoat) -> (diffuse colour, diffuse weight, specular F0, specular weight,
-//  glass weight, glass colour, roughness, clearcoat weight)
+//  glass weight, glass colour, roughness, clearcoat weight, specular IOR)
 void op_principled_v1(const int32_t* a, EvalState& s) {
   const Vec3 base = max(s.v(a[0]), Vec3(0.0f));
   const float subsurface = saturatef(s.f(a[1]));
@@ -29,8 +32,8 @@ void op_principled_v1(const int32_t* a, EvalState& s) {
   const float glass_weight = transmission * (1.0f - metallic);
 
   // Cycles' cspec0: lerp(0.08 specular tint_colour, base, metallic), tint_colour =
-  // lerp(1, base / luminance(base), specular_tint).
-  const float lum = luminance(base);
+  // lerp(1, base / luminance(base), specular_tint), luminance 0.3 r + 0.6 g + 0.1 b.
+  const float lum = specular_luminance(base);
   const Vec3 hue = lum > 0.0f ? base / lum : Vec3(1.0f);
   const Vec3 tint = mix(Vec3(1.0f), hue, specular_tint);
   const Vec3 f0 = mix(tint * (0.08f * specular), base, metallic);
@@ -43,6 +46,9 @@ void op_principled_v1(const int32_t* a, EvalState& s) {
   s.set(a[14], base);
   s.set(a[15], saturatef(s.f(a[6])));
   s.set(a[16], 0.25f * std::max(s.f(a[8]), 0.0f));
+  // The specular's IOR: F0 = 0.08 specular (bsdf->ior = 2 / (1 - sqrt(0.08 specular)) - 1),
+  // specular below 12.5 so that the IOR stays finite.
+  s.set(a[17], 2.0f / (1.0f - std::sqrt(0.08f * std::min(specular, 12.0f))) - 1.0f);
 }
 
 // (base, sheen, sheen tint, metallic, transmission) -> the sheen lobe's colour, Cycles 3.4's
@@ -57,7 +63,7 @@ void op_principled_sheen(const int32_t* a, EvalState& s) {
   s.set(a[5], mix(Vec3(1.0f), hue, saturatef(s.f(a[2]))) * (sheen * diffuse_weight));
 }
 
-constexpr OpDef kPrincipled{"principled_v1", "vfvffffffVFVFFVFF", op_principled_v1};
+constexpr OpDef kPrincipled{"principled_v1", "vfvffffffVFVFFVFFF", op_principled_v1};
 constexpr OpDef kPrincipledSheen{"principled_sheen", "vffffV", op_principled_sheen};
 constexpr const OpDef* kOps[] = {&kPrincipled, &kPrincipledSheen};
 

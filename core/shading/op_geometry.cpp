@@ -127,6 +127,36 @@ void op_geometry(const int32_t* a, EvalState& s) {
   s.set(a[1], out);
 }
 
+constexpr const char* kTangentAxes[] = {"X", "Y", "Z"};
+
+// Tangent node (Cycles 3.4 svm_node_tangent): to world space as a normal, then made
+// perpendicular to the shading normal, cross(N, normalize(cross(T, N))).
+Vec3 shading_tangent(const ShaderGlobals& ctx, Vec3 object_tangent) {
+  const Vec3 t = world_normal(ctx, object_tangent);
+  return cross(ctx.n, safe_normalize(cross(t, ctx.n)));
+}
+
+// Radial: around the Generated coordinates' X, Y or Z axis (the Principled BSDF's default).
+void op_tangent_radial(const int32_t* a, EvalState& s) {
+  if (s.ctx.mesh == nullptr) {
+    s.set(a[1], Vec3());
+    return;
+  }
+  const Vec3 g = generated(s) - Vec3(0.5f);
+  const Vec3 t = a[0] == 0 ? Vec3(0.0f, -g.z, g.y) : a[0] == 1 ? Vec3(-g.z, 0.0f, g.x) : Vec3(-g.y, g.x, 0.0f);
+  s.set(a[1], shading_tangent(s.ctx, t));
+}
+
+// UV Map: the map's MikkTSpace tangent; zero without it (as Cycles).
+void op_tangent_uv(const int32_t* a, EvalState& s) {
+  float v[4];
+  if (s.ctx.mesh == nullptr || !read_attribute(s, a[0], v)) {
+    s.set(a[1], Vec3());
+    return;
+  }
+  s.set(a[1], shading_tangent(s.ctx, Vec3(v[0], v[1], v[2])));
+}
+
 void op_backfacing(const int32_t* a, EvalState& s) { s.set(a[0], s.ctx.backfacing ? 1.0f : 0.0f); }
 
 // Selects which displacement position-reading operations see (0: none, 1: dP.dx, 2: dP.dy):
@@ -139,10 +169,12 @@ constexpr OpDef kUvMap{"uv_map", "aV", op_uv_map, true};
 constexpr OpDef kAttribute{"attribute", "aVFF", op_attribute, true};
 constexpr OpDef kColorAttribute{"color_attribute", "aVF", op_color_attribute, true};
 constexpr OpDef kGeometry{"geometry", "pV", op_geometry, true, kGeometryModes};
+constexpr OpDef kTangentRadial{"tangent_radial", "pV", op_tangent_radial, true, kTangentAxes};
+constexpr OpDef kTangentUv{"tangent_uv", "aV", op_tangent_uv, true};
 constexpr OpDef kBackfacing{"backfacing", "F", op_backfacing, true};
 constexpr OpDef kSetOffset{"set_offset", "p", op_set_offset, true};
 constexpr const OpDef* kOps[] = {&kTexCoord, &kObjectCoord, &kUvMap, &kAttribute, &kColorAttribute,
-                                 &kGeometry, &kBackfacing, &kSetOffset};
+                                 &kGeometry, &kTangentRadial, &kTangentUv, &kBackfacing, &kSetOffset};
 
 }  // namespace
 

@@ -5,7 +5,12 @@ import numpy as np
 
 LIGHT_CASES = ["sun", "point", "spot", "area_square", "area_rectangle", "area_disk", "area_ellipse",
                "world", "sun_textured", "sun_alpha", "hdr_world", "sun_principled_diffuse",
-               "sun_principled_clearcoat", "world_principled_sheen"]
+               "sun_principled_clearcoat", "world_principled_sheen", "sun_principled_specular",
+               "sun_principled_anisotropic", "sun_clearcoat_smooth_over_bump", "sun_clearcoat_normal",
+               "world_rough_transmission"]
+# Whole textured scenes from files (a PNG Image Texture, a tangent-space Normal Map from a PNG):
+# issue 11's floor, 3 % per block at the 90th percentile.
+TEXTURED_SCENE_CASES = ["sun_image_png", "sun_normal_map"]
 SILHOUETTE_CASES = ["persp_auto_wide", "persp_auto_tall", "persp_horizontal_tall",
                     "persp_vertical_wide", "persp_shift", "persp_clipped", "ortho_auto_wide",
                     "ortho_vertical_tall", "ortho_horizontal_shift"]

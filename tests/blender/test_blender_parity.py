@@ -5,7 +5,12 @@
   point, a spot, each area light shape and a uniform world, and with textured colours (Checker,
   Voronoi, Noise -> Color Ramp: per-hit base colours) under a sun, with a Checker-cut alpha card
   between the sun and the objects (transparent bounces and shadows), and under a procedural HDR
-  (an EXR written by the script: sky gradient and a bright sun, importance-sampled);
+  (an EXR written by the script: sky gradient and a bright sun, importance-sampled); the Principled
+  BSDF's lobes as Cycles 3.4's (Burley diffuse, clearcoat with its own normal over a bumped base,
+  sheen, specular Fresnel and tint, anisotropy along the default tangent) and rough transmission
+  at 4 bounces (both path tracers);
+- textured scenes read from files (an Image Texture PNG, a tangent-space Normal Map PNG): block
+  p90 within 3 %;
 - silhouettes (transparent film, alpha > 0.5) agree with IoU >= 0.995 for perspective and
   orthographic cameras, every sensor fit, shift and clipping.
 
@@ -17,9 +22,10 @@ import pytest
 
 import harness
 import parity_checks
-from parity_checks import BLOCKS, LIGHT_CASES, SILHOUETTE_CASES
+from parity_checks import BLOCKS, LIGHT_CASES, SILHOUETTE_CASES, TEXTURED_SCENE_CASES
 
 RADIANCE_TOLERANCE = 0.02
+TEXTURED_P90_TOLERANCE = 0.03
 IOU_FLOOR = 0.995
 
 
@@ -40,6 +46,20 @@ def test_direct_light_matches_cycles_per_block(parity, case):
         pytest.fail(f"{case}: blocks outside {RADIANCE_TOLERANCE:.0%} of Cycles "
                     f"(row, col, channel, Cycles, Morpho): {report.failures[:8]}; see {image}")
     assert report.compared >= 6, "too few lit blocks to compare"
+
+
+@pytest.mark.parametrize("case", TEXTURED_SCENE_CASES)
+def test_textured_scene_from_files_matches_cycles_at_p90(parity, case):
+    """An Image Texture from a PNG (through OIIO) and a tangent-space Normal Map from a PNG, lit
+    by a sun: 90 % of the blocks within 3 % of Cycles (issue 11's floor for whole scenes)."""
+    out, results = parity
+    cycles, morpho = parity_checks.load_pair(out, results, case)
+    p90 = parity_checks.block_p90(cycles, morpho, BLOCKS)
+    print(f"{case}: block p90 error {p90:.2%}")
+    if not p90 <= TEXTURED_P90_TOLERANCE:
+        image = parity_checks.write_comparison(out, case, cycles, morpho)
+        pytest.fail(f"{case}: block p90 error {p90:.2%} > {TEXTURED_P90_TOLERANCE:.0%}; see {image}")
+    assert cycles[..., :3].std() > 0.02, "the scene shows no texture"
 
 
 @pytest.mark.parametrize("case", SILHOUETTE_CASES)

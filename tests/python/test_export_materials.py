@@ -1,4 +1,5 @@
 """Shader graphs (plain data, as export/blender_nodes.py reads them) -> Morpho element lists."""
+import math
 import pathlib
 import sys
 
@@ -59,8 +60,23 @@ def elements_of(graph):
     return desc["elements"], warnings
 
 
-def schlick(f0, cos_theta):
-    return f0 + (1.0 - f0) * (1.0 - cos_theta) ** 5
+def dielectric_fresnel(cos_theta, ior):
+    """Exact unpolarised Fresnel reflectance of a dielectric (Born & Wolf), cos_theta outside."""
+    sin_t = math.sqrt(max(0.0, 1.0 - cos_theta ** 2)) / ior
+    if sin_t >= 1.0:
+        return 1.0
+    cos_t = math.sqrt(1.0 - sin_t ** 2)
+    rs = (cos_theta - ior * cos_t) / (cos_theta + ior * cos_t)
+    rp = (ior * cos_theta - cos_t) / (ior * cos_theta + cos_t)
+    return 0.5 * (rs * rs + rp * rp)
+
+
+def principled_fresnel(cspec0, ior, cos_theta):
+    """Cycles 3.4's interpolate_fresnel_color: cspec0 blended to white by the renormalised
+    dielectric Fresnel."""
+    f0 = dielectric_fresnel(1.0, ior)
+    fh = (dielectric_fresnel(cos_theta, ior) - f0) / (1.0 - f0)
+    return cspec0 * (1.0 - fh) + fh
 
 
 def test_default_principled_is_diffuse_plus_dielectric_specular():
@@ -70,8 +86,9 @@ def test_default_principled_is_diffuse_plus_dielectric_specular():
     # Burley's diffuse (Cycles 3.4's principled diffuse) with the Principled roughness.
     assert diffuse == {"type": "principled_diffuse", "color": pytest.approx([0.8] * 3), "weight": 1.0,
                        "roughness": pytest.approx(0.5)}
-    assert glossy["type"] == "glossy" and glossy["fresnel"] == "schlick"
-    assert glossy["color"] == pytest.approx([0.04] * 3)  # F0 = 0.08 * specular(0.5)
+    assert glossy["type"] == "glossy" and glossy["fresnel"] == "principled_v1"
+    assert glossy["color"] == pytest.approx([0.04] * 3)  # cspec0 = 0.08 * specular(0.5)
+    assert glossy["ior"] == pytest.approx(1.5)  # 2 / (1 - sqrt(0.08 * 0.5)) - 1
     assert glossy["roughness"] == pytest.approx(0.5)
     assert "weight" not in glossy
 
@@ -86,15 +103,20 @@ def test_metallic_principled_has_no_diffuse_and_base_colour_f0():
 
 @pytest.mark.parametrize("metallic", [0.0, 0.3, 0.7, 1.0])
 @pytest.mark.parametrize("specular_tint", [0.0, 0.6])
-def test_one_specular_lobe_equals_dielectric_plus_metallic_schlick_lobes(metallic, specular_tint):
+def test_one_specular_lobe_equals_dielectric_plus_metallic_lobes(metallic, specular_tint):
+    """Cycles' cspec0 with its tint luminance 0.3 r + 0.6 g + 0.1 b; the principled Fresnel is
+    affine in cspec0, so one lobe is the dielectric and metallic lobes' sum."""
     base = np.array([0.7, 0.3, 0.1])
     f0 = np.array(principled_specular_f0(list(base), metallic, 0.5, specular_tint))
-    luminance = 0.2126 * base[0] + 0.7152 * base[1] + 0.0722 * base[2]
+    luminance = 0.3 * base[0] + 0.6 * base[1] + 0.1 * base[2]
     tint = (1 - specular_tint) + specular_tint * base / luminance
     for cos_theta in np.linspace(0.01, 1.0, 9):
-        two_lobes = ((1 - metallic) * schlick(0.04 * tint, cos_theta)
-                     + metallic * schlick(base, cos_theta))
-        assert schlick(f0, cos_theta) == pytest.approx(two_lobes, rel=1e-9)
+        two_lobes = ((1 - metallic) * principled_fresnel(0.04 * tint, 1.5, cos_theta)
+                     + metallic * principled_fresnel(base, 1.5, cos_theta))
+        assert principled_fresnel(f0, 1.5, cos_theta) == pytest.approx(two_lobes, rel=1e-9)
+    # Head-on it is cspec0, at grazing white, between them not Schlick's curve.
+    assert principled_fresnel(f0, 1.5, 1.0) == pytest.approx(f0)
+    assert principled_fresnel(f0, 1.5, 1e-6) == pytest.approx(np.ones(3), abs=1e-4)
 
 
 def test_transmission_splits_into_glass_and_weighted_specular():

@@ -288,3 +288,76 @@ def test_unsupported_shader_node_warns_with_the_documented_message():
     desc, warnings = materials.material_from_graph("Leaf", graph)
     assert desc["elements"] == []
     assert warnings == ["Material 'Leaf': shader node 'Velvet BSDF' is not supported yet; it contributes nothing"]
+
+
+def principled_graph(**overrides):
+    """Output <- Principled BSDF with the defaults, inputs overridden ((type, value or link)),
+    plus the nodes a link names (given as node_<name>=...)."""
+    extra = {k[len("node_"):]: v for k, v in overrides.items() if k.startswith("node_")}
+    params = dict(materials_defaults())
+    params.update({"Anisotropic Rotation": 0.0, "Normal": (0.0, 0.0, 0.0), "Clearcoat Normal": (0.0, 0.0, 0.0),
+                   "Tangent": (0.0, 0.0, 0.0)})
+    inputs = {k: (RGBA if isinstance(v, tuple) and len(v) == 4 else VECTOR if isinstance(v, tuple) else VALUE, v)
+              for k, v in params.items()}
+    for key, value in overrides.items():
+        if not key.startswith("node_"):
+            name = key.replace("_", " ")
+            inputs[name] = (inputs[name][0], value)
+    nodes = {"P": node("BSDF_PRINCIPLED", inputs, {"BSDF": SHADER}),
+             "Material Output": node("OUTPUT_MATERIAL", {"Surface": (SHADER, link("P", "BSDF"))}), **extra}
+    return {"output": "Material Output", "nodes": nodes}
+
+
+def bump_node():
+    return node("BUMP", {"Strength": (VALUE, 1.0), "Distance": (VALUE, 0.1), "Height": (VALUE, link("Noise", "Fac")),
+                         "Normal": (VECTOR, (0, 0, 0))}, {"Normal": VECTOR}, {"invert": False})
+
+
+def test_principled_anisotropy_binds_the_default_radial_tangent():
+    """Anisotropic > 0 (Cycles 3.4): the specular lobe carries anisotropy and rotation and a
+    per-hit tangent, Cycles' default radial tangent about the Generated Z axis when unlinked."""
+    desc, warnings = material(principled_graph(Anisotropic=0.6, Anisotropic_Rotation=0.15))
+    assert warnings == []
+    glossy = next(e for e in desc["elements"] if e["type"] == "glossy")
+    assert glossy["anisotropy"] == pytest.approx(0.6) and glossy["rotation"] == pytest.approx(0.15)
+    assert "tangent" in glossy["inputs"] and "tangent_radial" in ops_of(desc["program"])
+    morpho_core.Scene().add_material(desc)  # the core reads the keys
+    # Isotropic: no tangent, no program.
+    desc, _ = material(principled_graph())
+    glossy = next(e for e in desc["elements"] if e["type"] == "glossy")
+    assert "anisotropy" not in glossy and "program" not in desc
+    # A linked Tangent (a Tangent node, UV map) is used as it is.
+    tangent = node("TANGENT", outputs={"Tangent": VECTOR}, properties={"direction_type": "UV_MAP", "uv_map": "UVMap"})
+    desc, _ = material(principled_graph(Anisotropic=0.3, Tangent=link("T", "Tangent"), node_T=tangent))
+    assert "tangent_uv" in ops_of(desc["program"]) and "tangent_radial" not in ops_of(desc["program"])
+    morpho_core.Scene().add_material(desc)
+
+
+def test_principled_linked_specular_drives_the_fresnel_ior_per_hit():
+    desc, _ = material(principled_graph(Specular=link("S", "Value"), node_S=math("MULTIPLY", link("N", "Fac"), 1.0),
+                                        node_N=noise()))
+    glossy = next(e for e in desc["elements"] if e["type"] == "glossy")
+    assert glossy["fresnel"] == "principled_v1" and "ior" in glossy["inputs"]
+    # The slot holds Cycles' 2 / (1 - sqrt(0.08 specular)) - 1 of the specular's value.
+    ior = run(desc["program"], glossy["inputs"]["ior"], 1)[0, 0]
+    assert 1.0 <= ior <= 2.0 / (1.0 - 0.08 ** 0.5) - 1.0 + 1e-6
+    morpho_core.Scene().add_material(desc)
+
+
+def test_clearcoat_takes_its_own_normal_not_the_bumped_one():
+    """Cycles: the clearcoat's normal is Clearcoat Normal when linked, else the unbumped shading
+    normal, while a linked Normal bends the other lobes."""
+    desc, _ = material(principled_graph(Clearcoat=1.0, Normal=link("Bump", "Normal"), node_Bump=bump_node(),
+                                        node_Noise=noise()))
+    coat = next(e for e in desc["elements"] if e["type"] == "clearcoat")
+    assert "normal" in desc and coat["inputs"]["normal"] != desc["normal"]
+    assert run(desc["program"], coat["inputs"]["normal"])[0] == pytest.approx([0.0, 0.0, 1.0])  # the geometry normal
+    morpho_core.Scene().add_material(desc)
+    desc, _ = material(principled_graph(Clearcoat=1.0, Clearcoat_Normal=link("Bump", "Normal"), node_Bump=bump_node(),
+                                        node_Noise=noise()))
+    coat = next(e for e in desc["elements"] if e["type"] == "clearcoat")
+    assert "normal" not in desc and "bump" in ops_of(desc["program"]) and "normal" in coat["inputs"]
+    morpho_core.Scene().add_material(desc)
+    # Neither linked: nothing per hit.
+    desc, _ = material(principled_graph(Clearcoat=1.0))
+    assert "program" not in desc

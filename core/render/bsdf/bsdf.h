@@ -9,6 +9,7 @@
 
 #include <variant>
 
+#include "render/bsdf/anisotropic_glossy.h"
 #include "render/bsdf/clearcoat.h"
 #include "render/bsdf/dielectric.h"
 #include "render/bsdf/dispersive_dielectric.h"
@@ -25,7 +26,7 @@ namespace morpho {
 
 using Lobe = std::variant<LambertLobe, GlossyLobe, MirrorLobe, DielectricLobe, DispersiveDielectricLobe, ThinFilmLobe,
                          PrincipledDiffuseLobe, SheenLobe, TranslucentLobe, ClearcoatLobe,
-                         PrincipledGlassLobe>;
+                         PrincipledGlassLobe, AnisotropicGlossyLobe>;
 
 // A sampled direction of the whole BSDF, in world space.
 struct BsdfSample {

@@ -12,6 +12,35 @@ struct Overloaded : F... {
 template <class... F>
 Overloaded(F...) -> Overloaded<F...>;
 
+// A coat normal (world space) in the shading frame; one (nearly) equal to the shading normal, or
+// facing away from it, leaves the coat untilted.
+void tilt_clearcoat(ClearcoatLobe& coat, const Frame& frame, Vec3 normal) {
+  const Vec3 n = frame.to_local(normal);
+  if (!(n.z > 0.0f) || n.z >= 1.0f - 1e-7f) return;
+  coat.tilted = true;
+  coat.normal = normalize(n);
+}
+
+// Rodrigues' rotation of v about the unit axis k by `angle` (Cycles' rotate_around_axis).
+Vec3 rotate_around_axis(Vec3 v, Vec3 k, float angle) {
+  const float c = std::cos(angle), s = std::sin(angle);
+  return v * c + cross(k, v) * s + k * (dot(k, v) * (1.0f - c));
+}
+
+// The Principled specular's anisotropic lobe (Cycles 3.4 svm_closure.h): the tangent rotated
+// about the shading normal by rotation x 2 pi, projected on the shading plane
+// (make_orthonormals_tangent). False when the tangent lies along the normal (no direction).
+bool anisotropic_lobe(const GlossyElement& e, const Frame& frame, AnisotropicGlossyLobe& lobe) {
+  const Vec3 t = e.rotation != 0.0f ? rotate_around_axis(e.tangent, frame.n, e.rotation * kTwoPi) : e.tangent;
+  const Vec3 local = frame.to_local(t);
+  const float len = std::sqrt(local.x * local.x + local.y * local.y);
+  if (!(len > 1e-6f) || !std::isfinite(len)) return false;
+  lobe.tangent_cos = local.x / len;
+  lobe.tangent_sin = local.y / len;
+  principled_anisotropic_alphas(e.alpha, e.anisotropy, lobe.alpha_x, lobe.alpha_y);
+  return true;
+}
+
 }  // namespace
 
 LobeTint lobe_tint(const Tint& tint, ShadingContext& ctx) {
@@ -42,10 +71,18 @@ Bsdf bsdf_at(const Material& material, const SurfacePoint& sp, ShadingContext& c
                    [&](const SheenElement& e) { bsdf.add(SheenLobe{lobe_tint(e.tint, ctx)}); },
                    [&](const TranslucentElement& e) { bsdf.add(TranslucentLobe{lobe_tint(e.tint, ctx)}); },
                    [&](const ClearcoatElement& e) {
-                     bsdf.add(ClearcoatLobe{lobe_tint(e.tint, ctx), std::clamp(e.alpha, 1e-4f, 0.999f)});
+                     ClearcoatLobe coat{lobe_tint(e.tint, ctx), std::clamp(e.alpha, 1e-4f, 0.999f)};
+                     if (e.has_normal) tilt_clearcoat(coat, bsdf.frame(), e.normal);
+                     bsdf.add(coat);
                    },
                    [&](const GlossyElement& e) {
-                     bsdf.add(GlossyLobe{FresnelTint{lobe_tint(e.tint, ctx), e.fresnel, e.ior}, e.alpha});
+                     const FresnelTint color{lobe_tint(e.tint, ctx), e.fresnel, e.ior};
+                     AnisotropicGlossyLobe aniso{color};
+                     if (e.anisotropy > 0.0f && e.has_tangent && anisotropic_lobe(e, bsdf.frame(), aniso)) {
+                       bsdf.add(aniso);
+                     } else {
+                       bsdf.add(GlossyLobe{color, e.alpha});
+                     }
                    },
                    [&](const MirrorElement& e) { bsdf.add(MirrorLobe{FresnelTint{lobe_tint(e.tint, ctx), e.fresnel, e.ior}}); },
                    [&](const GlassElement& e) {

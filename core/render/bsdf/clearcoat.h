@@ -8,6 +8,8 @@
 // Sampled from D_GTR1 cos theta_h (Burley 2012, B.2 eq. 5: cos^2 theta_h = (1 - a^2^(1 - u)) /
 // (1 - a^2)), pdf = D cos_h / (4 wo.h). Cycles 3.4 samples GGX visible normals and reports the
 // GTR1 density instead (a mismatch); here sampling and pdf agree, so the estimate is unbiased.
+// A Clearcoat Normal (Cycles: bsdf->N = clearcoat_normal) tilts the coat's frame: directions of
+// the shading frame are taken to the coat's own (Frame::from_normal of the coat normal there).
 #pragma once
 
 #include "render/bsdf/lobe.h"
@@ -27,11 +29,13 @@ inline float gtr1_d(float cos_h, float alpha) {
 struct ClearcoatLobe {
   LobeTint weight;        // 0.25 * clearcoat (Cycles' extra->clearcoat factor), grey
   float alpha = 0.0009f;  // clearcoat roughness^2, clamped to [1e-4, 0.999] (GTR1 needs a != 1)
+  bool tilted = false;    // the coat has its own normal: `normal`, in the shading frame (z > 0)
+  Vec3 normal{0.0f, 0.0f, 1.0f};
 
   static constexpr uint8_t kFlags = kLobeReflection | kLobeGlossy;
   uint8_t flags() const { return kFlags; }
   LobeDomain domain() const { return weight.domain; }
-  float shape(Vec3 wo, Vec3 wi) const;  // f cos_i / weight
+  float shape(Vec3 wo, Vec3 wi) const;  // f cos_i / weight, in the coat's frame
   void eval(Vec3 wo, Vec3 wi, ShadingContext& ctx, BsdfValue& f_cos) const;
   float pdf(Vec3 wo, Vec3 wi) const;
   bool sample(Vec3 wo, float uc, Vec2 u, ShadingContext& ctx, LobeSample& s, BsdfValue& f_cos) const;

@@ -38,6 +38,11 @@ struct FresnelTint {
       case FresnelModel::None: return t;
       case FresnelModel::Schlick: return tint.scale > 0.0f ? tint.scale * fresnel_schlick(cos_theta, t / tint.scale) : 0.0f;
       case FresnelModel::Dielectric: return t * fresnel_dielectric(cos_theta, ior);
+      case FresnelModel::PrincipledV1: {
+        // Affine in cspec0: the mean over channels is F of the mean tint.
+        const float fh = principled_fresnel_blend(ior, cos_theta);
+        return t * (1.0f - fh) + tint.scale * fh;
+      }
     }
     return t;
   }

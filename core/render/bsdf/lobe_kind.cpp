@@ -20,7 +20,8 @@ void add_lobe_colors(const Lobe& lobe, Vec3 wo, ShadingContext& ctx, BsdfValue (
           l.albedo.add_to(of(colors, LobeKind::Diffuse), 1.0f);
         } else if constexpr (std::is_same_v<L, SheenLobe> || std::is_same_v<L, TranslucentLobe>) {
           l.tint.add_to(of(colors, LobeKind::Diffuse), 1.0f);  // Cycles: the closure weight
-        } else if constexpr (std::is_same_v<L, GlossyLobe> || std::is_same_v<L, MirrorLobe>) {
+        } else if constexpr (std::is_same_v<L, GlossyLobe> || std::is_same_v<L, MirrorLobe> ||
+                             std::is_same_v<L, AnisotropicGlossyLobe>) {
           l.color.add_to(of(colors, LobeKind::Glossy), cos_o, 1.0f);
         } else if constexpr (std::is_same_v<L, ClearcoatLobe>) {
           // Cycles' closure colour: its weight times the Fresnel at cos_o (reflection_color).

@@ -58,9 +58,10 @@ inline float ggx_reflection_pdf(Vec3 wo, Vec3 wi, float alpha) {
 
 // A microfacet normal from the visible normals seen from wo (wo.z > 0), Heitz 2018, listing 1:
 // stretch the view direction to the unit-roughness configuration, sample the projected disk,
-// unstretch. Density D_wo(h) = G1(wo) max(0, wo.h) D(h) / wo.z.
-inline Vec3 ggx_sample_visible_normal(Vec3 wo, Vec2 u, float alpha) {
-  const Vec3 vh = normalize(Vec3(alpha * wo.x, alpha * wo.y, wo.z));
+// unstretch; along and across the local x axis with their own roughness (ax, ay). Density
+// D_wo(h) = G1(wo) max(0, wo.h) D(h) / wo.z.
+inline Vec3 ggx_sample_visible_normal_aniso(Vec3 wo, Vec2 u, float ax, float ay) {
+  const Vec3 vh = normalize(Vec3(ax * wo.x, ay * wo.y, wo.z));
   const float len2 = vh.x * vh.x + vh.y * vh.y;
   const Vec3 t1 = len2 > 0.0f ? Vec3(-vh.y, vh.x, 0.0f) / std::sqrt(len2) : Vec3(1.0f, 0.0f, 0.0f);
   const Vec3 t2 = cross(vh, t1);
@@ -71,7 +72,11 @@ inline Vec3 ggx_sample_visible_normal(Vec3 wo, Vec2 u, float alpha) {
   const float s = 0.5f * (1.0f + vh.z);
   p2 = (1.0f - s) * std::sqrt(std::max(0.0f, 1.0f - p1 * p1)) + s * p2;
   const Vec3 nh = t1 * p1 + t2 * p2 + vh * std::sqrt(std::max(0.0f, 1.0f - p1 * p1 - p2 * p2));
-  return normalize(Vec3(alpha * nh.x, alpha * nh.y, std::max(1e-6f, nh.z)));
+  return normalize(Vec3(ax * nh.x, ay * nh.y, std::max(1e-6f, nh.z)));
+}
+
+inline Vec3 ggx_sample_visible_normal(Vec3 wo, Vec2 u, float alpha) {
+  return ggx_sample_visible_normal_aniso(wo, u, alpha, alpha);
 }
 
 // Density of the visible normal h seen from wo: G1(wo) max(0, wo.h) D(h) / wo.z.
@@ -88,6 +93,33 @@ inline float ggx_visible_reflection_pdf(Vec3 wo, Vec3 wi, float alpha) {
   const Vec3 h = normalize(wo + wi);
   if (dot(wo, h) <= 0.0f) return 0.0f;
   return ggx_g1(wo.z, alpha) * ggx_d(h.z, alpha) / (4.0f * wo.z);
+}
+
+// Anisotropic GGX (Walter et al. 2007 with Heitz 2014, "Understanding the Masking-Shadowing
+// Function", eq. 85-86), local frame with +X the tangent: alpha_x along the tangent, alpha_y
+// across it. Cycles 3.4's anisotropic branch of bsdf_microfacet_ggx_eval writes the same D in
+// slopes, 1 / (pi ax ay cos^4 (1 + (hx / (hz ax))^2 + (hy / (hz ay))^2)^2).
+inline float ggx_d_aniso(Vec3 h, float ax, float ay) {
+  if (h.z <= 0.0f) return 0.0f;
+  const float x = h.x / ax, y = h.y / ay;
+  const float d = x * x + y * y + h.z * h.z;
+  return 1.0f / (kPi * ax * ay * d * d);
+}
+
+// Smith masking for one direction with the roughness projected on its azimuth (Heitz 2014
+// eq. 80: alpha_o^2 tan^2 = (ax^2 wx^2 + ay^2 wy^2) / wz^2), as Cycles' alphaO2 * tanThetaO2.
+inline float ggx_g1_aniso(Vec3 w, float ax, float ay) {
+  if (w.z <= 0.0f) return 0.0f;
+  const float t = (ax * ax * w.x * w.x + ay * ay * w.y * w.y) / (w.z * w.z);
+  return 2.0f / (1.0f + std::sqrt(1.0f + t));
+}
+
+// Solid-angle pdf of wi = reflect(wo, h), h an anisotropic visible normal: G1(wo) D(h) / (4 wo.z).
+inline float ggx_visible_reflection_pdf_aniso(Vec3 wo, Vec3 wi, float ax, float ay) {
+  if (wo.z <= 0.0f || wi.z <= 0.0f) return 0.0f;
+  const Vec3 h = normalize(wo + wi);
+  if (dot(wo, h) <= 0.0f) return 0.0f;
+  return ggx_g1_aniso(wo, ax, ay) * ggx_d_aniso(h, ax, ay) / (4.0f * wo.z);
 }
 
 // Refraction of wo (pointing away from the surface, on the side of n) through normal n;

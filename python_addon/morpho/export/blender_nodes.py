@@ -34,6 +34,7 @@ _PROPERTIES = {
     "ATTRIBUTE": ("attribute_type", "attribute_name"),
     "NORMAL_MAP": ("space", "uv_map"),
     "BUMP": ("invert",),
+    "TANGENT": ("direction_type", "axis", "uv_map"),
     "TEX_IMAGE": ("interpolation", "projection", "projection_blend", "extension"),
     "TEX_ENVIRONMENT": ("interpolation", "projection"),
     "TEX_NOISE": ("noise_dimensions",),

@@ -18,7 +18,10 @@ diffuse it is the contract's `weight`, for the others an optional multiplier app
 Fresnel term, omitted when it is 1. A linked Mix factor adds a per-hit "weight" input.
 """
 
+import math
+
 from .morpho_nodes import linked_spectrum, with_morpho_nodes
+from .node_ops import geometry_output, radial_tangent
 from .shader_compiler import FLOAT, VECTOR, Linked
 from .shader_graph import LUMINANCE_REC709, Factor, ShaderGraph, apply_factor, bind, with_mix_and_add
 
@@ -108,7 +111,7 @@ def glossy_element(color, roughness, fresnel, weight, ior=1.5):
     element["color"] = _reflectance_color(element, color)
     element["roughness"] = _clamp01(bind(element, "roughness", roughness))
     element["fresnel"] = fresnel
-    if fresnel == "dielectric":
+    if fresnel in ("dielectric", "principled_v1"):
         element["ior"] = ior
     return _weighted(element, weight)
 
@@ -237,20 +240,33 @@ def _emission(graph, node, factor, depth):
     return [_spectral(emission_element(color, strength), spectrum)]
 
 
-def principled_specular_f0(base_color, metallic, specular, specular_tint):
-    """F0 of Principled v1's one specular lobe (Cycles' cspec0):
-    lerp(0.08 * specular * tint_colour, base_color, metallic), the tint colour being
-    lerp(1, base_color / luminance(base_color), specular_tint).
+# Cycles 3.4's "luminance approx." of the specular tint (svm_closure.h: m_cdlum).
+SPECULAR_TINT_LUMINANCE = (0.3, 0.6, 0.1)
 
-    Schlick's F(θ) = F0 + (1 - F0)(1 - cosθ)^5 is affine in F0, so this one lobe equals the sum of
-    a dielectric lobe (F0 = 0.08 · specular, weight 1 - metallic) and a metallic lobe
-    (F0 = base colour, weight metallic) exactly.
+
+def principled_specular_f0(base_color, metallic, specular, specular_tint):
+    """cspec0 of Principled v1's one specular lobe (Cycles 3.4 svm_closure.h):
+    lerp(0.08 * specular * tint_colour, base_color, metallic), the tint colour being
+    lerp(1, base_color / luminance(base_color), specular_tint) with Cycles' luminance
+    approximation 0.3 r + 0.6 g + 0.1 b.
+
+    Its Fresnel is Cycles' interpolate_fresnel_color ("principled_v1" in the core,
+    core/render/material.h): cspec0 (1 - FH) + FH, FH the dielectric Fresnel of
+    principled_specular_ior(specular) renormalised to run from 0 head-on to 1 at grazing. It is
+    affine in cspec0, so this one lobe equals a dielectric lobe (weight 1 - metallic) plus a
+    metallic one (cspec0 = base colour, weight metallic), both with the Specular's FH.
     """
-    luminance = sum(w * c for w, c in zip(LUMINANCE_REC709, base_color))
+    luminance = sum(w * c for w, c in zip(SPECULAR_TINT_LUMINANCE, base_color))
     hue = [c / luminance for c in base_color] if luminance > 0.0 else [1.0, 1.0, 1.0]
     tint = _lerp([1.0, 1.0, 1.0], hue, specular_tint)
     dielectric = [0.08 * specular * t for t in tint]
     return _lerp(dielectric, base_color, metallic)
+
+
+def principled_specular_ior(specular):
+    """The IOR Cycles gives the Principled specular (bsdf->ior = 2 / (1 - sqrt(0.08 specular)) - 1):
+    the dielectric whose head-on reflectance is 0.08 · specular (specular 0.5: IOR 1.5)."""
+    return 2.0 / (1.0 - math.sqrt(0.08 * min(max(specular, 0.0), 12.0))) - 1.0
 
 
 def principled_sheen_color(base_color, sheen, sheen_tint, diffuse_weight):
@@ -267,7 +283,8 @@ def principled_elements(params, factor=1.0):
     Burley diffuse (Cycles 3.4's principled diffuse with retro-reflection, roughness
     "Roughness"), weight (1 - metallic)(1 - transmission), colour lerp(base, subsurface colour,
     subsurface: subsurface scattering approximated by diffuse); sheen with
-    principled_sheen_color(...) when Sheen > 0; one Schlick glossy lobe with F0 = principled_specular_f0(...), weight
+    principled_sheen_color(...) when Sheen > 0; one glossy lobe with Cycles' principled Fresnel,
+    cspec0 = principled_specular_f0(...) and IOR principled_specular_ior(Specular), weight
     1 - transmission·(1 - metallic); glass with the base colour, weight
     transmission·(1 - metallic), its refraction rougher by Transmission Roughness (Cycles 3.4);
     clearcoat (Cycles 3.4's GTR1 coat, dielectric Fresnel at IOR 1.5),
@@ -296,7 +313,8 @@ def principled_elements(params, factor=1.0):
     specular = max(params["Specular"], 0.0)
     if specular_weight > WEIGHT_CUTOFF and specular + metallic > WEIGHT_CUTOFF:
         f0 = principled_specular_f0(base, metallic, specular, _clamp01(params["Specular Tint"]))
-        elements.append(glossy_element(f0, roughness, "schlick", factor * specular_weight))
+        elements.append(glossy_element(f0, roughness, "principled_v1", factor * specular_weight,
+                                       principled_specular_ior(specular)))
     if glass_weight > WEIGHT_CUTOFF:
         elements.append(principled_glass_element(base, params["IOR"], roughness, params["Transmission Roughness"],
                                                  factor * glass_weight))
@@ -349,10 +367,11 @@ def _linked_principled(graph, node, factor, params):
     compiler, builder = graph.compiler, graph.compiler.builder
     linked = {key for key, _ in _PRINCIPLED_OP_INPUTS if graph.is_program_input(node, key)}
     inputs = [compiler.input(node, key, kind).slot for key, kind in _PRINCIPLED_OP_INPUTS]
-    widths = (3, 1, 3, 1, 1, 3, 1, 1)
+    widths = (3, 1, 3, 1, 1, 3, 1, 1, 1)
     outputs = [builder.allocate([0.0] * w) for w in widths]
     compiler.emit("principled_v1", *inputs, *outputs)
-    diffuse_color, diffuse_weight, f0, specular_weight, glass_weight, glass_color, roughness, clearcoat = outputs
+    (diffuse_color, diffuse_weight, f0, specular_weight, glass_weight, glass_color, roughness, clearcoat,
+     specular_ior) = outputs
 
     def may_be(key, predicate):
         return key in linked or predicate(params[key])
@@ -369,8 +388,12 @@ def _linked_principled(graph, node, factor, params):
             compiler.emit("principled_sheen", *sheen_inputs, sheen_color)
             elements.append(sheen_element(Linked(sheen_color, VECTOR), factor))
     if may_be("Specular", lambda v: v > 0.0) or may_be("Metallic", lambda v: v > 0.0):
-        elements.append(glossy_element(Linked(f0, VECTOR), Linked(roughness, FLOAT), "schlick",
-                                       graph.times(factor, Linked(specular_weight, FLOAT))))
+        glossy = glossy_element(Linked(f0, VECTOR), Linked(roughness, FLOAT), "principled_v1",
+                                graph.times(factor, Linked(specular_weight, FLOAT)),
+                                principled_specular_ior(max(params["Specular"], 0.0)))
+        if "Specular" in linked:
+            glossy.setdefault("inputs", {})["ior"] = specular_ior
+        elements.append(glossy)
     if transmission_on and metallic_below_one:
         # The glass' roughnesses stay constant (a linked Roughness warns in _principled).
         elements.append(principled_glass_element(Linked(glass_color, VECTOR), params["IOR"], params["Roughness"],
@@ -394,7 +417,6 @@ def _principled(graph, node, factor, depth):
     unsupported = [
         (graph.is_program_input(node, "Subsurface") or params["Subsurface"] > WEIGHT_CUTOFF,
          "subsurface scattering is rendered as diffuse"),
-        (params["Anisotropic"] != 0.0, "anisotropy is not supported yet; rendered isotropic"),
         ((graph.is_program_input(node, "Transmission") or params["Transmission"] > WEIGHT_CUTOFF)
          and params["Metallic"] < 1.0 and graph.is_program_input(node, "Roughness"),
          "a per-hit Roughness on the transmission is not supported yet; the glass uses the input's own value"),
@@ -403,9 +425,6 @@ def _principled(graph, node, factor, depth):
         if condition:
             graph.warn(f"node {graph.describe(node)}: {text}")
     graph.normal_input(node, "Normal")
-    for input_id in ("Clearcoat Normal", "Tangent"):
-        graph.warn_if_linked(node, input_id, "a separate clearcoat normal and tangents are not supported "
-                                             "yet and are ignored")
     # Alpha as Cycles' Principled v1 (svm_node_closure_bsdf): a Transparent BSDF of weight
     # 1 - alpha, every other closure (emission too) times alpha, alpha clamped to [0, 1].
     factor = _as_factor(factor)
@@ -415,8 +434,49 @@ def _principled(graph, node, factor, depth):
         transparent = [transparent_element([1.0, 1.0, 1.0], graph.scaled(factor, clear))]
         factor = graph.scaled(factor, opaque)
     if any(graph.is_program_input(node, key) for key in _PRINCIPLED_LINKABLE):
-        return _linked_principled(graph, node, factor, params) + transparent
-    return principled_elements(params, factor) + transparent
+        elements = _linked_principled(graph, node, factor, params)
+    else:
+        elements = principled_elements(params, factor)
+    for element in elements:
+        if element["type"] == "glossy":
+            _principled_anisotropy(graph, node, element, params)
+        elif element["type"] == "clearcoat":
+            _clearcoat_normal(graph, node, element)
+    return elements + transparent
+
+
+def _principled_anisotropy(graph, node, element, params):
+    """Anisotropic, Anisotropic Rotation and Tangent on the specular lobe (Cycles 3.4: alpha_x =
+    r² / aspect, alpha_y = r² · aspect, aspect = sqrt(1 - 0.9 anisotropic), the tangent rotated
+    about N by rotation · 2π; core/render/bsdf/anisotropic_glossy.h). An unlinked Tangent is
+    Cycles' default: the radial tangent around the Generated coordinates' Z axis."""
+    anisotropic = graph.value_input(node, "Anisotropic")
+    if not isinstance(anisotropic, Linked) and not anisotropic > 0.0:
+        return
+    element["anisotropy"] = _clamp01(bind(element, "anisotropy", anisotropic))
+    if "Anisotropic Rotation" in graph.nodes[node]["inputs"]:
+        rotation = graph.value_input(node, "Anisotropic Rotation")
+        element["rotation"] = bind(element, "rotation", rotation)
+        if not element["rotation"]:
+            del element["rotation"]
+    tangent = None
+    if graph.is_program_input(node, "Tangent"):
+        tangent = graph.compiler.input(node, "Tangent", VECTOR)
+    if not isinstance(tangent, Linked):
+        tangent = radial_tangent(graph.compiler)
+    element.setdefault("inputs", {})["tangent"] = tangent.slot
+
+
+def _clearcoat_normal(graph, node, element):
+    """Cycles' clearcoat normal: the Clearcoat Normal input when linked, else the interpolated
+    shading normal (sd->N) even where the Normal input bends the other lobes."""
+    normal = None
+    if graph.is_program_input(node, "Clearcoat Normal"):
+        normal = graph.compiler.input(node, "Clearcoat Normal", VECTOR)
+    elif graph.is_program_input(node, "Normal"):
+        normal = geometry_output(graph.compiler, "NORMAL")
+    if isinstance(normal, Linked):
+        element.setdefault("inputs", {})["normal"] = normal.slot
 
 
 MATERIAL_CONVERTERS = with_morpho_nodes(with_mix_and_add({

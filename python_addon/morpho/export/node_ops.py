@@ -35,6 +35,7 @@ OP_MODES = {
     "texture_coordinate": ("GENERATED", "NORMAL", "OBJECT", "CAMERA", "WINDOW", "REFLECTION"),
     "geometry": ("POSITION", "NORMAL", "TANGENT", "TRUE_NORMAL", "INCOMING", "PARAMETRIC"),
     "layer_weight": ("FRESNEL", "FACING"),
+    "tangent_radial": ("X", "Y", "Z"),
     "normal_map": ("TANGENT", "OBJECT", "WORLD", "BLENDER_OBJECT", "BLENDER_WORLD"),
     "image_texture": ("Linear", "Closest", "Cubic", "Smart"),
     "environment_texture": ("Linear", "Closest", "Cubic", "Smart"),
@@ -160,6 +161,17 @@ def _new_vector(compiler):
 def _geometry_output(compiler, mode):
     slot = _new_vector(compiler)
     compiler.emit("geometry", OP_MODES["geometry"].index(mode), slot)
+    return Linked(slot, VECTOR)
+
+
+geometry_output = _geometry_output
+
+
+def radial_tangent(compiler, axis="Z"):
+    """A radial Tangent node's output (Cycles' svm_node_tangent): around the Generated
+    coordinates' X, Y or Z axis; Z is the default tangent of Cycles' BSDFs."""
+    slot = _new_vector(compiler)
+    compiler.emit("tangent_radial", OP_MODES["tangent_radial"].index(axis), slot)
     return Linked(slot, VECTOR)
 
 
@@ -432,6 +444,14 @@ def _normal_map(c):
            c.out("Normal"))
 
 
+def _tangent(c):
+    """Tangent node: Radial (axis X, Y or Z) or UV Map."""
+    if c.prop("direction_type", "RADIAL") == "UV_MAP":
+        c.emit("tangent_uv", c.builder.attribute(tangent_attribute(c.prop("uv_map") or "")), c.out("Tangent"))
+    else:
+        c.emit("tangent_radial", c.mode("tangent_radial", c.prop("axis", "Z")), c.out("Tangent"))
+
+
 def _bump(c):
     height, height_dx, height_dy = c.at_offsets("Height", FLOAT)
     c.emit("bump", int(bool(c.prop("invert", False))), 0, height, height_dx, height_dy, c.f("Strength"),
@@ -537,6 +557,7 @@ NODE_COMPILERS = {
     "FRESNEL": _fresnel,
     "NORMAL_MAP": _normal_map,
     "BUMP": _bump,
+    "TANGENT": _tangent,
     "TEX_IMAGE": _image_texture,
     "TEX_ENVIRONMENT": _environment_texture,
     "TEX_NOISE": _noise_texture,

@@ -194,6 +194,23 @@ def render_exr(scene, path):
     return None
 
 
+def render_with_engines(scene, out_dir, prefix, engines):
+    """The parity kit's render step: for each (engine name, configure(scene)) renders `scene` to
+    <out_dir>/<prefix><engine>.exr and saves its pixels as <prefix><engine>.npy (row 0 = top).
+    Returns {engine: error text} for the renders that failed."""
+    errors = {}
+    for engine, configure in engines.items():
+        configure(scene)
+        path = str(pathlib.Path(out_dir) / f"{prefix}{engine}.exr")
+        print(f"@@render {prefix}{engine}", flush=True)
+        error = render_exr(scene, path)
+        if error:
+            errors[engine] = error
+        else:
+            np.save(str(pathlib.Path(out_dir) / f"{prefix}{engine}.npy"), load_pixels(path))
+    return errors
+
+
 def render_only(scene):
     """Renders `scene` without saving (for frames too large to write quickly); returns the
     error text or None."""

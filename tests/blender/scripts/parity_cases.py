@@ -17,7 +17,9 @@ import bpy
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(__file__))
+sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "..", "..", "blend_scenes"))
 import kit  # noqa: E402
+import scene_kit  # noqa: E402
 
 LIGHT_SIZE = (96, 64)
 CYCLES_LIGHT_SAMPLES = 512
@@ -153,6 +155,115 @@ def principled_set(scene, label, **inputs):
         target.data.materials[0] = principled_material(f"Parity{obj}{label}", color, **inputs)
 
 
+def _sun(scene):
+    kit.add_light(scene, "SUN", (3.0, -2.0, 5.0), energy=3.0, angle=math.radians(3.0))
+
+
+def _noise_bump(tree, strength=0.6):
+    """A Bump of a Noise texture (both renderers evaluate Blender's noise)."""
+    noise = tree.nodes.new("ShaderNodeTexNoise")
+    noise.inputs["Scale"].default_value = 6.0
+    bump = tree.nodes.new("ShaderNodeBump")
+    bump.inputs["Strength"].default_value = strength
+    bump.inputs["Distance"].default_value = 0.05
+    tree.links.new(noise.outputs["Fac"], bump.inputs["Height"])
+    return bump.outputs["Normal"]
+
+
+def clearcoat_normal_set(scene, coat_normal):
+    """Principled with a clearcoat over a bumped base: the Normal input bends the base lobes while
+    the coat keeps the smooth normal (coat_normal False) or takes its own bump (True)."""
+    principled_set(scene, "CoatN" if coat_normal else "CoatB", Specular=0.5, Roughness=0.45, Clearcoat=1.0,
+                   Clearcoat_Roughness=0.15)
+    for material in {o.data.materials[0] for o in scene.objects if o.type == "MESH"}:
+        tree = material.node_tree
+        principled = tree.nodes["Principled BSDF"]
+        tree.links.new(_noise_bump(tree), principled.inputs["Clearcoat Normal" if coat_normal else "Normal"])
+    _sun(scene)
+
+
+def write_png(name, pixels, colorspace):
+    """An 8-bit RGBA PNG written beside the renders and loaded back from the file (OIIO reads it
+    for Morpho), pixels (H, W, 4) in [0, 1], row 0 = bottom as Blender's."""
+    height, width = pixels.shape[:2]
+    image = bpy.data.images.new(name, width, height, alpha=True)
+    image.pixels.foreach_set(pixels.astype(np.float32).ravel())
+    path = os.path.join(OUT_DIR, f"{name}.png")
+    image.filepath_raw = path
+    image.file_format = "PNG"
+    image.save()
+    bpy.data.images.remove(image)
+    loaded = bpy.data.images.load(path)
+    loaded.colorspace_settings.name = colorspace
+    return loaded
+
+
+def image_texture_set(scene):
+    """diffuse_set whose colours are one Image Texture (a PNG written here, sRGB, Linear
+    interpolation), tiled 6 x 6 on the ground by a Mapping node, under a sun."""
+    diffuse_set(scene)
+    rng = np.random.default_rng(11)
+    pixels = np.ones((16, 16, 4))
+    pixels[..., :3] = rng.uniform(0.05, 0.95, (16, 16, 3))
+    image = write_png("parity_albedo", pixels, "sRGB")
+    for obj in ("Ground", "Cube", "Sphere"):
+        target = next(o for o in scene.objects if o.name.split(".")[0] == obj)
+        material = kit.diffuse_material(f"Parity{obj}Image")
+        tree = material.node_tree
+        texture = tree.nodes.new("ShaderNodeTexImage")
+        texture.image = image
+        if obj == "Ground":
+            mapping = tree.nodes.new("ShaderNodeMapping")
+            mapping.inputs["Scale"].default_value = (6.0, 6.0, 1.0)
+            tree.links.new(tree.nodes.new("ShaderNodeTexCoord").outputs["UV"], mapping.inputs["Vector"])
+            tree.links.new(mapping.outputs["Vector"], texture.inputs["Vector"])
+        tree.links.new(texture.outputs["Color"], tree.nodes["Diffuse BSDF"].inputs["Color"])
+        target.data.materials[0] = material
+    _sun(scene)
+
+
+def normal_map_set(scene):
+    """diffuse_set with a tangent-space Normal Map (a Non-Color PNG of ripples written here) on
+    every object's Diffuse BSDF, the sun low so the bent normals show."""
+    diffuse_set(scene)
+    # Texels larger than the pixels everywhere (16 over the whole ground, 8 per ripple): both
+    # renderers interpolate the normals bilinearly. Where a pixel covers many texels Morpho
+    # filters the normal map (mip-mapped lookups) and Cycles averages shading over point samples,
+    # which differ for a normal map (shading is not linear in the normal).
+    size = 16
+    y, x = np.meshgrid((np.arange(size) + 0.5) / size, (np.arange(size) + 0.5) / size, indexing="ij")
+    # Ripples of slope 0.5 in x and 0.35 in y: n = normalize(-dh/dx, -dh/dy, 1), encoded n * 0.5 + 0.5.
+    dx, dy = 0.5 * np.cos(2 * np.pi * 2 * x), 0.35 * np.sin(2 * np.pi * 2 * y)
+    n = np.stack([-dx, -dy, np.ones_like(x)], axis=-1)
+    n /= np.linalg.norm(n, axis=-1, keepdims=True)
+    image = write_png("parity_normal", np.concatenate([n * 0.5 + 0.5, np.ones((size, size, 1))], axis=-1), "Non-Color")
+    for obj, color in (("Ground", (0.8, 0.8, 0.8)), ("Cube", (0.2, 0.4, 0.8)), ("Sphere", (0.8, 0.4, 0.1))):
+        target = next(o for o in scene.objects if o.name.split(".")[0] == obj)
+        material = kit.diffuse_material(f"Parity{obj}NormalMap", color)
+        tree = material.node_tree
+        texture = tree.nodes.new("ShaderNodeTexImage")
+        texture.image = image
+        normal_map = tree.nodes.new("ShaderNodeNormalMap")
+        normal_map.space = "TANGENT"
+        tree.links.new(texture.outputs["Color"], normal_map.inputs["Color"])
+        tree.links.new(normal_map.outputs["Normal"], tree.nodes["Diffuse BSDF"].inputs["Normal"])
+        target.data.materials[0] = material
+    kit.add_light(scene, "SUN", (4.0, -1.0, 1.6), energy=3.0, angle=math.radians(3.0))
+
+
+def rough_transmission_set(scene):
+    """A rough Principled glass sphere and cube (Transmission 1, Roughness 0.15, Transmission
+    Roughness 0.4) on the grey ground under a warm uniform world: seen through, the ground and
+    the world blur. At 2 bounces (BOUNCE_CASES): in, out, and the world or the ground's emission-free
+    light beyond, so the lobe itself is compared, not light trapped by total internal reflection."""
+    diffuse_set(scene)
+    for obj, color in (("Cube", (0.7, 0.85, 1.0)), ("Sphere", (1.0, 0.9, 0.7))):
+        target = next(o for o in scene.objects if o.name.split(".")[0] == obj)
+        target.data.materials[0] = principled_material(f"Parity{obj}RoughGlass", color, Transmission=1.0,
+                                                       Roughness=0.15, Transmission_Roughness=0.4, IOR=1.45)
+    kit.world_color(scene, (0.8, 0.7, 0.6), 1.2)
+
+
 def light_case(light_type, location, target=(0.0, 0.0, 0.0), **params):
     def build(scene):
         diffuse_set(scene)
@@ -187,6 +298,24 @@ LIGHT_CASES = {
     "world_principled_sheen": lambda scene: (
         principled_set(scene, "Sheen", Specular=0.0, Roughness=0.5, Sheen=1.0, Sheen_Tint=0.5),
         kit.world_color(scene, (0.6, 0.5, 0.4), 1.5)),
+    # The Principled specular as Cycles 3.4's: cspec0 with Specular Tint (its luminance
+    # approximation) and the renormalised dielectric Fresnel, partly metallic, under a sun and a world.
+    "sun_principled_specular": lambda scene: (
+        principled_set(scene, "Spec", Specular=1.0, Specular_Tint=0.7, Roughness=0.35, Metallic=0.3),
+        _sun(scene), kit.world_color(scene, (0.3, 0.3, 0.35), 1.0)),
+    # Anisotropic GGX along Cycles' default radial tangent, rotated; metallic so the lobe shows.
+    "sun_principled_anisotropic": lambda scene: (
+        principled_set(scene, "Aniso", Metallic=1.0, Roughness=0.35, Anisotropic=0.8, Anisotropic_Rotation=0.15),
+        _sun(scene), kit.world_color(scene, (0.3, 0.3, 0.35), 1.0)),
+    "sun_clearcoat_smooth_over_bump": lambda scene: clearcoat_normal_set(scene, False),
+    "sun_clearcoat_normal": lambda scene: clearcoat_normal_set(scene, True),
+    "sun_image_png": image_texture_set,
+    "sun_normal_map": normal_map_set,
+}
+# Cases rendered with light bounces (Morpho's path integrator and Cycles as a plain NEE + MIS path
+# tracer at the same bounces): case -> (build, bounces, Morpho samples).
+BOUNCE_CASES = {
+    "world_rough_transmission": (rough_transmission_set, 2, 256),
 }
 OUT_DIR = None  # main() sets it: scenes that write files (the HDR) put them beside the renders
 
@@ -217,25 +346,23 @@ SILHOUETTE_CASES = {
 }
 
 
-def render_both(name, scene, out_dir, cycles_samples, morpho_samples):
-    errors = {}
-    for engine in ("cycles", "morpho"):
-        if engine == "cycles":
+def render_both(name, scene, out_dir, cycles_samples, morpho_samples, bounces=0):
+    def cycles(scene):
+        if bounces:
+            scene_kit.cycles_as_path_tracer(scene, cycles_samples)
+        else:
             kit.configure_cycles(scene, samples=cycles_samples, max_bounces=0)
             scene.cycles.light_sampling_threshold = 0.0
+
+    def morpho(scene):
+        scene.render.engine = "MORPHO"
+        scene.morpho.samples = morpho_samples
+        if bounces:
+            scene_kit.light_paths(scene, bounces)
         else:
-            scene.render.engine = "MORPHO"
-            scene.morpho.samples = morpho_samples
             scene.morpho.max_depth = 0
             scene.morpho.max_bounces = 0  # the path integrator at Cycles' bounces 0: direct light
-        path = os.path.join(out_dir, f"{name}_{engine}.exr")
-        print(f"@@case {name} {engine}", flush=True)
-        error = kit.render_exr(scene, path)
-        if error:
-            errors[engine] = error
-        else:
-            np.save(os.path.join(out_dir, f"{name}_{engine}.npy"), kit.load_pixels(path))
-    return errors
+    return kit.render_with_engines(scene, out_dir, f"{name}_", {"cycles": cycles, "morpho": morpho})
 
 
 def main():
@@ -255,6 +382,12 @@ def main():
             build(scene)
             results[name] = {"errors": render_both(name, scene, out_dir, cycles_samples,
                                                    morpho_samples)}
+    for name, (build, bounces, morpho_samples) in BOUNCE_CASES.items():
+        if names and name not in names:
+            continue
+        scene = kit.new_scene(name, *LIGHT_SIZE)
+        build(scene)
+        results[name] = {"errors": render_both(name, scene, out_dir, CYCLES_LIGHT_SAMPLES, morpho_samples, bounces)}
     kit.write_json(os.path.join(out_dir, "results.json"), results)
 
 
