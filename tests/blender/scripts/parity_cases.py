@@ -259,6 +259,7 @@ def rough_transmission_set(scene):
     diffuse_set(scene)
     for obj, color in (("Cube", (0.7, 0.85, 1.0)), ("Sphere", (1.0, 0.9, 0.7))):
         target = next(o for o in scene.objects if o.name.split(".")[0] == obj)
+        target.location.z += 0.1  # no face coplanar with the ground (rays leaving through it)
         target.data.materials[0] = principled_material(f"Parity{obj}RoughGlass", color, Transmission=1.0,
                                                        Roughness=0.15, Transmission_Roughness=0.4, IOR=1.45)
     kit.world_color(scene, (0.8, 0.7, 0.6), 1.2)
@@ -312,6 +313,14 @@ LIGHT_CASES = {
     "sun_image_png": image_texture_set,
     "sun_normal_map": normal_map_set,
 }
+def _isotropic(scene):
+    for material in {o.data.materials[0] for o in scene.objects if o.type == "MESH"}:
+        material.node_tree.nodes["Principled BSDF"].inputs["Anisotropic"].default_value = 0.0
+
+
+# Cases Morpho renders once more with the feature they test switched off (<case>_off_morpho.npy):
+# the test checks that Cycles' picture tells the two apart.
+SENSITIVITY = {"sun_principled_anisotropic": _isotropic}
 # Cases rendered with light bounces (Morpho's path integrator and Cycles as a plain NEE + MIS path
 # tracer at the same bounces): case -> (build, bounces, Morpho samples).
 BOUNCE_CASES = {
@@ -347,6 +356,9 @@ SILHOUETTE_CASES = {
 
 
 def render_both(name, scene, out_dir, cycles_samples, morpho_samples, bounces=0):
+    if bounces:
+        scene_kit.light_paths(scene, bounces)  # Morpho's Light Paths, which Cycles copies
+
     def cycles(scene):
         if bounces:
             scene_kit.cycles_as_path_tracer(scene, cycles_samples)
@@ -357,9 +369,7 @@ def render_both(name, scene, out_dir, cycles_samples, morpho_samples, bounces=0)
     def morpho(scene):
         scene.render.engine = "MORPHO"
         scene.morpho.samples = morpho_samples
-        if bounces:
-            scene_kit.light_paths(scene, bounces)
-        else:
+        if not bounces:
             scene.morpho.max_depth = 0
             scene.morpho.max_bounces = 0  # the path integrator at Cycles' bounces 0: direct light
     return kit.render_with_engines(scene, out_dir, f"{name}_", {"cycles": cycles, "morpho": morpho})
@@ -382,6 +392,10 @@ def main():
             build(scene)
             results[name] = {"errors": render_both(name, scene, out_dir, cycles_samples,
                                                    morpho_samples)}
+            if name in SENSITIVITY:
+                SENSITIVITY[name](scene)
+                results[name]["errors"].update(kit.render_with_engines(
+                    scene, out_dir, f"{name}_off_", {"morpho": lambda scene: None}))
     for name, (build, bounces, morpho_samples) in BOUNCE_CASES.items():
         if names and name not in names:
             continue
