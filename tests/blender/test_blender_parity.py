@@ -58,8 +58,9 @@ def test_the_anisotropic_case_sees_anisotropy(parity):
 
 
 @pytest.mark.parametrize("case", [pytest.param(case, marks=pytest.mark.xfail(
-    strict=True, reason="known gap: the normal-mapped sphere's lit side is brighter than Cycles' "
-                        "(block p90 30 %); the ground, the cube and the per-node Normal Map case agree"))
+    strict=True, reason="known gap: Cycles dims diffuse light on bent normals near the terminator "
+                        "(bump_shadowing_term, Chiang et al. 2019 'Taming the Shadow Terminator'), Morpho "
+                        "does not yet: the normal-mapped sphere is brighter there (block p90 30 %)"))
     if case == "sun_normal_map" else case for case in TEXTURED_SCENE_CASES])
 def test_textured_scene_from_files_matches_cycles_at_p90(parity, case):
     """An Image Texture from a PNG (through OIIO) and a tangent-space Normal Map from a PNG, lit
