@@ -15,6 +15,8 @@ struct SurfacePoint {
   Vec3 p;
   Vec3 ng;        // geometric normal, on the side of wo
   Vec3 ns;        // shading normal, on the side of wo
+  Vec3 ns_smooth; // the interpolated normal when a Normal Map or Bump replaced ns (bumped)
+  bool bumped = false;
   Vec3 wo;        // unit direction towards the ray origin
   bool front = true;  // the ray hit the side the geometric normal points to (entering glass)
   const Material* material = nullptr;

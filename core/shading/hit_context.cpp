@@ -73,7 +73,12 @@ void apply_material_inputs(const Scene& scene, const Ray& ray, const Hit& hit, b
   if (!sp.material->program) return;
   const ShadingInputs in = evaluate_material_inputs(*sp.material, shader_globals_from_hit(scene, ray, hit, sp, camera_ray), scratch);
   sp.material = in.material;
-  if (in.has_normal && dot(in.normal, sp.wo) > 0.0f) sp.ns = in.normal;
+  const bool differs = in.normal.x != sp.ns.x || in.normal.y != sp.ns.y || in.normal.z != sp.ns.z;
+  if (in.has_normal && dot(in.normal, sp.wo) > 0.0f && differs) {
+    sp.ns_smooth = sp.ns;
+    sp.bumped = true;
+    sp.ns = in.normal;
+  }
 }
 
 Rgb world_rgb_towards(const Scene& scene, Vec3 origin, Vec3 direction, bool camera_ray) {

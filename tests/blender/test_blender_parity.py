@@ -57,10 +57,7 @@ def test_the_anisotropic_case_sees_anisotropy(parity):
     assert parity_checks.compare_blocks(cycles, isotropic, BLOCKS, RADIANCE_TOLERANCE).failures
 
 
-@pytest.mark.parametrize("case", [pytest.param(case, marks=pytest.mark.xfail(
-    strict=True, reason="known gap: the normal-mapped sphere's lit side is brighter than Cycles' "
-                        "(block p90 30 %); the ground, the cube and the per-node Normal Map case agree"))
-    if case == "sun_normal_map" else case for case in TEXTURED_SCENE_CASES])
+@pytest.mark.parametrize("case", TEXTURED_SCENE_CASES)
 def test_textured_scene_from_files_matches_cycles_at_p90(parity, case):
     """An Image Texture from a PNG (through OIIO) and a tangent-space Normal Map from a PNG, lit
     by a sun: 90 % of the blocks within 3 % of Cycles (issue 11's floor for whole scenes)."""

@@ -1,5 +1,6 @@
 #include "render/bsdf/bsdf.h"
 
+#include "render/bsdf/bump_shadowing.h"
 #include "render/bsdf/lobe_kind.h"
 
 namespace morpho {
@@ -20,7 +21,23 @@ void add_lobe_value(const L& lobe, Vec3 wo, Vec3 wi, ShadingContext& ctx, BsdfVa
   by_kind->add(value);
 }
 
+// add_lobe_value scaled by `scale` (the bump terminator term).
+template <class L>
+void add_scaled_lobe_value(const L& lobe, Vec3 wo, Vec3 wi, ShadingContext& ctx, BsdfValue& f_cos, BsdfValue* by_kind,
+                           float scale) {
+  BsdfValue value;
+  lobe.eval(wo, wi, ctx, value);
+  value.scale(scale);
+  f_cos.add(value);
+  if (by_kind) by_kind->add(value);
+}
+
 }  // namespace
+
+float Bsdf::bump_term(uint8_t flags, Vec3 wi, bool reflect) const {
+  if (!bumped_ || !(flags & kLobeDiffuse)) return 1.0f;
+  return bump_shadowing_term(reflect ? smooth_ : -smooth_, frame_.n, wi);
+}
 
 uint8_t lobe_flags(const Lobe& lobe) {
   return std::visit([](const auto& l) { return l.flags(); }, lobe);
@@ -65,7 +82,12 @@ void Bsdf::eval(Vec3 wo_world, Vec3 wi_world, ShadingContext& ctx, BsdfValue& f_
           const uint8_t flags = l.flags();
           if (flags & kLobeSpecular) return;
           if (reflect ? !(flags & kLobeReflection) || wi.z <= 0.0f : !(flags & kLobeTransmission) || wi.z >= 0.0f) return;
-          add_lobe_value(l, wo, wi, ctx, f_cos, by_kind ? &by_kind[int(lobe_kind(flags, !reflect))] : nullptr);
+          BsdfValue* kind = by_kind ? &by_kind[int(lobe_kind(flags, !reflect))] : nullptr;
+          if (bumped_ && (flags & kLobeDiffuse)) {
+            add_scaled_lobe_value(l, wo, wi, ctx, f_cos, kind, bump_term(flags, wi_world, reflect));
+          } else {
+            add_lobe_value(l, wo, wi, ctx, f_cos, kind);
+          }
           pdf += probability_[i] * l.pdf(wo, wi);
         },
         lobes_[i]);
@@ -93,6 +115,7 @@ bool Bsdf::sample(Vec3 wo_world, float u_lobe, float u_component, Vec2 u, Shadin
   if (!ok || !(ls.pdf > 0.0f)) return false;
   s.wi = frame_.to_world(ls.wi);
   s.flags = ls.flags;
+  if (bumped_ && (ls.flags & kLobeDiffuse)) f_cos.scale(bump_term(ls.flags, s.wi, (ls.flags & kLobeReflection) != 0));
   if (by_kind) by_kind[int(lobe_kind(ls.flags))].add(f_cos);  // the chosen lobe's value alone
   const bool above = dot(s.wi, ng_) > 0.0f;
   if (s.delta()) {
@@ -113,7 +136,12 @@ bool Bsdf::sample(Vec3 wo_world, float u_lobe, float u_component, Vec2 u, Shadin
           const uint8_t flags = l.flags();
           if (flags & kLobeSpecular) return;
           if (above ? !(flags & kLobeReflection) || ls.wi.z <= 0.0f : !(flags & kLobeTransmission) || ls.wi.z >= 0.0f) return;
-          add_lobe_value(l, wo, ls.wi, ctx, f_cos, by_kind ? &by_kind[int(lobe_kind(flags, !above))] : nullptr);
+          BsdfValue* kind = by_kind ? &by_kind[int(lobe_kind(flags, !above))] : nullptr;
+          if (bumped_ && (flags & kLobeDiffuse)) {
+            add_scaled_lobe_value(l, wo, ls.wi, ctx, f_cos, kind, bump_term(flags, s.wi, above));
+          } else {
+            add_lobe_value(l, wo, ls.wi, ctx, f_cos, kind);
+          }
           s.pdf += probability_[i] * l.pdf(wo, ls.wi);
         },
         lobes_[i]);

@@ -43,6 +43,12 @@ class Bsdf {
   Bsdf() = default;
   Bsdf(Vec3 ns, Vec3 ng) : frame_(Frame::from_normal(ns)), ng_(ng) {}
 
+  // The smooth shading normal when a Normal Map or Bump bent the frame's: diffuse lobes then take
+  // Cycles' bump terminator term (bump_shadowing.h).
+  void set_smooth_normal(Vec3 smooth) {
+    smooth_ = smooth;
+    bumped_ = true;
+  }
   // Lobes beyond kMaxLobes are dropped (a material has a handful of elements).
   void add(const Lobe& lobe);
   // Computes the lobe selection probabilities for this wo; call after the last add().
@@ -73,9 +79,11 @@ class Bsdf {
   Lobe lobes_[kMaxLobes];
   float probability_[kMaxLobes] = {};
   int count_ = 0;
-  bool non_delta_ = false, delta_ = false, spectral_ = false;
+  bool non_delta_ = false, delta_ = false, spectral_ = false, bumped_ = false;
   Frame frame_{};
-  Vec3 ng_;
+  Vec3 ng_, smooth_;
+  // The bump terminator term for a lobe with these flags towards wi (world), 1 when it has none.
+  float bump_term(uint8_t flags, Vec3 wi, bool reflect) const;
 };
 
 // Flags and domain of a lobe without knowing its type.

@@ -59,6 +59,7 @@ LobeTint lobe_tint(const Tint& tint, ShadingContext& ctx) {
 
 Bsdf bsdf_at(const Material& material, const SurfacePoint& sp, ShadingContext& ctx) {
   Bsdf bsdf(sp.ns, sp.ng);
+  if (sp.bumped) bsdf.set_smooth_normal(sp.ns_smooth);
   for (const Element& element : material.elements) {
     std::visit(Overloaded{
                    [&](const DiffuseElement& e) {

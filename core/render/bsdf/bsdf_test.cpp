@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "render/bsdf/bsdf_at.h"
+#include "render/bsdf/bump_shadowing.h"
 #include "render/bsdf/bsdf_test_util.h"
 #include "render/bsdf/chi2_test_util.h"
 
@@ -88,6 +89,50 @@ TEST(Bsdf, LightBelowTheGeometricSurfaceDoesNotLeakThroughReflectionLobes) {
   bsdf.eval(sp.wo, normalize(Vec3(0.0f, -1.0f, 0.3f)), none.ctx, f, pdf);  // above ns, below ng
   EXPECT_TRUE(f.is_black());
   EXPECT_EQ(pdf, 0.0f);
+}
+
+// Cycles 3.4's bump terminator term on diffuse lobes (bump_shadowing.h): a normal bent 30 degrees
+// off the smooth one towards +x; light grazing the smooth surface from +x is dimmed though the
+// bent normal faces it; light along the bent normal is not dimmed; glossy lobes never are.
+TEST(Bsdf, BumpedDiffuseLobesTakeCyclesTerminatorTerm) {
+  Inactive none;
+  const float t = 0.5235988f;
+  const Vec3 smooth(0, 0, 1), bent(std::sin(t), 0.0f, std::cos(t));
+  Material m;
+  m.elements = {DiffuseElement{Tint{Rgb(0.8f)}}};
+  m.finalize();
+  SurfacePoint sp = point_facing(Vec3(0.0f, 0.0f, 1.0f));
+  sp.ns = bent;
+  const Bsdf flat = bsdf_at(m, sp, none.ctx);
+  sp.ns_smooth = smooth;
+  sp.bumped = true;
+  const Bsdf bumped = bsdf_at(m, sp, none.ctx);
+  const Vec3 wo = normalize(Vec3(0.0f, 0.2f, 1.0f));
+  auto value = [&](const Bsdf& b, Vec3 wi) {
+    BsdfValue f;
+    float pdf;
+    b.eval(wo, wi, none.ctx, f, pdf);
+    return f.grey + f.rgb.g;
+  };
+  // Along the bent normal: g = cos t / (1 * cos t) = 1, undimmed.
+  EXPECT_FLOAT_EQ(value(bumped, bent), value(flat, bent));
+  // Grazing the smooth surface from -x at 80 degrees: the bent normal sees it at 50 degrees
+  // (the unbumped lobe lights it), the term darkens it to Chiang et al.'s cubic of g.
+  const Vec3 low = normalize(Vec3(std::sin(1.396f), 0.0f, std::cos(1.396f)));
+  const Vec3 grazing(low.x, 0.0f, low.z);
+  const float g = dot(smooth, grazing) / (dot(bent, grazing) * dot(smooth, bent));
+  ASSERT_GT(g, 0.0f);
+  ASSERT_LT(g, 1.0f);
+  EXPECT_NEAR(value(bumped, grazing), value(flat, grazing) * (-g * g * g + g * g + g), 1e-6f);
+  EXPECT_LT(value(bumped, grazing), 0.6f * value(flat, grazing));
+  EXPECT_NEAR(bump_shadowing_term(smooth, bent, Vec3(0, 0, 1)), 1.0f, 1e-6f);  // g = 1 / cos^2 t > 1
+  // Glossy lobes keep their value.
+  Material gm;
+  gm.elements = {GlossyElement{Tint{Rgb(0.8f)}, FresnelModel::None, 1.5f, 0.3f}};
+  gm.finalize();
+  const Bsdf glossy_bumped = bsdf_at(gm, sp, none.ctx);
+  sp.bumped = false;
+  EXPECT_FLOAT_EQ(value(glossy_bumped, grazing), value(bsdf_at(gm, sp, none.ctx), grazing));
 }
 
 }  // namespace

@@ -183,19 +183,17 @@ def clearcoat_normal_set(scene, coat_normal):
 
 
 def write_png(name, pixels, colorspace):
-    """An 8-bit RGBA PNG written beside the renders and loaded back from the file (OIIO reads it
-    for Morpho), pixels (H, W, 4) in [0, 1], row 0 = bottom as Blender's."""
+    """An 8-bit RGBA PNG written beside the renders; the image is file-backed from then on (OIIO
+    reads the file for Morpho), pixels (H, W, 4) in [0, 1], row 0 = bottom as Blender's. (Not
+    removed and loaded again: a removed image's datablock may still be referenced.)"""
     height, width = pixels.shape[:2]
     image = bpy.data.images.new(name, width, height, alpha=True)
     image.pixels.foreach_set(pixels.astype(np.float32).ravel())
-    path = os.path.join(OUT_DIR, f"{name}.png")
-    image.filepath_raw = path
+    image.filepath_raw = os.path.join(OUT_DIR, f"{name}.png")
     image.file_format = "PNG"
     image.save()
-    bpy.data.images.remove(image)
-    loaded = bpy.data.images.load(path)
-    loaded.colorspace_settings.name = colorspace
-    return loaded
+    image.colorspace_settings.name = colorspace
+    return image
 
 
 def image_texture_set(scene):
