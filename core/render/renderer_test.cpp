@@ -8,25 +8,12 @@
 
 #include "base/error.h"
 #include "base/limits.h"
+#include "render/scene_test_util.h"
 
 namespace morpho {
 namespace {
 
-// A square of side 2*half in the z = 0 plane, facing +Z.
-struct Quad {
-  std::vector<float> vertices;
-  std::vector<uint32_t> triangles{0, 1, 2, 0, 2, 3};
-  explicit Quad(float half, float z = 0.0f)
-      : vertices{-half, -half, z, half, -half, z, half, half, z, -half, half, z} {}
-  MeshArrays arrays() const {
-    MeshArrays a;
-    a.vertices = vertices.data();
-    a.num_vertices = 4;
-    a.triangles = triangles.data();
-    a.num_triangles = 2;
-    return a;
-  }
-};
+using test::Quad;
 
 CameraDesc camera_looking_down(float height, int size = 16) {
   CameraDesc c;
