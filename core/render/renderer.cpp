@@ -151,6 +151,10 @@ std::string describe(const SpectralBasis& basis) {
     case SpectralRepresentation::Hero: return "hero " + std::to_string(s.samples) + " wavelengths";
     case SpectralRepresentation::Composite:
       return "composite M=" + std::to_string(s.fourier_terms) + " + " + std::to_string(basis.size() - s.fourier_terms) + " spikes";
+    case SpectralRepresentation::Auto:
+      // A basis is always built from a resolved representation (the renderer picks one and keeps
+      // its reason in auto_reason_), so this names the request rather than a basis.
+      return "auto";
   }
   return "";
 }
