@@ -70,7 +70,10 @@ PathIntegrator::PathIntegrator(const Scene& scene, const RenderSettings& setting
     const bool sized = light.type() == LightType::Area ? light.area() > 0.0f
                        : light.type() == LightType::Sun ? light.tan_half_angle() > 0.0f
                                                         : light.radius() > 0.0f;
-    if (sized && !light.rgb().is_black()) hittable_lamps_.push_back(l);
+    if (sized && !light.rgb().is_black()) {
+      hittable_lamps_.push_back(l);
+      camera_sees_lamps_ = camera_sees_lamps_ || light.visible_camera();
+    }
   }
   for (const Material* m : scene.shading_materials()) {
     const bool spectral_emission = m->emission_spectral.spectral() && size_t(m->emission_spectral.spectrum) < scene.spectra().size();
@@ -82,6 +85,23 @@ Rgb PathIntegrator::world_rgb(Vec3 origin, Vec3 direction, bool camera_ray) cons
   return world_program_ ? world_rgb_towards(scene_, origin, direction, camera_ray) : world_rgb_;
 }
 
+void PathIntegrator::add_world_light(SpectralSample& spectral, bool spectral_form, const Ray& ray, bool camera_ray,
+                                     PathRadiance& C, float scale) const {
+  if (!world_program_) {
+    C.add_light(world_rgb_, spectral_form ? &spectral.world() : nullptr, world_spectral_source_, scale);
+    return;
+  }
+  // A world program (HDR, sky gradient): its radiance towards this direction, and its spectral
+  // form upsampled per direction (Jakob-Hanika) where one is needed.
+  const Rgb rgb = world_rgb(ray.origin, ray.direction, camera_ray);
+  if (spectral_form) {
+    const SampledSpectrum form = spectral.spectral_from_rgb(rgb);
+    C.add_light(rgb, &form, world_spectral_source_, scale);
+  } else {
+    C.add_light(rgb, nullptr, world_spectral_source_, scale);
+  }
+}
+
 void PathIntegrator::add_source_light(Path& path, PathRadiance& C, LightKind kind, uint32_t index,
                                       const Material* material, const Ray& ray, float scale) const {
   switch (kind) {
@@ -90,23 +110,9 @@ void PathIntegrator::add_source_light(Path& path, PathRadiance& C, LightKind kin
       C.add_light(scene_.lights()[index].rgb(), path.need_spectral_form(source) ? &path.spectral.light(index) : nullptr, source, scale);
       return;
     }
-    case LightKind::World: {
-      if (!world_program_) {
-        C.add_light(world_rgb_, path.need_spectral_form(world_spectral_source_) ? &path.spectral.world() : nullptr,
-                    world_spectral_source_, scale);
-        return;
-      }
-      // A world program (HDR, sky gradient): its radiance towards this direction, and its spectral
-      // form upsampled per direction (Jakob-Hanika) where one is needed.
-      const Rgb rgb = world_rgb(ray.origin, ray.direction, path.vertex == 0);
-      if (path.need_spectral_form(world_spectral_source_)) {
-        const SampledSpectrum form = path.spectral.spectral_from_rgb(rgb);
-        C.add_light(rgb, &form, world_spectral_source_, scale);
-      } else {
-        C.add_light(rgb, nullptr, world_spectral_source_, scale);
-      }
+    case LightKind::World:
+      add_world_light(path.spectral, path.need_spectral_form(world_spectral_source_), ray, path.vertex == 0, C, scale);
       return;
-    }
     case LightKind::Triangle: {
       if (!material->emission_rgb.is_black()) {
         const bool spectral = path.need_spectral_form(spectral_mode_) && material->id >= 0;
@@ -160,21 +166,23 @@ void PathIntegrator::add_source_spectrum(Path& path, Vec3 p, const LightChoice& 
   }
 }
 
+float PathIntegrator::clamp_contribution(Rgb proxy, const HybridFold& fold, PathRadiance& C, int clamp_bounce) const {
+  const float clamp = clamp_bounce > 0 ? settings_.light_paths.sample_clamp_indirect : settings_.light_paths.sample_clamp_direct;
+  if (!(clamp > 0.0f)) return 1.0f;
+  const Rgb estimate = proxy * fold.rgb_total(C);
+  const float sum = std::abs(estimate.r) + std::abs(estimate.g) + std::abs(estimate.b);
+  const float limit = 3.0f * clamp;
+  if (!(sum > limit)) return 1.0f;
+  const float clamp_scale = limit / sum;
+  C.scale(clamp_scale);
+  return clamp_scale;
+}
+
 void PathIntegrator::add_contribution(Path& path, PathRadiance& C, int clamp_bounce, CameraSeen seen,
                                       PathRadiance* by_kind) const {
   // Cycles' film_clamp_light: the sum of the contribution's RGB channels at most 3 * clamp. The
   // pixel's RGB is estimated with the RGB proxy of the throughput (exact on RGB paths).
-  const float clamp = clamp_bounce > 0 ? settings_.light_paths.sample_clamp_indirect : settings_.light_paths.sample_clamp_direct;
-  float clamp_scale = 1.0f;
-  if (clamp > 0.0f) {
-    const Rgb estimate = path.proxy * path.fold.rgb_total(C);
-    const float sum = std::abs(estimate.r) + std::abs(estimate.g) + std::abs(estimate.b);
-    const float limit = 3.0f * clamp;
-    if (sum > limit) {
-      clamp_scale = limit / sum;
-      C.scale(clamp_scale);
-    }
-  }
+  const float clamp_scale = clamp_contribution(path.proxy, path.fold, C, clamp_bounce);
   if (path.light_passes.active()) path.light_passes.add(path, C, clamp_bounce, seen, by_kind, clamp_scale);
   if (path.recording) path.record().contribution.add(C);
   else path.fold.add_through_prefix(C, path.beta, path.grey, path.pixel);
@@ -372,9 +380,31 @@ bool PathIntegrator::pass_through(Path& path, const SurfacePoint& sp, bool must_
   return true;
 }
 
+Radiance PathIntegrator::shade_camera_miss(const Ray& camera_ray, SpectralSample& spectral) const {
+  // What shade_primary's loop does for a camera ray that escapes, with no light passes and no
+  // lamp the camera can see (add_lamp_hits adds nothing), operation for operation: add_miss at
+  // vertex 0 (MIS weight 1 after the camera), add_contribution with the path's initial state
+  // (proxy and beta 1, grey 1, not recording). The same floats, without the path's state.
+  Radiance pixel;
+  if (settings_.transparent || world_rgb_.is_black()) return pixel;
+  Ray ray = camera_ray;
+  ray.direction = normalize(camera_ray.direction);
+  const bool spectral_form = spectral.active() && world_spectral_source_;  // PathState::need_spectral_form, grey 1
+  PathRadiance C;
+  add_world_light(spectral, spectral_form, ray, true, C, 1.0f);
+  HybridFold fold(spectral, settings_.rgb_to_spectrum);
+  clamp_contribution(Rgb(1.0f, 1.0f, 1.0f), fold, C, -1);
+  fold.add_through_prefix(C, Rgb(1.0f, 1.0f, 1.0f), 1.0f, pixel);
+  return pixel;
+}
+
 Radiance PathIntegrator::shade_primary(const Ray& camera_ray, const Hit& camera_hit, const SampleStream& samples,
                                        SpectralSample& spectral, RayCounters& counters, float& coverage,
                                        PassContributions* passes) const {
+  if (!camera_hit.valid() && passes == nullptr && !camera_sees_lamps_) {
+    coverage = 0.0f;
+    return shade_camera_miss(camera_ray, spectral);
+  }
   coverage = camera_hit.valid() ? 1.0f : 0.0f;
   Path path(samples, spectral, counters, spectral_scene_, settings_.rgb_to_spectrum, camera_ray.time, thread_records);
   path.light_passes.begin(passes);

@@ -50,6 +50,13 @@ class PathIntegrator {
   // ray: the ray that reached the light (the world's program reads its direction).
   void add_source_light(Path& path, PathRadiance& C, LightKind kind, uint32_t index, const Material* material,
                         const Ray& ray, float scale) const;
+  // The world's light towards ray.direction into C (spectral_form: with its spectral form).
+  void add_world_light(SpectralSample& spectral, bool spectral_form, const Ray& ray, bool camera_ray, PathRadiance& C,
+                       float scale) const;
+  // A camera sample whose ray escapes, when no light pass is filled and no lamp shows to the
+  // camera: the world alone, as the path loop computes it, without building the path's state
+  // (most of Fig. 2a's camera samples see only the sky).
+  Radiance shade_camera_miss(const Ray& camera_ray, SpectralSample& spectral) const;
   // A sampled light's RGB form, and its spectral form (what an RGB / a spectral lobe takes).
   // p: the shading point the light was sampled from.
   Rgb source_rgb(Vec3 p, const LightChoice& light) const;
@@ -66,6 +73,9 @@ class PathIntegrator {
   // at the camera's hit split by lobe kind).
   void add_contribution(Path& path, PathRadiance& C, int clamp_bounce, CameraSeen seen = CameraSeen::Emission,
                         PathRadiance* by_kind = nullptr) const;
+  // Cycles' film_clamp_light on C (clamp_bounce > 0: the indirect clamp): the sum of the
+  // estimate proxy * RGB(C) at most 3 * clamp. Returns the scale applied (1: none).
+  float clamp_contribution(Rgb proxy, const HybridFold& fold, PathRadiance& C, int clamp_bounce) const;
 
   const Scene& scene_;
   RenderSettings settings_;
@@ -76,6 +86,7 @@ class PathIntegrator {
   bool world_spectral_source_ = false;        // the world shows in the spectral part
   std::vector<uint8_t> lamp_spectral_source_;  // per lamp
   std::vector<uint32_t> hittable_lamps_;       // lamps with a size and power
+  bool camera_sees_lamps_ = false;             // some hittable lamp is visible to the camera
   std::vector<Rgb> spectral_emission_rgb_;    // per material id: RGB form of its spectral emission
   bool spectral_mode_ = false;
   bool transparent_scene_ = false;  // some material lets light through (shadow rays cross surfaces)
