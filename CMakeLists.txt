@@ -37,7 +37,16 @@ endif()
 # The core library: C++ only, no Python, no Blender. Each area adds its sources.
 add_library(morpho_core_lib STATIC)
 target_include_directories(morpho_core_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/core ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(morpho_core_lib PUBLIC embree TBB::tbb PkgConfig::OIIO)
+target_link_libraries(morpho_core_lib PUBLIC embree TBB::tbb ${CMAKE_DL_LIBS})
+# OpenImageIO (image textures, the spectral EXR) is a plugin the core loads on first use
+# (core/base/oiio_plugin.h): OIIO links ~250 libraries, 0.5 CPU s of loader time per process,
+# which a farm tile or a render without textures and spectral EXR does not pay. It sits beside
+# the module (build/python, the add-on) and exports its functions (the unit tests link it).
+add_library(morpho_oiio SHARED)
+target_link_libraries(morpho_oiio PRIVATE morpho_core_lib PkgConfig::OIIO)
+target_link_options(morpho_oiio PRIVATE -Wl,--as-needed -Wl,-z,defs)
+target_compile_options(morpho_oiio PRIVATE -fno-math-errno)
+set_target_properties(morpho_oiio PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
 # The core is linked into one Python module and nothing outside it calls the core, so its
 # functions need no export. With default visibility and -fPIC every call between them goes
 # through the PLT and GCC may not inline them even inside one file (an exported function could be
@@ -52,7 +61,7 @@ if(MORPHO_BUILD_TESTS)
   find_package(GTest REQUIRED)
   # One gtest binary; every area adds its *_test.cpp files beside the code they test.
   add_executable(morpho_tests)
-  target_link_libraries(morpho_tests PRIVATE morpho_core_lib GTest::gtest_main)
+  target_link_libraries(morpho_tests PRIVATE morpho_core_lib morpho_oiio PkgConfig::OIIO GTest::gtest_main)
   # One ctest entry for the whole binary: a process per test cost ~1 s each (OIIO, TBB start-up).
   add_test(NAME morpho_tests COMMAND morpho_tests --gtest_brief=1)
 endif()

@@ -12,6 +12,8 @@ pybind11_add_module(morpho_core
 )
 target_link_libraries(morpho_core PRIVATE morpho_core_lib)
 set_target_properties(morpho_core PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
+# The OpenImageIO plugin the module loads on first use (core/base/oiio_plugin.h), beside it.
+add_dependencies(morpho_core morpho_oiio)
 
 # The installable add-on: build/addon/addons/morpho (usable as BLENDER_USER_SCRIPTS=build/addon)
 # and build/morpho_addon.zip (Preferences > Add-ons > Install...). Both carry the compiled module.
@@ -19,8 +21,9 @@ add_custom_target(addon ALL
   COMMAND ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/build_addon.py
           --source ${PROJECT_SOURCE_DIR}/python_addon/morpho
           --module $<TARGET_FILE:morpho_core>
+          --plugin $<TARGET_FILE:morpho_oiio>
           --out-dir ${CMAKE_BINARY_DIR}/addon/addons
           --zip ${CMAKE_BINARY_DIR}/morpho_addon.zip
-  DEPENDS morpho_core
+  DEPENDS morpho_core morpho_oiio
   COMMENT "Packaging the Blender add-on"
   VERBATIM)

@@ -108,7 +108,7 @@ std::shared_ptr<ShaderProgram> program_from_dict(const py::handle& obj, Scene* s
     for (const std::string& name : desc.attribute_names) ids.push_back(scene->attribute_id(name));
     program->bind_attributes(std::move(ids));
     if (!images.empty()) {
-      ImageTable& table = scene->images();
+      Images& table = scene->images();
       std::vector<int32_t> image_ids;
       for (const ImageDesc& image : images) image_ids.push_back(table.add(image));
       program->bind_images(&table, std::move(image_ids));

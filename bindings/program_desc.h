@@ -8,7 +8,7 @@
 #include <string>
 
 #include "render/scene.h"
-#include "shading/image_table.h"
+#include "shading/images.h"
 #include "shading/material_inputs.h"
 #include "shading/program.h"
 

@@ -13,7 +13,7 @@
 #include "render/render_mode.h"
 #include "render/renderer.h"
 #include "scene_desc.h"
-#include "shading/image_table.h"
+#include "shading/images.h"
 
 namespace morpho::bindings {
 

@@ -1,5 +1,6 @@
-"""Package the Blender add-on: copy python_addon/morpho plus the compiled morpho_core module
-into <out-dir>/morpho and zip it, so Blender's Install... takes the zip as it is."""
+"""Package the Blender add-on: copy python_addon/morpho plus the compiled morpho_core module and
+its OpenImageIO plugin (libmorpho_oiio.so, loaded beside the module on first use) into
+<out-dir>/morpho and zip it, so Blender's Install... takes the zip as it is."""
 import argparse
 import pathlib
 import shutil
@@ -10,6 +11,8 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--source", required=True, type=pathlib.Path)
     parser.add_argument("--module", required=True, type=pathlib.Path)
+    parser.add_argument("--plugin", action="append", default=[], type=pathlib.Path,
+                        help="a shared library the module loads from its own folder")
     parser.add_argument("--out-dir", required=True, type=pathlib.Path)
     parser.add_argument("--zip", required=True, type=pathlib.Path)
     args = parser.parse_args()
@@ -18,7 +21,8 @@ def main():
     if target.exists():
         shutil.rmtree(target)
     shutil.copytree(args.source, target, ignore=shutil.ignore_patterns("__pycache__", "*.pyc", "*.so"))
-    shutil.copy2(args.module, target / args.module.name)
+    for path in [args.module, *args.plugin]:
+        shutil.copy2(path, target / path.name)
 
     args.zip.parent.mkdir(parents=True, exist_ok=True)
     tmp = args.zip.with_suffix(".zip.tmp")

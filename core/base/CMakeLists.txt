@@ -1,5 +1,6 @@
 # base: math, RGB, errors.
-target_sources(morpho_core_lib PRIVATE error.cpp)
+target_sources(morpho_core_lib PRIVATE error.cpp oiio_plugin.cpp)
+target_sources(morpho_oiio PRIVATE oiio_plugin_api.cpp)
 if(MORPHO_BUILD_TESTS)
   target_sources(morpho_tests PRIVATE math_test.cpp)
 endif()

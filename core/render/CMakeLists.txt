@@ -1,4 +1,6 @@
 # render: camera, lights, materials, radiance, film, integrator, tiled renderer, progressive session.
+# The spectral EXR writer links OpenImageIO: built into the plugin libmorpho_oiio.so (base/oiio_plugin.h).
+target_sources(morpho_oiio PRIVATE spectral_exr.cpp)
 target_sources(morpho_core_lib PRIVATE
   bsdf/anisotropic_glossy.cpp
   bsdf/bsdf.cpp
@@ -44,7 +46,6 @@ target_sources(morpho_core_lib PRIVATE
   shutter.cpp
   spectral_auto.cpp
   spectral_basis.cpp
-  spectral_exr.cpp
   spectral_image.cpp
   spectral_sample.cpp
   spectral_scene.cpp

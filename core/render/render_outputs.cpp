@@ -1,5 +1,7 @@
 #include "render/render_outputs.h"
 
+#include "base/error.h"
+#include "base/oiio_plugin.h"
 #include "render/cryptomatte.h"
 #include "render/spectral_exr.h"
 #include "render/spectral_image.h"
@@ -56,9 +58,12 @@ void write_spectral_output(const RenderSettings& settings, RenderResult& result)
     attributes.push_back({prefix + "conversion", "uint32_to_float32"});
     attributes.push_back({prefix + "manifest", m.manifest});
   }
-  write_spectral_exr(settings.spectral_exr_path, result.width, result.height, p.combined, image.values, wavelengths,
-                     settings.rows_bottom_up, layers, attributes,
-                     ExrWindow{result.x0, result.y0, result.frame_width, result.frame_height});
+  // Written by the OpenImageIO plugin (base/oiio_plugin.h), loaded here on a process's first spectral EXR.
+  const std::string error = oiio_api("the spectral EXR")
+                                .write_spectral_exr(settings.spectral_exr_path, result.width, result.height, p.combined,
+                                                    image.values, wavelengths, settings.rows_bottom_up, layers, attributes,
+                                                    ExrWindow{result.x0, result.y0, result.frame_width, result.frame_height});
+  if (!error.empty()) throw InputError(error);
 }
 
 }  // namespace morpho

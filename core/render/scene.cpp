@@ -12,7 +12,7 @@
 #include "render/lights/lamp.h"
 #include "render/render_mode.h"
 #include "shading/hit_context.h"
-#include "shading/image_table.h"
+#include "shading/images.h"
 #include "shading/material_inputs.h"
 
 namespace morpho {
@@ -472,8 +472,8 @@ Rgb Scene::world_radiance() const {
   return world_spectrum_ ? rgb_from_emission(*world_spectrum_) : world_.color * world_.strength;
 }
 
-ImageTable& Scene::images() {
-  if (!images_) images_ = std::make_unique<ImageTable>();
+Images& Scene::images() {
+  if (!images_) images_ = std::make_unique<Images>();
   return *images_;
 }
 

@@ -29,7 +29,7 @@
 
 namespace morpho {
 
-class ImageTable;
+class Images;
 class ShaderProgram;
 
 struct InstanceDesc {
@@ -163,9 +163,10 @@ class Scene {
   size_t num_lights() const { return lights_.size(); }
   size_t spectra_table_size() const { return spectra_.size(); }
   size_t films_table_size() const { return films_.size(); }
-  // Images of shader programs (one OpenImageIO TextureSystem per scene, made on first use).
-  ImageTable& images();
-  const ImageTable* image_table() const { return images_.get(); }
+  // Images of shader programs (one OpenImageIO TextureSystem per scene, made on first use: the
+  // first loads the OpenImageIO plugin, base/oiio_plugin.h; throws InputError without it).
+  Images& images();
+  const Images* image_table() const { return images_.get(); }
   // Scene-wide ids of mesh attribute names that shader programs read.
   int32_t attribute_id(const std::string& name);
 
@@ -256,7 +257,7 @@ class Scene {
   std::vector<Light> lights_;
   WorldDesc world_;
   std::optional<CameraDesc> camera_desc_;
-  std::unique_ptr<ImageTable> images_;
+  std::unique_ptr<Images> images_;
   std::vector<std::string> attribute_names_;
   std::optional<Rgb> world_mean_;  // of a world program, once prepared
 

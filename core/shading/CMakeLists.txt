@@ -1,9 +1,12 @@
 # shading: the shader-node VM (programs compiled by the add-on from Blender node trees), its
 # operations (one family per file), textures through OpenImageIO, per-hit material inputs.
+# The image table and its tiled copies link OpenImageIO: they are built into the plugin
+# libmorpho_oiio.so (base/oiio_plugin.h), which the core loads on a scene's first image.
+target_sources(morpho_oiio PRIVATE image_table.cpp tiled_texture.cpp)
 target_sources(morpho_core_lib PRIVATE
   color_util.cpp
   hit_context.cpp
-  image_table.cpp
+  images.cpp
   material_inputs.cpp
   noise.cpp
   op_bsdf_inputs.cpp
@@ -16,7 +19,6 @@ target_sources(morpho_core_lib PRIVATE
   op_table.cpp
   op_texture.cpp
   program.cpp
-  tiled_texture.cpp
   voronoi.cpp
 )
 if(MORPHO_BUILD_TESTS)

@@ -1,10 +1,10 @@
 // Image Texture and Environment Texture (Cycles' svm/image.h): projections (flat, box, sphere,
-// tube; equirectangular, mirror ball) and lookups through the scene's ImageTable. The add-on
+// tube; equirectangular, mirror ball) and lookups through the scene's Images (shading/images.h). The add-on
 // compiles the Vector input three times, at the point and at dP.dx and dP.dy, so the lookup
 // gets its footprint in texture space from finite differences.
 #include <cmath>
 
-#include "shading/image_table.h"
+#include "shading/images.h"
 #include "shading/op_families.h"
 #include "shading/surface_access.h"
 
@@ -66,7 +66,7 @@ void image_lookup(const EvalState& s, int32_t image, TextureLookup& at, int inte
                                           : TextureInterpolation::Linear;
   at.extension = extension == 1 ? TextureExtension::Extend : extension == 2 ? TextureExtension::Clip : TextureExtension::Repeat;
   at.unassociate_alpha = unassociate;
-  const ImageTable* table = s.program.image_table();
+  const Images* table = s.program.image_table();
   if (table == nullptr) {
     rgba[0] = rgba[2] = rgba[3] = 1.0f, rgba[1] = 0.0f;  // not bound to a scene: missing
     return;

@@ -19,7 +19,7 @@
 
 namespace morpho {
 
-class ImageTable;
+class Images;
 class ShaderProgram;
 
 // One evaluation: the stack, the program (constants, images, attributes), the shading point.
@@ -102,11 +102,11 @@ class ShaderProgram {
   }
   size_t image_count() const { return image_count_; }
   // Image index -> the scene's image table entry.
-  void bind_images(const ImageTable* table, std::vector<int32_t> ids) {
+  void bind_images(const Images* table, std::vector<int32_t> ids) {
     image_table_ = table;
     image_ids_ = std::move(ids);
   }
-  const ImageTable* image_table() const { return image_table_; }
+  const Images* image_table() const { return image_table_; }
   int32_t image_id(int32_t index) const { return size_t(index) < image_ids_.size() ? image_ids_[size_t(index)] : -1; }
 
  private:
@@ -125,7 +125,7 @@ class ShaderProgram {
   std::vector<std::string> attribute_names_;
   std::vector<int32_t> attribute_ids_;
   std::vector<int32_t> image_ids_;
-  const ImageTable* image_table_ = nullptr;
+  const Images* image_table_ = nullptr;
   size_t slot_count_ = 0, image_count_ = 0, folded_count_ = 0;
 };
 

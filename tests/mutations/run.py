@@ -179,8 +179,8 @@ def build_dir_for(tree, real_build):
         (build / "python").symlink_to(real_build / "python", target_is_directory=True)
     package = build / "addon" / "addons" / "morpho"
     shutil.copytree(tree / "python_addon" / "morpho", package)
-    for module in (real_build / "python").glob("morpho_core*.so"):
-        shutil.copy2(module, package / module.name)
+    for module in [*(real_build / "python").glob("morpho_core*.so"), *(real_build / "python").glob("libmorpho_oiio.so")]:
+        shutil.copy2(module, package / module.name)  # the module and its OpenImageIO plugin
     return build
 
 
