@@ -1,6 +1,8 @@
-"""Builds every scene into one folder, in one Blender process: fig1, fig2a, fig2b (each with and
-without the insect), test_card_d65 and test_card_f11, the global illumination scenes cornell and
-interior, plus scenes.json with each file's triangle counts.
+"""Builds every scene into one folder, in one Blender process: fig1, fig2a, fig2b and the textured
+fig2a_textured, fig2b_textured (each with and without the insect), test_card_d65, test_card_f11
+and test_card_hdr (under an HDR sky), the global illumination scenes cornell and interior, plus
+scenes.json with each file's triangle counts. The textured scenes' images (leaf and petal
+textures, normal map, HDR skies) are written by the scripts into <output-dir>/textures.
 
     BLENDER_USER_SCRIPTS=build/addon blender -b --factory-startup --python blend_scenes/build_all.py \
         -- [--output-dir build/scenes] [--resolution-percentage P] [--samples N]
@@ -17,12 +19,18 @@ import bug_scene  # noqa: E402
 import cornell  # noqa: E402
 import fig1  # noqa: E402
 import fig2a  # noqa: E402
+import fig2a_textured  # noqa: E402
 import fig2b  # noqa: E402
+import fig2b_textured  # noqa: E402
 import interior  # noqa: E402
 import scene_kit as kit  # noqa: E402
 import test_card  # noqa: E402
 
-FIGURES = {"fig1": fig1.FIGURE, "fig2a": fig2a.FIGURE, "fig2b": fig2b.FIGURE}
+FIGURES = {"fig1": fig1.FIGURE, "fig2a": fig2a.FIGURE, "fig2b": fig2b.FIGURE,
+           "fig2a_textured": fig2a_textured.FIGURE, "fig2b_textured": fig2b_textured.FIGURE}
+# The test cards: file suffix -> their script's extra arguments.
+TEST_CARDS = {illuminant.lower(): ("--illuminant", illuminant) for illuminant in test_card.ILLUMINANTS}
+TEST_CARDS["hdr"] = ("--world", "hdr")
 GI_SCENES = {"cornell": cornell, "interior": interior}
 
 
@@ -53,9 +61,9 @@ def main():
                                   figure.samples)
             manifest[path.name] = bug_scene.build(figure, args)
             kit.save(path)
-    for illuminant in test_card.ILLUMINANTS:
-        path = options.output_dir / f"test_card_{illuminant.lower()}.blend"
-        args = kit.parse_args(scene_arguments(path, options, ("--illuminant", illuminant)),
+    for suffix, extra in TEST_CARDS.items():
+        path = options.output_dir / f"test_card_{suffix}.blend"
+        args = kit.parse_args(scene_arguments(path, options, extra),
                               test_card.__doc__, 16, test_card._add_illuminant_option)
         manifest[path.name] = test_card.build(args)
         kit.save(path)

@@ -1,6 +1,7 @@
 """The RGB materials of the scenes: ordinary Blender shader nodes (Diffuse, Glossy, Add
-Shader), which Morpho reads as RGB elements (docs/BLENDER.md, Materials). The spectral ones
-are in spectral_materials.py.
+Shader), which Morpho reads as RGB elements (docs/BLENDER.md, Materials), and the textured
+ones an artist would make of image textures (a Principled BSDF with Image Texture colour and
+alpha and a tangent-space Normal Map). The spectral ones are in spectral_materials.py.
 """
 
 import bpy
@@ -110,4 +111,36 @@ def emission(name, colour, strength):
     add_up(nodes, [node(nodes, "ShaderNodeEmission", (0, 0), Color=colour, Strength=strength)],
            output.inputs["Surface"])
     viewport(material, colour)
+    return material
+
+
+def image_node(nodes, image, location, interpolation="Linear"):
+    texture = node(nodes, "ShaderNodeTexImage", location)
+    texture.image = image
+    texture.interpolation = interpolation
+    return texture
+
+
+def textured_blade(name, albedo, normal=None, roughness=0.45, specular=0.35, viewport_rgb=None):
+    """A leaf or petal from its images: a Principled BSDF whose Base Color and Alpha are the
+    colour image's (the alpha cuts the blade's outline, bites and holes: Cycles' transparent
+    bounces and shadows), and whose Normal is a tangent-space Normal Map of the UV map "UVMap"
+    (`normal`: a Non-Color image), for the veins' relief."""
+    material, nodes, output = new_material(name)
+    principled = node(nodes, "ShaderNodeBsdfPrincipled", (200, 0), Roughness=roughness,
+                      Specular=specular)
+    colour = image_node(nodes, albedo, (-300, 150))
+    nodes.links.new(colour.outputs["Color"], principled.inputs["Base Color"])
+    nodes.links.new(colour.outputs["Alpha"], principled.inputs["Alpha"])
+    if normal is not None:
+        relief = image_node(nodes, normal, (-500, -250))
+        normal_map = node(nodes, "ShaderNodeNormalMap", (-150, -250))
+        normal_map.space = "TANGENT"
+        normal_map.uv_map = "UVMap"
+        nodes.links.new(relief.outputs["Color"], normal_map.inputs["Color"])
+        nodes.links.new(normal_map.outputs["Normal"], principled.inputs["Normal"])
+    nodes.links.new(principled.outputs["BSDF"], output.inputs["Surface"])
+    material.blend_method = "HASHED"        # the viewport (Eevee) shows the cut-outs too
+    material.shadow_method = "HASHED"
+    viewport(material, viewport_rgb or (0.1, 0.3, 0.05))
     return material

@@ -5,6 +5,9 @@ geometry (and its triangle count) is the same inside and outside Blender.
 Conventions: a surface is a grid P[i, j] of rings i (along the surface's length) and columns j
 (around, or across); quads join neighbouring rings. A pole closes one end of the grid with a fan
 of triangles, so no quad ever collapses into a degenerate triangle.
+
+Texture coordinates are per vertex (every surface has its own vertices): a piece added with `uvs`
+carries them, one without gets (0, 0); `Polygons.uvs()` is None while no piece has any.
 """
 
 import numpy as np
@@ -19,15 +22,22 @@ class Polygons:
         self._triangles = []
         self._quad_slots = []
         self._triangle_slots = []
+        self._uvs = []          # one (V, 2) array or None per piece
         self._count = 0
 
-    def add(self, vertices, quads=(), triangles=(), slot=0):
-        """Adds a piece; `quads` (Q, 4) and `triangles` (T, 3) index into `vertices`."""
+    def add(self, vertices, quads=(), triangles=(), slot=0, uvs=None):
+        """Adds a piece; `quads` (Q, 4) and `triangles` (T, 3) index into `vertices`; `uvs`
+        (V, 2) are its vertices' texture coordinates."""
         vertices = np.asarray(vertices, dtype=np.float64).reshape(-1, 3)
         quads = np.asarray(quads, dtype=np.int64).reshape(-1, 4)
         triangles = np.asarray(triangles, dtype=np.int64).reshape(-1, 3)
         if not np.isfinite(vertices).all():
             raise ValueError("a generated surface has non-finite vertices")
+        if uvs is not None:
+            uvs = np.asarray(uvs, dtype=np.float64).reshape(-1, 2)
+            if len(uvs) != len(vertices) or not np.isfinite(uvs).all():
+                raise ValueError("a generated surface needs one finite (u, v) per vertex")
+        self._uvs.append(uvs)
         self._vertices.append(vertices)
         self._quads.append(quads + self._count)
         self._triangles.append(triangles + self._count)
@@ -38,6 +48,7 @@ class Polygons:
     def extend(self, other, slot=None):
         """Appends all of `other`, optionally moving it to one material slot."""
         vertices, quads, triangles, quad_slots, triangle_slots = other.arrays()
+        self._uvs.append(other.uvs())
         self._vertices.append(vertices)
         self._quads.append(quads + self._count)
         self._triangles.append(triangles + self._count)
@@ -56,10 +67,19 @@ class Polygons:
                 cat(self._quad_slots) if self._quad_slots else np.zeros(0, np.int64),
                 cat(self._triangle_slots) if self._triangle_slots else np.zeros(0, np.int64))
 
+    def uvs(self):
+        """(V, 2) texture coordinates of every vertex, (0, 0) where a piece has none; None when
+        no piece has any."""
+        if all(uv is None for uv in self._uvs):
+            return None
+        return np.concatenate([np.zeros((len(v), 2)) if uv is None else uv
+                               for v, uv in zip(self._vertices, self._uvs)])
+
     def transformed(self, matrix):
         """A copy with every vertex moved by a 4x4 affine matrix."""
         copy = Polygons()
         vertices, quads, triangles, quad_slots, triangle_slots = self.arrays()
+        copy._uvs = [self.uvs()]
         copy._vertices = [apply(matrix, vertices)]
         copy._quads, copy._triangles = [quads], [triangles]
         copy._quad_slots, copy._triangle_slots = [quad_slots], [triangle_slots]
@@ -93,21 +113,24 @@ def fan(centre, ring_start, columns, wrap, reverse):
     return np.stack([centre, b, a] if reverse else [centre, a, b], axis=-1)
 
 
-def add_surface(polygons, grid, wrap=True, start_pole=None, end_pole=None, slot=0):
+def add_surface(polygons, grid, wrap=True, start_pole=None, end_pole=None, slot=0, uvs=None):
     """Adds a ring grid (R, C, 3); the optional poles (3,) close its first / last ring with fans.
-    Returns the vertex id of the grid's first vertex."""
+    `uvs` = (grid uvs (R, C, 2), start pole uv, end pole uv) gives the texture coordinates
+    (the poles' only when they are there)."""
     rings, columns = grid.shape[:2]
     vertices = [grid.reshape(-1, 3)]
+    coordinates = None if uvs is None else [np.reshape(uvs[0], (-1, 2))]
     triangles = []
-    if start_pole is not None:
-        vertices.append(np.reshape(start_pole, (1, 3)))
-        triangles.append(fan(rings * columns, 0, columns, wrap, reverse=True))
-    if end_pole is not None:
-        vertices.append(np.reshape(end_pole, (1, 3)))
-        pole = rings * columns + (start_pole is not None)
-        triangles.append(fan(pole, (rings - 1) * columns, columns, wrap, reverse=False))
+    for k, (pole, ring, reverse) in enumerate(((start_pole, 0, True), (end_pole, rings - 1, False))):
+        if pole is None:
+            continue
+        triangles.append(fan(sum(len(v) for v in vertices), ring * columns, columns, wrap, reverse))
+        vertices.append(np.reshape(pole, (1, 3)))
+        if coordinates is not None:
+            coordinates.append(np.reshape(uvs[1 + k], (1, 2)))
     polygons.add(np.concatenate(vertices), grid_faces(rings, columns, wrap),
-                 np.concatenate(triangles) if triangles else (), slot)
+                 np.concatenate(triangles) if triangles else (), slot,
+                 None if coordinates is None else np.concatenate(coordinates))
 
 
 def signed_power(x, e):

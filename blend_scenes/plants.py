@@ -5,6 +5,10 @@ polygons per material slot plus a `perch`, the point on one leaf where the insec
 
 Plant space: up +Z, the stem base at the origin; units are the beetle's (about 1.0 long).
 Deterministic: every random choice comes from the plant's seed.
+
+Blades (leaves, petals, sepals) carry texture coordinates (`blade_uvs`): U across the blade
+from its left margin (0) over the midrib (0.5) to its right one (1), V along it from the base
+(0) to the tip (1), so one image of a leaf maps onto every leaf whatever its size and bend.
 """
 
 from dataclasses import dataclass, field
@@ -95,13 +99,29 @@ def leaf_local(shape):
     return grid, np.array([0.0, float(ty), float(tz)])
 
 
+def blade_uvs(shape):
+    """Texture coordinates of leaf_local's grid and poles: (grid (rows - 1, columns + 1, 2),
+    base (2,), tip (2,)); U = (v + 1) / 2 across, V = u along (the grid's own parameters)."""
+    u = np.linspace(0.0, 1.0, shape.rows + 1)[1:-1]
+    v = np.linspace(-1.0, 1.0, shape.columns + 1)
+    uu, vv = np.meshgrid(u, v, indexing="ij")
+    return np.stack([0.5 * (vv + 1.0), uu], axis=-1), np.array([0.5, 0.0]), np.array([0.5, 1.0])
+
+
+def add_blade(polygons, shape, grid, tip, matrix, slot):
+    """Adds leaf_local's `grid` and `tip` (of `shape`) placed by `matrix`, with blade_uvs;
+    returns the placed grid."""
+    placed = mk.apply(matrix, grid.reshape(-1, 3)).reshape(grid.shape)
+    mk.add_surface(polygons, placed, False, matrix[:3, 3], mk.apply(matrix, tip[None])[0],
+                   slot, blade_uvs(shape))
+    return placed
+
+
 def add_leaf(polygons, shape, matrix, slot=LEAF):
     """Adds a leaf placed by `matrix` (leaf space -> plant space), with its raised midrib;
     returns its placed grid."""
     grid, tip = leaf_local(shape)
-    placed = mk.apply(matrix, grid.reshape(-1, 3)).reshape(grid.shape)
-    mk.add_surface(polygons, placed, False, matrix[:3, 3], mk.apply(matrix, tip[None])[0],
-                   slot)
+    placed = add_blade(polygons, shape, grid, tip, matrix, slot)
     if shape.midrib > 0.0:
         rows, columns = placed.shape[:2]
         middle = placed[: int(rows * 0.9): 2, columns // 2]
@@ -163,11 +183,12 @@ def leaf_on_stem(polygons, path, at, azimuth, shape, elevation, petiole, roll=0.
 
 
 def _cupped_petal(length, width, cup, curl, rows=12, columns=6):
-    """An obovate petal (widest near the tip, rounded) in petal space along +Y, cupped."""
+    """An obovate petal (widest near the tip, rounded) in petal space along +Y, cupped:
+    (shape, grid, tip)."""
     shape = LeafShape(length=length, width=width, base_power=1.8, fold=0.05, cup=cup,
                       droop=-curl, veins=5, vein_depth=0.006, vein_slant=0.3, wave=0.04,
                       midrib=0.0, rows=rows, columns=columns)
-    return leaf_local(shape)
+    return (shape, *leaf_local(shape))
 
 
 def flower(polygons, centre, axis, rng, petals=8, radius=0.55, colour_slot=PETAL):
@@ -181,8 +202,8 @@ def flower(polygons, centre, axis, rng, petals=8, radius=0.55, colour_slot=PETAL
     for whorl, (offset, tilt, size) in enumerate(((0.0, 0.32, 1.0), (np.pi / petals, 0.5, 0.85))):
         for k in range(petals):
             angle = 2.0 * np.pi * k / petals + offset + rng.uniform(-0.08, 0.08)
-            grid, tip = _cupped_petal(radius * size * rng.uniform(0.92, 1.06), 0.2 * size,
-                                      0.5, 0.5 + rng.uniform(-0.1, 0.15))
+            shape, grid, tip = _cupped_petal(radius * size * rng.uniform(0.92, 1.06),
+                                             0.2 * size, 0.5, 0.5 + rng.uniform(-0.1, 0.15))
             # Petal space -> flower space: the petal points out radially, raised by `tilt`
             # towards the flower's axis (+Y of the frame).
             out = np.array([np.cos(angle), 0.0, np.sin(angle)])
@@ -191,18 +212,15 @@ def flower(polygons, centre, axis, rng, petals=8, radius=0.55, colour_slot=PETAL
             side = np.cross(direction, normal)
             local = np.stack([side, direction, normal], axis=1)
             matrix = disc @ mk.matrix_from(local, 0.05 * out - [0.0, 0.015 * whorl, 0.0])
-            placed = mk.apply(matrix, grid.reshape(-1, 3)).reshape(grid.shape)
-            mk.add_surface(polygons, placed, False, matrix[:3, 3],
-                           mk.apply(matrix, tip[None])[0], colour_slot)
+            add_blade(polygons, shape, grid, tip, matrix, colour_slot)
     for k in range(5):   # sepals under the petals
         angle = 2.0 * np.pi * (k + 0.5) / 5
-        grid, tip = leaf_local(LeafShape(length=0.3, width=0.07, droop=0.4, veins=2,
-                                         vein_depth=0.0, midrib=0.0, rows=8, columns=6))
+        sepal = LeafShape(length=0.3, width=0.07, droop=0.4, veins=2, vein_depth=0.0, midrib=0.0,
+                          rows=8, columns=6)
+        grid, tip = leaf_local(sepal)
         out = np.array([np.cos(angle), 0.0, np.sin(angle)])
         direction = np.cos(-0.4) * out + np.sin(-0.4) * np.array([0.0, 1.0, 0.0])
         normal = np.cross(direction, np.cross(np.array([0.0, 1.0, 0.0]), direction))
         local = np.stack([np.cross(direction, normal), direction, normal], axis=1)
         matrix = disc @ mk.matrix_from(local, -0.04 * np.array([0.0, 1.0, 0.0]))
-        placed = mk.apply(matrix, grid.reshape(-1, 3)).reshape(grid.shape)
-        mk.add_surface(polygons, placed, False, matrix[:3, 3],
-                       mk.apply(matrix, tip[None])[0], STEM)
+        add_blade(polygons, sepal, grid, tip, matrix, STEM)

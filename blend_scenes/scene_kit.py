@@ -1,9 +1,12 @@
 """What every scene script shares, inside Blender: the command line, enabling Morpho, meshes
-from meshkit.Polygons, the D65 sun, the sky, cameras, triangle counts and saving.
+from meshkit.Polygons, the D65 sun, the sky, image files and the HDR world, cameras, triangle
+counts and saving.
 
 Command line of every scene script (after Blender's `--`):
     --output path.blend [--resolution-percentage P] [--samples N] [--no-insect]
     [--width W --height H]   (override the scene's resolution, e.g. for a quick test)
+    [--texture-dir DIR]      (where textured scenes write their images; default: the
+                              output's folder / textures)
 """
 
 import argparse
@@ -33,6 +36,8 @@ def parse_args(argv, description, samples, extra=None):
                         help="leave the insect out (the paper's Table 1 'without insect' scenes)")
     parser.add_argument("--width", type=int, help="override the scene's resolution")
     parser.add_argument("--height", type=int, help="override the scene's resolution")
+    parser.add_argument("--texture-dir", help="where textured scenes write their images "
+                        "(default: the output's folder / textures)")
     if extra:
         extra(parser)
     args = parser.parse_args(argv)
@@ -63,7 +68,7 @@ def empty_scene():
     several scenes in one Blender)."""
     scene = bpy.context.scene
     for collection in (bpy.data.objects, bpy.data.meshes, bpy.data.materials, bpy.data.lights,
-                       bpy.data.cameras, bpy.data.worlds, bpy.data.curves):
+                       bpy.data.cameras, bpy.data.worlds, bpy.data.curves, bpy.data.images):
         for block in list(collection):
             collection.remove(block)
     for child in list(scene.collection.children):
@@ -77,8 +82,9 @@ def collection(scene, name):
     return block
 
 
-def mesh_object(name, polygons, materials, into, smooth=True, pass_index=0):
-    """A mesh object from meshkit.Polygons, written straight into Blender's arrays."""
+def mesh_object(name, polygons, materials, into, smooth=True, pass_index=0, uvs=False):
+    """A mesh object from meshkit.Polygons, written straight into Blender's arrays; with `uvs`
+    also the polygons' texture coordinates as the UV map "UVMap"."""
     vertices, quads, triangles, quad_slots, triangle_slots = polygons.arrays()
     mesh = bpy.data.meshes.new(name)
     mesh.vertices.add(len(vertices))
@@ -94,6 +100,12 @@ def mesh_object(name, polygons, materials, into, smooth=True, pass_index=0):
     mesh.polygons.foreach_set("material_index",
                               np.concatenate([quad_slots, triangle_slots]).astype(np.int32))
     mesh.polygons.foreach_set("use_smooth", np.full(count, smooth, dtype=bool))
+    if uvs:
+        coordinates = polygons.uvs()
+        if coordinates is None:
+            raise ValueError(f"mesh {name!r}: no texture coordinates to write")
+        layer = mesh.uv_layers.new(name="UVMap")
+        layer.data.foreach_set("uv", coordinates[loops].astype(np.float32).ravel())
     mesh.update(calc_edges=True)
     if mesh.validate(verbose=False):
         raise RuntimeError(f"mesh {name!r}: generated geometry was invalid and had to be fixed")
@@ -172,6 +184,58 @@ def sky(scene, colour=(0.6, 0.72, 0.95), strength=0.8):
     background = world.node_tree.nodes["Background"]
     background.inputs["Color"].default_value = (*colour, 1.0)
     background.inputs["Strength"].default_value = strength
+    scene.world = world
+    return world
+
+
+def texture_dir(args):
+    """Where a textured scene writes its images (--texture-dir, or beside the output)."""
+    folder = args.texture_dir or os.path.join(os.path.dirname(os.path.abspath(args.output)), "textures")
+    os.makedirs(folder, exist_ok=True)
+    return folder
+
+
+def _srgb_from_linear(c):
+    return np.where(c <= 0.0031308, 12.92 * c, 1.055 * np.power(np.maximum(c, 0.0), 1.0 / 2.4) - 0.055)
+
+
+def image_file(name, pixels, path, colorspace="sRGB"):
+    """Writes `pixels` ((H, W, 3 or 4) float, rows from the bottom) to `path` and returns the
+    file loaded as a Blender image, as an artist's texture would be. ".png": 8-bit, linear
+    colours encoded as sRGB for colorspace "sRGB", stored as they are for "Non-Color" (normal
+    maps); ".exr": 32-bit float, linear (an HDR)."""
+    height, width, channels = pixels.shape
+    rgba = np.concatenate([pixels, np.ones((height, width, 1))], axis=-1) if channels == 3 else pixels
+    is_float = path.endswith(".exr")
+    stored = np.array(rgba, dtype=np.float64)
+    if not is_float and colorspace == "sRGB":
+        stored[..., :3] = _srgb_from_linear(np.clip(stored[..., :3], 0.0, 1.0))
+    image = bpy.data.images.new(f"{name} (writing)", width, height, alpha=True, float_buffer=is_float)
+    image.pixels.foreach_set(stored.astype(np.float32).ravel())
+    image.filepath_raw = path
+    image.file_format = "OPEN_EXR" if is_float else "PNG"
+    if is_float:
+        image.use_half_precision = False
+    image.save()
+    bpy.data.images.remove(image)
+    loaded = bpy.data.images.load(path, check_existing=False)
+    loaded.name = name
+    loaded.colorspace_settings.name = "Linear" if is_float else colorspace
+    return loaded
+
+
+def hdr_world(scene, image, strength=1.0, name="HDR sky"):
+    """A world lit by an equirectangular HDR image (Environment Texture -> Background), sampled
+    by its own map (Cycles' Automatic, 1024 wide) in both renderers."""
+    world = bpy.data.worlds.new(name)
+    world.use_nodes = True
+    tree = world.node_tree
+    background = tree.nodes["Background"]
+    background.inputs["Strength"].default_value = strength
+    environment = tree.nodes.new("ShaderNodeTexEnvironment")
+    environment.image = image
+    environment.location = (-300, 0)
+    tree.links.new(environment.outputs["Color"], background.inputs["Color"])
     scene.world = world
     return world
 
@@ -271,5 +335,9 @@ def save(path):
     for material in bpy.data.materials:
         material.use_fake_user = True      # a material without users is dropped on save
     path = os.path.abspath(path)            # Blender refuses relative paths
+    for image in bpy.data.images:
+        # Image paths relative to the .blend ('//textures/...'), so that the folder can move.
+        if image.filepath_raw and not image.filepath_raw.startswith("//"):
+            image.filepath_raw = "//" + os.path.relpath(image.filepath_raw, os.path.dirname(path))
     bpy.ops.wm.save_as_mainfile(filepath=path, check_existing=False)
     print(f"Morpho scene written to {path}", flush=True)

@@ -1,14 +1,17 @@
 """Morpho's test card: one sphere per thin-film preset of the core
 (`morpho_core.thin_film_preset_names()`), each labelled, in front of a ColorChecker chart whose 24
 patches are the spectral reflectances CC01-CC24 (Ohta 1997) as spectral diffuse elements, on a
-grey floor, under a sun and a dim world with the illuminant's spectrum (D65 or F11); 960 x 640.
+grey floor, under a sun and a dim world with the illuminant's spectrum (D65 or F11), or with
+`--world hdr` under an HDR world made here instead (sky_model.py: Preetham's sky and a sun disc
+where the sun lamp would be, written as EXR to --texture-dir), which the films reflect; 960 x 640.
 
 The paper's 500 nm and 300 nm gold films are optically bulk gold (docs/THIN_FILM.md); the
 dielectric stacks beside them (TiO2/SiO2, MgF2, soap, Morpho-like, jewel-beetle-like) show
 interference colours that change with the angle across each sphere.
 
     BLENDER_USER_SCRIPTS=build/addon blender -b --factory-startup --python blend_scenes/test_card.py \
-        -- --output build/scenes/test_card_d65.blend [--illuminant D65|F11] [--samples N] ...
+        -- --output build/scenes/test_card_d65.blend [--illuminant D65|F11] [--world lamp|hdr]
+        [--texture-dir DIR] [--samples N] ...
 """
 import os
 import sys
@@ -22,9 +25,12 @@ import numpy as np  # noqa: E402
 import materials  # noqa: E402
 import meshkit as mk  # noqa: E402
 import scene_kit as kit  # noqa: E402
+import sky_model  # noqa: E402
 import spectral_materials  # noqa: E402
 
 ILLUMINANTS = ("D65", "F11")
+WORLDS = ("lamp", "hdr")
+SUN_DIRECTION, SUN_STRENGTH = (-0.35, -0.8, 0.9), 3.0
 SPHERE_RADIUS, SPHERE_SPACING = 0.42, 1.02
 PATCH, GAP = 0.55, 0.08           # ColorChecker patch size and gap (its 4 x 6 layout)
 
@@ -32,6 +38,9 @@ PATCH, GAP = 0.55, 0.08           # ColorChecker patch size and gap (its 4 x 6 l
 def _add_illuminant_option(parser):
     parser.add_argument("--illuminant", choices=ILLUMINANTS, default="D65",
                         help="spectrum of the sun and the world (default D65)")
+    parser.add_argument("--world", choices=WORLDS, default="lamp",
+                        help="lamp: the sun lamp and a dim world of the illuminant's spectrum "
+                        "(default); hdr: an HDR sky with the sun in it (RGB, no illuminant)")
 
 
 def _label(into, text, location, material, size):
@@ -117,17 +126,23 @@ def build(args):
     spheres(scene, presets, materials.diffuse("Label", (0.8, 0.8, 0.8)))
     colorchecker(scene)
     kit.camera(scene, (0.0, -8.6, 3.4), (0.0, 0.5, 1.45), 35.0)
-    kit.sun(scene, (-0.35, -0.8, 0.9), 3.0, args.illuminant)
-    world = kit.sky(scene, (1.0, 1.0, 1.0), 0.35)
-    spectral_materials.world_spectrum(world, args.illuminant)
+    if args.world == "hdr":
+        sky = sky_model.Sky(sun_direction=SUN_DIRECTION, sun_irradiance=SUN_STRENGTH)
+        path = os.path.join(kit.texture_dir(args), "sky_test_card.exr")
+        kit.hdr_world(scene, kit.image_file("Sky test card", sky_model.equirectangular(sky), path))
+    else:
+        kit.sun(scene, SUN_DIRECTION, SUN_STRENGTH, args.illuminant)
+        world = kit.sky(scene, (1.0, 1.0, 1.0), 0.35)
+        spectral_materials.world_spectrum(world, args.illuminant)
     kit.render_settings(scene, args, 960, 640)
-    if args.illuminant.startswith("F"):
+    if args.world == "lamp" and args.illuminant.startswith("F"):
         # A fluorescent lamp's emission lines: Sun et al.'s composite spectra keep them as
         # spikes, where 16 uniform bins smear them (ColorChecker errors of up to ~10 %).
         scene.morpho.representation = "composite"
-    scene["morpho_figure"] = f"Test card ({args.illuminant})"
+    label = "HDR sky" if args.world == "hdr" else args.illuminant
+    scene["morpho_figure"] = f"Test card ({label})"
     scene["morpho_film_presets"] = presets
-    counts = kit.report_triangles(scene, f"test card {args.illuminant}")
+    counts = kit.report_triangles(scene, f"test card {label}")
     return counts
 
 
