@@ -70,7 +70,8 @@ def empty_scene():
     for collection in (bpy.data.objects, bpy.data.meshes, bpy.data.materials, bpy.data.lights,
                        bpy.data.cameras, bpy.data.worlds, bpy.data.curves, bpy.data.images):
         for block in list(collection):
-            collection.remove(block)
+            if getattr(block, "type", None) not in ("RENDER_RESULT", "COMPOSITING"):   # Blender's own
+                collection.remove(block)
     for child in list(scene.collection.children):
         bpy.data.collections.remove(child)
     return scene

@@ -18,8 +18,9 @@ sky is tested outside Blender).
   Blender sun lamp of that Strength gives).
 
 Equirectangular directions (Cycles' direction_to_equirectangular, Blender's Environment Texture):
-u = (atan2(y, -x) + pi) / (2 pi), v = (asin(z) + pi / 2) / pi; rows from the bottom (row 0 is
-v ~ 0, straight down), as Blender stores pixels.
+u = (pi - atan2(y, x)) / (2 pi), v = 1 - acos(z) / pi: +X at the image's centre, +Y at u = 1/4,
+the seam at -X (measured in Blender 3.4's Cycles); rows from the bottom (row 0 is v ~ 0,
+straight down), as Blender stores pixels.
 """
 
 from dataclasses import dataclass
@@ -63,16 +64,16 @@ def directions(width, height):
 
 
 def direction_from_uv(u, v):
-    phi, latitude = 2.0 * np.pi * u - np.pi, np.pi * v - 0.5 * np.pi
-    return np.stack([-np.cos(latitude) * np.cos(phi), np.cos(latitude) * np.sin(phi),
+    phi, latitude = np.pi - 2.0 * np.pi * u, np.pi * v - 0.5 * np.pi
+    return np.stack([np.cos(latitude) * np.cos(phi), np.cos(latitude) * np.sin(phi),
                      np.sin(latitude)], axis=-1)
 
 
 def uv_from_direction(d):
     d = np.asarray(d, dtype=np.float64)
     d = d / np.linalg.norm(d, axis=-1, keepdims=True)
-    return ((np.arctan2(d[..., 1], -d[..., 0]) + np.pi) / (2.0 * np.pi),
-            (np.arcsin(np.clip(d[..., 2], -1.0, 1.0)) + 0.5 * np.pi) / np.pi)
+    return ((np.pi - np.arctan2(d[..., 1], d[..., 0])) / (2.0 * np.pi),
+            1.0 - np.arccos(np.clip(d[..., 2], -1.0, 1.0)) / np.pi)
 
 
 def pixel_solid_angles(width, height):

@@ -3,7 +3,9 @@ Blender (10 % resolution, 2 samples), a second Blender opens each file, counts i
 triangles, renders it with Morpho and reads the image back (tests/blender/scripts/
 blend_scenes_cases.py). Checked: the paper's triangle counts (Dong et al. 2006, Table 1) within
 15 %, the scenes without the insect, pictures that are not blank and finite, the insect where
-the camera should see it, D65 suns, the test card's films and ColorChecker patches."""
+the camera should see it, D65 suns, the test card's films and ColorChecker patches; the textured
+figures (issue 11) the same plants and insect with image-textured, alpha-cut, normal-mapped blades
+and the procedural HDR world read from files beside the .blend, and the test card under it."""
 import json
 import os
 import re
@@ -21,11 +23,15 @@ PAPER = {"fig1": {"plant": 18086, "insect": 49832},
 FILM = {"fig1": "gold_500nm_on_copper", "fig2a": "gold_500nm_on_copper",
         "fig2b": "gold_300nm_on_copper"}
 RESOLUTION = {"fig1": [680, 680], "fig2a": [600, 600], "fig2b": [600, 600],
-              "test_card_d65": [960, 640], "test_card_f11": [960, 640], "cornell": [256, 256],
+              "fig2a_textured": [600, 600], "fig2b_textured": [600, 600], "test_card_d65": [960, 640],
+              "test_card_f11": [960, 640], "test_card_hdr": [960, 640], "cornell": [256, 256],
               "interior": [320, 240]}
 FIGURES = sorted(PAPER)
+TEXTURED = {"fig2a_textured": "fig2a", "fig2b_textured": "fig2b"}   # textured figure -> its figure
+WITH_INSECT = FIGURES + sorted(TEXTURED)
 GI_SCENES = ["cornell", "interior"]
-SCENES = FIGURES + [f"{f}_no_insect" for f in FIGURES] + ["test_card_d65", "test_card_f11"] + GI_SCENES
+CARDS = ["test_card_d65", "test_card_f11", "test_card_hdr"]
+SCENES = WITH_INSECT + [f"{f}_no_insect" for f in WITH_INSECT] + CARDS + GI_SCENES
 PERCENTAGE, CARD_PERCENTAGE = 10, 25
 
 
@@ -64,7 +70,7 @@ def test_build_all_writes_every_scene_and_its_counts(built, scenes):
     assert sorted(manifest) == sorted(f"{name}.blend" for name in SCENES)
     for name in SCENES:   # what the build printed is what the saved file holds
         assert manifest[f"{name}.blend"] == scenes[name]["triangles"], name
-    for figure in ("Fig. 1", "Fig. 2a", "Fig. 2b"):
+    for figure in ("Fig. 1", "Fig. 2a", "Fig. 2b", "Fig. 2a textured", "Fig. 2b textured"):
         assert re.search(rf"Morpho scene {figure}: plant \d+ triangles, insect \d+ triangles",
                          run.output)
 
@@ -77,7 +83,7 @@ def test_triangle_counts_are_the_papers(scenes, figure):
     assert counts["total"] == counts["plant"] + counts["insect"]
 
 
-@pytest.mark.parametrize("figure", FIGURES)
+@pytest.mark.parametrize("figure", WITH_INSECT)
 def test_without_the_insect_only_the_insect_is_gone(scenes, figure):
     with_insect, without = scenes[figure], scenes[f"{figure}_no_insect"]
     assert with_insect["insect_objects"] == ["Gold bug"]
@@ -100,8 +106,11 @@ def test_scene_renders_with_morpho(scenes, name):
     assert np.isfinite(image).all() and np.all(image[..., 3] == 1.0)
     rgb = image[..., :3]
     # Spectral colours outside the sRGB gamut (ColorChecker cyan under D65, yellows under F11,
-    # interference colours) have slightly negative linear channels; nothing else may.
-    assert rgb.min() > -0.1 and rgb.std() > 0.02 and rgb.max() - rgb.min() > 0.2
+    # interference colours) have slightly negative linear channels; nothing else may. Under the
+    # HDR sky the films are lit more brightly than by the dim lamp world: there the negative
+    # channel may reach a tenth of the pixel's brightest.
+    floor = -0.1 * (np.maximum(rgb.max(axis=-1), 1.0) if name == "test_card_hdr" else 1.0)
+    assert (rgb.min(axis=-1) > floor).all() and rgb.std() > 0.02 and rgb.max() - rgb.min() > 0.2
 
 
 def _box_pixels(box, shape, grow):
@@ -113,7 +122,7 @@ def _box_pixels(box, shape, grow):
             slice(max(int((x0 - dx) * width) - 1, 0), int(np.ceil((x1 + dx) * width)) + 1))
 
 
-@pytest.mark.parametrize("figure", FIGURES)
+@pytest.mark.parametrize("figure", WITH_INSECT)
 def test_the_insect_is_where_the_camera_sees_it(scenes, figure):
     """Rendering with and without the insect differs where the insect projects (its shadow
     and the light it blocks stay close to it), and only there."""
@@ -123,7 +132,7 @@ def test_the_insect_is_where_the_camera_sees_it(scenes, figure):
     width = x1 - x0
     if figure == "fig1":
         assert width > 0.3, "Fig. 1 is a close-up of the bug"
-    if figure == "fig2a":
+    if figure.startswith("fig2a"):
         assert width < 0.2, "the bug is small in the frame of Fig. 2a"
     changed = np.abs(result["image"][..., :3]
                      - scenes[f"{figure}_no_insect"]["image"][..., :3]).max(axis=-1) > 0.05
@@ -146,7 +155,7 @@ def test_the_insect_carries_the_papers_film_under_a_d65_sun(scenes, figure):
     assert len(suns) == 1 and suns[0]["spectrum"] == "D65"
 
 
-@pytest.mark.parametrize("figure", FIGURES)
+@pytest.mark.parametrize("figure", WITH_INSECT)
 def test_spectral_work_happens_on_the_insect_only(scenes, figure):
     """Dong et al.'s point: full-spectral work only where the scene needs it. The film-coated
     insect is the only spectral material, so the spectral mask covers the insect (and whatever
@@ -177,6 +186,45 @@ def test_test_card_has_every_film_and_the_colorchecker(scenes, card, illuminant)
     assert all("MorphoNodeSpectrum" in m["node_types"] for m in patches.values())
     assert [light["spectrum"] for light in result["lights"]] == [illuminant]
     assert result["world_spectrum"] == illuminant
+
+
+@pytest.mark.parametrize("textured", sorted(TEXTURED))
+def test_textured_figure_is_its_figure_with_image_textured_blades_under_an_hdr(scenes, textured):
+    """The textured figure has its figure's plant (same triangles), insect and film; its leaves
+    (and petals) are a Principled BSDF fed by an sRGB Image Texture's Color and Alpha and a
+    tangent-space Normal Map of a Non-Color image; its world is an Environment Texture of a
+    float EXR; no lamp (the sun is in the HDR). Every image is a file beside the .blend, by a
+    relative path, not packed."""
+    result, figure = scenes[textured], scenes[TEXTURED[textured]]
+    assert result["textured"] and not figure["textured"]
+    assert result["triangles"] == figure["triangles"]
+    assert result["materials"]["Beetle shell"]["film_preset"] == figure["materials"]["Beetle shell"]["film_preset"]
+    assert result["lights"] == []
+    leaf = result["materials"]["Leaf (textured)"]
+    links = {(a, b, c, d) for a, b, c, d in leaf["links"]}
+    assert {("ShaderNodeTexImage", "Color", "ShaderNodeBsdfPrincipled", "Base Color"),
+            ("ShaderNodeTexImage", "Alpha", "ShaderNodeBsdfPrincipled", "Alpha"),
+            ("ShaderNodeTexImage", "Color", "ShaderNodeNormalMap", "Color"),
+            ("ShaderNodeNormalMap", "Normal", "ShaderNodeBsdfPrincipled", "Normal")} <= links
+    assert "ShaderNodeTexEnvironment" in result["world"]["node_types"]
+    assert result["uv_maps"]["Plant Leaves"] == ["UVMap"] and result["uv_maps"]["Plant Stems"] == []
+    assert all(uv_maps == [] for uv_maps in figure["uv_maps"].values())
+    images = result["images"]
+    assert all(i["filepath"].startswith("//textures/") and i["exists"] and not i["packed"]
+               for i in images.values()), images
+    sky = images[result["world"]["environment_images"][0]]
+    assert sky["is_float"] and sky["filepath"].endswith(".exr") and sky["size"] == [1024, 512]
+    assert {i["colorspace"] for i in images.values() if not i["is_float"]} == {"sRGB", "Non-Color"}
+
+
+def test_test_card_under_the_hdr_has_no_lamp_and_every_film(scenes):
+    result, lamp_card = scenes["test_card_hdr"], scenes["test_card_d65"]
+    assert result["lights"] == [] and result["world_spectrum"] is None
+    assert "ShaderNodeTexEnvironment" in result["world"]["node_types"]
+    assert result["film_presets"] == lamp_card["film_presets"]
+    assert result["triangles"] == lamp_card["triangles"]
+    sky = result["images"][result["world"]["environment_images"][0]]
+    assert sky["is_float"] and sky["exists"] and sky["filepath"] == "//textures/sky_test_card.exr"
 
 
 def _patch_colours(result):

@@ -97,11 +97,29 @@ def spectral_mask(scene):
 
 
 def material_facts(material):
-    return {"users": material.users, "fake_user": material.use_fake_user,
+    tree = material.node_tree
+    links = [(link.from_node.bl_idname, link.from_socket.name, link.to_node.bl_idname, link.to_socket.name)
+             for link in tree.links] if tree else []
+    return {"users": material.users, "fake_user": material.use_fake_user, "links": links,
             "film_preset": material.get("morpho_film_preset"),
             "reflectance": material.get("morpho_reflectance"),
             "node_types": sorted({n.bl_idname for n in material.node_tree.nodes})
             if material.node_tree else []}
+
+
+def image_facts(image):
+    """What the textured scenes' images are: file-backed (relative to the .blend), float or 8-bit."""
+    return {"filepath": image.filepath, "source": image.source, "packed": image.packed_file is not None,
+            "exists": os.path.isfile(bpy.path.abspath(image.filepath)) if image.filepath else False,
+            "is_float": image.is_float, "colorspace": image.colorspace_settings.name,
+            "size": list(image.size), "users": image.users}
+
+
+def world_facts(world):
+    tree = world.node_tree if world is not None and world.use_nodes else None
+    environments = [n for n in tree.nodes if n.bl_idname == "ShaderNodeTexEnvironment"] if tree else []
+    return {"node_types": sorted({n.bl_idname for n in tree.nodes}) if tree else [],
+            "environment_images": [n.image.name for n in environments if n.image is not None]}
 
 
 def check_scene(path, out, card_percentage):
@@ -116,7 +134,11 @@ def check_scene(path, out, card_percentage):
               "materials": {m.name: material_facts(m) for m in bpy.data.materials},
               "lights": [{"type": o.data.type, "spectrum": spectrum_of(o.data)}
                          for o in scene.objects if o.type == "LIGHT"],
-              "world_spectrum": spectrum_of(scene.world) if scene.world else None}
+              "world_spectrum": spectrum_of(scene.world) if scene.world else None,
+              "world": world_facts(scene.world), "textured": bool(scene.get("morpho_textured", False)),
+              "images": {i.name: image_facts(i) for i in bpy.data.images if i.type == "IMAGE"},
+              "uv_maps": {o.name: [layer.name for layer in o.data.uv_layers] for o in scene.objects
+                          if o.type == "MESH" and o.name.startswith("Plant")}}
     if name.startswith("test_card"):
         # Large enough patches to average (5 x 5 pixels each), with less noise.
         scene.render.resolution_percentage = card_percentage

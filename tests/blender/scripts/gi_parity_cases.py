@@ -1,7 +1,9 @@
 """Inside Blender: the global illumination scenes of blend_scenes/ (Cornell box, interior, Fig. 2a
-without the insect) built small, rendered with Morpho's path integrator and with Cycles set up as
-a plain NEE + MIS path tracer (shared/TOOLCHAIN.md, "Comparing with Cycles when light bounces"),
-both at the scene's 8 bounces of every kind.
+without the insect, and textured Fig. 2a without the insect: image textures with alpha cut-outs,
+a normal map and the procedural HDR world, its files written into <out_dir>/textures) built
+small, rendered with Morpho's path integrator and with Cycles set up as a plain NEE + MIS path
+tracer (shared/TOOLCHAIN.md, "Comparing with Cycles when light bounces"), both at the scene's 8
+bounces of every kind.
 
 Each engine renders every case twice, with seeds 0 and 1 at half the samples each: the mean of
 the two is the image, their difference measures its noise (the scene's structure cancels in it).
@@ -35,17 +37,45 @@ CASES = {
     "cornell": ("cornell", (), 64, 64, 256, 256),
     "interior": ("interior", (), 80, 60, 256, 256),
     "fig2a_no_insect": ("fig2a", ("--no-insect",), 96, 96, 128, 128),
+    "fig2a_textured_no_insect": ("fig2a_textured", ("--no-insect",), 96, 96, 128, 128),
 }
 # Fig. 2a is mostly sky: with a transparent film the blocks hold the plant's light only.
-TRANSPARENT = {"fig2a_no_insect"}
+TRANSPARENT = {"fig2a_no_insect", "fig2a_textured_no_insect"}
 
 
-def build(case):
+def _unlink(socket_name, node_type):
+    """A Morpho-only variant: every `node_type` node's input `socket_name` unlinked."""
+    def variant(scene):
+        for material in bpy.data.materials:
+            for node in material.node_tree.nodes if material.node_tree else ():
+                if node.bl_idname == node_type:
+                    for link in list(node.inputs[socket_name].links):
+                        material.node_tree.links.remove(link)
+    return variant
+
+
+def _grey_world(scene):
+    """The HDR replaced by a constant world of its mean colour."""
+    world = scene.world
+    background = world.node_tree.nodes["Background"]
+    for link in list(background.inputs["Color"].links):
+        world.node_tree.links.remove(link)
+    background.inputs["Color"].default_value = (0.4, 0.45, 0.55, 1.0)
+
+
+# Morpho renders of a case with one textured part taken away (written as <case>_<variant>_morpho_<seed>):
+# the test checks that the parity check sees each one. (The normal map's veins change no block
+# mean beyond the noise at 96 x 96: tests/blender/test_blender_parity.py checks it on its own.)
+VARIANTS = {"fig2a_textured_no_insect": {"no_alpha": _unlink("Alpha", "ShaderNodeBsdfPrincipled"),
+                                         "no_hdr": _grey_world}}
+
+
+def build(case, out):
     script, extra, width, height, samples, _ = CASES[case]
     module = __import__(script)
     argv = ["--output", "unused.blend", "--width", str(width), "--height", str(height),
-            "--samples", str(samples // len(SEEDS)), *extra]
-    if script == "fig2a":
+            "--samples", str(samples // len(SEEDS)), "--texture-dir", str(out / "textures"), *extra]
+    if script.startswith("fig2a"):
         import bug_scene
         args = scene_kit.parse_args(argv, module.FIGURE.description, module.FIGURE.samples)
         bug_scene.build(module.FIGURE, args)
@@ -70,20 +100,27 @@ def render(scene, path):
     return error, seconds
 
 
-def run_case(case, out, cache):
-    scene = build(case)
-    _, _, width, height, morpho_samples, cycles_samples = CASES[case]
-    result = {"width": width, "height": height, "errors": {}, "seconds": {}, "transparent": case in TRANSPARENT,
-              "samples": {"morpho": morpho_samples, "cycles": cycles_samples},
-              "bounces": scene.morpho.max_bounces, "integrator": scene.morpho.integrator}
+def render_morpho(scene, out, case, samples, result, variant=None):
+    """Morpho's two seeds of `scene` as <out>/<case>[_<variant>]_morpho_<seed>.npy."""
+    label = f"{variant}_morpho" if variant else "morpho"
     for seed in SEEDS:
         scene.render.engine = "MORPHO"
         scene.morpho.seed = seed
-        scene.morpho.samples = morpho_samples // len(SEEDS)
-        print(f"@@case {case} morpho {seed}", flush=True)
-        error, result["seconds"][f"morpho_{seed}"] = render(scene, out / f"{case}_morpho_{seed}")
+        scene.morpho.samples = samples // len(SEEDS)
+        print(f"@@case {case} {label} {seed}", flush=True)
+        error, result["seconds"][f"{label}_{seed}"] = render(scene, out / f"{case}_{label}_{seed}")
         if error:
-            result["errors"][f"morpho_{seed}"] = error
+            result["errors"][f"{label}_{seed}"] = error
+
+
+def run_case(case, out, cache):
+    scene = build(case, out)
+    _, _, width, height, morpho_samples, cycles_samples = CASES[case]
+    result = {"width": width, "height": height, "errors": {}, "seconds": {}, "transparent": case in TRANSPARENT,
+              "samples": {"morpho": morpho_samples, "cycles": cycles_samples},
+              "bounces": scene.morpho.max_bounces, "integrator": scene.morpho.integrator,
+              "variants": sorted(VARIANTS.get(case, {}))}
+    render_morpho(scene, out, case, morpho_samples, result)
     key = cache_key(case)
     cached = [cache / f"{key}_cycles_{seed}.npy" for seed in SEEDS]
     result["cycles_cached"] = all(p.exists() for p in cached)
@@ -98,6 +135,10 @@ def run_case(case, out, cache):
             shutil.copyfile(out / f"{case}_cycles_{seed}.npy", path)
         else:
             shutil.copyfile(path, out / f"{case}_cycles_{seed}.npy")
+    for variant, change in VARIANTS.get(case, {}).items():
+        scene = build(case, out)
+        change(scene)
+        render_morpho(scene, out, case, morpho_samples, result, variant)
     return result
 
 
