@@ -1,6 +1,7 @@
 """`make bench-table1`: Dong et al. 2006, Table 1, on Morpho (never a CI pass/fail).
 
-    /usr/bin/python3 bench/table1.py [--runs 3] [--scenes fig1 fig2a fig2b] [--update-docs]
+    /usr/bin/python3 bench/table1.py [--runs 3] [--scenes fig1 fig2a fig2b fig2a_textured fig2b_textured]
+        [--update-docs]
 
 In one run:
 1. the blend_scenes figures (build/scenes/<fig>.blend and <fig>_no_insect.blend; built with
@@ -13,6 +14,11 @@ In one run:
 4. Cycles (the renderer a user would pick instead) at the samples that match Morpho's noise on
    the scene without the insect (measured from two seeds each, bench/noise.py), and at equal
    samples; Cycles and Morpho both timed around bpy.ops.render.render() in Blender.
+The textured figures (blend_scenes/fig2a_textured.py, fig2b_textured.py: image-textured, alpha-cut,
+normal-mapped blades under a procedural HDR world) are measured with the path integrator only: the
+Whitted tracer lights from the world by cosine samples and never finds the sun disc of an HDR
+(their sun). They have no Cycles rows (its noise match is made with the Whitted tracer); their
+spectral / hybrid ratio is printed beside their untextured figure's.
 Writes docs/table1.csv (scene,mode,insect,seconds,triangles,width,height) and with
 --update-docs the generated block of docs/PERFORMANCE.md.
 """
@@ -37,6 +43,7 @@ MODES = ("hybrid", "spectral", "rgb")
 # bounces of every kind): Table 1 without and with global illumination.
 INTEGRATORS = ("whitted", "path")
 RATIO_FLOOR = 1.10  # the issue: Fig. 2a hybrid with insect / rgb without insect
+FLOOR_SCENES = ("fig2a", "fig2a_textured")   # issues 3 and 11: the floor holds on both
 CSV_COLUMNS = ("scene", "integrator", "mode", "insect", "seconds", "triangles", "width", "height")
 # Dong et al. 2006, Table 1 (P4 3.2 GHz): seconds (with insect, without), triangles (plant, insect).
 PAPER = {
@@ -47,6 +54,23 @@ PAPER = {
     "fig2b": {"label": "Fig. 2b", "size": (600, 600), "triangles": (60894, 0),
               "hybrid": (15.97, 13.08), "spectral": (234.13, 198.52)},
 }
+# The textured figures: figure -> the untextured figure it textures (same plant, insect, camera).
+TEXTURED = {"fig2a_textured": "fig2a", "fig2b_textured": "fig2b"}
+# Scenes lit by an HDR sun, which only the path integrator samples (the module docstring).
+PATH_ONLY = set(TEXTURED) | {"test_card_hdr"}
+# Scenes without a "_no_insect" twin.
+SINGLE = {"test_card_d65", "test_card_f11", "test_card_hdr"}
+
+
+def scene_integrators(scene, integrators):
+    """The integrators of `integrators` that measure `scene`."""
+    return [g for g in integrators if g == "path" or scene not in PATH_ONLY]
+
+
+def label(scene):
+    base = TEXTURED.get(scene, scene)
+    text = PAPER[base]["label"] if base in PAPER else scene
+    return f"{text} textured" if scene in TEXTURED else text
 
 
 def blend_path(scenes_dir, scene, insect):
@@ -56,10 +80,11 @@ def blend_path(scenes_dir, scene, insect):
 def ensure_scenes(scenes_dir, scenes):
     """Builds the scene files (blend_scenes/build_all.py) when one is missing or older than a
     blend_scenes script."""
-    files = [p for s in scenes for p in (blend_path(scenes_dir, s, True), blend_path(scenes_dir, s, False))]
+    files = [blend_path(scenes_dir, s, insect) for s in scenes
+             for insect in ((True,) if s in SINGLE else (True, False))]
     scripts = list((ROOT / "blend_scenes").glob("*.py"))
     newest_script = max((p.stat().st_mtime for p in scripts), default=0.0)
-    stale = [p for p in files if not p.exists() or (p.stem.split("_")[0] in PAPER and p.stat().st_mtime < newest_script)]
+    stale = [p for p in files if not p.exists() or p.stat().st_mtime < newest_script]
     if stale:
         print(f"building the scenes ({', '.join(p.name for p in stale)} missing or older than blend_scenes/)",
               flush=True)
@@ -94,7 +119,7 @@ class Table1Run:
 
     def time_core(self):
         jobs = [(s, i, m, g) for g in self.args.integrators for s in self.args.scenes for i in (True, False)
-                for m in MODES]
+                for m in MODES if g in scene_integrators(s, self.args.integrators)]
 
         def measure(job):
             scene, insect, mode, integrator = job
@@ -122,6 +147,8 @@ class Table1Run:
 
     def time_cycles(self):
         for scene in self.args.scenes:
+            if scene in PATH_ONLY:
+                continue
             data = self.data[scene, False]
             samples = int(data.settings.get("samples", 16))
             images = [harness.time_core_render(self.core, data, harness.core_settings(
@@ -155,7 +182,8 @@ class Table1Run:
             for insect in (True, False):
                 data = self.data[scene, insect]
                 width, height = scene_io.resolution(data)
-                modes = [(g, m, self.seconds(scene, insect, m, g)) for g in self.args.integrators for m in MODES]
+                modes = [(g, m, self.seconds(scene, insect, m, g))
+                         for g in scene_integrators(scene, self.args.integrators) for m in MODES]
                 if scene in self.cycles:
                     modes += [("whitted", "cycles", self.cycles[scene]["cycles", insect]),
                               ("whitted", "morpho_f12", self.cycles[scene]["morpho_f12", insect])]
@@ -181,6 +209,8 @@ def table_markdown(run, integrator):
              "| spectral / hybrid | hybrid / rgb w/o insect | paper: spectral / hybrid | paper: hybrid / w/o insect |",
              "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for scene in run.args.scenes:
+        if integrator not in scene_integrators(scene, run.args.integrators):
+            continue
         data = run.data[scene, True]
         w, h = scene_io.resolution(data)
         with_i = [run.seconds(scene, True, m, integrator) for m in MODES]
@@ -188,8 +218,7 @@ def table_markdown(run, integrator):
         paper = PAPER.get(scene)
         paper_ratio = f"{paper['spectral'][0] / paper['hybrid'][0]:.1f}" if paper else "-"
         paper_insect = f"{paper['hybrid'][0] / paper['hybrid'][1]:.2f}" if paper else "-"
-        label = paper["label"] if paper else scene
-        lines.append(f"| {label} | {w}x{h} | {data.num_triangles:,} | " + " | ".join(f"{t:.3f}" for t in with_i)
+        lines.append(f"| {label(scene)} | {w}x{h} | {data.num_triangles:,} | " + " | ".join(f"{t:.3f}" for t in with_i)
                      + " | " + " | ".join(f"{t:.3f}" for t in without)
                      + f" | {with_i[1] / with_i[0]:.2f} | {with_i[0] / without[2]:.3f} | {paper_ratio} | {paper_insect} |")
     return "\n".join(lines)
@@ -247,25 +276,42 @@ def floor_lines(run):
     lines = []
     for integrator in run.args.integrators:
         for scene in run.args.scenes:
+            if integrator not in scene_integrators(scene, run.args.integrators):
+                continue
             # The floor on CPU seconds (user + system of this process, both render threads): on
             # the shared machine wall seconds also time the other jobs; the wall ratio beside it.
             wall = run.seconds(scene, True, "hybrid", integrator) / run.seconds(scene, False, "rgb", integrator)
             ratio = run.cpu_seconds(scene, True, "hybrid", integrator) / run.cpu_seconds(scene, False, "rgb", integrator)
             verdict = (f" (floor <= {RATIO_FLOOR:.2f}: {'met' if ratio <= RATIO_FLOOR else 'NOT met'})"
-                       if scene == "fig2a" else "")
+                       if scene in FLOOR_SCENES else "")
             phases = {m: {p: harness.median([r[p] for r in run.core_phases[scene, i, m, integrator]])
                           for p in ("tracing", "film")} for m, i in (("hybrid", True), ("rgb", False))}
             tracing = phases["hybrid"]["tracing"] / phases["rgb"]["tracing"]
             lines.append(f"- {integrator}, {scene}: hybrid with insect / rgb without = {ratio:.3f} CPU{verdict}, "
                          f"{wall:.3f} wall; tracing "
                          f"only: {tracing:.3f}; film + passes {phases['hybrid']['film']:.3f} s vs "
-                         f"{phases['rgb']['film']:.3f} s")
+                         f"{phases['rgb']['film']:.3f} s" + spectral_beside_untextured(run, scene, integrator))
     return "\n".join(lines)
+
+
+def spectral_beside_untextured(run, scene, integrator):
+    """For a textured figure: its spectral / hybrid (CPU, with the insect) beside its untextured
+    figure's, when both were measured."""
+    base = TEXTURED.get(scene)
+    if base is None:
+        return ""
+
+    def ratio(name):
+        return run.cpu_seconds(name, True, "spectral", integrator) / run.cpu_seconds(name, True, "hybrid", integrator)
+    text = f"; spectral / hybrid {ratio(scene):.3f} CPU"
+    if base in run.args.scenes:
+        text += f" (untextured {base}: {ratio(base):.3f})"
+    return text
 
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--scenes", nargs="+", default=list(PAPER))
+    parser.add_argument("--scenes", nargs="+", default=list(PAPER) + list(TEXTURED))
     parser.add_argument("--scenes-dir", default=str(harness.BUILD_DIR / "scenes"))
     parser.add_argument("--work-dir", default=str(harness.BUILD_DIR / "bench"))
     parser.add_argument("--runs", type=int, default=3, help="core renders per configuration (median)")
