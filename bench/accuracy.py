@@ -1,12 +1,14 @@
 """`make bench-accuracy`: time against CIEDE2000 error for every way Morpho can treat the
 spectral part, on each Table 1 scene (never a CI pass/fail).
 
-    /usr/bin/python3 bench/accuracy.py [--runs 3] [--scenes fig1 fig2a fig2b] [--integrators whitted path]
-        [--path-scale 0.5] [--path-runs 1] [--update-docs]
+    /usr/bin/python3 bench/accuracy.py [--runs 3] [--scenes fig1 fig2a fig2b fig2a_textured fig2b_textured
+        test_card_hdr] [--integrators whitted path] [--path-scale 0.5] [--path-runs 1] [--update-docs]
 
 Both integrators: the paper's Whitted tracer (max depth 6) and the path integrator (global
 illumination with the scenes' 8 bounces; a shorter list of configurations, at --path-scale of
 the resolution: every render traces 8 bounces). Each has its own reference, rendered by itself.
+The scenes lit by an HDR sun (the textured figures and test_card_hdr, table1.PATH_ONLY) only with
+the path integrator: the Whitted tracer's cosine samples of the world never find the sun.
 
 Reference: full spectral mode, 401 sampled bins (1 nm over 380-780 nm), the scene's samples,
 seed 0. Every test render uses the same samples and seed, so pixel positions and light samples
@@ -484,7 +486,7 @@ def scene_datas(args):
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--scenes", nargs="+", default=list(table1.PAPER))
+    parser.add_argument("--scenes", nargs="+", default=list(table1.PAPER) + list(table1.TEXTURED) + ["test_card_hdr"])
     parser.add_argument("--scenes-dir", default=str(harness.BUILD_DIR / "scenes"))
     parser.add_argument("--work-dir", default=str(harness.BUILD_DIR / "bench"))
     parser.add_argument("--runs", type=int, default=3)
@@ -512,7 +514,7 @@ def main():
     for name, data in scene_datas(args):
         if args.samples:
             data.settings = dict(data.settings, samples=args.samples)
-        for integrator in args.integrators:
+        for integrator in table1.scene_integrators(name, args.integrators):
             scale = args.scale if integrator == "whitted" else args.path_scale
             scaled = data
             if scale != 1.0:
