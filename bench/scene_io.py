@@ -29,11 +29,16 @@ _MESH_ARRAYS = ("vertices", "triangles", "corner_normals", "corner_uvs", "materi
 _ARRAY_TAG = "__ndarray__"
 
 
+_COMPLEX_TAG = "__complex__"   # a complex number (a film layer's refractive index n + ik)
+
+
 def _encode(value):
     if isinstance(value, np.ndarray):
-        return {_ARRAY_TAG: value.tolist(), "dtype": str(value.dtype)}
+        return {_ARRAY_TAG: _encode(value.tolist()), "dtype": str(value.dtype)}
     if isinstance(value, np.generic):
-        return value.item()
+        return _encode(value.item())
+    if isinstance(value, complex):
+        return {_COMPLEX_TAG: [value.real, value.imag]}
     if isinstance(value, dict):
         return {str(k): _encode(v) for k, v in value.items()}
     if isinstance(value, (list, tuple)):
@@ -44,7 +49,9 @@ def _encode(value):
 def _decode(value):
     if isinstance(value, dict):
         if _ARRAY_TAG in value:
-            return np.array(value[_ARRAY_TAG], dtype=value["dtype"])
+            return np.array(_decode(value[_ARRAY_TAG]), dtype=value["dtype"])
+        if _COMPLEX_TAG in value:
+            return complex(*value[_COMPLEX_TAG])
         return {k: _decode(v) for k, v in value.items()}
     if isinstance(value, list):
         return [_decode(v) for v in value]

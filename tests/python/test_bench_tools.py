@@ -42,7 +42,8 @@ def small_scene_data():
     data.instances = [InstanceData("quad#0", np.eye(4), ["Film"], 3, "Quad"),
                       InstanceData("tri#1", np.diag([2.0, 2.0, 2.0, 1.0]), [None, "Film"], 0, "Tri")]
     data.materials = {"Film": {"name": "Film", "elements": [
-        {"type": "thin_film", "layers": [{"n": "Au", "thickness_nm": 500.0}], "substrate": "Cu", "roughness": 0.2},
+        {"type": "thin_film", "layers": [{"n": "Au", "thickness_nm": 500.0}, {"n": complex(1.9, 0.01), "thickness_nm": 90.0}],
+         "substrate": "Cu", "roughness": 0.2},
         {"type": "diffuse", "spectrum": {"kind": "tabulated", "wavelengths_nm": [400, 700], "values": [0.1, 0.9]}}]}}
     data.lights = [{"type": "SUN", "matrix": np.eye(4), "strength": 3.0, "spectrum": {"kind": "illuminant", "name": "D65"}}]
     data.world = {"color": [0.1, 0.2, 0.3], "strength": 1.0}
@@ -70,6 +71,7 @@ def test_scene_dump_round_trips_arrays_dicts_and_dtypes(tmp_path):
     assert np.array_equal(loaded.instances[1].matrix, data.instances[1].matrix)
     assert isinstance(loaded.lights[0]["matrix"], np.ndarray) and loaded.lights[0]["matrix"].dtype == np.float64
     assert loaded.materials == data.materials and loaded.settings == data.settings
+    assert isinstance(loaded.materials["Film"]["elements"][0]["layers"][1]["n"], complex)   # a test card's films
     assert loaded.warnings == data.warnings and loaded.num_triangles == 3
     assert scene_io.resolution(loaded) == (20, 15)
     assert scene_io.resolution(scene_io.with_resolution(loaded, 8, 6)) == (8, 6)
