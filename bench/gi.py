@@ -1,11 +1,13 @@
 """`make bench-gi`: global illumination, Morpho against Cycles (issue 10; never a CI pass/fail).
 
-    /usr/bin/python3 bench/gi.py [--scenes cornell fig2a interior] [--runs 3] [--update-docs]
+    /usr/bin/python3 bench/gi.py [--scenes cornell fig2a interior fig2a_textured] [--runs 3] [--update-docs]
 
 Scenes (blend_scenes/, built into build/scenes when missing or older than the scripts): the
 Cornell box, Fig. 2a without the insect (Cycles cannot render the thin film; the plant, sun and
-sky are the figure's) and the interior lit through a window, each path traced with its 8 bounces
-of every kind, no clamps; Cycles set up as the same path tracer (scene_kit.cycles_as_path_tracer).
+sky are the figure's), the interior lit through a window, and textured Fig. 2a without the insect
+(image textures with alpha cut-outs and a normal map under the procedural HDR sky; not in the
+default list: its converged references take long), each path traced with its 8 bounces of every
+kind, no clamps; Cycles set up as the same path tracer (scene_kit.cycles_as_path_tracer).
 
 In one Blender per scene (bench/gi_render.py):
 - references: each engine at --reference-samples, as two half renders (seeds 0, 1); cached in
@@ -58,9 +60,11 @@ import gi_parity_checks  # noqa: E402
 # wall). On the shared machine the wall time mostly says what other jobs did.
 CLOCK = "cpu_seconds"
 SCENES = {"cornell": ("cornell.blend", 0.5), "fig2a": ("fig2a_no_insect.blend", 0.25),
-          "interior": ("interior.blend", 0.5)}
+          "interior": ("interior.blend", 0.5), "fig2a_textured": ("fig2a_textured_no_insect.blend", 0.25)}
+DEFAULT_SCENES = ("cornell", "fig2a", "interior")
 TIME_RATIO_GOAL = 1.0
 PARITY_FLOOR = 0.02
+PARITY_FLOORS = {"fig2a_textured": 0.03}   # issue 11: whole textured scenes, block p90
 PATH_RAY_FLOOR = 0.60
 CSV_COLUMNS = ("scene", "engine", "samples", "seconds", "seconds_min", "wall_seconds", "rmse_vs_cycles", "rmse_vs_own",
                "width", "height", "bounces")
@@ -261,6 +265,7 @@ def scene_markdown(s):
     with_o, without_o = median_ratio(s.time_ratios()), median_ratio(s.time_ratios(True))
     verdict = "met" if with_o <= TIME_RATIO_GOAL else "NOT met"
     parity = s.parity()
+    floor = PARITY_FLOORS.get(s.name, PARITY_FLOOR)
     phases = s.morpho_phases[-1] if s.morpho_phases else {}
     lines += ["",
               f"- time to Cycles' error, median over the ladder: **{with_o:.2f}x** Cycles' time (goal <= "
@@ -272,8 +277,8 @@ def scene_markdown(s):
               f"{fits['cycles'][0]:.3f} s; per sample: Morpho {1e3 * fits['morpho'][1]:.2f} ms, Cycles "
               f"{1e3 * fits['cycles'][1]:.2f} ms",
               f"- references ({', '.join(f'{e} {t:.0f} s' for e, t in s.reference_seconds.items()) or 'cached'}): "
-              f"per block, Morpho / Cycles p90 error {parity.p90_error:.2%} (floor {PARITY_FLOOR:.0%}: "
-              f"{'met' if parity.p90_error <= PARITY_FLOOR else 'NOT met'}), their noise p90 {parity.p90_noise:.2%}, "
+              f"per block, Morpho / Cycles p90 error {parity.p90_error:.2%} (floor {floor:.0%}: "
+              f"{'met' if parity.p90_error <= floor else 'NOT met'}), their noise p90 {parity.p90_noise:.2%}, "
               f"mean ratio {parity.mean_ratio:.4f}"]
     return "\n".join(lines)
 
@@ -349,7 +354,7 @@ def kept_rows(path, scenes):
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--scenes", nargs="+", default=list(SCENES), choices=list(SCENES))
+    parser.add_argument("--scenes", nargs="+", default=list(DEFAULT_SCENES), choices=list(SCENES))
     parser.add_argument("--scenes-dir", default=str(harness.BUILD_DIR / "scenes"))
     parser.add_argument("--work-dir", default=str(harness.BUILD_DIR / "bench" / "gi"))
     parser.add_argument("--runs", type=int, default=3)
