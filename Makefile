@@ -16,7 +16,7 @@ ASAN_PRELOAD = $(shell gcc -print-file-name=libasan.so) $(shell gcc -print-file-
 SANITIZE_ENV = ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 
 .PHONY: all deps configure build test test-cpp test-python test-sanitize test-mutations fuzz demo scenes bench bench-table1 \
-	bench-accuracy bench-gi bench-textures bench-stability bench-viewport bench-motion farm-up farm-down bench-farm clean
+	bench-accuracy bench-gi bench-textures bench-textures-speed bench-stability bench-viewport bench-motion farm-up farm-down bench-farm clean
 
 all: build
 
@@ -95,6 +95,12 @@ bench-gi: build
 # growth measured from /proc (PNG, TIFF, packed pixels); the textures-memory block of docs/PERFORMANCE.md.
 bench-textures: build
 	$(PYTHON) bench/textures_memory.py --update-docs $(BENCH_ARGS)
+
+# Image textures against Cycles (issue 11): a textured room (4K/2K PNG, TIFF, EXR, a normal map;
+# Linear and Cubic) rendered by Morpho and Cycles at equal samples, textured and with constant
+# colours, interleaved; the texture cost per engine: the textures-speed block of docs/PERFORMANCE.md.
+bench-textures-speed: build
+	$(PYTHON) bench/textures_speed.py --update-docs $(BENCH_ARGS)
 
 # Error vs configuration where spectral methods fail (docs/STABILITY.md): docs/stability.png + .csv.
 bench-stability: build

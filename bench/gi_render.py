@@ -22,7 +22,6 @@ render (bench/gi.py reads Morpho's phases from the Done line printed before each
 import argparse
 import json
 import os
-import resource
 import sys
 import time
 
@@ -31,10 +30,8 @@ import bpy
 
 print("@@ready " + json.dumps({"clock": time.time()}), flush=True)
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-sys.path.insert(0, os.path.join(ROOT, "blend_scenes"))
-import scene_kit  # noqa: E402
 sys.path.insert(0, os.path.join(ROOT, "bench"))
-from render_result import save_combined  # noqa: E402
+from render_result import timed_render as render  # noqa: E402
 
 
 # The references' seeds differ from the ladder's (0, 1, ...): a render shares its first samples
@@ -52,27 +49,6 @@ def parse_args():
     parser.add_argument("--reference-samples", type=int, default=1024)
     parser.add_argument("--engines", nargs="+", default=["MORPHO", "CYCLES"])
     return parser.parse_args(argv)
-
-
-def render(scene, engine, samples, seed, save=None):
-    if engine == "MORPHO":
-        scene.render.engine = "MORPHO"
-        scene.morpho.samples, scene.morpho.seed = samples, seed
-    else:
-        scene_kit.cycles_as_path_tracer(scene, samples, seed)
-    start, cpu = time.perf_counter(), cpu_seconds()
-    bpy.ops.render.render()
-    seconds, cpu = time.perf_counter() - start, cpu_seconds() - cpu
-    if save:
-        save_combined(save)
-    return seconds, cpu
-
-
-def cpu_seconds():
-    """User + system CPU seconds of this Blender process, all its threads (both engines render in
-    it): on a machine shared with other jobs, what a render cost rather than what it waited."""
-    usage = resource.getrusage(resource.RUSAGE_SELF)
-    return usage.ru_utime + usage.ru_stime
 
 
 def main():

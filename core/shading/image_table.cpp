@@ -146,6 +146,18 @@ oiio::TextureOpt::InterpMode interp_of(TextureInterpolation i) {
   }
 }
 
+// The uniform number in [0, 1) that picks a lookup's MIP level (TextureOpt::rnd): a hash of the
+// lookup's coordinates, so it needs no sampler and repeats for the same point (renders are
+// deterministic); the samples of a pixel hit different points, so their choices are independent.
+float stochastic_mip_choice(float s, float t) {
+  uint32_t bs, bt;
+  std::memcpy(&bs, &s, sizeof bs);
+  std::memcpy(&bt, &t, sizeof bt);
+  uint32_t h = bs * 0x9E3779B1u ^ (bt + 0x7F4A7C15u) * 0x85EBCA77u;
+  h ^= h >> 15, h *= 0x2C1B3C6Du, h ^= h >> 12, h *= 0x297A2D39u, h ^= h >> 15;  // Wang/murmur-style finaliser
+  return float(h >> 8) * (1.0f / 16777216.0f);
+}
+
 }  // namespace
 
 // Private texture systems are recycled, never destroyed. OpenImageIO keeps each thread's state
@@ -212,6 +224,11 @@ ImageTable::ImageTable(float max_memory_mb) : system_(std::make_unique<System>()
   ts->attribute("max_memory_MB", max_memory_mb);
   ts->attribute("accept_untiled", 1);
   ts->attribute("accept_unmipped", 1);
+  // One MIP level per lookup instead of two blended (OIIO's stochastic MIP selection, bit 1):
+  // level k + 1 is read with probability equal to its trilinear weight, so a pixel's average
+  // over its samples is the trilinear filter's at half the texel reads (a path tracer averages
+  // many lookups per pixel anyway). bench/textures_speed.py measured it.
+  ts->attribute("stochastic", 1);
 }
 
 ImageTable::~ImageTable() = default;
@@ -368,6 +385,7 @@ void ImageTable::lookup_tile(const Image& image, size_t tile, float s, float t, 
   opt.swrap = opt.twrap = wrap_of(at.extension);
   opt.interpmode = interp_of(at.interpolation);
   opt.fill = 0.0f;
+  opt.rnd = stochastic_mip_choice(s, t);
   const int channels = image.channels[tile];
   float texel[4] = {0, 0, 0, 0};
   if (!ts->texture(handle, ts->get_perthread_info(), opt, s, t, at.dudx, -at.dvdx, at.dudy, -at.dvdy, channels, texel)) {

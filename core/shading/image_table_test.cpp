@@ -196,6 +196,33 @@ TEST(ImageTable, UdimTilesAndCoordinatesOutsideThem) {
   EXPECT_FLOAT_EQ(rgba[2], 1.0f);
 }
 
+TEST(ImageTable, AFootprintBetweenTwoMipLevelsReadsOneOfThemWithItsTrilinearWeight) {
+  // A 64 x 64 checker of single texels (0, 1): MIP level 1 (2 x 2 box) is 0.5 everywhere. A
+  // footprint of 1.5 texels lies between levels 0 and 1: each lookup returns level 0's texel or
+  // level 1's 0.5, never a blend (stochastic MIP selection), and both levels are chosen.
+  const int size = 64;
+  std::vector<float> pixels(size_t(size) * size);
+  for (int j = 0; j < size; ++j)
+    for (int i = 0; i < size; ++i) pixels[size_t(j) * size + size_t(i)] = float((i + j) % 2);
+  ImageTable table;
+  const int32_t id = table.add(file(write("texel_checker.exr", size, size, 1, pixels)));
+  int level0 = 0, level1 = 0, blended = 0;
+  float rgba[4];
+  for (int j = 0; j < size; ++j) {
+    for (int i = 0; i < size; ++i) {
+      TextureLookup at = at_texel(i, j, size, size);
+      at.dudx = at.dvdy = 1.5f / float(size);
+      table.lookup(id, at, rgba);
+      if (std::abs(rgba[0] - float((i + j) % 2)) < 1e-4f) ++level0;
+      else if (std::abs(rgba[0] - 0.5f) < 1e-4f) ++level1;
+      else ++blended;
+    }
+  }
+  EXPECT_EQ(blended, 0);
+  EXPECT_GT(level0, size * size / 10);
+  EXPECT_GT(level1, size * size / 10);
+}
+
 TEST(ImageTable, TheCacheStaysWithinItsMemoryLimit) {
   // 1024 x 1024 RGBA float (16 MiB) read through a 4 MB cache.
   const int size = 1024;
