@@ -24,7 +24,10 @@ RSS from /proc/self/status before the render (scene built, images registered, pi
 /proc/self/clear_refs, and a 2 ms poll of VmRSS as a check); the same scene with the images'
 constant mean colours instead (no texture) gives the render's own growth (film, threads, BVH),
 subtracted. texture growth = (peak - before) - (control peak - control before); floor:
-<= 1.1 x limit. Also the cache's own count (stats texture_cache_bytes) and the CPU seconds.
+<= 1.1 x limit. Also the cache's own count (stats texture_cache_bytes), the CPU seconds and, with
+glibc, what the texture growth is made of: heap in use (mallinfo2's live allocations) and freed
+memory malloc still holds (its arenas' growth beyond that), each minus the untextured scene's, at
+the end of the render.
 """
 import argparse
 import datetime
@@ -160,6 +163,24 @@ def status_kib(key):
     raise KeyError(key)
 
 
+def malloc_mib():
+    """glibc's heap counters summed over its arenas (mallinfo2), MiB: `in_use` (live allocations,
+    mmap'd blocks included) and `held` (obtained from the system: arenas + mmap'd blocks). held -
+    in_use is freed memory malloc keeps, which RSS still counts. None without glibc."""
+    import ctypes
+
+    class MallInfo2(ctypes.Structure):
+        _fields_ = [(name, ctypes.c_size_t) for name in
+                    ("arena", "ordblks", "smblks", "hblks", "hblkhd", "usmblks", "fsmblks", "uordblks", "fordblks", "keepcost")]
+    try:
+        libc = ctypes.CDLL("libc.so.6")
+        libc.mallinfo2.restype = MallInfo2
+    except (OSError, AttributeError):
+        return None
+    m = libc.mallinfo2()
+    return {"in_use": (m.uordblks + m.hblkhd) / 2 ** 20, "held": (m.arena + m.hblkhd) / 2 ** 20}
+
+
 def child(args):
     sys.path.insert(0, str(harness.BUILD_DIR / "python"))
     sys.path.insert(0, str(ROOT / "python_addon"))
@@ -174,6 +195,7 @@ def child(args):
     warm = build_scene(morpho_core, "none", 16)
     warm.render(dict(settings, samples=1))
     del warm
+    heap_before = malloc_mib()
     before = status_kib("VmRSS")
     pathlib.Path("/proc/self/clear_refs").write_text("5")  # resets VmHWM to the current RSS
     polled = [before]
@@ -192,6 +214,7 @@ def child(args):
     stop.set()
     thread.join()
     peak = max(status_kib("VmHWM"), max(polled))
+    heap_after = malloc_mib()  # at the end of the render, the scene (and its texture cache) still alive
     image = result["combined"][..., :3]
     print("TEXMEM " + json.dumps({
         "format": args.format, "limit_mb": args.limit, "before_mib": before / 1024, "peak_mib": peak / 1024,
@@ -200,6 +223,8 @@ def child(args):
         "cpu_seconds": (t1.user - t0.user) + (t1.system - t0.system), "wall_seconds": t1.elapsed - t0.elapsed,
         "build_cpu_seconds": (t_built.user - t_build.user) + (t_built.system - t_build.system),
         "build_peak_mib": build_peak / 1024,
+        "heap_in_use_growth_mib": heap_after["in_use"] - heap_before["in_use"] if heap_before else None,
+        "heap_held_growth_mib": heap_after["held"] - heap_before["held"] if heap_before else None,
         "mean": float(image.mean()), "finite": bool(np.isfinite(image).all()),
         "warnings": list(result.get("warnings", [])) + list(scene.warnings())}), flush=True)
 
@@ -242,11 +267,19 @@ def main():
             r = measure(fmt, limit, args)
             r["texture_growth_mib"] = r["growth_mib"] - control["growth_mib"]
             r["control_growth_mib"] = control["growth_mib"]
+            # What the texture growth is made of (glibc): live allocations, and freed memory malloc holds.
+            r["texture_heap_in_use_mib"] = r["texture_heap_held_free_mib"] = None
+            if r.get("heap_in_use_growth_mib") is not None and control.get("heap_in_use_growth_mib") is not None:
+                r["texture_heap_in_use_mib"] = r["heap_in_use_growth_mib"] - control["heap_in_use_growth_mib"]
+                r["texture_heap_held_free_mib"] = ((r["heap_held_growth_mib"] - r["heap_in_use_growth_mib"])
+                                                   - (control["heap_held_growth_mib"] - control["heap_in_use_growth_mib"]))
             r["ok"] = r["texture_growth_mib"] <= 1.1 * limit and r["finite"]
             rows.append(r)
             print(f"{fmt:7s} scene build {r['build_cpu_seconds']:6.1f} s CPU, peak RSS {r['build_peak_mib']:6.0f} MiB; limit {limit:6.0f} MiB: RSS growth {r['growth_mib']:7.1f} MiB (control {control['growth_mib']:5.1f}),"
                   f" texture {r['texture_growth_mib']:7.1f} MiB = {r['texture_growth_mib'] / limit:5.2f} x limit,"
                   f" cache {r['cache_mib']:6.1f} MiB, {r['cpu_seconds']:6.1f} s CPU {'ok' if r['ok'] else 'OVER'}"
+                  + (f"; heap: texture in use {r['texture_heap_in_use_mib']:+.1f} MiB, freed but held {r['texture_heap_held_free_mib']:+.1f} MiB"
+                     if r["texture_heap_in_use_mib"] is not None else "")
                   + (f"  warnings: {r['warnings']}" if r["warnings"] else ""), flush=True)
             if not r["ok"]:
                 failures.append(f"{fmt} at {limit} MiB")
@@ -257,12 +290,13 @@ def main():
                  f"{datetime.date.today()}, {harness.machine_description()}.",
                  "`/usr/bin/python3 bench/textures_memory.py --update-docs` (part of `make bench-textures`); "
                  "texture growth = peak RSS growth during the render − that of the same scene untextured. Floor: ≤ 1.1 × limit.",
-                 "", "| images | limit MiB | RSS growth MiB | untextured MiB | texture growth MiB | × limit | cache MiB | render CPU s | scene build CPU s (peak RSS MiB) | floor |",
-                 "|---|---:|---:|---:|---:|---:|---:|---:|---:|---|"]
+                 "", "| images | limit MiB | RSS growth MiB | untextured MiB | texture growth MiB | × limit | cache MiB | texture heap in use / freed but held MiB | render CPU s | scene build CPU s (peak RSS MiB) | floor |",
+                 "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|"]
         for r in rows:
             lines.append(f"| {r['format']} | {r['limit_mb']:.0f} | {r['growth_mib']:.1f} | {r['control_growth_mib']:.1f} | "
                          f"{r['texture_growth_mib']:.1f} | {r['texture_growth_mib'] / r['limit_mb']:.2f} | {r['cache_mib']:.1f} | "
-                         f"{r['cpu_seconds']:.1f} | {r['build_cpu_seconds']:.1f} ({r['build_peak_mib']:.0f}) | {'met' if r['ok'] else 'NOT met'} |")
+                         + (f"{r['texture_heap_in_use_mib']:.1f} / {r['texture_heap_held_free_mib']:.1f} | " if r["texture_heap_in_use_mib"] is not None else "– | ")
+                         + f"{r['cpu_seconds']:.1f} | {r['build_cpu_seconds']:.1f} ({r['build_peak_mib']:.0f}) | {'met' if r['ok'] else 'NOT met'} |")
         replace_block(DOCS, "textures-memory", "\n".join(lines), heading="## Image textures: memory (issue 11)")
     if failures:
         print("over the floor: " + ", ".join(failures))
