@@ -24,6 +24,21 @@ namespace morpho {
 inline constexpr size_t kHugePageBytes = size_t(1) << 21;
 inline constexpr size_t kHugePageThresholdBytes = size_t(1) << 19;  // smaller buffers: the usual heap
 
+// Freed frame-sized blocks are kept for the next buffer of the same size (a re-render, the next
+// frame of an animation, the passes of the next render): fresh pages cost a page fault and the
+// kernel's zeroing each, which on this kind of virtual machine was 0.15 s of a 0.4 s pass
+// overhead (gold bug 384x384 with every pass; docs/PERFORMANCE.md). At most this many bytes are
+// kept, the oldest blocks freed first.
+inline constexpr size_t kPixelBufferCacheBytes = size_t(512) << 20;
+
+namespace pixel_buffer_cache {
+void* take(size_t bytes);           // a kept block of exactly `bytes`, or null
+void give(void* p, size_t bytes);   // keeps the block (p from std::aligned_alloc), or frees it
+size_t cached_bytes();
+size_t set_limit(size_t bytes);     // returns the previous limit; frees what no longer fits
+void release_beyond(size_t keep_bytes);  // frees the oldest blocks until at most keep_bytes stay
+}  // namespace pixel_buffer_cache
+
 template <class T>
 struct UninitializedAllocator : std::allocator<T> {
   template <class U>
@@ -36,7 +51,8 @@ struct UninitializedAllocator : std::allocator<T> {
   T* allocate(size_t n) {
     const size_t bytes = n * sizeof(T);
     if (bytes < kHugePageThresholdBytes) return std::allocator<T>::allocate(n);
-    const size_t rounded = (bytes + kHugePageBytes - 1) / kHugePageBytes * kHugePageBytes;
+    const size_t rounded = rounded_bytes(bytes);
+    if (void* kept = pixel_buffer_cache::take(rounded)) return static_cast<T*>(kept);
     void* p = std::aligned_alloc(kHugePageBytes, rounded);
     if (!p) throw std::bad_alloc();
 #if defined(__linux__) && defined(MADV_HUGEPAGE)
@@ -46,8 +62,9 @@ struct UninitializedAllocator : std::allocator<T> {
   }
   void deallocate(T* p, size_t n) {
     if (n * sizeof(T) < kHugePageThresholdBytes) std::allocator<T>::deallocate(p, n);
-    else std::free(p);
+    else pixel_buffer_cache::give(p, rounded_bytes(n * sizeof(T)));
   }
+  static size_t rounded_bytes(size_t bytes) { return (bytes + kHugePageBytes - 1) / kHugePageBytes * kHugePageBytes; }
   template <class U>
   void construct(U* p) noexcept {
     ::new (static_cast<void*>(p)) U;  // default-initialise: no zeroing for float
