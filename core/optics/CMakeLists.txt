@@ -2,6 +2,7 @@
 set(MORPHO_OPTICS_SOURCES
   refractive_index.cpp
   thin_film.cpp
+  thin_film_cosine_table.cpp
   thin_film_dense.cpp
   thin_film_prepared.cpp
   thin_film_presets.cpp
@@ -18,6 +19,7 @@ if(MORPHO_BUILD_TESTS)
     lane_math_test.cpp
     refractive_index_test.cpp
     thin_film_test.cpp
+    thin_film_cosine_table_test.cpp
     thin_film_dense_test.cpp
     thin_film_limits_test.cpp
     thin_film_prepared_test.cpp

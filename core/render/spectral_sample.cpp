@@ -86,6 +86,16 @@ void SpectralSample::film_values(int film, float cos_theta, float* out, float th
   scene_->film_dense(film).reflectance({wavelengths_.lambda_nm, n}, cos_theta, {out, n}, thickness_scale);
 }
 
+void SpectralSample::film_view_values(int film, float cos_theta, float* out, float thickness_scale) {
+  if (!stochastic_ && thickness_scale == 1.0f) {
+    if (const FilmCosineTable* table = scene_->film_cosine_table(film)) {
+      table->reflectance(cos_theta, out);
+      return;
+    }
+  }
+  film_values(film, cos_theta, out, thickness_scale);
+}
+
 SampledSpectrum SpectralSample::spectral_from_rgb(Rgb rgb) {
   if (rgb.is_black()) return SampledSpectrum(basis_->size(), 0.0f);
   if (scene_->converts_rgb_by_sigmoid() && std::min({rgb.r, rgb.g, rgb.b}) >= 0.0f && rgb.is_finite()) {

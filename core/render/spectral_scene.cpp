@@ -150,6 +150,7 @@ SpectralScene::SpectralScene(const Scene& scene, const RenderSettings& settings)
       // Bin-averaged film reflectance (a box filter over each bin) where asked: thick films.
       films_at_evaluation_.push_back(averaged ? std::make_unique<PreparedThinFilm>(film, grid, ss.film_samples_per_bin)
                                               : std::make_unique<PreparedThinFilm>(film, eval_nm));
+      film_cosine_tables_.push_back(std::make_unique<LazyCosineTable>());
     }
   } else {
     // Hero wavelengths change per sample: the films' indices tabulated at 1 nm over the range.
@@ -157,6 +158,16 @@ SpectralScene::SpectralScene(const Scene& scene, const RenderSettings& settings)
       films_dense_.push_back(std::make_unique<DenseThinFilm>(film, ss.lambda_min_nm, ss.lambda_max_nm, 1.0));
     }
   }
+}
+
+const FilmCosineTable* SpectralScene::film_cosine_table(int id) const {
+  if (size_t(id) >= film_cosine_tables_.size()) return nullptr;
+  LazyCosineTable& lazy = *film_cosine_tables_[size_t(id)];
+  std::call_once(lazy.made, [&] {
+    auto table = std::make_unique<FilmCosineTable>(film_at_evaluation(id));
+    if (table->valid()) lazy.table = std::move(table);
+  });
+  return lazy.table.get();
 }
 
 }  // namespace morpho

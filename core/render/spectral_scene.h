@@ -6,12 +6,14 @@
 #pragma once
 
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <span>
 #include <vector>
 
 #include "color/spectrum_dense.h"
 #include "color/spectrum_sampled.h"
+#include "optics/thin_film_cosine_table.h"
 #include "optics/thin_film_dense.h"
 #include "optics/thin_film_prepared.h"
 #include "render/render_settings.h"
@@ -65,6 +67,9 @@ class SpectralScene {
   const ThinFilm& film(int id) const { return scene_.films()[size_t(id)]; }
   const PreparedThinFilm& film_at_evaluation(int id) const { return *films_at_evaluation_[size_t(id)]; }
   const DenseThinFilm& film_dense(int id) const { return *films_dense_[size_t(id)]; }  // Hero
+  // film_at_evaluation(id) tabulated against cos for the colour passes (made on first use, once
+  // per render); null for Hero (no fixed wavelengths) and for films the table cannot follow.
+  const FilmCosineTable* film_cosine_table(int id) const;
   const PreparedThinFilm& film_rgb3(int id) const { return *films_rgb3_[size_t(id)]; }
   const PreparedThinFilm& film_integrated(int id) const { return *films_integrated_[size_t(id)]; }
   // rgb = sum_i R(lambda_i) w_i over the integration grid: the linear sRGB of a reflectance
@@ -96,6 +101,11 @@ class SpectralScene {
   std::vector<std::vector<float>> reflectance_values_;
   std::vector<std::unique_ptr<PreparedThinFilm>> films_at_evaluation_, films_rgb3_, films_integrated_;
   std::vector<std::unique_ptr<DenseThinFilm>> films_dense_;
+  struct LazyCosineTable {
+    std::once_flag made;
+    std::unique_ptr<FilmCosineTable> table;
+  };
+  std::vector<std::unique_ptr<LazyCosineTable>> film_cosine_tables_;  // per film, deterministic bases
   std::vector<Rgb> integration_weights_;
 };
 

@@ -31,6 +31,10 @@ class ShadingContext {
   void film_values(int film, float c, float* out, float thickness_scale = 1.0f) {
     spectral_.film_values(film, c, out, thickness_scale);
   }
+  // The same for the colour passes: from the film's cosine table where it has one (2e-5).
+  void film_view_values(int film, float c, float* out, float thickness_scale = 1.0f) {
+    spectral_.film_view_values(film, c, out, thickness_scale);
+  }
   // A film reduced to RGB (the RGB modes) at incidence cosine c.
   Rgb reduced_film(int film, SpectralReduction reduction, float c, float thickness_scale = 1.0f) const;
   // A cheap estimate of a film's mean reflectance, for choosing between lobes.

@@ -1,0 +1,47 @@
+// A prepared film's reflectance tabulated against cos(theta) at its fixed wavelengths, read by
+// linear interpolation: for the colour passes (render/bsdf/lobe_kind.h), which take the film's
+// reflectance at the view angle once per camera sample, beside the exact kernel's evaluations of
+// the path itself (at the half vector). The table is made as fine as it needs to be: its
+// resolution doubles from 256 intervals until the interpolation differs from the kernel by at
+// most `tolerance` at every interval's midpoint and quarter points (where a linear interpolant's
+// error peaks), up to kMaxIntervals; a film that oscillates faster than that in cos (a thick
+// stack) gets no table (valid() is false) and its callers keep the exact kernel.
+//
+//   FilmCosineTable table(prepared);                 // per film and render
+//   if (table.valid()) table.reflectance(cos_o, out);  // out: prepared.value_count() values
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+#include "optics/thin_film_prepared.h"
+
+namespace morpho {
+
+class FilmCosineTable {
+ public:
+  static constexpr int kMinIntervals = 256;
+  static constexpr int kMaxIntervals = 8192;
+  // 2e-5: the kernel's own error against the double reference solver (thin_film_prepared.h),
+  // 20x below the smallest step of a half-float EXR channel near 0.5 (2.4e-4).
+  static constexpr float kDefaultTolerance = 2e-5f;
+
+  explicit FilmCosineTable(const PreparedThinFilm& film, float tolerance = kDefaultTolerance);
+
+  bool valid() const { return intervals_ > 0; }
+  int intervals() const { return intervals_; }
+  std::size_t value_count() const { return values_; }
+  // The worst difference from the kernel found while building (0 for an invalid table).
+  float build_error() const { return build_error_; }
+  // R at cos_theta, clamped to [0, 1] as PreparedThinFilm::reflectance clamps it (NaN: 0).
+  // out holds value_count() floats. Only for a valid table.
+  void reflectance(float cos_theta, float* out) const;
+
+ private:
+  int intervals_ = 0;
+  std::size_t values_ = 0;
+  float build_error_ = 0.0f;
+  std::vector<float> table_;  // (intervals_ + 1) rows of values_ floats, row i at cos = i / intervals_
+};
+
+}  // namespace morpho
