@@ -322,8 +322,38 @@ float roughness_alpha(const DictReader& d, float fallback_roughness) {
 // The element's colour: RGB "color" (times weight), or a "spectrum" description added to the
 // scene's spectra table (the element is then spectral). Reflectances (every element but
 // emission) must lie within [0, 1], as RGB and as a spectrum.
-Tint tint_from_dict(const DictReader& d, Scene& scene, Rgb fallback, float weight, bool emission,
+// A From RGB spectrum ({"kind": "rgb", ...}) on an element whose colour is bound (inputs
+// "color"): the bound colour is its RGB source, upsampled per hit (Tint::per_hit; a Spectrum
+// node's linked Color). Reflectances only, by the Jakob–Hanika table.
+Tint per_hit_rgb_spectrum(const DictReader& element, const char* spectrum_key, float weight, bool emission) {
+  const DictReader s(element.get(spectrum_key), element.what() + " '" + spectrum_key + "'");
+  if (emission) {
+    element.fail(spectrum_key, "of kind 'rgb' with a bound colour is not supported on an emission: bind the emission's colour "
+                               "(spectral mode upsamples it per hit)");
+  }
+  if (s.get_string("type", "reflectance") != "reflectance") s.fail("type", "must be 'reflectance' when the colour is bound");
+  if (s.get_string("method", "jakob_hanika") != "jakob_hanika") {
+    s.fail("method", "must be 'jakob_hanika' when the colour is bound (per-hit upsampling uses the Jakob-Hanika table)");
+  }
+  const Rgb fallback = s.get_rgb("rgb", Rgb(1.0f), 0.0f, 1.0f);  // until the program's value replaces it
+  s.allow({"kind"});
+  s.reject_unknown();
+  return Tint{fallback, -1, weight, PerHitUpsampling::Reflectance};
+}
+
+bool is_rgb_spectrum(const DictReader& d, const char* key) {
+  const py::object s = d.get(key);
+  if (!py::isinstance<py::dict>(s)) return false;
+  const py::dict dict = py::reinterpret_borrow<py::dict>(s);
+  return dict.contains("kind") && py::isinstance<py::str>(dict["kind"]) && dict["kind"].cast<std::string>() == "rgb";
+}
+
+Tint tint_from_dict(const DictReader& d, Scene& scene, bool color_bound, Rgb fallback, float weight, bool emission,
                     const char* spectrum_key = "spectrum") {
+  if (d.has(spectrum_key) && color_bound && is_rgb_spectrum(d, spectrum_key)) {
+    d.allow({"color"});
+    return per_hit_rgb_spectrum(d, spectrum_key, weight, emission);
+  }
   if (d.has(spectrum_key)) {
     d.allow({"color"});  // the add-on may keep the colour beside the spectrum
     const DenseSpectrum s = spectrum_from_desc(d.get(spectrum_key), d.what() + " '" + spectrum_key + "'");
@@ -343,26 +373,26 @@ Tint tint_from_dict(const DictReader& d, Scene& scene, Rgb fallback, float weigh
   return Tint{c, -1, weight};
 }
 
-Element element_of_type(const DictReader& d, const std::string& type, Scene& scene, float weight) {
-  if (type == "diffuse") return DiffuseElement{tint_from_dict(d, scene, Rgb(0.8f), weight, false)};
+Element element_of_type(const DictReader& d, const std::string& type, Scene& scene, float weight, bool color_bound) {
+  if (type == "diffuse") return DiffuseElement{tint_from_dict(d, scene, color_bound, Rgb(0.8f), weight, false)};
   if (type == "principled_diffuse") {
     // The Principled BSDF's Burley diffuse; "roughness" is Blender's (not squared).
-    DiffuseElement e{tint_from_dict(d, scene, Rgb(0.8f), weight, false), DiffuseModel::PrincipledBurley};
+    DiffuseElement e{tint_from_dict(d, scene, color_bound, Rgb(0.8f), weight, false), DiffuseModel::PrincipledBurley};
     e.roughness = d.get_float("roughness", 0.5f, 0.0f, 1.0f);
     return e;
   }
-  if (type == "sheen") return SheenElement{tint_from_dict(d, scene, Rgb(1.0f), weight, false)};
+  if (type == "sheen") return SheenElement{tint_from_dict(d, scene, color_bound, Rgb(1.0f), weight, false)};
   if (type == "clearcoat") {
     // The Principled BSDF's clearcoat: weight = 0.25 * Clearcoat, "roughness" = Clearcoat Roughness.
-    return ClearcoatElement{tint_from_dict(d, scene, Rgb(1.0f), weight, false), roughness_alpha(d, 0.03f)};
+    return ClearcoatElement{tint_from_dict(d, scene, color_bound, Rgb(1.0f), weight, false), roughness_alpha(d, 0.03f)};
   }
-  if (type == "translucent") return TranslucentElement{tint_from_dict(d, scene, Rgb(0.8f), weight, false)};
+  if (type == "translucent") return TranslucentElement{tint_from_dict(d, scene, color_bound, Rgb(0.8f), weight, false)};
   if (type == "spectral_diffuse") {
     if (!d.has("reflectance")) d.fail("reflectance", "is required (a spectrum)");
-    return DiffuseElement{tint_from_dict(d, scene, Rgb(0.8f), weight, false, "reflectance")};
+    return DiffuseElement{tint_from_dict(d, scene, color_bound, Rgb(0.8f), weight, false, "reflectance")};
   }
   if (type == "glossy") {
-    GlossyElement glossy{tint_from_dict(d, scene, Rgb(1.0f), weight, false), fresnel_from_string(d), positive_ior(d, 1.5f),
+    GlossyElement glossy{tint_from_dict(d, scene, color_bound, Rgb(1.0f), weight, false), fresnel_from_string(d), positive_ior(d, 1.5f),
                          roughness_alpha(d, 0.5f)};
     // The Principled BSDF's anisotropy (its tangent comes per hit: inputs "tangent").
     glossy.anisotropy = d.get_float("anisotropy", 0.0f, 0.0f, 1.0f);
@@ -370,11 +400,11 @@ Element element_of_type(const DictReader& d, const std::string& type, Scene& sce
     return glossy;
   }
   if (type == "mirror") {
-    return MirrorElement{tint_from_dict(d, scene, Rgb(1.0f), weight, false), fresnel_from_string(d), positive_ior(d, 1.5f)};
+    return MirrorElement{tint_from_dict(d, scene, color_bound, Rgb(1.0f), weight, false), fresnel_from_string(d), positive_ior(d, 1.5f)};
   }
   if (type == "glass") {
     // Blender's Glass BSDF: roughness 0 (the default) is smooth; rough glass is GGX (alpha = r^2).
-    GlassElement glass{tint_from_dict(d, scene, Rgb(1.0f), weight, false), positive_ior(d, 1.45f), -1, roughness_alpha(d, 0.0f)};
+    GlassElement glass{tint_from_dict(d, scene, color_bound, Rgb(1.0f), weight, false), positive_ior(d, 1.45f), -1, roughness_alpha(d, 0.0f)};
     // The Principled BSDF's transmission: its refraction has a roughness of its own (Cycles 3.4).
     if (d.has("refraction_roughness")) {
       const float r = d.get_float("refraction_roughness", 0.0f, 0.0f, 1.0f);
@@ -388,24 +418,24 @@ Element element_of_type(const DictReader& d, const std::string& type, Scene& sce
     RefractiveIndex n = refractive_index_from_desc(d.get("n"), d.what() + " 'n'");
     const float ior = d.with_key("n", [&] { return float(n.at(550.0).real()); });
     if (!(ior >= 1e-5f)) d.fail("n", "must have a positive real part at 550 nm (got " + number_text(ior) + ")");
-    return GlassElement{tint_from_dict(d, scene, Rgb(1.0f), weight, false), ior, scene.add_dispersion(std::move(n))};
+    return GlassElement{tint_from_dict(d, scene, color_bound, Rgb(1.0f), weight, false), ior, scene.add_dispersion(std::move(n))};
   }
   if (type == "emission") {
     const float strength = d.get_float("strength", 1.0f, 0.0f, limits::kMaxEmission);
-    const Tint tint = tint_from_dict(d, scene, Rgb(1.0f), strength * weight, true);
+    const Tint tint = tint_from_dict(d, scene, color_bound, Rgb(1.0f), strength * weight, true);
     const double radiance = double(strength) * weight * (tint.spectral() ? 1.0 : tint.rgb.max_component());
     if (!(radiance <= limits::kMaxEmission)) {
       d.fail("strength", "x 'weight' x 'color' = " + number_text(radiance) + " exceeds " + number_text(limits::kMaxEmission));
     }
     return EmissionElement{tint};
   }
-  if (type == "transparent") return TransparentElement{tint_from_dict(d, scene, Rgb(1.0f), weight, false)};
+  if (type == "transparent") return TransparentElement{tint_from_dict(d, scene, color_bound, Rgb(1.0f), weight, false)};
   if (type == "thin_film" || type == "conductor") {
     if (type == "conductor" && !d.has("n")) d.fail("n", "is required (a refractive index)");
     ThinFilm film = type == "thin_film" ? film_from_desc(d)
                                         : ThinFilm({}, refractive_index_from_desc(d.get("n"), d.what() + " 'n'"));
-    Tint tint = tint_from_dict(d, scene, Rgb(1.0f), weight, false);
-    if (!tint.spectral() && !(tint.rgb.r == tint.rgb.g && tint.rgb.g == tint.rgb.b)) {
+    Tint tint = tint_from_dict(d, scene, color_bound, Rgb(1.0f), weight, false);
+    if (!tint.spectral_domain() && !(tint.rgb.r == tint.rgb.g && tint.rgb.g == tint.rgb.b)) {
       // A coloured factor on a spectral film must itself be spectral: upsample it once here.
       tint = Tint{Rgb(1.0f), scene.add_spectrum(spectrum_from_linear_srgb(tint.rgb)), tint.scale};
     }
@@ -424,7 +454,9 @@ Element element_from_dict(const py::handle& obj, Scene& scene, const std::string
   if (!d.has("type")) d.fail("type", "is required (diffuse, glossy, mirror, glass, emission, thin_film, ...)");
   const std::string type = d.get_string("type", "");
   const float weight = d.get_float("weight", 1.0f, 0.0f, 1e6f);
-  Element e = element_of_type(d, type, scene, weight);
+  bool color_bound = false;
+  for (const InputBinding& b : bindings) color_bound |= b.element == index && b.field == BoundField::Color;
+  Element e = element_of_type(d, type, scene, weight, color_bound);
   d.reject_unknown();
   return e;
 }

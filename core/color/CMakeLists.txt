@@ -86,6 +86,7 @@ if(MORPHO_BUILD_TESTS)
     spectrum_composite_test.cpp
     composite_basis_test.cpp
     upsampling_jakob_hanika_test.cpp
+    jakob_hanika_cache_test.cpp
     upsampling_sun_test.cpp
     colorimetry_test.cpp
     illuminant_test.cpp

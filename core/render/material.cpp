@@ -45,12 +45,12 @@ bool is_spectral(const Element& element) {
   return std::visit(
       [](const auto& e) {
         using T = std::decay_t<decltype(e)>;
-        if constexpr (std::is_same_v<T, DiffuseElement>) return e.albedo.spectral();
+        if constexpr (std::is_same_v<T, DiffuseElement>) return e.albedo.spectral_domain();
         else if constexpr (std::is_same_v<T, EmissionElement>) return e.radiance.spectral();
-        else if constexpr (std::is_same_v<T, GlassElement>) return e.tint.spectral() || e.dispersion >= 0;
+        else if constexpr (std::is_same_v<T, GlassElement>) return e.tint.spectral_domain() || e.dispersion >= 0;
         else if constexpr (std::is_same_v<T, FilmElement>) return e.reduction == SpectralReduction::None;
         else if constexpr (std::is_same_v<T, TransparentElement>) return false;  // RGB in every mode
-        else return e.tint.spectral();
+        else return e.tint.spectral_domain();
       },
       element);
 }

@@ -8,6 +8,7 @@
 // asks each element which domain it is in.
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <variant>
@@ -37,11 +38,25 @@ float principled_fresnel_blend(float ior, float cos_theta);
 // An RGB colour, or (spectrum >= 0) a spectrum of the scene's spectral table; `scale` (the
 // element's weight, or an emission's strength) multiplies the element's response after its
 // Fresnel term, so a half-weight Schlick lobe is half as bright at every angle.
+//
+// A tint whose RGB comes per hit from the material's program (a texture) may be upsampled at each
+// shading point instead (`per_hit`): spectral mode's textured colours, and a Spectrum node whose
+// From RGB colour is linked. Its RGB is the hit's colour; render/bsdf/bsdf_at.cpp turns it into
+// Jakob–Hanika reflectance values at the sample's wavelengths (table coefficients, cached by
+// exact RGB: color/jakob_hanika_cache.h), as spectral mode upsamples a constant colour once.
+enum class PerHitUpsampling : uint8_t {
+  None,
+  Reflectance,       // spectral: the sigmoid at the evaluation wavelengths
+  ThreeWavelengths,  // the Rgb mode's shortcut: the sigmoid at 700, 546.1 and 435.8 nm, as RGB
+};
 struct Tint {
   Rgb rgb{1.0f, 1.0f, 1.0f};
   int spectrum = -1;
   float scale = 1.0f;
-  bool spectral() const { return spectrum >= 0; }
+  PerHitUpsampling per_hit = PerHitUpsampling::None;
+  bool spectral() const { return spectrum >= 0; }  // a spectrum of the scene's table
+  // Spectral at every hit: a table spectrum, or RGB upsampled per hit.
+  bool spectral_domain() const { return spectrum >= 0 || per_hit == PerHitUpsampling::Reflectance; }
 };
 
 // scale * Fresnel(tint) at cos_theta for an RGB tint (for Schlick the tint is F0).
@@ -170,7 +185,7 @@ struct Material {
   // Inputs that vary per hit (textures, node programs): evaluated by evaluate_material_inputs
   // (shading/material_inputs.h). Null when every input is constant.
   std::shared_ptr<const MaterialProgram> program;
-  // True when element `index`'s colour comes from the program (it stays RGB in spectral mode).
+  // True when element `index`'s colour comes from the program (spectral mode upsamples it per hit).
   bool has_bound_color(size_t index) const;
 };
 

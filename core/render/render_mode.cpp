@@ -65,17 +65,28 @@ Material material_for_mode(const Material& material, const RenderSettings& setti
   const RenderMode mode = settings.mode;
   for (size_t index = 0; index < out.elements.size(); ++index) {
     Element& element = out.elements[index];
+    const bool bound_color = out.has_bound_color(index);
     if (mode == RenderMode::Spectral) {
-      // A colour from a texture is per hit: it stays RGB here (its per-hit upsampling is later work).
-      if (out.has_bound_color(index)) continue;
       for_each_tint(element, [&](Tint& tint, bool emission) {
-        if (tint.spectral()) return;
+        if (tint.spectral_domain()) return;
+        if (bound_color) {
+          // A colour from a texture is known per hit: upsampled there (bsdf_at.cpp). A node-driven
+          // emission is upsampled per hit as an illuminant (Material::emission_per_hit).
+          if (!emission) tint.per_hit = PerHitUpsampling::Reflectance;
+          return;
+        }
         const SpectrumKind kind = emission ? SpectrumKind::Illuminant : SpectrumKind::Reflectance;
         spectra.push_back(spectrum_from_linear_srgb(tint.rgb, settings.upsampling, kind));
         tint = Tint{Rgb(1.0f), int(spectra.size() - 1), tint.scale};
       });
     } else if (mode == RenderMode::Rgb || mode == RenderMode::RgbIntegrated) {
       for_each_tint(element, [&](Tint& tint, bool emission) {
+        if (tint.per_hit == PerHitUpsampling::Reflectance) {
+          // A linked From RGB colour: the Rgb mode's shortcut of its sigmoid per hit; integrated
+          // under D65 it is the colour itself (the upsampling's round trip).
+          tint.per_hit = mode == RenderMode::Rgb ? PerHitUpsampling::ThreeWavelengths : PerHitUpsampling::None;
+          return;
+        }
         if (!tint.spectral()) return;
         const DenseSpectrum& s = spectra.at(size_t(tint.spectrum));
         tint = Tint{emission ? rgb_from_emission(s) : rgb_from_reflectance_for_mode(s, mode), -1, tint.scale};

@@ -5,6 +5,7 @@
 #include "color/colorimetry.h"
 #include "color/illuminant.h"
 #include "color/upsampling_jakob_hanika.h"
+#include "render/render_mode.h"
 
 namespace morpho {
 
@@ -84,6 +85,32 @@ void SpectralSample::film_values(int film, float cos_theta, float* out, float th
   }
   const size_t n = size_t(wavelengths_.n);
   scene_->film_dense(film).reflectance({wavelengths_.lambda_nm, n}, cos_theta, {out, n}, thickness_scale);
+}
+
+namespace {
+constexpr size_t kArenaBlockFloats = 16 * kMaxSpectralSamples;
+}  // namespace
+
+float* SpectralSample::arena_allocate(size_t n) {
+  if (arena_block_ < arena_.size() && arena_used_ + n > kArenaBlockFloats) ++arena_block_, arena_used_ = 0;
+  if (arena_block_ == arena_.size()) arena_.push_back(std::make_unique<float[]>(kArenaBlockFloats));
+  float* out = arena_[arena_block_].get() + arena_used_;
+  arena_used_ += n;
+  return out;
+}
+
+const float* SpectralSample::upsampled_reflectance_values(Rgb rgb) {
+  const std::span<const float> lambda = evaluation_wavelengths();
+  const SigmoidPolynomial c = upsampling_cache_->coefficients(rgb);
+  float* out = arena_allocate(lambda.size());
+  // Point values at the evaluation wavelengths, as a material spectrum's reflectance_values().
+  for (size_t k = 0; k < lambda.size(); ++k) out[k] = c(lambda[k]);
+  return out;
+}
+
+Rgb SpectralSample::upsampled_reflectance_rgb_shortcut(Rgb rgb) {
+  const SigmoidPolynomial c = upsampling_cache_->coefficients(rgb);
+  return {c(kRgbShortcutWavelengthsNm[0]), c(kRgbShortcutWavelengthsNm[1]), c(kRgbShortcutWavelengthsNm[2])};
 }
 
 SampledSpectrum SpectralSample::spectral_from_rgb(Rgb rgb) {

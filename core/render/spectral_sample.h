@@ -4,10 +4,12 @@
 // sample and only when a path meets spectral work. One object per thread, reused per sample.
 #pragma once
 
+#include <memory>
 #include <span>
 #include <vector>
 
 #include "base/rgb.h"
+#include "color/jakob_hanika_cache.h"
 #include "color/spectrum_sampled.h"
 #include "render/radiance.h"
 #include "render/spectral_scene.h"
@@ -49,6 +51,16 @@ class SpectralSample {
   // The same through another basis, for measuring the choice: the upsampled primaries
   // (primaries = true) or Jakob-Hanika per conversion (not additive).
   void add_spectral_from_rgb(Rgb rgb, SampledSpectrum& out, bool use_primaries);
+  // Per-hit upsampling of a reflectance colour (a texture's RGB at a spectral element): the
+  // Jakob–Hanika sigmoid of the table's coefficients (cached by exact RGB) at
+  // evaluation_wavelengths(), written into storage that stays valid until release_upsampled()
+  // (called when a camera sample starts shading: ShadingContext), so every lobe built during one
+  // camera sample keeps its values. Spectral work only.
+  const float* upsampled_reflectance_values(Rgb rgb);
+  // The same colour as the Rgb mode sees a reflectance: the sigmoid at 700, 546.1, 435.8 nm.
+  Rgb upsampled_reflectance_rgb_shortcut(Rgb rgb);
+  void release_upsampled() { arena_block_ = 0, arena_used_ = 0; }
+  const JakobHanikaCache& upsampling_cache() const { return *upsampling_cache_; }
   // The spectral form of a material's RGB emission (Material::id), and of the RGB white.
   const SampledSpectrum& material_emission(int id);
   // All of a radiance as RGB (what an RGB element reflects) or as a spectrum (what a spectral
@@ -84,6 +96,11 @@ class SpectralSample {
   std::vector<uint32_t> material_emission_stamp_;
   uint32_t smooth_stamp_ = 0;
   float white_[kMaxSpectralSamples];
+  // Per-hit upsampled values: blocks that are reused, never moved (pointers into them stay valid).
+  std::unique_ptr<JakobHanikaCache> upsampling_cache_ = std::make_unique<JakobHanikaCache>();
+  std::vector<std::unique_ptr<float[]>> arena_;
+  size_t arena_block_ = 0, arena_used_ = 0;
+  float* arena_allocate(size_t n);
   uint32_t world_stamp_ = 0, primaries_stamp_ = 0, white_stamp_ = 0;
 };
 

@@ -171,6 +171,20 @@ def test_thin_film_node_spectral_exr_holds_the_films_spectrum_band_by_band(cases
     assert worst < 1e-5, f"XYZ of the EXR bands vs Combined: {worst:.2e} of the peak (measured 2.7e-7, tolerance 1e-5)"
 
 
+def test_a_texture_linked_into_a_spectrum_node_gives_each_pixel_its_texel_upsampled(cases):
+    """Image Texture -> Spectrum (From RGB) Color -> Diffuse, in Blender: the element is spectral
+    with the texel's colour upsampled per hit, so every pixel integrates back to its own texel
+    (40 bins: within 3e-3) and all 16 texels show (2 x 2 pixels each)."""
+    result = rendered(cases, "spectrum_texture")
+    assert result["warnings"] == [], result["warnings"]
+    pixels = result["image"][..., :3].reshape(-1, 3).astype(np.float64)
+    texels = np.asarray(result["texels"])
+    distance = np.abs(pixels[:, None, :] - texels[None, :, :]).max(axis=2)
+    nearest = distance.argmin(axis=1)
+    assert distance.min(axis=1).max() < 3e-3, distance.min(axis=1).max()
+    assert sorted(np.bincount(nearest, minlength=16)) == [4] * 16
+
+
 def test_rgb_material_without_morpho_nodes_stays_rgb(cases):
     result = rendered(cases, "plain_rgb")
     assert "Spectral 0.0% (off (no spectral elements))" in result["log"]

@@ -53,7 +53,17 @@ LobeTint lobe_tint(const Tint& tint, ShadingContext& ctx) {
     return out;
   }
   out.rgb = tint.rgb;
-  out.domain = tint.rgb.r == tint.rgb.g && tint.rgb.g == tint.rgb.b ? LobeDomain::Grey : LobeDomain::Rgb;
+  const bool grey = tint.rgb.r == tint.rgb.g && tint.rgb.g == tint.rgb.b;
+  if (tint.per_hit == PerHitUpsampling::Reflectance && ctx.spectral_active() && !grey) {
+    // A texture's colour at a spectral element: upsampled here, at this hit (a grey one is the
+    // constant spectrum: exact as a grey factor, and it keeps both parts unconverted).
+    out.domain = LobeDomain::Spectral;
+    out.values = ctx.upsampled_values(tint.rgb);
+    out.n = ctx.n();
+    return out;
+  }
+  if (tint.per_hit == PerHitUpsampling::ThreeWavelengths && !grey) out.rgb = ctx.upsampled_rgb_shortcut(tint.rgb);
+  out.domain = out.rgb.r == out.rgb.g && out.rgb.g == out.rgb.b ? LobeDomain::Grey : LobeDomain::Rgb;
   return out;
 }
 

@@ -16,7 +16,9 @@ class ShadingContext {
  public:
   // spectral may be inactive (no spectral work); scene may be null (no films in the scene).
   ShadingContext(SpectralSample& spectral, const SpectralScene* scene)
-      : spectral_(spectral), scene_(scene), n_(spectral.active() ? int(spectral.evaluation_wavelengths().size()) : 0) {}
+      : spectral_(spectral), scene_(scene), n_(spectral.active() ? int(spectral.evaluation_wavelengths().size()) : 0) {
+    spectral_.release_upsampled();  // a new camera sample: the last one's lobes are gone
+  }
 
   bool spectral_active() const { return spectral_.active(); }
   SpectralSample& spectral() { return spectral_; }
@@ -26,6 +28,10 @@ class ShadingContext {
 
   // A material spectrum's values at the evaluation wavelengths.
   const float* spectrum_values(int spectrum) { return spectral_.reflectance_values(spectrum); }
+  // A per-hit colour upsampled as a reflectance (Tint::per_hit): its values at the evaluation
+  // wavelengths, valid for this camera sample; and its Rgb-mode shortcut.
+  const float* upsampled_values(Rgb rgb) { return spectral_.upsampled_reflectance_values(rgb); }
+  Rgb upsampled_rgb_shortcut(Rgb rgb) { return spectral_.upsampled_reflectance_rgb_shortcut(rgb); }
   // Film reflectance at the evaluation wavelengths for incidence cosine c (n values), its layers'
   // thicknesses times thickness_scale.
   void film_values(int film, float c, float* out, float thickness_scale = 1.0f) {

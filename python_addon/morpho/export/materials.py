@@ -20,7 +20,7 @@ Fresnel term, omitted when it is 1. A linked Mix factor adds a per-hit "weight" 
 
 import math
 
-from .morpho_nodes import linked_spectrum, with_morpho_nodes
+from .morpho_nodes import linked_spectrum_source, with_morpho_nodes
 from .node_ops import geometry_output, radial_tangent
 from .shader_compiler import FLOAT, VECTOR, Linked
 from .shader_graph import LUMINANCE_REC709, Factor, ShaderGraph, apply_factor, bind, with_mix_and_add
@@ -182,11 +182,13 @@ def _warn_above_one(graph, node, input_id, rgb):
                    "(a surface cannot reflect more light than reaches it)")
 
 
-def _tint(graph, node):
-    """(colour or Linked, spectrum or None) of a BSDF's Color input."""
-    spectrum = linked_spectrum(graph, node, "Color")
+def _tint(graph, node, per_hit=True):
+    """(colour or Linked, spectrum or None) of a BSDF's Color input. A Spectrum node whose From RGB
+    colour is linked gives (Linked, its spectrum): the element is spectral with that colour
+    upsampled per hit (export/morpho_nodes.linked_spectrum_source)."""
+    spectrum, source = linked_spectrum_source(graph, node, "Color", per_hit)
     if spectrum:
-        return [1.0, 1.0, 1.0], spectrum
+        return (source if source is not None else [1.0, 1.0, 1.0]), spectrum
     color = graph.color_input(node, "Color")
     if not isinstance(color, Linked):
         _warn_above_one(graph, node, "Color", color)
@@ -236,7 +238,7 @@ def _emission(graph, node, factor, depth):
     strength = graph.times(_as_factor(factor), graph.value_input(node, "Strength"))
     if strength.scale == 0.0:
         return []
-    color, spectrum = _tint(graph, node)
+    color, spectrum = _tint(graph, node, per_hit=False)
     return [_spectral(emission_element(color, strength), spectrum)]
 
 

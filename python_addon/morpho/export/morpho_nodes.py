@@ -133,25 +133,64 @@ def conductor_element(params, roughness, warn, weight=1.0):
     return element
 
 
-def spectral_diffuse_element(reflectance, weight=1.0):
+def spectral_diffuse_element(reflectance, weight=1.0, source=None):
+    """A Morpho Material's Reflectance; `source` (Linked): the per-hit RGB of a From RGB spectrum."""
     element = {"type": "spectral_diffuse", "reflectance": reflectance}
+    if source is not None:
+        bind(element, "color", source)
     if weight != 1.0:
         element["weight"] = weight
     return element
 
 
-def linked_spectrum(graph, node, input_id):
+# The Spectrum node's input that drives its From RGB colour per hit (nodes/spectrum.py).
+SPECTRUM_COLOR_INPUT = "Color"
+
+
+def linked_spectrum(graph, node, input_id, per_hit=False):
     """The spectrum dict of a Spectrum node linked into `input_id`, or None (also when the
-    node's settings are unusable, with a warning)."""
+    node's settings are unusable, with a warning). See linked_spectrum_source for `per_hit`."""
+    return linked_spectrum_source(graph, node, input_id, per_hit)[0]
+
+
+def linked_spectrum_source(graph, node, input_id, per_hit=True):
+    """(spectrum dict or None, Linked or None) of a Spectrum node linked into `input_id`.
+
+    When the Spectrum node's Color input is linked (an Image Texture, any colour node) and its
+    source is From RGB, the second value is that colour as a program slot: the element binds it
+    ("inputs": {"color": slot}) beside the {"kind": "rgb"} spectrum, and the core upsamples the
+    hit's colour to a reflectance there (Jakob-Hanika table; core/render/material.h Tint::per_hit).
+    per_hit=False (world, lights, emission): the link is not evaluated; the node's own colour is
+    used, with a warning."""
     link = graph.link(node, input_id)
     source = None if link is None else graph.nodes.get(link["node"])
     if source is None or source["type"] != SPECTRUM_NODE:
-        return None
-    owner = f"{graph.owner}: Spectrum node '{link['node']}'"
-    desc, warnings = spectrum_from_params(source.get("properties", {}), owner, graph.base_dir)
+        return None, None
+    name = link["node"]
+    owner = f"{graph.owner}: Spectrum node '{name}'"
+    params = source.get("properties", {})
+    desc, warnings = spectrum_from_params(params, owner, graph.base_dir)
     for text in warnings:
         graph.warnings.add(text)
-    return desc
+    if desc is None or graph.link(name, SPECTRUM_COLOR_INPUT) is None:
+        return desc, None
+    say = lambda text: graph.warnings.add(f"{owner}: {text}")  # noqa: E731
+    if params.get("source", "ILLUMINANT") != "RGB":
+        say("its Color input is linked but its source is not From RGB; the link is ignored")
+        return desc, None
+    if not per_hit:
+        say("a linked Color is evaluated per hit only on a reflectance (a BSDF's Color, Morpho Material's "
+            "Reflectance); here the node's own colour is used")
+        return desc, None
+    color = graph.color_input(name, SPECTRUM_COLOR_INPUT)
+    if not isinstance(color, Linked):
+        return desc, None  # linked to a constant (an RGB node): the node's colour is that constant
+    if desc.get("method") != "jakob_hanika":
+        say("a linked Color is upsampled per hit by Jakob-Hanika (Sun's method is too slow per hit)")
+    if desc.get("type") != "reflectance":
+        say("a linked Color is upsampled per hit as a reflectance (the input takes a reflectance)")
+    desc = dict(desc, method="jakob_hanika", type="reflectance")
+    return desc, color
 
 
 def _node_warn(graph, node):
@@ -210,9 +249,9 @@ def _morpho_material(graph, node, factor, depth, converters):
     elements = []
     for input_id in ("Shader", "Spectral"):
         elements += graph.shader_elements(graph.link(node, input_id), factor, converters, depth)
-    reflectance = linked_spectrum(graph, node, "Reflectance")
+    reflectance, source = linked_spectrum_source(graph, node, "Reflectance")
     if reflectance is not None:
-        elements += _per_hit_weight(spectral_diffuse_element(reflectance, _scale(factor)), factor)
+        elements += _per_hit_weight(spectral_diffuse_element(reflectance, _scale(factor), source), factor)
     if not any(graph.link(node, i) for i in ("Shader", "Spectral", "Reflectance")):
         graph.warn(f"node {graph.describe(node)} has nothing connected to its inputs; it renders black")
     return elements

@@ -15,7 +15,8 @@ from .spectrum_ui import draw_spectrum
 
 class MorphoNodeSpectrum(MorphoNode, SpectrumMethods, bpy.types.Node):
     """A spectrum for Morpho: link it into Morpho Material's Reflectance, or into the Color of a
-    BSDF, a light's Emission or the world's Background"""
+    BSDF, a light's Emission or the world's Background. From RGB: a texture linked into Color
+    makes the reflectance that colour upsampled at each hit"""
     bl_idname = "MorphoNodeSpectrum"
     bl_label = "Spectrum"
     bl_icon = "COLOR"
@@ -28,7 +29,18 @@ class MorphoNodeSpectrum(MorphoNode, SpectrumMethods, bpy.types.Node):
         return self
 
     def init(self, context):
+        self.add_color_input()
         self.outputs.new("MorphoSocketSpectrum", "Spectrum")
+
+    def add_color_input(self):
+        """The From RGB source's Color as an input: linked to a texture (or any colour node), the
+        element's reflectance is that colour upsampled per hit; unlinked, the node's own Color
+        (drawn in its body) is used. Nodes made before this input existed get it from here."""
+        if "Color" in self.inputs:
+            return self.inputs["Color"]
+        socket = self.inputs.new("NodeSocketColor", "Color")
+        socket.hide_value = True  # the value is the node's Color property, drawn with the source
+        return socket
 
     def draw_buttons(self, context, layout):
         draw_spectrum(layout, self)

@@ -14,6 +14,7 @@ Writes <out>/results.json and <out>/<case>.npy (images read back from EXR, row 0
 Usage: blender -b --factory-startup --python nodes_cases.py -- <out_dir>
 """
 
+import math
 import os
 import sys
 
@@ -185,6 +186,43 @@ def film_on_glass_scene(name, thickness_nm, out_dir):
     return scene
 
 
+# A 4 x 4 linear texture (bottom-up rows, as Blender stores them) for the linked Spectrum case.
+SPECTRUM_TEXELS = [(0.9, 0.1, 0.05), (0.05, 0.6, 0.2), (0.1, 0.2, 0.85), (0.7, 0.65, 0.2),
+                   (0.3, 0.8, 0.9), (0.85, 0.4, 0.6), (0.2, 0.25, 0.3), (0.6, 0.1, 0.7),
+                   (0.45, 0.9, 0.1), (0.15, 0.05, 0.4), (0.95, 0.8, 0.5), (0.3, 0.5, 0.1),
+                   (0.05, 0.35, 0.6), (0.75, 0.3, 0.15), (0.5, 0.55, 0.95), (0.25, 0.7, 0.45)]
+
+
+def spectrum_texture_scene(name):
+    """Image Texture (Closest) -> Spectrum node (From RGB, its Color linked) -> Diffuse on the
+    top-down plane under a white sun of irradiance pi straight above: each pixel is its texel's
+    colour upsampled per hit, 2 x 2 pixels per texel."""
+    image = bpy.data.images.new(f"{name}Texels", 4, 4, float_buffer=True)
+    image.colorspace_settings.name = "Linear"
+    image.pixels.foreach_set([v for rgb in SPECTRUM_TEXELS for v in (*rgb, 1.0)])
+    image.pack()
+    material = bpy.data.materials.new(name)
+    material.use_nodes = True
+    tree = material.node_tree
+    tree.nodes.clear()
+    output = tree.nodes.new("ShaderNodeOutputMaterial")
+    texture = tree.nodes.new("ShaderNodeTexImage")
+    texture.image, texture.interpolation = image, "Closest"
+    spectrum = tree.nodes.new("MorphoNodeSpectrum")
+    spectrum.spectrum.source = "RGB"
+    diffuse = tree.nodes.new("ShaderNodeBsdfDiffuse")
+    tree.links.new(texture.outputs["Color"], spectrum.inputs["Color"])
+    tree.links.new(spectrum.outputs["Spectrum"], diffuse.inputs["Color"])
+    tree.links.new(diffuse.outputs["BSDF"], output.inputs["Surface"])
+    scene = kit.new_scene(name, 8, 8)
+    morpho_kit.top_down_scene(scene, material, size=8)
+    kit.world_color(scene, (0.0, 0.0, 0.0))
+    kit.add_light(scene, "SUN", (0.0, 0.0, 10.0), name=f"{name}Sun", energy=math.pi, angle=0.0)
+    scene.morpho.samples = 4
+    scene.morpho.spectral_samples = 40
+    return scene
+
+
 def bad_inputs(scene_name, material_edit):
     material = morpho_kit.film_material(f"Bad{scene_name}")
     material_edit(material.node_tree)
@@ -235,6 +273,8 @@ def morpho_renders(out_dir):
         render_case(name, film_on_glass_scene(name, thickness_nm, out_dir), out_dir, results)
     rgb_plane = kit.diffuse_material("PlainGrey", (0.5, 0.5, 0.5))
     render_case("plain_rgb", film_scene("plain_rgb", rgb_plane), out_dir, results)
+    render_case("spectrum_texture", spectrum_texture_scene("spectrum_texture"), out_dir, results)
+    results["spectrum_texture"]["texels"] = SPECTRUM_TEXELS
     for name, edit in (("missing_csv", missing_csv), ("malformed_csv", malformed_csv(out_dir)),
                        ("bad_layers", bad_layers), ("thousand_layers", thousand_layers),
                        ("unconnected", unconnected)):
