@@ -10,8 +10,8 @@ mapping) through the add-on's own exporter (export/materials.material_from_graph
 the order rotating every round; CPU time (time.process_time) around Scene.render, the first
 render (BVH, textures, tables) untimed. In spectral mode every texture lookup is upsampled at
 its hit (Jakob-Hanika table, render/bsdf/bsdf_at.cpp); in hybrid the plant stays RGB. Prints
-medians, the ratios, and the per-hit upsampling cache's hit rate is not visible from Python
-(see docs/PERFORMANCE.md for the perf profile).
+medians and ratios. --profile: the share of the per-hit upsampling's symbols in a perf profile
+of the same renders (docs/PERFORMANCE.md, "Per-hit upsampling of textures").
 """
 import argparse
 import json
@@ -120,13 +120,49 @@ print(json.dumps({"cpu": out, "spectral_share": result["stats"].get("spectral_sh
 '''
 
 
+# What the per-hit upsampling is made of, by symbol (an unstripped module names them; with LTO
+# the sigmoid loop is inlined into lobe_tint / bsdf_at's caller).
+UPSAMPLING_SYMBOLS = r"JakobHanika|upsampled_reflectance|lobe_tint|arena_allocate|sigmoid"
+
+
+def profile(args):
+    """perf profile of the textured scene in each mode: the share of the upsampling symbols."""
+    import re
+
+    sys.path.insert(0, args.build)
+    sys.path.insert(0, str(ROOT / "tests" / "python"))
+    import morpho_core
+    import profile_render
+
+    data = scene_io.with_resolution(scene_variant(True), args.size, args.size)
+    scene = scene_io.build_core_scene(morpho_core, data)
+    for mode in ("hybrid", "spectral"):
+        settings = dict(data.settings, mode=mode, samples=args.samples, threads=1)
+        scene.render(dict(settings, samples=1))
+        _, report = profile_render.profile(lambda: [scene.render(settings) for _ in range(args.rounds)])
+        _, symbols = profile_render.parse_report(report)
+        total = sum(p for p, _, _ in symbols)
+        upsampling = [(p, s) for p, _, s in symbols if re.search(UPSAMPLING_SYMBOLS, s)]
+        print(f"{mode}: {sum(p for p, _ in upsampling):.1f} % of {total:.1f} % sampled in upsampling symbols")
+        for percent, symbol in upsampling[:8]:
+            print(f"  {percent:5.2f}%  {symbol[:90]}")
+        print("  top:")
+        for percent, dso, symbol in symbols[:12]:
+            print(f"  {percent:5.2f}%  {symbol[:80]}  ({dso})")
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--size", type=int, default=160)
     parser.add_argument("--samples", type=int, default=8)
     parser.add_argument("--rounds", type=int, default=5)
     parser.add_argument("--build", default=str(ROOT / "build" / "python"))
+    parser.add_argument("--profile", action="store_true", help="perf profile instead of timings (needs perf; "
+                        "an unstripped module via --build names the symbols)")
     args = parser.parse_args()
+    if args.profile:
+        profile(args)
+        return
     runs = [(t, m) for t in ("0", "1") for m in ("rgb", "hybrid", "spectral")]
     times = {r: [] for r in runs}
     share = {}
