@@ -410,6 +410,8 @@ Element element_of_type(const DictReader& d, const std::string& type, Scene& sce
       const float r = d.get_float("refraction_roughness", 0.0f, 0.0f, 1.0f);
       glass.refraction_alpha = r * r;
     }
+    // The Principled BSDF's Specular Tint (0: a white reflection, as the Glass BSDF's).
+    glass.specular_tint = d.get_float("specular_tint", 0.0f, 0.0f, 1.0f);
     return glass;
   }
   if (type == "spectral_dielectric") {

@@ -116,6 +116,9 @@ struct GlassElement {  // dielectric: Fresnel-weighted reflection plus tinted re
   // >= 0: the Principled BSDF's transmission (render/bsdf/principled_glass.h): `alpha` for the
   // reflection, this for the refraction ((1 - (1 - Roughness)(1 - Transmission Roughness))^2).
   float refraction_alpha = -1.0f;
+  // The Principled BSDF's Specular Tint: how much the tint colours the glass's reflection
+  // (Cycles 3.4; add_principled_glass_reflection in render/bsdf/fresnel_tint.h).
+  float specular_tint = 0.0f;
 };
 struct EmissionElement {
   Tint radiance;  // colour * strength; a strength-1 white surface has radiance 1 (Cycles)

@@ -6,6 +6,8 @@ import sys
 import numpy as np
 import pytest
 
+import morpho_core
+
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[2] / "python_addon"))
 from morpho.export import materials  # noqa: E402
 from morpho.export.materials import material_from_graph, principled_specular_f0  # noqa: E402
@@ -145,6 +147,20 @@ def test_rough_transmission_has_cycles_refraction_roughness():
     smooth = make_node("BSDF_PRINCIPLED", {"Transmission": 1.0, "Roughness": 0.0})
     glass = next(e for e in elements_of(graph_with("P", P=smooth))[0] if e["type"] == "glass")
     assert "roughness" not in glass and "refraction_roughness" not in glass
+
+
+def test_specular_tint_reaches_the_principled_glass_reflection():
+    """Cycles 3.4 tints the glass' reflection (cspec0 = lerp(1, base, Specular Tint)); the core
+    takes the glass element's "specular_tint" (core/render/bsdf/fresnel_tint.h)."""
+    for roughness in (0.0, 0.3):
+        node = make_node("BSDF_PRINCIPLED", {"Transmission": 1.0, "Roughness": roughness, "Specular Tint": 0.7,
+                                             "Base Color": (0.9, 0.2, 0.1, 1.0)})
+        elements, warnings = elements_of(graph_with("P", P=node))
+        glass = next(e for e in elements if e["type"] == "glass")
+        assert glass["specular_tint"] == pytest.approx(0.7) and warnings == []
+        morpho_core.Scene().add_material({"name": "G", "elements": elements})  # the core takes it
+    plain = make_node("BSDF_PRINCIPLED", {"Transmission": 1.0})
+    assert "specular_tint" not in next(e for e in elements_of(graph_with("P", P=plain))[0] if e["type"] == "glass")
 
 
 def test_clearcoat_and_emission():

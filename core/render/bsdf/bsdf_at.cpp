@@ -106,9 +106,10 @@ Bsdf bsdf_at(const Material& material, const SurfacePoint& sp, ShadingContext& c
                      } else if (e.refraction_alpha >= kMinGlossyAlpha || (e.refraction_alpha >= 0.0f && e.alpha >= kMinGlossyAlpha)) {
                        // Principled transmission with its own refraction roughness (Cycles 3.4).
                        bsdf.add(PrincipledGlassLobe{lobe_tint(e.tint, ctx), sp.front ? e.ior : 1.0f / e.ior,
-                                                    std::max(e.alpha, kMinGlossyAlpha), std::max(e.refraction_alpha, kMinGlossyAlpha)});
+                                                    std::max(e.alpha, kMinGlossyAlpha), std::max(e.refraction_alpha, kMinGlossyAlpha),
+                                                    e.specular_tint});
                      } else {
-                       bsdf.add(DielectricLobe{lobe_tint(e.tint, ctx), sp.front ? e.ior : 1.0f / e.ior, e.alpha});
+                       bsdf.add(DielectricLobe{lobe_tint(e.tint, ctx), sp.front ? e.ior : 1.0f / e.ior, e.alpha, e.specular_tint});
                      }
                    },
                    [&](const EmissionElement&) {},

@@ -1,6 +1,7 @@
 #include "render/bsdf/dielectric.h"
 
 #include "optics/fresnel.h"
+#include "render/bsdf/fresnel_tint.h"
 #include "render/bsdf/microfacet.h"
 
 namespace morpho {
@@ -29,7 +30,7 @@ void DielectricLobe::eval(Vec3 wo, Vec3 wi, ShadingContext& ctx, BsdfValue& f_co
     if (wo_h <= 0.0f) return;
     const float fr = fresnel_dielectric(wo_h, eta);
     const float shape = ggx_d(h.z, alpha) * ggx_g1(wo.z, alpha) * ggx_g1(wi.z, alpha) / (4.0f * wo.z);
-    f_cos.add_grey(fr * shape * transmission.scale);
+    add_principled_glass_reflection(f_cos, transmission, specular_tint, eta, wo_h, fr * shape * transmission.scale);
     return;
   }
   const Vec3 h = transmission_half(wo, wi, eta);
@@ -68,7 +69,7 @@ bool DielectricLobe::sample(Vec3 wo, float uc, Vec2 u, ShadingContext& ctx, Lobe
       s.wi = Vec3(-wo.x, -wo.y, wo.z);
       s.pdf = fr;
       s.flags = kLobeReflection | kLobeSpecular;
-      f_cos.add_grey(fr * transmission.scale);
+      add_principled_glass_reflection(f_cos, transmission, specular_tint, eta, wo.z, fr * transmission.scale);
     } else {
       s.wi = wt;
       s.pdf = 1.0f - fr;

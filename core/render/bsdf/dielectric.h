@@ -18,6 +18,9 @@ struct DielectricLobe {
   LobeTint transmission;  // colours the refracted light; its scale weights both events
   float eta = 1.45f;      // n_transmitted / n_incident on wo's side
   float alpha = 0.0f;     // 0: smooth
+  // The Principled BSDF's Specular Tint on its (smooth) glass: the reflection coloured as
+  // add_principled_glass_reflection (fresnel_tint.h); 0 for the Glass BSDF (white reflection).
+  float specular_tint = 0.0f;
 
   // An index-matched interface (eta = 1) is no interface: every microfacet refracts wo straight
   // on, where the rough lobe's half vector wo + eta wi vanishes; it is passed as the smooth one.

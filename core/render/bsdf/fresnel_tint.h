@@ -3,6 +3,8 @@
 // tint's domain: RGB per channel, grey, or per evaluation wavelength.
 #pragma once
 
+#include <algorithm>
+
 #include "render/bsdf/lobe.h"
 #include "render/material.h"
 #include "optics/fresnel.h"
@@ -47,5 +49,29 @@ struct FresnelTint {
     return t;
   }
 };
+
+// The reflection of the Principled BSDF's glass (Cycles 3.4 svm_closure.h: its reflection closure
+// has cspec0 = lerp(1, base colour, Specular Tint) and Fresnel-interpolates it per microfacet,
+// interpolate_fresnel_color: cspec0 (1 - FH) + FH, FH the dielectric Fresnel at wi.h rescaled to
+// [0, 1]). out += weight * that, in the tint's domain; without Specular Tint it is white (grey).
+inline void add_principled_glass_reflection(BsdfValue& out, const LobeTint& tint, float specular_tint, float eta,
+                                            float cos_h, float weight) {
+  if (specular_tint <= 0.0f) {
+    out.add_grey(weight);
+    return;
+  }
+  const float fh = principled_fresnel_blend(eta, std::clamp(cos_h, 0.0f, 1.0f));
+  const auto tinted = [&](float t) { return (1.0f - specular_tint + specular_tint * t) * (1.0f - fh) + fh; };
+  switch (tint.domain) {
+    case LobeDomain::Grey: out.add_grey(weight * tinted(tint.rgb.g)); break;
+    case LobeDomain::Rgb: out.add_rgb(Rgb(tinted(tint.rgb.r), tinted(tint.rgb.g), tinted(tint.rgb.b)) * weight); break;
+    case LobeDomain::Spectral: {
+      float values[kMaxSpectralSamples];
+      for (int i = 0; i < tint.n; ++i) values[i] = tinted(tint.values ? tint.values[i] : 1.0f);
+      out.add_spectral(values, weight, tint.n);
+      break;
+    }
+  }
+}
 
 }  // namespace morpho

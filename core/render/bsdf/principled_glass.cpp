@@ -1,6 +1,7 @@
 #include "render/bsdf/principled_glass.h"
 
 #include "optics/fresnel.h"
+#include "render/bsdf/fresnel_tint.h"
 #include "render/bsdf/microfacet.h"
 
 namespace morpho {
@@ -31,7 +32,10 @@ void PrincipledGlassLobe::eval(Vec3 wo, Vec3 wi, ShadingContext& ctx, BsdfValue&
   if (wi.z > 0.0f) {
     float cos_h;
     const float shape = ggx_reflection_shape(wo, wi, alpha_r, cos_h);
-    if (shape > 0.0f) f_cos.add_grey(fr * shape * transmission.scale);
+    if (shape > 0.0f) {
+      add_principled_glass_reflection(f_cos, transmission, specular_tint, eta, dot(wi, normalize(wo + wi)),
+                                      fr * shape * transmission.scale);
+    }
     return;
   }
   const Vec3 h = refraction_half(wo, wi, eta);

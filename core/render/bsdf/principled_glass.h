@@ -1,7 +1,9 @@
 // The Principled BSDF's transmission as Cycles 3.4 builds it (svm_closure.h, principled
 // "use single-scatter GGX" branch, the default GGX distribution): two microfacet closures on a
 // dielectric interface, weighted by the Fresnel term at the shading normal,
-//   reflection: F(n.wo) * GGX reflection, alpha_r = Roughness^2, no per-facet Fresnel;
+//   reflection: F(n.wo) * GGX reflection, alpha_r = Roughness^2, coloured by Cycles' principled
+//               Fresnel blend cspec0 (1 - FH(wi.h)) + FH with cspec0 = lerp(1, tint, Specular
+//               Tint) (interpolate_fresnel_color, bsdf_util.h): white without Specular Tint;
 //   refraction: (1 - F(n.wo)) * tint * GGX refraction (Walter et al. 2007 eq. 21, with Cycles'
 //               eta^2 in the Jacobian and no 1/eta^2 radiance factor, as DielectricLobe),
 //               alpha_t = (1 - (1 - Roughness)(1 - Transmission Roughness))^2.
@@ -19,6 +21,7 @@ struct PrincipledGlassLobe {
   float eta = 1.45f;       // n_transmitted / n_incident on wo's side
   float alpha_r = 0.25f;   // reflection GGX alpha (>= kMinGlossyAlpha)
   float alpha_t = 0.25f;   // refraction GGX alpha (>= kMinGlossyAlpha)
+  float specular_tint = 0.0f;  // the Principled BSDF's Specular Tint: how much the tint colours the reflection
 
   static constexpr uint8_t kFlags = kLobeReflection | kLobeTransmission | kLobeGlossy;
   uint8_t flags() const { return kFlags; }

@@ -239,5 +239,59 @@ TEST(PrincipledLobes, PrincipledGlassSamplingAndEnergy) {
   EXPECT_GT(spread_rough, 3.0 * spread_sharp);
 }
 
+// Cycles 3.4's principled glass reflection colour (svm_closure.h + interpolate_fresnel_color),
+// written out in double: cspec0 = base * tint + (1 - tint), F0 = F(1), FH = (F(cos_h) - F0) /
+// (1 - F0), colour = cspec0 (1 - FH) + FH; F the unpolarised dielectric Fresnel.
+double dielectric_fresnel(double c, double eta) {
+  const double g2 = eta * eta - 1.0 + c * c;
+  if (g2 < 0.0) return 1.0;  // total internal reflection
+  const double g = std::sqrt(g2);
+  const double a = (g - c) / (g + c), b = (c * (g + c) - 1.0) / (c * (g - c) + 1.0);
+  return 0.5 * a * a * (1.0 + b * b);
+}
+double cycles_glass_reflection_colour(double base, double tint, double eta, double cos_h) {
+  const double f0 = dielectric_fresnel(1.0, eta);
+  const double fh = (dielectric_fresnel(cos_h, eta) - f0) / (1.0 - f0);
+  const double cspec0 = base * tint + (1.0 - tint);
+  return cspec0 * (1.0 - fh) + fh;
+}
+
+TEST(PrincipledLobes, GlassSpecularTintColoursTheReflectionAsCycles) {
+  Inactive none;
+  const Rgb base(0.9f, 0.3f, 0.1f);
+  const LobeTint tint{LobeDomain::Rgb, base, nullptr, 0, 1.0f};
+  for (float specular_tint : {0.5f, 1.0f}) {
+    for (float theta : {0.2f, 1.2f}) {
+      const Vec3 wo = direction(theta);
+      const Vec3 wi = normalize(Vec3(0.3f, -0.2f, 0.9f));
+      const float cos_h = dot(wi, normalize(wo + wi));
+      // Rough (PrincipledGlassLobe) against the untinted lobe: the ratio is the colour.
+      BsdfValue tinted, white;
+      tinted.clear(), white.clear();
+      PrincipledGlassLobe{tint, 1.45f, 0.3f, 0.3f, specular_tint}.eval(wo, wi, none.ctx, tinted);
+      PrincipledGlassLobe{tint, 1.45f, 0.3f, 0.3f}.eval(wo, wi, none.ctx, white);
+      ASSERT_GT(white.grey, 0.0f);
+      for (int c = 0; c < 3; ++c) {
+        EXPECT_NEAR(tinted.rgb[c] / white.grey, cycles_glass_reflection_colour(base[c], specular_tint, 1.45, cos_h), 2e-5)
+            << "channel " << c << " tint " << specular_tint << " theta " << theta;
+      }
+      // Smooth (DielectricLobe, the delta reflection: the facet is the normal).
+      BsdfValue mirror, plain;
+      mirror.clear(), plain.clear();
+      LobeSample s;
+      ASSERT_TRUE((DielectricLobe{tint, 1.45f, 0.0f, specular_tint}.sample(wo, 0.0f, Vec2(0.5f, 0.5f), none.ctx, s, mirror)));
+      ASSERT_TRUE((DielectricLobe{tint, 1.45f, 0.0f}.sample(wo, 0.0f, Vec2(0.5f, 0.5f), none.ctx, s, plain)));
+      for (int c = 0; c < 3; ++c) {
+        EXPECT_NEAR(mirror.rgb[c] / plain.grey, cycles_glass_reflection_colour(base[c], specular_tint, 1.45, wo.z), 2e-5);
+      }
+    }
+  }
+  // No tint: white, grey domain, as before.
+  BsdfValue f;
+  f.clear();
+  PrincipledGlassLobe{tint, 1.45f, 0.3f, 0.3f, 0.0f}.eval(direction(0.3f), direction(0.5f), none.ctx, f);
+  EXPECT_TRUE(f.rgb.is_black());
+}
+
 }  // namespace
 }  // namespace morpho

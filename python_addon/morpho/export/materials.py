@@ -129,11 +129,15 @@ def glass_element(color, ior, weight):
     return _weighted(element, weight)
 
 
-def principled_glass_element(color, ior, roughness, transmission_roughness, weight):
+def principled_glass_element(color, ior, roughness, transmission_roughness, weight, specular_tint=0.0):
     """The Principled BSDF's transmission as Cycles 3.4 builds it: reflection with Roughness,
     refraction with 1 - (1 - Roughness)(1 - Transmission Roughness)
-    (core/render/bsdf/principled_glass.h); both 0: smooth glass."""
+    (core/render/bsdf/principled_glass.h); both 0: smooth glass. Specular Tint colours the
+    reflection towards the base colour (cspec0 = lerp(1, base, tint), Fresnel-blended per
+    microfacet: core/render/bsdf/fresnel_tint.h)."""
     element = glass_element(color, ior, weight)
+    if specular_tint > 0.0:
+        element["specular_tint"] = _clamp01(specular_tint)
     roughness, transmission_roughness = _clamp01(roughness), _clamp01(transmission_roughness)
     refraction = 1.0 - (1.0 - roughness) * (1.0 - transmission_roughness)
     if roughness > 0.0 or refraction > 0.0:
@@ -319,7 +323,7 @@ def principled_elements(params, factor=1.0):
                                        principled_specular_ior(specular)))
     if glass_weight > WEIGHT_CUTOFF:
         elements.append(principled_glass_element(base, params["IOR"], roughness, params["Transmission Roughness"],
-                                                 factor * glass_weight))
+                                                 factor * glass_weight, _clamp01(params["Specular Tint"])))
     clearcoat = max(params["Clearcoat"], 0.0)
     if clearcoat > WEIGHT_CUTOFF:
         elements.append(clearcoat_element(params["Clearcoat Roughness"], factor * (0.25 * clearcoat)))
@@ -398,9 +402,14 @@ def _linked_principled(graph, node, factor, params):
         elements.append(glossy)
     if transmission_on and metallic_below_one:
         # The glass' roughnesses stay constant (a linked Roughness warns in _principled).
+        # Specular Tint on the glass' reflection: its constant (a linked one: its own value, warned).
+        if "Specular Tint" in linked:
+            graph.warn(f"node {graph.describe(node)}: a linked Specular Tint tints the glass' reflection by its own "
+                       "value (per hit on the specular lobe only)")
         elements.append(principled_glass_element(Linked(glass_color, VECTOR), params["IOR"], params["Roughness"],
                                                  params["Transmission Roughness"],
-                                                 graph.times(factor, Linked(glass_weight, FLOAT))))
+                                                 graph.times(factor, Linked(glass_weight, FLOAT)),
+                                                 _clamp01(params["Specular Tint"])))
     if may_be("Clearcoat", lambda v: v > WEIGHT_CUTOFF):
         elements.append(clearcoat_element(graph.value_input(node, "Clearcoat Roughness"),
                                           graph.times(factor, Linked(clearcoat, FLOAT))))
