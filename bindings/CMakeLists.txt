@@ -5,8 +5,10 @@ pybind11_add_module(morpho_core
   bind_optics.cpp
   bind_render.cpp
   bind_session.cpp
+  dict_reader.cpp
   py_scene.cpp
   program_desc.cpp
+  render_desc.cpp
   scene_desc.cpp
   spectrum_desc.cpp
 )
