@@ -43,6 +43,7 @@ target_sources(morpho_core_lib PRIVATE
   render_outputs.cpp
   renderer.cpp
   scene.cpp
+  scene_edit.cpp
   shutter.cpp
   spectral_auto.cpp
   spectral_basis.cpp
