@@ -34,6 +34,17 @@ def mesh_named(result, name):
     return keys[0]
 
 
+def test_a_geometry_edit_replaces_the_objects_mesh_in_place_with_or_without_modifiers(cases):
+    # The Subdivision cube's evaluated mesh moves at each evaluation: its edits must still be
+    # one mesh replacement, not a new mesh + an instance update + a removal.
+    edits = cases["geometry_edits"]
+    assert [(e["object"], e["step"]) for e in edits] == [(o, s) for o in ("Plain", "Modified") for s in range(4)]
+    for edit in edits:
+        assert len(edit["syncs"]) == 1, edit
+        assert edit["syncs"][0] == {"meshes": 1, "removed_meshes": 0, "instances": 0, "moved_instances": 0,
+                                    "removed_instances": 0}, edit
+
+
 def test_modifiers_are_applied_at_render_levels(cases):
     result = case(cases, "modifiers")
     (mesh,) = result["meshes"].values()

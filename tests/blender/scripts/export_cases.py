@@ -248,9 +248,47 @@ def settings_sweep(out_dir):
     return outcomes
 
 
+def geometry_edit_syncs():
+    """The viewport's incremental sync (SceneCache, as the Rendered viewport drives it from
+    depsgraph updates) across geometry edits of a plain cube and of a cube with a Subdivision
+    modifier, whose evaluated mesh is reallocated at each evaluation (its address alternates):
+    per object and edit, which kinds of edit the sync made."""
+    from morpho.export.caches.scene_cache import SceneCache
+
+    scene = scene_for("geometry_edits")
+    bpy.context.window.scene = scene
+    kit.add_object(scene, "Plain", kit.cube_mesh("PlainMesh"), (-2, 0, 0))
+    modified = kit.add_object(scene, "Modified", kit.cube_mesh("ModifiedMesh"), (2, 0, 0))
+    modified.modifiers.new("Subdivision", "SUBSURF").levels = 1
+    cache = SceneCache()
+    depsgraph = bpy.context.evaluated_depsgraph_get()
+    cache.sync(depsgraph)
+    syncs = []
+
+    def on_update(_scene, graph):
+        edits = cache.sync(graph, graph.updates)
+        syncs.append({kind: len(getattr(edits, kind)) for kind in
+                      ("meshes", "removed_meshes", "instances", "moved_instances", "removed_instances")})
+
+    bpy.app.handlers.depsgraph_update_post.append(on_update)
+    edits = []
+    try:
+        for name in ("Plain", "Modified"):
+            for step in range(4):
+                mesh = bpy.data.objects[name].data
+                mesh.vertices[0].co.z -= 0.05
+                mesh.update()
+                mark = len(syncs)
+                bpy.context.view_layer.update()
+                edits.append({"object": name, "step": step, "syncs": syncs[mark:]})
+    finally:
+        bpy.app.handlers.depsgraph_update_post.remove(on_update)
+    return edits
+
+
 def main():
     out_dir = kit.script_args()[0]
-    results = {"settings_sweep": settings_sweep(out_dir)}
+    results = {"settings_sweep": settings_sweep(out_dir), "geometry_edits": geometry_edit_syncs()}
     for name, build in CASES.items():
         scene = scene_for(name)
         build(scene)

@@ -32,6 +32,7 @@ class ObjectCache:
         self._mesh_users = {}   # mesh key -> object names that used it in the last sync
         self._instances = {}    # instance key -> InstanceData of the last sync
         self._objects = set()   # object names of the last sync
+        self._sole_keys = {}    # object name -> the mesh key it alone used in the last sync
         self._counter = 0
         self._begin_sync()
 
@@ -42,6 +43,7 @@ class ObjectCache:
         self._seen_identities = set()
         self._exported = set()
         self._seen_objects = set()
+        self._reused = set()
 
     def begin(self, dirty_objects):
         """Starts a sync; dirty_objects: names of objects whose geometry the depsgraph updated."""
@@ -59,10 +61,26 @@ class ObjectCache:
             self._mesh_keys[identity] = None
             return None
         if key is None:
+            key = self._reusable_key(name, fresh)
+        if key is None:
             key = f"{obj.data.name}#{self._counter}"
             self._counter += 1
         edits.meshes[key] = mesh
         self._mesh_keys[identity] = key
+        return key
+
+    def _reusable_key(self, name, fresh):
+        """The key of the mesh this object alone used, when its geometry was updated and now has a
+        new identity: an object with modifiers gets a newly allocated evaluated mesh at each
+        evaluation (its address alternates), and the plain mesh's can move too. Replacing the
+        mesh under its old key is one mesh BVH rebuild; a new key would also update the instance
+        and remove the old mesh."""
+        key = self._sole_keys.get(name)
+        if not fresh or name not in self._objects or key is None or key in self._reused:
+            return None
+        self._reused.add(key)
+        # Its old identity must not lead to this key any more (the address may be reused).
+        self._mesh_keys = {identity: k for identity, k in self._mesh_keys.items() if k != key}
         return key
 
     def visit(self, instance, obj, material_key, edits, material_attributes=lambda key: (), warn=None):
@@ -100,4 +118,5 @@ class ObjectCache:
         self._instances = self._seen_instances
         self._mesh_users = self._seen_users
         self._objects = self._seen_objects
+        self._sole_keys = {next(iter(users)): key for key, users in self._seen_users.items() if len(users) == 1}
         self._begin_sync()
