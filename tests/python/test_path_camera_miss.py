@@ -2,7 +2,9 @@
 that escapes, no light pass asked for, no lamp visible to the camera) gives the pixels the full
 path loop gives. A light pass sends every sample through the loop and leaves Combined as it is,
 so the same render with and without one must agree bit for bit: for a constant world and a world
-node program (read per direction), in rgb, hybrid and spectral mode (the world's spectral form)."""
+node program (read per direction), in rgb, hybrid and spectral mode (the world's spectral form),
+and with Hero wavelengths (drawn per sample: a constant world's miss is then computed per sample,
+not once per render)."""
 import numpy as np
 import pytest
 
@@ -18,9 +20,11 @@ def bug(world_program):
 
 
 @pytest.mark.parametrize("world_program", [False, True], ids=["constant_world", "world_program"])
-@pytest.mark.parametrize("mode", ["rgb", "hybrid", "spectral"])
+@pytest.mark.parametrize("mode", ["rgb", "hybrid", "spectral", "spectral_hero"])
 def test_camera_misses_match_the_path_loop(world_program, mode):
     settings = {"mode": mode, "samples": 4, "threads": 1, "integrator": "path", "seed": 3}
+    if mode == "spectral_hero":
+        settings.update(mode="spectral", spectral={"representation": "hero", "samples": 4})
     lean = np.asarray(bug(world_program).render(settings)["combined"])
     loop = np.asarray(bug(world_program).render(dict(settings, passes=["Env"]))["combined"])
     escaped = np.asarray(bug(world_program).render(dict(settings, transparent=True))["combined"])[..., 3] < 1.0

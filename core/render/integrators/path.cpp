@@ -79,6 +79,15 @@ PathIntegrator::PathIntegrator(const Scene& scene, const RenderSettings& setting
     const bool spectral_emission = m->emission_spectral.spectral() && size_t(m->emission_spectral.spectrum) < scene.spectra().size();
     spectral_emission_rgb_.push_back(spectral_emission ? rgb_from_emission(scene.spectra()[size_t(m->emission_spectral.spectrum)]) : Rgb());
   }
+  // A constant world gives every escaping camera ray the same radiance when the spectral sample
+  // draws no wavelengths (every basis but Hero): computed once here, by the same operations.
+  if (!world_program_) {
+    SpectralSample probe(spectral);
+    if (!probe.draws_wavelengths()) {
+      constant_camera_miss_ = camera_miss(Ray{}, probe);
+      has_constant_camera_miss_ = true;
+    }
+  }
 }
 
 Rgb PathIntegrator::world_rgb(Vec3 origin, Vec3 direction, bool camera_ray) const {
@@ -381,6 +390,10 @@ bool PathIntegrator::pass_through(Path& path, const SurfacePoint& sp, bool must_
 }
 
 Radiance PathIntegrator::shade_camera_miss(const Ray& camera_ray, SpectralSample& spectral) const {
+  return has_constant_camera_miss_ ? constant_camera_miss_ : camera_miss(camera_ray, spectral);
+}
+
+Radiance PathIntegrator::camera_miss(const Ray& camera_ray, SpectralSample& spectral) const {
   // What shade_primary's loop does for a camera ray that escapes, with no light passes and no
   // lamp the camera can see (add_lamp_hits adds nothing), operation for operation: add_miss at
   // vertex 0 (MIS weight 1 after the camera), add_contribution with the path's initial state

@@ -57,6 +57,7 @@ class PathIntegrator {
   // camera: the world alone, as the path loop computes it, without building the path's state
   // (most of Fig. 2a's camera samples see only the sky).
   Radiance shade_camera_miss(const Ray& camera_ray, SpectralSample& spectral) const;
+  Radiance camera_miss(const Ray& camera_ray, SpectralSample& spectral) const;  // computed, never the constant
   // A sampled light's RGB form, and its spectral form (what an RGB / a spectral lobe takes).
   // p: the shading point the light was sampled from.
   Rgb source_rgb(Vec3 p, const LightChoice& light) const;
@@ -90,6 +91,10 @@ class PathIntegrator {
   std::vector<Rgb> spectral_emission_rgb_;    // per material id: RGB form of its spectral emission
   bool spectral_mode_ = false;
   bool transparent_scene_ = false;  // some material lets light through (shadow rays cross surfaces)
+  // shade_camera_miss's result where it is the same for every camera sample (a constant world,
+  // fixed wavelengths), else has_constant_camera_miss_ is false.
+  Radiance constant_camera_miss_;
+  bool has_constant_camera_miss_ = false;
 };
 
 }  // namespace morpho
