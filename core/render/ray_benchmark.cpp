@@ -175,9 +175,10 @@ PathRayBenchmark benchmark_path_rays(Scene& scene, const RenderSettings& setting
   out.rays = (long long)(result.stats.rays.primary + result.stats.rays.secondary + result.stats.rays.shadow);
   const Scene::RenderScope scope(scene, "benchmark_path_rays");  // render() released its own
 
-  // The same samples again, one thread, logging every ray: render_tile's loop (its packets of
-  // eight camera rays with the filter's jitter, intersect8, the wavelength draw only where the
-  // basis reads it), so the log holds exactly the rays the render traced.
+  // The same samples again, one thread, logging every ray: render_tile's loop (its tiles, its
+  // packets of eight camera rays with each packet's samples in a row, the filter's jitter,
+  // intersect8, the wavelength draw only where the basis reads it), so the log holds exactly the
+  // rays the render traced, in the order one thread of the render traces them.
   RenderSettings s = settings;
   if (s.spectral.representation == SpectralRepresentation::Auto) s.spectral.representation = SpectralRepresentation::Sampled;
   std::unique_ptr<SpectralScene> spectral_scene;
@@ -191,26 +192,30 @@ PathRayBenchmark benchmark_path_rays(Scene& scene, const RenderSettings& setting
   std::vector<Ray> primary, packets;  // packets: the camera rays in the render's packets of eight
   SampleStream streams[8];
   PrimaryPacket packet;
-  for (int sample = 0; sample < s.samples; ++sample) {
-    for (int y = 0; y < camera.height(); ++y) {
-      for (int x0 = 0; x0 < camera.width(); x0 += 8) {
-        const int x1 = std::min(x0 + 8, camera.width());
+  const TileGrid tiles = make_tiles(camera.width(), camera.height(), s);
+  for (int64_t t = 0; t < tiles.count(); ++t) {
+    const Tile tile = tiles.at(t);
+    for (int y = tile.y0; y < tile.y1; ++y) {
+      for (int x0 = tile.x0; x0 < tile.x1; x0 += 8) {
+        const int x1 = std::min(x0 + 8, tile.x1);
         for (int k = 0; k < x1 - x0; ++k) {
           streams[k].pixel_seed = pixel_seed(s.seed, s.frame, uint64_t(y) * uint64_t(camera.width()) + uint64_t(x0 + k));
-          streams[k].sample_index = uint32_t(sample);
           streams[k].sample_count = uint32_t(s.samples);
         }
-        packet.generate(camera, x0, x1, y, streams, s.filter_width);
-        scene.embree().intersect8(packet.rays, packet.active, packet.hits);
-        for (int k = 0; k < 8; ++k) {
-          Ray r = packet.rays[k];
-          if (!packet.active[k]) r.t_max = -1.0f;  // Embree skips a ray whose t_max < t_min
-          packets.push_back(r);
-          if (!packet.active[k]) continue;
-          primary.push_back(packet.rays[k]);
-          if (spectral.draws_wavelengths()) spectral.begin(streams[k].get_1d(kWavelengthDimension));
-          float coverage;
-          (void)integrator.shade_primary(packet.rays[k], packet.hits[k], streams[k], spectral, counters, coverage);
+        for (int sample = 0; sample < s.samples; ++sample) {
+          for (int k = 0; k < x1 - x0; ++k) streams[k].sample_index = uint32_t(sample);
+          packet.generate(camera, x0, x1, y, streams, s.filter_width);
+          scene.embree().intersect8(packet.rays, packet.active, packet.hits);
+          for (int k = 0; k < 8; ++k) {
+            Ray r = packet.rays[k];
+            if (!packet.active[k]) r.t_max = -1.0f;  // Embree skips a ray whose t_max < t_min
+            packets.push_back(r);
+            if (!packet.active[k]) continue;
+            primary.push_back(packet.rays[k]);
+            if (spectral.draws_wavelengths()) spectral.begin(streams[k].get_1d(kWavelengthDimension));
+            float coverage;
+            (void)integrator.shade_primary(packet.rays[k], packet.hits[k], streams[k], spectral, counters, coverage);
+          }
         }
       }
     }

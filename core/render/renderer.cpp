@@ -78,8 +78,12 @@ void trace_pixel_centres(const Tile& tile, const Tile& area, const Scene& scene,
   }
 }
 
-// Cancellation is checked before every row of every sample pass, so a tile with a huge sample
-// count stops within one row's work.
+// The tile in packets of eight pixels along a row, each packet's samples one after the other
+// (pixel-block-major): every pixel still takes its samples in order, so the film's sums are
+// those of a sample-major loop bit for bit, while the packet's seeds are hashed once and its
+// rays, film and scene data stay in cache from one sample to the next. Cancellation is checked
+// before every sample of every packet, so a tile with a huge sample count stops within one
+// packet's work.
 void trace_tile(const Tile& tile, const Tile& area, const Scene& scene, const Camera& camera, const Integrator& integrator,
                 const RenderSettings& settings, const SpectralScene* spectral_scene, SampleRange samples, Film& film,
                 const PassTargets& passes, const std::atomic<bool>& cancel, RayCounters& counters, SampleTally& tally) {
@@ -90,17 +94,17 @@ void trace_tile(const Tile& tile, const Tile& area, const Scene& scene, const Ca
   if (passes.film && passes.film->needs_centre() && samples.first == 0) trace_pixel_centres(tile, area, scene, camera, passes, counters);
   const bool sample_passes = passes.film && passes.film->needs_samples();
   PassContributions light_passes(sample_passes ? passes.film->light_mask() : 0u);
-  for (int s = samples.first; s < samples.first + samples.count; ++s) {
-    for (int y = tile.y0; y < tile.y1; ++y) {
-      if (cancel.load(std::memory_order_relaxed)) return;  // deep paths: a row at a time
-      for (int x0 = tile.x0; x0 < tile.x1; x0 += 8) {
-        const int x1 = std::min(x0 + 8, tile.x1);
-        for (int k = 0; k < x1 - x0; ++k) {
-          const uint64_t pixel = uint64_t(y) * uint64_t(camera.width()) + uint64_t(x0 + k);
-          streams[k].pixel_seed = pixel_seed(settings.seed, settings.frame, pixel);
-          streams[k].sample_index = uint32_t(s);
-          streams[k].sample_count = uint32_t(samples.total);
-        }
+  for (int y = tile.y0; y < tile.y1; ++y) {
+    for (int x0 = tile.x0; x0 < tile.x1; x0 += 8) {
+      const int x1 = std::min(x0 + 8, tile.x1);
+      for (int k = 0; k < x1 - x0; ++k) {
+        const uint64_t pixel = uint64_t(y) * uint64_t(camera.width()) + uint64_t(x0 + k);
+        streams[k].pixel_seed = pixel_seed(settings.seed, settings.frame, pixel);
+        streams[k].sample_count = uint32_t(samples.total);
+      }
+      for (int s = samples.first; s < samples.first + samples.count; ++s) {
+        if (cancel.load(std::memory_order_relaxed)) return;  // deep paths: a packet's sample at a time
+        for (int k = 0; k < x1 - x0; ++k) streams[k].sample_index = uint32_t(s);
         packet.generate(camera, x0, x1, y, streams, settings.filter_width);
         scene.embree().intersect8(packet.rays, packet.active, packet.hits);
         counters.primary += uint64_t(x1 - x0);
