@@ -111,6 +111,9 @@ DataPasses::DataPasses(const Scene& scene, const PassSettings& settings) : scene
       any_material_index |= m->pass_index != 0;
     }
   }
+  bool any_moves = camera_moves_;
+  for (const InstanceData& data : instances_) any_moves |= data.moves;
+  frame_moves_ = sample_needs_.motion && any_moves && camera.desc().projection != Projection::Panoramic;
   if (settings.has(PassKind::ObjectIndex) && !any_object_index) {
     warnings_.push_back("the Object Index pass is 0 everywhere: every object has Pass Index 0 (Object Properties > "
                         "Relations > Pass Index)");
@@ -179,6 +182,7 @@ PrimaryData DataPasses::evaluate(const Ray& ray, const Hit& hit, bool centre) co
     }
     d.normal = material.has_bsdf ? normal_with_valid_reflection(ng, i, n) : n;
   }
+  d.frame_moves = !centre && frame_moves_;
   if (needs.motion && (camera_moves_ || data.moves) && scene_.camera().desc().projection != Projection::Panoramic) {
     // Perspective and orthographic cameras (Cycles' panoramic branch projects directions: not
     // written here, the pass stays 0); nothing moving between frames reads 0 without the
@@ -195,6 +199,7 @@ PrimaryData DataPasses::evaluate(const Ray& ray, const Hit& hit, bool centre) co
   if (needs.uv && inst.mesh->arrays().corner_uvs) {
     const Vec2 uv = inst.mesh->uv(hit.triangle, hit.u, hit.v);
     d.uv = {uv.x, uv.y, 1.0f};
+    d.has_uv = true;
   }
   return d;
 }

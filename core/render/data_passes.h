@@ -40,6 +40,11 @@ struct PrimaryData {
   float object_index = 0.0f, material_index = 0.0f;
   float crypto[3] = {0.0f, 0.0f, 0.0f};  // object, material, asset IDs (0: none)
   float motion[4] = {0.0f, 0.0f, 0.0f, 0.0f};  // Vector: towards the previous (x, y) and from the next frame
+  // Whether the Vector pass of this frame can be other than 0 (something moves between frames):
+  // the same for every hit of a frame, so a still frame's film skips the pass's writes (its sums
+  // and hit counts stay 0 and it resolves to the same 0).
+  bool frame_moves = false;
+  bool has_uv = false;  // the hit's mesh has the render UV map (else UV stays 0: nothing to add)
 };
 
 struct CryptomatteManifest {
@@ -91,6 +96,7 @@ class DataPasses {
   // The camera at the previous and the next frame (the current one's lens), for Vector.
   std::unique_ptr<Camera> camera_pre_, camera_post_;
   bool camera_moves_ = false;
+  bool frame_moves_ = false;  // the Vector pass is asked for and the camera or an object moves
   std::vector<InstanceData> instances_;
   std::vector<std::string> object_names_, material_names_, asset_names_;
   std::vector<std::string> warnings_;

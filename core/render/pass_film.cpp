@@ -120,10 +120,14 @@ void PassFilm::add_sample(int x, int y, const PrimaryData& d, const PassContribu
     if (float* normal = base_[int(PassKind::Normal)]) {
       for (int c = 0; c < 3; ++c) normal[3 * i + size_t(c)] += d.normal[c];
     }
-    if (float* uv = base_[int(PassKind::UV)]) {
+    // A hit without a UV map adds 0, and a still frame's motion is 0 at every hit: neither
+    // writes (fewer cache lines per sample; the sums stay 0 and resolve to the same 0).
+    float* uv = base_[int(PassKind::UV)];
+    if (uv && d.has_uv) {
       for (int c = 0; c < 3; ++c) uv[3 * i + size_t(c)] += d.uv[c];
     }
-    if (float* motion = base_[int(PassKind::Vector)]) {
+    float* motion = base_[int(PassKind::Vector)];
+    if (motion && d.frame_moves) {
       for (int c = 0; c < 4; ++c) motion[4 * i + size_t(c)] += d.motion[c];
       ++vector_weight_[i];  // Cycles' pass_motion_weight: the samples that hit
     }
@@ -146,9 +150,14 @@ void PassFilm::add_sample(int x, int y, const PrimaryData& d, const PassContribu
     float* dst = &light_block_[i * size_t(light_stride_) + size_t(b->offset)];
     Rgb rgb = r.rgb;
     if (basis_ && r.has_spectral()) {
-      SampledSpectrum spectral = r.spectral;
-      basis_->clamp_nonnegative(spectral);
-      const Vec3 xyz = basis_->xyz(spectral, wavelengths);
+      Vec3 xyz;
+      if (basis_->can_go_negative()) {
+        SampledSpectrum spectral = r.spectral;
+        basis_->clamp_nonnegative(spectral);
+        xyz = basis_->xyz(spectral, wavelengths);
+      } else {
+        xyz = basis_->xyz(r.spectral, wavelengths);  // nothing to clamp: no copy
+      }
       if (b->stride == 6) {
         dst[3] += xyz.x;
         dst[4] += xyz.y;
@@ -182,10 +191,17 @@ std::vector<NamedPass> PassFilm::resolve(bool rows_bottom_up) {
   auto inverse_count = [&](size_t i) { return count_[i] ? 1.0f / float(count_[i]) : 0.0f; };
   std::vector<PassKind> kinds = requested_;
   std::sort(kinds.begin(), kinds.end());
+  std::vector<PassKind> light_kinds;
+  for (PassKind kind : kinds)
+    if (pass_info(kind).light) light_kinds.push_back(kind);
+  std::vector<NamedPass> light = resolve_lights(light_kinds, rows_bottom_up);
+  size_t next_light = 0;
   for (PassKind kind : kinds) {
     const PassInfo& info = pass_info(kind);
     if (info.light) {
-      resolve_light(kind, out, rows_bottom_up);
+      // Its total, then its RGB and spectral parts where it keeps them (resolve_lights' order).
+      const size_t outputs = find(kind)->stride == 6 ? 3 : 1;
+      for (size_t k = 0; k < outputs; ++k) out.push_back(std::move(light[next_light++]));
       continue;
     }
     Buffer& b = *find(kind);
@@ -225,46 +241,69 @@ std::vector<NamedPass> PassFilm::resolve(bool rows_bottom_up) {
   return out;
 }
 
-void PassFilm::resolve_light(PassKind kind, std::vector<NamedPass>& out, bool rows_bottom_up) const {
-  const PassInfo& info = pass_info(kind);
-  const Buffer& b = *find(kind);
-  PassKind color_kind;
-  const Buffer* color = color_pass_of(kind, color_kind) ? find(color_kind) : nullptr;
-  const bool parts = b.stride == 6;
+std::vector<NamedPass> PassFilm::resolve_lights(const std::vector<PassKind>& kinds, bool rows_bottom_up) const {
+  // All light passes in one sweep over the rows: a pixel's light block (every pass's sums) is
+  // read from memory once and stays in the cache while each pass takes its part (one sweep per
+  // pass read the whole block once per pass).
+  struct Target {
+    const Buffer* pass;
+    const Buffer* color;  // the colour it is divided by, or null
+    float *total, *rgb_part, *spectral_part;  // the parts: null unless kept
+  };
   const size_t n = size_t(width_) * height_;
-  NamedPass total{info.name, "RGB", PixelBuffer(n * 3)};
-  NamedPass rgb_part{std::string("Morpho ") + info.name + " RGB Part", "RGB", PixelBuffer(parts ? n * 3 : 0)};
-  NamedPass spectral_part{std::string("Morpho ") + info.name + " Spectral Part", "RGB", PixelBuffer(parts ? n * 3 : 0)};
+  std::vector<NamedPass> out;
+  std::vector<Target> targets;
+  out.reserve(kinds.size() * 3);
+  for (PassKind kind : kinds) {
+    const PassInfo& info = pass_info(kind);
+    const Buffer& b = *find(kind);
+    PassKind color_kind;
+    const Buffer* color = color_pass_of(kind, color_kind) ? find(color_kind) : nullptr;
+    out.push_back({info.name, "RGB", PixelBuffer(n * 3)});
+    if (b.stride == 6) {
+      out.push_back({std::string("Morpho ") + info.name + " RGB Part", "RGB", PixelBuffer(n * 3)});
+      out.push_back({std::string("Morpho ") + info.name + " Spectral Part", "RGB", PixelBuffer(n * 3)});
+    }
+    targets.push_back({&b, color, nullptr, nullptr, nullptr});
+  }
+  // The buffers are in place now (out no longer grows): the targets' pointers stay valid.
+  for (size_t t = 0, o = 0; t < targets.size(); ++t) {
+    targets[t].total = out[o++].pixels.data();
+    if (targets[t].pass->stride == 6) {
+      targets[t].rgb_part = out[o++].pixels.data();
+      targets[t].spectral_part = out[o++].pixels.data();
+    }
+  }
   tbb::parallel_for(0, height_, [&](int y) {
     const int out_y = rows_bottom_up ? height_ - 1 - y : y;
-    for (int x = 0; x < width_; ++x) {
-      const size_t i = size_t(y) * width_ + x, o = size_t(out_y) * width_ + x;
-      const float inv = count_[i] ? 1.0f / float(count_[i]) : 0.0f;
-      const float* block = &light_block_[i * size_t(light_stride_)];
-      const float* src = block + b.offset;
-      Rgb rgb(src[0] * inv, src[1] * inv, src[2] * inv);
-      Rgb spectral = parts ? linear_srgb_from_xyz(Vec3(src[3], src[4], src[5]) * inv) : Rgb(0.0f);
-      if (color) {
-        const float* c = block + color->offset;
-        const Rgb weight(c[0] * inv, c[1] * inv, c[2] * inv);
-        rgb = divide_even(rgb, weight);
-        spectral = divide_even(spectral, weight);
-      }
-      const Rgb sum = rgb + spectral;
-      for (int k = 0; k < 3; ++k) {
-        total.pixels[3 * o + k] = sum[k];
-        if (parts) {
-          rgb_part.pixels[3 * o + k] = rgb[k];
-          spectral_part.pixels[3 * o + k] = spectral[k];
+    for (const Target& t : targets) {
+      const Buffer& b = *t.pass;
+      const bool parts = b.stride == 6;
+      for (int x = 0; x < width_; ++x) {
+        const size_t i = size_t(y) * width_ + x, o = size_t(out_y) * width_ + x;
+        const float inv = count_[i] ? 1.0f / float(count_[i]) : 0.0f;
+        const float* block = &light_block_[i * size_t(light_stride_)];
+        const float* src = block + b.offset;
+        Rgb rgb(src[0] * inv, src[1] * inv, src[2] * inv);
+        Rgb spectral = parts ? linear_srgb_from_xyz(Vec3(src[3], src[4], src[5]) * inv) : Rgb(0.0f);
+        if (t.color) {
+          const float* c = block + t.color->offset;
+          const Rgb weight(c[0] * inv, c[1] * inv, c[2] * inv);
+          rgb = divide_even(rgb, weight);
+          spectral = divide_even(spectral, weight);
+        }
+        const Rgb sum = rgb + spectral;
+        for (int k = 0; k < 3; ++k) {
+          t.total[3 * o + k] = sum[k];
+          if (parts) {
+            t.rgb_part[3 * o + k] = rgb[k];
+            t.spectral_part[3 * o + k] = spectral[k];
+          }
         }
       }
     }
   });
-  out.push_back(std::move(total));
-  if (parts) {
-    out.push_back(std::move(rgb_part));
-    out.push_back(std::move(spectral_part));
-  }
+  return out;
 }
 
 }  // namespace morpho

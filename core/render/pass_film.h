@@ -59,7 +59,9 @@ class PassFilm {
   Buffer* find(PassKind kind) { return by_kind_[int(kind)]; }
   const Buffer* find(PassKind kind) const { return by_kind_[int(kind)]; }
   CryptomattePixel crypto_pixel(Buffer& b, size_t i) const;
-  void resolve_light(PassKind kind, std::vector<NamedPass>& out, bool rows_bottom_up) const;
+  // The light passes `kinds` (sorted), each as its total and, where it keeps them, its RGB and
+  // spectral parts, in that order.
+  std::vector<NamedPass> resolve_lights(const std::vector<PassKind>& kinds, bool rows_bottom_up) const;
 
   int width_, height_;
   const SpectralBasis* basis_;

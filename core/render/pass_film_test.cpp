@@ -28,6 +28,7 @@ PrimaryData hit_at(float depth, float object_index, float object_id = 0.0f) {
   d.position = {1.0f, 2.0f, depth};
   d.normal = {0.0f, 0.0f, 1.0f};
   d.uv = {0.25f, 0.75f, 1.0f};
+  d.has_uv = true;
   d.mist = 0.5f;
   d.object_index = object_index;
   d.crypto[0] = object_id;
@@ -60,6 +61,23 @@ TEST(PassFilm, AveragedPassesAreMeansAndMistCountsMissesAsOne) {
   EXPECT_FLOAT_EQ(find(out, "UV").pixels[2], 0.5f);  // UV's A: the share of samples with a UV map
   EXPECT_FLOAT_EQ(find(out, "Mist").pixels[0], 0.75f);  // (0.5 + 1) / 2
   EXPECT_EQ(find(out, "Vector").channels(), 4);
+}
+
+TEST(PassFilm, VectorIsTheMeanOverTheHitsOfAMovingFrame) {
+  PassFilm film(1, 1, with_passes({PassKind::Vector, PassKind::UV}), nullptr, false);
+  PrimaryData moving = hit_at(1.0f, 0.0f);
+  moving.frame_moves = true;
+  for (int c = 0; c < 4; ++c) moving.motion[c] = 2.0f * float(c + 1);
+  PrimaryData still = hit_at(1.0f, 0.0f);  // a static object of the same moving frame
+  still.frame_moves = true;
+  still.has_uv = false;  // and a mesh without a UV map
+  film.add_sample(0, 0, moving, nullptr, nullptr);
+  film.add_sample(0, 0, still, nullptr, nullptr);
+  film.add_sample(0, 0, PrimaryData{}, nullptr, nullptr);  // a miss: not in Vector's weight
+  const std::vector<NamedPass> out = film.resolve();
+  for (int c = 0; c < 4; ++c) EXPECT_FLOAT_EQ(find(out, "Vector").pixels[size_t(c)], float(c + 1)) << c;
+  EXPECT_FLOAT_EQ(find(out, "UV").pixels[0], 0.25f / 3.0f);
+  EXPECT_FLOAT_EQ(find(out, "UV").pixels[2], 1.0f / 3.0f);  // one sample in three had a UV map
 }
 
 TEST(PassFilm, CryptomatteWritesRankedCoveragePairsPerLevelPair) {

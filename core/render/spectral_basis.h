@@ -80,6 +80,9 @@ class SpectralBasis {
   // Makes a radiance non-negative (Composite backgrounds can ring below zero; the other bases
   // never go negative) and returns the energy this added, value * nm, for the stats.
   float clamp_nonnegative(SampledSpectrum& radiance) const;
+  // Whether clamp_nonnegative can change anything (Composite only): the other bases' radiances
+  // need no clamped copy.
+  bool can_go_negative() const { return composite_ != nullptr; }
   // Composite only: the spike wavelengths in use (empty otherwise).
   std::vector<float> spike_wavelengths_nm() const;
 
