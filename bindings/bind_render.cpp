@@ -8,6 +8,7 @@
 
 #include "base/error.h"
 #include "base/limits.h"
+#include "base/pixel_buffer.h"
 #include "bindings.h"
 #include "py_scene.h"
 #include "render/cryptomatte.h"
@@ -47,6 +48,16 @@ void bind_render(py::module_& m) {
         "The float a Cryptomatte channel stores for a name (the hash's bits, exponent kept finite).");
   m.def("cryptomatte_metadata_prefix", [](const std::string& layer) { return cryptomatte_metadata_prefix(layer); },
         py::arg("layer_name"), "'cryptomatte/<7 hex digits>/' for a layer such as 'ViewLayer.CryptoObject'.");
+  // Frame-sized buffers freed by a render are kept for the next render of the same size
+  // (base/pixel_buffer.h): what a process holds between renders, and the way to give it back.
+  m.def("kept_buffer_bytes", [] { return pixel_buffer_cache::cached_bytes(); },
+        "Bytes of freed frame and pass buffers kept for the next render of the same size.");
+  m.def("release_kept_buffers", [] { pixel_buffer_cache::release_beyond(0); },
+        "Frees the kept frame and pass buffers (the next render faults in fresh pages instead).");
+  m.def(
+      "set_kept_buffer_limit", [](size_t bytes) { return pixel_buffer_cache::set_limit(bytes); }, py::arg("bytes"),
+      "At most this many bytes of freed buffers are kept (the oldest freed first; 0 keeps none); returns the "
+      "previous limit.");
   m.def(
       "pass_catalogue",
       [] {

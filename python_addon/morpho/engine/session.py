@@ -189,6 +189,20 @@ class RenderSession:
             self.report.warning("the scene has no visible mesh objects: the image shows only the world")
         return data, self._settings(core, data)
 
+    def _release_kept_buffers(self):
+        """After the render (its images are in Blender's result now), the core's freed frame and
+        pass buffers, which it keeps for the next render of the same size, go back to the system
+        unless Persistent Data (Render Properties > Performance) asks to keep render data between
+        renders, as Cycles does with it."""
+        if getattr(self.depsgraph.scene.render, "use_persistent_data", False):
+            return
+        try:
+            core = load_core()
+        except CoreUnavailable:  # reported by the render itself
+            return
+        if hasattr(core, "release_kept_buffers"):  # an older core keeps them
+            core.release_kept_buffers()
+
     def _render(self):
         core = load_core()
         engine = self.engine
@@ -261,3 +275,5 @@ class RenderSession:
             traceback.print_exc()
             self.report.error(f"internal error ({type(error).__name__}: {error}); "
                               "the details are printed on the console")
+        finally:
+            self._release_kept_buffers()

@@ -95,7 +95,10 @@ class RENDER_PT_morpho_film(MorphoRenderPanel, bpy.types.Panel):
 class RENDER_PT_morpho_performance(MorphoRenderPanel, bpy.types.Panel):
     bl_label = "Performance"
     bl_options = {"DEFAULT_CLOSED"}
-    properties = (("scene.morpho", "threads", None), ("scene.morpho", "texture_memory_mb", None))
+    # Persistent Data: the frame and pass buffers stay allocated for the next render (faster
+    # re-renders); off, they are freed after each render (engine/session.py).
+    properties = (("scene.morpho", "threads", None), ("scene.morpho", "texture_memory_mb", None),
+                  ("scene.render", "use_persistent_data", "Persistent Data"))
 
 
 class RENDER_PT_morpho_performance_viewport(MorphoRenderPanel, bpy.types.Panel):
