@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstring>
 #include <map>
+#include <type_traits>
 
 #include "shading/color_util.h"
 #include "shading/tiled_texture.h"
@@ -18,6 +19,16 @@ namespace {
 namespace oiio = OIIO;
 
 constexpr float kMissing[4] = {1.0f, 0.0f, 1.0f, 1.0f};  // Cycles' TEX_IMAGE_MISSING_R/G/B/A
+
+// Images whose level 0 fits in this share of the texture memory limit (all of them together) are
+// held in memory beside OIIO's cache (whose limit shrinks by as much): magnified lookups then read
+// texels directly, as Cycles does for every image, without the cache's lookup cost (an HDR world
+// is read once per escaping ray and per world light sample, almost always magnified).
+constexpr double kResidentShare = 0.25;
+// Largest footprint axis, in level-0 texels, read directly. OIIO 2.4 reads level 0 alone, one
+// probe, only while the axis is under ~0.31 texels (measured: ImageTable.MagnifiedLookups...;
+// above it the conservative filter and the stochastic MIP choice start to read level 1).
+constexpr float kResidentFootprint = 0.25f;
 
 bool is_data(ImageColorSpace cs) { return cs == ImageColorSpace::NonColor; }
 // Cycles associates alpha on load unless the image is data or its alpha is Channel Packed / None.
@@ -211,6 +222,12 @@ struct ImageTable::Image {
   std::vector<int> tiles;  // UDIM tile numbers, parallel to handles; empty: one image
   std::vector<oiio::TextureSystem::TextureHandle*> handles;  // null: that tile is missing
   std::vector<int> channels;
+  // Level 0 held in memory as float (small non-UDIM images; see resident_bytes_for): magnified
+  // bilinear and closest lookups read it directly instead of going through OIIO's cache.
+  std::vector<float> texels_f32;
+  std::vector<uint8_t> texels_u8;  // 8-bit files: as stored (a quarter of the memory)
+  int width = 0, height = 0;
+  bool resident() const { return width > 0; }
   bool missing() const {
     return std::all_of(handles.begin(), handles.end(), [](auto* h) { return h == nullptr; });
   }
@@ -236,13 +253,13 @@ ImageTable::~ImageTable() = default;
 void ImageTable::set_max_memory_mb(float mb) {
   std::lock_guard<std::mutex> lock(mutex_);
   max_memory_mb_ = mb;
-  system_->ts->attribute("max_memory_MB", mb);
+  apply_cache_limit();
 }
 
 int64_t ImageTable::cache_memory_bytes() const {
   long long bytes = 0;
   system_->ts->getattribute("stat:cache_memory_used", oiio::TypeDesc::INT64, &bytes);
-  return int64_t(bytes);
+  return int64_t(bytes) + resident_bytes_;
 }
 
 std::vector<std::string> ImageTable::warnings() const {
@@ -344,10 +361,56 @@ int32_t ImageTable::add(const ImageDesc& desc) {
     }
     image->handles.push_back(handle);
     image->channels.push_back(handle ? std::min(spec.nchannels, 4) : 0);
+    if (handle != nullptr && names.size() == 1 && image->tiles.empty() && spec.x == 0 && spec.y == 0 && spec.z == 0 &&
+        spec.depth <= 1 && spec.full_width == spec.width && spec.full_height == spec.height) {
+      make_resident(*image, spec.width, spec.height, spec.format == oiio::TypeDesc::UINT8);
+    }
   }
   if (image->handles.empty()) image->handles.push_back(nullptr), image->channels.push_back(0);
   images_.push_back(std::move(image));
   return int32_t(images_.size() - 1);
+}
+
+void ImageTable::make_resident(Image& image, int width, int height, bool bytes) {
+  // 8-bit files as bytes, the rest as float: what OIIO's tiles hold, converted as its lookups
+  // convert them, so a direct read gives OIIO's values.
+  const int channels = image.channels[0];
+  const int64_t size = int64_t(width) * int64_t(height) * int64_t(channels) * (bytes ? 1 : 4);
+  if (size > resident_budget_bytes() - resident_bytes_) return;
+  oiio::TextureSystem* ts = system_->ts;
+  oiio::TextureOpt opt;
+  bool read = false;
+  if (bytes) {
+    image.texels_u8.resize(size_t(size));
+    read = ts->get_texels(image.handles[0], ts->get_perthread_info(), opt, 0, 0, width, 0, height, 0, 1, 0, channels,
+                          oiio::TypeDesc::UINT8, image.texels_u8.data());
+  } else {
+    image.texels_f32.resize(size_t(size / 4));
+    read = ts->get_texels(image.handles[0], ts->get_perthread_info(), opt, 0, 0, width, 0, height, 0, 1, 0, channels,
+                          oiio::TypeDesc::FLOAT, image.texels_f32.data());
+  }
+  if (!read) {
+    (void)ts->geterror();
+    std::vector<float>().swap(image.texels_f32);
+    std::vector<uint8_t>().swap(image.texels_u8);
+    return;
+  }
+  image.width = width;
+  image.height = height;
+  resident_bytes_ += size;
+  apply_cache_limit();
+}
+
+bool ImageTable::resident(int32_t id) const { return id >= 0 && size_t(id) < images_.size() && images_[size_t(id)]->resident(); }
+
+int64_t ImageTable::resident_budget_bytes() const {
+  return int64_t(double(max_memory_mb_) * kResidentShare * 1024.0 * 1024.0);
+}
+
+void ImageTable::apply_cache_limit() {
+  // The resident levels count against the user's limit: OIIO's cache gets the rest.
+  const double mb = std::max(double(max_memory_mb_) - double(resident_bytes_) / (1024.0 * 1024.0), 0.0);
+  system_->ts->attribute("max_memory_MB", float(mb));
 }
 
 void ImageTable::lookup(int32_t id, const TextureLookup& at, float rgba[4]) const {
@@ -374,24 +437,100 @@ void ImageTable::lookup(int32_t id, const TextureLookup& at, float rgba[4]) cons
   lookup_tile(image, tile, u, 1.0f - v, at, rgba);  // OIIO's t = 0 is the top row
 }
 
+namespace {
+
+// OpenImageIO's texel wrap (texturesys.cpp wrap_black / wrap_clamp / wrap_periodic): false where
+// the texel is outside and black.
+bool wrap_texel(int& x, int width, TextureExtension e) {
+  switch (e) {
+    case TextureExtension::Extend: x = std::clamp(x, 0, width - 1); return true;
+    case TextureExtension::Clip: return x >= 0 && x < width;
+    default:
+      x %= width;
+      if (x < 0) x += width;
+      return true;
+  }
+}
+
+template <class T>
+float texel_value(T v) {
+  if constexpr (std::is_same_v<T, uint8_t>) return float(v) * (1.0f / 255.0f);  // OIIO's uchar2float
+  else return v;
+}
+
+// A level-0 read as OpenImageIO's sample_bilinear / sample_closest make it (texel centres at
+// (i + 0.5) / width, bilerp = lerp(lerp(t00, t01, fs), lerp(t10, t11, fs), ft)).
+template <class T>
+void read_level0(const T* texels, int width, int height, int channels, float s, float t, bool closest, TextureExtension e,
+                 float out[4]) {
+  auto add = [&](int x, int y, float w) {
+    const T* p = texels + (size_t(y) * size_t(width) + size_t(x)) * size_t(channels);
+    for (int c = 0; c < channels; ++c) out[c] += w * texel_value(p[c]);
+  };
+  if (closest) {
+    int x = int(std::floor(s * float(width))), y = int(std::floor(t * float(height)));
+    if (wrap_texel(x, width, e) && wrap_texel(y, height, e)) add(x, y, 1.0f);
+    return;
+  }
+  const float x = s * float(width) - 0.5f, y = t * float(height) - 0.5f;
+  const float fx = std::floor(x), fy = std::floor(y);
+  const float ax = x - fx, ay = y - fy;
+  int x0 = int(fx), x1 = x0 + 1, y0 = int(fy), y1 = y0 + 1;
+  // Each texel's weight (1 - ay) (1 - ax) ... as OIIO's bilerp groups it: rows first, then t.
+  const bool in_x0 = wrap_texel(x0, width, e), in_x1 = wrap_texel(x1, width, e);
+  const bool in_y0 = wrap_texel(y0, height, e), in_y1 = wrap_texel(y1, height, e);
+  float row0[4] = {0, 0, 0, 0}, row1[4] = {0, 0, 0, 0};
+  auto row = [&](int yy, float* acc) {
+    const T* base = texels + size_t(yy) * size_t(width) * size_t(channels);
+    const size_t i0 = size_t(in_x0 ? x0 : 0) * size_t(channels), i1 = size_t(in_x1 ? x1 : 0) * size_t(channels);
+    for (int c = 0; c < channels; ++c) {
+      acc[c] = (in_x0 ? (1.0f - ax) * texel_value(base[i0 + size_t(c)]) : 0.0f) + (in_x1 ? ax * texel_value(base[i1 + size_t(c)]) : 0.0f);
+    }
+  };
+  if (in_y0) row(y0, row0);
+  if (in_y1) row(y1, row1);
+  for (int c = 0; c < channels; ++c) out[c] = (1.0f - ay) * row0[c] + ay * row1[c];
+}
+
+}  // namespace
+
+bool ImageTable::read_resident(const Image& image, float s, float t, const TextureLookup& at, float texel[4]) const {
+  if (at.interpolation == TextureInterpolation::Cubic) return false;
+  // Magnified: the footprint's axes are well under a texel of level 0, where OIIO reads level 0
+  // alone (no MIP blend, one probe). Larger footprints go to OIIO's filtered lookup.
+  const float w = float(image.width), h = float(image.height);
+  const float ax = at.dudx * w, ay = at.dvdx * h, bx = at.dudy * w, by = at.dvdy * h;
+  if (!(std::max(ax * ax + ay * ay, bx * bx + by * by) <= kResidentFootprint * kResidentFootprint)) return false;
+  if (!(std::isfinite(s) && std::isfinite(t)) || std::abs(s) > 1e6f || std::abs(t) > 1e6f) return false;
+  const bool closest = at.interpolation == TextureInterpolation::Closest;
+  if (!image.texels_u8.empty()) {
+    read_level0(image.texels_u8.data(), image.width, image.height, image.channels[0], s, t, closest, at.extension, texel);
+  } else {
+    read_level0(image.texels_f32.data(), image.width, image.height, image.channels[0], s, t, closest, at.extension, texel);
+  }
+  return true;
+}
+
 void ImageTable::lookup_tile(const Image& image, size_t tile, float s, float t, const TextureLookup& at, float rgba[4]) const {
   oiio::TextureSystem::TextureHandle* handle = image.handles[tile];
   if (handle == nullptr) {
     std::copy_n(kMissing, 4, rgba);
     return;
   }
-  oiio::TextureSystem* ts = system_->ts;
-  oiio::TextureOpt opt;
-  opt.swrap = opt.twrap = wrap_of(at.extension);
-  opt.interpmode = interp_of(at.interpolation);
-  opt.fill = 0.0f;
-  opt.rnd = stochastic_mip_choice(s, t);
   const int channels = image.channels[tile];
   float texel[4] = {0, 0, 0, 0};
-  if (!ts->texture(handle, ts->get_perthread_info(), opt, s, t, at.dudx, -at.dvdx, at.dudy, -at.dvdy, channels, texel)) {
-    std::copy_n(kMissing, 4, rgba);
-    (void)ts->geterror();
-    return;
+  if (!(image.resident() && read_resident(image, s, t, at, texel))) {
+    oiio::TextureSystem* ts = system_->ts;
+    oiio::TextureOpt opt;
+    opt.swrap = opt.twrap = wrap_of(at.extension);
+    opt.interpmode = interp_of(at.interpolation);
+    opt.fill = 0.0f;
+    opt.rnd = stochastic_mip_choice(s, t);
+    if (!ts->texture(handle, ts->get_perthread_info(), opt, s, t, at.dudx, -at.dvdx, at.dudy, -at.dvdy, channels, texel)) {
+      std::copy_n(kMissing, 4, rgba);
+      (void)ts->geterror();
+      return;
+    }
   }
   // Cycles' channel layouts: grey, grey + alpha, RGB, RGBA.
   switch (channels) {

@@ -66,13 +66,19 @@ class ImageTable {
   // Texture cache limit; applies to the lookups that follow.
   void set_max_memory_mb(float mb);
   float max_memory_mb() const { return max_memory_mb_; }
-  // Bytes the texture cache holds now (OIIO's stat:cache_memory_used).
+  // Bytes the texture cache holds now (OIIO's stat:cache_memory_used) plus the resident levels.
   int64_t cache_memory_bytes() const;
+  // Whether image `id`'s level 0 is held in memory (tests, diagnostics).
+  bool resident(int32_t id) const;
   std::vector<std::string> warnings() const;
 
  private:
   struct Image;
   void lookup_tile(const Image& image, size_t tile, float s, float t, const TextureLookup& at, float rgba[4]) const;
+  bool read_resident(const Image& image, float s, float t, const TextureLookup& at, float texel[4]) const;
+  void make_resident(Image& image, int width, int height, bool bytes);
+  int64_t resident_budget_bytes() const;
+  void apply_cache_limit();
 
   struct System;
   std::unique_ptr<System> system_;
@@ -80,6 +86,7 @@ class ImageTable {
   std::vector<std::string> warnings_;
   std::vector<std::pair<std::string, bool>> file_association_;  // OIIO reads a file one way
   float max_memory_mb_;
+  int64_t resident_bytes_ = 0;  // level-0 copies held beside OIIO's cache, inside the limit
   mutable std::mutex mutex_;
 };
 

@@ -223,6 +223,63 @@ TEST(ImageTable, AFootprintBetweenTwoMipLevelsReadsOneOfThemWithItsTrilinearWeig
   EXPECT_GT(level1, size * size / 10);
 }
 
+// Lookups of `id` in `direct` (its level 0 resident) against the same image read through OIIO's
+// cache in `cached`, at random points in and around [0, 1]^2 with magnified footprints
+// (isotropic and stretched, under a texel), every extension, Linear and Closest.
+float largest_difference_from_oiio(const ImageTable& direct, const ImageTable& cached, int32_t id, int width, int height) {
+  uint32_t state = 12345u;
+  auto uniform = [&]() {
+    state = state * 1664525u + 1013904223u;
+    return float(state >> 8) * (1.0f / 16777216.0f);
+  };
+  float largest = 0.0f;
+  for (int i = 0; i < 4000; ++i) {
+    TextureLookup at;
+    at.u = uniform() * 1.4f - 0.2f;
+    at.v = uniform() * 1.4f - 0.2f;
+    const float angle = uniform() * 6.2831853f, major = uniform() * 0.95f, minor = major * (0.1f + 0.9f * uniform());
+    at.dudx = major * std::cos(angle) / float(width), at.dvdx = major * std::sin(angle) / float(height);
+    at.dudy = -minor * std::sin(angle) / float(width), at.dvdy = minor * std::cos(angle) / float(height);
+    at.extension = TextureExtension(i % 3);
+    at.interpolation = (i / 3) % 4 == 0 ? TextureInterpolation::Closest : TextureInterpolation::Linear;
+    if (at.interpolation == TextureInterpolation::Closest) {
+      // Away from texel edges, where a rounding of s * width may pick either texel.
+      const float fx = at.u * float(width) - std::floor(at.u * float(width));
+      const float fy = (1.0f - at.v) * float(height) - std::floor((1.0f - at.v) * float(height));
+      if (std::min({fx, fy, 1.0f - fx, 1.0f - fy}) < 1e-3f) continue;
+    }
+    float a[4], b[4];
+    direct.lookup(id, at, a);
+    cached.lookup(id, at, b);
+    for (int c = 0; c < 4; ++c) largest = std::max(largest, std::abs(a[c] - b[c]) / std::max(1.0f, std::abs(b[c])));
+  }
+  return largest;
+}
+
+TEST(ImageTable, MagnifiedLookupsOfResidentImagesGiveOiiosValues) {
+  // Float RGBA (an HDR world's EXR) and 8-bit RGBA with straight alpha (a PNG, associated when
+  // read, sRGB-decoded after the lookup), both non-power-of-two wide.
+  const int width = 96, height = 40;
+  std::vector<float> hdr(size_t(width) * height * 4);
+  std::vector<uint8_t> png(size_t(width) * height * 4);
+  for (size_t i = 0; i < hdr.size(); ++i) {
+    hdr[i] = float((i * 7919u) % 1000u) / 100.0f;
+    png[i] = uint8_t((i * 104729u) % 251u);
+  }
+  const std::string hdr_path = write("resident.exr", width, height, 4, hdr);
+  const std::string png_path = write("resident.png", width, height, 4, png);
+  ImageTable direct, cached(0.001f);
+  for (const auto& [path, cs] : {std::pair{hdr_path, ImageColorSpace::Linear}, std::pair{png_path, ImageColorSpace::Srgb}}) {
+    const int32_t a = direct.add(file(path, cs)), b = cached.add(file(path, cs));
+    ASSERT_EQ(a, b);
+    EXPECT_TRUE(direct.resident(a)) << path;
+    EXPECT_FALSE(cached.resident(b)) << path;
+    EXPECT_LT(largest_difference_from_oiio(direct, cached, a, width, height), 2e-6f) << path;
+  }
+  // The resident levels count against the limit.
+  EXPECT_GE(direct.cache_memory_bytes(), int64_t(hdr.size() * 4 + png.size()));
+}
+
 TEST(ImageTable, TheCacheStaysWithinItsMemoryLimit) {
   // 1024 x 1024 RGBA float (16 MiB) read through a 4 MB cache.
   const int size = 1024;
