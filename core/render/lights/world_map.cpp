@@ -39,26 +39,35 @@ WorldMap::WorldMap(int width, const std::function<Rgb(Vec3)>& radiance) {
   width_ = std::max(width, 2);
   height_ = std::max(width_ / 2, 1);
   func_.assign(size_t(width_) * size_t(height_), 0.0f);
-  // A cell's value is the largest luminance at its centre and its four corners (the corners are
-  // shared: about two evaluations per cell). The centre alone would give a cell that a sun only
-  // partly covers the sky's small density, and its rare samples of the sun enormous weights.
+  // A cell's value is the largest luminance at its four corners, which neighbouring cells share
+  // (one world evaluation per cell; the poles once). The centre alone would give a cell that a
+  // sun only partly covers the sky's small density, and its rare samples of the sun enormous
+  // weights; a disc wider than a cell's diagonal (sqrt(2) cells: 0.5 degrees at the default
+  // 1024) always covers a corner, and an image world's bilinear texels reach the corners around
+  // them. (The centre as a fifth point doubled the evaluations, the map's whole cost: 1.9-2.5 s
+  // per render of the textured Fig. 2a.)
   auto luminance_at = [&](float u, float v) {
     float s;
     const float y = radiance(direction_of(u, v, s)).luminance();
     return std::isfinite(y) && y > 0.0f ? y : 0.0f;
   };
-  std::vector<float> corners(size_t(width_ + 1) * size_t(height_ + 1));
-  tbb::parallel_for(0, height_ + 1, [&](int row) {
-    for (int col = 0; col <= width_; ++col) {
-      corners[size_t(row) * size_t(width_ + 1) + size_t(col)] = luminance_at(float(col) / float(width_), float(row) / float(height_));
+  const size_t columns = size_t(width_);  // corner column width_ is column 0 (phi = 2 pi)
+  std::vector<float> corners(columns * size_t(height_ + 1));
+  const float north = luminance_at(0.0f, 0.0f), south = luminance_at(0.0f, 1.0f);  // one direction each
+  std::fill_n(corners.begin(), columns, north);
+  std::fill_n(corners.begin() + std::ptrdiff_t(columns * size_t(height_)), columns, south);
+  tbb::parallel_for(1, height_, [&](int row) {
+    for (int col = 0; col < width_; ++col) {
+      corners[size_t(row) * columns + size_t(col)] = luminance_at(float(col) / float(width_), float(row) / float(height_));
     }
   });
   tbb::parallel_for(0, height_, [&](int row) {
     const float sin_theta = std::sin(kPi * (float(row) + 0.5f) / float(height_));
+    const float* top = &corners[size_t(row) * columns];
+    const float* bottom = top + columns;
     for (int col = 0; col < width_; ++col) {
-      const size_t c = size_t(row) * size_t(width_ + 1) + size_t(col), below = c + size_t(width_ + 1);
-      const float y = std::max({luminance_at((float(col) + 0.5f) / float(width_), (float(row) + 0.5f) / float(height_)),
-                                corners[c], corners[c + 1], corners[below], corners[below + 1]});
+      const size_t next = size_t(col + 1 == width_ ? 0 : col + 1);
+      const float y = std::max({top[col], top[next], bottom[col], bottom[next]});
       func_[size_t(row) * size_t(width_) + size_t(col)] = y * sin_theta;
     }
   });

@@ -1,10 +1,10 @@
 // Importance sampling of a world that varies per direction (a node program: an HDR environment,
 // a sky with a sun): a 2D piecewise-constant distribution over an equal-angle latitude-longitude
 // grid, as pbrt-v4's ImageInfiniteLight and Cycles' background map (Map Resolution) do. Each
-// cell's value is the largest luminance of the world at its centre and corners times
-// sin(theta), so directions are drawn in proportion to the light they bring (and a cell a sun
-// touches is drawn as a sun cell); a bright sun in an HDR is found by next-event estimation
-// instead of by chance.
+// cell's value is the largest luminance of the world at its corners (shared with its
+// neighbours: one evaluation per cell) times sin(theta), so directions are drawn in proportion
+// to the light they bring (and a cell a sun touches is drawn as a sun cell); a bright sun in an
+// HDR is found by next-event estimation instead of by chance.
 //
 // Directions: theta = pi v from +z, phi = 2 pi u from +x (any bijection works: the map is built
 // from the world's own radiance per direction). Density: pdf(w) = pdf(u, v) / (2 pi^2 sin theta),
@@ -22,7 +22,7 @@ namespace morpho {
 class WorldMap {
  public:
   WorldMap() = default;  // empty: no map
-  // Evaluates `radiance` at the centres of a width x (width / 2) grid (rows in parallel).
+  // Evaluates `radiance` at the corners of a width x (width / 2) grid (rows in parallel).
   WorldMap(int width, const std::function<Rgb(Vec3)>& radiance);
 
   bool empty() const { return integral_ <= 0.0f; }

@@ -81,6 +81,47 @@ TEST(WorldMap, SunInTheSkyIsFoundByImportanceSampling) {
   EXPECT_GT(var_u / var_is, 100.0) << "variance uniform " << var_u << " importance " << var_is;
 }
 
+// The map's grid direction for (u, v) (world_map.h: theta = pi v from +z, phi = 2 pi u from +x).
+Vec3 grid_direction(float u, float v) {
+  const float theta = kPi * v, phi = kTwoPi * u;
+  return {std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta)};
+}
+
+TEST(WorldMap, CornersAloneValueEveryCellThatASunWiderThanACellsDiagonalCovers) {
+  // The map evaluates cell corners only (one evaluation per cell). A disc wider than a cell's
+  // diagonal that covers a cell's centre covers one of its corners too, so each cell near such a
+  // sun gets the value that the centre and the four corners would give (the map before), wherever
+  // the sun lies. (Blender's sun disc, 0.53 degrees, is 1.5 cells of the default 1024 map.)
+  const int width = 64, height = 32;
+  Pcg32 rng(3, 7);
+  for (int trial = 0; trial < 30; ++trial) {
+    const Vec2 u = rng.next_2d();
+    const float z = 0.8f * (2.0f * u.x - 1.0f), r = std::sqrt(1.0f - z * z), phi = kTwoPi * u.y;
+    const Vec3 sun(r * std::cos(phi), r * std::sin(phi), z);
+    // Diameter 1.45 cells (pi / height each); cells away from the equator are narrower.
+    const float cos_radius = std::cos(0.725f * kPi / float(height));
+    auto world = [&](Vec3 d) { return dot(normalize(d), sun) > cos_radius ? Rgb(1000.0f) : Rgb(0.1f); };
+    const WorldMap map(width, world);
+    const float sky_pdf = map.pdf(grid_direction(0.5f / width, 16.5f / height) * -1.0f);  // a sky cell's centre: checked below
+    int sun_cells = 0;
+    for (int row = 0; row < height; ++row) {
+      for (int col = 0; col < width; ++col) {
+        const float u0 = float(col) / width, u1 = float(col + 1) / width, v0 = float(row) / height, v1 = float(row + 1) / height;
+        const Vec3 centre = grid_direction(0.5f * (u0 + u1), 0.5f * (v0 + v1));
+        if (dot(centre, sun) < std::cos(4.0f * kPi / float(height))) continue;
+        float five = world(centre).g;
+        for (const Vec3 corner : {grid_direction(u0, v0), grid_direction(u1, v0), grid_direction(u0, v1), grid_direction(u1, v1)}) {
+          five = std::max(five, world(corner).g);
+        }
+        sun_cells += five > 1.0f;
+        EXPECT_NEAR(map.pdf(centre) / sky_pdf, five / 0.1f, 1e-3f * five / 0.1f) << "sun " << trial << " cell " << row << ", " << col;
+      }
+    }
+    EXPECT_GE(sun_cells, 1);
+    ASSERT_LT(world(grid_direction(0.5f / width, 16.5f / height) * -1.0f).g, 1.0f) << "the reference direction must be sky";
+  }
+}
+
 TEST(WorldMap, BlackWorldHasNoMap) {
   const WorldMap map(32, [](Vec3) { return Rgb(0.0f); });
   EXPECT_TRUE(map.empty());
