@@ -25,6 +25,10 @@ constexpr float kMissing[4] = {1.0f, 0.0f, 1.0f, 1.0f};  // Cycles' TEX_IMAGE_MI
 // texels directly, as Cycles does for every image, without the cache's lookup cost (an HDR world
 // is read once per escaping ray and per world light sample, almost always magnified).
 constexpr double kResidentShare = 0.25;
+// What OIIO holds per open file beside its tiles, and the freed tile memory that malloc keeps
+// while the cache evicts, as a share of the cache (measured; apply_cache_limit).
+constexpr double kFileStateBytes = 64.0 * 1024.0;
+constexpr double kEvictionChurn = 0.25;
 // Largest footprint axis, in level-0 texels, read directly. OIIO 2.4 reads level 0 alone, one
 // probe, only while the axis is under ~0.31 texels (measured: ImageTable.MagnifiedLookups...;
 // above it the conservative filter and the stochastic MIP choice start to read level 1).
@@ -222,8 +226,11 @@ struct ImageTable::Image {
   std::vector<int> tiles;  // UDIM tile numbers, parallel to handles; empty: one image
   std::vector<oiio::TextureSystem::TextureHandle*> handles;  // null: that tile is missing
   std::vector<int> channels;
-  // Level 0 held in memory as float (small non-UDIM images; see resident_bytes_for): magnified
+  // Level 0 held in memory (non-UDIM images that fit kResidentShare of the limit): magnified
   // bilinear and closest lookups read it directly instead of going through OIIO's cache.
+  int64_t level0_bytes = 0;  // its size as held; 0: never held
+  int level0_width = 0, level0_height = 0;
+  bool level0_u8 = false;
   std::vector<float> texels_f32;
   std::vector<uint8_t> texels_u8;  // 8-bit files: as stored (a quarter of the memory)
   int width = 0, height = 0;
@@ -253,6 +260,7 @@ ImageTable::~ImageTable() = default;
 void ImageTable::set_max_memory_mb(float mb) {
   std::lock_guard<std::mutex> lock(mutex_);
   max_memory_mb_ = mb;
+  update_residency();
   apply_cache_limit();
 }
 
@@ -363,53 +371,80 @@ int32_t ImageTable::add(const ImageDesc& desc) {
     image->channels.push_back(handle ? std::min(spec.nchannels, 4) : 0);
     if (handle != nullptr && names.size() == 1 && image->tiles.empty() && spec.x == 0 && spec.y == 0 && spec.z == 0 &&
         spec.depth <= 1 && spec.full_width == spec.width && spec.full_height == spec.height) {
-      make_resident(*image, spec.width, spec.height, spec.format == oiio::TypeDesc::UINT8);
+      // Held in memory when the limit allows (update_residency, at set_max_memory_mb).
+      image->level0_u8 = spec.format == oiio::TypeDesc::UINT8;
+      image->level0_width = spec.width, image->level0_height = spec.height;
+      image->level0_bytes = int64_t(spec.width) * int64_t(spec.height) * int64_t(image->channels[0]) * (image->level0_u8 ? 1 : 4);
     }
   }
   if (image->handles.empty()) image->handles.push_back(nullptr), image->channels.push_back(0);
   images_.push_back(std::move(image));
+  apply_cache_limit();
   return int32_t(images_.size() - 1);
 }
 
-void ImageTable::make_resident(Image& image, int width, int height, bool bytes) {
+bool ImageTable::make_resident(Image& image) {
   // 8-bit files as bytes, the rest as float: what OIIO's tiles hold, converted as its lookups
   // convert them, so a direct read gives OIIO's values.
   const int channels = image.channels[0];
-  const int64_t size = int64_t(width) * int64_t(height) * int64_t(channels) * (bytes ? 1 : 4);
-  if (size > resident_budget_bytes() - resident_bytes_) return;
   oiio::TextureSystem* ts = system_->ts;
   oiio::TextureOpt opt;
   bool read = false;
-  if (bytes) {
-    image.texels_u8.resize(size_t(size));
-    read = ts->get_texels(image.handles[0], ts->get_perthread_info(), opt, 0, 0, width, 0, height, 0, 1, 0, channels,
-                          oiio::TypeDesc::UINT8, image.texels_u8.data());
+  if (image.level0_u8) {
+    image.texels_u8.resize(size_t(image.level0_bytes));
+    read = ts->get_texels(image.handles[0], ts->get_perthread_info(), opt, 0, 0, image.level0_width, 0, image.level0_height, 0,
+                          1, 0, channels, oiio::TypeDesc::UINT8, image.texels_u8.data());
   } else {
-    image.texels_f32.resize(size_t(size / 4));
-    read = ts->get_texels(image.handles[0], ts->get_perthread_info(), opt, 0, 0, width, 0, height, 0, 1, 0, channels,
-                          oiio::TypeDesc::FLOAT, image.texels_f32.data());
+    image.texels_f32.resize(size_t(image.level0_bytes / 4));
+    read = ts->get_texels(image.handles[0], ts->get_perthread_info(), opt, 0, 0, image.level0_width, 0, image.level0_height, 0,
+                          1, 0, channels, oiio::TypeDesc::FLOAT, image.texels_f32.data());
   }
   if (!read) {
     (void)ts->geterror();
-    std::vector<float>().swap(image.texels_f32);
-    std::vector<uint8_t>().swap(image.texels_u8);
-    return;
+    release_resident(image);
+    image.level0_bytes = 0;  // not again
+    return false;
   }
-  image.width = width;
-  image.height = height;
-  resident_bytes_ += size;
-  apply_cache_limit();
+  image.width = image.level0_width;
+  image.height = image.level0_height;
+  return true;
+}
+
+void ImageTable::release_resident(Image& image) {
+  std::vector<float>().swap(image.texels_f32);
+  std::vector<uint8_t>().swap(image.texels_u8);
+  image.width = image.height = 0;
+}
+
+void ImageTable::update_residency() {
+  // In the order the images were added, as long as they fit the budget together.
+  const int64_t budget = int64_t(double(max_memory_mb_) * kResidentShare * 1024.0 * 1024.0);
+  resident_bytes_ = 0;
+  for (const auto& image : images_) {
+    const bool fits = image->level0_bytes > 0 && resident_bytes_ + image->level0_bytes <= budget;
+    if (fits && (image->resident() || make_resident(*image))) {
+      resident_bytes_ += image->level0_bytes;
+    } else if (image->resident()) {
+      release_resident(*image);
+    }
+  }
 }
 
 bool ImageTable::resident(int32_t id) const { return id >= 0 && size_t(id) < images_.size() && images_[size_t(id)]->resident(); }
 
-int64_t ImageTable::resident_budget_bytes() const {
-  return int64_t(double(max_memory_mb_) * kResidentShare * 1024.0 * 1024.0);
-}
-
 void ImageTable::apply_cache_limit() {
-  // The resident levels count against the user's limit: OIIO's cache gets the rest.
-  const double mb = std::max(double(max_memory_mb_) - double(resident_bytes_) / (1024.0 * 1024.0), 0.0);
+  // The limit bounds what the textures add to the process, not only OIIO's tiles: the resident
+  // levels, OIIO's state per open file (ImageSpecs per MIP level, decompressor states, tile map:
+  // 0.9 MiB for 16 files, heaptrack) and, while the cache evicts, the freed tiles that malloc keeps
+  // in the render threads' arenas (1.7-2.1 MiB at an 8 MiB cache: 20-25 %; bench/textures_memory.py,
+  // docs/PERFORMANCE.md). OIIO's cache gets what is left of them.
+  int64_t files = 0;
+  for (const auto& image : images_) {
+    for (const auto* handle : image->handles) files += handle != nullptr;
+  }
+  const double mib = 1024.0 * 1024.0;
+  const double rest = double(max_memory_mb_) - double(resident_bytes_) / mib - double(files) * kFileStateBytes / mib;
+  const double mb = std::max(rest / (1.0 + kEvictionChurn), 0.25 * double(max_memory_mb_));
   system_->ts->attribute("max_memory_MB", float(mb));
 }
 

@@ -63,7 +63,8 @@ class ImageTable {
   size_t size() const { return images_.size(); }
   // RGBA in scene-linear colour, finite.
   void lookup(int32_t id, const TextureLookup& at, float rgba[4]) const;
-  // Texture cache limit; applies to the lookups that follow.
+  // Texture cache limit; applies to the lookups that follow (not to be called while lookups run).
+  // Images that fit a quarter of it together have their level 0 read into memory here.
   void set_max_memory_mb(float mb);
   float max_memory_mb() const { return max_memory_mb_; }
   // Bytes the texture cache holds now (OIIO's stat:cache_memory_used) plus the resident levels.
@@ -76,8 +77,9 @@ class ImageTable {
   struct Image;
   void lookup_tile(const Image& image, size_t tile, float s, float t, const TextureLookup& at, float rgba[4]) const;
   bool read_resident(const Image& image, float s, float t, const TextureLookup& at, float texel[4]) const;
-  void make_resident(Image& image, int width, int height, bool bytes);
-  int64_t resident_budget_bytes() const;
+  bool make_resident(Image& image);
+  void release_resident(Image& image);
+  void update_residency();
   void apply_cache_limit();
 
   struct System;

@@ -272,12 +272,17 @@ TEST(ImageTable, MagnifiedLookupsOfResidentImagesGiveOiiosValues) {
   for (const auto& [path, cs] : {std::pair{hdr_path, ImageColorSpace::Linear}, std::pair{png_path, ImageColorSpace::Srgb}}) {
     const int32_t a = direct.add(file(path, cs)), b = cached.add(file(path, cs));
     ASSERT_EQ(a, b);
+    direct.set_max_memory_mb(1024.0f);  // a render sets the limit: the images are read into memory
+    cached.set_max_memory_mb(0.001f);
     EXPECT_TRUE(direct.resident(a)) << path;
     EXPECT_FALSE(cached.resident(b)) << path;
     EXPECT_LT(largest_difference_from_oiio(direct, cached, a, width, height), 2e-6f) << path;
   }
-  // The resident levels count against the limit.
+  // The resident levels count against the limit; a lower limit gives them up.
   EXPECT_GE(direct.cache_memory_bytes(), int64_t(hdr.size() * 4 + png.size()));
+  direct.set_max_memory_mb(0.001f);
+  EXPECT_FALSE(direct.resident(0));
+  EXPECT_LT(largest_difference_from_oiio(direct, cached, 0, width, height), 1e-7f);
 }
 
 TEST(ImageTable, TheCacheStaysWithinItsMemoryLimit) {
