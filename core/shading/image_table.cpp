@@ -25,6 +25,11 @@ constexpr float kMissing[4] = {1.0f, 0.0f, 1.0f, 1.0f};  // Cycles' TEX_IMAGE_MI
 // texels directly, as Cycles does for every image, without the cache's lookup cost (an HDR world
 // is read once per escaping ray and per world light sample, almost always magnified).
 constexpr double kResidentShare = 0.25;
+// ... and whose level 0 is at most this large: reading a level whole costs the decoding of all its
+// tiles in every render, which a large image's lookups (mostly minified, through its MIP levels)
+// do not repay (bench/textures_speed.py: 4096^2 images resident, the room's texture cost at 16 spp
+// went from 1.24x to 1.66x Cycles'). An HDR world of 1024 x 512 float RGBA is 8 MiB.
+constexpr int64_t kResidentMaxBytes = int64_t(16) << 20;
 // What OIIO holds per open file beside its tiles, and the freed tile memory that malloc keeps
 // while the cache evicts, as a share of the cache (measured; apply_cache_limit).
 constexpr double kFileStateBytes = 64.0 * 1024.0;
@@ -421,7 +426,8 @@ void ImageTable::update_residency() {
   const int64_t budget = int64_t(double(max_memory_mb_) * kResidentShare * 1024.0 * 1024.0);
   resident_bytes_ = 0;
   for (const auto& image : images_) {
-    const bool fits = image->level0_bytes > 0 && resident_bytes_ + image->level0_bytes <= budget;
+    const bool fits = image->level0_bytes > 0 && image->level0_bytes <= kResidentMaxBytes &&
+                      resident_bytes_ + image->level0_bytes <= budget;
     if (fits && (image->resident() || make_resident(*image))) {
       resident_bytes_ += image->level0_bytes;
     } else if (image->resident()) {
