@@ -7,7 +7,7 @@ LIGHT_CASES = ["sun", "point", "spot", "area_square", "area_rectangle", "area_di
                "world", "sun_textured", "sun_alpha", "hdr_world", "sun_principled_diffuse",
                "sun_principled_clearcoat", "world_principled_sheen", "sun_principled_specular",
                "sun_principled_anisotropic", "sun_clearcoat_smooth_over_bump", "sun_clearcoat_normal",
-               "world_rough_transmission"]
+               "world_rough_transmission", "world_tinted_glass_smooth", "world_tinted_glass_rough"]
 # Whole textured scenes from files (a PNG Image Texture, a tangent-space Normal Map from a PNG):
 # issue 11's floor, 3 % per block at the 90th percentile.
 TEXTURED_SCENE_CASES = ["sun_image_png", "sun_normal_map"]

@@ -7,8 +7,10 @@
   between the sun and the objects (transparent bounces and shadows), and under a procedural HDR
   (an EXR written by the script: sky gradient and a bright sun, importance-sampled); the Principled
   BSDF's lobes as Cycles 3.4's (Burley diffuse, clearcoat with its own normal over a bumped base,
-  sheen, specular Fresnel and tint, anisotropy along the default tangent) and rough transmission
-  at 4 bounces (both path tracers);
+  sheen, specular Fresnel and tint, anisotropy along the default tangent), rough transmission
+  and Principled glass with Specular Tint and a saturated Base Color, smooth and rough (its
+  reflection coloured by lerp(1, base, tint) and Fresnel-blended per microfacet), at 2 bounces
+  (both path tracers);
 - textured scenes read from files (an Image Texture PNG, a tangent-space Normal Map PNG): block
   p90 within 3 %;
 - silhouettes (transparent film, alpha > 0.5) agree with IoU >= 0.995 for perspective and
@@ -55,6 +57,17 @@ def test_the_anisotropic_case_sees_anisotropy(parity):
     cycles, _ = parity_checks.load_pair(out, results, "sun_principled_anisotropic")
     isotropic = np.load(out / "sun_principled_anisotropic_off_morpho.npy")
     assert parity_checks.compare_blocks(cycles, isotropic, BLOCKS, RADIANCE_TOLERANCE).failures
+
+
+@pytest.mark.parametrize("case", ["world_tinted_glass_smooth", "world_tinted_glass_rough"])
+def test_the_tinted_glass_cases_see_the_tint(parity, case):
+    """Morpho's render of the tinted glass with Specular Tint 0 is outside the tolerance of
+    Cycles' tinted picture (measured: 23-24 of 48 blocks, up to 130 % off; with the tint but
+    without the per-microfacet Fresnel blend, 8-10 blocks up to 27 % off)."""
+    out, results = parity
+    cycles, _ = parity_checks.load_pair(out, results, case)
+    untinted = np.load(out / f"{case}_off_morpho.npy")
+    assert len(parity_checks.compare_blocks(cycles, untinted, BLOCKS, RADIANCE_TOLERANCE).failures) >= 8
 
 
 @pytest.mark.parametrize("case", TEXTURED_SCENE_CASES)

@@ -263,6 +263,28 @@ def rough_transmission_set(scene):
     kit.world_color(scene, (0.8, 0.7, 0.6), 1.2)
 
 
+def tinted_glass_set(rough):
+    """Principled glass with Specular Tint 1 and a saturated Base Color (Cycles 3.4: its reflection
+    closure has cspec0 = lerp(1, base colour, Specular Tint), Fresnel-blended per microfacet), smooth
+    or rough, on a dark ground under a bright uniform world: the world's reflection is a large share
+    of the glass's blue and green, which the orange tint nearly removes. 2 bounces, as
+    rough_transmission_set."""
+    return lambda scene: _tinted_glass(scene, rough)
+
+
+def _tinted_glass(scene, rough):
+    diffuse_set(scene)
+    ground = next(o for o in scene.objects if o.name.split(".")[0] == "Ground")
+    ground.data.materials[0] = kit.diffuse_material("ParityDarkGrey", (0.1, 0.1, 0.1))
+    roughness = {"Roughness": 0.2, "Transmission_Roughness": 0.3} if rough else {"Roughness": 0.0}
+    for obj, color in (("Cube", (0.9, 0.35, 0.05)), ("Sphere", (0.1, 0.5, 0.9))):
+        target = next(o for o in scene.objects if o.name.split(".")[0] == obj)
+        target.location.z += 0.1  # no face coplanar with the ground
+        target.data.materials[0] = principled_material(f"Parity{obj}TintGlass{int(rough)}", color, Transmission=1.0,
+                                                       Specular_Tint=1.0, IOR=1.5, **roughness)
+    kit.world_color(scene, (1.0, 1.0, 1.0), 1.0)
+
+
 def light_case(light_type, location, target=(0.0, 0.0, 0.0), **params):
     def build(scene):
         diffuse_set(scene)
@@ -316,13 +338,23 @@ def _isotropic(scene):
         material.node_tree.nodes["Principled BSDF"].inputs["Anisotropic"].default_value = 0.0
 
 
+def _untinted(scene):
+    for material in {o.data.materials[0] for o in scene.objects if o.type == "MESH"}:
+        principled = material.node_tree.nodes.get("Principled BSDF")
+        if principled is not None:
+            principled.inputs["Specular Tint"].default_value = 0.0
+
+
 # Cases Morpho renders once more with the feature they test switched off (<case>_off_morpho.npy):
 # the test checks that Cycles' picture tells the two apart.
-SENSITIVITY = {"sun_principled_anisotropic": _isotropic}
+SENSITIVITY = {"sun_principled_anisotropic": _isotropic, "world_tinted_glass_smooth": _untinted,
+               "world_tinted_glass_rough": _untinted}
 # Cases rendered with light bounces (Morpho's path integrator and Cycles as a plain NEE + MIS path
 # tracer at the same bounces): case -> (build, bounces, Morpho samples).
 BOUNCE_CASES = {
     "world_rough_transmission": (rough_transmission_set, 2, 256),
+    "world_tinted_glass_smooth": (tinted_glass_set(False), 2, 256),
+    "world_tinted_glass_rough": (tinted_glass_set(True), 2, 256),
 }
 OUT_DIR = None  # main() sets it: scenes that write files (the HDR) put them beside the renders
 
@@ -373,6 +405,14 @@ def render_both(name, scene, out_dir, cycles_samples, morpho_samples, bounces=0)
     return kit.render_with_engines(scene, out_dir, f"{name}_", {"cycles": cycles, "morpho": morpho})
 
 
+def render_sensitivity(name, scene, out_dir, results):
+    """Morpho once more with the case's feature off (SENSITIVITY), as <name>_off_morpho.npy."""
+    if name in SENSITIVITY:
+        SENSITIVITY[name](scene)
+        results[name]["errors"].update(kit.render_with_engines(
+            scene, out_dir, f"{name}_off_", {"morpho": lambda scene: None}))
+
+
 def main():
     args = kit.script_args()
     out_dir, names = args[0], set(args[1:])
@@ -390,16 +430,14 @@ def main():
             build(scene)
             results[name] = {"errors": render_both(name, scene, out_dir, cycles_samples,
                                                    morpho_samples)}
-            if name in SENSITIVITY:
-                SENSITIVITY[name](scene)
-                results[name]["errors"].update(kit.render_with_engines(
-                    scene, out_dir, f"{name}_off_", {"morpho": lambda scene: None}))
+            render_sensitivity(name, scene, out_dir, results)
     for name, (build, bounces, morpho_samples) in BOUNCE_CASES.items():
         if names and name not in names:
             continue
         scene = kit.new_scene(name, *LIGHT_SIZE)
         build(scene)
         results[name] = {"errors": render_both(name, scene, out_dir, CYCLES_LIGHT_SAMPLES, morpho_samples, bounces)}
+        render_sensitivity(name, scene, out_dir, results)
     kit.write_json(os.path.join(out_dir, "results.json"), results)
 
 
