@@ -59,7 +59,7 @@ bool ClearcoatLobe::sample(Vec3 wo_s, float uc, Vec2 u, ShadingContext& ctx, Lob
 float ClearcoatLobe::sample_weight(Vec3 wo, ShadingContext& ctx) const {
   // Cycles' selection weight: the closure weight, which holds clearcoat but not the 0.25 (that
   // sits in its Fresnel term), so a sharp coat reflecting the world gets its share of samples.
-  return 4.0f * weight.average();
+  return weight.average() / kClearcoatWeightScale;
 }
 
 }  // namespace morpho

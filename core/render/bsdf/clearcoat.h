@@ -19,6 +19,8 @@ namespace morpho {
 
 inline constexpr float kClearcoatMaskingAlpha = 0.25f;
 inline constexpr float kClearcoatIor = 1.5f;
+// The lobe's weight is this times Clearcoat (Cycles: fresnel_color *= 0.25 * clearcoat).
+inline constexpr float kClearcoatWeightScale = 0.25f;
 
 // Generalised Trowbridge-Reitz with gamma = 1 (Burley 2012, B.2 eq. 4); alpha in (0, 1).
 inline float gtr1_d(float cos_h, float alpha) {

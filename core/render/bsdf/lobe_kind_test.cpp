@@ -9,6 +9,7 @@
 #include "render/sampling.h"
 #include "render/bsdf/bsdf_at.h"
 #include "render/bsdf/bsdf_test_util.h"
+#include "render/bsdf/clearcoat.h"
 
 namespace morpho {
 namespace {
@@ -85,6 +86,32 @@ TEST(LobeKind, ColorsAreTheLobesWeights) {
   EXPECT_NEAR(glossy.b, 0.9f + fr, 1e-5f);              // the glossy tint + the glass's reflection
   EXPECT_NEAR(transmission.g, 1.0f - fr, 1e-5f);        // the glass's tint times 1 - F
   EXPECT_NEAR(transmission.b, 0.8f * (1.0f - fr), 1e-5f);
+}
+
+// Cycles 3.4's Glossy Color of a clearcoat is its closure weight, Clearcoat, at every view angle
+// and whatever the Clearcoat Normal (measured in Blender 3.4: 1.0 everywhere for Clearcoat 1;
+// tests/blender/test_blender_clearcoat_passes.py): the 0.25 and the Fresnel are in its evaluation.
+TEST(LobeKind, ClearcoatColorIsItsClearcoatAtEveryAngleAndCoatNormal) {
+  Inactive none;
+  const float clearcoat = 0.7f;
+  for (bool tilted : {false, true}) {
+    for (float z : {1.0f, 0.5f, 0.1f}) {
+      Material m;
+      ClearcoatElement coat{Tint{Rgb(1.0f), -1, kClearcoatWeightScale * clearcoat}, 0.04f};
+      const Vec3 wo = normalize(Vec3(std::sqrt(1.0f - z * z), 0.0f, z));
+      if (tilted) {
+        coat.normal = normalize(Vec3(0.5f, 0.2f, 1.0f));
+        coat.has_normal = true;
+      }
+      m.elements.push_back(coat);
+      m.finalize();
+      const Bsdf bsdf = bsdf_at(m, point_facing({0.0f, 0.0f, 1.0f}), none.ctx);
+      BsdfValue colors[kLobeKindCount];
+      for (int i = 0; i < bsdf.lobe_count(); ++i) add_lobe_colors(bsdf.lobe(i), bsdf.frame().to_local(wo), none.ctx, colors);
+      EXPECT_NEAR(total(colors[int(LobeKind::Glossy)]).g, clearcoat, 1e-6f) << "tilted " << tilted << ", cos " << z;
+      EXPECT_TRUE(total(colors[int(LobeKind::Diffuse)]).is_black());
+    }
+  }
 }
 
 }  // namespace

@@ -180,11 +180,12 @@ def configure_cycles(scene, samples=64, max_bounces=0, seed=0):
     cycles.sample_clamp_indirect = 0.0
 
 
-def render_exr(scene, path):
-    """Renders `scene` with its engine to a float EXR; returns the error text or None."""
+def render_exr(scene, path, file_format="OPEN_EXR"):
+    """Renders `scene` with its engine to a float EXR (file_format "OPEN_EXR_MULTILAYER": with
+    the view layer's passes); returns the error text or None."""
     scene.render.filepath = path
     settings = scene.render.image_settings
-    settings.file_format = "OPEN_EXR"
+    settings.file_format = file_format
     settings.color_depth = "32"
     settings.exr_codec = "ZIP"
     try:
