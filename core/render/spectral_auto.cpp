@@ -11,6 +11,7 @@
 #include "color/composite_basis.h"
 #include "color/spike_detection.h"
 #include "color/upsampling.h"
+#include "color/upsampling_jakob_hanika.h"
 
 namespace morpho {
 namespace {
@@ -22,6 +23,7 @@ struct Pairs {
   int lo = 380, hi = 780;  // whole nm covered by the reference
   std::vector<Curve> lights, reflectances;
   std::vector<DenseSpectrum> light_spectra;  // for the candidate bases
+  int per_hit_bounds = 0;  // reflectances standing for per-hit colours
   double at(const Curve& c, double nm) const {
     const double x = std::clamp(nm - lo, 0.0, double(c.size() - 1));
     const size_t i = std::min(size_t(x), c.size() - 2);
@@ -35,6 +37,11 @@ Curve curve_of(const DenseSpectrum& s, int lo, int hi) {
   for (int l = lo; l <= hi; ++l) c.push_back(s(float(l)));
   return c;
 }
+
+// The sRGB cube's saturated corners and the midpoints of the edges between them.
+constexpr Rgb kPerHitColourBounds[] = {
+    {1.0f, 0.0f, 0.0f}, {0.0f, 1.0f, 0.0f}, {0.0f, 0.0f, 1.0f}, {0.0f, 1.0f, 1.0f}, {1.0f, 0.0f, 1.0f}, {1.0f, 1.0f, 0.0f},
+    {1.0f, 0.5f, 0.0f}, {0.5f, 1.0f, 0.0f}, {0.0f, 1.0f, 0.5f}, {0.0f, 0.5f, 1.0f}, {0.5f, 0.0f, 1.0f}, {1.0f, 0.0f, 0.5f}};
 
 // Light x reflectance pairs of the scene as this render would see them.
 Pairs collect_pairs(const Scene& scene, const RenderSettings& settings) {
@@ -54,6 +61,11 @@ Pairs collect_pairs(const Scene& scene, const RenderSettings& settings) {
   for (int l = p.lo; l <= p.hi; ++l) lambda.push_back(l);
   std::vector<double> film_values(lambda.size());
   std::set<int> spectra;
+  bool per_hit_colours = false;
+  const auto note_tint = [&](const Tint& tint) {
+    if (tint.spectral()) spectra.insert(tint.spectrum);
+    else if (tint.per_hit == PerHitUpsampling::Reflectance) per_hit_colours = true;
+  };
   for (const Material* m : materials) {
     if (m->emission_spectral.spectral()) p.light_spectra.push_back(scene.spectra()[size_t(m->emission_spectral.spectrum)]);
     for (const Element& e : m->elements) {
@@ -64,22 +76,34 @@ Pairs collect_pairs(const Scene& scene, const RenderSettings& settings) {
           scene.films()[size_t(film->film)].reflectance(lambda, c, film_values);
           p.reflectances.emplace_back(film_values.begin(), film_values.end());
         }
-        if (film->tint.spectral()) spectra.insert(film->tint.spectrum);
+        note_tint(film->tint);
         continue;
       }
       std::visit(
           [&](const auto& el) {
             using T = std::decay_t<decltype(el)>;
             if constexpr (std::is_same_v<T, DiffuseElement>) {
-              if (el.albedo.spectral()) spectra.insert(el.albedo.spectrum);
+              note_tint(el.albedo);
             } else if constexpr (!std::is_same_v<T, EmissionElement> && !std::is_same_v<T, FilmElement>) {
-              if (el.tint.spectral()) spectra.insert(el.tint.spectrum);
+              note_tint(el.tint);
             }
           },
           e);
     }
   }
   for (int id : spectra) p.reflectances.push_back(curve_of(scene.spectra()[size_t(id)], p.lo, p.hi));
+  if (per_hit_colours) {
+    // Colours known only per hit (textures, linked From RGB colours) are upsampled there by the
+    // Jakob-Hanika table (bsdf_at.cpp). Any colour of the sRGB cube may come: the pairs hold the
+    // steepest sigmoids it gives, those of its saturated corners and edge midpoints.
+    for (const Rgb rgb : kPerHitColourBounds) {
+      const SigmoidPolynomial c = jakob_hanika_coefficients(rgb);
+      Curve curve;
+      for (int l = p.lo; l <= p.hi; ++l) curve.push_back(c(float(l)));
+      p.reflectances.push_back(std::move(curve));
+    }
+    p.per_hit_bounds = int(std::size(kPerHitColourBounds));
+  }
   if (p.reflectances.empty()) p.reflectances.push_back(Curve(lambda.size(), 1.0));  // emission only
   for (const DenseSpectrum& s : p.light_spectra) p.lights.push_back(curve_of(s, p.lo, p.hi));
   return p;
@@ -211,14 +235,16 @@ SpectralChoice choose_spectral_settings(const Scene& scene, const RenderSettings
     }
   }
 
-  char text[256];
+  char text[384];
   const SpectralSettings& s = best.settings;
   const std::string what = s.representation == SpectralRepresentation::Composite
                                ? "composite M=" + std::to_string(s.fourier_terms) + " + " + std::to_string(spikes.size()) + " spikes"
                                : "sampled " + std::to_string(s.samples) + " bins" +
                                      (s.film_samples_per_bin > 1 ? " (films averaged x" + std::to_string(s.film_samples_per_bin) + ")" : "");
-  std::snprintf(text, sizeof(text), "auto: %s, worst dE2000 %.2f over %d light x reflectance pairs (tolerance %.2f%s)",
-                what.c_str(), best.predicted_delta_e, best.pairs, double(base.auto_tolerance),
+  const std::string per_hit =
+      pairs.per_hit_bounds > 0 ? ", per-hit colours bounded by " + std::to_string(pairs.per_hit_bounds) + " saturated sRGB colours" : "";
+  std::snprintf(text, sizeof(text), "auto: %s, worst dE2000 %.2f over %d light x reflectance pairs (tolerance %.2f%s%s)",
+                what.c_str(), best.predicted_delta_e, best.pairs, double(base.auto_tolerance), per_hit.c_str(),
                 best.predicted_delta_e > base.auto_tolerance ? "; not met, best available" : "");
   best.reason = text;
   return best;

@@ -1,6 +1,8 @@
 // The "auto" spectral setting: model no more than the scene needs. Before a render, the
 // scene's own light x reflectance pairs (every light and the world, in the spectral form the
-// render would use; every spectral reflectance, films at several angles of incidence) are
+// render would use; every spectral reflectance, films at several angles of incidence; where a
+// colour is upsampled per hit, from a texture, the steepest Jakob-Hanika sigmoids any sRGB
+// colour gives, those of the cube's saturated corners and edge midpoints) are
 // pushed through each candidate representation and compared with a 1 nm reference; the
 // cheapest candidate whose worst CIEDE2000 error stays within the tolerance wins.
 //

@@ -44,10 +44,10 @@ def texture_pixels():
 PIXELS = texture_pixels()
 
 
-def image_node():
+def image_node(pixels=PIXELS):
     """Image Texture (Closest, Linear colour space) at the plane's (x, y) mapped to [0, 1]."""
     return node("TEX_IMAGE", {"Vector": (VECTOR, link("UV", "Vector"))}, {"Color": RGBA, "Alpha": VALUE},
-                {"image": {"name": "Card", "pixels": PIXELS, "colorspace": "Linear", "alpha": "STRAIGHT"},
+                {"image": {"name": "Card", "pixels": pixels, "colorspace": "Linear", "alpha": "STRAIGHT"},
                  "interpolation": "Closest", "extension": "EXTEND", "projection": "FLAT"})
 
 
@@ -72,10 +72,10 @@ def spectrum_node(properties, color_link=None):
             "outputs": {"Spectrum": None}, "output_types": {"Spectrum": "CUSTOM"}, "properties": properties}
 
 
-def diffuse_material(color_source, spectrum=None):
+def diffuse_material(color_source, spectrum=None, pixels=PIXELS):
     """A Diffuse BSDF whose Color is linked to `color_source` (node, socket), with the node chain
-    of the textured colour."""
-    nodes = dict(uv_nodes(), Image=image_node())
+    of the textured colour (an image of `pixels`)."""
+    nodes = dict(uv_nodes(), Image=image_node(pixels))
     if spectrum is not None:
         nodes["Spectrum"] = spectrum
     nodes["Diffuse"] = node("BSDF_DIFFUSE", {"Color": (RGBA, link(*color_source)), "Roughness": (VALUE, 0.0),
@@ -86,7 +86,7 @@ def diffuse_material(color_source, spectrum=None):
     return desc
 
 
-def render(material, mode, bins=401):
+def render(material, mode, bins=401, spectral=None):
     """The plane z = 0 (x, y in [-1, 1]) seen straight down by an orthographic camera, under a
     white sun straight above of irradiance pi (a Lambertian pixel is its albedo); every sample at
     the pixel centre."""
@@ -98,9 +98,10 @@ def render(material, mode, bins=401):
     scene.set_camera({"type": "ORTHO", "matrix": translation(0, 0, 3), "ortho_scale": 2.0, "resolution_x": SIZE,
                       "resolution_y": SIZE, "clip_start": 0.01, "clip_end": 100.0})
     settings = {"samples": 1, "mode": mode, "filter_width": 0.0, "integrator": "path", "max_bounces": 0, "spectrum": True,
-                "spectral": {"representation": "sampled", "samples": bins}}
+                "spectral": spectral or {"representation": "sampled", "samples": bins}}
     result = scene.render(settings)
     assert result["stats"]["dropped_samples"] == 0
+    result["scene_warnings"] = scene.warnings()  # the images' among them
     return result
 
 
@@ -269,3 +270,41 @@ def test_the_core_rejects_a_per_hit_rgb_spectrum_it_cannot_upsample():
         bad = dict(desc, elements=[dict(desc["elements"][0], spectrum=dict(desc["elements"][0]["spectrum"], **{key: value}))])
         with pytest.raises(ValueError, match=message):
             morpho_core.Scene().add_material(bad)
+
+
+# ---- "auto" with per-hit colours: the representation must hold for the texture's colours
+
+AUTO_TOLERANCE = 0.5  # CIEDE2000: the core's default auto_tolerance (spectral_basis.h)
+# Saturated texels (primaries, secondaries and between), the hardest for a coarse grid.
+SATURATED = np.array([
+    [0.95, 0.02, 0.02], [0.02, 0.9, 0.02], [0.02, 0.02, 0.95], [0.9, 0.9, 0.02],
+    [0.02, 0.9, 0.9], [0.9, 0.02, 0.9], [0.95, 0.4, 0.02], [0.4, 0.95, 0.02],
+    [0.02, 0.95, 0.4], [0.02, 0.4, 0.95], [0.4, 0.02, 0.95], [0.95, 0.02, 0.4],
+    [0.6, 0.05, 0.01], [0.01, 0.3, 0.05], [0.05, 0.01, 0.5], [0.7, 0.7, 0.7]], np.float32).reshape(TEXELS, TEXELS, 3)
+
+
+def pixel_delta_e(result, reference):
+    sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[2] / "bench"))
+    from metrics import delta_e2000, lab_from_linear_srgb
+    lab = lambda r: lab_from_linear_srgb(r["combined"][..., :3].astype(np.float64))  # noqa: E731
+    return delta_e2000(lab(result), lab(reference))
+
+
+@pytest.mark.parametrize("mode", ["spectral", "hybrid"])
+def test_auto_picks_a_representation_that_holds_for_colours_known_only_per_hit(mode):
+    """A texture's colours are upsampled per hit, after "auto" has picked the representation:
+    before, auto saw no reflectance but a white one under the white sun and took 16 bins, which
+    puts the saturated texels up to 0.59 dE2000 off a 401-bin render (tolerance 0.5). Now it
+    bounds them by the sRGB cube's steepest sigmoids and every pixel is within its tolerance. In
+    hybrid mode the colour comes through a Spectrum node (From RGB) linked to the texture; in
+    spectral mode straight into the Diffuse BSDF."""
+    if mode == "spectral":
+        material = diffuse_material(("Image", "Color"), pixels=SATURATED)
+    else:
+        material = diffuse_material(("Spectrum", "Spectrum"), spectrum_node(from_rgb(), link("Image", "Color")),
+                                    pixels=SATURATED)
+    auto = render(material, mode, spectral={"representation": "auto"})
+    description = auto["stats"]["spectral"]
+    error = pixel_delta_e(auto, render(material, mode, bins=401))
+    assert error.max() <= AUTO_TOLERANCE, f"{description}: worst pixel dE2000 {error.max():.2f}"
+    assert "per-hit colours" in description, description  # the stats line says what auto assumed
