@@ -5,7 +5,8 @@
   point, a spot, each area light shape and a uniform world, and with textured colours (Checker,
   Voronoi, Noise -> Color Ramp: per-hit base colours) under a sun, with a Checker-cut alpha card
   between the sun and the objects (transparent bounces and shadows), and under a procedural HDR
-  (an EXR written by the script: sky gradient and a bright sun, importance-sampled); the Principled
+  (an EXR written by the script: sky gradient and a bright sun, importance-sampled; in Cycles it
+  lights the scene as its sky plus a sun lamp where its docstring puts the sun); the Principled
   BSDF's lobes as Cycles 3.4's (Burley diffuse, clearcoat with its own normal over a bumped base,
   sheen, specular Fresnel and tint, anisotropy along the default tangent), rough transmission
   and Principled glass with Specular Tint and a saturated Base Color, smooth and rough (its
@@ -34,7 +35,8 @@ IOU_FLOOR = 0.995
 @pytest.fixture(scope="module")
 def parity(tmp_path_factory):
     out = tmp_path_factory.mktemp("parity")
-    results, _ = harness.run_script("parity_cases.py", out)
+    # ~4 min on a quiet machine; 10 at load 13 (2 cores shared)
+    results, _ = harness.run_script("parity_cases.py", out, timeout=1500)
     return out, results
 
 
@@ -57,6 +59,29 @@ def test_the_anisotropic_case_sees_anisotropy(parity):
     cycles, _ = parity_checks.load_pair(out, results, "sun_principled_anisotropic")
     isotropic = np.load(out / "sun_principled_anisotropic_off_morpho.npy")
     assert parity_checks.compare_blocks(cycles, isotropic, BLOCKS, RADIANCE_TOLERANCE).failures
+
+
+def test_the_hdr_worlds_sun_is_where_its_docstring_says(parity):
+    """Cycles under parity_cases.hdr_world (a sky and a 4-degree sun disc painted into the EXR
+    towards HDR_SUN) lights the scene as Cycles under the same sky without the disc plus a Blender
+    sun lamp towards HDR_SUN (8 degrees across, the disc's irradiance): the image's sun is where
+    its docstring says, in Blender's own direction convention (the hdr_world case then compares
+    Morpho's lookup of it with Cycles')."""
+    out, results = parity
+    cycles, _ = parity_checks.load_pair(out, results, "hdr_world")
+    assert not results["hdr_sky_sun_lamp"]["errors"], results["hdr_sky_sun_lamp"]["errors"]
+    lamp = np.load(out / "hdr_sky_sun_lamp_cycles.npy")
+    p90 = parity_checks.block_p90(cycles, lamp, BLOCKS)
+    assert p90 <= TEXTURED_P90_TOLERANCE, f"the HDR's sun lights the scene unlike a lamp towards HDR_SUN: block p90 {p90:.2%}"
+
+
+def test_the_hdr_world_case_sees_a_mirrored_lookup(parity):
+    """Morpho reading the HDR mirrored in u (the image's columns reversed: what a lookup with u
+    mirrored returns) is outside the tolerance of Cycles' picture."""
+    out, results = parity
+    cycles, _ = parity_checks.load_pair(out, results, "hdr_world")
+    mirrored = np.load(out / "hdr_world_off_morpho.npy")
+    assert parity_checks.compare_blocks(cycles, mirrored, BLOCKS, RADIANCE_TOLERANCE).failures
 
 
 @pytest.mark.parametrize("case", ["world_tinted_glass_smooth", "world_tinted_glass_rough"])

@@ -20,6 +20,7 @@ sys.path.insert(0, os.path.dirname(__file__))
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "..", "..", "blend_scenes"))
 import kit  # noqa: E402
 import scene_kit  # noqa: E402
+import sky_model  # noqa: E402
 
 LIGHT_SIZE = (96, 64)
 CYCLES_LIGHT_SAMPLES = 512
@@ -108,29 +109,56 @@ def alpha_set(scene):
     kit.add_light(scene, "SUN", (3.0, -2.0, 5.0), energy=3.0, angle=math.radians(3.0))
 
 
-def hdr_world(scene, out_dir):
-    """An equirectangular HDR made here (no downloaded asset): a sky gradient and a 4-degree sun
-    of radiance 2000 towards (0.4, -0.5, 0.77), saved as EXR and read by an Environment Texture."""
-    width, height = 256, 128
-    v, u = np.meshgrid((np.arange(height) + 0.5) / height, (np.arange(width) + 0.5) / width, indexing="ij")
-    # Blender's equirectangular directions (Cycles' direction_to_equirectangular): u = (atan2(y, -x)
-    # + pi) / (2 pi), v = (asin(z) + pi / 2) / pi, rows from the bottom.
-    phi, theta = u * 2 * np.pi - np.pi, v * np.pi - np.pi / 2
-    d = np.stack([-np.cos(theta) * np.cos(phi), np.cos(theta) * np.sin(phi), np.sin(theta)], axis=-1)
-    sun = np.array([0.4, -0.5, 0.77]) / np.linalg.norm([0.4, -0.5, 0.77])
+HDR_SUN = np.array([0.4, -0.5, 0.77]) / np.linalg.norm([0.4, -0.5, 0.77])
+HDR_SUN_RADIUS_DEG, HDR_SUN_RADIANCE = 4.0, 2000.0
+
+
+def hdr_pixels(width=256, height=128, sun=True):
+    """(height, width, 3) radiance, rows from the bottom: a sky gradient and (sun) a 4-degree disc
+    of radiance 2000 towards HDR_SUN, with Blender's equirectangular directions (sky_model.py's,
+    measured in Cycles: +X at the image's centre, +Y at u = 1/4); and the disc's irradiance at
+    normal incidence, the sum of radiance x solid angle x cosine over its pixels."""
+    d = sky_model.directions(width, height)
     sky = 0.2 + 0.6 * np.clip(d[..., 2], 0, 1)[..., None] * np.array([0.5, 0.7, 1.0])
-    rgb = np.where((d @ sun > np.cos(np.radians(4.0)))[..., None], 2000.0, sky)
-    image = bpy.data.images.new("ParityHDR", width, height, alpha=True, float_buffer=True)
+    disc = d @ HDR_SUN > np.cos(np.radians(HDR_SUN_RADIUS_DEG))
+    irradiance = float((HDR_SUN_RADIANCE * (d @ HDR_SUN) * disc * sky_model.pixel_solid_angles(width, height)).sum())
+    return (np.where(disc[..., None], HDR_SUN_RADIANCE, sky) if sun else sky), irradiance
+
+
+def hdr_world(scene, out_dir, sun=True, mirrored=False):
+    """An equirectangular HDR made here (no downloaded asset): hdr_pixels saved as EXR and read by
+    an Environment Texture (mirrored: its columns reversed, what a lookup mirrored in u reads).
+    Returns the sun disc's irradiance."""
+    rgb, irradiance = hdr_pixels(sun=sun)
+    if mirrored:
+        rgb = np.ascontiguousarray(rgb[:, ::-1])
+    height, width = rgb.shape[:2]
+    name = ("ParityHDR" if sun else "ParityHDRSky") + ("Mirrored" if mirrored else "")
+    image = bpy.data.images.new(name, width, height, alpha=True, float_buffer=True)
+    # Blender 3.4 saves a "Linear" float image sRGB-encoded (0.2 -> 0.48, 2000 -> 4.9: the sun was
+    # all but missing); a Non-Color one is written as it is, then read back as Linear.
+    image.colorspace_settings.name = "Non-Color"
     image.pixels.foreach_set(np.concatenate([rgb, np.ones((height, width, 1))], axis=-1).astype(np.float32).ravel())
-    path = os.path.join(out_dir, "parity_hdr.exr")
+    path = os.path.join(out_dir, f"{name.lower()}.exr")
     image.filepath_raw = path
     image.file_format = "OPEN_EXR"
+    image.use_half_precision = False
     image.save()
     image = bpy.data.images.load(path)
+    image.colorspace_settings.name = "Linear"
     world = kit.world_color(scene, (1.0, 1.0, 1.0), 1.0)
     env = world.node_tree.nodes.new("ShaderNodeTexEnvironment")
     env.image = image
     world.node_tree.links.new(env.outputs["Color"], world.node_tree.nodes["Background"].inputs["Color"])
+    return irradiance
+
+
+def hdr_sky_and_sun_lamp(scene, out_dir):
+    """hdr_world's sky without its disc, and a Blender sun lamp where the docstring puts the disc
+    (angle = the disc's diameter, strength = its irradiance): in Cycles this must light the scene
+    as hdr_world does, which pins the HDR's sun to the direction its docstring gives."""
+    irradiance = hdr_world(scene, out_dir, sun=False)
+    kit.add_light(scene, "SUN", tuple(HDR_SUN * 10.0), energy=irradiance, angle=math.radians(2 * HDR_SUN_RADIUS_DEG))
 
 
 def principled_material(name, color, **inputs):
@@ -347,7 +375,7 @@ def _untinted(scene):
 
 # Cases Morpho renders once more with the feature they test switched off (<case>_off_morpho.npy):
 # the test checks that Cycles' picture tells the two apart.
-SENSITIVITY = {"sun_principled_anisotropic": _isotropic, "world_tinted_glass_smooth": _untinted,
+SENSITIVITY = {"sun_principled_anisotropic": _isotropic, "hdr_world": lambda scene: hdr_world(scene, OUT_DIR, mirrored=True), "world_tinted_glass_smooth": _untinted,
                "world_tinted_glass_rough": _untinted}
 # Cases rendered with light bounces (Morpho's path integrator and Cycles as a plain NEE + MIS path
 # tracer at the same bounces): case -> (build, bounces, Morpho samples).
@@ -356,6 +384,8 @@ BOUNCE_CASES = {
     "world_tinted_glass_smooth": (tinted_glass_set(False), 2, 256),
     "world_tinted_glass_rough": (tinted_glass_set(True), 2, 256),
 }
+# Cycles alone: references the tests compare Cycles' own cases with (case -> build).
+CYCLES_ONLY_CASES = {"hdr_sky_sun_lamp": lambda scene: (diffuse_set(scene), hdr_sky_and_sun_lamp(scene, OUT_DIR))}
 OUT_DIR = None  # main() sets it: scenes that write files (the HDR) put them beside the renders
 
 
@@ -431,6 +461,14 @@ def main():
             results[name] = {"errors": render_both(name, scene, out_dir, cycles_samples,
                                                    morpho_samples)}
             render_sensitivity(name, scene, out_dir, results)
+    for name, build in CYCLES_ONLY_CASES.items():
+        if names and name not in names:
+            continue
+        scene = kit.new_scene(name, *LIGHT_SIZE)
+        build(scene)
+        results[name] = {"errors": kit.render_with_engines(scene, out_dir, f"{name}_", {"cycles": lambda scene: (
+            kit.configure_cycles(scene, samples=CYCLES_LIGHT_SAMPLES, max_bounces=0),
+            setattr(scene.cycles, "light_sampling_threshold", 0.0))})}
     for name, (build, bounces, morpho_samples) in BOUNCE_CASES.items():
         if names and name not in names:
             continue
