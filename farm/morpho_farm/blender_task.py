@@ -26,6 +26,7 @@ import sys
 import bpy
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+from morpho_farm import stamp  # noqa: E402
 
 MARKER = "MORPHO-FARM"
 NO_ENGINE = 3
@@ -93,6 +94,29 @@ def set_up_scene(request):
     return scene
 
 
+def python_merge_blockers(scene):
+    """Why this frame's merge needs Blender (what only Blender can apply to the frame), or []:
+    then the merge writes the multilayer EXR from the tiles' passes in plain Python
+    (merge_render.py), with the header Blender would write."""
+    render = scene.render
+    blockers = []
+    if render.image_settings.file_format != "OPEN_EXR_MULTILAYER":
+        blockers.append(f"the format {render.image_settings.file_format} (colour management, a single layer)")
+    if render.use_compositing and scene.use_nodes and scene.node_tree is not None and len(scene.node_tree.nodes):
+        blockers.append("the compositor")
+    if render.use_sequencer and scene.sequence_editor is not None and len(scene.sequence_editor.sequences_all):
+        blockers.append("the sequencer's strips")
+    if render.use_multiview:
+        blockers.append("stereoscopy / multi-view")
+    if render.use_stamp:
+        blockers.append("metadata burnt into the image")
+    if render.use_stamp_sequencer_strip:
+        blockers.append("the strip metadata")
+    if render.image_settings.use_preview:
+        blockers.append("the JPEG preview")
+    return blockers
+
+
 def export_session_class(request, exported):
     """A RenderSession that exports its view layer and dumps it instead of rendering."""
     from morpho.core_loader import load_core
@@ -117,7 +141,8 @@ def export_session_class(request, exported):
             frame_file.dump_frame_export(path, data, settings, {
                 "layer": layer.name, "frame": request["frame"], "passes": passes,
                 "use_pass_hybrid": bool(layer.morpho.use_pass_hybrid)})
-            exported.append({"layer": layer.name, "file": path, "export_seconds": self.timings.get("export", 0.0)})
+            exported.append({"layer": layer.name, "file": path, "export_seconds": self.timings.get("export", 0.0),
+                             "passes": passes})
             self.status(f"Exported | Export {session.format_seconds(self.timings.get('export', 0.0))}")
 
     return ExportSession
@@ -199,8 +224,12 @@ def main():
         bpy.ops.render.render(write_still=False)
         if not exported:
             fail(NO_EXPORT, "the export wrote nothing (see the errors above)")
+        fields, dynamic = stamp.stamp_fields(scene, request["frame"], bpy.data.filepath)
         outputs = dict(outputs, image=None, layers=exported,
-                       addon=os.path.dirname(os.path.abspath(morpho.__file__)))
+                       addon=os.path.dirname(os.path.abspath(morpho.__file__)),
+                       merge={"blockers": python_merge_blockers(scene), "stamp": fields, "stamp_dynamic": dynamic,
+                              "extension": os.path.splitext(bpy.path.abspath(scene.render.frame_path(
+                                  frame=request["frame"])))[1]})
     elif mode == "merge":
         use_session(merge_session_class(request))
     with open(request["outputs"], "w") as handle:

@@ -351,10 +351,46 @@ def run_render(job_root, index):
         return run.failed(failure)
 
 
+def merge_in_blender(job, manifest, merge, run, tiles, states, frame):
+    """Blender writes the image from the tiles' passes (blender_task.py "merge"), as the frame
+    task writes a whole frame: (its output, the image written)."""
+    check_blender_node(manifest, run.node)
+    request_path, outputs_path = run.paths()
+    write_request(request_path, blender_request(
+        manifest, merge, run, mode="merge", outputs=outputs_path,
+        tiles=[{"name": tile["name"], "files": state["outputs"]["tile_files"]} for tile, state in zip(tiles, states)]))
+    text = run.run(blender_command(manifest, frame, request_path), blender_env(manifest))
+    outputs = read_json(outputs_path)
+    if outputs is None or not os.path.isfile(outputs["image"]):
+        raise TaskFailed("Blender wrote no merged image (see the log)")
+    return text, outputs["image"]
+
+
+def merge_in_python(job, manifest, merge, run, tiles, states, exported):
+    """Plain Python writes the multilayer EXR from the tiles' passes with the header Blender
+    would write (merge_render.py), without Blender's start and load: (its output, the image)."""
+    plan = exported["merge"]
+    image = job.path("render", f"{run.name}{plan['extension']}")
+    request_path, outputs_path = run.paths()
+    layers = [{"layer": layer["layer"], "passes": layer["passes"],
+               "tiles": [state["outputs"]["tile_files"][layer["layer"]] for state in states]}
+              for layer in exported["layers"]]
+    write_request(request_path, {
+        "name": run.name, "width": manifest["scene"]["width"], "height": manifest["scene"]["height"],
+        "image": image, "addon": exported["addon"], "layers": layers, "stamp": plan["stamp"],
+        "stamp_dynamic": plan["stamp_dynamic"], "outputs": outputs_path,
+        "render_seconds": sum(state.get("seconds", 0.0) for state in states)})
+    text = run.run([manifest["python"], os.path.join(TOOL_DIR, "merge_render.py"), request_path], dict(os.environ),
+                   program="the merge's Python")
+    if read_json(outputs_path) is None or not os.path.isfile(image):
+        raise TaskFailed("the merge's Python wrote no image (see the log)")
+    return text, image
+
+
 def run_merge(job_root, frame):
     """Assembles a split frame once all its tiles are done (the dependency makes Slurm start it
-    only then): Blender writes the image from the tiles' passes (blender_task.py "merge"), as
-    the frame task writes a whole frame, and oiiotool pastes each spectral EXR."""
+    only then): plain Python writes a multilayer EXR (merge_in_python), Blender any frame only
+    Blender can write (merge_in_blender), and oiiotool pastes each spectral EXR."""
     job = JobDir(job_root)
     manifest = job.load()
     merge = manifest["merges"][str(frame)]
@@ -365,17 +401,14 @@ def run_merge(job_root, frame):
         unfinished = [describe(tile) for tile, state in zip(tiles, states) if state.get("state") != "done"]
         if unfinished:
             raise TaskFailed("tiles not rendered: " + "; ".join(unfinished))
-        check_blender_node(manifest, run.node)
         check_writable([job.path("render"), os.path.dirname(merge["image"])], run.node)
         remove_stale_outputs(job, run.name)
-        request_path, outputs_path = run.paths()
-        write_request(request_path, blender_request(
-            manifest, merge, run, mode="merge", outputs=outputs_path,
-            tiles=[{"name": tile["name"], "files": state["outputs"]["tile_files"]} for tile, state in zip(tiles, states)]))
-        text = run.run(blender_command(manifest, frame, request_path), blender_env(manifest))
-        outputs = read_json(outputs_path)
-        if outputs is None or not os.path.isfile(outputs["image"]):
-            raise TaskFailed("Blender wrote no merged image (see the log)")
+        exported = job.state(merge["export"]).get("outputs", {})
+        plan = exported.get("merge")
+        if plan is not None and not plan["blockers"]:
+            text, image = merge_in_python(job, manifest, merge, run, tiles, states, exported)
+        else:
+            text, image = merge_in_blender(job, manifest, merge, run, tiles, states, frame)
         before = resource.getrusage(resource.RUSAGE_CHILDREN)
         finals = {}
         for tile, state in zip(tiles, states):
@@ -389,7 +422,7 @@ def run_merge(job_root, frame):
                 merging.assemble(final, parts, width, height, log)
         after = resource.getrusage(resource.RUSAGE_CHILDREN)
         run.cpu += (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
-        move_into_place(outputs["image"], merge["image"])
+        move_into_place(image, merge["image"])
         if not manifest.get("keep_tiles"):
             for state in states:
                 for path in list(state["outputs"]["tile_files"].values()) + [item["written"] for item in

@@ -33,8 +33,12 @@ def seconds_text(seconds):
     return f"{seconds * 1000:.0f} ms" if seconds < 1.0 else f"{seconds:.2f} s"
 
 
-def import_addon(addon):
-    """The add-on's plain modules (no bpy) and its core, from the folder the export used."""
+TILE_MODULES = ("engine.builder", "engine.result", "export.frame_file", "export.settings")
+
+
+def import_addon(addon, modules=TILE_MODULES):
+    """The add-on's plain modules `modules` (no bpy) and its core, from the folder the export
+    used: ([modules], core)."""
     if not os.path.isfile(os.path.join(addon, "__init__.py")):
         fail(f"the Morpho add-on the export used ({addon}) is not on this node: install it at the same path "
              "(a shared home or filesystem) or submit with --addon")
@@ -42,11 +46,8 @@ def import_addon(addon):
     package = os.path.basename(addon)
     try:
         import importlib
-        builder = importlib.import_module(f"{package}.engine.builder")
-        result = importlib.import_module(f"{package}.engine.result")
-        frame_file = importlib.import_module(f"{package}.export.frame_file")
+        loaded = [importlib.import_module(f"{package}.{name}") for name in modules]
         core_loader = importlib.import_module(f"{package}.core_loader")
-        settings_module = importlib.import_module(f"{package}.export.settings")
     except ImportError as error:
         fail(f"this node's Python ({sys.executable}, {sys.version.split()[0]}) cannot load the Morpho add-on "
              f"in {addon}: {error} (tiles need the Python Blender's add-on is built for, with numpy: "
@@ -55,7 +56,7 @@ def import_addon(addon):
         core = core_loader.load_core()
     except core_loader.CoreUnavailable as error:
         fail(f"{error} (this node's Python: {sys.executable})")
-    return builder, result, frame_file, settings_module, core
+    return loaded, core
 
 
 def debug_pause(name):
@@ -71,7 +72,7 @@ def main():
     with open(sys.argv[1]) as handle:
         request = json.load(handle)
     debug_pause(request["name"])
-    builder, result_writer, frame_file, morpho_settings, core = import_addon(request["addon"])
+    (builder, result_writer, frame_file, morpho_settings), core = import_addon(request["addon"])
     tile = request["tile"]
     region = [tile["x0"], tile["y0"], tile["x1"], tile["y1"]]
     expected = (tile["y1"] - tile["y0"], tile["x1"] - tile["x0"])
@@ -125,4 +126,5 @@ def main():
     print("Done | " + " | ".join(parts), flush=True)
 
 
-main()
+if __name__ == "__main__":
+    main()

@@ -45,3 +45,15 @@ def exr_difference(a, b, tolerance=0.0):
 def channel_names(path):
     info = subprocess.run(["oiiotool", "--info", "-v", str(path)], capture_output=True, text=True, check=True).stdout
     return [line.split(":", 1)[1].strip() for line in info.splitlines() if "channel list" in line][0].split(", ")
+
+
+def exr_metadata(path, leave_out=("Date", "RenderTime")):
+    """{name: value} of the header attributes oiiotool lists (not the channels), without the
+    fields of the moment a frame was written."""
+    info = subprocess.run(["oiiotool", "--info", "-v", str(path)], capture_output=True, text=True, check=True).stdout
+    fields = {}
+    for line in info.splitlines()[2:]:
+        name, _, value = line.strip().partition(": ")
+        if name not in leave_out:
+            fields[name] = value
+    return fields

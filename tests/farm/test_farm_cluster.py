@@ -12,7 +12,7 @@ import time
 
 import pytest
 
-from farm_harness import ADDON_ZIP, FARM, channel_names, exr_difference, farm, harness
+from farm_harness import ADDON_ZIP, FARM, HERE, channel_names, exr_difference, exr_metadata, farm, harness
 
 
 def job_dir_of(result):
@@ -59,10 +59,17 @@ def test_animation_frames_equal_the_local_renders_bit_for_bit(animation, local_f
     assert not exr_difference(out / "shot_0001.exr", out / "shot_0003.exr", 1e-3)[0]
 
 
-def test_a_split_frame_equals_the_whole_frame(cluster, scene_blend, local_frames, tmp_path):
-    result = submit(cluster, scene_blend, tmp_path / "shot_####", "--frames", "2", "--tiles", "2x2", "--wait")
+@pytest.fixture(scope="module")
+def split_frame(cluster, scene_blend, tmp_path_factory):
+    """Frame 2 in 2x2 tiles: (output folder, job directory)."""
+    out = tmp_path_factory.mktemp("farm_split")
+    result = submit(cluster, scene_blend, out / "shot_####", "--frames", "2", "--tiles", "2x2", "--wait")
     assert result.returncode == 0, result.stdout + result.stderr
-    job = job_dir_of(result)
+    return out, job_dir_of(result)
+
+
+def test_a_split_frame_equals_the_whole_frame(split_frame, local_frames):
+    tmp_path, job = split_frame
     manifest = manifest_of(job)
     assert len(manifest["tasks"]) == 5 and list(manifest["merges"]) == ["2"]
     tiles = [task["tile"] for task in manifest["tasks"][1:]]
@@ -86,6 +93,25 @@ def test_a_split_frame_equals_the_whole_frame(cluster, scene_blend, local_frames
         assert "Done | Export" in log and "Blender" not in log, log
         assert state_of(job, task["name"])["phases"]["render"] > 0
     assert "Blender" in (job / "logs" / "frame_0002_export.log").read_text()
+    # The merge of a multilayer EXR is plain Python too, with the header Blender writes: the
+    # same metadata (Cryptomatte manifests, BlenderMultiChannel, the scene's fields) as the frame
+    # Blender rendered, but for the date and the render time.
+    merge_log = (job / "logs" / "frame_0002_merge.log").read_text()
+    assert "Merged 4 tiles" in merge_log and "Blender" not in merge_log, merge_log
+    assert exr_metadata(image) == exr_metadata(local_image)
+
+
+def test_a_merged_frame_reads_in_blender_as_the_whole_frame(split_frame, local_frames):
+    """Blender reads the merged file as the frame it rendered: a multilayer image with the same
+    passes in its Image node, and the Cryptomatte node finds the same layers in its metadata."""
+    out, _ = split_frame
+    run = harness.run_blender(["--python", HERE / "scripts" / "read_back.py", "--", out / "shot_0002.exr",
+                               local_frames[2][0]])
+    run.assert_clean()
+    line = next(line for line in run.output.splitlines() if line.startswith("READ-BACK "))
+    merged, local = json.loads(line.split(" ", 1)[1])
+    assert merged["type"] == "MULTILAYER" and "CryptoObject00" in merged["outputs"], merged
+    assert merged == local
 
 
 def test_a_split_png_frame_equals_the_whole_png_frame(cluster, scene_blend, tmp_path):
@@ -100,6 +126,8 @@ def test_a_split_png_frame_equals_the_whole_png_frame(cluster, scene_blend, tmp_
     assert result.returncode == 0, result.stdout + result.stderr
     same, worst, text = exr_difference(tmp_path / "shot_0002.png", tmp_path / "local_0002.png")
     assert same, f"split PNG vs whole PNG: max difference {worst}\n{text}"
+    job = job_dir_of(result)
+    assert "Blender" in (job / "logs" / "frame_0002_merge.log").read_text()   # colour management: Blender merges
 
 
 def test_a_requeued_task_renders_its_frame_again_bit_for_bit(cluster, animation, local_frames):

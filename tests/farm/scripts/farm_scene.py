@@ -1,6 +1,6 @@
 """Inside Blender: the farm tests' scene, saved as a .blend. A thin-film ball (the spectral
 part, a spectral EXR per frame) rolls across a grey ground over frames 1-3, so every frame is a
-different picture; the hybrid passes are on, so the multilayer EXR has passes beyond Combined.
+different picture; the hybrid passes are on, so the multilayer EXR has passes beyond Combined, and Cryptomatte its manifests.
 
 Usage: blender -b --factory-startup --python farm_scene.py -- <path.blend> <width> <height> <samples>
 """
@@ -34,6 +34,7 @@ def main():
     scene.morpho.samples = int(samples)
     scene.morpho.spectral_exr = "//spectral/beetle_####"
     scene.view_layers[0].morpho.use_pass_hybrid = True
+    scene.view_layers[0].use_pass_cryptomatte_object = True   # manifests in the header, read by the merge
     bpy.ops.wm.save_as_mainfile(filepath=path)
 
 

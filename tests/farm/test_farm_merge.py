@@ -1,0 +1,98 @@
+"""The merge of a split frame without Blender (farm/morpho_farm/merge_render.py): its EXR writer
+against OpenImageIO's reader and writer, and its metadata fields against the ones Blender
+itself writes. (test_farm_cluster.py checks merged frames against local renders, in files and
+read back in Blender.)"""
+import subprocess
+
+import numpy as np
+import pytest
+
+from farm_harness import HERE, harness
+from morpho_farm import exr, stamp
+
+
+def planes(height, width, seed=3):
+    rng = np.random.default_rng(seed)
+    smooth = np.linspace(0.0, 4.0, height * width, dtype=np.float32).reshape(height, width)
+    noise = rng.integers(0, 2 ** 23, (height, width)).astype(np.uint32) | np.uint32(0x3f800000)   # [1, 2) floats
+    return {"ViewLayer.Combined.R": smooth, "ViewLayer.Combined.G": smooth * 0.5,
+            "ViewLayer.Combined.B": noise.view(np.float32), "ViewLayer.Combined.A": np.ones((height, width), np.float32),
+            "ViewLayer.Depth.Z": rng.standard_normal((height, width)).astype(np.float32) * 100.0,
+            "A long view layer name beyond 31 bytes.Normal.X": smooth[::-1].copy()}
+
+
+@pytest.mark.parametrize("compression", [exr.ZIP_COMPRESSION, exr.NO_COMPRESSION])
+def test_openimageio_reads_what_the_writer_writes_bit_for_bit(tmp_path, compression):
+    """37 rows: a last ZIP chunk of 5 rows; random mantissas: chunks zlib cannot shrink, stored
+    as they are. OIIO decodes the file and writes it again uncompressed; both read back bit for
+    bit, with the header's string attributes."""
+    height, width = 37, 29
+    channels = planes(height, width)
+    path, plain = tmp_path / "written.exr", tmp_path / "by_oiio.exr"
+    exr.write(path, channels, width, height, [("Camera", exr.string_attribute("Camera")),
+                                              ("cryptomatte/0123abc/manifest", exr.string_attribute('{"Ball":"1"}'))],
+              compression=compression)
+    subprocess.run(["oiiotool", str(path), "--compression", "none", "-d", "float", "-o", str(plain)], check=True)
+    for source in (path, plain):
+        attributes, read = exr.read(source)
+        assert sorted(read) == sorted(channels, key=str.encode)
+        for name, values in channels.items():
+            assert read[name].dtype == np.float32 and np.array_equal(read[name].view(np.uint32), values.view(np.uint32)), name
+        assert attributes["Camera"] == ("string", "Camera")
+        assert attributes["cryptomatte/0123abc/manifest"] == ("string", '{"Ball":"1"}')
+    info = subprocess.run(["oiiotool", "--info", "-v", str(path)], capture_output=True, text=True, check=True).stdout
+    assert ("zip" if compression == exr.ZIP_COMPRESSION else "none") in info
+
+
+def test_a_frame_blender_wrote_is_written_again_byte_for_byte(tmp_path, scene_blend):
+    """The writer's bytes are OpenEXR's: a multilayer EXR Blender wrote (passes, Cryptomatte),
+    read and written again with its own header fields, is the same file."""
+    setup = tmp_path / "setup.py"
+    setup.write_text("import bpy\nlayer = bpy.context.scene.view_layers[0]\n"
+                     "layer.use_pass_cryptomatte_object = layer.use_pass_z = layer.use_pass_normal = True\n"
+                     "bpy.context.scene.morpho.spectral_exr = ''\n")
+    run = harness.run_blender(["--addons", "morpho", scene_blend, "--python", setup, "-E", "MORPHO",
+                               "-o", tmp_path / "blender_####", "-F", "OPEN_EXR_MULTILAYER", "-t", "1", "-f", "2"])
+    run.assert_clean()
+    original = tmp_path / "blender_0002.exr"
+    attributes, channels = exr.read(original)
+    assert any(name.startswith("cryptomatte/") for name in attributes)
+    assert len(channels) > 20
+    again = tmp_path / "again.exr"
+    (x0, y0, x1, y1) = attributes["dataWindow"][1]
+    exr.write(again, channels, x1 - x0 + 1, y1 - y0 + 1,
+              [(name, exr.string_attribute(value)) for name, (kind, value) in attributes.items() if kind == "string"])
+    assert again.read_bytes() == original.read_bytes()
+
+
+def test_the_metadata_fields_are_the_ones_blender_writes(tmp_path, scene_blend):
+    """Every field of Output Properties > Metadata on (frame 30 of 1-250 at 25 fps, a marker,
+    a note, the lens): what the export predicts is what Blender writes, and the fields of the
+    moment (Date, Render Time, Memory, Hostname) are the ones Blender writes too."""
+    run = harness.run_blender(["--addons", "morpho", scene_blend, "--python", HERE / "scripts" / "stamp_check.py",
+                               "--", tmp_path])
+    run.assert_clean()
+    import json
+    line = next(line for line in run.output.splitlines() if line.startswith("STAMP-CHECK "))
+    check = json.loads(line.split(" ", 1)[1])
+    written, predicted = check["written"], check["predicted"]
+    assert predicted["Time"] == "00:00:01:05" and predicted["Marker"] == "Hero"
+    own = {name for name in written if name.startswith("cryptomatte/")} | {"BlenderMultiChannel"}
+    assert set(written) - own == set(predicted) | set(check["dynamic"])
+    assert {name: written[name] for name in predicted} == predicted
+    dynamic = stamp.dynamic_fields(check["dynamic"], 0.06)
+    assert set(dynamic) == set(check["dynamic"]) == set(stamp.DYNAMIC)
+    assert dynamic["Memory"] == written["Memory"] and dynamic["Hostname"] == written["Hostname"]
+    assert len(dynamic["Date"]) == len(written["Date"]) and len(dynamic["RenderTime"]) == len(written["RenderTime"])
+
+
+@pytest.mark.parametrize("frame, fps, expected", [(2, 24.0, "00:00:00:02"), (30, 25.0, "00:00:01:05"),
+                                                  (90061, 25.0, "01:00:02:11"), (47, 23.976, "00:00:01:23"),
+                                                  (-3, 24.0, "-00:00:00:03")])
+def test_timecodes_are_blenders_full_smpte(frame, fps, expected):
+    assert stamp.smpte_timecode(frame, fps) == expected
+
+
+def test_frame_numbers_and_render_times_are_formatted_as_blender_formats_them():
+    assert stamp.frame_text(2, 3) == "2" and stamp.frame_text(7, 250) == "007" and stamp.frame_text(12, 10) == "12"
+    assert stamp.render_time_text(0.04) == "00:00.04" and stamp.render_time_text(3725.5) == "01:02:05.50"
