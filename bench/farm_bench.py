@@ -154,7 +154,8 @@ def measure_parallel(scenes, runs, samples):
 
 def measure_split(scenes, samples, code=None):
     """One whole 4K frame (one 2-CPU task) and the same frame split in 4x4: the frame's export
-    (Blender), 16 one-CPU tiles (plain Python) and the merge (Blender + oiiotool)."""
+    (Blender), 16 one-CPU tiles (plain Python) and the merge (plain Python, or Blender for builds
+    before the merge without Blender)."""
     whole = run_job(scenes["fig1_4k"], "whole4k", "--frames", "1", "--samples", samples, "--cpus-per-task", "2", code=code)
     tiles = run_job(scenes["fig1_4k"], "tiles4k", "--frames", "1", "--samples", samples, "--tiles", "4x4", code=code)
     (whole_record,) = whole.values()
@@ -268,8 +269,9 @@ def report(results):
         + ("met" if parallel["ratio"] <= 0.6 else "NOT met") + ".",
         "",
         "4K frame (fig1 at 3840x2160) whole (one 2-CPU task) vs split 4x4: the frame's export (Blender), 16 one-CPU "
-        "tiles (plain Python + morpho_core) and the merge (Blender writes the frame, oiiotool the spectral EXR); core "
-        "seconds (CPU of every task), medians of the runs interleaved at that sample count:",
+        "tiles (plain Python + morpho_core) and the merge (plain Python writes the multilayer EXR as Blender writes "
+        "it; main's merge, the baseline, is a Blender; the bench frame has no spectral EXR); core seconds (CPU of every "
+        "task), medians of the runs interleaved at that sample count:",
         "",
         "| build | spp | runs | whole frame | export | 16 tiles | merge | extra (runs) | one tile (median) |",
         "|---|---:|---:|---:|---:|---:|---:|---:|---:|",
@@ -287,8 +289,8 @@ def report(results):
         "",
         *(["Floor <= +10 %: " + ", ".join(f"{'met' if row['extra'] <= 0.10 else 'NOT met'} at {row['samples']} spp"
                                            for row in tiles["rows"] if row["build"] == "this") + "."]),
-        *([f"The split's extra does not depend on the samples (the export's and the merge's Blender, per tile its "
-           f"Python's start, the export's read, the BVH): {cross['extra_core_s']:.1f} core s measured at {cross['at']} spp; with the "
+        *([f"The split's extra does not depend on the samples (the export's Blender, per tile its Python's start, "
+           f"numpy, the task process, the export's read, the BVH; the merge's read of the tiles): {cross['extra_core_s']:.1f} core s measured at {cross['at']} spp; with the "
            f"whole frame at {cross['a']:.1f} + {cross['b']:.2f} x spp core s that is +10 % from about "
            f"**{cross['samples']:.0f} spp** for this frame, and {100 * cross['extra_core_s'] / (cross['a'] + 64 * cross['b']):+.1f} % "
            "at 64 spp. A single run's CPU seconds vary by several per cent on the shared machine (other users' "
