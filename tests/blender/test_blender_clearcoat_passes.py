@@ -13,7 +13,8 @@ GlossDir, GlossCol and Combined is within 3 % of Cycles' per block at the 90th p
 Measured (96 x 64, Cycles 512 spp, Morpho 128 spp, shared machine), block p90 errors with the
 Clearcoat Normal: DiffDir 0.24 %, DiffCol 0.01 %, GlossDir 0.20 %, GlossCol 0.00 %, Combined
 0.19 % (smooth coat: GlossDir 0.10 %); before the fix GlossCol 98.5 % and GlossDir 6100 % (both
-cases). The Principled specular alone (xfail): GlossCol 80 %, GlossDir 341 %, Combined 0.19 %.
+cases). The Principled specular alone: GlossCol 80 %, GlossDir 341 %, Combined 0.19 % while Morpho
+filed Fresnel x cspec0 (fixed: its closure weight, as Cycles).
 """
 import numpy as np
 import pytest
@@ -55,8 +56,6 @@ def test_clearcoat_light_passes_match_cycles(renders, case):
     assert all(error <= TOLERANCE for error in errors.values()), f"{case}: block p90 errors {errors}"
 
 
-@pytest.mark.xfail(strict=False, reason="the Principled specular's Glossy Color is Fresnel x cspec0 in Morpho; "
-                   "Cycles 3.4 files its closure weight (1.0 here), as for the clearcoat")
 def test_principled_specular_light_passes_match_cycles(renders):
     errors = pass_errors(renders, "sun_specular_passes")
     assert all(error <= TOLERANCE for error in errors.values()), f"block p90 errors {errors}"

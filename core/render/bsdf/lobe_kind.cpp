@@ -22,7 +22,15 @@ void add_lobe_colors(const Lobe& lobe, Vec3 wo, ShadingContext& ctx, BsdfValue (
           l.tint.add_to(of(colors, LobeKind::Diffuse), 1.0f);  // Cycles: the closure weight
         } else if constexpr (std::is_same_v<L, GlossyLobe> || std::is_same_v<L, MirrorLobe> ||
                              std::is_same_v<L, AnisotropicGlossyLobe>) {
-          l.color.add_to(of(colors, LobeKind::Glossy), cos_o, 1.0f);
+          if (l.color.fresnel == FresnelModel::PrincipledV1) {
+            // The Principled specular: Cycles 3.4 files its closure weight, weight x (1 - final
+            // transmission) (svm_closure.h's bsdf_alloc(spec_weight)), grey; cspec0 and the
+            // Fresnel blend sit in its evaluation. Measured in Blender 3.4: GlossCol 1.0 for
+            // Specular 0.5 on a coloured base.
+            of(colors, LobeKind::Glossy).add_grey(l.color.tint.scale);
+          } else {
+            l.color.add_to(of(colors, LobeKind::Glossy), cos_o, 1.0f);
+          }
         } else if constexpr (std::is_same_v<L, ClearcoatLobe>) {
           // Cycles 3.4's Glossy Color is the closure's weight, Clearcoat (svm_closure.h's
           // bsdf_alloc(weight)): the 0.25 and the Fresnel at the coat's own normal sit in its

@@ -114,5 +114,26 @@ TEST(LobeKind, ClearcoatColorIsItsClearcoatAtEveryAngleAndCoatNormal) {
   }
 }
 
+// Cycles 3.4's Glossy Color of the Principled specular is its closure weight (grey), not its
+// Fresnel-blended cspec0: measured in Blender 3.4, GlossCol 1.0 for Specular 0.5 on a blue base
+// (tests/blender/test_blender_clearcoat_passes.py's specular case).
+TEST(LobeKind, PrincipledSpecularColorIsItsWeightAtEveryAngle) {
+  Inactive none;
+  const float weight = 0.6f;
+  for (float z : {1.0f, 0.5f, 0.1f}) {
+    Material m;
+    m.elements.push_back(GlossyElement{Tint{Rgb(0.02f, 0.05f, 0.08f), -1, weight}, FresnelModel::PrincipledV1,
+                                       1.45f, 0.09f});
+    m.finalize();
+    const Vec3 wo = normalize(Vec3(std::sqrt(1.0f - z * z), 0.0f, z));
+    const Bsdf bsdf = bsdf_at(m, point_facing({0.0f, 0.0f, 1.0f}), none.ctx);
+    BsdfValue colors[kLobeKindCount];
+    for (int i = 0; i < bsdf.lobe_count(); ++i) add_lobe_colors(bsdf.lobe(i), bsdf.frame().to_local(wo), none.ctx, colors);
+    const Rgb glossy = total(colors[int(LobeKind::Glossy)]);
+    EXPECT_NEAR(glossy.r, weight, 1e-6f) << "cos " << z;
+    EXPECT_NEAR(glossy.b, weight, 1e-6f) << "cos " << z;
+  }
+}
+
 }  // namespace
 }  // namespace morpho
