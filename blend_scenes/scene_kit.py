@@ -204,7 +204,7 @@ def image_file(name, pixels, path, colorspace="sRGB"):
     """Writes `pixels` ((H, W, 3 or 4) float, rows from the bottom) to `path` and returns the
     file loaded as a Blender image, as an artist's texture would be. ".png": 8-bit, linear
     colours encoded as sRGB for colorspace "sRGB", stored as they are for "Non-Color" (normal
-    maps); ".exr": 32-bit float, linear (an HDR)."""
+    maps); ".exr": 32-bit float, the linear values as they are (an HDR), loaded as "Linear"."""
     height, width, channels = pixels.shape
     rgba = np.concatenate([pixels, np.ones((height, width, 1))], axis=-1) if channels == 3 else pixels
     is_float = path.endswith(".exr")
@@ -212,6 +212,10 @@ def image_file(name, pixels, path, colorspace="sRGB"):
     if not is_float and colorspace == "sRGB":
         stored[..., :3] = _srgb_from_linear(np.clip(stored[..., :3], 0.0, 1.0))
     image = bpy.data.images.new(f"{name} (writing)", width, height, alpha=True, float_buffer=is_float)
+    if is_float:
+        # Blender 3.4 saves a "Linear" float image sRGB-encoded (0.2 -> 0.48, 2000 -> 4.875: the
+        # HDR's sun all but gone); a Non-Color one is written as it is, and read back as Linear.
+        image.colorspace_settings.name = "Non-Color"
     image.pixels.foreach_set(stored.astype(np.float32).ravel())
     image.filepath_raw = path
     image.file_format = "OPEN_EXR" if is_float else "PNG"

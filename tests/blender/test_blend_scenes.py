@@ -15,6 +15,10 @@ import numpy as np
 import pytest
 
 import harness
+from exr_channels import read_exr_channels
+
+sys.path.insert(0, str(harness.ROOT / "blend_scenes"))
+import sky_model  # noqa: E402
 
 # Dong et al. 2006, Table 1: triangles of the plant and of the insect.
 PAPER = {"fig1": {"plant": 18086, "insect": 49832},
@@ -225,6 +229,39 @@ def test_test_card_under_the_hdr_has_no_lamp_and_every_film(scenes):
     assert result["triangles"] == lamp_card["triangles"]
     sky = result["images"][result["world"]["environment_images"][0]]
     assert sky["is_float"] and sky["exists"] and sky["filepath"] == "//textures/sky_test_card.exr"
+
+
+# The HDR skies the textured scenes write (sky_model.Sky's sky_radiance, the sun's Strength).
+SKY_FILES = {"sky_fig2a_textured": 3.5, "sky_fig2b_textured": 3.5, "sky_test_card": 3.0}
+
+
+def sky_file_radiance(path):
+    """What an HDR sky file holds, read by oiiotool (not Blender): (the sun disc's irradiance at
+    normal incidence, luminance x solid angle summed within 1 deg of the brightest texel; the
+    mean luminance of the rest of the upper hemisphere; the brightest texel's luminance)."""
+    channels = read_exr_channels(path)
+    rgb = np.stack([channels[c] for c in "RGB"], axis=-1)[::-1]      # rows from the bottom
+    height, width = rgb.shape[:2]
+    luminance = rgb @ np.array([0.2126, 0.7152, 0.0722])
+    d = sky_model.directions(width, height)
+    solid = np.broadcast_to(sky_model.pixel_solid_angles(width, height), luminance.shape)
+    sun = d @ d[np.unravel_index(np.argmax(luminance), luminance.shape)] > np.cos(np.radians(1.0))
+    sky = (d[..., 2] > 0.0) & ~sun
+    return (float((luminance * solid)[sun].sum()),
+            float((luminance * solid)[sky].sum() / solid[sky].sum()), float(luminance.max()))
+
+
+@pytest.mark.parametrize("name", sorted(SKY_FILES))
+def test_hdr_sky_files_hold_the_linear_radiance_sky_model_made(built, name):
+    """The EXR beside the .blend holds sky_model's radiance as it is: the sun disc brings the
+    Strength it was made with and the sky its mean radiance. Blender 3.4 saved a "Linear" float
+    image sRGB-encoded (scene_kit.image_file until issue 11: measured, the brightest texel 4.875
+    instead of 4e4-6e4, the sun's irradiance 0.0017 instead of 3.5, the sky's mean 0.75 instead
+    of 0.55)."""
+    scenes_dir, _ = built
+    irradiance, sky_mean, peak = sky_file_radiance(scenes_dir / "textures" / f"{name}.exr")
+    assert irradiance == pytest.approx(SKY_FILES[name], rel=0.02), (irradiance, sky_mean, peak)
+    assert sky_mean == pytest.approx(sky_model.Sky().sky_radiance, rel=0.03), (irradiance, sky_mean, peak)
 
 
 def _patch_colours(result):
