@@ -225,6 +225,8 @@ struct ImageTable::System {
 
 struct ImageTable::Image {
   std::string key;
+  std::string what;  // "image '<name>'", for warnings
+  bool finiteness_checked = false;  // scanned for NaN/Inf once (add: pixel arrays; make_resident: files)
   ImageColorSpace colorspace = ImageColorSpace::Srgb;
   ImageAlpha alpha = ImageAlpha::Straight;
   bool associated = true;  // premultiplied when read: the Alpha output may unassociate it
@@ -297,6 +299,7 @@ int32_t ImageTable::add(const ImageDesc& desc) {
   image->associated = associate;
   oiio::TextureSystem* ts = system_->ts;
   const std::string what = "image '" + desc.name + "'";
+  image->what = what;
 
   std::vector<std::string> names;
   bool pixels_copied = false;  // the pixels are read from their tiled copy, a file
@@ -306,6 +309,12 @@ int32_t ImageTable::add(const ImageDesc& desc) {
       warnings_.push_back(what + " has no usable pixels (" + std::to_string(desc.width) + " x " +
                           std::to_string(desc.height) + " x " + std::to_string(c) + "); it renders magenta");
     } else {
+      if (desc.pixels_f32 != nullptr) {
+        // Once, here: the reader zeroes such pixels (MemoryImageInput), lookups never see them.
+        const size_t n = size_t(desc.width) * size_t(desc.height) * size_t(c);
+        warn_non_finite(what, desc.pixels_f32, n, c);
+        image->finiteness_checked = true;
+      }
       const std::string name = "morpho-memory://" + std::to_string(reinterpret_cast<uintptr_t>(this)) + "/" +
                                std::to_string(images_.size()) + "/" + desc.name;
       auto pixels = std::make_shared<MemoryPixels>();
@@ -412,7 +421,26 @@ bool ImageTable::make_resident(Image& image) {
   }
   image.width = image.level0_width;
   image.height = image.level0_height;
+  if (!image.finiteness_checked && !image.texels_f32.empty()) {
+    // A file's float level 0 is scanned once, when first held in memory (lookups zero such
+    // texels); files too large to be held are not scanned.
+    warn_non_finite(image.what, image.texels_f32.data(), image.texels_f32.size(), channels);
+  }
+  image.finiteness_checked = true;
   return true;
+}
+
+void ImageTable::warn_non_finite(const std::string& what, const float* values, size_t count, int channels) {
+  size_t bad = 0;
+  for (size_t i = 0; i < count; i += size_t(channels)) {
+    bool finite = true;
+    for (int c = 0; c < channels; ++c) finite &= std::isfinite(values[i + size_t(c)]);
+    bad += finite ? 0 : 1;
+  }
+  if (bad > 0) {
+    warnings_.push_back(what + " has " + std::to_string(bad) + " texel" + (bad == 1 ? "" : "s") +
+                        " with NaN or infinite values; they render black");
+  }
 }
 
 void ImageTable::release_resident(Image& image) {

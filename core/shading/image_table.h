@@ -79,6 +79,8 @@ class ImageTable {
   bool read_resident(const Image& image, float s, float t, const TextureLookup& at, float texel[4]) const;
   bool make_resident(Image& image);
   void release_resident(Image& image);
+  // A warning naming the image when any of its `count` / `channels` pixels has a NaN or Inf.
+  void warn_non_finite(const std::string& what, const float* values, size_t count, int channels);
   void update_residency();
   void apply_cache_limit();
 

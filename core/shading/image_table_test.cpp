@@ -57,6 +57,18 @@ ImageDesc file(const std::string& path, ImageColorSpace cs = ImageColorSpace::Li
   return d;
 }
 
+// A float pixel array (a packed or generated image), linear, rows bottom-up as Blender's.
+ImageDesc pixel_array(const std::string& name, std::vector<float> values, int width, int height, int channels) {
+  auto pixels = std::make_shared<std::vector<float>>(std::move(values));
+  ImageDesc d;
+  d.name = name;
+  d.pixels = pixels;
+  d.pixels_f32 = pixels->data();
+  d.width = width, d.height = height, d.channels = channels;
+  d.colorspace = ImageColorSpace::Linear;
+  return d;
+}
+
 TEST(ImageTable, TexelCentresBilinearMidpointsAndWrapModes) {
   // 4 x 2 RGB float: red ramps along x, green is the row.
   std::vector<float> pixels;
@@ -139,14 +151,7 @@ TEST(ImageTable, ChannelLayoutsNaNTexelsAndPixelArrays) {
   EXPECT_EQ(rgba[0] + rgba[1] + rgba[2], 0.0f);
 
   // Pixel arrays (packed / generated images): rows bottom-up, as Blender stores them.
-  auto pixels = std::make_shared<std::vector<float>>(std::vector<float>{0.1f, 0.2f, 0.3f, 1.0f, 0.7f, 0.8f, 0.9f, 1.0f});
-  ImageDesc memory;
-  memory.name = "generated";
-  memory.pixels = pixels;
-  memory.pixels_f32 = pixels->data();
-  memory.width = 1, memory.height = 2, memory.channels = 4;
-  memory.colorspace = ImageColorSpace::Linear;
-  const int32_t id = table.add(memory);
+  const int32_t id = table.add(pixel_array("generated", {0.1f, 0.2f, 0.3f, 1.0f, 0.7f, 0.8f, 0.9f, 1.0f}, 1, 2, 4));
   TextureLookup bottom;
   bottom.u = 0.5f, bottom.v = 0.25f;
   table.lookup(id, bottom, rgba);
@@ -155,6 +160,29 @@ TEST(ImageTable, ChannelLayoutsNaNTexelsAndPixelArrays) {
   table.lookup(id, bottom, rgba);
   EXPECT_NEAR(rgba[2], 0.9f, 1e-6f);
   EXPECT_TRUE(table.warnings().empty());
+}
+
+TEST(ImageTable, NonFiniteTexelsWarnOnceNamingTheImage) {
+  // A pixel array at add(); a float file when its level 0 is first held in memory (not before,
+  // not again); lookups still read such texels as 0.
+  ImageTable table;
+  (void)table.add(pixel_array("bad pixels", {0.5f, std::nanf(""), 0.5f, 0.5f, 0.5f, 0.5f, INFINITY, 0.5f, 0.5f, 0.5f, 0.5f, 0.5f},
+                               2, 2, 3));
+  ASSERT_EQ(table.warnings().size(), 1u);
+  EXPECT_NE(table.warnings()[0].find("'bad pixels' has 2 texels with NaN"), std::string::npos) << table.warnings()[0];
+  const int32_t file_id = table.add(file(write("bad_texel.exr", 2, 1, 3, std::vector<float>{1, 1, 1, 1, -INFINITY, 1})));
+  const int32_t good = table.add(file(write("good_texels.exr", 2, 1, 3, std::vector<float>{1, 1, 1, 1, 1, 1})));
+  EXPECT_EQ(table.warnings().size(), 1u);
+  table.set_max_memory_mb(1024.0f);
+  table.set_max_memory_mb(0.001f);
+  table.set_max_memory_mb(1024.0f);
+  ASSERT_TRUE(table.resident(file_id) && table.resident(good));
+  const auto warnings = table.warnings();
+  ASSERT_EQ(warnings.size(), 2u);
+  EXPECT_NE(warnings[1].find("'bad_texel.exr' has 1 texel with NaN"), std::string::npos) << warnings[1];
+  float rgba[4];
+  table.lookup(file_id, at_texel(1, 0, 2, 1), rgba);
+  EXPECT_EQ(rgba[0] + rgba[1] + rgba[2], 0.0f);
 }
 
 TEST(ImageTable, MissingCorruptAndEmptyImagesAreMagentaWithAWarning) {

@@ -2,7 +2,8 @@
 Diffuse plane under a white sun (every pixel is the texture's colour) for each bad image. Each
 renders a finite picture; a missing, unreadable, zero-byte or pixel-less image is Cycles'
 magenta with a warning naming the image; 1-, 2- and 4-channel images follow Cycles' layouts
-(grey, grey + alpha, RGBA); NaN texels render black (Cycles zeroes them when loading).
+(grey, grey + alpha, RGBA); NaN texels render black (Cycles zeroes them when loading), with a
+warning naming the image.
 
 The C++ side of each (ImageTable.*) tests the table alone; here the render's result and its
 warnings are what a user sees.
@@ -78,10 +79,10 @@ def test_nan_texels_render_black_and_the_others_as_they_are():
     assert pixels[:size // 2, :size // 2] == pytest.approx(0.5, abs=1e-6)
 
 
-@pytest.mark.xfail(strict=False, reason="NaN/Inf texels are zeroed silently (core/shading/image_table.cpp); "
-                   "issue 11 asks for a warning naming the image")
 def test_nan_texels_warn_naming_the_image():
+    """Once, naming the image (core/shading/image_table.cpp scans a pixel array when it is added)."""
     image = np.full((2, 2, 3), 0.5, np.float32)
     image[0, 0, 0] = np.nan
     _, warnings = rendered({"name": "NaN texels", "pixels": image})
-    assert any("NaN texels" in w for w in warnings), warnings
+    assert [w for w in warnings if "NaN texels" in w] == ["image 'NaN texels' has 1 texel with NaN or infinite "
+                                                          "values; they render black"], warnings
