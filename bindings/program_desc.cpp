@@ -122,7 +122,8 @@ void bindings_from_dict(const py::handle& obj, uint32_t element, const std::stri
   const std::pair<const char*, BoundField> fields[] = {
       {"color", BoundField::Color},          {"weight", BoundField::Weight},     {"roughness", BoundField::Roughness},
       {"anisotropy", BoundField::Anisotropy}, {"rotation", BoundField::Rotation}, {"tangent", BoundField::Tangent},
-      {"normal", BoundField::Normal},         {"ior", BoundField::Ior},           {"thickness_scale", BoundField::ThicknessScale}};
+      {"normal", BoundField::Normal},         {"ior", BoundField::Ior},           {"thickness_scale", BoundField::ThicknessScale},
+      {"clearcoat", BoundField::Clearcoat}};
   for (const auto& [key, field] : fields) {
     if (d.has(key)) out.push_back({element, field, d.get_int(key, 0)});
   }

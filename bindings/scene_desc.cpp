@@ -101,8 +101,12 @@ Element element_of_type(const DictReader& d, const std::string& type, Scene& sce
   }
   if (type == "sheen") return SheenElement{tint_from_dict(d, scene, color_bound, Rgb(1.0f), weight, false)};
   if (type == "clearcoat") {
-    // The Principled BSDF's clearcoat: weight = 0.25 * Clearcoat, "roughness" = Clearcoat Roughness.
-    return ClearcoatElement{tint_from_dict(d, scene, color_bound, Rgb(1.0f), weight, false), roughness_alpha(d, 0.03f)};
+    // The Principled BSDF's clearcoat: weight = the closure weight (its Glossy Color), "clearcoat" =
+    // 0.25 * Clearcoat (the lobe reflects weight x clearcoat; default 1: the weight is all of it),
+    // "roughness" = Clearcoat Roughness.
+    ClearcoatElement coat{tint_from_dict(d, scene, color_bound, Rgb(1.0f), weight, false), roughness_alpha(d, 0.03f)};
+    coat.coat = d.get_float("clearcoat", 1.0f, 0.0f, 1e6f);
+    return coat;
   }
   if (type == "translucent") return TranslucentElement{tint_from_dict(d, scene, color_bound, Rgb(0.8f), weight, false)};
   if (type == "spectral_diffuse") {

@@ -77,10 +77,13 @@ struct SheenElement {
   Tint tint{Rgb(0.0f)};
 };
 // The Principled BSDF's clearcoat (render/bsdf/clearcoat.h): GTR1, dielectric Fresnel at IOR 1.5;
-// tint.scale = 0.25 * clearcoat, alpha = clearcoat roughness^2.
+// tint.scale = the closure weight (Cycles' bsdf_alloc weight: the Principled node's mix weight),
+// coat = 0.25 * Clearcoat (Cycles' factor in extra->fresnel_color); the lobe reflects
+// tint.scale * coat, and its Glossy Color is the closure weight. alpha = clearcoat roughness^2.
 struct ClearcoatElement {
   Tint tint;
   float alpha = 0.0009f;
+  float coat = 1.0f;
   // The Principled BSDF's Clearcoat Normal (world space, facing wo), set per hit from the
   // material's program; without it the coat uses the shading normal.
   Vec3 normal;

@@ -70,6 +70,9 @@ void apply(Element& element, const InputBinding& b, const float* stack, float au
     case BoundField::Ior:
       std::get<GlossyElement>(element).ior = clamp(finite(stack[b.slot]), 1e-5f, 1e3f);
       break;
+    case BoundField::Clearcoat:
+      std::get<ClearcoatElement>(element).coat = finite_non_negative(stack[b.slot]);
+      break;
     case BoundField::Rotation:
       std::get<GlossyElement>(element).rotation = finite(stack[b.slot]);
       break;
@@ -132,8 +135,9 @@ void attach_material_program(Material& material, MaterialProgram inputs) {
     if (glossy_field && !std::holds_alternative<GlossyElement>(element)) {
       throw InputError(what + ": an anisotropy, rotation, tangent or ior input is bound on an element that is not glossy");
     }
-    if (b.field == BoundField::Normal && !std::holds_alternative<ClearcoatElement>(element)) {
-      throw InputError(what + ": a normal input is bound on an element that is not a clearcoat");
+    if ((b.field == BoundField::Normal || b.field == BoundField::Clearcoat) &&
+        !std::holds_alternative<ClearcoatElement>(element)) {
+      throw InputError(what + ": a normal or clearcoat input is bound on an element that is not a clearcoat");
     }
     if (per_hit_only(b.field) || varies(b.slot, width)) {
       varying.push_back(b);

@@ -28,6 +28,7 @@ enum class BoundField : uint8_t {
   Tangent,    // a glossy element's tangent (vector slot, world space)
   Normal,     // a clearcoat's own normal (vector slot, world space; Clearcoat Normal)
   Ior,        // a glossy element's Fresnel IOR (float slot; a linked Principled Specular)
+  Clearcoat,  // a clearcoat's coat, 0.25 * Clearcoat (float slot), clamped to >= 0
 };
 
 // Slots a field reads: 3 for colours and directions, 1 for numbers.

@@ -168,7 +168,8 @@ def test_clearcoat_and_emission():
                                          "Emission": (1.0, 0.5, 0.0, 1.0), "Emission Strength": 3.0})
     elements, _ = elements_of(graph_with("P", P=node))
     coat = next(e for e in elements if e["type"] == "clearcoat")   # Cycles 3.4's GTR1 coat
-    assert coat["weight"] == pytest.approx(0.2) and "color" not in coat
+    # The closure weight (1: its Glossy Color, as Cycles files it) and the coat 0.25 x Clearcoat.
+    assert coat.get("weight", 1.0) == 1.0 and coat["clearcoat"] == pytest.approx(0.2) and "color" not in coat
     assert coat["roughness"] == pytest.approx(0.1)
     emission = [e for e in elements if e["type"] == "emission"][0]
     assert emission["color"] == pytest.approx([1.0, 0.5, 0.0]) and emission["strength"] == 3.0

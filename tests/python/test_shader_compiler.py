@@ -361,3 +361,13 @@ def test_clearcoat_takes_its_own_normal_not_the_bumped_one():
     # Neither linked: nothing per hit.
     desc, _ = material(principled_graph(Clearcoat=1.0))
     assert "program" not in desc
+
+
+def test_principled_linked_clearcoat_drives_the_coat_not_the_closure_weight():
+    """Cycles 3.4: the coat's closure weight (its Glossy Color) is the Principled's mix weight; a
+    linked Clearcoat drives the coat, 0.25 x Clearcoat, per hit (the principled_v1 operation)."""
+    desc, _ = material(principled_graph(Clearcoat=link("S", "Value"), node_S=math("ADD", 0.3, 0.5)))
+    coat = next(e for e in desc["elements"] if e["type"] == "clearcoat")
+    assert coat.get("weight", 1.0) == 1.0 and "weight" not in coat.get("inputs", {})
+    assert run(desc["program"], coat["inputs"]["clearcoat"], 1)[0, 0] == pytest.approx(0.25 * 0.8)
+    morpho_core.Scene().add_material(desc)

@@ -82,7 +82,9 @@ Bsdf bsdf_at(const Material& material, const SurfacePoint& sp, ShadingContext& c
                    [&](const SheenElement& e) { bsdf.add(SheenLobe{lobe_tint(e.tint, ctx)}); },
                    [&](const TranslucentElement& e) { bsdf.add(TranslucentLobe{lobe_tint(e.tint, ctx)}); },
                    [&](const ClearcoatElement& e) {
-                     ClearcoatLobe coat{lobe_tint(e.tint, ctx), std::clamp(e.alpha, 1e-4f, 0.999f)};
+                     Tint reflected = e.tint;
+                     reflected.scale *= e.coat;
+                     ClearcoatLobe coat{lobe_tint(reflected, ctx), std::clamp(e.alpha, 1e-4f, 0.999f), e.coat};
                      if (e.has_normal) tilt_clearcoat(coat, bsdf.frame(), e.normal);
                      bsdf.add(coat);
                    },

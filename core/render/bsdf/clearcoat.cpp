@@ -57,8 +57,9 @@ bool ClearcoatLobe::sample(Vec3 wo_s, float uc, Vec2 u, ShadingContext& ctx, Lob
 }
 
 float ClearcoatLobe::sample_weight(Vec3 wo, ShadingContext& ctx) const {
-  // Cycles' selection weight: the closure weight, which holds clearcoat but not the 0.25 (that
-  // sits in its Fresnel term), so a sharp coat reflecting the world gets its share of samples.
+  // The closure weight x Clearcoat (without the 0.25, which sits in the Fresnel term), so a
+  // sharp coat reflecting the world gets its share of samples. Cycles 3.4 selects by the closure
+  // weight alone (the mix weight, whatever the Clearcoat); either is unbiased, only noise differs.
   return weight.average() / kClearcoatWeightScale;
 }
 

@@ -32,11 +32,12 @@ void add_lobe_colors(const Lobe& lobe, Vec3 wo, ShadingContext& ctx, BsdfValue (
             l.color.add_to(of(colors, LobeKind::Glossy), cos_o, 1.0f);
           }
         } else if constexpr (std::is_same_v<L, ClearcoatLobe>) {
-          // Cycles 3.4's Glossy Color is the closure's weight, Clearcoat (svm_closure.h's
-          // bsdf_alloc(weight)): the 0.25 and the Fresnel at the coat's own normal sit in its
-          // evaluation (extra->fresnel_color), so the colour depends on no cosine. Measured in
-          // Blender 3.4: GlossCol 1.0 everywhere for Clearcoat 1, with or without a Clearcoat Normal.
-          l.weight.add_to(of(colors, LobeKind::Glossy), 1.0f / kClearcoatWeightScale);
+          // Cycles 3.4's Glossy Color is the closure's weight, the Principled node's mix weight,
+          // whatever the Clearcoat above the cutoff (svm_closure.h's bsdf_alloc(weight)): the
+          // 0.25 * Clearcoat and the Fresnel at the coat's own normal sit in its evaluation
+          // (extra->fresnel_color), so the colour depends on no cosine. Measured in Blender 3.4:
+          // GlossCol 1.0 everywhere for Clearcoat 0.2, 0.5 and 1, with or without a Clearcoat Normal.
+          if (l.coat > kClearcoatWeightScale * kClearcoatCutoff) l.weight.add_to(of(colors, LobeKind::Glossy), 1.0f / l.coat);
         } else if constexpr (std::is_same_v<L, PrincipledGlassLobe>) {
           const float fr = fresnel_dielectric(cos_o, l.eta);
           of(colors, LobeKind::Glossy).add_grey(fr * l.transmission.scale);

@@ -88,16 +88,18 @@ TEST(LobeKind, ColorsAreTheLobesWeights) {
   EXPECT_NEAR(transmission.b, 0.8f * (1.0f - fr), 1e-5f);
 }
 
-// Cycles 3.4's Glossy Color of a clearcoat is its closure weight, Clearcoat, at every view angle
-// and whatever the Clearcoat Normal (measured in Blender 3.4: 1.0 everywhere for Clearcoat 1;
-// tests/blender/test_blender_clearcoat_passes.py): the 0.25 and the Fresnel are in its evaluation.
-TEST(LobeKind, ClearcoatColorIsItsClearcoatAtEveryAngleAndCoatNormal) {
+// Cycles 3.4's Glossy Color of a clearcoat is its closure weight, the Principled node's mix
+// weight, whatever the Clearcoat, at every view angle and whatever the Clearcoat Normal (measured
+// in Blender 3.4: 1.0 everywhere for Clearcoat 0.2, 0.5 and 1; tests/blender/
+// test_blender_clearcoat_passes.py): the 0.25 * Clearcoat and the Fresnel are in its evaluation,
+// which reflects closure weight x coat. A Clearcoat at Cycles' cutoff makes no closure: no colour.
+TEST(LobeKind, ClearcoatColorIsItsClosureWeightAtEveryAngleAndCoatNormal) {
   Inactive none;
-  const float clearcoat = 0.7f;
+  const float clearcoat = 0.7f, mix_weight = 0.6f;
   for (bool tilted : {false, true}) {
     for (float z : {1.0f, 0.5f, 0.1f}) {
       Material m;
-      ClearcoatElement coat{Tint{Rgb(1.0f), -1, kClearcoatWeightScale * clearcoat}, 0.04f};
+      ClearcoatElement coat{Tint{Rgb(1.0f), -1, mix_weight}, 0.04f, kClearcoatWeightScale * clearcoat};
       const Vec3 wo = normalize(Vec3(std::sqrt(1.0f - z * z), 0.0f, z));
       if (tilted) {
         coat.normal = normalize(Vec3(0.5f, 0.2f, 1.0f));
@@ -108,10 +110,19 @@ TEST(LobeKind, ClearcoatColorIsItsClearcoatAtEveryAngleAndCoatNormal) {
       const Bsdf bsdf = bsdf_at(m, point_facing({0.0f, 0.0f, 1.0f}), none.ctx);
       BsdfValue colors[kLobeKindCount];
       for (int i = 0; i < bsdf.lobe_count(); ++i) add_lobe_colors(bsdf.lobe(i), bsdf.frame().to_local(wo), none.ctx, colors);
-      EXPECT_NEAR(total(colors[int(LobeKind::Glossy)]).g, clearcoat, 1e-6f) << "tilted " << tilted << ", cos " << z;
+      EXPECT_NEAR(total(colors[int(LobeKind::Glossy)]).g, mix_weight, 1e-6f) << "tilted " << tilted << ", cos " << z;
       EXPECT_TRUE(total(colors[int(LobeKind::Diffuse)]).is_black());
+      // What the lobe reflects: closure weight x 0.25 Clearcoat.
+      EXPECT_FLOAT_EQ(std::get<ClearcoatLobe>(bsdf.lobe(0)).weight.scale, mix_weight * kClearcoatWeightScale * clearcoat);
     }
   }
+  Material none_coat;
+  none_coat.elements.push_back(ClearcoatElement{Tint{Rgb(1.0f), -1, mix_weight}, 0.04f, kClearcoatWeightScale * kClearcoatCutoff});
+  none_coat.finalize();
+  const Bsdf bsdf = bsdf_at(none_coat, point_facing({0.0f, 0.0f, 1.0f}), none.ctx);
+  BsdfValue colors[kLobeKindCount];
+  add_lobe_colors(bsdf.lobe(0), Vec3(0, 0, 1), none.ctx, colors);
+  EXPECT_TRUE(total(colors[int(LobeKind::Glossy)]).is_black());
 }
 
 // Cycles 3.4's Glossy Color of the Principled specular is its closure weight (grey), not its

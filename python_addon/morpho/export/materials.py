@@ -91,11 +91,14 @@ def sheen_element(color, weight):
     return _weighted(element, weight)
 
 
-def clearcoat_element(roughness, weight):
+def clearcoat_element(roughness, weight, coat):
     """The Principled BSDF's clearcoat (core/render/bsdf/clearcoat.h, Cycles 3.4's): GTR1 with
-    alpha = roughness², dielectric Fresnel at IOR 1.5; weight 0.25 · Clearcoat."""
+    alpha = roughness², dielectric Fresnel at IOR 1.5; weight the closure weight (the
+    Principled's mix weight, the coat's Glossy Color as Cycles files it), "clearcoat" the coat
+    0.25 · Clearcoat (a float or Linked): the lobe reflects weight × coat."""
     element = {"type": "clearcoat"}
     element["roughness"] = _clamp01(bind(element, "roughness", roughness))
+    element["clearcoat"] = bind(element, "clearcoat", coat)
     return _weighted(element, weight)
 
 
@@ -294,7 +297,8 @@ def principled_elements(params, factor=1.0):
     1 - transmission·(1 - metallic); glass with the base colour, weight
     transmission·(1 - metallic), its refraction rougher by Transmission Roughness (Cycles 3.4);
     clearcoat (Cycles 3.4's GTR1 coat, dielectric Fresnel at IOR 1.5),
-    weight 0.25·clearcoat, roughness "Clearcoat Roughness"; emission colour × strength.
+    weight the mix weight with the coat 0.25·clearcoat, roughness "Clearcoat Roughness";
+    emission colour × strength.
     The core's principled_v1 operation (core/shading/op_bsdf_inputs.cpp) computes the same
     per hit when inputs are linked.
     """
@@ -326,7 +330,7 @@ def principled_elements(params, factor=1.0):
                                                  factor * glass_weight, _clamp01(params["Specular Tint"])))
     clearcoat = max(params["Clearcoat"], 0.0)
     if clearcoat > WEIGHT_CUTOFF:
-        elements.append(clearcoat_element(params["Clearcoat Roughness"], factor * (0.25 * clearcoat)))
+        elements.append(clearcoat_element(params["Clearcoat Roughness"], factor, 0.25 * clearcoat))
     strength = factor * params["Emission Strength"]
     if strength.scale != 0.0 and max(params["Emission"]) > 0.0:
         elements.append(emission_element(params["Emission"], strength))
@@ -411,8 +415,8 @@ def _linked_principled(graph, node, factor, params):
                                                  graph.times(factor, Linked(glass_weight, FLOAT)),
                                                  _clamp01(params["Specular Tint"])))
     if may_be("Clearcoat", lambda v: v > WEIGHT_CUTOFF):
-        elements.append(clearcoat_element(graph.value_input(node, "Clearcoat Roughness"),
-                                          graph.times(factor, Linked(clearcoat, FLOAT))))
+        elements.append(clearcoat_element(graph.value_input(node, "Clearcoat Roughness"), factor,
+                                          Linked(clearcoat, FLOAT)))
     emission = graph.color_input(node, "Emission")
     strength = graph.times(factor, graph.value_input(node, "Emission Strength"))
     if strength.scale != 0.0 and (isinstance(emission, Linked) or max(emission) > 0.0):

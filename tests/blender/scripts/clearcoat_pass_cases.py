@@ -1,7 +1,8 @@
 """Inside Blender: the clearcoat's share of the light passes with a Clearcoat Normal, Morpho vs
 Cycles 3.4. A Principled BSDF with Specular 0 (so the Glossy passes hold the coat alone) and a
 clearcoat, its normal a Bump of a Noise texture or the shading normal, on a ground, a cube and a
-sphere under a sun (and one case without the coat: the Principled specular alone),
+sphere under a sun (Clearcoat 1, 0.5 and from a Noise texture; and one case without the coat:
+the Principled specular alone),
 direct light only (Cycles: max bounces 0, light threshold 0, no denoiser, box filter). Each case is
 rendered by both engines to a multilayer EXR with the diffuse and glossy passes on:
 <out>/<case>_<engine>.exr; results.json holds each case's render errors.
@@ -24,7 +25,18 @@ PASSES = ("diffuse_direct", "diffuse_color", "glossy_direct", "glossy_color")
 MULTILAYER = "OPEN_EXR_MULTILAYER"
 
 
-def coat_material(name, color, coat_normal, **inputs):
+def noise_through(tree, scale, node_type, values, sockets, target):
+    """Noise Fac (at `scale`) -> a `node_type` node (inputs `values`; in, out `sockets`) -> target."""
+    noise = tree.nodes.new("ShaderNodeTexNoise")
+    noise.inputs["Scale"].default_value = scale
+    node = tree.nodes.new(node_type)
+    for key, value in values.items():
+        node.inputs[key].default_value = value
+    tree.links.new(noise.outputs["Fac"], node.inputs[sockets[0]])
+    tree.links.new(node.outputs[sockets[1]], target)
+
+
+def coat_material(name, color, coat_normal, clearcoat_from_noise=False, **inputs):
     material = bpy.data.materials.new(name)
     material.use_nodes = True
     tree = material.node_tree
@@ -36,14 +48,12 @@ def coat_material(name, color, coat_normal, **inputs):
     principled.inputs["Clearcoat Roughness"].default_value = 0.2
     for key, value in inputs.items():
         principled.inputs[key.replace("_", " ")].default_value = value
-    if coat_normal:
-        noise = tree.nodes.new("ShaderNodeTexNoise")
-        noise.inputs["Scale"].default_value = 4.0
-        bump = tree.nodes.new("ShaderNodeBump")
-        bump.inputs["Strength"].default_value = 1.0
-        bump.inputs["Distance"].default_value = 0.1
-        tree.links.new(noise.outputs["Fac"], bump.inputs["Height"])
-        tree.links.new(bump.outputs["Normal"], principled.inputs["Clearcoat Normal"])
+    if coat_normal:  # a Bump of a Noise
+        noise_through(tree, 4.0, "ShaderNodeBump", {"Strength": 1.0, "Distance": 0.1}, ("Height", "Normal"),
+                      principled.inputs["Clearcoat Normal"])
+    if clearcoat_from_noise:  # a per-hit Clearcoat: 0.2 + 0.6 noise (about 0.3 .. 0.7)
+        noise_through(tree, 3.0, "ShaderNodeMapRange", {"To Min": 0.2, "To Max": 0.8}, ("Value", "Result"),
+                      principled.inputs["Clearcoat"])
     return material
 
 
@@ -68,6 +78,10 @@ def coat_scene(scene, label, coat_normal, inputs):
 CASES = {
     "sun_coat_normal_passes": (True, {}),
     "sun_coat_smooth_passes": (False, {}),
+    # Clearcoat 0.5: Cycles files the closure weight (1.0), not Clearcoat, as Glossy Color.
+    "sun_coat_half_passes": (False, {"Clearcoat": 0.5}),
+    # Clearcoat from a texture (the core's principled_v1 operation per hit): GlossCol 1.0 still.
+    "sun_coat_linked_passes": (False, {"clearcoat_from_noise": True}),
     "sun_specular_passes": (False, {"Clearcoat": 0.0, "Specular": 0.5, "Specular_Tint": 0.5, "Metallic": 0.3}),
 }
 
