@@ -85,7 +85,6 @@ PathIntegrator::PathIntegrator(const Scene& scene, const RenderSettings& setting
     SpectralSample probe(spectral);
     if (!probe.draws_wavelengths()) {
       constant_camera_miss_ = camera_miss(Ray{}, probe);
-      has_constant_camera_miss_ = true;
     }
   }
 }
@@ -390,7 +389,7 @@ bool PathIntegrator::pass_through(Path& path, const SurfacePoint& sp, bool must_
 }
 
 Radiance PathIntegrator::shade_camera_miss(const Ray& camera_ray, SpectralSample& spectral) const {
-  return has_constant_camera_miss_ ? constant_camera_miss_ : camera_miss(camera_ray, spectral);
+  return constant_camera_miss_ ? *constant_camera_miss_ : camera_miss(camera_ray, spectral);
 }
 
 Radiance PathIntegrator::camera_miss(const Ray& camera_ray, SpectralSample& spectral) const {

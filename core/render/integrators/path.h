@@ -6,6 +6,7 @@
 // integrators/hybrid_path.h.
 #pragma once
 
+#include <optional>
 #include <vector>
 
 #include "render/bsdf/bsdf.h"
@@ -92,9 +93,8 @@ class PathIntegrator {
   bool spectral_mode_ = false;
   bool transparent_scene_ = false;  // some material lets light through (shadow rays cross surfaces)
   // shade_camera_miss's result where it is the same for every camera sample (a constant world,
-  // fixed wavelengths), else has_constant_camera_miss_ is false.
-  Radiance constant_camera_miss_;
-  bool has_constant_camera_miss_ = false;
+  // fixed wavelengths); empty otherwise.
+  std::optional<Radiance> constant_camera_miss_;
 };
 
 }  // namespace morpho
