@@ -1,5 +1,6 @@
 #include "shading/image_table.h"
 
+#include <OpenImageIO/fmath.h>
 #include <OpenImageIO/imagecache.h>
 #include <OpenImageIO/imageio.h>
 #include <OpenImageIO/texture.h>
@@ -20,24 +21,27 @@ namespace oiio = OIIO;
 
 constexpr float kMissing[4] = {1.0f, 0.0f, 1.0f, 1.0f};  // Cycles' TEX_IMAGE_MISSING_R/G/B/A
 
-// Images whose level 0 fits in this share of the texture memory limit (all of them together) are
-// held in memory beside OIIO's cache (whose limit shrinks by as much): magnified lookups then read
-// texels directly, as Cycles does for every image, without the cache's lookup cost (an HDR world
-// is read once per escaping ray and per world light sample, almost always magnified).
+// The coarsest MIP levels of each image, as many as fit in this share of the texture memory limit
+// (all images together), are held in memory beside OIIO's cache (whose limit shrinks by as much):
+// a lookup that OIIO would make as one probe of a held level then reads its texels directly, as
+// Cycles does for every image, without the cache's tile finds (an HDR world is read once per
+// escaping ray and per world light sample; a floor seen to the horizon mostly from coarse levels).
 constexpr double kResidentShare = 0.25;
-// ... and whose level 0 is at most this large: reading a level whole costs the decoding of all its
-// tiles in every render, which a large image's lookups (mostly minified, through its MIP levels)
-// do not repay (bench/textures_speed.py: 4096^2 images resident, the room's texture cost at 16 spp
-// went from 1.24x to 1.66x Cycles'). An HDR world of 1024 x 512 float RGBA is 8 MiB.
+// ... and at most this much per image: reading levels whole costs the decoding of all their tiles
+// in every render, which the lookups of a large image's finest levels (near the camera only) do not
+// repay (bench/textures_speed.py: 4096^2 level 0 resident, the room's texture cost at 16 spp went
+// from 1.24x to 1.66x Cycles'). Levels 1.. of a 4096^2 RGB 8-bit image are 16 MiB minus a little;
+// an HDR world of 1024 x 512 float RGBA with its levels, 10.7 MiB.
 constexpr int64_t kResidentMaxBytes = int64_t(16) << 20;
+// ... and not less than this (unless the whole pyramid is smaller): levels of a few tiles are
+// cheap through OIIO's cache too, and a tiny limit holds nothing.
+constexpr int64_t kResidentMinBytes = int64_t(64) << 10;
 // What OIIO holds per open file beside its tiles, and the freed tile memory that malloc keeps
 // while the cache evicts, as a share of the cache (measured; apply_cache_limit).
 constexpr double kFileStateBytes = 64.0 * 1024.0;
 constexpr double kEvictionChurn = 0.25;
-// Largest footprint axis, in level-0 texels, read directly. OIIO 2.4 reads level 0 alone, one
-// probe, only while the axis is under ~0.31 texels (measured: ImageTable.MagnifiedLookups...;
-// above it the conservative filter and the stochastic MIP choice start to read level 1).
-constexpr float kResidentFootprint = 0.25f;
+// TextureOpt's defaults that the level choice below depends on (anisotropic, conservative_filter).
+constexpr float kOiioMaxAnisotropy = 32.0f;
 
 bool is_data(ImageColorSpace cs) { return cs == ImageColorSpace::NonColor; }
 // Cycles associates alpha on load unless the image is data or its alpha is Channel Packed / None.
@@ -233,15 +237,22 @@ struct ImageTable::Image {
   std::vector<int> tiles;  // UDIM tile numbers, parallel to handles; empty: one image
   std::vector<oiio::TextureSystem::TextureHandle*> handles;  // null: that tile is missing
   std::vector<int> channels;
-  // Level 0 held in memory (non-UDIM images that fit kResidentShare of the limit): magnified
-  // bilinear and closest lookups read it directly instead of going through OIIO's cache.
-  int64_t level0_bytes = 0;  // its size as held; 0: never held
-  int level0_width = 0, level0_height = 0;
-  bool level0_u8 = false;
-  std::vector<float> texels_f32;
-  std::vector<uint8_t> texels_u8;  // 8-bit files: as stored (a quarter of the memory)
-  int width = 0, height = 0;
-  bool resident() const { return width > 0; }
+  // MIP levels as OIIO has them (non-UDIM images with a plain data window): their sizes, for
+  // OIIO's level choice (oiio_probes), and the coarsest of them held in memory when the limit
+  // allows (update_residency): a lookup that OIIO would make as one probe of a held level reads
+  // it directly instead of going through OIIO's cache.
+  struct Level {
+    int width = 0, height = 0;
+    std::vector<float> texels_f32;
+    std::vector<uint8_t> texels_u8;  // 8-bit files: as stored (a quarter of the memory)
+  };
+  std::vector<Level> levels;  // every level; texels only in those from first_resident on
+  bool levels_u8 = false;
+  std::vector<int64_t> pyramid_bytes;  // pyramid_bytes[m]: levels m, m + 1, ... together, as held
+  std::string file;  // the file OIIO reads (empty: pixels in memory), and how it reads its alpha
+  bool file_unassociated = false;
+  int first_resident = -1;  // -1: none held
+  bool resident() const { return first_resident >= 0; }
   bool missing() const {
     return std::all_of(handles.begin(), handles.end(), [](auto* h) { return h == nullptr; });
   }
@@ -385,10 +396,24 @@ int32_t ImageTable::add(const ImageDesc& desc) {
     image->channels.push_back(handle ? std::min(spec.nchannels, 4) : 0);
     if (handle != nullptr && names.size() == 1 && image->tiles.empty() && spec.x == 0 && spec.y == 0 && spec.z == 0 &&
         spec.depth <= 1 && spec.full_width == spec.width && spec.full_height == spec.height) {
-      // Held in memory when the limit allows (update_residency, at set_max_memory_mb).
-      image->level0_u8 = spec.format == oiio::TypeDesc::UINT8;
-      image->level0_width = spec.width, image->level0_height = spec.height;
-      image->level0_bytes = int64_t(spec.width) * int64_t(spec.height) * int64_t(image->channels[0]) * (image->level0_u8 ? 1 : 4);
+      // Its levels, held in memory when the limit allows (update_residency, at set_max_memory_mb).
+      image->levels_u8 = spec.format == oiio::TypeDesc::UINT8;
+      if (!from_pixels || pixels_copied) image->file = name, image->file_unassociated = !associate;
+      oiio::ImageSpec level_spec = spec;
+      for (int m = 0; m == 0 || ts->imagecache()->get_imagespec(uname, level_spec, 0, m); ++m) {
+        if (level_spec.width < 1 || level_spec.height < 1 || level_spec.x != 0 || level_spec.y != 0) {
+          image->levels.clear();
+          break;
+        }
+        Image::Level level;
+        level.width = level_spec.width, level.height = level_spec.height;
+        image->levels.push_back(std::move(level));
+      }
+      image->pyramid_bytes.assign(image->levels.size() + 1, 0);
+      for (size_t m = image->levels.size(); m-- > 0;) {
+        image->pyramid_bytes[m] = image->pyramid_bytes[m + 1] + int64_t(image->levels[m].width) * int64_t(image->levels[m].height) *
+                                                                     int64_t(image->channels[0]) * (image->levels_u8 ? 1 : 4);
+      }
     }
   }
   if (image->handles.empty()) image->handles.push_back(nullptr), image->channels.push_back(0);
@@ -397,36 +422,65 @@ int32_t ImageTable::add(const ImageDesc& desc) {
   return int32_t(images_.size() - 1);
 }
 
-bool ImageTable::make_resident(Image& image) {
+bool ImageTable::make_resident(Image& image, int first) {
   // 8-bit files as bytes, the rest as float: what OIIO's tiles hold, converted as its lookups
-  // convert them, so a direct read gives OIIO's values.
+  // convert them, so a direct read gives OIIO's values. Levels already held are kept.
   const int channels = image.channels[0];
   oiio::TextureSystem* ts = system_->ts;
   oiio::TextureOpt opt;
-  bool read = false;
-  if (image.level0_u8) {
-    image.texels_u8.resize(size_t(image.level0_bytes));
-    read = ts->get_texels(image.handles[0], ts->get_perthread_info(), opt, 0, 0, image.level0_width, 0, image.level0_height, 0,
-                          1, 0, channels, oiio::TypeDesc::UINT8, image.texels_u8.data());
-  } else {
-    image.texels_f32.resize(size_t(image.level0_bytes / 4));
-    read = ts->get_texels(image.handles[0], ts->get_perthread_info(), opt, 0, 0, image.level0_width, 0, image.level0_height, 0,
-                          1, 0, channels, oiio::TypeDesc::FLOAT, image.texels_f32.data());
+  const int last = image.resident() ? image.first_resident : int(image.levels.size());
+  // Levels the file holds (a tiled, MIP-mapped file: its tiled copy) are read from it directly,
+  // as OIIO's cache would read their tiles (same alpha association), at a third of the CPU time of
+  // get_texels through the cache (whose tiles they would also displace); the levels OIIO makes
+  // itself (automip of an untiled file) come from the cache.
+  std::unique_ptr<oiio::ImageInput> in;
+  if (!image.file.empty()) {
+    oiio::ImageSpec config;
+    if (image.file_unassociated) config.attribute("oiio:UnassociatedAlpha", 1);
+    in = oiio::ImageInput::open(image.file, &config);
   }
-  if (!read) {
-    (void)ts->geterror();
-    release_resident(image);
-    image.level0_bytes = 0;  // not again
-    return false;
+  for (int m = first; m < last; ++m) {
+    Image::Level& level = image.levels[size_t(m)];
+    const size_t count = size_t(level.width) * size_t(level.height) * size_t(channels);
+    const oiio::TypeDesc format = image.levels_u8 ? oiio::TypeDesc::UINT8 : oiio::TypeDesc::FLOAT;
+    void* data = nullptr;
+    if (image.levels_u8) {
+      level.texels_u8.resize(count);
+      data = level.texels_u8.data();
+    } else {
+      level.texels_f32.resize(count);
+      data = level.texels_f32.data();
+    }
+    if (in && in->seek_subimage(0, m) && in->spec().width == level.width && in->spec().height == level.height &&
+        in->spec().x == 0 && in->spec().y == 0 && in->spec().nchannels >= channels &&
+        in->read_image(0, m, 0, channels, format, data)) {
+      continue;
+    }
+    if (in) (void)in->geterror();
+    bool read = false;
+    if (image.levels_u8) {
+      level.texels_u8.resize(count);
+      read = ts->get_texels(image.handles[0], ts->get_perthread_info(), opt, m, 0, level.width, 0, level.height, 0, 1, 0,
+                            channels, oiio::TypeDesc::UINT8, level.texels_u8.data());
+    } else {
+      level.texels_f32.resize(count);
+      read = ts->get_texels(image.handles[0], ts->get_perthread_info(), opt, m, 0, level.width, 0, level.height, 0, 1, 0,
+                            channels, oiio::TypeDesc::FLOAT, level.texels_f32.data());
+    }
+    if (!read) {
+      (void)ts->geterror();
+      release_resident(image);
+      image.pyramid_bytes.clear();  // not again
+      return false;
+    }
   }
-  image.width = image.level0_width;
-  image.height = image.level0_height;
-  if (!image.finiteness_checked && !image.texels_f32.empty()) {
+  image.first_resident = first;
+  if (!image.finiteness_checked && first == 0 && !image.levels[0].texels_f32.empty()) {
     // A file's float level 0 is scanned once, when first held in memory (lookups zero such
-    // texels); files too large to be held are not scanned.
-    warn_non_finite(image.what, image.texels_f32.data(), image.texels_f32.size(), channels);
+    // texels); files whose level 0 is not held are not scanned.
+    warn_non_finite(image.what, image.levels[0].texels_f32.data(), image.levels[0].texels_f32.size(), channels);
+    image.finiteness_checked = true;
   }
-  image.finiteness_checked = true;
   return true;
 }
 
@@ -444,27 +498,43 @@ void ImageTable::warn_non_finite(const std::string& what, const float* values, s
 }
 
 void ImageTable::release_resident(Image& image) {
-  std::vector<float>().swap(image.texels_f32);
-  std::vector<uint8_t>().swap(image.texels_u8);
-  image.width = image.height = 0;
+  for (Image::Level& level : image.levels) {
+    std::vector<float>().swap(level.texels_f32);
+    std::vector<uint8_t>().swap(level.texels_u8);
+  }
+  image.first_resident = -1;
 }
 
 void ImageTable::update_residency() {
-  // In the order the images were added, as long as they fit the budget together.
+  // In the order the images were added: each holds its coarsest levels, from the finest level
+  // whose pyramid fits the per-image cap and what is left of the budget (at least
+  // kResidentMinBytes of it, or the whole pyramid).
   const int64_t budget = int64_t(double(max_memory_mb_) * kResidentShare * 1024.0 * 1024.0);
   resident_bytes_ = 0;
   for (const auto& image : images_) {
-    const bool fits = image->level0_bytes > 0 && image->level0_bytes <= kResidentMaxBytes &&
-                      resident_bytes_ + image->level0_bytes <= budget;
-    if (fits && (image->resident() || make_resident(*image))) {
-      resident_bytes_ += image->level0_bytes;
+    int first = -1;
+    const int count = image->pyramid_bytes.empty() ? 0 : int(image->levels.size());
+    for (int m = 0; m < count && first < 0; ++m) {
+      const int64_t bytes = image->pyramid_bytes[size_t(m)];
+      if (bytes <= kResidentMaxBytes && resident_bytes_ + bytes <= budget &&
+          (bytes >= kResidentMinBytes || m == 0)) {
+        first = m;
+      }
+    }
+    if (first >= 0 && image->resident() && image->first_resident < first) release_resident(*image);
+    if (first >= 0 && make_resident(*image, first)) {
+      resident_bytes_ += image->pyramid_bytes[size_t(first)];
     } else if (image->resident()) {
       release_resident(*image);
     }
   }
 }
 
-bool ImageTable::resident(int32_t id) const { return id >= 0 && size_t(id) < images_.size() && images_[size_t(id)]->resident(); }
+bool ImageTable::resident(int32_t id) const { return first_resident_level(id) >= 0; }
+
+int ImageTable::first_resident_level(int32_t id) const {
+  return id >= 0 && size_t(id) < images_.size() ? images_[size_t(id)]->first_resident : -1;
+}
 
 void ImageTable::apply_cache_limit() {
   // The limit bounds what the textures add to the process, not only OIIO's tiles: the resident
@@ -527,25 +597,116 @@ float texel_value(T v) {
   else return v;
 }
 
-// A level-0 read as OpenImageIO's sample_bilinear / sample_closest make it (texel centres at
-// (i + 0.5) / width, bilerp = lerp(lerp(t00, t01, fs), lerp(t10, t11, fs), ft)).
-template <class T>
-void read_level0(const T* texels, int width, int height, int channels, float s, float t, bool closest, TextureExtension e,
-                 float out[4]) {
-  auto add = [&](int x, int y, float w) {
-    const T* p = texels + (size_t(y) * size_t(width) + size_t(x)) * size_t(channels);
-    for (int c = 0; c < channels; ++c) out[c] += w * texel_value(p[c]);
-  };
-  if (closest) {
-    int x = int(std::floor(s * float(width))), y = int(std::floor(t * float(height)));
-    if (wrap_texel(x, width, e) && wrap_texel(y, height, e)) add(x, y, 1.0f);
-    return;
+float clamp_like_oiio(float x, float lo, float hi) { return x >= lo ? (x <= hi ? x : hi) : lo; }  // NaN: lo
+float safe_sqrt(float x) { return x >= 0.0f ? std::sqrt(x) : 0.0f; }
+
+// The probes of OpenImageIO 2.4's filtered lookup (TextureSystemImpl::texture_lookup with
+// TextureOpt's defaults: anisotropic 32, conservative filter, no blur, width 1, and the stochastic
+// MIP choice, not the stochastic anisotropy) for the derivatives (dsdx, dtdx, dsdy, dtdy) and the
+// random number rnd: one MIP level, and `count` points along the footprint's major axis,
+// (s + pos[i] ds, t + pos[i] dt) with weights summing to 1 (one point at (s, t) unless the
+// footprint is stretched: aspect >= 1.5). The steps and their float / double arithmetic are OIIO's
+// (adjust_width, ellipse_axes, anisotropic_aspect, compute_miplevels, compute_ellipse_sampling,
+// with its fast_atan2 and fast_exp), so that the choice agrees at level boundaries; min_side(m) is
+// level m's smaller side, largest_side level 0's larger one.
+struct OiioProbes {
+  static constexpr int kMax = 64;  // int(2 x 32 - 1) probes at most
+  int level = 0, count = 1;
+  float ds = 0.0f, dt = 0.0f;
+  float pos[kMax], weight[kMax];
+};
+
+template <class MinSide>
+void oiio_probes(float dsdx, float dtdx, float dsdy, float dtdy, float rnd, int levels, int largest_side, MinSide min_side,
+                 OiioProbes& out) {
+  // Degenerate derivatives become a tiny footprint.
+  constexpr float eps = 1.0e-8f, eps2 = eps * eps;
+  const float dxlen2 = dsdx * dsdx + dtdx * dtdx, dylen2 = dsdy * dsdy + dtdy * dtdy;
+  if (dxlen2 < eps2) {
+    if (dylen2 < eps2) {
+      dsdx = eps, dsdy = 0.0f, dtdx = 0.0f, dtdy = eps;
+    } else {
+      const float scale = eps / std::sqrt(dylen2);
+      dsdx = dtdy * scale, dtdx = -dsdy * scale;
+    }
+  } else if (dylen2 < eps2) {
+    const float scale = eps / std::sqrt(dxlen2);
+    dsdy = -dtdx * scale, dtdy = dsdx * scale;
   }
+  // The footprint ellipse's axes (full pixel-to-pixel lengths) and the major axis' angle.
+  const float dsdx2 = dsdx * dsdx, dtdx2 = dtdx * dtdx, dsdy2 = dsdy * dsdy, dtdy2 = dtdy * dtdy;
+  const double a = dtdx2 + dtdy2, b = -2.0 * (dsdx * dtdx + dsdy * dtdy), c = dsdx2 + dsdy2;
+  const double root = std::hypot(a - c, b);
+  float major = std::min(safe_sqrt(float((a + c + root) * 0.5)), 1000.0f);
+  float minor = std::min(safe_sqrt(float((a + c - root) * 0.5)), 1000.0f);
+  const float theta = OIIO::fast_atan2(float(b), float(a - c)) * 0.5f + float(M_PI_2);
+  float aspect = clamp_like_oiio(major / minor, 1.0f, 1.0e6f);
+  if (aspect > kOiioMaxAnisotropy) {  // the conservative filter widens the minor axis
+    aspect = kOiioMaxAnisotropy;
+    major = 0.5f * (major + minor * kOiioMaxAnisotropy);
+    minor = major / kOiioMaxAnisotropy;
+  }
+  // The level where the minor axis is about a texel; between two, one of them with its trilinear
+  // weight as probability.
+  out.level = levels - 1;
+  for (int m = 0; m < levels; ++m) {
+    const float width = minor * float(min_side(m));
+    if (width <= 1.0f) {
+      const float blend = clamp_like_oiio(2.0f * width - 1.0f, 0.0f, 1.0f);
+      if (m == 0) {
+        out.level = 0;
+        // Magnified: a degenerate minor axis does not make the major one a line of probes.
+        if (minor * float(largest_side) < 0.5f) {
+          aspect = clamp_like_oiio(major * float(largest_side) * 2.0f, 1.0f, kOiioMaxAnisotropy);
+        }
+      } else {
+        out.level = rnd >= blend ? m - 1 : m;
+      }
+      break;
+    }
+  }
+  // Probes along the major axis, Gaussian-weighted beyond two.
+  float tmajor, smajor;
+  OIIO::sincos(theta, &tmajor, &smajor);
+  const float ll = 2.0f * (major - minor);
+  out.ds = smajor * ll * 0.5f, out.dt = tmajor * ll * 0.5f;  // OIIO's half-axis scaling
+  out.count = std::min(std::max(1, int(2.0f * aspect - 1.0f)), OiioProbes::kMax);
+  if (out.count == 1) {
+    out.pos[0] = 0.0f, out.weight[0] = 1.0f;
+  } else if (out.count == 2) {
+    out.pos[0] = -0.5f, out.pos[1] = 0.5f;
+    out.weight[0] = out.weight[1] = 0.5f;
+  } else {
+    const float inv = 1.0f / float(out.count), scale = major / ll;
+    float sum = 0.0f;
+    for (int i = 0; i < out.count; ++i) {
+      const float sp = 2.0f * (float(i) + 0.5f) * inv - 1.0f, x = sp * scale;
+      out.pos[i] = sp;
+      out.weight[i] = OIIO::fast_exp(-2.0f * x * x);
+      sum += out.weight[i];
+    }
+    for (int i = 0; i < out.count; ++i) out.weight[i] /= sum;
+  }
+}
+
+// Reads of one level as OpenImageIO's sample_closest / sample_bilinear / sample_bicubic make them
+// for one probe of weight 1: texel centres at (i + 0.5) / width, OIIO's wrap of each texel, texels
+// outside a Clip (black) image zero; bilerp = lerp(lerp(t00, t01, fs), lerp(t10, t11, fs), ft),
+// the cubic one OIIO's uniform B-spline as lerps (Ruijters et al. 2008, as texturesys.cpp).
+template <class T>
+void read_closest(const T* texels, int width, int height, int channels, float s, float t, TextureExtension e, float out[4]) {
+  int x = int(std::floor(s * float(width))), y = int(std::floor(t * float(height)));
+  if (!(wrap_texel(x, width, e) && wrap_texel(y, height, e))) return;
+  const T* p = texels + (size_t(y) * size_t(width) + size_t(x)) * size_t(channels);
+  for (int c = 0; c < channels; ++c) out[c] = texel_value(p[c]);
+}
+
+template <class T>
+void read_bilinear(const T* texels, int width, int height, int channels, float s, float t, TextureExtension e, float out[4]) {
   const float x = s * float(width) - 0.5f, y = t * float(height) - 0.5f;
   const float fx = std::floor(x), fy = std::floor(y);
   const float ax = x - fx, ay = y - fy;
   int x0 = int(fx), x1 = x0 + 1, y0 = int(fy), y1 = y0 + 1;
-  // Each texel's weight (1 - ay) (1 - ax) ... as OIIO's bilerp groups it: rows first, then t.
   const bool in_x0 = wrap_texel(x0, width, e), in_x1 = wrap_texel(x1, width, e);
   const bool in_y0 = wrap_texel(y0, height, e), in_y1 = wrap_texel(y1, height, e);
   float row0[4] = {0, 0, 0, 0}, row1[4] = {0, 0, 0, 0};
@@ -561,21 +722,81 @@ void read_level0(const T* texels, int width, int height, int channels, float s, 
   for (int c = 0; c < channels; ++c) out[c] = (1.0f - ay) * row0[c] + ay * row1[c];
 }
 
+float lerp_like_oiio(float a, float b, float x) { return a * (1.0f - x) + b * x; }
+
+// The uniform cubic B-spline's weights of the 4 texels around a fraction f, then the two lerp
+// parameters (h) of each pair and the lerp between the pairs (g): OIIO's evalBSplineWeights.
+void bspline_lerps(float f, float& h0, float& h1, float& g1) {
+  const float of = 1.0f - f;
+  const float w0 = 0.0f + (1.0f / 6.0f) * of * of * of;
+  const float w1 = (2.0f / 3.0f) + (-0.5f) * f * f * (2.0f - f);
+  const float w2 = (2.0f / 3.0f) + (-0.5f) * of * of * (2.0f - of);
+  const float w3 = 0.0f + (1.0f / 6.0f) * f * f * f;
+  const float g0 = w0 + w1;
+  g1 = w2 + w3;
+  h0 = w1 / g0;
+  h1 = w3 / g1;
+}
+
+template <class T>
+void read_bicubic(const T* texels, int width, int height, int channels, float s, float t, TextureExtension e, float out[4]) {
+  const float x = s * float(width) - 0.5f, y = t * float(height) - 0.5f;
+  const float fx = std::floor(x), fy = std::floor(y);
+  const int sx = int(fx), sy = int(fy);
+  float h0x, h1x, g1x, h0y, h1y, g1y;
+  bspline_lerps(x - fx, h0x, h1x, g1x);
+  bspline_lerps(y - fy, h0y, h1y, g1y);
+  int xs[4], ys[4];
+  bool xin[4], yin[4];
+  for (int k = 0; k < 4; ++k) {
+    xs[k] = sx - 1 + k, ys[k] = sy - 1 + k;
+    xin[k] = wrap_texel(xs[k], width, e);
+    yin[k] = wrap_texel(ys[k], height, e);
+  }
+  for (int c = 0; c < channels; ++c) {
+    float col[4];
+    for (int j = 0; j < 4; ++j) {
+      float v[4];
+      for (int i = 0; i < 4; ++i) {
+        v[i] = xin[i] && yin[j] ? texel_value(texels[(size_t(ys[j]) * size_t(width) + size_t(xs[i])) * size_t(channels) + size_t(c)])
+                                : 0.0f;
+      }
+      col[j] = lerp_like_oiio(lerp_like_oiio(v[0], v[1], h0x), lerp_like_oiio(v[2], v[3], h1x), g1x);
+    }
+    out[c] = lerp_like_oiio(lerp_like_oiio(col[0], col[1], h0y), lerp_like_oiio(col[2], col[3], h1y), g1y);
+  }
+}
+
+template <class T>
+void read_level(const T* texels, int width, int height, int channels, float s, float t, const TextureLookup& at, float out[4]) {
+  switch (at.interpolation) {
+    case TextureInterpolation::Closest: read_closest(texels, width, height, channels, s, t, at.extension, out); break;
+    case TextureInterpolation::Cubic: read_bicubic(texels, width, height, channels, s, t, at.extension, out); break;
+    default: read_bilinear(texels, width, height, channels, s, t, at.extension, out); break;
+  }
+}
+
 }  // namespace
 
-bool ImageTable::read_resident(const Image& image, float s, float t, const TextureLookup& at, float texel[4]) const {
-  if (at.interpolation == TextureInterpolation::Cubic) return false;
-  // Magnified: the footprint's axes are well under a texel of level 0, where OIIO reads level 0
-  // alone (no MIP blend, one probe). Larger footprints go to OIIO's filtered lookup.
-  const float w = float(image.width), h = float(image.height);
-  const float ax = at.dudx * w, ay = at.dvdx * h, bx = at.dudy * w, by = at.dvdy * h;
-  if (!(std::max(ax * ax + ay * ay, bx * bx + by * by) <= kResidentFootprint * kResidentFootprint)) return false;
-  if (!(std::isfinite(s) && std::isfinite(t)) || std::abs(s) > 1e6f || std::abs(t) > 1e6f) return false;
-  const bool closest = at.interpolation == TextureInterpolation::Closest;
-  if (!image.texels_u8.empty()) {
-    read_level0(image.texels_u8.data(), image.width, image.height, image.channels[0], s, t, closest, at.extension, texel);
-  } else {
-    read_level0(image.texels_f32.data(), image.width, image.height, image.channels[0], s, t, closest, at.extension, texel);
+bool ImageTable::read_resident(const Image& image, float s, float t, const TextureLookup& at, float rnd, float texel[4]) const {
+  // Texel indices stay well inside int (levels up to 16k wide, probes within 1000 of (s, t)).
+  if (!(std::isfinite(s) && std::isfinite(t)) || std::abs(s) > 1e5f || std::abs(t) > 1e5f) return false;
+  const auto& levels = image.levels;
+  OiioProbes probes;
+  oiio_probes(at.dudx, -at.dvdx, at.dudy, -at.dvdy, rnd, int(levels.size()), std::max(levels[0].width, levels[0].height),
+              [&](int m) { return std::min(levels[size_t(m)].width, levels[size_t(m)].height); }, probes);
+  if (probes.level < image.first_resident) return false;  // a level OIIO's cache holds
+  const Image::Level& l = levels[size_t(probes.level)];
+  const int channels = image.channels[0];
+  for (int i = 0; i < probes.count; ++i) {
+    float value[4] = {0, 0, 0, 0};
+    const float si = s + probes.pos[i] * probes.ds, ti = t + probes.pos[i] * probes.dt;
+    if (image.levels_u8) {
+      read_level(l.texels_u8.data(), l.width, l.height, channels, si, ti, at, value);
+    } else {
+      read_level(l.texels_f32.data(), l.width, l.height, channels, si, ti, at, value);
+    }
+    for (int c = 0; c < channels; ++c) texel[c] += probes.weight[i] * value[c];
   }
   return true;
 }
@@ -588,13 +809,14 @@ void ImageTable::lookup_tile(const Image& image, size_t tile, float s, float t, 
   }
   const int channels = image.channels[tile];
   float texel[4] = {0, 0, 0, 0};
-  if (!(image.resident() && read_resident(image, s, t, at, texel))) {
+  const float rnd = stochastic_mip_choice(s, t);
+  if (!(image.resident() && read_resident(image, s, t, at, rnd, texel))) {
     oiio::TextureSystem* ts = system_->ts;
     oiio::TextureOpt opt;
     opt.swrap = opt.twrap = wrap_of(at.extension);
     opt.interpmode = interp_of(at.interpolation);
     opt.fill = 0.0f;
-    opt.rnd = stochastic_mip_choice(s, t);
+    opt.rnd = rnd;
     if (!ts->texture(handle, ts->get_perthread_info(), opt, s, t, at.dudx, -at.dvdx, at.dudy, -at.dvdy, channels, texel)) {
       std::copy_n(kMissing, 4, rgba);
       (void)ts->geterror();

@@ -64,20 +64,23 @@ class ImageTable {
   // RGBA in scene-linear colour, finite.
   void lookup(int32_t id, const TextureLookup& at, float rgba[4]) const;
   // Texture cache limit; applies to the lookups that follow (not to be called while lookups run).
-  // Images that fit a quarter of it together have their level 0 read into memory here.
+  // Each image's coarsest MIP levels, as many as fit a quarter of it (all images together, at
+  // most 16 MiB each), are read into memory here.
   void set_max_memory_mb(float mb);
   float max_memory_mb() const { return max_memory_mb_; }
   // Bytes the texture cache holds now (OIIO's stat:cache_memory_used) plus the resident levels.
   int64_t cache_memory_bytes() const;
-  // Whether image `id`'s level 0 is held in memory (tests, diagnostics).
+  // Whether some of image `id`'s levels are held in memory, and the finest of them (-1: none;
+  // tests, diagnostics).
   bool resident(int32_t id) const;
+  int first_resident_level(int32_t id) const;
   std::vector<std::string> warnings() const;
 
  private:
   struct Image;
   void lookup_tile(const Image& image, size_t tile, float s, float t, const TextureLookup& at, float rgba[4]) const;
-  bool read_resident(const Image& image, float s, float t, const TextureLookup& at, float texel[4]) const;
-  bool make_resident(Image& image);
+  bool read_resident(const Image& image, float s, float t, const TextureLookup& at, float rnd, float texel[4]) const;
+  bool make_resident(Image& image, int first);
   void release_resident(Image& image);
   // A warning naming the image when any of its `count` / `channels` pixels has a NaN or Inf.
   void warn_non_finite(const std::string& what, const float* values, size_t count, int channels);
@@ -90,7 +93,7 @@ class ImageTable {
   std::vector<std::string> warnings_;
   std::vector<std::pair<std::string, bool>> file_association_;  // OIIO reads a file one way
   float max_memory_mb_;
-  int64_t resident_bytes_ = 0;  // level-0 copies held beside OIIO's cache, inside the limit
+  int64_t resident_bytes_ = 0;  // MIP levels held beside OIIO's cache, inside the limit
   mutable std::mutex mutex_;
 };
 

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <tuple>
 
 #include <unistd.h>
 
@@ -311,6 +312,83 @@ TEST(ImageTable, MagnifiedLookupsOfResidentImagesGiveOiiosValues) {
   direct.set_max_memory_mb(0.001f);
   EXPECT_FALSE(direct.resident(0));
   EXPECT_LT(largest_difference_from_oiio(direct, cached, 0, width, height), 1e-7f);
+}
+
+// Lookups at every scale (footprints from 1/20 to 300 texels of level 0, stretched up to 4:1 at
+// any angle) in `direct` (some or all of the image's MIP levels resident) against `cached` (none):
+// the largest difference relative to max(1, |value|), and how many of the lookups were minified.
+float largest_difference_at_every_scale(const ImageTable& direct, const ImageTable& cached, int32_t id, int width, int height,
+                                        int& minified) {
+  uint32_t state = 987654u;
+  auto uniform = [&]() {
+    state = state * 1664525u + 1013904223u;
+    return float(state >> 8) * (1.0f / 16777216.0f);
+  };
+  float largest = 0.0f;
+  minified = 0;
+  for (int i = 0; i < 6000; ++i) {
+    TextureLookup at;
+    at.u = uniform() * 1.4f - 0.2f;
+    at.v = uniform() * 1.4f - 0.2f;
+    const float major = 0.05f * std::pow(6000.0f, uniform()), minor = major / (1.0f + 3.0f * uniform() * uniform());
+    const float angle = uniform() * 6.2831853f;
+    at.dudx = major * std::cos(angle) / float(width), at.dvdx = major * std::sin(angle) / float(height);
+    at.dudy = -minor * std::sin(angle) / float(width), at.dvdy = minor * std::cos(angle) / float(height);
+    at.extension = TextureExtension(i % 3);
+    at.interpolation = TextureInterpolation((i / 3) % 3);
+    if (at.interpolation == TextureInterpolation::Closest) {
+      // Away from the texel edges of every level, where a rounding may pick either texel.
+      bool near_edge = false;
+      for (int w = width, h = height; !near_edge; w = std::max(1, w / 2), h = std::max(1, h / 2)) {
+        const float fx = at.u * float(w) - std::floor(at.u * float(w));
+        const float fy = (1.0f - at.v) * float(h) - std::floor((1.0f - at.v) * float(h));
+        near_edge = std::min({fx, fy, 1.0f - fx, 1.0f - fy}) < 1e-3f;
+        if (w == 1 && h == 1) break;
+      }
+      if (near_edge) continue;
+    }
+    minified += minor > 1.0f;
+    float a[4], b[4];
+    direct.lookup(id, at, a);
+    cached.lookup(id, at, b);
+    for (int c = 0; c < 4; ++c) largest = std::max(largest, std::abs(a[c] - b[c]) / std::max(1.0f, std::abs(b[c])));
+  }
+  return largest;
+}
+
+TEST(ImageTable, LookupsFromResidentMipLevelsGiveOiiosValuesAtEveryScale) {
+  // Closest, Linear and Cubic lookups, every extension, magnified to minified past the coarsest
+  // level, of: an 8-bit RGB PNG above the tiled-copy size (read from its tiled, MIP-mapped copy)
+  // and a float RGBA EXR of odd sizes (OIIO's automip), each with all of its levels resident and
+  // with only the coarse ones of the PNG.
+  const int pw = 1100, ph = 1000, ew = 150, eh = 70;
+  std::vector<uint8_t> png(size_t(pw) * ph * 4);
+  for (size_t i = 0; i < png.size(); ++i) png[i] = uint8_t((i * 2654435761u >> 7) % 256u);
+  std::vector<float> exr(size_t(ew) * eh * 4);
+  for (size_t i = 0; i < exr.size(); ++i) exr[i] = float((i * 7919u) % 1000u) / 100.0f;
+  const std::string png_path = write("pyramid.png", pw, ph, 4, png);
+  const std::string exr_path = write("pyramid.exr", ew, eh, 4, exr);
+  ImageTable cached(0.001f);
+  const int32_t cp = cached.add(file(png_path)), ce = cached.add(file(exr_path));
+  cached.set_max_memory_mb(0.001f);
+  ASSERT_FALSE(cached.resident(cp));
+  ASSERT_FALSE(cached.resident(ce));
+  for (const float limit : {1024.0f, 4.0f}) {
+    ImageTable direct(limit);
+    const int32_t dp = direct.add(file(png_path)), de = direct.add(file(exr_path));
+    ASSERT_EQ(dp, cp);
+    ASSERT_EQ(de, ce);
+    direct.set_max_memory_mb(limit);
+    // At 4 MB the quarter (1 MiB) holds the PNG's levels 2.. (levels 1.. are 1.4 MiB), then the
+    // whole EXR (0.21 MiB).
+    EXPECT_EQ(direct.first_resident_level(dp), limit > 100.0f ? 0 : 2) << limit;
+    EXPECT_EQ(direct.first_resident_level(de), 0) << limit;
+    for (const auto& [id, w, h] : {std::tuple{dp, pw, ph}, std::tuple{de, ew, eh}}) {
+      int minified = 0;
+      EXPECT_LT(largest_difference_at_every_scale(direct, cached, id, w, h, minified), 2e-6f) << id << " at " << limit;
+      EXPECT_GT(minified, 1000);
+    }
+  }
 }
 
 TEST(ImageTable, TheCacheStaysWithinItsMemoryLimit) {
