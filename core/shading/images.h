@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -26,10 +27,17 @@ class Images {
   void set_max_memory_mb(float mb);
   int64_t cache_memory_bytes() const;
   std::vector<std::string> warnings() const;
+  // What image `id` is made of, for caches of what is computed from it (render/lights/world_map.h):
+  // a file's path (each UDIM tile's) with its size and modification time, or a pixel array's
+  // content hash, and the colour space and alpha settings. Computed on the first call.
+  std::string version(int32_t id) const;
 
  private:
   const OiioApi* api_;
   ImageTable* table_;
+  std::vector<ImageDesc> descs_;  // by id: the first desc added as it (the pixels kept alive)
+  mutable std::vector<std::string> versions_;
+  mutable std::mutex versions_mutex_;
 };
 
 }  // namespace morpho

@@ -3,7 +3,9 @@
 #include <cmath>
 #include <cstring>
 
+#include "base/content_hash.h"
 #include "base/error.h"
+#include "shading/images.h"
 
 namespace morpho {
 namespace {
@@ -32,6 +34,16 @@ void ShaderGlobals::set_offsets() {
 
 ShaderProgram::ShaderProgram(const ProgramDesc& desc, std::string owner) : owner_(std::move(owner)) {
   validate_and_fold(desc);
+}
+
+uint64_t ShaderProgram::content_hash() const {
+  ContentHash h;
+  h.add(instructions_.size());
+  for (const Instruction& instruction : instructions_) h.add(std::string_view(instruction.op->name)).add(instruction.first_arg);
+  h.add(std::span<const int32_t>(args_)).add(std::span<const float>(initial_stack_)).add(std::span<const float>(constants_));
+  h.add(slot_count_).add(image_ids_.size());
+  for (const int32_t id : image_ids_) h.add(image_table_ != nullptr ? image_table_->version(id) : std::string("unbound"));
+  return h.value();
 }
 
 Vec3 ShaderProgram::initial_vector(int32_t slot) const {

@@ -107,6 +107,9 @@ class ShaderProgram {
     image_ids_ = std::move(ids);
   }
   const Images* image_table() const { return image_table_; }
+  // What the program computes, as a hash: its instructions, slots and constants, and the versions
+  // of the images it reads (Images::version). Equal hashes: the same values at every point.
+  uint64_t content_hash() const;
   int32_t image_id(int32_t index) const { return size_t(index) < image_ids_.size() ? image_ids_[size_t(index)] : -1; }
 
  private:

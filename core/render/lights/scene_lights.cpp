@@ -2,7 +2,9 @@
 
 #include <cmath>
 #include <limits>
+#include <span>
 
+#include "base/content_hash.h"
 #include "render/sampling.h"
 #include "shading/hit_context.h"
 
@@ -25,9 +27,38 @@ Vec3 uniform_sphere(Vec2 u) {
   return {r * std::cos(phi), r * std::sin(phi), z};
 }
 
+// Everything a world's radiance towards a direction depends on (world_rgb_towards): its program
+// (with its images' versions) and radiance slot, the origin, and the camera (texture footprints,
+// camera coordinates); and the map's width.
+uint64_t world_map_key(const Scene& scene, Vec3 origin, int width) {
+  ContentHash h;
+  h.add(width).add(scene.world_program()->content_hash()).add(scene.world_radiance_slot());
+  h.add(origin.x).add(origin.y).add(origin.z).add(scene.has_camera());
+  if (const auto& camera = scene.camera_desc()) {
+    auto transform = [&](const Transform& t) { h.bytes(t.m, sizeof t.m); };
+    h.add(camera->projection);
+    transform(camera->world_from_camera);
+    h.add(camera->lens_mm).add(camera->sensor_width_mm).add(camera->sensor_height_mm).add(camera->sensor_fit);
+    h.add(camera->ortho_scale).add(camera->shift_x).add(camera->shift_y).add(camera->clip_start).add(camera->clip_end);
+    h.add(camera->resolution_x).add(camera->resolution_y).add(camera->resolution_percentage);
+    h.add(camera->pixel_aspect_x).add(camera->pixel_aspect_y);
+    const PanoramaDesc& p = camera->panorama;
+    h.add(p.type).add(p.fisheye_fov).add(p.fisheye_lens_mm).add(p.latitude_min).add(p.latitude_max);
+    h.add(p.longitude_min).add(p.longitude_max).add(std::span<const float>(p.polynomial));
+    const DepthOfField& dof = camera->dof;
+    h.add(dof.enabled).add(dof.focus_distance).add(dof.fstop).add(dof.blades).add(dof.rotation).add(dof.ratio);
+    h.add(camera->motion.size());
+    for (const Transform& t : camera->motion) transform(t);
+    h.add(std::span<const float>(camera->shutter_curve)).add(camera->motion_pass.size());
+    for (const Transform& t : camera->motion_pass) transform(t);
+  }
+  return h.value();
+}
+
 }  // namespace
 
-SceneLights::SceneLights(const Scene& scene, bool world_lighting, int world_map_resolution) : scene_(scene) {
+SceneLights::SceneLights(const Scene& scene, bool world_lighting, int world_map_resolution)
+    : scene_(scene), world_map_(std::make_shared<const WorldMap>()) {
   std::vector<float> power;
   const Vec3 extent = scene.bounds_max() - scene.bounds_min();
   const float radius = std::max(0.5f * length(extent), 1e-3f);
@@ -56,9 +87,11 @@ SceneLights::SceneLights(const Scene& scene, bool world_lighting, int world_map_
     // A varying world: sampled by its own radiance (world_map.h). Its mean for the selection
     // comes from the map, whose grid resolves a sun the coarse mean of Scene::world_radiance()
     // may miss.
+    // The map of an earlier render is reused while nothing it is made from has changed.
     const Vec3 origin = scene.has_camera() ? scene.camera().position() : Vec3();
-    world_map_ = WorldMap(world_map_resolution, [&](Vec3 d) { return world_rgb_towards(scene, origin, d, false); });
-    world_mean = world_map_.mean_luminance();
+    world_map_ = shared_world_map(world_map_key(scene, origin, world_map_resolution), world_map_resolution,
+                                  [&](Vec3 d) { return world_rgb_towards(scene, origin, d, false); });
+    world_mean = world_map_->mean_luminance();
   }
   if (world_lighting && world_mean > 0.0f && !uniform_world && world_map_resolution > 0) {
     world_source_ = uint32_t(power.size());
@@ -145,8 +178,8 @@ bool SceneLights::sample(Vec3 p, float time, float u_select, Vec2 u, LightChoice
     case LightKind::Lamp:
       return sample_lamp(scene_.lights()[out.index], p, u, out.sample);
     case LightKind::World:
-      if (!world_map_.empty()) {
-        if (!world_map_.sample(u, out.sample.wi, out.sample.pdf)) return false;
+      if (!world_map_->empty()) {
+        if (!world_map_->sample(u, out.sample.wi, out.sample.pdf)) return false;
       } else {
         out.sample.wi = uniform_sphere(u);
         out.sample.pdf = 1.0f / (4.0f * kPi);

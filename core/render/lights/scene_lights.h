@@ -67,9 +67,9 @@ class SceneLights {
   // Solid-angle density of world light samples towards `direction` (without pmf): the world
   // map's, or uniform directions over the sphere.
   float world_pdf(Vec3 direction) const {
-    return world_map_.empty() ? 1.0f / (4.0f * kPi) : world_map_.pdf(direction);
+    return world_map_->empty() ? 1.0f / (4.0f * kPi) : world_map_->pdf(direction);
   }
-  const WorldMap& world_map() const { return world_map_; }
+  const WorldMap& world_map() const { return *world_map_; }
 
   static constexpr uint32_t kNone = 0xffffffffu;
 
@@ -84,7 +84,7 @@ class SceneLights {
   std::vector<LightKind> source_kind_;
   std::vector<uint32_t> source_index_;
   AliasTable table_;
-  WorldMap world_map_;
+  std::shared_ptr<const WorldMap> world_map_;  // never null (an empty map: none); shared_world_map
 };
 
 }  // namespace morpho

@@ -5,10 +5,17 @@
 
 #include <gtest/gtest.h>
 
+#include <OpenImageIO/imageio.h>
+
+#include <chrono>
 #include <cmath>
+#include <filesystem>
+
+#include <unistd.h>
 
 #include "render/bsdf/chi2_test_util.h"
 #include "render/sampling.h"
+#include "shading/images.h"
 #include "shading/program_builder_test_util.h"
 
 namespace morpho {
@@ -128,6 +135,90 @@ TEST(SceneLights, OnlyAWorldThatVariesIsALightSource) {
   EXPECT_GT(lights.world_pmf(), 0.0f);
   EXPECT_NEAR(lights.world_pmf() + lights.lamp_pmf(0), 1.0f, 1e-5f);
   EXPECT_EQ(SceneLights(gradient.scene, false).world_pmf(), 0.0f);  // world_lighting off
+}
+
+// An 8 x 4 float RGB equirectangular image, bright in texel (x, 1).
+void write_world_image(const std::string& path, int x) {
+  std::vector<float> pixels(8 * 4 * 3, 0.1f);
+  for (int c = 0; c < 3; ++c) pixels[size_t((1 * 8 + x) * 3 + c)] = 50.0f;
+  auto out = OIIO::ImageOutput::create(path);
+  const OIIO::ImageSpec spec(8, 4, 3, OIIO::TypeDesc::FLOAT);
+  ASSERT_TRUE(out && out->open(path, spec) && out->write_image(OIIO::TypeDesc::FLOAT, pixels.data()));
+  out->close();
+}
+
+// The scene's world: the image at `path` as an Environment Texture (interpolation 0 Linear,
+// 1 Closest) on the direction.
+void set_image_world(QuadScene& quad, const std::string& path, int interpolation) {
+  TestProgram env;
+  const int32_t direction = env.slot(3), color = env.slot(3), alpha = env.slot(1);
+  env.emit("geometry", {0, direction});
+  env.emit("environment_texture", {0, interpolation, 0, 0, direction, direction, direction, color, alpha});
+  env.desc.image_count = 1;
+  auto program = std::make_shared<ShaderProgram>(env.build());
+  ImageDesc image;
+  image.name = "world";
+  image.path = path;
+  image.colorspace = ImageColorSpace::Linear;
+  program->bind_images(&quad.scene.images(), {quad.scene.images().add(image)});
+  WorldDesc world{Rgb(0.5f), 1.0f};
+  world.program = program;
+  world.radiance_slot = color;
+  quad.scene.set_world(world);
+  quad.scene.prepare();
+}
+
+// The world's map is built once for renders of one world, whether of the same scene or of a new
+// one made from the same data (a viewport redraw, an animation's next frame), and again when what
+// it is made of changes: the image file, the program, the camera.
+TEST(SceneLights, AWorldMapIsReusedUntilWhatItIsMadeOfChanges) {
+  const std::string path =
+      (std::filesystem::temp_directory_path() / ("morpho_world_map_" + std::to_string(::getpid()) + ".exr")).string();
+  write_world_image(path, 2);
+  constexpr int kWidth = 64;
+  QuadScene first(Rgb(0.0f), true);
+  set_image_world(first, path, 0);
+  const uint64_t built = world_maps_built();
+  const SceneLights a(first.scene, true, kWidth), b(first.scene, true, kWidth);
+  EXPECT_EQ(&a.world_map(), &b.world_map());
+  QuadScene same(Rgb(0.0f), true);
+  set_image_world(same, path, 0);
+  const SceneLights c(same.scene, true, kWidth);
+  EXPECT_EQ(&c.world_map(), &a.world_map());
+  EXPECT_EQ(world_maps_built(), built + 1);
+  // Towards texel (x, 1) by Blender's equirectangular convention (op_image.cpp): phi = pi - 2 pi u,
+  // theta = pi (1 - v), u = (x + 0.5) / 8, v = 1 - 1.5 / 4.
+  const auto towards = [](int x) {
+    const float theta = kPi * 1.5f / 4.0f, phi = kPi - kTwoPi * (float(x) + 0.5f) / 8.0f;
+    return Vec3(std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta));
+  };
+  const float bright = a.world_map().pdf(towards(2));
+  EXPECT_GT(bright, 10.0f * a.world_map().pdf(towards(6)));
+
+  // The file rewritten (a repainted texture): a new scene's map follows it.
+  write_world_image(path, 6);
+  std::filesystem::last_write_time(path, std::filesystem::last_write_time(path) + std::chrono::seconds(2));
+  QuadScene repainted(Rgb(0.0f), true);
+  set_image_world(repainted, path, 0);
+  const SceneLights d(repainted.scene, true, kWidth);
+  EXPECT_NE(&d.world_map(), &a.world_map());
+  EXPECT_EQ(world_maps_built(), built + 2);
+  EXPECT_GT(d.world_map().pdf(towards(6)), 10.0f * d.world_map().pdf(towards(2)));
+
+  // Another program (Closest instead of Linear) and another camera: rebuilt.
+  QuadScene closest(Rgb(0.0f), true);
+  set_image_world(closest, path, 1);
+  const SceneLights e(closest.scene, true, kWidth);
+  EXPECT_EQ(world_maps_built(), built + 3);
+  CameraDesc moved;
+  moved.resolution_x = moved.resolution_y = 4;
+  moved.world_from_camera.m[0][3] = 1.0f;
+  closest.scene.set_camera(moved);
+  closest.scene.prepare();
+  const SceneLights f(closest.scene, true, kWidth);
+  EXPECT_NE(&f.world_map(), &e.world_map());
+  EXPECT_EQ(world_maps_built(), built + 4);
+  std::filesystem::remove(path);
 }
 
 }  // namespace

@@ -1,7 +1,10 @@
 #include "render/lights/world_map.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <deque>
+#include <mutex>
 
 #include <tbb/parallel_for.h>
 
@@ -122,5 +125,44 @@ float WorldMap::pdf(Vec3 d) const {
   const int col = std::min(width_ - 1, int(phi / kTwoPi * float(width_)));
   return func_[size_t(row) * size_t(width_) + size_t(col)] / integral_ / (2.0f * kPi * kPi * sin_theta);
 }
+
+namespace {
+
+struct KeptWorldMaps {
+  std::mutex mutex;
+  std::deque<std::pair<uint64_t, std::shared_ptr<const WorldMap>>> maps;  // most recent first
+  std::atomic<uint64_t> built{0};
+};
+
+KeptWorldMaps& kept_world_maps() {
+  static KeptWorldMaps* kept = new KeptWorldMaps;  // never destroyed: renders may still run at exit
+  return *kept;
+}
+
+}  // namespace
+
+std::shared_ptr<const WorldMap> shared_world_map(uint64_t key, int width, const std::function<Rgb(Vec3)>& radiance) {
+  KeptWorldMaps& kept = kept_world_maps();
+  {
+    std::lock_guard<std::mutex> lock(kept.mutex);
+    for (auto it = kept.maps.begin(); it != kept.maps.end(); ++it) {
+      if (it->first != key) continue;
+      auto entry = *it;
+      kept.maps.erase(it);
+      kept.maps.push_front(entry);
+      return entry.second;
+    }
+  }
+  // Built outside the lock (it evaluates the world in parallel); two renders asking at once each
+  // build it, the later one is kept.
+  auto map = std::make_shared<const WorldMap>(width, radiance);
+  kept.built.fetch_add(1);
+  std::lock_guard<std::mutex> lock(kept.mutex);
+  kept.maps.emplace_front(key, map);
+  while (kept.maps.size() > kKeptWorldMaps) kept.maps.pop_back();
+  return map;
+}
+
+uint64_t world_maps_built() { return kept_world_maps().built.load(); }
 
 }  // namespace morpho

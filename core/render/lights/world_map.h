@@ -11,7 +11,9 @@
 // the same for sampling and for MIS evaluation of a BSDF ray that escapes.
 #pragma once
 
+#include <cstdint>
 #include <functional>
+#include <memory>
 #include <vector>
 
 #include "base/math.h"
@@ -45,5 +47,16 @@ class WorldMap {
   float total_ = 0.0f;                  // sum of func_
   float integral_ = 0.0f;               // integral of func over [0, 1]^2: total / (width height)
 };
+
+// The map for `key` (a hash of everything the world's radiance per direction depends on: its
+// program and the versions of its images, the origin, the camera, the width; SceneLights makes
+// it), shared by the renders that ask for the same key: a viewport redraw, a re-render or an
+// animation's next frame with an unchanged world reuses it instead of evaluating the world
+// (width + 1) x (width / 2 + 1) times again (1.9-2.5 s per render for the textured Fig. 2a's HDR
+// world). The last kKeptWorldMaps maps are kept (4 MiB each at width 1024).
+constexpr size_t kKeptWorldMaps = 2;
+std::shared_ptr<const WorldMap> shared_world_map(uint64_t key, int width, const std::function<Rgb(Vec3)>& radiance);
+// How many maps shared_world_map has built in this process (tests, diagnostics).
+uint64_t world_maps_built();
 
 }  // namespace morpho
