@@ -33,6 +33,10 @@ constexpr double kResidentShare = 0.25;
 // from 1.24x to 1.66x Cycles'). Levels 1.. of a 4096^2 RGB 8-bit image are 16 MiB minus a little;
 // an HDR world of 1024 x 512 float RGBA with its levels, 10.7 MiB.
 constexpr int64_t kResidentMaxBytes = int64_t(16) << 20;
+// ... and from no level finer than this many texels (about a 2 Mpixel frame's): a finer level is
+// read by few lookups (the textured room at 480 x 270, 16 spp: 0.14 % of its 4096^2 floor's at
+// level 1, 1.2 % at level 0), so OIIO's cache reads the tiles they touch instead.
+constexpr int64_t kResidentMaxTexels = int64_t(1) << 21;
 // ... and not less than this (unless the whole pyramid is smaller): levels of a few tiles are
 // cheap through OIIO's cache too, and a tiny limit holds nothing.
 constexpr int64_t kResidentMinBytes = int64_t(64) << 10;
@@ -516,7 +520,8 @@ void ImageTable::update_residency() {
     const int count = image->pyramid_bytes.empty() ? 0 : int(image->levels.size());
     for (int m = 0; m < count && first < 0; ++m) {
       const int64_t bytes = image->pyramid_bytes[size_t(m)];
-      if (bytes <= kResidentMaxBytes && resident_bytes_ + bytes <= budget &&
+      const int64_t texels = int64_t(image->levels[size_t(m)].width) * int64_t(image->levels[size_t(m)].height);
+      if (bytes <= kResidentMaxBytes && texels <= kResidentMaxTexels && resident_bytes_ + bytes <= budget &&
           (bytes >= kResidentMinBytes || m == 0)) {
         first = m;
       }
@@ -636,10 +641,9 @@ void oiio_probes(float dsdx, float dtdx, float dsdy, float dtdy, float rnd, int 
   // The footprint ellipse's axes (full pixel-to-pixel lengths) and the major axis' angle.
   const float dsdx2 = dsdx * dsdx, dtdx2 = dtdx * dtdx, dsdy2 = dsdy * dsdy, dtdy2 = dtdy * dtdy;
   const double a = dtdx2 + dtdy2, b = -2.0 * (dsdx * dtdx + dsdy * dtdy), c = dsdx2 + dsdy2;
-  const double root = std::hypot(a - c, b);
+  const double root = std::sqrt((a - c) * (a - c) + b * b);  // OIIO's hypot, within an ulp of a double
   float major = std::min(safe_sqrt(float((a + c + root) * 0.5)), 1000.0f);
   float minor = std::min(safe_sqrt(float((a + c - root) * 0.5)), 1000.0f);
-  const float theta = OIIO::fast_atan2(float(b), float(a - c)) * 0.5f + float(M_PI_2);
   float aspect = clamp_like_oiio(major / minor, 1.0f, 1.0e6f);
   if (aspect > kOiioMaxAnisotropy) {  // the conservative filter widens the minor axis
     aspect = kOiioMaxAnisotropy;
@@ -665,15 +669,19 @@ void oiio_probes(float dsdx, float dtdx, float dsdy, float dtdy, float rnd, int 
       break;
     }
   }
-  // Probes along the major axis, Gaussian-weighted beyond two.
+  // Probes along the major axis (at its angle theta), Gaussian-weighted beyond two.
+  out.count = std::min(std::max(1, int(2.0f * aspect - 1.0f)), OiioProbes::kMax);
+  if (out.count == 1) {
+    out.pos[0] = 0.0f, out.weight[0] = 1.0f;
+    out.ds = out.dt = 0.0f;
+    return;
+  }
+  const float theta = OIIO::fast_atan2(float(b), float(a - c)) * 0.5f + float(M_PI_2);
   float tmajor, smajor;
   OIIO::sincos(theta, &tmajor, &smajor);
   const float ll = 2.0f * (major - minor);
   out.ds = smajor * ll * 0.5f, out.dt = tmajor * ll * 0.5f;  // OIIO's half-axis scaling
-  out.count = std::min(std::max(1, int(2.0f * aspect - 1.0f)), OiioProbes::kMax);
-  if (out.count == 1) {
-    out.pos[0] = 0.0f, out.weight[0] = 1.0f;
-  } else if (out.count == 2) {
+  if (out.count == 2) {
     out.pos[0] = -0.5f, out.pos[1] = 0.5f;
     out.weight[0] = out.weight[1] = 0.5f;
   } else {

@@ -2,7 +2,10 @@
 // (shared by every material and thread; per-thread state from get_perthread_info): mip-mapped,
 // filtered lookups with derivatives, a cache bounded by max_memory_MB, automip for untiled
 // files. Files are read by OIIO from their paths (UDIM tiles included); packed and generated
-// images arrive as pixel arrays and are served from memory by a custom ImageInput.
+// images arrive as pixel arrays and are served from memory by a custom ImageInput. Each image's
+// coarsest MIP levels, as the limit allows, are also held in memory and read directly by the
+// lookups OIIO would make from them (its level choice and probes reproduced, its values within
+// 2e-6), as Cycles reads its fully loaded images: no cache lookups on a floor seen to the horizon.
 //
 // Colour and alpha follow Cycles 3.4 (scene/image.cpp, kernel/svm/image.h): sRGB images are
 // decoded after the lookup (Cycles' compress_as_srgb), Filmic Log likewise through its inverse
