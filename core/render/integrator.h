@@ -28,6 +28,8 @@ class Integrator {
   }
   // Null for the Whitted integrator.
   const PathIntegrator* path() const { return path_.get(); }
+  // PathIntegrator::constant_camera_miss, null for the Whitted integrator.
+  const Radiance* constant_camera_miss() const { return path_ ? path_->constant_camera_miss() : nullptr; }
 
  private:
   std::unique_ptr<PathIntegrator> path_;

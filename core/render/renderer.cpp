@@ -94,6 +94,10 @@ void trace_tile(const Tile& tile, const Tile& area, const Scene& scene, const Ca
   if (passes.film && passes.film->needs_centre() && samples.first == 0) trace_pixel_centres(tile, area, scene, camera, passes, counters);
   const bool sample_passes = passes.film && passes.film->needs_samples();
   PassContributions light_passes(sample_passes ? passes.film->light_mask() : 0u);
+  // A sky sample's radiance where it is one value for the render (and a finite one below the
+  // film's limit, so the checks below would pass it unchanged): added without shading it.
+  const Radiance* sky = sample_passes ? nullptr : integrator.constant_camera_miss();
+  if (sky && (!sky->is_finite() || largest_magnitude(*sky) > limits::kMaxSampleValue)) sky = nullptr;
   for (int y = tile.y0; y < tile.y1; ++y) {
     for (int x0 = tile.x0; x0 < tile.x1; x0 += 8) {
       const int x1 = std::min(x0 + 8, tile.x1);
@@ -114,6 +118,10 @@ void trace_tile(const Tile& tile, const Tile& area, const Scene& scene, const Ca
             // No camera ray (outside a fisheye's circle): no light, and nothing made transparent,
             // as in Cycles (the sample adds black with full coverage).
             film.add_sample(film_x + k, film_y, Radiance{}, 1.0f, nullptr);
+            continue;
+          }
+          if (sky && !packet.hits[k].valid()) {
+            counters.clamped_energy += film.add_sample(film_x + k, film_y, *sky, 0.0f, spectral.wavelengths());
             continue;
           }
           // Only Hero reads the wavelength dimension: the other bases skip hashing it.

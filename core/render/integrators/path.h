@@ -34,6 +34,13 @@ class PathIntegrator {
                          RayCounters& counters, float& coverage, PassContributions* passes = nullptr) const;
 
   const SceneLights& lights() const { return lights_; }
+  // The radiance shade_primary returns for every camera ray that escapes when no light pass is
+  // filled, where that is one value for the whole render (a constant world, fixed wavelengths,
+  // no lamp the camera can see); null otherwise. The tile loop adds it to the film without a
+  // call per sky sample (most of Fig. 2a's camera samples).
+  const Radiance* constant_camera_miss() const {
+    return constant_camera_miss_ && !camera_sees_lamps_ ? &*constant_camera_miss_ : nullptr;
+  }
 
  private:
   using Path = PathState;  // the state of one camera sample's path
