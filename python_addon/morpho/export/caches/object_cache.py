@@ -29,6 +29,7 @@ def _changed_besides_matrix(old, new):
 class ObjectCache:
     def __init__(self):
         self._mesh_keys = {}    # geometry identity -> mesh key, or None for a mesh without faces
+        self._identities = {}   # mesh key -> the identities in _mesh_keys that lead to it
         self._mesh_users = {}   # mesh key -> object names that used it in the last sync
         self._instances = {}    # instance key -> InstanceData of the last sync
         self._objects = set()   # object names of the last sync
@@ -58,7 +59,7 @@ class ObjectCache:
         self._exported.add(identity)
         key = self._mesh_keys.get(identity)
         if mesh is None:
-            self._mesh_keys[identity] = None
+            self._set_mesh_key(identity, None)
             return None
         if key is None:
             key = self._reusable_key(name, fresh)
@@ -66,8 +67,16 @@ class ObjectCache:
             key = f"{obj.data.name}#{self._counter}"
             self._counter += 1
         edits.meshes[key] = mesh
-        self._mesh_keys[identity] = key
+        self._set_mesh_key(identity, key)
         return key
+
+    def _set_mesh_key(self, identity, key):
+        old = self._mesh_keys.get(identity)
+        if old is not None:
+            self._identities[old].discard(identity)
+        self._mesh_keys[identity] = key
+        if key is not None:
+            self._identities.setdefault(key, set()).add(identity)
 
     def _reusable_key(self, name, fresh):
         """The key of the mesh this object alone used, when its geometry was updated and now has a
@@ -79,8 +88,11 @@ class ObjectCache:
         if not fresh or name not in self._objects or key is None or key in self._reused:
             return None
         self._reused.add(key)
-        # Its old identity must not lead to this key any more (the address may be reused).
-        self._mesh_keys = {identity: k for identity, k in self._mesh_keys.items() if k != key}
+        # Its old identity must not lead to this key any more (the address may be reused). The
+        # reverse index keeps this O(1) per reuse: a frame change that re-evaluates N modified
+        # objects would otherwise rebuild the whole map N times.
+        for identity in self._identities.pop(key, ()):
+            del self._mesh_keys[identity]
         return key
 
     def visit(self, instance, obj, material_key, edits, material_attributes=lambda key: (), warn=None):
@@ -115,6 +127,10 @@ class ObjectCache:
         # Forget identities not seen: their evaluated data may be freed and its address reused.
         self._mesh_keys = {identity: key for identity, key in self._mesh_keys.items()
                            if identity in self._seen_identities and (key is None or key in self._seen_users)}
+        self._identities = {}
+        for identity, key in self._mesh_keys.items():
+            if key is not None:
+                self._identities.setdefault(key, set()).add(identity)
         self._instances = self._seen_instances
         self._mesh_users = self._seen_users
         self._objects = self._seen_objects
