@@ -2,7 +2,7 @@
 Embree rate). Never a CI test.
 
     PYTHONPATH=build/python /usr/bin/python3 bench/bench_path_rays.py [--size 160] [--samples 8] [--repeats 3]
-        [--scenes box gold fig2a]
+        [--scenes box gold fig2a dense]
 
 Fig. 2a (the issue's scene) is read from the dump bench/table1.py writes
 (build/bench/dumps/fig2a.npz; `bench/table1.py --scenes fig2a --no-cycles --no-blender-command`),
@@ -28,9 +28,11 @@ ROOT = pathlib.Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "tests" / "python"))
 sys.path.insert(0, str(ROOT / "bench"))
 
+import numpy as np  # noqa: E402
+
 import morpho_core  # noqa: E402
 import scene_io  # noqa: E402
-from render_scenes import box_room, gold_bug_scene  # noqa: E402
+from render_scenes import box_room, gold_bug_scene, rotation_x, translation, uv_sphere  # noqa: E402
 
 FIG2A_DUMP = ROOT / "build" / "bench" / "dumps" / "fig2a.npz"
 
@@ -43,10 +45,50 @@ def fig2a(size):
     return scene_io.build_core_scene(morpho_core, data), settings
 
 
+def grid(corner, edge_u, edge_v, n):
+    """A parallelogram as an n x n grid of quads (2 n^2 triangles), facing edge_u x edge_v."""
+    s = np.linspace(0.0, 1.0, n + 1)
+    su, sv = np.meshgrid(s, s, indexing="ij")
+    vertices = (np.asarray(corner) + su[..., None] * np.asarray(edge_u) + sv[..., None] * np.asarray(edge_v)).reshape(-1, 3)
+    idx = np.arange((n + 1) * (n + 1)).reshape(n + 1, n + 1)
+    a, b, c, d = idx[:-1, :-1].ravel(), idx[1:, :-1].ravel(), idx[1:, 1:].ravel(), idx[:-1, 1:].ravel()
+    triangles = np.concatenate([np.stack([a, b, c], -1), np.stack([a, c, d], -1)]).astype(np.uint32)
+    return vertices.astype(np.float32), triangles
+
+
+def dense_room(size, walls=250, rings=500):
+    """Where traversal weighs more: box_room's walls as 250 x 250 grids and its sphere with 500
+    rings (about 1.1 M small triangles instead of 2,300), same materials, lights and camera."""
+    scene = morpho_core.Scene()
+
+    def diffuse(rgb):
+        return scene.add_material({"elements": [{"type": "diffuse", "color": list(rgb)}]})
+
+    white, red, green = diffuse((0.73, 0.73, 0.73)), diffuse((0.65, 0.05, 0.05)), diffuse((0.12, 0.45, 0.15))
+    for name, corner, eu, ev, material in [("floor", (-1, -1, 0), (2, 0, 0), (0, 2, 0), white),
+                                           ("ceiling", (-1, -1, 2), (0, 2, 0), (2, 0, 0), white),
+                                           ("back", (-1, 1, 0), (2, 0, 0), (0, 0, 2), white),
+                                           ("left", (-1, -1, 0), (0, 2, 0), (0, 0, 2), red),
+                                           ("right", (1, -1, 0), (0, 0, 2), (0, 2, 0), green)]:
+        v, t = grid(corner, eu, ev, walls)
+        scene.add_instance(scene.add_mesh(name, v, t), np.eye(4), [material])
+    sv, st, sn = uv_sphere(0.4, rings, 2 * rings, centre=(0.35, 0.2, 0.4))
+    sphere = scene.add_material({"elements": [{"type": "glossy", "color": [0.9, 0.9, 0.9], "roughness": 0.3,
+                                               "fresnel": "none"}]})
+    scene.add_instance(scene.add_mesh("sphere", sv, st, corner_normals=sn), np.eye(4), [sphere])
+    scene.add_light({"type": "AREA", "matrix": translation(0, 0, 1.98), "energy": 60.0, "size": 0.5})
+    scene.set_world({"color": [0, 0, 0]})
+    camera = rotation_x(np.pi / 2)
+    camera[:3, 3] = (0.0, -3.4, 1.0)
+    scene.set_camera({"type": "PERSP", "matrix": camera, "lens": 35.0, "resolution_x": size, "resolution_y": size})
+    return scene
+
+
 SCENES = {
     "box": ("box room (rgb)", lambda size: (box_room(size), {})),
     "gold": ("gold bug (hybrid film)", lambda size: (gold_bug_scene(size, size), {})),
     "fig2a": ("Fig. 2a (hybrid film)", fig2a),
+    "dense": ("dense room (rgb, 1.1M)", lambda size: (dense_room(size), {})),
 }
 
 
@@ -57,7 +99,8 @@ def main():
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--runs", type=int, default=3, help="benchmark runs per scene (median ratio)")
     parser.add_argument("--threads", type=int, default=0)
-    parser.add_argument("--scenes", nargs="+", choices=list(SCENES), default=list(SCENES))
+    parser.add_argument("--scenes", nargs="+", choices=list(SCENES), default=["box", "gold", "fig2a"],
+                        help="dense: box room with ~1.1 M small triangles (not in the default set)")
     args = parser.parse_args()
     print(f"{'scene':<24} {'rays':>10} {'logged':>10} {'bounce':>9} {'shadow':>9} {'path Mrays/s':>13} {'bare Mrays/s':>13}"
           f" {'ratio':>6} {'cpu ratio':>9} {'packets':>8}")
