@@ -86,6 +86,17 @@ PassFilm::PassFilm(int width, int height, const PassSettings& settings, const Sp
     if (!b.levels.empty()) base_[int(b.kind)] = b.levels[0].data();  // stable until resolve() hands the buffers over
   }
   requested_ = settings.passes;
+  // Sampled spectra sum bin by bin into the same XYZ (xyz_from_sampled is linear, no clamp, no
+  // per-sample wavelengths): a pixel's samples add 16 floats per pass instead of an XYZ each.
+  sum_spectra_ = basis_ && basis_->settings().representation == SpectralRepresentation::Sampled;
+  pixel_light_floats_ = light_stride_;
+  std::fill(std::begin(spectrum_offset_), std::end(spectrum_offset_), -1);
+  for (const Buffer& b : buffers_) {
+    if (sum_spectra_ && pass_info(b.kind).light && has_parts(b.kind)) {
+      spectrum_offset_[int(b.kind)] = pixel_light_floats_;
+      pixel_light_floats_ += basis_->size();
+    }
+  }
   if (needs_samples_) count_.assign(n, 0u);
   if (by_kind_[int(PassKind::Vector)]) vector_weight_.assign(n, 0u);
 }
@@ -110,27 +121,31 @@ void PassFilm::add_centre(int x, int y, const PrimaryData& d) {
   if (Buffer* b = find(PassKind::MaterialIndex)) b->levels[0][i] = d.material_index;
 }
 
-void PassFilm::add_sample(int x, int y, const PrimaryData& d, const PassContributions* light,
+PassFilm::PixelSums PassFilm::make_pixel_sums() const {
+  PixelSums sums;
+  sums.light.assign(size_t(pixel_light_floats_), 0.0f);
+  return sums;
+}
+
+void PassFilm::add_sample(PixelSums& sums, int x, int y, const PrimaryData& d, const PassContributions* light,
                           const PathWavelengths* wavelengths) {
   if (!needs_samples_) return;
-  const size_t i = size_t(y) * width_ + x;
-  ++count_[i];
+  ++sums.count;
   if (d.hit) {
-    if (float* mist = base_[int(PassKind::Mist)]) mist[i] += 1.0f - d.mist;  // Cycles accumulates 1 - mist
-    if (float* normal = base_[int(PassKind::Normal)]) {
-      for (int c = 0; c < 3; ++c) normal[3 * i + size_t(c)] += d.normal[c];
+    if (base_[int(PassKind::Mist)]) sums.mist += 1.0f - d.mist;  // Cycles accumulates 1 - mist
+    if (base_[int(PassKind::Normal)]) {
+      for (int c = 0; c < 3; ++c) sums.normal[c] += d.normal[c];
     }
     // A hit without a UV map adds 0, and a still frame's motion is 0 at every hit: neither
-    // writes (fewer cache lines per sample; the sums stay 0 and resolve to the same 0).
-    float* uv = base_[int(PassKind::UV)];
-    if (uv && d.has_uv) {
-      for (int c = 0; c < 3; ++c) uv[3 * i + size_t(c)] += d.uv[c];
+    // adds (the sums stay 0 and resolve to the same 0).
+    if (base_[int(PassKind::UV)] && d.has_uv) {
+      for (int c = 0; c < 3; ++c) sums.uv[c] += d.uv[c];
     }
-    float* motion = base_[int(PassKind::Vector)];
-    if (motion && d.frame_moves) {
-      for (int c = 0; c < 4; ++c) motion[4 * i + size_t(c)] += d.motion[c];
-      ++vector_weight_[i];  // Cycles' pass_motion_weight: the samples that hit
+    if (base_[int(PassKind::Vector)] && d.frame_moves) {
+      for (int c = 0; c < 4; ++c) sums.motion[c] += d.motion[c];
+      ++sums.vector_weight;  // Cycles' pass_motion_weight: the samples that hit
     }
+    const size_t i = size_t(y) * width_ + x;
     for (int t = 0; t < 3; ++t) {
       float* first = base_[int(kCryptoKinds[t])];
       if (!first) continue;
@@ -147,29 +162,94 @@ void PassFilm::add_sample(int x, int y, const PrimaryData& d, const PassContribu
     if (!b) continue;
     const Radiance& r = light->value(kind);
     if (!r.is_finite()) continue;  // never a NaN in a pass (Combined drops such samples too)
-    float* dst = &light_block_[i * size_t(light_stride_) + size_t(b->offset)];
+    float* dst = &sums.light[size_t(b->offset)];
     Rgb rgb = r.rgb;
     if (basis_ && r.has_spectral()) {
-      Vec3 xyz;
-      if (basis_->can_go_negative()) {
-        SampledSpectrum spectral = r.spectral;
-        basis_->clamp_nonnegative(spectral);
-        xyz = basis_->xyz(spectral, wavelengths);
+      if (const int offset = spectrum_offset_[int(kind)]; offset >= 0) {
+        float* __restrict spectrum = &sums.light[size_t(offset)];
+        const float* __restrict values = r.spectral.data();
+        const int bins = std::min(r.spectral.size(), basis_->size());
+        for (int k = 0; k < bins; ++k) spectrum[k] += values[k];
+        sums.spectra |= light_pass_bit(kind);
       } else {
-        xyz = basis_->xyz(r.spectral, wavelengths);  // nothing to clamp: no copy
-      }
-      if (b->stride == 6) {
-        dst[3] += xyz.x;
-        dst[4] += xyz.y;
-        dst[5] += xyz.z;
-      } else {
-        rgb += linear_srgb_from_xyz(xyz);
+        Vec3 xyz;
+        if (basis_->can_go_negative()) {
+          SampledSpectrum spectral = r.spectral;
+          basis_->clamp_nonnegative(spectral);
+          xyz = basis_->xyz(spectral, wavelengths);
+        } else {
+          xyz = basis_->xyz(r.spectral, wavelengths);  // nothing to clamp: no copy
+        }
+        if (b->stride == 6) {
+          dst[3] += xyz.x;
+          dst[4] += xyz.y;
+          dst[5] += xyz.z;
+        } else {
+          rgb += linear_srgb_from_xyz(xyz);
+        }
       }
     }
     dst[0] += rgb.r;
     dst[1] += rgb.g;
     dst[2] += rgb.b;
   }
+}
+
+void PassFilm::add_pixel(int x, int y, PixelSums& sums) {
+  if (!needs_samples_ || sums.count == 0) return;
+  const size_t i = size_t(y) * width_ + x;
+  count_[i] += sums.count;
+  if (float* mist = base_[int(PassKind::Mist)]) mist[i] += sums.mist;
+  if (float* normal = base_[int(PassKind::Normal)]) {
+    for (int c = 0; c < 3; ++c) normal[3 * i + size_t(c)] += sums.normal[c];
+  }
+  if (float* uv = base_[int(PassKind::UV)]) {
+    for (int c = 0; c < 3; ++c) uv[3 * i + size_t(c)] += sums.uv[c];
+  }
+  if (float* motion = base_[int(PassKind::Vector)]) {
+    for (int c = 0; c < 4; ++c) motion[4 * i + size_t(c)] += sums.motion[c];
+    vector_weight_[i] += sums.vector_weight;
+  }
+  if (light_stride_ > 0) {
+    float* local = sums.light.data();
+    // The pixel's spectra to XYZ once (linear: the XYZ of the sum is the sum of the XYZs up to
+    // float rounding); only those that got a spectral sample.
+    for (uint32_t spectra = sums.spectra; spectra; spectra &= spectra - 1) {
+      const Buffer& b = *find(PassKind(kFirstLightPass + __builtin_ctz(spectra)));
+      SampledSpectrum spectrum = SampledSpectrum::uninitialized(basis_->size());
+      std::copy_n(local + spectrum_offset_[int(b.kind)], basis_->size(), spectrum.data());
+      const Vec3 xyz = basis_->xyz(spectrum, nullptr);
+      float* dst = local + b.offset;
+      if (b.stride == 6) {
+        dst[3] += xyz.x;
+        dst[4] += xyz.y;
+        dst[5] += xyz.z;
+      } else {
+        const Rgb rgb = linear_srgb_from_xyz(xyz);
+        dst[0] += rgb.r;
+        dst[1] += rgb.g;
+        dst[2] += rgb.b;
+      }
+    }
+    float* __restrict dst = &light_block_[i * size_t(light_stride_)];
+    for (int k = 0; k < light_stride_; ++k) dst[k] += local[k];
+    std::fill_n(sums.light.begin(), light_stride_, 0.0f);
+    for (uint32_t spectra = sums.spectra; spectra; spectra &= spectra - 1) {
+      const int offset = spectrum_offset_[kFirstLightPass + __builtin_ctz(spectra)];
+      std::fill_n(sums.light.begin() + offset, basis_->size(), 0.0f);
+    }
+  }
+  sums.count = sums.vector_weight = sums.spectra = 0;
+  sums.mist = 0.0f;
+  std::fill(std::begin(sums.normal), std::end(sums.normal), 0.0f);
+  std::fill(std::begin(sums.uv), std::end(sums.uv), 0.0f);
+  std::fill(std::begin(sums.motion), std::end(sums.motion), 0.0f);
+}
+
+void PassFilm::add_sample(int x, int y, const PrimaryData& d, const PassContributions* light, const PathWavelengths* wavelengths) {
+  PixelSums sums = make_pixel_sums();
+  add_sample(sums, x, y, d, light, wavelengths);
+  add_pixel(x, y, sums);
 }
 
 namespace {

@@ -4,7 +4,8 @@
 //
 // Per pixel the renderer calls add_centre() once (the pixel-centre ray, for the CentreSample
 // passes) and, for every camera sample, add_sample() with the primary hit's data and the
-// integrator's PassContributions (the light passes).
+// integrator's PassContributions (the light passes) into the pixel's PixelSums, which
+// add_pixel() adds to the film once the pixel's samples (of this range) are taken.
 #pragma once
 
 #include <cstdint>
@@ -40,8 +41,36 @@ class PassFilm {
   // The light passes the integrator fills (light_pass_bit), colours the film divides by included.
   uint32_t light_mask() const { return light_mask_; }
 
+  // One pixel's per-sample passes summed over its samples where they are made (the stack of the
+  // tile loop, not the frame's buffers), so the film is written once per pixel, not once per
+  // sample. The light passes' spectral parts are summed as spectra where the basis is linear
+  // and the same for every sample (Sampled: XYZ is a fixed weighted sum of the bins) and
+  // converted to XYZ once per pixel; Composite (clamped per sample) and Hero (each sample its
+  // own wavelengths) convert every sample. Sized for one film (make_pixel_sums).
+  class PixelSums {
+   public:
+    PixelSums() = default;
+
+   private:
+    friend class PassFilm;
+    uint32_t count = 0, vector_weight = 0;
+    uint32_t spectra = 0;  // light_pass_bit of the passes whose spectrum sum got a sample
+    float mist = 0.0f;
+    float normal[3] = {}, uv[3] = {}, motion[4] = {};
+    std::vector<float> light;  // light_stride_ floats as the film's light block, then the spectra summed
+  };
+  PixelSums make_pixel_sums() const;
+
   void add_centre(int x, int y, const PrimaryData& d);
-  // One camera sample; `light` may be null (no light pass asked for). wavelengths: Hero's.
+  // One camera sample of pixel (x, y) into its sums; `light` may be null (no light pass asked
+  // for). wavelengths: Hero's. Cryptomatte's ranks go to the film at once (their order matters).
+  void add_sample(PixelSums& sums, int x, int y, const PrimaryData& d, const PassContributions* light,
+                  const PathWavelengths* wavelengths);
+  // Adds the pixel's sums to the film and clears them for its next samples. A film whose pixel
+  // takes all its samples in one range gets the sums bit for bit (0 + s = s); a pixel of several
+  // ranges (progressive) sums each range first.
+  void add_pixel(int x, int y, PixelSums& sums);
+  // One camera sample added at once (tests, a single sample).
   void add_sample(int x, int y, const PrimaryData& d, const PassContributions* light, const PathWavelengths* wavelengths);
 
   // The passes as Blender names them, in catalogue order; rows as Film::resolve orders them.
@@ -80,6 +109,11 @@ class PassFilm {
   // buffer per pass was a line in each.
   int light_stride_ = 0;
   PixelBuffer light_block_;
+  // PixelSums::light: where each light pass's spectrum sum starts (after light_stride_), -1 where
+  // it is not summed as a spectrum; its size.
+  bool sum_spectra_ = false;
+  int spectrum_offset_[kPassKindCount];
+  int pixel_light_floats_ = 0;
 };
 
 }  // namespace morpho

@@ -94,6 +94,10 @@ void trace_tile(const Tile& tile, const Tile& area, const Scene& scene, const Ca
   if (passes.film && passes.film->needs_centre() && samples.first == 0) trace_pixel_centres(tile, area, scene, camera, passes, counters);
   const bool sample_passes = passes.film && passes.film->needs_samples();
   PassContributions light_passes(sample_passes ? passes.film->light_mask() : 0u);
+  // Each packet pixel's passes summed over its samples, added to the pass film once per pixel.
+  PassFilm::PixelSums pixel_sums[8];
+  if (sample_passes)
+    for (PassFilm::PixelSums& sums : pixel_sums) sums = passes.film->make_pixel_sums();
   for (int y = tile.y0; y < tile.y1; ++y) {
     for (int x0 = tile.x0; x0 < tile.x1; x0 += 8) {
       const int x1 = std::min(x0 + 8, tile.x1);
@@ -102,8 +106,15 @@ void trace_tile(const Tile& tile, const Tile& area, const Scene& scene, const Ca
         streams[k].pixel_seed = pixel_seed(settings.seed, settings.frame, pixel);
         streams[k].sample_count = uint32_t(samples.total);
       }
+      const auto add_pixel_passes = [&] {
+        if (sample_passes)
+          for (int k = 0; k < x1 - x0; ++k) passes.film->add_pixel(x0 + k - area.x0, y - area.y0, pixel_sums[k]);
+      };
       for (int s = samples.first; s < samples.first + samples.count; ++s) {
-        if (cancel.load(std::memory_order_relaxed)) return;  // deep paths: a packet's sample at a time
+        if (cancel.load(std::memory_order_relaxed)) {  // deep paths: a packet's sample at a time
+          add_pixel_passes();  // the passes keep the samples the film took
+          return;
+        }
         for (int k = 0; k < x1 - x0; ++k) streams[k].sample_index = uint32_t(s);
         packet.generate(camera, x0, x1, y, streams, settings.filter_width);
         scene.embree().intersect8(packet.rays, packet.active, packet.hits);
@@ -139,11 +150,12 @@ void trace_tile(const Tile& tile, const Tile& area, const Scene& scene, const Ca
           // Data passes read the hit; the light passes are what the path integrator filed (none
           // for a dropped sample, as Combined).
           if (sample_passes) {
-            passes.film->add_sample(film_x + k, film_y, passes.data->evaluate(packet.rays[k], packet.hits[k], false),
+            passes.film->add_sample(pixel_sums[k], film_x + k, film_y, passes.data->evaluate(packet.rays[k], packet.hits[k], false),
                                     light_passes.any() && passes_usable ? &light_passes : nullptr, spectral.wavelengths());
           }
         }
       }
+      add_pixel_passes();
     }
   }
 }
