@@ -69,21 +69,21 @@ PassFilm::PassFilm(int width, int height, const PassSettings& settings, const Sp
       b.stride = (keep_parts_ && has_parts(k)) ? 6 : 3;
       b.offset = light_stride_;
       light_stride_ += b.stride;
-      levels = 0;
+      levels = b.stride / 3;  // its RGB sums, and its XYZ sums where it keeps the parts
     } else {
       b.stride = info.channels();
     }
     b.levels.resize(size_t(levels));
-    for (PixelBuffer& level : b.levels) parallel_zero(level, n * size_t(b.stride));
+    for (PixelBuffer& level : b.levels) parallel_zero(level, n * size_t(info.light ? 3 : b.stride));
     needs_centre_ |= info.rule == PassRule::CentreSample;
     needs_samples_ |= info.rule != PassRule::CentreSample;
     if (info.light) light_mask_ |= light_pass_bit(k);
     buffers_.push_back(std::move(b));
   }
-  if (light_stride_ > 0) parallel_zero(light_block_, n * size_t(light_stride_));
   for (Buffer& b : buffers_) {
     by_kind_[int(b.kind)] = &b;
     if (!b.levels.empty()) base_[int(b.kind)] = b.levels[0].data();  // stable until resolve() hands the buffers over
+    if (pass_info(b.kind).light) light_buffers_.push_back(&b);
   }
   requested_ = settings.passes;
   // Sampled spectra sum bin by bin into the same XYZ (xyz_from_sampled is linear, no clamp, no
@@ -231,8 +231,15 @@ void PassFilm::add_pixel(int x, int y, PixelSums& sums) {
         dst[2] += rgb.b;
       }
     }
-    float* __restrict dst = &light_block_[i * size_t(light_stride_)];
-    for (int k = 0; k < light_stride_; ++k) dst[k] += local[k];
+    for (Buffer* b : light_buffers_) {
+      const float* src = local + b->offset;
+      float* rgb = &b->levels[0][3 * i];
+      for (int c = 0; c < 3; ++c) rgb[c] += src[c];
+      if (b->stride == 6) {
+        float* xyz = &b->levels[1][3 * i];
+        for (int c = 0; c < 3; ++c) xyz[c] += src[3 + c];
+      }
+    }
     std::fill_n(sums.light.begin(), light_stride_, 0.0f);
     for (uint32_t spectra = sums.spectra; spectra; spectra &= spectra - 1) {
       const int offset = spectrum_offset_[kFirstLightPass + __builtin_ctz(spectra)];
@@ -321,68 +328,72 @@ std::vector<NamedPass> PassFilm::resolve(bool rows_bottom_up) {
   return out;
 }
 
-std::vector<NamedPass> PassFilm::resolve_lights(const std::vector<PassKind>& kinds, bool rows_bottom_up) const {
-  // All light passes in one sweep over the rows: a pixel's light block (every pass's sums) is
-  // read from memory once and stays in the cache while each pass takes its part (one sweep per
-  // pass read the whole block once per pass).
+std::vector<NamedPass> PassFilm::resolve_lights(const std::vector<PassKind>& kinds, bool rows_bottom_up) {
+  // In place, in one sweep over the pixels: a pass's RGB sums become its RGB part (or its total,
+  // without parts), its XYZ sums its spectral part, so only the totals of the passes with parts
+  // are new buffers (fresh pages cost a page fault each on a render's first frame). The colour
+  // passes come last in each pixel: the Direct and Indirect passes divide by their sums.
   struct Target {
-    const Buffer* pass;
+    Buffer* pass;
     const Buffer* color;  // the colour it is divided by, or null
-    float *total, *rgb_part, *spectral_part;  // the parts: null unless kept
+    float* total;         // the new buffer of a pass with parts, else null (its RGB sums in place)
   };
   const size_t n = size_t(width_) * height_;
-  std::vector<NamedPass> out;
+  std::vector<PixelBuffer> totals(kinds.size());
   std::vector<Target> targets;
-  out.reserve(kinds.size() * 3);
-  for (PassKind kind : kinds) {
-    const PassInfo& info = pass_info(kind);
-    const Buffer& b = *find(kind);
+  for (size_t k = 0; k < kinds.size(); ++k) {
+    Buffer& b = *find(kinds[k]);
     PassKind color_kind;
-    const Buffer* color = color_pass_of(kind, color_kind) ? find(color_kind) : nullptr;
-    out.push_back({info.name, "RGB", PixelBuffer(n * 3)});
-    if (b.stride == 6) {
-      out.push_back({std::string("Morpho ") + info.name + " RGB Part", "RGB", PixelBuffer(n * 3)});
-      out.push_back({std::string("Morpho ") + info.name + " Spectral Part", "RGB", PixelBuffer(n * 3)});
-    }
-    targets.push_back({&b, color, nullptr, nullptr, nullptr});
+    const Buffer* color = color_pass_of(kinds[k], color_kind) ? find(color_kind) : nullptr;
+    if (b.stride == 6) totals[k] = PixelBuffer(n * 3);
+    targets.push_back({&b, color, b.stride == 6 ? totals[k].data() : nullptr});
   }
-  // The buffers are in place now (out no longer grows): the targets' pointers stay valid.
-  for (size_t t = 0, o = 0; t < targets.size(); ++t) {
-    targets[t].total = out[o++].pixels.data();
-    if (targets[t].pass->stride == 6) {
-      targets[t].rgb_part = out[o++].pixels.data();
-      targets[t].spectral_part = out[o++].pixels.data();
-    }
-  }
+  if (targets.empty()) return {};
+  std::stable_partition(targets.begin(), targets.end(), [](const Target& t) { return !is_color_pass(t.pass->kind); });
   tbb::parallel_for(0, height_, [&](int y) {
-    const int out_y = rows_bottom_up ? height_ - 1 - y : y;
-    for (const Target& t : targets) {
-      const Buffer& b = *t.pass;
-      const bool parts = b.stride == 6;
-      for (int x = 0; x < width_; ++x) {
-        const size_t i = size_t(y) * width_ + x, o = size_t(out_y) * width_ + x;
-        const float inv = count_[i] ? 1.0f / float(count_[i]) : 0.0f;
-        const float* block = &light_block_[i * size_t(light_stride_)];
-        const float* src = block + b.offset;
+    for (int x = 0; x < width_; ++x) {
+      const size_t i = size_t(y) * width_ + x;
+      const float inv = count_[i] ? 1.0f / float(count_[i]) : 0.0f;
+      for (const Target& t : targets) {
+        const bool parts = t.pass->stride == 6;
+        float* src = &t.pass->levels[0][3 * i];
+        float* xyz = parts ? &t.pass->levels[1][3 * i] : nullptr;
         Rgb rgb(src[0] * inv, src[1] * inv, src[2] * inv);
-        Rgb spectral = parts ? linear_srgb_from_xyz(Vec3(src[3], src[4], src[5]) * inv) : Rgb(0.0f);
+        Rgb spectral = parts ? linear_srgb_from_xyz(Vec3(xyz[0], xyz[1], xyz[2]) * inv) : Rgb(0.0f);
         if (t.color) {
-          const float* c = block + t.color->offset;
+          const float* c = &t.color->levels[0][3 * i];
           const Rgb weight(c[0] * inv, c[1] * inv, c[2] * inv);
           rgb = divide_even(rgb, weight);
           spectral = divide_even(spectral, weight);
         }
         const Rgb sum = rgb + spectral;
         for (int k = 0; k < 3; ++k) {
-          t.total[3 * o + k] = sum[k];
           if (parts) {
-            t.rgb_part[3 * o + k] = rgb[k];
-            t.spectral_part[3 * o + k] = spectral[k];
+            t.total[3 * i + k] = sum[k];
+            src[k] = rgb[k];
+            xyz[k] = spectral[k];
+          } else {
+            src[k] = sum[k];
           }
         }
       }
     }
   });
+  std::vector<NamedPass> out;
+  out.reserve(kinds.size() * 3);
+  for (size_t k = 0; k < kinds.size(); ++k) {
+    const PassInfo& info = pass_info(kinds[k]);
+    Buffer& b = *find(kinds[k]);
+    if (b.stride == 6) {
+      out.push_back({info.name, "RGB", std::move(totals[k])});
+      out.push_back({std::string("Morpho ") + info.name + " RGB Part", "RGB", std::move(b.levels[0])});
+      out.push_back({std::string("Morpho ") + info.name + " Spectral Part", "RGB", std::move(b.levels[1])});
+    } else {
+      out.push_back({info.name, "RGB", std::move(b.levels[0])});
+    }
+  }
+  if (rows_bottom_up)
+    for (NamedPass& pass : out) flip_rows(pass.pixels, width_, height_, 3);
   return out;
 }
 

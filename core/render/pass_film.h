@@ -82,15 +82,17 @@ class PassFilm {
   struct Buffer {
     PassKind kind;
     int stride = 0;                  // floats per pixel (of each level)
-    std::vector<PixelBuffer> levels;  // one, or one per pair of Cryptomatte ranks; none for a light pass
-    int offset = 0;                  // a light pass: its floats within the pixel's light block
+    // One, or one per pair of Cryptomatte ranks; a light pass: its RGB sums (3 floats a pixel)
+    // and, where it keeps the parts (stride 6), its spectral part's XYZ sums.
+    std::vector<PixelBuffer> levels;
+    int offset = 0;  // a light pass: its floats within PixelSums::light
   };
   Buffer* find(PassKind kind) { return by_kind_[int(kind)]; }
   const Buffer* find(PassKind kind) const { return by_kind_[int(kind)]; }
   CryptomattePixel crypto_pixel(Buffer& b, size_t i) const;
   // The light passes `kinds` (sorted), each as its total and, where it keeps them, its RGB and
   // spectral parts, in that order.
-  std::vector<NamedPass> resolve_lights(const std::vector<PassKind>& kinds, bool rows_bottom_up) const;
+  std::vector<NamedPass> resolve_lights(const std::vector<PassKind>& kinds, bool rows_bottom_up);
 
   int width_, height_;
   const SpectralBasis* basis_;
@@ -104,11 +106,11 @@ class PassFilm {
   float* base_[kPassKindCount] = {};  // each buffer's first level, for the per-sample writes
   std::vector<uint32_t> count_;  // camera samples per pixel
   std::vector<uint32_t> vector_weight_;  // camera samples per pixel that hit (Vector)
-  // The light passes' sums, all of a pixel's in one block of light_stride_ floats: a camera
-  // sample adds to several of them, and one block is a few adjacent cache lines where one
-  // buffer per pass was a line in each.
+  // The light passes, each with its own buffers (Buffer::levels, resolved in place): a pixel's
+  // samples are summed in PixelSums::light first, light_stride_ floats (each pass's stride at
+  // its offset), and added once per pixel.
   int light_stride_ = 0;
-  PixelBuffer light_block_;
+  std::vector<Buffer*> light_buffers_;
   // PixelSums::light: where each light pass's spectrum sum starts (after light_stride_), -1 where
   // it is not summed as a spectrum; its size.
   bool sum_spectra_ = false;

@@ -196,3 +196,16 @@ def test_light_passes_leave_combined_unchanged_and_whitted_says_why_it_has_none(
         gold_bug_scene(8, 8).render({"passes": ["AO"], "ao_distance": -1.0})
     with pytest.raises(ValueError, match="unknown pass 'Shadow'"):   # Cycles 3.4 has none
         gold_bug_scene(8, 8).render({"passes": ["Shadow"]})
+
+
+def test_light_passes_and_their_parts_come_bottom_up_when_asked_as_the_top_down_rows_reversed():
+    # The light passes are resolved in place and flipped afterwards (pass_film.cpp): every pass,
+    # every part, bit for bit the top-down image upside down.
+    scene = gold_bug_scene(40, 24)
+    settings = {"samples": 2, "mode": "hybrid", "threads": 1, "hybrid_passes": True,
+                "passes": LIGHT + ["AO"]}
+    top_down = scene.render(settings)["passes"]
+    bottom_up = scene.render(dict(settings, rows_bottom_up=True))["passes"]
+    assert set(top_down) == set(bottom_up) and "Morpho GlossDir Spectral Part" in top_down
+    for name, pixels in top_down.items():
+        assert np.array_equal(np.asarray(pixels)[::-1], np.asarray(bottom_up[name])), name
