@@ -161,6 +161,9 @@ void PassFilm::add_sample(PixelSums& sums, int x, int y, const PrimaryData& d, c
     Buffer* b = find(kind);
     if (!b) continue;
     const Radiance& r = light->value(kind);
+    // A zero adds nothing (a sum starts at +0, and x + 0 == x for every x, +0 included): the
+    // colours of kinds the hit has no lobe of, most samples' AO misses.
+    if (!r.has_spectral() && r.rgb.is_black()) continue;
     if (!r.is_finite()) continue;  // never a NaN in a pass (Combined drops such samples too)
     float* dst = &sums.light[size_t(b->offset)];
     Rgb rgb = r.rgb;
