@@ -98,6 +98,10 @@ void trace_tile(const Tile& tile, const Tile& area, const Scene& scene, const Ca
   PassFilm::PixelSums pixel_sums[8];
   if (sample_passes)
     for (PassFilm::PixelSums& sums : pixel_sums) sums = passes.film->make_pixel_sums();
+  // A sky sample's radiance where it is one value for the render (and a finite one below the
+  // film's limit, so the checks below would pass it unchanged): added without shading it.
+  const Radiance* sky = sample_passes ? nullptr : integrator.constant_camera_miss();
+  if (sky && (!sky->is_finite() || largest_magnitude(*sky) > limits::kMaxSampleValue)) sky = nullptr;
   for (int y = tile.y0; y < tile.y1; ++y) {
     for (int x0 = tile.x0; x0 < tile.x1; x0 += 8) {
       const int x1 = std::min(x0 + 8, tile.x1);
@@ -125,6 +129,10 @@ void trace_tile(const Tile& tile, const Tile& area, const Scene& scene, const Ca
             // No camera ray (outside a fisheye's circle): no light, and nothing made transparent,
             // as in Cycles (the sample adds black with full coverage).
             film.add_sample(film_x + k, film_y, Radiance{}, 1.0f, nullptr);
+            continue;
+          }
+          if (sky && !packet.hits[k].valid()) {
+            counters.clamped_energy += film.add_sample(film_x + k, film_y, *sky, 0.0f, spectral.wavelengths());
             continue;
           }
           // Only Hero reads the wavelength dimension: the other bases skip hashing it.
