@@ -15,6 +15,9 @@
    for another build, e.g. main's, interleaved with this one), the crossover sample count and
    the estimate for N nodes.
 
+Results are kept in build/farm-bench/results.json; docs/FARM.md's block and docs/farm_bench.csv
+are written only with --update-docs.
+
     /usr/bin/python3 bench/farm_bench.py [--samples-4k 4,64] [--runs 3] [--update-docs]
         [--baseline-addon main_addon.zip --baseline-farm main_checkout/farm/morpho-farm]
 """
@@ -361,7 +364,9 @@ def main():
     parser.add_argument("--parts", default=",".join(PARTS),
                         help="which parts to measure (the others' last results, kept in build/farm-bench, are "
                              "reported); '' reports the kept results")
-    parser.add_argument("--update-docs", action="store_true", help="write the block in docs/FARM.md")
+    parser.add_argument("--update-docs", action="store_true",
+                        help="write the block in docs/FARM.md and docs/farm_bench.csv (without it only "
+                             "build/farm-bench/results.json is written)")
     args = parser.parse_args()
     parts = [part for part in args.parts.split(",") if part]
     if bool(args.baseline_farm) != bool(args.baseline_addon):
@@ -380,17 +385,21 @@ def main():
         return
     text = report(results)
     print(text)
+    if args.update_docs:   # a run writes docs/ only when asked: the results stay in build/farm-bench
+        write_csv(results, ROOT / "docs" / "farm_bench.csv")
+        replace_block(ROOT / "docs" / "FARM.md", "farm-bench", text, heading="## Measured costs")
+
+
+def write_csv(results, path):
     rows = [{"part": part, "metric": key, "value": value} for part in PARTS
             for key, value in results[part]["values"].items() if not isinstance(value, list)]
     rows += [{"part": "tiles", "metric": f"{row['build']}_{row['samples']}spp_{key}", "value": value}
              for row in results["tiles"]["values"]["rows"] for key, value in row.items()
              if key not in ("build", "samples", "extras")]
-    with open(ROOT / "docs" / "farm_bench.csv", "w", newline="") as handle:
+    with open(path, "w", newline="") as handle:
         writer = csv.DictWriter(handle, fieldnames=["part", "metric", "value"])
         writer.writeheader()
         writer.writerows(rows)
-    if args.update_docs:
-        replace_block(ROOT / "docs" / "FARM.md", "farm-bench", text, heading="## Measured costs")
 
 
 if __name__ == "__main__":
