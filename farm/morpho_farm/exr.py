@@ -60,17 +60,23 @@ def string_attribute(value):
 
 def _predict(data):
     """OpenEXR's ZIP pre-pass (ImfZip.cpp compress): even bytes then odd bytes, then each byte
-    minus the one before, plus 128 (modulo 256)."""
+    minus the one before, plus 128 (modulo 256). `data`: bytes or a contiguous array; returns a
+    uint8 array (zlib takes it as it is, without a copy)."""
     raw = np.frombuffer(data, np.uint8)
     half = (raw.size + 1) // 2
     split = np.empty_like(raw)
-    split[:half] = raw[0::2]
-    split[half:] = raw[1::2]
+    if raw.size % 2 == 0:    # as little-endian 16-bit words: the even bytes are the low bytes
+        words = raw.view("<u2")
+        np.bitwise_and(words, 0xff, out=split[:half], casting="unsafe")
+        np.right_shift(words, 8, out=split[half:], casting="unsafe")
+    else:
+        split[:half] = raw[0::2]
+        split[half:] = raw[1::2]
     coded = np.empty_like(split)
     coded[:1] = split[:1]
     np.subtract(split[1:], split[:-1], out=coded[1:])
     coded[1:] += np.uint8(128)
-    return coded.tobytes()
+    return coded
 
 
 def _unpredict(data):
@@ -89,16 +95,37 @@ def write(path, layers, width, height, attributes=(), compression=ZIP_COMPRESSIO
     scanline EXR of `width` x `height` pixels (data and display window the whole frame).
     `attributes`: [(name, (type name, packed value))] besides the required ones (string_attribute
     packs a string); all are written sorted by name, as OpenEXR writes them."""
-    names = sorted(layers, key=lambda name: name.encode("utf-8"))   # OpenEXR's ChannelList order
-    if not names:
-        raise ExrError("an EXR needs at least one channel")
-    dtype = _DTYPES[pixel_type]
-    planes = []
-    for name in names:
+    names = channel_order(layers)
+    frame = np.empty((height, len(names), width), _DTYPES[pixel_type])
+    for index, name in enumerate(names):
         plane = np.asarray(layers[name])
         if plane.shape != (height, width):
             raise ExrError(f"channel {name} is {plane.shape[1]}x{plane.shape[0]}, the image {width}x{height}")
-        planes.append(plane)
+        frame[:, index, :] = plane
+    write_frame(path, names, frame, attributes, compression)
+
+
+def channel_order(names):
+    """`names` in OpenEXR's ChannelList order (by their UTF-8 bytes), the order of a file's
+    channels and of write_frame's."""
+    return sorted(names, key=lambda name: name.encode("utf-8"))
+
+
+def write_frame(path, names, frame, attributes=(), compression=ZIP_COMPRESSION):
+    """write() of a frame already laid out as the file holds it: `frame` a C-contiguous
+    (height, channels, width) array of float32 (FLOAT) or float16 (HALF), rows from the top,
+    its channels `names` in channel_order: row by row, each channel's values. The merge pastes
+    its tiles straight into such an array (merge_render.py), so no plane is copied again."""
+    if not names:
+        raise ExrError("an EXR needs at least one channel")
+    if list(names) != channel_order(names):
+        raise ExrError("the channels are not in OpenEXR's order (channel_order)")
+    height, count, width = frame.shape
+    if count != len(names) or not frame.flags.c_contiguous:
+        raise ExrError(f"the frame is not a contiguous (height, {len(names)}, width) array")
+    pixel_type = next((kind for kind, dtype in _DTYPES.items() if frame.dtype == dtype), None)
+    if pixel_type is None:
+        raise ExrError(f"{frame.dtype} channels are not written here (float32 or float16)")
     long_names = any(len(name.encode("utf-8")) > 31 for name in names) or any(
         len(name.encode("utf-8")) > 31 for name, _ in attributes)
     header = [
@@ -116,30 +143,27 @@ def write(path, layers, width, height, attributes=(), compression=ZIP_COMPRESSIO
     header.sort(key=lambda attribute: attribute[:attribute.index(b"\0")])
     rows = ROWS_PER_CHUNK[compression]
     chunks = []
-    # One (rows, channels, width) block per chunk: row by row, each channel's values in order.
+    # A chunk's rows are contiguous in `frame`: its bytes as the file holds them, uncopied.
     for y0 in range(0, height, rows):
-        y1 = min(height, y0 + rows)
-        block = np.empty((y1 - y0, len(names), width), dtype)
-        for index, plane in enumerate(planes):
-            block[:, index, :] = plane[y0:y1]
-        data = block.tobytes()
+        data = memoryview(frame[y0:min(height, y0 + rows)]).cast("B")
         if compression != NO_COMPRESSION:
             packed = zlib.compress(_predict(data), ZLIB_LEVEL)
             if len(packed) < len(data):
                 data = packed
-        chunks.append(struct.pack("<ii", y0, len(data)) + data)
+        chunks.append((struct.pack("<ii", y0, len(data)), data))
     start = struct.pack("<ii", MAGIC, 2 | (LONG_NAMES if long_names else 0)) + b"".join(header) + b"\0"
     offset = len(start) + 8 * len(chunks)
     table = []
-    for chunk in chunks:
+    for head, data in chunks:
         table.append(offset)
-        offset += len(chunk)
+        offset += len(head) + len(data)
     partial = f"{path}.partial"
     with open(partial, "wb") as handle:
         handle.write(start)
         handle.write(struct.pack(f"<{len(table)}Q", *table))
-        for chunk in chunks:
-            handle.write(chunk)
+        for head, data in chunks:
+            handle.write(head)
+            handle.write(data)
     os.replace(partial, path)        # a reader sees no file or the whole file
 
 

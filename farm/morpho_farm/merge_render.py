@@ -29,16 +29,20 @@ MERGE_MODULES = ("export.frame_file", "export.passes")
 BLENDER_MULTICHANNEL = "Blender V2.55.1 and newer"   # Blender's imb_exr marker of a multilayer file
 
 
-def layer_channels(layer, passes, tiles, frame_file, width, height):
-    """{channel name: (height, width) float32 plane, rows from the top} of a view layer, its
-    Cryptomatte manifests, and how many non-finite values became 0."""
+def frame_channels(layers):
+    """The channel names "<view layer>.<pass>.<channel>" of every pass of `layers` (the
+    request's), in the file's order (exr.channel_order)."""
+    return exr.channel_order([f"{layer['layer']}.{name}.{channel}" for layer in layers
+                              for name, channel_ids, _ in layer["passes"] for channel in channel_ids])
+
+
+def paste_layer(frame, index, layer, passes, tiles, frame_file):
+    """Pastes the tiles' passes of view layer `layer` into `frame`, the (height, channels,
+    width) float32 array exr.write_frame writes (`index`: channel name -> its place), rows
+    from the top: (its Cryptomatte manifests, how many non-finite values became 0)."""
     import numpy as np
 
-    planes, cryptomatte, bad = {}, {}, 0
-    for name, channel_ids, _ in passes:
-        for channel in channel_ids:
-            planes[f"{layer}.{name}.{channel}"] = np.zeros((height, width), np.float32)
-    found = set()
+    cryptomatte, bad, found = {}, 0, set()
     for path in tiles:
         try:
             part = frame_file.read_plain(path, "tile")
@@ -54,18 +58,17 @@ def layer_channels(layer, passes, tiles, frame_file, width, height):
                 fail(f"tile {path}: pass {name} is {pixels.shape}, its region {x1 - x0}x{y1 - y0}x{len(channel_ids)}")
             if part["rows_bottom_up"]:
                 pixels = pixels[::-1]
-            for index, channel in enumerate(channel_ids):
-                target = planes[f"{layer}.{name}.{channel}"][y0:y1, x0:x1]
-                target[...] = pixels[:, :, index]
-                finite = np.isfinite(target)
-                if not finite.all():
-                    bad += int(finite.size - np.count_nonzero(finite))
-                    target[~finite] = 0.0
+            finite = np.isfinite(pixels)
+            if not finite.all():
+                bad += int(finite.size - np.count_nonzero(finite))
+                pixels = np.where(finite, pixels, np.float32(0.0))
+            for channel_index, channel in enumerate(channel_ids):
+                frame[y0:y1, index[f"{layer}.{name}.{channel}"], x0:x1] = pixels[:, :, channel_index]
         cryptomatte = cryptomatte or part["cryptomatte"]   # the scene's names: the same in every tile
     missing = [name for name, _, _ in passes if name not in found]
     if missing:
         warn(f"the tiles hold no passes {', '.join(missing)}")
-    return planes, cryptomatte, bad
+    return cryptomatte, bad
 
 
 def main():
@@ -73,12 +76,17 @@ def main():
         request = json.load(handle)
     start = time.perf_counter()
     (frame_file, passes_module), core = import_addon(request["addon"], MERGE_MODULES)
+    import numpy as np
+
     width, height = request["width"], request["height"]
-    channels, metadata, bad = {}, {}, 0
+    names = frame_channels(request["layers"])
+    if not names:
+        fail("the frame has no passes to write")
+    index = {name: place for place, name in enumerate(names)}
+    frame = np.zeros((height, len(names), width), np.float32)
+    metadata, bad = {}, 0
     for layer in request["layers"]:
-        planes, cryptomatte, replaced = layer_channels(layer["layer"], layer["passes"], layer["tiles"], frame_file,
-                                                       width, height)
-        channels.update(planes)
+        cryptomatte, replaced = paste_layer(frame, index, layer["layer"], layer["passes"], layer["tiles"], frame_file)
         metadata.update(passes_module.cryptomatte_metadata(layer["layer"], cryptomatte,
                                                            core.cryptomatte_metadata_prefix))
         bad += replaced
@@ -89,8 +97,8 @@ def main():
     metadata.update(stamp.dynamic_fields(request["stamp_dynamic"], request["render_seconds"]))
     metadata["BlenderMultiChannel"] = BLENDER_MULTICHANNEL
     start = time.perf_counter()
-    exr.write(request["image"], channels, width, height,
-              [(name, exr.string_attribute(str(value))) for name, value in metadata.items()])
+    exr.write_frame(request["image"], names, frame,
+                    [(name, exr.string_attribute(str(value))) for name, value in metadata.items()])
     write_seconds = time.perf_counter() - start
     with open(request["outputs"], "w") as handle:
         json.dump({"image": request["image"], "non_finite": bad}, handle)
