@@ -10,18 +10,37 @@
 Every file is written whole and renamed into place, so a reader never sees half a file and a
 task killed mid-write leaves the previous version."""
 
+import itertools
 import json
 import os
-import socket
-import tempfile
 import time
 
 MANIFEST = "job.json"
 
 
+_TEMPORARY = itertools.count()
+
+
+def hostname():
+    """This node's name (socket.gethostname() is the kernel's node name; os.uname spares every
+    task process the socket module's import)."""
+    return os.uname().nodename
+
+
+def create_unique(directory, prefix):
+    """(descriptor, path) of a new file in `directory` that no other process or node creates
+    (tempfile.mkstemp without the tempfile module's import: every task pays its imports)."""
+    while True:
+        path = os.path.join(directory, f"{prefix}{hostname()}-{os.getpid()}-{next(_TEMPORARY)}")
+        try:
+            return os.open(path, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o600), path
+        except FileExistsError:   # left by an earlier process of the same id
+            continue
+
+
 def write_json(path, data):
     directory = os.path.dirname(path) or "."
-    descriptor, temporary = tempfile.mkstemp(prefix=".tmp-", dir=directory)
+    descriptor, temporary = create_unique(directory, ".tmp-")
     with os.fdopen(descriptor, "w") as handle:
         json.dump(data, handle, indent=1, sort_keys=True)
         handle.write("\n")
@@ -75,6 +94,6 @@ class JobDir:
 
     def set_state(self, name, state, **fields):
         record = self.state(name)
-        record.update(fields, state=state, node=socket.gethostname(), updated=time.time())
+        record.update(fields, state=state, node=hostname(), updated=time.time())
         write_json(self.state_path(name), record)
         return record

@@ -15,16 +15,11 @@ import json
 import os
 import re
 import resource
-import shutil
 import signal
-import socket
-import subprocess
 import sys
-import tempfile
 import time
 
-from . import merge as merging
-from .jobdir import JobDir, read_json
+from .jobdir import JobDir, create_unique, hostname, read_json
 
 TOOL_DIR = os.path.dirname(os.path.abspath(__file__))
 NO_ENGINE_MARKERS = ("Engine 'MORPHO' not available", "engine not found 'MORPHO'")
@@ -52,8 +47,9 @@ def writable_directory(directory):
     """None, or why files cannot be created in `directory` (made if missing)."""
     try:
         os.makedirs(directory, exist_ok=True)
-        with tempfile.NamedTemporaryFile(dir=directory, prefix=".morpho-farm-write-test-"):
-            pass
+        descriptor, path = create_unique(directory, ".morpho-farm-write-test-")
+        os.close(descriptor)
+        os.remove(path)
     except OSError as error:
         return f"{error.strerror or error} ({directory})"
     return None
@@ -103,7 +99,27 @@ def blender_command(manifest, frame, request_path, render=True):
 
 
 def tile_command(manifest, request_path):
+    """The tile's process: the tile's Python running tile_render.py or, when that Python is
+    the one running this task, tile_render.main in a forked child of this process (a callable
+    for run_logged): the same code and output without a second interpreter's start (~0.05 CPU
+    s per tile)."""
+    if same_interpreter(manifest["python"]):
+        from . import tile_render
+        return lambda: tile_render.main(request_path)
     return [manifest["python"], os.path.join(TOOL_DIR, "tile_render.py"), request_path]
+
+
+def same_interpreter(python):
+    """Whether the command `python` is the interpreter running this process."""
+    if os.path.isabs(python):    # submit records its own sys.executable: no PATH search
+        path = python if os.access(python, os.X_OK) else None
+    else:
+        import shutil
+        path = shutil.which(python)
+    try:
+        return path is not None and os.path.samefile(path, sys.executable)
+    except OSError:
+        return False
 
 
 def blender_env(manifest):
@@ -127,9 +143,76 @@ class _Terminate:
             self.process.terminate()
 
 
+class _Forked:
+    """`target()` run in a forked child of this process with its output in `log`, as
+    subprocess.Popen runs a command: pid, poll, wait (the exit status; -N: killed by signal N),
+    terminate. The child exits as a Python would: SystemExit's code, 1 and the traceback on an
+    exception."""
+
+    def __init__(self, target, log):
+        sys.stdout.flush()
+        sys.stderr.flush()
+        self.returncode = None
+        self.pid = os.fork()
+        if self.pid == 0:
+            self._child(target, log)
+
+    @staticmethod
+    def _child(target, log):
+        code = 1
+        try:
+            signal.signal(signal.SIGTERM, signal.SIG_DFL)
+            stdin = os.open(os.devnull, os.O_RDONLY)
+            os.dup2(stdin, 0)
+            os.dup2(log.fileno(), 1)
+            os.dup2(log.fileno(), 2)
+            # Python's own streams onto the log (whatever sys.stdout was: a test's capture, ...)
+            sys.stdout = open(1, "w", buffering=1, closefd=False)
+            sys.stderr = open(2, "w", buffering=1, closefd=False)
+            try:
+                target()
+                code = 0
+            except SystemExit as exit:
+                if exit.code is None or isinstance(exit.code, int):
+                    code = exit.code or 0
+                else:
+                    print(exit.code, file=sys.stderr)
+            except BaseException:  # as an interpreter reports an uncaught exception
+                import traceback
+                traceback.print_exc()
+        finally:
+            try:
+                sys.stdout.flush()
+                sys.stderr.flush()
+            finally:
+                os._exit(code)
+
+    def poll(self):
+        if self.returncode is None:
+            pid, status = os.waitpid(self.pid, os.WNOHANG)
+            if pid:
+                self.returncode = os.waitstatus_to_exitcode(status)
+        return self.returncode
+
+    def wait(self):
+        while self.returncode is None:
+            try:
+                _, status = os.waitpid(self.pid, 0)
+            except InterruptedError:   # a signal handler ran (SIGTERM): wait again
+                continue
+            self.returncode = os.waitstatus_to_exitcode(status)
+        return self.returncode
+
+    def terminate(self):
+        if self.returncode is None:
+            os.kill(self.pid, signal.SIGTERM)
+
+
 def run_logged(command, env, log_path, header, terminate, started):
     """Runs Blender (or a tile's Python) with its output appended to the log: (exit status, this
-    run's output, wall seconds, CPU seconds of the process). started(pid) is called once it runs."""
+    run's output, wall seconds, CPU seconds of the process). `command`: a command line, or a
+    callable run in a forked child (_Forked; `env` is then this process's). started(pid) is
+    called once it runs."""
     with open(log_path, "a") as log:
         log.write(header + "\n")
         log.flush()
@@ -138,8 +221,12 @@ def run_logged(command, env, log_path, header, terminate, started):
             return None, "", 0.0, 0.0
         before = resource.getrusage(resource.RUSAGE_CHILDREN)
         start = time.perf_counter()
-        terminate.process = subprocess.Popen(command, stdout=log, stderr=subprocess.STDOUT, env=env,
-                                             stdin=subprocess.DEVNULL)
+        if callable(command):
+            terminate.process = _Forked(command, log)
+        else:
+            import subprocess
+            terminate.process = subprocess.Popen(command, stdout=log, stderr=subprocess.STDOUT, env=env,
+                                                 stdin=subprocess.DEVNULL)
         started(terminate.process.pid)
         returncode = terminate.process.wait()
         wall = time.perf_counter() - start
@@ -152,6 +239,7 @@ def run_logged(command, env, log_path, header, terminate, started):
 
 
 def move_into_place(source, destination):
+    import shutil
     os.makedirs(os.path.dirname(destination), exist_ok=True)
     partial = os.path.join(os.path.dirname(destination), f".{os.path.basename(destination)}.partial")
     shutil.move(source, partial)      # a copy when the two are on different filesystems
@@ -172,7 +260,7 @@ class _Run:
     def __init__(self, job, manifest, name, what):
         self.job, self.name, self.what = job, name, what
         self.log_path = job.log_path(name)
-        self.node = socket.gethostname()
+        self.node = hostname()
         self.attempt = int(os.environ.get("SLURM_RESTART_COUNT", "0")) + 1
         self.cpus = int(os.environ.get("SLURM_CPUS_PER_TASK", manifest["cpus_per_task"]))
         job.set_state(name, "running", attempt=self.attempt, started=time.time(), log=self.log_path,
@@ -238,6 +326,7 @@ def blender_request(manifest, task, run, **extra):
 
 
 def check_blender_node(manifest, node):
+    import shutil
     if not os.path.isfile(manifest["blend"]):
         raise TaskFailed(f"the .blend {manifest['blend']} is not there on node {node} "
                          "(is the shared filesystem mounted on it?)")
@@ -391,6 +480,9 @@ def run_merge(job_root, frame):
     """Assembles a split frame once all its tiles are done (the dependency makes Slurm start it
     only then): plain Python writes a multilayer EXR (merge_in_python), Blender any frame only
     Blender can write (merge_in_blender), and oiiotool pastes each spectral EXR."""
+    import shutil
+
+    from . import merge as merging
     job = JobDir(job_root)
     manifest = job.load()
     merge = manifest["merges"][str(frame)]

@@ -68,8 +68,10 @@ def debug_pause(name):
         time.sleep(float(seconds or 30.0))
 
 
-def main():
-    with open(sys.argv[1]) as handle:
+def main(request_path=None):
+    """Renders the tile of REQUEST (`request_path`, or the command line's); task.py also calls
+    it in a forked child of the task's own process (task.run_in_fork)."""
+    with open(request_path or sys.argv[1]) as handle:
         request = json.load(handle)
     debug_pause(request["name"])
     (builder, result_writer, frame_file, morpho_settings), core = import_addon(request["addon"])

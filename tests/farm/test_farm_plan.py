@@ -1,6 +1,10 @@
 """The farm's plain parts, without Slurm or Blender: frame lists, how a frame is cut into tiles,
 the chain of tasks of a split frame, how spectral tiles are pasted, and how a task tells why
 Blender (or a tile's Python) failed."""
+import os
+import signal
+import sys
+
 import numpy as np
 import pytest
 
@@ -138,3 +142,51 @@ def test_status_joins_the_tasks_records_with_slurms_states(tmp_path):
                            "slurm_id": f"11_{c}"} for c in (0, 1)]}
     (row,) = status.frame_statuses(job, manifest, {"11_0": ("COMPLETED", "vm", ""), "11_1": ("FAILED", "vm", "")})
     assert row["state"] == "failed" and "tile 1x0" in row["message"] and "not assembled" in row["message"]
+
+
+def _run_in_fork(tmp_path, target):
+    """run_logged of `target` in a forked child (a tile's process when the tile's Python is the
+    task's own): (exit status, the output it logged)."""
+    pids = []
+    returncode, text, _, cpu = task.run_logged(target, None, str(tmp_path / "task.log"), "== header ==",
+                                               task._Terminate(), pids.append)
+    assert len(pids) == 1 and pids[0] != os.getpid() and cpu >= 0.0
+    return returncode, text
+
+
+def test_a_tile_in_a_forked_child_exits_and_reports_as_its_own_python_would(tmp_path):
+    def prints_and_exits():
+        print("Done | Export 1 ms | Render 2 ms")
+        sys.exit(3)
+
+    def fails_as_the_tile_script_does():
+        print("Error: Morpho: cannot read the frame's export: damaged", flush=True)
+        sys.exit(1)
+
+    def raises():
+        raise ValueError("a bug")
+
+    returncode, text = _run_in_fork(tmp_path, prints_and_exits)
+    assert returncode == 3 and "Done | Export 1 ms" in text and "== header ==" not in text
+    returncode, text = _run_in_fork(tmp_path, fails_as_the_tile_script_does)
+    assert returncode == 1
+    assert task.blender_problem(returncode, text, "the tile's Python") == "Morpho: cannot read the frame's export: damaged"
+    returncode, text = _run_in_fork(tmp_path, raises)
+    assert returncode == 1 and "Traceback (most recent call last)" in text
+    assert task.blender_problem(returncode, text, "the tile's Python").startswith(
+        "a Python error in the tile's Python: ValueError: a bug")
+    returncode, text = _run_in_fork(tmp_path, lambda: os.kill(os.getpid(), signal.SIGKILL))
+    assert returncode == -signal.SIGKILL
+    assert "killed by signal SIGKILL" in task.blender_problem(returncode, text, "the tile's Python")
+    assert signal.getsignal(signal.SIGTERM) is not signal.SIG_DFL    # the parent's handler stays
+
+
+def test_a_tile_forks_only_when_its_python_is_the_tasks_own(tmp_path):
+    assert task.same_interpreter(sys.executable)
+    assert callable(task.tile_command({"python": sys.executable}, "request.json"))
+    other = tmp_path / "python3"
+    other.write_text("#!/bin/sh\n")
+    other.chmod(0o755)
+    command = task.tile_command({"python": str(other)}, "request.json")
+    assert command[0] == str(other) and command[1].endswith("tile_render.py") and command[2] == "request.json"
+    assert not task.same_interpreter(str(tmp_path / "missing"))
