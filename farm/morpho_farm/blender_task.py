@@ -136,7 +136,7 @@ def export_session_class(request, exported):
                 raise ExportError("the render has zero size: check Resolution and its percentage")
             data, settings = self.export_frame(core)
             layer = self.depsgraph.view_layer
-            path = os.path.join(request["export_dir"], f"layer_{len(exported)}.npz")
+            path = os.path.join(request["export_dir"], f"layer_{len(exported)}.export")
             passes = [[name, channel_ids, kind] for name, channel_ids, kind in render_passes(layer, self.depsgraph.scene)]
             frame_file.dump_frame_export(path, data, settings, {
                 "layer": layer.name, "frame": request["frame"], "passes": passes,

@@ -410,7 +410,7 @@ def render_tile(job, manifest, task, run):
                        "spectral": None if item is None else {
                            "template": job.path("render", f"{run.name}_spectral_#"), "suffix": item["suffix"],
                            "final": item["final"]}})
-        files[layer["layer"]] = job.path("render", f"{run.name}_{number}.tile.npz")
+        files[layer["layer"]] = job.path("render", f"{run.name}_{number}.tile")
     request_path, outputs_path = run.paths()
     write_request(request_path, {"name": run.name, "frame": task["frame"], "cpus": run.cpus, "tile": task["tile"], "layers": layers,
                                  "addon": exported["addon"], "tile_files": files, "outputs": outputs_path})

@@ -58,7 +58,7 @@ def test_every_value_comes_back_as_it_was(tmp_path):
     data = rich_scene()
     settings = dict(data.settings, spectral={"representation": "auto", "range": (380.0, 780.0)})
     info = {"layer": "ViewLayer", "passes": [["Combined", "RGBA", "COLOR"]], "use_pass_hybrid": True}
-    path = tmp_path / "layer_0.npz"
+    path = tmp_path / "layer_0.export"
     frame_file.dump_frame_export(path, data, settings, info)
     loaded, loaded_settings, loaded_info = frame_file.load_frame_export(path)
     assert isinstance(loaded, SceneData) and isinstance(loaded.meshes["quad#0"], MeshData)
@@ -69,8 +69,8 @@ def test_every_value_comes_back_as_it_was(tmp_path):
     same(data, loaded, "scene")
     same(settings, loaded_settings, "settings")
     same(info, loaded_info, "info")
-    with np.load(path, allow_pickle=False) as archive:   # plain arrays only: no pickle needed
-        assert "__plain__" in archive.files
+    plain, arrays = frame_file.read_container(path)     # plain arrays only: no pickle, no objects
+    assert plain["format"] == frame_file.FORMAT and arrays and not any(a.dtype.hasobject for a in arrays.values())
 
 
 @needs_scene
@@ -83,7 +83,7 @@ def test_a_tile_rendered_from_the_file_equals_the_same_region_of_the_export(tmp_
     # traversal order (z-fighting), not on the samples. Half the second one, beside the first.
     data.instances[1].matrix = np.diag([0.5, 0.5, 1.0, 1.0])
     data.instances[1].matrix[:3, 3] = [1.2, 0.3, 0.2]
-    path = tmp_path / "layer_0.npz"
+    path = tmp_path / "layer_0.export"
     frame_file.dump_frame_export(path, data, data.settings)
     loaded, settings, _ = frame_file.load_frame_export(path)
     region = [5, 3, 17, 11]
@@ -99,17 +99,15 @@ def test_a_tile_rendered_from_the_file_equals_the_same_region_of_the_export(tmp_
 
 def test_other_versions_kinds_and_damaged_files_are_refused(tmp_path):
     data = simple_scene_data()
-    path = tmp_path / "export.npz"
+    path = tmp_path / "export.export"
     frame_file.dump_frame_export(path, data, data.settings)
 
     def rewritten(change):
-        with np.load(path, allow_pickle=False) as archive:
-            arrays = {key: archive[key] for key in archive.files}
-        plain = json.loads(arrays["__plain__"].tobytes())
+        plain, arrays = frame_file.read_container(path)
+        arrays = {key: np.array(array) for key, array in arrays.items()}
         change(plain, arrays)
-        arrays["__plain__"] = np.frombuffer(json.dumps(plain).encode(), np.uint8)
-        target = tmp_path / "changed.npz"
-        np.savez(target, **arrays)
+        target = tmp_path / f"changed{len(list(tmp_path.iterdir()))}.export"
+        frame_file.write_container(target, plain, arrays)
         return target
 
     with pytest.raises(frame_file.FrameFileError, match="version 99 of the frame export"):
@@ -121,11 +119,40 @@ def test_other_versions_kinds_and_damaged_files_are_refused(tmp_path):
     with pytest.raises(frame_file.FrameFileError, match="vertices is not an"):
         frame_file.load_frame_export(rewritten(
             lambda _, arrays: arrays.update(a0=np.zeros(5, np.float32))))    # the quad's vertices
-    damaged = tmp_path / "damaged.npz"
-    damaged.write_bytes(path.read_bytes()[:200])
-    with pytest.raises(frame_file.FrameFileError, match="not a readable frame export"):
-        frame_file.load_frame_export(damaged)
+    whole = path.read_bytes()
+    for cut in (10, 200, len(whole) - 1):     # the magic, the header, the last array's bytes
+        damaged = tmp_path / f"damaged{cut}.export"
+        damaged.write_bytes(whole[:cut])
+        with pytest.raises(frame_file.FrameFileError, match="not a readable frame export"):
+            frame_file.load_frame_export(damaged)
+    version1 = tmp_path / "version1.npz"        # what the Morpho before this one wrote
+    np.savez(version1, __plain__=np.frombuffer(b"{}", np.uint8))
+    with pytest.raises(frame_file.FrameFileError, match="version 1 of the frame export"):
+        frame_file.load_frame_export(version1)
     with pytest.raises(frame_file.FrameFileError, match="cannot be stored"):
         frame_file.dump_frame_export(tmp_path / "x.npz", data, {"bad": {1, 2}})
     with pytest.raises(frame_file.FrameFileError, match="object array"):
         frame_file.dump_frame_export(tmp_path / "x.npz", data, {"bad": np.array([None, 1])})
+    with pytest.raises(frame_file.FrameFileError, match="structured array"):
+        frame_file.dump_frame_export(tmp_path / "x.npz", data, {"bad": np.zeros(2, [("a", "<f4")])})
+
+
+def test_the_arrays_map_the_file_copy_on_write_and_outside_arrays_are_refused(tmp_path):
+    path = tmp_path / "arrays.export"
+    values = {"v": np.arange(12, dtype=np.float32).reshape(3, 4), "empty": np.zeros((0, 3), np.uint32),
+              "scalar": np.array(2.5), "strided": np.arange(10, dtype=np.int64)[::3]}
+    frame_file.write_plain(path, values, "tile")
+    before = path.read_bytes()
+    loaded = frame_file.read_plain(path, "tile")
+    same(values["v"], loaded["v"])
+    same(values["empty"], loaded["empty"]); same(values["scalar"], loaded["scalar"])
+    same(np.ascontiguousarray(values["strided"]), loaded["strided"])
+    loaded["v"][0, 0] = 99.0                     # writable, and the file stays as it was
+    assert path.read_bytes() == before and frame_file.read_plain(path, "tile")["v"][0, 0] == 0.0
+    plain, arrays = frame_file.read_container(path)
+    plain["arrays"] = {"a0": {"dtype": "<f4", "shape": [3, 4], "offset": 10 ** 9}}
+    text = json.dumps(plain).encode()
+    with open(path, "wb") as handle:
+        handle.write(frame_file.MAGIC + len(text).to_bytes(8, "little") + text)
+    with pytest.raises(frame_file.FrameFileError, match="lies outside the file"):
+        frame_file.read_plain(path, "tile")

@@ -1,31 +1,39 @@
 """A frame's export as a file: plain data (dicts, lists, numbers, strings) and numpy arrays in
-one uncompressed .npz, no pickle. No bpy.
+one file, no pickle. No bpy.
 
 The farm exports a split frame's scene once, in Blender, and renders each tile from this file
 with plain Python and morpho_core (farm/morpho_farm/tile_render.py, docs/FARM.md): a tile then
 pays neither Blender's start nor the export. The file holds exactly the values the export made
 (float64 numbers through JSON's shortest round-trip repr, arrays byte for byte), so a tile
-rendered from it traces the same scene as the whole frame rendered in Blender.
+rendered from it traces the same scene as the whole frame rendered in Blender. The tiles' own
+passes go through the same format to the merge.
 
-Layout: the array "__plain__" holds the UTF-8 JSON of the tree; each array of the tree is
-stored as its own member and referenced as {"__array__": "a<n>"}. Tuples, dicts with
-non-string keys and the export's dataclasses (MeshData, InstanceData, SceneData) are tagged so
-they come back as they were. Reading checks the format, the version and every reference, and
-loads with allow_pickle=False: a file from an other version or a damaged one is refused with
-a message, never half-read.
+Layout (version 2): MAGIC, the length of the header (uint64, little-endian), the header (UTF-8
+JSON: format, version, kind, the tree, and per array its dtype, shape and offset), then each
+array's bytes, C order, at an offset aligned to ALIGN. In the tree each array is referenced as
+{"__array__": "a<n>"}; tuples, dicts with non-string keys and the export's dataclasses
+(MeshData, InstanceData, SceneData) are tagged so they come back as they were. A reader maps
+the file and takes the arrays where they lie (copy-on-write: nothing is read or copied that is
+not used; version 1, an .npz, read and CRC-checked every member). Reading checks the magic, the
+format, the version and every reference, dtype and extent: a file from another version or a
+damaged (cut) one is refused with a message, never half-read. Array bytes carry no checksum (as
+an EXR's pixels).
 """
 
 import dataclasses
 import json
+import mmap
 import os
-import zipfile
+import struct
 
 import numpy as np
 
 from .scene_data import InstanceData, MeshData, SceneData
 
 FORMAT = "morpho-frame-export"
-VERSION = 1
+VERSION = 2
+MAGIC = b"MORPHO-FRAMEFILE"
+ALIGN = 64
 _CLASSES = {cls.__name__: cls for cls in (MeshData, InstanceData, SceneData)}
 
 
@@ -37,6 +45,8 @@ def _encode(value, arrays, where):
     if isinstance(value, np.ndarray):
         if value.dtype.hasobject:
             raise FrameFileError(f"{where}: an object array cannot be stored")
+        if value.dtype.fields is not None or value.dtype.subdtype is not None:
+            raise FrameFileError(f"{where}: a structured array cannot be stored")
         key = f"a{len(arrays)}"
         arrays[key] = value
         return {"__array__": key}
@@ -87,36 +97,79 @@ def _decode_key(key, arrays):
     return tuple(key) if isinstance(key, list) else key
 
 
+def write_container(path, plain, arrays):
+    """Writes the header `plain` (JSON-able) and `arrays` ({key: ndarray}) to `path` in the
+    layout above, through a temporary name and a rename: a reader never sees half a file."""
+    arrays = {key: array if array.flags.c_contiguous else array.copy(order="C") for key, array in arrays.items()}
+    table, offset = {}, 0
+    for key, array in arrays.items():
+        table[key] = {"dtype": array.dtype.str, "shape": list(array.shape), "offset": offset}
+        offset += -(-array.nbytes // ALIGN) * ALIGN
+    text = json.dumps(dict(plain, arrays=table), allow_nan=True).encode("utf-8")
+    start = -(-(len(MAGIC) + 8 + len(text)) // ALIGN) * ALIGN      # where the arrays begin
+    partial = f"{path}.partial"
+    with open(partial, "wb") as handle:
+        handle.write(MAGIC + struct.pack("<Q", len(text)) + text)
+        for key, array in arrays.items():
+            handle.seek(start + table[key]["offset"])
+            array.tofile(handle)      # its memory as it is: no copy
+        handle.truncate(start + offset)
+    os.replace(partial, path)
+
+
+def read_container(path):
+    """(header, {key: ndarray}) of a file write_container wrote; the arrays map the file
+    (copy-on-write: writable, the file unchanged). FrameFileError when it is not such a file or
+    is cut short."""
+    with open(path, "rb") as handle:
+        head = handle.read(len(MAGIC) + 8)
+        if len(head) < len(MAGIC) + 8 or not head.startswith(MAGIC):
+            version1 = head.startswith(b"PK")
+            raise FrameFileError(f"{path} is not a readable frame export (" + (
+                "an .npz: version 1 of the frame export; export and render with the same Morpho" if version1
+                else "no Morpho frame file header") + ")")
+        (length,) = struct.unpack("<Q", head[len(MAGIC):])
+        size = os.fstat(handle.fileno()).st_size
+        if len(MAGIC) + 8 + length > size:
+            raise FrameFileError(f"{path} is not a readable frame export (cut short: its header needs "
+                                 f"{len(MAGIC) + 8 + length} bytes, the file has {size})")
+        try:
+            plain = json.loads(handle.read(length).decode("utf-8"))
+        except ValueError as error:
+            raise FrameFileError(f"{path}: its plain data is damaged ({error})") from error
+        start = -(-(len(MAGIC) + 8 + length) // ALIGN) * ALIGN
+        mapped = mmap.mmap(handle.fileno(), 0, access=mmap.ACCESS_COPY)
+    arrays = {}
+    try:
+        for key, entry in plain.pop("arrays").items():
+            dtype, shape = np.dtype(entry["dtype"]), tuple(int(n) for n in entry["shape"])
+            count = int(np.prod(shape, dtype=np.int64))
+            at = start + int(entry["offset"])
+            if dtype.hasobject or min(shape, default=0) < 0 or at < start or at + count * dtype.itemsize > size:
+                raise FrameFileError(f"{path} is not a readable frame export (array {key} lies outside the file: "
+                                     "cut short or damaged)")
+            arrays[key] = (np.frombuffer(mapped, dtype, count, at) if count else np.empty(0, dtype)).reshape(shape)
+    except (AttributeError, KeyError, TypeError, ValueError) as error:
+        if isinstance(error, FrameFileError):
+            raise
+        raise FrameFileError(f"{path}: its plain data is damaged ({error!r})") from error
+    return plain, arrays
+
+
 def write_plain(path, tree, kind):
-    """Writes `tree` (plain data and arrays) to `path` (.npz) as a file of `kind`, through a
-    temporary name and a rename: a reader never sees half a file."""
+    """Writes `tree` (plain data and arrays) to `path` as a file of `kind` (write_container)."""
     arrays = {}
     plain = {"format": FORMAT, "version": VERSION, "kind": kind, "tree": _encode(tree, arrays, kind)}
-    text = json.dumps(plain, allow_nan=True).encode("utf-8")
-    arrays["__plain__"] = np.frombuffer(text, dtype=np.uint8)
-    partial = f"{path}.partial.npz"
-    np.savez(partial, **arrays)
-    os.replace(partial, path)
+    write_container(path, plain, arrays)
 
 
 def read_plain(path, kind):
     """The tree write_plain wrote; FrameFileError when the file is not one of `kind` in this
     version, or is damaged."""
-    try:
-        with np.load(path, allow_pickle=False) as archive:
-            arrays = {key: archive[key] for key in archive.files}
-    except FileNotFoundError:
-        raise
-    except (OSError, ValueError, EOFError, zipfile.BadZipFile) as error:
-        raise FrameFileError(f"{path} is not a readable frame export ({error})") from error
-    if "__plain__" not in arrays:
-        raise FrameFileError(f"{path} is not a Morpho frame export (no __plain__ member)")
-    try:
-        plain = json.loads(arrays.pop("__plain__").tobytes().decode("utf-8"))
-    except ValueError as error:
-        raise FrameFileError(f"{path}: its plain data is damaged ({error})") from error
-    if plain.get("format") != FORMAT or plain.get("kind") != kind:
-        raise FrameFileError(f"{path} is a {plain.get('format')}/{plain.get('kind')} file, not a {FORMAT}/{kind}")
+    plain, arrays = read_container(path)
+    if not isinstance(plain, dict) or plain.get("format") != FORMAT or plain.get("kind") != kind:
+        kinds = (plain.get("format"), plain.get("kind")) if isinstance(plain, dict) else (None, None)
+        raise FrameFileError(f"{path} is a {kinds[0]}/{kinds[1]} file, not a {FORMAT}/{kind}")
     if plain.get("version") != VERSION:
         raise FrameFileError(f"{path} is version {plain.get('version')} of the frame export; this Morpho reads "
                              f"version {VERSION} (export and render with the same Morpho)")
