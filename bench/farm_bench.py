@@ -191,14 +191,16 @@ def median_split(runs):
     return out
 
 
-def measure_tiles(scenes, samples_list, runs, baseline=None):
+def measure_tiles(scenes, samples_list, runs, baseline=None, runs_high=1, baseline_high=False):
     """At the first sample count `runs` interleaved runs (of this build and the baseline's),
-    at the others one run of this build: the issue's poster case costs minutes per run here."""
+    at the others `runs_high` runs of this build (and, with `baseline_high`, of the baseline's,
+    interleaved): the issue's poster case costs minutes per run here."""
     rows = []
     for index, samples in enumerate(samples_list):
-        builds = [("this", None)] + ([("baseline", baseline)] if baseline and index == 0 else [])
+        with_baseline = baseline and (index == 0 or baseline_high)
+        builds = [("this", None)] + ([("baseline", baseline)] if with_baseline else [])
         measured = {label: [] for label, _ in builds}
-        for _ in range(runs if index == 0 else 1):
+        for _ in range(runs if index == 0 else runs_high):
             for label, code in builds:
                 measured[label].append(measure_split(scenes, samples, code))
                 print("tiles", label, json.dumps(measured[label][-1]), flush=True)
@@ -339,7 +341,8 @@ def measure_parts(parts, results, results_path, args):
         scenes = make_scenes()
         measure = {"overhead": lambda: measure_overhead(scenes, args.runs, args.samples_small),
                    "parallel": lambda: measure_parallel(scenes, args.runs, args.samples_small),
-                   "tiles": lambda: measure_tiles(scenes, args.samples_4k, args.runs, baseline)}
+                   "tiles": lambda: measure_tiles(scenes, args.samples_4k, args.runs, baseline, args.runs_high,
+                                                  args.baseline_high)}
         for part in parts:
             before = os.getloadavg()[0]
             values = measure[part]()
@@ -361,6 +364,9 @@ def main():
     parser.add_argument("--baseline-farm", help="another build's farm/morpho-farm, run interleaved with this one "
                                                 "at the first --samples-4k (with --baseline-addon)")
     parser.add_argument("--baseline-addon", help="that build's morpho_addon.zip")
+    parser.add_argument("--runs-high", type=int, default=1, help="runs at the --samples-4k after the first")
+    parser.add_argument("--baseline-high", action="store_true",
+                        help="run the baseline at every --samples-4k, interleaved (default: at the first only)")
     parser.add_argument("--parts", default=",".join(PARTS),
                         help="which parts to measure (the others' last results, kept in build/farm-bench, are "
                              "reported); '' reports the kept results")
