@@ -195,12 +195,13 @@ class _Forked:
         return self.returncode
 
     def wait(self):
-        while self.returncode is None:
+        if self.returncode is None:
             try:
-                _, status = os.waitpid(self.pid, 0)
-            except InterruptedError:   # a signal handler ran (SIGTERM): wait again
-                continue
-            self.returncode = os.waitstatus_to_exitcode(status)
+                _, status = os.waitpid(self.pid, 0)    # retried after a signal handler (PEP 475)
+                self.returncode = os.waitstatus_to_exitcode(status)
+            except ChildProcessError:    # reaped meanwhile by poll() in _Terminate's handler
+                if self.returncode is None:
+                    raise
         return self.returncode
 
     def terminate(self):
