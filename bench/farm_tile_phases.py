@@ -97,7 +97,7 @@ def main():
         region = f"{rect['x0']},{rect['y0']},{rect['x1']},{rect['y1']}"
         runs = []
         for _ in range(args.runs):
-            run = subprocess.run([sys.executable, "-c", STEPS, addon, export, region, str(scratch / "tile.npz")],
+            run = subprocess.run([sys.executable, "-c", STEPS, addon, export, region, str(scratch / "tile.tile")],
                                  capture_output=True, text=True)
             line = next((line for line in run.stdout.splitlines() if line.startswith("MARKS ")), None)
             if line is None:
