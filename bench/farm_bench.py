@@ -15,6 +15,9 @@
    for another build, e.g. main's, interleaved with this one), the crossover sample count and
    the estimate for N nodes.
 
+Results are kept in build/farm-bench/results.json; docs/FARM.md's block and docs/farm_bench.csv
+are written only with --update-docs.
+
     /usr/bin/python3 bench/farm_bench.py [--samples-4k 4,64] [--runs 3] [--update-docs]
         [--baseline-addon main_addon.zip --baseline-farm main_checkout/farm/morpho-farm]
 """
@@ -188,14 +191,16 @@ def median_split(runs):
     return out
 
 
-def measure_tiles(scenes, samples_list, runs, baseline=None):
+def measure_tiles(scenes, samples_list, runs, baseline=None, runs_high=1, baseline_high=False):
     """At the first sample count `runs` interleaved runs (of this build and the baseline's),
-    at the others one run of this build: the issue's poster case costs minutes per run here."""
+    at the others `runs_high` runs of this build (and, with `baseline_high`, of the baseline's,
+    interleaved): the issue's poster case costs minutes per run here."""
     rows = []
     for index, samples in enumerate(samples_list):
-        builds = [("this", None)] + ([("baseline", baseline)] if baseline and index == 0 else [])
+        with_baseline = baseline and (index == 0 or baseline_high)
+        builds = [("this", None)] + ([("baseline", baseline)] if with_baseline else [])
         measured = {label: [] for label, _ in builds}
-        for _ in range(runs if index == 0 else 1):
+        for _ in range(runs if index == 0 else runs_high):
             for label, code in builds:
                 measured[label].append(measure_split(scenes, samples, code))
                 print("tiles", label, json.dumps(measured[label][-1]), flush=True)
@@ -336,7 +341,8 @@ def measure_parts(parts, results, results_path, args):
         scenes = make_scenes()
         measure = {"overhead": lambda: measure_overhead(scenes, args.runs, args.samples_small),
                    "parallel": lambda: measure_parallel(scenes, args.runs, args.samples_small),
-                   "tiles": lambda: measure_tiles(scenes, args.samples_4k, args.runs, baseline)}
+                   "tiles": lambda: measure_tiles(scenes, args.samples_4k, args.runs, baseline, args.runs_high,
+                                                  args.baseline_high)}
         for part in parts:
             before = os.getloadavg()[0]
             values = measure[part]()
@@ -358,10 +364,15 @@ def main():
     parser.add_argument("--baseline-farm", help="another build's farm/morpho-farm, run interleaved with this one "
                                                 "at the first --samples-4k (with --baseline-addon)")
     parser.add_argument("--baseline-addon", help="that build's morpho_addon.zip")
+    parser.add_argument("--runs-high", type=int, default=1, help="runs at the --samples-4k after the first")
+    parser.add_argument("--baseline-high", action="store_true",
+                        help="run the baseline at every --samples-4k, interleaved (default: at the first only)")
     parser.add_argument("--parts", default=",".join(PARTS),
                         help="which parts to measure (the others' last results, kept in build/farm-bench, are "
                              "reported); '' reports the kept results")
-    parser.add_argument("--update-docs", action="store_true", help="write the block in docs/FARM.md")
+    parser.add_argument("--update-docs", action="store_true",
+                        help="write the block in docs/FARM.md and docs/farm_bench.csv (without it only "
+                             "build/farm-bench/results.json is written)")
     args = parser.parse_args()
     parts = [part for part in args.parts.split(",") if part]
     if bool(args.baseline_farm) != bool(args.baseline_addon):
@@ -380,17 +391,21 @@ def main():
         return
     text = report(results)
     print(text)
+    if args.update_docs:   # a run writes docs/ only when asked: the results stay in build/farm-bench
+        write_csv(results, ROOT / "docs" / "farm_bench.csv")
+        replace_block(ROOT / "docs" / "FARM.md", "farm-bench", text, heading="## Measured costs")
+
+
+def write_csv(results, path):
     rows = [{"part": part, "metric": key, "value": value} for part in PARTS
             for key, value in results[part]["values"].items() if not isinstance(value, list)]
     rows += [{"part": "tiles", "metric": f"{row['build']}_{row['samples']}spp_{key}", "value": value}
              for row in results["tiles"]["values"]["rows"] for key, value in row.items()
              if key not in ("build", "samples", "extras")]
-    with open(ROOT / "docs" / "farm_bench.csv", "w", newline="") as handle:
+    with open(path, "w", newline="") as handle:
         writer = csv.DictWriter(handle, fieldnames=["part", "metric", "value"])
         writer.writeheader()
         writer.writerows(rows)
-    if args.update_docs:
-        replace_block(ROOT / "docs" / "FARM.md", "farm-bench", text, heading="## Measured costs")
 
 
 if __name__ == "__main__":
