@@ -80,6 +80,7 @@ if(MORPHO_BUILD_TESTS)
     spectrum_tabulated_test.cpp
     spectrum_dense_test.cpp
     spectrum_sampled_test.cpp
+    kernels_test.cpp
     sigmoid_polynomial_test.cpp
     cosine_series_test.cpp
     spike_detection_test.cpp
