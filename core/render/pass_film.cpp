@@ -69,23 +69,34 @@ PassFilm::PassFilm(int width, int height, const PassSettings& settings, const Sp
       b.stride = (keep_parts_ && has_parts(k)) ? 6 : 3;
       b.offset = light_stride_;
       light_stride_ += b.stride;
-      levels = 0;
+      levels = b.stride / 3;  // its RGB sums, and its XYZ sums where it keeps the parts
     } else {
       b.stride = info.channels();
     }
     b.levels.resize(size_t(levels));
-    for (PixelBuffer& level : b.levels) parallel_zero(level, n * size_t(b.stride));
+    for (PixelBuffer& level : b.levels) parallel_zero(level, n * size_t(info.light ? 3 : b.stride));
     needs_centre_ |= info.rule == PassRule::CentreSample;
     needs_samples_ |= info.rule != PassRule::CentreSample;
     if (info.light) light_mask_ |= light_pass_bit(k);
     buffers_.push_back(std::move(b));
   }
-  if (light_stride_ > 0) parallel_zero(light_block_, n * size_t(light_stride_));
   for (Buffer& b : buffers_) {
     by_kind_[int(b.kind)] = &b;
     if (!b.levels.empty()) base_[int(b.kind)] = b.levels[0].data();  // stable until resolve() hands the buffers over
+    if (pass_info(b.kind).light) light_buffers_.push_back(&b);
   }
   requested_ = settings.passes;
+  // Sampled spectra sum bin by bin into the same XYZ (xyz_from_sampled is linear, no clamp, no
+  // per-sample wavelengths): a pixel's samples add 16 floats per pass instead of an XYZ each.
+  sum_spectra_ = basis_ && basis_->settings().representation == SpectralRepresentation::Sampled;
+  pixel_light_floats_ = light_stride_;
+  std::fill(std::begin(spectrum_offset_), std::end(spectrum_offset_), -1);
+  for (const Buffer& b : buffers_) {
+    if (sum_spectra_ && pass_info(b.kind).light && has_parts(b.kind)) {
+      spectrum_offset_[int(b.kind)] = pixel_light_floats_;
+      pixel_light_floats_ += basis_->size();
+    }
+  }
   if (needs_samples_) count_.assign(n, 0u);
   if (by_kind_[int(PassKind::Vector)]) vector_weight_.assign(n, 0u);
 }
@@ -110,27 +121,31 @@ void PassFilm::add_centre(int x, int y, const PrimaryData& d) {
   if (Buffer* b = find(PassKind::MaterialIndex)) b->levels[0][i] = d.material_index;
 }
 
-void PassFilm::add_sample(int x, int y, const PrimaryData& d, const PassContributions* light,
+PassFilm::PixelSums PassFilm::make_pixel_sums() const {
+  PixelSums sums;
+  sums.light.assign(size_t(pixel_light_floats_), 0.0f);
+  return sums;
+}
+
+void PassFilm::add_sample(PixelSums& sums, int x, int y, const PrimaryData& d, const PassContributions* light,
                           const PathWavelengths* wavelengths) {
   if (!needs_samples_) return;
-  const size_t i = size_t(y) * width_ + x;
-  ++count_[i];
+  ++sums.count;
   if (d.hit) {
-    if (float* mist = base_[int(PassKind::Mist)]) mist[i] += 1.0f - d.mist;  // Cycles accumulates 1 - mist
-    if (float* normal = base_[int(PassKind::Normal)]) {
-      for (int c = 0; c < 3; ++c) normal[3 * i + size_t(c)] += d.normal[c];
+    if (base_[int(PassKind::Mist)]) sums.mist += 1.0f - d.mist;  // Cycles accumulates 1 - mist
+    if (base_[int(PassKind::Normal)]) {
+      for (int c = 0; c < 3; ++c) sums.normal[c] += d.normal[c];
     }
     // A hit without a UV map adds 0, and a still frame's motion is 0 at every hit: neither
-    // writes (fewer cache lines per sample; the sums stay 0 and resolve to the same 0).
-    float* uv = base_[int(PassKind::UV)];
-    if (uv && d.has_uv) {
-      for (int c = 0; c < 3; ++c) uv[3 * i + size_t(c)] += d.uv[c];
+    // adds (the sums stay 0 and resolve to the same 0).
+    if (base_[int(PassKind::UV)] && d.has_uv) {
+      for (int c = 0; c < 3; ++c) sums.uv[c] += d.uv[c];
     }
-    float* motion = base_[int(PassKind::Vector)];
-    if (motion && d.frame_moves) {
-      for (int c = 0; c < 4; ++c) motion[4 * i + size_t(c)] += d.motion[c];
-      ++vector_weight_[i];  // Cycles' pass_motion_weight: the samples that hit
+    if (base_[int(PassKind::Vector)] && d.frame_moves) {
+      for (int c = 0; c < 4; ++c) sums.motion[c] += d.motion[c];
+      ++sums.vector_weight;  // Cycles' pass_motion_weight: the samples that hit
     }
+    const size_t i = size_t(y) * width_ + x;
     for (int t = 0; t < 3; ++t) {
       float* first = base_[int(kCryptoKinds[t])];
       if (!first) continue;
@@ -146,30 +161,105 @@ void PassFilm::add_sample(int x, int y, const PrimaryData& d, const PassContribu
     Buffer* b = find(kind);
     if (!b) continue;
     const Radiance& r = light->value(kind);
+    // A zero adds nothing (a sum starts at +0, and x + 0 == x for every x, +0 included): the
+    // colours of kinds the hit has no lobe of, most samples' AO misses.
+    if (!r.has_spectral() && r.rgb.is_black()) continue;
     if (!r.is_finite()) continue;  // never a NaN in a pass (Combined drops such samples too)
-    float* dst = &light_block_[i * size_t(light_stride_) + size_t(b->offset)];
+    float* dst = &sums.light[size_t(b->offset)];
     Rgb rgb = r.rgb;
     if (basis_ && r.has_spectral()) {
-      Vec3 xyz;
-      if (basis_->can_go_negative()) {
-        SampledSpectrum spectral = r.spectral;
-        basis_->clamp_nonnegative(spectral);
-        xyz = basis_->xyz(spectral, wavelengths);
+      if (const int offset = spectrum_offset_[int(kind)]; offset >= 0) {
+        float* __restrict spectrum = &sums.light[size_t(offset)];
+        const float* __restrict values = r.spectral.data();
+        const int bins = std::min(r.spectral.size(), basis_->size());
+        for (int k = 0; k < bins; ++k) spectrum[k] += values[k];
+        sums.spectra |= light_pass_bit(kind);
       } else {
-        xyz = basis_->xyz(r.spectral, wavelengths);  // nothing to clamp: no copy
-      }
-      if (b->stride == 6) {
-        dst[3] += xyz.x;
-        dst[4] += xyz.y;
-        dst[5] += xyz.z;
-      } else {
-        rgb += linear_srgb_from_xyz(xyz);
+        Vec3 xyz;
+        if (basis_->can_go_negative()) {
+          SampledSpectrum spectral = r.spectral;
+          basis_->clamp_nonnegative(spectral);
+          xyz = basis_->xyz(spectral, wavelengths);
+        } else {
+          xyz = basis_->xyz(r.spectral, wavelengths);  // nothing to clamp: no copy
+        }
+        if (b->stride == 6) {
+          dst[3] += xyz.x;
+          dst[4] += xyz.y;
+          dst[5] += xyz.z;
+        } else {
+          rgb += linear_srgb_from_xyz(xyz);
+        }
       }
     }
     dst[0] += rgb.r;
     dst[1] += rgb.g;
     dst[2] += rgb.b;
   }
+}
+
+void PassFilm::add_pixel(int x, int y, PixelSums& sums) {
+  if (!needs_samples_ || sums.count == 0) return;
+  const size_t i = size_t(y) * width_ + x;
+  count_[i] += sums.count;
+  if (float* mist = base_[int(PassKind::Mist)]) mist[i] += sums.mist;
+  if (float* normal = base_[int(PassKind::Normal)]) {
+    for (int c = 0; c < 3; ++c) normal[3 * i + size_t(c)] += sums.normal[c];
+  }
+  if (float* uv = base_[int(PassKind::UV)]) {
+    for (int c = 0; c < 3; ++c) uv[3 * i + size_t(c)] += sums.uv[c];
+  }
+  if (float* motion = base_[int(PassKind::Vector)]) {
+    for (int c = 0; c < 4; ++c) motion[4 * i + size_t(c)] += sums.motion[c];
+    vector_weight_[i] += sums.vector_weight;
+  }
+  if (light_stride_ > 0) {
+    float* local = sums.light.data();
+    // The pixel's spectra to XYZ once (linear: the XYZ of the sum is the sum of the XYZs up to
+    // float rounding); only those that got a spectral sample.
+    for (uint32_t spectra = sums.spectra; spectra; spectra &= spectra - 1) {
+      const Buffer& b = *find(PassKind(kFirstLightPass + __builtin_ctz(spectra)));
+      SampledSpectrum spectrum = SampledSpectrum::uninitialized(basis_->size());
+      std::copy_n(local + spectrum_offset_[int(b.kind)], basis_->size(), spectrum.data());
+      const Vec3 xyz = basis_->xyz(spectrum, nullptr);
+      float* dst = local + b.offset;
+      if (b.stride == 6) {
+        dst[3] += xyz.x;
+        dst[4] += xyz.y;
+        dst[5] += xyz.z;
+      } else {
+        const Rgb rgb = linear_srgb_from_xyz(xyz);
+        dst[0] += rgb.r;
+        dst[1] += rgb.g;
+        dst[2] += rgb.b;
+      }
+    }
+    for (Buffer* b : light_buffers_) {
+      const float* src = local + b->offset;
+      float* rgb = &b->levels[0][3 * i];
+      for (int c = 0; c < 3; ++c) rgb[c] += src[c];
+      if (b->stride == 6) {
+        float* xyz = &b->levels[1][3 * i];
+        for (int c = 0; c < 3; ++c) xyz[c] += src[3 + c];
+      }
+    }
+    std::fill_n(sums.light.begin(), light_stride_, 0.0f);
+    for (uint32_t spectra = sums.spectra; spectra; spectra &= spectra - 1) {
+      const int offset = spectrum_offset_[kFirstLightPass + __builtin_ctz(spectra)];
+      std::fill_n(sums.light.begin() + offset, basis_->size(), 0.0f);
+    }
+  }
+  sums.count = sums.vector_weight = sums.spectra = 0;
+  sums.mist = 0.0f;
+  std::fill(std::begin(sums.normal), std::end(sums.normal), 0.0f);
+  std::fill(std::begin(sums.uv), std::end(sums.uv), 0.0f);
+  std::fill(std::begin(sums.motion), std::end(sums.motion), 0.0f);
+}
+
+void PassFilm::add_sample(int x, int y, const PrimaryData& d, const PassContributions* light, const PathWavelengths* wavelengths) {
+  PixelSums sums = make_pixel_sums();
+  add_sample(sums, x, y, d, light, wavelengths);
+  add_pixel(x, y, sums);
 }
 
 namespace {
@@ -241,68 +331,72 @@ std::vector<NamedPass> PassFilm::resolve(bool rows_bottom_up) {
   return out;
 }
 
-std::vector<NamedPass> PassFilm::resolve_lights(const std::vector<PassKind>& kinds, bool rows_bottom_up) const {
-  // All light passes in one sweep over the rows: a pixel's light block (every pass's sums) is
-  // read from memory once and stays in the cache while each pass takes its part (one sweep per
-  // pass read the whole block once per pass).
+std::vector<NamedPass> PassFilm::resolve_lights(const std::vector<PassKind>& kinds, bool rows_bottom_up) {
+  // In place, in one sweep over the pixels: a pass's RGB sums become its RGB part (or its total,
+  // without parts), its XYZ sums its spectral part, so only the totals of the passes with parts
+  // are new buffers (fresh pages cost a page fault each on a render's first frame). The colour
+  // passes come last in each pixel: the Direct and Indirect passes divide by their sums.
   struct Target {
-    const Buffer* pass;
+    Buffer* pass;
     const Buffer* color;  // the colour it is divided by, or null
-    float *total, *rgb_part, *spectral_part;  // the parts: null unless kept
+    float* total;         // the new buffer of a pass with parts, else null (its RGB sums in place)
   };
   const size_t n = size_t(width_) * height_;
-  std::vector<NamedPass> out;
+  std::vector<PixelBuffer> totals(kinds.size());
   std::vector<Target> targets;
-  out.reserve(kinds.size() * 3);
-  for (PassKind kind : kinds) {
-    const PassInfo& info = pass_info(kind);
-    const Buffer& b = *find(kind);
+  for (size_t k = 0; k < kinds.size(); ++k) {
+    Buffer& b = *find(kinds[k]);
     PassKind color_kind;
-    const Buffer* color = color_pass_of(kind, color_kind) ? find(color_kind) : nullptr;
-    out.push_back({info.name, "RGB", PixelBuffer(n * 3)});
-    if (b.stride == 6) {
-      out.push_back({std::string("Morpho ") + info.name + " RGB Part", "RGB", PixelBuffer(n * 3)});
-      out.push_back({std::string("Morpho ") + info.name + " Spectral Part", "RGB", PixelBuffer(n * 3)});
-    }
-    targets.push_back({&b, color, nullptr, nullptr, nullptr});
+    const Buffer* color = color_pass_of(kinds[k], color_kind) ? find(color_kind) : nullptr;
+    if (b.stride == 6) totals[k] = PixelBuffer(n * 3);
+    targets.push_back({&b, color, b.stride == 6 ? totals[k].data() : nullptr});
   }
-  // The buffers are in place now (out no longer grows): the targets' pointers stay valid.
-  for (size_t t = 0, o = 0; t < targets.size(); ++t) {
-    targets[t].total = out[o++].pixels.data();
-    if (targets[t].pass->stride == 6) {
-      targets[t].rgb_part = out[o++].pixels.data();
-      targets[t].spectral_part = out[o++].pixels.data();
-    }
-  }
+  if (targets.empty()) return {};
+  std::stable_partition(targets.begin(), targets.end(), [](const Target& t) { return !is_color_pass(t.pass->kind); });
   tbb::parallel_for(0, height_, [&](int y) {
-    const int out_y = rows_bottom_up ? height_ - 1 - y : y;
-    for (const Target& t : targets) {
-      const Buffer& b = *t.pass;
-      const bool parts = b.stride == 6;
-      for (int x = 0; x < width_; ++x) {
-        const size_t i = size_t(y) * width_ + x, o = size_t(out_y) * width_ + x;
-        const float inv = count_[i] ? 1.0f / float(count_[i]) : 0.0f;
-        const float* block = &light_block_[i * size_t(light_stride_)];
-        const float* src = block + b.offset;
+    for (int x = 0; x < width_; ++x) {
+      const size_t i = size_t(y) * width_ + x;
+      const float inv = count_[i] ? 1.0f / float(count_[i]) : 0.0f;
+      for (const Target& t : targets) {
+        const bool parts = t.pass->stride == 6;
+        float* src = &t.pass->levels[0][3 * i];
+        float* xyz = parts ? &t.pass->levels[1][3 * i] : nullptr;
         Rgb rgb(src[0] * inv, src[1] * inv, src[2] * inv);
-        Rgb spectral = parts ? linear_srgb_from_xyz(Vec3(src[3], src[4], src[5]) * inv) : Rgb(0.0f);
+        Rgb spectral = parts ? linear_srgb_from_xyz(Vec3(xyz[0], xyz[1], xyz[2]) * inv) : Rgb(0.0f);
         if (t.color) {
-          const float* c = block + t.color->offset;
+          const float* c = &t.color->levels[0][3 * i];
           const Rgb weight(c[0] * inv, c[1] * inv, c[2] * inv);
           rgb = divide_even(rgb, weight);
           spectral = divide_even(spectral, weight);
         }
         const Rgb sum = rgb + spectral;
         for (int k = 0; k < 3; ++k) {
-          t.total[3 * o + k] = sum[k];
           if (parts) {
-            t.rgb_part[3 * o + k] = rgb[k];
-            t.spectral_part[3 * o + k] = spectral[k];
+            t.total[3 * i + k] = sum[k];
+            src[k] = rgb[k];
+            xyz[k] = spectral[k];
+          } else {
+            src[k] = sum[k];
           }
         }
       }
     }
   });
+  std::vector<NamedPass> out;
+  out.reserve(kinds.size() * 3);
+  for (size_t k = 0; k < kinds.size(); ++k) {
+    const PassInfo& info = pass_info(kinds[k]);
+    Buffer& b = *find(kinds[k]);
+    if (b.stride == 6) {
+      out.push_back({info.name, "RGB", std::move(totals[k])});
+      out.push_back({std::string("Morpho ") + info.name + " RGB Part", "RGB", std::move(b.levels[0])});
+      out.push_back({std::string("Morpho ") + info.name + " Spectral Part", "RGB", std::move(b.levels[1])});
+    } else {
+      out.push_back({info.name, "RGB", std::move(b.levels[0])});
+    }
+  }
+  if (rows_bottom_up)
+    for (NamedPass& pass : out) flip_rows(pass.pixels, width_, height_, 3);
   return out;
 }
 
