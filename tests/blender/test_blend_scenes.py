@@ -314,6 +314,24 @@ def test_f11_card_is_lit_by_a_warm_white(scenes):
     assert white[0] / white[2] > 1.2 * d65_white[0] / d65_white[2]
 
 
+def test_the_exported_normals_of_a_scene_are_the_same_on_every_run(built, tmp_path):
+    """Blender 3.4 sums vertex normals with atomic adds across threads: two evaluations of Fig. 1
+    gave the gold bug's normals an ulp apart in ~1 % of the values, so a re-render or a farm
+    frame split into tiles did not reproduce the whole frame. The export sums them itself in a
+    fixed order (export/meshes.py: _vertex_normals): three runs, with 4 threads, give the same
+    bytes."""
+    scenes_dir, _ = built
+    digests = []
+    for run_index in range(3):
+        out = tmp_path / f"normals_{run_index}.json"
+        run = harness.run_blender([scenes_dir / "fig1.blend", "-t", 4, "--python-exit-code", "1", "--python",
+                                   harness.SCRIPTS / "mesh_normals_digest.py", "--", out])
+        assert run.returncode == 0, run.output[-4000:]
+        digests.append(json.loads(out.read_text()))
+    assert digests[0]["Gold bug"] is not None
+    assert digests[1] == digests[0] and digests[2] == digests[0]
+
+
 def test_a_scene_script_runs_on_its_own_command_line(tmp_path):
     output = tmp_path / "fig2b_no_insect.blend"
     relative = os.path.relpath(output, harness.ROOT)      # Blender runs in the repository root

@@ -105,6 +105,16 @@ def test_normals_follow_blenders_shading(cases):
     flat_corners = np.all(np.abs(normals - face[:, None, :]).max(axis=2) < 1e-4, axis=1)
     assert 1 <= flat_corners.sum() <= 2          # the one flat face (a triangle or a quad)
 
+    # Morpho sums Blender's vertex-normal formula itself, in a fixed order (Blender's threaded
+    # atomic sum varies by an ulp between runs): the same normals within float rounding.
+    for name in ("SmoothMesh", "MixedMesh", "NgonMesh", "NgonCylinder"):
+        mesh = arrays(cases, "normals", mesh_named(result, name))
+        blender = mesh["blender_vertex_normals"][mesh["triangles"].reshape(-1)]
+        ours = mesh["corner_normals"]
+        if name == "MixedMesh":
+            ours, blender = ours.reshape(-1, 3, 3)[~flat_corners], blender.reshape(-1, 3, 3)[~flat_corners]
+        assert np.abs(ours - blender).max() < 1e-6, name
+
     custom = arrays(cases, "normals", mesh_named(result, "CustomMesh"))
     tilted = [0.0, math.sin(0.3), math.cos(0.3)]
     assert np.allclose(custom["corner_normals"], tilted, atol=1e-3)

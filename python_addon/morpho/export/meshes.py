@@ -3,8 +3,8 @@
 uint32 for indices and float32 for coordinates: foreach_get copies straight into buffers of the
 property's own type, which is several times faster than converting (shared/TOOLCHAIN.md).
 Normals follow what Cycles renders: none for flat-shaded meshes (the core uses the geometric
-normal), vertex normals for smooth faces, Blender's split (corner) normals when the mesh has
-custom normals or Auto Smooth.
+normal), vertex normals for smooth faces (Blender's formula, summed here in a fixed order:
+_vertex_normals), Blender's split (corner) normals when the mesh has custom normals or Auto Smooth.
 
 Shader programs name the mesh attributes they read (export/node_ops.py); only those are
 exported, per triangle corner, float32 (T*3, C): UV maps and colour attributes by name, "$uv"
@@ -40,7 +40,62 @@ def _get_padded_vertices(mesh):
     return storage.reshape(count + 1, 3)[:count]
 
 
-def _corner_normals(mesh, triangles, loops):
+def _vertex_normals(mesh, vertices):
+    """(V, 3) float32 smooth-shading vertex normals, Blender 3.4's (mesh_normals.cc,
+    mesh_calc_normals_poly_and_vertex): each polygon's normal weighted by its angle at the vertex,
+    summed, normalised; a vertex whose sum is zero gets its normalised position.
+
+    Computed here instead of read from mesh.vertex_normals because Blender sums with atomic adds
+    across threads: on a mesh of ~10^4 polygons two evaluations of the same file differ by an ulp
+    in ~1 % of the values, so a re-render, or a farm frame split into tiles against the whole frame,
+    would not reproduce the picture bit for bit. Here the sum runs in loop order (float64), the
+    same on every run. Within 1e-6 of Blender's on the export tests' meshes; on Fig. 1's gold bug
+    (sub-millimetre edges half a unit from the origin) within 4.1e-5 at most, a difference whose
+    cause in Blender's float32 arithmetic is not pinned down. About 2 us per polygon."""
+    num_vertices = len(vertices)
+    corner_vertices = _get(mesh.loops, "vertex_index", np.int32, len(mesh.loops))
+    starts = _get(mesh.polygons, "loop_start", np.int32, len(mesh.polygons))
+    totals = _get(mesh.polygons, "loop_total", np.int32, len(mesh.polygons))
+    # Each loop's previous and next loop in its polygon.
+    loop_starts = np.repeat(starts, totals)
+    loop_totals = np.repeat(totals, totals)
+    offsets = np.arange(len(corner_vertices), dtype=np.int32) - loop_starts
+    here = vertices[corner_vertices]
+    previous = vertices[corner_vertices[loop_starts + (offsets - 1) % loop_totals]]
+    following = vertices[corner_vertices[loop_starts + (offsets + 1) % loop_totals]]
+    # The polygon normals Blender accumulates: Newell's method on the absolute coordinates in
+    # float32 (add_newell_cross_v3_v3v3). With mesh.polygons' normals instead the gold bug's vertex
+    # normals are up to 7.9e-5 from Blender's, with these 4.1e-5.
+    d = previous - here
+    e = previous + here
+    newell = np.stack([d[:, 1] * e[:, 2], d[:, 2] * e[:, 0], d[:, 0] * e[:, 1]], axis=1)
+    polygon_normals = np.add.reduceat(newell, starts, axis=0) if len(starts) else newell[:0]
+    lengths = np.sqrt(np.einsum("ij,ij->i", polygon_normals, polygon_normals))
+    flat = lengths > np.float32(1e-35)
+    polygon_normals[flat] *= (np.float32(1.0) / lengths[flat])[:, None]
+    polygon_normals[~flat] = (0.0, 0.0, 1.0)
+    # The corner's angle in float32 with Blender's operations (normalize_v3, saacos).
+    def unit(edges):
+        squared = np.einsum("ij,ij->i", edges, edges)
+        with np.errstate(divide="ignore"):
+            scale = np.where(squared > np.float32(1e-35), np.float32(1.0) / np.sqrt(squared), np.float32(0.0))
+        return edges * scale[:, None]
+    to_previous = unit(previous - here)
+    to_next = unit(following - here)
+    angles = np.arccos(np.clip(np.einsum("ij,ij->i", to_previous, to_next), np.float32(-1.0), np.float32(1.0)))
+    weighted = (np.repeat(polygon_normals, totals, axis=0) * angles[:, None]).astype(np.float64)
+    sums = np.stack([np.bincount(corner_vertices, weighted[:, k], minlength=num_vertices) for k in range(3)], axis=1)
+    lengths = np.linalg.norm(sums, axis=1, keepdims=True)
+    zero = lengths[:, 0] == 0.0
+    if zero.any():  # Blender: the vertex's normalised position
+        sums[zero] = vertices[zero]
+        lengths[zero] = np.linalg.norm(sums[zero], axis=1, keepdims=True)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        normals = np.where(lengths > 0.0, sums / lengths, 0.0)
+    return normals.astype(np.float32)
+
+
+def _corner_normals(mesh, triangles, loops, vertices):
     """float32 (T*3, 3) corner normals, or None when every face is flat."""
     num_triangles = len(triangles)
     if mesh.has_custom_normals or mesh.use_auto_smooth:
@@ -51,8 +106,7 @@ def _corner_normals(mesh, triangles, loops):
     smooth_polygons = _get(mesh.polygons, "use_smooth", bool, len(mesh.polygons))
     if not smooth_polygons.any():
         return None
-    vertex_normals = _get(mesh.vertex_normals, "vector", np.float32, len(mesh.vertices), 3)
-    normals = np.take(vertex_normals, triangles.reshape(-1), axis=0)
+    normals = np.take(_vertex_normals(mesh, vertices), triangles.reshape(-1), axis=0)
     if not smooth_polygons.all():
         flat = ~_get(mesh.loop_triangles, "use_smooth", bool, num_triangles)
         face_normals = _get(mesh.loop_triangles, "normal", np.float32, num_triangles, 3)
@@ -174,7 +228,7 @@ def mesh_data(name, mesh, num_slots, attributes=(), warn=None):
         name=name,
         vertices=vertices,
         triangles=triangles,
-        corner_normals=_corner_normals(mesh, triangles, loops),
+        corner_normals=_corner_normals(mesh, triangles, loops, vertices),
         corner_uvs=_corner_uvs(mesh, loops),
         material_indices=material_indices,
         attributes=_attributes(mesh, attributes, triangles, loops,

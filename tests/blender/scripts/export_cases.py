@@ -9,6 +9,7 @@ import math
 import os
 import sys
 
+import bmesh
 import bpy
 import numpy as np
 
@@ -91,6 +92,16 @@ def case_normals(scene):
     tilted = (0.0, math.sin(0.3), math.cos(0.3))
     custom.normals_split_custom_set_from_vertices([tilted] * len(custom.vertices))
     kit.add_object(scene, "Custom", custom, (9, 0, 0))
+    # Quads, triangles and an n-gon, unevenly sized, smooth: Blender's angle-weighted normals.
+    ngons = kit.sphere_mesh("NgonMesh", 1.0, 12, 6)
+    for index, vertex in enumerate(ngons.vertices):
+        vertex.co = (vertex.co.x * 1.7, vertex.co.y * (0.6 + 0.05 * (index % 5)), vertex.co.z)
+    cylinder = kit.mesh_from_bmesh("NgonCylinder", lambda bm: bmesh.ops.create_cone(
+        bm, cap_ends=True, segments=9, radius1=1.0, radius2=0.5, depth=2.0))
+    for polygon in cylinder.polygons:
+        polygon.use_smooth = True
+    kit.add_object(scene, "Ngons", ngons, (12, 0, 0))
+    kit.add_object(scene, "Cylinder", cylinder, (15, 0, 0))
 
 
 def case_slots_and_uvs(scene):
@@ -183,6 +194,11 @@ def summary(data, arrays_path):
             meshes[key][field] = None if value is None else [str(value.dtype), list(value.shape)]
             if value is not None:
                 arrays[f"{index}_{field}"] = value
+        original = bpy.data.meshes.get(mesh.name)
+        if original is not None and len(original.vertices) == len(mesh.vertices):
+            blender_normals = np.empty(3 * len(original.vertices), np.float32)
+            original.vertex_normals.foreach_get("vector", blender_normals)
+            arrays[f"{index}_blender_vertex_normals"] = blender_normals.reshape(-1, 3)
     np.savez(arrays_path, **arrays)
     return {
         "meshes": meshes,
