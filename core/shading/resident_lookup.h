@@ -1,0 +1,224 @@
+#pragma once
+
+// The direct reads of an image's MIP levels held in memory (shading/image_table.cpp,
+// ImageTable::read_resident) with OpenImageIO 2.4's own arithmetic: its texel wrap, the probes of
+// its filtered lookup, and its closest / bilinear / B-spline bicubic reads, so that a held level
+// gives OIIO's values (within 2e-6: ImageTable.LookupsFromResidentMipLevelsGiveOiiosValuesAtEveryScale).
+// Only the OIIO plugin (libmorpho_oiio.so) includes it.
+
+#include <OpenImageIO/fmath.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <type_traits>
+
+#include "shading/image_table.h"
+
+namespace morpho::resident_lookup {
+
+// TextureOpt's defaults that the level choice below depends on (anisotropic, conservative_filter).
+inline constexpr float kOiioMaxAnisotropy = 32.0f;
+
+// OpenImageIO's texel wrap (texturesys.cpp wrap_black / wrap_clamp / wrap_periodic): false where
+// the texel is outside and black.
+inline bool wrap_texel(int& x, int width, TextureExtension e) {
+  switch (e) {
+    case TextureExtension::Extend: x = std::clamp(x, 0, width - 1); return true;
+    case TextureExtension::Clip: return x >= 0 && x < width;
+    default:
+      x %= width;
+      if (x < 0) x += width;
+      return true;
+  }
+}
+
+template <class T>
+float texel_value(T v) {
+  if constexpr (std::is_same_v<T, uint8_t>) return float(v) * (1.0f / 255.0f);  // OIIO's uchar2float
+  else return v;
+}
+
+inline float clamp_like_oiio(float x, float lo, float hi) { return x >= lo ? (x <= hi ? x : hi) : lo; }  // NaN: lo
+inline float safe_sqrt(float x) { return x >= 0.0f ? std::sqrt(x) : 0.0f; }
+
+// The probes of OpenImageIO 2.4's filtered lookup (TextureSystemImpl::texture_lookup with
+// TextureOpt's defaults: anisotropic 32, conservative filter, no blur, width 1, and the stochastic
+// MIP choice, not the stochastic anisotropy) for the derivatives (dsdx, dtdx, dsdy, dtdy) and the
+// random number rnd: one MIP level, and `count` points along the footprint's major axis,
+// (s + pos[i] ds, t + pos[i] dt) with weights summing to 1 (one point at (s, t) unless the
+// footprint is stretched: aspect >= 1.5). The steps and their float / double arithmetic are OIIO's
+// (adjust_width, ellipse_axes, anisotropic_aspect, compute_miplevels, compute_ellipse_sampling,
+// with its fast_atan2 and fast_exp), so that the choice agrees at level boundaries; min_side(m) is
+// level m's smaller side, largest_side level 0's larger one.
+struct OiioProbes {
+  static constexpr int kMax = 64;  // int(2 x 32 - 1) probes at most
+  int level = 0, count = 1;
+  float ds = 0.0f, dt = 0.0f;
+  float pos[kMax], weight[kMax];
+};
+
+template <class MinSide>
+void oiio_probes(float dsdx, float dtdx, float dsdy, float dtdy, float rnd, int levels, int largest_side, MinSide min_side,
+                 OiioProbes& out) {
+  // Degenerate derivatives become a tiny footprint.
+  constexpr float eps = 1.0e-8f, eps2 = eps * eps;
+  const float dxlen2 = dsdx * dsdx + dtdx * dtdx, dylen2 = dsdy * dsdy + dtdy * dtdy;
+  if (dxlen2 < eps2) {
+    if (dylen2 < eps2) {
+      dsdx = eps, dsdy = 0.0f, dtdx = 0.0f, dtdy = eps;
+    } else {
+      const float scale = eps / std::sqrt(dylen2);
+      dsdx = dtdy * scale, dtdx = -dsdy * scale;
+    }
+  } else if (dylen2 < eps2) {
+    const float scale = eps / std::sqrt(dxlen2);
+    dsdy = -dtdx * scale, dtdy = dsdx * scale;
+  }
+  // The footprint ellipse's axes (full pixel-to-pixel lengths) and the major axis' angle.
+  const float dsdx2 = dsdx * dsdx, dtdx2 = dtdx * dtdx, dsdy2 = dsdy * dsdy, dtdy2 = dtdy * dtdy;
+  const double a = dtdx2 + dtdy2, b = -2.0 * (dsdx * dtdx + dsdy * dtdy), c = dsdx2 + dsdy2;
+  const double root = std::sqrt((a - c) * (a - c) + b * b);  // OIIO's hypot, within an ulp of a double
+  float major = std::min(safe_sqrt(float((a + c + root) * 0.5)), 1000.0f);
+  float minor = std::min(safe_sqrt(float((a + c - root) * 0.5)), 1000.0f);
+  float aspect = clamp_like_oiio(major / minor, 1.0f, 1.0e6f);
+  if (aspect > kOiioMaxAnisotropy) {  // the conservative filter widens the minor axis
+    aspect = kOiioMaxAnisotropy;
+    major = 0.5f * (major + minor * kOiioMaxAnisotropy);
+    minor = major / kOiioMaxAnisotropy;
+  }
+  // The level where the minor axis is about a texel; between two, one of them with its trilinear
+  // weight as probability.
+  out.level = levels - 1;
+  for (int m = 0; m < levels; ++m) {
+    const float width = minor * float(min_side(m));
+    if (width <= 1.0f) {
+      const float blend = clamp_like_oiio(2.0f * width - 1.0f, 0.0f, 1.0f);
+      if (m == 0) {
+        out.level = 0;
+        // Magnified: a degenerate minor axis does not make the major one a line of probes.
+        if (minor * float(largest_side) < 0.5f) {
+          aspect = clamp_like_oiio(major * float(largest_side) * 2.0f, 1.0f, kOiioMaxAnisotropy);
+        }
+      } else {
+        out.level = rnd >= blend ? m - 1 : m;
+      }
+      break;
+    }
+  }
+  // Probes along the major axis (at its angle theta), Gaussian-weighted beyond two.
+  out.count = std::min(std::max(1, int(2.0f * aspect - 1.0f)), OiioProbes::kMax);
+  if (out.count == 1) {
+    out.pos[0] = 0.0f, out.weight[0] = 1.0f;
+    out.ds = out.dt = 0.0f;
+    return;
+  }
+  const float theta = OIIO::fast_atan2(float(b), float(a - c)) * 0.5f + float(M_PI_2);
+  float tmajor, smajor;
+  OIIO::sincos(theta, &tmajor, &smajor);
+  const float ll = 2.0f * (major - minor);
+  out.ds = smajor * ll * 0.5f, out.dt = tmajor * ll * 0.5f;  // OIIO's half-axis scaling
+  if (out.count == 2) {
+    out.pos[0] = -0.5f, out.pos[1] = 0.5f;
+    out.weight[0] = out.weight[1] = 0.5f;
+  } else {
+    const float inv = 1.0f / float(out.count), scale = major / ll;
+    float sum = 0.0f;
+    for (int i = 0; i < out.count; ++i) {
+      const float sp = 2.0f * (float(i) + 0.5f) * inv - 1.0f, x = sp * scale;
+      out.pos[i] = sp;
+      out.weight[i] = OIIO::fast_exp(-2.0f * x * x);
+      sum += out.weight[i];
+    }
+    for (int i = 0; i < out.count; ++i) out.weight[i] /= sum;
+  }
+}
+
+// Reads of one level as OpenImageIO's sample_closest / sample_bilinear / sample_bicubic make them
+// for one probe of weight 1: texel centres at (i + 0.5) / width, OIIO's wrap of each texel, texels
+// outside a Clip (black) image zero; bilerp = lerp(lerp(t00, t01, fs), lerp(t10, t11, fs), ft),
+// the cubic one OIIO's uniform B-spline as lerps (Ruijters et al. 2008, as texturesys.cpp).
+template <class T>
+void read_closest(const T* texels, int width, int height, int channels, float s, float t, TextureExtension e, float out[4]) {
+  int x = int(std::floor(s * float(width))), y = int(std::floor(t * float(height)));
+  if (!(wrap_texel(x, width, e) && wrap_texel(y, height, e))) return;
+  const T* p = texels + (size_t(y) * size_t(width) + size_t(x)) * size_t(channels);
+  for (int c = 0; c < channels; ++c) out[c] = texel_value(p[c]);
+}
+
+template <class T>
+void read_bilinear(const T* texels, int width, int height, int channels, float s, float t, TextureExtension e, float out[4]) {
+  const float x = s * float(width) - 0.5f, y = t * float(height) - 0.5f;
+  const float fx = std::floor(x), fy = std::floor(y);
+  const float ax = x - fx, ay = y - fy;
+  int x0 = int(fx), x1 = x0 + 1, y0 = int(fy), y1 = y0 + 1;
+  const bool in_x0 = wrap_texel(x0, width, e), in_x1 = wrap_texel(x1, width, e);
+  const bool in_y0 = wrap_texel(y0, height, e), in_y1 = wrap_texel(y1, height, e);
+  float row0[4] = {0, 0, 0, 0}, row1[4] = {0, 0, 0, 0};
+  auto row = [&](int yy, float* acc) {
+    const T* base = texels + size_t(yy) * size_t(width) * size_t(channels);
+    const size_t i0 = size_t(in_x0 ? x0 : 0) * size_t(channels), i1 = size_t(in_x1 ? x1 : 0) * size_t(channels);
+    for (int c = 0; c < channels; ++c) {
+      acc[c] = (in_x0 ? (1.0f - ax) * texel_value(base[i0 + size_t(c)]) : 0.0f) + (in_x1 ? ax * texel_value(base[i1 + size_t(c)]) : 0.0f);
+    }
+  };
+  if (in_y0) row(y0, row0);
+  if (in_y1) row(y1, row1);
+  for (int c = 0; c < channels; ++c) out[c] = (1.0f - ay) * row0[c] + ay * row1[c];
+}
+
+inline float lerp_like_oiio(float a, float b, float x) { return a * (1.0f - x) + b * x; }
+
+// The uniform cubic B-spline's weights of the 4 texels around a fraction f, then the two lerp
+// parameters (h) of each pair and the lerp between the pairs (g): OIIO's evalBSplineWeights.
+inline void bspline_lerps(float f, float& h0, float& h1, float& g1) {
+  const float of = 1.0f - f;
+  const float w0 = 0.0f + (1.0f / 6.0f) * of * of * of;
+  const float w1 = (2.0f / 3.0f) + (-0.5f) * f * f * (2.0f - f);
+  const float w2 = (2.0f / 3.0f) + (-0.5f) * of * of * (2.0f - of);
+  const float w3 = 0.0f + (1.0f / 6.0f) * f * f * f;
+  const float g0 = w0 + w1;
+  g1 = w2 + w3;
+  h0 = w1 / g0;
+  h1 = w3 / g1;
+}
+
+template <class T>
+void read_bicubic(const T* texels, int width, int height, int channels, float s, float t, TextureExtension e, float out[4]) {
+  const float x = s * float(width) - 0.5f, y = t * float(height) - 0.5f;
+  const float fx = std::floor(x), fy = std::floor(y);
+  const int sx = int(fx), sy = int(fy);
+  float h0x, h1x, g1x, h0y, h1y, g1y;
+  bspline_lerps(x - fx, h0x, h1x, g1x);
+  bspline_lerps(y - fy, h0y, h1y, g1y);
+  int xs[4], ys[4];
+  bool xin[4], yin[4];
+  for (int k = 0; k < 4; ++k) {
+    xs[k] = sx - 1 + k, ys[k] = sy - 1 + k;
+    xin[k] = wrap_texel(xs[k], width, e);
+    yin[k] = wrap_texel(ys[k], height, e);
+  }
+  for (int c = 0; c < channels; ++c) {
+    float col[4];
+    for (int j = 0; j < 4; ++j) {
+      float v[4];
+      for (int i = 0; i < 4; ++i) {
+        v[i] = xin[i] && yin[j] ? texel_value(texels[(size_t(ys[j]) * size_t(width) + size_t(xs[i])) * size_t(channels) + size_t(c)])
+                                : 0.0f;
+      }
+      col[j] = lerp_like_oiio(lerp_like_oiio(v[0], v[1], h0x), lerp_like_oiio(v[2], v[3], h1x), g1x);
+    }
+    out[c] = lerp_like_oiio(lerp_like_oiio(col[0], col[1], h0y), lerp_like_oiio(col[2], col[3], h1y), g1y);
+  }
+}
+
+template <class T>
+void read_level(const T* texels, int width, int height, int channels, float s, float t, const TextureLookup& at, float out[4]) {
+  switch (at.interpolation) {
+    case TextureInterpolation::Closest: read_closest(texels, width, height, channels, s, t, at.extension, out); break;
+    case TextureInterpolation::Cubic: read_bicubic(texels, width, height, channels, s, t, at.extension, out); break;
+    default: read_bilinear(texels, width, height, channels, s, t, at.extension, out); break;
+  }
+}
+
+}  // namespace morpho::resident_lookup
