@@ -1,10 +1,11 @@
 """Process CPU seconds of Fig. 2a's render for two builds, interleaved (never a CI test).
 
-    /usr/bin/python3 bench/ab_render_cpu.py BUILD_A/python BUILD_B/python [size] [samples] [rounds] [fig2a|dense]
+    /usr/bin/python3 bench/ab_render_cpu.py BUILD_A/python BUILD_B/python [size] [samples] [rounds] [fig2a|dense|box|gold]
 
 Each round renders, in a fresh process per build (order alternating), the Fig. 2a dump
 (build/bench/dumps/fig2a.npz) three times with threads=1 and records time.process_time() around
-Scene.render. "dense" renders bench_path_rays.py's dense room (1.1 M small triangles) instead. On a shared, oversubscribed machine CPU time says what a change saved; wall time
+Scene.render. "dense", "box" and "gold" render bench_path_rays.py's scenes of those names instead (the
+dense room: 1.1 M small triangles; the box room; the gold bug). On a shared, oversubscribed machine CPU time says what a change saved; wall time
 mostly says what the other processes did. Prints the medians and B / A.
 """
 import json
@@ -19,9 +20,9 @@ import json, sys, time
 sys.path.insert(0, sys.argv[5]); sys.path.insert(0, sys.argv[1])
 import morpho_core, scene_io
 size, samples, renders = int(sys.argv[2]), int(sys.argv[3]), int(sys.argv[4])
-if sys.argv[7] == "dense":
+if sys.argv[7] != "fig2a":
     import bench_path_rays
-    scene, settings = bench_path_rays.dense_room(size), {}
+    scene, settings = bench_path_rays.SCENES[sys.argv[7]][1](size)
 else:
     data = scene_io.with_resolution(scene_io.load_scene_data(sys.argv[6])[0], size, size)
     settings = dict(data.settings)

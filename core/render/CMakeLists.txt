@@ -74,6 +74,7 @@ if(MORPHO_BUILD_TESTS)
     render_session_test.cpp
     renderer_test.cpp
     scene_edit_test.cpp
+    sample_stream_test.cpp
     scene_test.cpp
     shutter_test.cpp
     spectral_exr_test.cpp

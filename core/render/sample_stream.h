@@ -58,41 +58,89 @@ inline constexpr uint32_t whitted_dimension(int depth, WhittedDimension d, uint3
 // permutation keeps every dimension stratified over the pixel's samples while decorrelating
 // dimensions (with one shared order, the wavelength of a sample would be tied to its position in
 // the pixel and its point on a light).
+//
+// The permutation and rotation depend on (pixel_seed, sample_count, dimension) only, not on the
+// sample index: the renderer takes a pixel through all its samples with one stream, so the
+// stream keeps them for the first kCachedDimensions dimensions (bounces 0-9) and hashes each
+// once per pixel instead of once per read (two splitmix64 finalisers and the multiplier's
+// modulo, ~10 % of a diffuse room's render). The values are those of the formulas bit for bit;
+// a new pixel_seed or sample_count is noticed on the next read.
 class SampleStream {
  public:
   uint64_t pixel_seed = 0;
   uint32_t sample_index = 0;
   uint32_t sample_count = 1;
   Vec2 get(uint32_t dimension) const {
-    const uint64_t h = mix_bits(pixel_seed ^ (uint64_t(dimension + 1) * 0x9e3779b97f4a7c15ull));
-    const Vec2 rotation{float(h >> 40) * 0x1p-24f, float((h >> 8) & 0xffffffu) * 0x1p-24f};
-    return r2_sample(dimension == kFilmDimension ? sample_index : permuted_index(h), rotation);
+    const Scramble& s = scramble(dimension, k2dKey, cache_2d_, valid_2d_);
+    return r2_sample(dimension == kFilmDimension ? sample_index : permuted_index(s), s.rotation);
   }
   // A 1D dimension: the golden-ratio Kronecker sequence, permuted and rotated like get(). (R2's
   // x coordinate steps by 0.7549, almost 3/4: with hero wavelengths spaced 1/4 apart nearly the
   // same wavelengths would come back for tens of samples.)
   float get_1d(uint32_t dimension) const {
-    const uint64_t h = mix_bits(pixel_seed ^ (uint64_t(dimension + 1) * 0xd1b54a32d192ed03ull));
-    const double v = double(h >> 40) * 0x1p-24 + (permuted_index(h) + 1) * 0.6180339887498949;
-    return float(v - std::floor(v));
+    const Scramble& s = scramble(dimension, k1dKey, cache_1d_, valid_1d_);
+    // rotation.x = (h >> 40) 2^-24 is exact in float, so this is double(h >> 40) * 2^-24.
+    const double v = double(s.rotation.x) + (permuted_index(s) + 1) * 0.6180339887498949;
+    return float(fraction_of_non_negative(v));
   }
   Vec2 get(int bounce, PathDimension d) const { return get(path_dimension(bounce, d)); }
   float get_1d(int bounce, PathDimension d) const { return get_1d(path_dimension(bounce, d)); }
 
+  static constexpr uint32_t kCachedDimensions = 64;
+
  private:
-  uint32_t permuted_index(uint64_t h) const {
-    if (sample_count <= 1) return sample_index;
-    // x mod sample_count. For a power of two (the usual counts) a mask gives the same value
-    // without a 64-bit division, which costs ~40 cycles and runs twice per dimension read, i.e.
-    // a dozen times per path vertex.
-    const bool power_of_two = (sample_count & (sample_count - 1)) == 0;
-    const auto modulo = [&](uint64_t x) { return power_of_two ? x & (sample_count - 1) : x % sample_count; };
-    uint64_t a = modulo(mix_bits(h)) | 1u;
-    // A coprime multiplier makes the map a permutation (any odd one for a power of two).
-    if (!power_of_two)
-      while (std::gcd(a, uint64_t(sample_count)) != 1) a += 2;
-    return uint32_t(modulo(uint64_t(sample_index) * a + (h >> 20)));
+  static constexpr uint64_t k2dKey = 0x9e3779b97f4a7c15ull, k1dKey = 0xd1b54a32d192ed03ull;
+  // What a (pixel, dimension) hash h gives every sample: the rotation ((h >> 40, (h >> 8) &
+  // 0xffffff) x 2^-24), the affine map's offset (h >> 20) and its multiplier, odd and coprime
+  // to the count (0 when the count is at most 1: no permutation).
+  struct Scramble {
+    uint64_t offset;
+    uint64_t multiplier;
+    Vec2 rotation;
+  };
+  Scramble make_scramble(uint32_t dimension, uint64_t key) const {
+    const uint64_t h = mix_bits(pixel_seed ^ (uint64_t(dimension + 1) * key));
+    Scramble s{h >> 20, 0, {float(h >> 40) * 0x1p-24f, float((h >> 8) & 0xffffffu) * 0x1p-24f}};
+    if (sample_count > 1) {
+      uint64_t a = modulo(mix_bits(h)) | 1u;
+      // A coprime multiplier makes the map a permutation (any odd one for a power of two).
+      if (!power_of_two())
+        while (std::gcd(a, uint64_t(sample_count)) != 1) a += 2;
+      s.multiplier = a;
+    }
+    return s;
   }
+  const Scramble& scramble(uint32_t dimension, uint64_t key, Scramble* cache, uint64_t& valid) const {
+    if (cached_seed_ != pixel_seed || cached_count_ != sample_count) {
+      cached_seed_ = pixel_seed;
+      cached_count_ = sample_count;
+      valid_1d_ = valid_2d_ = 0;
+    }
+    if (dimension >= kCachedDimensions) {
+      uncached_ = make_scramble(dimension, key);
+      return uncached_;
+    }
+    const uint64_t bit = uint64_t(1) << dimension;
+    if (!(valid & bit)) {
+      cache[dimension] = make_scramble(dimension, key);
+      valid |= bit;
+    }
+    return cache[dimension];
+  }
+  bool power_of_two() const { return (sample_count & (sample_count - 1)) == 0; }
+  // x mod sample_count. For a power of two (the usual counts) a mask gives the same value
+  // without a 64-bit division (~40 cycles).
+  uint64_t modulo(uint64_t x) const { return power_of_two() ? x & (sample_count - 1) : x % sample_count; }
+  uint32_t permuted_index(const Scramble& s) const {
+    if (sample_count <= 1) return sample_index;
+    return uint32_t(modulo(uint64_t(sample_index) * s.multiplier + s.offset));
+  }
+
+  mutable uint64_t cached_seed_ = 0;
+  mutable uint32_t cached_count_ = 1;
+  mutable uint64_t valid_1d_ = 0, valid_2d_ = 0;  // bit d: cache_*[d] holds this pixel's scramble
+  mutable Scramble cache_1d_[kCachedDimensions], cache_2d_[kCachedDimensions];
+  mutable Scramble uncached_;
 };
 
 }  // namespace morpho

@@ -57,11 +57,16 @@ inline uint64_t pixel_seed(uint32_t seed, int32_t frame, uint64_t pixel) {
 
 // Roberts' R2 low-discrepancy sequence with a per-pixel Cranley-Patterson rotation: well
 // stratified in 2D for any number of samples (light and world sampling dimensions).
+// x - floor(x) for 0 <= x < 2^63: there truncation is floor, and the baseline x86-64 build
+// (no SSE4.1 roundsd) truncates in two instructions where std::floor takes about ten.
+inline double fraction_of_non_negative(double x) { return x - double(int64_t(x)); }
+
+// rotation in [0, 1), so both coordinates are non-negative before their fraction is taken.
 inline Vec2 r2_sample(uint32_t index, Vec2 rotation) {
   constexpr double g = 1.32471795724474602596;  // plastic number
   const double x = rotation.x + (index + 1) * (1.0 / g);
   const double y = rotation.y + (index + 1) * (1.0 / (g * g));
-  return {float(x - std::floor(x)), float(y - std::floor(y))};
+  return {float(fraction_of_non_negative(x)), float(fraction_of_non_negative(y))};
 }
 
 // Shirley-Chiu concentric map of the unit square to the unit disk (area preserving).

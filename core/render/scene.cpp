@@ -93,7 +93,10 @@ TriangleAtTime PreparedInstance::triangle_at(uint32_t triangle, float time) cons
   Vec3 r0, r1, r2;
   mesh->triangle_vertices(triangle, r0, r1, r2);
   tri.ng_object = cross(r1 - r0, r2 - r0);
-  std::copy(&normal_matrix[0][0], &normal_matrix[0][0] + 9, &tri.normal_matrix[0][0]);
+  // Nine assignments, not std::copy: GCC made that a memcpy call (and spilled every live
+  // corner around it) on this once-per-hit path.
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) tri.normal_matrix[i][j] = normal_matrix[i][j];
   if (!moves()) {
     tri.p0 = world_from_object.point(r0);
     tri.p1 = world_from_object.point(r1);

@@ -3,6 +3,9 @@
 #include "render/bsdf/bump_shadowing.h"
 #include "render/bsdf/lobe_kind.h"
 
+#include <new>
+#include <type_traits>
+
 namespace morpho {
 namespace {
 
@@ -47,9 +50,12 @@ LobeDomain lobe_domain(const Lobe& lobe) {
   return std::visit([](const auto& l) { return l.domain(); }, lobe);
 }
 
+static_assert(std::is_trivially_copyable_v<Lobe> && std::is_trivially_destructible_v<Lobe>,
+              "Bsdf keeps its lobes in raw slots (bsdf.h): a lobe must be copyable as bytes");
+
 void Bsdf::add(const Lobe& lobe) {
   if (count_ >= kMaxLobes) return;
-  lobes_[count_++] = lobe;
+  new (&lobes_[count_++].lobe) Lobe(lobe);
   const uint8_t flags = lobe_flags(lobe);
   if (flags & kLobeSpecular) delta_ = true;
   else non_delta_ = true;
@@ -64,7 +70,7 @@ void Bsdf::prepare(Vec3 wo_world, ShadingContext& ctx) {
   const Vec3 wo = frame_.to_local(wo_world);
   float total = 0.0f;
   for (int i = 0; i < count_; ++i) {
-    const float w = std::visit([&](const auto& l) { return l.sample_weight(wo, ctx); }, lobes_[i]);
+    const float w = std::visit([&](const auto& l) { return l.sample_weight(wo, ctx); }, lobes_[i].lobe);
     probability_[i] = std::isfinite(w) && w > 0.0f ? w : 0.0f;
     total += probability_[i];
   }
@@ -90,7 +96,7 @@ void Bsdf::eval(Vec3 wo_world, Vec3 wi_world, ShadingContext& ctx, BsdfValue& f_
           }
           pdf += probability_[i] * l.pdf(wo, wi);
         },
-        lobes_[i]);
+        lobes_[i].lobe);
   }
 }
 
@@ -111,11 +117,11 @@ bool Bsdf::sample(Vec3 wo_world, float u_lobe, float u_component, Vec2 u, Shadin
     }
   }
   if (!(probability_[chosen] > 0.0f)) return false;
-  s.cosine_reflection = std::holds_alternative<LambertLobe>(lobes_[chosen]) ||
-                        std::holds_alternative<PrincipledDiffuseLobe>(lobes_[chosen]) ||
-                        std::holds_alternative<SheenLobe>(lobes_[chosen]);
+  s.cosine_reflection = std::holds_alternative<LambertLobe>(lobes_[chosen].lobe) ||
+                        std::holds_alternative<PrincipledDiffuseLobe>(lobes_[chosen].lobe) ||
+                        std::holds_alternative<SheenLobe>(lobes_[chosen].lobe);
   LobeSample ls;
-  const bool ok = std::visit([&](const auto& l) { return l.sample(wo, u_component, u, ctx, ls, f_cos); }, lobes_[chosen]);
+  const bool ok = std::visit([&](const auto& l) { return l.sample(wo, u_component, u, ctx, ls, f_cos); }, lobes_[chosen].lobe);
   if (!ok || !(ls.pdf > 0.0f)) return false;
   s.wi = frame_.to_world(ls.wi);
   s.flags = ls.flags;
@@ -148,7 +154,7 @@ bool Bsdf::sample(Vec3 wo_world, float u_lobe, float u_component, Vec2 u, Shadin
           }
           s.pdf += probability_[i] * l.pdf(wo, ls.wi);
         },
-        lobes_[i]);
+        lobes_[i].lobe);
   }
   return s.pdf > 0.0f;
 }

@@ -60,7 +60,7 @@ class Bsdf {
   void prepare(Vec3 wo, ShadingContext& ctx);
 
   int lobe_count() const { return count_; }
-  const Lobe& lobe(int i) const { return lobes_[i]; }
+  const Lobe& lobe(int i) const { return lobes_[i].lobe; }
   bool empty() const { return count_ == 0; }
   bool has_non_delta() const { return non_delta_; }
   bool has_delta() const { return delta_; }
@@ -81,7 +81,15 @@ class Bsdf {
               BsdfValue& f_cos, BsdfValue* by_kind = nullptr) const;
 
  private:
-  Lobe lobes_[kMaxLobes];
+  // Storage for kMaxLobes lobes of which the first count_ exist: a BSDF is built at every path
+  // vertex and most have one lobe, so the other slots are never constructed (eight variants
+  // default-constructed were ~3 % of a diffuse room's render). Every lobe is trivially copyable
+  // and destructible (asserted in bsdf.cpp), so copying a Bsdf copies the bytes.
+  union LobeSlot {
+    LobeSlot() {}
+    Lobe lobe;
+  };
+  LobeSlot lobes_[kMaxLobes];
   float probability_[kMaxLobes] = {};
   int count_ = 0;
   bool non_delta_ = false, delta_ = false, spectral_ = false, bumped_ = false;

@@ -450,7 +450,9 @@ Radiance PathIntegrator::shade_primary(const Ray& camera_ray, const Hit& camera_
     if (!surface_point_from_hit(scene_, ray, hit, sp)) break;
     // Node inputs (textures, normal maps): evaluated once per vertex; the emission, bsdf_at and so
     // every lobe of this vertex (next-event, continuation, MIS pdfs) use this point's values.
-    apply_material_inputs(scene_, ray, hit, path.vertex == 0, sp, shading_scratch(0));
+    // Without a program there is nothing to apply, and the thread's scratch (a thread_local in
+    // a shared library: a __tls_get_addr call) is not looked up.
+    if (sp.material->program) apply_material_inputs(scene_, ray, hit, path.vertex == 0, sp, shading_scratch(0));
     const Material& material = *sp.material;
     ++counters.shading;
     if (path.spectral_active && (material.has_spectral || material.emission_spectral.spectral())) ++counters.spectral_shading;
