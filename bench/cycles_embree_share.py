@@ -14,7 +14,8 @@ render threads (one per render with 1 thread) are Cycles' kernel (the `blender` 
 and libm. The scene is bench/cycles_cornell_check.py's Cornell box (build_box: Diffuse walls, a
 GGX sphere of 48 x 24 segments, the area light, the emissive panel; camera and light as
 tests/python/render_scenes.box_room), rendered twice with 1 thread at size x size pixels
-(default 160) and `samples` samples (default 64), 8 bounces, no denoising or adaptive sampling.
+(default 160) and `samples` samples (default 64), Morpho's default bounce limits (12 in all, 4
+diffuse, 4 glossy), light threshold 0, no denoising or adaptive sampling.
 """
 import os
 import sys
@@ -29,9 +30,11 @@ args = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
 size = int(args[0]) if args else 160
 samples = int(args[1]) if len(args) > 1 else 64
 scene = build_box(size, size, sphere_segments=48, sphere_rings=24)  # box_room's sphere: 24 rings, 48 segments
-kit.configure_cycles(scene, samples=samples, max_bounces=8)
+# The bounce limits of Morpho's defaults (render_settings.h), which bench_path_rays.py's box room
+# renders with: Cycles' defaults too (12 in all, 4 diffuse, 4 glossy).
+kit.configure_cycles(scene, samples=samples, max_bounces=12)
 c = scene.cycles
-c.diffuse_bounces = c.glossy_bounces = c.transmission_bounces = 8
+c.diffuse_bounces = c.glossy_bounces = 4
 c.light_sampling_threshold = 0.0
 c.blur_glossy = 0.0
 scene.render.threads_mode = "FIXED"
