@@ -132,17 +132,6 @@ void TriangleMesh::interpolate(const MeshAttribute& attribute, uint32_t triangle
   for (int i = 0; i < n; ++i) out[i] = w * c[i] + u * c[n + i] + v * c[2 * n + i];
 }
 
-Vec3 TriangleMesh::shading_normal(uint32_t triangle, float u, float v, Vec3 geometric) const {
-  if (!arrays_.corner_normals) return geometric;
-  const float* n = arrays_.corner_normals + 9 * size_t(triangle);
-  const float w = 1.0f - u - v;
-  const Vec3 interpolated(w * n[0] + u * n[3] + v * n[6], w * n[1] + u * n[4] + v * n[7],
-                          w * n[2] + u * n[5] + v * n[8]);
-  const float len2 = dot(interpolated, interpolated);
-  // NaN fails the comparison too, so non-finite normals fall back to the geometric one.
-  return (len2 > 1e-12f && std::isfinite(len2)) ? interpolated : geometric;
-}
-
 Vec2 TriangleMesh::uv(uint32_t triangle, float u, float v) const {
   if (!arrays_.corner_uvs) return {u, v};
   const float* t = arrays_.corner_uvs + 6 * size_t(triangle);

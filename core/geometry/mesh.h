@@ -108,7 +108,16 @@ class TriangleMesh {
   }
   // Interpolated shading normal in object space (not normalised); falls back to `geometric`
   // when the mesh has no normals or they are degenerate.
-  Vec3 shading_normal(uint32_t triangle, float u, float v, Vec3 geometric) const;
+  Vec3 shading_normal(uint32_t triangle, float u, float v, Vec3 geometric) const {  // inline: once per hit
+    if (!arrays_.corner_normals) return geometric;
+    const float* n = arrays_.corner_normals + 9 * size_t(triangle);
+    const float w = 1.0f - u - v;
+    const Vec3 interpolated(w * n[0] + u * n[3] + v * n[6], w * n[1] + u * n[4] + v * n[7],
+                            w * n[2] + u * n[5] + v * n[8]);
+    const float len2 = dot(interpolated, interpolated);
+    // NaN fails the comparison too, so non-finite normals fall back to the geometric one.
+    return (len2 > 1e-12f && std::isfinite(len2)) ? interpolated : geometric;
+  }
   Vec2 uv(uint32_t triangle, float u, float v) const;
   bool has_normals() const { return arrays_.corner_normals != nullptr; }
   // Corner c (0..2) normal of a triangle, object space, as given (not normalised).

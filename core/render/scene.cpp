@@ -88,21 +88,9 @@ Transform inverse_from_normal_matrix(const Transform& t, const float n[3][3]) {
 
 }  // namespace
 
-TriangleAtTime PreparedInstance::triangle_at(uint32_t triangle, float time) const {
-  TriangleAtTime tri;
+TriangleAtTime PreparedInstance::moving_triangle_at(uint32_t triangle, float time) const {
   Vec3 r0, r1, r2;
-  mesh->triangle_vertices(triangle, r0, r1, r2);
-  tri.ng_object = cross(r1 - r0, r2 - r0);
-  // Nine assignments, not std::copy: GCC made that a memcpy call (and spilled every live
-  // corner around it) on this once-per-hit path.
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) tri.normal_matrix[i][j] = normal_matrix[i][j];
-  if (!moves()) {
-    tri.p0 = world_from_object.point(r0);
-    tri.p1 = world_from_object.point(r1);
-    tri.p2 = world_from_object.point(r2);
-    return tri;
-  }
+  TriangleAtTime tri = rest_triangle(triangle, r0, r1, r2);
   Transform xf = world_from_object;
   if (!motion.empty()) {
     xf = motion.at(time);

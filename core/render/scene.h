@@ -104,7 +104,29 @@ struct PreparedInstance {
   // to the mesh's motion-interpolated corners, as Embree traversed them. For a deforming mesh the
   // rest-pose normals are turned by the rotation taking the rest triangle's normal to the deformed
   // one's (the shading normals' twist about the face normal is not followed).
-  TriangleAtTime triangle_at(uint32_t triangle, float time) const;
+  // A static instance's triangle is inline (every path vertex's hit set-up calls it: no call,
+  // the corners stay in registers); motion blur goes out of line.
+  TriangleAtTime triangle_at(uint32_t triangle, float time) const {
+    if (moves()) return moving_triangle_at(triangle, time);
+    Vec3 r0, r1, r2;
+    TriangleAtTime tri = rest_triangle(triangle, r0, r1, r2);
+    tri.p0 = world_from_object.point(r0);
+    tri.p1 = world_from_object.point(r1);
+    tri.p2 = world_from_object.point(r2);
+    return tri;
+  }
+
+ private:
+  TriangleAtTime moving_triangle_at(uint32_t triangle, float time) const;
+  // The rest pose's object-space corners r0..r2, and its geometric normal and normal matrix.
+  TriangleAtTime rest_triangle(uint32_t triangle, Vec3& r0, Vec3& r1, Vec3& r2) const {
+    TriangleAtTime tri;
+    mesh->triangle_vertices(triangle, r0, r1, r2);
+    tri.ng_object = cross(r1 - r0, r2 - r0);
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) tri.normal_matrix[i][j] = normal_matrix[i][j];
+    return tri;
+  }
 };
 
 // Concurrency contract: a Scene is locked while it renders. Between Scene::RenderScope's
