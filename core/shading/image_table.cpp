@@ -185,6 +185,35 @@ float stochastic_mip_choice(float s, float t) {
   return float(h >> 8) * (1.0f / 16777216.0f);
 }
 
+// The sRGB decode of a looked-up colour (after filtering, so not of 8-bit values: no 256-entry
+// table): from 0.04045 to 1 its power segment ((c + 0.055) / 1.055)^2.4 linearly interpolated
+// between 4096 nodes, within 2.3e-8 of powf there (|f''| <= 3.02, error <= h^2 / 8 |f''|); below,
+// the linear segment, above 1 (HDR sRGB) powf itself, as svm::srgb_to_linear. A lookup ran three
+// powf (2.6 % of the textured room's CPU time at 64 spp, perf).
+class SrgbDecode {
+ public:
+  static constexpr int kIntervals = 4096;
+  static const SrgbDecode& get() {
+    static const SrgbDecode table;
+    return table;
+  }
+  float operator()(float c) const {
+    if (!(c >= 0.04045f && c <= 1.0f)) return svm::srgb_to_linear(c);
+    const float x = c * float(kIntervals);
+    const int i = std::min(int(x), kIntervals - 1);
+    const float f = x - float(i);
+    return power_[i] + f * (power_[i + 1] - power_[i]);
+  }
+
+ private:
+  SrgbDecode() {
+    for (int i = 0; i <= kIntervals; ++i) {
+      power_[i] = float(std::pow((double(i) / kIntervals + 0.055) / 1.055, 2.4));
+    }
+  }
+  float power_[kIntervals + 1];
+};
+
 }  // namespace
 
 // Private texture systems are recycled, never destroyed. OpenImageIO keeps each thread's state
@@ -645,7 +674,8 @@ void ImageTable::lookup_tile(const Image& image, size_t tile, float s, float t, 
     for (int c = 0; c < 3; ++c) rgba[c] /= a;
   }
   if (image.colorspace == ImageColorSpace::Srgb) {
-    for (int c = 0; c < 3; ++c) rgba[c] = svm::srgb_to_linear(rgba[c]);
+    const SrgbDecode& decode = SrgbDecode::get();
+    for (int c = 0; c < 3; ++c) rgba[c] = decode(rgba[c]);
   } else if (image.colorspace == ImageColorSpace::FilmicLog) {
     for (int c = 0; c < 3; ++c) rgba[c] = svm::filmic_log_to_linear(rgba[c]);
   }

@@ -108,6 +108,34 @@ TEST(ImageTable, TexelCentresBilinearMidpointsAndWrapModes) {
   EXPECT_NEAR(rgba[0], 1.0f, 1e-5f);
 }
 
+TEST(ImageTable, SrgbDecodeAfterTheLookupIsThePowerCurveWithinFloatRounding) {
+  // A float sRGB image sweeping -0.1 .. 1.3 densely (the linear toe, the power segment, HDR
+  // values above 1), read texel by texel: each decoded value is srgb_to_linear's (powf) within
+  // 3e-7 relative + 3e-8 (powf's own float base rounds by ~1e-7, times 2.4; the lookup's
+  // interpolated table is within 2.3e-8 of the exact curve; a 256-interval one misses by 6e-6).
+  constexpr int kWidth = 4096;
+  std::vector<float> pixels(size_t(kWidth) * 3);
+  for (int i = 0; i < kWidth; ++i) {
+    for (int c = 0; c < 3; ++c) pixels[size_t(i) * 3 + size_t(c)] = -0.1f + 1.4f * (float(i) + 0.31f * float(c)) / float(kWidth);
+  }
+  ImageTable table;
+  const int32_t id = table.add(file(write("srgb_sweep.exr", kWidth, 1, 3, pixels), ImageColorSpace::Srgb));
+  double worst = 0.0;
+  for (int i = 0; i < kWidth; ++i) {
+    TextureLookup at = at_texel(i, 0, kWidth, 1);
+    at.interpolation = TextureInterpolation::Closest;
+    float rgba[4];
+    table.lookup(id, at, rgba);
+    for (int c = 0; c < 3; ++c) {
+      const float expected = svm::srgb_to_linear(pixels[size_t(i) * 3 + size_t(c)]);
+      worst = std::max(worst, double(std::abs(rgba[c] - expected)));
+      ASSERT_NEAR(rgba[c], expected, 3e-7f * std::abs(expected) + 3e-8f) << "texel " << i << " channel " << c << " value " << pixels[size_t(i) * 3 + size_t(c)];
+    }
+  }
+  EXPECT_GT(worst, 0.0);  // the sweep reaches the interpolated segment (not only exact nodes)
+  EXPECT_TRUE(table.warnings().empty());
+}
+
 TEST(ImageTable, SrgbIsDecodedAfterTheLookupAndAlphaIsAssociated) {
   // 2 x 1 RGBA 8-bit: straight alpha as PNG stores it.
   const std::vector<uint8_t> pixels = {200, 100, 50, 128, 10, 20, 30, 255};

@@ -27,8 +27,10 @@ inline bool wrap_texel(int& x, int width, TextureExtension e) {
     case TextureExtension::Extend: x = std::clamp(x, 0, width - 1); return true;
     case TextureExtension::Clip: return x >= 0 && x < width;
     default:
-      x %= width;
-      if (x < 0) x += width;
+      if (unsigned(x) >= unsigned(width)) {  // inside: as is (no integer division per texel)
+        x %= width;
+        if (x < 0) x += width;
+      }
       return true;
   }
 }
@@ -138,16 +140,20 @@ void oiio_probes(float dsdx, float dtdx, float dsdy, float dtdy, float rnd, int 
 // for one probe of weight 1: texel centres at (i + 0.5) / width, OIIO's wrap of each texel, texels
 // outside a Clip (black) image zero; bilerp = lerp(lerp(t00, t01, fs), lerp(t10, t11, fs), ft),
 // the cubic one OIIO's uniform B-spline as lerps (Ruijters et al. 2008, as texturesys.cpp).
-template <class T>
-void read_closest(const T* texels, int width, int height, int channels, float s, float t, TextureExtension e, float out[4]) {
+// Each read is instantiated per channel count (kChannels, 1..4), so that its channel loops unroll;
+// the arithmetic per channel is the same.
+template <int kChannels, class T>
+void read_closest(const T* texels, int width, int height, float s, float t, TextureExtension e, float out[4]) {
+  constexpr int channels = kChannels;
   int x = int(std::floor(s * float(width))), y = int(std::floor(t * float(height)));
   if (!(wrap_texel(x, width, e) && wrap_texel(y, height, e))) return;
   const T* p = texels + (size_t(y) * size_t(width) + size_t(x)) * size_t(channels);
   for (int c = 0; c < channels; ++c) out[c] = texel_value(p[c]);
 }
 
-template <class T>
-void read_bilinear(const T* texels, int width, int height, int channels, float s, float t, TextureExtension e, float out[4]) {
+template <int kChannels, class T>
+void read_bilinear(const T* texels, int width, int height, float s, float t, TextureExtension e, float out[4]) {
+  constexpr int channels = kChannels;
   const float x = s * float(width) - 0.5f, y = t * float(height) - 0.5f;
   const float fx = std::floor(x), fy = std::floor(y);
   const float ax = x - fx, ay = y - fy;
@@ -183,8 +189,9 @@ inline void bspline_lerps(float f, float& h0, float& h1, float& g1) {
   h1 = w3 / g1;
 }
 
-template <class T>
-void read_bicubic(const T* texels, int width, int height, int channels, float s, float t, TextureExtension e, float out[4]) {
+template <int kChannels, class T>
+void read_bicubic(const T* texels, int width, int height, float s, float t, TextureExtension e, float out[4]) {
+  constexpr int channels = kChannels;
   const float x = s * float(width) - 0.5f, y = t * float(height) - 0.5f;
   const float fx = std::floor(x), fy = std::floor(y);
   const int sx = int(fx), sy = int(fy);
@@ -212,12 +219,22 @@ void read_bicubic(const T* texels, int width, int height, int channels, float s,
   }
 }
 
+template <int kChannels, class T>
+void read_level_with(const T* texels, int width, int height, float s, float t, const TextureLookup& at, float out[4]) {
+  switch (at.interpolation) {
+    case TextureInterpolation::Closest: read_closest<kChannels>(texels, width, height, s, t, at.extension, out); break;
+    case TextureInterpolation::Cubic: read_bicubic<kChannels>(texels, width, height, s, t, at.extension, out); break;
+    default: read_bilinear<kChannels>(texels, width, height, s, t, at.extension, out); break;
+  }
+}
+
 template <class T>
 void read_level(const T* texels, int width, int height, int channels, float s, float t, const TextureLookup& at, float out[4]) {
-  switch (at.interpolation) {
-    case TextureInterpolation::Closest: read_closest(texels, width, height, channels, s, t, at.extension, out); break;
-    case TextureInterpolation::Cubic: read_bicubic(texels, width, height, channels, s, t, at.extension, out); break;
-    default: read_bilinear(texels, width, height, channels, s, t, at.extension, out); break;
+  switch (channels) {
+    case 1: read_level_with<1>(texels, width, height, s, t, at, out); break;
+    case 2: read_level_with<2>(texels, width, height, s, t, at, out); break;
+    case 3: read_level_with<3>(texels, width, height, s, t, at, out); break;
+    default: read_level_with<4>(texels, width, height, s, t, at, out); break;
   }
 }
 
