@@ -173,6 +173,49 @@ def test_bump_and_image_vectors_are_compiled_at_three_offsets():
     assert "$uv" in desc["program"]["attributes"]
 
 
+def instruction_args(program, op_name):
+    """The argument lists of every instruction of `op_name`, in order."""
+    names, code, out, pc = program["ops"], list(program["code"]), [], 0
+    while pc < len(code):
+        if names[code[pc]] == op_name:
+            out.append(code[pc + 2:pc + 2 + code[pc + 1]])
+        pc += 2 + code[pc + 1]
+    return out
+
+
+def test_one_uv_map_is_interpolated_once_per_offset_for_every_reader():
+    def image(name, vector):
+        return node("TEX_IMAGE", {"Vector": (VECTOR, vector)}, {"Color": RGBA, "Alpha": VALUE},
+                    {"image": {"name": name, "path": f"/nonexistent/{name}.png", "colorspace": "sRGB",
+                               "alpha": "STRAIGHT"}, "interpolation": "Linear", "extension": "REPEAT",
+                     "projection": "FLAT"})
+
+    def mix(a, b):
+        return node("MIX_RGB", {"Fac": (VALUE, 0.5), "Color1": (RGBA, a), "Color2": (RGBA, b)}, {"Color": RGBA},
+                    {"blend_type": "MIX", "use_clamp": False})
+
+    # The default map read three ways (a UV Map node, Texture Coordinate's UV, an image's unlinked
+    # Vector) and another map once.
+    nodes = dict(Map=node("UVMAP", {}, {"UV": VECTOR}, {"uv_map": ""}),
+                 Coords=node("TEX_COORD", {}, {"UV": VECTOR}),
+                 Other=node("UVMAP", {}, {"UV": VECTOR}, {"uv_map": "Other"}),
+                 A=image("A", link("Map", "UV")), B=image("B", link("Coords", "UV")), C=image("C", (0, 0, 0)),
+                 D=image("D", link("Other", "UV")),
+                 AB=mix(link("A", "Color"), link("B", "Color")), CD=mix(link("C", "Color"), link("D", "Color")),
+                 All=mix(link("AB", "Color"), link("CD", "Color")))
+    desc, warnings = material(emission_graph(link("All", "Color"), **nodes))
+    assert warnings == []
+    program = desc["program"]
+    uv_maps = instruction_args(program, "uv_map")
+    assert len(uv_maps) == 6  # two maps at three offsets each
+    assert sorted(program["attributes"][a[0]] for a in uv_maps) == ["$uv"] * 3 + ["Other"] * 3
+    vectors = [tuple(a[6:9]) for a in instruction_args(program, "image_texture")]
+    assert len(vectors) == 4 and len(set(vectors[:3])) == 1 and vectors[3] != vectors[0]
+    assert set(vectors[0]) | set(vectors[3]) == {a[1] for a in uv_maps}  # each offset's own slot
+    morpho_core.run_shader_program(program, [(0, 3)], np.zeros((1, 3), np.float32), np.float32([[0, 0, 1]]),
+                                   np.float32([[0, 0, 1]]))  # the core accepts it
+
+
 def test_linked_mix_factor_gives_both_shaders_per_hit_weights():
     graph = {"output": "Material Output", "nodes": {
         "Noise": noise(),

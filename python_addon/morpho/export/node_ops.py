@@ -182,9 +182,22 @@ def _texture_coordinate(compiler, mode):
 
 
 def _uv(compiler, name):
-    slot = _new_vector(compiler)
-    compiler.emit("uv_map", compiler.builder.attribute(name), slot)
-    return Linked(slot, VECTOR)
+    return Linked(uv_slot(compiler, name), VECTOR)
+
+
+def uv_slot(compiler, name):
+    """The slot of UV map `name` at the compiler's evaluation offset, computed once per program:
+    every UV Map node, Texture Coordinate's UV and implicit UV (an image's unlinked Vector) of the
+    same map reads the slot of the first (the same values: one interpolation per offset; the
+    textured room's floor, a colour and a normal map on one UV map, ran 16 instructions per hit
+    instead of 10)."""
+    cache = compiler.uv_slots
+    key = (name, compiler.offset)
+    if key not in cache:
+        slot = _new_vector(compiler)
+        compiler.emit("uv_map", compiler.builder.attribute(name), slot)
+        cache[key] = slot
+    return cache[key]
 
 
 def _constant_node(output_id):
@@ -380,7 +393,7 @@ def _texture_coordinate_node(c):
         if c.used(output_id):
             c.emit("texture_coordinate", c.mode("texture_coordinate", mode), c.out(output_id))
     if c.used("UV"):
-        c.emit("uv_map", c.builder.attribute(DEFAULT_UV), c.out("UV"))
+        c.alias("UV", uv_slot(c.compiler, DEFAULT_UV))
     if c.used("Object"):
         matrix = c.prop("object_matrix")
         if matrix is not None:
@@ -395,7 +408,8 @@ def _texture_coordinate_node(c):
 def _uv_map(c):
     if c.prop("from_instancer"):
         c.warn("'From Instancer' is not supported; the object's own UV map is used")
-    c.emit("uv_map", c.builder.attribute(c.prop("uv_map") or DEFAULT_UV), c.out("UV"))
+    if c.used("UV"):
+        c.alias("UV", uv_slot(c.compiler, c.prop("uv_map") or DEFAULT_UV))
 
 
 def _color_attribute(c):

@@ -153,6 +153,7 @@ class NodeCompiler:
         self.offset = 0           # the offset the instructions being compiled evaluate at
         self._runtime_offset = 0  # the offset the program is at after the last instruction
         self._compiled = {}       # (node, offset) -> {output id: Linked}
+        self.uv_slots = {}        # (UV map name, offset) -> slot (node_ops.uv_slot)
         self._visiting = []
         self._used_outputs = self._linked_outputs()
 
