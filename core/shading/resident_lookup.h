@@ -205,15 +205,20 @@ void read_bicubic(const T* texels, int width, int height, float s, float t, Text
     xin[k] = wrap_texel(xs[k], width, e);
     yin[k] = wrap_texel(ys[k], height, e);
   }
+  // The 4 x 4 texels once (rows j, columns i, channels), then each channel's lerps.
+  float v[4][4][channels];
+  for (int j = 0; j < 4; ++j) {
+    const T* row = texels + size_t(yin[j] ? ys[j] : 0) * size_t(width) * size_t(channels);
+    for (int i = 0; i < 4; ++i) {
+      const T* p = row + size_t(xin[i] ? xs[i] : 0) * size_t(channels);
+      const bool in = xin[i] && yin[j];
+      for (int c = 0; c < channels; ++c) v[j][i][c] = in ? texel_value(p[c]) : 0.0f;
+    }
+  }
   for (int c = 0; c < channels; ++c) {
     float col[4];
     for (int j = 0; j < 4; ++j) {
-      float v[4];
-      for (int i = 0; i < 4; ++i) {
-        v[i] = xin[i] && yin[j] ? texel_value(texels[(size_t(ys[j]) * size_t(width) + size_t(xs[i])) * size_t(channels) + size_t(c)])
-                                : 0.0f;
-      }
-      col[j] = lerp_like_oiio(lerp_like_oiio(v[0], v[1], h0x), lerp_like_oiio(v[2], v[3], h1x), g1x);
+      col[j] = lerp_like_oiio(lerp_like_oiio(v[j][0][c], v[j][1][c], h0x), lerp_like_oiio(v[j][2][c], v[j][3][c], h1x), g1x);
     }
     out[c] = lerp_like_oiio(lerp_like_oiio(col[0], col[1], h0y), lerp_like_oiio(col[2], col[3], h1y), g1y);
   }
