@@ -1,7 +1,5 @@
 #include "render/integrators/light_pass_accounting.h"
 
-#include <utility>
-
 #include "render/integrators/path_state.h"
 #include "render/sampling.h"
 #include "render/scene.h"
@@ -187,25 +185,52 @@ void LightPassAccounting::ambient_occlusion_along(float distance, float ao_dista
   if (distance > ao_distance) passes_->add_rgb(PassKind::AmbientOcclusion, Rgb(1.0f));
 }
 
-void LightPassAccounting::add_recorded(PathState& path, const PathRadiance& folded) {
-  if (!split_kinds_) return;
-  PassContributions& passes = *passes_;
-  if (!recorded_from_camera_) {  // all of it scattered more than once
-    add_through_kinds(path, folded, false, record_kind_beta_, record_kind_grey_);
+void LightPassAccounting::fold_recorded(PathState& path, PathRadiance& L) {
+  const PathVertexRecord* records = path.records->data();
+  const int count = path.n_records;
+  if (!split_kinds_ || !recorded_from_camera_ || count < 2) {
+    path.fold.fold_back(records, count, L);
+    // Recorded from a later vertex: all of it scattered more than once.
+    if (split_kinds_ && !recorded_from_camera_) add_through_kinds(path, L, false, record_kind_beta_, record_kind_grey_);
     return;
   }
-  if (path.n_records < 2) return;  // nothing reached the camera's hit along its BSDF ray
-  // The light arriving at the camera's hit along its BSDF ray: the direct light of vertex 1's
-  // records folded back through those records (the transparent surfaces crossed before vertex
-  // 1), and everything else folded back from all records with their direct light left out.
-  PathVertexRecord* after_camera = path.records->data() + 1;
-  auto fold_with = [&](std::vector<PathRadiance>& vertex1_light, int count, PathRadiance& L) {
-    for (int j = 0; j < vertex1_records_; ++j) std::swap(after_camera[j].contribution, vertex1_light[size_t(j)]);
-    path.fold.fold_back(after_camera, count, L);
-    for (int j = 0; j < vertex1_records_; ++j) std::swap(after_camera[j].contribution, vertex1_light[size_t(j)]);
-  };
-  PathRadiance light;
+  // Recorded from the camera's hit (count >= 2: something reached it along its BSDF ray). The
+  // light arriving there, L_1, splits into the direct light of vertex 1's records (1 .. v, the
+  // first surface after the camera's hit and the transparent surfaces crossed before it) folded
+  // back through those records, and the indirect rest folded back from every record. Records
+  // after v hold indirect light only, so the rest's fold is the pixel's own fold down to record
+  // v + 1, and T_v of it is the pixel's too: the indirect light starts from the pixel's L there
+  // instead of folding the records again. The same operations on the same floats as two
+  // separate folds (fold_back of records 1 .. v with their direct light, of 1 .. count - 1 with
+  // vertex 1's indirect light), so the same values; HybridFold::fold_back's order for the pixel.
+  const int v = vertex1_records_;
+  PathRadiance& direct = vertex1_direct_;
+  PathRadiance& indirect = vertex1_indirect_;
+  L.clear();
+  for (int k = count - 1; k >= 1; --k) {
+    if (k < count - 1) path.fold.apply(records[k].factor, L);
+    if (k == v) {
+      indirect = L;
+      direct.clear();
+    } else if (k < v) {
+      path.fold.apply(records[k].factor, indirect);
+      path.fold.apply(records[k].factor, direct);
+    }
+    if (k <= v) {
+      indirect.add((*indirect_)[size_t(k - 1)]);
+      direct.add((*direct_)[size_t(k - 1)]);
+    }
+    L.add(records[k].contribution);
+  }
+  if (v == 0) {  // no light at vertex 1 itself: L_1 is all indirect
+    indirect = L;
+    direct.clear();
+  }
+  path.fold.apply(records[0].factor, L);
+  L.add(records[0].contribution);
+
   // Each kind's share of the camera hit's factor T_0 gathers the same light: converted once.
+  PassContributions& passes = *passes_;
   bool any_rgb = false, any_spectral = false;
   for (int k = 0; k < kLobeKindCount; ++k) {
     if (!(split_kinds_ & (1u << k))) continue;
@@ -213,16 +238,15 @@ void LightPassAccounting::add_recorded(PathState& path, const PathRadiance& fold
     any_spectral |= first_factor_[k].spectral.size() > 0;
   }
   for (const bool is_direct : {true, false}) {
-    if (is_direct) fold_with(*direct_, vertex1_records_, light);
-    else fold_with(*indirect_, path.n_records - 1, light);
+    const PathRadiance& light = is_direct ? direct : indirect;
     path.fold.gather(light, any_rgb, any_spectral, gathered_);
     for (int k = 0; k < kLobeKindCount; ++k) {
       if (!(split_kinds_ & (1u << k)) || carries_nothing(first_factor_[k])) continue;
       Radiance* r = passes.slot(light_pass(k, is_direct));
       if (!r) continue;
-      PathRadiance L = light;
-      path.fold.apply(first_factor_[k], gathered_, L);
-      path.fold.add_through_prefix(L, path.record_beta, path.record_grey, *r);
+      PathRadiance Lk = light;
+      path.fold.apply(first_factor_[k], gathered_, Lk);
+      path.fold.add_through_prefix(Lk, path.record_beta, path.record_grey, *r);
     }
   }
 }

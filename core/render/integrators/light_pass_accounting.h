@@ -70,8 +70,10 @@ class LightPassAccounting {
   // The distance the camera hit's continuation ray travelled before its next hit (infinity on a
   // miss): the AO of a shared ray.
   void ambient_occlusion_along(float distance, float ao_distance);
-  // A recorded path's end: its folded light (what reaches the recording vertex) into the passes.
-  void add_recorded(PathState& path, const PathRadiance& folded);
+  // A recorded path's end: folds its records back into L (what reaches the recording vertex, as
+  // HybridFold::fold_back does, the same floats) and adds the light passes' shares of it, which
+  // come out of that same fold (vertex 1's direct and indirect light split on the way).
+  void fold_recorded(PathState& path, PathRadiance& L);
 
  private:
   // L through each kind's prefix (beta, grey) into that kind's Direct or Indirect pass.
@@ -92,7 +94,8 @@ class LightPassAccounting {
   int vertex1_records_ = 0;
   std::vector<PathRadiance>* direct_ = nullptr;
   std::vector<PathRadiance>* indirect_ = nullptr;
-  GatheredLight gathered_;  // scratch of add_recorded
+  PathRadiance vertex1_direct_, vertex1_indirect_;  // scratch of fold_recorded
+  GatheredLight gathered_;  // scratch of fold_recorded
 };
 
 }  // namespace morpho

@@ -567,9 +567,10 @@ Radiance PathIntegrator::shade_primary(const Ray& camera_ray, const Hit& camera_
 
   if (path.recording) {
     PathRadiance L;
-    path.fold.fold_back(path.records->data(), path.n_records, L);
+    // With light passes the accounting folds the records: their shares come out of the same fold.
+    if (path.light_passes.active()) path.light_passes.fold_recorded(path, L);
+    else path.fold.fold_back(path.records->data(), path.n_records, L);
     path.fold.add_through_prefix(L, path.record_beta, path.record_grey, path.pixel);
-    if (path.light_passes.active()) path.light_passes.add_recorded(path, L);
   }
   return path.pixel;
 }
