@@ -30,6 +30,7 @@ class Integrator {
   const PathIntegrator* path() const { return path_.get(); }
   // PathIntegrator::constant_camera_miss, null for the Whitted integrator.
   const Radiance* constant_camera_miss() const { return path_ ? path_->constant_camera_miss() : nullptr; }
+  bool camera_miss_files_environment() const { return path_ && path_->camera_miss_files_environment(); }
 
  private:
   std::unique_ptr<PathIntegrator> path_;

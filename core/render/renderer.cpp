@@ -100,8 +100,13 @@ void trace_tile(const Tile& tile, const Tile& area, const Scene& scene, const Ca
     for (PassFilm::PixelSums& sums : pixel_sums) sums = passes.film->make_pixel_sums();
   // A sky sample's radiance where it is one value for the render (and a finite one below the
   // film's limit, so the checks below would pass it unchanged): added without shading it.
-  const Radiance* sky = sample_passes ? nullptr : integrator.constant_camera_miss();
+  // With passes its light passes are known too: the Environment pass takes that radiance (where
+  // the integrator files it there) and no other light pass gets anything; the data passes read
+  // the miss as they do after shading it.
+  const Radiance* sky = integrator.constant_camera_miss();
   if (sky && (!sky->is_finite() || largest_magnitude(*sky) > limits::kMaxSampleValue)) sky = nullptr;
+  const bool sky_environment =
+      sky && sample_passes && integrator.camera_miss_files_environment() && light_passes.wants(PassKind::Environment);
   for (int y = tile.y0; y < tile.y1; ++y) {
     for (int x0 = tile.x0; x0 < tile.x1; x0 += 8) {
       const int x1 = std::min(x0 + 8, tile.x1);
@@ -133,6 +138,12 @@ void trace_tile(const Tile& tile, const Tile& area, const Scene& scene, const Ca
           }
           if (sky && !packet.hits[k].valid()) {
             counters.clamped_energy += film.add_sample(film_x + k, film_y, *sky, 0.0f, spectral.wavelengths());
+            if (sample_passes) {
+              light_passes.clear();
+              if (sky_environment) *light_passes.slot(PassKind::Environment) = *sky;
+              passes.film->add_sample(pixel_sums[k], film_x + k, film_y, passes.data->evaluate(packet.rays[k], packet.hits[k], false),
+                                      light_passes.any() ? &light_passes : nullptr, spectral.wavelengths());
+            }
             continue;
           }
           // Only Hero reads the wavelength dimension: the other bases skip hashing it.

@@ -41,6 +41,10 @@ class PathIntegrator {
   const Radiance* constant_camera_miss() const {
     return constant_camera_miss_ && !camera_sees_lamps_ ? &*constant_camera_miss_ : nullptr;
   }
+  // Whether such a sky sample files its light in the Environment pass (the world seen by the
+  // camera ray, nothing with Film > Transparent or a black world): that pass's value is then
+  // the sample's radiance itself (add_miss adds it through the camera's prefix 1, as to the pixel).
+  bool camera_miss_files_environment() const { return !settings_.transparent && !world_rgb_.is_black(); }
 
  private:
   using Path = PathState;  // the state of one camera sample's path
