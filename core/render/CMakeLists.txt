@@ -63,6 +63,7 @@ if(MORPHO_BUILD_TESTS)
     camera_test.cpp
     cryptomatte_test.cpp
     integrator_alloc_test.cpp
+    integrators/path_camera_miss_test.cpp
     light_test.cpp
     lights/lamp_test.cpp
     lights/scene_lights_test.cpp

@@ -1,10 +1,11 @@
 """The path integrator's lean camera-miss route (PathIntegrator::shade_camera_miss: a camera ray
 that escapes, no light pass asked for, no lamp visible to the camera) gives the pixels the full
-path loop gives. A light pass sends every sample through the loop and leaves Combined as it is,
-so the same render with and without one must agree bit for bit: for a constant world and a world
-node program (read per direction), in rgb, hybrid and spectral mode (the world's spectral form),
-and with Hero wavelengths (drawn per sample: a constant world's miss is then computed per sample,
-not once per render)."""
+path loop gives. A light pass sends the samples of a world node program (read per direction) and
+of Hero wavelengths (drawn per sample) through the loop and leaves Combined as it is, so the same
+render with and without one must agree bit for bit, in rgb, hybrid and spectral mode (the world's
+spectral form). A constant world's sky samples take the tile loop's constant radiance with or
+without passes (renderer.cpp trace_tile); that this radiance and its Environment pass are the
+loop's, bit for bit, is the gtest PathCameraMiss (core/render/integrators/path_camera_miss_test.cpp)."""
 import numpy as np
 import pytest
 
