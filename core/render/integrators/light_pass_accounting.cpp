@@ -239,6 +239,9 @@ void LightPassAccounting::fold_recorded(PathState& path, PathRadiance& L) {
   }
   for (const bool is_direct : {true, false}) {
     const PathRadiance& light = is_direct ? direct : indirect;
+    // No light (no direct light at vertex 1, or a continuation ray that escaped: no indirect):
+    // each kind's T_0 of it is 0, which would add nothing to a pass (its sums start at +0).
+    if (light.is_black()) continue;
     path.fold.gather(light, any_rgb, any_spectral, gathered_);
     for (int k = 0; k < kLobeKindCount; ++k) {
       if (!(split_kinds_ & (1u << k)) || carries_nothing(first_factor_[k])) continue;
