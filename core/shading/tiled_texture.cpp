@@ -19,8 +19,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Bumped when the copies change (filter, tiles, format), so old ones are not reused.
-constexpr const char* kCopyVersion = "morpho-tx-1";
+// Bumped when the copies change (filter, tiles, format, compression), so old ones are not reused.
+constexpr const char* kCopyVersion = "morpho-tx-2";
 
 // FNV-1a, 64 bits: a name for the copy that is the same in every process and build.
 uint64_t fnv1a(const std::string& text) {
@@ -54,6 +54,11 @@ std::string write_tiled_copy(const OIIO::ImageBuf& image, const fs::path& copy) 
   tx.attribute("maketx:fixnan", "black");    // Cycles zeroes non-finite texels
   tx.attribute("maketx:fileformatname", "tiff");
   tx.attribute("maketx:compute_average", 0);
+  // Uncompressed (OIIO's default is zip): every render reads the tiles its lookups touch and the
+  // resident coarse levels (image_table.cpp) afresh, and inflating them was most of that (the
+  // textured room at 32 spp: texture cost -17 %, bench/textures_speed_render.py A/B, docs/PERFORMANCE.md)
+  // for 1.75 x the disk (a 4096^2 RGB 8-bit copy 38 -> 68 MB; photos compress no better than noise).
+  tx.attribute("compression", "none");
   bool ok = OIIO::ImageBufAlgo::make_texture(OIIO::ImageBufAlgo::MakeTxTexture, image, partial.string(), tx);
   std::string error;
   if (ok) {

@@ -95,6 +95,8 @@ TEST(TiledTexture, ALargeScanlineImageGetsOneTiledMipmappedCopyPerVersion) {
   ASSERT_TRUE(input);
   EXPECT_EQ(input->spec().tile_width, 64);
   EXPECT_EQ(input->spec().width, kWidth);
+  // Stored uncompressed: a render reads its tiles and resident levels without inflating them.
+  EXPECT_EQ(input->spec().get_string_attribute("compression"), "none");
   int levels = 1;
   for (OIIO::ImageSpec spec; input->seek_subimage(0, levels, spec);) ++levels;
   EXPECT_EQ(levels, 11);  // 1100 -> 550 -> ... -> 1
