@@ -6,6 +6,7 @@ pybind11_add_module(morpho_core
   bind_render.cpp
   bind_session.cpp
   dict_reader.cpp
+  numpy_arrays.cpp
   py_scene.cpp
   program_desc.cpp
   render_desc.cpp

@@ -8,6 +8,7 @@
 #include <pybind11/stl.h>
 
 #include <cmath>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -36,6 +37,9 @@ namespace morpho::bindings {
 namespace {
 
 using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
+// Array arguments default to None, never to Array(): a default is made when the module is
+// imported, and an array would import numpy into every process that imports morpho_core
+// (a farm tile does not need it: numpy_arrays.h).
 
 [[noreturn]] void value_error(const std::string& message) { throw py::value_error(message); }
 
@@ -412,7 +416,8 @@ void bind_composite(py::module_& m) {
   py::class_<CompositeSpectrum>(m, "CompositeSpectrum",
                                 "Sun's composite spectrum: cosine-series background (M coefficients over "
                                 "[lambda_min, lambda_max]) plus spikes (wavelength_nm, height = integrated power).")
-      .def(py::init([](const Array& background, const Array& spikes, float lambda_min, float lambda_max) {
+      .def(py::init([](const Array& background, const std::optional<Array>& given_spikes, float lambda_min, float lambda_max) {
+             const Array spikes = given_spikes ? *given_spikes : Array();
              if (background.ndim() != 1) value_error("background must be a 1-D array of coefficients");
              if (spikes.size() > 0 && (spikes.ndim() != 2 || spikes.shape(1) != 2))
                value_error("spikes must have shape (K, 2): wavelength_nm, height");
@@ -426,7 +431,7 @@ void bind_composite(py::module_& m) {
                                         std::move(s), lambda_min, lambda_max);
              });
            }),
-           py::arg("background"), py::arg("spikes") = Array(), py::arg("lambda_min") = 380.0f,
+           py::arg("background"), py::arg("spikes") = py::none(), py::arg("lambda_min") = 380.0f,
            py::arg("lambda_max") = 780.0f)
       .def_static(
           "fit",
@@ -503,13 +508,14 @@ void bind_composite(py::module_& m) {
 
   py::class_<CompositeBasis>(m, "CompositeBasis",
                              "Fixed composite basis for rendering: spectra are float vectors [background M | spikes K].")
-      .def(py::init([](int m_count, const Array& spikes, float lo, float hi, int q) {
+      .def(py::init([](int m_count, const std::optional<Array>& given_spikes, float lo, float hi, int q) {
+             const Array spikes = given_spikes ? *given_spikes : Array();
              finite(spikes, "spike_wavelengths_nm");
              return about("num_background, spike_wavelengths_nm, lambda_min, lambda_max, num_projection_nodes", [&] {
                return CompositeBasis(m_count, std::vector<float>(spikes.data(), spikes.data() + spikes.size()), lo, hi, q);
              });
            }),
-           py::arg("num_background"), py::arg("spike_wavelengths_nm") = Array(), py::arg("lambda_min") = 380.0f,
+           py::arg("num_background"), py::arg("spike_wavelengths_nm") = py::none(), py::arg("lambda_min") = 380.0f,
            py::arg("lambda_max") = 780.0f, py::arg("num_projection_nodes") = 0)
       .def_property_readonly("size", &CompositeBasis::size)
       .def_property_readonly("num_background", &CompositeBasis::num_background)

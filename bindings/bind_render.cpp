@@ -10,6 +10,7 @@
 #include "base/limits.h"
 #include "base/pixel_buffer.h"
 #include "bindings.h"
+#include "numpy_arrays.h"
 #include "py_scene.h"
 #include "render/cryptomatte.h"
 #include "render/renderer.h"
@@ -19,6 +20,19 @@
 namespace morpho::bindings {
 
 void bind_render(py::module_& m) {
+  py::class_<FloatBuffer>(m, "FloatBuffer", py::buffer_protocol(),
+                          "float32 pixels of a render result (Scene.render(arrays='memoryview') returns them in "
+                          "memoryviews): the buffer protocol without numpy.")
+      .def_buffer([](FloatBuffer& b) {
+        std::vector<py::ssize_t> strides(b.shape.size());
+        py::ssize_t stride = sizeof(float);
+        for (size_t i = b.shape.size(); i-- > 0;) {
+          strides[i] = stride;
+          stride *= b.shape[i];
+        }
+        return py::buffer_info(b.data, sizeof(float), py::format_descriptor<float>::format(), py::ssize_t(b.shape.size()),
+                               b.shape, strides);
+      });
 
   m.def(
       "check_render_settings", [](const py::object& settings) { (void)settings_from_dict(settings); }, py::arg("settings"),
@@ -138,12 +152,13 @@ void bind_render(py::module_& m) {
                              "True while render() or benchmark_rays() runs (edits then raise RuntimeError) or a "
                              "RenderSession's wave reads the scene (edits then pause the session).")
       .def("render", &PyScene::render, py::arg("settings") = py::none(), py::arg("progress") = py::none(),
-           py::arg("cancel") = py::none(),
+           py::arg("cancel") = py::none(), py::kw_only(), py::arg("arrays") = "numpy",
            "Renders with the GIL released. Returns float32 passes, row 0 at the top: 'combined' (H, W, 4), "
            "'rgb_part' and 'spectral_part' (H, W, 3), 'spectral_mask' (H, W), 'spectrum' (H, W, C) at "
            "'wavelengths_nm' (C,), 'passes' ({Blender pass name: (H, W, C)} for settings 'passes'), "
            "'cryptomatte' ({type: manifest JSON}), 'region' ([x0, y0, x1, y1]: the part of the frame the images hold), plus 'stats' (dict), 'warnings' (list of str: clamped settings, dropped "
-           "or clamped samples) and 'cancelled' (bool). progress(done_tiles, total_tiles) and cancel() -> bool are called on "
+           "or clamped samples) and 'cancelled' (bool). arrays='memoryview' returns the images as float32 memoryviews of the "
+           "same shapes (no numpy needed). progress(done_tiles, total_tiles) and cancel() -> bool are called on "
            "this thread; what they raise stops the render and propagates. The scene is locked while it renders: edits and "
            "a second render raise RuntimeError.")
       .def("benchmark_rays", &PyScene::benchmark, py::arg("threads") = 0, py::arg("repeats") = 5,

@@ -9,6 +9,7 @@
 #include <cstdio>
 
 #include "base/limits.h"
+#include "numpy_arrays.h"
 
 namespace morpho::bindings {
 
@@ -110,7 +111,7 @@ void DictReader::reject_unknown() const {
 
 bool is_real_number(const py::handle& v) {
   return !py::isinstance<py::str>(v) && !py::isinstance<py::bytes>(v) && PyNumber_Check(v.ptr()) &&
-         !PyComplex_Check(v.ptr()) && !py::isinstance<py::array>(v);
+         !PyComplex_Check(v.ptr()) && !is_numpy_array(v);
 }
 
 float DictReader::get_float(const char* key, float fallback) const {
@@ -252,19 +253,32 @@ std::vector<float> DictReader::get_floats(const char* key, size_t max_items, flo
 }
 
 Transform matrix_from_object(const py::handle& obj, const std::string& what, bool require_finite) {
-  py::array_t<double, py::array::c_style | py::array::forcecast> m;
-  try {
-    m = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(obj);
-  } catch (const py::error_already_set&) {
+  // With numpy imported, numpy converts (any array-like); without it (a farm tile), a buffer or
+  // nested sequences of numbers (numbers_from_object).
+  std::vector<double> values;
+  if (numpy_imported()) {
+    py::array_t<double, py::array::c_style | py::array::forcecast> m;
+    try {
+      m = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(obj);
+    } catch (const py::error_already_set&) {
+    }
+    if (m && m.ndim() == 2 && m.shape(0) == 4 && m.shape(1) == 4) values.assign(m.data(), m.data() + 16);
+  } else if (const std::optional<Numbers> n = numbers_from_object(obj);
+             n && n->shape == std::vector<py::ssize_t>{4, 4}) {
+    values = n->values;
   }
-  if (!m || m.ndim() != 2 || m.shape(0) != 4 || m.shape(1) != 4) {
+  if (values.size() != 16) {
     PyErr_Clear();
     throw py::value_error(what + ": expected a 4x4 matrix of numbers, got " + value_text(obj));
   }
+  return matrix_from_values(values.data(), what, require_finite);
+}
+
+Transform matrix_from_values(const double* values, const std::string& what, bool require_finite) {
   Transform t;
   for (int r = 0; r < 4; ++r) {
     for (int c = 0; c < 4; ++c) {
-      const double v = m.at(r, c);
+      const double v = values[size_t(4 * r + c)];
       if (require_finite && !(std::abs(v) <= double(limits::kMaxCoordinate))) {
         throw py::value_error(what + ": entries must be finite numbers within " +
                               range_text(-limits::kMaxCoordinate, limits::kMaxCoordinate) + " (row " + std::to_string(r) +

@@ -84,6 +84,8 @@ std::string closest_name(const std::string& word, const std::vector<std::string>
 // A 4x4 matrix of numbers; with require_finite every entry must be finite and at most
 // limits::kMaxCoordinate in size (else ValueError naming `what`).
 Transform matrix_from_object(const py::handle& obj, const std::string& what, bool require_finite);
+// The same from 16 numbers, row-major.
+Transform matrix_from_values(const double* values, const std::string& what, bool require_finite);
 Transform transform_from_object(const py::handle& obj, const std::string& what);  // require_finite
 
 }  // namespace morpho::bindings

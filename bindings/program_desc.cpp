@@ -16,6 +16,14 @@ namespace {
 template <class T>
 std::vector<T> numbers(const DictReader& d, const char* key) {
   if (!d.has(key)) return {};
+  if (!numpy_imported()) {  // a farm tile: a buffer or a list, read without numpy
+    const std::optional<Numbers> n = numbers_from_object(d.get(key));
+    if (!n || n->shape.size() != 1) d.fail(key, "must be a flat sequence of numbers");
+    std::vector<T> out;
+    out.reserve(n->values.size());
+    for (double v : n->values) out.push_back(static_cast<T>(v));
+    return out;
+  }
   py::array_t<T, py::array::c_style | py::array::forcecast> a;
   try {
     a = py::array_t<T, py::array::c_style | py::array::forcecast>::ensure(d.get(key));
@@ -69,22 +77,35 @@ ImageDesc image_from_dict(const py::handle& obj) {
   desc.pixels_premultiplied = d.get_bool("premultiplied", false);
   if (d.has("pixels")) {
     const py::object pixels = d.get("pixels");
-    if (!py::isinstance<py::array>(pixels)) fail("pixels", "must be a numpy array (height, width, channels)");
-    py::array a = py::reinterpret_borrow<py::array>(pixels);
-    const bool u8 = a.dtype().is(py::dtype::of<uint8_t>());
-    if (!u8 && !a.dtype().is(py::dtype::of<float>())) fail("pixels", "must be float32 or uint8");
-    if (a.ndim() != 3 || !(a.flags() & py::array::c_style)) fail("pixels", "must be a C-contiguous (height, width, channels) array");
-    desc.height = int(a.shape(0));
-    desc.width = int(a.shape(1));
-    desc.channels = int(a.shape(2));
+    ArrayView a;
+    bool u8 = false;
+    if (is_numpy_array(pixels)) {
+      const py::array array = py::reinterpret_borrow<py::array>(pixels);
+      u8 = array.dtype().is(py::dtype::of<uint8_t>());
+      if (!u8 && !array.dtype().is(py::dtype::of<float>())) fail("pixels", "must be float32 or uint8");
+      if (array.ndim() != 3 || !(array.flags() & py::array::c_style)) {
+        fail("pixels", "must be a C-contiguous (height, width, channels) array");
+      }
+      a = ArrayView{array, array.data(), std::vector<py::ssize_t>(array.shape(), array.shape() + 3), size_t(array.nbytes())};
+    } else if (std::optional<HeldBuffer> held = hold_buffer(pixels)) {  // a farm tile's memoryview
+      u8 = held->dtype == "uint8";
+      if (!u8 && held->dtype != "float32") fail("pixels", "must be float32 or uint8");
+      if (held->view.ndim() != 3 || !held->c_contiguous) fail("pixels", "must be a C-contiguous (height, width, channels) array");
+      a = held->view;
+    } else {
+      fail("pixels", "must be a numpy array (height, width, channels)");
+    }
+    desc.height = int(a.dim(0));
+    desc.width = int(a.dim(1));
+    desc.channels = int(a.dim(2));
     // Keeps the array alive as long as the image table reads it; released under the GIL.
-    auto* held = new py::object(a);
+    auto* held = new py::object(a.owner);
     desc.pixels = std::shared_ptr<const void>(held, [](const void* p) {
       py::gil_scoped_acquire gil;
       delete static_cast<const py::object*>(p);
     });
-    if (u8) desc.pixels_u8 = static_cast<const uint8_t*>(a.data());
-    else desc.pixels_f32 = static_cast<const float*>(a.data());
+    if (u8) desc.pixels_u8 = static_cast<const uint8_t*>(a.data);
+    else desc.pixels_f32 = static_cast<const float*>(a.data);
   }
   return desc;
 }
@@ -136,10 +157,10 @@ py::array_t<float> run_shader_program(const py::object& program_desc, const std:
                                       const py::object& position, const py::object& normal, const py::object& incoming,
                                       bool backfacing) {
   const std::shared_ptr<ShaderProgram> program = program_from_dict(program_desc, nullptr, "run_shader_program");
-  const py::array p = require_array<float>(position, "position", "float32", -1, 3);
-  const py::ssize_t n = p.shape(0);
-  const py::array nn = require_array<float>(normal, "normal", "float32", n, 3);
-  const py::array in = require_array<float>(incoming, "incoming", "float32", n, 3);
+  const ArrayView p = require_array<float>(position, "position", "float32", -1, 3);
+  const py::ssize_t n = p.dim(0);
+  const ArrayView nn = require_array<float>(normal, "normal", "float32", n, 3);
+  const ArrayView in = require_array<float>(incoming, "incoming", "float32", n, 3);
   int width = 0;
   for (const auto& [slot, w] : outputs) {
     if (slot < 0 || w < 1 || size_t(slot) + size_t(w) > program->slot_count()) throw py::value_error("outputs: slot out of range");
@@ -147,9 +168,9 @@ py::array_t<float> run_shader_program(const py::object& program_desc, const std:
   }
   py::array_t<float> result({n, py::ssize_t(width)});
   float* r = result.mutable_data();
-  const float* pp = static_cast<const float*>(p.data());
-  const float* np_ = static_cast<const float*>(nn.data());
-  const float* ip = static_cast<const float*>(in.data());
+  const float* pp = static_cast<const float*>(p.data);
+  const float* np_ = static_cast<const float*>(nn.data);
+  const float* ip = static_cast<const float*>(in.data);
   std::vector<float> stack(program->stack_size());
   for (py::ssize_t i = 0; i < n; ++i) {
     ShaderGlobals ctx;

@@ -38,69 +38,84 @@ MeshArrays PyScene::mesh_arrays(const py::object& vertices, const py::object& tr
                                 const py::object& corner_uvs, const py::object& material_indices,
                                 const py::object& attributes, const py::object& texture_space,
                                 const py::object& motion_vertices, std::vector<py::object>& keep) {
-  const py::array v = require_array<float>(vertices, "vertices", "float32", -1, 3);
-  const py::array t = require_array<uint32_t>(triangles, "triangles", "uint32", -1, 3);
+  const ArrayView v = require_array<float>(vertices, "vertices", "float32", -1, 3);
+  const ArrayView t = require_array<uint32_t>(triangles, "triangles", "uint32", -1, 3);
   MeshArrays a;
-  a.vertices = static_cast<const float*>(v.data());
-  a.num_vertices = uint32_t(v.shape(0));
-  a.triangles = static_cast<const uint32_t*>(t.data());
-  a.num_triangles = uint32_t(t.shape(0));
+  a.vertices = static_cast<const float*>(v.data);
+  a.num_vertices = uint32_t(v.dim(0));
+  a.triangles = static_cast<const uint32_t*>(t.data);
+  a.num_triangles = uint32_t(t.dim(0));
   a.vertices_padded = has_readable_tail(v, 4);
-  keep = {v, t};
-  const py::ssize_t corners = 3 * t.shape(0);
+  keep = {v.owner, t.owner};
+  const py::ssize_t corners = 3 * t.dim(0);
   if (!corner_normals.is_none()) {
-    const py::array n = require_array<float>(corner_normals, "corner_normals", "float32", corners, 3);
-    a.corner_normals = static_cast<const float*>(n.data());
-    keep.push_back(n);
+    const ArrayView n = require_array<float>(corner_normals, "corner_normals", "float32", corners, 3);
+    a.corner_normals = static_cast<const float*>(n.data);
+    keep.push_back(n.owner);
   }
   if (!corner_uvs.is_none()) {
-    const py::array uv = require_array<float>(corner_uvs, "corner_uvs", "float32", corners, 2);
-    a.corner_uvs = static_cast<const float*>(uv.data());
-    keep.push_back(uv);
+    const ArrayView uv = require_array<float>(corner_uvs, "corner_uvs", "float32", corners, 2);
+    a.corner_uvs = static_cast<const float*>(uv.data);
+    keep.push_back(uv.owner);
   }
   if (!material_indices.is_none()) {
-    const py::array m = require_array<uint32_t>(material_indices, "material_indices", "uint32", t.shape(0), -1);
-    a.material_indices = static_cast<const uint32_t*>(m.data());
-    keep.push_back(m);
+    const ArrayView m = require_array<uint32_t>(material_indices, "material_indices", "uint32", t.dim(0), -1);
+    a.material_indices = static_cast<const uint32_t*>(m.data);
+    keep.push_back(m.owner);
   }
   if (!motion_vertices.is_none()) {
     // (steps, V, 3) float32: the deformed positions at the motion steps.
-    if (!py::isinstance<py::array_t<float>>(motion_vertices) ||
-        !py::reinterpret_borrow<py::array>(motion_vertices).dtype().is(py::dtype::of<float>())) {
-      throw py::value_error("motion_vertices: expected a float32 numpy array of shape (steps, V, 3)");
+    ArrayView m;
+    const char* expected = "motion_vertices: expected a float32 numpy array of shape (steps, V, 3)";
+    if (is_numpy_array(motion_vertices)) {
+      const py::array array = py::reinterpret_borrow<py::array>(motion_vertices);
+      if (!array.dtype().is(py::dtype::of<float>())) throw py::value_error(expected);
+      if (!(array.flags() & py::array::c_style)) throw py::value_error("motion_vertices: must be C-contiguous");
+      m = ArrayView{array, array.data(), std::vector<py::ssize_t>(array.shape(), array.shape() + array.ndim()),
+                    size_t(array.nbytes())};
+    } else if (std::optional<HeldBuffer> held = hold_buffer(motion_vertices)) {  // a farm tile's memoryview
+      if (held->dtype != "float32") throw py::value_error(expected);
+      if (!held->c_contiguous) throw py::value_error("motion_vertices: must be C-contiguous");
+      if (!held->readonly) throw py::value_error("motion_vertices: a writable buffer cannot be read in place (memoryview.toreadonly())");
+      m = held->view;
+    } else {
+      throw py::value_error(expected);
     }
-    const py::array m = py::reinterpret_borrow<py::array>(motion_vertices);
-    if (m.ndim() != 3 || m.shape(0) < 2 || py::ssize_t(m.shape(0)) > py::ssize_t(limits::kMaxMotionKeys) ||
-        m.shape(1) != v.shape(0) || m.shape(2) != 3) {
-      throw py::value_error("motion_vertices: expected shape (steps, " + std::to_string(v.shape(0)) + ", 3) with 2 to " +
-                            std::to_string(limits::kMaxMotionKeys) + " steps, got " + shape_string(m));
+    if (m.ndim() != 3 || m.dim(0) < 2 || m.dim(0) > py::ssize_t(limits::kMaxMotionKeys) || m.dim(1) != v.dim(0) ||
+        m.dim(2) != 3) {
+      throw py::value_error("motion_vertices: expected shape (steps, " + std::to_string(v.dim(0)) + ", 3) with 2 to " +
+                            std::to_string(limits::kMaxMotionKeys) + " steps, got " + shape_string(m.shape));
     }
-    if (!(m.flags() & py::array::c_style)) throw py::value_error("motion_vertices: must be C-contiguous");
-    a.motion_vertices = static_cast<const float*>(m.data());
-    a.motion_steps = uint32_t(m.shape(0));
+    a.motion_vertices = static_cast<const float*>(m.data);
+    a.motion_steps = uint32_t(m.dim(0));
     a.motion_vertices_padded = has_readable_tail(m, 4);
-    keep.push_back(m);
+    keep.push_back(m.owner);
   }
   if (!attributes.is_none()) {
     if (!py::isinstance<py::dict>(attributes)) throw py::value_error("attributes: expected a dict of name -> float32 (T*3, C)");
     for (const auto& [key, value] : py::reinterpret_borrow<py::dict>(attributes)) {
       const std::string attribute = py::str(key).cast<std::string>();
       const std::string what = "attribute '" + attribute + "'";
-      const py::array arr = require_array<float>(py::reinterpret_borrow<py::object>(value), what.c_str(), "float32", corners, -2);
-      a.attributes.push_back({attribute, int(arr.shape(1)), static_cast<const float*>(arr.data())});
-      keep.push_back(arr);
+      const ArrayView arr = require_array<float>(py::reinterpret_borrow<py::object>(value), what.c_str(), "float32", corners, -2);
+      a.attributes.push_back({attribute, int(arr.dim(1)), static_cast<const float*>(arr.data)});
+      keep.push_back(arr.owner);
     }
   }
   if (!texture_space.is_none()) {
     // [location, size] of Blender's texture space -> Cycles' generated = co * scale - offset.
-    const py::array_t<float, py::array::c_style | py::array::forcecast> ts =
-        py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(texture_space);
-    if (!ts || ts.size() != 6) throw py::value_error("texture_space: expected [location (3), size (3)]");
-    const float* t = ts.data();
+    std::vector<double> location_size;
+    if (numpy_imported()) {
+      const py::array_t<float, py::array::c_style | py::array::forcecast> ts =
+          py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(texture_space);
+      if (ts) location_size.assign(ts.data(), ts.data() + ts.size());
+    } else if (const std::optional<Numbers> n = numbers_from_object(texture_space)) {  // a farm tile
+      for (double value : n->values) location_size.push_back(double(float(value)));
+    }
+    if (location_size.size() != 6) throw py::value_error("texture_space: expected [location (3), size (3)]");
     for (int i = 0; i < 3; ++i) {
-      const float scale = t[3 + i] != 0.0f ? 0.5f / t[3 + i] : 0.0f;
+      const float scale = float(location_size[3 + i]) != 0.0f ? 0.5f / float(location_size[3 + i]) : 0.0f;
       a.texture_space_scale[i] = scale;
-      a.texture_space_offset[i] = t[i] * scale - 0.5f;
+      a.texture_space_offset[i] = float(location_size[i]) * scale - 0.5f;
     }
     a.has_texture_space = true;
   }
@@ -113,7 +128,10 @@ namespace {
 // them afterwards is an error in Python rather than a silent change of the render (or, for
 // indices, a read out of bounds; those are checked again before each render).
 void make_read_only(std::vector<py::object>& arrays) {
-  for (py::object& array : arrays) array.attr("setflags")(py::arg("write") = false);
+  // A buffer that is not a numpy array is held read-only already (numpy_arrays.h).
+  for (py::object& array : arrays) {
+    if (!py::isinstance<py::capsule>(array)) array.attr("setflags")(py::arg("write") = false);
+  }
 }
 
 // Vector-pass keys: None, or the previous and the next frame's world-from-object.
@@ -260,7 +278,9 @@ void PyScene::set_camera(const py::object& desc) {
   scene_.set_camera(camera);
 }
 
-py::dict PyScene::render(const py::object& settings_obj, const py::object& progress, const py::object& cancel) {
+py::dict PyScene::render(const py::object& settings_obj, const py::object& progress, const py::object& cancel,
+                         const std::string& arrays) {
+  const ArrayKind kind = array_kind_from_name(arrays);
   // The concurrency contract (render/scene.h): a scene a session draws is rendering.
   if (session_) throw BusyError("render: this scene is being rendered by a RenderSession: stop() it before Scene.render()");
   const RenderSettings settings = settings_from_dict(settings_obj);
@@ -291,18 +311,18 @@ py::dict PyScene::render(const py::object& settings_obj, const py::object& progr
   py::dict out;
   const int w = result.width, h = result.height;
   FilmPasses& p = result.passes;
-  out["combined"] = array_from_vector(std::move(p.combined), {h, w, 4});
+  out["combined"] = image_from_vector(kind, std::move(p.combined), {h, w, 4});
   // Passes not produced (no spectral work, or not asked for) are None.
   const py::ssize_t channels = py::ssize_t(result.film_wavelengths_nm.size());
   const bool passes = !p.rgb_part.empty();
-  out["rgb_part"] = passes ? py::object(array_from_vector(std::move(p.rgb_part), {h, w, 3})) : py::none();
-  out["spectral_part"] = passes ? py::object(array_from_vector(std::move(p.spectral_part), {h, w, 3})) : py::none();
-  out["spectral_mask"] = passes ? py::object(array_from_vector(std::move(p.spectral_mask), {h, w})) : py::none();
-  out["spectrum"] = !p.spectrum.empty() ? py::object(array_from_vector(std::move(p.spectrum), {h, w, channels})) : py::none();
-  out["wavelengths_nm"] = array_from_vector(std::move(result.film_wavelengths_nm), {channels});
+  out["rgb_part"] = passes ? image_from_vector(kind, std::move(p.rgb_part), {h, w, 3}) : py::none();
+  out["spectral_part"] = passes ? image_from_vector(kind, std::move(p.spectral_part), {h, w, 3}) : py::none();
+  out["spectral_mask"] = passes ? image_from_vector(kind, std::move(p.spectral_mask), {h, w}) : py::none();
+  out["spectrum"] = !p.spectrum.empty() ? image_from_vector(kind, std::move(p.spectrum), {h, w, channels}) : py::none();
+  out["wavelengths_nm"] = image_from_vector(kind, std::move(result.film_wavelengths_nm), {channels});
   py::dict named;
   for (NamedPass& pass : result.named_passes) {
-    named[py::str(pass.name)] = array_from_vector(std::move(pass.pixels), {h, w, pass.channels()});
+    named[py::str(pass.name)] = image_from_vector(kind, std::move(pass.pixels), {h, w, pass.channels()});
   }
   out["passes"] = named;
   py::dict manifests;

@@ -43,7 +43,10 @@ class PyScene {
   void set_world(const py::object& desc);
   void set_camera(const py::object& desc);
 
-  py::dict render(const py::object& settings, const py::object& progress, const py::object& cancel);
+  // `arrays`: "numpy" (the images as numpy arrays) or "memoryview" (float32 memoryviews, for a
+  // process that does not import numpy: a farm tile).
+  py::dict render(const py::object& settings, const py::object& progress, const py::object& cancel,
+                  const std::string& arrays);
   py::dict benchmark(int threads, int repeats);
   py::dict benchmark_path(const py::object& settings, int repeats);
 

@@ -13,6 +13,7 @@
 #include "color/colorimetry.h"
 #include "color/spectrum_sampled.h"
 #include "color/upsampling.h"
+#include "numpy_arrays.h"
 #include "render/spectral_basis.h"
 #include "program_desc.h"
 #include "spectrum_desc.h"
@@ -278,6 +279,22 @@ WorldDesc world_from_dict(const py::handle& desc, Scene& scene) {
 std::vector<Transform> transforms_from_object(const py::handle& obj, const std::string& what) {
   std::vector<Transform> out;
   if (obj.is_none()) return out;
+  if (!is_numpy_array(obj) && PyObject_CheckBuffer(obj.ptr())) {
+    // A (keys, 4, 4) buffer (a farm tile's memoryview): a memoryview has no sub-views to index.
+    const std::optional<Numbers> n = numbers_from_object(obj);
+    if (!n || n->shape.size() != 3 || n->shape[1] != 4 || n->shape[2] != 4) {
+      throw py::value_error(what + ": expected a sequence of 4x4 matrices (motion keys), got " + value_text(obj));
+    }
+    const size_t keys = size_t(n->shape[0]);
+    if (keys == 1 || keys > limits::kMaxMotionKeys) {
+      throw py::value_error(what + ": needs 2 to " + std::to_string(limits::kMaxMotionKeys) + " motion keys (got " +
+                            std::to_string(keys) + ")");
+    }
+    for (size_t i = 0; i < keys; ++i) {
+      out.push_back(matrix_from_values(&n->values[16 * i], what + " key " + std::to_string(i), true));
+    }
+    return out;
+  }
   if (py::isinstance<py::str>(obj) || py::isinstance<py::bytes>(obj) || py::isinstance<py::dict>(obj) ||
       !py::isinstance<py::sequence>(obj)) {
     throw py::value_error(what + ": expected a sequence of 4x4 matrices (motion keys), got " + value_text(obj));

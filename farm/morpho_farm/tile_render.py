@@ -33,7 +33,9 @@ def seconds_text(seconds):
     return f"{seconds * 1000:.0f} ms" if seconds < 1.0 else f"{seconds:.2f} s"
 
 
-TILE_MODULES = ("engine.builder", "engine.result", "export.frame_file", "export.settings")
+# None of these imports numpy: the tile reads its export as memoryviews and takes the core's
+# images as memoryviews (0.15-0.2 CPU s less per tile than with numpy, docs/FARM.md).
+TILE_MODULES = ("engine.builder", "engine.layer_passes", "export.frame_file")
 
 
 def import_addon(addon, modules=TILE_MODULES):
@@ -74,7 +76,7 @@ def main(request_path=None):
     with open(request_path or sys.argv[1]) as handle:
         request = json.load(handle)
     debug_pause(request["name"])
-    (builder, result_writer, frame_file, morpho_settings), core = import_addon(request["addon"])
+    (builder, result_writer, frame_file), core = import_addon(request["addon"])
     tile = request["tile"]
     region = [tile["x0"], tile["y0"], tile["x1"], tile["y1"]]
     expected = (tile["y1"] - tile["y0"], tile["x1"] - tile["x0"])
@@ -83,13 +85,14 @@ def main(request_path=None):
     for layer in request["layers"]:
         start = time.perf_counter()
         try:
-            data, settings, info = frame_file.load_frame_export(layer["file"])
+            data, settings, info = frame_file.load_frame_export(layer["file"], arrays="memoryview")
         except (frame_file.FrameFileError, OSError) as error:
             fail(f"cannot read the frame's export: {error}")
         timings["export"] += time.perf_counter() - start
         settings = dict(settings, region=region, threads=request["cpus"])
         settings.pop("spectral_exr", None)
         if layer["spectral"]:          # the tile's own file, named as the frame's (export/settings.py)
+            (morpho_settings,), _ = import_addon(request["addon"], ("export.settings",))
             spectral = layer["spectral"]
             settings["spectral_exr"] = morpho_settings.spectral_exr_path(spectral["template"], None, request["frame"],
                                                                          spectral["suffix"])
@@ -99,7 +102,7 @@ def main(request_path=None):
             scene = builder.build_scene(core, data, warn=warn)
             timings["build"] += time.perf_counter() - start
             start = time.perf_counter()
-            output = scene.render(settings)
+            output = scene.render(settings, arrays="memoryview")
             timings["render"] += time.perf_counter() - start
         except MemoryError as error:
             fail(f"cannot render this scene: {error}")

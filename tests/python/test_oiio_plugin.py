@@ -33,17 +33,8 @@ scene = gold_bug_scene(8, 8)
 settings = {"samples": 1}
 try:
     if sys.argv[1] == "texture":
-        from test_shader_compiler import RGBA, SHADER, VALUE, VECTOR, link, node
-        from morpho.export import materials
-        pixels = np.full((4, 4, 3), 200, np.uint8)
-        image = node("TEX_IMAGE", {"Vector": (VECTOR, (0, 0, 0))}, {"Color": RGBA, "Alpha": VALUE},
-                     {"image": {"name": "Grey", "pixels": pixels, "colorspace": "Non-Color", "alpha": "STRAIGHT"},
-                      "interpolation": "Closest", "extension": "REPEAT", "projection": "FLAT"})
-        diffuse = node("BSDF_DIFFUSE", {"Color": (RGBA, link("Image", "Color")), "Roughness": (VALUE, 0.0),
-                                        "Normal": (VECTOR, (0.0, 0.0, 0.0))}, {"BSDF": SHADER})
-        output = node("OUTPUT_MATERIAL", {"Surface": (SHADER, link("Diffuse", "BSDF"))})
-        desc, _ = materials.material_from_graph("Textured", {"output": "Material Output", "nodes": {
-            "Image": image, "Diffuse": diffuse, "Material Output": output}})
+        from test_shader_compiler import image_diffuse_material
+        desc, _ = image_diffuse_material("Grey", np.full((4, 4, 3), 200, np.uint8), colorspace="Non-Color")
         scene = gold_bug_scene(8, 8, ground=desc)
     elif sys.argv[1] == "exr":
         settings["spectral_exr"] = sys.argv[2]

@@ -60,6 +60,19 @@ def material(graph):
     return desc, warnings
 
 
+def image_diffuse_material(name, pixels, colorspace="sRGB"):
+    """A Diffuse BSDF coloured by an Image Texture of packed `pixels` (closest texel, flat UV
+    (0, 0, 0) lookup): (material desc, compiler warnings)."""
+    image = node("TEX_IMAGE", {"Vector": (VECTOR, (0, 0, 0))}, {"Color": RGBA, "Alpha": VALUE},
+                 {"image": {"name": name, "pixels": pixels, "colorspace": colorspace, "alpha": "STRAIGHT"},
+                  "interpolation": "Closest", "extension": "REPEAT", "projection": "FLAT"})
+    diffuse = node("BSDF_DIFFUSE", {"Color": (RGBA, link("Image", "Color")), "Roughness": (VALUE, 0.0),
+                                    "Normal": (VECTOR, (0.0, 0.0, 0.0))}, {"BSDF": SHADER})
+    output = node("OUTPUT_MATERIAL", {"Surface": (SHADER, link("Diffuse", "BSDF"))})
+    return materials.material_from_graph(name, {"output": "Material Output", "nodes": {
+        "Image": image, "Diffuse": diffuse, "Material Output": output}})
+
+
 def ops_of(program):
     """Operation names of a program's instructions, in order."""
     names, code, out, pc = program["ops"], list(program["code"]), [], 0

@@ -15,6 +15,7 @@ al. 2006): Combined = RGB part + spectral part (as RGB), and the spectral mask.
 import numpy as np
 
 from ..export.passes import HYBRID_PASSES  # noqa: F401 (re-exported for the writer's callers)
+from .layer_passes import hybrid_passes, layer_passes  # noqa: F401 (re-exported: numpy-free for the farm's tiles)
 
 # Rows swapped per step; the temporary block is small next to any frame.
 _BLOCK_ROWS = 64
@@ -44,32 +45,6 @@ def zero_non_finite(image):
     bad = int(finite.size - np.count_nonzero(finite))
     image[~finite] = 0.0
     return bad
-
-
-def hybrid_passes(output):
-    """The hybrid passes of a core result, (H, W, C) each: the core's rgb_part, spectral_part
-    and spectral_mask, or, for a render without spectral work (they are None), the whole image
-    as the RGB part and zeros for the others."""
-    combined = output["combined"]
-    height, width = combined.shape[:2]
-    rgb_part = output.get("rgb_part")
-    if rgb_part is None:
-        return {"Morpho RGB Part": combined[..., :3].copy(),  # a copy: Combined may be flipped in place
-                "Morpho Spectral Part": np.zeros((height, width, 3), np.float32),
-                "Morpho Spectral Mask": np.zeros((height, width, 1), np.float32)}
-    return {"Morpho RGB Part": rgb_part, "Morpho Spectral Part": output["spectral_part"],
-            "Morpho Spectral Mask": output["spectral_mask"].reshape(height, width, 1)}
-
-
-def layer_passes(output, names, use_pass_hybrid):
-    """({name: (H, W, C) image} of the passes `names` a core result holds, [names it lacks]):
-    Combined, the hybrid passes when the view layer shows them, and the core's data and light
-    passes. The farm's tiles save these (farm/morpho_farm/tile_render.py)."""
-    passes = {"Combined": output["combined"]}
-    if use_pass_hybrid:
-        passes.update(hybrid_passes(output))
-    passes.update(output.get("passes", {}))
-    return {name: passes[name] for name in names if name in passes}, [name for name in names if name not in passes]
 
 
 def blender_rows(image, flip=False):

@@ -18,6 +18,12 @@ not used; version 1, an .npz, read and CRC-checked every member). Reading checks
 format, the version and every reference, dtype and extent: a file from another version or a
 damaged (cut) one is refused with a message, never half-read. Array bytes carry no checksum (as
 an EXR's pixels).
+
+Without numpy: a farm tile reads its export with arrays="memoryview" (read-only memoryviews of
+the mapped file, cast to the arrays' shapes: morpho_core reads them through the buffer protocol)
+and writes its tile from the core's memoryviews, so the tile's process never imports numpy
+(0.15-0.2 CPU s per process, docs/FARM.md). This module imports numpy only when it reads numpy
+arrays or meets one (which exists only once numpy is imported).
 """
 
 import dataclasses
@@ -25,8 +31,7 @@ import json
 import mmap
 import os
 import struct
-
-import numpy as np
+import sys
 
 from .scene_data import InstanceData, MeshData, SceneData
 
@@ -41,8 +46,32 @@ class FrameFileError(ValueError):
     """The file is not a frame export this code can read; the message says why."""
 
 
+# numpy's dtype strings of the memoryview formats a file holds (little-endian, as x86-64 and
+# every numpy array the export writes), and back.
+_DTYPE_OF_FORMAT = {"f": "<f4", "d": "<f8", "e": "<f2", "b": "|i1", "B": "|u1", "h": "<i2", "H": "<u2",
+                    "i": "<i4", "I": "<u4", "q": "<i8", "Q": "<u8", "?": "|b1"}
+_FORMAT_OF_DTYPE = {dtype: fmt for fmt, dtype in _DTYPE_OF_FORMAT.items()}
+_FORMAT_OF_DTYPE.update({"<i8": "q", "<u8": "Q"})
+
+
+def _numpy():
+    """numpy if this process has imported it (an ndarray exists only then), else None."""
+    return sys.modules.get("numpy")
+
+
+def _memoryview_dtype(view, where):
+    fmt = view.format.lstrip("@=<")
+    if fmt in ("l", "L"):
+        fmt = "q" if fmt == "l" else "Q"
+    if fmt not in _DTYPE_OF_FORMAT or not view.c_contiguous:
+        raise FrameFileError(f"{where}: a memoryview of format {view.format!r} cannot be stored"
+                             + ("" if view.c_contiguous else " (not C-contiguous)"))
+    return _DTYPE_OF_FORMAT[fmt]
+
+
 def _encode(value, arrays, where):
-    if isinstance(value, np.ndarray):
+    np = _numpy()
+    if np is not None and isinstance(value, np.ndarray):
         if value.dtype.hasobject:
             raise FrameFileError(f"{where}: an object array cannot be stored")
         if value.dtype.fields is not None or value.dtype.subdtype is not None:
@@ -50,7 +79,12 @@ def _encode(value, arrays, where):
         key = f"a{len(arrays)}"
         arrays[key] = value
         return {"__array__": key}
-    if isinstance(value, np.generic):
+    if isinstance(value, memoryview):    # a numpy-free tile's passes (the core's memoryviews)
+        _memoryview_dtype(value, where)
+        key = f"a{len(arrays)}"
+        arrays[key] = value
+        return {"__array__": key}
+    if np is not None and isinstance(value, np.generic):
         return _encode(value.item(), arrays, where)
     if value is None or isinstance(value, (bool, int, float, str)):
         return value
@@ -100,10 +134,15 @@ def _decode_key(key, arrays):
 def write_container(path, plain, arrays):
     """Writes the header `plain` (JSON-able) and `arrays` ({key: ndarray}) to `path` in the
     layout above, through a temporary name and a rename: a reader never sees half a file."""
-    arrays = {key: array if array.flags.c_contiguous else array.copy(order="C") for key, array in arrays.items()}
     table, offset = {}, 0
-    for key, array in arrays.items():
-        table[key] = {"dtype": array.dtype.str, "shape": list(array.shape), "offset": offset}
+    for key, array in list(arrays.items()):
+        if isinstance(array, memoryview):
+            dtype = _memoryview_dtype(array, key)
+        else:
+            if not array.flags.c_contiguous:
+                array = arrays[key] = array.copy(order="C")
+            dtype = array.dtype.str
+        table[key] = {"dtype": dtype, "shape": list(array.shape), "offset": offset}
         offset += -(-array.nbytes // ALIGN) * ALIGN
     text = json.dumps(dict(plain, arrays=table), allow_nan=True).encode("utf-8")
     start = -(-(len(MAGIC) + 8 + len(text)) // ALIGN) * ALIGN      # where the arrays begin
@@ -112,15 +151,22 @@ def write_container(path, plain, arrays):
         handle.write(MAGIC + struct.pack("<Q", len(text)) + text)
         for key, array in arrays.items():
             handle.seek(start + table[key]["offset"])
-            array.tofile(handle)      # its memory as it is: no copy
+            if isinstance(array, memoryview):
+                handle.write(array.cast("B") if array.nbytes else b"")   # its memory as it is: no copy
+            else:
+                array.tofile(handle)      # its memory as it is: no copy
         handle.truncate(start + offset)
     os.replace(partial, path)
 
 
-def read_container(path):
-    """(header, {key: ndarray}) of a file write_container wrote; the arrays map the file
-    (copy-on-write: writable, the file unchanged). FrameFileError when it is not such a file or
-    is cut short."""
+def read_container(path, arrays="numpy"):
+    """(header, {key: array}) of a file write_container wrote; the arrays map the file. With
+    arrays="numpy" they are ndarrays (copy-on-write: writable, the file unchanged); with
+    arrays="memoryview" read-only memoryviews of the arrays' formats and shapes (numpy is not
+    imported). FrameFileError when it is not such a file or is cut short."""
+    as_numpy = arrays == "numpy"
+    if not as_numpy and arrays != "memoryview":
+        raise ValueError(f"arrays: expected 'numpy' or 'memoryview', got {arrays!r}")
     with open(path, "rb") as handle:
         head = handle.read(len(MAGIC) + 8)
         if len(head) < len(MAGIC) + 8 or not head.startswith(MAGIC):
@@ -139,21 +185,43 @@ def read_container(path):
             raise FrameFileError(f"{path}: its plain data is damaged ({error})") from error
         start = -(-(len(MAGIC) + 8 + length) // ALIGN) * ALIGN
         mapped = mmap.mmap(handle.fileno(), 0, access=mmap.ACCESS_COPY)
-    arrays = {}
+    if as_numpy:
+        import numpy as np
+    whole = None if as_numpy else memoryview(mapped).toreadonly()
+    found = {}
     try:
         for key, entry in plain.pop("arrays").items():
-            dtype, shape = np.dtype(entry["dtype"]), tuple(int(n) for n in entry["shape"])
-            count = int(np.prod(shape, dtype=np.int64))
+            shape = tuple(int(n) for n in entry["shape"])
+            if as_numpy:
+                dtype = np.dtype(entry["dtype"])
+                itemsize, bad = dtype.itemsize, dtype.hasobject
+            else:
+                fmt = _FORMAT_OF_DTYPE.get(entry["dtype"])
+                if fmt is None:
+                    raise FrameFileError(f"{path}: array {key} has the dtype {entry['dtype']!r}, which a memoryview "
+                                         "cannot hold")
+                itemsize, bad = struct.calcsize(fmt), False
+            count = 1
+            for n in shape:
+                count *= n
             at = start + int(entry["offset"])
-            if dtype.hasobject or min(shape, default=0) < 0 or at < start or at + count * dtype.itemsize > size:
+            if bad or min(shape, default=0) < 0 or at < start or at + count * itemsize > size:
                 raise FrameFileError(f"{path} is not a readable frame export (array {key} lies outside the file: "
                                      "cut short or damaged)")
-            arrays[key] = (np.frombuffer(mapped, dtype, count, at) if count else np.empty(0, dtype)).reshape(shape)
+            if as_numpy:
+                found[key] = (np.frombuffer(mapped, dtype, count, at) if count else np.empty(0, dtype)).reshape(shape)
+            elif count:
+                found[key] = whole[at:at + count * itemsize].cast(fmt, shape)
+            elif len(shape) == 1:
+                found[key] = memoryview(b"").cast(fmt)
+            else:                            # a memoryview has no shape with a 0 in it: numpy's
+                import numpy as np
+                found[key] = np.empty(shape, entry["dtype"])
     except (AttributeError, KeyError, TypeError, ValueError) as error:
         if isinstance(error, FrameFileError):
             raise
         raise FrameFileError(f"{path}: its plain data is damaged ({error!r})") from error
-    return plain, arrays
+    return plain, found
 
 
 def write_plain(path, tree, kind):
@@ -163,10 +231,10 @@ def write_plain(path, tree, kind):
     write_container(path, plain, arrays)
 
 
-def read_plain(path, kind):
-    """The tree write_plain wrote; FrameFileError when the file is not one of `kind` in this
-    version, or is damaged."""
-    plain, arrays = read_container(path)
+def read_plain(path, kind, arrays="numpy"):
+    """The tree write_plain wrote (its arrays as read_container reads them); FrameFileError when
+    the file is not one of `kind` in this version, or is damaged."""
+    plain, arrays = read_container(path, arrays)
     if not isinstance(plain, dict) or plain.get("format") != FORMAT or plain.get("kind") != kind:
         kinds = (plain.get("format"), plain.get("kind")) if isinstance(plain, dict) else (None, None)
         raise FrameFileError(f"{path} is a {kinds[0]}/{kinds[1]} file, not a {FORMAT}/{kind}")
@@ -189,7 +257,7 @@ def _check_scene(data):
             raise FrameFileError(f"mesh {key!r} is not a mesh record")
         for name, columns in (("vertices", 3), ("triangles", 3)):
             array = getattr(mesh, name)
-            if not isinstance(array, np.ndarray) or array.ndim != 2 or array.shape[1] != columns:
+            if getattr(array, "ndim", None) != 2 or array.shape[1] != columns:
                 raise FrameFileError(f"mesh {mesh.name!r}: {name} is not an (N, {columns}) array")
     for instance in data.instances:
         if not isinstance(instance, InstanceData) or instance.mesh_key not in data.meshes:
@@ -203,9 +271,10 @@ def dump_frame_export(path, data, settings, info=None):
     write_plain(path, {"scene": data, "settings": settings, "info": info or {}}, "frame")
 
 
-def load_frame_export(path):
-    """(SceneData, settings, info) of a file dump_frame_export wrote, checked."""
-    tree = read_plain(path, "frame")
+def load_frame_export(path, arrays="numpy"):
+    """(SceneData, settings, info) of a file dump_frame_export wrote, checked; `arrays` as
+    read_container takes it."""
+    tree = read_plain(path, "frame", arrays)
     if not isinstance(tree, dict) or not {"scene", "settings", "info"} <= set(tree):
         raise FrameFileError(f"{path}: not a frame export (scene, settings and info expected)")
     try:

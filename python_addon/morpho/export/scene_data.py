@@ -1,9 +1,15 @@
-"""The plain-data form of a scene: what export/ produces and engine/builder.py hands to the core."""
+"""The plain-data form of a scene: what export/ produces and engine/builder.py hands to the core.
+
+The arrays are numpy arrays (a farm tile reads them as memoryviews instead: export/frame_file.py);
+numpy is named in the annotations only, so that a tile importing this module does not import it."""
+
+from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Optional
+from typing import TYPE_CHECKING, Optional
 
-import numpy as np
+if TYPE_CHECKING:
+    import numpy as np
 
 
 class ExportError(ValueError):

@@ -1,14 +1,14 @@
 """What a sync changed, as plain data (dicts and numpy arrays) keyed by the caches' own keys."""
 
+import sys
 from dataclasses import dataclass, field
 from typing import Optional
-
-import numpy as np
 
 
 def same(a, b):
     """Whether two plain descriptions (dicts, lists, numbers, strings, numpy arrays) are equal."""
-    if isinstance(a, np.ndarray) or isinstance(b, np.ndarray):
+    np = sys.modules.get("numpy")        # an ndarray exists only once numpy is imported (a farm tile does not)
+    if np is not None and (isinstance(a, np.ndarray) or isinstance(b, np.ndarray)):
         return np.shape(a) == np.shape(b) and bool(np.array_equal(a, b))
     if isinstance(a, dict) and isinstance(b, dict):
         return a.keys() == b.keys() and all(same(a[k], b[k]) for k in a)
