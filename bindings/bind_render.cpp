@@ -56,6 +56,43 @@ void bind_render(py::module_& m) {
       "tabulated, csv, rgb, ...) at the wavelengths, exactly as the renderer builds it (1 nm "
       "resolution, linear interpolation, 0 outside 360-830 nm). Bad data raises ValueError.");
 
+  m.def(
+      "exr_zip_prepass",
+      [](const py::buffer& source, const py::buffer& destination) {
+        // OpenEXR's ZIP pre-pass (ImfZip.cpp Zip::compress), for the farm's merge
+        // (farm/morpho_farm/exr.py writes what Blender writes): the even bytes, then the odd
+        // bytes, then each byte minus the one before plus 128, modulo 256.
+        const py::buffer_info in = source.request();
+        py::buffer_info out = destination.request(true);
+        auto contiguous = [](const py::buffer_info& b) {
+          py::ssize_t stride = b.itemsize;
+          for (size_t i = b.shape.size(); i-- > 0;) {
+            if (b.shape[i] > 1 && b.strides[i] != stride) return false;
+            stride *= b.shape[i];
+          }
+          return true;
+        };
+        if (!contiguous(in) || !contiguous(out)) throw py::value_error("exr_zip_prepass: the buffers must be C-contiguous");
+        const size_t n = size_t(in.size * in.itemsize);
+        if (size_t(out.size * out.itemsize) != n) throw py::value_error("exr_zip_prepass: the two buffers differ in size");
+        const auto* raw = static_cast<const uint8_t*>(in.ptr);
+        auto* split = static_cast<uint8_t*>(out.ptr);
+        {
+          py::gil_scoped_release release;
+          const size_t half = (n + 1) / 2;
+          for (size_t i = 0; i < half; ++i) split[i] = raw[2 * i];
+          for (size_t i = 0; i < n / 2; ++i) split[half + i] = raw[2 * i + 1];
+          uint8_t previous = n ? split[0] : 0;
+          for (size_t i = 1; i < n; ++i) {
+            const uint8_t value = split[i];
+            split[i] = uint8_t(value - previous + 128);
+            previous = value;
+          }
+        }
+      },
+      py::arg("source"), py::arg("destination"),
+      "OpenEXR's ZIP pre-pass of `source`'s bytes (even bytes, odd bytes, then delta + 128) into the writable "
+      "`destination` of the same size: what exr.py deflates, in C instead of numpy.");
   m.def("cryptomatte_hash", [](const std::string& name) { return murmur_hash3_32(name); }, py::arg("name"),
         "MurmurHash3_x86_32 (seed 0) of a name: its Cryptomatte hash (the manifest's hex value).");
   m.def("cryptomatte_id", [](const std::string& name) { return cryptomatte_id(name); }, py::arg("name"),

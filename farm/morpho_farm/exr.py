@@ -114,18 +114,46 @@ def channel_order(names):
 def write_frame(path, names, frame, attributes=(), compression=ZIP_COMPRESSION):
     """write() of a frame already laid out as the file holds it: `frame` a C-contiguous
     (height, channels, width) array of float32 (FLOAT) or float16 (HALF), rows from the top,
-    its channels `names` in channel_order: row by row, each channel's values. The merge pastes
-    its tiles straight into such an array (merge_render.py), so no plane is copied again."""
+    its channels `names` in channel_order: row by row, each channel's values. A chunk's rows
+    are contiguous in `frame`: its bytes as the file holds them, uncopied."""
+    height, count, width = frame.shape
+    if count != len(names) or not frame.flags.c_contiguous:
+        raise ExrError(f"the frame is not a contiguous (height, {len(names)}, width) array")
+    _write_chunks(path, names, width, height, frame.dtype, lambda y0, y1: frame[y0:y1], attributes, compression,
+                  reused=False)
+
+
+def write_rows(path, names, width, height, fill, attributes=(), compression=ZIP_COMPRESSION, pixel_type=FLOAT,
+               prepass=None):
+    """write() of a frame whose rows `fill(rows, y0)` pastes, a chunk at a time, into `rows`:
+    a zeroed (n, channels, width) array of the file's layout (as write_frame's frame) for the
+    rows y0 to y0 + n. The merge pastes its tiles so (merge_render.py): the frame is never held
+    whole, and each chunk is compressed from one buffer that stays in the cache. `prepass`:
+    prepass(data) -> the ZIP pre-pass of a chunk's bytes (_predict's; the merge passes
+    morpho_core's, the same bytes in C), used before the next call."""
+    buffer = np.empty((ROWS_PER_CHUNK[compression], len(names), width), _DTYPES[pixel_type])
+
+    def chunk(y0, y1):
+        rows = buffer[:y1 - y0]
+        rows.fill(0)
+        fill(rows, y0)
+        return rows
+
+    _write_chunks(path, names, width, height, buffer.dtype, chunk, attributes, compression, reused=True,
+                  prepass=prepass or _predict)
+
+
+def _write_chunks(path, names, width, height, dtype, rows_of, attributes, compression, reused, prepass=_predict):
+    """The file of channels `names` (channel_order) whose chunk of rows y0 to y1 is
+    rows_of(y0, y1), a C-contiguous (y1 - y0, channels, width) array (`reused`: the same
+    buffer for every chunk, so a chunk stored as it is gets copied)."""
     if not names:
         raise ExrError("an EXR needs at least one channel")
     if list(names) != channel_order(names):
         raise ExrError("the channels are not in OpenEXR's order (channel_order)")
-    height, count, width = frame.shape
-    if count != len(names) or not frame.flags.c_contiguous:
-        raise ExrError(f"the frame is not a contiguous (height, {len(names)}, width) array")
-    pixel_type = next((kind for kind, dtype in _DTYPES.items() if frame.dtype == dtype), None)
+    pixel_type = next((kind for kind, known in _DTYPES.items() if dtype == known), None)
     if pixel_type is None:
-        raise ExrError(f"{frame.dtype} channels are not written here (float32 or float16)")
+        raise ExrError(f"{dtype} channels are not written here (float32 or float16)")
     long_names = any(len(name.encode("utf-8")) > 31 for name in names) or any(
         len(name.encode("utf-8")) > 31 for name, _ in attributes)
     header = [
@@ -143,13 +171,17 @@ def write_frame(path, names, frame, attributes=(), compression=ZIP_COMPRESSION):
     header.sort(key=lambda attribute: attribute[:attribute.index(b"\0")])
     rows = ROWS_PER_CHUNK[compression]
     chunks = []
-    # A chunk's rows are contiguous in `frame`: its bytes as the file holds them, uncopied.
     for y0 in range(0, height, rows):
-        data = memoryview(frame[y0:min(height, y0 + rows)]).cast("B")
+        block = rows_of(y0, min(height, y0 + rows))
+        if block.shape != (min(height, y0 + rows) - y0, len(names), width) or not block.flags.c_contiguous:
+            raise ExrError(f"rows {y0}-: not a contiguous ({rows}, {len(names)}, {width}) block")
+        data = memoryview(block).cast("B")
         if compression != NO_COMPRESSION:
-            packed = zlib.compress(_predict(data), ZLIB_LEVEL)
+            packed = zlib.compress(prepass(data), ZLIB_LEVEL)
             if len(packed) < len(data):
                 data = packed
+        if reused and isinstance(data, memoryview):
+            data = bytes(data)
         chunks.append((struct.pack("<ii", y0, len(data)), data))
     start = struct.pack("<ii", MAGIC, 2 | (LONG_NAMES if long_names else 0)) + b"".join(header) + b"\0"
     offset = len(start) + 8 * len(chunks)

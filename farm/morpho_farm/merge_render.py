@@ -36,13 +36,11 @@ def frame_channels(layers):
                               for name, channel_ids, _ in layer["passes"] for channel in channel_ids])
 
 
-def paste_layer(frame, index, layer, passes, tiles, frame_file):
-    """Pastes the tiles' passes of view layer `layer` into `frame`, the (height, channels,
-    width) float32 array exr.write_frame writes (`index`: channel name -> its place), rows
-    from the top: (its Cryptomatte manifests, how many non-finite values became 0)."""
-    import numpy as np
-
-    cryptomatte, bad, found = {}, 0, set()
+def layer_pieces(index, layer, passes, tiles, frame_file):
+    """The tiles' passes of view layer `layer` as pieces to paste (`index`: channel name -> its
+    place in the file): ([(y0, y1, x0, x1, pixels rows from the top, [(channel place, channel
+    index)])], its Cryptomatte manifests). The tiles' files stay mapped, nothing is copied."""
+    cryptomatte, pieces, found = {}, [], set()
     for path in tiles:
         try:
             part = frame_file.read_plain(path, "tile")
@@ -58,17 +56,55 @@ def paste_layer(frame, index, layer, passes, tiles, frame_file):
                 fail(f"tile {path}: pass {name} is {pixels.shape}, its region {x1 - x0}x{y1 - y0}x{len(channel_ids)}")
             if part["rows_bottom_up"]:
                 pixels = pixels[::-1]
-            finite = np.isfinite(pixels)
-            if not finite.all():
-                bad += int(finite.size - np.count_nonzero(finite))
-                pixels = np.where(finite, pixels, np.float32(0.0))
-            for channel_index, channel in enumerate(channel_ids):
-                frame[y0:y1, index[f"{layer}.{name}.{channel}"], x0:x1] = pixels[:, :, channel_index]
+            places = [(index[f"{layer}.{name}.{channel}"], number) for number, channel in enumerate(channel_ids)]
+            pieces.append((y0, y1, x0, x1, pixels, places))
         cryptomatte = cryptomatte or part["cryptomatte"]   # the scene's names: the same in every tile
     missing = [name for name, _, _ in passes if name not in found]
     if missing:
         warn(f"the tiles hold no passes {', '.join(missing)}")
-    return cryptomatte, bad
+    return pieces, cryptomatte
+
+
+class FrameRows:
+    """Pastes the pieces' rows into a chunk of the file's (rows, channels, width) layout
+    (exr.write_rows), non-finite values as 0 (as the result writer makes them), counted."""
+
+    def __init__(self, pieces):
+        self.pieces = pieces
+        self.non_finite = 0
+
+    def __call__(self, rows, first):
+        import numpy as np
+
+        last = first + rows.shape[0]
+        for y0, y1, x0, x1, pixels, places in self.pieces:
+            top, bottom = max(first, y0), min(last, y1)
+            if top >= bottom:
+                continue
+            source = pixels[top - y0:bottom - y0]
+            for place, channel in places:
+                rows[top - first:bottom - first, place, x0:x1] = source[:, :, channel]
+        finite = np.isfinite(np.add.reduce(rows, axis=None, dtype=np.float64))
+        if not finite:                           # the core never writes them: the usual path is one sum
+            bad = ~np.isfinite(rows)
+            self.non_finite += int(np.count_nonzero(bad))
+            rows[bad] = 0.0
+
+
+def core_prepass(core):
+    """exr.write_rows' `prepass` with morpho_core's exr_zip_prepass (one buffer reused: each
+    chunk is deflated before the next), or None for a core without it (numpy's)."""
+    if not hasattr(core, "exr_zip_prepass"):
+        return None
+    buffer = bytearray()
+
+    def prepass(data):
+        nonlocal buffer
+        if len(buffer) != len(data):
+            buffer = bytearray(len(data))
+        core.exr_zip_prepass(data, buffer)
+        return buffer
+    return prepass
 
 
 def main():
@@ -76,34 +112,34 @@ def main():
         request = json.load(handle)
     start = time.perf_counter()
     (frame_file, passes_module), core = import_addon(request["addon"], MERGE_MODULES)
-    import numpy as np
 
     width, height = request["width"], request["height"]
     names = frame_channels(request["layers"])
     if not names:
         fail("the frame has no passes to write")
     index = {name: place for place, name in enumerate(names)}
-    frame = np.zeros((height, len(names), width), np.float32)
-    metadata, bad = {}, 0
+    metadata, pieces = {}, []
     for layer in request["layers"]:
-        cryptomatte, replaced = paste_layer(frame, index, layer["layer"], layer["passes"], layer["tiles"], frame_file)
+        layer_pieces_, cryptomatte = layer_pieces(index, layer["layer"], layer["passes"], layer["tiles"], frame_file)
+        pieces += layer_pieces_
         metadata.update(passes_module.cryptomatte_metadata(layer["layer"], cryptomatte,
                                                            core.cryptomatte_metadata_prefix))
-        bad += replaced
-    if bad:
-        warn(f"{bad} non-finite pixel values were written as 0")
     read_seconds = time.perf_counter() - start
     metadata.update(request["stamp"])
     metadata.update(stamp.dynamic_fields(request["stamp_dynamic"], request["render_seconds"]))
     metadata["BlenderMultiChannel"] = BLENDER_MULTICHANNEL
     start = time.perf_counter()
-    exr.write_frame(request["image"], names, frame,
-                    [(name, exr.string_attribute(str(value))) for name, value in metadata.items()])
+    rows = FrameRows(pieces)
+    exr.write_rows(request["image"], names, width, height, rows,
+                   [(name, exr.string_attribute(str(value))) for name, value in metadata.items()],
+                   prepass=core_prepass(core))
     write_seconds = time.perf_counter() - start
+    if rows.non_finite:
+        warn(f"{rows.non_finite} non-finite pixel values were written as 0")
     with open(request["outputs"], "w") as handle:
-        json.dump({"image": request["image"], "non_finite": bad}, handle)
+        json.dump({"image": request["image"], "non_finite": rows.non_finite}, handle)
     print(f"Merged {sum(len(layer['tiles']) for layer in request['layers'])} tiles | Read "
-          f"{seconds_text(read_seconds)} | Write {seconds_text(write_seconds)}", flush=True)
+          f"{seconds_text(read_seconds)} | Paste and write {seconds_text(write_seconds)}", flush=True)
 
 
 if __name__ == "__main__":

@@ -3,12 +3,15 @@ against OpenImageIO's reader and writer, and its metadata fields against the one
 itself writes. (test_farm_cluster.py checks merged frames against local renders, in files and
 read back in Blender.)"""
 import subprocess
+import sys
 
 import numpy as np
 import pytest
 
 from farm_harness import HERE, harness
 from morpho_farm import exr, stamp
+
+sys.path.insert(0, str(HERE.parents[1] / "farm" / "morpho_farm"))   # merge_render's own imports (exr, tile_render)
 
 
 def planes(height, width, seed=3):
@@ -42,6 +45,51 @@ def test_openimageio_reads_what_the_writer_writes_bit_for_bit(tmp_path, compress
         assert attributes["cryptomatte/0123abc/manifest"] == ("string", '{"Ball":"1"}')
     info = subprocess.run(["oiiotool", "--info", "-v", str(path)], capture_output=True, text=True, check=True).stdout
     assert ("zip" if compression == exr.ZIP_COMPRESSION else "none") in info
+
+
+def test_tiles_pasted_a_chunk_at_a_time_write_the_bytes_of_the_whole_frame(tmp_path):
+    """The merge pastes its tiles into one ZIP chunk at a time (merge_render.FrameRows,
+    exr.write_rows) instead of holding the frame: the file is byte for byte the whole (height,
+    channels, width) frame's, across tile edges that cut chunks (rows 13, columns 10), tiles
+    stored bottom-up, a last chunk of 5 rows, and a NaN written as 0 (counted)."""
+    import merge_render
+
+    height, width = 37, 29
+    channels = planes(height, width)
+    names = exr.channel_order(list(channels))
+    frame = np.ascontiguousarray(np.stack([channels[name] for name in names], axis=1))
+    frame[20, 2, 11] = np.nan
+    pieces = []
+    for y0, y1 in ((0, 13), (13, 37)):
+        for x0, x1 in ((0, 10), (10, 29)):
+            pixels = frame[y0:y1, :, x0:x1].transpose(0, 2, 1).copy()          # a tile: (rows, columns, channels)
+            if x0:                                     # stored bottom-up, pasted from a reversed view
+                pixels = pixels[::-1].copy()[::-1]
+            pieces.append((y0, y1, x0, x1, pixels, [(place, place) for place in range(len(names))]))
+    rows = merge_render.FrameRows(pieces)
+    exr.write_rows(tmp_path / "pasted.exr", names, width, height, rows, [("Camera", exr.string_attribute("Camera"))])
+    whole = np.nan_to_num(frame, nan=0.0)
+    exr.write_frame(tmp_path / "whole.exr", names, whole, [("Camera", exr.string_attribute("Camera"))])
+    assert rows.non_finite == 1
+    assert (tmp_path / "pasted.exr").read_bytes() == (tmp_path / "whole.exr").read_bytes()
+
+
+@pytest.mark.parametrize("size", [0, 1, 2, 7, 4096, 983040 + 3])
+def test_the_cores_zip_prepass_is_the_writers(size):
+    """morpho_core's exr_zip_prepass (the merge's, in C) gives the bytes of exr.py's numpy
+    pre-pass, for even and odd sizes, and checks its buffers."""
+    sys.path.insert(0, str(harness.BUILD_DIR / "python"))
+    import morpho_core
+
+    data = np.random.default_rng(size).integers(0, 256, size, dtype=np.uint8)
+    data[: size // 3] = 7                            # runs: deltas of 0 (the +128 path)
+    out = bytearray(size)
+    morpho_core.exr_zip_prepass(memoryview(data), out)
+    assert bytes(out) == exr._predict(data).tobytes()
+    with pytest.raises(ValueError, match="differ in size"):
+        morpho_core.exr_zip_prepass(data, bytearray(size + 1))
+    with pytest.raises(ValueError, match="C-contiguous"):
+        morpho_core.exr_zip_prepass(np.zeros((4, 4), np.uint8)[:, ::2], bytearray(8))
 
 
 def test_a_frame_blender_wrote_is_written_again_byte_for_byte(tmp_path, scene_blend):

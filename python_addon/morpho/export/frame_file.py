@@ -159,6 +159,16 @@ def write_container(path, plain, arrays):
     os.replace(partial, path)
 
 
+def _map_copy_on_write(fileno):
+    """The whole file mapped copy-on-write (mmap's ACCESS_COPY), its pages mapped at once
+    (MAP_POPULATE, Linux): a reader uses every array, and on a virtual machine a page fault per
+    4 KiB costs microseconds (a merge's 16 tiles of a 4K frame: 32,000 of them)."""
+    populate = getattr(mmap, "MAP_POPULATE", 0)
+    if not populate:
+        return mmap.mmap(fileno, 0, access=mmap.ACCESS_COPY)
+    return mmap.mmap(fileno, 0, flags=mmap.MAP_PRIVATE | populate, prot=mmap.PROT_READ | mmap.PROT_WRITE)
+
+
 def read_container(path, arrays="numpy"):
     """(header, {key: array}) of a file write_container wrote; the arrays map the file. With
     arrays="numpy" they are ndarrays (copy-on-write: writable, the file unchanged); with
@@ -184,7 +194,7 @@ def read_container(path, arrays="numpy"):
         except ValueError as error:
             raise FrameFileError(f"{path}: its plain data is damaged ({error})") from error
         start = -(-(len(MAGIC) + 8 + length) // ALIGN) * ALIGN
-        mapped = mmap.mmap(handle.fileno(), 0, access=mmap.ACCESS_COPY)
+        mapped = _map_copy_on_write(handle.fileno())
     if as_numpy:
         import numpy as np
     whole = None if as_numpy else memoryview(mapped).toreadonly()
