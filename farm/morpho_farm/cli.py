@@ -102,11 +102,24 @@ def addon_scripts(addon, job):
             if not any(name.startswith("morpho/") for name in archive.namelist()):
                 raise FarmError(f"{addon} is not the Morpho add-on (no morpho/ inside)")
             archive.extractall(target)
+        compile_python(target)
         return job.path("addon")
     if os.path.isfile(os.path.join(addon, "addons", "morpho", "__init__.py")):
         return addon
     raise FarmError(f"--addon {addon}: give build/morpho_addon.zip or a scripts directory with addons/morpho "
                     "(like build/addon)")
+
+
+def compile_python(directory):
+    """Byte-compiles the job's own copy of Python code (morpho_farm, an unpacked add-on) once, at
+    submit, for this interpreter (the tasks' by default): every task imports it, and where
+    Python writes no bytecode (PYTHONDONTWRITEBYTECODE, as on this machine, or a share the
+    nodes cannot write) each task would compile it again: ~25 ms of CPU per tile task
+    (docs/FARM.md). Timestamp-checked, as Python's own cache: an edited file is compiled again."""
+    import compileall
+    import py_compile
+
+    compileall.compile_dir(directory, quiet=2, invalidation_mode=py_compile.PycInvalidationMode.TIMESTAMP)
 
 
 def copy_tool(job):
@@ -117,6 +130,7 @@ def copy_tool(job):
     shutil.copy2(os.path.join(FARM_DIR, "morpho-farm"), target)
     shutil.copytree(os.path.join(FARM_DIR, "morpho_farm"), os.path.join(target, "morpho_farm"),
                     ignore=shutil.ignore_patterns("__pycache__", "*.pyc"))
+    compile_python(os.path.join(target, "morpho_farm"))
 
 
 def plan_tasks(frames, info, tiles, args):

@@ -6,9 +6,11 @@ numpy is named in the annotations only, so that a tile importing this module doe
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Optional
 
+TYPE_CHECKING = False       # typing.TYPE_CHECKING without importing typing (a tile's import time)
 if TYPE_CHECKING:
+    from typing import Optional
+
     import numpy as np
 
 

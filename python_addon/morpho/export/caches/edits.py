@@ -1,8 +1,13 @@
 """What a sync changed, as plain data (dicts and numpy arrays) keyed by the caches' own keys."""
 
+from __future__ import annotations
+
 import sys
 from dataclasses import dataclass, field
-from typing import Optional
+
+TYPE_CHECKING = False       # typing.TYPE_CHECKING without importing typing (a farm tile imports this)
+if TYPE_CHECKING:
+    from typing import Optional
 
 
 def same(a, b):
