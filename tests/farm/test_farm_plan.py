@@ -190,3 +190,24 @@ def test_a_tile_forks_only_when_its_python_is_the_tasks_own(tmp_path):
     command = task.tile_command({"python": str(other)}, "request.json")
     assert command[0] == str(other) and command[1].endswith("tile_render.py") and command[2] == "request.json"
     assert not task.same_interpreter(str(tmp_path / "missing"))
+
+
+def test_the_jobs_python_is_compiled_once_at_submit(tmp_path):
+    """submit byte-compiles its copy of morpho_farm (cli.copy_tool) and an unpacked add-on:
+    a task's Python, which writes no bytecode here (PYTHONDONTWRITEBYTECODE), loads the
+    compiled files instead of compiling every module again."""
+    import subprocess
+
+    from morpho_farm import cli
+    from morpho_farm.jobdir import JobDir
+
+    job = JobDir(str(tmp_path / "job"))
+    job.create()
+    cli.copy_tool(job)
+    tool = tmp_path / "job" / "tool"
+    assert (tool / "morpho_farm" / "__pycache__").is_dir()
+    env = dict(os.environ, PYTHONDONTWRITEBYTECODE="1")
+    run = subprocess.run([sys.executable, "-v", "-c", "import morpho_farm.task"], cwd=tool, env=env,
+                         capture_output=True, text=True, check=True)
+    loaded = [line for line in run.stderr.splitlines() if "morpho_farm" in line and "code object from" in line]
+    assert any(line.endswith(".pyc'") and "task.cpython" in line for line in loaded), run.stderr[-2000:]
