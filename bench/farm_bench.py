@@ -289,13 +289,13 @@ def report(results):
         "One tile's phases (wall, medians, from its status line): "
         + "; ".join(f"{row['samples']} spp: read the export {row['tile_read_s']:.3f} s, build {row['tile_build_s']:.3f}, "
                     f"BVH {row['tile_bvh_s']:.3f}, render {row['tile_render_s']:.2f} (BVH and tracing), "
-                    f"the rest of its {row['tile_core_s']:.2f} CPU s is Python, numpy and morpho_core's start"
+                    f"the rest of its {row['tile_core_s']:.2f} CPU s is the task process, Python and morpho_core's start"
                     for row in mine if "tile_render_s" in row) + ".",
         "",
         *(["Floor <= +10 %: " + ", ".join(f"{'met' if row['extra'] <= 0.10 else 'NOT met'} at {row['samples']} spp"
                                            for row in tiles["rows"] if row["build"] == "this") + "."]),
         *([f"The split's extra does not depend on the samples (the export's Blender, per tile its Python's start, "
-           f"numpy, the task process, the export's read, the BVH; the merge's read of the tiles): {cross['extra_core_s']:.1f} core s measured at {cross['at']} spp; with the "
+           f"the task process, the export's read, the BVH; the merge's read of the tiles): {cross['extra_core_s']:.1f} core s measured at {cross['at']} spp; with the "
            f"whole frame at {cross['a']:.1f} + {cross['b']:.2f} x spp core s that is +10 % from about "
            f"**{cross['samples']:.0f} spp** for this frame, and {100 * cross['extra_core_s'] / (cross['a'] + 64 * cross['b']):+.1f} % "
            "at 64 spp. A single run's CPU seconds vary by several per cent on the shared machine (other users' "
