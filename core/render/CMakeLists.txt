@@ -63,6 +63,7 @@ if(MORPHO_BUILD_TESTS)
     camera_test.cpp
     cryptomatte_test.cpp
     integrator_alloc_test.cpp
+    integrators/path_camera_miss_test.cpp
     light_test.cpp
     lights/lamp_test.cpp
     lights/scene_lights_test.cpp
@@ -74,6 +75,7 @@ if(MORPHO_BUILD_TESTS)
     render_session_test.cpp
     renderer_test.cpp
     scene_edit_test.cpp
+    sample_stream_test.cpp
     scene_test.cpp
     shutter_test.cpp
     spectral_exr_test.cpp
