@@ -5,7 +5,9 @@
 #include <OpenImageIO/imageio.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cctype>
 #include <cstring>
 #include <cstdint>
@@ -13,6 +15,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <system_error>
+#include <vector>
 
 namespace morpho {
 namespace {
@@ -72,6 +75,18 @@ std::string write_tiled_copy(const OIIO::ImageBuf& image, const fs::path& copy) 
   return error.substr(0, error.find('\n'));
 }
 
+// A reused copy's modification time is renewed: the cache's pruning removes the least recently
+// used copies first, and the mtime is what it sorts by (atime is not kept on most mounts).
+void mark_used(const fs::path& copy) {
+  std::error_code ec;
+  fs::last_write_time(copy, fs::file_time_type::clock::now(), ec);
+}
+
+// After a new copy: keep the folder within its budget.
+void prune_after_write(const std::string& dir) {
+  prune_tiled_texture_cache(dir, tiled_texture_cache_limit_bytes(), kTiledCopyKeepRecent);
+}
+
 }  // namespace
 
 uint64_t content_hash(const void* data, size_t bytes, uint64_t seed) {
@@ -97,7 +112,9 @@ TiledTexture tiled_texture_for_pixels(OIIO::ImageCache* cache, const std::string
   for (const char c : label) stem += std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
   const fs::path copy = fs::path(dir) / ("pixels-" + stem.substr(0, 40) + "-" + hex(fnv1a(std::string(kCopyVersion) + "|" + content_key)) + ".tx");
   std::error_code ec;
-  if (!fs::exists(copy, ec)) {
+  if (fs::exists(copy, ec)) {
+    mark_used(copy);
+  } else {
     // The pixels as the cache serves them (through the image table's memory ImageInput).
     const OIIO::ustring name(cache_name);
     OIIO::ImageSpec spec;
@@ -120,6 +137,7 @@ TiledTexture tiled_texture_for_pixels(OIIO::ImageCache* cache, const std::string
                        "); they are read from memory, slower";
       return result;
     }
+    prune_after_write(dir);
   }
   result.path = copy.string();
   result.converted = true;
@@ -169,6 +187,7 @@ TiledTexture tiled_texture_for(const std::string& source, bool associate) {
                           std::to_string(mtime) + "|" + (associate ? "associated" : "straight");
   const fs::path copy = fs::path(dir) / (from.stem().string() + "-" + hex(fnv1a(key)) + ".tx");
   if (fs::exists(copy, ec)) {
+    mark_used(copy);
     result.path = copy.string();
     result.converted = true;
     return result;
@@ -183,8 +202,62 @@ TiledTexture tiled_texture_for(const std::string& source, bool associate) {
                      "); it is read as it is, slower and with more memory";
     return result;
   }
+  prune_after_write(dir);
   result.path = copy.string();
   result.converted = true;
+  return result;
+}
+
+uint64_t tiled_texture_cache_limit_bytes() {
+  if (const char* mb = std::getenv("MORPHO_TEXTURE_CACHE_MB"); mb != nullptr && *mb != '\0') {
+    char* end = nullptr;
+    const double value = std::strtod(mb, &end);
+    if (end != mb && *end == '\0' && value >= 0.0 && value < 1e12) return uint64_t(value * 1024.0 * 1024.0);
+  }
+  return kTiledCopyDefaultLimitMB * 1024ull * 1024ull;
+}
+
+PrunedCopies prune_tiled_texture_cache(const std::string& dir, uint64_t limit_bytes, std::chrono::seconds keep_recent) {
+  PrunedCopies result;
+  struct Copy {
+    fs::path path;
+    fs::file_time_type used;
+    uint64_t bytes;
+  };
+  std::vector<Copy> copies;
+  std::error_code ec;
+  const auto now = fs::file_time_type::clock::now();
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    std::error_code entry_ec;
+    if (!it->is_regular_file(entry_ec)) continue;
+    const fs::path& path = it->path();
+    const auto used = fs::last_write_time(path, entry_ec);
+    if (entry_ec) continue;
+    const std::string name = path.filename().string();
+    if (name.find(".tx.part-") != std::string::npos) {
+      // A partial copy of a process that was killed while writing it (a live writer renames it
+      // within minutes).
+      if (now - used > std::chrono::hours(24) && fs::remove(path, entry_ec)) result.removed.push_back(path.string());
+      continue;
+    }
+    if (path.extension() != ".tx") continue;  // only what this cache writes
+    const auto bytes = fs::file_size(path, entry_ec);
+    if (!entry_ec) copies.push_back({path, used, uint64_t(bytes)});
+  }
+  uint64_t total = 0;
+  for (const Copy& c : copies) total += c.bytes;
+  std::sort(copies.begin(), copies.end(), [](const Copy& a, const Copy& b) { return a.used < b.used; });
+  for (const Copy& c : copies) {
+    if (total <= limit_bytes) break;
+    // A copy used recently may be open in a render (OIIO's cache can close and reopen its files).
+    if (now - c.used < keep_recent) break;  // sorted by use: every later copy is more recent
+    std::error_code remove_ec;
+    if (fs::remove(c.path, remove_ec)) {
+      total -= c.bytes;
+      result.removed.push_back(c.path.string());
+    }
+  }
+  result.bytes_left = total;
   return result;
 }
 

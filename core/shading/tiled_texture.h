@@ -15,15 +15,35 @@
 
 #include <OpenImageIO/imagecache.h>
 
+#include <chrono>
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace morpho {
 
 // The folder of the copies: $MORPHO_TEXTURE_CACHE_DIR, else $XDG_CACHE_HOME/morpho/textures,
 // else ~/.cache/morpho/textures. MORPHO_TEXTURE_CACHE_DIR=off turns the copies off.
 std::string tiled_texture_cache_dir();
+
+// The copies' disk budget: $MORPHO_TEXTURE_CACHE_MB megabytes, else kTiledCopyDefaultLimitMB.
+// Copies are uncompressed (a 4096^2 RGB 8-bit image takes 68 MB), each file version and each
+// new copy version (kCopyVersion) makes another, and nothing else ever removes them.
+constexpr unsigned long long kTiledCopyDefaultLimitMB = 8192;
+uint64_t tiled_texture_cache_limit_bytes();
+// A copy used within this time is never pruned: a render in progress may reopen it.
+constexpr std::chrono::seconds kTiledCopyKeepRecent{3600};
+
+struct PrunedCopies {
+  std::vector<std::string> removed;
+  uint64_t bytes_left = 0;  // the copies' total size after pruning
+};
+// Removes the least recently used copies (*.tx in `dir`, by modification time, which a reuse
+// renews) until their total size is at most `limit_bytes`, but none used within `keep_recent`;
+// and partial copies (*.tx.part-*) older than a day, left by a process killed while writing.
+// Other files are left alone. Runs after each new copy is written.
+PrunedCopies prune_tiled_texture_cache(const std::string& dir, uint64_t limit_bytes, std::chrono::seconds keep_recent);
 
 // Images up to this many pixels are read as they are (a few tile rows; the copy would cost more).
 constexpr long long kTiledCopyMinPixels = 1024LL * 1024LL;

@@ -6,11 +6,13 @@
 #include <gtest/gtest.h>
 
 #include <OpenImageIO/imageio.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <thread>
 
 #include "shading/color_util.h"
@@ -102,16 +104,89 @@ TEST(TiledTexture, ALargeScanlineImageGetsOneTiledMipmappedCopyPerVersion) {
   EXPECT_EQ(levels, 11);  // 1100 -> 550 -> ... -> 1
   input.reset();
 
-  // The same version is found again, not remade; another alpha handling is another copy.
-  const auto made = fs::last_write_time(tiled.path);
+  // The same version is found again, not remade (the same file, not a new one renamed into
+  // place), and its use is recorded in its modification time for the cache's pruning; another
+  // alpha handling is another copy.
+  const auto inode = [](const std::string& path) {
+    struct stat st {};
+    return ::stat(path.c_str(), &st) == 0 ? st.st_ino : ino_t(0);
+  };
+  const ino_t made = inode(tiled.path);
+  const auto long_ago = fs::last_write_time(tiled.path) - std::chrono::hours(48);
+  fs::last_write_time(tiled.path, long_ago);
   EXPECT_EQ(tiled_texture_for(png, true).path, tiled.path);
-  EXPECT_EQ(fs::last_write_time(tiled.path), made);
+  EXPECT_EQ(inode(tiled.path), made);
+  EXPECT_GT(fs::last_write_time(tiled.path), long_ago + std::chrono::hours(47));
   EXPECT_NE(tiled_texture_for(png, false).path, tiled.path);
   // A changed file is a new version.
   std::this_thread::sleep_for(std::chrono::milliseconds(20));
   write_png(png);
   fs::last_write_time(png, fs::last_write_time(png) + std::chrono::seconds(1));
   EXPECT_NE(tiled_texture_for(png, true).path, tiled.path);
+}
+
+// A file of `bytes` bytes last modified `age` ago.
+void write_file(const fs::path& path, size_t bytes, std::chrono::seconds age) {
+  std::ofstream(path, std::ios::binary) << std::string(bytes, 'x');
+  fs::last_write_time(path, fs::file_time_type::clock::now() - age);
+}
+
+TEST(TiledTexture, TheCacheRemovesTheLeastRecentlyUsedCopiesBeyondItsBudgetButNoneInUse) {
+  CopiesIn copies("prune");
+  const fs::path dir = copies.dir() / "copies";
+  fs::create_directories(dir);
+  using std::chrono::hours;
+  write_file(dir / "oldest-1.tx", 100, hours(3));
+  write_file(dir / "older-2.tx", 100, hours(2));
+  write_file(dir / "in_use-3.tx", 100, std::chrono::seconds(10));
+  write_file(dir / "notes.txt", 1000, hours(5));               // not a copy: never touched
+  write_file(dir / "killed-4.tx.part-12-0", 500, hours(49));   // left by a killed writer
+  write_file(dir / "writing-5.tx.part-13-0", 500, std::chrono::seconds(1));  // being written
+
+  // 300 bytes of copies, budget 250: the least recently used one goes, and the stale partial.
+  PrunedCopies pruned = prune_tiled_texture_cache(dir.string(), 250, kTiledCopyKeepRecent);
+  EXPECT_EQ(pruned.bytes_left, 200u);
+  EXPECT_FALSE(fs::exists(dir / "oldest-1.tx"));
+  EXPECT_TRUE(fs::exists(dir / "older-2.tx"));
+  EXPECT_FALSE(fs::exists(dir / "killed-4.tx.part-12-0"));
+  EXPECT_TRUE(fs::exists(dir / "writing-5.tx.part-13-0"));
+  EXPECT_EQ(pruned.removed.size(), 2u);
+
+  // Budget 0: everything not used within the last hour goes; the copy in use stays.
+  pruned = prune_tiled_texture_cache(dir.string(), 0, kTiledCopyKeepRecent);
+  EXPECT_FALSE(fs::exists(dir / "older-2.tx"));
+  EXPECT_TRUE(fs::exists(dir / "in_use-3.tx"));
+  EXPECT_TRUE(fs::exists(dir / "notes.txt"));
+  EXPECT_EQ(pruned.bytes_left, 100u);
+
+  // Within budget nothing goes; a missing folder is no error.
+  write_file(dir / "again-6.tx", 100, hours(9));
+  EXPECT_TRUE(prune_tiled_texture_cache(dir.string(), 1000, kTiledCopyKeepRecent).removed.empty());
+  EXPECT_TRUE(prune_tiled_texture_cache((dir / "missing").string(), 0, kTiledCopyKeepRecent).removed.empty());
+}
+
+TEST(TiledTexture, TheCacheBudgetComesFromTheEnvironmentInMegabytes) {
+  ::setenv("MORPHO_TEXTURE_CACHE_MB", "1.5", 1);
+  EXPECT_EQ(tiled_texture_cache_limit_bytes(), 1572864u);
+  ::setenv("MORPHO_TEXTURE_CACHE_MB", "lots", 1);  // unreadable: the default
+  EXPECT_EQ(tiled_texture_cache_limit_bytes(), kTiledCopyDefaultLimitMB * 1024 * 1024);
+  ::unsetenv("MORPHO_TEXTURE_CACHE_MB");
+  EXPECT_EQ(tiled_texture_cache_limit_bytes(), kTiledCopyDefaultLimitMB * 1024 * 1024);
+}
+
+// Writing a copy prunes the folder: with a zero budget the previous, long unused copies go and
+// the new one stays.
+TEST(TiledTexture, WritingACopyPrunesTheCacheToItsBudget) {
+  CopiesIn copies("prune_on_write");
+  const fs::path dir = copies.dir() / "copies";
+  fs::create_directories(dir);
+  write_file(dir / "stale-7.tx", 4096, std::chrono::hours(30));
+  ::setenv("MORPHO_TEXTURE_CACHE_MB", "0", 1);
+  const TiledTexture tiled = tiled_texture_for(write_png(copies.dir() / "large.png"), true);
+  ::unsetenv("MORPHO_TEXTURE_CACHE_MB");
+  ASSERT_TRUE(tiled.converted) << tiled.problem;
+  EXPECT_TRUE(fs::exists(tiled.path));
+  EXPECT_FALSE(fs::exists(dir / "stale-7.tx"));
 }
 
 TEST(TiledTexture, SmallTiledOrUnreadableImagesAndCopiesOffAreReadAsTheyAre) {
