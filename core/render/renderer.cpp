@@ -129,6 +129,12 @@ void trace_tile(const Tile& tile, const Tile& area, const Scene& scene, const Ca
         scene.embree().intersect8(packet.rays, packet.active, packet.hits);
         counters.primary += uint64_t(x1 - x0);
         const int film_x = x0 - area.x0, film_y = y - area.y0;
+        // Data passes read the hit; the light passes are what was filed for the sample (none for
+        // a dropped or scaled sample, as Combined).
+        const auto add_sample_passes = [&](int k, bool light_usable) {
+          passes.film->add_sample(pixel_sums[k], film_x + k, film_y, passes.data->evaluate(packet.rays[k], packet.hits[k], false),
+                                  light_passes.any() && light_usable ? &light_passes : nullptr, spectral.wavelengths());
+        };
         for (int k = 0; k < x1 - x0; ++k) {
           if (!packet.active[k]) {
             // No camera ray (outside a fisheye's circle): no light, and nothing made transparent,
@@ -141,8 +147,7 @@ void trace_tile(const Tile& tile, const Tile& area, const Scene& scene, const Ca
             if (sample_passes) {
               light_passes.clear();
               if (sky_environment) *light_passes.slot(PassKind::Environment) = *sky;
-              passes.film->add_sample(pixel_sums[k], film_x + k, film_y, passes.data->evaluate(packet.rays[k], packet.hits[k], false),
-                                      light_passes.any() ? &light_passes : nullptr, spectral.wavelengths());
+              add_sample_passes(k, true);
             }
             continue;
           }
@@ -166,12 +171,7 @@ void trace_tile(const Tile& tile, const Tile& area, const Scene& scene, const Ca
             counters.clamped_energy += film.add_sample(film_x + k, film_y, L, coverage, spectral.wavelengths());
             passes_usable = true;
           }
-          // Data passes read the hit; the light passes are what the path integrator filed (none
-          // for a dropped sample, as Combined).
-          if (sample_passes) {
-            passes.film->add_sample(pixel_sums[k], film_x + k, film_y, passes.data->evaluate(packet.rays[k], packet.hits[k], false),
-                                    light_passes.any() && passes_usable ? &light_passes : nullptr, spectral.wavelengths());
-          }
+          if (sample_passes) add_sample_passes(k, passes_usable);
         }
       }
       add_pixel_passes();
