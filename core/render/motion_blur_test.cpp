@@ -8,21 +8,12 @@
 
 #include "render/integrator.h"
 #include "render/renderer.h"
+#include "render/scene_test_util.h"
 
 namespace morpho {
 namespace {
 
-Transform turn_z(float angle, Vec3 t) {
-  Transform m;
-  m.m[0][0] = std::cos(angle);
-  m.m[0][1] = -std::sin(angle);
-  m.m[1][0] = std::sin(angle);
-  m.m[1][1] = std::cos(angle);
-  m.m[0][3] = t.x;
-  m.m[1][3] = t.y;
-  m.m[2][3] = t.z;
-  return m;
-}
+using test::turn_z;
 
 struct Strip {  // x in [0, width], y in [-1, 1] at z = 0, facing +Z
   std::vector<float> vertices;

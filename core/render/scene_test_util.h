@@ -1,6 +1,7 @@
-// Small scenes for the render tests: a square of triangles, a translation, a Lambertian.
+// Small scenes for the render tests: a square of triangles, a translation, a turn, a Lambertian.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -32,6 +33,19 @@ inline Transform translated(float x, float y, float z) {
   t.m[1][3] = y;
   t.m[2][3] = z;
   return t;
+}
+
+// A turn by `angle` about Z, then the translation t (motion keys of the motion-blur tests).
+inline Transform turn_z(float angle, Vec3 t) {
+  Transform m;
+  m.m[0][0] = std::cos(angle);
+  m.m[0][1] = -std::sin(angle);
+  m.m[1][0] = std::sin(angle);
+  m.m[1][1] = std::cos(angle);
+  m.m[0][3] = t.x;
+  m.m[1][3] = t.y;
+  m.m[2][3] = t.z;
+  return m;
 }
 
 inline Material lambert(float albedo) {

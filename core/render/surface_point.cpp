@@ -16,7 +16,8 @@ bool surface_point_from_hit(const Scene& scene, const Ray& ray, const Hit& hit, 
   const Vec3 ng_object = tri.ng_object;
   const float w = 1.0f - hit.u - hit.v;
   sp.p = p0 * w + p1 * hit.u + p2 * hit.v;
-  const Vec3 ng_raw = cross(p1 - p0, p2 - p0);
+  const Vec3 e1 = p1 - p0, e2 = p2 - p0;
+  const Vec3 ng_raw = cross(e1, e2);
   // Non-finite or beyond the coordinate limit (a vertex array changed after add_mesh): no
   // ray may start there (Embree rejects origins beyond ~1.8e18).
   const float extent = std::max({std::abs(sp.p.x), std::abs(sp.p.y), std::abs(sp.p.z)});
@@ -29,6 +30,7 @@ bool surface_point_from_hit(const Scene& scene, const Ray& ray, const Hit& hit, 
   sp.wo = -normalize(ray.direction);
   sp.front = dot(ng, sp.wo) >= 0.0f;
   sp.ng = sp.front ? ng : -ng;
+  sp.n_interpolated = sp.front ? ns : -ns;
   if (dot(ns, ng) < 0.0f) ns = -ns;  // corner normals pointing against the face
   sp.ns = sp.front ? ns : -ns;
   if (dot(sp.ns, sp.wo) <= 0.0f) sp.ns = sp.ng;  // interpolated normal facing away from the viewer
@@ -37,6 +39,10 @@ bool surface_point_from_hit(const Scene& scene, const Ray& ray, const Hit& hit, 
   sp.material = inst.material(inst.mesh->material_slot(hit.triangle));
   sp.instance = hit.instance;
   sp.triangle = hit.triangle;
+  sp.u = hit.u;
+  sp.v = hit.v;
+  sp.edge1 = e1;
+  sp.edge2 = e2;
 
   // Hanika 2021, "Hacking the Shadow Terminator" (Ray Tracing Gems II, ch. 4): project p onto the
   // tangent plane of each vertex normal it lies below and interpolate, so shadow rays of coarse

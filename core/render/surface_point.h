@@ -21,6 +21,13 @@ struct SurfacePoint {
   bool front = true;  // the ray hit the side the geometric normal points to (entering glass)
   const Material* material = nullptr;
   uint32_t instance = 0, triangle = 0;  // which triangle (emissive meshes are lights)
+  float u = 0.0f, v = 0.0f;  // the hit's barycentrics (Embree's: p = (1 - u - v) p0 + u p1 + v p2)
+  // What shader programs read of the triangle (shader_globals_from_hit), kept from the one
+  // triangle_at of this hit: Cycles' sd->N (the interpolated normal flipped with the face on a
+  // back face, ng where it is degenerate, without the turn towards the viewer that ns gets) and
+  // the world-space edges p1 - p0, p2 - p0 at the ray's time (the barycentrics' gradients).
+  Vec3 n_interpolated;
+  Vec3 edge1, edge2;
   float offset = 0.0f;  // ray origin offset along ng against self-intersection
   Vec3 p_shadow;        // shadow-ray origin: p moved towards the smooth surface (terminator fix)
   Vec3 offset_origin(Vec3 direction) const { return p + ng * (dot(direction, ng) >= 0.0f ? offset : -offset); }
@@ -28,7 +35,9 @@ struct SurfacePoint {
 };
 
 // Builds the shading point of a hit: world-space position and normals (facing the ray's side),
-// material, ray offset. False for hits that cannot be shaded (degenerate triangle).
+// material, ray offset, and what the hit's shader globals need (barycentrics, sd->N, edges), so
+// the triangle is looked up once per hit. False for hits that cannot be shaded (degenerate
+// triangle).
 bool surface_point_from_hit(const Scene& scene, const Ray& ray, const Hit& hit, SurfacePoint& sp);
 
 }  // namespace morpho

@@ -23,6 +23,7 @@ target_sources(morpho_core_lib PRIVATE
 )
 if(MORPHO_BUILD_TESTS)
   target_sources(morpho_tests PRIVATE
+    hit_context_test.cpp
     image_table_test.cpp
     material_inputs_test.cpp
     noise_test.cpp

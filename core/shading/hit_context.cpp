@@ -4,35 +4,27 @@
 
 namespace morpho {
 
-ShaderGlobals shader_globals_from_hit(const Scene& scene, const Ray& ray, const Hit& hit, const SurfacePoint& sp,
-                                        bool camera_ray) {
+ShaderGlobals shader_globals_from_hit(const Scene& scene, const Ray& ray, const SurfacePoint& sp, bool camera_ray) {
   ShaderGlobals c;
-  const PreparedInstance& inst = scene.instances()[hit.instance];
-  const TriangleMesh& mesh = *inst.mesh;
+  const PreparedInstance& inst = scene.instances()[sp.instance];
   c.instance = &inst;
-  c.mesh = &mesh;
-  c.triangle = hit.triangle;
-  c.u = hit.u;
-  c.v = hit.v;
+  c.mesh = inst.mesh;
+  c.triangle = sp.triangle;
+  c.u = sp.u;
+  c.v = sp.v;
   c.p = sp.p;
   c.ng = sp.ng;
   c.incoming = sp.wo;
   c.backfacing = !sp.front;
   c.camera_ray = camera_ray;
   c.ray_origin = ray.origin;
-
-  // The triangle where it was at the ray's time (motion blur), as surface_point_from_hit has it.
-  // (Object-space coordinates and transforms of the operations still use the frame's placement.)
-  const TriangleAtTime tri = inst.triangle_at(hit.triangle, ray.time);
-  // Cycles' sd->N: the interpolated normal, flipped with the face for backfacing hits (without
-  // the integrator's turn towards the viewer).
-  Vec3 n = normalize(tri.normal_to_world(mesh.shading_normal(hit.triangle, hit.u, hit.v, tri.ng_object)));
-  if (!is_finite(n)) n = sp.ng;
-  else if (!sp.front) n = -n;
-  c.n = n;
+  // Cycles' sd->N, from the triangle where it was at the ray's time (motion blur), as
+  // surface_point_from_hit looked it up. (Object-space coordinates and transforms of the
+  // operations still use the frame's placement.)
+  c.n = sp.n_interpolated;
 
   // Gradients of the barycentrics over the world-space triangle, for attributes at offsets.
-  const Vec3 e1 = tri.p1 - tri.p0, e2 = tri.p2 - tri.p0;
+  const Vec3 e1 = sp.edge1, e2 = sp.edge2;
   const Vec3 normal = cross(e1, e2);
   const float area2 = dot(normal, normal);
   if (area2 > 0.0f) {
@@ -68,10 +60,9 @@ ShaderGlobals shader_globals_for_world(const Scene& scene, const Ray& ray, bool 
 
 namespace morpho {
 
-void apply_material_inputs(const Scene& scene, const Ray& ray, const Hit& hit, bool camera_ray, SurfacePoint& sp,
-                           ShadingScratch& scratch) {
+void apply_material_inputs(const Scene& scene, const Ray& ray, bool camera_ray, SurfacePoint& sp, ShadingScratch& scratch) {
   if (!sp.material->program) return;
-  const ShadingInputs in = evaluate_material_inputs(*sp.material, shader_globals_from_hit(scene, ray, hit, sp, camera_ray), scratch);
+  const ShadingInputs in = evaluate_material_inputs(*sp.material, shader_globals_from_hit(scene, ray, sp, camera_ray), scratch);
   sp.material = in.material;
   const bool differs = in.normal.x != sp.ns.x || in.normal.y != sp.ns.y || in.normal.z != sp.ns.z;
   if (in.has_normal && dot(in.normal, sp.wo) > 0.0f && differs) {

@@ -11,9 +11,9 @@
 
 namespace morpho {
 
-// `camera_ray`: the hit is seen directly by the camera.
-ShaderGlobals shader_globals_from_hit(const Scene& scene, const Ray& ray, const Hit& hit, const SurfacePoint& sp,
-                                      bool camera_ray);
+// The shader globals of the hit `sp` was built from (surface_point_from_hit carries the triangle's
+// barycentrics, sd->N and edges: no second triangle lookup). `camera_ray`: seen directly by the camera.
+ShaderGlobals shader_globals_from_hit(const Scene& scene, const Ray& ray, const SurfacePoint& sp, bool camera_ray);
 // The world seen along `direction` (Cycles' background shader data: P = D, N = Ng = I = -D).
 ShaderGlobals shader_globals_for_world(const Scene& scene, const Ray& ray, bool camera_ray);
 
@@ -22,8 +22,7 @@ ShaderGlobals shader_globals_for_world(const Scene& scene, const Ray& ray, bool 
 // roughness (held in `scratch`, valid until the scratch is used again) and sp.ns the program's
 // normal (Normal Map, Bump) where it faces the viewer. bsdf_at() then builds every lobe of this
 // vertex (next-event, continuation, MIS pdfs) from those values. Without a program: nothing.
-void apply_material_inputs(const Scene& scene, const Ray& ray, const Hit& hit, bool camera_ray, SurfacePoint& sp,
-                           ShadingScratch& scratch);
+void apply_material_inputs(const Scene& scene, const Ray& ray, bool camera_ray, SurfacePoint& sp, ShadingScratch& scratch);
 
 // The world's RGB radiance towards `direction` from `origin`: its program per direction, or its
 // constant colour. Uses its own per-thread scratch (a vertex's per-hit material stays valid).

@@ -274,7 +274,7 @@ void PathIntegrator::next_event(Path& path, const SurfacePoint& sp, const Bsdf& 
     at.t = ls.distance;
     SurfacePoint lp;
     if (!surface_point_from_hit(scene_, to_light, at, lp)) return;
-    apply_material_inputs(scene_, to_light, at, false, lp, shading_scratch(1));
+    apply_material_inputs(scene_, to_light, false, lp, shading_scratch(1));
     light.material = lp.material;
   }
   BsdfValue f;
@@ -452,7 +452,7 @@ Radiance PathIntegrator::shade_primary(const Ray& camera_ray, const Hit& camera_
     // every lobe of this vertex (next-event, continuation, MIS pdfs) use this point's values.
     // Without a program there is nothing to apply, and the thread's scratch (a thread_local in
     // a shared library: a __tls_get_addr call) is not looked up.
-    if (sp.material->program) apply_material_inputs(scene_, ray, hit, path.vertex == 0, sp, shading_scratch(0));
+    if (sp.material->program) apply_material_inputs(scene_, ray, path.vertex == 0, sp, shading_scratch(0));
     const Material& material = *sp.material;
     ++counters.shading;
     if (path.spectral_active && (material.has_spectral || material.emission_spectral.spectral())) ++counters.spectral_shading;

@@ -23,7 +23,7 @@ Rgb shadow_transmittance(const Scene& scene, Ray shadow, int max_crossings, RayC
     if (!scene.embree().intersect(shadow, hit)) return transmittance;
     SurfacePoint sp;
     if (crossing >= max_crossings || !surface_point_from_hit(scene, shadow, hit, sp)) return {};
-    apply_material_inputs(scene, shadow, hit, false, sp, scratch);
+    apply_material_inputs(scene, shadow, false, sp, scratch);
     transmittance = transmittance * sp.material->transparency;
     if (transmittance.is_black()) return {};
     // On past the surface, for what is left of the segment.

@@ -80,7 +80,7 @@ Radiance WhittedIntegrator::shade(const Ray& ray, const Hit& hit, int depth, Con
   SurfacePoint sp;
   if (!surface_point_from_hit(scene_, ray, hit, sp)) return {};
   // Node inputs at this hit (each depth keeps its per-hit material while deeper hits are shaded).
-  apply_material_inputs(scene_, ray, hit, depth == 0, sp, shading_scratch(depth));
+  apply_material_inputs(scene_, ray, depth == 0, sp, shading_scratch(depth));
   const Material& m = *sp.material;
   ++ctx.counters.shading;
   const bool spectral_work = ctx.spectral.active() && (m.has_spectral || m.emission_spectral.spectral());
