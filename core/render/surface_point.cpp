@@ -30,7 +30,7 @@ bool surface_point_from_hit(const Scene& scene, const Ray& ray, const Hit& hit, 
   sp.wo = -normalize(ray.direction);
   sp.front = dot(ng, sp.wo) >= 0.0f;
   sp.ng = sp.front ? ng : -ng;
-  sp.n_interpolated = sp.front ? ns : -ns;
+  const Vec3 n_interpolated = sp.front ? ns : -ns;  // Cycles' sd->N, before the turns below
   if (dot(ns, ng) < 0.0f) ns = -ns;  // corner normals pointing against the face
   sp.ns = sp.front ? ns : -ns;
   if (dot(sp.ns, sp.wo) <= 0.0f) sp.ns = sp.ng;  // interpolated normal facing away from the viewer
@@ -41,8 +41,12 @@ bool surface_point_from_hit(const Scene& scene, const Ray& ray, const Hit& hit, 
   sp.triangle = hit.triangle;
   sp.u = hit.u;
   sp.v = hit.v;
-  sp.edge1 = e1;
-  sp.edge2 = e2;
+  // Only a node program reads them (shader_globals_from_hit): plain materials skip the stores.
+  if (sp.material->program) {
+    sp.n_interpolated = n_interpolated;
+    sp.edge1 = e1;
+    sp.edge2 = e2;
+  }
 
   // Hanika 2021, "Hacking the Shadow Terminator" (Ray Tracing Gems II, ch. 4): project p onto the
   // tangent plane of each vertex normal it lies below and interpolate, so shadow rays of coarse

@@ -11,6 +11,18 @@ namespace morpho {
 
 class Scene;
 
+// A Vec3 kept in a struct without a default value (Vec3's members default to zero).
+struct StoredVec3 {
+  float x, y, z;
+  StoredVec3& operator=(Vec3 v) {
+    x = v.x;
+    y = v.y;
+    z = v.z;
+    return *this;
+  }
+  operator Vec3() const { return {x, y, z}; }
+};
+
 struct SurfacePoint {
   Vec3 p;
   Vec3 ng;        // geometric normal, on the side of wo
@@ -26,8 +38,10 @@ struct SurfacePoint {
   // triangle_at of this hit: Cycles' sd->N (the interpolated normal flipped with the face on a
   // back face, ng where it is degenerate, without the turn towards the viewer that ns gets) and
   // the world-space edges p1 - p0, p2 - p0 at the ray's time (the barycentrics' gradients).
-  Vec3 n_interpolated;
-  Vec3 edge1, edge2;
+  // Set only where the hit's material has a program (material->program); unset (no stores, not
+  // even zeros: every path vertex builds a SurfacePoint) otherwise.
+  StoredVec3 n_interpolated;
+  StoredVec3 edge1, edge2;
   float offset = 0.0f;  // ray origin offset along ng against self-intersection
   Vec3 p_shadow;        // shadow-ray origin: p moved towards the smooth surface (terminator fix)
   Vec3 offset_origin(Vec3 direction) const { return p + ng * (dot(direction, ng) >= 0.0f ? offset : -offset); }

@@ -7,12 +7,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <vector>
 
 #include "render/scene.h"
 #include "render/scene_test_util.h"
 #include "render/surface_point.h"
 #include "shading/hit_context.h"
+#include "shading/material_inputs.h"
 
 namespace morpho {
 namespace {
@@ -50,6 +52,11 @@ TEST(ShaderGlobalsFromHit, HoldWhatTheTriangleAtTheRayTimeGivesOnBothFaces) {
   Scene scene;
   InstanceDesc inst;
   inst.mesh = scene.add_mesh("quad", a);
+  // A material with a program (an empty one: only its presence matters here), as shader globals
+  // are built only for those.
+  Material textured = test::lambert(0.5f);
+  textured.program = std::make_shared<MaterialProgram>();
+  inst.materials = {int32_t(scene.add_material(textured))};
   inst.motion = {turn_z(0.0f, {0, 0, 0}), turn_z(0.3f, {0.1f, 0, 0}), turn_z(0.6f, {0.2f, 0.1f, 0})};
   scene.add_instance(inst);
   CameraDesc camera;  // for the footprint only
