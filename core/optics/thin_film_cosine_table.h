@@ -1,10 +1,11 @@
 // A prepared film's reflectance tabulated against cos(theta) at its fixed wavelengths, read by
-// linear interpolation: for the colour passes (render/bsdf/lobe_kind.h), which take the film's
-// reflectance at the view angle once per camera sample, beside the exact kernel's evaluations of
-// the path itself (at the half vector). The table is made as fine as it needs to be: its
-// resolution doubles from 256 intervals until the interpolation differs from the kernel by at
-// most `tolerance` at every interval's midpoint and quarter points (where a linear interpolant's
-// error peaks), up to kMaxIntervals; a film that oscillates faster than that in cos (a thick
+// linear interpolation: every evaluation of a film lobe at deterministic wavelengths (the path's
+// at the half vector or the mirror's cos_o, next-event estimation's, the colour passes' at the
+// view angle; render/spectral_sample.h film_values) reads it instead of multiplying the stack's
+// transfer matrices per wavelength (~9 % of the gold bug's render). The table is made as fine
+// as it needs to be: its resolution doubles from 256 intervals until the interpolation differs
+// from the kernel by at most `tolerance` at every interval's midpoint and quarter points (where a
+// linear interpolant's error peaks), up to kMaxIntervals; a film that oscillates faster than that in cos (a thick
 // stack) gets no table (valid() is false) and its callers keep the exact kernel.
 //
 //   FilmCosineTable table(prepared);                 // per film and render

@@ -79,22 +79,22 @@ const float* SpectralSample::reflectance_values(int spectrum) {
 
 void SpectralSample::film_values(int film, float cos_theta, float* out, float thickness_scale) {
   if (!stochastic_) {
+    // The film's cosine table where it has one (the authored thicknesses: a Thickness Scale other
+    // than 1 changes the function): within 2e-5 of the kernel at every cosine and wavelength
+    // (optics/thin_film_cosine_table.h), a linear interpolation instead of the transfer-matrix
+    // product per evaluation.
+    if (thickness_scale == 1.0f) {
+      if (const FilmCosineTable* table = scene_->film_cosine_table(film)) {
+        table->reflectance(cos_theta, out);
+        return;
+      }
+    }
     const PreparedThinFilm& prepared = scene_->film_at_evaluation(film);
     prepared.reflectance(cos_theta, {out, prepared.value_count()}, thickness_scale);
     return;
   }
   const size_t n = size_t(wavelengths_.n);
   scene_->film_dense(film).reflectance({wavelengths_.lambda_nm, n}, cos_theta, {out, n}, thickness_scale);
-}
-
-void SpectralSample::film_view_values(int film, float cos_theta, float* out, float thickness_scale) {
-  if (!stochastic_ && thickness_scale == 1.0f) {
-    if (const FilmCosineTable* table = scene_->film_cosine_table(film)) {
-      table->reflectance(cos_theta, out);
-      return;
-    }
-  }
-  film_values(film, cos_theta, out, thickness_scale);
 }
 
 namespace {

@@ -36,11 +36,10 @@ class SpectralSample {
   const SampledSpectrum& emission(int spectrum);     // ... and as an emission
   const float* reflectance_values(int spectrum);     // its values at evaluation_wavelengths()
   // Film reflectance at evaluation_wavelengths() for incidence cosine cos_theta, every layer's
-  // thickness times thickness_scale (a per-hit Thickness Scale).
+  // thickness times thickness_scale (a per-hit Thickness Scale): from the film's cosine table
+  // where it has one (fixed wavelengths, thickness_scale 1; within 2e-5 of the kernel), else the
+  // exact kernel (Hero wavelengths, a scaled or too thick stack).
   void film_values(int film, float cos_theta, float* out, float thickness_scale = 1.0f);
-  // The same from the film's cosine table where it has one (fixed wavelengths, thickness_scale
-  // 1; within 2e-5 of film_values): for the colour passes, not the path's own evaluations.
-  void film_view_values(int film, float cos_theta, float* out, float thickness_scale = 1.0f);
 
   // The conversions at each interaction (Dong et al. 2006, section 3). spectral_from_rgb: the
   // Jakob–Hanika illuminant of rgb (SpectralScene::converts_rgb_by_sigmoid), else or for a

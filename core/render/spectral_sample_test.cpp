@@ -6,6 +6,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <span>
+#include <vector>
 
 #include "color/colorimetry.h"
 #include "optics/thin_film_presets.h"
@@ -22,9 +24,10 @@ struct ConversionScene {
   uint32_t triangles[6] = {0, 1, 2, 0, 2, 3};
   Scene scene;
   RenderSettings settings;
-  ConversionScene(Rgb world, SpectralRepresentation representation, UpsamplingMethod upsampling = UpsamplingMethod::JakobHanika) {
+  ConversionScene(Rgb world, SpectralRepresentation representation, UpsamplingMethod upsampling = UpsamplingMethod::JakobHanika,
+                  const char* film = "soap_film_400nm") {
     Material shell;
-    shell.elements.push_back(FilmElement{.film = scene.add_film(thin_film_preset("soap_film_400nm")), .alpha = 0.0f});
+    shell.elements.push_back(FilmElement{.film = scene.add_film(thin_film_preset(film)), .alpha = 0.0f});
     MeshArrays quad;
     quad.vertices = vertices;
     quad.num_vertices = 4;
@@ -103,6 +106,59 @@ TEST(SpectralSample, NegativeComponentsAndSunsMethodUseTheLinearPrimaries) {
   for (int ch = 0; ch < 3; ++ch) expected.add_scaled(jh_scene.primary(ch), negative[ch]);
   const SampledSpectrum converted = sample.spectral_from_rgb(negative);
   for (int i = 0; i < converted.size(); ++i) EXPECT_FLOAT_EQ(converted[i], expected[i]);
+}
+
+}  // namespace
+}  // namespace morpho
+
+namespace morpho {
+namespace {
+
+// Every film evaluation at deterministic wavelengths (the path's, next-event estimation's, the
+// colour passes') reads the film's cosine table: within 3e-5 (1.5 x the table's 2e-5 build
+// tolerance, optics/thin_film_cosine_table.h) of the exact kernel at every cosine (every 1e-4,
+// both ends) and every evaluation wavelength, for the gold bug's film and a soap film, in the
+// sampled and composite bases. A Thickness Scale other than 1 and Hero wavelengths keep the
+// exact kernel, bit for bit.
+TEST(SpectralSample, FilmValuesFollowTheKernelWithinTheCosineTableBound) {
+  for (const char* preset : {"gold_500nm_on_copper", "soap_film_400nm"}) {
+    for (const auto representation : {SpectralRepresentation::Sampled, SpectralRepresentation::Composite}) {
+      ConversionScene c(Rgb(0.5f), representation, UpsamplingMethod::JakobHanika, preset);
+      SpectralScene spectral_scene(c.scene, c.settings);
+      SpectralSample sample(&spectral_scene);
+      sample.begin(0.37f);
+      ASSERT_NE(spectral_scene.film_cosine_table(0), nullptr) << preset;
+      const PreparedThinFilm& kernel = spectral_scene.film_at_evaluation(0);
+      const size_t n = kernel.value_count();
+      ASSERT_EQ(n, sample.evaluation_wavelengths().size());
+      std::vector<float> got(n), exact(n);
+      float worst = 0.0f;
+      for (int i = 0; i <= 10000; ++i) {
+        const float cos_theta = float(i) * 1e-4f;
+        sample.film_values(0, cos_theta, got.data());
+        kernel.reflectance(cos_theta, exact);
+        for (size_t k = 0; k < n; ++k) worst = std::max(worst, std::abs(got[k] - exact[k]));
+      }
+      EXPECT_LE(worst, 3e-5f) << preset;
+      EXPECT_GT(worst, 0.0f) << preset << ": the table is read, not the kernel";
+      for (const float cos_theta : {0.05f, 0.5f, 0.93f}) {
+        sample.film_values(0, cos_theta, got.data(), 0.8f);
+        kernel.reflectance(cos_theta, exact, 0.8f);
+        for (size_t k = 0; k < n; ++k) EXPECT_EQ(got[k], exact[k]) << preset << " scaled, cos " << cos_theta;
+      }
+    }
+  }
+  ConversionScene hero(Rgb(0.5f), SpectralRepresentation::Hero, UpsamplingMethod::JakobHanika, "gold_500nm_on_copper");
+  SpectralScene spectral_scene(hero.scene, hero.settings);
+  SpectralSample sample(&spectral_scene);
+  sample.begin(0.37f);
+  const std::span<const float> lambda = sample.evaluation_wavelengths();
+  std::vector<float> got(lambda.size()), exact(lambda.size());
+  for (const float cos_theta : {0.05f, 0.5f, 0.93f}) {
+    sample.film_values(0, cos_theta, got.data());
+    spectral_scene.film_dense(0).reflectance(lambda, cos_theta, exact, 1.0f);
+    for (size_t k = 0; k < got.size(); ++k) EXPECT_EQ(got[k], exact[k]) << "Hero, cos " << cos_theta;
+  }
 }
 
 }  // namespace

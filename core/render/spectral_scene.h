@@ -67,7 +67,7 @@ class SpectralScene {
   const ThinFilm& film(int id) const { return scene_.films()[size_t(id)]; }
   const PreparedThinFilm& film_at_evaluation(int id) const { return *films_at_evaluation_[size_t(id)]; }
   const DenseThinFilm& film_dense(int id) const { return *films_dense_[size_t(id)]; }  // Hero
-  // film_at_evaluation(id) tabulated against cos for the colour passes (made on first use, once
+  // film_at_evaluation(id) tabulated against cos for every film evaluation (made on first use, once
   // per render); null for Hero (no fixed wavelengths) and for films the table cannot follow.
   const FilmCosineTable* film_cosine_table(int id) const;
   const PreparedThinFilm& film_rgb3(int id) const { return *films_rgb3_[size_t(id)]; }

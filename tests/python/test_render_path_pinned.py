@@ -10,7 +10,10 @@ double-counted light, a wrong MIS weight) or a different draw of the samples mov
 pixel and fails it.
 
 The references were rendered by main at db65180 (tests/python/pinned/path_images.npz); a change
-that is meant to alter the picture re-records them and says so in its commit:
+that is meant to alter the picture re-records them and says so in its commit. The two film cases
+with fixed wavelengths (bug_hybrid_sampled, bug_camera_passes) were re-recorded by perf in session
+9, when every film evaluation at fixed wavelengths began to read the film's cosine table (within
+3e-5 of the exact kernel in reflectance; the images moved by at most 2.9e-6):
 
     PYTHONPATH=build/python /usr/bin/python3 tests/python/test_render_path_pinned.py --record
     PYTHONPATH=build/python /usr/bin/python3 tests/python/test_render_path_pinned.py --compare

@@ -60,7 +60,7 @@ void add_lobe_colors(const Lobe& lobe, Vec3 wo, ShadingContext& ctx, BsdfValue (
           of(colors, LobeKind::Transmission).add_spectral(transmitted, t.scale, n);
         } else {
           static_assert(std::is_same_v<L, ThinFilmLobe>, "every lobe has its pass colour");
-          l.add_reflectance(cos_o, 1.0f, ctx, of(colors, LobeKind::Glossy), /*view=*/true);
+          l.add_reflectance(cos_o, 1.0f, ctx, of(colors, LobeKind::Glossy));
         }
       },
       lobe);

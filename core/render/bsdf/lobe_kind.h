@@ -31,7 +31,7 @@ inline LobeKind lobe_kind(uint8_t lobe_flags, bool transmitted) {
 // from wo (local frame), added to colors[kind] in the lobe's domain: a diffuse lobe's albedo, a
 // glossy or mirror lobe's tint with its Fresnel term at cos_o, a dielectric's F(cos_o) (Glossy)
 // and its tint times 1 - F(cos_o) (Transmission), a thin film's reflectance R(lambda, cos_o) (from its
-// cosine table where it has one: within 2e-5 of the kernel, optics/thin_film_cosine_table.h).
+// cosine table where it has one, as the path's own evaluations: optics/thin_film_cosine_table.h).
 void add_lobe_colors(const Lobe& lobe, Vec3 wo, ShadingContext& ctx, BsdfValue (&colors)[kLobeKindCount]);
 
 }  // namespace morpho

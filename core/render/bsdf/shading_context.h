@@ -33,13 +33,9 @@ class ShadingContext {
   const float* upsampled_values(Rgb rgb) { return spectral_.upsampled_reflectance_values(rgb); }
   Rgb upsampled_rgb_shortcut(Rgb rgb) { return spectral_.upsampled_reflectance_rgb_shortcut(rgb); }
   // Film reflectance at the evaluation wavelengths for incidence cosine c (n values), its layers'
-  // thicknesses times thickness_scale.
+  // thicknesses times thickness_scale (from the film's cosine table where it has one: 2e-5).
   void film_values(int film, float c, float* out, float thickness_scale = 1.0f) {
     spectral_.film_values(film, c, out, thickness_scale);
-  }
-  // The same for the colour passes: from the film's cosine table where it has one (2e-5).
-  void film_view_values(int film, float c, float* out, float thickness_scale = 1.0f) {
-    spectral_.film_view_values(film, c, out, thickness_scale);
   }
   // A film reduced to RGB (the RGB modes) at incidence cosine c.
   Rgb reduced_film(int film, SpectralReduction reduction, float c, float thickness_scale = 1.0f) const;

@@ -4,15 +4,14 @@
 
 namespace morpho {
 
-void ThinFilmLobe::add_reflectance(float c, float shape, ShadingContext& ctx, BsdfValue& out, bool view) const {
+void ThinFilmLobe::add_reflectance(float c, float shape, ShadingContext& ctx, BsdfValue& out) const {
   if (reduction != SpectralReduction::None) {
     out.add_rgb(ctx.reduced_film(film, reduction, c, thickness_scale) * tint.rgb * (shape * tint.scale));
     return;
   }
   const int n = ctx.n();
   float values[kMaxSpectralSamples];
-  if (view) ctx.film_view_values(film, c, values, thickness_scale);
-  else ctx.film_values(film, c, values, thickness_scale);
+  ctx.film_values(film, c, values, thickness_scale);
   if (tint.domain == LobeDomain::Spectral && tint.values) {
     for (int i = 0; i < n; ++i) values[i] *= tint.values[i];
     out.add_spectral(values, shape * tint.scale, n);

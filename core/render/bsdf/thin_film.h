@@ -26,9 +26,9 @@ struct ThinFilmLobe {
   bool sample(Vec3 wo, float uc, Vec2 u, ShadingContext& ctx, LobeSample& s, BsdfValue& f_cos) const;
   float sample_weight(Vec3 wo, ShadingContext& ctx) const { return ctx.film_albedo(film) * tint.average(); }
 
-  // out += shape * tint * R(cos) in the lobe's domain; view: R from the film's cosine table
-  // where it has one (the colour passes, render/bsdf/lobe_kind.h), else the exact kernel.
-  void add_reflectance(float cos_theta, float shape, ShadingContext& ctx, BsdfValue& out, bool view = false) const;
+  // out += shape * tint * R(cos) in the lobe's domain (R from the film's cosine table where it
+  // has one, ShadingContext::film_values).
+  void add_reflectance(float cos_theta, float shape, ShadingContext& ctx, BsdfValue& out) const;
 };
 
 }  // namespace morpho
