@@ -47,6 +47,7 @@ Light::Light(const LightDesc& desc) : type_(desc.type), name_(desc.name), visibl
       axis_v_ = desc.world_from_light.column(1) * (square ? desc.size : desc.size_y);
       round_ = desc.shape == AreaShape::Disk || desc.shape == AreaShape::Ellipse;
       area_ = length(cross(axis_u_, axis_v_)) * (round_ ? kPi / 4.0f : 1.0f);
+      inverse_area_ = area_ > 0.0f ? 1.0f / area_ : 0.0f;
       unit_factor = 0.25f;  // Cycles: eval_fac = 0.25 / area, with uniform sampling pdf 1 / area
       if (!(length(axis_u_) * length(axis_v_) > 0.0f)) unit_factor = 0.0f;  // zero-size: emits nothing
       break;

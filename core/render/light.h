@@ -81,6 +81,8 @@ class Light {
   float spot_attenuation(Vec3 direction_from_light) const;
   // Emitting area of an area light (0 when it has none): |u x v|, times pi/4 for disks/ellipses.
   float area() const { return area_; }
+  // 1 / area() (0 without an area), made once: every light sample and lamp hit's emission.
+  float inverse_area() const { return inverse_area_; }
 
  private:
   LightType type_;
@@ -96,6 +98,7 @@ class Light {
   float cos_half_spot_ = 0.0f, spot_smooth_ = 0.0f;
   bool round_ = false;
   float area_ = 0.0f;
+  float inverse_area_ = 0.0f;
 };
 
 }  // namespace morpho

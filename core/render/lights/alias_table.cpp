@@ -36,6 +36,12 @@ AliasTable::AliasTable(std::span<const float> weights) {
 }
 
 uint32_t AliasTable::sample(float u, float& pmf) const {
+  // One entry (a scene with one light): that entry, without the bucket arithmetic (the same index
+  // and pmf the table gives: its threshold is 1 and u < 1).
+  if (entries_.size() == 1) {
+    pmf = entries_[0].pmf;
+    return 0;
+  }
   const float x = u * float(entries_.size());
   const uint32_t bucket = std::min(uint32_t(x), uint32_t(entries_.size() - 1));
   const float fraction = x - float(bucket);

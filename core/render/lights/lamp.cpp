@@ -100,7 +100,7 @@ bool sample_lamp(const Light& light, Vec3 p, Vec2 u, LampSample& out) {
       out.wi = wi;
       out.distance = t;
       out.pdf = t * t / (area * cos_light);
-      out.emission = 1.0f / area;
+      out.emission = light.inverse_area();  // 1 / area, made once
       out.delta = false;
       return true;
     }
@@ -167,7 +167,7 @@ bool intersect_lamp(const Light& light, Vec3 o, Vec3 d, float t_max, LampSample&
       out.wi = d;
       out.distance = t;
       out.pdf = t * t / (area * -denom);
-      out.emission = 1.0f / area;
+      out.emission = light.inverse_area();  // 1 / area, made once
       out.delta = false;
       return true;
     }

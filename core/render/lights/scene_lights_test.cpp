@@ -42,6 +42,19 @@ TEST(AliasTable, PicksInProportionToTheWeights) {
   EXPECT_TRUE(AliasTable(std::vector<float>{0.0f, 0.0f}).empty());
 }
 
+// One light (the common scene): every u picks it with probability 1, as the two-entry table's
+// arithmetic would (sample's one-entry shortcut), up to u's ends.
+TEST(AliasTable, OneEntryIsPickedWithProbabilityOne) {
+  const AliasTable table(std::vector<float>{2.5f});
+  ASSERT_EQ(table.size(), 1u);
+  for (const float u : {0.0f, 1e-7f, 0.25f, 0.5f, 0.999f, std::nextafter(1.0f, 0.0f), 1.0f}) {
+    float pmf = -1.0f;
+    EXPECT_EQ(table.sample(u, pmf), 0u) << u;
+    EXPECT_EQ(pmf, 1.0f) << u;
+  }
+  EXPECT_EQ(table.pmf(0), 1.0f);
+}
+
 struct QuadScene {
   std::vector<float> vertices{-0.5f, -0.5f, 1.0f, 0.5f, -0.5f, 1.0f, 0.5f, 0.5f, 1.0f, -0.5f, 0.5f, 1.0f};
   std::vector<uint32_t> triangles{0, 1, 2, 0, 2, 3};
