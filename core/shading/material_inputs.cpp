@@ -1,5 +1,6 @@
 #include "shading/material_inputs.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "base/error.h"
@@ -151,10 +152,16 @@ void attach_material_program(Material& material, MaterialProgram inputs) {
     throw InputError(what + ": the normal input's slot is out of range");
   }
   const bool normal_varies = inputs.normal_slot >= 0 && varies(inputs.normal_slot, 3);
+  inputs.refinalize = std::any_of(varying.begin(), varying.end(), [&](const InputBinding& b) {
+    const Element& element = material.elements[b.element];
+    const bool emits_or_passes = std::holds_alternative<EmissionElement>(element) || std::holds_alternative<TransparentElement>(element);
+    return b.field == BoundField::Roughness || ((b.field == BoundField::Color || b.field == BoundField::Weight) && emits_or_passes);
+  });
   inputs.bindings = std::move(varying);
   if (!normal_varies) inputs.normal_slot = -1;
   material.program.reset();
   if (!inputs.bindings.empty() || normal_varies) material.program = std::make_shared<const MaterialProgram>(std::move(inputs));
+  material.finalize();  // the constant bindings' values in what it derives (the per-hit copy may reuse them)
 }
 
 ShadingScratch& shading_scratch(int depth) {
@@ -179,7 +186,15 @@ ShadingInputs evaluate_material_inputs(const Material& material, const ShaderGlo
     Element& element = m.elements[b.element];
     apply(element, b, scratch.stack.data(), b.field == BoundField::Weight ? authored_scale(material, b) : 0.0f, &ctx);
   }
-  m.finalize();
+  if (inputs.refinalize) {
+    m.finalize();
+  } else {  // the bindings change nothing finalize derives: the material's own (finalized) values
+    m.emission_rgb = material.emission_rgb;
+    m.emission_spectral = material.emission_spectral;
+    m.transparency = material.transparency;
+    m.has_delta = material.has_delta, m.has_lobes = material.has_lobes, m.has_spectral = material.has_spectral;
+    m.glossy_alpha = material.glossy_alpha;
+  }
   m.id = material.id;  // its spectral emission and scene tables stay the material's
   m.emission_per_hit = true;
   out.material = &m;

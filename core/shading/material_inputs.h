@@ -46,6 +46,10 @@ struct MaterialProgram {
   std::shared_ptr<const ShaderProgram> program;
   std::vector<InputBinding> bindings;
   int32_t normal_slot = -1;  // a linked Normal input (Normal Map, Bump): world-space shading normal
+  // Whether a per-hit binding can change what Material::finalize derives (a roughness, an
+  // emission's or a transparency's colour or weight); if not, the per-hit copy takes the
+  // material's derived fields as they are (set by attach_material_program).
+  bool refinalize = true;
 };
 
 // Attaches per-hit inputs to `material`: bindings whose slots folded to constants are applied to

@@ -3,6 +3,7 @@
 // principled_elements, which handles constant inputs; this operation runs when an input is
 // linked (tests/python/test_shader_programs.py checks the two agree).
 #include <algorithm>
+#include <initializer_list>
 
 #include "shading/op_families.h"
 #include "shading/svm_math.h"
@@ -63,7 +64,26 @@ void op_principled_sheen(const int32_t* a, EvalState& s) {
   s.set(a[5], mix(Vec3(1.0f), hue, saturatef(s.f(a[2]))) * (sheen * diffuse_weight));
 }
 
-constexpr OpDef kPrincipled{"principled_v1", "vfvffffffVFVFFVFFF", op_principled_v1};
+// What each output of principled_v1 reads (bit k: argument k), as op_principled_v1 computes it.
+constexpr uint32_t bits(std::initializer_list<int> args) {
+  uint32_t m = 0;
+  for (int a : args) m |= 1u << a;
+  return m;
+}
+enum : int { kBase, kSubsurface, kSubsurfaceColor, kMetallic, kSpecular, kSpecularTint, kRoughness, kTransmission, kClearcoat };
+constexpr uint32_t kPrincipledOutputInputs[] = {
+    0, 0, 0, 0, 0, 0, 0, 0, 0,                                 // the inputs
+    bits({kBase, kSubsurface, kSubsurfaceColor}),              // diffuse colour
+    bits({kMetallic, kTransmission}),                          // diffuse weight
+    bits({kBase, kMetallic, kSpecular, kSpecularTint}),        // specular F0
+    bits({kMetallic, kTransmission}),                          // specular weight
+    bits({kMetallic, kTransmission}),                          // glass weight
+    bits({kBase}),                                             // glass colour
+    bits({kRoughness}),                                        // roughness
+    bits({kClearcoat}),                                        // clearcoat weight
+    bits({kSpecular}),                                         // specular IOR
+};
+constexpr OpDef kPrincipled{"principled_v1", "vfvffffffVFVFFVFFF", op_principled_v1, false, {}, kPrincipledOutputInputs};
 constexpr OpDef kPrincipledSheen{"principled_sheen", "vffffV", op_principled_sheen};
 constexpr const OpDef* kOps[] = {&kPrincipled, &kPrincipledSheen};
 

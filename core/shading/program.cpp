@@ -95,6 +95,10 @@ void ShaderProgram::validate_and_fold(const ProgramDesc& desc) {
     if (pc + 2 + size_t(argc) > desc.code.size()) fail(where + " (" + op.name + ") is truncated");
     const uint32_t first = uint32_t(args_.size());
     bool inputs_constant = !op.reads_context;
+    uint32_t varying_inputs = 0;  // bit k: argument k is an input that varies per hit
+    if (!op.output_inputs.empty() && (op.reads_context || op.output_inputs.size() != sig.size() || sig.size() > 32)) {
+      fail(std::string("operation '") + op.name + "' has a bad output dependence table");
+    }
     for (size_t k = 0; k < sig.size(); ++k) {
       int32_t a = desc.code[pc + 2 + k];
       const char kind = sig[k];
@@ -103,7 +107,9 @@ void ShaderProgram::validate_and_fold(const ProgramDesc& desc) {
         case 'f':
         case 'v':
           if (a < 0 || size_t(a) + size_t(width_of(kind)) > slot_count_) fail(what + ": input slot " + std::to_string(a) + " is out of range");
-          for (int w = 0; w < width_of(kind); ++w) inputs_constant &= !varying_[size_t(a) + size_t(w)];
+          for (int w = 0; w < width_of(kind); ++w) {
+            if (varying_[size_t(a) + size_t(w)]) inputs_constant = false, varying_inputs |= 1u << k;
+          }
           break;
         case 'F':
         case 'V':
@@ -120,11 +126,11 @@ void ShaderProgram::validate_and_fold(const ProgramDesc& desc) {
           break;
         case 'i':
           if (a < 0 || size_t(a) >= image_count_) fail(what + ": image " + std::to_string(a) + " does not exist");
-          inputs_constant = false;
+          inputs_constant = false, varying_inputs |= 1u << k;
           break;
         case 'a':
           if (a < 0 || size_t(a) >= attribute_names_.size()) fail(what + ": attribute " + std::to_string(a) + " does not exist");
-          inputs_constant = false;
+          inputs_constant = false, varying_inputs |= 1u << k;
           break;
         case 'p':
           break;
@@ -140,8 +146,13 @@ void ShaderProgram::validate_and_fold(const ProgramDesc& desc) {
       ++folded_count_;
     } else {
       instructions_.push_back({&op, first});
+      // Outputs of constant inputs only: their values now (the per-hit run writes the same ones;
+      // the varying outputs' values here are overwritten per hit before anything reads them).
+      const bool partly_constant = !op.output_inputs.empty();
+      if (partly_constant) op.fn(args_.data() + first, fold_state);
       for (size_t k = 0; k < sig.size(); ++k) {
         if (sig[k] != 'F' && sig[k] != 'V') continue;
+        if (partly_constant && (op.output_inputs[k] & varying_inputs) == 0) continue;
         const int32_t a = args_[first + k];
         for (int w = 0; w < width_of(sig[k]); ++w) varying_[size_t(a) + size_t(w)] = true;
       }

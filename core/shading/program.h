@@ -59,6 +59,13 @@ struct OpDef {
   OpFn fn;
   bool reads_context = false;  // depends on the shading point: never folded
   std::span<const char* const> modes = {};
+  // For an operation that does not read the shading point: per argument, the bit mask of the
+  // argument positions (inputs) that this output depends on (inputs' own entries unused). An
+  // output none of whose inputs vary then stays constant although others vary (its value is
+  // computed once, at loading): a Principled BSDF with only Base Color linked keeps its
+  // roughness, weights and IOR constant, bound once instead of per hit. Empty: every output
+  // depends on every input.
+  std::span<const uint32_t> output_inputs = {};
 };
 
 // Every operation the core knows (shading/op_table.cpp).

@@ -50,6 +50,43 @@ TEST(ShaderProgram, KeepsOperationsThatReadTheShadingPointOrTheirResults) {
   EXPECT_FLOAT_EQ(stack[size_t(length)], 13.0f);
 }
 
+TEST(ShaderProgram, OutputsOfConstantInputsStayConstantWhenOtherInputsVary) {
+  // A Principled BSDF with only Base Color linked: its roughness, weights and IOR do not depend
+  // on the base, so they stay constant (bound once, not per hit) with the values the per-hit run
+  // gives; the colours follow the base.
+  TestProgram p;
+  const int32_t base = p.slot(3);
+  const int32_t subsurface = p.constant({0.0f}), subsurface_color = p.constant({0.8f, 0.8f, 0.8f});
+  const int32_t metallic = p.constant({0.25f}), specular = p.constant({0.5f}), tint = p.constant({0.0f});
+  const int32_t roughness = p.constant({1.7f}), transmission = p.constant({0.1f}), clearcoat = p.constant({0.4f});
+  const int32_t diffuse = p.slot(3), diffuse_weight = p.slot(1), f0 = p.slot(3), specular_weight = p.slot(1);
+  const int32_t glass_weight = p.slot(1), glass_color = p.slot(3), rough_out = p.slot(1), coat = p.slot(1), ior = p.slot(1);
+  p.emit("geometry", {0, base});  // POSITION as the base colour: per hit
+  p.emit("principled_v1", {base, subsurface, subsurface_color, metallic, specular, tint, roughness, transmission, clearcoat,
+                           diffuse, diffuse_weight, f0, specular_weight, glass_weight, glass_color, rough_out, coat, ior});
+  const ShaderProgram program = p.build();
+  EXPECT_EQ(program.instruction_count(), 2u);
+  for (const int32_t slot : {diffuse, f0, glass_color}) EXPECT_FALSE(program.is_constant(slot)) << slot;
+  for (const int32_t slot : {diffuse_weight, specular_weight, glass_weight, rough_out, coat, ior}) {
+    EXPECT_TRUE(program.is_constant(slot)) << slot;
+  }
+  ShaderGlobals ctx;
+  ctx.p = Vec3(0.3f, 0.6f, 0.9f);
+  const std::vector<float> stack = run(program, ctx);
+  for (const int32_t slot : {diffuse_weight, specular_weight, glass_weight, rough_out, coat, ior}) {
+    EXPECT_EQ(program.initial_value(slot), stack[size_t(slot)]) << slot;  // the per-hit value, exactly
+  }
+  EXPECT_FLOAT_EQ(program.initial_value(rough_out), 1.0f);
+  EXPECT_FLOAT_EQ(program.initial_value(diffuse_weight), 0.75f * 0.9f);
+  EXPECT_FLOAT_EQ(stack[size_t(glass_color)], 0.3f);
+  // Metallic linked as well: everything that reads it varies.
+  TestProgram q = p;
+  q.desc.code[q.desc.code.size() - 18 + 3] = base + 1;  // metallic from the position's y
+  const ShaderProgram both = q.build();
+  for (const int32_t slot : {diffuse_weight, specular_weight, glass_weight, f0}) EXPECT_FALSE(both.is_constant(slot)) << slot;
+  for (const int32_t slot : {rough_out, coat, ior}) EXPECT_TRUE(both.is_constant(slot)) << slot;
+}
+
 TEST(ShaderProgram, SharedSlotsFeedEveryConsumer) {
   TestProgram p;
   const int32_t position = p.slot(3), x = p.slot(1), y = p.slot(1), z = p.slot(1), sum = p.slot(1);
