@@ -45,7 +45,10 @@ target_link_libraries(morpho_core_lib PUBLIC embree TBB::tbb ${CMAKE_DL_LIBS})
 add_library(morpho_oiio SHARED)
 target_link_libraries(morpho_oiio PRIVATE morpho_core_lib PkgConfig::OIIO)
 target_link_options(morpho_oiio PRIVATE -Wl,--as-needed -Wl,-z,defs)
-target_compile_options(morpho_oiio PRIVATE -fno-math-errno)
+# Its functions stay exported (the unit tests call them), but none is interposed: with
+# -fno-semantic-interposition GCC calls them directly and may inline them (a texture lookup's
+# ImageTable::lookup -> lookup_tile -> read_resident -> read_level went through the PLT per probe).
+target_compile_options(morpho_oiio PRIVATE -fno-math-errno -fno-semantic-interposition)
 set_target_properties(morpho_oiio PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
 # The core is linked into one Python module and nothing outside it calls the core, so its
 # functions need no export. With default visibility and -fPIC every call between them goes

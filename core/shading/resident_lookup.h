@@ -15,7 +15,10 @@
 
 #include "shading/image_table.h"
 
+// Hidden: the plugin exports its functions, and a call to an exported template instance goes through
+// the PLT (read_level per probe); these are only the plugin's own.
 namespace morpho::resident_lookup {
+#pragma GCC visibility push(hidden)
 
 // TextureOpt's defaults that the level choice below depends on (anisotropic, conservative_filter).
 inline constexpr float kOiioMaxAnisotropy = 32.0f;
@@ -243,4 +246,5 @@ void read_level(const T* texels, int width, int height, int channels, float s, f
   }
 }
 
+#pragma GCC visibility pop
 }  // namespace morpho::resident_lookup
