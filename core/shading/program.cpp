@@ -152,7 +152,12 @@ void ShaderProgram::validate_and_fold(const ProgramDesc& desc) {
       if (partly_constant) op.fn(args_.data() + first, fold_state);
       for (size_t k = 0; k < sig.size(); ++k) {
         if (sig[k] != 'F' && sig[k] != 'V') continue;
-        if (partly_constant && (op.output_inputs[k] & varying_inputs) == 0) continue;
+        if (partly_constant && (op.output_inputs[k] & varying_inputs) == 0) {
+          // Its slot keeps that value (nothing writes it per hit): the per-hit run writes this
+          // output to the scratch area instead, where the operation may skip it (EvalState::used).
+          args_[first + k] = scratch;
+          continue;
+        }
         const int32_t a = args_[first + k];
         for (int w = 0; w < width_of(sig[k]); ++w) varying_[size_t(a) + size_t(w)] = true;
       }

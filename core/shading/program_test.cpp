@@ -8,6 +8,7 @@
 #include "shading/program_builder_test_util.h"
 
 #include <set>
+#include <vector>
 
 namespace morpho {
 namespace {
@@ -52,39 +53,46 @@ TEST(ShaderProgram, KeepsOperationsThatReadTheShadingPointOrTheirResults) {
 
 TEST(ShaderProgram, OutputsOfConstantInputsStayConstantWhenOtherInputsVary) {
   // A Principled BSDF with only Base Color linked: its roughness, weights and IOR do not depend
-  // on the base, so they stay constant (bound once, not per hit) with the values the per-hit run
-  // gives; the colours follow the base.
-  TestProgram p;
-  const int32_t base = p.slot(3);
-  const int32_t subsurface = p.constant({0.0f}), subsurface_color = p.constant({0.8f, 0.8f, 0.8f});
-  const int32_t metallic = p.constant({0.25f}), specular = p.constant({0.5f}), tint = p.constant({0.0f});
-  const int32_t roughness = p.constant({1.7f}), transmission = p.constant({0.1f}), clearcoat = p.constant({0.4f});
-  const int32_t diffuse = p.slot(3), diffuse_weight = p.slot(1), f0 = p.slot(3), specular_weight = p.slot(1);
-  const int32_t glass_weight = p.slot(1), glass_color = p.slot(3), rough_out = p.slot(1), coat = p.slot(1), ior = p.slot(1);
-  p.emit("geometry", {0, base});  // POSITION as the base colour: per hit
-  p.emit("principled_v1", {base, subsurface, subsurface_color, metallic, specular, tint, roughness, transmission, clearcoat,
-                           diffuse, diffuse_weight, f0, specular_weight, glass_weight, glass_color, rough_out, coat, ior});
-  const ShaderProgram program = p.build();
+  // on the base, so they stay constant (bound once, not per hit) with the values the operation
+  // gives (those of the same program with every input constant); the colours follow the base.
+  enum Arg { kDiffuse = 9, kDiffuseWeight, kF0, kSpecularWeight, kGlassWeight, kGlassColor, kRoughness, kCoat, kIor };
+  auto principled = [](bool base_per_hit, bool metallic_per_hit, std::vector<int32_t>& args) {
+    TestProgram p;
+    const int32_t base = p.slot(3);
+    p.desc.stack[size_t(base)] = 0.3f, p.desc.stack[size_t(base) + 1] = 0.6f, p.desc.stack[size_t(base) + 2] = 0.9f;
+    if (base_per_hit) p.emit("geometry", {0, base});  // POSITION as the base colour: per hit
+    args = {base, p.constant({0.0f}), p.constant({0.8f, 0.8f, 0.8f}), metallic_per_hit ? base + 1 : p.constant({0.25f}),
+            p.constant({0.5f}), p.constant({0.0f}), p.constant({1.7f}), p.constant({0.1f}), p.constant({0.4f})};
+    for (const int width : {3, 1, 3, 1, 1, 3, 1, 1, 1}) args.push_back(p.slot(width));
+    p.emit("principled_v1", {args[0], args[1], args[2], args[3], args[4], args[5], args[6], args[7], args[8], args[9],
+                             args[10], args[11], args[12], args[13], args[14], args[15], args[16], args[17]});
+    return p.build();
+  };
+  std::vector<int32_t> args, reference_args, both_args;
+  const ShaderProgram program = principled(true, false, args);
+  const ShaderProgram reference = principled(false, false, reference_args);  // everything folded
+  ASSERT_EQ(args, reference_args);
   EXPECT_EQ(program.instruction_count(), 2u);
-  for (const int32_t slot : {diffuse, f0, glass_color}) EXPECT_FALSE(program.is_constant(slot)) << slot;
-  for (const int32_t slot : {diffuse_weight, specular_weight, glass_weight, rough_out, coat, ior}) {
-    EXPECT_TRUE(program.is_constant(slot)) << slot;
-  }
+  EXPECT_EQ(reference.instruction_count(), 0u);
+  for (const int k : {kDiffuse, kF0, kGlassColor}) EXPECT_FALSE(program.is_constant(args[size_t(k)])) << k;
   ShaderGlobals ctx;
-  ctx.p = Vec3(0.3f, 0.6f, 0.9f);
+  ctx.p = Vec3(0.3f, 0.6f, 0.9f);  // the reference's base
   const std::vector<float> stack = run(program, ctx);
-  for (const int32_t slot : {diffuse_weight, specular_weight, glass_weight, rough_out, coat, ior}) {
-    EXPECT_EQ(program.initial_value(slot), stack[size_t(slot)]) << slot;  // the per-hit value, exactly
+  for (const int k : {kDiffuseWeight, kSpecularWeight, kGlassWeight, kRoughness, kCoat, kIor}) {
+    const int32_t slot = args[size_t(k)];
+    EXPECT_TRUE(program.is_constant(slot)) << k;
+    EXPECT_EQ(program.initial_value(slot), reference.initial_value(slot)) << k;  // exactly the operation's value
+    EXPECT_EQ(stack[size_t(slot)], reference.initial_value(slot)) << k;          // what a reader sees per hit
   }
-  EXPECT_FLOAT_EQ(program.initial_value(rough_out), 1.0f);
-  EXPECT_FLOAT_EQ(program.initial_value(diffuse_weight), 0.75f * 0.9f);
-  EXPECT_FLOAT_EQ(stack[size_t(glass_color)], 0.3f);
-  // Metallic linked as well: everything that reads it varies.
-  TestProgram q = p;
-  q.desc.code[q.desc.code.size() - 18 + 3] = base + 1;  // metallic from the position's y
-  const ShaderProgram both = q.build();
-  for (const int32_t slot : {diffuse_weight, specular_weight, glass_weight, f0}) EXPECT_FALSE(both.is_constant(slot)) << slot;
-  for (const int32_t slot : {rough_out, coat, ior}) EXPECT_TRUE(both.is_constant(slot)) << slot;
+  for (const int k : {kDiffuse, kF0, kGlassColor}) {
+    for (int c = 0; c < 3; ++c) EXPECT_EQ(stack[size_t(args[size_t(k)] + c)], reference.initial_value(args[size_t(k)] + c)) << k;
+  }
+  EXPECT_FLOAT_EQ(program.initial_value(args[kRoughness]), 1.0f);
+  EXPECT_FLOAT_EQ(program.initial_value(args[kDiffuseWeight]), 0.75f * 0.9f);
+  // Metallic per hit as well: everything that reads it varies.
+  const ShaderProgram both = principled(true, true, both_args);
+  for (const int k : {kDiffuseWeight, kSpecularWeight, kGlassWeight, kF0}) EXPECT_FALSE(both.is_constant(both_args[size_t(k)])) << k;
+  for (const int k : {kRoughness, kCoat, kIor}) EXPECT_TRUE(both.is_constant(both_args[size_t(k)])) << k;
 }
 
 TEST(ShaderProgram, SharedSlotsFeedEveryConsumer) {
