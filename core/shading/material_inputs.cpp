@@ -65,24 +65,30 @@ void apply(Element& element, const InputBinding& b, const float* stack, float au
       // As the description's "thickness_scale" (bindings/spectrum_desc.cpp): 0 .. 1000.
       std::get<FilmElement>(element).thickness_scale = std::min(finite_non_negative(stack[b.slot]), 1e3f);
       break;
+    // A glossy element smoother than GGX became a mirror when its material was finalized (its
+    // roughness constant, below kMinGlossyAlpha): isotropic, without a tangent, with its IOR.
     case BoundField::Anisotropy:
-      std::get<GlossyElement>(element).anisotropy = clamp(finite_non_negative(stack[b.slot]), 0.0f, 1.0f);
+      if (auto* glossy = std::get_if<GlossyElement>(&element)) glossy->anisotropy = clamp(finite_non_negative(stack[b.slot]), 0.0f, 1.0f);
       break;
-    case BoundField::Ior:
-      std::get<GlossyElement>(element).ior = clamp(finite(stack[b.slot]), 1e-5f, 1e3f);
+    case BoundField::Ior: {
+      const float ior = clamp(finite(stack[b.slot]), 1e-5f, 1e3f);
+      if (auto* glossy = std::get_if<GlossyElement>(&element)) glossy->ior = ior;
+      else if (auto* mirror = std::get_if<MirrorElement>(&element)) mirror->ior = ior;
       break;
+    }
     case BoundField::Clearcoat:
       std::get<ClearcoatElement>(element).coat = finite_non_negative(stack[b.slot]);
       break;
     case BoundField::Rotation:
-      std::get<GlossyElement>(element).rotation = finite(stack[b.slot]);
+      if (auto* glossy = std::get_if<GlossyElement>(&element)) glossy->rotation = finite(stack[b.slot]);
       break;
     case BoundField::Tangent: {
-      auto& glossy = std::get<GlossyElement>(element);
+      auto* glossy = std::get_if<GlossyElement>(&element);
+      if (glossy == nullptr) break;
       const Vec3 t(stack[b.slot], stack[b.slot + 1], stack[b.slot + 2]);
       const float len = length(t);
-      glossy.has_tangent = std::isfinite(len) && len > 0.0f;
-      if (glossy.has_tangent) glossy.tangent = t / len;
+      glossy->has_tangent = std::isfinite(len) && len > 0.0f;
+      if (glossy->has_tangent) glossy->tangent = t / len;
       break;
     }
     case BoundField::Normal: {

@@ -389,6 +389,30 @@ def test_principled_anisotropy_binds_the_default_radial_tangent():
     morpho_core.Scene().add_material(desc)
 
 
+def test_a_mirror_smooth_anisotropic_principled_renders_as_the_isotropic_mirror():
+    """Roughness 0 makes the specular lobe a mirror when the material is added; its per-hit
+    tangent (Anisotropic > 0) then has nothing to turn: the render is the isotropic one (it
+    stopped with 'std::get: wrong index for variant')."""
+    from render_scenes import quad_arrays
+
+    def render(desc):
+        scene = morpho_core.Scene()
+        v, t = quad_arrays(half=10.0)
+        scene.add_instance(scene.add_mesh("floor", v, t), np.eye(4), [scene.add_material(desc)])
+        scene.add_light({"type": "SUN", "matrix": np.eye(4), "energy": 2.0, "angle": 0.0})
+        scene.set_world({"color": [0.5, 0.5, 0.5]})
+        scene.set_camera({"type": "ORTHO", "matrix": np.array([[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 1.0], [0, 0, 0, 1]]),
+                          "ortho_scale": 2.0, "resolution_x": 8, "resolution_y": 8, "clip_start": 0.01, "clip_end": 100.0})
+        return scene.render({"samples": 2, "integrator": "path", "threads": 1})["combined"]
+
+    anisotropic, _ = material(principled_graph(Anisotropic=0.6, Roughness=0.0))
+    isotropic, _ = material(principled_graph(Roughness=0.0))
+    assert "tangent" in next(e for e in anisotropic["elements"] if e["type"] == "glossy")["inputs"]
+    image = render(anisotropic)
+    assert np.isfinite(image).all() and image[..., :3].mean() > 0.0
+    assert np.array_equal(image, render(isotropic))
+
+
 def test_principled_linked_specular_drives_the_fresnel_ior_per_hit():
     desc, _ = material(principled_graph(Specular=link("S", "Value"), node_S=math("MULTIPLY", link("N", "Fac"), 1.0),
                                         node_N=noise()))
