@@ -86,6 +86,17 @@ class SampledSpectrum {
     for (int i = 0; i < size_; ++i) v[i] += pa[i] * s;
     return *this;
   }
+  // The same where an empty spectrum is zero (the hybrid colour's spectral parts start empty):
+  // an empty one takes a's size and a * s + 0, the floats of filling zeros and adding, in one
+  // pass (no fill and copy of a zero spectrum first). The + 0 stays: it turns -0 into +0.
+  SampledSpectrum& add_scaled_from_empty(const SampledSpectrum& a, float s) {
+    if (size_ != 0) return add_scaled(a, s);
+    size_ = a.size_;
+    float* __restrict v = values_;
+    const float* __restrict pa = a.values_;
+    for (int i = 0; i < size_; ++i) v[i] = pa[i] * s + 0.0f;
+    return *this;
+  }
 
   friend SampledSpectrum operator+(SampledSpectrum a, const SampledSpectrum& b) { return a += b; }
   friend SampledSpectrum operator-(SampledSpectrum a, const SampledSpectrum& b) { return a -= b; }

@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <bit>
+#include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <limits>
 #include <new>
@@ -76,6 +79,52 @@ TEST(SampledSpectrum, DetectsNonFiniteValues) {
   EXPECT_TRUE(s.has_nonfinite());
   s[7] = std::numeric_limits<float>::infinity();
   EXPECT_TRUE(s.has_nonfinite());
+}
+
+TEST(SampledSpectrum, FindsANonFiniteValueAtEveryPositionAndNoFiniteOne) {
+  // Every size through two vector widths and a tail, every position: each kind of non-finite
+  // value is found, and no finite value (the largest, denormals, signed zeros) is taken for one.
+  using limits = std::numeric_limits<float>;
+  const float bad[] = {limits::infinity(), -limits::infinity(), limits::quiet_NaN(), -limits::quiet_NaN(),
+                       limits::signaling_NaN()};
+  const float good[] = {limits::max(), -limits::max(), limits::denorm_min(), -limits::min(), -0.0f, 0.0f, 1.0f};
+  for (int n = 1; n <= 21; ++n) {
+    for (int i = 0; i < n; ++i) {
+      for (float g : good) {
+        SampledSpectrum s(n, 0.5f);
+        s[i] = g;
+        EXPECT_FALSE(s.has_nonfinite()) << "n " << n << " at " << i << " value " << g;
+      }
+      for (float b : bad) {
+        SampledSpectrum s(n, limits::max());
+        s[i] = b;
+        EXPECT_TRUE(s.has_nonfinite()) << "n " << n << " at " << i << " value " << b;
+      }
+    }
+  }
+}
+
+TEST(SampledSpectrum, AddScaledFromEmptyIsFillingZerosThenAdding) {
+  // The same floats, bit for bit, as SampledSpectrum(n, 0) followed by add_scaled: -0 products
+  // become +0 (0 + -0), as the zero-filled sum makes them; a non-empty spectrum just adds.
+  SampledSpectrum a(5, 0.0f);
+  a[0] = 1.5f, a[1] = -0.0f, a[2] = -2.25f, a[3] = 3e-39f, a[4] = 0.0f;
+  for (float s : {1.0f, -1.0f, 0.3f}) {
+    SampledSpectrum expected(5, 0.0f);
+    expected.add_scaled(a, s);
+    SampledSpectrum got;
+    got.add_scaled_from_empty(a, s);
+    ASSERT_EQ(got.size(), 5);
+    for (int i = 0; i < 5; ++i) {
+      EXPECT_EQ(std::bit_cast<uint32_t>(got[i]), std::bit_cast<uint32_t>(expected[i])) << "s " << s << " bin " << i;
+    }
+    expected.add_scaled(a, 2.0f);
+    got.add_scaled_from_empty(a, 2.0f);
+    for (int i = 0; i < 5; ++i) EXPECT_EQ(std::bit_cast<uint32_t>(got[i]), std::bit_cast<uint32_t>(expected[i]));
+  }
+  SampledSpectrum zero;
+  zero.add_scaled_from_empty(a, -1.0f);
+  EXPECT_FALSE(std::signbit(zero[4]));  // -1 * +0 = -0, and 0 + -0 = +0
 }
 
 TEST(SampledSpectrum, TouchesOnlyItsSizeAndNeverAllocates) {

@@ -18,8 +18,7 @@ struct Radiance {
   bool has_spectral() const { return spectral.size() > 0; }
   void add_spectral(const SampledSpectrum& s, float scale = 1.0f) {
     if (s.size() == 0) return;
-    if (spectral.size() == 0) spectral = SampledSpectrum(s.size(), 0.0f);
-    spectral.add_scaled(s, scale);
+    spectral.add_scaled_from_empty(s, scale);
   }
   Radiance& operator+=(const Radiance& o) {
     rgb += o.rgb;

@@ -187,6 +187,18 @@ void SpectralSample::add_spectral_from_rgb_linear(Rgb rgb, SampledSpectrum& out)
     if (rgb[c] != 0.0f) out.add_scaled(smooth_[c], rgb[c]);
 }
 
+const SampledSpectrum& SpectralSample::smooth_white() {
+  // Deterministic bases: one white for the whole render (stamp 1, never a Hero generation's
+  // concern); Hero: one per sample's wavelengths.
+  const uint32_t stamp = stochastic_ ? generation_ : 1u;
+  if (smooth_white_stamp_ != stamp || smooth_white_.size() == 0) {
+    smooth_white_ = SampledSpectrum();
+    add_spectral_from_rgb_linear(Rgb(1.0f), smooth_white_);
+    smooth_white_stamp_ = stamp;
+  }
+  return smooth_white_;
+}
+
 void SpectralSample::add_spectral_from_rgb(Rgb rgb, SampledSpectrum& out, bool use_primaries) {
   if (out.size() == 0) out = SampledSpectrum(basis_->size(), 0.0f);
   if (rgb.is_black()) return;

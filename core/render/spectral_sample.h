@@ -51,6 +51,10 @@ class SpectralSample {
   // out += r S_r + g S_g + b S_b (out empty: starts at zero). Additive, so converting a
   // stochastic sum stays unbiased.
   void add_spectral_from_rgb_linear(Rgb rgb, SampledSpectrum& out);
+  // add_spectral_from_rgb_linear(white, empty), S_r + S_g + S_b: what a spectral factor's
+  // response to white light is taken against (the light passes' colours). Made once (per
+  // sample for Hero, whose wavelengths change) instead of per call: the same floats.
+  const SampledSpectrum& smooth_white();
   // The same through another basis, for measuring the choice: the upsampled primaries
   // (primaries = true) or Jakob-Hanika per conversion (not additive).
   void add_spectral_from_rgb(Rgb rgb, SampledSpectrum& out, bool use_primaries);
@@ -98,6 +102,8 @@ class SpectralSample {
   std::vector<SampledSpectrum> material_emission_;
   std::vector<uint32_t> material_emission_stamp_;
   uint32_t smooth_stamp_ = 0;
+  SampledSpectrum smooth_white_;
+  uint32_t smooth_white_stamp_ = 0;
   float white_[kMaxSpectralSamples];
   // Per-hit upsampled values: blocks that are reused, never moved (pointers into them stay valid).
   std::unique_ptr<JakobHanikaCache> upsampling_cache_ = std::make_unique<JakobHanikaCache>();

@@ -6,8 +6,7 @@ namespace {
 // dst += s * src, where an empty spectrum is zero.
 void add_scaled(SampledSpectrum& dst, const SampledSpectrum& src, float s) {
   if (src.size() == 0 || s == 0.0f) return;
-  if (dst.size() == 0) dst = SampledSpectrum(src.size(), 0.0f);
-  dst.add_scaled(src, s);
+  dst.add_scaled_from_empty(src, s);
 }
 
 void scale_spectrum(SampledSpectrum& s, float k) {

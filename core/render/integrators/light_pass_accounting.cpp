@@ -149,10 +149,9 @@ void LightPassAccounting::add_primary(PathState& path, const SurfacePoint& sp, c
       if (c.has_spectral) {
         // A spectral lobe's colour: the RGB of its response to white light (as the path's
         // throughput estimate takes it).
-        SampledSpectrum lobe, white, response;
+        SampledSpectrum lobe, response;
         path.spectral.coefficients_from_values(c.spectral, lobe);
-        path.spectral.add_spectral_from_rgb_linear(Rgb(1.0f), white);
-        path.spectral.basis().add_product(response, white, lobe, 1.0f);
+        path.spectral.basis().add_product(response, path.spectral.smooth_white(), lobe, 1.0f);
         rgb += path.spectral.rgb_from_spectral(response);
       }
       passes.add_rgb(kColorPass[k], rgb);
