@@ -154,7 +154,9 @@ void LightPassAccounting::add_primary(PathState& path, const SurfacePoint& sp, c
         path.spectral.basis().add_product(response, path.spectral.smooth_white(), lobe, 1.0f);
         rgb += path.spectral.rgb_from_spectral(response);
       }
-      passes.add_rgb(kColorPass[k], rgb);
+      // A kind the hit has no lobe of (or a black one) writes nothing: its 0 would add nothing
+      // to the pixel's sums (they start at +0), and the film skips a pass not written unread.
+      if (!rgb.is_black()) passes.add_rgb(kColorPass[k], rgb);
     }
   }
 }
