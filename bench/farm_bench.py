@@ -68,15 +68,21 @@ def make_scenes():
     if not base.exists():
         blender("--python", ROOT / "blend_scenes" / "fig1.py", "--", "--output", base)
     variants = {}
-    for name, (width, height) in {"fig1_small": (680, 680), "fig1_4k": (3840, 2160)}.items():
+    for name, (width, height, hdr) in {"fig1_small": (680, 680, False), "fig1_4k": (3840, 2160, False),
+                                       "fig1_4k_hdr": (3840, 2160, True)}.items():
         path = scenes / f"{name}.blend"
         variants[name] = path
         if path.exists() and path.stat().st_mtime >= base.stat().st_mtime:
             continue
         script = (f"import bpy\ns = bpy.context.scene\ns.render.resolution_x, s.render.resolution_y = {width}, {height}\n"
                   "s.render.resolution_percentage = 100\ns.frame_start, s.frame_end = 1, 2\n"
-                  "s.morpho.spectral_exr = ''\n"
-                  f"bpy.ops.wm.save_as_mainfile(filepath={str(path)!r})\n")
+                  "s.morpho.spectral_exr = ''\n")
+        if hdr:   # the world an HDR environment (a 1024 x 512 EXR of sky_model's sky and sun), mapped per render
+            script += (f"import sys\nsys.path.insert(0, {str(ROOT / 'blend_scenes')!r})\n"
+                       "import scene_kit as kit, sky_model\n"
+                       f"kit.hdr_world(s, kit.image_file('Sky', sky_model.equirectangular(sky_model.Sky()), "
+                       f"{str(scenes / 'fig1_sky.exr')!r}))\n")
+        script += f"bpy.ops.wm.save_as_mainfile(filepath={str(path)!r})\n"
         blender("--addons", "morpho", base, "--python-expr", script)
     return variants
 

@@ -4,7 +4,7 @@ traced, so what it measures is what every tile pays: the task process, the tile'
 reading the export, building the scene, the BVH, the films, writing the tile), for this build
 and optionally a baseline build, interleaved run by run.
 
-    /usr/bin/python3 bench/farm_tile_fixed_cost.py [--runs 9] [--tiles 1,4]
+    /usr/bin/python3 bench/farm_tile_fixed_cost.py [--runs 9] [--tiles 1,4] [--scene fig1_4k_hdr]
         [--baseline-farm /work/base/main-dcd38aa/farm/morpho-farm
          --baseline-addon /work/base/main-dcd38aa/morpho_addon.zip]
 
@@ -12,7 +12,9 @@ Each build gets a job directory of its own (morpho-farm submit --dry-run of
 build/farm-bench/scenes/fig1_4k.blend, 4x4 tiles, 1 spp; bench/farm_bench.py makes the scene),
 its export task is run once, then its tile tasks (task indices --tiles: 1 = tile 0x0, 4 = tile
 3x0) are run outside Slurm, one after the other, alternating the builds. CPU: getrusage of the
-children (the task process and the tile it forks), user + sys.
+children (the task process and the tile it forks), user + sys. --scene fig1_4k_hdr: the same
+frame under an HDR world (a 1024 x 512 EXR sky with a sun), whose importance map a render
+builds (the export builds it once for every tile since session 9).
 """
 import argparse
 import json
@@ -26,7 +28,7 @@ import sys
 import tempfile
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
-SCENE = ROOT / "build" / "farm-bench" / "scenes" / "fig1_4k.blend"
+SCENES = ROOT / "build" / "farm-bench" / "scenes"
 
 
 def children_cpu():
@@ -34,10 +36,10 @@ def children_cpu():
     return usage.ru_utime + usage.ru_stime
 
 
-def prepare(name, farm, addon, root):
+def prepare(name, farm, addon, root, scene):
     """A dry-run job of the 4K frame in 4x4 tiles at 1 spp, its export done: its directory."""
     job = root / name
-    subprocess.run([sys.executable, str(farm), "submit", "--blend", str(SCENE), "--frames", "1", "--tiles", "4x4",
+    subprocess.run([sys.executable, str(farm), "submit", "--blend", str(scene), "--frames", "1", "--tiles", "4x4",
                     "--samples", "1", "--output", str(root / f"{name}_out" / "f_####"), "--addon", str(addon),
                     "--job-dir", str(job), "--dry-run"], check=True, stdout=subprocess.DEVNULL)
     subprocess.run([sys.executable, str(job / "tool" / "morpho-farm"), "task", str(job), "0"], check=True,
@@ -64,18 +66,21 @@ def main():
     parser.add_argument("--tiles", default="1,4", help="task indices of the tiles (1: 0x0, 4: 3x0)")
     parser.add_argument("--farm", default=str(ROOT / "farm" / "morpho-farm"))
     parser.add_argument("--addon", default=str(ROOT / "build" / "morpho_addon.zip"))
+    parser.add_argument("--scene", default="fig1_4k", choices=["fig1_4k", "fig1_4k_hdr"])
     parser.add_argument("--baseline-farm")
     parser.add_argument("--baseline-addon")
     args = parser.parse_args()
-    if not SCENE.exists():
-        raise SystemExit(f"{SCENE} is missing: run bench/farm_bench.py once (it makes the scenes)")
+    scene = SCENES / f"{args.scene}.blend"
+    if not scene.exists():
+        import farm_bench
+        farm_bench.make_scenes()
     builds = [("this", args.farm, args.addon)]
     if args.baseline_farm:
         builds.append(("baseline", args.baseline_farm, args.baseline_addon))
     tiles = [int(n) for n in args.tiles.split(",")]
     root = pathlib.Path(tempfile.mkdtemp(prefix="farm-fixed-"))
     try:
-        jobs = {name: prepare(name, farm, addon, root) for name, farm, addon in builds}
+        jobs = {name: prepare(name, farm, addon, root, scene) for name, farm, addon in builds}
         load_before = os.getloadavg()[0]
         cpu = {name: [] for name in jobs}
         for _ in range(args.runs):

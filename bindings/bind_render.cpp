@@ -13,6 +13,8 @@
 #include "numpy_arrays.h"
 #include "py_scene.h"
 #include "render/cryptomatte.h"
+#include "render/lights/scene_lights.h"
+#include "render/lights/world_map.h"
 #include "render/renderer.h"
 #include "scene_desc.h"
 #include "spectrum_desc.h"
@@ -101,6 +103,25 @@ void bind_render(py::module_& m) {
         py::arg("layer_name"), "'cryptomatte/<7 hex digits>/' for a layer such as 'ViewLayer.CryptoObject'.");
   // Frame-sized buffers freed by a render are kept for the next render of the same size
   // (base/pixel_buffer.h): what a process holds between renders, and the way to give it back.
+  m.def(
+      "keep_world_map",
+      [](uint64_t key, int width, const py::object& cells) {
+        if (width < 2) throw py::value_error("keep_world_map: 'width' must be at least 2");
+        const ArrayView view = require_array<float>(cells, "cells", "float32", width / 2, width);
+        const float* values = static_cast<const float*>(view.data);
+        std::vector<float> copied(values, values + size_t(width / 2) * size_t(width));
+        try {
+          keep_world_map(key, std::make_shared<const WorldMap>(width, std::move(copied)));
+        } catch (const std::invalid_argument& error) {
+          throw py::value_error(std::string("keep_world_map: ") + error.what());
+        }
+      },
+      py::arg("key"), py::arg("width"), py::arg("cells"),
+      "Keeps a world importance map (Scene.world_map's 'key', 'width' and 'cells': float32 (width / 2, width), "
+      "numpy or a read-only buffer) as if this process had built it: a render whose world has that key reads it "
+      "instead of evaluating the world (a farm tile, from its frame's export).");
+  m.def("world_maps_built", [] { return world_maps_built(); },
+        "How many world importance maps this process has built by evaluating a world (keep_world_map's do not count).");
   m.def("kept_buffer_bytes", [] { return pixel_buffer_cache::cached_bytes(); },
         "Bytes of freed frame and pass buffers kept for the next render of the same size.");
   m.def("release_kept_buffers", [] { pixel_buffer_cache::release_beyond(0); },
@@ -198,6 +219,40 @@ void bind_render(py::module_& m) {
            "same shapes (no numpy needed). progress(done_tiles, total_tiles) and cancel() -> bool are called on "
            "this thread; what they raise stops the render and propagates. The scene is locked while it renders: edits and "
            "a second render raise RuntimeError.")
+      .def(
+          "world_map",
+          [](PyScene& s, const py::object& settings_obj, const std::string& arrays) -> py::object {
+            const ArrayKind kind = array_kind_from_name(arrays);
+            const RenderSettings settings = settings_from_dict(settings_obj);
+            Scene& scene = s.scene();
+            // What the path integrator's lights build (scene_lights.cpp), and only where they would.
+            if (settings.integrator != IntegratorKind::Path || !settings.world_lighting ||
+                settings.world_map_resolution <= 0 || scene.world_program() == nullptr) {
+              return py::none();
+            }
+            uint64_t key = 0;
+            std::shared_ptr<const WorldMap> map;
+            {
+              const Scene::RenderScope scope(scene, "world_map");
+              py::gil_scoped_release release;
+              scene.check_meshes();
+              scene.ensure_prepared();  // the camera: the map's origin
+              scene.prepare_shading(settings);
+              map = scene_world_map(scene, settings.world_map_resolution, &key);
+            }
+            if (!map) return py::none();
+            py::dict out;
+            out["key"] = key;
+            out["width"] = map->width();
+            std::vector<float> cells = map->cells();
+            out["cells"] = image_from_vector(kind, std::move(cells), {map->height(), map->width()});
+            return out;
+          },
+          py::arg("settings") = py::none(), py::kw_only(), py::arg("arrays") = "numpy",
+          "The world's importance map as render(settings) builds it (None where it builds none: a world without "
+          "a node program, world lighting off, Map Resolution 0, or not the path integrator): {'key': the hash of "
+          "what it is made from, 'width': W, 'cells': float32 (W / 2, W)}. A farm's export builds it once and its "
+          "tiles give it to keep_world_map, so no tile evaluates the world again.")
       .def("benchmark_rays", &PyScene::benchmark, py::arg("threads") = 0, py::arg("repeats") = 5,
            "Primary and shadow ray rates of Morpho's own stages and of a bare Embree loop on the same rays.")
       .def("benchmark_path_rays", &PyScene::benchmark_path, py::arg("settings") = py::none(), py::arg("repeats") = 3,

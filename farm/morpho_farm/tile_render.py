@@ -89,6 +89,9 @@ def main(request_path=None):
         except (frame_file.FrameFileError, OSError) as error:
             fail(f"cannot read the frame's export: {error}")
         timings["export"] += time.perf_counter() - start
+        world_map = info.get("world_map")
+        if world_map:    # the frame's world map, built once by the export (a render would build it again)
+            core.keep_world_map(world_map["key"], world_map["width"], world_map["cells"])
         settings = dict(settings, region=region, threads=request["cpus"])
         settings.pop("spectral_exr", None)
         if layer["spectral"]:          # the tile's own file, named as the frame's (export/settings.py)

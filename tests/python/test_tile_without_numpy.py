@@ -87,7 +87,9 @@ def tile_scene():
     return data
 
 
-def render_tile_without_numpy(tmp_path, export, region, passes, use_pass_hybrid):
+def write_tile_request(tmp_path, export, region):
+    """tile_render.py's request for the tile `region` of the one-layer export `export` (its
+    tile file: tmp_path / "t.tile"); the request's path."""
     assert (ADDON / "morpho_core.cpython-311-x86_64-linux-gnu.so").exists() or list(ADDON.glob("morpho_core*.so")), (
         f"{ADDON} holds no built add-on: run make build")
     request = {"name": "t", "frame": 1, "cpus": 1, "layers": [{"layer": "ViewLayer", "file": str(export), "spectral": None}],
@@ -95,7 +97,12 @@ def render_tile_without_numpy(tmp_path, export, region, passes, use_pass_hybrid)
                "addon": str(ADDON), "tile_files": {"ViewLayer": str(tmp_path / "t.tile")},
                "outputs": str(tmp_path / "outputs.json")}
     (tmp_path / "request.json").write_text(json.dumps(request))
-    run = subprocess.run([sys.executable, "-c", WITHOUT_NUMPY, str(TILE_RENDER), str(tmp_path / "request.json")],
+    return tmp_path / "request.json"
+
+
+def render_tile_without_numpy(tmp_path, export, region, passes, use_pass_hybrid):
+    request = write_tile_request(tmp_path, export, region)
+    run = subprocess.run([sys.executable, "-c", WITHOUT_NUMPY, str(TILE_RENDER), str(request)],
                          capture_output=True, text=True, timeout=120)
     modules = [line for line in run.stdout.splitlines() if line.startswith("MODULES ")]
     assert run.returncode == 0 and "Done |" in run.stdout, run.stdout + run.stderr

@@ -57,6 +57,14 @@ uint64_t world_map_key(const Scene& scene, Vec3 origin, int width) {
 
 }  // namespace
 
+std::shared_ptr<const WorldMap> scene_world_map(const Scene& scene, int world_map_resolution, uint64_t* key) {
+  if (scene.world_program() == nullptr || world_map_resolution <= 0) return nullptr;
+  const Vec3 origin = scene.has_camera() ? scene.camera().position() : Vec3();
+  const uint64_t k = world_map_key(scene, origin, world_map_resolution);
+  if (key) *key = k;
+  return shared_world_map(k, world_map_resolution, [&](Vec3 d) { return world_rgb_towards(scene, origin, d, false); });
+}
+
 SceneLights::SceneLights(const Scene& scene, bool world_lighting, int world_map_resolution)
     : scene_(scene), world_map_(std::make_shared<const WorldMap>()) {
   std::vector<float> power;
@@ -88,9 +96,7 @@ SceneLights::SceneLights(const Scene& scene, bool world_lighting, int world_map_
     // comes from the map, whose grid resolves a sun the coarse mean of Scene::world_radiance()
     // may miss.
     // The map of an earlier render is reused while nothing it is made from has changed.
-    const Vec3 origin = scene.has_camera() ? scene.camera().position() : Vec3();
-    world_map_ = shared_world_map(world_map_key(scene, origin, world_map_resolution), world_map_resolution,
-                                  [&](Vec3 d) { return world_rgb_towards(scene, origin, d, false); });
+    world_map_ = scene_world_map(scene, world_map_resolution);
     world_mean = world_map_->mean_luminance();
   }
   if (world_lighting && world_mean > 0.0f && !uniform_world && world_map_resolution > 0) {

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "render/lights/alias_table.h"
@@ -36,6 +37,12 @@ struct LightChoice {
   const Material* material = nullptr;  // triangles: whose emission it is
   float b1 = 0.0f, b2 = 0.0f;          // triangles: the point's barycentrics (Embree's u, v)
 };
+
+// The world's importance map as SceneLights builds it for a world_map_resolution-wide map, and
+// its key (shared_world_map: the map of an earlier render while nothing it is made from
+// changed); null where the world does not vary (no program) or the resolution is 0. `scene`
+// must be prepared (its camera is the origin). A farm's export builds it once for its tiles.
+std::shared_ptr<const WorldMap> scene_world_map(const Scene& scene, int world_map_resolution, uint64_t* key = nullptr);
 
 class SceneLights {
  public:

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <deque>
 #include <mutex>
+#include <stdexcept>
+#include <string>
 
 #include <tbb/parallel_for.h>
 
@@ -74,6 +76,24 @@ WorldMap::WorldMap(int width, const std::function<Rgb(Vec3)>& radiance) {
       func_[size_t(row) * size_t(width_) + size_t(col)] = y * sin_theta;
     }
   });
+  build_distribution();
+}
+
+WorldMap::WorldMap(int width, std::vector<float> cells) {
+  width_ = std::max(width, 2);
+  height_ = std::max(width_ / 2, 1);
+  if (width != width_ || cells.size() != size_t(width_) * size_t(height_)) {
+    throw std::invalid_argument("world map: " + std::to_string(cells.size()) + " cells for a map " +
+                                std::to_string(width) + " wide (width x width / 2 expected, width >= 2)");
+  }
+  for (float c : cells) {
+    if (!(std::isfinite(c) && c >= 0.0f)) throw std::invalid_argument("world map: a cell is negative or not finite");
+  }
+  func_ = std::move(cells);
+  build_distribution();
+}
+
+void WorldMap::build_distribution() {
   conditional_cdf_.assign(size_t(height_) * size_t(width_ + 1), 0.0f);
   row_sum_.assign(size_t(height_), 0.0f);
   double total = 0.0;
@@ -161,6 +181,19 @@ std::shared_ptr<const WorldMap> shared_world_map(uint64_t key, int width, const 
   kept.maps.emplace_front(key, map);
   while (kept.maps.size() > kKeptWorldMaps) kept.maps.pop_back();
   return map;
+}
+
+void keep_world_map(uint64_t key, std::shared_ptr<const WorldMap> map) {
+  KeptWorldMaps& kept = kept_world_maps();
+  std::lock_guard<std::mutex> lock(kept.mutex);
+  for (auto it = kept.maps.begin(); it != kept.maps.end(); ++it) {
+    if (it->first == key) {
+      kept.maps.erase(it);
+      break;
+    }
+  }
+  kept.maps.emplace_front(key, std::move(map));
+  while (kept.maps.size() > kKeptWorldMaps) kept.maps.pop_back();
 }
 
 uint64_t world_maps_built() { return kept_world_maps().built.load(); }

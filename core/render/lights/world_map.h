@@ -26,6 +26,11 @@ class WorldMap {
   WorldMap() = default;  // empty: no map
   // Evaluates `radiance` at the corners of a width x (width / 2) grid (rows in parallel).
   WorldMap(int width, const std::function<Rgb(Vec3)>& radiance);
+  // The map whose cells() are `cells` (height x width, height = width / 2, rows from +z): the
+  // same map, bit for bit, as the one those cells came from (a farm's export builds a frame's
+  // map once and its tiles read it: farm/morpho_farm/tile_render.py). Cells must be finite and
+  // >= 0 (std::invalid_argument otherwise, or for a size that is not width x width / 2).
+  WorldMap(int width, std::vector<float> cells);
 
   bool empty() const { return integral_ <= 0.0f; }
   int width() const { return width_; }
@@ -37,8 +42,12 @@ class WorldMap {
   // A direction for u and its solid-angle density; false where the map is black.
   bool sample(Vec2 u, Vec3& direction, float& pdf) const;
   float pdf(Vec3 direction) const;
+  // Each cell's value (luminance x sin theta), height x width, rows from +z.
+  const std::vector<float>& cells() const { return func_; }
 
  private:
+  void build_distribution();  // the CDFs and the integral from func_
+
   int width_ = 0, height_ = 0;
   std::vector<float> func_;            // height x width cell values (luminance x sin theta)
   std::vector<float> conditional_cdf_;  // height x (width + 1): per row, normalised
@@ -56,6 +65,9 @@ class WorldMap {
 // world). The last kKeptWorldMaps maps are kept (4 MiB each at width 1024).
 constexpr size_t kKeptWorldMaps = 2;
 std::shared_ptr<const WorldMap> shared_world_map(uint64_t key, int width, const std::function<Rgb(Vec3)>& radiance);
+// Keeps `map` as the map for `key`, as if shared_world_map had built it (a farm tile given its
+// frame's map: the render then finds it instead of evaluating the world).
+void keep_world_map(uint64_t key, std::shared_ptr<const WorldMap> map);
 // How many maps shared_world_map has built in this process (tests, diagnostics).
 uint64_t world_maps_built();
 

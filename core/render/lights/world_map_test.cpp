@@ -7,6 +7,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
+#include <stdexcept>
+#include <vector>
 
 #include "render/bsdf/chi2_test_util.h"
 #include "render/sampling.h"
@@ -129,6 +132,46 @@ TEST(WorldMap, BlackWorldHasNoMap) {
   float pdf;
   EXPECT_FALSE(map.sample({0.3f, 0.7f}, d, pdf));
   EXPECT_EQ(map.pdf(Vec3(0, 0, 1)), 0.0f);
+}
+
+// A farm's tiles get their frame's map as cells (Scene.world_map -> keep_world_map): the map
+// made from them must sample and weigh every direction as the map they came from, bit for bit
+// (the tiles then equal the whole frame), and refuse cells it cannot be.
+TEST(WorldMap, AMapFromItsCellsIsTheSameMap) {
+  const WorldMap built(128, sun_sky);
+  const WorldMap copied(128, built.cells());
+  ASSERT_EQ(copied.width(), 128);
+  ASSERT_EQ(copied.height(), 64);
+  EXPECT_EQ(copied.mean_luminance(), built.mean_luminance());
+  Pcg32 rng(11, 3);
+  for (int i = 0; i < 4000; ++i) {
+    const Vec2 u = rng.next_2d();
+    Vec3 a, b;
+    float pdf_a = 0.0f, pdf_b = 0.0f;
+    ASSERT_EQ(built.sample(u, a, pdf_a), copied.sample(u, b, pdf_b));
+    EXPECT_EQ(a.x, b.x);
+    EXPECT_EQ(a.y, b.y);
+    EXPECT_EQ(a.z, b.z);
+    EXPECT_EQ(pdf_a, pdf_b);
+    EXPECT_EQ(built.pdf(a), copied.pdf(a));
+  }
+  std::vector<float> cells = built.cells();
+  EXPECT_THROW(WorldMap(128, std::vector<float>(cells.begin(), cells.end() - 1)), std::invalid_argument);
+  EXPECT_THROW(WorldMap(1, std::vector<float>{}), std::invalid_argument);
+  cells[5] = -1.0f;
+  EXPECT_THROW(WorldMap(128, cells), std::invalid_argument);
+  cells[5] = std::nanf("");
+  EXPECT_THROW(WorldMap(128, cells), std::invalid_argument);
+}
+
+// A kept map is what shared_world_map returns for its key, without building one.
+TEST(WorldMap, AKeptMapIsFoundByItsKey) {
+  const auto map = std::make_shared<const WorldMap>(64, sun_sky);
+  const uint64_t key = 0x5eed5eed12345678ull;
+  keep_world_map(key, map);
+  const uint64_t built = world_maps_built();
+  EXPECT_EQ(shared_world_map(key, 64, [](Vec3) { return Rgb(1.0f); }).get(), map.get());
+  EXPECT_EQ(world_maps_built(), built);
 }
 
 }  // namespace

@@ -88,3 +88,17 @@ def build_scene(core, data, warn=None):
     from .scene_writer import CoreSceneWriter
 
     return CoreSceneWriter(core, warn).apply(edits_from_scene_data(data))
+
+
+def world_map_for_tiles(core, data, settings):
+    """The world's importance map as a render of `data` with `settings` builds it (the core's
+    Scene.world_map: {'key', 'width', 'cells'}), or None where a render builds none (no world
+    program, world lighting off, Map Resolution 0) or the scene cannot be built. A farm's export
+    writes it beside the scene so that its tiles, given it through core.keep_world_map, do not
+    each evaluate the world again (an HDR world: ~2 CPU s per render, docs/FARM.md)."""
+    if "program" not in data.world or not hasattr(core.Scene, "world_map"):
+        return None
+    try:
+        return build_scene(core, data, warn=lambda message: None).world_map(settings)
+    except ValueError:   # the tiles report the scene's problem themselves
+        return None
