@@ -12,7 +12,7 @@ import pytest
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[2] / "python_addon"))
 from morpho.engine.builder import build_scene  # noqa: E402
 from morpho.export import frame_file  # noqa: E402
-from morpho.export.scene_data import InstanceData, MeshData, SceneData  # noqa: E402
+from morpho.export.scene_data import InstanceData, MeshData, SceneData, field, record  # noqa: E402
 
 from test_export_builder import needs_scene, simple_scene_data  # noqa: E402
 
@@ -31,8 +31,8 @@ def same(a, b, where="value"):
         assert len(a) == len(b), where
         for i, (x, y) in enumerate(zip(a, b)):
             same(x, y, f"{where}[{i}]")
-    elif hasattr(a, "__dataclass_fields__"):
-        for name in a.__dataclass_fields__:
+    elif hasattr(a, "__record_fields__"):
+        for name in a.__record_fields__:
             same(getattr(a, name), getattr(b, name), f"{where}.{name}")
     elif isinstance(a, float) and a != a:
         assert b != b, where
@@ -156,3 +156,28 @@ def test_the_arrays_map_the_file_copy_on_write_and_outside_arrays_are_refused(tm
         handle.write(frame_file.MAGIC + len(text).to_bytes(8, "little") + text)
     with pytest.raises(frame_file.FrameFileError, match="lies outside the file"):
         frame_file.read_plain(path, "tile")
+
+
+def test_records_are_made_as_dataclasses_makes_them():
+    """scene_data.record stands in for dataclasses.dataclass (whose import a farm tile skips)."""
+    import dataclasses
+
+    def fields(default_factory):
+        return {"__annotations__": {"name": "str", "size": "int", "tags": "list"}, "size": 2,
+                "tags": default_factory(list)}
+
+    ours = record(type("Item", (), fields(field)))
+    theirs = dataclasses.dataclass(type("Item", (), fields(lambda f: dataclasses.field(default_factory=f))))
+    for cls in (ours, theirs):
+        a, b = cls("a"), cls(name="a", size=2)
+        assert (a.name, a.size, a.tags) == ("a", 2, []) and a == b and a.tags is not b.tags
+        assert cls("a", 3, ["x"]).tags == ["x"] and cls("a", 3) != a and a != ("a", 2, [])
+        assert repr(cls("a", 3)) == "Item(name='a', size=3, tags=[])"
+        for wrong in (lambda: cls(), lambda: cls("a", colour=1), lambda: cls("a", 1, [], 4), lambda: hash(a)):
+            with pytest.raises(TypeError):
+                wrong()
+        assert "tags" not in cls.__dict__ and cls.size == 2
+    assert ours.__record_fields__ == tuple(f.name for f in dataclasses.fields(theirs))
+    assert MeshData.__record_fields__[:3] == ("name", "vertices", "triangles")
+    with pytest.raises(TypeError, match="'late' without a default follows one with a default"):
+        record(type("Bad", (), {"__annotations__": {"early": "int", "late": "int"}, "early": 1}))

@@ -1,5 +1,5 @@
 """A farm tile never imports numpy (farm/morpho_farm/tile_render.py, docs/FARM.md "Measured
-costs": 0.15-0.2 CPU s per tile process): it reads its frame export as read-only memoryviews
+costs": 0.15-0.2 CPU s per tile process), nor dataclasses, inspect or typing (~0.015): it reads its frame export as read-only memoryviews
 (export/frame_file.py arrays="memoryview"), morpho_core reads them through the buffer protocol
 (bindings/numpy_arrays.h) and returns the images as memoryviews (Scene.render(arrays=
 "memoryview")), and the tile file it writes holds the same bytes as the same region rendered
@@ -32,7 +32,7 @@ TILE_RENDER = ROOT / "farm" / "morpho_farm" / "tile_render.py"
 
 # Runs tile_render.py in a Python where importing numpy fails, and says what it imported.
 WITHOUT_NUMPY = r'''
-import json, runpy, sys
+import json, os, sys
 
 class NoNumpy:
     def find_spec(self, name, path=None, target=None):
@@ -41,11 +41,14 @@ class NoNumpy:
 
 sys.meta_path.insert(0, NoNumpy())
 script, request = sys.argv[1:]
-sys.argv = [script, request]
+sys.path.insert(0, os.path.dirname(script))   # as task.py calls it (runpy would import typing)
 try:
-    runpy.run_path(script, run_name="__main__")
+    import tile_render
+    tile_render.main(request)
 finally:
-    print("MODULES " + json.dumps(sorted(m for m in sys.modules if m.split(".")[0] == "numpy")), flush=True)
+    # numpy, and what the tile leaves out for its import time (dataclasses pulls in inspect)
+    print("MODULES " + json.dumps(sorted(m for m in sys.modules if m.split(".")[0] in ("numpy", "dataclasses", "inspect",
+                                                                                     "typing"))), flush=True)
 '''
 
 

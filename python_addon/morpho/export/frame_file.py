@@ -11,7 +11,7 @@ passes go through the same format to the merge.
 Layout (version 2): MAGIC, the length of the header (uint64, little-endian), the header (UTF-8
 JSON: format, version, kind, the tree, and per array its dtype, shape and offset), then each
 array's bytes, C order, at an offset aligned to ALIGN. In the tree each array is referenced as
-{"__array__": "a<n>"}; tuples, dicts with non-string keys and the export's dataclasses
+{"__array__": "a<n>"}; tuples, dicts with non-string keys and the export's records
 (MeshData, InstanceData, SceneData) are tagged so they come back as they were. A reader maps
 the file and takes the arrays where they lie (copy-on-write: nothing is read or copied that is
 not used; version 1, an .npz, read and CRC-checked every member). Reading checks the magic, the
@@ -26,14 +26,13 @@ and writes its tile from the core's memoryviews, so the tile's process never imp
 arrays or meets one (which exists only once numpy is imported).
 """
 
-import dataclasses
 import json
 import mmap
 import os
 import struct
 import sys
 
-from .scene_data import InstanceData, MeshData, SceneData
+from .scene_data import InstanceData, MeshData, SceneData, record_fields
 
 FORMAT = "morpho-frame-export"
 VERSION = 2
@@ -88,9 +87,8 @@ def _encode(value, arrays, where):
         return _encode(value.item(), arrays, where)
     if value is None or isinstance(value, (bool, int, float, str)):
         return value
-    if dataclasses.is_dataclass(value) and type(value).__name__ in _CLASSES:
-        fields = {f.name: _encode(getattr(value, f.name), arrays, f"{where}.{f.name}")
-                  for f in dataclasses.fields(value)}
+    if record_fields(value) is not None and _CLASSES.get(type(value).__name__) is type(value):
+        fields = {name: _encode(getattr(value, name), arrays, f"{where}.{name}") for name in record_fields(value)}
         return {"__class__": type(value).__name__, "fields": fields}
     if isinstance(value, tuple):
         return {"__tuple__": [_encode(v, arrays, f"{where}[{i}]") for i, v in enumerate(value)]}

@@ -5,8 +5,6 @@ numpy is named in the annotations only, so that a tile importing this module doe
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-
 TYPE_CHECKING = False       # typing.TYPE_CHECKING without importing typing (a tile's import time)
 if TYPE_CHECKING:
     from typing import Optional
@@ -14,11 +12,66 @@ if TYPE_CHECKING:
     import numpy as np
 
 
+class field:
+    """A record field whose default is made per instance (dataclasses.field(default_factory=))."""
+
+    __slots__ = ("default_factory",)
+
+    def __init__(self, default_factory):
+        self.default_factory = default_factory
+
+
+_REQUIRED = object()
+
+
+def record(cls):
+    """What dataclasses.dataclass makes of `cls` (an __init__ taking the annotated fields in
+    their order, with their defaults; __repr__; __eq__ between records of one class; unhashable),
+    without importing dataclasses: its import (inspect, ast, dis, tokenize) was ~0.015 CPU s of
+    every farm tile's ~0.2 (docs/FARM.md). The fields' names are `cls.__record_fields__`."""
+    names = tuple(cls.__dict__.get("__annotations__", {}))
+    params, body, env = [], [], {"_NEW": _REQUIRED}
+    for name in names:
+        default = cls.__dict__.get(name, _REQUIRED)
+        if isinstance(default, field):
+            env[f"_make_{name}"] = default.default_factory
+            params.append(f"{name}=_NEW")
+            body.append(f" self.{name} = _make_{name}() if {name} is _NEW else {name}")
+            delattr(cls, name)
+            continue
+        if default is _REQUIRED and any("=" in param for param in params):
+            raise TypeError(f"{cls.__name__}: the field {name!r} without a default follows one with a default")
+        env[f"_default_{name}"] = default
+        params.append(name if default is _REQUIRED else f"{name}=_default_{name}")
+        body.append(f" self.{name} = {name}")
+    namespace = {}
+    exec(f"def __init__(self, {', '.join(params)}):\n" + ("\n".join(body) or " pass"), env, namespace)
+    init = namespace["__init__"]
+    init.__qualname__ = f"{cls.__qualname__}.__init__"
+
+    def __repr__(self):
+        return f"{type(self).__qualname__}(" + ", ".join(f"{n}={getattr(self, n)!r}" for n in names) + ")"
+
+    def __eq__(self, other):
+        if other.__class__ is not self.__class__:
+            return NotImplemented
+        return tuple(getattr(self, n) for n in names) == tuple(getattr(other, n) for n in names)
+
+    cls.__init__, cls.__repr__, cls.__eq__, cls.__hash__ = init, __repr__, __eq__, None
+    cls.__record_fields__ = names
+    return cls
+
+
+def record_fields(value):
+    """The field names of a record (a class made by `record`), or None for anything else."""
+    return getattr(type(value), "__record_fields__", None)
+
+
 class ExportError(ValueError):
     """The scene cannot be rendered as it is; the message tells the user what to change."""
 
 
-@dataclass
+@record
 class MeshData:
     """One triangle mesh, arrays as morpho_core.Scene.add_mesh takes them."""
 
@@ -37,7 +90,7 @@ class MeshData:
         return len(self.triangles)
 
 
-@dataclass
+@record
 class InstanceData:
     """A placement of a mesh: world-from-object matrix and the material of each slot."""
 
@@ -52,7 +105,7 @@ class InstanceData:
     motion_pass: Optional[np.ndarray] = None  # float64 (2, 4, 4) at the previous and next frame (Vector)
 
 
-@dataclass
+@record
 class SceneData:
     meshes: dict = field(default_factory=dict)      # key -> MeshData, each mesh once
     instances: list = field(default_factory=list)   # InstanceData

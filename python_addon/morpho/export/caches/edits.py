@@ -3,7 +3,8 @@
 from __future__ import annotations
 
 import sys
-from dataclasses import dataclass, field
+
+from ..scene_data import field, record   # not dataclasses: its import is a farm tile's cost (scene_data.py)
 
 TYPE_CHECKING = False       # typing.TYPE_CHECKING without importing typing (a farm tile imports this)
 if TYPE_CHECKING:
@@ -22,7 +23,7 @@ def same(a, b):
     return type(a) is type(b) and a == b
 
 
-@dataclass
+@record
 class SceneEdits:
     meshes: dict = field(default_factory=dict)            # key -> MeshData, added or replaced
     removed_meshes: list = field(default_factory=list)    # keys
