@@ -15,7 +15,9 @@
    for another build, e.g. main's, interleaved with this one), the crossover sample count and
    the estimate for N nodes.
 
-Results are kept in build/farm-bench/results.json; docs/FARM.md's block and docs/farm_bench.csv
+--world hdr puts the 4K frame under an HDR environment (fig1_4k_hdr: its importance map is built
+once by the export since session 9, per tile before) and keeps its results apart
+(results_hdr.json). Results are kept in build/farm-bench/results.json; docs/FARM.md's block and docs/farm_bench.csv
 are written only with --update-docs.
 
     /usr/bin/python3 bench/farm_bench.py [--samples-4k 4,64] [--runs 3] [--update-docs]
@@ -161,12 +163,12 @@ def measure_parallel(scenes, runs, samples):
             "ratios": ratios, "samples": samples}
 
 
-def measure_split(scenes, samples, code=None):
+def measure_split(scenes, samples, code=None, scene="fig1_4k"):
     """One whole 4K frame (one 2-CPU task) and the same frame split in 4x4: the frame's export
     (Blender), 16 one-CPU tiles (plain Python) and the merge (plain Python, or Blender for builds
-    before the merge without Blender)."""
-    whole = run_job(scenes["fig1_4k"], "whole4k", "--frames", "1", "--samples", samples, "--cpus-per-task", "2", code=code)
-    tiles = run_job(scenes["fig1_4k"], "tiles4k", "--frames", "1", "--samples", samples, "--tiles", "4x4", code=code)
+    before the merge without Blender). `scene`: fig1_4k, or fig1_4k_hdr (under an HDR world)."""
+    whole = run_job(scenes[scene], "whole4k", "--frames", "1", "--samples", samples, "--cpus-per-task", "2", code=code)
+    tiles = run_job(scenes[scene], "tiles4k", "--frames", "1", "--samples", samples, "--tiles", "4x4", code=code)
     (whole_record,) = whole.values()
     tile_records = [r for name, r in tiles.items() if "_tile_" in name]
     merge_record = next(r for name, r in tiles.items() if name.endswith("_merge"))
@@ -197,7 +199,7 @@ def median_split(runs):
     return out
 
 
-def measure_tiles(scenes, samples_list, runs, baseline=None, runs_high=1, baseline_high=False):
+def measure_tiles(scenes, samples_list, runs, baseline=None, runs_high=1, baseline_high=False, scene="fig1_4k"):
     """At the first sample count `runs` interleaved runs (of this build and the baseline's),
     at the others `runs_high` runs of this build (and, with `baseline_high`, of the baseline's,
     interleaved): the issue's poster case costs minutes per run here."""
@@ -208,7 +210,7 @@ def measure_tiles(scenes, samples_list, runs, baseline=None, runs_high=1, baseli
         measured = {label: [] for label, _ in builds}
         for _ in range(runs if index == 0 else runs_high):
             for label, code in builds:
-                measured[label].append(measure_split(scenes, samples, code))
+                measured[label].append(measure_split(scenes, samples, code, scene))
                 print("tiles", label, json.dumps(measured[label][-1]), flush=True)
         rows += [dict(median_split(measured[label]), build=label) for label, _ in builds]
     return {"rows": rows}
@@ -348,7 +350,7 @@ def measure_parts(parts, results, results_path, args):
         measure = {"overhead": lambda: measure_overhead(scenes, args.runs, args.samples_small),
                    "parallel": lambda: measure_parallel(scenes, args.runs, args.samples_small),
                    "tiles": lambda: measure_tiles(scenes, args.samples_4k, args.runs, baseline, args.runs_high,
-                                                  args.baseline_high)}
+                                                  args.baseline_high, "fig1_4k_hdr" if args.world == "hdr" else "fig1_4k")}
         for part in parts:
             before = os.getloadavg()[0]
             values = measure[part]()
@@ -373,6 +375,9 @@ def main():
     parser.add_argument("--runs-high", type=int, default=1, help="runs at the --samples-4k after the first")
     parser.add_argument("--baseline-high", action="store_true",
                         help="run the baseline at every --samples-4k, interleaved (default: at the first only)")
+    parser.add_argument("--world", choices=["sky", "hdr"], default="sky",
+                        help="the 4K frame's world: fig1's own, or an HDR environment (a 1024 x 512 EXR sky and sun, "
+                             "whose importance map a render builds); hdr results go to results_hdr.json")
     parser.add_argument("--parts", default=",".join(PARTS),
                         help="which parts to measure (the others' last results, kept in build/farm-bench, are "
                              "reported); '' reports the kept results")
@@ -387,7 +392,7 @@ def main():
     if unknown:
         sys.exit(f"unknown parts {sorted(unknown)}: choose from {PARTS}")
     WORK.mkdir(parents=True, exist_ok=True)
-    results_path = WORK / "results.json"
+    results_path = WORK / ("results_hdr.json" if args.world == "hdr" else "results.json")
     results = json.loads(results_path.read_text()) if results_path.exists() else {}
     if parts:
         measure_parts(parts, results, results_path, args)

@@ -3,6 +3,7 @@
 #include <pybind11/functional.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -95,14 +96,71 @@ void bind_render(py::module_& m) {
       py::arg("source"), py::arg("destination"),
       "OpenEXR's ZIP pre-pass of `source`'s bytes (even bytes, odd bytes, then delta + 128) into the writable "
       "`destination` of the same size: what exr.py deflates, in C instead of numpy.");
+  m.def(
+      "exr_paste_rows",
+      [](const py::buffer& rows, int first, int channels, int width, const py::list& pieces) {
+        // The farm's merge (farm/morpho_farm/merge_render.py) without numpy: its tiles' pixels
+        // pasted into one ZIP chunk of the file's layout, non-finite values as 0.
+        py::buffer_info out = rows.request(true);
+        if (out.itemsize != sizeof(float) || out.format != py::format_descriptor<float>::format() || channels < 1 ||
+            width < 1 || out.size % (int64_t(channels) * width) != 0) {
+          throw py::value_error("exr_paste_rows: 'rows' must be a writable float32 buffer of rows x channels x width");
+        }
+        const int count = int(out.size / (int64_t(channels) * width));
+        auto* target = static_cast<float*>(out.ptr);
+        std::fill_n(target, size_t(out.size), 0.0f);
+        uint64_t non_finite = 0;
+        for (const py::handle& item : pieces) {
+          const auto piece = item.cast<py::tuple>();
+          if (piece.size() != 7) throw py::value_error("exr_paste_rows: a piece is (y0, y1, x0, x1, pixels, bottom_up, places)");
+          const int y0 = piece[0].cast<int>(), y1 = piece[1].cast<int>(), x0 = piece[2].cast<int>(), x1 = piece[3].cast<int>();
+          const py::buffer_info in = piece[4].cast<py::buffer>().request();
+          const bool bottom_up = piece[5].cast<bool>();
+          const auto places = piece[6].cast<std::vector<std::pair<int, int>>>();
+          const int h = y1 - y0, w = x1 - x0;
+          if (in.itemsize != sizeof(float) || in.format != py::format_descriptor<float>::format() || in.ndim != 3 ||
+              in.shape[0] != h || in.shape[1] != w || x0 < 0 || x1 > width || h < 0 || w < 0 ||
+              in.strides[2] != sizeof(float) || in.strides[1] != in.shape[2] * py::ssize_t(sizeof(float)) ||
+              in.strides[0] != in.shape[1] * in.strides[1]) {
+            throw py::value_error("exr_paste_rows: a piece's pixels must be a C-contiguous float32 (y1 - y0, x1 - x0, C) buffer "
+                                  "inside the frame's width");
+          }
+          const int c = int(in.shape[2]);
+          for (const auto& [place, channel] : places) {
+            if (place < 0 || place >= channels || channel < 0 || channel >= c) {
+              throw py::value_error("exr_paste_rows: a place or channel is out of range");
+            }
+          }
+          const auto* pixels = static_cast<const float*>(in.ptr);
+          const int top = std::max(first, y0), bottom = std::min(first + count, y1);
+          for (int y = top; y < bottom; ++y) {
+            const int r = bottom_up ? h - 1 - (y - y0) : y - y0;
+            const float* source = pixels + size_t(r) * size_t(w) * size_t(c);
+            for (const auto& [place, channel] : places) {
+              float* to = target + (size_t(y - first) * size_t(channels) + size_t(place)) * size_t(width) + size_t(x0);
+              for (int x = 0; x < w; ++x) {
+                const float v = source[size_t(x) * size_t(c) + size_t(channel)];
+                const bool finite = std::isfinite(v);
+                non_finite += finite ? 0 : 1;
+                to[x] = finite ? v : 0.0f;
+              }
+            }
+          }
+        }
+        return non_finite;
+      },
+      py::arg("rows"), py::arg("first"), py::arg("channels"), py::arg("width"), py::arg("pieces"),
+      "Zeroes `rows` (a writable float32 buffer: n rows x `channels` x `width`, an EXR chunk's layout, rows from "
+      "`first`) and pastes into it the rows of each piece (y0, y1, x0, x1, pixels: a C-contiguous float32 (y1 - y0, "
+      "x1 - x0, C) buffer, bottom_up: its rows stored from the bottom, places: [(channel place in the file, channel of "
+      "pixels)]) that fall in it, non-finite values as 0; returns how many were not finite. The farm's merge, in C "
+      "instead of numpy.");
   m.def("cryptomatte_hash", [](const std::string& name) { return murmur_hash3_32(name); }, py::arg("name"),
         "MurmurHash3_x86_32 (seed 0) of a name: its Cryptomatte hash (the manifest's hex value).");
   m.def("cryptomatte_id", [](const std::string& name) { return cryptomatte_id(name); }, py::arg("name"),
         "The float a Cryptomatte channel stores for a name (the hash's bits, exponent kept finite).");
   m.def("cryptomatte_metadata_prefix", [](const std::string& layer) { return cryptomatte_metadata_prefix(layer); },
         py::arg("layer_name"), "'cryptomatte/<7 hex digits>/' for a layer such as 'ViewLayer.CryptoObject'.");
-  // Frame-sized buffers freed by a render are kept for the next render of the same size
-  // (base/pixel_buffer.h): what a process holds between renders, and the way to give it back.
   m.def(
       "keep_world_map",
       [](uint64_t key, int width, const py::object& cells) {
@@ -122,6 +180,8 @@ void bind_render(py::module_& m) {
       "instead of evaluating the world (a farm tile, from its frame's export).");
   m.def("world_maps_built", [] { return world_maps_built(); },
         "How many world importance maps this process has built by evaluating a world (keep_world_map's do not count).");
+  // Frame-sized buffers freed by a render are kept for the next render of the same size
+  // (base/pixel_buffer.h): what a process holds between renders, and the way to give it back.
   m.def("kept_buffer_bytes", [] { return pixel_buffer_cache::cached_bytes(); },
         "Bytes of freed frame and pass buffers kept for the next render of the same size.");
   m.def("release_kept_buffers", [] { pixel_buffer_cache::release_beyond(0); },

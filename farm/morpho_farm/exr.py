@@ -1,4 +1,4 @@
-"""OpenEXR scanline files in plain Python (standard library + numpy), for the farm's merge
+"""OpenEXR scanline files in plain Python (standard library; numpy for whole frames and reading), for the farm's merge
 without Blender: a split frame's multilayer EXR is written from its tiles' passes as Blender
 writes it (merge_render.py), and read back for the tests.
 
@@ -18,13 +18,23 @@ import os
 import struct
 import zlib
 
-import numpy as np
-
 MAGIC = 20000630
 NO_COMPRESSION, ZIPS_COMPRESSION, ZIP_COMPRESSION = 0, 2, 3
 ROWS_PER_CHUNK = {NO_COMPRESSION: 1, ZIPS_COMPRESSION: 1, ZIP_COMPRESSION: 16}
 HALF, FLOAT = 1, 2
-_DTYPES = {HALF: np.dtype("<f2"), FLOAT: np.dtype("<f4")}
+_DTYPE_NAMES = {HALF: "<f2", FLOAT: "<f4"}
+_ITEM_SIZES = {HALF: 2, FLOAT: 4}
+
+
+def _numpy():
+    """numpy, imported where it is used: the merge writes its chunks without it
+    (write_pasted, with morpho_core's paste and pre-pass): ~0.17 CPU s less per merge."""
+    import numpy
+    return numpy
+
+
+def _dtype(pixel_type):
+    return _numpy().dtype(_DTYPE_NAMES[pixel_type])
 LONG_NAMES = 0x400           # version flag: an attribute or channel name longer than 31 bytes
 # zlib's level: OpenEXR 3.1's default ZIP level, 4 (what Blender 3.4 writes: the same bytes).
 ZLIB_LEVEL = 4
@@ -62,6 +72,7 @@ def _predict(data):
     """OpenEXR's ZIP pre-pass (ImfZip.cpp compress): even bytes then odd bytes, then each byte
     minus the one before, plus 128 (modulo 256). `data`: bytes or a contiguous array; returns a
     uint8 array (zlib takes it as it is, without a copy)."""
+    np = _numpy()
     raw = np.frombuffer(data, np.uint8)
     half = (raw.size + 1) // 2
     split = np.empty_like(raw)
@@ -80,6 +91,7 @@ def _predict(data):
 
 
 def _unpredict(data):
+    np = _numpy()
     coded = np.frombuffer(data, np.uint8).astype(np.uint8)
     coded[1:] -= np.uint8(128)
     split = np.cumsum(coded, dtype=np.uint8)
@@ -95,8 +107,9 @@ def write(path, layers, width, height, attributes=(), compression=ZIP_COMPRESSIO
     scanline EXR of `width` x `height` pixels (data and display window the whole frame).
     `attributes`: [(name, (type name, packed value))] besides the required ones (string_attribute
     packs a string); all are written sorted by name, as OpenEXR writes them."""
+    np = _numpy()
     names = channel_order(layers)
-    frame = np.empty((height, len(names), width), _DTYPES[pixel_type])
+    frame = np.empty((height, len(names), width), _dtype(pixel_type))
     for index, name in enumerate(names):
         plane = np.asarray(layers[name])
         if plane.shape != (height, width):
@@ -119,7 +132,10 @@ def write_frame(path, names, frame, attributes=(), compression=ZIP_COMPRESSION):
     height, count, width = frame.shape
     if count != len(names) or not frame.flags.c_contiguous:
         raise ExrError(f"the frame is not a contiguous (height, {len(names)}, width) array")
-    _write_chunks(path, names, width, height, frame.dtype, lambda y0, y1: frame[y0:y1], attributes, compression,
+    pixel_type = next((kind for kind, name in _DTYPE_NAMES.items() if frame.dtype == _numpy().dtype(name)), None)
+    if pixel_type is None:
+        raise ExrError(f"{frame.dtype} channels are not written here (float32 or float16)")
+    _write_chunks(path, names, width, height, pixel_type, lambda y0, y1: frame[y0:y1], attributes, compression,
                   reused=False)
 
 
@@ -131,7 +147,7 @@ def write_rows(path, names, width, height, fill, attributes=(), compression=ZIP_
     whole, and each chunk is compressed from one buffer that stays in the cache. `prepass`:
     prepass(data) -> the ZIP pre-pass of a chunk's bytes (_predict's; the merge passes
     morpho_core's, the same bytes in C), used before the next call."""
-    buffer = np.empty((ROWS_PER_CHUNK[compression], len(names), width), _DTYPES[pixel_type])
+    buffer = _numpy().empty((ROWS_PER_CHUNK[compression], len(names), width), _dtype(pixel_type))
 
     def chunk(y0, y1):
         rows = buffer[:y1 - y0]
@@ -139,21 +155,35 @@ def write_rows(path, names, width, height, fill, attributes=(), compression=ZIP_
         fill(rows, y0)
         return rows
 
-    _write_chunks(path, names, width, height, buffer.dtype, chunk, attributes, compression, reused=True,
+    _write_chunks(path, names, width, height, pixel_type, chunk, attributes, compression, reused=True,
                   prepass=prepass or _predict)
 
 
-def _write_chunks(path, names, width, height, dtype, rows_of, attributes, compression, reused, prepass=_predict):
-    """The file of channels `names` (channel_order) whose chunk of rows y0 to y1 is
-    rows_of(y0, y1), a C-contiguous (y1 - y0, channels, width) array (`reused`: the same
-    buffer for every chunk, so a chunk stored as it is gets copied)."""
+def write_pasted(path, names, width, height, paste, prepass, attributes=(), compression=ZIP_COMPRESSION):
+    """write_rows() without numpy, for FLOAT channels: paste(rows, y0) fills `rows`, a writable
+    float32 memoryview of a chunk's n x channels x width values (the file's layout) for the rows
+    y0 to y0 + n (the merge: morpho_core.exr_paste_rows, which zeroes it first); `prepass`: the
+    ZIP pre-pass of a chunk's bytes (morpho_core.exr_zip_prepass's), used before the next call."""
+    buffer = bytearray(ROWS_PER_CHUNK[compression] * len(names) * width * _ITEM_SIZES[FLOAT])
+
+    def chunk(y0, y1):
+        rows = memoryview(buffer)[:(y1 - y0) * len(names) * width * _ITEM_SIZES[FLOAT]].cast("f")
+        paste(rows, y0)
+        return rows
+
+    _write_chunks(path, names, width, height, FLOAT, chunk, attributes, compression, reused=True, prepass=prepass)
+
+
+def _write_chunks(path, names, width, height, pixel_type, rows_of, attributes, compression, reused, prepass=_predict):
+    """The file of channels `names` (channel_order) of `pixel_type` whose chunk of rows y0 to y1
+    is rows_of(y0, y1), a C-contiguous (y1 - y0, channels, width) array or buffer of the
+    values (`reused`: the same buffer for every chunk, so a chunk stored as it is gets copied)."""
     if not names:
         raise ExrError("an EXR needs at least one channel")
     if list(names) != channel_order(names):
         raise ExrError("the channels are not in OpenEXR's order (channel_order)")
-    pixel_type = next((kind for kind, known in _DTYPES.items() if dtype == known), None)
-    if pixel_type is None:
-        raise ExrError(f"{dtype} channels are not written here (float32 or float16)")
+    if pixel_type not in _ITEM_SIZES:
+        raise ExrError(f"pixel type {pixel_type} is not written here (FLOAT or HALF)")
     long_names = any(len(name.encode("utf-8")) > 31 for name in names) or any(
         len(name.encode("utf-8")) > 31 for name, _ in attributes)
     header = [
@@ -172,10 +202,11 @@ def _write_chunks(path, names, width, height, dtype, rows_of, attributes, compre
     rows = ROWS_PER_CHUNK[compression]
     chunks = []
     for y0 in range(0, height, rows):
-        block = rows_of(y0, min(height, y0 + rows))
-        if block.shape != (min(height, y0 + rows) - y0, len(names), width) or not block.flags.c_contiguous:
+        view = memoryview(rows_of(y0, min(height, y0 + rows)))
+        if (not view.c_contiguous or view.itemsize != _ITEM_SIZES[pixel_type]
+                or view.nbytes != (min(height, y0 + rows) - y0) * len(names) * width * view.itemsize):
             raise ExrError(f"rows {y0}-: not a contiguous ({rows}, {len(names)}, {width}) block")
-        data = memoryview(block).cast("B")
+        data = view.cast("B")
         if compression != NO_COMPRESSION:
             packed = zlib.compress(prepass(data), ZLIB_LEVEL)
             if len(packed) < len(data):
@@ -259,13 +290,14 @@ def read(path):
     if compression not in ROWS_PER_CHUNK:
         raise ExrError(f"compression {compression} is not read here")
     channels = attributes["channels"][1]
-    if any(xs != 1 or ys != 1 or kind not in _DTYPES for _, kind, xs, ys in channels):
+    np = _numpy()
+    if any(xs != 1 or ys != 1 or kind not in _ITEM_SIZES for _, kind, xs, ys in channels):
         raise ExrError("subsampled or integer channels are not read here")
     rows = ROWS_PER_CHUNK[compression]
     count = (height + rows - 1) // rows
     offsets = struct.unpack_from(f"<{count}Q", data, at)
-    planes = {name: np.empty((height, width), _DTYPES[kind]) for name, kind, _, _ in channels}
-    row_bytes = sum(_DTYPES[kind].itemsize for _, kind, _, _ in channels) * width
+    planes = {name: np.empty((height, width), _dtype(kind)) for name, kind, _, _ in channels}
+    row_bytes = sum(_ITEM_SIZES[kind] for _, kind, _, _ in channels) * width
     for offset in offsets:
         first, size = struct.unpack_from("<ii", data, offset)
         packed = data[offset + 8:offset + 8 + size]
@@ -274,7 +306,6 @@ def read(path):
         at_row = 0
         for row in range(first - y0, first - y0 + n):
             for name, kind, _, _ in channels:
-                dtype = _DTYPES[kind]
-                planes[name][row] = np.frombuffer(raw, dtype, width, at_row)
-                at_row += dtype.itemsize * width
+                planes[name][row] = np.frombuffer(raw, _dtype(kind), width, at_row)
+                at_row += _ITEM_SIZES[kind] * width
     return attributes, planes

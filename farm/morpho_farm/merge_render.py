@@ -36,14 +36,15 @@ def frame_channels(layers):
                               for name, channel_ids, _ in layer["passes"] for channel in channel_ids])
 
 
-def layer_pieces(index, layer, passes, tiles, frame_file):
+def layer_pieces(index, layer, passes, tiles, frame_file, arrays="numpy"):
     """The tiles' passes of view layer `layer` as pieces to paste (`index`: channel name -> its
-    place in the file): ([(y0, y1, x0, x1, pixels rows from the top, [(channel place, channel
-    index)])], its Cryptomatte manifests). The tiles' files stay mapped, nothing is copied."""
+    place in the file): ([(y0, y1, x0, x1, pixels, rows bottom-up, [(channel place, channel
+    index)])], its Cryptomatte manifests). The tiles' files stay mapped, nothing is copied;
+    `arrays`: the pixels as numpy arrays or memoryviews (frame_file.read_plain's)."""
     cryptomatte, pieces, found = {}, [], set()
     for path in tiles:
         try:
-            part = frame_file.read_plain(path, "tile")
+            part = frame_file.read_plain(path, "tile", arrays)
         except (frame_file.FrameFileError, OSError) as error:
             fail(f"cannot read the tile {path}: {error}")
         x0, y0, x1, y1 = part["region"]          # rows from the top, as the core counts
@@ -54,10 +55,8 @@ def layer_pieces(index, layer, passes, tiles, frame_file):
             found.add(name)
             if pixels.shape != (y1 - y0, x1 - x0, len(channel_ids)):
                 fail(f"tile {path}: pass {name} is {pixels.shape}, its region {x1 - x0}x{y1 - y0}x{len(channel_ids)}")
-            if part["rows_bottom_up"]:
-                pixels = pixels[::-1]
             places = [(index[f"{layer}.{name}.{channel}"], number) for number, channel in enumerate(channel_ids)]
-            pieces.append((y0, y1, x0, x1, pixels, places))
+            pieces.append((y0, y1, x0, x1, pixels, bool(part["rows_bottom_up"]), places))
         cryptomatte = cryptomatte or part["cryptomatte"]   # the scene's names: the same in every tile
     missing = [name for name, _, _ in passes if name not in found]
     if missing:
@@ -67,7 +66,8 @@ def layer_pieces(index, layer, passes, tiles, frame_file):
 
 class FrameRows:
     """Pastes the pieces' rows into a chunk of the file's (rows, channels, width) layout
-    (exr.write_rows), non-finite values as 0 (as the result writer makes them), counted."""
+    (exr.write_rows), non-finite values as 0 (as the result writer makes them), counted: numpy's
+    paste, for an add-on whose core has no exr_paste_rows (CorePaste)."""
 
     def __init__(self, pieces):
         self.pieces = pieces
@@ -77,11 +77,11 @@ class FrameRows:
         import numpy as np
 
         last = first + rows.shape[0]
-        for y0, y1, x0, x1, pixels, places in self.pieces:
+        for y0, y1, x0, x1, pixels, bottom_up, places in self.pieces:
             top, bottom = max(first, y0), min(last, y1)
             if top >= bottom:
                 continue
-            source = pixels[top - y0:bottom - y0]
+            source = (pixels[::-1] if bottom_up else pixels)[top - y0:bottom - y0]
             for place, channel in places:
                 rows[top - first:bottom - first, place, x0:x1] = source[:, :, channel]
         finite = np.isfinite(np.add.reduce(rows, axis=None, dtype=np.float64))
@@ -89,6 +89,18 @@ class FrameRows:
             bad = ~np.isfinite(rows)
             self.non_finite += int(np.count_nonzero(bad))
             rows[bad] = 0.0
+
+
+class CorePaste:
+    """FrameRows' paste in morpho_core (exr_paste_rows) into exr.write_pasted's chunks, the
+    pieces' pixels memoryviews: the merge without numpy (~0.17 CPU s of its import)."""
+
+    def __init__(self, core, pieces, channels, width):
+        self.core, self.pieces, self.channels, self.width = core, pieces, channels, width
+        self.non_finite = 0
+
+    def __call__(self, rows, first):
+        self.non_finite += self.core.exr_paste_rows(rows, first, self.channels, self.width, self.pieces)
 
 
 def core_prepass(core):
@@ -107,8 +119,10 @@ def core_prepass(core):
     return prepass
 
 
-def main():
-    with open(sys.argv[1]) as handle:
+def main(request_path=None):
+    """Writes the frame of REQUEST (`request_path`, or the command line's); task.py also calls it
+    in a forked child of the task's own process (task.merge_command)."""
+    with open(request_path or sys.argv[1]) as handle:
         request = json.load(handle)
     start = time.perf_counter()
     (frame_file, passes_module), core = import_addon(request["addon"], MERGE_MODULES)
@@ -118,9 +132,11 @@ def main():
     if not names:
         fail("the frame has no passes to write")
     index = {name: place for place, name in enumerate(names)}
+    in_core = hasattr(core, "exr_paste_rows") and hasattr(core, "exr_zip_prepass")
     metadata, pieces = {}, []
     for layer in request["layers"]:
-        layer_pieces_, cryptomatte = layer_pieces(index, layer["layer"], layer["passes"], layer["tiles"], frame_file)
+        layer_pieces_, cryptomatte = layer_pieces(index, layer["layer"], layer["passes"], layer["tiles"], frame_file,
+                                                  "memoryview" if in_core else "numpy")
         pieces += layer_pieces_
         metadata.update(passes_module.cryptomatte_metadata(layer["layer"], cryptomatte,
                                                            core.cryptomatte_metadata_prefix))
@@ -129,10 +145,13 @@ def main():
     metadata.update(stamp.dynamic_fields(request["stamp_dynamic"], request["render_seconds"]))
     metadata["BlenderMultiChannel"] = BLENDER_MULTICHANNEL
     start = time.perf_counter()
-    rows = FrameRows(pieces)
-    exr.write_rows(request["image"], names, width, height, rows,
-                   [(name, exr.string_attribute(str(value))) for name, value in metadata.items()],
-                   prepass=core_prepass(core))
+    attributes = [(name, exr.string_attribute(str(value))) for name, value in metadata.items()]
+    if in_core:
+        rows = CorePaste(core, pieces, len(names), width)
+        exr.write_pasted(request["image"], names, width, height, rows, core_prepass(core), attributes)
+    else:
+        rows = FrameRows(pieces)
+        exr.write_rows(request["image"], names, width, height, rows, attributes, prepass=core_prepass(core))
     write_seconds = time.perf_counter() - start
     if rows.non_finite:
         warn(f"{rows.non_finite} non-finite pixel values were written as 0")

@@ -109,6 +109,18 @@ def tile_command(manifest, request_path):
     return [manifest["python"], os.path.join(TOOL_DIR, "tile_render.py"), request_path]
 
 
+def merge_command(manifest, request_path):
+    """The merge's process, as tile_command's: merge_render.py, or its main in a forked child of
+    this process when the merge's Python is this one (no second interpreter's start)."""
+    if same_interpreter(manifest["python"]):
+        def merge():
+            sys.path.insert(0, TOOL_DIR)     # merge_render's own imports (exr, stamp, tile_render)
+            import merge_render
+            merge_render.main(request_path)
+        return merge
+    return [manifest["python"], os.path.join(TOOL_DIR, "merge_render.py"), request_path]
+
+
 def same_interpreter(python):
     """Whether the command `python` is the interpreter running this process."""
     if os.path.isabs(python):    # submit records its own sys.executable: no PATH search
@@ -470,8 +482,7 @@ def merge_in_python(job, manifest, merge, run, tiles, states, exported):
         "image": image, "addon": exported["addon"], "layers": layers, "stamp": plan["stamp"],
         "stamp_dynamic": plan["stamp_dynamic"], "outputs": outputs_path,
         "render_seconds": sum(state.get("seconds", 0.0) for state in states)})
-    text = run.run([manifest["python"], os.path.join(TOOL_DIR, "merge_render.py"), request_path], dict(os.environ),
-                   program="the merge's Python")
+    text = run.run(merge_command(manifest, request_path), dict(os.environ), program="the merge's Python")
     if read_json(outputs_path) is None or not os.path.isfile(image):
         raise TaskFailed("the merge's Python wrote no image (see the log)")
     return text, image

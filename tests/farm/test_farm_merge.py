@@ -2,6 +2,7 @@
 against OpenImageIO's reader and writer, and its metadata fields against the ones Blender
 itself writes. (test_farm_cluster.py checks merged frames against local renders, in files and
 read back in Blender.)"""
+import json
 import subprocess
 import sys
 
@@ -47,11 +48,14 @@ def test_openimageio_reads_what_the_writer_writes_bit_for_bit(tmp_path, compress
     assert ("zip" if compression == exr.ZIP_COMPRESSION else "none") in info
 
 
-def test_tiles_pasted_a_chunk_at_a_time_write_the_bytes_of_the_whole_frame(tmp_path):
-    """The merge pastes its tiles into one ZIP chunk at a time (merge_render.FrameRows,
-    exr.write_rows) instead of holding the frame: the file is byte for byte the whole (height,
-    channels, width) frame's, across tile edges that cut chunks (rows 13, columns 10), tiles
-    stored bottom-up, a last chunk of 5 rows, and a NaN written as 0 (counted)."""
+@pytest.mark.parametrize("paste", ["numpy", "core"])
+def test_tiles_pasted_a_chunk_at_a_time_write_the_bytes_of_the_whole_frame(tmp_path, paste):
+    """The merge pastes its tiles into one ZIP chunk at a time (merge_render.FrameRows and
+    exr.write_rows with numpy; merge_render.CorePaste and exr.write_pasted with morpho_core's
+    exr_paste_rows and memoryviews, the merge's own since session 9: no numpy) instead of holding
+    the frame: the file is byte for byte the whole (height, channels, width) frame's, across tile
+    edges that cut chunks (rows 13, columns 10), tiles stored bottom-up, a last chunk of 5 rows,
+    and a NaN and an inf written as 0 (counted)."""
     import merge_render
 
     height, width = 37, 29
@@ -59,19 +63,49 @@ def test_tiles_pasted_a_chunk_at_a_time_write_the_bytes_of_the_whole_frame(tmp_p
     names = exr.channel_order(list(channels))
     frame = np.ascontiguousarray(np.stack([channels[name] for name in names], axis=1))
     frame[20, 2, 11] = np.nan
+    frame[3, 0, 12] = -np.inf
     pieces = []
     for y0, y1 in ((0, 13), (13, 37)):
         for x0, x1 in ((0, 10), (10, 29)):
             pixels = frame[y0:y1, :, x0:x1].transpose(0, 2, 1).copy()          # a tile: (rows, columns, channels)
-            if x0:                                     # stored bottom-up, pasted from a reversed view
-                pixels = pixels[::-1].copy()[::-1]
-            pieces.append((y0, y1, x0, x1, pixels, [(place, place) for place in range(len(names))]))
-    rows = merge_render.FrameRows(pieces)
-    exr.write_rows(tmp_path / "pasted.exr", names, width, height, rows, [("Camera", exr.string_attribute("Camera"))])
-    whole = np.nan_to_num(frame, nan=0.0)
-    exr.write_frame(tmp_path / "whole.exr", names, whole, [("Camera", exr.string_attribute("Camera"))])
-    assert rows.non_finite == 1
+            bottom_up = bool(x0)
+            if bottom_up:                              # stored bottom-up, as a tile file may hold them
+                pixels = pixels[::-1].copy()
+            if paste == "core":                        # as the merge reads them: read-only memoryviews
+                pixels = memoryview(pixels.tobytes()).cast("f", pixels.shape)
+            pieces.append((y0, y1, x0, x1, pixels, bottom_up, [(place, place) for place in range(len(names))]))
+    attributes = [("Camera", exr.string_attribute("Camera"))]
+    if paste == "core":
+        sys.path.insert(0, str(harness.BUILD_DIR / "python"))
+        import morpho_core
+        rows = merge_render.CorePaste(morpho_core, pieces, len(names), width)
+        exr.write_pasted(tmp_path / "pasted.exr", names, width, height, rows, merge_render.core_prepass(morpho_core),
+                         attributes)
+    else:
+        rows = merge_render.FrameRows(pieces)
+        exr.write_rows(tmp_path / "pasted.exr", names, width, height, rows, attributes)
+    whole = np.nan_to_num(frame, nan=0.0, posinf=0.0, neginf=0.0)
+    exr.write_frame(tmp_path / "whole.exr", names, whole, attributes)
+    assert rows.non_finite == 2
     assert (tmp_path / "pasted.exr").read_bytes() == (tmp_path / "whole.exr").read_bytes()
+
+
+def test_the_cores_paste_checks_its_pieces():
+    sys.path.insert(0, str(harness.BUILD_DIR / "python"))
+    import morpho_core
+
+    rows = memoryview(bytearray(2 * 3 * 4 * 4)).cast("f")
+    pixels = np.ones((2, 4, 3), np.float32)
+    assert morpho_core.exr_paste_rows(rows, 0, 3, 4, [(0, 2, 0, 4, pixels, False, [(0, 2), (2, 0)])]) == 0
+    assert list(rows[:4]) == [1.0] * 4 and list(rows[4:8]) == [0.0] * 4
+    with pytest.raises(ValueError, match="rows x channels x width"):
+        morpho_core.exr_paste_rows(memoryview(bytearray(20)).cast("f"), 0, 3, 4, [])
+    with pytest.raises(ValueError, match="inside the frame's width"):
+        morpho_core.exr_paste_rows(rows, 0, 3, 4, [(0, 2, 1, 5, pixels, False, [(0, 0)])])
+    with pytest.raises(ValueError, match="C-contiguous float32"):
+        morpho_core.exr_paste_rows(rows, 0, 3, 4, [(0, 2, 0, 4, pixels[:, ::-1], False, [(0, 0)])])
+    with pytest.raises(ValueError, match="out of range"):
+        morpho_core.exr_paste_rows(rows, 0, 3, 4, [(0, 2, 0, 4, pixels, False, [(3, 0)])])
 
 
 @pytest.mark.parametrize("size", [0, 1, 2, 7, 4096, 983040 + 3])
@@ -144,3 +178,52 @@ def test_timecodes_are_blenders_full_smpte(frame, fps, expected):
 def test_frame_numbers_and_render_times_are_formatted_as_blender_formats_them():
     assert stamp.frame_text(2, 3) == "2" and stamp.frame_text(7, 250) == "007" and stamp.frame_text(12, 10) == "12"
     assert stamp.render_time_text(0.04) == "00:00.04" and stamp.render_time_text(3725.5) == "01:02:05.50"
+
+
+NO_NUMPY = r'''
+import sys
+
+sys.modules["numpy"] = None      # "import numpy" raises ImportError
+sys.path.insert(0, sys.argv[1])
+import merge_render
+merge_render.main(sys.argv[2])
+'''
+
+
+def test_the_merge_writes_its_frame_without_numpy(tmp_path):
+    """merge_render.py pastes (morpho_core.exr_paste_rows) and writes (exr.write_pasted) without
+    numpy, whose import was ~0.17 CPU s of every merge: in a Python where importing numpy fails
+    it writes the file the numpy writer writes from the same passes (two tiles, one bottom-up)."""
+    sys.path.insert(0, str(harness.BUILD_DIR / "addon" / "addons"))
+    from morpho.export import frame_file
+
+    height, width = 21, 18
+    rng = np.random.default_rng(5)
+    combined = rng.random((height, width, 4), dtype=np.float32)
+    depth = rng.random((height, width, 1), dtype=np.float32) * 10.0
+    tiles = []
+    for number, (y0, y1, bottom_up) in enumerate(((0, 9, False), (9, 21, True))):
+        passes = {"Combined": combined[y0:y1], "Depth": depth[y0:y1]}
+        if bottom_up:
+            passes = {name: np.ascontiguousarray(pixels[::-1]) for name, pixels in passes.items()}
+        path = tmp_path / f"tile_{number}.tile"
+        frame_file.write_plain(path, {"passes": passes, "region": [0, y0, width, y1], "rows_bottom_up": bottom_up,
+                                      "cryptomatte": {}, "layer": "ViewLayer"}, "tile")
+        tiles.append(str(path))
+    image = tmp_path / "merged.exr"
+    request = {"name": "m", "width": width, "height": height, "image": str(image),
+               "addon": str(harness.BUILD_DIR / "addon" / "addons" / "morpho"),
+               "layers": [{"layer": "ViewLayer", "passes": [["Combined", "RGBA", "COLOR"], ["Depth", "Z", "VALUE"]],
+                           "tiles": tiles}],
+               "stamp": {"Camera": "Camera"}, "stamp_dynamic": [], "outputs": str(tmp_path / "outputs.json"),
+               "render_seconds": 1.0}
+    (tmp_path / "request.json").write_text(json.dumps(request))
+    run = subprocess.run([sys.executable, "-c", NO_NUMPY, str(HERE.parents[1] / "farm" / "morpho_farm"),
+                          str(tmp_path / "request.json")], capture_output=True, text=True, timeout=120)
+    assert run.returncode == 0 and "Merged 2 tiles" in run.stdout, run.stdout + run.stderr
+    channels = {f"ViewLayer.Combined.{c}": combined[..., i] for i, c in enumerate("RGBA")}
+    channels["ViewLayer.Depth.Z"] = depth[..., 0]
+    expected = tmp_path / "expected.exr"
+    exr.write(expected, channels, width, height, [("BlenderMultiChannel", exr.string_attribute(
+        "Blender V2.55.1 and newer")), ("Camera", exr.string_attribute("Camera"))])
+    assert image.read_bytes() == expected.read_bytes()
