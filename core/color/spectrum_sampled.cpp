@@ -1,7 +1,5 @@
 #include "color/spectrum_sampled.h"
 
-#include <cstdint>
-#include <cstring>
 #include <string>
 
 #include "base/error.h"
@@ -39,21 +37,6 @@ bool SampledSpectrum::is_black() const {
   for (int i = 0; i < size_; ++i)
     if (values_[i] != 0.0f) return false;
   return true;
-}
-
-bool SampledSpectrum::has_nonfinite() const {
-  // A float is inf or NaN when its 8 exponent bits are all ones; adding one unit of the
-  // exponent's lowest bit then carries into bit 31. Integer and/add/or over the bits, which
-  // the compiler vectorises (std::isfinite per element is a scalar classification, about 1 %
-  // of the passes' per-sample work and of Combined's finite check).
-  constexpr uint32_t kExponent = 0x7f800000u, kExponentLsb = 0x00800000u;
-  uint32_t carry = 0;
-  for (int i = 0; i < size_; ++i) {
-    uint32_t bits;
-    std::memcpy(&bits, &values_[i], sizeof bits);
-    carry |= (bits & kExponent) + kExponentLsb;
-  }
-  return (carry & 0x80000000u) != 0;
 }
 
 float SampledSpectrum::clamp_nonnegative() {

@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 
 #include "base/math.h"
 #include "base/rgb.h"
@@ -116,7 +118,20 @@ class SampledSpectrum {
   float sum() const;
   float average() const { return size_ > 0 ? sum() / static_cast<float>(size_) : 0.0f; }
   bool is_black() const;
-  bool has_nonfinite() const;
+  bool has_nonfinite() const {
+    // A float is inf or NaN when its 8 exponent bits are all ones; adding one unit of the
+    // exponent's lowest bit then carries into bit 31. Integer and/add/or over the bits, which
+    // the compiler vectorises (std::isfinite per element is a scalar classification); inline,
+    // as the pass film checks every light pass of every sample.
+    constexpr uint32_t kExponent = 0x7f800000u, kExponentLsb = 0x00800000u;
+    uint32_t carry = 0;
+    for (int i = 0; i < size_; ++i) {
+      uint32_t bits;
+      std::memcpy(&bits, &values_[i], sizeof bits);
+      carry |= (bits & kExponent) + kExponentLsb;
+    }
+    return (carry & 0x80000000u) != 0;
+  }
   // Sets negative values to 0 and returns what was removed, sum of max(0, -s_i) (multiply by
   // the bin width for the integrated energy), so callers can count it instead of hiding it.
   float clamp_nonnegative();
