@@ -39,12 +39,6 @@ bool SampledSpectrum::is_black() const {
   return true;
 }
 
-bool SampledSpectrum::has_nonfinite() const {
-  bool bad = false;
-  for (int i = 0; i < size_; ++i) bad |= !std::isfinite(values_[i]);
-  return bad;
-}
-
 float SampledSpectrum::clamp_nonnegative() {
   float removed = 0.0f;
   for (int i = 0; i < size_; ++i) {

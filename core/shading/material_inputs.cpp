@@ -1,5 +1,6 @@
 #include "shading/material_inputs.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "base/error.h"
@@ -64,24 +65,30 @@ void apply(Element& element, const InputBinding& b, const float* stack, float au
       // As the description's "thickness_scale" (bindings/spectrum_desc.cpp): 0 .. 1000.
       std::get<FilmElement>(element).thickness_scale = std::min(finite_non_negative(stack[b.slot]), 1e3f);
       break;
+    // A glossy element smoother than GGX became a mirror when its material was finalized (its
+    // roughness constant, below kMinGlossyAlpha): isotropic, without a tangent, with its IOR.
     case BoundField::Anisotropy:
-      std::get<GlossyElement>(element).anisotropy = clamp(finite_non_negative(stack[b.slot]), 0.0f, 1.0f);
+      if (auto* glossy = std::get_if<GlossyElement>(&element)) glossy->anisotropy = clamp(finite_non_negative(stack[b.slot]), 0.0f, 1.0f);
       break;
-    case BoundField::Ior:
-      std::get<GlossyElement>(element).ior = clamp(finite(stack[b.slot]), 1e-5f, 1e3f);
+    case BoundField::Ior: {
+      const float ior = clamp(finite(stack[b.slot]), 1e-5f, 1e3f);
+      if (auto* glossy = std::get_if<GlossyElement>(&element)) glossy->ior = ior;
+      else if (auto* mirror = std::get_if<MirrorElement>(&element)) mirror->ior = ior;
       break;
+    }
     case BoundField::Clearcoat:
       std::get<ClearcoatElement>(element).coat = finite_non_negative(stack[b.slot]);
       break;
     case BoundField::Rotation:
-      std::get<GlossyElement>(element).rotation = finite(stack[b.slot]);
+      if (auto* glossy = std::get_if<GlossyElement>(&element)) glossy->rotation = finite(stack[b.slot]);
       break;
     case BoundField::Tangent: {
-      auto& glossy = std::get<GlossyElement>(element);
+      auto* glossy = std::get_if<GlossyElement>(&element);
+      if (glossy == nullptr) break;
       const Vec3 t(stack[b.slot], stack[b.slot + 1], stack[b.slot + 2]);
       const float len = length(t);
-      glossy.has_tangent = std::isfinite(len) && len > 0.0f;
-      if (glossy.has_tangent) glossy.tangent = t / len;
+      glossy->has_tangent = std::isfinite(len) && len > 0.0f;
+      if (glossy->has_tangent) glossy->tangent = t / len;
       break;
     }
     case BoundField::Normal: {
@@ -151,10 +158,16 @@ void attach_material_program(Material& material, MaterialProgram inputs) {
     throw InputError(what + ": the normal input's slot is out of range");
   }
   const bool normal_varies = inputs.normal_slot >= 0 && varies(inputs.normal_slot, 3);
+  inputs.refinalize = std::any_of(varying.begin(), varying.end(), [&](const InputBinding& b) {
+    const Element& element = material.elements[b.element];
+    const bool emits_or_passes = std::holds_alternative<EmissionElement>(element) || std::holds_alternative<TransparentElement>(element);
+    return b.field == BoundField::Roughness || ((b.field == BoundField::Color || b.field == BoundField::Weight) && emits_or_passes);
+  });
   inputs.bindings = std::move(varying);
   if (!normal_varies) inputs.normal_slot = -1;
   material.program.reset();
   if (!inputs.bindings.empty() || normal_varies) material.program = std::make_shared<const MaterialProgram>(std::move(inputs));
+  material.finalize();  // the constant bindings' values in what it derives (the per-hit copy may reuse them)
 }
 
 ShadingScratch& shading_scratch(int depth) {
@@ -179,7 +192,15 @@ ShadingInputs evaluate_material_inputs(const Material& material, const ShaderGlo
     Element& element = m.elements[b.element];
     apply(element, b, scratch.stack.data(), b.field == BoundField::Weight ? authored_scale(material, b) : 0.0f, &ctx);
   }
-  m.finalize();
+  if (inputs.refinalize) {
+    m.finalize();
+  } else {  // the bindings change nothing finalize derives: the material's own (finalized) values
+    m.emission_rgb = material.emission_rgb;
+    m.emission_spectral = material.emission_spectral;
+    m.transparency = material.transparency;
+    m.has_delta = material.has_delta, m.has_lobes = material.has_lobes, m.has_spectral = material.has_spectral;
+    m.glossy_alpha = material.glossy_alpha;
+  }
   m.id = material.id;  // its spectral emission and scene tables stay the material's
   m.emission_per_hit = true;
   out.material = &m;

@@ -3,6 +3,7 @@
 // principled_elements, which handles constant inputs; this operation runs when an input is
 // linked (tests/python/test_shader_programs.py checks the two agree).
 #include <algorithm>
+#include <initializer_list>
 
 #include "shading/op_families.h"
 #include "shading/svm_math.h"
@@ -22,6 +23,8 @@ float specular_luminance(Vec3 c) { return 0.3f * c.x + 0.6f * c.y + 0.1f * c.z; 
 //  transmission, clearcoat) -> (diffuse colour, diffuse weight, specular F0, specular weight,
 //  glass weight, glass colour, roughness, clearcoat weight, specular IOR)
 void op_principled_v1(const int32_t* a, EvalState& s) {
+  // Outputs that nothing reads per hit (constant ones: ShaderProgram moved them to the scratch
+  // area) are skipped where they cost a division or a square root.
   const Vec3 base = max(s.v(a[0]), Vec3(0.0f));
   const float subsurface = saturatef(s.f(a[1]));
   const Vec3 subsurface_color = max(s.v(a[2]), Vec3(0.0f));
@@ -31,16 +34,16 @@ void op_principled_v1(const int32_t* a, EvalState& s) {
   const float transmission = saturatef(s.f(a[7]));
   const float glass_weight = transmission * (1.0f - metallic);
 
-  // Cycles' cspec0: lerp(0.08 specular tint_colour, base, metallic), tint_colour =
-  // lerp(1, base / luminance(base), specular_tint), luminance 0.3 r + 0.6 g + 0.1 b.
-  const float lum = specular_luminance(base);
-  const Vec3 hue = lum > 0.0f ? base / lum : Vec3(1.0f);
-  const Vec3 tint = mix(Vec3(1.0f), hue, specular_tint);
-  const Vec3 f0 = mix(tint * (0.08f * specular), base, metallic);
-
+  if (s.used(a[11])) {
+    // Cycles' cspec0: lerp(0.08 specular tint_colour, base, metallic), tint_colour =
+    // lerp(1, base / luminance(base), specular_tint), luminance 0.3 r + 0.6 g + 0.1 b.
+    const float lum = specular_luminance(base);
+    const Vec3 hue = lum > 0.0f ? base / lum : Vec3(1.0f);
+    const Vec3 tint = mix(Vec3(1.0f), hue, specular_tint);
+    s.set(a[11], mix(tint * (0.08f * specular), base, metallic));
+  }
   s.set(a[9], mix(base, subsurface_color, subsurface));
   s.set(a[10], (1.0f - metallic) * (1.0f - transmission));
-  s.set(a[11], f0);
   s.set(a[12], 1.0f - glass_weight);
   s.set(a[13], glass_weight);
   s.set(a[14], base);
@@ -48,7 +51,7 @@ void op_principled_v1(const int32_t* a, EvalState& s) {
   s.set(a[16], 0.25f * std::max(s.f(a[8]), 0.0f));
   // The specular's IOR: F0 = 0.08 specular (bsdf->ior = 2 / (1 - sqrt(0.08 specular)) - 1),
   // specular below 12.5 so that the IOR stays finite.
-  s.set(a[17], 2.0f / (1.0f - std::sqrt(0.08f * std::min(specular, 12.0f))) - 1.0f);
+  if (s.used(a[17])) s.set(a[17], 2.0f / (1.0f - std::sqrt(0.08f * std::min(specular, 12.0f))) - 1.0f);
 }
 
 // (base, sheen, sheen tint, metallic, transmission) -> the sheen lobe's colour, Cycles 3.4's
@@ -63,7 +66,26 @@ void op_principled_sheen(const int32_t* a, EvalState& s) {
   s.set(a[5], mix(Vec3(1.0f), hue, saturatef(s.f(a[2]))) * (sheen * diffuse_weight));
 }
 
-constexpr OpDef kPrincipled{"principled_v1", "vfvffffffVFVFFVFFF", op_principled_v1};
+// What each output of principled_v1 reads (bit k: argument k), as op_principled_v1 computes it.
+constexpr uint32_t bits(std::initializer_list<int> args) {
+  uint32_t m = 0;
+  for (int a : args) m |= 1u << a;
+  return m;
+}
+enum : int { kBase, kSubsurface, kSubsurfaceColor, kMetallic, kSpecular, kSpecularTint, kRoughness, kTransmission, kClearcoat };
+constexpr uint32_t kPrincipledOutputInputs[] = {
+    0, 0, 0, 0, 0, 0, 0, 0, 0,                                 // the inputs
+    bits({kBase, kSubsurface, kSubsurfaceColor}),              // diffuse colour
+    bits({kMetallic, kTransmission}),                          // diffuse weight
+    bits({kBase, kMetallic, kSpecular, kSpecularTint}),        // specular F0
+    bits({kMetallic, kTransmission}),                          // specular weight
+    bits({kMetallic, kTransmission}),                          // glass weight
+    bits({kBase}),                                             // glass colour
+    bits({kRoughness}),                                        // roughness
+    bits({kClearcoat}),                                        // clearcoat weight
+    bits({kSpecular}),                                         // specular IOR
+};
+constexpr OpDef kPrincipled{"principled_v1", "vfvffffffVFVFFVFFF", op_principled_v1, false, {}, kPrincipledOutputInputs};
 constexpr OpDef kPrincipledSheen{"principled_sheen", "vffffV", op_principled_sheen};
 constexpr const OpDef* kOps[] = {&kPrincipled, &kPrincipledSheen};
 

@@ -8,6 +8,7 @@
 #include "shading/program_builder_test_util.h"
 
 #include <set>
+#include <vector>
 
 namespace morpho {
 namespace {
@@ -48,6 +49,50 @@ TEST(ShaderProgram, KeepsOperationsThatReadTheShadingPointOrTheirResults) {
   std::vector<float> stack(program.stack_size());
   program.evaluate(ctx, stack.data());
   EXPECT_FLOAT_EQ(stack[size_t(length)], 13.0f);
+}
+
+TEST(ShaderProgram, OutputsOfConstantInputsStayConstantWhenOtherInputsVary) {
+  // A Principled BSDF with only Base Color linked: its roughness, weights and IOR do not depend
+  // on the base, so they stay constant (bound once, not per hit) with the values the operation
+  // gives (those of the same program with every input constant); the colours follow the base.
+  enum Arg { kDiffuse = 9, kDiffuseWeight, kF0, kSpecularWeight, kGlassWeight, kGlassColor, kRoughness, kCoat, kIor };
+  auto principled = [](bool base_per_hit, bool metallic_per_hit, std::vector<int32_t>& args) {
+    TestProgram p;
+    const int32_t base = p.slot(3);
+    p.desc.stack[size_t(base)] = 0.3f, p.desc.stack[size_t(base) + 1] = 0.6f, p.desc.stack[size_t(base) + 2] = 0.9f;
+    if (base_per_hit) p.emit("geometry", {0, base});  // POSITION as the base colour: per hit
+    args = {base, p.constant({0.0f}), p.constant({0.8f, 0.8f, 0.8f}), metallic_per_hit ? base + 1 : p.constant({0.25f}),
+            p.constant({0.5f}), p.constant({0.0f}), p.constant({1.7f}), p.constant({0.1f}), p.constant({0.4f})};
+    for (const int width : {3, 1, 3, 1, 1, 3, 1, 1, 1}) args.push_back(p.slot(width));
+    p.emit("principled_v1", {args[0], args[1], args[2], args[3], args[4], args[5], args[6], args[7], args[8], args[9],
+                             args[10], args[11], args[12], args[13], args[14], args[15], args[16], args[17]});
+    return p.build();
+  };
+  std::vector<int32_t> args, reference_args, both_args;
+  const ShaderProgram program = principled(true, false, args);
+  const ShaderProgram reference = principled(false, false, reference_args);  // everything folded
+  ASSERT_EQ(args, reference_args);
+  EXPECT_EQ(program.instruction_count(), 2u);
+  EXPECT_EQ(reference.instruction_count(), 0u);
+  for (const int k : {kDiffuse, kF0, kGlassColor}) EXPECT_FALSE(program.is_constant(args[size_t(k)])) << k;
+  ShaderGlobals ctx;
+  ctx.p = Vec3(0.3f, 0.6f, 0.9f);  // the reference's base
+  const std::vector<float> stack = run(program, ctx);
+  for (const int k : {kDiffuseWeight, kSpecularWeight, kGlassWeight, kRoughness, kCoat, kIor}) {
+    const int32_t slot = args[size_t(k)];
+    EXPECT_TRUE(program.is_constant(slot)) << k;
+    EXPECT_EQ(program.initial_value(slot), reference.initial_value(slot)) << k;  // exactly the operation's value
+    EXPECT_EQ(stack[size_t(slot)], reference.initial_value(slot)) << k;          // what a reader sees per hit
+  }
+  for (const int k : {kDiffuse, kF0, kGlassColor}) {
+    for (int c = 0; c < 3; ++c) EXPECT_EQ(stack[size_t(args[size_t(k)] + c)], reference.initial_value(args[size_t(k)] + c)) << k;
+  }
+  EXPECT_FLOAT_EQ(program.initial_value(args[kRoughness]), 1.0f);
+  EXPECT_FLOAT_EQ(program.initial_value(args[kDiffuseWeight]), 0.75f * 0.9f);
+  // Metallic per hit as well: everything that reads it varies.
+  const ShaderProgram both = principled(true, true, both_args);
+  for (const int k : {kDiffuseWeight, kSpecularWeight, kGlassWeight, kF0}) EXPECT_FALSE(both.is_constant(both_args[size_t(k)])) << k;
+  for (const int k : {kRoughness, kCoat, kIor}) EXPECT_TRUE(both.is_constant(both_args[size_t(k)])) << k;
 }
 
 TEST(ShaderProgram, SharedSlotsFeedEveryConsumer) {
