@@ -120,6 +120,17 @@ void Material::finalize() {
   }
 }
 
+void Material::copy_derived_from(const Material& finalized) {
+  // Every field finalize() sets, in its order (a field added there belongs here too).
+  emission_rgb = finalized.emission_rgb;
+  emission_spectral = finalized.emission_spectral;
+  transparency = finalized.transparency;
+  has_delta = finalized.has_delta;
+  has_lobes = finalized.has_lobes;
+  has_spectral = finalized.has_spectral;
+  glossy_alpha = finalized.glossy_alpha;
+}
+
 bool Material::has_bound_color(size_t index) const {
   if (!program) return false;
   for (const InputBinding& b : program->bindings) {

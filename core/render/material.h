@@ -187,6 +187,10 @@ struct Material {
   bool emission_per_hit = false;
   bool emissive() const { return !emission_rgb.is_black() || emission_spectral.spectral(); }
   void finalize();
+  // What finalize() derives, taken from `finalized` instead of derived again: for a per-hit copy
+  // whose element types, roughnesses, emissions and transparencies are `finalized`'s
+  // (evaluate_material_inputs, when MaterialProgram::refinalize is false).
+  void copy_derived_from(const Material& finalized);
 
   // Inputs that vary per hit (textures, node programs): evaluated by evaluate_material_inputs
   // (shading/material_inputs.h). Null when every input is constant.

@@ -51,7 +51,8 @@ class SpectralSample {
   // stochastic sum stays unbiased.
   void add_spectral_from_rgb_linear(Rgb rgb, SampledSpectrum& out);
   // add_spectral_from_rgb_linear(white, empty), S_r + S_g + S_b: what a spectral factor's
-  // response to white light is taken against (the light passes' colours). Made once (per
+  // response to white light is taken against (the light passes' colours, a recorded path
+  // factor's throughput estimate). Made once (per
   // sample for Hero, whose wavelengths change) instead of per call: the same floats.
   const SampledSpectrum& smooth_white();
   // The same through another basis, for measuring the choice: the upsampled primaries

@@ -192,15 +192,9 @@ ShadingInputs evaluate_material_inputs(const Material& material, const ShaderGlo
     Element& element = m.elements[b.element];
     apply(element, b, scratch.stack.data(), b.field == BoundField::Weight ? authored_scale(material, b) : 0.0f, &ctx);
   }
-  if (inputs.refinalize) {
-    m.finalize();
-  } else {  // the bindings change nothing finalize derives: the material's own (finalized) values
-    m.emission_rgb = material.emission_rgb;
-    m.emission_spectral = material.emission_spectral;
-    m.transparency = material.transparency;
-    m.has_delta = material.has_delta, m.has_lobes = material.has_lobes, m.has_spectral = material.has_spectral;
-    m.glossy_alpha = material.glossy_alpha;
-  }
+  // The bindings change nothing finalize derives unless refinalize: the material's own values.
+  if (inputs.refinalize) m.finalize();
+  else m.copy_derived_from(material);
   m.id = material.id;  // its spectral emission and scene tables stay the material's
   m.emission_per_hit = true;
   out.material = &m;

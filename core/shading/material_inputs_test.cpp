@@ -55,6 +55,57 @@ TEST(MaterialInputs, VaryingBindingsAreEvaluatedPerHit) {
   EXPECT_FLOAT_EQ(std::get<GlossyElement>(smooth.material->elements[1]).alpha, kMinGlossyAlpha);  // stays a lobe
 }
 
+// A binding that changes nothing finalize() derives (a diffuse colour) leaves the per-hit copy
+// the material's derived fields (MaterialProgram::refinalize false): each must be what
+// finalize() of that copy gives, even where the scratch's material held another material's.
+TEST(MaterialInputs, APerHitCopyThatIsNotFinalizedAgainHasTheMaterialsDerivedFields) {
+  PositionProgram prog;
+  Material other;  // fills the scratch's derived fields with other values first
+  other.elements.push_back(MirrorElement{});
+  other.elements.push_back(EmissionElement{Tint{Rgb(1.0f)}});
+  MaterialProgram other_inputs;
+  other_inputs.program = prog.build();
+  other_inputs.bindings = {{1, BoundField::Color, prog.position}};
+  attach_material_program(other, other_inputs);
+  ASSERT_TRUE(other.program && other.program->refinalize);
+
+  Material m;
+  m.elements.push_back(DiffuseElement{Tint{Rgb(0.8f)}});
+  m.elements.push_back(GlossyElement{Tint{Rgb(1.0f)}, FresnelModel::None, 1.5f, 0.09f});
+  m.elements.push_back(EmissionElement{Tint{Rgb(0.5f, 1.0f, 2.0f), -1, 3.0f}});
+  m.elements.push_back(TransparentElement{Tint{Rgb(0.25f)}});
+  m.elements.push_back(FilmElement{0, 0.2f});  // rough: a lobe, not a delta
+  MaterialProgram inputs;
+  inputs.program = prog.build();
+  inputs.bindings = {{0, BoundField::Color, prog.position}};
+  attach_material_program(m, inputs);
+  ASSERT_TRUE(m.program);
+  ASSERT_FALSE(m.program->refinalize);
+
+  ShadingScratch scratch;
+  evaluate_material_inputs(other, at(Vec3(0.1f, 0.2f, 0.3f)), scratch);
+  const ShadingInputs in = evaluate_material_inputs(m, at(Vec3(0.5f, 0.3f, 0.2f)), scratch);
+  ASSERT_NE(in.material, &m);
+  EXPECT_FLOAT_EQ(std::get<DiffuseElement>(in.material->elements[0]).albedo.rgb.r, 0.5f);  // per hit
+  Material expected = *in.material;
+  expected.finalize();
+  const auto same = [](Rgb a, Rgb b) { return a.r == b.r && a.g == b.g && a.b == b.b; };
+  EXPECT_TRUE(same(in.material->emission_rgb, expected.emission_rgb));
+  EXPECT_TRUE(same(in.material->emission_spectral.rgb, expected.emission_spectral.rgb));
+  EXPECT_EQ(in.material->emission_spectral.scale, expected.emission_spectral.scale);
+  EXPECT_EQ(in.material->emission_spectral.spectrum, expected.emission_spectral.spectrum);
+  EXPECT_TRUE(same(in.material->transparency, expected.transparency));
+  EXPECT_EQ(in.material->has_delta, expected.has_delta);
+  EXPECT_EQ(in.material->has_lobes, expected.has_lobes);
+  EXPECT_EQ(in.material->has_spectral, expected.has_spectral);
+  EXPECT_EQ(in.material->glossy_alpha, expected.glossy_alpha);
+  // The values themselves (not two wrong ones agreeing): from the authored elements.
+  EXPECT_TRUE(in.material->has_lobes && in.material->has_spectral && !in.material->has_delta);
+  EXPECT_FLOAT_EQ(in.material->emission_rgb.b, 6.0f);
+  EXPECT_FLOAT_EQ(in.material->transparency.g, 0.25f);
+  EXPECT_FLOAT_EQ(in.material->glossy_alpha, 0.09f);
+}
+
 TEST(MaterialInputs, ConstantBindingsFoldIntoTheMaterial) {
   PositionProgram prog;
   Material m;

@@ -543,9 +543,8 @@ Radiance PathIntegrator::shade_primary(const Ray& camera_ray, const Hit& camera_
         f.scale(inv_pdf);
         path.spectral.coefficients_from_values(f.spectral, T.spectral);
         // The factor's RGB response to white light, for the throughput estimate.
-        SampledSpectrum white, response;
-        path.spectral.add_spectral_from_rgb_linear(Rgb(1.0f), white);
-        path.spectral.basis().add_product(response, white, T.spectral, 1.0f);
+        SampledSpectrum response;
+        path.spectral.basis().add_product(response, path.spectral.smooth_white(), T.spectral, 1.0f);
         spectral_proxy = path.spectral.rgb_from_spectral(response);
       }
       path.proxy = path.proxy * (factor_rgb + Rgb(factor_grey) + spectral_proxy);
