@@ -3,6 +3,8 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstring>
 
 #include "color/colorimetry.h"
 #include "render/cryptomatte.h"
@@ -40,6 +42,28 @@ Rgb divide_even(Rgb a, Rgb b) {
     q.b = 0.5f * (q.r + q.g);
   }
   return q;
+}
+
+// Whether a light pass's pixel resolves to +0 without the arithmetic: its RGB (and XYZ) sums are
+// +0 (every bit 0: no sample wrote it, the sums start at +0), and the colour it is divided by
+// (if any) is not negative, not NaN. Then rgb = +0 * inv = +0; the XYZ part's RGB is +0 too
+// (each row of the XYZ -> RGB matrix has a positive entry, and +0 + -0 = +0); +0 / w = +0 for
+// w > 0, and divide_even's zero components borrow the others' +0; their sum is +0. So the
+// outputs are the +0 the RGB and XYZ sums already hold, bit for bit what the arithmetic gives.
+bool unwritten(const float* rgb, const float* xyz, const float* color) {
+  uint32_t bits[3], any = 0;
+  std::memcpy(bits, rgb, sizeof bits);
+  any |= bits[0] | bits[1] | bits[2];
+  if (xyz) {
+    std::memcpy(bits, xyz, sizeof bits);
+    any |= bits[0] | bits[1] | bits[2];
+  }
+  if (any != 0) return false;
+  if (color) {
+    for (int c = 0; c < 3; ++c)
+      if (!(color[c] >= 0.0f) || std::signbit(color[c])) return false;
+  }
+  return true;
 }
 
 std::string two_digits(int i) { return std::string(1, char('0' + i / 10)) + char('0' + i % 10); }
@@ -361,6 +385,12 @@ std::vector<NamedPass> PassFilm::resolve_lights(const std::vector<PassKind>& kin
         const bool parts = t.pass->stride == 6;
         float* src = &t.pass->levels[0][3 * i];
         float* xyz = parts ? &t.pass->levels[1][3 * i] : nullptr;
+        if (unwritten(src, xyz, t.color ? &t.color->levels[0][3 * i] : nullptr)) {
+          // Nothing reached this pass in this pixel (Transmission on an opaque scene, Emission
+          // off the lamps): its sums stay the +0 they are, and only a total is written.
+          if (parts) std::fill_n(&t.total[3 * i], 3, 0.0f);
+          continue;
+        }
         Rgb rgb(src[0] * inv, src[1] * inv, src[2] * inv);
         Rgb spectral = parts ? linear_srgb_from_xyz(Vec3(xyz[0], xyz[1], xyz[2]) * inv) : Rgb(0.0f);
         if (t.color) {

@@ -330,7 +330,12 @@ void PathIntegrator::next_event(Path& path, const SurfacePoint& sp, const Bsdf& 
   }
   PathRadiance C_kind[kLobeKindCount];
   for (int i = 0; i < kLobeKindCount; ++i) {
-    gathered(f_kind[i], C_kind[i]);
+    // A kind the hit has no lobe of gathers 0 (no spectral values, RGB and grey 0: C stays
+    // black), which LightPassAccounting::add skips as black: nothing to gather or filter. Most
+    // camera hits have lobes of one or two of the three kinds.
+    const BsdfValue& fk = f_kind[i];
+    if (!fk.has_spectral && fk.rgb.is_black() && fk.grey == 0.0f) continue;
+    gathered(fk, C_kind[i]);
     if (filtered) C_kind[i].filter(through);
   }
   add_contribution(path, C, k, CameraSeen::Emission, C_kind);
