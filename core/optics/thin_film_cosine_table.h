@@ -37,6 +37,9 @@ class FilmCosineTable {
   // R at cos_theta, clamped to [0, 1] as PreparedThinFilm::reflectance clamps it (NaN: 0).
   // out holds value_count() floats. Only for a valid table.
   void reflectance(float cos_theta, float* out) const;
+  // Node i's value_count() values (cos = i / intervals()), i in [0, intervals()]. Only for a
+  // valid table (render/film_white_response.h tabulates what the colour passes make of them).
+  const float* row(int i) const { return &table_[size_t(i) * values_]; }
 
  private:
   int intervals_ = 0;

@@ -22,6 +22,7 @@ target_sources(morpho_core_lib PRIVATE
   cryptomatte.cpp
   data_passes.cpp
   film.cpp
+  film_white_response.cpp
   integrator.cpp
   integrators/hybrid_path.cpp
   integrators/light_pass_accounting.cpp
@@ -62,6 +63,7 @@ if(MORPHO_BUILD_TESTS)
     bsdf/principled_specular_test.cpp
     camera_test.cpp
     cryptomatte_test.cpp
+    film_white_response_test.cpp
     integrator_alloc_test.cpp
     integrators/path_camera_miss_test.cpp
     light_test.cpp

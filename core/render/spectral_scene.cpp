@@ -151,6 +151,7 @@ SpectralScene::SpectralScene(const Scene& scene, const RenderSettings& settings)
       films_at_evaluation_.push_back(averaged ? std::make_unique<PreparedThinFilm>(film, grid, ss.film_samples_per_bin)
                                               : std::make_unique<PreparedThinFilm>(film, eval_nm));
       film_cosine_tables_.push_back(std::make_unique<LazyCosineTable>());
+      film_white_responses_.push_back(std::make_unique<LazyWhiteResponse>());
     }
   } else {
     // Hero wavelengths change per sample: the films' indices tabulated at 1 nm over the range.
@@ -166,6 +167,22 @@ const FilmCosineTable* SpectralScene::film_cosine_table(int id) const {
   std::call_once(lazy.made, [&] {
     auto table = std::make_unique<FilmCosineTable>(film_at_evaluation(id));
     if (table->valid()) lazy.table = std::move(table);
+  });
+  return lazy.table.get();
+}
+
+const FilmWhiteResponseTable* SpectralScene::film_white_response(int id) const {
+  if (size_t(id) >= film_white_responses_.size() || basis_->settings().representation != SpectralRepresentation::Sampled) {
+    return nullptr;
+  }
+  LazyWhiteResponse& lazy = *film_white_responses_[size_t(id)];
+  std::call_once(lazy.made, [&] {
+    const FilmCosineTable* table = film_cosine_table(id);
+    if (!table) return;
+    // S_r + S_g + S_b as SpectralSample::smooth_white makes it for a deterministic basis.
+    SampledSpectrum white(basis_->size(), 0.0f);
+    for (int c = 0; c < 3; ++c) white.add_scaled(smooth_coeffs_[c], 1.0f);
+    lazy.table = std::make_unique<FilmWhiteResponseTable>(*table, *basis_, white);
   });
   return lazy.table.get();
 }

@@ -16,6 +16,7 @@
 #include "optics/thin_film_cosine_table.h"
 #include "optics/thin_film_dense.h"
 #include "optics/thin_film_prepared.h"
+#include "render/film_white_response.h"
 #include "render/render_settings.h"
 #include "render/scene.h"
 #include "render/spectral_basis.h"
@@ -70,6 +71,9 @@ class SpectralScene {
   // film_at_evaluation(id) tabulated against cos for every film evaluation (made on first use, once
   // per render); null for Hero (no fixed wavelengths) and for films the table cannot follow.
   const FilmCosineTable* film_cosine_table(int id) const;
+  // What the Glossy Color pass makes of that table (render/film_white_response.h), made on first
+  // use; null where the film has no cosine table and for bases other than Sampled.
+  const FilmWhiteResponseTable* film_white_response(int id) const;
   const PreparedThinFilm& film_rgb3(int id) const { return *films_rgb3_[size_t(id)]; }
   const PreparedThinFilm& film_integrated(int id) const { return *films_integrated_[size_t(id)]; }
   // rgb = sum_i R(lambda_i) w_i over the integration grid: the linear sRGB of a reflectance
@@ -106,6 +110,11 @@ class SpectralScene {
     std::unique_ptr<FilmCosineTable> table;
   };
   std::vector<std::unique_ptr<LazyCosineTable>> film_cosine_tables_;  // per film, deterministic bases
+  struct LazyWhiteResponse {
+    std::once_flag made;
+    std::unique_ptr<FilmWhiteResponseTable> table;
+  };
+  std::vector<std::unique_ptr<LazyWhiteResponse>> film_white_responses_;  // per film, beside the cosine tables
   std::vector<Rgb> integration_weights_;
 };
 

@@ -11,7 +11,8 @@ BsdfValue& of(BsdfValue (&colors)[kLobeKindCount], LobeKind kind) { return color
 
 }  // namespace
 
-void add_lobe_colors(const Lobe& lobe, Vec3 wo, ShadingContext& ctx, BsdfValue (&colors)[kLobeKindCount]) {
+void add_lobe_colors(const Lobe& lobe, Vec3 wo, ShadingContext& ctx, BsdfValue (&colors)[kLobeKindCount],
+                     bool films_as_white_rgb) {
   const float cos_o = std::max(wo.z, 0.0f);
   std::visit(
       [&](const auto& l) {
@@ -60,6 +61,15 @@ void add_lobe_colors(const Lobe& lobe, Vec3 wo, ShadingContext& ctx, BsdfValue (
           of(colors, LobeKind::Transmission).add_spectral(transmitted, t.scale, n);
         } else {
           static_assert(std::is_same_v<L, ThinFilmLobe>, "every lobe has its pass colour");
+          // A grey-tinted film in spectral work: its colour's RGB from the film's table
+          // (ThinFilmLobe::add_reflectance's grey factor, the values' response to white).
+          const bool grey_tint = !(l.tint.domain == LobeDomain::Spectral && l.tint.values);
+          if (films_as_white_rgb && grey_tint && l.reduction == SpectralReduction::None) {
+            if (const FilmWhiteResponseTable* table = ctx.film_white_response(l.film, l.thickness_scale)) {
+              of(colors, LobeKind::Glossy).add_rgb(table->at(cos_o) * (l.tint.rgb.g * l.tint.scale));
+              return;
+            }
+          }
           l.add_reflectance(cos_o, 1.0f, ctx, of(colors, LobeKind::Glossy));
         }
       },

@@ -32,6 +32,10 @@ inline LobeKind lobe_kind(uint8_t lobe_flags, bool transmitted) {
 // glossy or mirror lobe's tint with its Fresnel term at cos_o, a dielectric's F(cos_o) (Glossy)
 // and its tint times 1 - F(cos_o) (Transmission), a thin film's reflectance R(lambda, cos_o) (from its
 // cosine table where it has one, as the path's own evaluations: optics/thin_film_cosine_table.h).
-void add_lobe_colors(const Lobe& lobe, Vec3 wo, ShadingContext& ctx, BsdfValue (&colors)[kLobeKindCount]);
+// films_as_white_rgb: a film whose colour has a table against cos (ShadingContext::
+// film_white_response) adds the RGB of its response to white (what the light passes make of a
+// spectral colour) to colors' RGB instead of its R(lambda) to their spectral values.
+void add_lobe_colors(const Lobe& lobe, Vec3 wo, ShadingContext& ctx, BsdfValue (&colors)[kLobeKindCount],
+                     bool films_as_white_rgb = false);
 
 }  // namespace morpho

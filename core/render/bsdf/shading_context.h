@@ -37,6 +37,13 @@ class ShadingContext {
   void film_values(int film, float c, float* out, float thickness_scale = 1.0f) {
     spectral_.film_values(film, c, out, thickness_scale);
   }
+  // A film's colour for the Glossy Color pass against cos (render/film_white_response.h), where
+  // its film_values come from the film's cosine table (deterministic wavelengths, thickness_scale
+  // 1) and the basis is Sampled; else null.
+  const FilmWhiteResponseTable* film_white_response(int film, float thickness_scale) const {
+    if (!scene_ || n_ == 0 || thickness_scale != 1.0f || spectral_.draws_wavelengths()) return nullptr;
+    return scene_->film_white_response(film);
+  }
   // A film reduced to RGB (the RGB modes) at incidence cosine c.
   Rgb reduced_film(int film, SpectralReduction reduction, float c, float thickness_scale = 1.0f) const;
   // A cheap estimate of a film's mean reflectance, for choosing between lobes.

@@ -141,7 +141,9 @@ void LightPassAccounting::add_primary(PathState& path, const SurfacePoint& sp, c
   if (passes.wants(PassKind::DiffuseColor) || passes.wants(PassKind::GlossyColor) || passes.wants(PassKind::TransmissionColor)) {
     BsdfValue colors[kLobeKindCount];
     const Vec3 wo = bsdf.frame().to_local(sp.wo);
-    for (int i = 0; i < bsdf.lobe_count(); ++i) add_lobe_colors(bsdf.lobe(i), wo, path.ctx, colors);
+    // A film's colour comes as the RGB of its response to white from its table against cos
+    // (render/film_white_response.h: the same value as below to float rounding).
+    for (int i = 0; i < bsdf.lobe_count(); ++i) add_lobe_colors(bsdf.lobe(i), wo, path.ctx, colors, true);
     for (int k = 0; k < kLobeKindCount; ++k) {
       if (!passes.wants(kColorPass[k])) continue;
       const BsdfValue& c = colors[k];
