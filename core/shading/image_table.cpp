@@ -13,6 +13,7 @@
 
 #include "shading/color_util.h"
 #include "shading/resident_lookup.h"
+#include "shading/tile_cache.h"
 #include "shading/tiled_texture.h"
 
 namespace morpho {
@@ -214,6 +215,72 @@ class SrgbDecode {
   float power_[kIntervals + 1];
 };
 
+// The texels of a level read tile by tile through the TileCache: texel (x, y) lies in tile
+// (x >> shift, y >> shift) of 2^shift square tiles, at (y & mask, x & mask) inside it. A read
+// pins the tiles it touches (at most 4: a bicubic read spans 4 texels, a tile at least 8) until
+// the accessor goes; `failed` when one could not be had (the lookup then goes through OIIO).
+template <class T>
+struct TileTexels {
+  using Value = T;
+  const TileCache& cache;
+  int level = 0;
+  int shift = 0, tiles_x = 0;
+  struct Pin {
+    int tile;
+    int32_t slot;
+    const T* texels;
+  };
+  Pin pins[4];
+  int count = 0;
+  bool failed = false;
+  TileTexels(const TileCache& c, int l, int s, int tx) : cache(c), level(l), shift(s), tiles_x(tx) {}
+  TileTexels(const TileTexels&) = delete;
+  ~TileTexels() { release(); }
+  void release() {
+    for (int i = 0; i < count; ++i) cache.unpin(pins[i].slot);
+    count = 0;
+  }
+  template <int kChannels>
+  const T* texel(int x, int y) {
+    static const T zeros[4] = {};
+    const int tile = (y >> shift) * tiles_x + (x >> shift);
+    const T* texels = nullptr;
+    for (int i = 0; i < count; ++i) {
+      if (pins[i].tile == tile) texels = pins[i].texels;
+    }
+    if (texels == nullptr) {
+      int32_t slot = -1;
+      texels = count < 4 ? static_cast<const T*>(cache.pin(level, tile, slot)) : nullptr;
+      if (texels == nullptr) {
+        failed = true;
+        return zeros;
+      }
+      pins[count++] = {tile, slot, texels};
+    }
+    const int mask = (1 << shift) - 1;
+    return texels + ((size_t(y & mask) << shift) + size_t(x & mask)) * size_t(kChannels);
+  }
+  template <int kChannels>
+  const T* texel_if(bool in, int x, int y) {
+    static const T zeros[4] = {};
+    return in ? texel<kChannels>(x, y) : zeros;
+  }
+};
+
+template <class T>
+bool read_tiled_level(const TileCache& cache, int cache_level, int shift, int width, int height, int channels, float s, float t,
+                      const TextureLookup& at, float out[4]) {
+  using namespace resident_lookup;
+  TileTexels<T> src(cache, cache_level, shift, (width + (1 << shift) - 1) >> shift);
+  switch (channels) {
+    case 1: read_level_with<1>(src, width, height, s, t, at, out); break;
+    case 2: read_level_with<2>(src, width, height, s, t, at, out); break;
+    case 3: read_level_with<3>(src, width, height, s, t, at, out); break;
+    default: read_level_with<4>(src, width, height, s, t, at, out); break;
+  }
+  return !src.failed;
+}
+
 }  // namespace
 
 // Private texture systems are recycled, never destroyed. OpenImageIO keeps each thread's state
@@ -284,13 +351,27 @@ struct ImageTable::Image {
   std::string file;  // the file OIIO reads (empty: pixels in memory), and how it reads its alpha
   bool file_unassociated = false;
   int first_resident = -1;  // -1: none held
+  // Levels [0, tiled_levels) read tile by tile through the table's TileCache (levels of a tiled,
+  // MIP-mapped file, its tiled copy, that are not held whole): their numbers in the cache, the
+  // tile size (2^tile_shift square), and the file they are read from.
+  int tiled_levels = 0;
+  int tiled_plan = -1;  // the levels asked for (update_residency): the cache is remade when it changes
+  int tile_shift = 0;
+  int64_t file_bytes = 0;  // its texels at every level in every UDIM tile, about (OIIO's share of the limit)
+  std::vector<int> cache_levels;
+  // One open file per level read tile by tile: a TIFF reader switching levels re-reads the
+  // level's directory and tile offsets (64 KiB for a 4096^2 level), which made every tile read
+  // of levels 0 and 1 alternately cost more than the tile (perf: memmove 3.8 -> 8.4 % of a render).
+  std::vector<std::unique_ptr<oiio::ImageInput>> tile_inputs;
   bool resident() const { return first_resident >= 0; }
+  bool direct() const { return first_resident >= 0 || tiled_levels > 0; }
   bool missing() const {
     return std::all_of(handles.begin(), handles.end(), [](auto* h) { return h == nullptr; });
   }
 };
 
-ImageTable::ImageTable(float max_memory_mb) : system_(std::make_unique<System>()), max_memory_mb_(max_memory_mb) {
+ImageTable::ImageTable(float max_memory_mb)
+    : system_(std::make_unique<System>()), max_memory_mb_(max_memory_mb), tiles_(std::make_unique<TileCache>()) {
   oiio::TextureSystem* ts = system_->ts;
   ts->attribute("automip", 1);
   ts->attribute("autotile", 64);
@@ -317,8 +398,15 @@ void ImageTable::set_max_memory_mb(float mb) {
 int64_t ImageTable::cache_memory_bytes() const {
   long long bytes = 0;
   system_->ts->getattribute("stat:cache_memory_used", oiio::TypeDesc::INT64, &bytes);
-  return int64_t(bytes) + resident_bytes_;
+  return int64_t(bytes) + resident_bytes_ + tiles_->bytes();
 }
+
+int ImageTable::tiled_levels(int32_t id) const {
+  return id >= 0 && size_t(id) < images_.size() ? images_[size_t(id)]->tiled_levels : 0;
+}
+
+int64_t ImageTable::tile_reads() const { return tiles_->reads(); }
+int64_t ImageTable::tile_cache_bytes() const { return tiles_->bytes(); }
 
 std::vector<std::string> ImageTable::warnings() const {
   std::lock_guard<std::mutex> lock(mutex_);
@@ -426,6 +514,9 @@ int32_t ImageTable::add(const ImageDesc& desc) {
     }
     image->handles.push_back(handle);
     image->channels.push_back(handle ? std::min(spec.nchannels, 4) : 0);
+    if (handle != nullptr) {
+      image->file_bytes += int64_t(spec.width) * int64_t(spec.height) * int64_t(spec.nchannels) * int64_t(spec.format.size()) * 4 / 3;
+    }
     if (handle != nullptr && names.size() == 1 && image->tiles.empty() && spec.x == 0 && spec.y == 0 && spec.z == 0 &&
         spec.depth <= 1 && spec.full_width == spec.width && spec.full_height == spec.height) {
       // Its levels, held in memory when the limit allows (update_residency, at set_max_memory_mb).
@@ -554,6 +645,7 @@ void ImageTable::update_residency() {
         first = m;
       }
     }
+    if (oiio_only_) first = -1;
     if (first >= 0 && image->resident() && image->first_resident < first) release_resident(*image);
     if (first >= 0 && make_resident(*image, first)) {
       resident_bytes_ += image->pyramid_bytes[size_t(first)];
@@ -561,6 +653,97 @@ void ImageTable::update_residency() {
       release_resident(*image);
     }
   }
+  // The levels not held whole, read tile by tile from the file (when it is tiled and MIP-mapped:
+  // a tiled copy) through the table's own tile cache; the cache is remade only when they change,
+  // so that a render after the same settings keeps the tiles of the one before.
+  bool same = tiles_->levels() > 0;
+  std::vector<int> ends;
+  for (const auto& image : images_) {
+    const int end = oiio_only_ || image->file.empty() || image->pyramid_bytes.empty() ? 0
+                    : image->resident()                                                 ? image->first_resident
+                                                                                        : int(image->levels.size());
+    ends.push_back(end);
+    same = same && image->tiled_plan == end;
+  }
+  if (same) return;
+  tiles_->clear();
+  tile_budget_ = -1;
+  for (size_t i = 0; i < images_.size(); ++i) {
+    Image& image = *images_[i];
+    image.tiled_levels = 0;
+    image.cache_levels.clear();
+    image.tile_inputs.clear();
+    image.tiled_plan = ends[i];
+    if (ends[i] > 0) image.tiled_levels = make_tiled(image, ends[i]);
+  }
+}
+
+int ImageTable::make_tiled(Image& image, int end) {
+  // The levels as OIIO's cache reads them: the same file, opened with the same alpha setting, its
+  // tiles converted as the resident levels are (8-bit as bytes, the rest as float).
+  oiio::ImageSpec config;
+  if (image.file_unassociated) config.attribute("oiio:UnassociatedAlpha", 1);
+  auto in = oiio::ImageInput::open(image.file, &config);
+  if (!in) {
+    (void)oiio::geterror();
+    return 0;
+  }
+  const int channels = image.channels[0];
+  const oiio::TypeDesc format = image.levels_u8 ? oiio::TypeDesc::UINT8 : oiio::TypeDesc::FLOAT;
+  int shift = -1, count = 0;
+  for (int m = 0; m < end; ++m, ++count) {
+    const Image::Level& level = image.levels[size_t(m)];
+    if (!in->seek_subimage(0, m)) break;
+    const oiio::ImageSpec& spec = in->spec();
+    const int tile = spec.tile_width;
+    // Square tiles of a power of two, at least 8 wide (a bicubic read's 4 x 4 texels in 4 tiles
+    // at most), the same in every level, the level as OIIO has it, 8-bit where it is held so.
+    int s = 0;
+    while (s < 16 && (1 << s) < tile) ++s;
+    if (tile < 8 || (1 << s) != tile || spec.tile_height != tile || spec.tile_depth > 1 || spec.width != level.width ||
+        spec.height != level.height || spec.x != 0 || spec.y != 0 || spec.nchannels < channels ||
+        (image.levels_u8 != (spec.format == oiio::TypeDesc::UINT8)) || (shift >= 0 && s != shift)) {
+      break;
+    }
+    shift = s;
+  }
+  (void)in->geterror();
+  if (count == 0) return 0;
+  image.tile_shift = shift;
+  for (int m = 0; m < count; ++m) {
+    auto level_input = m == 0 ? std::move(in) : oiio::ImageInput::open(image.file, &config);
+    if (!level_input || !level_input->seek_subimage(0, m)) {
+      (void)oiio::geterror();
+      count = m;
+      break;
+    }
+    image.tile_inputs.push_back(std::move(level_input));
+  }
+  const int tile = 1 << shift;
+  const size_t tile_bytes = size_t(tile) * size_t(tile) * size_t(channels) * format.size();
+  for (int m = 0; m < count; ++m) {
+    const int width = image.levels[size_t(m)].width, height = image.levels[size_t(m)].height;
+    const int tiles_x = (width + tile - 1) / tile, tiles_y = (height + tile - 1) / tile;
+    oiio::ImageInput* input = image.tile_inputs[size_t(m)].get();
+    // Tiles stored as they are held (all channels, 8-bit or float) are read straight into the
+    // slot (read_native_tile: for an uncompressed copy one read of the tile's bytes); others
+    // through read_tiles, which converts (half to float) through a buffer of its own.
+    const bool native = input->spec().nchannels == channels && input->spec().format == format;
+    image.cache_levels.push_back(tiles_->add_level(tiles_x * tiles_y, tile_bytes, [=](int index, void* texels) {
+      const int x0 = (index % tiles_x) * tile, y0 = (index / tiles_x) * tile;
+      if (native) {
+        const bool ok = input->read_native_tile(0, m, x0, y0, 0, texels);
+        if (!ok) (void)input->geterror();
+        return ok;
+      }
+      const oiio::stride_t xstride = oiio::stride_t(format.size()) * channels, ystride = xstride * tile;
+      const bool ok = input->read_tiles(0, m, x0, std::min(x0 + tile, width), y0, std::min(y0 + tile, height), 0, 1, 0,
+                                        channels, format, texels, xstride, ystride, oiio::AutoStride);
+      if (!ok) (void)input->geterror();
+      return ok;
+    }));
+  }
+  return count;
 }
 
 bool ImageTable::resident(int32_t id) const { return first_resident_level(id) >= 0; }
@@ -575,14 +758,37 @@ void ImageTable::apply_cache_limit() {
   // 0.9 MiB for 16 files, heaptrack) and, while the cache evicts, the freed tiles that malloc keeps
   // in the render threads' arenas (1.7-2.1 MiB at an 8 MiB cache: 20-25 %; bench/textures_memory.py,
   // docs/PERFORMANCE.md). OIIO's cache gets what is left of them.
-  int64_t files = 0;
+  //
+  // The table's own tile cache (levels read tile by tile) takes a share of what is left as its
+  // levels' share of the bytes not held whole (OIIO serves the rest), without the churn: its
+  // buffers are reused in place, never freed while it holds them. Each file it reads is open once
+  // more (its own ImageInput: libtiff's directory with the level's tile offsets).
+  int64_t files = 0, tiled_bytes = 0, oiio_bytes = 0;
   for (const auto& image : images_) {
     for (const auto* handle : image->handles) files += handle != nullptr;
+    files += int64_t(image->tile_inputs.size());
+    if (image->pyramid_bytes.empty()) {
+      oiio_bytes += std::max<int64_t>(image->file_bytes, 1);  // OIIO serves all of it
+      continue;
+    }
+    const int64_t total = image->pyramid_bytes[0];
+    const int64_t held = image->resident() ? image->pyramid_bytes[size_t(image->first_resident)] : 0;
+    const int64_t tiled = image->tiled_levels > 0 ? total - image->pyramid_bytes[size_t(image->tiled_levels)] : 0;
+    tiled_bytes += tiled;
+    oiio_bytes += std::max<int64_t>(total - held - tiled, 0);
   }
   const double mib = 1024.0 * 1024.0;
   const double rest = double(max_memory_mb_) - double(resident_bytes_) / mib - double(files) * kFileStateBytes / mib;
-  const double mb = std::max(rest / (1.0 + kEvictionChurn), 0.25 * double(max_memory_mb_));
-  system_->ts->attribute("max_memory_MB", float(mb));
+  const double tiled_share = tiled_bytes + oiio_bytes > 0 ? double(tiled_bytes) / double(tiled_bytes + oiio_bytes) : 0.0;
+  const double tile_mb = std::max(rest, 0.0) * tiled_share;
+  const double oiio_share = 1.0 - tiled_share;
+  const double mb = std::max(std::max(rest, 0.0) * oiio_share / (1.0 + kEvictionChurn), 0.25 * double(max_memory_mb_) * oiio_share);
+  system_->ts->attribute("max_memory_MB", float(std::max(mb, 0.25)));
+  const int64_t budget = int64_t(tile_mb * mib);
+  if (tiles_->levels() > 0 && budget != tile_budget_) {
+    tiles_->configure(budget);
+    tile_budget_ = budget;
+  }
 }
 
 void ImageTable::lookup(int32_t id, const TextureLookup& at, float rgba[4]) const {
@@ -618,9 +824,25 @@ bool ImageTable::read_resident(const Image& image, float s, float t, const Textu
   OiioProbes probes;
   oiio_probes(at.dudx, -at.dvdx, at.dudy, -at.dvdy, rnd, int(levels.size()), std::max(levels[0].width, levels[0].height),
               [&](int m) { return std::min(levels[size_t(m)].width, levels[size_t(m)].height); }, probes);
-  if (probes.level < image.first_resident) return false;  // a level OIIO's cache holds
-  const Image::Level& l = levels[size_t(probes.level)];
   const int channels = image.channels[0];
+  if (!image.resident() || probes.level < image.first_resident) {
+    if (probes.level >= image.tiled_levels) return false;  // a level OIIO's cache holds
+    // A level read tile by tile (the same reads, the texels from the tile cache).
+    const Image::Level& l = levels[size_t(probes.level)];
+    const int cache_level = image.cache_levels[size_t(probes.level)];
+    for (int i = 0; i < probes.count; ++i) {
+      float value[4] = {0, 0, 0, 0};
+      const float si = s + probes.pos[i] * probes.ds, ti = t + probes.pos[i] * probes.dt;
+      const bool read = image.levels_u8 ? read_tiled_level<uint8_t>(*tiles_, cache_level, image.tile_shift, l.width, l.height,
+                                                                     channels, si, ti, at, value)
+                                        : read_tiled_level<float>(*tiles_, cache_level, image.tile_shift, l.width, l.height,
+                                                                  channels, si, ti, at, value);
+      if (!read) return false;
+      for (int c = 0; c < channels; ++c) texel[c] += probes.weight[i] * value[c];
+    }
+    return true;
+  }
+  const Image::Level& l = levels[size_t(probes.level)];
   for (int i = 0; i < probes.count; ++i) {
     float value[4] = {0, 0, 0, 0};
     const float si = s + probes.pos[i] * probes.ds, ti = t + probes.pos[i] * probes.dt;
@@ -643,7 +865,8 @@ void ImageTable::lookup_tile(const Image& image, size_t tile, float s, float t, 
   const int channels = image.channels[tile];
   float texel[4] = {0, 0, 0, 0};
   const float rnd = stochastic_mip_choice(s, t);
-  if (!(image.resident() && read_resident(image, s, t, at, rnd, texel))) {
+  if (!(image.direct() && read_resident(image, s, t, at, rnd, texel))) {
+    std::fill_n(texel, 4, 0.0f);  // a tiled read may have added some probes before it failed
     oiio::TextureSystem* ts = system_->ts;
     oiio::TextureOpt opt;
     opt.swrap = opt.twrap = wrap_of(at.extension);

@@ -23,6 +23,8 @@
 
 namespace morpho {
 
+class TileCache;
+
 enum class ImageColorSpace { Linear, Srgb, FilmicLog, NonColor };
 enum class ImageAlpha { Straight, Premultiplied, ChannelPacked, None };
 enum class TextureInterpolation { Linear, Closest, Cubic };
@@ -77,6 +79,15 @@ class ImageTable {
   // tests, diagnostics).
   bool resident(int32_t id) const;
   int first_resident_level(int32_t id) const;
+  // How many of image `id`'s finest levels are read tile by tile through the table's own tile
+  // cache (shading/tile_cache.h) rather than OIIO's (tests, diagnostics), and that cache's tile
+  // reads and bytes.
+  int tiled_levels(int32_t id) const;
+  int64_t tile_reads() const;
+  int64_t tile_cache_bytes() const;
+  // Every lookup through OIIO's TextureSystem, none made here (the reference the tests compare the
+  // direct reads with). Before set_max_memory_mb.
+  void set_oiio_only(bool only) { oiio_only_ = only; }
   std::vector<std::string> warnings() const;
 
  private:
@@ -84,6 +95,7 @@ class ImageTable {
   void lookup_tile(const Image& image, size_t tile, float s, float t, const TextureLookup& at, float rgba[4]) const;
   bool read_resident(const Image& image, float s, float t, const TextureLookup& at, float rnd, float texel[4]) const;
   bool make_resident(Image& image, int first);
+  int make_tiled(Image& image, int end);
   void release_resident(Image& image);
   // A warning naming the image when any of its `count` / `channels` pixels has a NaN or Inf.
   void warn_non_finite(const std::string& what, const float* values, size_t count, int channels);
@@ -97,6 +109,9 @@ class ImageTable {
   std::vector<std::pair<std::string, bool>> file_association_;  // OIIO reads a file one way
   float max_memory_mb_;
   int64_t resident_bytes_ = 0;  // MIP levels held beside OIIO's cache, inside the limit
+  std::unique_ptr<TileCache> tiles_;  // the finer levels' tiles, beside OIIO's cache, inside the limit
+  int64_t tile_budget_ = -1;
+  bool oiio_only_ = false;
   mutable std::mutex mutex_;
 };
 

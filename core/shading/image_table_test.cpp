@@ -9,7 +9,9 @@
 
 #include <cmath>
 #include <filesystem>
+#include <cstring>
 #include <fstream>
+#include <thread>
 #include <tuple>
 
 #include <unistd.h>
@@ -326,6 +328,7 @@ TEST(ImageTable, MagnifiedLookupsOfResidentImagesGiveOiiosValues) {
   const std::string hdr_path = write("resident.exr", width, height, 4, hdr);
   const std::string png_path = write("resident.png", width, height, 4, png);
   ImageTable direct, cached(0.001f);
+  cached.set_oiio_only(true);
   for (const auto& [path, cs] : {std::pair{hdr_path, ImageColorSpace::Linear}, std::pair{png_path, ImageColorSpace::Srgb}}) {
     const int32_t a = direct.add(file(path, cs)), b = cached.add(file(path, cs));
     ASSERT_EQ(a, b);
@@ -397,26 +400,81 @@ TEST(ImageTable, LookupsFromResidentMipLevelsGiveOiiosValuesAtEveryScale) {
   const std::string png_path = write("pyramid.png", pw, ph, 4, png);
   const std::string exr_path = write("pyramid.exr", ew, eh, 4, exr);
   ImageTable cached(0.001f);
+  cached.set_oiio_only(true);  // every lookup through OIIO's TextureSystem
   const int32_t cp = cached.add(file(png_path)), ce = cached.add(file(exr_path));
   cached.set_max_memory_mb(0.001f);
   ASSERT_FALSE(cached.resident(cp));
   ASSERT_FALSE(cached.resident(ce));
-  for (const float limit : {1024.0f, 4.0f}) {
+  ASSERT_EQ(cached.tiled_levels(cp), 0);
+  for (const float limit : {1024.0f, 4.0f, 0.001f}) {
     ImageTable direct(limit);
     const int32_t dp = direct.add(file(png_path)), de = direct.add(file(exr_path));
     ASSERT_EQ(dp, cp);
     ASSERT_EQ(de, ce);
     direct.set_max_memory_mb(limit);
     // At 4 MB the quarter (1 MiB) holds the PNG's levels 2.. (levels 1.. are 1.4 MiB), then the
-    // whole EXR (0.21 MiB).
-    EXPECT_EQ(direct.first_resident_level(dp), limit > 100.0f ? 0 : 2) << limit;
-    EXPECT_EQ(direct.first_resident_level(de), 0) << limit;
+    // whole EXR (0.21 MiB); the PNG's levels 0-1 are read tile by tile from its tiled copy. At
+    // 0.001 MB nothing is held whole: every level of the PNG tile by tile, its cache at its
+    // minimum (16 tiles of 64^2 RGBA for a frame's worth of lookups: evicting all the time), the
+    // EXR (untiled, automip'd by OIIO) through OIIO.
+    EXPECT_EQ(direct.first_resident_level(dp), limit > 100.0f ? 0 : limit > 1.0f ? 2 : -1) << limit;
+    EXPECT_EQ(direct.first_resident_level(de), limit > 1.0f ? 0 : -1) << limit;
+    EXPECT_EQ(direct.tiled_levels(dp), limit > 100.0f ? 0 : limit > 1.0f ? 2 : 11) << limit;
+    EXPECT_EQ(direct.tiled_levels(de), 0) << limit;
     for (const auto& [id, w, h] : {std::tuple{dp, pw, ph}, std::tuple{de, ew, eh}}) {
       int minified = 0;
       EXPECT_LT(largest_difference_at_every_scale(direct, cached, id, w, h, minified), 2e-6f) << id << " at " << limit;
       EXPECT_GT(minified, 1000);
     }
+    if (limit < 100.0f) {
+      EXPECT_GT(direct.tile_reads(), 100) << limit;
+      EXPECT_LE(direct.tile_cache_bytes(), std::max<int64_t>(int64_t(limit * 1024 * 1024), 16 * 64 * 64 * 4)) << limit;
+    }
   }
+}
+
+TEST(ImageTable, LevelsReadTileByTileGiveTheSameValuesFromTwoThreadsAsFromOne) {
+  // An 8-bit RGB image above the tiled-copy size with none of its levels held whole (a limit of
+  // 0.001 MB: the tile cache at its 16 tiles), looked up by two threads at once at magnified to
+  // minified footprints: each lookup's value is the one a single thread gets, bit for bit, while
+  // the threads evict each other's tiles.
+  const int w = 1200, h = 1024;
+  std::vector<uint8_t> pixels(size_t(w) * h * 3);
+  for (size_t i = 0; i < pixels.size(); ++i) pixels[i] = uint8_t((i * 2246822519u >> 9) % 256u);
+  const std::string path = write("threads.png", w, h, 3, pixels);
+  ImageTable table(0.001f);
+  const int32_t id = table.add(file(path, ImageColorSpace::Srgb));
+  table.set_max_memory_mb(0.001f);
+  ASSERT_EQ(table.first_resident_level(id), -1);
+  ASSERT_GT(table.tiled_levels(id), 2);
+  std::vector<TextureLookup> lookups;
+  uint32_t state = 4242u;
+  auto uniform = [&]() {
+    state = state * 1664525u + 1013904223u;
+    return float(state >> 8) * (1.0f / 16777216.0f);
+  };
+  for (int i = 0; i < 20000; ++i) {
+    TextureLookup at;
+    at.u = uniform(), at.v = uniform();
+    const float size = 0.2f * std::pow(200.0f, uniform());
+    at.dudx = size / float(w), at.dvdy = size / float(h);
+    at.interpolation = TextureInterpolation(i % 3);
+    lookups.push_back(at);
+  }
+  std::vector<float> one(lookups.size() * 4), two(lookups.size() * 4);
+  for (size_t i = 0; i < lookups.size(); ++i) table.lookup(id, lookups[i], &one[i * 4]);
+  const int64_t reads = table.tile_reads();
+  auto half = [&](size_t begin) {
+    for (int pass = 0; pass < 3; ++pass) {
+      for (size_t i = begin; i < lookups.size(); i += 2) table.lookup(id, lookups[i], &two[i * 4]);
+    }
+  };
+  std::thread a(half, 0), b(half, 1);
+  a.join();
+  b.join();
+  EXPECT_EQ(std::memcmp(one.data(), two.data(), one.size() * sizeof(float)), 0);
+  EXPECT_GT(table.tile_reads(), reads + 1000);  // the second round read its tiles again
+  EXPECT_LE(table.tile_cache_bytes(), 16 * 64 * 64 * 3);
 }
 
 TEST(ImageTable, TheCacheStaysWithinItsMemoryLimit) {

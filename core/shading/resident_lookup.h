@@ -139,23 +139,43 @@ void oiio_probes(float dsdx, float dtdx, float dsdy, float dtdy, float rnd, int 
   }
 }
 
+// Where a level's texels are: Texels::texel<kChannels>(x, y) points at texel (x, y) (inside the
+// level, already wrapped) for the reads below; texel_if(in, x, y) at it when `in`, else at texels
+// whose values are read but not used. A level held whole is one array, rows top-down.
+template <class T>
+struct LevelTexels {
+  using Value = T;
+  const T* texels;
+  int width;
+  template <int kChannels>
+  const T* texel(int x, int y) const {
+    return texels + (size_t(y) * size_t(width) + size_t(x)) * size_t(kChannels);
+  }
+  // Texel (x, y) if `in`, else some texel of the level (read, then not used: no branch).
+  template <int kChannels>
+  const T* texel_if(bool in, int x, int y) const {
+    return texel<kChannels>(in ? x : 0, in ? y : 0);
+  }
+};
+
 // Reads of one level as OpenImageIO's sample_closest / sample_bilinear / sample_bicubic make them
 // for one probe of weight 1: texel centres at (i + 0.5) / width, OIIO's wrap of each texel, texels
 // outside a Clip (black) image zero; bilerp = lerp(lerp(t00, t01, fs), lerp(t10, t11, fs), ft),
 // the cubic one OIIO's uniform B-spline as lerps (Ruijters et al. 2008, as texturesys.cpp).
 // Each read is instantiated per channel count (kChannels, 1..4), so that its channel loops unroll;
-// the arithmetic per channel is the same.
-template <int kChannels, class T>
-void read_closest(const T* texels, int width, int height, float s, float t, TextureExtension e, float out[4]) {
+// the arithmetic per channel is the same. `src` gives the texels (LevelTexels, or the tiles of
+// shading/tile_cache.h), so that both give the same values for the same texels.
+template <int kChannels, class Texels>
+void read_closest(Texels& src, int width, int height, float s, float t, TextureExtension e, float out[4]) {
   constexpr int channels = kChannels;
   int x = int(std::floor(s * float(width))), y = int(std::floor(t * float(height)));
   if (!(wrap_texel(x, width, e) && wrap_texel(y, height, e))) return;
-  const T* p = texels + (size_t(y) * size_t(width) + size_t(x)) * size_t(channels);
+  const auto* p = src.template texel<channels>(x, y);
   for (int c = 0; c < channels; ++c) out[c] = texel_value(p[c]);
 }
 
-template <int kChannels, class T>
-void read_bilinear(const T* texels, int width, int height, float s, float t, TextureExtension e, float out[4]) {
+template <int kChannels, class Texels>
+void read_bilinear(Texels& src, int width, int height, float s, float t, TextureExtension e, float out[4]) {
   constexpr int channels = kChannels;
   const float x = s * float(width) - 0.5f, y = t * float(height) - 0.5f;
   const float fx = std::floor(x), fy = std::floor(y);
@@ -165,10 +185,10 @@ void read_bilinear(const T* texels, int width, int height, float s, float t, Tex
   const bool in_y0 = wrap_texel(y0, height, e), in_y1 = wrap_texel(y1, height, e);
   float row0[4] = {0, 0, 0, 0}, row1[4] = {0, 0, 0, 0};
   auto row = [&](int yy, float* acc) {
-    const T* base = texels + size_t(yy) * size_t(width) * size_t(channels);
-    const size_t i0 = size_t(in_x0 ? x0 : 0) * size_t(channels), i1 = size_t(in_x1 ? x1 : 0) * size_t(channels);
+    const auto* p0 = src.template texel_if<channels>(in_x0, x0, yy);
+    const auto* p1 = src.template texel_if<channels>(in_x1, x1, yy);
     for (int c = 0; c < channels; ++c) {
-      acc[c] = (in_x0 ? (1.0f - ax) * texel_value(base[i0 + size_t(c)]) : 0.0f) + (in_x1 ? ax * texel_value(base[i1 + size_t(c)]) : 0.0f);
+      acc[c] = (in_x0 ? (1.0f - ax) * texel_value(p0[c]) : 0.0f) + (in_x1 ? ax * texel_value(p1[c]) : 0.0f);
     }
   };
   if (in_y0) row(y0, row0);
@@ -192,8 +212,8 @@ inline void bspline_lerps(float f, float& h0, float& h1, float& g1) {
   h1 = w3 / g1;
 }
 
-template <int kChannels, class T>
-void read_bicubic(const T* texels, int width, int height, float s, float t, TextureExtension e, float out[4]) {
+template <int kChannels, class Texels>
+void read_bicubic(Texels& src, int width, int height, float s, float t, TextureExtension e, float out[4]) {
   constexpr int channels = kChannels;
   const float x = s * float(width) - 0.5f, y = t * float(height) - 0.5f;
   const float fx = std::floor(x), fy = std::floor(y);
@@ -211,10 +231,9 @@ void read_bicubic(const T* texels, int width, int height, float s, float t, Text
   // The 4 x 4 texels once (rows j, columns i, channels), then each channel's lerps.
   float v[4][4][channels];
   for (int j = 0; j < 4; ++j) {
-    const T* row = texels + size_t(yin[j] ? ys[j] : 0) * size_t(width) * size_t(channels);
     for (int i = 0; i < 4; ++i) {
-      const T* p = row + size_t(xin[i] ? xs[i] : 0) * size_t(channels);
       const bool in = xin[i] && yin[j];
+      const auto* p = src.template texel_if<channels>(in, xs[i], ys[j]);
       for (int c = 0; c < channels; ++c) v[j][i][c] = in ? texel_value(p[c]) : 0.0f;
     }
   }
@@ -227,22 +246,24 @@ void read_bicubic(const T* texels, int width, int height, float s, float t, Text
   }
 }
 
-template <int kChannels, class T>
-void read_level_with(const T* texels, int width, int height, float s, float t, const TextureLookup& at, float out[4]) {
+template <int kChannels, class Texels>
+void read_level_with(Texels& src, int width, int height, float s, float t, const TextureLookup& at, float out[4]) {
   switch (at.interpolation) {
-    case TextureInterpolation::Closest: read_closest<kChannels>(texels, width, height, s, t, at.extension, out); break;
-    case TextureInterpolation::Cubic: read_bicubic<kChannels>(texels, width, height, s, t, at.extension, out); break;
-    default: read_bilinear<kChannels>(texels, width, height, s, t, at.extension, out); break;
+    case TextureInterpolation::Closest: read_closest<kChannels>(src, width, height, s, t, at.extension, out); break;
+    case TextureInterpolation::Cubic: read_bicubic<kChannels>(src, width, height, s, t, at.extension, out); break;
+    default: read_bilinear<kChannels>(src, width, height, s, t, at.extension, out); break;
   }
 }
 
+// A level held whole (texels rows top-down, `channels` per texel).
 template <class T>
 void read_level(const T* texels, int width, int height, int channels, float s, float t, const TextureLookup& at, float out[4]) {
+  LevelTexels<T> src{texels, width};
   switch (channels) {
-    case 1: read_level_with<1>(texels, width, height, s, t, at, out); break;
-    case 2: read_level_with<2>(texels, width, height, s, t, at, out); break;
-    case 3: read_level_with<3>(texels, width, height, s, t, at, out); break;
-    default: read_level_with<4>(texels, width, height, s, t, at, out); break;
+    case 1: read_level_with<1>(src, width, height, s, t, at, out); break;
+    case 2: read_level_with<2>(src, width, height, s, t, at, out); break;
+    case 3: read_level_with<3>(src, width, height, s, t, at, out); break;
+    default: read_level_with<4>(src, width, height, s, t, at, out); break;
   }
 }
 
