@@ -45,6 +45,10 @@ constexpr int64_t kResidentMinBytes = int64_t(64) << 10;
 // What OIIO holds per open file beside its tiles, and the freed tile memory that malloc keeps
 // while the cache evicts, as a share of the cache (measured; apply_cache_limit).
 constexpr double kFileStateBytes = 64.0 * 1024.0;
+// ... and what the file read tile by tile holds open (the table's own ImageInput: libtiff's
+// directory with a level's tile offsets and byte counts, 16 bytes a tile, and the reader's state).
+constexpr double kLevelInputBytes = 64.0 * 1024.0;
+constexpr double kLevelInputBytesPerTile = 16.0;
 constexpr double kEvictionChurn = 0.25;
 
 bool is_data(ImageColorSpace cs) { return cs == ImageColorSpace::NonColor; }
@@ -359,10 +363,10 @@ struct ImageTable::Image {
   int tile_shift = 0;
   int64_t file_bytes = 0;  // its texels at every level in every UDIM tile, about (OIIO's share of the limit)
   std::vector<int> cache_levels;
-  // One open file per level read tile by tile: a TIFF reader switching levels re-reads the
-  // level's directory and tile offsets (64 KiB for a 4096^2 level), which made every tile read
-  // of levels 0 and 1 alternately cost more than the tile (perf: memmove 3.8 -> 8.4 % of a render).
-  std::vector<std::unique_ptr<oiio::ImageInput>> tile_inputs;
+  // The file they are read from, open once (a reader per level held 5 levels x 16 images open
+  // under bench/textures_memory.py's 8 MiB limit, 1.15 x the limit; switching levels re-reads a
+  // TIFF directory, not measurable beside the tile reads).
+  std::unique_ptr<oiio::ImageInput> tile_input;
   bool resident() const { return first_resident >= 0; }
   bool direct() const { return first_resident >= 0 || tiled_levels > 0; }
   bool missing() const {
@@ -672,7 +676,7 @@ void ImageTable::update_residency() {
     Image& image = *images_[i];
     image.tiled_levels = 0;
     image.cache_levels.clear();
-    image.tile_inputs.clear();
+    image.tile_input.reset();
     image.tiled_plan = ends[i];
     if (ends[i] > 0) image.tiled_levels = make_tiled(image, ends[i]);
   }
@@ -710,25 +714,18 @@ int ImageTable::make_tiled(Image& image, int end) {
   (void)in->geterror();
   if (count == 0) return 0;
   image.tile_shift = shift;
-  for (int m = 0; m < count; ++m) {
-    auto level_input = m == 0 ? std::move(in) : oiio::ImageInput::open(image.file, &config);
-    if (!level_input || !level_input->seek_subimage(0, m)) {
-      (void)oiio::geterror();
-      count = m;
-      break;
-    }
-    image.tile_inputs.push_back(std::move(level_input));
-  }
+  image.tile_input = std::move(in);
+  oiio::ImageInput* input = image.tile_input.get();
   const int tile = 1 << shift;
   const size_t tile_bytes = size_t(tile) * size_t(tile) * size_t(channels) * format.size();
   for (int m = 0; m < count; ++m) {
     const int width = image.levels[size_t(m)].width, height = image.levels[size_t(m)].height;
     const int tiles_x = (width + tile - 1) / tile, tiles_y = (height + tile - 1) / tile;
-    oiio::ImageInput* input = image.tile_inputs[size_t(m)].get();
     // Tiles stored as they are held (all channels, 8-bit or float) are read straight into the
     // slot (read_native_tile: for an uncompressed copy one read of the tile's bytes); others
     // through read_tiles, which converts (half to float) through a buffer of its own.
-    const bool native = input->spec().nchannels == channels && input->spec().format == format;
+    oiio::ImageSpec level_spec;
+    const bool native = input->seek_subimage(0, m, level_spec) && level_spec.nchannels == channels && level_spec.format == format;
     image.cache_levels.push_back(tiles_->add_level(tiles_x * tiles_y, tile_bytes, [=](int index, void* texels) {
       const int x0 = (index % tiles_x) * tile, y0 = (index / tiles_x) * tile;
       if (native) {
@@ -762,11 +759,17 @@ void ImageTable::apply_cache_limit() {
   // The table's own tile cache (levels read tile by tile) takes a share of what is left as its
   // levels' share of the bytes not held whole (OIIO serves the rest), without the churn: its
   // buffers are reused in place, never freed while it holds them. Each file it reads is open once
-  // more (its own ImageInput: libtiff's directory with the level's tile offsets).
+  // more (kLevelInputBytes, kLevelInputBytesPerTile).
   int64_t files = 0, tiled_bytes = 0, oiio_bytes = 0;
+  double level_inputs = 0.0;
   for (const auto& image : images_) {
     for (const auto* handle : image->handles) files += handle != nullptr;
-    files += int64_t(image->tile_inputs.size());
+    if (image->tile_input != nullptr) {
+      // The finest level's directory at most (the reader holds one level's at a time).
+      const int tile = 1 << image->tile_shift;
+      const double tiles = std::ceil(double(image->levels[0].width) / tile) * std::ceil(double(image->levels[0].height) / tile);
+      level_inputs += kLevelInputBytes + kLevelInputBytesPerTile * tiles;
+    }
     if (image->pyramid_bytes.empty()) {
       oiio_bytes += std::max<int64_t>(image->file_bytes, 1);  // OIIO serves all of it
       continue;
@@ -778,7 +781,8 @@ void ImageTable::apply_cache_limit() {
     oiio_bytes += std::max<int64_t>(total - held - tiled, 0);
   }
   const double mib = 1024.0 * 1024.0;
-  const double rest = double(max_memory_mb_) - double(resident_bytes_) / mib - double(files) * kFileStateBytes / mib;
+  const double rest =
+      double(max_memory_mb_) - double(resident_bytes_) / mib - (double(files) * kFileStateBytes + level_inputs) / mib;
   const double tiled_share = tiled_bytes + oiio_bytes > 0 ? double(tiled_bytes) / double(tiled_bytes + oiio_bytes) : 0.0;
   const double tile_mb = std::max(rest, 0.0) * tiled_share;
   const double oiio_share = 1.0 - tiled_share;
