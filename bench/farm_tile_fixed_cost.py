@@ -12,7 +12,7 @@ Each build gets a job directory of its own (morpho-farm submit --dry-run of
 build/farm-bench/scenes/fig1_4k.blend, 4x4 tiles, 1 spp; bench/farm_bench.py makes the scene),
 its export task is run once, then its tile tasks (task indices --tiles: 1 = tile 0x0, 4 = tile
 3x0) are run outside Slurm, one after the other, alternating the builds. CPU: getrusage of the
-children (the task process and the tile it forks), user + sys. --scene fig1_4k_hdr: the same
+children (the batch script's shell, the task process and the tile it forks), user + sys. --scene fig1_4k_hdr: the same
 frame under an HDR world (a 1024 x 512 EXR sky with a sun), whose importance map a render
 builds (the export builds it once for every tile since session 9).
 """
@@ -20,6 +20,7 @@ import argparse
 import json
 import os
 import pathlib
+import re
 import resource
 import shutil
 import statistics
@@ -47,11 +48,25 @@ def prepare(name, farm, addon, root, scene):
     return job
 
 
+def batch_script(job, index):
+    """(the job array's sbatch script that runs task `index`, its SLURM_ARRAY_TASK_ID)."""
+    for script in sorted(job.glob("render_*.sbatch")):
+        text = script.read_text()
+        count = int(re.search(r"--array=0-([0-9]+)", text).group(1)) + 1
+        offset = int(re.search(r"SLURM_ARRAY_TASK_ID \+ ([0-9]+)", text).group(1))
+        if offset <= index < offset + count:
+            return script, index - offset
+    raise SystemExit(f"{job}: no batch script runs task {index}")
+
+
 def run_tile(job, index):
-    """CPU seconds of one tile task (and the record's phases)."""
+    """CPU seconds of one tile task, run by its batch script's command line as Slurm runs it
+    (`sh render_N.sbatch` with the task's SLURM_ARRAY_TASK_ID: the shell, the task's Python with
+    the options the script gives it, the tile it forks)."""
+    script, array_index = batch_script(job, index)
     before = children_cpu()
-    subprocess.run([sys.executable, str(job / "tool" / "morpho-farm"), "task", str(job), str(index)], check=True,
-                   stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    subprocess.run(["/bin/sh", str(script)], check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                   env=dict(os.environ, SLURM_ARRAY_TASK_ID=str(array_index)))
     cpu = children_cpu() - before
     manifest = json.loads((job / "job.json").read_text())
     record = json.loads((job / "state" / f"{manifest['tasks'][index]['name']}.json").read_text())

@@ -181,3 +181,28 @@ def test_records_are_made_as_dataclasses_makes_them():
     assert MeshData.__record_fields__[:3] == ("name", "vertices", "triangles")
     with pytest.raises(TypeError, match="'late' without a default follows one with a default"):
         record(type("Bad", (), {"__annotations__": {"early": "int", "late": "int"}, "early": 1}))
+
+
+def test_memoryviews_map_the_files_own_pages_without_copying_them(tmp_path):
+    """arrays="memoryview" (a farm tile reading its export, the merge reading 16 tiles of 133 MB)
+    maps the file read-only: the views are the page cache's pages, not copies. A writable
+    private mapping with MAP_POPULATE (numpy's copy-on-write arrays) copies every page at once:
+    a page fault each, ~13 µs on this VM (docs/FARM.md, session 10). So reading an 8 MB file's
+    views must not take a fault per page, and they are read-only and hold the file's values."""
+    import resource
+
+    pixels = np.random.default_rng(3).random((540, 960, 4), dtype=np.float32)
+    path = tmp_path / "tile.tile"
+    frame_file.write_plain(path, {"passes": {"Combined": pixels}}, "tile")
+    path.read_bytes()                                   # in the page cache, as a tile the merge reads
+    pages = pixels.nbytes // 4096
+    before = resource.getrusage(resource.RUSAGE_SELF).ru_minflt
+    views = frame_file.read_plain(path, "tile", arrays="memoryview")
+    combined = views["passes"]["Combined"]
+    faults = resource.getrusage(resource.RUSAGE_SELF).ru_minflt - before
+    assert faults < pages // 8, (faults, pages)          # a copy faults once per page: ~2,000 here
+    assert combined.readonly and combined.shape == pixels.shape
+    assert np.array_equal(np.asarray(combined), pixels)
+    writable = frame_file.read_plain(path, "tile")["passes"]["Combined"]    # numpy's: its own copy
+    writable[0, 0, 0] = -1.0
+    assert np.asarray(combined)[0, 0, 0] == pixels[0, 0, 0]

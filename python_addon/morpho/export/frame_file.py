@@ -160,11 +160,24 @@ def write_container(path, plain, arrays):
 def _map_copy_on_write(fileno):
     """The whole file mapped copy-on-write (mmap's ACCESS_COPY), its pages mapped at once
     (MAP_POPULATE, Linux): a reader uses every array, and on a virtual machine a page fault per
-    4 KiB costs microseconds (a merge's 16 tiles of a 4K frame: 32,000 of them)."""
+    4 KiB costs microseconds (a merge's 16 tiles of a 4K frame: 32,000 of them). The pages are
+    the process's own copies from the start: populating a writable private mapping breaks its
+    copy-on-write at once (the kernel writes every page), which numpy's writable arrays need."""
     populate = getattr(mmap, "MAP_POPULATE", 0)
     if not populate:
         return mmap.mmap(fileno, 0, access=mmap.ACCESS_COPY)
     return mmap.mmap(fileno, 0, flags=mmap.MAP_PRIVATE | populate, prot=mmap.PROT_READ | mmap.PROT_WRITE)
+
+
+def _map_read_only(fileno):
+    """The whole file mapped read-only, its pages mapped at once (MAP_POPULATE, Linux): the page
+    cache's own pages, no copy. For read-only memoryviews: populating a writable private mapping
+    copies every page (an 8.3 MB tile of a 4K frame: 0.015 against 0.002 CPU s on this VM,
+    docs/FARM.md session 10)."""
+    populate = getattr(mmap, "MAP_POPULATE", 0)
+    if not populate:
+        return mmap.mmap(fileno, 0, access=mmap.ACCESS_READ)
+    return mmap.mmap(fileno, 0, flags=mmap.MAP_PRIVATE | populate, prot=mmap.PROT_READ)
 
 
 def read_container(path, arrays="numpy"):
@@ -192,10 +205,10 @@ def read_container(path, arrays="numpy"):
         except ValueError as error:
             raise FrameFileError(f"{path}: its plain data is damaged ({error})") from error
         start = -(-(len(MAGIC) + 8 + length) // ALIGN) * ALIGN
-        mapped = _map_copy_on_write(handle.fileno())
+        mapped = (_map_copy_on_write if as_numpy else _map_read_only)(handle.fileno())
     if as_numpy:
         import numpy as np
-    whole = None if as_numpy else memoryview(mapped).toreadonly()
+    whole = None if as_numpy else memoryview(mapped).toreadonly()   # PROT_READ: a write would fault
     found = {}
     try:
         for key, entry in plain.pop("arrays").items():
