@@ -11,7 +11,7 @@
    core time, the CPU seconds of every task (Blender, the tiles' Python, oiiotool and the
    task's own morpho-farm process), so the ratio does not depend on how many cores the other
    users of the machine left us. Floor: <= 1.10. At each of --samples-4k (the first one
-   --runs times, whole and tiled interleaved; with --baseline-addon/--baseline-farm the same
+   --runs times, whole and tiled interleaved, in alternating order (ABBA); with --baseline-addon/--baseline-farm the same
    for another build, e.g. main's, interleaved with this one), the crossover sample count and
    the estimate for N nodes.
 
@@ -163,12 +163,25 @@ def measure_parallel(scenes, runs, samples):
             "ratios": ratios, "samples": samples}
 
 
-def measure_split(scenes, samples, code=None, scene="fig1_4k"):
+def measure_split(scenes, samples, code=None, scene="fig1_4k", split_first=False):
     """One whole 4K frame (one 2-CPU task) and the same frame split in 4x4: the frame's export
     (Blender), 16 one-CPU tiles (plain Python) and the merge (plain Python, or Blender for builds
-    before the merge without Blender). `scene`: fig1_4k, or fig1_4k_hdr (under an HDR world)."""
-    whole = run_job(scenes[scene], "whole4k", "--frames", "1", "--samples", samples, "--cpus-per-task", "2", code=code)
-    tiles = run_job(scenes[scene], "tiles4k", "--frames", "1", "--samples", samples, "--tiles", "4x4", code=code)
+    before the merge without Blender). `scene`: fig1_4k, or fig1_4k_hdr (under an HDR world).
+    `split_first`: the split frame runs before the whole one (measure_tiles alternates the order,
+    so that a load that rises or falls during a set does not favour one side)."""
+    def whole_job():
+        return run_job(scenes[scene], "whole4k", "--frames", "1", "--samples", samples, "--cpus-per-task", "2",
+                       code=code)
+
+    def split_job():
+        return run_job(scenes[scene], "tiles4k", "--frames", "1", "--samples", samples, "--tiles", "4x4", code=code)
+
+    if split_first:
+        tiles = split_job()
+        whole = whole_job()
+    else:
+        whole = whole_job()
+        tiles = split_job()
     (whole_record,) = whole.values()
     tile_records = [r for name, r in tiles.items() if "_tile_" in name]
     merge_record = next(r for name, r in tiles.items() if name.endswith("_merge"))
@@ -192,10 +205,15 @@ def measure_split(scenes, samples, code=None, scene="fig1_4k"):
 
 
 def median_split(runs):
-    """The median of each value over interleaved runs (the extra: the median of the runs' extras)."""
+    """The median of each value over interleaved runs (the extra: the median of the runs'
+    extras, each the ratio of one pair of a whole and a split frame run next to each other),
+    with the spread of those per-pair extras: quartiles, and how many pairs are above the floor."""
     keys = [key for key in runs[0] if key != "samples" and all(key in run for run in runs)]
     out = {key: median(run[key] for run in runs) for key in keys}
-    out.update(samples=runs[0]["samples"], runs=len(runs), extras=[run["extra"] for run in runs])
+    extras = [run["extra"] for run in runs]
+    out.update(samples=runs[0]["samples"], runs=len(runs), extras=extras, above_floor=sum(e > 0.10 for e in extras))
+    if len(extras) >= 4:
+        out["extra_quartiles"] = statistics.quantiles(extras, n=4)[::2]   # the first and third
     return out
 
 
@@ -208,9 +226,11 @@ def measure_tiles(scenes, samples_list, runs, baseline=None, runs_high=1, baseli
         with_baseline = baseline and (index == 0 or baseline_high)
         builds = [("this", None)] + ([("baseline", baseline)] if with_baseline else [])
         measured = {label: [] for label, _ in builds}
-        for _ in range(runs if index == 0 else runs_high):
-            for label, code in builds:
-                measured[label].append(measure_split(scenes, samples, code, scene))
+        for run in range(runs if index == 0 else runs_high):
+            # ABBA: every other run the split frame goes first and the builds swap places, so a
+            # drifting load (this VM's neighbours) weighs on both sides alike
+            for label, code in (builds if run % 2 == 0 else builds[::-1]):
+                measured[label].append(measure_split(scenes, samples, code, scene, split_first=run % 2 == 1))
                 print("tiles", label, json.dumps(measured[label][-1]), flush=True)
         rows += [dict(median_split(measured[label]), build=label) for label, _ in builds]
     return {"rows": rows}
@@ -301,6 +321,11 @@ def report(results):
                     for row in mine if "tile_render_s" in row) + ".",
         "",
         *(["Floor <= +10 %: " + ", ".join(f"{'met' if row['extra'] <= 0.10 else 'NOT met'} at {row['samples']} spp"
+                                           + (f" ({row['above_floor']} of {row['runs']} pairs above +10 %"
+                                              + (", quartiles " + " / ".join(f"{100 * q:+.1f}" for q in
+                                                                             row["extra_quartiles"])
+                                                 if "extra_quartiles" in row else "") + ")"
+                                              if "above_floor" in row else "")
                                            for row in tiles["rows"] if row["build"] == "this") + "."]),
         *([f"The split's extra does not depend on the samples (the export's Blender, per tile its Python's start, "
            f"the task process, the export's read, the BVH; the merge's read of the tiles): {cross['extra_core_s']:.1f} core s measured at {cross['at']} spp; with the "
