@@ -1,9 +1,13 @@
 """Where a split frame's tile task spends its CPU (docs/FARM.md "Where a tile's time goes"):
 the frame is exported once, as the farm's export task does it (farm/morpho_farm/blender_task.py
 in Blender), then each run is a fresh plain Python that does what farm/morpho_farm/tile_render.py
-does, step by step, timing its own CPU seconds (user + sys) after each: the interpreter's start,
-numpy, morpho_core (and the libraries it links), the add-on's plain modules, reading the export,
-building the scene, the render of the tile (BVH + tracing) and writing the tile's file.
+does, step by step, timing its own CPU seconds (user + sys) and page faults after each: the
+interpreter's start, morpho_core (and the libraries it links), the add-on's plain modules,
+reading the export (memoryviews), building the scene, the BVH and the render's set-up, the
+tile's rays and films, and writing the tile's file. (The task
+process around it, which forks the tile, is not counted: bench/farm_tile_fixed_cost.py measures
+the whole task.) A page fault costs ~10-13 µs of CPU on this VM (session 10), so their counts
+say where first touches of memory weigh.
 
     /usr/bin/python3 bench/farm_tile_phases.py build/farm-bench/scenes/fig1_4k.blend \\
         [--tile 4x4:1,1] [--samples 4] [--runs 3]
@@ -22,33 +26,38 @@ BUILD = pathlib.Path(os.environ.get("MORPHO_BUILD_DIR", ROOT / "build"))
 sys.path.insert(0, str(ROOT / "farm"))
 from morpho_farm import spec  # noqa: E402
 
-# Runs in the fresh interpreter: argv = addon folder, export file, region, tile file.
+# Runs in the fresh interpreter, as a tile task's Python runs (no numpy: the export
+# read as memoryviews, the core's images as memoryviews): argv = add-on folder, export file,
+# region, tile file. The render is split in two: a render of the region's first pixel builds the
+# BVH and the render's set-up (what every tile pays whatever it shows), then the region's own
+# render (its rays and films; the BVH is kept by the scene, the set-up is made again: ~1 ms).
 STEPS = r'''
 import resource, sys, time
 def cpu():
     r = resource.getrusage(resource.RUSAGE_SELF)
-    return r.ru_utime + r.ru_stime
-marks = [("python start", cpu())]
-import numpy
-marks.append(("numpy", cpu()))
+    return r.ru_utime + r.ru_stime, r.ru_minflt
+marks = [("python start", *cpu())]
 addon, export, region, out = sys.argv[1], sys.argv[2], [int(v) for v in sys.argv[3].split(",")], sys.argv[4]
 sys.path.insert(0, addon.rsplit("/", 1)[0])
 from morpho import core_loader
 core = core_loader.load_core()
-marks.append(("morpho_core", cpu()))
-from morpho.engine import builder, result
+marks.append(("morpho_core", *cpu()))
+from morpho.engine import builder, layer_passes
 from morpho.export import frame_file
-marks.append(("add-on modules", cpu()))
-data, settings, info = frame_file.load_frame_export(export)
-marks.append(("read the export", cpu()))
+marks.append(("add-on modules", *cpu()))
+data, settings, info = frame_file.load_frame_export(export, arrays="memoryview")
+marks.append(("read the export", *cpu()))
 scene = builder.build_scene(core, data)
-marks.append(("build", cpu()))
-output = scene.render(dict(settings, region=region, threads=1))
-marks.append(("render (BVH + tracing)", cpu()))
-passes, _ = result.layer_passes(output, [n for n, _, _ in info["passes"]], info["use_pass_hybrid"])
-frame_file.write_plain(out, {"passes": passes}, "tile")
-marks.append(("write the tile", cpu()))
-print("MARKS " + repr([(name, t) for name, t in marks]))
+marks.append(("build", *cpu()))
+settings = dict(settings, threads=1)
+scene.render(dict(settings, region=[region[0], region[1], region[0] + 1, region[1] + 1]), arrays="memoryview")
+marks.append(("BVH + render set-up", *cpu()))
+output = scene.render(dict(settings, region=region), arrays="memoryview")
+marks.append(("the tile's rays + films", *cpu()))
+passes, _ = layer_passes.layer_passes(output, [n for n, _, _ in info["passes"]], info["use_pass_hybrid"])
+frame_file.write_plain(out, {"passes": passes, "region": region}, "tile")
+marks.append(("write the tile", *cpu()))
+print("MARKS " + repr(marks))
 '''
 
 
@@ -102,15 +111,17 @@ def main():
             line = next((line for line in run.stdout.splitlines() if line.startswith("MARKS ")), None)
             if line is None:
                 sys.exit(f"the tile failed:\n{run.stdout[-2000:]}{run.stderr[-2000:]}")
-            marks = eval(line[6:])   # noqa: S307 (our own repr of (str, float) pairs)
-            runs.append([(name, t - (marks[i - 1][1] if i else 0.0)) for i, (name, t) in enumerate(marks)])
-    print(f"tile {args.tile} of {width}x{height} at {args.samples} spp, CPU seconds, median of {args.runs} "
-          f"(load {os.getloadavg()[0]:.1f}):")
+            marks = eval(line[6:])   # noqa: S307 (our own repr of (str, float, int) triples)
+            runs.append([(name, t - (marks[i - 1][1] if i else 0.0), f - (marks[i - 1][2] if i else 0))
+                         for i, (name, t, f) in enumerate(marks)])
+    print(f"tile {args.tile} of {width}x{height} at {args.samples} spp, CPU seconds and page faults, median of "
+          f"{args.runs} (load {os.getloadavg()[0]:.1f}):")
     total = 0.0
-    for i, (name, _) in enumerate(runs[0]):
+    for i, (name, _, _) in enumerate(runs[0]):
         value = statistics.median(run[i][1] for run in runs)
+        faults = statistics.median(run[i][2] for run in runs)
         total += value
-        print(f"  {name:<24} {value:6.3f}   (runs: {', '.join(f'{run[i][1]:.3f}' for run in runs)})")
+        print(f"  {name:<24} {value:6.3f}  {faults:6.0f} faults   (runs: {', '.join(f'{run[i][1]:.3f}' for run in runs)})")
     print(f"  {'total':<24} {total:6.3f}")
 
 

@@ -180,11 +180,8 @@ def sbatch_header(manifest, job, job_name, output, extra):
 
 
 def tool_command(manifest, job, *args):
-    """A node's `morpho-farm task|merge` command line. `-S`: the task's Python starts without
-    site (~0.015 CPU s of every task) and adds it when an import needs it
-    (morpho_farm/site_on_demand.py)."""
     return " ".join(shlex.quote(part) for part in
-                    [manifest["python"], "-S", job.path("tool", "morpho-farm"), *args])
+                    [manifest["python"], job.path("tool", "morpho-farm"), *args])
 
 
 def write_array_script(manifest, job, number, offset, count):
