@@ -81,5 +81,6 @@ if(MORPHO_BUILD_TESTS)
     spectral_exr_test.cpp
     spectral_image_test.cpp
     spectral_sample_test.cpp
+    surface_point_test.cpp
   )
 endif()

@@ -52,6 +52,11 @@ struct SurfacePoint {
 // material, ray offset, and what the hit's shader globals need (barycentrics, sd->N, edges), so
 // the triangle is looked up once per hit. False for hits that cannot be shaded (degenerate
 // triangle).
+// A static instance's hit is set up in SSE registers where the target has them, with the floats
+// of surface_point_from_triangle bit for bit.
 bool surface_point_from_hit(const Scene& scene, const Ray& ray, const Hit& hit, SurfacePoint& sp);
+// The same from PreparedInstance::triangle_at, in scalar code: the path of moving instances, and
+// the reference the SSE path is tested against.
+bool surface_point_from_triangle(const Scene& scene, const Ray& ray, const Hit& hit, SurfacePoint& sp);
 
 }  // namespace morpho
