@@ -85,7 +85,7 @@ long allocations_while_shading(SpectralRepresentation representation, Integrator
       SampleStream streams[8];
       PrimaryPacket packet;
       for (int x0 = 0; x0 < 16; x0 += 8) {
-        for (int k = 0; k < 8; ++k) streams[k].pixel_seed = uint64_t(y * 16 + x0 + k);
+        for (int k = 0; k < 8; ++k) streams[k].set_pixel(uint64_t(y * 16 + x0 + k), 1);
         packet.generate(scene.camera(), x0, x0 + 8, y, streams);
         scene.embree().intersect8(packet.rays, packet.active, packet.hits);
         for (int k = 0; k < 8; ++k) {

@@ -199,8 +199,8 @@ PathRayBenchmark benchmark_path_rays(Scene& scene, const RenderSettings& setting
       for (int x0 = tile.x0; x0 < tile.x1; x0 += 8) {
         const int x1 = std::min(x0 + 8, tile.x1);
         for (int k = 0; k < x1 - x0; ++k) {
-          streams[k].pixel_seed = pixel_seed(s.seed, s.frame, uint64_t(y) * uint64_t(camera.width()) + uint64_t(x0 + k));
-          streams[k].sample_count = uint32_t(s.samples);
+          streams[k].set_pixel(pixel_seed(s.seed, s.frame, uint64_t(y) * uint64_t(camera.width()) + uint64_t(x0 + k)),
+                               uint32_t(s.samples));
         }
         for (int sample = 0; sample < s.samples; ++sample) {
           for (int k = 0; k < x1 - x0; ++k) streams[k].sample_index = uint32_t(sample);

@@ -112,8 +112,7 @@ void trace_tile(const Tile& tile, const Tile& area, const Scene& scene, const Ca
       const int x1 = std::min(x0 + 8, tile.x1);
       for (int k = 0; k < x1 - x0; ++k) {
         const uint64_t pixel = uint64_t(y) * uint64_t(camera.width()) + uint64_t(x0 + k);
-        streams[k].pixel_seed = pixel_seed(settings.seed, settings.frame, pixel);
-        streams[k].sample_count = uint32_t(samples.total);
+        streams[k].set_pixel(pixel_seed(settings.seed, settings.frame, pixel), uint32_t(samples.total));
       }
       const auto add_pixel_passes = [&] {
         if (sample_passes)

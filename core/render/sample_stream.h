@@ -59,17 +59,29 @@ inline constexpr uint32_t whitted_dimension(int depth, WhittedDimension d, uint3
 // dimensions (with one shared order, the wavelength of a sample would be tied to its position in
 // the pixel and its point on a light).
 //
-// The permutation and rotation depend on (pixel_seed, sample_count, dimension) only, not on the
+// The permutation and rotation depend on (pixel seed, sample count, dimension) only, not on the
 // sample index: the renderer takes a pixel through all its samples with one stream, so the
 // stream keeps them for the first kCachedDimensions dimensions (bounces 0-9) and hashes each
 // once per pixel instead of once per read (two splitmix64 finalisers and the multiplier's
-// modulo, ~10 % of a diffuse room's render). The values are those of the formulas bit for bit;
-// a new pixel_seed or sample_count is noticed on the next read.
+// modulo, ~10 % of a diffuse room's render). The values are those of the formulas bit for bit.
+// set_pixel() starts a pixel (and forgets the kept scrambles), so a read checks only whether
+// its dimension is kept; the count's power-of-two mask is made there too (a read was ~37
+// instructions with both checked per read, ~6 % of a diffuse room's render).
 class SampleStream {
  public:
-  uint64_t pixel_seed = 0;
   uint32_t sample_index = 0;
-  uint32_t sample_count = 1;
+
+  // The pixel's seed (sampling.h pixel_seed) and its sample count.
+  void set_pixel(uint64_t seed, uint32_t count) {
+    pixel_seed_ = seed;
+    sample_count_ = count;
+    masked_ = count > 1 && (count & (count - 1)) == 0;
+    mask_ = count - 1;
+    valid_1d_ = valid_2d_ = 0;
+  }
+  uint64_t pixel_seed() const { return pixel_seed_; }
+  uint32_t sample_count() const { return sample_count_; }
+
   Vec2 get(uint32_t dimension) const {
     const Scramble& s = scramble(dimension, k2dKey, cache_2d_, valid_2d_);
     return r2_sample(dimension == kFilmDimension ? sample_index : permuted_index(s), s.rotation);
@@ -99,23 +111,18 @@ class SampleStream {
     Vec2 rotation;
   };
   Scramble make_scramble(uint32_t dimension, uint64_t key) const {
-    const uint64_t h = mix_bits(pixel_seed ^ (uint64_t(dimension + 1) * key));
+    const uint64_t h = mix_bits(pixel_seed_ ^ (uint64_t(dimension + 1) * key));
     Scramble s{h >> 20, 0, {float(h >> 40) * 0x1p-24f, float((h >> 8) & 0xffffffu) * 0x1p-24f}};
-    if (sample_count > 1) {
+    if (sample_count_ > 1) {
       uint64_t a = modulo(mix_bits(h)) | 1u;
       // A coprime multiplier makes the map a permutation (any odd one for a power of two).
-      if (!power_of_two())
-        while (std::gcd(a, uint64_t(sample_count)) != 1) a += 2;
+      if (!masked_)
+        while (std::gcd(a, uint64_t(sample_count_)) != 1) a += 2;
       s.multiplier = a;
     }
     return s;
   }
   const Scramble& scramble(uint32_t dimension, uint64_t key, Scramble* cache, uint64_t& valid) const {
-    if (cached_seed_ != pixel_seed || cached_count_ != sample_count) {
-      cached_seed_ = pixel_seed;
-      cached_count_ = sample_count;
-      valid_1d_ = valid_2d_ = 0;
-    }
     if (dimension >= kCachedDimensions) {
       uncached_ = make_scramble(dimension, key);
       return uncached_;
@@ -127,17 +134,19 @@ class SampleStream {
     }
     return cache[dimension];
   }
-  bool power_of_two() const { return (sample_count & (sample_count - 1)) == 0; }
-  // x mod sample_count. For a power of two (the usual counts) a mask gives the same value
-  // without a 64-bit division (~40 cycles).
-  uint64_t modulo(uint64_t x) const { return power_of_two() ? x & (sample_count - 1) : x % sample_count; }
+  // x mod sample_count (count > 1). For a power of two (the usual counts) a mask gives the same
+  // value without a 64-bit division (~40 cycles).
+  uint64_t modulo(uint64_t x) const { return masked_ ? x & mask_ : x % sample_count_; }
   uint32_t permuted_index(const Scramble& s) const {
-    if (sample_count <= 1) return sample_index;
-    return uint32_t(modulo(uint64_t(sample_index) * s.multiplier + s.offset));
+    if (masked_) return uint32_t((uint64_t(sample_index) * s.multiplier + s.offset) & mask_);
+    if (sample_count_ <= 1) return sample_index;
+    return uint32_t((uint64_t(sample_index) * s.multiplier + s.offset) % sample_count_);
   }
 
-  mutable uint64_t cached_seed_ = 0;
-  mutable uint32_t cached_count_ = 1;
+  uint64_t pixel_seed_ = 0;
+  uint32_t sample_count_ = 1;
+  bool masked_ = false;  // sample_count_ a power of two above 1: modulo by mask_
+  uint64_t mask_ = 0;
   mutable uint64_t valid_1d_ = 0, valid_2d_ = 0;  // bit d: cache_*[d] holds this pixel's scramble
   mutable Scramble cache_1d_[kCachedDimensions], cache_2d_[kCachedDimensions];
   mutable Scramble uncached_;

@@ -50,8 +50,7 @@ TEST(SampleStream, KeptScramblesGiveTheFormulasValuesBitForBitAcrossPixelsCounts
   for (uint32_t count : {1u, 2u, 7u, 8u, 12u, 64u, 100u}) {
     for (uint64_t pixel = 0; pixel < 6; ++pixel) {
       const uint64_t seed = pixel_seed(3u, int32_t(pixel % 2), pixel * 977u);
-      stream.pixel_seed = seed;
-      stream.sample_count = count;
+      stream.set_pixel(seed, count);
       for (uint32_t index = 0; index < count; ++index) {
         stream.sample_index = index;
         for (uint32_t d : dimensions) {
@@ -68,17 +67,16 @@ TEST(SampleStream, KeptScramblesGiveTheFormulasValuesBitForBitAcrossPixelsCounts
   EXPECT_GT(reads, 10000);
 }
 
-TEST(SampleStream, ANewSeedOrCountBetweenTwoReadsOfOneSampleIsNoticed) {
+TEST(SampleStream, ANewPixelOrCountBetweenTwoReadsOfOneSampleForgetsTheKeptScrambles) {
   SampleStream stream;
-  stream.pixel_seed = 11;
-  stream.sample_count = 16;
+  stream.set_pixel(11, 16);
   stream.sample_index = 5;
   (void)stream.get(path_dimension(0, PathDimension::LightPoint));
   (void)stream.get_1d(path_dimension(0, PathDimension::LightSelect));
-  stream.pixel_seed = 12;  // same index, another pixel
+  stream.set_pixel(12, 16);  // same index, another pixel
   EXPECT_TRUE(same_bits(stream.get_1d(path_dimension(0, PathDimension::LightSelect)),
                         reference_get_1d(12, 5, 16, path_dimension(0, PathDimension::LightSelect))));
-  stream.sample_count = 32;  // same pixel, another count: another multiplier
+  stream.set_pixel(12, 32);  // same pixel, another count: another multiplier
   const Vec2 got = stream.get(path_dimension(0, PathDimension::LightPoint));
   const Vec2 expected = reference_get(12, 5, 32, path_dimension(0, PathDimension::LightPoint));
   EXPECT_TRUE(same_bits(got.x, expected.x) && same_bits(got.y, expected.y));

@@ -72,7 +72,7 @@ void expect_sky_shortcut_is_the_path_loop(const MissCase& c) {
     Hit hit;
     ASSERT_FALSE(scene.embree().intersect(ray, hit));
     SampleStream stream;
-    stream.pixel_seed = 7;
+    stream.set_pixel(7, 1);
     passes.clear();
     float coverage = 1.0f;
     const Radiance loop = integrator.shade_primary(ray, hit, stream, spectral, counters, coverage, &passes);
