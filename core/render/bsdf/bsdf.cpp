@@ -56,10 +56,7 @@ static_assert(std::is_trivially_copyable_v<Lobe> && std::is_trivially_destructib
 void Bsdf::add(const Lobe& lobe) {
   if (count_ >= kMaxLobes) return;
   new (&lobes_[count_++].lobe) Lobe(lobe);
-  const uint8_t flags = lobe_flags(lobe);
-  if (flags & kLobeSpecular) delta_ = true;
-  else non_delta_ = true;
-  if (lobe_domain(lobe) == LobeDomain::Spectral) spectral_ = true;
+  note(lobe_flags(lobe), lobe_domain(lobe));
 }
 
 void Bsdf::prepare(Vec3 wo_world, ShadingContext& ctx) {

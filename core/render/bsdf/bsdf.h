@@ -7,6 +7,7 @@
 // is sum_i f_i cos / sum_i p_i pdf_i (the one-sample mixture of Cycles' multi-closure sampling).
 #pragma once
 
+#include <new>
 #include <variant>
 
 #include "render/bsdf/anisotropic_glossy.h"
@@ -56,6 +57,14 @@ class Bsdf {
   }
   // Lobes beyond kMaxLobes are dropped (a material has a handful of elements).
   void add(const Lobe& lobe);
+  // The same for a lobe of a known type (bsdf_at's): built in its slot, no Lobe temporary
+  // copied in and no visit for its flags and domain.
+  template <class L>
+  void add(const L& lobe) {
+    if (count_ >= kMaxLobes) return;
+    new (&lobes_[count_++].lobe) Lobe(std::in_place_type<L>, lobe);
+    note(lobe.flags(), lobe.domain());
+  }
   // Computes the lobe selection probabilities for this wo; call after the last add().
   void prepare(Vec3 wo, ShadingContext& ctx);
 
@@ -95,6 +104,11 @@ class Bsdf {
   bool non_delta_ = false, delta_ = false, spectral_ = false, bumped_ = false;
   Frame frame_{};
   Vec3 ng_, smooth_;
+  void note(uint8_t flags, LobeDomain domain) {
+    if (flags & kLobeSpecular) delta_ = true;
+    else non_delta_ = true;
+    if (domain == LobeDomain::Spectral) spectral_ = true;
+  }
   // The bump terminator term for a lobe with these flags towards wi (world), 1 when it has none.
   float bump_term(uint8_t flags, Vec3 wi, bool reflect) const;
 };
