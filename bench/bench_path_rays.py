@@ -39,6 +39,10 @@ FIG2A_DUMP = ROOT / "build" / "bench" / "dumps" / "fig2a.npz"
 
 def fig2a(size):
     """Fig. 2a from its dump at size x size pixels, and its own render settings."""
+    if not FIG2A_DUMP.exists():
+        # A fresh build has no dump: say how to make it instead of numpy's FileNotFoundError.
+        sys.exit(f"{FIG2A_DUMP} is missing: make it with `/usr/bin/python3 bench/table1.py --scenes fig2a "
+                 "--no-cycles --no-blender-command` (or leave fig2a out of --scenes)")
     data = scene_io.with_resolution(scene_io.load_scene_data(FIG2A_DUMP)[0], size, size)
     settings = dict(data.settings)
     settings.pop("spectral_exr", None)
