@@ -5,9 +5,7 @@
 
 #include "color/illuminant.h"
 #include "optics/thin_film_presets.h"
-#include "render/integrator.h"
-#include "render/spectral_sample.h"
-#include "render/spectral_scene.h"
+#include "render/integrator_test_util.h"
 #include "shading/material_inputs.h"
 #include "shading/program_builder_test_util.h"
 
@@ -64,10 +62,7 @@ long allocations_while_shading(SpectralRepresentation representation, Integrator
   world.program = std::make_shared<ShaderProgram>(sky.build());
   world.radiance_slot = radiance;
   scene.set_world(world);
-  CameraDesc camera;
-  camera.world_from_camera.m[2][3] = 4.0f;
-  camera.resolution_x = camera.resolution_y = 16;
-  scene.set_camera(camera);
+  scene.set_camera(test::camera_on_z_axis(4.0f, 16));
 
   RenderSettings settings;
   settings.integrator = kind;
@@ -75,10 +70,8 @@ long allocations_while_shading(SpectralRepresentation representation, Integrator
   settings.spectral.samples = representation == SpectralRepresentation::Hero ? 4 : 16;
   scene.prepare();
   scene.prepare_shading(settings);
-  SpectralScene spectral_scene(scene, settings);
-  Integrator integrator(scene, settings, &spectral_scene);
-  SpectralSample spectral(&spectral_scene);
-  RayCounters counters;
+  test::ShadingHarness shading(scene, settings);
+  auto& [spectral_scene, integrator, spectral, counters] = shading;
 
   auto shade_all = [&] {
     for (int y = 0; y < 16; ++y) {

@@ -36,7 +36,7 @@ TEST(SpectralExr, RoundTripsBitExactThroughOiio) {
   ASSERT_EQ(spec.nchannels, 8);
   EXPECT_EQ(spec.get_string_attribute("spectralLayoutVersion"), "1.0");
   std::vector<float> pixels(size_t(w) * h * spec.nchannels);
-  ASSERT_TRUE(in->read_image(OIIO::TypeDesc::FLOAT, pixels.data()));
+  ASSERT_TRUE(in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, pixels.data()));
   // EXR sorts channels by name; find each by name and compare every value exactly.
   for (size_t b = 0; b < wl.size(); ++b) {
     const int c = spec.channelindex(spectral_channel_name(wl[b]));
@@ -63,7 +63,7 @@ TEST(SpectralExr, PassesAreBlenderStyleChannelsAndAttributesAreKept) {
   ASSERT_EQ(spec.nchannels, 4 + 2 + 1 + 3);
   EXPECT_EQ(spec.get_string_attribute("cryptomatte/0123456/name"), "CryptoObject");
   std::vector<float> pixels(size_t(w) * h * spec.nchannels);
-  ASSERT_TRUE(in->read_image(OIIO::TypeDesc::FLOAT, pixels.data()));
+  ASSERT_TRUE(in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, pixels.data()));
   const int z = spec.channelindex("Depth.Z"), ny = spec.channelindex("Normal.Y");
   ASSERT_GE(z, 0);
   ASSERT_GE(ny, 0);
@@ -97,7 +97,7 @@ TEST(SpectralExr, ARegionIsItsOwnPixelsInsideTheWholeFrame) {
   EXPECT_EQ(spec.full_width, 6);
   EXPECT_EQ(spec.full_height, 4);
   std::vector<float> pixels(size_t(w) * h * spec.nchannels);
-  ASSERT_TRUE(in->read_image(OIIO::TypeDesc::FLOAT, pixels.data()));
+  ASSERT_TRUE(in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, pixels.data()));
   EXPECT_EQ(pixels[size_t(spec.nchannels) + spec.channelindex("R")], 0.4f);
   EXPECT_EQ(pixels[size_t(spec.nchannels) + spec.channelindex(spectral_channel_name(500.0f))], 0.8f);
   in->close();

@@ -9,11 +9,9 @@
 #include <cstring>
 
 #include "color/illuminant.h"
-#include "render/integrator.h"
+#include "render/integrator_test_util.h"
 #include "render/pass_contributions.h"
-#include "render/spectral_sample.h"
 #include "render/scene_test_util.h"
-#include "render/spectral_scene.h"
 
 namespace morpho {
 namespace {
@@ -42,10 +40,7 @@ void expect_sky_shortcut_is_the_path_loop(const MissCase& c) {
   world.strength = 1.5f;
   if (c.spd_world) world.spectrum = illuminant_spectrum("D65");
   scene.set_world(world);
-  CameraDesc camera;
-  camera.world_from_camera.m[2][3] = 4.0f;
-  camera.resolution_x = camera.resolution_y = 8;
-  scene.set_camera(camera);
+  scene.set_camera(test::camera_on_z_axis(4.0f, 8));
 
   RenderSettings settings;
   settings.mode = c.mode;
@@ -54,10 +49,8 @@ void expect_sky_shortcut_is_the_path_loop(const MissCase& c) {
   settings.spectral.samples = 16;
   scene.prepare();
   scene.prepare_shading(settings);
-  SpectralScene spectral_scene(scene, settings);
-  Integrator integrator(scene, settings, &spectral_scene);
-  SpectralSample spectral(&spectral_scene);
-  RayCounters counters;
+  test::ShadingHarness shading(scene, settings);
+  auto& [spectral_scene, integrator, spectral, counters] = shading;
   const Radiance* sky = integrator.constant_camera_miss();
   ASSERT_NE(sky, nullptr);
   EXPECT_EQ(integrator.camera_miss_files_environment(), !c.transparent);

@@ -74,7 +74,9 @@ TEST(Lamps, SampledDensityEqualsTheDensityOfAHit) {
       ASSERT_TRUE(intersect_lamp(light, p, s.wi, t_max, hit)) << c.name;
       EXPECT_NEAR(hit.pdf, s.pdf, 2e-3f * s.pdf) << c.name;
       EXPECT_NEAR(hit.emission, s.emission, 2e-3f * s.emission) << c.name;
-      if (!std::isinf(s.distance)) EXPECT_NEAR(hit.distance, s.distance, 1e-4f * s.distance) << c.name;
+      if (!std::isinf(s.distance)) {
+        EXPECT_NEAR(hit.distance, s.distance, 1e-4f * s.distance) << c.name;
+      }
       ++checked;
     }
     EXPECT_GT(checked, 500) << c.name;
