@@ -3,7 +3,8 @@ the frame is exported once, as the farm's export task does it (farm/morpho_farm/
 in Blender), then each run is a fresh plain Python that does what farm/morpho_farm/tile_render.py
 does, step by step, timing its own CPU seconds (user + sys) and page faults after each: the
 interpreter's start, morpho_core (and the libraries it links), the add-on's plain modules,
-reading the export (memoryviews), building the scene, the BVH and the render's set-up, the
+reading the export (memoryviews) and keeping what the export made once for every tile (an HDR
+world's importance map and its image's held MIP levels, as tile_render.py does), building the scene, the BVH and the render's set-up, the
 tile's rays and films, and writing the tile's file. (The task
 process around it, which forks the tile, is not counted: bench/farm_tile_fixed_cost.py measures
 the whole task.) A page fault costs ~10-13 µs of CPU on this VM (session 10), so their counts
@@ -46,6 +47,11 @@ from morpho.engine import builder, layer_passes
 from morpho.export import frame_file
 marks.append(("add-on modules", *cpu()))
 data, settings, info = frame_file.load_frame_export(export, arrays="memoryview")
+if info.get("world_map"):    # as tile_render.py: what the export made once for every tile
+    core.keep_world_map(info["world_map"]["key"], info["world_map"]["width"], info["world_map"]["cells"])
+for image in info.get("held_images", ()):
+    core.keep_image_levels(image["key"], image["channels"], image["colorspace"], image["alpha"], image["associated"],
+                           image["levels"])
 marks.append(("read the export", *cpu()))
 scene = builder.build_scene(core, data)
 marks.append(("build", *cpu()))
@@ -58,6 +64,7 @@ passes, _ = layer_passes.layer_passes(output, [n for n, _, _ in info["passes"]],
 frame_file.write_plain(out, {"passes": passes, "region": region}, "tile")
 marks.append(("write the tile", *cpu()))
 print("MARKS " + repr(marks))
+print("OIIO", "libOpenImageIO" in open("/proc/self/maps").read())
 '''
 
 
@@ -112,6 +119,7 @@ def main():
             if line is None:
                 sys.exit(f"the tile failed:\n{run.stdout[-2000:]}{run.stderr[-2000:]}")
             marks = eval(line[6:])   # noqa: S307 (our own repr of (str, float, int) triples)
+            oiio_loaded = "OIIO True" in run.stdout
             runs.append([(name, t - (marks[i - 1][1] if i else 0.0), f - (marks[i - 1][2] if i else 0))
                          for i, (name, t, f) in enumerate(marks)])
     print(f"tile {args.tile} of {width}x{height} at {args.samples} spp, CPU seconds and page faults, median of "
@@ -123,6 +131,7 @@ def main():
         total += value
         print(f"  {name:<24} {value:6.3f}  {faults:6.0f} faults   (runs: {', '.join(f'{run[i][1]:.3f}' for run in runs)})")
     print(f"  {'total':<24} {total:6.3f}")
+    print(f"  OpenImageIO loaded by the tile: {'yes' if oiio_loaded else 'no'}")
 
 
 if __name__ == "__main__":

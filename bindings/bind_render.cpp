@@ -18,6 +18,8 @@
 #include "render/lights/world_map.h"
 #include "render/renderer.h"
 #include "scene_desc.h"
+#include "shading/held_image.h"
+#include "shading/images.h"
 #include "spectrum_desc.h"
 
 namespace morpho::bindings {
@@ -178,6 +180,48 @@ void bind_render(py::module_& m) {
       "Keeps a world importance map (Scene.world_map's 'key', 'width' and 'cells': float32 (width / 2, width), "
       "numpy or a read-only buffer) as if this process had built it: a render whose world has that key reads it "
       "instead of evaluating the world (a farm tile, from its frame's export).");
+  m.def(
+      "keep_image_levels",
+      [](const std::string& key, int channels, int colorspace, int alpha, bool associated, const py::list& levels) {
+        if (channels < 1 || channels > 4) throw py::value_error("keep_image_levels: 'channels' must be 1 to 4");
+        if (colorspace < 0 || colorspace > int(ImageColorSpace::NonColor) || alpha < 0 || alpha > int(ImageAlpha::None)) {
+          throw py::value_error("keep_image_levels: unknown 'colorspace' or 'alpha'");
+        }
+        if (levels.empty()) throw py::value_error("keep_image_levels: no levels");
+        auto held = std::make_shared<HeldImage>();
+        held->meaning = {channels, ImageColorSpace(colorspace), ImageAlpha(alpha), associated};
+        py::list owners;
+        for (size_t m = 0; m < levels.size(); ++m) {
+          const py::sequence level = levels[m].cast<py::sequence>();
+          if (level.size() != 3) throw py::value_error("keep_image_levels: a level is (width, height, texels)");
+          const int width = level[0].cast<int>(), height = level[1].cast<int>();
+          const py::object texels = level[2];
+          const std::string format = py::str(texels.attr("format")).cast<std::string>();
+          const bool u8 = format == "B" || format == "<B" || format == "=B";
+          if (m == 0) held->levels_u8 = u8;
+          if (width < 1 || height < 1 || u8 != held->levels_u8) throw py::value_error("keep_image_levels: bad level");
+          const ArrayView view = u8 ? require_array<uint8_t>(texels, "texels", "uint8", height, py::ssize_t(width) * channels)
+                                    : require_array<float>(texels, "texels", "float32", height, py::ssize_t(width) * channels);
+          HeldImage::Level l;
+          l.width = width, l.height = height;
+          if (u8) l.texels_u8 = static_cast<const uint8_t*>(view.data);
+          else l.texels_f32 = static_cast<const float*>(view.data);
+          held->levels.push_back(l);
+          owners.append(view.owner);
+        }
+        // Keeps the buffers (a tile's read-only map of its export) alive; released under the GIL.
+        auto* owner = new py::object(std::move(owners));
+        held->owner = std::shared_ptr<const void>(owner, [](const void* p) {
+          py::gil_scoped_acquire gil;
+          delete static_cast<const py::object*>(p);
+        });
+        keep_held_image(key, std::move(held));
+      },
+      py::arg("key"), py::arg("channels"), py::arg("colorspace"), py::arg("alpha"), py::arg("associated"), py::arg("levels"),
+      "Keeps an image's every MIP level (Scene.held_images' entries: 'key' its version, the texel meaning, 'levels' "
+      "[(width, height, texels: float32 or uint8 (height, width x channels), numpy or a read-only buffer)]) so that "
+      "a scene adding the image of that version reads them instead of loading OpenImageIO (a farm tile, from its "
+      "frame's export): the lookups are the image table's held-level reads, bit for bit.");
   m.def("world_maps_built", [] { return world_maps_built(); },
         "How many world importance maps this process has built by evaluating a world (keep_world_map's do not count).");
   // Frame-sized buffers freed by a render are kept for the next render of the same size
@@ -313,6 +357,54 @@ void bind_render(py::module_& m) {
           "a node program, world lighting off, Map Resolution 0, or not the path integrator): {'key': the hash of "
           "what it is made from, 'width': W, 'cells': float32 (W / 2, W)}. A farm's export builds it once and its "
           "tiles give it to keep_world_map, so no tile evaluates the world again.")
+      .def(
+          "held_images",
+          [](PyScene& s, const py::object& settings_obj) -> py::object {
+            const RenderSettings settings = settings_from_dict(settings_obj);
+            Scene& scene = s.scene();
+            std::vector<std::shared_ptr<const HeldImage>> held;
+            std::vector<std::string> keys;
+            bool whole = true;
+            {
+              const Scene::RenderScope scope(scene, "held_images");
+              py::gil_scoped_release release;
+              scene.check_meshes();
+              scene.ensure_prepared();
+              scene.prepare_shading(settings);  // the limit, and with it which levels the table holds
+              const Images* images = scene.image_table();
+              for (size_t id = 0; whole && images != nullptr && id < images->size(); ++id) {
+                held.push_back(images->held_image(int32_t(id)));
+                keys.push_back(images->version(int32_t(id)));
+                whole = held.back() != nullptr;
+              }
+            }
+            if (!whole) return py::none();
+            py::list out;
+            for (size_t i = 0; i < held.size(); ++i) {
+              const HeldImage& h = *held[i];
+              py::list levels;
+              for (const HeldImage::Level& l : h.levels) {
+                const std::vector<py::ssize_t> shape{l.height, py::ssize_t(l.width) * h.meaning.channels};
+                py::object texels = h.levels_u8 ? py::object(py::array_t<uint8_t>(shape, l.texels_u8))
+                                                : py::object(py::array_t<float>(shape, l.texels_f32));
+                levels.append(py::make_tuple(l.width, l.height, texels));
+              }
+              py::dict d;
+              d["key"] = keys[i];
+              d["channels"] = h.meaning.channels;
+              d["colorspace"] = int(h.meaning.colorspace);
+              d["alpha"] = int(h.meaning.alpha);
+              d["associated"] = h.meaning.associated;
+              d["levels"] = levels;
+              out.append(d);
+            }
+            return out;
+          },
+          py::arg("settings") = py::none(),
+          "The scene's images with every MIP level as the image table holds them for render(settings) (a list of "
+          "keep_image_levels' arguments, numpy arrays; [] without images), or None when some image is not held whole "
+          "(a larger image, a smaller texture limit, UDIM). A farm's export writes them beside the scene so that its "
+          "tiles, given them through keep_image_levels, never load OpenImageIO for them.")
       .def("benchmark_rays", &PyScene::benchmark, py::arg("threads") = 0, py::arg("repeats") = 5,
            "Primary and shadow ray rates of Morpho's own stages and of a bare Embree loop on the same rays.")
       .def("benchmark_path_rays", &PyScene::benchmark_path, py::arg("settings") = py::none(), py::arg("repeats") = 3,

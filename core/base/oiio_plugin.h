@@ -13,6 +13,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <string>
 #include <utility>
@@ -25,8 +26,9 @@ struct ImageDesc;
 struct TextureLookup;
 struct ExrLayer;
 struct ExrWindow;
+struct HeldImage;
 
-constexpr uint32_t kOiioApiVersion = 1;
+constexpr uint32_t kOiioApiVersion = 2;
 constexpr const char* kOiioPluginName = "libmorpho_oiio.so";
 
 // What the plugin serves: plain functions over its own objects. No exception crosses the
@@ -47,6 +49,8 @@ struct OiioApi {
                                     bool rows_bottom_up, std::span<const ExrLayer> layers,
                                     const std::vector<std::pair<std::string, std::string>>& attributes,
                                     const ExrWindow& window);
+  // ImageTable::held_image: the image's levels when the table holds all of them, else null.
+  std::shared_ptr<const HeldImage> (*held_image)(const ImageTable*, int32_t id);
 };
 
 // The plugin's table, loading it on the first call (thread-safe). Throws InputError saying what

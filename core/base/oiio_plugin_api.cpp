@@ -5,6 +5,7 @@
 
 #include "base/oiio_plugin.h"
 #include "render/spectral_exr.h"
+#include "shading/held_image.h"
 #include "shading/image_table.h"
 
 namespace morpho {
@@ -50,6 +51,7 @@ const OiioApi kApi = [] {
   api.cache_memory_bytes = [](const ImageTable* table) { return table->cache_memory_bytes(); };
   api.warnings = [](const ImageTable* table) { return table->warnings(); };
   api.write_spectral_exr = write_exr;
+  api.held_image = [](const ImageTable* table, int32_t id) { return table->held_image(id); };
   return api;
 }();
 

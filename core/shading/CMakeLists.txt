@@ -5,6 +5,7 @@
 target_sources(morpho_oiio PRIVATE image_table.cpp tile_cache.cpp tiled_texture.cpp)
 target_sources(morpho_core_lib PRIVATE
   color_util.cpp
+  held_image.cpp  # OIIO's headers only (resident_lookup.h's fmath): no OIIO library
   hit_context.cpp
   images.cpp
   material_inputs.cpp
@@ -23,6 +24,7 @@ target_sources(morpho_core_lib PRIVATE
 )
 if(MORPHO_BUILD_TESTS)
   target_sources(morpho_tests PRIVATE
+    held_image_test.cpp
     hit_context_test.cpp
     image_table_test.cpp
     material_inputs_test.cpp

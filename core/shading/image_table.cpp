@@ -12,6 +12,8 @@
 #include <type_traits>
 
 #include "shading/color_util.h"
+#include "shading/held_image.h"
+#include "shading/image_lookup_finish.h"
 #include "shading/resident_lookup.h"
 #include "shading/tile_cache.h"
 #include "shading/tiled_texture.h"
@@ -178,46 +180,7 @@ oiio::TextureOpt::InterpMode interp_of(TextureInterpolation i) {
   }
 }
 
-// The uniform number in [0, 1) that picks a lookup's MIP level (TextureOpt::rnd): a hash of the
-// lookup's coordinates, so it needs no sampler and repeats for the same point (renders are
-// deterministic); the samples of a pixel hit different points, so their choices are independent.
-float stochastic_mip_choice(float s, float t) {
-  uint32_t bs, bt;
-  std::memcpy(&bs, &s, sizeof bs);
-  std::memcpy(&bt, &t, sizeof bt);
-  uint32_t h = bs * 0x9E3779B1u ^ (bt + 0x7F4A7C15u) * 0x85EBCA77u;
-  h ^= h >> 15, h *= 0x2C1B3C6Du, h ^= h >> 12, h *= 0x297A2D39u, h ^= h >> 15;  // Wang/murmur-style finaliser
-  return float(h >> 8) * (1.0f / 16777216.0f);
-}
-
-// The sRGB decode of a looked-up colour (after filtering, so not of 8-bit values: no 256-entry
-// table): from 0.04045 to 1 its power segment ((c + 0.055) / 1.055)^2.4 linearly interpolated
-// between 4096 nodes, within 2.3e-8 of powf there (|f''| <= 3.02, error <= h^2 / 8 |f''|); below,
-// the linear segment, above 1 (HDR sRGB) powf itself, as svm::srgb_to_linear. A lookup ran three
-// powf (2.6 % of the textured room's CPU time at 64 spp, perf).
-class SrgbDecode {
- public:
-  static constexpr int kIntervals = 4096;
-  static const SrgbDecode& get() {
-    static const SrgbDecode table;
-    return table;
-  }
-  float operator()(float c) const {
-    if (!(c >= 0.04045f && c <= 1.0f)) return svm::srgb_to_linear(c);
-    const float x = c * float(kIntervals);
-    const int i = std::min(int(x), kIntervals - 1);
-    const float f = x - float(i);
-    return power_[i] + f * (power_[i + 1] - power_[i]);
-  }
-
- private:
-  SrgbDecode() {
-    for (int i = 0; i <= kIntervals; ++i) {
-      power_[i] = float(std::pow((double(i) / kIntervals + 0.055) / 1.055, 2.4));
-    }
-  }
-  float power_[kIntervals + 1];
-};
+using image_lookup::stochastic_mip_choice;
 
 // The texels of a level read tile by tile through the TileCache: texel (x, y) lies in tile
 // (x >> shift, y >> shift) of 2^shift square tiles, at (y & mask, x & mask) inside it. A read
@@ -749,6 +712,31 @@ int ImageTable::first_resident_level(int32_t id) const {
   return id >= 0 && size_t(id) < images_.size() ? images_[size_t(id)]->first_resident : -1;
 }
 
+std::shared_ptr<const HeldImage> ImageTable::held_image(int32_t id) const {
+  if (id < 0 || size_t(id) >= images_.size()) return nullptr;
+  const Image& image = *images_[size_t(id)];
+  if (image.first_resident != 0 || !image.tiles.empty() || image.handles.size() != 1 || image.handles[0] == nullptr) {
+    return nullptr;
+  }
+  struct Copies {
+    std::vector<std::vector<float>> f32;
+    std::vector<std::vector<uint8_t>> u8;
+  };
+  auto copies = std::make_shared<Copies>();
+  auto held = std::make_shared<HeldImage>();
+  held->levels_u8 = image.levels_u8;
+  held->meaning = {image.channels[0], image.colorspace, image.alpha, image.associated};
+  for (const Image::Level& l : image.levels) {
+    HeldImage::Level level;
+    level.width = l.width, level.height = l.height;
+    if (image.levels_u8) level.texels_u8 = copies->u8.emplace_back(l.texels_u8).data();
+    else level.texels_f32 = copies->f32.emplace_back(l.texels_f32).data();
+    held->levels.push_back(level);
+  }
+  held->owner = copies;
+  return held;
+}
+
 void ImageTable::apply_cache_limit() {
   // The limit bounds what the textures add to the process, not only OIIO's tiles: the resident
   // levels, OIIO's state per open file (ImageSpecs per MIP level, decompressor states, tile map:
@@ -883,29 +871,7 @@ void ImageTable::lookup_tile(const Image& image, size_t tile, float s, float t, 
       return;
     }
   }
-  // Cycles' channel layouts: grey, grey + alpha, RGB, RGBA.
-  switch (channels) {
-    case 1: rgba[0] = rgba[1] = rgba[2] = texel[0], rgba[3] = 1.0f; break;
-    case 2: rgba[0] = rgba[1] = rgba[2] = texel[0], rgba[3] = texel[1]; break;
-    case 3: rgba[0] = texel[0], rgba[1] = texel[1], rgba[2] = texel[2], rgba[3] = 1.0f; break;
-    default: std::copy_n(texel, 4, rgba); break;
-  }
-  if (at.extension == TextureExtension::Clip && (s < 0.0f || s > 1.0f || t < 0.0f || t > 1.0f)) rgba[3] = 0.0f;
-  if (!(std::isfinite(rgba[0]) && std::isfinite(rgba[1]) && std::isfinite(rgba[2]) && std::isfinite(rgba[3]))) {
-    std::fill_n(rgba, 4, 0.0f);  // NaN texels (Cycles zeroes them when loading)
-    return;
-  }
-  if (image.alpha == ImageAlpha::None) rgba[3] = 1.0f;
-  const float a = rgba[3];
-  if (at.unassociate_alpha && image.associated && a != 1.0f && a != 0.0f) {
-    for (int c = 0; c < 3; ++c) rgba[c] /= a;
-  }
-  if (image.colorspace == ImageColorSpace::Srgb) {
-    const SrgbDecode& decode = SrgbDecode::get();
-    for (int c = 0; c < 3; ++c) rgba[c] = decode(rgba[c]);
-  } else if (image.colorspace == ImageColorSpace::FilmicLog) {
-    for (int c = 0; c < 3; ++c) rgba[c] = svm::filmic_log_to_linear(rgba[c]);
-  }
+  image_lookup::rgba_from_texel(texel, {channels, image.colorspace, image.alpha, image.associated}, s, t, at, rgba);
 }
 
 }  // namespace morpho

@@ -24,6 +24,7 @@
 namespace morpho {
 
 class TileCache;
+struct HeldImage;
 
 enum class ImageColorSpace { Linear, Srgb, FilmicLog, NonColor };
 enum class ImageAlpha { Straight, Premultiplied, ChannelPacked, None };
@@ -83,6 +84,10 @@ class ImageTable {
   // cache (shading/tile_cache.h) rather than OIIO's (tests, diagnostics), and that cache's tile
   // reads and bytes.
   int tiled_levels(int32_t id) const;
+  // Image `id`'s levels, copied, when this table holds every one of them (a non-UDIM image whose
+  // first resident level is 0, at the limit last set), else null: its lookups through
+  // lookup_held (shading/held_image.h) give this table's bits without OpenImageIO.
+  std::shared_ptr<const HeldImage> held_image(int32_t id) const;
   int64_t tile_reads() const;
   int64_t tile_cache_bytes() const;
   // Every lookup through OIIO's TextureSystem, none made here (the reference the tests compare the

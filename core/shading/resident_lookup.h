@@ -4,7 +4,9 @@
 // ImageTable::read_resident) with OpenImageIO 2.4's own arithmetic: its texel wrap, the probes of
 // its filtered lookup, and its closest / bilinear / B-spline bicubic reads, so that a held level
 // gives OIIO's values (within 2e-6: ImageTable.LookupsFromResidentMipLevelsGiveOiiosValuesAtEveryScale).
-// Only the OIIO plugin (libmorpho_oiio.so) includes it.
+// The OIIO plugin (libmorpho_oiio.so) includes it, and the core's held images (shading/held_image.cpp:
+// the same reads of levels a farm tile was given, without the plugin); it needs OIIO's headers only
+// (fmath's inline functions), not its library.
 
 #include <OpenImageIO/fmath.h>
 

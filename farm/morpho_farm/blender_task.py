@@ -136,14 +136,14 @@ def export_session_class(request, exported):
                 raise ExportError("the render has zero size: check Resolution and its percentage")
             data, settings = self.export_frame(core)
             layer = self.depsgraph.view_layer
-            # An HDR world's importance map, built once here instead of in every tile.
-            world_map = builder.world_map_for_tiles(core, data, settings)
+            # An HDR world's importance map and its image's levels, made once here instead of in every tile.
+            tile_inputs = builder.inputs_for_tiles(core, data, settings)
             path = os.path.join(request["export_dir"], f"layer_{len(exported)}.export")
             passes = [[name, channel_ids, kind] for name, channel_ids, kind in render_passes(layer, self.depsgraph.scene)]
             frame_file.dump_frame_export(path, data, settings, {
                 "layer": layer.name, "frame": request["frame"], "passes": passes,
                 "use_pass_hybrid": bool(layer.morpho.use_pass_hybrid),
-                **({"world_map": world_map} if world_map else {})})
+                **tile_inputs})
             exported.append({"layer": layer.name, "file": path, "export_seconds": self.timings.get("export", 0.0),
                              "passes": passes})
             self.status(f"Exported | Export {session.format_seconds(self.timings.get('export', 0.0))}")

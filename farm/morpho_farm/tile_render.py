@@ -92,6 +92,9 @@ def main(request_path=None):
         world_map = info.get("world_map")
         if world_map:    # the frame's world map, built once by the export (a render would build it again)
             core.keep_world_map(world_map["key"], world_map["width"], world_map["cells"])
+        for image in info.get("held_images", ()):   # its images' levels: no OpenImageIO for them
+            core.keep_image_levels(image["key"], image["channels"], image["colorspace"], image["alpha"],
+                                   image["associated"], image["levels"])
         settings = dict(settings, region=region, threads=request["cpus"])
         settings.pop("spectral_exr", None)
         if layer["spectral"]:          # the tile's own file, named as the frame's (export/settings.py)

@@ -22,7 +22,8 @@ from morpho.export import frame_file  # noqa: E402
 from test_export_builder import simple_scene_data  # noqa: E402
 from test_tile_without_numpy import TILE_RENDER, write_tile_request  # noqa: E402
 
-# Runs tile_render.py as a farm task does and says how many world maps its core built.
+# Runs tile_render.py as a farm task does and says how many world maps its core built and whether
+# its process mapped OpenImageIO (test_farm_held_images.py).
 COUNTING = r'''
 import runpy, sys
 script, request = sys.argv[1:]
@@ -32,6 +33,7 @@ try:
 finally:
     cores = [m for name, m in sys.modules.items() if name.endswith("morpho_core") and hasattr(m, "world_maps_built")]
     print("WORLD MAPS BUILT", cores[0].world_maps_built() if cores else None, flush=True)
+    print("OPENIMAGEIO", "libOpenImageIO" in open("/proc/self/maps").read(), flush=True)
 '''
 
 
@@ -86,13 +88,20 @@ def test_a_kept_map_renders_the_pixels_of_the_built_map(tmp_path):
     morpho_core.keep_world_map(world["key"], world["width"], world["cells"])
 
 
-def render_tile(tmp_path, export, region):
+def run_tile(tmp_path, export, region):
+    """(the tile file, {'WORLD MAPS BUILT': .., 'OPENIMAGEIO': ..} as printed) of tile_render.py's run."""
     request = write_tile_request(tmp_path, export, region)
     run = subprocess.run([sys.executable, "-c", COUNTING, str(TILE_RENDER), str(request)],
                          capture_output=True, text=True, timeout=120)
     assert run.returncode == 0 and "Done |" in run.stdout, run.stdout + run.stderr
-    (counted,) = [line.split()[-1] for line in run.stdout.splitlines() if line.startswith("WORLD MAPS BUILT")]
-    return frame_file.read_plain(tmp_path / "t.tile", "tile"), int(counted)
+    said = {key: line.split()[-1] for line in run.stdout.splitlines() for key in ("WORLD MAPS BUILT", "OPENIMAGEIO")
+            if line.startswith(key)}
+    return frame_file.read_plain(tmp_path / "t.tile", "tile"), said
+
+
+def render_tile(tmp_path, export, region):
+    tile, said = run_tile(tmp_path, export, region)
+    return tile, int(said["WORLD MAPS BUILT"])
 
 
 @pytest.mark.parametrize("with_map", [True, False], ids=["map_in_the_export", "no_map"])

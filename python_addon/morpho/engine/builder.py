@@ -96,9 +96,23 @@ def world_map_for_tiles(core, data, settings):
     program, world lighting off, Map Resolution 0) or the scene cannot be built. A farm's export
     writes it beside the scene so that its tiles, given it through core.keep_world_map, do not
     each evaluate the world again (an HDR world: ~2 CPU s per render, docs/FARM.md)."""
+    return inputs_for_tiles(core, data, settings).get("world_map")
+
+
+def inputs_for_tiles(core, data, settings):
+    """What a farm's export computes once for all the tiles of a frame, from one build of the
+    scene: {'world_map': world_map_for_tiles' map, 'held_images': the core's Scene.held_images
+    (every image's MIP levels as the image table holds them, which tiles give to
+    core.keep_image_levels so that they never load OpenImageIO for them: its plugin's load is
+    ~0.44 CPU s per tile, docs/FARM.md)}, each only where there is one (no world program: no map;
+    no images, or an image not held whole: no held images)."""
     if "program" not in data.world or not hasattr(core.Scene, "world_map"):
-        return None
+        return {}
     try:
-        return build_scene(core, data, warn=lambda message: None).world_map(settings)
+        scene = build_scene(core, data, warn=lambda message: None)
+        inputs = {"world_map": scene.world_map(settings)}
+        if hasattr(core.Scene, "held_images"):
+            inputs["held_images"] = scene.held_images(settings)
     except ValueError:   # the tiles report the scene's problem themselves
-        return None
+        return {}
+    return {name: value for name, value in inputs.items() if value}
