@@ -53,6 +53,11 @@ target_sources(morpho_core_lib PRIVATE
   spectral_scene.cpp
   surface_point.cpp
 )
+# The SSE hit set-up of a static instance is bit for bit the scalar surface_point_from_triangle
+# only while neither side's multiply-adds are contracted into FMA (GCC contracts by default, the
+# intrinsics' vector operators included, once -march allows FMA): off for this file, whatever the
+# target (with -march=native -O2 and contraction on: 71 FMAs, SurfacePointFromHit.* fails).
+set_source_files_properties(surface_point.cpp TARGET_DIRECTORY morpho_core_lib PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 if(MORPHO_BUILD_TESTS)
   target_sources(morpho_tests PRIVATE
     bsdf/bsdf_test.cpp

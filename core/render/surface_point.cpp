@@ -50,8 +50,9 @@ void shift_shadow_point(const PreparedInstance& inst, const Hit& hit, const floa
 #if defined(__SSE2__)
 // The hit set-up of a static instance in SSE registers (x, y, z, 0). Every lane computes what
 // the scalar code computes for that component, operation for operation and in the same order
-// (packed IEEE adds, multiplies, divisions and square roots round as the scalar ones do; the
-// baseline x86-64 target has no FMA to contract them), so the floats are those of
+// (packed IEEE adds, multiplies, divisions and square roots round as the scalar ones do; this
+// file is built with -ffp-contract=off, core/render/CMakeLists.txt, so that no -march contracts
+// either side into FMA), so the floats are those of
 // surface_point_from_triangle bit for bit (SurfacePointFromHit.* checks it). The scalar code
 // moved each Vec3 through memory and a 84-byte TriangleAtTime: ~530 instructions per hit, the
 // largest single part of a diffuse room's shading (docs/PERFORMANCE.md, session 10).
