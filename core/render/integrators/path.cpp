@@ -201,7 +201,11 @@ void PathIntegrator::add_lamp_hits(Path& path, const Ray& ray, float t_max) cons
   // Cycles 3.4 (measured in Blender 3.4.1: area, point and sun lamps show in mirrors, not to the
   // camera), camera rays see only lamps whose object is visible to the camera (Blender's
   // Visibility > Camera, off by default for lights).
+  // Every path segment comes here and ~1 % of them hit a lamp (box room: 3,051 of 463,768), so
+  // the loop stays lean and the contribution is made out of line (add_lamp_hit, whose
+  // PathRadiance frame is 5.5 KB); a camera ray with no lamp shown to the camera skips the loop.
   const bool camera_ray = path.vertex == 0;
+  if (camera_ray && !camera_sees_lamps_) return;
   const std::vector<Light>& lamps = scene_.lights();
   for (uint32_t l : hittable_lamps_) {
     if (camera_ray && !lamps[l].visible_camera()) continue;
@@ -215,11 +219,15 @@ void PathIntegrator::add_lamp_hits(Path& path, const Ray& ray, float t_max) cons
     } else if (!intersect_lamp(lamps[l], ray.origin, ray.direction, t_max, hit)) {
       continue;
     }
-    const float mis = forward_weight(settings_.light_paths, path.prev_delta, path.prev_pdf, lights_.lamp_pmf(l) * hit.pdf);
-    PathRadiance C;
-    add_source_light(path, C, LightKind::Lamp, l, nullptr, ray, hit.emission * mis);
-    add_contribution(path, C, path.vertex - 1);
+    add_lamp_hit(path, ray, l, hit);
   }
+}
+
+void PathIntegrator::add_lamp_hit(Path& path, const Ray& ray, uint32_t lamp, const LampSample& hit) const {
+  const float mis = forward_weight(settings_.light_paths, path.prev_delta, path.prev_pdf, lights_.lamp_pmf(lamp) * hit.pdf);
+  PathRadiance C;
+  add_source_light(path, C, LightKind::Lamp, lamp, nullptr, ray, hit.emission * mis);
+  add_contribution(path, C, path.vertex - 1);
 }
 
 void PathIntegrator::add_miss(Path& path, const Ray& ray) const {

@@ -54,6 +54,8 @@ class PathIntegrator {
   // world and suns where it escapes, the surface's own emission; MIS-weighted against the light
   // sampler unless the previous vertex was the camera or a delta lobe.
   void add_lamp_hits(Path& path, const Ray& ray, float t_max) const;
+  // One lamp the segment hit (the rare case, out of line).
+  [[gnu::noinline]] void add_lamp_hit(Path& path, const Ray& ray, uint32_t lamp, const LampSample& hit) const;
   void add_miss(Path& path, const Ray& ray) const;
   void add_surface_emission(Path& path, const SurfacePoint& sp) const;
   // Next-event estimation from a non-delta vertex: one light from the sampler, MIS-weighted.
