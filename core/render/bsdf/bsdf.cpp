@@ -74,26 +74,34 @@ void Bsdf::prepare(Vec3 wo_world, ShadingContext& ctx) {
   for (int i = 0; i < count_; ++i) probability_[i] = total > 0.0f ? probability_[i] / total : 1.0f / float(count_);
 }
 
+template <class L>
+void Bsdf::eval_lobe(const L& l, int i, Vec3 wo, Vec3 wi, Vec3 wi_world, bool reflect, ShadingContext& ctx, BsdfValue& f_cos,
+                     float& pdf, BsdfValue* by_kind) const {
+  const uint8_t flags = l.flags();
+  if (flags & kLobeSpecular) return;
+  if (reflect ? !(flags & kLobeReflection) || wi.z <= 0.0f : !(flags & kLobeTransmission) || wi.z >= 0.0f) return;
+  BsdfValue* kind = by_kind ? &by_kind[int(lobe_kind(flags, !reflect))] : nullptr;
+  if (bumped_ && (flags & kLobeDiffuse)) {
+    add_scaled_lobe_value(l, wo, wi, ctx, f_cos, kind, bump_term(flags, wi_world, reflect));
+  } else {
+    add_lobe_value(l, wo, wi, ctx, f_cos, kind);
+  }
+  pdf += probability_[i] * l.pdf(wo, wi);
+}
+
 void Bsdf::eval(Vec3 wo_world, Vec3 wi_world, ShadingContext& ctx, BsdfValue& f_cos, float& pdf, BsdfValue* by_kind) const {
   pdf = 0.0f;
   const Vec3 wo = frame_.to_local(wo_world), wi = frame_.to_local(wi_world);
   const bool reflect = dot(wi_world, ng_) > 0.0f;  // ng faces wo
   if (wo.z <= 0.0f) return;
+  // Most hits have one diffuse or one GGX lobe: the same code for it without the visit (the
+  // dispatch and its closure were ~60 of a diffuse hit's ~180 instructions here).
+  if (count_ == 1) {
+    if (const auto* l = std::get_if<LambertLobe>(&lobes_[0].lobe)) return eval_lobe(*l, 0, wo, wi, wi_world, reflect, ctx, f_cos, pdf, by_kind);
+    if (const auto* l = std::get_if<GlossyLobe>(&lobes_[0].lobe)) return eval_lobe(*l, 0, wo, wi, wi_world, reflect, ctx, f_cos, pdf, by_kind);
+  }
   for (int i = 0; i < count_; ++i) {
-    std::visit(
-        [&](const auto& l) {
-          const uint8_t flags = l.flags();
-          if (flags & kLobeSpecular) return;
-          if (reflect ? !(flags & kLobeReflection) || wi.z <= 0.0f : !(flags & kLobeTransmission) || wi.z >= 0.0f) return;
-          BsdfValue* kind = by_kind ? &by_kind[int(lobe_kind(flags, !reflect))] : nullptr;
-          if (bumped_ && (flags & kLobeDiffuse)) {
-            add_scaled_lobe_value(l, wo, wi, ctx, f_cos, kind, bump_term(flags, wi_world, reflect));
-          } else {
-            add_lobe_value(l, wo, wi, ctx, f_cos, kind);
-          }
-          pdf += probability_[i] * l.pdf(wo, wi);
-        },
-        lobes_[i].lobe);
+    std::visit([&](const auto& l) { eval_lobe(l, i, wo, wi, wi_world, reflect, ctx, f_cos, pdf, by_kind); }, lobes_[i].lobe);
   }
 }
 
@@ -118,7 +126,15 @@ bool Bsdf::sample(Vec3 wo_world, float u_lobe, float u_component, Vec2 u, Shadin
                         std::holds_alternative<PrincipledDiffuseLobe>(lobes_[chosen].lobe) ||
                         std::holds_alternative<SheenLobe>(lobes_[chosen].lobe);
   LobeSample ls;
-  const bool ok = std::visit([&](const auto& l) { return l.sample(wo, u_component, u, ctx, ls, f_cos); }, lobes_[chosen].lobe);
+  bool ok;
+  // One diffuse or one GGX lobe (most hits): the same call without the visit.
+  if (const auto* l = count_ == 1 ? std::get_if<LambertLobe>(&lobes_[0].lobe) : nullptr) {
+    ok = l->sample(wo, u_component, u, ctx, ls, f_cos);
+  } else if (const auto* g = count_ == 1 ? std::get_if<GlossyLobe>(&lobes_[0].lobe) : nullptr) {
+    ok = g->sample(wo, u_component, u, ctx, ls, f_cos);
+  } else {
+    ok = std::visit([&](const auto& l) { return l.sample(wo, u_component, u, ctx, ls, f_cos); }, lobes_[chosen].lobe);
+  }
   if (!ok || !(ls.pdf > 0.0f)) return false;
   s.wi = frame_.to_world(ls.wi);
   s.flags = ls.flags;
@@ -136,6 +152,7 @@ bool Bsdf::sample(Vec3 wo_world, float u_lobe, float u_component, Vec2 u, Shadin
   if (above != ((ls.flags & kLobeReflection) != 0)) return false;  // shading and geometric sides disagree
   // The other non-delta lobes towards the same direction, and the mixture density.
   s.pdf = probability_[chosen] * ls.pdf;
+  if (count_ == 1) return s.pdf > 0.0f;
   for (int i = 0; i < count_; ++i) {
     if (i == chosen) continue;
     std::visit(

@@ -109,6 +109,10 @@ class Bsdf {
     else non_delta_ = true;
     if (domain == LobeDomain::Spectral) spectral_ = true;
   }
+  // One lobe's share of eval(): its f_cos where it scatters wo into wi, and probability_[i] times its pdf.
+  template <class L>
+  void eval_lobe(const L& l, int i, Vec3 wo, Vec3 wi, Vec3 wi_world, bool reflect, ShadingContext& ctx, BsdfValue& f_cos,
+                 float& pdf, BsdfValue* by_kind) const;
   // The bump terminator term for a lobe with these flags towards wi (world), 1 when it has none.
   float bump_term(uint8_t flags, Vec3 wi, bool reflect) const;
 };

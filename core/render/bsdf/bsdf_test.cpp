@@ -2,6 +2,8 @@
 // mixture samples its own mixture density (chi-square), for reflection and transmission.
 #include "render/bsdf/bsdf.h"
 
+#include <cstring>
+
 #include <gtest/gtest.h>
 
 #include "render/bsdf/bsdf_at.h"
@@ -133,6 +135,80 @@ TEST(Bsdf, BumpedDiffuseLobesTakeCyclesTerminatorTerm) {
   const Bsdf glossy_bumped = bsdf_at(gm, sp, none.ctx);
   sp.bumped = false;
   EXPECT_FLOAT_EQ(value(glossy_bumped, grazing), value(bsdf_at(gm, sp, none.ctx), grazing));
+}
+
+
+// A BSDF of one diffuse or one GGX lobe skips the visit and the mixture (Bsdf::eval and sample's
+// one-lobe path): its values must be the lobe's own, bit for bit, as the mixture code gives them
+// (probability 1: f_cos unchanged, pdf = 0 + 1 * the lobe's pdf), at front, grazing and
+// below-the-surface directions.
+TEST(Bsdf, OneDiffuseOrGgxLobeGivesTheLobesOwnValuesBitForBit) {
+  Inactive none;
+  Material diffuse, glossy;
+  diffuse.elements.push_back(DiffuseElement{Tint{Rgb(0.7f, 0.3f, 0.2f)}});
+  glossy.elements.push_back(GlossyElement{Tint{Rgb(0.9f)}, FresnelModel::None, 1.5f, 0.3f});
+  diffuse.finalize();
+  glossy.finalize();
+  auto bits = [](float x) {
+    uint32_t b;
+    std::memcpy(&b, &x, 4);
+    return b;
+  };
+  auto same = [&](const BsdfValue& a, const BsdfValue& b) {
+    return bits(a.rgb.r) == bits(b.rgb.r) && bits(a.rgb.g) == bits(b.rgb.g) && bits(a.rgb.b) == bits(b.rgb.b) &&
+           bits(a.grey) == bits(b.grey) && a.has_spectral == b.has_spectral;
+  };
+  int checked = 0;
+  for (const Material* m : {&diffuse, &glossy}) {
+    for (Vec3 wo : {Vec3(0.3f, 0.1f, 1.0f), Vec3(1.0f, -0.4f, 0.2f)}) {
+      const SurfacePoint sp = point_facing(wo);
+      const Bsdf bsdf = bsdf_at(*m, sp, none.ctx);
+      ASSERT_EQ(bsdf.lobe_count(), 1);
+      const Vec3 wo_local = bsdf.frame().to_local(sp.wo);
+      Pcg32 rng(3, 11);
+      for (int i = 0; i < 64; ++i) {
+        const Vec2 u{rng.next_float(), rng.next_float()};
+        const float uc = rng.next_float();
+        // eval towards a cosine-distributed direction, and its mirror image below the surface.
+        const float r = std::sqrt(u.x), phi = 6.2831853f * u.y;
+        for (float side : {1.0f, -1.0f}) {
+          const Vec3 wi = normalize(Vec3(r * std::cos(phi), r * std::sin(phi), side * std::sqrt(std::max(0.0f, 1.0f - u.x))));
+          BsdfValue f, expected;
+          float pdf = -1.0f, expected_pdf = 0.0f;
+          bsdf.eval(sp.wo, wi, none.ctx, f, pdf);
+          const Vec3 wi_local = bsdf.frame().to_local(wi);
+          std::visit(
+              [&](const auto& l) {
+                if (wi_local.z > 0.0f && dot(wi, bsdf.ng()) > 0.0f) {
+                  l.eval(wo_local, wi_local, none.ctx, expected);
+                  expected_pdf += 1.0f * l.pdf(wo_local, wi_local);
+                }
+              },
+              bsdf.lobe(0));
+          EXPECT_TRUE(same(f, expected)) << i;
+          EXPECT_EQ(bits(pdf), bits(expected_pdf)) << i;
+        }
+        // sample: the lobe's direction, value and density.
+        BsdfSample s;
+        BsdfValue f, expected;
+        const bool ok = bsdf.sample(sp.wo, rng.next_float(), uc, u, none.ctx, s, f);
+        LobeSample ls;
+        const bool lobe_ok =
+            std::visit([&](const auto& l) { return l.sample(wo_local, uc, u, none.ctx, ls, expected); }, bsdf.lobe(0));
+        const Vec3 wi = bsdf.frame().to_world(ls.wi);
+        ASSERT_EQ(ok, lobe_ok && ls.pdf > 0.0f && dot(wi, bsdf.ng()) > 0.0f) << i;
+        if (!ok) continue;
+        EXPECT_EQ(bits(s.wi.x), bits(wi.x));
+        EXPECT_EQ(bits(s.wi.y), bits(wi.y));
+        EXPECT_EQ(bits(s.wi.z), bits(wi.z));
+        EXPECT_EQ(bits(s.pdf), bits(1.0f * ls.pdf));
+        EXPECT_EQ(s.flags, ls.flags);
+        EXPECT_TRUE(same(f, expected)) << i;
+        ++checked;
+      }
+    }
+  }
+  EXPECT_GT(checked, 200);
 }
 
 }  // namespace
