@@ -69,6 +69,11 @@ class Bsdf {
   void prepare(Vec3 wo, ShadingContext& ctx);
 
   int lobe_count() const { return count_; }
+  // One diffuse or one GGX lobe: sample() then reads neither u_lobe (one lobe to choose) nor
+  // u_component (one component), so the path loop need not draw them.
+  bool samples_one_event() const {
+    return count_ == 1 && (std::holds_alternative<LambertLobe>(lobes_[0].lobe) || std::holds_alternative<GlossyLobe>(lobes_[0].lobe));
+  }
   const Lobe& lobe(int i) const { return lobes_[i].lobe; }
   bool empty() const { return count_ == 0; }
   bool has_non_delta() const { return non_delta_; }

@@ -204,11 +204,26 @@ TEST(Bsdf, OneDiffuseOrGgxLobeGivesTheLobesOwnValuesBitForBit) {
         EXPECT_EQ(bits(s.pdf), bits(1.0f * ls.pdf));
         EXPECT_EQ(s.flags, ls.flags);
         EXPECT_TRUE(same(f, expected)) << i;
+        // The path loop draws no lobe or component number for such a BSDF: the sample is the same without.
+        ASSERT_TRUE(bsdf.samples_one_event());
+        BsdfSample s0;
+        BsdfValue f0;
+        ASSERT_TRUE(bsdf.sample(sp.wo, 0.0f, 0.0f, u, none.ctx, s0, f0));
+        EXPECT_TRUE(bits(s0.wi.x) == bits(s.wi.x) && bits(s0.wi.y) == bits(s.wi.y) && bits(s0.wi.z) == bits(s.wi.z) &&
+                    bits(s0.pdf) == bits(s.pdf) && same(f0, f));
         ++checked;
       }
     }
   }
   EXPECT_GT(checked, 200);
+  // Glass picks reflection or refraction with u_component, and a mixture picks its lobe with u_lobe.
+  Material glass, mixture;
+  glass.elements.push_back(GlassElement{Tint{Rgb(1.0f)}, 1.5f, -1, 0.0f});
+  mixture.elements = {diffuse.elements[0], glossy.elements[0]};
+  glass.finalize();
+  mixture.finalize();
+  EXPECT_FALSE(bsdf_at(glass, point_facing({0.0f, 0.0f, 1.0f}), none.ctx).samples_one_event());
+  EXPECT_FALSE(bsdf_at(mixture, point_facing({0.0f, 0.0f, 1.0f}), none.ctx).samples_one_event());
 }
 
 }  // namespace

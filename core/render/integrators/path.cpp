@@ -524,8 +524,12 @@ Radiance PathIntegrator::shade_primary(const Ray& camera_ray, const Hit& camera_
     const int k = path.vertex;
     const bool split = path.light_passes.split() && k == 0;  // the light passes split the first event by kind
     BsdfValue f_kind[kLobeKindCount];
-    const bool sampled = bsdf.sample(sp.wo, samples.get_1d(k, PathDimension::BsdfLobe), samples.get_1d(k, PathDimension::BsdfComponent),
-                                     samples.get(k, PathDimension::BsdfDirection), path.ctx, bs, f, split ? f_kind : nullptr);
+    // A one-lobe, one-component BSDF reads no lobe or component number: not drawn (~50 instructions).
+    const bool one_event = bsdf.samples_one_event();
+    const float u_lobe = one_event ? 0.0f : samples.get_1d(k, PathDimension::BsdfLobe);
+    const float u_component = one_event ? 0.0f : samples.get_1d(k, PathDimension::BsdfComponent);
+    const bool sampled = bsdf.sample(sp.wo, u_lobe, u_component, samples.get(k, PathDimension::BsdfDirection), path.ctx, bs, f,
+                                     split ? f_kind : nullptr);
     if (first_passes) path.light_passes.ambient_occlusion(path, scene_, settings_.passes.ao_distance, sp, &bs, sampled);
     if (!sampled) break;
     // A grey lobe passes both parts of the light it gathers unchanged along a delta event (a
