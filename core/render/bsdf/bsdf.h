@@ -69,6 +69,11 @@ class Bsdf {
   void prepare(Vec3 wo, ShadingContext& ctx);
 
   int lobe_count() const { return count_; }
+  // One diffuse or one GGX lobe: sample() then reads neither u_lobe (one lobe to choose) nor
+  // u_component (one component), so the path loop need not draw them.
+  bool samples_one_event() const {
+    return count_ == 1 && (std::holds_alternative<LambertLobe>(lobes_[0].lobe) || std::holds_alternative<GlossyLobe>(lobes_[0].lobe));
+  }
   const Lobe& lobe(int i) const { return lobes_[i].lobe; }
   bool empty() const { return count_ == 0; }
   bool has_non_delta() const { return non_delta_; }
@@ -109,6 +114,10 @@ class Bsdf {
     else non_delta_ = true;
     if (domain == LobeDomain::Spectral) spectral_ = true;
   }
+  // One lobe's share of eval(): its f_cos where it scatters wo into wi, and probability_[i] times its pdf.
+  template <class L>
+  void eval_lobe(const L& l, int i, Vec3 wo, Vec3 wi, Vec3 wi_world, bool reflect, ShadingContext& ctx, BsdfValue& f_cos,
+                 float& pdf, BsdfValue* by_kind) const;
   // The bump terminator term for a lobe with these flags towards wi (world), 1 when it has none.
   float bump_term(uint8_t flags, Vec3 wi, bool reflect) const;
 };
