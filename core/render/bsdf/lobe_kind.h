@@ -27,6 +27,15 @@ inline LobeKind lobe_kind(uint8_t lobe_flags, bool transmitted) {
   return transmitted ? LobeKind::Transmission : LobeKind::Glossy;
 }
 
+// Bit k set for each kind k a lobe with these flags can scatter into (what lobe_kind gives for
+// its events: an event's flags are a subset of its lobe's): a diffuse lobe Diffuse, any other its
+// reflection Glossy and its refraction Transmission.
+inline uint8_t lobe_kinds(uint8_t lobe_flags) {
+  if (lobe_flags & kLobeDiffuse) return uint8_t(1u << int(LobeKind::Diffuse));
+  return uint8_t((lobe_flags & kLobeReflection ? 1u << int(LobeKind::Glossy) : 0u) |
+                 (lobe_flags & kLobeTransmission ? 1u << int(LobeKind::Transmission) : 0u));
+}
+
 // The colour (Cycles' closure weight, shader_bsdf_diffuse/glossy/transmission) of a lobe seen
 // from wo (local frame), added to colors[kind] in the lobe's domain: a diffuse lobe's albedo, a
 // glossy or mirror lobe's tint with its Fresnel term at cos_o, a dielectric's F(cos_o) (Glossy)

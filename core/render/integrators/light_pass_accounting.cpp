@@ -43,24 +43,49 @@ void LightPassAccounting::begin(PassContributions* passes) {
   }
 }
 
-void LightPassAccounting::scale_throughputs(Rgb rgb, float grey) {
-  if (!split_kinds_) return;
-  for (int i = 0; i < kLobeKindCount; ++i) {
+void LightPassAccounting::scale_live(Rgb rgb, float grey) {
+  for (uint32_t kinds = live_kinds_; kinds; kinds &= kinds - 1) {
+    const int i = __builtin_ctz(kinds);
     kind_beta_[i] = kind_beta_[i] * rgb;
     kind_grey_[i] *= grey;
   }
 }
 
-void LightPassAccounting::divide_throughputs(float d) {
-  if (!split_kinds_) return;
-  for (int i = 0; i < kLobeKindCount; ++i) {
+void LightPassAccounting::divide_live(float d) {
+  for (uint32_t kinds = live_kinds_; kinds; kinds &= kinds - 1) {
+    const int i = __builtin_ctz(kinds);
     kind_beta_[i] = kind_beta_[i] / d;
     kind_grey_[i] /= d;
   }
 }
 
+void LightPassAccounting::set_first_factors(PathState& path, BsdfValue* f_kind, Rgb factor_rgb, float factor_grey, bool pass_grey,
+                                            float inv_pdf) {
+  if (!f_kind) {
+    // One kind (or none asked for): its share is the whole factor, f_kind[k] = f bit for bit.
+    if (single_kind_ < 0 || !(split_kinds_ & (1u << single_kind_))) return;
+    live_kinds_ = uint8_t(1u << single_kind_);
+    if (path.recording) first_from_record_ = true;
+    else {
+      kind_beta_[single_kind_] = path.beta * (factor_rgb + Rgb(factor_grey));
+      kind_grey_[single_kind_] = path.grey * factor_grey;
+    }
+    return;
+  }
+  // A kind the hit has no lobe of has f_kind 0 (no spectral values, RGB and grey 0): its
+  // throughput would be 0, which it already is, and it carries nothing.
+  for (uint32_t kinds = split_kinds_ & hit_kinds_; kinds; kinds &= kinds - 1) {
+    const int i = __builtin_ctz(kinds);
+    BsdfValue& fk = f_kind[i];
+    if (!fk.has_spectral && fk.rgb.is_black() && fk.grey == 0.0f) continue;
+    const Rgb rgb = (pass_grey ? fk.rgb : fk.rgb + Rgb(fk.grey)) * inv_pdf;
+    const float grey = pass_grey ? fk.grey * inv_pdf : 0.0f;
+    set_first_factor(path, i, rgb, grey, fk, inv_pdf);
+    live_kinds_ |= uint8_t(1u << i);
+  }
+}
+
 void LightPassAccounting::set_first_factor(PathState& path, int kind, Rgb rgb, float grey, BsdfValue& f_kind, float inv_pdf) {
-  if (!(split_kinds_ & (1u << kind))) return;
   if (path.recording) {  // recorded from the camera's hit: T_0 split by kind
     PathFactor& T = first_factor_[kind];
     T.rgb = rgb;
@@ -85,7 +110,9 @@ void LightPassAccounting::start_recording(const PathState& path) {
     direct_ = &thread_direct_records();
     indirect_ = &thread_indirect_records();
   }
-  for (int i = 0; i < kLobeKindCount; ++i) {
+  record_live_kinds_ = live_kinds_;
+  for (uint32_t kinds = live_kinds_; kinds; kinds &= kinds - 1) {
+    const int i = __builtin_ctz(kinds);
     record_kind_beta_[i] = kind_beta_[i];
     record_kind_grey_[i] = kind_grey_[i];
   }
@@ -106,9 +133,15 @@ void LightPassAccounting::add(PathState& path, const PathRadiance& C, int clamp_
   const bool direct = clamp_bounce == 0;  // scattered once
   if (path.vertex == 0) {
     // Next-event estimation at the camera's hit, split by lobe kind; its prefix is the camera's
-    // (no roulette before bounce 2), recorded or not.
-    if (!by_kind) return;
-    for (int k = 0; k < kLobeKindCount; ++k) {
+    // (no roulette before bounce 2), recorded or not. A hit of one kind gives it all of C.
+    if (!by_kind) {
+      if (single_kind_ >= 0) {
+        if (Radiance* r = passes.slot(light_pass(single_kind_, true))) path.fold.add_through_prefix(C, path.beta, path.grey, *r);
+      }
+      return;
+    }
+    for (uint32_t kinds = split_kinds_ & hit_kinds_; kinds; kinds &= kinds - 1) {
+      const int k = __builtin_ctz(kinds);
       Radiance* r = passes.slot(light_pass(k, true));
       if (!r || by_kind[k].is_black()) continue;
       if (clamp_scale != 1.0f) by_kind[k].scale(clamp_scale);
@@ -117,7 +150,7 @@ void LightPassAccounting::add(PathState& path, const PathRadiance& C, int clamp_
     return;
   }
   if (!path.recording) {
-    add_through_kinds(path, C, direct, kind_beta_, kind_grey_);
+    add_through_kinds(path, C, direct, live_kinds_, kind_beta_, kind_grey_);
     return;
   }
   // Recorded light reaches the passes when the path is folded back (add_recorded); only a path
@@ -138,6 +171,13 @@ void LightPassAccounting::add(PathState& path, const PathRadiance& C, int clamp_
 
 void LightPassAccounting::add_primary(PathState& path, const SurfacePoint& sp, const Bsdf& bsdf) {
   PassContributions& passes = *passes_;
+  if (split_kinds_) {
+    // The kinds the first event can have: which of next-event's and the continuation's by-kind
+    // splits are needed at all.
+    hit_kinds_ = 0;
+    for (int i = 0; i < bsdf.lobe_count(); ++i) hit_kinds_ |= lobe_kinds(lobe_flags(bsdf.lobe(i)));
+    single_kind_ = hit_kinds_ && !(hit_kinds_ & (hit_kinds_ - 1)) ? int8_t(__builtin_ctz(hit_kinds_)) : int8_t(-1);
+  }
   if (passes.wants(PassKind::DiffuseColor) || passes.wants(PassKind::GlossyColor) || passes.wants(PassKind::TransmissionColor)) {
     BsdfValue colors[kLobeKindCount];
     const Vec3 wo = bsdf.frame().to_local(sp.wo);
@@ -194,7 +234,7 @@ void LightPassAccounting::fold_recorded(PathState& path, PathRadiance& L) {
   if (!split_kinds_ || !recorded_from_camera_ || count < 2) {
     path.fold.fold_back(records, count, L);
     // Recorded from a later vertex: all of it scattered more than once.
-    if (split_kinds_ && !recorded_from_camera_) add_through_kinds(path, L, false, record_kind_beta_, record_kind_grey_);
+    if (split_kinds_ && !recorded_from_camera_) add_through_kinds(path, L, false, record_live_kinds_, record_kind_beta_, record_kind_grey_);
     return;
   }
   // Recorded from the camera's hit (count >= 2: something reached it along its BSDF ray). The
@@ -233,12 +273,14 @@ void LightPassAccounting::fold_recorded(PathState& path, PathRadiance& L) {
   L.add(records[0].contribution);
 
   // Each kind's share of the camera hit's factor T_0 gathers the same light: converted once.
+  // A hit of one kind: its share is T_0 itself, the record's factor.
   PassContributions& passes = *passes_;
   bool any_rgb = false, any_spectral = false;
-  for (int k = 0; k < kLobeKindCount; ++k) {
-    if (!(split_kinds_ & (1u << k))) continue;
-    any_rgb |= !first_factor_[k].rgb.is_black();
-    any_spectral |= first_factor_[k].spectral.size() > 0;
+  const auto first_factor = [&](int k) -> const PathFactor& { return first_from_record_ ? records[0].factor : first_factor_[k]; };
+  for (uint32_t kinds = live_kinds_; kinds; kinds &= kinds - 1) {
+    const int k = __builtin_ctz(kinds);
+    any_rgb |= !first_factor(k).rgb.is_black();
+    any_spectral |= first_factor(k).spectral.size() > 0;
   }
   for (const bool is_direct : {true, false}) {
     const PathRadiance& light = is_direct ? direct : indirect;
@@ -246,23 +288,25 @@ void LightPassAccounting::fold_recorded(PathState& path, PathRadiance& L) {
     // each kind's T_0 of it is 0, which would add nothing to a pass (its sums start at +0).
     if (light.is_black()) continue;
     path.fold.gather(light, any_rgb, any_spectral, gathered_);
-    for (int k = 0; k < kLobeKindCount; ++k) {
-      if (!(split_kinds_ & (1u << k)) || carries_nothing(first_factor_[k])) continue;
+    for (uint32_t kinds = live_kinds_; kinds; kinds &= kinds - 1) {
+      const int k = __builtin_ctz(kinds);
+      if (carries_nothing(first_factor(k))) continue;
       Radiance* r = passes.slot(light_pass(k, is_direct));
       if (!r) continue;
       PathRadiance Lk = light;
-      path.fold.apply(first_factor_[k], gathered_, Lk);
+      path.fold.apply(first_factor(k), gathered_, Lk);
       path.fold.add_through_prefix(Lk, path.record_beta, path.record_grey, *r);
     }
   }
 }
 
-void LightPassAccounting::add_through_kinds(PathState& path, const PathRadiance& L, bool direct, const Rgb (&beta)[kLobeKindCount],
-                                            const float (&grey)[kLobeKindCount]) {
+void LightPassAccounting::add_through_kinds(PathState& path, const PathRadiance& L, bool direct, uint8_t kinds,
+                                            const Rgb (&beta)[kLobeKindCount], const float (&grey)[kLobeKindCount]) {
   // RGB(L), which every kind's RGB prefix takes: converted once.
   Rgb total;
   bool have_total = false;
-  for (int k = 0; k < kLobeKindCount; ++k) {
+  for (; kinds; kinds &= uint8_t(kinds - 1)) {
+    const int k = __builtin_ctz(kinds);
     if (carries_nothing(beta[k], grey[k])) continue;
     Radiance* r = passes_->slot(light_pass(k, direct));
     if (!r) continue;

@@ -38,14 +38,26 @@ class LightPassAccounting {
   bool active() const { return passes_ != nullptr; }
   // Whether the first event is split by lobe kind: some Direct or Indirect pass is asked for.
   bool split() const { return split_kinds_ != 0; }
+  // Whether the camera hit's BSDF must be evaluated and sampled by kind (add_primary has seen
+  // it): its lobes scatter into two kinds or more, one of them asked for. A hit whose lobes all
+  // scatter into one kind (a diffuse wall, a glossy sphere) gives that kind the whole of f: the
+  // same floats as its by-kind share, which sums the same lobe values in the same order.
+  bool split_by_kind() const { return (split_kinds_ & hit_kinds_) != 0 && single_kind_ < 0; }
 
   // The path's forward throughput (not recording) was multiplied by (rgb, grey): a transparent
   // crossing, its complement, Russian roulette or a continuation factor after the first event.
-  void scale_throughputs(Rgb rgb, float grey);
-  void divide_throughputs(float d);  // Russian roulette's survival probability
-  // The first event's continuation factor of lobe kind `kind` (f_kind, already / pdf in rgb and
-  // grey; its spectral values are scaled by inv_pdf here when the path is recorded).
-  void set_first_factor(PathState& path, int kind, Rgb rgb, float grey, BsdfValue& f_kind, float inv_pdf);
+  // Only the kinds the first event gave a share carry one (none before it).
+  void scale_throughputs(Rgb rgb, float grey) {
+    if (live_kinds_) scale_live(rgb, grey);
+  }
+  void divide_throughputs(float d) {  // Russian roulette's survival probability
+    if (live_kinds_) divide_live(d);
+  }
+  // The first event's continuation factor (call when split() at the camera's hit): f_kind its
+  // split by kind where split_by_kind(), else null (the one kind takes the whole factor:
+  // factor_rgb, factor_grey, already / pdf; recorded, the record's T_0). f_kind's spectral values
+  // are scaled by inv_pdf here when the path is recorded.
+  void set_first_factors(PathState& path, BsdfValue* f_kind, Rgb factor_rgb, float factor_grey, bool pass_grey, float inv_pdf);
   // The path starts recording at its current vertex (path.vertex).
   void start_recording(const PathState& path);
 
@@ -76,13 +88,22 @@ class LightPassAccounting {
   void fold_recorded(PathState& path, PathRadiance& L);
 
  private:
-  // L through each kind's prefix (beta, grey) into that kind's Direct or Indirect pass.
-  void add_through_kinds(PathState& path, const PathRadiance& L, bool direct, const Rgb (&beta)[kLobeKindCount],
+  void scale_live(Rgb rgb, float grey);
+  void divide_live(float d);
+  void set_first_factor(PathState& path, int kind, Rgb rgb, float grey, BsdfValue& f_kind, float inv_pdf);
+  // L through each live kind's prefix (beta, grey) into that kind's Direct or Indirect pass.
+  void add_through_kinds(PathState& path, const PathRadiance& L, bool direct, uint8_t kinds, const Rgb (&beta)[kLobeKindCount],
                          const float (&grey)[kLobeKindCount]);
 
   PassContributions* passes_ = nullptr;
   bool ao_along_ = false;  // the AO pass waits for the continuation ray's distance
   uint8_t split_kinds_ = 0;  // bit k: kind k's Direct or Indirect pass is asked for
+  uint8_t hit_kinds_ = 0;    // bit k: a lobe of the camera hit's BSDF scatters into kind k (lobe_kinds)
+  int8_t single_kind_ = -1;  // the one kind of hit_kinds_, -1 for none or several
+  // Bit k: kind k is asked for and the first event gave it a share (set_first_factors); the
+  // others' throughputs stay 0 and carry nothing. record_live_kinds_: the same when recording started.
+  uint8_t live_kinds_ = 0, record_live_kinds_ = 0;
+  bool first_from_record_ = false;  // the one kind's T_0 is the camera hit's record's factor
   Rgb kind_beta_[kLobeKindCount];
   float kind_grey_[kLobeKindCount] = {};
   Rgb record_kind_beta_[kLobeKindCount];

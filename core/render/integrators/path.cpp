@@ -279,8 +279,8 @@ void PathIntegrator::next_event(Path& path, const SurfacePoint& sp, const Bsdf& 
   }
   BsdfValue f;
   float bsdf_pdf;
-  // At the camera's hit the light passes need f split by lobe kind.
-  const bool split = path.light_passes.split() && k == 0;
+  // At the camera's hit the light passes need f split by lobe kind (where its lobes have several).
+  const bool split = path.light_passes.split_by_kind() && k == 0;
   BsdfValue f_kind[kLobeKindCount];
   bsdf.eval(sp.wo, ls.wi, ctx, f, bsdf_pdf, split ? f_kind : nullptr);
   if (f.is_black()) return;
@@ -514,7 +514,7 @@ Radiance PathIntegrator::shade_primary(const Ray& camera_ray, const Hit& camera_
     BsdfValue f;
     BsdfSample bs;
     const int k = path.vertex;
-    const bool split = path.light_passes.split() && k == 0;  // the light passes split the first event by kind
+    const bool split = path.light_passes.split_by_kind() && k == 0;  // the light passes split the first event by kind
     BsdfValue f_kind[kLobeKindCount];
     const bool sampled = bsdf.sample(sp.wo, samples.get_1d(k, PathDimension::BsdfLobe), samples.get_1d(k, PathDimension::BsdfComponent),
                                      samples.get(k, PathDimension::BsdfDirection), path.ctx, bs, f, split ? f_kind : nullptr);
@@ -529,13 +529,8 @@ Radiance PathIntegrator::shade_primary(const Ray& camera_ray, const Hit& camera_
     const bool pass_grey = bs.delta();
     const Rgb factor_rgb = (pass_grey ? f.rgb : f.rgb + Rgb(f.grey)) * inv_pdf;
     const float factor_grey = pass_grey ? f.grey * inv_pdf : 0.0f;
-    if (split) {
-      for (int i = 0; i < kLobeKindCount; ++i) {
-        const BsdfValue& fk = f_kind[i];
-        const Rgb rgb = (pass_grey ? fk.rgb : fk.rgb + Rgb(fk.grey)) * inv_pdf;
-        const float grey = pass_grey ? fk.grey * inv_pdf : 0.0f;
-        path.light_passes.set_first_factor(path, i, rgb, grey, f_kind[i], inv_pdf);
-      }
+    if (k == 0 && path.light_passes.split()) {
+      path.light_passes.set_first_factors(path, split ? f_kind : nullptr, factor_rgb, factor_grey, pass_grey, inv_pdf);
     } else if (!path.recording) {
       path.light_passes.scale_throughputs(factor_rgb + Rgb(factor_grey), factor_grey);
     }
