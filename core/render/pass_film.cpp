@@ -121,6 +121,10 @@ PassFilm::PassFilm(int width, int height, const PassSettings& settings, const Sp
       pixel_light_floats_ += basis_->size();
     }
   }
+  for (const Buffer& b : buffers_) {
+    if (!pass_info(b.kind).light) continue;
+    light_targets_[int(b.kind) - kFirstLightPass] = {b.offset, spectrum_offset_[int(b.kind)], b.stride == 6};
+  }
   if (needs_samples_) count_.assign(n, 0u);
   if (by_kind_[int(PassKind::Vector)]) vector_weight_.assign(n, 0u);
 }
@@ -178,26 +182,28 @@ void PassFilm::add_sample(PixelSums& sums, int x, int y, const PrimaryData& d, c
     }
   }
   if (!light) return;
-  uint32_t written = light->written();
+  // Only passes with a buffer (the integrator writes no other: light_mask_ is what it was given).
+  uint32_t written = light->written() & light_mask_;
+  float* const local = sums.light.data();
   while (written) {
-    const PassKind kind = PassKind(kFirstLightPass + __builtin_ctz(written));
+    const int j = __builtin_ctz(written);
     written &= written - 1;
-    Buffer* b = find(kind);
-    if (!b) continue;
-    const Radiance& r = light->value(kind);
+    const Radiance& r = light->value(PassKind(kFirstLightPass + j));
     // A zero adds nothing (a sum starts at +0, and x + 0 == x for every x, +0 included): the
     // colours of kinds the hit has no lobe of, most samples' AO misses.
-    if (!r.has_spectral() && r.rgb.is_black()) continue;
+    const bool spectral = r.has_spectral();
+    if (!spectral && r.rgb.is_black()) continue;
     if (!r.is_finite()) continue;  // never a NaN in a pass (Combined drops such samples too)
-    float* dst = &sums.light[size_t(b->offset)];
+    const LightTarget& target = light_targets_[j];
+    float* dst = local + target.offset;
     Rgb rgb = r.rgb;
-    if (basis_ && r.has_spectral()) {
-      if (const int offset = spectrum_offset_[int(kind)]; offset >= 0) {
-        float* __restrict spectrum = &sums.light[size_t(offset)];
+    if (basis_ && spectral) {
+      if (target.spectrum >= 0) {
+        float* __restrict spectrum = local + target.spectrum;
         const float* __restrict values = r.spectral.data();
         const int bins = std::min(r.spectral.size(), basis_->size());
         for (int k = 0; k < bins; ++k) spectrum[k] += values[k];
-        sums.spectra |= light_pass_bit(kind);
+        sums.spectra |= 1u << j;
       } else {
         Vec3 xyz;
         if (basis_->can_go_negative()) {
@@ -207,7 +213,7 @@ void PassFilm::add_sample(PixelSums& sums, int x, int y, const PrimaryData& d, c
         } else {
           xyz = basis_->xyz(r.spectral, wavelengths);  // nothing to clamp: no copy
         }
-        if (b->stride == 6) {
+        if (target.xyz) {
           dst[3] += xyz.x;
           dst[4] += xyz.y;
           dst[5] += xyz.z;

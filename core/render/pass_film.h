@@ -116,6 +116,14 @@ class PassFilm {
   bool sum_spectra_ = false;
   int spectrum_offset_[kPassKindCount];
   int pixel_light_floats_ = 0;
+  // Per light pass (bit i of light_mask_: kind kFirstLightPass + i), what a sample's visit needs
+  // in one load: its offset in PixelSums::light, its spectrum sum's (-1: none) and whether it
+  // keeps an XYZ part.
+  struct LightTarget {
+    int offset = 0, spectrum = -1;
+    bool xyz = false;
+  };
+  LightTarget light_targets_[kLightPassCount];
 };
 
 }  // namespace morpho

@@ -1,5 +1,7 @@
 #include "render/integrators/light_pass_accounting.h"
 
+#include <variant>
+
 #include "render/integrators/path_state.h"
 #include "render/sampling.h"
 #include "render/scene.h"
@@ -175,7 +177,8 @@ void LightPassAccounting::add_primary(PathState& path, const SurfacePoint& sp, c
     // The kinds the first event can have: which of next-event's and the continuation's by-kind
     // splits are needed at all.
     hit_kinds_ = 0;
-    for (int i = 0; i < bsdf.lobe_count(); ++i) hit_kinds_ |= lobe_kinds(lobe_flags(bsdf.lobe(i)));
+    for (int i = 0; i < bsdf.lobe_count(); ++i)
+      hit_kinds_ |= std::visit([](const auto& l) { return lobe_kinds(l.flags()); }, bsdf.lobe(i));
     single_kind_ = hit_kinds_ && !(hit_kinds_ & (hit_kinds_ - 1)) ? int8_t(__builtin_ctz(hit_kinds_)) : int8_t(-1);
   }
   if (passes.wants(PassKind::DiffuseColor) || passes.wants(PassKind::GlossyColor) || passes.wants(PassKind::TransmissionColor)) {
