@@ -37,11 +37,12 @@ std::vector<PathRadiance>& thread_indirect_records() {
 
 void LightPassAccounting::begin(PassContributions* passes) {
   passes_ = passes && passes->any() ? passes : nullptr;
-  split_kinds_ = 0;
+  split_kinds_ = color_kinds_ = 0;
   ao_along_ = false;
   if (!passes_) return;
   for (int k = 0; k < kLobeKindCount; ++k) {
     if (passes_->wants(light_pass(k, true)) || passes_->wants(light_pass(k, false))) split_kinds_ |= uint8_t(1u << k);
+    if (passes_->wants(kColorPass[k])) color_kinds_ |= uint8_t(1u << k);
   }
 }
 
@@ -173,22 +174,22 @@ void LightPassAccounting::add(PathState& path, const PathRadiance& C, int clamp_
 
 void LightPassAccounting::add_primary(PathState& path, const SurfacePoint& sp, const Bsdf& bsdf) {
   PassContributions& passes = *passes_;
-  if (split_kinds_) {
-    // The kinds the first event can have: which of next-event's and the continuation's by-kind
-    // splits are needed at all.
-    hit_kinds_ = 0;
-    for (int i = 0; i < bsdf.lobe_count(); ++i)
-      hit_kinds_ |= std::visit([](const auto& l) { return lobe_kinds(l.flags()); }, bsdf.lobe(i));
-    single_kind_ = hit_kinds_ && !(hit_kinds_ & (hit_kinds_ - 1)) ? int8_t(__builtin_ctz(hit_kinds_)) : int8_t(-1);
-  }
-  if (passes.wants(PassKind::DiffuseColor) || passes.wants(PassKind::GlossyColor) || passes.wants(PassKind::TransmissionColor)) {
+  // The kinds the first event can have: which of next-event's and the continuation's by-kind
+  // splits are needed at all, and which colours can be other than 0 (add_lobe_colors adds a
+  // lobe's colour only to its kinds).
+  hit_kinds_ = 0;
+  for (int i = 0; i < bsdf.lobe_count(); ++i)
+    hit_kinds_ |= std::visit([](const auto& l) { return lobe_kinds(l.flags()); }, bsdf.lobe(i));
+  single_kind_ = hit_kinds_ && !(hit_kinds_ & (hit_kinds_ - 1)) ? int8_t(__builtin_ctz(hit_kinds_)) : int8_t(-1);
+  if (const uint32_t color_kinds = color_kinds_ & hit_kinds_) {
     BsdfValue colors[kLobeKindCount];
     const Vec3 wo = bsdf.frame().to_local(sp.wo);
     // A film's colour comes as the RGB of its response to white from its table against cos
     // (render/film_white_response.h: the same value as below to float rounding).
     for (int i = 0; i < bsdf.lobe_count(); ++i) add_lobe_colors(bsdf.lobe(i), wo, path.ctx, colors, true);
-    for (int k = 0; k < kLobeKindCount; ++k) {
-      if (!passes.wants(kColorPass[k])) continue;
+    // A kind the hit has no lobe of has colour 0, which writes nothing (below).
+    for (uint32_t kinds = color_kinds; kinds; kinds &= kinds - 1) {
+      const int k = __builtin_ctz(kinds);
       const BsdfValue& c = colors[k];
       Rgb rgb = c.rgb + Rgb(c.grey);
       if (c.has_spectral) {

@@ -98,6 +98,7 @@ class LightPassAccounting {
   PassContributions* passes_ = nullptr;
   bool ao_along_ = false;  // the AO pass waits for the continuation ray's distance
   uint8_t split_kinds_ = 0;  // bit k: kind k's Direct or Indirect pass is asked for
+  uint8_t color_kinds_ = 0;  // bit k: kind k's Color pass is asked for
   uint8_t hit_kinds_ = 0;    // bit k: a lobe of the camera hit's BSDF scatters into kind k (lobe_kinds)
   int8_t single_kind_ = -1;  // the one kind of hit_kinds_, -1 for none or several
   // Bit k: kind k is asked for and the first event gave it a share (set_first_factors); the
