@@ -1,6 +1,6 @@
 // The OpenImageIO plugin's entry (base/oiio_plugin.h): built into libmorpho_oiio.so with
-// shading/image_table.cpp, shading/tiled_texture.cpp and render/spectral_exr.cpp, never into the
-// core the module links.
+// shading/image_table*.cpp, shading/memory_image_input.cpp, shading/tile_cache.cpp,
+// shading/tiled_texture.cpp and render/spectral_exr.cpp, never into the core the module links.
 #include <exception>
 
 #include "base/oiio_plugin.h"

@@ -8,10 +8,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <map>
-#include <type_traits>
 
 #include "shading/color_util.h"
+#include "shading/image_table_tiles.h"
+#include "shading/memory_image_input.h"
 #include "shading/resident_lookup.h"
 #include "shading/tile_cache.h"
 #include "shading/tiled_texture.h"
@@ -42,118 +42,11 @@ constexpr int64_t kResidentMaxTexels = int64_t(1) << 21;
 // ... and not less than this (unless the whole pyramid is smaller): levels of a few tiles are
 // cheap through OIIO's cache too, and a tiny limit holds nothing.
 constexpr int64_t kResidentMinBytes = int64_t(64) << 10;
-// What OIIO holds per open file beside its tiles, and the freed tile memory that malloc keeps
-// while the cache evicts, as a share of the cache (measured; apply_cache_limit).
-constexpr double kFileStateBytes = 64.0 * 1024.0;
-// ... and what the file read tile by tile holds open (the table's own ImageInput: libtiff's
-// directory with a level's tile offsets and byte counts, 16 bytes a tile, and the reader's state).
-constexpr double kLevelInputBytes = 64.0 * 1024.0;
-constexpr double kLevelInputBytesPerTile = 16.0;
-constexpr double kEvictionChurn = 0.25;
-
 bool is_data(ImageColorSpace cs) { return cs == ImageColorSpace::NonColor; }
 // Cycles associates alpha on load unless the image is data or its alpha is Channel Packed / None.
 bool associates(const ImageDesc& d) {
   return !(is_data(d.colorspace) || d.alpha == ImageAlpha::ChannelPacked || d.alpha == ImageAlpha::None);
 }
-
-// Pixel arrays (packed and generated images) served to the ImageCache by name. The creator of a
-// custom ImageInput is a plain function, so the arrays are found through this registry.
-struct MemoryPixels {
-  ImageDesc desc;
-  bool associate = false;
-};
-
-class MemoryRegistry {
- public:
-  static MemoryRegistry& get() {
-    static MemoryRegistry registry;
-    return registry;
-  }
-  void add(const std::string& name, std::shared_ptr<const MemoryPixels> pixels) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    entries_[name] = std::move(pixels);
-  }
-  void remove(const std::string& name) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    entries_.erase(name);
-  }
-  std::shared_ptr<const MemoryPixels> find(const std::string& name) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    const auto it = entries_.find(name);
-    return it == entries_.end() ? nullptr : it->second;
-  }
-
- private:
-  std::mutex mutex_;
-  std::map<std::string, std::shared_ptr<const MemoryPixels>> entries_;
-};
-
-class MemoryImageInput final : public oiio::ImageInput {
- public:
-  const char* format_name() const override { return "morpho_memory"; }
-  bool open(const std::string& name, oiio::ImageSpec& newspec) override {
-    pixels_ = MemoryRegistry::get().find(name);
-    if (!pixels_) {
-      errorfmt("no pixels registered as {}", name);
-      return false;
-    }
-    const ImageDesc& d = pixels_->desc;
-    m_spec = oiio::ImageSpec(d.width, d.height, d.channels, d.pixels_u8 ? oiio::TypeDesc::UINT8 : oiio::TypeDesc::FLOAT);
-    newspec = m_spec;
-    return true;
-  }
-  bool close() override {
-    pixels_.reset();
-    return true;
-  }
-  // OIIO's row 0 is the top; Blender's is the bottom.
-  bool read_native_scanline(int subimage, int miplevel, int y, int z, void* data) override {
-    if (!pixels_ || subimage != 0 || miplevel != 0 || y < 0 || y >= m_spec.height) return false;
-    const ImageDesc& d = pixels_->desc;
-    const size_t row = size_t(d.height - 1 - y), n = size_t(d.width) * size_t(d.channels);
-    const bool alpha = d.channels == 2 || d.channels >= 4;
-    const int alpha_channel = d.channels == 2 ? 1 : 3;
-    if (d.pixels_u8) {
-      auto* out = static_cast<uint8_t*>(data);
-      std::memcpy(out, d.pixels_u8 + row * n, n);
-      // Byte buffers are straight; Cycles premultiplies them in 8 bits (util_image_multiply_native).
-      if (alpha && pixels_->associate) {
-        for (int x = 0; x < d.width; ++x) {
-          uint8_t* p = out + size_t(x) * size_t(d.channels);
-          for (int c = 0; c < d.channels; ++c) {
-            if (c != alpha_channel) p[c] = uint8_t((uint32_t(p[c]) * uint32_t(p[alpha_channel])) / 255u);
-          }
-        }
-      }
-      return true;
-    }
-    auto* out = static_cast<float*>(data);
-    std::memcpy(out, d.pixels_f32 + row * n, n * sizeof(float));
-    for (int x = 0; x < d.width; ++x) {
-      float* p = out + size_t(x) * size_t(d.channels);
-      bool finite = true;
-      for (int c = 0; c < d.channels; ++c) finite &= std::isfinite(p[c]);
-      if (!finite) {
-        std::fill_n(p, d.channels, 0.0f);  // as Cycles: a pixel with any NaN/Inf becomes 0
-        continue;
-      }
-      if (!alpha) continue;
-      const float a = p[alpha_channel];
-      for (int c = 0; c < d.channels; ++c) {
-        if (c == alpha_channel) continue;
-        if (pixels_->associate && !d.pixels_premultiplied) p[c] *= a;
-        else if (!pixels_->associate && d.pixels_premultiplied && a != 0.0f && a != 1.0f) p[c] /= a;
-      }
-    }
-    return true;
-  }
-
- private:
-  std::shared_ptr<const MemoryPixels> pixels_;
-};
-
-oiio::ImageInput* create_memory_input() { return new MemoryImageInput; }
 
 std::string udim_path(const std::string& pattern, int tile) {
   std::string path = pattern;
@@ -219,72 +112,6 @@ class SrgbDecode {
   float power_[kIntervals + 1];
 };
 
-// The texels of a level read tile by tile through the TileCache: texel (x, y) lies in tile
-// (x >> shift, y >> shift) of 2^shift square tiles, at (y & mask, x & mask) inside it. A read
-// pins the tiles it touches (at most 4: a bicubic read spans 4 texels, a tile at least 8) until
-// the accessor goes; `failed` when one could not be had (the lookup then goes through OIIO).
-template <class T>
-struct TileTexels {
-  using Value = T;
-  const TileCache& cache;
-  int level = 0;
-  int shift = 0, tiles_x = 0;
-  struct Pin {
-    int tile;
-    int32_t slot;
-    const T* texels;
-  };
-  Pin pins[4];
-  int count = 0;
-  bool failed = false;
-  TileTexels(const TileCache& c, int l, int s, int tx) : cache(c), level(l), shift(s), tiles_x(tx) {}
-  TileTexels(const TileTexels&) = delete;
-  ~TileTexels() { release(); }
-  void release() {
-    for (int i = 0; i < count; ++i) cache.unpin(pins[i].slot);
-    count = 0;
-  }
-  template <int kChannels>
-  const T* texel(int x, int y) {
-    static const T zeros[4] = {};
-    const int tile = (y >> shift) * tiles_x + (x >> shift);
-    const T* texels = nullptr;
-    for (int i = 0; i < count; ++i) {
-      if (pins[i].tile == tile) texels = pins[i].texels;
-    }
-    if (texels == nullptr) {
-      int32_t slot = -1;
-      texels = count < 4 ? static_cast<const T*>(cache.pin(level, tile, slot)) : nullptr;
-      if (texels == nullptr) {
-        failed = true;
-        return zeros;
-      }
-      pins[count++] = {tile, slot, texels};
-    }
-    const int mask = (1 << shift) - 1;
-    return texels + ((size_t(y & mask) << shift) + size_t(x & mask)) * size_t(kChannels);
-  }
-  template <int kChannels>
-  const T* texel_if(bool in, int x, int y) {
-    static const T zeros[4] = {};
-    return in ? texel<kChannels>(x, y) : zeros;
-  }
-};
-
-template <class T>
-bool read_tiled_level(const TileCache& cache, int cache_level, int shift, int width, int height, int channels, float s, float t,
-                      const TextureLookup& at, float out[4]) {
-  using namespace resident_lookup;
-  TileTexels<T> src(cache, cache_level, shift, (width + (1 << shift) - 1) >> shift);
-  switch (channels) {
-    case 1: read_level_with<1>(src, width, height, s, t, at, out); break;
-    case 2: read_level_with<2>(src, width, height, s, t, at, out); break;
-    case 3: read_level_with<3>(src, width, height, s, t, at, out); break;
-    default: read_level_with<4>(src, width, height, s, t, at, out); break;
-  }
-  return !src.failed;
-}
-
 }  // namespace
 
 // Private texture systems are recycled, never destroyed. OpenImageIO keeps each thread's state
@@ -344,31 +171,19 @@ struct ImageTable::Image {
   // OIIO's level choice (oiio_probes), and the coarsest of them held in memory when the limit
   // allows (update_residency): a lookup that OIIO would make as one probe of a held level reads
   // it directly instead of going through OIIO's cache.
-  struct Level {
-    int width = 0, height = 0;
-    std::vector<float> texels_f32;
-    std::vector<uint8_t> texels_u8;  // 8-bit files: as stored (a quarter of the memory)
-  };
+  using Level = ImageLevel;
   std::vector<Level> levels;  // every level; texels only in those from first_resident on
   bool levels_u8 = false;
   std::vector<int64_t> pyramid_bytes;  // pyramid_bytes[m]: levels m, m + 1, ... together, as held
   std::string file;  // the file OIIO reads (empty: pixels in memory), and how it reads its alpha
   bool file_unassociated = false;
   int first_resident = -1;  // -1: none held
-  // Levels [0, tiled_levels) read tile by tile through the table's TileCache (levels of a tiled,
-  // MIP-mapped file, its tiled copy, that are not held whole): their numbers in the cache, the
-  // tile size (2^tile_shift square), and the file they are read from.
-  int tiled_levels = 0;
-  int tiled_plan = -1;  // the levels asked for (update_residency): the cache is remade when it changes
-  int tile_shift = 0;
   int64_t file_bytes = 0;  // its texels at every level in every UDIM tile, about (OIIO's share of the limit)
-  std::vector<int> cache_levels;
-  // The file they are read from, open once (a reader per level held 5 levels x 16 images open
-  // under bench/textures_memory.py's 8 MiB limit, 1.15 x the limit; switching levels re-reads a
-  // TIFF directory, not measurable beside the tile reads).
-  std::unique_ptr<oiio::ImageInput> tile_input;
+  // Levels [0, tiled.count) read tile by tile through the table's TileCache (levels of a tiled,
+  // MIP-mapped file, its tiled copy, that are not held whole; shading/image_table_tiles.h).
+  TiledLevels tiled;
   bool resident() const { return first_resident >= 0; }
-  bool direct() const { return first_resident >= 0 || tiled_levels > 0; }
+  bool direct() const { return first_resident >= 0 || tiled.count > 0; }
   bool missing() const {
     return std::all_of(handles.begin(), handles.end(), [](auto* h) { return h == nullptr; });
   }
@@ -406,7 +221,7 @@ int64_t ImageTable::cache_memory_bytes() const {
 }
 
 int ImageTable::tiled_levels(int32_t id) const {
-  return id >= 0 && size_t(id) < images_.size() ? images_[size_t(id)]->tiled_levels : 0;
+  return id >= 0 && size_t(id) < images_.size() ? images_[size_t(id)]->tiled.count : 0;
 }
 
 int64_t ImageTable::tile_reads() const { return tiles_->reads(); }
@@ -667,80 +482,20 @@ void ImageTable::update_residency() {
                     : image->resident()                                                 ? image->first_resident
                                                                                         : int(image->levels.size());
     ends.push_back(end);
-    same = same && image->tiled_plan == end;
+    same = same && image->tiled.plan == end;
   }
   if (same) return;
   tiles_->clear();
   tile_budget_ = -1;
   for (size_t i = 0; i < images_.size(); ++i) {
     Image& image = *images_[i];
-    image.tiled_levels = 0;
-    image.cache_levels.clear();
-    image.tile_input.reset();
-    image.tiled_plan = ends[i];
-    if (ends[i] > 0) image.tiled_levels = make_tiled(image, ends[i]);
-  }
-}
-
-int ImageTable::make_tiled(Image& image, int end) {
-  // The levels as OIIO's cache reads them: the same file, opened with the same alpha setting, its
-  // tiles converted as the resident levels are (8-bit as bytes, the rest as float).
-  oiio::ImageSpec config;
-  if (image.file_unassociated) config.attribute("oiio:UnassociatedAlpha", 1);
-  auto in = oiio::ImageInput::open(image.file, &config);
-  if (!in) {
-    (void)oiio::geterror();
-    return 0;
-  }
-  const int channels = image.channels[0];
-  const oiio::TypeDesc format = image.levels_u8 ? oiio::TypeDesc::UINT8 : oiio::TypeDesc::FLOAT;
-  int shift = -1, count = 0;
-  for (int m = 0; m < end; ++m, ++count) {
-    const Image::Level& level = image.levels[size_t(m)];
-    if (!in->seek_subimage(0, m)) break;
-    const oiio::ImageSpec& spec = in->spec();
-    const int tile = spec.tile_width;
-    // Square tiles of a power of two, at least 8 wide (a bicubic read's 4 x 4 texels in 4 tiles
-    // at most), the same in every level, the level as OIIO has it, 8-bit where it is held so.
-    int s = 0;
-    while (s < 16 && (1 << s) < tile) ++s;
-    if (tile < 8 || (1 << s) != tile || spec.tile_height != tile || spec.tile_depth > 1 || spec.width != level.width ||
-        spec.height != level.height || spec.x != 0 || spec.y != 0 || spec.nchannels < channels ||
-        (image.levels_u8 != (spec.format == oiio::TypeDesc::UINT8)) || (shift >= 0 && s != shift)) {
-      break;
+    image.tiled = TiledLevels();
+    image.tiled.plan = ends[i];
+    if (ends[i] > 0) {
+      make_tiled_levels(*tiles_, image.file, image.file_unassociated, image.channels[0], image.levels_u8, image.levels, ends[i],
+                        image.tiled);
     }
-    shift = s;
   }
-  (void)in->geterror();
-  if (count == 0) return 0;
-  image.tile_shift = shift;
-  image.tile_input = std::move(in);
-  oiio::ImageInput* input = image.tile_input.get();
-  const int tile = 1 << shift;
-  const size_t tile_bytes = size_t(tile) * size_t(tile) * size_t(channels) * format.size();
-  for (int m = 0; m < count; ++m) {
-    const int width = image.levels[size_t(m)].width, height = image.levels[size_t(m)].height;
-    const int tiles_x = (width + tile - 1) / tile, tiles_y = (height + tile - 1) / tile;
-    // Tiles stored as they are held (all channels, 8-bit or float) are read straight into the
-    // slot (read_native_tile: for an uncompressed copy one read of the tile's bytes); others
-    // through read_tiles, which converts (half to float) through a buffer of its own.
-    oiio::ImageSpec level_spec;
-    const bool native = input->seek_subimage(0, m, level_spec) && level_spec.nchannels == channels && level_spec.format == format;
-    image.cache_levels.push_back(tiles_->add_level(tiles_x * tiles_y, tile_bytes, [=](int index, void* texels) {
-      const int x0 = (index % tiles_x) * tile, y0 = (index / tiles_x) * tile;
-      if (native) {
-        const bool ok = input->read_native_tile(0, m, x0, y0, 0, texels);
-        if (!ok) (void)input->geterror();
-        return ok;
-      }
-      const oiio::stride_t xstride = oiio::stride_t(format.size()) * channels, ystride = xstride * tile;
-      const bool ok = input->read_tiles(0, m, x0, std::min(x0 + tile, width), y0, std::min(y0 + tile, height), 0, 1, 0,
-                                        channels, format, texels, xstride, ystride, oiio::AutoStride);
-      if (!ok) (void)input->geterror();
-      return ok;
-    }));
-  }
-  return count;
 }
 
 bool ImageTable::resident(int32_t id) const { return first_resident_level(id) >= 0; }
@@ -750,48 +505,27 @@ int ImageTable::first_resident_level(int32_t id) const {
 }
 
 void ImageTable::apply_cache_limit() {
-  // The limit bounds what the textures add to the process, not only OIIO's tiles: the resident
-  // levels, OIIO's state per open file (ImageSpecs per MIP level, decompressor states, tile map:
-  // 0.9 MiB for 16 files, heaptrack) and, while the cache evicts, the freed tiles that malloc keeps
-  // in the render threads' arenas (1.7-2.1 MiB at an 8 MiB cache: 20-25 %; bench/textures_memory.py,
-  // docs/PERFORMANCE.md). OIIO's cache gets what is left of them.
-  //
-  // The table's own tile cache (levels read tile by tile) takes a share of what is left as its
-  // levels' share of the bytes not held whole (OIIO serves the rest), without the churn: its
-  // buffers are reused in place, never freed while it holds them. Each file it reads is open once
-  // more (kLevelInputBytes, kLevelInputBytesPerTile).
-  int64_t files = 0, tiled_bytes = 0, oiio_bytes = 0;
-  double level_inputs = 0.0;
+  // What the limit covers besides OIIO's tiles, and its split (shading/image_table_tiles.h).
+  TextureHoldings held;
+  held.resident_bytes = resident_bytes_;
   for (const auto& image : images_) {
-    for (const auto* handle : image->handles) files += handle != nullptr;
-    if (image->tile_input != nullptr) {
-      // The finest level's directory at most (the reader holds one level's at a time).
-      const int tile = 1 << image->tile_shift;
-      const double tiles = std::ceil(double(image->levels[0].width) / tile) * std::ceil(double(image->levels[0].height) / tile);
-      level_inputs += kLevelInputBytes + kLevelInputBytesPerTile * tiles;
-    }
+    for (const auto* handle : image->handles) held.files += handle != nullptr;
+    if (!image->levels.empty()) held.reader_bytes += tiled_reader_bytes(image->tiled, image->levels[0].width, image->levels[0].height);
     if (image->pyramid_bytes.empty()) {
-      oiio_bytes += std::max<int64_t>(image->file_bytes, 1);  // OIIO serves all of it
+      held.oiio_bytes += std::max<int64_t>(image->file_bytes, 1);  // OIIO serves all of it
       continue;
     }
     const int64_t total = image->pyramid_bytes[0];
-    const int64_t held = image->resident() ? image->pyramid_bytes[size_t(image->first_resident)] : 0;
-    const int64_t tiled = image->tiled_levels > 0 ? total - image->pyramid_bytes[size_t(image->tiled_levels)] : 0;
-    tiled_bytes += tiled;
-    oiio_bytes += std::max<int64_t>(total - held - tiled, 0);
+    const int64_t resident = image->resident() ? image->pyramid_bytes[size_t(image->first_resident)] : 0;
+    const int64_t tiled = image->tiled.count > 0 ? total - image->pyramid_bytes[size_t(image->tiled.count)] : 0;
+    held.tiled_bytes += tiled;
+    held.oiio_bytes += std::max<int64_t>(total - resident - tiled, 0);
   }
-  const double mib = 1024.0 * 1024.0;
-  const double rest =
-      double(max_memory_mb_) - double(resident_bytes_) / mib - (double(files) * kFileStateBytes + level_inputs) / mib;
-  const double tiled_share = tiled_bytes + oiio_bytes > 0 ? double(tiled_bytes) / double(tiled_bytes + oiio_bytes) : 0.0;
-  const double tile_mb = std::max(rest, 0.0) * tiled_share;
-  const double oiio_share = 1.0 - tiled_share;
-  const double mb = std::max(std::max(rest, 0.0) * oiio_share / (1.0 + kEvictionChurn), 0.25 * double(max_memory_mb_) * oiio_share);
-  system_->ts->attribute("max_memory_MB", float(std::max(mb, 0.25)));
-  const int64_t budget = int64_t(tile_mb * mib);
-  if (tiles_->levels() > 0 && budget != tile_budget_) {
-    tiles_->configure(budget);
-    tile_budget_ = budget;
+  const TextureBudget budget = split_texture_budget(max_memory_mb_, held);
+  system_->ts->attribute("max_memory_MB", budget.oiio_mb);
+  if (tiles_->levels() > 0 && budget.tile_bytes != tile_budget_) {
+    tiles_->configure(budget.tile_bytes);
+    tile_budget_ = budget.tile_bytes;
   }
 }
 
@@ -830,17 +564,14 @@ bool ImageTable::read_resident(const Image& image, float s, float t, const Textu
               [&](int m) { return std::min(levels[size_t(m)].width, levels[size_t(m)].height); }, probes);
   const int channels = image.channels[0];
   if (!image.resident() || probes.level < image.first_resident) {
-    if (probes.level >= image.tiled_levels) return false;  // a level OIIO's cache holds
+    if (probes.level >= image.tiled.count) return false;  // a level OIIO's cache holds
     // A level read tile by tile (the same reads, the texels from the tile cache).
     const Image::Level& l = levels[size_t(probes.level)];
-    const int cache_level = image.cache_levels[size_t(probes.level)];
     for (int i = 0; i < probes.count; ++i) {
       float value[4] = {0, 0, 0, 0};
       const float si = s + probes.pos[i] * probes.ds, ti = t + probes.pos[i] * probes.dt;
-      const bool read = image.levels_u8 ? read_tiled_level<uint8_t>(*tiles_, cache_level, image.tile_shift, l.width, l.height,
-                                                                     channels, si, ti, at, value)
-                                        : read_tiled_level<float>(*tiles_, cache_level, image.tile_shift, l.width, l.height,
-                                                                  channels, si, ti, at, value);
+      const bool read = read_tiled_level(*tiles_, image.tiled, probes.level, image.levels_u8, l.width, l.height, channels, si,
+                                         ti, at, value);
       if (!read) return false;
       for (int c = 0; c < channels; ++c) texel[c] += probes.weight[i] * value[c];
     }

@@ -95,7 +95,6 @@ class ImageTable {
   void lookup_tile(const Image& image, size_t tile, float s, float t, const TextureLookup& at, float rgba[4]) const;
   bool read_resident(const Image& image, float s, float t, const TextureLookup& at, float rnd, float texel[4]) const;
   bool make_resident(Image& image, int first);
-  int make_tiled(Image& image, int end);
   void release_resident(Image& image);
   // A warning naming the image when any of its `count` / `channels` pixels has a NaN or Inf.
   void warn_non_finite(const std::string& what, const float* values, size_t count, int channels);
