@@ -73,6 +73,32 @@ void op_uv_map(const int32_t* a, EvalState& s) {
   s.set(a[1], Vec3(v[0], v[1], 0.0f));
 }
 
+// UV Map at the point and at the two footprint offsets (dP.dx, dP.dy) in one operation: what
+// `uv_map; set_offset 1; uv_map; set_offset 2; uv_map; set_offset 0` of one map computes, the
+// sequence the add-on emits for an image's footprint (the program loader fuses it,
+// ShaderProgram::fuse_footprint_uv_maps), with the attribute found once and a 2-component map
+// interpolated inline. Per offset the arithmetic of op_uv_map (EvalState::bary_u/v,
+// TriangleMesh::interpolate): the same values bit for bit. (attribute) -> (uv, uv at dP.dx, at dP.dy)
+void op_uv_map_footprint(const int32_t* a, EvalState& s) {
+  const ShaderGlobals& ctx = s.ctx;
+  const MeshAttribute* attribute = ctx.mesh != nullptr ? ctx.mesh->attribute_by_id(s.program.attribute_id(a[0])) : nullptr;
+  const int saved = s.offset;
+  for (int k = 0; k < 3; ++k) {
+    s.offset = k;
+    float v[4] = {0.0f, 0.0f, 0.0f, 1.0f};
+    if (attribute != nullptr && attribute->components == 2) {
+      const float u = s.bary_u(), w = s.bary_v(), r = 1.0f - u - w;
+      const float* c = attribute->data + size_t(ctx.triangle) * 6;
+      v[0] = r * c[0] + u * c[2] + w * c[4];
+      v[1] = r * c[1] + u * c[3] + w * c[5];
+    } else if (attribute != nullptr) {
+      ctx.mesh->interpolate(*attribute, ctx.triangle, s.bary_u(), s.bary_v(), v);
+    }
+    s.set(a[1 + k], Vec3(v[0], v[1], 0.0f));
+  }
+  s.offset = saved;
+}
+
 // Attribute node: Color/Vector, Fac, Alpha (svm_node_attr).
 void op_attribute(const int32_t* a, EvalState& s) {
   float v[4];
@@ -166,6 +192,7 @@ void op_set_offset(const int32_t* a, EvalState& s) { s.offset = clamp(a[0], 0, 2
 constexpr OpDef kTexCoord{"texture_coordinate", "pV", op_texture_coordinate, true, kTexCoordModes};
 constexpr OpDef kObjectCoord{"object_coordinate", "cnV", op_object_coordinate, true};
 constexpr OpDef kUvMap{"uv_map", "aV", op_uv_map, true};
+constexpr OpDef kUvMapFootprint{"uv_map_footprint", "aVVV", op_uv_map_footprint, true};
 constexpr OpDef kAttribute{"attribute", "aVFF", op_attribute, true};
 constexpr OpDef kColorAttribute{"color_attribute", "aVF", op_color_attribute, true};
 constexpr OpDef kGeometry{"geometry", "pV", op_geometry, true, kGeometryModes};
@@ -173,8 +200,9 @@ constexpr OpDef kTangentRadial{"tangent_radial", "pV", op_tangent_radial, true, 
 constexpr OpDef kTangentUv{"tangent_uv", "aV", op_tangent_uv, true};
 constexpr OpDef kBackfacing{"backfacing", "F", op_backfacing, true};
 constexpr OpDef kSetOffset{"set_offset", "p", op_set_offset, true};
-constexpr const OpDef* kOps[] = {&kTexCoord, &kObjectCoord, &kUvMap, &kAttribute, &kColorAttribute,
-                                 &kGeometry, &kTangentRadial, &kTangentUv, &kBackfacing, &kSetOffset};
+constexpr const OpDef* kOps[] = {&kTexCoord,      &kObjectCoord,    &kUvMap,    &kUvMapFootprint,
+                                 &kAttribute,     &kColorAttribute, &kGeometry, &kTangentRadial,
+                                 &kTangentUv,     &kBackfacing,     &kSetOffset};
 
 }  // namespace
 

@@ -1,5 +1,6 @@
 #include "shading/program.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -168,6 +169,38 @@ void ShaderProgram::validate_and_fold(const ProgramDesc& desc) {
   for (float& v : initial_stack_) {
     if (!std::isfinite(v)) v = 0.0f;  // a folded operation may overflow; NaN must not reach a pixel
   }
+  fuse_footprint_uv_maps();
+}
+
+void ShaderProgram::fuse_footprint_uv_maps() {
+  // Six dispatches and three attribute look-ups per image lookup become one of each (the textured
+  // room's floor: 10 instructions per hit -> 5). The program is straight-line code, so the
+  // offset each instruction runs at is known here.
+  static const OpDef* const uv = find_shader_op("uv_map");
+  static const OpDef* const set_offset = find_shader_op("set_offset");
+  static const OpDef* const fused = find_shader_op("uv_map_footprint");
+  const size_t n = instructions_.size();
+  auto is = [&](size_t i, const OpDef* op) { return i < n && instructions_[i].op == op; };
+  auto arg = [&](size_t i, int k) { return args_[instructions_[i].first_arg + uint32_t(k)]; };
+  std::vector<Instruction> out;
+  out.reserve(n);
+  int offset = 0;
+  for (size_t i = 0; i < n;) {
+    if (offset == 0 && is(i, uv) && is(i + 1, set_offset) && arg(i + 1, 0) == 1 && is(i + 2, uv) && arg(i + 2, 0) == arg(i, 0) &&
+        is(i + 3, set_offset) && arg(i + 3, 0) == 2 && is(i + 4, uv) && arg(i + 4, 0) == arg(i, 0) && is(i + 5, set_offset) &&
+        arg(i + 5, 0) == 0) {
+      const uint32_t first = uint32_t(args_.size());
+      const int32_t fused_args[4] = {arg(i, 0), arg(i, 1), arg(i + 2, 1), arg(i + 4, 1)};
+      args_.insert(args_.end(), fused_args, fused_args + 4);
+      out.push_back({fused, first});
+      i += 6;
+      continue;
+    }
+    if (instructions_[i].op == set_offset) offset = std::clamp(arg(i, 0), 0, 2);
+    out.push_back(instructions_[i]);
+    ++i;
+  }
+  instructions_ = std::move(out);
 }
 
 void ShaderProgram::evaluate(const ShaderGlobals& ctx, float* stack) const {

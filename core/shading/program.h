@@ -125,6 +125,9 @@ class ShaderProgram {
     uint32_t first_arg;
   };
   void validate_and_fold(const ProgramDesc& desc);
+  // `uv_map; set_offset 1; uv_map; set_offset 2; uv_map; set_offset 0` of one map, run from
+  // offset 0 (an image's footprint, as the add-on compiles it), becomes one uv_map_footprint.
+  void fuse_footprint_uv_maps();
 
   std::string owner_;
   std::vector<int32_t> args_;            // every instruction's arguments (unused outputs remapped)

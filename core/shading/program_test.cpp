@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "base/error.h"
+#include "geometry/mesh.h"
 #include "shading/program_builder_test_util.h"
 
 #include <set>
@@ -131,6 +132,68 @@ TEST(ShaderProgram, OffsetsDisplacePositionReadsUntilReset) {
   EXPECT_NEAR(length(d), 0.5f, 1e-6f);
   EXPECT_NEAR(dot(d, ctx.ng), 0.0f, 1e-6f);  // in the tangent plane, as Cycles' dP.dx
   EXPECT_FLOAT_EQ(stack[size_t(again)], 1.0f);
+}
+
+// An image's footprint as the add-on compiles it (the UV map at the point, at dP.dx and at dP.dy,
+// then back to offset 0) loads as one uv_map_footprint that gives the sequence's values bit for
+// bit; the same sequence with a do-nothing set_offset inside stays as written (the reference).
+TEST(ShaderProgram, TheUvMapAtThreeOffsetsIsFusedIntoOneOperationWithTheSameValues) {
+  const std::vector<float> vertices{0, 0, 0, 2, 0, 0, 0, 3, 0};
+  const std::vector<uint32_t> triangles{0, 1, 2};
+  const std::vector<float> uvs{0.1f, 0.2f, 0.9f, 0.3f, 0.2f, 0.7f};  // per corner, as Blender's
+  MeshArrays arrays;
+  arrays.vertices = vertices.data();
+  arrays.num_vertices = 3;
+  arrays.triangles = triangles.data();
+  arrays.num_triangles = 1;
+  arrays.attributes.push_back({"$uv", 2, uvs.data()});
+  TriangleMesh mesh("tri", arrays);
+  mesh.bind_attribute_ids({"$uv"});
+  auto footprint = [](bool fusable, int32_t& uv0, int32_t& uv1, int32_t& uv2, int32_t& after) {
+    TestProgram p;
+    p.desc.attribute_names = {"$uv"};
+    uv0 = p.slot(3), uv1 = p.slot(3), uv2 = p.slot(3), after = p.slot(3);
+    p.emit("uv_map", {0, uv0});
+    if (!fusable) p.emit("set_offset", {0});
+    p.emit("set_offset", {1});
+    p.emit("uv_map", {0, uv1});
+    p.emit("set_offset", {2});
+    p.emit("uv_map", {0, uv2});
+    p.emit("set_offset", {0});
+    p.emit("geometry", {0, after});  // the position: at offset 0 again
+    ShaderProgram program = p.build();
+    program.bind_attributes({0});
+    return program;
+  };
+  int32_t a0, a1, a2, a_after, b0, b1, b2, b_after;
+  const ShaderProgram fused = footprint(true, a0, a1, a2, a_after);
+  const ShaderProgram reference = footprint(false, b0, b1, b2, b_after);
+  EXPECT_EQ(fused.instruction_count(), 2u);
+  EXPECT_EQ(reference.instruction_count(), 8u);
+  for (const float u : {0.0f, 0.1f, 0.37f, 0.6f}) {
+    for (const float v : {0.0f, 0.25f, 0.4f}) {
+      ShaderGlobals ctx;
+      ctx.mesh = &mesh;
+      ctx.p = Vec3(2.0f * u, 3.0f * v, 0.0f);
+      ctx.u = u, ctx.v = v;
+      ctx.du_dp = Vec3(0.5f, 0.0f, 0.0f), ctx.dv_dp = Vec3(0.0f, 1.0f / 3.0f, 0.0f);
+      ctx.ng = Vec3(0.0f, 0.0f, 1.0f);
+      ctx.footprint = 0.05f;
+      ctx.set_offsets();
+      std::vector<float> a(fused.stack_size()), b(reference.stack_size());
+      fused.evaluate(ctx, a.data());
+      reference.evaluate(ctx, b.data());
+      for (const auto& [x, y] : {std::pair{a0, b0}, {a1, b1}, {a2, b2}, {a_after, b_after}}) {
+        for (int c = 0; c < 3; ++c) EXPECT_EQ(a[size_t(x + c)], b[size_t(y + c)]) << u << " " << v << " slot " << x;
+      }
+      // The offsets' values are the map's at the displaced barycentrics (not the point's again).
+      const float w = 1.0f - u - v;
+      EXPECT_NEAR(a[size_t(a0)], w * 0.1f + u * 0.9f + v * 0.2f, 1e-6f);
+      EXPECT_GT(std::abs(a[size_t(a1)] - a[size_t(a0)]) + std::abs(a[size_t(a1) + 1] - a[size_t(a0) + 1]), 1e-3f);
+      EXPECT_GT(std::abs(a[size_t(a2)] - a[size_t(a0)]) + std::abs(a[size_t(a2) + 1] - a[size_t(a0) + 1]), 1e-3f);
+      EXPECT_EQ(a[size_t(a_after)], ctx.p.x);
+    }
+  }
 }
 
 TEST(ShaderProgram, RejectsMalformedProgramsNamingTheProblem) {
