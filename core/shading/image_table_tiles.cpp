@@ -27,6 +27,7 @@ constexpr double kEvictionChurn = 0.25;
 template <class T>
 struct TileTexels {
   using Value = T;
+  static constexpr bool kContiguous = false;  // a read's texels may lie in up to 4 tiles
   const TileCache& cache;
   int level = 0;
   int shift = 0, tiles_x = 0;

@@ -9,6 +9,7 @@
 #include <OpenImageIO/fmath.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <type_traits>
@@ -38,9 +39,18 @@ inline bool wrap_texel(int& x, int width, TextureExtension e) {
   }
 }
 
+// OIIO's uchar2float, float(v) * (1 / 255), for each of the 256 values: a load instead of a
+// conversion and a multiplication per texel channel (12 per bilinear RGB read), the same floats
+// (the table is that product, computed with the same float rounding).
+inline constexpr std::array<float, 256> kUcharToFloat = [] {
+  std::array<float, 256> table{};
+  for (int i = 0; i < 256; ++i) table[size_t(i)] = float(i) * (1.0f / 255.0f);
+  return table;
+}();
+
 template <class T>
 float texel_value(T v) {
-  if constexpr (std::is_same_v<T, uint8_t>) return float(v) * (1.0f / 255.0f);  // OIIO's uchar2float
+  if constexpr (std::is_same_v<T, uint8_t>) return kUcharToFloat[v];
   else return v;
 }
 
@@ -145,6 +155,7 @@ void oiio_probes(float dsdx, float dtdx, float dsdy, float dtdy, float rnd, int 
 template <class T>
 struct LevelTexels {
   using Value = T;
+  static constexpr bool kContiguous = true;  // rows of `width` texels one after another
   const T* texels;
   int width;
   template <int kChannels>
@@ -181,6 +192,23 @@ void read_bilinear(Texels& src, int width, int height, float s, float t, Texture
   const float fx = std::floor(x), fy = std::floor(y);
   const float ax = x - fx, ay = y - fy;
   int x0 = int(fx), x1 = x0 + 1, y0 = int(fy), y1 = y0 + 1;
+  if constexpr (Texels::kContiguous) {
+    // The 2 x 2 texels inside the level (almost every read): Repeat's first texel wrapped once per
+    // axis (its neighbour is the next texel unless it is the last), no wrap in the other modes;
+    // the four are two pairs of neighbours in two rows, with the same products and sums as below.
+    int xa = x0, ya = y0;
+    if (e == TextureExtension::Repeat) wrap_texel(xa, width, e), wrap_texel(ya, height, e);
+    if (unsigned(xa) < unsigned(width - 1) && unsigned(ya) < unsigned(height - 1)) {
+      const auto* p00 = src.template texel<channels>(xa, ya);
+      const auto* p10 = p00 + size_t(width) * size_t(channels);
+      for (int c = 0; c < channels; ++c) {
+        const float r0 = (1.0f - ax) * texel_value(p00[c]) + ax * texel_value(p00[channels + c]);
+        const float r1 = (1.0f - ax) * texel_value(p10[c]) + ax * texel_value(p10[channels + c]);
+        out[c] = (1.0f - ay) * r0 + ay * r1;
+      }
+      return;
+    }
+  }
   const bool in_x0 = wrap_texel(x0, width, e), in_x1 = wrap_texel(x1, width, e);
   const bool in_y0 = wrap_texel(y0, height, e), in_y1 = wrap_texel(y1, height, e);
   float row0[4] = {0, 0, 0, 0}, row1[4] = {0, 0, 0, 0};
@@ -212,6 +240,19 @@ inline void bspline_lerps(float f, float& h0, float& h1, float& g1) {
   h1 = w3 / g1;
 }
 
+// The B-spline's lerps over 4 x 4 texels (rows j, columns i, channels): texturesys.cpp's order.
+template <int kChannels>
+void bicubic_from_texels(const float (&v)[4][4][kChannels], float h0x, float h1x, float g1x, float h0y, float h1y, float g1y,
+                         float out[4]) {
+  for (int c = 0; c < kChannels; ++c) {
+    float col[4];
+    for (int j = 0; j < 4; ++j) {
+      col[j] = lerp_like_oiio(lerp_like_oiio(v[j][0][c], v[j][1][c], h0x), lerp_like_oiio(v[j][2][c], v[j][3][c], h1x), g1x);
+    }
+    out[c] = lerp_like_oiio(lerp_like_oiio(col[0], col[1], h0y), lerp_like_oiio(col[2], col[3], h1y), g1y);
+  }
+}
+
 template <int kChannels, class Texels>
 void read_bicubic(Texels& src, int width, int height, float s, float t, TextureExtension e, float out[4]) {
   constexpr int channels = kChannels;
@@ -221,6 +262,24 @@ void read_bicubic(Texels& src, int width, int height, float s, float t, TextureE
   float h0x, h1x, g1x, h0y, h1y, g1y;
   bspline_lerps(x - fx, h0x, h1x, g1x);
   bspline_lerps(y - fy, h0y, h1y, g1y);
+  // The 4 x 4 texels once (rows j, columns i, channels), then each channel's lerps.
+  float v[4][4][channels];
+  if constexpr (Texels::kContiguous) {
+    // Inside the level (Repeat's texel wrapped once per axis, as for the bilinear read): four runs
+    // of 4 neighbours, the same values as below.
+    int xa = sx, ya = sy;
+    if (e == TextureExtension::Repeat) wrap_texel(xa, width, e), wrap_texel(ya, height, e);
+    if (xa >= 1 && xa + 2 < width && ya >= 1 && ya + 2 < height) {
+      const auto* row = src.template texel<channels>(xa - 1, ya - 1);
+      for (int j = 0; j < 4; ++j, row += size_t(width) * size_t(channels)) {
+        for (int i = 0; i < 4; ++i) {
+          for (int c = 0; c < channels; ++c) v[j][i][c] = texel_value(row[i * channels + c]);
+        }
+      }
+      bicubic_from_texels<channels>(v, h0x, h1x, g1x, h0y, h1y, g1y, out);
+      return;
+    }
+  }
   int xs[4], ys[4];
   bool xin[4], yin[4];
   for (int k = 0; k < 4; ++k) {
@@ -228,8 +287,6 @@ void read_bicubic(Texels& src, int width, int height, float s, float t, TextureE
     xin[k] = wrap_texel(xs[k], width, e);
     yin[k] = wrap_texel(ys[k], height, e);
   }
-  // The 4 x 4 texels once (rows j, columns i, channels), then each channel's lerps.
-  float v[4][4][channels];
   for (int j = 0; j < 4; ++j) {
     for (int i = 0; i < 4; ++i) {
       const bool in = xin[i] && yin[j];
@@ -237,13 +294,7 @@ void read_bicubic(Texels& src, int width, int height, float s, float t, TextureE
       for (int c = 0; c < channels; ++c) v[j][i][c] = in ? texel_value(p[c]) : 0.0f;
     }
   }
-  for (int c = 0; c < channels; ++c) {
-    float col[4];
-    for (int j = 0; j < 4; ++j) {
-      col[j] = lerp_like_oiio(lerp_like_oiio(v[j][0][c], v[j][1][c], h0x), lerp_like_oiio(v[j][2][c], v[j][3][c], h1x), g1x);
-    }
-    out[c] = lerp_like_oiio(lerp_like_oiio(col[0], col[1], h0y), lerp_like_oiio(col[2], col[3], h1y), g1y);
-  }
+  bicubic_from_texels<channels>(v, h0x, h1x, g1x, h0y, h1y, g1y, out);
 }
 
 template <int kChannels, class Texels>
