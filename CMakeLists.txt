@@ -24,7 +24,11 @@ find_package(PkgConfig REQUIRED)
 # find_package(OpenImageIO) is broken on Debian 12; pkg-config works.
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 
-add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+# -Wno-missing-field-initializers: element and description structs are aggregates whose members
+# have default member initializers; naming the first few and leaving the rest to their defaults is
+# the idiom (GCC 12 warned ~190 times about it, which hid warnings that matter: one was a test that
+# never made the empty file it tested).
+add_compile_options(-Wall -Wextra -Wno-unused-parameter -Wno-missing-field-initializers)
 
 # make test-sanitize: AddressSanitizer + UndefinedBehaviorSanitizer, every finding fatal (its own
 # build directory, build-sanitize; the module then needs libasan preloaded into Python).

@@ -221,7 +221,7 @@ TEST(ImageTable, MissingCorruptAndEmptyImagesAreMagentaWithAWarning) {
   const std::string corrupt = (temp_dir() / "corrupt.png").string();
   { std::ofstream(corrupt) << "not a png"; }
   const std::string empty = (temp_dir() / "empty.exr").string();
-  { std::ofstream(empty); }
+  { std::ofstream touch(empty); }  // a 0-byte file (`std::ofstream(empty);` would declare a stream named empty)
   float rgba[4];
   for (const std::string& path : {(temp_dir() / "absent.png").string(), corrupt, empty}) {
     const int32_t id = table.add(file(path));

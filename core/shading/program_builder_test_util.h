@@ -22,7 +22,7 @@ struct TestProgram {
   }
   int32_t constant(std::initializer_list<float> values) {
     const int32_t s = int32_t(desc.stack.size());
-    desc.stack.insert(desc.stack.end(), values);
+    for (const float v : values) desc.stack.push_back(v);  // not insert(): GCC 12 -Wstringop-overflow false positive
     return s;
   }
   int32_t table(std::initializer_list<float> values) {

@@ -57,7 +57,9 @@ void expect_both_paths_agree(const std::vector<T>& texels, int width, int height
       }
     }
   }
-  if (width >= 8 && height >= 8) EXPECT_GT(inside, reads / 20);  // the inside paths were taken (~10 % of the reads)
+  if (width >= 8 && height >= 8) {
+    EXPECT_GT(inside, reads / 20);  // the inside paths were taken (~10 % of the reads)
+  }
 }
 
 TEST(ResidentLookup, ReadsInsideALevelGiveTheWrappedReadsValuesBitForBit) {

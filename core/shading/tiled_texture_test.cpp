@@ -218,7 +218,7 @@ TEST(TiledTexture, TheCopyReadsAsTheFileWithItsColourAndAlpha) {
   const int32_t data = table.add(file(data_png, ImageColorSpace::NonColor));  // straight, not decoded
   EXPECT_TRUE(table.warnings().empty());
   EXPECT_EQ(std::distance(fs::directory_iterator(copies.dir() / "copies"), fs::directory_iterator()), 2);
-  for (const auto [i, j] : {std::pair{0, 0}, {1099, 0}, {0, 999}, {517, 333}, {1098, 998}, {64, 63}}) {
+  for (const auto& [i, j] : {std::pair{0, 0}, {1099, 0}, {0, 999}, {517, 333}, {1098, 998}, {64, 63}}) {
     float rgba[4];
     const float a = float(texel(i, j, 3)) / 255.0f;
     table.lookup(data, at_texel(i, j), rgba);
@@ -249,7 +249,7 @@ TEST(TiledTexture, FilteredLookupsOfTheCopyMatchTheCachesOwnMipmaps) {
   const int32_t b = direct.add(file(png, ImageColorSpace::NonColor));
   const int32_t b_srgb = direct.add(file(srgb_png, ImageColorSpace::Srgb));
   for (float footprint : {0.0f, 4.0f / kWidth, 32.0f / kWidth}) {
-    for (const auto [i, j] : {std::pair{200, 300}, {700, 900}, {0, 999}, {517, 333}}) {
+    for (const auto& [i, j] : {std::pair{200, 300}, {700, 900}, {0, 999}, {517, 333}}) {
       TextureLookup at = at_texel(i, j);
       at.interpolation = TextureInterpolation::Linear;
       at.dudx = at.dvdy = footprint;
@@ -258,7 +258,7 @@ TEST(TiledTexture, FilteredLookupsOfTheCopyMatchTheCachesOwnMipmaps) {
       direct.lookup(b_srgb, at, y);
       for (int c = 0; c < 4; ++c) EXPECT_NEAR(x[c], y[c], footprint == 0.0f ? 1e-6f : 2e-2f) << "srgb " << footprint << " " << c;
     }
-    for (const auto [i, j] : {std::pair{200, 300}, {700, 900}}) {
+    for (const auto& [i, j] : {std::pair{200, 300}, {700, 900}}) {
       TextureLookup at = at_texel(i, j);
       at.interpolation = TextureInterpolation::Linear;
       at.dudx = at.dvdy = footprint;
@@ -308,7 +308,7 @@ TEST(TiledTexture, LargePixelArraysAreReadFromACopyThatMatchesTheMemoryImage) {
   const int32_t b[3] = {memory.add(desc(true, ImageColorSpace::Srgb)), memory.add(desc(true, ImageColorSpace::NonColor)),
                         memory.add(desc(false, ImageColorSpace::Linear))};
   for (int k = 0; k < 3; ++k) {
-    for (const auto [i, j] : {std::pair{0, 0}, {1099, 0}, {0, 999}, {517, 333}, {1098, 998}}) {
+    for (const auto& [i, j] : {std::pair{0, 0}, {1099, 0}, {0, 999}, {517, 333}, {1098, 998}}) {
       for (const bool unassociate : {false, true}) {
         TextureLookup at = at_texel(i, j);
         at.unassociate_alpha = unassociate;
