@@ -28,22 +28,14 @@ void lookup_held(const HeldImage& image, const TextureLookup& at, float rgba[4])
     return;
   }
   const float far_s = std::abs(s) > 1e5f ? s - std::floor(s) : s, far_t = std::abs(t) > 1e5f ? t - std::floor(t) : t;
-  const auto& levels = image.levels;
   OiioProbes probes;
-  oiio_probes(at.dudx, -at.dvdx, at.dudy, -at.dvdy, rnd, int(levels.size()), std::max(levels[0].width, levels[0].height),
-              [&](int m) { return std::min(levels[size_t(m)].width, levels[size_t(m)].height); }, probes);
+  oiio_probes_of(image.levels, at, rnd, probes);
   const int channels = image.meaning.channels;
-  const HeldImage::Level& l = levels[size_t(probes.level)];
-  for (int i = 0; i < probes.count; ++i) {
-    float value[4] = {0, 0, 0, 0};
-    const float si = far_s + probes.pos[i] * probes.ds, ti = far_t + probes.pos[i] * probes.dt;
-    if (image.levels_u8) {
-      read_level(l.texels_u8, l.width, l.height, channels, si, ti, at, value);
-    } else {
-      read_level(l.texels_f32, l.width, l.height, channels, si, ti, at, value);
-    }
-    for (int c = 0; c < channels; ++c) texel[c] += probes.weight[i] * value[c];
-  }
+  const HeldImage::Level& l = image.levels[size_t(probes.level)];
+  add_probes(probes, far_s, far_t, channels, [&](float si, float ti, float value[4]) {
+    read_held_level(l.texels_u8, l.texels_f32, image.levels_u8, l.width, l.height, channels, si, ti, at, value);
+    return true;
+  }, texel);
   image_lookup::rgba_from_texel(texel, image.meaning, s, t, at, rgba);
 }
 

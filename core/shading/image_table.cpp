@@ -546,37 +546,21 @@ bool ImageTable::read_resident(const Image& image, float s, float t, const Textu
   using namespace resident_lookup;
   // Texel indices stay well inside int (levels up to 16k wide, probes within 1000 of (s, t)).
   if (!(std::isfinite(s) && std::isfinite(t)) || std::abs(s) > 1e5f || std::abs(t) > 1e5f) return false;
-  const auto& levels = image.levels;
   OiioProbes probes;
-  oiio_probes(at.dudx, -at.dvdx, at.dudy, -at.dvdy, rnd, int(levels.size()), std::max(levels[0].width, levels[0].height),
-              [&](int m) { return std::min(levels[size_t(m)].width, levels[size_t(m)].height); }, probes);
+  oiio_probes_of(image.levels, at, rnd, probes);
   const int channels = image.channels[0];
+  const Image::Level& l = image.levels[size_t(probes.level)];
   if (!image.resident() || probes.level < image.first_resident) {
     if (probes.level >= image.tiled.count) return false;  // a level OIIO's cache holds
     // A level read tile by tile (the same reads, the texels from the tile cache).
-    const Image::Level& l = levels[size_t(probes.level)];
-    for (int i = 0; i < probes.count; ++i) {
-      float value[4] = {0, 0, 0, 0};
-      const float si = s + probes.pos[i] * probes.ds, ti = t + probes.pos[i] * probes.dt;
-      const bool read = read_tiled_level(*tiles_, image.tiled, probes.level, image.levels_u8, l.width, l.height, channels, si,
-                                         ti, at, value);
-      if (!read) return false;
-      for (int c = 0; c < channels; ++c) texel[c] += probes.weight[i] * value[c];
-    }
+    return add_probes(probes, s, t, channels, [&](float si, float ti, float value[4]) {
+      return read_tiled_level(*tiles_, image.tiled, probes.level, image.levels_u8, l.width, l.height, channels, si, ti, at, value);
+    }, texel);
+  }
+  return add_probes(probes, s, t, channels, [&](float si, float ti, float value[4]) {
+    read_held_level(l.texels_u8.data(), l.texels_f32.data(), image.levels_u8, l.width, l.height, channels, si, ti, at, value);
     return true;
-  }
-  const Image::Level& l = levels[size_t(probes.level)];
-  for (int i = 0; i < probes.count; ++i) {
-    float value[4] = {0, 0, 0, 0};
-    const float si = s + probes.pos[i] * probes.ds, ti = t + probes.pos[i] * probes.dt;
-    if (image.levels_u8) {
-      read_level(l.texels_u8.data(), l.width, l.height, channels, si, ti, at, value);
-    } else {
-      read_level(l.texels_f32.data(), l.width, l.height, channels, si, ti, at, value);
-    }
-    for (int c = 0; c < channels; ++c) texel[c] += probes.weight[i] * value[c];
-  }
-  return true;
+  }, texel);
 }
 
 void ImageTable::lookup_tile(const Image& image, size_t tile, float s, float t, const TextureLookup& at, float rgba[4]) const {

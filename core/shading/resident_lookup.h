@@ -320,5 +320,35 @@ void read_level(const T* texels, int width, int height, int channels, float s, f
   }
 }
 
+// OIIO's probes of the footprint `at` over a MIP pyramid whose level m is levels[m] (its width and
+// height), as ImageTable::read_resident and lookup_held both choose them.
+template <class Levels>
+void oiio_probes_of(const Levels& levels, const TextureLookup& at, float rnd, OiioProbes& probes) {
+  oiio_probes(at.dudx, -at.dvdx, at.dudy, -at.dvdy, rnd, int(levels.size()), std::max(levels[0].width, levels[0].height),
+              [&](int m) { return std::min(levels[size_t(m)].width, levels[size_t(m)].height); }, probes);
+}
+
+// The probes' weighted sum, OIIO's order: read_probe(s_i, t_i, value) reads the probe's texel of
+// `channels` values into value, or returns false where it cannot (the sum is then incomplete).
+template <class ReadProbe>
+bool add_probes(const OiioProbes& probes, float s, float t, int channels, ReadProbe&& read_probe, float texel[4]) {
+  for (int i = 0; i < probes.count; ++i) {
+    float value[4] = {0, 0, 0, 0};
+    if (!read_probe(s + probes.pos[i] * probes.ds, t + probes.pos[i] * probes.dt, value)) return false;
+    for (int c = 0; c < channels; ++c) texel[c] += probes.weight[i] * value[c];
+  }
+  return true;
+}
+
+// A level held whole, 8-bit or float texels (the other pointer unused).
+inline void read_held_level(const uint8_t* texels_u8, const float* texels_f32, bool levels_u8, int width, int height,
+                            int channels, float s, float t, const TextureLookup& at, float out[4]) {
+  if (levels_u8) {
+    read_level(texels_u8, width, height, channels, s, t, at, out);
+  } else {
+    read_level(texels_f32, width, height, channels, s, t, at, out);
+  }
+}
+
 #pragma GCC visibility pop
 }  // namespace morpho::resident_lookup
