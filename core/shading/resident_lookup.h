@@ -76,7 +76,7 @@ struct OiioProbes {
 };
 
 template <class MinSide>
-void oiio_probes(float dsdx, float dtdx, float dsdy, float dtdy, float rnd, int levels, int largest_side, MinSide min_side,
+[[gnu::always_inline]] inline void oiio_probes(float dsdx, float dtdx, float dsdy, float dtdy, float rnd, int levels, int largest_side, MinSide min_side,
                  OiioProbes& out) {
   // Degenerate derivatives become a tiny footprint.
   constexpr float eps = 1.0e-8f, eps2 = eps * eps;
@@ -322,8 +322,9 @@ void read_level(const T* texels, int width, int height, int channels, float s, f
 
 // OIIO's probes of the footprint `at` over a MIP pyramid whose level m is levels[m] (its width and
 // height), as ImageTable::read_resident and lookup_held both choose them.
+// Inlined, as the hand-written call it replaced was (out of line it cost ~3 % of a textured render).
 template <class Levels>
-void oiio_probes_of(const Levels& levels, const TextureLookup& at, float rnd, OiioProbes& probes) {
+[[gnu::always_inline]] inline void oiio_probes_of(const Levels& levels, const TextureLookup& at, float rnd, OiioProbes& probes) {
   oiio_probes(at.dudx, -at.dvdx, at.dudy, -at.dvdy, rnd, int(levels.size()), std::max(levels[0].width, levels[0].height),
               [&](int m) { return std::min(levels[size_t(m)].width, levels[size_t(m)].height); }, probes);
 }
