@@ -55,15 +55,12 @@ static_assert(std::is_trivially_copyable_v<Lobe> && std::is_trivially_destructib
 
 void Bsdf::add(const Lobe& lobe) {
   if (count_ >= kMaxLobes) return;
+  std::visit([&](const auto& l) { note_type<std::decay_t<decltype(l)>>(count_); }, lobe);
   new (&lobes_[count_++].lobe) Lobe(lobe);
   note(lobe_flags(lobe), lobe_domain(lobe));
 }
 
-void Bsdf::prepare(Vec3 wo_world, ShadingContext& ctx) {
-  if (count_ == 1) {
-    probability_[0] = 1.0f;
-    return;
-  }
+void Bsdf::prepare_mixture(Vec3 wo_world, ShadingContext& ctx) {
   const Vec3 wo = frame_.to_local(wo_world);
   float total = 0.0f;
   for (int i = 0; i < count_; ++i) {
@@ -122,9 +119,7 @@ bool Bsdf::sample(Vec3 wo_world, float u_lobe, float u_component, Vec2 u, Shadin
     }
   }
   if (!(probability_[chosen] > 0.0f)) return false;
-  s.cosine_reflection = std::holds_alternative<LambertLobe>(lobes_[chosen].lobe) ||
-                        std::holds_alternative<PrincipledDiffuseLobe>(lobes_[chosen].lobe) ||
-                        std::holds_alternative<SheenLobe>(lobes_[chosen].lobe);
+  s.cosine_reflection = (cosine_lobes_ >> chosen) & 1u;
   LobeSample ls;
   bool ok;
   // One diffuse or one GGX lobe (most hits): the same call without the visit.

@@ -8,6 +8,7 @@
 #pragma once
 
 #include <new>
+#include <type_traits>
 #include <variant>
 
 #include "render/bsdf/anisotropic_glossy.h"
@@ -48,6 +49,16 @@ class Bsdf {
 
   Bsdf() = default;
   Bsdf(Vec3 ns, Vec3 ng) : frame_(Frame::from_normal(ns)), ng_(ng) {}
+  // The frame of (ns, ng) with the lobes of `lobes` (added in its order, with their flags and
+  // domains): what adding the same lobes to Bsdf(ns, ng) gives. For a material whose lobes are
+  // the same at every hit (bsdf_at.h, constant_lobes), built once per render.
+  Bsdf(Vec3 ns, Vec3 ng, const Bsdf& lobes)
+      : count_(lobes.count_), non_delta_(lobes.non_delta_), delta_(lobes.delta_), spectral_(lobes.spectral_),
+        one_event_(lobes.one_event_), cosine_lobes_(lobes.cosine_lobes_), frame_(Frame::from_normal(ns)), ng_(ng) {
+    // Most BSDFs have one lobe: copied as its 64 bytes, not through a memcpy call for the loop.
+    if (count_ > 0) new (&lobes_[0].lobe) Lobe(lobes.lobes_[0].lobe);
+    for (int i = 1; i < count_; ++i) new (&lobes_[i].lobe) Lobe(lobes.lobes_[i].lobe);
+  }
 
   // The smooth shading normal when a Normal Map or Bump bent the frame's: diffuse lobes then take
   // Cycles' bump terminator term (bump_shadowing.h).
@@ -62,18 +73,24 @@ class Bsdf {
   template <class L>
   void add(const L& lobe) {
     if (count_ >= kMaxLobes) return;
+    note_type<L>(count_);
     new (&lobes_[count_++].lobe) Lobe(std::in_place_type<L>, lobe);
     note(lobe.flags(), lobe.domain());
   }
-  // Computes the lobe selection probabilities for this wo; call after the last add().
-  void prepare(Vec3 wo, ShadingContext& ctx);
+  // Computes the lobe selection probabilities for this wo; call after the last add(). One lobe
+  // (most hits) is chosen with probability 1, here without a call.
+  void prepare(Vec3 wo, ShadingContext& ctx) {
+    if (count_ == 1) {
+      probability_[0] = 1.0f;
+      return;
+    }
+    prepare_mixture(wo, ctx);
+  }
 
   int lobe_count() const { return count_; }
   // One diffuse or one GGX lobe: sample() then reads neither u_lobe (one lobe to choose) nor
   // u_component (one component), so the path loop need not draw them.
-  bool samples_one_event() const {
-    return count_ == 1 && (std::holds_alternative<LambertLobe>(lobes_[0].lobe) || std::holds_alternative<GlossyLobe>(lobes_[0].lobe));
-  }
+  bool samples_one_event() const { return one_event_; }
   const Lobe& lobe(int i) const { return lobes_[i].lobe; }
   bool empty() const { return count_ == 0; }
   bool has_non_delta() const { return non_delta_; }
@@ -107,13 +124,27 @@ class Bsdf {
   float probability_[kMaxLobes] = {};
   int count_ = 0;
   bool non_delta_ = false, delta_ = false, spectral_ = false, bumped_ = false;
+  // Type facts noted when each lobe is added (so sample() and the path loop test a flag, not the
+  // variant's index, at every vertex): one_event_, the BSDF is one Lambert or one GGX lobe
+  // (samples_one_event); cosine_lobes_ bit i, lobe i is a diffuse-type reflection lobe
+  // (BsdfSample::cosine_reflection).
+  bool one_event_ = false;
+  uint8_t cosine_lobes_ = 0;
   Frame frame_{};
   Vec3 ng_, smooth_;
+  template <class L>
+  void note_type(int index) {
+    if constexpr (std::is_same_v<L, LambertLobe> || std::is_same_v<L, PrincipledDiffuseLobe> || std::is_same_v<L, SheenLobe>) {
+      cosine_lobes_ = uint8_t(cosine_lobes_ | (1u << index));
+    }
+    one_event_ = index == 0 && (std::is_same_v<L, LambertLobe> || std::is_same_v<L, GlossyLobe>);
+  }
   void note(uint8_t flags, LobeDomain domain) {
     if (flags & kLobeSpecular) delta_ = true;
     else non_delta_ = true;
     if (domain == LobeDomain::Spectral) spectral_ = true;
   }
+  void prepare_mixture(Vec3 wo, ShadingContext& ctx);
   // One lobe's share of eval(): its f_cos where it scatters wo into wi, and probability_[i] times its pdf.
   template <class L>
   void eval_lobe(const L& l, int i, Vec3 wo, Vec3 wi, Vec3 wi_world, bool reflect, ShadingContext& ctx, BsdfValue& f_cos,

@@ -41,6 +41,9 @@ bool anisotropic_lobe(const GlossyElement& e, const Frame& frame, AnisotropicGlo
   return true;
 }
 
+// A colour whose lobe_tint is the same in every camera sample and at every hit.
+bool constant_tint(const Tint& tint) { return !tint.spectral() && tint.per_hit == PerHitUpsampling::None; }
+
 }  // namespace
 
 LobeTint lobe_tint(const Tint& tint, ShadingContext& ctx) {
@@ -124,6 +127,44 @@ Bsdf bsdf_at(const Material& material, const SurfacePoint& sp, ShadingContext& c
                },
                element);
   }
+  bsdf.prepare(sp.wo, ctx);
+  return bsdf;
+}
+
+bool has_constant_lobes(const Material& material) {
+  if (material.program) return false;
+  for (const Element& element : material.elements) {
+    const bool constant = std::visit(Overloaded{
+                                         [](const DiffuseElement& e) { return constant_tint(e.albedo); },
+                                         [](const SheenElement& e) { return constant_tint(e.tint); },
+                                         [](const TranslucentElement& e) { return constant_tint(e.tint); },
+                                         [](const ClearcoatElement& e) { return constant_tint(e.tint) && !e.has_normal; },
+                                         [](const GlossyElement& e) {
+                                           return constant_tint(e.tint) && !(e.anisotropy > 0.0f && e.has_tangent);
+                                         },
+                                         [](const MirrorElement& e) { return constant_tint(e.tint); },
+                                         [](const GlassElement&) { return false; },
+                                         [](const EmissionElement&) { return true; },
+                                         [](const TransparentElement&) { return true; },
+                                         [](const FilmElement& e) { return constant_tint(e.tint); },
+                                     },
+                                     element);
+    if (!constant) return false;
+  }
+  return true;
+}
+
+Bsdf constant_lobes(const Material& material, ShadingContext& ctx) {
+  SurfacePoint neutral;
+  neutral.ns = neutral.ng = neutral.wo = Vec3(0.0f, 0.0f, 1.0f);
+  neutral.bumped = false;
+  return bsdf_at(material, neutral, ctx);
+}
+
+Bsdf bsdf_from_constant_lobes(const Bsdf& lobes, const SurfacePoint& sp, ShadingContext& ctx) {
+  // bsdf_at's steps around its element loop, in its order.
+  Bsdf bsdf(sp.ns, sp.ng, lobes);
+  if (sp.bumped) bsdf.set_smooth_normal(sp.ns_smooth);
   bsdf.prepare(sp.wo, ctx);
   return bsdf;
 }

@@ -10,6 +10,7 @@
 #include "render/bsdf/bump_shadowing.h"
 #include "render/bsdf/bsdf_test_util.h"
 #include "render/bsdf/chi2_test_util.h"
+#include "shading/material_inputs.h"
 
 namespace morpho {
 namespace {
@@ -149,15 +150,8 @@ TEST(Bsdf, OneDiffuseOrGgxLobeGivesTheLobesOwnValuesBitForBit) {
   glossy.elements.push_back(GlossyElement{Tint{Rgb(0.9f)}, FresnelModel::None, 1.5f, 0.3f});
   diffuse.finalize();
   glossy.finalize();
-  auto bits = [](float x) {
-    uint32_t b;
-    std::memcpy(&b, &x, 4);
-    return b;
-  };
-  auto same = [&](const BsdfValue& a, const BsdfValue& b) {
-    return bits(a.rgb.r) == bits(b.rgb.r) && bits(a.rgb.g) == bits(b.rgb.g) && bits(a.rgb.b) == bits(b.rgb.b) &&
-           bits(a.grey) == bits(b.grey) && a.has_spectral == b.has_spectral;
-  };
+  const auto bits = test::float_bits;
+  const auto same = test::same_bits;
   int checked = 0;
   for (const Material* m : {&diffuse, &glossy}) {
     for (Vec3 wo : {Vec3(0.3f, 0.1f, 1.0f), Vec3(1.0f, -0.4f, 0.2f)}) {
@@ -224,6 +218,120 @@ TEST(Bsdf, OneDiffuseOrGgxLobeGivesTheLobesOwnValuesBitForBit) {
   mixture.finalize();
   EXPECT_FALSE(bsdf_at(glass, point_facing({0.0f, 0.0f, 1.0f}), none.ctx).samples_one_event());
   EXPECT_FALSE(bsdf_at(mixture, point_facing({0.0f, 0.0f, 1.0f}), none.ctx).samples_one_event());
+}
+
+
+// A material whose lobes are the same at every hit (has_constant_lobes) gets them copied from a
+// set made once (the path loop's per-material cache) instead of bsdf_at per hit: the Bsdf must
+// be bsdf_at's, bit for bit, in every value the integrators read (eval's f and pdf, sample's
+// direction, value, density, flags and cosine_reflection, the type facts), at tilted, bumped and
+// back-facing shading points; and every material whose lobes depend on the point or the sample
+// must be refused.
+TEST(Bsdf, ConstantLobesGiveBsdfAtsBsdfBitForBit) {
+  Inactive none;
+  const auto bits = test::float_bits;
+  const auto same = test::same_bits;
+  auto same_vec = [&](Vec3 a, Vec3 b) { return bits(a.x) == bits(b.x) && bits(a.y) == bits(b.y) && bits(a.z) == bits(b.z); };
+  Material diffuse, mixture, mirror_diffuse, glossy;
+  diffuse.elements = {DiffuseElement{Tint{Rgb(0.65f, 0.05f, 0.05f)}}};
+  mixture.elements = {DiffuseElement{Tint{Rgb(0.5f, 0.6f, 0.2f)}, DiffuseModel::PrincipledBurley, 0.4f},
+                      SheenElement{Tint{Rgb(0.2f)}},
+                      GlossyElement{Tint{Rgb(1.0f)}, FresnelModel::Dielectric, 1.45f, 0.1f},
+                      ClearcoatElement{Tint{Rgb(0.04f)}, 0.01f, 0.5f},
+                      TranslucentElement{Tint{Rgb(0.3f, 0.2f, 0.1f)}}};
+  mirror_diffuse.elements = {MirrorElement{Tint{Rgb(0.9f, 0.8f, 0.5f)}, FresnelModel::Schlick, 1.5f},
+                             DiffuseElement{Tint{Rgb(0.3f)}}, EmissionElement{Tint{Rgb(1.0f)}}};
+  glossy.elements = {GlossyElement{Tint{Rgb(0.9f)}, FresnelModel::None, 1.5f, 0.09f}};
+  int checked = 0;
+  for (Material* m : {&diffuse, &mixture, &mirror_diffuse, &glossy}) {
+    m->finalize();
+    ASSERT_TRUE(has_constant_lobes(*m));
+    const Bsdf lobes = constant_lobes(*m, none.ctx);
+    for (int variant = 0; variant < 4; ++variant) {
+      SurfacePoint sp = point_facing(variant == 2 ? Vec3(-0.7f, 0.2f, 0.3f) : Vec3(0.3f, 0.1f, 1.0f));
+      if (variant >= 1) sp.ns = normalize(Vec3(0.3f, -0.2f, 1.0f));  // a smooth-shading tilt
+      if (variant == 3) {
+        sp.ns_smooth = Vec3(0.0f, 0.0f, 1.0f);  // a bump map's bent normal
+        sp.bumped = true;
+        sp.front = false;
+      }
+      const Bsdf expected = bsdf_at(*m, sp, none.ctx);
+      const Bsdf copied = bsdf_from_constant_lobes(lobes, sp, none.ctx);
+      ASSERT_EQ(copied.lobe_count(), expected.lobe_count());
+      EXPECT_EQ(copied.has_delta(), expected.has_delta());
+      EXPECT_EQ(copied.has_non_delta(), expected.has_non_delta());
+      EXPECT_EQ(copied.has_spectral(), expected.has_spectral());
+      EXPECT_EQ(copied.samples_one_event(), expected.samples_one_event());
+      Pcg32 rng(5, 17);
+      for (int i = 0; i < 64; ++i) {
+        const Vec2 u{rng.next_float(), rng.next_float()};
+        const float u_lobe = rng.next_float(), u_component = rng.next_float();
+        const float r = std::sqrt(u.x), phi = 6.2831853f * u.y;
+        const Vec3 wi = normalize(Vec3(r * std::cos(phi), r * std::sin(phi), (i % 3 == 0 ? -1.0f : 1.0f) * std::sqrt(1.0f - u.x)));
+        BsdfValue fa, fb;
+        float pa = -1.0f, pb = -2.0f;
+        copied.eval(sp.wo, wi, none.ctx, fa, pa);
+        expected.eval(sp.wo, wi, none.ctx, fb, pb);
+        EXPECT_TRUE(same(fa, fb)) << i;
+        EXPECT_EQ(bits(pa), bits(pb)) << i;
+        BsdfSample sa, sb;
+        BsdfValue ga, gb;
+        const bool oka = copied.sample(sp.wo, u_lobe, u_component, u, none.ctx, sa, ga);
+        const bool okb = expected.sample(sp.wo, u_lobe, u_component, u, none.ctx, sb, gb);
+        ASSERT_EQ(oka, okb) << i;
+        EXPECT_EQ(sa.cosine_reflection, sb.cosine_reflection) << i;
+        if (!okb) continue;
+        EXPECT_TRUE(same_vec(sa.wi, sb.wi) && bits(sa.pdf) == bits(sb.pdf) && sa.flags == sb.flags && same(ga, gb)) << i;
+        ++checked;
+      }
+    }
+  }
+  EXPECT_GT(checked, 600);
+  // cosine_reflection (the AO pass shares such a ray) for each lobe type, noted when it is added:
+  // diffuse-type reflection lobes (Lambert, Burley's diffuse, sheen) only.
+  auto cosine = [&](Element e) {
+    Material m;
+    m.elements = {e};
+    m.finalize();
+    const SurfacePoint sp = point_facing({0.2f, 0.1f, 1.0f});
+    BsdfSample s;
+    BsdfValue f;
+    bsdf_at(m, sp, none.ctx).sample(sp.wo, 0.5f, 0.5f, {0.3f, 0.6f}, none.ctx, s, f);
+    return s.cosine_reflection;
+  };
+  EXPECT_TRUE(cosine(DiffuseElement{Tint{Rgb(0.5f)}}));
+  EXPECT_TRUE(cosine(DiffuseElement{Tint{Rgb(0.5f)}, DiffuseModel::PrincipledBurley, 0.5f}));
+  EXPECT_TRUE(cosine(SheenElement{Tint{Rgb(0.5f)}}));
+  EXPECT_FALSE(cosine(GlossyElement{Tint{Rgb(0.9f)}}));
+  EXPECT_FALSE(cosine(TranslucentElement{Tint{Rgb(0.5f)}}));
+  EXPECT_FALSE(cosine(ClearcoatElement{Tint{Rgb(0.04f)}}));
+  // Lobes that depend on the hit or the camera sample: refused.
+  auto constant = [](Element e, bool program = false) {
+    Material m;
+    m.elements = {DiffuseElement{Tint{Rgb(0.5f)}}, e};
+    if (program) m.program = std::make_shared<MaterialProgram>();
+    m.finalize();
+    return has_constant_lobes(m);
+  };
+  Tint spectral{Rgb(0.5f)};
+  spectral.spectrum = 0;
+  Tint per_hit{Rgb(0.5f, 0.2f, 0.1f)};
+  per_hit.per_hit = PerHitUpsampling::Reflectance;
+  ClearcoatElement tilted_coat{Tint{Rgb(0.04f)}};
+  tilted_coat.has_normal = true;
+  tilted_coat.normal = Vec3(0.1f, 0.0f, 1.0f);
+  GlossyElement anisotropic{Tint{Rgb(0.9f)}};
+  anisotropic.anisotropy = 0.5f;
+  anisotropic.has_tangent = true;
+  anisotropic.tangent = Vec3(1.0f, 0.0f, 0.0f);
+  EXPECT_TRUE(constant(EmissionElement{Tint{Rgb(1.0f)}}));
+  EXPECT_FALSE(constant(GlassElement{Tint{Rgb(1.0f)}, 1.5f, -1, 0.0f}));  // its index flips with the side
+  EXPECT_FALSE(constant(DiffuseElement{spectral}));
+  EXPECT_FALSE(constant(SheenElement{per_hit}));
+  EXPECT_FALSE(constant(tilted_coat));
+  EXPECT_FALSE(constant(anisotropic));
+  EXPECT_TRUE(constant(GlossyElement{Tint{Rgb(0.9f)}}));
+  EXPECT_FALSE(constant(MirrorElement{Tint{Rgb(0.9f)}}, /*program=*/true));
 }
 
 }  // namespace

@@ -79,6 +79,15 @@ PathIntegrator::PathIntegrator(const Scene& scene, const RenderSettings& setting
     const bool spectral_emission = m->emission_spectral.spectral() && size_t(m->emission_spectral.spectrum) < scene.spectra().size();
     spectral_emission_rgb_.push_back(spectral_emission ? rgb_from_emission(scene.spectra()[size_t(m->emission_spectral.spectrum)]) : Rgb());
   }
+  {
+    // A constant colour's lobe_tint reads nothing of the camera sample: any context gives the
+    // lobes every sample's bsdf_at would build.
+    SpectralSample probe(spectral);
+    ShadingContext ctx(probe, spectral);
+    for (const Material* m : scene.shading_materials()) {
+      constant_lobes_.push_back(has_constant_lobes(*m) ? std::optional<Bsdf>(constant_lobes(*m, ctx)) : std::nullopt);
+    }
+  }
   // A constant world gives every escaping camera ray the same radiance when the spectral sample
   // draws no wavelengths (every basis but Hero): computed once here, by the same operations.
   if (!world_program_) {
@@ -499,7 +508,11 @@ Radiance PathIntegrator::shade_primary(const Ray& camera_ray, const Hit& camera_
       continue;
     }
 
-    Bsdf bsdf = bsdf_at(material, sp, path.ctx);
+    // A material without a program keeps its id (a per-hit copy keeps its original's, which has
+    // no constant lobes).
+    const std::optional<Bsdf>* lobes =
+        material.id >= 0 && size_t(material.id) < constant_lobes_.size() ? &constant_lobes_[size_t(material.id)] : nullptr;
+    Bsdf bsdf = lobes && *lobes ? bsdf_from_constant_lobes(**lobes, sp, path.ctx) : bsdf_at(material, sp, path.ctx);
     const bool first_passes = path.light_passes.active() && path.vertex == 0;
     if (first_passes) path.light_passes.add_primary(path, sp, bsdf);
     if (bsdf.empty()) {

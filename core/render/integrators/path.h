@@ -103,6 +103,9 @@ class PathIntegrator {
   std::vector<uint32_t> hittable_lamps_;       // lamps with a size and power
   bool camera_sees_lamps_ = false;             // some hittable lamp is visible to the camera
   std::vector<Rgb> spectral_emission_rgb_;    // per material id: RGB form of its spectral emission
+  // Per material id: its lobes where they are the same at every hit (bsdf_at.h has_constant_lobes),
+  // made once here; the path loop then copies them instead of running bsdf_at per hit.
+  std::vector<std::optional<Bsdf>> constant_lobes_;
   bool spectral_mode_ = false;
   bool transparent_scene_ = false;  // some material lets light through (shadow rays cross surfaces)
   // shade_camera_miss's result where it is the same for every camera sample (a constant world,
