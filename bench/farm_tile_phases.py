@@ -10,8 +10,13 @@ process around it, which forks the tile, is not counted: bench/farm_tile_fixed_c
 the whole task.) A page fault costs ~10-13 µs of CPU on this VM (session 10), so their counts
 say where first touches of memory weigh.
 
+The fresh Python runs as a tile array's batch script starts its task (morpho_farm/cli.py of
+--farm: `python3 -S` where its tool_command says so, the tiles' GLIBC_TUNABLES where it has
+them) and imports the task's own modules (morpho_farm.task, tile_render) first, so BASE's and
+this build's tiles can be compared step by step: --farm BASE/farm --addon BASE/morpho_addon.zip.
+
     /usr/bin/python3 bench/farm_tile_phases.py build/farm-bench/scenes/fig1_4k.blend \\
-        [--tile 4x4:1,1] [--samples 4] [--runs 3]
+        [--tile 4x4:1,1] [--samples 4] [--runs 3] [--farm DIR --addon ZIP|DIR]
 """
 import argparse
 import json
@@ -38,7 +43,11 @@ def cpu():
     r = resource.getrusage(resource.RUSAGE_SELF)
     return r.ru_utime + r.ru_stime, r.ru_minflt
 marks = [("python start", *cpu())]
-addon, export, region, out = sys.argv[1], sys.argv[2], [int(v) for v in sys.argv[3].split(",")], sys.argv[4]
+addon, export, region, out, farm = (sys.argv[1], sys.argv[2], [int(v) for v in sys.argv[3].split(",")], sys.argv[4],
+                                    sys.argv[5])
+sys.path.insert(0, farm)
+from morpho_farm import task, tile_render
+marks.append(("the task's modules", *cpu()))
 sys.path.insert(0, addon.rsplit("/", 1)[0])
 from morpho import core_loader
 core = core_loader.load_core()
@@ -66,6 +75,32 @@ marks.append(("write the tile", *cpu()))
 print("MARKS " + repr(marks))
 print("OIIO", "libOpenImageIO" in open("/proc/self/maps").read())
 '''
+
+
+def tile_process(farm):
+    """(interpreter options, environment) of a tile task's Python, as `farm`'s batch scripts
+    start it: `-S` and the tiles' GLIBC_TUNABLES where its morpho_farm/cli.py has them."""
+    probe = ("import sys; sys.path.insert(0, sys.argv[1]); from morpho_farm import cli; "
+             "job = type('Job', (), {'path': lambda self, *p: '/'.join(p)})(); "
+             "print(repr((cli.tool_command({'python': 'PY'}, job, 'task').split()[1:2] == ['-S'], "
+             "getattr(cli, 'TILE_MALLOC_TUNABLES', None))))")
+    run = subprocess.run([sys.executable, "-c", probe, str(farm)], capture_output=True, text=True, check=True)
+    no_site, tunables = eval(run.stdout)    # noqa: S307 (our own repr)
+    env = dict(os.environ)
+    env.pop("GLIBC_TUNABLES", None)
+    if tunables:
+        env["GLIBC_TUNABLES"] = tunables
+    return (["-S"] if no_site else []), env
+
+
+def unpacked_addon(addon, directory):
+    """The add-on folder (morpho/) of `addon`: a folder as is, a zip unpacked into `directory`."""
+    if addon.is_dir():
+        return addon
+    import zipfile
+    with zipfile.ZipFile(addon) as archive:
+        archive.extractall(directory / "addon")
+    return directory / "addon" / "morpho"
 
 
 def export_frame(blend, samples, directory):
@@ -102,6 +137,9 @@ def main():
     parser.add_argument("--tile", default="4x4:1,1", help="CxR:column,row of the tile")
     parser.add_argument("--samples", type=int, default=4)
     parser.add_argument("--runs", type=int, default=3)
+    parser.add_argument("--farm", type=pathlib.Path, default=ROOT / "farm", help="the farm tool whose tiles to run")
+    parser.add_argument("--addon", type=pathlib.Path, help="the add-on (zip or folder) the tile loads; default: the "
+                        "export's, this build's")
     args = parser.parse_args()
     grid, _, where = args.tile.partition(":")
     column, row = (int(v) for v in where.split(","))
@@ -111,10 +149,13 @@ def main():
         rect = next(t for t in spec.tile_rects(width, height, *spec.parse_tiles(grid))
                     if (t["column"], t["row"]) == (column, row))
         region = f"{rect['x0']},{rect['y0']},{rect['x1']},{rect['y1']}"
+        if args.addon:
+            addon = str(unpacked_addon(args.addon.resolve(), scratch))
+        options, env = tile_process(args.farm.resolve())
         runs = []
         for _ in range(args.runs):
-            run = subprocess.run([sys.executable, "-c", STEPS, addon, export, region, str(scratch / "tile.tile")],
-                                 capture_output=True, text=True)
+            run = subprocess.run([sys.executable, *options, "-c", STEPS, addon, export, region, str(scratch / "tile.tile"),
+                                  str(args.farm.resolve())], capture_output=True, text=True, env=env)
             line = next((line for line in run.stdout.splitlines() if line.startswith("MARKS ")), None)
             if line is None:
                 sys.exit(f"the tile failed:\n{run.stdout[-2000:]}{run.stderr[-2000:]}")
@@ -123,7 +164,8 @@ def main():
             runs.append([(name, t - (marks[i - 1][1] if i else 0.0), f - (marks[i - 1][2] if i else 0))
                          for i, (name, t, f) in enumerate(marks)])
     print(f"tile {args.tile} of {width}x{height} at {args.samples} spp, CPU seconds and page faults, median of "
-          f"{args.runs} (load {os.getloadavg()[0]:.1f}):")
+          f"{args.runs} (load {os.getloadavg()[0]:.1f}); farm {args.farm}, add-on {addon}, python {' '.join(options)}, "
+          f"GLIBC_TUNABLES={env.get('GLIBC_TUNABLES', '')}:")
     total = 0.0
     for i, (name, _, _) in enumerate(runs[0]):
         value = statistics.median(run[i][1] for run in runs)

@@ -180,8 +180,31 @@ def sbatch_header(manifest, job, job_name, output, extra):
 
 
 def tool_command(manifest, job, *args):
+    """A node's `morpho-farm task|merge` command line. `-S`: the task's Python starts without
+    site (~0.015 CPU s of every task) and adds it when an import needs it
+    (morpho_farm/site_on_demand.py)."""
     return " ".join(shlex.quote(part) for part in
-                    [manifest["python"], job.path("tool", "morpho-farm"), *args])
+                    [manifest["python"], "-S", job.path("tool", "morpho-farm"), *args])
+
+
+# A tile's process (plain Python and morpho_core, no Blender) asks glibc's malloc for transparent
+# huge pages: `hugetlb=1` advises them (madvise MADV_HUGEPAGE) for what malloc maps, and
+# `mmap_threshold` (glibc's largest, 32 MiB) keeps the blocks of Embree's BVH build (its primitive
+# references and nodes, ~7 MB for fig1) and the tile's films in that heap instead of one mapping
+# each. Every 4 KiB page first touched is a page fault, ~11 µs of CPU on the VM of docs/FARM.md;
+# with huge pages a 2 MiB page is one. A 4K corner tile task at 1 spp: 5,120 -> 3,716 page faults,
+# 0.166 -> 0.151 CPU s (session 12, medians of 10 interleaved). Memory placement only: the
+# same BVH, the same pixels. A glibc without these tunables (< 2.35) ignores them; the node's
+# own GLIBC_TUNABLES come first.
+TILE_MALLOC_TUNABLES = "glibc.malloc.hugetlb=1:glibc.malloc.mmap_threshold=33554432"
+
+
+def tile_environment(tasks):
+    """The shell assignment in front of a job array's command line: the tiles' malloc settings
+    when every task of the array is a tile (no Blender inherits them), else nothing."""
+    if not tasks or any(task.get("kind") != "tile" for task in tasks):
+        return ""
+    return f'GLIBC_TUNABLES="${{GLIBC_TUNABLES:+$GLIBC_TUNABLES:}}{TILE_MALLOC_TUNABLES}" '
 
 
 def write_array_script(manifest, job, number, offset, count):
@@ -192,7 +215,8 @@ def write_array_script(manifest, job, number, offset, count):
     lines += ["# Renders one frame in Blender, exports a split frame's scene in Blender, or renders one of",
               "# its tiles in plain Python (morpho_farm/task.py); the task's own log is",
               f"# {job.path('logs')}/<task>.log and its result state/<task>.json.",
-              "exec " + tool_command(manifest, job, "task", job.root) + f' $((SLURM_ARRAY_TASK_ID + {offset}))']
+              tile_environment(manifest["tasks"][offset:offset + count]) + "exec " +
+              tool_command(manifest, job, "task", job.root) + f' $((SLURM_ARRAY_TASK_ID + {offset}))']
     path = job.path(f"render_{number}.sbatch")
     with open(path, "w") as handle:
         handle.write("\n".join(lines) + "\n")

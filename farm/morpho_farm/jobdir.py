@@ -11,9 +11,10 @@ Every file is written whole and renamed into place, so a reader never sees half 
 task killed mid-write leaves the previous version."""
 
 import itertools
-import json
 import os
 import time
+
+from . import plain_json
 
 MANIFEST = "job.json"
 
@@ -38,11 +39,17 @@ def create_unique(directory, prefix):
             continue
 
 
-def write_json(path, data):
+def write_json(path, data, readable=False):
+    """`data` as JSON, keys sorted: one line (what a task writes: plain_json, no json import), or
+    indented for people (`readable`: the job's plan, written by submit)."""
     directory = os.path.dirname(path) or "."
     descriptor, temporary = create_unique(directory, ".tmp-")
     with os.fdopen(descriptor, "w") as handle:
-        json.dump(data, handle, indent=1, sort_keys=True)
+        if readable:
+            import json
+            json.dump(data, handle, indent=1, sort_keys=True)
+        else:
+            plain_json.dump(data, handle, sort_keys=True)
         handle.write("\n")
     os.chmod(temporary, 0o644)
     os.replace(temporary, path)
@@ -51,7 +58,7 @@ def write_json(path, data):
 def read_json(path, default=None):
     try:
         with open(path) as handle:
-            return json.load(handle)
+            return plain_json.load(handle)
     except FileNotFoundError:
         return default
 
@@ -77,7 +84,7 @@ class JobDir:
         return manifest
 
     def save(self, manifest):
-        write_json(self.manifest_path, manifest)
+        write_json(self.manifest_path, manifest, readable=True)
 
     def create(self):
         for part in ("logs", "logs/slurm", "state", "render"):

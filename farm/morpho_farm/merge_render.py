@@ -17,11 +17,11 @@ fields of the moment (Date, Render Time); tests/farm checks it. Frames Blender m
 (another format, the compositor, ...: blender_task.py python_merge_blockers) are merged in
 Blender instead."""
 
-import json
 import sys
 import time
 
 import exr
+import plain_json     # not json: its imports (re, enum, ...) are ~0.012 CPU s of the merge's process
 import stamp
 from tile_render import fail, import_addon, seconds_text, warn
 
@@ -123,7 +123,7 @@ def main(request_path=None):
     """Writes the frame of REQUEST (`request_path`, or the command line's); task.py also calls it
     in a forked child of the task's own process (task.merge_command)."""
     with open(request_path or sys.argv[1]) as handle:
-        request = json.load(handle)
+        request = plain_json.load(handle)
     start = time.perf_counter()
     (frame_file, passes_module), core = import_addon(request["addon"], MERGE_MODULES)
 
@@ -156,7 +156,7 @@ def main(request_path=None):
     if rows.non_finite:
         warn(f"{rows.non_finite} non-finite pixel values were written as 0")
     with open(request["outputs"], "w") as handle:
-        json.dump({"image": request["image"], "non_finite": rows.non_finite}, handle)
+        plain_json.dump({"image": request["image"], "non_finite": rows.non_finite}, handle)
     print(f"Merged {sum(len(layer['tiles']) for layer in request['layers'])} tiles | Read "
           f"{seconds_text(read_seconds)} | Paste and write {seconds_text(write_seconds)}", flush=True)
 

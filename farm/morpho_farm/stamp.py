@@ -7,7 +7,7 @@ written (Date, Render Time, Memory, Hostname) are filled by the merge.
 """
 
 import math
-import socket
+import os
 import struct
 import time
 
@@ -78,7 +78,7 @@ def dynamic_fields(wanted, render_seconds, now=None):
     render engine's reported peak, which Morpho does not report to Blender: Blender writes
     "0.00M" for a Morpho frame, and so does the merge."""
     values = {"Date": date_text(now), "RenderTime": render_time_text(render_seconds),
-              "Memory": f"{0.0:.2f}M", "Hostname": socket.gethostname()}
+              "Memory": f"{0.0:.2f}M", "Hostname": os.uname().nodename}
     return {name: values[name] for name in wanted}
 
 

@@ -10,21 +10,27 @@ cancelled). A finished frame is renamed into place, so an output file is always 
 `--skip-existing` can trust it; a requeued task (its node died) simply runs again.
 """
 
-import glob
-import json
 import os
-import re
 import resource
-import signal
 import sys
 import time
 
+from . import plain_json
 from .jobdir import JobDir, create_unique, hostname, read_json
+
+# A task imports neither json, re, glob nor signal.py: they import enum, functools and collections
+# and compile regular expressions in pure Python, ~0.012 CPU s and ~300 page faults of every task
+# process on the VM of docs/FARM.md, i.e. of every tile (plain_json.py). _signal is signal.py's C
+# core: the same signal() and constants, without its enums.
+try:
+    import _signal as signal
+except ImportError:
+    import signal
 
 TOOL_DIR = os.path.dirname(os.path.abspath(__file__))
 NO_ENGINE_MARKERS = ("Engine 'MORPHO' not available", "engine not found 'MORPHO'")
-_RAISED = re.compile(r"^[A-Za-z_.]*(Error|Exception|Exit)\b.*:")
-_PHASE = re.compile(r"(Export|Build|BVH|Render) ([0-9.]+) (ms|s)\b")
+_RAISED = r"^[A-Za-z_.]*(Error|Exception|Exit)\b.*:"    # a traceback's last line (re only on failure)
+_PHASES = ("Export", "Build", "BVH", "Render")
 
 
 class TaskFailed(Exception):
@@ -59,10 +65,15 @@ def phase_seconds(text):
     """The add-on's final status line ("Done | Export 3 ms | Build 2 ms | BVH 1 ms | Render
     18 ms | ...") as {"export": s, "build": s, "bvh": s, "render": s}."""
     done = [line for line in text.splitlines() if "Done | Export" in line]
-    if not done:
-        return {}
-    return {name.lower(): float(value) / (1000.0 if unit == "ms" else 1.0)
-            for name, value, unit in _PHASE.findall(done[-1])}
+    phases = {}
+    for field in done[-1].split("|") if done else ():
+        words = field.split()     # "Render 8.06 s"
+        if len(words) == 3 and words[0] in _PHASES and words[2] in ("ms", "s"):
+            try:
+                phases[words[0].lower()] = float(words[1]) / (1000.0 if words[2] == "ms" else 1.0)
+            except ValueError:
+                continue
+    return phases
 
 
 def blender_problem(returncode, text, program="Blender"):
@@ -75,13 +86,15 @@ def blender_problem(returncode, text, program="Blender"):
     if farm_errors:
         return farm_errors[0]
     if returncode is not None and returncode < 0:
-        return f"{program} was killed by signal {signal.Signals(-returncode).name} (out of memory, or cancelled?)"
+        from signal import Signals
+        return f"{program} was killed by signal {Signals(-returncode).name} (out of memory, or cancelled?)"
     morpho_errors = [line.split("Error:", 1)[1].strip() for line in text.splitlines()
                      if line.startswith("Error: Morpho:")]
     if morpho_errors:
         return morpho_errors[0]
     if "Traceback (most recent call last)" in text:
-        raised = [line.strip() for line in text.splitlines() if _RAISED.match(line)]
+        import re
+        raised = [line.strip() for line in text.splitlines() if re.match(_RAISED, line)]
         where = "inside Blender" if program == "Blender" else f"in {program}"
         return f"a Python error {where}" + (f": {raised[-1]}" if raised else "") + " (traceback in the log)"
     if returncode:
@@ -259,12 +272,21 @@ def move_into_place(source, destination):
     os.replace(partial, destination)  # atomic: a reader sees the old file or the whole new one
 
 
+def visible_entries(directory):
+    """What glob.glob(directory/*) names, as names (no glob import, see the imports above): the
+    entries not starting with ".", none when the directory is missing."""
+    try:
+        return [entry for entry in os.listdir(directory) if not entry.startswith(".")]
+    except FileNotFoundError:
+        return []
+
+
 def remove_stale_outputs(job, name):
     """A previous attempt's files: a run that writes nothing must not pass for one that worked."""
-    for path in glob.glob(job.path("render", glob.escape(name) + "_*")):
-        rest = os.path.basename(path)[len(name) + 1:]
-        if rest[:1].isdigit() or rest[:1] == "-" or rest.startswith("spectral_"):
-            os.remove(path)
+    for entry in visible_entries(job.path("render")):
+        rest = entry[len(name) + 1:] if entry.startswith(name + "_") else None
+        if rest is not None and (rest[:1].isdigit() or rest[:1] == "-" or rest.startswith("spectral_")):
+            os.remove(job.path("render", entry))
 
 
 class _Run:
@@ -356,7 +378,7 @@ def check_writable(directories, node):
 
 def write_request(path, request):
     with open(path, "w") as handle:
-        json.dump(request, handle)
+        plain_json.dump(request, handle)
 
 
 def render_frame(job, manifest, task, run):
@@ -392,8 +414,8 @@ def export_frame(job, manifest, task, run):
     check_blender_node(manifest, run.node)
     export_dir = job.path("export", run.name)
     check_writable([export_dir], run.node)
-    for stale in glob.glob(os.path.join(glob.escape(export_dir), "*")):
-        os.remove(stale)
+    for stale in visible_entries(export_dir):
+        os.remove(os.path.join(export_dir, stale))
     request_path, outputs_path = run.paths()
     write_request(request_path, blender_request(manifest, task, run, mode="export", outputs=outputs_path,
                                                 export_dir=export_dir))

@@ -14,10 +14,14 @@ the merge, which pastes them into Blender's render result. What a render in Blen
 prints: warnings as "Warning: Morpho: ...", an error as "Error: Morpho: ..." (exit 1), and the
 final "Done | ..." line with the phases' times (task.py reads them)."""
 
-import json
 import os
 import sys
 import time
+
+try:    # run by task.py (morpho_farm on the path) or as a script beside plain_json.py
+    from . import plain_json
+except ImportError:
+    import plain_json
 
 
 def fail(message):
@@ -74,7 +78,7 @@ def main(request_path=None):
     """Renders the tile of REQUEST (`request_path`, or the command line's); task.py also calls
     it in a forked child of the task's own process (task.run_in_fork)."""
     with open(request_path or sys.argv[1]) as handle:
-        request = json.load(handle)
+        request = plain_json.load(handle)
     debug_pause(request["name"])
     (builder, result_writer, frame_file), core = import_addon(request["addon"])
     tile = request["tile"]
@@ -129,7 +133,7 @@ def main(request_path=None):
         files[layer["layer"]] = path
         stats = output.get("stats", {})
     with open(request["outputs"], "w") as handle:
-        json.dump({"tile_files": files, "spectral": spectral_files}, handle)
+        plain_json.dump({"tile_files": files, "spectral": spectral_files}, handle)
     parts = [f"Export {seconds_text(timings['export'])}", f"Build {seconds_text(timings['build'])}"]
     if "bvh_seconds" in stats:
         parts.append(f"BVH {seconds_text(stats['bvh_seconds'])}")

@@ -2,6 +2,7 @@
 the chain of tasks of a split frame, how spectral tiles are pasted, and how a task tells why
 Blender (or a tile's Python) failed."""
 import os
+import pathlib
 import signal
 import sys
 
@@ -211,3 +212,32 @@ def test_the_jobs_python_is_compiled_once_at_submit(tmp_path):
                          capture_output=True, text=True, check=True)
     loaded = [line for line in run.stderr.splitlines() if "morpho_farm" in line and "code object from" in line]
     assert any(line.endswith(".pyc'") and "task.cpython" in line for line in loaded), run.stderr[-2000:]
+
+
+def test_a_nodes_task_starts_without_site_and_adds_it_when_an_import_needs_it(tmp_path):
+    """The batch scripts run `python3 -S morpho-farm task|merge` (no site: ~0.015 CPU s of every
+    task); morpho-farm puts site_on_demand last on sys.meta_path, so an import only site-packages
+    hold (numpy here: the hybrid passes of a render without spectral work) still works, and the
+    processes that import only the standard library and the add-on never pay for site."""
+    import subprocess
+
+    from morpho_farm import cli
+
+    manifest = {"python": sys.executable}
+    job = type("Job", (), {"path": lambda self, *parts: str(tmp_path.joinpath(*parts))})()
+    command = cli.tool_command(manifest, job, "task", "JOB")
+    assert command.split()[:2] == [sys.executable, "-S"], command
+    tool = pathlib.Path(cli.__file__).resolve().parents[1] / "morpho-farm"
+    # morpho-farm's own start (up to its node commands), then an import only site-packages hold
+    probe = ("import sys; code = open({tool!r}).read().split('def node_command')[0]; "
+             "exec(compile(code, {tool!r}, 'exec'), {{'__file__': {tool!r}}}); "
+             "print('site' in sys.modules); import numpy; print('site' in sys.modules, numpy.__name__)")
+    run = subprocess.run([sys.executable, "-S", "-c", probe.format(tool=str(tool))], capture_output=True, text=True)
+    assert run.returncode == 0, run.stderr[-2000:]
+    assert run.stdout.split() == ["False", "True", "numpy"], run.stdout
+    bare = subprocess.run([sys.executable, "-S", "-c", "import numpy"], capture_output=True, text=True)
+    assert bare.returncode != 0 and "No module named 'numpy'" in bare.stderr   # what the finder repairs
+    missing = subprocess.run([sys.executable, "-S", "-c", probe.format(tool=str(tool)).replace("import numpy",
+                                                                                              "import no_such_module")],
+                             capture_output=True, text=True)
+    assert "No module named 'no_such_module'" in missing.stderr              # still an ImportError

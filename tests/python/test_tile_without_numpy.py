@@ -1,5 +1,6 @@
 """A farm tile never imports numpy (farm/morpho_farm/tile_render.py, docs/FARM.md "Measured
-costs": 0.15-0.2 CPU s per tile process), nor dataclasses, inspect or typing (~0.015): it reads its frame export as read-only memoryviews
+costs": 0.15-0.2 CPU s per tile process), nor dataclasses, inspect or typing (~0.015), nor json, re
+or enum (~0.012, session 12: export/plain_json.py): it reads its frame export as read-only memoryviews
 (export/frame_file.py arrays="memoryview"), morpho_core reads them through the buffer protocol
 (bindings/numpy_arrays.h) and returns the images as memoryviews (Scene.render(arrays=
 "memoryview")), and the tile file it writes holds the same bytes as the same region rendered
@@ -32,7 +33,7 @@ TILE_RENDER = ROOT / "farm" / "morpho_farm" / "tile_render.py"
 
 # Runs tile_render.py in a Python where importing numpy fails, and says what it imported.
 WITHOUT_NUMPY = r'''
-import json, os, sys
+import os, sys
 
 class NoNumpy:
     def find_spec(self, name, path=None, target=None):
@@ -46,9 +47,11 @@ try:
     import tile_render
     tile_render.main(request)
 finally:
-    # numpy, and what the tile leaves out for its import time (dataclasses pulls in inspect)
-    print("MODULES " + json.dumps(sorted(m for m in sys.modules if m.split(".")[0] in ("numpy", "dataclasses", "inspect",
-                                                                                     "typing"))), flush=True)
+    # numpy, and what the tile leaves out for its import time (dataclasses pulls in inspect; json
+    # re, and re enum)
+    print("MODULES " + repr(sorted(m for m in sys.modules if m.split(".")[0] in ("numpy", "dataclasses", "inspect",
+                                                                               "typing", "json", "re", "enum"))),
+          flush=True)
 '''
 
 
@@ -105,7 +108,8 @@ def write_tile_request(tmp_path, export, region):
 
 def render_tile_without_numpy(tmp_path, export, region, passes, use_pass_hybrid):
     request = write_tile_request(tmp_path, export, region)
-    run = subprocess.run([sys.executable, "-c", WITHOUT_NUMPY, str(TILE_RENDER), str(request)],
+    # -S as the batch scripts run a task (site's .pth files import modules of their own)
+    run = subprocess.run([sys.executable, "-S", "-c", WITHOUT_NUMPY, str(TILE_RENDER), str(request)],
                          capture_output=True, text=True, timeout=120)
     modules = [line for line in run.stdout.splitlines() if line.startswith("MODULES ")]
     assert run.returncode == 0 and "Done |" in run.stdout, run.stdout + run.stderr

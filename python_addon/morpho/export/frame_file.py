@@ -26,12 +26,12 @@ and writes its tile from the core's memoryviews, so the tile's process never imp
 arrays or meets one (which exists only once numpy is imported).
 """
 
-import json
 import mmap
 import os
 import struct
 import sys
 
+from . import plain_json     # json's own C scanner and encoder, without json's imports (a tile's cost)
 from .scene_data import InstanceData, MeshData, SceneData, record_fields
 
 FORMAT = "morpho-frame-export"
@@ -142,7 +142,7 @@ def write_container(path, plain, arrays):
             dtype = array.dtype.str
         table[key] = {"dtype": dtype, "shape": list(array.shape), "offset": offset}
         offset += -(-array.nbytes // ALIGN) * ALIGN
-    text = json.dumps(dict(plain, arrays=table), allow_nan=True).encode("utf-8")
+    text = plain_json.dumps(dict(plain, arrays=table)).encode("utf-8")
     start = -(-(len(MAGIC) + 8 + len(text)) // ALIGN) * ALIGN      # where the arrays begin
     partial = f"{path}.partial"
     with open(partial, "wb") as handle:
@@ -201,7 +201,7 @@ def read_container(path, arrays="numpy"):
             raise FrameFileError(f"{path} is not a readable frame export (cut short: its header needs "
                                  f"{len(MAGIC) + 8 + length} bytes, the file has {size})")
         try:
-            plain = json.loads(handle.read(length).decode("utf-8"))
+            plain = plain_json.loads(handle.read(length).decode("utf-8"))
         except ValueError as error:
             raise FrameFileError(f"{path}: its plain data is damaged ({error})") from error
         start = -(-(len(MAGIC) + 8 + length) // ALIGN) * ALIGN
