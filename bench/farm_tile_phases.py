@@ -93,14 +93,22 @@ def tile_process(farm):
     return (["-S"] if no_site else []), env
 
 
-def unpacked_addon(addon, directory):
-    """The add-on folder (morpho/) of `addon`: a folder as is, a zip unpacked into `directory`."""
+def job_copies(farm, addon, directory):
+    """(farm, add-on folder) copied into `directory` and byte-compiled, as submit puts them in a
+    job (its tool/ copy and the unpacked add-on; PYTHONDONTWRITEBYTECODE would otherwise have
+    every run compile them again): `addon` a folder (morpho/) or a zip."""
+    import compileall
+    import shutil
+    shutil.copytree(farm, directory / "tool", ignore=shutil.ignore_patterns("__pycache__"))
     if addon.is_dir():
-        return addon
-    import zipfile
-    with zipfile.ZipFile(addon) as archive:
-        archive.extractall(directory / "addon")
-    return directory / "addon" / "morpho"
+        shutil.copytree(addon, directory / "addon" / "morpho", ignore=shutil.ignore_patterns("__pycache__"))
+    else:
+        import zipfile
+        with zipfile.ZipFile(addon) as archive:
+            archive.extractall(directory / "addon")
+    for folder in (directory / "tool", directory / "addon"):
+        compileall.compile_dir(str(folder), quiet=1)
+    return directory / "tool", directory / "addon" / "morpho"
 
 
 def export_frame(blend, samples, directory):
@@ -149,13 +157,13 @@ def main():
         rect = next(t for t in spec.tile_rects(width, height, *spec.parse_tiles(grid))
                     if (t["column"], t["row"]) == (column, row))
         region = f"{rect['x0']},{rect['y0']},{rect['x1']},{rect['y1']}"
-        if args.addon:
-            addon = str(unpacked_addon(args.addon.resolve(), scratch))
-        options, env = tile_process(args.farm.resolve())
+        farm, addon = job_copies(args.farm.resolve(), (args.addon or pathlib.Path(addon)).resolve(), scratch)
+        farm, addon = str(farm), str(addon)
+        options, env = tile_process(farm)
         runs = []
         for _ in range(args.runs):
             run = subprocess.run([sys.executable, *options, "-c", STEPS, addon, export, region, str(scratch / "tile.tile"),
-                                  str(args.farm.resolve())], capture_output=True, text=True, env=env)
+                                  farm], capture_output=True, text=True, env=env)
             line = next((line for line in run.stdout.splitlines() if line.startswith("MARKS ")), None)
             if line is None:
                 sys.exit(f"the tile failed:\n{run.stdout[-2000:]}{run.stderr[-2000:]}")
@@ -164,7 +172,7 @@ def main():
             runs.append([(name, t - (marks[i - 1][1] if i else 0.0), f - (marks[i - 1][2] if i else 0))
                          for i, (name, t, f) in enumerate(marks)])
     print(f"tile {args.tile} of {width}x{height} at {args.samples} spp, CPU seconds and page faults, median of "
-          f"{args.runs} (load {os.getloadavg()[0]:.1f}); farm {args.farm}, add-on {addon}, python {' '.join(options)}, "
+          f"{args.runs} (load {os.getloadavg()[0]:.1f}); farm {args.farm}, add-on {args.addon or 'this build'}, python {' '.join(options)}, "
           f"GLIBC_TUNABLES={env.get('GLIBC_TUNABLES', '')}:")
     total = 0.0
     for i, (name, _, _) in enumerate(runs[0]):
