@@ -18,9 +18,11 @@ import os
 import sys
 import time
 
-try:    # run by task.py (morpho_farm on the path) or as a script beside plain_json.py
+try:    # imported by task.py (the package morpho_farm)
     from . import plain_json
-except ImportError:
+except ImportError:     # run as a script (python3 tile_render.py, runpy.run_path): the module beside it
+    if os.path.dirname(os.path.abspath(__file__)) not in sys.path:
+        sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
     import plain_json
 
 
