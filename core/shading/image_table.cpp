@@ -542,7 +542,10 @@ void ImageTable::lookup(int32_t id, const TextureLookup& at, float rgba[4]) cons
 }
 
 
-bool ImageTable::read_resident(const Image& image, float s, float t, const TextureLookup& at, float rnd, float texel[4]) const {
+// read_resident and lookup_tile are inlined into lookup, their one caller: a lookup is then one call
+// from the core (with the reads of the level it picks), not three with their frames (callgrind).
+[[gnu::always_inline]] inline bool ImageTable::read_resident(const Image& image, float s, float t, const TextureLookup& at,
+                                                             float rnd, float texel[4]) const {
   using namespace resident_lookup;
   // Texel indices stay well inside int (levels up to 16k wide, probes within 1000 of (s, t)).
   if (!(std::isfinite(s) && std::isfinite(t)) || std::abs(s) > 1e5f || std::abs(t) > 1e5f) return false;
@@ -553,8 +556,9 @@ bool ImageTable::read_resident(const Image& image, float s, float t, const Textu
   if (!image.resident() || probes.level < image.first_resident) {
     if (probes.level >= image.tiled.count) return false;  // a level OIIO's cache holds
     // A level read tile by tile (the same reads, the texels from the tile cache).
+    const int level = probes.level;  // captured alone: the probes' type is the plugin's own (hidden)
     return add_probes(probes, s, t, channels, [&](float si, float ti, float value[4]) {
-      return read_tiled_level(*tiles_, image.tiled, probes.level, image.levels_u8, l.width, l.height, channels, si, ti, at, value);
+      return read_tiled_level(*tiles_, image.tiled, level, image.levels_u8, l.width, l.height, channels, si, ti, at, value);
     }, texel);
   }
   return add_probes(probes, s, t, channels, [&](float si, float ti, float value[4]) {
@@ -563,7 +567,8 @@ bool ImageTable::read_resident(const Image& image, float s, float t, const Textu
   }, texel);
 }
 
-void ImageTable::lookup_tile(const Image& image, size_t tile, float s, float t, const TextureLookup& at, float rgba[4]) const {
+[[gnu::always_inline]] inline void ImageTable::lookup_tile(const Image& image, size_t tile, float s, float t, const TextureLookup& at,
+                                                            float rgba[4]) const {
   oiio::TextureSystem::TextureHandle* handle = image.handles[tile];
   if (handle == nullptr) {
     std::copy_n(kMissing, 4, rgba);
@@ -572,7 +577,7 @@ void ImageTable::lookup_tile(const Image& image, size_t tile, float s, float t, 
   const int channels = image.channels[tile];
   float texel[4] = {0, 0, 0, 0};
   const float rnd = stochastic_mip_choice(s, t);
-  if (!(image.direct() && read_resident(image, s, t, at, rnd, texel))) {
+  if (!(image.direct() && read_resident(image, s, t, at, rnd, texel))) [[unlikely]] {
     std::fill_n(texel, 4, 0.0f);  // a tiled read may have added some probes before it failed
     oiio::TextureSystem* ts = system_->ts;
     oiio::TextureOpt opt;

@@ -31,7 +31,10 @@ Vec2 map_to_tube(Vec3 co) {
   return {(1.0f - std::atan2(co.x / len, co.y / len) / kPi) * 0.5f, (co.z + 1.0f) * 0.5f};
 }
 
-Vec2 project(int projection, Vec3 co) {
+// Inlined (with lookup_at and image_lookup) into op_image_texture, where the flat projection of
+// nearly every image lookup is then two moves: out of line the three calls per lookup and the
+// TextureLookup built in memory cost ~140 instructions a lookup (callgrind, the textured room).
+[[gnu::always_inline]] inline Vec2 project(int projection, Vec3 co) {
   switch (projection) {
     case kSphere: return map_to_sphere(remap_square(co));
     case kTube: return map_to_tube(remap_square(co));
@@ -43,7 +46,7 @@ Vec2 project(int projection, Vec3 co) {
 // the short way round.
 float wrapped(float d) { return d - std::round(d); }
 
-TextureLookup lookup_at(Vec2 uv, Vec2 uv_dx, Vec2 uv_dy, bool periodic) {
+[[gnu::always_inline]] inline TextureLookup lookup_at(Vec2 uv, Vec2 uv_dx, Vec2 uv_dy, bool periodic) {
   TextureLookup at;
   at.u = uv.x;
   at.v = uv.y;
@@ -59,8 +62,8 @@ TextureLookup lookup_at(Vec2 uv, Vec2 uv_dx, Vec2 uv_dy, bool periodic) {
   return at;
 }
 
-void image_lookup(const EvalState& s, int32_t image, TextureLookup& at, int interpolation, int extension, bool unassociate,
-                  float rgba[4]) {
+[[gnu::always_inline]] inline void image_lookup(const EvalState& s, int32_t image, TextureLookup& at, int interpolation,
+                                                int extension, bool unassociate, float rgba[4]) {
   at.interpolation = interpolation == 1 ? TextureInterpolation::Closest
                      : interpolation >= 2 ? TextureInterpolation::Cubic
                                           : TextureInterpolation::Linear;

@@ -1,10 +1,12 @@
 // The direct reads of MIP levels (shading/resident_lookup.h): the paths for texels inside a level
-// (bilinear's 2 x 2, bicubic's 4 x 4, read without OIIO's wrap) give the wrapped path's values bit
-// for bit, and 8-bit texels convert as OIIO's uchar2float.
+// (bilinear's 2 x 2, bicubic's 4 x 4, read without OIIO's wrap; 8-bit RGB(A) 4 channels at once)
+// give the wrapped path's values bit for bit, 8-bit texels convert as OIIO's uchar2float, a power-of-two side wraps as OIIO's remainder,
+// and the level choice's shortened scan picks the level of OIIO's full scan.
 #include "shading/resident_lookup.h"
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <vector>
@@ -75,6 +77,11 @@ TEST(ResidentLookup, ReadsInsideALevelGiveTheWrappedReadsValuesBitForBit) {
   for (size_t k = 0; k < rgba.size(); ++k) rgba[k] = float((k * 13) % 29) / 7.0f;
   expect_both_paths_agree<4>(rgba, 9, 12);
   expect_both_paths_agree<4>(std::vector<float>(rgba.begin(), rgba.begin() + 1 * 5 * 4), 1, 5);
+  // 8-bit RGB and RGBA inside a level take the 4-lane reads (one lane a channel).
+  std::vector<uint8_t> rgba8(size_t(16 * 8 * 4));
+  for (size_t k = 0; k < rgba8.size(); ++k) rgba8[k] = uint8_t((k * 53 + 7) % 256);
+  expect_both_paths_agree<4>(rgba8, 16, 8);
+  expect_both_paths_agree<3>(std::vector<uint8_t>(rgba8.begin(), rgba8.begin() + 16 * 8 * 3), 16, 8);
 }
 
 TEST(ResidentLookup, EightBitTexelsAreOiiosUcharToFloat) {
@@ -83,6 +90,61 @@ TEST(ResidentLookup, EightBitTexelsAreOiiosUcharToFloat) {
     EXPECT_EQ(bits(texel_value(uint8_t(v))), bits(oiio)) << v;
   }
   EXPECT_EQ(texel_value(uint8_t(255)), 1.0f);
+}
+
+TEST(ResidentLookup, RepeatWrapOfAPowerOfTwoSideIsTheRemainderInsideTheLevel) {
+  // The power-of-two wrap (a mask) against OIIO's wrap_periodic (remainder, then + width if negative).
+  for (int width : {1, 2, 4, 8, 64, 1024, 4096, 3, 5, 12, 1000}) {
+    for (int x = -3 * width - 5; x <= 3 * width + 5; ++x) {
+      int wrapped = x;
+      ASSERT_TRUE(wrap_texel(wrapped, width, TextureExtension::Repeat));
+      const int expected = ((x % width) + width) % width;
+      ASSERT_EQ(wrapped, expected) << "x " << x << " width " << width;
+    }
+  }
+}
+
+// OIIO's level choice as texture_lookup scans it, from level 0, for an isotropic footprint of
+// minor axis d (dsdx = dtdy = d: the ellipse's minor axis is sqrtf(d * d) = d).
+int level_scanned_from_zero(float d, float rnd, const std::vector<int>& sides) {
+  for (int m = 0; m < int(sides.size()); ++m) {
+    const float width = d * float(sides[size_t(m)]);
+    if (width <= 1.0f) {
+      const float blend = clamp_like_oiio(2.0f * width - 1.0f, 0.0f, 1.0f);
+      return m == 0 ? 0 : (rnd >= blend ? m - 1 : m);
+    }
+  }
+  return int(sides.size()) - 1;
+}
+
+TEST(ResidentLookup, TheLevelScanStartedPastAWiderLevelPicksTheLevelTheFullScanPicks) {
+  // A power-of-two pyramid, an odd one (sides rounded down), one whose sides do not halve (the
+  // start's test fails there and the scan starts at 0), and a single level.
+  std::vector<std::vector<int>> pyramids = {{}, {1000, 500, 250, 125, 62, 31, 15, 7, 3, 1}, {64, 64, 64, 63, 40, 40, 2, 1}, {37}};
+  for (int side = 4096; side >= 1; side /= 2) pyramids[0].push_back(side);
+  uint32_t state = 12345u;
+  auto uniform = [&] {
+    state = state * 1664525u + 1013904223u;
+    return float(state >> 8) * (1.0f / 16777216.0f);
+  };
+  int tested = 0, started_late = 0;
+  for (const std::vector<int>& sides : pyramids) {
+    auto min_side = [&](int m) { return sides[size_t(m)]; };
+    for (int i = 0; i < 20000; ++i) {
+      // Footprints from 1/8 texel of level 0 to 4 x the image, with the level boundaries hit exactly too.
+      float d = std::exp2(-12.0f - 3.0f + 17.0f * uniform()) * 1.001f;
+      if (i % 4 == 0) d = 1.0f / float(sides[size_t(i / 4) % sides.size()]);
+      if (i % 4 == 1) d = 0.5f / float(sides[size_t(i / 4) % sides.size()]);
+      const float rnd = uniform();
+      OiioProbes probes;
+      oiio_probes(d, 0.0f, 0.0f, d, rnd, int(sides.size()), sides[0], min_side, probes);
+      ASSERT_EQ(probes.count, 1);
+      ASSERT_EQ(probes.level, level_scanned_from_zero(d, rnd, sides)) << "d " << d << " rnd " << rnd << " level 0 side " << sides[0];
+      ++tested;
+      started_late += d * float(sides[0]) >= 8.0f;
+    }
+  }
+  EXPECT_GT(started_late, tested / 4);  // most lookups started the scan past level 1
 }
 
 }  // namespace
