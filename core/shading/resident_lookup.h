@@ -9,7 +9,6 @@
 // (fmath's inline functions), not its library.
 
 #include <OpenImageIO/fmath.h>
-#include <emmintrin.h>
 
 #include <algorithm>
 #include <array>
@@ -65,36 +64,6 @@ float texel_value(T v) {
   if constexpr (std::is_same_v<T, uint8_t>) return kUcharToFloat[v];
   else return v;
 }
-
-// An 8-bit RGB or RGBA texel as 4 floats (the RGB's fourth lane 0), each channel
-// float(v) * (1 / 255) as kUcharToFloat holds it: the same products, 4 channels in one SSE2
-// multiplication, for the reads of texels inside a level below.
-template <int kChannels>
-[[gnu::always_inline]] inline __m128 texel_u8x4(const uint8_t* p) {
-  static_assert(kChannels == 3 || kChannels == 4);
-  uint32_t packed = 0;
-  std::memcpy(&packed, p, kChannels);
-  const __m128i zero = _mm_setzero_si128();
-  const __m128i lanes = _mm_unpacklo_epi16(_mm_unpacklo_epi8(_mm_cvtsi32_si128(int(packed)), zero), zero);
-  return _mm_mul_ps(_mm_cvtepi32_ps(lanes), _mm_set1_ps(1.0f / 255.0f));
-}
-
-// a * (1 - x) + b * x per lane, x's complement rounded once as the scalar lerps round it.
-[[gnu::always_inline]] inline __m128 lerp_x4(__m128 a, __m128 b, float x) {
-  return _mm_add_ps(_mm_mul_ps(a, _mm_set1_ps(1.0f - x)), _mm_mul_ps(b, _mm_set1_ps(x)));
-}
-
-template <int kChannels>
-[[gnu::always_inline]] inline void store_channels(__m128 v, float out[4]) {
-  alignas(16) float lanes[4];
-  _mm_store_ps(lanes, v);
-  for (int c = 0; c < kChannels; ++c) out[c] = lanes[c];
-}
-
-// 8-bit RGB(A) texels take the 4-lane reads (one lane a channel: each lane's operations are the
-// scalar loop's, in its order, so the values are the same bit for bit).
-template <class Texels, int kChannels>
-inline constexpr bool kFourLanes = std::is_same_v<typename Texels::Value, uint8_t> && (kChannels == 3 || kChannels == 4);
 
 inline float clamp_like_oiio(float x, float lo, float hi) { return x >= lo ? (x <= hi ? x : hi) : lo; }  // NaN: lo
 inline float safe_sqrt(float x) { return x >= 0.0f ? std::sqrt(x) : 0.0f; }
@@ -256,13 +225,6 @@ void read_bilinear(Texels& src, int width, int height, float s, float t, Texture
     if (unsigned(xa) < unsigned(width - 1) && unsigned(ya) < unsigned(height - 1)) {
       const auto* p00 = src.template texel<channels>(xa, ya);
       const auto* p10 = p00 + size_t(width) * size_t(channels);
-      if constexpr (kFourLanes<Texels, channels>) {
-        // (1 - ax) t00 + ax t01 is lerp_x4's a (1 - x) + b x with the products' order swapped: the same.
-        const __m128 r0 = lerp_x4(texel_u8x4<channels>(p00), texel_u8x4<channels>(p00 + channels), ax);
-        const __m128 r1 = lerp_x4(texel_u8x4<channels>(p10), texel_u8x4<channels>(p10 + channels), ax);
-        store_channels<channels>(lerp_x4(r0, r1, ay), out);
-        return;
-      }
       for (int c = 0; c < channels; ++c) {
         const float r0 = (1.0f - ax) * texel_value(p00[c]) + ax * texel_value(p00[channels + c]);
         const float r1 = (1.0f - ax) * texel_value(p10[c]) + ax * texel_value(p10[channels + c]);
@@ -333,17 +295,6 @@ void read_bicubic(Texels& src, int width, int height, float s, float t, TextureE
     if (e == TextureExtension::Repeat) wrap_texel(xa, width, e), wrap_texel(ya, height, e);
     if (xa >= 1 && xa + 2 < width && ya >= 1 && ya + 2 < height) {
       const auto* row = src.template texel<channels>(xa - 1, ya - 1);
-      if constexpr (kFourLanes<Texels, channels>) {
-        // bicubic_from_texels' lerps, 4 channels at once.
-        __m128 col[4];
-        for (int j = 0; j < 4; ++j, row += size_t(width) * size_t(channels)) {
-          const __m128 left = lerp_x4(texel_u8x4<channels>(row), texel_u8x4<channels>(row + channels), h0x);
-          const __m128 right = lerp_x4(texel_u8x4<channels>(row + 2 * channels), texel_u8x4<channels>(row + 3 * channels), h1x);
-          col[j] = lerp_x4(left, right, g1x);
-        }
-        store_channels<channels>(lerp_x4(lerp_x4(col[0], col[1], h0y), lerp_x4(col[2], col[3], h1y), g1y), out);
-        return;
-      }
       for (int j = 0; j < 4; ++j, row += size_t(width) * size_t(channels)) {
         for (int i = 0; i < 4; ++i) {
           for (int c = 0; c < channels; ++c) v[j][i][c] = texel_value(row[i * channels + c]);

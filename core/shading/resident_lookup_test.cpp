@@ -1,6 +1,5 @@
 // The direct reads of MIP levels (shading/resident_lookup.h): the paths for texels inside a level
-// (bilinear's 2 x 2, bicubic's 4 x 4, read without OIIO's wrap; 8-bit RGB(A) 4 channels at once)
-// give the wrapped path's values bit for bit, 8-bit texels convert as OIIO's uchar2float, a power-of-two side wraps as OIIO's remainder,
+// (bilinear's 2 x 2, bicubic's 4 x 4, read without OIIO's wrap) give the wrapped path's values bit for bit, 8-bit texels convert as OIIO's uchar2float, a power-of-two side wraps as OIIO's remainder,
 // and the level choice's shortened scan picks the level of OIIO's full scan.
 #include "shading/resident_lookup.h"
 
@@ -77,7 +76,7 @@ TEST(ResidentLookup, ReadsInsideALevelGiveTheWrappedReadsValuesBitForBit) {
   for (size_t k = 0; k < rgba.size(); ++k) rgba[k] = float((k * 13) % 29) / 7.0f;
   expect_both_paths_agree<4>(rgba, 9, 12);
   expect_both_paths_agree<4>(std::vector<float>(rgba.begin(), rgba.begin() + 1 * 5 * 4), 1, 5);
-  // 8-bit RGB and RGBA inside a level take the 4-lane reads (one lane a channel).
+  // 8-bit RGB and RGBA (the textured room's images) inside a level and wrapped.
   std::vector<uint8_t> rgba8(size_t(16 * 8 * 4));
   for (size_t k = 0; k < rgba8.size(); ++k) rgba8[k] = uint8_t((k * 53 + 7) % 256);
   expect_both_paths_agree<4>(rgba8, 16, 8);
