@@ -14,6 +14,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <type_traits>
 
 #include "shading/image_table.h"
@@ -34,8 +35,16 @@ inline bool wrap_texel(int& x, int width, TextureExtension e) {
     case TextureExtension::Clip: return x >= 0 && x < width;
     default:
       if (unsigned(x) >= unsigned(width)) {  // inside: as is (no integer division per texel)
-        x %= width;
-        if (x < 0) x += width;
+        // A power-of-two side (every level of a power-of-two image): the same remainder in
+        // [0, width) as below, two's complement making it right for negative x too, without
+        // the integer division (a UV map repeating its image wraps every read: two divisions
+        // of ~20 cycles' latency per bilinear read of the textured room's floor).
+        if ((width & (width - 1)) == 0) {
+          x &= width - 1;
+        } else {
+          x %= width;
+          if (x < 0) x += width;
+        }
       }
       return true;
   }
@@ -107,7 +116,20 @@ template <class MinSide>
   // The level where the minor axis is about a texel; between two, one of them with its trilinear
   // weight as probability.
   out.level = levels - 1;
-  for (int m = 0; m < levels; ++m) {
+  // The scan for the first level at most a texel wide starts past a level k known to be wider: a
+  // level's smaller side never exceeds its predecessor's and a float product keeps that order, so
+  // every level before k is wider too and the scan from k + 1 stops where the scan from 0 stops
+  // (bit for bit the same choice). k is one below the exponent of minor x level 0's side (each
+  // level about halves it): ~2 levels tested instead of ~6 (the textured room's floor reads its
+  // levels 2-7); when k is not wider (an odd pyramid), the scan starts at 0.
+  int first = 0;
+  if (const float x = minor * float(min_side(0)); x >= 4.0f) {  // false for NaN
+    uint32_t bits;
+    std::memcpy(&bits, &x, sizeof bits);
+    const int k = std::min(int(bits >> 23) - 128, levels - 1);  // floor(log2 x) - 1 (x >= 4: normal or inf)
+    if (k >= 1 && !(minor * float(min_side(k)) <= 1.0f)) first = k + 1;
+  }
+  for (int m = first; m < levels; ++m) {
     const float width = minor * float(min_side(m));
     if (width <= 1.0f) {
       const float blend = clamp_like_oiio(2.0f * width - 1.0f, 0.0f, 1.0f);
@@ -244,7 +266,7 @@ inline void bspline_lerps(float f, float& h0, float& h1, float& g1) {
 
 // The B-spline's lerps over 4 x 4 texels (rows j, columns i, channels): texturesys.cpp's order.
 template <int kChannels>
-void bicubic_from_texels(const float (&v)[4][4][kChannels], float h0x, float h1x, float g1x, float h0y, float h1y, float g1y,
+[[gnu::always_inline]] inline void bicubic_from_texels(const float (&v)[4][4][kChannels], float h0x, float h1x, float g1x, float h0y, float h1y, float g1y,
                          float out[4]) {
   for (int c = 0; c < kChannels; ++c) {
     float col[4];
@@ -332,7 +354,17 @@ template <class Levels>
 // The probes' weighted sum, OIIO's order: read_probe(s_i, t_i, value) reads the probe's texel of
 // `channels` values into value, or returns false where it cannot (the sum is then incomplete).
 template <class ReadProbe>
-bool add_probes(const OiioProbes& probes, float s, float t, int channels, ReadProbe&& read_probe, float texel[4]) {
+[[gnu::always_inline]] inline bool add_probes(const OiioProbes& probes, float s, float t, int channels, ReadProbe&& read_probe,
+                                              float texel[4]) {
+  if (probes.count == 1) {
+    // One probe (an isotropic footprint: almost every lookup), at (s + 0 * 0, t + 0 * 0) with weight
+    // 1: the loop's sum with its multiplications by 0 and 1 left out (exact: x + 0 * 0 reads the
+    // texels of x, 1 * v is v).
+    float value[4] = {0, 0, 0, 0};
+    if (!read_probe(s, t, value)) return false;
+    for (int c = 0; c < channels; ++c) texel[c] += value[c];
+    return true;
+  }
   for (int i = 0; i < probes.count; ++i) {
     float value[4] = {0, 0, 0, 0};
     if (!read_probe(s + probes.pos[i] * probes.ds, t + probes.pos[i] * probes.dt, value)) return false;
