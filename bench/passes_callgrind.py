@@ -5,7 +5,8 @@ callgrind (never a CI test): the instructions of a pass group are this script's 
     PYTHONPATH=build/python valgrind --tool=callgrind /usr/bin/python3 bench/passes_callgrind.py GROUP [cornell] [SIZE SPP]
 
 GROUP: none, all (every pass, Cryptomatte 6 levels, hybrid parts: passes_ab.py's `light`), dirind,
-col, ao, emitenv, data, crypto. Gold bug 96x96 (Cornell box 64x64), 8 spp, hybrid, one thread, after a
+col, ao, emitenv, data, crypto, lightnoao (every light pass but AO, with the hybrid
+parts), hybrid (Combined's hybrid parts alone). Gold bug 96x96 (Cornell box 64x64), 8 spp, hybrid, one thread, after a
 1-spp render without passes (the warm-up every configuration shares).
 """
 import pathlib
@@ -39,6 +40,8 @@ def main():
         "emitenv": dict(base, passes=["Emit", "Env"]),
         "data": dict(base, passes=DATA),
         "crypto": dict(base, passes=["CryptoObject", "CryptoMaterial", "CryptoAsset"], cryptomatte_levels=6),
+        "lightnoao": dict(base, passes=[p for p in LIGHT_PASSES if p != "AO"], hybrid_passes=True),
+        "hybrid": dict(base, hybrid_passes=True),
     }
     scene.render(dict(base, samples=1))
     scene.render(groups[group])

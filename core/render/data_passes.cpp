@@ -60,6 +60,46 @@ Vec3 normal_with_valid_reflection(Vec3 ng, Vec3 i, Vec3 n) {
   return x * chosen.x + ng * chosen.y;
 }
 
+// The Normal pass from the integrator's normals of the camera hit (camera_hit_normals.h), where
+// they give the floats of the data passes' own computation below; false where they might not.
+// h.n is the data passes' shading normal bit for bit up to its side (the same normal matrix times
+// the same interpolated corner normal, or times the object-space face normal on a mesh without
+// normals, normalised the same way: surface_point.cpp). h.ng, the world edges' cross product, is
+// the data passes' Ng (the normal matrix times the object edges' cross product) to rounding only,
+// and Ng decides two things: the side (the sign of Ng . I) and Cycles' bend (R . Ng against t).
+// Where the mesh has no normals the data passes' Ng is n itself, so both are exact. Otherwise each
+// decision is taken with h.ng only where it clears its threshold by kDecisionMargin, far more than
+// the two Ngs' rounding apart (a few ulps for any triangle Embree hits, unless a sliver's cross
+// product loses most of its digits); nearer the threshold the caller recomputes its own Ng.
+// One case differs by design: a shading normal that is not finite (a normal matrix or face normal
+// beyond float range) is replaced by the point's Ng, where the data passes alone wrote it as it
+// was into the pass.
+constexpr float kDecisionMargin = 1e-4f;
+
+bool normal_from_camera_hit(const CameraHitNormals& h, Vec3 i, bool smooth, bool mirrored, bool has_bsdf, Vec3& normal) {
+  Vec3 n = h.n;
+  // The world edges' cross product is det(M) M^-T times the object edges': under a mirroring
+  // transform it points against the data passes' Ng.
+  Vec3 ng = smooth ? (mirrored ? -h.ng : h.ng) : n;
+  const float side = dot(ng, i);
+  if (!(std::abs(side) > (smooth ? kDecisionMargin : 0.0f))) return false;  // grazing (or 0: which side is the own Ng's)
+  if (side < 0.0f) {
+    ng = -ng;
+    n = -n;
+  }
+  if (!has_bsdf || !smooth) {
+    normal = has_bsdf ? normal_with_valid_reflection(ng, i, n) : n;
+    return true;
+  }
+  // normal_with_valid_reflection's test: where the mirror direction clears t by the margin, the
+  // own Ng keeps n too.
+  const Vec3 r = n * (2.0f * dot(n, i)) - i;
+  const float t = std::min(0.9f * dot(ng, i), 0.01f);
+  if (!(dot(ng, r) >= t + kDecisionMargin)) return false;
+  normal = n;
+  return true;
+}
+
 }  // namespace
 
 DataPasses::DataPasses(const Scene& scene, const PassSettings& settings) : scene_(scene), mist_(settings.mist) {
@@ -97,6 +137,10 @@ DataPasses::DataPasses(const Scene& scene, const PassSettings& settings) : scene
     InstanceData& data = instances_[i];
     data.crypto_object = cryptomatte_id(desc.name);
     data.crypto_asset = cryptomatte_id(asset);
+    const auto& m = prepared[i].world_from_object.m;
+    data.mirrored = m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
+                        m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]) <
+                    0.0f;
     object_names_.push_back(desc.name);
     asset_names_.push_back(asset);
     if (desc.motion_pass.size() == 2) {
@@ -129,7 +173,7 @@ Vec2 DataPasses::raster(const Camera& camera, Vec3 p) const {
   return {ndc.x * float(camera.width()), ndc.y * float(camera.height())};
 }
 
-PrimaryData DataPasses::evaluate(const Ray& ray, const Hit& hit, bool centre) const {
+PrimaryData DataPasses::evaluate(const Ray& ray, const Hit& hit, bool centre, const CameraHitNormals* normals) const {
   PrimaryData d;
   if (!hit.valid()) return d;
   // Only what the passes of this kind of ray need: the per-sample rays run at every sample (with
@@ -138,10 +182,17 @@ PrimaryData DataPasses::evaluate(const Ray& ray, const Hit& hit, bool centre) co
   if (!(needs.position || needs.normal || needs.uv || needs.ids || needs.motion)) return d;
   const PreparedInstance& inst = scene_.instances()[hit.instance];
   const InstanceData& data = instances_[hit.instance];
+  // The integrator's normals where it shaded this hit from the rest pose (a moving instance's
+  // point is at the ray's time; the data passes read the rest pose): it set the hit up, so the
+  // triangle is not degenerate, and the sample rays' Mist reads the ray's point.
+  const bool shared = normals && !centre && !inst.moves();
   Vec3 p0, p1, p2, ng_object;
-  if (needs.position || needs.normal) {
+  const auto own_triangle = [&] {
     inst.mesh->triangle_vertices(hit.triangle, p0, p1, p2);
     ng_object = cross(p1 - p0, p2 - p0);
+  };
+  if ((needs.position || needs.normal) && !shared) {
+    own_triangle();
     if (!(dot(ng_object, ng_object) > 0.0f)) return d;  // degenerate: the integrator shades it as a miss too
   }
   const uint32_t slot = inst.mesh->material_slot(hit.triangle);
@@ -170,17 +221,20 @@ PrimaryData DataPasses::evaluate(const Ray& ray, const Hit& hit, bool centre) co
     // Cycles' N: the interpolated normal, both it and Ng turned towards the viewer on a back
     // face. Through the normal matrix both keep their orientation under mirroring transforms.
     const Vec3 i = -normalize(ray.direction);
-    Vec3 ng = normalize(inst.normal_to_world(ng_object));
-    Vec3 n = ng;
-    if (inst.mesh->has_normals()) {
-      const Vec3 s = normalize(inst.normal_to_world(inst.mesh->shading_normal(hit.triangle, hit.u, hit.v, ng_object)));
-      if (is_finite(s)) n = s;
+    if (!(shared && normal_from_camera_hit(*normals, i, inst.mesh->has_normals(), data.mirrored, material.has_bsdf, d.normal))) {
+      if (shared) own_triangle();
+      Vec3 ng = normalize(inst.normal_to_world(ng_object));
+      Vec3 n = ng;
+      if (inst.mesh->has_normals()) {
+        const Vec3 s = normalize(inst.normal_to_world(inst.mesh->shading_normal(hit.triangle, hit.u, hit.v, ng_object)));
+        if (is_finite(s)) n = s;
+      }
+      if (dot(ng, i) < 0.0f) {
+        ng = -ng;
+        n = -n;
+      }
+      d.normal = material.has_bsdf ? normal_with_valid_reflection(ng, i, n) : n;
     }
-    if (dot(ng, i) < 0.0f) {
-      ng = -ng;
-      n = -n;
-    }
-    d.normal = material.has_bsdf ? normal_with_valid_reflection(ng, i, n) : n;
   }
   d.frame_moves = !centre && frame_moves_;
   if (needs.motion && (camera_moves_ || data.moves) && scene_.camera().desc().projection != Projection::Panoramic) {

@@ -25,6 +25,7 @@
 
 #include "geometry/embree_scene.h"
 #include "render/camera.h"
+#include "render/camera_hit_normals.h"
 #include "render/passes.h"
 #include "render/scene.h"
 
@@ -59,7 +60,12 @@ class DataPasses {
 
   // centre: the pixel-centre ray (Depth, Position, indices); else a camera sample's ray (Mist,
   // Normal, UV, Cryptomatte). Fields no pass of that kind needs are left at their defaults.
-  PrimaryData evaluate(const Ray& ray, const Hit& hit, bool centre) const;
+  // normals: the integrator's for this hit (camera_hit_normals.h), or null: the data passes then
+  // look the triangle up themselves.
+  PrimaryData evaluate(const Ray& ray, const Hit& hit, bool centre, const CameraHitNormals* normals = nullptr) const;
+  // Whether a camera sample's evaluate() reads the triangle (Mist, Normal): the integrator's
+  // CameraHitNormals spare that.
+  bool reads_camera_hit() const { return sample_needs_.position || sample_needs_.normal; }
   // The manifest of each Cryptomatte type asked for: every object, material or asset in the scene.
   std::vector<CryptomatteManifest> manifests() const;
   // Problems that do not stop the render (index passes that are 0 everywhere).
@@ -84,6 +90,7 @@ class DataPasses {
     // OBJECT_PASS_MOTION_PRE / _POST: the frame's world_from_object times object_from_world).
     Transform pre_from_now, post_from_now;
     bool moves = false;  // between frames (else its points move only with the camera)
+    bool mirrored = false;  // world_from_object has a negative determinant
   };
   // The raster position (pixels, x right, y up from the bottom left) of a world point.
   Vec2 raster(const Camera& camera, Vec3 p) const;

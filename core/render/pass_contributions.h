@@ -29,6 +29,7 @@
 #include <cstdint>
 
 #include "base/rgb.h"
+#include "render/camera_hit_normals.h"
 #include "render/passes.h"
 #include "render/radiance.h"
 
@@ -52,6 +53,14 @@ class PassContributions {
   bool wants(PassKind p) const { return is_light_pass(p) && (requested_ & light_pass_bit(p)); }
   bool any() const { return requested_ != 0; }
 
+  // The data passes' request for the camera hit's normals (render/camera_hit_normals.h): the path
+  // integrator sets them where it builds that hit's SurfacePoint; a sample without them (a miss, a
+  // hit it could not shade, another integrator) leaves the data passes to make their own.
+  void want_camera_normals(bool wanted) { wants_camera_normals_ = wanted; }
+  bool wants_camera_normals() const { return wants_camera_normals_; }
+  void set_camera_normals(Vec3 n, Vec3 ng) { camera_normals_ = {true, n, ng}; }
+  const CameraHitNormals* camera_normals() const { return camera_normals_.set ? &camera_normals_ : nullptr; }
+
   // The hybrid colour a light pass receives from this sample (see the contract above), or null
   // when the pass is not asked for.
   Radiance* slot(PassKind p) { return wants(p) ? &at(p) : nullptr; }
@@ -70,6 +79,7 @@ class PassContributions {
     for (int i = 0; i < kLightPassCount; ++i)
       if (written_ & (1u << i)) values_[size_t(i)] = Radiance{};
     written_ = 0;
+    camera_normals_.set = false;
   }
 
  private:
@@ -79,6 +89,8 @@ class PassContributions {
     return values_[index(p)];
   }
   uint32_t requested_ = 0, written_ = 0;
+  bool wants_camera_normals_ = false;
+  CameraHitNormals camera_normals_;
   std::array<Radiance, kLightPassCount> values_{};
 };
 

@@ -94,6 +94,9 @@ void trace_tile(const Tile& tile, const Tile& area, const Scene& scene, const Ca
   if (passes.film && passes.film->needs_centre() && samples.first == 0) trace_pixel_centres(tile, area, scene, camera, passes, counters);
   const bool sample_passes = passes.film && passes.film->needs_samples();
   PassContributions light_passes(sample_passes ? passes.film->light_mask() : 0u);
+  // The data passes read the camera hit's normals from the integrator's point of it.
+  light_passes.want_camera_normals(sample_passes && passes.data->reads_camera_hit());
+  const bool integrator_passes = light_passes.any() || light_passes.wants_camera_normals();
   // Each packet pixel's passes summed over its samples, added to the pass film once per pixel.
   PassFilm::PixelSums pixel_sums[8];
   if (sample_passes)
@@ -131,7 +134,8 @@ void trace_tile(const Tile& tile, const Tile& area, const Scene& scene, const Ca
         // Data passes read the hit; the light passes are what was filed for the sample (none for
         // a dropped or scaled sample, as Combined).
         const auto add_sample_passes = [&](int k, bool light_usable) {
-          passes.film->add_sample(pixel_sums[k], film_x + k, film_y, passes.data->evaluate(packet.rays[k], packet.hits[k], false),
+          passes.film->add_sample(pixel_sums[k], film_x + k, film_y,
+                                  passes.data->evaluate(packet.rays[k], packet.hits[k], false, light_passes.camera_normals()),
                                   light_passes.any() && light_usable ? &light_passes : nullptr, spectral.wavelengths());
         };
         for (int k = 0; k < x1 - x0; ++k) {
@@ -155,7 +159,7 @@ void trace_tile(const Tile& tile, const Tile& area, const Scene& scene, const Ca
           float coverage = 0.0f;
           light_passes.clear();
           const Radiance L = integrator.shade_primary(packet.rays[k], packet.hits[k], streams[k], spectral, counters, coverage,
-                                                      light_passes.any() ? &light_passes : nullptr);
+                                                      integrator_passes ? &light_passes : nullptr);
           bool passes_usable = false;  // light passes of a dropped or scaled sample are left out
           if (!L.is_finite()) {
             ++tally.dropped;  // never let a NaN reach the image

@@ -106,6 +106,7 @@ inline __m128 interpolate(__m128 a, __m128 b, __m128 c, float w, float u, float 
   return _mm_add_ps(_mm_add_ps(_mm_mul_ps(a, _mm_set1_ps(w)), _mm_mul_ps(b, _mm_set1_ps(u))), _mm_mul_ps(c, _mm_set1_ps(v)));
 }
 
+template <bool kKeepShaderGlobals>
 bool static_surface_point(const PreparedInstance& inst, const Ray& ray, const Hit& hit, SurfacePoint& sp) {
   const TriangleMesh& mesh = *inst.mesh;
   const MeshArrays& arrays = mesh.arrays();
@@ -158,7 +159,7 @@ bool static_surface_point(const PreparedInstance& inst, const Ray& ray, const Hi
   store3(sp.ng, ng_sided);
   store3(sp.ns, ns_sided);
   finish_surface_point(inst, hit, sp);
-  if (sp.material->program) {
+  if (kKeepShaderGlobals || sp.material->program) {
     sp.n_interpolated = vec3(n_interpolated);
     sp.edge1 = vec3(e1);
     sp.edge2 = vec3(e2);
@@ -173,9 +174,8 @@ bool static_surface_point(const PreparedInstance& inst, const Ray& ray, const Hi
 }  // namespace sse
 #endif
 
-}  // namespace
-
-bool surface_point_from_triangle(const Scene& scene, const Ray& ray, const Hit& hit, SurfacePoint& sp) {
+template <bool kKeepShaderGlobals>
+bool triangle_surface_point(const Scene& scene, const Ray& ray, const Hit& hit, SurfacePoint& sp) {
   const PreparedInstance& inst = scene.instances()[hit.instance];
   // Where the triangle was at the ray's time (motion blur; the static placement otherwise).
   const TriangleAtTime tri = inst.triangle_at(hit.triangle, ray.time);
@@ -202,8 +202,8 @@ bool surface_point_from_triangle(const Scene& scene, const Ray& ray, const Hit& 
   sp.ns = sp.front ? ns : -ns;
   if (dot(sp.ns, sp.wo) <= 0.0f) sp.ns = sp.ng;  // interpolated normal facing away from the viewer
   finish_surface_point(inst, hit, sp);
-  // Only a node program reads them (shader_globals_from_hit): plain materials skip the stores.
-  if (sp.material->program) {
+  // Only a node program (shader_globals_from_hit) and the Normal pass read them: other hits skip the stores.
+  if (kKeepShaderGlobals || sp.material->program) {
     sp.n_interpolated = n_interpolated;
     sp.edge1 = e1;
     sp.edge2 = e2;
@@ -215,12 +215,29 @@ bool surface_point_from_triangle(const Scene& scene, const Ray& ray, const Hit& 
   return true;
 }
 
-bool surface_point_from_hit(const Scene& scene, const Ray& ray, const Hit& hit, SurfacePoint& sp) {
+// The shader globals are a template argument so that the hits that never keep them (every
+// path vertex but the camera hit with a Normal pass) test nothing more than the program.
+template <bool kKeepShaderGlobals>
+bool hit_surface_point(const Scene& scene, const Ray& ray, const Hit& hit, SurfacePoint& sp) {
 #if defined(__SSE2__)
   const PreparedInstance& inst = scene.instances()[hit.instance];
-  if (!inst.moves()) return sse::static_surface_point(inst, ray, hit, sp);
+  if (!inst.moves()) return sse::static_surface_point<kKeepShaderGlobals>(inst, ray, hit, sp);
 #endif
-  return surface_point_from_triangle(scene, ray, hit, sp);
+  return triangle_surface_point<kKeepShaderGlobals>(scene, ray, hit, sp);
+}
+
+}  // namespace
+
+bool surface_point_from_triangle(const Scene& scene, const Ray& ray, const Hit& hit, SurfacePoint& sp) {
+  return triangle_surface_point<false>(scene, ray, hit, sp);
+}
+
+bool surface_point_from_hit(const Scene& scene, const Ray& ray, const Hit& hit, SurfacePoint& sp) {
+  return hit_surface_point<false>(scene, ray, hit, sp);
+}
+
+bool surface_point_with_globals_from_hit(const Scene& scene, const Ray& ray, const Hit& hit, SurfacePoint& sp) {
+  return hit_surface_point<true>(scene, ray, hit, sp);
 }
 
 }  // namespace morpho

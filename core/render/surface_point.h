@@ -38,8 +38,9 @@ struct SurfacePoint {
   // triangle_at of this hit: Cycles' sd->N (the interpolated normal flipped with the face on a
   // back face, ng where it is degenerate, without the turn towards the viewer that ns gets) and
   // the world-space edges p1 - p0, p2 - p0 at the ray's time (the barycentrics' gradients).
-  // Set only where the hit's material has a program (material->program); unset (no stores, not
-  // even zeros: every path vertex builds a SurfacePoint) otherwise.
+  // Set only where the hit's material has a program (material->program) or the caller asks for
+  // them (surface_point_with_globals_from_hit: the camera hit, for the Normal pass); unset (no
+  // stores, not even zeros: every path vertex builds a SurfacePoint) otherwise.
   StoredVec3 n_interpolated;
   StoredVec3 edge1, edge2;
   float offset = 0.0f;  // ray origin offset along ng against self-intersection
@@ -55,6 +56,9 @@ struct SurfacePoint {
 // A static instance's hit is set up in SSE registers where the target has them, with the floats
 // of surface_point_from_triangle bit for bit.
 bool surface_point_from_hit(const Scene& scene, const Ray& ray, const Hit& hit, SurfacePoint& sp);
+// The same, with n_interpolated and the edges set whatever the material (the camera hit's normals
+// for the data passes: render/camera_hit_normals.h).
+bool surface_point_with_globals_from_hit(const Scene& scene, const Ray& ray, const Hit& hit, SurfacePoint& sp);
 // The same from PreparedInstance::triangle_at, in scalar code: the path of moving instances, and
 // the reference the SSE path is tested against.
 bool surface_point_from_triangle(const Scene& scene, const Ray& ray, const Hit& hit, SurfacePoint& sp);

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 import morpho_core
-from render_scenes import gold_bug_scene, quad_arrays, translation
+from render_scenes import gold_bug_scene, quad_arrays, rotation_x, translation, uv_sphere
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "python_addon"))
@@ -244,3 +244,39 @@ def test_the_addons_pass_table_is_the_cores():
     assert all(core[name][1] for _, name, _, _ in addon_passes.LIGHT_PASSES)
     for _, name in addon_passes.CRYPTOMATTE_PASSES:
         assert core[name][0] == "rgba"
+
+
+def smooth_instances_scene(size=48):
+    """Coarse smooth spheres under rotated, non-uniformly scaled and mirrored transforms (their
+    normal matrices are not rotations), one emission-only, on a tilted quad seen at grazing angles:
+    silhouettes where Cycles' valid-reflection bend turns the Normal pass."""
+    scene = morpho_core.Scene()
+    vertices, triangles, normals = uv_sphere(1.0, rings=6, segments=10)
+    sphere = scene.add_mesh("sphere", vertices, triangles, corner_normals=normals)
+    paint = scene.add_material({"name": "Paint", "elements": [{"type": "diffuse", "color": [0.5] * 3}]})
+    gloss = scene.add_material({"name": "Gloss", "elements": [{"type": "glossy", "color": [0.9] * 3, "roughness": 0.2,
+                                                               "fresnel": "none"}]})
+    lamp = scene.add_material({"name": "Lamp", "elements": [{"type": "emission", "color": [1.0] * 3, "strength": 1.0}]})
+    for i, (scale, material) in enumerate((((1.7, 0.6, 1.1), paint), ((-0.8, 1.3, 0.9), gloss), ((0.7, 0.7, 1.6), lamp))):
+        placement = translation(-2.2 + 2.2 * i, 0.3 * i, 0.0) @ rotation_x(0.4 + 0.5 * i) @ np.diag(scale + (1.0,))
+        scene.add_instance(sphere, placement, [material], name=f"Sphere{i}")
+    ground, quad = quad_arrays(6.0, z=-1.2)
+    scene.add_instance(scene.add_mesh("ground", ground, quad), rotation_x(0.15), [paint], name="Ground")
+    scene.set_world({"color": [0.2, 0.2, 0.2], "strength": 1.0})
+    scene.set_camera({"type": "PERSP", "matrix": translation(0.0, -9.0, 0.2) @ rotation_x(np.pi / 2), "lens": 30.0,
+                      "resolution_x": size, "resolution_y": size // 2, "clip_start": 0.01, "clip_end": 100.0})
+    return scene
+
+
+def test_data_passes_from_the_integrators_camera_hit_are_their_own():
+    # The path integrator hands the data passes its SurfacePoint's normals of the camera hit
+    # (render/camera_hit_normals.h); the Whitted integrator does not, so there they look the
+    # triangle up themselves. The camera rays are the same, so every data pass must be the same
+    # floats, grazing hits, mirrored instances and emission-only materials included.
+    scene = smooth_instances_scene()
+    settings = {"samples": 4, "passes": DATA, "mist": MIST}
+    shared = scene.render(dict(settings, integrator="path"))["passes"]
+    own = scene.render(dict(settings, integrator="whitted"))["passes"]
+    assert (np.abs(shared["Normal"]).sum(axis=-1) > 0).mean() > 0.5  # most of the frame is hit
+    for name in DATA:
+        assert shared[name].tobytes() == own[name].tobytes(), name

@@ -426,7 +426,8 @@ Radiance PathIntegrator::camera_miss(const Ray& camera_ray, SpectralSample& spec
 Radiance PathIntegrator::shade_primary(const Ray& camera_ray, const Hit& camera_hit, const SampleStream& samples,
                                        SpectralSample& spectral, RayCounters& counters, float& coverage,
                                        PassContributions* passes) const {
-  if (!camera_hit.valid() && passes == nullptr && !camera_sees_lamps_) {
+  // Passes that only read the camera hit's normals change nothing for a miss.
+  if (!camera_hit.valid() && (passes == nullptr || !passes->any()) && !camera_sees_lamps_) {
     coverage = 0.0f;
     return shade_camera_miss(camera_ray, spectral);
   }
@@ -447,6 +448,9 @@ Radiance PathIntegrator::shade_primary(const Ray& camera_ray, const Hit& camera_
     distance = scene_.embree().intersect(next, next_hit) ? next_hit.t : kInfinity;
   };
 
+  // The camera hit's normals for the Normal pass (render/camera_hit_normals.h): from the loop's
+  // first point, the camera ray's hit.
+  bool camera_normals = passes && passes->wants_camera_normals();
   for (;;) {
     if (path.recording) path.push_record();
     add_lamp_hits(path, ray, hit_distance);
@@ -460,7 +464,13 @@ Radiance PathIntegrator::shade_primary(const Ray& camera_ray, const Hit& camera_
       break;
     }
     SurfacePoint sp;
-    if (!surface_point_from_hit(scene_, ray, hit, sp)) break;
+    if (camera_normals) {
+      camera_normals = false;
+      if (!surface_point_with_globals_from_hit(scene_, ray, hit, sp)) break;
+      passes->set_camera_normals(sp.n_interpolated, sp.ng);
+    } else if (!surface_point_from_hit(scene_, ray, hit, sp)) {
+      break;
+    }
     // Node inputs (textures, normal maps): evaluated once per vertex; the emission, bsdf_at and so
     // every lobe of this vertex (next-event, continuation, MIS pdfs) use this point's values.
     // Without a program there is nothing to apply, and the thread's scratch (a thread_local in
