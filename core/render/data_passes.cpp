@@ -185,13 +185,14 @@ PrimaryData DataPasses::evaluate(const Ray& ray, const Hit& hit, bool centre, co
   // The integrator's normals where it shaded this hit from the rest pose (a moving instance's
   // point is at the ray's time; the data passes read the rest pose): it set the hit up, so the
   // triangle is not degenerate, and the sample rays' Mist reads the ray's point.
-  const bool shared = normals && !centre && !inst.moves();
+  const bool reads_triangle = needs.position || needs.normal;
+  const bool shared = reads_triangle && normals && !centre && !inst.moves();
   Vec3 p0, p1, p2, ng_object;
   const auto own_triangle = [&] {
     inst.mesh->triangle_vertices(hit.triangle, p0, p1, p2);
     ng_object = cross(p1 - p0, p2 - p0);
   };
-  if ((needs.position || needs.normal) && !shared) {
+  if (reads_triangle && !shared) {
     own_triangle();
     if (!(dot(ng_object, ng_object) > 0.0f)) return d;  // degenerate: the integrator shades it as a miss too
   }

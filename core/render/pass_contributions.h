@@ -75,6 +75,7 @@ class PassContributions {
   // For the film and the renderer.
   uint32_t written() const { return written_; }
   const Radiance& value(PassKind p) const { return values_[index(p)]; }
+  const Radiance& value_at(int bit) const { return values_[size_t(bit)]; }  // bit i of written(): pass kFirstLightPass + i
   void clear() {
     for (int i = 0; i < kLightPassCount; ++i)
       if (written_ & (1u << i)) values_[size_t(i)] = Radiance{};

@@ -188,16 +188,26 @@ void PassFilm::add_sample(PixelSums& sums, int x, int y, const PrimaryData& d, c
   while (written) {
     const int j = __builtin_ctz(written);
     written &= written - 1;
-    const Radiance& r = light->value(PassKind(kFirstLightPass + j));
-    // A zero adds nothing (a sum starts at +0, and x + 0 == x for every x, +0 included): the
-    // colours of kinds the hit has no lobe of, most samples' AO misses.
-    const bool spectral = r.has_spectral();
-    if (!spectral && r.rgb.is_black()) continue;
-    if (!r.is_finite()) continue;  // never a NaN in a pass (Combined drops such samples too)
+    const Radiance& r = light->value_at(j);
     const LightTarget& target = light_targets_[j];
     float* dst = local + target.offset;
+    if (!r.has_spectral()) {
+      // RGB only (the colours, AO, most samples' light): a zero adds nothing (a sum starts at +0,
+      // and x + 0 == x for every x, +0 included), and a non-finite value never reaches a pass
+      // (Combined drops such samples too). Both in one test of the largest |component|'s bits:
+      // 0 for black (either sign), 0x7f800000 or more for an infinity or a NaN.
+      uint32_t bits[3];
+      std::memcpy(bits, &r.rgb, sizeof bits);
+      const uint32_t largest = std::max({bits[0] & 0x7fffffffu, bits[1] & 0x7fffffffu, bits[2] & 0x7fffffffu});
+      if (largest - 1u >= 0x7f7fffffu) continue;
+      dst[0] += r.rgb.r;
+      dst[1] += r.rgb.g;
+      dst[2] += r.rgb.b;
+      continue;
+    }
+    if (!r.is_finite()) continue;  // never a NaN in a pass (Combined drops such samples too)
     Rgb rgb = r.rgb;
-    if (basis_ && spectral) {
+    if (basis_) {
       if (target.spectrum >= 0) {
         float* __restrict spectrum = local + target.spectrum;
         const float* __restrict values = r.spectral.data();

@@ -2,6 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <iterator>
+#include <limits>
+
 #include "color/colorimetry.h"
 #include "render/cryptomatte.h"
 
@@ -125,6 +129,40 @@ TEST(PassFilm, LightPassesAreDividedByTheirColourSoTheySumToTheLobe) {
   c.clear();
   EXPECT_EQ(c.written(), 0u);
   EXPECT_EQ(c.value(PassKind::Emission).rgb.r, 0.0f);
+}
+
+TEST(PassFilm, RgbLightSamplesThatAreBlackOrNotFiniteAddNothing) {
+  // An RGB-only light value (a colour, AO, most samples' light) is added unless every component
+  // is 0 (either sign: it would add nothing) or one is infinite or NaN (never in a pass, as
+  // Combined drops such samples); negative, denormal and largest finite components count.
+  PassFilm film(2, 1, with_passes({PassKind::Emission}), nullptr, false);
+  const float inf = std::numeric_limits<float>::infinity(), nan = std::numeric_limits<float>::quiet_NaN();
+  const float big = std::numeric_limits<float>::max(), tiny = std::numeric_limits<float>::denorm_min();
+  const Rgb samples[] = {{1.0f, 2.0f, 3.0f}, {inf, 0.0f, 0.0f}, {0.0f, -inf, 0.0f}, {0.0f, 0.0f, nan}, {-0.0f, -0.0f, -0.0f},
+                         {-0.5f, tiny, 0.0f}, {big * 0.25f, 0.0f, 0.0f}, {0.0f, 0.0f, -nan}};
+  PassContributions c(film.light_mask());
+  for (const Rgb& rgb : samples) {
+    c.clear();
+    Radiance r;
+    r.rgb = rgb;
+    *c.slot(PassKind::Emission) = r;
+    film.add_sample(0, 0, PrimaryData{}, &c, nullptr);
+  }
+  for (int i = 0; i < 3; ++i) {  // a pixel only black samples reached: +0
+    c.clear();
+    c.slot(PassKind::Emission)->rgb = Rgb(-0.0f, -0.0f, -0.0f);
+    film.add_sample(1, 0, PrimaryData{}, &c, nullptr);
+  }
+  const std::vector<NamedPass> out = film.resolve();
+  const NamedPass& emit = find(out, "Emit");
+  const float n = float(std::size(samples));
+  EXPECT_FLOAT_EQ(emit.pixels[0], (1.0f + big * 0.25f - 0.5f) / n);
+  EXPECT_FLOAT_EQ(emit.pixels[1], (2.0f + tiny) / n);
+  EXPECT_FLOAT_EQ(emit.pixels[2], 3.0f / n);
+  for (int k = 3; k < 6; ++k) {
+    EXPECT_EQ(emit.pixels[size_t(k)], 0.0f);
+    EXPECT_FALSE(std::signbit(emit.pixels[size_t(k)]));
+  }
 }
 
 TEST(PassFilm, HybridLightPassesKeepTheSpectralPartApart) {
