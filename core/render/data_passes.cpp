@@ -76,11 +76,11 @@ Vec3 normal_with_valid_reflection(Vec3 ng, Vec3 i, Vec3 n) {
 // was into the pass.
 constexpr float kDecisionMargin = 1e-4f;
 
-bool normal_from_camera_hit(const CameraHitNormals& h, Vec3 i, bool smooth, bool mirrored, bool has_bsdf, Vec3& normal) {
+bool normal_from_camera_hit(const CameraHitNormals& h, Vec3 i, bool smooth, bool has_bsdf, Vec3& normal) {
   Vec3 n = h.n;
-  // The world edges' cross product is det(M) M^-T times the object edges': under a mirroring
-  // transform it points against the data passes' Ng.
-  Vec3 ng = smooth ? (mirrored ? -h.ng : h.ng) : n;
+  // The hit set-up turns a mirrored instance's Ng back to the mesh's outside
+  // (PreparedInstance::mirrored), so h.n is on the side the data passes' own Ng gives it.
+  Vec3 ng = smooth ? h.ng : n;
   const float side = dot(ng, i);
   if (!(std::abs(side) > (smooth ? kDecisionMargin : 0.0f))) return false;  // grazing (or 0: which side is the own Ng's)
   if (side < 0.0f) {
@@ -137,10 +137,6 @@ DataPasses::DataPasses(const Scene& scene, const PassSettings& settings) : scene
     InstanceData& data = instances_[i];
     data.crypto_object = cryptomatte_id(desc.name);
     data.crypto_asset = cryptomatte_id(asset);
-    const auto& m = prepared[i].world_from_object.m;
-    data.mirrored = m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
-                        m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]) <
-                    0.0f;
     object_names_.push_back(desc.name);
     asset_names_.push_back(asset);
     if (desc.motion_pass.size() == 2) {
@@ -222,7 +218,7 @@ PrimaryData DataPasses::evaluate(const Ray& ray, const Hit& hit, bool centre, co
     // Cycles' N: the interpolated normal, both it and Ng turned towards the viewer on a back
     // face. Through the normal matrix both keep their orientation under mirroring transforms.
     const Vec3 i = -normalize(ray.direction);
-    if (!(shared && normal_from_camera_hit(*normals, i, inst.mesh->has_normals(), data.mirrored, material.has_bsdf, d.normal))) {
+    if (!(shared && normal_from_camera_hit(*normals, i, inst.mesh->has_normals(), material.has_bsdf, d.normal))) {
       if (shared) own_triangle();
       Vec3 ng = normalize(inst.normal_to_world(ng_object));
       Vec3 n = ng;

@@ -90,7 +90,6 @@ class DataPasses {
     // OBJECT_PASS_MOTION_PRE / _POST: the frame's world_from_object times object_from_world).
     Transform pre_from_now, post_from_now;
     bool moves = false;  // between frames (else its points move only with the camera)
-    bool mirrored = false;  // world_from_object has a negative determinant
   };
   // The raster position (pixels, x right, y up from the bottom left) of a world point.
   Vec2 raster(const Camera& camera, Vec3 p) const;

@@ -26,6 +26,13 @@ bool transform_is_finite(const Transform& t) {
   return true;
 }
 
+// The upper 3x3 block's determinant, by normal_matrix_of's cofactors (the same sign).
+float determinant3(const Transform& t) {
+  const auto& m = t.m;
+  return m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) + m[0][1] * (m[1][2] * m[2][0] - m[1][0] * m[2][2]) +
+         m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
+}
+
 // Inverse transpose of the upper 3x3 block; false when singular.
 bool normal_matrix_of(const Transform& t, float out[3][3]) {
   const auto& m = t.m;
@@ -175,6 +182,7 @@ PreparedInstance Scene::prepared_instance(const InstanceDesc& desc) const {
   const bool usable = instance_problem(desc, inst.normal_matrix).empty();
   if (!usable) inst.mesh = nullptr;
   else inst.object_from_world = inverse_from_normal_matrix(desc.world_from_object, inst.normal_matrix);
+  inst.mirrored = usable && determinant3(desc.world_from_object) < 0.0f;
   for (int32_t id : desc.materials) inst.slot_materials.push_back(id >= 0 ? materials_[id].get() : &default_material_);
   if (inst.slot_materials.empty()) inst.slot_materials.push_back(&default_material_);
   return inst;

@@ -83,6 +83,12 @@ struct PreparedInstance {
   std::vector<const Material*> slot_materials;
   int32_t object_id = 0;
   float terminator_offset = 0.1f;
+  // det(world_from_object) < 0 (a negative scale: Blender's mirrored objects). The world edges'
+  // cross product is det(M) M^-T times the object edges', so it points into such a mesh; the hit
+  // set-up turns it back, as Cycles flips Ng for SD_OBJECT_NEGATIVE_SCALE (kernel/geom/triangle.h),
+  // so that the front side (glass entering or leaving, Backfacing) is the mesh's own. A moving
+  // instance keeps its static transform's sign.
+  bool mirrored = false;
   // A triangle's slot beyond the object's slots uses the last one, as Blender clamps it.
   const Material* material(uint32_t slot) const {
     return slot < slot_materials.size() ? slot_materials[slot] : slot_materials.back();

@@ -128,7 +128,7 @@ bool static_surface_point(const PreparedInstance& inst, const Ray& ray, const Hi
   const __m128 p = interpolate(p0, p1, p2, w, hit.u, hit.v);
   store3(sp.p, p);
   const __m128 e1 = _mm_sub_ps(p1, p0), e2 = _mm_sub_ps(p2, p0);
-  const __m128 ng_raw = cross3(e1, e2);
+  const __m128 ng_raw = inst.mirrored ? cross3(e2, e1) : cross3(e1, e2);  // PreparedInstance::mirrored
   const float extent = std::max({std::abs(sp.p.x), std::abs(sp.p.y), std::abs(sp.p.z)});
   if (!(dot3(ng_raw, ng_raw) > 0.0f) || !(extent <= limits::kMaxCoordinate)) return false;
   const __m128 ng = normalize3(ng_raw);
@@ -184,7 +184,7 @@ bool triangle_surface_point(const Scene& scene, const Ray& ray, const Hit& hit, 
   const float w = 1.0f - hit.u - hit.v;
   sp.p = p0 * w + p1 * hit.u + p2 * hit.v;
   const Vec3 e1 = p1 - p0, e2 = p2 - p0;
-  const Vec3 ng_raw = cross(e1, e2);
+  const Vec3 ng_raw = inst.mirrored ? cross(e2, e1) : cross(e1, e2);  // PreparedInstance::mirrored
   // Non-finite or beyond the coordinate limit (a vertex array changed after add_mesh): no
   // ray may start there (Embree rejects origins beyond ~1.8e18).
   const float extent = std::max({std::abs(sp.p.x), std::abs(sp.p.y), std::abs(sp.p.z)});
