@@ -26,7 +26,7 @@ bool transform_is_finite(const Transform& t) {
   return true;
 }
 
-// The upper 3x3 block's determinant, by normal_matrix_of's cofactors (the same sign).
+// The upper 3x3 block's determinant, expanded along the first row: m[0][j] times cofactor j.
 float determinant3(const Transform& t) {
   const auto& m = t.m;
   return m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) + m[0][1] * (m[1][2] * m[2][0] - m[1][0] * m[2][2]) +
@@ -39,7 +39,7 @@ bool normal_matrix_of(const Transform& t, float out[3][3]) {
   const float c00 = m[1][1] * m[2][2] - m[1][2] * m[2][1];
   const float c01 = m[1][2] * m[2][0] - m[1][0] * m[2][2];
   const float c02 = m[1][0] * m[2][1] - m[1][1] * m[2][0];
-  const float det = m[0][0] * c00 + m[0][1] * c01 + m[0][2] * c02;
+  const float det = determinant3(t);  // m[0][0] c00 + m[0][1] c01 + m[0][2] c02
   if (!(std::abs(det) > limits::kMinInstanceDeterminant)) return false;
   const float inv = 1.0f / det;
   // (M^-1)^T = cofactor(M) / det
