@@ -19,6 +19,7 @@ target_sources(morpho_core_lib PRIVATE
   bsdf/thin_film.cpp
   bsdf/translucent.cpp
   camera.cpp
+  camera_packet.cpp
   cryptomatte.cpp
   data_passes.cpp
   film.cpp
@@ -57,7 +58,8 @@ target_sources(morpho_core_lib PRIVATE
 # only while neither side's multiply-adds are contracted into FMA (GCC contracts by default, the
 # intrinsics' vector operators included, once -march allows FMA): off for this file, whatever the
 # target (with -march=native -O2 and contraction on: 71 FMAs, SurfacePointFromHit.* fails).
-set_source_files_properties(surface_point.cpp TARGET_DIRECTORY morpho_core_lib PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+# The same for the packet camera rays (camera_packet.cpp) and the scalar generate_ray they match.
+set_source_files_properties(surface_point.cpp camera.cpp camera_packet.cpp TARGET_DIRECTORY morpho_core_lib PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 if(MORPHO_BUILD_TESTS)
   target_sources(morpho_tests PRIVATE
     bsdf/bsdf_test.cpp
@@ -66,6 +68,7 @@ if(MORPHO_BUILD_TESTS)
     bsdf/lobes_limits_test.cpp
     bsdf/principled_lobes_test.cpp
     bsdf/principled_specular_test.cpp
+    camera_packet_test.cpp
     camera_test.cpp
     cryptomatte_test.cpp
     film_white_response_test.cpp

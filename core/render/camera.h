@@ -76,6 +76,15 @@ class Camera {
   // A pinhole ray (through the centre of the aperture) in the middle of the shutter; an invalid
   // film position gives a ray with t_max = 0.
   Ray generate_ray(float x, float y) const;
+  // A pinhole perspective camera that does not move: the one generate_pinhole_rays serves.
+  bool plain_pinhole() const {
+    return desc_.projection == Projection::Perspective && !(aperture_radius_ > 0.0f) && motion_.empty();
+  }
+  // generate_ray(x[k], y[k], any lens sample, time_samples[k], rays[k]) for k < count (at most 8)
+  // of a plain_pinhole() camera (every such ray is made: no false), four rays at a time in SSE
+  // lanes (render/camera_packet.cpp): the same floats bit for bit. x and y hold count rounded up
+  // to a multiple of 4 values (the padding is computed, never stored).
+  void generate_pinhole_rays(const float* x, const float* y, const float* time_samples, int count, Ray* rays) const;
 
   bool has_aperture() const { return aperture_radius_ > 0.0f; }
   float aperture_radius() const { return aperture_radius_; }  // scene units

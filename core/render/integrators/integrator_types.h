@@ -57,14 +57,26 @@ struct PrimaryPacket {
   // render/camera_sample.h); null means pixel centres through the lens centre at the shutter's
   // centre. The jitter covers a box of filter_width pixels around the centre (kPixelCentre). A
   // ray the camera cannot make (outside a fisheye's circle) is inactive.
+  // A plain pinhole camera (the usual one) makes the packet's rays in SSE lanes, the same rays.
   void generate(const Camera& camera, int x0, int x1, int y, const SampleStream* streams, float filter_width = 1.0f) {
+    const bool pinhole = camera.plain_pinhole();
+    float xs[8] = {}, ys[8] = {}, times[8];
+    int count = 0;
     for (int k = 0; k < 8; ++k) {
       active[k] = x0 + k < x1;
       if (!active[k]) continue;
       const CameraSample cs = streams ? draw_camera_sample(streams[k], camera) : CameraSample{};
       const Vec2 jitter = kPixelCentre + Vec2{(cs.film.x - 0.5f) * filter_width, (cs.film.y - 0.5f) * filter_width};
-      active[k] = camera.generate_ray(float(x0 + k) + jitter.x, float(y) + jitter.y, cs.lens, cs.time, rays[k]);
+      if (pinhole) {
+        xs[k] = float(x0 + k) + jitter.x;
+        ys[k] = float(y) + jitter.y;
+        times[k] = cs.time;
+        count = k + 1;
+      } else {
+        active[k] = camera.generate_ray(float(x0 + k) + jitter.x, float(y) + jitter.y, cs.lens, cs.time, rays[k]);
+      }
     }
+    if (count > 0) camera.generate_pinhole_rays(xs, ys, times, count, rays);
   }
 };
 
