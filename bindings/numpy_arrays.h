@@ -11,6 +11,8 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
+#include "render/pass_pixels.h"
+
 #include <optional>
 #include <string>
 #include <vector>
@@ -126,6 +128,17 @@ py::object memoryview_from_vector(std::vector<float, Allocator>&& values, std::v
 // The render's images as numpy arrays (the default) or memoryviews.
 enum class ArrayKind { Numpy, Memoryview };
 ArrayKind array_kind_from_name(const std::string& name);
+
+// A resolved pass (render/pass_pixels.h): its array keeps the pass film's block alive.
+inline py::object image_from_pass_pixels(ArrayKind kind, const PassPixels& pixels, std::vector<py::ssize_t> shape) {
+  if (kind == ArrayKind::Memoryview) {
+    FloatBuffer buffer{std::shared_ptr<void>(pixels.block()), pixels.data(), std::move(shape)};
+    return py::memoryview(py::cast(std::move(buffer)));
+  }
+  auto* owner = new std::shared_ptr<PixelBuffer>(pixels.block());
+  py::capsule free_when_done(owner, [](void* p) { delete static_cast<std::shared_ptr<PixelBuffer>*>(p); });
+  return py::array_t<float>(shape, pixels.data(), free_when_done);
+}
 template <class Allocator>
 py::object image_from_vector(ArrayKind kind, std::vector<float, Allocator>&& values, std::vector<py::ssize_t> shape) {
   if (kind == ArrayKind::Memoryview) return memoryview_from_vector(std::move(values), std::move(shape));

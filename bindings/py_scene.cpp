@@ -322,7 +322,7 @@ py::dict PyScene::render(const py::object& settings_obj, const py::object& progr
   out["wavelengths_nm"] = image_from_vector(kind, std::move(result.film_wavelengths_nm), {channels});
   py::dict named;
   for (NamedPass& pass : result.named_passes) {
-    named[py::str(pass.name)] = image_from_vector(kind, std::move(pass.pixels), {h, w, pass.channels()});
+    named[py::str(pass.name)] = image_from_pass_pixels(kind, pass.pixels, {h, w, pass.channels()});
   }
   out["passes"] = named;
   py::dict manifests;

@@ -84,6 +84,12 @@ PassFilm::PassFilm(int width, int height, const PassSettings& settings, const Sp
   std::sort(kinds.begin(), kinds.end());
   kinds.erase(std::unique(kinds.begin(), kinds.end()), kinds.end());
   buffers_.reserve(kinds.size());
+  // Where each level lies in the one block (render/pass_pixels.h), each on a 64-byte line; the
+  // light passes' totals last, as resolve_lights writes every pixel of them (not zeroed).
+  const auto line_floats = [](size_t floats) { return (floats + 15) / 16 * 16; };
+  std::vector<std::vector<size_t>> level_offsets;
+  std::vector<size_t> total_offsets;
+  size_t sums_floats = 0;
   for (PassKind k : kinds) {
     const PassInfo& info = pass_info(k);
     Buffer b{k};
@@ -97,16 +103,34 @@ PassFilm::PassFilm(int width, int height, const PassSettings& settings, const Sp
     } else {
       b.stride = info.channels();
     }
-    b.levels.resize(size_t(levels));
-    for (PixelBuffer& level : b.levels) parallel_zero(level, n * size_t(info.light ? 3 : b.stride));
+    b.level_floats = n * size_t(info.light ? 3 : b.stride);
+    level_offsets.emplace_back();
+    for (int l = 0; l < levels; ++l) {
+      level_offsets.back().push_back(sums_floats);
+      sums_floats += line_floats(b.level_floats);
+    }
     needs_centre_ |= info.rule == PassRule::CentreSample;
     needs_samples_ |= info.rule != PassRule::CentreSample;
     if (info.light) light_mask_ |= light_pass_bit(k);
     buffers_.push_back(std::move(b));
   }
-  for (Buffer& b : buffers_) {
+  size_t block_floats = sums_floats;
+  for (const Buffer& b : buffers_) {
+    total_offsets.push_back(block_floats);
+    if (b.stride == 6) block_floats += line_floats(n * 3);
+  }
+  block_ = std::make_shared<PixelBuffer>();
+  block_->resize(block_floats);  // uninitialised: the sums are zeroed below, in parallel
+  float* const block = block_->data();
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, sums_floats, 1 << 16), [&](const tbb::blocked_range<size_t>& r) {
+    std::fill(block + r.begin(), block + r.end(), 0.0f);
+  });
+  for (size_t j = 0; j < buffers_.size(); ++j) {
+    Buffer& b = buffers_[j];
+    for (size_t offset : level_offsets[j]) b.levels.push_back(block + offset);
+    if (b.stride == 6) b.total = block + total_offsets[j];
     by_kind_[int(b.kind)] = &b;
-    if (!b.levels.empty()) base_[int(b.kind)] = b.levels[0].data();  // stable until resolve() hands the buffers over
+    base_[int(b.kind)] = b.levels[0];
     if (pass_info(b.kind).light) light_buffers_.push_back(&b);
   }
   requested_ = settings.passes;
@@ -132,7 +156,7 @@ PassFilm::PassFilm(int width, int height, const PassSettings& settings, const Sp
 CryptomattePixel PassFilm::crypto_pixel(Buffer& b, size_t i) const {
   CryptomattePixel pixel;
   pixel.ranks = crypto_slots_;
-  for (size_t l = 0; l < b.levels.size(); ++l) pixel.level[l] = &b.levels[l][4 * i];
+  for (size_t l = 0; l < b.levels.size(); ++l) pixel.level[l] = b.levels[l] + 4 * i;
   return pixel;
 }
 
@@ -305,11 +329,10 @@ void PassFilm::add_sample(int x, int y, const PrimaryData& d, const PassContribu
 namespace {
 
 // Reverses the row order of a width*height*stride buffer in place.
-void flip_rows(PixelBuffer& buffer, int width, int height, int stride) {
+void flip_rows(float* buffer, int width, int height, int stride) {
   const size_t row = size_t(width) * size_t(stride);
   tbb::parallel_for(0, height / 2, [&](int y) {
-    std::swap_ranges(buffer.begin() + std::ptrdiff_t(size_t(y) * row), buffer.begin() + std::ptrdiff_t(size_t(y + 1) * row),
-                     buffer.begin() + std::ptrdiff_t(size_t(height - 1 - y) * row));
+    std::swap_ranges(buffer + size_t(y) * row, buffer + size_t(y + 1) * row, buffer + size_t(height - 1 - y) * row);
   });
 }
 
@@ -365,7 +388,7 @@ std::vector<NamedPass> PassFilm::resolve(bool rows_bottom_up) {
     for (size_t l = 0; l < b.levels.size(); ++l) {
       if (rows_bottom_up) flip_rows(b.levels[l], width_, height_, b.stride);
       const std::string name = info.rule == PassRule::Cryptomatte ? info.name + two_digits(int(l)) : std::string(info.name);
-      out.push_back({name, info.channel_ids, std::move(b.levels[l])});
+      out.push_back({name, info.channel_ids, PassPixels(block_, b.levels[l], b.level_floats)});
     }
   }
   return out;
@@ -373,23 +396,21 @@ std::vector<NamedPass> PassFilm::resolve(bool rows_bottom_up) {
 
 std::vector<NamedPass> PassFilm::resolve_lights(const std::vector<PassKind>& kinds, bool rows_bottom_up) {
   // In place, in one sweep over the pixels: a pass's RGB sums become its RGB part (or its total,
-  // without parts), its XYZ sums its spectral part, so only the totals of the passes with parts
-  // are new buffers (fresh pages cost a page fault each on a render's first frame). The colour
+  // without parts), its XYZ sums its spectral part, and the totals of the passes with parts take
+  // their ranges at the block's end (fresh pages cost a page fault each on a render's first frame). The colour
   // passes come last in each pixel: the Direct and Indirect passes divide by their sums.
   struct Target {
     Buffer* pass;
     const Buffer* color;  // the colour it is divided by, or null
-    float* total;         // the new buffer of a pass with parts, else null (its RGB sums in place)
+    float* total;         // the total of a pass with parts, else null (its RGB sums in place)
   };
   const size_t n = size_t(width_) * height_;
-  std::vector<PixelBuffer> totals(kinds.size());
   std::vector<Target> targets;
   for (size_t k = 0; k < kinds.size(); ++k) {
     Buffer& b = *find(kinds[k]);
     PassKind color_kind;
     const Buffer* color = color_pass_of(kinds[k], color_kind) ? find(color_kind) : nullptr;
-    if (b.stride == 6) totals[k] = PixelBuffer(n * 3);
-    targets.push_back({&b, color, b.stride == 6 ? totals[k].data() : nullptr});
+    targets.push_back({&b, color, b.total});
   }
   if (targets.empty()) return {};
   std::stable_partition(targets.begin(), targets.end(), [](const Target& t) { return !is_color_pass(t.pass->kind); });
@@ -434,15 +455,15 @@ std::vector<NamedPass> PassFilm::resolve_lights(const std::vector<PassKind>& kin
     const PassInfo& info = pass_info(kinds[k]);
     Buffer& b = *find(kinds[k]);
     if (b.stride == 6) {
-      out.push_back({info.name, "RGB", std::move(totals[k])});
-      out.push_back({std::string("Morpho ") + info.name + " RGB Part", "RGB", std::move(b.levels[0])});
-      out.push_back({std::string("Morpho ") + info.name + " Spectral Part", "RGB", std::move(b.levels[1])});
+      out.push_back({info.name, "RGB", PassPixels(block_, b.total, n * 3)});
+      out.push_back({std::string("Morpho ") + info.name + " RGB Part", "RGB", PassPixels(block_, b.levels[0], n * 3)});
+      out.push_back({std::string("Morpho ") + info.name + " Spectral Part", "RGB", PassPixels(block_, b.levels[1], n * 3)});
     } else {
-      out.push_back({info.name, "RGB", std::move(b.levels[0])});
+      out.push_back({info.name, "RGB", PassPixels(block_, b.levels[0], n * 3)});
     }
   }
   if (rows_bottom_up)
-    for (NamedPass& pass : out) flip_rows(pass.pixels, width_, height_, 3);
+    for (NamedPass& pass : out) flip_rows(pass.pixels.data(), width_, height_, 3);
   return out;
 }
 

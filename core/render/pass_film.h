@@ -16,6 +16,7 @@
 #include "render/cryptomatte.h"
 #include "render/data_passes.h"
 #include "render/pass_contributions.h"
+#include "render/pass_pixels.h"
 #include "render/passes.h"
 #include "render/spectral_basis.h"
 
@@ -24,7 +25,7 @@ namespace morpho {
 struct NamedPass {
   std::string name;         // Blender's pass name ("Depth", "CryptoObject00", ...)
   std::string channel_ids;  // Blender's channel ids, one letter per channel ("Z", "XYZ", "rgba")
-  PixelBuffer pixels;       // width * height * channels
+  PassPixels pixels;        // width * height * channels (a range of the film's one block)
   int channels() const { return int(channel_ids.size()); }
 };
 
@@ -83,8 +84,10 @@ class PassFilm {
     PassKind kind;
     int stride = 0;                  // floats per pixel (of each level)
     // One, or one per pair of Cryptomatte ranks; a light pass: its RGB sums (3 floats a pixel)
-    // and, where it keeps the parts (stride 6), its spectral part's XYZ sums.
-    std::vector<PixelBuffer> levels;
+    // and, where it keeps the parts (stride 6), its spectral part's XYZ sums. Each a range of block_.
+    std::vector<float*> levels;
+    size_t level_floats = 0;  // floats of each level
+    float* total = nullptr;   // a light pass with parts: its total's range of block_ (written at resolve)
     int offset = 0;  // a light pass: its floats within PixelSums::light
   };
   Buffer* find(PassKind kind) { return by_kind_[int(kind)]; }
@@ -95,6 +98,9 @@ class PassFilm {
   std::vector<NamedPass> resolve_lights(const std::vector<PassKind>& kinds, bool rows_bottom_up);
 
   int width_, height_;
+  // Every pass's buffers in one frame block (render/pass_pixels.h: a buffer of its own per pass
+  // faulted its size rounded up to a 2 MiB huge page); resolve() hands its ranges out.
+  std::shared_ptr<PixelBuffer> block_;
   const SpectralBasis* basis_;
   bool keep_parts_;
   int crypto_slots_ = 0;  // (id, weight) pairs per pixel and Cryptomatte type
@@ -104,8 +110,11 @@ class PassFilm {
   std::vector<Buffer> buffers_;
   Buffer* by_kind_[kPassKindCount] = {};
   float* base_[kPassKindCount] = {};  // each buffer's first level, for the per-sample writes
-  std::vector<uint32_t> count_;  // camera samples per pixel
-  std::vector<uint32_t> vector_weight_;  // camera samples per pixel that hit (Vector)
+  // Frame-sized, so kept between renders as the pass buffers are (base/pixel_buffer.h): in the
+  // heap each render faulted its 0.59 MB afresh (384x384), 144 page faults of 4 KiB per array.
+  using Counts = std::vector<uint32_t, UninitializedAllocator<uint32_t>>;
+  Counts count_;          // camera samples per pixel
+  Counts vector_weight_;  // camera samples per pixel that hit (Vector)
   // The light passes, each with its own buffers (Buffer::levels, resolved in place): a pixel's
   // samples are summed in PixelSums::light first, light_stride_ floats (each pass's stride at
   // its offset), and added once per pixel.

@@ -41,7 +41,8 @@ void write_spectral_output(const RenderSettings& settings, RenderResult& result)
   const SpectralImage image = spectral_image(settings.spectral_exr_content, p.combined, p.rgb_part, p.spectrum, wavelengths);
   result.spectral_exr = image.stats;
   std::vector<ExrLayer> layers;
-  for (const NamedPass& pass : result.named_passes) layers.push_back({pass.name, pass.channel_ids, pass.pixels});
+  for (const NamedPass& pass : result.named_passes)
+    layers.push_back({pass.name, pass.channel_ids, std::span<const float>(pass.pixels.data(), pass.pixels.size())});
   std::vector<std::pair<std::string, std::string>> attributes = {
       {"morphoSpectrumContent", spectral_exr_content_name(settings.spectral_exr_content)},
       {"morphoSpectrumBins", "each channel is the mean radiance over a " + std::to_string(image.bin_width_nm) +

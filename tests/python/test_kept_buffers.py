@@ -67,3 +67,54 @@ def test_a_final_render_gives_its_buffers_back_unless_persistent_data_is_on(limi
     render_session.depsgraph = SimpleNamespace(scene=SimpleNamespace(render=SimpleNamespace(use_persistent_data=persistent)))
     render_session._release_kept_buffers()
     assert morpho_core.kept_buffer_bytes() == (kept if persistent else 0)
+
+
+# Every data, Cryptomatte and light pass (bench/passes_overhead.py's set), RGB mode so the
+# Combined film allocates nothing more with passes than without.
+EVERY_PASS = ["Depth", "Mist", "Position", "Normal", "Vector", "UV", "IndexOB", "IndexMA", "CryptoObject",
+              "CryptoMaterial", "CryptoAsset", "DiffDir", "DiffInd", "DiffCol", "GlossDir", "GlossInd", "GlossCol",
+              "TransDir", "TransInd", "TransCol", "Emit", "Env", "AO"]
+HUGE_PAGE = 2 << 20
+
+
+def test_the_passes_fault_their_own_bytes_not_a_huge_page_each(limit):
+    # core/render/pass_pixels.h: the passes' buffers are ranges of one block, so a render with
+    # every pass takes (and frees, for the next render) their bytes rounded up once to a 2 MiB
+    # huge page, plus the two per-pixel sample counts. A buffer of its own per pass was rounded
+    # up each: at 384x384 a 1-channel pass (0.59 MB) took 2 MiB, a 4-channel Cryptomatte level
+    # (2.36 MB) 4 MiB, 78 MiB for these 52.5 MB of passes.
+    scene = gold_bug_scene(384, 384)
+    base = {"samples": 1, "threads": 1, "mode": "rgb"}
+    del scene.render(base)["combined"]  # the Combined film's buffers are kept now
+    morpho_core.release_kept_buffers()
+    del scene.render(base)["combined"]
+    before = morpho_core.kept_buffer_bytes()
+    result = scene.render(dict(base, passes=EVERY_PASS, cryptomatte_levels=6))
+    passes = result["passes"]
+    pass_bytes = sum(a.nbytes for a in passes.values())
+    assert len(passes) == 11 + 12 + 2 * 3  # the Cryptomatte types at 3 levels each
+    del result, passes
+    growth = morpho_core.kept_buffer_bytes() - before
+    counts = 2 * HUGE_PAGE  # samples per pixel, samples that hit (Vector): 0.59 MB each
+    assert pass_bytes <= growth <= pass_bytes + 64 * 29 + HUGE_PAGE + counts, (growth, pass_bytes)
+
+
+@pytest.mark.parametrize("arrays", ["numpy", "memoryview"])
+def test_a_pass_kept_alone_keeps_its_pixels_when_the_others_are_freed(limit, arrays):
+    # The passes share one block: an array kept after the rest of the result is dropped must keep
+    # that block, or the next render (which takes a freed block of that size) would overwrite it.
+    import numpy as np
+
+    scene = gold_bug_scene(256, 256)
+    settings = {"samples": 2, "threads": 1, "passes": ["Normal", "CryptoObject", "DiffDir", "GlossCol"],
+                "cryptomatte_levels": 2, "hybrid_passes": True}
+    first = scene.render(settings, arrays=arrays)
+    normal = first["passes"]["Normal"]
+    diff_dir = first["passes"]["DiffDir"]
+    expected_normal, expected_dir = np.array(normal, copy=True), np.array(diff_dir, copy=True)
+    assert np.abs(expected_normal).max() > 0.5 and expected_dir.max() > 0.0
+    del first
+    other = scene.render(dict(settings, seed=7, passes=["Normal", "CryptoObject", "DiffDir", "GlossCol"]), arrays=arrays)
+    assert not np.array_equal(np.asarray(other["passes"]["DiffDir"]), expected_dir)  # another render's pixels
+    np.testing.assert_array_equal(np.asarray(normal), expected_normal)
+    np.testing.assert_array_equal(np.asarray(diff_dir), expected_dir)
