@@ -85,8 +85,12 @@ PassFilm::PassFilm(int width, int height, const PassSettings& settings, const Sp
   kinds.erase(std::unique(kinds.begin(), kinds.end()), kinds.end());
   buffers_.reserve(kinds.size());
   // Where each level lies in the one block (render/pass_pixels.h), each on a 64-byte line; the
-  // light passes' totals last, as resolve_lights writes every pixel of them (not zeroed).
-  const auto line_floats = [](size_t floats) { return (floats + 15) / 16 * 16; };
+  // light passes' totals last, as resolve_lights writes every pixel of them (not zeroed). Each
+  // level starts one line further along the cache's sets than the last: a frame of n pixels with
+  // n a multiple of 1024 (384x384, 256x256) puts pixel i of every level of one stride on the same
+  // set otherwise (n * 12 bytes is a multiple of 4 KiB), and add_pixel and resolve_lights touch
+  // pixel i of some thirty levels at once, more than the L1's 8 or 12 ways.
+  const auto line_floats = [](size_t floats) { return (floats + 15) / 16 * 16 + 16; };
   std::vector<std::vector<size_t>> level_offsets;
   std::vector<size_t> total_offsets;
   size_t sums_floats = 0;

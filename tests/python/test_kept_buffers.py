@@ -96,7 +96,7 @@ def test_the_passes_fault_their_own_bytes_not_a_huge_page_each(limit):
     del result, passes
     growth = morpho_core.kept_buffer_bytes() - before
     counts = 2 * HUGE_PAGE  # samples per pixel, samples that hit (Vector): 0.59 MB each
-    assert pass_bytes <= growth <= pass_bytes + 64 * 29 + HUGE_PAGE + counts, (growth, pass_bytes)
+    assert pass_bytes <= growth <= pass_bytes + 128 * 29 + HUGE_PAGE + counts, (growth, pass_bytes)  # 2 lines a level
 
 
 @pytest.mark.parametrize("arrays", ["numpy", "memoryview"])
