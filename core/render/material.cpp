@@ -1,6 +1,7 @@
 #include "render/material.h"
 
 #include <algorithm>
+#include <atomic>
 
 #include "optics/fresnel.h"
 #include "shading/material_inputs.h"
@@ -137,6 +138,11 @@ bool Material::has_bound_color(size_t index) const {
     if (b.element == index && b.field == BoundField::Color) return true;
   }
   return false;
+}
+
+uint64_t new_shading_stamp() {
+  static std::atomic<uint64_t> last{0};
+  return last.fetch_add(1, std::memory_order_relaxed) + 1;
 }
 
 Material default_material() {

@@ -192,12 +192,21 @@ struct Material {
   // (evaluate_material_inputs, when MaterialProgram::refinalize is false).
   void copy_derived_from(const Material& finalized);
 
+  // Whose elements these are: a value no other material's elements ever had (new_shading_stamp),
+  // renewed by whatever changes the elements of a material with a program (attach_material_program,
+  // Scene::prepare_shading). A scratch keeps its per-hit copy of the material while the stamp is
+  // the same (shading/material_inputs.h PerHitMaterial); 0: never kept.
+  uint64_t shading_stamp = 0;
+
   // Inputs that vary per hit (textures, node programs): evaluated by evaluate_material_inputs
   // (shading/material_inputs.h). Null when every input is constant.
   std::shared_ptr<const MaterialProgram> program;
   // True when element `index`'s colour comes from the program (spectral mode upsamples it per hit).
   bool has_bound_color(size_t index) const;
 };
+
+// A process-wide new Material::shading_stamp (never 0; thread-safe).
+uint64_t new_shading_stamp();
 
 // The grey Lambertian used for objects without a material (Blender's default surface).
 Material default_material();

@@ -225,6 +225,8 @@ void Scene::prepare_shading(const RenderSettings& settings) {
   effective_default_ = material_for_mode(default_material_, settings, effective_spectra_);
   for (size_t i = 0; i < effective_materials_.size(); ++i) effective_materials_[i].id = int(i);
   effective_default_.id = int(effective_materials_.size());
+  // This render's elements (the mode's rewrites): per-hit copies of the last render's are stale.
+  for (Material& m : effective_materials_) m.shading_stamp = new_shading_stamp();
   for (size_t i = 0; i < instance_descs_.size(); ++i) {
     PreparedInstance& inst = prepared_instances_[i];
     inst.slot_materials.clear();

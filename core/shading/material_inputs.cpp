@@ -20,6 +20,8 @@ Tint* tint_of(Element& element) {
       element);
 }
 
+const Tint* tint_of(const Element& element) { return tint_of(const_cast<Element&>(element)); }
+
 float* alpha_of(Element& element) {
   if (auto* g = std::get_if<GlossyElement>(&element)) return &g->alpha;
   if (auto* f = std::get_if<FilmElement>(&element)) return &f->alpha;
@@ -105,10 +107,30 @@ void apply(Element& element, const InputBinding& b, const float* stack, float au
 }
 
 // Authored scales of weight-bound elements, before the per-hit factor (stored in the element's
-// tint scale, so per-hit multiplication must start from it, not from the last hit's value).
-float authored_scale(const Material& material, const InputBinding& b) {
-  Element copy = material.elements[b.element];
-  return tint_of(copy)->scale;
+// tint scale, so per-hit multiplication must start from the material's, not from the last hit's).
+float authored_scale(const Material& material, const InputBinding& b) { return tint_of(material.elements[b.element])->scale; }
+
+// The scratch's copy of `material` (PerHitMaterial): copied when the scratch has none of this
+// material and stamp, else the last hit's, whose unbound fields are the material's and whose
+// bound fields the caller overwrites. Every field apply() writes is written at every hit
+// (a tangent or coat normal without a length keeps its last value, unread: has_tangent and
+// has_normal are false), and finalize() turns no element of it into another kind (a bound
+// roughness stays >= kMinGlossyAlpha), so the result is the copy a fresh one would give.
+Material& per_hit_material(const Material& material, ShadingScratch& scratch) {
+  const size_t index = size_t(std::max(material.id, -1) + 1);
+  if (scratch.per_material.size() <= index) scratch.per_material.resize(index + 1);
+  std::unique_ptr<PerHitMaterial>& entry = scratch.per_material[index];
+  if (!entry) entry = std::make_unique<PerHitMaterial>();
+  Material& m = entry->material;
+  if (entry->source == &material && entry->stamp == material.shading_stamp && material.shading_stamp != 0) return m;
+  m.elements = material.elements;  // reuses the scratch's capacity
+  // The bindings change nothing finalize derives unless refinalize: the material's own values.
+  m.copy_derived_from(material);
+  m.id = material.id;  // its spectral emission and scene tables stay the material's
+  m.emission_per_hit = true;
+  entry->source = &material;
+  entry->stamp = material.shading_stamp;
+  return m;
 }
 
 }  // namespace
@@ -168,6 +190,7 @@ void attach_material_program(Material& material, MaterialProgram inputs) {
   material.program.reset();
   if (!inputs.bindings.empty() || normal_varies) material.program = std::make_shared<const MaterialProgram>(std::move(inputs));
   material.finalize();  // the constant bindings' values in what it derives (the per-hit copy may reuse them)
+  material.shading_stamp = new_shading_stamp();  // a scratch's per-hit copy of it is stale
 }
 
 ShadingScratch& shading_scratch(int depth) {
@@ -186,17 +209,12 @@ ShadingInputs evaluate_material_inputs(const Material& material, const ShaderGlo
   if (scratch.stack.size() < program.stack_size()) scratch.stack.resize(program.stack_size());
   program.evaluate(ctx, scratch.stack.data());
 
-  Material& m = scratch.material;
-  m.elements = material.elements;  // reuses the scratch's capacity
+  Material& m = per_hit_material(material, scratch);
   for (const InputBinding& b : inputs.bindings) {
     Element& element = m.elements[b.element];
     apply(element, b, scratch.stack.data(), b.field == BoundField::Weight ? authored_scale(material, b) : 0.0f, &ctx);
   }
-  // The bindings change nothing finalize derives unless refinalize: the material's own values.
   if (inputs.refinalize) m.finalize();
-  else m.copy_derived_from(material);
-  m.id = material.id;  // its spectral emission and scene tables stay the material's
-  m.emission_per_hit = true;
   out.material = &m;
 
   if (inputs.normal_slot >= 0) {

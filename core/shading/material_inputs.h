@@ -57,17 +57,29 @@ struct MaterialProgram {
 // InputError for a binding that does not fit its element (index, field, slot range).
 void attach_material_program(Material& material, MaterialProgram inputs);
 
+// A material's per-hit copy in a scratch. Made from the material when first needed (its elements
+// and derived fields); every later hit on the same material writes only the bound fields (the
+// program's outputs), so the unbound ones stay the material's folded constants without a copy of
+// every element per hit. Valid while `source` and its shading stamp are the ones it was made from
+// (Material::shading_stamp: a new one whenever the elements may have changed).
+struct PerHitMaterial {
+  const Material* source = nullptr;
+  uint64_t stamp = 0;
+  Material material;
+};
+
 // Per-thread working memory for one shading depth (reused: no allocation per hit).
 struct ShadingScratch {
   std::vector<float> stack;
-  Material material;
+  std::vector<std::unique_ptr<PerHitMaterial>> per_material;  // by Material::id + 1 (0: id -1)
 };
 // This thread's scratch for a path depth (each depth keeps its own per-hit material alive while
 // deeper hits are shaded).
 ShadingScratch& shading_scratch(int depth);
 
 struct ShadingInputs {
-  const Material* material = nullptr;  // the material, or its per-hit copy in the scratch
+  const Material* material = nullptr;  // the material, or its per-hit copy in the scratch (valid
+                                       // until the scratch evaluates this material again)
   bool has_normal = false;
   Vec3 normal;  // world space, unit length (Normal Map / Bump into the BSDF's Normal)
 };

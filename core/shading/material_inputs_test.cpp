@@ -106,6 +106,58 @@ TEST(MaterialInputs, APerHitCopyThatIsNotFinalizedAgainHasTheMaterialsDerivedFie
   EXPECT_FLOAT_EQ(in.material->glossy_alpha, 0.09f);
 }
 
+// A scratch keeps a material's per-hit copy from hit to hit (PerHitMaterial) and writes only its
+// bound fields: at every hit each bound field must be that hit's value (not the last hit's), a
+// field bound to a constant (folded into the material when attached) and an unbound field the
+// material's, also with another material shaded in the same scratch in between; elements changed
+// under a new stamp are taken up.
+TEST(MaterialInputs, AKeptPerHitCopyWritesEveryBoundFieldAtEveryHit) {
+  PositionProgram prog;
+  Material m;
+  m.id = 0;
+  m.elements.push_back(DiffuseElement{Tint{Rgb(0.8f), -1, 0.7f}});
+  m.elements.push_back(GlossyElement{Tint{Rgb(0.2f, 0.3f, 0.4f)}, FresnelModel::None, 1.5f, 0.25f});
+  MaterialProgram inputs;
+  inputs.program = prog.build();
+  inputs.bindings = {{0, BoundField::Color, prog.position}, {1, BoundField::Roughness, prog.x},
+                     {0, BoundField::Weight, prog.half}};  // the weight folds: 0.7 x 0.5
+  attach_material_program(m, inputs);
+  ASSERT_TRUE(m.program && m.program->bindings.size() == 2u);
+  Material other;
+  other.id = 1;
+  other.elements.push_back(DiffuseElement{Tint{Rgb(0.1f)}});
+  MaterialProgram other_inputs;
+  other_inputs.program = prog.build();
+  other_inputs.bindings = {{0, BoundField::Color, prog.position}};
+  attach_material_program(other, other_inputs);
+
+  ShadingScratch scratch;
+  const Material* kept = nullptr;
+  for (const Vec3 p : {Vec3(0.5f, 0.3f, 0.2f), Vec3(0.1f, 0.9f, 0.6f), Vec3(0.7f, 0.0f, 0.4f)}) {
+    const ShadingInputs in = evaluate_material_inputs(m, at(p), scratch);
+    if (kept == nullptr) kept = in.material;
+    ASSERT_EQ(in.material, kept);  // the same copy: the case under test
+    const auto& d = std::get<DiffuseElement>(in.material->elements[0]);
+    EXPECT_EQ(d.albedo.rgb.r, p.x);  // this hit's texture value
+    EXPECT_EQ(d.albedo.rgb.g, p.y);
+    EXPECT_EQ(d.albedo.rgb.b, p.z);
+    EXPECT_EQ(d.albedo.scale, 0.7f * 0.5f);  // bound to a constant: folded
+    const auto& g = std::get<GlossyElement>(in.material->elements[1]);
+    EXPECT_EQ(g.alpha, std::max(p.x * p.x, kMinGlossyAlpha));
+    EXPECT_EQ(in.material->glossy_alpha, g.alpha);  // refinalized from this hit's roughness
+    EXPECT_EQ(g.tint.rgb.r, 0.2f);  // unbound: the material's
+    EXPECT_EQ(g.tint.rgb.b, 0.4f);
+    EXPECT_EQ(g.ior, 1.5f);
+    const ShadingInputs between = evaluate_material_inputs(other, at(Vec3(0.9f)), scratch);
+    EXPECT_EQ(std::get<DiffuseElement>(between.material->elements[0]).albedo.rgb.g, 0.9f);
+  }
+  std::get<GlossyElement>(m.elements[1]).tint.rgb = Rgb(1.0f);
+  m.shading_stamp = new_shading_stamp();
+  const ShadingInputs in = evaluate_material_inputs(m, at(Vec3(0.5f)), scratch);
+  EXPECT_EQ(std::get<GlossyElement>(in.material->elements[1]).tint.rgb.g, 1.0f);
+  EXPECT_EQ(std::get<DiffuseElement>(in.material->elements[0]).albedo.rgb.g, 0.5f);
+}
+
 TEST(MaterialInputs, ConstantBindingsFoldIntoTheMaterial) {
   PositionProgram prog;
   Material m;
