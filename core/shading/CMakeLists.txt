@@ -33,6 +33,7 @@ if(MORPHO_BUILD_TESTS)
     op_math_test.cpp
     program_test.cpp
     resident_lookup_test.cpp
+    svm_math_test.cpp
     tile_cache_test.cpp
     tiled_texture_test.cpp
   )

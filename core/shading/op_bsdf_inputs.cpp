@@ -23,35 +23,35 @@ float specular_luminance(Vec3 c) { return 0.3f * c.x + 0.6f * c.y + 0.1f * c.z; 
 //  transmission, clearcoat) -> (diffuse colour, diffuse weight, specular F0, specular weight,
 //  glass weight, glass colour, roughness, clearcoat weight, specular IOR)
 void op_principled_v1(const int32_t* a, EvalState& s) {
-  // Outputs that nothing reads per hit (constant ones: ShaderProgram moved them to the scratch
-  // area) are skipped where they cost a division or a square root.
+  // Only the outputs something reads per hit are computed: a constant one (every input it
+  // depends on constant, kPrincipledOutputInputs) was moved to the scratch area by ShaderProgram,
+  // which holds its value from loading. A Principled BSDF with only Base Color linked computes
+  // its three colours and nothing else (at loading, every output is written: all are used).
   const Vec3 base = max(s.v(a[0]), Vec3(0.0f));
-  const float subsurface = saturatef(s.f(a[1]));
-  const Vec3 subsurface_color = max(s.v(a[2]), Vec3(0.0f));
   const float metallic = saturatef(s.f(a[3]));
-  const float specular = std::max(s.f(a[4]), 0.0f);
-  const float specular_tint = saturatef(s.f(a[5]));
-  const float transmission = saturatef(s.f(a[7]));
-  const float glass_weight = transmission * (1.0f - metallic);
-
+  if (s.used(a[9])) s.set(a[9], mix(base, max(s.v(a[2]), Vec3(0.0f)), saturatef(s.f(a[1]))));
   if (s.used(a[11])) {
     // Cycles' cspec0: lerp(0.08 specular tint_colour, base, metallic), tint_colour =
     // lerp(1, base / luminance(base), specular_tint), luminance 0.3 r + 0.6 g + 0.1 b.
+    const float specular = std::max(s.f(a[4]), 0.0f);
     const float lum = specular_luminance(base);
     const Vec3 hue = lum > 0.0f ? base / lum : Vec3(1.0f);
-    const Vec3 tint = mix(Vec3(1.0f), hue, specular_tint);
+    const Vec3 tint = mix(Vec3(1.0f), hue, saturatef(s.f(a[5])));
     s.set(a[11], mix(tint * (0.08f * specular), base, metallic));
   }
-  s.set(a[9], mix(base, subsurface_color, subsurface));
-  s.set(a[10], (1.0f - metallic) * (1.0f - transmission));
-  s.set(a[12], 1.0f - glass_weight);
-  s.set(a[13], glass_weight);
-  s.set(a[14], base);
-  s.set(a[15], saturatef(s.f(a[6])));
-  s.set(a[16], 0.25f * std::max(s.f(a[8]), 0.0f));
+  if (s.used(a[10]) || s.used(a[12]) || s.used(a[13])) {
+    const float transmission = saturatef(s.f(a[7]));
+    const float glass_weight = transmission * (1.0f - metallic);
+    s.set(a[10], (1.0f - metallic) * (1.0f - transmission));
+    s.set(a[12], 1.0f - glass_weight);
+    s.set(a[13], glass_weight);
+  }
+  if (s.used(a[14])) s.set(a[14], base);
+  if (s.used(a[15])) s.set(a[15], saturatef(s.f(a[6])));
+  if (s.used(a[16])) s.set(a[16], 0.25f * std::max(s.f(a[8]), 0.0f));
   // The specular's IOR: F0 = 0.08 specular (bsdf->ior = 2 / (1 - sqrt(0.08 specular)) - 1),
   // specular below 12.5 so that the IOR stays finite.
-  if (s.used(a[17])) s.set(a[17], 2.0f / (1.0f - std::sqrt(0.08f * std::min(specular, 12.0f))) - 1.0f);
+  if (s.used(a[17])) s.set(a[17], 2.0f / (1.0f - std::sqrt(0.08f * std::min(std::max(s.f(a[4]), 0.0f), 12.0f))) - 1.0f);
 }
 
 // (base, sheen, sheen tint, metallic, transmission) -> the sheen lobe's colour, Cycles 3.4's
