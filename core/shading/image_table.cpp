@@ -11,6 +11,7 @@
 
 #include "shading/color_util.h"
 #include "shading/held_image.h"
+#include "shading/held_lookup_kind.h"
 #include "shading/image_lookup_finish.h"
 #include "shading/image_table_tiles.h"
 #include "shading/memory_image_input.h"
@@ -145,6 +146,9 @@ struct ImageTable::Image {
   // Levels [0, tiled.count) read tile by tile through the table's TileCache (levels of a tiled,
   // MIP-mapped file, its tiled copy, that are not held whole; shading/image_table_tiles.h).
   TiledLevels tiled;
+  // Its lookups by interpolation and extension when its levels are held and its kind has a
+  // specialised one (ImageTable::choose_kind_lookups), else null: the general path.
+  KindLookup kind[3][3] = {};
   bool resident() const { return first_resident >= 0; }
   bool direct() const { return first_resident >= 0 || tiled.count > 0; }
   bool missing() const {
@@ -434,6 +438,7 @@ void ImageTable::update_residency() {
     } else if (image->resident()) {
       release_resident(*image);
     }
+    choose_kind_lookups(*image);
   }
   // The levels not held whole, read tile by tile from the file (when it is tiled and MIP-mapped:
   // a tiled copy) through the table's own tile cache; the cache is remade only when they change,
@@ -523,6 +528,16 @@ void ImageTable::lookup(int32_t id, const TextureLookup& at, float rgba[4]) cons
     return;
   }
   const Image& image = *images_[size_t(id)];
+  if (const KindLookup kind = image.kind[size_t(at.interpolation)][size_t(at.extension)]) {
+    kind(*this, image, at.u, 1.0f - at.v, at, rgba);  // a held non-UDIM image: (s, t) as below
+    return;
+  }
+  lookup_general(image, at, rgba);
+}
+
+// Out of line: inlined into lookup, its frame (the probes' arrays) was set up before the kind's
+// test, ~40 instructions a kind lookup (callgrind, the textured room).
+[[gnu::noinline]] void ImageTable::lookup_general(const Image& image, const TextureLookup& at, float rgba[4]) const {
   float u = at.u, v = at.v;
   size_t tile = 0;
   if (!image.tiles.empty()) {
@@ -551,6 +566,13 @@ void ImageTable::lookup(int32_t id, const TextureLookup& at, float rgba[4]) cons
   if (!(std::isfinite(s) && std::isfinite(t)) || std::abs(s) > 1e5f || std::abs(t) > 1e5f) return false;
   OiioProbes probes;
   oiio_probes_of(image.levels, at, rnd, probes);
+  return read_probes(image, probes, s, t, at, texel);
+}
+
+template <class Probes>
+[[gnu::always_inline]] inline bool ImageTable::read_probes(const Image& image, const Probes& probes, float s, float t,
+                                                           const TextureLookup& at, float texel[4]) const {
+  using namespace resident_lookup;
   const int channels = image.channels[0];
   const Image::Level& l = image.levels[size_t(probes.level)];
   if (!image.resident() || probes.level < image.first_resident) {
@@ -578,20 +600,111 @@ void ImageTable::lookup(int32_t id, const TextureLookup& at, float rgba[4]) cons
   float texel[4] = {0, 0, 0, 0};
   const float rnd = stochastic_mip_choice(s, t);
   if (!(image.direct() && read_resident(image, s, t, at, rnd, texel))) [[unlikely]] {
-    std::fill_n(texel, 4, 0.0f);  // a tiled read may have added some probes before it failed
-    oiio::TextureSystem* ts = system_->ts;
-    oiio::TextureOpt opt;
-    opt.swrap = opt.twrap = wrap_of(at.extension);
-    opt.interpmode = interp_of(at.interpolation);
-    opt.fill = 0.0f;
-    opt.rnd = rnd;
-    if (!ts->texture(handle, ts->get_perthread_info(), opt, s, t, at.dudx, -at.dvdx, at.dudy, -at.dvdy, channels, texel)) {
+    if (!lookup_oiio(image, tile, s, t, at, rnd, texel)) {
       std::copy_n(kMissing, 4, rgba);
-      (void)ts->geterror();
       return;
     }
   }
   image_lookup::rgba_from_texel(texel, {channels, image.colorspace, image.alpha, image.associated}, s, t, at, rgba);
+}
+
+bool ImageTable::lookup_oiio(const Image& image, size_t tile, float s, float t, const TextureLookup& at, float rnd,
+                             float texel[4]) const {
+  std::fill_n(texel, 4, 0.0f);  // a tiled read may have added some probes before it failed
+  oiio::TextureSystem* ts = system_->ts;
+  oiio::TextureOpt opt;
+  opt.swrap = opt.twrap = wrap_of(at.extension);
+  opt.interpmode = interp_of(at.interpolation);
+  opt.fill = 0.0f;
+  opt.rnd = rnd;
+  if (!ts->texture(image.handles[tile], ts->get_perthread_info(), opt, s, t, at.dudx, -at.dvdx, at.dudy, -at.dvdy,
+                   image.channels[tile], texel)) {
+    (void)ts->geterror();
+    return false;
+  }
+  return true;
+}
+
+// A kind lookup whose level is not held: lookup_tile's steps after the probes, out of line (so
+// that each kind's function stays its held path).
+template <class Probes>
+[[gnu::noinline]] void ImageTable::lookup_not_held(const Image& image, const Probes& probes, float s, float t, const TextureLookup& at,
+                                                   float rnd, float rgba[4]) const {
+  float texel[4] = {0, 0, 0, 0};
+  if (!read_probes(image, probes, s, t, at, texel) && !lookup_oiio(image, 0, s, t, at, rnd, texel)) {
+    std::copy_n(kMissing, 4, rgba);
+    return;
+  }
+  image_lookup::rgba_from_texel(texel, {image.channels[0], image.colorspace, image.alpha, image.associated}, s, t, at, rgba);
+}
+
+// The general path's steps for a held non-UDIM image of one kind, with the tests of other kinds
+// left out (shading/held_lookup_kind.h): the coordinate check, the probes, one level's reads, the
+// decode. A level not held (read tile by tile, or by OIIO) and coordinates the held reads cannot
+// index take the general path's own steps.
+template <class T, int kChannels, bool kSrgb, TextureInterpolation kInterp, TextureExtension kExt>
+void ImageTable::lookup_of_kind(const ImageTable& table, const Image& image, float s, float t, const TextureLookup& at,
+                                float rgba[4]) {
+  using namespace resident_lookup;
+  if (!(std::isfinite(s) && std::isfinite(t)) || std::abs(s) > 1e5f || std::abs(t) > 1e5f) [[unlikely]] {
+    table.lookup_tile(image, 0, s, t, at, rgba);
+    return;
+  }
+  const float rnd = stochastic_mip_choice(s, t);
+  OiioProbes probes;
+  oiio_probes_of(image.levels, at, rnd, probes);
+  float texel[4] = {0, 0, 0, 0};
+  const image_lookup::TexelMeaning meaning{kChannels, image.colorspace, image.alpha, image.associated};
+  if (probes.level < image.first_resident) [[unlikely]] {
+    table.lookup_not_held(image, probes, s, t, at, rnd, rgba);
+    return;
+  }
+  const Image::Level& l = image.levels[size_t(probes.level)];
+  const T* texels;
+  if constexpr (std::is_same_v<T, uint8_t>) texels = l.texels_u8.data();
+  else texels = l.texels_f32.data();
+  add_probes(probes, s, t, kChannels, [&](float si, float ti, float value[4]) {
+    read_kind<T, kChannels, kInterp, kExt>(texels, l.width, l.height, si, ti, value);
+    return true;
+  }, texel);
+  rgba_of_kind<std::is_same_v<T, uint8_t>, kChannels, kSrgb>(texel, meaning, at, rgba);
+}
+
+template <class T, int kChannels, bool kSrgb>
+void ImageTable::choose_kind_lookups_of(Image& image) {
+  using I = TextureInterpolation;
+  using E = TextureExtension;
+  static_assert(int(I::Linear) == 0 && int(I::Closest) == 1 && int(I::Cubic) == 2);
+  static_assert(int(E::Repeat) == 0 && int(E::Extend) == 1);
+  image.kind[size_t(I::Linear)][0] = &lookup_of_kind<T, kChannels, kSrgb, I::Linear, E::Repeat>;
+  image.kind[size_t(I::Linear)][1] = &lookup_of_kind<T, kChannels, kSrgb, I::Linear, E::Extend>;
+  image.kind[size_t(I::Closest)][0] = &lookup_of_kind<T, kChannels, kSrgb, I::Closest, E::Repeat>;
+  image.kind[size_t(I::Closest)][1] = &lookup_of_kind<T, kChannels, kSrgb, I::Closest, E::Extend>;
+  image.kind[size_t(I::Cubic)][0] = &lookup_of_kind<T, kChannels, kSrgb, I::Cubic, E::Repeat>;
+  image.kind[size_t(I::Cubic)][1] = &lookup_of_kind<T, kChannels, kSrgb, I::Cubic, E::Extend>;
+}
+
+void ImageTable::choose_kind_lookups(Image& image) const {
+  // Clip (index 2) always takes the general path (its transparent outside and black texels).
+  for (auto& row : image.kind) std::fill(std::begin(row), std::end(row), nullptr);
+  const int channels = image.channels.empty() ? 0 : image.channels[0];
+  const bool srgb = image.colorspace == ImageColorSpace::Srgb;
+  const bool plain = image.colorspace == ImageColorSpace::Linear || image.colorspace == ImageColorSpace::NonColor;
+  if (!kind_lookups_ || !image.resident() || !image.tiles.empty() || image.handles.size() != 1 || image.handles[0] == nullptr ||
+      image.levels.empty() || !(channels == 3 || channels == 4) || !(srgb || plain)) {
+    return;
+  }
+  if (image.levels_u8) {
+    if (channels == 3) srgb ? choose_kind_lookups_of<uint8_t, 3, true>(image) : choose_kind_lookups_of<uint8_t, 3, false>(image);
+    else srgb ? choose_kind_lookups_of<uint8_t, 4, true>(image) : choose_kind_lookups_of<uint8_t, 4, false>(image);
+  } else {
+    if (channels == 3) srgb ? choose_kind_lookups_of<float, 3, true>(image) : choose_kind_lookups_of<float, 3, false>(image);
+    else srgb ? choose_kind_lookups_of<float, 4, true>(image) : choose_kind_lookups_of<float, 4, false>(image);
+  }
+}
+
+bool ImageTable::kind_lookups(int32_t id) const {
+  return id >= 0 && size_t(id) < images_.size() && images_[size_t(id)]->kind[0][0] != nullptr;
 }
 
 }  // namespace morpho

@@ -93,10 +93,31 @@ class ImageTable {
   // Every lookup through OIIO's TextureSystem, none made here (the reference the tests compare the
   // direct reads with). Before set_max_memory_mb.
   void set_oiio_only(bool only) { oiio_only_ = only; }
+  // Every lookup through the general path, none through a lookup specialised for its image's kind
+  // (shading/held_lookup_kind.h; the reference the tests compare those with). Before
+  // set_max_memory_mb. kind_lookups: whether image `id`'s lookups have a specialised one (tests).
+  void set_kind_lookups(bool on) { kind_lookups_ = on; }
+  bool kind_lookups(int32_t id) const;
   std::vector<std::string> warnings() const;
 
  private:
   struct Image;
+  // A lookup specialised for an image's kind (texel type, channels, colour decode, interpolation,
+  // extension), chosen when its levels are held (choose_kind_lookups); (s, t) as lookup_tile's.
+  using KindLookup = void (*)(const ImageTable& table, const Image& image, float s, float t, const TextureLookup& at, float rgba[4]);
+  template <class T, int kChannels, bool kSrgb, TextureInterpolation kInterp, TextureExtension kExt>
+  static void lookup_of_kind(const ImageTable& table, const Image& image, float s, float t, const TextureLookup& at, float rgba[4]);
+  template <class T, int kChannels, bool kSrgb>
+  static void choose_kind_lookups_of(Image& image);
+  void choose_kind_lookups(Image& image) const;
+  // The general lookup's steps after the probes (a level not held: tile by tile or through OIIO).
+  template <class Probes>
+  bool read_probes(const Image& image, const Probes& probes, float s, float t, const TextureLookup& at, float texel[4]) const;
+  template <class Probes>
+  void lookup_not_held(const Image& image, const Probes& probes, float s, float t, const TextureLookup& at, float rnd,
+                       float rgba[4]) const;
+  void lookup_general(const Image& image, const TextureLookup& at, float rgba[4]) const;
+  bool lookup_oiio(const Image& image, size_t tile, float s, float t, const TextureLookup& at, float rnd, float texel[4]) const;
   void lookup_tile(const Image& image, size_t tile, float s, float t, const TextureLookup& at, float rgba[4]) const;
   bool read_resident(const Image& image, float s, float t, const TextureLookup& at, float rnd, float texel[4]) const;
   bool make_resident(Image& image, int first);
@@ -116,6 +137,7 @@ class ImageTable {
   std::unique_ptr<TileCache> tiles_;  // the finer levels' tiles, beside OIIO's cache, inside the limit
   int64_t tile_budget_ = -1;
   bool oiio_only_ = false;
+  bool kind_lookups_ = true;
   mutable std::mutex mutex_;
 };
 

@@ -477,6 +477,109 @@ TEST(ImageTable, LevelsReadTileByTileGiveTheSameValuesFromTwoThreadsAsFromOne) {
   EXPECT_LE(table.tile_cache_bytes(), 16 * 64 * 64 * 3);
 }
 
+TEST(ImageTable, KindLookupsGiveTheGeneralLookupsBits) {
+  // The lookups specialised per image kind (shading/held_lookup_kind.h) against the general path
+  // (set_kind_lookups(false)), bit for bit, on 8-bit and float, RGB and RGBA images of power-of-two
+  // and odd sides in sRGB, Linear and Non-Color, with each alpha setting: random (u, v) in and far
+  // outside [0, 1], every interpolation and extension, footprints from 1/50 to 400 texels
+  // stretched up to 16:1, degenerate derivatives (one or both axes zero), non-finite and far
+  // coordinates, the Alpha output's unassociation; and an image whose finest levels are read tile
+  // by tile (the specialised lookup's own fallback).
+  struct Case {
+    std::string name;
+    int width, height, channels;
+    bool u8;
+    ImageColorSpace cs;
+    ImageAlpha alpha;
+    float limit;
+  };
+  const Case cases[] = {
+      {"kind_srgb_pot.png", 64, 64, 3, true, ImageColorSpace::Srgb, ImageAlpha::Straight, 1024.0f},
+      {"kind_data_odd.png", 37, 23, 3, true, ImageColorSpace::NonColor, ImageAlpha::Straight, 1024.0f},
+      {"kind_rgba_srgb.png", 50, 32, 4, true, ImageColorSpace::Srgb, ImageAlpha::Straight, 1024.0f},
+      {"kind_rgba_none.png", 31, 64, 4, true, ImageColorSpace::Linear, ImageAlpha::None, 1024.0f},
+      {"kind_rgba_packed.png", 128, 8, 4, true, ImageColorSpace::Srgb, ImageAlpha::ChannelPacked, 1024.0f},
+      {"kind_rgb.exr", 40, 40, 3, false, ImageColorSpace::Linear, ImageAlpha::Straight, 1024.0f},
+      {"kind_rgba_odd.exr", 33, 17, 4, false, ImageColorSpace::Srgb, ImageAlpha::Straight, 1024.0f},
+      {"kind_tiled.png", 1100, 1000, 3, true, ImageColorSpace::Srgb, ImageAlpha::Straight, 4.0f},
+  };
+  uint32_t state = 20261218u;
+  auto uniform = [&]() {
+    state = state * 1664525u + 1013904223u;
+    return float(state >> 8) * (1.0f / 16777216.0f);
+  };
+  for (const Case& c : cases) {
+    const size_t count = size_t(c.width) * size_t(c.height) * size_t(c.channels);
+    std::string path;
+    if (c.u8) {
+      std::vector<uint8_t> pixels(count);
+      for (size_t i = 0; i < count; ++i) pixels[i] = uint8_t((i * 2654435761u >> 7) % 256u);
+      path = write(c.name, c.width, c.height, c.channels, pixels);
+    } else {
+      std::vector<float> pixels(count);
+      for (size_t i = 0; i < count; ++i) pixels[i] = float((i * 7919u) % 1000u) / 300.0f;
+      pixels[count / 2] = std::nanf("");  // a non-finite texel: zero after the lookup on both paths
+      pixels[count / 3] = INFINITY;
+      path = write(c.name, c.width, c.height, c.channels, pixels);
+    }
+    ImageTable kind(c.limit), general(c.limit);
+    general.set_kind_lookups(false);
+    const int32_t a = kind.add(file(path, c.cs, c.alpha)), b = general.add(file(path, c.cs, c.alpha));
+    kind.set_max_memory_mb(c.limit);
+    general.set_max_memory_mb(c.limit);
+    ASSERT_TRUE(kind.kind_lookups(a)) << c.name;
+    ASSERT_FALSE(general.kind_lookups(b)) << c.name;
+    ASSERT_EQ(kind.first_resident_level(a), general.first_resident_level(b)) << c.name;
+    int differ = 0, minified = 0, anisotropic = 0;
+    for (int i = 0; i < 20000; ++i) {
+      TextureLookup at;
+      const bool far = i % 4 == 0;
+      at.u = far ? uniform() * 8.0f - 4.0f : uniform() * 1.2f - 0.1f;
+      at.v = far ? uniform() * 8.0f - 4.0f : uniform() * 1.2f - 0.1f;
+      const float major = 0.02f * std::pow(20000.0f, uniform()), minor = major / (1.0f + 15.0f * uniform() * uniform());
+      const float angle = uniform() * 6.2831853f;
+      at.dudx = major * std::cos(angle) / float(c.width), at.dvdx = major * std::sin(angle) / float(c.height);
+      at.dudy = -minor * std::sin(angle) / float(c.width), at.dvdy = minor * std::cos(angle) / float(c.height);
+      switch (i % 23) {
+        case 1: at.dudx = at.dvdx = 0.0f; break;  // degenerate derivatives
+        case 2: at.dudy = at.dvdy = 0.0f; break;
+        case 3: at.dudx = at.dvdx = at.dudy = at.dvdy = 0.0f; break;
+        case 4: at.u = 2.0e5f; break;  // beyond the held reads' indexing
+        case 5: at.v = std::nanf(""); break;
+        default: break;
+      }
+      at.interpolation = TextureInterpolation((i / 3) % 3);
+      at.extension = TextureExtension(i % 3);
+      at.unassociate_alpha = (i / 9) % 2 == 1;
+      minified += minor > 1.5f;
+      anisotropic += major > 2.0f * minor;
+      float x[4], y[4];
+      kind.lookup(a, at, x);
+      general.lookup(b, at, y);
+      differ += std::memcmp(x, y, sizeof x) != 0;
+    }
+    EXPECT_EQ(differ, 0) << c.name;
+    EXPECT_GT(minified, 5000) << c.name;
+    EXPECT_GT(anisotropic, 2000) << c.name;
+    if (c.limit < 100.0f) {
+      EXPECT_GT(kind.tiled_levels(a), 0) << c.name;
+      EXPECT_GT(kind.tile_reads(), 0) << c.name;
+    }
+  }
+  // Kinds without a specialised lookup: UDIM, 1 and 2 channels, Filmic Log, nothing held.
+  const std::string grey = write("kind_grey.png", 16, 16, 1, std::vector<uint8_t>(256, 100));
+  const std::string rgb = write("kind_rgb_small.png", 16, 16, 3, std::vector<uint8_t>(768, 100));
+  ImageTable table(1024.0f), none(0.001f);
+  const int32_t g = table.add(file(grey)), f = table.add(file(rgb, ImageColorSpace::FilmicLog));
+  const int32_t n = none.add(file(rgb));
+  table.set_max_memory_mb(1024.0f);
+  none.set_oiio_only(true);
+  none.set_max_memory_mb(0.001f);
+  EXPECT_FALSE(table.kind_lookups(g));
+  EXPECT_FALSE(table.kind_lookups(f));
+  EXPECT_FALSE(none.kind_lookups(n));
+}
+
 TEST(ImageTable, TheCacheStaysWithinItsMemoryLimit) {
   // 1024 x 1024 RGBA float (16 MiB) read through a 4 MB cache.
   const int size = 1024;

@@ -201,7 +201,7 @@ struct LevelTexels {
 // the arithmetic per channel is the same. `src` gives the texels (LevelTexels, or the tiles of
 // shading/tile_cache.h), so that both give the same values for the same texels.
 template <int kChannels, class Texels>
-void read_closest(Texels& src, int width, int height, float s, float t, TextureExtension e, float out[4]) {
+[[gnu::always_inline]] inline void read_closest(Texels& src, int width, int height, float s, float t, TextureExtension e, float out[4]) {
   constexpr int channels = kChannels;
   int x = int(std::floor(s * float(width))), y = int(std::floor(t * float(height)));
   if (!(wrap_texel(x, width, e) && wrap_texel(y, height, e))) return;
@@ -210,7 +210,7 @@ void read_closest(Texels& src, int width, int height, float s, float t, TextureE
 }
 
 template <int kChannels, class Texels>
-void read_bilinear(Texels& src, int width, int height, float s, float t, TextureExtension e, float out[4]) {
+[[gnu::always_inline]] inline void read_bilinear(Texels& src, int width, int height, float s, float t, TextureExtension e, float out[4]) {
   constexpr int channels = kChannels;
   const float x = s * float(width) - 0.5f, y = t * float(height) - 0.5f;
   const float fx = std::floor(x), fy = std::floor(y);
@@ -278,7 +278,7 @@ template <int kChannels>
 }
 
 template <int kChannels, class Texels>
-void read_bicubic(Texels& src, int width, int height, float s, float t, TextureExtension e, float out[4]) {
+[[gnu::always_inline]] inline void read_bicubic(Texels& src, int width, int height, float s, float t, TextureExtension e, float out[4]) {
   constexpr int channels = kChannels;
   const float x = s * float(width) - 0.5f, y = t * float(height) - 0.5f;
   const float fx = std::floor(x), fy = std::floor(y);
