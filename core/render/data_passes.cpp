@@ -169,13 +169,75 @@ Vec2 DataPasses::raster(const Camera& camera, Vec3 p) const {
   return {ndc.x * float(camera.width()), ndc.y * float(camera.height())};
 }
 
-PrimaryData DataPasses::evaluate(const Ray& ray, const Hit& hit, bool centre, const CameraHitNormals* normals) const {
-  PrimaryData d;
-  if (!hit.valid()) return d;
+namespace {
+
+// evaluate()'s output: each pass's value written into the hit's PrimaryData.
+struct PrimaryDataWriter {
+  PrimaryData& d;
+  void hit() { d.hit = true; }
+  void ids(float object_index, float material_index, float object, float material, float asset) {
+    d.object_index = object_index;
+    d.material_index = material_index;
+    d.crypto[0] = object;
+    d.crypto[1] = material;
+    d.crypto[2] = asset;
+  }
+  void position(Vec3 p, float depth, float mist) {
+    d.position = p;
+    d.depth = depth;
+    d.mist = mist;
+  }
+  void normal(Vec3 n) { d.normal = n; }
+  void frame_moves(bool moves) { d.frame_moves = moves; }
+  void motion(const float (&m)[4]) { std::copy_n(m, 4, d.motion); }
+  void uv(Vec3 uv) {
+    d.uv = uv;
+    d.has_uv = true;
+  }
+};
+
+// add_sample()'s output: each pass's value added to the pixel's sums as PassFilm::add_sample
+// added a PrimaryData's (the same floats in the same order: 1 - mist, the normal, UV where the
+// mesh has the map, the motion (0 where nothing of this hit moves) and its weight where the frame
+// moves); the Cryptomatte IDs for the film's ranks.
+struct SampleDataAdder {
+  SampleDataSums& sums;
+  float (&crypto)[3];
+  void hit() {}
+  void ids(float, float, float object, float material, float asset) {
+    crypto[0] = object;
+    crypto[1] = material;
+    crypto[2] = asset;
+  }
+  // A camera sample's position is asked for by Mist only, its normal by Normal only.
+  void position(Vec3, float, float mist) { sums.mist += 1.0f - mist; }  // Cycles accumulates 1 - mist
+  void normal(Vec3 n) {
+    sums.normal[0] += n.x;
+    sums.normal[1] += n.y;
+    sums.normal[2] += n.z;
+  }
+  void frame_moves(bool moves) {
+    if (moves) ++sums.vector_weight;
+  }
+  void motion(const float (&m)[4]) {
+    for (int c = 0; c < 4; ++c) sums.motion[c] += m[c];
+  }
+  void uv(Vec3 uv) {
+    sums.uv[0] += uv.x;
+    sums.uv[1] += uv.y;
+    sums.uv[2] += uv.z;
+  }
+};
+
+}  // namespace
+
+template <typename Out>
+bool DataPasses::visit(const Ray& ray, const Hit& hit, bool centre, const CameraHitNormals* normals, Out& out) const {
+  if (!hit.valid()) return false;
   // Only what the passes of this kind of ray need: the per-sample rays run at every sample (with
   // only light passes asked for, nothing: the film reads no data then).
   const Needs& needs = centre ? centre_needs_ : sample_needs_;
-  if (!(needs.position || needs.normal || needs.uv || needs.ids || needs.motion)) return d;
+  if (!(needs.position || needs.normal || needs.uv || needs.ids || needs.motion)) return false;
   const PreparedInstance& inst = scene_.instances()[hit.instance];
   const InstanceData& data = instances_[hit.instance];
   // The integrator's normals where it shaded this hit from the rest pose (a moving instance's
@@ -190,35 +252,30 @@ PrimaryData DataPasses::evaluate(const Ray& ray, const Hit& hit, bool centre, co
   };
   if (reads_triangle && !shared) {
     own_triangle();
-    if (!(dot(ng_object, ng_object) > 0.0f)) return d;  // degenerate: the integrator shades it as a miss too
+    if (!(dot(ng_object, ng_object) > 0.0f)) return false;  // degenerate: the integrator shades it as a miss too
   }
   const uint32_t slot = inst.mesh->material_slot(hit.triangle);
   const SlotData& material = data.slots[slot < data.slots.size() ? slot : 0];
-  d.hit = true;
-  if (needs.ids) {
-    d.object_index = float(inst.object_id);
-    d.material_index = material.pass_index;
-    d.crypto[0] = data.crypto_object;
-    d.crypto[1] = material.crypto_id;
-    d.crypto[2] = data.crypto_asset;
-  }
+  out.hit();
+  if (needs.ids) out.ids(float(inst.object_id), material.pass_index, data.crypto_object, material.crypto_id, data.crypto_asset);
   if (needs.position) {
     // Position interpolates the world-space corners, as Cycles' triangle_point_from_uv; depth
     // and mist take the ray's point (equal to float precision).
     const float w = 1.0f - hit.u - hit.v;
-    d.position = centre ? inst.world_from_object.point(p0 * w + p1 * hit.u + p2 * hit.v) : ray.origin + ray.direction * hit.t;
-    const Vec3 offset = d.position - camera_position_;
-    d.depth = dot(offset, camera_forward_);
-    const float distance = orthographic_ ? std::abs(d.depth) : length(offset);
+    const Vec3 position = centre ? inst.world_from_object.point(p0 * w + p1 * hit.u + p2 * hit.v) : ray.origin + ray.direction * hit.t;
+    const Vec3 offset = position - camera_position_;
+    const float depth = dot(offset, camera_forward_);
+    const float distance = orthographic_ ? std::abs(depth) : length(offset);
     const float inv_depth = mist_.depth > 0.0f ? 1.0f / mist_.depth : 0.0f;
     const float m = std::clamp((distance - mist_.start) * inv_depth, 0.0f, 1.0f);
-    d.mist = mist_.falloff == 1.0f ? m : (mist_.falloff == 2.0f ? m * m : std::pow(m, mist_.falloff));
+    out.position(position, depth, mist_.falloff == 1.0f ? m : (mist_.falloff == 2.0f ? m * m : std::pow(m, mist_.falloff)));
   }
   if (needs.normal) {
     // Cycles' N: the interpolated normal, both it and Ng turned towards the viewer on a back
     // face. Through the normal matrix both keep their orientation under mirroring transforms.
     const Vec3 i = -normalize(ray.direction);
-    if (!(shared && normal_from_camera_hit(*normals, i, inst.mesh->has_normals(), material.has_bsdf, d.normal))) {
+    Vec3 normal;
+    if (!(shared && normal_from_camera_hit(*normals, i, inst.mesh->has_normals(), material.has_bsdf, normal))) {
       if (shared) own_triangle();
       Vec3 ng = normalize(inst.normal_to_world(ng_object));
       Vec3 n = ng;
@@ -230,29 +287,48 @@ PrimaryData DataPasses::evaluate(const Ray& ray, const Hit& hit, bool centre, co
         ng = -ng;
         n = -n;
       }
-      d.normal = material.has_bsdf ? normal_with_valid_reflection(ng, i, n) : n;
+      normal = material.has_bsdf ? normal_with_valid_reflection(ng, i, n) : n;
     }
+    out.normal(normal);
   }
-  d.frame_moves = !centre && frame_moves_;
-  if (needs.motion && (camera_moves_ || data.moves) && scene_.camera().desc().projection != Projection::Panoramic) {
-    // Perspective and orthographic cameras (Cycles' panoramic branch projects directions: not
-    // written here, the pass stays 0); nothing moving between frames reads 0 without the
-    // projections. The hit point at the ray's time, as Cycles' sd->P.
-    const Vec3 p = ray.origin + ray.direction * hit.t;
-    const Vec2 now = raster(scene_.camera(), p);
-    const Vec2 pre = raster(*camera_pre_, data.pre_from_now.point(p));
-    const Vec2 post = raster(*camera_post_, data.post_from_now.point(p));
-    d.motion[0] = pre.x - now.x;
-    d.motion[1] = pre.y - now.y;
-    d.motion[2] = now.x - post.x;
-    d.motion[3] = now.y - post.y;
+  const bool moves = !centre && frame_moves_;
+  out.frame_moves(moves);
+  if (moves) {
+    float motion[4] = {0.0f, 0.0f, 0.0f, 0.0f};
+    if ((camera_moves_ || data.moves) && scene_.camera().desc().projection != Projection::Panoramic) {
+      // Perspective and orthographic cameras (Cycles' panoramic branch projects directions: not
+      // written here, the pass stays 0); nothing moving between frames reads 0 without the
+      // projections. The hit point at the ray's time, as Cycles' sd->P.
+      const Vec3 p = ray.origin + ray.direction * hit.t;
+      const Vec2 now = raster(scene_.camera(), p);
+      const Vec2 pre = raster(*camera_pre_, data.pre_from_now.point(p));
+      const Vec2 post = raster(*camera_post_, data.post_from_now.point(p));
+      motion[0] = pre.x - now.x;
+      motion[1] = pre.y - now.y;
+      motion[2] = now.x - post.x;
+      motion[3] = now.y - post.y;
+    }
+    out.motion(motion);
   }
   if (needs.uv && inst.mesh->arrays().corner_uvs) {
     const Vec2 uv = inst.mesh->uv(hit.triangle, hit.u, hit.v);
-    d.uv = {uv.x, uv.y, 1.0f};
-    d.has_uv = true;
+    out.uv({uv.x, uv.y, 1.0f});
   }
+  return true;
+}
+
+PrimaryData DataPasses::evaluate(const Ray& ray, const Hit& hit, bool centre, const CameraHitNormals* normals) const {
+  PrimaryData d;
+  PrimaryDataWriter out{d};
+  visit(ray, hit, centre, normals, out);
   return d;
+}
+
+bool DataPasses::add_sample(const Ray& ray, const Hit& hit, const CameraHitNormals* normals, SampleDataSums& sums,
+                            float (&crypto)[3]) const {
+  crypto[0] = crypto[1] = crypto[2] = 0.0f;
+  SampleDataAdder out{sums, crypto};
+  return visit(ray, hit, false, normals, out);
 }
 
 std::vector<CryptomatteManifest> DataPasses::manifests() const {

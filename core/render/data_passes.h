@@ -48,6 +48,16 @@ struct PrimaryData {
   bool has_uv = false;  // the hit's mesh has the render UV map (else UV stays 0: nothing to add)
 };
 
+// A pixel's camera samples' data passes summed where they are made (PassFilm::PixelSums): a
+// sample's Mist, Normal, UV and Vector are added here by DataPasses::add_sample straight from
+// its computation (no PrimaryData written and read back per sample); the film adds the sums to
+// its buffers once per pixel.
+struct SampleDataSums {
+  uint32_t vector_weight = 0;  // the samples that hit where the frame moves (Cycles' pass_motion_weight)
+  float mist = 0.0f;           // of 1 - mist, as Cycles accumulates it
+  float normal[3] = {}, uv[3] = {}, motion[4] = {};
+};
+
 struct CryptomatteManifest {
   PassKind kind;         // CryptoObject, CryptoMaterial or CryptoAsset
   std::string manifest;  // the JSON of render/cryptomatte.h
@@ -63,6 +73,11 @@ class DataPasses {
   // normals: the integrator's for this hit (camera_hit_normals.h), or null: the data passes then
   // look the triangle up themselves.
   PrimaryData evaluate(const Ray& ray, const Hit& hit, bool centre, const CameraHitNormals* normals = nullptr) const;
+  // A camera sample's ray: adds its Mist, Normal, UV and Vector to `sums` (the same floats the
+  // film adds of evaluate(ray, hit, false, normals): each pass where it is asked for, UV only on
+  // a mesh with the UV map, Vector only where the frame moves), and gives the Cryptomatte IDs
+  // (0 where none is asked for). False for a miss (nothing added).
+  bool add_sample(const Ray& ray, const Hit& hit, const CameraHitNormals* normals, SampleDataSums& sums, float (&crypto)[3]) const;
   // Whether a camera sample's evaluate() reads the triangle (Mist, Normal): the integrator's
   // CameraHitNormals spare that.
   bool reads_camera_hit() const { return sample_needs_.position || sample_needs_.normal; }
@@ -93,6 +108,10 @@ class DataPasses {
   };
   // The raster position (pixels, x right, y up from the bottom left) of a world point.
   Vec2 raster(const Camera& camera, Vec3 p) const;
+  // The passes of one hit, each handed to `out` as it is made (PrimaryData's writer for
+  // evaluate, SampleDataSums' adder for add_sample): false for a miss or a degenerate triangle.
+  template <typename Out>
+  bool visit(const Ray& ray, const Hit& hit, bool centre, const CameraHitNormals* normals, Out& out) const;
 
   const Scene& scene_;
   MistSettings mist_;

@@ -45,6 +45,25 @@ inline constexpr bool is_color_pass(PassKind k) {
 inline constexpr bool has_parts(PassKind k) { return is_light_pass(k) && !is_color_pass(k) && k != PassKind::AmbientOcclusion; }
 inline constexpr uint32_t light_pass_bit(PassKind k) { return 1u << (int(k) - kFirstLightPass); }
 
+// The RGB-only light passes (the three Color passes and AO) are kept in a compact array of their
+// own (rgb_value): a sample's colours and AO are 12 bytes each to write, clear and read, where a
+// Radiance slot (RGB and a spectral part of up to kMaxSpectralSamples floats) is 1.7 KB apart
+// from the next and its visit a spectral-size test.
+inline constexpr int kRgbOnlyPassCount = 4;
+// Its index in that array (DiffCol, GlossCol, TransCol, AO), -1 for a radiance pass.
+inline constexpr int rgb_only_index(PassKind k) {
+  switch (k) {
+    case PassKind::DiffuseColor: return 0;
+    case PassKind::GlossyColor: return 1;
+    case PassKind::TransmissionColor: return 2;
+    case PassKind::AmbientOcclusion: return 3;
+    default: return -1;
+  }
+}
+inline constexpr uint32_t kRgbOnlyPassBits = light_pass_bit(PassKind::DiffuseColor) | light_pass_bit(PassKind::GlossyColor) |
+                                             light_pass_bit(PassKind::TransmissionColor) |
+                                             light_pass_bit(PassKind::AmbientOcclusion);
+
 class PassContributions {
  public:
   // requested: light_pass_bit of each pass asked for (PassFilm::light_mask()).
@@ -61,24 +80,29 @@ class PassContributions {
   void set_camera_normals(Vec3 n, Vec3 ng) { camera_normals_ = {true, n, ng}; }
   const CameraHitNormals* camera_normals() const { return camera_normals_.set ? &camera_normals_ : nullptr; }
 
-  // The hybrid colour a light pass receives from this sample (see the contract above), or null
-  // when the pass is not asked for.
+  // The hybrid colour a radiance light pass (not a Color pass, not AO) receives from this sample
+  // (see the contract above), or null when the pass is not asked for.
   Radiance* slot(PassKind p) { return wants(p) ? &at(p) : nullptr; }
   void add(PassKind p, const Radiance& contribution, float scale = 1.0f) {
     if (Radiance* r = slot(p)) r->add_scaled(contribution, scale);
   }
   // An RGB-only pass: a colour pass (a reflectance's colour, not a radiance) or AO.
   void add_rgb(PassKind p, Rgb value) {
-    if (Radiance* r = slot(p)) r->rgb += value;
+    if (!wants(p)) return;
+    written_ |= light_pass_bit(p);
+    rgb_[size_t(rgb_only_index(p))] += value;
   }
 
-  // For the film and the renderer.
+  // For the film and the renderer. written(): light_pass_bit of every pass this sample wrote,
+  // RGB-only ones (kRgbOnlyPassBits) included.
   uint32_t written() const { return written_; }
-  const Radiance& value(PassKind p) const { return values_[index(p)]; }
+  const Radiance& value(PassKind p) const { return values_[index(p)]; }  // a radiance pass
   const Radiance& value_at(int bit) const { return values_[size_t(bit)]; }  // bit i of written(): pass kFirstLightPass + i
+  Rgb rgb_value(PassKind p) const { return rgb_[size_t(rgb_only_index(p))]; }  // an RGB-only pass
+  Rgb rgb_value_at(int i) const { return rgb_[size_t(i)]; }  // rgb_only_index i
   void clear() {
-    for (int i = 0; i < kLightPassCount; ++i)
-      if (written_ & (1u << i)) values_[size_t(i)] = Radiance{};
+    for (uint32_t w = written_ & ~kRgbOnlyPassBits; w; w &= w - 1) values_[size_t(__builtin_ctz(w))] = Radiance{};
+    if (written_ & kRgbOnlyPassBits) rgb_ = {};
     written_ = 0;
     camera_normals_.set = false;
   }
@@ -92,6 +116,7 @@ class PassContributions {
   uint32_t requested_ = 0, written_ = 0;
   bool wants_camera_normals_ = false;
   CameraHitNormals camera_normals_;
+  std::array<Rgb, kRgbOnlyPassCount> rgb_{};
   std::array<Radiance, kLightPassCount> values_{};
 };
 

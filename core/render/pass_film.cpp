@@ -183,54 +183,82 @@ PassFilm::PixelSums PassFilm::make_pixel_sums() const {
   return sums;
 }
 
+void PassFilm::add_sample(PixelSums& sums, int x, int y, const DataPasses& data, const Ray& ray, const Hit& hit,
+                          const CameraHitNormals* normals, const PassContributions* light, const PathWavelengths* wavelengths) {
+  if (!needs_samples_) return;
+  ++sums.count;
+  float crypto[3];
+  if (data.add_sample(ray, hit, normals, sums.data, crypto)) add_ranks(size_t(y) * width_ + x, crypto);
+  if (light) add_light(sums, *light, wavelengths);
+}
+
 void PassFilm::add_sample(PixelSums& sums, int x, int y, const PrimaryData& d, const PassContributions* light,
                           const PathWavelengths* wavelengths) {
   if (!needs_samples_) return;
   ++sums.count;
   if (d.hit) {
-    if (base_[int(PassKind::Mist)]) sums.mist += 1.0f - d.mist;  // Cycles accumulates 1 - mist
+    SampleDataSums& s = sums.data;
+    if (base_[int(PassKind::Mist)]) s.mist += 1.0f - d.mist;  // Cycles accumulates 1 - mist
     if (base_[int(PassKind::Normal)]) {
-      for (int c = 0; c < 3; ++c) sums.normal[c] += d.normal[c];
+      for (int c = 0; c < 3; ++c) s.normal[c] += d.normal[c];
     }
     // A hit without a UV map adds 0, and a still frame's motion is 0 at every hit: neither
     // adds (the sums stay 0 and resolve to the same 0).
     if (base_[int(PassKind::UV)] && d.has_uv) {
-      for (int c = 0; c < 3; ++c) sums.uv[c] += d.uv[c];
+      for (int c = 0; c < 3; ++c) s.uv[c] += d.uv[c];
     }
     if (base_[int(PassKind::Vector)] && d.frame_moves) {
-      for (int c = 0; c < 4; ++c) sums.motion[c] += d.motion[c];
-      ++sums.vector_weight;  // Cycles' pass_motion_weight: the samples that hit
+      for (int c = 0; c < 4; ++c) s.motion[c] += d.motion[c];
+      ++s.vector_weight;  // Cycles' pass_motion_weight: the samples that hit
     }
-    const size_t i = size_t(y) * width_ + x;
-    for (int t = 0; t < 3; ++t) {
-      float* first = base_[int(kCryptoKinds[t])];
-      if (!first) continue;
-      if (first[4 * i] == d.crypto[t]) first[4 * i + 1] += 1.0f;  // most samples: the pixel's first ID
-      else cryptomatte_add(crypto_pixel(*find(kCryptoKinds[t]), i), d.crypto[t], 1.0f);
-    }
+    add_ranks(size_t(y) * width_ + x, d.crypto);
   }
-  if (!light) return;
+  if (light) add_light(sums, *light, wavelengths);
+}
+
+void PassFilm::add_ranks(size_t i, const float (&crypto)[3]) {
+  for (int t = 0; t < 3; ++t) {
+    float* first = base_[int(kCryptoKinds[t])];
+    if (!first) continue;
+    if (first[4 * i] == crypto[t]) first[4 * i + 1] += 1.0f;  // most samples: the pixel's first ID
+    else cryptomatte_add(crypto_pixel(*find(kCryptoKinds[t]), i), crypto[t], 1.0f);
+  }
+}
+
+namespace {
+
+// An RGB value into a light pass's sums at dst. A zero adds nothing (a sum starts at +0, and
+// x + 0 == x for every x, +0 included), and a non-finite value never reaches a pass (Combined
+// drops such samples too). Both in one test of the largest |component|'s bits: 0 for black
+// (either sign), 0x7f800000 or more for an infinity or a NaN.
+inline void add_rgb_light(Rgb rgb, float* dst) {
+  uint32_t bits[3];
+  std::memcpy(bits, &rgb, sizeof bits);
+  const uint32_t largest = std::max({bits[0] & 0x7fffffffu, bits[1] & 0x7fffffffu, bits[2] & 0x7fffffffu});
+  if (largest - 1u >= 0x7f7fffffu) return;
+  dst[0] += rgb.r;
+  dst[1] += rgb.g;
+  dst[2] += rgb.b;
+}
+
+}  // namespace
+
+void PassFilm::add_light(PixelSums& sums, const PassContributions& light, const PathWavelengths* wavelengths) {
   // Only passes with a buffer (the integrator writes no other: light_mask_ is what it was given).
-  uint32_t written = light->written() & light_mask_;
+  const uint32_t written = light.written() & light_mask_;
   float* const local = sums.light.data();
-  while (written) {
-    const int j = __builtin_ctz(written);
-    written &= written - 1;
-    const Radiance& r = light->value_at(j);
+  // The RGB-only passes (colours, AO) from their compact array.
+  for (uint32_t rgb_only = written & kRgbOnlyPassBits; rgb_only; rgb_only &= rgb_only - 1) {
+    const int j = __builtin_ctz(rgb_only);
+    add_rgb_light(light.rgb_value(PassKind(kFirstLightPass + j)), local + light_targets_[j].offset);
+  }
+  for (uint32_t radiance = written & ~kRgbOnlyPassBits; radiance; radiance &= radiance - 1) {
+    const int j = __builtin_ctz(radiance);
+    const Radiance& r = light.value_at(j);
     const LightTarget& target = light_targets_[j];
     float* dst = local + target.offset;
-    if (!r.has_spectral()) {
-      // RGB only (the colours, AO, most samples' light): a zero adds nothing (a sum starts at +0,
-      // and x + 0 == x for every x, +0 included), and a non-finite value never reaches a pass
-      // (Combined drops such samples too). Both in one test of the largest |component|'s bits:
-      // 0 for black (either sign), 0x7f800000 or more for an infinity or a NaN.
-      uint32_t bits[3];
-      std::memcpy(bits, &r.rgb, sizeof bits);
-      const uint32_t largest = std::max({bits[0] & 0x7fffffffu, bits[1] & 0x7fffffffu, bits[2] & 0x7fffffffu});
-      if (largest - 1u >= 0x7f7fffffu) continue;
-      dst[0] += r.rgb.r;
-      dst[1] += r.rgb.g;
-      dst[2] += r.rgb.b;
+    if (!r.has_spectral()) {  // RGB only: most samples' light
+      add_rgb_light(r.rgb, dst);
       continue;
     }
     if (!r.is_finite()) continue;  // never a NaN in a pass (Combined drops such samples too)
@@ -270,16 +298,17 @@ void PassFilm::add_pixel(int x, int y, PixelSums& sums) {
   if (!needs_samples_ || sums.count == 0) return;
   const size_t i = size_t(y) * width_ + x;
   count_[i] += sums.count;
-  if (float* mist = base_[int(PassKind::Mist)]) mist[i] += sums.mist;
+  const SampleDataSums& data = sums.data;
+  if (float* mist = base_[int(PassKind::Mist)]) mist[i] += data.mist;
   if (float* normal = base_[int(PassKind::Normal)]) {
-    for (int c = 0; c < 3; ++c) normal[3 * i + size_t(c)] += sums.normal[c];
+    for (int c = 0; c < 3; ++c) normal[3 * i + size_t(c)] += data.normal[c];
   }
   if (float* uv = base_[int(PassKind::UV)]) {
-    for (int c = 0; c < 3; ++c) uv[3 * i + size_t(c)] += sums.uv[c];
+    for (int c = 0; c < 3; ++c) uv[3 * i + size_t(c)] += data.uv[c];
   }
   if (float* motion = base_[int(PassKind::Vector)]) {
-    for (int c = 0; c < 4; ++c) motion[4 * i + size_t(c)] += sums.motion[c];
-    vector_weight_[i] += sums.vector_weight;
+    for (int c = 0; c < 4; ++c) motion[4 * i + size_t(c)] += data.motion[c];
+    vector_weight_[i] += data.vector_weight;
   }
   if (light_stride_ > 0) {
     float* local = sums.light.data();
@@ -317,11 +346,8 @@ void PassFilm::add_pixel(int x, int y, PixelSums& sums) {
       std::fill_n(sums.light.begin() + offset, basis_->size(), 0.0f);
     }
   }
-  sums.count = sums.vector_weight = sums.spectra = 0;
-  sums.mist = 0.0f;
-  std::fill(std::begin(sums.normal), std::end(sums.normal), 0.0f);
-  std::fill(std::begin(sums.uv), std::end(sums.uv), 0.0f);
-  std::fill(std::begin(sums.motion), std::end(sums.motion), 0.0f);
+  sums.count = sums.spectra = 0;
+  sums.data = SampleDataSums{};
 }
 
 void PassFilm::add_sample(int x, int y, const PrimaryData& d, const PassContributions* light, const PathWavelengths* wavelengths) {

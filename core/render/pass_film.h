@@ -54,17 +54,21 @@ class PassFilm {
 
    private:
     friend class PassFilm;
-    uint32_t count = 0, vector_weight = 0;
+    uint32_t count = 0;
     uint32_t spectra = 0;  // light_pass_bit of the passes whose spectrum sum got a sample
-    float mist = 0.0f;
-    float normal[3] = {}, uv[3] = {}, motion[4] = {};
+    SampleDataSums data;   // Mist, Normal, UV, Vector: added by DataPasses::add_sample
     std::vector<float> light;  // light_stride_ floats as the film's light block, then the spectra summed
   };
   PixelSums make_pixel_sums() const;
 
   void add_centre(int x, int y, const PrimaryData& d);
-  // One camera sample of pixel (x, y) into its sums; `light` may be null (no light pass asked
-  // for). wavelengths: Hero's. Cryptomatte's ranks go to the film at once (their order matters).
+  // One camera sample of pixel (x, y) into its sums: its data passes as `data` makes them from
+  // its ray and hit (normals: the integrator's, or null), added where they are made;
+  // `light` may be null (no light pass asked for). wavelengths: Hero's. Cryptomatte's ranks go
+  // to the film at once (their order matters).
+  void add_sample(PixelSums& sums, int x, int y, const DataPasses& data, const Ray& ray, const Hit& hit,
+                  const CameraHitNormals* normals, const PassContributions* light, const PathWavelengths* wavelengths);
+  // The same from a hit's PrimaryData (DataPasses::evaluate's, or made by hand in tests).
   void add_sample(PixelSums& sums, int x, int y, const PrimaryData& d, const PassContributions* light,
                   const PathWavelengths* wavelengths);
   // Adds the pixel's sums to the film and clears them for its next samples. A film whose pixel
@@ -93,6 +97,9 @@ class PassFilm {
   Buffer* find(PassKind kind) { return by_kind_[int(kind)]; }
   const Buffer* find(PassKind kind) const { return by_kind_[int(kind)]; }
   CryptomattePixel crypto_pixel(Buffer& b, size_t i) const;
+  // A sample's Cryptomatte IDs into pixel i's ranks; its light passes into the pixel's sums.
+  void add_ranks(size_t i, const float (&crypto)[3]);
+  void add_light(PixelSums& sums, const PassContributions& light, const PathWavelengths* wavelengths);
   // The light passes `kinds` (sorted), each as its total and, where it keeps them, its RGB and
   // spectral parts, in that order.
   std::vector<NamedPass> resolve_lights(const std::vector<PassKind>& kinds, bool rows_bottom_up);

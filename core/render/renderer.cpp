@@ -134,9 +134,9 @@ void trace_tile(const Tile& tile, const Tile& area, const Scene& scene, const Ca
         // Data passes read the hit; the light passes are what was filed for the sample (none for
         // a dropped or scaled sample, as Combined).
         const auto add_sample_passes = [&](int k, bool light_usable) {
-          passes.film->add_sample(pixel_sums[k], film_x + k, film_y,
-                                  passes.data->evaluate(packet.rays[k], packet.hits[k], false, light_passes.camera_normals()),
-                                  light_passes.any() && light_usable ? &light_passes : nullptr, spectral.wavelengths());
+          passes.film->add_sample(pixel_sums[k], film_x + k, film_y, *passes.data, packet.rays[k], packet.hits[k],
+                                  light_passes.camera_normals(), light_passes.any() && light_usable ? &light_passes : nullptr,
+                                  spectral.wavelengths());
         };
         for (int k = 0; k < x1 - x0; ++k) {
           if (!packet.active[k]) {
