@@ -64,13 +64,28 @@ inline constexpr uint32_t kRgbOnlyPassBits = light_pass_bit(PassKind::DiffuseCol
                                              light_pass_bit(PassKind::TransmissionColor) |
                                              light_pass_bit(PassKind::AmbientOcclusion);
 
+static_assert(int(PassKind::GlossyDirect) == int(PassKind::DiffuseDirect) + 3 &&
+                  int(PassKind::TransmissionColor) == int(PassKind::DiffuseDirect) + 8,
+              "each lobe kind's Direct, Indirect and Color passes follow each other (split_kinds)");
+
 class PassContributions {
  public:
   // requested: light_pass_bit of each pass asked for (PassFilm::light_mask()).
-  explicit PassContributions(uint32_t requested = 0) : requested_(requested) {}
+  explicit PassContributions(uint32_t requested = 0) : requested_(requested) {
+    // Per lobe kind k (render/bsdf/lobe_kind.h: Diffuse, Glossy, Transmission), whose passes are
+    // three apart from DiffuseDirect: once here, not for every camera sample.
+    for (int k = 0; k < 3; ++k) {
+      const int direct = int(PassKind::DiffuseDirect) + 3 * k;
+      if (wants(PassKind(direct)) || wants(PassKind(direct + 1))) split_kinds_ |= uint8_t(1u << k);
+      if (wants(PassKind(direct + 2))) color_kinds_ |= uint8_t(1u << k);
+    }
+  }
 
   bool wants(PassKind p) const { return is_light_pass(p) && (requested_ & light_pass_bit(p)); }
   bool any() const { return requested_ != 0; }
+  // Bit k: lobe kind k's Direct or Indirect pass is asked for; its Color pass is.
+  uint8_t split_kinds() const { return split_kinds_; }
+  uint8_t color_kinds() const { return color_kinds_; }
 
   // The data passes' request for the camera hit's normals (render/camera_hit_normals.h): the path
   // integrator sets them where it builds that hit's SurfacePoint; a sample without them (a miss, a
@@ -114,6 +129,7 @@ class PassContributions {
     return values_[index(p)];
   }
   uint32_t requested_ = 0, written_ = 0;
+  uint8_t split_kinds_ = 0, color_kinds_ = 0;
   bool wants_camera_normals_ = false;
   CameraHitNormals camera_normals_;
   std::array<Rgb, kRgbOnlyPassCount> rgb_{};

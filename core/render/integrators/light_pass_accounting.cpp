@@ -37,13 +37,9 @@ std::vector<PathRadiance>& thread_indirect_records() {
 
 void LightPassAccounting::begin(PassContributions* passes) {
   passes_ = passes && passes->any() ? passes : nullptr;
-  split_kinds_ = color_kinds_ = 0;
   ao_along_ = false;
-  if (!passes_) return;
-  for (int k = 0; k < kLobeKindCount; ++k) {
-    if (passes_->wants(light_pass(k, true)) || passes_->wants(light_pass(k, false))) split_kinds_ |= uint8_t(1u << k);
-    if (passes_->wants(kColorPass[k])) color_kinds_ |= uint8_t(1u << k);
-  }
+  split_kinds_ = passes_ ? passes_->split_kinds() : 0;
+  color_kinds_ = passes_ ? passes_->color_kinds() : 0;
 }
 
 void LightPassAccounting::scale_live(Rgb rgb, float grey) {
@@ -67,11 +63,15 @@ void LightPassAccounting::set_first_factors(PathState& path, BsdfValue* f_kind, 
   if (!f_kind) {
     // One kind (or none asked for): its share is the whole factor, f_kind[k] = f bit for bit.
     if (single_kind_ < 0 || !(split_kinds_ & (1u << single_kind_))) return;
-    live_kinds_ = uint8_t(1u << single_kind_);
-    if (path.recording) first_from_record_ = true;
-    else {
-      kind_beta_[single_kind_] = path.beta * (factor_rgb + Rgb(factor_grey));
-      kind_grey_[single_kind_] = path.grey * factor_grey;
+    if (path.recording) {
+      live_kinds_ = uint8_t(1u << single_kind_);
+      first_from_record_ = true;
+    } else {
+      // Its throughput would be path.beta * (factor_rgb + Rgb(factor_grey)) and path.grey *
+      // factor_grey, then scaled by every factor the path's own is scaled by (the same
+      // operations, scale_throughputs / divide_throughputs): the path's (beta, grey) bit for bit.
+      // So none is kept; its light is filed through the path's own (add, fold_recorded).
+      follows_path_ = true;
     }
     return;
   }
@@ -114,6 +114,7 @@ void LightPassAccounting::start_recording(const PathState& path) {
     indirect_ = &thread_indirect_records();
   }
   record_live_kinds_ = live_kinds_;
+  record_follows_path_ = follows_path_;  // its prefix: path.record_beta, path.record_grey
   for (uint32_t kinds = live_kinds_; kinds; kinds &= kinds - 1) {
     const int i = __builtin_ctz(kinds);
     record_kind_beta_[i] = kind_beta_[i];
@@ -153,6 +154,10 @@ void LightPassAccounting::add(PathState& path, const PathRadiance& C, int clamp_
     return;
   }
   if (!path.recording) {
+    if (follows_path_) {
+      if (Radiance* r = passes.slot(light_pass(single_kind_, direct))) path.fold.add_through_prefix(C, path.beta, path.grey, *r);
+      return;
+    }
     add_through_kinds(path, C, direct, live_kinds_, kind_beta_, kind_grey_);
     return;
   }
@@ -238,7 +243,13 @@ void LightPassAccounting::fold_recorded(PathState& path, PathRadiance& L) {
   if (!split_kinds_ || !recorded_from_camera_ || count < 2) {
     path.fold.fold_back(records, count, L);
     // Recorded from a later vertex: all of it scattered more than once.
-    if (split_kinds_ && !recorded_from_camera_) add_through_kinds(path, L, false, record_live_kinds_, record_kind_beta_, record_kind_grey_);
+    if (split_kinds_ && !recorded_from_camera_) {
+      if (!record_follows_path_) {
+        add_through_kinds(path, L, false, record_live_kinds_, record_kind_beta_, record_kind_grey_);
+      } else if (Radiance* r = passes_->slot(light_pass(single_kind_, false))) {
+        path.fold.add_through_prefix(L, path.record_beta, path.record_grey, *r);
+      }
+    }
     return;
   }
   // Recorded from the camera's hit (count >= 2: something reached it along its BSDF ray). The

@@ -105,6 +105,9 @@ class LightPassAccounting {
   // others' throughputs stay 0 and carry nothing. record_live_kinds_: the same when recording started.
   uint8_t live_kinds_ = 0, record_live_kinds_ = 0;
   bool first_from_record_ = false;  // the one kind's T_0 is the camera hit's record's factor
+  // The first event's one kind (single_kind_) on a path not recorded there: its throughput is the
+  // path's own (set_first_factors); record_follows_path_: so when recording started.
+  bool follows_path_ = false, record_follows_path_ = false;
   Rgb kind_beta_[kLobeKindCount];
   float kind_grey_[kLobeKindCount] = {};
   Rgb record_kind_beta_[kLobeKindCount];
