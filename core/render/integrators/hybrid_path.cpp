@@ -120,6 +120,25 @@ void HybridFold::add_through_prefix(const PathRadiance& L, Rgb beta, float grey,
   add_through_prefix(L, rgb_factor.is_black() ? Rgb() : rgb_total(L), beta, grey, pixel);
 }
 
+void HybridFold::add_through_prefix(const PathRadiance& L, Rgb beta, float grey, Radiance& pixel, Radiance& also) {
+  const Rgb rgb_factor = beta - Rgb(grey);
+  if (!rgb_factor.is_black()) {
+    const Rgb through = rgb_factor * rgb_total(L);
+    pixel.rgb += through;
+    also.rgb += through;
+  }
+  if (grey != 0.0f) {
+    const Rgb through = (L.rgb + L.shown_rgb) * grey;
+    pixel.rgb += through;
+    also.rgb += through;
+    for (const SampledSpectrum* part : {&L.spectral, &L.shown_spectral}) {
+      if (part->size() == 0) continue;
+      pixel.add_spectral(*part, grey);
+      also.add_spectral(*part, grey);
+    }
+  }
+}
+
 void HybridFold::add_through_prefix(const PathRadiance& L, Rgb rgb_total_of_L, Rgb beta, float grey, Radiance& pixel) {
   // The prefix is c (.) RGB(.) + grey * (.): its RGB factors take everything as RGB, the grey
   // product passes each part through to the camera as it is.

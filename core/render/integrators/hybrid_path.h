@@ -95,6 +95,10 @@ class HybridFold {
   // The camera side of a recorded path: a forward prefix of RGB and grey factors with total
   // throughput beta (RGB) of which `grey` is the all-grey product. Adds the pixel's parts.
   void add_through_prefix(const PathRadiance& L, Rgb beta, float grey, Radiance& pixel);
+  // The same into two radiances at once, `also` a light pass that takes exactly the pixel's
+  // share of L: each gets the increments add_through_prefix(L, beta, grey, .) adds, in its order,
+  // made once.
+  void add_through_prefix(const PathRadiance& L, Rgb beta, float grey, Radiance& pixel, Radiance& also);
   // The same with RGB(L) = rgb_total(L) given (one L through several prefixes).
   void add_through_prefix(const PathRadiance& L, Rgb rgb_total_of_L, Rgb beta, float grey, Radiance& pixel);
   // RGB of every part (what an RGB factor gathers).

@@ -122,28 +122,27 @@ void LightPassAccounting::start_recording(const PathState& path) {
   }
 }
 
-void LightPassAccounting::add(PathState& path, const PathRadiance& C, int clamp_bounce, CameraSeen seen, PathRadiance* by_kind,
-                              float clamp_scale) {
+Radiance* LightPassAccounting::add(PathState& path, const PathRadiance& C, int clamp_bounce, CameraSeen seen, PathRadiance* by_kind,
+                                   float clamp_scale) {
   PassContributions& passes = *passes_;
   // Before the first scattering event the prefix is what transparent surfaces in front of the
   // camera let through (beta, grey; 1 without them).
+  // A pass that takes C through the path's own prefix takes exactly Combined's increment of it
+  // where Combined takes C through that prefix too (not recording): handed back to be added with it.
+  const auto through_path = [&](Radiance* r) -> Radiance* {
+    if (!r || !path.recording) return r;
+    path.fold.add_through_prefix(C, path.beta, path.grey, *r);
+    return nullptr;
+  };
   if (clamp_bounce < 0) {  // seen by the camera ray itself: nothing scattered it
-    if (Radiance* r = passes.slot(seen == CameraSeen::Environment ? PassKind::Environment : PassKind::Emission)) {
-      path.fold.add_through_prefix(C, path.beta, path.grey, *r);
-    }
-    return;
+    return through_path(passes.slot(seen == CameraSeen::Environment ? PassKind::Environment : PassKind::Emission));
   }
-  if (!split_kinds_) return;
+  if (!split_kinds_) return nullptr;
   const bool direct = clamp_bounce == 0;  // scattered once
   if (path.vertex == 0) {
     // Next-event estimation at the camera's hit, split by lobe kind; its prefix is the camera's
     // (no roulette before bounce 2), recorded or not. A hit of one kind gives it all of C.
-    if (!by_kind) {
-      if (single_kind_ >= 0) {
-        if (Radiance* r = passes.slot(light_pass(single_kind_, true))) path.fold.add_through_prefix(C, path.beta, path.grey, *r);
-      }
-      return;
-    }
+    if (!by_kind) return single_kind_ >= 0 ? through_path(passes.slot(light_pass(single_kind_, true))) : nullptr;
     for (uint32_t kinds = split_kinds_ & hit_kinds_; kinds; kinds &= kinds - 1) {
       const int k = __builtin_ctz(kinds);
       Radiance* r = passes.slot(light_pass(k, true));
@@ -151,19 +150,16 @@ void LightPassAccounting::add(PathState& path, const PathRadiance& C, int clamp_
       if (clamp_scale != 1.0f) by_kind[k].scale(clamp_scale);
       path.fold.add_through_prefix(by_kind[k], path.beta, path.grey, *r);
     }
-    return;
+    return nullptr;
   }
   if (!path.recording) {
-    if (follows_path_) {
-      if (Radiance* r = passes.slot(light_pass(single_kind_, direct))) path.fold.add_through_prefix(C, path.beta, path.grey, *r);
-      return;
-    }
+    if (follows_path_) return passes.slot(light_pass(single_kind_, direct));
     add_through_kinds(path, C, direct, live_kinds_, kind_beta_, kind_grey_);
-    return;
+    return nullptr;
   }
   // Recorded light reaches the passes when the path is folded back (add_recorded); only a path
   // recorded from the camera's hit keeps the light of vertex 1's records apart, direct or not.
-  if (!recorded_from_camera_ || path.vertex != 1) return;
+  if (!recorded_from_camera_ || path.vertex != 1) return nullptr;
   const int j = path.n_records - 1;  // >= 1: record 0 is the camera's hit
   while (vertex1_records_ < j) {
     if (int(direct_->size()) == vertex1_records_) {
@@ -175,6 +171,7 @@ void LightPassAccounting::add(PathState& path, const PathRadiance& C, int clamp_
     ++vertex1_records_;
   }
   (direct ? *direct_ : *indirect_)[size_t(j - 1)].add(C);
+  return nullptr;
 }
 
 void LightPassAccounting::add_primary(PathState& path, const SurfacePoint& sp, const Bsdf& bsdf) {
@@ -237,20 +234,19 @@ void LightPassAccounting::ambient_occlusion_along(float distance, float ao_dista
   if (distance > ao_distance) passes_->add_rgb(PassKind::AmbientOcclusion, Rgb(1.0f));
 }
 
-void LightPassAccounting::fold_recorded(PathState& path, PathRadiance& L) {
+Radiance* LightPassAccounting::fold_recorded(PathState& path, PathRadiance& L) {
   const PathVertexRecord* records = path.records->data();
   const int count = path.n_records;
   if (!split_kinds_ || !recorded_from_camera_ || count < 2) {
     path.fold.fold_back(records, count, L);
     // Recorded from a later vertex: all of it scattered more than once.
     if (split_kinds_ && !recorded_from_camera_) {
-      if (!record_follows_path_) {
-        add_through_kinds(path, L, false, record_live_kinds_, record_kind_beta_, record_kind_grey_);
-      } else if (Radiance* r = passes_->slot(light_pass(single_kind_, false))) {
-        path.fold.add_through_prefix(L, path.record_beta, path.record_grey, *r);
-      }
+      // The one kind's prefix is the pixel's (path.record_beta, path.record_grey): its pass takes
+      // the pixel's increment of L.
+      if (record_follows_path_) return passes_->slot(light_pass(single_kind_, false));
+      add_through_kinds(path, L, false, record_live_kinds_, record_kind_beta_, record_kind_grey_);
     }
-    return;
+    return nullptr;
   }
   // Recorded from the camera's hit (count >= 2: something reached it along its BSDF ray). The
   // light arriving there, L_1, splits into the direct light of vertex 1's records (1 .. v, the
@@ -313,6 +309,7 @@ void LightPassAccounting::fold_recorded(PathState& path, PathRadiance& L) {
       path.fold.add_through_prefix(Lk, path.record_beta, path.record_grey, *r);
     }
   }
+  return nullptr;
 }
 
 void LightPassAccounting::add_through_kinds(PathState& path, const PathRadiance& L, bool direct, uint8_t kinds,

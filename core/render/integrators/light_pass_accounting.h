@@ -63,9 +63,12 @@ class LightPassAccounting {
 
   // Contribution C of the path's current vertex, after the clamp (clamp_scale: the factor the
   // clamp applied, which by_kind still lacks). clamp_bounce < 0: seen by the camera ray;
-  // by_kind: next-event estimation at the camera's hit split by lobe kind.
-  void add(PathState& path, const PathRadiance& C, int clamp_bounce, CameraSeen seen, PathRadiance* by_kind,
-           float clamp_scale);
+  // by_kind: next-event estimation at the camera's hit split by lobe kind. Returns the pass, if
+  // any, that takes exactly Combined's increment of C (C through the path's own prefix, the path
+  // not recording): the caller adds C to it with Combined (HybridFold::add_through_prefix's
+  // two-radiance form); the other passes are filed here.
+  Radiance* add(PathState& path, const PathRadiance& C, int clamp_bounce, CameraSeen seen, PathRadiance* by_kind,
+                float clamp_scale);
   // The camera's hit: the lobes' colours (XColor).
   void add_primary(PathState& path, const SurfacePoint& sp, const Bsdf& bsdf);
   // The camera's hit: the AO pass (Cycles' integrate_surface_ao_pass: is a cosine-distributed
@@ -84,8 +87,10 @@ class LightPassAccounting {
   void ambient_occlusion_along(float distance, float ao_distance);
   // A recorded path's end: folds its records back into L (what reaches the recording vertex, as
   // HybridFold::fold_back does, the same floats) and adds the light passes' shares of it, which
-  // come out of that same fold (vertex 1's direct and indirect light split on the way).
-  void fold_recorded(PathState& path, PathRadiance& L);
+  // come out of that same fold (vertex 1's direct and indirect light split on the way). Returns
+  // the pass, if any, that takes exactly the pixel's increment of L (L through path.record_beta,
+  // path.record_grey), for the caller to add with it.
+  Radiance* fold_recorded(PathState& path, PathRadiance& L);
 
  private:
   void scale_live(Rgb rgb, float grey);

@@ -200,8 +200,10 @@ void PathIntegrator::add_contribution(Path& path, PathRadiance& C, int clamp_bou
   // Cycles' film_clamp_light: the sum of the contribution's RGB channels at most 3 * clamp. The
   // pixel's RGB is estimated with the RGB proxy of the throughput (exact on RGB paths).
   const float clamp_scale = clamp_contribution(path.proxy, path.fold, C, clamp_bounce);
-  if (path.light_passes.active()) path.light_passes.add(path, C, clamp_bounce, seen, by_kind, clamp_scale);
+  // A light pass that takes C as Combined does gets Combined's increment (LightPassAccounting::add).
+  Radiance* pass = path.light_passes.active() ? path.light_passes.add(path, C, clamp_bounce, seen, by_kind, clamp_scale) : nullptr;
   if (path.recording) path.record().contribution.add(C);
+  else if (pass) path.fold.add_through_prefix(C, path.beta, path.grey, path.pixel, *pass);
   else path.fold.add_through_prefix(C, path.beta, path.grey, path.pixel);
 }
 
@@ -604,9 +606,11 @@ Radiance PathIntegrator::shade_primary(const Ray& camera_ray, const Hit& camera_
   if (path.recording) {
     PathRadiance L;
     // With light passes the accounting folds the records: their shares come out of the same fold.
-    if (path.light_passes.active()) path.light_passes.fold_recorded(path, L);
+    Radiance* pass = nullptr;  // a light pass that takes the pixel's increment of L
+    if (path.light_passes.active()) pass = path.light_passes.fold_recorded(path, L);
     else path.fold.fold_back(path.records->data(), path.n_records, L);
-    path.fold.add_through_prefix(L, path.record_beta, path.record_grey, path.pixel);
+    if (pass) path.fold.add_through_prefix(L, path.record_beta, path.record_grey, path.pixel, *pass);
+    else path.fold.add_through_prefix(L, path.record_beta, path.record_grey, path.pixel);
   }
   return path.pixel;
 }
