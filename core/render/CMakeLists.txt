@@ -28,6 +28,7 @@ target_sources(morpho_core_lib PRIVATE
   integrators/hybrid_path.cpp
   integrators/light_pass_accounting.cpp
   integrators/path.cpp
+  integrators/primary_lobes.cpp
   integrators/transparency.cpp
   integrators/whitted.cpp
   light.cpp
@@ -74,6 +75,7 @@ if(MORPHO_BUILD_TESTS)
     film_white_response_test.cpp
     integrator_alloc_test.cpp
     integrators/path_camera_miss_test.cpp
+    integrators/primary_lobes_test.cpp
     light_test.cpp
     lights/lamp_test.cpp
     lights/scene_lights_test.cpp

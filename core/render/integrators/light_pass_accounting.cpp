@@ -174,38 +174,23 @@ Radiance* LightPassAccounting::add(PathState& path, const PathRadiance& C, int c
   return nullptr;
 }
 
-void LightPassAccounting::add_primary(PathState& path, const SurfacePoint& sp, const Bsdf& bsdf) {
-  PassContributions& passes = *passes_;
+void LightPassAccounting::add_primary(PathState& path, const SurfacePoint& sp, const Bsdf& bsdf, const PrimaryLobes* constant) {
   // The kinds the first event can have: which of next-event's and the continuation's by-kind
   // splits are needed at all, and which colours can be other than 0 (add_lobe_colors adds a
-  // lobe's colour only to its kinds).
-  hit_kinds_ = 0;
-  for (int i = 0; i < bsdf.lobe_count(); ++i)
-    hit_kinds_ |= std::visit([](const auto& l) { return lobe_kinds(l.flags()); }, bsdf.lobe(i));
-  single_kind_ = hit_kinds_ && !(hit_kinds_ & (hit_kinds_ - 1)) ? int8_t(__builtin_ctz(hit_kinds_)) : int8_t(-1);
-  if (const uint32_t color_kinds = color_kinds_ & hit_kinds_) {
-    BsdfValue colors[kLobeKindCount];
-    const Vec3 wo = bsdf.frame().to_local(sp.wo);
-    // A film's colour comes as the RGB of its response to white from its table against cos
-    // (render/film_white_response.h: the same value as below to float rounding).
-    for (int i = 0; i < bsdf.lobe_count(); ++i) add_lobe_colors(bsdf.lobe(i), wo, path.ctx, colors, true);
-    // A kind the hit has no lobe of has colour 0, which writes nothing (below).
-    for (uint32_t kinds = color_kinds; kinds; kinds &= kinds - 1) {
-      const int k = __builtin_ctz(kinds);
-      const BsdfValue& c = colors[k];
-      Rgb rgb = c.rgb + Rgb(c.grey);
-      if (c.has_spectral) {
-        // A spectral lobe's colour: the RGB of its response to white light (as the path's
-        // throughput estimate takes it).
-        SampledSpectrum lobe, response;
-        path.spectral.coefficients_from_values(c.spectral, lobe);
-        path.spectral.basis().add_product(response, path.spectral.smooth_white(), lobe, 1.0f);
-        rgb += path.spectral.rgb_from_spectral(response);
-      }
-      // A kind the hit has no lobe of (or a black one) writes nothing: its 0 would add nothing
-      // to the pixel's sums (they start at +0), and the film skips a pass not written unread.
-      if (!rgb.is_black()) passes.add_rgb(kColorPass[k], rgb);
-    }
+  // lobe's colour only to its kinds). A constant material's were made once (primary_lobes.h).
+  const PrimaryLobes kinds = constant ? *constant : primary_kinds(bsdf);
+  hit_kinds_ = kinds.kinds;
+  single_kind_ = kinds.single_kind;
+  const uint32_t color_kinds = color_kinds_ & hit_kinds_;
+  if (!color_kinds) return;
+  Rgb made[kLobeKindCount];
+  if (!kinds.fixed_colors) primary_colors(bsdf, sp.wo, path.ctx, path.spectral, color_kinds, made);
+  const Rgb (&colors)[kLobeKindCount] = kinds.fixed_colors ? constant->colors : made;
+  for (uint32_t k = color_kinds; k; k &= k - 1) {
+    // A kind the hit has no lobe of (or a black one) writes nothing: its 0 would add nothing
+    // to the pixel's sums (they start at +0), and the film skips a pass not written unread.
+    const int i = __builtin_ctz(k);
+    if (!colors[i].is_black()) passes_->add_rgb(kColorPass[i], colors[i]);
   }
 }
 

@@ -20,6 +20,7 @@
 #include "render/bsdf/bsdf.h"
 #include "render/bsdf/lobe_kind.h"
 #include "render/integrators/hybrid_path.h"
+#include "render/integrators/primary_lobes.h"
 #include "render/pass_contributions.h"
 #include "render/surface_point.h"
 
@@ -69,8 +70,9 @@ class LightPassAccounting {
   // two-radiance form); the other passes are filed here.
   Radiance* add(PathState& path, const PathRadiance& C, int clamp_bounce, CameraSeen seen, PathRadiance* by_kind,
                 float clamp_scale);
-  // The camera's hit: the lobes' colours (XColor).
-  void add_primary(PathState& path, const SurfacePoint& sp, const Bsdf& bsdf);
+  // The camera's hit: the lobes' colours (XColor). constant: the hit's material's lobe kinds and
+  // colours where its lobes are constant (primary_lobes.h), else null.
+  void add_primary(PathState& path, const SurfacePoint& sp, const Bsdf& bsdf, const PrimaryLobes* constant = nullptr);
   // The camera's hit: the AO pass (Cycles' integrate_surface_ao_pass: is a cosine-distributed
   // direction about the shading normal, above the geometric surface, unoccluded within
   // ao_distance?). bs: the BSDF sample the path continues with (null: none, sampled: whether

@@ -86,6 +86,7 @@ PathIntegrator::PathIntegrator(const Scene& scene, const RenderSettings& setting
     ShadingContext ctx(probe, spectral);
     for (const Material* m : scene.shading_materials()) {
       constant_lobes_.push_back(has_constant_lobes(*m) ? std::optional<Bsdf>(constant_lobes(*m, ctx)) : std::nullopt);
+      primary_lobes_.push_back(constant_lobes_.back() ? primary_lobes(*constant_lobes_.back(), ctx, probe) : PrimaryLobes{});
     }
   }
   // A constant world gives every escaping camera ray the same radiance when the spectral sample
@@ -526,7 +527,7 @@ Radiance PathIntegrator::shade_primary(const Ray& camera_ray, const Hit& camera_
         material.id >= 0 && size_t(material.id) < constant_lobes_.size() ? &constant_lobes_[size_t(material.id)] : nullptr;
     Bsdf bsdf = lobes && *lobes ? bsdf_from_constant_lobes(**lobes, sp, path.ctx) : bsdf_at(material, sp, path.ctx);
     const bool first_passes = path.light_passes.active() && path.vertex == 0;
-    if (first_passes) path.light_passes.add_primary(path, sp, bsdf);
+    if (first_passes) path.light_passes.add_primary(path, sp, bsdf, lobes && *lobes ? &primary_lobes_[size_t(material.id)] : nullptr);
     if (bsdf.empty()) {
       // Before an emission-only surface ends the path: Cycles writes its AO too.
       if (first_passes) path.light_passes.ambient_occlusion(path, scene_, settings_.passes.ao_distance, sp, nullptr, false);

@@ -106,6 +106,8 @@ class PathIntegrator {
   // Per material id: its lobes where they are the same at every hit (bsdf_at.h has_constant_lobes),
   // made once here; the path loop then copies them instead of running bsdf_at per hit.
   std::vector<std::optional<Bsdf>> constant_lobes_;
+  // Per material with constant lobes: the light passes' kinds and colours of its camera hits.
+  std::vector<PrimaryLobes> primary_lobes_;
   bool spectral_mode_ = false;
   bool transparent_scene_ = false;  // some material lets light through (shadow rays cross surfaces)
   // shade_camera_miss's result where it is the same for every camera sample (a constant world,
