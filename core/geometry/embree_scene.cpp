@@ -1,6 +1,9 @@
 #include "geometry/embree_scene.h"
 
+#include <cstring>
+
 #include "base/error.h"
+#include "geometry/ray_packet.h"
 
 namespace morpho {
 namespace {
@@ -416,10 +419,27 @@ bool EmbreeScene::occluded(const Ray& ray) const {
   return r.tfar < 0.0f;  // Embree sets tfar to -inf on a hit
 }
 
-void EmbreeScene::intersect8(const Ray* rays, const bool* active, Hit* hits) const {
+void EmbreeScene::intersect8(const RayPacket8& rays, const bool* active, Hit* hits) const {
   alignas(32) int valid[8];
   alignas(32) RTCRayHit8 rh;
-  fill_packet(rays, active, rh, valid);
+  // The packet's rows are Embree's rows: copied whole (Embree writes tfar, the packet keeps its rays).
+  std::memcpy(rh.ray.org_x, rays.org_x, sizeof(rh.ray.org_x));
+  std::memcpy(rh.ray.org_y, rays.org_y, sizeof(rh.ray.org_y));
+  std::memcpy(rh.ray.org_z, rays.org_z, sizeof(rh.ray.org_z));
+  std::memcpy(rh.ray.dir_x, rays.dir_x, sizeof(rh.ray.dir_x));
+  std::memcpy(rh.ray.dir_y, rays.dir_y, sizeof(rh.ray.dir_y));
+  std::memcpy(rh.ray.dir_z, rays.dir_z, sizeof(rh.ray.dir_z));
+  std::memcpy(rh.ray.tnear, rays.t_min, sizeof(rh.ray.tnear));
+  std::memcpy(rh.ray.tfar, rays.t_max, sizeof(rh.ray.tfar));
+  std::memcpy(rh.ray.time, rays.time, sizeof(rh.ray.time));
+  for (int i = 0; i < 8; ++i) {
+    valid[i] = active[i] ? -1 : 0;
+    rh.ray.mask[i] = 0xffffffffu;
+    rh.ray.id[i] = unsigned(i);
+    rh.ray.flags[i] = 0;
+    rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
+  }
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;

@@ -25,6 +25,8 @@
 
 namespace morpho {
 
+struct RayPacket8;  // geometry/ray_packet.h
+
 struct Ray {
   Vec3 origin;
   Vec3 direction;  // need not be normalised; t is in units of |direction|
@@ -74,7 +76,7 @@ class EmbreeScene {
   bool intersect(const Ray& ray, Hit& hit) const;
   bool occluded(const Ray& ray) const;
   // Eight coherent rays at once (primary rays); active[i] false skips ray i.
-  void intersect8(const Ray* rays, const bool* active, Hit* hits) const;
+  void intersect8(const RayPacket8& rays, const bool* active, Hit* hits) const;
 
   // Reference loops for the ray benchmark: raw rtcIntersect1 / rtcIntersect8 (coherent packets,
   // count rounded down to a multiple of 8) / rtcOccluded1 over the rays, results discarded.

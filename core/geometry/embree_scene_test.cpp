@@ -3,9 +3,17 @@
 #include <gtest/gtest.h>
 
 #include "base/error.h"
+#include "geometry/ray_packet.h"
 
 namespace morpho {
 namespace {
+
+// Eight rays in the packet's rows (geometry/ray_packet.h).
+RayPacket8 packet_of(const Ray* rays) {
+  RayPacket8 packet;
+  for (int k = 0; k < 8; ++k) packet.set(k, rays[k]);
+  return packet;
+}
 
 // A unit right triangle in the z = 0 plane: (0,0,0), (1,0,0), (0,1,0).
 struct TriangleFixture {
@@ -81,7 +89,7 @@ TEST(EmbreeScene, FlattenedAndInstancedObjectsReportTheirOwnInstance) {
   EXPECT_NEAR(hit.u, 0.25f, 1e-5f);
   EXPECT_NEAR(hit.v, 0.5f, 1e-5f);
   Hit packet[8];
-  scene.intersect8(rays, active, packet);
+  scene.intersect8(packet_of(rays), active, packet);
   for (int i = 0; i < 8; ++i) {
     ASSERT_TRUE(packet[i].valid()) << i;
     EXPECT_EQ(packet[i].instance, i % 2 ? 1u : 2u) << i;
@@ -157,7 +165,7 @@ TEST(EmbreeScene, PacketMatchesSingleRays) {
     rays[i] = {{0.12f * i, 0.3f, 1.0f + i}, {0, 0, -1}};
     active[i] = i != 3;
   }
-  scene.intersect8(rays, active, packet);
+  scene.intersect8(packet_of(rays), active, packet);
   for (int i = 0; i < 8; ++i) {
     Hit single;
     const bool hit = active[i] && scene.intersect(rays[i], single);
@@ -242,7 +250,7 @@ TEST(EmbreeScene, DeformingMeshesReportTheSameTriangleHitsAsStaticOnes) {
     rays[i] = {{0.3f + 0.33f * i, 1.4f, 1.0f}, {0, 0, -1}};
     active[i] = true;
   }
-  deforming.intersect8(rays, active, packet);
+  deforming.intersect8(packet_of(rays), active, packet);
   for (int i = 0; i < 8; ++i) {
     Hit single;
     ASSERT_TRUE(flat.intersect(rays[i], single));

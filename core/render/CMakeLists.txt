@@ -71,6 +71,7 @@ if(MORPHO_BUILD_TESTS)
     camera_packet_test.cpp
     camera_test.cpp
     cryptomatte_test.cpp
+    film_rgb_samples_test.cpp
     film_white_response_test.cpp
     integrator_alloc_test.cpp
     integrators/path_camera_miss_test.cpp

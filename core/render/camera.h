@@ -11,6 +11,7 @@
 
 #include "base/math.h"
 #include "geometry/embree_scene.h"
+#include "geometry/ray_packet.h"
 #include "geometry/motion.h"
 #include "render/panorama.h"
 #include "render/shutter.h"
@@ -80,11 +81,12 @@ class Camera {
   bool plain_pinhole() const {
     return desc_.projection == Projection::Perspective && !(aperture_radius_ > 0.0f) && motion_.empty();
   }
-  // generate_ray(x[k], y[k], any lens sample, time_samples[k], rays[k]) for k < count (at most 8)
+  // generate_ray(x[k], y[k], any lens sample, time_samples[k], ray k) for k < count (at most 8)
   // of a plain_pinhole() camera (every such ray is made: no false), four rays at a time in SSE
-  // lanes (render/camera_packet.cpp): the same floats bit for bit. x and y hold count rounded up
-  // to a multiple of 4 values (the padding is computed, never stored).
-  void generate_pinhole_rays(const float* x, const float* y, const float* time_samples, int count, Ray* rays) const;
+  // lanes (render/camera_packet.cpp), written into the packet's rows: the same floats bit for
+  // bit. x and y hold count rounded up to a multiple of 4 values; the lanes from count to that
+  // multiple get the padding's rays (finite, for inactive lanes), the lanes past it are left alone.
+  void generate_pinhole_rays(const float* x, const float* y, const float* time_samples, int count, RayPacket8& rays) const;
 
   bool has_aperture() const { return aperture_radius_ > 0.0f; }
   float aperture_radius() const { return aperture_radius_; }  // scene units

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <random>
 
+#include "render/integrators/integrator_types.h"
 #include "render/scene_test_util.h"
 
 namespace morpho {
@@ -70,17 +71,65 @@ TEST(CameraPacket, PinholeRaysAreGenerateRaysBitForBit) {
           y[k] = kind == 0 ? float(cam.height()) : kind == 1 ? float(cam.height()) * 0.5f : (unit(rng) * 1.2f - 0.1f) * float(cam.height());
           t[k] = unit(rng);
         }
-        Ray packet[8], scalar[8];
+        // The rows start filled with a marker: the lanes past count rounded up to 4 keep it.
+        RayPacket8 packet;
+        for (float* row : {packet.org_x, packet.org_y, packet.org_z, packet.dir_x, packet.dir_y, packet.dir_z, packet.t_min,
+                           packet.t_max, packet.time})
+          for (int k = 0; k < 8; ++k) row[k] = -7.0f;
         cam.generate_pinhole_rays(x, y, t, count, packet);
+        Ray scalar[8];
         for (int k = 0; k < count; ++k) {
           ASSERT_TRUE(cam.generate_ray(x[k], y[k], Vec2{unit(rng), unit(rng)}, t[k], scalar[k]));
-          expect_same_ray(packet[k], scalar[k], "pinhole packet");
+          expect_same_ray(packet.ray(k), scalar[k], "pinhole packet");
           ++compared;
         }
+        for (int k = (count + 3) / 4 * 4; k < 8; ++k) EXPECT_EQ(packet.dir_x[k], -7.0f) << "lane " << k << " written";
       }
     }
   }
   EXPECT_EQ(compared, 3 * 2 * 25 * 36);
+}
+
+// The renderer's packet for a plain pinhole (PrimaryPacket::generate_pinhole: the film position
+// and time read once per lane, the jitter, then generate_pinhole_rays) is what every other camera
+// gets from the general loop, draw_camera_sample + generate_ray per lane, bit for bit: every
+// count 1..8, pixel seeds and sample indices of a render, filter widths, a sampled shutter, and
+// the streamless centre packet (PrimaryPacket with null streams).
+TEST(CameraPacket, APinholePacketIsDrawCameraSampleAndGenerateRayBitForBit) {
+  CameraDesc desc = camera(97, 41, 28.0f);
+  desc.shift_x = -0.21f;
+  desc.world_from_camera = test::turn_z(0.7f, {1.5f, -2.0f, 0.25f});
+  int compared = 0;
+  for (bool time_sampled : {false, true}) {
+    Camera cam(desc);
+    cam.set_time_sampled(time_sampled);
+    ASSERT_TRUE(cam.plain_pinhole());
+    SampleStream streams[8];
+    for (int trial = 0; trial < 60; ++trial) {
+      const int x0 = (trial * 13) % 90, y = (trial * 7) % 41, x1 = x0 + 1 + trial % 8;
+      const uint32_t count = trial % 3 == 0 ? 12u : 16u;
+      const float filter_width = trial % 4 == 0 ? 1.0f : 1.5f + 0.25f * float(trial % 3);
+      for (int k = 0; k < 8; ++k) streams[k].set_pixel(pixel_seed(5u, 0, uint64_t(y) * 97u + uint64_t(x0 + k)), count);
+      for (uint32_t s : {0u, 3u, count - 1}) {
+        for (SampleStream& stream : streams) stream.sample_index = s;
+        for (const SampleStream* lanes : {static_cast<const SampleStream*>(streams), static_cast<const SampleStream*>(nullptr)}) {
+          PrimaryPacket packet;
+          packet.generate(cam, x0, x1, y, lanes, filter_width);
+          for (int k = 0; k < 8; ++k) {
+            ASSERT_EQ(packet.active[k], x0 + k < x1) << "lane " << k;
+            if (!packet.active[k]) continue;
+            const CameraSample cs = lanes ? draw_camera_sample(lanes[k], cam) : CameraSample{};
+            const Vec2 jitter = kPixelCentre + Vec2{(cs.film.x - 0.5f) * filter_width, (cs.film.y - 0.5f) * filter_width};
+            Ray expected;
+            ASSERT_TRUE(cam.generate_ray(float(x0 + k) + jitter.x, float(y) + jitter.y, cs.lens, cs.time, expected));
+            expect_same_ray(packet.ray(k), expected, "pinhole primary packet");
+            ++compared;
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GT(compared, 1000);
 }
 
 // Only the cameras whose rays generate_pinhole_rays makes take the packet path.

@@ -36,6 +36,33 @@ class Film {
   int height() const { return height_; }
   // Returns the energy (value * nm) that making the spectral part non-negative added.
   float add_sample(int x, int y, const Radiance& radiance, float coverage, const PathWavelengths* wavelengths);
+  // add_sample of a radiance with no spectral part (which adds no clamped energy: 0 returned
+  // there), inline: the sky samples of a constant world (renderer.cpp's tile loop), ~90 % of
+  // Fig. 2a's camera samples, paid a call and the spectral test each (61 instructions a sample).
+  void add_rgb_sample(int x, int y, Rgb rgb, float coverage) {
+    const size_t i = size_t(y) * width_ + x;
+    coverage_sum_[i] += coverage;
+    count_[i] += 1;
+    rgb_sum_[3 * i + 0] += rgb.r;
+    rgb_sum_[3 * i + 1] += rgb.g;
+    rgb_sum_[3 * i + 2] += rgb.b;
+  }
+  // add_rgb_sample(x + k, y, rgb, 0) for every bit k of lanes (k < 8): a camera packet's sky
+  // samples, with the row's addresses made once.
+  void add_rgb_samples(int x, int y, uint32_t lanes, Rgb rgb) {
+    const size_t i0 = size_t(y) * width_ + x;
+    float* coverage = coverage_sum_.data() + i0;
+    uint32_t* count = count_.data() + i0;
+    float* sum = rgb_sum_.data() + 3 * i0;
+    for (int k = 0; k < 8; ++k) {
+      if (!(lanes >> k & 1u)) continue;
+      coverage[k] += 0.0f;
+      count[k] += 1;
+      sum[3 * k + 0] += rgb.r;
+      sum[3 * k + 1] += rgb.g;
+      sum[3 * k + 2] += rgb.b;
+    }
+  }
   // Means per pixel, row 0 at the top (or at the bottom, Blender's order, with
   // rows_bottom_up), in parallel. Every value is finite: the integrator drops non-finite samples
   // before they reach the film.

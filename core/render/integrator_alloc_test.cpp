@@ -84,7 +84,7 @@ long allocations_while_shading(SpectralRepresentation representation, Integrator
         for (int k = 0; k < 8; ++k) {
           spectral.begin(streams[k].get_1d(kWavelengthDimension));
           float coverage;
-          (void)integrator.shade_primary(packet.rays[k], packet.hits[k], streams[k], spectral, counters, coverage);
+          (void)integrator.shade_primary(packet.ray(k), packet.hits[k], streams[k], spectral, counters, coverage);
         }
       }
     }

@@ -112,7 +112,7 @@ RayBenchmark benchmark_rays(Scene& scene, int threads, int repeats) {
           scene.embree().intersect8(packet.rays, packet.active, packet.hits);
           for (int k = 0; k < 8; ++k) {
             SurfacePoint sp;
-            if (packet.active[k] && packet.hits[k].valid()) (void)surface_point_from_hit(scene, packet.rays[k], packet.hits[k], sp);
+            if (packet.active[k] && packet.hits[k].valid()) (void)surface_point_from_hit(scene, packet.ray(k), packet.hits[k], sp);
           }
         }
       });
@@ -207,14 +207,14 @@ PathRayBenchmark benchmark_path_rays(Scene& scene, const RenderSettings& setting
           packet.generate(camera, x0, x1, y, streams, s.filter_width);
           scene.embree().intersect8(packet.rays, packet.active, packet.hits);
           for (int k = 0; k < 8; ++k) {
-            Ray r = packet.rays[k];
+            Ray r = packet.ray(k);
             if (!packet.active[k]) r.t_max = -1.0f;  // Embree skips a ray whose t_max < t_min
             packets.push_back(r);
             if (!packet.active[k]) continue;
-            primary.push_back(packet.rays[k]);
+            primary.push_back(packet.ray(k));
             if (spectral.draws_wavelengths()) spectral.begin(streams[k].get_1d(kWavelengthDimension));
             float coverage;
-            (void)integrator.shade_primary(packet.rays[k], packet.hits[k], streams[k], spectral, counters, coverage);
+            (void)integrator.shade_primary(packet.ray(k), packet.hits[k], streams[k], spectral, counters, coverage);
           }
         }
       }

@@ -73,7 +73,7 @@ void trace_pixel_centres(const Tile& tile, const Tile& area, const Scene& scene,
       packet.generate(camera, x0, x1, y, nullptr);
       scene.embree().intersect8(packet.rays, packet.active, packet.hits);
       counters.primary += uint64_t(x1 - x0);
-      for (int k = 0; k < x1 - x0; ++k) passes.film->add_centre(x0 + k - area.x0, y - area.y0, passes.data->evaluate(packet.rays[k], packet.hits[k], true));
+      for (int k = 0; k < x1 - x0; ++k) passes.film->add_centre(x0 + k - area.x0, y - area.y0, passes.data->evaluate(packet.ray(k), packet.hits[k], true));
     }
   }
 }
@@ -110,6 +110,10 @@ void trace_tile(const Tile& tile, const Tile& area, const Scene& scene, const Ca
   if (sky && (!sky->is_finite() || largest_magnitude(*sky) > limits::kMaxSampleValue)) sky = nullptr;
   const bool sky_environment =
       sky && sample_passes && integrator.camera_miss_files_environment() && light_passes.wants(PassKind::Environment);
+  // Without a spectral part the sky adds its RGB and no clamped energy (Film::add_rgb_sample);
+  // without passes a packet's sky samples go to the film together (Film::add_rgb_samples).
+  const bool sky_rgb = sky && !sky->has_spectral();
+  const bool sky_packets = sky_rgb && !sample_passes;
   for (int y = tile.y0; y < tile.y1; ++y) {
     for (int x0 = tile.x0; x0 < tile.x1; x0 += 8) {
       const int x1 = std::min(x0 + 8, tile.x1);
@@ -131,11 +135,16 @@ void trace_tile(const Tile& tile, const Tile& area, const Scene& scene, const Ca
         scene.embree().intersect8(packet.rays, packet.active, packet.hits);
         counters.primary += uint64_t(x1 - x0);
         const int film_x = x0 - area.x0, film_y = y - area.y0;
+        if (sky_packets) {
+          uint32_t sky_lanes = 0;
+          for (int k = 0; k < x1 - x0; ++k) sky_lanes |= uint32_t(packet.active[k] && !packet.hits[k].valid()) << k;
+          film.add_rgb_samples(film_x, film_y, sky_lanes, sky->rgb);
+        }
         // Data passes read the hit; the light passes are what was filed for the sample (none for
         // a dropped or scaled sample, as Combined).
         const auto add_sample_passes = [&](int k, bool light_usable) {
           passes.film->add_sample(pixel_sums[k], film_x + k, film_y,
-                                  passes.data->evaluate(packet.rays[k], packet.hits[k], false, light_passes.camera_normals()),
+                                  passes.data->evaluate(packet.ray(k), packet.hits[k], false, light_passes.camera_normals()),
                                   light_passes.any() && light_usable ? &light_passes : nullptr, spectral.wavelengths());
         };
         for (int k = 0; k < x1 - x0; ++k) {
@@ -146,7 +155,9 @@ void trace_tile(const Tile& tile, const Tile& area, const Scene& scene, const Ca
             continue;
           }
           if (sky && !packet.hits[k].valid()) {
-            counters.clamped_energy += film.add_sample(film_x + k, film_y, *sky, 0.0f, spectral.wavelengths());
+            if (sky_packets) continue;  // added above
+            if (sky_rgb) film.add_rgb_sample(film_x + k, film_y, sky->rgb, 0.0f);
+            else counters.clamped_energy += film.add_sample(film_x + k, film_y, *sky, 0.0f, spectral.wavelengths());
             if (sample_passes) {
               light_passes.clear();
               if (sky_environment) *light_passes.slot(PassKind::Environment) = *sky;
@@ -158,7 +169,7 @@ void trace_tile(const Tile& tile, const Tile& area, const Scene& scene, const Ca
           if (spectral.draws_wavelengths()) spectral.begin(streams[k].get_1d(kWavelengthDimension));
           float coverage = 0.0f;
           light_passes.clear();
-          const Radiance L = integrator.shade_primary(packet.rays[k], packet.hits[k], streams[k], spectral, counters, coverage,
+          const Radiance L = integrator.shade_primary(packet.ray(k), packet.hits[k], streams[k], spectral, counters, coverage,
                                                       integrator_passes ? &light_passes : nullptr);
           bool passes_usable = false;  // light passes of a dropped or scaled sample are left out
           if (!L.is_finite()) {

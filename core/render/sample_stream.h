@@ -78,11 +78,15 @@ class SampleStream {
     masked_ = count > 1 && (count & (count - 1)) == 0;
     mask_ = count - 1;
     valid_1d_ = valid_2d_ = 0;
+    // Every camera sample reads the film dimension, which is unpermuted: only its rotation is
+    // kept, made here once per pixel (make_scramble's rotation of the same hash).
+    film_rotation_ = rotation_of(mix_bits(pixel_seed_ ^ (uint64_t(kFilmDimension + 1) * k2dKey)));
   }
   uint64_t pixel_seed() const { return pixel_seed_; }
   uint32_t sample_count() const { return sample_count_; }
 
   Vec2 get(uint32_t dimension) const {
+    if (dimension == kFilmDimension) return r2_sample(sample_index, film_rotation_);
     const Scramble& s = scramble(dimension, k2dKey, cache_2d_, valid_2d_);
     return r2_sample(dimension == kFilmDimension ? sample_index : permuted_index(s), s.rotation);
   }
@@ -110,9 +114,10 @@ class SampleStream {
     uint64_t multiplier;
     Vec2 rotation;
   };
+  static Vec2 rotation_of(uint64_t h) { return {float(h >> 40) * 0x1p-24f, float((h >> 8) & 0xffffffu) * 0x1p-24f}; }
   Scramble make_scramble(uint32_t dimension, uint64_t key) const {
     const uint64_t h = mix_bits(pixel_seed_ ^ (uint64_t(dimension + 1) * key));
-    Scramble s{h >> 20, 0, {float(h >> 40) * 0x1p-24f, float((h >> 8) & 0xffffffu) * 0x1p-24f}};
+    Scramble s{h >> 20, 0, rotation_of(h)};
     if (sample_count_ > 1) {
       uint64_t a = modulo(mix_bits(h)) | 1u;
       // A coprime multiplier makes the map a permutation (any odd one for a power of two).
@@ -147,6 +152,7 @@ class SampleStream {
   uint32_t sample_count_ = 1;
   bool masked_ = false;  // sample_count_ a power of two above 1: modulo by mask_
   uint64_t mask_ = 0;
+  Vec2 film_rotation_ = rotation_of(mix_bits(uint64_t(kFilmDimension + 1) * k2dKey));  // of pixel seed 0
   mutable uint64_t valid_1d_ = 0, valid_2d_ = 0;  // bit d: cache_*[d] holds this pixel's scramble
   mutable Scramble cache_1d_[kCachedDimensions], cache_2d_[kCachedDimensions];
   mutable Scramble uncached_;

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "geometry/embree_scene.h"
+#include "geometry/ray_packet.h"
 #include "render/camera.h"
 #include "render/camera_sample.h"
 #include "render/radiance.h"
@@ -48,33 +49,49 @@ struct RayCounters {
 inline constexpr Vec2 kPixelCentre{0.5f + 1.0f / 2048.0f, 0.5f - 1.0f / 2048.0f};
 
 // Up to eight camera rays along one row (pixels x0 .. x1-1 of row y), traced as one packet:
-// primary rays are coherent, so Embree's packet traversal is faster than single rays.
+// primary rays are coherent, so Embree's packet traversal is faster than single rays. The rays
+// are kept in Embree's row layout (geometry/ray_packet.h); ray(k) is lane k as a Ray.
 struct PrimaryPacket {
-  Ray rays[8];
+  RayPacket8 rays;
   bool active[8];
   Hit hits[8];
+  Ray ray(int k) const { return rays.ray(k); }
   // streams: one per ray, for the camera's dimensions (pixel jitter, lens, time:
   // render/camera_sample.h); null means pixel centres through the lens centre at the shutter's
   // centre. The jitter covers a box of filter_width pixels around the centre (kPixelCentre). A
   // ray the camera cannot make (outside a fisheye's circle) is inactive.
   // A plain pinhole camera (the usual one) makes the packet's rays in SSE lanes, the same rays.
   void generate(const Camera& camera, int x0, int x1, int y, const SampleStream* streams, float filter_width = 1.0f) {
-    const bool pinhole = camera.plain_pinhole();
-    float xs[8] = {}, ys[8] = {}, times[8];
-    int count = 0;
+    if (camera.plain_pinhole()) {
+      generate_pinhole(camera, x0, x1, y, streams, filter_width);
+      return;
+    }
     for (int k = 0; k < 8; ++k) {
       active[k] = x0 + k < x1;
       if (!active[k]) continue;
       const CameraSample cs = streams ? draw_camera_sample(streams[k], camera) : CameraSample{};
       const Vec2 jitter = kPixelCentre + Vec2{(cs.film.x - 0.5f) * filter_width, (cs.film.y - 0.5f) * filter_width};
-      if (pinhole) {
-        xs[k] = float(x0 + k) + jitter.x;
-        ys[k] = float(y) + jitter.y;
-        times[k] = cs.time;
-        count = k + 1;
-      } else {
-        active[k] = camera.generate_ray(float(x0 + k) + jitter.x, float(y) + jitter.y, cs.lens, cs.time, rays[k]);
-      }
+      Ray ray;
+      active[k] = camera.generate_ray(float(x0 + k) + jitter.x, float(y) + jitter.y, cs.lens, cs.time, ray);
+      rays.set(k, ray);
+    }
+  }
+
+ private:
+  // The plain pinhole's packet: draw_camera_sample's film position and time (a pinhole reads no
+  // lens sample) and the same jitter, in one loop with the camera's tests made once, then the
+  // rays in SSE lanes (~85 instructions a camera sample before, with the tests in every lane).
+  void generate_pinhole(const Camera& camera, int x0, int x1, int y, const SampleStream* streams, float filter_width) {
+    const int count = x1 - x0 < 8 ? (x1 - x0 > 0 ? x1 - x0 : 0) : 8;
+    const bool timed = streams && camera.time_sampled();
+    float xs[8] = {}, ys[8] = {}, times[8] = {};
+    for (int k = 0; k < 8; ++k) active[k] = k < count;
+    for (int k = 0; k < count; ++k) {
+      const Vec2 film = streams ? streams[k].get(kFilmDimension) : CameraSample{}.film;
+      const Vec2 jitter = kPixelCentre + Vec2{(film.x - 0.5f) * filter_width, (film.y - 0.5f) * filter_width};
+      xs[k] = float(x0 + k) + jitter.x;
+      ys[k] = float(y) + jitter.y;
+      times[k] = timed ? streams[k].get_1d(kTimeDimension) : CameraSample{}.time;
     }
     if (count > 0) camera.generate_pinhole_rays(xs, ys, times, count, rays);
   }
