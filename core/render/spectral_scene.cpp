@@ -164,10 +164,15 @@ SpectralScene::SpectralScene(const Scene& scene, const RenderSettings& settings)
 const FilmCosineTable* SpectralScene::film_cosine_table(int id) const {
   if (size_t(id) >= film_cosine_tables_.size()) return nullptr;
   LazyCosineTable& lazy = *film_cosine_tables_[size_t(id)];
+  // Every film lobe's evaluation asks (gold bug: ~100,000 times a render); libstdc++'s call_once
+  // sets two thread_locals and calls pthread_once even when done (~40 instructions and a
+  // __tls_get_addr each), so a made table is read behind an acquire load.
+  if (lazy.ready.load(std::memory_order_acquire)) return lazy.table.get();
   std::call_once(lazy.made, [&] {
     auto table = std::make_unique<FilmCosineTable>(film_at_evaluation(id));
     if (table->valid()) lazy.table = std::move(table);
   });
+  lazy.ready.store(true, std::memory_order_release);
   return lazy.table.get();
 }
 

@@ -5,6 +5,7 @@
 // wavelengths where they will be evaluated. Read-only while rendering.
 #pragma once
 
+#include <atomic>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -108,6 +109,7 @@ class SpectralScene {
   struct LazyCosineTable {
     std::once_flag made;
     std::unique_ptr<FilmCosineTable> table;
+    std::atomic<bool> ready{false};  // set after `made` ran: later lookups skip std::call_once
   };
   std::vector<std::unique_ptr<LazyCosineTable>> film_cosine_tables_;  // per film, deterministic bases
   struct LazyWhiteResponse {
