@@ -3,6 +3,7 @@
 // principled_elements, which handles constant inputs; this operation runs when an input is
 // linked (tests/python/test_shader_programs.py checks the two agree).
 #include <algorithm>
+#include <bit>
 #include <initializer_list>
 
 #include "shading/op_families.h"
@@ -54,6 +55,26 @@ void op_principled_v1(const int32_t* a, EvalState& s) {
   if (s.used(a[17])) s.set(a[17], 2.0f / (1.0f - std::sqrt(0.08f * std::min(std::max(s.f(a[4]), 0.0f), 12.0f))) - 1.0f);
 }
 
+// op_principled_v1 where only Base Color varies per hit (a textured Principled BSDF, the common
+// case): the outputs read per hit are then the diffuse colour, the specular F0 and the glass
+// colour (every other one is constant, in the scratch area), and the clamped constant inputs are
+// the loader's words after the arguments (principled_specialize), so a hit does the base-colour
+// arithmetic alone. The expressions are op_principled_v1's, term by term: the same bits.
+enum : int { kSaturatedSubsurface = 18, kSubsurfaceColor0, kSaturatedMetallic = 22, kSaturatedSpecularTint, kSpecularTimes008 };
+float word_float(const int32_t* a, int k) { return std::bit_cast<float>(a[k]); }
+
+void op_principled_v1_base(const int32_t* a, EvalState& s) {
+  const Vec3 base = max(s.v(a[0]), Vec3(0.0f));
+  const float metallic = word_float(a, kSaturatedMetallic);
+  const Vec3 subsurface_color(word_float(a, kSubsurfaceColor0), word_float(a, kSubsurfaceColor0 + 1), word_float(a, kSubsurfaceColor0 + 2));
+  s.set(a[9], mix(base, subsurface_color, word_float(a, kSaturatedSubsurface)));
+  const float lum = specular_luminance(base);
+  const Vec3 hue = lum > 0.0f ? base / lum : Vec3(1.0f);
+  const Vec3 tint = mix(Vec3(1.0f), hue, word_float(a, kSaturatedSpecularTint));
+  s.set(a[11], mix(tint * word_float(a, kSpecularTimes008), base, metallic));
+  s.set(a[14], base);
+}
+
 // (base, sheen, sheen tint, metallic, transmission) -> the sheen lobe's colour, Cycles 3.4's
 // sheen closure weight (svm_closure.h): sheen * diffuse weight * lerp(1, base / luminance(base),
 // sheen tint); export/materials.py principled_sheen_color for constant inputs.
@@ -85,7 +106,24 @@ constexpr uint32_t kPrincipledOutputInputs[] = {
     bits({kClearcoat}),                                        // clearcoat weight
     bits({kSpecular}),                                         // specular IOR
 };
-constexpr OpDef kPrincipled{"principled_v1", "vfvffffffVFVFFVFFF", op_principled_v1, false, {}, kPrincipledOutputInputs};
+// Base Color alone varying, with the three outputs that depend on it read: op_principled_v1_base,
+// its words the constant inputs clamped as op_principled_v1 clamps them per hit.
+OpFn principled_specialize(const int32_t* a, uint32_t varying_inputs, const float* stack, std::vector<int32_t>& extra) {
+  // The other outputs depend on constant inputs only: the loader moved them to the scratch
+  // area, where op_principled_v1 skips them; these three it writes when read, as this form does.
+  if (varying_inputs != bits({kBase})) return nullptr;
+  auto word = [&](float x) { extra.push_back(std::bit_cast<int32_t>(x)); };
+  word(saturatef(stack[a[1]]));
+  word(std::max(stack[a[2]], 0.0f));
+  word(std::max(stack[a[2] + 1], 0.0f));
+  word(std::max(stack[a[2] + 2], 0.0f));
+  word(saturatef(stack[a[3]]));
+  word(saturatef(stack[a[5]]));
+  word(0.08f * std::max(stack[a[4]], 0.0f));
+  return op_principled_v1_base;
+}
+constexpr OpDef kPrincipled{"principled_v1", "vfvffffffVFVFFVFFF", op_principled_v1, false, {}, kPrincipledOutputInputs,
+                            principled_specialize};
 constexpr OpDef kPrincipledSheen{"principled_sheen", "vffffV", op_principled_sheen};
 constexpr const OpDef* kOps[] = {&kPrincipled, &kPrincipledSheen};
 

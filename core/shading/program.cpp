@@ -81,6 +81,7 @@ void ShaderProgram::validate_and_fold(const ProgramDesc& desc) {
   ShaderGlobals no_context;
   EvalState fold_state{initial_stack_.data(), *this, no_context};
 
+  std::vector<uint32_t> varying_inputs_of;  // per kept instruction (OpDef::specialize)
   size_t pc = 0;
   size_t index = 0;
   while (pc < desc.code.size()) {
@@ -146,7 +147,7 @@ void ShaderProgram::validate_and_fold(const ProgramDesc& desc) {
       args_.resize(first);
       ++folded_count_;
     } else {
-      instructions_.push_back({&op, first});
+      instructions_.push_back({&op, first, op.fn});
       // Outputs of constant inputs only: their values now (the per-hit run writes the same ones;
       // the varying outputs' values here are overwritten per hit before anything reads them).
       const bool partly_constant = !op.output_inputs.empty();
@@ -162,6 +163,7 @@ void ShaderProgram::validate_and_fold(const ProgramDesc& desc) {
         const int32_t a = args_[first + k];
         for (int w = 0; w < width_of(sig[k]); ++w) varying_[size_t(a) + size_t(w)] = true;
       }
+      varying_inputs_of.push_back(varying_inputs);
     }
     pc += 2 + size_t(argc);
     ++index;
@@ -169,7 +171,66 @@ void ShaderProgram::validate_and_fold(const ProgramDesc& desc) {
   for (float& v : initial_stack_) {
     if (!std::isfinite(v)) v = 0.0f;  // a folded operation may overflow; NaN must not reach a pixel
   }
+  specialize(varying_inputs_of);
   fuse_footprint_uv_maps();
+  keeps_stack_ = find_keeps_stack();
+}
+
+bool ShaderProgram::find_keeps_stack() const {
+  // Operations read to write every output slot of theirs at every evaluation, whatever the
+  // inputs (an output no one reads is the scratch area, which nothing reads): a slot one of them
+  // writes is overwritten before anything later reads it, so the last evaluation's value there
+  // is never seen. An operation not listed keeps evaluate()'s copy.
+  static constexpr const char* kWritesEveryOutput[] = {
+      "uv_map", "uv_map_footprint", "texture_coordinate", "object_coordinate", "set_offset", "image_texture",
+      "environment_texture", "normal_map", "principled_v1", "math", "vector_math", "clamp", "map_range",
+      "map_range_vector", "mapping", "float_from_color", "float_from_vector", "vector_from_float", "copy_vector",
+      "geometry", "mix_color", "mix_float", "mix_vector", "mix_vector_non_uniform", "invert", "hue_saturation",
+      "bright_contrast", "gamma", "separate_color", "combine_color", "separate_xyz", "combine_xyz"};
+  std::vector<bool> written(slot_count_, false);  // by an earlier instruction of the evaluation
+  for (const Instruction& ins : instructions_) {
+    const bool listed = std::any_of(std::begin(kWritesEveryOutput), std::end(kWritesEveryOutput),
+                                    [&](const char* name) { return std::strcmp(name, ins.op->name) == 0; });
+    if (!listed) return false;
+    const std::string_view sig = ins.op->signature;
+    for (size_t k = 0; k < sig.size(); ++k) {
+      if (sig[k] != 'f' && sig[k] != 'v') continue;
+      // An input a later (or this) instruction writes: a fresh copy gives its loaded value here,
+      // a kept stack the last evaluation's.
+      const int32_t a = args_[ins.first_arg + k];
+      for (int w = 0; w < width_of(sig[k]); ++w) {
+        if (varying_[size_t(a) + size_t(w)] && !written[size_t(a) + size_t(w)]) return false;
+      }
+    }
+    for (size_t k = 0; k < sig.size(); ++k) {
+      if (sig[k] != 'F' && sig[k] != 'V') continue;
+      const int32_t a = args_[ins.first_arg + k];
+      if (size_t(a) >= slot_count_) continue;  // the scratch area
+      for (int w = 0; w < width_of(sig[k]); ++w) written[size_t(a) + size_t(w)] = true;
+    }
+  }
+  return true;
+}
+
+void ShaderProgram::specialize(const std::vector<uint32_t>& varying_inputs_of) {
+  // After the last change to the loaded stack: a constant input's value here is the one every
+  // hit reads (each evaluation starts from this stack, and a slot that varies is written only by
+  // an instruction, after the ones that read its loaded value).
+  for (size_t i = 0; i < instructions_.size(); ++i) {
+    Instruction& ins = instructions_[i];
+    if (ins.op->specialize == nullptr) continue;
+    std::vector<int32_t> extra;
+    const OpFn fn = ins.op->specialize(args_.data() + ins.first_arg, varying_inputs_of[i], initial_stack_.data(), extra);
+    if (fn == nullptr) continue;
+    // The specialised form reads its words right after the signature's arguments.
+    const uint32_t first = uint32_t(args_.size());
+    const size_t argc = std::strlen(ins.op->signature);
+    for (size_t k = 0; k < argc; ++k) args_.push_back(args_[ins.first_arg + k]);
+    args_.insert(args_.end(), extra.begin(), extra.end());
+    ins.first_arg = first;
+    ins.fn = fn;
+    ++specialized_count_;
+  }
 }
 
 void ShaderProgram::fuse_footprint_uv_maps() {
@@ -192,7 +253,7 @@ void ShaderProgram::fuse_footprint_uv_maps() {
       const uint32_t first = uint32_t(args_.size());
       const int32_t fused_args[4] = {arg(i, 0), arg(i, 1), arg(i + 2, 1), arg(i + 4, 1)};
       args_.insert(args_.end(), fused_args, fused_args + 4);
-      out.push_back({fused, first});
+      out.push_back({fused, first, fused->fn});
       i += 6;
       continue;
     }
@@ -205,8 +266,12 @@ void ShaderProgram::fuse_footprint_uv_maps() {
 
 void ShaderProgram::evaluate(const ShaderGlobals& ctx, float* stack) const {
   std::memcpy(stack, initial_stack_.data(), initial_stack_.size() * sizeof(float));
+  evaluate_kept(ctx, stack);
+}
+
+void ShaderProgram::evaluate_kept(const ShaderGlobals& ctx, float* stack) const {
   EvalState state{stack, *this, ctx};
-  for (const Instruction& ins : instructions_) ins.op->fn(args_.data() + ins.first_arg, state);
+  for (const Instruction& ins : instructions_) ins.fn(args_.data() + ins.first_arg, state);
 }
 
 }  // namespace morpho

@@ -46,6 +46,13 @@ struct EvalState {
 };
 
 using OpFn = void (*)(const int32_t* args, EvalState& state);
+// An operation's form for one instruction whose constant inputs the loader knows: null keeps the
+// general form. `args` are the instruction's arguments after loading (outputs no one reads per
+// hit moved to the scratch area), `varying_inputs` bit k: argument k varies per hit, `stack` the
+// loaded stack (the constant inputs' values). It may append words to the instruction's arguments
+// (`extra`, read by the specialised form after the signature's arguments): values computed here
+// from the constant inputs by the general form's own expressions, so the outputs keep their bits.
+using OpSpecializer = OpFn (*)(const int32_t* args, uint32_t varying_inputs, const float* stack, std::vector<int32_t>& extra);
 
 // An operation of the shader VM. `signature` has one character per argument:
 //   p  integer parameter (a mode or flag)     f / v  float / vector (3 slots) input
@@ -66,6 +73,7 @@ struct OpDef {
   // roughness, weights and IOR constant, bound once instead of per hit. Empty: every output
   // depends on every input.
   std::span<const uint32_t> output_inputs = {};
+  OpSpecializer specialize = nullptr;
 };
 
 // Every operation the core knows (shading/op_table.cpp).
@@ -89,10 +97,19 @@ class ShaderProgram {
 
   // Runs the program at a shading point. `stack` holds stack_size() floats.
   void evaluate(const ShaderGlobals& ctx, float* stack) const;
+  // Whether a stack this program evaluated before may be evaluated again as it is: every slot an
+  // evaluation reads is then either constant (never written per hit: its loaded value stays) or
+  // written earlier in the same evaluation, by an operation that writes every output it has at
+  // every evaluation. Such a stack starts as initial_stack() and skips evaluate()'s copy.
+  bool keeps_stack() const { return keeps_stack_; }
+  std::span<const float> initial_stack() const { return initial_stack_; }
+  // evaluate() on a stack kept from an earlier evaluation of this program (keeps_stack()).
+  void evaluate_kept(const ShaderGlobals& ctx, float* stack) const;
   size_t stack_size() const { return initial_stack_.size(); }
   size_t slot_count() const { return slot_count_; }
   size_t instruction_count() const { return instructions_.size(); }
   size_t folded_count() const { return folded_count_; }
+  size_t specialized_count() const { return specialized_count_; }  // instructions with OpDef::specialize's form
   // After folding: true when nothing per hit writes the slot (its value is initial_value()).
   bool is_constant(int32_t slot) const { return !varying_[size_t(slot)]; }
   float initial_value(int32_t slot) const { return initial_stack_[size_t(slot)]; }
@@ -123,11 +140,15 @@ class ShaderProgram {
   struct Instruction {
     const OpDef* op;
     uint32_t first_arg;
+    OpFn fn;  // op->fn, or its form specialised to this instruction's constant inputs (OpDef::specialize)
   };
   void validate_and_fold(const ProgramDesc& desc);
   // `uv_map; set_offset 1; uv_map; set_offset 2; uv_map; set_offset 0` of one map, run from
   // offset 0 (an image's footprint, as the add-on compiles it), becomes one uv_map_footprint.
   void fuse_footprint_uv_maps();
+  // Each instruction whose operation has a specialised form for its constant inputs gets it.
+  void specialize(const std::vector<uint32_t>& varying_inputs_of);
+  bool find_keeps_stack() const;
 
   std::string owner_;
   std::vector<int32_t> args_;            // every instruction's arguments (unused outputs remapped)
@@ -139,7 +160,8 @@ class ShaderProgram {
   std::vector<int32_t> attribute_ids_;
   std::vector<int32_t> image_ids_;
   const Images* image_table_ = nullptr;
-  size_t slot_count_ = 0, image_count_ = 0, folded_count_ = 0;
+  size_t slot_count_ = 0, image_count_ = 0, folded_count_ = 0, specialized_count_ = 0;
+  bool keeps_stack_ = false;
 };
 
 inline bool EvalState::used(int32_t slot) const { return size_t(slot) < program.slot_count(); }

@@ -2,6 +2,10 @@
 // slots, evaluation offsets.
 #include "shading/program.h"
 
+#include <bit>
+#include <cmath>
+#include <limits>
+
 #include <gtest/gtest.h>
 
 #include "base/error.h"
@@ -242,6 +246,128 @@ TEST(ShaderProgram, UnusedOutputsGoToScratch) {
   p.emit("separate_color", {0, v, -1, fac, -1});
   const ShaderProgram program = p.build();
   EXPECT_FLOAT_EQ(program.initial_value(fac), 0.4f);
+}
+
+// A Principled BSDF with only Base Color varying runs as a form specialised to its constant inputs
+// (op_principled_v1_base: the constants' clamps computed once, at loading): each output it writes
+// per hit must be the general operation's value bit for bit, for constants in and out of their
+// ranges and base colours with negative, zero, huge, subnormal, infinite and NaN components.
+TEST(ShaderProgram, APrincipledWithOnlyBaseColorVaryingKeepsTheGeneralOperationsBits) {
+  const OpDef* general = find_shader_op("principled_v1");
+  ASSERT_NE(general, nullptr);
+  const float inf = std::numeric_limits<float>::infinity(), nan = std::nanf("");
+  const std::vector<float> bases = {0.3f, 0.0f, -0.0f, -0.7f, 1.0f, 4.5f, 1e30f, 1e-40f, 0.05f, inf, -inf, nan};
+  struct Constants {
+    float subsurface;
+    Vec3 subsurface_color;
+    float metallic, specular, specular_tint;
+  };
+  const Constants sets[] = {{0.0f, Vec3(0.8f), 0.0f, 0.5f, 0.0f},
+                            {0.3f, Vec3(0.2f, -0.5f, 1.5f), 0.4f, 0.2f, 0.7f},
+                            {1.5f, Vec3(2.0f, 0.0f, 0.1f), 1.0f, 20.0f, 1.0f},
+                            {-0.2f, Vec3(0.5f), 2.0f, -1.0f, -0.5f},
+                            {0.5f, Vec3(0.1f, 0.2f, 0.3f), 0.25f, 12.5f, 0.3f}};
+  size_t compared = 0;
+  for (const Constants& c : sets) {
+    TestProgram p;
+    const int32_t base = p.slot(3);
+    p.emit("geometry", {0, base});  // POSITION as the base colour: per hit
+    std::vector<int32_t> args = {base,
+                                 p.constant({c.subsurface}),
+                                 p.constant({c.subsurface_color.x, c.subsurface_color.y, c.subsurface_color.z}),
+                                 p.constant({c.metallic}),
+                                 p.constant({c.specular}),
+                                 p.constant({c.specular_tint}),
+                                 p.constant({0.5f}),
+                                 p.constant({0.1f}),
+                                 p.constant({0.2f})};
+    for (const int width : {3, 1, 3, 1, 1, 3, 1, 1, 1}) args.push_back(p.slot(width));
+    p.emit("principled_v1", {args[0], args[1], args[2], args[3], args[4], args[5], args[6], args[7], args[8], args[9],
+                             args[10], args[11], args[12], args[13], args[14], args[15], args[16], args[17]});
+    const ShaderProgram program = p.build();
+    ASSERT_EQ(program.specialized_count(), 1u);
+    for (size_t i = 0; i < bases.size(); ++i) {
+      for (size_t j = 0; j < bases.size(); ++j) {
+        ShaderGlobals ctx;
+        ctx.p = Vec3(bases[i], bases[j], bases[(i + j + 5) % bases.size()]);
+        const std::vector<float> got = run(program, ctx);
+        // The general operation on the stack this hit starts from, with the base the geometry
+        // operation wrote (the position plus offset 0: -0 reads +0).
+        std::vector<float> want(program.initial_stack().begin(), program.initial_stack().end());
+        for (int w = 0; w < 3; ++w) want[size_t(base + w)] = got[size_t(base + w)];
+        EvalState state{want.data(), program, ctx};
+        general->fn(args.data(), state);
+        for (const int k : {9, 11, 14}) {  // diffuse colour, specular F0, glass colour: what varies
+          for (int w = 0; w < 3; ++w) {
+            const size_t slot = size_t(args[size_t(k)] + w);
+            EXPECT_EQ(std::bit_cast<uint32_t>(got[slot]), std::bit_cast<uint32_t>(want[slot]))
+                << "output " << k << "." << w << " at base (" << ctx.p.x << ", " << ctx.p.y << ", " << ctx.p.z << ")";
+            ++compared;
+          }
+        }
+      }
+    }
+  }
+  EXPECT_EQ(compared, 5u * 12u * 12u * 9u);
+  // Another input varying as well: the general form.
+  TestProgram both;
+  const int32_t base = both.slot(3), metallic = both.slot(1);
+  both.emit("geometry", {0, base});
+  both.emit("separate_xyz", {base, metallic, -1, -1});
+  std::vector<int32_t> args = {base, both.constant({0.0f}), both.constant({0.8f, 0.8f, 0.8f}), metallic, both.constant({0.5f}),
+                               both.constant({0.0f}), both.constant({0.5f}), both.constant({0.0f}), both.constant({0.0f})};
+  for (const int width : {3, 1, 3, 1, 1, 3, 1, 1, 1}) args.push_back(both.slot(width));
+  both.emit("principled_v1", {args[0], args[1], args[2], args[3], args[4], args[5], args[6], args[7], args[8], args[9],
+                              args[10], args[11], args[12], args[13], args[14], args[15], args[16], args[17]});
+  EXPECT_EQ(both.build().specialized_count(), 0u);
+}
+
+// A program whose every operation writes all its outputs at every evaluation keeps its stack from
+// hit to hit (ShaderProgram::keeps_stack: no copy of the loaded stack per hit): a run of
+// evaluations on one kept stack must give each hit a fresh copy's values, bit for bit. A program
+// with an instruction that reads a slot a later one writes (a fresh copy gives it the loaded
+// value) does not keep it.
+TEST(ShaderProgram, AKeptStackGivesEveryHitAFreshCopysValues) {
+  TestProgram p;
+  const int32_t position = p.slot(3), x = p.slot(1), y = p.slot(1), z = p.slot(1), sum = p.slot(1), mixed = p.slot(3);
+  const int32_t half = p.constant({0.5f}), colour = p.constant({0.2f, 0.4f, 0.8f});
+  p.emit("geometry", {0, position});
+  p.emit("separate_xyz", {position, x, y, z});
+  p.emit("math", {0, 0, x, y, half, sum});
+  p.emit("mix_color", {0, 1, 0, sum, colour, position, mixed});
+  const ShaderProgram program = p.build();
+  ASSERT_TRUE(program.keeps_stack());
+  std::vector<float> kept(program.initial_stack().begin(), program.initial_stack().end());
+  const float points[][3] = {{0.1f, 0.2f, 0.3f}, {-4.0f, 0.5f, 1e20f}, {0.0f, 0.0f, 0.0f}, {0.7f, -0.7f, 2.0f}, {1e-3f, 9.0f, -1.0f}};
+  for (const auto& q : points) {
+    ShaderGlobals ctx;
+    ctx.p = Vec3(q[0], q[1], q[2]);
+    program.evaluate_kept(ctx, kept.data());
+    const std::vector<float> fresh = run(program, ctx);
+    for (size_t slot = 0; slot < program.slot_count(); ++slot) {
+      EXPECT_EQ(std::bit_cast<uint32_t>(kept[slot]), std::bit_cast<uint32_t>(fresh[slot])) << "slot " << slot;
+    }
+  }
+  EXPECT_FLOAT_EQ(kept[size_t(sum)], 1e-3f + 9.0f);
+
+  TestProgram late;
+  const int32_t pos = late.slot(3), read_first = late.constant({0.25f}), out = late.slot(1), zero = late.constant({0.0f});
+  late.emit("geometry", {0, pos});
+  late.emit("math", {0, 0, pos, read_first, zero, out});  // pos.x + the loaded 0.25
+  late.emit("separate_xyz", {pos, read_first, -1, -1});    // then the slot holds pos.x
+  const ShaderProgram late_program = late.build();
+  EXPECT_FALSE(late_program.keeps_stack());
+  ShaderGlobals ctx;
+  ctx.p = Vec3(2.0f, 0.0f, 0.0f);
+  EXPECT_FLOAT_EQ(run(late_program, ctx)[size_t(out)], 2.25f);
+  // An operation not known to write every output (here a noise texture) keeps the copy too.
+  TestProgram unknown;
+  const int32_t co = unknown.slot(3), fac = unknown.slot(1), noise_colour = unknown.slot(3);
+  const int32_t scale = unknown.constant({5.0f}), detail = unknown.constant({2.0f}), rough = unknown.constant({0.5f}),
+                distortion = unknown.constant({0.0f}), w = unknown.constant({0.0f});
+  unknown.emit("geometry", {0, co});
+  unknown.emit("noise_texture", {3, co, w, scale, detail, rough, distortion, fac, noise_colour});
+  EXPECT_FALSE(unknown.build().keeps_stack());
 }
 
 }  // namespace
