@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "base/error.h"
 #include "shading/op_normal.h"
@@ -110,27 +111,128 @@ void apply(Element& element, const InputBinding& b, const float* stack, float au
 // tint scale, so per-hit multiplication must start from the material's, not from the last hit's).
 float authored_scale(const Material& material, const InputBinding& b) { return tint_of(material.elements[b.element])->scale; }
 
+// `b` resolved against `element` (the per-hit copy's) of `material`: apply()'s choice of field and
+// clamp for this element's kind, made once. A binding apply() ignores on this kind (an anisotropy,
+// rotation or IOR on an element that is not glossy) has no target.
+std::optional<BoundTarget> bound_target(Element& element, const InputBinding& b, uint32_t index, const Material& material) {
+  using Kind = BoundTarget::Kind;
+  BoundTarget t;
+  t.slot = b.slot;
+  t.binding = index;
+  auto* glossy = std::get_if<GlossyElement>(&element);
+  switch (b.field) {
+    case BoundField::Color:
+      t.kind = std::holds_alternative<EmissionElement>(element) ? Kind::EmissionColor : Kind::ReflectanceColor;
+      t.rgb = &tint_of(element)->rgb;
+      return t;
+    case BoundField::Weight:
+      t.kind = Kind::Weight;
+      t.value = &tint_of(element)->scale;
+      t.authored_scale = authored_scale(material, b);
+      return t;
+    case BoundField::Roughness:
+      if (auto* d = std::get_if<DiffuseElement>(&element)) {
+        t.kind = Kind::DiffuseRoughness;
+        t.value = &d->roughness;
+      } else {
+        t.kind = Kind::GlossyAlpha;
+        t.value = alpha_of(element);
+      }
+      return t;
+    case BoundField::ThicknessScale:
+      t.kind = Kind::ThicknessScale;
+      t.value = &std::get<FilmElement>(element).thickness_scale;
+      return t;
+    case BoundField::Anisotropy:
+      if (glossy == nullptr) return std::nullopt;
+      t.kind = Kind::Anisotropy;
+      t.value = &glossy->anisotropy;
+      return t;
+    case BoundField::Ior:
+      if (glossy != nullptr) t.value = &glossy->ior;
+      else if (auto* mirror = std::get_if<MirrorElement>(&element)) t.value = &mirror->ior;
+      else return std::nullopt;
+      t.kind = Kind::Ior;
+      return t;
+    case BoundField::Clearcoat:
+      t.kind = Kind::Clearcoat;
+      t.value = &std::get<ClearcoatElement>(element).coat;
+      return t;
+    case BoundField::Rotation:
+      if (glossy == nullptr) return std::nullopt;
+      t.kind = Kind::Rotation;
+      t.value = &glossy->rotation;
+      return t;
+    case BoundField::Tangent:
+    case BoundField::Normal:
+      t.kind = Kind::Apply;
+      return t;
+  }
+  return std::nullopt;
+}
+
+// What apply() writes for the target's binding, in its order of clamps.
+void apply_target(const BoundTarget& t, const float* stack, Material& m, const MaterialProgram& inputs, const ShaderGlobals& ctx) {
+  using Kind = BoundTarget::Kind;
+  const float* x = stack + t.slot;
+  switch (t.kind) {
+    case Kind::ReflectanceColor: *t.rgb = Rgb(finite_non_negative(x[0]), finite_non_negative(x[1]), finite_non_negative(x[2])); break;
+    case Kind::EmissionColor: *t.rgb = Rgb(finite(x[0]), finite(x[1]), finite(x[2])); break;
+    case Kind::Weight: *t.value = t.authored_scale * finite_non_negative(x[0]); break;
+    case Kind::DiffuseRoughness: *t.value = clamp(finite_non_negative(x[0]), 0.0f, 1.0f); break;
+    case Kind::GlossyAlpha: {
+      const float r = clamp(finite_non_negative(x[0]), 0.0f, 1.0f);
+      *t.value = std::max(r * r, kMinGlossyAlpha);
+      break;
+    }
+    case Kind::ThicknessScale: *t.value = std::min(finite_non_negative(x[0]), 1e3f); break;
+    case Kind::Anisotropy: *t.value = clamp(finite_non_negative(x[0]), 0.0f, 1.0f); break;
+    case Kind::Ior: *t.value = clamp(finite(x[0]), 1e-5f, 1e3f); break;
+    case Kind::Clearcoat: *t.value = finite_non_negative(x[0]); break;
+    case Kind::Rotation: *t.value = finite(x[0]); break;
+    case Kind::Apply: {
+      const InputBinding& b = inputs.bindings[t.binding];
+      apply(m.elements[b.element], b, stack, 0.0f, &ctx);
+      break;
+    }
+  }
+}
+
 // The scratch's copy of `material` (PerHitMaterial): copied when the scratch has none of this
 // material and stamp, else the last hit's, whose unbound fields are the material's and whose
 // bound fields the caller overwrites. Every field apply() writes is written at every hit
 // (a tangent or coat normal without a length keeps its last value, unread: has_tangent and
 // has_normal are false), and finalize() turns no element of it into another kind (a bound
 // roughness stays >= kMinGlossyAlpha), so the result is the copy a fresh one would give.
-Material& per_hit_material(const Material& material, ShadingScratch& scratch) {
+PerHitMaterial& per_hit_material(const Material& material, ShadingScratch& scratch) {
   const size_t index = size_t(std::max(material.id, -1) + 1);
   if (scratch.per_material.size() <= index) scratch.per_material.resize(index + 1);
   std::unique_ptr<PerHitMaterial>& entry = scratch.per_material[index];
   if (!entry) entry = std::make_unique<PerHitMaterial>();
+  const MaterialProgram* inputs = material.program.get();
+  if (entry->source == &material && entry->program == inputs && entry->stamp == material.shading_stamp && material.shading_stamp != 0) {
+    return *entry;
+  }
   Material& m = entry->material;
-  if (entry->source == &material && entry->stamp == material.shading_stamp && material.shading_stamp != 0) return m;
   m.elements = material.elements;  // reuses the scratch's capacity
   // The bindings change nothing finalize derives unless refinalize: the material's own values.
   m.copy_derived_from(material);
   m.id = material.id;  // its spectral emission and scene tables stay the material's
   m.emission_per_hit = true;
   entry->source = &material;
+  entry->program = inputs;
   entry->stamp = material.shading_stamp;
-  return m;
+  // Element addresses stay while the copy does (finalize changes no element's kind, nor their
+  // number): the targets are made with the copy.
+  entry->targets.clear();
+  for (uint32_t k = 0; k < inputs->bindings.size(); ++k) {
+    const InputBinding& b = inputs->bindings[k];
+    if (auto t = bound_target(m.elements[b.element], b, k, material)) entry->targets.push_back(*t);
+  }
+  const std::span<const float> initial = inputs->program->initial_stack();
+  if (inputs->program->keeps_stack()) entry->stack.assign(initial.begin(), initial.end());
+  else entry->stack.clear();
+  return *entry;
 }
 
 }  // namespace
@@ -193,11 +295,30 @@ void attach_material_program(Material& material, MaterialProgram inputs) {
   material.shading_stamp = new_shading_stamp();  // a scratch's per-hit copy of it is stale
 }
 
-ShadingScratch& shading_scratch(int depth) {
+namespace {
+
+// The first depths' scratches, as plain pointers: a thread_local of a trivial type needs no
+// initialisation guard or wrapper call, so a hit's look-up is the TLS address and one load (the
+// owning vector's thread_local costs ~35 instructions a call beside __tls_get_addr: callgrind,
+// the textured room, once per shaded hit).
+constexpr size_t kCachedDepths = 8;
+thread_local ShadingScratch* cached_scratch[kCachedDepths];
+
+[[gnu::noinline]] ShadingScratch& owned_scratch(size_t d) {
   thread_local std::vector<std::unique_ptr<ShadingScratch>> per_depth;
-  const size_t d = size_t(std::max(depth, 0));
   while (per_depth.size() <= d) per_depth.push_back(std::make_unique<ShadingScratch>());
+  if (d < kCachedDepths) cached_scratch[d] = per_depth[d].get();
   return *per_depth[d];
+}
+
+}  // namespace
+
+ShadingScratch& shading_scratch(int depth) {
+  const size_t d = size_t(std::max(depth, 0));
+  if (d < kCachedDepths) {
+    if (ShadingScratch* s = cached_scratch[d]) return *s;
+  }
+  return owned_scratch(d);
 }
 
 ShadingInputs evaluate_material_inputs(const Material& material, const ShaderGlobals& ctx, ShadingScratch& scratch) {
@@ -206,19 +327,22 @@ ShadingInputs evaluate_material_inputs(const Material& material, const ShaderGlo
   if (!material.program) return out;
   const MaterialProgram& inputs = *material.program;
   const ShaderProgram& program = *inputs.program;
-  if (scratch.stack.size() < program.stack_size()) scratch.stack.resize(program.stack_size());
-  program.evaluate(ctx, scratch.stack.data());
-
-  Material& m = per_hit_material(material, scratch);
-  for (const InputBinding& b : inputs.bindings) {
-    Element& element = m.elements[b.element];
-    apply(element, b, scratch.stack.data(), b.field == BoundField::Weight ? authored_scale(material, b) : 0.0f, &ctx);
+  PerHitMaterial& entry = per_hit_material(material, scratch);
+  float* stack = entry.stack.data();
+  if (program.keeps_stack()) {
+    program.evaluate_kept(ctx, stack);
+  } else {
+    if (scratch.stack.size() < program.stack_size()) scratch.stack.resize(program.stack_size());
+    stack = scratch.stack.data();
+    program.evaluate(ctx, stack);
   }
+  Material& m = entry.material;
+  for (const BoundTarget& t : entry.targets) apply_target(t, stack, m, inputs, ctx);
   if (inputs.refinalize) m.finalize();
   out.material = &m;
 
   if (inputs.normal_slot >= 0) {
-    const float* n = scratch.stack.data() + inputs.normal_slot;
+    const float* n = stack + inputs.normal_slot;
     const Vec3 normal(n[0], n[1], n[2]);
     const float len = length(normal);
     if (std::isfinite(len) && len > 0.0f) {

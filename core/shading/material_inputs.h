@@ -62,10 +62,39 @@ void attach_material_program(Material& material, MaterialProgram inputs);
 // program's outputs), so the unbound ones stay the material's folded constants without a copy of
 // every element per hit. Valid while `source` and its shading stamp are the ones it was made from
 // (Material::shading_stamp: a new one whenever the elements may have changed).
+// A binding resolved against the copy's elements when the copy is made: the field it writes and
+// the clamp it takes (apply()'s per field and element kind), so a hit does no variant dispatch.
+struct BoundTarget {
+  enum class Kind : uint8_t {
+    ReflectanceColor,  // rgb = finite, >= 0
+    EmissionColor,     // rgb = finite
+    Weight,            // value = authored scale * (finite, >= 0)
+    DiffuseRoughness,  // value = clamp(finite >= 0, 0, 1)
+    GlossyAlpha,       // value = max(r^2, kMinGlossyAlpha), r as DiffuseRoughness
+    ThicknessScale,    // value = min(finite >= 0, 1e3)
+    Anisotropy,        // value = clamp(finite >= 0, 0, 1)
+    Ior,               // value = clamp(finite, 1e-5, 1e3)
+    Clearcoat,         // value = finite >= 0
+    Rotation,          // value = finite
+    Apply,             // a direction (tangent, coat normal): apply() with the hit's globals
+  };
+  Kind kind = Kind::Apply;
+  int32_t slot = 0;
+  float authored_scale = 0.0f;  // Weight: the material's own scale of the element's tint
+  float* value = nullptr;
+  Rgb* rgb = nullptr;
+  uint32_t binding = 0;  // Apply: the index in MaterialProgram::bindings
+};
+
 struct PerHitMaterial {
   const Material* source = nullptr;
+  const MaterialProgram* program = nullptr;
   uint64_t stamp = 0;
   Material material;
+  std::vector<BoundTarget> targets;  // into material.elements (made with it)
+  // The program's stack, kept from hit to hit where ShaderProgram::keeps_stack() (its constants
+  // written once, with the copy): the evaluation writes its outputs here, without a copy per hit.
+  std::vector<float> stack;
 };
 
 // Per-thread working memory for one shading depth (reused: no allocation per hit).

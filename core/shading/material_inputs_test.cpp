@@ -5,6 +5,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <iterator>
+#include <limits>
+#include <string>
+
 #include "base/error.h"
 #include "shading/program_builder_test_util.h"
 
@@ -211,6 +217,67 @@ TEST(MaterialInputs, BindingsThatDoNotFitAreRejected) {
   slot.program = prog.build();
   slot.bindings = {{0, BoundField::Color, 1000}};
   EXPECT_THROW(attach_material_program(m, slot), InputError);
+}
+
+// Every bound field, written through its target (BoundTarget: resolved once per per-hit copy),
+// takes the clamp its field documents (BoundField) at every hit, for values in and far out of
+// range, infinite and NaN: colours finite (reflectances also >= 0), a weight the authored scale
+// times a finite factor >= 0, a roughness clamped to [0, 1] (a GGX alpha its square, at least
+// kMinGlossyAlpha), a thickness scale in [0, 1e3], an anisotropy in [0, 1], an IOR in
+// [1e-5, 1e3], a coat >= 0, a rotation finite.
+TEST(MaterialInputs, EveryBoundFieldTakesItsClampAtEveryHit) {
+  PositionProgram prog;
+  Material m;
+  m.elements.push_back(DiffuseElement{Tint{Rgb(0.8f), -1, 0.7f}, DiffuseModel::PrincipledBurley, 0.5f});
+  m.elements.push_back(GlossyElement{Tint{Rgb(1.0f)}, FresnelModel::None, 1.5f, 0.25f});
+  m.elements.push_back(EmissionElement{Tint{Rgb(1.0f), -1, 2.0f}});
+  m.elements.push_back(FilmElement{0, 0.2f});
+  m.elements.push_back(ClearcoatElement{});
+  MaterialProgram inputs;
+  inputs.program = prog.build();
+  inputs.bindings = {{0, BoundField::Color, prog.position},  {0, BoundField::Weight, prog.x},
+                     {0, BoundField::Roughness, prog.y},     {1, BoundField::Roughness, prog.x},
+                     {1, BoundField::Anisotropy, prog.y},    {1, BoundField::Ior, prog.z},
+                     {1, BoundField::Rotation, prog.x},      {1, BoundField::Color, prog.position},
+                     {2, BoundField::Color, prog.position},  {3, BoundField::ThicknessScale, prog.y},
+                     {3, BoundField::Roughness, prog.z},     {4, BoundField::Clearcoat, prog.z}};
+  attach_material_program(m, inputs);
+  ASSERT_TRUE(m.program);
+  const float inf = std::numeric_limits<float>::infinity(), nan = std::nanf("");
+  const float values[] = {0.3f, -0.4f, 0.0f, 1.0f, 2.5f, 1e5f, 1e-7f, inf, -inf, nan};
+  const size_t n = std::size(values);
+  auto finite = [](float v) { return std::isfinite(v) ? v : 0.0f; };
+  auto non_negative = [](float v) { return std::isfinite(v) && v > 0.0f ? v : 0.0f; };
+  auto unit = [&](float v) { return std::min(non_negative(v), 1.0f); };
+  auto alpha = [&](float v) { return std::max(unit(v) * unit(v), kMinGlossyAlpha); };
+  ShadingScratch scratch;
+  for (size_t i = 0; i < 3 * n; ++i) {  // each value in each component, three rounds over one copy
+    const float x = values[i % n], y = values[(i + 3) % n], z = values[(i + 7) % n];
+    const ShadingInputs in = evaluate_material_inputs(m, at(Vec3(x, y, z)), scratch);
+    ASSERT_NE(in.material, &m);
+    const std::string where = "at (" + std::to_string(x) + ", " + std::to_string(y) + ", " + std::to_string(z) + ")";
+    const auto& d = std::get<DiffuseElement>(in.material->elements[0]);
+    EXPECT_EQ(d.albedo.rgb.r, non_negative(x)) << where;
+    EXPECT_EQ(d.albedo.rgb.g, non_negative(y)) << where;
+    EXPECT_EQ(d.albedo.rgb.b, non_negative(z)) << where;
+    EXPECT_EQ(d.albedo.scale, 0.7f * non_negative(x)) << where;
+    EXPECT_EQ(d.roughness, unit(y)) << where;  // Burley's roughness, not squared
+    const auto& g = std::get<GlossyElement>(in.material->elements[1]);
+    EXPECT_EQ(g.alpha, alpha(x)) << where;
+    EXPECT_EQ(g.anisotropy, unit(y)) << where;
+    EXPECT_EQ(g.ior, std::clamp(finite(z), 1e-5f, 1e3f)) << where;
+    EXPECT_EQ(g.rotation, finite(x)) << where;
+    EXPECT_EQ(g.tint.rgb.g, non_negative(y)) << where;
+    const auto& e = std::get<EmissionElement>(in.material->elements[2]);
+    EXPECT_EQ(e.radiance.rgb.r, finite(x)) << where;  // an emission may be negative, as in Cycles
+    EXPECT_EQ(e.radiance.rgb.g, finite(y)) << where;
+    EXPECT_EQ(e.radiance.rgb.b, finite(z)) << where;
+    EXPECT_EQ(in.material->emission_rgb.g, finite(y) * 2.0f) << where;  // refinalized: a roughness is bound
+    const auto& f = std::get<FilmElement>(in.material->elements[3]);
+    EXPECT_EQ(f.thickness_scale, std::min(non_negative(y), 1e3f)) << where;
+    EXPECT_EQ(f.alpha, alpha(z)) << where;
+    EXPECT_EQ(std::get<ClearcoatElement>(in.material->elements[4]).coat, non_negative(z)) << where;
+  }
 }
 
 }  // namespace
