@@ -27,8 +27,9 @@ struct TextureLookup;
 struct ExrLayer;
 struct ExrWindow;
 struct HeldImage;
+struct ImageKindLookups;
 
-constexpr uint32_t kOiioApiVersion = 2;
+constexpr uint32_t kOiioApiVersion = 3;
 constexpr const char* kOiioPluginName = "libmorpho_oiio.so";
 
 // What the plugin serves: plain functions over its own objects. No exception crosses the
@@ -51,6 +52,8 @@ struct OiioApi {
                                     const ExrWindow& window);
   // ImageTable::held_image: the image's levels when the table holds all of them, else null.
   std::shared_ptr<const HeldImage> (*held_image)(const ImageTable*, int32_t id);
+  // ImageTable::kind_lookups_of: the image's specialised lookups, for the core to call directly.
+  void (*kind_lookups_of)(const ImageTable*, int32_t id, ImageKindLookups& out);
 };
 
 // The plugin's table, loading it on the first call (thread-safe). Throws InputError saying what

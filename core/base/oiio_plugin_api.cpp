@@ -52,6 +52,7 @@ const OiioApi kApi = [] {
   api.warnings = [](const ImageTable* table) { return table->warnings(); };
   api.write_spectral_exr = write_exr;
   api.held_image = [](const ImageTable* table, int32_t id) { return table->held_image(id); };
+  api.kind_lookups_of = [](const ImageTable* table, int32_t id, ImageKindLookups& out) { table->kind_lookups_of(id, out); };
   return api;
 }();
 

@@ -703,6 +703,14 @@ void ImageTable::choose_kind_lookups(Image& image) const {
   }
 }
 
+void ImageTable::kind_lookups_of(int32_t id, ImageKindLookups& out) const {
+  out = ImageKindLookups();
+  if (id < 0 || size_t(id) >= images_.size()) return;
+  const Image& image = *images_[size_t(id)];
+  for (int i = 0; i < 3; ++i) std::copy_n(image.kind[i], 3, out.kind[i]);
+  out.image = &image;
+}
+
 bool ImageTable::kind_lookups(int32_t id) const {
   return id >= 0 && size_t(id) < images_.size() && images_[size_t(id)]->kind[0][0] != nullptr;
 }

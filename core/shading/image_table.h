@@ -25,6 +25,7 @@ namespace morpho {
 
 class TileCache;
 struct HeldImage;
+struct ImageKindLookups;
 
 enum class ImageColorSpace { Linear, Srgb, FilmicLog, NonColor };
 enum class ImageAlpha { Straight, Premultiplied, ChannelPacked, None };
@@ -100,11 +101,17 @@ class ImageTable {
   bool kind_lookups(int32_t id) const;
   std::vector<std::string> warnings() const;
 
- private:
   struct Image;
   // A lookup specialised for an image's kind (texel type, channels, colour decode, interpolation,
-  // extension), chosen when its levels are held (choose_kind_lookups); (s, t) as lookup_tile's.
+  // extension), chosen when its levels are held (choose_kind_lookups); (s, t) = (u, 1 - v), OIIO's.
   using KindLookup = void (*)(const ImageTable& table, const Image& image, float s, float t, const TextureLookup& at, float rgba[4]);
+  // Image `id`'s kind lookups by [interpolation][extension] (null where it has none: lookup's
+  // general path) and the image they read, as lookup would choose them, so that a caller
+  // (shading/images.h) can call them without lookup's dispatch. Valid until the next
+  // set_max_memory_mb (where residency, and so the kinds, change) or add.
+  void kind_lookups_of(int32_t id, ImageKindLookups& out) const;
+
+ private:
   template <class T, int kChannels, bool kSrgb, TextureInterpolation kInterp, TextureExtension kExt>
   static void lookup_of_kind(const ImageTable& table, const Image& image, float s, float t, const TextureLookup& at, float rgba[4]);
   template <class T, int kChannels, bool kSrgb>
@@ -139,6 +146,12 @@ class ImageTable {
   bool oiio_only_ = false;
   bool kind_lookups_ = true;
   mutable std::mutex mutex_;
+};
+
+// ImageTable::kind_lookups_of's answer for one image.
+struct ImageKindLookups {
+  ImageTable::KindLookup kind[3][3] = {};  // [interpolation][extension]
+  const ImageTable::Image* image = nullptr;
 };
 
 }  // namespace morpho

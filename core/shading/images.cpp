@@ -97,7 +97,7 @@ std::string Images::version_of(const ImageDesc& d) const {
   return std::to_string(h.value());
 }
 
-void Images::lookup(int32_t id, const TextureLookup& at, float rgba[4]) const {
+void Images::lookup_general(int32_t id, const TextureLookup& at, float rgba[4]) const {
   if (id < 0 || size_t(id) >= entries_.size()) {
     std::copy_n(kMissing, 4, rgba);
     return;
@@ -110,6 +110,14 @@ void Images::lookup(int32_t id, const TextureLookup& at, float rgba[4]) const {
 void Images::set_max_memory_mb(float mb) {
   max_memory_mb_ = mb;
   if (table_ != nullptr) api_->set_max_memory_mb(table_, mb);
+  refresh_kinds();
+}
+
+void Images::refresh_kinds() {
+  for (Entry& e : entries_) {
+    e.kinds = ImageKindLookups();
+    if (!e.held && table_ != nullptr) api_->kind_lookups_of(table_, e.table_id, e.kinds);
+  }
 }
 
 int64_t Images::cache_memory_bytes() const {

@@ -28,7 +28,20 @@ class Images {
 
   // Throws InputError when the plugin is needed and cannot be loaded.
   int32_t add(const ImageDesc& desc);
-  void lookup(int32_t id, const TextureLookup& at, float rgba[4]) const;
+  // A held image's kind lookup is called here, directly (inlined into the Image Texture
+  // operation): the chain Images::lookup -> the plugin's entry -> ImageTable::lookup -> the kind's
+  // function cost ~45 instructions a lookup of the ~900 (callgrind, the textured room); the rest
+  // takes the table's own lookup.
+  void lookup(int32_t id, const TextureLookup& at, float rgba[4]) const {
+    if (size_t(id) < entries_.size()) {
+      const Entry& e = entries_[size_t(id)];
+      if (const ImageTable::KindLookup kind = e.kinds.kind[size_t(at.interpolation)][size_t(at.extension)]) {
+        kind(*table_, *e.kinds.image, at.u, 1.0f - at.v, at, rgba);  // (s, t) as ImageTable::lookup gives them
+        return;
+      }
+    }
+    lookup_general(id, at, rgba);
+  }
   void set_max_memory_mb(float mb);
   int64_t cache_memory_bytes() const;
   std::vector<std::string> warnings() const;
@@ -45,10 +58,14 @@ class Images {
 
  private:
   void open_table();
+  void lookup_general(int32_t id, const TextureLookup& at, float rgba[4]) const;
+  // Each table image's kind lookups, as the table chose them at the last set_max_memory_mb.
+  void refresh_kinds();
   std::string version_of(const ImageDesc& d) const;
   struct Entry {
     std::shared_ptr<const HeldImage> held;  // or the table's image:
     int32_t table_id = -1;
+    ImageKindLookups kinds;  // none until set_max_memory_mb
   };
   float max_memory_mb_;
   const OiioApi* api_ = nullptr;

@@ -2,6 +2,7 @@
 // tube; equirectangular, mirror ball) and lookups through the scene's Images (shading/images.h). The add-on
 // compiles the Vector input three times, at the point and at dP.dx and dP.dy, so the lookup
 // gets its footprint in texture space from finite differences.
+#include <algorithm>
 #include <cmath>
 
 #include "shading/images.h"
@@ -64,10 +65,12 @@ float wrapped(float d) { return d - std::round(d); }
 
 [[gnu::always_inline]] inline void image_lookup(const EvalState& s, int32_t image, TextureLookup& at, int interpolation,
                                                 int extension, bool unassociate, float rgba[4]) {
-  at.interpolation = interpolation == 1 ? TextureInterpolation::Closest
-                     : interpolation >= 2 ? TextureInterpolation::Cubic
-                                          : TextureInterpolation::Linear;
-  at.extension = extension == 1 ? TextureExtension::Extend : extension == 2 ? TextureExtension::Clip : TextureExtension::Repeat;
+  // The node's enums in the lookup's numbering (Linear, Closest, Cubic; Smart = 3 is Cubic;
+  // Repeat, Extend, Clip), without a branch each.
+  static_assert(int(TextureInterpolation::Closest) == 1 && int(TextureInterpolation::Cubic) == 2);
+  static_assert(int(TextureExtension::Extend) == 1 && int(TextureExtension::Clip) == 2);
+  at.interpolation = TextureInterpolation(std::clamp(interpolation, 0, 2));
+  at.extension = TextureExtension(unsigned(extension) <= 2u ? extension : 0);
   at.unassociate_alpha = unassociate;
   const Images* table = s.program.image_table();
   if (table == nullptr) {
