@@ -663,10 +663,18 @@ void ImageTable::lookup_of_kind(const ImageTable& table, const Image& image, flo
   const T* texels;
   if constexpr (std::is_same_v<T, uint8_t>) texels = l.texels_u8.data();
   else texels = l.texels_f32.data();
-  add_probes(probes, s, t, kChannels, [&](float si, float ti, float value[4]) {
-    read_kind<T, kChannels, kInterp, kExt>(texels, l.width, l.height, si, ti, value);
-    return true;
-  }, texel);
+  if (probes.count == 1) [[likely]] {
+    // add_probes' one-probe sum, with the read inlined here: through add_probes' lambda, called
+    // from its two paths, GCC kept the read out of line (a call and the spills of its arguments).
+    float value[4] = {0, 0, 0, 0};
+    read_kind<T, kChannels, kInterp, kExt>(texels, l.width, l.height, s, t, value);
+    for (int c = 0; c < kChannels; ++c) texel[c] += value[c];
+  } else {
+    add_probes(probes, s, t, kChannels, [&](float si, float ti, float value[4]) {
+      read_kind<T, kChannels, kInterp, kExt>(texels, l.width, l.height, si, ti, value);
+      return true;
+    }, texel);
+  }
   rgba_of_kind<std::is_same_v<T, uint8_t>, kChannels, kSrgb>(texel, meaning, at, rgba);
 }
 
