@@ -55,8 +55,7 @@ template <bool kU8, int kChannels, bool kSrgb>
     }
   }
   if constexpr (kSrgb) {
-    const image_lookup::SrgbDecode& decode = image_lookup::SrgbDecode::get();
-    for (int c = 0; c < 3; ++c) rgba[c] = decode(rgba[c]);
+    image_lookup::SrgbDecode::get().decode_rgb(rgba);
   }
 }
 

@@ -41,19 +41,41 @@ class SrgbDecode {
   }
   float operator()(float c) const {
     if (!(c >= 0.04045f && c <= 1.0f)) return svm::srgb_to_linear(c);
-    const float x = c * float(kIntervals);
-    const int i = std::min(int(x), kIntervals - 1);
-    const float f = x - float(i);
-    return power_[i] + f * (power_[i + 1] - power_[i]);
+    return power_segment(c);
+  }
+  // The three colour channels of a lookup: one range test for all three (no branch per channel),
+  // then each channel as operator() gives it.
+  void decode_rgb(float rgb[3]) const {
+    const bool in = (rgb[0] >= 0.04045f) & (rgb[0] <= 1.0f) & (rgb[1] >= 0.04045f) & (rgb[1] <= 1.0f) & (rgb[2] >= 0.04045f) &
+                    (rgb[2] <= 1.0f);
+    if (in) [[likely]] {
+      for (int c = 0; c < 3; ++c) rgb[c] = power_segment(rgb[c]);
+    } else {
+      for (int c = 0; c < 3; ++c) rgb[c] = (*this)(rgb[c]);
+    }
   }
 
  private:
-  SrgbDecode() {
-    for (int i = 0; i <= kIntervals; ++i) {
-      power_[i] = float(std::pow((double(i) / kIntervals + 0.055) / 1.055, 2.4));
-    }
+  // Node i's value and the step to node i + 1's (that float difference, as the interpolation
+  // took it: one load instead of two and a subtraction). c = 1 lands on node kIntervals with
+  // fraction 0: its value is node kIntervals - 1's plus its step, what the last interval gave
+  // at fraction 1 (1 * step is step), so no clamp of the index is needed.
+  struct Node {
+    float value, step;
+  };
+  float power_segment(float c) const {  // c in [0.04045, 1]
+    const float x = c * float(kIntervals);
+    const int i = int(x);
+    const float f = x - float(i);
+    return nodes_[i].value + f * nodes_[i].step;
   }
-  float power_[kIntervals + 1];
+  SrgbDecode() {
+    float power[kIntervals + 1];
+    for (int i = 0; i <= kIntervals; ++i) power[i] = float(std::pow((double(i) / kIntervals + 0.055) / 1.055, 2.4));
+    for (int i = 0; i < kIntervals; ++i) nodes_[i] = {power[i], power[i + 1] - power[i]};
+    nodes_[kIntervals] = {nodes_[kIntervals - 1].value + nodes_[kIntervals - 1].step, 0.0f};
+  }
+  Node nodes_[kIntervals + 1];
 };
 
 // How an image's filtered texels become a shader's RGBA.
@@ -86,8 +108,7 @@ inline void rgba_from_texel(const float texel[4], const TexelMeaning& m, float s
     for (int c = 0; c < 3; ++c) rgba[c] /= a;
   }
   if (m.colorspace == ImageColorSpace::Srgb) {
-    const SrgbDecode& decode = SrgbDecode::get();
-    for (int c = 0; c < 3; ++c) rgba[c] = decode(rgba[c]);
+    SrgbDecode::get().decode_rgb(rgba);
   } else if (m.colorspace == ImageColorSpace::FilmicLog) {
     for (int c = 0; c < 3; ++c) rgba[c] = svm::filmic_log_to_linear(rgba[c]);
   }

@@ -17,6 +17,7 @@
 #include <unistd.h>
 
 #include "shading/color_util.h"
+#include "shading/image_lookup_finish.h"
 
 namespace morpho {
 namespace {
@@ -136,6 +137,53 @@ TEST(ImageTable, SrgbDecodeAfterTheLookupIsThePowerCurveWithinFloatRounding) {
   }
   EXPECT_GT(worst, 0.0);  // the sweep reaches the interpolated segment (not only exact nodes)
   EXPECT_TRUE(table.warnings().empty());
+}
+
+TEST(ImageTable, SrgbDecodeOfThreeChannelsIsTheInterpolatedTablesBitForBit) {
+  // The decode as it was made per channel (4097 node values, the index clamped to the last
+  // interval, the step subtracted at each call) against decode_rgb (one range test for three
+  // channels, the steps kept, c = 1 on an extra node): every float of the power segment
+  // [0.04045, 1], and triples with a channel outside it (the toe, above 1, negative, NaN), which
+  // take srgb_to_linear: the same bits.
+  using image_lookup::SrgbDecode;
+  constexpr int n = SrgbDecode::kIntervals;
+  std::vector<float> power(n + 1);
+  for (int i = 0; i <= n; ++i) power[size_t(i)] = float(std::pow((double(i) / n + 0.055) / 1.055, 2.4));
+  auto reference = [&](float c) {
+    if (!(c >= 0.04045f && c <= 1.0f)) return svm::srgb_to_linear(c);
+    const float x = c * float(n);
+    const int i = std::min(int(x), n - 1);
+    const float f = x - float(i);
+    return power[size_t(i)] + f * (power[size_t(i) + 1] - power[size_t(i)]);
+  };
+  auto bits = [](float v) {
+    uint32_t b;
+    std::memcpy(&b, &v, sizeof b);
+    return b;
+  };
+  const SrgbDecode& decode = SrgbDecode::get();
+  int64_t differ = 0, count = 0;
+  for (uint32_t b = bits(0.04045f); b <= bits(1.0f); b += 3) {
+    float rgb[3];
+    for (uint32_t c = 0; c < 3; ++c) {
+      const uint32_t bc = std::min(b + c, bits(1.0f));
+      std::memcpy(&rgb[c], &bc, sizeof bc);
+    }
+    float expected[3] = {reference(rgb[0]), reference(rgb[1]), reference(rgb[2])};
+    decode.decode_rgb(rgb);
+    for (int c = 0; c < 3; ++c) differ += bits(rgb[c]) != bits(expected[c]), ++count;
+  }
+  const float outside[] = {-0.5f, -0.0f, 0.0f, 0.01f, 0.04045f, 0.0404499f, 1.0f, 1.0000001f, 1.7f, std::nanf("")};
+  for (float a : outside) {
+    for (float b : outside) {
+      float rgb[3] = {a, b, 0.5f};
+      const float expected[3] = {reference(a), reference(b), reference(0.5f)};
+      decode.decode_rgb(rgb);
+      for (int c = 0; c < 3; ++c) differ += bits(rgb[c]) != bits(expected[c]) && !(std::isnan(rgb[c]) && std::isnan(expected[c])), ++count;
+    }
+  }
+  EXPECT_GT(count, 38000000);
+  EXPECT_EQ(differ, 0);
 }
 
 TEST(ImageTable, SrgbIsDecodedAfterTheLookupAndAlphaIsAssociated) {
