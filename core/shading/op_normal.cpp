@@ -65,6 +65,26 @@ Vec3 object_frame_normal(const ShaderGlobals& ctx) {
   return mesh.has_normals() ? mesh.shading_normal(ctx.triangle, ctx.u, ctx.v, face) : face;
 }
 
+// The tangent attribute at the state's offset (read_attribute's values): a 4-component one (the
+// add-on's tangent and sign) interpolated inline with TriangleMesh::interpolate's arithmetic, the
+// call and its component loop were ~80 instructions of the ~350 the operation cost a hit
+// (callgrind, the textured room's floor).
+bool read_tangent(const EvalState& s, int32_t index, float t[4]) {
+  const ShaderGlobals& ctx = s.ctx;
+  if (ctx.mesh == nullptr) return false;
+  const MeshAttribute* attribute = ctx.mesh->attribute_by_id(s.program.attribute_id(index));
+  if (attribute == nullptr) return false;
+  const float u = s.bary_u(), v = s.bary_v();
+  if (attribute->components != 4) {
+    ctx.mesh->interpolate(*attribute, ctx.triangle, u, v, t);
+    return true;
+  }
+  const float* c = attribute->data + size_t(ctx.triangle) * 12;
+  const float w = 1.0f - u - v;
+  for (int i = 0; i < 4; ++i) t[i] = w * c[i] + u * c[4 + i] + v * c[8 + i];
+  return true;
+}
+
 // (space, tangent attribute, colour, strength) -> normal
 void op_normal_map(const int32_t* a, EvalState& s) {
   const ShaderGlobals& ctx = s.ctx;
@@ -73,7 +93,7 @@ void op_normal_map(const int32_t* a, EvalState& s) {
   Vec3 n;
   if (a[0] == 0) {
     float t[4];
-    if (ctx.mesh == nullptr || !read_attribute(s, a[1], t)) {
+    if (!read_tangent(s, a[1], t)) {
       s.set(a[4], ctx.n);  // no tangents: the unperturbed normal
       return;
     }
