@@ -286,24 +286,31 @@ template <int kChannels, class Texels>
   float h0x, h1x, g1x, h0y, h1y, g1y;
   bspline_lerps(x - fx, h0x, h1x, g1x);
   bspline_lerps(y - fy, h0y, h1y, g1y);
-  // The 4 x 4 texels once (rows j, columns i, channels), then each channel's lerps.
-  float v[4][4][channels];
   if constexpr (Texels::kContiguous) {
     // Inside the level (Repeat's texel wrapped once per axis, as for the bilinear read): four runs
     // of 4 neighbours, the same values as below.
     int xa = sx, ya = sy;
     if (e == TextureExtension::Repeat) wrap_texel(xa, width, e), wrap_texel(ya, height, e);
     if (xa >= 1 && xa + 2 < width && ya >= 1 && ya + 2 < height) {
+      // Each row's lerps as soon as its 4 texels are read (bicubic_from_texels' operations, in
+      // its order): the 4 x 4 texels never go through memory (their 48 stores and loads were a
+      // fifth of the read's instructions, callgrind of the textured room's Cubic walls).
       const auto* row = src.template texel<channels>(xa - 1, ya - 1);
+      float col[4][channels];
       for (int j = 0; j < 4; ++j, row += size_t(width) * size_t(channels)) {
-        for (int i = 0; i < 4; ++i) {
-          for (int c = 0; c < channels; ++c) v[j][i][c] = texel_value(row[i * channels + c]);
+        for (int c = 0; c < channels; ++c) {
+          col[j][c] = lerp_like_oiio(lerp_like_oiio(texel_value(row[c]), texel_value(row[channels + c]), h0x),
+                                     lerp_like_oiio(texel_value(row[2 * channels + c]), texel_value(row[3 * channels + c]), h1x), g1x);
         }
       }
-      bicubic_from_texels<channels>(v, h0x, h1x, g1x, h0y, h1y, g1y, out);
+      for (int c = 0; c < channels; ++c) {
+        out[c] = lerp_like_oiio(lerp_like_oiio(col[0][c], col[1][c], h0y), lerp_like_oiio(col[2][c], col[3][c], h1y), g1y);
+      }
       return;
     }
   }
+  // The 4 x 4 texels once (rows j, columns i, channels), then each channel's lerps.
+  float v[4][4][channels];
   int xs[4], ys[4];
   bool xin[4], yin[4];
   for (int k = 0; k < 4; ++k) {
