@@ -82,21 +82,25 @@ void op_uv_map(const int32_t* a, EvalState& s) {
 void op_uv_map_footprint(const int32_t* a, EvalState& s) {
   const ShaderGlobals& ctx = s.ctx;
   const MeshAttribute* attribute = ctx.mesh != nullptr ? ctx.mesh->attribute_by_id(s.program.attribute_id(a[0])) : nullptr;
-  const int saved = s.offset;
+  // The three values first, then the three writes: a write into the state's slots may alias the
+  // shading globals for the compiler, which reloaded them at each offset (~40 instructions of
+  // the ~190 a footprint cost, callgrind of the textured room). EvalState::bary_u / bary_v's
+  // arithmetic at each offset, without moving s.offset.
+  Vec3 out[3];
   for (int k = 0; k < 3; ++k) {
-    s.offset = k;
     float v[4] = {0.0f, 0.0f, 0.0f, 1.0f};
+    const float u = ctx.u + dot(ctx.offsets[k], ctx.du_dp), w = ctx.v + dot(ctx.offsets[k], ctx.dv_dp);
     if (attribute != nullptr && attribute->components == 2) {
-      const float u = s.bary_u(), w = s.bary_v(), r = 1.0f - u - w;
+      const float r = 1.0f - u - w;
       const float* c = attribute->data + size_t(ctx.triangle) * 6;
       v[0] = r * c[0] + u * c[2] + w * c[4];
       v[1] = r * c[1] + u * c[3] + w * c[5];
     } else if (attribute != nullptr) {
-      ctx.mesh->interpolate(*attribute, ctx.triangle, s.bary_u(), s.bary_v(), v);
+      ctx.mesh->interpolate(*attribute, ctx.triangle, u, w, v);
     }
-    s.set(a[1 + k], Vec3(v[0], v[1], 0.0f));
+    out[k] = Vec3(v[0], v[1], 0.0f);
   }
-  s.offset = saved;
+  for (int k = 0; k < 3; ++k) s.set(a[1 + k], out[k]);
 }
 
 // Attribute node: Color/Vector, Fac, Alpha (svm_node_attr).
