@@ -2,7 +2,7 @@
 # operations (one family per file), textures through OpenImageIO, per-hit material inputs.
 # The image table and its tiled copies link OpenImageIO: they are built into the plugin
 # libmorpho_oiio.so (base/oiio_plugin.h), which the core loads on a scene's first image.
-target_sources(morpho_oiio PRIVATE image_table.cpp image_table_tiles.cpp memory_image_input.cpp tile_cache.cpp tiled_texture.cpp)
+target_sources(morpho_oiio PRIVATE image_table.cpp image_table_kinds.cpp image_table_tiles.cpp memory_image_input.cpp tile_cache.cpp tiled_texture.cpp)
 target_sources(morpho_core_lib PRIVATE
   color_util.cpp
   held_image.cpp  # OIIO's headers only (resident_lookup.h's fmath): no OIIO library

@@ -11,8 +11,8 @@
 
 #include "shading/color_util.h"
 #include "shading/held_image.h"
-#include "shading/held_lookup_kind.h"
 #include "shading/image_lookup_finish.h"
+#include "shading/image_table_image.h"
 #include "shading/image_table_tiles.h"
 #include "shading/memory_image_input.h"
 #include "shading/resident_lookup.h"
@@ -24,7 +24,7 @@ namespace {
 
 namespace oiio = OIIO;
 
-constexpr float kMissing[4] = {1.0f, 0.0f, 1.0f, 1.0f};  // Cycles' TEX_IMAGE_MISSING_R/G/B/A
+using image_table_detail::kMissing;
 
 // The coarsest MIP levels of each image, as many as fit in this share of the texture memory limit
 // (all images together), are held in memory beside OIIO's cache (whose limit shrinks by as much):
@@ -74,8 +74,6 @@ oiio::TextureOpt::InterpMode interp_of(TextureInterpolation i) {
   }
 }
 
-using image_lookup::stochastic_mip_choice;
-
 }  // namespace
 
 // Private texture systems are recycled, never destroyed. OpenImageIO keeps each thread's state
@@ -118,41 +116,6 @@ struct ImageTable::System {
     for (const std::string& name : memory_names) ts->invalidate(oiio::ustring(name), true);
     TextureSystemPool::get().give_back(ts);
     for (const std::string& name : memory_names) MemoryRegistry::get().remove(name);
-  }
-};
-
-struct ImageTable::Image {
-  std::string key;
-  std::string what;  // "image '<name>'", for warnings
-  bool finiteness_checked = false;  // scanned for NaN/Inf once (add: pixel arrays; make_resident: files)
-  ImageColorSpace colorspace = ImageColorSpace::Srgb;
-  ImageAlpha alpha = ImageAlpha::Straight;
-  bool associated = true;  // premultiplied when read: the Alpha output may unassociate it
-  std::vector<int> tiles;  // UDIM tile numbers, parallel to handles; empty: one image
-  std::vector<oiio::TextureSystem::TextureHandle*> handles;  // null: that tile is missing
-  std::vector<int> channels;
-  // MIP levels as OIIO has them (non-UDIM images with a plain data window): their sizes, for
-  // OIIO's level choice (oiio_probes), and the coarsest of them held in memory when the limit
-  // allows (update_residency): a lookup that OIIO would make as one probe of a held level reads
-  // it directly instead of going through OIIO's cache.
-  using Level = ImageLevel;
-  std::vector<Level> levels;  // every level; texels only in those from first_resident on
-  bool levels_u8 = false;
-  std::vector<int64_t> pyramid_bytes;  // pyramid_bytes[m]: levels m, m + 1, ... together, as held
-  std::string file;  // the file OIIO reads (empty: pixels in memory), and how it reads its alpha
-  bool file_unassociated = false;
-  int first_resident = -1;  // -1: none held
-  int64_t file_bytes = 0;  // its texels at every level in every UDIM tile, about (OIIO's share of the limit)
-  // Levels [0, tiled.count) read tile by tile through the table's TileCache (levels of a tiled,
-  // MIP-mapped file, its tiled copy, that are not held whole; shading/image_table_tiles.h).
-  TiledLevels tiled;
-  // Its lookups by interpolation and extension when its levels are held and its kind has a
-  // specialised one (ImageTable::choose_kind_lookups), else null: the general path.
-  KindLookup kind[3][3] = {};
-  bool resident() const { return first_resident >= 0; }
-  bool direct() const { return first_resident >= 0 || tiled.count > 0; }
-  bool missing() const {
-    return std::all_of(handles.begin(), handles.end(), [](auto* h) { return h == nullptr; });
   }
 };
 
@@ -556,58 +519,6 @@ void ImageTable::lookup(int32_t id, const TextureLookup& at, float rgba[4]) cons
   lookup_tile(image, tile, u, 1.0f - v, at, rgba);  // OIIO's t = 0 is the top row
 }
 
-
-// read_resident and lookup_tile are inlined into lookup, their one caller: a lookup is then one call
-// from the core (with the reads of the level it picks), not three with their frames (callgrind).
-[[gnu::always_inline]] inline bool ImageTable::read_resident(const Image& image, float s, float t, const TextureLookup& at,
-                                                             float rnd, float texel[4]) const {
-  using namespace resident_lookup;
-  // Texel indices stay well inside int (levels up to 16k wide, probes within 1000 of (s, t)).
-  if (!(std::isfinite(s) && std::isfinite(t)) || std::abs(s) > 1e5f || std::abs(t) > 1e5f) return false;
-  OiioProbes probes;
-  oiio_probes_of(image.levels, at, rnd, probes);
-  return read_probes(image, probes, s, t, at, texel);
-}
-
-template <class Probes>
-[[gnu::always_inline]] inline bool ImageTable::read_probes(const Image& image, const Probes& probes, float s, float t,
-                                                           const TextureLookup& at, float texel[4]) const {
-  using namespace resident_lookup;
-  const int channels = image.channels[0];
-  const Image::Level& l = image.levels[size_t(probes.level)];
-  if (!image.resident() || probes.level < image.first_resident) {
-    if (probes.level >= image.tiled.count) return false;  // a level OIIO's cache holds
-    // A level read tile by tile (the same reads, the texels from the tile cache).
-    const int level = probes.level;  // captured alone: the probes' type is the plugin's own (hidden)
-    return add_probes(probes, s, t, channels, [&](float si, float ti, float value[4]) {
-      return read_tiled_level(*tiles_, image.tiled, level, image.levels_u8, l.width, l.height, channels, si, ti, at, value);
-    }, texel);
-  }
-  return add_probes(probes, s, t, channels, [&](float si, float ti, float value[4]) {
-    read_held_level(l.texels_u8.data(), l.texels_f32.data(), image.levels_u8, l.width, l.height, channels, si, ti, at, value);
-    return true;
-  }, texel);
-}
-
-[[gnu::always_inline]] inline void ImageTable::lookup_tile(const Image& image, size_t tile, float s, float t, const TextureLookup& at,
-                                                            float rgba[4]) const {
-  oiio::TextureSystem::TextureHandle* handle = image.handles[tile];
-  if (handle == nullptr) {
-    std::copy_n(kMissing, 4, rgba);
-    return;
-  }
-  const int channels = image.channels[tile];
-  float texel[4] = {0, 0, 0, 0};
-  const float rnd = stochastic_mip_choice(s, t);
-  if (!(image.direct() && read_resident(image, s, t, at, rnd, texel))) [[unlikely]] {
-    if (!lookup_oiio(image, tile, s, t, at, rnd, texel)) {
-      std::copy_n(kMissing, 4, rgba);
-      return;
-    }
-  }
-  image_lookup::rgba_from_texel(texel, {channels, image.colorspace, image.alpha, image.associated}, s, t, at, rgba);
-}
-
 bool ImageTable::lookup_oiio(const Image& image, size_t tile, float s, float t, const TextureLookup& at, float rnd,
                              float texel[4]) const {
   std::fill_n(texel, 4, 0.0f);  // a tiled read may have added some probes before it failed
@@ -623,104 +534,6 @@ bool ImageTable::lookup_oiio(const Image& image, size_t tile, float s, float t, 
     return false;
   }
   return true;
-}
-
-// A kind lookup whose level is not held: lookup_tile's steps after the probes, out of line (so
-// that each kind's function stays its held path).
-template <class Probes>
-[[gnu::noinline]] void ImageTable::lookup_not_held(const Image& image, const Probes& probes, float s, float t, const TextureLookup& at,
-                                                   float rnd, float rgba[4]) const {
-  float texel[4] = {0, 0, 0, 0};
-  if (!read_probes(image, probes, s, t, at, texel) && !lookup_oiio(image, 0, s, t, at, rnd, texel)) {
-    std::copy_n(kMissing, 4, rgba);
-    return;
-  }
-  image_lookup::rgba_from_texel(texel, {image.channels[0], image.colorspace, image.alpha, image.associated}, s, t, at, rgba);
-}
-
-// The general path's steps for a held non-UDIM image of one kind, with the tests of other kinds
-// left out (shading/held_lookup_kind.h): the coordinate check, the probes, one level's reads, the
-// decode. A level not held (read tile by tile, or by OIIO) and coordinates the held reads cannot
-// index take the general path's own steps.
-template <class T, int kChannels, bool kSrgb, TextureInterpolation kInterp, TextureExtension kExt>
-void ImageTable::lookup_of_kind(const ImageTable& table, const Image& image, float s, float t, const TextureLookup& at,
-                                float rgba[4]) {
-  using namespace resident_lookup;
-  if (!(std::isfinite(s) && std::isfinite(t)) || std::abs(s) > 1e5f || std::abs(t) > 1e5f) [[unlikely]] {
-    table.lookup_tile(image, 0, s, t, at, rgba);
-    return;
-  }
-  const float rnd = stochastic_mip_choice(s, t);
-  OiioProbes probes;
-  oiio_probes_of(image.levels, at, rnd, probes);
-  float texel[4] = {0, 0, 0, 0};
-  const image_lookup::TexelMeaning meaning{kChannels, image.colorspace, image.alpha, image.associated};
-  if (probes.level < image.first_resident) [[unlikely]] {
-    table.lookup_not_held(image, probes, s, t, at, rnd, rgba);
-    return;
-  }
-  const Image::Level& l = image.levels[size_t(probes.level)];
-  const T* texels;
-  if constexpr (std::is_same_v<T, uint8_t>) texels = l.texels_u8.data();
-  else texels = l.texels_f32.data();
-  if (probes.count == 1) [[likely]] {
-    // add_probes' one-probe sum, with the read inlined here: through add_probes' lambda, called
-    // from its two paths, GCC kept the read out of line (a call and the spills of its arguments).
-    float value[4] = {0, 0, 0, 0};
-    read_kind<T, kChannels, kInterp, kExt>(texels, l.width, l.height, s, t, value);
-    for (int c = 0; c < kChannels; ++c) texel[c] += value[c];
-  } else {
-    add_probes(probes, s, t, kChannels, [&](float si, float ti, float value[4]) {
-      read_kind<T, kChannels, kInterp, kExt>(texels, l.width, l.height, si, ti, value);
-      return true;
-    }, texel);
-  }
-  rgba_of_kind<std::is_same_v<T, uint8_t>, kChannels, kSrgb>(texel, meaning, at, rgba);
-}
-
-template <class T, int kChannels, bool kSrgb>
-void ImageTable::choose_kind_lookups_of(Image& image) {
-  using I = TextureInterpolation;
-  using E = TextureExtension;
-  static_assert(int(I::Linear) == 0 && int(I::Closest) == 1 && int(I::Cubic) == 2);
-  static_assert(int(E::Repeat) == 0 && int(E::Extend) == 1);
-  image.kind[size_t(I::Linear)][0] = &lookup_of_kind<T, kChannels, kSrgb, I::Linear, E::Repeat>;
-  image.kind[size_t(I::Linear)][1] = &lookup_of_kind<T, kChannels, kSrgb, I::Linear, E::Extend>;
-  image.kind[size_t(I::Closest)][0] = &lookup_of_kind<T, kChannels, kSrgb, I::Closest, E::Repeat>;
-  image.kind[size_t(I::Closest)][1] = &lookup_of_kind<T, kChannels, kSrgb, I::Closest, E::Extend>;
-  image.kind[size_t(I::Cubic)][0] = &lookup_of_kind<T, kChannels, kSrgb, I::Cubic, E::Repeat>;
-  image.kind[size_t(I::Cubic)][1] = &lookup_of_kind<T, kChannels, kSrgb, I::Cubic, E::Extend>;
-}
-
-void ImageTable::choose_kind_lookups(Image& image) const {
-  // Clip (index 2) always takes the general path (its transparent outside and black texels).
-  for (auto& row : image.kind) std::fill(std::begin(row), std::end(row), nullptr);
-  const int channels = image.channels.empty() ? 0 : image.channels[0];
-  const bool srgb = image.colorspace == ImageColorSpace::Srgb;
-  const bool plain = image.colorspace == ImageColorSpace::Linear || image.colorspace == ImageColorSpace::NonColor;
-  if (!kind_lookups_ || !image.resident() || !image.tiles.empty() || image.handles.size() != 1 || image.handles[0] == nullptr ||
-      image.levels.empty() || !(channels == 3 || channels == 4) || !(srgb || plain)) {
-    return;
-  }
-  if (image.levels_u8) {
-    if (channels == 3) srgb ? choose_kind_lookups_of<uint8_t, 3, true>(image) : choose_kind_lookups_of<uint8_t, 3, false>(image);
-    else srgb ? choose_kind_lookups_of<uint8_t, 4, true>(image) : choose_kind_lookups_of<uint8_t, 4, false>(image);
-  } else {
-    if (channels == 3) srgb ? choose_kind_lookups_of<float, 3, true>(image) : choose_kind_lookups_of<float, 3, false>(image);
-    else srgb ? choose_kind_lookups_of<float, 4, true>(image) : choose_kind_lookups_of<float, 4, false>(image);
-  }
-}
-
-void ImageTable::kind_lookups_of(int32_t id, ImageKindLookups& out) const {
-  out = ImageKindLookups();
-  if (id < 0 || size_t(id) >= images_.size()) return;
-  const Image& image = *images_[size_t(id)];
-  for (int i = 0; i < 3; ++i) std::copy_n(image.kind[i], 3, out.kind[i]);
-  out.image = &image;
-}
-
-bool ImageTable::kind_lookups(int32_t id) const {
-  return id >= 0 && size_t(id) < images_.size() && images_[size_t(id)]->kind[0][0] != nullptr;
 }
 
 }  // namespace morpho
