@@ -18,6 +18,7 @@
 
 #include "shading/color_util.h"
 #include "shading/image_lookup_finish.h"
+#include "shading/images.h"
 
 namespace morpho {
 namespace {
@@ -644,5 +645,52 @@ TEST(ImageTable, TheCacheStaysWithinItsMemoryLimit) {
   EXPECT_LE(table.cache_memory_bytes(), int64_t(4.4 * 1024 * 1024));
 }
 
+
+TEST(ImageTable, ImagesCallTheKindLookupsTheTableChoseAndFollowItsLimit) {
+  // Images (the core's side) calls a held image's kind lookup directly, with the kinds it took
+  // from the table at its last set_max_memory_mb. Its lookups give the table's own bits, with the
+  // levels held (kind lookups), after a limit that holds nothing (the kinds gone: a kept stale one
+  // would read released levels) and after the first limit again.
+  constexpr int kWidth = 128, kHeight = 96;
+  std::vector<uint8_t> pixels(size_t(kWidth) * kHeight * 3);
+  uint32_t state = 12345u;
+  auto next = [&]() { return state = state * 1664525u + 1013904223u; };
+  for (uint8_t& p : pixels) p = uint8_t(next() >> 24);
+  const ImageDesc desc = file(write("images_direct.png", kWidth, kHeight, 3, pixels), ImageColorSpace::Srgb);
+  Images images;
+  const int32_t id = images.add(desc);
+  ImageTable table;
+  const int32_t tid = table.add(desc);
+  auto uniform = [&](float lo, float hi) { return lo + (hi - lo) * float(next() >> 8) * (1.0f / 16777216.0f); };
+  auto compare = [&](const char* what) {
+    int differ = 0;
+    for (int k = 0; k < 6000; ++k) {
+      TextureLookup at;
+      at.u = uniform(-2.0f, 3.0f), at.v = uniform(-2.0f, 3.0f);
+      const float scale = std::exp2(uniform(-9.0f, 1.0f));
+      at.dudx = scale * uniform(-1.0f, 1.0f), at.dvdx = scale * uniform(-1.0f, 1.0f);
+      at.dudy = scale * uniform(-1.0f, 1.0f), at.dvdy = scale * uniform(-1.0f, 1.0f);
+      at.interpolation = TextureInterpolation(next() % 3);
+      at.extension = TextureExtension(next() % 3);
+      float direct[4], own[4];
+      images.lookup(id, at, direct);
+      table.lookup(tid, at, own);
+      differ += std::memcmp(direct, own, sizeof direct) != 0;
+    }
+    EXPECT_EQ(differ, 0) << what;
+  };
+  images.set_max_memory_mb(64.0f);
+  table.set_max_memory_mb(64.0f);
+  ASSERT_TRUE(table.kind_lookups(tid));
+  compare("levels held");
+  images.set_max_memory_mb(0.001f);
+  table.set_max_memory_mb(0.001f);
+  ASSERT_FALSE(table.kind_lookups(tid));
+  compare("nothing held");
+  images.set_max_memory_mb(64.0f);
+  table.set_max_memory_mb(64.0f);
+  compare("held again");
+  EXPECT_TRUE(images.warnings().empty());
+}
 }  // namespace
 }  // namespace morpho
