@@ -37,54 +37,10 @@ float finite(float v) { return std::isfinite(v) ? v : 0.0f; }
 // incoming direction (the normal) and is cheap to carry.
 bool per_hit_only(BoundField field) { return field == BoundField::Tangent || field == BoundField::Normal; }
 
-void apply(Element& element, const InputBinding& b, const float* stack, float authored_scale, const ShaderGlobals* ctx) {
+// A direction binding (a tangent, a coat normal), written at every hit: it needs the hit's
+// globals and a normalisation, so it has no BoundTarget value kind (BoundTarget::Kind::Direction).
+void apply_direction(Element& element, const InputBinding& b, const float* stack, const ShaderGlobals* ctx) {
   switch (b.field) {
-    case BoundField::Color: {
-      Tint& t = *tint_of(element);
-      if (std::holds_alternative<EmissionElement>(element)) {
-        // As in Cycles, a node-computed emission colour may be negative (node values shown as
-        // Emission, EXR output); reflectances stay physical.
-        t.rgb = Rgb(finite(stack[b.slot]), finite(stack[b.slot + 1]), finite(stack[b.slot + 2]));
-      } else {
-        t.rgb = Rgb(finite_non_negative(stack[b.slot]), finite_non_negative(stack[b.slot + 1]),
-                    finite_non_negative(stack[b.slot + 2]));
-      }
-      break;
-    }
-    case BoundField::Weight:
-      tint_of(element)->scale = authored_scale * finite_non_negative(stack[b.slot]);
-      break;
-    case BoundField::Roughness: {
-      const float r = clamp(finite_non_negative(stack[b.slot]), 0.0f, 1.0f);
-      if (auto* d = std::get_if<DiffuseElement>(&element)) {
-        d->roughness = r;  // Burley's roughness is Blender's, not squared
-        break;
-      }
-      // Stays a lobe (the element's kind is fixed per material): near-mirrors are very sharp GGX.
-      *alpha_of(element) = std::max(r * r, kMinGlossyAlpha);
-      break;
-    }
-    case BoundField::ThicknessScale:
-      // As the description's "thickness_scale" (bindings/spectrum_desc.cpp): 0 .. 1000.
-      std::get<FilmElement>(element).thickness_scale = std::min(finite_non_negative(stack[b.slot]), 1e3f);
-      break;
-    // A glossy element smoother than GGX became a mirror when its material was finalized (its
-    // roughness constant, below kMinGlossyAlpha): isotropic, without a tangent, with its IOR.
-    case BoundField::Anisotropy:
-      if (auto* glossy = std::get_if<GlossyElement>(&element)) glossy->anisotropy = clamp(finite_non_negative(stack[b.slot]), 0.0f, 1.0f);
-      break;
-    case BoundField::Ior: {
-      const float ior = clamp(finite(stack[b.slot]), 1e-5f, 1e3f);
-      if (auto* glossy = std::get_if<GlossyElement>(&element)) glossy->ior = ior;
-      else if (auto* mirror = std::get_if<MirrorElement>(&element)) mirror->ior = ior;
-      break;
-    }
-    case BoundField::Clearcoat:
-      std::get<ClearcoatElement>(element).coat = finite_non_negative(stack[b.slot]);
-      break;
-    case BoundField::Rotation:
-      if (auto* glossy = std::get_if<GlossyElement>(&element)) glossy->rotation = finite(stack[b.slot]);
-      break;
     case BoundField::Tangent: {
       auto* glossy = std::get_if<GlossyElement>(&element);
       if (glossy == nullptr) break;
@@ -104,6 +60,8 @@ void apply(Element& element, const InputBinding& b, const float* stack, float au
       if (coat.has_normal) coat.normal = ensure_valid_reflection(ctx->ng, ctx->incoming, n / len);
       break;
     }
+    default:
+      break;
   }
 }
 
@@ -111,10 +69,11 @@ void apply(Element& element, const InputBinding& b, const float* stack, float au
 // tint scale, so per-hit multiplication must start from the material's, not from the last hit's).
 float authored_scale(const Material& material, const InputBinding& b) { return tint_of(material.elements[b.element])->scale; }
 
-// `b` resolved against `element` (the per-hit copy's) of `material`: apply()'s choice of field and
-// clamp for this element's kind, made once. A binding apply() ignores on this kind (an anisotropy,
-// rotation or IOR on an element that is not glossy) has no target.
-std::optional<BoundTarget> bound_target(Element& element, const InputBinding& b, uint32_t index, const Material& material) {
+// `b` resolved against `element`: the field it writes and the clamp it takes for this element's
+// kind, the one place that says so (write_target applies it, per hit and when a constant binding
+// is folded). A binding that means nothing on this kind (an anisotropy, rotation or IOR on an
+// element that is not glossy) has no target. `authored` is the element's own tint scale (Weight).
+std::optional<BoundTarget> bound_target(Element& element, const InputBinding& b, uint32_t index, float authored) {
   using Kind = BoundTarget::Kind;
   BoundTarget t;
   t.slot = b.slot;
@@ -128,7 +87,7 @@ std::optional<BoundTarget> bound_target(Element& element, const InputBinding& b,
     case BoundField::Weight:
       t.kind = Kind::Weight;
       t.value = &tint_of(element)->scale;
-      t.authored_scale = authored_scale(material, b);
+      t.authored_scale = authored;
       return t;
     case BoundField::Roughness:
       if (auto* d = std::get_if<DiffuseElement>(&element)) {
@@ -143,6 +102,8 @@ std::optional<BoundTarget> bound_target(Element& element, const InputBinding& b,
       t.kind = Kind::ThicknessScale;
       t.value = &std::get<FilmElement>(element).thickness_scale;
       return t;
+    // A glossy element smoother than GGX became a mirror when its material was finalized (its
+    // roughness constant, below kMinGlossyAlpha): isotropic, without a tangent, with its IOR.
     case BoundField::Anisotropy:
       if (glossy == nullptr) return std::nullopt;
       t.kind = Kind::Anisotropy;
@@ -165,14 +126,17 @@ std::optional<BoundTarget> bound_target(Element& element, const InputBinding& b,
       return t;
     case BoundField::Tangent:
     case BoundField::Normal:
-      t.kind = Kind::Apply;
+      t.kind = Kind::Direction;
       return t;
   }
   return std::nullopt;
 }
 
-// What apply() writes for the target's binding, in its order of clamps.
-void apply_target(const BoundTarget& t, const float* stack, Material& m, const MaterialProgram& inputs, const ShaderGlobals& ctx) {
+// The target's field from the binding's slot, clamped as its kind says (Burley's roughness is
+// Blender's, not squared; a glossy alpha stays a lobe, near-mirrors very sharp GGX; a thickness
+// scale as the description's "thickness_scale", bindings/spectrum_desc.cpp: 0 .. 1000; as in
+// Cycles, a node-computed emission colour may be negative, reflectances stay physical).
+void write_target(const BoundTarget& t, const float* stack, Material& m, const MaterialProgram* inputs, const ShaderGlobals* ctx) {
   using Kind = BoundTarget::Kind;
   const float* x = stack + t.slot;
   switch (t.kind) {
@@ -190,9 +154,9 @@ void apply_target(const BoundTarget& t, const float* stack, Material& m, const M
     case Kind::Ior: *t.value = clamp(finite(x[0]), 1e-5f, 1e3f); break;
     case Kind::Clearcoat: *t.value = finite_non_negative(x[0]); break;
     case Kind::Rotation: *t.value = finite(x[0]); break;
-    case Kind::Apply: {
-      const InputBinding& b = inputs.bindings[t.binding];
-      apply(m.elements[b.element], b, stack, 0.0f, &ctx);
+    case Kind::Direction: {
+      const InputBinding& b = inputs->bindings[t.binding];
+      apply_direction(m.elements[b.element], b, stack, ctx);
       break;
     }
   }
@@ -200,7 +164,7 @@ void apply_target(const BoundTarget& t, const float* stack, Material& m, const M
 
 // The scratch's copy of `material` (PerHitMaterial): copied when the scratch has none of this
 // material and stamp, else the last hit's, whose unbound fields are the material's and whose
-// bound fields the caller overwrites. Every field apply() writes is written at every hit
+// bound fields the caller overwrites. Every bound field is written at every hit
 // (a tangent or coat normal without a length keeps its last value, unread: has_tangent and
 // has_normal are false), and finalize() turns no element of it into another kind (a bound
 // roughness stays >= kMinGlossyAlpha), so the result is the copy a fresh one would give.
@@ -227,7 +191,7 @@ PerHitMaterial& per_hit_material(const Material& material, ShadingScratch& scrat
   entry->targets.clear();
   for (uint32_t k = 0; k < inputs->bindings.size(); ++k) {
     const InputBinding& b = inputs->bindings[k];
-    if (auto t = bound_target(m.elements[b.element], b, k, material)) entry->targets.push_back(*t);
+    if (auto t = bound_target(m.elements[b.element], b, k, authored_scale(material, b))) entry->targets.push_back(*t);
   }
   const std::span<const float> initial = inputs->program->initial_stack();
   if (inputs->program->keeps_stack()) entry->stack.assign(initial.begin(), initial.end());
@@ -276,7 +240,8 @@ void attach_material_program(Material& material, MaterialProgram inputs) {
     }
     std::vector<float> values(program.slot_count() + 4);
     for (size_t s = 0; s < program.slot_count(); ++s) values[s] = program.initial_value(int32_t(s));
-    apply(element, b, values.data(), tint_of(element)->scale, nullptr);
+    // per_hit_only bindings (directions) went to `varying`: every one left has a value kind.
+    if (auto t = bound_target(element, b, 0, tint_of(element)->scale)) write_target(*t, values.data(), material, nullptr, nullptr);
   }
   if (inputs.normal_slot >= 0 && (size_t(inputs.normal_slot) + 3 > program.slot_count())) {
     throw InputError(what + ": the normal input's slot is out of range");
@@ -337,7 +302,7 @@ ShadingInputs evaluate_material_inputs(const Material& material, const ShaderGlo
     program.evaluate(ctx, stack);
   }
   Material& m = entry.material;
-  for (const BoundTarget& t : entry.targets) apply_target(t, stack, m, inputs, ctx);
+  for (const BoundTarget& t : entry.targets) write_target(t, stack, m, &inputs, &ctx);
   if (inputs.refinalize) m.finalize();
   out.material = &m;
 

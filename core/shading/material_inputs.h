@@ -63,7 +63,8 @@ void attach_material_program(Material& material, MaterialProgram inputs);
 // every element per hit. Valid while `source` and its shading stamp are the ones it was made from
 // (Material::shading_stamp: a new one whenever the elements may have changed).
 // A binding resolved against the copy's elements when the copy is made: the field it writes and
-// the clamp it takes (apply()'s per field and element kind), so a hit does no variant dispatch.
+// the clamp it takes for the element's kind (material_inputs.cpp bound_target), so a hit does no
+// variant dispatch.
 struct BoundTarget {
   enum class Kind : uint8_t {
     ReflectanceColor,  // rgb = finite, >= 0
@@ -76,14 +77,14 @@ struct BoundTarget {
     Ior,               // value = clamp(finite, 1e-5, 1e3)
     Clearcoat,         // value = finite >= 0
     Rotation,          // value = finite
-    Apply,             // a direction (tangent, coat normal): apply() with the hit's globals
+    Direction,         // a tangent or coat normal: apply_direction() with the hit's globals
   };
-  Kind kind = Kind::Apply;
+  Kind kind = Kind::Direction;
   int32_t slot = 0;
   float authored_scale = 0.0f;  // Weight: the material's own scale of the element's tint
   float* value = nullptr;
   Rgb* rgb = nullptr;
-  uint32_t binding = 0;  // Apply: the index in MaterialProgram::bindings
+  uint32_t binding = 0;  // Direction: the index in MaterialProgram::bindings
 };
 
 struct PerHitMaterial {
