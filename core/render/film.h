@@ -48,15 +48,14 @@ class Film {
     rgb_sum_[3 * i + 2] += rgb.b;
   }
   // add_rgb_sample(x + k, y, rgb, 0) for every bit k of lanes (k < 8): a camera packet's sky
-  // samples, with the row's addresses made once.
+  // samples, with the row's addresses made once. Coverage 0 leaves the coverage sums as they are
+  // (they start at +0 and only ever add coverages >= 0, so += 0 changes no bit): not touched.
   void add_rgb_samples(int x, int y, uint32_t lanes, Rgb rgb) {
     const size_t i0 = size_t(y) * width_ + x;
-    float* coverage = coverage_sum_.data() + i0;
     uint32_t* count = count_.data() + i0;
     float* sum = rgb_sum_.data() + 3 * i0;
     for (int k = 0; k < 8; ++k) {
       if (!(lanes >> k & 1u)) continue;
-      coverage[k] += 0.0f;
       count[k] += 1;
       sum[3 * k + 0] += rgb.r;
       sum[3 * k + 1] += rgb.g;

@@ -88,7 +88,7 @@ class SampleStream {
   Vec2 get(uint32_t dimension) const {
     if (dimension == kFilmDimension) return r2_sample(sample_index, film_rotation_);
     const Scramble& s = scramble(dimension, k2dKey, cache_2d_, valid_2d_);
-    return r2_sample(dimension == kFilmDimension ? sample_index : permuted_index(s), s.rotation);
+    return r2_sample(permuted_index(s), s.rotation);
   }
   // A 1D dimension: the golden-ratio Kronecker sequence, permuted and rotated like get(). (R2's
   // x coordinate steps by 0.7549, almost 3/4: with hero wavelengths spaced 1/4 apart nearly the
